@@ -1,0 +1,235 @@
+"""Front-end throughput: lines/s for preprocess, parse and parse+AST, beside glslang.
+
+Builds a large input from the samples and the HLSL corpus (each copy's top-level names
+suffixed so the copies do not collide), then times, side by side in one run:
+
+  preprocess            shadergen's preprocessor on the raw files (includes, macros)
+  parse (Lark tree)     the same grammar without the tree builder: Lark's own tree
+  parse+AST             shadergen's parser building AST nodes (the real path)
+  ... each with lark-cython and with pure-Python Lark
+
+and, on the compilable part (the pixel-shader corpus, same text for both), shadergen's
+preprocess+parse+AST against glslangValidator's full compile of that text.
+
+    python benchmarks/parse_speed.py [--copies N] [--repeat R] [--plot FILE.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import shlex
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import lark  # noqa: E402
+
+from shadergen import ast, resources  # noqa: E402
+from shadergen import parser as sg_parser  # noqa: E402
+from shadergen.glslang import find_tool  # noqa: E402
+from shadergen.preprocessor import preprocess  # noqa: E402
+from shadergen.source import SourceFile  # noqa: E402
+
+CORPUS = ROOT / "tests" / "hlsl" / "corpus"
+SAMPLES = ROOT / "samples"
+
+
+def _header_args(path: Path) -> list[str]:
+    first = path.read_text(encoding="utf-8").splitlines()[0]
+    return shlex.split(first[len("// glslang:"):])
+
+
+def _include_dirs(path: Path) -> list[Path]:
+    return [path.parent, path.parent / "include"]
+
+
+def _top_level_names(unit: ast.TranslationUnit) -> set[str]:
+    names: set[str] = set()
+    for decl in unit.decls:
+        if isinstance(decl, ast.FunctionDecl | ast.StructDecl):
+            names.add(decl.name)
+        elif isinstance(decl, ast.VarDecl | ast.TypedefDecl):
+            names |= {d.name for d in decl.declarators}
+        elif isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock | ast.TextureResourceBlock):
+            if isinstance(decl, ast.BufferDecl):
+                names.add(decl.name)
+            for member in decl.members:
+                names |= {d.name for d in member.declarators}
+    return names
+
+
+def _renamed_copies(files: list[Path], copies: int) -> str:
+    """Preprocessed text of every file, `copies` times, each copy's names suffixed `_<i>`."""
+    chunks = []
+    for path in files:
+        text = preprocess(SourceFile.read(path), _include_dirs(path)).text
+        names = _top_level_names(sg_parser.parse_text(text, None))
+        pattern = re.compile(r"\b(" + "|".join(sorted(map(re.escape, names))) + r")\b")
+        for index in range(copies):
+            chunks.append(pattern.sub(lambda m, i=index: f"{m.group(1)}_{i}", text))
+    return "".join(chunks)
+
+
+def _best(function, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def _lark_tree_parser(plugins: dict) -> lark.Lark:
+    """The same grammar and lexer hack, but Lark building its own Tree (no AST builder)."""
+    parser = lark.Lark(resources.grammar_text("hlsl.lark"), parser="lalr", lexer="contextual",
+                       postlex=sg_parser._AlwaysAcceptIdentifiers(),
+                       lexer_callbacks={"IDENTIFIER": sg_parser._TYPE_NAMES},
+                       maybe_placeholders=True, _plugins=plugins)
+    parser.parser.lexer = parser.parser.lexer.lexer
+    return parser
+
+
+def _ast_parser(plugins: dict) -> lark.Lark:
+    sg_parser._parser.cache_clear()
+    original = sg_parser._lark_plugins
+    sg_parser._lark_plugins = lambda: plugins
+    try:
+        return sg_parser._parser()
+    finally:
+        sg_parser._lark_plugins = original
+        sg_parser._parser.cache_clear()
+
+
+def main() -> int:
+    options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    options.add_argument("--copies", type=int, default=40)
+    options.add_argument("--repeat", type=int, default=3)
+    options.add_argument("--plot", type=Path, default=ROOT / "benchmarks" / "results" / "parse_speed.png")
+    args = options.parse_args()
+
+    raw_files = sorted([*SAMPLES.glob("*.surf.hlsl"), *CORPUS.glob("*.hlsl")])
+    big = _renamed_copies(raw_files, args.copies)
+    lines = big.count("\n")
+    raw_lines = sum(p.read_text(encoding="utf-8").count("\n") for p in raw_files)
+
+    try:
+        import lark_cython
+        cython_plugins = lark_cython.plugins
+    except ImportError:
+        cython_plugins = None
+
+    rows: list[tuple[str, float, int]] = []
+
+    def preprocess_raw() -> None:
+        for _ in range(args.copies):
+            for path in raw_files:
+                preprocess(SourceFile.read(path), _include_dirs(path))
+
+    rows.append(("preprocess (raw files, includes+macros)",
+                 _best(preprocess_raw, args.repeat), raw_lines * args.copies))
+    big_file = SourceFile("<big>", big)
+    rows.append(("preprocess (large input)", _best(lambda: preprocess(big_file), args.repeat), lines))
+
+    variants = [("lark-cython", cython_plugins)] if cython_plugins is not None else []
+    variants.append(("pure Lark", {}))
+    for label, plugins in variants:
+        tree_parser = _lark_tree_parser(plugins)
+        ast_parser = _ast_parser(plugins)
+
+        def parse_tree(p=tree_parser) -> None:
+            sg_parser._TYPE_NAMES.reset(big)
+            p.parse(big)
+
+        def parse_ast(p=ast_parser) -> None:
+            sg_parser._TYPE_NAMES.reset(big)
+            sg_parser.AstBuilder.source_map = None
+            p.parse(big)
+
+        rows.append((f"parse, Lark tree ({label})", _best(parse_tree, args.repeat), lines))
+        rows.append((f"parse+AST ({label})", _best(parse_ast, args.repeat), lines))
+
+    print(f"python {platform.python_version()}, lark {lark.__version__}, "
+          f"{os.cpu_count()} cpus; large input: {lines:,} lines "
+          f"({len(raw_files)} files x {args.copies} copies), best of {args.repeat}")
+    print()
+    print(f"{'stage':<44} {'seconds':>9} {'lines/s':>11}")
+    for name, seconds, count in rows:
+        print(f"{name:<44} {seconds:9.3f} {count / seconds:11,.0f}")
+
+    _versus_glslang(args)
+    if args.plot:
+        _plot(rows, args.plot)
+    return 0
+
+
+def _versus_glslang(args: argparse.Namespace) -> None:
+    """Same text for both: the pixel-shader corpus, renamed copies, compiled as one file."""
+    pixel = [p for p in sorted(CORPUS.glob("*.hlsl")) if "frag" in _header_args(p)]
+    copies = max(1, args.copies // 4)
+    text = _renamed_copies(pixel, copies)
+    lines = text.count("\n")
+    entry = "main_0"
+    tool = find_tool("glslangValidator")
+    with tempfile.TemporaryDirectory() as folder:
+        source = Path(folder) / "big.hlsl"
+        source.write_text(text, encoding="utf-8")
+        command = ["-D", "-V", "-S", "frag", "-e", entry, "-o", str(Path(folder) / "o.spv"),
+                   str(source)]
+
+        def glslang() -> None:
+            result = tool.run(command)
+            if result.returncode != 0:
+                raise SystemExit("glslang failed on the benchmark input:\n"
+                                 + result.stdout.decode(errors="replace")[-2000:])
+
+        def ours() -> None:
+            pre = preprocess(SourceFile(str(source), text))
+            sg_parser.parse_text(pre.text, pre.source_map)
+
+        glslang_time = _best(glslang, args.repeat)
+        ours_time = _best(ours, args.repeat)
+    version = subprocess.run([tool.path, "--version"], capture_output=True, env=tool.env,
+                             text=True).stdout.splitlines()[0]
+    print()
+    print(f"same input for both: {len(pixel)} pixel shaders x {copies} copies = {lines:,} lines; "
+          f"{version}")
+    print(f"{'':<44} {'seconds':>9} {'lines/s':>11}")
+    print(f"{'glslangValidator (parse+compile to SPIR-V)':<44} {glslang_time:9.3f} "
+          f"{lines / glslang_time:11,.0f}")
+    print(f"{'shadergen preprocess+parse+AST':<44} {ours_time:9.3f} {lines / ours_time:11,.0f}")
+    print(f"shadergen's front end takes {ours_time / glslang_time:.2f}x glslang's time "
+          f"on the same text")
+
+
+def _plot(rows: list[tuple[str, float, int]], path: Path) -> None:
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print(f"\n(matplotlib not installed: no plot written to {path})")
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    names = [r[0] for r in rows]
+    rates = [r[2] / r[1] for r in rows]
+    figure, axes = plt.subplots(figsize=(8, 0.5 * len(rows) + 1))
+    axes.barh(names[::-1], rates[::-1])
+    axes.axvline(20000, color="red", linestyle="--", label="goal: 20,000 lines/s parse+AST")
+    axes.set_xlabel("lines / second")
+    axes.legend(loc="lower right")
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    print(f"\nplot: {path}  (median rate {statistics.median(rates):,.0f} lines/s)")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,9 @@
+"""shadergen: surface shaders to minimal per-pass, per-mesh HLSL and GLSL."""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .frontend import parse  # noqa: E402
+
+__all__ = ["parse", "__version__"]

@@ -1,0 +1,435 @@
+"""Builds AST nodes directly from Lark's LALR reductions (no intermediate parse tree).
+
+Each method is named after a grammar rule (or its `-> alias`) and receives the
+rule's children: AST nodes, lists built by child rules, and the tokens the rule
+keeps.  Binary operator chains arrive flat and are grouped here by C precedence.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+from lark import Token as _LarkToken
+from lark import Transformer
+
+try:
+    from lark_cython import Token as _CythonToken
+except ImportError:  # the pure-Python parser works without it, only slower
+    _CythonToken = _LarkToken
+
+Token = (_LarkToken, _CythonToken)
+
+from . import ast
+from .diagnostics import CompileError, Diagnostic
+from .source import SourceMap, Span
+
+# C precedence, loosest first; every binary operator is left-associative.
+BINARY_PRECEDENCE: dict[str, int] = {
+    "||": 1, "&&": 2, "|": 3, "^": 4, "&": 5,
+    "==": 6, "!=": 6,
+    "<": 7, ">": 7, "<=": 7, ">=": 7,
+    "<<": 8, ">>": 8,
+    "+": 9, "-": 9,
+    "*": 10, "/": 10, "%": 10,
+}
+
+
+_KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
+
+
+def _first_offset(items: Any) -> int | None:
+    for item in items:
+        if isinstance(item, Token):
+            return item.start_pos
+        if isinstance(item, ast.Node):
+            if item.span is not None:
+                return item.span.start
+        elif isinstance(item, list | tuple):
+            found = _first_offset(item)
+            if found is not None:
+                return found
+    return None
+
+
+def _last_offset(items: Any) -> int | None:
+    for item in reversed(items):
+        if isinstance(item, Token):
+            return item.end_pos
+        if isinstance(item, ast.Node):
+            if item.span is not None:
+                return item.span.end
+        elif isinstance(item, list | tuple):
+            found = _last_offset(item)
+            if found is not None:
+                return found
+    return None
+
+
+def _is_empty(children: list) -> bool:
+    """An optional `[item]` that was absent (Lark passes a single None placeholder)."""
+    return len(children) == 1 and children[0] is None
+
+
+def _strip(children: list) -> list:
+    """Drop the keyword and punctuation tokens that a `!rule` keeps for its span."""
+    return [c for c in children if not isinstance(c, Token) or c.type in _KEPT_TOKEN_TYPES]
+
+
+class AstBuilder(Transformer):
+    """Lark transformer: one callback per grammar rule, returning AST nodes.
+
+    Lark's in-parser transformer gets no position metadata, so a node's span
+    runs from its first to its last positioned child; rules that start or end
+    with a keyword or bracket are `!rules` in the grammar so those tokens count.
+    """
+
+    source_map: ClassVar[SourceMap | None] = None
+
+    def _span(self, children: list) -> Span | None:
+        start = _first_offset(children)
+        if start is None:
+            return None
+        end = _last_offset(children)
+        return Span(AstBuilder.source_map, start, end if end is not None else start)
+
+    # ------------------------------------------------------------ translation unit
+
+    def start(self, children):
+        return ast.TranslationUnit(children, span=self._span(children))
+
+    def pragma(self, children):
+        return ast.Pragma(str(children[0]), span=self._span(children))
+
+    # ------------------------------------------------------------ surface blocks
+
+    def render_type_block(self, children):
+        return ast.RenderTypeBlock([str(t) for t in _strip(children)], span=self._span(children))
+
+    def shader_constant_block(self, children):
+        return ast.ShaderConstantBlock(_strip(children), span=self._span(children))
+
+    def texture_resource_block(self, children):
+        return ast.TextureResourceBlock(_strip(children), span=self._span(children))
+
+    # ------------------------------------------------------------ declarations
+
+    def struct_decl(self, children):
+        name, *members = _strip(children)
+        return ast.StructDecl(str(name), members, span=self._span(children))
+
+    def typedef_decl(self, children):
+        modifiers = [c for c in children if isinstance(c, str) and not isinstance(c, Token)]
+        type_spec = next(c for c in children if isinstance(c, ast.TypeSpec))
+        names = [c for c in children if isinstance(c, ast.Declarator)]
+        return ast.TypedefDecl(modifiers, type_spec, names, span=self._span(children))
+
+    def typedef_name(self, children):
+        name, dims = children
+        return ast.Declarator(str(name), dims, span=self._span(children))
+
+    def buffer_decl(self, children):
+        kind, name, register, *members = children
+        return ast.BufferDecl(str(kind), str(name), register, members, span=self._span(children))
+
+    def _var_decl(self, children):
+        *modifiers, type_spec, declarators = children
+        return ast.VarDecl(modifiers, type_spec, declarators, span=self._span(children))
+
+    global_decl = member_decl = field_decl = _var_decl
+
+    def local_decl(self, children):
+        return ast.DeclStmt(self._var_decl(children), span=self._span(children))
+
+    def declarator_list(self, children):
+        return children
+
+    def declarator(self, children):
+        name, dims, qualifiers, annotations, init = children
+        return ast.Declarator(str(name), dims, qualifiers, annotations, init,
+                              span=self._span(children))
+
+    def array_dims(self, children):
+        return children
+
+    def qualifiers(self, children):
+        return children
+
+    def semantic(self, children):
+        return ast.Semantic(str(children[0]), span=self._span(children))
+
+    def register(self, children):
+        return ast.Register([str(t) for t in children], span=self._span(children))
+
+    def packoffset(self, children):
+        register, component = children
+        return ast.PackOffset(str(register), str(component) if component else None,
+                              span=self._span(children))
+
+    def annotations(self, children):
+        return children
+
+    def annotation(self, children):
+        type_spec, name, _, value = children
+        return ast.Annotation(type_spec, str(name), value, span=self._span(children))
+
+    def initializer(self, children):
+        return children[-1]
+
+    def init_list(self, children):
+        items = [] if _is_empty(children) else children
+        return ast.InitList(items, span=self._span(children))
+
+    def modifier(self, children):
+        return str(children[0])
+
+    interp_modifier = param_modifier = buffer_kind = modifier
+
+    def type_spec(self, children):
+        name, *args = children
+        modifiers = [a[0] for a in args]
+        return ast.TypeSpec(str(name), [a[1] for a in args], modifiers if any(modifiers) else [],
+                            span=self._span(children))
+
+    def template_arg(self, children):
+        *modifiers, type_spec = children
+        return (modifiers, type_spec)
+
+    def template_int(self, children):
+        return ([], int(str(children[0]).rstrip("uUlL"), 0))
+
+    # ------------------------------------------------------------ functions
+
+    def function_decl(self, children):
+        index = 0
+        attributes: list[ast.Attribute] = []
+        while isinstance(children[index], ast.Attribute):
+            attributes.append(children[index])
+            index += 1
+        modifiers: list[str] = []
+        while isinstance(children[index], str) and not isinstance(children[index], Token):
+            modifiers.append(children[index])
+            index += 1
+        return_type, name, params, qualifiers, body = children[index:]
+        return ast.FunctionDecl(attributes, modifiers, return_type, str(name), params,
+                                qualifiers, body, span=self._span(children))
+
+    def param_list(self, children):
+        return [] if _is_empty(children) else children
+
+    def void_params(self, children):
+        (type_spec,) = children
+        if type_spec.name != "void" or type_spec.args:
+            raise CompileError(Diagnostic.error(
+                f"expected a parameter name after '{type_spec.name}'", type_spec.span))
+        return []
+
+    def param(self, children):
+        *modifiers, type_spec, name, dims, qualifiers, default = children
+        return ast.Param(modifiers, type_spec, str(name), dims, qualifiers, default,
+                         span=self._span(children))
+
+    def attribute(self, children):
+        name, args = _strip(children)
+        return ast.Attribute(str(name), args, span=self._span(children))
+
+    def attribute_args(self, children):
+        return [] if _is_empty(children) else children
+
+    def no_body(self, children):
+        return None
+
+    # ------------------------------------------------------------ statements
+
+    def block(self, children):
+        return ast.Block(_strip(children), span=self._span(children))
+
+    def expr_stmt(self, children):
+        return ast.ExprStmt(children[0], span=self._span(children))
+
+    def empty_stmt(self, children):
+        return ast.EmptyStmt(span=self._span(children))
+
+    def _split_attributes(self, children: list) -> tuple[list[ast.Attribute], list]:
+        index = 0
+        while index < len(children) and isinstance(children[index], ast.Attribute):
+            index += 1
+        return children[:index], children[index:]
+
+    def if_stmt(self, children):
+        attributes, (cond, then, *rest) = self._split_attributes(_strip(children))
+        return ast.If(attributes, cond, then, rest[0] if rest else None, span=self._span(children))
+
+    def for_stmt(self, children):
+        attributes, (init, cond, step, body) = self._split_attributes(_strip(children))
+        return ast.For(attributes, init, cond, step, body, span=self._span(children))
+
+    def for_init(self, children):
+        if all(c is None for c in children):
+            return None
+        if len(children) == 1 and isinstance(children[0], ast.Expr):
+            return children[0]
+        return self._var_decl(children)
+
+    def while_stmt(self, children):
+        attributes, (cond, body) = self._split_attributes(_strip(children))
+        return ast.While(attributes, cond, body, span=self._span(children))
+
+    def do_stmt(self, children):
+        attributes, (body, cond) = self._split_attributes(_strip(children))
+        return ast.DoWhile(attributes, body, cond, span=self._span(children))
+
+    def switch_stmt(self, children):
+        attributes, (expr, *cases) = self._split_attributes(_strip(children))
+        return ast.Switch(attributes, expr, cases, span=self._span(children))
+
+    def switch_case(self, children):
+        labels = [c.label for c in children if isinstance(c, _Label)]
+        body = [c for c in children if not isinstance(c, _Label)]
+        start = children[0].start
+        return ast.Case(labels, body, span=Span(AstBuilder.source_map, start,
+                                                _last_offset(body) or children[0].end))
+
+    def case_label(self, children):
+        return _Label(_strip(children)[0], children[0].start_pos, children[-1].end_pos)
+
+    def default_label(self, children):
+        return _Label(None, children[0].start_pos, children[-1].end_pos)
+
+    def break_stmt(self, children):
+        return ast.Break(span=self._span(children))
+
+    def continue_stmt(self, children):
+        return ast.Continue(span=self._span(children))
+
+    def return_stmt(self, children):
+        return ast.Return(_strip(children)[0], span=self._span(children))
+
+    def discard_stmt(self, children):
+        return ast.Discard(span=self._span(children))
+
+    # ------------------------------------------------------------ expressions
+
+    def comma(self, children):
+        return ast.Comma(children, span=self._span(children))
+
+    def ternary_op(self, children):
+        return _Ternary(children[0])
+
+    def operator_chain(self, children):
+        """Group `a op b op c ...` by C precedence.
+
+        Binary operators are left-associative; `?:` and assignments are
+        right-associative and bind loosest, as in C.
+        """
+        operands = children[0::2]
+        operators = children[1::2]
+        position = 0
+
+        def climb(min_precedence: int) -> ast.Expr:
+            nonlocal position
+            left = operands[position]
+            while position < len(operators):
+                op = operators[position]
+                if isinstance(op, _Ternary):
+                    precedence, right_assoc = _TERNARY_PRECEDENCE, True
+                elif op.type in ("ASSIGN_OP", "EQUAL"):
+                    precedence, right_assoc = _ASSIGN_PRECEDENCE, True
+                else:
+                    precedence, right_assoc = BINARY_PRECEDENCE[op.value], False
+                if precedence < min_precedence:
+                    break
+                position += 1
+                right = climb(precedence if right_assoc else precedence + 1)
+                left = _combine(op, left, right)
+            return left
+
+        return climb(_ASSIGN_PRECEDENCE)
+
+    def prefix(self, children):
+        op, operand = children
+        return ast.Unary(str(op), operand, span=self._span(children))
+
+    def cast(self, children):
+        type_spec, dims, operand = children
+        return ast.Cast(type_spec, dims, operand, span=self._span(children))
+
+    def member(self, children):
+        obj, name = children
+        return ast.Member(obj, str(name), span=self._span(children))
+
+    def method_call(self, children):
+        obj, name, args = children
+        return ast.MethodCall(obj, str(name), args, span=self._span(children))
+
+    def index(self, children):
+        obj, index = children
+        return ast.Index(obj, index, span=self._span(children))
+
+    def postfix_op(self, children):
+        operand, op = children
+        return ast.Postfix(str(op), operand, span=self._span(children))
+
+    def call(self, children):
+        name, args = children
+        return ast.Call(str(name), args, span=self._span(children))
+
+    def construct(self, children):
+        type_spec, args = children
+        return ast.Construct(type_spec, args, span=self._span(children))
+
+    def args(self, children):
+        return [] if _is_empty(children) else children
+
+    def name(self, children):
+        return ast.Identifier(str(children[0]), span=self._span(children))
+
+    def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
+        def build(self, children):
+            return ast.Literal(kind, str(children[0]), span=self._span(children))
+        return build
+
+    int_literal = _literal("int")
+    float_literal = _literal("float")
+    bool_literal = _literal("bool")
+    string_literal = _literal("string")
+
+
+_ASSIGN_PRECEDENCE = -1
+_TERNARY_PRECEDENCE = 0
+
+
+class _Ternary:
+    """The `? then :` part of a conditional, standing as one operator in a chain."""
+
+    __slots__ = ("then",)
+
+    def __init__(self, then: ast.Expr) -> None:
+        self.then = then
+
+
+def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
+    span = left.span.join(right.span) if left.span else right.span
+    if isinstance(op, _Ternary):
+        return ast.Conditional(left, op.then, right, span=span)
+    if op.type in ("ASSIGN_OP", "EQUAL"):
+        if not _is_unary_level(left):
+            raise CompileError(Diagnostic.error(
+                f"expression is not assignable (use parentheses?) before '{op.value}'", left.span))
+        return ast.Assign(op.value, left, right, span=span)
+    return ast.Binary(op.value, left, right, span=span)
+
+
+def _is_unary_level(expr: ast.Expr) -> bool:
+    """C's grammar only puts a unary expression left of `=`; `a + b = c` is a syntax error."""
+    return not isinstance(expr, ast.Binary | ast.Conditional | ast.Assign | ast.Comma)
+
+
+class _Label:
+    """A `case` or `default` label on its way into an `ast.Case`."""
+
+    __slots__ = ("label", "start", "end")
+
+    def __init__(self, label: ast.Expr | None, start: int, end: int) -> None:
+        self.label = label
+        self.start = start
+        self.end = end

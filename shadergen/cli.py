@@ -1,0 +1,152 @@
+"""The `shadergen` command line.
+
+Exit codes (DESIGN §5): 0 ok, 1 errors in the user's input, 2 bad usage,
+3 a tool or internal failure.  Bad input never shows a Python traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from . import __version__
+from .diagnostics import CompileError, Diagnostic, render_json, render_text
+from .frontend import parse
+
+EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+class _ArgumentParser(argparse.ArgumentParser):
+    """argparse that reports usage errors with exit code 2 and our prefix."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"shadergen: error: {message}\n")
+
+
+def _parse_define(text: str) -> tuple[str, str]:
+    name, _, value = text.partition("=")
+    if not name.isidentifier():
+        raise argparse.ArgumentTypeError(f"invalid macro name in -D {text!r}")
+    return name, value if "=" in text else "1"
+
+
+def _add_frontend_options(command: argparse.ArgumentParser) -> None:
+    command.add_argument("-I", dest="include_dirs", action="append", default=[],
+                         metavar="DIR", help="add DIR to the include search path")
+    command.add_argument("-D", dest="defines", action="append", default=[],
+                         type=_parse_define, metavar="NAME[=VAL]", help="define a macro")
+    command.add_argument("--diagnostics-format", choices=("text", "json"), default="text",
+                         help="how errors and warnings are written to stderr")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _ArgumentParser(prog="shadergen", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"shadergen {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_ArgumentParser)
+    commands.required = True
+
+    check = commands.add_parser("check", help="preprocess and parse files, report diagnostics")
+    _add_frontend_options(check)
+    check.add_argument("paths", nargs="+", metavar="PATH")
+    check.set_defaults(run=_run_check)
+
+    show = commands.add_parser("print", help="print the parsed translation unit back as HLSL")
+    _add_frontend_options(show)
+    show.add_argument("path", metavar="PATH")
+    show.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    show.set_defaults(run=_run_print)
+    return parser
+
+
+def _report(diagnostics: list[Diagnostic], fmt: str) -> None:
+    if diagnostics:
+        sys.stderr.write(render_json(diagnostics) if fmt == "json" else render_text(diagnostics))
+
+
+def _missing(path: str) -> Diagnostic | None:
+    if not Path(path).is_file():
+        return Diagnostic.error(f"no such file: '{path}'")
+    return None
+
+
+def _parse_file(args: argparse.Namespace, path: str):
+    return parse(Path(path), include_dirs=args.include_dirs, defines=dict(args.defines))
+
+
+def _run_check(args: argparse.Namespace) -> int:
+    diagnostics: list[Diagnostic] = []
+    for path in args.paths:
+        missing = _missing(path)
+        if missing:
+            diagnostics.append(missing)
+            continue
+        try:
+            _parse_file(args, path)
+        except CompileError as error:
+            diagnostics.extend(error.diagnostics)
+    _report(diagnostics, args.diagnostics_format)
+    return EXIT_INPUT if any(d.severity.value == "error" for d in diagnostics) else EXIT_OK
+
+
+def _run_print(args: argparse.Namespace) -> int:
+    from .printer import print_hlsl
+
+    missing = _missing(args.path)
+    if missing:
+        _report([missing], args.diagnostics_format)
+        return EXIT_INPUT
+    try:
+        text = print_hlsl(_parse_file(args, args.path))
+    except CompileError as error:
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    if args.output:
+        write_atomically(Path(args.output), text)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write via a temporary file in the same folder and rename, so no reader sees half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _build_parser().parse_args(argv)
+    run: Callable[[argparse.Namespace], int] = args.run
+    try:
+        return run(args)
+    except KeyboardInterrupt:
+        sys.stderr.write("shadergen: interrupted\n")
+        return EXIT_INTERNAL
+    except OSError as error:
+        sys.stderr.write(f"shadergen: error: {error.strerror or error}: "
+                         f"'{error.filename or ''}'\n")
+        return EXIT_INTERNAL
+    except Exception:  # a shadergen bug: say so, keep the details for the report
+        sys.stderr.write("shadergen: internal error (this is a bug in shadergen; please report it)\n")
+        if os.environ.get("SHADERGEN_DEBUG"):
+            traceback.print_exc()
+        else:
+            last = traceback.format_exc().strip().splitlines()[-1]
+            sys.stderr.write(f"  {last}\n  (set SHADERGEN_DEBUG=1 for the full traceback)\n")
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,241 @@
+"""Lark LALR glue: the type-name post-lexer and syntax-error diagnostics.
+
+The grammar itself lives in `grammars/hlsl.lark`; the tree builder in
+`ast_builder.py` is handed to Lark as its transformer, so the parser builds
+AST nodes directly at each reduction and no intermediate parse tree exists.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import re
+from collections.abc import Iterator
+from typing import Any
+
+import lark
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from . import resources
+from . import ast
+from .ast import TranslationUnit
+from .ast_builder import AstBuilder
+from .diagnostics import CompileError, Diagnostic, Note
+from .source import SourceMap, Span
+from .builtin_types import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
+
+
+_IDENT_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
+_TYPEDEF_START = re.compile(r"(?:\s+|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
+
+
+class TypeNames:
+    """The classic C "lexer hack": retype IDENTIFIER to TYPE_NAME for names that are types.
+
+    A grammar where `(Foo)x` is a cast and `Foo x;` a declaration cannot be
+    LALR(1) unless the lexer knows which names are types.  Built-in and
+    surface type names are known up front; `struct` and `typedef` add names as
+    the lexer passes their declarations (HLSL, like C, declares before use).
+    The check runs as Lark's lexer callback for IDENTIFIER, which sees the
+    token and, through `text`, what precedes it.
+    """
+
+    def __init__(self) -> None:
+        self.text = ""
+        self.names: set[str] = set()
+        self.has_typedef = False
+
+    def reset(self, text: str) -> None:
+        self.text = text
+        self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
+        self.has_typedef = "typedef" in text
+
+    def __call__(self, token: Any) -> Any:
+        value = token.value
+        text = self.text
+        start = token.start_pos
+        before = start - 1
+        while before >= 0 and text[before] in " \t\r\n":
+            before -= 1
+        if value in self.names:
+            if before < 0 or text[before] != "." or self._in_comment(before):
+                token.type = "TYPE_NAME"
+            return token
+        if before >= 5 and text[before - 5:before + 1] == "struct" and (
+                before < 6 or text[before - 6] not in _IDENT_CHARS) and not self._in_comment(before):
+            self.names.add(value)
+        elif self.has_typedef and self._declares_typedef(token.end_pos, start):
+            self.names.add(value)
+        return token
+
+    def _in_comment(self, offset: int) -> bool:
+        """Is `offset` inside a comment?  Only asked when a '.' or 'struct' precedes a name."""
+        text = self.text
+        line_start = text.rfind("\n", 0, offset) + 1
+        if text.find("//", line_start, offset) >= 0:
+            return True
+        return text.rfind("/*", 0, offset) > text.rfind("*/", 0, offset)
+
+    def _declares_typedef(self, end: int, start: int) -> bool:
+        """Is this identifier the name a `typedef` declares (followed by `;`, `,` or `[`)?"""
+        text = self.text
+        after = end
+        while after < len(text) and text[after] in " \t\r\n":
+            after += 1
+        if after >= len(text) or text[after] not in ";,[":
+            return False
+        statement = max(text.rfind(";", 0, start), text.rfind("{", 0, start),
+                        text.rfind("}", 0, start)) + 1
+        return _TYPEDEF_START.match(text, statement) is not None
+
+
+class _AlwaysAcceptIdentifiers:
+    """Asks Lark's contextual lexer to lex IDENTIFIER in every parser state.
+
+    A state that wants a type but no plain identifier would otherwise have no
+    IDENTIFIER pattern, and a type name (lexed as IDENTIFIER, then retyped)
+    would not lex there.  Lark takes this setting only from a post-lexer; the
+    post-lexer wrapper itself is removed again once the parser is built.
+    """
+
+    always_accept = ("IDENTIFIER",)
+
+    def process(self, stream: Iterator[Any]) -> Iterator[Any]:
+        return stream
+
+
+_TYPE_NAMES = TypeNames()
+
+
+def _lark_plugins() -> dict:
+    """lark-cython's lexer and parser loop when installed (about 1.25x faster), else pure Lark."""
+    if os.environ.get("SHADERGEN_PURE_LARK"):
+        return {}
+    try:
+        import lark_cython
+    except ImportError:
+        return {}
+    return lark_cython.plugins
+
+
+@functools.lru_cache(maxsize=1)
+def _parser() -> lark.Lark:
+    plugins = _lark_plugins()
+    parser = lark.Lark(
+        resources.grammar_text("hlsl.lark"),
+        parser="lalr",
+        lexer="contextual",
+        postlex=_AlwaysAcceptIdentifiers(),
+        lexer_callbacks={"IDENTIFIER": _TYPE_NAMES},
+        transformer=AstBuilder(),
+        maybe_placeholders=True,
+        cache=resources.cache_path("hlsl-grammar-cython" if plugins else "hlsl-grammar"),
+        _plugins=plugins,
+    )
+    parser.parser.lexer = parser.parser.lexer.lexer
+    return parser
+
+
+def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
+    """Parse preprocessed text into a TranslationUnit; syntax errors raise CompileError."""
+    parser = _parser()
+    AstBuilder.source_map = source_map
+    _TYPE_NAMES.reset(text)
+    try:
+        return parser.parse(text)
+    except UnexpectedInput as error:
+        raise CompileError(_syntax_diagnostic(error, text, source_map)) from None
+    except RecursionError:
+        raise CompileError(Diagnostic.error(
+            "expression nested too deeply", Span(source_map, 0, 1))) from None
+    finally:
+        _TYPE_NAMES.reset("")
+
+
+_EXPECTED_WORDS = {
+    "SEMICOLON": "';'", "RPAR": "')'", "LPAR": "'('", "RBRACE": "'}'", "LBRACE": "'{'",
+    "RSQB": "']'", "LSQB": "'['", "COMMA": "','", "COLON": "':'", "EQUAL": "'='",
+    "MORETHAN": "'>'", "LESSTHAN": "'<'", "DOT": "'.'", "QMARK": "'?'",
+    "IDENTIFIER": "an identifier", "TYPE_NAME": "a type", "INT": "an integer",
+    "FLOAT": "a number", "STRING": "a string",
+}
+
+
+def _describe_expected(expected: set[str]) -> str:
+    words = sorted({_EXPECTED_WORDS.get(name, "") for name in expected} - {""})
+    expression_start = {"IDENTIFIER", "INT", "FLOAT", "LPAR"}
+    if expression_start <= expected:
+        words = [w for w in words if w not in ("an identifier", "an integer", "a number", "'('")]
+        words.insert(0, "an expression")
+    if not words:
+        return "something else"
+    if len(words) > 4:
+        words = words[:4] + ["..."]
+    return " or ".join(words) if len(words) <= 2 else ", ".join(words)
+
+
+def _syntax_diagnostic(error: UnexpectedInput, text: str,
+                       source_map: SourceMap | None) -> Diagnostic:
+    if isinstance(error, UnexpectedCharacters):
+        offset = error.pos_in_stream
+        char = text[offset] if offset < len(text) else ""
+        if char == "\0":
+            what = "NUL byte"
+        elif char == "\ufffd":
+            what = "byte that is not valid UTF-8"
+        elif char == '"':
+            what = "unterminated string"
+        else:
+            what = f"character {char!r}"
+        return Diagnostic.error(f"unexpected {what}", Span(source_map, offset, offset + 1))
+    if isinstance(error, UnexpectedEOF) or (
+            isinstance(error, UnexpectedToken) and error.token.type == "$END"):
+        expected = set(error.expected)
+        offset = max(len(text.rstrip()) - 1, 0)
+        return Diagnostic.error(
+            f"unexpected end of file: expected {_describe_expected(expected)}",
+            Span(source_map, offset, offset + 1))
+    assert isinstance(error, UnexpectedToken)
+    token = error.token
+    expected = set(error.expected)
+    offset = token.start_pos or 0
+    found = f"'{token.value}'"
+    notes: list[Note] = []
+    if "SEMICOLON" in expected and token.type != "SEMICOLON":
+        previous = _previous_token_end(text, offset)
+        message = f"expected ';' {_what_ends_here(error)}"
+        span = Span(source_map, previous, previous + 1)
+        notes.append(Note(f"before {found}", Span(source_map, offset, offset + 1).begin))
+        return Diagnostic.error(message, span, notes)
+    message = f"expected {_describe_expected(expected)} before {found}"
+    if token.type == "TYPE_NAME":
+        message = f"unexpected type name {found}: expected {_describe_expected(expected)}"
+    return Diagnostic.error(message, Span(source_map, offset, offset + 1), notes)
+
+
+_VALUE_TOKENS = frozenset({"IDENTIFIER", "INT", "FLOAT", "TRUE", "FALSE", "STRING", "RPAR", "RSQB",
+                           "INCDEC"})
+
+
+def _what_ends_here(error: UnexpectedToken) -> str:
+    """'after expression' / 'at end of declaration', from the top of the parser's value stack."""
+    state = getattr(error, "state", None)
+    stack = getattr(state, "value_stack", None)
+    if not stack:
+        return "here"
+    top = stack[-1]
+    if isinstance(top, ast.Expr) or getattr(top, "type", None) in _VALUE_TOKENS:
+        return "after expression"
+    if isinstance(top, ast.Declarator | ast.InitList | list) or getattr(top, "type", "") == "RBRACE":
+        return "at end of declaration"
+    if getattr(top, "type", None) in ("BREAK", "CONTINUE", "DISCARD", "RETURN"):
+        return f"after '{top}'"
+    return "here"
+
+
+def _previous_token_end(text: str, offset: int) -> int:
+    """Where a missing ';' belongs: just after the last non-blank before the bad token."""
+    index = offset - 1
+    while index > 0 and text[index] in " \t\r\n":
+        index -= 1
+    return min(index + 1, offset)

@@ -1,0 +1,46 @@
+"""Shared fixtures: the repository layout and golden-file comparison with --update-golden."""
+
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SAMPLES = ROOT / "samples"
+GRAMMAR_CASES = ROOT / "tests" / "grammar_cases"
+CORPUS = ROOT / "tests" / "hlsl" / "corpus"
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--update-golden", action="store_true",
+                     help="rewrite golden files from the current output (then review the diff)")
+
+
+class Golden:
+    """Compares text against a committed file; with --update-golden, rewrites it instead."""
+
+    def __init__(self, update: bool) -> None:
+        self.update = update
+
+    def check(self, path: Path, actual: str) -> None:
+        if self.update or not path.exists():
+            if not self.update:
+                pytest.fail(f"golden file {path.relative_to(ROOT)} is missing: "
+                            "run pytest --update-golden and review it")
+            path.write_text(actual, encoding="utf-8")
+            return
+        expected = path.read_text(encoding="utf-8")
+        if expected != actual:
+            diff = "".join(difflib.unified_diff(
+                expected.splitlines(keepends=True), actual.splitlines(keepends=True),
+                fromfile=f"{path.name} (golden)", tofile=f"{path.name} (now)", n=2))
+            pytest.fail(f"output differs from {path.relative_to(ROOT)}:\n{diff}"
+                        "\n(if the change is intended: pytest --update-golden, then review git diff)",
+                        pytrace=False)
+
+
+@pytest.fixture
+def golden(request: pytest.FixtureRequest) -> Golden:
+    return Golden(request.config.getoption("--update-golden"))
