@@ -21,7 +21,7 @@ _RESOURCES = (
     "ByteAddressBuffer", "RWByteAddressBuffer",
     "SamplerState", "SamplerComparisonState",
     "PointStream", "LineStream", "TriangleStream", "InputPatch", "OutputPatch",
-    "sampler", "sampler1D", "sampler2D", "sampler3D", "samplerCUBE", "texture",
+    "sampler", "sampler1D", "sampler2D", "sampler3D", "samplerCUBE",
 )
 
 SCALAR_TYPE_NAMES: frozenset[str] = frozenset(_SCALARS)

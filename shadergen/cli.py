@@ -10,6 +10,7 @@ import argparse
 import os
 import sys
 import tempfile
+import threading
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -126,11 +127,46 @@ def write_atomically(path: Path, text: str) -> None:
         raise
 
 
+def _with_deep_stack(function: Callable[[], int]) -> int:
+    """Run `function` on a thread with a large stack and recursion limit.
+
+    Trees walked recursively (printing, later stages) are as deep as the input's
+    nesting; 20,000 nested parentheses must print, not crash.
+    """
+    result: list[int] = []
+    failure: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            result.append(function())
+        except BaseException as error:  # re-raised on the calling thread
+            failure.append(error)
+
+    previous_limit = sys.getrecursionlimit()
+    previous_size = threading.stack_size()
+    sys.setrecursionlimit(max(previous_limit, _RECURSION_LIMIT))
+    threading.stack_size(_STACK_BYTES)
+    try:
+        worker = threading.Thread(target=target, name="shadergen")
+        worker.start()
+        worker.join()
+    finally:
+        threading.stack_size(previous_size)
+        sys.setrecursionlimit(previous_limit)
+    if failure:
+        raise failure[0]
+    return result[0]
+
+
+_RECURSION_LIMIT = 400_000
+_STACK_BYTES = 1024 * 1024 * 1024
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = _build_parser().parse_args(argv)
     run: Callable[[argparse.Namespace], int] = args.run
     try:
-        return run(args)
+        return _with_deep_stack(lambda: run(args))
     except KeyboardInterrupt:
         sys.stderr.write("shadergen: interrupted\n")
         return EXIT_INTERNAL

@@ -7,6 +7,7 @@ AST nodes directly at each reduction and no intermediate parse tree exists.
 
 from __future__ import annotations
 
+import bisect
 import functools
 import os
 import re
@@ -26,6 +27,7 @@ from .builtin_types import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 
 
 _IDENT_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 _TYPEDEF_START = re.compile(r"(?:\s+|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
 
 
@@ -41,14 +43,18 @@ class TypeNames:
     """
 
     def __init__(self) -> None:
-        self.text = ""
-        self.names: set[str] = set()
-        self.has_typedef = False
+        self.reset("")
 
     def reset(self, text: str) -> None:
         self.text = text
         self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
         self.has_typedef = "typedef" in text
+        self._comment_starts: list[int] = []
+        self._comment_ends: list[int] = []
+        if "/" in text:
+            for match in _COMMENT.finditer(text):
+                self._comment_starts.append(match.start())
+                self._comment_ends.append(match.end())
 
     def __call__(self, token: Any) -> Any:
         value = token.value
@@ -69,12 +75,9 @@ class TypeNames:
         return token
 
     def _in_comment(self, offset: int) -> bool:
-        """Is `offset` inside a comment?  Only asked when a '.' or 'struct' precedes a name."""
-        text = self.text
-        line_start = text.rfind("\n", 0, offset) + 1
-        if text.find("//", line_start, offset) >= 0:
-            return True
-        return text.rfind("/*", 0, offset) > text.rfind("*/", 0, offset)
+        """Is `offset` inside a comment (the preprocessor keeps comments in its output)?"""
+        index = bisect.bisect_right(self._comment_starts, offset) - 1
+        return index >= 0 and offset < self._comment_ends[index]
 
     def _declares_typedef(self, end: int, start: int) -> bool:
         """Is this identifier the name a `typedef` declares (followed by `;`, `,` or `[`)?"""
@@ -84,9 +87,13 @@ class TypeNames:
             after += 1
         if after >= len(text) or text[after] not in ";,[":
             return False
-        statement = max(text.rfind(";", 0, start), text.rfind("{", 0, start),
-                        text.rfind("}", 0, start)) + 1
-        return _TYPEDEF_START.match(text, statement) is not None
+        statement = start
+        while True:
+            statement = max(text.rfind(";", 0, statement), text.rfind("{", 0, statement),
+                            text.rfind("}", 0, statement))
+            if statement < 0 or not self._in_comment(statement):
+                break
+        return _TYPEDEF_START.match(text, statement + 1) is not None
 
 
 class _AlwaysAcceptIdentifiers:
@@ -191,10 +198,10 @@ def _syntax_diagnostic(error: UnexpectedInput, text: str,
     if isinstance(error, UnexpectedEOF) or (
             isinstance(error, UnexpectedToken) and error.token.type == "$END"):
         expected = set(error.expected)
-        offset = max(len(text.rstrip()) - 1, 0)
-        return Diagnostic.error(
-            f"unexpected end of file: expected {_describe_expected(expected)}",
-            Span(source_map, offset, offset + 1))
+        offset = len(text.rstrip())
+        wanted = "'}'" if "RBRACE" in expected else _describe_expected(expected)
+        return Diagnostic.error(f"unexpected end of file: expected {wanted}",
+                                Span(source_map, offset, offset + 1))
     assert isinstance(error, UnexpectedToken)
     token = error.token
     expected = set(error.expected)

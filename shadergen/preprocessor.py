@@ -17,7 +17,7 @@ from __future__ import annotations
 import os
 import re
 from bisect import bisect_right
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, KeysView, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -62,6 +62,7 @@ _CONDITIONALS = frozenset(("if", "ifdef", "ifndef", "elif", "elifdef", "elifndef
                            "endif"))
 _TAKING, _WAITING, _DONE, _DEAD = range(4)
 _MAX_TOKENS = 1 << 20
+_MAX_STEPS = 100_000  # macro expansions in one outermost invocation
 _MAX_INCLUDE_DEPTH = 200
 _MASK = (1 << 64) - 1
 _SIGN = 1 << 63
@@ -419,15 +420,31 @@ def _trie_pattern(words: Iterable[str]) -> str:
     return build(trie)
 
 
-def _names_macro(search: Callable[..., re.Match[str] | None], line: str) -> bool:
-    """Confirm a fast-path regex hit starts an identifier (not `xFOO` or `1FOO`)."""
-    m = search(line)
-    while m is not None:
-        start = m.start()
-        if start == 0 or line[start - 1] not in _IDCHARS:
-            return True
-        m = search(line, m.end())
-    return False
+def _regex_check(names: Iterable[str]) -> Callable[[str], bool]:
+    """Does a line name a macro?  One regex of all names: fastest per line, costly to build."""
+    search = re.compile(_trie_pattern(names) + r"\b", re.A).search
+
+    def check(line: str) -> bool:
+        m = search(line)
+        while m is not None:
+            # A hit inside a longer word (`xFOO`, `1FOO`) does not count.
+            start = m.start()
+            if start == 0 or line[start - 1] not in _IDCHARS:
+                return True
+            m = search(line, m.end())
+        return False
+
+    return check
+
+
+def _set_check(names: KeysView[str]) -> Callable[[str], bool]:
+    """Does a line name a macro?  Slower per line than the regex, but free to set up."""
+    findall = _IDENT_RE.findall
+
+    def check(line: str) -> bool:
+        return not names.isdisjoint(findall(line))
+
+    return check
 
 
 # --- #if expressions -------------------------------------------------------------------------
@@ -793,7 +810,9 @@ class _Preprocessor:
         self.once: set[str] = set()
         self.cache: dict[str, tuple[SourceFile, list[str]]] = {}
         self.guards: dict[str, str | None] = {}
-        self._search: Callable[..., re.Match[str] | None] | None = None
+        self._check: Callable[[str], bool] | None = None
+        self._unchanged = 0  # lines checked since the macro names last changed
+        self.steps = 0
         self.pushed = False
 
     # -- errors and locations
@@ -826,11 +845,15 @@ class _Preprocessor:
     # -- driver
 
     def define_all(self, defines: Mapping[str, str]) -> None:
-        """Command-line macros: `NAME` -> "1", `NAME=VAL` -> "VAL", keys like `F(x)` allowed."""
+        """Command-line macros, as `-D` gives them: {"NAME": "VAL"}, a value of None meaning
+        "1"; a key still in `NAME=VAL` form is split; keys like `F(x)` are function-like.
+        """
         for key, value in defines.items():
             name = str(key)
-            if value is None:
-                name, _, value = name.partition("=") if "=" in name else (name, "", "1")
+            if "=" in name:
+                name, _, value = name.partition("=")
+            elif value is None:
+                value = "1"
             text, open_ = _clean(f"{name} {value}".replace("\r", " ").replace("\n", " "))
             if open_ >= 0:
                 self.fail("unterminated /* comment", None)
@@ -862,11 +885,24 @@ class _Preprocessor:
             self.fail(f"unterminated #{cond.kind}", cond.loc)
         self.stack.pop()
 
-    def macro_search(self) -> Callable[..., re.Match[str] | None]:
-        """One compiled regex of all macro names, rebuilt only when the name set changes."""
-        if self._search is None:
-            self._search = re.compile(_trie_pattern(self.macros) + r"\b", re.A).search
-        return self._search
+    def macro_check(self) -> tuple[Callable[[str], bool], int]:
+        """The fast path's test for macro names, and for how many lines it may be used.
+
+        The regex is only worth compiling once the name set has stayed the same
+        for a while (a file of 20,000 `#define`s would otherwise rebuild it each
+        time); until then a word-set test serves, for a bounded number of lines.
+        """
+        if self._check is not None:
+            return self._check, 1 << 62
+        needed = 16 * len(self.macros) + 256
+        if self._unchanged >= needed:
+            self._check = _regex_check(self.macros)
+            return self._check, 1 << 62
+        return _set_check(self.macros.keys()), needed - self._unchanged
+
+    def names_changed(self) -> None:
+        self._check = None
+        self._unchanged = 0
 
     def process(self, st: _FileState) -> None:
         """Run through `st` until its end or until an `#include` pushes another file."""
@@ -879,18 +915,19 @@ class _Preprocessor:
         while i < n:
             if not st.in_comment:
                 live = st.live
-                search = self.macro_search()
+                check, budget = self.macro_check()
+                limit = min(n, i + budget)
+                begin = i
                 delta = st.delta
                 pname = st.pname
                 pos = self.n
                 # The fast path: whole lines copied with one segment each.
-                while i < n:
+                while i < limit:
                     line = lines[i]
                     if "#" in line and line.lstrip(_WS)[:1] == "#":
                         break
                     if live:
-                        if ("/*" in line or line[-1:] == "\\"
-                                or (search(line) is not None and _names_macro(search, line))):
+                        if "/*" in line or line[-1:] == "\\" or check(line):
                             break
                         i += 1
                         add(Segment(pos, file, i, 1, True, None,
@@ -903,8 +940,9 @@ class _Preprocessor:
                         break
                     i += 1
                 self.n = pos
-                if i >= n:
-                    break
+                self._unchanged += i - begin
+                if i >= limit:
+                    continue
             line = lines[i]
             if st.in_comment:
                 i = self.comment_lines(st, i)
@@ -982,13 +1020,17 @@ class _Preprocessor:
     def emit_expansion(self, st: _FileState, row: int, col: int, site: MacroSite,
                        toks: list[_Tok], after: str) -> None:
         text = _spell(toks)
-        if not text:
-            return
         before = self.out[-1][-1:] if self.out else ""
-        if before and _glues(before, text[0]):
-            text = " " + text
-        if after and _glues(text[-1], after):
-            text += " "
+        if not text:
+            # `-EMPTY-` must not become `--`.
+            if not (before and after and _glues(before, after)):
+                return
+            text = " "
+        else:
+            if before and _glues(before, text[0]):
+                text = " " + text
+            if after and _glues(text[-1], after):
+                text += " "
         self.segment(st, row, col, site)
         self.out.append(text)
         self.n += len(text)
@@ -1052,6 +1094,7 @@ class _Preprocessor:
 
     def expand(self, pending: list[_Tok], source: _Stream | None, ctx: _Ctx) -> list[_Tok]:
         """Expand a token list (given reversed: a stack), reading on from `source` if needed."""
+        self.steps = 0
         try:
             return self._expand(pending, source, ctx)
         except RecursionError:
@@ -1092,10 +1135,11 @@ class _Preprocessor:
                     source.next()
                 args, close = self.collect(mac, tok, pending, source, ctx)
                 body = self.subst(mac, args, (tok.hs & close.hs) | {name}, tok, ctx)
+            self.steps += 1
             if body:
                 body[0].space = tok.space
                 pending.extend(reversed(body))
-                if len(pending) + len(out) > _MAX_TOKENS:
+                if len(pending) + len(out) > _MAX_TOKENS or self.steps > _MAX_STEPS:
                     self.fail(f"expansion of macro '{name}' is too large", self.at(ctx, tok.pos))
         return out
 
@@ -1412,7 +1456,7 @@ class _Preprocessor:
         mac = _Macro(name, params, variadic, body, at(m.start()))
         old = self.macros.get(name)
         if old is None:
-            self._search = None
+            self.names_changed()
         elif old.same_as(mac):
             return
         else:
@@ -1470,7 +1514,7 @@ class _Preprocessor:
         if len(toks) > 1:
             self.warn("extra tokens at end of #undef directive", where)
         if self.macros.pop(name, None) is not None:
-            self._search = None
+            self.names_changed()
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:

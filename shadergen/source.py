@@ -11,8 +11,11 @@ output offsets and resolve lazily, so building the AST costs no lookups.
 from __future__ import annotations
 
 import bisect
+import re
 from dataclasses import dataclass
 from pathlib import Path
+
+_LINE_END = re.compile(r"\r\n|\r|\n")
 
 
 class SourceFile:
@@ -50,13 +53,16 @@ class SourceFile:
 
     def _starts(self) -> list[int]:
         if self._line_starts is None:
-            starts = [0]
             text = self.text
-            pos = text.find("\n")
-            while pos >= 0:
-                starts.append(pos + 1)
-                pos = text.find("\n", pos + 1)
-            self._line_starts = starts
+            if "\r" in text:
+                self._line_starts = [0] + [m.end() for m in _LINE_END.finditer(text)]
+            else:
+                starts = [0]
+                pos = text.find("\n")
+                while pos >= 0:
+                    starts.append(pos + 1)
+                    pos = text.find("\n", pos + 1)
+                self._line_starts = starts
         return self._line_starts
 
 

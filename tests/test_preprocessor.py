@@ -261,8 +261,8 @@ def test_macros_are_not_expanded_in_strings() -> None:
 
 
 def test_expansion_does_not_glue_tokens_together() -> None:
-    pp = run("#define NEG -1\n#define E\nint x = -NEG; int E y;\n")
-    assert pp.text == "int x = - -1; int  y;\n"
+    pp = run("#define NEG -1\n#define E\nint x = -NEG; int E y; z = -E-1;\n")
+    assert pp.text == "int x = - -1; int  y; z = - -1;\n"
 
 
 def test_define_errors() -> None:
@@ -538,3 +538,32 @@ def test_random_input_raises_only_compile_errors(seed: int) -> None:
             continue
         for offset in range(0, len(pp.text), 7):
             pp.source_map.resolve(offset)
+
+
+def test_command_line_define_forms_and_redefinition_note() -> None:
+    pp = run("A B C\n#define A 2\n", defines={"A": "1", "B=3": "", "C": ""})
+    assert pp.text == "1 3 \n"
+    assert [d.message for d in pp.diagnostics] == ["'A' macro redefined"]
+    assert pp.diagnostics[0].notes[0].location is None
+    with pytest.raises(CompileError) as info:
+        run("", defines={"1A": "1"})
+    assert info.value.diagnostics[0].location is None
+
+
+def test_line_directive_is_per_file_and_file_builtin_in_includes(tmp_path: Path) -> None:
+    write(tmp_path, "inc.hlsl", '#line 40 "virt.hlsl"\nint i = __LINE__; string f = __FILE__;\n')
+    main = write(tmp_path, "main.hlsl",
+                 '#include "inc.hlsl"\nstring g = __FILE__; int l = __LINE__;\n')
+    pp = preprocess(SourceFile.read(main))
+    assert pp.text == ('int i = 40; string f = "virt.hlsl";\n'
+                       f'string g = "{main}"; int l = 2;\n')
+    assert where(pp, "int i") == ("virt.hlsl", 40, 1)
+    assert where(pp, "string g") == (str(main), 2, 1)
+    segment = pp.source_map.segments[0]
+    assert (segment.line, segment.presumed) == (2, ("virt.hlsl", 40))
+
+
+def test_pragma_after_line_directive_maps_with_presumed_location() -> None:
+    pp = run('#line 9 "p.hlsl"\n#pragma warning(disable: 1)\n')
+    assert pp.text == "#pragma warning(disable: 1)\n"
+    assert where(pp, "warning") == ("p.hlsl", 9, 9)
