@@ -52,6 +52,14 @@ def _include_dirs(path: Path) -> list[Path]:
     return [path.parent, path.parent / "include"]
 
 
+def _defines(path: Path) -> dict[str, str]:
+    """The `-DNAME=VAL` flags of a corpus file's `// glslang:` header line."""
+    if path.parent != CORPUS:
+        return {}
+    pairs = (w[2:].partition("=") for w in _header_args(path) if w.startswith("-D"))
+    return {name: value or "1" for name, _, value in pairs}
+
+
 def _top_level_names(unit: ast.TranslationUnit) -> set[str]:
     names: set[str] = set()
     for decl in unit.decls:
@@ -68,14 +76,20 @@ def _top_level_names(unit: ast.TranslationUnit) -> set[str]:
 
 
 def _renamed_copies(files: list[Path], copies: int) -> str:
-    """Preprocessed text of every file, `copies` times, each copy's names suffixed `_<i>`."""
-    chunks = []
+    """Preprocessed text of every file, `copies` times, each chunk's names suffixed `_<n>`.
+
+    Chunk 0 is the first file's first copy, so its entry point is `main_0`.
+    """
+    texts = []
     for path in files:
-        text = preprocess(SourceFile.read(path), _include_dirs(path)).text
+        text = preprocess(SourceFile.read(path), _include_dirs(path), _defines(path)).text
         names = _top_level_names(sg_parser.parse_text(text, None))
-        pattern = re.compile(r"\b(" + "|".join(sorted(map(re.escape, names))) + r")\b")
-        for index in range(copies):
-            chunks.append(pattern.sub(lambda m, i=index: f"{m.group(1)}_{i}", text))
+        texts.append((text, re.compile(r"\b(" + "|".join(sorted(map(re.escape, names))) + r")\b")))
+    chunks = []
+    for _ in range(copies):
+        for text, pattern in texts:
+            suffix = f"_{len(chunks)}"
+            chunks.append(pattern.sub(lambda m, s=suffix: m.group(1) + s, text))
     return "".join(chunks)
 
 
@@ -113,7 +127,8 @@ def main() -> int:
     options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     options.add_argument("--copies", type=int, default=40)
     options.add_argument("--repeat", type=int, default=3)
-    options.add_argument("--plot", type=Path, default=ROOT / "benchmarks" / "results" / "parse_speed.png")
+    options.add_argument("--plot", type=Path,
+                         default=ROOT / "benchmarks" / "results" / "parse_speed.png")
     args = options.parse_args()
 
     raw_files = sorted([*SAMPLES.glob("*.surf.hlsl"), *CORPUS.glob("*.hlsl")])
@@ -132,12 +147,13 @@ def main() -> int:
     def preprocess_raw() -> None:
         for _ in range(args.copies):
             for path in raw_files:
-                preprocess(SourceFile.read(path), _include_dirs(path))
+                preprocess(SourceFile.read(path), _include_dirs(path), _defines(path))
 
     rows.append(("preprocess (raw files, includes+macros)",
                  _best(preprocess_raw, args.repeat), raw_lines * args.copies))
     big_file = SourceFile("<big>", big)
-    rows.append(("preprocess (large input)", _best(lambda: preprocess(big_file), args.repeat), lines))
+    rows.append(("preprocess (large input)",
+                 _best(lambda: preprocess(big_file), args.repeat), lines))
 
     variants = [("lark-cython", cython_plugins)] if cython_plugins is not None else []
     variants.append(("pure Lark", {}))

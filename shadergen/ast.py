@@ -113,7 +113,7 @@ class Declarator(Node):
 
 @node
 class VarDecl(Node):
-    """A global, local, cbuffer member or struct field declaration: `static const float a = 1, b;`."""
+    """A global, local, cbuffer member or struct field: `static const float a = 1, b;`."""
 
     modifiers: list[str]
     type: TypeSpec
@@ -411,7 +411,7 @@ class NodeVisitor:
 
 
 class NodeTransformer(NodeVisitor):
-    """A visitor whose `visit_*` methods return a replacement node (or None to delete from a list)."""
+    """A visitor whose `visit_*` methods return a replacement (None deletes it from a list)."""
 
     def generic_visit(self, node: Node) -> Node:
         for name in node._child_fields:

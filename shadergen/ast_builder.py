@@ -12,6 +12,10 @@ from typing import Any, ClassVar
 from lark import Token as _LarkToken
 from lark import Transformer
 
+from . import ast
+from .diagnostics import CompileError, Diagnostic
+from .source import SourceMap, Span
+
 try:
     from lark_cython import Token as _CythonToken
 except ImportError:  # the pure-Python parser works without it, only slower
@@ -19,9 +23,6 @@ except ImportError:  # the pure-Python parser works without it, only slower
 
 Token = (_LarkToken, _CythonToken)
 
-from . import ast
-from .diagnostics import CompileError, Diagnostic
-from .source import SourceMap, Span
 
 # C precedence, loosest first; every binary operator is left-associative.
 BINARY_PRECEDENCE: dict[str, int] = {
@@ -38,6 +39,10 @@ _KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
 
 
 def _first_offset(items: Any) -> int | None:
+    first = items[0] if items else None
+    span = getattr(first, "span", None)
+    if span is not None:
+        return span.start
     for item in items:
         if isinstance(item, Token):
             return item.start_pos
@@ -52,6 +57,10 @@ def _first_offset(items: Any) -> int | None:
 
 
 def _last_offset(items: Any) -> int | None:
+    last = items[-1] if items else None
+    span = getattr(last, "span", None)
+    if span is not None:
+        return span.end
     for item in reversed(items):
         if isinstance(item, Token):
             return item.end_pos
@@ -63,6 +72,10 @@ def _last_offset(items: Any) -> int | None:
             if found is not None:
                 return found
     return None
+
+
+def _token_span(token: Any) -> Span:
+    return Span(AstBuilder.source_map, token.start_pos, token.end_pos)
 
 
 def _is_empty(children: list) -> bool:
@@ -124,8 +137,8 @@ class AstBuilder(Transformer):
         return ast.TypedefDecl(modifiers, type_spec, names, span=self._span(children))
 
     def typedef_name(self, children):
-        name, dims = children
-        return ast.Declarator(str(name), dims, span=self._span(children))
+        dims, _ = _dims_and_qualifiers(children[1:])
+        return ast.Declarator(str(children[0]), dims, span=self._span(children))
 
     def buffer_decl(self, children):
         kind, name, register, *members = children
@@ -144,15 +157,12 @@ class AstBuilder(Transformer):
         return children
 
     def declarator(self, children):
-        name, dims, qualifiers, annotations, init = children
-        return ast.Declarator(str(name), dims, qualifiers, annotations, init,
+        dims, qualifiers = _dims_and_qualifiers(children[1:-2])
+        return ast.Declarator(str(children[0]), dims, qualifiers, children[-2], children[-1],
                               span=self._span(children))
 
-    def array_dims(self, children):
-        return children
-
-    def qualifiers(self, children):
-        return children
+    def array_dim(self, children):
+        return _Dim(children[0], children[0] and children[0].span)
 
     def semantic(self, children):
         return ast.Semantic(str(children[0]), span=self._span(children))
@@ -185,6 +195,9 @@ class AstBuilder(Transformer):
     interp_modifier = param_modifier = buffer_kind = modifier
 
     def type_spec(self, children):
+        if len(children) == 1:
+            token = children[0]
+            return ast.TypeSpec(str(token), span=_token_span(token))
         name, *args = children
         modifiers = [a[0] for a in args]
         return ast.TypeSpec(str(name), [a[1] for a in args], modifiers if any(modifiers) else [],
@@ -209,7 +222,7 @@ class AstBuilder(Transformer):
         while isinstance(children[index], str) and not isinstance(children[index], Token):
             modifiers.append(children[index])
             index += 1
-        return_type, name, params, qualifiers, body = children[index:]
+        return_type, name, params, *qualifiers, body = children[index:]
         return ast.FunctionDecl(attributes, modifiers, return_type, str(name), params,
                                 qualifiers, body, span=self._span(children))
 
@@ -224,9 +237,12 @@ class AstBuilder(Transformer):
         return []
 
     def param(self, children):
-        *modifiers, type_spec, name, dims, qualifiers, default = children
-        return ast.Param(modifiers, type_spec, str(name), dims, qualifiers, default,
-                         span=self._span(children))
+        index = 0
+        while not isinstance(children[index], ast.TypeSpec):
+            index += 1
+        dims, qualifiers = _dims_and_qualifiers(children[index + 2:-1])
+        return ast.Param(children[:index], children[index], str(children[index + 1]), dims,
+                         qualifiers, children[-1], span=self._span(children))
 
     def attribute(self, children):
         name, args = _strip(children)
@@ -316,46 +332,37 @@ class AstBuilder(Transformer):
         return _Ternary(children[0])
 
     def operator_chain(self, children):
-        """Group `a op b op c ...` by C precedence.
+        """Group `a op b op c ...` by C precedence (operator-precedence parsing).
 
         Binary operators are left-associative; `?:` and assignments are
         right-associative and bind loosest, as in C.
         """
-        operands = children[0::2]
-        operators = children[1::2]
-        position = 0
-
-        def climb(min_precedence: int) -> ast.Expr:
-            nonlocal position
-            left = operands[position]
-            while position < len(operators):
-                op = operators[position]
-                if isinstance(op, _Ternary):
-                    precedence, right_assoc = _TERNARY_PRECEDENCE, True
-                elif op.type in ("ASSIGN_OP", "EQUAL"):
-                    precedence, right_assoc = _ASSIGN_PRECEDENCE, True
-                else:
-                    precedence, right_assoc = BINARY_PRECEDENCE[op.value], False
-                if precedence < min_precedence:
-                    break
-                position += 1
-                right = climb(precedence if right_assoc else precedence + 1)
-                left = _combine(op, left, right)
-            return left
-
-        return climb(_ASSIGN_PRECEDENCE)
+        operands = [children[0]]
+        pending: list[tuple[int, Any]] = []
+        for index in range(1, len(children), 2):
+            op = children[index]
+            precedence, right_assoc = _operator_precedence(op)
+            while pending and (pending[-1][0] > precedence
+                               or (pending[-1][0] == precedence and not right_assoc)):
+                _reduce(operands, pending.pop()[1])
+            pending.append((precedence, op))
+            operands.append(children[index + 1])
+        while pending:
+            _reduce(operands, pending.pop()[1])
+        return operands[0]
 
     def prefix(self, children):
         op, operand = children
         return ast.Unary(str(op), operand, span=self._span(children))
 
     def cast(self, children):
-        type_spec, dims, operand = children
-        return ast.Cast(type_spec, dims, operand, span=self._span(children))
+        dims, _ = _dims_and_qualifiers(children[1:-1])
+        return ast.Cast(children[0], dims, children[-1], span=self._span(children))
 
     def member(self, children):
         obj, name = children
-        return ast.Member(obj, str(name), span=self._span(children))
+        span = Span(AstBuilder.source_map, obj.span.start, name.end_pos) if obj.span else None
+        return ast.Member(obj, str(name), span=span)
 
     def method_call(self, children):
         obj, name, args = children
@@ -381,11 +388,13 @@ class AstBuilder(Transformer):
         return [] if _is_empty(children) else children
 
     def name(self, children):
-        return ast.Identifier(str(children[0]), span=self._span(children))
+        token = children[0]
+        return ast.Identifier(str(token), span=_token_span(token))
 
     def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
         def build(self, children):
-            return ast.Literal(kind, str(children[0]), span=self._span(children))
+            token = children[0]
+            return ast.Literal(kind, str(token), span=_token_span(token))
         return build
 
     int_literal = _literal("int")
@@ -407,6 +416,20 @@ class _Ternary:
         self.then = then
 
 
+def _operator_precedence(op: Any) -> tuple[int, bool]:
+    """(precedence, right-associative) of one operator of a chain."""
+    if isinstance(op, _Ternary):
+        return _TERNARY_PRECEDENCE, True
+    if op.type == "ASSIGN_OP" or op.type == "EQUAL":
+        return _ASSIGN_PRECEDENCE, True
+    return BINARY_PRECEDENCE[op.value], False
+
+
+def _reduce(operands: list[ast.Expr], op: Any) -> None:
+    right = operands.pop()
+    operands[-1] = _combine(op, operands[-1], right)
+
+
 def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
     span = left.span.join(right.span) if left.span else right.span
     if isinstance(op, _Ternary):
@@ -422,6 +445,24 @@ def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
 def _is_unary_level(expr: ast.Expr) -> bool:
     """C's grammar only puts a unary expression left of `=`; `a + b = c` is a syntax error."""
     return not isinstance(expr, ast.Binary | ast.Conditional | ast.Assign | ast.Comma)
+
+
+class _Dim:
+    """One `[size]` (or `[]`) of a declarator, on its way into the node's `array_dims`."""
+
+    __slots__ = ("size", "span")
+
+    def __init__(self, size: ast.Expr | None, span: Span | None) -> None:
+        self.size = size
+        self.span = span
+
+
+def _dims_and_qualifiers(items: list) -> tuple[list, list]:
+    """Split a declarator's middle children into array sizes and `: ...` qualifiers."""
+    if not items:
+        return [], []
+    dims = [item.size for item in items if isinstance(item, _Dim)]
+    return dims, [item for item in items if not isinstance(item, _Dim)]
 
 
 class _Label:

@@ -49,7 +49,8 @@ def _add_frontend_options(command: argparse.ArgumentParser) -> None:
 def _build_parser() -> argparse.ArgumentParser:
     parser = _ArgumentParser(prog="shadergen", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"shadergen {__version__}")
-    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_ArgumentParser)
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND",
+                                     parser_class=_ArgumentParser)
     commands.required = True
 
     check = commands.add_parser("check", help="preprocess and parse files, report diagnostics")
@@ -175,7 +176,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                          f"'{error.filename or ''}'\n")
         return EXIT_INTERNAL
     except Exception:  # a shadergen bug: say so, keep the details for the report
-        sys.stderr.write("shadergen: internal error (this is a bug in shadergen; please report it)\n")
+        sys.stderr.write("shadergen: internal error (a bug in shadergen; please report it)\n")
         if os.environ.get("SHADERGEN_DEBUG"):
             traceback.print_exc()
         else:

@@ -43,7 +43,7 @@ def _cmeel_prefix() -> Path | None:
     return prefix if prefix.is_dir() else None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def find_tool(name: str) -> Tool:
     """The binary `name` (glslangValidator, spirv-opt, ...) ready to run, or ToolError."""
     prefix = _cmeel_prefix()

@@ -17,18 +17,16 @@ from typing import Any
 import lark
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from . import resources
-from . import ast
+from . import ast, resources
 from .ast import TranslationUnit
 from .ast_builder import AstBuilder
+from .builtin_types import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from .diagnostics import CompileError, Diagnostic, Note
 from .source import SourceMap, Span
-from .builtin_types import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
-
 
 _IDENT_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
-_TYPEDEF_START = re.compile(r"(?:\s+|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
+_TYPEDEF_START = re.compile(r"(?:\s|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
 
 
 class TypeNames:
@@ -57,22 +55,24 @@ class TypeNames:
                 self._comment_ends.append(match.end())
 
     def __call__(self, token: Any) -> Any:
-        value = token.value
         text = self.text
-        start = token.start_pos
-        before = start - 1
+        before = token.start_pos - 1
         while before >= 0 and text[before] in " \t\r\n":
             before -= 1
-        if value in self.names:
+        if token.value in self.names:
             if before < 0 or text[before] != "." or self._in_comment(before):
                 token.type = "TYPE_NAME"
-            return token
-        if before >= 5 and text[before - 5:before + 1] == "struct" and (
-                before < 6 or text[before - 6] not in _IDENT_CHARS) and not self._in_comment(before):
-            self.names.add(value)
-        elif self.has_typedef and self._declares_typedef(token.end_pos, start):
-            self.names.add(value)
+        elif self._after_struct(before) or (
+                self.has_typedef and self._declares_typedef(token.end_pos, token.start_pos)):
+            self.names.add(token.value)
         return token
+
+    def _after_struct(self, before: int) -> bool:
+        """Does the keyword `struct` end at `before` (so this name is a struct being declared)?"""
+        text = self.text
+        return (before >= 5 and text[before] == "t" and text[before - 5:before + 1] == "struct"
+                and (before < 6 or text[before - 6] not in _IDENT_CHARS)
+                and not self._in_comment(before))
 
     def _in_comment(self, offset: int) -> bool:
         """Is `offset` inside a comment (the preprocessor keeps comments in its output)?"""
@@ -233,7 +233,8 @@ def _what_ends_here(error: UnexpectedToken) -> str:
     top = stack[-1]
     if isinstance(top, ast.Expr) or getattr(top, "type", None) in _VALUE_TOKENS:
         return "after expression"
-    if isinstance(top, ast.Declarator | ast.InitList | list) or getattr(top, "type", "") == "RBRACE":
+    closes_declaration = getattr(top, "type", "") == "RBRACE"
+    if closes_declaration or isinstance(top, ast.Declarator | ast.InitList | list):
         return "at end of declaration"
     if getattr(top, "type", None) in ("BREAK", "CONTINUE", "DISCARD", "RETURN"):
         return f"after '{top}'"

@@ -37,7 +37,7 @@ class Golden:
                 expected.splitlines(keepends=True), actual.splitlines(keepends=True),
                 fromfile=f"{path.name} (golden)", tofile=f"{path.name} (now)", n=2))
             pytest.fail(f"output differs from {path.relative_to(ROOT)}:\n{diff}"
-                        "\n(if the change is intended: pytest --update-golden, then review git diff)",
+                        "\n(if intended: pytest --update-golden, then review git diff)",
                         pytrace=False)
 
 

@@ -1,6 +1,7 @@
 """Real HLSL that glslang accepts parses, and its printed form compiles to the same SPIR-V.
 
-Each corpus file's first line says how to compile it: `// glslang: -S frag -e main [-I dir] [-DX=1]`.
+Each corpus file's first line says how to compile it:
+`// glslang: -S frag -e main [-I dir] [-DX=1]`.
 The printed text has its includes inlined and macros expanded, so it is compiled without them.
 """
 

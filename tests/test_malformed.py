@@ -60,7 +60,8 @@ def test_bad_input_is_diagnosed_at_its_line(tmp_path, capsys, data, line, col, m
 
 
 def test_bom_and_crlf_and_tabs_are_accepted(tmp_path, capsys):
-    path = _write(tmp_path, "ok.hlsl", b"\xef\xbb\xbf\tfloat4\tmain() : SV_Target\r\n{\r\n\treturn 1;\r\n}\r\n")
+    text = b"\xef\xbb\xbf\tfloat4\tmain() : SV_Target\r\n{\r\n\treturn 1;\r\n}\r\n"
+    path = _write(tmp_path, "ok.hlsl", text)
     assert _check(capsys, path) == (0, "")
 
 

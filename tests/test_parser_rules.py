@@ -12,7 +12,6 @@ from conftest import GRAMMAR_CASES
 from shadergen import ast, parse
 from shadergen.diagnostics import CompileError
 
-
 _OPERATORS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "<<": operator.lshift,
               ">>": operator.rshift, "&": operator.and_, "|": operator.or_, "^": operator.xor,
               "==": operator.eq, "!=": operator.ne, "<": operator.lt, ">": operator.gt,
@@ -73,7 +72,7 @@ def test_precedence_case_evaluates_to_the_values_in_its_comments():
         match = re.match(r"\s*(?:int|bool) (r\d+) = .*//.*?(-?\d+|true|false)\s*$", line)
         if match:
             value = match.group(2)
-            expected[match.group(1)] = {"true": 1, "false": 0}.get(value, None) \
+            expected[match.group(1)] = {"true": 1, "false": 0}.get(value) \
                 if value in ("true", "false") else int(value)
     assert len(expected) >= 14
     function = parse(path).decls[0]
@@ -105,7 +104,8 @@ def test_struct_name_makes_a_cast_and_a_variable_makes_a_subtraction():
 
 
 def test_typedef_names_become_types_after_their_declaration():
-    unit = parse("typedef float4 Color, Tint[2]; Color c; Tint t; float4 g(Color x) { return (Color)x; }")
+    unit = parse("typedef float4 Color, Tint[2]; Color c; Tint t;"
+                 " float4 g(Color x) { return (Color)x; }")
     assert [d.type.name for d in unit.decls[1:3]] == ["Color", "Tint"]
     assert isinstance(unit.decls[3].body.stmts[0].value, ast.Cast)
 

@@ -62,7 +62,8 @@ def test_literals_keep_their_spelling():
 
 
 def test_declaration_order_and_names_are_kept():
-    source = "float b; struct S { float3 p : POSITION; }; float a; float4 f(S s) : SV_Target { return 0; }"
+    source = ("float b; struct S { float3 p : POSITION; }; float a;"
+              " float4 f(S s) : SV_Target { return 0; }")
     printed = print_hlsl(parse(source))
     order = [printed.index(word) for word in ("float b;", "struct S", "float a;", "float4 f(S s)")]
     assert order == sorted(order)
