@@ -38,37 +38,17 @@ BINARY_PRECEDENCE: dict[str, int] = {
 _KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
 
 
-def _first_offset(items: Any) -> int | None:
-    first = items[0] if items else None
-    span = getattr(first, "span", None)
-    if span is not None:
-        return span.start
-    for item in items:
+def _edge_offset(items: Any, last: bool) -> int | None:
+    """Start of the first (or end of the last) positioned item, looking into nested lists."""
+    ordered = reversed(items) if last else items
+    for item in ordered:
         if isinstance(item, Token):
-            return item.start_pos
-        if isinstance(item, ast.Node):
-            if item.span is not None:
-                return item.span.start
-        elif isinstance(item, list | tuple):
-            found = _first_offset(item)
-            if found is not None:
-                return found
-    return None
-
-
-def _last_offset(items: Any) -> int | None:
-    last = items[-1] if items else None
-    span = getattr(last, "span", None)
-    if span is not None:
-        return span.end
-    for item in reversed(items):
-        if isinstance(item, Token):
-            return item.end_pos
-        if isinstance(item, ast.Node):
-            if item.span is not None:
-                return item.span.end
-        elif isinstance(item, list | tuple):
-            found = _last_offset(item)
+            return item.end_pos if last else item.start_pos
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.end if last else span.start
+        if isinstance(item, list | tuple):
+            found = _edge_offset(item, last)
             if found is not None:
                 return found
     return None
@@ -99,10 +79,10 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
-        start = _first_offset(children)
+        start = _edge_offset(children, last=False)
         if start is None:
             return None
-        end = _last_offset(children)
+        end = _edge_offset(children, last=True)
         return Span(AstBuilder.source_map, start, end if end is not None else start)
 
     # ------------------------------------------------------------ translation unit
@@ -303,7 +283,7 @@ class AstBuilder(Transformer):
         body = [c for c in children if not isinstance(c, _Label)]
         start = children[0].start
         return ast.Case(labels, body, span=Span(AstBuilder.source_map, start,
-                                                _last_offset(body) or children[0].end))
+                                                _edge_offset(body, last=True) or children[0].end))
 
     def case_label(self, children):
         return _Label(_strip(children)[0], children[0].start_pos, children[-1].end_pos)

@@ -67,3 +67,16 @@ def test_declaration_order_and_names_are_kept():
     printed = print_hlsl(parse(source))
     order = [printed.index(word) for word in ("float b;", "struct S", "float a;", "float4 f(S s)")]
     assert order == sorted(order)
+
+
+def test_declarators_keep_dims_semantics_registers_and_annotations():
+    source = ("static const float2 k[] = { float2(1, 2), { 3, 4 } };\n"
+              "cbuffer C : register(b1) { row_major float4x4 m : packoffset(c0); };\n"
+              "Texture2D<float4> t : register(t3);\n"
+              'float g <string UIName = "Gloss"; float UIMin = 0;> = 0.5;\n')
+    printed = print_hlsl(parse(source))
+    assert "static const float2 k[] = { float2(1, 2), { 3, 4 } };" in printed
+    assert "cbuffer C : register(b1)" in printed
+    assert "row_major float4x4 m : packoffset(c0);" in printed
+    assert "Texture2D<float4> t : register(t3);" in printed
+    assert 'float g <string UIName = "Gloss"; float UIMin = 0;> = 0.5;' in printed
