@@ -23,7 +23,7 @@ class ToolError(Exception):
     """A tool is missing or failed; `output` holds what it printed."""
 
     def __init__(self, message: str, output: str = "") -> None:
-        super().__init__(message)
+        super().__init__(message + (f"\n{output.strip()}" if output.strip() else ""))
         self.output = output
 
 

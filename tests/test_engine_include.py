@@ -1,0 +1,46 @@
+"""The engine include defines the DESIGN §1 vocabulary, parses, and compiles with glslang."""
+
+from __future__ import annotations
+
+from shadergen import ast, parse
+from shadergen.glslang import compile_hlsl
+from shadergen.resources import data_dir
+
+ENGINE = data_dir("templates") / "engine.hlsli"
+
+VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", "cameraPos",
+              "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
+              "normalToGBuffer"}
+
+
+def _declared(unit: ast.TranslationUnit) -> set[str]:
+    names: set[str] = set()
+    for decl in unit.decls:
+        if isinstance(decl, ast.FunctionDecl):
+            names.add(decl.name)
+        elif isinstance(decl, ast.VarDecl):
+            names |= {d.name for d in decl.declarators}
+        elif isinstance(decl, ast.BufferDecl):
+            names |= {d.name for m in decl.members for d in m.declarators}
+    return names
+
+
+def test_engine_include_declares_the_vocabulary():
+    assert _declared(parse(ENGINE)) == VOCABULARY
+
+
+def test_engine_include_compiles_when_every_name_is_used(tmp_path):
+    shader = tmp_path / "use_all.hlsl"
+    shader.write_text(
+        '#include "engine.hlsli"\n'
+        "float4 main(float4 pos : SV_Position, float3 n : NORMAL) : SV_Target\n"
+        "{\n"
+        "    float4 p = mul(mul(mul(float4(n, 1), world), view), proj);\n"
+        "    p += mul(p, viewProj) + mul(p, worldViewProj) + mul(worldInv, p);\n"
+        "    float2 uv = pos.xy * renderTargetSizeInv;\n"
+        "    float4 l = lightBuffer.Sample(samplerLinear, uv);\n"
+        "    l += lightBuffer.Sample(samplerPoint, uv);\n"
+        "    return normalToGBuffer(n + cameraPos, time) + l + p;\n"
+        "}\n")
+    spirv = compile_hlsl(shader, "frag", include_dirs=[ENGINE.parent])
+    assert spirv.startswith(b"\x03\x02\x23\x07")  # the SPIR-V magic number
