@@ -17,11 +17,11 @@ preprocess+parse+AST against glslangValidator's full compile of that text.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import platform
 import re
 import shlex
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -112,15 +112,24 @@ def _lark_tree_parser(plugins: dict) -> lark.Lark:
     return parser
 
 
-def _ast_parser(plugins: dict) -> lark.Lark:
+def _use_lark_cython(enabled: bool) -> None:
+    """Make shadergen's own parser (built on first use) use lark-cython or pure Lark."""
+    if enabled:
+        os.environ.pop("SHADERGEN_PURE_LARK", None)
+    else:
+        os.environ["SHADERGEN_PURE_LARK"] = "1"
     sg_parser._parser.cache_clear()
-    original = sg_parser._lark_plugins
-    sg_parser._lark_plugins = lambda: plugins
-    try:
-        return sg_parser._parser()
-    finally:
-        sg_parser._lark_plugins = original
-        sg_parser._parser.cache_clear()
+
+
+def _without_gc(function):
+    """Run with the cyclic collector paused, as shadergen's parse_text does."""
+    def run() -> None:
+        gc.disable()
+        try:
+            function()
+        finally:
+            gc.enable()
+    return run
 
 
 def main() -> int:
@@ -159,19 +168,25 @@ def main() -> int:
     variants.append(("pure Lark", {}))
     for label, plugins in variants:
         tree_parser = _lark_tree_parser(plugins)
-        ast_parser = _ast_parser(plugins)
 
         def parse_tree(p=tree_parser) -> None:
             sg_parser._TYPE_NAMES.reset(big)
             p.parse(big)
 
-        def parse_ast(p=ast_parser) -> None:
-            sg_parser._TYPE_NAMES.reset(big)
-            sg_parser.AstBuilder.source_map = None
-            p.parse(big)
+        _use_lark_cython(bool(plugins))
+        sg_parser.parse_text("float warm_up;", None)
+        rows.append((f"parse, Lark tree ({label})", _best(_without_gc(parse_tree), args.repeat),
+                     lines))
+        rows.append((f"parse+AST ({label})",
+                     _best(lambda: sg_parser.parse_text(big, None), args.repeat), lines))
 
-        rows.append((f"parse, Lark tree ({label})", _best(parse_tree, args.repeat), lines))
-        rows.append((f"parse+AST ({label})", _best(parse_ast, args.repeat), lines))
+        def parse_ast_with_gc() -> None:
+            sg_parser._TYPE_NAMES.reset(big)
+            sg_parser._parser().parse(big)
+
+        rows.append((f"parse+AST ({label}, GC not paused)",
+                     _best(parse_ast_with_gc, args.repeat), lines))
+    _use_lark_cython(cython_plugins is not None)
 
     print(f"python {platform.python_version()}, lark {lark.__version__}, "
           f"{os.cpu_count()} cpus; large input: {lines:,} lines "
@@ -240,11 +255,12 @@ def _plot(rows: list[tuple[str, float, int]], path: Path) -> None:
     figure, axes = plt.subplots(figsize=(8, 0.5 * len(rows) + 1))
     axes.barh(names[::-1], rates[::-1])
     axes.axvline(20000, color="red", linestyle="--", label="goal: 20,000 lines/s parse+AST")
-    axes.set_xlabel("lines / second")
+    axes.set_xscale("log")
+    axes.set_xlabel("lines / second (log scale)")
     axes.legend(loc="lower right")
     figure.tight_layout()
     figure.savefig(path, dpi=100)
-    print(f"\nplot: {path}  (median rate {statistics.median(rates):,.0f} lines/s)")
+    print(f"\nplot: {path}")
 
 
 if __name__ == "__main__":
