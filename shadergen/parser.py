@@ -116,7 +116,7 @@ _TYPE_NAMES = TypeNames()
 
 
 def _lark_plugins() -> dict:
-    """lark-cython's lexer and parser loop when installed (about 1.25x faster), else pure Lark."""
+    """lark-cython's lexer and parser loop when installed (about 1.45x faster), else pure Lark."""
     if os.environ.get("SHADERGEN_PURE_LARK"):
         return {}
     try:
