@@ -1,4 +1,4 @@
-"""Lark LALR glue: the type-name post-lexer and syntax-error diagnostics.
+"""Lark LALR glue: the type-name lexer hack and syntax-error diagnostics.
 
 The grammar itself lives in `grammars/hlsl.lark`; the tree builder in
 `ast_builder.py` is handed to Lark as its transformer, so the parser builds
@@ -145,7 +145,11 @@ def _parser() -> lark.Lark:
 
 
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
-    """Parse preprocessed text into a TranslationUnit; syntax errors raise CompileError."""
+    """Parse preprocessed text into a TranslationUnit; syntax errors raise CompileError.
+
+    One parse at a time per process (the lexer hack and the builder keep per-parse
+    state in module globals); builds run in parallel as processes.
+    """
     parser = _parser()
     AstBuilder.source_map = source_map
     _TYPE_NAMES.reset(text)
