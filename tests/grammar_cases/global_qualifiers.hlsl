@@ -19,3 +19,4 @@ float f(float x)
     const int local = 3;
     return y + local;
 }
+globallycoherent RWTexture2D<float4> coherentTarget : register(u1);
