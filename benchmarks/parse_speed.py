@@ -21,7 +21,6 @@ import gc
 import os
 import platform
 import re
-import shlex
 import subprocess
 import sys
 import tempfile
@@ -38,14 +37,10 @@ from shadergen import parser as sg_parser  # noqa: E402
 from shadergen.glslang import find_tool  # noqa: E402
 from shadergen.preprocessor import preprocess  # noqa: E402
 from shadergen.source import SourceFile  # noqa: E402
+from shadergen.test_support import corpus_header  # noqa: E402
 
 CORPUS = ROOT / "tests" / "hlsl" / "corpus"
 SAMPLES = ROOT / "samples"
-
-
-def _header_args(path: Path) -> list[str]:
-    first = path.read_text(encoding="utf-8").splitlines()[0]
-    return shlex.split(first[len("// glslang:"):])
 
 
 def _include_dirs(path: Path) -> list[Path]:
@@ -54,10 +49,7 @@ def _include_dirs(path: Path) -> list[Path]:
 
 def _defines(path: Path) -> dict[str, str]:
     """The `-DNAME=VAL` flags of a corpus file's `// glslang:` header line."""
-    if path.parent != CORPUS:
-        return {}
-    pairs = (w[2:].partition("=") for w in _header_args(path) if w.startswith("-D"))
-    return {name: value or "1" for name, _, value in pairs}
+    return corpus_header(path)[3] if path.parent == CORPUS else {}
 
 
 def _top_level_names(unit: ast.TranslationUnit) -> set[str]:
@@ -204,7 +196,7 @@ def main() -> int:
 
 def _versus_glslang(args: argparse.Namespace) -> None:
     """Same text for both: the pixel-shader corpus, renamed copies, compiled as one file."""
-    pixel = [p for p in sorted(CORPUS.glob("*.hlsl")) if "frag" in _header_args(p)]
+    pixel = [p for p in sorted(CORPUS.glob("*.hlsl")) if corpus_header(p)[0] == "frag"]
     copies = max(1, args.copies // 4)
     text = _renamed_copies(pixel, copies)
     lines = text.count("\n")

@@ -393,6 +393,20 @@ class MethodCall(Expr):
     args: list[Expr]
 
 
+@node
+class Convert(Expr):
+    """An implicit conversion made explicit by semantic analysis (never written by users).
+
+    `kind` is splat, truncate, convert (component type) or reshape (vector <->
+    matrix); `type` is the target, a `shadergen.types.Type`.  HLSL printing
+    leaves it implicit; translators to stricter languages spell it out.
+    """
+
+    kind: str
+    type: Any
+    operand: Expr
+
+
 # ---------------------------------------------------------------- traversal
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from . import __version__
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
-from .frontend import parse
+from .frontend import check, parse
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -53,10 +53,10 @@ def _build_parser() -> argparse.ArgumentParser:
                                      parser_class=_ArgumentParser)
     commands.required = True
 
-    check = commands.add_parser("check", help="preprocess and parse files, report diagnostics")
-    _add_frontend_options(check)
-    check.add_argument("paths", nargs="+", metavar="PATH")
-    check.set_defaults(run=_run_check)
+    checking = commands.add_parser("check", help="preprocess, parse and type-check files")
+    _add_frontend_options(checking)
+    checking.add_argument("paths", nargs="+", metavar="PATH")
+    checking.set_defaults(run=_run_check)
 
     show = commands.add_parser("print", help="print the parsed translation unit back as HLSL")
     _add_frontend_options(show)
@@ -89,7 +89,8 @@ def _run_check(args: argparse.Namespace) -> int:
             diagnostics.append(missing)
             continue
         try:
-            _parse_file(args, path)
+            diagnostics += check(Path(path), include_dirs=args.include_dirs,
+                                 defines=dict(args.defines)).diagnostics
         except CompileError as error:
             diagnostics.extend(error.diagnostics)
     _report(diagnostics, args.diagnostics_format)

@@ -1,14 +1,20 @@
-"""The front end's public entry: preprocess, then parse, with one source map throughout."""
+"""The front end's public entries: `parse` (preprocess, parse) and `check` (then analyze)."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
+from . import ast
 from .ast import TranslationUnit
+from .diagnostics import Diagnostic
+from .material_params import material_params, render_state
 from .parser import parse_text
 from .preprocessor import PreprocessedSource, preprocess
-from .source import SourceFile
+from .semantics import SemanticModel, analyze
+from .source import Location, SourceFile
+from .surface import SurfaceStructs, check_entry_points, check_pending_reads, engine_include
 
 
 def load_source(source_or_path: str | Path) -> SourceFile:
@@ -31,3 +37,47 @@ def parse(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     """Preprocess and parse HLSL or a surface file; bad input raises `CompileError`."""
     pre = preprocess_source(source_or_path, include_dirs, defines)
     return parse_text(pre.text, pre.source_map)
+
+
+def is_surface(unit: ast.TranslationUnit, path: str | None) -> bool:
+    """`*.surf.hlsl` files are surfaces; so is source text with surface blocks or entries."""
+    if path is not None and path != "<input>":
+        return path.endswith(".surf.hlsl")
+    return any(isinstance(d, ast.RenderTypeBlock | ast.ShaderConstantBlock |
+                          ast.TextureResourceBlock) or
+               (isinstance(d, ast.FunctionDecl) and d.name in ("vtxFunc", "sufFunc"))
+               for d in unit.decls)
+
+
+@dataclass
+class CheckedUnit:
+    """A parsed and type-checked file, with everything the checks found."""
+
+    unit: ast.TranslationUnit
+    model: SemanticModel
+    surface: SurfaceStructs | None
+    diagnostics: list[Diagnostic]
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.severity.value == "error"]
+
+
+def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
+          defines: Mapping[str, str] | None = None) -> CheckedUnit:
+    """Parse and type-check; syntax errors raise CompileError, semantic ones are collected."""
+    file = load_source(source_or_path)
+    pre = preprocess(file, include_dirs, defines or {})
+    unit = parse_text(pre.text, pre.source_map)
+    diagnostics = list(pre.diagnostics)
+    if is_surface(unit, file.path):
+        structs = SurfaceStructs()
+        model = analyze(unit, predeclared=[engine_include()], surface=structs)
+        diagnostics += check_entry_points(unit, Location(file, 1, 1))
+        diagnostics += model.diagnostics
+        diagnostics += check_pending_reads(structs)
+        for found in (material_params(unit)[1], render_state(unit)[1]):
+            diagnostics += found
+        return CheckedUnit(unit, model, structs, diagnostics)
+    model = analyze(unit)
+    return CheckedUnit(unit, model, None, diagnostics + model.diagnostics)

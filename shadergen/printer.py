@@ -34,6 +34,8 @@ def _level(expr: ast.Expr) -> int:
         return _UNARY
     if isinstance(expr, ast.Literal | ast.Identifier):
         return _PRIMARY
+    if isinstance(expr, ast.Convert):
+        return _level(expr.operand)
     return _POSTFIX
 
 
@@ -253,6 +255,8 @@ class HlslPrinter:
     def _expr(self, node: ast.Expr) -> str:
         if isinstance(node, ast.Identifier):
             return node.name
+        if isinstance(node, ast.Convert):
+            return self._expr(node.operand)
         if isinstance(node, ast.Literal):
             return node.text
         if isinstance(node, ast.Binary):

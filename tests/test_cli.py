@@ -23,7 +23,7 @@ def test_check_all_samples_is_clean():
 
 
 def test_print_reparses(tmp_path):
-    out = tmp_path / "printed.hlsl"
+    out = tmp_path / "printed.surf.hlsl"
     assert main(["print", str(SAMPLES / "seed.surf.hlsl"), "-o", str(out)]) == 0
     assert "SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)" in out.read_text()
     assert main(["check", str(out)]) == 0

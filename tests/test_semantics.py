@@ -1,0 +1,268 @@
+"""Semantic analysis: types, symbols, conversions made explicit, and each diagnostic."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import CORPUS, ROOT, SAMPLES
+
+from shadergen import ast
+from shadergen import types as T
+from shadergen.frontend import check
+from shadergen.test_support import corpus_header
+
+
+def _errors(source: str) -> list[str]:
+    return [d.message for d in check(source).errors]
+
+
+def _only_error(source: str):
+    errors = check(source).errors
+    assert len(errors) == 1, [d.message for d in errors]
+    return errors[0]
+
+
+# ---------------------------------------------------------------- clean on real code
+
+
+@pytest.mark.parametrize("path", sorted(CORPUS.glob("*.hlsl")), ids=lambda p: p.name)
+def test_corpus_checks_clean(path):
+    _, _, includes, defines = corpus_header(path)
+    checked = check(path, include_dirs=includes, defines=defines)
+    assert [str(d.location) + " " + d.message for d in checked.errors] == []
+
+
+@pytest.mark.parametrize("path", sorted(SAMPLES.glob("*.surf.hlsl")), ids=lambda p: p.name)
+def test_samples_check_clean(path):
+    checked = check(path, include_dirs=[SAMPLES])
+    assert [str(d.location) + " " + d.message for d in checked.errors] == []
+    assert checked.surface is not None
+
+
+# ---------------------------------------------------------------- types and conversions
+
+
+def _function(source: str):
+    checked = check(source)
+    assert checked.errors == [], [d.message for d in checked.errors]
+    function = [d for d in checked.unit.decls if isinstance(d, ast.FunctionDecl)][-1]
+    return checked, function
+
+
+def test_expression_types():
+    checked, f = _function(
+        "float4x4 m; float4 g(float3 p, int i, Texture2D<float> t, SamplerState s) {"
+        " float4 a = mul(float4(p, 1), m); float b = dot(p, p); int3 c = int3(i, i, i) << 1;"
+        " float d = t.Sample(s, p.xy); return a + b + (float4)c + d; }")
+    types = {d.declarators[0].name: checked.model.type_of(_unwrap(d.declarators[0].init))
+             for d in (s.decl for s in f.body.stmts if isinstance(s, ast.DeclStmt))}
+    assert {k: str(v) for k, v in types.items()} == {
+        "a": "float4", "b": "float", "c": "int3", "d": "float"}
+
+
+def _unwrap(e):
+    while isinstance(e, ast.Convert):
+        e = e.operand
+    return e
+
+
+def test_implicit_conversions_become_convert_nodes():
+    checked, f = _function("void g(float4 v, int i) { float4 a = 1; float3 b = v; float c = i; }")
+    inits = [s.decl.declarators[0].init for s in f.body.stmts]
+    assert [(c.kind, str(c.type)) for c in inits] == [
+        ("splat", "float4"), ("truncate", "float3"), ("convert", "float")]
+    warnings = [d.message for d in checked.diagnostics if d.severity.value == "warning"]
+    assert warnings == ["implicit truncation of vector type from 'float4' to 'float3'"]
+
+
+def test_binary_operands_are_converted_to_the_common_type():
+    checked, f = _function("float3 g(float3 v, int i) { return v * i; }")
+    product = f.body.stmts[0].value
+    assert isinstance(product.right, ast.Convert) and str(product.right.type) == "float3"
+    assert str(checked.model.type_of(product)) == "float3"
+
+
+def test_swizzles_and_matrix_elements():
+    checked, f = _function("float4 g(float4 v, float4x4 m) {"
+                           " float2 a = v.zw; float3 b = v.rgb; float c = m._m23;"
+                           " float2 d = m._11_22; float4 e = m[1]; return float4(a, c, d.x); }")
+    assert [str(checked.model.type_of(s.decl.declarators[0].init)) for s in f.body.stmts[:5]] == [
+        "float2", "float3", "float", "float2", "float4"]
+
+
+def test_user_overloads_pick_the_best_match():
+    checked, f = _function("float h(float x) { return x; } int h(int x) { return x; }"
+                           " void g() { float a = h(1.0f); int b = h(2); }")
+    calls = [s.decl.declarators[0].init for s in f.body.stmts]
+    assert [checked.model.symbols[id(_unwrap(c))].signature() for c in calls] == [
+        "float h(float)", "int h(int)"]
+
+
+def test_typedefs_structs_and_arrays():
+    checked, f = _function("struct L { float3 dir; float4 color[2]; }; typedef L Light;"
+                           " float3 g(Light l[4]) { return l[2].color[1].rgb * l[0].dir; }")
+    assert str(checked.model.type_of(f.body.stmts[0].value)) == "float3"
+
+
+def test_legacy_for_loop_scope_is_a_warning():
+    checked = check("int g() { for (int i = 0; i < 4; i++) {} return i; }")
+    assert checked.errors == []
+    assert any("legacy HLSL scope" in d.message for d in checked.diagnostics)
+
+
+# ---------------------------------------------------------------- diagnostics
+
+
+def test_unknown_identifier_suggests_a_name():
+    error = _only_error("float g(float radius) { return raduis * 2; }")
+    assert error.message == "use of undeclared identifier 'raduis'; did you mean 'radius'?"
+    assert (error.location.line, error.location.column) == (1, 32)
+
+
+def test_wrong_argument_count_lists_candidates():
+    error = _only_error("float h(float a, float b) { return a + b; }\nfloat g() { return h(1); }")
+    assert error.message == "wrong number of arguments to 'h': 1 given, expected 2"
+    assert error.location.line == 2
+    assert [n.message for n in error.notes] == ["candidate: float h(float, float)"]
+
+
+def test_wrong_argument_type():
+    error = _only_error("struct S { float a; }; float h(S s) { return s.a; }"
+                        " float g(float x) { return h(x); }")
+    assert error.message == "no overload of 'h' takes (float)"
+
+
+def test_intrinsic_arity_and_mismatch_list_candidates():
+    assert "wrong number of arguments to 'lerp'" in _only_error(
+        "float g(float a) { return lerp(a, a); }").message
+    error = _only_error("float3 g(float2 a) { return cross(a, a); }")
+    assert error.message.startswith("no overload of 'cross'")
+    assert any("cross" in n.message for n in error.notes)
+
+
+def test_ambiguous_user_overload():
+    error = _only_error("void h(int a, float b) {} void h(float a, int b) {}"
+                        " void g() { h(1, 2); }")
+    assert error.message == "call to 'h' is ambiguous"
+    assert len(error.notes) == 2
+
+
+@pytest.mark.parametrize(("expr", "message"), [
+    ("v.xyrg", "invalid swizzle '.xyrg': 'xyzw' and 'rgba' cannot be mixed"),
+    ("v.xyzwx", "invalid swizzle '.xyzwx': at most 4 components"),
+    ("v.qq", "invalid swizzle '.qq' on 'float2'"),
+    ("v.z", "invalid swizzle '.z': 'float2' has 2 components"),
+])
+def test_invalid_swizzles(expr, message):
+    assert _errors(f"float g(float2 v) {{ return {expr}.x; }}")[0] == message
+
+
+def test_write_mask_may_not_repeat():
+    assert _errors("void g(inout float4 v) { v.xx = 1; }") == [
+        "write mask '.xx' names a component twice"]
+
+
+@pytest.mark.parametrize(("source", "fragment"), [
+    ("static const float k = 1; void g() { k = 2; }", "'k' is const"),
+    ("float u; void g() { u = 2; }", "'u' is a uniform"),
+    ("cbuffer C { float4 tint; }; void g() { tint.r = 1; }", "'tint' is a uniform"),
+    ("void g() { 1 = 2; }", "cannot assign to a literal"),
+])
+def test_assignments_to_read_only_targets(source, fragment):
+    assert fragment in _only_error(source).message
+
+
+def test_assignment_to_surface_input():
+    error = _only_error(SURFACE.replace("output.uv0 = input.uv0;",
+                                        "input.uv0 = 0; output.uv0 = input.uv0;"))
+    assert "cannot assign to 'input.uv0': 'input' is the function's input" in error.message
+
+
+def test_missing_return():
+    error = _only_error("float g(float x)\n{\n    if (x > 0) return 1;\n}\n")
+    assert error.message == "function 'g' does not return a value on every path"
+    assert error.location.line == 1
+
+
+def test_returns_through_if_else_and_switch_are_complete():
+    assert _errors("int g(int x) { if (x) return 1; else return 2; }") == []
+    assert _errors("int g(int x) { switch (x) { case 0: return 1; default: return 2; } }") == []
+
+
+def test_recursion_shows_the_cycle():
+    error = _only_error("float a(float x);\nfloat b(float x) { return a(x); }\n"
+                        "float a(float x) { return b(x); }\n")
+    assert error.message in ("recursion is not allowed in HLSL: b -> a -> b",
+                             "recursion is not allowed in HLSL: a -> b -> a")
+
+
+@pytest.mark.parametrize("body", [
+    "return tex + 1;", "return s * 2;", "float4 v = tex; return v;",
+])
+def test_textures_and_samplers_are_not_values(body):
+    errors = _errors(f"Texture2D tex; SamplerState s; float4 g() {{ {body} }}")
+    assert any("cannot be used as a value" in e or "cannot convert" in e for e in errors), errors
+
+
+# ---------------------------------------------------------------- surface rules
+
+SURFACE = """
+TextureResource { Texture2D diffuseTex; };
+VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
+{
+    VTX_FUNC_OUTPUT output;
+    output.position = mul(float4(input.position, 1), worldViewProj);
+    output.uv0 = input.uv0;
+    return output;
+}
+SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
+{
+    SUF_FUNC_OUTPUT output;
+    output.diffuse = diffuseTex.Sample(samplerLinear, input.uv0).rgb;
+    return output;
+}
+"""
+
+
+def test_surface_fields_are_collected_with_types():
+    checked = check(SURFACE)
+    assert checked.errors == []
+    uses = {(u.struct, u.name, str(u.type), u.write) for u in checked.surface.uses}
+    assert uses == {
+        ("VTX_FUNC_INPUT", "position", "float3", False),
+        ("VTX_FUNC_INPUT", "uv0", "float2", False),
+        ("VTX_FUNC_OUTPUT", "position", "float4", True),
+        ("VTX_FUNC_OUTPUT", "uv0", "float2", True),
+        ("SUF_FUNC_INPUT", "uv0", "float2", False),
+        ("SUF_FUNC_OUTPUT", "diffuse", "float3", True),
+    }
+    assert checked.surface.vertex_outputs == {"position": T.VectorType(T.FLOAT, 4),
+                                              "uv0": T.VectorType(T.FLOAT, 2)}
+
+
+def test_unknown_vertex_input_lists_the_available_fields():
+    error = _only_error(SURFACE.replace("input.uv0;\n    return", "input.uv7;\n    return"))
+    assert error.message == ("'VTX_FUNC_INPUT' has no field 'uv7'; available: position, normal,"
+                             " tangent, uv0, uv1, color")
+
+
+def test_surface_input_field_not_written_by_the_vertex_function():
+    error = _only_error(SURFACE.replace("input.uv0).rgb", "input.uv1).rgb"))
+    assert error.message == "'SUF_FUNC_INPUT' has no field 'uv1'; vtxFunc writes: position, uv0"
+
+
+def test_entry_point_signature():
+    error = _only_error(SURFACE.replace("SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)",
+                                        "SUF_FUNC_OUTPUT sufFunc(VTX_FUNC_INPUT input)"))
+    assert "surface entry 'sufFunc' must be declared as" in error.message
+
+
+def test_surface_without_surface_function():
+    error = _only_error(SURFACE[:SURFACE.index("SUF_FUNC_OUTPUT sufFunc")])
+    assert "surface file defines no 'sufFunc'" in error.message
+
+
+@pytest.mark.parametrize("path", sorted(SAMPLES.glob("*.surf.hlsl")), ids=lambda p: p.name)
+def test_sample_expression_types_match_golden(path, golden):
+    checked = check(path, include_dirs=[SAMPLES])
+    name = path.name.removesuffix(".surf.hlsl") + ".types"
+    golden.check(ROOT / "tests" / "golden" / "types" / name, checked.model.dump(checked.unit))
