@@ -266,3 +266,27 @@ def test_sample_expression_types_match_golden(path, golden):
     checked = check(path, include_dirs=[SAMPLES])
     name = path.name.removesuffix(".surf.hlsl") + ".types"
     golden.check(ROOT / "tests" / "golden" / "types" / name, checked.model.dump(checked.unit))
+
+
+def test_redefinition_in_one_scope_is_an_error_but_shadowing_is_not():
+    error = _only_error("void g() { float a = 1; int a = 2; }")
+    assert error.message == "redefinition of 'a'"
+    assert error.notes[0].message == "previous definition is here"
+    assert _errors("float a; void g() { float a = 1; { int a = 2; } }") == []
+
+
+def test_prototype_default_arguments_apply_to_the_definition():
+    assert _errors("float h(float x, float s = 2.0f);\n"
+                   "float h(float x, float s) { return x * s; }\n"
+                   "float g() { return h(1) + h(1, 3); }") == []
+
+
+def test_texture_mips_and_samples_index_like_arrays():
+    checked, f = _function("Texture2D<float4> t; Texture2DMS<float, 4> ms;"
+                           " float4 g(uint2 p) { return t.mips[1][p] + ms.sample[2][p]; }")
+    assert str(checked.model.type_of(_unwrap(f.body.stmts[0].value))) == "float4"
+
+
+def test_engine_names_are_only_predeclared_for_surfaces():
+    assert _errors("float4 g(float3 p) { return mul(float4(p, 1), worldViewProj); }") == [
+        "use of undeclared identifier 'worldViewProj'"]
