@@ -121,9 +121,12 @@ class VarDecl(Node):
 
 
 @node
-class StructDecl(Node):
+class StructDecl(Stmt):
+    """A struct; at top level or in a block.  Member functions follow the fields."""
+
     name: str
     fields: list[VarDecl]
+    methods: list[FunctionDecl] = field(default_factory=list)
 
 
 @node

@@ -108,7 +108,9 @@ class AstBuilder(Transformer):
 
     def struct_decl(self, children):
         name, *members = _strip(children)
-        return ast.StructDecl(str(name), members, span=self._span(children))
+        fields = [m for m in members if isinstance(m, ast.VarDecl)]
+        methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
+        return ast.StructDecl(str(name), fields, methods, span=self._span(children))
 
     def typedef_decl(self, children):
         modifiers = [c for c in children if isinstance(c, str) and not isinstance(c, Token)]
@@ -128,7 +130,21 @@ class AstBuilder(Transformer):
         *modifiers, type_spec, declarators = children
         return ast.VarDecl(modifiers, type_spec, declarators, span=self._span(children))
 
-    global_decl = member_decl = field_decl = _var_decl
+    global_decl = member_decl = _var_decl
+
+    def field_decl(self, children):
+        *modifiers, type_spec, body = children
+        if isinstance(body, _Method):
+            name, params, qualifiers, block = body.parts
+            return ast.FunctionDecl([], modifiers, type_spec, str(name), params, qualifiers,
+                                    block, span=self._span(children))
+        return ast.VarDecl(modifiers, type_spec, body, span=self._span(children))
+
+    def member_body(self, children):
+        return children[0]
+
+    def method_body(self, children):
+        return _Method(children)
 
     def local_decl(self, children):
         return ast.DeclStmt(self._var_decl(children), span=self._span(children))
@@ -425,6 +441,16 @@ def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
 def _is_unary_level(expr: ast.Expr) -> bool:
     """C's grammar only puts a unary expression left of `=`; `a + b = c` is a syntax error."""
     return not isinstance(expr, ast.Binary | ast.Conditional | ast.Assign | ast.Comma)
+
+
+class _Method:
+    """The part of a member function after its return type, on its way into a FunctionDecl."""
+
+    __slots__ = ("parts",)
+
+    def __init__(self, children: list) -> None:
+        name, params, *qualifiers, body = children
+        self.parts = (name, params, qualifiers, body)
 
 
 class _Dim:

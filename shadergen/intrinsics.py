@@ -33,6 +33,7 @@ from .types import (
     common_scalar,
     conversion_cost,
     make_shape,
+    one_component_as_scalar,
     scalar_of,
     vector,
     with_scalar,
@@ -87,13 +88,7 @@ FLOAT2, FLOAT4 = VectorType(FLOAT, 2), VectorType(FLOAT, 4)
 Shape = tuple[int, "int | None"]
 
 
-def _squash(t: Type) -> Type:
-    """`float1` and `float1x1` act as `float`; types.py would rank that as a truncation."""
-    if isinstance(t, VectorType) and t.size == 1:
-        return t.scalar
-    if isinstance(t, MatrixType) and t.rows == t.cols == 1:
-        return t.scalar
-    return t
+_squash = one_component_as_scalar
 
 
 def _cost(source: Type, target: Type) -> int | None:
@@ -308,9 +303,17 @@ class _Mul:
             sizes = sorted({a.size, b.size})
             return [(VectorType(s, n), VectorType(s, n), s) for n in sizes]
         if isinstance(a, VectorType) and isinstance(b, MatrixType):
-            return [(vector(s, b.rows), with_scalar(b, s), vector(s, b.cols))]
+            forms = [(vector(s, b.rows), with_scalar(b, s), vector(s, b.cols))]
+            if a.size < b.rows:  # the matrix's extra rows are truncated (a warning in fxc)
+                forms.append((a if a.scalar == s else with_scalar(a, s),
+                              MatrixType(s, a.size, b.cols), vector(s, b.cols)))
+            return forms
         if isinstance(a, MatrixType) and isinstance(b, VectorType):
-            return [(with_scalar(a, s), vector(s, a.cols), vector(s, a.rows))]
+            forms = [(with_scalar(a, s), vector(s, a.cols), vector(s, a.rows))]
+            if b.size < a.cols:  # the matrix's extra columns are truncated
+                forms.append((MatrixType(s, a.rows, b.size),
+                              b if b.scalar == s else with_scalar(b, s), vector(s, a.rows)))
+            return forms
         if isinstance(a, MatrixType) and isinstance(b, MatrixType) and a.cols == b.rows:
             return [(with_scalar(a, s), with_scalar(b, s), MatrixType(s, a.rows, b.cols))]
         return []

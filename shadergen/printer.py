@@ -69,7 +69,8 @@ class HlslPrinter:
         if isinstance(node, ast.VarDecl):
             return [pad + self.var_decl(node) + ";"]
         if isinstance(node, ast.StructDecl):
-            return self._braced(pad + f"struct {node.name}", node.fields, depth) + [pad + "};"]
+            members = [*node.fields, *node.methods]
+            return self._braced(pad + f"struct {node.name}", members, depth) + [pad + "};"]
         if isinstance(node, ast.TypedefDecl):
             head = " ".join([*node.modifiers, self.type_spec(node.type)])
             names = ", ".join(self.declarator(d) for d in node.declarators)
@@ -90,7 +91,7 @@ class HlslPrinter:
             return self._braced(pad + keyword, node.members, depth) + [pad + "};"]
         raise TypeError(f"cannot print {type(node).__name__} as a declaration")
 
-    def _braced(self, head: str, members: list[ast.VarDecl], depth: int) -> list[str]:
+    def _braced(self, head: str, members: list[ast.Node], depth: int) -> list[str]:
         pad = self.indent * depth
         lines = [head, pad + "{"]
         for member in members:
@@ -194,6 +195,8 @@ class HlslPrinter:
             return [pad + ";"]
         if isinstance(node, ast.Pragma):
             return [node.text]
+        if isinstance(node, ast.StructDecl):
+            return self.decl(node, depth)
         if isinstance(node, ast.Return):
             return [pad + ("return;" if node.value is None else f"return {self.expr(node.value)};")]
         if isinstance(node, ast.Break):

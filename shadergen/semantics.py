@@ -93,6 +93,8 @@ class _Checker:
         self.typedefs: dict[str, T.Type] = {}
         self.function: FunctionSymbol | None = None
         self.calls: dict[str, list[tuple[str, ast.Node]]] = {}
+        self.methods: dict[str, list[FunctionSymbol]] = {}
+        self.owner: T.StructType | None = None  # the struct whose member function is checked
         self.expired: dict[str, Symbol] = {}
 
     # ------------------------------------------------------------ reporting
@@ -159,11 +161,34 @@ class _Checker:
         if expr is None:
             return None
         self.expr(expr)
-        if isinstance(expr, ast.Literal) and expr.kind == "int":
+        return self.fold(expr)
+
+    def fold(self, expr: ast.Expr | ast.InitList | None) -> int | None:
+        """The value of an integer constant expression (literals, const names, operators)."""
+        if isinstance(expr, ast.Convert):
+            return self.fold(expr.operand)
+        if isinstance(expr, ast.Literal) and expr.kind in ("int", "float"):
             try:
-                return int(expr.text.rstrip("uUlL"), 0)
+                return int(float(expr.text.rstrip("fFhHlLuU"))) if expr.kind == "float" \
+                    else int(expr.text.rstrip("uUlL"), 0)
             except ValueError:
                 return None
+        if isinstance(expr, ast.Identifier):
+            symbol = self.model.symbols.get(id(expr))
+            if isinstance(symbol, Symbol) and symbol.const and \
+                    isinstance(symbol.node, ast.Declarator):
+                return self.fold(symbol.node.init)
+            return None
+        if isinstance(expr, ast.Unary) and expr.op in ("-", "+", "~"):
+            value = self.fold(expr.operand)
+            if value is None:
+                return None
+            return {"-": -value, "+": value, "~": ~value}[expr.op]
+        if isinstance(expr, ast.Binary):
+            left, right = self.fold(expr.left), self.fold(expr.right)
+            if left is None or right is None:
+                return None
+            return _fold_binary(expr.op, left, right)
         return None
 
     # ------------------------------------------------------------ declarations
@@ -191,12 +216,16 @@ class _Checker:
             for declarator in member.declarators:
                 fields.append((declarator.name, self.declared_type(member.type,
                                                                    declarator.array_dims)))
-        self.model.structs[decl.name] = T.StructType(decl.name, tuple(fields))
+        struct_type = T.StructType(decl.name, tuple(fields))
+        self.model.structs[decl.name] = struct_type
+        for method in decl.methods:
+            self.function_decl(method, owner=struct_type)
 
     def global_var(self, decl: ast.VarDecl, kind: str) -> None:
         static = "static" in decl.modifiers or "groupshared" in decl.modifiers
         for declarator in decl.declarators:
-            var_type = self.declared_type(decl.type, declarator.array_dims)
+            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+                                      declarator.init)
             const = "const" in decl.modifiers
             reason = None
             if const:
@@ -218,14 +247,18 @@ class _Checker:
         self.scope.names[symbol.name] = symbol
         self.model.symbols[id(node)] = symbol
 
-    def function_decl(self, decl: ast.FunctionDecl) -> None:
+    def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None) -> None:
+        """A function, or with `owner` a member function (the fields are in scope)."""
         params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
         outs = frozenset(i for i, p in enumerate(decl.params)
                          if "out" in p.modifiers or "inout" in p.modifiers)
         defaults = sum(1 for p in decl.params if p.default is not None)
         function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
                                   outs, defaults)
-        overloads = self.model.functions.setdefault(decl.name, [])
+        if owner is None:
+            overloads = self.model.functions.setdefault(decl.name, [])
+        else:
+            overloads = self.methods.setdefault(owner.name, [])
         for earlier in overloads:
             if earlier.params == params and earlier.decl.body is None:
                 # a definition after its prototype keeps the prototype's default arguments
@@ -235,9 +268,14 @@ class _Checker:
         self.model.symbols[id(decl)] = function
         if decl.body is None:
             return
-        self.function = function
+        outer_function, outer_scope, outer_owner = self.function, self.scope, self.owner
+        self.function, self.owner = function, owner
         self.calls.setdefault(decl.name, [])
         self.scope = Scope(self.globals)
+        if owner is not None:
+            for field_name, field_type in owner.fields:
+                self.scope.names[field_name] = Symbol(field_name, "field", field_type)
+            self.scope = Scope(self.scope)
         for param, param_type in zip(decl.params, params, strict=True):
             reason = "input" if param_type in _INPUT_STRUCTS else None
             writes_back = "out" in param.modifiers or "inout" in param.modifiers
@@ -249,8 +287,7 @@ class _Checker:
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
                        [Note("the body ends here", decl.body.span.finish if decl.body.span
                              else None)])
-        self.scope = self.globals
-        self.function = None
+        self.scope, self.function, self.owner = outer_scope, outer_function, outer_owner
 
     # ------------------------------------------------------------ statements
 
@@ -265,6 +302,8 @@ class _Checker:
     def stmt(self, stmt: ast.Stmt) -> None:
         if isinstance(stmt, ast.Block):
             self.block(stmt)
+        elif isinstance(stmt, ast.StructDecl):
+            self.struct(stmt)
         elif isinstance(stmt, ast.DeclStmt):
             self.local_decl(stmt.decl)
         elif isinstance(stmt, ast.ExprStmt):
@@ -319,7 +358,8 @@ class _Checker:
 
     def local_decl(self, decl: ast.VarDecl) -> None:
         for declarator in decl.declarators:
-            var_type = self.declared_type(decl.type, declarator.array_dims)
+            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+                                      declarator.init)
             const = "const" in decl.modifiers
             if declarator.init is not None:
                 declarator.init = self.initializer(declarator.init, var_type)
@@ -570,9 +610,17 @@ class _Checker:
         if any(a is BAD for a in args):
             return BAD
         overloads = self.model.functions.get(e.name)
-        if overloads:
-            return self.user_call(e, overloads, args)
+        if self.owner is not None:
+            siblings = [m for m in self.methods.get(self.owner.name, []) if m.name == e.name]
+            if siblings:
+                return self.user_call(e, f"{self.owner.name}.{e.name}", siblings, e.args, args)
         resolution = resolve_intrinsic(e.name, args)
+        if overloads:
+            # User functions add overloads beside an intrinsic of the same name.
+            if resolution is not None and resolution.overload is not None and \
+                    self.best_user_overload(overloads, args) is None:
+                return self.apply_resolution(e, e.name, resolution, e.args, args)
+            return self.user_call(e, e.name, overloads, e.args, args)
         if resolution is None:
             candidates = sorted(set(self.model.functions) | self.scope.visible_names())
             close = difflib.get_close_matches(e.name, candidates, n=1)
@@ -604,7 +652,9 @@ class _Checker:
                                                arg_nodes[index])
         return overload.result
 
-    def user_call(self, e: ast.Call, overloads: list[FunctionSymbol], args: list[T.Type]) -> T.Type:
+    @staticmethod
+    def viable_overloads(overloads: list[FunctionSymbol],
+                         args: list[T.Type]) -> list[tuple[int, FunctionSymbol]]:
         viable: list[tuple[int, FunctionSymbol]] = []
         for function in overloads:
             required = len(function.params) - function.defaults
@@ -614,6 +664,19 @@ class _Checker:
             if any(c is None for c in costs):
                 continue
             viable.append((sum(costs), function))
+        viable.sort(key=lambda item: item[0])
+        return viable
+
+    def best_user_overload(self, overloads: list[FunctionSymbol],
+                           args: list[T.Type]) -> FunctionSymbol | None:
+        viable = self.viable_overloads(overloads, args)
+        if not viable or (len(viable) > 1 and viable[0][0] == viable[1][0]):
+            return None
+        return viable[0][1]
+
+    def user_call(self, e: ast.Expr, name: str, overloads: list[FunctionSymbol],
+                  arg_nodes: list[ast.Expr], args: list[T.Type]) -> T.Type:
+        viable = self.viable_overloads(overloads, args)
         notes = [Note(f"candidate: {f.signature()}", f.decl.span.begin if f.decl.span else None)
                  for f in overloads]
         if not viable:
@@ -621,14 +684,13 @@ class _Checker:
             counts = {len(f.params) for f in overloads}
             if all(not (len(f.params) - f.defaults <= len(args) <= len(f.params))
                    for f in overloads):
-                self.error(f"wrong number of arguments to '{e.name}': {len(args)} given, "
+                self.error(f"wrong number of arguments to '{name}': {len(args)} given, "
                            f"expected {' or '.join(str(c) for c in sorted(counts))}", e, notes)
             else:
-                self.error(f"no overload of '{e.name}' takes ({shown})", e, notes)
+                self.error(f"no overload of '{name}' takes ({shown})", e, notes)
             return BAD
-        viable.sort(key=lambda item: item[0])
         if len(viable) > 1 and viable[0][0] == viable[1][0]:
-            self.error(f"call to '{e.name}' is ambiguous", e, notes)
+            self.error(f"call to '{name}' is ambiguous", e, notes)
             return BAD
         function = viable[0][1]
         if self.function is not None:
@@ -636,9 +698,10 @@ class _Checker:
         self.model.symbols[id(e)] = function
         for index, param in enumerate(function.params[:len(args)]):
             if index in function.out_params:
-                self.check_assignable(e.args[index])
+                self.check_assignable(arg_nodes[index])
             else:
-                e.args[index] = self.coerce(e.args[index], args[index], param, e.args[index])
+                arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
+                                               arg_nodes[index])
         return function.result
 
     def construct(self, e: ast.Construct) -> T.Type:
@@ -773,6 +836,10 @@ class _Checker:
         args = [self.expr(a) for a in e.args]
         if base is BAD or any(a is BAD for a in args):
             return BAD
+        if isinstance(base, T.StructType) and base.name in self.methods:
+            overloads = [m for m in self.methods[base.name] if m.name == e.method]
+            if overloads:
+                return self.user_call(e, f"{base.name}.{e.method}", overloads, e.args, args)
         resolution = resolve_method(base, e.method, args)
         if resolution is None:
             self.error(f"'{base}' has no method '{e.method}'", e)
@@ -822,6 +889,29 @@ def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
     return False
 
 
+def _sized_by_init(var_type: T.Type, init: ast.Expr | ast.InitList | None) -> T.Type:
+    """`float a[] = { 1, 2, 3 }` is a `float[3]`."""
+    if isinstance(var_type, T.ArrayType) and var_type.size is None and \
+            isinstance(init, ast.InitList):
+        return T.ArrayType(var_type.element, len(init.items))
+    return var_type
+
+
+def _fold_binary(op: str, a: int, b: int) -> int | None:
+    if op in ("/", "%") and b == 0:
+        return None
+    table = {"+": a + b, "-": a - b, "*": a * b, "&": a & b, "|": a | b, "^": a ^ b}
+    if op in table:
+        return table[op]
+    if op == "/":
+        return int(a / b)
+    if op == "%":
+        return a - int(a / b) * b
+    if op in ("<<", ">>") and 0 <= b < 64:
+        return a << b if op == "<<" else a >> b
+    return None
+
+
 def _is_integer(t: T.Type) -> bool:
     scalar = T.scalar_of(t)
     return scalar is not None and scalar.kind in ("int", "uint", "bool")
@@ -830,6 +920,10 @@ def _is_integer(t: T.Type) -> bool:
 def _param_cost(arg: T.Type, param: T.Type) -> int | None:
     if arg == param:
         return 0
+    if isinstance(arg, T.ArrayType) and isinstance(param, T.ArrayType):
+        if arg.size is not None and param.size is not None and arg.size != param.size:
+            return None
+        return _param_cost(arg.element, param.element)
     if isinstance(arg, T.StructType) and isinstance(param, T.StructType):
         return 0 if arg.name == param.name else None
     if isinstance(param, T.ResourceType | T.SamplerType):

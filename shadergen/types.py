@@ -171,6 +171,14 @@ def component_count(t: Type) -> int | None:
     return None
 
 
+def one_component_as_scalar(t: Type) -> Type:
+    """`float1` and `float1x1` convert like `float` (HLSL treats them alike)."""
+    if isinstance(t, VectorType) and t.size == 1 or isinstance(t, MatrixType) and \
+            t.rows == t.cols == 1:
+        return t.scalar
+    return t
+
+
 def is_numeric(t: Type) -> bool:
     return scalar_of(t) is not None
 
@@ -206,14 +214,17 @@ def numeric_type_by_name(name: str) -> Type | None:
 # ---------------------------------------------------------------- conversions
 
 # Costs for overload ranking (lower is better); None means "not convertible".
-EXACT, PROMOTE, CONVERT, SPLAT, TRUNCATE = 0, 1, 2, 3, 4
+EXACT, PROMOTE, INTEGRAL, CONVERT, SPLAT, TRUNCATE = 0, 1, 2, 3, 4, 5
 
 
 def scalar_conversion_cost(source: ScalarType, target: ScalarType) -> int:
+    """Same kind (half -> float) beats integer <-> integer (int -> uint), which beats the rest."""
     if source == target:
         return EXACT
     if source.kind == target.kind:
         return PROMOTE
+    if source.kind != "float" and target.kind != "float":
+        return INTEGRAL
     return CONVERT
 
 
@@ -225,6 +236,9 @@ def conversion_cost(source: Type, target: Type) -> int | None:
     a vector and a matrix of the same component count convert; identical
     structs, resources and samplers only to themselves.
     """
+    if source == target:
+        return EXACT
+    source, target = one_component_as_scalar(source), one_component_as_scalar(target)
     if source == target:
         return EXACT
     s_scalar, t_scalar = scalar_of(source), scalar_of(target)

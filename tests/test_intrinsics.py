@@ -192,6 +192,9 @@ MUL_CASES = [
     ("int int", "int mul(int, int)"),
     ("float4 float4x1", "float mul(float4, float4x1)"),
     ("float4 float3x3", "float3 mul(float3, float3x3)"),
+    # a shorter vector truncates the matrix (fxc warns, glslang accepts)
+    ("float3 float4x4", "float4 mul(float3, float3x4)"),
+    ("float4x4 float3", "float4 mul(float4x3, float3)"),
 ]
 
 
@@ -249,7 +252,6 @@ def test_arity(name: str, args: str, candidate: str) -> None:
     ("dot", "float3 Texture2D"),
     ("sin", "Particle"),
     ("length", "float[4]"),
-    ("mul", "float3 float4x4"),
     ("mul", "float4x3 float4x4"),
     ("determinant", "float3x4"),
     ("countbits", "float"),

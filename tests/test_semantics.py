@@ -290,3 +290,29 @@ def test_texture_mips_and_samples_index_like_arrays():
 def test_engine_names_are_only_predeclared_for_surfaces():
     assert _errors("float4 g(float3 p) { return mul(float4(p, 1), worldViewProj); }") == [
         "use of undeclared identifier 'worldViewProj'"]
+
+
+@pytest.mark.parametrize("source", [
+    # each once a false error (glslang accepts all of them)
+    "float4 g(float3 v, float4x4 m) { return mul(v, m); }",
+    "static const uint N = 3; uint pick(float t[3]) { return t[0] > 1; }"
+    " uint g() { float a[N]; a[0] = a[1] = a[2] = 2; return pick(a); }",
+    "float k[] = { 1, 2, 3 }; float sum3(float t[3]) { return t[0] + t[1] + t[2]; }"
+    " float g() { return sum3(k); }",
+    "float max(float3 v) { return max(max(v.x, v.y), v.z); } float g(float3 c) { return max(c); }",
+    "float3 g(float x) { float1 k = x; float3 v = k; return v; }",
+    "Texture2D<float> t; int g() { int w, h; t.GetDimensions(w, h); return w + h; }",
+    "float g() { struct Local { float a; }; Local l; l.a = 1; return l.a; }",
+])
+def test_formerly_false_errors(source):
+    assert _errors(source) == []
+
+
+def test_struct_member_functions_see_the_fields():
+    checked, f = _function("struct Shape { float r; float area() { return 3.14f * r * r; }"
+                           " float scaled(float k) { return area() * k; } };"
+                           " float g() { Shape s; s.r = 2; return s.scaled(2); }")
+    assert str(checked.model.type_of(_unwrap(f.body.stmts[-1].value))) == "float"
+    assert _only_error("struct Shape { float r; float area() { return r; } };"
+                       " float g() { Shape s; return s.area(1); }").message == \
+        "wrong number of arguments to 'Shape.area': 1 given, expected 0"
