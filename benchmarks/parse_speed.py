@@ -6,6 +6,7 @@ suffixed so the copies do not collide), then times, side by side in one run:
   preprocess            shadergen's preprocessor on the raw files (includes, macros)
   parse (Lark tree)     the same grammar without the tree builder: Lark's own tree
   parse+AST             shadergen's parser building AST nodes (the real path)
+  check                 parse + semantic analysis, file by file (what `shadergen check` does)
   ... each with lark-cython and with pure-Python Lark
 
 and, on the compilable part (the pixel-shader corpus, same text for both), shadergen's
@@ -34,7 +35,9 @@ import lark  # noqa: E402
 
 from shadergen import ast, resources  # noqa: E402
 from shadergen import parser as sg_parser  # noqa: E402
+from shadergen.frontend import check, parse  # noqa: E402
 from shadergen.glslang import find_tool  # noqa: E402
+from shadergen.intrinsics import INTRINSIC_NAMES  # noqa: E402
 from shadergen.preprocessor import preprocess  # noqa: E402
 from shadergen.source import SourceFile  # noqa: E402
 from shadergen.test_support import corpus_header  # noqa: E402
@@ -65,6 +68,12 @@ def _top_level_names(unit: ast.TranslationUnit) -> set[str]:
             for member in decl.members:
                 names |= {d.name for d in member.declarators}
     return names
+
+
+def _defines_intrinsic(path: Path) -> bool:
+    """A file that overloads an intrinsic by name cannot be renamed into copies safely."""
+    text = preprocess(SourceFile.read(path), _include_dirs(path), _defines(path)).text
+    return bool(_top_level_names(sg_parser.parse_text(text, None)) & INTRINSIC_NAMES)
 
 
 def _renamed_copies(files: list[Path], copies: int) -> str:
@@ -180,6 +189,18 @@ def main() -> int:
                      _best(parse_ast_with_gc, args.repeat), lines))
     _use_lark_cython(cython_plugins is not None)
 
+    def per_file(function) -> None:
+        for _ in range(args.copies):
+            for path in raw_files:
+                function(path, _include_dirs(path), _defines(path))
+
+    # counted in preprocessed lines: each file's includes are parsed and checked with it
+    file_lines = sum(preprocess(SourceFile.read(p), _include_dirs(p), _defines(p)).text.count("\n")
+                     for p in raw_files) * args.copies
+    rows.append(("parse, file by file", _best(lambda: per_file(parse), args.repeat), file_lines))
+    rows.append(("check (parse + analysis), file by file",
+                 _best(lambda: per_file(check), args.repeat), file_lines))
+
     print(f"python {platform.python_version()}, lark {lark.__version__}, "
           f"{os.cpu_count()} cpus; large input: {lines:,} lines "
           f"({len(raw_files)} files x {args.copies} copies), best of {args.repeat}")
@@ -196,7 +217,8 @@ def main() -> int:
 
 def _versus_glslang(args: argparse.Namespace) -> None:
     """Same text for both: the pixel-shader corpus, renamed copies, compiled as one file."""
-    pixel = [p for p in sorted(CORPUS.glob("*.hlsl")) if corpus_header(p)[0] == "frag"]
+    pixel = [p for p in sorted(CORPUS.glob("*.hlsl")) if corpus_header(p)[0] == "frag"
+             and not _defines_intrinsic(p)]
     copies = max(1, args.copies // 4)
     text = _renamed_copies(pixel, copies)
     lines = text.count("\n")
