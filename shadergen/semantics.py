@@ -96,6 +96,8 @@ class _Checker:
         self.methods: dict[str, list[FunctionSymbol]] = {}
         self.owner: T.StructType | None = None  # the struct whose member function is checked
         self.expired: dict[str, Symbol] = {}
+        self.loops = 0  # loops around the statement being checked
+        self.breakable: list[str] = []  # enclosing loops and switches, innermost last
 
     # ------------------------------------------------------------ reporting
 
@@ -214,6 +216,9 @@ class _Checker:
         fields: list[tuple[str, T.Type]] = []
         for member in decl.fields:
             for declarator in member.declarators:
+                if any(name == declarator.name for name, _ in fields):
+                    self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
+                               declarator)
                 fields.append((declarator.name, self.declared_type(member.type,
                                                                    declarator.array_dims)))
         struct_type = T.StructType(decl.name, tuple(fields))
@@ -268,8 +273,8 @@ class _Checker:
         self.model.symbols[id(decl)] = function
         if decl.body is None:
             return
-        outer_function, outer_scope, outer_owner = self.function, self.scope, self.owner
-        self.function, self.owner = function, owner
+        outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
+        self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
         self.calls.setdefault(decl.name, [])
         self.scope = Scope(self.globals)
         if owner is not None:
@@ -278,6 +283,8 @@ class _Checker:
             self.scope = Scope(self.scope)
         for param, param_type in zip(decl.params, params, strict=True):
             reason = "input" if param_type in _INPUT_STRUCTS else None
+            if "const" in param.modifiers:
+                reason = "const"
             writes_back = "out" in param.modifiers or "inout" in param.modifiers
             self.declare(Symbol(param.name, "param", param_type, param,
                                 "const" in param.modifiers, reason, out=writes_back), param)
@@ -287,7 +294,7 @@ class _Checker:
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
                        [Note("the body ends here", decl.body.span.finish if decl.body.span
                              else None)])
-        self.scope, self.function, self.owner = outer_scope, outer_function, outer_owner
+        self.function, self.scope, self.owner, self.loops, self.breakable = outer
 
     # ------------------------------------------------------------ statements
 
@@ -308,6 +315,12 @@ class _Checker:
             self.local_decl(stmt.decl)
         elif isinstance(stmt, ast.ExprStmt):
             self.expr(stmt.expr)
+        elif isinstance(stmt, ast.Break):
+            if not self.breakable:
+                self.error("'break' outside a loop or switch", stmt)
+        elif isinstance(stmt, ast.Continue):
+            if self.loops == 0:
+                self.error("'continue' outside a loop", stmt)
         elif isinstance(stmt, ast.Return):
             self.return_stmt(stmt)
         elif isinstance(stmt, ast.If):
@@ -319,14 +332,15 @@ class _Checker:
             self.for_stmt(stmt)
         elif isinstance(stmt, ast.While):
             stmt.cond = self.condition(stmt.cond)
-            self.scoped(stmt.body)
+            self.loop_body(stmt.body)
         elif isinstance(stmt, ast.DoWhile):
-            self.scoped(stmt.body)
+            self.loop_body(stmt.body)
             stmt.cond = self.condition(stmt.cond)
         elif isinstance(stmt, ast.Switch):
             selector = self.expr(stmt.expr)
             if selector is not BAD and not _is_integer(selector):
                 self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
+            self.breakable.append("switch")
             for case in stmt.cases:
                 for label in case.labels:
                     if label is not None:
@@ -335,11 +349,19 @@ class _Checker:
                 for inner in case.body:
                     self.stmt(inner)
                 self.scope = self.scope.parent or self.globals
+            self.breakable.pop()
 
     def scoped(self, stmt: ast.Stmt) -> None:
         self.scope = Scope(self.scope)
         self.stmt(stmt)
         self.scope = self.scope.parent or self.globals
+
+    def loop_body(self, stmt: ast.Stmt) -> None:
+        self.loops += 1
+        self.breakable.append("loop")
+        self.scoped(stmt)
+        self.breakable.pop()
+        self.loops -= 1
 
     def for_stmt(self, stmt: ast.For) -> None:
         self.scope = Scope(self.scope)
@@ -351,7 +373,7 @@ class _Checker:
             stmt.cond = self.condition(stmt.cond)
         if stmt.step is not None:
             self.expr(stmt.step)
-        self.scoped(stmt.body)
+        self.loop_body(stmt.body)
         loop_scope = self.scope
         self.scope = self.scope.parent or self.globals
         self.expired.update(loop_scope.names)
@@ -451,8 +473,10 @@ class _Checker:
                 self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
             return operand
         if isinstance(e, ast.Postfix):
+            operand = self.expr(e.operand)
             self.check_assignable(e.operand)
-            return self.expr(e.operand)
+            self.value_check(operand, e.operand)
+            return operand
         if isinstance(e, ast.Assign):
             return self.assignment(e)
         if isinstance(e, ast.Conditional):
@@ -977,13 +1001,28 @@ def _always_returns(stmt: ast.Stmt | None) -> bool:
         has_default = any(None in case.labels for case in stmt.cases)
         return has_default and all(any(_always_returns(s) for s in case.body)
                                    for case in stmt.cases)
-    if isinstance(stmt, ast.For):
-        return stmt.cond is None and not _breaks(stmt.body)
-    if isinstance(stmt, ast.While | ast.DoWhile):
-        literal = stmt.cond
-        return isinstance(literal, ast.Literal) and literal.text in ("true", "1") and \
-            not _breaks(stmt.body)
+    if isinstance(stmt, ast.DoWhile) and _always_returns(stmt.body):
+        return True  # the body runs at least once
+    if isinstance(stmt, ast.For | ast.While | ast.DoWhile):
+        return _always_true(stmt.cond) and not _breaks(stmt.body)
     return False
+
+
+def _always_true(cond: ast.Expr | None) -> bool:
+    """A loop condition that never ends the loop: none, `true`, or a non-zero literal."""
+    while isinstance(cond, ast.Convert):
+        cond = cond.operand
+    if cond is None:
+        return True
+    if not isinstance(cond, ast.Literal):
+        return False
+    if cond.kind == "bool":
+        return cond.text == "true"
+    try:
+        return float(cond.text.rstrip("fFhHlLuU")) != 0 if cond.kind == "float" else \
+            int(cond.text.rstrip("uUlL"), 0) != 0
+    except ValueError:
+        return False
 
 
 def _breaks(stmt: ast.Stmt) -> bool:

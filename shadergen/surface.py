@@ -95,7 +95,11 @@ _TABLES: dict[str, dict[str, T.Type]] = {
 
 @functools.lru_cache(maxsize=1)
 def engine_include() -> ast.TranslationUnit:
-    """The engine vocabulary every surface may use, parsed once per process."""
+    """The engine vocabulary every surface may use, parsed once per process.
+
+    Each analysis makes the include's implicit conversions explicit in this
+    shared tree; doing that again finds them explicit already, so it is a no-op.
+    """
     from .frontend import parse
 
     return parse(data_dir("templates") / "engine.hlsli")

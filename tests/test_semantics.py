@@ -316,3 +316,30 @@ def test_struct_member_functions_see_the_fields():
     assert _only_error("struct Shape { float r; float area() { return r; } };"
                        " float g() { Shape s; return s.area(1); }").message == \
         "wrong number of arguments to 'Shape.area': 1 given, expected 0"
+
+
+@pytest.mark.parametrize(("source", "message"), [
+    ("void g() { const float a = 1; a++; }", "'a' is const"),
+    ("cbuffer C { float k; }; void g() { k--; }", "'k' is a uniform"),
+    ("float g(const float x) { x = 2; return x; }", "'x' is const"),
+    ("void h(out float y) { y = 1; } float g(const float x) { h(x); return x; }", "'x' is const"),
+    ("void g() { break; }", "'break' outside a loop or switch"),
+    ("void g(int i) { switch (i) { case 0: continue; } }", "'continue' outside a loop"),
+    ("struct S { float a; float a; };", "duplicate field 'a' in struct 'S'"),
+])
+def test_more_invalid_constructs(source, message):
+    assert message in _only_error(source).message
+
+
+@pytest.mark.parametrize("body", [
+    "for (; true; ) { x += 1; if (x > 3) return x; }",
+    "do { x += 1; return x; } while (x > 0);",
+    "while (1) { if (x > 3) return x; x += 1; }",
+])
+def test_loops_that_only_exit_by_returning(body):
+    assert _errors(f"float g(float x) {{ {body} }}") == []
+
+
+def test_a_loop_that_can_break_does_not_count_as_returning():
+    assert _errors("float g(float x) { while (true) { if (x > 1) break; return x; } }") == [
+        "function 'g' does not return a value on every path"]
