@@ -412,10 +412,14 @@ class _Checker:
         stmt.value = self.convert(stmt.value, expected, stmt.value)
 
     def condition(self, expr: ast.Expr) -> ast.Expr:
+        """A condition is tested as bool: a numeric one gets an explicit conversion."""
         cond = self.expr(expr)
-        if cond is not BAD and not T.is_numeric(cond):
+        if cond is BAD:
+            return expr
+        if not T.is_numeric(cond):
             self.error(f"condition must be a scalar, not '{cond}'", expr)
-        return expr
+            return expr
+        return self.coerce(expr, cond, T.with_scalar(cond, T.BOOL), expr)
 
     # ------------------------------------------------------------ conversions
 
@@ -468,7 +472,9 @@ class _Checker:
             if operand is BAD:
                 return BAD
             if e.op == "!":
-                return T.with_scalar(operand, T.BOOL)
+                result = T.with_scalar(operand, T.BOOL)
+                e.operand = self.coerce(e.operand, operand, result, e.operand)
+                return result
             if e.op == "~" and not _is_integer(operand):
                 self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
             return operand

@@ -343,3 +343,12 @@ def test_loops_that_only_exit_by_returning(body):
 def test_a_loop_that_can_break_does_not_count_as_returning():
     assert _errors("float g(float x) { while (true) { if (x > 1) break; return x; } }") == [
         "function 'g' does not return a value on every path"]
+
+
+def test_conditions_are_converted_to_bool_explicitly():
+    checked, f = _function("float g(float x, int3 m) { if (x) return 1; bool3 b = !m;"
+                           " return b.x ? 2 : 3; }")
+    condition = f.body.stmts[0].cond
+    assert isinstance(condition, ast.Convert) and str(condition.type) == "bool"
+    negated = f.body.stmts[1].decl.declarators[0].init
+    assert isinstance(negated.operand, ast.Convert) and str(negated.operand.type) == "bool3"
