@@ -9,6 +9,7 @@ records every read and write, so the generator knows what each function uses.
 
 from __future__ import annotations
 
+import difflib
 import functools
 from dataclasses import dataclass, field
 
@@ -147,7 +148,10 @@ def check_pending_reads(structs: SurfaceStructs) -> list[Diagnostic]:
 
 
 def unknown_field_message(struct: str, name: str, structs: SurfaceStructs) -> str:
-    available = ", ".join(structs.fields(struct)) or "none yet"
+    fields = list(structs.fields(struct))
+    available = ", ".join(fields) or "none yet"
+    close = difflib.get_close_matches(name, fields, n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
     if struct in INPUT_STRUCTS:
-        return f"'{struct}' has no field '{name}'; available: {available}"
-    return f"'{struct}' has no field '{name}'; its fields are: {available}"
+        return f"'{struct}' has no field '{name}'{hint}; available: {available}"
+    return f"'{struct}' has no field '{name}'{hint}; its fields are: {available}"

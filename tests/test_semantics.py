@@ -241,8 +241,8 @@ def test_surface_fields_are_collected_with_types():
 
 def test_unknown_vertex_input_lists_the_available_fields():
     error = _only_error(SURFACE.replace("input.uv0;\n    return", "input.uv7;\n    return"))
-    assert error.message == ("'VTX_FUNC_INPUT' has no field 'uv7'; available: position, normal,"
-                             " tangent, uv0, uv1, color")
+    assert error.message == ("'VTX_FUNC_INPUT' has no field 'uv7' (did you mean 'uv0'?);"
+                             " available: position, normal, tangent, uv0, uv1, color")
 
 
 def test_surface_input_field_not_written_by_the_vertex_function():
