@@ -240,8 +240,8 @@ def test_surface_fields_are_collected_with_types():
 
 
 def test_unknown_vertex_input_lists_the_available_fields():
-    error = _only_error(SURFACE.replace("input.uv0;\n    return", "input.uv7;\n    return"))
-    assert error.message == ("'VTX_FUNC_INPUT' has no field 'uv7' (did you mean 'uv0'?);"
+    error = _only_error(SURFACE.replace("input.uv0;\n    return", "input.nromal;\n    return"))
+    assert error.message == ("'VTX_FUNC_INPUT' has no field 'nromal' (did you mean 'normal'?);"
                              " available: position, normal, tangent, uv0, uv1, color")
 
 
