@@ -18,7 +18,7 @@ from . import ast
 from . import types as T
 from .diagnostics import Diagnostic, Note
 from .intrinsics import is_intrinsic, resolve_intrinsic, resolve_method
-from .surface import SurfaceStructs, unknown_field_message
+from .surface import ENTRY_POINTS, SurfaceStructs, unknown_field_message
 from .symbols import FunctionSymbol, Scope, Symbol
 
 _SWIZZLE_SETS = ("xyzw", "rgba")
@@ -282,7 +282,9 @@ class _Checker:
                 self.scope.names[field_name] = Symbol(field_name, "field", field_type)
             self.scope = Scope(self.scope)
         for param, param_type in zip(decl.params, params, strict=True):
-            reason = "input" if param_type in _INPUT_STRUCTS else None
+            entry_input = self.surface is not None and owner is None and \
+                decl.name in ENTRY_POINTS and param_type in _INPUT_STRUCTS
+            reason = "input" if entry_input else None
             if "const" in param.modifiers:
                 reason = "const"
             writes_back = "out" in param.modifiers or "inout" in param.modifiers
@@ -623,7 +625,7 @@ class _Checker:
         if isinstance(symbol.type, T.ResourceType) and symbol.type.kind.startswith("RW") \
                 and isinstance(target, ast.Index):
             return
-        if symbol.type in _INPUT_STRUCTS or symbol.readonly_reason == "input":
+        if symbol.readonly_reason == "input":
             self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is the function's "
                        "input", target)
         elif symbol.readonly_reason == "const":

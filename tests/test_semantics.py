@@ -352,3 +352,9 @@ def test_conditions_are_converted_to_bool_explicitly():
     assert isinstance(condition, ast.Convert) and str(condition.type) == "bool"
     negated = f.body.stmts[1].decl.declarators[0].init
     assert isinstance(negated.operand, ast.Convert) and str(negated.operand.type) == "bool3"
+
+
+def test_copies_of_surface_inputs_may_be_written():
+    source = SURFACE.replace("output.uv0 = input.uv0;",
+                             "VTX_FUNC_INPUT copy = input; copy.uv0 *= 2; output.uv0 = copy.uv0;")
+    assert _errors(source) == []
