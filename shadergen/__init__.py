@@ -4,6 +4,6 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from .frontend import parse  # noqa: E402
+from .frontend import check, parse  # noqa: E402
 
-__all__ = ["parse", "__version__"]
+__all__ = ["check", "parse", "__version__"]
