@@ -1,5 +1,6 @@
 """Seeded random edits of real shaders: the front end either accepts the result (and then
-printing round-trips) or reports CompileError — never any other exception."""
+printing round-trips and type checking reports, never raises) or reports CompileError —
+never any other exception."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import random
 import pytest
 from conftest import CORPUS, GRAMMAR_CASES, SAMPLES
 
-from shadergen import parse
+from shadergen import check, parse
 from shadergen.diagnostics import CompileError, render_text
 from shadergen.printer import print_hlsl
 
@@ -46,5 +47,6 @@ def test_random_edits_never_crash(seed):
             rejected += 1
             continue
         assert parse(print_hlsl(unit)) == unit
+        render_text(check(source).diagnostics)
         accepted += 1
     assert accepted and rejected
