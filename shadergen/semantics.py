@@ -460,71 +460,63 @@ class _Checker:
         return result
 
     def _expr(self, e: ast.Expr) -> T.Type:
-        if isinstance(e, ast.Literal):
-            return _literal_type(e)
-        if isinstance(e, ast.Identifier):
-            return self.identifier(e)
-        if isinstance(e, ast.Binary):
-            return self.binary(e)
-        if isinstance(e, ast.Unary):
-            operand = self.expr(e.operand)
-            if e.op in ("++", "--"):
-                self.check_assignable(e.operand)
-            self.value_check(operand, e.operand)
-            if operand is BAD:
-                return BAD
-            if e.op == "!":
-                result = T.with_scalar(operand, T.BOOL)
-                e.operand = self.coerce(e.operand, operand, result, e.operand)
-                return result
-            if e.op == "~" and not _is_integer(operand):
-                self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
-            return operand
-        if isinstance(e, ast.Postfix):
-            operand = self.expr(e.operand)
+        method = _EXPRESSION_CHECKS.get(type(e))
+        if method is None:
+            raise TypeError(f"unexpected expression {type(e).__name__}")
+        return getattr(self, method)(e)
+
+    def literal(self, e: ast.Literal) -> T.Type:
+        return _literal_type(e)
+
+    def unary(self, e: ast.Unary) -> T.Type:
+        operand = self.expr(e.operand)
+        if e.op in ("++", "--"):
             self.check_assignable(e.operand)
-            self.value_check(operand, e.operand)
-            return operand
-        if isinstance(e, ast.Assign):
-            return self.assignment(e)
-        if isinstance(e, ast.Conditional):
-            e.cond = self.condition(e.cond)
-            then, else_ = self.expr(e.then), self.expr(e.else_)
-            if then is BAD or else_ is BAD:
-                return BAD
-            if then == else_:
-                return then
-            if T.is_numeric(then) and T.is_numeric(else_):
-                shape = T.binary_result_shape(then, else_)
-                if shape is not None:
-                    result = T.make_shape(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
-                                          shape)
-                    e.then = self.coerce(e.then, then, result, e.then)
-                    e.else_ = self.coerce(e.else_, else_, result, e.else_)
-                    return result
-            self.error(f"the branches of '?:' have incompatible types '{then}' and '{else_}'", e)
+        self.value_check(operand, e.operand)
+        if operand is BAD:
             return BAD
-        if isinstance(e, ast.Comma):
-            result: T.Type = T.VOID
-            for item in e.exprs:
-                result = self.expr(item)
+        if e.op == "!":
+            result = T.with_scalar(operand, T.BOOL)
+            e.operand = self.coerce(e.operand, operand, result, e.operand)
             return result
-        if isinstance(e, ast.Call):
-            return self.call(e)
-        if isinstance(e, ast.Construct):
-            return self.construct(e)
-        if isinstance(e, ast.Cast):
-            return self.cast(e)
-        if isinstance(e, ast.Member):
-            return self.member(e)
-        if isinstance(e, ast.Index):
-            return self.index(e)
-        if isinstance(e, ast.MethodCall):
-            return self.method_call(e)
-        if isinstance(e, ast.Convert):
-            self.expr(e.operand)
-            return e.type
-        raise TypeError(f"unexpected expression {type(e).__name__}")
+        if e.op == "~" and not _is_integer(operand):
+            self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
+        return operand
+
+    def postfix(self, e: ast.Postfix) -> T.Type:
+        operand = self.expr(e.operand)
+        self.check_assignable(e.operand)
+        self.value_check(operand, e.operand)
+        return operand
+
+    def conditional(self, e: ast.Conditional) -> T.Type:
+        e.cond = self.condition(e.cond)
+        then, else_ = self.expr(e.then), self.expr(e.else_)
+        if then is BAD or else_ is BAD:
+            return BAD
+        if then == else_:
+            return then
+        if T.is_numeric(then) and T.is_numeric(else_):
+            shape = T.binary_result_shape(then, else_)
+            if shape is not None:
+                result = T.make_shape(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
+                                      shape)
+                e.then = self.coerce(e.then, then, result, e.then)
+                e.else_ = self.coerce(e.else_, else_, result, e.else_)
+                return result
+        self.error(f"the branches of '?:' have incompatible types '{then}' and '{else_}'", e)
+        return BAD
+
+    def comma(self, e: ast.Comma) -> T.Type:
+        result: T.Type = T.VOID
+        for item in e.exprs:
+            result = self.expr(item)
+        return result
+
+    def converted(self, e: ast.Convert) -> T.Type:
+        """A Convert from an earlier analysis of a shared tree: its type is already decided."""
+        self.expr(e.operand)
+        return e.type
 
     def identifier(self, e: ast.Identifier) -> T.Type:
         symbol = self.scope.lookup(e.name)
@@ -900,6 +892,14 @@ class _Checker:
                         seen.add(callee)
                         stack.append((callee, chain))
 
+
+_EXPRESSION_CHECKS: dict[type, str] = {
+    ast.Literal: "literal", ast.Identifier: "identifier", ast.Binary: "binary",
+    ast.Unary: "unary", ast.Postfix: "postfix", ast.Assign: "assignment",
+    ast.Conditional: "conditional", ast.Comma: "comma", ast.Call: "call",
+    ast.Construct: "construct", ast.Cast: "cast", ast.Member: "member", ast.Index: "index",
+    ast.MethodCall: "method_call", ast.Convert: "converted",
+}
 
 _SURFACE_STRUCT_NAMES = frozenset({"VTX_FUNC_INPUT", "VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT",
                                    "SUF_FUNC_OUTPUT", "LIGHT_FUNC_INPUT", "LIGHT_FUNC_OUTPUT"})
