@@ -76,8 +76,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
         diagnostics += check_entry_points(unit, Location(file, 1, 1))
         diagnostics += model.diagnostics
         diagnostics += check_pending_reads(structs)
-        for found in (material_params(unit)[1], render_state(unit)[1]):
-            diagnostics += found
+        diagnostics += material_params(unit)[1] + render_state(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics)
     model = analyze(unit)
     return CheckedUnit(unit, model, None, diagnostics + model.diagnostics)

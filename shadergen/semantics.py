@@ -16,9 +16,10 @@ from dataclasses import dataclass, field
 
 from . import ast
 from . import types as T
+from .builtin_types import SURFACE_TYPE_NAMES
 from .diagnostics import Diagnostic, Note
 from .intrinsics import is_intrinsic, resolve_intrinsic, resolve_method
-from .surface import ENTRY_POINTS, SurfaceStructs, unknown_field_message
+from .surface import ENTRY_POINTS, INPUT_STRUCTS, SurfaceStructs, unknown_field_message
 from .symbols import FunctionSymbol, Scope, Symbol
 
 _SWIZZLE_SETS = ("xyzw", "rgba")
@@ -118,7 +119,7 @@ class _Checker:
             return self.typedefs[name]
         if name in self.model.structs:
             return self.model.structs[name]
-        if self.surface is not None and name in _SURFACE_STRUCT_NAMES:
+        if self.surface is not None and name in SURFACE_TYPE_NAMES:
             return T.StructType(name)
         if name == "void":
             return T.VOID
@@ -283,13 +284,13 @@ class _Checker:
             self.scope = Scope(self.scope)
         for param, param_type in zip(decl.params, params, strict=True):
             entry_input = self.surface is not None and owner is None and \
-                decl.name in ENTRY_POINTS and param_type in _INPUT_STRUCTS
+                decl.name in ENTRY_POINTS and isinstance(param_type, T.StructType) and \
+                param_type.name in INPUT_STRUCTS
             reason = "input" if entry_input else None
             if "const" in param.modifiers:
                 reason = "const"
-            writes_back = "out" in param.modifiers or "inout" in param.modifiers
             self.declare(Symbol(param.name, "param", param_type, param,
-                                "const" in param.modifiers, reason, out=writes_back), param)
+                                "const" in param.modifiers, reason), param)
         self.expired = {}
         self.block(decl.body, new_scope=False)
         if function.result != T.VOID and not _always_returns(decl.body):
@@ -580,7 +581,7 @@ class _Checker:
             if self.surface.is_surface_struct(base) and \
                     e.target.name not in self.surface.fields(base.name):
                 value = self.expr(e.value)
-                self.surface.write_new(base.name, e.target.name, value, e.target)
+                self.surface.write_new(base.name, e.target.name, value)
         self.writing = id(e.target)
         target = self.expr(e.target)
         self.writing = None
@@ -900,15 +901,6 @@ _EXPRESSION_CHECKS: dict[type, str] = {
     ast.Construct: "construct", ast.Cast: "cast", ast.Member: "member", ast.Index: "index",
     ast.MethodCall: "method_call", ast.Convert: "converted",
 }
-
-_SURFACE_STRUCT_NAMES = frozenset({"VTX_FUNC_INPUT", "VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT",
-                                   "SUF_FUNC_OUTPUT", "LIGHT_FUNC_INPUT", "LIGHT_FUNC_OUTPUT"})
-
-_INPUT_STRUCTS: frozenset[T.Type] = frozenset({
-    T.StructType("VTX_FUNC_INPUT"), T.StructType("SUF_FUNC_INPUT"),
-    T.StructType("LIGHT_FUNC_INPUT"),
-})
-
 
 def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
     """A swizzle used as a write mask may not repeat a component (`v.xx = ...`)."""

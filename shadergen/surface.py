@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from . import ast
 from . import types as T
+from .builtin_types import SURFACE_TYPE_NAMES
 from .diagnostics import Diagnostic, Note
 from .resources import data_dir
 from .source import Location
@@ -61,19 +62,17 @@ class SurfaceStructs:
     pending: list[tuple[str, ast.Node]] = field(default_factory=list)
 
     def is_surface_struct(self, t: T.Type) -> bool:
-        return isinstance(t, T.StructType) and t.name in _TABLES
+        return isinstance(t, T.StructType) and t.name in SURFACE_TYPE_NAMES
 
     def fields(self, struct: str) -> dict[str, T.Type]:
         if struct in ("VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT"):
             return self.vertex_outputs
         return _TABLES[struct]
 
-    def write_new(self, struct: str, name: str, value: T.Type, node: ast.Node) -> bool:
+    def write_new(self, struct: str, name: str, value: T.Type) -> None:
         """An assignment to a field nobody declared: only VTX_FUNC_OUTPUT grows this way."""
-        if struct != "VTX_FUNC_OUTPUT" or name in self.vertex_outputs:
-            return False
-        self.vertex_outputs[name] = value
-        return True
+        if struct == "VTX_FUNC_OUTPUT":
+            self.vertex_outputs.setdefault(name, value)
 
     def lookup(self, struct: str, name: str, node: ast.Node, write: bool) -> T.Type | None:
         """The field's type, recording the use; None when the struct has no such field."""
@@ -88,9 +87,8 @@ class SurfaceStructs:
 
 
 _TABLES: dict[str, dict[str, T.Type]] = {
-    "VTX_FUNC_INPUT": VERTEX_INPUTS, "VTX_FUNC_OUTPUT": {}, "SUF_FUNC_INPUT": {},
-    "SUF_FUNC_OUTPUT": SURFACE_OUTPUTS, "LIGHT_FUNC_INPUT": LIGHT_INPUTS,
-    "LIGHT_FUNC_OUTPUT": LIGHT_OUTPUTS,
+    "VTX_FUNC_INPUT": VERTEX_INPUTS, "SUF_FUNC_OUTPUT": SURFACE_OUTPUTS,
+    "LIGHT_FUNC_INPUT": LIGHT_INPUTS, "LIGHT_FUNC_OUTPUT": LIGHT_OUTPUTS,
 }
 
 

@@ -18,7 +18,6 @@ class Symbol:
     node: ast.Node | None = None
     const: bool = False
     readonly_reason: str | None = None  # why assignment is refused ("uniform", "input", ...)
-    out: bool = False  # an `out`/`inout` parameter
 
 
 @dataclass(eq=False)

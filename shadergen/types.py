@@ -9,8 +9,15 @@ candidates with `conversion_cost`.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
 from dataclasses import dataclass
+
+from .builtin_types import (  # noqa: F401 - re-exported: the kinds belong with the types
+    BUFFER_KINDS,
+    SAMPLER_KINDS,
+    SCALAR_KINDS,
+    STREAM_KINDS,
+    TEXTURE_KINDS,
+)
 
 
 class Type:
@@ -34,7 +41,7 @@ class ScalarType(Type):
     @property
     def kind(self) -> str:
         """'bool', 'int', 'uint' or 'float': what conversions and intrinsics care about."""
-        return _SCALAR_KIND[self.name]
+        return SCALAR_KINDS[self.name]
 
     def spelling(self) -> str:
         return self.name
@@ -120,34 +127,10 @@ class StringType(Type):
         return "string"
 
 
-_SCALAR_KIND = {
-    "bool": "bool", "int": "int", "uint": "uint", "dword": "uint", "half": "float",
-    "float": "float", "double": "float", "min16float": "float", "min10float": "float",
-    "min16int": "int", "min12int": "int", "min16uint": "uint", "int16_t": "int",
-    "uint16_t": "uint", "int64_t": "int", "uint64_t": "uint", "float16_t": "float",
-    "float32_t": "float", "float64_t": "float",
-}
-
 BOOL, INT, UINT, HALF, FLOAT, DOUBLE = (ScalarType(n) for n in
                                         ("bool", "int", "uint", "half", "float", "double"))
 VOID = VoidType()
 STRING = StringType()
-
-TEXTURE_KINDS = frozenset({
-    "Texture1D", "Texture1DArray", "Texture2D", "Texture2DArray", "Texture2DMS",
-    "Texture2DMSArray", "Texture3D", "TextureCube", "TextureCubeArray",
-    "RWTexture1D", "RWTexture1DArray", "RWTexture2D", "RWTexture2DArray", "RWTexture3D",
-})
-BUFFER_KINDS = frozenset({
-    "Buffer", "RWBuffer", "StructuredBuffer", "RWStructuredBuffer", "AppendStructuredBuffer",
-    "ConsumeStructuredBuffer", "ByteAddressBuffer", "RWByteAddressBuffer",
-})
-STREAM_KINDS = frozenset({"PointStream", "LineStream", "TriangleStream", "InputPatch",
-                          "OutputPatch"})
-SAMPLER_KINDS = {"SamplerState": "SamplerState", "sampler": "SamplerState",
-                 "sampler1D": "SamplerState", "sampler2D": "SamplerState",
-                 "sampler3D": "SamplerState", "samplerCUBE": "SamplerState",
-                 "SamplerComparisonState": "SamplerComparisonState"}
 
 _NUMERIC_SHAPE = re.compile(r"([1-4])(?:x([1-4]))?$")
 
@@ -199,10 +182,10 @@ def vector(scalar: ScalarType, size: int) -> Type:
 
 def numeric_type_by_name(name: str) -> Type | None:
     """`float`, `float3`, `half4x4`, `dword2`, ... → the type; None if not a numeric name."""
-    if name in _SCALAR_KIND:
+    if name in SCALAR_KINDS:
         return ScalarType("uint" if name == "dword" else name)
     match = _NUMERIC_SHAPE.search(name)
-    if not match or name[:match.start()] not in _SCALAR_KIND:
+    if not match or name[:match.start()] not in SCALAR_KINDS:
         return None
     base = name[:match.start()]
     scalar = ScalarType("uint" if base == "dword" else base)
@@ -275,12 +258,6 @@ def _shape_cost(source: Type, target: Type) -> int | None:
     return None
 
 
-def is_truncation(source: Type, target: Type) -> bool:
-    count_s, count_t = component_count(source), component_count(target)
-    return count_s is not None and count_t is not None and count_t < count_s and count_t >= 1 \
-        and not isinstance(source, ScalarType)
-
-
 _RANK = {"bool": 0, "int": 1, "uint": 2, "float": 3}
 _FLOAT_RANK = {"min10float": 0, "min16float": 1, "half": 2, "float16_t": 2, "float": 3,
                "float32_t": 3, "double": 4, "float64_t": 4}
@@ -329,5 +306,3 @@ def make_shape(scalar: ScalarType, shape: tuple[int, int | None]) -> Type:
         return MatrixType(scalar, size, cols)
     return vector(scalar, size)
 
-
-LookupStruct = Callable[[str], Type | None]
