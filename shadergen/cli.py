@@ -18,6 +18,7 @@ from pathlib import Path
 from . import __version__
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
 from .frontend import check, parse
+from .mesh_types import MESH_TYPES
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -63,6 +64,28 @@ def _build_parser() -> argparse.ArgumentParser:
     show.add_argument("path", metavar="PATH")
     show.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     show.set_defaults(run=_run_print)
+
+    building = commands.add_parser(
+        "build", help="generate, validate and write every (pass, mesh type) variant")
+    _add_frontend_options(building)
+    building.add_argument("paths", nargs="+", metavar="PATH")
+    building.add_argument("-o", "--output", required=True, metavar="OUT",
+                          help="output folder: OUT/<surface>/<pass>.<mesh>.{vs,ps}.hlsl, .json")
+    building.add_argument("--pass", dest="passes", action="append", default=[], metavar="P",
+                          help="build pass P (repeatable; default: every pass found)")
+    building.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
+                          choices=list(MESH_TYPES), help="build mesh type M (repeatable; "
+                          f"default: all of {', '.join(MESH_TYPES)})")
+    building.add_argument("--target", choices=("hlsl", "glsl", "all"), default="hlsl",
+                          help="output language (default hlsl)")
+    building.add_argument("--template-dir", dest="template_dirs", action="append", default=[],
+                          type=Path, metavar="DIR",
+                          help="also look for passes (DIR/passes/<name>/) and templates in DIR")
+    building.add_argument("--no-validate", dest="validate", action="store_false",
+                          help="skip compiling the generated shaders with glslang")
+    building.add_argument("-j", "--jobs", type=int, default=0, metavar="N",
+                          help="glslang processes to run at once (default: one per CPU)")
+    building.set_defaults(run=_run_build)
     return parser
 
 
@@ -114,6 +137,47 @@ def _run_print(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(text)
     return EXIT_OK
+
+
+def _run_build(args: argparse.Namespace) -> int:
+    from .build import BuildOptions, build
+    from .glslang import ToolError
+    from .passes import discover_passes
+
+    if args.target != "hlsl":
+        sys.stderr.write(f"shadergen: error: --target {args.target}: the GLSL backend is not "
+                         "available yet; only --target hlsl is\n")
+        return EXIT_USAGE
+    missing = [d for p in args.paths if (d := _missing(p))]
+    if missing:
+        _report(missing, args.diagnostics_format)
+        return EXIT_INPUT
+    try:
+        known = discover_passes(args.template_dirs)
+    except CompileError as error:
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    unknown = [p for p in args.passes if p not in known]
+    if unknown:
+        sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'; known passes: "
+                         f"{', '.join(known)}\n")
+        return EXIT_USAGE
+    options = BuildOptions(out=Path(args.output), passes=args.passes, meshes=args.meshes,
+                           include_dirs=args.include_dirs, defines=dict(args.defines),
+                           template_dirs=args.template_dirs, validate=args.validate,
+                           jobs=args.jobs)
+    try:
+        result = build(args.paths, options)
+    except ToolError as error:
+        sys.stderr.write(f"shadergen: error: {error}\n")
+        return EXIT_INTERNAL
+    _report(result.diagnostics, args.diagnostics_format)
+    for message in result.internal_errors:
+        sys.stderr.write(f"shadergen: internal error (a bug in shadergen or a template): "
+                         f"{message}\n")
+    if result.internal_errors:
+        return EXIT_INTERNAL
+    return EXIT_INPUT if result.has_errors else EXIT_OK
 
 
 def write_atomically(path: Path, text: str) -> None:

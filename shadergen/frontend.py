@@ -14,7 +14,14 @@ from .parser import parse_text
 from .preprocessor import PreprocessedSource, preprocess
 from .semantics import SemanticModel, analyze
 from .source import Location, SourceFile
-from .surface import SurfaceStructs, check_entry_points, check_pending_reads, engine_include
+from .surface import (
+    SurfaceStructs,
+    check_entry_points,
+    check_globals,
+    check_pending_reads,
+    check_vertex_outputs,
+    engine_include,
+)
 
 
 def load_source(source_or_path: str | Path) -> SourceFile:
@@ -76,6 +83,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
         diagnostics += check_entry_points(unit, Location(file, 1, 1))
         diagnostics += model.diagnostics
         diagnostics += check_pending_reads(structs)
+        diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics)
     model = analyze(unit)

@@ -57,16 +57,7 @@ class SemanticModel:
         return "\n".join(lines) + "\n"
 
 
-class _Bad(T.Type):
-    """The type of an expression that already produced an error: silences follow-on errors."""
-
-    __slots__ = ()
-
-    def spelling(self) -> str:
-        return "<error>"
-
-
-BAD = _Bad()
+BAD = T.ERROR
 
 
 def analyze(unit: ast.TranslationUnit, predeclared: Iterable[ast.TranslationUnit] = (),

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from . import ast
 from . import types as T
-from .builtin_types import SURFACE_TYPE_NAMES
+from .builtin_types import BUFFER_KINDS, SAMPLER_KINDS, SURFACE_TYPE_NAMES, TEXTURE_KINDS
 from .diagnostics import Diagnostic, Note
 from .resources import data_dir
 from .source import Location
@@ -40,6 +40,8 @@ ENTRY_POINTS: dict[str, tuple[str, str]] = {
     "lightFuncForward": ("LIGHT_FUNC_OUTPUT", "LIGHT_FUNC_INPUT"),
 }
 REQUIRED_ENTRY_POINTS = ("vtxFunc", "sufFunc")
+
+_RESOURCE_TYPE_NAMES = frozenset(TEXTURE_KINDS) | frozenset(BUFFER_KINDS) | frozenset(SAMPLER_KINDS)
 
 INPUT_STRUCTS = frozenset({"VTX_FUNC_INPUT", "SUF_FUNC_INPUT", "LIGHT_FUNC_INPUT"})
 
@@ -153,3 +155,46 @@ def unknown_field_message(struct: str, name: str, structs: SurfaceStructs) -> st
     if struct in INPUT_STRUCTS:
         return f"'{struct}' has no field '{name}'{hint}; available: {available}"
     return f"'{struct}' has no field '{name}'{hint}; its fields are: {available}"
+
+
+def check_vertex_outputs(structs: SurfaceStructs) -> list[Diagnostic]:
+    """Interpolants (VTX_FUNC_OUTPUT fields) must be numeric scalars, vectors or matrices.
+
+    They become vertex-shader outputs with `TEXCOORDn` semantics; bools, arrays,
+    structs and resources cannot be interpolated.
+    """
+    diagnostics = []
+    reported: set[str] = set()
+    for use in structs.uses:
+        if use.struct != "VTX_FUNC_OUTPUT" or use.name in reported or use.name == "position":
+            continue
+        t = structs.vertex_outputs.get(use.name)
+        if t is None or isinstance(t, T.ErrorType):
+            continue
+        scalar = T.scalar_of(t)
+        if isinstance(t, T.ScalarType | T.VectorType | T.MatrixType) and scalar is not None \
+                and scalar.kind != "bool":
+            continue
+        reported.add(use.name)
+        diagnostics.append(Diagnostic.error(
+            f"interpolant '{use.name}' has type '{t}'; an interpolant must be a numeric scalar, "
+            "vector or matrix (use uint or float instead of bool)", use.node.span))
+    return diagnostics
+
+
+def check_globals(unit: ast.TranslationUnit) -> list[Diagnostic]:
+    """Material constants belong in `ShaderConstant`; a loose uniform global has no binding.
+
+    HLSL would put it in an implicit `$Globals` cbuffer that no engine binds.
+    """
+    diagnostics = []
+    for decl in unit.decls:
+        if not isinstance(decl, ast.VarDecl) or {"static", "groupshared"} & set(decl.modifiers):
+            continue
+        if decl.type.name in _RESOURCE_TYPE_NAMES:
+            continue
+        for declarator in decl.declarators:
+            diagnostics.append(Diagnostic.error(
+                f"global '{declarator.name}' is a uniform outside 'ShaderConstant': move it "
+                "into the ShaderConstant block, or make it 'static const'", declarator.span))
+    return diagnostics

@@ -127,10 +127,20 @@ class StringType(Type):
         return "string"
 
 
+class ErrorType(Type):
+    """The type of an expression that already produced an error: silences follow-on errors."""
+
+    __slots__ = ()
+
+    def spelling(self) -> str:
+        return "<error>"
+
+
 BOOL, INT, UINT, HALF, FLOAT, DOUBLE = (ScalarType(n) for n in
                                         ("bool", "int", "uint", "half", "float", "double"))
 VOID = VoidType()
 STRING = StringType()
+ERROR = ErrorType()
 
 _NUMERIC_SHAPE = re.compile(r"([1-4])(?:x([1-4]))?$")
 

@@ -4,12 +4,18 @@
 // here is meant to be #included by hand.  Matrices follow the seed's convention:
 // row vectors on the left, `mul(float4(p, 1), worldViewProj)`; normals go through
 // `mul(worldInv, float4(n, 0))`.
+//
+// Registers are fixed so that an engine binds the same slot in every variant:
+// b0 PerFrame, b1 PerObject, b2 the surface's ShaderConstant block, b3 Skinning,
+// b4 Lighting; t0 lightBuffer, t1.. the surface's TextureResource block in order;
+// s0 samplerLinear, s1 samplerPoint.
 
 cbuffer PerFrame : register(b0)
 {
     float4x4 view;
     float4x4 proj;
     float4x4 viewProj;
+    float4x4 viewProjInv;   // clip space -> world space (reconstructs positions from depth)
     float3   cameraPos;
     float    time;
     float2   renderTargetSizeInv;
@@ -20,6 +26,20 @@ cbuffer PerObject : register(b1)
     float4x4 world;
     float4x4 worldInv;
     float4x4 worldViewProj;
+};
+
+// Bone palette of the skinned mesh type: object space -> skinned object space.
+cbuffer Skinning : register(b3)
+{
+    float4x4 bonePalette[64];
+};
+
+// Forward pass lighting: one directional light plus a constant ambient term.
+cbuffer Lighting : register(b4)
+{
+    float3 lightDirection;  // world space, pointing towards the light
+    float3 lightColor;
+    float3 ambientColor;
 };
 
 SamplerState samplerLinear : register(s0);

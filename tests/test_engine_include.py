@@ -10,7 +10,8 @@ ENGINE = data_dir("templates") / "engine.hlsli"
 
 VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", "cameraPos",
               "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
-              "normalToGBuffer"}
+              "normalToGBuffer",
+              "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor"}
 
 
 def _declared(unit: ast.TranslationUnit) -> set[str]:

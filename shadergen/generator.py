@@ -1,0 +1,276 @@
+"""From a checked surface to the stage programs and reflection of each (pass, mesh type).
+
+For one variant: select what each stage needs (`selection`), synthesize the
+surface structs (`interface`), print the selected declarations lowered to plain
+HLSL (`lowering`, `line_printer`) and render them into the pass and mesh
+templates (`emit`).  Registers and cbuffer layouts are fixed per surface, so every
+variant of a surface binds its resources in the same slots.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import ast
+from . import types as T
+from .diagnostics import CompileError, Diagnostic, Note
+from .emit import render
+from .frontend import CheckedUnit, parse
+from .interface import Field, build_interface
+from .line_printer import LineMappedPrinter
+from .lowering import Lowering
+from .material_params import MaterialParam, RenderState, material_params, render_state
+from .mesh_types import MESH_TYPES, MeshType
+from .passes import PASS_RESOURCES, PassSpec
+from .printer import HlslPrinter
+from .reflection import build_reflection
+from .selection import (
+    Item,
+    ProgramIndex,
+    Selection,
+    fields_used,
+    pixel_only,
+    select,
+    side_effects,
+)
+from .semantics import SemanticModel, analyze
+from .surface import SurfaceStructs, engine_include
+
+VERTEX_ENTRY = "vtxFunc"
+SURFACE_ENTRY = "sufFunc"
+
+
+@dataclass(frozen=True)
+class StageProgram:
+    """One generated shader: its file name, stage, text and what it selected."""
+
+    filename: str
+    stage: str  # "vertex" or "pixel"
+    text: str
+    selection: Selection
+
+
+@dataclass
+class Variant:
+    """(surface, pass, mesh type, defines): the files to write and the reflection."""
+
+    surface: str
+    pass_name: str
+    mesh: str
+    stages: list[StageProgram]
+    reflection: dict[str, Any]
+    omitted_pixel_reason: str | None = None
+
+    @property
+    def stem(self) -> str:
+        return f"{self.pass_name}.{self.mesh}"
+
+    @property
+    def files(self) -> dict[str, str]:
+        import json
+
+        out = {s.filename: s.text for s in self.stages}
+        out[f"{self.stem}.json"] = json.dumps(self.reflection, indent=2) + "\n"
+        return out
+
+
+@functools.lru_cache(maxsize=16)
+def _default_lighting(path: Path) -> tuple[ast.TranslationUnit, SemanticModel, SurfaceStructs]:
+    """A pass's built-in lighting function, parsed and analyzed once per process."""
+    unit = parse(path)
+    structs = SurfaceStructs()
+    model = analyze(unit, predeclared=[engine_include()], surface=structs)
+    if model.errors:
+        raise RuntimeError(f"built-in lighting {path} does not type-check: "
+                           f"{model.errors[0].message}")
+    return unit, model, structs
+
+
+def surface_name(path: str) -> str:
+    name = Path(path).name
+    for suffix in (".surf.hlsl", ".hlsl"):
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return Path(name).stem
+
+
+@dataclass
+class SurfaceProgram:
+    """A checked surface, indexed and lowered once for all its variants."""
+
+    checked: CheckedUnit
+    path: str
+    defines: Mapping[str, str] = field(default_factory=dict)
+    template_dirs: Sequence[Path] = ()
+
+    def __post_init__(self) -> None:
+        self.name = surface_name(self.path)
+        self.index = ProgramIndex()
+        self.index.add_unit(engine_include(), "engine", self.checked.model)
+        self.index.add_unit(self.checked.unit, "user", self.checked.model)
+        self.lowering = Lowering(self.index)
+        self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
+        self.render_state: RenderState = render_state(self.checked.unit)[0]
+        self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
+
+    # ------------------------------------------------------------ lookups
+
+    def _user_function(self, name: str) -> Item | None:
+        found = [i for i in self.index.named(name, ["user"])
+                 if i.is_function and i.decl.body is not None]
+        return found[0] if found else None
+
+    def _engine(self, names: Sequence[str]) -> list[Item]:
+        return [i for n in names for i in self.index.named(n, ["engine"])]
+
+    def _light_function(self, spec: PassSpec) -> tuple[Item | None, SurfaceStructs | None]:
+        """The surface's own lighting function for the pass, else the pass's default."""
+        if spec.light_function is None:
+            return None, None
+        own = self._user_function(spec.light_function)
+        if own is not None:
+            return own, None
+        if spec.default_lighting is None:
+            raise CompileError(Diagnostic.error(
+                f"pass '{spec.name}' calls '{spec.light_function}', which the surface does not "
+                f"define", _file_start(self.checked)))
+        key = str(spec.default_lighting)
+        if key not in self._lighting:
+            unit, model, structs = _default_lighting(spec.default_lighting)
+            start = len(self.index.items)
+            self.index.add_unit(unit, f"lighting:{spec.name}", model)
+            self._lighting[key] = (self.index.items[start:], structs)
+        items, structs = self._lighting[key]
+        return next(i for i in items if i.is_function), structs
+
+    # ------------------------------------------------------------ variants
+
+    def variant(self, spec: PassSpec, mesh: MeshType) -> Variant:
+        structs = self.checked.surface
+        assert structs is not None
+        vertex_root = self._user_function(VERTEX_ENTRY)
+        surface_root = self._user_function(SURFACE_ENTRY)
+        assert vertex_root is not None and surface_root is not None
+        provided = [i for i in self.index.items
+                    if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
+        vs = select(self.index, [vertex_root, *self._engine(mesh.uses)], excluded=provided)
+        _check_vertex_stage(vs)
+
+        light_item, light_structs = self._light_function(spec)
+        ps_roots = [surface_root, *self._engine(spec.uses)]
+        if light_item is not None:
+            ps_roots.append(light_item)
+        ps = select(self.index, ps_roots)
+        omitted = None
+        if spec.pixel_shader == "side-effects" and not side_effects(ps):
+            omitted = "the pass writes no render target and the pixel code has no side effects"
+        self._check_resources(spec, mesh, vs, ps if omitted is None else None)
+
+        uses = list(structs.uses) + (list(light_structs.uses) if light_structs else [])
+        vertex_reads = {u.name for u in fields_used(vs, self.index, uses, "VTX_FUNC_INPUT")}
+        surface_used = {u.name for u in fields_used(ps, self.index, uses, "SUF_FUNC_OUTPUT")}
+        light_reads = {u.name for u in fields_used(ps, self.index, uses, "LIGHT_FUNC_INPUT")}
+        interface = build_interface(mesh, vertex_reads, structs.vertex_outputs, surface_used,
+                                    light_reads)
+        targets = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
+                        for t in spec.targets)
+        stem = f"{spec.name}.{mesh.name}"
+        context = {
+            "surface_name": self.name, "source": self.path, "pass_": spec, "mesh": mesh,
+            "interface": interface, "targets": targets,
+            "surface_fields": [f.name for f in interface.surface_outputs],
+            "light_function": spec.light_function if light_item is not None else None,
+        }
+        stages = [self._stage(f"{stem}.vs.hlsl", "vertex", spec.vertex_template, vs, context)]
+        if omitted is None:
+            stages.append(self._stage(f"{stem}.ps.hlsl", "pixel", spec.pixel_template, ps,
+                                      context))
+        reflection = build_reflection(self, spec, mesh, interface, stages, omitted)
+        return Variant(self.name, spec.name, mesh.name, stages, reflection, omitted)
+
+    def _check_resources(self, spec: PassSpec, mesh: MeshType, vs: Selection,
+                         ps: Selection | None) -> None:
+        """Pass-specific engine names only where the pass offers them; per-instance
+        matrices only in the vertex stage."""
+        problems = []
+        for stage, selection in (("vertex", vs), ("pixel", ps)):
+            if selection is None:
+                continue
+            for item in selection.by_origin("engine"):
+                names = set(item.names)
+                missing = sorted((names & PASS_RESOURCES) - spec.offers)
+                if stage == "pixel" and names & mesh.provides:
+                    problems.append(Diagnostic.error(
+                        f"'{sorted(names & mesh.provides)[0]}' is per instance in the "
+                        f"'{mesh.name}' mesh type and exists only in the vertex stage; pass it "
+                        "to sufFunc through an interpolant", _where(selection.used_node(item))))
+                elif missing:
+                    problems.append(Diagnostic.error(
+                        f"'{missing[0]}' is not available in pass '{spec.name}' (only passes "
+                        f"that offer it may use it)", _where(selection.used_node(item)),
+                        [Note(f"pass '{spec.name}' is defined in {spec.folder}")]))
+        if problems:
+            raise CompileError(problems)
+
+    def _stage(self, filename: str, stage: str, template: str, selection: Selection,
+               context: dict[str, Any]) -> StageProgram:
+        groups: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
+        for item in selection.items:
+            groups[item.origin.split(":")[0]].append(self.lowering.lowered(item).decl)
+        printer = HlslPrinter()
+        context = {
+            **context, "stage": stage,
+            "header": _header(self.path, context["pass_"].name, context["mesh"].name,
+                              self.defines, stage),
+            "engine_declarations": "\n\n".join(printer.print(d).rstrip("\n")
+                                                for d in groups["engine"]),
+            "user_declarations": _user_text(groups["user"]),
+            "lighting_declarations": "\n\n".join(printer.print(d).rstrip("\n")
+                                                  for d in groups["lighting"]),
+        }
+        text = render(template, context, filename, self.template_dirs)
+        return StageProgram(filename, stage, text, selection)
+
+
+def _check_vertex_stage(vs: Selection) -> None:
+    problems = [Diagnostic.error(
+        f"'{spelling}' needs a pixel shader (derivatives or a pixel to kill) but vtxFunc "
+        f"reaches it; in a vertex shader use SampleLevel or SampleGrad", node.span)
+        for node, spelling in pixel_only(vs)]
+    if problems:
+        raise CompileError(problems)
+
+
+def _user_text(decls: list[ast.Node]) -> str:
+    return LineMappedPrinter().declarations(decls) if decls else ""
+
+
+def _header(source: str, pass_name: str, mesh: str, defines: Mapping[str, str],
+            stage: str) -> str:
+    shown = " ".join(f"-D{k}={v}" for k, v in sorted(defines.items()))
+    lines = [f"// Generated by shadergen from {source}: pass '{pass_name}', mesh '{mesh}', "
+             f"{stage} shader.",
+             "// Do not edit: regenerate with `shadergen build`."]
+    if shown:
+        lines.append(f"// Defines: {shown}")
+    return "\n".join(lines)
+
+
+def _where(node: ast.Node | None):
+    return node.span if node is not None else None
+
+
+def _file_start(checked: CheckedUnit):
+    from .source import Location
+
+    first = checked.unit.span.begin if checked.unit.span is not None else None
+    return Location(first.file, 1, 1) if first is not None else None
+
+
+def mesh_types(names: Sequence[str] | None = None) -> list[MeshType]:
+    return [MESH_TYPES[n] for n in (names or MESH_TYPES)]
+
