@@ -266,7 +266,9 @@ def _readable(raw: str) -> str:
     reason = _QUALIFIED_TYPE.sub("'", reason)
     if reason == "Expected":
         return f"expected {token}" if token else "syntax error"
-    return f"{token}: {reason}" if token else reason
+    if not _IDENTIFIER.fullmatch(token):  # '[' or '=' adds nothing the caret doesn't show
+        return reason
+    return f"'{token}': {reason}"
 
 
 def _occurrences(text: str, token: str) -> list[int]:

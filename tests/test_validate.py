@@ -103,7 +103,7 @@ def test_error_in_user_code_is_a_user_error_at_the_culprit(tmp_path):
     assert result.internal_errors == []
     [diag] = result.user_errors  # glslang's 3 follow-on errors and "parsing failed" collapse
     assert diag.severity is Severity.ERROR
-    assert diag.message == "undefinedThing: unknown variable"
+    assert diag.message == "'undefinedThing': unknown variable"
     assert diag.location is not None
     assert diag.location.path == str(tmp_path / "material.surf")
     # glslang's "error at column" is the '+' after the identifier; the caret goes on the culprit
@@ -114,7 +114,7 @@ def test_user_diagnostic_renders_the_user_line_and_a_caret(tmp_path):
     result = validate_hlsl(_generate(tmp_path, PS_HEAD, TINT, _ps_main("tint")), "frag")
     lines = render_text(result.user_errors).splitlines()
     assert lines == [
-        f"{tmp_path / 'material.surf'}:4:20: error: undefinedThing: unknown variable",
+        f"{tmp_path / 'material.surf'}:4:20: error: 'undefinedThing': unknown variable",
         "    float4 x = c * undefinedThing + 1;",
         "                   ^",
     ]
@@ -161,7 +161,7 @@ def test_follow_on_syntax_errors_collapse_to_one(tmp_path):
 def test_type_names_lose_glslang_storage_qualifiers(tmp_path):
     result = validate_hlsl(_generate(tmp_path, PS_HEAD, CONVERT, _ps_main("convert")), "frag")
     [diag] = result.user_errors
-    assert diag.message == ("=: cannot convert from '3-component vector of float' "
+    assert diag.message == ("cannot convert from '3-component vector of float' "
                             "to '4X4 matrix of float'")
     assert (diag.location.line, diag.location.column) == (21, 16)  # the '='
 
@@ -171,7 +171,7 @@ def test_warning_in_user_code(tmp_path):
     assert result.ok and result.spirv is not None
     [diag] = result.warnings
     assert diag.severity is Severity.WARNING
-    assert diag.message == "fancy: unrecognized attribute"
+    assert diag.message == "'fancy': unrecognized attribute"
     assert diag.location.path == str(tmp_path / "material.surf")
     assert (diag.location.line, diag.location.column) == (10, 6)
 
