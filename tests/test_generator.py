@@ -30,7 +30,8 @@ from shadergen.validate import validate_hlsl
 
 GOLDEN = ROOT / "tests" / "golden" / "generated"
 SAMPLE_FILES = sorted(p.relative_to(ROOT).as_posix()
-                      for p in (ROOT / "samples").glob("*.surf.hlsl"))
+                      for folder in ("samples", "tests/surfaces")
+                      for p in (ROOT / folder).glob("*.surf.hlsl"))
 
 
 def _generate_all() -> dict[str, list[Variant]]:

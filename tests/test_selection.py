@@ -1,0 +1,126 @@
+"""Stage assembly: each stage holds what its entry functions reach, and nothing else."""
+
+from __future__ import annotations
+
+from shadergen.frontend import check
+from shadergen.generator import SurfaceProgram
+from shadergen.line_printer import GENERATED_MARKER, LineMappedPrinter, resolve_generated
+from shadergen.mesh_types import MESH_TYPES
+from shadergen.passes import discover_passes
+from shadergen.selection import side_effects
+
+SURFACE = """
+RenderType { opaque; };
+ShaderConstant { float bend : ui_slider_0_1_Bend; float3 tint : ui_color_Tint; };
+TextureResource { Texture2D albedoTex; Texture2D unusedTex; };
+struct Wave { float height; };
+static const float kScale = 2.0f;
+static const float kUnused = 3.0f;
+Wave wave(float x) { Wave w; w.height = sin(x) * kScale; return w; }
+float shade(float3 c) { return dot(c, 1); }
+float shade(float c) { return c; }
+float3 never() { return 0; }
+VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
+{
+    VTX_FUNC_OUTPUT output;
+    output.position = mul(float4(input.position + wave(input.uv0.x).height * bend, 1),
+                          worldViewProj);
+    output.uv0 = input.uv0;
+    return output;
+}
+SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
+{
+    SUF_FUNC_OUTPUT output;
+    output.diffuse = albedoTex.Sample(samplerLinear, input.uv0).rgb * tint * shade(1.0f);
+    output.normal = float3(0, 0, 1);
+    return output;
+}
+"""
+
+
+def _program(tmp_path, text=SURFACE):
+    path = tmp_path / "s.surf.hlsl"
+    path.write_text(text)
+    checked = check(path)
+    assert not checked.errors, [d.message for d in checked.errors]
+    return SurfaceProgram(checked, str(path))
+
+
+def _names(selection):
+    return {n for item in selection.items for n in item.names}
+
+
+def test_each_stage_reaches_only_its_own_declarations(tmp_path):
+    program = _program(tmp_path)
+    variant = program.variant(discover_passes()["forward"], MESH_TYPES["static"])
+    vs, ps = (s.selection for s in variant.stages)
+    assert {"vtxFunc", "wave", "Wave", "kScale", "bend", "worldViewProj"} <= _names(vs)
+    assert not {"sufFunc", "albedoTex", "shade", "never", "kUnused", "samplerLinear"} & _names(vs)
+    assert {"sufFunc", "albedoTex", "shade", "samplerLinear", "lightFuncForward",
+            "lightDirection"} <= _names(ps)
+    assert not {"vtxFunc", "wave", "Wave", "kScale", "never", "kUnused", "unusedTex"} & _names(ps)
+    # overloads of a called function come along: which one is picked is the compiler's business
+    assert sum(1 for i in ps.items if i.names == ("shade",)) == 2
+
+
+def test_registers_are_the_same_in_every_variant(tmp_path):
+    program = _program(tmp_path)
+    passes = discover_passes()
+    registers = set()
+    for spec in ("gbuffer", "material", "forward"):
+        for mesh in MESH_TYPES.values():
+            reflection = program.variant(passes[spec], mesh).reflection
+            registers |= {(t["name"], t["register"]) for t in reflection["textures"]}
+    assert ("albedoTex", "t1") in registers
+    assert len({name for name, _ in registers}) == len(registers)
+
+
+def test_instanced_vertex_stage_replaces_the_per_object_cbuffer(tmp_path):
+    program = _program(tmp_path)
+    variant = program.variant(discover_passes()["gbuffer"], MESH_TYPES["instanced"])
+    vs = variant.stages[0]
+    assert "PerObject" not in vs.text and "static float4x4 worldViewProj;" in vs.text
+    assert [a["rate"] for a in variant.reflection["vertex_attributes"]][-3:] == ["instance"] * 3
+
+
+def test_side_effects_decide_the_depth_pixel_shader(tmp_path):
+    opaque = _program(tmp_path)
+    depth = discover_passes()["depth"]
+    assert opaque.variant(depth, MESH_TYPES["static"]).omitted_pixel_reason is not None
+    clipped = _program(tmp_path, SURFACE.replace("output.normal = float3(0, 0, 1);",
+                                                 "output.normal = float3(0, 0, 1);\n"
+                                                 "    clip(output.diffuse.r - 0.5f);"))
+    variant = clipped.variant(depth, MESH_TYPES["static"])
+    assert variant.omitted_pixel_reason is None
+    assert [type(n).__name__ for n in side_effects(variant.stages[1].selection)] == ["Call"]
+
+
+def _attribution(text: str) -> dict[str, int]:
+    """Each printed line's source line, as a compiler reading the `#line` directives sees it."""
+    out, current = {}, 0
+    for line in text.split("\n"):
+        if line.startswith("#line "):
+            current = int(line.split()[1])
+            continue
+        out[line.strip()] = current
+        current += 1
+    return out
+
+
+def test_line_directives_attribute_every_statement_to_its_source_line(tmp_path):
+    program = _program(tmp_path)
+    decls = [i.decl for i in program.index.items
+             if i.origin == "user" and i.names in (("wave",), ("shade",), ("vtxFunc",))]
+    text = LineMappedPrinter().declarations(decls)
+    assert text.split("\n")[0] == f'#line 8 "{tmp_path / "s.surf.hlsl"}"'
+    assert text.split("\n")[-1] == GENERATED_MARKER
+    seen = _attribution(text)
+    assert seen["w.height = sin(x) * kScale;"] == 8  # a one-line function: all on line 8
+    assert seen["return c;"] == 10
+    assert seen["output.uv0 = input.uv0;"] == 17
+    assert seen["VTX_FUNC_OUTPUT output;"] == 14
+    # a multi-line function whose printed lines follow the source needs no directive per line
+    directives = text.split("VTX_FUNC_OUTPUT vtxFunc")[1].count("#line")
+    assert directives == 1  # only after the call that spans two source lines
+    resolved = resolve_generated("a\n" + text + "\nb", "gen.hlsl").split("\n")
+    assert resolved[-2] == f'#line {len(resolved)} "gen.hlsl"' and resolved[-1] == "b"
