@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import os
 import tempfile
-from importlib import resources as _resources
 from pathlib import Path
 
 _CHECKOUT = Path(__file__).resolve().parent.parent
@@ -15,7 +14,7 @@ def data_dir(name: str) -> Path:
     local = _CHECKOUT / name
     if local.is_dir():
         return local
-    return Path(str(_resources.files(f"shadergen.{name}")))
+    return Path(__file__).resolve().parent / name  # where the wheel installs the package data
 
 
 def grammar_text(filename: str) -> str:

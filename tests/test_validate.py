@@ -235,3 +235,28 @@ def test_missing_glslang_raises_tool_error(tmp_path, monkeypatch):
     monkeypatch.setattr(validate_module, "find_tool", missing)
     with pytest.raises(ToolError, match="glslangValidator"):
         validate_hlsl(tmp_path / "x.hlsl", "frag")
+
+
+
+def test_shadergen_glslang_overrides_the_wheel(monkeypatch, tmp_path):
+    """A wrapper named by SHADERGEN_GLSLANG is the glslang that validation runs."""
+    real = find_tool("glslangValidator")
+    library = (real.env or {}).get("LD_LIBRARY_PATH", "")
+    wrapper = tmp_path / "my-glslang"
+    wrapper.write_text(f'#!/bin/sh\ntouch "{tmp_path}/ran"\n'
+                       f'LD_LIBRARY_PATH="{library}" exec "{real.path}" "$@"\n')
+    wrapper.chmod(0o755)
+    shader = tmp_path / "ok.ps.hlsl"
+    shader.write_text("float4 main() : SV_Target { return 1; }\n")
+    monkeypatch.setenv("SHADERGEN_GLSLANG", str(wrapper))
+    find_tool.cache_clear()
+    try:
+        assert validate_hlsl(shader, "frag").ok
+        assert (tmp_path / "ran").exists()
+        monkeypatch.setenv("SHADERGEN_GLSLANG", str(tmp_path / "missing"))
+        find_tool.cache_clear()
+        with pytest.raises(ToolError, match="SHADERGEN_GLSLANG"):
+            find_tool("glslangValidator")
+    finally:
+        monkeypatch.delenv("SHADERGEN_GLSLANG")
+        find_tool.cache_clear()
