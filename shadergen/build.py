@@ -36,6 +36,8 @@ class BuildOptions:
     template_dirs: Sequence[Path] = ()
     validate: bool = True
     jobs: int = 0                     # 0: one per CPU
+    prune: bool = True
+    stable_cbuffers: bool = False
 
 
 @dataclass
@@ -52,6 +54,7 @@ class BuildResult:
 def generate(path: str | Path, passes: Sequence[PassSpec], meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
+             prune: bool = True, stable_cbuffers: bool = False,
              ) -> tuple[list[Variant], list[Diagnostic]]:
     """Every applicable (pass, mesh) variant of one surface, in memory, not validated."""
     checked = check(Path(path), include_dirs=include_dirs, defines=defines)
@@ -72,7 +75,7 @@ def generate(path: str | Path, passes: Sequence[PassSpec], meshes: Sequence[str]
             continue
         for mesh in meshes:
             try:
-                variants.append(program.variant(spec, MESH_TYPES[mesh]))
+                variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers))
             except CompileError as error:
                 return [], diagnostics + error.diagnostics
     return variants, diagnostics
@@ -94,7 +97,9 @@ def build(paths: Sequence[str | Path], options: BuildOptions) -> BuildResult:
         try:
             variants, diagnostics = generate(path, passes, meshes, options.include_dirs,
                                              options.defines, options.template_dirs,
-                                             explicit_passes=bool(options.passes))
+                                             explicit_passes=bool(options.passes),
+                                             prune=options.prune,
+                                             stable_cbuffers=options.stable_cbuffers)
         except CompileError as error:
             result.diagnostics += error.diagnostics
             continue

@@ -83,6 +83,10 @@ def _build_parser() -> argparse.ArgumentParser:
                           help="also look for passes (DIR/passes/<name>/) and templates in DIR")
     building.add_argument("--no-validate", dest="validate", action="store_false",
                           help="skip compiling the generated shaders with glslang")
+    building.add_argument("--no-prune", dest="prune", action="store_false",
+                          help="keep whole functions: no dataflow pruning (for comparisons)")
+    building.add_argument("--stable-cbuffers", action="store_true",
+                          help="declare every member of each cbuffer in every pass")
     building.add_argument("-j", "--jobs", type=int, default=0, metavar="N",
                           help="glslang processes to run at once (default: one per CPU)")
     building.set_defaults(run=_run_build)
@@ -165,7 +169,8 @@ def _run_build(args: argparse.Namespace) -> int:
     options = BuildOptions(out=Path(args.output), passes=args.passes, meshes=args.meshes,
                            include_dirs=args.include_dirs, defines=dict(args.defines),
                            template_dirs=args.template_dirs, validate=args.validate,
-                           jobs=args.jobs)
+                           jobs=args.jobs, prune=args.prune,
+                           stable_cbuffers=args.stable_cbuffers)
     try:
         result = build(args.paths, options)
     except ToolError as error:

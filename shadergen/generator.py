@@ -10,6 +10,7 @@ variant of a surface binds its resources in the same slots.
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -28,19 +29,21 @@ from .material_params import MaterialParam, RenderState, material_params, render
 from .mesh_types import MeshType
 from .passes import PASS_RESOURCES, PassSpec
 from .printer import HlslPrinter
+from .prune import cbuffer_with_members
 from .reflection import build_reflection
 from .selection import (
     Item,
     ProgramIndex,
     Selection,
-    fields_used,
     pixel_only,
     select,
     side_effects,
 )
 from .semantics import SemanticModel, analyze
 from .source import Location, Span
-from .surface import SurfaceStructs, engine_include
+from .stage_plan import Plan, StagePlan, plan_pruned
+from .surface import VERTEX_INPUTS, SurfaceStructs, engine_include
+from .symbols import Symbol
 
 VERTEX_ENTRY = "vtxFunc"
 SURFACE_ENTRY = "sufFunc"
@@ -54,6 +57,14 @@ class StageProgram:
     stage: str  # "vertex" or "pixel"
     text: str
     selection: Selection
+    globals_read: set[str] = field(default_factory=set)
+
+    @property
+    def program_hash(self) -> str:
+        """The program without comments and `#line`: equal hashes, interchangeable shaders."""
+        lines = [ln for ln in self.text.splitlines()
+                 if not ln.startswith(("#line ", "//")) and ln.strip()]
+        return hashlib.sha256("\n".join(lines).encode()).hexdigest()[:16]
 
 
 @dataclass
@@ -66,6 +77,8 @@ class Variant:
     stages: list[StageProgram]
     reflection: dict[str, Any]
     omitted_pixel_reason: str | None = None
+    plan: Plan | None = None
+    unpruned: tuple[Selection, Selection] | None = None
 
     @property
     def stem(self) -> str:
@@ -148,7 +161,13 @@ class SurfaceProgram:
 
     # ------------------------------------------------------------ variants
 
-    def variant(self, spec: PassSpec, mesh: MeshType) -> Variant:
+    def _model_of(self, decl: ast.FunctionDecl) -> SemanticModel:
+        item = self.index.owner.get(id(decl))
+        return item.model if item is not None else self.checked.model
+
+    def variant(self, spec: PassSpec, mesh: MeshType, prune: bool = True,
+                stable_cbuffers: bool = False) -> Variant:
+        """One variant; `prune=False` keeps whole functions (the issue-4 programs)."""
         structs = self.checked.surface
         assert structs is not None
         vertex_root = self._user_function(VERTEX_ENTRY)
@@ -156,25 +175,45 @@ class SurfaceProgram:
         assert vertex_root is not None and surface_root is not None
         provided = [i for i in self.index.items
                     if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
-        vs = select(self.index, [vertex_root, *self._engine(mesh.uses)], excluded=provided)
-        _check_vertex_stage(vs)
-
         light_item, light_structs = self._light_function(spec)
         ps_roots = [surface_root, *self._engine(spec.uses)]
         if light_item is not None:
             ps_roots.append(light_item)
-        ps = select(self.index, ps_roots)
+        # The whole program decides the checks and whether a pixel shader runs at all.
+        vs_all = select(self.index, [vertex_root], excluded=provided)
+        ps_all = select(self.index, ps_roots)
+        _check_vertex_stage(vs_all)
         omitted = None
-        if spec.pixel_shader == "side-effects" and not side_effects(ps):
+        if spec.pixel_shader == "side-effects" and not side_effects(ps_all):
             omitted = "the pass writes no render target and the pixel code has no side effects"
-        self._check_resources(spec, mesh, vs, ps if omitted is None else None)
+        self._check_resources(spec, mesh, vs_all, ps_all if omitted is None else None)
 
+        if prune:
+            plan = plan_pruned(self.index, self._model_of, spec.name, spec.surface_outputs,
+                               light_item, surface_root, vertex_root, structs.vertex_outputs,
+                               has_pixel=omitted is None)
+        else:
+            plan = Plan(StagePlan(kept=_node_ids(vs_all)), StagePlan(kept=_node_ids(ps_all)))
         uses = list(structs.uses) + (list(light_structs.uses) if light_structs else [])
-        vertex_reads = {u.name for u in fields_used(vs, self.index, uses, "VTX_FUNC_INPUT")}
-        surface_used = {u.name for u in fields_used(ps, self.index, uses, "SUF_FUNC_OUTPUT")}
-        light_reads = {u.name for u in fields_used(ps, self.index, uses, "LIGHT_FUNC_INPUT")}
-        interface = build_interface(mesh, vertex_reads, structs.vertex_outputs, surface_used,
-                                    light_reads)
+
+        def kept(stage: StagePlan, struct: str) -> set[str]:
+            return {u.name for u in uses if u.struct == struct and id(u.node) in stage.kept}
+
+        vertex_reads = kept(plan.vertex, "VTX_FUNC_INPUT")
+        engine_reads = (self._names_read(plan.vertex, mesh.provides) if prune
+                        else set(mesh.provides))
+        inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
+        mesh_reads = mesh.uses_for(inputs, engine_reads)
+        vs = select(self.index, [vertex_root, *self._engine(mesh_reads)], excluded=provided,
+                    view=plan.vertex.view)
+        ps = select(self.index, ps_roots, view=plan.pixel.view)
+        carried = kept(plan.vertex, "VTX_FUNC_OUTPUT") | (
+            kept(plan.pixel, "SUF_FUNC_INPUT") if omitted is None else set())
+        interpolants = {n: t for n, t in structs.vertex_outputs.items()
+                        if n == "position" or n in carried}
+        interface = build_interface(mesh, vertex_reads, interpolants,
+                                    kept(plan.pixel, "SUF_FUNC_OUTPUT"),
+                                    kept(plan.pixel, "LIGHT_FUNC_INPUT"), engine_reads)
         targets = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                         for t in spec.targets)
         stem = f"{spec.name}.{mesh.name}"
@@ -183,13 +222,26 @@ class SurfaceProgram:
             "interface": interface, "targets": targets,
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
+            "engine_reads": sorted(engine_reads),
         }
-        stages = [self._stage(f"{stem}.vs.hlsl", "vertex", spec.vertex_template, vs, context)]
+        trim = prune and not stable_cbuffers
+        stages = [self._stage(f"{stem}.vs.hlsl", "vertex", spec.vertex_template, vs,
+                              plan.vertex, context, trim, set(mesh_reads))]
         if omitted is None:
             stages.append(self._stage(f"{stem}.ps.hlsl", "pixel", spec.pixel_template, ps,
-                                      context))
+                                      plan.pixel, context, trim, set(spec.uses)))
         reflection = build_reflection(self, spec, mesh, interface, stages, omitted)
-        return Variant(self.name, spec.name, mesh.name, stages, reflection, omitted)
+        return Variant(self.name, spec.name, mesh.name, stages, reflection, omitted,
+                       plan, (vs_all, ps_all))
+
+    def _names_read(self, stage: StagePlan, names: frozenset[str]) -> set[str]:
+        """Which of the engine `names` the stage's kept code reads."""
+        found = set()
+        for node_id in stage.kept:
+            symbol = self.checked.model.symbols.get(node_id)
+            if isinstance(symbol, Symbol) and symbol.name in names and symbol.kind == "uniform":
+                found.add(symbol.name)
+        return found
 
     def _check_resources(self, spec: PassSpec, mesh: MeshType, vs: Selection,
                          ps: Selection | None) -> None:
@@ -216,10 +268,20 @@ class SurfaceProgram:
             raise CompileError(problems)
 
     def _stage(self, filename: str, stage: str, template: str, selection: Selection,
-               context: dict[str, Any]) -> StageProgram:
+               plan: StagePlan, context: dict[str, Any], trim: bool,
+               template_reads: set[str]) -> StageProgram:
+        """Print the selected items (pruned copies where the plan has them) into the template.
+
+        With `trim`, cbuffers keep only the members kept code or the template reads;
+        their explicit packoffsets keep every member where the full layout has it.
+        """
+        used = self._globals_read(selection, plan) | template_reads
         groups: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
         for item in selection.items:
-            groups[item.origin.split(":")[0]].append(self.lowering.lowered(item).decl)
+            decl = plan.view.get(id(item)) or self.lowering.lowered(item).decl
+            if trim and isinstance(decl, ast.BufferDecl):
+                decl = cbuffer_with_members(decl, used)
+            groups[item.origin.split(":")[0]].append(decl)
         printer = HlslPrinter()
         context = {
             **context, "stage": stage,
@@ -231,7 +293,24 @@ class SurfaceProgram:
                                                   for d in groups["lighting"]),
         }
         text = render(template, context, filename, self.template_dirs)
-        return StageProgram(filename, stage, text, selection)
+        return StageProgram(filename, stage, text, selection, used)
+
+    def _globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
+        """Names of the uniforms (cbuffer members, resources) the stage's code reads."""
+        names: set[str] = set()
+        for item in selection.items:
+            if isinstance(item.decl, ast.BufferDecl | ast.ShaderConstantBlock):
+                continue
+            for node in ast.walk(plan.view.get(id(item)) or item.decl):
+                if isinstance(node, ast.Identifier):
+                    symbol = item.model.symbols.get(id(node))
+                    if isinstance(symbol, Symbol) and symbol.kind == "uniform":
+                        names.add(symbol.name)
+        return names
+
+
+def _node_ids(selection: Selection) -> set[int]:
+    return {id(n) for item in selection.items for n in ast.walk(item.decl)}
 
 
 def _check_vertex_stage(vs: Selection) -> None:

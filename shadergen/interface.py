@@ -91,7 +91,8 @@ def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
 
 
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
-                    surface_used: set[str], light_reads: set[str]) -> Interface:
+                    surface_used: set[str], light_reads: set[str],
+                    engine_reads: set[str]) -> Interface:
     vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
     input_names = [f.name for f in vertex_inputs]
     attributes: list[Field] = []
@@ -99,7 +100,7 @@ def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[s
     for f in vertex_inputs:
         attributes.append(Field(f.name, f.type, VERTEX_SEMANTICS[f.name], location))
         location += f.slots
-    for extra in mesh.attributes_for(input_names):
+    for extra in mesh.attributes_for(input_names, engine_reads):
         attributes.append(Field(extra.name, extra.type, extra.semantic, location,
                                 per_instance=extra.per_instance))
         location += 1

@@ -42,7 +42,8 @@ class MeshType:
     vertex input to the extra attributes that reading it requires (skinning a
     normal needs the bone weights).  `provides` are engine names the template
     defines itself (as static globals), so their engine declaration is left out;
-    `uses` are engine names the template's own code reads.
+    `uses` maps what the template computes (a skinned input, a provided matrix) to
+    the engine names computing it reads; `uses_for` picks those a variant needs.
     """
 
     name: str
@@ -50,15 +51,21 @@ class MeshType:
     attributes: tuple[Attribute, ...] = ()
     skinned_inputs: frozenset[str] = frozenset()
     provides: frozenset[str] = frozenset()
-    uses: tuple[str, ...] = ()
+    uses: tuple[tuple[str, str], ...] = ()
 
     @property
     def template(self) -> str:
         return f"mesh/{self.name}.hlsl.j2"
 
-    def attributes_for(self, inputs: list[str]) -> list[Attribute]:
-        """The template's own attributes, given which surface vertex inputs vtxFunc reads."""
-        if self.skinned_inputs and not self.skinned_inputs & set(inputs):
+    def uses_for(self, inputs: list[str], reads: set[str]) -> list[str]:
+        """Engine names the template reads, given the vertex inputs and provided names used."""
+        return sorted({name for need, name in self.uses if need in inputs or need in reads})
+
+    def attributes_for(self, inputs: list[str], reads: set[str]) -> list[Attribute]:
+        """The template's own attributes, needed when what they feed is used: a skinned
+        input, or a per-instance matrix."""
+        if (self.skinned_inputs or self.provides) and \
+                not (self.skinned_inputs & set(inputs) or self.provides & reads):
             return []
         return list(self.attributes)
 
@@ -74,10 +81,12 @@ MESH_TYPES: dict[str, MeshType] = {
         "skinned", "4 bone indices and weights per vertex, bonePalette[64] in the Skinning "
         "cbuffer; position, normal and tangent are skinned before vtxFunc",
         attributes=_BONES, skinned_inputs=frozenset({"position", "normal", "tangent"}),
-        uses=("bonePalette",)),
+        uses=(("position", "bonePalette"), ("normal", "bonePalette"),
+              ("tangent", "bonePalette"))),
     "instanced": MeshType(
         "instanced", "per-instance world matrix as three float4 vertex attributes (the "
         "columns of the affine 4x3 part); world, worldInv and worldViewProj are derived per "
         "instance", attributes=_INSTANCE,
-        provides=frozenset({"world", "worldInv", "worldViewProj"}), uses=("viewProj",)),
+        provides=frozenset({"world", "worldInv", "worldViewProj"}),
+        uses=(("worldViewProj", "viewProj"),)),
 }

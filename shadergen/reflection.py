@@ -41,6 +41,7 @@ def build_reflection(program: SurfaceProgram, spec: PassSpec, mesh: MeshType,
                      omitted: str | None) -> dict[str, Any]:
     cbuffers: dict[str, dict[str, Any]] = {}
     resources: dict[str, dict[str, Any]] = {}
+    read = set().union(*(s.globals_read for s in stages))
     for stage in stages:
         for item in stage.selection.items:
             lowered = program.lowering.lowered(item)
@@ -53,6 +54,7 @@ def build_reflection(program: SurfaceProgram, spec: PassSpec, mesh: MeshType,
                     "members": [{
                         "name": m.name, "type": str(m.type), "offset": m.offset, "size": m.size,
                         "row_major": m.row_major, "array_stride": m.array_stride,
+                        "used": m.name in read,
                     } for m in layout.packed.members],
                 })
                 entry["stages"].append(stage.stage)

@@ -10,7 +10,7 @@ field-level pruning is a later, finer stage; this one only assembles programs.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from . import ast
@@ -90,10 +90,10 @@ class ProgramIndex:
         return [i for i in self.items
                 if name in i.names and (wanted is None or i.origin in wanted)]
 
-    def references(self, item: Item) -> list[tuple[Item, ast.Node]]:
-        """The items `item` uses, each with the first node that uses it."""
+    def references(self, item: Item, decl: ast.Node | None = None) -> list[tuple[Item, ast.Node]]:
+        """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use."""
         found: dict[int, tuple[Item, ast.Node]] = {}
-        for node in ast.walk(item.decl):
+        for node in ast.walk(decl if decl is not None else item.decl):
             target: Item | None = None
             if isinstance(node, ast.TypeSpec):
                 target = self.types.get(node.name)
@@ -128,9 +128,12 @@ class Selection:
         return self.reason.get(id(item))
 
 
-def select(index: ProgramIndex, roots: Sequence[Item],
-           excluded: Iterable[Item] = ()) -> Selection:
-    """The closure of `roots` under references, leaving out `excluded` (what a template defines)."""
+def select(index: ProgramIndex, roots: Sequence[Item], excluded: Iterable[Item] = (),
+           view: Mapping[int, ast.Node] | None = None) -> Selection:
+    """The closure of `roots` under references, leaving out `excluded` (what a template defines).
+
+    `view` maps an item to its pruned copy: references are then those the copy keeps.
+    """
     skip = {id(i) for i in excluded}
     reason: dict[int, ast.Node | None] = {}
     work: list[Item] = []
@@ -140,7 +143,7 @@ def select(index: ProgramIndex, roots: Sequence[Item],
             work.append(root)
     while work:
         item = work.pop()
-        for target, node in index.references(item):
+        for target, node in index.references(item, (view or {}).get(id(item))):
             if id(target) not in reason and id(target) not in skip:
                 reason[id(target)] = node
                 work.append(target)
@@ -162,7 +165,7 @@ def side_effects(selection: Selection) -> list[ast.Node]:
     these: an alpha-tested surface must keep its alpha test.
     """
     return [node for item in selection.items if item.is_function
-            for node in ast.walk(item.decl) if _has_side_effect(node, item.model)]
+            for node in ast.walk(item.decl) if has_side_effect(node, item.model)]
 
 
 def pixel_only(selection: Selection) -> list[tuple[ast.Node, str]]:
@@ -183,7 +186,8 @@ def pixel_only(selection: Selection) -> list[tuple[ast.Node, str]]:
     return found
 
 
-def _has_side_effect(node: ast.Node, model: SemanticModel) -> bool:
+def has_side_effect(node: ast.Node, model: SemanticModel) -> bool:
+    """Whether this one node (not its children) has an effect beyond its value."""
     if isinstance(node, ast.Discard):
         return True
     if isinstance(node, ast.Call):

@@ -18,7 +18,7 @@ from . import ast
 from . import types as T
 from .builtin_types import SURFACE_TYPE_NAMES
 from .diagnostics import Diagnostic, Note
-from .intrinsics import is_intrinsic, resolve_intrinsic, resolve_method
+from .intrinsics import Overload, is_intrinsic, resolve_intrinsic, resolve_method
 from .surface import ENTRY_POINTS, INPUT_STRUCTS, SurfaceStructs, unknown_field_message
 from .symbols import FunctionSymbol, Scope, Symbol
 
@@ -33,6 +33,7 @@ class SemanticModel:
     symbols: dict[int, Symbol | FunctionSymbol] = field(default_factory=dict)
     structs: dict[str, T.StructType] = field(default_factory=dict)
     functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
+    overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
     diagnostics: list[Diagnostic] = field(default_factory=list)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
@@ -658,6 +659,7 @@ class _Checker:
                 self.error(f"no overload of '{name}' takes ({shown})", e, notes)
             return BAD
         overload = resolution.overload
+        self.model.overloads[id(e)] = overload
         for index, param in enumerate(overload.params):
             if index >= len(arg_nodes):
                 break

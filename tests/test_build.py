@@ -50,8 +50,7 @@ def test_pass_and_mesh_selection(work):
     attributes = [(a["name"], a["semantic"], a["location"]) for a in
                   reflection["vertex_attributes"]]
     assert attributes == [("position", "POSITION", 0), ("normal", "NORMAL", 1),
-                          ("uv0", "TEXCOORD0", 2), ("boneIndices", "BLENDINDICES", 3),
-                          ("boneWeights", "BLENDWEIGHT", 4)]
+                          ("boneIndices", "BLENDINDICES", 2), ("boneWeights", "BLENDWEIGHT", 3)]
     assert "Skinning" in [c["name"] for c in reflection["constant_buffers"]]
 
 
@@ -184,7 +183,7 @@ def test_interpolant_semantics_and_flat_integers(work):
                         "    output.frame = float3x3(input.normal, input.normal, input.normal);\n"
                         "    output.id = 3u;\n")
     assert _build(_surface(work, "surf", text), "-o", "out", "--pass", "forward",
-                  "--mesh", "static") == 0
+                  "--mesh", "static", "--no-prune") == 0
     reflection = json.loads((work / "out" / "surf" / "forward.static.json").read_text())
     assert [(i["name"], i["semantic"], i["location"], i["interpolation"])
             for i in reflection["interpolants"]] == [

@@ -148,7 +148,9 @@ def test_reflection_agrees_with_glslangs_reflection(written):
             block = uniforms[cbuffer["name"]]
             assert block["binding"] == cbuffer["slot"], (path.name, cbuffer["name"])
             last = cbuffer["members"][-1]
-            if "[" not in last["type"] and "x" not in last["type"][-3:]:
+            assert block["size"] <= cbuffer["size"], (path.name, cbuffer["name"])
+            if last["name"] in uniforms and "[" not in last["type"] and \
+                    "x" not in last["type"][-3:]:  # glslang sizes trailing arrays std140-style
                 assert block["size"] == cbuffer["size"], (path.name, cbuffer["name"])
             for member in cbuffer["members"]:
                 if member["name"] in uniforms:  # glslang lists only what the code reads

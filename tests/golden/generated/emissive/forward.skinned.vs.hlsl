@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -35,7 +34,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0;
     return output;
 }
-#line 39 "forward.skinned.vs.hlsl"
+#line 38 "forward.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

@@ -2,13 +2,7 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 SamplerState samplerLinear : register(s0);
@@ -24,7 +18,6 @@ struct SUF_FUNC_OUTPUT
 {
     float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 emission;
 };
 
@@ -43,7 +36,7 @@ struct LIGHT_FUNC_OUTPUT
 #line 9 "samples/emissive.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 12 "samples/emissive.surf.hlsl"
     float3 baseColor : packoffset(c0.y);
     float3 emissiveColor : packoffset(c1);
     float intensity : packoffset(c1.w);
@@ -84,7 +77,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.normal = normalize(input.normal);
     output.diffuse = albedo.rgb * baseColor;
     output.emission = glow * emissiveColor * (intensity * pulseFactor(time));
-    output.glossiness = glossiness;
+#line 58 "samples/emissive.surf.hlsl"
     return output;
 }
 
@@ -99,7 +92,7 @@ LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
     output.color = float4(lit + input.emission, 1.0f);
     return output;
 }
-#line 103 "forward.static.ps.hlsl"
+#line 96 "forward.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -16,14 +15,12 @@ struct VTX_FUNC_INPUT
 {
     float3 position;
     float3 normal;
-    float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
 };
 
 #line 39 "samples/emissive.surf.hlsl"
@@ -32,16 +29,15 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1), worldViewProj);
     output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
-    output.uv0 = input.uv0;
+#line 45 "samples/emissive.surf.hlsl"
     return output;
 }
-#line 39 "gbuffer.skinned.vs.hlsl"
+#line 36 "gbuffer.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
     float3 normal : NORMAL;
-    float2 uv0 : TEXCOORD0;
     uint4 boneIndices : BLENDINDICES;
     float4 boneWeights : BLENDWEIGHT;
 };
@@ -55,7 +51,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     VTX_FUNC_INPUT input;
     input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
     input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
-    input.uv0 = attributes.uv0;
     return input;
 }
 

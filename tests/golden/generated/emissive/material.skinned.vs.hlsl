@@ -2,8 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
@@ -15,15 +13,13 @@ cbuffer Skinning : register(b3)
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
     float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
+    float2 uv0 : TEXCOORD0;
 };
 
 #line 39 "samples/emissive.surf.hlsl"
@@ -31,16 +27,15 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
+#line 44 "samples/emissive.surf.hlsl"
     output.uv0 = input.uv0;
     return output;
 }
-#line 39 "material.skinned.vs.hlsl"
+#line 35 "material.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
     float2 uv0 : TEXCOORD0;
     uint4 boneIndices : BLENDINDICES;
     float4 boneWeights : BLENDWEIGHT;
@@ -54,7 +49,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                   + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
     VTX_FUNC_INPUT input;
     input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
-    input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
     input.uv0 = attributes.uv0;
     return input;
 }

@@ -2,11 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
@@ -18,15 +13,12 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
+    float2 uv0 : TEXCOORD0;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 emission;
 };
 
@@ -45,15 +37,13 @@ struct LIGHT_FUNC_OUTPUT
 #line 9 "samples/emissive.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 12 "samples/emissive.surf.hlsl"
     float3 baseColor : packoffset(c0.y);
     float3 emissiveColor : packoffset(c1);
     float intensity : packoffset(c1.w);
     bool pulse : packoffset(c2);
     float pulseRate : packoffset(c2.y);
     float pulseDepth : packoffset(c2.z);
-    float3 ambientSky : packoffset(c3);
-    float3 ambientGround : packoffset(c4);
 };
 
 #line 24 "samples/emissive.surf.hlsl"
@@ -77,11 +67,10 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     SUF_FUNC_OUTPUT output;
     float4 albedo = diffuseTex.Sample(samplerLinear, input.uv0);
     float3 glow = emissiveTex.Sample(samplerLinear, input.uv0).rgb;
-#line 54 "samples/emissive.surf.hlsl"
-    output.normal = normalize(input.normal);
+#line 55 "samples/emissive.surf.hlsl"
     output.diffuse = albedo.rgb * baseColor;
     output.emission = glow * emissiveColor * (intensity * pulseFactor(time));
-    output.glossiness = glossiness;
+#line 58 "samples/emissive.surf.hlsl"
     return output;
 }
 
@@ -92,7 +81,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * light.rgb + input.emission, 1.0f);
     return output;
 }
-#line 96 "material.static.ps.hlsl"
+#line 85 "material.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

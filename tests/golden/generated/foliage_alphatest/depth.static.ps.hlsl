@@ -5,32 +5,20 @@ SamplerState samplerLinear : register(s0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float ao : TEXCOORD2;
+    float2 uv0 : TEXCOORD0;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
-    float3 diffuse;
-    float glossiness;
-    float alpha;
-    float occlusion;
 };
 
 #line 13 "samples/foliage_alphatest.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float cutoff : packoffset(c0);
-    float glossiness : packoffset(c0.y);
-    float3 tint : packoffset(c1);
-    bool useVertexAO : packoffset(c1.w);
-    float windStrength : packoffset(c2);
-    float windFrequency : packoffset(c2.y);
-    float2 windDirection : packoffset(c2.z);
 };
 
+#line 24 "samples/foliage_alphatest.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
@@ -39,15 +27,10 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     SUF_FUNC_OUTPUT output;
     float4 albedo = diffuseTex.Sample(samplerLinear, input.uv0);
     clip(albedo.a - cutoff);
-#line 58 "samples/foliage_alphatest.surf.hlsl"
-    output.normal = normalize(input.normal);
-    output.diffuse = albedo.rgb * tint;
-    output.alpha = albedo.a;
-    output.occlusion = useVertexAO ? input.ao : 1.0f;
-    output.glossiness = glossiness * 0.25f;
+#line 63 "samples/foliage_alphatest.surf.hlsl"
     return output;
 }
-#line 51 "depth.static.ps.hlsl"
+#line 34 "depth.static.ps.hlsl"
 
 void main(SUF_FUNC_INPUT input)
 {

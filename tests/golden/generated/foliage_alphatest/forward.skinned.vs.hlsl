@@ -2,20 +2,14 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
     float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
-    float4x4 worldViewProj : packoffset(c8);
 };
 
 cbuffer Skinning : register(b3)
@@ -42,10 +36,7 @@ struct VTX_FUNC_OUTPUT
 #line 13 "samples/foliage_alphatest.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float cutoff : packoffset(c0);
-    float glossiness : packoffset(c0.y);
-    float3 tint : packoffset(c1);
-    bool useVertexAO : packoffset(c1.w);
+#line 19 "samples/foliage_alphatest.surf.hlsl"
     float windStrength : packoffset(c2);
     float windFrequency : packoffset(c2.y);
     float2 windDirection : packoffset(c2.z);
@@ -77,7 +68,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.ao = input.color.a;
     return output;
 }
-#line 81 "forward.skinned.vs.hlsl"
+#line 72 "forward.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

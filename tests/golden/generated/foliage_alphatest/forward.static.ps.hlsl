@@ -2,12 +2,8 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
     float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -61,11 +57,9 @@ cbuffer Material : register(b2)
     float glossiness : packoffset(c0.y);
     float3 tint : packoffset(c1);
     bool useVertexAO : packoffset(c1.w);
-    float windStrength : packoffset(c2);
-    float windFrequency : packoffset(c2.y);
-    float2 windDirection : packoffset(c2.z);
 };
 
+#line 24 "samples/foliage_alphatest.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
@@ -82,7 +76,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.glossiness = glossiness * 0.25f;
     return output;
 }
-#line 86 "forward.static.ps.hlsl"
+#line 80 "forward.static.ps.hlsl"
 
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {

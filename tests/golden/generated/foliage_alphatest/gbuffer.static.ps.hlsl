@@ -12,16 +12,12 @@ struct SUF_FUNC_INPUT
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
     float2 uv0 : TEXCOORD1;
-    float ao : TEXCOORD2;
 };
 
 struct SUF_FUNC_OUTPUT
 {
     float3 normal;
-    float3 diffuse;
     float glossiness;
-    float alpha;
-    float occlusion;
 };
 
 #line 13 "samples/foliage_alphatest.surf.hlsl"
@@ -29,13 +25,9 @@ cbuffer Material : register(b2)
 {
     float cutoff : packoffset(c0);
     float glossiness : packoffset(c0.y);
-    float3 tint : packoffset(c1);
-    bool useVertexAO : packoffset(c1.w);
-    float windStrength : packoffset(c2);
-    float windFrequency : packoffset(c2.y);
-    float2 windDirection : packoffset(c2.z);
 };
 
+#line 24 "samples/foliage_alphatest.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
@@ -46,13 +38,11 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     clip(albedo.a - cutoff);
 #line 58 "samples/foliage_alphatest.surf.hlsl"
     output.normal = normalize(input.normal);
-    output.diffuse = albedo.rgb * tint;
-    output.alpha = albedo.a;
-    output.occlusion = useVertexAO ? input.ao : 1.0f;
+#line 62 "samples/foliage_alphatest.surf.hlsl"
     output.glossiness = glossiness * 0.25f;
     return output;
 }
-#line 56 "gbuffer.static.ps.hlsl"
+#line 46 "gbuffer.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -20,16 +14,13 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float ao : TEXCOORD2;
+    float2 uv0 : TEXCOORD0;
+    float ao : TEXCOORD1;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float alpha;
     float occlusion;
 };
@@ -51,14 +42,12 @@ struct LIGHT_FUNC_OUTPUT
 cbuffer Material : register(b2)
 {
     float cutoff : packoffset(c0);
-    float glossiness : packoffset(c0.y);
+#line 17 "samples/foliage_alphatest.surf.hlsl"
     float3 tint : packoffset(c1);
     bool useVertexAO : packoffset(c1.w);
-    float windStrength : packoffset(c2);
-    float windFrequency : packoffset(c2.y);
-    float2 windDirection : packoffset(c2.z);
 };
 
+#line 24 "samples/foliage_alphatest.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
@@ -67,12 +56,11 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     SUF_FUNC_OUTPUT output;
     float4 albedo = diffuseTex.Sample(samplerLinear, input.uv0);
     clip(albedo.a - cutoff);
-#line 58 "samples/foliage_alphatest.surf.hlsl"
-    output.normal = normalize(input.normal);
+#line 59 "samples/foliage_alphatest.surf.hlsl"
     output.diffuse = albedo.rgb * tint;
     output.alpha = albedo.a;
     output.occlusion = useVertexAO ? input.ao : 1.0f;
-    output.glossiness = glossiness * 0.25f;
+#line 63 "samples/foliage_alphatest.surf.hlsl"
     return output;
 }
 
@@ -85,7 +73,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(lit * input.occlusion, input.alpha);
     return output;
 }
-#line 89 "material.skinned.ps.hlsl"
+#line 77 "material.skinned.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

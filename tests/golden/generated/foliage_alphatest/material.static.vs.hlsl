@@ -2,26 +2,18 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
     float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
-    float4x4 worldViewProj : packoffset(c8);
 };
 
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
     float2 uv0;
     float4 color;
 };
@@ -29,18 +21,14 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float ao : TEXCOORD2;
+    float2 uv0 : TEXCOORD0;
+    float ao : TEXCOORD1;
 };
 
 #line 13 "samples/foliage_alphatest.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float cutoff : packoffset(c0);
-    float glossiness : packoffset(c0.y);
-    float3 tint : packoffset(c1);
-    bool useVertexAO : packoffset(c1.w);
+#line 19 "samples/foliage_alphatest.surf.hlsl"
     float windStrength : packoffset(c2);
     float windFrequency : packoffset(c2.y);
     float2 windDirection : packoffset(c2.z);
@@ -67,17 +55,16 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     float3 worldPos = mul(float4(input.position, 1.0f), world).xyz;
     worldPos += windOffset(worldPos, input.color.r);
     output.position = mul(float4(worldPos, 1.0f), viewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0.0f)).xyz;
+#line 47 "samples/foliage_alphatest.surf.hlsl"
     output.uv0 = input.uv0;
     output.ao = input.color.a;
     return output;
 }
-#line 76 "material.static.vs.hlsl"
+#line 64 "material.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
     float2 uv0 : TEXCOORD0;
     float4 color : COLOR;
 };
@@ -86,7 +73,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
-    input.normal = attributes.normal;
     input.uv0 = attributes.uv0;
     input.color = attributes.color;
     return input;

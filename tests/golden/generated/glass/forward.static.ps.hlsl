@@ -12,9 +12,7 @@ struct SUF_FUNC_INPUT
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 specular;
     float alpha;
 };
@@ -69,11 +67,11 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3 env = envTex.SampleLevel(samplerLinear, r, roughMip).rgb;
 #line 48 "samples/glass.surf.hlsl"
     float4 dirt = dirtTex.Sample(samplerLinear, input.uv0);
-    output.normal = n;
+#line 50 "samples/glass.surf.hlsl"
     output.diffuse = lerp(glassTint, dirt.rgb, dirt.a);
     output.specular = env * fresnel;
     output.alpha = saturate(lerp(opacity, 1.0f, fresnel) + dirt.a);
-    output.glossiness = glossiness;
+#line 54 "samples/glass.surf.hlsl"
     return output;
 }
 
@@ -84,7 +82,7 @@ LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * input.alpha + input.specular, input.alpha);
     return output;
 }
-#line 88 "forward.static.ps.hlsl"
+#line 86 "forward.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,63 +2,23 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
     float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
-    float4x4 worldViewProj : packoffset(c8);
 };
 
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
-    float4 tangent;
-    float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float3 viewTS : TEXCOORD3;
-    float2 uv0 : TEXCOORD4;
 };
-
-#line 30 "samples/helpers_loops.surf.hlsl"
-struct TangentFrame
-{
-    float3 t;
-    float3 b;
-    float3 n;
-};
-
-#line 52 "samples/helpers_loops.surf.hlsl"
-TangentFrame buildFrame(float3 normal, float4 tangent)
-{
-    TangentFrame f;
-    f.n = normalize(mul(worldInv, float4(normal, 0.0f)).xyz);
-    f.t = normalize(mul(float4(tangent.xyz, 0.0f), world).xyz);
-    f.b = cross(f.n, f.t) * tangent.w;
-    return f;
-}
-
-float3 toTangentSpace(TangentFrame f, float3 v)
-{
-    float3x3 tbn = float3x3(f.t, f.b, f.n);
-    return mul(tbn, v);
-}
 
 #line 115 "samples/helpers_loops.surf.hlsl"
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
@@ -66,32 +26,20 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     VTX_FUNC_OUTPUT output;
     float4 worldPos = mul(float4(input.position, 1.0f), world);
     output.position = mul(worldPos, viewProj);
-#line 121 "samples/helpers_loops.surf.hlsl"
-    TangentFrame f = buildFrame(input.normal, input.tangent);
-    output.worldNormal = f.n;
-    output.worldTangent = f.t;
-    output.worldBitangent = f.b;
-    output.viewTS = toTangentSpace(f, cameraPos - worldPos.xyz);
-    output.uv0 = input.uv0;
+#line 127 "samples/helpers_loops.surf.hlsl"
     return output;
 }
-#line 79 "depth.static.vs.hlsl"
+#line 33 "depth.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
-    float4 tangent : TANGENT;
-    float2 uv0 : TEXCOORD0;
 };
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
     return input;
 }
 

@@ -2,18 +2,12 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 static float4x4 world;
 static float4x4 worldInv;
-static float4x4 worldViewProj;
 
 struct VTX_FUNC_INPUT
 {
@@ -72,7 +66,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0;
     return output;
 }
-#line 76 "forward.instanced.vs.hlsl"
+#line 70 "forward.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -100,10 +94,10 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    world = instanceWorld;
+    worldInv = shadergenAffineInverse(instanceWorld);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;

@@ -20,9 +20,7 @@ struct SUF_FUNC_INPUT
 struct SUF_FUNC_OUTPUT
 {
     float3 normal;
-    float3 diffuse;
     float glossiness;
-    float occlusion;
 };
 
 #line 18 "samples/include/surface_common.hlsli"
@@ -39,12 +37,9 @@ cbuffer Material : register(b2)
 {
     float glossiness : packoffset(c0);
     float parallaxScale : packoffset(c0.y);
-    float aoStrength : packoffset(c0.z);
+#line 19 "samples/helpers_loops.surf.hlsl"
     bool enableParallax : packoffset(c0.w);
 };
-
-#line 24 "samples/helpers_loops.surf.hlsl"
-Texture2D diffuseTex : register(t1);
 
 #line 25 "samples/helpers_loops.surf.hlsl"
 Texture2D normalTex : register(t2);
@@ -52,25 +47,13 @@ Texture2D normalTex : register(t2);
 #line 26 "samples/helpers_loops.surf.hlsl"
 Texture2D heightTex : register(t3);
 
-#line 27 "samples/helpers_loops.surf.hlsl"
-Texture2D occlusionTex : register(t4);
-
 #line 37 "samples/helpers_loops.surf.hlsl"
 struct ParallaxResult
 {
     float2 uv;
-    float depth;
+#line 41 "samples/helpers_loops.surf.hlsl"
     uint steps;
 };
-
-#line 45 "samples/helpers_loops.surf.hlsl"
-static const uint kTapCount = 5u;
-
-#line 46 "samples/helpers_loops.surf.hlsl"
-static const float kTapWeights[5] = { 0.0625f, 0.25f, 0.375f, 0.25f, 0.0625f };
-
-#line 47 "samples/helpers_loops.surf.hlsl"
-static const float2 kTapOffsets[5] = { float2(-2.0f, -1.0f), float2(-1.0f, 1.0f), float2(0.0f, 0.0f), float2(1.0f, -1.0f), float2(2.0f, 1.0f) };
 
 #line 67 "samples/helpers_loops.surf.hlsl"
 ParallaxResult parallaxOcclusion(float2 uv, float3 viewTS, float scale)
@@ -102,50 +85,31 @@ ParallaxResult parallaxOcclusion(float2 uv, float3 viewTS, float scale)
     float before = prevSurface - (rayHeight + stepSize);
     float w = after / min(after - before, -1e-3);
     r.uv = lerp(r.uv, r.uv + delta, w);
-    r.depth = 1.0f - (rayHeight + stepSize * w);
+#line 98 "samples/helpers_loops.surf.hlsl"
     return r;
-}
-
-float filteredOcclusion(float2 uv)
-{
-    uint width, height;
-    occlusionTex.GetDimensions(width, height);
-    float2 texel = 1.0f / float2(width, height);
-    float ao = 0.0f;
-    [unroll]
-    for (uint i = 0; i < kTapCount; ++i)
-    {
-        ao += kTapWeights[i] * occlusionTex.SampleLevel(samplerLinear, uv + kTapOffsets[i] * texel, 0).r;
-    }
-    return ao;
 }
 
 #line 130 "samples/helpers_loops.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
 #line 134 "samples/helpers_loops.surf.hlsl"
     float2 uv = input.uv0;
-    float depth = 0.0f;
+#line 136 "samples/helpers_loops.surf.hlsl"
     if (enableParallax)
     {
         ParallaxResult pr = parallaxOcclusion(uv, input.viewTS, parallaxScale);
         uv = pr.uv;
-        depth = pr.depth;
     }
 #line 143 "samples/helpers_loops.surf.hlsl"
     float3 tn = unpackNormalRG(normalTex.Sample(samplerLinear, uv).rg);
     float3x3 tbn = float3x3(input.worldTangent, input.worldBitangent, input.worldNormal);
     output.normal = normalize(mul(tn, tbn));
-#line 147 "samples/helpers_loops.surf.hlsl"
-    float ao = lerp(1.0f, filteredOcclusion(uv), aoStrength);
-    ao *= 1.0f - 0.5h * depth;
-    output.diffuse = diffuseTex.Sample(samplerLinear, uv).rgb;
-    output.occlusion = ao;
+#line 151 "samples/helpers_loops.surf.hlsl"
     output.glossiness = glossiness;
     return output;
 }
-#line 149 "gbuffer.instanced.ps.hlsl"
+#line 113 "gbuffer.instanced.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

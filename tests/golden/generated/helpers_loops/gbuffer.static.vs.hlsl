@@ -2,20 +2,14 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
     float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
-    float4x4 worldViewProj : packoffset(c8);
 };
 
 struct VTX_FUNC_INPUT
@@ -75,7 +69,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0;
     return output;
 }
-#line 79 "gbuffer.static.vs.hlsl"
+#line 73 "gbuffer.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -20,18 +14,13 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float3 viewTS : TEXCOORD3;
-    float2 uv0 : TEXCOORD4;
+    float3 viewTS : TEXCOORD0;
+    float2 uv0 : TEXCOORD1;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float occlusion;
 };
 
@@ -47,19 +36,10 @@ struct LIGHT_FUNC_OUTPUT
     float4 color;
 };
 
-#line 18 "samples/include/surface_common.hlsli"
-float3 unpackNormalRG(float2 rg)
-{
-    float3 n;
-    n.xy = rg * 2.0f - 1.0f;
-    n.z = sqrt(saturate(1.0f - dot(n.xy, n.xy)));
-    return n;
-}
-
 #line 14 "samples/helpers_loops.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 17 "samples/helpers_loops.surf.hlsl"
     float parallaxScale : packoffset(c0.y);
     float aoStrength : packoffset(c0.z);
     bool enableParallax : packoffset(c0.w);
@@ -68,10 +48,6 @@ cbuffer Material : register(b2)
 #line 24 "samples/helpers_loops.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
-#line 25 "samples/helpers_loops.surf.hlsl"
-Texture2D normalTex : register(t2);
-
-#line 26 "samples/helpers_loops.surf.hlsl"
 Texture2D heightTex : register(t3);
 
 #line 27 "samples/helpers_loops.surf.hlsl"
@@ -145,7 +121,7 @@ float filteredOcclusion(float2 uv)
 #line 130 "samples/helpers_loops.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
 #line 134 "samples/helpers_loops.surf.hlsl"
     float2 uv = input.uv0;
     float depth = 0.0f;
@@ -155,16 +131,12 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
         uv = pr.uv;
         depth = pr.depth;
     }
-#line 143 "samples/helpers_loops.surf.hlsl"
-    float3 tn = unpackNormalRG(normalTex.Sample(samplerLinear, uv).rg);
-    float3x3 tbn = float3x3(input.worldTangent, input.worldBitangent, input.worldNormal);
-    output.normal = normalize(mul(tn, tbn));
 #line 147 "samples/helpers_loops.surf.hlsl"
     float ao = lerp(1.0f, filteredOcclusion(uv), aoStrength);
     ao *= 1.0f - 0.5h * depth;
     output.diffuse = diffuseTex.Sample(samplerLinear, uv).rgb;
     output.occlusion = ao;
-    output.glossiness = glossiness;
+#line 152 "samples/helpers_loops.surf.hlsl"
     return output;
 }
 
@@ -175,7 +147,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * light.rgb * input.occlusion, 1.0f);
     return output;
 }
-#line 179 "material.instanced.ps.hlsl"
+#line 151 "material.instanced.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

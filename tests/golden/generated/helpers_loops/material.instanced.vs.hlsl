@@ -2,18 +2,12 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 static float4x4 world;
 static float4x4 worldInv;
-static float4x4 worldViewProj;
 
 struct VTX_FUNC_INPUT
 {
@@ -26,11 +20,8 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float3 viewTS : TEXCOORD3;
-    float2 uv0 : TEXCOORD4;
+    float3 viewTS : TEXCOORD0;
+    float2 uv0 : TEXCOORD1;
 };
 
 #line 30 "samples/helpers_loops.surf.hlsl"
@@ -65,14 +56,12 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.position = mul(worldPos, viewProj);
 #line 121 "samples/helpers_loops.surf.hlsl"
     TangentFrame f = buildFrame(input.normal, input.tangent);
-    output.worldNormal = f.n;
-    output.worldTangent = f.t;
-    output.worldBitangent = f.b;
+#line 125 "samples/helpers_loops.surf.hlsl"
     output.viewTS = toTangentSpace(f, cameraPos - worldPos.xyz);
     output.uv0 = input.uv0;
     return output;
 }
-#line 76 "material.instanced.vs.hlsl"
+#line 65 "material.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -100,10 +89,10 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    world = instanceWorld;
+    worldInv = shadergenAffineInverse(instanceWorld);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;

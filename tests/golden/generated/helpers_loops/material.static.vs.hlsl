@@ -2,20 +2,14 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
     float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
-    float4x4 worldViewProj : packoffset(c8);
 };
 
 struct VTX_FUNC_INPUT
@@ -29,11 +23,8 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float3 viewTS : TEXCOORD3;
-    float2 uv0 : TEXCOORD4;
+    float3 viewTS : TEXCOORD0;
+    float2 uv0 : TEXCOORD1;
 };
 
 #line 30 "samples/helpers_loops.surf.hlsl"
@@ -68,14 +59,12 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.position = mul(worldPos, viewProj);
 #line 121 "samples/helpers_loops.surf.hlsl"
     TangentFrame f = buildFrame(input.normal, input.tangent);
-    output.worldNormal = f.n;
-    output.worldTangent = f.t;
-    output.worldBitangent = f.b;
+#line 125 "samples/helpers_loops.surf.hlsl"
     output.viewTS = toTangentSpace(f, cameraPos - worldPos.xyz);
     output.uv0 = input.uv0;
     return output;
 }
-#line 79 "material.static.vs.hlsl"
+#line 68 "material.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

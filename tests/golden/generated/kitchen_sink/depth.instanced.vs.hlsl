@@ -2,51 +2,29 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
-static float4x4 world;
-static float4x4 worldInv;
 static float4x4 worldViewProj;
 
 struct VTX_FUNC_INPUT
 {
     float3 position;
     float3 normal;
-    float4 tangent;
     float2 uv0;
-    float2 uv1;
     float4 color;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float3x3 tbn : TEXCOORD1;
-    float2 uv0 : TEXCOORD4;
-    float2 uv1 : TEXCOORD5;
-    float4 color : TEXCOORD6;
-    nointerpolation uint layerIndex : TEXCOORD7;
-    float3 worldPos : TEXCOORD8;
+    float2 uv0 : TEXCOORD0;
 };
 
 #line 7 "tests/surfaces/kitchen_sink.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float4x4 uvTransform : packoffset(c0);
-    float3 tint : packoffset(c4);
-    float cutoff : packoffset(c4.w);
-    float2 offsets[3] : packoffset(c5);
-    row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
-    uint layer : packoffset(c11);
 };
 
 #line 26 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -62,56 +40,36 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     VTX_FUNC_OUTPUT output;
     float3 p = input.position + input.normal * windParams.x * sin(windTime + input.color.r);
     output.position = mul(float4(p, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
-    output.tbn = float3x3(input.tangent.xyz, cross(input.normal, input.tangent.xyz) * input.tangent.w, input.normal);
 #line 74 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.uv0 = mul(float4(input.uv0, 0, 1), uvTransform).xy;
-    output.uv1 = input.uv1;
-    output.color = input.color;
-    output.layerIndex = layer;
-    output.worldPos = mul(float4(p, 1), world).xyz;
+#line 79 "tests/surfaces/kitchen_sink.surf.hlsl"
     return output;
 }
-#line 76 "depth.instanced.vs.hlsl"
+#line 49 "depth.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
     float3 normal : NORMAL;
-    float4 tangent : TANGENT;
     float2 uv0 : TEXCOORD0;
-    float2 uv1 : TEXCOORD1;
     float4 color : COLOR;
     float4 instanceWorld0 : INSTANCE_WORLD0;
     float4 instanceWorld1 : INSTANCE_WORLD1;
     float4 instanceWorld2 : INSTANCE_WORLD2;
 };
 
-float4x4 shadergenAffineInverse(float4x4 m)
-{
-    float3 r0 = m[0].xyz;
-    float3 r1 = m[1].xyz;
-    float3 r2 = m[2].xyz;
-    float3x3 inverse3 = transpose(float3x3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) / dot(r0, cross(r1, r2));
-    return float4x4(float4(inverse3[0], 0.0f), float4(inverse3[1], 0.0f), float4(inverse3[2], 0.0f),
-                    float4(-mul(m[3].xyz, inverse3), 1.0f));
-}
-
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
     input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
     input.color = attributes.color;
     return input;
 }

@@ -2,8 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
@@ -11,34 +9,20 @@ struct VTX_FUNC_INPUT
 {
     float3 position;
     float3 normal;
-    float4 tangent;
     float2 uv0;
-    float2 uv1;
     float4 color;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float3x3 tbn : TEXCOORD1;
-    float2 uv0 : TEXCOORD4;
-    float2 uv1 : TEXCOORD5;
-    float4 color : TEXCOORD6;
-    nointerpolation uint layerIndex : TEXCOORD7;
-    float3 worldPos : TEXCOORD8;
+    float2 uv0 : TEXCOORD0;
 };
 
 #line 7 "tests/surfaces/kitchen_sink.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float4x4 uvTransform : packoffset(c0);
-    float3 tint : packoffset(c4);
-    float cutoff : packoffset(c4.w);
-    float2 offsets[3] : packoffset(c5);
-    row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
-    uint layer : packoffset(c11);
 };
 
 #line 26 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -54,25 +38,18 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     VTX_FUNC_OUTPUT output;
     float3 p = input.position + input.normal * windParams.x * sin(windTime + input.color.r);
     output.position = mul(float4(p, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
-    output.tbn = float3x3(input.tangent.xyz, cross(input.normal, input.tangent.xyz) * input.tangent.w, input.normal);
 #line 74 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.uv0 = mul(float4(input.uv0, 0, 1), uvTransform).xy;
-    output.uv1 = input.uv1;
-    output.color = input.color;
-    output.layerIndex = layer;
-    output.worldPos = mul(float4(p, 1), world).xyz;
+#line 79 "tests/surfaces/kitchen_sink.surf.hlsl"
     return output;
 }
-#line 68 "depth.static.vs.hlsl"
+#line 47 "depth.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
     float3 normal : NORMAL;
-    float4 tangent : TANGENT;
     float2 uv0 : TEXCOORD0;
-    float2 uv1 : TEXCOORD1;
     float4 color : COLOR;
 };
 
@@ -81,9 +58,7 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
     input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
     input.color = attributes.color;
     return input;
 }

@@ -2,13 +2,7 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 static float4x4 world;
@@ -41,11 +35,7 @@ struct VTX_FUNC_OUTPUT
 cbuffer Material : register(b2)
 {
     float4x4 uvTransform : packoffset(c0);
-    float3 tint : packoffset(c4);
-    float cutoff : packoffset(c4.w);
-    float2 offsets[3] : packoffset(c5);
-    row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
+#line 15 "tests/surfaces/kitchen_sink.surf.hlsl"
     uint layer : packoffset(c11);
 };
 
@@ -72,7 +62,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.worldPos = mul(float4(p, 1), world).xyz;
     return output;
 }
-#line 76 "forward.instanced.vs.hlsl"
+#line 66 "forward.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -102,10 +92,11 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    world = instanceWorld;
+    worldInv = shadergenAffineInverse(instanceWorld);
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;

@@ -2,13 +2,7 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer Lighting : register(b4)
@@ -38,7 +32,6 @@ struct SUF_FUNC_OUTPUT
 {
     float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 specular;
     float3 emission;
     float alpha;
@@ -63,13 +56,11 @@ struct LIGHT_FUNC_OUTPUT
 #line 7 "tests/surfaces/kitchen_sink.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float4x4 uvTransform : packoffset(c0);
+#line 10 "tests/surfaces/kitchen_sink.surf.hlsl"
     float3 tint : packoffset(c4);
     float cutoff : packoffset(c4.w);
     float2 offsets[3] : packoffset(c5);
     row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
-    uint layer : packoffset(c11);
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -124,7 +115,7 @@ float3 blurredDetail(float2 uv)
 #line 82 "tests/surfaces/kitchen_sink.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
     float4 albedo = albedoTex.Sample(samplerLinear, input.uv0);
     if (albedo.a < cutoff)
         discard;
@@ -134,7 +125,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3 v = normalize(cameraPos - input.worldPos);
     output.normal = n;
     output.diffuse = mul(base, colorMatrix) * input.color.rgb;
-    output.glossiness = glossiness;
+#line 95 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.specular = envTex.SampleLevel(samplerLinear, reflect(-v, n), 0).rgb;
     output.emission = noiseTex.Sample(samplerPoint, input.worldPos * 0.1f).rrr * 0.05f;
     output.alpha = albedo.a;
@@ -151,7 +142,7 @@ LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
     output.color = float4(c * input.occlusion + input.emission, input.alpha);
     return output;
 }
-#line 155 "forward.skinned.ps.hlsl"
+#line 146 "forward.skinned.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -18,7 +17,6 @@ struct VTX_FUNC_INPUT
     float3 normal;
     float4 tangent;
     float2 uv0;
-    float2 uv1;
     float4 color;
 };
 
@@ -28,22 +26,12 @@ struct VTX_FUNC_OUTPUT
     float3 normal : TEXCOORD0;
     float3x3 tbn : TEXCOORD1;
     float2 uv0 : TEXCOORD4;
-    float2 uv1 : TEXCOORD5;
-    float4 color : TEXCOORD6;
-    nointerpolation uint layerIndex : TEXCOORD7;
-    float3 worldPos : TEXCOORD8;
 };
 
 #line 7 "tests/surfaces/kitchen_sink.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float4x4 uvTransform : packoffset(c0);
-    float3 tint : packoffset(c4);
-    float cutoff : packoffset(c4.w);
-    float2 offsets[3] : packoffset(c5);
-    row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
-    uint layer : packoffset(c11);
 };
 
 #line 26 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -63,13 +51,10 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.tbn = float3x3(input.tangent.xyz, cross(input.normal, input.tangent.xyz) * input.tangent.w, input.normal);
 #line 74 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.uv0 = mul(float4(input.uv0, 0, 1), uvTransform).xy;
-    output.uv1 = input.uv1;
-    output.color = input.color;
-    output.layerIndex = layer;
-    output.worldPos = mul(float4(p, 1), world).xyz;
+#line 79 "tests/surfaces/kitchen_sink.surf.hlsl"
     return output;
 }
-#line 73 "gbuffer.skinned.vs.hlsl"
+#line 58 "gbuffer.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -77,7 +62,6 @@ struct SHADERGEN_VS_INPUT
     float3 normal : NORMAL;
     float4 tangent : TANGENT;
     float2 uv0 : TEXCOORD0;
-    float2 uv1 : TEXCOORD1;
     float4 color : COLOR;
     uint4 boneIndices : BLENDINDICES;
     float4 boneWeights : BLENDWEIGHT;
@@ -94,7 +78,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
     input.tangent = float4(mul(float4(attributes.tangent.xyz, 0.0f), skin).xyz, attributes.tangent.w);
     input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
     input.color = attributes.color;
     return input;
 }

@@ -2,12 +2,7 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -31,7 +26,6 @@ struct SUF_FUNC_INPUT
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
     float glossiness;
     float3 specular;
@@ -59,13 +53,12 @@ struct LIGHT_FUNC_OUTPUT
 #line 7 "tests/surfaces/kitchen_sink.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float4x4 uvTransform : packoffset(c0);
+#line 10 "tests/surfaces/kitchen_sink.surf.hlsl"
     float3 tint : packoffset(c4);
     float cutoff : packoffset(c4.w);
     float2 offsets[3] : packoffset(c5);
     row_major float3x3 colorMatrix : packoffset(c8);
     float glossiness : packoffset(c10.w);
-    uint layer : packoffset(c11);
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -120,7 +113,7 @@ float3 blurredDetail(float2 uv)
 #line 82 "tests/surfaces/kitchen_sink.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
     float4 albedo = albedoTex.Sample(samplerLinear, input.uv0);
     if (albedo.a < cutoff)
         discard;
@@ -128,7 +121,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3 base = lerp(albedo.rgb, l.color, l.weight) * tint + blurredDetail(input.uv0);
     float3 n = normalize(mul(float3(0, 0, 1), input.tbn) + input.normal);
     float3 v = normalize(cameraPos - input.worldPos);
-    output.normal = n;
+#line 93 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.diffuse = mul(base, colorMatrix) * input.color.rgb;
     output.glossiness = glossiness;
     output.specular = envTex.SampleLevel(samplerLinear, reflect(-v, n), 0).rgb;
@@ -146,7 +139,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(c * input.occlusion + input.emission, input.alpha);
     return output;
 }
-#line 150 "material.static.ps.hlsl"
+#line 143 "material.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -33,11 +33,7 @@ struct VTX_FUNC_OUTPUT
 cbuffer Material : register(b2)
 {
     float4x4 uvTransform : packoffset(c0);
-    float3 tint : packoffset(c4);
-    float cutoff : packoffset(c4.w);
-    float2 offsets[3] : packoffset(c5);
-    row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
+#line 15 "tests/surfaces/kitchen_sink.surf.hlsl"
     uint layer : packoffset(c11);
 };
 
@@ -64,7 +60,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.worldPos = mul(float4(p, 1), world).xyz;
     return output;
 }
-#line 68 "material.static.vs.hlsl"
+#line 64 "material.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

@@ -2,43 +2,19 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
-static float4x4 world;
-static float4x4 worldInv;
 static float4x4 worldViewProj;
 
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
-    float4 tangent;
-    float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float2 uv0 : TEXCOORD3;
-};
-
-#line 10 "samples/normal_mapped.surf.hlsl"
-cbuffer Material : register(b2)
-{
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
-    float bumpStrength : packoffset(c1);
-    float2 uvScale : packoffset(c1.y);
 };
 
 #line 25 "samples/normal_mapped.surf.hlsl"
@@ -46,55 +22,29 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1.0f), worldViewProj);
-#line 31 "samples/normal_mapped.surf.hlsl"
-    float3 n = normalize(mul(worldInv, float4(input.normal, 0.0f)).xyz);
-    float3 t = normalize(mul(float4(input.tangent.xyz, 0.0f), world).xyz);
-    t = normalize(t - n * dot(n, t));
-    float handedness = input.tangent.w < 0.0f ? -1.0f : 1.0f;
-#line 36 "samples/normal_mapped.surf.hlsl"
-    output.worldNormal = n;
-    output.worldTangent = t;
-    output.worldBitangent = cross(n, t) * handedness;
-    output.uv0 = input.uv0 * uvScale;
+#line 40 "samples/normal_mapped.surf.hlsl"
     return output;
 }
-#line 62 "depth.instanced.vs.hlsl"
+#line 29 "depth.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
-    float4 tangent : TANGENT;
-    float2 uv0 : TEXCOORD0;
     float4 instanceWorld0 : INSTANCE_WORLD0;
     float4 instanceWorld1 : INSTANCE_WORLD1;
     float4 instanceWorld2 : INSTANCE_WORLD2;
 };
-
-float4x4 shadergenAffineInverse(float4x4 m)
-{
-    float3 r0 = m[0].xyz;
-    float3 r1 = m[1].xyz;
-    float3 r2 = m[2].xyz;
-    float3x3 inverse3 = transpose(float3x3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) / dot(r0, cross(r1, r2));
-    return float4x4(float4(inverse3[0], 0.0f), float4(inverse3[1], 0.0f), float4(inverse3[2], 0.0f),
-                    float4(-mul(m[3].xyz, inverse3), 1.0f));
-}
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
     return input;
 }
 

@@ -2,8 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
@@ -15,27 +13,11 @@ cbuffer Skinning : register(b3)
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
-    float4 tangent;
-    float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float2 uv0 : TEXCOORD3;
-};
-
-#line 10 "samples/normal_mapped.surf.hlsl"
-cbuffer Material : register(b2)
-{
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
-    float bumpStrength : packoffset(c1);
-    float2 uvScale : packoffset(c1.y);
 };
 
 #line 25 "samples/normal_mapped.surf.hlsl"
@@ -43,26 +25,14 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1.0f), worldViewProj);
-#line 31 "samples/normal_mapped.surf.hlsl"
-    float3 n = normalize(mul(worldInv, float4(input.normal, 0.0f)).xyz);
-    float3 t = normalize(mul(float4(input.tangent.xyz, 0.0f), world).xyz);
-    t = normalize(t - n * dot(n, t));
-    float handedness = input.tangent.w < 0.0f ? -1.0f : 1.0f;
-#line 36 "samples/normal_mapped.surf.hlsl"
-    output.worldNormal = n;
-    output.worldTangent = t;
-    output.worldBitangent = cross(n, t) * handedness;
-    output.uv0 = input.uv0 * uvScale;
+#line 40 "samples/normal_mapped.surf.hlsl"
     return output;
 }
-#line 59 "depth.skinned.vs.hlsl"
+#line 32 "depth.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
-    float4 tangent : TANGENT;
-    float2 uv0 : TEXCOORD0;
     uint4 boneIndices : BLENDINDICES;
     float4 boneWeights : BLENDWEIGHT;
 };
@@ -75,9 +45,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                   + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
     VTX_FUNC_INPUT input;
     input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
-    input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
-    input.tangent = float4(mul(float4(attributes.tangent.xyz, 0.0f), skin).xyz, attributes.tangent.w);
-    input.uv0 = attributes.uv0;
     return input;
 }
 

@@ -2,12 +2,8 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
     float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -69,7 +65,6 @@ cbuffer Material : register(b2)
     float glossiness : packoffset(c0);
     float3 tint : packoffset(c0.y);
     float bumpStrength : packoffset(c1);
-    float2 uvScale : packoffset(c1.y);
 };
 
 #line 20 "samples/normal_mapped.surf.hlsl"
@@ -100,7 +95,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.glossiness = glossiness * spec.a;
     return output;
 }
-#line 104 "forward.instanced.ps.hlsl"
+#line 99 "forward.instanced.ps.hlsl"
 
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {

@@ -19,9 +19,7 @@ struct SUF_FUNC_INPUT
 struct SUF_FUNC_OUTPUT
 {
     float3 normal;
-    float3 diffuse;
     float glossiness;
-    float3 specular;
 };
 
 #line 18 "samples/include/surface_common.hlsli"
@@ -37,13 +35,9 @@ float3 unpackNormalRG(float2 rg)
 cbuffer Material : register(b2)
 {
     float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
+#line 14 "samples/normal_mapped.surf.hlsl"
     float bumpStrength : packoffset(c1);
-    float2 uvScale : packoffset(c1.y);
 };
-
-#line 20 "samples/normal_mapped.surf.hlsl"
-Texture2D diffuseTex : register(t1);
 
 #line 21 "samples/normal_mapped.surf.hlsl"
 Texture2D normalTex : register(t2);
@@ -62,15 +56,13 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3x3 tbn = float3x3(normalize(input.worldTangent), normalize(input.worldBitangent), normalize(input.worldNormal));
 #line 54 "samples/normal_mapped.surf.hlsl"
     output.normal = normalize(mul(tn, tbn));
-#line 56 "samples/normal_mapped.surf.hlsl"
-    float4 albedo = diffuseTex.Sample(samplerLinear, input.uv0);
+#line 57 "samples/normal_mapped.surf.hlsl"
     float4 spec = specularTex.Sample(samplerLinear, input.uv0);
-    output.diffuse = albedo.rgb * tint;
-    output.specular = spec.rgb;
+#line 60 "samples/normal_mapped.surf.hlsl"
     output.glossiness = glossiness * spec.a;
     return output;
 }
-#line 74 "gbuffer.skinned.ps.hlsl"
+#line 66 "gbuffer.skinned.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

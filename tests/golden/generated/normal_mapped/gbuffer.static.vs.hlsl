@@ -27,9 +27,7 @@ struct VTX_FUNC_OUTPUT
 #line 10 "samples/normal_mapped.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
-    float bumpStrength : packoffset(c1);
+#line 15 "samples/normal_mapped.surf.hlsl"
     float2 uvScale : packoffset(c1.y);
 };
 
@@ -50,7 +48,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0 * uvScale;
     return output;
 }
-#line 54 "gbuffer.static.vs.hlsl"
+#line 52 "gbuffer.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

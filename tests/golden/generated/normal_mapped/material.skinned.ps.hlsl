@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -20,17 +14,12 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 worldNormal : TEXCOORD0;
-    float3 worldTangent : TEXCOORD1;
-    float3 worldBitangent : TEXCOORD2;
-    float2 uv0 : TEXCOORD3;
+    float2 uv0 : TEXCOORD0;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 specular;
 };
 
@@ -52,50 +41,28 @@ float luminance(float3 c)
     return dot(c, float3(0.2126f, 0.7152f, 0.0722f));
 }
 
-#line 18 "samples/include/surface_common.hlsli"
-float3 unpackNormalRG(float2 rg)
-{
-    float3 n;
-    n.xy = rg * 2.0f - 1.0f;
-    n.z = sqrt(saturate(1.0f - dot(n.xy, n.xy)));
-    return n;
-}
-
 #line 10 "samples/normal_mapped.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 13 "samples/normal_mapped.surf.hlsl"
     float3 tint : packoffset(c0.y);
-    float bumpStrength : packoffset(c1);
-    float2 uvScale : packoffset(c1.y);
 };
 
 #line 20 "samples/normal_mapped.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
-#line 21 "samples/normal_mapped.surf.hlsl"
-Texture2D normalTex : register(t2);
-
-#line 22 "samples/normal_mapped.surf.hlsl"
 Texture2D specularTex : register(t3);
 
 #line 43 "samples/normal_mapped.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;
-#line 47 "samples/normal_mapped.surf.hlsl"
-    float3 tn = unpackNormalRG(normalTex.Sample(samplerLinear, input.uv0).rg);
-    tn.xy *= bumpStrength;
-#line 51 "samples/normal_mapped.surf.hlsl"
-    float3x3 tbn = float3x3(normalize(input.worldTangent), normalize(input.worldBitangent), normalize(input.worldNormal));
-#line 54 "samples/normal_mapped.surf.hlsl"
-    output.normal = normalize(mul(tn, tbn));
 #line 56 "samples/normal_mapped.surf.hlsl"
     float4 albedo = diffuseTex.Sample(samplerLinear, input.uv0);
     float4 spec = specularTex.Sample(samplerLinear, input.uv0);
     output.diffuse = albedo.rgb * tint;
     output.specular = spec.rgb;
-    output.glossiness = glossiness * spec.a;
+#line 61 "samples/normal_mapped.surf.hlsl"
     return output;
 }
 
@@ -108,7 +75,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * light.rgb + input.specular * specLight, 1.0f);
     return output;
 }
-#line 112 "material.skinned.ps.hlsl"
+#line 79 "material.skinned.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,12 +2,8 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
     float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -69,7 +65,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.glossiness = glossiness;
     return output;
 }
-#line 73 "forward.skinned.ps.hlsl"
+#line 69 "forward.skinned.ps.hlsl"
 
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {

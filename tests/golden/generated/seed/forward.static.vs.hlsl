@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -30,7 +29,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0;
     return output;
 }
-#line 34 "forward.static.vs.hlsl"
+#line 33 "forward.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

@@ -2,16 +2,9 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
-static float4x4 world;
 static float4x4 worldInv;
 static float4x4 worldViewProj;
 
@@ -19,14 +12,12 @@ struct VTX_FUNC_INPUT
 {
     float3 position;
     float3 normal;
-    float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
 };
 
 #line 20 "samples/seed.surf.hlsl"
@@ -35,16 +26,15 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1), worldViewProj);
     output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
-    output.uv0 = input.uv0;
+#line 26 "samples/seed.surf.hlsl"
     return output;
 }
-#line 42 "gbuffer.instanced.vs.hlsl"
+#line 33 "gbuffer.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
     float3 normal : NORMAL;
-    float2 uv0 : TEXCOORD0;
     float4 instanceWorld0 : INSTANCE_WORLD0;
     float4 instanceWorld1 : INSTANCE_WORLD1;
     float4 instanceWorld2 : INSTANCE_WORLD2;
@@ -65,14 +55,13 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    worldInv = shadergenAffineInverse(instanceWorld);
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;
-    input.uv0 = attributes.uv0;
     return input;
 }
 

@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -18,15 +12,12 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
+    float2 uv0 : TEXCOORD0;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
 };
 
 struct LIGHT_FUNC_INPUT
@@ -40,12 +31,6 @@ struct LIGHT_FUNC_OUTPUT
     float4 color;
 };
 
-#line 10 "samples/seed.surf.hlsl"
-cbuffer Material : register(b2)
-{
-    float glossiness : packoffset(c0);
-};
-
 #line 17 "samples/seed.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
@@ -53,9 +38,9 @@ Texture2D diffuseTex : register(t1);
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;
-    output.normal = input.normal;
+#line 33 "samples/seed.surf.hlsl"
     output.diffuse = diffuseTex.Sample(samplerLinear, input.uv0).rgb;
-    output.glossiness = glossiness;
+#line 35 "samples/seed.surf.hlsl"
     return output;
 }
 
@@ -66,7 +51,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * lightColor.rgb, 1);
     return output;
 }
-#line 70 "material.skinned.ps.hlsl"
+#line 55 "material.skinned.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,38 +2,17 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
 struct VTX_FUNC_INPUT
 {
     float3 position;
-    float3 normal;
-    float2 uv0;
-    float2 uv1;
-    float4 color;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float2 uv1 : TEXCOORD2;
-    float4 color : TEXCOORD3;
-};
-
-#line 12 "samples/two_layer_blend.surf.hlsl"
-cbuffer Material : register(b2)
-{
-    float glossiness : packoffset(c0);
-    float3 tint0 : packoffset(c0.y);
-    float3 tint1 : packoffset(c1);
-    float blendSharpness : packoffset(c1.w);
-    float tiling1 : packoffset(c2);
-    float topGlossScale : packoffset(c2.y);
 };
 
 #line 53 "samples/two_layer_blend.surf.hlsl"
@@ -41,31 +20,20 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     output.position = mul(float4(input.position, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
-    output.uv0 = input.uv0;
-    output.uv1 = input.uv1 * tiling1;
-    output.color = input.color;
+#line 61 "samples/two_layer_blend.surf.hlsl"
     return output;
 }
-#line 51 "depth.static.vs.hlsl"
+#line 27 "depth.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
-    float3 normal : NORMAL;
-    float2 uv0 : TEXCOORD0;
-    float2 uv1 : TEXCOORD1;
-    float4 color : COLOR;
 };
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
-    input.color = attributes.color;
     return input;
 }
 

@@ -2,12 +2,8 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
     float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -68,7 +64,7 @@ cbuffer Material : register(b2)
     float3 tint0 : packoffset(c0.y);
     float3 tint1 : packoffset(c1);
     float blendSharpness : packoffset(c1.w);
-    float tiling1 : packoffset(c2);
+#line 19 "samples/two_layer_blend.surf.hlsl"
     float topGlossScale : packoffset(c2.y);
 };
 
@@ -122,7 +118,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.occlusion = saturate(lerp(base.height, 1.0f, 0.5f));
     return output;
 }
-#line 126 "forward.skinned.ps.hlsl"
+#line 122 "forward.skinned.ps.hlsl"
 
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {

@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -33,12 +32,8 @@ struct VTX_FUNC_OUTPUT
 #line 12 "samples/two_layer_blend.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint0 : packoffset(c0.y);
-    float3 tint1 : packoffset(c1);
-    float blendSharpness : packoffset(c1.w);
+#line 18 "samples/two_layer_blend.surf.hlsl"
     float tiling1 : packoffset(c2);
-    float topGlossScale : packoffset(c2.y);
 };
 
 #line 53 "samples/two_layer_blend.surf.hlsl"
@@ -52,7 +47,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.color = input.color;
     return output;
 }
-#line 56 "forward.skinned.vs.hlsl"
+#line 51 "forward.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

@@ -2,16 +2,9 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
-static float4x4 world;
 static float4x4 worldInv;
 static float4x4 worldViewProj;
 
@@ -36,12 +29,8 @@ struct VTX_FUNC_OUTPUT
 #line 12 "samples/two_layer_blend.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint0 : packoffset(c0.y);
-    float3 tint1 : packoffset(c1);
-    float blendSharpness : packoffset(c1.w);
+#line 18 "samples/two_layer_blend.surf.hlsl"
     float tiling1 : packoffset(c2);
-    float topGlossScale : packoffset(c2.y);
 };
 
 #line 53 "samples/two_layer_blend.surf.hlsl"
@@ -55,7 +44,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.color = input.color;
     return output;
 }
-#line 59 "gbuffer.instanced.vs.hlsl"
+#line 48 "gbuffer.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -84,10 +73,10 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    worldInv = shadergenAffineInverse(instanceWorld);
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;

@@ -19,9 +19,7 @@ struct SUF_FUNC_INPUT
 struct SUF_FUNC_OUTPUT
 {
     float3 normal;
-    float3 diffuse;
     float glossiness;
-    float occlusion;
 };
 
 #line 27 "samples/include/surface_common.hlsli"
@@ -38,7 +36,7 @@ cbuffer Material : register(b2)
     float3 tint0 : packoffset(c0.y);
     float3 tint1 : packoffset(c1);
     float blendSharpness : packoffset(c1.w);
-    float tiling1 : packoffset(c2);
+#line 19 "samples/two_layer_blend.surf.hlsl"
     float topGlossScale : packoffset(c2.y);
 };
 
@@ -54,7 +52,7 @@ Texture2D maskTex : register(t3);
 #line 29 "samples/two_layer_blend.surf.hlsl"
 struct LayerSample
 {
-    float3 albedo;
+#line 32 "samples/two_layer_blend.surf.hlsl"
     float height;
 };
 
@@ -62,7 +60,7 @@ LayerSample sampleLayer(Texture2D tex, float2 uv, float3 tint)
 {
     LayerSample s;
     float4 t = tex.Sample(samplerLinear, uv);
-    s.albedo = t.rgb * tint;
+#line 40 "samples/two_layer_blend.surf.hlsl"
     s.height = t.a;
     return s;
 }
@@ -87,12 +85,12 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     w = saturate(w * pow(saturate(n.y * 0.5f + 0.5f), 0.5f) * 1.25f);
 #line 76 "samples/two_layer_blend.surf.hlsl"
     output.normal = n;
-    output.diffuse = lerp(base.albedo, top.albedo, w);
+#line 78 "samples/two_layer_blend.surf.hlsl"
     output.glossiness = glossiness * lerp(1.0f, topGlossScale, w);
-    output.occlusion = saturate(lerp(base.height, 1.0f, 0.5f));
+#line 80 "samples/two_layer_blend.surf.hlsl"
     return output;
 }
-#line 96 "gbuffer.static.ps.hlsl"
+#line 94 "gbuffer.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

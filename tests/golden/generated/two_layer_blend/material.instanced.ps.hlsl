@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -26,9 +20,7 @@ struct SUF_FUNC_INPUT
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float occlusion;
 };
 
@@ -54,12 +46,10 @@ float heightBlendWeight(float mask, float height0, float height1, float sharpnes
 #line 12 "samples/two_layer_blend.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 15 "samples/two_layer_blend.surf.hlsl"
     float3 tint0 : packoffset(c0.y);
     float3 tint1 : packoffset(c1);
     float blendSharpness : packoffset(c1.w);
-    float tiling1 : packoffset(c2);
-    float topGlossScale : packoffset(c2.y);
 };
 
 #line 24 "samples/two_layer_blend.surf.hlsl"
@@ -105,10 +95,9 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 #line 73 "samples/two_layer_blend.surf.hlsl"
     float3 n = normalize(input.normal);
     w = saturate(w * pow(saturate(n.y * 0.5f + 0.5f), 0.5f) * 1.25f);
-#line 76 "samples/two_layer_blend.surf.hlsl"
-    output.normal = n;
+#line 77 "samples/two_layer_blend.surf.hlsl"
     output.diffuse = lerp(base.albedo, top.albedo, w);
-    output.glossiness = glossiness * lerp(1.0f, topGlossScale, w);
+#line 79 "samples/two_layer_blend.surf.hlsl"
     output.occlusion = saturate(lerp(base.height, 1.0f, 0.5f));
     return output;
 }
@@ -120,7 +109,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * light * input.occlusion, 1);
     return output;
 }
-#line 124 "material.instanced.ps.hlsl"
+#line 113 "material.instanced.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

@@ -2,19 +2,11 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
@@ -24,25 +16,20 @@ struct VTX_FUNC_INPUT
 {
     float3 position;
     float3 normal;
-    float4 tangent;
     float2 uv0;
 };
 
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float height : TEXCOORD2;
 };
 
 #line 12 "samples/vertex_displaced.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
+#line 16 "samples/vertex_displaced.surf.hlsl"
     float heightScale : packoffset(c1);
-    float2 heightTexel : packoffset(c1.y);
+#line 18 "samples/vertex_displaced.surf.hlsl"
     float waveAmplitude : packoffset(c1.w);
     float waveLength : packoffset(c2);
     float waveSpeed : packoffset(c2.y);
@@ -76,26 +63,15 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     float h = totalHeight(input.uv0);
     float3 p = input.position + input.normal * h;
     output.position = mul(float4(p, 1), worldViewProj);
-#line 57 "samples/vertex_displaced.surf.hlsl"
-    float2 du = float2(heightTexel.x, 0.0f);
-    float2 dv = float2(0.0f, heightTexel.y);
-    float dhdu = (totalHeight(input.uv0 + du) - totalHeight(input.uv0 - du)) / (2.0f * heightTexel.x);
-    float dhdv = (totalHeight(input.uv0 + dv) - totalHeight(input.uv0 - dv)) / (2.0f * heightTexel.y);
-    float3 b = cross(input.normal, input.tangent.xyz) * input.tangent.w;
-    float3 n = normalize(input.normal - dhdu * input.tangent.xyz - dhdv * b);
-#line 64 "samples/vertex_displaced.surf.hlsl"
-    output.normal = mul(worldInv, float4(n, 0)).xyz;
-    output.uv0 = input.uv0;
-    output.height = h;
+#line 67 "samples/vertex_displaced.surf.hlsl"
     return output;
 }
-#line 93 "depth.static.vs.hlsl"
+#line 70 "depth.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
     float3 normal : NORMAL;
-    float4 tangent : TANGENT;
     float2 uv0 : TEXCOORD0;
 };
 
@@ -104,7 +80,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
     input.uv0 = attributes.uv0;
     return input;
 }

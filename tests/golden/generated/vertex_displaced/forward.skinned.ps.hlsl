@@ -2,12 +2,8 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
     float4x4 viewProjInv : packoffset(c12);
     float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -59,10 +55,8 @@ cbuffer Material : register(b2)
     float glossiness : packoffset(c0);
     float3 tint : packoffset(c0.y);
     float heightScale : packoffset(c1);
-    float2 heightTexel : packoffset(c1.y);
+#line 18 "samples/vertex_displaced.surf.hlsl"
     float waveAmplitude : packoffset(c1.w);
-    float waveLength : packoffset(c2);
-    float waveSpeed : packoffset(c2.y);
 };
 
 #line 26 "samples/vertex_displaced.surf.hlsl"
@@ -81,7 +75,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     output.glossiness = glossiness;
     return output;
 }
-#line 85 "forward.skinned.ps.hlsl"
+#line 79 "forward.skinned.ps.hlsl"
 
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {

@@ -2,18 +2,11 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -44,8 +37,7 @@ struct VTX_FUNC_OUTPUT
 #line 12 "samples/vertex_displaced.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
+#line 16 "samples/vertex_displaced.surf.hlsl"
     float heightScale : packoffset(c1);
     float2 heightTexel : packoffset(c1.y);
     float waveAmplitude : packoffset(c1.w);
@@ -94,7 +86,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.height = h;
     return output;
 }
-#line 98 "forward.skinned.vs.hlsl"
+#line 90 "forward.skinned.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

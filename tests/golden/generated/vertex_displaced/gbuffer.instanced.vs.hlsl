@@ -2,18 +2,12 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
     float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 SamplerState samplerLinear : register(s0);
 
-static float4x4 world;
 static float4x4 worldInv;
 static float4x4 worldViewProj;
 
@@ -29,15 +23,12 @@ struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float height : TEXCOORD2;
 };
 
 #line 12 "samples/vertex_displaced.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
+#line 16 "samples/vertex_displaced.surf.hlsl"
     float heightScale : packoffset(c1);
     float2 heightTexel : packoffset(c1.y);
     float waveAmplitude : packoffset(c1.w);
@@ -82,11 +73,10 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     float3 n = normalize(input.normal - dhdu * input.tangent.xyz - dhdv * b);
 #line 64 "samples/vertex_displaced.surf.hlsl"
     output.normal = mul(worldInv, float4(n, 0)).xyz;
-    output.uv0 = input.uv0;
-    output.height = h;
+#line 67 "samples/vertex_displaced.surf.hlsl"
     return output;
 }
-#line 90 "gbuffer.instanced.vs.hlsl"
+#line 80 "gbuffer.instanced.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {
@@ -114,10 +104,10 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4 c0 = attributes.instanceWorld0;
     float4 c1 = attributes.instanceWorld1;
     float4 c2 = attributes.instanceWorld2;
-    world = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
-                     float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(world);
-    worldViewProj = mul(world, viewProj);
+    float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
+                                      float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
+    worldInv = shadergenAffineInverse(instanceWorld);
+    worldViewProj = mul(instanceWorld, viewProj);
     VTX_FUNC_INPUT input;
     input.position = attributes.position;
     input.normal = attributes.normal;

@@ -2,18 +2,11 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
     float time : packoffset(c16.w);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 cbuffer PerObject : register(b1)
 {
-    float4x4 world : packoffset(c0);
     float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
@@ -32,15 +25,12 @@ struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float height : TEXCOORD2;
 };
 
 #line 12 "samples/vertex_displaced.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
-    float3 tint : packoffset(c0.y);
+#line 16 "samples/vertex_displaced.surf.hlsl"
     float heightScale : packoffset(c1);
     float2 heightTexel : packoffset(c1.y);
     float waveAmplitude : packoffset(c1.w);
@@ -85,11 +75,10 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     float3 n = normalize(input.normal - dhdu * input.tangent.xyz - dhdv * b);
 #line 64 "samples/vertex_displaced.surf.hlsl"
     output.normal = mul(worldInv, float4(n, 0)).xyz;
-    output.uv0 = input.uv0;
-    output.height = h;
+#line 67 "samples/vertex_displaced.surf.hlsl"
     return output;
 }
-#line 93 "gbuffer.static.vs.hlsl"
+#line 82 "gbuffer.static.vs.hlsl"
 
 struct SHADERGEN_VS_INPUT
 {

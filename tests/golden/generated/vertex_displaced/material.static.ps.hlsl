@@ -2,12 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerFrame : register(b0)
 {
-    float4x4 view : packoffset(c0);
-    float4x4 proj : packoffset(c4);
-    float4x4 viewProj : packoffset(c8);
-    float4x4 viewProjInv : packoffset(c12);
-    float3 cameraPos : packoffset(c16);
-    float time : packoffset(c16.w);
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
@@ -18,16 +12,13 @@ Texture2D lightBuffer : register(t0);
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
-    float2 uv0 : TEXCOORD1;
-    float height : TEXCOORD2;
+    float2 uv0 : TEXCOORD0;
+    float height : TEXCOORD1;
 };
 
 struct SUF_FUNC_OUTPUT
 {
-    float3 normal;
     float3 diffuse;
-    float glossiness;
     float occlusion;
 };
 
@@ -46,13 +37,11 @@ struct LIGHT_FUNC_OUTPUT
 #line 12 "samples/vertex_displaced.surf.hlsl"
 cbuffer Material : register(b2)
 {
-    float glossiness : packoffset(c0);
+#line 15 "samples/vertex_displaced.surf.hlsl"
     float3 tint : packoffset(c0.y);
     float heightScale : packoffset(c1);
-    float2 heightTexel : packoffset(c1.y);
+#line 18 "samples/vertex_displaced.surf.hlsl"
     float waveAmplitude : packoffset(c1.w);
-    float waveLength : packoffset(c2);
-    float waveSpeed : packoffset(c2.y);
 };
 
 #line 26 "samples/vertex_displaced.surf.hlsl"
@@ -65,10 +54,10 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3 albedo = diffuseTex.Sample(samplerLinear, input.uv0).rgb;
 #line 75 "samples/vertex_displaced.surf.hlsl"
     float cavity = saturate(0.5f + input.height / max(heightScale + waveAmplitude, 1e-3));
-    output.normal = normalize(input.normal);
+#line 77 "samples/vertex_displaced.surf.hlsl"
     output.diffuse = albedo * tint;
     output.occlusion = lerp(0.6f, 1.0f, cavity);
-    output.glossiness = glossiness;
+#line 80 "samples/vertex_displaced.surf.hlsl"
     return output;
 }
 
@@ -79,7 +68,7 @@ LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
     output.color = float4(input.diffuse * lightColor.rgb * input.occlusion, 1.0f);
     return output;
 }
-#line 83 "material.static.ps.hlsl"
+#line 72 "material.static.ps.hlsl"
 
 struct SHADERGEN_PS_OUTPUT
 {

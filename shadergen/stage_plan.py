@@ -1,0 +1,125 @@
+"""What each stage of a variant keeps: liveness across stages, then pruned copies.
+
+The pixel stage is analyzed first, backwards from what the pass consumes (its
+render targets through the lighting function's `color`, the manifest's surface
+outputs, and side effects); the interpolants its `sufFunc` needs become the
+demand on `vtxFunc`'s result, whose live inputs are the vertex attributes.  The
+plan holds, per stage, pruned copies of the functions and structs (a *view*
+for `selection.select`) and the ids of every node the kept code contains, from
+which struct synthesis reads the surface fields still in use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from . import ast
+from . import types as T
+from .dataflow import Dataflow, Path
+from .prune import FunctionPruner, struct_with_fields, used_fields
+from .selection import Item, ProgramIndex
+from .semantics import SemanticModel
+from .surface import LIGHT_INPUTS
+
+
+@dataclass
+class StagePlan:
+    """One stage: pruned copies by item id, and the ids of the nodes kept code holds."""
+
+    view: dict[int, ast.Node] = field(default_factory=dict)
+    kept: set[int] = field(default_factory=set)
+    flow: Dataflow | None = None
+
+
+@dataclass
+class Plan:
+    vertex: StagePlan
+    pixel: StagePlan
+    surface_demand: tuple[str, ...] = ()   # SUF_FUNC_OUTPUT fields the pass consumes
+    light_demand: tuple[str, ...] = ()     # LIGHT_FUNC_INPUT fields the lighting reads
+    interpolant_demand: tuple[str, ...] = ()  # SUF_FUNC_INPUT fields the pixel stage reads
+
+
+def _names(paths: Iterable[Path], every: Iterable[str]) -> list[str]:
+    """First path components; the whole struct (`()`) means every field."""
+    paths = list(paths)
+    if () in paths:
+        return list(every)
+    ordered = list(every)
+    wanted = {p[0] for p in paths}
+    return [n for n in ordered if n in wanted]
+
+
+def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], SemanticModel],
+                pass_name: str, surface_outputs: Iterable[str], light: Item | None,
+                surface: Item, vertex: Item, vertex_outputs: dict[str, T.Type],
+                has_pixel: bool) -> Plan:
+    pixel_flow, vertex_flow = Dataflow(model_of), Dataflow(model_of)
+    surface_demand: list[str] = []
+    light_demand: list[str] = []
+    interpolants: list[str] = []
+    if has_pixel:
+        if light is not None:
+            live = pixel_flow.entry(light.decl, frozenset({("color",)}),
+                                    f"pass '{pass_name}' writes {light.decl.name}(...).color")
+            light_demand = _names(pixel_flow.param_demand(light.decl, live), LIGHT_INPUTS)
+        wanted = list(surface_outputs) + [f for f in light_demand
+                                          if f != "pxPos" and f not in surface_outputs]
+        surface_demand = wanted
+        reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
+                  f"pass '{pass_name}' runs sufFunc for its side effects")
+        live = pixel_flow.entry(surface.decl, frozenset((f,) for f in wanted), reason)
+        interpolants = [n for n in _names(pixel_flow.param_demand(surface.decl, live),
+                                          vertex_outputs) if n != "position"]
+    reason = "the rasterizer needs position" + (
+        f"; the pixel shader reads {', '.join(interpolants)}" if interpolants else "")
+    vertex_flow.entry(vertex.decl, frozenset({("position",), *((n,) for n in interpolants)}),
+                      reason)
+    return Plan(_stage(index, vertex_flow), _stage(index, pixel_flow) if has_pixel
+                else StagePlan(), tuple(surface_demand), tuple(light_demand),
+                tuple(interpolants))
+
+
+def _stage(index: ProgramIndex, flow: Dataflow) -> StagePlan:
+    pruned = FunctionPruner(flow).prune(flow.analyzed.values())
+    plan = StagePlan(flow=flow)
+    trees = []
+    for decl_id, copy in pruned.items():
+        item = index.owner.get(decl_id)
+        if item is not None and item.decl is flow.analyzed[decl_id]:
+            plan.view[id(item)] = copy
+        trees.append(copy)
+        plan.kept |= {id(n) for n in ast.walk(copy)}
+    models = [flow.model_of(d) for d in flow.analyzed.values()]
+    fields = used_fields(trees, models)
+    fixed = _layout_structs(index, trees, models)
+    for item in index.items:
+        decl = item.decl
+        if isinstance(decl, ast.StructDecl) and item.origin == "user" and \
+                decl.name not in fixed and not decl.methods:
+            plan.view[id(item)] = struct_with_fields(decl, fields.get(decl.name, set()))
+    return plan
+
+
+def _layout_structs(index: ProgramIndex, trees: list[ast.Node],
+                    models: list[SemanticModel]) -> set[str]:
+    """Structs whose fields must all stay: initialised by position, or laid out in memory."""
+    fixed: set[str] = set()
+    for item in index.items:
+        decl = item.decl
+        if isinstance(decl, ast.VarDecl | ast.BufferDecl | ast.ShaderConstantBlock):
+            fixed |= {n.name for n in ast.walk(decl) if isinstance(n, ast.TypeSpec)}
+    for tree in trees:
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Declarator) and isinstance(node.init, ast.InitList):
+                for model in models:
+                    sym = model.symbols.get(id(node))
+                    if sym is not None:
+                        t = sym.type
+                        while isinstance(t, T.ArrayType):
+                            t = t.element
+                        if isinstance(t, T.StructType):
+                            fixed.add(t.name)
+                        break
+    return fixed
