@@ -45,6 +45,13 @@ class BuildResult:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
     written: list[Path] = field(default_factory=list)
+    programs: dict[str, list[str]] = field(default_factory=dict)  # hash -> shader files
+
+    def summary(self) -> str:
+        shaders = sum(len(files) for files in self.programs.values())
+        shared = sum(1 for files in self.programs.values() if len(files) > 1)
+        return (f"shadergen: {shaders} shaders, {len(self.programs)} distinct programs "
+                f"({shared} shared by several variants)")
 
     @property
     def has_errors(self) -> bool:
@@ -109,12 +116,17 @@ def build(paths: Sequence[str | Path], options: BuildOptions) -> BuildResult:
         result.diagnostics += diagnostics
         if any(d.severity.value == "error" for d in diagnostics):
             continue
-        _write_surface(name, variants, options, result)
+        if _write_surface(name, variants, options, result):
+            for variant in variants:
+                for stage in variant.stages:
+                    result.programs.setdefault(stage.program_hash, []).append(
+                        f"{name}/{stage.filename}")
     return result
 
 
 def _write_surface(name: str, variants: list[Variant], options: BuildOptions,
-                   result: BuildResult) -> None:
+                   result: BuildResult) -> bool:
+    """Stage, validate and place one surface's files; whether they were written."""
     target = options.out / name
     options.out.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{name}.", suffix=".staging", dir=options.out))
@@ -137,14 +149,15 @@ def _write_surface(name: str, variants: list[Variant], options: BuildOptions,
                     os.replace(staged, kept)
                     result.internal_errors += [f"{e}\n  generated file kept at {kept}"
                                                for e in found.internal_errors]
-                return
+                return False
             if user:
                 result.diagnostics += user
-                return
+                return False
         target.mkdir(parents=True, exist_ok=True)
         for staged, _ in files:
             os.replace(staged, target / staged.name)
             result.written.append(target / staged.name)
+        return True
     finally:
         shutil.rmtree(staging, ignore_errors=True)
 

@@ -7,6 +7,7 @@ Exit codes (DESIGN §5): 0 ok, 1 errors in the user's input, 2 bad usage,
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -85,11 +86,24 @@ def _build_parser() -> argparse.ArgumentParser:
                           help="skip compiling the generated shaders with glslang")
     building.add_argument("--no-prune", dest="prune", action="store_false",
                           help="keep whole functions: no dataflow pruning (for comparisons)")
+    building.add_argument("--report-sharing", action="store_true",
+                          help="print which generated shaders are identical programs")
     building.add_argument("--stable-cbuffers", action="store_true",
                           help="declare every member of each cbuffer in every pass")
     building.add_argument("-j", "--jobs", type=int, default=0, metavar="N",
                           help="glslang processes to run at once (default: one per CPU)")
     building.set_defaults(run=_run_build)
+
+    explaining = commands.add_parser(
+        "explain", help="say what pruning removed from a variant and why the rest is kept")
+    _add_frontend_options(explaining)
+    explaining.add_argument("path", metavar="PATH")
+    explaining.add_argument("--pass", dest="pass_name", required=True, metavar="P")
+    explaining.add_argument("--mesh", default="static", choices=list(MESH_TYPES))
+    explaining.add_argument("--template-dir", dest="template_dirs", action="append",
+                            default=[], type=Path, metavar="DIR")
+    explaining.add_argument("--json", action="store_true", help="write the report as JSON")
+    explaining.set_defaults(run=_run_explain)
     return parser
 
 
@@ -182,7 +196,52 @@ def _run_build(args: argparse.Namespace) -> int:
                          f"{message}\n")
     if result.internal_errors:
         return EXIT_INTERNAL
+    if args.report_sharing:
+        sys.stdout.write(result.summary() + "\n")
+        for program, files in sorted(result.programs.items()):
+            if len(files) > 1:
+                sys.stdout.write(f"  {program}: {', '.join(files)}\n")
     return EXIT_INPUT if result.has_errors else EXIT_OK
+
+
+def _run_explain(args: argparse.Namespace) -> int:
+    from .explain import explain_variant, render_explanation
+    from .generator import SurfaceProgram
+    from .passes import discover_passes
+
+    missing = _missing(args.path)
+    if missing:
+        _report([missing], args.diagnostics_format)
+        return EXIT_INPUT
+    try:
+        known = discover_passes(args.template_dirs)
+        if args.pass_name not in known:
+            sys.stderr.write(f"shadergen: error: unknown pass '{args.pass_name}'; known "
+                             f"passes: {', '.join(known)}\n")
+            return EXIT_USAGE
+        spec = known[args.pass_name]
+        checked = check(Path(args.path), include_dirs=args.include_dirs,
+                        defines=dict(args.defines))
+        _report(checked.diagnostics, args.diagnostics_format)
+        if checked.errors:
+            return EXIT_INPUT
+        if checked.surface is None:
+            _report([Diagnostic.error(f"'{args.path}' is not a surface file")],
+                    args.diagnostics_format)
+            return EXIT_INPUT
+        program = SurfaceProgram(checked, args.path, dict(args.defines), args.template_dirs)
+        if not spec.applies_to(program.render_state.type):
+            sys.stderr.write(f"shadergen: error: pass '{spec.name}' does not apply to "
+                             f"{program.render_state.type} surfaces\n")
+            return EXIT_INPUT
+        variant = program.variant(spec, MESH_TYPES[args.mesh])
+    except CompileError as error:
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    data = explain_variant(program, variant)
+    sys.stdout.write(json.dumps(data, indent=2) + "\n" if args.json else
+                     render_explanation(data))
+    return EXIT_OK
 
 
 def write_atomically(path: Path, text: str) -> None:

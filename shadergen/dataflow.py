@@ -245,6 +245,7 @@ class Dataflow:
                 why = self._def_reason(live, id(sym), (), "side effect")
                 self.live_declarators.add(id(declarator))
                 self._mark(node, why)
+                self.reasons.setdefault(("stmt", id(declarator)), why)
                 demand = demand_of(live, id(sym), ()) or WHOLE
                 live = kill(live, id(sym), ())
                 f.stmt = declarator
@@ -334,6 +335,8 @@ class Dataflow:
         else:
             used = self._args_uses(f, call, skip=frozenset(outs - self._inout_indices(
                 call, f.model)))
+            if isinstance(call, ast.MethodCall):
+                used |= self._uses(f, call.object, WHOLE)
             for index in demanded:
                 used |= out_targets[index][3]
         return add(after, used)

@@ -131,6 +131,21 @@ class SurfaceProgram:
 
     # ------------------------------------------------------------ lookups
 
+    def function_item(self, name: str) -> Item | None:
+        """The surface's definition of function `name` (an entry point, a helper)."""
+        return self._user_function(name)
+
+    def vertex_outputs(self) -> dict[str, T.Type]:
+        assert self.checked.surface is not None
+        return dict(self.checked.surface.vertex_outputs)
+
+    def fields_read(self, selection: Selection, struct: str) -> set[str]:
+        """Fields of surface struct `struct` that the selected (unpruned) code uses."""
+        assert self.checked.surface is not None
+        nodes = _node_ids(selection)
+        return {u.name for u in self.checked.surface.uses
+                if u.struct == struct and id(u.node) in nodes}
+
     def _user_function(self, name: str) -> Item | None:
         found = [i for i in self.index.named(name, ["user"])
                  if i.is_function and i.decl.body is not None]

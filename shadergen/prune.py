@@ -27,6 +27,7 @@ class FunctionPruner:
         self.flow = flow
         self._named: set[int] = set()  # symbols kept code refers to (phase 2)
         self.dropped_params: dict[int, set[int]] = {}
+        self.kept_statements: set[int] = set()  # originals kept, possibly in a trimmed copy
 
     def prune(self, decls: Iterable[ast.FunctionDecl]) -> dict[int, ast.FunctionDecl]:
         """Pruned copies of the analyzed functions, by id of the original."""
@@ -34,6 +35,7 @@ class FunctionPruner:
         first = {id(d): self._function(d) for d in decls}
         self._named = {id(s) for copy in first.values() for s in self._symbols(copy)}
         self._decide_params(decls, first)
+        self.kept_statements.clear()
         return {id(d): self._function(d) for d in decls}
 
     # ------------------------------------------------------------ out parameters
@@ -91,6 +93,12 @@ class FunctionPruner:
         return kept if kept is not None else ast.Block([], span=stmt.span)
 
     def _stmt(self, stmt: ast.Stmt, model: SemanticModel) -> ast.Stmt | None:
+        kept = self._kept_stmt(stmt, model)
+        if kept is not None and not isinstance(stmt, ast.Block):
+            self.kept_statements.add(id(stmt))
+        return kept
+
+    def _kept_stmt(self, stmt: ast.Stmt, model: SemanticModel) -> ast.Stmt | None:
         live = self.flow.is_live(stmt)
         if isinstance(stmt, ast.Block):
             block = self._block(stmt, model)
@@ -102,7 +110,8 @@ class FunctionPruner:
         if not live:
             return None
         if isinstance(stmt, ast.ExprStmt):
-            return dataclasses.replace(stmt, expr=self._expr(stmt.expr, model))
+            expr = self._expr(stmt.expr, model)
+            return stmt if expr is stmt.expr else dataclasses.replace(stmt, expr=expr)
         if isinstance(stmt, ast.If):
             then = self._body(stmt.then, model)
             other = self._stmt(stmt.else_, model) if stmt.else_ is not None else None
@@ -130,9 +139,10 @@ class FunctionPruner:
         declarators = []
         for declarator in decl.declarators:
             if keep_all or id(declarator) in self.flow.live_declarators:
-                declarators.append(declarator if declarator.init is None else
-                                   dataclasses.replace(declarator,
-                                                       init=self._expr(declarator.init, model)))
+                init = declarator.init
+                new = self._expr(init, model) if init is not None else None
+                declarators.append(declarator if new is init else
+                                   dataclasses.replace(declarator, init=new))
                 continue
             sym = model.symbols.get(id(declarator))
             if sym is not None and id(sym) in self._named:

@@ -85,9 +85,10 @@ def build_reflection(program: SurfaceProgram, spec: PassSpec, mesh: MeshType,
             "defines": dict(sorted(program.defines.items())),
         },
         "stages": {
-            "vertex": {"file": stages[0].filename, "entry": "main", "profile": "vs_5_0"},
-            "pixel": ({"file": stages[1].filename, "entry": "main", "profile": "ps_5_0"}
-                      if len(stages) > 1 else None),
+            "vertex": {"file": stages[0].filename, "entry": "main", "profile": "vs_5_0",
+                       "program": stages[0].program_hash},
+            "pixel": ({"file": stages[1].filename, "entry": "main", "profile": "ps_5_0",
+                       "program": stages[1].program_hash} if len(stages) > 1 else None),
         },
         "pixel_shader_omitted": omitted,
         "vertex_attributes": [_attribute(f) for f in interface.attributes],

@@ -30,6 +30,7 @@ class StagePlan:
     view: dict[int, ast.Node] = field(default_factory=dict)
     kept: set[int] = field(default_factory=set)
     flow: Dataflow | None = None
+    kept_statements: set[int] = field(default_factory=set)  # original statements kept
 
 
 @dataclass
@@ -82,8 +83,9 @@ def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], Sema
 
 
 def _stage(index: ProgramIndex, flow: Dataflow) -> StagePlan:
-    pruned = FunctionPruner(flow).prune(flow.analyzed.values())
-    plan = StagePlan(flow=flow)
+    pruner = FunctionPruner(flow)
+    pruned = pruner.prune(flow.analyzed.values())
+    plan = StagePlan(flow=flow, kept_statements=set(pruner.kept_statements))
     trees = []
     for decl_id, copy in pruned.items():
         item = index.owner.get(decl_id)
@@ -93,7 +95,7 @@ def _stage(index: ProgramIndex, flow: Dataflow) -> StagePlan:
         plan.kept |= {id(n) for n in ast.walk(copy)}
     models = [flow.model_of(d) for d in flow.analyzed.values()]
     fields = used_fields(trees, models)
-    fixed = _layout_structs(index, trees, models)
+    fixed = _layout_structs(index, list(flow.analyzed.values()), models)
     for item in index.items:
         decl = item.decl
         if isinstance(decl, ast.StructDecl) and item.origin == "user" and \
