@@ -122,14 +122,21 @@ class Dataflow:
         self._effects: dict[int, bool] = {}
         self._sym_names: dict[int, str] = {}
         self._globals: set[int] = set()  # symbols of uniforms and static globals seen
+        self._field_reasons: dict[int, set[Path]] = {}
 
     # ------------------------------------------------------------ public
 
-    def entry(self, decl: ast.FunctionDecl, returns: frozenset[Path],
-              reason: str) -> frozenset[Loc]:
-        """Analyze an entry function whose result's `returns` paths are consumed."""
+    def entry(self, decl: ast.FunctionDecl, returns: frozenset[Path], reason: str,
+              field_reasons: dict[Path, str] | None = None) -> frozenset[Loc]:
+        """Analyze an entry function whose result's `returns` paths are consumed.
+
+        `field_reasons` says, per returned field, who consumes it (for `explain`).
+        """
         key = ("entry", id(decl))
         self.reasons.setdefault(key, Reason(reason))
+        for path, text in (field_reasons or {}).items():
+            self.reasons.setdefault(("demand", id(decl), path), Reason(text, key))
+        self._field_reasons[id(decl)] = set(field_reasons or ())
         return self.function(decl, returns, frozenset(), key)
 
     def chain(self, key: object) -> list[str]:
@@ -427,6 +434,12 @@ class Dataflow:
         result = f.exit
         if node.value is not None and f.returns:
             f.stmt = node
+            fields = self._field_reasons.get(id(f.decl), set())
+            for loc in self._uses(f, node.value, f.returns):
+                demanded = next((p for p in fields if loc[1][:len(p)] == p), None)
+                if demanded is not None:
+                    self.reasons.setdefault(("loc", *loc), Reason(
+                        self._stmt_text(node), ("demand", id(f.decl), demanded)))
             result = add(result, self.uses(f, node.value, f.returns))
         return result
 

@@ -53,7 +53,7 @@ def _names(paths: Iterable[Path], every: Iterable[str]) -> list[str]:
 
 
 def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], SemanticModel],
-                pass_name: str, surface_outputs: Iterable[str], light: Item | None,
+                pass_name: str, surface_outputs: tuple[str, ...], light: Item | None,
                 surface: Item, vertex: Item, vertex_outputs: dict[str, T.Type],
                 has_pixel: bool) -> Plan:
     pixel_flow, vertex_flow = Dataflow(model_of), Dataflow(model_of)
@@ -70,13 +70,24 @@ def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], Sema
         surface_demand = wanted
         reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
                   f"pass '{pass_name}' runs sufFunc for its side effects")
-        live = pixel_flow.entry(surface.decl, frozenset((f,) for f in wanted), reason)
+        light_name = light.decl.name if light is not None else ""
+        per_field = {(f,): (f"pass '{pass_name}' consumes {f}" if f in surface_outputs else
+                            f"{light_name} reads input.{f}") for f in wanted}
+        live = pixel_flow.entry(surface.decl, frozenset((f,) for f in wanted), reason, per_field)
+        for f in wanted:  # a field's chain ends at its consumer: the pass, or the lighting
+            pixel_flow.reasons[("demand", id(surface.decl), (f,))].parent = (
+                ("entry", id(light.decl)) if light is not None and f not in surface_outputs
+                else None)
         interpolants = [n for n in _names(pixel_flow.param_demand(surface.decl, live),
                                           vertex_outputs) if n != "position"]
     reason = "the rasterizer needs position" + (
         f"; the pixel shader reads {', '.join(interpolants)}" if interpolants else "")
+    per_field = {("position",): "the rasterizer needs position",
+                 **{(n,): f"the pixel shader reads input.{n}" for n in interpolants}}
     vertex_flow.entry(vertex.decl, frozenset({("position",), *((n,) for n in interpolants)}),
-                      reason)
+                      reason, per_field)
+    for path in per_field:
+        vertex_flow.reasons[("demand", id(vertex.decl), path)].parent = None
     return Plan(_stage(index, vertex_flow), _stage(index, pixel_flow) if has_pixel
                 else StagePlan(), tuple(surface_demand), tuple(light_demand),
                 tuple(interpolants))
