@@ -84,10 +84,12 @@ def demand_of(live: frozenset[Loc], sym: int, path: Path) -> frozenset[Path]:
 
 @dataclass
 class Reason:
-    """Why something is live: a message and the key of what it serves (for chains)."""
+    """Why something is live: a message (or the statement that reads it, printed only
+    when an explanation is asked for) and the key of what it serves."""
 
     text: str
     parent: object | None = None
+    node: ast.Node | None = None
 
 
 @dataclass
@@ -123,6 +125,8 @@ class Dataflow:
         self._sym_names: dict[int, str] = {}
         self._globals: set[int] = set()  # symbols of uniforms and static globals seen
         self._field_reasons: dict[int, set[Path]] = {}
+        self._statements_under: dict[int, tuple[int, ...]] = {}
+        self._expr_effect_cache: dict[int, bool] = {}
 
     # ------------------------------------------------------------ public
 
@@ -146,8 +150,9 @@ class Dataflow:
         while key is not None and key not in seen and key in self.reasons:
             seen.add(key)
             reason = self.reasons[key]
-            if reason.text and (not out or out[-1] != reason.text):
-                out.append(reason.text)
+            text = reason.text or (self._stmt_text(reason.node) if reason.node else "")
+            if text and (not out or out[-1] != text):
+                out.append(text)
             key = reason.parent
         return out
 
@@ -226,7 +231,11 @@ class Dataflow:
     def _contains_live(self, node: ast.Node | None) -> bool:
         if node is None:
             return False
-        return any(id(n) in self.live_stmts for n in ast.walk(node))
+        under = self._statements_under.get(id(node))
+        if under is None:
+            under = tuple(id(n) for n in ast.walk(node) if isinstance(n, ast.Stmt))
+            self._statements_under[id(node)] = under
+        return any(i in self.live_stmts for i in under)
 
     def stmt(self, f: _Frame, node: ast.Stmt, live: frozenset[Loc]) -> frozenset[Loc]:
         method = getattr(self, "_" + type(node).__name__, None)
@@ -240,7 +249,12 @@ class Dataflow:
         return live
 
     def _DeclStmt(self, f: _Frame, node: ast.DeclStmt, live: frozenset[Loc]) -> frozenset[Loc]:
-        for declarator in reversed(node.decl.declarators):
+        return self._declare(f, node, node.decl, live)
+
+    def _declare(self, f: _Frame, node: ast.Stmt, decl: ast.VarDecl,
+                 live: frozenset[Loc]) -> frozenset[Loc]:
+        """The declarators of `decl` (a statement's, or a for loop's init), last first."""
+        for declarator in reversed(decl.declarators):
             sym = f.model.symbols.get(id(declarator))
             if sym is None:
                 continue
@@ -397,7 +411,7 @@ class Dataflow:
         if not self._contains_live(node):
             return live
         if isinstance(node.init, ast.VarDecl):
-            return self._DeclStmt(f, ast.DeclStmt(node.init), head)
+            return self._declare(f, node, node.init, head)
         if node.init is not None:
             f.stmt = node
             return add(head, self.uses(f, node.init))
@@ -437,9 +451,9 @@ class Dataflow:
             fields = self._field_reasons.get(id(f.decl), set())
             for loc in self._uses(f, node.value, f.returns):
                 demanded = next((p for p in fields if loc[1][:len(p)] == p), None)
-                if demanded is not None:
-                    self.reasons.setdefault(("loc", *loc), Reason(
-                        self._stmt_text(node), ("demand", id(f.decl), demanded)))
+                if demanded is not None and ("loc", *loc) not in self.reasons:
+                    self.reasons[("loc", *loc)] = Reason(
+                        "", ("demand", id(f.decl), demanded), node)
             result = add(result, self.uses(f, node.value, f.returns))
         return result
 
@@ -507,8 +521,10 @@ class Dataflow:
         """The locations evaluating `expr` reads, when `demand` of its value is needed."""
         found = self._uses(f, expr, demand)
         for loc in found:
-            self.reasons.setdefault(("loc", *loc), Reason(
-                self._stmt_text(f.stmt), ("stmt", id(f.stmt)) if f.stmt is not None else None))
+            key = ("loc", *loc)
+            if key not in self.reasons:
+                self.reasons[key] = Reason(
+                    "", ("stmt", id(f.stmt)) if f.stmt is not None else None, f.stmt)
         return found
 
     def _uses(self, f: _Frame, expr, demand: frozenset[Path]) -> frozenset[Loc]:
@@ -591,6 +607,12 @@ class Dataflow:
         return set(overload.inout_params) if overload is not None else set()
 
     def _expr_effects(self, expr, model: SemanticModel) -> bool:
+        cached = self._expr_effect_cache.get(id(expr))
+        if cached is None:
+            cached = self._expr_effect_cache[id(expr)] = self._find_effects(expr, model)
+        return cached
+
+    def _find_effects(self, expr, model: SemanticModel) -> bool:
         for node in ast.walk(expr):
             if has_side_effect(node, model):
                 return True

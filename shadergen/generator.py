@@ -128,6 +128,7 @@ class SurfaceProgram:
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
         self.render_state: RenderState = render_state(self.checked.unit)[0]
         self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
+        self._plans: dict[tuple[str, str, bool], Plan] = {}
 
     # ------------------------------------------------------------ lookups
 
@@ -203,10 +204,14 @@ class SurfaceProgram:
             omitted = "the pass writes no render target and the pixel code has no side effects"
         self._check_resources(spec, mesh, vs_all, ps_all if omitted is None else None)
 
-        if prune:
-            plan = plan_pruned(self.index, self._model_of, spec.name, spec.surface_outputs,
-                               light_item, surface_root, vertex_root, structs.vertex_outputs,
-                               has_pixel=omitted is None)
+        if prune:  # the analysis does not depend on the mesh type: once per pass
+            key = (spec.name, str(spec.folder), omitted is None)
+            if key not in self._plans:
+                self._plans[key] = plan_pruned(
+                    self.index, self._model_of, spec.name, spec.surface_outputs, light_item,
+                    surface_root, vertex_root, structs.vertex_outputs,
+                    has_pixel=omitted is None)
+            plan = self._plans[key]
         else:
             plan = Plan(StagePlan(kept=_node_ids(vs_all)), StagePlan(kept=_node_ids(ps_all)))
         uses = list(structs.uses) + (list(light_structs.uses) if light_structs else [])

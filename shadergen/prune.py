@@ -28,6 +28,7 @@ class FunctionPruner:
         self._named: set[int] = set()  # symbols kept code refers to (phase 2)
         self.dropped_params: dict[int, set[int]] = {}
         self.kept_statements: set[int] = set()  # originals kept, possibly in a trimmed copy
+        self._model_list: list[SemanticModel] | None = None
 
     def prune(self, decls: Iterable[ast.FunctionDecl]) -> dict[int, ast.FunctionDecl]:
         """Pruned copies of the analyzed functions, by id of the original."""
@@ -58,17 +59,20 @@ class FunctionPruner:
                 self.dropped_params[id(decl)] = drop
 
     def _symbols(self, node: ast.Node) -> Iterable[Symbol]:
+        models = self._models()
         for n in ast.walk(node):
             if isinstance(n, ast.Identifier):
-                for model in self._models():
+                for model in models:
                     sym = model.symbols.get(id(n))
                     if isinstance(sym, Symbol):
                         yield sym
                         break
 
     def _models(self) -> list[SemanticModel]:
-        return list({id(m): m for m in (self.flow.model_of(d)
-                                         for d in self.flow.analyzed.values())}.values())
+        if self._model_list is None:
+            self._model_list = list({id(m): m for m in (
+                self.flow.model_of(d) for d in self.flow.analyzed.values())}.values())
+        return self._model_list
 
     # ------------------------------------------------------------ statements
 
