@@ -1,29 +1,39 @@
-"""`shadergen build`: surfaces in, validated shaders and reflection out (DESIGN §4).
+"""`shadergen build`: surfaces (or a scene) in, validated shaders, reflection and a manifest out.
 
-Each surface's variants are rendered in memory, written to a staging folder
-inside OUT, validated there with glslang, and only then renamed into
-`OUT/<surface>/`, so no reader ever sees a half-written or unvalidated file.  A
-user error (in the surface, or found by glslang in the user's code) leaves that
-surface's previous outputs untouched; a shadergen bug keeps the offending file
-for inspection and says where it is.
+Per surface: look the variants up in the content-hash cache (`cache.py`); on a
+miss, generate them, validate every shader with glslang in a temporary folder
+and store them.  Then, for the whole build: programs that are identical are
+written once (the reflection of the other variants names the shared file), a
+file is written only when its content changes (temp file + rename), outputs of
+earlier builds that no variant produces any more are removed, and
+`OUT/shadergen-manifest.json` is written last.  A build that fails or is
+interrupted never writes the manifest, so a build system reruns it; cache
+entries are complete or absent.
+
+The path that finds everything in the cache imports nothing of the compiler.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
+import sys
 import tempfile
+import time
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import __version__
+from .cache import Cache, combine, file_hash, tree_hash
 from .diagnostics import CompileError, Diagnostic
-from .emit import TemplateError
-from .frontend import check
-from .generator import SurfaceProgram, Variant, surface_name
-from .mesh_types import MESH_TYPES
-from .passes import PassSpec, discover_passes
+from .resources import data_dir
+
+MESH_TYPE_NAMES = ("static", "skinned", "instanced")  # = mesh_types.MESH_TYPES (tested)
+MANIFEST = "shadergen-manifest.json"
+MANIFEST_FORMAT = "shadergen-manifest/1"
 
 
 @dataclass
@@ -38,6 +48,34 @@ class BuildOptions:
     jobs: int = 0                     # 0: one per CPU
     prune: bool = True
     stable_cbuffers: bool = False
+    cache_dir: Path | None = None     # default: OUT/.shadergen-cache
+    use_cache: bool = True
+    progress: bool = False
+
+
+@dataclass
+class Request:
+    """One surface and what to build of it."""
+
+    path: Path
+    passes: tuple[str, ...] = ()      # empty: every pass found that applies
+    meshes: tuple[str, ...] = ()
+    explicit: bool = False            # passes named by the user: warn when one does not apply
+    pairs: tuple[tuple[str, str], ...] = ()  # a scene: exactly these (pass, mesh)
+    include_dirs: tuple[str, ...] = ()
+    defines: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass
+class BuiltVariant:
+    surface: str
+    pass_name: str
+    mesh: str
+    key: str
+    files: dict[str, str]
+    inputs: dict[str, str]
+    source: str
+    defines: dict[str, str]
 
 
 @dataclass
@@ -45,127 +83,381 @@ class BuildResult:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
     written: list[Path] = field(default_factory=list)
+    variants: list[BuiltVariant] = field(default_factory=list)
+    built: int = 0
+    cached: int = 0
+    failed: int = 0
     programs: dict[str, list[str]] = field(default_factory=dict)  # hash -> shader files
-
-    def summary(self) -> str:
-        shaders = sum(len(files) for files in self.programs.values())
-        shared = sum(1 for files in self.programs.values() if len(files) > 1)
-        return (f"shadergen: {shaders} shaders, {len(self.programs)} distinct programs "
-                f"({shared} shared by several variants)")
+    inputs: set[str] = field(default_factory=set)
+    seconds: float = 0.0
 
     @property
     def has_errors(self) -> bool:
         return any(d.severity.value == "error" for d in self.diagnostics)
 
+    @property
+    def shared(self) -> int:
+        return sum(len(files) - 1 for files in self.programs.values())
 
-def generate(path: str | Path, passes: Sequence[PassSpec], meshes: Sequence[str],
+    def summary(self) -> str:
+        return (f"shadergen: {len(self.variants)} variants: {self.built} built, "
+                f"{self.cached} from cache, {self.shared} shaders shared, {self.failed} "
+                f"failed in {self.seconds:.2f} s")
+
+
+def generate(path: str | Path, passes, meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
-             prune: bool = True, stable_cbuffers: bool = False,
-             ) -> tuple[list[Variant], list[Diagnostic]]:
-    """Every applicable (pass, mesh) variant of one surface, in memory, not validated."""
+             prune: bool = True, stable_cbuffers: bool = False):
+    """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
+    returns (variants, diagnostics)."""
+    variants, diagnostics, _ = generate_with_inputs(
+        path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
+        stable_cbuffers)
+    return variants, diagnostics
+
+
+def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
+                         include_dirs: Sequence[str | Path] = (),
+                         defines: Mapping[str, str] | None = None,
+                         template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
+                         prune: bool = True, stable_cbuffers: bool = False,
+                         pairs: Sequence[tuple[str, str]] = ()):
+    """`generate`, plus the files the surface read; with `pairs`, exactly those
+    (pass, mesh) variants (skipping passes that do not apply to the surface)."""
+    from .frontend import check
+    from .generator import SurfaceProgram
+    from .mesh_types import MESH_TYPES
+
     checked = check(Path(path), include_dirs=include_dirs, defines=defines)
     diagnostics = list(checked.diagnostics)
     if checked.errors:
-        return [], diagnostics
+        return [], diagnostics, checked.files
     if checked.surface is None:
         return [], diagnostics + [Diagnostic.error(
-            f"'{path}' is not a surface file (expected *.surf.hlsl with vtxFunc and sufFunc)")]
+            f"'{path}' is not a surface file (expected *.surf.hlsl with vtxFunc and sufFunc)")
+        ], checked.files
     program = SurfaceProgram(checked, str(path), dict(defines or {}), template_dirs)
-    variants: list[Variant] = []
-    for spec in passes:
+    by_name = {spec.name: spec for spec in passes}
+    wanted = list(pairs) or [(spec.name, mesh) for spec in passes for mesh in meshes]
+    variants = []
+    warned: set[str] = set()
+    for pass_name, mesh in wanted:
+        spec = by_name[pass_name]
         if not spec.applies_to(program.render_state.type):
-            if explicit_passes:
+            if explicit_passes and spec.name not in warned:
+                warned.add(spec.name)
                 diagnostics.append(Diagnostic.warning(
                     f"pass '{spec.name}' does not apply to {program.render_state.type} "
                     f"surfaces; '{path}' is skipped for it"))
             continue
-        for mesh in meshes:
-            try:
-                variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers))
-            except CompileError as error:
-                return [], diagnostics + error.diagnostics
-    return variants, diagnostics
+        try:
+            variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers))
+        except CompileError as error:
+            return [], diagnostics + error.diagnostics, checked.files
+    return variants, diagnostics, checked.files
 
 
-def build(paths: Sequence[str | Path], options: BuildOptions) -> BuildResult:
+def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Request]:
+    return [Request(Path(p), tuple(options.passes), tuple(options.meshes or MESH_TYPE_NAMES),
+                    bool(options.passes), (), tuple(str(d) for d in options.include_dirs),
+                    tuple(sorted(options.defines.items()))) for p in paths]
+
+
+def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]:
+    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws."""
+    from .frontend import check
+    from .material_params import render_state
+    from .scene import load_scene
+
+    scene = load_scene(scene_path, MESH_TYPE_NAMES)
+    include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
+    defines = tuple(sorted({**scene.defines, **options.defines}.items()))
+    by_surface: dict[Path, list[tuple[str, str]]] = {}
+    render_types: dict[Path, str] = {}
+    for obj in scene.objects:
+        if obj.surface not in render_types:
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines))
+            render_types[obj.surface] = render_state(checked.unit)[0].type
+        pairs = by_surface.setdefault(obj.surface, [])
+        for pass_name in scene.passes_for(render_types[obj.surface], obj):
+            if (pass_name, obj.mesh) not in pairs:
+                pairs.append((pass_name, obj.mesh))
+    return [Request(surface, (), (), False, tuple(pairs), include_dirs, defines)
+            for surface, pairs in by_surface.items()]
+
+
+def build(paths: Sequence[str | Path], options: BuildOptions,
+          requests: Sequence[Request] | None = None, extra_inputs: Sequence[Path] = ()
+          ) -> BuildResult:
+    start = time.perf_counter()
     result = BuildResult()
-    found = discover_passes(options.template_dirs)
-    passes = [found[n] for n in options.passes] if options.passes else list(found.values())
-    meshes = list(options.meshes) or list(MESH_TYPES)
-    seen: dict[str, str] = {}
-    for path in paths:
-        name = surface_name(str(path))
+    requests = list(requests) if requests is not None else requests_for(paths, options)
+    cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
+    roots = [*options.template_dirs, data_dir("templates")]
+    templates = tree_hash(roots)
+    result.inputs |= {str(p) for root in roots if root.is_dir()
+                      for p in sorted(root.rglob("*")) if p.is_file()}
+    result.inputs |= {str(p) for p in extra_inputs}
+    seen: dict[str, Path] = {}
+    for number, request in enumerate(requests, start=1):
+        name = _surface_name(request.path)
         if name in seen:
             result.diagnostics.append(Diagnostic.error(
-                f"'{path}' and '{seen[name]}' would both write {options.out / name}/"))
+                f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
             continue
-        seen[name] = str(path)
-        try:
-            variants, diagnostics = generate(path, passes, meshes, options.include_dirs,
-                                             options.defines, options.template_dirs,
-                                             explicit_passes=bool(options.passes),
-                                             prune=options.prune,
-                                             stable_cbuffers=options.stable_cbuffers)
-        except CompileError as error:
-            result.diagnostics += error.diagnostics
+        seen[name] = request.path
+        if options.progress:
+            _progress(number, len(requests), name)
+        if not request.path.is_file():
+            result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
             continue
-        except TemplateError as error:
-            result.internal_errors.append(f"{path}: {error}")
-            continue
-        result.diagnostics += diagnostics
-        if any(d.severity.value == "error" for d in diagnostics):
-            continue
-        if _write_surface(name, variants, options, result):
-            for variant in variants:
-                for stage in variant.stages:
-                    result.programs.setdefault(stage.program_hash, []).append(
-                        f"{name}/{stage.filename}")
+        _build_surface(request, name, options, cache, templates, result)
+    if options.progress:
+        sys.stderr.write("\r\033[K")
+    failed = result.has_errors or bool(result.internal_errors)
+    _place(result, options, write_manifest=not failed)
+    result.seconds = time.perf_counter() - start
     return result
 
 
-def _write_surface(name: str, variants: list[Variant], options: BuildOptions,
-                   result: BuildResult) -> bool:
-    """Stage, validate and place one surface's files; whether they were written."""
-    target = options.out / name
-    options.out.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{name}.", suffix=".staging", dir=options.out))
+def _surface_name(path: Path) -> str:
+    name = path.name
+    for suffix in (".surf.hlsl", ".hlsl"):
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return path.stem
+
+
+def _request_key(request: Request, options: BuildOptions, templates: str) -> str:
+    return combine(__version__, str(request.path), request.passes, request.meshes,
+                   request.explicit, request.pairs, request.include_dirs, request.defines,
+                   [str(d) for d in options.template_dirs], options.prune,
+                   options.stable_cbuffers, options.validate, templates)
+
+
+def _build_surface(request: Request, name: str, options: BuildOptions, cache: Cache,
+                   templates: str, result: BuildResult) -> None:
+    request_key = _request_key(request, options, templates)
+    if options.use_cache:
+        cached = _from_cache(cache, request_key)
+        if cached is not None:
+            result.variants += cached
+            result.cached += len(cached)
+            for variant in cached:
+                result.inputs |= set(variant.inputs)
+            return
+    fresh = _generate(request, options, result)
+    if fresh is None:
+        result.failed += 1
+        return
+    variants, files_read = fresh
+    inputs = {f: file_hash(Path(f)) or "" for f in files_read}
+    result.inputs |= set(inputs)
+    inputs_hash = combine(sorted(inputs.items()))
+    built = []
+    for variant in variants:
+        key = combine(request_key, inputs_hash, variant.pass_name, variant.mesh)
+        built.append(BuiltVariant(name, variant.pass_name, variant.mesh, key, variant.files,
+                                  inputs, str(request.path), dict(request.defines)))
+    if options.validate and not _validate(built, options, result):
+        result.failed += 1
+        return
+    if options.use_cache:
+        for variant in built:
+            cache.store(variant.key, variant.files)
+        cache.record(request_key, inputs, [[v.surface, v.pass_name, v.mesh, v.key, v.source,
+                                            v.defines] for v in built])
+    result.variants += built
+    result.built += len(built)
+
+
+def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
+    """The surface's variants when its inputs are unchanged and every entry is sound."""
+    found = cache.fingerprint(request_key)
+    if found is None:
+        return None
+    inputs, produced = found
+    out = []
     try:
-        files: list[tuple[Path, str | None]] = []
-        for variant in variants:
-            for filename, text in variant.files.items():
-                staged = staging / filename
-                staged.write_text(text, encoding="utf-8", newline="\n")
-                stage = {"vs": "vert", "ps": "frag"}.get(filename.split(".")[-2])
-                files.append((staged, stage))
-        if options.validate:
-            failures = _validate([f for f in files if f[1] is not None], options.jobs)
-            user = [d for _, r in failures for d in r.user_errors]
-            internal = [(p, r) for p, r in failures if r.internal_errors]
-            if internal:
-                target.mkdir(parents=True, exist_ok=True)
-                for staged, found in internal:
-                    kept = target / staged.name
-                    os.replace(staged, kept)
-                    result.internal_errors += [f"{e}\n  generated file kept at {kept}"
-                                               for e in found.internal_errors]
-                return False
-            if user:
-                result.diagnostics += user
-                return False
-        target.mkdir(parents=True, exist_ok=True)
-        for staged, _ in files:
-            os.replace(staged, target / staged.name)
-            result.written.append(target / staged.name)
-        return True
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+        for surface, pass_name, mesh, key, source, defines in produced:
+            entry = cache.load(key)
+            if entry is None:
+                return None
+            out.append(BuiltVariant(surface, pass_name, mesh, key, entry.files, inputs,
+                                    source, defines))
+    except (TypeError, ValueError):
+        return None
+    return out
 
 
-def _validate(files: list[tuple[Path, str]], jobs: int):
+def _generate(request: Request, options: BuildOptions, result: BuildResult):
+    from .emit import TemplateError
+    from .mesh_types import MESH_TYPES
+    from .passes import discover_passes
+
+    found = discover_passes(options.template_dirs)
+    names = request.passes or tuple(found)
+    unknown = [p for p in names if p not in found] + [
+        p for p, _ in request.pairs if p not in found]
+    if unknown:
+        result.diagnostics.append(Diagnostic.error(
+            f"unknown pass '{unknown[0]}'; known passes: {', '.join(found)}"))
+        return None
+    bad_mesh = [m for m in request.meshes if m not in MESH_TYPES]
+    if bad_mesh:
+        result.diagnostics.append(Diagnostic.error(
+            f"unknown mesh type '{bad_mesh[0]}'; known: {', '.join(MESH_TYPES)}"))
+        return None
+    try:
+        variants, diagnostics, files_read = generate_with_inputs(
+            request.path, [found[n] for n in names] if not request.pairs else
+            list(found.values()), request.meshes, request.include_dirs,
+            dict(request.defines), options.template_dirs, request.explicit, options.prune,
+            options.stable_cbuffers, request.pairs)
+    except CompileError as error:
+        result.diagnostics += error.diagnostics
+        return None
+    except TemplateError as error:
+        result.internal_errors.append(f"{request.path}: {error}")
+        return None
+    result.diagnostics += diagnostics
+    if any(d.severity.value == "error" for d in diagnostics):
+        return None
+    return variants, files_read
+
+
+def _validate(built: list[BuiltVariant], options: BuildOptions, result: BuildResult) -> bool:
+    """glslang on every shader of one surface, in a temporary folder; whether all passed.
+
+    A failure in the user's code is an input error; any other is an internal error,
+    and the shader is kept under OUT/<surface>/ for inspection.
+    """
     from .validate import validate_hlsl
 
-    workers = jobs or os.cpu_count() or 1
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        results = list(pool.map(lambda f: (f[0], validate_hlsl(f[0], f[1])), files))
-    return [(path, r) for path, r in results if not r.ok]
+    with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder:
+        shaders = []
+        for variant in built:
+            for filename, text in variant.files.items():
+                if filename.endswith(".hlsl"):
+                    path = Path(folder) / filename
+                    path.write_text(text, encoding="utf-8", newline="\n")
+                    stage = "vert" if filename.endswith(".vs.hlsl") else "frag"
+                    shaders.append((variant.surface, path, stage))
+        workers = options.jobs or os.cpu_count() or 1
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            outcomes = list(pool.map(lambda s: (s, validate_hlsl(s[1], s[2])), shaders))
+        ok = True
+        for (surface, path, _), outcome in outcomes:
+            if outcome.ok:
+                continue
+            ok = False
+            if outcome.internal_errors:
+                kept = options.out / surface / path.name
+                kept.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(path, kept)
+                result.internal_errors += [f"{e}\n  generated file kept at {kept}"
+                                           for e in outcome.internal_errors]
+            result.diagnostics += outcome.user_errors
+        return ok
+
+
+# ---------------------------------------------------------------- writing the outputs
+
+
+def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> None:
+    """Share identical programs, write changed files, drop stale ones, then the manifest."""
+    out = options.out
+    def order(v: BuiltVariant) -> tuple:  # the static variant owns a program it shares
+        mesh = MESH_TYPE_NAMES.index(v.mesh) if v.mesh in MESH_TYPE_NAMES else 99
+        return (v.surface, v.pass_name, mesh, v.mesh)
+
+    variants = sorted(result.variants, key=order)
+    owners: dict[str, str] = {}
+    outputs: dict[str, str] = {}
+    manifest_variants = []
+    for variant in variants:
+        reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
+        reflection = json.loads(variant.files[reflection_name])
+        stages = {}
+        for stage_name, stage in reflection["stages"].items():
+            if stage is None:
+                stages[stage_name] = None
+                continue
+            own = stage["file"]
+            owner = owners.setdefault(stage["program"], own)
+            result.programs.setdefault(stage["program"], []).append(own)
+            if owner == own:
+                outputs[own] = variant.files[own.split("/", 1)[1]]
+            stage["file"] = owner
+            stages[stage_name] = owner
+        reflection_path = f"{variant.surface}/{reflection_name}"
+        outputs[reflection_path] = json.dumps(reflection, indent=2) + "\n"
+        manifest_variants.append({
+            "key": variant.key, "surface": variant.surface, "source": variant.source,
+            "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
+            "inputs": dict(sorted(variant.inputs.items())), "reflection": reflection_path,
+            "vertex": stages.get("vertex"), "pixel": stages.get("pixel"),
+        })
+    previous = _previous_outputs(out / MANIFEST)
+    for relative, text in sorted(outputs.items()):
+        path = out / relative
+        if not _same(path, text):
+            _write_atomically(path, text)
+            result.written.append(path)
+    if not write_manifest:
+        return
+    for relative in sorted(previous - set(outputs)):
+        (out / relative).unlink(missing_ok=True)
+    manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
+                "variants": manifest_variants,
+                "files": sorted(outputs)}
+    text = json.dumps(manifest, indent=2) + "\n"
+    if not _same(out / MANIFEST, text):
+        _write_atomically(out / MANIFEST, text)
+        result.written.append(out / MANIFEST)
+
+
+def _previous_outputs(path: Path) -> set[str]:
+    try:
+        data = json.loads(path.read_text())
+        return {f for f in data.get("files", []) if isinstance(f, str) and ".." not in f}
+    except (OSError, ValueError, AttributeError):
+        return set()
+
+
+def _same(path: Path, text: str) -> bool:
+    try:
+        return path.read_bytes() == text.encode("utf-8")
+    except OSError:
+        return False
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def write_depfile(path: Path, target: Path, inputs: set[str]) -> None:
+    """Make/Ninja depfile: `target: inputs...`, spaces and `$`/`#` escaped."""
+    def escape(name: str) -> str:
+        return name.replace("\\", "/").replace(" ", "\\ ").replace("#", "\\#").replace(
+            "$", "$$")
+
+    lines = [f"{escape(str(target))}:"] + [f" {escape(i)}" for i in sorted(inputs)]
+    _write_atomically(path, " \\\n".join(lines) + "\n")
+
+
+def _progress(number: int, total: int, name: str) -> None:
+    width = 24
+    filled = width * number // max(total, 1)
+    sys.stderr.write(f"\r\033[K[{'#' * filled}{'.' * (width - filled)}] {number}/{total} "
+                     f"{name}")
+    sys.stderr.flush()

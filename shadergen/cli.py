@@ -17,9 +17,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from . import __version__
+from .build import MESH_TYPE_NAMES
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
-from .frontend import check, parse
-from .mesh_types import MESH_TYPES
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -69,14 +68,24 @@ def _build_parser() -> argparse.ArgumentParser:
     building = commands.add_parser(
         "build", help="generate, validate and write every (pass, mesh type) variant")
     _add_frontend_options(building)
-    building.add_argument("paths", nargs="+", metavar="PATH")
+    building.add_argument("paths", nargs="*", metavar="PATH")
+    building.add_argument("--scene", metavar="FILE",
+                          help="build only the variants a scene manifest draws (TOML)")
+    building.add_argument("--depfile", metavar="FILE",
+                          help="write a Make/Ninja depfile for OUT/shadergen-manifest.json")
+    building.add_argument("-q", "--quiet", action="store_true",
+                          help="no progress bar and no summary line")
+    building.add_argument("--cache-dir", type=Path, metavar="DIR",
+                          help="content-hash cache (default: OUT/.shadergen-cache)")
+    building.add_argument("--no-cache", dest="cache", action="store_false",
+                          help="neither read nor write the cache")
     building.add_argument("-o", "--output", required=True, metavar="OUT",
                           help="output folder: OUT/<surface>/<pass>.<mesh>.{vs,ps}.hlsl, .json")
     building.add_argument("--pass", dest="passes", action="append", default=[], metavar="P",
                           help="build pass P (repeatable; default: every pass found)")
     building.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
-                          choices=list(MESH_TYPES), help="build mesh type M (repeatable; "
-                          f"default: all of {', '.join(MESH_TYPES)})")
+                          help="build mesh type M (repeatable; default: all of "
+                          f"{', '.join(MESH_TYPE_NAMES)})")
     building.add_argument("--target", choices=("hlsl", "glsl", "all"), default="hlsl",
                           help="output language (default hlsl)")
     building.add_argument("--template-dir", dest="template_dirs", action="append", default=[],
@@ -99,7 +108,7 @@ def _build_parser() -> argparse.ArgumentParser:
     _add_frontend_options(explaining)
     explaining.add_argument("path", metavar="PATH")
     explaining.add_argument("--pass", dest="pass_name", required=True, metavar="P")
-    explaining.add_argument("--mesh", default="static", choices=list(MESH_TYPES))
+    explaining.add_argument("--mesh", default="static", choices=MESH_TYPE_NAMES)
     explaining.add_argument("--template-dir", dest="template_dirs", action="append",
                             default=[], type=Path, metavar="DIR")
     explaining.add_argument("--json", action="store_true", help="write the report as JSON")
@@ -119,10 +128,14 @@ def _missing(path: str) -> Diagnostic | None:
 
 
 def _parse_file(args: argparse.Namespace, path: str):
+    from .frontend import parse
+
     return parse(Path(path), include_dirs=args.include_dirs, defines=dict(args.defines))
 
 
 def _run_check(args: argparse.Namespace) -> int:
+    from .frontend import check
+
     diagnostics: list[Diagnostic] = []
     for path in args.paths:
         missing = _missing(path)
@@ -157,36 +170,66 @@ def _run_print(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _pass_names(template_dirs: Sequence[Path]) -> list[str]:
+    """Pass folders, found without reading their manifests (that happens on a cache miss)."""
+    from .resources import data_dir
+
+    names: list[str] = []
+    for root in [data_dir("templates"), *template_dirs]:
+        folder = root / "passes"
+        if folder.is_dir():
+            names += [p.name for p in sorted(folder.iterdir())
+                      if (p / "pass.toml").is_file() and p.name not in names]
+    return names
+
+
 def _run_build(args: argparse.Namespace) -> int:
-    from .build import BuildOptions, build
+    from .build import MANIFEST, BuildOptions, build, write_depfile
     from .glslang import ToolError
-    from .passes import discover_passes
 
     if args.target != "hlsl":
         sys.stderr.write(f"shadergen: error: --target {args.target}: the GLSL backend is not "
                          "available yet; only --target hlsl is\n")
         return EXIT_USAGE
-    missing = [d for p in args.paths if (d := _missing(p))]
+    if not args.paths and args.scene is None:
+        sys.stderr.write("shadergen: error: build needs surface files or --scene FILE\n")
+        return EXIT_USAGE
+    missing = [d for p in [*args.paths, *([args.scene] if args.scene else [])]
+               if (d := _missing(p))]
     if missing:
         _report(missing, args.diagnostics_format)
         return EXIT_INPUT
-    try:
-        known = discover_passes(args.template_dirs)
-    except CompileError as error:
-        _report(error.diagnostics, args.diagnostics_format)
-        return EXIT_INPUT
+    known = _pass_names(args.template_dirs)
     unknown = [p for p in args.passes if p not in known]
     if unknown:
         sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'; known passes: "
                          f"{', '.join(known)}\n")
         return EXIT_USAGE
+    bad_mesh = [m for m in args.meshes if m not in MESH_TYPE_NAMES]
+    if bad_mesh:
+        sys.stderr.write(f"shadergen: error: unknown mesh type '{bad_mesh[0]}'; known: "
+                         f"{', '.join(MESH_TYPE_NAMES)}\n")
+        return EXIT_USAGE
     options = BuildOptions(out=Path(args.output), passes=args.passes, meshes=args.meshes,
                            include_dirs=args.include_dirs, defines=dict(args.defines),
                            template_dirs=args.template_dirs, validate=args.validate,
                            jobs=args.jobs, prune=args.prune,
-                           stable_cbuffers=args.stable_cbuffers)
+                           stable_cbuffers=args.stable_cbuffers, cache_dir=args.cache_dir,
+                           use_cache=args.cache,
+                           progress=not args.quiet and sys.stderr.isatty())
     try:
-        result = build(args.paths, options)
+        requests = None
+        extra = []
+        if args.scene is not None:
+            from .build import requests_for, requests_for_scene
+
+            requests = requests_for_scene(Path(args.scene), options)
+            requests += requests_for(args.paths, options)
+            extra.append(Path(args.scene))
+        result = build(args.paths, options, requests, extra)
+    except CompileError as error:
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
     except ToolError as error:
         sys.stderr.write(f"shadergen: error: {error}\n")
         return EXIT_INTERNAL
@@ -194,19 +237,26 @@ def _run_build(args: argparse.Namespace) -> int:
     for message in result.internal_errors:
         sys.stderr.write(f"shadergen: internal error (a bug in shadergen or a template): "
                          f"{message}\n")
+    if not args.quiet:
+        sys.stderr.write(result.summary() + "\n")
     if result.internal_errors:
         return EXIT_INTERNAL
+    if result.has_errors:
+        return EXIT_INPUT
+    if args.depfile:
+        write_depfile(Path(args.depfile), Path(args.output) / MANIFEST, result.inputs)
     if args.report_sharing:
-        sys.stdout.write(result.summary() + "\n")
         for program, files in sorted(result.programs.items()):
             if len(files) > 1:
-                sys.stdout.write(f"  {program}: {', '.join(files)}\n")
-    return EXIT_INPUT if result.has_errors else EXIT_OK
+                sys.stdout.write(f"{program}: {', '.join(files)}\n")
+    return EXIT_OK
 
 
 def _run_explain(args: argparse.Namespace) -> int:
     from .explain import explain_variant, render_explanation
+    from .frontend import check
     from .generator import SurfaceProgram
+    from .mesh_types import MESH_TYPES
     from .passes import discover_passes
 
     missing = _missing(args.path)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import ast
@@ -64,6 +64,7 @@ class CheckedUnit:
     model: SemanticModel
     surface: SurfaceStructs | None
     diagnostics: list[Diagnostic]
+    files: list[str] = field(default_factory=list)  # the file and every include it read
 
     @property
     def errors(self) -> list[Diagnostic]:
@@ -85,6 +86,6 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
         diagnostics += check_pending_reads(structs)
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
-        return CheckedUnit(unit, model, structs, diagnostics)
+        return CheckedUnit(unit, model, structs, diagnostics, list(pre.files))
     model = analyze(unit)
-    return CheckedUnit(unit, model, None, diagnostics + model.diagnostics)
+    return CheckedUnit(unit, model, None, diagnostics + model.diagnostics, list(pre.files))

@@ -29,21 +29,32 @@ def work(tmp_path, monkeypatch) -> Path:
     return tmp_path
 
 
-def test_build_writes_every_variant_and_nothing_else(work, capsys):
-    assert _build(_surface(work, "seed", SEED), "-o", "out") == 0
+TOP_LEVEL = {".shadergen-cache", "shadergen-manifest.json"}
+
+
+def test_build_writes_every_variant_once_and_nothing_else(work, capsys):
+    assert _build(_surface(work, "seed", SEED), "-o", "out", "-q") == 0
     names = sorted(p.name for p in (work / "out" / "seed").iterdir())
     assert len([n for n in names if n.endswith(".json")]) == 12
     assert "depth.static.ps.hlsl" not in names  # opaque, no side effects: no pixel shader
-    assert "gbuffer.skinned.ps.hlsl" in names and "material.instanced.vs.hlsl" in names
-    assert [p.name for p in (work / "out").iterdir()] == ["seed"]  # no staging folder left
+    assert "material.instanced.vs.hlsl" in names
+    # the gbuffer pixel shader does not depend on the mesh type: written once, shared
+    assert "gbuffer.static.ps.hlsl" in names and "gbuffer.skinned.ps.hlsl" not in names
+    skinned = json.loads((work / "out" / "seed" / "gbuffer.skinned.json").read_text())
+    assert skinned["stages"]["pixel"]["file"] == "seed/gbuffer.static.ps.hlsl"
+    assert skinned["stages"]["vertex"]["file"] == "seed/gbuffer.skinned.vs.hlsl"
+    assert {p.name for p in (work / "out").iterdir()} == {"seed", *TOP_LEVEL}
     depth = json.loads((work / "out" / "seed" / "depth.static.json").read_text())
     assert depth["stages"]["pixel"] is None and "no side effects" in depth["pixel_shader_omitted"]
     assert capsys.readouterr().err == ""
+    manifest = json.loads((work / "out" / "shadergen-manifest.json").read_text())
+    assert len(manifest["variants"]) == 12
+    assert all((work / "out" / f).is_file() for f in manifest["files"])
 
 
 def test_pass_and_mesh_selection(work):
     assert _build(_surface(work, "seed", SEED), "-o", "out", "--pass", "gbuffer",
-                  "--mesh", "skinned") == 0
+                  "--mesh", "skinned", "-q") == 0
     assert sorted(p.name for p in (work / "out" / "seed").iterdir()) == [
         "gbuffer.skinned.json", "gbuffer.skinned.ps.hlsl", "gbuffer.skinned.vs.hlsl"]
     reflection = json.loads((work / "out" / "seed" / "gbuffer.skinned.json").read_text())
@@ -93,7 +104,7 @@ def test_glslang_error_in_sufFunc_is_reported_at_the_surface_line(work, capsys):
     assert "Traceback" not in err
     after = {p.name: p.read_bytes() for p in (work / "out" / "seed").iterdir()}
     assert after == before  # the failed build left the previous outputs alone
-    assert [p.name for p in (work / "out").iterdir()] == ["seed"]
+    assert {p.name for p in (work / "out").iterdir()} == {"seed", *TOP_LEVEL}
 
 
 def _user_pass(root: Path, name: str, ps: str, manifest: str | None = None) -> Path:
@@ -143,7 +154,7 @@ def test_example_user_pass_builds_and_validates(work):
     glass = str(SAMPLES / "glass.surf.hlsl")
     assert _build(glass, "-I", str(SAMPLES), "-o", "out", "--template-dir",
                   str(EXAMPLE_TEMPLATES), "--pass", "unlit") == 0
-    text = (work / "out" / "glass" / "unlit.instanced.ps.hlsl").read_text()
+    text = (work / "out" / "glass" / "unlit.static.ps.hlsl").read_text()
     assert "output.color = float4(surface.diffuse + float3(0.0f, 0.0f, 0.0f), " \
         "surface.alpha);" in text
 

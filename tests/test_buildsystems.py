@@ -1,0 +1,184 @@
+"""Real CMake and Ninja builds: the manifest and depfile give correct incremental rebuilds.
+
+These run the `cmake` and `ninja` programs (found next to the interpreter, where pip's
+wheels put them, or on PATH).  CI installs both, so a missing one fails the tests rather
+than skipping them: a skipped test here would hide broken build-system support.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import ROOT, SAMPLES
+
+MODULE = ROOT / "cmake" / "shadergen.cmake"
+COMMENT = "shadergen: building shaders"
+NO_WORK = "ninja: no work to do."
+
+
+def _tool(name: str) -> str:
+    """The pip wheel's copy next to the interpreter first (CI), then PATH."""
+    beside = Path(sys.executable).parent / name
+    if beside.is_file() and os.access(beside, os.X_OK):
+        return str(beside)
+    found = shutil.which(name)
+    if found is None:
+        pytest.fail(f"'{name}' is not installed: not next to {sys.executable} and not on "
+                    f"PATH; install it (pip install {name}) to run the build-system tests",
+                    pytrace=False)
+    return found
+
+
+@pytest.fixture(scope="module")
+def cmake() -> str:
+    return _tool("cmake")
+
+
+@pytest.fixture(scope="module")
+def ninja() -> str:
+    return _tool("ninja")
+
+
+@pytest.fixture
+def bin_dir(tmp_path) -> Path:
+    """A `shadergen` that runs this checkout, whether or not it is installed or on PATH."""
+    folder = tmp_path / "bin"
+    folder.mkdir()
+    wrapper = folder / "shadergen"
+    wrapper.write_text(
+        "#!/bin/sh\n"
+        f"PYTHONPATH={shlex.quote(str(ROOT))}${{PYTHONPATH:+:$PYTHONPATH}}\n"
+        "export PYTHONPATH\n"
+        f'exec {shlex.quote(sys.executable)} -m shadergen "$@"\n')
+    wrapper.chmod(0o755)
+    return folder
+
+
+def _run(command: list[str], cwd: Path, env: dict[str, str] | None = None) -> str:
+    """Runs a build tool; its stdout and stderr together, failing with them on error."""
+    done = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=120)
+    output = done.stdout + done.stderr
+    if done.returncode != 0:
+        pytest.fail(f"{shlex.join(command)} exited {done.returncode} in {cwd}:\n{output}",
+                    pytrace=False)
+    return output
+
+
+def _edit(path: Path) -> None:
+    """A real content change, as an editor would make."""
+    path.write_text(path.read_text() + "\n// edited\n")
+
+
+def _touch(path: Path) -> None:
+    """A newer mtime and the same content: a rerun must change nothing."""
+    path.touch()
+
+
+def _copy_sources(folder: Path) -> None:
+    """seed (no includes), normal_mapped and its include folder, and a decoy header."""
+    (folder / "include").mkdir(parents=True)
+    for name in ("seed.surf.hlsl", "normal_mapped.surf.hlsl"):
+        shutil.copy(SAMPLES / name, folder / name)
+    shutil.copy(SAMPLES / "include" / "surface_common.hlsli", folder / "include")
+    (folder / "include" / "unused.hlsli").write_text("// included by nothing\n")
+    (folder / "notes.txt").write_text("not an input\n")
+
+
+def _configure(cmake: str, ninja: str, source: Path, build: Path, wrapper: Path) -> None:
+    _run([cmake, "-S", str(source), "-B", str(build), "-G", "Ninja",
+          f"-DCMAKE_MAKE_PROGRAM={ninja}", f"-DSHADERGEN_EXECUTABLE={wrapper}"], cwd=source)
+
+
+# A space in the source folder checks the depfile's escaping end to end.
+@pytest.mark.parametrize("folder", ["src", "src dir"])
+def test_cmake_rebuilds_exactly_when_an_input_changes(tmp_path, cmake, ninja, bin_dir,
+                                                       folder):
+    """Builds once, then only for a real input: a surface's resolved #include, via DEPFILE."""
+    source, build = tmp_path / folder, tmp_path / "build"
+    _copy_sources(source)
+    (source / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.20)\n"
+        "project(shadergen_buildsystem_test NONE)\n"
+        f'include("{MODULE.as_posix()}")\n'
+        "shadergen_add_shaders(shaders\n"
+        "  OUTPUT_DIR shaders\n"
+        "  SURFACES seed.surf.hlsl normal_mapped.surf.hlsl\n"
+        "  INCLUDE_DIRS .\n"
+        "  PASSES gbuffer\n"
+        "  MESHES static)\n")
+    _configure(cmake, ninja, source, build, bin_dir / "shadergen")
+
+    first = _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert COMMENT in first
+    manifest = build / "shaders" / "shadergen-manifest.json"
+    assert manifest.is_file()
+    assert (build / "shaders" / "normal_mapped").is_dir()
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    _edit(source / "include" / "unused.hlsli")
+    _edit(source / "notes.txt")
+    assert NO_WORK in _run([ninja, "-C", str(build), "-n", "-d", "explain"], cwd=tmp_path)
+
+    _edit(source / "include" / "surface_common.hlsli")
+    explained = _run([ninja, "-C", str(build), "-n", "-d", "explain"], cwd=tmp_path)
+    assert "surface_common.hlsli" in explained and "shadergen-manifest.json" in explained
+    assert COMMENT in _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    # A touch reruns shadergen, which then leaves the manifest as it was; `restat` must
+    # still make the next build a no-op instead of rerunning it forever.
+    before = manifest.stat().st_mtime_ns
+    _touch(source / "include" / "surface_common.hlsli")
+    assert COMMENT in _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert manifest.stat().st_mtime_ns == before
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    _edit(source / "seed.surf.hlsl")
+    assert COMMENT in _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+
+def test_cmake_example_builds_the_samples(tmp_path, cmake, ninja, bin_dir):
+    """examples/cmake works as shipped (its ../../samples paths), into a tmp build tree."""
+    build = tmp_path / "build"
+    _configure(cmake, ninja, ROOT / "examples" / "cmake", build, bin_dir / "shadergen")
+    _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert (build / "shaders" / "shadergen-manifest.json").is_file()
+    built = {p.name for p in (build / "shaders").iterdir()
+             if p.is_dir() and not p.name.startswith(".")}  # not .shadergen-cache
+    assert built == {p.name.removesuffix(".surf.hlsl") for p in SAMPLES.glob("*.surf.hlsl")}
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+
+def test_hand_written_ninja_example(tmp_path, ninja, bin_dir):
+    """examples/ninja/build.ninja, run as its README says, from a copy of the repo root."""
+    shutil.copytree(SAMPLES, tmp_path / "samples")
+    (tmp_path / "examples" / "ninja").mkdir(parents=True)
+    shutil.copy(ROOT / "examples" / "ninja" / "build.ninja", tmp_path / "examples" / "ninja")
+    env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}"}
+    command = [ninja, "-f", "examples/ninja/build.ninja"]
+
+    assert "SHADERGEN out" in _run(command, cwd=tmp_path, env=env)
+    assert (tmp_path / "out" / "shadergen-manifest.json").is_file()
+    assert (tmp_path / "out" / "normal_mapped").is_dir()
+    assert NO_WORK in _run(command, cwd=tmp_path, env=env)
+
+    (tmp_path / "samples" / "unrelated.txt").write_text("not an input\n")
+    assert NO_WORK in _run(command, cwd=tmp_path, env=env)
+
+    # Touched, not edited: this reruns the command but not the (slow) whole build.
+    manifest = tmp_path / "out" / "shadergen-manifest.json"
+    before = manifest.stat().st_mtime_ns
+    _touch(tmp_path / "samples" / "include" / "surface_common.hlsli")
+    explained = _run([*command, "-n", "-d", "explain"], cwd=tmp_path, env=env)
+    assert "surface_common.hlsli" in explained
+    assert "SHADERGEN out" in _run(command, cwd=tmp_path, env=env)
+    assert manifest.stat().st_mtime_ns == before
+    assert NO_WORK in _run(command, cwd=tmp_path, env=env)  # thanks to restat = 1
