@@ -22,11 +22,12 @@ import sys
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__
+from .atomic import write_atomically
 from .cache import Cache, combine, file_hash, tree_hash
 from .diagnostics import CompileError, Diagnostic
 from .resources import data_dir
@@ -200,19 +201,31 @@ def build(paths: Sequence[str | Path], options: BuildOptions,
                       for p in sorted(root.rglob("*")) if p.is_file()}
     result.inputs |= {str(p) for p in extra_inputs}
     seen: dict[str, Path] = {}
-    for number, request in enumerate(requests, start=1):
-        name = _surface_name(request.path)
-        if name in seen:
-            result.diagnostics.append(Diagnostic.error(
-                f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
-            continue
-        seen[name] = request.path
-        if options.progress:
-            _progress(number, len(requests), name)
-        if not request.path.is_file():
-            result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
-            continue
-        _build_surface(request, name, options, cache, templates, result)
+    pending: list[_Pending] = []
+    workers = options.jobs or os.cpu_count() or 1
+    # glslang runs in the pool while the next surface is generated; results are
+    # collected in request order, so the output is the same for any -j.
+    with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
+            ThreadPoolExecutor(max_workers=workers) as pool:
+        for number, request in enumerate(requests, start=1):
+            name = _surface_name(request.path)
+            if name in seen:
+                result.diagnostics.append(Diagnostic.error(
+                    f"'{request.path}' and '{seen[name]}' would both write "
+                    f"{options.out / name}/"))
+                continue
+            seen[name] = request.path
+            if options.progress:
+                _progress(number, len(requests), name)
+            if not request.path.is_file():
+                result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
+                continue
+            job = _build_surface(request, name, options, cache, templates, result,
+                                 pool, Path(folder))
+            if job is not None:
+                pending.append(job)
+        for job in pending:
+            _finish(job, options, cache, result)
     if options.progress:
         sys.stderr.write("\r\033[K")
     failed = result.has_errors or bool(result.internal_errors)
@@ -236,8 +249,20 @@ def _request_key(request: Request, options: BuildOptions, templates: str) -> str
                    options.stable_cbuffers, options.validate, templates)
 
 
+@dataclass
+class _Pending:
+    """A surface generated but not yet validated: its variants and glslang's futures."""
+
+    request_key: str
+    built: list[BuiltVariant]
+    inputs: dict[str, str]
+    checks: list[tuple[str, Path, Future]]
+
+
 def _build_surface(request: Request, name: str, options: BuildOptions, cache: Cache,
-                   templates: str, result: BuildResult) -> None:
+                   templates: str, result: BuildResult, pool: ThreadPoolExecutor,
+                   folder: Path) -> _Pending | None:
+    """Take the surface from the cache, or generate it and submit its shaders to glslang."""
     request_key = _request_key(request, options, templates)
     if options.use_cache:
         cached = _from_cache(cache, request_key)
@@ -246,11 +271,11 @@ def _build_surface(request: Request, name: str, options: BuildOptions, cache: Ca
             result.cached += len(cached)
             for variant in cached:
                 result.inputs |= set(variant.inputs)
-            return
+            return None
     fresh = _generate(request, options, result)
     if fresh is None:
         result.failed += 1
-        return
+        return None
     variants, files_read = fresh
     inputs = {f: file_hash(Path(f)) or "" for f in files_read}
     result.inputs |= set(inputs)
@@ -260,16 +285,36 @@ def _build_surface(request: Request, name: str, options: BuildOptions, cache: Ca
         key = combine(request_key, inputs_hash, variant.pass_name, variant.mesh)
         built.append(BuiltVariant(name, variant.pass_name, variant.mesh, key, variant.files,
                                   inputs, str(request.path), dict(request.defines)))
-    if options.validate and not _validate(built, options, result):
+    checks = _submit_validation(built, folder / name, pool) if options.validate else []
+    return _Pending(request_key, built, inputs, checks)
+
+
+def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult) -> None:
+    """Collect glslang's verdicts; store the surface in the cache only when all passed."""
+    ok = True
+    for surface, path, future in job.checks:
+        outcome = future.result()
+        if outcome.ok:
+            continue
+        ok = False
+        if outcome.internal_errors:
+            kept = options.out / surface / path.name
+            kept.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path, kept)
+            result.internal_errors += [f"{e}\n  generated file kept at {kept}"
+                                       for e in outcome.internal_errors]
+        result.diagnostics += outcome.user_errors
+    if not ok:
         result.failed += 1
         return
     if options.use_cache:
-        for variant in built:
+        for variant in job.built:
             cache.store(variant.key, variant.files)
-        cache.record(request_key, inputs, [[v.surface, v.pass_name, v.mesh, v.key, v.source,
-                                            v.defines] for v in built])
-    result.variants += built
-    result.built += len(built)
+        cache.record(job.request_key, job.inputs,
+                     [[v.surface, v.pass_name, v.mesh, v.key, v.source, v.defines]
+                      for v in job.built])
+    result.variants += job.built
+    result.built += len(job.built)
 
 
 def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
@@ -327,39 +372,25 @@ def _generate(request: Request, options: BuildOptions, result: BuildResult):
     return variants, files_read
 
 
-def _validate(built: list[BuiltVariant], options: BuildOptions, result: BuildResult) -> bool:
-    """glslang on every shader of one surface, in a temporary folder; whether all passed.
+def _submit_validation(built: list[BuiltVariant], folder: Path,
+                       pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
+    """Write one surface's shaders to a temporary folder and queue glslang on each.
 
-    A failure in the user's code is an input error; any other is an internal error,
-    and the shader is kept under OUT/<surface>/ for inspection.
+    A failure in the user's code becomes an input error; any other an internal
+    error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
     """
     from .validate import validate_hlsl
 
-    with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder:
-        shaders = []
-        for variant in built:
-            for filename, text in variant.files.items():
-                if filename.endswith(".hlsl"):
-                    path = Path(folder) / filename
-                    path.write_text(text, encoding="utf-8", newline="\n")
-                    stage = "vert" if filename.endswith(".vs.hlsl") else "frag"
-                    shaders.append((variant.surface, path, stage))
-        workers = options.jobs or os.cpu_count() or 1
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            outcomes = list(pool.map(lambda s: (s, validate_hlsl(s[1], s[2])), shaders))
-        ok = True
-        for (surface, path, _), outcome in outcomes:
-            if outcome.ok:
-                continue
-            ok = False
-            if outcome.internal_errors:
-                kept = options.out / surface / path.name
-                kept.parent.mkdir(parents=True, exist_ok=True)
-                shutil.copyfile(path, kept)
-                result.internal_errors += [f"{e}\n  generated file kept at {kept}"
-                                           for e in outcome.internal_errors]
-            result.diagnostics += outcome.user_errors
-        return ok
+    folder.mkdir(parents=True, exist_ok=True)
+    checks = []
+    for variant in built:
+        for filename, text in variant.files.items():
+            if filename.endswith(".hlsl"):
+                path = folder / filename
+                path.write_text(text, encoding="utf-8", newline="\n")
+                stage = "vert" if filename.endswith(".vs.hlsl") else "frag"
+                checks.append((variant.surface, path, pool.submit(validate_hlsl, path, stage)))
+    return checks
 
 
 # ---------------------------------------------------------------- writing the outputs
@@ -403,7 +434,7 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
     for relative, text in sorted(outputs.items()):
         path = out / relative
         if not _same(path, text):
-            _write_atomically(path, text)
+            write_atomically(path, text)
             result.written.append(path)
     if not write_manifest:
         return
@@ -414,7 +445,7 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
                 "files": sorted(outputs)}
     text = json.dumps(manifest, indent=2) + "\n"
     if not _same(out / MANIFEST, text):
-        _write_atomically(out / MANIFEST, text)
+        write_atomically(out / MANIFEST, text)
         result.written.append(out / MANIFEST)
 
 
@@ -433,18 +464,6 @@ def _same(path: Path, text: str) -> bool:
         return False
 
 
-def _write_atomically(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-
-
 def write_depfile(path: Path, target: Path, inputs: set[str]) -> None:
     """Make/Ninja depfile: `target: inputs...`, spaces and `$`/`#` escaped."""
     def escape(name: str) -> str:
@@ -452,7 +471,7 @@ def write_depfile(path: Path, target: Path, inputs: set[str]) -> None:
             "$", "$$")
 
     lines = [f"{escape(str(target))}:"] + [f" {escape(i)}" for i in sorted(inputs)]
-    _write_atomically(path, " \\\n".join(lines) + "\n")
+    write_atomically(path, " \\\n".join(lines) + "\n")
 
 
 def _progress(number: int, total: int, name: str) -> None:

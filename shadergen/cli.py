@@ -10,13 +10,13 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 import threading
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from . import __version__
+from .atomic import write_atomically
 from .build import MESH_TYPE_NAMES
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
 
@@ -292,19 +292,6 @@ def _run_explain(args: argparse.Namespace) -> int:
     sys.stdout.write(json.dumps(data, indent=2) + "\n" if args.json else
                      render_explanation(data))
     return EXIT_OK
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write via a temporary file in the same folder and rename, so no reader sees half a file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
 
 
 def _with_deep_stack(function: Callable[[], int]) -> int:

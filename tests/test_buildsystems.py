@@ -145,16 +145,47 @@ def test_cmake_rebuilds_exactly_when_an_input_changes(tmp_path, cmake, ninja, bi
     assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
 
 
-def test_cmake_example_builds_the_samples(tmp_path, cmake, ninja, bin_dir):
-    """examples/cmake works as shipped (its ../../samples paths), into a tmp build tree."""
+def test_cmake_scene_tracks_the_surfaces_it_names(tmp_path, cmake, ninja, bin_dir):
+    """SCENE alone: the surfaces come from the scene file, their dependencies from the depfile."""
+    source, build = tmp_path / "src", tmp_path / "build"
+    _copy_sources(source)
+    (source / "scene.toml").write_text(
+        'renderer = "forward"\nshadows = false\n\n'
+        '[[object]]\nsurface = "seed.surf.hlsl"\nmesh = "static"\n\n'
+        '[[object]]\nsurface = "normal_mapped.surf.hlsl"\nmesh = "static"\n')
+    (source / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.20)\n"
+        "project(shadergen_scene_test NONE)\n"
+        f'include("{MODULE.as_posix()}")\n'
+        "shadergen_add_shaders(shaders OUTPUT_DIR out/shaders SCENE scene.toml)\n")
+    _configure(cmake, ninja, source, build, bin_dir / "shadergen")
+
+    _run([ninja, "-C", str(build)], cwd=tmp_path)
+    shaders = build / "out" / "shaders"
+    assert (shaders / "shadergen-manifest.json").is_file()
+    assert (shaders / "normal_mapped" / "forward.static.ps.hlsl").is_file()
+    assert not (shaders / "normal_mapped" / "gbuffer.static.ps.hlsl").exists()
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    _edit(source / "normal_mapped.surf.hlsl")  # named only in the scene file
+    assert "normal_mapped.surf.hlsl" in _run([ninja, "-C", str(build), "-n", "-d", "explain"],
+                                             cwd=tmp_path)
+    assert COMMENT in _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+
+def test_cmake_example_configures_to_the_right_command(tmp_path, cmake, ninja, bin_dir):
+    """examples/cmake as shipped: its ../../samples paths resolve (a dry run: building every
+    sample is already the Ninja example's job, and slow)."""
     build = tmp_path / "build"
     _configure(cmake, ninja, ROOT / "examples" / "cmake", build, bin_dir / "shadergen")
-    _run([ninja, "-C", str(build)], cwd=tmp_path)
-    assert (build / "shaders" / "shadergen-manifest.json").is_file()
-    built = {p.name for p in (build / "shaders").iterdir()
-             if p.is_dir() and not p.name.startswith(".")}  # not .shadergen-cache
-    assert built == {p.name.removesuffix(".surf.hlsl") for p in SAMPLES.glob("*.surf.hlsl")}
-    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+    planned = _run([ninja, "-C", str(build), "-t", "commands", "sample_shaders"], cwd=tmp_path)
+    command = next(line for line in planned.splitlines() if " build " in line)
+    for surface in SAMPLES.glob("*.surf.hlsl"):
+        assert str(surface) in command
+    shaders = build / "shaders"
+    assert f"-I {SAMPLES}" in command and f"-o {shaders} " in command
+    assert f"--depfile {shaders / 'shadergen.d'} -q" in command
 
 
 def test_hand_written_ninja_example(tmp_path, ninja, bin_dir):
