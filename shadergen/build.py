@@ -20,6 +20,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Mapping, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -33,6 +34,9 @@ from .diagnostics import CompileError, Diagnostic
 from .resources import data_dir
 
 MESH_TYPE_NAMES = ("static", "skinned", "instanced")  # = mesh_types.MESH_TYPES (tested)
+# Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
+# entry it has not finished, and raises KeyboardInterrupt.
+CANCELLED = threading.Event()
 MANIFEST = "shadergen-manifest.json"
 MANIFEST_FORMAT = "shadergen-manifest/1"
 
@@ -208,6 +212,7 @@ def build(paths: Sequence[str | Path], options: BuildOptions,
     with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
             ThreadPoolExecutor(max_workers=workers) as pool:
         for number, request in enumerate(requests, start=1):
+            _stop_if_cancelled(pool)
             name = _surface_name(request.path)
             if name in seen:
                 result.diagnostics.append(Diagnostic.error(
@@ -225,13 +230,22 @@ def build(paths: Sequence[str | Path], options: BuildOptions,
             if job is not None:
                 pending.append(job)
         for job in pending:
+            _stop_if_cancelled(pool)
             _finish(job, options, cache, result)
     if options.progress:
         sys.stderr.write("\r\033[K")
+    _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
     _place(result, options, write_manifest=not failed)
     result.seconds = time.perf_counter() - start
     return result
+
+
+def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:
+    if CANCELLED.is_set():
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+        raise KeyboardInterrupt
 
 
 def _surface_name(path: Path) -> str:

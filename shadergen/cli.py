@@ -17,7 +17,7 @@ from pathlib import Path
 
 from . import __version__
 from .atomic import write_atomically
-from .build import MESH_TYPE_NAMES
+from .build import CANCELLED, MESH_TYPE_NAMES
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
@@ -314,9 +314,14 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
     sys.setrecursionlimit(max(previous_limit, _RECURSION_LIMIT))
     threading.stack_size(_STACK_BYTES)
     try:
-        worker = threading.Thread(target=target, name="shadergen")
+        worker = threading.Thread(target=target, name="shadergen", daemon=True)
         worker.start()
-        worker.join()
+        try:
+            worker.join()
+        except KeyboardInterrupt:  # Ctrl-C reaches this thread: stop the worker cleanly
+            CANCELLED.set()
+            worker.join(timeout=30)
+            raise
     finally:
         threading.stack_size(previous_size)
         sys.setrecursionlimit(previous_limit)

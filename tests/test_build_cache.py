@@ -217,6 +217,9 @@ def test_an_interrupted_build_leaves_nothing_a_later_build_trusts(work, sig):
         time.sleep(0.01)
     process.send_signal(sig)
     process.wait(timeout=30)
+    if sig == signal.SIGINT:  # a clean stop: exit 3, nothing written after the signal
+        assert process.returncode == 3, process.stderr.read().decode()
+        assert b"interrupted" in process.stderr.read()
     assert not (work / "out" / "shadergen-manifest.json").exists()
     assert main(["build", "seed.surf.hlsl", "bumpy.surf.hlsl", "-o", "out", "-q"]) == 0
     manifest = json.loads((work / "out" / "shadergen-manifest.json").read_text())
@@ -246,3 +249,16 @@ def test_outputs_have_ordinary_permissions(work):
     for path in [work / "out" / "shadergen-manifest.json", work / "out" / "shadergen.d",
                  work / "out" / "seed" / "gbuffer.static.ps.hlsl"]:
         assert path.stat().st_mode & 0o777 == 0o644, path
+
+
+def test_the_example_scene(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "out"
+    assert main(["build", "--scene", "examples/scene.toml", "-o", str(out), "-q",
+                 "--no-validate"]) == 0
+    manifest = json.loads((out / "shadergen-manifest.json").read_text())
+    assert {(v["surface"], v["pass"], v["mesh"]) for v in manifest["variants"]} == {
+        ("seed", p, "static") for p in ("gbuffer", "material", "depth")} | {
+        ("foliage_alphatest", p, "instanced") for p in ("gbuffer", "material", "depth")} | {
+        ("normal_mapped", p, "skinned") for p in ("gbuffer", "material", "depth")} | {
+        ("glass", "forward", "static")}
