@@ -31,9 +31,9 @@ from . import __version__
 from .atomic import write_atomically
 from .cache import Cache, combine, file_hash, tree_hash
 from .diagnostics import CompileError, Diagnostic
+from .naming import MESH_TYPE_NAMES, surface_name
 from .resources import data_dir
 
-MESH_TYPE_NAMES = ("static", "skinned", "instanced")  # = mesh_types.MESH_TYPES (tested)
 # Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
 # entry it has not finished, and raises KeyboardInterrupt.
 CANCELLED = threading.Event()
@@ -213,7 +213,7 @@ def build(paths: Sequence[str | Path], options: BuildOptions,
             ThreadPoolExecutor(max_workers=workers) as pool:
         for number, request in enumerate(requests, start=1):
             _stop_if_cancelled(pool)
-            name = _surface_name(request.path)
+            name = surface_name(request.path)
             if name in seen:
                 result.diagnostics.append(Diagnostic.error(
                     f"'{request.path}' and '{seen[name]}' would both write "
@@ -246,14 +246,6 @@ def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
         raise KeyboardInterrupt
-
-
-def _surface_name(path: Path) -> str:
-    name = path.name
-    for suffix in (".surf.hlsl", ".hlsl"):
-        if name.endswith(suffix):
-            return name[: -len(suffix)]
-    return path.stem
 
 
 def _request_key(request: Request, options: BuildOptions, templates: str) -> str:

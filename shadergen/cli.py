@@ -17,8 +17,9 @@ from pathlib import Path
 
 from . import __version__
 from .atomic import write_atomically
-from .build import CANCELLED, MESH_TYPE_NAMES
+from .build import CANCELLED
 from .diagnostics import CompileError, Diagnostic, render_json, render_text
+from .naming import MESH_TYPE_NAMES
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 

@@ -162,9 +162,6 @@ class Dataflow:
         sym = self.model_of(decl).symbols.get(id(decl.params[index]))
         return demand_of(live_in, id(sym), ()) if sym is not None else WHOLE
 
-    def globals_in(self, live_in: frozenset[Loc]) -> set[int]:
-        return {s for s, _ in live_in}
-
     def describe(self, sym: int, path: Path) -> str:
         return ".".join([self._sym_names.get(sym, "?"), *path])
 

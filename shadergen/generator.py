@@ -27,6 +27,7 @@ from .line_printer import LineMappedPrinter
 from .lowering import Lowering
 from .material_params import MaterialParam, RenderState, material_params, render_state
 from .mesh_types import MeshType
+from .naming import surface_name
 from .passes import PASS_RESOURCES, PassSpec
 from .printer import HlslPrinter
 from .prune import cbuffer_with_members
@@ -100,14 +101,6 @@ def _default_lighting(path: Path) -> tuple[ast.TranslationUnit, SemanticModel, S
     if model.errors:  # a user pass's lighting file: its author's input error
         raise CompileError(model.errors)
     return unit, model, structs
-
-
-def surface_name(path: str) -> str:
-    name = Path(path).name
-    for suffix in (".surf.hlsl", ".hlsl"):
-        if name.endswith(suffix):
-            return name[: -len(suffix)]
-    return Path(name).stem
 
 
 @dataclass

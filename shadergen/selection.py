@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from . import ast
 from . import types as T
 from .semantics import SemanticModel
-from .surface import FieldUse
 
 SIDE_EFFECT_CALLS = frozenset({"clip", "abort", "errorf", "printf"})
 # Operations that need pixel quads (derivatives) or a pixel to kill.
@@ -149,13 +148,6 @@ def select(index: ProgramIndex, roots: Sequence[Item], excluded: Iterable[Item] 
                 work.append(target)
     items = sorted((i for i in index.items if id(i) in reason), key=lambda i: i.order)
     return Selection(items, reason)
-
-
-def fields_used(selection: Selection, index: ProgramIndex, uses: Iterable[FieldUse],
-                struct: str) -> list[FieldUse]:
-    """Uses of `struct`'s fields inside the selected items."""
-    return [u for u in uses if u.struct == struct
-            and (owner := index.owner.get(id(u.node))) is not None and selection.contains(owner)]
 
 
 def side_effects(selection: Selection) -> list[ast.Node]:

@@ -13,8 +13,7 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, SAMPLES
 
-from shadergen import build as build_module
-from shadergen import mesh_types
+from shadergen import mesh_types, naming
 from shadergen.cli import main
 
 SEED = (SAMPLES / "seed.surf.hlsl").read_text()
@@ -46,7 +45,7 @@ def _summary(capsys) -> str:
 
 
 def test_mesh_type_names_match_the_table():
-    assert tuple(mesh_types.MESH_TYPES) == build_module.MESH_TYPE_NAMES
+    assert tuple(mesh_types.MESH_TYPES) == naming.MESH_TYPE_NAMES
 
 
 def test_a_no_op_rebuild_parses_nothing_and_writes_nothing(work, monkeypatch, capsys):
