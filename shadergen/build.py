@@ -16,6 +16,7 @@ The path that finds everything in the cache imports nothing of the compiler.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import shutil
 import sys
@@ -23,13 +24,13 @@ import tempfile
 import threading
 import time
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__
 from .atomic import write_atomically
-from .cache import Cache, combine, file_hash, tree_hash
+from .cache import Cache, combine, file_hash, program_hash, tree_hash
 from .diagnostics import CompileError, Diagnostic
 from .naming import MESH_TYPE_NAMES, surface_name
 from .resources import data_dir
@@ -204,34 +205,28 @@ def build(paths: Sequence[str | Path], options: BuildOptions,
     result.inputs |= {str(p) for root in roots if root.is_dir()
                       for p in sorted(root.rglob("*")) if p.is_file()}
     result.inputs |= {str(p) for p in extra_inputs}
-    seen: dict[str, Path] = {}
-    pending: list[_Pending] = []
     workers = options.jobs or os.cpu_count() or 1
-    # glslang runs in the pool while the next surface is generated; results are
-    # collected in request order, so the output is the same for any -j.
+    misses = _from_cache_or_misses(requests, options, cache, templates, result)
+    _stop_if_cancelled(None)
+    generated = _generate_all([request for request, _, _ in misses], options, workers)
+    # glslang runs in a thread pool; results are collected in request order, so the
+    # output is the same for any -j.
     with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
             ThreadPoolExecutor(max_workers=workers) as pool:
-        for number, request in enumerate(requests, start=1):
+        pending = []
+        for number, ((request, name, request_key), outcome) in enumerate(
+                zip(misses, generated, strict=True), start=1):
             _stop_if_cancelled(pool)
-            name = surface_name(request.path)
-            if name in seen:
-                result.diagnostics.append(Diagnostic.error(
-                    f"'{request.path}' and '{seen[name]}' would both write "
-                    f"{options.out / name}/"))
-                continue
-            seen[name] = request.path
             if options.progress:
-                _progress(number, len(requests), name)
-            if not request.path.is_file():
-                result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
-                continue
-            job = _build_surface(request, name, options, cache, templates, result,
-                                 pool, Path(folder))
+                _progress(number, len(misses), name)
+            job = _assemble(request, name, request_key, outcome, options, result, pool,
+                            Path(folder))
             if job is not None:
                 pending.append(job)
+        reported: set[int] = set()
         for job in pending:
             _stop_if_cancelled(pool)
-            _finish(job, options, cache, result)
+            _finish(job, options, cache, result, reported)
     if options.progress:
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
@@ -265,44 +260,70 @@ class _Pending:
     checks: list[tuple[str, Path, Future]]
 
 
-def _build_surface(request: Request, name: str, options: BuildOptions, cache: Cache,
-                   templates: str, result: BuildResult, pool: ThreadPoolExecutor,
-                   folder: Path) -> _Pending | None:
-    """Take the surface from the cache, or generate it and submit its shaders to glslang."""
-    request_key = _request_key(request, options, templates)
-    if options.use_cache:
-        cached = _from_cache(cache, request_key)
-        if cached is not None:
-            result.variants += cached
-            result.cached += len(cached)
-            for variant in cached:
-                result.inputs |= set(variant.inputs)
-            return None
-    fresh = _generate(request, options, result)
-    if fresh is None:
+def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
+                          templates: str, result: BuildResult
+                          ) -> list[tuple[Request, str, str]]:
+    """Take what the cache has; return (request, surface name, key) for what it has not."""
+    seen: dict[str, Path] = {}
+    misses = []
+    for request in requests:
+        name = surface_name(request.path)
+        if name in seen:
+            result.diagnostics.append(Diagnostic.error(
+                f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
+            continue
+        seen[name] = request.path
+        if not request.path.is_file():
+            result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
+            continue
+        request_key = _request_key(request, options, templates)
+        cached = _from_cache(cache, request_key) if options.use_cache else None
+        if cached is None:
+            misses.append((request, name, request_key))
+            continue
+        result.variants += cached
+        result.cached += len(cached)
+        for variant in cached:
+            result.inputs |= set(variant.inputs)
+    return misses
+
+
+def _assemble(request: Request, name: str, request_key: str, outcome: _Generated,
+              options: BuildOptions, result: BuildResult, pool: ThreadPoolExecutor,
+              folder: Path) -> _Pending | None:
+    """Key the generated variants and submit their shaders to glslang."""
+    result.diagnostics += outcome.diagnostics
+    result.internal_errors += outcome.internal_errors
+    if outcome.variants is None:
         result.failed += 1
         return None
-    variants, files_read = fresh
-    inputs = {f: file_hash(Path(f)) or "" for f in files_read}
+    inputs = {f: file_hash(Path(f)) or "" for f in outcome.files_read}
     result.inputs |= set(inputs)
     inputs_hash = combine(sorted(inputs.items()))
     built = []
-    for variant in variants:
-        key = combine(request_key, inputs_hash, variant.pass_name, variant.mesh)
-        built.append(BuiltVariant(name, variant.pass_name, variant.mesh, key, variant.files,
-                                  inputs, str(request.path), dict(request.defines)))
+    for pass_name, mesh, files in outcome.variants:
+        key = combine(request_key, inputs_hash, pass_name, mesh)
+        built.append(BuiltVariant(name, pass_name, mesh, key, files, inputs,
+                                  str(request.path), dict(request.defines)))
     checks = _submit_validation(built, folder / name, pool) if options.validate else []
     return _Pending(request_key, built, inputs, checks)
 
 
-def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult) -> None:
-    """Collect glslang's verdicts; store the surface in the cache only when all passed."""
+def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult,
+            reported: set[int]) -> None:
+    """Collect glslang's verdicts; store the surface in the cache only when all passed.
+
+    A shader shared by several variants was compiled once: its problems are reported once.
+    """
     ok = True
     for surface, path, future in job.checks:
         outcome = future.result()
         if outcome.ok:
             continue
         ok = False
+        if id(future) in reported:
+            continue
+        reported.add(id(future))
         if outcome.internal_errors:
             kept = options.out / surface / path.name
             kept.parent.mkdir(parents=True, exist_ok=True)
@@ -342,24 +363,54 @@ def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
     return out
 
 
-def _generate(request: Request, options: BuildOptions, result: BuildResult):
+@dataclass
+class _Generated:
+    """One surface's generation, in plain data (it may come back from a worker process)."""
+
+    variants: list[tuple[str, str, dict[str, str]]] | None  # (pass, mesh, files); None: failed
+    files_read: list[str] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    internal_errors: list[str] = field(default_factory=list)
+
+
+def _generate_all(requests: list[Request], options: BuildOptions,
+                  workers: int) -> list[_Generated]:
+    """Generate the surfaces the cache lacks: in forked worker processes when there are
+    several and -j allows (they inherit the loaded compiler), else here."""
+    if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=min(workers, len(requests)),
+                                 mp_context=context) as pool:
+            futures = [pool.submit(_generate, request, options) for request in requests]
+            out = []
+            for future in futures:
+                if CANCELLED.is_set():
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    raise KeyboardInterrupt
+                out.append(future.result())
+            return out
+    return [_generate(request, options) for request in requests]
+
+
+def _generate(request: Request, options: BuildOptions) -> _Generated:
     from .emit import TemplateError
     from .mesh_types import MESH_TYPES
     from .passes import discover_passes
 
-    found = discover_passes(options.template_dirs)
+    try:
+        found = discover_passes(options.template_dirs)
+    except CompileError as error:
+        return _Generated(None, diagnostics=error.diagnostics)
     names = request.passes or tuple(found)
     unknown = [p for p in names if p not in found] + [
         p for p, _ in request.pairs if p not in found]
     if unknown:
-        result.diagnostics.append(Diagnostic.error(
-            f"unknown pass '{unknown[0]}'; known passes: {', '.join(found)}"))
-        return None
+        return _Generated(None, diagnostics=[Diagnostic.error(
+            f"unknown pass '{unknown[0]}'; known passes: {', '.join(found)}")])
     bad_mesh = [m for m in request.meshes if m not in MESH_TYPES]
     if bad_mesh:
-        result.diagnostics.append(Diagnostic.error(
-            f"unknown mesh type '{bad_mesh[0]}'; known: {', '.join(MESH_TYPES)}"))
-        return None
+        return _Generated(None, diagnostics=[Diagnostic.error(
+            f"unknown mesh type '{bad_mesh[0]}'; known: {', '.join(MESH_TYPES)}")])
     try:
         variants, diagnostics, files_read = generate_with_inputs(
             request.path, [found[n] for n in names] if not request.pairs else
@@ -367,15 +418,13 @@ def _generate(request: Request, options: BuildOptions, result: BuildResult):
             dict(request.defines), options.template_dirs, request.explicit, options.prune,
             options.stable_cbuffers, request.pairs)
     except CompileError as error:
-        result.diagnostics += error.diagnostics
-        return None
+        return _Generated(None, diagnostics=error.diagnostics)
     except TemplateError as error:
-        result.internal_errors.append(f"{request.path}: {error}")
-        return None
-    result.diagnostics += diagnostics
+        return _Generated(None, internal_errors=[f"{request.path}: {error}"])
     if any(d.severity.value == "error" for d in diagnostics):
-        return None
-    return variants, files_read
+        return _Generated(None, list(files_read), diagnostics)
+    return _Generated([(v.pass_name, v.mesh, v.files) for v in variants], list(files_read),
+                      diagnostics)
 
 
 def _submit_validation(built: list[BuiltVariant], folder: Path,
@@ -389,13 +438,18 @@ def _submit_validation(built: list[BuiltVariant], folder: Path,
 
     folder.mkdir(parents=True, exist_ok=True)
     checks = []
+    compiled: dict[str, tuple[Path, Future]] = {}  # one glslang run per distinct program
     for variant in built:
         for filename, text in variant.files.items():
-            if filename.endswith(".hlsl"):
+            if not filename.endswith(".hlsl"):
+                continue
+            program = program_hash(text)
+            if program not in compiled:
                 path = folder / filename
                 path.write_text(text, encoding="utf-8", newline="\n")
                 stage = "vert" if filename.endswith(".vs.hlsl") else "frag"
-                checks.append((variant.surface, path, pool.submit(validate_hlsl, path, stage)))
+                compiled[program] = (path, pool.submit(validate_hlsl, path, stage))
+            checks.append((variant.surface, *compiled[program]))
     return checks
 
 

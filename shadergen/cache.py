@@ -43,6 +43,13 @@ def text_hash(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+def program_hash(text: str) -> str:
+    """A shader without comments and `#line`: equal hashes, interchangeable programs."""
+    lines = [ln for ln in text.splitlines()
+             if not ln.startswith(("#line ", "//")) and ln.strip()]
+    return hashlib.sha256("\n".join(lines).encode()).hexdigest()[:16]
+
+
 def combine(*parts: object) -> str:
     """A stable hash of JSON-serialisable parts."""
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()

@@ -10,7 +10,6 @@ variant of a surface binds its resources in the same slots.
 from __future__ import annotations
 
 import functools
-import hashlib
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -19,6 +18,7 @@ from typing import Any
 
 from . import ast
 from . import types as T
+from .cache import program_hash
 from .diagnostics import CompileError, Diagnostic, Note
 from .emit import render
 from .frontend import CheckedUnit, parse
@@ -63,9 +63,7 @@ class StageProgram:
     @property
     def program_hash(self) -> str:
         """The program without comments and `#line`: equal hashes, interchangeable shaders."""
-        lines = [ln for ln in self.text.splitlines()
-                 if not ln.startswith(("#line ", "//")) and ln.strip()]
-        return hashlib.sha256("\n".join(lines).encode()).hexdigest()[:16]
+        return program_hash(self.text)
 
 
 @dataclass

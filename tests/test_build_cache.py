@@ -198,16 +198,17 @@ def test_a_failed_build_writes_no_manifest(work, capsys):
     assert manifest.stat().st_mtime_ns == stamp  # untouched: a build system reruns it
 
 
-def _slow_build(work: Path) -> subprocess.Popen:
+def _slow_build(work: Path, jobs: str) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.Popen([sys.executable, "-m", "shadergen", "build", "seed.surf.hlsl",
-                             "bumpy.surf.hlsl", "-o", "out", "-q", "-j", "1"], cwd=work, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                             "bumpy.surf.hlsl", "-o", "out", "-q", "-j", jobs], cwd=work,
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
-def test_an_interrupted_build_leaves_nothing_a_later_build_trusts(work, sig):
-    process = _slow_build(work)
+@pytest.mark.parametrize(("sig", "jobs"), [(signal.SIGINT, "1"), (signal.SIGKILL, "1"),
+                                           (signal.SIGINT, "2"), (signal.SIGKILL, "2")])
+def test_an_interrupted_build_leaves_nothing_a_later_build_trusts(work, sig, jobs):
+    process = _slow_build(work, jobs)
     deadline = time.monotonic() + 20
     entries = work / "out" / ".shadergen-cache" / "entries"
     while time.monotonic() < deadline and process.poll() is None:
