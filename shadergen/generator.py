@@ -234,6 +234,7 @@ class SurfaceProgram:
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
+            "language": "hlsl", "frame": "frame/ps.hlsl.j2",
         }
         trim = prune and not stable_cbuffers
         stages = [self._stage(f"{stem}.vs.hlsl", "vertex", spec.vertex_template, vs,

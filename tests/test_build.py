@@ -118,8 +118,8 @@ def _user_pass(root: Path, name: str, ps: str, manifest: str | None = None) -> P
 
 
 def test_error_in_template_code_is_internal_and_keeps_the_file(work, capsys):
-    templates = _user_pass(work, "broken", '{% extends "frame/ps.hlsl.j2" %}\n'
-                           "{% block outputs %}\n    output.color = notDeclaredAnywhere;\n"
+    templates = _user_pass(work, "broken", '{% extends frame %}\n'
+                           "{% block outputs %}\n    result.color = notDeclaredAnywhere;\n"
                            "{% endblock %}\n")
     code = _build(_surface(work, "seed", SEED), "-o", "out", "--template-dir", str(templates),
                   "--pass", "broken", "--mesh", "static")
@@ -132,7 +132,7 @@ def test_error_in_template_code_is_internal_and_keeps_the_file(work, capsys):
 
 
 def test_template_syntax_error_is_internal(work, capsys):
-    templates = _user_pass(work, "typo", '{% extends "frame/ps.hlsl.j2" %}\n{% block outputs %}\n')
+    templates = _user_pass(work, "typo", '{% extends frame %}\n{% block outputs %}\n')
     code = _build(_surface(work, "seed", SEED), "-o", "out", "--template-dir", str(templates),
                   "--pass", "typo", "--no-validate")
     err = capsys.readouterr().err
@@ -155,8 +155,8 @@ def test_example_user_pass_builds_and_validates(work):
     assert _build(glass, "-I", str(SAMPLES), "-o", "out", "--template-dir",
                   str(EXAMPLE_TEMPLATES), "--pass", "unlit") == 0
     text = (work / "out" / "glass" / "unlit.static.ps.hlsl").read_text()
-    assert "output.color = float4(surface.diffuse + float3(0.0f, 0.0f, 0.0f), " \
-        "surface.alpha);" in text
+    assert "result.color.rgb = surface.diffuse + float3(0.0f, 0.0f, 0.0f);" in text
+    assert "result.color.a = surface.alpha;" in text
 
 
 def _expect_error(work, capsys, text: str, *args: str) -> str:

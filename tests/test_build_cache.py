@@ -81,7 +81,7 @@ def test_options_and_templates_are_part_of_the_key(work, capsys):
     templates.mkdir(parents=True)
     (templates / "pass.toml").write_text('[[targets]]\nname = "c"\nsemantic = "SV_Target0"\n'
                                          'type = "float4"\n')
-    (templates / "ps.hlsl.j2").write_text('{% extends "frame/ps.hlsl.j2" %}\n')
+    (templates / "ps.hlsl.j2").write_text('{% extends frame %}\n')
     assert main(["build", "seed.surf.hlsl", "-o", "out", "--pass", "gbuffer",
                  "--template-dir", "templates"]) == 0
     assert "3 built" in _summary(capsys)

@@ -17,7 +17,7 @@ def _pass(tmp_path: Path, manifest: str, name: str = "mine", ps: bool = True) ->
     folder.mkdir(parents=True)
     (folder / "pass.toml").write_text(manifest)
     if ps:
-        (folder / "ps.hlsl.j2").write_text('{% extends "frame/ps.hlsl.j2" %}\n')
+        (folder / "ps.hlsl.j2").write_text('{% extends frame %}\n')
     return folder
 
 

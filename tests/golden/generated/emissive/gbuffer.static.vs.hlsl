@@ -37,10 +37,10 @@ struct SHADERGEN_VS_INPUT
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

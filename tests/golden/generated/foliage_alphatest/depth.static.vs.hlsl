@@ -70,11 +70,11 @@ struct SHADERGEN_VS_INPUT
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.uv0 = attributes.uv0;
-    input.color = attributes.color;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.uv0 = attributes.uv0;
+    vertex.color = attributes.color;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -49,9 +49,9 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                   + bonePalette[attributes.boneIndices.y] * attributes.boneWeights.y
                   + bonePalette[attributes.boneIndices.z] * attributes.boneWeights.z
                   + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
-    VTX_FUNC_INPUT input;
-    input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = mul(float4(attributes.position, 1.0f), skin).xyz;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -98,12 +98,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                                       float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
     world = instanceWorld;
     worldInv = shadergenAffineInverse(instanceWorld);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.tangent = attributes.tangent;
+    vertex.uv0 = attributes.uv0;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

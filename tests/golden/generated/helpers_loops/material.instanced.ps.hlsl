@@ -154,15 +154,15 @@ struct SHADERGEN_PS_OUTPUT
     float4 color : SV_Target0;
 };
 
-SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT input)
+SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT fragment)
 {
-    SUF_FUNC_OUTPUT surface = sufFunc(input);
-    SHADERGEN_PS_OUTPUT output;
+    SUF_FUNC_OUTPUT surface = sufFunc(fragment);
+    SHADERGEN_PS_OUTPUT result;
     LIGHT_FUNC_INPUT light;
     light.diffuse = surface.diffuse;
     light.occlusion = surface.occlusion;
-    light.pxPos = input.position;
+    light.pxPos = fragment.position;
 
-    output.color = lightFuncLPP(light).color;
-    return output;
+    result.color = lightFuncLPP(light).color;
+    return result;
 }

@@ -66,12 +66,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
                                       float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
     worldViewProj = mul(instanceWorld, viewProj);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.uv0 = attributes.uv0;
-    input.color = attributes.color;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.uv0 = attributes.uv0;
+    vertex.color = attributes.color;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -97,14 +97,14 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     world = instanceWorld;
     worldInv = shadergenAffineInverse(instanceWorld);
     worldViewProj = mul(instanceWorld, viewProj);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
-    input.color = attributes.color;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.tangent = attributes.tangent;
+    vertex.uv0 = attributes.uv0;
+    vertex.uv1 = attributes.uv1;
+    vertex.color = attributes.color;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

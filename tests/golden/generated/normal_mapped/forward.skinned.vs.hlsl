@@ -71,12 +71,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                   + bonePalette[attributes.boneIndices.y] * attributes.boneWeights.y
                   + bonePalette[attributes.boneIndices.z] * attributes.boneWeights.z
                   + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
-    VTX_FUNC_INPUT input;
-    input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
-    input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
-    input.tangent = float4(mul(float4(attributes.tangent.xyz, 0.0f), skin).xyz, attributes.tangent.w);
-    input.uv0 = attributes.uv0;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = mul(float4(attributes.position, 1.0f), skin).xyz;
+    vertex.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
+    vertex.tangent = float4(mul(float4(attributes.tangent.xyz, 0.0f), skin).xyz, attributes.tangent.w);
+    vertex.uv0 = attributes.uv0;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

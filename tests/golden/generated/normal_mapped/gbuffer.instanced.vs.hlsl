@@ -83,12 +83,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
     world = instanceWorld;
     worldInv = shadergenAffineInverse(instanceWorld);
     worldViewProj = mul(instanceWorld, viewProj);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.tangent = attributes.tangent;
+    vertex.uv0 = attributes.uv0;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

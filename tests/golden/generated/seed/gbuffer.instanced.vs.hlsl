@@ -59,10 +59,10 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                                       float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
     worldInv = shadergenAffineInverse(instanceWorld);
     worldViewProj = mul(instanceWorld, viewProj);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -86,7 +86,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 }
 #line 88 "depth.instanced.ps.hlsl"
 
-void main(SUF_FUNC_INPUT input)
+void main(SUF_FUNC_INPUT fragment)
 {
-    sufFunc(input);
+    sufFunc(fragment);
 }

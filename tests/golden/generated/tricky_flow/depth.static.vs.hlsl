@@ -34,9 +34,9 @@ struct SHADERGEN_VS_INPUT
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -191,10 +191,10 @@ struct SHADERGEN_PS_OUTPUT
     float4 color : SV_Target0;
 };
 
-SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT input)
+SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT fragment)
 {
-    SUF_FUNC_OUTPUT surface = sufFunc(input);
-    SHADERGEN_PS_OUTPUT output;
+    SUF_FUNC_OUTPUT surface = sufFunc(fragment);
+    SHADERGEN_PS_OUTPUT result;
     LIGHT_FUNC_INPUT light;
     light.normal = surface.normal;
     light.diffuse = surface.diffuse;
@@ -203,8 +203,8 @@ SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT input)
     light.emission = float3(0.0f, 0.0f, 0.0f);
     light.alpha = surface.alpha;
     light.occlusion = surface.occlusion;
-    light.pxPos = input.position;
+    light.pxPos = fragment.position;
 
-    output.color = lightFuncForward(light).color;
-    return output;
+    result.color = lightFuncForward(light).color;
+    return result;
 }

@@ -76,12 +76,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                                       float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
     worldInv = shadergenAffineInverse(instanceWorld);
     worldViewProj = mul(instanceWorld, viewProj);
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.uv0 = attributes.uv0;
+    vertex.uv1 = attributes.uv1;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -69,12 +69,12 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
                   + bonePalette[attributes.boneIndices.y] * attributes.boneWeights.y
                   + bonePalette[attributes.boneIndices.z] * attributes.boneWeights.z
                   + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
-    VTX_FUNC_INPUT input;
-    input.position = mul(float4(attributes.position, 1.0f), skin).xyz;
-    input.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
-    input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = mul(float4(attributes.position, 1.0f), skin).xyz;
+    vertex.normal = mul(float4(attributes.normal, 0.0f), skin).xyz;
+    vertex.uv0 = attributes.uv0;
+    vertex.uv1 = attributes.uv1;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

@@ -55,13 +55,13 @@ struct SHADERGEN_VS_INPUT
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.uv0 = attributes.uv0;
-    input.uv1 = attributes.uv1;
-    input.color = attributes.color;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.uv0 = attributes.uv0;
+    vertex.uv1 = attributes.uv1;
+    vertex.color = attributes.color;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)

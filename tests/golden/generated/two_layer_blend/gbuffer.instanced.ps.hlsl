@@ -97,10 +97,10 @@ struct SHADERGEN_PS_OUTPUT
     float4 gbuffer : SV_Target0;
 };
 
-SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT input)
+SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT fragment)
 {
-    SUF_FUNC_OUTPUT surface = sufFunc(input);
-    SHADERGEN_PS_OUTPUT output;
-    output.gbuffer = normalToGBuffer(surface.normal, surface.glossiness);
-    return output;
+    SUF_FUNC_OUTPUT surface = sufFunc(fragment);
+    SHADERGEN_PS_OUTPUT result;
+    result.gbuffer = normalToGBuffer(surface.normal, surface.glossiness);
+    return result;
 }

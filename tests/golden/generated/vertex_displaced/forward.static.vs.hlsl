@@ -93,12 +93,12 @@ struct SHADERGEN_VS_INPUT
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
-    VTX_FUNC_INPUT input;
-    input.position = attributes.position;
-    input.normal = attributes.normal;
-    input.tangent = attributes.tangent;
-    input.uv0 = attributes.uv0;
-    return input;
+    VTX_FUNC_INPUT vertex;
+    vertex.position = attributes.position;
+    vertex.normal = attributes.normal;
+    vertex.tangent = attributes.tangent;
+    vertex.uv0 = attributes.uv0;
+    return vertex;
 }
 
 VTX_FUNC_OUTPUT main(SHADERGEN_VS_INPUT attributes)
