@@ -57,6 +57,7 @@ class BuildOptions:
     cache_dir: Path | None = None     # default: OUT/.shadergen-cache
     use_cache: bool = True
     progress: bool = False
+    targets: tuple[str, ...] = ("hlsl",)  # "hlsl", "glsl": which shader files to write
 
 
 @dataclass
@@ -114,12 +115,12 @@ class BuildResult:
 def generate(path: str | Path, passes, meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
-             prune: bool = True, stable_cbuffers: bool = False):
+             prune: bool = True, stable_cbuffers: bool = False, glsl: bool = False):
     """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
     returns (variants, diagnostics)."""
     variants, diagnostics, _ = generate_with_inputs(
         path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
-        stable_cbuffers)
+        stable_cbuffers, glsl=glsl)
     return variants, diagnostics
 
 
@@ -128,7 +129,7 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                          defines: Mapping[str, str] | None = None,
                          template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
                          prune: bool = True, stable_cbuffers: bool = False,
-                         pairs: Sequence[tuple[str, str]] = ()):
+                         pairs: Sequence[tuple[str, str]] = (), glsl: bool = False):
     """`generate`, plus the files the surface read; with `pairs`, exactly those
     (pass, mesh) variants (skipping passes that do not apply to the surface)."""
     from .frontend import check
@@ -158,7 +159,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                     f"surfaces; '{path}' is skipped for it"))
             continue
         try:
-            variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers))
+            variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers,
+                                            glsl))
         except CompileError as error:
             return [], diagnostics + error.diagnostics, checked.files
     return variants, diagnostics, checked.files
@@ -247,7 +249,7 @@ def _request_key(request: Request, options: BuildOptions, templates: str) -> str
     return combine(__version__, str(request.path), request.passes, request.meshes,
                    request.explicit, request.pairs, request.include_dirs, request.defines,
                    [str(d) for d in options.template_dirs], options.prune,
-                   options.stable_cbuffers, options.validate, templates)
+                   options.stable_cbuffers, options.validate, options.targets, templates)
 
 
 @dataclass
@@ -394,6 +396,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
 
 def _generate(request: Request, options: BuildOptions) -> _Generated:
     from .emit import TemplateError
+    from .glsl_printer import GlslError
     from .mesh_types import MESH_TYPES
     from .passes import discover_passes
 
@@ -416,15 +419,18 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
             request.path, [found[n] for n in names] if not request.pairs else
             list(found.values()), request.meshes, request.include_dirs,
             dict(request.defines), options.template_dirs, request.explicit, options.prune,
-            options.stable_cbuffers, request.pairs)
+            options.stable_cbuffers, request.pairs, glsl="glsl" in options.targets)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
-    except TemplateError as error:
+    except (TemplateError, GlslError) as error:
         return _Generated(None, internal_errors=[f"{request.path}: {error}"])
     if any(d.severity.value == "error" for d in diagnostics):
         return _Generated(None, list(files_read), diagnostics)
-    return _Generated([(v.pass_name, v.mesh, v.files) for v in variants], list(files_read),
-                      diagnostics)
+    def wanted(name: str) -> bool:
+        return not name.endswith((".hlsl", ".glsl")) or name.rsplit(".", 1)[1] in options.targets
+
+    return _Generated([(v.pass_name, v.mesh, {n: text for n, text in v.files.items() if wanted(n)})
+                       for v in variants], list(files_read), diagnostics)
 
 
 def _submit_validation(built: list[BuiltVariant], folder: Path,
@@ -434,21 +440,23 @@ def _submit_validation(built: list[BuiltVariant], folder: Path,
     A failure in the user's code becomes an input error; any other an internal
     error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
     """
-    from .validate import validate_hlsl
+    from .validate import validate_glsl, validate_hlsl
 
     folder.mkdir(parents=True, exist_ok=True)
     checks = []
     compiled: dict[str, tuple[Path, Future]] = {}  # one glslang run per distinct program
     for variant in built:
         for filename, text in variant.files.items():
-            if not filename.endswith(".hlsl"):
+            if not filename.endswith((".hlsl", ".glsl")):
                 continue
-            program = program_hash(text)
+            language = filename.rsplit(".", 1)[1]
+            program = language + program_hash(text)
             if program not in compiled:
                 path = folder / filename
                 path.write_text(text, encoding="utf-8", newline="\n")
-                stage = "vert" if filename.endswith(".vs.hlsl") else "frag"
-                compiled[program] = (path, pool.submit(validate_hlsl, path, stage))
+                stage = "vert" if ".vs." in filename else "frag"
+                check = validate_hlsl if language == "hlsl" else validate_glsl
+                compiled[program] = (path, pool.submit(check, path, stage))
             checks.append((variant.surface, *compiled[program]))
     return checks
 
@@ -476,12 +484,25 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
                 stages[stage_name] = None
                 continue
             own = stage["file"]
+            if own.split("/", 1)[1] not in variant.files:  # --target glsl: no HLSL written
+                continue
             owner = owners.setdefault(stage["program"], own)
             result.programs.setdefault(stage["program"], []).append(own)
             if owner == own:
                 outputs[own] = variant.files[own.split("/", 1)[1]]
             stage["file"] = owner
             stages[stage_name] = owner
+        glsl = reflection.get("glsl")
+        for stage_name in ("vertex", "pixel"):
+            entry = glsl.get(stage_name) if glsl else None
+            if entry is None:
+                continue
+            own = entry["file"]
+            owner = owners.setdefault("glsl" + program_hash(variant.files[own.split("/", 1)[1]]),
+                                      own)
+            if owner == own:
+                outputs[own] = variant.files[own.split("/", 1)[1]]
+            entry["file"] = owner
         reflection_path = f"{variant.surface}/{reflection_name}"
         outputs[reflection_path] = json.dumps(reflection, indent=2) + "\n"
         manifest_variants.append({

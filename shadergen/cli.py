@@ -188,10 +188,6 @@ def _run_build(args: argparse.Namespace) -> int:
     from .build import MANIFEST, BuildOptions, build, write_depfile
     from .glslang import ToolError
 
-    if args.target != "hlsl":
-        sys.stderr.write(f"shadergen: error: --target {args.target}: the GLSL backend is not "
-                         "available yet; only --target hlsl is\n")
-        return EXIT_USAGE
     if not args.paths and args.scene is None:
         sys.stderr.write("shadergen: error: build needs surface files or --scene FILE\n")
         return EXIT_USAGE
@@ -217,7 +213,9 @@ def _run_build(args: argparse.Namespace) -> int:
                            jobs=args.jobs, prune=args.prune,
                            stable_cbuffers=args.stable_cbuffers, cache_dir=args.cache_dir,
                            use_cache=args.cache,
-                           progress=not args.quiet and sys.stderr.isatty())
+                           progress=not args.quiet and sys.stderr.isatty(),
+                           targets={"hlsl": ("hlsl",), "glsl": ("glsl",),
+                                    "all": ("hlsl", "glsl")}[args.target])
     try:
         requests = None
         extra = []

@@ -26,10 +26,15 @@ class TemplateError(Exception):
 
 @functools.lru_cache(maxsize=8)
 def environment(template_dirs: tuple[Path, ...] = ()) -> jinja2.Environment:
+    from .glsl_printer import GlslPrinter, glsl_type
+
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
-    return jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined,
-                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                              autoescape=False)
+    env = jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined,
+                             trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                             autoescape=False)
+    env.filters["glsl_type"] = glsl_type
+    env.filters["glsl_name"] = GlslPrinter.name
+    return env
 
 
 def render(template: str, context: dict[str, Any], generated_name: str,

@@ -59,6 +59,7 @@ class StageProgram:
     text: str
     selection: Selection
     globals_read: set[str] = field(default_factory=set)
+    glsl: dict[str, Any] | None = None  # GLSL stages: combined samplers and uniform blocks
 
     @property
     def program_hash(self) -> str:
@@ -173,8 +174,9 @@ class SurfaceProgram:
         return item.model if item is not None else self.checked.model
 
     def variant(self, spec: PassSpec, mesh: MeshType, prune: bool = True,
-                stable_cbuffers: bool = False) -> Variant:
-        """One variant; `prune=False` keeps whole functions (the issue-4 programs)."""
+                stable_cbuffers: bool = False, glsl: bool = False) -> Variant:
+        """One variant; `prune=False` keeps whole functions (the unpruned programs);
+        `glsl` adds the GLSL stages (`<pass>.<mesh>.vs.glsl`, `.ps.glsl`)."""
         structs = self.checked.surface
         assert structs is not None
         vertex_root = self._user_function(VERTEX_ENTRY)
@@ -243,6 +245,14 @@ class SurfaceProgram:
             stages.append(self._stage(f"{stem}.ps.hlsl", "pixel", spec.pixel_template, ps,
                                       plan.pixel, context, trim, set(spec.uses)))
         reflection = build_reflection(self, spec, mesh, interface, stages, omitted)
+        if glsl:
+            from .glsl_stage import glsl_stages
+
+            glsl_programs, glsl_reflection = glsl_stages(
+                self, spec, mesh, context, vs, ps if omitted is None else None, plan, trim,
+                set(mesh_reads), set(spec.uses), interface)
+            stages += glsl_programs
+            reflection["glsl"] = glsl_reflection
         return Variant(self.name, spec.name, mesh.name, stages, reflection, omitted,
                        plan, (vs_all, ps_all))
 
@@ -306,6 +316,9 @@ class SurfaceProgram:
         }
         text = render(template, context, filename, self.template_dirs)
         return StageProgram(filename, stage, text, selection, used)
+
+    def globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
+        return self._globals_read(selection, plan)
 
     def _globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
         """Names of the uniforms (cbuffer members, resources) the stage's code reads."""

@@ -22,6 +22,7 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -29,6 +30,7 @@ from . import ast
 from . import types as T
 from .layout import PackedMember
 from .printer import _ASSIGN, _POSTFIX, _UNARY, HlslPrinter
+from .resources import data_dir
 from .semantics import SemanticModel
 from .symbols import FunctionSymbol, Symbol
 
@@ -37,12 +39,14 @@ class GlslError(Exception):
     """A construct the GLSL target does not translate (reported as an internal error)."""
 
 
-_RESERVED = frozenset("""
-input output sample filter common partition active asm class union enum typedef template
-this resource goto inline noinline public static extern external interface long short half
-fixed unsigned superp namespace using sizeof cast packed texture mix fract dFdx dFdy
-inversesqrt matrixCompMult lessThan greaterThan equal notEqual not mod atan
-""".split())
+_RESERVED = frozenset([
+    "input", "output", "sample", "filter", "common", "partition", "active", "asm", "class",
+    "union", "enum", "typedef", "template", "this", "resource", "goto", "inline", "noinline",
+    "public", "static", "extern", "external", "interface", "long", "short", "half", "fixed",
+    "unsigned", "superp", "namespace", "using", "sizeof", "cast", "packed", "texture", "mix",
+    "fract", "dFdx", "dFdy", "inversesqrt", "matrixCompMult", "lessThan", "greaterThan",
+    "equal", "notEqual", "not", "mod", "atan",
+])
 
 _SCALARS = {"float": "float", "half": "float", "min16float": "float", "min10float": "float",
             "double": "double", "int": "int", "min16int": "int", "min12int": "int",
@@ -55,15 +59,16 @@ _RENAMED = {"lerp": "mix", "frac": "fract", "ddx": "dFdx", "ddy": "dFdy",
             "firstbithigh": "findMSB", "firstbitlow": "findLSB", "countbits": "bitCount",
             "reversebits": "bitfieldReverse", "mad": "fma", "asuint": "floatBitsToUint",
             "asint": "floatBitsToInt"}
-_SAME = frozenset("""
-abs sign floor ceil round trunc sqrt exp exp2 log log2 pow sin cos tan asin acos atan sinh
-cosh tanh min max clamp step smoothstep length distance dot cross normalize reflect refract
-faceforward determinant transpose fma ldexp frexp modf isnan isinf all any
-""".split())
+_SAME = frozenset([
+    "abs", "sign", "floor", "ceil", "round", "trunc", "sqrt", "exp", "exp2", "log", "log2",
+    "pow", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "min", "max",
+    "clamp", "step", "smoothstep", "length", "distance", "dot", "cross", "normalize",
+    "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "ldexp", "frexp",
+    "modf", "isnan", "isinf", "all", "any",
+])
 _HELPERS = {
     "saturate": "shadergen_saturate", "clip": "shadergen_clip", "fmod": "shadergen_fmod",
     "sincos": "shadergen_sincos", "rcp": "shadergen_rcp", "log10": "shadergen_log10",
-    "asfloat": "shadergen_asfloat",
 }
 _SAMPLERS = {"Texture1D": "sampler1D", "Texture2D": "sampler2D", "Texture3D": "sampler3D",
              "TextureCube": "samplerCube", "Texture1DArray": "sampler1DArray",
@@ -120,6 +125,7 @@ class GlslPrinter(HlslPrinter):
         self.combined = combined
         self.helpers: set[str] = set()
         self._model: SemanticModel | None = None
+        self._textures: dict[str, list[str]] = {}  # texture parameters of this function
 
     # ------------------------------------------------------------ names and types
 
@@ -204,7 +210,30 @@ class GlslPrinter(HlslPrinter):
         items = ", ".join(self.expr(i, _ASSIGN) for i in init.items)  # a vector or matrix
         return f"{glsl_type(t)}({items})"
 
+    def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        """Texture parameters and the samplers the body uses each with (GLSL passes one
+        combined sampler per pair)."""
+        model = self.model_of(decl)
+        found: dict[str, list[str]] = {}
+        for param in decl.params:
+            symbol = model.symbols.get(id(param))
+            if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
+                found[param.name] = []
+        if not found or decl.body is None:
+            return found
+        for node in ast.walk(decl.body):
+            if isinstance(node, ast.MethodCall) and isinstance(node.object, ast.Identifier) \
+                    and node.object.name in found:
+                sampler = node.args[0].name if node.args and isinstance(
+                    node.args[0], ast.Identifier) and node.method.startswith(
+                    ("Sample", "Gather")) else None
+                name = sampler or "texel"
+                if name not in found[node.object.name]:
+                    found[node.object.name].append(name)
+        return found
+
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
+        self._textures = self._texture_params(node)
         self._model = self.model_of(node)
         pad = self.indent * depth
         params = ", ".join(self.param(p) for p in node.params)
@@ -215,6 +244,11 @@ class GlslPrinter(HlslPrinter):
         return [signature] + self.block(node.body, depth)
 
     def param(self, node: ast.Param) -> str:
+        if node.name in self._textures:
+            symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+            kind = sampler_type(symbol.type) if isinstance(symbol, Symbol) else "sampler2D"
+            return ", ".join(f"{kind} {node.name}_{s}" for s in self._textures[node.name]) \
+                or f"{kind} {node.name}_texel"
         modifiers = [m for m in node.modifiers if m in ("in", "out", "inout", "const")]
         return " ".join([*modifiers, self.type_spec(node.type),
                          self.name(node.name)]) + self.dims(node.array_dims)
@@ -243,12 +277,12 @@ class GlslPrinter(HlslPrinter):
         if isinstance(node, ast.Identifier):
             member = self._member(node)
             if member is not None:
-                return self._member_read(member, None)
+                return self.read_text(member, None)
             return self.name(node.name)
         if isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier):
             member = self._member(node.object)
             if member is not None:
-                return self._member_read(member, node.index)
+                return self.read_text(member, self.expr(node.index))
         if isinstance(node, ast.Literal):
             return _literal(node)
         if isinstance(node, ast.Convert):
@@ -286,7 +320,8 @@ class GlslPrinter(HlslPrinter):
             return self.members.get(symbol.name)
         return None
 
-    def _member_read(self, member: CBufferMember, index: ast.Expr | None) -> str:
+    def read_text(self, member: CBufferMember, index: str | None) -> str:
+        """GLSL reading a cbuffer member (element `index` of an array) from its registers."""
         packed = member.packed
         t = packed.type
         register = packed.offset // 16
@@ -296,12 +331,12 @@ class GlslPrinter(HlslPrinter):
                 raise GlslError(f"cbuffer array '{packed.name}' used whole")
             element = t.element
             stride = (packed.array_stride or 16) // 16
-            base = f"{register} + {stride} * int({self.expr(index)})" if stride != 1 else \
-                f"{register} + int({self.expr(index)})"
+            base = f"{register} + {stride} * int({index})" if stride != 1 else \
+                f"{register} + int({index})"
             return self._read(member.array, base, component, element, packed.row_major)
         if index is not None:
             return f"{self._read(member.array, str(register), component, t, packed.row_major)}" \
-                f"[{self.expr(index)}]"
+                f"[{index}]"
         return self._read(member.array, str(register), component, t, packed.row_major)
 
     def _read(self, array: str, register: str, component: int, t: T.Type,
@@ -360,7 +395,8 @@ class GlslPrinter(HlslPrinter):
                 fields = [ft for _, ft in t.fields]
             return f"{t.name}({', '.join(self._zero(f) for f in fields)})"
         if isinstance(t, T.ArrayType):
-            return f"{glsl_type(t.element)}[{t.size}]({', '.join([self._zero(t.element)] * (t.size or 1))})"
+            items = ", ".join([self._zero(t.element)] * (t.size or 1))
+            return f"{glsl_type(t.element)}[{t.size}]({items})"
         zero = {"bool": "false", "int": "0", "uint": "0u"}.get(
             T.scalar_of(t).kind if T.scalar_of(t) else "float", "0.0")
         return f"{glsl_type(t)}({zero})" if not isinstance(t, T.ScalarType) else zero
@@ -387,7 +423,7 @@ class GlslPrinter(HlslPrinter):
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         args = node.args
         if isinstance(symbol, FunctionSymbol):
-            return f"{self.name(node.name)}({self._args(args)})"
+            return f"{self.name(node.name)}({self._user_args(symbol.decl, args)})"
         name = node.name
         if name == "mul":
             a, b = args
@@ -425,6 +461,30 @@ class GlslPrinter(HlslPrinter):
             return f"{name}({self._args(args)})"
         raise GlslError(f"intrinsic '{name}' is not translated to GLSL")
 
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
+        """Arguments of a user call; a texture argument becomes the combined samplers the
+        callee's parameter stands for."""
+        textures = self._texture_params(callee)
+        parts = []
+        for param, arg in zip(callee.params, args, strict=False):
+            if param.name not in textures:
+                parts.append(self.expr(arg, _ASSIGN))
+                continue
+            if not isinstance(arg, ast.Identifier):
+                raise GlslError("a texture argument that is not a named texture")
+            for sampler in textures[param.name] or ["texel"]:
+                if arg.name in self._textures:
+                    parts.append(f"{arg.name}_{sampler}")
+                else:
+                    parts.append(self.combined(arg.name, None if sampler == "texel"
+                                               else sampler))
+        return ", ".join(parts)
+
+    def _combined(self, texture: str, sampler: str | None) -> str:
+        if texture in self._textures:  # a texture parameter: its combined parameter
+            return f"{texture}_{sampler or 'texel'}"
+        return self.combined(texture, sampler)
+
     def _method(self, node: ast.MethodCall) -> str:
         if not isinstance(node.object, ast.Identifier):
             raise GlslError("a method call on something other than a named texture")
@@ -435,7 +495,7 @@ class GlslPrinter(HlslPrinter):
             sampler = args[0]
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
-            combined = self.combined(texture, sampler.name)
+            combined = self._combined(texture, sampler.name)
             rest = [self.expr(a, _ASSIGN) for a in args[1:]]
             function = {"Sample": "texture", "SampleLevel": "textureLod",
                         "SampleGrad": "textureGrad", "SampleBias": "texture",
@@ -444,14 +504,14 @@ class GlslPrinter(HlslPrinter):
                 function = "textureOffset"
             return f"{function}({combined}, {', '.join(rest)})"
         if method == "Load":
-            combined = self.combined(texture, None)
+            combined = self._combined(texture, None)
             location = self.expr(args[0], _POSTFIX)
             t = self._type(args[0])
             size = t.size if isinstance(t, T.VectorType) else 1
             coords = "xyzw"[:size - 1]
             return f"texelFetch({combined}, {location}.{coords}, {location}.{'xyzw'[size - 1]})"
         if method == "GetDimensions":
-            combined = self.combined(texture, None)
+            combined = self._combined(texture, None)
             outs = [self.expr(a, _ASSIGN) for a in args]
             parts = []
             for index, target in enumerate(outs):
@@ -473,40 +533,16 @@ def _literal(node: ast.Literal) -> str:
 
 
 def _replace(node, **changes):
-    import dataclasses
-
     return dataclasses.replace(node, **changes)
 
 
-HELPER_SOURCE = {
-    "saturate": """
-float shadergen_saturate(float x) { return clamp(x, 0.0, 1.0); }
-vec2 shadergen_saturate(vec2 x) { return clamp(x, 0.0, 1.0); }
-vec3 shadergen_saturate(vec3 x) { return clamp(x, 0.0, 1.0); }
-vec4 shadergen_saturate(vec4 x) { return clamp(x, 0.0, 1.0); }""",
-    "clip": """
-void shadergen_clip(float x) { if (x < 0.0) discard; }
-void shadergen_clip(vec2 x) { if (any(lessThan(x, vec2(0.0)))) discard; }
-void shadergen_clip(vec3 x) { if (any(lessThan(x, vec3(0.0)))) discard; }
-void shadergen_clip(vec4 x) { if (any(lessThan(x, vec4(0.0)))) discard; }""",
-    "fmod": """
-float shadergen_fmod(float a, float b) { return a - b * trunc(a / b); }
-vec2 shadergen_fmod(vec2 a, vec2 b) { return a - b * trunc(a / b); }
-vec3 shadergen_fmod(vec3 a, vec3 b) { return a - b * trunc(a / b); }
-vec4 shadergen_fmod(vec4 a, vec4 b) { return a - b * trunc(a / b); }""",
-    "sincos": """
-void shadergen_sincos(float x, out float s, out float c) { s = sin(x); c = cos(x); }
-void shadergen_sincos(vec2 x, out vec2 s, out vec2 c) { s = sin(x); c = cos(x); }
-void shadergen_sincos(vec3 x, out vec3 s, out vec3 c) { s = sin(x); c = cos(x); }
-void shadergen_sincos(vec4 x, out vec4 s, out vec4 c) { s = sin(x); c = cos(x); }""",
-    "rcp": """
-float shadergen_rcp(float x) { return 1.0 / x; }
-vec2 shadergen_rcp(vec2 x) { return 1.0 / x; }
-vec3 shadergen_rcp(vec3 x) { return 1.0 / x; }
-vec4 shadergen_rcp(vec4 x) { return 1.0 / x; }""",
-    "log10": """
-float shadergen_log10(float x) { return log2(x) * 0.30102999566398120; }
-vec2 shadergen_log10(vec2 x) { return log2(x) * 0.30102999566398120; }
-vec3 shadergen_log10(vec3 x) { return log2(x) * 0.30102999566398120; }
-vec4 shadergen_log10(vec4 x) { return log2(x) * 0.30102999566398120; }""",
-}
+def helper_source(names: set[str]) -> str:
+    """The sections of templates/glsl_helpers.glsl that `names` need, in file order."""
+    text = (data_dir("templates") / "glsl_helpers.glsl").read_text(encoding="utf-8")
+    sections = text.split("//@ ")[1:]
+    out = []
+    for section in sections:
+        name, _, body = section.partition("\n")
+        if name.strip() in names:
+            out.append(body.strip())
+    return "\n\n".join(out)

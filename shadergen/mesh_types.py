@@ -57,6 +57,10 @@ class MeshType:
     def template(self) -> str:
         return f"mesh/{self.name}.hlsl.j2"
 
+    @property
+    def glsl_template(self) -> str:
+        return f"mesh/{self.name}.glsl.j2"
+
     def uses_for(self, inputs: list[str], reads: set[str]) -> list[str]:
         """Engine names the template reads, given the vertex inputs and provided names used."""
         return sorted({name for need, name in self.uses if need in inputs or need in reads})

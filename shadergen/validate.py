@@ -302,3 +302,21 @@ def _column(text: str, token: str, parse_column: int | None) -> int:
         before = [column for column in found if column <= parse_column]
         return before[-1] if before else max(parse_column, 1)
     return found[0] if found else 1
+
+
+def validate_glsl(path: Path, stage: str) -> ValidationResult:
+    """Compile generated GLSL with glslang's GLSL front end (OpenGL semantics).
+
+    User code was proven on the HLSL side, so every problem here is shadergen's:
+    each is an internal error.
+    """
+    glslang_stage = _STAGES.get(stage)
+    if glslang_stage is None:
+        raise ValueError(f"unknown shader stage {stage!r}: expected one of {sorted(_STAGES)}")
+    run = find_tool("glslangValidator").run(["-S", glslang_stage, str(path)])
+    text = (run.stdout + run.stderr).decode(errors="replace")
+    result = ValidationResult(ok=run.returncode == 0)
+    if run.returncode != 0:
+        result.internal_errors.append(f"{path}: glslang rejected the generated GLSL"
+                                      + _quote_output(text))
+    return result

@@ -41,7 +41,8 @@ def _generate_all() -> dict[str, list[Variant]]:
         passes = list(discover_passes().values())
         out = {}
         for path in SAMPLE_FILES:
-            variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"])
+            variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"],
+                                             glsl=True)
             assert not [d for d in diagnostics if d.severity.value == "error"], diagnostics
             out[path] = variants
         return out
@@ -71,6 +72,10 @@ def written(variants, tmp_path_factory) -> list[tuple[Path, Variant]]:
 
 def _shaders(written):
     return [(p, v) for p, v in written if p.suffix == ".hlsl"]
+
+
+def _glsl_shaders(written):
+    return [(p, v) for p, v in written if p.suffix == ".glsl"]
 
 
 def _stage(path: Path) -> str:
@@ -106,6 +111,17 @@ def test_every_generated_shader_compiles_with_glslang(written):
     failures = [(p.name, r.user_errors, r.internal_errors) for p, r in results if not r.ok]
     assert not failures
     assert len(results) == len(shaders) > 150
+
+
+def test_every_generated_glsl_shader_compiles_with_glslang(written):
+    from shadergen.validate import validate_glsl
+
+    shaders = _glsl_shaders(written)
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+        results = list(pool.map(lambda s: (s[0], validate_glsl(
+            s[0], "vert" if s[0].name.endswith(".vs.glsl") else "frag")), shaders))
+    assert not [(p.name, r.internal_errors) for p, r in results if not r.ok]
+    assert len(results) > 150
 
 
 def test_reflection_matches_the_schema(written):

@@ -37,7 +37,7 @@ SMALL_TEXTURE_SIZE = 8    # cube faces and 3D textures are SMALL_TEXTURE_SIZE pe
 ARRAY_LAYERS = 4
 CAMERA_DISTANCE = 3.0     # the camera looks along +z at the origin from about this far
 NEAR, FAR = 0.5, 10.0
-FOCAL = 3.0               # cot(fov / 2): the grid fills about 80 % of the viewport
+FOCAL = 3.4               # cot(fov / 2): the grid fills most of the viewport
 _64_BIT = frozenset({"double", "float64_t", "int64_t", "uint64_t"})
 
 

@@ -1,0 +1,32 @@
+// HLSL intrinsics without a one-call GLSL equivalent, for the GLSL target.  The generator
+// copies the sections a shader uses; each section starts with a `//@ name` line.
+//@ saturate
+float shadergen_saturate(float x) { return clamp(x, 0.0, 1.0); }
+vec2 shadergen_saturate(vec2 x) { return clamp(x, 0.0, 1.0); }
+vec3 shadergen_saturate(vec3 x) { return clamp(x, 0.0, 1.0); }
+vec4 shadergen_saturate(vec4 x) { return clamp(x, 0.0, 1.0); }
+//@ clip
+void shadergen_clip(float x) { if (x < 0.0) discard; }
+void shadergen_clip(vec2 x) { if (any(lessThan(x, vec2(0.0)))) discard; }
+void shadergen_clip(vec3 x) { if (any(lessThan(x, vec3(0.0)))) discard; }
+void shadergen_clip(vec4 x) { if (any(lessThan(x, vec4(0.0)))) discard; }
+//@ fmod
+float shadergen_fmod(float a, float b) { return a - b * trunc(a / b); }
+vec2 shadergen_fmod(vec2 a, vec2 b) { return a - b * trunc(a / b); }
+vec3 shadergen_fmod(vec3 a, vec3 b) { return a - b * trunc(a / b); }
+vec4 shadergen_fmod(vec4 a, vec4 b) { return a - b * trunc(a / b); }
+//@ sincos
+void shadergen_sincos(float x, out float s, out float c) { s = sin(x); c = cos(x); }
+void shadergen_sincos(vec2 x, out vec2 s, out vec2 c) { s = sin(x); c = cos(x); }
+void shadergen_sincos(vec3 x, out vec3 s, out vec3 c) { s = sin(x); c = cos(x); }
+void shadergen_sincos(vec4 x, out vec4 s, out vec4 c) { s = sin(x); c = cos(x); }
+//@ rcp
+float shadergen_rcp(float x) { return 1.0 / x; }
+vec2 shadergen_rcp(vec2 x) { return 1.0 / x; }
+vec3 shadergen_rcp(vec3 x) { return 1.0 / x; }
+vec4 shadergen_rcp(vec4 x) { return 1.0 / x; }
+//@ log10
+float shadergen_log10(float x) { return log2(x) * 0.30102999566398120; }
+vec2 shadergen_log10(vec2 x) { return log2(x) * 0.30102999566398120; }
+vec3 shadergen_log10(vec3 x) { return log2(x) * 0.30102999566398120; }
+vec4 shadergen_log10(vec4 x) { return log2(x) * 0.30102999566398120; }
