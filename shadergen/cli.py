@@ -114,6 +114,19 @@ def _build_parser() -> argparse.ArgumentParser:
                             default=[], type=Path, metavar="DIR")
     explaining.add_argument("--json", action="store_true", help="write the report as JSON")
     explaining.set_defaults(run=_run_explain)
+
+    crossing = commands.add_parser(
+        "crosscheck", help="render shadergen's GLSL against glslang + SPIRV-Cross's")
+    _add_frontend_options(crossing)
+    crossing.add_argument("paths", nargs="+", metavar="PATH")
+    crossing.add_argument("--pass", dest="passes", action="append", default=[], metavar="P")
+    crossing.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
+                          choices=MESH_TYPE_NAMES)
+    crossing.add_argument("--tolerance", type=float, default=1e-5,
+                          help="largest allowed absolute difference (default 1e-5)")
+    crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
+    crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
+    crossing.set_defaults(run=_run_crosscheck)
     return parser
 
 
@@ -249,6 +262,42 @@ def _run_build(args: argparse.Namespace) -> int:
             if len(files) > 1:
                 sys.stdout.write(f"{program}: {', '.join(files)}\n")
     return EXIT_OK
+
+
+def _run_crosscheck(args: argparse.Namespace) -> int:
+    from .crosscheck import crosscheck
+    from .glslang import ToolError
+
+    missing = [d for p in args.paths if (d := _missing(p))]
+    if missing:
+        _report(missing, args.diagnostics_format)
+        return EXIT_INPUT
+    unknown = [p for p in args.passes if p not in _pass_names(())]
+    if unknown:
+        sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'\n")
+        return EXIT_USAGE
+    try:
+        result, diagnostics = crosscheck(args.paths, args.passes, args.meshes,
+                                         args.include_dirs, dict(args.defines), args.seed,
+                                         (args.size, args.size))
+    except CompileError as error:
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    except ToolError as error:
+        sys.stderr.write(f"shadergen: error: {error}\n")
+        return EXIT_INTERNAL
+    _report(diagnostics, args.diagnostics_format)
+    if any(d.severity.value == "error" for d in diagnostics):
+        return EXIT_INPUT
+    sys.stdout.write(f"# {result.renderer} · {result.version} · tolerance {args.tolerance:g}\n")
+    sys.stdout.write(f"{'variant':<40} {'target':<10} {'max |diff|':>12} {'pixels':>7}\n")
+    for row in result.rows:
+        verdict = "" if row.max_difference <= args.tolerance else "  FAIL"
+        sys.stdout.write(f"{row.variant:<40} {row.target:<10} {row.max_difference:>12.3g} "
+                         f"{row.covered:>7}{verdict}\n")
+    failures = result.failures(args.tolerance)
+    sys.stdout.write(f"{len(result.rows)} render targets, {len(failures)} over tolerance\n")
+    return EXIT_INPUT if failures else EXIT_OK
 
 
 def _run_explain(args: argparse.Namespace) -> int:

@@ -46,7 +46,7 @@ def _cmeel_prefix() -> Path | None:
 
 
 OVERRIDES = {"glslangValidator": "SHADERGEN_GLSLANG", "spirv-val": "SHADERGEN_SPIRV_VAL",
-             "spirv-opt": "SHADERGEN_SPIRV_OPT"}
+             "spirv-opt": "SHADERGEN_SPIRV_OPT", "spirv-cross": "SHADERGEN_SPIRV_CROSS"}
 
 
 @functools.cache

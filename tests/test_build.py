@@ -74,10 +74,20 @@ def test_a_pass_that_does_not_apply_is_skipped_with_a_warning(work, capsys):
         "forward.static.json", "forward.static.ps.hlsl", "forward.static.vs.hlsl"]
 
 
-def test_glsl_target_is_not_available_yet(work, capsys):
-    assert _build(_surface(work, "seed", SEED), "-o", "out", "--target", "glsl") == 2
-    assert "GLSL backend is not available yet" in capsys.readouterr().err
-    assert not (work / "out").exists()
+def test_glsl_targets(work):
+    assert _build(_surface(work, "seed", SEED), "-o", "all", "--target", "all", "-q",
+                  "--pass", "material") == 0
+    names = sorted(p.name for p in (work / "all" / "seed").iterdir())
+    assert "material.static.vs.glsl" in names and "material.static.vs.hlsl" in names
+    reflection = json.loads((work / "all" / "seed" / "material.skinned.json").read_text())
+    assert reflection["glsl"]["vertex"]["file"] == "seed/material.skinned.vs.glsl"
+    assert reflection["glsl"]["pixel"]["file"] == "seed/material.static.ps.glsl"  # shared
+    assert {s["name"] for s in reflection["glsl"]["combined_samplers"]} == {
+        "diffuseTex_samplerLinear", "lightBuffer_samplerLinear"}
+    assert _build(_surface(work, "seed", SEED), "-o", "glsl", "--target", "glsl", "-q",
+                  "--pass", "material") == 0
+    names = {p.suffix for p in (work / "glsl" / "seed").iterdir()}
+    assert names == {".glsl", ".json"}
 
 
 def test_unknown_pass_is_bad_usage(work, capsys):

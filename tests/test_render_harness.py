@@ -17,20 +17,19 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import ROOT
 
-np = pytest.importorskip("numpy")
-pytest.importorskip("moderngl")
-
-from shadergen.glslang import ToolError, find_tool  # noqa: E402
-from shadergen.render import (  # noqa: E402
+from shadergen.glslang import find_tool
+from shadergen.render import (
     HarnessError,
     Mesh,
     cbuffer_bytes,
     gl_context,
     make_inputs,
     render,
+    spirv_cross_fixups,
 )
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
@@ -39,20 +38,13 @@ SPIRV_CROSS = shutil.which("spirv-cross")
 
 @pytest.fixture(scope="module", autouse=True)
 def _gl() -> None:
-    try:
-        gl_context()
-    except HarnessError as error:
-        pytest.skip(str(error))
+    gl_context()  # CI has Mesa's EGL and llvmpipe: failing to get a context is a failure
 
 
 def _spirv_cross_glsl(hlsl: Path, stage: str, tmp_path: Path) -> str:
     """HLSL -> glslang SPIR-V -> SPIRV-Cross GLSL 450 with cbuffers as plain uniforms."""
-    if SPIRV_CROSS is None:
-        pytest.skip("spirv-cross is not installed")
-    try:
-        glslang = find_tool("glslangValidator")
-    except ToolError as error:
-        pytest.skip(str(error))
+    assert SPIRV_CROSS is not None, "spirv-cross is not installed (apt-get install spirv-cross)"
+    glslang = find_tool("glslangValidator")
     spv = tmp_path / f"{hlsl.name}.{stage}.spv"
     result = glslang.run(["-D", "-V", "-S", stage, "-e", "main", "-o", str(spv), str(hlsl)])
     assert result.returncode == 0, result.stdout.decode()
@@ -297,6 +289,44 @@ def test_depth_only_variant(tmp_path):
     assert 0.3 < covered.mean() < 1.0
     assert (depth[covered] > 0.5).all()       # D3D clip z in [0, 1] -> GL depth in [0.5, 1]
     assert np.ptp(depth[covered]) > 1e-4       # the grid is not flat in depth
+
+
+@pytest.mark.parametrize("key", ["seed/forward.static", "kitchen_sink/material.static",
+                                 "helpers_loops/forward.static", "tricky_flow/depth.skinned"])
+def test_shadergen_glsl_matches_spirv_cross(key, tmp_path):
+    """The harness's purpose: shadergen's GLSL ("ubo") and SPIRV-Cross's ("plain") agree.
+
+    kitchen_sink's material pass reads its light buffer at SV_Position, so it only
+    agrees with gl_FragCoord's origin in the upper left in both; helpers_loops reads
+    a texture with Load (`<texture>_texel`); tricky_flow's depth pass discards.
+    """
+    ours = {stage: GENERATED / f"{key}.{stage}.glsl" for stage in ("vs", "ps")}
+    assert ours["vs"].exists(), f"no generated GLSL for {key}"
+    vs, ps, reflection = _variant(key, tmp_path)
+    inputs = make_inputs(reflection, seed=1)
+    plain = render(vs, ps, reflection, inputs, interface="plain")
+    ubo = render(ours["vs"].read_text(encoding="utf-8"),
+                 ours["ps"].read_text(encoding="utf-8") if ours["ps"].exists() else None,
+                 reflection, inputs, interface="ubo")
+    assert plain.targets.keys() == ubo.targets.keys()
+    for name, image in plain.targets.items():
+        assert (plain.depth < 1).mean() > 0.3
+        np.testing.assert_allclose(ubo.targets[name], image, atol=1e-5, err_msg=name)
+    np.testing.assert_allclose(ubo.depth, plain.depth, atol=1e-6)
+
+
+def test_spirv_cross_fixups():
+    ps = ("#version 450\n#extension GL_EXT_control_flow_attributes : require\n\n"
+          "struct Material { float x; };\nuniform Material _45;\n"
+          "layout(location = 0) out vec4 o;\n"
+          "void main() { o = vec4(gl_FragCoord.y * _45.x); }\n")
+    vs = "#version 450\nstruct Material { vec4 y; };\nuniform Material _45;\nvoid main() {}\n"
+    fixed_vs, fixed_ps = spirv_cross_fixups(vs, ps)
+    assert "uniform Material _45_vs;" in fixed_vs
+    assert "_45_ps.x" in fixed_ps and "_45;" not in fixed_ps
+    lines = fixed_ps.splitlines()
+    assert lines.index("layout(origin_upper_left) in vec4 gl_FragCoord;") == 3   # after #extension
+    assert spirv_cross_fixups(fixed_vs, fixed_ps) == (fixed_vs, fixed_ps)   # idempotent
 
 
 # ------------------------------------------------------------------ inputs and mismatches

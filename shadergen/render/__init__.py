@@ -14,15 +14,17 @@ from .harness import (
     HarnessError,
     RenderResult,
     cbuffer_bytes,
+    frag_coord_upper_left,
     gl_context,
     plain_uniform_bytes,
     render,
+    spirv_cross_fixups,
     stage_unique_uniforms,
 )
 from .scene_inputs import Inputs, Mesh, TextureData, ValueType, make_inputs, parse_type
 
 __all__ = [
     "INTERFACES", "HarnessError", "Inputs", "Mesh", "RenderResult", "TextureData", "ValueType",
-    "cbuffer_bytes", "gl_context", "make_inputs", "parse_type", "plain_uniform_bytes", "render",
-    "stage_unique_uniforms",
+    "cbuffer_bytes", "frag_coord_upper_left", "gl_context", "make_inputs", "parse_type",
+    "plain_uniform_bytes", "render", "spirv_cross_fixups", "stage_unique_uniforms",
 ]

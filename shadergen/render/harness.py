@@ -16,11 +16,16 @@ Two conventions for getting constants and textures in (`interface`):
         `binding = <slot>` whose bytes are exactly the HLSL cbuffer's (fxc
         packing, offsets from the reflection); the harness uploads those bytes
         and the shader finds its members where HLSL put them.  Textures are
-        combined samplers `uniform sampler2D <texture>_<sampler>;`.
+        combined samplers `uniform sampler2D <texture>_<sampler>;` (`<texture>_texel`
+        for one only read with Load, which samples nothing).
 "plain" SPIRV-Cross with `--glsl-emit-ubo-as-plain-uniforms`: each cbuffer is a
         plain uniform struct with a made-up instance name (`uniform Material _39;`),
         so members are found by the `.<member>` suffix of the active uniform's
         name.  Samplers are `SPIRV_Cross_Combined<texture><sampler>`.
+        Two fix-ups make that output link and mean what the HLSL means: each
+        stage's struct instances get a stage suffix (`stage_unique_uniforms`), and
+        a pixel shader gets `layout(origin_upper_left) in vec4 gl_FragCoord;`
+        (`frag_coord_upper_left`), which SPIRV-Cross leaves out for GL.
         Matrices: SPIRV-Cross turns HLSL `floatRxC M` into GLSL `matRxC` (R
         columns of C rows), i.e. the transpose, and `mul(v, M)` into `M * v`,
         so GLSL column j is HLSL row j: the matrix's HLSL values in row-major
@@ -35,6 +40,7 @@ created on first use (EGL, so no display is needed; Mesa's llvmpipe is fine).
 from __future__ import annotations
 
 import re
+import threading
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -82,19 +88,24 @@ class RenderResult:
     version: str
 
 
-_context: Any = None
+_contexts = threading.local()
 
 
 def gl_context() -> Any:
-    """The process's moderngl context (GL 4.5 core, headless EGL), created on first use."""
-    global _context
-    if _context is None:
+    """This thread's moderngl context (GL 4.5 core, headless EGL), created on first use.
+
+    A GL context is current in one thread only; the CLI runs its work on a worker
+    thread, tests on the main one, so each thread gets its own.
+    """
+    context = getattr(_contexts, "context", None)
+    if context is None:
         import moderngl
         try:
-            _context = moderngl.create_standalone_context(backend="egl", require=450)
+            context = moderngl.create_standalone_context(backend="egl", require=450)
         except Exception as error:   # moderngl raises plain Exception for EGL failures
             raise HarnessError(f"no headless OpenGL 4.5 context: {error}") from error
-    return _context
+        _contexts.context = context
+    return context
 
 
 # ------------------------------------------------------------------ constants as bytes
@@ -166,6 +177,7 @@ def plain_uniform_bytes(value: np.ndarray, value_type: ValueType) -> bytes:
 
 _STRUCT = re.compile(r"^\s*struct\s+(\w+)", re.MULTILINE)
 _PLAIN_UNIFORM = re.compile(r"^\s*uniform\s+(\w+)\s+(\w+)\s*;", re.MULTILINE)
+_FRAG_COORD_ORIGIN = re.compile(r"\borigin_upper_left\b|\bpixel_center_integer\b")
 
 
 def stage_unique_uniforms(source: str, stage: str) -> str:
@@ -175,14 +187,39 @@ def stage_unique_uniforms(source: str, stage: str) -> str:
     _45;`), and a vertex and a pixel shader translated separately can both have a
     `_45` -- of two different `Material` structs when the stages use different
     members -- which GL refuses to link.  Members are matched by their `.<member>`
-    suffix, so the instance name is free to change; `render` does this for
-    interface "plain".
+    suffix, so the instance name is free to change.
     """
     structs = set(_STRUCT.findall(source))
     for type_name, instance in _PLAIN_UNIFORM.findall(source):
-        if type_name in structs:
+        if type_name in structs and not instance.endswith(f"_{stage}"):
             source = re.sub(rf"\b{re.escape(instance)}\b", f"{instance}_{stage}", source)
     return source
+
+
+def frag_coord_upper_left(source: str) -> str:
+    """Redeclare gl_FragCoord with its origin in the upper left, as SV_Position has it.
+
+    glslang marks an HLSL pixel shader OriginUpperLeft, but SPIRV-Cross's desktop
+    GLSL drops that, so its gl_FragCoord.y counts from the bottom and anything
+    computed from SV_Position (screen uvs, a light-buffer lookup) comes out
+    mirrored.  The redeclaration goes after the preprocessor preamble (#version,
+    #extension), before the first declaration.
+    """
+    if "gl_FragCoord" not in source or _FRAG_COORD_ORIGIN.search(source):
+        return source
+    lines = source.split("\n")
+    at = next((i for i, line in enumerate(lines)
+               if line.strip() and not line.lstrip().startswith("#")), len(lines))
+    lines.insert(at, "layout(origin_upper_left) in vec4 gl_FragCoord;\n")
+    return "\n".join(lines)
+
+
+def spirv_cross_fixups(vs_source: str, ps_source: str | None) -> tuple[str, str | None]:
+    """What interface "plain" does to SPIRV-Cross output before linking it (see above)."""
+    vs_source = stage_unique_uniforms(vs_source, "vs")
+    if ps_source is not None:
+        ps_source = frag_coord_upper_left(stage_unique_uniforms(ps_source, "ps"))
+    return vs_source, ps_source
 
 
 def _members(program: Any) -> dict[str, Any]:
@@ -198,7 +235,7 @@ def _sampler_names(reflection: Reflection, interface: str) -> dict[str, tuple[st
         if interface == "plain":
             names["SPIRV_Cross_Combined" + texture + _SPIRV_CROSS_DUMMY] = (texture, None)
         else:
-            names[texture] = (texture, None)
+            names[texture] = names[texture + "_texel"] = (texture, None)
         for sampler in samplers:
             if interface == "plain":
                 names["SPIRV_Cross_Combined" + texture + sampler] = (texture, sampler)
@@ -366,8 +403,7 @@ def render(vs_source: str, ps_source: str | None, reflection: Reflection, inputs
     keep: list[Any] = []
     try:
         if interface == "plain":
-            vs_source = stage_unique_uniforms(vs_source, "vs")
-            ps_source = ps_source and stage_unique_uniforms(ps_source, "ps")
+            vs_source, ps_source = spirv_cross_fixups(vs_source, ps_source)
         try:
             program = ctx.program(vertex_shader=vs_source, fragment_shader=ps_source)
         except moderngl.Error as error:

@@ -47,7 +47,7 @@ mat4 shadergenAffineInverse(mat4 m)
     vec3 r0 = m[0].xyz;
     vec3 r1 = m[1].xyz;
     vec3 r2 = m[2].xyz;
-    mat3 inverse3 = transpose(mat3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) / dot(r0, cross(r1, r2));
+    mat3 inverse3 = transpose(mat3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) * (1.0 / dot(r0, cross(r1, r2)));
     return mat4(vec4(inverse3[0], 0.0), vec4(inverse3[1], 0.0), vec4(inverse3[2], 0.0),
                 vec4(-(inverse3 * m[3].xyz), 1.0));
 }

@@ -63,7 +63,7 @@ float4x4 shadergenAffineInverse(float4x4 m)
     float3 r0 = m[0].xyz;
     float3 r1 = m[1].xyz;
     float3 r2 = m[2].xyz;
-    float3x3 inverse3 = transpose(float3x3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) / dot(r0, cross(r1, r2));
+    float3x3 inverse3 = transpose(float3x3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) * (1.0f / dot(r0, cross(r1, r2)));
     return float4x4(float4(inverse3[0], 0.0f), float4(inverse3[1], 0.0f), float4(inverse3[2], 0.0f),
                     float4(-mul(m[3].xyz, inverse3), 1.0f));
 }

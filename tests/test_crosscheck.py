@@ -1,0 +1,77 @@
+"""shadergen's GLSL renders what glslang + SPIRV-Cross render from its HLSL, on every variant.
+
+Also the pruning check the dataflow issue asked for once a renderer existed:
+pruned and unpruned programs give bit-identical render targets on the same inputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from shadergen.build import generate
+from shadergen.cli import main
+from shadergen.crosscheck import crosscheck, crosscheck_variant
+from shadergen.mesh_types import MESH_TYPES
+from shadergen.passes import discover_passes
+from shadergen.render import make_inputs, render
+
+SURFACES = sorted([*(p.relative_to(ROOT) for p in (ROOT / "samples").glob("*.surf.hlsl")),
+                   *(p.relative_to(ROOT) for p in (ROOT / "tests" / "surfaces").glob(
+                       "*.surf.hlsl"))])
+
+
+@pytest.mark.parametrize("surface", SURFACES, ids=lambda p: p.name)
+def test_every_variant_matches_spirv_cross(surface, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    result, diagnostics = crosscheck([surface], [], [], ["samples"])
+    assert not [d for d in diagnostics if d.severity.value == "error"]
+    assert result.renderer  # recorded with every result
+    assert len(result.rows) >= 3
+    for row in result.rows:
+        assert row.max_difference <= 1e-5, row
+        assert row.covered > 100, row  # the test mesh really was drawn
+
+
+@pytest.mark.parametrize("surface", SURFACES, ids=lambda p: p.name)
+def test_pruned_and_unpruned_programs_render_identically(surface, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    passes = list(discover_passes().values())
+    pruned, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], glsl=True)
+    whole, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], glsl=True,
+                        prune=False)
+    for small, big in zip(pruned, whole, strict=True):
+        stem = small.stem
+        inputs = make_inputs(big.reflection, seed=3, size=(40, 40))
+        images = []
+        for variant in (small, big):
+            files = variant.files
+            images.append(render(files[f"{stem}.vs.glsl"], files.get(f"{stem}.ps.glsl"),
+                                 variant.reflection, inputs).targets)
+        assert images[0].keys() == images[1].keys()
+        for name in images[0]:
+            assert np.array_equal(images[0][name], images[1][name]), (stem, name)
+
+
+def test_a_translation_bug_is_caught(monkeypatch):
+    """The oracle is not vacuous: a wrong GLSL program is reported."""
+    monkeypatch.chdir(ROOT)
+    spec = discover_passes()["forward"]
+    [variant], _ = generate("samples/seed.surf.hlsl", [spec], ["static"], ["samples"],
+                            glsl=True)
+    name = "forward.static.ps.glsl"
+    variant.stages = [s for s in variant.stages if s.filename != name] + [
+        type(variant.stages[0])(name, "pixel", variant.files[name].replace(
+            "result.color = ", "result.color = 0.5 * "), variant.stages[0].selection)]
+    rows, _, _ = crosscheck_variant(variant)
+    assert rows[0].max_difference > 1e-3
+
+
+def test_crosscheck_command(capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert main(["crosscheck", "samples/seed.surf.hlsl", "--pass", "gbuffer", "--mesh",
+                 "skinned"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("# llvmpipe") or out.startswith("# ")
+    assert "seed/gbuffer.skinned" in out and "1 render targets, 0 over tolerance" in out
