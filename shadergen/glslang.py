@@ -96,14 +96,19 @@ def _compile(source: Path, args: list[str]) -> bytes:
         return output.read_bytes()
 
 
-def strip_debug(spirv: bytes) -> bytes:
-    """SPIR-V without debug instructions (names, lines, source), for comparing programs."""
+def spirv_opt(spirv: bytes, *args: str) -> bytes:
+    """`spirv-opt <args>` on a module (e.g. `--strip-debug`, `-O`)."""
     tool = find_tool("spirv-opt")
     with tempfile.TemporaryDirectory(prefix="shadergen-") as folder:
         source, output = Path(folder) / "in.spv", Path(folder) / "out.spv"
         source.write_bytes(spirv)
-        result = tool.run(["--strip-debug", str(source), "-o", str(output)])
+        result = tool.run([*args, str(source), "-o", str(output)])
         if result.returncode != 0:
-            raise ToolError("spirv-opt --strip-debug failed",
+            raise ToolError(f"spirv-opt {' '.join(args)} failed",
                             (result.stdout + result.stderr).decode(errors="replace"))
         return output.read_bytes()
+
+
+def strip_debug(spirv: bytes) -> bytes:
+    """SPIR-V without debug instructions (names, lines, source), for comparing programs."""
+    return spirv_opt(spirv, "--strip-debug")

@@ -210,19 +210,19 @@ def used_fields(trees: Iterable[ast.Node], models: Iterable[SemanticModel]) -> d
     return out
 
 
-def struct_with_fields(decl: ast.StructDecl, fields: set[str]) -> ast.StructDecl:
-    members = []
-    for member in decl.fields:
-        declarators = [d for d in member.declarators if d.name in fields]
+def _keep(members: list[ast.VarDecl], names: set[str]) -> list[ast.VarDecl]:
+    """The member declarations with only the declarators named in `names`."""
+    kept = []
+    for member in members:
+        declarators = [d for d in member.declarators if d.name in names]
         if declarators:
-            members.append(dataclasses.replace(member, declarators=declarators))
-    return dataclasses.replace(decl, fields=members)
+            kept.append(dataclasses.replace(member, declarators=declarators))
+    return kept
+
+
+def struct_with_fields(decl: ast.StructDecl, fields: set[str]) -> ast.StructDecl:
+    return dataclasses.replace(decl, fields=_keep(decl.fields, fields))
 
 
 def cbuffer_with_members(decl: ast.BufferDecl, keep: set[str]) -> ast.BufferDecl:
-    members = []
-    for member in decl.members:
-        declarators = [d for d in member.declarators if d.name in keep]
-        if declarators:
-            members.append(dataclasses.replace(member, declarators=declarators))
-    return dataclasses.replace(decl, members=members)
+    return dataclasses.replace(decl, members=_keep(decl.members, keep))

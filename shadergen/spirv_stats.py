@@ -12,7 +12,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .glslang import ToolError, find_tool
+from .glslang import ToolError, spirv_opt
 
 _OP_ENTRY_POINT, _OP_DECORATE, _OP_VARIABLE = 15, 71, 59
 _OP_FUNCTION, _OP_FUNCTION_END = 54, 56
@@ -79,14 +79,7 @@ def stats(spirv: bytes) -> SpirvStats:
 
 def optimize(spirv: bytes) -> bytes:
     """`spirv-opt -O`: what a whole-module optimizer leaves of one stage."""
-    tool = find_tool("spirv-opt")
-    with tempfile.TemporaryDirectory(prefix="shadergen-") as folder:
-        source, target = Path(folder) / "in.spv", Path(folder) / "out.spv"
-        source.write_bytes(spirv)
-        run = tool.run(["-O", str(source), "-o", str(target)])
-        if run.returncode != 0:
-            raise ToolError("spirv-opt -O failed", (run.stdout + run.stderr).decode())
-        return target.read_bytes()
+    return spirv_opt(spirv, "-O")
 
 
 def compiled_stats(text: str, stage: str, filename: str = "shader.hlsl") -> SpirvStats:
