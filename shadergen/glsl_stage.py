@@ -120,22 +120,13 @@ def _stage(program: SurfaceProgram, filename: str, stage: str, template: str,
         "engine_declarations": texts["engine"], "user_declarations": texts["user"],
         "lighting_declarations": texts["lighting"], "cbuffer_read": cbuffer_read,
     }
-    text = render(template, {**context,
-                             "uniform_declarations": _uniform_declarations(blocks, pairs),
-                             "helpers": helper_source(printer.helpers)}, filename,
-                  program.template_dirs)
+    text = render(template, {
+        **context, "helpers": helper_source(printer.helpers),
+        "uniform_blocks": sorted(blocks.values(), key=lambda b: b["binding"]),
+        "combined_samplers": [pairs[name] for name in sorted(pairs)],
+    }, filename, program.template_dirs)
     return StageProgram(filename, stage, text, selection, used,
                         {"samplers": pairs, "blocks": blocks})
-
-
-def _uniform_declarations(blocks: dict[str, dict[str, Any]],
-                          pairs: dict[str, dict[str, Any]]) -> str:
-    lines = [f"layout(std140, binding = {b['binding']}) uniform {b['name']} "
-             f"{{ vec4 {b['array']}[{max(b['registers'], 1)}]; }};"
-             for b in sorted(blocks.values(), key=lambda b: b["binding"])]
-    lines += [f"uniform {p['type']} {p['name']};" for p in
-              sorted(pairs.values(), key=lambda p: p["name"])]
-    return "\n".join(lines)
 
 
 def _struct_fields(printed: dict[str, list[ast.Node]], models: dict[int, Any],
