@@ -127,6 +127,18 @@ def _build_parser() -> argparse.ArgumentParser:
     crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
     crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
     crossing.set_defaults(run=_run_crosscheck)
+
+    rendering = commands.add_parser("render", help="render a scene with a reference renderer")
+    rendering.add_argument("renderer", choices=("lpp", "forward"),
+                           help="lpp: the light pre-pass; forward: the forward pass only")
+    rendering.add_argument("--scene", required=True, metavar="FILE")
+    rendering.add_argument("-o", "--output", required=True, metavar="PNG")
+    rendering.add_argument("--size", default="256x192", metavar="WxH")
+    rendering.add_argument("--aov", default="color",
+                           choices=("color", "normal", "depth", "light", "albedo"))
+    rendering.add_argument("-q", "--quiet", action="store_true", help="no progress display")
+    rendering.add_argument("--diagnostics-format", choices=("text", "json"), default="text")
+    rendering.set_defaults(run=_run_render)
     return parser
 
 
@@ -261,6 +273,51 @@ def _run_build(args: argparse.Namespace) -> int:
         for program, files in sorted(result.programs.items()):
             if len(files) > 1:
                 sys.stdout.write(f"{program}: {', '.join(files)}\n")
+    return EXIT_OK
+
+
+def _run_render(args: argparse.Namespace) -> int:
+    import re
+
+    from .render.lpp import Renderer
+    from .render.scene_file import load_render_scene
+
+    size = re.fullmatch(r"(\d+)x(\d+)", args.size)
+    if size is None or not (8 <= int(size[1]) <= 4096 and 8 <= int(size[2]) <= 4096):
+        sys.stderr.write(f"shadergen: error: --size {args.size!r}: expected WxH, 8 to 4096\n")
+        return EXIT_USAGE
+    missing = _missing(args.scene)
+    if missing:
+        _report([missing], args.diagnostics_format)
+        return EXIT_INPUT
+    if args.renderer == "forward" and args.aov != "color":
+        sys.stderr.write("shadergen: error: the forward renderer has only the color AOV\n")
+        return EXIT_USAGE
+    show = not args.quiet and sys.stderr.isatty()
+
+    def progress(message: str) -> None:
+        if show:
+            sys.stderr.write(f"\r\033[K{args.renderer}: {message}")
+            sys.stderr.flush()
+
+    try:
+        scene = load_render_scene(Path(args.scene))
+        renderer = Renderer(scene, (int(size[1]), int(size[2])), progress)
+        frame = renderer.render() if args.renderer == "lpp" else renderer.render_forward()
+    except CompileError as error:
+        if show:
+            sys.stderr.write("\r\033[K")
+        _report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    if show:
+        sys.stderr.write("\r\033[K")
+    from PIL import Image
+
+    path = Path(args.output)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.tmp.png")
+    Image.fromarray(frame.image(args.aov)).save(temporary)
+    os.replace(temporary, path)
     return EXIT_OK
 
 

@@ -29,8 +29,11 @@ from .diagnostics import CompileError, Diagnostic
 from .source import Location, SourceFile
 
 RENDERERS = ("light-pre-pass", "forward")
-_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object"}
-_OBJECT_KEYS = {"surface", "mesh", "passes"}
+_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
+         # what `shadergen render` also reads (shadergen/render/scene_file.py):
+         "camera", "light", "ambient", "background", "time"}
+_OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
+                "constants", "textures", "instances", "bend"}
 
 
 @dataclass
@@ -108,8 +111,8 @@ def load_scene(path: Path, mesh_types: tuple[str, ...]) -> Scene:
     for entry in objects:
         if not isinstance(entry, dict) or not {"surface", "mesh"} <= set(entry) or \
                 set(entry) - _OBJECT_KEYS:
-            raise fail("each [[object]] has 'surface' and 'mesh' (and optionally 'passes')",
-                       "object")
+            raise fail("each [[object]] has 'surface' and 'mesh' (and optionally 'passes' and "
+                       "the keys `shadergen render` reads)", "object")
         if entry["mesh"] not in mesh_types:
             raise fail(f"unknown mesh type '{entry['mesh']}'; known: {', '.join(mesh_types)}",
                        "mesh")

@@ -382,6 +382,64 @@ def _render_targets(reflection: Reflection) -> dict[int, tuple[str, int]]:
 
 # ------------------------------------------------------------------ the draw
 
+def draw(framebuffer: Any, vs_source: str, ps_source: str | None, reflection: Reflection,
+         inputs: Inputs, blend: bool = False, depth_write: bool = True) -> None:
+    """One draw of a variant's GLSL ("ubo" interface) into the caller's framebuffer.
+
+    For renderers that draw many objects into shared targets: depth test on
+    (`<`), culling off, alpha blending when `blend`.
+    """
+    import moderngl
+
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        program = _program(ctx, vs_source, ps_source)
+        members = _members(program)
+        attributes = [m for m in members.values() if isinstance(m, moderngl.Attribute)]
+        uniforms = [m for m in members.values() if isinstance(m, moderngl.Uniform)]
+        blocks = [m for m in members.values() if isinstance(m, moderngl.UniformBlock)]
+        samplers = [u for u in uniforms if u.gl_type in _ALL_SAMPLER_TYPES]
+        _bind_blocks(ctx, blocks, reflection, inputs, keep)
+        _bind_samplers(ctx, samplers, reflection, inputs, "ubo", keep)
+        vao = _vertex_array(ctx, program, attributes, reflection, inputs, keep)
+        framebuffer.use()
+        framebuffer.depth_mask = depth_write
+        ctx.disable(moderngl.CULL_FACE)
+        if blend:
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        else:
+            ctx.disable(moderngl.BLEND)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        instances = inputs.mesh.instance_count if inputs.mesh.instance else 1
+        vao.render(moderngl.TRIANGLES, instances=instances)
+        framebuffer.depth_mask = True
+        ctx.disable(moderngl.BLEND)
+    finally:
+        for resource in reversed(keep):
+            resource.release()
+
+
+_PROGRAMS = threading.local()
+
+
+def _program(ctx: Any, vs_source: str, ps_source: str | None) -> Any:
+    """Programs are cached per thread: a renderer draws the same variants many times."""
+    import moderngl
+
+    cache = getattr(_PROGRAMS, "cache", None)
+    if cache is None:
+        cache = _PROGRAMS.cache = {}
+    key = (vs_source, ps_source)
+    if key not in cache:
+        try:
+            cache[key] = ctx.program(vertex_shader=vs_source, fragment_shader=ps_source)
+        except moderngl.Error as error:
+            raise HarnessError(f"the GL program does not build:\n{error}") from None
+    return cache[key]
+
 def render(vs_source: str, ps_source: str | None, reflection: Reflection, inputs: Inputs,
            size: tuple[int, int] | None = None, interface: str = "ubo") -> RenderResult:
     """Draw the variant once with `inputs`; `size` (width, height) defaults to inputs.size.
