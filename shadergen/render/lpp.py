@@ -152,8 +152,9 @@ class Renderer:
 
     # ------------------------------------------------------------ constants
 
-    def _constants(self, obj: SceneObject, camera: _Camera, light: Light | None,
+    def _constants(self, obj: SceneObject, camera: _Camera,
                    reflection: dict[str, Any]) -> dict[str, np.ndarray]:
+        """Every cbuffer member the variant reads: camera, object, lights, material."""
         world = world_matrix(obj.position, obj.rotation, obj.scale)
         values: dict[str, np.ndarray] = {
             "view": camera.view, "proj": camera.proj, "viewProj": camera.view_proj,
@@ -165,7 +166,8 @@ class Renderer:
             "bonePalette": bone_palette(obj.bend, obj.pivot_y),
             "ambientColor": np.asarray(self.scene.ambient, float),
         }
-        sun = light or next((li for li in self.scene.lights if li.kind == "directional"), None)
+        # the forward pass's Lighting cbuffer: the first directional light
+        sun = next((li for li in self.scene.lights if li.kind == "directional"), None)
         if sun is not None:
             values["lightDirection"] = -np.asarray(sun.direction, float)
             values["lightColor"] = np.asarray(sun.color, float)
@@ -184,7 +186,7 @@ class Renderer:
 
     def _inputs(self, obj: SceneObject, reflection, camera: _Camera,
                 extra_textures: dict[str, TextureData] | None = None) -> Inputs:
-        constants = self._constants(obj, camera, None, reflection)
+        constants = self._constants(obj, camera, reflection)
         textures = {t["name"]: obj.textures.get(t["name"]) or _default_texture(t["name"],
                                                                                   t["type"])
                     for t in reflection["textures"]}
@@ -208,8 +210,6 @@ class Renderer:
                  variant.reflection, inputs, blend=blend, depth_write=depth_write)
 
     def render(self) -> Frame:
-        import moderngl
-
         ctx = gl_context()
         width, height = self.size
         opaque = [o for o in self.scene.objects if o.render_type != "transparent"]
@@ -256,7 +256,6 @@ class Renderer:
         targets["albedo"] = _read(albedo, width, height, 4)
         for resource in (gbuffer, depth, fbo, color, depth2, fbo2, albedo, depth3, fbo3):
             resource.release()
-        del moderngl
         return Frame(frame_color, targets, ctx.info["GL_RENDERER"])
 
     def render_forward(self) -> Frame:
@@ -427,6 +426,8 @@ def _mesh(obj: SceneObject, reflection: dict[str, Any]) -> Mesh:
 
 
 def _variants(scene: RenderScene) -> dict[tuple[str, str], Any]:
+    """The four passes' variants of every object, generated once per (surface, mesh);
+    also records each object's render type (which decides opaque or transparent)."""
     from ..build import generate
     from ..passes import discover_passes
 
