@@ -163,6 +163,13 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                                             glsl))
         except CompileError as error:
             return [], diagnostics + error.diagnostics, checked.files
+    seen = {(d.message, str(d.location)) for d in diagnostics}
+    for variant in variants:  # the analysis runs once per pass: report each finding once
+        for warning in variant.warnings:
+            key = (warning.message, str(warning.location))
+            if key not in seen:
+                seen.add(key)
+                diagnostics.append(warning)
     return variants, diagnostics, checked.files
 
 

@@ -125,7 +125,11 @@ class Dataflow:
         self._sym_names: dict[int, str] = {}
         self._globals: set[int] = set()  # symbols of uniforms and static globals seen
         self._field_reasons: dict[int, set[Path]] = {}
+        self._symbol_types: dict[int, T.Type] = {}
         self._statements_under: dict[int, tuple[int, ...]] = {}
+        # (function, location) of locals some path reads before writing them: found where
+        # the declaration without an initializer meets a read that no write precedes
+        self.uninitialized: dict[tuple[int, Loc], ast.FunctionDecl] = {}
         self._expr_effect_cache: dict[int, bool] = {}
 
     # ------------------------------------------------------------ public
@@ -144,7 +148,16 @@ class Dataflow:
         return self.function(decl, returns, frozenset(), key)
 
     def chain(self, key: object) -> list[str]:
-        """The reasons from `key` up to what the pass consumes, for `explain`."""
+        """The reasons from `key` up to what the pass consumes, for `explain`.
+
+        A location read only in parts (`input.tangent.xyz`) has its reasons on the
+        parts: the first part stands for it.
+        """
+        if key not in self.reasons and isinstance(key, tuple) and key[:1] == ("loc",):
+            _, sym, path = key
+            parts = sorted(k for k in self.reasons if isinstance(k, tuple) and len(k) == 3
+                           and k[0] == "loc" and k[1] == sym and k[2][:len(path)] == path)
+            key = parts[0] if parts else key
         out: list[str] = []
         seen: set[object] = set()
         while key is not None and key not in seen and key in self.reasons:
@@ -161,6 +174,19 @@ class Dataflow:
         """The paths of parameter `index` that are live on entry (`()` = all of it)."""
         sym = self.model_of(decl).symbols.get(id(decl.params[index]))
         return demand_of(live_in, id(sym), ()) if sym is not None else WHOLE
+
+    def uninitialized_reads(self) -> list[tuple[str, ast.Node | None, str]]:
+        """(variable path, the statement reading it, function) for each read that no
+        write reaches on some path: the value is undefined there."""
+        out = []
+        for (_, (sym, path)), decl in sorted(self.uninitialized.items(),
+                                            key=lambda kv: kv[1].name):
+            # a component split off a whole-value read carries that read's reason
+            reason = next((self.reasons[("loc", sym, path[:n])] for n in
+                           range(len(path), -1, -1) if ("loc", sym, path[:n]) in self.reasons),
+                          None)
+            out.append((self.describe(sym, path), reason.node if reason else None, decl.name))
+        return out
 
     def describe(self, sym: int, path: Path) -> str:
         return ".".join([self._sym_names.get(sym, "?"), *path])
@@ -269,6 +295,10 @@ class Dataflow:
                 f.stmt = declarator
                 live = add(live, self.uses(f, init, demand))
             else:
+                if init is None and not isinstance(sym.type, T.ArrayType):
+                    for loc in live:  # declared without a value, yet read later
+                        if loc[0] == id(sym):
+                            self.uninitialized.setdefault((id(f.decl), loc), f.decl)
                 live = kill(live, id(sym), ())
         return live
 
@@ -295,12 +325,23 @@ class Dataflow:
                 self._mark(node, Reason("writes a resource or a static global"))
                 return add(live, self.uses(f, expr.value) | self.uses(f, expr.target))
             sym, path, exact, extra = target
+            swizzle = self._swizzle(f, expr.target) if expr.op == "=" else None
+            if swizzle is not None:  # `v.xy = ...`: the other components stay live
+                sym, path, components = swizzle
+                if not (overlaps(live, sym, path) or effects):
+                    return live
+                self._mark(node, self._def_reason(live, sym, path, "side effect"))
+                after = live
+                for component in components:
+                    after = kill(self._split(after, sym, path + (component,)), sym,
+                                 path + (component,))
+                return add(after, self.uses(f, expr.value) | extra)
             if not (overlaps(live, sym, path) or effects):
                 return live
             self._mark(node, self._def_reason(live, sym, path, "side effect"))
             demand = demand_of(live, sym, path) or WHOLE
             full = exact and expr.op == "="
-            after = kill(live, sym, path) if full else live
+            after = kill(self._split(live, sym, path), sym, path) if full else live
             used = self.uses(f, expr.value, demand if expr.op == "=" else WHOLE) | extra
             if expr.op != "=":
                 used |= {(sym, path)}
@@ -357,7 +398,7 @@ class Dataflow:
                 used |= self._uses(f, call.object, WHOLE)
             for index in demanded:
                 used |= out_targets[index][3]
-        return add(after, used)
+        return add(after, self._noted(f, frozenset(used)))
 
     def _If(self, f: _Frame, node: ast.If, live: frozenset[Loc]) -> frozenset[Loc]:
         then_live = self.stmt(f, node.then, live)
@@ -501,7 +542,40 @@ class Dataflow:
         if not isinstance(sym, Symbol) or sym.kind not in ("local", "param"):
             return None
         self._sym_names[id(sym)] = node.name
+        self._symbol_types[id(sym)] = sym.type
         return id(sym), tuple(path), exact, extra
+
+    def _swizzle(self, f: _Frame, target: ast.Expr) -> tuple[int, Path, str] | None:
+        """`v.xy` or `s.field.zw` written whole: (symbol, path of the vector, components)."""
+        if not isinstance(target, ast.Member):
+            return None
+        vector = f.model.type_of(target.object)
+        letters = target.name.translate(_RGBA)
+        if not isinstance(vector, T.VectorType) or len(set(letters)) != len(letters) or \
+                any(c not in "xyzw"[:vector.size] for c in letters):
+            return None
+        found = self.lvalue(f, target.object)
+        if found is None or not found[2]:  # an indexed base: no per-component tracking
+            return None
+        return found[0], found[1], letters
+
+    def _split(self, live: frozenset[Loc], sym: int, path: Path) -> frozenset[Loc]:
+        """Live entries that cover `path` from above, replaced by their children down to
+        `path`'s level, so that writing `path` kills exactly it and keeps its siblings."""
+        root = self._symbol_types.get(sym)
+        if root is None:
+            return live
+        result = set(live)
+        for depth in range(len(path)):
+            prefix = path[:depth]
+            if (sym, prefix) not in result:
+                continue
+            children = _children(_type_at(root, prefix))
+            if children is None:
+                return frozenset(result)
+            result.discard((sym, prefix))
+            result |= {(sym, prefix + (c,)) for c in children}
+        return frozenset(result)
 
     def _path(self, f: _Frame, expr: ast.Expr) -> tuple[ast.Expr, Path]:
         """The base expression and struct-field path of `a.b.c` (fields only)."""
@@ -516,7 +590,10 @@ class Dataflow:
     def uses(self, f: _Frame, expr: ast.Expr | ast.InitList,
              demand: frozenset[Path] = WHOLE) -> frozenset[Loc]:
         """The locations evaluating `expr` reads, when `demand` of its value is needed."""
-        found = self._uses(f, expr, demand)
+        return self._noted(f, self._uses(f, expr, demand))
+
+    def _noted(self, f: _Frame, found: frozenset[Loc]) -> frozenset[Loc]:
+        """Record, for each newly live location, the statement that reads it."""
         for loc in found:
             key = ("loc", *loc)
             if key not in self.reasons:
@@ -541,7 +618,13 @@ class Dataflow:
                 return frozenset()
             if base is not expr:  # call().field, a[i].field: demand the field of the base
                 return self._uses(f, base, frozenset(path + p for p in demand))
-            return self._uses(f, expr.object, WHOLE)  # a swizzle reads its vector
+            vector = f.model.type_of(expr.object)
+            letters = expr.name.translate(_RGBA)
+            if isinstance(vector, T.VectorType) and vector.size > 1 and \
+                    all(c in "xyzw"[:vector.size] for c in letters):
+                # a swizzle reads its components
+                return self._uses(f, expr.object, frozenset((c,) for c in set(letters)))
+            return self._uses(f, expr.object, WHOLE)
         if isinstance(expr, ast.Call):
             callee = self._callee(expr, f.model)
             if callee is not None and callee.decl.body is not None:
@@ -652,6 +735,27 @@ class Dataflow:
         else:
             text = printer.print(node).strip()
         return text
+
+
+_RGBA = str.maketrans("rgba", "xyzw")
+
+
+def _type_at(t: T.Type | None, path: Path) -> T.Type | None:
+    for name in path:
+        if isinstance(t, T.StructType):
+            t = t.field(name)
+        else:
+            return None
+    return t
+
+
+def _children(t: T.Type | None) -> list[str] | None:
+    """The next level of locations below a value: struct fields, vector components."""
+    if isinstance(t, T.StructType):
+        return [name for name, _ in t.fields]
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return list("xyzw"[:t.size])
+    return None
 
 
 def _has_assignment(expr: ast.Expr) -> bool:

@@ -81,6 +81,10 @@ class Variant:
     unpruned: tuple[Selection, Selection] | None = None
 
     @property
+    def warnings(self) -> list[Diagnostic]:
+        return list(self.plan.warnings) if self.plan is not None else []
+
+    @property
     def stem(self) -> str:
         return f"{self.pass_name}.{self.mesh}"
 
@@ -200,10 +204,12 @@ class SurfaceProgram:
         if prune:  # the analysis does not depend on the mesh type: once per pass
             key = (spec.name, str(spec.folder), omitted is None)
             if key not in self._plans:
+                written = {u.name for u in structs.uses
+                           if u.struct == "SUF_FUNC_OUTPUT" and u.write}
                 self._plans[key] = plan_pruned(
                     self.index, self._model_of, spec.name, spec.surface_outputs, light_item,
                     surface_root, vertex_root, structs.vertex_outputs,
-                    has_pixel=omitted is None)
+                    has_pixel=omitted is None, written=written)
             plan = self._plans[key]
         else:
             plan = Plan(StagePlan(kept=_node_ids(vs_all)), StagePlan(kept=_node_ids(ps_all)))

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from . import ast
 from . import types as T
 from .dataflow import Dataflow, Path
+from .diagnostics import Diagnostic
 from .prune import FunctionPruner, struct_with_fields, used_fields
 from .selection import Item, ProgramIndex
 from .semantics import SemanticModel
@@ -37,6 +38,7 @@ class StagePlan:
 class Plan:
     vertex: StagePlan
     pixel: StagePlan
+    warnings: list = field(default_factory=list)  # Diagnostics found by the analysis
     surface_demand: tuple[str, ...] = ()   # SUF_FUNC_OUTPUT fields the pass consumes
     light_demand: tuple[str, ...] = ()     # LIGHT_FUNC_INPUT fields the lighting reads
     interpolant_demand: tuple[str, ...] = ()  # SUF_FUNC_INPUT fields the pixel stage reads
@@ -55,7 +57,9 @@ def _names(paths: Iterable[Path], every: Iterable[str]) -> list[str]:
 def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], SemanticModel],
                 pass_name: str, surface_outputs: tuple[str, ...], light: Item | None,
                 surface: Item, vertex: Item, vertex_outputs: dict[str, T.Type],
-                has_pixel: bool) -> Plan:
+                has_pixel: bool, written: set[str]) -> Plan:
+    """`written`: the SUF_FUNC_OUTPUT fields the surface writes anywhere; the frame takes
+    the documented default for the others, so sufFunc is not asked for them."""
     pixel_flow, vertex_flow = Dataflow(model_of), Dataflow(model_of)
     surface_demand: list[str] = []
     light_demand: list[str] = []
@@ -65,8 +69,9 @@ def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], Sema
             live = pixel_flow.entry(light.decl, frozenset({("color",)}),
                                     f"pass '{pass_name}' writes {light.decl.name}(...).color")
             light_demand = _names(pixel_flow.param_demand(light.decl, live), LIGHT_INPUTS)
-        wanted = list(surface_outputs) + [f for f in light_demand
-                                          if f != "pxPos" and f not in surface_outputs]
+        wanted = [f for f in [*surface_outputs, *(f for f in light_demand if f != "pxPos"
+                                                   and f not in surface_outputs)]
+                  if f in written]
         surface_demand = wanted
         reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
                   f"pass '{pass_name}' runs sufFunc for its side effects")
@@ -88,8 +93,13 @@ def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], Sema
                       reason, per_field)
     for path in per_field:
         vertex_flow.reasons[("demand", id(vertex.decl), path)].parent = None
+    warnings = [Diagnostic.warning(
+        f"'{name}' may be read before it is written in '{function}' (its value is undefined "
+        "on some path)", node.span if node is not None else None)
+        for flow in (pixel_flow, vertex_flow) for name, node, function in
+        flow.uninitialized_reads()]
     return Plan(_stage(index, vertex_flow), _stage(index, pixel_flow) if has_pixel
-                else StagePlan(), tuple(surface_demand), tuple(light_demand),
+                else StagePlan(), warnings, tuple(surface_demand), tuple(light_demand),
                 tuple(interpolants))
 
 

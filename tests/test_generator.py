@@ -43,7 +43,7 @@ def _generate_all() -> dict[str, list[Variant]]:
         for path in SAMPLE_FILES:
             variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"],
                                              glsl=True)
-            assert not [d for d in diagnostics if d.severity.value == "error"], diagnostics
+            assert not diagnostics, [d.message for d in diagnostics]  # no errors, no warnings
             out[path] = variants
         return out
     finally:

@@ -385,3 +385,37 @@ def test_pruning_never_adds_anything(sample, tmp_path):
 
 def _lines(text: str) -> int:
     return sum(1 for ln in text.splitlines() if ln.strip() and not re.match(r"#line|//", ln))
+
+
+def test_reads_before_writes_are_warnings(tmp_path):
+    """What no write reaches is undefined (fxc's X4000): said at the reading statement."""
+    from shadergen.build import generate
+
+    text = HEAD + """
+struct Pair { float3 colour; float weight; };
+SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
+{
+    SUF_FUNC_OUTPUT output;
+    float3 n;
+    n.xy = input.uv0;
+    Pair p;
+    p.colour = tint;
+    output.normal = n;
+    output.diffuse = p.colour * p.weight;
+    output.glossiness = glossiness;
+    return output;
+}
+"""
+    path = tmp_path / "w.surf.hlsl"
+    path.write_text(text)
+    _, diagnostics = generate(path, list(PASSES.values()), ["static"])
+    warnings = sorted(d.message for d in diagnostics)
+    assert warnings == [
+        "'n.z' may be read before it is written in 'sufFunc' (its value is undefined on "
+        "some path)",
+        "'p.weight' may be read before it is written in 'sufFunc' (its value is undefined "
+        "on some path)"]
+    lines = {d.location.line for d in diagnostics}
+    source = text.splitlines()
+    assert {source[line - 1].strip() for line in lines} == {
+        "output.normal = n;", "output.diffuse = p.colour * p.weight;"}

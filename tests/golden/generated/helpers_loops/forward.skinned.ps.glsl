@@ -115,7 +115,7 @@ float filteredOcclusion(vec2 uv)
 
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input_)
 {
-    SUF_FUNC_OUTPUT output_ = SUF_FUNC_OUTPUT(vec3(0.0), vec3(0.0), 0.0, 0.0);
+    SUF_FUNC_OUTPUT output_;
     vec2 uv = input_.uv0;
     float depth = 0.0f;
     if ((floatBitsToUint(cb_Material[0].w) != 0u))

@@ -149,7 +149,7 @@ float filteredOcclusion(float2 uv)
 #line 130 "samples/helpers_loops.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
 #line 134 "samples/helpers_loops.surf.hlsl"
     float2 uv = input.uv0;
     float depth = 0.0f;

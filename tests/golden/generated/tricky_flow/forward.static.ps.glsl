@@ -86,7 +86,7 @@ Inner shade(vec2 uv, float scale)
 
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input_)
 {
-    SUF_FUNC_OUTPUT output_ = SUF_FUNC_OUTPUT(vec3(0.0), vec3(0.0), 0.0, 0.0, 0.0);
+    SUF_FUNC_OUTPUT output_;
     struct Local
     {
         float value;

@@ -98,7 +98,7 @@ Inner shade(float2 uv, float scale)
 #line 62 "tests/surfaces/tricky_flow.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
-    SUF_FUNC_OUTPUT output = (SUF_FUNC_OUTPUT)0;
+    SUF_FUNC_OUTPUT output;
     struct Local
     {
 #line 65 "tests/surfaces/tricky_flow.surf.hlsl"
