@@ -241,6 +241,11 @@ class Dataflow:
         live = self.stmt(frame, decl.body, exit_live) if decl.body is not None else frozenset()
         keep = {id(p) for p in params if p is not None}
         live_in = frozenset((s, p) for s, p in live if s in keep or s in self._globals)
+        for sym, param in zip(params, decl.params, strict=True):
+            if sym is not None and "out" in param.modifiers and "inout" not in param.modifiers:
+                for loc in live:  # an out parameter starts undefined
+                    if loc[0] == id(sym):
+                        self.uninitialized.setdefault((id(decl), loc), decl)
         self._summaries[key] = Summary(live_in)
         return live_in
 
