@@ -198,17 +198,23 @@ def test_a_failed_build_writes_no_manifest(work, capsys):
     assert manifest.stat().st_mtime_ns == stamp  # untouched: a build system reruns it
 
 
-def _slow_build(work: Path, jobs: str) -> subprocess.Popen:
+def _slow_build(work: Path, jobs: str) -> tuple[subprocess.Popen, list[str]]:
+    """A build long enough to interrupt in the middle: every sample surface."""
+    for sample in SAMPLES.glob("*.surf.hlsl"):
+        if not (work / sample.name).exists():
+            (work / sample.name).write_text(sample.read_text())
+    surfaces = sorted(p.name for p in work.glob("*.surf.hlsl"))
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.Popen([sys.executable, "-m", "shadergen", "build", "seed.surf.hlsl",
-                             "bumpy.surf.hlsl", "-o", "out", "-q", "-j", jobs], cwd=work,
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process = subprocess.Popen([sys.executable, "-m", "shadergen", "build", *surfaces, "-o",
+                                "out", "-q", "-j", jobs], cwd=work, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    return process, surfaces
 
 
 @pytest.mark.parametrize(("sig", "jobs"), [(signal.SIGINT, "1"), (signal.SIGKILL, "1"),
                                            (signal.SIGINT, "2"), (signal.SIGKILL, "2")])
 def test_an_interrupted_build_leaves_nothing_a_later_build_trusts(work, sig, jobs):
-    process = _slow_build(work, jobs)
+    process, surfaces = _slow_build(work, jobs)
     deadline = time.monotonic() + 20
     entries = work / "out" / ".shadergen-cache" / "entries"
     while time.monotonic() < deadline and process.poll() is None:
@@ -221,9 +227,9 @@ def test_an_interrupted_build_leaves_nothing_a_later_build_trusts(work, sig, job
         assert process.returncode == 3, process.stderr.read().decode()
         assert b"interrupted" in process.stderr.read()
     assert not (work / "out" / "shadergen-manifest.json").exists()
-    assert main(["build", "seed.surf.hlsl", "bumpy.surf.hlsl", "-o", "out", "-q"]) == 0
+    assert main(["build", *surfaces, "-o", "out", "-q"]) == 0
     manifest = json.loads((work / "out" / "shadergen-manifest.json").read_text())
-    assert len(manifest["variants"]) == 24
+    assert len(manifest["variants"]) == 12 * (len(surfaces) - 1) + 3  # glass: forward only
     for relative in manifest["files"]:
         text = (work / "out" / relative).read_text()
         assert text.endswith("\n") and len(text) > 100
