@@ -485,31 +485,22 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
     for variant in variants:
         reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
         reflection = json.loads(variant.files[reflection_name])
-        stages = {}
-        for stage_name, stage in reflection["stages"].items():
-            if stage is None:
-                stages[stage_name] = None
-                continue
-            own = stage["file"]
-            if own.split("/", 1)[1] not in variant.files:  # --target glsl: no HLSL written
-                continue
-            owner = owners.setdefault(stage["program"], own)
-            result.programs.setdefault(stage["program"], []).append(own)
-            if owner == own:
-                outputs[own] = variant.files[own.split("/", 1)[1]]
-            stage["file"] = owner
-            stages[stage_name] = owner
-        glsl = reflection.get("glsl")
-        for stage_name in ("vertex", "pixel"):
-            entry = glsl.get(stage_name) if glsl else None
-            if entry is None:
+        stages: dict[str, str | None] = {"vertex": None, "pixel": None}
+        glsl = reflection.get("glsl") or {}
+        entries = [*(("hlsl", name, reflection["stages"][name]) for name in stages),
+                   *(("glsl", name, glsl.get(name)) for name in stages)]
+        for language, stage_name, entry in entries:
+            text = variant.files.get(entry["file"].split("/", 1)[1]) if entry else None
+            if text is None:  # no such stage, or its language was not asked for
                 continue
             own = entry["file"]
-            owner = owners.setdefault("glsl" + program_hash(variant.files[own.split("/", 1)[1]]),
-                                      own)
+            key = language + program_hash(text)
+            owner = owners.setdefault(key, own)
+            result.programs.setdefault(key, []).append(own)
             if owner == own:
-                outputs[own] = variant.files[own.split("/", 1)[1]]
+                outputs[own] = text
             entry["file"] = owner
+            stages[stage_name] = stages[stage_name] or owner  # the manifest names HLSL first
         reflection_path = f"{variant.surface}/{reflection_name}"
         outputs[reflection_path] = json.dumps(reflection, indent=2) + "\n"
         manifest_variants.append({

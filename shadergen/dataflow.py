@@ -105,11 +105,6 @@ class _Frame:
     stmt: ast.Node | None = None       # the statement whose uses are being collected
 
 
-@dataclass
-class Summary:
-    live_in: frozenset[Loc]
-
-
 class Dataflow:
     """Liveness for one stage program; call `entry` for each entry function, then read results."""
 
@@ -120,7 +115,7 @@ class Dataflow:
         self.demanded_outs: dict[int, set[int]] = {}
         self.analyzed: dict[int, ast.FunctionDecl] = {}
         self.reasons: dict[object, Reason] = {}
-        self._summaries: dict[tuple[int, frozenset], Summary] = {}
+        self._summaries: dict[tuple[int, tuple], frozenset[Loc]] = {}  # live-in per demand
         self._effects: dict[int, bool] = {}
         self._sym_names: dict[int, str] = {}
         self._globals: set[int] = set()  # symbols of uniforms and static globals seen
@@ -221,8 +216,8 @@ class Dataflow:
         demand = (returns, outs)
         key = (id(decl), demand)
         if key in self._summaries:
-            return self._summaries[key].live_in
-        self._summaries[key] = Summary(frozenset())  # provisional; HLSL has no recursion
+            return self._summaries[key]
+        self._summaries[key] = frozenset()  # provisional; HLSL has no recursion
         self.analyzed[id(decl)] = decl
         self.reasons.setdefault(("return", id(decl)), Reason("", why))
         self.demanded_outs.setdefault(id(decl), set()).update(outs)
@@ -246,7 +241,7 @@ class Dataflow:
                 for loc in live:  # an out parameter starts undefined
                     if loc[0] == id(sym):
                         self.uninitialized.setdefault((id(decl), loc), decl)
-        self._summaries[key] = Summary(live_in)
+        self._summaries[key] = live_in
         return live_in
 
     # ------------------------------------------------------------ statements

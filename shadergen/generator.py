@@ -128,10 +128,6 @@ class SurfaceProgram:
 
     # ------------------------------------------------------------ lookups
 
-    def function_item(self, name: str) -> Item | None:
-        """The surface's definition of function `name` (an entry point, a helper)."""
-        return self._user_function(name)
-
     def vertex_outputs(self) -> dict[str, T.Type]:
         assert self.checked.surface is not None
         return dict(self.checked.surface.vertex_outputs)
@@ -143,7 +139,8 @@ class SurfaceProgram:
         return {u.name for u in self.checked.surface.uses
                 if u.struct == struct and id(u.node) in nodes}
 
-    def _user_function(self, name: str) -> Item | None:
+    def function_item(self, name: str) -> Item | None:
+        """The surface's definition of function `name` (an entry point, a helper)."""
         found = [i for i in self.index.named(name, ["user"])
                  if i.is_function and i.decl.body is not None]
         return found[0] if found else None
@@ -155,7 +152,7 @@ class SurfaceProgram:
         """The surface's own lighting function for the pass, else the pass's default."""
         if spec.light_function is None:
             return None, None
-        own = self._user_function(spec.light_function)
+        own = self.function_item(spec.light_function)
         if own is not None:
             return own, None
         if spec.default_lighting is None:
@@ -183,8 +180,8 @@ class SurfaceProgram:
         `glsl` adds the GLSL stages (`<pass>.<mesh>.vs.glsl`, `.ps.glsl`)."""
         structs = self.checked.surface
         assert structs is not None
-        vertex_root = self._user_function(VERTEX_ENTRY)
-        surface_root = self._user_function(SURFACE_ENTRY)
+        vertex_root = self.function_item(VERTEX_ENTRY)
+        surface_root = self.function_item(SURFACE_ENTRY)
         assert vertex_root is not None and surface_root is not None
         provided = [i for i in self.index.items
                     if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
@@ -303,7 +300,7 @@ class SurfaceProgram:
         With `trim`, cbuffers keep only the members kept code or the template reads;
         their explicit packoffsets keep every member where the full layout has it.
         """
-        used = self._globals_read(selection, plan) | template_reads
+        used = self.globals_read(selection, plan) | template_reads
         groups: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
         for item in selection.items:
             decl = plan.view.get(id(item)) or self.lowering.lowered(item).decl
@@ -324,9 +321,6 @@ class SurfaceProgram:
         return StageProgram(filename, stage, text, selection, used)
 
     def globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
-        return self._globals_read(selection, plan)
-
-    def _globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
         """Names of the uniforms (cbuffer members, resources) the stage's code reads."""
         names: set[str] = set()
         for item in selection.items:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 from . import ast
 from . import types as T
+from .builtin_types import SCALAR_KINDS
 from .layout import PackedMember
 from .printer import _ASSIGN, _POSTFIX, _UNARY, HlslPrinter
 from .resources import data_dir
@@ -48,9 +49,14 @@ _RESERVED = frozenset([
     "equal", "notEqual", "not", "mod", "atan",
 ])
 
-_SCALARS = {"float": "float", "half": "float", "min16float": "float", "min10float": "float",
-            "double": "double", "int": "int", "min16int": "int", "min12int": "int",
-            "uint": "uint", "min16uint": "uint", "dword": "uint", "bool": "bool"}
+_DOUBLES = frozenset({"double", "float64_t"})
+
+
+def _scalar(name: str) -> str:
+    """GLSL's scalar for an HLSL one: half and the min-precision types are float."""
+    return "double" if name in _DOUBLES else SCALAR_KINDS[name]
+
+
 _VECTOR_PREFIX = {"float": "", "double": "d", "int": "i", "uint": "u", "bool": "b"}
 
 _RENAMED = {"lerp": "mix", "frac": "fract", "ddx": "dFdx", "ddy": "dFdy",
@@ -79,12 +85,12 @@ _COMPARE = {"<": "lessThan", "<=": "lessThanEqual", ">": "greaterThan",
 
 def glsl_type(t: T.Type) -> str:
     if isinstance(t, T.ScalarType):
-        return _SCALARS[t.name]
+        return _scalar(t.name)
     if isinstance(t, T.VectorType):
-        base = _SCALARS[t.scalar.name]
+        base = _scalar(t.scalar.name)
         return f"{_VECTOR_PREFIX[base]}vec{t.size}" if t.size > 1 else base
     if isinstance(t, T.MatrixType):
-        prefix = "d" if t.scalar.name == "double" else ""
+        prefix = "d" if t.scalar.name in _DOUBLES else ""
         if t.rows == 1 or t.cols == 1:
             raise GlslError(f"'{t}' (a one-row or one-column matrix) has no GLSL type")
         return f"{prefix}mat{t.rows}" if t.rows == t.cols else f"{prefix}mat{t.rows}x{t.cols}"

@@ -11,17 +11,15 @@ without touching Python.  The manifest format is documented in the README.
 from __future__ import annotations
 
 import re
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .diagnostics import CompileError, Diagnostic
 from .material_params import RENDER_TYPES
 from .resources import data_dir
-from .source import Location, SourceFile
 from .surface import ENTRY_POINTS, SURFACE_OUTPUTS
+from .toml_file import TomlFile
 
 MANIFEST = "pass.toml"
 PIXEL_SHADER_MODES = ("always", "side-effects")
@@ -82,33 +80,14 @@ _KEYS = {
 _TARGET_KEYS = {"name", "semantic", "type"}
 
 
-class _Manifest:
+class _Manifest(TomlFile):
     """Reads one manifest, reporting problems at the line of the key they concern."""
 
     def __init__(self, path: Path) -> None:
-        self.path = path
-        self.file = SourceFile.read(path)
-
-    def at(self, key: str | None) -> Location:
-        if key is not None:
-            pattern = re.compile(rf"^\s*(\[\[)?\s*{re.escape(key)}\b")
-            for number, line in enumerate(self.file.text.splitlines(), start=1):
-                if pattern.match(line):
-                    return Location(self.file, number, len(line) - len(line.lstrip()) + 1)
-        return Location(self.file, 1, 1)
-
-    def fail(self, message: str, key: str | None = None) -> CompileError:
-        return CompileError(Diagnostic.error(message, self.at(key)))
+        super().__init__(path, "pass manifest")
 
     def load(self) -> dict[str, Any]:
-        try:
-            data = tomllib.loads(self.file.text)
-        except tomllib.TOMLDecodeError as error:
-            found = re.search(r"\(at line (\d+), column (\d+)\)", str(error))
-            where = Location(self.file, int(found[1]), int(found[2])) if found else self.at(None)
-            message = re.sub(r"\s*\(at line \d+, column \d+\)", "", str(error))
-            raise CompileError(Diagnostic.error(f"invalid pass manifest: {message}",
-                                                where)) from None
+        data = super().load()
         for key, value in data.items():
             if key not in _KEYS:
                 known = ", ".join(sorted(_KEYS))

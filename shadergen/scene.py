@@ -21,19 +21,18 @@ renderer (a depth pre-pass, a user pass).  Paths are relative to the scene file:
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .diagnostics import CompileError, Diagnostic
-from .source import Location, SourceFile
+from .toml_file import TomlFile
 
 RENDERERS = ("light-pre-pass", "forward")
-_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
-         # what `shadergen render` also reads (shadergen/render/scene_file.py):
-         "camera", "light", "ambient", "background", "time"}
-_OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
-                "constants", "textures", "instances", "bend"}
+# One key set for both readers; `shadergen render` (render/scene_file.py) also reads
+# camera, light, ambient, background, time and the drawing keys of each object.
+SCENE_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
+              "camera", "light", "ambient", "background", "time"}
+OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
+               "constants", "textures", "instances", "bend"}
 
 
 @dataclass
@@ -70,26 +69,10 @@ class Scene:
 
 def load_scene(path: Path, mesh_types: tuple[str, ...]) -> Scene:
     """Read and check a scene file; errors are diagnostics at the offending key's line."""
-    file = SourceFile.read(path)
-
-    def fail(message: str, key: str | None = None) -> CompileError:
-        line = 1
-        if key is not None:
-            for number, text in enumerate(file.text.splitlines(), start=1):
-                if text.strip().startswith((key, f"[[{key}]]")):
-                    line = number
-                    break
-        return CompileError(Diagnostic.error(message, Location(file, line, 1)))
-
-    try:
-        data = tomllib.loads(file.text)
-    except tomllib.TOMLDecodeError as error:
-        raise fail(f"invalid scene file: {error}") from None
-    unknown = set(data) - _KEYS
-    if unknown:
-        key = sorted(unknown)[0]
-        raise fail(f"unknown key '{key}' in scene file; known keys: {', '.join(sorted(_KEYS))}",
-                   key)
+    toml = TomlFile(path, "scene file")
+    fail = toml.fail
+    data = toml.load()
+    toml.check_keys(data, SCENE_KEYS, "the scene file")
     renderer = data.get("renderer", "light-pre-pass")
     if renderer not in RENDERERS:
         raise fail(f"'renderer' must be one of: {', '.join(RENDERERS)}", "renderer")
@@ -110,7 +93,7 @@ def load_scene(path: Path, mesh_types: tuple[str, ...]) -> Scene:
         raise fail("a scene needs at least one [[object]] with a surface and a mesh", "object")
     for entry in objects:
         if not isinstance(entry, dict) or not {"surface", "mesh"} <= set(entry) or \
-                set(entry) - _OBJECT_KEYS:
+                set(entry) - OBJECT_KEYS:
             raise fail("each [[object]] has 'surface' and 'mesh' (and optionally 'passes' and "
                        "the keys `shadergen render` reads)", "object")
         if entry["mesh"] not in mesh_types:

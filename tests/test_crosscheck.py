@@ -15,7 +15,7 @@ from shadergen.cli import main
 from shadergen.crosscheck import crosscheck, crosscheck_variant
 from shadergen.mesh_types import MESH_TYPES
 from shadergen.passes import discover_passes
-from shadergen.render import make_inputs, render
+from shadergen.render import gl_context, make_inputs, render
 
 SURFACES = sorted([*(p.relative_to(ROOT) for p in (ROOT / "samples").glob("*.surf.hlsl")),
                    *(p.relative_to(ROOT) for p in (ROOT / "tests" / "surfaces").glob(
@@ -73,5 +73,5 @@ def test_crosscheck_command(capsys, monkeypatch):
     assert main(["crosscheck", "samples/seed.surf.hlsl", "--pass", "gbuffer", "--mesh",
                  "skinned"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("# llvmpipe") or out.startswith("# ")
+    assert out.startswith(f"# {gl_context().info['GL_RENDERER']} · ")
     assert "seed/gbuffer.skinned" in out and "1 render targets, 0 over tolerance" in out

@@ -188,6 +188,8 @@ def test_translation_rule_matches_numpy(name, tmp_path):
     shader.run(group_x=N // 64)
     got = np.frombuffer(out.read(), np.float32).reshape(N, 4)
     expected = np.asarray(reference(a, b, c), np.float32)
+    # float32 on the GPU against numpy's float64 references of float32 inputs: GLSL
+    # allows a few ulp for sin/cos/atan/log/inversesqrt; 2e-5 is ~170 ulp at 1.0
     np.testing.assert_allclose(got, expected, rtol=2e-5, atol=2e-5, err_msg=glsl)
     for buffer in [*buffers, out]:
         buffer.release()

@@ -30,7 +30,7 @@ import numpy as np
 
 from .harness import draw, gl_context
 from .scene_file import Light, RenderScene, SceneObject
-from .scene_inputs import Inputs, Mesh, TextureData, parse_type
+from .scene_inputs import Inputs, Mesh, TextureData, parse_type, perspective
 
 AOVS = ("color", "normal", "depth", "light", "albedo")
 SHADOW_SIZE = 256
@@ -84,12 +84,6 @@ def look_at(eye: np.ndarray, target: np.ndarray, up=(0.0, 1.0, 0.0)) -> np.ndarr
     view[:3, 0], view[:3, 1], view[:3, 2] = right, upward, forward
     view[3, :3] = [-right @ eye, -upward @ eye, -forward @ eye]
     return view
-
-
-def perspective(fov_degrees: float, aspect: float, near: float, far: float) -> np.ndarray:
-    ys = 1.0 / np.tan(np.radians(fov_degrees) / 2)
-    q = far / (far - near)
-    return np.array([[ys / aspect, 0, 0, 0], [0, ys, 0, 0], [0, 0, q, 1], [0, 0, -near * q, 0]])
 
 
 def orthographic(width: float, height: float, near: float, far: float) -> np.ndarray:
@@ -146,9 +140,10 @@ class Renderer:
         self.progress = progress or (lambda message: None)
         self.variants = _variants(scene)
         camera = scene.camera
+        focal = 1.0 / np.tan(np.radians(camera.fov) / 2)
         self.camera = _Camera(look_at(camera.position, camera.target),
-                              perspective(camera.fov, size[0] / size[1], camera.near,
-                                          camera.far), camera.position)
+                              perspective(focal, size[0] / size[1], camera.near, camera.far),
+                              camera.position)
 
     # ------------------------------------------------------------ constants
 
@@ -212,8 +207,7 @@ class Renderer:
     def render(self) -> Frame:
         ctx = gl_context()
         width, height = self.size
-        opaque = [o for o in self.scene.objects if o.render_type != "transparent"]
-        clear = [o for o in self.scene.objects if o.render_type == "transparent"]
+        opaque, clear = self._split_transparent()
         targets: dict[str, np.ndarray] = {}
 
         self.progress("shadow map")
@@ -266,8 +260,7 @@ class Renderer:
         depth = ctx.depth_texture((width, height))
         fbo = ctx.framebuffer([color], depth)
         fbo.clear(*self.scene.background, 1.0, depth=1.0)
-        opaque = [o for o in self.scene.objects if o.render_type != "transparent"]
-        clear = [o for o in self.scene.objects if o.render_type == "transparent"]
+        opaque, clear = self._split_transparent()
         self._draw_pass("forward", self.camera, self.size, opaque, fbo)
         self._draw_pass("forward", self.camera, self.size, clear, fbo, blend=True,
                         depth_write=False)
@@ -275,6 +268,15 @@ class Renderer:
         for resource in (color, depth, fbo):
             resource.release()
         return Frame(result, {}, ctx.info["GL_RENDERER"])
+
+    def _split_transparent(self) -> tuple[list[SceneObject], list[SceneObject]]:
+        """(opaque and alpha-tested, transparent) by each surface's RenderType."""
+        def transparent(obj: SceneObject) -> bool:
+            variant = self.variants.get((obj.key, "forward"))
+            return variant is not None and \
+                variant.reflection["render_state"]["type"] == "transparent"
+        objects = self.scene.objects
+        return [o for o in objects if not transparent(o)], [o for o in objects if transparent(o)]
 
     # ------------------------------------------------------------ shadows and light
 
@@ -382,7 +384,7 @@ def _material_value(param: dict[str, Any], given) -> np.ndarray:
         return np.asarray(given, float)
     if param["default"] is not None:
         return np.asarray(param["default"], float)
-    shape = {"float": (), "float2": (2,), "float3": (3,), "float4": (4,)}.get(param["type"], ())
+    shape = parse_type(param["type"]).shape
     if param["min"] is not None and param["max"] is not None:
         return np.full(shape, (param["min"] + param["max"]) / 2)
     if param["widget"] == "color":
@@ -426,8 +428,7 @@ def _mesh(obj: SceneObject, reflection: dict[str, Any]) -> Mesh:
 
 
 def _variants(scene: RenderScene) -> dict[tuple[str, str], Any]:
-    """The four passes' variants of every object, generated once per (surface, mesh);
-    also records each object's render type (which decides opaque or transparent)."""
+    """The four passes' variants of every object, generated once per (surface, mesh)."""
     from ..build import generate
     from ..passes import discover_passes
 
@@ -449,6 +450,4 @@ def _variants(scene: RenderScene) -> dict[tuple[str, str], Any]:
             cache[key] = variants
         for variant in cache[key]:
             out[(obj.key, variant.pass_name)] = variant
-        obj.render_type = cache[key][0].reflection["render_state"]["type"] if cache[key] \
-            else "opaque"
     return out

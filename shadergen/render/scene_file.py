@@ -37,25 +37,20 @@ one is a diagnostic naming it and the file)::
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..diagnostics import CompileError, Diagnostic
 from ..naming import MESH_TYPE_NAMES
-from ..source import Location, SourceFile
+from ..scene import OBJECT_KEYS, SCENE_KEYS
+from ..toml_file import TomlFile
 from .geometry import PRIMITIVES, load_obj
 from .scene_inputs import TextureData
 
-_TOP = {"renderer", "shadows", "include_dirs", "defines", "passes", "object", "camera",
-        "light", "ambient", "background", "time"}
 _CAMERA = {"position", "target", "fov", "near", "far"}
 _LIGHT = {"type", "direction", "color", "shadow", "position", "range"}
-_OBJECT = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
-           "constants", "textures", "instances", "bend"}
 PROCEDURAL_TEXTURES = ("checker", "noise", "white", "flat-normal")
 
 
@@ -92,7 +87,6 @@ class SceneObject:
     instances: list[np.ndarray]
     bend: float
     pivot_y: float
-    render_type: str = "opaque"
 
 
 @dataclass
@@ -109,20 +103,11 @@ class RenderScene:
     bounds_radius: float
 
 
-class _Reader:
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        self.file = SourceFile.read(path)
+class _Reader(TomlFile):
+    """The scene's TOML, with the typed reads a render scene needs."""
 
-    def fail(self, message: str, key: str | None = None) -> CompileError:
-        line = 1
-        if key is not None:
-            for number, text in enumerate(self.file.text.splitlines(), start=1):
-                stripped = text.strip()
-                if stripped.startswith((f"{key} ", f"{key}=", f"[{key}]", f"[[{key}]]")):
-                    line = number
-                    break
-        return CompileError(Diagnostic.error(message, Location(self.file, line, 1)))
+    def __init__(self, path: Path) -> None:
+        super().__init__(path, "scene file")
 
     def vector(self, table: dict, key: str, size: int, default=None) -> np.ndarray:
         value = table.get(key, default)
@@ -142,25 +127,16 @@ class _Reader:
             raise self.fail(f"'{key}' = {value} is out of range [{low}, {high}]", key)
         return float(value)
 
-    def keys(self, table: dict, allowed: set[str], where: str) -> None:
-        unknown = sorted(set(table) - allowed)
-        if unknown:
-            raise self.fail(f"unknown key '{unknown[0]}' in {where}; known keys: "
-                            f"{', '.join(sorted(allowed))}", unknown[0])
-
 
 def load_render_scene(path: Path) -> RenderScene:
     reader = _Reader(path)
-    try:
-        data = tomllib.loads(reader.file.text)
-    except tomllib.TOMLDecodeError as error:
-        raise reader.fail(f"invalid scene file: {error}") from None
-    reader.keys(data, _TOP, "the scene file")
+    data = reader.load()
+    reader.check_keys(data, SCENE_KEYS, "the scene file")
     base = path.parent
     camera_table = data.get("camera")
     if not isinstance(camera_table, dict):
         raise reader.fail("a scene to render needs a [camera] table", "camera")
-    reader.keys(camera_table, _CAMERA, "[camera]")
+    reader.check_keys(camera_table, _CAMERA, "[camera]")
     camera = Camera(reader.vector(camera_table, "position", 3),
                     reader.vector(camera_table, "target", 3),
                     reader.number(camera_table, "fov", 50.0, 1.0, 170.0),
@@ -170,7 +146,7 @@ def load_render_scene(path: Path) -> RenderScene:
         raise reader.fail("'far' must be greater than 'near'", "far")
     lights = []
     for table in data.get("light", []):
-        reader.keys(table, _LIGHT, "[[light]]")
+        reader.check_keys(table, _LIGHT, "[[light]]")
         kind = table.get("type")
         if kind not in ("directional", "point"):
             raise reader.fail("each [[light]] needs type = \"directional\" or \"point\"", "type")
@@ -189,7 +165,7 @@ def load_render_scene(path: Path) -> RenderScene:
         lights.append(light)
     objects = []
     for number, table in enumerate(data.get("object", [])):
-        reader.keys(table, _OBJECT, "[[object]]")
+        reader.check_keys(table, OBJECT_KEYS, "[[object]]")
         objects.append(_object(reader, base, table, number))
     if not objects:
         raise reader.fail("a scene needs at least one [[object]]", "object")
