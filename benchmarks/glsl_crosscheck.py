@@ -20,10 +20,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from shadergen.build import generate  # noqa: E402
-from shadergen.crosscheck import crosscheck_variant, spirv_cross_glsl  # noqa: E402
-from shadergen.mesh_types import MESH_TYPES  # noqa: E402
-from shadergen.passes import discover_passes  # noqa: E402
+from shadergen.build.driver import generate  # noqa: E402
+from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
+from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.render.crosscheck import crosscheck_variant, spirv_cross_glsl  # noqa: E402
 
 
 def _best(function, repeat: int) -> float:

@@ -33,14 +33,16 @@ sys.path.insert(0, str(ROOT))
 
 import lark  # noqa: E402
 
-from shadergen import ast, resources  # noqa: E402
-from shadergen import parser as sg_parser  # noqa: E402
-from shadergen.frontend import check, parse  # noqa: E402
-from shadergen.glslang import find_tool  # noqa: E402
-from shadergen.intrinsics import INTRINSIC_NAMES  # noqa: E402
-from shadergen.preprocessor import preprocess  # noqa: E402
-from shadergen.source import SourceFile  # noqa: E402
-from shadergen.test_support import corpus_header  # noqa: E402
+from shadergen.build.glslang import find_tool  # noqa: E402
+from shadergen.frontend import ast  # noqa: E402
+from shadergen.frontend import parser as sg_parser  # noqa: E402
+from shadergen.frontend.parse import parse  # noqa: E402
+from shadergen.frontend.preprocessor import preprocess  # noqa: E402
+from shadergen.semantics.check import check  # noqa: E402
+from shadergen.semantics.intrinsics import INTRINSIC_NAMES  # noqa: E402
+from shadergen.util import resources  # noqa: E402
+from shadergen.util.source import SourceFile  # noqa: E402
+from shadergen.util.test_support import corpus_header  # noqa: E402
 
 CORPUS = ROOT / "tests" / "hlsl" / "corpus"
 SAMPLES = ROOT / "samples"

@@ -25,10 +25,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from shadergen.build import generate  # noqa: E402
-from shadergen.mesh_types import MESH_TYPES  # noqa: E402
-from shadergen.passes import discover_passes  # noqa: E402
-from shadergen.spirv_stats import compiled_stats  # noqa: E402
+from shadergen.build.driver import generate  # noqa: E402
+from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
+from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.report.spirv_stats import compiled_stats  # noqa: E402
 
 COUNTS = ("inputs", "outputs", "resources", "instructions")
 

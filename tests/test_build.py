@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, SAMPLES
 
-from shadergen.cli import main
+from shadergen.cli.main import main
 
 SEED = (SAMPLES / "seed.surf.hlsl").read_text()
 EXAMPLE_TEMPLATES = ROOT / "examples" / "templates"

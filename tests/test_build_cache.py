@@ -13,8 +13,9 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, SAMPLES
 
-from shadergen import mesh_types, naming
-from shadergen.cli import main
+from shadergen.cli.main import main
+from shadergen.codegen import mesh_types
+from shadergen.util import naming
 
 SEED = (SAMPLES / "seed.surf.hlsl").read_text()
 
@@ -51,13 +52,14 @@ def test_mesh_type_names_match_the_table():
 def test_a_no_op_rebuild_parses_nothing_and_writes_nothing(work, monkeypatch, capsys):
     assert _build() == 0
     before = _snapshot(work / "out")
-    from shadergen import frontend
+    from shadergen.frontend import parse as parse_module
+    from shadergen.semantics import check as check_module
 
     def refuse(*args, **kwargs):
         raise AssertionError("a no-op rebuild must not parse")
 
-    monkeypatch.setattr(frontend, "check", refuse)
-    monkeypatch.setattr(frontend, "parse", refuse)
+    monkeypatch.setattr(check_module, "check", refuse)
+    monkeypatch.setattr(parse_module, "parse", refuse)
     assert main(["build", "seed.surf.hlsl", "bumpy.surf.hlsl", "-o", "out"]) == 0
     assert "0 built, 24 from cache" in _summary(capsys)
     assert _snapshot(work / "out") == before  # same bytes, same mtimes

@@ -8,7 +8,7 @@ import sys
 
 from conftest import ROOT, SAMPLES
 
-from shadergen.cli import main
+from shadergen.cli.main import main
 
 
 def _run(*args, cwd=None):

@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from shadergen.build import generate
-from shadergen.cli import main
-from shadergen.crosscheck import crosscheck, crosscheck_variant
-from shadergen.mesh_types import MESH_TYPES
-from shadergen.passes import discover_passes
-from shadergen.render import gl_context, make_inputs, render
+from shadergen.build.driver import generate
+from shadergen.cli.main import main
+from shadergen.codegen.mesh_types import MESH_TYPES
+from shadergen.codegen.passes import discover_passes
+from shadergen.render.core.harness import gl_context, render
+from shadergen.render.core.scene_inputs import make_inputs
+from shadergen.render.crosscheck import crosscheck, crosscheck_variant
 
 SURFACES = sorted([*(p.relative_to(ROOT) for p in (ROOT / "samples").glob("*.surf.hlsl")),
                    *(p.relative_to(ROOT) for p in (ROOT / "tests" / "surfaces").glob(

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 
-from shadergen.diagnostics import Diagnostic, Note, render_json, render_text
-from shadergen.source import Location, SourceFile
+from shadergen.util.diagnostics import Diagnostic, Note, render_json, render_text
+from shadergen.util.source import Location, SourceFile
 
 
 def _at(text: str, line: int, column: int) -> Location:

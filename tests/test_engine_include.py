@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from shadergen import ast, parse
-from shadergen.glslang import compile_hlsl
-from shadergen.resources import data_dir
+from shadergen import parse
+from shadergen.build.glslang import compile_hlsl
+from shadergen.frontend import ast
+from shadergen.util.resources import data_dir
 
 ENGINE = data_dir("templates") / "engine.hlsli"
 

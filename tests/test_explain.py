@@ -6,7 +6,7 @@ import json
 
 from conftest import ROOT
 
-from shadergen.cli import main
+from shadergen.cli.main import main
 
 SEED = "samples/seed.surf.hlsl"
 

@@ -16,12 +16,12 @@ from pathlib import Path
 
 from conftest import ROOT
 
-from shadergen.diagnostics import CompileError
-from shadergen.frontend import check
-from shadergen.generator import SurfaceProgram
-from shadergen.mesh_types import MESH_TYPES
-from shadergen.passes import discover_passes
-from shadergen.validate import validate_hlsl
+from shadergen.build.validate import validate_hlsl
+from shadergen.codegen.generator import SurfaceProgram
+from shadergen.codegen.mesh_types import MESH_TYPES
+from shadergen.codegen.passes import discover_passes
+from shadergen.semantics.check import check
+from shadergen.util.diagnostics import CompileError
 
 _DECLARATION_WORDS = ("return", "float", "int", "uint", "half", "bool", "static", "SUF_",
                       "VTX_", "LIGHT_", "TangentFrame", "ParallaxResult", "Layer", "Inner",

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shadergen.frontend import check
-from shadergen.glsl_printer import GlslPrinter, helper_source
+from shadergen.codegen.glsl.printer import GlslPrinter, helper_source
+from shadergen.semantics.check import check
 
 N = 256
 
@@ -169,7 +169,7 @@ def _translate(source: str, tmp_path) -> str:
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_translation_rule_matches_numpy(name, tmp_path):
-    from shadergen.render.harness import gl_context
+    from shadergen.render.core.harness import gl_context
 
     body, reference = CASES[name]
     source = USER_FUNCTION if body is None else \

@@ -11,9 +11,9 @@ import pytest
 from conftest import CORPUS
 
 from shadergen import parse
-from shadergen.glslang import compile_hlsl, strip_debug
-from shadergen.printer import print_hlsl
-from shadergen.test_support import corpus_header
+from shadergen.build.glslang import compile_hlsl, strip_debug
+from shadergen.frontend.printer import print_hlsl
+from shadergen.util.test_support import corpus_header
 
 FILES = sorted(CORPUS.glob("*.hlsl"))
 

@@ -6,7 +6,7 @@ import pytest
 from conftest import GRAMMAR_CASES
 
 from shadergen import parse
-from shadergen.ast import dump
+from shadergen.frontend.ast import dump
 
 CASES = sorted(p for p in GRAMMAR_CASES.iterdir() if p.suffix == ".hlsl")
 
@@ -19,7 +19,7 @@ def test_ast_matches_golden(path, golden):
 
 def test_every_rule_of_the_grammar_is_exercised():
     """Each named rule or alias of hlsl.lark builds at least one node somewhere in the cases."""
-    from shadergen.ast import walk
+    from shadergen.frontend.ast import walk
 
     seen: set[str] = set()
     for path in CASES:

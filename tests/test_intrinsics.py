@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from shadergen.intrinsics import (
+from shadergen.semantics.intrinsics import (
     INTRINSIC_NAMES,
     Overload,
     is_intrinsic,
     resolve_intrinsic,
     resolve_method,
 )
-from shadergen.types import (
+from shadergen.semantics.types import (
     FLOAT,
     INT,
     ArrayType,

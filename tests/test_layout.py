@@ -16,9 +16,9 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.glslang import find_tool
-from shadergen.layout import PackedBuffer, PackedMember, pack_cbuffer, type_size
-from shadergen.types import (
+from shadergen.build.glslang import find_tool
+from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer, type_size
+from shadergen.semantics.types import (
     ArrayType,
     MatrixType,
     ResourceType,

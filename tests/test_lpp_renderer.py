@@ -9,9 +9,9 @@ import pytest
 from conftest import ROOT
 from PIL import Image
 
-from shadergen.cli import main
-from shadergen.render.lpp import AOVS, Renderer
-from shadergen.render.scene_file import load_render_scene
+from shadergen.cli.main import main
+from shadergen.render.core.scene_file import load_render_scene
+from shadergen.render.lpp.renderer import AOVS, Renderer
 
 SCENES = ROOT / "samples" / "scenes"
 GOLDEN = ROOT / "tests" / "golden" / "images"

@@ -10,7 +10,7 @@ import sys
 import pytest
 from conftest import ROOT, SAMPLES
 
-from shadergen.cli import main
+from shadergen.cli.main import main
 
 _HEADER = re.compile(r"^(?P<path>.+?):(?P<line>\d+):(?P<col>\d+): (?P<sev>error|warning|note): ",
                      re.M)

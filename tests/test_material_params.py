@@ -7,14 +7,14 @@ from pathlib import Path
 import pytest
 
 from shadergen import parse
-from shadergen.diagnostics import Diagnostic, Severity
-from shadergen.material_params import (
+from shadergen.semantics.material_params import (
     WIDGETS,
     MaterialParam,
     RenderState,
     material_params,
     render_state,
 )
+from shadergen.util.diagnostics import Diagnostic, Severity
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 

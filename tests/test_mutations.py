@@ -10,8 +10,8 @@ import pytest
 from conftest import CORPUS, GRAMMAR_CASES, SAMPLES
 
 from shadergen import check, parse
-from shadergen.diagnostics import CompileError, render_text
-from shadergen.printer import print_hlsl
+from shadergen.frontend.printer import print_hlsl
+from shadergen.util.diagnostics import CompileError, render_text
 
 TEXTS = [p.read_text(encoding="utf-8") for p in sorted(
     [*CORPUS.glob("*.hlsl"), *GRAMMAR_CASES.glob("*.hlsl"), *SAMPLES.glob("*.hlsl")])]

@@ -9,8 +9,9 @@ import re
 import pytest
 from conftest import GRAMMAR_CASES
 
-from shadergen import ast, parse
-from shadergen.diagnostics import CompileError
+from shadergen import parse
+from shadergen.frontend import ast
+from shadergen.util.diagnostics import CompileError
 
 _OPERATORS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "<<": operator.lshift,
               ">>": operator.rshift, "&": operator.and_, "|": operator.or_, "^": operator.xor,

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.diagnostics import CompileError, render_text
-from shadergen.passes import BUILTIN_PASSES, discover_passes, load_pass
+from shadergen.codegen.passes import BUILTIN_PASSES, discover_passes, load_pass
+from shadergen.util.diagnostics import CompileError, render_text
 
 TARGET = '[[targets]]\nname = "color"\nsemantic = "SV_Target0"\ntype = "float4"\n'
 

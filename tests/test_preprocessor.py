@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.diagnostics import CompileError, Diagnostic, Severity
-from shadergen.preprocessor import PreprocessedSource, preprocess
-from shadergen.source import Location, SourceFile
+from shadergen.frontend.preprocessor import PreprocessedSource, preprocess
+from shadergen.util.diagnostics import CompileError, Diagnostic, Severity
+from shadergen.util.source import Location, SourceFile
 
 # --- helpers ---------------------------------------------------------------------------------
 

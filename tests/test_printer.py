@@ -6,7 +6,7 @@ import pytest
 from conftest import CORPUS, GRAMMAR_CASES, SAMPLES
 
 from shadergen import parse
-from shadergen.printer import print_hlsl
+from shadergen.frontend.printer import print_hlsl
 
 FILES = sorted([*SAMPLES.glob("*.hlsl"), *GRAMMAR_CASES.glob("*.hlsl"), *CORPUS.glob("*.hlsl")])
 

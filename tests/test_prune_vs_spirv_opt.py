@@ -13,10 +13,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 from conftest import ROOT
 
-from shadergen.build import generate
-from shadergen.mesh_types import MESH_TYPES
-from shadergen.passes import discover_passes
-from shadergen.spirv_stats import compiled_stats
+from shadergen.build.driver import generate
+from shadergen.codegen.mesh_types import MESH_TYPES
+from shadergen.codegen.passes import discover_passes
+from shadergen.report.spirv_stats import compiled_stats
 
 
 def _stage_pairs(monkeypatch):

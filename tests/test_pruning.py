@@ -14,11 +14,12 @@ from pathlib import Path
 import pytest
 from conftest import SAMPLES
 
-from shadergen.frontend import check
-from shadergen.generator import SurfaceProgram, Variant
-from shadergen.mesh_types import MESH_TYPES
-from shadergen.passes import discover_passes
-from shadergen.validate import validate_hlsl
+from shadergen.build.validate import validate_hlsl
+from shadergen.codegen.generator import SurfaceProgram
+from shadergen.codegen.mesh_types import MESH_TYPES
+from shadergen.codegen.passes import discover_passes
+from shadergen.codegen.program import Variant
+from shadergen.semantics.check import check
 
 PASSES = discover_passes()
 SEED = (SAMPLES / "seed.surf.hlsl").read_text()
@@ -389,7 +390,7 @@ def _lines(text: str) -> int:
 
 def test_reads_before_writes_are_warnings(tmp_path):
     """What no write reaches is undefined (fxc's X4000): said at the reading statement."""
-    from shadergen.build import generate
+    from shadergen.build.driver import generate
 
     text = HEAD + """
 struct Pair { float3 colour; float weight; };

@@ -21,16 +21,15 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from shadergen.glslang import find_tool
-from shadergen.render import (
+from shadergen.build.glslang import find_tool
+from shadergen.render.core.harness import (
     HarnessError,
-    Mesh,
     cbuffer_bytes,
     gl_context,
-    make_inputs,
     render,
     spirv_cross_fixups,
 )
+from shadergen.render.core.scene_inputs import Mesh, make_inputs
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
 SPIRV_CROSS = shutil.which("spirv-cross")

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
-from shadergen.frontend import check
-from shadergen.generator import SurfaceProgram
-from shadergen.line_printer import GENERATED_MARKER, LineMappedPrinter, resolve_generated
-from shadergen.mesh_types import MESH_TYPES
-from shadergen.passes import discover_passes
-from shadergen.selection import side_effects
+from shadergen.analysis.selection import side_effects
+from shadergen.codegen.generator import SurfaceProgram
+from shadergen.codegen.hlsl.line_printer import (
+    GENERATED_MARKER,
+    LineMappedPrinter,
+    resolve_generated,
+)
+from shadergen.codegen.mesh_types import MESH_TYPES
+from shadergen.codegen.passes import discover_passes
+from shadergen.semantics.check import check
 
 SURFACE = """
 RenderType { opaque; };

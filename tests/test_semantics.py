@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 from conftest import CORPUS, ROOT, SAMPLES
 
-from shadergen import ast
-from shadergen import types as T
-from shadergen.frontend import check
-from shadergen.test_support import corpus_header
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.check import check
+from shadergen.util.test_support import corpus_header
 
 
 def _errors(source: str) -> list[str]:

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from shadergen import validate as validate_module
-from shadergen.diagnostics import Severity, render_text
-from shadergen.glslang import ToolError, find_tool
-from shadergen.validate import validate_hlsl
+from shadergen.build import validate as validate_module
+from shadergen.build.glslang import ToolError, find_tool
+from shadergen.build.validate import validate_hlsl
+from shadergen.util.diagnostics import Severity, render_text
 
 SPIRV_MAGIC = (0x07230203).to_bytes(4, "little")
 

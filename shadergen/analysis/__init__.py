@@ -1,0 +1,1 @@
+"""What each stage needs: selection (reachability), dataflow liveness, stage plans, pruning."""

@@ -1,0 +1,228 @@
+"""Copies of functions, structs and cbuffers with what the liveness analysis found dead removed.
+
+The copies reuse the original expression nodes, so the semantic model still
+resolves every name in them; only containers (blocks, statements, declarations)
+are new.  Removal is clean: a branch that loses its body loses its `else` or
+keeps an empty block, a declaration whose value is dead but whose variable a
+kept statement still names (a `return output;` whose fields are all dead) keeps
+the declaration and drops the initializer.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterable
+
+from shadergen.analysis.dataflow import Dataflow
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
+
+
+class FunctionPruner:
+    """Prunes function bodies by a finished `Dataflow`."""
+
+    def __init__(self, flow: Dataflow) -> None:
+        self.flow = flow
+        self._named: set[int] = set()  # symbols kept code refers to (phase 2)
+        self.dropped_params: dict[int, set[int]] = {}
+        self.kept_statements: set[int] = set()  # originals kept, possibly in a trimmed copy
+        self._model_list: list[SemanticModel] | None = None
+
+    def prune(self, decls: Iterable[ast.FunctionDecl]) -> dict[int, ast.FunctionDecl]:
+        """Pruned copies of the analyzed functions, by id of the original."""
+        decls = list(decls)
+        first = {id(d): self._function(d) for d in decls}
+        self._named = {id(s) for copy in first.values() for s in self._symbols(copy)}
+        self._decide_params(decls, first)
+        self.kept_statements.clear()
+        return {id(d): self._function(d) for d in decls}
+
+    # ------------------------------------------------------------ out parameters
+
+    def _decide_params(self, decls: list[ast.FunctionDecl],
+                       copies: dict[int, ast.FunctionDecl]) -> None:
+        """`out` parameters no caller needs and the pruned body never names are dropped."""
+        for decl in decls:
+            model = self.flow.model_of(decl)
+            demanded = self.flow.demanded_outs.get(id(decl), set())
+            named = {id(s) for s in self._symbols(copies[id(decl)])}
+            drop = set()
+            for index, param in enumerate(decl.params):
+                if "out" not in param.modifiers or "inout" in param.modifiers:
+                    continue
+                sym = model.symbols.get(id(param))
+                if index not in demanded and (sym is None or id(sym) not in named):
+                    drop.add(index)
+            if drop:
+                self.dropped_params[id(decl)] = drop
+
+    def _symbols(self, node: ast.Node) -> Iterable[Symbol]:
+        models = self._models()
+        for n in ast.walk(node):
+            if isinstance(n, ast.Identifier):
+                for model in models:
+                    sym = model.symbols.get(id(n))
+                    if isinstance(sym, Symbol):
+                        yield sym
+                        break
+
+    def _models(self) -> list[SemanticModel]:
+        if self._model_list is None:
+            self._model_list = list({id(m): m for m in (
+                self.flow.model_of(d) for d in self.flow.analyzed.values())}.values())
+        return self._model_list
+
+    # ------------------------------------------------------------ statements
+
+    def _function(self, decl: ast.FunctionDecl) -> ast.FunctionDecl:
+        assert decl.body is not None
+        model = self.flow.model_of(decl)
+        body = self._block(decl.body, model)
+        drop = self.dropped_params.get(id(decl), set())
+        params = [p for i, p in enumerate(decl.params) if i not in drop]
+        return dataclasses.replace(decl, params=params, body=body)
+
+    def _block(self, block: ast.Block, model: SemanticModel) -> ast.Block:
+        stmts = []
+        for stmt in block.stmts:
+            kept = self._stmt(stmt, model)
+            if kept is not None:
+                stmts.append(kept)
+        return dataclasses.replace(block, stmts=stmts)
+
+    def _body(self, stmt: ast.Stmt, model: SemanticModel) -> ast.Stmt:
+        kept = self._stmt(stmt, model)
+        return kept if kept is not None else ast.Block([], span=stmt.span)
+
+    def _stmt(self, stmt: ast.Stmt, model: SemanticModel) -> ast.Stmt | None:
+        kept = self._kept_stmt(stmt, model)
+        if kept is not None and not isinstance(stmt, ast.Block):
+            self.kept_statements.add(id(stmt))
+        return kept
+
+    def _kept_stmt(self, stmt: ast.Stmt, model: SemanticModel) -> ast.Stmt | None:
+        live = self.flow.is_live(stmt)
+        if isinstance(stmt, ast.Block):
+            block = self._block(stmt, model)
+            return block if block.stmts else None
+        if isinstance(stmt, ast.DeclStmt):
+            return self._decl_stmt(stmt, model)
+        if isinstance(stmt, ast.StructDecl | ast.Pragma):
+            return stmt
+        if not live:
+            return None
+        if isinstance(stmt, ast.ExprStmt):
+            expr = self._expr(stmt.expr, model)
+            return stmt if expr is stmt.expr else dataclasses.replace(stmt, expr=expr)
+        if isinstance(stmt, ast.If):
+            then = self._body(stmt.then, model)
+            other = self._stmt(stmt.else_, model) if stmt.else_ is not None else None
+            return dataclasses.replace(stmt, then=then, else_=other)
+        if isinstance(stmt, ast.For):
+            init = stmt.init
+            if isinstance(init, ast.VarDecl):
+                init = self._var_decl(init, model, keep_all=True)
+            return dataclasses.replace(stmt, init=init, body=self._body(stmt.body, model))
+        if isinstance(stmt, ast.While | ast.DoWhile):
+            return dataclasses.replace(stmt, body=self._body(stmt.body, model))
+        if isinstance(stmt, ast.Switch):
+            cases = [dataclasses.replace(c, body=[k for s in c.body
+                                                  if (k := self._stmt(s, model)) is not None])
+                     for c in stmt.cases]
+            return dataclasses.replace(stmt, cases=cases)
+        return stmt  # return, break, continue, discard
+
+    def _decl_stmt(self, stmt: ast.DeclStmt, model: SemanticModel) -> ast.DeclStmt | None:
+        decl = self._var_decl(stmt.decl, model, keep_all=False)
+        return dataclasses.replace(stmt, decl=decl) if decl is not None else None
+
+    def _var_decl(self, decl: ast.VarDecl, model: SemanticModel,
+                  keep_all: bool) -> ast.VarDecl | None:
+        declarators = []
+        for declarator in decl.declarators:
+            if keep_all or id(declarator) in self.flow.live_declarators:
+                init = declarator.init
+                new = self._expr(init, model) if init is not None else None
+                declarators.append(declarator if new is init else
+                                   dataclasses.replace(declarator, init=new))
+                continue
+            sym = model.symbols.get(id(declarator))
+            if sym is not None and id(sym) in self._named:
+                declarators.append(dataclasses.replace(declarator, init=None))
+        if not declarators:
+            return None
+        return dataclasses.replace(decl, declarators=declarators)
+
+    def _expr(self, expr, model: SemanticModel):
+        """`expr` with the arguments of dropped `out` parameters removed from calls.
+
+        Only the nodes on the way to such a call are copied (the original tree is
+        shared by every variant); each copy is registered in the model.
+        """
+        if not self.dropped_params:
+            return expr
+        return self._rebuild(expr, model)
+
+    def _rebuild(self, node, model: SemanticModel):
+        changes = {}
+        for name in node._child_fields:
+            value = getattr(node, name)
+            if isinstance(value, ast.Node):
+                new = self._rebuild(value, model)
+                if new is not value:
+                    changes[name] = new
+            elif isinstance(value, list) and any(isinstance(v, ast.Node) for v in value):
+                new_list = [self._rebuild(v, model) if isinstance(v, ast.Node) else v
+                            for v in value]
+                if any(a is not b for a, b in zip(new_list, value, strict=True)):
+                    changes[name] = new_list
+        symbol = model.symbols.get(id(node)) if isinstance(node, ast.Call) else None
+        drop = (self.dropped_params.get(id(symbol.decl))
+                if isinstance(symbol, FunctionSymbol) else None)
+        if drop:
+            args = changes.get("args", node.args)
+            changes["args"] = [a for i, a in enumerate(args) if i not in drop]
+        if not changes:
+            return node
+        copy = dataclasses.replace(node, **changes)
+        if id(node) in model.symbols:
+            model.symbols[id(copy)] = model.symbols[id(node)]
+        if id(node) in model.types:
+            model.types[id(copy)] = model.types[id(node)]
+        return copy
+
+
+def used_fields(trees: Iterable[ast.Node], models: Iterable[SemanticModel]) -> dict[str, set[str]]:
+    """Struct name -> the fields kept code names (`a.field`)."""
+    models = list(models)
+    out: dict[str, set[str]] = {}
+    for tree in trees:
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Member):
+                continue
+            for model in models:
+                t = model.type_of(node.object)
+                if isinstance(t, T.StructType):
+                    out.setdefault(t.name, set()).add(node.name)
+                    break
+    return out
+
+
+def _keep(members: list[ast.VarDecl], names: set[str]) -> list[ast.VarDecl]:
+    """The member declarations with only the declarators named in `names`."""
+    kept = []
+    for member in members:
+        declarators = [d for d in member.declarators if d.name in names]
+        if declarators:
+            kept.append(dataclasses.replace(member, declarators=declarators))
+    return kept
+
+
+def struct_with_fields(decl: ast.StructDecl, fields: set[str]) -> ast.StructDecl:
+    return dataclasses.replace(decl, fields=_keep(decl.fields, fields))
+
+
+def cbuffer_with_members(decl: ast.BufferDecl, keep: set[str]) -> ast.BufferDecl:
+    return dataclasses.replace(decl, members=_keep(decl.members, keep))

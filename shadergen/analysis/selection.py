@@ -1,0 +1,196 @@
+"""Which declarations a stage program contains: reachability from its entry functions.
+
+A vertex shader needs `vtxFunc` and what it reaches; a pixel shader needs
+`sufFunc`, the pass's lighting function and what they reach.  This works at
+declaration granularity (a function, a struct, a global, a whole cbuffer, one
+`TextureResource` member) over the symbols semantic analysis resolved, so a
+stage never carries the other stage's functions or resources.  Statement- and
+field-level pruning is a later, finer stage; this one only assembles programs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+
+SIDE_EFFECT_CALLS = frozenset({"clip", "abort", "errorf", "printf"})
+# Operations that need pixel quads (derivatives) or a pixel to kill.
+PIXEL_ONLY_CALLS = frozenset({
+    "ddx", "ddy", "ddx_coarse", "ddy_coarse", "ddx_fine", "ddy_fine", "fwidth", "clip",
+    "EvaluateAttributeAtCentroid", "EvaluateAttributeAtSample", "EvaluateAttributeSnapped",
+    "GetRenderTargetSampleCount", "GetRenderTargetSamplePosition",
+})
+PIXEL_ONLY_METHODS = frozenset({"Sample", "SampleBias", "SampleCmp", "CalculateLevelOfDetail",
+                                "CalculateLevelOfDetailUnclamped"})
+_RW_METHODS = frozenset({"Append", "Store", "Store2", "Store3", "Store4"})
+
+
+@dataclass(eq=False)
+class Item:
+    """One selectable declaration: where it came from and what it declares."""
+
+    decl: ast.Node
+    origin: str  # "engine", "user" or "lighting" (a pass's default lighting function)
+    model: SemanticModel
+    names: tuple[str, ...]
+    order: int
+    in_texture_block: bool = False  # a `TextureResource` member: a material texture
+
+    @property
+    def is_function(self) -> bool:
+        return isinstance(self.decl, ast.FunctionDecl)
+
+
+def _declared_names(decl: ast.Node) -> tuple[str, ...]:
+    if isinstance(decl, ast.FunctionDecl | ast.StructDecl):
+        return (decl.name,)
+    if isinstance(decl, ast.VarDecl | ast.TypedefDecl):
+        return tuple(d.name for d in decl.declarators)
+    if isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock):
+        return tuple(d.name for m in decl.members for d in m.declarators)
+    return ()
+
+
+@dataclass
+class ProgramIndex:
+    """Every item of the engine include, the surface and any default lighting, indexed."""
+
+    items: list[Item] = field(default_factory=list)
+    owner: dict[int, Item] = field(default_factory=dict)
+    types: dict[str, Item] = field(default_factory=dict)
+
+    def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
+        for decl in unit.decls:
+            if isinstance(decl, ast.TextureResourceBlock):
+                for member in decl.members:  # each texture binds on its own
+                    self._add(member, origin, model, in_texture_block=True)
+            elif not isinstance(decl, ast.RenderTypeBlock | ast.Pragma):
+                self._add(decl, origin, model)
+
+    def _add(self, decl: ast.Node, origin: str, model: SemanticModel,
+             in_texture_block: bool = False) -> None:
+        item = Item(decl, origin, model, _declared_names(decl), len(self.items),
+                    in_texture_block)
+        self.items.append(item)
+        for node in ast.walk(decl):
+            self.owner[id(node)] = item
+        if isinstance(decl, ast.StructDecl):
+            self.types[decl.name] = item
+        elif isinstance(decl, ast.TypedefDecl):
+            for declarator in decl.declarators:
+                self.types[declarator.name] = item
+
+    def named(self, name: str, origins: Iterable[str] | None = None) -> list[Item]:
+        wanted = set(origins) if origins is not None else None
+        return [i for i in self.items
+                if name in i.names and (wanted is None or i.origin in wanted)]
+
+    def references(self, item: Item, decl: ast.Node | None = None) -> list[tuple[Item, ast.Node]]:
+        """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use."""
+        found: dict[int, tuple[Item, ast.Node]] = {}
+        for node in ast.walk(decl if decl is not None else item.decl):
+            target: Item | None = None
+            if isinstance(node, ast.TypeSpec):
+                target = self.types.get(node.name)
+            elif isinstance(node, ast.Identifier | ast.Call):
+                symbol = item.model.symbols.get(id(node))
+                declared = getattr(symbol, "decl", None) or getattr(symbol, "node", None)
+                if declared is not None:
+                    target = self.owner.get(id(declared))
+                if isinstance(node, ast.Call) and target is not None and target.is_function:
+                    for overload in self.named(node.name, [target.origin]):
+                        if overload is not target and overload.is_function:
+                            found.setdefault(id(overload), (overload, node))
+            if target is not None and target is not item:
+                found.setdefault(id(target), (target, node))
+        return list(found.values())
+
+
+@dataclass
+class Selection:
+    """The items one stage contains, in declaration order, and why each was taken."""
+
+    items: list[Item]
+    reason: dict[int, ast.Node | None]
+
+    def contains(self, item: Item) -> bool:
+        return id(item) in self.reason
+
+    def by_origin(self, origin: str) -> list[Item]:
+        return [i for i in self.items if i.origin == origin]
+
+    def used_node(self, item: Item) -> ast.Node | None:
+        return self.reason.get(id(item))
+
+
+def select(index: ProgramIndex, roots: Sequence[Item], excluded: Iterable[Item] = (),
+           view: Mapping[int, ast.Node] | None = None) -> Selection:
+    """The closure of `roots` under references, leaving out `excluded` (what a template defines).
+
+    `view` maps an item to its pruned copy: references are then those the copy keeps.
+    """
+    skip = {id(i) for i in excluded}
+    reason: dict[int, ast.Node | None] = {}
+    work: list[Item] = []
+    for root in roots:
+        if id(root) not in reason and id(root) not in skip:
+            reason[id(root)] = None
+            work.append(root)
+    while work:
+        item = work.pop()
+        for target, node in index.references(item, (view or {}).get(id(item))):
+            if id(target) not in reason and id(target) not in skip:
+                reason[id(target)] = node
+                work.append(target)
+    items = sorted((i for i in index.items if id(i) in reason), key=lambda i: i.order)
+    return Selection(items, reason)
+
+
+def side_effects(selection: Selection) -> list[ast.Node]:
+    """`discard`, `clip` and writes to RW resources in the selected functions.
+
+    A pass that needs no pixel output (depth) still runs its pixel shader for
+    these: an alpha-tested surface must keep its alpha test.
+    """
+    return [node for item in selection.items if item.is_function
+            for node in ast.walk(item.decl) if has_side_effect(node, item.model)]
+
+
+def pixel_only(selection: Selection) -> list[tuple[ast.Node, str]]:
+    """Uses of pixel-shader-only operations, with their spelling, for a vertex stage."""
+    found: list[tuple[ast.Node, str]] = []
+    for item in selection.items:
+        if not item.is_function:
+            continue
+        for node in ast.walk(item.decl):
+            if isinstance(node, ast.Discard):
+                found.append((node, "discard"))
+            elif isinstance(node, ast.Call) and node.name in PIXEL_ONLY_CALLS and \
+                    item.model.symbols.get(id(node)) is None:
+                found.append((node, f"{node.name}()"))
+            elif isinstance(node, ast.MethodCall) and node.method in PIXEL_ONLY_METHODS and \
+                    isinstance(item.model.type_of(node.object), T.ResourceType):
+                found.append((node, f".{node.method}()"))
+    return found
+
+
+def has_side_effect(node: ast.Node, model: SemanticModel) -> bool:
+    """Whether this one node (not its children) has an effect beyond its value."""
+    if isinstance(node, ast.Discard):
+        return True
+    if isinstance(node, ast.Call):
+        return node.name in SIDE_EFFECT_CALLS or node.name.startswith("Interlocked")
+    if isinstance(node, ast.MethodCall):
+        rw_method = node.method in _RW_METHODS or node.method.startswith("Interlocked")
+        return rw_method and _is_rw(model.type_of(node.object))
+    if isinstance(node, ast.Assign) and isinstance(node.target, ast.Index):
+        return _is_rw(model.type_of(node.target.object))
+    return False
+
+
+def _is_rw(t: T.Type | None) -> bool:
+    return isinstance(t, T.ResourceType) and t.kind.startswith(("RW", "Append", "Consume"))

@@ -1,0 +1,1 @@
+"""`shadergen build`: requests, scenes, the content-hash cache, validation, placement, depfiles."""

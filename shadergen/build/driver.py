@@ -1,0 +1,562 @@
+"""`shadergen build`: surfaces (or a scene) in, validated shaders, reflection and a manifest out.
+
+Per surface: look the variants up in the content-hash cache (`cache.py`); on a
+miss, generate them, validate every shader with glslang in a temporary folder
+and store them.  Then, for the whole build: programs that are identical are
+written once (the reflection of the other variants names the shared file), a
+file is written only when its content changes (temp file + rename), outputs of
+earlier builds that no variant produces any more are removed, and
+`OUT/shadergen-manifest.json` is written last.  A build that fails or is
+interrupted never writes the manifest, so a build system reruns it; cache
+entries are complete or absent.
+
+The path that finds everything in the cache imports nothing of the compiler.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Mapping, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shadergen.build.cache import Cache
+from shadergen.util.atomic import write_atomically
+from shadergen.util.diagnostics import CompileError, Diagnostic
+from shadergen.util.hashing import combine, file_hash, program_hash, tree_hash
+from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
+from shadergen.util.resources import data_dir
+from shadergen.util.version import __version__
+
+# Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
+# entry it has not finished, and raises KeyboardInterrupt.
+CANCELLED = threading.Event()
+MANIFEST = "shadergen-manifest.json"
+MANIFEST_FORMAT = "shadergen-manifest/1"
+
+
+@dataclass
+class BuildOptions:
+    out: Path
+    passes: Sequence[str] = ()        # empty: every pass found
+    meshes: Sequence[str] = ()        # empty: every mesh type
+    include_dirs: Sequence[str | Path] = ()
+    defines: Mapping[str, str] = field(default_factory=dict)
+    template_dirs: Sequence[Path] = ()
+    validate: bool = True
+    jobs: int = 0                     # 0: one per CPU
+    prune: bool = True
+    stable_cbuffers: bool = False
+    cache_dir: Path | None = None     # default: OUT/.shadergen-cache
+    use_cache: bool = True
+    progress: bool = False
+    targets: tuple[str, ...] = ("hlsl",)  # "hlsl", "glsl": which shader files to write
+
+
+@dataclass
+class Request:
+    """One surface and what to build of it."""
+
+    path: Path
+    passes: tuple[str, ...] = ()      # empty: every pass found that applies
+    meshes: tuple[str, ...] = ()
+    explicit: bool = False            # passes named by the user: warn when one does not apply
+    pairs: tuple[tuple[str, str], ...] = ()  # a scene: exactly these (pass, mesh)
+    include_dirs: tuple[str, ...] = ()
+    defines: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass
+class BuiltVariant:
+    surface: str
+    pass_name: str
+    mesh: str
+    key: str
+    files: dict[str, str]
+    inputs: dict[str, str]
+    source: str
+    defines: dict[str, str]
+
+
+@dataclass
+class BuildResult:
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    internal_errors: list[str] = field(default_factory=list)
+    written: list[Path] = field(default_factory=list)
+    variants: list[BuiltVariant] = field(default_factory=list)
+    built: int = 0
+    cached: int = 0
+    failed: int = 0
+    programs: dict[str, list[str]] = field(default_factory=dict)  # hash -> shader files
+    inputs: set[str] = field(default_factory=set)
+    seconds: float = 0.0
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.severity.value == "error" for d in self.diagnostics)
+
+    @property
+    def shared(self) -> int:
+        return sum(len(files) - 1 for files in self.programs.values())
+
+    def summary(self) -> str:
+        return (f"shadergen: {len(self.variants)} variants: {self.built} built, "
+                f"{self.cached} from cache, {self.shared} shaders shared, {self.failed} "
+                f"failed in {self.seconds:.2f} s")
+
+
+def generate(path: str | Path, passes, meshes: Sequence[str],
+             include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
+             template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
+             prune: bool = True, stable_cbuffers: bool = False, glsl: bool = False):
+    """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
+    returns (variants, diagnostics)."""
+    variants, diagnostics, _ = generate_with_inputs(
+        path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
+        stable_cbuffers, glsl=glsl)
+    return variants, diagnostics
+
+
+def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
+                         include_dirs: Sequence[str | Path] = (),
+                         defines: Mapping[str, str] | None = None,
+                         template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
+                         prune: bool = True, stable_cbuffers: bool = False,
+                         pairs: Sequence[tuple[str, str]] = (), glsl: bool = False):
+    """`generate`, plus the files the surface read; with `pairs`, exactly those
+    (pass, mesh) variants (skipping passes that do not apply to the surface)."""
+    from shadergen.codegen.generator import SurfaceProgram
+    from shadergen.codegen.mesh_types import MESH_TYPES
+    from shadergen.semantics.check import check
+
+    checked = check(Path(path), include_dirs=include_dirs, defines=defines)
+    diagnostics = list(checked.diagnostics)
+    if checked.errors:
+        return [], diagnostics, checked.files
+    if checked.surface is None:
+        return [], diagnostics + [Diagnostic.error(
+            f"'{path}' is not a surface file (expected *.surf.hlsl with vtxFunc and sufFunc)")
+        ], checked.files
+    program = SurfaceProgram(checked, str(path), dict(defines or {}), template_dirs)
+    by_name = {spec.name: spec for spec in passes}
+    wanted = list(pairs) or [(spec.name, mesh) for spec in passes for mesh in meshes]
+    variants = []
+    warned: set[str] = set()
+    for pass_name, mesh in wanted:
+        spec = by_name[pass_name]
+        if not spec.applies_to(program.render_state.type):
+            if explicit_passes and spec.name not in warned:
+                warned.add(spec.name)
+                diagnostics.append(Diagnostic.warning(
+                    f"pass '{spec.name}' does not apply to {program.render_state.type} "
+                    f"surfaces; '{path}' is skipped for it"))
+            continue
+        try:
+            variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers,
+                                            glsl))
+        except CompileError as error:
+            return [], diagnostics + error.diagnostics, checked.files
+    seen = {(d.message, str(d.location)) for d in diagnostics}
+    for variant in variants:  # the analysis runs once per pass: report each finding once
+        for warning in variant.warnings:
+            key = (warning.message, str(warning.location))
+            if key not in seen:
+                seen.add(key)
+                diagnostics.append(warning)
+    return variants, diagnostics, checked.files
+
+
+def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Request]:
+    return [Request(Path(p), tuple(options.passes), tuple(options.meshes or MESH_TYPE_NAMES),
+                    bool(options.passes), (), tuple(str(d) for d in options.include_dirs),
+                    tuple(sorted(options.defines.items()))) for p in paths]
+
+
+def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]:
+    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws."""
+    from shadergen.build.scene import load_scene
+    from shadergen.semantics.check import check
+    from shadergen.semantics.material_params import render_state
+
+    scene = load_scene(scene_path, MESH_TYPE_NAMES)
+    include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
+    defines = tuple(sorted({**scene.defines, **options.defines}.items()))
+    by_surface: dict[Path, list[tuple[str, str]]] = {}
+    render_types: dict[Path, str] = {}
+    for obj in scene.objects:
+        if obj.surface not in render_types:
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines))
+            render_types[obj.surface] = render_state(checked.unit)[0].type
+        pairs = by_surface.setdefault(obj.surface, [])
+        for pass_name in scene.passes_for(render_types[obj.surface], obj):
+            if (pass_name, obj.mesh) not in pairs:
+                pairs.append((pass_name, obj.mesh))
+    return [Request(surface, (), (), False, tuple(pairs), include_dirs, defines)
+            for surface, pairs in by_surface.items()]
+
+
+def build(paths: Sequence[str | Path], options: BuildOptions,
+          requests: Sequence[Request] | None = None, extra_inputs: Sequence[Path] = ()
+          ) -> BuildResult:
+    start = time.perf_counter()
+    result = BuildResult()
+    requests = list(requests) if requests is not None else requests_for(paths, options)
+    cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
+    roots = [*options.template_dirs, data_dir("templates")]
+    templates = tree_hash(roots)
+    result.inputs |= {str(p) for root in roots if root.is_dir()
+                      for p in sorted(root.rglob("*")) if p.is_file()}
+    result.inputs |= {str(p) for p in extra_inputs}
+    workers = options.jobs or os.cpu_count() or 1
+    misses = _from_cache_or_misses(requests, options, cache, templates, result)
+    _stop_if_cancelled(None)
+    generated = _generate_all([request for request, _, _ in misses], options, workers)
+    # glslang runs in a thread pool; results are collected in request order, so the
+    # output is the same for any -j.
+    with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
+            ThreadPoolExecutor(max_workers=workers) as pool:
+        pending = []
+        for number, ((request, name, request_key), outcome) in enumerate(
+                zip(misses, generated, strict=True), start=1):
+            _stop_if_cancelled(pool)
+            if options.progress:
+                _progress(number, len(misses), name)
+            job = _assemble(request, name, request_key, outcome, options, result, pool,
+                            Path(folder))
+            if job is not None:
+                pending.append(job)
+        reported: set[int] = set()
+        for job in pending:
+            _stop_if_cancelled(pool)
+            _finish(job, options, cache, result, reported)
+    if options.progress:
+        sys.stderr.write("\r\033[K")
+    _stop_if_cancelled(None)
+    failed = result.has_errors or bool(result.internal_errors)
+    _place(result, options, write_manifest=not failed)
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:
+    if CANCELLED.is_set():
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+        raise KeyboardInterrupt
+
+
+def _request_key(request: Request, options: BuildOptions, templates: str) -> str:
+    return combine(__version__, str(request.path), request.passes, request.meshes,
+                   request.explicit, request.pairs, request.include_dirs, request.defines,
+                   [str(d) for d in options.template_dirs], options.prune,
+                   options.stable_cbuffers, options.validate, options.targets, templates)
+
+
+@dataclass
+class _Pending:
+    """A surface generated but not yet validated: its variants and glslang's futures."""
+
+    request_key: str
+    built: list[BuiltVariant]
+    inputs: dict[str, str]
+    checks: list[tuple[str, Path, Future]]
+
+
+def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
+                          templates: str, result: BuildResult
+                          ) -> list[tuple[Request, str, str]]:
+    """Take what the cache has; return (request, surface name, key) for what it has not."""
+    seen: dict[str, Path] = {}
+    misses = []
+    for request in requests:
+        name = surface_name(request.path)
+        if name in seen:
+            result.diagnostics.append(Diagnostic.error(
+                f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
+            continue
+        seen[name] = request.path
+        if not request.path.is_file():
+            result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
+            continue
+        request_key = _request_key(request, options, templates)
+        cached = _from_cache(cache, request_key) if options.use_cache else None
+        if cached is None:
+            misses.append((request, name, request_key))
+            continue
+        result.variants += cached
+        result.cached += len(cached)
+        for variant in cached:
+            result.inputs |= set(variant.inputs)
+    return misses
+
+
+def _assemble(request: Request, name: str, request_key: str, outcome: _Generated,
+              options: BuildOptions, result: BuildResult, pool: ThreadPoolExecutor,
+              folder: Path) -> _Pending | None:
+    """Key the generated variants and submit their shaders to glslang."""
+    result.diagnostics += outcome.diagnostics
+    result.internal_errors += outcome.internal_errors
+    if outcome.variants is None:
+        result.failed += 1
+        return None
+    inputs = {f: file_hash(Path(f)) or "" for f in outcome.files_read}
+    result.inputs |= set(inputs)
+    inputs_hash = combine(sorted(inputs.items()))
+    built = []
+    for pass_name, mesh, files in outcome.variants:
+        key = combine(request_key, inputs_hash, pass_name, mesh)
+        built.append(BuiltVariant(name, pass_name, mesh, key, files, inputs,
+                                  str(request.path), dict(request.defines)))
+    checks = _submit_validation(built, folder / name, pool) if options.validate else []
+    return _Pending(request_key, built, inputs, checks)
+
+
+def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult,
+            reported: set[int]) -> None:
+    """Collect glslang's verdicts; store the surface in the cache only when all passed.
+
+    A shader shared by several variants was compiled once: its problems are reported once.
+    """
+    ok = True
+    for surface, path, future in job.checks:
+        outcome = future.result()
+        if outcome.ok:
+            continue
+        ok = False
+        if id(future) in reported:
+            continue
+        reported.add(id(future))
+        if outcome.internal_errors:
+            kept = options.out / surface / path.name
+            kept.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path, kept)
+            result.internal_errors += [f"{e}\n  generated file kept at {kept}"
+                                       for e in outcome.internal_errors]
+        result.diagnostics += outcome.user_errors
+    if not ok:
+        result.failed += 1
+        return
+    if options.use_cache:
+        for variant in job.built:
+            cache.store(variant.key, variant.files)
+        cache.record(job.request_key, job.inputs,
+                     [[v.surface, v.pass_name, v.mesh, v.key, v.source, v.defines]
+                      for v in job.built])
+    result.variants += job.built
+    result.built += len(job.built)
+
+
+def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
+    """The surface's variants when its inputs are unchanged and every entry is sound."""
+    found = cache.fingerprint(request_key)
+    if found is None:
+        return None
+    inputs, produced = found
+    out = []
+    try:
+        for surface, pass_name, mesh, key, source, defines in produced:
+            entry = cache.load(key)
+            if entry is None:
+                return None
+            out.append(BuiltVariant(surface, pass_name, mesh, key, entry.files, inputs,
+                                    source, defines))
+    except (TypeError, ValueError):
+        return None
+    return out
+
+
+@dataclass
+class _Generated:
+    """One surface's generation, in plain data (it may come back from a worker process)."""
+
+    variants: list[tuple[str, str, dict[str, str]]] | None  # (pass, mesh, files); None: failed
+    files_read: list[str] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    internal_errors: list[str] = field(default_factory=list)
+
+
+def _generate_all(requests: list[Request], options: BuildOptions,
+                  workers: int) -> list[_Generated]:
+    """Generate the surfaces the cache lacks: in forked worker processes when there are
+    several and -j allows (they inherit the loaded compiler), else here."""
+    if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=min(workers, len(requests)),
+                                 mp_context=context) as pool:
+            futures = [pool.submit(_generate, request, options) for request in requests]
+            out = []
+            for future in futures:
+                if CANCELLED.is_set():
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    raise KeyboardInterrupt
+                out.append(future.result())
+            return out
+    return [_generate(request, options) for request in requests]
+
+
+def _generate(request: Request, options: BuildOptions) -> _Generated:
+    from shadergen.codegen.emit import TemplateError
+    from shadergen.codegen.glsl.printer import GlslError
+    from shadergen.codegen.mesh_types import MESH_TYPES
+    from shadergen.codegen.passes import discover_passes
+
+    try:
+        found = discover_passes(options.template_dirs)
+    except CompileError as error:
+        return _Generated(None, diagnostics=error.diagnostics)
+    names = request.passes or tuple(found)
+    unknown = [p for p in names if p not in found] + [
+        p for p, _ in request.pairs if p not in found]
+    if unknown:
+        return _Generated(None, diagnostics=[Diagnostic.error(
+            f"unknown pass '{unknown[0]}'; known passes: {', '.join(found)}")])
+    bad_mesh = [m for m in request.meshes if m not in MESH_TYPES]
+    if bad_mesh:
+        return _Generated(None, diagnostics=[Diagnostic.error(
+            f"unknown mesh type '{bad_mesh[0]}'; known: {', '.join(MESH_TYPES)}")])
+    try:
+        variants, diagnostics, files_read = generate_with_inputs(
+            request.path, [found[n] for n in names] if not request.pairs else
+            list(found.values()), request.meshes, request.include_dirs,
+            dict(request.defines), options.template_dirs, request.explicit, options.prune,
+            options.stable_cbuffers, request.pairs, glsl="glsl" in options.targets)
+    except CompileError as error:
+        return _Generated(None, diagnostics=error.diagnostics)
+    except (TemplateError, GlslError) as error:
+        return _Generated(None, internal_errors=[f"{request.path}: {error}"])
+    if any(d.severity.value == "error" for d in diagnostics):
+        return _Generated(None, list(files_read), diagnostics)
+    def wanted(name: str) -> bool:
+        return not name.endswith((".hlsl", ".glsl")) or name.rsplit(".", 1)[1] in options.targets
+
+    return _Generated([(v.pass_name, v.mesh, {n: text for n, text in v.files.items() if wanted(n)})
+                       for v in variants], list(files_read), diagnostics)
+
+
+def _submit_validation(built: list[BuiltVariant], folder: Path,
+                       pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
+    """Write one surface's shaders to a temporary folder and queue glslang on each.
+
+    A failure in the user's code becomes an input error; any other an internal
+    error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
+    """
+    from shadergen.build.validate import validate_glsl, validate_hlsl
+
+    folder.mkdir(parents=True, exist_ok=True)
+    checks = []
+    compiled: dict[str, tuple[Path, Future]] = {}  # one glslang run per distinct program
+    for variant in built:
+        for filename, text in variant.files.items():
+            if not filename.endswith((".hlsl", ".glsl")):
+                continue
+            language = filename.rsplit(".", 1)[1]
+            program = language + program_hash(text)
+            if program not in compiled:
+                path = folder / filename
+                path.write_text(text, encoding="utf-8", newline="\n")
+                stage = "vert" if ".vs." in filename else "frag"
+                check = validate_hlsl if language == "hlsl" else validate_glsl
+                compiled[program] = (path, pool.submit(check, path, stage))
+            checks.append((variant.surface, *compiled[program]))
+    return checks
+
+
+# ---------------------------------------------------------------- writing the outputs
+
+
+def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> None:
+    """Share identical programs, write changed files, drop stale ones, then the manifest."""
+    out = options.out
+    def order(v: BuiltVariant) -> tuple:  # the static variant owns a program it shares
+        mesh = MESH_TYPE_NAMES.index(v.mesh) if v.mesh in MESH_TYPE_NAMES else 99
+        return (v.surface, v.pass_name, mesh, v.mesh)
+
+    variants = sorted(result.variants, key=order)
+    owners: dict[str, str] = {}
+    outputs: dict[str, str] = {}
+    manifest_variants = []
+    for variant in variants:
+        reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
+        reflection = json.loads(variant.files[reflection_name])
+        stages: dict[str, str | None] = {"vertex": None, "pixel": None}
+        glsl = reflection.get("glsl") or {}
+        entries = [*(("hlsl", name, reflection["stages"][name]) for name in stages),
+                   *(("glsl", name, glsl.get(name)) for name in stages)]
+        for language, stage_name, entry in entries:
+            text = variant.files.get(entry["file"].split("/", 1)[1]) if entry else None
+            if text is None:  # no such stage, or its language was not asked for
+                continue
+            own = entry["file"]
+            key = language + program_hash(text)
+            owner = owners.setdefault(key, own)
+            result.programs.setdefault(key, []).append(own)
+            if owner == own:
+                outputs[own] = text
+            entry["file"] = owner
+            stages[stage_name] = stages[stage_name] or owner  # the manifest names HLSL first
+        reflection_path = f"{variant.surface}/{reflection_name}"
+        outputs[reflection_path] = json.dumps(reflection, indent=2) + "\n"
+        manifest_variants.append({
+            "key": variant.key, "surface": variant.surface, "source": variant.source,
+            "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
+            "inputs": dict(sorted(variant.inputs.items())), "reflection": reflection_path,
+            "vertex": stages.get("vertex"), "pixel": stages.get("pixel"),
+        })
+    previous = _previous_outputs(out / MANIFEST)
+    for relative, text in sorted(outputs.items()):
+        path = out / relative
+        if not _same(path, text):
+            write_atomically(path, text)
+            result.written.append(path)
+    if not write_manifest:
+        return
+    for relative in sorted(previous - set(outputs)):
+        (out / relative).unlink(missing_ok=True)
+    manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
+                "variants": manifest_variants,
+                "files": sorted(outputs)}
+    text = json.dumps(manifest, indent=2) + "\n"
+    if not _same(out / MANIFEST, text):
+        write_atomically(out / MANIFEST, text)
+        result.written.append(out / MANIFEST)
+
+
+def _previous_outputs(path: Path) -> set[str]:
+    try:
+        data = json.loads(path.read_text())
+        return {f for f in data.get("files", []) if isinstance(f, str) and ".." not in f}
+    except (OSError, ValueError, AttributeError):
+        return set()
+
+
+def _same(path: Path, text: str) -> bool:
+    try:
+        return path.read_bytes() == text.encode("utf-8")
+    except OSError:
+        return False
+
+
+def write_depfile(path: Path, target: Path, inputs: set[str]) -> None:
+    """Make/Ninja depfile: `target: inputs...`, spaces and `$`/`#` escaped."""
+    def escape(name: str) -> str:
+        return name.replace("\\", "/").replace(" ", "\\ ").replace("#", "\\#").replace(
+            "$", "$$")
+
+    lines = [f"{escape(str(target))}:"] + [f" {escape(i)}" for i in sorted(inputs)]
+    write_atomically(path, " \\\n".join(lines) + "\n")
+
+
+def _progress(number: int, total: int, name: str) -> None:
+    width = 24
+    filled = width * number // max(total, 1)
+    sys.stderr.write(f"\r\033[K[{'#' * filled}{'.' * (width - filled)}] {number}/{total} "
+                     f"{name}")
+    sys.stderr.flush()

@@ -1,0 +1,114 @@
+"""Scene manifests: build only the variants a scene draws.
+
+A scene file (TOML) names the renderer, whether any light casts shadows, and the
+objects: each a surface drawn with a mesh type.  The renderer decides the passes:
+the light pre-pass draws opaque and alpha-tested surfaces with `gbuffer` and
+`material` and transparent ones with `forward`; the forward renderer draws
+everything with `forward`.  Shadow-casting lights add `depth` for opaque and
+alpha-tested surfaces.  `passes` adds passes for every object, whatever the
+renderer (a depth pre-pass, a user pass).  Paths are relative to the scene file::
+
+    renderer = "light-pre-pass"      # or "forward"
+    shadows = true
+    include_dirs = ["samples"]
+    defines = { QUALITY = "2" }
+    passes = []                      # extra passes for every object
+
+    [[object]]
+    surface = "samples/seed.surf.hlsl"
+    mesh = "static"                  # static | skinned | instanced
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shadergen.util.toml_file import TomlFile
+
+RENDERERS = ("light-pre-pass", "forward")
+# One key set for both readers; `shadergen render` (render/scene_file.py) also reads
+# camera, light, ambient, background, time and the drawing keys of each object.
+SCENE_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
+              "camera", "light", "ambient", "background", "time"}
+OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
+               "constants", "textures", "instances", "bend"}
+
+
+@dataclass
+class SceneObject:
+    surface: Path
+    mesh: str
+    passes: tuple[str, ...] = ()  # extra passes for this object
+
+
+@dataclass
+class Scene:
+    path: Path
+    renderer: str
+    shadows: bool
+    include_dirs: list[Path] = field(default_factory=list)
+    defines: dict[str, str] = field(default_factory=dict)
+    passes: tuple[str, ...] = ()
+    objects: list[SceneObject] = field(default_factory=list)
+
+    def passes_for(self, render_type: str, obj: SceneObject) -> list[str]:
+        """The passes that draw `obj`, given its surface's render type."""
+        lit = render_type != "transparent"
+        if self.renderer == "light-pre-pass" and lit:
+            wanted = ["gbuffer", "material"]
+        else:
+            wanted = ["forward"]
+        if self.shadows and lit:
+            wanted.append("depth")
+        for extra in (*self.passes, *obj.passes):
+            if extra not in wanted:
+                wanted.append(extra)
+        return wanted
+
+
+def load_scene(path: Path, mesh_types: tuple[str, ...]) -> Scene:
+    """Read and check a scene file; errors are diagnostics at the offending key's line."""
+    toml = TomlFile(path, "scene file")
+    fail = toml.fail
+    data = toml.load()
+    toml.check_keys(data, SCENE_KEYS, "the scene file")
+    renderer = data.get("renderer", "light-pre-pass")
+    if renderer not in RENDERERS:
+        raise fail(f"'renderer' must be one of: {', '.join(RENDERERS)}", "renderer")
+    shadows = data.get("shadows", False)
+    if not isinstance(shadows, bool):
+        raise fail("'shadows' must be true or false", "shadows")
+    base = path.parent
+    defines = data.get("defines", {})
+    if not isinstance(defines, dict) or not all(isinstance(v, str | int)
+                                                for v in defines.values()):
+        raise fail("'defines' must be a table of NAME = \"value\"", "defines")
+    scene = Scene(path, renderer, shadows,
+                  [base / d for d in _strings(data, "include_dirs", fail)],
+                  {k: str(v) for k, v in defines.items()},
+                  tuple(_strings(data, "passes", fail)))
+    objects = data.get("object", [])
+    if not isinstance(objects, list) or not objects:
+        raise fail("a scene needs at least one [[object]] with a surface and a mesh", "object")
+    for entry in objects:
+        if not isinstance(entry, dict) or not {"surface", "mesh"} <= set(entry) or \
+                set(entry) - OBJECT_KEYS:
+            raise fail("each [[object]] has 'surface' and 'mesh' (and optionally 'passes' and "
+                       "the keys `shadergen render` reads)", "object")
+        if entry["mesh"] not in mesh_types:
+            raise fail(f"unknown mesh type '{entry['mesh']}'; known: {', '.join(mesh_types)}",
+                       "mesh")
+        surface = base / entry["surface"]
+        if not surface.is_file():
+            raise fail(f"no such surface file: '{entry['surface']}'", "surface")
+        scene.objects.append(SceneObject(surface, entry["mesh"],
+                                         tuple(_strings(entry, "passes", fail))))
+    return scene
+
+
+def _strings(data: dict, key: str, fail) -> list[str]:
+    values = data.get(key, [])
+    if not isinstance(values, list) or not all(isinstance(v, str) for v in values):
+        raise fail(f"'{key}' must be a list of strings", key)
+    return values

@@ -1,0 +1,1 @@
+"""The command line (`shadergen.cli.main:main`), one module per command."""

@@ -1,0 +1,70 @@
+"""`shadergen crosscheck`: shadergen's GLSL rendered against glslang + SPIRV-Cross's."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from shadergen.cli.common import (
+    EXIT_INPUT,
+    EXIT_INTERNAL,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_frontend_options,
+    missing_file,
+    pass_names,
+    report,
+)
+from shadergen.util.diagnostics import CompileError
+from shadergen.util.naming import MESH_TYPE_NAMES
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    crossing = commands.add_parser(
+        "crosscheck", help="render shadergen's GLSL against glslang + SPIRV-Cross's")
+    add_frontend_options(crossing)
+    crossing.add_argument("paths", nargs="+", metavar="PATH")
+    crossing.add_argument("--pass", dest="passes", action="append", default=[], metavar="P")
+    crossing.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
+                          choices=MESH_TYPE_NAMES)
+    crossing.add_argument("--tolerance", type=float, default=1e-5,
+                          help="largest allowed absolute difference (default 1e-5)")
+    crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
+    crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
+    crossing.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shadergen.build.glslang import ToolError
+    from shadergen.render.crosscheck import crosscheck
+
+    missing = [d for p in args.paths if (d := missing_file(p))]
+    if missing:
+        report(missing, args.diagnostics_format)
+        return EXIT_INPUT
+    unknown = [p for p in args.passes if p not in pass_names(())]
+    if unknown:
+        sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'\n")
+        return EXIT_USAGE
+    try:
+        result, diagnostics = crosscheck(args.paths, args.passes, args.meshes,
+                                         args.include_dirs, dict(args.defines), args.seed,
+                                         (args.size, args.size))
+    except CompileError as error:
+        report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    except ToolError as error:
+        sys.stderr.write(f"shadergen: error: {error}\n")
+        return EXIT_INTERNAL
+    report(diagnostics, args.diagnostics_format)
+    if any(d.severity.value == "error" for d in diagnostics):
+        return EXIT_INPUT
+    sys.stdout.write(f"# {result.renderer} · {result.version} · tolerance {args.tolerance:g}\n")
+    sys.stdout.write(f"{'variant':<40} {'target':<10} {'max |diff|':>12} {'pixels':>7}\n")
+    for row in result.rows:
+        verdict = "" if row.max_difference <= args.tolerance else "  FAIL"
+        sys.stdout.write(f"{row.variant:<40} {row.target:<10} {row.max_difference:>12.3g} "
+                         f"{row.covered:>7}{verdict}\n")
+    failures = result.failures(args.tolerance)
+    sys.stdout.write(f"{len(result.rows)} render targets, {len(failures)} over tolerance\n")
+    return EXIT_INPUT if failures else EXIT_OK

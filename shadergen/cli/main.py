@@ -1,0 +1,97 @@
+"""The `shadergen` command line: one module per command, each adding its subparser.
+
+Exit codes (DESIGN §5): 0 ok, 1 errors in the user's input, 2 bad usage,
+3 a tool or internal failure.  Bad input never shows a Python traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import threading
+import traceback
+from collections.abc import Callable, Sequence
+
+from shadergen.build.driver import CANCELLED
+from shadergen.cli import build, check, crosscheck, explain, render
+from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
+from shadergen.util.version import __version__
+
+COMMANDS = (check, build, explain, crosscheck, render)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = ArgumentParser(prog="shadergen", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"shadergen {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND",
+                                     parser_class=ArgumentParser)
+    commands.required = True
+    for command in COMMANDS:
+        command.add_parser(commands)
+    return parser
+
+
+def _with_deep_stack(function: Callable[[], int]) -> int:
+    """Run `function` on a thread with a large stack and recursion limit.
+
+    Trees walked recursively (printing, later stages) are as deep as the input's
+    nesting; 20,000 nested parentheses must print, not crash.
+    """
+    result: list[int] = []
+    failure: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            result.append(function())
+        except BaseException as error:  # re-raised on the calling thread
+            failure.append(error)
+
+    previous_limit = sys.getrecursionlimit()
+    previous_size = threading.stack_size()
+    sys.setrecursionlimit(max(previous_limit, _RECURSION_LIMIT))
+    threading.stack_size(_STACK_BYTES)
+    try:
+        worker = threading.Thread(target=target, name="shadergen", daemon=True)
+        worker.start()
+        try:
+            worker.join()
+        except KeyboardInterrupt:  # Ctrl-C reaches this thread: stop the worker cleanly
+            CANCELLED.set()
+            worker.join(timeout=30)
+            raise
+    finally:
+        threading.stack_size(previous_size)
+        sys.setrecursionlimit(previous_limit)
+    if failure:
+        raise failure[0]
+    return result[0]
+
+
+_RECURSION_LIMIT = 400_000
+_STACK_BYTES = 1024 * 1024 * 1024
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _build_parser().parse_args(argv)
+    run: Callable[[argparse.Namespace], int] = args.run
+    try:
+        return _with_deep_stack(lambda: run(args))
+    except KeyboardInterrupt:
+        sys.stderr.write("shadergen: interrupted\n")
+        return EXIT_INTERNAL
+    except OSError as error:
+        sys.stderr.write(f"shadergen: error: {error.strerror or error}: "
+                         f"'{error.filename or ''}'\n")
+        return EXIT_INTERNAL
+    except Exception:  # a shadergen bug: say so, keep the details for the report
+        sys.stderr.write("shadergen: internal error (a bug in shadergen; please report it)\n")
+        if os.environ.get("SHADERGEN_DEBUG"):
+            traceback.print_exc()
+        else:
+            last = traceback.format_exc().strip().splitlines()[-1]
+            sys.stderr.write(f"  {last}\n  (set SHADERGEN_DEBUG=1 for the full traceback)\n")
+        return EXIT_INTERNAL
+
+if __name__ == "__main__":
+    sys.exit(main())

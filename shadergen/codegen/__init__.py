@@ -1,0 +1,1 @@
+"""Stage programs from the checked surface: passes, mesh types, interfaces, layouts, backends."""

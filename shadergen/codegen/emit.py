@@ -1,0 +1,53 @@
+"""Rendering stage programs through the Jinja templates that hold their shape.
+
+Templates are looked up in the user's `--template-dir` folders first, then in
+shadergen's own `templates/`.  A template that fails to render is a template
+bug, reported as `TemplateError` (an internal error, exit 3); the generated text
+itself is checked by the validator, not here.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from shadergen.codegen.hlsl.line_printer import resolve_generated
+from shadergen.codegen.passes import template_roots
+
+
+class TemplateError(Exception):
+    """A template could not be loaded or rendered; the message names it and the line."""
+
+
+@functools.lru_cache(maxsize=8)
+def environment(template_dirs: tuple[Path, ...] = ()) -> jinja2.Environment:
+    from shadergen.codegen.glsl.printer import GlslPrinter, glsl_type
+
+    loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
+    env = jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined,
+                             trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                             autoescape=False)
+    env.filters["glsl_type"] = glsl_type
+    env.filters["glsl_name"] = GlslPrinter.name
+    return env
+
+
+def render(template: str, context: dict[str, Any], generated_name: str,
+           template_dirs: Sequence[Path] = ()) -> str:
+    """The stage's text: the template rendered, `#line` markers resolved, blank runs folded."""
+    env = environment(tuple(template_dirs))
+    try:
+        text = env.get_template(template).render(context)
+    except jinja2.TemplateSyntaxError as error:
+        raise TemplateError(f"{error.filename or error.name}:{error.lineno}: template "
+                            f"syntax error: {error.message}") from None
+    except jinja2.TemplateError as error:
+        raise TemplateError(f"template '{template}' failed: {error}") from None
+    text = re.sub(r"[ \t]+\n", "\n", text)
+    text = re.sub(r"\n{3,}", "\n\n", text).strip("\n") + "\n"
+    return resolve_generated(text, generated_name)

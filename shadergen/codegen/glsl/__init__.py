@@ -1,0 +1,1 @@
+"""The GLSL backend: the typed tree translated to GLSL 450 core."""

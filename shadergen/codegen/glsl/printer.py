@@ -1,0 +1,554 @@
+"""The typed HLSL tree printed as GLSL 450 core (the GLSL target).
+
+Conventions (the README states them for users):
+
+- An HLSL `floatRxC` is a GLSL `matRxC` whose column i is HLSL row i.  Indexing
+  (`m[i]`, `m[i][j]`), constructors (`float3x3(r0, r1, r2)` -> `mat3(r0, r1, r2)`)
+  and truncation keep their text; `mul(v, M)` becomes `M * v`, `mul(M, v)`
+  becomes `v * M`, `mul(A, B)` becomes `B * A`, and `*` between two matrices
+  (componentwise in HLSL) becomes `matrixCompMult`.
+- cbuffers keep HLSL packing byte for byte: each is a std140 block holding one
+  `vec4` array (one element per 16-byte register), and a member is read from
+  its register and components (`Material[1].yzw`, bit casts for ints and bools,
+  matrices rebuilt from their registers).  std140 itself cannot express HLSL
+  offsets such as a `float3` at byte 4.
+- A texture used with a sampler becomes one combined `sampler*` uniform named
+  `<texture>_<sampler>` (OpenGL has no separate samplers in GLSL).
+- Names GLSL reserves (`input`, `output`, `sample`, built-in function names) get
+  a trailing underscore.
+- Implicit conversions are explicit in the tree already (`ast.Convert`), so each
+  prints as the GLSL constructor or swizzle it needs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from shadergen.codegen.layout import PackedMember
+from shadergen.frontend import ast
+from shadergen.frontend.printer import _ASSIGN, _POSTFIX, _UNARY, HlslPrinter
+from shadergen.frontend.type_names import SCALAR_KINDS
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
+from shadergen.util.resources import data_dir
+
+
+class GlslError(Exception):
+    """A construct the GLSL target does not translate (reported as an internal error)."""
+
+
+_RESERVED = frozenset([
+    "input", "output", "sample", "filter", "common", "partition", "active", "asm", "class",
+    "union", "enum", "typedef", "template", "this", "resource", "goto", "inline", "noinline",
+    "public", "static", "extern", "external", "interface", "long", "short", "half", "fixed",
+    "unsigned", "superp", "namespace", "using", "sizeof", "cast", "packed", "texture", "mix",
+    "fract", "dFdx", "dFdy", "inversesqrt", "matrixCompMult", "lessThan", "greaterThan",
+    "equal", "notEqual", "not", "mod", "atan",
+])
+
+_DOUBLES = frozenset({"double", "float64_t"})
+
+
+def _scalar(name: str) -> str:
+    """GLSL's scalar for an HLSL one: half and the min-precision types are float."""
+    return "double" if name in _DOUBLES else SCALAR_KINDS[name]
+
+
+_VECTOR_PREFIX = {"float": "", "double": "d", "int": "i", "uint": "u", "bool": "b"}
+
+_RENAMED = {"lerp": "mix", "frac": "fract", "ddx": "dFdx", "ddy": "dFdy",
+            "ddx_fine": "dFdxFine", "ddy_fine": "dFdyFine", "ddx_coarse": "dFdxCoarse",
+            "ddy_coarse": "dFdyCoarse", "rsqrt": "inversesqrt", "atan2": "atan",
+            "firstbithigh": "findMSB", "firstbitlow": "findLSB", "countbits": "bitCount",
+            "reversebits": "bitfieldReverse", "mad": "fma", "asuint": "floatBitsToUint",
+            "asint": "floatBitsToInt"}
+_SAME = frozenset([
+    "abs", "sign", "floor", "ceil", "round", "trunc", "sqrt", "exp", "exp2", "log", "log2",
+    "pow", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "min", "max",
+    "clamp", "step", "smoothstep", "length", "distance", "dot", "cross", "normalize",
+    "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "ldexp", "frexp",
+    "modf", "isnan", "isinf", "all", "any",
+])
+_HELPERS = {
+    "saturate": "shadergen_saturate", "clip": "shadergen_clip", "fmod": "shadergen_fmod",
+    "sincos": "shadergen_sincos", "rcp": "shadergen_rcp", "log10": "shadergen_log10",
+}
+_SAMPLERS = {"Texture1D": "sampler1D", "Texture2D": "sampler2D", "Texture3D": "sampler3D",
+             "TextureCube": "samplerCube", "Texture1DArray": "sampler1DArray",
+             "Texture2DArray": "sampler2DArray", "TextureCubeArray": "samplerCubeArray"}
+_COMPARE = {"<": "lessThan", "<=": "lessThanEqual", ">": "greaterThan",
+            ">=": "greaterThanEqual", "==": "equal", "!=": "notEqual"}
+
+
+def glsl_type(t: T.Type) -> str:
+    if isinstance(t, T.ScalarType):
+        return _scalar(t.name)
+    if isinstance(t, T.VectorType):
+        base = _scalar(t.scalar.name)
+        return f"{_VECTOR_PREFIX[base]}vec{t.size}" if t.size > 1 else base
+    if isinstance(t, T.MatrixType):
+        prefix = "d" if t.scalar.name in _DOUBLES else ""
+        if t.rows == 1 or t.cols == 1:
+            raise GlslError(f"'{t}' (a one-row or one-column matrix) has no GLSL type")
+        return f"{prefix}mat{t.rows}" if t.rows == t.cols else f"{prefix}mat{t.rows}x{t.cols}"
+    if isinstance(t, T.StructType):
+        return t.name
+    if isinstance(t, T.VoidType):
+        return "void"
+    raise GlslError(f"type '{t}' has no GLSL form here")
+
+
+def sampler_type(t: T.Type) -> str:
+    if not isinstance(t, T.ResourceType) or t.kind not in _SAMPLERS:
+        raise GlslError(f"texture type '{t}' is not supported by the GLSL target")
+    scalar = T.scalar_of(t.element) if t.element is not None else None
+    prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
+    return prefix + _SAMPLERS[t.kind]
+
+
+@dataclass(frozen=True)
+class CBufferMember:
+    """Where a cbuffer member lives: the block's array name and the packed layout."""
+
+    array: str
+    packed: PackedMember
+
+
+class GlslPrinter(HlslPrinter):
+    """Prints declarations, statements and expressions of a typed tree as GLSL."""
+
+    def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
+                 cbuffer_members: Mapping[str, CBufferMember],
+                 struct_fields: Mapping[str, list[T.Type]],
+                 combined: Callable[[str, str | None], str]) -> None:
+        super().__init__()
+        self.model_of = model_of
+        self.members = cbuffer_members
+        self.struct_fields = struct_fields
+        self.combined = combined
+        self.helpers: set[str] = set()
+        self._model: SemanticModel | None = None
+        self._textures: dict[str, list[str]] = {}  # texture parameters of this function
+
+    # ------------------------------------------------------------ names and types
+
+    @staticmethod
+    def name(name: str) -> str:
+        return name + "_" if name in _RESERVED or name.startswith("gl_") else name
+
+    def _type(self, node: ast.Expr) -> T.Type | None:
+        return self._model.type_of(node) if self._model is not None else None
+
+    def type_spec(self, node: ast.TypeSpec) -> str:
+        numeric = T.numeric_type_by_name(node.name) if not node.args else None
+        if numeric is not None:
+            return glsl_type(numeric)
+        if node.name == "void":
+            return "void"
+        if node.args:
+            raise GlslError(f"template type '{node.name}<...>' is not supported by GLSL")
+        return node.name
+
+    # ------------------------------------------------------------ declarations
+
+    def decl(self, node: ast.Node, depth: int) -> list[str]:
+        if isinstance(node, ast.FunctionDecl):
+            self._model = self.model_of(node)
+            if any(isinstance(a, ast.Attribute) for a in node.attributes):
+                node = _replace(node, attributes=[])
+        if isinstance(node, ast.VarDecl):
+            return self._var_lines(node, depth, top=depth == 0)
+        if isinstance(node, ast.StructDecl):
+            if node.methods:
+                raise GlslError(f"struct '{node.name}' has member functions")
+            pad = self.indent * depth
+            lines = [pad + f"struct {node.name}", pad + "{"]
+            for member in node.fields:
+                lines += self._var_lines(member, depth + 1, top=False)
+            return lines + [pad + "};"]
+        if isinstance(node, ast.Pragma):
+            return []
+        return super().decl(node, depth)
+
+    def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        pad = self.indent * depth
+        modifiers = [m for m in node.modifiers if m in ("const",)]
+        if top and "static" in node.modifiers and "const" not in node.modifiers:
+            modifiers = []
+        head = " ".join([*modifiers, self.type_spec(node.type)])
+        parts = []
+        for declarator in node.declarators:
+            text = self.name(declarator.name) + self.dims(declarator.array_dims)
+            if declarator.init is not None:
+                text += " = " + self._initializer(declarator, declarator.init)
+            parts.append(text)
+        return [f"{pad}{head} {', '.join(parts)};"]
+
+    def _initializer(self, declarator: ast.Declarator, init) -> str:
+        if isinstance(init, ast.InitList):
+            symbol = self._symbol_of(declarator)
+            if symbol is None:
+                raise GlslError(f"cannot type the initializer list of '{declarator.name}'")
+            return self._init_list(symbol.type, init)
+        return self.expr(init, _ASSIGN)
+
+    def _symbol_of(self, node: ast.Node) -> Symbol | None:
+        for model in ([self._model] if self._model is not None else []) + [self.model_of(node)]:
+            symbol = model.symbols.get(id(node))
+            if isinstance(symbol, Symbol):
+                return symbol
+        return None
+
+    def _init_list(self, t: T.Type, init) -> str:
+        if not isinstance(init, ast.InitList):
+            return self.expr(init, _ASSIGN)
+        if isinstance(t, T.ArrayType):
+            items = ", ".join(self._init_list(t.element, i) for i in init.items)
+            return f"{glsl_type(t.element)}[{len(init.items)}]({items})"
+        if isinstance(t, T.StructType):
+            fields = [ft for _, ft in t.fields]
+            items = ", ".join(self._init_list(ft, i) for ft, i in zip(fields, init.items,
+                                                                       strict=False))
+            return f"{t.name}({items})"
+        items = ", ".join(self.expr(i, _ASSIGN) for i in init.items)  # a vector or matrix
+        return f"{glsl_type(t)}({items})"
+
+    def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        """Texture parameters and the samplers the body uses each with (GLSL passes one
+        combined sampler per pair)."""
+        model = self.model_of(decl)
+        found: dict[str, list[str]] = {}
+        for param in decl.params:
+            symbol = model.symbols.get(id(param))
+            if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
+                found[param.name] = []
+        if not found or decl.body is None:
+            return found
+        for node in ast.walk(decl.body):
+            if isinstance(node, ast.MethodCall) and isinstance(node.object, ast.Identifier) \
+                    and node.object.name in found:
+                sampler = node.args[0].name if node.args and isinstance(
+                    node.args[0], ast.Identifier) and node.method.startswith(
+                    ("Sample", "Gather")) else None
+                name = sampler or "texel"
+                if name not in found[node.object.name]:
+                    found[node.object.name].append(name)
+        return found
+
+    def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
+        self._textures = self._texture_params(node)
+        self._model = self.model_of(node)
+        pad = self.indent * depth
+        params = ", ".join(self.param(p) for p in node.params)
+        head = self.type_spec(node.return_type)
+        signature = f"{pad}{head} {self.name(node.name)}({params})"
+        if node.body is None:
+            return [signature + ";"]
+        return [signature] + self.block(node.body, depth)
+
+    def param(self, node: ast.Param) -> str:
+        if node.name in self._textures:
+            symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+            kind = sampler_type(symbol.type) if isinstance(symbol, Symbol) else "sampler2D"
+            return ", ".join(f"{kind} {node.name}_{s}" for s in self._textures[node.name]) \
+                or f"{kind} {node.name}_texel"
+        modifiers = [m for m in node.modifiers if m in ("in", "out", "inout", "const")]
+        return " ".join([*modifiers, self.type_spec(node.type),
+                         self.name(node.name)]) + self.dims(node.array_dims)
+
+    # ------------------------------------------------------------ statements
+
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        if isinstance(node, ast.For | ast.While | ast.DoWhile | ast.If | ast.Switch) and \
+                node.attributes:
+            node = _replace(node, attributes=[])
+        if isinstance(node, ast.DeclStmt):
+            return self._var_lines(node.decl, depth, top=False)
+        if isinstance(node, ast.Pragma):
+            return []
+        if isinstance(node, ast.For) and isinstance(node.init, ast.VarDecl):
+            init = self._var_lines(node.init, 0, top=False)[0].rstrip(";")
+            pad = self.indent * depth
+            cond = self.expr(node.cond) if node.cond is not None else ""
+            step = self.expr(node.step) if node.step is not None else ""
+            return [f"{pad}for ({init}; {cond}; {step})"] + self._body(node.body, depth)
+        return super().stmt(node, depth)
+
+    # ------------------------------------------------------------ expressions
+
+    def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Identifier):
+            member = self._member(node)
+            if member is not None:
+                return self.read_text(member, None)
+            return self.name(node.name)
+        if isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier):
+            member = self._member(node.object)
+            if member is not None:
+                return self.read_text(member, self.expr(node.index))
+        if isinstance(node, ast.Literal):
+            return _literal(node)
+        if isinstance(node, ast.Convert):
+            return self._convert(node)
+        if isinstance(node, ast.Cast):
+            return self._cast(node)
+        if isinstance(node, ast.Construct):
+            return f"{self.type_spec(node.type)}({self._args(node.args)})"
+        if isinstance(node, ast.Binary):
+            return self._binary(node)
+        if isinstance(node, ast.Unary) and node.op == "!" and self._is_vector(node.operand):
+            return f"not({self.expr(node.operand)})"
+        if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
+            return (f"mix({self.expr(node.else_, _ASSIGN)}, {self.expr(node.then, _ASSIGN)}, "
+                    f"{self.expr(node.cond, _ASSIGN)})")
+        if isinstance(node, ast.Member):
+            return f"{self._object(node.object)}.{self._field(node)}"
+        if isinstance(node, ast.Call):
+            return self._call(node)
+        if isinstance(node, ast.MethodCall):
+            return self._method(node)
+        return super()._expr(node)
+
+    def _field(self, node: ast.Member) -> str:
+        owner = self._type(node.object)
+        return self.name(node.name) if isinstance(owner, T.StructType) else node.name
+
+    def _is_vector(self, node: ast.Expr) -> bool:
+        t = self._type(node)
+        return isinstance(t, T.VectorType) and t.size > 1
+
+    def _member(self, node: ast.Identifier) -> CBufferMember | None:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if isinstance(symbol, Symbol) and symbol.kind == "uniform":
+            return self.members.get(symbol.name)
+        return None
+
+    def read_text(self, member: CBufferMember, index: str | None) -> str:
+        """GLSL reading a cbuffer member (element `index` of an array) from its registers."""
+        packed = member.packed
+        t = packed.type
+        register = packed.offset // 16
+        component = packed.offset % 16 // 4
+        if isinstance(t, T.ArrayType):
+            if index is None:
+                raise GlslError(f"cbuffer array '{packed.name}' used whole")
+            element = t.element
+            stride = (packed.array_stride or 16) // 16
+            base = f"{register} + {stride} * int({index})" if stride != 1 else \
+                f"{register} + int({index})"
+            return self._read(member.array, base, component, element, packed.row_major)
+        if index is not None:
+            return f"{self._read(member.array, str(register), component, t, packed.row_major)}" \
+                f"[{index}]"
+        return self._read(member.array, str(register), component, t, packed.row_major)
+
+    def _read(self, array: str, register: str, component: int, t: T.Type,
+              row_major: bool) -> str:
+        if isinstance(t, T.MatrixType):
+            vectors = t.rows if row_major else t.cols
+            size = t.cols if row_major else t.rows
+            swizzle = "xyzw"[:size]
+            parts = ", ".join(f"{array}[{register} + {i}].{swizzle}" if i else
+                              f"{array}[{register}].{swizzle}" for i in range(vectors))
+            if row_major:  # registers are HLSL rows: GLSL columns directly
+                return f"{glsl_type(t)}({parts})"
+            flipped = T.MatrixType(t.scalar, t.cols, t.rows)
+            return f"transpose({glsl_type(flipped)}({parts}))"
+        size = t.size if isinstance(t, T.VectorType) else 1
+        value = f"{array}[{register}].{'xyzw'[component:component + size]}"
+        scalar = T.scalar_of(t)
+        kind = scalar.kind if scalar is not None else "float"
+        if kind == "int":
+            return f"floatBitsToInt({value})"
+        if kind == "uint":
+            return f"floatBitsToUint({value})"
+        if kind == "bool":
+            zero = "0u" if size == 1 else f"uvec{size}(0u)"
+            return (f"(floatBitsToUint({value}) != {zero})" if size == 1 else
+                    f"notEqual(floatBitsToUint({value}), {zero})")
+        return value
+
+    def _convert(self, node: ast.Convert) -> str:
+        source, target = self._type(node.operand), node.type
+        inner = self.expr(node.operand, _ASSIGN)
+        if node.kind == "truncate" and isinstance(source, T.VectorType) and \
+                isinstance(target, T.VectorType) and source.scalar == target.scalar:
+            return f"{self._object(node.operand)}.{'xyzw'[:target.size]}"
+        if node.kind == "truncate" and isinstance(target, T.ScalarType) and \
+                isinstance(source, T.VectorType):
+            value = f"{self._object(node.operand)}.x"
+            return value if source.scalar == target else f"{glsl_type(target)}({value})"
+        return f"{glsl_type(target)}({inner})"
+
+    def _cast(self, node: ast.Cast) -> str:
+        target = self._type(node)
+        if isinstance(target, T.StructType):
+            if isinstance(node.operand, ast.Literal) and node.operand.text.rstrip("fFhHuUlL") \
+                    in ("0", "0.0", "0."):
+                return self._zero(target)
+            raise GlslError(f"cast to struct '{target.name}' from a non-zero value")
+        if target is None:
+            raise GlslError("untyped cast")
+        return f"{glsl_type(target)}({self.expr(node.operand, _ASSIGN)})"
+
+    def _zero(self, t: T.Type) -> str:
+        if isinstance(t, T.StructType):
+            fields = self.struct_fields.get(t.name)
+            if fields is None:
+                fields = [ft for _, ft in t.fields]
+            return f"{t.name}({', '.join(self._zero(f) for f in fields)})"
+        if isinstance(t, T.ArrayType):
+            items = ", ".join([self._zero(t.element)] * (t.size or 1))
+            return f"{glsl_type(t.element)}[{t.size}]({items})"
+        zero = {"bool": "false", "int": "0", "uint": "0u"}.get(
+            T.scalar_of(t).kind if T.scalar_of(t) else "float", "0.0")
+        return f"{glsl_type(t)}({zero})" if not isinstance(t, T.ScalarType) else zero
+
+    def _binary(self, node: ast.Binary) -> str:
+        left, right = self._type(node.left), self._type(node.right)
+        if node.op in _COMPARE and (self._is_vector(node.left) or self._is_vector(node.right)):
+            return f"{_COMPARE[node.op]}({self.expr(node.left, _ASSIGN)}, " \
+                f"{self.expr(node.right, _ASSIGN)})"
+        if node.op in ("&&", "||") and (self._is_vector(node.left) or
+                                        self._is_vector(node.right)):
+            raise GlslError(f"componentwise '{node.op}' on vectors")
+        if node.op == "*" and isinstance(left, T.MatrixType) and isinstance(right, T.MatrixType):
+            return f"matrixCompMult({self.expr(node.left, _ASSIGN)}, " \
+                f"{self.expr(node.right, _ASSIGN)})"
+        if node.op == "%" and T.scalar_of(left or T.INT) is not None and \
+                T.scalar_of(left).kind == "float":
+            self.helpers.add("fmod")
+            return f"shadergen_fmod({self.expr(node.left, _ASSIGN)}, " \
+                f"{self.expr(node.right, _ASSIGN)})"
+        return super()._expr(node)
+
+    def _call(self, node: ast.Call) -> str:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        args = node.args
+        if isinstance(symbol, FunctionSymbol):
+            return f"{self.name(node.name)}({self._user_args(symbol.decl, args)})"
+        name = node.name
+        if name == "mul":
+            a, b = args
+            ta, tb = self._type(a), self._type(b)
+            if isinstance(ta, T.VectorType) and isinstance(tb, T.VectorType):
+                return f"dot({self.expr(a, _ASSIGN)}, {self.expr(b, _ASSIGN)})"
+            if isinstance(ta, T.ScalarType) or isinstance(tb, T.ScalarType):
+                return f"({self.expr(a, _UNARY)} * {self.expr(b, _UNARY)})"
+            return f"({self.expr(b, _UNARY)} * {self.expr(a, _UNARY)})"
+        if name in ("any", "all"):
+            t = self._type(args[0])
+            scalar = T.scalar_of(t) if t is not None else None
+            if isinstance(t, T.ScalarType):
+                return f"({self.expr(args[0])} != {self._zero(t)})" if t.kind != "bool" \
+                    else self.expr(args[0])
+            if scalar is not None and scalar.kind != "bool":
+                return f"{name}(notEqual({self.expr(args[0], _ASSIGN)}, {self._zero(t)}))"
+        if name in ("asfloat",):
+            t = self._type(args[0])
+            kind = T.scalar_of(t).kind if t is not None and T.scalar_of(t) else "float"
+            function = {"int": "intBitsToFloat", "uint": "uintBitsToFloat"}.get(kind)
+            return f"{function}({self._args(args)})" if function else self.expr(args[0])
+        if name == "mad":
+            t = self._type(node)
+            scalar = T.scalar_of(t) if t is not None else None
+            if scalar is not None and scalar.kind != "float":
+                return f"({self.expr(args[0], _UNARY)} * {self.expr(args[1], _UNARY)} + " \
+                    f"{self.expr(args[2], _UNARY)})"
+        if name in _HELPERS:
+            self.helpers.add(name)
+            return f"{_HELPERS[name]}({self._args(args)})"
+        if name in _RENAMED:
+            return f"{_RENAMED[name]}({self._args(args)})"
+        if name in _SAME:
+            return f"{name}({self._args(args)})"
+        raise GlslError(f"intrinsic '{name}' is not translated to GLSL")
+
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
+        """Arguments of a user call; a texture argument becomes the combined samplers the
+        callee's parameter stands for."""
+        textures = self._texture_params(callee)
+        parts = []
+        for param, arg in zip(callee.params, args, strict=False):
+            if param.name not in textures:
+                parts.append(self.expr(arg, _ASSIGN))
+                continue
+            if not isinstance(arg, ast.Identifier):
+                raise GlslError("a texture argument that is not a named texture")
+            for sampler in textures[param.name] or ["texel"]:
+                if arg.name in self._textures:
+                    parts.append(f"{arg.name}_{sampler}")
+                else:
+                    parts.append(self.combined(arg.name, None if sampler == "texel"
+                                               else sampler))
+        return ", ".join(parts)
+
+    def _combined(self, texture: str, sampler: str | None) -> str:
+        if texture in self._textures:  # a texture parameter: its combined parameter
+            return f"{texture}_{sampler or 'texel'}"
+        return self.combined(texture, sampler)
+
+    def _method(self, node: ast.MethodCall) -> str:
+        if not isinstance(node.object, ast.Identifier):
+            raise GlslError("a method call on something other than a named texture")
+        texture = node.object.name
+        args = node.args
+        method = node.method
+        if method in ("Sample", "SampleLevel", "SampleGrad", "SampleBias", "Gather"):
+            sampler = args[0]
+            if not isinstance(sampler, ast.Identifier):
+                raise GlslError("a sampler that is not a named global")
+            combined = self._combined(texture, sampler.name)
+            rest = [self.expr(a, _ASSIGN) for a in args[1:]]
+            function = {"Sample": "texture", "SampleLevel": "textureLod",
+                        "SampleGrad": "textureGrad", "SampleBias": "texture",
+                        "Gather": "textureGather"}[method]
+            if method == "Sample" and len(rest) == 2:
+                function = "textureOffset"
+            return f"{function}({combined}, {', '.join(rest)})"
+        if method == "Load":
+            combined = self._combined(texture, None)
+            location = self.expr(args[0], _POSTFIX)
+            t = self._type(args[0])
+            size = t.size if isinstance(t, T.VectorType) else 1
+            coords = "xyzw"[:size - 1]
+            return f"texelFetch({combined}, {location}.{coords}, {location}.{'xyzw'[size - 1]})"
+        if method == "GetDimensions":
+            combined = self._combined(texture, None)
+            outs = [self.expr(a, _ASSIGN) for a in args]
+            parts = []
+            for index, target in enumerate(outs):
+                t = self._type(args[index])
+                cast = glsl_type(t) if t is not None else "uint"
+                parts.append(f"{target} = {cast}(textureSize({combined}, 0)."
+                             f"{'xyzw'[index]})")
+            return ", ".join(parts)
+        raise GlslError(f"texture method '{method}' is not translated to GLSL")
+
+
+def _literal(node: ast.Literal) -> str:
+    text = node.text
+    if node.kind == "float":
+        text = text.rstrip("hH")
+        if text.lower().endswith("l") and not text.lower().endswith("lf"):
+            text = text[:-1] + "lf"
+    return text
+
+
+def _replace(node, **changes):
+    return dataclasses.replace(node, **changes)
+
+
+def helper_source(names: set[str]) -> str:
+    """The sections of templates/glsl_helpers.glsl that `names` need, in file order."""
+    text = (data_dir("templates") / "glsl_helpers.glsl").read_text(encoding="utf-8")
+    sections = text.split("//@ ")[1:]
+    out = []
+    for section in sections:
+        name, _, body = section.partition("\n")
+        if name.strip() in names:
+            out.append(body.strip())
+    return "\n\n".join(out)

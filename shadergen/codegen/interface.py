@@ -1,0 +1,116 @@
+"""Struct synthesis: the surface structs' fields, semantics and locations for one variant.
+
+The user never declares `VTX_FUNC_INPUT/OUTPUT`, `SUF_FUNC_INPUT/OUTPUT` or
+`LIGHT_FUNC_INPUT/OUTPUT`; each gets the fields that the stage's selected code
+reads or writes, in the fixed order of DESIGN §1's tables (vertex inputs,
+surface outputs, light inputs) or, for interpolants, in the order `vtxFunc`
+first writes them.  Semantics and locations follow from that order alone, so
+the same surface always yields the same interface.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from shadergen.codegen.mesh_types import VERTEX_SEMANTICS, MeshType
+from shadergen.semantics import types as T
+from shadergen.semantics.surface import LIGHT_INPUTS, LIGHT_OUTPUTS, SURFACE_OUTPUTS, VERTEX_INPUTS
+
+# DXGI formats for the attribute types a vertex stream can hold.
+_FORMATS = {
+    ("float", 1): "R32_FLOAT", ("float", 2): "R32G32_FLOAT", ("float", 3): "R32G32B32_FLOAT",
+    ("float", 4): "R32G32B32A32_FLOAT", ("uint", 1): "R32_UINT", ("uint", 2): "R32G32_UINT",
+    ("uint", 3): "R32G32B32_UINT", ("uint", 4): "R32G32B32A32_UINT", ("int", 1): "R32_SINT",
+    ("int", 2): "R32G32_SINT", ("int", 3): "R32G32B32_SINT", ("int", 4): "R32G32B32A32_SINT",
+}
+
+
+@dataclass(frozen=True)
+class Field:
+    """One member of a synthesized struct, as the templates spell it."""
+
+    name: str
+    type: T.Type
+    semantic: str | None = None
+    location: int | None = None
+    interpolation: str | None = None  # "nointerpolation" for integer interpolants
+    per_instance: bool = False
+
+    @property
+    def type_name(self) -> str:
+        return str(self.type)
+
+    @property
+    def slots(self) -> int:
+        """Locations (16-byte registers) the field occupies: a matrix takes one per row."""
+        return self.type.rows if isinstance(self.type, T.MatrixType) else 1
+
+    @property
+    def format(self) -> str | None:
+        scalar = T.scalar_of(self.type)
+        size = self.type.size if isinstance(self.type, T.VectorType) else 1
+        kind = "float" if scalar is not None and scalar.kind == "float" else \
+            scalar.kind if scalar is not None else None
+        return _FORMATS.get((kind, size))
+
+
+@dataclass(frozen=True)
+class Interface:
+    """Every synthesized struct of one variant, and the vertex input layout."""
+
+    vertex_inputs: tuple[Field, ...]      # VTX_FUNC_INPUT
+    skinned_inputs: tuple[str, ...]       # of those, the ones the skinned template transforms
+    attributes: tuple[Field, ...]         # the vertex shader's input layout (with locations)
+    interpolants: tuple[Field, ...]       # VTX_FUNC_OUTPUT = SUF_FUNC_INPUT
+    surface_outputs: tuple[Field, ...]    # SUF_FUNC_OUTPUT
+    light_inputs: tuple[Field, ...]       # LIGHT_FUNC_INPUT
+    light_outputs: tuple[Field, ...]      # LIGHT_FUNC_OUTPUT
+
+
+def _ordered(table: dict[str, T.Type], used: set[str]) -> tuple[Field, ...]:
+    return tuple(Field(name, t) for name, t in table.items() if name in used)
+
+
+def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
+               base: str) -> tuple[Field, ...]:
+    """Numbered semantics (`TEXCOORD0`, ...) and locations in order; matrices take a row each."""
+    out: list[Field] = []
+    location = 0
+    number = 0
+    for index, (name, t) in enumerate(fields):
+        if index == 0 and first_semantic is not None:
+            out.append(Field(name, t, first_semantic))
+            continue
+        scalar = T.scalar_of(t)
+        flat = "nointerpolation" if scalar is not None and scalar.kind != "float" else None
+        field = Field(name, t, f"{base}{number}", location, flat)
+        out.append(field)
+        location += field.slots
+        number += field.slots
+    return tuple(out)
+
+
+def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
+                    surface_used: set[str], light_reads: set[str],
+                    engine_reads: set[str]) -> Interface:
+    vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
+    input_names = [f.name for f in vertex_inputs]
+    attributes: list[Field] = []
+    location = 0
+    for f in vertex_inputs:
+        attributes.append(Field(f.name, f.type, VERTEX_SEMANTICS[f.name], location))
+        location += f.slots
+    for extra in mesh.attributes_for(input_names, engine_reads):
+        attributes.append(Field(extra.name, extra.type, extra.semantic, location,
+                                per_instance=extra.per_instance))
+        location += 1
+    skinned = tuple(n for n in input_names if n in mesh.skinned_inputs)
+    return Interface(
+        vertex_inputs=vertex_inputs,
+        skinned_inputs=skinned,
+        attributes=tuple(attributes),
+        interpolants=_semantics(list(interpolants.items()), "SV_Position", "TEXCOORD"),
+        surface_outputs=_ordered(SURFACE_OUTPUTS, surface_used),
+        light_inputs=_ordered(LIGHT_INPUTS, light_reads),
+        light_outputs=_ordered(LIGHT_OUTPUTS, set(LIGHT_OUTPUTS)),
+    )

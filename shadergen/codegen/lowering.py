@@ -1,0 +1,177 @@
+"""Surface blocks to plain HLSL, with every binding and cbuffer offset made explicit.
+
+`ShaderConstant` becomes `cbuffer Material : register(b2)`; `TextureResource`
+members become textures bound from `t1` on, in declaration order; user
+textures, samplers and cbuffers without a register get the next free one.
+Registers are assigned once per surface, over everything it declares, so a
+resource binds to the same slot in every pass and mesh type however much of the
+program a stage keeps.  Every cbuffer member gets an explicit `packoffset` from
+the fxc packing rules (`layout.py`): glslang's own default packing differs after
+arrays and matrices, and explicit offsets make every compiler agree with the
+reflection.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from shadergen.analysis.selection import Item, ProgramIndex
+from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.util.diagnostics import Diagnostic
+
+MATERIAL_CBUFFER = "Material"
+MATERIAL_REGISTER = "b2"
+FIRST_MATERIAL_TEXTURE = 1
+_REGISTER_CLASS = {"cbuffer": "b", "tbuffer": "t", "texture": "t", "sampler": "s", "uav": "u"}
+
+
+@dataclass(frozen=True)
+class Binding:
+    """A resource a shader binds: its name, what it is, and its register (`t1`, `s0`)."""
+
+    name: str
+    kind: str  # cbuffer, tbuffer, texture, sampler, uav
+    register: str
+    type: str
+
+    @property
+    def slot(self) -> int:
+        return int(self.register[1:])
+
+
+@dataclass(frozen=True)
+class CBufferLayout:
+    name: str
+    register: str
+    packed: PackedBuffer
+
+
+@dataclass
+class Lowered:
+    """What one item prints as, the bindings it declares and the cbuffer layout, if any."""
+
+    decl: ast.Node
+    bindings: list[Binding]
+    layout: CBufferLayout | None = None
+
+
+def _resource_kind(t: T.Type) -> str | None:
+    if isinstance(t, T.SamplerType):
+        return "sampler"
+    if isinstance(t, T.ArrayType):
+        return _resource_kind(t.element)
+    if isinstance(t, T.ResourceType):
+        return "uav" if t.kind.startswith(("RW", "Append", "Consume")) else "texture"
+    return None
+
+
+def _explicit_register(declarator: ast.Declarator | ast.BufferDecl) -> str | None:
+    qualifiers = ([declarator.register] if isinstance(declarator, ast.BufferDecl)
+                  else declarator.qualifiers)
+    for qualifier in qualifiers:
+        if isinstance(qualifier, ast.Register) and qualifier.parts:
+            return qualifier.parts[0]
+    return None
+
+
+def _plain(declarator: ast.Declarator, *qualifiers: ast.Node) -> ast.Declarator:
+    """The declarator without semantics, annotations or initializer, with `qualifiers`."""
+    return dataclasses.replace(declarator, qualifiers=list(qualifiers), annotations=None,
+                               init=None)
+
+
+class Lowering:
+    """Lowers every item of a program index; ask it per item with `lowered(item)`."""
+
+    def __init__(self, index: ProgramIndex) -> None:
+        self.diagnostics: list[Diagnostic] = []
+        self._used: dict[str, set[int]] = {c: set() for c in "btsu"}
+        self._results: dict[int, Lowered] = {}
+        for item in index.items:  # explicit registers first, so assigned ones avoid them
+            for register in self._explicit(item):
+                self._used[register[0]].add(int(register[1:]))
+        for item in index.items:
+            self._results[id(item)] = self._lower(item)
+
+    def lowered(self, item: Item) -> Lowered:
+        """Items added to the index later (a pass's default lighting) are lowered on demand."""
+        if id(item) not in self._results:
+            self._results[id(item)] = self._lower(item)
+        return self._results[id(item)]
+
+    def _explicit(self, item: Item) -> list[str]:
+        decl = item.decl
+        found = []
+        if isinstance(decl, ast.BufferDecl) and _explicit_register(decl):
+            found.append(_explicit_register(decl))
+        elif isinstance(decl, ast.VarDecl):
+            found += [r for d in decl.declarators if (r := _explicit_register(d))]
+        elif isinstance(decl, ast.ShaderConstantBlock):
+            found.append(MATERIAL_REGISTER)
+        return [r for r in found if r and r[0] in self._used and r[1:].isdigit()]
+
+    def _take(self, register_class: str, start: int = 0) -> str:
+        slot = start
+        while slot in self._used[register_class]:
+            slot += 1
+        self._used[register_class].add(slot)
+        return f"{register_class}{slot}"
+
+    def _lower(self, item: Item) -> Lowered:
+        decl = item.decl
+        if isinstance(decl, ast.ShaderConstantBlock):
+            return self._cbuffer(item, "cbuffer", MATERIAL_CBUFFER, MATERIAL_REGISTER,
+                                 decl.members, decl.span)
+        if isinstance(decl, ast.BufferDecl):
+            register = _explicit_register(decl) or self._take(_REGISTER_CLASS[decl.kind])
+            return self._cbuffer(item, decl.kind, decl.name, register, decl.members, decl.span)
+        if isinstance(decl, ast.VarDecl) and "static" not in decl.modifiers and \
+                "groupshared" not in decl.modifiers:
+            return self._resources(item, decl)
+        return Lowered(decl, [])
+
+    def _resources(self, item: Item, decl: ast.VarDecl) -> Lowered:
+        declarators, bindings = [], []
+        material = item.in_texture_block
+        for declarator in decl.declarators:
+            symbol = item.model.symbols.get(id(declarator))
+            kind = _resource_kind(symbol.type) if symbol is not None else None
+            if kind is None:
+                declarators.append(declarator)
+                continue
+            register = _explicit_register(declarator) or self._take(
+                _REGISTER_CLASS[kind], FIRST_MATERIAL_TEXTURE if material else 0)
+            declarators.append(_plain(declarator, ast.Register([register])))
+            bindings.append(Binding(declarator.name, kind, register, str(symbol.type)))
+        return Lowered(dataclasses.replace(decl, declarators=declarators), bindings)
+
+    def _cbuffer(self, item: Item, kind: str, name: str, register: str,
+                 members: list[ast.VarDecl], span) -> Lowered:
+        entries: list[tuple[str, T.Type, bool]] = []
+        for member in members:
+            for declarator in member.declarators:
+                symbol = item.model.symbols.get(id(declarator))
+                member_type = symbol.type if symbol is not None else T.FLOAT
+                entries.append((declarator.name, member_type, "row_major" in member.modifiers))
+        packed = pack_cbuffer(entries)
+        by_name: dict[str, PackedMember] = {m.name: m for m in packed.members}
+        lowered_members = []
+        for member in members:
+            declarators = [
+                _plain(d, ast.PackOffset(*_split(by_name[d.name].packoffset())))
+                for d in member.declarators
+            ]
+            modifiers = [m for m in member.modifiers if m in ("row_major", "column_major")]
+            lowered_members.append(dataclasses.replace(member, modifiers=modifiers,
+                                                       declarators=declarators))
+        decl = ast.BufferDecl(kind, name, ast.Register([register]), lowered_members, span=span)
+        binding = Binding(name, kind, register, kind)
+        return Lowered(decl, [binding], CBufferLayout(name, register, packed))
+
+
+def _split(offset: str) -> tuple[str, str | None]:
+    register, _, component = offset.partition(".")
+    return register, component or None

@@ -1,0 +1,181 @@
+"""Render passes as data: a folder with a `pass.toml` manifest and Jinja templates.
+
+A pass says what it needs from a surface (the `SUF_FUNC_OUTPUT` fields its frame
+reads, the lighting function it calls), what it writes (render targets), which
+pass-specific engine resources it makes available, and whether it needs a pixel
+shader.  The generator reads only this description and the templates, so a user
+adds a pass with `--template-dir DIR` (a folder holding `passes/<name>/`)
+without touching Python.  The manifest format is documented in the README.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from shadergen.semantics.material_params import RENDER_TYPES
+from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS
+from shadergen.util.resources import data_dir
+from shadergen.util.toml_file import TomlFile
+
+MANIFEST = "pass.toml"
+PIXEL_SHADER_MODES = ("always", "side-effects")
+LIGHT_FUNCTIONS = tuple(name for name in ENTRY_POINTS if name.startswith("lightFunc"))
+
+# Engine-include names that only a pass offering them may use (`offers`): the
+# light buffer exists only after the light pre-pass accumulation, the forward
+# light only in a forward pass.  Everything else in the engine include is
+# available to every pass.
+PASS_RESOURCES: frozenset[str] = frozenset({
+    "lightBuffer", "lightDirection", "lightColor", "ambientColor",
+})
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
+_SEMANTIC = re.compile(r"^SV_(Target[0-7]|Depth)$")
+_TARGET_TYPES = ("float", "float2", "float3", "float4", "uint", "uint2", "uint4", "int", "int4")
+
+
+@dataclass(frozen=True)
+class RenderTarget:
+    """One pixel-shader output: `SV_Target0 float4 color`, or `SV_Depth`."""
+
+    name: str
+    semantic: str
+    type: str
+
+    def to_json(self) -> dict[str, str]:
+        return {"name": self.name, "semantic": self.semantic, "type": self.type}
+
+
+@dataclass(frozen=True)
+class PassSpec:
+    """A pass manifest, checked, with the template names the generator renders."""
+
+    name: str
+    folder: Path
+    description: str
+    render_types: tuple[str, ...]
+    surface_outputs: tuple[str, ...]
+    light_function: str | None
+    default_lighting: Path | None
+    offers: frozenset[str]
+    uses: tuple[str, ...]
+    targets: tuple[RenderTarget, ...]
+    pixel_shader: str
+    vertex_template: str
+    pixel_template: str
+
+    def applies_to(self, render_type: str) -> bool:
+        return render_type in self.render_types
+
+
+_KEYS = {
+    "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
+    "default_lighting": str, "offers": list, "uses": list, "targets": list,
+    "pixel_shader": str,
+}
+_TARGET_KEYS = {"name", "semantic", "type"}
+
+
+class _Manifest(TomlFile):
+    """Reads one manifest, reporting problems at the line of the key they concern."""
+
+    def __init__(self, path: Path) -> None:
+        super().__init__(path, "pass manifest")
+
+    def load(self) -> dict[str, Any]:
+        data = super().load()
+        for key, value in data.items():
+            if key not in _KEYS:
+                known = ", ".join(sorted(_KEYS))
+                raise self.fail(f"unknown key '{key}' in pass manifest; known keys: {known}",
+                                key)
+            if not isinstance(value, _KEYS[key]):
+                raise self.fail(f"'{key}' must be a {_KEYS[key].__name__}", key)
+        return data
+
+    def names(self, data: dict[str, Any], key: str, allowed: Sequence[str] | None) -> tuple:
+        values = data.get(key, [])
+        for value in values:
+            if not isinstance(value, str) or (allowed is not None and value not in allowed):
+                choices = f"; expected one of: {', '.join(allowed)}" if allowed else ""
+                raise self.fail(f"'{key}' has an invalid entry {value!r}{choices}", key)
+        return tuple(values)
+
+
+def load_pass(folder: Path) -> PassSpec:
+    """The pass in `folder`; a bad manifest or a missing template raises CompileError."""
+    manifest = _Manifest(folder / MANIFEST)
+    data = manifest.load()
+    name = folder.name
+    if not _NAME.match(name):
+        raise manifest.fail(f"pass folder name '{name}' is not a valid pass name")
+    light = data.get("light_function")
+    if light is not None and light not in LIGHT_FUNCTIONS:
+        raise manifest.fail(f"'light_function' must be one of: {', '.join(LIGHT_FUNCTIONS)}",
+                            "light_function")
+    default_lighting = None
+    if "default_lighting" in data:
+        if light is None:
+            raise manifest.fail("'default_lighting' needs a 'light_function'", "default_lighting")
+        default_lighting = folder / data["default_lighting"]
+        if not default_lighting.is_file():
+            raise manifest.fail(f"'default_lighting' file '{data['default_lighting']}' does "
+                                "not exist in the pass folder", "default_lighting")
+    mode = data.get("pixel_shader", "always")
+    if mode not in PIXEL_SHADER_MODES:
+        raise manifest.fail(f"'pixel_shader' must be one of: {', '.join(PIXEL_SHADER_MODES)}",
+                            "pixel_shader")
+    targets = []
+    for entry in data.get("targets", []):
+        if not isinstance(entry, dict) or set(entry) != _TARGET_KEYS or \
+                not all(isinstance(v, str) for v in entry.values()):
+            raise manifest.fail("each [[targets]] entry needs exactly 'name', 'semantic' and "
+                                "'type' (strings)", "targets")
+        if not _SEMANTIC.match(entry["semantic"]):
+            raise manifest.fail(f"render target semantic '{entry['semantic']}' must be "
+                                "SV_Target0..7 or SV_Depth", "targets")
+        if entry["type"] not in _TARGET_TYPES:
+            raise manifest.fail(f"render target type '{entry['type']}' must be one of: "
+                                f"{', '.join(_TARGET_TYPES)}", "targets")
+        targets.append(RenderTarget(entry["name"], entry["semantic"], entry["type"]))
+    if not targets and mode == "always":
+        raise manifest.fail("a pass with no render targets must set "
+                            "pixel_shader = \"side-effects\"", "pixel_shader")
+    pixel_template = f"passes/{name}/ps.hlsl.j2"
+    if not (folder / "ps.hlsl.j2").is_file():
+        raise manifest.fail(f"pass '{name}' has no pixel-shader template 'ps.hlsl.j2'")
+    vertex_template = (f"passes/{name}/vs.hlsl.j2" if (folder / "vs.hlsl.j2").is_file()
+                       else "frame/vs.hlsl.j2")
+    return PassSpec(
+        name=name, folder=folder, description=data.get("description", ""),
+        render_types=manifest.names(data, "render_types", RENDER_TYPES) or RENDER_TYPES,
+        surface_outputs=manifest.names(data, "surface_outputs", tuple(SURFACE_OUTPUTS)),
+        light_function=light, default_lighting=default_lighting,
+        offers=frozenset(manifest.names(data, "offers", sorted(PASS_RESOURCES))),
+        uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
+        vertex_template=vertex_template, pixel_template=pixel_template)
+
+
+def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
+    """Where templates are looked up: the user's folders first, then the built-in ones."""
+    return [*template_dirs, data_dir("templates")]
+
+
+def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
+    """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one."""
+    found: dict[str, PassSpec] = {}
+    for root in reversed(template_roots(template_dirs)):
+        folder = root / "passes"
+        if not folder.is_dir():
+            continue
+        for child in sorted(folder.iterdir()):
+            if (child / MANIFEST).is_file():
+                found[child.name] = load_pass(child)
+    return found
+
+
+BUILTIN_PASSES = ("gbuffer", "material", "forward", "depth")

@@ -1,0 +1,105 @@
+"""The reflection JSON of a variant: everything an engine needs to bind it without the shader.
+
+Its shape is fixed by `schemas/reflection.schema.json` (tests validate every
+generated file against it).  Lists are in a deterministic order (declaration
+order, then register), every key is always present, so files diff cleanly.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from shadergen.codegen.interface import Field, Interface
+
+if TYPE_CHECKING:
+    from shadergen.codegen.mesh_types import MeshType
+    from shadergen.codegen.passes import PassSpec
+    from shadergen.codegen.program import StageProgram, SurfaceView
+
+SCHEMA_ID = "shadergen-reflection/1"
+SCHEMA_PATH = Path(__file__).parent / "schemas" / "reflection.schema.json"
+
+
+def schema() -> dict[str, Any]:
+    return json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+
+
+def _attribute(f: Field) -> dict[str, Any]:
+    return {"name": f.name, "semantic": f.semantic, "type": f.type_name, "format": f.format,
+            "location": f.location, "rate": "instance" if f.per_instance else "vertex"}
+
+
+def _interpolant(f: Field) -> dict[str, Any]:
+    return {"name": f.name, "semantic": f.semantic, "type": f.type_name,
+            "location": f.location, "interpolation": f.interpolation or "linear"}
+
+
+def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
+                     interface: Interface, stages: list[StageProgram],
+                     omitted: str | None) -> dict[str, Any]:
+    cbuffers: dict[str, dict[str, Any]] = {}
+    resources: dict[str, dict[str, Any]] = {}
+    read = set().union(*(s.globals_read for s in stages))
+    for stage in stages:
+        for item in stage.selection.items:
+            lowered = program.lowering.lowered(item)
+            if lowered.layout is not None:
+                layout = lowered.layout
+                entry = cbuffers.setdefault(layout.name, {
+                    "name": layout.name, "register": layout.register,
+                    "slot": int(layout.register[1:]), "size": layout.packed.size,
+                    "registers": layout.packed.registers, "stages": [],
+                    "members": [{
+                        "name": m.name, "type": str(m.type), "offset": m.offset, "size": m.size,
+                        "row_major": m.row_major, "array_stride": m.array_stride,
+                        "used": m.name in read,
+                    } for m in layout.packed.members],
+                })
+                entry["stages"].append(stage.stage)
+                continue
+            for binding in lowered.bindings:
+                entry = resources.setdefault(binding.name, {
+                    "name": binding.name, "kind": binding.kind, "type": binding.type,
+                    "register": binding.register, "slot": binding.slot, "stages": []})
+                entry["stages"].append(stage.stage)
+    offsets = {m["name"]: m["offset"] for m in cbuffers.get("Material", {}).get("members", [])}
+    registers = {r["name"]: r["register"] for r in resources.values()}
+    params = []
+    for param in program.params:
+        entry = param.to_json()
+        entry["offset"] = offsets.get(param.name)
+        entry["register"] = registers.get(param.name)
+        entry["used"] = param.name in offsets or param.name in registers
+        params.append(entry)
+
+    def by_slot(entries: list[dict[str, Any]]) -> list[dict[str, Any]]:
+        return sorted(entries, key=lambda e: (e["slot"], e["name"]))
+
+    return {
+        "schema": SCHEMA_ID,
+        "variant": {
+            "key": f"{program.name}/{spec.name}.{mesh.name}", "surface": program.name,
+            "source": program.path, "pass": spec.name, "mesh": mesh.name,
+            "defines": dict(sorted(program.defines.items())),
+        },
+        "stages": {
+            "vertex": {"file": f"{program.name}/{stages[0].filename}", "entry": "main",
+                       "profile": "vs_5_0",
+                       "program": stages[0].program_hash},
+            "pixel": ({"file": f"{program.name}/{stages[1].filename}", "entry": "main",
+                       "profile": "ps_5_0",
+                       "program": stages[1].program_hash} if len(stages) > 1 else None),
+        },
+        "pixel_shader_omitted": omitted,
+        "vertex_attributes": [_attribute(f) for f in interface.attributes],
+        "interpolants": [_interpolant(f) for f in interface.interpolants[1:]],
+        "render_targets": [t.to_json() for t in spec.targets],
+        "constant_buffers": by_slot(list(cbuffers.values())),
+        "textures": by_slot([r for r in resources.values() if r["kind"] == "texture"]),
+        "samplers": by_slot([r for r in resources.values() if r["kind"] == "sampler"]),
+        "uavs": by_slot([r for r in resources.values() if r["kind"] == "uav"]),
+        "material_parameters": params,
+        "render_state": program.render_state.to_json(),
+    }

@@ -1,0 +1,1 @@
+"""Source text to syntax tree: preprocessor, Lark parser, AST and its builder, the HLSL printer."""

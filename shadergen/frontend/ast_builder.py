@@ -1,0 +1,482 @@
+"""Builds AST nodes directly from Lark's LALR reductions (no intermediate parse tree).
+
+Each method is named after a grammar rule (or its `-> alias`) and receives the
+rule's children: AST nodes, lists built by child rules, and the tokens the rule
+keeps.  Binary operator chains arrive flat and are grouped here by C precedence.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+from lark import Token as _LarkToken
+from lark import Transformer
+
+from shadergen.frontend import ast
+from shadergen.util.diagnostics import CompileError, Diagnostic
+from shadergen.util.source import SourceMap, Span
+
+try:
+    from lark_cython import Token as _CythonToken
+except ImportError:  # the pure-Python parser works without it, only slower
+    _CythonToken = _LarkToken
+
+Token = (_LarkToken, _CythonToken)
+
+
+# C precedence, loosest first; every binary operator is left-associative.
+BINARY_PRECEDENCE: dict[str, int] = {
+    "||": 1, "&&": 2, "|": 3, "^": 4, "&": 5,
+    "==": 6, "!=": 6,
+    "<": 7, ">": 7, "<=": 7, ">=": 7,
+    "<<": 8, ">>": 8,
+    "+": 9, "-": 9,
+    "*": 10, "/": 10, "%": 10,
+}
+
+
+_KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
+
+
+def _edge_offset(items: Any, last: bool) -> int | None:
+    """Start of the first (or end of the last) positioned item, looking into nested lists."""
+    ordered = reversed(items) if last else items
+    for item in ordered:
+        if isinstance(item, Token):
+            return item.end_pos if last else item.start_pos
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.end if last else span.start
+        if isinstance(item, list | tuple):
+            found = _edge_offset(item, last)
+            if found is not None:
+                return found
+    return None
+
+
+def _token_span(token: Any) -> Span:
+    return Span(AstBuilder.source_map, token.start_pos, token.end_pos)
+
+
+def _is_empty(children: list) -> bool:
+    """An optional `[item]` that was absent (Lark passes a single None placeholder)."""
+    return len(children) == 1 and children[0] is None
+
+
+def _strip(children: list) -> list:
+    """Drop the keyword and punctuation tokens that a `!rule` keeps for its span."""
+    return [c for c in children if not isinstance(c, Token) or c.type in _KEPT_TOKEN_TYPES]
+
+
+class AstBuilder(Transformer):
+    """Lark transformer: one callback per grammar rule, returning AST nodes.
+
+    Lark's in-parser transformer gets no position metadata, so a node's span
+    runs from its first to its last positioned child; rules that start or end
+    with a keyword or bracket are `!rules` in the grammar so those tokens count.
+    """
+
+    source_map: ClassVar[SourceMap | None] = None
+
+    def _span(self, children: list) -> Span | None:
+        start = _edge_offset(children, last=False)
+        if start is None:
+            return None
+        end = _edge_offset(children, last=True)
+        return Span(AstBuilder.source_map, start, end if end is not None else start)
+
+    # ------------------------------------------------------------ translation unit
+
+    def start(self, children):
+        return ast.TranslationUnit(children, span=self._span(children))
+
+    def pragma(self, children):
+        return ast.Pragma(str(children[0]), span=self._span(children))
+
+    # ------------------------------------------------------------ surface blocks
+
+    def render_type_block(self, children):
+        return ast.RenderTypeBlock([str(t) for t in _strip(children)], span=self._span(children))
+
+    def shader_constant_block(self, children):
+        return ast.ShaderConstantBlock(_strip(children), span=self._span(children))
+
+    def texture_resource_block(self, children):
+        return ast.TextureResourceBlock(_strip(children), span=self._span(children))
+
+    # ------------------------------------------------------------ declarations
+
+    def struct_decl(self, children):
+        name, *members = _strip(children)
+        fields = [m for m in members if isinstance(m, ast.VarDecl)]
+        methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
+        return ast.StructDecl(str(name), fields, methods, span=self._span(children))
+
+    def typedef_decl(self, children):
+        modifiers = [c for c in children if isinstance(c, str) and not isinstance(c, Token)]
+        type_spec = next(c for c in children if isinstance(c, ast.TypeSpec))
+        names = [c for c in children if isinstance(c, ast.Declarator)]
+        return ast.TypedefDecl(modifiers, type_spec, names, span=self._span(children))
+
+    def typedef_name(self, children):
+        dims, _ = _dims_and_qualifiers(children[1:])
+        return ast.Declarator(str(children[0]), dims, span=self._span(children))
+
+    def buffer_decl(self, children):
+        kind, name, register, *members = children
+        return ast.BufferDecl(str(kind), str(name), register, members, span=self._span(children))
+
+    def _var_decl(self, children):
+        *modifiers, type_spec, declarators = children
+        return ast.VarDecl(modifiers, type_spec, declarators, span=self._span(children))
+
+    global_decl = member_decl = _var_decl
+
+    def field_decl(self, children):
+        *modifiers, type_spec, body = children
+        if isinstance(body, _Method):
+            name, params, qualifiers, block = body.parts
+            return ast.FunctionDecl([], modifiers, type_spec, str(name), params, qualifiers,
+                                    block, span=self._span(children))
+        return ast.VarDecl(modifiers, type_spec, body, span=self._span(children))
+
+    def member_body(self, children):
+        return children[0]
+
+    def method_body(self, children):
+        return _Method(children)
+
+    def local_decl(self, children):
+        return ast.DeclStmt(self._var_decl(children), span=self._span(children))
+
+    def declarator_list(self, children):
+        return children
+
+    def declarator(self, children):
+        dims, qualifiers = _dims_and_qualifiers(children[1:-2])
+        return ast.Declarator(str(children[0]), dims, qualifiers, children[-2], children[-1],
+                              span=self._span(children))
+
+    def array_dim(self, children):
+        return _Dim(children[0], children[0] and children[0].span)
+
+    def semantic(self, children):
+        return ast.Semantic(str(children[0]), span=self._span(children))
+
+    def register(self, children):
+        return ast.Register([str(t) for t in children], span=self._span(children))
+
+    def packoffset(self, children):
+        register, component = children
+        return ast.PackOffset(str(register), str(component) if component else None,
+                              span=self._span(children))
+
+    def annotations(self, children):
+        return children
+
+    def annotation(self, children):
+        type_spec, name, _, value = children
+        return ast.Annotation(type_spec, str(name), value, span=self._span(children))
+
+    def initializer(self, children):
+        return children[-1]
+
+    def init_list(self, children):
+        items = [] if _is_empty(children) else children
+        return ast.InitList(items, span=self._span(children))
+
+    def modifier(self, children):
+        return str(children[0])
+
+    interp_modifier = param_modifier = buffer_kind = modifier
+
+    def type_spec(self, children):
+        if len(children) == 1:
+            token = children[0]
+            return ast.TypeSpec(str(token), span=_token_span(token))
+        name, *args = children
+        modifiers = [a[0] for a in args]
+        return ast.TypeSpec(str(name), [a[1] for a in args], modifiers if any(modifiers) else [],
+                            span=self._span(children))
+
+    def template_arg(self, children):
+        *modifiers, type_spec = children
+        return (modifiers, type_spec)
+
+    def template_int(self, children):
+        return ([], int(str(children[0]).rstrip("uUlL"), 0))
+
+    # ------------------------------------------------------------ functions
+
+    def function_decl(self, children):
+        index = 0
+        attributes: list[ast.Attribute] = []
+        while isinstance(children[index], ast.Attribute):
+            attributes.append(children[index])
+            index += 1
+        modifiers: list[str] = []
+        while isinstance(children[index], str) and not isinstance(children[index], Token):
+            modifiers.append(children[index])
+            index += 1
+        return_type, name, params, *qualifiers, body = children[index:]
+        return ast.FunctionDecl(attributes, modifiers, return_type, str(name), params,
+                                qualifiers, body, span=self._span(children))
+
+    def param_list(self, children):
+        return [] if _is_empty(children) else children
+
+    def void_params(self, children):
+        (type_spec,) = children
+        if type_spec.name != "void" or type_spec.args:
+            raise CompileError(Diagnostic.error(
+                f"expected a parameter name after '{type_spec.name}'", type_spec.span))
+        return []
+
+    def param(self, children):
+        index = 0
+        while not isinstance(children[index], ast.TypeSpec):
+            index += 1
+        dims, qualifiers = _dims_and_qualifiers(children[index + 2:-1])
+        return ast.Param(children[:index], children[index], str(children[index + 1]), dims,
+                         qualifiers, children[-1], span=self._span(children))
+
+    def attribute(self, children):
+        name, args = _strip(children)
+        return ast.Attribute(str(name), args, span=self._span(children))
+
+    def attribute_args(self, children):
+        return [] if _is_empty(children) else children
+
+    def no_body(self, children):
+        return None
+
+    # ------------------------------------------------------------ statements
+
+    def block(self, children):
+        return ast.Block(_strip(children), span=self._span(children))
+
+    def expr_stmt(self, children):
+        return ast.ExprStmt(children[0], span=self._span(children))
+
+    def empty_stmt(self, children):
+        return ast.EmptyStmt(span=self._span(children))
+
+    def _split_attributes(self, children: list) -> tuple[list[ast.Attribute], list]:
+        index = 0
+        while index < len(children) and isinstance(children[index], ast.Attribute):
+            index += 1
+        return children[:index], children[index:]
+
+    def if_stmt(self, children):
+        attributes, (cond, then, *rest) = self._split_attributes(_strip(children))
+        return ast.If(attributes, cond, then, rest[0] if rest else None, span=self._span(children))
+
+    def for_stmt(self, children):
+        attributes, (init, cond, step, body) = self._split_attributes(_strip(children))
+        return ast.For(attributes, init, cond, step, body, span=self._span(children))
+
+    def for_init(self, children):
+        if all(c is None for c in children):
+            return None
+        if len(children) == 1 and isinstance(children[0], ast.Expr):
+            return children[0]
+        return self._var_decl(children)
+
+    def while_stmt(self, children):
+        attributes, (cond, body) = self._split_attributes(_strip(children))
+        return ast.While(attributes, cond, body, span=self._span(children))
+
+    def do_stmt(self, children):
+        attributes, (body, cond) = self._split_attributes(_strip(children))
+        return ast.DoWhile(attributes, body, cond, span=self._span(children))
+
+    def switch_stmt(self, children):
+        attributes, (expr, *cases) = self._split_attributes(_strip(children))
+        return ast.Switch(attributes, expr, cases, span=self._span(children))
+
+    def switch_case(self, children):
+        labels = [c.label for c in children if isinstance(c, _Label)]
+        body = [c for c in children if not isinstance(c, _Label)]
+        start = children[0].start
+        return ast.Case(labels, body, span=Span(AstBuilder.source_map, start,
+                                                _edge_offset(body, last=True) or children[0].end))
+
+    def case_label(self, children):
+        return _Label(_strip(children)[0], children[0].start_pos, children[-1].end_pos)
+
+    def default_label(self, children):
+        return _Label(None, children[0].start_pos, children[-1].end_pos)
+
+    def break_stmt(self, children):
+        return ast.Break(span=self._span(children))
+
+    def continue_stmt(self, children):
+        return ast.Continue(span=self._span(children))
+
+    def return_stmt(self, children):
+        return ast.Return(_strip(children)[0], span=self._span(children))
+
+    def discard_stmt(self, children):
+        return ast.Discard(span=self._span(children))
+
+    # ------------------------------------------------------------ expressions
+
+    def comma(self, children):
+        return ast.Comma(children, span=self._span(children))
+
+    def ternary_op(self, children):
+        return _Ternary(children[0])
+
+    def operator_chain(self, children):
+        """Group `a op b op c ...` by C precedence (operator-precedence parsing).
+
+        Binary operators are left-associative; `?:` and assignments are
+        right-associative and bind loosest, as in C.
+        """
+        operands = [children[0]]
+        pending: list[tuple[int, Any]] = []
+        for index in range(1, len(children), 2):
+            op = children[index]
+            precedence, right_assoc = _operator_precedence(op)
+            while pending and (pending[-1][0] > precedence
+                               or (pending[-1][0] == precedence and not right_assoc)):
+                _reduce(operands, pending.pop()[1])
+            pending.append((precedence, op))
+            operands.append(children[index + 1])
+        while pending:
+            _reduce(operands, pending.pop()[1])
+        return operands[0]
+
+    def prefix(self, children):
+        op, operand = children
+        return ast.Unary(str(op), operand, span=self._span(children))
+
+    def cast(self, children):
+        dims, _ = _dims_and_qualifiers(children[1:-1])
+        return ast.Cast(children[0], dims, children[-1], span=self._span(children))
+
+    def member(self, children):
+        obj, name = children
+        span = Span(AstBuilder.source_map, obj.span.start, name.end_pos) if obj.span else None
+        return ast.Member(obj, str(name), span=span)
+
+    def method_call(self, children):
+        obj, name, args = children
+        return ast.MethodCall(obj, str(name), args, span=self._span(children))
+
+    def index(self, children):
+        obj, index = children
+        return ast.Index(obj, index, span=self._span(children))
+
+    def postfix_op(self, children):
+        operand, op = children
+        return ast.Postfix(str(op), operand, span=self._span(children))
+
+    def call(self, children):
+        name, args = children
+        return ast.Call(str(name), args, span=self._span(children))
+
+    def construct(self, children):
+        type_spec, args = children
+        return ast.Construct(type_spec, args, span=self._span(children))
+
+    def args(self, children):
+        return [] if _is_empty(children) else children
+
+    def name(self, children):
+        token = children[0]
+        return ast.Identifier(str(token), span=_token_span(token))
+
+    def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
+        def build(self, children):
+            token = children[0]
+            return ast.Literal(kind, str(token), span=_token_span(token))
+        return build
+
+    int_literal = _literal("int")
+    float_literal = _literal("float")
+    bool_literal = _literal("bool")
+    string_literal = _literal("string")
+
+
+_ASSIGN_PRECEDENCE = -1
+_TERNARY_PRECEDENCE = 0
+
+
+class _Ternary:
+    """The `? then :` part of a conditional, standing as one operator in a chain."""
+
+    __slots__ = ("then",)
+
+    def __init__(self, then: ast.Expr) -> None:
+        self.then = then
+
+
+def _operator_precedence(op: Any) -> tuple[int, bool]:
+    """(precedence, right-associative) of one operator of a chain."""
+    if isinstance(op, _Ternary):
+        return _TERNARY_PRECEDENCE, True
+    if op.type == "ASSIGN_OP" or op.type == "EQUAL":
+        return _ASSIGN_PRECEDENCE, True
+    return BINARY_PRECEDENCE[op.value], False
+
+
+def _reduce(operands: list[ast.Expr], op: Any) -> None:
+    right = operands.pop()
+    operands[-1] = _combine(op, operands[-1], right)
+
+
+def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
+    span = left.span.join(right.span) if left.span else right.span
+    if isinstance(op, _Ternary):
+        return ast.Conditional(left, op.then, right, span=span)
+    if op.type in ("ASSIGN_OP", "EQUAL"):
+        if not _is_unary_level(left):
+            raise CompileError(Diagnostic.error(
+                f"expression is not assignable (use parentheses?) before '{op.value}'", left.span))
+        return ast.Assign(op.value, left, right, span=span)
+    return ast.Binary(op.value, left, right, span=span)
+
+
+def _is_unary_level(expr: ast.Expr) -> bool:
+    """C's grammar only puts a unary expression left of `=`; `a + b = c` is a syntax error."""
+    return not isinstance(expr, ast.Binary | ast.Conditional | ast.Assign | ast.Comma)
+
+
+class _Method:
+    """The part of a member function after its return type, on its way into a FunctionDecl."""
+
+    __slots__ = ("parts",)
+
+    def __init__(self, children: list) -> None:
+        name, params, *qualifiers, body = children
+        self.parts = (name, params, qualifiers, body)
+
+
+class _Dim:
+    """One `[size]` (or `[]`) of a declarator, on its way into the node's `array_dims`."""
+
+    __slots__ = ("size", "span")
+
+    def __init__(self, size: ast.Expr | None, span: Span | None) -> None:
+        self.size = size
+        self.span = span
+
+
+def _dims_and_qualifiers(items: list) -> tuple[list, list]:
+    """Split a declarator's middle children into array sizes and `: ...` qualifiers."""
+    if not items:
+        return [], []
+    dims = [item.size for item in items if isinstance(item, _Dim)]
+    return dims, [item for item in items if not isinstance(item, _Dim)]
+
+
+class _Label:
+    """A `case` or `default` label on its way into an `ast.Case`."""
+
+    __slots__ = ("label", "start", "end")
+
+    def __init__(self, label: ast.Expr | None, start: int, end: int) -> None:
+        self.label = label
+        self.start = start
+        self.end = end

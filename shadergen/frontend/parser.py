@@ -1,0 +1,263 @@
+"""Lark LALR glue: the type-name lexer hack and syntax-error diagnostics.
+
+The grammar itself lives in `grammars/hlsl.lark`; the tree builder in
+`ast_builder.py` is handed to Lark as its transformer, so the parser builds
+AST nodes directly at each reduction and no intermediate parse tree exists.
+"""
+
+from __future__ import annotations
+
+import bisect
+import functools
+import gc
+import os
+import re
+from collections.abc import Iterator
+from typing import Any
+
+import lark
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from shadergen.frontend import ast
+from shadergen.frontend.ast import TranslationUnit
+from shadergen.frontend.ast_builder import AstBuilder
+from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
+from shadergen.util import resources
+from shadergen.util.diagnostics import CompileError, Diagnostic, Note
+from shadergen.util.source import SourceMap, Span
+
+_IDENT_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+_TYPEDEF_START = re.compile(r"(?:\s|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
+
+
+class TypeNames:
+    """The classic C "lexer hack": retype IDENTIFIER to TYPE_NAME for names that are types.
+
+    A grammar where `(Foo)x` is a cast and `Foo x;` a declaration cannot be
+    LALR(1) unless the lexer knows which names are types.  Built-in and
+    surface type names are known up front; `struct` and `typedef` add names as
+    the lexer passes their declarations (HLSL, like C, declares before use).
+    The check runs as Lark's lexer callback for IDENTIFIER, which sees the
+    token and, through `text`, what precedes it.
+    """
+
+    def __init__(self) -> None:
+        self.reset("")
+
+    def reset(self, text: str) -> None:
+        self.text = text
+        self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
+        self.has_typedef = "typedef" in text
+        self._comment_starts: list[int] = []
+        self._comment_ends: list[int] = []
+        if "/" in text:
+            for match in _COMMENT.finditer(text):
+                self._comment_starts.append(match.start())
+                self._comment_ends.append(match.end())
+
+    def __call__(self, token: Any) -> Any:
+        text = self.text
+        before = token.start_pos - 1
+        while before >= 0 and text[before] in " \t\r\n":
+            before -= 1
+        if token.value in self.names:
+            if before < 0 or text[before] != "." or self._in_comment(before):
+                token.type = "TYPE_NAME"
+        elif self._after_struct(before) or (
+                self.has_typedef and self._declares_typedef(token.end_pos, token.start_pos)):
+            self.names.add(token.value)
+        return token
+
+    def _after_struct(self, before: int) -> bool:
+        """Does the keyword `struct` end at `before` (so this name is a struct being declared)?"""
+        text = self.text
+        return (before >= 5 and text[before] == "t" and text[before - 5:before + 1] == "struct"
+                and (before < 6 or text[before - 6] not in _IDENT_CHARS)
+                and not self._in_comment(before))
+
+    def _in_comment(self, offset: int) -> bool:
+        """Is `offset` inside a comment (the preprocessor keeps comments in its output)?"""
+        index = bisect.bisect_right(self._comment_starts, offset) - 1
+        return index >= 0 and offset < self._comment_ends[index]
+
+    def _declares_typedef(self, end: int, start: int) -> bool:
+        """Is this identifier the name a `typedef` declares (followed by `;`, `,` or `[`)?"""
+        text = self.text
+        after = end
+        while after < len(text) and text[after] in " \t\r\n":
+            after += 1
+        if after >= len(text) or text[after] not in ";,[":
+            return False
+        statement = start
+        while True:
+            statement = max(text.rfind(";", 0, statement), text.rfind("{", 0, statement),
+                            text.rfind("}", 0, statement))
+            if statement < 0 or not self._in_comment(statement):
+                break
+        return _TYPEDEF_START.match(text, statement + 1) is not None
+
+
+class _AlwaysAcceptIdentifiers:
+    """Asks Lark's contextual lexer to lex IDENTIFIER in every parser state.
+
+    A state that wants a type but no plain identifier would otherwise have no
+    IDENTIFIER pattern, and a type name (lexed as IDENTIFIER, then retyped)
+    would not lex there.  Lark takes this setting only from a post-lexer; the
+    post-lexer wrapper itself is removed again once the parser is built.
+    """
+
+    always_accept = ("IDENTIFIER",)
+
+    def process(self, stream: Iterator[Any]) -> Iterator[Any]:
+        return stream
+
+
+_TYPE_NAMES = TypeNames()
+
+
+def _lark_plugins() -> dict:
+    """lark-cython's lexer and parser loop when installed (about 1.45x faster), else pure Lark."""
+    if os.environ.get("SHADERGEN_PURE_LARK"):
+        return {}
+    try:
+        import lark_cython
+    except ImportError:
+        return {}
+    return lark_cython.plugins
+
+
+@functools.lru_cache(maxsize=1)
+def _parser() -> lark.Lark:
+    plugins = _lark_plugins()
+    parser = lark.Lark(
+        resources.grammar_text("hlsl.lark"),
+        parser="lalr",
+        lexer="contextual",
+        postlex=_AlwaysAcceptIdentifiers(),
+        lexer_callbacks={"IDENTIFIER": _TYPE_NAMES},
+        transformer=AstBuilder(),
+        maybe_placeholders=True,
+        cache=resources.cache_path("hlsl-grammar-cython" if plugins else "hlsl-grammar"),
+        _plugins=plugins,
+    )
+    parser.parser.lexer = parser.parser.lexer.lexer
+    return parser
+
+
+def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
+    """Parse preprocessed text into a TranslationUnit; syntax errors raise CompileError.
+
+    One parse at a time per process (the lexer hack and the builder keep per-parse
+    state in module globals); builds run in parallel as processes.
+    """
+    parser = _parser()
+    AstBuilder.source_map = source_map
+    _TYPE_NAMES.reset(text)
+    # The parse allocates hundreds of thousands of small objects and frees almost
+    # none: the cyclic collector would rescan the growing tree again and again
+    # (measured: ~40% of the parse).  The tree holds no cycles, so it is paused.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return parser.parse(text)
+    except UnexpectedInput as error:
+        raise CompileError(_syntax_diagnostic(error, text, source_map)) from None
+    except RecursionError:
+        raise CompileError(Diagnostic.error(
+            "expression nested too deeply", Span(source_map, 0, 1))) from None
+    finally:
+        _TYPE_NAMES.reset("")
+        if collecting:
+            gc.enable()
+
+
+_EXPECTED_WORDS = {
+    "SEMICOLON": "';'", "RPAR": "')'", "LPAR": "'('", "RBRACE": "'}'", "LBRACE": "'{'",
+    "RSQB": "']'", "LSQB": "'['", "COMMA": "','", "COLON": "':'", "EQUAL": "'='",
+    "MORETHAN": "'>'", "LESSTHAN": "'<'", "DOT": "'.'", "QMARK": "'?'",
+    "IDENTIFIER": "an identifier", "TYPE_NAME": "a type", "INT": "an integer",
+    "FLOAT": "a number", "STRING": "a string",
+}
+
+
+def _describe_expected(expected: set[str]) -> str:
+    words = sorted({_EXPECTED_WORDS.get(name, "") for name in expected} - {""})
+    expression_start = {"IDENTIFIER", "INT", "FLOAT", "LPAR"}
+    if expression_start <= expected:
+        operand_words = ("an identifier", "an integer", "a number", "a string", "a type", "'('")
+        words = [w for w in words if w not in operand_words]
+        words.insert(0, "an expression")
+    if not words:
+        return "something else"
+    if len(words) > 4:
+        words = words[:4] + ["..."]
+    return " or ".join(words) if len(words) <= 2 else ", ".join(words)
+
+
+def _syntax_diagnostic(error: UnexpectedInput, text: str,
+                       source_map: SourceMap | None) -> Diagnostic:
+    if isinstance(error, UnexpectedCharacters):
+        offset = error.pos_in_stream
+        char = text[offset] if offset < len(text) else ""
+        if char == "\0":
+            what = "NUL byte"
+        elif char == "\ufffd":
+            what = "byte that is not valid UTF-8"
+        elif char == '"':
+            what = "unterminated string"
+        else:
+            what = f"character {char!r}"
+        return Diagnostic.error(f"unexpected {what}", Span(source_map, offset, offset + 1))
+    if isinstance(error, UnexpectedEOF) or (
+            isinstance(error, UnexpectedToken) and error.token.type == "$END"):
+        expected = set(error.expected)
+        offset = len(text.rstrip())
+        wanted = "'}'" if "RBRACE" in expected else _describe_expected(expected)
+        return Diagnostic.error(f"unexpected end of file: expected {wanted}",
+                                Span(source_map, offset, offset + 1))
+    assert isinstance(error, UnexpectedToken)
+    token = error.token
+    expected = set(error.expected)
+    offset = token.start_pos or 0
+    found = f"'{token.value}'"
+    notes: list[Note] = []
+    if "SEMICOLON" in expected and token.type != "SEMICOLON":
+        previous = _previous_token_end(text, offset)
+        message = f"expected ';' {_what_ends_here(error)}"
+        span = Span(source_map, previous, previous + 1)
+        notes.append(Note(f"before {found}", Span(source_map, offset, offset + 1).begin))
+        return Diagnostic.error(message, span, notes)
+    message = f"expected {_describe_expected(expected)} before {found}"
+    if token.type == "TYPE_NAME":
+        message = f"unexpected type name {found}: expected {_describe_expected(expected)}"
+    return Diagnostic.error(message, Span(source_map, offset, offset + 1), notes)
+
+
+_VALUE_TOKENS = frozenset({"IDENTIFIER", "INT", "FLOAT", "TRUE", "FALSE", "STRING", "RPAR", "RSQB",
+                           "INCDEC"})
+
+
+def _what_ends_here(error: UnexpectedToken) -> str:
+    """'after expression' / 'at end of declaration', from the top of the parser's value stack."""
+    state = getattr(error, "state", None)
+    stack = getattr(state, "value_stack", None)
+    if not stack:
+        return "here"
+    top = stack[-1]
+    if isinstance(top, ast.Expr) or getattr(top, "type", None) in _VALUE_TOKENS:
+        return "after expression"
+    closes_declaration = getattr(top, "type", "") == "RBRACE"
+    if closes_declaration or isinstance(top, ast.Declarator | ast.InitList | list):
+        return "at end of declaration"
+    if getattr(top, "type", None) in ("BREAK", "CONTINUE", "DISCARD", "RETURN"):
+        return f"after '{top}'"
+    return "here"
+
+
+def _previous_token_end(text: str, offset: int) -> int:
+    """Where a missing ';' belongs: just after the last non-blank before the bad token."""
+    index = offset - 1
+    while index > 0 and text[index] in " \t\r\n":
+        index -= 1
+    return min(index + 1, offset)

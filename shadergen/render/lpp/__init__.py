@@ -1,0 +1,1 @@
+"""The light pre-pass reference renderer (and its forward path)."""

@@ -1,0 +1,1 @@
+"""Reports on generated programs: `explain`'s reasons, SPIR-V counts."""

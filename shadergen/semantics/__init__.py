@@ -1,0 +1,1 @@
+"""The typed program: types, symbols, intrinsics, checker, surface rules, material parameters."""

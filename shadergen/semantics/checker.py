@@ -1,0 +1,1032 @@
+"""Semantic analysis: a symbol for every name, a type for every expression.
+
+`analyze(unit)` walks the tree once, in declaration order (HLSL declares
+before use), and returns a `SemanticModel`: the type of each expression and
+the symbol of each name, keyed by node identity, plus diagnostics.  Implicit
+conversions (splat, truncation, int <-> float, vector <-> matrix) are made
+explicit as `ast.Convert` nodes so that later stages never guess.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from shadergen.frontend import ast
+from shadergen.frontend.type_names import SURFACE_TYPE_NAMES
+from shadergen.semantics import types as T
+from shadergen.semantics.intrinsics import Overload, is_intrinsic, resolve_intrinsic, resolve_method
+from shadergen.semantics.surface import (
+    ENTRY_POINTS,
+    INPUT_STRUCTS,
+    SurfaceStructs,
+    unknown_field_message,
+)
+from shadergen.semantics.symbols import FunctionSymbol, Scope, Symbol
+from shadergen.util.diagnostics import Diagnostic, Note
+
+_SWIZZLE_SETS = ("xyzw", "rgba")
+_MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
+_MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
+
+
+@dataclass
+class SemanticModel:
+    types: dict[int, T.Type] = field(default_factory=dict)
+    symbols: dict[int, Symbol | FunctionSymbol] = field(default_factory=dict)
+    structs: dict[str, T.StructType] = field(default_factory=dict)
+    functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
+    overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    def type_of(self, expr: ast.Expr) -> T.Type | None:
+        return self.types.get(id(expr))
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.severity.value == "error"]
+
+    def dump(self, unit: ast.TranslationUnit) -> str:
+        """`line:col  expression  : type` for every typed expression, for golden files."""
+        from shadergen.frontend.printer import print_hlsl
+
+        lines = []
+        for node in ast.walk(unit):
+            if isinstance(node, ast.Expr) and id(node) in self.types:
+                text = print_hlsl(node)
+                text = text if len(text) <= 60 else text[:57] + "..."
+                where = f"{node.span.line}:{node.span.column}" if node.span else "?"
+                kind = f"  [{node.kind}]" if isinstance(node, ast.Convert) else ""
+                lines.append(f"{where:>8}  {text}  : {self.types[id(node)]}{kind}")
+        return "\n".join(lines) + "\n"
+
+
+BAD = T.ERROR
+
+
+def analyze(unit: ast.TranslationUnit, predeclared: Iterable[ast.TranslationUnit] = (),
+            surface: SurfaceStructs | None = None) -> SemanticModel:
+    """Type-check `unit`; `predeclared` units (the engine include) declare names first.
+
+    With `surface`, the six surface structs are known types whose fields come
+    from (and whose uses are recorded in) `surface`.
+    """
+    checker = _Checker(surface)
+    for prelude in predeclared:
+        checker.declarations(prelude)
+    checker.declarations(unit)
+    checker.check_recursion()
+    return checker.model
+
+
+class _Checker:
+    def __init__(self, surface: SurfaceStructs | None) -> None:
+        self.model = SemanticModel()
+        self.surface = surface
+        self.writing: int | None = None
+        self.globals = Scope()
+        self.scope = self.globals
+        self.typedefs: dict[str, T.Type] = {}
+        self.function: FunctionSymbol | None = None
+        self.calls: dict[str, list[tuple[str, ast.Node]]] = {}
+        self.methods: dict[str, list[FunctionSymbol]] = {}
+        self.owner: T.StructType | None = None  # the struct whose member function is checked
+        self.expired: dict[str, Symbol] = {}
+        self.loops = 0  # loops around the statement being checked
+        self.breakable: list[str] = []  # enclosing loops and switches, innermost last
+
+    # ------------------------------------------------------------ reporting
+
+    def error(self, message: str, node: ast.Node | None, notes: Iterable[Note] = ()) -> None:
+        self.model.diagnostics.append(Diagnostic.error(message, node.span if node else None, notes))
+
+    def warning(self, message: str, node: ast.Node | None) -> None:
+        self.model.diagnostics.append(Diagnostic.warning(message, node.span if node else None))
+
+    # ------------------------------------------------------------ types
+
+    def resolve_type(self, spec: ast.TypeSpec) -> T.Type:
+        name = spec.name
+        numeric = T.numeric_type_by_name(name)
+        if numeric is not None:
+            return numeric
+        if name in self.typedefs:
+            return self.typedefs[name]
+        if name in self.model.structs:
+            return self.model.structs[name]
+        if self.surface is not None and name in SURFACE_TYPE_NAMES:
+            return T.StructType(name)
+        if name == "void":
+            return T.VOID
+        if name == "string":
+            return T.STRING
+        if name == "vector":
+            scalar = self._template_scalar(spec, T.FLOAT)
+            size = spec.args[1] if len(spec.args) > 1 and isinstance(spec.args[1], int) else 4
+            return T.VectorType(scalar, size)
+        if name == "matrix":
+            scalar = self._template_scalar(spec, T.FLOAT)
+            rows = spec.args[1] if len(spec.args) > 2 else 4
+            cols = spec.args[2] if len(spec.args) > 2 else 4
+            return T.MatrixType(scalar, int(rows), int(cols))
+        if name in T.SAMPLER_KINDS:
+            return T.SamplerType(T.SAMPLER_KINDS[name])
+        if name in T.TEXTURE_KINDS or name in T.BUFFER_KINDS or name in T.STREAM_KINDS:
+            element = None
+            samples = None
+            if spec.args and isinstance(spec.args[0], ast.TypeSpec):
+                element = self.resolve_type(spec.args[0])
+            if len(spec.args) > 1 and isinstance(spec.args[1], int):
+                samples = spec.args[1]
+            return T.ResourceType(name, element, samples)
+        self.error(f"unknown type '{name}'", spec)
+        return BAD
+
+    def _template_scalar(self, spec: ast.TypeSpec, default: T.ScalarType) -> T.ScalarType:
+        if spec.args and isinstance(spec.args[0], ast.TypeSpec):
+            inner = self.resolve_type(spec.args[0])
+            if isinstance(inner, T.ScalarType):
+                return inner
+        return default
+
+    def declared_type(self, spec: ast.TypeSpec, dims: list[ast.Expr | None]) -> T.Type:
+        result = self.resolve_type(spec)
+        for dim in reversed(dims):
+            result = T.ArrayType(result, self._constant_int(dim))
+        return result
+
+    def _constant_int(self, expr: ast.Expr | None) -> int | None:
+        if expr is None:
+            return None
+        self.expr(expr)
+        return self.fold(expr)
+
+    def fold(self, expr: ast.Expr | ast.InitList | None) -> int | None:
+        """The value of an integer constant expression (literals, const names, operators)."""
+        if isinstance(expr, ast.Convert):
+            return self.fold(expr.operand)
+        if isinstance(expr, ast.Literal) and expr.kind in ("int", "float"):
+            try:
+                return int(float(expr.text.rstrip("fFhHlLuU"))) if expr.kind == "float" \
+                    else int(expr.text.rstrip("uUlL"), 0)
+            except ValueError:
+                return None
+        if isinstance(expr, ast.Identifier):
+            symbol = self.model.symbols.get(id(expr))
+            if isinstance(symbol, Symbol) and symbol.const and \
+                    isinstance(symbol.node, ast.Declarator):
+                return self.fold(symbol.node.init)
+            return None
+        if isinstance(expr, ast.Unary) and expr.op in ("-", "+", "~"):
+            value = self.fold(expr.operand)
+            if value is None:
+                return None
+            return {"-": -value, "+": value, "~": ~value}[expr.op]
+        if isinstance(expr, ast.Binary):
+            left, right = self.fold(expr.left), self.fold(expr.right)
+            if left is None or right is None:
+                return None
+            return _fold_binary(expr.op, left, right)
+        return None
+
+    # ------------------------------------------------------------ declarations
+
+    def declarations(self, unit: ast.TranslationUnit) -> None:
+        for decl in unit.decls:
+            if isinstance(decl, ast.StructDecl):
+                self.struct(decl)
+            elif isinstance(decl, ast.TypedefDecl):
+                for declarator in decl.declarators:
+                    self.typedefs[declarator.name] = self.declared_type(decl.type,
+                                                                       declarator.array_dims)
+            elif isinstance(decl, ast.VarDecl):
+                self.global_var(decl, "global")
+            elif isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock |
+                            ast.TextureResourceBlock):
+                for member in decl.members:
+                    self.global_var(member, "uniform")
+            elif isinstance(decl, ast.FunctionDecl):
+                self.function_decl(decl)
+
+    def struct(self, decl: ast.StructDecl) -> None:
+        fields: list[tuple[str, T.Type]] = []
+        for member in decl.fields:
+            for declarator in member.declarators:
+                if any(name == declarator.name for name, _ in fields):
+                    self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
+                               declarator)
+                fields.append((declarator.name, self.declared_type(member.type,
+                                                                   declarator.array_dims)))
+        struct_type = T.StructType(decl.name, tuple(fields))
+        self.model.structs[decl.name] = struct_type
+        for method in decl.methods:
+            self.function_decl(method, owner=struct_type)
+
+    def global_var(self, decl: ast.VarDecl, kind: str) -> None:
+        static = "static" in decl.modifiers or "groupshared" in decl.modifiers
+        for declarator in decl.declarators:
+            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+                                      declarator.init)
+            const = "const" in decl.modifiers
+            reason = None
+            if const:
+                reason = "const"
+            elif not static:
+                reason = "uniform"
+            symbol = Symbol(declarator.name, kind if not static else "global", var_type,
+                            declarator, const, reason)
+            if declarator.init is not None:
+                declarator.init = self.initializer(declarator.init, var_type)
+            self.declare(symbol, declarator)
+
+    def declare(self, symbol: Symbol, node: ast.Node) -> None:
+        previous = self.scope.names.get(symbol.name)
+        if previous is not None:
+            self.error(f"redefinition of '{symbol.name}'", node,
+                       [Note("previous definition is here", previous.node.span.begin
+                             if previous.node is not None and previous.node.span else None)])
+        self.scope.names[symbol.name] = symbol
+        self.model.symbols[id(node)] = symbol
+
+    def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None) -> None:
+        """A function, or with `owner` a member function (the fields are in scope)."""
+        params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
+        outs = frozenset(i for i, p in enumerate(decl.params)
+                         if "out" in p.modifiers or "inout" in p.modifiers)
+        defaults = sum(1 for p in decl.params if p.default is not None)
+        function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
+                                  outs, defaults)
+        if owner is None:
+            overloads = self.model.functions.setdefault(decl.name, [])
+        else:
+            overloads = self.methods.setdefault(owner.name, [])
+        for earlier in overloads:
+            if earlier.params == params and earlier.decl.body is None:
+                # a definition after its prototype keeps the prototype's default arguments
+                function.defaults = max(function.defaults, earlier.defaults)
+        overloads[:] = [f for f in overloads if f.params != params or f.decl.body is not None]
+        overloads.append(function)
+        self.model.symbols[id(decl)] = function
+        if decl.body is None:
+            return
+        outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
+        self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
+        self.calls.setdefault(decl.name, [])
+        self.scope = Scope(self.globals)
+        if owner is not None:
+            for field_name, field_type in owner.fields:
+                self.scope.names[field_name] = Symbol(field_name, "field", field_type)
+            self.scope = Scope(self.scope)
+        for param, param_type in zip(decl.params, params, strict=True):
+            entry_input = self.surface is not None and owner is None and \
+                decl.name in ENTRY_POINTS and isinstance(param_type, T.StructType) and \
+                param_type.name in INPUT_STRUCTS
+            reason = "input" if entry_input else None
+            if "const" in param.modifiers:
+                reason = "const"
+            self.declare(Symbol(param.name, "param", param_type, param,
+                                "const" in param.modifiers, reason), param)
+        self.expired = {}
+        self.block(decl.body, new_scope=False)
+        if function.result != T.VOID and not _always_returns(decl.body):
+            self.error(f"function '{decl.name}' does not return a value on every path", decl,
+                       [Note("the body ends here", decl.body.span.finish if decl.body.span
+                             else None)])
+        self.function, self.scope, self.owner, self.loops, self.breakable = outer
+
+    # ------------------------------------------------------------ statements
+
+    def block(self, block: ast.Block, new_scope: bool = True) -> None:
+        if new_scope:
+            self.scope = Scope(self.scope)
+        for stmt in block.stmts:
+            self.stmt(stmt)
+        if new_scope:
+            self.scope = self.scope.parent or self.globals
+
+    def stmt(self, stmt: ast.Stmt) -> None:
+        if isinstance(stmt, ast.Block):
+            self.block(stmt)
+        elif isinstance(stmt, ast.StructDecl):
+            self.struct(stmt)
+        elif isinstance(stmt, ast.DeclStmt):
+            self.local_decl(stmt.decl)
+        elif isinstance(stmt, ast.ExprStmt):
+            self.expr(stmt.expr)
+        elif isinstance(stmt, ast.Break):
+            if not self.breakable:
+                self.error("'break' outside a loop or switch", stmt)
+        elif isinstance(stmt, ast.Continue):
+            if self.loops == 0:
+                self.error("'continue' outside a loop", stmt)
+        elif isinstance(stmt, ast.Return):
+            self.return_stmt(stmt)
+        elif isinstance(stmt, ast.If):
+            stmt.cond = self.condition(stmt.cond)
+            self.scoped(stmt.then)
+            if stmt.else_ is not None:
+                self.scoped(stmt.else_)
+        elif isinstance(stmt, ast.For):
+            self.for_stmt(stmt)
+        elif isinstance(stmt, ast.While):
+            stmt.cond = self.condition(stmt.cond)
+            self.loop_body(stmt.body)
+        elif isinstance(stmt, ast.DoWhile):
+            self.loop_body(stmt.body)
+            stmt.cond = self.condition(stmt.cond)
+        elif isinstance(stmt, ast.Switch):
+            selector = self.expr(stmt.expr)
+            if selector is not BAD and not _is_integer(selector):
+                self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
+            self.breakable.append("switch")
+            for case in stmt.cases:
+                for label in case.labels:
+                    if label is not None:
+                        self.expr(label)
+                self.scope = Scope(self.scope)
+                for inner in case.body:
+                    self.stmt(inner)
+                self.scope = self.scope.parent or self.globals
+            self.breakable.pop()
+
+    def scoped(self, stmt: ast.Stmt) -> None:
+        self.scope = Scope(self.scope)
+        self.stmt(stmt)
+        self.scope = self.scope.parent or self.globals
+
+    def loop_body(self, stmt: ast.Stmt) -> None:
+        self.loops += 1
+        self.breakable.append("loop")
+        self.scoped(stmt)
+        self.breakable.pop()
+        self.loops -= 1
+
+    def for_stmt(self, stmt: ast.For) -> None:
+        self.scope = Scope(self.scope)
+        if isinstance(stmt.init, ast.VarDecl):
+            self.local_decl(stmt.init)
+        elif stmt.init is not None:
+            self.expr(stmt.init)
+        if stmt.cond is not None:
+            stmt.cond = self.condition(stmt.cond)
+        if stmt.step is not None:
+            self.expr(stmt.step)
+        self.loop_body(stmt.body)
+        loop_scope = self.scope
+        self.scope = self.scope.parent or self.globals
+        self.expired.update(loop_scope.names)
+
+    def local_decl(self, decl: ast.VarDecl) -> None:
+        for declarator in decl.declarators:
+            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+                                      declarator.init)
+            const = "const" in decl.modifiers
+            if declarator.init is not None:
+                declarator.init = self.initializer(declarator.init, var_type)
+            self.declare(Symbol(declarator.name, "local", var_type, declarator, const,
+                                "const" if const else None), declarator)
+
+    def initializer(self, init: ast.Expr | ast.InitList, target: T.Type) -> ast.Expr | ast.InitList:
+        if isinstance(init, ast.InitList):
+            for index, item in enumerate(init.items):
+                if isinstance(item, ast.InitList):
+                    element = target.element if isinstance(target, T.ArrayType) else target
+                    init.items[index] = self.initializer(item, element)
+                else:
+                    self.expr(item)
+            return init
+        return self.convert(init, target, init)
+
+    def return_stmt(self, stmt: ast.Return) -> None:
+        expected = self.function.result if self.function else T.VOID
+        if stmt.value is None:
+            if expected != T.VOID:
+                self.error(f"'{self.function.name}' must return a '{expected}'", stmt)
+            return
+        if expected == T.VOID:
+            self.expr(stmt.value)
+            self.error("a void function cannot return a value", stmt.value)
+            return
+        stmt.value = self.convert(stmt.value, expected, stmt.value)
+
+    def condition(self, expr: ast.Expr) -> ast.Expr:
+        """A condition is tested as bool: a numeric one gets an explicit conversion."""
+        cond = self.expr(expr)
+        if cond is BAD:
+            return expr
+        if not T.is_numeric(cond):
+            self.error(f"condition must be a scalar, not '{cond}'", expr)
+            return expr
+        return self.coerce(expr, cond, T.with_scalar(cond, T.BOOL), expr)
+
+    # ------------------------------------------------------------ conversions
+
+    def convert(self, expr: ast.Expr, target: T.Type, where: ast.Node) -> ast.Expr:
+        """Type `expr`, check it converts to `target`, and wrap it in a Convert if it changes."""
+        source = self.expr(expr)
+        return self.coerce(expr, source, target, where)
+
+    def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
+        if source is BAD or target is BAD or source == target:
+            return expr
+        if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
+                source.name == target.name:
+            return expr
+        if isinstance(target, T.ResourceType | T.SamplerType) and \
+                isinstance(source, T.ResourceType | T.SamplerType) and \
+                type(source) is type(target) and source.kind == target.kind:
+            return expr
+        cost = T.conversion_cost(source, target)
+        if cost is None:
+            self.error(f"cannot convert from '{source}' to '{target}'", where)
+            return expr
+        kind = _conversion_kind(source, target)
+        if kind == "truncate":
+            self.warning(f"implicit truncation of vector type from '{source}' to '{target}'",
+                         where)
+        converted = ast.Convert(kind, target, expr, span=expr.span)
+        self.model.types[id(converted)] = target
+        return converted
+
+    # ------------------------------------------------------------ expressions
+
+    def expr(self, expr: ast.Expr) -> T.Type:
+        result = self._expr(expr)
+        self.model.types[id(expr)] = result
+        return result
+
+    def _expr(self, e: ast.Expr) -> T.Type:
+        method = _EXPRESSION_CHECKS.get(type(e))
+        if method is None:
+            raise TypeError(f"unexpected expression {type(e).__name__}")
+        return getattr(self, method)(e)
+
+    def literal(self, e: ast.Literal) -> T.Type:
+        return _literal_type(e)
+
+    def unary(self, e: ast.Unary) -> T.Type:
+        operand = self.expr(e.operand)
+        if e.op in ("++", "--"):
+            self.check_assignable(e.operand)
+        self.value_check(operand, e.operand)
+        if operand is BAD:
+            return BAD
+        if e.op == "!":
+            result = T.with_scalar(operand, T.BOOL)
+            e.operand = self.coerce(e.operand, operand, result, e.operand)
+            return result
+        if e.op == "~" and not _is_integer(operand):
+            self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
+        return operand
+
+    def postfix(self, e: ast.Postfix) -> T.Type:
+        operand = self.expr(e.operand)
+        self.check_assignable(e.operand)
+        self.value_check(operand, e.operand)
+        return operand
+
+    def conditional(self, e: ast.Conditional) -> T.Type:
+        e.cond = self.condition(e.cond)
+        then, else_ = self.expr(e.then), self.expr(e.else_)
+        if then is BAD or else_ is BAD:
+            return BAD
+        if then == else_:
+            return then
+        if T.is_numeric(then) and T.is_numeric(else_):
+            shape = T.binary_result_shape(then, else_)
+            if shape is not None:
+                result = T.make_shape(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
+                                      shape)
+                e.then = self.coerce(e.then, then, result, e.then)
+                e.else_ = self.coerce(e.else_, else_, result, e.else_)
+                return result
+        self.error(f"the branches of '?:' have incompatible types '{then}' and '{else_}'", e)
+        return BAD
+
+    def comma(self, e: ast.Comma) -> T.Type:
+        result: T.Type = T.VOID
+        for item in e.exprs:
+            result = self.expr(item)
+        return result
+
+    def converted(self, e: ast.Convert) -> T.Type:
+        """A Convert from an earlier analysis of a shared tree: its type is already decided."""
+        self.expr(e.operand)
+        return e.type
+
+    def identifier(self, e: ast.Identifier) -> T.Type:
+        symbol = self.scope.lookup(e.name)
+        if symbol is None and e.name in self.expired:
+            symbol = self.expired[e.name]
+            self.warning(f"'{e.name}' is used outside the for loop that declares it "
+                         "(legacy HLSL scope)", e)
+        if symbol is None:
+            if e.name in self.model.functions or is_intrinsic(e.name):
+                self.error(f"function '{e.name}' used as a value", e)
+                return BAD
+            candidates = self.scope.visible_names() | set(self.model.functions)
+            close = difflib.get_close_matches(e.name, sorted(candidates), n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
+            return BAD
+        self.model.symbols[id(e)] = symbol
+        return symbol.type
+
+    def value_check(self, t: T.Type, node: ast.Expr) -> None:
+        """Textures and samplers are handles, not values: no arithmetic on them."""
+        if isinstance(t, T.ResourceType | T.SamplerType):
+            what = "sampler" if isinstance(t, T.SamplerType) else "texture or buffer"
+            self.error(f"{what} '{_describe(node)}' cannot be used as a value", node)
+
+    def binary(self, e: ast.Binary) -> T.Type:
+        left, right = self.expr(e.left), self.expr(e.right)
+        self.value_check(left, e.left)
+        self.value_check(right, e.right)
+        if left is BAD or right is BAD or not T.is_numeric(left) or not T.is_numeric(right):
+            if left is not BAD and right is not BAD and not isinstance(
+                    left, T.ResourceType | T.SamplerType) and not isinstance(
+                    right, T.ResourceType | T.SamplerType):
+                self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
+            return BAD
+        shape = T.binary_result_shape(left, right)
+        if shape is None:
+            self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
+            return BAD
+        scalar = T.common_scalar(T.scalar_of(left), T.scalar_of(right))
+        if e.op in ("&&", "||"):
+            scalar = T.BOOL
+        elif e.op in ("&", "|", "^", "<<", ">>") and not (
+                _is_integer(left) and _is_integer(right)):
+            self.error(f"operator '{e.op}' needs integer operands, not '{left}' and "
+                       f"'{right}'", e)
+            return BAD
+        operand_type = T.make_shape(scalar, shape)
+        if e.op in ("&&", "||"):
+            operand_type = T.make_shape(T.BOOL, shape)
+        e.left = self.coerce(e.left, left, operand_type, e.left)
+        e.right = self.coerce(e.right, right, operand_type, e.right)
+        if e.op in ("<", ">", "<=", ">=", "==", "!="):
+            return T.make_shape(T.BOOL, shape)
+        return operand_type
+
+    def assignment(self, e: ast.Assign) -> T.Type:
+        value: T.Type | None = None
+        if e.op == "=" and self.surface is not None and isinstance(e.target, ast.Member):
+            base = self.expr(e.target.object)
+            if self.surface.is_surface_struct(base) and \
+                    e.target.name not in self.surface.fields(base.name):
+                value = self.expr(e.value)
+                self.surface.write_new(base.name, e.target.name, value)
+        self.writing = id(e.target)
+        target = self.expr(e.target)
+        self.writing = None
+        self.check_assignable(e.target)
+        if e.op == "=":
+            if value is None:
+                e.value = self.convert(e.value, target, e.value)
+            else:
+                e.value = self.coerce(e.value, value, target, e.value)
+        else:
+            value = self.expr(e.value)
+            self.value_check(value, e.value)
+            if target is not BAD and value is not BAD:
+                e.value = self.coerce(e.value, value, target if T.is_numeric(target) else value,
+                                      e.value)
+        return target
+
+    def check_assignable(self, target: ast.Expr) -> None:
+        if isinstance(target, ast.Member) and _repeats_component(target, self.model):
+            self.error(f"write mask '.{target.name}' names a component twice", target)
+        root = target
+        while isinstance(root, ast.Member | ast.Index):
+            root = root.object
+        if isinstance(root, ast.Literal):
+            self.error("cannot assign to a literal", target)
+            return
+        if not isinstance(root, ast.Identifier):
+            if isinstance(root, ast.Call | ast.MethodCall | ast.Construct | ast.Binary):
+                self.error("cannot assign to the result of an expression", target)
+            return
+        symbol = self.model.symbols.get(id(root))
+        if not isinstance(symbol, Symbol):
+            return
+        if isinstance(symbol.type, T.ResourceType) and symbol.type.kind.startswith("RW") \
+                and isinstance(target, ast.Index):
+            return
+        if symbol.readonly_reason == "input":
+            self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is the function's "
+                       "input", target)
+        elif symbol.readonly_reason == "const":
+            self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is const", target,
+                       [Note("declared here", symbol.node.span.begin if symbol.node and
+                             symbol.node.span else None)])
+        elif symbol.readonly_reason == "uniform" and not isinstance(
+                symbol.type, T.ResourceType):
+            self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is a uniform "
+                       "(shader constant)", target)
+
+    def call(self, e: ast.Call) -> T.Type:
+        args = [self.expr(a) for a in e.args]
+        if any(a is BAD for a in args):
+            return BAD
+        overloads = self.model.functions.get(e.name)
+        if self.owner is not None:
+            siblings = [m for m in self.methods.get(self.owner.name, []) if m.name == e.name]
+            if siblings:
+                return self.user_call(e, f"{self.owner.name}.{e.name}", siblings, e.args, args)
+        resolution = resolve_intrinsic(e.name, args)
+        if overloads:
+            # User functions add overloads beside an intrinsic of the same name.
+            if resolution is not None and resolution.overload is not None and \
+                    self.best_user_overload(overloads, args) is None:
+                return self.apply_resolution(e, e.name, resolution, e.args, args)
+            return self.user_call(e, e.name, overloads, e.args, args)
+        if resolution is None:
+            candidates = sorted(set(self.model.functions) | self.scope.visible_names())
+            close = difflib.get_close_matches(e.name, candidates, n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            self.error(f"call to undeclared function '{e.name}'{hint}", e)
+            return BAD
+        return self.apply_resolution(e, e.name, resolution, e.args, args)
+
+    def apply_resolution(self, e: ast.Expr, name: str, resolution, arg_nodes: list[ast.Expr],
+                         args: list[T.Type]) -> T.Type:
+        if resolution.overload is None:
+            notes = [Note(f"candidate: {c.signature()}") for c in resolution.candidates[:8]]
+            shown = ", ".join(str(a) for a in args)
+            if resolution.error == "ambiguous":
+                self.error(f"call to '{name}({shown})' is ambiguous", e, notes)
+            elif resolution.error == "arity":
+                self.error(f"wrong number of arguments to '{name}': {len(args)} given", e, notes)
+            else:
+                self.error(f"no overload of '{name}' takes ({shown})", e, notes)
+            return BAD
+        overload = resolution.overload
+        self.model.overloads[id(e)] = overload
+        for index, param in enumerate(overload.params):
+            if index >= len(arg_nodes):
+                break
+            if index in overload.out_params:
+                self.check_assignable(arg_nodes[index])
+            else:
+                arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
+                                               arg_nodes[index])
+        return overload.result
+
+    @staticmethod
+    def viable_overloads(overloads: list[FunctionSymbol],
+                         args: list[T.Type]) -> list[tuple[int, FunctionSymbol]]:
+        viable: list[tuple[int, FunctionSymbol]] = []
+        for function in overloads:
+            required = len(function.params) - function.defaults
+            if not required <= len(args) <= len(function.params):
+                continue
+            costs = [_param_cost(a, p) for a, p in zip(args, function.params, strict=False)]
+            if any(c is None for c in costs):
+                continue
+            viable.append((sum(costs), function))
+        viable.sort(key=lambda item: item[0])
+        return viable
+
+    def best_user_overload(self, overloads: list[FunctionSymbol],
+                           args: list[T.Type]) -> FunctionSymbol | None:
+        viable = self.viable_overloads(overloads, args)
+        if not viable or (len(viable) > 1 and viable[0][0] == viable[1][0]):
+            return None
+        return viable[0][1]
+
+    def user_call(self, e: ast.Expr, name: str, overloads: list[FunctionSymbol],
+                  arg_nodes: list[ast.Expr], args: list[T.Type]) -> T.Type:
+        viable = self.viable_overloads(overloads, args)
+        notes = [Note(f"candidate: {f.signature()}", f.decl.span.begin if f.decl.span else None)
+                 for f in overloads]
+        if not viable:
+            shown = ", ".join(str(a) for a in args)
+            counts = {len(f.params) for f in overloads}
+            if all(not (len(f.params) - f.defaults <= len(args) <= len(f.params))
+                   for f in overloads):
+                self.error(f"wrong number of arguments to '{name}': {len(args)} given, "
+                           f"expected {' or '.join(str(c) for c in sorted(counts))}", e, notes)
+            else:
+                self.error(f"no overload of '{name}' takes ({shown})", e, notes)
+            return BAD
+        if len(viable) > 1 and viable[0][0] == viable[1][0]:
+            self.error(f"call to '{name}' is ambiguous", e, notes)
+            return BAD
+        function = viable[0][1]
+        if self.function is not None:
+            self.calls.setdefault(self.function.name, []).append((function.name, e))
+        self.model.symbols[id(e)] = function
+        for index, param in enumerate(function.params[:len(args)]):
+            if index in function.out_params:
+                self.check_assignable(arg_nodes[index])
+            else:
+                arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
+                                               arg_nodes[index])
+        return function.result
+
+    def construct(self, e: ast.Construct) -> T.Type:
+        target = self.resolve_type(e.type)
+        args = [self.expr(a) for a in e.args]
+        for arg, node in zip(args, e.args, strict=True):
+            self.value_check(arg, node)
+        if target is BAD or any(a is BAD for a in args):
+            return BAD
+        wanted = T.component_count(target)
+        if wanted is None:
+            self.error(f"'{target}' cannot be constructed with '(...)'", e)
+            return BAD
+        given = [T.component_count(a) for a in args]
+        if any(g is None for g in given):
+            self.error(f"cannot build '{target}' from ({', '.join(map(str, args))})", e)
+            return BAD
+        if sum(given) != wanted and not (len(args) == 1 and given[0] == 1):
+            self.error(f"'{target}' needs {wanted} components, {sum(given)} given", e)
+            return BAD
+        scalar = T.scalar_of(target)
+        for index, arg in enumerate(args):
+            e.args[index] = self.coerce(e.args[index], arg, T.with_scalar(arg, scalar),
+                                        e.args[index])
+        return target
+
+    def cast(self, e: ast.Cast) -> T.Type:
+        target = self.declared_type(e.type, e.array_dims)
+        source = self.expr(e.operand)
+        if target is BAD or source is BAD:
+            return target
+        if isinstance(target, T.StructType):
+            if isinstance(source, T.StructType) and source.name == target.name:
+                return target
+            if T.component_count(source) == 1:
+                return target  # `(S)0` zero-initialises every field
+            self.error(f"cannot cast '{source}' to struct '{target}'", e)
+            return target
+        if T.is_numeric(target) and T.is_numeric(source):
+            return target
+        if isinstance(target, T.ArrayType) and T.component_count(source) == 1:
+            return target
+        if source != target:
+            self.error(f"cannot cast from '{source}' to '{target}'", e)
+        return target
+
+    def member(self, e: ast.Member) -> T.Type:
+        base = self.expr(e.object)
+        if base is BAD:
+            return BAD
+        if self.surface is not None and self.surface.is_surface_struct(base):
+            found = self.surface.lookup(base.name, e.name, e, write=self.writing == id(e))
+            if found is None:
+                if base.name != "SUF_FUNC_INPUT":
+                    self.error(unknown_field_message(base.name, e.name, self.surface), e)
+                return BAD
+            return found
+        if isinstance(base, T.StructType):
+            found = base.field(e.name)
+            if found is not None:
+                return found
+            available = ", ".join(name for name, _ in base.fields) or "none"
+            self.error(f"'{base.name}' has no field '{e.name}' (fields: {available})", e)
+            return BAD
+        if isinstance(base, T.ScalarType | T.VectorType):
+            return self.swizzle(e, base)
+        if isinstance(base, T.MatrixType):
+            return self.matrix_swizzle(e, base)
+        if isinstance(base, T.ResourceType) and base.kind in T.TEXTURE_KINDS and \
+                e.name in ("mips", "sample"):
+            # tex.mips[level][coords], texMS.sample[index][coords]
+            return T.ArrayType(base, None)
+        self.error(f"'{base}' has no member '{e.name}'", e)
+        return BAD
+
+    def swizzle(self, e: ast.Member, base: T.ScalarType | T.VectorType) -> T.Type:
+        size = base.size if isinstance(base, T.VectorType) else 1
+        scalar = T.scalar_of(base)
+        name = e.name
+        for letters in _SWIZZLE_SETS:
+            if all(c in letters for c in name):
+                break
+        else:
+            if all(c in "xyzwrgba" for c in name):
+                self.error(f"invalid swizzle '.{name}': 'xyzw' and 'rgba' cannot be mixed", e)
+            else:
+                self.error(f"invalid swizzle '.{name}' on '{base}'", e)
+            return BAD
+        if len(name) > 4:
+            self.error(f"invalid swizzle '.{name}': at most 4 components", e)
+            return BAD
+        if any(letters.index(c) >= size for c in name):
+            self.error(f"invalid swizzle '.{name}': '{base}' has {size} component"
+                       f"{'s' if size > 1 else ''}", e)
+            return BAD
+        return T.vector(scalar, len(name))
+
+    def matrix_swizzle(self, e: ast.Member, base: T.MatrixType) -> T.Type:
+        name = e.name
+        zero = _MATRIX_ZERO.findall(name)
+        one = _MATRIX_ONE.findall(name)
+        if zero and "".join(f"_m{r}{c}" for r, c in zero) == name:
+            cells = [(int(r), int(c)) for r, c in zero]
+        elif one and "".join(f"_{r}{c}" for r, c in one) == name:
+            cells = [(int(r) - 1, int(c) - 1) for r, c in one]
+        else:
+            self.error(f"invalid matrix swizzle '.{name}' (use ._m00 or ._11 forms)", e)
+            return BAD
+        if any(r >= base.rows or c >= base.cols for r, c in cells) or len(cells) > 4:
+            self.error(f"invalid matrix swizzle '.{name}' on '{base}'", e)
+            return BAD
+        return T.vector(base.scalar, len(cells))
+
+    def index(self, e: ast.Index) -> T.Type:
+        base = self.expr(e.object)
+        index = self.expr(e.index)
+        if base is BAD or index is BAD:
+            return BAD
+        if isinstance(base, T.ArrayType):
+            return base.element
+        if isinstance(base, T.VectorType):
+            return base.scalar
+        if isinstance(base, T.MatrixType):
+            return T.VectorType(base.scalar, base.cols)
+        if isinstance(base, T.ResourceType):
+            return base.element or T.VectorType(T.FLOAT, 4)
+        self.error(f"'{base}' cannot be indexed", e)
+        return BAD
+
+    def method_call(self, e: ast.MethodCall) -> T.Type:
+        base = self.expr(e.object)
+        args = [self.expr(a) for a in e.args]
+        if base is BAD or any(a is BAD for a in args):
+            return BAD
+        if isinstance(base, T.StructType) and base.name in self.methods:
+            overloads = [m for m in self.methods[base.name] if m.name == e.method]
+            if overloads:
+                return self.user_call(e, f"{base.name}.{e.method}", overloads, e.args, args)
+        resolution = resolve_method(base, e.method, args)
+        if resolution is None:
+            self.error(f"'{base}' has no method '{e.method}'", e)
+            return BAD
+        return self.apply_resolution(e, f"{base}.{e.method}", resolution, e.args, args)
+
+    # ------------------------------------------------------------ whole-program checks
+
+    def check_recursion(self) -> None:
+        """HLSL has no recursion: report each call cycle once, at a call that closes it."""
+        reported: set[frozenset[str]] = set()
+        for start in self.calls:
+            stack: list[tuple[str, list[tuple[str, ast.Node]]]] = [(start, [])]
+            seen: set[str] = set()
+            while stack:
+                name, path = stack.pop()
+                for callee, node in self.calls.get(name, []):
+                    chain = [*path, (callee, node)]
+                    if callee == start:
+                        cycle = frozenset([start, *(c for c, _ in chain)])
+                        if cycle not in reported:
+                            reported.add(cycle)
+                            names = " -> ".join([start, *(c for c, _ in chain)])
+                            self.error(f"recursion is not allowed in HLSL: {names}", node)
+                    elif callee not in seen:
+                        seen.add(callee)
+                        stack.append((callee, chain))
+
+
+_EXPRESSION_CHECKS: dict[type, str] = {
+    ast.Literal: "literal", ast.Identifier: "identifier", ast.Binary: "binary",
+    ast.Unary: "unary", ast.Postfix: "postfix", ast.Assign: "assignment",
+    ast.Conditional: "conditional", ast.Comma: "comma", ast.Call: "call",
+    ast.Construct: "construct", ast.Cast: "cast", ast.Member: "member", ast.Index: "index",
+    ast.MethodCall: "method_call", ast.Convert: "converted",
+}
+
+def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
+    """A swizzle used as a write mask may not repeat a component (`v.xx = ...`)."""
+    base = model.type_of(member.object)
+    if isinstance(base, T.MatrixType):
+        cells = _MATRIX_ZERO.findall(member.name) or _MATRIX_ONE.findall(member.name)
+        return len(set(cells)) != len(cells)
+    if isinstance(base, T.ScalarType | T.VectorType):
+        return len(set(member.name)) != len(member.name)
+    return False
+
+
+def _sized_by_init(var_type: T.Type, init: ast.Expr | ast.InitList | None) -> T.Type:
+    """`float a[] = { 1, 2, 3 }` is a `float[3]`."""
+    if isinstance(var_type, T.ArrayType) and var_type.size is None and \
+            isinstance(init, ast.InitList):
+        return T.ArrayType(var_type.element, len(init.items))
+    return var_type
+
+
+def _fold_binary(op: str, a: int, b: int) -> int | None:
+    if op in ("/", "%") and b == 0:
+        return None
+    table = {"+": a + b, "-": a - b, "*": a * b, "&": a & b, "|": a | b, "^": a ^ b}
+    if op in table:
+        return table[op]
+    if op == "/":
+        return int(a / b)
+    if op == "%":
+        return a - int(a / b) * b
+    if op in ("<<", ">>") and 0 <= b < 64:
+        return a << b if op == "<<" else a >> b
+    return None
+
+
+def _is_integer(t: T.Type) -> bool:
+    scalar = T.scalar_of(t)
+    return scalar is not None and scalar.kind in ("int", "uint", "bool")
+
+
+def _param_cost(arg: T.Type, param: T.Type) -> int | None:
+    if arg == param:
+        return 0
+    if isinstance(arg, T.ArrayType) and isinstance(param, T.ArrayType):
+        if arg.size is not None and param.size is not None and arg.size != param.size:
+            return None
+        return _param_cost(arg.element, param.element)
+    if isinstance(arg, T.StructType) and isinstance(param, T.StructType):
+        return 0 if arg.name == param.name else None
+    if isinstance(param, T.ResourceType | T.SamplerType):
+        return 0 if type(arg) is type(param) and arg.kind == param.kind else None
+    return T.conversion_cost(arg, param)
+
+
+def _conversion_kind(source: T.Type, target: T.Type) -> str:
+    if isinstance(source, T.ScalarType) and not isinstance(target, T.ScalarType):
+        return "splat"
+    count_s, count_t = T.component_count(source), T.component_count(target)
+    if count_s is not None and count_t is not None and count_t < count_s:
+        return "truncate"
+    if isinstance(source, T.MatrixType) != isinstance(target, T.MatrixType):
+        return "reshape"
+    return "convert"
+
+
+def _literal_type(e: ast.Literal) -> T.Type:
+    if e.kind == "bool":
+        return T.BOOL
+    if e.kind == "string":
+        return T.STRING
+    text = e.text.lower()
+    if e.kind == "int":
+        return T.UINT if "u" in text else T.INT
+    if text.endswith("h"):
+        return T.HALF
+    if text.endswith("l"):
+        return T.DOUBLE
+    return T.FLOAT
+
+
+def _describe(node: ast.Expr) -> str:
+    from shadergen.frontend.printer import print_hlsl
+
+    return print_hlsl(node)
+
+
+def _always_returns(stmt: ast.Stmt | None) -> bool:
+    """Does every path through `stmt` end in return or discard (or an endless loop)?"""
+    if stmt is None:
+        return False
+    if isinstance(stmt, ast.Return | ast.Discard):
+        return True
+    if isinstance(stmt, ast.Block):
+        return any(_always_returns(s) for s in stmt.stmts)
+    if isinstance(stmt, ast.If):
+        return _always_returns(stmt.then) and _always_returns(stmt.else_)
+    if isinstance(stmt, ast.Switch):
+        has_default = any(None in case.labels for case in stmt.cases)
+        return has_default and all(any(_always_returns(s) for s in case.body)
+                                   for case in stmt.cases)
+    if isinstance(stmt, ast.DoWhile) and _always_returns(stmt.body):
+        return True  # the body runs at least once
+    if isinstance(stmt, ast.For | ast.While | ast.DoWhile):
+        return _always_true(stmt.cond) and not _breaks(stmt.body)
+    return False
+
+
+def _always_true(cond: ast.Expr | None) -> bool:
+    """A loop condition that never ends the loop: none, `true`, or a non-zero literal."""
+    while isinstance(cond, ast.Convert):
+        cond = cond.operand
+    if cond is None:
+        return True
+    if not isinstance(cond, ast.Literal):
+        return False
+    if cond.kind == "bool":
+        return cond.text == "true"
+    try:
+        return float(cond.text.rstrip("fFhHlLuU")) != 0 if cond.kind == "float" else \
+            int(cond.text.rstrip("uUlL"), 0) != 0
+    except ValueError:
+        return False
+
+
+def _breaks(stmt: ast.Stmt) -> bool:
+    """Does a `break` leave this loop body (not counting nested loops and switches)?"""
+    if isinstance(stmt, ast.Break):
+        return True
+    if isinstance(stmt, ast.For | ast.While | ast.DoWhile | ast.Switch):
+        return False
+    return any(_breaks(child) for child in stmt.children() if isinstance(child, ast.Stmt))

@@ -1,0 +1,205 @@
+"""Surface-shader rules (DESIGN §1): entry signatures and the `*_FUNC_*` struct fields.
+
+The user never declares the six surface structs.  Their fields are fixed
+(`VTX_FUNC_INPUT`, `SUF_FUNC_OUTPUT`, `LIGHT_FUNC_*`) or grown from what the
+vertex function writes (`VTX_FUNC_OUTPUT`, which `SUF_FUNC_INPUT` then
+mirrors).  Semantic analysis asks `SurfaceStructs` for a field's type and
+records every read and write, so the generator knows what each function uses.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+from dataclasses import dataclass, field
+
+from shadergen.frontend import ast
+from shadergen.frontend.type_names import (
+    BUFFER_KINDS,
+    SAMPLER_KINDS,
+    SURFACE_TYPE_NAMES,
+    TEXTURE_KINDS,
+)
+from shadergen.semantics import types as T
+from shadergen.util.diagnostics import Diagnostic, Note
+from shadergen.util.resources import data_dir
+from shadergen.util.source import Location
+
+FLOAT2, FLOAT3, FLOAT4 = (T.VectorType(T.FLOAT, n) for n in (2, 3, 4))
+
+VERTEX_INPUTS: dict[str, T.Type] = {
+    "position": FLOAT3, "normal": FLOAT3, "tangent": FLOAT4, "uv0": FLOAT2, "uv1": FLOAT2,
+    "color": FLOAT4,
+}
+SURFACE_OUTPUTS: dict[str, T.Type] = {
+    "normal": FLOAT3, "diffuse": FLOAT3, "glossiness": T.FLOAT, "specular": FLOAT3,
+    "emission": FLOAT3, "alpha": T.FLOAT, "occlusion": T.FLOAT,
+}
+LIGHT_INPUTS: dict[str, T.Type] = {**SURFACE_OUTPUTS, "pxPos": FLOAT4}
+LIGHT_OUTPUTS: dict[str, T.Type] = {"color": FLOAT4}
+
+ENTRY_POINTS: dict[str, tuple[str, str]] = {
+    "vtxFunc": ("VTX_FUNC_OUTPUT", "VTX_FUNC_INPUT"),
+    "sufFunc": ("SUF_FUNC_OUTPUT", "SUF_FUNC_INPUT"),
+    "lightFuncLPP": ("LIGHT_FUNC_OUTPUT", "LIGHT_FUNC_INPUT"),
+    "lightFuncForward": ("LIGHT_FUNC_OUTPUT", "LIGHT_FUNC_INPUT"),
+}
+REQUIRED_ENTRY_POINTS = ("vtxFunc", "sufFunc")
+
+_RESOURCE_TYPE_NAMES = frozenset(TEXTURE_KINDS) | frozenset(BUFFER_KINDS) | frozenset(SAMPLER_KINDS)
+
+INPUT_STRUCTS = frozenset({"VTX_FUNC_INPUT", "SUF_FUNC_INPUT", "LIGHT_FUNC_INPUT"})
+
+
+@dataclass
+class FieldUse:
+    struct: str
+    name: str
+    type: T.Type
+    node: ast.Node
+    write: bool
+
+
+@dataclass
+class SurfaceStructs:
+    """Field tables for the surface structs, and every use of a field."""
+
+    vertex_outputs: dict[str, T.Type] = field(default_factory=lambda: {"position": FLOAT4})
+    uses: list[FieldUse] = field(default_factory=list)
+    pending: list[tuple[str, ast.Node]] = field(default_factory=list)
+
+    def is_surface_struct(self, t: T.Type) -> bool:
+        return isinstance(t, T.StructType) and t.name in SURFACE_TYPE_NAMES
+
+    def fields(self, struct: str) -> dict[str, T.Type]:
+        if struct in ("VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT"):
+            return self.vertex_outputs
+        return _TABLES[struct]
+
+    def write_new(self, struct: str, name: str, value: T.Type) -> None:
+        """An assignment to a field nobody declared: only VTX_FUNC_OUTPUT grows this way."""
+        if struct == "VTX_FUNC_OUTPUT":
+            self.vertex_outputs.setdefault(name, value)
+
+    def lookup(self, struct: str, name: str, node: ast.Node, write: bool) -> T.Type | None:
+        """The field's type, recording the use; None when the struct has no such field."""
+        table = self.fields(struct)
+        found = table.get(name)
+        if found is None:
+            if struct == "SUF_FUNC_INPUT":
+                self.pending.append((name, node))  # vtxFunc may come later in the file
+            return None
+        self.uses.append(FieldUse(struct, name, found, node, write))
+        return found
+
+
+_TABLES: dict[str, dict[str, T.Type]] = {
+    "VTX_FUNC_INPUT": VERTEX_INPUTS, "SUF_FUNC_OUTPUT": SURFACE_OUTPUTS,
+    "LIGHT_FUNC_INPUT": LIGHT_INPUTS, "LIGHT_FUNC_OUTPUT": LIGHT_OUTPUTS,
+}
+
+
+@functools.lru_cache(maxsize=1)
+def engine_include() -> ast.TranslationUnit:
+    """The engine vocabulary every surface may use, parsed once per process.
+
+    Each analysis makes the include's implicit conversions explicit in this
+    shared tree; doing that again finds them explicit already, so it is a no-op.
+    """
+    from shadergen.frontend.parse import parse
+
+    return parse(data_dir("templates") / "engine.hlsli")
+
+
+def check_entry_points(unit: ast.TranslationUnit, file_start: Location) -> list[Diagnostic]:
+    """Each entry function has its fixed signature; vtxFunc and sufFunc must exist."""
+    diagnostics: list[Diagnostic] = []
+    found: dict[str, ast.FunctionDecl] = {}
+    for decl in unit.decls:
+        if not isinstance(decl, ast.FunctionDecl) or decl.name not in ENTRY_POINTS:
+            continue
+        if decl.name in found and decl.body is not None and found[decl.name].body is not None:
+            diagnostics.append(Diagnostic.error(
+                f"'{decl.name}' is defined twice", decl.span,
+                [Note("first definition", found[decl.name].span.begin
+                      if found[decl.name].span else None)]))
+            continue
+        found[decl.name] = decl
+        result, argument = ENTRY_POINTS[decl.name]
+        wanted = f"{result} {decl.name}({argument} input)"
+        params_ok = len(decl.params) == 1 and decl.params[0].type.name == argument and \
+            not ({"out", "inout"} & set(decl.params[0].modifiers))
+        if decl.return_type.name != result or not params_ok:
+            diagnostics.append(Diagnostic.error(
+                f"surface entry '{decl.name}' must be declared as '{wanted}'", decl.span))
+    for name in REQUIRED_ENTRY_POINTS:
+        if name not in found:
+            result, argument = ENTRY_POINTS[name]
+            diagnostics.append(Diagnostic.error(
+                f"surface file defines no '{name}': expected '{result} {name}({argument} input)'",
+                file_start))
+    return diagnostics
+
+
+def check_pending_reads(structs: SurfaceStructs) -> list[Diagnostic]:
+    """Reads of SUF_FUNC_INPUT fields that vtxFunc never writes."""
+    diagnostics = []
+    available = ", ".join(sorted(structs.vertex_outputs))
+    for name, node in structs.pending:
+        if name not in structs.vertex_outputs:
+            diagnostics.append(Diagnostic.error(
+                f"'SUF_FUNC_INPUT' has no field '{name}'; vtxFunc writes: {available}", node.span))
+    return diagnostics
+
+
+def unknown_field_message(struct: str, name: str, structs: SurfaceStructs) -> str:
+    fields = list(structs.fields(struct))
+    available = ", ".join(fields) or "none yet"
+    close = difflib.get_close_matches(name, fields, n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    if struct in INPUT_STRUCTS:
+        return f"'{struct}' has no field '{name}'{hint}; available: {available}"
+    return f"'{struct}' has no field '{name}'{hint}; its fields are: {available}"
+
+
+def check_vertex_outputs(structs: SurfaceStructs) -> list[Diagnostic]:
+    """Interpolants (VTX_FUNC_OUTPUT fields) must be numeric scalars, vectors or matrices.
+
+    They become vertex-shader outputs with `TEXCOORDn` semantics; bools, arrays,
+    structs and resources cannot be interpolated.
+    """
+    diagnostics = []
+    reported: set[str] = set()
+    for use in structs.uses:
+        if use.struct != "VTX_FUNC_OUTPUT" or use.name in reported or use.name == "position":
+            continue
+        t = structs.vertex_outputs.get(use.name)
+        if t is None or isinstance(t, T.ErrorType):
+            continue
+        scalar = T.scalar_of(t)
+        if isinstance(t, T.ScalarType | T.VectorType | T.MatrixType) and scalar is not None \
+                and scalar.kind != "bool":
+            continue
+        reported.add(use.name)
+        diagnostics.append(Diagnostic.error(
+            f"interpolant '{use.name}' has type '{t}'; an interpolant must be a numeric scalar, "
+            "vector or matrix (use uint or float instead of bool)", use.node.span))
+    return diagnostics
+
+
+def check_globals(unit: ast.TranslationUnit) -> list[Diagnostic]:
+    """Material constants belong in `ShaderConstant`; a loose uniform global has no binding.
+
+    HLSL would put it in an implicit `$Globals` cbuffer that no engine binds.
+    """
+    diagnostics = []
+    for decl in unit.decls:
+        if not isinstance(decl, ast.VarDecl) or {"static", "groupshared"} & set(decl.modifiers):
+            continue
+        if decl.type.name in _RESOURCE_TYPE_NAMES:
+            continue
+        for declarator in decl.declarators:
+            diagnostics.append(Diagnostic.error(
+                f"global '{declarator.name}' is a uniform outside 'ShaderConstant': move it "
+                "into the ShaderConstant block, or make it 'static const'", declarator.span))
+    return diagnostics

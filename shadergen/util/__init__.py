@@ -1,0 +1,1 @@
+"""The bottom floor: source locations, diagnostics, hashing, atomic writes, TOML, data files."""
