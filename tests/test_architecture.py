@@ -22,6 +22,7 @@ FLOORS = [
     {"codegen"},
     {"build"},
     {"render", "report"},
+    {"bench"},
     {"cli"},
     {"__init__", "__main__"},
 ]

@@ -1,0 +1,74 @@
+"""The one interface every benchmark implements, and the result every one returns."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+@dataclass
+class BenchResult:
+    """A table (columns and rows of plain values) plus what it was measured on.
+
+    `rows` are dicts keyed by column name; the JSON form is
+    `{"benchmark", "columns", "rows", "device", "notes", **extra}`, where `extra`
+    holds a benchmark's own top-level keys (e.g. `size` for a renderer).
+    """
+
+    benchmark: str
+    columns: list[str]
+    rows: list[dict[str, Any]]
+    device: dict[str, str] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"benchmark": self.benchmark, "columns": self.columns, "rows": self.rows,
+                "device": self.device, "notes": self.notes, **self.extra}
+
+    def table(self) -> str:
+        """A fixed-width text table, numbers right-aligned, 4 significant digits."""
+        cells = [[_cell(row.get(c)) for c in self.columns] for row in self.rows]
+        widths = [max([len(c), *(len(r[i]) for r in cells)]) for i, c in enumerate(self.columns)]
+        lines = [f"# {self.benchmark} · " + " · ".join(f"{k}: {v}" for k, v in self.device.items())]
+        lines.append("  ".join(c.rjust(w) for c, w in zip(self.columns, widths, strict=True)))
+        lines += ["  ".join(v.rjust(w) for v, w in zip(r, widths, strict=True)) for r in cells]
+        lines += [f"# {note}" for note in self.notes]
+        return "\n".join(lines) + "\n"
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    """A benchmark: its name, one line of help, its own options, how to run and plot it.
+
+    `plot(result, path)` draws the result with matplotlib (imported there, so the
+    table needs no plotting extra); None when the benchmark has nothing to plot.
+    """
+
+    name: str
+    help: str
+    add_arguments: Callable[[argparse.ArgumentParser], None]
+    run: Callable[[argparse.Namespace], BenchResult]
+    plot: Callable[[BenchResult, Path], None] | None = None
+
+
+def write_json(results: Sequence[BenchResult], path: Path) -> None:
+    from shadergen.util.atomic import write_atomically
+
+    data = results[0].to_json() if len(results) == 1 else {
+        "benchmarks": [r.to_json() for r in results]}
+    write_atomically(path, json.dumps(data, indent=2) + "\n")

@@ -1,0 +1,24 @@
+"""Every benchmark, in the order `shadergen bench` with no argument runs them.
+
+A benchmark module defines `BENCHMARK = Benchmark(...)`; adding one is adding its
+module name here.  Modules are imported only when listed or run, so `--help` stays
+fast and a renderer's benchmark loads GL only when it runs.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from shadergen.bench.base import Benchmark
+
+# name -> module under shadergen.bench
+MODULES: dict[str, str] = {}
+
+
+def benchmark(name: str) -> Benchmark:
+    module = importlib.import_module(f"shadergen.bench.{MODULES[name]}")
+    return module.BENCHMARK
+
+
+def all_benchmarks() -> list[Benchmark]:
+    return [benchmark(name) for name in MODULES]
