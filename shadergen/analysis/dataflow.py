@@ -10,9 +10,10 @@ live locations:
   a side effect); a full assignment kills what it overwrites, a partial one
   (swizzle, array element, compound operator) does not;
 - a live statement makes the locations its expressions read live;
-- branches join, loops iterate to a fixpoint, `break`/`continue`/`return` jump
-  to the right live sets, and the condition of a branch, loop or switch that
-  contains a live statement is live (control dependence); jumps and returns are
+- branches join, loops iterate to a fixpoint (each loop remembers its last one,
+  see `_loop`), `break`/`continue`/`return` jump to the right live sets, and the
+  condition of a branch, loop or switch that contains a live statement is live
+  (control dependence); jumps and returns are
   kept whenever the code around them is, so their guards are too;
 - a call to a user function is analyzed with what the caller needs of its
   result and of its `out` parameters (one summary per demand); the callee's
@@ -103,6 +104,8 @@ class _Frame:
     breaks: list[frozenset[Loc]] = field(default_factory=list)
     continues: list[frozenset[Loc]] = field(default_factory=list)
     stmt: ast.Node | None = None       # the statement whose uses are being collected
+    # per loop: (live after it, live at its head) from its last fixpoint in this frame
+    loops: dict[int, tuple[frozenset[Loc], frozenset[Loc]]] = field(default_factory=dict)
 
 
 class Dataflow:
@@ -415,8 +418,20 @@ class Dataflow:
         """Live before a loop: iterate the body until the head's live set stops growing.
 
         `body_first` is a do-while: body, then condition, then the head or the exit.
+        An enclosing loop visits this one once per iteration of its own; the last
+        fixpoint is kept (per frame): the same live set after the loop gives the same
+        head, and a larger one starts from the old head (liveness is monotone, so
+        the least fixpoint above the new set contains it).  Each loop thus iterates
+        about as often as its live sets grow, not once per iteration of every loop
+        around it: the cost is linear in the nesting depth, not exponential.
         """
+        remembered = f.loops.get(id(node))
+        if remembered is not None and remembered[0] == live:
+            f.stmt = node
+            return remembered[1]
         head = live
+        if remembered is not None and add(live, remembered[0]) == live:
+            head = add(live, remembered[1])
         for _ in range(_MAX_ITERATIONS):
             alive = self._contains_live(body) or (
                 cond is not None and self._expr_effects(cond, f.model))
@@ -440,6 +455,7 @@ class Dataflow:
             if still:
                 self._mark(node, Reason("contains a live statement"))
             if new_head == head and still == alive:
+                f.loops[id(node)] = (live, head)
                 return head
             head = new_head
         raise RuntimeError("liveness did not converge")  # pragma: no cover - sets only grow
