@@ -29,7 +29,7 @@ def work(tmp_path, monkeypatch) -> Path:
     return tmp_path
 
 
-TOP_LEVEL = {".shadergen-cache", "shadergen-manifest.json"}
+TOP_LEVEL = {".shadergen-cache", "shadergen-manifest.json", ".shadergen-manifest.json.lock"}
 
 
 def test_build_writes_every_variant_once_and_nothing_else(work, capsys):

@@ -5,8 +5,9 @@ contents of the template files and the contents of every file its surface read
 (the surface and each resolved include).  Which files a surface reads is known
 only after preprocessing it, so each surface also has a *dependency record* from
 its last build: the files and their hashes.  When all of them still hash the
-same, the key follows without parsing anything — the no-op path reads and
-hashes files and nothing else.
+same, the key follows without parsing anything; with the build's stat index
+(`util.hashing.StatIndex`) "hash the same" is mostly a `stat` per file, and the
+no-op path reads no source file at all.
 
 Entries are folders `entries/<key>/` holding the variant's files and an
 `entry.json` with each file's SHA-256, written to a temporary folder and renamed
@@ -23,7 +24,7 @@ import json
 import os
 import shutil
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,9 +51,11 @@ class Cache:
     def _record_path(self, surface_key: str) -> Path:
         return self.folder / "deps" / f"{surface_key}.json"
 
-    def fingerprint(self, surface_key: str) -> tuple[dict[str, str], object] | None:
+    def fingerprint(self, surface_key: str,
+                    hasher: Callable[[Path], str | None] = file_hash
+                    ) -> tuple[dict[str, str], object] | None:
         """The last build's record — files read (name -> hash) and what it produced — when
-        every one of those files still hashes the same."""
+        every one of those files still hashes the same (by `hasher`: a stat index's)."""
         try:
             record = json.loads(self._record_path(surface_key).read_text())
             files: dict[str, str] = record["files"]
@@ -62,7 +65,7 @@ class Cache:
         if not isinstance(files, dict):
             return None
         for name, digest in files.items():
-            if file_hash(Path(name)) != digest:
+            if hasher(Path(name)) != digest:
                 return None
         return files, produced
 
@@ -72,6 +75,10 @@ class Cache:
                     {"format": FORMAT, "files": dict(files), "produced": produced})
 
     # ------------------------------------------------------------ entries
+
+    def has(self, key: str) -> bool:
+        """An entry is there (not checked: `load` checks it)."""
+        return os.path.isfile(os.path.join(self.folder, "entries", key, "entry.json"))
 
     def load(self, key: str) -> Entry | None:
         folder = self.folder / "entries" / key

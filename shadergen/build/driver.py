@@ -23,15 +23,18 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Mapping, Sequence
+from collections import deque
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from shadergen.build.cache import Cache
+from shadergen.build.lock import exclusive
+from shadergen.build.state import BuildState
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
-from shadergen.util.hashing import combine, file_hash, program_hash, tree_hash
+from shadergen.util.hashing import combine, program_hash, text_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
 from shadergen.util.resources import data_dir
 from shadergen.util.version import __version__
@@ -59,6 +62,12 @@ class BuildOptions:
     use_cache: bool = True
     progress: bool = False
     targets: tuple[str, ...] = ("hlsl",)  # "hlsl", "glsl": which shader files to write
+    manifest: Path | None = None      # default: OUT/shadergen-manifest.json
+    wait: bool = True                 # another build holds OUT: wait (else fail at once)
+
+    @property
+    def manifest_path(self) -> Path:
+        return self.manifest if self.manifest is not None else self.out / MANIFEST
 
 
 @dataclass
@@ -76,14 +85,30 @@ class Request:
 
 @dataclass
 class BuiltVariant:
+    """A variant's identity and files; `files` is None while they rest in the cache
+    (`texts` loads them: an up-to-date variant whose placement is unchanged never does)."""
+
     surface: str
     pass_name: str
     mesh: str
     key: str
-    files: dict[str, str]
+    files: dict[str, str] | None
     inputs: dict[str, str]
     source: str
     defines: dict[str, str]
+    loader: Callable[[], dict[str, str] | None] | None = None
+
+    def texts(self) -> dict[str, str]:
+        if self.files is None:
+            loaded = self.loader() if self.loader is not None else None
+            if loaded is None:
+                raise _Damaged(self)
+            self.files = loaded
+        return self.files
+
+
+class _Damaged(Exception):
+    """A variant's cache entry went bad after the build decided not to rebuild it."""
 
 
 @dataclass
@@ -206,42 +231,58 @@ def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]
 def build(paths: Sequence[str | Path], options: BuildOptions,
           requests: Sequence[Request] | None = None, extra_inputs: Sequence[Path] = ()
           ) -> BuildResult:
+    """Build under the output's lock: a second build of the same manifest waits."""
+    with exclusive(options.manifest_path, options.wait, sys.stderr.write, CANCELLED.is_set):
+        return _build(paths, options, requests, extra_inputs)
+
+
+def _build(paths: Sequence[str | Path], options: BuildOptions,
+           requests: Sequence[Request] | None, extra_inputs: Sequence[Path]) -> BuildResult:
     start = time.perf_counter()
     result = BuildResult()
     requests = list(requests) if requests is not None else requests_for(paths, options)
     cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
+    state = BuildState.load(cache.folder if options.use_cache else None,
+                            options.manifest_path)
     roots = [*options.template_dirs, data_dir("templates")]
-    templates = tree_hash(roots)
+    templates = tree_hash(roots, state.index.file_hash)
     result.inputs |= {str(p) for root in roots if root.is_dir()
                       for p in sorted(root.rglob("*")) if p.is_file()}
     result.inputs |= {str(p) for p in extra_inputs}
     workers = options.jobs or os.cpu_count() or 1
-    misses = _from_cache_or_misses(requests, options, cache, templates, result)
+    misses = _from_cache_or_misses(requests, options, cache, templates, result, state)
     _stop_if_cancelled(None)
     generated = _generate_all([request for request, _, _ in misses], options, workers)
     # glslang runs in a thread pool; results are collected in request order, so the
-    # output is the same for any -j.
+    # output is the same for any -j.  At most `window` surfaces are in flight, so a
+    # large build holds a few surfaces' texts at a time, not all of them.
+    window = 2 * workers + 2
     with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
             ThreadPoolExecutor(max_workers=workers) as pool:
-        pending = []
+        pending: deque[_Pending] = deque()
+        reported: set[int] = set()
         for number, ((request, name, request_key), outcome) in enumerate(
                 zip(misses, generated, strict=True), start=1):
             _stop_if_cancelled(pool)
             if options.progress:
                 _progress(number, len(misses), name)
             job = _assemble(request, name, request_key, outcome, options, result, pool,
-                            Path(folder))
+                            Path(folder), state)
             if job is not None:
                 pending.append(job)
-        reported: set[int] = set()
-        for job in pending:
+            while len(pending) > window:
+                _finish(pending.popleft(), options, cache, result, reported)
+        while pending:
             _stop_if_cancelled(pool)
-            _finish(job, options, cache, result, reported)
+            _finish(pending.popleft(), options, cache, result, reported)
     if options.progress:
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
-    _place(result, options, write_manifest=not failed)
+    _place(result, options, state, write_manifest=not failed)
+    if not failed:
+        state.index.prune()
+    state.save()
     result.seconds = time.perf_counter() - start
     return result
 
@@ -271,7 +312,7 @@ class _Pending:
 
 
 def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
-                          templates: str, result: BuildResult
+                          templates: str, result: BuildResult, state: BuildState
                           ) -> list[tuple[Request, str, str]]:
     """Take what the cache has; return (request, surface name, key) for what it has not."""
     seen: dict[str, Path] = {}
@@ -287,7 +328,8 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
             result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
             continue
         request_key = _request_key(request, options, templates)
-        cached = _from_cache(cache, request_key) if options.use_cache else None
+        cached = _from_cache(cache, request_key, state, options) if options.use_cache \
+            else None
         if cached is None:
             misses.append((request, name, request_key))
             continue
@@ -300,14 +342,14 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
 
 def _assemble(request: Request, name: str, request_key: str, outcome: _Generated,
               options: BuildOptions, result: BuildResult, pool: ThreadPoolExecutor,
-              folder: Path) -> _Pending | None:
+              folder: Path, state: BuildState) -> _Pending | None:
     """Key the generated variants and submit their shaders to glslang."""
     result.diagnostics += outcome.diagnostics
     result.internal_errors += outcome.internal_errors
     if outcome.variants is None:
         result.failed += 1
         return None
-    inputs = {f: file_hash(Path(f)) or "" for f in outcome.files_read}
+    inputs = {f: state.index.file_hash(Path(f)) or "" for f in outcome.files_read}
     result.inputs |= set(inputs)
     inputs_hash = combine(sorted(inputs.items()))
     built = []
@@ -346,7 +388,8 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
         return
     if options.use_cache:
         for variant in job.built:
-            cache.store(variant.key, variant.files)
+            cache.store(variant.key, variant.texts())
+            variant.files, variant.loader = None, _loader(cache, variant.key)  # reread later
         cache.record(job.request_key, job.inputs,
                      [[v.surface, v.pass_name, v.mesh, v.key, v.source, v.defines]
                       for v in job.built])
@@ -354,23 +397,51 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
     result.built += len(job.built)
 
 
-def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
-    """The surface's variants when its inputs are unchanged and every entry is sound."""
-    found = cache.fingerprint(request_key)
+def _from_cache(cache: Cache, request_key: str, state: BuildState, options: BuildOptions
+                ) -> list[BuiltVariant] | None:
+    """The surface's variants when its inputs are unchanged and every entry is sound.
+
+    A variant placed last time whose outputs are still intact is not even loaded
+    (its entry only has to exist): placing it again would write nothing.
+    """
+    found = cache.fingerprint(request_key, state.index.file_hash)
     if found is None:
         return None
     inputs, produced = found
     out = []
     try:
         for surface, pass_name, mesh, key, source, defines in produced:
-            entry = cache.load(key)
-            if entry is None:
-                return None
-            out.append(BuiltVariant(surface, pass_name, mesh, key, entry.files, inputs,
-                                    source, defines))
+            files = None
+            if not (_intact(state, key, options.out) and cache.has(key)):
+                entry = cache.load(key)
+                if entry is None:
+                    return None
+                files = entry.files
+            out.append(BuiltVariant(surface, pass_name, mesh, key, files, inputs,
+                                    source, defines, _loader(cache, key)))
     except (TypeError, ValueError):
         return None
     return out
+
+
+def _loader(cache: Cache, key: str) -> Callable[[], dict[str, str] | None]:
+    def load() -> dict[str, str] | None:
+        entry = cache.load(key)
+        return entry.files if entry is not None else None
+    return load
+
+
+def _intact(state: BuildState, key: str, out: Path) -> bool:
+    """Every file the variant's last placement wrote still holds what it wrote."""
+    placed = state.placed.get(key)
+    if placed is None:
+        return False
+    folder = os.fspath(out)
+    try:
+        return all(state.index.matches(os.path.join(folder, name), digest)
+                   for name, digest in placed["wrote"])
+    except (TypeError, ValueError, KeyError):
+        return False
 
 
 @dataclass
@@ -384,22 +455,38 @@ class _Generated:
 
 
 def _generate_all(requests: list[Request], options: BuildOptions,
-                  workers: int) -> list[_Generated]:
-    """Generate the surfaces the cache lacks: in forked worker processes when there are
-    several and -j allows (they inherit the loaded compiler), else here."""
+                  workers: int) -> Iterator[_Generated]:
+    """Generate the surfaces the cache lacks, in order: in forked worker processes when
+    there are several and -j allows (they inherit the loaded compiler), else here.
+
+    At most a few surfaces per worker are queued ahead of the consumer, so the
+    results waiting in memory do not grow with the number of surfaces.
+    """
     if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=min(workers, len(requests)),
                                  mp_context=context) as pool:
-            futures = [pool.submit(_generate, request, options) for request in requests]
-            out = []
-            for future in futures:
-                if CANCELLED.is_set():
-                    pool.shutdown(wait=False, cancel_futures=True)
-                    raise KeyboardInterrupt
-                out.append(future.result())
-            return out
-    return [_generate(request, options) for request in requests]
+            queued: deque[Future] = deque()
+            upcoming = iter(requests)
+            for request in upcoming:
+                queued.append(pool.submit(_generate, request, options))
+                if len(queued) >= 2 * workers:
+                    break
+            try:
+                while queued:
+                    if CANCELLED.is_set():
+                        raise KeyboardInterrupt
+                    outcome = queued.popleft().result()
+                    following = next(upcoming, None)
+                    if following is not None:
+                        queued.append(pool.submit(_generate, following, options))
+                    yield outcome
+            except (KeyboardInterrupt, GeneratorExit):  # stopped early: do not wait
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+        return
+    for request in requests:
+        yield _generate(request, options)
 
 
 def _generate(request: Request, options: BuildOptions) -> _Generated:
@@ -472,61 +559,140 @@ def _submit_validation(built: list[BuiltVariant], folder: Path,
 # ---------------------------------------------------------------- writing the outputs
 
 
-def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> None:
-    """Share identical programs, write changed files, drop stale ones, then the manifest."""
+def _place(result: BuildResult, options: BuildOptions, state: BuildState,
+           write_manifest: bool) -> None:
+    """Share identical programs, write changed files, drop stale ones, then the manifest.
+
+    A variant placed before with the same owners for its programs keeps its
+    recorded reflection hash: nothing is decoded or encoded, and a file whose stat
+    data (or else content) shows that hash is not touched.
+    """
     out = options.out
     def order(v: BuiltVariant) -> tuple:  # the static variant owns a program it shares
         mesh = MESH_TYPE_NAMES.index(v.mesh) if v.mesh in MESH_TYPE_NAMES else 99
         return (v.surface, v.pass_name, mesh, v.mesh)
 
-    variants = sorted(result.variants, key=order)
     owners: dict[str, str] = {}
-    outputs: dict[str, str] = {}
+    outputs: dict[str, tuple[str, Callable[[], str]]] = {}  # file -> (hash, its text)
+    placed: dict[str, dict] = {}
     manifest_variants = []
-    for variant in variants:
-        reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
-        reflection = json.loads(variant.files[reflection_name])
-        stages: dict[str, str | None] = {"vertex": None, "pixel": None}
-        glsl = reflection.get("glsl") or {}
-        entries = [*(("hlsl", name, reflection["stages"][name]) for name in stages),
-                   *(("glsl", name, glsl.get(name)) for name in stages)]
-        for language, stage_name, entry in entries:
-            text = variant.files.get(entry["file"].split("/", 1)[1]) if entry else None
-            if text is None:  # no such stage, or its language was not asked for
-                continue
-            own = entry["file"]
-            key = language + program_hash(text)
-            owner = owners.setdefault(key, own)
-            result.programs.setdefault(key, []).append(own)
-            if owner == own:
-                outputs[own] = text
-            entry["file"] = owner
-            stages[stage_name] = stages[stage_name] or owner  # the manifest names HLSL first
-        reflection_path = f"{variant.surface}/{reflection_name}"
-        outputs[reflection_path] = json.dumps(reflection, indent=2) + "\n"
+    for variant in sorted(result.variants, key=order):
+        try:
+            record, files, stages = _placement(variant, owners, state.placed.get(variant.key),
+                                               result)
+        except _Damaged:
+            result.diagnostics.append(Diagnostic.error(
+                f"the cache entry of {variant.surface} ({variant.pass_name}, {variant.mesh}) "
+                "was damaged during the build; it is discarded: run the build again"))
+            write_manifest = False
+            continue
+        placed[variant.key] = record
+        outputs.update(files)
         manifest_variants.append({
             "key": variant.key, "surface": variant.surface, "source": variant.source,
             "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
-            "inputs": dict(sorted(variant.inputs.items())), "reflection": reflection_path,
+            "inputs": dict(sorted(variant.inputs.items())),
+            "reflection": f"{variant.surface}/{variant.pass_name}.{variant.mesh}.json",
             "vertex": stages.get("vertex"), "pixel": stages.get("pixel"),
         })
-    previous = _previous_outputs(out / MANIFEST)
-    for relative, text in sorted(outputs.items()):
-        path = out / relative
-        if not _same(path, text):
-            write_atomically(path, text)
+    state.placed = placed
+    folder = os.fspath(out)
+    for relative, (digest, text_of) in sorted(outputs.items()):
+        if not state.index.matches(os.path.join(folder, relative), digest):
+            path = out / relative
+            write_atomically(path, text_of())
+            state.index.remember(path, digest)
             result.written.append(path)
     if not write_manifest:
         return
-    for relative in sorted(previous - set(outputs)):
-        (out / relative).unlink(missing_ok=True)
     manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
                 "variants": manifest_variants,
                 "files": sorted(outputs)}
+    _write_manifest(options.manifest_path, manifest, out, set(outputs), state, result)
+
+
+def _write_manifest(path: Path, manifest: dict, out: Path, outputs: set[str],
+                    state: BuildState, result: BuildResult) -> None:
+    """Drop outputs of earlier builds that nothing produces now, then write the manifest;
+    both only when its data changed (hashed without the slow indenting encoder)."""
+    data = combine(manifest)
+    if len(state.manifest) == 2 and state.manifest[0] == data and \
+            state.index.matches(path, state.manifest[1]):
+        return
+    for relative in sorted(_previous_outputs(path) - outputs):
+        (out / relative).unlink(missing_ok=True)
     text = json.dumps(manifest, indent=2) + "\n"
-    if not _same(out / MANIFEST, text):
-        write_atomically(out / MANIFEST, text)
-        result.written.append(out / MANIFEST)
+    if not _same(path, text):
+        write_atomically(path, text)
+        result.written.append(path)
+    digest = text_hash(text)
+    state.index.remember(path, digest)
+    state.manifest = [data, digest]
+
+
+def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | None,
+               result: BuildResult
+               ) -> tuple[dict, dict[str, tuple[str, Callable[[], str]]], dict[str, str | None]]:
+    """One variant's placement record, the files it owns (hash, text) and its stages."""
+    reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
+    programs = None
+    if isinstance(previous, dict) and isinstance(previous.get("programs"), list):
+        programs = [tuple(p) for p in previous["programs"]]
+    if programs is None or any(len(p) != 5 for p in programs):
+        previous = None
+        programs = _programs(json.loads(variant.texts()[reflection_name]), variant.texts())
+    stages: dict[str, str | None] = {}
+    chosen = []
+    files: dict[str, tuple[str, Callable[[], str]]] = {}
+    for _, stage_name, own, key, digest in programs:
+        owner = owners.setdefault(key, own)
+        result.programs.setdefault(key, []).append(own)
+        chosen.append(owner)
+        if owner == own:
+            files[own] = (digest, lambda own=own: variant.texts()[own.split("/", 1)[1]])
+        stages[stage_name] = stages.get(stage_name) or owner  # the manifest names HLSL first
+    if previous is not None and previous.get("owners") == chosen and \
+            isinstance(previous.get("reflection"), str):
+        digest = previous["reflection"]
+        files[f"{variant.surface}/{reflection_name}"] = (
+            digest, lambda: _reflection(variant, reflection_name, programs, chosen))
+    else:
+        text = _reflection(variant, reflection_name, programs, chosen)
+        digest = text_hash(text)
+        files[f"{variant.surface}/{reflection_name}"] = (digest, lambda: text)
+    record = {"programs": [list(p) for p in programs], "owners": chosen, "reflection": digest,
+              "wrote": [[name, d] for name, (d, _) in files.items()]}
+    return record, files, stages
+
+
+def _stage_entries(reflection: dict) -> list[tuple[str, str, dict | None]]:
+    """(language, stage, the reflection's entry for that shader), HLSL first."""
+    stages = ("vertex", "pixel")
+    glsl = reflection.get("glsl") or {}
+    return [*(("hlsl", name, reflection["stages"][name]) for name in stages),
+            *(("glsl", name, glsl.get(name)) for name in stages)]
+
+
+def _programs(reflection: dict, files: dict[str, str]) -> list[tuple[str, str, str, str, str]]:
+    """(language, stage, own file, program key, file hash) of each shader the variant has."""
+    programs = []
+    for language, stage_name, entry in _stage_entries(reflection):
+        text = files.get(entry["file"].split("/", 1)[1]) if entry else None
+        if text is None:  # no such stage, or its language was not asked for
+            continue
+        programs.append((language, stage_name, entry["file"], language + program_hash(text),
+                         text_hash(text)))
+    return programs
+
+
+def _reflection(variant: BuiltVariant, reflection_name: str,
+                programs: list[tuple[str, str, str, str, str]], chosen: list[str]) -> str:
+    """The reflection as written: each shader named by the file that owns its program."""
+    reflection = json.loads(variant.texts()[reflection_name])
+    entries = {(language, stage): entry for language, stage, entry in _stage_entries(reflection)}
+    for (language, stage_name, *_), owner in zip(programs, chosen, strict=True):
+        entries[(language, stage_name)]["file"] = owner
+    return json.dumps(reflection, indent=2) + "\n"
 
 
 def _previous_outputs(path: Path) -> set[str]:

@@ -57,12 +57,20 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="declare every member of each cbuffer in every pass")
     building.add_argument("-j", "--jobs", type=int, default=0, metavar="N",
                           help="glslang processes to run at once (default: one per CPU)")
+    building.add_argument("--no-wait", dest="wait", action="store_false",
+                          help="fail at once (exit 3) if another build is writing the same "
+                          "manifest, instead of waiting for it")
+    building.add_argument("--manifest", metavar="FILE", type=Path,
+                          help="write the manifest to FILE instead of OUT/shadergen-manifest."
+                          "json: one part of OUT, for one build node per surface (merge the "
+                          "parts with `shadergen merge`)")
     building.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from shadergen.build.driver import MANIFEST, BuildOptions, build, write_depfile
     from shadergen.build.glslang import ToolError
+    from shadergen.build.lock import Busy
 
     if not args.paths and args.scene is None:
         sys.stderr.write("shadergen: error: build needs surface files or --scene FILE\n")
@@ -88,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
                            template_dirs=args.template_dirs, validate=args.validate,
                            jobs=args.jobs, prune=args.prune,
                            stable_cbuffers=args.stable_cbuffers, cache_dir=args.cache_dir,
-                           use_cache=args.cache,
+                           use_cache=args.cache, manifest=args.manifest, wait=args.wait,
                            progress=not args.quiet and sys.stderr.isatty(),
                            targets={"hlsl": ("hlsl",), "glsl": ("glsl",),
                                     "all": ("hlsl", "glsl")}[args.target])
@@ -105,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT
-    except ToolError as error:
+    except (ToolError, Busy) as error:
         sys.stderr.write(f"shadergen: error: {error}\n")
         return EXIT_INTERNAL
     report(result.diagnostics, args.diagnostics_format)
@@ -119,7 +127,8 @@ def run(args: argparse.Namespace) -> int:
     if result.has_errors:
         return EXIT_INPUT
     if args.depfile:
-        write_depfile(Path(args.depfile), Path(args.output) / MANIFEST, result.inputs)
+        write_depfile(Path(args.depfile), args.manifest or Path(args.output) / MANIFEST,
+                      result.inputs)
     if args.report_sharing:
         for program, files in sorted(result.programs.items()):
             if len(files) > 1:

@@ -1,12 +1,19 @@
 """Content hashes: files, texts, programs (a shader without comments and `#line`), and
-stable hashes of JSON-serialisable parts and template trees."""
+stable hashes of JSON-serialisable parts and template trees; `StatIndex` puts a stat
+fast path in front of hashing files."""
 
 from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Iterable
+import os
+import time
+from collections.abc import Callable, Iterable
 from pathlib import Path
+
+# A file modified this recently may change again within the file system's timestamp
+# granularity without its stat data changing ("racy git"): it is hashed, not trusted.
+RACY_NS = 2_000_000_000
 
 
 def file_hash(path: Path) -> str | None:
@@ -32,7 +39,8 @@ def combine(*parts: object) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def tree_hash(roots: Iterable[Path]) -> str:
+def tree_hash(roots: Iterable[Path],
+              hasher: Callable[[Path], str | None] = file_hash) -> str:
     """Contents of every file under the template roots, by relative path."""
     entries = []
     for root in roots:
@@ -40,5 +48,81 @@ def tree_hash(roots: Iterable[Path]) -> str:
             continue
         for path in sorted(root.rglob("*")):
             if path.is_file() and "__pycache__" not in path.parts:
-                entries.append((str(path.relative_to(root)), file_hash(path)))
+                entries.append((str(path.relative_to(root)), hasher(path)))
     return combine(entries)
+
+
+def _signature(path: str) -> list[int] | None:
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return [st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino]
+
+
+class StatIndex:
+    """SHA-256 of files behind their stat data, as git's index keeps them.
+
+    An entry is (size, mtime_ns, ctime_ns, inode, hash) under the file's absolute
+    path.  When a file's stat data equals its entry, the recorded hash is its hash
+    and the file is not read; when they differ the content is hashed (and the
+    entry renewed), so the hash, not the timestamp, decides what changed.  Files
+    modified within RACY_NS of the index's creation are hashed every time and not
+    recorded, unless the build wrote them itself (`remember`).  Within one run a
+    file is looked at once.
+    """
+
+    def __init__(self, entries: dict[str, list] | None = None) -> None:
+        self.entries: dict[str, list] = dict(entries or {})
+        self.changed = False
+        self._racy_after = time.time_ns() - RACY_NS
+        self._cwd = os.getcwd()
+        self._seen: dict[str, str | None] = {}  # this run: absolute path -> hash
+
+    def _key(self, path: str | Path) -> str:
+        name = os.fspath(path)
+        return os.path.normpath(name if os.path.isabs(name) else os.path.join(self._cwd, name))
+
+    def file_hash(self, path: str | Path) -> str | None:
+        key = self._key(path)
+        if key in self._seen:
+            return self._seen[key]
+        digest = self._seen[key] = self._hash(key)
+        return digest
+
+    def _hash(self, key: str) -> str | None:
+        signature = _signature(key)
+        if signature is None:
+            return None
+        known = self.entries.get(key)
+        if known is not None and known[:4] == signature:
+            return known[4]
+        digest = file_hash(Path(key))
+        if digest is not None and signature[1] < self._racy_after:
+            self.entries[key] = [*signature, digest]
+            self.changed = True
+        elif known is not None:
+            del self.entries[key]
+            self.changed = True
+        return digest
+
+    def matches(self, path: str | Path, digest: str) -> bool:
+        """Whether the file holds content hashing to `digest` (stat data first)."""
+        return self.file_hash(path) == digest
+
+    def remember(self, path: str | Path, digest: str) -> None:
+        """A file this build just wrote (or read whole) with content hashing to `digest`."""
+        key = self._key(path)
+        signature = _signature(key)
+        self._seen[key] = digest if signature is not None else None
+        if signature is not None and self.entries.get(key) != [*signature, digest]:
+            self.entries[key] = [*signature, digest]
+            self.changed = True
+
+    def prune(self) -> None:
+        """Forget files this run did not look at."""
+        unused = set(self.entries) - set(self._seen)
+        if unused:
+            self.changed = True
+            for key in unused:
+                del self.entries[key]
