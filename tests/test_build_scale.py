@@ -1,0 +1,217 @@
+"""Builds that cost what changed (stat index, placement records) and builds that share OUT
+(the lock): no-op work, byte-identity with a cold build, two builds racing, one killed."""
+
+from __future__ import annotations
+
+import errno
+import fcntl
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import ROOT, SAMPLES
+
+from shadergen.build import cache as cache_module
+from shadergen.build import driver
+from shadergen.build.lock import lock_path
+from shadergen.cli.main import main
+from shadergen.util import hashing
+
+SURFACES = ("seed.surf.hlsl", "bumpy.surf.hlsl")
+
+
+@pytest.fixture
+def work(tmp_path, monkeypatch) -> Path:
+    """Two surfaces and an include, all last modified a minute ago (not "racy")."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "include").mkdir()
+    shutil.copy(SAMPLES / "include" / "surface_common.hlsli", tmp_path / "include")
+    shutil.copy(SAMPLES / "seed.surf.hlsl", tmp_path / "seed.surf.hlsl")
+    shutil.copy(SAMPLES / "normal_mapped.surf.hlsl", tmp_path / "bumpy.surf.hlsl")
+    for path in tmp_path.rglob("*.hlsl*"):
+        _age(path)
+    return tmp_path
+
+
+def _age(path: Path, seconds: float = 60) -> None:
+    stamp = time.time() - seconds
+    os.utime(path, (stamp, stamp))
+
+
+def _build(*args: str, out: str = "out") -> int:
+    return main(["build", *args, "-o", out, "-q", "--no-validate"])
+
+
+def _outputs(folder: Path) -> dict[str, bytes]:
+    """Everything a build wrote under OUT, but its cache and lock."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file() and ".shadergen-cache" not in p.parts and not p.name.endswith(".lock")}
+
+
+def _mtimes(folder: Path) -> dict[str, int]:
+    return {str(p.relative_to(folder)): p.stat().st_mtime_ns for p in folder.rglob("*")
+            if p.is_file() and ".shadergen-cache" not in p.parts}
+
+
+def _cold(work: Path, *surfaces: str) -> dict[str, bytes]:
+    """What a build from nothing writes."""
+    assert main(["build", *surfaces, "-o", "cold", "-q", "--no-validate", "--no-cache"]) == 0
+    out = _outputs(work / "cold")
+    shutil.rmtree(work / "cold")
+    return out
+
+
+class _Counter:
+    """Counts calls of a module function, still calling it."""
+
+    def __init__(self, monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> None:
+        self.calls = 0
+        original = getattr(module, name)
+
+        def counted(*args, **kwargs):
+            self.calls += 1
+            return original(*args, **kwargs)
+
+        monkeypatch.setattr(module, name, counted)
+
+
+def test_a_no_op_reads_no_file_and_encodes_nothing(work, monkeypatch):
+    """Stat data answers for every input and output: no source file or cache entry is
+    read, no reflection decoded or encoded, nothing written (mtimes included)."""
+    assert _build(*SURFACES) == 0
+    assert _build(*SURFACES) == 0  # the outputs of the first build are now indexed too
+    before = _mtimes(work / "out")
+    reads = _Counter(monkeypatch, hashing, "file_hash")
+    loads = _Counter(monkeypatch, cache_module.Cache, "load")
+    renders = _Counter(monkeypatch, driver, "_reflection")
+    writes = _Counter(monkeypatch, driver, "write_atomically")
+    assert _build(*SURFACES) == 0
+    assert (reads.calls, loads.calls, renders.calls, writes.calls) == (0, 0, 0, 0)
+    assert _mtimes(work / "out") == before
+
+
+def test_stat_data_alone_never_decides(work, monkeypatch, capsys):
+    """A touch (new mtime, same bytes) rebuilds nothing; an edit that keeps the size and
+    restores the mtime is still seen (ctime changed) and rebuilt."""
+    assert _build(*SURFACES) == 0
+    seed = work / "seed.surf.hlsl"
+    seed.touch()
+    _age(seed, 30)
+    assert main(["build", *SURFACES, "-o", "out", "--no-validate"]) == 0
+    assert " 0 built," in capsys.readouterr().err
+    stat = seed.stat()
+    text = seed.read_text()
+    seed.write_text(text.replace("glossiness;\n    return", "glossinesz;\n    return", 1)
+                    .replace("float glossiness :", "float glossinesz :", 1))
+    assert seed.stat().st_size == stat.st_size
+    os.utime(seed, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert main(["build", *SURFACES, "-o", "out", "--no-validate"]) == 0
+    assert " 12 built, 12 from cache" in capsys.readouterr().err
+    assert b"glossinesz" in (work / "out" / "seed" / "gbuffer.static.ps.hlsl").read_bytes()
+
+
+def test_incremental_output_is_byte_identical_to_a_cold_build(work):
+    assert _build(*SURFACES) == 0
+    include = work / "include" / "surface_common.hlsli"
+    include.write_text(include.read_text() + "\n// edited\n")
+    assert _build(*SURFACES) == 0
+    (work / "out" / "seed" / "gbuffer.static.json").unlink()   # a damaged output comes back
+    (work / "out" / "bumpy" / "depth.static.vs.hlsl").write_text("damaged\n")
+    assert _build(*SURFACES) == 0
+    assert _outputs(work / "out") == _cold(work, *SURFACES)
+
+
+def test_sharing_across_surfaces_follows_the_owner(work):
+    """`twin` is `seed` under another name: its reflection names seed's shaders.  Without
+    seed, twin owns them, from cache entries it had never needed to place."""
+    shutil.copy(work / "seed.surf.hlsl", work / "twin.surf.hlsl")
+    assert _build("seed.surf.hlsl", "twin.surf.hlsl") == 0
+    assert b'"seed/gbuffer.static.ps.hlsl"' in (work / "out" / "twin" / "gbuffer.static.json"
+                                                ).read_bytes()
+    assert not (work / "out" / "twin" / "gbuffer.static.ps.hlsl").exists()
+    assert _build("twin.surf.hlsl") == 0
+    assert _outputs(work / "out") == _cold(work, "twin.surf.hlsl")
+
+
+# ------------------------------------------------------------------------ the lock
+
+def _spawn(work: Path, *args: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "shadergen", "build", *args, "-o", "out",
+                             "-q"], cwd=work, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _hold(path: Path) -> int:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle = os.open(path, os.O_RDWR | os.O_CREAT)
+    fcntl.lockf(handle, fcntl.LOCK_EX)
+    return handle
+
+
+def _held_by_another(path: Path) -> bool:
+    if not path.exists():
+        return False
+    handle = os.open(path, os.O_RDWR)
+    try:
+        fcntl.lockf(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as error:
+        assert error.errno in (errno.EACCES, errno.EAGAIN)
+        return True
+    finally:
+        os.close(handle)  # (releases it again when it was free)
+    return False
+
+
+def test_a_second_build_waits_or_with_no_wait_fails(work):
+    lock = lock_path(work / "out" / "shadergen-manifest.json")
+    handle = _hold(lock)
+    try:
+        refused = _spawn(work, *SURFACES, "--no-validate", "--no-wait")
+        _, err = refused.communicate(timeout=60)
+        assert refused.returncode == 3 and "another shadergen build is writing" in err
+        assert "Traceback" not in err and not (work / "out" / "seed").exists()
+        waiting = _spawn(work, *SURFACES, "--no-validate")
+        line = waiting.stderr.readline()
+        assert "waiting for another build" in line
+        time.sleep(0.3)
+        assert waiting.poll() is None and not (work / "out" / "seed").exists()
+    finally:
+        os.close(handle)
+    assert waiting.wait(timeout=120) == 0
+
+
+def test_two_racing_builds_leave_what_one_build_leaves(work):
+    first = _spawn(work, *SURFACES, "--no-validate")
+    second = _spawn(work, *SURFACES, "--no-validate", "-D", "UNUSED=1")
+    assert first.wait(timeout=180) == 0, first.stderr.read()
+    assert second.wait(timeout=180) == 0, second.stderr.read()
+    assert not list((work / "out").rglob("*.tmp"))
+    built = _outputs(work / "out")
+    manifest = built.pop("shadergen-manifest.json")
+    cold = _cold(work, *SURFACES)
+    cold_manifest = cold.pop("shadergen-manifest.json")
+    assert built == cold  # either build's outputs, whole (the define changes no shader)
+    assert manifest.count(b'"key"') == cold_manifest.count(b'"key"') == 24
+
+
+def test_a_killed_build_does_not_block_the_next(work):
+    for sample in ("glass", "helpers_loops", "two_layer_blend", "emissive"):
+        shutil.copy(SAMPLES / f"{sample}.surf.hlsl", work)
+    surfaces = sorted(p.name for p in work.glob("*.surf.hlsl"))
+    victim = _spawn(work, *surfaces, "-j", "2")
+    lock = lock_path(work / "out" / "shadergen-manifest.json")
+    deadline = time.monotonic() + 60
+    while not _held_by_another(lock) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.5)
+    victim.send_signal(signal.SIGKILL)
+    victim.wait(timeout=30)
+    started = time.monotonic()
+    assert main(["build", *surfaces, "-o", "out", "-q", "--no-validate", "--no-wait"]) == 0
+    assert time.monotonic() - started < 120
+    assert _outputs(work / "out") == _cold(work, *surfaces)
