@@ -14,7 +14,8 @@
 #     [MESHES <mesh>...]               # --mesh, each (default: every mesh type)
 #     [INCLUDE_DIRS <dir>...]          # -I, each; relative: to CMAKE_CURRENT_SOURCE_DIR
 #     [DEFINES <NAME=VAL>...]          # -D, each
-#     [OPTIONS <arg>...])              # passed to `shadergen build` as they are
+#     [OPTIONS <arg>...]               # passed to `shadergen build` as they are
+#     [PER_SURFACE])                   # one build node per surface, then a merge node
 #
 # At least one of SURFACES and SCENE is required.  The call adds a custom command that
 # runs
@@ -25,6 +26,19 @@
 # and whose output is <dir>/shadergen-manifest.json, plus a target <target> (in ALL)
 # that depends on it.  Other targets can depend on <target>, or on the manifest file
 # itself (its full path is stored in the target property SHADERGEN_MANIFEST).
+#
+# PER_SURFACE (with SURFACES, not SCENE): instead, one custom command per surface S,
+#
+#   shadergen build S -o <dir> ... --manifest <dir>/.shadergen-parts/<name>.json \
+#       --depfile <dir>/.shadergen-parts/<name>.d -q
+#
+# each with its own outputs and depfile, so the build system (and a distributed
+# executor behind it) schedules, reruns and farms out surfaces independently; then
+#
+#   shadergen merge <parts...> -o <dir>/shadergen-manifest.json -q
+#
+# writes the manifest (only when it changes).  Programs are shared within a surface,
+# not across surfaces, in this mode.
 #
 # Rebuilds: the command lists the surfaces and the scene as dependencies; everything
 # else it reads (resolved #includes, pass templates, files named by the scene) comes
@@ -68,7 +82,7 @@ find_program(SHADERGEN_EXECUTABLE shadergen
 
 function(shadergen_add_shaders target)
   cmake_parse_arguments(PARSE_ARGV 1 arg
-    ""
+    "PER_SURFACE"
     "OUTPUT_DIR;SCENE"
     "SURFACES;PASSES;MESHES;INCLUDE_DIRS;DEFINES;OPTIONS")
 
@@ -83,6 +97,11 @@ function(shadergen_add_shaders target)
     message(FATAL_ERROR
       "shadergen_add_shaders(${target}): give SURFACES, a SCENE, or both")
   endif()
+  if(arg_PER_SURFACE AND (arg_SCENE OR NOT arg_SURFACES))
+    message(FATAL_ERROR
+      "shadergen_add_shaders(${target}): PER_SURFACE needs SURFACES and no SCENE (a scene "
+      "names its surfaces only when it is read)")
+  endif()
   if(NOT SHADERGEN_EXECUTABLE)
     message(FATAL_ERROR
       "shadergen_add_shaders(${target}): the shadergen command was not found; install it "
@@ -96,43 +115,76 @@ function(shadergen_add_shaders target)
   set(manifest "${out_dir}/shadergen-manifest.json")
   set(depfile "${out_dir}/shadergen.d")
 
-  set(args)
-  set(depends)
+  set(surfaces)
   foreach(surface IN LISTS arg_SURFACES)
     cmake_path(ABSOLUTE_PATH surface BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
                NORMALIZE)
-    list(APPEND args "${surface}")
-    list(APPEND depends "${surface}")
+    list(APPEND surfaces "${surface}")
   endforeach()
-  list(APPEND args -o "${out_dir}")
-  if(arg_SCENE)
-    set(scene "${arg_SCENE}")
-    cmake_path(ABSOLUTE_PATH scene BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" NORMALIZE)
-    list(APPEND args --scene "${scene}")
-    list(APPEND depends "${scene}")
-  endif()
+  set(common)
   foreach(pass IN LISTS arg_PASSES)
-    list(APPEND args --pass "${pass}")
+    list(APPEND common --pass "${pass}")
   endforeach()
   foreach(mesh IN LISTS arg_MESHES)
-    list(APPEND args --mesh "${mesh}")
+    list(APPEND common --mesh "${mesh}")
   endforeach()
   foreach(dir IN LISTS arg_INCLUDE_DIRS)
     cmake_path(ABSOLUTE_PATH dir BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" NORMALIZE)
-    list(APPEND args -I "${dir}")
+    list(APPEND common -I "${dir}")
   endforeach()
   foreach(define IN LISTS arg_DEFINES)
-    list(APPEND args -D "${define}")
+    list(APPEND common -D "${define}")
   endforeach()
-  list(APPEND args ${arg_OPTIONS} --depfile "${depfile}" -q)
+  list(APPEND common ${arg_OPTIONS})
 
-  add_custom_command(
-    OUTPUT "${manifest}"
-    COMMAND ${SHADERGEN_EXECUTABLE} build ${args}
-    DEPFILE "${depfile}"
-    DEPENDS ${depends}
-    COMMENT "shadergen: building shaders for ${target} into ${out_dir}"
-    VERBATIM)
+  if(arg_PER_SURFACE)
+    set(parts)
+    foreach(surface IN LISTS surfaces)
+      # The output folder shadergen gives the surface (util/naming.py surface_name).
+      cmake_path(GET surface FILENAME name)
+      if(name MATCHES "\\.surf\\.hlsl$")
+        string(REGEX REPLACE "\\.surf\\.hlsl$" "" name "${name}")
+      elseif(name MATCHES "\\.hlsl$")
+        string(REGEX REPLACE "\\.hlsl$" "" name "${name}")
+      else()
+        cmake_path(GET surface STEM LAST_ONLY name)
+      endif()
+      set(part "${out_dir}/.shadergen-parts/${name}.json")
+      set(part_depfile "${out_dir}/.shadergen-parts/${name}.d")
+      add_custom_command(
+        OUTPUT "${part}"
+        COMMAND ${SHADERGEN_EXECUTABLE} build "${surface}" -o "${out_dir}" ${common}
+                --manifest "${part}" --depfile "${part_depfile}" -q
+        DEPFILE "${part_depfile}"
+        DEPENDS "${surface}"
+        COMMENT "shadergen: building ${name} for ${target}"
+        VERBATIM)
+      list(APPEND parts "${part}")
+    endforeach()
+    add_custom_command(
+      OUTPUT "${manifest}"
+      COMMAND ${SHADERGEN_EXECUTABLE} merge ${parts} -o "${manifest}" -q
+      DEPENDS ${parts}
+      COMMENT "shadergen: merging the manifests of ${target} into ${manifest}"
+      VERBATIM)
+  else()
+    set(args ${surfaces} -o "${out_dir}")
+    set(depends ${surfaces})
+    if(arg_SCENE)
+      set(scene "${arg_SCENE}")
+      cmake_path(ABSOLUTE_PATH scene BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" NORMALIZE)
+      list(APPEND args --scene "${scene}")
+      list(APPEND depends "${scene}")
+    endif()
+    list(APPEND args ${common} --depfile "${depfile}" -q)
+    add_custom_command(
+      OUTPUT "${manifest}"
+      COMMAND ${SHADERGEN_EXECUTABLE} build ${args}
+      DEPFILE "${depfile}"
+      DEPENDS ${depends}
+      COMMENT "shadergen: building shaders for ${target} into ${out_dir}"
+      VERBATIM)
+  endif()
   add_custom_target(${target} ALL DEPENDS "${manifest}")
   set_target_properties(${target} PROPERTIES
     SHADERGEN_MANIFEST "${manifest}"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import fcntl
+import json
 import os
 import shutil
 import signal
@@ -215,3 +216,45 @@ def test_a_killed_build_does_not_block_the_next(work):
     assert main(["build", *surfaces, "-o", "out", "-q", "--no-validate", "--no-wait"]) == 0
     assert time.monotonic() - started < 120
     assert _outputs(work / "out") == _cold(work, *surfaces)
+
+
+# ------------------------------------------------------------------------ parts and merge
+
+def _part(surface: str, *args: str) -> int:
+    name = surface.split(".")[0]
+    return main(["build", surface, "-o", "out", "-q", "--no-validate", "--pass", "gbuffer",
+                 "--manifest", f"out/parts/{name}.json", *args])
+
+
+def test_merged_parts_list_every_part_and_drop_a_removed_one(work, capsys):
+    assert _part("seed.surf.hlsl") == 0 and _part("bumpy.surf.hlsl") == 0
+    assert main(["merge", "out/parts/seed.json", "out/parts/bumpy.json",
+                 "-o", "out/shadergen-manifest.json"]) == 0
+    assert "merged 2 parts" in capsys.readouterr().err
+    merged = json.loads((work / "out" / "shadergen-manifest.json").read_text())
+    assert [v["surface"] for v in merged["variants"]] == ["bumpy"] * 3 + ["seed"] * 3
+    assert all((work / "out" / name).is_file() for name in merged["files"])
+    assert main(["merge", "out/parts/seed.json", "out/parts/bumpy.json",
+                 "-o", "out/shadergen-manifest.json"]) == 0
+    assert "(unchanged)" in capsys.readouterr().err
+    assert main(["merge", "out/parts/seed.json", "-o", "out/shadergen-manifest.json",
+                 "-q"]) == 0
+    assert not (work / "out" / "bumpy" / "gbuffer.static.ps.hlsl").exists()
+    assert (work / "out" / "seed" / "gbuffer.static.ps.hlsl").is_file()
+
+
+def test_merge_refuses_conflicting_or_foreign_parts(work, capsys):
+    assert _part("seed.surf.hlsl") == 0
+    shutil.copy(work / "out" / "parts" / "seed.json", work / "out" / "parts" / "copy.json")
+    assert main(["merge", "out/parts/seed.json", "out/parts/copy.json",
+                 "-o", "out/shadergen-manifest.json"]) == 1
+    err = capsys.readouterr().err
+    assert "variant seed/gbuffer/static is also in out/parts/seed.json" in err
+    assert main(["merge", "out/parts/seed.json", "-o", "elsewhere/m.json"]) == 1
+    assert "build each part with -o elsewhere" in capsys.readouterr().err
+    (work / "out" / "parts" / "bad.json").write_text("{}")
+    assert main(["merge", "out/parts/bad.json", "out/parts/none.json",
+                 "-o", "out/shadergen-manifest.json"]) == 1
+    err = capsys.readouterr().err
+    assert "not a shadergen-manifest/1 manifest" in err and "cannot read part manifest" in err
+    assert "Traceback" not in err and not (work / "out" / "shadergen-manifest.json").exists()

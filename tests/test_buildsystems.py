@@ -7,6 +7,7 @@ than skipping them: a skipped test here would hide broken build-system support.
 
 from __future__ import annotations
 
+import json
 import os
 import shlex
 import shutil
@@ -213,3 +214,77 @@ def test_hand_written_ninja_example(tmp_path, ninja, bin_dir):
     assert "SHADERGEN out" in _run(command, cwd=tmp_path, env=env)
     assert manifest.stat().st_mtime_ns == before
     assert NO_WORK in _run(command, cwd=tmp_path, env=env)  # thanks to restat = 1
+
+
+def test_cmake_per_surface_nodes_rebuild_one_surface_and_merge(tmp_path, cmake, ninja, bin_dir):
+    """PER_SURFACE: one command, output and depfile per surface, then `shadergen merge`; an
+    include used by one surface reruns that surface's node and the merge, nothing else."""
+    source, build = tmp_path / "src", tmp_path / "build"
+    _copy_sources(source)
+    (source / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.20)\n"
+        "project(shadergen_per_surface_test NONE)\n"
+        f'include("{MODULE.as_posix()}")\n'
+        "shadergen_add_shaders(shaders\n"
+        "  OUTPUT_DIR shaders\n"
+        "  SURFACES seed.surf.hlsl normal_mapped.surf.hlsl\n"
+        "  INCLUDE_DIRS .\n"
+        "  PASSES gbuffer depth\n"
+        "  MESHES static\n"
+        "  PER_SURFACE)\n")
+    _configure(cmake, ninja, source, build, bin_dir / "shadergen")
+    planned = _run([ninja, "-C", str(build), "-t", "commands", "shaders"], cwd=tmp_path)
+    nodes = [line for line in planned.splitlines() if " build " in line]
+    assert len(nodes) == 2 and all(line.count(".surf.hlsl") == 1 for line in nodes)
+    assert " merge " in planned.splitlines()[-1]
+
+    first = _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert "shadergen: building seed" in first and "shadergen: building normal_mapped" in first
+    assert "shadergen: merging" in first
+    shaders = build / "shaders"
+    manifest = json.loads((shaders / "shadergen-manifest.json").read_text())
+    assert sorted({v["surface"] for v in manifest["variants"]}) == ["normal_mapped", "seed"]
+    assert len(manifest["variants"]) == 4
+    assert all((shaders / name).is_file() for name in manifest["files"])
+    parts = sorted(p.name for p in (shaders / ".shadergen-parts").glob("*.json"))
+    assert parts == ["normal_mapped.json", "seed.json"]
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    seed_part = shaders / ".shadergen-parts" / "seed.json"
+    seed_stamp = seed_part.stat().st_mtime_ns
+    _edit(source / "include" / "surface_common.hlsli")  # normal_mapped includes it
+    rebuilt = _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert "shadergen: building normal_mapped" in rebuilt
+    assert "shadergen: building seed" not in rebuilt and "shadergen: merging" in rebuilt
+    assert seed_part.stat().st_mtime_ns == seed_stamp
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+    _touch(source / "seed.surf.hlsl")  # reruns seed's node; its part is unchanged: restat
+    merged = shaders / "shadergen-manifest.json"
+    before = merged.stat().st_mtime_ns
+    again = _run([ninja, "-C", str(build)], cwd=tmp_path)
+    assert "shadergen: building seed" in again and "shadergen: merging" not in again
+    assert merged.stat().st_mtime_ns == before
+    assert NO_WORK in _run([ninja, "-C", str(build)], cwd=tmp_path)
+
+
+def test_hand_written_per_surface_ninja_example(tmp_path, ninja, bin_dir):
+    """examples/ninja/per_surface.ninja: one node per sample and a merge; building one
+    part builds one surface only, and the merge lists what the parts built."""
+    shutil.copytree(SAMPLES, tmp_path / "samples")
+    (tmp_path / "examples" / "ninja").mkdir(parents=True)
+    shutil.copy(ROOT / "examples" / "ninja" / "per_surface.ninja",
+                tmp_path / "examples" / "ninja")
+    env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}"}
+    command = [ninja, "-f", "examples/ninja/per_surface.ninja"]
+    planned = _run([*command, "-t", "commands"], cwd=tmp_path, env=env).splitlines()
+    assert len([line for line in planned if " build samples/" in line]) == len(
+        list(SAMPLES.glob("*.surf.hlsl")))
+    assert " merge " in planned[-1]
+
+    part = "out/.shadergen-parts/seed.json"
+    output = _run([*command, part], cwd=tmp_path, env=env)
+    assert "SHADERGEN samples/seed.surf.hlsl" in output and "normal_mapped" not in output
+    assert sorted(p.name for p in (tmp_path / "out").iterdir() if not p.name.startswith(".")
+                  ) == ["seed"]
+    assert NO_WORK in _run([*command, part], cwd=tmp_path, env=env)

@@ -559,6 +559,12 @@ def _submit_validation(built: list[BuiltVariant], folder: Path,
 # ---------------------------------------------------------------- writing the outputs
 
 
+def variant_order(surface: str, pass_name: str, mesh: str) -> tuple:
+    """The manifest's order; the static variant comes first and owns a program it shares."""
+    rank = MESH_TYPE_NAMES.index(mesh) if mesh in MESH_TYPE_NAMES else 99
+    return (surface, pass_name, rank, mesh)
+
+
 def _place(result: BuildResult, options: BuildOptions, state: BuildState,
            write_manifest: bool) -> None:
     """Share identical programs, write changed files, drop stale ones, then the manifest.
@@ -568,15 +574,12 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
     data (or else content) shows that hash is not touched.
     """
     out = options.out
-    def order(v: BuiltVariant) -> tuple:  # the static variant owns a program it shares
-        mesh = MESH_TYPE_NAMES.index(v.mesh) if v.mesh in MESH_TYPE_NAMES else 99
-        return (v.surface, v.pass_name, mesh, v.mesh)
-
     owners: dict[str, str] = {}
     outputs: dict[str, tuple[str, Callable[[], str]]] = {}  # file -> (hash, its text)
     placed: dict[str, dict] = {}
     manifest_variants = []
-    for variant in sorted(result.variants, key=order):
+    for variant in sorted(result.variants,
+                          key=lambda v: variant_order(v.surface, v.pass_name, v.mesh)):
         try:
             record, files, stages = _placement(variant, owners, state.placed.get(variant.key),
                                                result)
@@ -619,10 +622,10 @@ def _write_manifest(path: Path, manifest: dict, out: Path, outputs: set[str],
     if len(state.manifest) == 2 and state.manifest[0] == data and \
             state.index.matches(path, state.manifest[1]):
         return
-    for relative in sorted(_previous_outputs(path) - outputs):
+    for relative in sorted(previous_outputs(path) - outputs):
         (out / relative).unlink(missing_ok=True)
     text = json.dumps(manifest, indent=2) + "\n"
-    if not _same(path, text):
+    if not same_text(path, text):
         write_atomically(path, text)
         result.written.append(path)
     digest = text_hash(text)
@@ -695,7 +698,7 @@ def _reflection(variant: BuiltVariant, reflection_name: str,
     return json.dumps(reflection, indent=2) + "\n"
 
 
-def _previous_outputs(path: Path) -> set[str]:
+def previous_outputs(path: Path) -> set[str]:
     try:
         data = json.loads(path.read_text())
         return {f for f in data.get("files", []) if isinstance(f, str) and ".." not in f}
@@ -703,7 +706,7 @@ def _previous_outputs(path: Path) -> set[str]:
         return set()
 
 
-def _same(path: Path, text: str) -> bool:
+def same_text(path: Path, text: str) -> bool:
     try:
         return path.read_bytes() == text.encode("utf-8")
     except OSError:
