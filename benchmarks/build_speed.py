@@ -30,9 +30,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from shadergen.build.driver import generate  # noqa: E402
-from shadergen.build.glslang import find_tool  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.tools.glslang import find_tool  # noqa: E402
 
 
 def _run(work: Path, *args: str) -> float:

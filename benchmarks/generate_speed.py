@@ -30,10 +30,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from shadergen.build.driver import generate  # noqa: E402
-from shadergen.build.glslang import find_tool  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
 from shadergen.semantics.check import check  # noqa: E402
+from shadergen.tools.glslang import find_tool  # noqa: E402
 
 SURFACES = sorted([*(ROOT / "samples").glob("*.surf.hlsl"),
                    *(ROOT / "tests" / "surfaces").glob("*.surf.hlsl")])

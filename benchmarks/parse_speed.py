@@ -33,13 +33,13 @@ sys.path.insert(0, str(ROOT))
 
 import lark  # noqa: E402
 
-from shadergen.build.glslang import find_tool  # noqa: E402
 from shadergen.frontend import ast  # noqa: E402
 from shadergen.frontend import parser as sg_parser  # noqa: E402
 from shadergen.frontend.parse import parse  # noqa: E402
 from shadergen.frontend.preprocessor import preprocess  # noqa: E402
 from shadergen.semantics.check import check  # noqa: E402
 from shadergen.semantics.intrinsics import INTRINSIC_NAMES  # noqa: E402
+from shadergen.tools.glslang import find_tool  # noqa: E402
 from shadergen.util import resources  # noqa: E402
 from shadergen.util.source import SourceFile  # noqa: E402
 from shadergen.util.test_support import corpus_header  # noqa: E402

@@ -16,7 +16,7 @@ PACKAGE = ROOT / "shadergen"
 # Bottom to top.  A module may import its own folder and any folder on a lower floor.
 FLOORS = [
     {"util"},
-    {"frontend"},
+    {"frontend", "tools"},
     {"semantics"},
     {"analysis"},
     {"codegen"},

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from shadergen import parse
-from shadergen.build.glslang import compile_hlsl
 from shadergen.frontend import ast
+from shadergen.tools.glslang import compile_hlsl
 from shadergen.util.resources import data_dir
 
 ENGINE = data_dir("templates") / "engine.hlsli"

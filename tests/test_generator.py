@@ -21,12 +21,12 @@ from conftest import ROOT
 from test_layout import parse_glslang_reflection
 
 from shadergen.build.driver import generate
-from shadergen.build.glslang import find_tool
-from shadergen.build.validate import validate_hlsl
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import BUILTIN_PASSES, discover_passes
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import schema
+from shadergen.tools.glslang import find_tool
+from shadergen.tools.validate import validate_hlsl
 
 GOLDEN = ROOT / "tests" / "golden" / "generated"
 SAMPLE_FILES = sorted(p.relative_to(ROOT).as_posix()
@@ -114,7 +114,7 @@ def test_every_generated_shader_compiles_with_glslang(written):
 
 
 def test_every_generated_glsl_shader_compiles_with_glslang(written):
-    from shadergen.build.validate import validate_glsl
+    from shadergen.tools.validate import validate_glsl
 
     shaders = _glsl_shaders(written)
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:

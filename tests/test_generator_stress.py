@@ -16,11 +16,11 @@ from pathlib import Path
 
 from conftest import ROOT
 
-from shadergen.build.validate import validate_hlsl
 from shadergen.codegen.generator import SurfaceProgram
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import discover_passes
 from shadergen.semantics.check import check
+from shadergen.tools.validate import validate_hlsl
 from shadergen.util.diagnostics import CompileError
 
 _DECLARATION_WORDS = ("return", "float", "int", "uint", "half", "bool", "static", "SUF_",

@@ -11,8 +11,8 @@ import pytest
 from conftest import CORPUS
 
 from shadergen import parse
-from shadergen.build.glslang import compile_hlsl, strip_debug
 from shadergen.frontend.printer import print_hlsl
+from shadergen.tools.glslang import compile_hlsl, strip_debug
 from shadergen.util.test_support import corpus_header
 
 FILES = sorted(CORPUS.glob("*.hlsl"))

@@ -16,7 +16,6 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.build.glslang import find_tool
 from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer, type_size
 from shadergen.semantics.types import (
     ArrayType,
@@ -29,6 +28,7 @@ from shadergen.semantics.types import (
     VectorType,
     numeric_type_by_name,
 )
+from shadergen.tools.glslang import find_tool
 
 Members = list[tuple[str, Type, bool]]
 

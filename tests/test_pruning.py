@@ -14,12 +14,12 @@ from pathlib import Path
 import pytest
 from conftest import SAMPLES
 
-from shadergen.build.validate import validate_hlsl
 from shadergen.codegen.generator import SurfaceProgram
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import discover_passes
 from shadergen.codegen.program import Variant
 from shadergen.semantics.check import check
+from shadergen.tools.validate import validate_hlsl
 
 PASSES = discover_passes()
 SEED = (SAMPLES / "seed.surf.hlsl").read_text()

@@ -21,7 +21,6 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from shadergen.build.glslang import find_tool
 from shadergen.render.core.harness import (
     HarnessError,
     cbuffer_bytes,
@@ -30,6 +29,7 @@ from shadergen.render.core.harness import (
     spirv_cross_fixups,
 )
 from shadergen.render.core.scene_inputs import Mesh, make_inputs
+from shadergen.tools.glslang import find_tool
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
 SPIRV_CROSS = shutil.which("spirv-cross")

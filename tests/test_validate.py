@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.build import validate as validate_module
-from shadergen.build.glslang import ToolError, find_tool
-from shadergen.build.validate import validate_hlsl
+from shadergen.tools import validate as validate_module
+from shadergen.tools.glslang import ToolError, find_tool
+from shadergen.tools.validate import validate_hlsl
 from shadergen.util.diagnostics import Severity, render_text
 
 SPIRV_MAGIC = (0x07230203).to_bytes(4, "little")

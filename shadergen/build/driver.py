@@ -448,7 +448,7 @@ def _submit_validation(built: list[BuiltVariant], folder: Path,
     A failure in the user's code becomes an input error; any other an internal
     error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
     """
-    from shadergen.build.validate import validate_glsl, validate_hlsl
+    from shadergen.tools.validate import validate_glsl, validate_hlsl
 
     folder.mkdir(parents=True, exist_ok=True)
     checks = []

@@ -62,7 +62,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from shadergen.build.driver import MANIFEST, BuildOptions, build, write_depfile
-    from shadergen.build.glslang import ToolError
+    from shadergen.tools.glslang import ToolError
 
     if not args.paths and args.scene is None:
         sys.stderr.write("shadergen: error: build needs surface files or --scene FILE\n")

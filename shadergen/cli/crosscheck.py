@@ -35,8 +35,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shadergen.build.glslang import ToolError
     from shadergen.render.crosscheck import crosscheck
+    from shadergen.tools.glslang import ToolError
 
     missing = [d for p in args.paths if (d := missing_file(p))]
     if missing:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shadergen.build.glslang import ToolError, find_tool
+from shadergen.tools.glslang import ToolError, find_tool
 
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
 
@@ -43,7 +43,7 @@ class CrosscheckResult:
 
 def spirv_cross_glsl(hlsl: str, stage: str, name: str) -> str:
     """The oracle's GLSL for one generated HLSL shader."""
-    from shadergen.build.validate import validate_hlsl
+    from shadergen.tools.validate import validate_hlsl
 
     with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
         path = Path(folder) / name

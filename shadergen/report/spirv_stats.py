@@ -12,7 +12,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from shadergen.build.glslang import ToolError, spirv_opt
+from shadergen.tools.glslang import ToolError, spirv_opt
 
 _OP_ENTRY_POINT, _OP_DECORATE, _OP_VARIABLE = 15, 71, 59
 _OP_FUNCTION, _OP_FUNCTION_END = 54, 56
@@ -84,7 +84,7 @@ def optimize(spirv: bytes) -> bytes:
 
 def compiled_stats(text: str, stage: str, filename: str = "shader.hlsl") -> SpirvStats:
     """Compile generated HLSL with glslang, optimize with `spirv-opt -O`, and count."""
-    from shadergen.build.validate import validate_hlsl
+    from shadergen.tools.validate import validate_hlsl
 
     with tempfile.TemporaryDirectory(prefix="shadergen-") as folder:
         path = Path(folder) / filename

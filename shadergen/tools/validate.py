@@ -31,7 +31,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from shadergen.build.glslang import find_tool
+from shadergen.tools.glslang import find_tool
 from shadergen.util.diagnostics import Diagnostic
 from shadergen.util.source import Location, SourceFile
 
