@@ -1,7 +1,7 @@
 """GLSL translation: time and error against glslang + SPIRV-Cross, on every sample variant.
 
 Side by side in one run, per surface: shadergen's time to generate the GLSL of all
-its variants on top of the HLSL (the translation alone: `variant(glsl=True)` minus
+its variants on top of the HLSL (the translation alone: `variant(targets=("hlsl", "glsl"))` minus
 `variant()`), the oracle's time for the same stages (glslang HLSL -> SPIR-V, then
 SPIRV-Cross -> GLSL), and the largest absolute difference between the two GLSL
 renderings over all render targets (the render harness, seeded inputs).
@@ -51,9 +51,9 @@ def main() -> None:
     for surface in surfaces:
         relative = surface.relative_to(ROOT)
         hlsl = _best(lambda r=relative: generate(r, passes, meshes, ["samples"]), args.repeat)
-        both = _best(lambda r=relative: generate(r, passes, meshes, ["samples"], glsl=True),
-                     args.repeat)
-        variants, _ = generate(relative, passes, meshes, ["samples"], glsl=True)
+        both = _best(lambda r=relative: generate(r, passes, meshes, ["samples"],
+                                                  targets=("hlsl", "glsl")), args.repeat)
+        variants, _ = generate(relative, passes, meshes, ["samples"], targets=("hlsl", "glsl"))
 
         def oracle(variants=variants) -> None:
             for variant in variants:

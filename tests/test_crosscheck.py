@@ -39,8 +39,8 @@ def test_every_variant_matches_spirv_cross(surface, monkeypatch):
 def test_pruned_and_unpruned_programs_render_identically(surface, monkeypatch):
     monkeypatch.chdir(ROOT)
     passes = list(discover_passes().values())
-    pruned, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], glsl=True)
-    whole, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], glsl=True,
+    pruned, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], targets=("hlsl", "glsl"))
+    whole, _ = generate(surface, passes, list(MESH_TYPES), ["samples"], targets=("hlsl", "glsl"),
                         prune=False)
     for small, big in zip(pruned, whole, strict=True):
         stem = small.stem
@@ -60,7 +60,7 @@ def test_a_translation_bug_is_caught(monkeypatch):
     monkeypatch.chdir(ROOT)
     spec = discover_passes()["forward"]
     [variant], _ = generate("samples/seed.surf.hlsl", [spec], ["static"], ["samples"],
-                            glsl=True)
+                            targets=("hlsl", "glsl"))
     name = "forward.static.ps.glsl"
     variant.stages = [s for s in variant.stages if s.filename != name] + [
         type(variant.stages[0])(name, "pixel", variant.files[name].replace(

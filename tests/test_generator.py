@@ -42,7 +42,7 @@ def _generate_all() -> dict[str, list[Variant]]:
         out = {}
         for path in SAMPLE_FILES:
             variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"],
-                                             glsl=True)
+                                             targets=("hlsl", "glsl"))
             assert not diagnostics, [d.message for d in diagnostics]  # no errors, no warnings
             out[path] = variants
         return out

@@ -36,7 +36,8 @@ def test_builtin_passes():
     assert passes["depth"].targets == () and passes["depth"].pixel_shader == "side-effects"
     assert not passes["gbuffer"].applies_to("transparent")
     assert passes["forward"].applies_to("transparent")
-    assert passes["forward"].vertex_template == "frame/vs.hlsl.j2"
+    assert passes["forward"].stage_templates("vertex") == {"hlsl": "frame/vs.hlsl.j2",
+                                                          "glsl": "frame/vs.glsl.j2"}
 
 
 def test_user_pass_is_found_and_may_replace_a_builtin(tmp_path):
@@ -45,7 +46,8 @@ def test_user_pass_is_found_and_may_replace_a_builtin(tmp_path):
     passes = discover_passes([tmp_path])
     assert passes["mine"].description == "mine"
     assert passes["gbuffer"].description == "my gbuffer"
-    assert passes["gbuffer"].pixel_template == "passes/gbuffer/ps.hlsl.j2"
+    assert passes["gbuffer"].stage_templates("pixel") == {"hlsl": "passes/gbuffer/ps.hlsl.j2",
+                                                         "glsl": "passes/gbuffer/ps.hlsl.j2"}
 
 
 @pytest.mark.parametrize(("manifest", "line", "message"), [

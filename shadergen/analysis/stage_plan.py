@@ -11,7 +11,7 @@ which struct synthesis reads the surface fields still in use.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from shadergen.analysis.dataflow import Dataflow, Path
@@ -36,12 +36,16 @@ class StagePlan:
 
 @dataclass
 class Plan:
-    vertex: StagePlan
-    pixel: StagePlan
+    """Per stage (by stage-table name), what the variant keeps; plus the demands between."""
+
+    stages: dict[str, StagePlan]
     warnings: list = field(default_factory=list)  # Diagnostics found by the analysis
     surface_demand: tuple[str, ...] = ()   # SUF_FUNC_OUTPUT fields the pass consumes
     light_demand: tuple[str, ...] = ()     # LIGHT_FUNC_INPUT fields the lighting reads
     interpolant_demand: tuple[str, ...] = ()  # SUF_FUNC_INPUT fields the pixel stage reads
+
+    def __getitem__(self, stage: str) -> StagePlan:
+        return self.stages[stage]
 
 
 def _names(paths: Iterable[Path], every: Iterable[str]) -> list[str]:
@@ -54,53 +58,106 @@ def _names(paths: Iterable[Path], every: Iterable[str]) -> list[str]:
     return [n for n in ordered if n in wanted]
 
 
+@dataclass
+class _Liveness:
+    """What one variant's analysis reads, and what the stages found so far."""
+
+    index: ProgramIndex
+    model_of: Callable[[ast.FunctionDecl], SemanticModel]
+    pass_name: str
+    surface_outputs: tuple[str, ...]
+    light: Item | None
+    surface: Item
+    vertex: Item
+    vertex_outputs: dict[str, T.Type]
+    written: set[str]
+    flows: list[Dataflow] = field(default_factory=list)
+    surface_demand: list[str] = field(default_factory=list)
+    light_demand: list[str] = field(default_factory=list)
+
+
 def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], SemanticModel],
                 pass_name: str, surface_outputs: tuple[str, ...], light: Item | None,
                 surface: Item, vertex: Item, vertex_outputs: dict[str, T.Type],
-                has_pixel: bool, written: set[str]) -> Plan:
-    """`written`: the SUF_FUNC_OUTPUT fields the surface writes anywhere; the frame takes
-    the documented default for the others, so sufFunc is not asked for them."""
-    pixel_flow, vertex_flow = Dataflow(model_of), Dataflow(model_of)
-    surface_demand: list[str] = []
-    light_demand: list[str] = []
+                stages: Sequence[str], written: set[str]) -> Plan:
+    """Liveness over the variant's `stages` (in pipeline order), last stage first: each
+    stage's analysis turns the demand on its outputs into the demand on the stage before.
+
+    `written`: the SUF_FUNC_OUTPUT fields the surface writes anywhere; the frame takes
+    the documented default for the others, so sufFunc is not asked for them.  A stage
+    with no user code of its own (a pass's geometry stage) passes the demand through.
+    """
+    state = _Liveness(index, model_of, pass_name, surface_outputs, light, surface, vertex,
+                      vertex_outputs, written)
+    plans: dict[str, StagePlan] = {}
+    demand: list[str] = []  # interpolants the stage after this one reads
     interpolants: list[str] = []
-    if has_pixel:
-        if light is not None:
-            live = pixel_flow.entry(light.decl, frozenset({("color",)}),
-                                    f"pass '{pass_name}' writes {light.decl.name}(...).color")
-            light_demand = _names(pixel_flow.param_demand(light.decl, live), LIGHT_INPUTS)
-        wanted = [f for f in [*surface_outputs, *(f for f in light_demand if f != "pxPos"
-                                                   and f not in surface_outputs)]
-                  if f in written]
-        surface_demand = wanted
-        reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
-                  f"pass '{pass_name}' runs sufFunc for its side effects")
-        light_name = light.decl.name if light is not None else ""
-        per_field = {(f,): (f"pass '{pass_name}' consumes {f}" if f in surface_outputs else
-                            f"{light_name} reads input.{f}") for f in wanted}
-        live = pixel_flow.entry(surface.decl, frozenset((f,) for f in wanted), reason, per_field)
-        for f in wanted:  # a field's chain ends at its consumer: the pass, or the lighting
-            pixel_flow.reasons[("demand", id(surface.decl), (f,))].parent = (
-                ("entry", id(light.decl)) if light is not None and f not in surface_outputs
-                else None)
-        interpolants = [n for n in _names(pixel_flow.param_demand(surface.decl, live),
-                                          vertex_outputs) if n != "position"]
-    reason = "the rasterizer needs position" + (
-        f"; the pixel shader reads {', '.join(interpolants)}" if interpolants else "")
-    per_field = {("position",): "the rasterizer needs position",
-                 **{(n,): f"the pixel shader reads input.{n}" for n in interpolants}}
-    vertex_flow.entry(vertex.decl, frozenset({("position",), *((n,) for n in interpolants)}),
-                      reason, per_field)
-    for path in per_field:
-        vertex_flow.reasons[("demand", id(vertex.decl), path)].parent = None
+    for name in reversed(stages):
+        step = _STAGE_LIVENESS.get(name)
+        if step is None:
+            plans[name] = StagePlan()
+            continue
+        plans[name], demand = step(state, demand)
+        if name == "pixel":
+            interpolants = list(demand)
     warnings = [Diagnostic.warning(
         f"'{name}' may be read before it is written in '{function}' (its value is undefined "
         "on some path)", node.span if node is not None else None)
-        for flow in (pixel_flow, vertex_flow) for name, node, function in
-        flow.uninitialized_reads()]
-    return Plan(_stage(index, vertex_flow), _stage(index, pixel_flow) if has_pixel
-                else StagePlan(), warnings, tuple(surface_demand), tuple(light_demand),
-                tuple(interpolants))
+        for flow in state.flows for name, node, function in flow.uninitialized_reads()]
+    return Plan({name: plans[name] for name in stages}, warnings, tuple(state.surface_demand),
+                tuple(state.light_demand), tuple(interpolants))
+
+
+def _pixel_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
+    """From the pass's consumption (lighting `color`, surface outputs, side effects) to the
+    interpolants sufFunc reads."""
+    flow = Dataflow(state.model_of)
+    state.flows.append(flow)
+    light, pass_name = state.light, state.pass_name
+    if light is not None:
+        live = flow.entry(light.decl, frozenset({("color",)}),
+                          f"pass '{pass_name}' writes {light.decl.name}(...).color")
+        state.light_demand = _names(flow.param_demand(light.decl, live), LIGHT_INPUTS)
+    wanted = [f for f in [*state.surface_outputs,
+                          *(f for f in state.light_demand
+                            if f != "pxPos" and f not in state.surface_outputs)]
+              if f in state.written]
+    state.surface_demand = wanted
+    reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
+              f"pass '{pass_name}' runs sufFunc for its side effects")
+    light_name = light.decl.name if light is not None else ""
+    per_field = {(f,): (f"pass '{pass_name}' consumes {f}" if f in state.surface_outputs else
+                        f"{light_name} reads input.{f}") for f in wanted}
+    surface = state.surface.decl
+    live = flow.entry(surface, frozenset((f,) for f in wanted), reason, per_field)
+    for f in wanted:  # a field's chain ends at its consumer: the pass, or the lighting
+        flow.reasons[("demand", id(surface), (f,))].parent = (
+            ("entry", id(light.decl)) if light is not None and f not in state.surface_outputs
+            else None)
+    interpolants = [n for n in _names(flow.param_demand(surface, live), state.vertex_outputs)
+                    if n != "position"]
+    return _stage(state.index, flow), interpolants
+
+
+def _vertex_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
+    """From position and the interpolants the next stage reads to the vertex attributes."""
+    flow = Dataflow(state.model_of)
+    state.flows.append(flow)
+    reason = "the rasterizer needs position" + (
+        f"; the pixel shader reads {', '.join(demand)}" if demand else "")
+    per_field = {("position",): "the rasterizer needs position",
+                 **{(n,): f"the pixel shader reads input.{n}" for n in demand}}
+    vertex = state.vertex.decl
+    flow.entry(vertex, frozenset({("position",), *((n,) for n in demand)}), reason, per_field)
+    for path in per_field:
+        flow.reasons[("demand", id(vertex), path)].parent = None
+    return _stage(state.index, flow), []
+
+
+_STAGE_LIVENESS: dict[str, Callable[[_Liveness, list[str]], tuple[StagePlan, list[str]]]] = {
+    "pixel": _pixel_liveness,
+    "vertex": _vertex_liveness,
+}
 
 
 def _stage(index: ProgramIndex, flow: Dataflow) -> StagePlan:

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from shadergen.build.cache import Cache
+from shadergen.codegen.targets import TARGETS
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import combine, file_hash, program_hash, tree_hash
@@ -58,7 +59,7 @@ class BuildOptions:
     cache_dir: Path | None = None     # default: OUT/.shadergen-cache
     use_cache: bool = True
     progress: bool = False
-    targets: tuple[str, ...] = ("hlsl",)  # "hlsl", "glsl": which shader files to write
+    targets: tuple[str, ...] = ("hlsl",)  # codegen/targets.py names: which shader files to write
 
 
 @dataclass
@@ -116,12 +117,13 @@ class BuildResult:
 def generate(path: str | Path, passes, meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
-             prune: bool = True, stable_cbuffers: bool = False, glsl: bool = False):
+             prune: bool = True, stable_cbuffers: bool = False,
+             targets: Sequence[str] = ("hlsl",)):
     """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
-    returns (variants, diagnostics)."""
+    returns (variants, diagnostics).  `targets`: the languages (HLSL is always made)."""
     variants, diagnostics, _ = generate_with_inputs(
         path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
-        stable_cbuffers, glsl=glsl)
+        stable_cbuffers, targets=targets)
     return variants, diagnostics
 
 
@@ -130,7 +132,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                          defines: Mapping[str, str] | None = None,
                          template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
                          prune: bool = True, stable_cbuffers: bool = False,
-                         pairs: Sequence[tuple[str, str]] = (), glsl: bool = False):
+                         pairs: Sequence[tuple[str, str]] = (),
+                         targets: Sequence[str] = ("hlsl",)):
     """`generate`, plus the files the surface read; with `pairs`, exactly those
     (pass, mesh) variants (skipping passes that do not apply to the surface)."""
     from shadergen.codegen.generator import SurfaceProgram
@@ -161,7 +164,7 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
             continue
         try:
             variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers,
-                                            glsl))
+                                            targets))
         except CompileError as error:
             return [], diagnostics + error.diagnostics, checked.files
     seen = {(d.message, str(d.location)) for d in diagnostics}
@@ -311,11 +314,14 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
     result.inputs |= set(inputs)
     inputs_hash = combine(sorted(inputs.items()))
     built = []
-    for pass_name, mesh, files in outcome.variants:
+    shaders: dict[str, tuple[str, str]] = {}
+    for pass_name, mesh, files, programs in outcome.variants:
         key = combine(request_key, inputs_hash, pass_name, mesh)
         built.append(BuiltVariant(name, pass_name, mesh, key, files, inputs,
                                   str(request.path), dict(request.defines)))
-    checks = _submit_validation(built, folder / name, pool) if options.validate else []
+        shaders.update(programs)
+    checks = (_submit_validation(built, shaders, folder / name, pool) if options.validate
+              else [])
     return _Pending(request_key, built, inputs, checks)
 
 
@@ -377,7 +383,8 @@ def _from_cache(cache: Cache, request_key: str) -> list[BuiltVariant] | None:
 class _Generated:
     """One surface's generation, in plain data (it may come back from a worker process)."""
 
-    variants: list[tuple[str, str, dict[str, str]]] | None  # (pass, mesh, files); None: failed
+    # (pass, mesh, files, shader file -> (language, stage)); None: failed
+    variants: list[tuple[str, str, dict[str, str], dict[str, tuple[str, str]]]] | None
     files_read: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
@@ -427,44 +434,48 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
             request.path, [found[n] for n in names] if not request.pairs else
             list(found.values()), request.meshes, request.include_dirs,
             dict(request.defines), options.template_dirs, request.explicit, options.prune,
-            options.stable_cbuffers, request.pairs, glsl="glsl" in options.targets)
+            options.stable_cbuffers, request.pairs, targets=options.targets)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
     except (TemplateError, GlslError) as error:
         return _Generated(None, internal_errors=[f"{request.path}: {error}"])
     if any(d.severity.value == "error" for d in diagnostics):
         return _Generated(None, list(files_read), diagnostics)
-    def wanted(name: str) -> bool:
-        return not name.endswith((".hlsl", ".glsl")) or name.rsplit(".", 1)[1] in options.targets
+    out = []
+    for v in variants:
+        shaders = {s.filename: s for s in v.stages if s.language in options.targets}
+        files = {n: text for n, text in v.files.items()
+                 if n in shaders or not any(n == s.filename for s in v.stages)}
+        out.append((v.pass_name, v.mesh, files,
+                    {n: (s.language, s.stage) for n, s in shaders.items()}))
+    return _Generated(out, list(files_read), diagnostics)
 
-    return _Generated([(v.pass_name, v.mesh, {n: text for n, text in v.files.items() if wanted(n)})
-                       for v in variants], list(files_read), diagnostics)
 
-
-def _submit_validation(built: list[BuiltVariant], folder: Path,
-                       pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
-    """Write one surface's shaders to a temporary folder and queue glslang on each.
+def _submit_validation(built: list[BuiltVariant], shaders: dict[str, tuple[str, str]],
+                       folder: Path, pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
+    """Write one surface's shaders to a temporary folder and queue each on its backend's
+    compiler (`shaders`: file name -> (language, stage)).
 
     A failure in the user's code becomes an input error; any other an internal
     error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
     """
-    from shadergen.tools.validate import validate_glsl, validate_hlsl
+    from shadergen.codegen.stages import BY_NAME
+    from shadergen.codegen.targets import TARGETS
 
     folder.mkdir(parents=True, exist_ok=True)
     checks = []
-    compiled: dict[str, tuple[Path, Future]] = {}  # one glslang run per distinct program
+    compiled: dict[str, tuple[Path, Future]] = {}  # one compiler run per distinct program
     for variant in built:
         for filename, text in variant.files.items():
-            if not filename.endswith((".hlsl", ".glsl")):
+            if filename not in shaders:
                 continue
-            language = filename.rsplit(".", 1)[1]
+            language, stage = shaders[filename]
             program = language + program_hash(text)
             if program not in compiled:
                 path = folder / filename
                 path.write_text(text, encoding="utf-8", newline="\n")
-                stage = "vert" if ".vs." in filename else "frag"
-                check = validate_hlsl if language == "hlsl" else validate_glsl
-                compiled[program] = (path, pool.submit(check, path, stage))
+                backend = TARGETS[language].backend()
+                compiled[program] = (path, pool.submit(backend.validate, path, BY_NAME[stage]))
             checks.append((variant.surface, *compiled[program]))
     return checks
 
@@ -486,10 +497,9 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
     for variant in variants:
         reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
         reflection = json.loads(variant.files[reflection_name])
-        stages: dict[str, str | None] = {"vertex": None, "pixel": None}
-        glsl = reflection.get("glsl") or {}
-        entries = [*(("hlsl", name, reflection["stages"][name]) for name in stages),
-                   *(("glsl", name, glsl.get(name)) for name in stages)]
+        stages: dict[str, str | None] = dict.fromkeys(reflection["stages"])
+        entries = [(language, stage_name, entry) for language in TARGETS
+                   for stage_name, entry in TARGETS[language].stage_files(reflection).items()]
         for language, stage_name, entry in entries:
             text = variant.files.get(entry["file"].split("/", 1)[1]) if entry else None
             if text is None:  # no such stage, or its language was not asked for
@@ -508,7 +518,7 @@ def _place(result: BuildResult, options: BuildOptions, write_manifest: bool) -> 
             "key": variant.key, "surface": variant.surface, "source": variant.source,
             "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
             "inputs": dict(sorted(variant.inputs.items())), "reflection": reflection_path,
-            "vertex": stages.get("vertex"), "pixel": stages.get("pixel"),
+            **stages,
         })
     previous = _previous_outputs(out / MANIFEST)
     for relative, text in sorted(outputs.items()):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -24,23 +24,25 @@ class TemplateError(Exception):
     """A template could not be loaded or rendered; the message names it and the line."""
 
 
-@functools.lru_cache(maxsize=8)
-def environment(template_dirs: tuple[Path, ...] = ()) -> jinja2.Environment:
-    from shadergen.codegen.glsl.printer import GlslPrinter, glsl_type
+Filters = tuple[tuple[str, Callable[..., Any]], ...]
 
+
+@functools.lru_cache(maxsize=8)
+def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
+                ) -> jinja2.Environment:
+    """One Jinja environment per template search path and backend (its `filters`)."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
     env = jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined,
                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
                              autoescape=False)
-    env.filters["glsl_type"] = glsl_type
-    env.filters["glsl_name"] = GlslPrinter.name
+    env.filters.update(dict(filters))
     return env
 
 
 def render(template: str, context: dict[str, Any], generated_name: str,
-           template_dirs: Sequence[Path] = ()) -> str:
+           template_dirs: Sequence[Path] = (), filters: Filters = ()) -> str:
     """The stage's text: the template rendered, `#line` markers resolved, blank runs folded."""
-    env = environment(tuple(template_dirs))
+    env = environment(tuple(template_dirs), filters)
     try:
         text = env.get_template(template).render(context)
     except jinja2.TemplateSyntaxError as error:

@@ -13,9 +13,7 @@ import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
-from shadergen.analysis.prune import cbuffer_with_members
 from shadergen.analysis.selection import (
     Item,
     ProgramIndex,
@@ -25,17 +23,17 @@ from shadergen.analysis.selection import (
     side_effects,
 )
 from shadergen.analysis.stage_plan import Plan, StagePlan, plan_pruned
-from shadergen.codegen.emit import render
-from shadergen.codegen.hlsl.line_printer import LineMappedPrinter
+from shadergen.codegen.backend import StageRequest
 from shadergen.codegen.interface import Field, build_interface
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.mesh_types import MeshType
 from shadergen.codegen.passes import PASS_RESOURCES, PassSpec
-from shadergen.codegen.program import StageProgram, Variant
+from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import build_reflection
+from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.codegen.targets import TARGETS
 from shadergen.frontend import ast
 from shadergen.frontend.parse import parse
-from shadergen.frontend.printer import HlslPrinter
 from shadergen.semantics import types as T
 from shadergen.semantics.check import CheckedUnit
 from shadergen.semantics.checker import SemanticModel, analyze
@@ -135,9 +133,10 @@ class SurfaceProgram:
         return item.model if item is not None else self.checked.model
 
     def variant(self, spec: PassSpec, mesh: MeshType, prune: bool = True,
-                stable_cbuffers: bool = False, glsl: bool = False) -> Variant:
-        """One variant; `prune=False` keeps whole functions (the unpruned programs);
-        `glsl` adds the GLSL stages (`<pass>.<mesh>.vs.glsl`, `.ps.glsl`)."""
+                stable_cbuffers: bool = False, targets: Sequence[str] = ("hlsl",)) -> Variant:
+        """One variant; `prune=False` keeps whole functions (the unpruned programs).
+        HLSL is always generated (the reflection describes its programs); `targets` names
+        the other backends whose stages are added (`<pass>.<mesh>.vs.glsl`, ...)."""
         structs = self.checked.surface
         assert structs is not None
         vertex_root = self.function_item(VERTEX_ENTRY)
@@ -146,17 +145,19 @@ class SurfaceProgram:
         provided = [i for i in self.index.items
                     if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
         light_item, light_structs = self._light_function(spec)
-        ps_roots = [surface_root, *self._engine(spec.uses)]
+        roots = {"vertex": [vertex_root], "pixel": [surface_root, *self._engine(spec.uses)]}
         if light_item is not None:
-            ps_roots.append(light_item)
+            roots["pixel"].append(light_item)
+        excluded = {"vertex": provided}
         # The whole program decides the checks and whether a pixel shader runs at all.
-        vs_all = select(self.index, [vertex_root], excluded=provided)
-        ps_all = select(self.index, ps_roots)
-        _check_vertex_stage(vs_all)
+        whole = {name: select(self.index, roots[name], excluded=excluded.get(name, ()))
+                 for name in spec.stages}
+        _check_vertex_stage(whole["vertex"])
         omitted = None
-        if spec.pixel_shader == "side-effects" and not side_effects(ps_all):
+        if spec.pixel_shader == "side-effects" and not side_effects(whole["pixel"]):
             omitted = "the pass writes no render target and the pixel code has no side effects"
-        self._check_resources(spec, mesh, vs_all, ps_all if omitted is None else None)
+        stage_names = [n for n in spec.stages if not (n == "pixel" and omitted is not None)]
+        self._check_resources(spec, mesh, {n: whole[n] for n in stage_names})
 
         if prune:  # the analysis does not depend on the mesh type: once per pass
             key = (spec.name, str(spec.folder), omitted is None)
@@ -165,59 +166,60 @@ class SurfaceProgram:
                            if u.struct == "SUF_FUNC_OUTPUT" and u.write}
                 self._plans[key] = plan_pruned(
                     self.index, self._model_of, spec.name, spec.surface_outputs, light_item,
-                    surface_root, vertex_root, structs.vertex_outputs,
-                    has_pixel=omitted is None, written=written)
+                    surface_root, vertex_root, structs.vertex_outputs, stage_names,
+                    written=written)
             plan = self._plans[key]
         else:
-            plan = Plan(StagePlan(kept=_node_ids(vs_all)), StagePlan(kept=_node_ids(ps_all)))
+            plan = Plan({n: StagePlan(kept=_node_ids(whole[n])) for n in stage_names})
         uses = list(structs.uses) + (list(light_structs.uses) if light_structs else [])
 
-        def kept(stage: StagePlan, struct: str) -> set[str]:
-            return {u.name for u in uses if u.struct == struct and id(u.node) in stage.kept}
+        def kept(stage: str, struct: str) -> set[str]:
+            found = plan.stages.get(stage)
+            return {u.name for u in uses if found is not None and u.struct == struct
+                    and id(u.node) in found.kept}
 
-        vertex_reads = kept(plan.vertex, "VTX_FUNC_INPUT")
-        engine_reads = (self._names_read(plan.vertex, mesh.provides) if prune
+        vertex_reads = kept("vertex", "VTX_FUNC_INPUT")
+        engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
                         else set(mesh.provides))
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
         mesh_reads = mesh.uses_for(inputs, engine_reads)
-        vs = select(self.index, [vertex_root, *self._engine(mesh_reads)], excluded=provided,
-                    view=plan.vertex.view)
-        ps = select(self.index, ps_roots, view=plan.pixel.view)
-        carried = kept(plan.vertex, "VTX_FUNC_OUTPUT") | (
-            kept(plan.pixel, "SUF_FUNC_INPUT") if omitted is None else set())
+        roots["vertex"] = [vertex_root, *self._engine(mesh_reads)]
+        selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
+                                view=plan[n].view) for n in stage_names}
+        carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
         interface = build_interface(mesh, vertex_reads, interpolants,
-                                    kept(plan.pixel, "SUF_FUNC_OUTPUT"),
-                                    kept(plan.pixel, "LIGHT_FUNC_INPUT"), engine_reads)
-        targets = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
-                        for t in spec.targets)
-        stem = f"{spec.name}.{mesh.name}"
+                                    kept("pixel", "SUF_FUNC_OUTPUT"),
+                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads)
+        targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
+                         for t in spec.targets)
         context = {
             "surface_name": self.name, "source": self.path, "pass_": spec, "mesh": mesh,
-            "interface": interface, "targets": targets,
+            "interface": interface, "targets": targets_,
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
-            "language": "hlsl", "frame": "frame/ps.hlsl.j2",
         }
-        trim = prune and not stable_cbuffers
-        stages = [self._stage(f"{stem}.vs.hlsl", "vertex", spec.vertex_template, vs,
-                              plan.vertex, context, trim, set(mesh_reads))]
-        if omitted is None:
-            stages.append(self._stage(f"{stem}.ps.hlsl", "pixel", spec.pixel_template, ps,
-                                      plan.pixel, context, trim, set(spec.uses)))
-        reflection = build_reflection(self, spec, mesh, interface, stages, omitted)
-        if glsl:
-            from shadergen.codegen.glsl.stage import glsl_stages
-
-            glsl_programs, glsl_reflection = glsl_stages(
-                self, spec, mesh, context, vs, ps if omitted is None else None, plan, trim,
-                set(mesh_reads), set(spec.uses), interface)
-            stages += glsl_programs
-            reflection["glsl"] = glsl_reflection
-        return Variant(self.name, spec.name, mesh.name, stages, reflection, omitted,
-                       plan, (vs_all, ps_all))
+        template_reads = {"vertex": frozenset(mesh_reads), "pixel": frozenset(spec.uses)}
+        requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",
+                                 spec.stage_templates(n), selections[n], plan[n],
+                                 template_reads.get(n, frozenset()),
+                                 prune and not stable_cbuffers) for n in stage_names]
+        hlsl = TARGETS["hlsl"].backend()
+        programs = [hlsl.stage(self, request, context) for request in requests]
+        reflection = build_reflection(self, spec, mesh, interface, programs, omitted)
+        for name in targets:
+            if name == hlsl.name:
+                continue
+            backend = TARGETS[name].backend()
+            own = [backend.stage(self, request, context) for request in requests]
+            section = backend.reflection_section(self, own, spec.stages)
+            if section is not None:
+                reflection[backend.target.reflection_key] = section
+            programs += own
+        return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
+                       plan, whole)
 
     def _names_read(self, stage: StagePlan, names: frozenset[str]) -> set[str]:
         """Which of the engine `names` the stage's kept code reads."""
@@ -228,18 +230,16 @@ class SurfaceProgram:
                 found.add(symbol.name)
         return found
 
-    def _check_resources(self, spec: PassSpec, mesh: MeshType, vs: Selection,
-                         ps: Selection | None) -> None:
+    def _check_resources(self, spec: PassSpec, mesh: MeshType,
+                         stages: Mapping[str, Selection]) -> None:
         """Pass-specific engine names only where the pass offers them; per-instance
         matrices only in the vertex stage."""
         problems = []
-        for stage, selection in (("vertex", vs), ("pixel", ps)):
-            if selection is None:
-                continue
+        for stage, selection in stages.items():
             for item in selection.by_origin("engine"):
                 names = set(item.names)
                 missing = sorted((names & PASS_RESOURCES) - spec.offers)
-                if stage == "pixel" and names & mesh.provides:
+                if stage != "vertex" and names & mesh.provides:
                     problems.append(Diagnostic.error(
                         f"'{sorted(names & mesh.provides)[0]}' is per instance in the "
                         f"'{mesh.name}' mesh type and exists only in the vertex stage; pass it "
@@ -251,34 +251,6 @@ class SurfaceProgram:
                         [Note(f"pass '{spec.name}' is defined in {spec.folder}")]))
         if problems:
             raise CompileError(problems)
-
-    def _stage(self, filename: str, stage: str, template: str, selection: Selection,
-               plan: StagePlan, context: dict[str, Any], trim: bool,
-               template_reads: set[str]) -> StageProgram:
-        """Print the selected items (pruned copies where the plan has them) into the template.
-
-        With `trim`, cbuffers keep only the members kept code or the template reads;
-        their explicit packoffsets keep every member where the full layout has it.
-        """
-        used = self.globals_read(selection, plan) | template_reads
-        groups: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
-        for item in selection.items:
-            decl = plan.view.get(id(item)) or self.lowering.lowered(item).decl
-            if trim and isinstance(decl, ast.BufferDecl):
-                decl = cbuffer_with_members(decl, used)
-            groups[item.origin.split(":")[0]].append(decl)
-        printer = HlslPrinter()
-        context = {
-            **context, "stage": stage,
-            "defines": dict(sorted(self.defines.items())),
-            "engine_declarations": "\n\n".join(printer.print(d).rstrip("\n")
-                                                for d in groups["engine"]),
-            "user_declarations": _user_text(groups["user"]),
-            "lighting_declarations": "\n\n".join(printer.print(d).rstrip("\n")
-                                                  for d in groups["lighting"]),
-        }
-        text = render(template, context, filename, self.template_dirs)
-        return StageProgram(filename, stage, text, selection, used)
 
     def globals_read(self, selection: Selection, plan: StagePlan) -> set[str]:
         """Names of the uniforms (cbuffer members, resources) the stage's code reads."""
@@ -305,10 +277,6 @@ def _check_vertex_stage(vs: Selection) -> None:
         for node, spelling in pixel_only(vs)]
     if problems:
         raise CompileError(problems)
-
-
-def _user_text(decls: list[ast.Node]) -> str:
-    return LineMappedPrinter().declarations(decls) if decls else ""
 
 
 def _where(node: ast.Node | None) -> Span | None:

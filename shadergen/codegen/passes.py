@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from shadergen.codegen.stages import BY_NAME, pipeline_order
 from shadergen.semantics.material_params import RENDER_TYPES
 from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS
 from shadergen.util.resources import data_dir
@@ -65,11 +66,19 @@ class PassSpec:
     uses: tuple[str, ...]
     targets: tuple[RenderTarget, ...]
     pixel_shader: str
-    vertex_template: str
-    pixel_template: str
+    templates: dict[str, dict[str, str]]  # stage -> language -> template name
 
     def applies_to(self, render_type: str) -> bool:
         return render_type in self.render_types
+
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The pass's stages in pipeline order (the pixel stage may still be omitted)."""
+        return tuple(s.name for s in pipeline_order(self.templates))
+
+    def stage_templates(self, stage: str) -> dict[str, str]:
+        """Language -> the template the stage is rendered from."""
+        return self.templates[stage]
 
 
 _KEYS = {
@@ -145,11 +154,11 @@ def load_pass(folder: Path) -> PassSpec:
     if not targets and mode == "always":
         raise manifest.fail("a pass with no render targets must set "
                             "pixel_shader = \"side-effects\"", "pixel_shader")
-    pixel_template = f"passes/{name}/ps.hlsl.j2"
     if not (folder / "ps.hlsl.j2").is_file():
         raise manifest.fail(f"pass '{name}' has no pixel-shader template 'ps.hlsl.j2'")
-    vertex_template = (f"passes/{name}/vs.hlsl.j2" if (folder / "vs.hlsl.j2").is_file()
-                       else "frame/vs.hlsl.j2")
+    if (folder / "vs.glsl.j2").is_file() and not (folder / "vs.hlsl.j2").is_file():
+        raise manifest.fail(f"pass '{name}' has 'vs.glsl.j2' without 'vs.hlsl.j2' (HLSL is "
+                            "always generated: the reflection describes its programs)")
     return PassSpec(
         name=name, folder=folder, description=data.get("description", ""),
         render_types=manifest.names(data, "render_types", RENDER_TYPES) or RENDER_TYPES,
@@ -157,7 +166,22 @@ def load_pass(folder: Path) -> PassSpec:
         light_function=light, default_lighting=default_lighting,
         offers=frozenset(manifest.names(data, "offers", sorted(PASS_RESOURCES))),
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
-        vertex_template=vertex_template, pixel_template=pixel_template)
+        templates=_stage_templates(folder, name))
+
+
+def _stage_templates(folder: Path, name: str) -> dict[str, dict[str, str]]:
+    """Per stage and language: the pass's own `<suffix>.<language>.j2`, else the stage's
+    frame.  The pixel template `ps.hlsl.j2` extends the context's `frame`, so it serves
+    GLSL too unless the pass has a `ps.glsl.j2`; another stage's own HLSL template has
+    no GLSL form unless its `.glsl.j2` twin exists (the GLSL backend says so)."""
+    templates: dict[str, dict[str, str]] = {}
+    for row in (BY_NAME["vertex"], BY_NAME["pixel"]):
+        own = {language: f"passes/{name}/{row.suffix}.{language}.j2" for language in row.frames
+               if (folder / f"{row.suffix}.{language}.j2").is_file()}
+        if row.name == "pixel":
+            own.setdefault("glsl", own["hlsl"])
+        templates[row.name] = own or dict(row.frames)
+    return templates
 
 
 def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:

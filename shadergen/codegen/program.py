@@ -38,11 +38,12 @@ class StageProgram:
     """One generated shader: its file name, stage, text and what it selected."""
 
     filename: str
-    stage: str  # "vertex" or "pixel"
+    stage: str  # a stage-table name: "vertex", "pixel", ...
     text: str
     selection: Selection
     globals_read: set[str] = field(default_factory=set)
-    glsl: dict[str, Any] | None = None  # GLSL stages: combined samplers and uniform blocks
+    language: str = "hlsl"  # the backend that wrote it
+    bindings: dict[str, Any] | None = None  # backend facts for its reflection section
 
     @property
     def program_hash(self) -> str:
@@ -61,7 +62,7 @@ class Variant:
     reflection: dict[str, Any]
     omitted_pixel_reason: str | None = None
     plan: Plan | None = None
-    unpruned: tuple[Selection, Selection] | None = None
+    unpruned: dict[str, Selection] | None = None  # stage -> the whole (unpruned) selection
 
     @property
     def warnings(self) -> list[Diagnostic]:
@@ -70,6 +71,10 @@ class Variant:
     @property
     def stem(self) -> str:
         return f"{self.pass_name}.{self.mesh}"
+
+    def programs(self, language: str = "hlsl") -> dict[str, StageProgram]:
+        """Stage name -> the stage program the backend `language` wrote."""
+        return {s.stage: s for s in self.stages if s.language == language}
 
     @property
     def files(self) -> dict[str, str]:

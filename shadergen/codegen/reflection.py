@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
+from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
 
 if TYPE_CHECKING:
     from shadergen.codegen.mesh_types import MeshType
@@ -34,6 +35,13 @@ def _attribute(f: Field) -> dict[str, Any]:
 def _interpolant(f: Field) -> dict[str, Any]:
     return {"name": f.name, "semantic": f.semantic, "type": f.type_name,
             "location": f.location, "interpolation": f.interpolation or "linear"}
+
+
+def _stage_entry(surface: str, stage: StageProgram | None) -> dict[str, Any] | None:
+    if stage is None:
+        return None
+    return {"file": f"{surface}/{stage.filename}", "entry": "main",
+            "profile": STAGE_TABLE[stage.stage].profile, "program": stage.program_hash}
 
 
 def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
@@ -74,6 +82,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
         entry["used"] = param.name in offsets or param.name in registers
         params.append(entry)
 
+    by_stage = {s.stage: s for s in stages}
+
     def by_slot(entries: list[dict[str, Any]]) -> list[dict[str, Any]]:
         return sorted(entries, key=lambda e: (e["slot"], e["name"]))
 
@@ -84,14 +94,7 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
             "source": program.path, "pass": spec.name, "mesh": mesh.name,
             "defines": dict(sorted(program.defines.items())),
         },
-        "stages": {
-            "vertex": {"file": f"{program.name}/{stages[0].filename}", "entry": "main",
-                       "profile": "vs_5_0",
-                       "program": stages[0].program_hash},
-            "pixel": ({"file": f"{program.name}/{stages[1].filename}", "entry": "main",
-                       "profile": "ps_5_0",
-                       "program": stages[1].program_hash} if len(stages) > 1 else None),
-        },
+        "stages": {name: _stage_entry(program.name, by_stage.get(name)) for name in spec.stages},
         "pixel_shader_omitted": omitted,
         "vertex_attributes": [_attribute(f) for f in interface.attributes],
         "interpolants": [_interpolant(f) for f in interface.interpolants[1:]],

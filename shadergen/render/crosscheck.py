@@ -105,7 +105,7 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
     diagnostics = []
     for path in paths:
         variants, found_diagnostics = generate(Path(path), specs, list(meshes or MESH_TYPES),
-                                               include_dirs, defines, glsl=True)
+                                               include_dirs, defines, targets=("hlsl", "glsl"))
         diagnostics += found_diagnostics
         for variant in variants:
             variant_rows, renderer, version = crosscheck_variant(variant, seed, size)

@@ -42,11 +42,11 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
     vertex_root = program.function_item("vtxFunc")
     surface_root = program.function_item("sufFunc")
     stages = []
-    for index, stage_name in enumerate(("vertex", "pixel")):
-        whole = variant.unpruned[index]
-        stage = next((s for s in variant.stages if s.stage == stage_name), None)
-        stage_plan = plan.vertex if stage_name == "vertex" else plan.pixel
-        flow = stage_plan.flow
+    programs = variant.programs("hlsl")
+    for stage_name, whole in variant.unpruned.items():
+        stage = programs.get(stage_name)
+        stage_plan = plan.stages.get(stage_name)
+        flow = stage_plan.flow if stage_plan is not None else None
         items: list[dict[str, Any]] = []
 
         def entry(kind: str, name: str, kept: bool, why: list[str] | str,

@@ -35,7 +35,9 @@ from shadergen.tools.glslang import find_tool
 from shadergen.util.diagnostics import Diagnostic
 from shadergen.util.source import Location, SourceFile
 
-_STAGES = {"vert": "vert", "vs": "vert", "frag": "frag", "ps": "frag"}
+# glslang's stage names, and the HLSL file suffixes that mean them
+_STAGES = {**{s: s for s in ("vert", "tesc", "tese", "geom", "frag", "comp")},
+           "vs": "vert", "hs": "tesc", "ds": "tese", "gs": "geom", "ps": "frag", "cs": "comp"}
 
 # `ERROR: file:line: 'token' : reason`; the file may itself contain ':' or digits.
 _MESSAGE = re.compile(r"^(?P<kind>ERROR|WARNING): (?P<file>.*?):(?P<line>\d+): (?P<text>'.*)$")

@@ -391,7 +391,8 @@ def _variants(scene: RenderScene) -> dict[tuple[str, str], Any]:
             variants, diagnostics = generate(obj.surface, [found[p] for p in
                                                            ("gbuffer", "material", "forward",
                                                             "depth")],
-                                             [obj.mesh], scene.include_dirs, glsl=True)
+                                             [obj.mesh], scene.include_dirs,
+                                             targets=("hlsl", "glsl"))
             errors = [d for d in diagnostics if d.severity.value == "error"]
             if errors:
                 from shadergen.util.diagnostics import CompileError

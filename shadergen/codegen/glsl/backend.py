@@ -1,0 +1,164 @@
+"""The GLSL backend: the same selection and interface as the HLSL, translated.
+
+Everything the HLSL stage prints from the tree is printed by `GlslPrinter`
+instead; the frames are `frame/<suffix>.glsl.j2` and `mesh/<name>.glsl.j2`, and a
+pass's pixel template serves both languages (it extends the context's `frame`).
+cbuffers become std140 blocks of `vec4` registers with the HLSL layout; each
+(texture, sampler) pair the code uses becomes a combined sampler.  The
+reflection's `glsl` section lists both, so a renderer binds the GLSL without
+reading it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from shadergen.codegen.backend import Backend, StageRequest
+from shadergen.codegen.emit import render
+from shadergen.codegen.glsl.printer import (
+    CBufferMember,
+    GlslError,
+    GlslPrinter,
+    glsl_type,
+    helper_source,
+    sampler_type,
+)
+from shadergen.codegen.program import StageProgram, SurfaceView
+from shadergen.codegen.stages import Stage
+from shadergen.codegen.targets import TARGETS
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.symbols import Symbol
+from shadergen.tools.validate import ValidationResult, validate_glsl
+
+if TYPE_CHECKING:
+    from shadergen.codegen.interface import Interface
+
+# Jinja filters the GLSL frames use
+FILTERS = (("glsl_type", glsl_type), ("glsl_name", GlslPrinter.name))
+
+
+def block_array(cbuffer: str) -> str:
+    return f"cb_{cbuffer}"
+
+
+class GlslBackend(Backend):
+    target = TARGETS["glsl"]
+
+    def stage(self, surface: SurfaceView, request: StageRequest,
+              context: Mapping[str, Any]) -> StageProgram:
+        template = request.templates.get(self.name)
+        if template is None:
+            raise GlslError(f"the pass's own {request.stage.name} template has no GLSL form "
+                            f"(add '{request.stage.suffix}.glsl.j2' beside it)")
+        used = surface.globals_read(request.selection, request.plan) | request.template_reads
+        members: dict[str, CBufferMember] = {}
+        blocks: dict[str, dict[str, Any]] = {}
+        textures: dict[str, T.Type] = {}
+        models: dict[int, Any] = {}
+        printed: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
+        for item in request.selection.items:
+            lowered = surface.lowering.lowered(item)
+            decl = request.plan.view.get(id(item)) or lowered.decl
+            if lowered.layout is not None:
+                layout = lowered.layout
+                for member in layout.packed.members:
+                    members[member.name] = CBufferMember(block_array(layout.name), member)
+                blocks[layout.name] = {"name": f"{layout.name}_block",
+                                       "array": block_array(layout.name),
+                                       "binding": int(layout.register[1:]),
+                                       "registers": layout.packed.registers}
+                continue
+            if isinstance(item.decl, ast.VarDecl) and lowered.bindings:
+                for declarator in item.decl.declarators:
+                    symbol = item.model.symbols.get(id(declarator))
+                    if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
+                        textures[declarator.name] = symbol.type
+                continue
+            models[id(decl)] = item.model
+            printed[item.origin.split(":")[0]].append(decl)
+        pairs: dict[str, dict[str, Any]] = {}
+
+        def combined(texture: str, sampler: str | None) -> str:
+            name = f"{texture}_{sampler or 'texel'}"
+            if texture not in textures:
+                raise GlslError(f"'{texture}' is not a texture this stage binds")
+            pairs.setdefault(name, {"name": name, "texture": texture, "sampler": sampler,
+                                    "type": sampler_type(textures[texture])})
+            return name
+
+        struct_fields = _struct_fields(printed, models, context["interface"])
+        printer = GlslPrinter(lambda node: models.get(id(node), surface.checked.model), members,
+                              struct_fields, combined)
+        texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
+                 for origin, decls in printed.items()}
+
+        def cbuffer_read(name: str, index: str | None = None) -> str:
+            member = members.get(name)
+            if member is None:
+                raise GlslError(f"the template reads '{name}', which no cbuffer of this stage has")
+            return printer.read_text(member, index)
+
+        context = {
+            **context, "stage": request.stage.name, "language": "glsl",
+            "frame": request.stage.frame("glsl"),
+            "defines": dict(sorted(surface.defines.items())),
+            "engine_declarations": texts["engine"], "user_declarations": texts["user"],
+            "lighting_declarations": texts["lighting"], "cbuffer_read": cbuffer_read,
+        }
+        filename = self.filename(request)
+        text = render(template, {
+            **context, "helpers": helper_source(printer.helpers),
+            "uniform_blocks": sorted(blocks.values(), key=lambda b: b["binding"]),
+            "combined_samplers": [pairs[name] for name in sorted(pairs)],
+        }, filename, surface.template_dirs, FILTERS)
+        return StageProgram(filename, request.stage.name, text, request.selection, used,
+                            language="glsl", bindings={"samplers": pairs, "blocks": blocks})
+
+    def reflection_section(self, surface: SurfaceView, programs: list[StageProgram],
+                           stage_names: Sequence[str]) -> dict[str, Any]:
+        """`glsl`: each stage's file, and the uniform blocks and combined samplers to bind."""
+        samplers: dict[str, dict[str, Any]] = {}
+        blocks: dict[str, dict[str, Any]] = {}
+        for program in programs:
+            assert program.bindings is not None
+            for name, entry in program.bindings["samplers"].items():
+                samplers.setdefault(name, {**entry, "stages": []})["stages"].append(program.stage)
+            for name, entry in program.bindings["blocks"].items():
+                blocks.setdefault(name, {**entry, "stages": []})["stages"].append(program.stage)
+        files = {p.stage: p.filename for p in programs}
+        return {
+            **{name: ({"file": f"{surface.name}/{files[name]}"} if name in files else None)
+               for name in stage_names},
+            "uniform_blocks": [blocks[k] for k in sorted(blocks)],
+            "combined_samplers": [samplers[k] for k in sorted(samplers)],
+        }
+
+    def validate(self, path: Path, stage: Stage) -> ValidationResult:
+        return validate_glsl(path, stage.glslang)
+
+
+def _struct_fields(printed: dict[str, list[ast.Node]], models: dict[int, Any],
+                   interface: Interface) -> dict[str, list[T.Type]]:
+    fields: dict[str, list[T.Type]] = {
+        "VTX_FUNC_INPUT": [f.type for f in interface.vertex_inputs],
+        "VTX_FUNC_OUTPUT": [f.type for f in interface.interpolants],
+        "SUF_FUNC_INPUT": [f.type for f in interface.interpolants],
+        "SUF_FUNC_OUTPUT": [f.type for f in interface.surface_outputs],
+        "LIGHT_FUNC_INPUT": [f.type for f in interface.light_inputs],
+        "LIGHT_FUNC_OUTPUT": [f.type for f in interface.light_outputs],
+    }
+    for types in fields.values():
+        if not types:
+            types.append(T.INT)  # the placeholder member frame/structs.glsl.j2 declares
+    for decls in printed.values():
+        for decl in decls:
+            if isinstance(decl, ast.StructDecl):
+                model = models.get(id(decl))
+                full = model.structs.get(decl.name) if model is not None else None
+                if full is not None:
+                    kept = {d.name for m in decl.fields for d in m.declarators}
+                    fields[decl.name] = [t for n, t in full.fields if n in kept]
+    return fields
