@@ -6,9 +6,11 @@
 // `mul(worldInv, float4(n, 0))`.
 //
 // Registers are fixed so that an engine binds the same slot in every variant:
-// b0 PerFrame, b1 PerObject, b2 the surface's ShaderConstant block, b3 Skinning,
-// b4 Lighting; t0 lightBuffer, t1.. the surface's TextureResource block in order;
-// s0 samplerLinear, s1 samplerPoint.
+// b0 PerFrame, b1 PerObject, b2 the surface's ShaderConstant block, b3 Skinning;
+// s0 samplerLinear, s1 samplerPoint.  The surface's own textures start at t0.
+// Resources that only some passes offer (the light buffer, the forward pass's
+// lights, ...) are declared by each pass in its folder (`resources.hlsli` beside
+// `pass.toml`) in the registers reserved for passes: b4-b7, t64-t127, s12-s15, u4-u7.
 
 cbuffer PerFrame : register(b0)
 {
@@ -34,19 +36,8 @@ cbuffer Skinning : register(b3)
     float4x4 bonePalette[64];
 };
 
-// Forward pass lighting: one directional light plus a constant ambient term.
-cbuffer Lighting : register(b4)
-{
-    float3 lightDirection;  // world space, pointing towards the light
-    float3 lightColor;
-    float3 ambientColor;
-};
-
 SamplerState samplerLinear : register(s0);
 SamplerState samplerPoint  : register(s1);
-
-// Light pre-pass light accumulation (rgb: diffuse light, a: specular intensity).
-Texture2D lightBuffer : register(t0);
 
 // G-buffer encoding of the light pre-pass geometry pass: view-independent normal in
 // [0, 1]^3 and glossiness (the seed's 0..255 slider range) in [0, 1].

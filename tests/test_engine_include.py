@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
+
 from shadergen import parse
+from shadergen.semantics.surface import engine_include, pass_resources
+from shadergen.util.diagnostics import CompileError
 from shadergen.frontend import ast
 from shadergen.tools.glslang import compile_hlsl
 from shadergen.util.resources import data_dir
@@ -27,14 +31,38 @@ def _declared(unit: ast.TranslationUnit) -> set[str]:
     return names
 
 
+PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor": "forward",
+             "ambientColor": "forward"}
+
+
 def test_engine_include_declares_the_vocabulary():
-    assert _declared(parse(ENGINE)) == VOCABULARY
+    """engine.hlsli has what every pass offers; the passes' resources.hlsli the rest."""
+    assert _declared(parse(ENGINE)) == VOCABULARY - set(PASS_ONLY)
+    assert _declared(engine_include()) == VOCABULARY
+    owners = pass_resources()
+    assert {name: owners[name] for name in PASS_ONLY} == PASS_ONLY
+
+
+def test_pass_resources_sit_in_the_pass_register_range(tmp_path):
+    folder = tmp_path / "passes" / "mine"
+    folder.mkdir(parents=True)
+    (folder / "pass.toml").write_text('[[targets]]\nname = "c"\nsemantic = "SV_Target0"\n'
+                                      'type = "float4"\n')
+    (folder / "ps.hlsl.j2").write_text('{% extends frame %}\n')
+    (folder / "resources.hlsli").write_text("Texture2D aoTexture : register(t3);\n")
+    with pytest.raises(CompileError) as error:
+        engine_include((tmp_path,))
+    assert "'aoTexture' needs an explicit register in the range reserved for passes" in \
+        str(error.value.diagnostics[0])
+    (folder / "resources.hlsli").write_text("Texture2D aoTexture : register(t65);\n")
+    assert "aoTexture" in _declared(engine_include((tmp_path,)))
+    assert pass_resources((tmp_path,))["aoTexture"] == "mine"
 
 
 def test_engine_include_compiles_when_every_name_is_used(tmp_path):
     shader = tmp_path / "use_all.hlsl"
     shader.write_text(
-        '#include "engine.hlsli"\n'
+        '#include "engine.hlsli"\n#include "passes/material/resources.hlsli"\n'
         "float4 main(float4 pos : SV_Position, float3 n : NORMAL) : SV_Target\n"
         "{\n"
         "    float4 p = mul(mul(mul(float4(n, 1), world), view), proj);\n"

@@ -75,7 +75,7 @@ def test_registers_are_the_same_in_every_variant(tmp_path):
         for mesh in MESH_TYPES.values():
             reflection = program.variant(passes[spec], mesh).reflection
             registers |= {(t["name"], t["register"]) for t in reflection["textures"]}
-    assert ("albedoTex", "t1") in registers
+    assert ("albedoTex", "t0") in registers and ("lightBuffer", "t64") in registers
     assert len({name for name, _ in registers}) == len(registers)
 
 

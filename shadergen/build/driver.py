@@ -140,7 +140,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.semantics.check import check
 
-    checked = check(Path(path), include_dirs=include_dirs, defines=defines)
+    checked = check(Path(path), include_dirs=include_dirs, defines=defines,
+                    template_dirs=template_dirs)
     diagnostics = list(checked.diagnostics)
     if checked.errors:
         return [], diagnostics, checked.files
@@ -196,7 +197,8 @@ def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]
     render_types: dict[Path, str] = {}
     for obj in scene.objects:
         if obj.surface not in render_types:
-            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines))
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines),
+                            template_dirs=options.template_dirs)
             render_types[obj.surface] = render_state(checked.unit)[0].type
         pairs = by_surface.setdefault(obj.surface, [])
         for pass_name in scene.passes_for(render_types[obj.surface], obj):

@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
             return EXIT_USAGE
         spec = known[args.pass_name]
         checked = check(Path(args.path), include_dirs=args.include_dirs,
+                        template_dirs=args.template_dirs,
                         defines=dict(args.defines))
         report(checked.diagnostics, args.diagnostics_format)
         if checked.errors:

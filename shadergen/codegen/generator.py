@@ -27,7 +27,7 @@ from shadergen.codegen.backend import StageRequest
 from shadergen.codegen.interface import Field, build_interface
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.mesh_types import MeshType
-from shadergen.codegen.passes import PASS_RESOURCES, PassSpec
+from shadergen.codegen.passes import PassSpec
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import build_reflection
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
@@ -43,7 +43,12 @@ from shadergen.semantics.material_params import (
     material_params,
     render_state,
 )
-from shadergen.semantics.surface import VERTEX_INPUTS, SurfaceStructs, engine_include
+from shadergen.semantics.surface import (
+    VERTEX_INPUTS,
+    SurfaceStructs,
+    engine_include,
+    pass_resources,
+)
 from shadergen.semantics.symbols import Symbol
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.naming import surface_name
@@ -54,11 +59,12 @@ SURFACE_ENTRY = "sufFunc"
 
 
 @functools.lru_cache(maxsize=16)
-def _default_lighting(path: Path) -> tuple[ast.TranslationUnit, SemanticModel, SurfaceStructs]:
+def _default_lighting(path: Path, template_dirs: tuple[Path, ...]
+                      ) -> tuple[ast.TranslationUnit, SemanticModel, SurfaceStructs]:
     """A pass's default lighting function, parsed and analyzed once per process."""
     unit = parse(path)
     structs = SurfaceStructs()
-    model = analyze(unit, predeclared=[engine_include()], surface=structs)
+    model = analyze(unit, predeclared=[engine_include(template_dirs)], surface=structs)
     if model.errors:  # a user pass's lighting file: its author's input error
         raise CompileError(model.errors)
     return unit, model, structs
@@ -76,7 +82,8 @@ class SurfaceProgram:
     def __post_init__(self) -> None:
         self.name = surface_name(self.path)
         self.index = ProgramIndex()
-        self.index.add_unit(engine_include(), "engine", self.checked.model)
+        self.index.add_unit(engine_include(tuple(self.template_dirs)), "engine",
+                            self.checked.model)
         self.index.add_unit(self.checked.unit, "user", self.checked.model)
         self.lowering = Lowering(self.index)
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
@@ -119,7 +126,8 @@ class SurfaceProgram:
                 f"define", _file_start(self.checked)))
         key = str(spec.default_lighting)
         if key not in self._lighting:
-            unit, model, structs = _default_lighting(spec.default_lighting)
+            unit, model, structs = _default_lighting(spec.default_lighting,
+                                                     tuple(self.template_dirs))
             start = len(self.index.items)
             self.index.add_unit(unit, f"lighting:{spec.name}", model)
             self._lighting[key] = (self.index.items[start:], structs)
@@ -235,10 +243,11 @@ class SurfaceProgram:
         """Pass-specific engine names only where the pass offers them; per-instance
         matrices only in the vertex stage."""
         problems = []
+        dirs = tuple(self.template_dirs)
         for stage, selection in stages.items():
             for item in selection.by_origin("engine"):
                 names = set(item.names)
-                missing = sorted((names & PASS_RESOURCES) - spec.offers)
+                missing = sorted((names & set(pass_resources(dirs))) - spec.offers)
                 if stage != "vertex" and names & mesh.provides:
                     problems.append(Diagnostic.error(
                         f"'{sorted(names & mesh.provides)[0]}' is per instance in the "

@@ -1,8 +1,9 @@
 """Surface blocks to plain HLSL, with every binding and cbuffer offset made explicit.
 
 `ShaderConstant` becomes `cbuffer Material : register(b2)`; `TextureResource`
-members become textures bound from `t1` on, in declaration order; user
-textures, samplers and cbuffers without a register get the next free one.
+members become textures bound from `t0` on, in declaration order; user
+textures, samplers and cbuffers without a register get the next free one in the
+surface's range (`semantics/registers.py`: b8-b13, t0-t63, s2-s11, u0-u3).
 Registers are assigned once per surface, over everything it declares, so a
 resource binds to the same slot in every pass and mesh type however much of the
 program a stage keeps.  Every cbuffer member gets an explicit `packoffset` from
@@ -20,11 +21,12 @@ from shadergen.analysis.selection import Item, ProgramIndex
 from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
+from shadergen.semantics.registers import REGISTER_RANGES
 from shadergen.util.diagnostics import Diagnostic
 
 MATERIAL_CBUFFER = "Material"
 MATERIAL_REGISTER = "b2"
-FIRST_MATERIAL_TEXTURE = 1
+FIRST_MATERIAL_TEXTURE = REGISTER_RANGES["surface"]["t"][0]
 _REGISTER_CLASS = {"cbuffer": "b", "tbuffer": "t", "texture": "t", "sampler": "s", "uav": "u"}
 
 
@@ -113,8 +115,9 @@ class Lowering:
             found.append(MATERIAL_REGISTER)
         return [r for r in found if r and r[0] in self._used and r[1:].isdigit()]
 
-    def _take(self, register_class: str, start: int = 0) -> str:
-        slot = start
+    def _take(self, register_class: str, start: int | None = None) -> str:
+        """The next free register of the class, from the surface range's first."""
+        slot = REGISTER_RANGES["surface"][register_class][0] if start is None else start
         while slot in self._used[register_class]:
             slot += 1
         self._used[register_class].add(slot)
@@ -143,7 +146,7 @@ class Lowering:
                 declarators.append(declarator)
                 continue
             register = _explicit_register(declarator) or self._take(
-                _REGISTER_CLASS[kind], FIRST_MATERIAL_TEXTURE if material else 0)
+                _REGISTER_CLASS[kind], FIRST_MATERIAL_TEXTURE if material else None)
             declarators.append(_plain(declarator, ast.Register([register])))
             bindings.append(Binding(declarator.name, kind, register, str(symbol.type)))
         return Lowered(dataclasses.replace(decl, declarators=declarators), bindings)

@@ -18,21 +18,13 @@ from typing import Any
 
 from shadergen.codegen.stages import BY_NAME, pipeline_order
 from shadergen.semantics.material_params import RENDER_TYPES
-from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS
+from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS, pass_resources
 from shadergen.util.resources import data_dir
 from shadergen.util.toml_file import TomlFile
 
 MANIFEST = "pass.toml"
 PIXEL_SHADER_MODES = ("always", "side-effects")
 LIGHT_FUNCTIONS = tuple(name for name in ENTRY_POINTS if name.startswith("lightFunc"))
-
-# Engine-include names that only a pass offering them may use (`offers`): the
-# light buffer exists only after the light pre-pass accumulation, the forward
-# light only in a forward pass.  Everything else in the engine include is
-# available to every pass.
-PASS_RESOURCES: frozenset[str] = frozenset({
-    "lightBuffer", "lightDirection", "lightColor", "ambientColor",
-})
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
 _SEMANTIC = re.compile(r"^SV_(Target[0-7]|Depth)$")
@@ -115,8 +107,11 @@ class _Manifest(TomlFile):
         return tuple(values)
 
 
-def load_pass(folder: Path) -> PassSpec:
-    """The pass in `folder`; a bad manifest or a missing template raises CompileError."""
+def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
+    """The pass in `folder`; a bad manifest or a missing template raises CompileError.
+
+    It offers the resources its own `resources.hlsli` declares, plus those of other
+    passes that its manifest's `offers` names."""
     manifest = _Manifest(folder / MANIFEST)
     data = manifest.load()
     name = folder.name
@@ -134,6 +129,7 @@ def load_pass(folder: Path) -> PassSpec:
         if not default_lighting.is_file():
             raise manifest.fail(f"'default_lighting' file '{data['default_lighting']}' does "
                                 "not exist in the pass folder", "default_lighting")
+    resources = pass_resources(tuple(template_dirs))
     mode = data.get("pixel_shader", "always")
     if mode not in PIXEL_SHADER_MODES:
         raise manifest.fail(f"'pixel_shader' must be one of: {', '.join(PIXEL_SHADER_MODES)}",
@@ -164,7 +160,8 @@ def load_pass(folder: Path) -> PassSpec:
         render_types=manifest.names(data, "render_types", RENDER_TYPES) or RENDER_TYPES,
         surface_outputs=manifest.names(data, "surface_outputs", tuple(SURFACE_OUTPUTS)),
         light_function=light, default_lighting=default_lighting,
-        offers=frozenset(manifest.names(data, "offers", sorted(PASS_RESOURCES))),
+        offers=frozenset(manifest.names(data, "offers", sorted(resources)))
+        | {n for n, owner in resources.items() if owner == name},
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
         templates=_stage_templates(folder, name))
 
@@ -198,7 +195,7 @@ def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
             continue
         for child in sorted(folder.iterdir()):
             if (child / MANIFEST).is_file():
-                found[child.name] = load_pass(child)
+                found[child.name] = load_pass(child, template_dirs)
     return found
 
 

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.semantics.registers import REGISTER_RANGES
 
 if TYPE_CHECKING:
     from shadergen.codegen.mesh_types import MeshType
@@ -105,4 +106,6 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
         "uavs": by_slot([r for r in resources.values() if r["kind"] == "uav"]),
         "material_parameters": params,
         "render_state": program.render_state.to_json(),
+        "register_ranges": {owner: {c: list(r) for c, r in ranges.items()}
+                            for owner, ranges in REGISTER_RANGES.items()},
     }

@@ -17,6 +17,7 @@ from shadergen.semantics.surface import (
     check_entry_points,
     check_globals,
     check_pending_reads,
+    check_registers,
     check_vertex_outputs,
     engine_include,
 )
@@ -40,19 +41,25 @@ class CheckedUnit:
 
 
 def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
-          defines: Mapping[str, str] | None = None) -> CheckedUnit:
-    """Parse and type-check; syntax errors raise CompileError, semantic ones are collected."""
+          defines: Mapping[str, str] | None = None,
+          template_dirs: Sequence[Path] = ()) -> CheckedUnit:
+    """Parse and type-check; syntax errors raise CompileError, semantic ones are collected.
+
+    A surface sees the engine include and every pass's resources (`template_dirs` adds
+    the user's passes); which pass may use which is the generator's check."""
     file = load_source(source_or_path)
     pre = preprocess(file, include_dirs, defines or {})
     unit = parse_text(pre.text, pre.source_map)
     diagnostics = list(pre.diagnostics)
     if is_surface(unit, file.path):
         structs = SurfaceStructs()
-        model = analyze(unit, predeclared=[engine_include()], surface=structs)
+        model = analyze(unit, predeclared=[engine_include(tuple(template_dirs))],
+                        surface=structs)
         diagnostics += check_entry_points(unit, Location(file, 1, 1))
         diagnostics += model.diagnostics
         diagnostics += check_pending_reads(structs)
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
+        diagnostics += check_registers(unit)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics, list(pre.files))
     model = analyze(unit)

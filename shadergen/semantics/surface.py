@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import difflib
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from shadergen.frontend import ast
 from shadergen.frontend.type_names import (
@@ -21,7 +23,8 @@ from shadergen.frontend.type_names import (
     TEXTURE_KINDS,
 )
 from shadergen.semantics import types as T
-from shadergen.util.diagnostics import Diagnostic, Note
+from shadergen.semantics.registers import describe, owner_of
+from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.resources import data_dir
 from shadergen.util.source import Location
 
@@ -99,16 +102,110 @@ _TABLES: dict[str, dict[str, T.Type]] = {
 }
 
 
-@functools.lru_cache(maxsize=1)
-def engine_include() -> ast.TranslationUnit:
-    """The engine vocabulary every surface may use, parsed once per process.
+PASS_RESOURCES_FILE = "resources.hlsli"
+
+
+def pass_resource_files(template_dirs: Sequence[Path] = ()) -> dict[str, Path]:
+    """Pass name -> its `resources.hlsli`: built-in passes, then the user's template folders
+    (a user pass replacing a built-in one replaces its resources too)."""
+    found: dict[str, Path] = {}
+    for root in [data_dir("templates"), *template_dirs]:
+        folder = root / "passes"
+        if not folder.is_dir():
+            continue
+        for child in sorted(folder.iterdir()):
+            if (child / "pass.toml").is_file():
+                found.pop(child.name, None)
+                if (child / PASS_RESOURCES_FILE).is_file():
+                    found[child.name] = child / PASS_RESOURCES_FILE
+    return found
+
+
+@functools.lru_cache(maxsize=8)
+def engine_include(template_dirs: tuple[Path, ...] = ()) -> ast.TranslationUnit:
+    """The engine vocabulary every surface may use, parsed once per process: the engine
+    include, then every pass's resources (which only the passes offering them may use;
+    the generator checks that per pass).
 
     Each analysis makes the include's implicit conversions explicit in this
     shared tree; doing that again finds them explicit already, so it is a no-op.
     """
     from shadergen.frontend.parse import parse
 
-    return parse(data_dir("templates") / "engine.hlsli")
+    engine = parse(data_dir("templates") / "engine.hlsli")
+    decls = list(engine.decls)
+    problems: list[Diagnostic] = []
+    for path in pass_resource_files(template_dirs).values():
+        unit = parse(path)
+        problems += _check_pass_registers(unit)
+        decls += unit.decls
+    if problems:
+        raise CompileError(problems)
+    return ast.TranslationUnit(decls, span=engine.span)
+
+
+@functools.lru_cache(maxsize=8)
+def pass_resources(template_dirs: tuple[Path, ...] = ()) -> dict[str, str]:
+    """Name -> the pass whose `resources.hlsli` declares it (cbuffers give their members)."""
+    from shadergen.frontend.parse import parse
+
+    owners: dict[str, str] = {}
+    for pass_name, path in pass_resource_files(template_dirs).items():
+        for decl in parse(path).decls:
+            for name in _declared(decl):
+                owners.setdefault(name, pass_name)
+    return owners
+
+
+def _declared(decl: ast.Node) -> list[str]:
+    if isinstance(decl, ast.BufferDecl):
+        return [decl.name, *(d.name for m in decl.members for d in m.declarators)]
+    if isinstance(decl, ast.VarDecl):
+        return [d.name for d in decl.declarators]
+    if isinstance(decl, ast.FunctionDecl | ast.StructDecl):
+        return [decl.name]
+    return []
+
+
+def check_registers(unit: ast.TranslationUnit) -> list[Diagnostic]:
+    """A surface's explicit registers stay out of the engine's and the passes' ranges."""
+    problems = []
+    for decl in unit.decls:
+        if isinstance(decl, ast.BufferDecl):
+            targets = [(decl.name, decl.register, decl.span)]
+        elif isinstance(decl, ast.VarDecl):
+            targets = [(d.name, next((q for q in d.qualifiers if isinstance(q, ast.Register)),
+                                     None), d.span) for d in decl.declarators]
+        else:
+            continue
+        for name, register, span in targets:
+            written = register.parts[0] if register is not None and register.parts else None
+            owner = owner_of(written) if written else None
+            if owner in ("engine", "pass"):
+                problems.append(Diagnostic.error(
+                    f"'{name}' is bound to {written}, a register reserved for the {owner} "
+                    f"({describe(owner)}); surface resources use {describe('surface')}", span))
+    return problems
+
+
+def _check_pass_registers(unit: ast.TranslationUnit) -> list[Diagnostic]:
+    """Every resource a pass declares has an explicit register in the pass range."""
+    problems = []
+    for decl in unit.decls:
+        if isinstance(decl, ast.BufferDecl):
+            targets = [(decl.name, decl.register, decl.span)]
+        elif isinstance(decl, ast.VarDecl) and "static" not in decl.modifiers:
+            targets = [(d.name, next((q for q in d.qualifiers if isinstance(q, ast.Register)),
+                                     None), d.span) for d in decl.declarators]
+        else:
+            continue
+        for name, register, span in targets:
+            written = register.parts[0] if register is not None and register.parts else None
+            if written is None or owner_of(written) != "pass":
+                problems.append(Diagnostic.error(
+                    f"pass resource '{name}' needs an explicit register in the range reserved "
+                    f"for passes ({describe('pass')})", span))
+    return problems
 
 
 def check_entry_points(unit: ast.TranslationUnit, file_start: Location) -> list[Diagnostic]:

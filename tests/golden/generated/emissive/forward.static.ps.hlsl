@@ -48,10 +48,10 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/emissive.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 25 "samples/emissive.surf.hlsl"
-Texture2D emissiveTex : register(t2);
+Texture2D emissiveTex : register(t1);
 
 #line 28 "samples/emissive.surf.hlsl"
 static const float3 kKeyLightDir = float3(0.3f, 0.8f, 0.52f);

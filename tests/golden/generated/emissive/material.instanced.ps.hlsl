@@ -8,7 +8,7 @@ cbuffer PerFrame : register(b0)
 
 SamplerState samplerLinear : register(s0);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -47,10 +47,10 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/emissive.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 25 "samples/emissive.surf.hlsl"
-Texture2D emissiveTex : register(t2);
+Texture2D emissiveTex : register(t1);
 
 #line 31 "samples/emissive.surf.hlsl"
 float pulseFactor(float t)

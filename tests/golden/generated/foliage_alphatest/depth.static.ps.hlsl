@@ -19,7 +19,7 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/foliage_alphatest.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

@@ -9,7 +9,7 @@ SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -48,7 +48,7 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/foliage_alphatest.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 52 "samples/foliage_alphatest.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

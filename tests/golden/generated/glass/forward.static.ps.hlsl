@@ -48,10 +48,10 @@ cbuffer Material : register(b2)
 };
 
 #line 21 "samples/glass.surf.hlsl"
-TextureCube envTex : register(t1);
+TextureCube envTex : register(t0);
 
 #line 22 "samples/glass.surf.hlsl"
-Texture2D dirtTex : register(t2);
+Texture2D dirtTex : register(t1);
 
 #line 36 "samples/glass.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

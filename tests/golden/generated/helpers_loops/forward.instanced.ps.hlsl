@@ -7,14 +7,14 @@ cbuffer PerFrame : register(b0)
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
+SamplerState samplerLinear : register(s0);
+
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection : packoffset(c0);
     float3 lightColor : packoffset(c1);
     float3 ambientColor : packoffset(c2);
 };
-
-SamplerState samplerLinear : register(s0);
 
 struct SUF_FUNC_INPUT
 {
@@ -70,16 +70,16 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/helpers_loops.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 25 "samples/helpers_loops.surf.hlsl"
-Texture2D normalTex : register(t2);
+Texture2D normalTex : register(t1);
 
 #line 26 "samples/helpers_loops.surf.hlsl"
-Texture2D heightTex : register(t3);
+Texture2D heightTex : register(t2);
 
 #line 27 "samples/helpers_loops.surf.hlsl"
-Texture2D occlusionTex : register(t4);
+Texture2D occlusionTex : register(t3);
 
 #line 37 "samples/helpers_loops.surf.hlsl"
 struct ParallaxResult

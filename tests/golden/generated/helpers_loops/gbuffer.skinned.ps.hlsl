@@ -42,10 +42,10 @@ cbuffer Material : register(b2)
 };
 
 #line 25 "samples/helpers_loops.surf.hlsl"
-Texture2D normalTex : register(t2);
+Texture2D normalTex : register(t1);
 
 #line 26 "samples/helpers_loops.surf.hlsl"
-Texture2D heightTex : register(t3);
+Texture2D heightTex : register(t2);
 
 #line 37 "samples/helpers_loops.surf.hlsl"
 struct ParallaxResult

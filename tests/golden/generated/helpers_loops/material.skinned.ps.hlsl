@@ -9,7 +9,7 @@ SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -46,12 +46,12 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/helpers_loops.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
-Texture2D heightTex : register(t3);
+Texture2D heightTex : register(t2);
 
 #line 27 "samples/helpers_loops.surf.hlsl"
-Texture2D occlusionTex : register(t4);
+Texture2D occlusionTex : register(t3);
 
 #line 37 "samples/helpers_loops.surf.hlsl"
 struct ParallaxResult

@@ -20,7 +20,7 @@ cbuffer Material : register(b2)
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 82 "tests/surfaces/kitchen_sink.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

@@ -5,16 +5,16 @@ cbuffer PerFrame : register(b0)
     float3 cameraPos : packoffset(c16);
 };
 
+SamplerState samplerLinear : register(s0);
+
+SamplerState samplerPoint : register(s1);
+
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection : packoffset(c0);
     float3 lightColor : packoffset(c1);
     float3 ambientColor : packoffset(c2);
 };
-
-SamplerState samplerLinear : register(s0);
-
-SamplerState samplerPoint : register(s1);
 
 struct SUF_FUNC_INPUT
 {
@@ -64,19 +64,19 @@ cbuffer Material : register(b2)
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 21 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2DArray layerTex : register(t2);
+Texture2DArray layerTex : register(t1);
 
 #line 22 "tests/surfaces/kitchen_sink.surf.hlsl"
-TextureCube envTex : register(t3);
+TextureCube envTex : register(t2);
 
 #line 23 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture3D noiseTex : register(t4);
+Texture3D noiseTex : register(t3);
 
 #line 32 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2D detailTex : register(t5);
+Texture2D detailTex : register(t4);
 
 #line 33 "tests/surfaces/kitchen_sink.surf.hlsl"
 SamplerState detailSampler : register(s2);

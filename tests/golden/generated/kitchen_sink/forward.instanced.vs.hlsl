@@ -40,7 +40,7 @@ cbuffer Material : register(b2)
 };
 
 #line 26 "tests/surfaces/kitchen_sink.surf.hlsl"
-cbuffer Wind : register(b5)
+cbuffer Wind : register(b8)
 {
     float4 windParams : packoffset(c0);
     float windTime : packoffset(c1);

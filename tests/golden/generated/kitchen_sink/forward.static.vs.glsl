@@ -3,7 +3,7 @@
 // Do not edit: regenerate with `shadergen build --target glsl`.
 layout(std140, binding = 1) uniform PerObject_block { vec4 cb_PerObject[12]; };
 layout(std140, binding = 2) uniform Material_block { vec4 cb_Material[12]; };
-layout(std140, binding = 5) uniform Wind_block { vec4 cb_Wind[2]; };
+layout(std140, binding = 8) uniform Wind_block { vec4 cb_Wind[2]; };
 
 struct VTX_FUNC_INPUT
 {

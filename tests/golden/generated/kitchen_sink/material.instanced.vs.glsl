@@ -3,7 +3,7 @@
 // Do not edit: regenerate with `shadergen build --target glsl`.
 layout(std140, binding = 0) uniform PerFrame_block { vec4 cb_PerFrame[18]; };
 layout(std140, binding = 2) uniform Material_block { vec4 cb_Material[12]; };
-layout(std140, binding = 5) uniform Wind_block { vec4 cb_Wind[2]; };
+layout(std140, binding = 8) uniform Wind_block { vec4 cb_Wind[2]; };
 
 mat4 world;
 mat4 worldInv;

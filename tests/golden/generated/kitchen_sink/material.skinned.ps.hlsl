@@ -10,7 +10,7 @@ SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -62,19 +62,19 @@ cbuffer Material : register(b2)
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 21 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2DArray layerTex : register(t2);
+Texture2DArray layerTex : register(t1);
 
 #line 22 "tests/surfaces/kitchen_sink.surf.hlsl"
-TextureCube envTex : register(t3);
+TextureCube envTex : register(t2);
 
 #line 23 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture3D noiseTex : register(t4);
+Texture3D noiseTex : register(t3);
 
 #line 32 "tests/surfaces/kitchen_sink.surf.hlsl"
-Texture2D detailTex : register(t5);
+Texture2D detailTex : register(t4);
 
 #line 33 "tests/surfaces/kitchen_sink.surf.hlsl"
 SamplerState detailSampler : register(s2);

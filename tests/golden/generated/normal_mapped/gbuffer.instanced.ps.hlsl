@@ -40,10 +40,10 @@ cbuffer Material : register(b2)
 };
 
 #line 21 "samples/normal_mapped.surf.hlsl"
-Texture2D normalTex : register(t2);
+Texture2D normalTex : register(t1);
 
 #line 22 "samples/normal_mapped.surf.hlsl"
-Texture2D specularTex : register(t3);
+Texture2D specularTex : register(t2);
 
 #line 43 "samples/normal_mapped.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

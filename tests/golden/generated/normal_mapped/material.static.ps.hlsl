@@ -9,7 +9,7 @@ SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -49,9 +49,9 @@ cbuffer Material : register(b2)
 };
 
 #line 20 "samples/normal_mapped.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
-Texture2D specularTex : register(t3);
+Texture2D specularTex : register(t2);
 
 #line 43 "samples/normal_mapped.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

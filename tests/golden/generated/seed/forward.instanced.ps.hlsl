@@ -7,14 +7,14 @@ cbuffer PerFrame : register(b0)
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
+SamplerState samplerLinear : register(s0);
+
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection : packoffset(c0);
     float3 lightColor : packoffset(c1);
     float3 ambientColor : packoffset(c2);
 };
-
-SamplerState samplerLinear : register(s0);
 
 struct SUF_FUNC_INPUT
 {
@@ -54,7 +54,7 @@ cbuffer Material : register(b2)
 };
 
 #line 17 "samples/seed.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 29 "samples/seed.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

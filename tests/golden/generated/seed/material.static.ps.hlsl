@@ -7,7 +7,7 @@ cbuffer PerFrame : register(b0)
 
 SamplerState samplerLinear : register(s0);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -32,7 +32,7 @@ struct LIGHT_FUNC_OUTPUT
 };
 
 #line 17 "samples/seed.surf.hlsl"
-Texture2D diffuseTex : register(t1);
+Texture2D diffuseTex : register(t0);
 
 #line 29 "samples/seed.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

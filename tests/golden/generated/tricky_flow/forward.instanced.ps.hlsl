@@ -7,14 +7,14 @@ cbuffer PerFrame : register(b0)
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
+SamplerState samplerLinear : register(s0);
+
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection : packoffset(c0);
     float3 lightColor : packoffset(c1);
     float3 ambientColor : packoffset(c2);
 };
-
-SamplerState samplerLinear : register(s0);
 
 struct SUF_FUNC_INPUT
 {
@@ -61,10 +61,10 @@ cbuffer Material : register(b2)
 };
 
 #line 18 "tests/surfaces/tricky_flow.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 19 "tests/surfaces/tricky_flow.surf.hlsl"
-Texture2D detailTex : register(t2);
+Texture2D detailTex : register(t1);
 
 #line 22 "tests/surfaces/tricky_flow.surf.hlsl"
 struct Inner

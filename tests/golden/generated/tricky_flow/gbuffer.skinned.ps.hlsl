@@ -31,7 +31,7 @@ cbuffer Material : register(b2)
 };
 
 #line 18 "tests/surfaces/tricky_flow.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 22 "tests/surfaces/tricky_flow.surf.hlsl"
 struct Inner

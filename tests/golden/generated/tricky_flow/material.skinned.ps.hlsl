@@ -9,7 +9,7 @@ SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -51,10 +51,10 @@ cbuffer Material : register(b2)
 };
 
 #line 18 "tests/surfaces/tricky_flow.surf.hlsl"
-Texture2D albedoTex : register(t1);
+Texture2D albedoTex : register(t0);
 
 #line 19 "tests/surfaces/tricky_flow.surf.hlsl"
-Texture2D detailTex : register(t2);
+Texture2D detailTex : register(t1);
 
 #line 22 "tests/surfaces/tricky_flow.surf.hlsl"
 struct Inner

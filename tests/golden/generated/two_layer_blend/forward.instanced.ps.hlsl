@@ -7,14 +7,14 @@ cbuffer PerFrame : register(b0)
     float2 renderTargetSizeInv : packoffset(c17);
 };
 
+SamplerState samplerLinear : register(s0);
+
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection : packoffset(c0);
     float3 lightColor : packoffset(c1);
     float3 ambientColor : packoffset(c2);
 };
-
-SamplerState samplerLinear : register(s0);
 
 struct SUF_FUNC_INPUT
 {
@@ -69,13 +69,13 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/two_layer_blend.surf.hlsl"
-Texture2D layer0Tex : register(t1);
+Texture2D layer0Tex : register(t0);
 
 #line 25 "samples/two_layer_blend.surf.hlsl"
-Texture2D layer1Tex : register(t2);
+Texture2D layer1Tex : register(t1);
 
 #line 26 "samples/two_layer_blend.surf.hlsl"
-Texture2D maskTex : register(t3);
+Texture2D maskTex : register(t2);
 
 #line 29 "samples/two_layer_blend.surf.hlsl"
 struct LayerSample

@@ -41,13 +41,13 @@ cbuffer Material : register(b2)
 };
 
 #line 24 "samples/two_layer_blend.surf.hlsl"
-Texture2D layer0Tex : register(t1);
+Texture2D layer0Tex : register(t0);
 
 #line 25 "samples/two_layer_blend.surf.hlsl"
-Texture2D layer1Tex : register(t2);
+Texture2D layer1Tex : register(t1);
 
 #line 26 "samples/two_layer_blend.surf.hlsl"
-Texture2D maskTex : register(t3);
+Texture2D maskTex : register(t2);
 
 #line 29 "samples/two_layer_blend.surf.hlsl"
 struct LayerSample

@@ -46,7 +46,7 @@ cbuffer Material : register(b2)
 };
 
 #line 25 "samples/vertex_displaced.surf.hlsl"
-Texture2D heightTex : register(t1);
+Texture2D heightTex : register(t0);
 
 #line 29 "samples/vertex_displaced.surf.hlsl"
 float sampleHeight(float2 uv)

@@ -7,7 +7,7 @@ cbuffer PerFrame : register(b0)
 
 SamplerState samplerLinear : register(s0);
 
-Texture2D lightBuffer : register(t0);
+Texture2D lightBuffer : register(t64);
 
 struct SUF_FUNC_INPUT
 {
@@ -45,7 +45,7 @@ cbuffer Material : register(b2)
 };
 
 #line 26 "samples/vertex_displaced.surf.hlsl"
-Texture2D diffuseTex : register(t2);
+Texture2D diffuseTex : register(t1);
 
 #line 70 "samples/vertex_displaced.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
