@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 
 from shadergen import parse
-from shadergen.semantics.surface import engine_include, pass_resources
-from shadergen.util.diagnostics import CompileError
 from shadergen.frontend import ast
+from shadergen.semantics.surface import engine_include, pass_resources
 from shadergen.tools.glslang import compile_hlsl
+from shadergen.util.diagnostics import CompileError
 from shadergen.util.resources import data_dir
 
 ENGINE = data_dir("templates") / "engine.hlsli"
