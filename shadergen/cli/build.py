@@ -16,6 +16,7 @@ from shadergen.cli.common import (
     pass_names,
     report,
 )
+from shadergen.codegen.targets import TARGETS
 from shadergen.util.diagnostics import CompileError
 from shadergen.util.naming import MESH_TYPE_NAMES
 
@@ -42,8 +43,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     building.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
                           help="build mesh type M (repeatable; default: all of "
                           f"{', '.join(MESH_TYPE_NAMES)})")
-    building.add_argument("--target", choices=("hlsl", "glsl", "all"), default="hlsl",
-                          help="output language (default hlsl)")
+    building.add_argument("--target", choices=(*TARGETS, "all"), default="hlsl",
+                          help="output language (default hlsl; all: every one)")
     building.add_argument("--template-dir", dest="template_dirs", action="append", default=[],
                           type=Path, metavar="DIR",
                           help="also look for passes (DIR/passes/<name>/) and templates in DIR")
@@ -90,8 +91,7 @@ def run(args: argparse.Namespace) -> int:
                            stable_cbuffers=args.stable_cbuffers, cache_dir=args.cache_dir,
                            use_cache=args.cache,
                            progress=not args.quiet and sys.stderr.isatty(),
-                           targets={"hlsl": ("hlsl",), "glsl": ("glsl",),
-                                    "all": ("hlsl", "glsl")}[args.target])
+                           targets=tuple(TARGETS) if args.target == "all" else (args.target,))
     try:
         requests = None
         extra = []

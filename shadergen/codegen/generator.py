@@ -156,6 +156,8 @@ class SurfaceProgram:
         roots = {"vertex": [vertex_root], "pixel": [surface_root, *self._engine(spec.uses)]}
         if light_item is not None:
             roots["pixel"].append(light_item)
+        for extra in spec.stages:  # a stage of the pass's own: its template and `uses`
+            roots.setdefault(extra, self._engine(spec.uses))
         excluded = {"vertex": provided}
         # The whole program decides the checks and whether a pixel shader runs at all.
         whole = {name: select(self.index, roots[name], excluded=excluded.get(name, ()))
@@ -209,10 +211,10 @@ class SurfaceProgram:
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
         }
-        template_reads = {"vertex": frozenset(mesh_reads), "pixel": frozenset(spec.uses)}
+        template_reads = {"vertex": frozenset(mesh_reads)}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",
                                  spec.stage_templates(n), selections[n], plan[n],
-                                 template_reads.get(n, frozenset()),
+                                 template_reads.get(n, frozenset(spec.uses)),
                                  prune and not stable_cbuffers) for n in stage_names]
         hlsl = TARGETS["hlsl"].backend()
         programs = [hlsl.stage(self, request, context) for request in requests]

@@ -23,6 +23,9 @@ from shadergen.util.resources import data_dir
 from shadergen.util.toml_file import TomlFile
 
 MANIFEST = "pass.toml"
+# Stages a pass may add between its vertex and pixel stages; their code is the pass's own
+# template (no user function runs there, so liveness passes through them unchanged).
+EXTRA_STAGES = ("geometry",)
 PIXEL_SHADER_MODES = ("always", "side-effects")
 LIGHT_FUNCTIONS = tuple(name for name in ENTRY_POINTS if name.startswith("lightFunc"))
 
@@ -76,7 +79,7 @@ class PassSpec:
 _KEYS = {
     "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
     "default_lighting": str, "offers": list, "uses": list, "targets": list,
-    "pixel_shader": str,
+    "pixel_shader": str, "stages": list,
 }
 _TARGET_KEYS = {"name", "semantic", "type"}
 
@@ -163,15 +166,27 @@ def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
         offers=frozenset(manifest.names(data, "offers", sorted(resources)))
         | {n for n, owner in resources.items() if owner == name},
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
-        templates=_stage_templates(folder, name))
+        templates=_stage_templates(folder, name, manifest.names(data, "stages", EXTRA_STAGES)
+                                   if "stages" in data else (), manifest))
 
 
-def _stage_templates(folder: Path, name: str) -> dict[str, dict[str, str]]:
+def _stage_templates(folder: Path, name: str, extra: tuple[str, ...],
+                     manifest: _Manifest) -> dict[str, dict[str, str]]:
     """Per stage and language: the pass's own `<suffix>.<language>.j2`, else the stage's
     frame.  The pixel template `ps.hlsl.j2` extends the context's `frame`, so it serves
     GLSL too unless the pass has a `ps.glsl.j2`; another stage's own HLSL template has
-    no GLSL form unless its `.glsl.j2` twin exists (the GLSL backend says so)."""
+    no GLSL form unless its `.glsl.j2` twin exists (the GLSL backend says so).  An extra
+    stage the manifest names (`stages = ["geometry"]`) has no frame: its HLSL template
+    is required."""
     templates: dict[str, dict[str, str]] = {}
+    for stage_name in extra:
+        row = BY_NAME[stage_name]
+        if not (folder / f"{row.suffix}.hlsl.j2").is_file():
+            raise manifest.fail(f"pass '{name}' names the {stage_name} stage but has no "
+                                f"'{row.suffix}.hlsl.j2' template", "stages")
+        templates[stage_name] = {
+            language: f"passes/{name}/{row.suffix}.{language}.j2" for language in row.frames
+            if (folder / f"{row.suffix}.{language}.j2").is_file()}
     for row in (BY_NAME["vertex"], BY_NAME["pixel"]):
         own = {language: f"passes/{name}/{row.suffix}.{language}.j2" for language in row.frames
                if (folder / f"{row.suffix}.{language}.j2").is_file()}
