@@ -44,3 +44,13 @@ class Golden:
 @pytest.fixture
 def golden(request: pytest.FixtureRequest) -> Golden:
     return Golden(request.config.getoption("--update-golden"))
+
+
+@pytest.fixture(scope="session")
+def golden_programs(request: pytest.FixtureRequest):
+    """The generated shaders' golden store (tests/golden_store.py); written at session end."""
+    from golden_store import ProgramStore
+
+    store = ProgramStore(ROOT / "tests" / "golden", request.config.getoption("--update-golden"))
+    yield store
+    store.write()

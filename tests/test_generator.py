@@ -2,7 +2,8 @@
 
 Every sample × pass × mesh type is generated once per session (paths relative
 to the repository root, as a user would give them, so `#line` names are
-stable), compared with `tests/golden/generated/`, compiled by glslang's HLSL
+stable), compared with `tests/golden/` (shaders once per
+distinct program, see tests/golden_store.py), compiled by glslang's HLSL
 front end and checked against the reflection's schema and glslang's own
 reflection.
 """
@@ -91,15 +92,17 @@ def test_every_sample_gets_every_applicable_variant(variants):
 
 
 @pytest.mark.parametrize("sample", SAMPLE_FILES)
-def test_generated_files_match_golden(sample, variants, golden):
+def test_generated_files_match_golden(sample, variants, golden, golden_programs):
+    """Reflection JSON per variant; shaders once per distinct program (tests/golden_store.py)."""
     surface_variants = variants[sample]
     folder = GOLDEN / surface_variants[0].surface
     folder.mkdir(parents=True, exist_ok=True)
     expected = set()
     for variant in surface_variants:
-        for name, text in variant.files.items():
-            golden.check(folder / name, text)
-            expected.add(name)
+        name = f"{variant.stem}.json"
+        golden.check(folder / name, variant.files[name])
+        expected.add(name)
+    golden_programs.check_variants(surface_variants[0].surface, surface_variants)
     stale = {p.name for p in folder.iterdir()} - expected
     assert not stale, f"golden files no variant produces any more: {sorted(stale)}"
 

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import ROOT
+from golden_store import ProgramStore
 
 from shadergen.build.glslang import find_tool
 from shadergen.render.core.harness import (
@@ -32,12 +33,23 @@ from shadergen.render.core.harness import (
 from shadergen.render.core.scene_inputs import Mesh, make_inputs
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
+STORE = ProgramStore(ROOT / "tests" / "golden")
 SPIRV_CROSS = shutil.which("spirv-cross")
 
 
 @pytest.fixture(scope="module", autouse=True)
 def _gl() -> None:
     gl_context()  # CI has Mesa's EGL and llvmpipe: failing to get a context is a failure
+
+
+def _golden(name: str, tmp_path: Path) -> Path:
+    """A golden generated shader (`seed/forward.static.vs.hlsl`) as a file under tmp_path."""
+    text = STORE.text(name)
+    assert text is not None, f"no golden {name}"
+    path = tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    return path
 
 
 def _spirv_cross_glsl(hlsl: Path, stage: str, tmp_path: Path) -> str:
@@ -242,9 +254,10 @@ def test_matrix_conventions_plain_and_ubo_match_hlsl(tmp_path):
 
 def _variant(key: str, tmp_path: Path) -> tuple[str, str | None, dict]:
     reflection = json.loads((GENERATED / f"{key}.json").read_text(encoding="utf-8"))
-    vs = _spirv_cross_glsl(GENERATED / f"{key}.vs.hlsl", "vert", tmp_path)
-    ps_path = GENERATED / f"{key}.ps.hlsl"
-    ps = _spirv_cross_glsl(ps_path, "frag", tmp_path) if ps_path.exists() else None
+    vs = _spirv_cross_glsl(_golden(f"{key}.vs.hlsl", tmp_path), "vert", tmp_path)
+    has_ps = STORE.text(f"{key}.ps.hlsl") is not None
+    ps = (_spirv_cross_glsl(_golden(f"{key}.ps.hlsl", tmp_path), "frag", tmp_path) if has_ps
+          else None)
     return vs, ps, reflection
 
 
@@ -280,7 +293,7 @@ def test_instances_are_all_drawn(tmp_path):
 
 def test_depth_only_variant(tmp_path):
     reflection = json.loads((GENERATED / "seed/depth.static.json").read_text(encoding="utf-8"))
-    vs = _spirv_cross_glsl(GENERATED / "seed/depth.static.vs.hlsl", "vert", tmp_path)
+    vs = _spirv_cross_glsl(_golden("seed/depth.static.vs.hlsl", tmp_path), "vert", tmp_path)
     result = render(vs, None, reflection, make_inputs(reflection, seed=1), interface="plain")
     depth = result.targets["depth"]
     assert depth.shape == (64, 64) and set(result.targets) == {"depth"}
@@ -299,14 +312,12 @@ def test_shadergen_glsl_matches_spirv_cross(key, tmp_path):
     agrees with gl_FragCoord's origin in the upper left in both; helpers_loops reads
     a texture with Load (`<texture>_texel`); tricky_flow's depth pass discards.
     """
-    ours = {stage: GENERATED / f"{key}.{stage}.glsl" for stage in ("vs", "ps")}
-    assert ours["vs"].exists(), f"no generated GLSL for {key}"
+    ours = {stage: STORE.text(f"{key}.{stage}.glsl") for stage in ("vs", "ps")}
+    assert ours["vs"] is not None, f"no generated GLSL for {key}"
     vs, ps, reflection = _variant(key, tmp_path)
     inputs = make_inputs(reflection, seed=1)
     plain = render(vs, ps, reflection, inputs, interface="plain")
-    ubo = render(ours["vs"].read_text(encoding="utf-8"),
-                 ours["ps"].read_text(encoding="utf-8") if ours["ps"].exists() else None,
-                 reflection, inputs, interface="ubo")
+    ubo = render(ours["vs"], ours["ps"], reflection, inputs, interface="ubo")
     assert plain.targets.keys() == ubo.targets.keys()
     for name, image in plain.targets.items():
         assert (plain.depth < 1).mean() > 0.3
