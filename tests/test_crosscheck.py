@@ -14,7 +14,9 @@ from shadergen.build.driver import generate
 from shadergen.cli.main import main
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import discover_passes
-from shadergen.render.core.harness import gl_context, render
+from shadergen.render.core.context import gl_context
+from shadergen.render.core.draw import render
+from shadergen.render.core.program import variant_sources
 from shadergen.render.core.scene_inputs import make_inputs
 from shadergen.render.crosscheck import crosscheck, crosscheck_variant
 
@@ -47,9 +49,8 @@ def test_pruned_and_unpruned_programs_render_identically(surface, monkeypatch):
         inputs = make_inputs(big.reflection, seed=3, size=(40, 40))
         images = []
         for variant in (small, big):
-            files = variant.files
-            images.append(render(files[f"{stem}.vs.glsl"], files.get(f"{stem}.ps.glsl"),
-                                 variant.reflection, inputs).targets)
+            images.append(render(variant_sources(variant.files, stem), variant.reflection,
+                                 inputs).targets)
         assert images[0].keys() == images[1].keys()
         for name in images[0]:
             assert np.array_equal(images[0][name], images[1][name]), (stem, name)

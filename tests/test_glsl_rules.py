@@ -169,7 +169,7 @@ def _translate(source: str, tmp_path) -> str:
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_translation_rule_matches_numpy(name, tmp_path):
-    from shadergen.render.core.harness import gl_context
+    from shadergen.render.core.context import gl_context
 
     body, reference = CASES[name]
     source = USER_FUNCTION if body is None else \

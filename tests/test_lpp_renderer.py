@@ -11,7 +11,8 @@ from PIL import Image
 
 from shadergen.cli.main import main
 from shadergen.render.core.scene_file import load_render_scene
-from shadergen.render.lpp.renderer import AOVS, Renderer
+from shadergen.render.forward.renderer import Forward
+from shadergen.render.lpp.renderer import AOVS, LightPrePass
 
 SCENES = ROOT / "samples" / "scenes"
 GOLDEN = ROOT / "tests" / "golden" / "images"
@@ -21,8 +22,9 @@ MAX_LEVELS, MEAN_LEVELS = 3, 1.0
 
 
 def _frame(name: str, size=(64, 48), forward: bool = False):
-    renderer = Renderer(load_render_scene(SCENES / f"{name}.toml"), size)
-    return renderer.render_forward() if forward else renderer.render()
+    renderer = (Forward if forward else LightPrePass)(load_render_scene(SCENES / f"{name}.toml"),
+                                                      size)
+    return renderer.render()
 
 
 @pytest.mark.parametrize("aov", AOVS)
@@ -78,7 +80,7 @@ geometry = "sphere"
 bend = 20
 instances = [[-0.5, 0.3, 0], [0.5, 0.3, 0]]
 """)
-        frame = Renderer(load_render_scene(scene), (40, 30)).render()
+        frame = LightPrePass(load_render_scene(scene), (40, 30)).render()
         assert np.isfinite(frame.color).all(), (surface.name, mesh)
         drawn = np.any(frame.color[..., :3] != 0.0, axis=-1)  # transparent ones too
         assert drawn.sum() > 20, (surface.name, mesh)
@@ -87,16 +89,15 @@ instances = [[-0.5, 0.3, 0], [0.5, 0.3, 0]]
 def test_light_pre_pass_and_forward_agree():
     """Default lighting: stated tolerance 1e-4 in linear HDR (measured: 4e-6)."""
     scene = load_render_scene(ROOT / "tests" / "scenes" / "compare.toml")
-    renderer = Renderer(scene, (96, 72))
-    lpp, forward = renderer.render(), renderer.render_forward()
+    lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
     assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
 
 
 def test_shadows_darken_what_they_cover():
     scene = load_render_scene(SCENES / "tiny.toml")
-    lit = Renderer(scene, (64, 48)).render().targets["light"]
+    lit = LightPrePass(scene, (64, 48)).render().targets["light"]
     scene.lights[0].shadow = False
-    unshadowed = Renderer(scene, (64, 48)).render().targets["light"]
+    unshadowed = LightPrePass(scene, (64, 48)).render().targets["light"]
     assert (lit[..., :3] <= unshadowed[..., :3] + 1e-6).all()
     assert (lit[..., 0] < unshadowed[..., 0] - 0.1).sum() > 10
 
@@ -151,7 +152,7 @@ mesh = "static"
 geometry = "quad.obj"
 textures = {{ diffuseTex = "red.png" }}
 """)
-    frame = Renderer(load_render_scene(tmp_path / "scene.toml"), (32, 24)).render()
+    frame = LightPrePass(load_render_scene(tmp_path / "scene.toml"), (32, 24)).render()
     albedo = frame.targets["albedo"]
     covered = frame.targets["depth"] < 1.0
     assert covered.sum() > 50

@@ -23,14 +23,11 @@ from conftest import ROOT
 from golden_store import ProgramStore
 
 from shadergen.build.glslang import find_tool
-from shadergen.render.core.harness import (
-    HarnessError,
-    cbuffer_bytes,
-    gl_context,
-    render,
-    spirv_cross_fixups,
-)
+from shadergen.render.core.constants import cbuffer_bytes
+from shadergen.render.core.context import HarnessError, gl_context
+from shadergen.render.core.draw import render
 from shadergen.render.core.scene_inputs import Mesh, make_inputs
+from shadergen.render.core.spirv_cross import spirv_cross_fixups
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
 STORE = ProgramStore(ROOT / "tests" / "golden")
@@ -119,7 +116,7 @@ void main()
 
 def test_ubo_constants_at_hlsl_offsets_and_targets_by_location():
     inputs = make_inputs(UBO_REFLECTION, seed=7, size=(32, 24))
-    result = render(UBO_VS, UBO_PS, UBO_REFLECTION, inputs)
+    result = render({"vertex": UBO_VS, "pixel": UBO_PS}, UBO_REFLECTION, inputs)
     first, second = result.targets["first"], result.targets["second"]
     assert first.shape == (24, 32, 4) and first.dtype == np.float32
     covered = result.depth < 1.0
@@ -240,8 +237,8 @@ def test_matrix_conventions_plain_and_ubo_match_hlsl(tmp_path):
                 np.append(x2 @ c["Q"], 1.0),
                 np.append(c["v"], c["arr"][0, 0] + 10 * c["arr"][1, 1] + 100 * c["arr"][2, 0]),
                 [-3.0, c["M"][1, 2], c["N"][2, 3], c["R"][0, 1]]]
-    results = {interface: render(FULLSCREEN_VS, ps, MATRIX_REFLECTION, inputs,
-                                 interface=interface)
+    results = {interface: render({"vertex": FULLSCREEN_VS, "pixel": ps}, MATRIX_REFLECTION,
+                                 inputs, interface=interface)
                for interface, ps in (("plain", plain_ps), ("ubo", MATRIX_UBO_PS))}
     for interface, result in results.items():
         for index, value in enumerate(expected):
@@ -265,9 +262,10 @@ def _variant(key: str, tmp_path: Path) -> tuple[str, str | None, dict]:
                                  "seed/gbuffer.skinned"])
 def test_generated_variant_renders_deterministically(key, tmp_path):
     vs, ps, reflection = _variant(key, tmp_path)
-    first = render(vs, ps, reflection, make_inputs(reflection, seed=1), interface="plain")
-    again = render(vs, ps, reflection, make_inputs(reflection, seed=1), interface="plain")
-    other = render(vs, ps, reflection, make_inputs(reflection, seed=2), interface="plain")
+    stages = {"vertex": vs, "pixel": ps}
+    first = render(stages, reflection, make_inputs(reflection, seed=1), interface="plain")
+    again = render(stages, reflection, make_inputs(reflection, seed=1), interface="plain")
+    other = render(stages, reflection, make_inputs(reflection, seed=2), interface="plain")
     (name, image), = first.targets.items()
     assert image.shape == (64, 64, 4)
     assert np.isfinite(image).all()
@@ -283,9 +281,9 @@ def test_instances_are_all_drawn(tmp_path):
     vs, ps, reflection = _variant("seed/forward.instanced", tmp_path)
     inputs = make_inputs(reflection, seed=4)
     assert inputs.mesh.instance_count == 3
-    all_three = render(vs, ps, reflection, inputs, interface="plain")
+    all_three = render({"vertex": vs, "pixel": ps}, reflection, inputs, interface="plain")
     inputs.mesh.instance_count = 1
-    just_one = render(vs, ps, reflection, inputs, interface="plain")
+    just_one = render({"vertex": vs, "pixel": ps}, reflection, inputs, interface="plain")
     one, three = just_one.depth < 1, all_three.depth < 1
     assert (three >= one).all() and three.sum() > one.sum() + 100
     assert (all_three.depth <= just_one.depth).all()
@@ -294,7 +292,8 @@ def test_instances_are_all_drawn(tmp_path):
 def test_depth_only_variant(tmp_path):
     reflection = json.loads((GENERATED / "seed/depth.static.json").read_text(encoding="utf-8"))
     vs = _spirv_cross_glsl(_golden("seed/depth.static.vs.hlsl", tmp_path), "vert", tmp_path)
-    result = render(vs, None, reflection, make_inputs(reflection, seed=1), interface="plain")
+    result = render({"vertex": vs}, reflection, make_inputs(reflection, seed=1),
+                    interface="plain")
     depth = result.targets["depth"]
     assert depth.shape == (64, 64) and set(result.targets) == {"depth"}
     covered = depth < 1
@@ -316,8 +315,9 @@ def test_shadergen_glsl_matches_spirv_cross(key, tmp_path):
     assert ours["vs"] is not None, f"no generated GLSL for {key}"
     vs, ps, reflection = _variant(key, tmp_path)
     inputs = make_inputs(reflection, seed=1)
-    plain = render(vs, ps, reflection, inputs, interface="plain")
-    ubo = render(ours["vs"], ours["ps"], reflection, inputs, interface="ubo")
+    plain = render({"vertex": vs, "pixel": ps}, reflection, inputs, interface="plain")
+    ubo = render({"vertex": ours["vs"], "pixel": ours["ps"]}, reflection, inputs,
+                 interface="ubo")
     assert plain.targets.keys() == ubo.targets.keys()
     for name, image in plain.targets.items():
         assert (plain.depth < 1).mean() > 0.3
@@ -331,12 +331,13 @@ def test_spirv_cross_fixups():
           "layout(location = 0) out vec4 o;\n"
           "void main() { o = vec4(gl_FragCoord.y * _45.x); }\n")
     vs = "#version 450\nstruct Material { vec4 y; };\nuniform Material _45;\nvoid main() {}\n"
-    fixed_vs, fixed_ps = spirv_cross_fixups(vs, ps)
+    fixed = spirv_cross_fixups({"vertex": vs, "pixel": ps})
+    fixed_vs, fixed_ps = fixed["vertex"], fixed["pixel"]
     assert "uniform Material _45_vs;" in fixed_vs
     assert "_45_ps.x" in fixed_ps and "_45;" not in fixed_ps
     lines = fixed_ps.splitlines()
     assert lines.index("layout(origin_upper_left) in vec4 gl_FragCoord;") == 3   # after #extension
-    assert spirv_cross_fixups(fixed_vs, fixed_ps) == (fixed_vs, fixed_ps)   # idempotent
+    assert spirv_cross_fixups(fixed) == fixed   # idempotent
 
 
 # ------------------------------------------------------------------ inputs and mismatches
@@ -365,12 +366,12 @@ def test_mismatched_program_is_reported():
     stray_attribute = UBO_VS.replace("layout(location = 0) in vec3 position;",
                                      "layout(location = 3) in vec3 position;")
     with pytest.raises(HarnessError, match="location 3"):
-        render(stray_attribute, UBO_PS, UBO_REFLECTION, inputs)
+        render({"vertex": stray_attribute, "pixel": UBO_PS}, UBO_REFLECTION, inputs)
     stray_uniform = FULLSCREEN_VS.replace("void main() { gl_Position = vec4(p, 1.0); }",
                                           "uniform float _9_x;\n"
                                           "void main() { gl_Position = vec4(p, _9_x); }")
     reflection = dict(UBO_REFLECTION, render_targets=[])
     with pytest.raises(HarnessError, match="plain uniforms"):
-        render(stray_uniform, None, reflection, inputs)
+        render({"vertex": stray_uniform}, reflection, inputs)
     with pytest.raises(HarnessError, match="not a reflected cbuffer member"):
-        render(stray_uniform, None, reflection, inputs, interface="plain")
+        render({"vertex": stray_uniform}, reflection, inputs, interface="plain")

@@ -25,7 +25,7 @@ def host() -> dict[str, str]:
 
 def gl() -> dict[str, str]:
     """GL_RENDERER and GL_VERSION of the render core's context (llvmpipe here)."""
-    from shadergen.render.core.harness import gl_context
+    from shadergen.render.core.context import gl_context
 
     info = gl_context().info
     return {"gl_renderer": info["GL_RENDERER"], "gl_version": info["GL_VERSION"]}

@@ -180,13 +180,17 @@ def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Req
                     tuple(sorted(options.defines.items()))) for p in paths]
 
 
-def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]:
-    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws."""
+def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> list[Request]:
+    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws.
+
+    `renderers` (build/scene.py `Renderers`) picks the passes: the CLI passes
+    `shadergen.render.registry.RENDERERS`, which build/ may not import.
+    """
     from shadergen.build.scene import load_scene
     from shadergen.semantics.check import check
     from shadergen.semantics.material_params import render_state
 
-    scene = load_scene(scene_path, MESH_TYPE_NAMES)
+    scene = load_scene(scene_path, MESH_TYPE_NAMES, renderers)
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
     defines = tuple(sorted({**scene.defines, **options.defines}.items()))
     by_surface: dict[Path, list[tuple[str, str]]] = {}

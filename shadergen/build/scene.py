@@ -1,14 +1,17 @@
 """Scene manifests: build only the variants a scene draws.
 
 A scene file (TOML) names the renderer, whether any light casts shadows, and the
-objects: each a surface drawn with a mesh type.  The renderer decides the passes:
-the light pre-pass draws opaque and alpha-tested surfaces with `gbuffer` and
-`material` and transparent ones with `forward`; the forward renderer draws
-everything with `forward`.  Shadow-casting lights add `depth` for opaque and
-alpha-tested surfaces.  `passes` adds passes for every object, whatever the
-renderer (a depth pre-pass, a user pass).  Paths are relative to the scene file::
+objects: each a surface drawn with a mesh type.  The renderer decides the passes,
+through a `Renderers` table the caller passes in: build/ sits below render/, so the
+renderer registry (`shadergen.render.registry.RENDERERS`, which `shadergen build
+--scene` passes) is handed down rather than imported.  There, the light pre-pass draws
+opaque and alpha-tested surfaces with `gbuffer` and `material` and transparent ones
+with `forward`; the forward renderer draws everything with `forward`; shadows add
+`depth` for opaque and alpha-tested surfaces.  `passes` adds passes for every object,
+whatever the renderer (a depth pre-pass, a user pass).  Paths are relative to the
+scene file::
 
-    renderer = "light-pre-pass"      # or "forward"
+    renderer = "light-pre-pass"      # or "lpp", "forward": a registry name or alias
     shadows = true
     include_dirs = ["samples"]
     defines = { QUALITY = "2" }
@@ -23,16 +26,40 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 from shadergen.util.toml_file import TomlFile
 
-RENDERERS = ("light-pre-pass", "forward")
 # One key set for both readers; `shadergen render` (render/scene_file.py) also reads
 # camera, light, ambient, background, time and the drawing keys of each object.
 SCENE_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
               "camera", "light", "ambient", "background", "time"}
 OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
                "constants", "textures", "instances", "bend"}
+
+
+class PassSelection(Protocol):
+    """One renderer as a scene sees it (render/registry.py `RendererInfo` is one)."""
+
+    name: str
+
+    def passes_for(self, render_type: str, shadows: bool) -> list[str]:
+        """The passes that draw a surface of `render_type`, in drawing order."""
+        ...
+
+
+class Renderers(Protocol):
+    """The renderers a scene may name (render/registry.py `RENDERERS` is one)."""
+
+    default: str  # the renderer of a scene file without `renderer`
+
+    def names(self) -> tuple[str, ...]:
+        """The renderers' own names, for messages (aliases not included)."""
+        ...
+
+    def lookup(self, name: str) -> PassSelection | None:
+        """A renderer by name or alias; None when there is none."""
+        ...
 
 
 @dataclass
@@ -45,7 +72,7 @@ class SceneObject:
 @dataclass
 class Scene:
     path: Path
-    renderer: str
+    renderer: PassSelection
     shadows: bool
     include_dirs: list[Path] = field(default_factory=list)
     defines: dict[str, str] = field(default_factory=dict)
@@ -54,28 +81,28 @@ class Scene:
 
     def passes_for(self, render_type: str, obj: SceneObject) -> list[str]:
         """The passes that draw `obj`, given its surface's render type."""
-        lit = render_type != "transparent"
-        if self.renderer == "light-pre-pass" and lit:
-            wanted = ["gbuffer", "material"]
-        else:
-            wanted = ["forward"]
-        if self.shadows and lit:
-            wanted.append("depth")
+        wanted = self.renderer.passes_for(render_type, self.shadows)
         for extra in (*self.passes, *obj.passes):
             if extra not in wanted:
                 wanted.append(extra)
         return wanted
 
 
-def load_scene(path: Path, mesh_types: tuple[str, ...]) -> Scene:
-    """Read and check a scene file; errors are diagnostics at the offending key's line."""
+def load_scene(path: Path, mesh_types: tuple[str, ...], renderers: Renderers) -> Scene:
+    """Read and check a scene file; errors are diagnostics at the offending key's line.
+
+    `renderers` resolves the `renderer` key (a name or an alias) to the renderer that
+    selects each object's passes; Python callers pass `shadergen.render.registry.RENDERERS`
+    (or their own table), as `shadergen build --scene` does.
+    """
     toml = TomlFile(path, "scene file")
     fail = toml.fail
     data = toml.load()
     toml.check_keys(data, SCENE_KEYS, "the scene file")
-    renderer = data.get("renderer", "light-pre-pass")
-    if renderer not in RENDERERS:
-        raise fail(f"'renderer' must be one of: {', '.join(RENDERERS)}", "renderer")
+    name = data.get("renderer", renderers.default)
+    renderer = renderers.lookup(name) if isinstance(name, str) else None
+    if renderer is None:
+        raise fail(f"'renderer' must be one of: {', '.join(renderers.names())}", "renderer")
     shadows = data.get("shadows", False)
     if not isinstance(shadows, bool):
         raise fail("'shadows' must be true or false", "shadows")

@@ -97,8 +97,9 @@ def run(args: argparse.Namespace) -> int:
         extra = []
         if args.scene is not None:
             from shadergen.build.driver import requests_for, requests_for_scene
+            from shadergen.render.registry import RENDERERS
 
-            requests = requests_for_scene(Path(args.scene), options)
+            requests = requests_for_scene(Path(args.scene), options, RENDERERS)
             requests += requests_for(args.paths, options)
             extra.append(Path(args.scene))
         result = build(args.paths, options, requests, extra)

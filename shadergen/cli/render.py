@@ -1,4 +1,8 @@
-"""`shadergen render`: draw a scene with a reference renderer."""
+"""`shadergen render RENDERER`: draw a scene with a reference renderer.
+
+The renderers, their aliases, AOV choices and own options all come from the renderer
+registry (shadergen/render/registry.py), which loads no renderer to list them.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +15,7 @@ from shadergen.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
     EXIT_USAGE,
+    ArgumentParser,
     missing_file,
     report,
 )
@@ -18,25 +23,33 @@ from shadergen.util.diagnostics import CompileError
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
+    from shadergen.render.registry import RENDERERS
+
     rendering = commands.add_parser("render", help="render a scene with a reference renderer")
-    rendering.add_argument("renderer", choices=("lpp", "forward"),
-                           help="lpp: the light pre-pass; forward: the forward pass only")
-    rendering.add_argument("--scene", required=True, metavar="FILE")
-    rendering.add_argument("-o", "--output", required=True, metavar="PNG")
-    rendering.add_argument("--size", default="256x192", metavar="WxH")
-    rendering.add_argument("--aov", default="color",
-                           choices=("color", "normal", "depth", "light", "albedo"))
-    rendering.add_argument("-q", "--quiet", action="store_true", help="no progress display")
-    rendering.add_argument("--diagnostics-format", choices=("text", "json"), default="text")
-    rendering.set_defaults(run=run)
+    renderers = rendering.add_subparsers(dest="renderer", metavar="RENDERER",
+                                         parser_class=ArgumentParser)
+    renderers.required = True
+    for info in RENDERERS.all():
+        one = renderers.add_parser(info.name, aliases=list(info.aliases), help=info.summary)
+        one.add_argument("--scene", required=True, metavar="FILE")
+        one.add_argument("-o", "--output", required=True, metavar="PNG")
+        one.add_argument("--size", default="256x192", metavar="WxH")
+        one.add_argument("--aov", default="color", choices=info.aovs)
+        for option in info.options:
+            one.add_argument(f"--{option.name}", dest=f"option_{option.key}", type=option.type,
+                             default=option.default, metavar=option.key.upper(),
+                             help=option.help)
+        one.add_argument("-q", "--quiet", action="store_true", help="no progress display")
+        one.add_argument("--diagnostics-format", choices=("text", "json"), default="text")
+        one.set_defaults(run=run, renderer_info=info)
 
 
 def run(args: argparse.Namespace) -> int:
     import re
 
     from shadergen.render.core.scene_file import load_render_scene
-    from shadergen.render.lpp.renderer import Renderer
 
+    info = args.renderer_info
     size = re.fullmatch(r"(\d+)x(\d+)", args.size)
     if size is None or not (8 <= int(size[1]) <= 4096 and 8 <= int(size[2]) <= 4096):
         sys.stderr.write(f"shadergen: error: --size {args.size!r}: expected WxH, 8 to 4096\n")
@@ -45,9 +58,6 @@ def run(args: argparse.Namespace) -> int:
     if missing:
         report([missing], args.diagnostics_format)
         return EXIT_INPUT
-    if args.renderer == "forward" and args.aov != "color":
-        sys.stderr.write("shadergen: error: the forward renderer has only the color AOV\n")
-        return EXIT_USAGE
     show = not args.quiet and sys.stderr.isatty()
 
     def progress(message: str) -> None:
@@ -57,8 +67,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         scene = load_render_scene(Path(args.scene))
-        renderer = Renderer(scene, (int(size[1]), int(size[2])), progress)
-        frame = renderer.render() if args.renderer == "lpp" else renderer.render_forward()
+        options = {o.key: getattr(args, f"option_{o.key}") for o in info.options}
+        frame = info.create(scene, (int(size[1]), int(size[2])), progress, options).render()
     except CompileError as error:
         if show:
             sys.stderr.write("\r\033[K")

@@ -62,19 +62,19 @@ def spirv_cross_glsl(hlsl: str, stage: str, name: str) -> str:
 
 def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48)):
     """(rows, renderer, version) comparing one in-memory variant's two GLSL renderings."""
-    from shadergen.render.core.harness import render
+    from shadergen.codegen.stages import stage
+    from shadergen.render.core.draw import render
+    from shadergen.render.core.program import variant_sources
     from shadergen.render.core.scene_inputs import make_inputs
 
-    files = variant.files
-    stem = variant.stem
     reflection = variant.reflection
     inputs = make_inputs(reflection, seed, size)
-    ours = render(files[f"{stem}.vs.glsl"], files.get(f"{stem}.ps.glsl"), reflection, inputs,
+    ours = render(variant_sources(variant.files, variant.stem, "glsl"), reflection, inputs,
                   interface="ubo")
-    oracle_vs = spirv_cross_glsl(files[f"{stem}.vs.hlsl"], "vert", f"{stem}.vs.hlsl")
-    oracle_ps = (spirv_cross_glsl(files[f"{stem}.ps.hlsl"], "frag", f"{stem}.ps.hlsl")
-                 if f"{stem}.ps.hlsl" in files else None)
-    theirs = render(oracle_vs, oracle_ps, reflection, inputs, interface="plain")
+    oracle = {name: spirv_cross_glsl(hlsl, stage(name).glslang,
+                                     f"{variant.stem}.{stage(name).suffix}.hlsl")
+              for name, hlsl in variant_sources(variant.files, variant.stem, "hlsl").items()}
+    theirs = render(oracle, reflection, inputs, interface="plain")
     rows = []
     key = reflection["variant"]["key"]
     for name, image in sorted(ours.targets.items()):

@@ -11,7 +11,7 @@ so adding a member to a cbuffer does not change the values of the others.
 Conventions are HLSL's, as in the generated shaders: row vectors
 (`mul(float4(p, 1), worldViewProj)`), `M[row][col]`, D3D clip space (z in [0, 1]).
 Values are kept in HLSL terms here (a float4x4 is a 4x4 array indexed [row, col]);
-how they reach a GL program is the harness's business.
+how they reach a GL program is bindings.py's business.
 """
 
 from __future__ import annotations

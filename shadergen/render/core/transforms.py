@@ -72,3 +72,21 @@ def bone_palette(bend_degrees: float, pivot_y: float, count: int = 64) -> np.nda
     to_pivot[3, 1], back[3, 1] = -pivot_y, pivot_y
     palette[1] = to_pivot @ bend @ back
     return palette
+
+
+def scene_camera(position, target, fov_degrees: float, aspect: float, near: float,
+                 far: float) -> Camera:
+    """A perspective camera at `position` looking at `target`; `fov_degrees` vertical."""
+    focal = 1.0 / np.tan(np.radians(fov_degrees) / 2)
+    return Camera(look_at(position, target), perspective(focal, aspect, near, far), position)
+
+
+def shadow_camera(direction, center, radius: float) -> Camera:
+    """An orthographic camera along a directional light that sees a sphere (center, radius)."""
+    center = np.asarray(center, float)
+    direction = np.asarray(direction, float)
+    direction = direction / np.linalg.norm(direction)
+    eye = center - direction * radius * 2
+    view = look_at(eye, center, up=(0.0, 0.0, 1.0) if abs(direction[1]) > 0.99
+                   else (0.0, 1.0, 0.0))
+    return Camera(view, orthographic(2 * radius, 2 * radius, radius * 0.5, radius * 3.5), eye)

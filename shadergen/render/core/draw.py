@@ -1,0 +1,104 @@
+"""The one draw path: a variant's program, its inputs bound by reflection, fixed state.
+
+Renderers draw many objects into shared targets with `draw`; a single variant drawn
+once into fresh float32 targets (`render`, what the crosscheck and the tests use) is
+the same `draw` into targets made from its reflection.  Render state is pinned down:
+depth test `<`, culling off, alpha blending only when asked, so two translations of one
+variant drawn with the same inputs must agree (~1e-5).  Triangles, or patches of
+`patch_vertices` control points when the program has tessellation stages.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from shadergen.render.core.bindings import INTERFACES, bind
+from shadergen.render.core.context import HarnessError, gl_context, gl_strings
+from shadergen.render.core.program import Sources, program, tessellated
+from shadergen.render.core.scene_inputs import Inputs
+from shadergen.render.core.spirv_cross import spirv_cross_fixups
+from shadergen.render.core.targets import RenderResult, for_reflection, result
+
+Reflection = Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class DrawState:
+    """What a draw may change: blending, depth writes, the patch size of a tessellated one."""
+
+    blend: bool = False
+    depth_write: bool = True
+    patch_vertices: int | None = None   # tessellation: control points per patch
+
+
+def draw(framebuffer: Any, sources: Sources, reflection: Reflection, inputs: Inputs,
+         state: DrawState | None = None, interface: str = "ubo") -> None:
+    """One draw of a variant (stage name -> GLSL) into the caller's framebuffer.
+
+    `interface` is "ubo" (shadergen's GLSL) or "plain" (SPIRV-Cross with plain
+    uniforms); see bindings.py.  Raises HarnessError when the program does not fit
+    the reflection, e.g. an attribute at a location the reflection does not have or
+    a uniform that matches no cbuffer member.
+    """
+    import moderngl
+
+    state = state or DrawState()
+    if interface not in INTERFACES:
+        raise ValueError(f"interface must be one of {INTERFACES}, not {interface!r}")
+    if interface == "plain":
+        sources = spirv_cross_fixups(sources)
+    patches = tessellated(sources)
+    if patches and not state.patch_vertices:
+        raise HarnessError("a program with tessellation stages draws patches: "
+                           "give DrawState(patch_vertices=N)")
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        vao = bind(ctx, program(ctx, sources), reflection, inputs, interface, keep)
+        framebuffer.use()
+        framebuffer.depth_mask = state.depth_write
+        ctx.disable(moderngl.CULL_FACE)
+        if state.blend:
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        else:
+            ctx.disable(moderngl.BLEND)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        instances = inputs.mesh.instance_count if inputs.mesh.instance else 1
+        if patches:
+            ctx.patch_vertices = state.patch_vertices
+            vao.render(moderngl.PATCHES, instances=instances)
+        else:
+            vao.render(moderngl.TRIANGLES, instances=instances)
+        framebuffer.depth_mask = True
+        ctx.disable(moderngl.BLEND)
+    finally:
+        for resource in reversed(keep):
+            resource.release()
+
+
+def render(sources: Sources, reflection: Reflection, inputs: Inputs,
+           size: tuple[int, int] | None = None, interface: str = "ubo",
+           state: DrawState | None = None) -> RenderResult:
+    """Draw the variant once into fresh targets; `size` (width, height) defaults to inputs.size.
+
+    Pass a different `size` only with inputs made for it: `renderTargetSizeInv`
+    and the projection's aspect come from `make_inputs(..., size=...)`.
+    """
+    if interface not in INTERFACES:
+        raise ValueError(f"interface must be one of {INTERFACES}, not {interface!r}")
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        made, targets = for_reflection(ctx, reflection, size or inputs.size, keep)
+        made.framebuffer.use()
+        made.framebuffer.depth_mask = True
+        made.framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        draw(made.framebuffer, sources, reflection, inputs, state, interface)
+        return result(made, targets, *gl_strings())
+    finally:
+        for resource in reversed(keep):
+            resource.release()

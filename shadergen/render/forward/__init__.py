@@ -1,0 +1,14 @@
+"""The forward reference renderer: every surface with the `forward` pass (renderer.py)."""
+
+from shadergen.render.registry import RendererInfo
+
+RENDERER = RendererInfo(
+    name="forward",
+    summary="the forward pass only (its built-in lighting: the first directional light)",
+    passes={"opaque": ("forward",), "alphatest": ("forward",), "transparent": ("forward",)},
+    # The build has always added `depth` for shadow casters in a shadowed scene; the
+    # forward path does not draw shadows (yet), so a frame never draws it.
+    shadow_pass="depth",
+    aovs=("color",),
+    factory="shadergen.render.forward.renderer:Forward",
+)
