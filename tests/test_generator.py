@@ -22,12 +22,12 @@ from conftest import ROOT
 from test_layout import parse_glslang_reflection
 
 from shadergen.build.driver import generate
-from shadergen.build.glslang import find_tool
-from shadergen.build.validate import validate_hlsl
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import BUILTIN_PASSES, discover_passes
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import schema
+from shadergen.tools.glslang import find_tool
+from shadergen.tools.validate import validate_hlsl
 
 GOLDEN = ROOT / "tests" / "golden" / "generated"
 SAMPLE_FILES = sorted(p.relative_to(ROOT).as_posix()
@@ -43,7 +43,7 @@ def _generate_all() -> dict[str, list[Variant]]:
         out = {}
         for path in SAMPLE_FILES:
             variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"],
-                                             glsl=True)
+                                             targets=("hlsl", "glsl"))
             assert not diagnostics, [d.message for d in diagnostics]  # no errors, no warnings
             out[path] = variants
         return out
@@ -117,7 +117,7 @@ def test_every_generated_shader_compiles_with_glslang(written):
 
 
 def test_every_generated_glsl_shader_compiles_with_glslang(written):
-    from shadergen.build.validate import validate_glsl
+    from shadergen.tools.validate import validate_glsl
 
     shaders = _glsl_shaders(written)
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:

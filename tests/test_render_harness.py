@@ -22,12 +22,12 @@ import pytest
 from conftest import ROOT
 from golden_store import ProgramStore
 
-from shadergen.build.glslang import find_tool
 from shadergen.render.core.constants import cbuffer_bytes
 from shadergen.render.core.context import HarnessError, gl_context
 from shadergen.render.core.draw import render
 from shadergen.render.core.scene_inputs import Mesh, make_inputs
 from shadergen.render.core.spirv_cross import spirv_cross_fixups
+from shadergen.tools.glslang import find_tool
 
 GENERATED = ROOT / "tests" / "golden" / "generated"
 STORE = ProgramStore(ROOT / "tests" / "golden")

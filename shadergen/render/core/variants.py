@@ -50,7 +50,7 @@ def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
         key = (obj.surface, obj.mesh)
         if key not in cache:
             variants, diagnostics = generate(obj.surface, specs, [obj.mesh], scene.include_dirs,
-                                             glsl=True)
+                                             targets=("hlsl", "glsl"))
             errors = [d for d in diagnostics if d.severity.value == "error"]
             if errors:
                 raise CompileError(errors)
