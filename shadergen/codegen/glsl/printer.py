@@ -22,13 +22,12 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from shadergen.codegen.layout import PackedMember
 from shadergen.frontend import ast
-from shadergen.frontend.printer import _ASSIGN, _POSTFIX, _UNARY, HlslPrinter
+from shadergen.frontend.c_printer import ASSIGN, POSTFIX, UNARY, CPrinter
 from shadergen.frontend.type_names import SCALAR_KINDS
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
@@ -117,7 +116,7 @@ class CBufferMember:
     packed: PackedMember
 
 
-class GlslPrinter(HlslPrinter):
+class GlslPrinter(CPrinter):
     """Prints declarations, statements and expressions of a typed tree as GLSL."""
 
     def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
@@ -157,8 +156,6 @@ class GlslPrinter(HlslPrinter):
     def decl(self, node: ast.Node, depth: int) -> list[str]:
         if isinstance(node, ast.FunctionDecl):
             self._model = self.model_of(node)
-            if any(isinstance(a, ast.Attribute) for a in node.attributes):
-                node = _replace(node, attributes=[])
         if isinstance(node, ast.VarDecl):
             return self._var_lines(node, depth, top=depth == 0)
         if isinstance(node, ast.StructDecl):
@@ -193,7 +190,7 @@ class GlslPrinter(HlslPrinter):
             if symbol is None:
                 raise GlslError(f"cannot type the initializer list of '{declarator.name}'")
             return self._init_list(symbol.type, init)
-        return self.expr(init, _ASSIGN)
+        return self.expr(init, ASSIGN)
 
     def _symbol_of(self, node: ast.Node) -> Symbol | None:
         for model in ([self._model] if self._model is not None else []) + [self.model_of(node)]:
@@ -204,7 +201,7 @@ class GlslPrinter(HlslPrinter):
 
     def _init_list(self, t: T.Type, init) -> str:
         if not isinstance(init, ast.InitList):
-            return self.expr(init, _ASSIGN)
+            return self.expr(init, ASSIGN)
         if isinstance(t, T.ArrayType):
             items = ", ".join(self._init_list(t.element, i) for i in init.items)
             return f"{glsl_type(t.element)}[{len(init.items)}]({items})"
@@ -213,7 +210,7 @@ class GlslPrinter(HlslPrinter):
             items = ", ".join(self._init_list(ft, i) for ft, i in zip(fields, init.items,
                                                                        strict=False))
             return f"{t.name}({items})"
-        items = ", ".join(self.expr(i, _ASSIGN) for i in init.items)  # a vector or matrix
+        items = ", ".join(self.expr(i, ASSIGN) for i in init.items)  # a vector or matrix
         return f"{glsl_type(t)}({items})"
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
@@ -262,9 +259,6 @@ class GlslPrinter(HlslPrinter):
     # ------------------------------------------------------------ statements
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        if isinstance(node, ast.For | ast.While | ast.DoWhile | ast.If | ast.Switch) and \
-                node.attributes:
-            node = _replace(node, attributes=[])
         if isinstance(node, ast.DeclStmt):
             return self._var_lines(node.decl, depth, top=False)
         if isinstance(node, ast.Pragma):
@@ -274,7 +268,7 @@ class GlslPrinter(HlslPrinter):
             pad = self.indent * depth
             cond = self.expr(node.cond) if node.cond is not None else ""
             step = self.expr(node.step) if node.step is not None else ""
-            return [f"{pad}for ({init}; {cond}; {step})"] + self._body(node.body, depth)
+            return [f"{pad}for ({init}; {cond}; {step})"] + self.body(node.body, depth)
         return super().stmt(node, depth)
 
     # ------------------------------------------------------------ expressions
@@ -296,16 +290,16 @@ class GlslPrinter(HlslPrinter):
         if isinstance(node, ast.Cast):
             return self._cast(node)
         if isinstance(node, ast.Construct):
-            return f"{self.type_spec(node.type)}({self._args(node.args)})"
+            return f"{self.type_spec(node.type)}({self.args(node.args)})"
         if isinstance(node, ast.Binary):
             return self._binary(node)
         if isinstance(node, ast.Unary) and node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
         if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
-            return (f"mix({self.expr(node.else_, _ASSIGN)}, {self.expr(node.then, _ASSIGN)}, "
-                    f"{self.expr(node.cond, _ASSIGN)})")
+            return (f"mix({self.expr(node.else_, ASSIGN)}, {self.expr(node.then, ASSIGN)}, "
+                    f"{self.expr(node.cond, ASSIGN)})")
         if isinstance(node, ast.Member):
-            return f"{self._object(node.object)}.{self._field(node)}"
+            return f"{self.object(node.object)}.{self._field(node)}"
         if isinstance(node, ast.Call):
             return self._call(node)
         if isinstance(node, ast.MethodCall):
@@ -373,13 +367,13 @@ class GlslPrinter(HlslPrinter):
 
     def _convert(self, node: ast.Convert) -> str:
         source, target = self._type(node.operand), node.type
-        inner = self.expr(node.operand, _ASSIGN)
+        inner = self.expr(node.operand, ASSIGN)
         if node.kind == "truncate" and isinstance(source, T.VectorType) and \
                 isinstance(target, T.VectorType) and source.scalar == target.scalar:
-            return f"{self._object(node.operand)}.{'xyzw'[:target.size]}"
+            return f"{self.object(node.operand)}.{'xyzw'[:target.size]}"
         if node.kind == "truncate" and isinstance(target, T.ScalarType) and \
                 isinstance(source, T.VectorType):
-            value = f"{self._object(node.operand)}.x"
+            value = f"{self.object(node.operand)}.x"
             return value if source.scalar == target else f"{glsl_type(target)}({value})"
         return f"{glsl_type(target)}({inner})"
 
@@ -392,7 +386,7 @@ class GlslPrinter(HlslPrinter):
             raise GlslError(f"cast to struct '{target.name}' from a non-zero value")
         if target is None:
             raise GlslError("untyped cast")
-        return f"{glsl_type(target)}({self.expr(node.operand, _ASSIGN)})"
+        return f"{glsl_type(target)}({self.expr(node.operand, ASSIGN)})"
 
     def _zero(self, t: T.Type) -> str:
         if isinstance(t, T.StructType):
@@ -410,19 +404,19 @@ class GlslPrinter(HlslPrinter):
     def _binary(self, node: ast.Binary) -> str:
         left, right = self._type(node.left), self._type(node.right)
         if node.op in _COMPARE and (self._is_vector(node.left) or self._is_vector(node.right)):
-            return f"{_COMPARE[node.op]}({self.expr(node.left, _ASSIGN)}, " \
-                f"{self.expr(node.right, _ASSIGN)})"
+            return f"{_COMPARE[node.op]}({self.expr(node.left, ASSIGN)}, " \
+                f"{self.expr(node.right, ASSIGN)})"
         if node.op in ("&&", "||") and (self._is_vector(node.left) or
                                         self._is_vector(node.right)):
             raise GlslError(f"componentwise '{node.op}' on vectors")
         if node.op == "*" and isinstance(left, T.MatrixType) and isinstance(right, T.MatrixType):
-            return f"matrixCompMult({self.expr(node.left, _ASSIGN)}, " \
-                f"{self.expr(node.right, _ASSIGN)})"
+            return f"matrixCompMult({self.expr(node.left, ASSIGN)}, " \
+                f"{self.expr(node.right, ASSIGN)})"
         if node.op == "%" and T.scalar_of(left or T.INT) is not None and \
                 T.scalar_of(left).kind == "float":
             self.helpers.add("fmod")
-            return f"shadergen_fmod({self.expr(node.left, _ASSIGN)}, " \
-                f"{self.expr(node.right, _ASSIGN)})"
+            return f"shadergen_fmod({self.expr(node.left, ASSIGN)}, " \
+                f"{self.expr(node.right, ASSIGN)})"
         return super()._expr(node)
 
     def _call(self, node: ast.Call) -> str:
@@ -435,10 +429,10 @@ class GlslPrinter(HlslPrinter):
             a, b = args
             ta, tb = self._type(a), self._type(b)
             if isinstance(ta, T.VectorType) and isinstance(tb, T.VectorType):
-                return f"dot({self.expr(a, _ASSIGN)}, {self.expr(b, _ASSIGN)})"
+                return f"dot({self.expr(a, ASSIGN)}, {self.expr(b, ASSIGN)})"
             if isinstance(ta, T.ScalarType) or isinstance(tb, T.ScalarType):
-                return f"({self.expr(a, _UNARY)} * {self.expr(b, _UNARY)})"
-            return f"({self.expr(b, _UNARY)} * {self.expr(a, _UNARY)})"
+                return f"({self.expr(a, UNARY)} * {self.expr(b, UNARY)})"
+            return f"({self.expr(b, UNARY)} * {self.expr(a, UNARY)})"
         if name in ("any", "all"):
             t = self._type(args[0])
             scalar = T.scalar_of(t) if t is not None else None
@@ -446,25 +440,25 @@ class GlslPrinter(HlslPrinter):
                 return f"({self.expr(args[0])} != {self._zero(t)})" if t.kind != "bool" \
                     else self.expr(args[0])
             if scalar is not None and scalar.kind != "bool":
-                return f"{name}(notEqual({self.expr(args[0], _ASSIGN)}, {self._zero(t)}))"
+                return f"{name}(notEqual({self.expr(args[0], ASSIGN)}, {self._zero(t)}))"
         if name in ("asfloat",):
             t = self._type(args[0])
             kind = T.scalar_of(t).kind if t is not None and T.scalar_of(t) else "float"
             function = {"int": "intBitsToFloat", "uint": "uintBitsToFloat"}.get(kind)
-            return f"{function}({self._args(args)})" if function else self.expr(args[0])
+            return f"{function}({self.args(args)})" if function else self.expr(args[0])
         if name == "mad":
             t = self._type(node)
             scalar = T.scalar_of(t) if t is not None else None
             if scalar is not None and scalar.kind != "float":
-                return f"({self.expr(args[0], _UNARY)} * {self.expr(args[1], _UNARY)} + " \
-                    f"{self.expr(args[2], _UNARY)})"
+                return f"({self.expr(args[0], UNARY)} * {self.expr(args[1], UNARY)} + " \
+                    f"{self.expr(args[2], UNARY)})"
         if name in _HELPERS:
             self.helpers.add(name)
-            return f"{_HELPERS[name]}({self._args(args)})"
+            return f"{_HELPERS[name]}({self.args(args)})"
         if name in _RENAMED:
-            return f"{_RENAMED[name]}({self._args(args)})"
+            return f"{_RENAMED[name]}({self.args(args)})"
         if name in _SAME:
-            return f"{name}({self._args(args)})"
+            return f"{name}({self.args(args)})"
         raise GlslError(f"intrinsic '{name}' is not translated to GLSL")
 
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
@@ -474,7 +468,7 @@ class GlslPrinter(HlslPrinter):
         parts = []
         for param, arg in zip(callee.params, args, strict=False):
             if param.name not in textures:
-                parts.append(self.expr(arg, _ASSIGN))
+                parts.append(self.expr(arg, ASSIGN))
                 continue
             if not isinstance(arg, ast.Identifier):
                 raise GlslError("a texture argument that is not a named texture")
@@ -502,7 +496,7 @@ class GlslPrinter(HlslPrinter):
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
             combined = self._combined(texture, sampler.name)
-            rest = [self.expr(a, _ASSIGN) for a in args[1:]]
+            rest = [self.expr(a, ASSIGN) for a in args[1:]]
             function = {"Sample": "texture", "SampleLevel": "textureLod",
                         "SampleGrad": "textureGrad", "SampleBias": "texture",
                         "Gather": "textureGather"}[method]
@@ -511,14 +505,14 @@ class GlslPrinter(HlslPrinter):
             return f"{function}({combined}, {', '.join(rest)})"
         if method == "Load":
             combined = self._combined(texture, None)
-            location = self.expr(args[0], _POSTFIX)
+            location = self.expr(args[0], POSTFIX)
             t = self._type(args[0])
             size = t.size if isinstance(t, T.VectorType) else 1
             coords = "xyzw"[:size - 1]
             return f"texelFetch({combined}, {location}.{coords}, {location}.{'xyzw'[size - 1]})"
         if method == "GetDimensions":
             combined = self._combined(texture, None)
-            outs = [self.expr(a, _ASSIGN) for a in args]
+            outs = [self.expr(a, ASSIGN) for a in args]
             parts = []
             for index, target in enumerate(outs):
                 t = self._type(args[index])
@@ -536,10 +530,6 @@ def _literal(node: ast.Literal) -> str:
         if text.lower().endswith("l") and not text.lower().endswith("lf"):
             text = text[:-1] + "lf"
     return text
-
-
-def _replace(node, **changes):
-    return dataclasses.replace(node, **changes)
 
 
 def helper_source(names: set[str]) -> str:

@@ -1,0 +1,285 @@
+"""The C-like core shared by the HLSL and GLSL printers: statements, expressions, precedence.
+
+Both languages share C's statement forms and expression grammar; what differs
+(HLSL's semantics, registers, attributes and annotations; GLSL's names, types
+and intrinsic spellings) is a hook a subclass overrides.  Parentheses are
+printed where C precedence needs them, and only there.  The precedence levels
+are public so that a subclass printing its own forms parenthesises the same way.
+"""
+
+from __future__ import annotations
+
+from shadergen.frontend import ast
+from shadergen.frontend.ast_builder import BINARY_PRECEDENCE
+
+INDENT = "    "
+
+# Expression precedence levels used for parenthesisation (higher binds tighter).
+COMMA, ASSIGN, CONDITIONAL = 0, 1, 2
+BINARY_BASE = 2  # a binary operator's level is BINARY_BASE + BINARY_PRECEDENCE[op]
+UNARY = 20
+POSTFIX = 21
+PRIMARY = 22
+
+
+def level(expr: ast.Expr) -> int:
+    """How tightly `expr` binds, on the scale above."""
+    if isinstance(expr, ast.Comma):
+        return COMMA
+    if isinstance(expr, ast.Assign):
+        return ASSIGN
+    if isinstance(expr, ast.Conditional):
+        return CONDITIONAL
+    if isinstance(expr, ast.Binary):
+        return BINARY_BASE + BINARY_PRECEDENCE[expr.op]
+    if isinstance(expr, ast.Unary | ast.Cast):
+        return UNARY
+    if isinstance(expr, ast.Literal | ast.Identifier):
+        return PRIMARY
+    if isinstance(expr, ast.Convert):
+        return level(expr.operand)
+    return POSTFIX
+
+
+class CPrinter:
+    """Prints declarations, statements and expressions in C's shape; hooks for each language."""
+
+    def __init__(self, indent: str = INDENT) -> None:
+        self.indent = indent
+
+    # ------------------------------------------------------------ hooks
+
+    def name(self, name: str) -> str:
+        """A declared or referenced name as the target language spells it."""
+        return name
+
+    def type_spec(self, node: ast.TypeSpec) -> str:
+        return node.name
+
+    def attribute_lines(self, attributes: list[ast.Attribute], pad: str) -> list[str]:
+        """Lines printed before a function or statement for its `[attributes]`."""
+        return []
+
+    def declarator_suffix(self, node: ast.Declarator) -> str:
+        """What follows a declarator's name and dimensions, before its initializer."""
+        return ""
+
+    def var_modifiers(self, node: ast.VarDecl) -> list[str]:
+        return list(node.modifiers)
+
+    def function_head(self, node: ast.FunctionDecl) -> str:
+        """Modifiers and return type of a function."""
+        return " ".join([*node.modifiers, self.type_spec(node.return_type)])
+
+    def function_suffix(self, node: ast.FunctionDecl) -> str:
+        return ""
+
+    def param(self, node: ast.Param) -> str:
+        return " ".join([*node.modifiers, self.type_spec(node.type), self.name(node.name)]) \
+            + self.dims(node.array_dims)
+
+    # ------------------------------------------------------------ entry points
+
+    def print(self, node: ast.Node) -> str:
+        if isinstance(node, ast.TranslationUnit):
+            return self.translation_unit(node)
+        if isinstance(node, ast.Expr):
+            return self.expr(node)
+        if isinstance(node, ast.Stmt):
+            return "\n".join(self.stmt(node, 0)) + "\n"
+        return "\n".join(self.decl(node, 0)) + "\n"
+
+    def translation_unit(self, unit: ast.TranslationUnit) -> str:
+        chunks = ["\n".join(self.decl(decl, 0)) for decl in unit.decls]
+        return "\n\n".join(chunks) + ("\n" if chunks else "")
+
+    # ------------------------------------------------------------ declarations
+
+    def decl(self, node: ast.Node, depth: int) -> list[str]:
+        pad = self.indent * depth
+        if isinstance(node, ast.FunctionDecl):
+            return self.function(node, depth)
+        if isinstance(node, ast.VarDecl):
+            return [pad + self.var_decl(node) + ";"]
+        if isinstance(node, ast.StructDecl):
+            return self.struct(node, depth)
+        if isinstance(node, ast.Pragma):
+            return [node.text]
+        raise TypeError(f"cannot print {type(node).__name__} as a declaration")
+
+    def struct(self, node: ast.StructDecl, depth: int) -> list[str]:
+        pad = self.indent * depth
+        members = [*node.fields, *node.methods]
+        return self.braced(pad + f"struct {node.name}", members, depth) + [pad + "};"]
+
+    def braced(self, head: str, members: list[ast.Node], depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = [head, pad + "{"]
+        for member in members:
+            lines += self.decl(member, depth + 1)
+        return lines
+
+    def var_decl(self, node: ast.VarDecl) -> str:
+        head = " ".join([*self.var_modifiers(node), self.type_spec(node.type)])
+        return head + " " + ", ".join(self.declarator(d) for d in node.declarators)
+
+    def dims(self, dims: list[ast.Expr | None]) -> str:
+        return "".join(f"[{self.expr(d) if d is not None else ''}]" for d in dims)
+
+    def declarator(self, node: ast.Declarator) -> str:
+        text = self.name(node.name) + self.dims(node.array_dims) + self.declarator_suffix(node)
+        if node.init is not None:
+            text += " = " + self.init_value(node.init)
+        return text
+
+    def init_value(self, node: ast.Expr | ast.InitList) -> str:
+        if isinstance(node, ast.InitList):
+            return "{ " + ", ".join(self.init_value(i) for i in node.items) + " }"
+        return self.expr(node, ASSIGN)
+
+    def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = self.attribute_lines(node.attributes, pad)
+        params = ", ".join(self.param(p) for p in node.params)
+        signature = (f"{pad}{self.function_head(node)} {self.name(node.name)}({params})"
+                     f"{self.function_suffix(node)}")
+        if node.body is None:
+            return lines + [signature + ";"]
+        return lines + [signature] + self.block(node.body, depth)
+
+    # ------------------------------------------------------------ statements
+
+    def block(self, node: ast.Block, depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = [pad + "{"]
+        for stmt in node.stmts:
+            lines += self.stmt(stmt, depth + 1)
+        lines.append(pad + "}")
+        return lines
+
+    def body(self, body: ast.Stmt, depth: int) -> list[str]:
+        """A controlled statement: a block at the same depth, anything else indented."""
+        if isinstance(body, ast.Block):
+            return self.block(body, depth)
+        return self.stmt(body, depth + 1)
+
+    def for_init(self, init: ast.VarDecl | ast.Expr | None) -> str:
+        if isinstance(init, ast.VarDecl):
+            return self.var_decl(init)
+        return self.expr(init) if init is not None else ""
+
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        pad = self.indent * depth
+        if isinstance(node, ast.Block):
+            return self.block(node, depth)
+        if isinstance(node, ast.DeclStmt):
+            return [pad + self.var_decl(node.decl) + ";"]
+        if isinstance(node, ast.ExprStmt):
+            return [pad + self.expr(node.expr) + ";"]
+        if isinstance(node, ast.EmptyStmt):
+            return [pad + ";"]
+        if isinstance(node, ast.Pragma):
+            return [node.text]
+        if isinstance(node, ast.StructDecl):
+            return self.decl(node, depth)
+        if isinstance(node, ast.Return):
+            return [pad + ("return;" if node.value is None else f"return {self.expr(node.value)};")]
+        if isinstance(node, ast.Break):
+            return [pad + "break;"]
+        if isinstance(node, ast.Continue):
+            return [pad + "continue;"]
+        if isinstance(node, ast.Discard):
+            return [pad + "discard;"]
+        if isinstance(node, ast.If):
+            return self.if_stmt(node, depth)
+        attributes = self.attribute_lines(getattr(node, "attributes", []), pad)
+        if isinstance(node, ast.For):
+            cond = self.expr(node.cond) if node.cond is not None else ""
+            step = self.expr(node.step) if node.step is not None else ""
+            head = f"{pad}for ({self.for_init(node.init)}; {cond}; {step})".replace("; )", ";)")
+            return attributes + [head] + self.body(node.body, depth)
+        if isinstance(node, ast.While):
+            head = f"{pad}while ({self.expr(node.cond)})"
+            return attributes + [head] + self.body(node.body, depth)
+        if isinstance(node, ast.DoWhile):
+            lines = attributes + [pad + "do"] + self.body(node.body, depth)
+            return lines + [f"{pad}while ({self.expr(node.cond)});"]
+        if isinstance(node, ast.Switch):
+            lines = attributes + [f"{pad}switch ({self.expr(node.expr)})", pad + "{"]
+            for case in node.cases:
+                for label in case.labels:
+                    text = "default:" if label is None else f"case {self.expr(label)}:"
+                    lines.append(pad + self.indent + text)
+                for stmt in case.body:
+                    lines += self.stmt(stmt, depth + 2)
+            return lines + [pad + "}"]
+        raise TypeError(f"cannot print {type(node).__name__} as a statement")
+
+    def if_stmt(self, node: ast.If, depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = self.attribute_lines(node.attributes, pad)
+        lines += [f"{pad}if ({self.expr(node.cond)})"] + self.body(node.then, depth)
+        else_ = node.else_
+        if else_ is None:
+            return lines
+        if isinstance(else_, ast.If) and not self.attribute_lines(else_.attributes, ""):
+            nested = self.if_stmt(else_, depth)
+            return lines + [pad + "else " + nested[0].lstrip()] + nested[1:]
+        return lines + [pad + "else"] + self.body(else_, depth)
+
+    # ------------------------------------------------------------ expressions
+
+    def expr(self, node: ast.Expr, minimum: int = COMMA) -> str:
+        """Print `node`, parenthesised if its level binds looser than `minimum`."""
+        text = self._expr(node)
+        return f"({text})" if level(node) < minimum else text
+
+    def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Identifier):
+            return self.name(node.name)
+        if isinstance(node, ast.Convert):
+            return self._expr(node.operand)
+        if isinstance(node, ast.Literal):
+            return node.text
+        if isinstance(node, ast.Binary):
+            op_level = BINARY_BASE + BINARY_PRECEDENCE[node.op]
+            return (f"{self.expr(node.left, op_level)} {node.op} "
+                    f"{self.expr(node.right, op_level + 1)}")
+        if isinstance(node, ast.Assign):
+            return f"{self.expr(node.target, UNARY)} {node.op} {self.expr(node.value, ASSIGN)}"
+        if isinstance(node, ast.Conditional):
+            return (f"{self.expr(node.cond, CONDITIONAL + 1)} ? {self.expr(node.then, ASSIGN)}"
+                    f" : {self.expr(node.else_, CONDITIONAL)}")
+        if isinstance(node, ast.Comma):
+            return ", ".join(self.expr(e, ASSIGN) for e in node.exprs)
+        if isinstance(node, ast.Unary):
+            operand = self.expr(node.operand, UNARY)
+            # Keep `- -x` and `+ ++x` from fusing into `--x` / `+++x`.
+            if operand[:1] in "+-" and node.op[-1] in "+-":
+                return f"{node.op} {operand}"
+            return node.op + operand
+        if isinstance(node, ast.Cast):
+            return f"({self.type_spec(node.type)}{self.dims(node.array_dims)})" + \
+                self.expr(node.operand, UNARY)
+        if isinstance(node, ast.Postfix):
+            return self.object(node.operand) + node.op
+        if isinstance(node, ast.Member):
+            return f"{self.object(node.object)}.{node.name}"
+        if isinstance(node, ast.Index):
+            return f"{self.object(node.object)}[{self.expr(node.index)}]"
+        if isinstance(node, ast.MethodCall):
+            return f"{self.object(node.object)}.{node.method}({self.args(node.args)})"
+        if isinstance(node, ast.Call):
+            return f"{self.name(node.name)}({self.args(node.args)})"
+        if isinstance(node, ast.Construct):
+            return f"{self.type_spec(node.type)}({self.args(node.args)})"
+        raise TypeError(f"cannot print {type(node).__name__} as an expression")
+
+    def object(self, node: ast.Expr) -> str:
+        """The left of `.`, `[]`, `++`: a literal needs parentheses (`(1.0).xxx`)."""
+        if isinstance(node, ast.Literal):
+            return f"({node.text})"
+        return self.expr(node, POSTFIX)
+
+    def args(self, args: list[ast.Expr]) -> str:
+        return ", ".join(self.expr(a, ASSIGN) for a in args)
