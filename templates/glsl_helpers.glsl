@@ -30,3 +30,8 @@ float shadergen_log10(float x) { return log2(x) * 0.30102999566398120; }
 vec2 shadergen_log10(vec2 x) { return log2(x) * 0.30102999566398120; }
 vec3 shadergen_log10(vec3 x) { return log2(x) * 0.30102999566398120; }
 vec4 shadergen_log10(vec4 x) { return log2(x) * 0.30102999566398120; }
+//@ imod
+int shadergen_imod(int a, int b) { int r = int(uint(abs(a)) % uint(abs(b))); return a < 0 ? -r : r; }
+ivec2 shadergen_imod(ivec2 a, ivec2 b) { return ivec2(shadergen_imod(a.x, b.x), shadergen_imod(a.y, b.y)); }
+ivec3 shadergen_imod(ivec3 a, ivec3 b) { return ivec3(shadergen_imod(a.xy, b.xy), shadergen_imod(a.z, b.z)); }
+ivec4 shadergen_imod(ivec4 a, ivec4 b) { return ivec4(shadergen_imod(a.xy, b.xy), shadergen_imod(a.zw, b.zw)); }

@@ -32,10 +32,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from shadergen.build.glslang import find_tool
+from shadergen.codegen.stages import STAGES
 from shadergen.util.diagnostics import Diagnostic
 from shadergen.util.source import Location, SourceFile
 
-_STAGES = {"vert": "vert", "vs": "vert", "frag": "frag", "ps": "frag"}
+_STAGES = {**{s.glslang: s.glslang for s in STAGES}, **{s.suffix: s.glslang for s in STAGES}}
 
 # `ERROR: file:line: 'token' : reason`; the file may itself contain ':' or digits.
 _MESSAGE = re.compile(r"^(?P<kind>ERROR|WARNING): (?P<file>.*?):(?P<line>\d+): (?P<text>'.*)$")
@@ -78,7 +79,7 @@ class _Message:
 def validate_hlsl(path: Path, stage: str, entry: str = "main") -> ValidationResult:
     """Compile `path` and check its SPIR-V; say whose fault each problem is.
 
-    stage is 'vert' or 'frag' (also accepts 'vs'/'ps').  Runs
+    stage is glslang's stage name or the file suffix (vert/vs, frag/ps, comp/cs, ...).  Runs
     `glslangValidator -D -V -S <stage> -e <entry> -o <tmp.spv> <path>`, then spirv-val
     (default target environment: Vulkan's block-layout rules reject HLSL cbuffer packing).
     Raises ToolError when either tool is missing.

@@ -111,3 +111,76 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
             variant_rows, renderer, version = crosscheck_variant(variant, seed, size)
             rows += variant_rows
     return CrosscheckResult(rows, renderer, version), diagnostics
+
+
+@dataclass
+class ResourceDifference:
+    """One written resource of a plain-HLSL dispatch: ours against the oracle's."""
+
+    resource: str
+    kind: str  # "float" (compared within the tolerance) or "integer" (exactly)
+    max_difference: float
+    values: int
+
+
+def oracle_glsl_from_spirv(spirv: bytes) -> str:
+    """SPIRV-Cross's GLSL 450 of a SPIR-V module."""
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        path = Path(folder) / "shader.spv"
+        path.write_bytes(spirv)
+        run = find_tool("spirv-cross").run([*SPIRV_CROSS_ARGS, str(path)])
+    if run.returncode != 0:
+        raise ToolError("spirv-cross failed", (run.stdout + run.stderr).decode(errors="replace"))
+    return run.stdout.decode()
+
+
+def _is_float(element: str) -> bool:
+    return element in ("float", "double") or element.startswith(("vec", "mat", "dvec"))
+
+
+def compare_written(ours: dict[str, np.ndarray], theirs: dict[str, np.ndarray],
+                    float_resources: set[str]) -> list[ResourceDifference]:
+    """Per resource: largest |difference| of floats (inf where finiteness differs), or the
+    number of differing integer words."""
+    rows = []
+    for name in sorted(ours):
+        a, b = ours[name], theirs.get(name)
+        if b is None or a.shape != b.shape:
+            rows.append(ResourceDifference(name, "missing", float("inf"), a.size))
+            continue
+        if name in float_resources:
+            a32, b32 = a.view(np.float32) if a.dtype == np.uint32 else a, \
+                b.view(np.float32) if b.dtype == np.uint32 else b
+            both = np.isfinite(a32) & np.isfinite(b32)
+            difference = float(np.max(np.abs(a32[both] - b32[both]))) if both.any() else 0.0
+            if np.any(np.isfinite(a32) != np.isfinite(b32)):
+                difference = float("inf")
+            rows.append(ResourceDifference(name, "float", difference, a.size))
+        else:
+            rows.append(ResourceDifference(name, "integer", float(np.count_nonzero(a != b)),
+                                           a.size))
+    return rows
+
+
+def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str | Path] = (),
+                       defines=None, seed: int = 1, size: int = 16):
+    """Dispatch shadergen's GLSL and SPIRV-Cross's GLSL of one compute entry point on the
+    same seeded resources; (rows, renderer string)."""
+    from shadergen.build.translate import compile_pruned, translate
+    from shadergen.render.core.compute import dispatch, image_kind, seeded_resources
+    from shadergen.render.core.harness import gl_context
+
+    translation = translate(path, "cs", entry, include_dirs, defines)
+    oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "comp", entry))
+    bindings = translation.bindings
+    threads = bindings["numthreads"]
+    depth = 4 if any(image_kind(i["type"]) == "image3D" for i in bindings["images"]) else 1
+    groups = (-(-size // threads[0]), -(-size // threads[1]), -(-depth // threads[2]))
+    resources = seeded_resources(bindings, seed, size)
+    ours = dispatch(translation.text, bindings, resources, groups)
+    theirs = dispatch(oracle, bindings, resources, groups, oracle=True)
+    floats = {i["name"] for i in bindings["images"] if i["format"].endswith("f")}
+    floats |= {b["name"] for b in bindings["storage_buffers"] if _is_float(b["element"])}
+    ctx = gl_context()
+    renderer = f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"
+    return compare_written(ours, theirs, floats), renderer

@@ -36,7 +36,11 @@ from shadergen.util.resources import data_dir
 
 
 class GlslError(Exception):
-    """A construct the GLSL target does not translate (reported as an internal error)."""
+    """A construct the GLSL target does not translate; `node` (when known) locates it."""
+
+    def __init__(self, message: str, node: ast.Node | None = None) -> None:
+        super().__init__(message)
+        self.node = node
 
 
 _RESERVED = frozenset([
@@ -408,9 +412,17 @@ class GlslPrinter(CPrinter):
                 f"{self.expr(node.right, ASSIGN)})"
         if node.op in ("&&", "||") and (self._is_vector(node.left) or
                                         self._is_vector(node.right)):
-            raise GlslError(f"componentwise '{node.op}' on vectors")
+            size = max(t.size if isinstance(t, T.VectorType) else 1 for t in (left, right))
+            op = "&" if node.op == "&&" else "|"  # HLSL evaluates both sides of vectors
+            return (f"bvec{size}(uvec{size}({self.expr(node.left, ASSIGN)}) {op} "
+                    f"uvec{size}({self.expr(node.right, ASSIGN)}))")
         if node.op == "*" and isinstance(left, T.MatrixType) and isinstance(right, T.MatrixType):
             return f"matrixCompMult({self.expr(node.left, ASSIGN)}, " \
+                f"{self.expr(node.right, ASSIGN)})"
+        if node.op == "%" and T.scalar_of(left or T.UINT) is not None and \
+                T.scalar_of(left or T.UINT).kind == "int":  # GLSL leaves negative % undefined
+            self.helpers.add("imod")
+            return f"shadergen_imod({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
         if node.op == "%" and T.scalar_of(left or T.INT) is not None and \
                 T.scalar_of(left).kind == "float":

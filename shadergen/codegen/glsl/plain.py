@@ -1,0 +1,377 @@
+"""The GLSL printer for plain HLSL programs: `GlslPrinter` plus resources surfaces never have.
+
+What this adds (README "Translating plain HLSL" states it for users):
+
+- RW textures are GLSL images: `t[c]` reads `imageLoad(t, ivec(c))` narrowed to the
+  element type, `t[c] = v` (a statement) is `imageStore(t, ivec(c), v widened to 4)`.
+- Structured and typed buffers are std430 storage blocks holding one array named
+  after the HLSL buffer, so `b[i]` and `b[i].field` keep their text; byte-address
+  buffers are `uint` arrays indexed by `address >> 2`.
+- `Interlocked*` are `atomic*` on shared variables and buffer elements and
+  `imageAtomic*` on image elements; the barrier intrinsics are their GLSL pairs.
+- `SampleCmp`/`SampleCmpLevelZero`/`GatherCmp` sample a shadow sampler; `Gather`,
+  `GatherRed..Alpha` are `textureGather` with the component.
+- `groupshared` is `shared`; the entry function is renamed when it is called `main`.
+
+Anything else is a `GlslError` naming the construct, located at its node.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from shadergen.codegen.glsl.buffer_layout import structured_size
+from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
+from shadergen.frontend import ast
+from shadergen.frontend.c_printer import ASSIGN, POSTFIX
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
+
+IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
+                    "RWTexture2DArray": 3, "RWTexture3D": 3}
+BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer"})
+BYTE_KINDS = frozenset({"ByteAddressBuffer", "RWByteAddressBuffer"})
+_ATOMICS = {"Add": "Add", "And": "And", "Or": "Or", "Xor": "Xor", "Min": "Min", "Max": "Max",
+            "Exchange": "Exchange"}
+_BARRIERS = {
+    "GroupMemoryBarrier": ["memoryBarrierShared"],
+    "GroupMemoryBarrierWithGroupSync": ["memoryBarrierShared", "barrier"],
+    "DeviceMemoryBarrier": ["memoryBarrierBuffer", "memoryBarrierImage"],
+    "DeviceMemoryBarrierWithGroupSync": ["memoryBarrierBuffer", "memoryBarrierImage",
+                                         "barrier"],
+    "AllMemoryBarrier": ["memoryBarrier"],
+    "AllMemoryBarrierWithGroupSync": ["memoryBarrier", "barrier"],
+}
+_GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
+           "GatherAlpha": 3}
+
+
+@dataclass(frozen=True)
+class PlainResource:
+    """A resource global the program uses: how it is declared in GLSL."""
+
+    name: str
+    kind: str  # "image", "buffer", "bytes"
+    type: T.ResourceType
+
+
+class PlainGlslPrinter(GlslPrinter):
+    """Prints a plain HLSL program's declarations, with images, buffers and atomics."""
+
+    def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
+                 cbuffer_members: Mapping[str, CBufferMember],
+                 struct_fields: Mapping[str, list[T.Type]],
+                 combined: Callable[..., str], resources: Mapping[str, PlainResource],
+                 renames: Mapping[str, str]) -> None:
+        super().__init__(model_of, cbuffer_members, struct_fields, combined)
+        self.resources = resources
+        self.renames = renames
+
+    def name(self, name: str) -> str:  # type: ignore[override]
+        return self.renames.get(name) or GlslPrinter.name(name)
+
+    # ------------------------------------------------------------ declarations
+
+    def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        lines = super()._var_lines(node, depth, top)
+        if "groupshared" in node.modifiers:
+            pad = self.indent * depth
+            lines = [pad + "shared " + line[len(pad):] for line in lines]
+        return lines
+
+    # ------------------------------------------------------------ statements
+
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        pad = self.indent * depth
+        if isinstance(node, ast.ExprStmt):
+            expr = node.expr
+            if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
+                    self._resolved_intrinsic(expr):
+                return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
+            if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
+                return [pad + self._image_store(expr) + ";"]
+        return super().stmt(node, depth)
+
+    # ------------------------------------------------------------ expressions
+
+    def _resolved_intrinsic(self, node: ast.Call) -> bool:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        return not isinstance(symbol, FunctionSymbol)
+
+    def _resource(self, node: ast.Expr) -> PlainResource | None:
+        if isinstance(node, ast.Identifier):
+            symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+            if isinstance(symbol, Symbol) and symbol.kind not in ("local", "param"):
+                return self.resources.get(node.name)
+        return None
+
+    def _image_of(self, node: ast.Expr) -> PlainResource | None:
+        if isinstance(node, ast.Index):
+            found = self._resource(node.object)
+            if found is not None and found.kind == "image":
+                return found
+        return None
+
+    def _coord(self, image: PlainResource, index: ast.Expr) -> str:
+        size = IMAGE_DIMENSIONS[image.type.kind]
+        return f"{'int' if size == 1 else f'ivec{size}'}({self.expr(index, ASSIGN)})"
+
+    def _image_load(self, node: ast.Index, image: PlainResource) -> str:
+        text = f"imageLoad({self.name(image.name)}, {self._coord(image, node.index)})"
+        element = image.type.element or T.VectorType(T.FLOAT, 4)
+        size = element.size if isinstance(element, T.VectorType) else 1
+        return f"{text}.{'xyzw'[:size]}"
+
+    def _widened(self, image: PlainResource, value: str) -> str:
+        element = image.type.element or T.VectorType(T.FLOAT, 4)
+        scalar = T.scalar_of(element)
+        prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "float", "")
+        size = element.size if isinstance(element, T.VectorType) else 1
+        zero = {"i": "0", "u": "0u"}.get(prefix, "0.0")
+        if size == 4:
+            return f"{prefix}vec4({value})"
+        return f"{prefix}vec4({value}{f', {zero}' * (4 - size)})"
+
+    def _image_store(self, node: ast.Assign) -> str:
+        target = node.target
+        assert isinstance(target, ast.Index)
+        image = self._image_of(target)
+        assert image is not None
+        value = self.expr(node.value, ASSIGN)
+        if node.op != "=":
+            _pure(target.index, "the coordinate of a compound assignment to an image")
+            value = f"{self._image_load(target, image)} {node.op[:-1]} ({value})"
+        coord = self._coord(image, target.index)
+        return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
+
+    def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Index):
+            image = self._image_of(node)
+            if image is not None:
+                return self._image_load(node, image)
+        if isinstance(node, ast.Assign) and self._image_of(node.target) is not None:
+            raise GlslError("an image store used as a value (GLSL's imageStore is a "
+                            "statement)", node)
+        if isinstance(node, ast.Call) and self._resolved_intrinsic(node):
+            if node.name.startswith("Interlocked"):
+                return self._interlocked(node, node.name[len("Interlocked"):], node.args)
+            if node.name in _BARRIERS:
+                raise GlslError(f"'{node.name}' inside an expression", node)
+        return super()._expr(node)
+
+    # ------------------------------------------------------------ atomics
+
+    def _atomic_target(self, dest: ast.Expr) -> tuple[str, str]:
+        """(function prefix, leading arguments) for an atomic on `dest`."""
+        image = self._image_of(dest)
+        if image is not None:
+            assert isinstance(dest, ast.Index)
+            return "imageAtomic", f"{self.name(image.name)}, {self._coord(image, dest.index)}, "
+        return "atomic", f"{self.expr(dest, ASSIGN)}, "
+
+    def _interlocked(self, node: ast.Expr, op: str, args: list[ast.Expr],
+                     dest_text: tuple[str, str] | None = None,
+                     dest_type: T.Type | None = None) -> str:
+        if dest_text is None:
+            dest_text = self._atomic_target(args[0])
+            dest_type = self._type(args[0])
+            args = args[1:]
+        prefix, lead = dest_text
+        cast = glsl_type(dest_type) if dest_type is not None else "uint"
+
+        def value(expr: ast.Expr) -> str:
+            return f"{cast}({self.expr(expr, ASSIGN)})"
+
+        if op in _ATOMICS:
+            call = f"{prefix}{_ATOMICS[op]}({lead}{value(args[0])})"
+            original = args[1] if len(args) > 1 else None
+        elif op == "CompareExchange":
+            call = f"{prefix}CompSwap({lead}{value(args[0])}, {value(args[1])})"
+            original = args[2]
+        elif op == "CompareStore":
+            call = f"{prefix}CompSwap({lead}{value(args[0])}, {value(args[1])})"
+            original = None
+        else:
+            raise GlslError(f"'Interlocked{op}' has no GLSL form", node)
+        if original is None:
+            return call
+        return f"{self.expr(original, ASSIGN)} = {call}"
+
+    # ------------------------------------------------------------ methods
+
+    def _method(self, node: ast.MethodCall) -> str:
+        resource = self._resource(node.object)
+        if resource is not None and resource.kind == "bytes":
+            return self._bytes_method(node, resource)
+        if resource is not None and resource.kind == "buffer":
+            return self._buffer_method(node, resource)
+        if resource is not None and resource.kind == "image":
+            return self._image_method(node, resource)
+        if node.method in ("SampleCmp", "SampleCmpLevelZero", "GatherCmp"):
+            return self._compare(node)
+        if node.method in _GATHER and isinstance(node.object, ast.Identifier):
+            return self._gather(node)
+        if node.method == "GetDimensions" and isinstance(node.object, ast.Identifier):
+            return self._texture_dimensions(node)
+        try:
+            return super()._method(node)
+        except GlslError as error:
+            raise GlslError(str(error), error.node or node) from None
+
+    def _buffer_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
+        name = self.name(buffer.name)
+        if node.method == "Load":
+            return f"{name}[{self.expr(node.args[0])}]"
+        if node.method == "GetDimensions":
+            outs = [self.expr(a, ASSIGN) for a in node.args]
+            parts = [f"{outs[0]} = uint({name}.length())"]
+            if len(outs) > 1:
+                parts.append(f"{outs[1]} = {_stride(buffer.type.element, node)}u")
+            return ", ".join(parts)
+        raise GlslError(f"'{buffer.type.kind}.{node.method}' has no GLSL form", node)
+
+    def _word(self, name: str, address: ast.Expr, offset: int) -> str:
+        base = f"{self.expr(address, ASSIGN)} >> 2"
+        return f"{name}[({base}) + {offset}u]" if offset else f"{name}[{base}]"
+
+    def _bytes_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
+        name = self.name(buffer.name)
+        method = node.method
+        count = int(method[-1]) if method[-1] in "234" else 1
+        if method.startswith("Load") and method.rstrip("234") == "Load":
+            if count > 1:
+                _pure(node.args[0], f"the address of '{method}'")
+            words = ", ".join(self._word(name, node.args[0], i) for i in range(count))
+            return words if count == 1 else f"uvec{count}({words})"
+        if method.startswith("Store") and method.rstrip("234") == "Store":
+            value = self.expr(node.args[1], POSTFIX)
+            if count == 1:
+                return f"{self._word(name, node.args[0], 0)} = {value}"
+            _pure(node.args[0], f"the address of '{method}'")
+            _pure(node.args[1], f"the value of '{method}'")
+            return ", ".join(f"{self._word(name, node.args[0], i)} = {value}.{'xyzw'[i]}"
+                             for i in range(count))
+        if method == "GetDimensions":
+            return f"{self.expr(node.args[0], ASSIGN)} = uint({name}.length()) * 4u"
+        if method.startswith("Interlocked"):
+            lead = ("atomic", f"{self._word(name, node.args[0], 0)}, ")
+            return self._interlocked(node, method[len("Interlocked"):], node.args[1:], lead,
+                                     T.UINT)
+        raise GlslError(f"'{buffer.type.kind}.{method}' has no GLSL form", node)
+
+    def _image_method(self, node: ast.MethodCall, image: PlainResource) -> str:
+        name = self.name(image.name)
+        if node.method == "Load":
+            return self._image_load(ast.Index(node.object, node.args[0], span=node.span), image)
+        if node.method == "GetDimensions":
+            outs = [self.expr(a, ASSIGN) for a in node.args]
+            size = IMAGE_DIMENSIONS[image.type.kind]
+            value = f"imageSize({name})"
+            return ", ".join(f"{out} = uint({value}{'.' + 'xyz'[i] if size > 1 else ''})"
+                             for i, out in enumerate(outs))
+        raise GlslError(f"'{image.type.kind}.{node.method}' has no GLSL form", node)
+
+    def _sampler_arg(self, node: ast.MethodCall) -> str:
+        sampler = node.args[0]
+        if not isinstance(sampler, ast.Identifier):
+            raise GlslError("a sampler that is not a named global", node)
+        return sampler.name
+
+    def _compare(self, node: ast.MethodCall) -> str:
+        assert isinstance(node.object, ast.Identifier)
+        texture = node.object.name
+        t = self._type(node.object)
+        if not isinstance(t, T.ResourceType) or t.kind not in ("Texture2D", "Texture2DArray",
+                                                               "TextureCube"):
+            raise GlslError(f"'{node.method}' on '{t}'", node)
+        combined = self.combined(texture, self._sampler_arg(node), shadow=True)
+        location = self.expr(node.args[1], ASSIGN)
+        reference = self.expr(node.args[2], ASSIGN)
+        size = {"Texture2D": 2, "Texture2DArray": 3, "TextureCube": 3}[t.kind]
+        point = f"vec{size + 1}({location}, {reference})"
+        if node.method == "GatherCmp":
+            if len(node.args) > 3:
+                raise GlslError("'GatherCmp' with an offset", node)
+            return f"textureGather({combined}, {location}, {reference})"
+        offset = node.args[3] if len(node.args) > 3 else None
+        if node.method == "SampleCmpLevelZero":
+            if t.kind == "Texture2D":
+                function = "textureLodOffset" if offset is not None else "textureLod"
+                tail = ", 0.0" + (f", {self.expr(offset, ASSIGN)}" if offset else "")
+                return f"{function}({combined}, {point}{tail})"
+            zero = "vec2(0.0)" if t.kind == "Texture2DArray" else "vec3(0.0)"
+            if offset is not None:
+                raise GlslError(f"'SampleCmpLevelZero' with an offset on '{t.kind}'", node)
+            return f"textureGrad({combined}, {point}, {zero}, {zero})"
+        if offset is not None:
+            return f"textureOffset({combined}, {point}, {self.expr(offset, ASSIGN)})"
+        return f"texture({combined}, {point})"
+
+    def _gather(self, node: ast.MethodCall) -> str:
+        assert isinstance(node.object, ast.Identifier)
+        combined = self._combined(node.object.name, self._sampler_arg(node))
+        rest = [self.expr(a, ASSIGN) for a in node.args[1:]]
+        if len(rest) > 2:
+            raise GlslError(f"'{node.method}' with four offsets", node)
+        component = _GATHER[node.method]
+        function = "textureGatherOffset" if len(rest) == 2 else "textureGather"
+        tail = f", {component}" if component is not None else ""
+        return f"{function}({combined}, {', '.join(rest)}{tail})"
+
+    def _texture_dimensions(self, node: ast.MethodCall) -> str:
+        """`GetDimensions([mip,] w[, h[, d|elements]][, levels])` of a sampled texture."""
+        assert isinstance(node.object, ast.Identifier)
+        t = self._type(node.object)
+        if not isinstance(t, T.ResourceType):
+            raise GlslError("'GetDimensions' on something that is not a texture", node)
+        sizes = {"Texture1D": 1, "Texture1DArray": 2, "Texture2D": 2, "Texture2DArray": 3,
+                 "Texture3D": 3, "TextureCube": 2, "TextureCubeArray": 3,
+                 "Texture2DMS": 2, "Texture2DMSArray": 3}
+        if t.kind not in sizes:
+            raise GlslError(f"'GetDimensions' on '{t.kind}'", node)
+        size = sizes[t.kind]
+        combined = self._combined(node.object.name, None)
+        args = list(node.args)
+        multisampled = t.kind.startswith("Texture2DMS")
+        mip = "0"
+        levels = None
+        if not multisampled and len(args) == size + 2:
+            mip = self.expr(args[0], ASSIGN)
+            levels = args[-1]
+            args = args[1:-1]
+        elif multisampled and len(args) == size + 1:
+            levels = args[-1]  # the sample count
+            args = args[:-1]
+        if len(args) != size:
+            raise GlslError(f"this 'GetDimensions' form of '{t.kind}'", node)
+        query = f"textureSize({combined})" if multisampled else \
+            f"textureSize({combined}, int({mip}))"
+        parts = []
+        for index, arg in enumerate(args):
+            target = self._type(arg)
+            cast = glsl_type(target) if target is not None else "uint"
+            parts.append(f"{self.expr(arg, ASSIGN)} = {cast}({query}"
+                         f"{'.' + 'xyz'[index] if size > 1 else ''})")
+        if levels is not None:
+            target = self._type(levels)
+            cast = glsl_type(target) if target is not None else "uint"
+            count = f"textureSamples({combined})" if multisampled else \
+                f"textureQueryLevels({combined})"
+            parts.append(f"{self.expr(levels, ASSIGN)} = {cast}({count})")
+        return ", ".join(parts)
+
+
+def _stride(element: T.Type | None, node: ast.Node) -> int:
+    if element is None:
+        raise GlslError("a buffer without an element type", node)
+    return structured_size(element)
+
+
+def _pure(node: ast.Expr, what: str) -> None:
+    """Refuse an expression GLSL would evaluate twice if it has side effects."""
+    for inner in ast.walk(node):
+        if isinstance(inner, ast.Assign | ast.Postfix | ast.Call | ast.MethodCall) or \
+                isinstance(inner, ast.Unary) and inner.op in ("++", "--"):
+            raise GlslError(f"{what} has side effects and would be evaluated twice", node)

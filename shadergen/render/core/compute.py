@@ -1,0 +1,189 @@
+"""Compute dispatch on the harness's GL context: seeded resources in, written resources out.
+
+A translated compute shader's bindings (`codegen.translate`) say which cbuffers,
+textures, images and storage buffers it uses.  `seeded_resources` fills each from
+a seed (floats in [-1, 1] for buffers and float images, small integers for
+integer ones, texels in [0, 1]); `dispatch` binds them to a program by *name*,
+so the same resources feed shadergen's GLSL and SPIRV-Cross's translation of the
+same HLSL (SPIRV-Cross keeps the HLSL names of images and buffer instances and
+spells combined samplers `SPIRV_Cross_Combined<texture><sampler>`), runs it, and
+reads back every image and writable buffer.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from shadergen.render.core.harness import cbuffer_bytes, gl_context, plain_uniform_bytes
+from shadergen.render.core.scene_inputs import parse_type
+
+_SPIRV_CROSS_DUMMY = "SPIRV_Cross_DummySampler"
+
+
+class ComputeError(Exception):
+    """The program and its bindings disagree (a resource without a binding, ...)."""
+
+
+@dataclass
+class ComputeResources:
+    """One dispatch's inputs, keyed by HLSL name."""
+
+    constants: dict[str, np.ndarray] = field(default_factory=dict)
+    textures: dict[str, np.ndarray] = field(default_factory=dict)   # float32 (.., h, w, 4)
+    images: dict[str, np.ndarray] = field(default_factory=dict)     # (.., h, w, channels)
+    buffers: dict[str, np.ndarray] = field(default_factory=dict)    # uint32 words
+
+
+def image_kind(glsl_type: str) -> str:
+    """`image2D` for `image2D`, `uimage2D`, `iimage2D`."""
+    return re.sub(r"^[iu](?=image)", "", glsl_type)
+
+
+def _image_shape(image: Mapping[str, Any], size: int) -> tuple[int, ...]:
+    channels = {"r": 1, "rg": 2, "rgba": 4}[re.match(r"[a-z]+", image["format"]).group(0)]
+    dims = {"image1D": 1, "image2D": 2, "image3D": 3, "image1DArray": 2,
+            "image2DArray": 3}[image_kind(image["type"])]
+    depth = 4 if dims == 3 else 1
+    return ((depth,) if dims == 3 else ()) + ((size,) if dims >= 2 else ()) + (size, channels)
+
+
+def _image_dtype(image: Mapping[str, Any]) -> str:
+    fmt = image["format"]
+    return "u4" if fmt.endswith("ui") else "i4" if fmt.endswith("i") else "f4"
+
+
+def seeded_resources(bindings: Mapping[str, Any], seed: int = 1, size: int = 16,
+                     elements: int = 1024) -> ComputeResources:
+    """Deterministic contents for every resource `bindings` lists."""
+    rng = np.random.default_rng(seed)
+    out = ComputeResources()
+    for cbuffer in bindings["constant_buffers"]:
+        for member in cbuffer["members"]:
+            value_type = parse_type(member["type"])
+            if value_type.kind == "float":
+                value = rng.uniform(-1, 1, value_type.shape or ())
+            else:
+                value = rng.integers(0, 4, value_type.shape or ())
+            out.constants[member["name"]] = np.asarray(value, value_type.dtype)
+    for texture in bindings["textures"]:
+        shape = (4, size, size, 4) if texture["type"].startswith("Texture3D") else \
+            (size, size, 4)
+        out.textures[texture["name"]] = rng.uniform(0, 1, shape).astype(np.float32)
+    for image in bindings["images"]:
+        shape, dtype = _image_shape(image, size), _image_dtype(image)
+        data = rng.uniform(-1, 1, shape) if dtype == "f4" else rng.integers(0, 8, shape)
+        out.images[image["name"]] = np.asarray(data, dtype)
+    for buffer in bindings["storage_buffers"]:
+        words = elements * buffer["stride"] // 4
+        element = buffer["element"]
+        if element.startswith(("vec", "float")) and not element.startswith("uvec"):
+            data = rng.uniform(-1, 1, words).astype(np.float32).view(np.uint32)
+        else:
+            data = rng.integers(0, 8, words).astype(np.uint32)
+        out.buffers[buffer["name"]] = data
+    return out
+
+
+def dispatch(source: str, bindings: Mapping[str, Any], resources: ComputeResources,
+             groups: tuple[int, int, int], oracle: bool = False) -> dict[str, np.ndarray]:
+    """Run `source` once over `groups`; every image and writable buffer afterwards.
+
+    `oracle`: the program is SPIRV-Cross's (cbuffer members are plain uniforms, names
+    as SPIRV-Cross spells them); otherwise it is shadergen's translation.
+    """
+    import moderngl
+
+    ctx = gl_context()
+    program = ctx.compute_shader(source)
+    keep: list[Any] = [program]
+    members = {name: program[name] for name in program}
+    try:
+        _constants(ctx, program, members, bindings, resources, oracle, keep)
+        for unit, pair in enumerate(bindings["combined_samplers"]):
+            name = (f"SPIRV_Cross_Combined{pair['texture']}{pair['sampler'] or _SPIRV_CROSS_DUMMY}"
+                    if oracle else pair["name"])
+            if name not in members:
+                continue
+            data = resources.textures[pair["texture"]]
+            texture = (ctx.texture3d(data.shape[2::-1], 4, data.tobytes(), dtype="f4")
+                       if data.ndim == 4 else
+                       ctx.texture(data.shape[1::-1], 4, data.tobytes(), dtype="f4"))
+            kind = moderngl.NEAREST if pair["sampler"] is None or "point" in (
+                pair["sampler"] or "").lower() else moderngl.LINEAR
+            sampler = ctx.sampler(filter=(kind, kind), repeat_x=False, repeat_y=False,
+                                  repeat_z=False)
+            texture.use(unit)
+            sampler.use(unit)
+            members[name].value = unit
+            keep += [texture, sampler]
+        images = {}
+        for unit, image in enumerate(bindings["images"]):
+            if image["name"] not in members:
+                continue
+            data = resources.images[image["name"]]
+            channels = data.shape[-1]
+            dtype = data.dtype.str[1:]
+            if data.ndim == 4:
+                texture = ctx.texture3d(data.shape[2::-1], channels, data.tobytes(), dtype=dtype)
+            else:
+                texture = ctx.texture(data.shape[1::-1], channels, data.tobytes(), dtype=dtype)
+            texture.bind_to_image(unit, read=True, write=True, format=_GL_FORMATS[image["format"]])
+            members[image["name"]].value = unit
+            images[image["name"]] = (texture, data)
+            keep.append(texture)
+        buffers = {}
+        for binding, buffer in enumerate(bindings["storage_buffers"]):
+            # glslang names a buffer's block after the HLSL variable; SPIRV-Cross keeps it
+            block = buffer["name"] if oracle else buffer["block"]
+            if block not in members:
+                continue
+            gl_buffer = ctx.buffer(resources.buffers[buffer["name"]].tobytes())
+            members[block].binding = binding
+            gl_buffer.bind_to_storage_buffer(binding)
+            buffers[buffer["name"]] = gl_buffer
+            keep.append(gl_buffer)
+        program.run(*groups)
+        ctx.memory_barrier()
+        written: dict[str, np.ndarray] = {}
+        for name, (texture, data) in images.items():
+            raw = texture.read()
+            written[name] = np.frombuffer(raw, data.dtype).reshape(data.shape).copy()
+        for buffer in bindings["storage_buffers"]:
+            if not buffer["readonly"] and buffer["name"] in buffers:
+                written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
+                                                        np.uint32).copy()
+        return written
+    finally:
+        for thing in keep:
+            thing.release()
+
+
+_GL_FORMATS = {"r32f": 0x822E, "rg32f": 0x8230, "rgba32f": 0x8814, "r32i": 0x8235,
+               "rg32i": 0x823B, "rgba32i": 0x8D82, "r32ui": 0x8236, "rg32ui": 0x823C,
+               "rgba32ui": 0x8D70}
+
+
+def _constants(ctx: Any, program: Any, members: Mapping[str, Any], bindings: Mapping[str, Any],
+               resources: ComputeResources, oracle: bool, keep: list[Any]) -> None:
+    if not oracle:
+        for cbuffer in bindings["constant_buffers"]:
+            data = cbuffer_bytes(cbuffer, resources.constants)
+            buffer = ctx.buffer(data + bytes(16))
+            buffer.bind_to_uniform_block(cbuffer["binding"])
+            keep.append(buffer)
+        return
+    by_member = {m["name"]: m for cb in bindings["constant_buffers"] for m in cb["members"]}
+    for name, uniform in members.items():
+        if "." not in name or not hasattr(uniform, "write"):
+            continue
+        member = by_member.get(name.rsplit(".", 1)[-1].split("[")[0])
+        if member is None:
+            raise ComputeError(f"uniform '{name}' is no cbuffer member")
+        value_type = parse_type(member["type"])
+        data = plain_uniform_bytes(resources.constants[member["name"]], value_type)
+        uniform.write(data[:uniform.array_length * 4 * value_type.components])
