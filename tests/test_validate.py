@@ -225,7 +225,7 @@ def test_missing_entry_point_is_internal(tmp_path):
 
 def test_bad_stage_is_rejected(tmp_path):
     with pytest.raises(ValueError, match="stage"):
-        validate_hlsl(tmp_path / "x.hlsl", "geom")
+        validate_hlsl(tmp_path / "x.hlsl", "mesh")
 
 
 def test_missing_glslang_raises_tool_error(tmp_path, monkeypatch):
