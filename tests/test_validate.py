@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from shadergen.build import validate as validate_module
-from shadergen.build.glslang import ToolError, find_tool
-from shadergen.build.validate import validate_hlsl
+from shadergen.tools import validate as validate_module
+from shadergen.tools.glslang import ToolError, find_tool
+from shadergen.tools.validate import validate_hlsl
 from shadergen.util.diagnostics import Severity, render_text
 
 SPIRV_MAGIC = (0x07230203).to_bytes(4, "little")
@@ -225,7 +225,7 @@ def test_missing_entry_point_is_internal(tmp_path):
 
 def test_bad_stage_is_rejected(tmp_path):
     with pytest.raises(ValueError, match="stage"):
-        validate_hlsl(tmp_path / "x.hlsl", "mesh")
+        validate_hlsl(tmp_path / "x.hlsl", "mesh")  # every table stage is valid
 
 
 def test_missing_glslang_raises_tool_error(tmp_path, monkeypatch):

@@ -23,11 +23,11 @@ import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from shadergen.build.glslang import ToolError
-from shadergen.build.validate import validate_glsl, validate_hlsl
 from shadergen.codegen.stages import stage as stage_row
 from shadergen.codegen.translate import TARGETS, Translation, translate_program
 from shadergen.semantics.check import check
+from shadergen.tools.glslang import ToolError
+from shadergen.tools.validate import validate_glsl, validate_hlsl
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 __all__ = ["TARGETS", "Translation", "compile_pruned", "translate"]

@@ -37,8 +37,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shadergen.build.glslang import ToolError
     from shadergen.build.translate import translate
+    from shadergen.tools.glslang import ToolError
 
     missing = missing_file(args.path)
     if missing:

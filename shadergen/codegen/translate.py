@@ -31,6 +31,7 @@ from typing import Any
 
 from shadergen.analysis.selection import Item, ProgramIndex, select
 from shadergen.codegen.emit import render
+from shadergen.codegen.glsl.backend import FILTERS
 from shadergen.codegen.glsl.buffer_layout import LayoutMismatch, check_element, structured_size
 from shadergen.codegen.glsl.plain import (
     BUFFER_KINDS,
@@ -198,7 +199,8 @@ class _Assembler:
             "types": "\n\n".join(types), "declarations": "\n\n".join(declarations),
             **interface,
         }
-        text = render(f"translate/{row.suffix}.glsl.j2", context, f"{entry.name}.glsl")
+        text = render(f"translate/{row.suffix}.glsl.j2", context, f"{entry.name}.glsl",
+                      filters=FILTERS)
         bindings = {
             "stage": row.name, "entry": entry.name, "glsl_entry": glsl_entry,
             "constant_buffers": self.cbuffers,
