@@ -217,3 +217,31 @@ def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path):
     assert run.returncode == 1 and "hull shaders are not translated yet" in run.stderr
     run = _cli("--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 2
+
+
+def test_realistic_pixel_shader_draws_like_spirv_cross():
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    rows, _ = crosscheck_pixel(FIXTURES / "ssao_like.ps.hlsl", "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} >= {"SV_Target0", "SV_Target1"}
+
+
+def test_realistic_vertex_shader_runs_like_spirv_cross():
+    from shadergen.render.crosscheck import crosscheck_vertex
+
+    rows, _ = crosscheck_vertex(FIXTURES / "skin.vs.hlsl", "main")
+    _assert_equal(rows)
+    assert [r.kind for r in rows].count("integer") == 1 and len(rows) == 5
+
+
+def test_crosscheck_cli_takes_plain_hlsl():
+    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
+                          "--entry", "histogram", str(FIXTURES / "histogram.cs.hlsl")],
+                         capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "Histogram" in run.stdout and "0 differ" in run.stdout
+    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
+                          str(FIXTURES / "histogram.cs.hlsl")],
+                         capture_output=True, text=True, check=False)
+    assert run.returncode == 2

@@ -31,7 +31,42 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="largest allowed absolute difference (default 1e-5)")
     crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
     crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
+    crossing.add_argument("--stage", choices=("vs", "ps", "cs"),
+                          help="plain HLSL: the stage of --entry (instead of surfaces)")
+    crossing.add_argument("--entry", metavar="NAME", help="plain HLSL: the entry point")
     crossing.set_defaults(run=run)
+
+
+def run_plain(args: argparse.Namespace) -> int:
+    """Plain HLSL entry points: every written resource or target, ours against the oracle."""
+    from shadergen.render.crosscheck import crosscheck_plain
+    from shadergen.tools.glslang import ToolError
+
+    rows = []
+    renderer = ""
+    try:
+        for path in args.paths:
+            found, renderer = crosscheck_plain(path, args.stage, args.entry, args.include_dirs,
+                                               dict(args.defines), args.seed)
+            rows += [(path, row) for row in found]
+    except CompileError as error:
+        report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    except ToolError as error:
+        sys.stderr.write(f"shadergen: error: {error}\n")
+        return EXIT_INTERNAL
+    sys.stdout.write(f"# {renderer} · floats within {args.tolerance:g}, integers exactly\n")
+    sys.stdout.write(f"{'file':<40} {'resource':<14} {'kind':<8} {'max |diff|':>12} "
+                     f"{'values':>7}\n")
+    failures = 0
+    for path, row in rows:
+        limit = args.tolerance if row.kind == "float" else 0.0
+        bad = not row.max_difference <= limit
+        failures += bad
+        sys.stdout.write(f"{path:<40} {row.resource:<14} {row.kind:<8} "
+                         f"{row.max_difference:>12.3g} {row.values:>7}{'  FAIL' if bad else ''}\n")
+    sys.stdout.write(f"{len(rows)} outputs, {failures} differ\n")
+    return EXIT_INPUT if failures else EXIT_OK
 
 
 def run(args: argparse.Namespace) -> int:
@@ -42,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
     if missing:
         report(missing, args.diagnostics_format)
         return EXIT_INPUT
+    if (args.stage is None) != (args.entry is None):
+        sys.stderr.write("shadergen: error: --stage and --entry go together (plain HLSL)\n")
+        return EXIT_USAGE
+    if args.stage is not None:
+        return run_plain(args)
     unknown = [p for p in args.passes if p not in pass_names(())]
     if unknown:
         sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'\n")

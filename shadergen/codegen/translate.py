@@ -393,7 +393,8 @@ class _Interface:
         variable = f"in_{semantic}"
         self.inputs.append({"name": variable, "semantic": semantic, "type": target,
                             "hlsl_type": str(t), "location": len(self.inputs),
-                            "interpolation": _interpolation(modifiers, t)})
+                            "interpolation": _interpolation(modifiers, t)
+                            if self.stage == "pixel" else ""})
         return [{"path": path, "value": variable}]
 
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,

@@ -184,3 +184,72 @@ def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str 
     ctx = gl_context()
     renderer = f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"
     return compare_written(ours, theirs, floats), renderer
+
+
+def _translated(path, stage: str, entry: str, include_dirs, defines):
+    from shadergen.build.translate import compile_pruned, translate
+    from shadergen.codegen.stages import stage as stage_row
+
+    translation = translate(path, stage, entry, include_dirs, defines)
+    glslang = stage_row(stage).glslang
+    return translation, oracle_glsl_from_spirv(compile_pruned(translation.hlsl, glslang, entry))
+
+
+def _renderer() -> str:
+    from shadergen.render.core.harness import gl_context
+
+    ctx = gl_context()
+    return f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"
+
+
+def crosscheck_pixel(path: str | Path, entry: str, include_dirs: Sequence[str | Path] = (),
+                     defines=None, seed: int = 1, size: int = 32):
+    """Draw shadergen's and SPIRV-Cross's GLSL of one pixel entry point over a full-screen
+    triangle (driven by a translated HLSL vertex shader) with the same resources."""
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import draw_pixel, driver_hlsl
+
+    translation, oracle = _translated(path, "ps", entry, include_dirs, defines)
+    bindings = translation.bindings
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
+        vertex = translate(driver, "vs", "main").text
+    resources = seeded_resources(bindings, seed, 16)
+    ours = draw_pixel(translation.text, vertex, bindings, resources, size)
+    theirs = draw_pixel(oracle, vertex, bindings, resources, size, oracle=True)
+    floats = {o["semantic"] for o in bindings["outputs"] if not o["type"].startswith(
+        ("int", "uint", "ivec", "uvec"))} | {"depth"}
+    return compare_written(ours, theirs, floats), _renderer()
+
+
+def crosscheck_vertex(path: str | Path, entry: str, include_dirs: Sequence[str | Path] = (),
+                      defines=None, seed: int = 1, count: int = 64):
+    """Run shadergen's and SPIRV-Cross's GLSL of one vertex entry point on the same seeded
+    attributes and resources; outputs captured by transform feedback."""
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import run_vertex, seeded_attributes
+
+    translation, oracle = _translated(path, "vs", entry, include_dirs, defines)
+    bindings = translation.bindings
+    resources = seeded_resources(bindings, seed, 16)
+    attributes = seeded_attributes(bindings, count, seed)
+    ours = run_vertex(translation.text, bindings, resources, attributes, count)
+    theirs = run_vertex(oracle, bindings, resources, attributes, count, oracle=True)
+    floats = {"SV_Position"} | {f"location{o['location']}" for o in bindings["outputs"]
+                                if not o["type"].startswith(("int", "uint", "ivec", "uvec"))}
+    return compare_written(ours, theirs, floats), _renderer()
+
+
+def crosscheck_plain(path: str | Path, stage: str, entry: str,
+                     include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
+    """The cross-check of one plain-HLSL entry point of a stage that can be run."""
+    from shadergen.codegen.stages import stage as stage_row
+
+    name = stage_row(stage).name
+    runs = {"compute": crosscheck_compute, "pixel": crosscheck_pixel,
+            "vertex": crosscheck_vertex}
+    if name not in runs:
+        raise ValueError(f"{name} shaders are not cross-checked yet")
+    return runs[name](path, entry, include_dirs, defines, seed)

@@ -497,6 +497,14 @@ class GlslPrinter(CPrinter):
             return f"{texture}_{sampler or 'texel'}"
         return self.combined(texture, sampler)
 
+    def _narrow(self, texture: ast.Expr) -> str:
+        """The swizzle that narrows a GLSL texture read (always 4 wide) to the element."""
+        t = self._type(texture)
+        element = t.element if isinstance(t, T.ResourceType) else None
+        size = element.size if isinstance(element, T.VectorType) else \
+            1 if isinstance(element, T.ScalarType) else 4
+        return "" if size == 4 else "." + "xyzw"[:size]
+
     def _method(self, node: ast.MethodCall) -> str:
         if not isinstance(node.object, ast.Identifier):
             raise GlslError("a method call on something other than a named texture")
@@ -514,14 +522,16 @@ class GlslPrinter(CPrinter):
                         "Gather": "textureGather"}[method]
             if method == "Sample" and len(rest) == 2:
                 function = "textureOffset"
-            return f"{function}({combined}, {', '.join(rest)})"
+            narrow = "" if method == "Gather" else self._narrow(node.object)
+            return f"{function}({combined}, {', '.join(rest)}){narrow}"
         if method == "Load":
             combined = self._combined(texture, None)
             location = self.expr(args[0], POSTFIX)
             t = self._type(args[0])
             size = t.size if isinstance(t, T.VectorType) else 1
             coords = "xyzw"[:size - 1]
-            return f"texelFetch({combined}, {location}.{coords}, {location}.{'xyzw'[size - 1]})"
+            return f"texelFetch({combined}, {location}.{coords}, " \
+                f"{location}.{'xyzw'[size - 1]}){self._narrow(node.object)}"
         if method == "GetDimensions":
             combined = self._combined(texture, None)
             outs = [self.expr(a, ASSIGN) for a in args]

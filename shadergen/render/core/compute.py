@@ -89,75 +89,88 @@ def seeded_resources(bindings: Mapping[str, Any], seed: int = 1, size: int = 16,
     return out
 
 
-def dispatch(source: str, bindings: Mapping[str, Any], resources: ComputeResources,
-             groups: tuple[int, int, int], oracle: bool = False) -> dict[str, np.ndarray]:
-    """Run `source` once over `groups`; every image and writable buffer afterwards.
+def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
+                   resources: ComputeResources, oracle: bool, keep: list[Any]
+                   ) -> tuple[dict[str, tuple[Any, np.ndarray]], dict[str, Any]]:
+    """Bind every resource `bindings` lists to `program` by name; (images, buffers) bound.
 
     `oracle`: the program is SPIRV-Cross's (cbuffer members are plain uniforms, names
     as SPIRV-Cross spells them); otherwise it is shadergen's translation.
     """
     import moderngl
 
+    members = {name: program[name] for name in program}
+    _constants(ctx, members, bindings, resources, oracle, keep)
+    for unit, pair in enumerate(bindings["combined_samplers"]):
+        name = (f"SPIRV_Cross_Combined{pair['texture']}{pair['sampler'] or _SPIRV_CROSS_DUMMY}"
+                if oracle else pair["name"])
+        if name not in members:
+            continue
+        data = resources.textures[pair["texture"]]
+        texture = (ctx.texture3d(data.shape[2::-1], 4, data.tobytes(), dtype="f4")
+                   if data.ndim == 4 else
+                   ctx.texture(data.shape[1::-1], 4, data.tobytes(), dtype="f4"))
+        kind = moderngl.NEAREST if pair["sampler"] is None or "point" in (
+            pair["sampler"] or "").lower() else moderngl.LINEAR
+        sampler = ctx.sampler(filter=(kind, kind), repeat_x=False, repeat_y=False,
+                              repeat_z=False)
+        texture.use(unit)
+        sampler.use(unit)
+        members[name].value = unit
+        keep += [texture, sampler]
+    images = {}
+    for unit, image in enumerate(bindings["images"]):
+        if image["name"] not in members:
+            continue
+        data = resources.images[image["name"]]
+        channels = data.shape[-1]
+        dtype = data.dtype.str[1:]
+        if data.ndim == 4:
+            texture = ctx.texture3d(data.shape[2::-1], channels, data.tobytes(), dtype=dtype)
+        else:
+            texture = ctx.texture(data.shape[1::-1], channels, data.tobytes(), dtype=dtype)
+        texture.bind_to_image(unit, read=True, write=True, format=_GL_FORMATS[image["format"]])
+        members[image["name"]].value = unit
+        images[image["name"]] = (texture, data)
+        keep.append(texture)
+    buffers = {}
+    for binding, buffer in enumerate(bindings["storage_buffers"]):
+        # glslang names a buffer's block after the HLSL variable; SPIRV-Cross keeps it
+        block = buffer["name"] if oracle else buffer["block"]
+        if block not in members:
+            continue
+        gl_buffer = ctx.buffer(resources.buffers[buffer["name"]].tobytes())
+        members[block].binding = binding
+        gl_buffer.bind_to_storage_buffer(binding)
+        buffers[buffer["name"]] = gl_buffer
+        keep.append(gl_buffer)
+    return images, buffers
+
+
+def read_written(bindings: Mapping[str, Any], images: Mapping[str, tuple[Any, np.ndarray]],
+                 buffers: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    """Every bound image and writable buffer's contents."""
+    written: dict[str, np.ndarray] = {}
+    for name, (texture, data) in images.items():
+        written[name] = np.frombuffer(texture.read(), data.dtype).reshape(data.shape).copy()
+    for buffer in bindings["storage_buffers"]:
+        if not buffer["readonly"] and buffer["name"] in buffers:
+            written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
+                                                    np.uint32).copy()
+    return written
+
+
+def dispatch(source: str, bindings: Mapping[str, Any], resources: ComputeResources,
+             groups: tuple[int, int, int], oracle: bool = False) -> dict[str, np.ndarray]:
+    """Run `source` once over `groups`; every image and writable buffer afterwards."""
     ctx = gl_context()
     program = ctx.compute_shader(source)
     keep: list[Any] = [program]
-    members = {name: program[name] for name in program}
     try:
-        _constants(ctx, program, members, bindings, resources, oracle, keep)
-        for unit, pair in enumerate(bindings["combined_samplers"]):
-            name = (f"SPIRV_Cross_Combined{pair['texture']}{pair['sampler'] or _SPIRV_CROSS_DUMMY}"
-                    if oracle else pair["name"])
-            if name not in members:
-                continue
-            data = resources.textures[pair["texture"]]
-            texture = (ctx.texture3d(data.shape[2::-1], 4, data.tobytes(), dtype="f4")
-                       if data.ndim == 4 else
-                       ctx.texture(data.shape[1::-1], 4, data.tobytes(), dtype="f4"))
-            kind = moderngl.NEAREST if pair["sampler"] is None or "point" in (
-                pair["sampler"] or "").lower() else moderngl.LINEAR
-            sampler = ctx.sampler(filter=(kind, kind), repeat_x=False, repeat_y=False,
-                                  repeat_z=False)
-            texture.use(unit)
-            sampler.use(unit)
-            members[name].value = unit
-            keep += [texture, sampler]
-        images = {}
-        for unit, image in enumerate(bindings["images"]):
-            if image["name"] not in members:
-                continue
-            data = resources.images[image["name"]]
-            channels = data.shape[-1]
-            dtype = data.dtype.str[1:]
-            if data.ndim == 4:
-                texture = ctx.texture3d(data.shape[2::-1], channels, data.tobytes(), dtype=dtype)
-            else:
-                texture = ctx.texture(data.shape[1::-1], channels, data.tobytes(), dtype=dtype)
-            texture.bind_to_image(unit, read=True, write=True, format=_GL_FORMATS[image["format"]])
-            members[image["name"]].value = unit
-            images[image["name"]] = (texture, data)
-            keep.append(texture)
-        buffers = {}
-        for binding, buffer in enumerate(bindings["storage_buffers"]):
-            # glslang names a buffer's block after the HLSL variable; SPIRV-Cross keeps it
-            block = buffer["name"] if oracle else buffer["block"]
-            if block not in members:
-                continue
-            gl_buffer = ctx.buffer(resources.buffers[buffer["name"]].tobytes())
-            members[block].binding = binding
-            gl_buffer.bind_to_storage_buffer(binding)
-            buffers[buffer["name"]] = gl_buffer
-            keep.append(gl_buffer)
+        images, buffers = bind_resources(ctx, program, bindings, resources, oracle, keep)
         program.run(*groups)
         ctx.memory_barrier()
-        written: dict[str, np.ndarray] = {}
-        for name, (texture, data) in images.items():
-            raw = texture.read()
-            written[name] = np.frombuffer(raw, data.dtype).reshape(data.shape).copy()
-        for buffer in bindings["storage_buffers"]:
-            if not buffer["readonly"] and buffer["name"] in buffers:
-                written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
-                                                        np.uint32).copy()
-        return written
+        return read_written(bindings, images, buffers)
     finally:
         for thing in keep:
             thing.release()
@@ -168,7 +181,7 @@ _GL_FORMATS = {"r32f": 0x822E, "rg32f": 0x8230, "rgba32f": 0x8814, "r32i": 0x823
                "rgba32ui": 0x8D70}
 
 
-def _constants(ctx: Any, program: Any, members: Mapping[str, Any], bindings: Mapping[str, Any],
+def _constants(ctx: Any, members: Mapping[str, Any], bindings: Mapping[str, Any],
                resources: ComputeResources, oracle: bool, keep: list[Any]) -> None:
     if not oracle:
         for cbuffer in bindings["constant_buffers"]:

@@ -1,0 +1,144 @@
+"""Drawing translated plain-HLSL vertex and pixel shaders, for cross-checks.
+
+A pixel shader is drawn as one full-screen triangle whose vertex shader is HLSL
+(`templates/translate/driver.vs.hlsl.j2`, written for the pixel shader's inputs and
+translated by shadergen); every render target comes back as an array.  A vertex
+shader runs on seeded attributes and its outputs are captured with transform
+feedback.  Inputs and outputs are matched by location, so shadergen's GLSL and
+SPIRV-Cross's (which spells them `in_var_<SEMANTIC>`) see the same data.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from shadergen.codegen.emit import render as render_template
+from shadergen.render.core.compute import ComputeResources, bind_resources
+from shadergen.render.core.harness import frag_coord_upper_left, gl_context
+
+_LOCATED = re.compile(r"layout\(location = (\d+)\)\s+(?:flat\s+|noperspective\s+|centroid\s+)*"
+                      r"(in|out)\s+(\w+)\s+(\w+)\s*;")
+_COMPONENTS = {"float": 1, "int": 1, "uint": 1}
+
+
+def _components(glsl_type: str) -> int:
+    return _COMPONENTS.get(glsl_type) or int(glsl_type[-1])
+
+
+def _kind(glsl_type: str) -> str:
+    return "i4" if glsl_type.startswith(("int", "ivec")) else \
+        "u4" if glsl_type.startswith(("uint", "uvec")) else "f4"
+
+
+def located(source: str, direction: str) -> dict[int, tuple[str, str]]:
+    """A GLSL program's `layout(location = i) in|out T name;`: location -> (type, name)."""
+    return {int(loc): (kind, name) for loc, way, kind, name in _LOCATED.findall(source)
+            if way == direction}
+
+
+def driver_hlsl(bindings: Mapping[str, Any]) -> str:
+    """The driving vertex shader's HLSL for a pixel shader with these bindings."""
+    inputs = []
+    for v in sorted(bindings["inputs"], key=lambda v: v["location"]):
+        integer = v["type"].startswith(("int", "uint", "ivec", "uvec"))
+        modifier = "nointerpolation " if integer or v["interpolation"] == "flat" else ""
+        inputs.append({**v, "integer": integer, "modifier": modifier})
+    return render_template("translate/driver.vs.hlsl.j2", {"inputs": inputs}, "driver.vs.hlsl")
+
+
+def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
+               resources: ComputeResources, size: int = 32,
+               oracle: bool = False) -> dict[str, np.ndarray]:
+    """Each render target (by output name) after drawing the full-screen triangle."""
+    ctx = gl_context()
+    if oracle:
+        ps_source = frag_coord_upper_left(ps_source)
+    program = ctx.program(vertex_shader=vs_source, fragment_shader=ps_source)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, bindings, resources, oracle, keep)
+        targets = {}
+        attachments = []
+        outputs = sorted(bindings["outputs"], key=lambda o: o["location"])
+        for output in outputs:
+            texture = ctx.texture((size, size), 4, dtype=_kind(output["type"]))
+            keep.append(texture)
+            targets[output["name"]] = texture
+            attachments.append(texture)
+        depth = ctx.depth_texture((size, size))
+        keep.append(depth)
+        framebuffer = ctx.framebuffer(color_attachments=attachments, depth_attachment=depth)
+        keep.append(framebuffer)
+        framebuffer.use()
+        framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        vao = ctx.vertex_array(program, [])
+        keep.append(vao)
+        vao.render(vertices=3)
+        result = {}
+        for output in outputs:
+            texture = targets[output["name"]]
+            data = np.frombuffer(texture.read(), _kind(output["type"])).reshape(size, size, 4)
+            result[output["semantic"]] = data[..., :_components(output["type"])].copy()
+        result["depth"] = np.frombuffer(depth.read(), "f4").reshape(size, size).copy()
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
+def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResources,
+               attributes: Mapping[int, np.ndarray], count: int,
+               oracle: bool = False) -> dict[str, np.ndarray]:
+    """Every output of `count` vertices (by location, and gl_Position) via transform feedback."""
+    ctx = gl_context()
+    outputs = located(source, "out")
+    names = ["gl_Position"] + [outputs[loc][1] for loc in sorted(outputs)]
+    program = ctx.program(vertex_shader=source, varyings=names)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, bindings, resources, oracle, keep)
+        inputs = located(source, "in")
+        content = []
+        for loc, (kind, name) in sorted(inputs.items()):
+            data = attributes[loc]
+            buffer = ctx.buffer(np.ascontiguousarray(data).tobytes())
+            keep.append(buffer)
+            letter = {"f4": "f", "i4": "i", "u4": "u"}[_kind(kind)]
+            content.append((buffer, f"{_components(kind)}{letter}", name))
+        sizes = [4] + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        out = ctx.buffer(reserve=count * 4 * sum(sizes))
+        keep.append(out)
+        vao = ctx.vertex_array(program, content)
+        keep.append(vao)
+        import moderngl
+
+        vao.transform(out, mode=moderngl.POINTS, vertices=count)
+        raw = np.frombuffer(out.read(), np.uint32).reshape(count, sum(sizes))
+        result = {}
+        column = 0
+        for width, loc in zip(sizes, [None, *sorted(outputs)], strict=True):
+            key = "SV_Position" if loc is None else f"location{loc}"
+            result[key] = raw[:, column:column + width].copy()
+            column += width
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
+def seeded_attributes(bindings: Mapping[str, Any], count: int,
+                      seed: int = 1) -> dict[int, np.ndarray]:
+    """Per vertex input location, `count` seeded values of its type."""
+    rng = np.random.default_rng(seed + 1000)
+    out = {}
+    for v in bindings["inputs"]:
+        shape = (count, _components(v["type"]))
+        kind = _kind(v["type"])
+        out[v["location"]] = (rng.uniform(-1, 1, shape).astype(np.float32) if kind == "f4"
+                              else rng.integers(0, 8, shape).astype(kind))
+    return out
+
