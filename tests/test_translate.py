@@ -245,3 +245,33 @@ def test_crosscheck_cli_takes_plain_hlsl():
                           str(FIXTURES / "histogram.cs.hlsl")],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 2
+
+
+def test_matrix_elements_float_indices_and_default_arguments(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program("float4x4 m = M; m._11 = In[id.x].x; float f = id.x % 4;\n"
+                             "    float4 v = In[id.x]; v[f] = m._44;\n"
+                             "    Out[id.x] = v + In[id.x].x * m._m32 + twice(m._12);")
+                    .replace("[numthreads", "float twice(float x, float s = 2.0f) "
+                             "{ return x * s; }\n[numthreads"))
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+
+
+def test_multi_element_matrix_swizzle_reads_hlsl_elements(tmp_path):
+    """glslang crashes on these (so no oracle): the reference is the cbuffer's values."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program("Out[id.x] = M._m01_m10_m32_m23 + M._14_41_22_33.wzyx;"))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    m = resources.constants["M"]
+    expected = np.array([m[0, 1], m[1, 0], m[3, 2], m[2, 3]]) + \
+        np.array([m[0, 3], m[3, 0], m[1, 1], m[2, 2]])[::-1]
+    got = written["Out"].view(np.float32).reshape(-1, 4)[:64]
+    np.testing.assert_allclose(got, np.tile(expected, (64, 1)), rtol=1e-6)

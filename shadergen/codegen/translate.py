@@ -252,6 +252,8 @@ class _Assembler:
             raise GlslError("a typedef (GLSL has none)", decl)
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
+        if isinstance(decl, ast.StructDecl) and not decl.fields:
+            raise GlslError(f"the empty struct '{decl.name}' (GLSL has none)", decl)
         self.printed.append(decl)
 
     def _resource(self, declarator: ast.Declarator, t: T.Type, register: str) -> None:
@@ -385,7 +387,8 @@ class _Interface:
         target = glsl_type(t)
         if builtin is not None:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
-        if semantic.upper().startswith("SV_"):
+        if semantic.upper().startswith("SV_") and self.stage != "vertex":
+            # a vertex shader's inputs are all attributes, whatever their semantic
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader input",
                             node)
         if self.stage == "compute":

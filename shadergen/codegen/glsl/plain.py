@@ -146,11 +146,37 @@ class PlainGlslPrinter(GlslPrinter):
         coord = self._coord(image, target.index)
         return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
 
+    def _texture_of(self, node: ast.Expr) -> T.ResourceType | None:
+        """The type of a named sampled texture (not an image or buffer), if `node` is one."""
+        if isinstance(node, ast.Identifier) and self._resource(node) is None:
+            t = self._type(node)
+            if isinstance(t, T.ResourceType) and t.kind.startswith("Texture"):
+                return t
+        return None
+
+    def _texel(self, texture: ast.Identifier, t: T.ResourceType, coord: str,
+               sample: str | None) -> str:
+        """`texelFetch` of mip 0 (or of sample `sample`), narrowed to the element type."""
+        combined = self._combined(texture.name, None)
+        third = sample if t.kind.startswith("Texture2DMS") else "0"
+        if third is None:
+            raise GlslError(f"a '{t.kind}' read without a sample index", texture)
+        size = {"Texture1D": 1, "Texture2D": 2, "Texture3D": 3, "Texture1DArray": 2,
+                "Texture2DArray": 3, "Texture2DMS": 2, "Texture2DMSArray": 3}.get(t.kind)
+        if size is None:
+            raise GlslError(f"a texel read of '{t.kind}'", texture)
+        cast = "int" if size == 1 else f"ivec{size}"
+        return f"texelFetch({combined}, {cast}({coord}), {third}){self._narrow(texture)}"
+
     def _expr(self, node: ast.Expr) -> str:
         if isinstance(node, ast.Index):
             image = self._image_of(node)
             if image is not None:
                 return self._image_load(node, image)
+            texture = self._texture_of(node.object)
+            if texture is not None and not texture.kind.startswith("Texture2DMS"):
+                assert isinstance(node.object, ast.Identifier)
+                return self._texel(node.object, texture, self.expr(node.index, ASSIGN), None)
         if isinstance(node, ast.Assign) and self._image_of(node.target) is not None:
             raise GlslError("an image store used as a value (GLSL's imageStore is a "
                             "statement)", node)
@@ -197,6 +223,9 @@ class PlainGlslPrinter(GlslPrinter):
             raise GlslError(f"'Interlocked{op}' has no GLSL form", node)
         if original is None:
             return call
+        wanted = self._type(original)
+        if wanted is not None and dest_type is not None and wanted != dest_type:
+            call = f"{glsl_type(wanted)}({call})"
         return f"{self.expr(original, ASSIGN)} = {call}"
 
     # ------------------------------------------------------------ methods
@@ -215,6 +244,14 @@ class PlainGlslPrinter(GlslPrinter):
             return self._gather(node)
         if node.method == "GetDimensions" and isinstance(node.object, ast.Identifier):
             return self._texture_dimensions(node)
+        texture = self._texture_of(node.object)
+        if node.method == "Load" and texture is not None and \
+                texture.kind.startswith("Texture2DMS"):
+            assert isinstance(node.object, ast.Identifier)
+            if len(node.args) != 2:
+                raise GlslError(f"'{texture.kind}.Load' with an offset", node)
+            return self._texel(node.object, texture, self.expr(node.args[0], ASSIGN),
+                               self.expr(node.args[1], ASSIGN))
         try:
             return super()._method(node)
         except GlslError as error:

@@ -22,6 +22,7 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -81,7 +82,8 @@ _HELPERS = {
 }
 _SAMPLERS = {"Texture1D": "sampler1D", "Texture2D": "sampler2D", "Texture3D": "sampler3D",
              "TextureCube": "samplerCube", "Texture1DArray": "sampler1DArray",
-             "Texture2DArray": "sampler2DArray", "TextureCubeArray": "samplerCubeArray"}
+             "Texture2DArray": "sampler2DArray", "TextureCubeArray": "samplerCubeArray",
+             "Texture2DMS": "sampler2DMS", "Texture2DMSArray": "sampler2DMSArray"}
 _COMPARE = {"<": "lessThan", "<=": "lessThanEqual", ">": "greaterThan",
             ">=": "greaterThanEqual", "==": "equal", "!=": "notEqual"}
 
@@ -302,13 +304,37 @@ class GlslPrinter(CPrinter):
         if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
             return (f"mix({self.expr(node.else_, ASSIGN)}, {self.expr(node.then, ASSIGN)}, "
                     f"{self.expr(node.cond, ASSIGN)})")
+        if isinstance(node, ast.Member) and isinstance(self._type(node.object), T.MatrixType):
+            return self._matrix_swizzle(node)
         if isinstance(node, ast.Member):
             return f"{self.object(node.object)}.{self._field(node)}"
+        if isinstance(node, ast.Index) and self._type(node.index) is not None and \
+                T.scalar_of(self._type(node.index)) is not None and \
+                T.scalar_of(self._type(node.index)).kind in ("float", "bool"):
+            return f"{self.object(node.object)}[int({self.expr(node.index)})]"
         if isinstance(node, ast.Call):
             return self._call(node)
         if isinstance(node, ast.MethodCall):
             return self._method(node)
         return super()._expr(node)
+
+    def _matrix_swizzle(self, node: ast.Member) -> str:
+        """`m._m01_m10` (zero-based) or `m._12_21` (one-based): HLSL element (r, c) is
+        `m[r][c]` in GLSL too, since GLSL column r holds HLSL row r."""
+        match = re.fullmatch(r"(?:_m[0-3][0-3])+|(?:_[1-4][1-4])+", node.name)
+        if match is None:
+            raise GlslError(f"the matrix member '.{node.name}'", node)
+        zero_based = node.name.startswith("_m")
+        digits = re.findall(r"_m?([0-9])([0-9])", node.name)
+        base = self.object(node.object)
+        elements = [f"{base}[{int(r) - (not zero_based)}][{int(c) - (not zero_based)}]"
+                    for r, c in digits]
+        if len(elements) == 1:
+            return elements[0]
+        t = self._type(node)
+        if t is None:
+            raise GlslError(f"the matrix swizzle '.{node.name}'", node)
+        return f"{glsl_type(t)}({', '.join(elements)})"
 
     def _field(self, node: ast.Member) -> str:
         owner = self._type(node.object)
@@ -478,6 +504,12 @@ class GlslPrinter(CPrinter):
         callee's parameter stands for."""
         textures = self._texture_params(callee)
         parts = []
+        missing = callee.params[len(args):]  # GLSL has no default arguments: spell them out
+        defaults = [p.default for p in missing]
+        if any(d is None or isinstance(d, ast.InitList) for d in defaults):
+            raise GlslError(f"a call of '{callee.name}' that leaves out a parameter without "
+                            "a default")
+        args = [*args, *defaults]
         for param, arg in zip(callee.params, args, strict=False):
             if param.name not in textures:
                 parts.append(self.expr(arg, ASSIGN))
