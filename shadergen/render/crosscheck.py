@@ -168,7 +168,7 @@ def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str 
     same seeded resources; (rows, renderer string)."""
     from shadergen.build.translate import compile_pruned, translate
     from shadergen.render.core.compute import dispatch, image_kind, seeded_resources
-    from shadergen.render.core.harness import gl_context
+    from shadergen.render.core.context import gl_context
 
     translation = translate(path, "cs", entry, include_dirs, defines)
     oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "comp", entry))
@@ -196,7 +196,7 @@ def _translated(path, stage: str, entry: str, include_dirs, defines):
 
 
 def _renderer() -> str:
-    from shadergen.render.core.harness import gl_context
+    from shadergen.render.core.context import gl_context
 
     ctx = gl_context()
     return f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from shadergen.render.core.harness import cbuffer_bytes, gl_context, plain_uniform_bytes
+from shadergen.render.core.constants import cbuffer_bytes, plain_uniform_bytes
+from shadergen.render.core.context import gl_context
 from shadergen.render.core.scene_inputs import parse_type
 
 _SPIRV_CROSS_DUMMY = "SPIRV_Cross_DummySampler"

@@ -18,7 +18,8 @@ import numpy as np
 
 from shadergen.codegen.emit import render as render_template
 from shadergen.render.core.compute import ComputeResources, bind_resources
-from shadergen.render.core.harness import frag_coord_upper_left, gl_context
+from shadergen.render.core.context import gl_context
+from shadergen.render.core.spirv_cross import frag_coord_upper_left
 
 _LOCATED = re.compile(r"layout\(location = (\d+)\)\s+(?:flat\s+|noperspective\s+|centroid\s+)*"
                       r"(in|out)\s+(\w+)\s+(\w+)\s*;")
