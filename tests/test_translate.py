@@ -84,7 +84,7 @@ RULES = {
     "system values of a compute shader": "IOut[id.x] = int4(gid.x, gtid.x, gi, id.x);",
     "structured buffer of structs":
         "Particle p = Particles[id.x]; p.position += p.mass * offset;\n"
-        "    Particles[id.x] = p; Particles[id.x].mass *= scale;",  # one thread per element: no race
+        "    Particles[id.x] = p; Particles[id.x].mass *= scale;",  # one thread each
     "matrices from a cbuffer": "Out[id.x] = mul(M, In[id.x]) + mul(In[id.x], M).wzyx;",
     "integer cbuffer members and switch":
         "int4 v = ik;\n"
