@@ -187,17 +187,17 @@ def test_a_second_build_waits_or_with_no_wait_fails(work):
 
 
 def test_two_racing_builds_leave_what_one_build_leaves(work):
+    """Two builds with different options (a define shows in every shader's header) race
+    for OUT: it ends up exactly as a cold build with the options of one of them."""
     first = _spawn(work, *SURFACES, "--no-validate")
-    second = _spawn(work, *SURFACES, "--no-validate", "-D", "UNUSED=1")
+    second = _spawn(work, *SURFACES, "--no-validate", "-D", "RACE=1")
     assert first.wait(timeout=180) == 0, first.stderr.read()
     assert second.wait(timeout=180) == 0, second.stderr.read()
     assert not list((work / "out").rglob("*.tmp"))
     built = _outputs(work / "out")
-    manifest = built.pop("shadergen-manifest.json")
-    cold = _cold(work, *SURFACES)
-    cold_manifest = cold.pop("shadergen-manifest.json")
-    assert built == cold  # either build's outputs, whole (the define changes no shader)
-    assert manifest.count(b'"key"') == cold_manifest.count(b'"key"') == 24
+    plain, defined = _cold(work, *SURFACES), _cold(work, *SURFACES, "-D", "RACE=1")
+    assert plain != defined
+    assert built in (plain, defined)
 
 
 def test_a_killed_build_does_not_block_the_next(work):

@@ -32,6 +32,7 @@ from pathlib import Path
 from shadergen.build.cache import Cache
 from shadergen.build.lock import exclusive
 from shadergen.build.state import BuildState
+from shadergen.codegen.targets import TARGETS
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import combine, program_hash, text_hash, tree_hash
@@ -61,7 +62,7 @@ class BuildOptions:
     cache_dir: Path | None = None     # default: OUT/.shadergen-cache
     use_cache: bool = True
     progress: bool = False
-    targets: tuple[str, ...] = ("hlsl",)  # "hlsl", "glsl": which shader files to write
+    targets: tuple[str, ...] = ("hlsl",)  # codegen/targets.py names: which shader files to write
     manifest: Path | None = None      # default: OUT/shadergen-manifest.json
     wait: bool = True                 # another build holds OUT: wait (else fail at once)
 
@@ -141,12 +142,13 @@ class BuildResult:
 def generate(path: str | Path, passes, meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
-             prune: bool = True, stable_cbuffers: bool = False, glsl: bool = False):
+             prune: bool = True, stable_cbuffers: bool = False,
+             targets: Sequence[str] = ("hlsl",)):
     """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
-    returns (variants, diagnostics)."""
+    returns (variants, diagnostics).  `targets`: the languages (HLSL is always made)."""
     variants, diagnostics, _ = generate_with_inputs(
         path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
-        stable_cbuffers, glsl=glsl)
+        stable_cbuffers, targets=targets)
     return variants, diagnostics
 
 
@@ -155,14 +157,16 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                          defines: Mapping[str, str] | None = None,
                          template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
                          prune: bool = True, stable_cbuffers: bool = False,
-                         pairs: Sequence[tuple[str, str]] = (), glsl: bool = False):
+                         pairs: Sequence[tuple[str, str]] = (),
+                         targets: Sequence[str] = ("hlsl",)):
     """`generate`, plus the files the surface read; with `pairs`, exactly those
     (pass, mesh) variants (skipping passes that do not apply to the surface)."""
     from shadergen.codegen.generator import SurfaceProgram
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.semantics.check import check
 
-    checked = check(Path(path), include_dirs=include_dirs, defines=defines)
+    checked = check(Path(path), include_dirs=include_dirs, defines=defines,
+                    template_dirs=template_dirs)
     diagnostics = list(checked.diagnostics)
     if checked.errors:
         return [], diagnostics, checked.files
@@ -186,7 +190,7 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
             continue
         try:
             variants.append(program.variant(spec, MESH_TYPES[mesh], prune, stable_cbuffers,
-                                            glsl))
+                                            targets))
         except CompileError as error:
             return [], diagnostics + error.diagnostics, checked.files
     seen = {(d.message, str(d.location)) for d in diagnostics}
@@ -205,20 +209,25 @@ def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Req
                     tuple(sorted(options.defines.items()))) for p in paths]
 
 
-def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]:
-    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws."""
+def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> list[Request]:
+    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws.
+
+    `renderers` (build/scene.py `Renderers`) picks the passes: the CLI passes
+    `shadergen.render.registry.RENDERERS`, which build/ may not import.
+    """
     from shadergen.build.scene import load_scene
     from shadergen.semantics.check import check
     from shadergen.semantics.material_params import render_state
 
-    scene = load_scene(scene_path, MESH_TYPE_NAMES)
+    scene = load_scene(scene_path, MESH_TYPE_NAMES, renderers)
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
     defines = tuple(sorted({**scene.defines, **options.defines}.items()))
     by_surface: dict[Path, list[tuple[str, str]]] = {}
     render_types: dict[Path, str] = {}
     for obj in scene.objects:
         if obj.surface not in render_types:
-            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines))
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines),
+                            template_dirs=options.template_dirs)
             render_types[obj.surface] = render_state(checked.unit)[0].type
         pairs = by_surface.setdefault(obj.surface, [])
         for pass_name in scene.passes_for(render_types[obj.surface], obj):
@@ -270,7 +279,7 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
                             Path(folder), state)
             if job is not None:
                 pending.append(job)
-            while len(pending) > window:
+            while pending and (len(pending) > window or pending[0].done()):
                 _finish(pending.popleft(), options, cache, result, reported)
         while pending:
             _stop_if_cancelled(pool)
@@ -309,6 +318,10 @@ class _Pending:
     built: list[BuiltVariant]
     inputs: dict[str, str]
     checks: list[tuple[str, Path, Future]]
+
+    def done(self) -> bool:
+        """glslang has judged every shader: finishing it now would not wait."""
+        return all(future.done() for _, _, future in self.checks)
 
 
 def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
@@ -353,11 +366,14 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
     result.inputs |= set(inputs)
     inputs_hash = combine(sorted(inputs.items()))
     built = []
-    for pass_name, mesh, files in outcome.variants:
+    shaders: dict[str, tuple[str, str]] = {}
+    for pass_name, mesh, files, programs in outcome.variants:
         key = combine(request_key, inputs_hash, pass_name, mesh)
         built.append(BuiltVariant(name, pass_name, mesh, key, files, inputs,
                                   str(request.path), dict(request.defines)))
-    checks = _submit_validation(built, folder / name, pool) if options.validate else []
+        shaders.update(programs)
+    checks = (_submit_validation(built, shaders, folder / name, pool) if options.validate
+              else [])
     return _Pending(request_key, built, inputs, checks)
 
 
@@ -448,7 +464,8 @@ def _intact(state: BuildState, key: str, out: Path) -> bool:
 class _Generated:
     """One surface's generation, in plain data (it may come back from a worker process)."""
 
-    variants: list[tuple[str, str, dict[str, str]]] | None  # (pass, mesh, files); None: failed
+    # (pass, mesh, files, shader file -> (language, stage)); None: failed
+    variants: list[tuple[str, str, dict[str, str], dict[str, tuple[str, str]]]] | None
     files_read: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
@@ -514,44 +531,48 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
             request.path, [found[n] for n in names] if not request.pairs else
             list(found.values()), request.meshes, request.include_dirs,
             dict(request.defines), options.template_dirs, request.explicit, options.prune,
-            options.stable_cbuffers, request.pairs, glsl="glsl" in options.targets)
+            options.stable_cbuffers, request.pairs, targets=options.targets)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
     except (TemplateError, GlslError) as error:
         return _Generated(None, internal_errors=[f"{request.path}: {error}"])
     if any(d.severity.value == "error" for d in diagnostics):
         return _Generated(None, list(files_read), diagnostics)
-    def wanted(name: str) -> bool:
-        return not name.endswith((".hlsl", ".glsl")) or name.rsplit(".", 1)[1] in options.targets
+    out = []
+    for v in variants:
+        shaders = {s.filename: s for s in v.stages if s.language in options.targets}
+        files = {n: text for n, text in v.files.items()
+                 if n in shaders or not any(n == s.filename for s in v.stages)}
+        out.append((v.pass_name, v.mesh, files,
+                    {n: (s.language, s.stage) for n, s in shaders.items()}))
+    return _Generated(out, list(files_read), diagnostics)
 
-    return _Generated([(v.pass_name, v.mesh, {n: text for n, text in v.files.items() if wanted(n)})
-                       for v in variants], list(files_read), diagnostics)
 
-
-def _submit_validation(built: list[BuiltVariant], folder: Path,
-                       pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
-    """Write one surface's shaders to a temporary folder and queue glslang on each.
+def _submit_validation(built: list[BuiltVariant], shaders: dict[str, tuple[str, str]],
+                       folder: Path, pool: ThreadPoolExecutor) -> list[tuple[str, Path, Future]]:
+    """Write one surface's shaders to a temporary folder and queue each on its backend's
+    compiler (`shaders`: file name -> (language, stage)).
 
     A failure in the user's code becomes an input error; any other an internal
     error, with the shader kept under OUT/<surface>/ for inspection (`_finish`).
     """
-    from shadergen.build.validate import validate_glsl, validate_hlsl
+    from shadergen.codegen.stages import BY_NAME
+    from shadergen.codegen.targets import TARGETS
 
     folder.mkdir(parents=True, exist_ok=True)
     checks = []
-    compiled: dict[str, tuple[Path, Future]] = {}  # one glslang run per distinct program
+    compiled: dict[str, tuple[Path, Future]] = {}  # one compiler run per distinct program
     for variant in built:
         for filename, text in variant.files.items():
-            if not filename.endswith((".hlsl", ".glsl")):
+            if filename not in shaders:
                 continue
-            language = filename.rsplit(".", 1)[1]
+            language, stage = shaders[filename]
             program = language + program_hash(text)
             if program not in compiled:
                 path = folder / filename
                 path.write_text(text, encoding="utf-8", newline="\n")
-                stage = "vert" if ".vs." in filename else "frag"
-                check = validate_hlsl if language == "hlsl" else validate_glsl
-                compiled[program] = (path, pool.submit(check, path, stage))
+                backend = TARGETS[language].backend()
+                compiled[program] = (path, pool.submit(backend.validate, path, BY_NAME[stage]))
             checks.append((variant.surface, *compiled[program]))
     return checks
 
@@ -596,7 +617,7 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
             "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
             "inputs": dict(sorted(variant.inputs.items())),
             "reflection": f"{variant.surface}/{variant.pass_name}.{variant.mesh}.json",
-            "vertex": stages.get("vertex"), "pixel": stages.get("pixel"),
+            **stages,
         })
     state.placed = placed
     folder = os.fspath(out)
@@ -608,6 +629,7 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
             result.written.append(path)
     if not write_manifest:
         return
+    _stop_if_cancelled(None)  # Ctrl-C while placing: no manifest
     manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
                 "variants": manifest_variants,
                 "files": sorted(outputs)}
@@ -639,12 +661,16 @@ def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | N
     """One variant's placement record, the files it owns (hash, text) and its stages."""
     reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
     programs = None
-    if isinstance(previous, dict) and isinstance(previous.get("programs"), list):
+    if isinstance(previous, dict) and isinstance(previous.get("programs"), list) and \
+            isinstance(previous.get("stages"), list):
         programs = [tuple(p) for p in previous["programs"]]
+        names = previous["stages"]
     if programs is None or any(len(p) != 5 for p in programs):
         previous = None
-        programs = _programs(json.loads(variant.texts()[reflection_name]), variant.texts())
-    stages: dict[str, str | None] = {}
+        reflection = json.loads(variant.texts()[reflection_name])
+        programs = _programs(reflection, variant.texts())
+        names = list(reflection["stages"])
+    stages: dict[str, str | None] = dict.fromkeys(names)
     chosen = []
     files: dict[str, tuple[str, Callable[[], str]]] = {}
     for _, stage_name, own, key, digest in programs:
@@ -663,17 +689,15 @@ def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | N
         text = _reflection(variant, reflection_name, programs, chosen)
         digest = text_hash(text)
         files[f"{variant.surface}/{reflection_name}"] = (digest, lambda: text)
-    record = {"programs": [list(p) for p in programs], "owners": chosen, "reflection": digest,
-              "wrote": [[name, d] for name, (d, _) in files.items()]}
+    record = {"programs": [list(p) for p in programs], "stages": names, "owners": chosen,
+              "reflection": digest, "wrote": [[name, d] for name, (d, _) in files.items()]}
     return record, files, stages
 
 
 def _stage_entries(reflection: dict) -> list[tuple[str, str, dict | None]]:
-    """(language, stage, the reflection's entry for that shader), HLSL first."""
-    stages = ("vertex", "pixel")
-    glsl = reflection.get("glsl") or {}
-    return [*(("hlsl", name, reflection["stages"][name]) for name in stages),
-            *(("glsl", name, glsl.get(name)) for name in stages)]
+    """(language, stage, the reflection's entry for that shader), in TARGETS order."""
+    return [(language, stage_name, entry) for language in TARGETS
+            for stage_name, entry in TARGETS[language].stage_files(reflection).items()]
 
 
 def _programs(reflection: dict, files: dict[str, str]) -> list[tuple[str, str, str, str, str]]:
