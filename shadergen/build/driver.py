@@ -8,13 +8,16 @@ file is written only when its content changes (temp file + rename), outputs of
 earlier builds that no variant produces any more are removed, and
 `OUT/shadergen-manifest.json` is written last.  A build that fails or is
 interrupted never writes the manifest, so a build system reruns it; cache
-entries are complete or absent.
+entries are complete or absent.  The whole build holds the manifest's lock
+(`lock.py`); the state of its last run (`state.py`: a stat index and each
+variant's placement) lets an unchanged variant cost a few `stat` calls.
 
 The path that finds everything in the cache imports nothing of the compiler.
 """
 
 from __future__ import annotations
 
+import gc
 import json
 import multiprocessing
 import os
@@ -26,6 +29,7 @@ import time
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -251,21 +255,24 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
     result = BuildResult()
     requests = list(requests) if requests is not None else requests_for(paths, options)
     cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
-    state = BuildState.load(cache.folder if options.use_cache else None,
-                            options.manifest_path)
+    with _without_gc():
+        state = BuildState.load(cache.folder if options.use_cache else None,
+                                options.manifest_path)
     roots = [*options.template_dirs, data_dir("templates")]
     templates = tree_hash(roots, state.index.file_hash)
     result.inputs |= {str(p) for root in roots if root.is_dir()
                       for p in sorted(root.rglob("*")) if p.is_file()}
     result.inputs |= {str(p) for p in extra_inputs}
     workers = options.jobs or os.cpu_count() or 1
-    misses = _from_cache_or_misses(requests, options, cache, templates, result, state)
+    with _without_gc():
+        misses = _from_cache_or_misses(requests, options, cache, templates, result, state)
     _stop_if_cancelled(None)
     generated = _generate_all([request for request, _, _ in misses], options, workers)
     # glslang runs in a thread pool; results are collected in request order, so the
-    # output is the same for any -j.  At most `window` surfaces are in flight, so a
-    # large build holds a few surfaces' texts at a time, not all of them.
-    window = 2 * workers + 2
+    # output is the same for any -j.  At most `window` surfaces wait for glslang, so a
+    # large build holds a few surfaces' texts at a time, not all of them (with -j1, none:
+    # generation and validation take turns, as they always did).
+    window = workers - 1
     with tempfile.TemporaryDirectory(prefix="shadergen-validate-") as folder, \
             ThreadPoolExecutor(max_workers=workers) as pool:
         pending: deque[_Pending] = deque()
@@ -288,12 +295,26 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
-    _place(result, options, state, write_manifest=not failed)
-    if not failed:
-        state.index.prune()
-    state.save()
+    with _without_gc():
+        _place(result, options, state, write_manifest=not failed)
+        if not failed:
+            state.index.prune()
+        state.save()
     result.seconds = time.perf_counter() - start
     return result
+
+
+@contextmanager
+def _without_gc() -> Iterator[None]:
+    """No cycle collection while bookkeeping builds many small, acyclic containers (a
+    large project's records): the collector would rescan them all, again and again."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:
@@ -427,13 +448,10 @@ def _from_cache(cache: Cache, request_key: str, state: BuildState, options: Buil
     out = []
     try:
         for surface, pass_name, mesh, key, source, defines in produced:
-            files = None
-            if not (_intact(state, key, options.out) and cache.has(key)):
-                entry = cache.load(key)
-                if entry is None:
-                    return None
-                files = entry.files
-            out.append(BuiltVariant(surface, pass_name, mesh, key, files, inputs,
+            if not (_intact(state, key, options.out) and cache.has(key)) and \
+                    cache.load(key) is None:  # checked now, read again when placed
+                return None
+            out.append(BuiltVariant(surface, pass_name, mesh, key, None, inputs,
                                     source, defines, _loader(cache, key)))
     except (TypeError, ValueError):
         return None
@@ -452,10 +470,9 @@ def _intact(state: BuildState, key: str, out: Path) -> bool:
     placed = state.placed.get(key)
     if placed is None:
         return False
-    folder = os.fspath(out)
+    folder = os.path.abspath(out) + os.sep
     try:
-        return all(state.index.matches(os.path.join(folder, name), digest)
-                   for name, digest in placed["wrote"])
+        return all(state.index.matches(folder + name, digest) for name, digest in placed["wrote"])
     except (TypeError, ValueError, KeyError):
         return False
 
@@ -595,8 +612,9 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
     data (or else content) shows that hash is not touched.
     """
     out = options.out
+    folder = os.path.abspath(out) + os.sep
     owners: dict[str, str] = {}
-    outputs: dict[str, tuple[str, Callable[[], str]]] = {}  # file -> (hash, its text)
+    outputs: set[str] = set()
     placed: dict[str, dict] = {}
     manifest_variants = []
     for variant in sorted(result.variants,
@@ -604,12 +622,22 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
         try:
             record, files, stages = _placement(variant, owners, state.placed.get(variant.key),
                                                result)
+            # a program's owner is final once met in this order: write as we go, then let
+            # the texts go (they are in the cache), so memory does not grow with the build
+            for relative, (digest, text_of) in files.items():
+                if not state.index.matches(folder + relative, digest):
+                    path = out / relative
+                    write_atomically(path, text_of())
+                    state.index.remember(path, digest)
+                    result.written.append(path)
         except _Damaged:
             result.diagnostics.append(Diagnostic.error(
                 f"the cache entry of {variant.surface} ({variant.pass_name}, {variant.mesh}) "
                 "was damaged during the build; it is discarded: run the build again"))
             write_manifest = False
             continue
+        if variant.loader is not None:
+            variant.files = None
         placed[variant.key] = record
         outputs.update(files)
         manifest_variants.append({
@@ -620,20 +648,14 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
             **stages,
         })
     state.placed = placed
-    folder = os.fspath(out)
-    for relative, (digest, text_of) in sorted(outputs.items()):
-        if not state.index.matches(os.path.join(folder, relative), digest):
-            path = out / relative
-            write_atomically(path, text_of())
-            state.index.remember(path, digest)
-            result.written.append(path)
+    result.written.sort()
     if not write_manifest:
         return
     _stop_if_cancelled(None)  # Ctrl-C while placing: no manifest
     manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
                 "variants": manifest_variants,
                 "files": sorted(outputs)}
-    _write_manifest(options.manifest_path, manifest, out, set(outputs), state, result)
+    _write_manifest(options.manifest_path, manifest, out, outputs, state, result)
 
 
 def _write_manifest(path: Path, manifest: dict, out: Path, outputs: set[str],

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import threading
 import traceback
@@ -42,6 +43,11 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
     failure: list[BaseException] = []
 
     def target() -> None:
+        # Ctrl-C must reach the main thread, waiting in join(): blocked here, and so in
+        # every thread and process this one starts, the kernel cannot deliver it elsewhere
+        # (where it would wait unseen until the work is done).
+        if hasattr(signal, "pthread_sigmask"):
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         try:
             result.append(function())
         except BaseException as error:  # re-raised on the calling thread

@@ -81,6 +81,8 @@ class StatIndex:
 
     def _key(self, path: str | Path) -> str:
         name = os.fspath(path)
+        if name.startswith("/") and "/." not in name and "//" not in name:
+            return name  # absolute and normal already (the build's own output paths)
         return os.path.normpath(name if os.path.isabs(name) else os.path.join(self._cwd, name))
 
     def file_hash(self, path: str | Path) -> str | None:
