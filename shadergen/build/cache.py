@@ -45,6 +45,7 @@ class Cache:
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
+        self._present: set[str] | None = None  # entry folders, listed at the first `has`
 
     # ------------------------------------------------------------ dependency records
 
@@ -77,8 +78,13 @@ class Cache:
     # ------------------------------------------------------------ entries
 
     def has(self, key: str) -> bool:
-        """An entry is there (not checked: `load` checks it)."""
-        return os.path.isfile(os.path.join(self.folder, "entries", key, "entry.json"))
+        """An entry is there (not checked: `load` checks it); the folder is listed once."""
+        if self._present is None:
+            try:
+                self._present = set(os.listdir(self.folder / "entries"))
+            except OSError:
+                self._present = set()
+        return key in self._present
 
     def load(self, key: str) -> Entry | None:
         folder = self.folder / "entries" / key

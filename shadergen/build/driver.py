@@ -446,9 +446,10 @@ def _from_cache(cache: Cache, request_key: str, state: BuildState, options: Buil
         return None
     inputs, produced = found
     out = []
+    folder = os.path.abspath(options.out) + os.sep
     try:
         for surface, pass_name, mesh, key, source, defines in produced:
-            if not (_intact(state, key, options.out) and cache.has(key)) and \
+            if not (_intact(state, key, folder) and cache.has(key)) and \
                     cache.load(key) is None:  # checked now, read again when placed
                 return None
             out.append(BuiltVariant(surface, pass_name, mesh, key, None, inputs,
@@ -465,12 +466,12 @@ def _loader(cache: Cache, key: str) -> Callable[[], dict[str, str] | None]:
     return load
 
 
-def _intact(state: BuildState, key: str, out: Path) -> bool:
-    """Every file the variant's last placement wrote still holds what it wrote."""
+def _intact(state: BuildState, key: str, folder: str) -> bool:
+    """Every file the variant's last placement wrote (under `folder`, absolute, ending in
+    a separator) still holds what it wrote."""
     placed = state.placed.get(key)
     if placed is None:
         return False
-    folder = os.path.abspath(out) + os.sep
     try:
         return all(state.index.matches(folder + name, digest) for name, digest in placed["wrote"])
     except (TypeError, ValueError, KeyError):
@@ -655,14 +656,17 @@ def _place(result: BuildResult, options: BuildOptions, state: BuildState,
     manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
                 "variants": manifest_variants,
                 "files": sorted(outputs)}
-    _write_manifest(options.manifest_path, manifest, out, outputs, state, result)
+    fingerprint = text_hash("\n".join(
+        [MANIFEST_FORMAT, __version__, *(f"{v['key']} {' '.join(placed[v['key']]['owners'])}"
+                                         for v in manifest_variants)]))
+    _write_manifest(options.manifest_path, manifest, fingerprint, out, outputs, state, result)
 
 
-def _write_manifest(path: Path, manifest: dict, out: Path, outputs: set[str],
+def _write_manifest(path: Path, manifest: dict, data: str, out: Path, outputs: set[str],
                     state: BuildState, result: BuildResult) -> None:
     """Drop outputs of earlier builds that nothing produces now, then write the manifest;
-    both only when its data changed (hashed without the slow indenting encoder)."""
-    data = combine(manifest)
+    both only when its data changed.  `data` fingerprints the data without encoding it:
+    a variant's key fixes its entry but for the files owning its programs."""
     if len(state.manifest) == 2 and state.manifest[0] == data and \
             state.index.matches(path, state.manifest[1]):
         return
@@ -685,9 +689,9 @@ def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | N
     programs = None
     if isinstance(previous, dict) and isinstance(previous.get("programs"), list) and \
             isinstance(previous.get("stages"), list):
-        programs = [tuple(p) for p in previous["programs"]]
+        programs = previous["programs"]
         names = previous["stages"]
-    if programs is None or any(len(p) != 5 for p in programs):
+    if programs is None or not all(isinstance(p, list) and len(p) == 5 for p in programs):
         previous = None
         reflection = json.loads(variant.texts()[reflection_name])
         programs = _programs(reflection, variant.texts())
@@ -711,7 +715,8 @@ def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | N
         text = _reflection(variant, reflection_name, programs, chosen)
         digest = text_hash(text)
         files[f"{variant.surface}/{reflection_name}"] = (digest, lambda: text)
-    record = {"programs": [list(p) for p in programs], "stages": names, "owners": chosen,
+    record = {"programs": [list(p) for p in programs] if previous is None else programs,
+              "stages": names, "owners": chosen,
               "reflection": digest, "wrote": [[name, d] for name, (d, _) in files.items()]}
     return record, files, stages
 
