@@ -16,7 +16,8 @@ Arrays = dict[str, np.ndarray]
 
 
 def _finish(position: np.ndarray, normal: np.ndarray, uv: np.ndarray,
-            indices: np.ndarray) -> Arrays:
+            indices: np.ndarray, uv1: np.ndarray | None = None) -> Arrays:
+    """All vertex inputs; `uv1` (the unique lightmap UVs) defaults to uv0 with u, v swapped."""
     count = len(position)
     tangent = np.zeros((count, 4), np.float32)
     tangent[:, :3] = _tangents(position, normal, uv, indices)
@@ -30,7 +31,8 @@ def _finish(position: np.ndarray, normal: np.ndarray, uv: np.ndarray,
     bones[:, 1] = 1
     return {
         "position": position.astype(np.float32), "normal": normal.astype(np.float32),
-        "tangent": tangent, "uv0": uv.astype(np.float32), "uv1": uv[:, ::-1].astype(np.float32),
+        "tangent": tangent, "uv0": uv.astype(np.float32),
+        "uv1": (uv[:, ::-1] if uv1 is None else uv1).astype(np.float32),
         "color": np.concatenate([np.ones((count, 3)), np.full((count, 1), 1.0)],
                                 axis=1).astype(np.float32),
         "boneIndices": bones, "boneWeights": weights, "indices": indices.astype(np.uint32),
@@ -79,11 +81,16 @@ def _grid_indices(columns: int, rows: int) -> np.ndarray:
 
 
 def box(size: float = 1.0) -> Arrays:
-    """A cube with flat faces (24 vertices), `size` on each side."""
+    """A cube with flat faces (24 vertices), `size` on each side.
+
+    uv0 spans [0, 1] on every face; uv1 lays the faces out on a 3 x 2 grid with a
+    gutter of 1/16 of a cell, so a lightmap texel belongs to one face only.
+    """
     faces = [((1, 0, 0), (0, 0, -1)), ((-1, 0, 0), (0, 0, 1)), ((0, 1, 0), (1, 0, 0)),
              ((0, -1, 0), (1, 0, 0)), ((0, 0, 1), (1, 0, 0)), ((0, 0, -1), (-1, 0, 0))]
-    positions, normals, uvs, indices = [], [], [], []
-    for normal, right in faces:
+    positions, normals, uvs, uv1s, indices = [], [], [], [], []
+    gutter = 1.0 / 16.0
+    for face, (normal, right) in enumerate(faces):
         n, r = np.array(normal, float), np.array(right, float)
         up = np.cross(n, r)
         base = len(positions)
@@ -91,9 +98,11 @@ def box(size: float = 1.0) -> Arrays:
             positions.append((n * 0.5 + r * (u - 0.5) + up * (v - 0.5)) * size)
             normals.append(n)
             uvs.append((u, v))
+            uv1s.append(((face % 3 + gutter + u * (1 - 2 * gutter)) / 3,
+                         (face // 3 + gutter + v * (1 - 2 * gutter)) / 2))
         indices += [base, base + 2, base + 1, base + 1, base + 2, base + 3]
     return _finish(np.array(positions), np.array(normals), np.array(uvs),
-                   np.array(indices, np.uint32))
+                   np.array(indices, np.uint32), np.array(uv1s))
 
 
 def sphere(radius: float = 0.5, rings: int = 12, segments: int = 16) -> Arrays:

@@ -1,0 +1,226 @@
+"""A whole bake: photons, the texels' density estimates, the final gather, the fp16 maps.
+
+Each of the three phases is split into independent tasks (photon chunks, texel
+tiles) submitted to a `concurrent.futures.Executor`: `InlineExecutor` for one
+job, a `ProcessPoolExecutor` locally, or a cluster's executor (Dask's
+`Client.get_executor()`).  Tasks read their inputs from files in a work folder
+(the scene, the texels, the photons, the irradiance cache) that each worker
+loads once, so a task message is a few numbers and the work folder must be
+visible to every worker (a shared filesystem on a cluster).  Random numbers are
+seeded per chunk and tile, so the result does not depend on the executor or the
+number of jobs.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import shutil
+import tempfile
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor, Future, as_completed
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shadergen.render.lightmap import sh
+from shadergen.render.lightmap.gather import IrradianceCache, density, gather
+from shadergen.render.lightmap.photons import Emitter, PhotonMap, Photons, plan, trace
+from shadergen.render.lightmap.raster import dilate
+from shadergen.render.lightmap.scene import BakeScene
+from shadergen.render.lightmap.texels import Texels, texels
+from shadergen.render.lightmap.tracer import Tracer
+
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class BakeSettings:
+    resolution: int = 128        # texels per side of every chart's lightmap
+    photons: int = 1_000_000     # photons emitted (all lights together)
+    gather: int = 64             # final gather rays per texel
+    nearest: int = 64            # photons per density estimate
+    sampling: str = "cosine"     # gather directions: cosine | uniform
+    seed: int = 1
+    tile: int = 2048             # texels per task
+    chunks: int = 8              # photon-tracing tasks
+    dilation: int = 2            # texels grown around every chart
+
+
+@dataclass
+class BakeResult:
+    scene: BakeScene
+    texels: Texels
+    settings: BakeSettings
+    coefficients: np.ndarray     # (X, 3, 4) float64: the covered texels, as gathered
+    maps: np.ndarray             # (C, R, R, 3, 4) float16: dilated, clamped, finite
+    stats: dict[str, Any] = field(default_factory=dict)
+
+
+class InlineExecutor(Executor):
+    """Runs each task at submit, in this process: one job, no pickling."""
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as error:
+            future.set_exception(error)
+        return future
+
+
+def process_executor(jobs: int) -> Executor:
+    if jobs <= 1:
+        return InlineExecutor()
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=jobs)
+
+
+def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = None,
+         progress: Progress | None = None, work_dir: Path | None = None) -> BakeResult:
+    """Bake the scene's indirect light into L1 SH per texel through `executor`."""
+    executor = executor or InlineExecutor()
+    report = progress or (lambda phase, done, total: None)
+    own_work = work_dir is None
+    work = Path(tempfile.mkdtemp(prefix="shadergen-bake-")) if own_work else work_dir
+    work.mkdir(parents=True, exist_ok=True)
+    timings: dict[str, float] = {}
+    try:
+        start = time.perf_counter()
+        cover = texels(scene, settings.resolution)
+        _save(work / "scene.pkl", (scene, cover))
+        timings["raster_s"] = time.perf_counter() - start
+
+        mark = time.perf_counter()
+        emitters = plan(scene, settings.photons)
+        parts = _run(executor, report, "photons",
+                     [(_trace_task, str(work), emitters, k, settings.chunks, settings.seed)
+                      for k in range(settings.chunks)])
+        photons = Photons.join(parts)
+        np.savez(work / "photons.npz", position=photons.position,
+                 direction=photons.direction, power=photons.power)
+        timings["photons_s"] = time.perf_counter() - mark
+
+        mark = time.perf_counter()
+        tiles = [(s, min(s + settings.tile, len(cover))) for s in range(0, len(cover),
+                                                                          settings.tile)]
+        estimates = _run(executor, report, "density",
+                         [(_density_task, str(work), a, b, settings.nearest) for a, b in tiles])
+        front = np.concatenate([e[0] for e in estimates]) if estimates else np.zeros((0, 3))
+        back = np.concatenate([e[1] for e in estimates]) if estimates else np.zeros((0, 3))
+        cache = IrradianceCache.build(cover, len(scene.charts), front, back, settings.dilation)
+        np.savez(work / "cache.npz", front=cache.front, back=cache.back, filled=cache.filled)
+        timings["density_s"] = time.perf_counter() - mark
+
+        mark = time.perf_counter()
+        gathered = _run(executor, report, "gather",
+                        [(_gather_task, str(work), a, b, settings.gather, settings.seed,
+                          settings.sampling) for a, b in tiles])
+        coefficients = (np.concatenate([g[0] for g in gathered]) if gathered
+                        else np.zeros((0, 3, 4)))
+        rejected_samples = sum(g[1] for g in gathered)
+        timings["gather_s"] = time.perf_counter() - mark
+
+        maps, rejected, clamped = _maps(cover, len(scene.charts), coefficients, settings.dilation)
+        timings["bake_s"] = time.perf_counter() - start
+    finally:
+        _forget(str(work))
+        if own_work:
+            shutil.rmtree(work, ignore_errors=True)
+        else:
+            for name in ("scene.pkl", "photons.npz", "cache.npz"):
+                (work / name).unlink(missing_ok=True)
+    stats = {"texels": len(cover), "photons_emitted": sum(e.photons for e in emitters),
+             "photons_stored": len(photons.position), "nonfinite_samples": rejected_samples,
+             "nonfinite_texels": rejected, "clamped_texels": clamped, **timings,
+             "settings": asdict(settings)}
+    return BakeResult(scene, cover, settings, coefficients, maps, stats)
+
+
+def _maps(cover: Texels, charts: int, coefficients: np.ndarray,
+          passes: int) -> tuple[np.ndarray, int, int]:
+    size = cover.resolution
+    full = np.zeros((charts, size, size, 3, 4))
+    filled = np.zeros((charts, size, size), bool)
+    full[cover.chart, cover.row, cover.col] = coefficients
+    filled[cover.chart, cover.row, cover.col] = True
+    for c in range(charts):
+        full[c], _ = dilate(full[c], filled[c], passes)
+    return sh.to_fp16(full)
+
+
+def _run(executor: Executor, report: Progress, phase: str, tasks: list[tuple]) -> list:
+    """Submit every task, report progress as they finish, return results in task order."""
+    futures = {executor.submit(task[0], *task[1:]): n for n, task in enumerate(tasks)}
+    results: list[Any] = [None] * len(tasks)
+    report(phase, 0, len(tasks))
+    for done, future in enumerate(as_completed(futures), 1):
+        results[futures[future]] = future.result()
+        report(phase, done, len(tasks))
+    return results
+
+
+# ------------------------------------------------------------------ worker side
+
+_STATE: dict[tuple[str, str], Any] = {}
+
+
+def _save(path: Path, value: object) -> None:
+    with open(path, "wb") as stream:
+        pickle.dump(value, stream, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def _load(work: str, name: str) -> Any:
+    """A work-folder input, loaded once per process and file version."""
+    path = Path(work) / name
+    stat = os.stat(path)
+    key = (work, f"{name}:{stat.st_mtime_ns}:{stat.st_size}")
+    if key not in _STATE:
+        for old in [k for k in _STATE if k[0] == work and k[1].startswith(name + ":")]:
+            del _STATE[old]
+        if name == "scene.pkl":
+            with open(path, "rb") as stream:
+                scene, cover = pickle.load(stream)
+            _STATE[key] = (scene, cover, Tracer(scene.triangles))
+        elif name == "photons.npz":
+            with np.load(path) as data:
+                _STATE[key] = Photons(data["position"], data["direction"], data["power"])
+        else:
+            with np.load(path) as data:
+                _STATE[key] = IrradianceCache(data["front"], data["back"], data["filled"])
+    return _STATE[key]
+
+
+def _forget(work: str) -> None:
+    for key in [k for k in _STATE if k[0] == work]:
+        del _STATE[key]
+
+
+def _trace_task(work: str, emitters: list[Emitter], chunk: int, chunks: int,
+                seed: int) -> Photons:
+    scene, _, tracer = _load(work, "scene.pkl")
+    return trace(scene, tracer, emitters, chunk, chunks, seed)
+
+
+def _density_task(work: str, start: int, stop: int, nearest: int) -> tuple[np.ndarray, ...]:
+    _, cover, _ = _load(work, "scene.pkl")
+    photons = _load(work, "photons.npz")
+    key = (work, f"map:{id(photons)}:{nearest}")
+    if key not in _STATE:
+        _STATE[key] = PhotonMap(photons, nearest)
+    return density(_STATE[key], cover.take(slice(start, stop)))
+
+
+def _gather_task(work: str, start: int, stop: int, rays: int, seed: int,
+                 sampling: str) -> tuple[np.ndarray, int]:
+    scene, cover, tracer = _load(work, "scene.pkl")
+    cache = _load(work, "cache.npz")
+    return gather(scene, tracer, cache, cover.take(slice(start, stop)), rays, seed, sampling)
+
+
+def tiles_of(count: int, tile: int) -> Iterable[tuple[int, int]]:
+    return ((s, min(s + tile, count)) for s in range(0, count, tile))
