@@ -58,9 +58,13 @@ class BakeScene:
 
     @cached_property
     def face_normals(self) -> np.ndarray:
+        """Unit geometric normals on the side the vertex normals point to (the front), whatever
+        the winding: emission leaves the front, and a ray hitting it from there sees it."""
         t = self.triangles.astype(np.float64)
         n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
-        return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
+        flip = np.sum(n * self.vertex_normals.sum(axis=1), axis=1) < 0.0
+        return np.where(flip[:, None], -n, n)
 
     @cached_property
     def areas(self) -> np.ndarray:

@@ -1,0 +1,162 @@
+"""`shadergen bench lightmap`: baked indirect irradiance against a brute-force reference.
+
+For every photon count and gather ray count the scene is baked (the whole bake,
+timed) and the stored fp16 coefficients are reconstructed with each
+reconstruction at a fixed random sample of covered texels, where the path-traced
+reference (reference.py, cached) gives the indirect irradiance.  `rel_rmse` is
+RMSE / mean over those texels and the three channels; `l1_floor` is the same for
+the reference's own L1 projection, so estimator and basis errors are told
+apart.  The largest configuration is also baked with each `--jobs` count, side by
+side, for the parallel speed-up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.device import host
+
+COLUMNS = ["photons", "gather_rays", "jobs", "reconstruction", "bake_s", "rel_rmse", "l1_floor",
+           "nonfinite"]
+DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "samples" / "scenes" / "room.toml"
+
+
+def _numbers(text: str) -> list[int]:
+    try:
+        values = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers: {text!r}") from None
+    if not values or min(values) < 1:
+        raise argparse.ArgumentTypeError(f"expected positive integers: {text!r}")
+    return values
+
+
+def _default_cache() -> Path:
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    return base / "shadergen" / "lightmap-reference"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scene", type=Path, default=DEFAULT_SCENE, metavar="FILE")
+    parser.add_argument("--resolution", type=int, default=128, metavar="R")
+    parser.add_argument("--photons", type=_numbers, default=[100_000, 300_000, 1_000_000],
+                        metavar="N,N,...")
+    parser.add_argument("--gather", type=_numbers, default=[16, 64], metavar="M,M,...")
+    parser.add_argument("--jobs", type=_numbers, default=[1, 2], metavar="J,J,...",
+                        help="job counts for the speed-up of the largest configuration")
+    parser.add_argument("--nearest", type=int, default=64, metavar="K")
+    parser.add_argument("--sampling", choices=("cosine", "uniform"), default="cosine")
+    parser.add_argument("--paths", type=int, default=4096,
+                        help="reference paths per texel (default 4096)")
+    parser.add_argument("--reference-texels", type=int, default=1024, metavar="X",
+                        help="covered texels sampled for the error (default 1024)")
+    parser.add_argument("--reference-cache", type=Path, default=None, metavar="DIR",
+                        help="where references are cached (default ~/.cache/shadergen/"
+                             "lightmap-reference)")
+    parser.add_argument("--refresh-reference", action="store_true",
+                        help="recompute the reference even when cached")
+
+
+def run(args: argparse.Namespace) -> BenchResult:
+    from shadergen.render.core.scene_file import load_render_scene
+    from shadergen.render.lightmap import sh
+    from shadergen.render.lightmap.bake import BakeSettings, bake, process_executor
+    from shadergen.render.lightmap.reference import reference
+    from shadergen.render.lightmap.scene import bake_scene
+    from shadergen.render.lightmap.texels import texels
+
+    scene = bake_scene(load_render_scene(args.scene))
+    cover = texels(scene, args.resolution)
+    rng = np.random.default_rng(7)
+    pick = np.sort(rng.choice(len(cover), size=min(args.reference_texels, len(cover)),
+                              replace=False))
+    probes = cover.take(pick)
+    jobs_max = max(args.jobs)
+    started = time.perf_counter()
+    with process_executor(jobs_max) as executor:
+        truth, cached = reference(scene, probes, args.paths, 11, executor,
+                                  args.reference_cache or _default_cache(),
+                                  args.refresh_reference)
+    reference_s = time.perf_counter() - started
+    mean = float(truth.irradiance.mean())
+    floors = {m: _rel_rmse(sh.irradiance(truth.coefficients, probes.normal, m),
+                           truth.irradiance, mean) for m in sh.RECONSTRUCTIONS}
+    configs = [(p, g, jobs_max) for p in args.photons for g in args.gather]
+    largest = (max(args.photons), max(args.gather))
+    configs += [(*largest, j) for j in sorted(set(args.jobs)) if j != jobs_max]
+    rows, times = [], {}
+    for photons, rays, jobs in configs:
+        settings = BakeSettings(resolution=args.resolution, photons=photons, gather=rays,
+                                nearest=args.nearest, sampling=args.sampling)
+        with process_executor(jobs) as executor:
+            result = bake(scene, settings, executor)
+        stored = result.maps[probes.chart, probes.row, probes.col].astype(np.float64)
+        nonfinite = (result.stats["nonfinite_samples"] + result.stats["nonfinite_texels"] +
+                     int((~np.isfinite(result.maps.astype(np.float64))).sum()))
+        times[(photons, rays, jobs)] = result.stats["bake_s"]
+        for method in sh.RECONSTRUCTIONS:
+            estimate = sh.irradiance(stored, probes.normal, method)
+            rows.append({"photons": photons, "gather_rays": rays, "jobs": jobs,
+                         "reconstruction": method, "bake_s": result.stats["bake_s"],
+                         "rel_rmse": _rel_rmse(estimate, truth.irradiance, mean),
+                         "l1_floor": floors[method], "nonfinite": nonfinite})
+    noise = float(np.sqrt(np.mean(truth.error ** 2)) / mean)
+    notes = [f"scene {args.scene.name}: {len(scene.charts)} lightmaps of {args.resolution}^2, "
+             f"{len(cover)} covered texels; error at {len(probes)} random covered texels",
+             f"reference: {args.paths} cosine-weighted paths per texel "
+             f"({'cached' if cached else f'computed in {reference_s:.1f} s'}), "
+             f"its own noise (RMS standard error / mean) {noise:.4f}",
+             f"gather sampling {args.sampling}, {args.nearest} photons per estimate"]
+    singles = {j: t for (p, g, j), t in times.items() if (p, g) == largest}
+    if 1 in singles:
+        for jobs, seconds in sorted(singles.items()):
+            if jobs != 1:
+                notes.append(f"speed-up -j{jobs} vs -j1 at {largest[0]} photons, {largest[1]} "
+                             f"rays: {singles[1] / seconds:.2f}x ({singles[1]:.1f} s vs "
+                             f"{seconds:.1f} s, side by side in this run)")
+    device = host()
+    return BenchResult("lightmap", COLUMNS, rows, device, notes,
+                       {"resolution": args.resolution, "reference_texels": len(probes),
+                        "paths": args.paths, "reference_noise": noise})
+
+
+def _rel_rmse(estimate: np.ndarray, truth: np.ndarray, mean: float) -> float:
+    return float(np.sqrt(np.mean((estimate - truth) ** 2)) / max(mean, 1e-30))
+
+
+def plot(result: BenchResult, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.2))
+    jobs = max(r["jobs"] for r in result.rows)
+    for number, method in enumerate(sorted({r["reconstruction"] for r in result.rows})):
+        rows = sorted((r for r in result.rows if r["reconstruction"] == method
+                       and r["jobs"] == jobs), key=lambda r: r["bake_s"])
+        colour = f"C{number}"
+        axes.plot([r["bake_s"] for r in rows], [r["rel_rmse"] for r in rows], "o-",
+                  color=colour, label=method)
+        for r in rows:
+            axes.annotate(f"{r['photons'] // 1000}k/{r['gather_rays']}",
+                          (r["bake_s"], r["rel_rmse"]), fontsize=6, color=colour)
+        axes.axhline(rows[0]["l1_floor"], color=colour, linestyle="--", linewidth=0.8)
+    axes.set_xlabel(f"bake time (s, -j{jobs})")
+    axes.set_ylabel("relative RMSE of indirect irradiance")
+    axes.set_title("Photon-mapped L1 SH lightmaps (dashed: L1 floor)")
+    axes.legend()
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+BENCHMARK = Benchmark("lightmap", "photon-mapped L1 SH lightmaps: error vs bake time",
+                      add_arguments, run, plot)
