@@ -297,7 +297,7 @@ def test_bench_lightmap_reports_every_column(tmp_path):
                               "--paths", "64", "--reference-texels", "32",
                               "--reference-cache", str(tmp_path)])
     result = BENCHMARK.run(args)
-    assert len(result.rows) == 2 * len(sh.RECONSTRUCTIONS)
+    assert len(result.rows) == 2 * 2 * len(sh.RECONSTRUCTIONS)  # photons x normals x methods
     for row in result.rows:
         assert set(row) >= {"photons", "gather_rays", "reconstruction", "bake_s", "rel_rmse",
                             "l1_floor", "nonfinite"}

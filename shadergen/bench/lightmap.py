@@ -6,8 +6,11 @@ reconstruction at a fixed random sample of covered texels, where the path-traced
 reference (reference.py, cached) gives the indirect irradiance.  `rel_rmse` is
 RMSE / mean over those texels and the three channels; `l1_floor` is the same for
 the reference's own L1 projection, so estimator and basis errors are told
-apart.  The largest configuration is also baked with each `--jobs` count, side by
-side, for the parallel speed-up.
+apart.  Each is measured for the texel's own normal and for a normal tilted by
+30 degrees in a random direction (what a normal map does; its reference is
+traced about the tilted normal, the surface blocking what lies below it).  The
+largest configuration is also baked with each `--jobs` count, side by side, for
+the parallel speed-up.
 """
 
 from __future__ import annotations
@@ -22,8 +25,9 @@ import numpy as np
 from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host
 
-COLUMNS = ["photons", "gather_rays", "jobs", "reconstruction", "bake_s", "rel_rmse", "l1_floor",
-           "nonfinite"]
+COLUMNS = ["photons", "gather_rays", "jobs", "normal", "reconstruction", "bake_s", "rel_rmse",
+           "l1_floor", "nonfinite"]
+TILT_DEGREES = 30.0
 DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "samples" / "scenes" / "room.toml"
 
 
@@ -83,10 +87,16 @@ def run(args: argparse.Namespace) -> BenchResult:
         truth, cached = reference(scene, probes, args.paths, 11, executor,
                                   args.reference_cache or _default_cache(),
                                   args.refresh_reference)
+        tilted = _tilted(probes.normal, probes.face_normal, np.random.default_rng(8))
+        truth_tilted, cached_tilted = reference(
+            scene, probes, args.paths, 12, executor, args.reference_cache or _default_cache(),
+            args.refresh_reference, normals=tilted)
     reference_s = time.perf_counter() - started
-    mean = float(truth.irradiance.mean())
-    floors = {m: _rel_rmse(sh.irradiance(truth.coefficients, probes.normal, m),
-                           truth.irradiance, mean) for m in sh.RECONSTRUCTIONS}
+    cached = cached and cached_tilted
+    normals = {"texel": (probes.normal, truth), "tilted": (tilted, truth_tilted)}
+    means = {k: float(t.irradiance.mean()) for k, (_, t) in normals.items()}
+    floors = {(k, m): _rel_rmse(sh.irradiance(truth.coefficients, n, m), t.irradiance, means[k])
+              for k, (n, t) in normals.items() for m in sh.RECONSTRUCTIONS}
     configs = [(p, g, jobs_max) for p in args.photons for g in args.gather]
     largest = (max(args.photons), max(args.gather))
     configs += [(*largest, j) for j in sorted(set(args.jobs)) if j != jobs_max]
@@ -100,13 +110,15 @@ def run(args: argparse.Namespace) -> BenchResult:
         nonfinite = (result.stats["nonfinite_samples"] + result.stats["nonfinite_texels"] +
                      int((~np.isfinite(result.maps.astype(np.float64))).sum()))
         times[(photons, rays, jobs)] = result.stats["bake_s"]
-        for method in sh.RECONSTRUCTIONS:
-            estimate = sh.irradiance(stored, probes.normal, method)
-            rows.append({"photons": photons, "gather_rays": rays, "jobs": jobs,
-                         "reconstruction": method, "bake_s": result.stats["bake_s"],
-                         "rel_rmse": _rel_rmse(estimate, truth.irradiance, mean),
-                         "l1_floor": floors[method], "nonfinite": nonfinite})
-    noise = float(np.sqrt(np.mean(truth.error ** 2)) / mean)
+        for kind, (normal, target) in normals.items():
+            for method in sh.RECONSTRUCTIONS:
+                estimate = sh.irradiance(stored, normal, method)
+                rows.append({"photons": photons, "gather_rays": rays, "jobs": jobs,
+                             "normal": kind, "reconstruction": method,
+                             "bake_s": result.stats["bake_s"],
+                             "rel_rmse": _rel_rmse(estimate, target.irradiance, means[kind]),
+                             "l1_floor": floors[(kind, method)], "nonfinite": nonfinite})
+    noise = float(np.sqrt(np.mean(truth.error ** 2)) / means["texel"])
     notes = [f"scene {args.scene.name}: {len(scene.charts)} lightmaps of {args.resolution}^2, "
              f"{len(cover)} covered texels; error at {len(probes)} random covered texels",
              f"reference: {args.paths} cosine-weighted paths per texel "
@@ -126,6 +138,20 @@ def run(args: argparse.Namespace) -> BenchResult:
                         "paths": args.paths, "reference_noise": noise})
 
 
+def _tilted(normals: np.ndarray, faces: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Normals turned by TILT_DEGREES towards random tangents, kept above the surface."""
+    from shadergen.render.lightmap.sampling import frames
+
+    tangent, bitangent = frames(normals)
+    angle = rng.random(len(normals)) * 2 * np.pi
+    side = tangent * np.cos(angle)[:, None] + bitangent * np.sin(angle)[:, None]
+    tilt = np.radians(TILT_DEGREES)
+    turned = normals * np.cos(tilt) + side * np.sin(tilt)
+    below = np.sum(turned * faces, axis=1) < 0.2
+    turned[below] = normals[below]
+    return turned / np.linalg.norm(turned, axis=1, keepdims=True)
+
+
 def _rel_rmse(estimate: np.ndarray, truth: np.ndarray, mean: float) -> float:
     return float(np.sqrt(np.mean((estimate - truth) ** 2)) / max(mean, 1e-30))
 
@@ -139,19 +165,24 @@ def plot(result: BenchResult, path: Path) -> None:
     figure, axes = plt.subplots(figsize=(6.4, 4.2))
     jobs = max(r["jobs"] for r in result.rows)
     for number, method in enumerate(sorted({r["reconstruction"] for r in result.rows})):
-        rows = sorted((r for r in result.rows if r["reconstruction"] == method
-                       and r["jobs"] == jobs), key=lambda r: r["bake_s"])
         colour = f"C{number}"
-        axes.plot([r["bake_s"] for r in rows], [r["rel_rmse"] for r in rows], "o-",
-                  color=colour, label=method)
-        for r in rows:
-            axes.annotate(f"{r['photons'] // 1000}k/{r['gather_rays']}",
-                          (r["bake_s"], r["rel_rmse"]), fontsize=6, color=colour)
-        axes.axhline(rows[0]["l1_floor"], color=colour, linestyle="--", linewidth=0.8)
+        for kind, style in (("texel", "o-"), ("tilted", "s:")):
+            rows = sorted((r for r in result.rows if r["reconstruction"] == method
+                           and r["jobs"] == jobs and r["normal"] == kind),
+                          key=lambda r: r["bake_s"])
+            if not rows:
+                continue
+            axes.plot([r["bake_s"] for r in rows], [r["rel_rmse"] for r in rows], style,
+                      color=colour, label=f"{method}, {kind} normal")
+            for r in rows:
+                axes.annotate(f"{r['photons'] // 1000}k/{r['gather_rays']}",
+                              (r["bake_s"], r["rel_rmse"]), fontsize=6, color=colour)
+            axes.axhline(rows[0]["l1_floor"], color=colour, linestyle="--" if kind == "texel"
+                         else "-.", linewidth=0.8)
     axes.set_xlabel(f"bake time (s, -j{jobs})")
     axes.set_ylabel("relative RMSE of indirect irradiance")
-    axes.set_title("Photon-mapped L1 SH lightmaps (dashed: L1 floor)")
-    axes.legend()
+    axes.set_title("Photon-mapped L1 SH lightmaps (horizontal: L1 floors)")
+    axes.legend(fontsize=7)
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=120)

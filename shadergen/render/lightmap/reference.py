@@ -29,7 +29,7 @@ from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import Texels
 from shadergen.render.lightmap.tracer import EPSILON, Tracer
 
-VERSION = 1
+VERSION = 2
 MAX_DEPTH = 16
 
 
@@ -73,13 +73,22 @@ def direct(scene: BakeScene, tracer: Tracer, points: np.ndarray,
 
 def trace_paths(scene: BakeScene, tracer: Tracer, positions: np.ndarray, normals: np.ndarray,
                 face_normals: np.ndarray, paths: int, seed: int) -> Reference:
-    """The reference at texels (position, shading normal, oriented face normal), `paths` each."""
+    """The reference at texels (position, normal, oriented face normal), `paths` each.
+
+    `normals` may differ from the surface's (a normal map's): paths are cosine-weighted
+    about them and those leaving below the surface bring nothing (the surface blocks them);
+    the SH projection is then about that normal's hemisphere.
+    """
     rng = np.random.default_rng([seed, len(positions)])
     count = len(positions)
     u1, u2 = stratified(rng, (count,), paths)
     first, cos = cosine(np.broadcast_to(normals[:, None, :], (count, paths, 3)), u1, u2)
     origin = np.broadcast_to((positions + face_normals * OFFSET)[:, None, :], first.shape)
-    radiance = path_radiance(scene, tracer, origin.reshape(-1, 3), first.reshape(-1, 3), rng)
+    above = np.einsum("tmc,tc->tm", first, face_normals) > 0.0
+    radiance = np.zeros((count * paths, 3))
+    flat = above.reshape(-1)
+    radiance[flat] = path_radiance(scene, tracer, origin.reshape(-1, 3)[flat],
+                                   first.reshape(-1, 3)[flat], rng)
     radiance = radiance.reshape(count, paths, 3)
     samples = np.pi * radiance
     weight = np.pi / (paths * np.maximum(cos, 1e-6))
@@ -157,19 +166,23 @@ def save_cached(cache_dir: Path, key: str, reference: Reference) -> None:
 
 def reference(scene: BakeScene, texels: Texels, paths: int, seed: int,
               executor: Executor | None = None, cache_dir: Path | None = None,
-              refresh: bool = False, tile: int = 64) -> tuple[Reference, bool]:
-    """The reference at `texels`, from the cache unless `refresh`; returns it and whether it
-    came from the cache.  Tiles of texels run through `executor` (inline without one)."""
-    key = cache_key(scene, texels.position, texels.normal, paths, seed)
+              refresh: bool = False, tile: int = 64,
+              normals: np.ndarray | None = None) -> tuple[Reference, bool]:
+    """The reference at `texels` (for `normals` if given, else the texels' own), from the
+    cache unless `refresh`; returns it and whether it came from the cache.  Tiles of texels
+    run through `executor` (inline without one)."""
+    normals = texels.normal if normals is None else normals
+    key = cache_key(scene, np.concatenate([texels.position, texels.face_normal]), normals,
+                    paths, seed)
     if cache_dir is not None and not refresh:
         cached = load_cached(cache_dir, key)
         if cached is not None and len(cached.irradiance) == len(texels):
             return cached, True
     tasks = []
     for start in range(0, len(texels), tile):
-        part = texels.take(slice(start, start + tile))
-        tasks.append((scene, part.position, part.normal, part.face_normal, paths,
-                      seed * 1_000_003 + start))
+        part = slice(start, start + tile)
+        tasks.append((scene, texels.position[part], normals[part], texels.face_normal[part],
+                       paths, seed * 1_000_003 + start))
     if executor is None:
         results = [_task(*t) for t in tasks]
     else:
