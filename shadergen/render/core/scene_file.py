@@ -37,6 +37,7 @@ one is a diagnostic naming it and the file)::
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -239,7 +240,7 @@ def _texture(reader: _Reader, base: Path, name: str, value) -> TextureData:
         on = ((u // 8 + v // 8) % 2).astype(np.float32)
         texels = np.stack([0.25 + 0.6 * on] * 3 + [np.ones_like(on)], axis=-1)
     elif value == "noise":
-        rng = np.random.default_rng(abs(hash(name)) % 2**32)
+        rng = np.random.default_rng(zlib.crc32(name.encode()))  # stable across processes
         grey = rng.uniform(0.4, 1.0, (size, size)).astype(np.float32)
         texels = np.stack([grey] * 3 + [np.ones_like(grey)], axis=-1)
     elif value == "white":
