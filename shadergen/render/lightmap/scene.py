@@ -18,7 +18,7 @@ surface under an infinite emitter of emission e shows e).  Transparent surfaces
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -106,6 +106,7 @@ def bake_scene(scene: RenderScene) -> BakeScene:
     if not parts:
         raise ValueError("the scene has no opaque object to bake")
     joined = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    joined, charts = _without_degenerate(joined, charts)
     points = joined["triangles"].reshape(-1, 3)
     low, high = points.min(axis=0), points.max(axis=0)
     center = (low + high) / 2
@@ -113,6 +114,21 @@ def bake_scene(scene: RenderScene) -> BakeScene:
                      joined["uv"], joined["albedo"], joined["emission"], joined["chart_of"],
                      charts, list(scene.lights), center,
                      float(np.linalg.norm(high - low) / 2) + 1e-3)
+
+
+def _without_degenerate(joined: dict[str, np.ndarray],
+                        charts: list[Chart]) -> tuple[dict[str, np.ndarray], list[Chart]]:
+    """Drop triangles without area in world space (a sphere's pole row): no ray hits them and
+    no pixel samples their texels, and they have no normal to shoot gather rays about."""
+    t = joined["triangles"]
+    area = np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+    keep = area > 1e-10 * max(float(area.max()), 1e-30)
+    if keep.all():
+        return joined, charts
+    kept = np.cumsum(np.concatenate([[0], keep.astype(np.int64)]))
+    charts = [replace(c, first=int(kept[c.first]),
+                      count=int(kept[c.first + c.count] - kept[c.first])) for c in charts]
+    return {key: value[keep] for key, value in joined.items()}, charts
 
 
 def material_of(obj: SceneObject, include_dirs: list[Path]) -> Material:
