@@ -294,6 +294,7 @@ def test_bench_lightmap_reports_every_column(tmp_path):
     BENCHMARK.add_arguments(parser)
     args = parser.parse_args(["--scene", str(TINY_SCENE), "--resolution", "8",
                               "--photons", "3000,12000", "--gather", "8", "--jobs", "1",
+                              "--sampling", "uniform",
                               "--paths", "64", "--reference-texels", "32",
                               "--reference-cache", str(tmp_path)])
     result = BENCHMARK.run(args)

@@ -25,8 +25,8 @@ import numpy as np
 from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host
 
-COLUMNS = ["photons", "gather_rays", "jobs", "normal", "reconstruction", "bake_s", "rel_rmse",
-           "l1_floor", "nonfinite"]
+COLUMNS = ["photons", "gather_rays", "sampling", "jobs", "normal", "reconstruction", "bake_s",
+           "rel_rmse", "l1_floor", "nonfinite"]
 TILT_DEGREES = 30.0
 DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "samples" / "scenes" / "room.toml"
 
@@ -38,6 +38,13 @@ def _numbers(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(f"expected comma-separated integers: {text!r}") from None
     if not values or min(values) < 1:
         raise argparse.ArgumentTypeError(f"expected positive integers: {text!r}")
+    return values
+
+
+def _samplings(text: str) -> list[str]:
+    values = [v.strip() for v in text.split(",") if v.strip()]
+    if not values or any(v not in ("uniform", "cosine") for v in values):
+        raise argparse.ArgumentTypeError(f"expected uniform and/or cosine: {text!r}")
     return values
 
 
@@ -55,7 +62,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--jobs", type=_numbers, default=[1, 2], metavar="J,J,...",
                         help="job counts for the speed-up of the largest configuration")
     parser.add_argument("--nearest", type=int, default=64, metavar="K")
-    parser.add_argument("--sampling", choices=("cosine", "uniform"), default="cosine")
+    parser.add_argument("--sampling", type=_samplings, default=["uniform", "cosine"],
+                        metavar="S,S", help="gather sampling(s): uniform, cosine")
     parser.add_argument("--paths", type=int, default=4096,
                         help="reference paths per texel (default 4096)")
     parser.add_argument("--reference-texels", type=int, default=1024, metavar="X",
@@ -97,23 +105,26 @@ def run(args: argparse.Namespace) -> BenchResult:
     means = {k: float(t.irradiance.mean()) for k, (_, t) in normals.items()}
     floors = {(k, m): _rel_rmse(sh.irradiance(truth.coefficients, n, m), t.irradiance, means[k])
               for k, (n, t) in normals.items() for m in sh.RECONSTRUCTIONS}
-    configs = [(p, g, jobs_max) for p in args.photons for g in args.gather]
+    first = args.sampling[0]
+    configs = [(p, g, first, jobs_max) for p in args.photons for g in args.gather]
     largest = (max(args.photons), max(args.gather))
-    configs += [(*largest, j) for j in sorted(set(args.jobs)) if j != jobs_max]
+    configs += [(*largest, s, jobs_max) for s in args.sampling[1:]]
+    configs += [(*largest, first, j) for j in sorted(set(args.jobs)) if j != jobs_max]
     rows, times = [], {}
-    for photons, rays, jobs in configs:
+    for photons, rays, sampling, jobs in configs:
         settings = BakeSettings(resolution=args.resolution, photons=photons, gather=rays,
-                                nearest=args.nearest, sampling=args.sampling)
+                                nearest=args.nearest, sampling=sampling)
         with process_executor(jobs) as executor:
             result = bake(scene, settings, executor)
         stored = result.maps[probes.chart, probes.row, probes.col].astype(np.float64)
         nonfinite = (result.stats["nonfinite_samples"] + result.stats["nonfinite_texels"] +
                      int((~np.isfinite(result.maps.astype(np.float64))).sum()))
-        times[(photons, rays, jobs)] = result.stats["bake_s"]
+        times[(photons, rays, sampling, jobs)] = result.stats["bake_s"]
         for kind, (normal, target) in normals.items():
             for method in sh.RECONSTRUCTIONS:
                 estimate = sh.irradiance(stored, normal, method)
-                rows.append({"photons": photons, "gather_rays": rays, "jobs": jobs,
+                rows.append({"photons": photons, "gather_rays": rays, "sampling": sampling,
+                             "jobs": jobs,
                              "normal": kind, "reconstruction": method,
                              "bake_s": result.stats["bake_s"],
                              "rel_rmse": _rel_rmse(estimate, target.irradiance, means[kind]),
@@ -124,8 +135,9 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"reference: {args.paths} cosine-weighted paths per texel "
              f"({'cached' if cached else f'computed in {reference_s:.1f} s'}), "
              f"its own noise (RMS standard error / mean) {noise:.4f}",
-             f"gather sampling {args.sampling}, {args.nearest} photons per estimate"]
-    singles = {j: t for (p, g, j), t in times.items() if (p, g) == largest}
+             f"{args.nearest} photons per estimate; the other samplings at the largest "
+             f"configuration only"]
+    singles = {j: t for (p, g, s, j), t in times.items() if (p, g, s) == (*largest, first)}
     if 1 in singles:
         for jobs, seconds in sorted(singles.items()):
             if jobs != 1:
@@ -168,7 +180,8 @@ def plot(result: BenchResult, path: Path) -> None:
         colour = f"C{number}"
         for kind, style in (("texel", "o-"), ("tilted", "s:")):
             rows = sorted((r for r in result.rows if r["reconstruction"] == method
-                           and r["jobs"] == jobs and r["normal"] == kind),
+                           and r["jobs"] == jobs and r["normal"] == kind
+                           and r["sampling"] == result.rows[0]["sampling"]),
                           key=lambda r: r["bake_s"])
             if not rows:
                 continue

@@ -27,8 +27,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="final gather rays per texel (default 64)")
     lightmap.add_argument("--nearest", type=int, default=64, metavar="K",
                           help="photons per density estimate (default 64)")
-    lightmap.add_argument("--sampling", choices=("cosine", "uniform"), default="cosine",
-                          help="gather ray directions (default cosine)")
+    lightmap.add_argument("--sampling", choices=("uniform", "cosine"), default="uniform",
+                          help="gather ray directions (default uniform: see README)")
     lightmap.add_argument("--seed", type=int, default=1)
     lightmap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
                           help="worker processes (default: the CPUs)")

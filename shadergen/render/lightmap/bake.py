@@ -43,7 +43,7 @@ class BakeSettings:
     photons: int = 1_000_000     # photons emitted (all lights together)
     gather: int = 64             # final gather rays per texel
     nearest: int = 64            # photons per density estimate
-    sampling: str = "cosine"     # gather directions: cosine | uniform
+    sampling: str = "uniform"    # gather directions: uniform | cosine (README)
     seed: int = 1
     tile: int = 2048             # texels per task
     chunks: int = 8              # photon-tracing tasks

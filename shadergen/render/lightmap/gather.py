@@ -78,7 +78,7 @@ def density(photon_map: PhotonMap, texels: Texels) -> tuple[np.ndarray, np.ndarr
 
 
 def gather(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, texels: Texels, rays: int,
-           seed: int, sampling: str = "cosine") -> tuple[np.ndarray, int]:
+           seed: int, sampling: str = "uniform") -> tuple[np.ndarray, int]:
     """L1 SH coefficients (X, 3, 4) of the indirect incoming radiance, and the count of
     rejected (non-finite) samples.  Sampling is cosine-weighted (pdf cos / pi) or uniform
     over the hemisphere (pdf 1 / 2 pi) about the texel's normal, stratified per texel."""
