@@ -91,7 +91,7 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
     timings: dict[str, float] = {}
     try:
         start = time.perf_counter()
-        cover = texels(scene, settings.resolution)
+        cover = texels(scene, settings.resolution, executor)
         _save(work / "scene.pkl", (scene, cover))
         timings["raster_s"] = time.perf_counter() - start
 

@@ -19,7 +19,7 @@ import numpy as np
 from shadergen.render.lightmap import sh
 from shadergen.render.lightmap.photons import PhotonMap
 from shadergen.render.lightmap.raster import dilate
-from shadergen.render.lightmap.sampling import cosine, frames, stratified
+from shadergen.render.lightmap.sampling import frames, stratified
 from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import Texels
 from shadergen.render.lightmap.tracer import Tracer
@@ -61,15 +61,22 @@ class IrradianceCache:
         fx, fy = x - x0, y - y0
         total = np.zeros((len(uv), 3))
         weight = np.zeros(len(uv))
+        sides = self._sides()
+        side = np.where(front, 0, 1)
         for dx, dy, w in ((0, 0, (1 - fx) * (1 - fy)), (1, 0, fx * (1 - fy)),
                           (0, 1, (1 - fx) * fy), (1, 1, fx * fy)):
             xi = np.clip(x0 + dx, 0, size - 1)
             yi = np.clip(y0 + dy, 0, size - 1)
-            ok = self.filled[chart, yi, xi]
-            value = np.where(front[:, None], self.front[chart, yi, xi], self.back[chart, yi, xi])
-            total += np.where(ok, w, 0.0)[:, None] * value
-            weight += np.where(ok, w, 0.0)
+            w = np.where(self.filled[chart, yi, xi], w, 0.0)
+            total += w[:, None] * sides[side, chart, yi, xi]
+            weight += w
         return total / np.maximum(weight, 1e-12)[:, None]
+
+    def _sides(self) -> np.ndarray:
+        """Front and back stacked (2, C, R, R, 3), made once: one gather per bilinear tap."""
+        if getattr(self, "_stacked", None) is None:
+            self._stacked = np.stack([self.front, self.back]).astype(np.float32)
+        return self._stacked
 
 
 def density(photon_map: PhotonMap, texels: Texels) -> tuple[np.ndarray, np.ndarray]:
@@ -86,20 +93,20 @@ def gather(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, texels: Tex
                                  int(texels.row[0]) if len(texels) else 0])
     count = len(texels)
     u1, u2 = stratified(rng, (count,), rays)
-    normal = np.broadcast_to(texels.normal[:, None, :], (count, rays, 3))
     if sampling == "cosine":
-        direction, cos = cosine(normal, u1, u2)
+        r, cos = np.sqrt(u1), np.sqrt(np.maximum(1.0 - u1, 0.0))
         weight = np.pi / (rays * np.maximum(cos, 1e-6))
     elif sampling == "uniform":
-        tangent, bitangent = frames(normal)
         cos = u1
         r = np.sqrt(np.maximum(1.0 - cos * cos, 0.0))
-        phi = 2.0 * np.pi * u2
-        direction = (tangent * (r * np.cos(phi))[..., None] +
-                     bitangent * (r * np.sin(phi))[..., None] + normal * cos[..., None])
         weight = np.full(cos.shape, 2.0 * np.pi / rays)
     else:
         raise ValueError(f"unknown gather sampling '{sampling}'; known: {', '.join(SAMPLING)}")
+    tangent, bitangent = frames(texels.normal)       # one frame per texel, not per ray
+    phi = 2.0 * np.pi * u2
+    direction = (tangent[:, None, :] * (r * np.cos(phi))[..., None] +
+                 bitangent[:, None, :] * (r * np.sin(phi))[..., None] +
+                 texels.normal[:, None, :] * cos[..., None])
     origin = texels.position + texels.face_normal * OFFSET
     origin = np.broadcast_to(origin[:, None, :], direction.shape).reshape(-1, 3)
     flat = direction.reshape(-1, 3)

@@ -39,8 +39,11 @@ def project(directions: np.ndarray, radiance: np.ndarray, weights: np.ndarray) -
     `directions` (T, M, 3), `radiance` (T, M, 3), `weights` (T, M) -> (T, 3, 4), in
     float64 so millions of samples accumulate without loss.
     """
-    y = basis(directions.astype(np.float64)) * weights[..., None]
-    return np.einsum("tmc,tmk->tck", radiance.astype(np.float64), y)
+    weighted = radiance.astype(np.float64) * weights[..., None]
+    out = np.empty(weighted.shape[:1] + (3, 4))
+    out[..., 0] = Y00 * weighted.sum(axis=1)
+    out[..., 1:] = Y1 * np.einsum("tmc,tmi->tci", weighted, directions.astype(np.float64))
+    return out
 
 
 def irradiance(coefficients: np.ndarray, normals: np.ndarray, method: str = "linear") -> np.ndarray:

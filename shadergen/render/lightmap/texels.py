@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,12 +32,17 @@ class Texels:
             "chart", "row", "col", "triangle", "position", "normal", "face_normal")))
 
 
-def texels(scene: BakeScene, resolution: int) -> Texels:
-    """Rasterize each chart's uv1 (conservatively) and place its texels in the world."""
+def texels(scene: BakeScene, resolution: int, executor: Executor | None = None) -> Texels:
+    """Rasterize each chart's uv1 (conservatively, one task per chart on `executor` if
+    given) and place its texels in the world."""
     columns: dict[str, list[np.ndarray]] = {k: [] for k in ("chart", "row", "col", "tri", "bary")}
-    for number, chart in enumerate(scene.charts):
-        uv = scene.uv[chart.first:chart.first + chart.count]
-        coverage = rasterize(uv, resolution)
+    uvs = [scene.uv[c.first:c.first + c.count] for c in scene.charts]
+    if executor is None:
+        coverages = [rasterize(uv, resolution) for uv in uvs]
+    else:
+        coverages = [f.result() for f in [executor.submit(rasterize, uv, resolution)
+                                          for uv in uvs]]
+    for number, (chart, coverage) in enumerate(zip(scene.charts, coverages, strict=True)):
         rows, cols = np.nonzero(coverage.covered)
         columns["chart"].append(np.full(len(rows), number))
         columns["row"].append(rows)
