@@ -2,7 +2,8 @@
 
 Every sample × pass × mesh type is generated once per session (paths relative
 to the repository root, as a user would give them, so `#line` names are
-stable), compared with `tests/golden/generated/`, compiled by glslang's HLSL
+stable), compared with `tests/golden/` (shaders once per
+distinct program, see tests/golden_store.py), compiled by glslang's HLSL
 front end and checked against the reflection's schema and glslang's own
 reflection.
 """
@@ -21,12 +22,12 @@ from conftest import ROOT
 from test_layout import parse_glslang_reflection
 
 from shadergen.build.driver import generate
-from shadergen.build.glslang import find_tool
-from shadergen.build.validate import validate_hlsl
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import BUILTIN_PASSES, discover_passes
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import schema
+from shadergen.tools.glslang import find_tool
+from shadergen.tools.validate import validate_hlsl
 
 GOLDEN = ROOT / "tests" / "golden" / "generated"
 SAMPLE_FILES = sorted(p.relative_to(ROOT).as_posix()
@@ -42,7 +43,7 @@ def _generate_all() -> dict[str, list[Variant]]:
         out = {}
         for path in SAMPLE_FILES:
             variants, diagnostics = generate(path, passes, list(MESH_TYPES), ["samples"],
-                                             glsl=True)
+                                             targets=("hlsl", "glsl"))
             assert not diagnostics, [d.message for d in diagnostics]  # no errors, no warnings
             out[path] = variants
         return out
@@ -91,15 +92,17 @@ def test_every_sample_gets_every_applicable_variant(variants):
 
 
 @pytest.mark.parametrize("sample", SAMPLE_FILES)
-def test_generated_files_match_golden(sample, variants, golden):
+def test_generated_files_match_golden(sample, variants, golden, golden_programs):
+    """Reflection JSON per variant; shaders once per distinct program (tests/golden_store.py)."""
     surface_variants = variants[sample]
     folder = GOLDEN / surface_variants[0].surface
     folder.mkdir(parents=True, exist_ok=True)
     expected = set()
     for variant in surface_variants:
-        for name, text in variant.files.items():
-            golden.check(folder / name, text)
-            expected.add(name)
+        name = f"{variant.stem}.json"
+        golden.check(folder / name, variant.files[name])
+        expected.add(name)
+    golden_programs.check_variants(surface_variants[0].surface, surface_variants)
     stale = {p.name for p in folder.iterdir()} - expected
     assert not stale, f"golden files no variant produces any more: {sorted(stale)}"
 
@@ -114,7 +117,7 @@ def test_every_generated_shader_compiles_with_glslang(written):
 
 
 def test_every_generated_glsl_shader_compiles_with_glslang(written):
-    from shadergen.build.validate import validate_glsl
+    from shadergen.tools.validate import validate_glsl
 
     shaders = _glsl_shaders(written)
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:

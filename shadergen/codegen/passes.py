@@ -16,22 +16,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from shadergen.codegen.stages import BY_NAME, pipeline_order
 from shadergen.semantics.material_params import RENDER_TYPES
-from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS
+from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS, pass_resources
 from shadergen.util.resources import data_dir
 from shadergen.util.toml_file import TomlFile
 
 MANIFEST = "pass.toml"
+# Stages a pass may add between its vertex and pixel stages; their code is the pass's own
+# template (no user function runs there, so liveness passes through them unchanged).
+EXTRA_STAGES = ("geometry",)
 PIXEL_SHADER_MODES = ("always", "side-effects")
 LIGHT_FUNCTIONS = tuple(name for name in ENTRY_POINTS if name.startswith("lightFunc"))
-
-# Engine-include names that only a pass offering them may use (`offers`): the
-# light buffer exists only after the light pre-pass accumulation, the forward
-# light only in a forward pass.  Everything else in the engine include is
-# available to every pass.
-PASS_RESOURCES: frozenset[str] = frozenset({
-    "lightBuffer", "lightDirection", "lightColor", "ambientColor",
-})
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
 _SEMANTIC = re.compile(r"^SV_(Target[0-7]|Depth)$")
@@ -65,17 +61,25 @@ class PassSpec:
     uses: tuple[str, ...]
     targets: tuple[RenderTarget, ...]
     pixel_shader: str
-    vertex_template: str
-    pixel_template: str
+    templates: dict[str, dict[str, str]]  # stage -> language -> template name
 
     def applies_to(self, render_type: str) -> bool:
         return render_type in self.render_types
+
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The pass's stages in pipeline order (the pixel stage may still be omitted)."""
+        return tuple(s.name for s in pipeline_order(self.templates))
+
+    def stage_templates(self, stage: str) -> dict[str, str]:
+        """Language -> the template the stage is rendered from."""
+        return self.templates[stage]
 
 
 _KEYS = {
     "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
     "default_lighting": str, "offers": list, "uses": list, "targets": list,
-    "pixel_shader": str,
+    "pixel_shader": str, "stages": list,
 }
 _TARGET_KEYS = {"name", "semantic", "type"}
 
@@ -106,8 +110,11 @@ class _Manifest(TomlFile):
         return tuple(values)
 
 
-def load_pass(folder: Path) -> PassSpec:
-    """The pass in `folder`; a bad manifest or a missing template raises CompileError."""
+def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
+    """The pass in `folder`; a bad manifest or a missing template raises CompileError.
+
+    It offers the resources its own `resources.hlsli` declares, plus those of other
+    passes that its manifest's `offers` names."""
     manifest = _Manifest(folder / MANIFEST)
     data = manifest.load()
     name = folder.name
@@ -125,6 +132,7 @@ def load_pass(folder: Path) -> PassSpec:
         if not default_lighting.is_file():
             raise manifest.fail(f"'default_lighting' file '{data['default_lighting']}' does "
                                 "not exist in the pass folder", "default_lighting")
+    resources = pass_resources(tuple(template_dirs))
     mode = data.get("pixel_shader", "always")
     if mode not in PIXEL_SHADER_MODES:
         raise manifest.fail(f"'pixel_shader' must be one of: {', '.join(PIXEL_SHADER_MODES)}",
@@ -145,19 +153,47 @@ def load_pass(folder: Path) -> PassSpec:
     if not targets and mode == "always":
         raise manifest.fail("a pass with no render targets must set "
                             "pixel_shader = \"side-effects\"", "pixel_shader")
-    pixel_template = f"passes/{name}/ps.hlsl.j2"
     if not (folder / "ps.hlsl.j2").is_file():
         raise manifest.fail(f"pass '{name}' has no pixel-shader template 'ps.hlsl.j2'")
-    vertex_template = (f"passes/{name}/vs.hlsl.j2" if (folder / "vs.hlsl.j2").is_file()
-                       else "frame/vs.hlsl.j2")
+    if (folder / "vs.glsl.j2").is_file() and not (folder / "vs.hlsl.j2").is_file():
+        raise manifest.fail(f"pass '{name}' has 'vs.glsl.j2' without 'vs.hlsl.j2' (HLSL is "
+                            "always generated: the reflection describes its programs)")
     return PassSpec(
         name=name, folder=folder, description=data.get("description", ""),
         render_types=manifest.names(data, "render_types", RENDER_TYPES) or RENDER_TYPES,
         surface_outputs=manifest.names(data, "surface_outputs", tuple(SURFACE_OUTPUTS)),
         light_function=light, default_lighting=default_lighting,
-        offers=frozenset(manifest.names(data, "offers", sorted(PASS_RESOURCES))),
+        offers=frozenset(manifest.names(data, "offers", sorted(resources)))
+        | {n for n, owner in resources.items() if owner == name},
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
-        vertex_template=vertex_template, pixel_template=pixel_template)
+        templates=_stage_templates(folder, name, manifest.names(data, "stages", EXTRA_STAGES)
+                                   if "stages" in data else (), manifest))
+
+
+def _stage_templates(folder: Path, name: str, extra: tuple[str, ...],
+                     manifest: _Manifest) -> dict[str, dict[str, str]]:
+    """Per stage and language: the pass's own `<suffix>.<language>.j2`, else the stage's
+    frame.  The pixel template `ps.hlsl.j2` extends the context's `frame`, so it serves
+    GLSL too unless the pass has a `ps.glsl.j2`; another stage's own HLSL template has
+    no GLSL form unless its `.glsl.j2` twin exists (the GLSL backend says so).  An extra
+    stage the manifest names (`stages = ["geometry"]`) has no frame: its HLSL template
+    is required."""
+    templates: dict[str, dict[str, str]] = {}
+    for stage_name in extra:
+        row = BY_NAME[stage_name]
+        if not (folder / f"{row.suffix}.hlsl.j2").is_file():
+            raise manifest.fail(f"pass '{name}' names the {stage_name} stage but has no "
+                                f"'{row.suffix}.hlsl.j2' template", "stages")
+        templates[stage_name] = {
+            language: f"passes/{name}/{row.suffix}.{language}.j2" for language in row.frames
+            if (folder / f"{row.suffix}.{language}.j2").is_file()}
+    for row in (BY_NAME["vertex"], BY_NAME["pixel"]):
+        own = {language: f"passes/{name}/{row.suffix}.{language}.j2" for language in row.frames
+               if (folder / f"{row.suffix}.{language}.j2").is_file()}
+        if row.name == "pixel":
+            own.setdefault("glsl", own["hlsl"])
+        templates[row.name] = own or dict(row.frames)
+    return templates
 
 
 def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
@@ -174,7 +210,7 @@ def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
             continue
         for child in sorted(folder.iterdir()):
             if (child / MANIFEST).is_file():
-                found[child.name] = load_pass(child)
+                found[child.name] = load_pass(child, template_dirs)
     return found
 
 

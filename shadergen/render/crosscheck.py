@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shadergen.build.glslang import ToolError, find_tool
+from shadergen.tools.glslang import ToolError, find_tool
 
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
 
@@ -43,7 +43,7 @@ class CrosscheckResult:
 
 def spirv_cross_glsl(hlsl: str, stage: str, name: str) -> str:
     """The oracle's GLSL for one generated HLSL shader."""
-    from shadergen.build.validate import validate_hlsl
+    from shadergen.tools.validate import validate_hlsl
 
     with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
         path = Path(folder) / name
@@ -62,19 +62,19 @@ def spirv_cross_glsl(hlsl: str, stage: str, name: str) -> str:
 
 def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48)):
     """(rows, renderer, version) comparing one in-memory variant's two GLSL renderings."""
-    from shadergen.render.core.harness import render
+    from shadergen.codegen.stages import stage
+    from shadergen.render.core.draw import render
+    from shadergen.render.core.program import variant_sources
     from shadergen.render.core.scene_inputs import make_inputs
 
-    files = variant.files
-    stem = variant.stem
     reflection = variant.reflection
     inputs = make_inputs(reflection, seed, size)
-    ours = render(files[f"{stem}.vs.glsl"], files.get(f"{stem}.ps.glsl"), reflection, inputs,
+    ours = render(variant_sources(variant.files, variant.stem, "glsl"), reflection, inputs,
                   interface="ubo")
-    oracle_vs = spirv_cross_glsl(files[f"{stem}.vs.hlsl"], "vert", f"{stem}.vs.hlsl")
-    oracle_ps = (spirv_cross_glsl(files[f"{stem}.ps.hlsl"], "frag", f"{stem}.ps.hlsl")
-                 if f"{stem}.ps.hlsl" in files else None)
-    theirs = render(oracle_vs, oracle_ps, reflection, inputs, interface="plain")
+    oracle = {name: spirv_cross_glsl(hlsl, stage(name).glslang,
+                                     f"{variant.stem}.{stage(name).suffix}.hlsl")
+              for name, hlsl in variant_sources(variant.files, variant.stem, "hlsl").items()}
+    theirs = render(oracle, reflection, inputs, interface="plain")
     rows = []
     key = reflection["variant"]["key"]
     for name, image in sorted(ours.targets.items()):
@@ -105,7 +105,7 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
     diagnostics = []
     for path in paths:
         variants, found_diagnostics = generate(Path(path), specs, list(meshes or MESH_TYPES),
-                                               include_dirs, defines, glsl=True)
+                                               include_dirs, defines, targets=("hlsl", "glsl"))
         diagnostics += found_diagnostics
         for variant in variants:
             variant_rows, renderer, version = crosscheck_variant(variant, seed, size)
