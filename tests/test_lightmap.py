@@ -249,13 +249,22 @@ def test_bake_does_not_depend_on_the_executor(room):
     assert inline.stats["photons_stored"] > 0 and np.abs(inline.maps).max() > 0
 
 
-def test_a_light_1e5_times_brighter_never_puts_overflow_or_nan_in_the_textures(room):
-    bright = replace(room, lights=[replace(light, color=np.asarray(light.color) * 1e5)
+@pytest.mark.parametrize("factor", [1e5, 1e8])
+def test_a_light_far_brighter_never_puts_overflow_or_nan_in_the_textures(room, factor):
+    bright = replace(room, lights=[replace(light, color=np.asarray(light.color) * factor)
                                    for light in room.lights])
     result = bake(bright, TINY)
-    assert np.all(np.isfinite(result.maps.astype(np.float64)))
     assert result.maps.dtype == np.float16
-    assert result.stats["clamped_texels"] > 0  # it did overflow fp16 before clamping
+    assert np.all(np.isfinite(result.maps.astype(np.float64)))
+    assert result.stats["nonfinite_texels"] == 0
+    stored = result.maps[result.texels.chart, result.texels.row, result.texels.col]
+    if factor == 1e5:  # still inside fp16: stored to half precision, nothing clamped
+        assert result.stats["clamped_texels"] == 0
+        assert np.allclose(stored.astype(np.float64), result.coefficients, rtol=2e-3,
+                           atol=np.abs(result.coefficients).max() * 1e-3)
+    else:  # past 65504: clamped, never inf
+        assert result.stats["clamped_texels"] > 0
+        assert np.abs(stored.astype(np.float64)).max() == 65504.0
 
 
 def _shadergen(*args):
