@@ -25,7 +25,7 @@ from shadergen.render.lightmap.sampling import uniform_sphere
 from shadergen.render.lightmap.scene import bake_scene
 from shadergen.render.lightmap.texels import texels
 from shadergen.render.lightmap.tracer import Tracer
-from shadergen.render.lightmap.uvs import has_unique_uvs, lightmap_mesh
+from shadergen.render.lightmap.uvs import has_unique_uvs, lightmap_mesh, unwrap
 
 ROOM = ROOT / "samples" / "scenes" / "room.toml"
 TINY_SCENE = ROOT / "samples" / "scenes" / "tiny.toml"
@@ -99,6 +99,8 @@ def test_obj_without_uvs_is_unwrapped_by_xatlas(tmp_path):
     unwrapped = lightmap_mesh(mesh)
     assert has_unique_uvs(unwrapped)
     assert len(unwrapped["indices"]) == len(mesh["indices"])
+    again = unwrap(load_obj(path))  # the same mesh, the same charts: a renderer can rebuild it
+    assert np.array_equal(again["uv1"], unwrapped["uv1"])
 
 
 @pytest.mark.parametrize("name", ["box", "sphere"])

@@ -106,8 +106,7 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         timings["photons_s"] = time.perf_counter() - mark
 
         mark = time.perf_counter()
-        tiles = [(s, min(s + settings.tile, len(cover))) for s in range(0, len(cover),
-                                                                          settings.tile)]
+        tiles = list(tiles_of(len(cover), settings.tile))
         estimates = _run(executor, report, "density",
                          [(_density_task, str(work), a, b, settings.nearest) for a, b in tiles])
         front = np.concatenate([e[0] for e in estimates]) if estimates else np.zeros((0, 3))
@@ -223,4 +222,5 @@ def _gather_task(work: str, start: int, stop: int, rays: int, seed: int,
 
 
 def tiles_of(count: int, tile: int) -> Iterable[tuple[int, int]]:
+    """Texel ranges [start, stop) of at most `tile` texels."""
     return ((s, min(s + tile, count)) for s in range(0, count, tile))

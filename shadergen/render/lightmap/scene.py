@@ -88,7 +88,7 @@ def bake_scene(scene: RenderScene) -> BakeScene:
         material = material_of(obj, scene.include_dirs)
         if material.transparent:
             continue
-        mesh = lightmap_mesh(obj.geometry, obj.key)
+        mesh = lightmap_mesh(obj.geometry)
         positions, normals = _skinned(obj, mesh)
         placements = obj.instances or [obj.position]
         for number, position in enumerate(placements):

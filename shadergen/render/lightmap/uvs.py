@@ -44,8 +44,9 @@ def has_unique_uvs(mesh: dict[str, np.ndarray]) -> bool:
 _CACHE: dict[int, dict[str, np.ndarray]] = {}
 
 
-def lightmap_mesh(mesh: dict[str, np.ndarray], key: str = "") -> dict[str, np.ndarray]:
-    """`mesh` itself when its uv1 is a unique unwrap, else a copy unwrapped by xatlas."""
+def lightmap_mesh(mesh: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """`mesh` itself when its uv1 is a unique unwrap, else a copy unwrapped by xatlas (the
+    same mesh always gets the same unwrap, so a renderer can rebuild it)."""
     if has_unique_uvs(mesh):
         return mesh
     cache_key = hash((mesh["position"].tobytes(), mesh["indices"].tobytes()))
