@@ -3,7 +3,9 @@
 For every photon count and gather ray count the scene is baked (the whole bake,
 timed) and the stored fp16 coefficients are reconstructed with each
 reconstruction at a fixed random sample of covered texels, where the path-traced
-reference (reference.py, cached) gives the indirect irradiance.  `rel_rmse` is
+reference (reference.py, cached) gives the indirect irradiance.  `bake_s` is wall
+time, `cpu_s` the CPU seconds of the bake's own process and all its tasks (on a
+shared machine the wall time of -j2 says little; the CPU time says what it cost).  `rel_rmse` is
 RMSE / mean over those texels and the three channels; `l1_floor` is the same for
 the reference's own L1 projection, so estimator and basis errors are told
 apart.  Each is measured for the texel's own normal and for a normal tilted by
@@ -26,7 +28,7 @@ from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host
 
 COLUMNS = ["photons", "gather_rays", "sampling", "jobs", "normal", "reconstruction", "bake_s",
-           "rel_rmse", "l1_floor", "nonfinite"]
+           "cpu_s", "rel_rmse", "l1_floor", "nonfinite"]
 TILT_DEGREES = 30.0
 DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "samples" / "scenes" / "room.toml"
 
@@ -58,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resolution", type=int, default=128, metavar="R")
     parser.add_argument("--photons", type=_numbers, default=[100_000, 300_000, 1_000_000],
                         metavar="N,N,...")
-    parser.add_argument("--gather", type=_numbers, default=[16, 64], metavar="M,M,...")
+    parser.add_argument("--gather", type=_numbers, default=[16, 64, 256], metavar="M,M,...")
     parser.add_argument("--jobs", type=_numbers, default=[1, 2], metavar="J,J,...",
                         help="job counts for the speed-up of the largest configuration")
     parser.add_argument("--nearest", type=int, default=64, metavar="K")
@@ -127,6 +129,7 @@ def run(args: argparse.Namespace) -> BenchResult:
                              "jobs": jobs,
                              "normal": kind, "reconstruction": method,
                              "bake_s": result.stats["bake_s"],
+                             "cpu_s": result.stats["cpu_s"],
                              "rel_rmse": _rel_rmse(estimate, target.irradiance, means[kind]),
                              "l1_floor": floors[(kind, method)], "nonfinite": nonfinite})
     noise = float(np.sqrt(np.mean(truth.error ** 2)) / means["texel"])

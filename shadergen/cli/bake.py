@@ -23,8 +23,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="texels per side of each lightmap (default 128)")
     lightmap.add_argument("--photons", type=int, default=1_000_000, metavar="N",
                           help="photons emitted, all lights together (default 1000000)")
-    lightmap.add_argument("--gather", type=int, default=64, metavar="M",
-                          help="final gather rays per texel (default 64)")
+    lightmap.add_argument("--gather", type=int, default=256, metavar="M",
+                          help="final gather rays per texel (default 256)")
     lightmap.add_argument("--nearest", type=int, default=64, metavar="K",
                           help="photons per density estimate (default 64)")
     lightmap.add_argument("--sampling", choices=("uniform", "cosine"), default="uniform",
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
 class ProgressBar:
     """A one-line bar on stderr: phase, tasks done, a 30-character gauge."""
 
-    PHASES = ("photons", "density", "gather")
+    PHASES = ("raster", "photons", "density", "gather")
 
     def __init__(self, enabled: bool) -> None:
         self.enabled = enabled

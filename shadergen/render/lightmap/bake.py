@@ -29,9 +29,9 @@ import numpy as np
 from shadergen.render.lightmap import sh
 from shadergen.render.lightmap.gather import IrradianceCache, density, gather
 from shadergen.render.lightmap.photons import Emitter, PhotonMap, Photons, plan, trace
-from shadergen.render.lightmap.raster import dilate
+from shadergen.render.lightmap.raster import dilate, rasterize
 from shadergen.render.lightmap.scene import BakeScene
-from shadergen.render.lightmap.texels import Texels, texels
+from shadergen.render.lightmap.texels import Texels, chart_uvs, place
 from shadergen.render.lightmap.tracer import Tracer
 
 Progress = Callable[[str, int, int], None]
@@ -41,7 +41,7 @@ Progress = Callable[[str, int, int], None]
 class BakeSettings:
     resolution: int = 128        # texels per side of every chart's lightmap
     photons: int = 1_000_000     # photons emitted (all lights together)
-    gather: int = 64             # final gather rays per texel
+    gather: int = 256            # final gather rays per texel
     nearest: int = 64            # photons per density estimate
     sampling: str = "uniform"    # gather directions: uniform | cosine (README)
     seed: int = 1
@@ -89,9 +89,14 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
     work = Path(tempfile.mkdtemp(prefix="shadergen-bake-")) if own_work else work_dir
     work.mkdir(parents=True, exist_ok=True)
     timings: dict[str, float] = {}
+    task_cpu: list[float] = []
+    own_cpu = time.process_time()
     try:
         start = time.perf_counter()
-        cover = texels(scene, settings.resolution, executor)
+        coverages = _run(executor, report, "raster",
+                         [(rasterize, uv, settings.resolution) for uv in chart_uvs(scene)],
+                         task_cpu)
+        cover = place(scene, settings.resolution, coverages)
         _save(work / "scene.pkl", (scene, cover))
         timings["raster_s"] = time.perf_counter() - start
 
@@ -99,7 +104,7 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         emitters = plan(scene, settings.photons)
         parts = _run(executor, report, "photons",
                      [(_trace_task, str(work), emitters, k, settings.chunks, settings.seed)
-                      for k in range(settings.chunks)])
+                      for k in range(settings.chunks)], task_cpu)
         photons = Photons.join(parts)
         np.savez(work / "photons.npz", position=photons.position,
                  direction=photons.direction, power=photons.power)
@@ -108,7 +113,8 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         mark = time.perf_counter()
         tiles = list(tiles_of(len(cover), settings.tile))
         estimates = _run(executor, report, "density",
-                         [(_density_task, str(work), a, b, settings.nearest) for a, b in tiles])
+                         [(_density_task, str(work), a, b, settings.nearest) for a, b in tiles],
+                         task_cpu)
         front = np.concatenate([e[0] for e in estimates]) if estimates else np.zeros((0, 3))
         back = np.concatenate([e[1] for e in estimates]) if estimates else np.zeros((0, 3))
         cache = IrradianceCache.build(cover, len(scene.charts), front, back, settings.dilation)
@@ -118,7 +124,7 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         mark = time.perf_counter()
         gathered = _run(executor, report, "gather",
                         [(_gather_task, str(work), a, b, settings.gather, settings.seed,
-                          settings.sampling) for a, b in tiles])
+                          settings.sampling) for a, b in tiles], task_cpu)
         coefficients = (np.concatenate([g[0] for g in gathered]) if gathered
                         else np.zeros((0, 3, 4)))
         rejected_samples = sum(g[1] for g in gathered)
@@ -126,6 +132,8 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
 
         maps, rejected, clamped = _maps(cover, len(scene.charts), coefficients, settings.dilation)
         timings["bake_s"] = time.perf_counter() - start
+        inline = isinstance(executor, InlineExecutor)  # its tasks ran in this process
+        timings["cpu_s"] = time.process_time() - own_cpu + (0.0 if inline else sum(task_cpu))
     finally:
         _forget(str(work))
         if own_work:
@@ -152,15 +160,24 @@ def _maps(cover: Texels, charts: int, coefficients: np.ndarray,
     return sh.to_fp16(full)
 
 
-def _run(executor: Executor, report: Progress, phase: str, tasks: list[tuple]) -> list:
-    """Submit every task, report progress as they finish, return results in task order."""
-    futures = {executor.submit(task[0], *task[1:]): n for n, task in enumerate(tasks)}
+def _run(executor: Executor, report: Progress, phase: str, tasks: list[tuple],
+         cpu: list[float]) -> list:
+    """Submit every task, report progress as they finish, return results in task order;
+    the CPU seconds the tasks took (in whichever process) are added to `cpu`."""
+    futures = {executor.submit(_timed, *task): n for n, task in enumerate(tasks)}
     results: list[Any] = [None] * len(tasks)
     report(phase, 0, len(tasks))
     for done, future in enumerate(as_completed(futures), 1):
-        results[futures[future]] = future.result()
+        results[futures[future]], seconds = future.result()
+        cpu.append(seconds)
         report(phase, done, len(tasks))
     return results
+
+
+def _timed(function: Callable, *args: Any) -> tuple[Any, float]:
+    start = time.process_time()
+    result = function(*args)
+    return result, time.process_time() - start
 
 
 # ------------------------------------------------------------------ worker side

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
 
-from shadergen.render.lightmap.raster import rasterize
+from shadergen.render.lightmap.raster import Coverage, rasterize
 from shadergen.render.lightmap.scene import BakeScene
 
 
@@ -32,16 +31,18 @@ class Texels:
             "chart", "row", "col", "triangle", "position", "normal", "face_normal")))
 
 
-def texels(scene: BakeScene, resolution: int, executor: Executor | None = None) -> Texels:
-    """Rasterize each chart's uv1 (conservatively, one task per chart on `executor` if
-    given) and place its texels in the world."""
+def texels(scene: BakeScene, resolution: int) -> Texels:
+    """Rasterize each chart's uv1 (conservatively) and place its texels in the world."""
+    return place(scene, resolution, [rasterize(uv, resolution) for uv in chart_uvs(scene)])
+
+
+def chart_uvs(scene: BakeScene) -> list[np.ndarray]:
+    return [scene.uv[c.first:c.first + c.count] for c in scene.charts]
+
+
+def place(scene: BakeScene, resolution: int, coverages: list[Coverage]) -> Texels:
+    """The covered texels of every chart's coverage, in world space."""
     columns: dict[str, list[np.ndarray]] = {k: [] for k in ("chart", "row", "col", "tri", "bary")}
-    uvs = [scene.uv[c.first:c.first + c.count] for c in scene.charts]
-    if executor is None:
-        coverages = [rasterize(uv, resolution) for uv in uvs]
-    else:
-        coverages = [f.result() for f in [executor.submit(rasterize, uv, resolution)
-                                          for uv in uvs]]
     for number, (chart, coverage) in enumerate(zip(scene.charts, coverages, strict=True)):
         rows, cols = np.nonzero(coverage.covered)
         columns["chart"].append(np.full(len(rows), number))
