@@ -172,36 +172,45 @@ def _rel_rmse(estimate: np.ndarray, truth: np.ndarray, mean: float) -> float:
 
 
 def plot(result: BenchResult, path: Path) -> None:
+    """Error against CPU seconds (wall time is noisy on a shared machine): one panel per
+    normal, a colour per reconstruction, a line per photon count through the gather counts,
+    the L1 floors dashed."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    figure, axes = plt.subplots(figsize=(6.4, 4.2))
     jobs = max(r["jobs"] for r in result.rows)
-    for number, method in enumerate(sorted({r["reconstruction"] for r in result.rows})):
-        colour = f"C{number}"
-        for kind, style in (("texel", "o-"), ("tilted", "s:")):
-            rows = sorted((r for r in result.rows if r["reconstruction"] == method
-                           and r["jobs"] == jobs and r["normal"] == kind
-                           and r["sampling"] == result.rows[0]["sampling"]),
-                          key=lambda r: r["bake_s"])
-            if not rows:
-                continue
-            axes.plot([r["bake_s"] for r in rows], [r["rel_rmse"] for r in rows], style,
-                      color=colour, label=f"{method}, {kind} normal")
-            for r in rows:
-                axes.annotate(f"{r['photons'] // 1000}k/{r['gather_rays']}",
-                              (r["bake_s"], r["rel_rmse"]), fontsize=6, color=colour)
-            axes.axhline(rows[0]["l1_floor"], color=colour, linestyle="--" if kind == "texel"
-                         else "-.", linewidth=0.8)
-    axes.set_xlabel(f"bake time (s, -j{jobs})")
-    axes.set_ylabel("relative RMSE of indirect irradiance")
-    axes.set_title("Photon-mapped L1 SH lightmaps (horizontal: L1 floors)")
-    axes.legend(fontsize=7)
+    sampling = result.rows[0]["sampling"]
+    rows = [r for r in result.rows if r["jobs"] == jobs and r["sampling"] == sampling]
+    methods = sorted({r["reconstruction"] for r in rows})
+    counts = sorted({r["photons"] for r in rows})
+    markers = "os^Dv"
+    figure, panels = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    for axes, kind in zip(panels, ("texel", "tilted"), strict=True):
+        for number, method in enumerate(methods):
+            colour = f"C{number}"
+            mine = [r for r in rows if r["reconstruction"] == method and r["normal"] == kind]
+            for index, photons in enumerate(counts):
+                line = sorted((r for r in mine if r["photons"] == photons),
+                              key=lambda r: r["gather_rays"])
+                axes.plot([r["cpu_s"] for r in line], [r["rel_rmse"] for r in line],
+                          marker=markers[index % len(markers)], color=colour,
+                          alpha=0.4 + 0.6 * (index + 1) / len(counts),
+                          label=f"{method}, {photons // 1000}k photons")
+                for r in line:
+                    axes.annotate(str(r["gather_rays"]), (r["cpu_s"], r["rel_rmse"]),
+                                  fontsize=6, color=colour)
+            if mine:
+                axes.axhline(mine[0]["l1_floor"], color=colour, linestyle="--", linewidth=0.8)
+        axes.set_title(f"{kind} normal (numbers: gather rays; dashed: L1 floor)", fontsize=9)
+        axes.set_xlabel(f"bake CPU seconds (-j{jobs}, {sampling} gather)")
+    panels[0].set_ylabel("relative RMSE of indirect irradiance")
+    panels[1].legend(fontsize=6, ncol=2)
+    figure.suptitle("Photon-mapped L1 SH lightmaps: error against bake cost")
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=120)
+    figure.savefig(path, dpi=110)
     plt.close(figure)
 
 
