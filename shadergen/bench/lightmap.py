@@ -112,7 +112,10 @@ def run(args: argparse.Namespace) -> BenchResult:
     largest = (max(args.photons), max(args.gather))
     configs += [(*largest, s, jobs_max) for s in args.sampling[1:]]
     configs += [(*largest, first, j) for j in sorted(set(args.jobs)) if j != jobs_max]
-    rows, times = [], {}
+    rows: list[dict] = []
+    times: dict[tuple, float] = {}
+    cpus: dict[tuple, float] = {}
+    serials: dict[tuple, float] = {}
     for photons, rays, sampling, jobs in configs:
         settings = BakeSettings(resolution=args.resolution, photons=photons, gather=rays,
                                 nearest=args.nearest, sampling=sampling)
@@ -122,6 +125,8 @@ def run(args: argparse.Namespace) -> BenchResult:
         nonfinite = (result.stats["nonfinite_samples"] + result.stats["nonfinite_texels"] +
                      int((~np.isfinite(result.maps.astype(np.float64))).sum()))
         times[(photons, rays, sampling, jobs)] = result.stats["bake_s"]
+        cpus[(photons, rays, sampling, jobs)] = result.stats["cpu_s"]
+        serials[(photons, rays, sampling, jobs)] = result.stats["serial_cpu_s"]
         for kind, (normal, target) in normals.items():
             for method in sh.RECONSTRUCTIONS:
                 estimate = sh.irradiance(stored, normal, method)
@@ -141,6 +146,16 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"{args.nearest} photons per estimate; the other samplings at the largest "
              f"configuration only"]
     singles = {j: t for (p, g, s, j), t in times.items() if (p, g, s) == (*largest, first)}
+    serial = serials.get((*largest, first, jobs_max))
+    one = cpus.get((*largest, first, 1))
+    if serial is not None and one is not None and jobs_max > 1:
+        total = cpus[(*largest, first, jobs_max)]
+        wall = serial + (total - serial) / jobs_max
+        notes.append(f"CPU accounting at {largest[0]} photons, {largest[1]} rays: -j1 "
+                     f"{one:.1f} CPU s; -j{jobs_max} {total:.1f} CPU s, {serial:.2f} of them "
+                     f"serial in the parent; on {jobs_max} free cores -j{jobs_max} would take "
+                     f"about {wall:.1f} s against {one:.1f} s, {one / wall:.2f}x (an estimate "
+                     f"from CPU time, not a measurement)")
     if 1 in singles:
         for jobs, seconds in sorted(singles.items()):
             if jobs != 1:

@@ -133,7 +133,9 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         maps, rejected, clamped = _maps(cover, len(scene.charts), coefficients, settings.dilation)
         timings["bake_s"] = time.perf_counter() - start
         inline = isinstance(executor, InlineExecutor)  # its tasks ran in this process
-        timings["cpu_s"] = time.process_time() - own_cpu + (0.0 if inline else sum(task_cpu))
+        own = time.process_time() - own_cpu
+        timings["cpu_s"] = own + (0.0 if inline else sum(task_cpu))
+        timings["serial_cpu_s"] = own - (sum(task_cpu) if inline else 0.0)
     finally:
         _forget(str(work))
         if own_work:
