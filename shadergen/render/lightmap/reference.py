@@ -156,12 +156,12 @@ def load_cached(cache_dir: Path, key: str) -> Reference | None:
 def save_cached(cache_dir: Path, key: str, reference: Reference) -> None:
     import io
 
-    from shadergen.util.atomic import write_bytes_atomically
+    from shadergen.util.atomic import write_atomically
 
     buffer = io.BytesIO()
     np.savez(buffer, irradiance=reference.irradiance, error=reference.error,
              coefficients=reference.coefficients)
-    write_bytes_atomically(cache_dir / f"{key}.npz", buffer.getvalue())
+    write_atomically(cache_dir / f"{key}.npz", buffer.getvalue())
 
 
 def reference(scene: BakeScene, texels: Texels, paths: int, seed: int,

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from shadergen.render.lightmap.bake import BakeResult
-from shadergen.util.atomic import write_atomically, write_bytes_atomically
+from shadergen.util.atomic import write_atomically
 
 FORMAT = "shadergen-lightmap-1"
 CHANNELS = ("r", "g", "b")
@@ -39,7 +39,7 @@ def write(result: BakeResult, out: Path, scene_path: Path | None = None) -> Path
             buffer = io.BytesIO()
             np.save(buffer, np.ascontiguousarray(result.maps[number, :, :, channel, :],
                                                  np.dtype("<f2")))
-            write_bytes_atomically(out / file_name, buffer.getvalue())
+            write_atomically(out / file_name, buffer.getvalue())
             files[name] = file_name
         charts.append({"name": chart.name, "object": chart.object_key,
                        "surface": chart.surface, "instance": chart.instance,
