@@ -83,59 +83,13 @@ def process_executor(jobs: int) -> Executor:
 def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = None,
          progress: Progress | None = None, work_dir: Path | None = None) -> BakeResult:
     """Bake the scene's indirect light into L1 SH per texel through `executor`."""
-    executor = executor or InlineExecutor()
-    report = progress or (lambda phase, done, total: None)
     own_work = work_dir is None
     work = Path(tempfile.mkdtemp(prefix="shadergen-bake-")) if own_work else work_dir
     work.mkdir(parents=True, exist_ok=True)
-    timings: dict[str, float] = {}
-    task_cpu: list[float] = []
-    own_cpu = time.process_time()
+    phases = _Phases(scene, settings, executor or InlineExecutor(),
+                     progress or (lambda phase, done, total: None), work)
     try:
-        start = time.perf_counter()
-        coverages = _run(executor, report, "raster",
-                         [(rasterize, uv, settings.resolution) for uv in chart_uvs(scene)],
-                         task_cpu)
-        cover = place(scene, settings.resolution, coverages)
-        _save(work / "scene.pkl", (scene, cover))
-        timings["raster_s"] = time.perf_counter() - start
-
-        mark = time.perf_counter()
-        emitters = plan(scene, settings.photons)
-        parts = _run(executor, report, "photons",
-                     [(_trace_task, str(work), emitters, k, settings.chunks, settings.seed)
-                      for k in range(settings.chunks)], task_cpu)
-        photons = Photons.join(parts)
-        np.savez(work / "photons.npz", position=photons.position,
-                 direction=photons.direction, power=photons.power)
-        timings["photons_s"] = time.perf_counter() - mark
-
-        mark = time.perf_counter()
-        tiles = list(tiles_of(len(cover), settings.tile))
-        estimates = _run(executor, report, "density",
-                         [(_density_task, str(work), a, b, settings.nearest) for a, b in tiles],
-                         task_cpu)
-        front = np.concatenate([e[0] for e in estimates]) if estimates else np.zeros((0, 3))
-        back = np.concatenate([e[1] for e in estimates]) if estimates else np.zeros((0, 3))
-        cache = IrradianceCache.build(cover, len(scene.charts), front, back, settings.dilation)
-        np.savez(work / "cache.npz", front=cache.front, back=cache.back, filled=cache.filled)
-        timings["density_s"] = time.perf_counter() - mark
-
-        mark = time.perf_counter()
-        gathered = _run(executor, report, "gather",
-                        [(_gather_task, str(work), a, b, settings.gather, settings.seed,
-                          settings.sampling) for a, b in tiles], task_cpu)
-        coefficients = (np.concatenate([g[0] for g in gathered]) if gathered
-                        else np.zeros((0, 3, 4)))
-        rejected_samples = sum(g[1] for g in gathered)
-        timings["gather_s"] = time.perf_counter() - mark
-
-        maps, rejected, clamped = _maps(cover, len(scene.charts), coefficients, settings.dilation)
-        timings["bake_s"] = time.perf_counter() - start
-        inline = isinstance(executor, InlineExecutor)  # its tasks ran in this process
-        own = time.process_time() - own_cpu
-        timings["cpu_s"] = own + (0.0 if inline else sum(task_cpu))
-        timings["serial_cpu_s"] = own - (sum(task_cpu) if inline else 0.0)
+        result = phases.run()
     finally:
         _forget(str(work))
         if own_work:
@@ -143,11 +97,85 @@ def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = N
         else:
             for name in ("scene.pkl", "photons.npz", "cache.npz"):
                 (work / name).unlink(missing_ok=True)
-    stats = {"texels": len(cover), "photons_emitted": sum(e.photons for e in emitters),
-             "photons_stored": len(photons.position), "nonfinite_samples": rejected_samples,
-             "nonfinite_texels": rejected, "clamped_texels": clamped, **timings,
-             "settings": asdict(settings)}
-    return BakeResult(scene, cover, settings, coefficients, maps, stats)
+    return result
+
+
+@dataclass
+class _Phases:
+    """The bake's phases, each a batch of tasks on the executor; times and CPU recorded."""
+
+    scene: BakeScene
+    settings: BakeSettings
+    executor: Executor
+    report: Progress
+    work: Path
+    timings: dict[str, float] = field(default_factory=dict)
+    task_cpu: list[float] = field(default_factory=list)
+
+    def run(self) -> BakeResult:
+        own_cpu = time.process_time()
+        start = time.perf_counter()
+        cover = self._timed("raster_s", self._texels)
+        photons, emitters = self._timed("photons_s", self._photons)
+        tiles = list(tiles_of(len(cover), self.settings.tile))
+        self._timed("density_s", lambda: self._density(cover, tiles))
+        coefficients, rejected_samples = self._timed("gather_s", lambda: self._gather(tiles))
+        maps, rejected, clamped = _maps(cover, len(self.scene.charts), coefficients,
+                                        self.settings.dilation)
+        self.timings["bake_s"] = time.perf_counter() - start
+        inline = isinstance(self.executor, InlineExecutor)  # its tasks ran in this process
+        own = time.process_time() - own_cpu
+        self.timings["cpu_s"] = own + (0.0 if inline else sum(self.task_cpu))
+        self.timings["serial_cpu_s"] = own - (sum(self.task_cpu) if inline else 0.0)
+        stats = {"texels": len(cover), "photons_emitted": sum(e.photons for e in emitters),
+                 "photons_stored": len(photons.position), "nonfinite_samples": rejected_samples,
+                 "nonfinite_texels": rejected, "clamped_texels": clamped, **self.timings,
+                 "settings": asdict(self.settings)}
+        return BakeResult(self.scene, cover, self.settings, coefficients, maps, stats)
+
+    def _timed(self, name: str, phase: Callable[[], Any]) -> Any:
+        mark = time.perf_counter()
+        result = phase()
+        self.timings[name] = time.perf_counter() - mark
+        return result
+
+    def _tasks(self, phase: str, tasks: list[tuple]) -> list:
+        return _run(self.executor, self.report, phase, tasks, self.task_cpu)
+
+    def _texels(self) -> Texels:
+        size = self.settings.resolution
+        coverages = self._tasks("raster", [(rasterize, uv, size) for uv in chart_uvs(self.scene)])
+        cover = place(self.scene, size, coverages)
+        _save(self.work / "scene.pkl", (self.scene, cover))
+        return cover
+
+    def _photons(self) -> tuple[Photons, list[Emitter]]:
+        s = self.settings
+        emitters = plan(self.scene, s.photons)
+        parts = self._tasks("photons", [(_trace_task, str(self.work), emitters, k, s.chunks,
+                                         s.seed) for k in range(s.chunks)])
+        photons = Photons.join(parts)
+        np.savez(self.work / "photons.npz", position=photons.position,
+                 direction=photons.direction, power=photons.power)
+        return photons, emitters
+
+    def _density(self, cover: Texels, tiles: list[tuple[int, int]]) -> None:
+        estimates = self._tasks("density", [(_density_task, str(self.work), a, b,
+                                             self.settings.nearest) for a, b in tiles])
+        front = np.concatenate([e[0] for e in estimates]) if estimates else np.zeros((0, 3))
+        back = np.concatenate([e[1] for e in estimates]) if estimates else np.zeros((0, 3))
+        cache = IrradianceCache.build(cover, len(self.scene.charts), front, back,
+                                      self.settings.dilation)
+        np.savez(self.work / "cache.npz", front=cache.front, back=cache.back,
+                 filled=cache.filled)
+
+    def _gather(self, tiles: list[tuple[int, int]]) -> tuple[np.ndarray, int]:
+        s = self.settings
+        gathered = self._tasks("gather", [(_gather_task, str(self.work), a, b, s.gather, s.seed,
+                                           s.sampling) for a, b in tiles])
+        if not gathered:
+            return np.zeros((0, 3, 4)), 0
+        return np.concatenate([g[0] for g in gathered]), sum(g[1] for g in gathered)
 
 
 def _maps(cover: Texels, charts: int, coefficients: np.ndarray,
