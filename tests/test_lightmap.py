@@ -294,8 +294,12 @@ def test_bake_command_reports_bad_input(tmp_path):
     bad = _shadergen("bake", "lightmap", "--scene", str(ROOM), "-o", str(tmp_path / "out"),
                      "--resolution", "1")
     assert bad.returncode == 2 and "--resolution 1" in bad.stderr
+    scene = tmp_path / "bad.toml"
+    scene.write_text(TINY_SCENE.read_text().replace("ambient = ", "ambeint = "))
+    typo = _shadergen("bake", "lightmap", "--scene", str(scene), "-o", str(tmp_path / "out"))
+    assert typo.returncode == 1 and "bad.toml:" in typo.stderr and "ambeint" in typo.stderr
     assert not (tmp_path / "out").exists()
-    assert "Traceback" not in missing.stderr + bad.stderr
+    assert "Traceback" not in missing.stderr + bad.stderr + typo.stderr
 
 
 def test_bench_lightmap_reports_every_column(tmp_path):
