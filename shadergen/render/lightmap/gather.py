@@ -24,7 +24,6 @@ from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import Texels
 from shadergen.render.lightmap.tracer import Tracer
 
-OFFSET = 1e-3       # gather ray origins leave the surface by this much (scene units)
 SAMPLING = ("cosine", "uniform")
 
 
@@ -107,7 +106,7 @@ def gather(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, texels: Tex
     direction = (tangent[:, None, :] * (r * np.cos(phi))[..., None] +
                  bitangent[:, None, :] * (r * np.sin(phi))[..., None] +
                  texels.normal[:, None, :] * cos[..., None])
-    origin = texels.position + texels.face_normal * OFFSET
+    origin = texels.ray_origins()
     origin = np.broadcast_to(origin[:, None, :], direction.shape).reshape(-1, 3)
     flat = direction.reshape(-1, 3)
     radiance = incoming(scene, tracer, cache, origin, flat).reshape(count, rays, 3)

@@ -23,10 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from shadergen.render.lightmap import sh
-from shadergen.render.lightmap.gather import OFFSET
 from shadergen.render.lightmap.sampling import cosine, stratified
 from shadergen.render.lightmap.scene import BakeScene
-from shadergen.render.lightmap.texels import Texels
+from shadergen.render.lightmap.texels import OFFSET, Texels
 from shadergen.render.lightmap.tracer import EPSILON, Tracer
 
 VERSION = 2

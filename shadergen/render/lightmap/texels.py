@@ -9,6 +9,8 @@ import numpy as np
 from shadergen.render.lightmap.raster import Coverage, rasterize
 from shadergen.render.lightmap.scene import BakeScene
 
+OFFSET = 1e-3  # rays from a texel leave the surface by this much (scene units)
+
 
 @dataclass
 class Texels:
@@ -25,6 +27,10 @@ class Texels:
 
     def __len__(self) -> int:
         return len(self.chart)
+
+    def ray_origins(self) -> np.ndarray:
+        """Where rays from the texels start: just off the surface, on the normal's side."""
+        return self.position + self.face_normal * OFFSET
 
     def take(self, index: np.ndarray | slice) -> Texels:
         return Texels(self.resolution, *(getattr(self, k)[index] for k in (
