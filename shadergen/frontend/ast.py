@@ -98,14 +98,27 @@ class InitList(Node):
 
 
 @node
+class SamplerStateEntry(Node):
+    """One `Filter = MIN_MAG_MIP_LINEAR;` of an FX immediate sampler state block."""
+
+    name: str
+    value: Expr | InitList
+
+
+@node
 class Declarator(Node):
-    """One name in a declaration, with what follows it: `x[4] : TEXCOORD0 <...> = init`."""
+    """One name in a declaration, with what follows it: `x[4] : TEXCOORD0 <...> = init`.
+
+    `sampler_state` holds an FX `SamplerState s { ... }` block's entries; the values
+    are FX state names (`Wrap`), not expressions of the program, so nothing checks them.
+    """
 
     name: str
     array_dims: list[Expr | None] = field(default_factory=list)
     qualifiers: list[Semantic | Register | PackOffset] = field(default_factory=list)
     annotations: list[Annotation] | None = None
     init: Expr | InitList | None = None
+    sampler_state: list[SamplerStateEntry] | None = None
 
 
 # ---------------------------------------------------------------- top-level declarations

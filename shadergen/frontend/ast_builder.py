@@ -88,7 +88,10 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ translation unit
 
     def start(self, children):
-        return ast.TranslationUnit(children, span=self._span(children))
+        return ast.TranslationUnit(_flatten(children), span=self._span(children))
+
+    def empty_decl(self, children):
+        return None
 
     def pragma(self, children):
         return ast.Pragma(str(children[0]), span=self._span(children))
@@ -107,10 +110,33 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ declarations
 
     def struct_decl(self, children):
-        name, *members = _strip(children)
+        """A struct, or (`struct S { ... } s;`) the struct then a variable of its type."""
+        name, *members, declarators = _strip(children)
         fields = [m for m in members if isinstance(m, ast.VarDecl)]
         methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
-        return ast.StructDecl(str(name), fields, methods, span=self._span(children))
+        span = self._span(children)
+        struct = ast.StructDecl(str(name), fields, methods, span=span)
+        if declarators is None:
+            return struct
+        return [struct, ast.VarDecl([], ast.TypeSpec(str(name), span=_token_span(name)),
+                                    declarators, span=span)]
+
+    def typedef_struct(self, children):
+        """`typedef struct [S] { ... } A, B;`: the struct (named S, else A), then typedefs."""
+        name, *members = _strip(children)
+        names = [m for m in members if isinstance(m, ast.Declarator)]
+        fields = [m for m in members if isinstance(m, ast.VarDecl)]
+        methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
+        span = self._span(children)
+        if name is None and not names[0].array_dims:
+            struct_name, names = names[0].name, names[1:]
+        else:
+            struct_name = str(name) if name is not None else f"__anonymous_{names[0].name}"
+        decls: list[ast.Node] = [ast.StructDecl(struct_name, fields, methods, span=span)]
+        if names:
+            decls.append(ast.TypedefDecl([], ast.TypeSpec(struct_name, span=span), names,
+                                         span=span))
+        return decls
 
     def typedef_decl(self, children):
         modifiers = [c for c in children if isinstance(c, str) and not isinstance(c, Token)]
@@ -123,8 +149,14 @@ class AstBuilder(Transformer):
         return ast.Declarator(str(children[0]), dims, span=self._span(children))
 
     def buffer_decl(self, children):
+        """A cbuffer; structs declared inside it come first, as global declarations."""
         kind, name, register, *members = children
-        return ast.BufferDecl(str(kind), str(name), register, members, span=self._span(children))
+        members = _flatten(members)
+        structs = [m for m in members if isinstance(m, ast.StructDecl)]
+        buffer = ast.BufferDecl(str(kind), str(name), register,
+                                [m for m in members if not isinstance(m, ast.StructDecl)],
+                                span=self._span(children))
+        return [*structs, buffer] if structs else buffer
 
     def _var_decl(self, children):
         *modifiers, type_spec, declarators = children
@@ -153,9 +185,23 @@ class AstBuilder(Transformer):
         return children
 
     def declarator(self, children):
-        dims, qualifiers = _dims_and_qualifiers(children[1:-2])
+        middle = children[1:-2]
+        state = None
+        for index, item in enumerate(middle):
+            if isinstance(item, _SamplerState) or item is None:
+                state = item.entries if item is not None else None
+                middle = middle[:index] + middle[index + 1:]
+                break
+        dims, qualifiers = _dims_and_qualifiers(middle)
         return ast.Declarator(str(children[0]), dims, qualifiers, children[-2], children[-1],
-                              span=self._span(children))
+                              state, span=self._span(children))
+
+    def sampler_state(self, children):
+        return _SamplerState([c for c in children if isinstance(c, ast.SamplerStateEntry)])
+
+    def sampler_state_entry(self, children):
+        name, _, value = children
+        return ast.SamplerStateEntry(str(name), value, span=self._span(children))
 
     def array_dim(self, children):
         return _Dim(children[0], children[0] and children[0].span)
@@ -253,7 +299,9 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ statements
 
     def block(self, children):
-        return ast.Block(_strip(children), span=self._span(children))
+        stmts = [ast.DeclStmt(s, span=s.span) if isinstance(s, ast.VarDecl) else s
+                 for s in _flatten(_strip(children))]
+        return ast.Block(stmts, span=self._span(children))
 
     def expr_stmt(self, children):
         return ast.ExprStmt(children[0], span=self._span(children))
@@ -396,7 +444,14 @@ class AstBuilder(Transformer):
     int_literal = _literal("int")
     float_literal = _literal("float")
     bool_literal = _literal("bool")
-    string_literal = _literal("string")
+
+    def string_literal(self, children):
+        """Adjacent string literals are one string, as in C: `"a" "b"` is `"ab"`."""
+        if len(children) == 1:
+            token = children[0]
+            return ast.Literal("string", str(token), span=_token_span(token))
+        text = '"' + "".join(str(token)[1:-1] for token in children) + '"'
+        return ast.Literal("string", text, span=self._span(children))
 
 
 _ASSIGN_PRECEDENCE = -1
@@ -469,6 +524,29 @@ def _dims_and_qualifiers(items: list) -> tuple[list, list]:
         return [], []
     dims = [item.size for item in items if isinstance(item, _Dim)]
     return dims, [item for item in items if not isinstance(item, _Dim)]
+
+
+class _SamplerState:
+    """An FX sampler state block on its way into its declarator."""
+
+    __slots__ = ("entries",)
+
+    def __init__(self, entries: list[ast.SamplerStateEntry]) -> None:
+        self.entries = entries
+
+
+def _flatten(items: list) -> list:
+    """Declarations, with the lists some rules return (a struct and its variable) spread
+    out and the empty declarations (`;` at top level, None) dropped."""
+    if not any(item is None or isinstance(item, list) for item in items):
+        return items
+    flat: list = []
+    for item in items:
+        if isinstance(item, list):
+            flat.extend(item)
+        elif item is not None:
+            flat.append(item)
+    return flat
 
 
 class _Label:

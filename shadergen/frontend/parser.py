@@ -89,13 +89,30 @@ class TypeNames:
             after += 1
         if after >= len(text) or text[after] not in ";,[":
             return False
-        statement = start
+        statement = self._before_braces(start)
         while True:
             statement = max(text.rfind(";", 0, statement), text.rfind("{", 0, statement),
                             text.rfind("}", 0, statement))
             if statement < 0 or not self._in_comment(statement):
                 break
         return _TYPEDEF_START.match(text, statement + 1) is not None
+
+    def _before_braces(self, start: int) -> int:
+        """For `typedef struct { ... } Name`: where that `{ ... }` opens (else `start`)."""
+        text = self.text
+        before = start - 1
+        while before >= 0 and text[before] in " \t\r\n":
+            before -= 1
+        if before < 0 or text[before] != "}":
+            return start
+        depth = 0
+        for index in range(before, -1, -1):
+            char = text[index]
+            if char in "{}" and not self._in_comment(index):
+                depth += 1 if char == "}" else -1
+                if depth == 0:
+                    return index
+        return start
 
 
 class _AlwaysAcceptIdentifiers:

@@ -1230,10 +1230,11 @@ class _Preprocessor:
                 arg = args[p]
                 pasted = ((k > 0 and body[k - 1].kind == "op" and body[k - 1].text == "##")
                           or (k + 1 < n and body[k + 1].kind == "op" and body[k + 1].text == "##"))
-                if not pasted:
-                    if p not in expanded:
-                        expanded[p] = self.expand_arg(arg, ctx)
-                    arg = expanded[p]
+                # Unlike C, an argument beside `##` is macro-expanded too (fxc, glslang's
+                # HLSL mode): `#define B(x) b##x` makes `B(SLOT)` `b3` when SLOT is 3.
+                if p not in expanded:
+                    expanded[p] = self.expand_arg(arg, ctx)
+                arg = expanded[p]
                 if arg:
                     for j, a in enumerate(arg):
                         out.append(_Tok(a.kind, a.text, t.space if j == 0 else a.space,
@@ -1556,8 +1557,10 @@ class _Preprocessor:
         here = os.path.dirname(st.path)
         dirs = self.include_dirs + [here] if angled else [here] + self.include_dirs
         found = None
+        # Windows code writes `..\common.h`; a backslash is a folder separator here too.
+        path = name.replace("\\", "/")
         for folder in dirs:
-            candidate = os.path.join(folder, name)
+            candidate = os.path.join(folder, path)
             try:
                 if name and os.path.isfile(candidate):
                     found = candidate

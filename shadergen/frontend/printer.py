@@ -127,7 +127,12 @@ class HlslPrinter:
         return "".join(" : " + self.qualifier(q) for q in qualifiers)
 
     def declarator(self, node: ast.Declarator) -> str:
-        text = node.name + self.dims(node.array_dims) + self.qualifiers(node.qualifiers)
+        text = node.name + self.dims(node.array_dims)
+        if node.sampler_state is not None:
+            entries = "".join(f" {e.name} = {self.init_value(e.value)};"
+                              for e in node.sampler_state)
+            text += f" {{{entries} }}"
+        text += self.qualifiers(node.qualifiers)
         if node.annotations is not None:
             entries = " ".join(
                 f"{self.type_spec(a.type)} {a.name} = {self.init_value(a.value)};"

@@ -48,7 +48,7 @@ def _numeric_names() -> set[str]:
 
 
 BUILTIN_TYPE_NAMES: frozenset[str] = frozenset(
-    _numeric_names() | _RESOURCES | {"vector", "matrix", "void", "string"})
+    _numeric_names() | _RESOURCES | {"vector", "matrix", "void", "string", "ConstantBuffer"})
 
 SURFACE_TYPE_NAMES: frozenset[str] = frozenset({
     "VTX_FUNC_INPUT", "VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT", "SUF_FUNC_OUTPUT",

@@ -90,7 +90,11 @@ class _Checker:
         self.scope = self.globals
         self.typedefs: dict[str, T.Type] = {}
         self.function: FunctionSymbol | None = None
-        self.calls: dict[str, list[tuple[str, ast.Node]]] = {}
+        # The call graph, between overloads (not names): `f(float4)` calling `f(float, float)`
+        # is no recursion.  Keys are (struct or "", name, parameter types), which a prototype
+        # and its definition share.
+        self.calls: dict[_CallKey, list[tuple[_CallKey, ast.Node]]] = {}
+        self.call_keys: dict[int, _CallKey] = {}  # id(FunctionSymbol) -> its key
         self.methods: dict[str, list[FunctionSymbol]] = {}
         self.owner: T.StructType | None = None  # the struct whose member function is checked
         self.expired: dict[str, Symbol] = {}
@@ -133,6 +137,9 @@ class _Checker:
             return T.MatrixType(scalar, int(rows), int(cols))
         if name in T.SAMPLER_KINDS:
             return T.SamplerType(T.SAMPLER_KINDS[name])
+        if name == "ConstantBuffer" and spec.args and isinstance(spec.args[0], ast.TypeSpec):
+            # SM 5.1 `ConstantBuffer<S> cb;` reads as a uniform S: `cb.field` is S's field.
+            return self.resolve_type(spec.args[0])
         if name in T.TEXTURE_KINDS or name in T.BUFFER_KINDS or name in T.STREAM_KINDS:
             element = None
             samples = None
@@ -269,11 +276,13 @@ class _Checker:
         overloads[:] = [f for f in overloads if f.params != params or f.decl.body is not None]
         overloads.append(function)
         self.model.symbols[id(decl)] = function
+        key = (owner.name if owner is not None else "", decl.name, tuple(map(str, params)))
+        self.call_keys[id(function)] = key
         if decl.body is None:
             return
         outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
         self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
-        self.calls.setdefault(decl.name, [])
+        self.calls.setdefault(key, [])
         self.scope = Scope(self.globals)
         if owner is not None:
             for field_name, field_type in owner.fields:
@@ -717,7 +726,8 @@ class _Checker:
             return BAD
         function = viable[0][1]
         if self.function is not None:
-            self.calls.setdefault(self.function.name, []).append((function.name, e))
+            self.calls.setdefault(self.call_keys[id(self.function)], []).append(
+                (self.call_keys[id(function)], e))
         self.model.symbols[id(e)] = function
         for index, param in enumerate(function.params[:len(args)]):
             if index in function.out_params:
@@ -873,10 +883,10 @@ class _Checker:
 
     def check_recursion(self) -> None:
         """HLSL has no recursion: report each call cycle once, at a call that closes it."""
-        reported: set[frozenset[str]] = set()
+        reported: set[frozenset[_CallKey]] = set()
         for start in self.calls:
-            stack: list[tuple[str, list[tuple[str, ast.Node]]]] = [(start, [])]
-            seen: set[str] = set()
+            stack: list[tuple[_CallKey, list[tuple[_CallKey, ast.Node]]]] = [(start, [])]
+            seen: set[_CallKey] = set()
             while stack:
                 name, path = stack.pop()
                 for callee, node in self.calls.get(name, []):
@@ -885,11 +895,20 @@ class _Checker:
                         cycle = frozenset([start, *(c for c, _ in chain)])
                         if cycle not in reported:
                             reported.add(cycle)
-                            names = " -> ".join([start, *(c for c, _ in chain)])
+                            names = " -> ".join(_call_name(k)
+                                                for k in [start, *(c for c, _ in chain)])
                             self.error(f"recursion is not allowed in HLSL: {names}", node)
                     elif callee not in seen:
                         seen.add(callee)
                         stack.append((callee, chain))
+
+
+_CallKey = tuple[str, str, tuple[str, ...]]
+
+
+def _call_name(key: _CallKey) -> str:
+    owner, name, _ = key
+    return f"{owner}.{name}" if owner else name
 
 
 _EXPRESSION_CHECKS: dict[type, str] = {
