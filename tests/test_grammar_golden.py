@@ -31,6 +31,6 @@ def test_every_rule_of_the_grammar_is_exercised():
         "Attribute", "Param", "Block", "DeclStmt", "ExprStmt", "EmptyStmt", "If", "For",
         "While", "DoWhile", "Switch", "Case", "Break", "Continue", "Return", "Discard",
         "Identifier", "Literal", "Binary", "Unary", "Postfix", "Assign", "Conditional", "Comma",
-        "Call", "Construct", "Cast", "Member", "Index", "MethodCall",
+        "Call", "Construct", "Cast", "Member", "Index", "MethodCall", "SamplerStateEntry",
     }
     assert expected <= seen, f"no grammar case builds: {sorted(expected - seen)}"

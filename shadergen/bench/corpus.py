@@ -116,8 +116,9 @@ def run_file(job: FileJob) -> FileOutcome:
             try:
                 original = strip_debug(compile_hlsl(path, stage, entry, job.include_dirs,
                                                     job.defines))
-            except ToolError:
-                continue  # not this session's glslang's (e.g. a different version)
+            except ToolError:  # the manifest was made with another glslang, or is stale
+                print_cause = "original rejected by this glslang (stale manifest?)"
+                break
             try:
                 again = strip_debug(compile_hlsl(copy, stage, entry))
             except ToolError as error:

@@ -103,6 +103,10 @@ class TypeNames:
         before = start - 1
         while before >= 0 and text[before] in " \t\r\n":
             before -= 1
+        while before >= 0 and text[before] == ",":  # `} A, B`: step back over `A,`
+            before -= 1
+            while before >= 0 and (text[before] in _IDENT_CHARS or text[before] in " \t\r\n[]"):
+                before -= 1
         if before < 0 or text[before] != "}":
             return start
         depth = 0
