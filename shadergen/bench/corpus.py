@@ -84,7 +84,7 @@ def _cause(text: str) -> str:
 
 def run_file(job: FileJob) -> FileOutcome:
     """Check one file, then print it and compare SPIR-V per entry point (in a worker)."""
-    from shadergen.build.glslang import ToolError, compile_hlsl, strip_debug
+    from shadergen.build.glslang import ToolError, compile_hlsl
     from shadergen.frontend.parse import parse
     from shadergen.frontend.printer import print_hlsl
     from shadergen.semantics.check import check
@@ -114,13 +114,13 @@ def run_file(job: FileJob) -> FileOutcome:
         copy.write_text(printed, encoding="utf-8")
         for stage, entry in job.entries:
             try:
-                original = strip_debug(compile_hlsl(path, stage, entry, job.include_dirs,
+                original = _strip(compile_hlsl(path, stage, entry, job.include_dirs,
                                                     job.defines))
             except ToolError:  # the manifest was made with another glslang, or is stale
                 print_cause = "original rejected by this glslang (stale manifest?)"
                 break
             try:
-                again = strip_debug(compile_hlsl(copy, stage, entry))
+                again = _strip(compile_hlsl(copy, stage, entry))
             except ToolError as error:
                 print_cause = "printed text rejected: " + _cause(_glslang_error(error.output))
                 break
@@ -128,6 +128,14 @@ def run_file(job: FileJob) -> FileOutcome:
                 print_cause = "different SPIR-V"
                 break
     return FileOutcome(job.repo, job.path, check_cause, print_cause, False)
+
+
+def _strip(spirv: bytes) -> bytes:
+    """Debug info stripped, without validating: glslang emits invalid SPIR-V for some real
+    code (an atomic on a mismatched type), and the comparison is of glslang's output."""
+    from shadergen.build.glslang import spirv_opt
+
+    return spirv_opt(spirv, "--skip-validation", "--strip-debug")
 
 
 def _glslang_error(output: str) -> str:

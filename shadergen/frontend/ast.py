@@ -131,6 +131,7 @@ class VarDecl(Node):
     modifiers: list[str]
     type: TypeSpec
     declarators: list[Declarator]
+    attributes: list[Attribute] = field(default_factory=list)  # `[[vk::binding(0)]]`
 
 
 @node
@@ -157,11 +158,15 @@ class BufferDecl(Node):
     name: str
     register: Register | None
     members: list[VarDecl]
+    attributes: list[Attribute] = field(default_factory=list)
 
 
 @node
 class Attribute(Node):
-    """`[numthreads(8, 8, 1)]`, `[unroll]`: the name and its arguments."""
+    """`[numthreads(8, 8, 1)]`, `[unroll]`: the name and its arguments.
+
+    A Vulkan attribute `[[vk::location(0)]]` is named with its scope: `vk::location`.
+    """
 
     name: str
     args: list[Expr] | None = None
@@ -175,6 +180,7 @@ class Param(Node):
     array_dims: list[Expr | None] = field(default_factory=list)
     qualifiers: list[Semantic | Register | PackOffset] = field(default_factory=list)
     default: Expr | InitList | None = None
+    attributes: list[Attribute] = field(default_factory=list)
 
 
 @node

@@ -150,27 +150,29 @@ class AstBuilder(Transformer):
 
     def buffer_decl(self, children):
         """A cbuffer; structs declared inside it come first, as global declarations."""
+        attributes, children = _leading_attributes(children)
         kind, name, register, *members = children
         members = _flatten(members)
         structs = [m for m in members if isinstance(m, ast.StructDecl)]
         buffer = ast.BufferDecl(str(kind), str(name), register,
                                 [m for m in members if not isinstance(m, ast.StructDecl)],
-                                span=self._span(children))
+                                attributes, span=self._span(children))
         return [*structs, buffer] if structs else buffer
 
     def _var_decl(self, children):
-        *modifiers, type_spec, declarators = children
-        return ast.VarDecl(modifiers, type_spec, declarators, span=self._span(children))
+        attributes, (*modifiers, type_spec, declarators) = _leading_attributes(children)
+        return ast.VarDecl(modifiers, type_spec, declarators, attributes,
+                           span=self._span(children))
 
     global_decl = member_decl = _var_decl
 
     def field_decl(self, children):
-        *modifiers, type_spec, body = children
+        attributes, (*modifiers, type_spec, body) = _leading_attributes(children)
         if isinstance(body, _Method):
             name, params, qualifiers, block = body.parts
-            return ast.FunctionDecl([], modifiers, type_spec, str(name), params, qualifiers,
-                                    block, span=self._span(children))
-        return ast.VarDecl(modifiers, type_spec, body, span=self._span(children))
+            return ast.FunctionDecl(attributes, modifiers, type_spec, str(name), params,
+                                    qualifiers, block, span=self._span(children))
+        return ast.VarDecl(modifiers, type_spec, body, attributes, span=self._span(children))
 
     def member_body(self, children):
         return children[0]
@@ -279,16 +281,21 @@ class AstBuilder(Transformer):
         return []
 
     def param(self, children):
+        attributes, rest = _leading_attributes(children)
         index = 0
-        while not isinstance(children[index], ast.TypeSpec):
+        while not isinstance(rest[index], ast.TypeSpec):
             index += 1
-        dims, qualifiers = _dims_and_qualifiers(children[index + 2:-1])
-        return ast.Param(children[:index], children[index], str(children[index + 1]), dims,
-                         qualifiers, children[-1], span=self._span(children))
+        dims, qualifiers = _dims_and_qualifiers(rest[index + 2:-1])
+        return ast.Param(rest[:index], rest[index], str(rest[index + 1]), dims,
+                         qualifiers, rest[-1], attributes, span=self._span(children))
 
     def attribute(self, children):
         name, args = _strip(children)
         return ast.Attribute(str(name), args, span=self._span(children))
+
+    def scoped_attribute(self, children):
+        scope, name, args = _strip(children)
+        return ast.Attribute(f"{scope}::{name}", args, span=self._span(children))
 
     def attribute_args(self, children):
         return [] if _is_empty(children) else children
@@ -533,6 +540,14 @@ class _SamplerState:
 
     def __init__(self, entries: list[ast.SamplerStateEntry]) -> None:
         self.entries = entries
+
+
+def _leading_attributes(children: list) -> tuple[list[ast.Attribute], list]:
+    """Split a declaration's leading attributes from the rest of its children."""
+    index = 0
+    while index < len(children) and isinstance(children[index], ast.Attribute):
+        index += 1
+    return children[:index], children[index:]
 
 
 def _flatten(items: list) -> list:

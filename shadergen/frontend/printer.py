@@ -76,7 +76,7 @@ class HlslPrinter:
             names = ", ".join(self.declarator(d) for d in node.declarators)
             return [f"{pad}typedef {head} {names};"]
         if isinstance(node, ast.BufferDecl):
-            head = f"{node.kind} {node.name}"
+            head = self._attribute_prefix(node.attributes) + f"{node.kind} {node.name}"
             if node.register is not None:
                 head += " : " + self.qualifier(node.register)
             return self._braced(pad + head, node.members, depth) + [pad + "};"]
@@ -98,8 +98,12 @@ class HlslPrinter:
             lines += self.decl(member, depth + 1)
         return lines
 
+    def _attribute_prefix(self, attributes: list[ast.Attribute]) -> str:
+        return "".join(self.attribute(a) + " " for a in attributes)
+
     def var_decl(self, node: ast.VarDecl) -> str:
-        head = " ".join([*node.modifiers, self.type_spec(node.type)])
+        head = self._attribute_prefix(node.attributes) + " ".join(
+            [*node.modifiers, self.type_spec(node.type)])
         return head + " " + ", ".join(self.declarator(d) for d in node.declarators)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
@@ -158,16 +162,18 @@ class HlslPrinter:
         return lines + [signature] + self.block(node.body, depth)
 
     def param(self, node: ast.Param) -> str:
-        text = " ".join([*node.modifiers, self.type_spec(node.type), node.name])
+        text = self._attribute_prefix(node.attributes) + " ".join(
+            [*node.modifiers, self.type_spec(node.type), node.name])
         text += self.dims(node.array_dims) + self.qualifiers(node.qualifiers)
         if node.default is not None:
             text += " = " + self.init_value(node.default)
         return text
 
     def attribute(self, node: ast.Attribute) -> str:
-        if node.args is None:
-            return f"[{node.name}]"
-        return f"[{node.name}({', '.join(self.expr(a, _ASSIGN) for a in node.args)})]"
+        text = node.name
+        if node.args is not None:
+            text += f"({', '.join(self.expr(a, _ASSIGN) for a in node.args)})"
+        return f"[[{text}]]" if "::" in node.name else f"[{text}]"
 
     # ------------------------------------------------------------ statements
 

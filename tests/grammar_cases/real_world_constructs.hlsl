@@ -10,6 +10,7 @@ typedef struct { float a; } Anon;
 typedef struct Tagged { float b; } Named, Other[2];
 SamplerState samp[2] { Filter = ANISOTROPIC; MaxAnisotropy = 8; } : register(s1);
 ;
+[[vk::binding(0, 1)]] Texture2D tex;
 [RootSignature("RootFlags(0), " "CBV(b0)")]
 float4 main() : SV_Target
 {
