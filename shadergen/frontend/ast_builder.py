@@ -42,6 +42,11 @@ def _edge_offset(items: Any, last: bool) -> int | None:
     """Start of the first (or end of the last) positioned item, looking into nested lists."""
     ordered = reversed(items) if last else items
     for item in ordered:
+        if isinstance(item, ast.Node):  # the common case first
+            span = item.span
+            if span is not None:
+                return span.end if last else span.start
+            continue
         if isinstance(item, Token):
             return item.end_pos if last else item.start_pos
         span = getattr(item, "span", None)

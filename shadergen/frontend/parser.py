@@ -26,9 +26,11 @@ from shadergen.util import resources
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import SourceMap, Span
 
-_IDENT_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
-_TYPEDEF_START = re.compile(r"(?:\s|//[^\n]*\n|/\*.*?\*/)*typedef\b", re.S)
+_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_][A-Za-z0-9_]*)")
+_TYPEDEF = re.compile(r"\btypedef\b")
+_TYPEDEF_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z0-9_]")
+_IDENT_START = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_")
 
 
 class TypeNames:
@@ -48,75 +50,62 @@ class TypeNames:
     def reset(self, text: str) -> None:
         self.text = text
         self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
-        self.has_typedef = "typedef" in text
         self._comment_starts: list[int] = []
         self._comment_ends: list[int] = []
         if "/" in text:
             for match in _COMMENT.finditer(text):
                 self._comment_starts.append(match.start())
                 self._comment_ends.append(match.end())
+        # Where `struct` and `typedef` declare names: found once here, so the callback for
+        # the (far more common) other identifiers is one set lookup.
+        self._declared = {m.start(1) for m in _STRUCT_NAME.finditer(text)
+                          if not self._in_comment(m.start())} if "struct" in text else set()
+        if "typedef" in text:
+            self._declared |= self._typedef_names()
 
     def __call__(self, token: Any) -> Any:
-        text = self.text
-        before = token.start_pos - 1
-        while before >= 0 and text[before] in " \t\r\n":
-            before -= 1
-        if token.value in self.names:
+        value = token.value
+        if value in self.names:
+            text = self.text
+            before = token.start_pos - 1
+            while before >= 0 and text[before] in " \t\r\n":
+                before -= 1
             if before < 0 or text[before] != "." or self._in_comment(before):
                 token.type = "TYPE_NAME"
-        elif self._after_struct(before) or (
-                self.has_typedef and self._declares_typedef(token.end_pos, token.start_pos)):
-            self.names.add(token.value)
+        elif token.start_pos in self._declared:
+            self.names.add(value)
         return token
-
-    def _after_struct(self, before: int) -> bool:
-        """Does the keyword `struct` end at `before` (so this name is a struct being declared)?"""
-        text = self.text
-        return (before >= 5 and text[before] == "t" and text[before - 5:before + 1] == "struct"
-                and (before < 6 or text[before - 6] not in _IDENT_CHARS)
-                and not self._in_comment(before))
 
     def _in_comment(self, offset: int) -> bool:
         """Is `offset` inside a comment (the preprocessor keeps comments in its output)?"""
         index = bisect.bisect_right(self._comment_starts, offset) - 1
         return index >= 0 and offset < self._comment_ends[index]
 
-    def _declares_typedef(self, end: int, start: int) -> bool:
-        """Is this identifier the name a `typedef` declares (followed by `;`, `,` or `[`)?"""
+    def _typedef_names(self) -> set[int]:
+        """Start offsets of the names `typedef` statements declare: the identifiers outside
+        braces and brackets followed by `;`, `,` or `[` (`typedef struct { float x; } A, B[2];`
+        declares A and B)."""
         text = self.text
-        after = end
-        while after < len(text) and text[after] in " \t\r\n":
-            after += 1
-        if after >= len(text) or text[after] not in ";,[":
-            return False
-        statement = self._before_braces(start)
-        while True:
-            statement = max(text.rfind(";", 0, statement), text.rfind("{", 0, statement),
-                            text.rfind("}", 0, statement))
-            if statement < 0 or not self._in_comment(statement):
-                break
-        return _TYPEDEF_START.match(text, statement + 1) is not None
-
-    def _before_braces(self, start: int) -> int:
-        """For `typedef struct { ... } Name`: where that `{ ... }` opens (else `start`)."""
-        text = self.text
-        before = start - 1
-        while before >= 0 and text[before] in " \t\r\n":
-            before -= 1
-        while before >= 0 and text[before] == ",":  # `} A, B`: step back over `A,`
-            before -= 1
-            while before >= 0 and (text[before] in _IDENT_CHARS or text[before] in " \t\r\n[]"):
-                before -= 1
-        if before < 0 or text[before] != "}":
-            return start
-        depth = 0
-        for index in range(before, -1, -1):
-            char = text[index]
-            if char in "{}" and not self._in_comment(index):
-                depth += 1 if char == "}" else -1
-                if depth == 0:
-                    return index
-        return start
+        found: set[int] = set()
+        for typedef in _TYPEDEF.finditer(text):
+            if self._in_comment(typedef.start()):
+                continue
+            depth = 0
+            previous = None
+            for token in _TYPEDEF_TOKEN.finditer(text, typedef.end()):
+                value = token.group()
+                if self._comment_starts and self._in_comment(token.start()):
+                    continue
+                if previous is not None and depth == 0 and value in ";,[":
+                    found.add(previous)
+                previous = token.start() if depth == 0 and value[0] in _IDENT_START else None
+                if value in "{[(":
+                    depth += 1
+                elif value in "}])":
+                    depth -= 1
+                elif value == ";" and depth <= 0:
+                    break
+        return found
 
 
 class _AlwaysAcceptIdentifiers:
@@ -163,7 +152,30 @@ def _parser() -> lark.Lark:
         _plugins=plugins,
     )
     parser.parser.lexer = parser.parser.lexer.lexer
+    _light_expansions(parser.parser.parser_conf.callbacks)
     return parser
+
+
+class _Expansion:
+    """What an anonymous `x*` / `(a b)*` rule builds: only its children, which the parent
+    rule's child filter splices in.  Lark builds a full `Tree` here, through three calls."""
+
+    __slots__ = ("children",)
+
+    def __init__(self, children: list) -> None:
+        self.children = children
+
+
+def _light_expansions(callbacks: dict) -> None:
+    """Point the callbacks of Lark's generated `__...` rules at `_Expansion` (about 10%
+    of all reductions; the parents always splice these in, never keep them)."""
+    for rule, callback in callbacks.items():
+        if not rule.origin.name.startswith("__"):
+            continue
+        if isinstance(callback, functools.partial):
+            callbacks[rule] = _Expansion
+        elif isinstance(getattr(callback, "node_builder", None), functools.partial):
+            callback.node_builder = _Expansion
 
 
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
