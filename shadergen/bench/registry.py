@@ -12,7 +12,7 @@ import importlib
 from shadergen.bench.base import Benchmark
 
 # name -> module under shadergen.bench
-MODULES: dict[str, str] = {"corpus": "corpus"}
+MODULES: dict[str, str] = {"front-end": "front_end", "corpus": "corpus"}
 
 
 def benchmark(name: str) -> Benchmark:
