@@ -132,3 +132,31 @@ def test_corpus_benchmark_on_a_small_manifest(tmp_path):
     assert (total["files"], total["check clean"], total["internal errors"]) == (2, 1, 0)
     assert total["same SPIR-V"] == 1  # the bad file's printed text is rejected by glslang too
     assert any("undeclared" in note for note in result.notes)
+
+
+def test_front_end_benchmark_compares_with_glslang_on_one_file():
+    """A tiny run: every stage has a row, glslang is the 1x reference, and print includes
+    parsing (so it cannot be cheaper than parse alone by more than noise)."""
+    from shadergen.bench import front_end
+
+    options = argparse.Namespace(lines=300, repeat=1, corpus=CORPUS)
+    result = front_end.BENCHMARK.run(options)
+    stages = [row["stage"] for row in result.rows]
+    assert stages[0].startswith("glslangValidator") and result.rows[0]["x glslang"] == 1
+    assert any(s.startswith("shadergen print") for s in stages)
+    assert all(row["lines"] >= 300 and row["cpu s"] >= 0 for row in result.rows)
+
+
+def test_wave_intrinsics_and_a_comment_inside_an_expression():
+    source = ("RWStructuredBuffer<float> o;\n[numthreads(64, 1, 1)] void main(uint3 id : "
+              "SV_DispatchThreadID) {\n  float v = o[id.x];\n"
+              "  bool keep = v > 0   // lanes with work\n      && !isnan(v);  /* real */\n"
+              "  float total = WaveActiveSum(keep ? v : 0.0) + WaveReadLaneAt(v, 0);\n"
+              "  uint4 ballot = WaveActiveBallot(keep);\n"
+              "  if (WaveIsFirstLane()) o[0] = total + WaveActiveCountBits(keep)\n"
+              "      + WaveGetLaneIndex() + ballot.x;\n}\n")
+    assert _errors(source) == []
+    unit = check(source).unit
+    keep = unit.decls[1].body.stmts[1].decl.declarators[0].init
+    assert isinstance(keep, ast.Binary) and keep.op == "&&"
+    assert _errors(source.replace("WaveActiveBallot(keep)", "WaveActiveBallot(keep, 1)")) != []

@@ -410,7 +410,31 @@ def _intrinsic_table() -> dict[str, list[_Template | _Mul]]:
     table["InterlockedExchange"] = [_t("T T T", VOID, out=_outs(2), **atomic)]
     table["InterlockedCompareExchange"] = [_t("T T T T", VOID, out=_outs(3), **atomic)]
     table["InterlockedCompareStore"] = [_t("T T T", VOID, **atomic)]
+    _wave_intrinsics(table)
     return table
+
+
+def _wave_intrinsics(table: dict[str, list[_Template | _Mul]]) -> None:
+    """Shader Model 6 wave and quad operations (glslang reads them as subgroup operations)."""
+    for name in ("WaveGetLaneIndex", "WaveGetLaneCount"):
+        table[name] = [_t((), UINT)]
+    table["WaveIsFirstLane"] = [_t((), BOOL)]
+    for name in ("WaveActiveAnyTrue", "WaveActiveAllTrue"):
+        table[name] = [_t((BOOL,), BOOL)]
+    table["WaveActiveBallot"] = [_t((BOOL,), VectorType(UINT, 4))]
+    for name in ("WaveActiveCountBits", "WavePrefixCountBits"):
+        table[name] = [_t((BOOL,), UINT)]
+    table["WaveActiveAllEqual"] = [_t("T", "B", comps=_ANY)]
+    for name in ("WaveActiveSum", "WaveActiveProduct", "WaveActiveMin", "WaveActiveMax",
+                 "WavePrefixSum", "WavePrefixProduct"):
+        table[name] = [_t("T", "T", comps=_NUMD)]
+    for name in ("WaveActiveBitAnd", "WaveActiveBitOr", "WaveActiveBitXor"):
+        table[name] = [_t("T", "T", comps=_INTS, strict=True)]
+    for name in ("WaveReadLaneFirst", "QuadReadAcrossX", "QuadReadAcrossY",
+                 "QuadReadAcrossDiagonal"):
+        table[name] = [_t("T", "T", comps=_ANY)]
+    for name in ("WaveReadLaneAt", "QuadReadLaneAt"):
+        table[name] = [_t(("T", UINT), "T", comps=_ANY)]
 
 
 _INTRINSICS = _intrinsic_table()
