@@ -84,10 +84,10 @@ def _cause(text: str) -> str:
 
 def run_file(job: FileJob) -> FileOutcome:
     """Check one file, then print it and compare SPIR-V per entry point (in a worker)."""
-    from shadergen.build.glslang import ToolError, compile_hlsl
     from shadergen.frontend.parse import parse
     from shadergen.frontend.printer import print_hlsl
     from shadergen.semantics.check import check
+    from shadergen.tools.glslang import ToolError, compile_hlsl
     from shadergen.util.diagnostics import CompileError
 
     path = Path(job.path)
@@ -133,7 +133,7 @@ def run_file(job: FileJob) -> FileOutcome:
 def _strip(spirv: bytes) -> bytes:
     """Debug info stripped, without validating: glslang emits invalid SPIR-V for some real
     code (an atomic on a mismatched type), and the comparison is of glslang's output."""
-    from shadergen.build.glslang import spirv_opt
+    from shadergen.tools.glslang import spirv_opt
 
     return spirv_opt(spirv, "--skip-validation", "--strip-debug")
 

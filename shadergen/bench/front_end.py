@@ -112,11 +112,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> BenchResult:
-    from shadergen.build.glslang import find_tool
     from shadergen.frontend.parser import parse_text
     from shadergen.frontend.preprocessor import preprocess
     from shadergen.frontend.printer import print_hlsl
     from shadergen.semantics.checker import analyze
+    from shadergen.tools.glslang import find_tool
     from shadergen.util.source import SourceFile
 
     text = renamed_copies(pixel_shaders(args.corpus), args.lines)
