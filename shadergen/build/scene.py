@@ -30,7 +30,7 @@ RENDERERS = ("light-pre-pass", "forward")
 # One key set for both readers; `shadergen render` (render/scene_file.py) also reads
 # camera, light, ambient, background, time and the drawing keys of each object.
 SCENE_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
-              "camera", "light", "ambient", "background", "time"}
+              "camera", "light", "ambient", "background", "time", "ao"}
 OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
                "constants", "textures", "instances", "bend"}
 

@@ -25,7 +25,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     rendering.add_argument("-o", "--output", required=True, metavar="PNG")
     rendering.add_argument("--size", default="256x192", metavar="WxH")
     rendering.add_argument("--aov", default="color",
-                           choices=("color", "normal", "depth", "light", "albedo"))
+                           choices=("color", "normal", "depth", "light", "albedo", "ao"))
+    rendering.add_argument("--ao", metavar="METHOD", default=None,
+                           help="ambient occlusion on the ambient term (render/ssao methods: "
+                                "exact, linear, quadratic, gtao, ...; 'none' turns the "
+                                "scene's [ao] off); default: the scene's [ao] method")
     rendering.add_argument("-q", "--quiet", action="store_true", help="no progress display")
     rendering.add_argument("--diagnostics-format", choices=("text", "json"), default="text")
     rendering.set_defaults(run=run)
@@ -45,8 +49,15 @@ def run(args: argparse.Namespace) -> int:
     if missing:
         report([missing], args.diagnostics_format)
         return EXIT_INPUT
-    if args.renderer == "forward" and args.aov != "color":
-        sys.stderr.write("shadergen: error: the forward renderer has only the color AOV\n")
+    if args.renderer == "forward" and args.aov not in ("color", "ao"):
+        sys.stderr.write("shadergen: error: the forward renderer has only the color and ao "
+                         "AOVs\n")
+        return EXIT_USAGE
+    from shadergen.render.ssao.methods import METHODS
+
+    if args.ao not in (None, "none", *METHODS):
+        sys.stderr.write(f"shadergen: error: --ao {args.ao!r}: known methods: none, "
+                         f"{', '.join(METHODS)}\n")
         return EXIT_USAGE
     show = not args.quiet and sys.stderr.isatty()
 
@@ -57,7 +68,12 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         scene = load_render_scene(Path(args.scene))
-        renderer = Renderer(scene, (int(size[1]), int(size[2])), progress)
+        occlusion = _occlusion(Path(args.scene), args.ao)
+        if args.aov == "ao" and occlusion is None:
+            sys.stderr.write("shadergen: error: --aov ao needs an AO method (--ao METHOD or "
+                             "the scene's [ao] method)\n")
+            return EXIT_USAGE
+        renderer = Renderer(scene, (int(size[1]), int(size[2])), progress, occlusion)
         frame = renderer.render() if args.renderer == "lpp" else renderer.render_forward()
     except CompileError as error:
         if show:
@@ -74,3 +90,16 @@ def run(args: argparse.Namespace) -> int:
     Image.fromarray(frame.image(args.aov)).save(temporary)
     os.replace(temporary, path)
     return EXIT_OK
+
+
+def _occlusion(scene_path: Path, name: str | None):
+    """The AO function the renderer multiplies its ambient term by, or None."""
+    from shadergen.render.ssao.apply import occlusion_for
+    from shadergen.render.ssao.methods import METHODS
+    from shadergen.render.ssao.settings import load_ao_settings
+
+    settings = load_ao_settings(scene_path)
+    if name == "none":
+        return None
+    method = METHODS[name] if name else settings.method
+    return None if method is None else occlusion_for(method, settings.parameters)

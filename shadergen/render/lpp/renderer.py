@@ -16,6 +16,12 @@ A frame, as in the seed's renderer:
 
 `render_forward` draws the same scene with the `forward` pass only (its built-in
 lighting takes the first directional light): the second path a test compares.
+
+Ambient occlusion (`occlusion`, e.g. render/ssao's chain): a function of the
+G-buffer and depth giving per-pixel visibility, which multiplies the ambient term
+-- in the light buffer for the light pre-pass; for the forward path, whose shader
+adds `ambientColor * albedo`, by linearity: the frame drawn with and without the
+ambient colour, the difference scaled by the visibility.  AOV `ao` shows it.
 All GPU work goes through the render harness's `draw` (reflection-driven bindings).
 """
 
@@ -40,7 +46,9 @@ from shadergen.render.core.transforms import (
     world_matrix,
 )
 
-AOVS = ("color", "normal", "depth", "light", "albedo")
+AOVS = ("color", "normal", "depth", "light", "albedo")  # and "ao" when AO runs
+# (gbuffer, depth, camera, near, far) -> (H, W) visibility
+Occlusion = Callable[[np.ndarray, np.ndarray, Camera, float, float], np.ndarray]
 SHADOW_SIZE = 256
 
 
@@ -70,8 +78,12 @@ class Frame:
             rgb = rgb / (1.0 + rgb)
         elif aov == "albedo":
             rgb = self.targets["albedo"][..., :3]
+        elif aov == "ao":
+            if "ao" not in self.targets:
+                raise ValueError("the 'ao' AOV needs an AO method (--ao)")
+            rgb = np.repeat(np.nan_to_num(self.targets["ao"], nan=1.0)[..., None], 3, axis=-1)
         else:
-            raise ValueError(f"unknown AOV '{aov}'; known: {', '.join(AOVS)}")
+            raise ValueError(f"unknown AOV '{aov}'; known: {', '.join(AOVS)}, ao")
         rgb = np.clip(rgb, 0.0, 1.0)
         srgb = np.where(rgb <= 0.0031308, rgb * 12.92, 1.055 * rgb ** (1 / 2.4) - 0.055)
         return (srgb * 255 + 0.5).astype(np.uint8)
@@ -84,8 +96,11 @@ class Renderer:
     """Draws one scene; variants are generated once and reused for every pass and frame."""
 
     def __init__(self, scene: RenderScene, size: tuple[int, int],
-                 progress: Callable[[str], None] | None = None) -> None:
+                 progress: Callable[[str], None] | None = None,
+                 occlusion: Occlusion | None = None) -> None:
         self.scene = scene
+        self.occlusion = occlusion
+        self._ambient = np.asarray(scene.ambient, float)
         self.size = size
         self.progress = progress or (lambda message: None)
         self.variants = _variants(scene)
@@ -109,7 +124,7 @@ class Renderer:
             "world": world, "worldInv": np.linalg.inv(world),
             "worldViewProj": world @ camera.view_proj,
             "bonePalette": bone_palette(obj.bend, obj.pivot_y),
-            "ambientColor": np.asarray(self.scene.ambient, float),
+            "ambientColor": self._ambient,
         }
         # the forward pass's Lighting cbuffer: the first directional light
         sun = next((li for li in self.scene.lights if li.kind == "directional"), None)
@@ -164,16 +179,12 @@ class Renderer:
         shadow = self._shadow_map(opaque)
 
         self.progress("geometry pass 1 (gbuffer)")
-        gbuffer = ctx.texture((width, height), 4, dtype="f4")
-        depth = ctx.depth_texture((width, height))
-        fbo = ctx.framebuffer([gbuffer], depth)
-        fbo.clear(0, 0, 0, 0, depth=1.0)
-        self._draw_pass("gbuffer", self.camera, self.size, opaque, fbo)
-        targets["gbuffer"] = _read(gbuffer, width, height, 4)
-        targets["depth"] = _read(depth, width, height, 1)[..., 0]
+        targets["gbuffer"], targets["depth"] = self.geometry_buffers(opaque)
+        visibility = self._occlusion(targets)
 
         self.progress("light accumulation")
-        targets["light"] = self._accumulate(targets["gbuffer"], targets["depth"], shadow)
+        targets["light"] = self._accumulate(targets["gbuffer"], targets["depth"], shadow,
+                                            visibility)
         light_texture = {"lightBuffer": TextureData("Texture2D", targets["light"])}
 
         self.progress("geometry pass 2 (material)")
@@ -198,12 +209,52 @@ class Renderer:
         self._draw_pass("material", self.camera, self.size, opaque, fbo3,
                         {"lightBuffer": TextureData("Texture2D", white)})
         targets["albedo"] = _read(albedo, width, height, 4)
-        for resource in (gbuffer, depth, fbo, color, depth2, fbo2, albedo, depth3, fbo3):
+        for resource in (color, depth2, fbo2, albedo, depth3, fbo3):
             resource.release()
         return Frame(frame_color, targets, ctx.info["GL_RENDERER"])
 
+    def geometry_buffers(self, objects=None) -> tuple[np.ndarray, np.ndarray]:
+        """The `gbuffer` pass: (encoded normal + glossiness (H, W, 4), window depth (H, W))."""
+        ctx = gl_context()
+        width, height = self.size
+        if objects is None:
+            objects = self._split_transparent()[0]
+        gbuffer = ctx.texture((width, height), 4, dtype="f4")
+        depth = ctx.depth_texture((width, height))
+        fbo = ctx.framebuffer([gbuffer], depth)
+        fbo.clear(0, 0, 0, 0, depth=1.0)
+        self._draw_pass("gbuffer", self.camera, self.size, objects, fbo)
+        result = _read(gbuffer, width, height, 4), _read(depth, width, height, 1)[..., 0]
+        for resource in (gbuffer, depth, fbo):
+            resource.release()
+        return result
+
+    def _occlusion(self, targets: dict[str, np.ndarray]) -> np.ndarray | None:
+        if self.occlusion is None:
+            return None
+        self.progress("ambient occlusion")
+        targets["ao"] = self.occlusion(targets["gbuffer"], targets["depth"], self.camera,
+                                       self.scene.camera.near, self.scene.camera.far)
+        return targets["ao"]
+
     def render_forward(self) -> Frame:
-        """The same scene through the `forward` pass only (no shadows)."""
+        """The same scene through the `forward` pass only (no shadows); AO by linearity."""
+        if self.occlusion is None:
+            return self._forward()
+        targets: dict[str, np.ndarray] = {}
+        targets["gbuffer"], targets["depth"] = self.geometry_buffers()
+        visibility = np.nan_to_num(self._occlusion(targets), nan=1.0)[..., None]
+        full = self._forward()
+        self._ambient = np.zeros(3)
+        try:
+            unlit = self._forward()
+        finally:
+            self._ambient = np.asarray(self.scene.ambient, float)
+        color = unlit.color.copy()
+        color[..., :3] += visibility * (full.color[..., :3] - unlit.color[..., :3])
+        return Frame(color, targets, full.renderer)
+
+    def _forward(self) -> Frame:
         ctx = gl_context()
         width, height = self.size
         color = ctx.texture((width, height), 4, dtype="f4")
@@ -257,7 +308,8 @@ class Renderer:
         depth.release()
         return shadow, camera.view_proj
 
-    def _accumulate(self, gbuffer: np.ndarray, depth: np.ndarray, shadow) -> np.ndarray:
+    def _accumulate(self, gbuffer: np.ndarray, depth: np.ndarray, shadow,
+                    visibility: np.ndarray | None = None) -> np.ndarray:
         height, width = depth.shape
         covered = depth < 1.0
         normal = gbuffer[..., :3] * 2.0 - 1.0
@@ -268,6 +320,8 @@ class Renderer:
         view /= np.maximum(np.linalg.norm(view, axis=-1, keepdims=True), 1e-8)
         light = np.zeros((height, width, 4))
         light[..., :3] = self.scene.ambient
+        if visibility is not None:
+            light[..., :3] *= np.nan_to_num(visibility, nan=1.0)[..., None]
         for source in self.scene.lights:
             if source.kind == "directional":
                 to_light = np.broadcast_to(-np.asarray(source.direction, float), world.shape)

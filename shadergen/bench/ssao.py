@@ -1,0 +1,146 @@
+"""`shadergen bench ssao`: each AO method's GPU time against its error to ray-traced AO.
+
+One scene drawn once (the light pre-pass's G-buffer); every method's chain runs on
+it, timed with GL timer queries (median of `--frames` warm frames, the methods
+interleaved frame by frame so drift on a shared machine hits all alike) and
+compared with the embree truth at the same pixels (cached; see render/truth/ao.py).
+`rmse_vs_exact` is the distance to the article's exact recipe -- its own judgement
+("quadratic looks like exact, linear darker") in numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import statistics
+from pathlib import Path
+
+import numpy as np
+
+from shadergen.bench.base import Benchmark, BenchResult
+
+COLUMNS = ["variant", "ms", "rmse", "bias", "rmse_power_fit", "exponent", "nonfinite",
+           "rmse_vs_exact", "samples", "resolution", "blur"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scene", type=Path, default=Path("samples/scenes/contact.toml"))
+    parser.add_argument("--size", default="320x180", metavar="WxH")
+    parser.add_argument("--methods", default="", metavar="A,B",
+                        help="comma-separated method names (default: all)")
+    parser.add_argument("--rays", type=int, default=256, help="truth rays per pixel")
+    parser.add_argument("--frames", type=int, default=7, help="timed frames per method")
+    parser.add_argument("--radius", type=float, default=None,
+                        help="AO radius (default: the scene's [ao] radius)")
+    parser.add_argument("--cache-dir", type=Path, default=None,
+                        help="truth cache (default ~/.cache/shadergen/truth/ao)")
+
+
+def _size(text: str) -> tuple[int, int]:
+    found = re.fullmatch(r"(\d+)x(\d+)", text)
+    if found is None:
+        raise SystemExit(f"shadergen: error: --size {text!r}: expected WxH")
+    return int(found[1]), int(found[2])
+
+
+def run(args: argparse.Namespace) -> BenchResult:
+    from dataclasses import replace
+
+    from shadergen.bench.device import gl, host
+    from shadergen.render.core.scene_file import load_render_scene
+    from shadergen.render.ssao.chain import AoChain
+    from shadergen.render.ssao.measure import errors, scene_buffers, truth
+    from shadergen.render.ssao.methods import METHODS
+    from shadergen.render.ssao.programs import translator
+    from shadergen.render.ssao.settings import load_ao_settings
+
+    size = _size(args.size)
+    names = [n for n in args.methods.split(",") if n] or list(METHODS)
+    unknown = [n for n in names if n not in METHODS]
+    if unknown:
+        raise SystemExit(f"shadergen: error: unknown AO method '{unknown[0]}'; "
+                         f"known: {', '.join(METHODS)}")
+    if "exact" not in names:
+        names.insert(0, "exact")
+    parameters = load_ao_settings(args.scene).parameters
+    if args.radius is not None:
+        parameters = replace(parameters, radius=args.radius)
+    scene = load_render_scene(args.scene)
+    buffers = scene_buffers(scene, size)
+    reference, cache_file, traced = truth(buffers, parameters, args.rays,
+                                          cache_dir=args.cache_dir)
+    chains = {n: AoChain(METHODS[n], parameters, buffers.chain) for n in names}
+    try:
+        times: dict[str, list[float]] = {n: [] for n in names}
+        for chain in chains.values():
+            chain.timed(frames=1, warmup=2)
+        for _ in range(args.frames):
+            for name, chain in chains.items():
+                times[name] += chain.timed(frames=1, warmup=0)
+        outputs = {}
+        for name, chain in chains.items():
+            chain.run()
+            outputs[name] = chain.result()
+    finally:
+        for chain in chains.values():
+            chain.release()
+    rows = []
+    for name in names:
+        method = METHODS[name]
+        found = errors(outputs[name], reference, buffers.covered)
+        versus = errors(outputs[name], outputs["exact"], buffers.covered)["rmse"]
+        rows.append({"variant": name, "ms": statistics.median(times[name]), **found,
+                     "rmse_vs_exact": versus, "samples": method.samples(),
+                     "resolution": f"1/{method.scale}" if method.scale > 1 else "full",
+                     "blur": method.blur})
+    notes = [f"scene {args.scene} at {size[0]}x{size[1]}, AO radius {parameters.radius}; "
+             f"{int(buffers.covered.sum())} covered pixels",
+             f"truth: embree, {args.rays} cosine-weighted rays per pixel "
+             f"({'traced now' if traced else 'cached'}: {cache_file})",
+             f"HLSL -> GLSL: {translator()}",
+             f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames}"]
+    return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
+                       {"size": list(size), "scene": str(args.scene),
+                        "radius": parameters.radius, "rays": args.rays,
+                        "translator": translator(),
+                        "mean_truth": float(np.nanmean(reference))})
+
+
+def plot(result: BenchResult, path: Path) -> None:
+    """Time against RMSE, one point per variant, the Pareto front drawn through."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = sorted(result.rows, key=lambda r: (r["ms"], r["rmse"]))
+    front, best = [], float("inf")
+    for row in rows:
+        if row["rmse"] < best:
+            front.append(row)
+            best = row["rmse"]
+    figure, axes = plt.subplots(figsize=(7, 4.5))
+    for row in rows:
+        article = row["variant"] in ("exact", "linear", "quadratic")
+        axes.scatter(row["ms"], row["rmse"], color="tab:red" if article else "tab:blue",
+                     zorder=3)
+        axes.annotate(row["variant"], (row["ms"], row["rmse"]), fontsize=7,
+                      xytext=(4, 3), textcoords="offset points")
+    axes.plot([r["ms"] for r in front], [r["rmse"] for r in front], "--", color="grey",
+              label="Pareto front", zorder=2)
+    size = "x".join(str(v) for v in result.extra.get("size", []))
+    axes.set_xlabel(f"GPU ms per frame at {size} ({result.device.get('gl_renderer', '')[:40]})")
+    axes.set_ylabel("RMSE against ray-traced AO")
+    axes.set_title("SSAO: time against error (red: the article's recipe)")
+    axes.grid(alpha=0.3)
+    axes.legend()
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    figure.savefig(temporary, dpi=120)
+    plt.close(figure)
+    temporary.replace(path)
+
+
+BENCHMARK = Benchmark("ssao", "SSAO methods: GPU time against error to ray-traced AO",
+                      add_arguments, run, plot)

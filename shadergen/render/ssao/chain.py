@@ -1,0 +1,171 @@
+"""The AO chain on the GPU: prepare -> AO kernel -> bilateral blur (x, y) -> upsample.
+
+Inputs are the light pre-pass's G-buffer as arrays (window depth and encoded world
+normals, row 0 at the top as the renderer reads them back); they are uploaded to
+textures once, then `run()` draws the passes and `timed()` measures them with GL
+timer queries (GPU time of the whole chain per frame).  Targets are float32; the
+chain's output is full-resolution visibility (1 = unoccluded).
+"""
+
+from __future__ import annotations
+
+import statistics
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from shadergen.render.core.harness import gl_context
+from shadergen.render.core.transforms import Camera
+from shadergen.render.ssao.methods import KERNELS, AoMethod, AoParameters
+from shadergen.render.ssao.programs import bind, program
+
+
+@dataclass
+class ChainInputs:
+    """What the chain reads: window depth (H, W), G-buffer (H, W, 4), the camera."""
+
+    depth: np.ndarray
+    gbuffer: np.ndarray
+    camera: Camera
+    near: float
+    far: float
+
+
+def constants(size: tuple[int, int], ao_size: tuple[int, int], method: AoMethod,
+              parameters: AoParameters, inputs: ChainInputs) -> bytes:
+    """The `SsaoConstants` cbuffer: nine float4s, in the order common.hlsli declares them."""
+    (width, height), (ao_width, ao_height) = size, ao_size
+    far_start, far_end = parameters.far_range()
+    view = inputs.camera.view
+    rows = [
+        (width, height, 1 / width, 1 / height),
+        (ao_width, ao_height, 1 / ao_width, 1 / ao_height),
+        (inputs.camera.proj[0, 0], inputs.camera.proj[1, 1], inputs.near, inputs.far),
+        (parameters.radius, parameters.max_radius_screen * ao_height,
+         parameters.min_radius_pixels, method.scale),
+        (far_start, far_end, 0, 0),
+        (parameters.blur_tolerance, 2, 0, 0),
+        (*view[:3, 0], 0), (*view[:3, 1], 0), (*view[:3, 2], 0),
+    ]
+    return np.asarray(rows, np.float32).tobytes()
+
+
+class AoChain:
+    """The GL resources of one method at one size; reusable across frames."""
+
+    def __init__(self, method: AoMethod, parameters: AoParameters, inputs: ChainInputs) -> None:
+        self.ctx = ctx = gl_context()
+        self.method = method
+        height, width = inputs.depth.shape
+        self.size = (width, height)
+        scale = method.scale
+        self.ao_size = ao_size = (-(-width // scale), -(-height // scale))
+        self._resources: list[Any] = []
+
+        def texture(size, components, data=None):
+            made = ctx.texture(size, components, data, dtype="f4")
+            made.filter = (ctx.NEAREST, ctx.NEAREST)
+            self._resources.append(made)
+            return made
+
+        def target(*attachments):
+            made = ctx.framebuffer(color_attachments=list(attachments))
+            self._resources.append(made)
+            return made
+
+        # GL's texel order has row 0 at the bottom: flip the top-first arrays
+        gl_depth = np.ascontiguousarray(inputs.depth[::-1], np.float32)
+        gl_gbuffer = np.ascontiguousarray(inputs.gbuffer[::-1], np.float32)
+        self.textures = {
+            "depthTexture": texture(self.size, 1, gl_depth.tobytes()),
+            "gbufferTexture": texture(self.size, 4, gl_gbuffer.tobytes()),
+            "positionTexture": texture(ao_size, 4),
+            "normalTexture": texture(ao_size, 4),
+        }
+        self._ao = texture(ao_size, 1)
+        self._ao_other = texture(ao_size, 1)
+        self._output = texture(self.size, 1)
+        self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
+        self._resources.append(self._constants)
+        self._passes = self._build_passes(target)
+
+    def _build_passes(self, target) -> list[tuple[Any, Any, dict[str, Any], Any]]:
+        """(program, framebuffer, textures, vertex array) in draw order."""
+        m = self.method
+        t = self.textures
+        geometry = {"positionTexture": t["positionTexture"], "normalTexture": t["normalTexture"]}
+        steps = [
+            ("prepare.ps.hlsl", {}, target(t["positionTexture"], t["normalTexture"]),
+             {"depthTexture": t["depthTexture"], "gbufferTexture": t["gbufferTexture"]}),
+            (KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry),
+        ]
+        if m.blur:
+            steps += [
+                ("blur.ps.hlsl", {"BLUR_AXIS": 0}, target(self._ao_other),
+                 {"aoTexture": self._ao, **geometry}),
+                ("blur.ps.hlsl", {"BLUR_AXIS": 1}, target(self._ao),
+                 {"aoTexture": self._ao_other, **geometry}),
+            ]
+        steps.append(("upsample.ps.hlsl", {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample)},
+                      target(self._output),
+                      {"aoTexture": self._ao, "positionTexture": t["positionTexture"],
+                       "depthTexture": t["depthTexture"]}))
+        passes = []
+        for pixel, defines, framebuffer, textures in steps:
+            linked = program(self.ctx, pixel, defines)
+            vao = self.ctx.vertex_array(linked, [])
+            self._resources.append(vao)
+            passes.append((linked, framebuffer, textures, vao))
+        return passes
+
+    def run(self) -> None:
+        """Draw every pass once."""
+        ctx = self.ctx
+        ctx.disable(ctx.DEPTH_TEST | ctx.BLEND | ctx.CULL_FACE)
+        for linked, framebuffer, textures, vao in self._passes:
+            framebuffer.use()
+            bind(linked, self._constants, textures)
+            vao.render(ctx.TRIANGLES, vertices=3)
+
+    def timed(self, frames: int = 7, warmup: int = 2) -> list[float]:
+        """GPU milliseconds of the whole chain, one per frame, after `warmup` frames."""
+        for _ in range(warmup):
+            self.run()
+        self.ctx.finish()
+        times = []
+        query = self.ctx.query(time=True)
+        for _ in range(frames):
+            with query:
+                self.run()
+            times.append(query.elapsed / 1e6)
+        return times
+
+    def median_ms(self, frames: int = 7) -> float:
+        return statistics.median(self.timed(frames))
+
+    def result(self) -> np.ndarray:
+        """(H, W) visibility, row 0 at the top."""
+        width, height = self.size
+        data = np.frombuffer(self._output.read(), np.float32).reshape(height, width)
+        return data[::-1].copy()
+
+    def ao_target(self) -> np.ndarray:
+        """(h, w) AO-resolution output of the last pass before upsampling, row 0 at the top."""
+        width, height = self.ao_size
+        return np.frombuffer(self._ao.read(), np.float32).reshape(height, width)[::-1].copy()
+
+    def release(self) -> None:
+        for resource in reversed(self._resources):
+            resource.release()
+        self._resources.clear()
+
+
+def run_chain(method: AoMethod, parameters: AoParameters, inputs: ChainInputs) -> np.ndarray:
+    """One frame of `method`: full-resolution visibility (H, W), row 0 at the top."""
+    chain = AoChain(method, parameters, inputs)
+    try:
+        chain.run()
+        return chain.result()
+    finally:
+        chain.release()

@@ -1,0 +1,82 @@
+"""The AO methods by name, and the knobs every method shares.
+
+A method is a kernel (the article's paired-angle AO or the GTAO-style horizon
+integral) with its defines and the chain around it (AO resolution, blur,
+upsampling).  `exact`, `linear` and `quadratic` are the article's depth-only
+recipe with its three arc-cosines: 6 pairs, 16 rotations over a 4x4 block, half
+resolution, no blur (nearest upsampling).  The others are measured beside them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
+KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
+
+
+@dataclass(frozen=True)
+class AoMethod:
+    """One AO chain: which kernel with which defines, at which resolution, filtered how."""
+
+    name: str
+    kernel: str = "angle"        # angle | gtao
+    acos: str = "exact"          # exact | linear | quadratic | polynomial
+    normals: bool = False        # angle: clamp the angles to the normal's tangent plane
+    pairs: int = 6               # angle: sample pairs per pixel
+    slices: int = 2              # gtao: directions per pixel
+    steps: int = 3               # gtao: samples per side of a slice
+    rotations: int = 16          # pattern rotations over the 4x4 block (1, 2, 4, 8 or 16)
+    scale: int = 2               # AO resolution = full / scale
+    blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
+    bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
+
+    def kernel_defines(self) -> dict[str, int]:
+        defines = {"ACOS_MODE": ACOS_MODES[self.acos], "ROTATIONS": self.rotations}
+        if self.kernel == "angle":
+            defines |= {"PAIRS": self.pairs, "USE_NORMALS": int(self.normals)}
+        else:
+            defines |= {"SLICES": self.slices, "STEPS": self.steps}
+        return defines
+
+    def samples(self) -> int:
+        """Position reads per AO pixel (the kernel's cost driver)."""
+        return 2 * self.pairs if self.kernel == "angle" else 2 * self.slices * self.steps
+
+
+@dataclass(frozen=True)
+class AoParameters:
+    """The scene-level knobs (scene file `[ao]`), in view-space units and AO pixels."""
+
+    radius: float = 0.5
+    far_start: float | None = None   # depth difference where replacing starts (radius)
+    far_end: float | None = None     # ... and where a sample counts as far (2 radius)
+    max_radius_screen: float = 0.2   # largest sampling radius, a fraction of image height
+    min_radius_pixels: float = 1.0
+    blur_tolerance: float = 0.05     # bilateral: plane distance / depth for zero weight
+
+    def far_range(self) -> tuple[float, float]:
+        start = self.radius if self.far_start is None else self.far_start
+        end = 2 * self.radius if self.far_end is None else self.far_end
+        return start, max(end, start + 1e-6)
+
+
+_ARTICLE = AoMethod("exact")
+_FILTERED = {"blur": True, "bilateral_upsample": True}
+
+METHODS: dict[str, AoMethod] = {m.name: m for m in (
+    _ARTICLE,
+    replace(_ARTICLE, name="linear", acos="linear"),
+    replace(_ARTICLE, name="quadratic", acos="quadratic"),
+    replace(_ARTICLE, name="polynomial", acos="polynomial"),
+    replace(_ARTICLE, name="exact-normals", normals=True),
+    replace(_ARTICLE, name="exact-blur", **_FILTERED),
+    replace(_ARTICLE, name="poly-normals-blur", acos="polynomial", normals=True, **_FILTERED),
+    replace(_ARTICLE, name="poly-normals-blur-4pairs", acos="polynomial", normals=True,
+            pairs=4, **_FILTERED),
+    replace(_ARTICLE, name="poly-normals-blur-full", acos="polynomial", normals=True, scale=1,
+            **_FILTERED),
+    AoMethod("gtao", kernel="gtao", acos="polynomial", **_FILTERED),
+    AoMethod("gtao-4x4", kernel="gtao", acos="polynomial", slices=4, steps=4, **_FILTERED),
+    AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
+)}

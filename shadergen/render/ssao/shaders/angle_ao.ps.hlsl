@@ -1,0 +1,108 @@
+// angle_ao.ps.hlsl -- the "Angle based SSAO" article's method, at the AO resolution.
+//
+// PAIRS pairs of samples placed symmetrically about the shading point p in screen
+// space (a nearly uniform pattern of directions and distances, rotated by one of
+// ROTATIONS angles chosen by the pixel's place in its 4x4 block).  Per pair, the
+// angles theta1, theta2 between the view vector v and the directions from p to the
+// two samples; the pair's AO is min((theta1 + theta2) / pi, 1) -- 1 on a plane,
+// less in a crease.  A sample whose depth differs from p's by more than farDepth.x
+// is moved towards the point on the other sample's plane (the "pink point": where
+// its view ray meets the line through p and the other sample), fully at
+// farDepth.y; a pair with no, one or two far samples has weight 1, 0.5 or 0 and
+// the weighted AO is renormalised.  USE_NORMALS clamps both angles to the tangent
+// plane of the pixel's normal.  ACOS_MODE picks the arc-cosine (common.hlsli).
+
+#include "common.hlsli"
+
+#ifndef PAIRS
+#define PAIRS 6
+#endif
+#ifndef ROTATIONS
+#define ROTATIONS 16
+#endif
+#ifndef USE_NORMALS
+#define USE_NORMALS 0
+#endif
+
+Texture2D<float4> positionTexture : register(t0);
+Texture2D<float4> normalTexture : register(t1);
+
+// The pink point for far sample `far`, given the valid sample `valid` of its pair.
+float3 planePoint(float3 p, float3 valid, float3 far)
+{
+    float3 u = p - valid;
+    float3 ru = cross(far, u);
+    float denominator = dot(ru, ru);
+    float t = denominator > 1e-12f ? dot(cross(p, u), ru) / denominator : -1.0f;
+    return t > 0.0f ? far * t : 2.0f * p - valid;
+}
+
+// How far a sample is: 0 near, 1 fully replaced (also off-screen and background).
+float farness(float4 sample, float3 p)
+{
+    if (sample.w <= 0.0f)
+        return 1.0f;
+    float difference = abs(sample.z - p.z);
+    return saturate((difference - farDepth.x) / max(farDepth.y - farDepth.x, 1e-6f));
+}
+
+float cosineTo(float3 p, float3 s, float3 v)
+{
+    float3 d = s - p;
+    return dot(d, v) * rsqrt(max(dot(d, d), 1e-12f));
+}
+
+float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+{
+    int2 texel = int2(uv * aoSize.xy);
+    float4 center = positionTexture.Load(int3(texel, 0));
+    if (center.w <= 0.0f)
+        return 1.0f;
+    float3 p = center.xyz;
+    float3 v = normalize(-p);
+    float radiusPixels = clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / p.z,
+                               aoRadius.z, aoRadius.y);
+    float rotation = fmod(rotationIndex(texel), float(ROTATIONS)) / float(ROTATIONS);
+#if USE_NORMALS
+    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+#endif
+    float total = 0.0f;
+    float weights = 0.0f;
+    [unroll]
+    for (int k = 0; k < PAIRS; ++k)
+    {
+        float angle = PI * (float(k) + rotation) / float(PAIRS);
+        float2 direction = float2(cos(angle), sin(angle));
+        float distance = 0.15f + 0.85f * frac(0.5f + 0.618034f * float(k));
+        int2 offset = int2(round(direction * max(distance * radiusPixels, 1.0f)));
+        float4 a = loadPosition(positionTexture, texel + offset);
+        float4 b = loadPosition(positionTexture, texel - offset);
+        float farA = farness(a, p);
+        float farB = farness(b, p);
+        float weight = (farA >= 1.0f ? 0.0f : 0.5f) + (farB >= 1.0f ? 0.0f : 0.5f);
+        if (weight <= 0.0f)
+            continue;
+        float3 sa = a.xyz;
+        float3 sb = b.xyz;
+        if (farA >= farB)
+            sa = farA > 0.0f ? lerp(a.xyz, planePoint(p, b.xyz, a.xyz), farA) : a.xyz;
+        else
+            sb = lerp(b.xyz, planePoint(p, a.xyz, b.xyz), farB);
+        float cosA = cosineTo(p, sa, v);
+        float cosB = cosineTo(p, sb, v);
+#if USE_NORMALS
+        float3 slice = normalize(cross(p, float3(direction, 0.0f)));
+        float3 projected = n - slice * dot(n, slice);
+        float3 tangent = cross(slice, projected);
+        float3 side = float3(direction, 0.0f) - v * dot(float3(direction, 0.0f), v);
+        tangent *= (dot(tangent, side) >= 0.0f ? 1.0f : -1.0f)
+                   * rsqrt(max(dot(tangent, tangent), 1e-12f));
+        cosA = max(cosA, dot(tangent, v));
+        cosB = max(cosB, -dot(tangent, v));
+#endif
+        float ao = min((acosApprox(cosA) + acosApprox(cosB)) / PI, 1.0f);
+        total += weight * ao;
+        weights += weight;
+    }
+    return weights > 0.0f ? total / weights : 1.0f;
+}

@@ -1,0 +1,41 @@
+// blur.ps.hlsl -- one axis (BLUR_AXIS 0: x, 1: y) of a separable, depth-aware bilateral
+// blur of the AO target.  Taps at -2..2 texels weighted 1/2, 1, 1, 1, 1/2: a box one
+// 4x4 rotation period wide, so the rotation pattern averages out exactly on a plane.
+// Each tap is also weighted by its distance from the centre's tangent plane relative
+// to the centre's depth (blurParams.x), so AO never bleeds across depth edges.
+
+#include "common.hlsli"
+
+#ifndef BLUR_AXIS
+#define BLUR_AXIS 0
+#endif
+
+Texture2D<float> aoTexture : register(t0);
+Texture2D<float4> positionTexture : register(t1);
+Texture2D<float4> normalTexture : register(t2);
+
+float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+{
+    int2 texel = int2(uv * aoSize.xy);
+    float4 center = positionTexture.Load(int3(texel, 0));
+    float centerAo = aoTexture.Load(int3(texel, 0));
+    if (center.w <= 0.0f)
+        return centerAo;
+    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+    float tolerance = 1.0f / (blurParams.x * center.z);
+    int2 step = BLUR_AXIS == 0 ? int2(1, 0) : int2(0, 1);
+    float total = 0.0f;
+    float weights = 0.0f;
+    [unroll]
+    for (int k = -2; k <= 2; ++k)
+    {
+        int2 at = clamp(texel + step * k, int2(0, 0), int2(aoSize.xy) - 1);
+        float4 s = positionTexture.Load(int3(at, 0));
+        float planeDistance = abs(dot(s.xyz - center.xyz, n));
+        float weight = (abs(k) == 2 ? 0.5f : 1.0f) * saturate(1.0f - planeDistance * tolerance)
+                     * s.w;
+        total += weight * aoTexture.Load(int3(at, 0));
+        weights += weight;
+    }
+    return weights > 0.0f ? total / weights : centerAo;
+}

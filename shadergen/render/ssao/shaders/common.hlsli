@@ -1,0 +1,92 @@
+// common.hlsli -- what every SSAO pass shares: the constants, reading the view-space
+// position and normal targets, the 4x4 rotation pattern, and the arc-cosines.
+//
+// Conventions (GL's, as the chain runs on OpenGL): texel (0, 0) is the bottom-left
+// of the image, uv = (texel + 0.5) / size, and NDC xy = uv * 2 - 1, so view-space y
+// points up the image.  View space is the engine's (left-handed, +z into the screen,
+// camera at the origin); depth is GL window depth of a D3D projection: z/w = 2 d - 1.
+
+#ifndef SSAO_COMMON_HLSLI
+#define SSAO_COMMON_HLSLI
+
+#define PI      3.14159265f
+#define HALF_PI 1.57079633f
+
+// The arc-cosine the angle method uses (ACOS_MODE):
+#define ACOS_EXACT      0   // acos itself
+#define ACOS_LINEAR     1   // pi (1 - x) / 2            (the article; max error 18.946 deg)
+#define ACOS_QUADRATIC  2   // pi (1 - sign(x) x^2) / 2  (the article; max error 9.473 deg)
+#define ACOS_POLYNOMIAL 3   // sqrt(1 - |x|) cubic, Abramowitz & Stegun 4.4.45 (< 0.004 deg)
+
+#ifndef ACOS_MODE
+#define ACOS_MODE ACOS_EXACT
+#endif
+
+cbuffer SsaoConstants : register(b0)
+{
+    float4 sourceSize;   // xy: full-resolution size in pixels; zw: 1 / size
+    float4 aoSize;       // xy: AO-resolution size in pixels; zw: 1 / size
+    float4 projection;   // x, y: proj[0][0], proj[1][1]; z: near; w: far
+    float4 aoRadius;     // x: radius (view units); y: largest radius in AO pixels;
+                         // z: smallest radius in AO pixels; w: AO scale (full / AO resolution)
+    float4 farDepth;     // x: depth difference where a far sample starts to be replaced;
+                         // y: where it is replaced fully (and counts as far); z, w: unused
+    float4 blurParams;   // x: depth tolerance of the bilateral weights (relative to depth);
+                         // y: blur radius in AO pixels; z: normal power; w: unused
+    float4 viewX;        // xyz: column 0 of the world -> view matrix (for G-buffer normals)
+    float4 viewY;        // xyz: column 1
+    float4 viewZ;        // xyz: column 2
+};
+
+// A position target's texel: xyz the view-space position, w = 1 where geometry is.
+float4 loadPosition(Texture2D<float4> positions, int2 texel)
+{
+    if (any(texel < int2(0, 0)) || any(texel >= int2(aoSize.xy)))
+        return float4(0.0f, 0.0f, 0.0f, 0.0f);
+    return positions.Load(int3(texel, 0));
+}
+
+// View-space z of GL window depth `depth` (a D3D left-handed perspective).
+float viewDepth(float depth)
+{
+    float near = projection.z;
+    float far = projection.w;
+    float q = far / (far - near);
+    float ndcZ = 2.0f * depth - 1.0f;
+    return near * q / (q - ndcZ);
+}
+
+// View-space position of the full-resolution texel `texel` at window depth `depth`.
+float3 viewPosition(int2 texel, float depth)
+{
+    float2 ndc = (float2(texel) + 0.5f) * sourceSize.zw * 2.0f - 1.0f;
+    float z = viewDepth(depth);
+    return float3(ndc.x * z / projection.x, ndc.y * z / projection.y, z);
+}
+
+// The 4x4 block's rotation index, 0..15, in Bayer order (neighbours differ most).
+float rotationIndex(int2 texel)
+{
+    int2 p = texel & 3;
+    int bayer4[16] = { 0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5 };
+    return float(bayer4[p.y * 4 + p.x]);
+}
+
+// acos(x) on [-1, 1] as ACOS_MODE chooses.
+float acosApprox(float x)
+{
+    x = clamp(x, -1.0f, 1.0f);
+#if ACOS_MODE == ACOS_LINEAR
+    return PI * (1.0f - x) * 0.5f;
+#elif ACOS_MODE == ACOS_QUADRATIC
+    return PI * (1.0f - sign(x) * x * x) * 0.5f;
+#elif ACOS_MODE == ACOS_POLYNOMIAL
+    float a = abs(x);
+    float r = sqrt(1.0f - a) * (1.5707288f + a * (-0.2121144f + a * (0.0742610f - 0.0187293f * a)));
+    return x >= 0.0f ? r : PI - r;
+#else
+    return acos(x);
+#endif
+}
+
+#endif

@@ -1,0 +1,56 @@
+// upsample.ps.hlsl -- the AO target back to full resolution.  AO texel (i, j) holds
+// full-resolution texel (2i, 2j) (prepare.ps.hlsl), so a full-resolution texel has
+// up to four AO texels around it with bilinear weights; each is also weighted by
+// how close its view depth is to this texel's (blurParams.x, relative), so edges
+// stay sharp.  UPSAMPLE_NEAREST takes the AO texel of the block instead (the
+// article's recipe, which has no filtering).
+
+#include "common.hlsli"
+
+#ifndef UPSAMPLE_NEAREST
+#define UPSAMPLE_NEAREST 0
+#endif
+
+Texture2D<float> aoTexture : register(t0);
+Texture2D<float4> positionTexture : register(t1);
+Texture2D<float> depthTexture : register(t2);
+
+float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+{
+    int2 texel = int2(uv * sourceSize.xy);
+    int scale = int(aoRadius.w);
+    int2 base = texel / scale;
+#if UPSAMPLE_NEAREST
+    return aoTexture.Load(int3(base, 0));
+#else
+    float depth = depthTexture.Load(int3(texel, 0));
+    if (depth >= 1.0f)
+        return 1.0f;
+    float z = viewDepth(depth);
+    float2 fraction = float2(texel - base * scale) / float(scale);
+    float tolerance = 1.0f / (blurParams.x * z);
+    float total = 0.0f;
+    float weights = 0.0f;
+    float nearestAo = 1.0f;
+    float nearestDifference = 1e30f;
+    [unroll]
+    for (int k = 0; k < 4; ++k)
+    {
+        int2 corner = int2(k & 1, k >> 1);
+        int2 at = min(base + corner, int2(aoSize.xy) - 1);
+        float2 bilinear = lerp(1.0f - fraction, fraction, float2(corner));
+        float4 s = positionTexture.Load(int3(at, 0));
+        float ao = aoTexture.Load(int3(at, 0));
+        float difference = s.w > 0.0f ? abs(s.z - z) : 1e30f;
+        float weight = bilinear.x * bilinear.y * saturate(1.0f - difference * tolerance);
+        total += weight * ao;
+        weights += weight;
+        if (difference < nearestDifference)
+        {
+            nearestDifference = difference;
+            nearestAo = ao;
+        }
+    }
+    return weights > 1e-4f ? total / weights : nearestAo;
+#endif
+}

@@ -1,0 +1,1 @@
+"""Ground truths from an independent engine (embree): the scene's triangles, traced."""

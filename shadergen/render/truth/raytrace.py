@@ -1,0 +1,148 @@
+"""A render scene's world-space triangles in embree, and the ray queries renderers need.
+
+Shared by every ground truth that traces the scene (ambient occlusion here; lightmaps
+can reuse it).  Three pieces, each usable alone:
+
+- `object_triangles` / `scene_triangles`: the triangles every object draws, in world
+  space, computed on the CPU from the scene file -- one copy per instance for
+  instanced meshes, linear-blend skinned with the scene's `bend` (the same bone
+  palette the renderer uploads) for skinned ones.  Known limit: a surface whose
+  vtxFunc moves vertices (e.g. `vertex_displaced.surf.hlsl`) is traced at its
+  undisplaced positions, since the displacement lives in shader code.
+- `RayScene`: an embree scene over (T, 3, 3) triangles with occlusion and distance
+  queries over arrays of rays (float32, chunked so memory stays bounded).
+- `cosine_hemisphere`: stratified cosine-weighted directions about given normals.
+
+Ray origins should be offset off the surface by the caller (`offset_origins`):
+embree's Python binding has no per-ray `tnear`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from shadergen.render.core.scene_file import RenderScene, SceneObject
+from shadergen.render.core.transforms import bone_palette, world_matrix
+
+CHUNK = 1 << 20  # rays per embree call
+
+
+def object_triangles(obj: SceneObject) -> np.ndarray:
+    """(T, 3, 3) world-space triangles of one object, every instance, skinned if skinned."""
+    geometry = obj.geometry
+    points = np.concatenate([geometry["position"].astype(np.float64),
+                             np.ones((len(geometry["position"]), 1))], axis=1)
+    if obj.mesh == "skinned":
+        palette = bone_palette(obj.bend, obj.pivot_y)
+        bones = geometry["boneIndices"].astype(int)
+        weights = geometry["boneWeights"].astype(np.float64)
+        skin = np.einsum("vk,vkij->vij", weights, palette[bones])
+        points = np.einsum("vi,vij->vj", points, skin)
+    positions = obj.instances if obj.mesh == "instanced" and obj.instances else [obj.position]
+    corners = geometry["indices"].reshape(-1, 3)
+    out = []
+    for position in positions:
+        world = points @ world_matrix(position, obj.rotation, obj.scale)
+        out.append(world[:, :3][corners])
+    return np.concatenate(out)
+
+
+def scene_triangles(scene: RenderScene, objects: Iterable[SceneObject] | None = None
+                    ) -> np.ndarray:
+    """(T, 3, 3) world-space triangles of the scene's objects (all by default)."""
+    chosen = list(scene.objects if objects is None else objects)
+    if not chosen:
+        return np.zeros((0, 3, 3))
+    return np.concatenate([object_triangles(o) for o in chosen])
+
+
+class RayScene:
+    """Embree over a triangle soup; queries take (N, 3) origins and directions."""
+
+    def __init__(self, triangles: np.ndarray) -> None:
+        from embreex import rtcore_scene
+        from embreex.mesh_construction import TriangleMesh
+
+        triangles = np.ascontiguousarray(triangles, np.float32).reshape(-1, 3, 3)
+        self.triangle_count = len(triangles)
+        self._scene = rtcore_scene.EmbreeScene()
+        if self.triangle_count:
+            self._mesh = TriangleMesh(self._scene, triangles)
+
+    def occluded(self, origins: np.ndarray, directions: np.ndarray,
+                 max_distance: float | np.ndarray = np.inf) -> np.ndarray:
+        """(N,) bool: does any triangle cross the ray within `max_distance`?"""
+        count = len(origins)
+        out = np.zeros(count, bool)
+        if not self.triangle_count:
+            return out
+        far = np.broadcast_to(np.asarray(max_distance, np.float64), (count,))
+        far = np.minimum(far, 1e30).astype(np.float32)
+        for start in range(0, count, CHUNK):
+            part = slice(start, start + CHUNK)
+            hit = self._scene.run(np.ascontiguousarray(origins[part], np.float32),
+                                  np.ascontiguousarray(directions[part], np.float32),
+                                  dists=np.ascontiguousarray(far[part]), query="OCCLUDED")
+            out[part] = np.asarray(hit) >= 0
+        return out
+
+    def distance(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+        """(N,) distance to the nearest hit along unit directions; inf on a miss."""
+        count = len(origins)
+        out = np.full(count, np.inf)
+        if not self.triangle_count:
+            return out
+        for start in range(0, count, CHUNK):
+            part = slice(start, start + CHUNK)
+            found = np.asarray(self._scene.run(
+                np.ascontiguousarray(origins[part], np.float32),
+                np.ascontiguousarray(directions[part], np.float32), query="DISTANCE"),
+                np.float64)
+            out[part] = np.where(found < 1e36, found, np.inf)
+        return out
+
+
+def tangent_frames(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit tangents per unit normal (Duff et al. 2017, branchless ONB)."""
+    x, y, z = normals[..., 0], normals[..., 1], normals[..., 2]
+    sign = np.where(z >= 0, 1.0, -1.0)
+    a = -1.0 / (sign + z)
+    b = x * y * a
+    t = np.stack([1 + sign * x * x * a, sign * b, -sign * x], axis=-1)
+    s = np.stack([b, sign + y * y * a, -y], axis=-1)
+    return t, s
+
+
+def cosine_hemisphere(normals: np.ndarray, count: int, rng: np.random.Generator
+                      ) -> np.ndarray:
+    """(N, count, 3) cosine-weighted unit directions about each of (N, 3) unit normals.
+
+    Stratified: a jittered sqrt(count) x sqrt(count) grid (or `count` strata in one
+    dimension when count is not a square) mapped to the disk and lifted (Malley),
+    with a random rotation per point, so the estimate's variance is far below
+    independent sampling's.
+    """
+    side = int(round(np.sqrt(count)))
+    n = len(normals)
+    if side * side == count:
+        i, j = np.divmod(np.arange(count), side)
+        u1 = (i[None] + rng.random((n, count))) / side
+        u2 = (j[None] + rng.random((n, count))) / side
+    else:
+        u1 = (np.arange(count)[None] + rng.random((n, count))) / count
+        u2 = rng.random((n, count))
+    u2 = (u2 + rng.random((n, 1))) % 1.0
+    radius = np.sqrt(u1)
+    phi = 2 * np.pi * u2
+    dx, dy = radius * np.cos(phi), radius * np.sin(phi)
+    dz = np.sqrt(np.maximum(0.0, 1.0 - u1))
+    t, s = tangent_frames(normals)
+    return (dx[..., None] * t[:, None] + dy[..., None] * s[:, None]
+            + dz[..., None] * normals[:, None])
+
+
+def offset_origins(positions: np.ndarray, normals: np.ndarray, epsilon: float) -> np.ndarray:
+    """Points pushed `epsilon` along their normals, so rays do not hit their own surface."""
+    return positions + normals * epsilon

@@ -1,0 +1,198 @@
+"""The SSAO renderer: the ray-traced truth against a known answer, the shaders against
+the numpy reference of the article's recipe, the chain's behaviour, CLI and benchmark."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import SAMPLES
+
+from shadergen.cli.main import main
+from shadergen.render.core.scene_file import load_render_scene
+from shadergen.render.ssao.chain import AoChain
+from shadergen.render.ssao.measure import errors, scene_buffers, truth
+from shadergen.render.ssao.methods import METHODS, AoParameters
+from shadergen.render.ssao.reference import acos_approx, angle_ao
+from shadergen.render.truth.ao import AoTruthSettings, cached_ao_image, trace_ao
+from shadergen.render.truth.raytrace import RayScene, object_triangles
+
+CONTACT = SAMPLES / "scenes" / "contact.toml"
+PARAMETERS = AoParameters(radius=0.5)
+
+
+def _quad(corners) -> np.ndarray:
+    a, b, c, d = (np.asarray(p, float) for p in corners)
+    return np.array([[a, b, c], [a, c, d]])
+
+
+def test_truth_beside_an_infinite_wall_matches_the_analytic_visibility():
+    """Floor point at distance d from a wall, radius R: cosine-weighted rays (uniform on
+    the unit disk, lifted) hit the wall iff their x > d / R, so V = 1 - (acos a - a
+    sqrt(1 - a^2)) / pi with a = d / R."""
+    big = 1000.0
+    floor = _quad([(-big, 0, -big), (big, 0, -big), (big, 0, big), (-big, 0, big)])
+    wall = _quad([(1, -big, -big), (1, big, -big), (1, big, big), (1, -big, big)])
+    rays = RayScene(np.concatenate([floor, wall]))
+    distance = np.array([0.05, 0.2, 0.5, 0.8, 1.5])
+    points = np.stack([1 - distance, np.zeros(5), np.zeros(5)], axis=1)
+    normals = np.tile([0.0, 1.0, 0.0], (5, 1))
+    found = trace_ao(rays, points, normals, AoTruthSettings(radius=1.0, rays=1024))
+    a = np.minimum(distance, 1.0)
+    expected = 1 - (np.arccos(a) - a * np.sqrt(1 - a * a)) / np.pi
+    assert np.abs(found - expected).max() < 0.01, (found, expected)
+    # in the corner of two such walls with an infinite radius, a quarter of the disk is open
+    side = _quad([(-big, -big, 1), (big, -big, 1), (big, big, 1), (-big, big, 1)])
+    corner = RayScene(np.concatenate([floor, wall, side]))
+    open_quarter = trace_ao(corner, np.array([[0.9, 0.0, 0.9]]), normals[:1],
+                            AoTruthSettings(radius=1e6, rays=1024))
+    assert abs(open_quarter[0] - 0.25) < 0.01
+
+
+def test_truth_is_cached_by_content_and_regenerated_on_demand(tmp_path):
+    floor = _quad([(-5, 0, -5), (5, 0, -5), (5, 0, 5), (-5, 0, 5)])
+    box = _quad([(0.5, 0, -1), (0.5, 2, -1), (0.5, 2, 1), (0.5, 0, 1)])
+    triangles = np.concatenate([floor, box])
+    positions = np.zeros((2, 3, 3))
+    positions[..., 0] = np.linspace(-0.4, 0.4, 3)
+    normals = np.zeros_like(positions)
+    normals[..., 1] = 1.0
+    covered = np.ones((2, 3), bool)
+    settings = AoTruthSettings(radius=1.0, rays=64)
+    first, path, traced = cached_ao_image(triangles, positions, normals, covered, settings,
+                                          tmp_path)
+    assert traced and path.is_file() and path.parent == tmp_path
+    again, same, traced_again = cached_ao_image(triangles, positions, normals, covered,
+                                                settings, tmp_path)
+    assert not traced_again and same == path and np.array_equal(first, again)
+    assert (np.diff(first[0]) < 0).all()  # nearer the wall, darker
+    other = cached_ao_image(triangles, positions, normals, covered,
+                            AoTruthSettings(radius=0.5, rays=64), tmp_path)[1]
+    assert other != path
+    assert cached_ao_image(triangles, positions, normals, covered, settings, tmp_path,
+                           force=True)[2]
+
+
+def test_skinned_and_instanced_triangles_follow_the_scene():
+    scene = load_render_scene(CONTACT)
+    figure = next(o for o in scene.objects if o.mesh == "skinned")
+    row = next(o for o in scene.objects if o.mesh == "instanced")
+    bent = object_triangles(figure)
+    figure.bend = 0.0
+    straight = object_triangles(figure)
+    assert bent.shape == straight.shape and np.abs(bent - straight).max() > 0.05
+    assert len(object_triangles(row)) == 3 * 12
+
+
+def test_arc_cosines_have_the_articles_errors():
+    x = np.linspace(-1, 1, 200001)
+    error = {mode: np.degrees(np.abs(acos_approx(x, mode) - np.arccos(x))).max()
+             for mode in ("linear", "quadratic", "polynomial")}
+    assert abs(error["linear"] - 18.946) < 0.01
+    assert abs(error["quadratic"] - 9.473) < 0.01
+    assert error["polynomial"] < 0.1
+
+
+@pytest.fixture(scope="module")
+def contact():
+    return scene_buffers(load_render_scene(CONTACT), (96, 54))
+
+
+def _targets(chain: AoChain):
+    width, height = chain.ao_size
+
+    def read(texture, components):
+        return np.frombuffer(texture.read(), np.float32).reshape(height, width, components)
+
+    return (read(chain.textures["positionTexture"], 4), read(chain.textures["normalTexture"], 4),
+            read(chain._ao, 1)[..., 0])
+
+
+@pytest.mark.parametrize("name", ["exact", "linear", "quadratic", "exact-normals"])
+def test_angle_shader_matches_the_numpy_reference(contact, name):
+    method = METHODS[name]
+    chain = AoChain(method, PARAMETERS, contact.chain)
+    try:
+        chain.run()
+        positions, normals, gpu = _targets(chain)
+    finally:
+        chain.release()
+    start, end = PARAMETERS.far_range()
+    expected = angle_ao(positions, normals, contact.chain.camera.proj[1, 1], PARAMETERS.radius,
+                        start, end, PARAMETERS.max_radius_screen * positions.shape[0],
+                        acos=method.acos, use_normals=method.normals)
+    assert np.abs(gpu - expected).max() < 1e-3
+    assert gpu.min() < 0.7  # the corner and the contacts are occluded
+
+
+def test_every_method_is_finite_and_open_floor_is_unoccluded(contact):
+    height, width = contact.covered.shape
+    for name, method in METHODS.items():
+        chain = AoChain(method, PARAMETERS, contact.chain)
+        try:
+            chain.run()
+            ao = chain.result()
+        finally:
+            chain.release()
+        assert ao.shape == (height, width) and np.isfinite(ao).all(), name
+        assert (ao >= -1e-6).all() and (ao <= 1 + 1e-6).all(), name
+        # bottom-centre rows: open floor in front of the objects
+        assert ao[-4:, width // 3: 2 * width // 3].mean() > 0.95, name
+
+
+def test_gtao_is_closer_to_the_truth_than_the_articles_recipe(contact, tmp_path):
+    reference, _, _ = truth(contact, PARAMETERS, rays=64, cache_dir=tmp_path)
+    found = {}
+    for name in ("exact", "gtao"):
+        chain = AoChain(METHODS[name], PARAMETERS, contact.chain)
+        try:
+            chain.run()
+            found[name] = errors(chain.result(), reference, contact.covered)
+        finally:
+            chain.release()
+    assert found["gtao"]["rmse"] < found["exact"]["rmse"]
+    assert found["gtao"]["rmse"] < 0.12 and found["gtao"]["nonfinite"] == 0
+
+
+def test_ao_darkens_only_the_ambient_term(tmp_path):
+    out = {}
+    for ao in ("none", "gtao"):
+        out[ao] = tmp_path / f"{ao}.png"
+        assert main(["render", "lpp", "--scene", str(CONTACT), "-o", str(out[ao]),
+                     "--size", "64x36", "--ao", ao, "-q"]) == 0
+    from PIL import Image
+
+    plain = np.asarray(Image.open(out["none"]), float)
+    occluded = np.asarray(Image.open(out["gtao"]), float)
+    assert (occluded <= plain + 1).all() and (occluded < plain - 8).sum() > 20
+    assert main(["render", "forward", "--scene", str(CONTACT), "-o", str(tmp_path / "f.png"),
+                 "--size", "64x36", "--aov", "ao", "--ao", "exact", "-q"]) == 0
+
+
+def test_bad_ao_settings_are_diagnostics(tmp_path, capsys):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(CONTACT.read_text().replace('method = "gtao"', 'method = "hbao"')
+                     .replace('include_dirs = [".."]', f'include_dirs = ["{SAMPLES}"]')
+                     .replace('"../seed.surf.hlsl"', f'"{SAMPLES / "seed.surf.hlsl"}"'))
+    assert main(["render", "lpp", "--scene", str(scene), "-o", str(tmp_path / "x.png")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{scene}:13:") and "unknown AO method 'hbao'" in err, err
+    assert not (tmp_path / "x.png").exists()
+    assert main(["render", "lpp", "--scene", str(CONTACT), "-o", str(tmp_path / "y.png"),
+                 "--ao", "hbao"]) == 2
+
+
+def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):
+    out, plot = tmp_path / "ssao.json", tmp_path / "ssao.png"
+    assert main(["bench", "ssao", "--scene", str(CONTACT), "--size", "64x36", "--rays", "16",
+                 "--frames", "5", "--methods", "exact,quadratic,gtao", "--cache-dir",
+                 str(tmp_path), "--json", str(out), "--plot", str(plot)]) == 0
+    data = json.loads(out.read_text())
+    assert [r["variant"] for r in data["rows"]] == ["exact", "quadratic", "gtao"]
+    for row in data["rows"]:
+        assert row["ms"] > 0 and 0 <= row["rmse"] < 1 and row["nonfinite"] == 0
+        assert {"bias", "rmse_power_fit"} <= set(row)
+    assert data["size"] == [64, 36] and "llvmpipe" in data["device"]["gl_renderer"].lower() \
+        or data["device"]["gl_renderer"]
+    assert plot.is_file() and "rmse" in capsys.readouterr().out
