@@ -20,7 +20,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from shadergen.build.glslang import ToolError, find_tool
+from shadergen.tools.glslang import ToolError, find_tool
 
 INTERIM_TRANSLATOR = "glslang + SPIRV-Cross (interim, until shadergen translate lands)"
 _SPIRV_CROSS_ARGS = ("--version", "450", "--no-es")
