@@ -16,7 +16,7 @@ from shadergen.render.ssao.measure import errors, scene_buffers, truth
 from shadergen.render.ssao.methods import METHODS, AoParameters
 from shadergen.render.ssao.reference import acos_approx, angle_ao
 from shadergen.render.truth.ao import AoTruthSettings, cached_ao_image, trace_ao
-from shadergen.render.truth.raytrace import RayScene, object_triangles
+from shadergen.render.truth.raytrace import RayScene, object_triangles, scene_triangles
 
 CONTACT = SAMPLES / "scenes" / "contact.toml"
 PARAMETERS = AoParameters(radius=0.5)
@@ -74,15 +74,35 @@ def test_truth_is_cached_by_content_and_regenerated_on_demand(tmp_path):
                            force=True)[2]
 
 
-def test_skinned_and_instanced_triangles_follow_the_scene():
+def test_traced_triangles_are_the_drawn_ones():
+    """The CPU's skinned and instanced triangles equal what the vertex shaders emit
+    (transform feedback); a vertex-displacing surface is where only capture is right."""
+    from shadergen.render.lpp.renderer import Renderer
+
     scene = load_render_scene(CONTACT)
+    drawn = Renderer(scene, (32, 18)).drawn_triangles()
+    assert np.abs(drawn - scene_triangles(scene)).max() < 1e-3
     figure = next(o for o in scene.objects if o.mesh == "skinned")
     row = next(o for o in scene.objects if o.mesh == "instanced")
     bent = object_triangles(figure)
     figure.bend = 0.0
-    straight = object_triangles(figure)
-    assert bent.shape == straight.shape and np.abs(bent - straight).max() > 0.05
+    assert np.abs(bent - object_triangles(figure)).max() > 0.05
     assert len(object_triangles(row)) == 3 * 12
+    room = load_render_scene(SAMPLES / "scenes" / "room.toml")
+    renderer = Renderer(room, (32, 18))
+    curtain = [o for o in room.objects if "vertex_displaced" in o.surface.name][:1]
+    moved = np.abs(renderer.drawn_triangles(curtain) - scene_triangles(room, curtain)).max()
+    assert 0.02 < moved < 0.2
+
+
+def test_truth_command_traces_then_reads_the_cache(tmp_path, capsys):
+    args = ["truth", "ao", "--scene", str(CONTACT), "--size", "32x18", "--rays", "4",
+            "--cache-dir", str(tmp_path), "-o", str(tmp_path / "truth.png")]
+    assert main(args) == 0
+    assert capsys.readouterr().out.startswith("traced: ")
+    assert main(args) == 0 and capsys.readouterr().out.startswith("cached: ")
+    assert main([*args, "--force"]) == 0 and capsys.readouterr().out.startswith("traced: ")
+    assert (tmp_path / "truth.png").is_file()
 
 
 def test_arc_cosines_have_the_articles_errors():

@@ -14,11 +14,11 @@ import traceback
 from collections.abc import Callable, Sequence
 
 from shadergen.build.driver import CANCELLED
-from shadergen.cli import bench, build, check, crosscheck, explain, render
+from shadergen.cli import bench, build, check, crosscheck, explain, render, truth
 from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
 from shadergen.util.version import __version__
 
-COMMANDS = (check, build, explain, crosscheck, render, bench)
+COMMANDS = (check, build, explain, crosscheck, render, truth, bench)
 
 
 def _build_parser() -> argparse.ArgumentParser:

@@ -514,3 +514,43 @@ def render(vs_source: str, ps_source: str | None, reflection: Reflection, inputs
     finally:
         for resource in reversed(keep):
             resource.release()
+
+
+def capture_positions(vs_source: str, reflection: Reflection, inputs: Inputs) -> np.ndarray:
+    """(instances, indices, 4) clip-space `gl_Position` of every index the variant draws.
+
+    Transform feedback of the vertex shader alone ("ubo" interface), drawing the
+    mesh's index buffer as points: each triangle's corners in draw order, exactly
+    as the rasteriser would see them (skinning, instancing and any displacement in
+    vtxFunc included).  For ground truths that trace what was drawn.
+    """
+    import moderngl
+
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        try:
+            program = ctx.program(vertex_shader=vs_source, varyings=["gl_Position"])
+        except moderngl.Error as error:
+            raise HarnessError(f"the GL program does not build:\n{error}") from None
+        keep.append(program)
+        members = _members(program)
+        attributes = [m for m in members.values() if isinstance(m, moderngl.Attribute)]
+        uniforms = [m for m in members.values() if isinstance(m, moderngl.Uniform)]
+        blocks = [m for m in members.values() if isinstance(m, moderngl.UniformBlock)]
+        _bind_blocks(ctx, blocks, reflection, inputs, keep)
+        _bind_samplers(ctx, [u for u in uniforms if u.gl_type in _ALL_SAMPLER_TYPES],
+                       reflection, inputs, "ubo", keep)
+        vao = _vertex_array(ctx, program, attributes, reflection, inputs, keep)
+        instances = inputs.mesh.instance_count if inputs.mesh.instance else 1
+        count = len(inputs.mesh.indices)
+        output = ctx.buffer(reserve=instances * count * 16)
+        keep.append(output)
+        target = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1))])
+        keep += [target, *target.color_attachments]
+        target.use()  # surfaceless EGL has no default framebuffer; a draw needs one bound
+        vao.transform(output, mode=moderngl.POINTS, instances=instances)
+        return np.frombuffer(output.read(), np.float32).reshape(instances, count, 4).copy()
+    finally:
+        for resource in reversed(keep):
+            resource.release()

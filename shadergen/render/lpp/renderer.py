@@ -229,6 +229,29 @@ class Renderer:
             resource.release()
         return result
 
+    def drawn_triangles(self, objects=None) -> np.ndarray:
+        """(T, 3, 3) world-space triangles as the `gbuffer` pass draws them (opaque objects).
+
+        Captured from each variant's vertex shader by transform feedback, so skinning,
+        instancing and vertex displacement are exactly what was rasterised.
+        """
+        from shadergen.render.core.harness import capture_positions
+
+        if objects is None:
+            objects = self._split_transparent()[0]
+        clip_to_world = np.linalg.inv(self.camera.view_proj)
+        found = [np.zeros((0, 3, 3))]
+        for obj in objects:
+            variant = self.variants.get((obj.key, "gbuffer"))
+            if variant is None:
+                continue
+            inputs = self._inputs(obj, variant.reflection, self.camera)
+            clip = capture_positions(variant.files[f"{variant.stem}.vs.glsl"],
+                                     variant.reflection, inputs).reshape(-1, 4)
+            world = clip.astype(np.float64) @ clip_to_world
+            found.append((world[:, :3] / world[:, 3:4]).reshape(-1, 3, 3))
+        return np.concatenate(found)
+
     def _occlusion(self, targets: dict[str, np.ndarray]) -> np.ndarray | None:
         if self.occlusion is None:
             return None

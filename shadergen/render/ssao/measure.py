@@ -2,7 +2,11 @@
 
 The G-buffer comes from the light pre-pass's own `gbuffer` pass; the truth is traced
 at the positions rebuilt from its depth (float64) and at its normals, so both sides
-see the same pixels.  Errors are over pixels covered by geometry.
+see the same pixels, against the triangles that pass drew (captured from its vertex
+shaders, so skinned, instanced and vertex-displaced meshes are traced as drawn).
+Known limit: alpha-tested surfaces are traced as whole triangles (the truth has no
+alpha test), while their holes show in the depth buffer.  Errors are over pixels
+covered by geometry.
 """
 
 from __future__ import annotations
@@ -16,7 +20,6 @@ from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.ssao.chain import ChainInputs
 from shadergen.render.ssao.methods import AoParameters
 from shadergen.render.truth.ao import AoTruthSettings, cached_ao_image
-from shadergen.render.truth.raytrace import scene_triangles
 
 
 @dataclass
@@ -50,11 +53,10 @@ def scene_buffers(scene: RenderScene, size: tuple[int, int]) -> SceneBuffers:
     covered = depth < 1.0
     normals = gbuffer[..., :3].astype(np.float64) * 2 - 1
     normals /= np.maximum(np.linalg.norm(normals, axis=-1, keepdims=True), 1e-12)
-    opaque = renderer._split_transparent()[0]
     return SceneBuffers(
         ChainInputs(depth, gbuffer, camera, scene.camera.near, scene.camera.far),
         world_positions(depth, np.linalg.inv(camera.view_proj)), normals, covered,
-        scene_triangles(scene, opaque))
+        renderer.drawn_triangles())
 
 
 def truth(buffers: SceneBuffers, parameters: AoParameters, rays: int = 256, seed: int = 0,

@@ -6,9 +6,11 @@ can reuse it).  Three pieces, each usable alone:
 - `object_triangles` / `scene_triangles`: the triangles every object draws, in world
   space, computed on the CPU from the scene file -- one copy per instance for
   instanced meshes, linear-blend skinned with the scene's `bend` (the same bone
-  palette the renderer uploads) for skinned ones.  Known limit: a surface whose
-  vtxFunc moves vertices (e.g. `vertex_displaced.surf.hlsl`) is traced at its
-  undisplaced positions, since the displacement lives in shader code.
+  palette the renderer uploads) for skinned ones.  Limit: a surface whose vtxFunc
+  moves vertices (e.g. `vertex_displaced.surf.hlsl`) comes out undisplaced, since
+  the displacement lives in shader code; a renderer that needs those traces the
+  positions its vertex shaders emit instead (lpp `Renderer.drawn_triangles`,
+  transform feedback), which tests/test_ssao.py checks against these.
 - `RayScene`: an embree scene over (T, 3, 3) triangles with occlusion and distance
   queries over arrays of rays (float32, chunked so memory stays bounded).
 - `cosine_hemisphere`: stratified cosine-weighted directions about given normals.
