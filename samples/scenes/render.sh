@@ -8,3 +8,8 @@ $shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room.pn
 $shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_light.png --size 256x192 --aov light -q
 $shadergen render forward --scene samples/scenes/room.toml -o samples/scenes/room_forward.png --size 256x192 -q
 $shadergen render lpp --scene samples/scenes/tiny.toml -o samples/scenes/tiny.png --size 256x192 -q
+$shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact.png --size 512x288 -q
+$shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_ao.png --size 256x144 --aov ao -q
+$shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_exact.png --size 256x144 --aov ao --ao exact -q
+$shadergen truth ao --scene samples/scenes/contact.toml --size 256x144 -o samples/scenes/contact_truth.png
+$shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_ao.png --size 256x192 --aov ao --ao gtao -q

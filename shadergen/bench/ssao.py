@@ -11,6 +11,7 @@ compared with the embree truth at the same pixels (cached; see render/truth/ao.p
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import statistics
 from pathlib import Path
@@ -29,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--methods", default="", metavar="A,B",
                         help="comma-separated method names (default: all)")
     parser.add_argument("--rays", type=int, default=256, help="truth rays per pixel")
-    parser.add_argument("--frames", type=int, default=7, help="timed frames per method")
+    parser.add_argument("--frames", type=int, default=9, help="timed frames per method")
     parser.add_argument("--radius", type=float, default=None,
                         help="AO radius (default: the scene's [ao] radius)")
     parser.add_argument("--cache-dir", type=Path, default=None,
@@ -98,7 +99,8 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"truth: embree, {args.rays} cosine-weighted rays per pixel "
              f"({'traced now' if traced else 'cached'}: {cache_file})",
              f"HLSL -> GLSL: {translator()}",
-             f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames}"]
+             f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames}; "
+             f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
     return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene),
                         "radius": parameters.radius, "rays": args.rays,

@@ -70,6 +70,7 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     replace(_ARTICLE, name="quadratic", acos="quadratic"),
     replace(_ARTICLE, name="polynomial", acos="polynomial"),
     replace(_ARTICLE, name="exact-normals", normals=True),
+    replace(_ARTICLE, name="normals-4pairs", acos="polynomial", normals=True, pairs=4),
     replace(_ARTICLE, name="exact-blur", **_FILTERED),
     replace(_ARTICLE, name="poly-normals-blur", acos="polynomial", normals=True, **_FILTERED),
     replace(_ARTICLE, name="poly-normals-blur-4pairs", acos="polynomial", normals=True,
