@@ -12,7 +12,7 @@ from conftest import SAMPLES
 from shadergen.cli.main import main
 from shadergen.render.core.scene_file import load_render_scene
 from shadergen.render.ssao.chain import AoChain
-from shadergen.render.ssao.measure import errors, scene_buffers, truth
+from shadergen.render.ssao.measure import drawn_triangles, errors, scene_buffers, truth
 from shadergen.render.ssao.methods import METHODS, AoParameters
 from shadergen.render.ssao.reference import acos_approx, angle_ao
 from shadergen.render.truth.ao import AoTruthSettings, cached_ao_image, trace_ao
@@ -77,10 +77,10 @@ def test_truth_is_cached_by_content_and_regenerated_on_demand(tmp_path):
 def test_traced_triangles_are_the_drawn_ones():
     """The CPU's skinned and instanced triangles equal what the vertex shaders emit
     (transform feedback); a vertex-displacing surface is where only capture is right."""
-    from shadergen.render.lpp.renderer import Renderer
+    from shadergen.render.lpp.renderer import LightPrePass
 
     scene = load_render_scene(CONTACT)
-    drawn = Renderer(scene, (32, 18)).drawn_triangles()
+    drawn = drawn_triangles(LightPrePass(scene, (32, 18)))
     assert np.abs(drawn - scene_triangles(scene)).max() < 1e-3
     figure = next(o for o in scene.objects if o.mesh == "skinned")
     row = next(o for o in scene.objects if o.mesh == "instanced")
@@ -89,9 +89,9 @@ def test_traced_triangles_are_the_drawn_ones():
     assert np.abs(bent - object_triangles(figure)).max() > 0.05
     assert len(object_triangles(row)) == 3 * 12
     room = load_render_scene(SAMPLES / "scenes" / "room.toml")
-    renderer = Renderer(room, (32, 18))
+    renderer = LightPrePass(room, (32, 18))
     curtain = [o for o in room.objects if "vertex_displaced" in o.surface.name][:1]
-    moved = np.abs(renderer.drawn_triangles(curtain) - scene_triangles(room, curtain)).max()
+    moved = np.abs(drawn_triangles(renderer, curtain) - scene_triangles(room, curtain)).max()
     assert 0.02 < moved < 0.2
 
 
@@ -199,8 +199,10 @@ def test_bad_ao_settings_are_diagnostics(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"{scene}:13:") and "unknown AO method 'hbao'" in err, err
     assert not (tmp_path / "x.png").exists()
-    assert main(["render", "lpp", "--scene", str(CONTACT), "-o", str(tmp_path / "y.png"),
-                 "--ao", "hbao"]) == 2
+    with pytest.raises(SystemExit) as usage:
+        main(["render", "lpp", "--scene", str(CONTACT), "-o", str(tmp_path / "y.png"),
+              "--ao", "hbao"])
+    assert usage.value.code == 2 and "invalid AO method" in capsys.readouterr().err
 
 
 def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):

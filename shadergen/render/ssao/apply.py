@@ -1,28 +1,45 @@
-"""The SSAO renderer's hook into the light pre-pass: an AO function of the G-buffer.
+"""The SSAO renderer's hook into the reference renderers: visibility for the ambient term.
 
-`occlusion_for(method, parameters)` returns what `render/lpp/renderer.Renderer`
-takes as `occlusion`: given the G-buffer and depth it runs the method's chain on
-the GPU and returns full-resolution visibility (NaN where no geometry), which
-the renderer multiplies the ambient term by (AOV `ao`).
+`scene_ao` runs the AO chain a scene asks for (its `[ao]` table, or the renderers'
+`--ao METHOD` option; "none" turns the scene's method off) on a G-buffer and returns
+full-resolution visibility, 1 where no geometry is; the light pre-pass multiplies
+its light buffer's ambient term by it, the forward path its ambient colour's share
+(render/forward/renderer.py).  `ao_target` is the `ao` AOV's target.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
+from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.core.transforms import Camera
 from shadergen.render.ssao.chain import ChainInputs, run_chain
-from shadergen.render.ssao.methods import AoMethod, AoParameters
+from shadergen.render.ssao.methods import METHODS, AoMethod
+from shadergen.render.ssao.settings import load_ao_settings
 
 
-def occlusion_for(method: AoMethod, parameters: AoParameters
-                  ) -> Callable[[np.ndarray, np.ndarray, Camera, float, float], np.ndarray]:
-    def occlusion(gbuffer: np.ndarray, depth: np.ndarray, camera: Camera, near: float,
-                  far: float) -> np.ndarray:
-        visibility = run_chain(method, parameters,
-                               ChainInputs(depth, gbuffer, camera, near, far))
-        return np.where(depth < 1.0, visibility, np.nan)
+def chosen_method(scene: RenderScene, choice: str | None) -> AoMethod | None:
+    """The AO method to run: `choice` (a name, "none" or None for the scene's own)."""
+    if choice == "none":
+        return None
+    if choice:
+        return METHODS[choice]
+    return load_ao_settings(scene.path).method
 
-    return occlusion
+
+def scene_ao(scene: RenderScene, camera: Camera, gbuffer: np.ndarray, depth: np.ndarray,
+             choice: str | None) -> np.ndarray | None:
+    """(H, W) visibility from the G-buffer, or None when the scene has no AO."""
+    method = chosen_method(scene, choice)
+    if method is None:
+        return None
+    parameters = load_ao_settings(scene.path).parameters
+    visibility = run_chain(method, parameters, ChainInputs(depth, gbuffer, camera,
+                                                           scene.camera.near, scene.camera.far))
+    return np.where(depth < 1.0, visibility, 1.0)
+
+
+def ao_target(visibility: np.ndarray | None, shape: tuple[int, int]) -> np.ndarray:
+    """The `ao` AOV's (H, W, 3) target: the visibility in grey, white when AO is off."""
+    values = np.ones(shape, np.float32) if visibility is None else visibility.astype(np.float32)
+    return np.repeat(values[..., None], 3, axis=-1)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from shadergen.render.core.harness import gl_context
+from shadergen.render.core.context import gl_context
 from shadergen.render.core.transforms import Camera
 from shadergen.render.ssao.methods import KERNELS, AoMethod, AoParameters
 from shadergen.render.ssao.programs import bind, program

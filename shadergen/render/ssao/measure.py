@@ -44,10 +44,38 @@ def world_positions(depth: np.ndarray, view_proj_inv: np.ndarray) -> np.ndarray:
     return world[..., :3] / world[..., 3:4]
 
 
-def scene_buffers(scene: RenderScene, size: tuple[int, int]) -> SceneBuffers:
-    from shadergen.render.lpp.renderer import Renderer
+def drawn_triangles(renderer, objects=None) -> np.ndarray:
+    """(T, 3, 3) world-space triangles as a renderer's `gbuffer` pass draws them.
 
-    renderer = Renderer(scene, size)
+    Captured from each variant's vertex shader by transform feedback (core/draw.py
+    `capture_positions`), so skinning, instancing and vertex displacement are
+    exactly what was rasterised; clip space back to world through the camera.
+    """
+    from shadergen.render.core.draw import capture_positions
+    from shadergen.render.core.object_inputs import object_inputs
+    from shadergen.render.core.program import variant_sources
+
+    if objects is None:
+        objects = renderer.split_transparent()[0]
+    clip_to_world = np.linalg.inv(renderer.camera.view_proj)
+    found = [np.zeros((0, 3, 3))]
+    for obj in objects:
+        variant = renderer.variants.get(obj, "gbuffer")
+        if variant is None:
+            continue
+        inputs = object_inputs(renderer.scene, obj, renderer.camera, variant.reflection,
+                               renderer.size)
+        clip = capture_positions(variant_sources(variant.files, variant.stem),
+                                 variant.reflection, inputs).reshape(-1, 4)
+        world = clip.astype(np.float64) @ clip_to_world
+        found.append((world[:, :3] / world[:, 3:4]).reshape(-1, 3, 3))
+    return np.concatenate(found)
+
+
+def scene_buffers(scene: RenderScene, size: tuple[int, int]) -> SceneBuffers:
+    from shadergen.render.lpp.renderer import LightPrePass
+
+    renderer = LightPrePass(scene, size)
     gbuffer, depth = renderer.geometry_buffers()
     camera = renderer.camera
     covered = depth < 1.0
@@ -56,7 +84,7 @@ def scene_buffers(scene: RenderScene, size: tuple[int, int]) -> SceneBuffers:
     return SceneBuffers(
         ChainInputs(depth, gbuffer, camera, scene.camera.near, scene.camera.far),
         world_positions(depth, np.linalg.inv(camera.view_proj)), normals, covered,
-        renderer.drawn_triangles())
+        drawn_triangles(renderer))
 
 
 def truth(buffers: SceneBuffers, parameters: AoParameters, rays: int = 256, seed: int = 0,

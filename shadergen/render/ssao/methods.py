@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from shadergen.render.registry import RendererOption
+
 ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
 KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
 
@@ -83,3 +85,18 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-4x4", kernel="gtao", acos="polynomial", slices=4, steps=4, **_FILTERED),
     AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
 )}
+
+
+def ao_choice(text: str) -> str:
+    """`--ao`'s type: a method name, or "none" to turn the scene's `[ao] method` off."""
+    if text != "none" and text not in METHODS:
+        raise ValueError(text)
+    return text
+
+
+ao_choice.__name__ = "AO method (none, " + ", ".join(METHODS) + ")"
+
+# The renderers' `--ao METHOD` option (None: the scene's `[ao] method`, if any).
+AO_OPTION = RendererOption("ao", ao_choice, None,
+                           "ambient occlusion on the ambient term: " + ", ".join(METHODS)
+                           + "; 'none' turns the scene's [ao] method off")
