@@ -146,6 +146,18 @@ def test_angle_shader_matches_the_numpy_reference(contact, name):
     assert gpu.min() < 0.7  # the corner and the contacts are occluded
 
 
+@pytest.mark.parametrize("name", ["exact-normals", "gtao"])
+def test_shadergen_translation_computes_what_spirv_cross_does(contact, name):
+    """The renderer as a cross-check of `shadergen translate`: the same HLSL chain through
+    glslang + SPIRV-Cross gives the same AO (float tolerance 1e-4)."""
+    from shadergen.render.ssao.chain import run_chain
+    from shadergen.render.ssao.programs import SHADERGEN, SPIRV_CROSS
+
+    ours = run_chain(METHODS[name], PARAMETERS, contact.chain, SHADERGEN)
+    oracle = run_chain(METHODS[name], PARAMETERS, contact.chain, SPIRV_CROSS)
+    assert np.abs(ours - oracle).max() < 1e-4 and ours.min() < 0.8
+
+
 def test_every_method_is_finite_and_open_floor_is_unoccluded(contact):
     height, width = contact.covered.shape
     for name, method in METHODS.items():

@@ -35,6 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="AO radius (default: the scene's [ao] radius)")
     parser.add_argument("--cache-dir", type=Path, default=None,
                         help="truth cache (default ~/.cache/shadergen/truth/ao)")
+    parser.add_argument("--translator", choices=("shadergen", "spirv-cross"),
+                        default="shadergen",
+                        help="HLSL -> GLSL: shadergen translate, or glslang + SPIRV-Cross")
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -52,10 +55,11 @@ def run(args: argparse.Namespace) -> BenchResult:
     from shadergen.render.ssao.chain import AoChain
     from shadergen.render.ssao.measure import errors, scene_buffers, truth
     from shadergen.render.ssao.methods import METHODS
-    from shadergen.render.ssao.programs import translator
+    from shadergen.render.ssao.programs import SHADERGEN, SPIRV_CROSS
     from shadergen.render.ssao.settings import load_ao_settings
 
     size = _size(args.size)
+    translator = SHADERGEN if args.translator == "shadergen" else SPIRV_CROSS
     names = [n for n in args.methods.split(",") if n] or list(METHODS)
     unknown = [n for n in names if n not in METHODS]
     if unknown:
@@ -70,7 +74,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     buffers = scene_buffers(scene, size)
     reference, cache_file, traced = truth(buffers, parameters, args.rays,
                                           cache_dir=args.cache_dir)
-    chains = {n: AoChain(METHODS[n], parameters, buffers.chain) for n in names}
+    chains = {n: AoChain(METHODS[n], parameters, buffers.chain, translator) for n in names}
     try:
         times: dict[str, list[float]] = {n: [] for n in names}
         for chain in chains.values():
@@ -98,13 +102,13 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"{int(buffers.covered.sum())} covered pixels",
              f"truth: embree, {args.rays} cosine-weighted rays per pixel "
              f"({'traced now' if traced else 'cached'}: {cache_file})",
-             f"HLSL -> GLSL: {translator()}",
+             f"HLSL -> GLSL: {translator}",
              f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames}; "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
     return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene),
                         "radius": parameters.radius, "rays": args.rays,
-                        "translator": translator(),
+                        "translator": translator,
                         "mean_truth": float(np.nanmean(reference))})
 
 

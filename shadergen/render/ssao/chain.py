@@ -18,7 +18,7 @@ import numpy as np
 from shadergen.render.core.context import gl_context
 from shadergen.render.core.transforms import Camera
 from shadergen.render.ssao.methods import KERNELS, AoMethod, AoParameters
-from shadergen.render.ssao.programs import bind, program
+from shadergen.render.ssao.programs import SHADERGEN, bind, program
 
 
 @dataclass
@@ -54,9 +54,11 @@ def constants(size: tuple[int, int], ao_size: tuple[int, int], method: AoMethod,
 class AoChain:
     """The GL resources of one method at one size; reusable across frames."""
 
-    def __init__(self, method: AoMethod, parameters: AoParameters, inputs: ChainInputs) -> None:
+    def __init__(self, method: AoMethod, parameters: AoParameters, inputs: ChainInputs,
+                 translator: str = SHADERGEN) -> None:
         self.ctx = ctx = gl_context()
         self.method = method
+        self.translator = translator
         height, width = inputs.depth.shape
         self.size = (width, height)
         scale = method.scale
@@ -113,7 +115,7 @@ class AoChain:
                        "depthTexture": t["depthTexture"]}))
         passes = []
         for pixel, defines, framebuffer, textures in steps:
-            linked = program(self.ctx, pixel, defines)
+            linked = program(self.ctx, pixel, defines, self.translator)
             vao = self.ctx.vertex_array(linked, [])
             self._resources.append(vao)
             passes.append((linked, framebuffer, textures, vao))
@@ -161,9 +163,10 @@ class AoChain:
         self._resources.clear()
 
 
-def run_chain(method: AoMethod, parameters: AoParameters, inputs: ChainInputs) -> np.ndarray:
+def run_chain(method: AoMethod, parameters: AoParameters, inputs: ChainInputs,
+              translator: str = SHADERGEN) -> np.ndarray:
     """One frame of `method`: full-resolution visibility (H, W), row 0 at the top."""
-    chain = AoChain(method, parameters, inputs)
+    chain = AoChain(method, parameters, inputs, translator)
     try:
         chain.run()
         return chain.result()

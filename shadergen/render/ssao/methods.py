@@ -82,7 +82,8 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-raw", kernel="gtao", acos="polynomial", bilateral_upsample=True),
     AoMethod("gtao-lite", kernel="gtao", acos="polynomial", steps=2, bilateral_upsample=True),
     AoMethod("gtao", kernel="gtao", acos="polynomial", **_FILTERED),
-    AoMethod("gtao-4x4", kernel="gtao", acos="polynomial", slices=4, steps=4, **_FILTERED),
+    AoMethod("gtao-2x4", kernel="gtao", acos="polynomial", steps=4, **_FILTERED),
+    AoMethod("gtao-2x8", kernel="gtao", acos="polynomial", steps=8, **_FILTERED),
     AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
 )}
 

@@ -1,14 +1,14 @@
-"""The SSAO passes' HLSL, translated to GLSL and linked into GL programs.
+"""The SSAO passes' HLSL, translated to GLSL by shadergen and linked into GL programs.
 
 Every pass is an HLSL file under `shaders/` (a full-screen vertex shader plus one
-pixel shader per pass), compiled with defines.  The deliverable path is
-shadergen's own translator (`shadergen translate`, the translate issue).  Until
-it is on main, the INTERIM path is glslang's HLSL front end -> SPIR-V ->
-SPIRV-Cross GLSL 450 (`INTERIM_TRANSLATOR`); `translator()` says which one ran,
-and the benchmark records it.  Both keep the HLSL's resources findable: the one
-cbuffer is a std140 block named `SsaoConstants` (all float4 members, so HLSL and
-std140 packing agree), and each texture's sampler uniform contains the texture's
-name.
+pixel shader per pass), compiled with defines.  `glsl()` translates it with
+shadergen's own translator (`build/translate.py`, `shadergen translate`), like any
+user's plain HLSL.  The second path, glslang's HLSL front end -> SPIR-V ->
+SPIRV-Cross GLSL 450, is the oracle: the chain can be run through either
+(`TRANSLATORS`), and tests/test_ssao.py checks the two give the same AO, so the
+renderer is also a cross-check of the translator.  Both keep what the binding
+needs: the one cbuffer is a std140 block (all float4 members, so HLSL and std140
+packing agree) and each texture's sampler uniform contains the texture's name.
 """
 
 from __future__ import annotations
@@ -22,27 +22,34 @@ from typing import Any
 
 from shadergen.tools.glslang import ToolError, find_tool
 
-INTERIM_TRANSLATOR = "glslang + SPIRV-Cross (interim, until shadergen translate lands)"
+SHADERGEN = "shadergen translate"
+SPIRV_CROSS = "glslang + SPIRV-Cross"
+TRANSLATORS = (SHADERGEN, SPIRV_CROSS)
 _SPIRV_CROSS_ARGS = ("--version", "450", "--no-es")
+_GLSLANG_STAGES = {"vs": "vert", "ps": "frag"}
 
 
 def shader_dir() -> Path:
     return Path(str(resources.files("shadergen.render.ssao") / "shaders"))
 
 
-def translator() -> str:
-    """The name of the HLSL -> GLSL path `glsl()` uses."""
-    return INTERIM_TRANSLATOR
-
-
 @functools.cache
-def glsl(name: str, stage: str, defines: tuple[tuple[str, str], ...] = ()) -> str:
-    """GLSL 450 for shaders/`name` (`stage` "vert" or "frag", entry `main`)."""
-    return _interim_glsl(shader_dir() / name, stage, dict(defines))
+def glsl(name: str, stage: str, defines: tuple[tuple[str, str], ...] = (),
+         translator: str = SHADERGEN) -> str:
+    """GLSL 450 for shaders/`name` (`stage` "vs" or "ps", entry `main`)."""
+    path = shader_dir() / name
+    if translator == SHADERGEN:
+        from shadergen.build.translate import translate
+
+        return translate(path, stage, "main", include_dirs=[shader_dir()],
+                         defines=dict(defines)).text
+    if translator == SPIRV_CROSS:
+        return _spirv_cross_glsl(path, _GLSLANG_STAGES[stage], dict(defines))
+    raise ValueError(f"unknown translator {translator!r}; known: {', '.join(TRANSLATORS)}")
 
 
-def _interim_glsl(path: Path, stage: str, defines: Mapping[str, str]) -> str:
-    """INTERIM: glslang (HLSL) -> SPIR-V -> SPIRV-Cross.  Replace with shadergen translate."""
+def _spirv_cross_glsl(path: Path, stage: str, defines: Mapping[str, str]) -> str:
+    """The oracle: glslang (HLSL) -> SPIR-V -> SPIRV-Cross."""
     with tempfile.TemporaryDirectory(prefix="shadergen-ssao-") as folder:
         spirv = Path(folder) / "pass.spv"
         args = ["-D", "-V", "-S", stage, "-e", "main", f"-I{path.parent}",
@@ -58,23 +65,24 @@ def _interim_glsl(path: Path, stage: str, defines: Mapping[str, str]) -> str:
         return cross.stdout.decode()
 
 
-def program(ctx: Any, pixel: str, defines: Mapping[str, Any] | None = None) -> Any:
+def program(ctx: Any, pixel: str, defines: Mapping[str, Any] | None = None,
+            translator: str = SHADERGEN) -> Any:
     """A linked program: the full-screen vertex shader and shaders/`pixel` with `defines`."""
     key = tuple(sorted((k, str(v)) for k, v in (defines or {}).items()))
-    return _linked(ctx, pixel, key)
+    return _linked(ctx, pixel, key, translator)
 
 
 @functools.cache
-def _linked(ctx: Any, pixel: str, defines: tuple[tuple[str, str], ...]) -> Any:
-    return ctx.program(vertex_shader=glsl("fullscreen.vs.hlsl", "vert"),
-                       fragment_shader=glsl(pixel, "frag", defines))
+def _linked(ctx: Any, pixel: str, defines: tuple[tuple[str, str], ...], translator: str) -> Any:
+    return ctx.program(vertex_shader=glsl("fullscreen.vs.hlsl", "vs", (), translator),
+                       fragment_shader=glsl(pixel, "ps", defines, translator))
 
 
 def bind(program: Any, constants: Any, textures: Mapping[str, Any]) -> None:
-    """Bind the constants buffer to the `SsaoConstants` block and each texture to its sampler.
+    """Bind the constants buffer to the one uniform block and each texture to its sampler.
 
-    A sampler uniform belongs to the longest texture name it contains (SPIRV-Cross
-    names it `SPIRV_Cross_Combined<texture><sampler>`, shadergen `<texture>_...`).
+    A sampler uniform belongs to the longest texture name it contains (shadergen
+    names it `<texture>_texel`, SPIRV-Cross `SPIRV_Cross_Combined<texture><sampler>`).
     """
     import moderngl
 
