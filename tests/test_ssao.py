@@ -17,6 +17,7 @@ from shadergen.render.ssao.methods import METHODS, AoParameters
 from shadergen.render.ssao.reference import acos_approx, angle_ao
 from shadergen.render.truth.ao import AoTruthSettings, cached_ao_image, trace_ao
 from shadergen.render.truth.raytrace import RayScene, object_triangles, scene_triangles
+from shadergen.util.diagnostics import CompileError
 
 CONTACT = SAMPLES / "scenes" / "contact.toml"
 PARAMETERS = AoParameters(radius=0.5)
@@ -215,6 +216,26 @@ def test_bad_ao_settings_are_diagnostics(tmp_path, capsys):
         main(["render", "lpp", "--scene", str(CONTACT), "-o", str(tmp_path / "y.png"),
               "--ao", "hbao"])
     assert usage.value.code == 2 and "invalid AO method" in capsys.readouterr().err
+
+
+def test_ao_knobs_in_the_scene_file(tmp_path):
+    from shadergen.render.ssao.apply import chosen_method
+    from shadergen.render.ssao.settings import load_ao_settings
+
+    scene = tmp_path / "knobs.toml"
+    scene.write_text('[ao]\nmethod = "exact"\nradius = 0.3\npairs = 4\nrotations = 4\n'
+                     'resolution = 1\nblur = true\n')
+    settings = load_ao_settings(scene)
+    method = settings.apply(settings.method)
+    assert settings.parameters.radius == 0.3
+    assert (method.pairs, method.rotations, method.scale, method.blur) == (4, 4, 1, True)
+    assert method.kernel_defines()["PAIRS"] == 4
+    loaded = load_render_scene(CONTACT)
+    assert chosen_method(loaded, "exact").pairs == 6 and chosen_method(loaded, "none") is None
+    assert chosen_method(loaded, None).name == "gtao"
+    scene.write_text("[ao]\npairs = 40\n")
+    with pytest.raises(CompileError, match="'pairs' must be an integer from 1 to 16"):
+        load_ao_settings(scene)
 
 
 def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):

@@ -19,12 +19,13 @@ from shadergen.render.ssao.settings import load_ao_settings
 
 
 def chosen_method(scene: RenderScene, choice: str | None) -> AoMethod | None:
-    """The AO method to run: `choice` (a name, "none" or None for the scene's own)."""
+    """The AO method to run: `choice` (a name, "none" or None for the scene's own), with
+    the scene's `[ao]` knobs applied."""
     if choice == "none":
         return None
-    if choice:
-        return METHODS[choice]
-    return load_ao_settings(scene.path).method
+    settings = load_ao_settings(scene.path)
+    method = METHODS[choice] if choice else settings.method
+    return None if method is None else settings.apply(method)
 
 
 def scene_ao(scene: RenderScene, camera: Camera, gbuffer: np.ndarray, depth: np.ndarray,
