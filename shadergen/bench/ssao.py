@@ -20,8 +20,8 @@ import numpy as np
 
 from shadergen.bench.base import Benchmark, BenchResult
 
-COLUMNS = ["variant", "ms", "rmse", "bias", "rmse_power_fit", "exponent", "nonfinite",
-           "rmse_vs_exact", "samples", "resolution", "blur"]
+COLUMNS = ["variant", "ms", "ms_min", "wall_ms", "rmse", "bias", "rmse_power_fit", "exponent",
+           "nonfinite", "rmse_vs_exact", "samples", "resolution", "blur"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -77,11 +77,13 @@ def run(args: argparse.Namespace) -> BenchResult:
     chains = {n: AoChain(METHODS[n], parameters, buffers.chain, translator) for n in names}
     try:
         times: dict[str, list[float]] = {n: [] for n in names}
+        walls: dict[str, list[float]] = {n: [] for n in names}
         for chain in chains.values():
             chain.timed(frames=1, warmup=2)
         for _ in range(args.frames):
             for name, chain in chains.items():
                 times[name] += chain.timed(frames=1, warmup=0)
+                walls[name] += chain.wall(frames=1)
         outputs = {}
         for name, chain in chains.items():
             chain.run()
@@ -94,7 +96,9 @@ def run(args: argparse.Namespace) -> BenchResult:
         method = METHODS[name]
         found = errors(outputs[name], reference, buffers.covered)
         versus = errors(outputs[name], outputs["exact"], buffers.covered)["rmse"]
-        rows.append({"variant": name, "ms": statistics.median(times[name]), **found,
+        rows.append({"variant": name, "ms": statistics.median(times[name]),
+                     "ms_min": min(times[name]), "wall_ms": statistics.median(walls[name]),
+                     **found,
                      "rmse_vs_exact": versus, "samples": method.samples(),
                      "resolution": f"1/{method.scale}" if method.scale > 1 else "full",
                      "blur": method.blur})
@@ -103,7 +107,10 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"truth: embree, {args.rays} cosine-weighted rays per pixel "
              f"({'traced now' if traced else 'cached'}: {cache_file})",
              f"HLSL -> GLSL: {translator}",
-             f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames}; "
+             f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames} "
+             "(ms_min: the fastest, what contention least disturbs); wall_ms: median wall "
+             "time of the chain drawn and finished (llvmpipe stamps a timer query's end "
+             "before its last draws are shaded, so ms undercounts there); "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
     return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene),
@@ -128,14 +135,19 @@ def plot(result: BenchResult, path: Path) -> None:
     figure, axes = plt.subplots(figsize=(7, 4.5))
     for row in rows:
         article = row["variant"] in ("exact", "linear", "quadratic")
-        axes.scatter(row["ms"], row["rmse"], color="tab:red" if article else "tab:blue",
-                     zorder=3)
+        color = "tab:red" if article else "tab:blue"
+        axes.scatter(row["ms"], row["rmse"], color=color, zorder=3)
+        if row.get("ms_min") is not None:  # fastest frame .. median
+            axes.plot([row["ms_min"], row["ms"]], [row["rmse"]] * 2, color=color, alpha=0.4,
+                      linewidth=1, zorder=2)
         axes.annotate(row["variant"], (row["ms"], row["rmse"]), fontsize=7,
                       xytext=(4, 3), textcoords="offset points")
     axes.plot([r["ms"] for r in front], [r["rmse"] for r in front], "--", color="grey",
               label="Pareto front", zorder=2)
     size = "x".join(str(v) for v in result.extra.get("size", []))
-    axes.set_xlabel(f"GPU ms per frame at {size} ({result.device.get('gl_renderer', '')[:40]})")
+    axes.set_xscale("log")
+    axes.set_xlabel(f"GPU ms per frame at {size}, median (line: from the fastest frame) "
+                    f"({result.device.get('gl_renderer', '')[:32]})")
     axes.set_ylabel("RMSE against ray-traced AO")
     axes.set_title("SSAO: time against error (red: the article's recipe)")
     axes.grid(alpha=0.3)

@@ -143,6 +143,24 @@ class AoChain:
             times.append(query.elapsed / 1e6)
         return times
 
+    def wall(self, frames: int = 7) -> list[float]:
+        """Wall-clock milliseconds of the chain drawn and finished (glFinish), one per frame.
+
+        On llvmpipe a timer query's end is stamped before the last draws are shaded,
+        so the GPU time undercounts; the wall time includes them (and the CPU's draw
+        submission, which is small beside them here).
+        """
+        import time
+
+        self.ctx.finish()
+        times = []
+        for _ in range(frames):
+            start = time.perf_counter()
+            self.run()
+            self.ctx.finish()
+            times.append((time.perf_counter() - start) * 1e3)
+        return times
+
     def median_ms(self, frames: int = 7) -> float:
         return statistics.median(self.timed(frames))
 
