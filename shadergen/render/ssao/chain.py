@@ -85,8 +85,8 @@ class AoChain:
             "positionTexture": texture(ao_size, 4),
             "normalTexture": texture(ao_size, 4),
         }
-        self._ao = texture(ao_size, 1)
-        self._ao_other = texture(ao_size, 1)
+        self._ao = texture(ao_size, 2)         # (visibility, view depth)
+        self._ao_other = texture(ao_size, 2)
         self._output = texture(self.size, 1)
         self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
         self._resources.append(self._constants)
@@ -102,17 +102,17 @@ class AoChain:
              {"depthTexture": t["depthTexture"], "gbufferTexture": t["gbufferTexture"]}),
             (KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry),
         ]
+        normals = {"normalTexture": t["normalTexture"]}
         if m.blur:
             steps += [
                 ("blur.ps.hlsl", {"BLUR_AXIS": 0}, target(self._ao_other),
-                 {"aoTexture": self._ao, **geometry}),
+                 {"aoTexture": self._ao, **normals}),
                 ("blur.ps.hlsl", {"BLUR_AXIS": 1}, target(self._ao),
-                 {"aoTexture": self._ao_other, **geometry}),
+                 {"aoTexture": self._ao_other, **normals}),
             ]
         steps.append(("upsample.ps.hlsl", {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample)},
                       target(self._output),
-                      {"aoTexture": self._ao, "positionTexture": t["positionTexture"],
-                       "depthTexture": t["depthTexture"]}))
+                      {"aoTexture": self._ao, "depthTexture": t["depthTexture"]}))
         passes = []
         for pixel, defines, framebuffer, textures in steps:
             linked = program(self.ctx, pixel, defines, self.translator)
@@ -173,7 +173,8 @@ class AoChain:
     def ao_target(self) -> np.ndarray:
         """(h, w) AO-resolution output of the last pass before upsampling, row 0 at the top."""
         width, height = self.ao_size
-        return np.frombuffer(self._ao.read(), np.float32).reshape(height, width)[::-1].copy()
+        data = np.frombuffer(self._ao.read(), np.float32).reshape(height, width, 2)
+        return data[::-1, :, 0].copy()
 
     def release(self) -> None:
         for resource in reversed(self._resources):

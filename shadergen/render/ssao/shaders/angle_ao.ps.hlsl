@@ -11,6 +11,7 @@
 // farDepth.y; a pair with no, one or two far samples has weight 1, 0.5 or 0 and
 // the weighted AO is renormalised.  USE_NORMALS clamps both angles to the tangent
 // plane of the pixel's normal.  ACOS_MODE picks the arc-cosine (common.hlsli).
+// Output: (visibility, view depth; 0 where no geometry), for the blur and upsampling.
 
 #include "common.hlsli"
 
@@ -52,12 +53,12 @@ float cosineTo(float3 p, float3 s, float3 v)
     return dot(d, v) * rsqrt(max(dot(d, d), 1e-12f));
 }
 
-float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
     float4 center = positionTexture.Load(int3(texel, 0));
     if (center.w <= 0.0f)
-        return 1.0f;
+        return float2(1.0f, 0.0f);
     float3 p = center.xyz;
     float3 v = normalize(-p);
     float radiusPixels = clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / p.z,
@@ -104,5 +105,5 @@ float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         total += weight * ao;
         weights += weight;
     }
-    return weights > 0.0f ? total / weights : 1.0f;
+    return float2(weights > 0.0f ? total / weights : 1.0f, p.z);
 }

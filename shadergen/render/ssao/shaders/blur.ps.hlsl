@@ -1,8 +1,10 @@
 // blur.ps.hlsl -- one axis (BLUR_AXIS 0: x, 1: y) of a separable, depth-aware bilateral
-// blur of the AO target.  Taps at -2..2 texels weighted 1/2, 1, 1, 1, 1/2: a box one
-// 4x4 rotation period wide, so the rotation pattern averages out exactly on a plane.
-// Each tap is also weighted by its distance from the centre's tangent plane relative
-// to the centre's depth (blurParams.x), so AO never bleeds across depth edges.
+// blur of the AO target (visibility, view depth).  Taps at -2..2 texels weighted 1/2, 1,
+// 1, 1, 1/2: a box one 4x4 rotation period wide, so the rotation pattern averages out
+// exactly on a plane.  Each tap is also weighted by its distance from the centre's
+// tangent plane relative to the centre's depth (blurParams.x), so AO never bleeds across
+// depth edges; tap positions come from their depth (common.hlsli aoViewPosition), so a
+// tap is one texel read.
 
 #include "common.hlsli"
 
@@ -10,19 +12,18 @@
 #define BLUR_AXIS 0
 #endif
 
-Texture2D<float> aoTexture : register(t0);
-Texture2D<float4> positionTexture : register(t1);
-Texture2D<float4> normalTexture : register(t2);
+Texture2D<float2> aoTexture : register(t0);
+Texture2D<float4> normalTexture : register(t1);
 
-float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
-    float4 center = positionTexture.Load(int3(texel, 0));
-    float centerAo = aoTexture.Load(int3(texel, 0));
-    if (center.w <= 0.0f)
-        return centerAo;
+    float2 center = aoTexture.Load(int3(texel, 0));
+    if (center.y <= 0.0f)
+        return center;
+    float3 p = aoViewPosition(texel, center.y);
     float3 n = normalTexture.Load(int3(texel, 0)).xyz;
-    float tolerance = 1.0f / (blurParams.x * center.z);
+    float tolerance = 1.0f / (blurParams.x * center.y);
     int2 step = BLUR_AXIS == 0 ? int2(1, 0) : int2(0, 1);
     float total = 0.0f;
     float weights = 0.0f;
@@ -30,12 +31,12 @@ float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     for (int k = -2; k <= 2; ++k)
     {
         int2 at = clamp(texel + step * k, int2(0, 0), int2(aoSize.xy) - 1);
-        float4 s = positionTexture.Load(int3(at, 0));
-        float planeDistance = abs(dot(s.xyz - center.xyz, n));
+        float2 s = aoTexture.Load(int3(at, 0));
+        float planeDistance = abs(dot(aoViewPosition(at, s.y) - p, n));
         float weight = (abs(k) == 2 ? 0.5f : 1.0f) * saturate(1.0f - planeDistance * tolerance)
-                     * s.w;
-        total += weight * aoTexture.Load(int3(at, 0));
+                     * (s.y > 0.0f ? 1.0f : 0.0f);
+        total += weight * s.x;
         weights += weight;
     }
-    return weights > 0.0f ? total / weights : centerAo;
+    return float2(weights > 0.0f ? total / weights : center.x, center.y);
 }

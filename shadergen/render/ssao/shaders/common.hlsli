@@ -64,6 +64,15 @@ float3 viewPosition(int2 texel, float depth)
     return float3(ndc.x * z / projection.x, ndc.y * z / projection.y, z);
 }
 
+// View-space position of AO texel `texel` at view depth `z`: the full-resolution texel
+// at its block's corner (as prepare.ps.hlsl reads it), so blur and upsampling need
+// only the depth the AO kernels store beside the AO.
+float3 aoViewPosition(int2 texel, float z)
+{
+    float2 ndc = (float2(texel * int(aoRadius.w)) + 0.5f) * sourceSize.zw * 2.0f - 1.0f;
+    return float3(ndc.x * z / projection.x, ndc.y * z / projection.y, z);
+}
+
 // The 4x4 block's rotation index, 0..15, in Bayer order (neighbours differ most).
 float rotationIndex(int2 texel)
 {

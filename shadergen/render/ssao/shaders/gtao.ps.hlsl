@@ -9,6 +9,7 @@
 //     |n'| / 4 * sum over both sides of (cos n + 2 h sin n - cos(2 h - n))
 // with n the projected normal's angle from the view vector.  The mean over slices
 // estimates the cosine-weighted visibility the ray-traced truth measures.
+// Output: (visibility, view depth; 0 where no geometry), for the blur and upsampling.
 
 #include "common.hlsli"
 
@@ -45,12 +46,12 @@ float horizonCosine(int2 texel, float2 direction, float radiusPixels, float jitt
     return best;
 }
 
-float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
     float4 center = positionTexture.Load(int3(texel, 0));
     if (center.w <= 0.0f)
-        return 1.0f;
+        return float2(1.0f, 0.0f);
     float3 p = center.xyz;
     float3 v = normalize(-p);
     float3 n = normalTexture.Load(int3(texel, 0)).xyz;
@@ -81,5 +82,5 @@ float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
                    + (cosN + 2.0f * h1 * sinN - cos(2.0f * h1 - normalAngle));
         visibility += length * 0.25f * arcs;
     }
-    return saturate(visibility / float(SLICES));
+    return float2(saturate(visibility / float(SLICES)), p.z);
 }

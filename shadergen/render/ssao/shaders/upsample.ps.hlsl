@@ -1,9 +1,9 @@
-// upsample.ps.hlsl -- the AO target back to full resolution.  AO texel (i, j) holds
-// full-resolution texel (2i, 2j) (prepare.ps.hlsl), so a full-resolution texel has
-// up to four AO texels around it with bilinear weights; each is also weighted by
-// how close its view depth is to this texel's (blurParams.x, relative), so edges
-// stay sharp.  UPSAMPLE_NEAREST takes the AO texel of the block instead (the
-// article's recipe, which has no filtering).
+// upsample.ps.hlsl -- the AO target (visibility, view depth) back to full resolution.
+// AO texel (i, j) holds full-resolution texel (scale i, scale j) (prepare.ps.hlsl), so a
+// full-resolution texel has up to four AO texels around it with bilinear weights; each
+// is also weighted by how close its view depth is to this texel's (blurParams.x,
+// relative), so edges stay sharp.  UPSAMPLE_NEAREST takes the AO texel of the block
+// instead (the article's recipe, which has no filtering).
 
 #include "common.hlsli"
 
@@ -11,9 +11,8 @@
 #define UPSAMPLE_NEAREST 0
 #endif
 
-Texture2D<float> aoTexture : register(t0);
-Texture2D<float4> positionTexture : register(t1);
-Texture2D<float> depthTexture : register(t2);
+Texture2D<float2> aoTexture : register(t0);
+Texture2D<float> depthTexture : register(t1);
 
 float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
@@ -21,7 +20,7 @@ float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     int scale = int(aoRadius.w);
     int2 base = texel / scale;
 #if UPSAMPLE_NEAREST
-    return aoTexture.Load(int3(base, 0));
+    return aoTexture.Load(int3(base, 0)).x;
 #else
     float depth = depthTexture.Load(int3(texel, 0));
     if (depth >= 1.0f)
@@ -39,16 +38,15 @@ float main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         int2 corner = int2(k & 1, k >> 1);
         int2 at = min(base + corner, int2(aoSize.xy) - 1);
         float2 bilinear = lerp(1.0f - fraction, fraction, float2(corner));
-        float4 s = positionTexture.Load(int3(at, 0));
-        float ao = aoTexture.Load(int3(at, 0));
-        float difference = s.w > 0.0f ? abs(s.z - z) : 1e30f;
+        float2 s = aoTexture.Load(int3(at, 0));
+        float difference = s.y > 0.0f ? abs(s.y - z) : 1e30f;
         float weight = bilinear.x * bilinear.y * saturate(1.0f - difference * tolerance);
-        total += weight * ao;
+        total += weight * s.x;
         weights += weight;
         if (difference < nearestDifference)
         {
             nearestDifference = difference;
-            nearestAo = ao;
+            nearestAo = s.x;
         }
     }
     return weights > 1e-4f ? total / weights : nearestAo;
