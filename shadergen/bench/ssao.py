@@ -122,6 +122,7 @@ def run(args: argparse.Namespace) -> BenchResult:
 def plot(result: BenchResult, path: Path) -> None:
     """Time against RMSE, one point per variant, the Pareto front drawn through."""
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -132,7 +133,7 @@ def plot(result: BenchResult, path: Path) -> None:
         if row["rmse"] < best:
             front.append(row)
             best = row["rmse"]
-    figure, axes = plt.subplots(figsize=(7, 4.5))
+    figure, axes = plt.subplots(figsize=(8, 5))
     for row in rows:
         article = row["variant"] in ("exact", "linear", "quadratic")
         color = "tab:red" if article else "tab:blue"
@@ -146,8 +147,10 @@ def plot(result: BenchResult, path: Path) -> None:
               label="Pareto front", zorder=2)
     size = "x".join(str(v) for v in result.extra.get("size", []))
     axes.set_xscale("log")
-    axes.set_xlabel(f"GPU ms per frame at {size}, median (line: from the fastest frame) "
-                    f"({result.device.get('gl_renderer', '')[:32]})")
+    axes.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    axes.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    axes.set_xlabel(f"GPU ms at {size}: median, line from the fastest frame "
+                    f"({result.device.get('gl_renderer', '').split(' (')[0]})")
     axes.set_ylabel("RMSE against ray-traced AO")
     axes.set_title("SSAO: time against error (red: the article's recipe)")
     axes.grid(alpha=0.3)
