@@ -9,7 +9,7 @@ can reuse it).  Three pieces, each usable alone:
   palette the renderer uploads) for skinned ones.  Limit: a surface whose vtxFunc
   moves vertices (e.g. `vertex_displaced.surf.hlsl`) comes out undisplaced, since
   the displacement lives in shader code; a renderer that needs those traces the
-  positions its vertex shaders emit instead (lpp `Renderer.drawn_triangles`,
+  positions its vertex shaders emit instead (render/ssao/measure.py `drawn_triangles`,
   transform feedback), which tests/test_ssao.py checks against these.
 - `RayScene`: an embree scene over (T, 3, 3) triangles with occlusion and distance
   queries over arrays of rays (float32, chunked so memory stays bounded).
