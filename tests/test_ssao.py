@@ -238,6 +238,20 @@ def test_ao_knobs_in_the_scene_file(tmp_path):
         load_ao_settings(scene)
 
 
+def test_bench_ssao_bad_input_is_a_diagnostic_not_a_traceback(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(CONTACT.read_text().replace("radius = 0.5", "radius = -1")
+                   .replace('include_dirs = [".."]', f'include_dirs = ["{SAMPLES}"]')
+                   .replace('"../seed.surf.hlsl"', f'"{SAMPLES / "seed.surf.hlsl"}"'))
+    for args, code, message in ((["--scene", str(bad)], 1, "'radius' must be a positive"),
+                                (["--size", "10"], 2, "expected WxH"),
+                                (["--methods", "hbao"], 2, "unknown AO method 'hbao'")):
+        with pytest.raises(SystemExit) as stop:
+            main(["bench", "ssao", *args])
+        err = capsys.readouterr().err
+        assert stop.value.code == code and message in err and "Traceback" not in err, err
+
+
 def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):
     out, plot = tmp_path / "ssao.json", tmp_path / "ssao.png"
     assert main(["bench", "ssao", "--scene", str(CONTACT), "--size", "64x36", "--rays", "16",

@@ -14,6 +14,7 @@ import argparse
 import os
 import re
 import statistics
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -40,37 +41,57 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="HLSL -> GLSL: shadergen translate, or glslang + SPIRV-Cross")
 
 
+def _usage(message: str) -> SystemExit:
+    """Bad options: the message on stderr and exit code 2, as argparse does."""
+    sys.stderr.write(f"shadergen: error: {message}\n")
+    return SystemExit(2)
+
+
 def _size(text: str) -> tuple[int, int]:
     found = re.fullmatch(r"(\d+)x(\d+)", text)
-    if found is None:
-        raise SystemExit(f"shadergen: error: --size {text!r}: expected WxH")
+    if found is None or not all(8 <= int(v) <= 4096 for v in found.groups()):
+        raise _usage(f"--size {text!r}: expected WxH, 8 to 4096")
     return int(found[1]), int(found[2])
+
+
+def _scene(path: Path):
+    """The scene and its [ao] settings; a bad file is its diagnostics and exit code 1."""
+    from shadergen.render.core.scene_file import load_render_scene
+    from shadergen.render.ssao.settings import load_ao_settings
+    from shadergen.util.diagnostics import CompileError, Diagnostic, render_text
+
+    try:
+        if not path.is_file():
+            raise CompileError(Diagnostic.error(f"no such file: '{path}'"))
+        return load_render_scene(path), load_ao_settings(path)
+    except CompileError as error:
+        sys.stderr.write(render_text(error.diagnostics))
+        raise SystemExit(1) from None
 
 
 def run(args: argparse.Namespace) -> BenchResult:
     from dataclasses import replace
 
     from shadergen.bench.device import gl, host
-    from shadergen.render.core.scene_file import load_render_scene
     from shadergen.render.ssao.chain import AoChain
     from shadergen.render.ssao.measure import errors, scene_buffers, truth
     from shadergen.render.ssao.methods import METHODS
     from shadergen.render.ssao.programs import SHADERGEN, SPIRV_CROSS
-    from shadergen.render.ssao.settings import load_ao_settings
 
     size = _size(args.size)
     translator = SHADERGEN if args.translator == "shadergen" else SPIRV_CROSS
     names = [n for n in args.methods.split(",") if n] or list(METHODS)
     unknown = [n for n in names if n not in METHODS]
     if unknown:
-        raise SystemExit(f"shadergen: error: unknown AO method '{unknown[0]}'; "
-                         f"known: {', '.join(METHODS)}")
+        raise _usage(f"unknown AO method '{unknown[0]}'; known: {', '.join(METHODS)}")
+    if args.rays < 1 or args.frames < 1:
+        raise _usage("--rays and --frames must be at least 1")
     if "exact" not in names:
         names.insert(0, "exact")
-    parameters = load_ao_settings(args.scene).parameters
+    scene, settings = _scene(args.scene)
+    parameters = settings.parameters
     if args.radius is not None:
         parameters = replace(parameters, radius=args.radius)
-    scene = load_render_scene(args.scene)
     buffers = scene_buffers(scene, size)
     reference, cache_file, traced = truth(buffers, parameters, args.rays,
                                           cache_dir=args.cache_dir)
