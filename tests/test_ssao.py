@@ -203,6 +203,27 @@ def test_ao_darkens_only_the_ambient_term(tmp_path):
                  "--size", "64x36", "--aov", "ao", "--ao", "exact", "-q"]) == 0
 
 
+def test_ao_scales_exactly_the_ambient_light_in_both_renderers():
+    """With no lights the frame is ambient only, so AO must scale it by the visibility:
+    the light pre-pass's light buffer, and the forward path's colour (by linearity)."""
+    from shadergen.render.forward.renderer import Forward
+    from shadergen.render.lpp.renderer import LightPrePass
+
+    scene = load_render_scene(CONTACT)
+    scene.lights = []
+    size = (48, 27)
+    lpp = LightPrePass(scene, size, options={"ao": "exact"}).render()
+    visibility = lpp.targets["ao"][..., 0]
+    covered = lpp.targets["depth"] < 1.0
+    assert visibility[covered].min() < 0.6
+    expected = np.asarray(scene.ambient)[None, :] * visibility[covered][:, None]
+    assert np.abs(lpp.targets["light"][covered][:, :3] - expected).max() < 1e-5
+    plain = Forward(scene, size, options={"ao": "none"}).render().color[..., :3]
+    occluded = Forward(scene, size, options={"ao": "exact"}).render()
+    assert np.abs(occluded.targets["ao"] - lpp.targets["ao"]).max() < 1e-6
+    assert np.abs(occluded.color[..., :3] - plain * visibility[..., None]).max() < 1e-4
+
+
 def test_bad_ao_settings_are_diagnostics(tmp_path, capsys):
     scene = tmp_path / "bad.toml"
     scene.write_text(CONTACT.read_text().replace('method = "gtao"', 'method = "hbao"')
