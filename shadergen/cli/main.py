@@ -24,11 +24,12 @@ from shadergen.cli import (
     merge,
     render,
     translate,
+    truth,
 )
 from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
 from shadergen.util.version import __version__
 
-COMMANDS = (check, build, merge, explain, crosscheck, render, translate, bake, bench)
+COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bake, bench)
 
 
 def _build_parser() -> argparse.ArgumentParser:
