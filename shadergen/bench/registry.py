@@ -12,7 +12,9 @@ import importlib
 from shadergen.bench.base import Benchmark
 
 # name -> module under shadergen.bench
-MODULES: dict[str, str] = {"build": "build"}
+MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
+                           "ssao": "ssao",
+                           "lightmap": "lightmap"}
 
 
 def benchmark(name: str) -> Benchmark:

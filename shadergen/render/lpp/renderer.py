@@ -5,7 +5,9 @@ A frame, as in the seed's renderer:
 1. shadow map: the generated `depth` pass of every opaque and alpha-tested object,
    drawn from the shadow-casting directional light (orthographic);
 2. geometry pass 1: the generated `gbuffer` pass -> normal and glossiness, depth;
-3. light accumulation (lighting.py) -> the light buffer;
+3. light accumulation (lighting.py) -> the light buffer; with ambient occlusion
+   (`--ao METHOD` or the scene's `[ao]`, render/ssao) its ambient term times the
+   visibility (AOV `ao`);
 4. geometry pass 2: the generated `material` pass, reading the light buffer;
 5. transparent objects: the generated `forward` pass, alpha-blended on top;
 6. Reinhard tone mapping and sRGB -> an 8-bit image (core/frame.py).
@@ -25,6 +27,7 @@ from shadergen.render.core.renderer import SceneRenderer, release
 from shadergen.render.core.scene_inputs import TextureData
 from shadergen.render.lpp import RENDERER
 from shadergen.render.lpp.lighting import accumulate
+from shadergen.render.ssao.apply import ao_target, scene_ao
 
 AOVS = RENDERER.aovs
 
@@ -33,7 +36,7 @@ class LightPrePass(SceneRenderer):
     info = RENDERER
     aovs = {"color": ("color", "hdr"), "normal": ("gbuffer", "unit"),
             "depth": ("depth", "depth"), "light": ("light", "hdr"),
-            "albedo": ("albedo", "unit")}
+            "albedo": ("albedo", "unit"), "ao": ("ao", "unit")}
 
     def render(self) -> Frame:
         width, height = self.size
@@ -45,14 +48,16 @@ class LightPrePass(SceneRenderer):
             shadow = self.shadow_map(opaque, self.options["shadow_size"])
 
             self.progress("geometry pass 1 (gbuffer)")
-            gbuffer = self.targets([4], keep)
-            self.draw_pass("gbuffer", self.camera, opaque, gbuffer.framebuffer)
-            targets["gbuffer"] = gbuffer.color(0)
-            targets["depth"] = gbuffer.depth_image()
+            targets["gbuffer"], targets["depth"] = self.geometry_buffers(opaque)
+
+            self.progress("ambient occlusion")
+            visibility = scene_ao(self.scene, self.camera, targets["gbuffer"], targets["depth"],
+                                  self.options["ao"])
+            targets["ao"] = ao_target(visibility, targets["depth"].shape)
 
             self.progress("light accumulation")
             targets["light"] = accumulate(self.scene, self.camera, targets["gbuffer"],
-                                          targets["depth"], shadow)
+                                          targets["depth"], shadow, visibility)
             light_texture = {"lightBuffer": TextureData("Texture2D", targets["light"])}
 
             self.progress("geometry pass 2 (material)")
@@ -74,3 +79,15 @@ class LightPrePass(SceneRenderer):
         finally:
             release(keep)
         return self.frame(frame_color, targets)
+
+    def geometry_buffers(self, objects=None) -> tuple[np.ndarray, np.ndarray]:
+        """The `gbuffer` pass: (encoded normal + glossiness (H, W, 4), window depth (H, W))."""
+        if objects is None:
+            objects = self.split_transparent()[0]
+        keep: list[Any] = []
+        try:
+            gbuffer = self.targets([4], keep)
+            self.draw_pass("gbuffer", self.camera, objects, gbuffer.framebuffer)
+            return gbuffer.color(0), gbuffer.depth_image()
+        finally:
+            release(keep)
