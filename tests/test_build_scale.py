@@ -204,7 +204,7 @@ def test_a_killed_build_does_not_block_the_next(work):
     for sample in ("glass", "helpers_loops", "two_layer_blend", "emissive"):
         shutil.copy(SAMPLES / f"{sample}.surf.hlsl", work)
     surfaces = sorted(p.name for p in work.glob("*.surf.hlsl"))
-    victim = _spawn(work, *surfaces, "-j", "2")
+    victim = _spawn(work, *surfaces, "-j", "2", "--no-validate")
     lock = lock_path(work / "out" / "shadergen-manifest.json")
     deadline = time.monotonic() + 60
     while not _held_by_another(lock) and time.monotonic() < deadline:

@@ -499,8 +499,8 @@ def _generate_all(requests: list[Request], options: BuildOptions,
     """
     if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=min(workers, len(requests)),
-                                 mp_context=context) as pool:
+        with ProcessPoolExecutor(max_workers=min(workers, len(requests)), mp_context=context,
+                                 initializer=_exit_with, initargs=(os.getpid(),)) as pool:
             queued: deque[Future] = deque()
             upcoming = iter(requests)
             for request in upcoming:
@@ -522,6 +522,17 @@ def _generate_all(requests: list[Request], options: BuildOptions,
         return
     for request in requests:
         yield _generate(request, options)
+
+
+def _exit_with(parent: int) -> None:
+    """In a worker: exit when the build that forked it is gone (killed builds must not
+    leave workers behind, waiting forever on a queue that nobody feeds)."""
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="shadergen-parent-watch", daemon=True).start()
 
 
 def _generate(request: Request, options: BuildOptions) -> _Generated:
