@@ -275,3 +275,22 @@ def test_multi_element_matrix_swizzle_reads_hlsl_elements(tmp_path):
         np.array([m[0, 3], m[3, 0], m[1, 1], m[2, 2]])[::-1]
     got = written["Out"].view(np.float32).reshape(-1, 4)[:64]
     np.testing.assert_allclose(got, np.tile(expected, (64, 1)), rtol=1e-6)
+
+
+def test_cbuffer_structs_and_arrays_of_structs(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text(
+        "struct Light { float3 position; float range; float2 cone; float4 color[2]; };\n"
+        "struct Scene { float4x4 view; Light key; float exposure; };\n"
+        "cbuffer Lights : register(b0) { float pad; Light lights[3]; Scene scene; int count; };\n"
+        "StructuredBuffer<float4> In : register(t0);\n"
+        "RWStructuredBuffer<float4> Out : register(u0);\n"
+        "float4 shade(Light l, float4 p) { return l.color[1] * l.range + p * l.cone.y; }\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    float4 p = In[id.x];\n"
+        "    Light l = lights[id.x % 3];\n"
+        "    Out[id.x] = shade(l, p) + lights[1].color[id.x % 2] * scene.key.cone.x +\n"
+        "        mul(scene.view, p) * scene.exposure + float4(scene.key.position, count) +\n"
+        "        pad;\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)

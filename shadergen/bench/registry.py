@@ -12,7 +12,7 @@ import importlib
 from shadergen.bench.base import Benchmark
 
 # name -> module under shadergen.bench
-MODULES: dict[str, str] = {}
+MODULES: dict[str, str] = {"translate": "translate"}
 
 
 def benchmark(name: str) -> Benchmark:

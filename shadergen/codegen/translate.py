@@ -25,6 +25,7 @@ renderer binds from).  A construct the translator cannot express raises
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,6 +48,7 @@ from shadergen.codegen.glsl.printer import (
     helper_source,
     sampler_type,
 )
+from shadergen.codegen.layout import PackedMember, pack_cbuffer
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.stages import Stage
 from shadergen.codegen.stages import stage as stage_row
@@ -223,11 +225,6 @@ class _Assembler:
             layout = lowered.layout
             array = f"cb_{layout.name}"
             for member in layout.packed.members:
-                if isinstance(member.type, T.StructType) or isinstance(
-                        member.type, T.ArrayType) and isinstance(member.type.element,
-                                                                 T.StructType):
-                    raise GlslError(f"cbuffer member '{member.name}' of struct type",
-                                    item.decl)
                 self.members[member.name] = CBufferMember(array, member)
             slot = int(layout.register[1:])
             self.blocks.append({"name": f"{layout.name}_block", "array": array,
@@ -236,9 +233,7 @@ class _Assembler:
                 "name": layout.name, "register": layout.register, "slot": slot,
                 "binding": slot, "size": layout.packed.size,
                 "registers": layout.packed.registers,
-                "members": [{"name": m.name, "type": str(m.type), "offset": m.offset,
-                             "size": m.size, "row_major": m.row_major,
-                             "array_stride": m.array_stride} for m in layout.packed.members]})
+                "members": [leaf for m in layout.packed.members for leaf in _leaves(m)]})
             return
         decl = item.decl
         if isinstance(decl, ast.VarDecl) and lowered.bindings:
@@ -451,6 +446,24 @@ class _Interface:
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _leaves(member: PackedMember) -> list[dict[str, Any]]:
+    """A cbuffer member for the reflection; a struct (or array of structs) as its numeric
+    leaves, named by path (`light.color`, `lights[1].color`) at their own offsets."""
+    t = member.type
+    if isinstance(t, T.StructType):
+        inner = pack_cbuffer([(n, f, member.row_major) for n, f in t.fields]).members
+        return [leaf for field in inner for leaf in _leaves(dataclasses.replace(
+            field, name=f"{member.name}.{field.name}", offset=member.offset + field.offset))]
+    if isinstance(t, T.ArrayType) and isinstance(t.element, T.StructType):
+        stride = member.array_stride or 16
+        element = dataclasses.replace(member, type=t.element, array_stride=None)
+        return [leaf for i in range(t.size or 0) for leaf in _leaves(dataclasses.replace(
+            element, name=f"{member.name}[{i}]", offset=member.offset + i * stride))]
+    return [{"name": member.name, "type": str(t), "offset": member.offset,
+             "size": member.size, "row_major": member.row_major,
+             "array_stride": member.array_stride}]
 
 
 def _semantic(qualifiers: Sequence[ast.Node]) -> str | None:

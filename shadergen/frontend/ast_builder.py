@@ -396,7 +396,10 @@ class AstBuilder(Transformer):
     int_literal = _literal("int")
     float_literal = _literal("float")
     bool_literal = _literal("bool")
-    string_literal = _literal("string")
+    def string_literal(self, children):
+        """Adjacent strings ("a" "b", as root signatures are written) are one literal."""
+        return ast.Literal("string", " ".join(str(t) for t in children),
+                           span=_token_span(children[0]))
 
 
 _ASSIGN_PRECEDENCE = -1

@@ -145,6 +145,16 @@ def _parser() -> lark.Lark:
     return parser
 
 
+# `[[vk::binding(0, 1)]]`, `[[vk::location(2)]]`: SPIR-V-only placement that D3D compilers
+# never see.  They are blanked (same length, so every offset keeps its source location);
+# shadergen assigns bindings and locations itself.
+_VULKAN_ATTRIBUTE = re.compile(r"\[\[\s*vk::[^\[\]]*(?:\[[^\[\]]*\][^\[\]]*)*\]\]")
+
+
+def _blank(match: re.Match) -> str:
+    return re.sub(r"[^\n]", " ", match.group(0))
+
+
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
     """Parse preprocessed text into a TranslationUnit; syntax errors raise CompileError.
 
@@ -152,6 +162,7 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
     state in module globals); builds run in parallel as processes.
     """
     parser = _parser()
+    text = _VULKAN_ATTRIBUTE.sub(_blank, text)
     AstBuilder.source_map = source_map
     _TYPE_NAMES.reset(text)
     # The parse allocates hundreds of thousands of small objects and frees almost

@@ -26,7 +26,7 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from shadergen.codegen.layout import PackedMember
+from shadergen.codegen.layout import PackedMember, pack_cbuffer, type_size
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX, UNARY, CPrinter
 from shadergen.frontend.type_names import SCALAR_KINDS
@@ -112,6 +112,21 @@ def sampler_type(t: T.Type) -> str:
     scalar = T.scalar_of(t.element) if t.element is not None else None
     prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
     return prefix + _SAMPLERS[t.kind]
+
+
+@dataclass(frozen=True)
+class _Located:
+    """A value inside a cbuffer: its register (a GLSL int expression), first component."""
+
+    array: str
+    register: str
+    component: int
+    type: T.Type
+    row_major: bool
+
+
+def _holds_struct(t: T.Type) -> bool:
+    return isinstance(t, T.StructType) or isinstance(t, T.ArrayType) and _holds_struct(t.element)
 
 
 @dataclass(frozen=True)
@@ -280,6 +295,9 @@ class GlslPrinter(CPrinter):
     # ------------------------------------------------------------ expressions
 
     def _expr(self, node: ast.Expr) -> str:
+        located = self._structured_read(node)
+        if located is not None:
+            return self._read_located(located, node)
         if isinstance(node, ast.Identifier):
             member = self._member(node)
             if member is not None:
@@ -349,6 +367,63 @@ class GlslPrinter(CPrinter):
         if isinstance(symbol, Symbol) and symbol.kind == "uniform":
             return self.members.get(symbol.name)
         return None
+
+    def _structured_read(self, node: ast.Expr) -> _Located | None:
+        """Where a read of a cbuffer struct or struct array (or a part of one) lives, if
+        `node` is one: member, index and field chains become register arithmetic."""
+        if isinstance(node, ast.Identifier):
+            member = self._member(node)
+            if member is None or not _holds_struct(member.packed.type):
+                return None
+            packed = member.packed
+            return _Located(member.array, str(packed.offset // 16), packed.offset % 16 // 4,
+                            packed.type, packed.row_major)
+        if isinstance(node, ast.Index):
+            inner = self._structured_read(node.object)
+            if inner is None or not isinstance(inner.type, T.ArrayType):
+                return None
+            stride = -(-type_size(inner.type.element, inner.row_major) // 16)
+            step = f"int({self.expr(node.index)})"
+            register = f"{inner.register} + {step}" if stride == 1 else \
+                f"{inner.register} + {stride} * {step}"
+            return _Located(inner.array, register, 0, inner.type.element, inner.row_major)
+        if isinstance(node, ast.Member):
+            inner = self._structured_read(node.object)
+            if inner is None or not isinstance(inner.type, T.StructType):
+                return None
+            packed = {m.name: m for m in pack_cbuffer(
+                [(n, f, inner.row_major) for n, f in inner.type.fields]).members}
+            field = packed.get(node.name)
+            if field is None:
+                return None
+            offset = inner.component * 4 + field.offset
+            register = f"{inner.register} + {offset // 16}" if offset // 16 else inner.register
+            return _Located(inner.array, register, offset % 16 // 4, field.type, inner.row_major)
+        return None
+
+    def _read_located(self, located: _Located, node: ast.Node) -> str:
+        t = located.type
+        if isinstance(t, T.ArrayType):  # whole: every element, each from its registers
+            stride = -(-type_size(t.element, located.row_major) // 16)
+            items = ", ".join(self._read_located(_Located(
+                located.array, f"{located.register} + {stride * i}" if i else located.register,
+                0, t.element, located.row_major), node) for i in range(t.size or 0))
+            element = t.element.name if isinstance(t.element, T.StructType) else \
+                glsl_type(t.element)
+            return f"{element}[{t.size}]({items})"
+        if isinstance(t, T.StructType):
+            packed = pack_cbuffer([(n, f, located.row_major) for n, f in t.fields]).members
+            parts = []
+            for field in packed:
+                offset = located.component * 4 + field.offset
+                register = f"{located.register} + {offset // 16}" if offset // 16 else \
+                    located.register
+                parts.append(self._read_located(_Located(
+                    located.array, register, offset % 16 // 4, field.type, located.row_major),
+                    node))
+            return f"{t.name}({', '.join(parts)})"
+        return self._read(located.array, located.register, located.component, t,
+                          located.row_major)
 
     def read_text(self, member: CBufferMember, index: str | None) -> str:
         """GLSL reading a cbuffer member (element `index` of an array) from its registers."""

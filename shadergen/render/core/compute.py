@@ -194,7 +194,8 @@ def _constants(ctx: Any, members: Mapping[str, Any], bindings: Mapping[str, Any]
     for name, uniform in members.items():
         if "." not in name or not hasattr(uniform, "write"):
             continue
-        member = by_member.get(name.rsplit(".", 1)[-1].split("[")[0])
+        path = name.split(".", 1)[1]  # SPIRV-Cross's `<instance>.<member path>`
+        member = by_member.get(path) or by_member.get(re.sub(r"\[0\]$", "", path))
         if member is None:
             raise ComputeError(f"uniform '{name}' is no cbuffer member")
         value_type = parse_type(member["type"])

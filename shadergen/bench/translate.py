@@ -1,0 +1,265 @@
+"""`shadergen bench translate`: plain HLSL → GLSL, shadergen against glslang + SPIRV-Cross
+and crosstl, per stage, on the same shaders in one run.
+
+Shaders come from a corpus manifest (`--corpus`, JSON with `root` and `entries`:
+path, stage, entry, include_dirs, defines, glslang_accepts; default
+/work/corpus/manifest.json), only those glslang accepts, at most `--limit` per stage,
+in a seeded order.  Per shader and tool: whether it produced GLSL that glslang's GLSL
+front end compiles, the translation time, the GLSL's non-blank line count.  For the
+first `--runs` shadergen translations per runnable stage (vertex, pixel, compute),
+the cross-check runs both GLSL programs on the same inputs and reports the largest
+|difference| against SPIRV-Cross's (integers: the number of differing words).
+
+Times: shadergen in-process (preprocess, parse, check, translate; validation not
+counted); glslang + SPIRV-Cross as the two processes a user runs; crosstl
+in-process in a worker (so a hang is cut off after 30 s).  crosstl's output is not
+run: its bindings and cbuffer layout (std140 members, not HLSL packing) would need a
+binder of their own.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import multiprocessing
+import random
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.device import host
+
+DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
+_STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
+_RUNNABLE = ("vs", "ps", "cs")
+COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle compiles",
+           "ours runs equal", "ours ms", "oracle ms", "crosstl ms", "oracle/ours",
+           "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
+
+
+def _arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--corpus", type=Path, default=DEFAULT_CORPUS,
+                        help="corpus manifest JSON (default /work/corpus/manifest.json)")
+    parser.add_argument("--limit", type=int, default=40, help="shaders per stage (default 40)")
+    parser.add_argument("--runs", type=int, default=10,
+                        help="translations per runnable stage to cross-check (default 10)")
+    parser.add_argument("--seed", type=int, default=1, help="order in which shaders are taken")
+    parser.add_argument("--tolerance", type=float, default=1e-5)
+
+
+def _lines(text: str) -> int:
+    return sum(1 for line in text.splitlines() if line.strip())
+
+
+def _crosstl(path: str, entry: str, include_dirs: list[str],
+             defines: dict[str, str]) -> tuple[str | None, float, str]:
+    """crosstl's GLSL (or None), its time, and its error (in a worker process)."""
+    import crosstl
+
+    start = time.perf_counter()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            text = crosstl.translate(path, backend="opengl", source_backend="hlsl",
+                                     entry_point=entry, include_paths=include_dirs,
+                                     defines=defines, format_output=False)
+        return text, time.perf_counter() - start, ""
+    except Exception as error:  # crosstl's failures are data here
+        return None, time.perf_counter() - start, f"{type(error).__name__}: {error}"[:200]
+
+
+def _compiles(glsl: str, glslang_stage: str) -> bool:
+    from shadergen.tools.validate import validate_glsl
+
+    with tempfile.TemporaryDirectory(prefix="shadergen-bench-") as folder:
+        path = Path(folder) / f"shader.{glslang_stage}"
+        path.write_text(glsl, encoding="utf-8")
+        return validate_glsl(path, glslang_stage).ok
+
+
+def _ours(entry: dict[str, Any], root: Path) -> dict[str, Any]:
+    from shadergen.build.translate import translate
+
+    path = root / entry["path"]
+    start = time.perf_counter()
+    try:
+        result = translate(path, _STAGES[entry["stage"]], entry["entry"],
+                           [root / d for d in entry["include_dirs"]], entry["defines"],
+                           validate=False)
+    except Exception as error:
+        message = getattr(error, "diagnostics", None)
+        text = message[0].message if message else f"{type(error).__name__}: {error}"
+        return {"ok": False, "seconds": time.perf_counter() - start, "error": text[:200]}
+    seconds = time.perf_counter() - start
+    ok = _compiles(result.text, entry["stage"])
+    return {"ok": ok, "seconds": seconds, "lines": _lines(result.text),
+            "error": "" if ok else "glslang rejected the GLSL"}
+
+
+def _oracle(entry: dict[str, Any], root: Path) -> dict[str, Any]:
+    from shadergen.render.crosscheck import oracle_glsl_from_spirv
+    from shadergen.tools.glslang import compile_hlsl
+
+    start = time.perf_counter()
+    try:
+        spirv = compile_hlsl(root / entry["path"], entry["stage"], entry["entry"],
+                             [root / d for d in entry["include_dirs"]], entry["defines"])
+        text = oracle_glsl_from_spirv(spirv)
+    except Exception as error:
+        return {"ok": False, "seconds": time.perf_counter() - start, "error": str(error)[:200]}
+    return {"ok": True, "seconds": time.perf_counter() - start, "lines": _lines(text)}
+
+
+def _run_equal(entry: dict[str, Any], root: Path, tolerance: float) -> dict[str, Any]:
+    from shadergen.render.crosscheck import crosscheck_plain
+
+    try:
+        rows, _ = crosscheck_plain(root / entry["path"], _STAGES[entry["stage"]],
+                                   entry["entry"], [root / d for d in entry["include_dirs"]],
+                                   entry["defines"])
+    except Exception as error:
+        return {"ran": False, "error": f"{type(error).__name__}: {error}"[:200]}
+    floats = [r.max_difference for r in rows if r.kind == "float"]
+    equal = bool(rows) and all(r.max_difference <= (tolerance if r.kind == "float" else 0)
+                               and r.kind in ("float", "integer") for r in rows)
+    return {"ran": True, "equal": equal, "max_diff": max(floats, default=0.0),
+            "outputs": len(rows)}
+
+
+class _CrosstlWorker:
+    """crosstl in a child process, restarted when a call hangs."""
+
+    def __init__(self) -> None:
+        self.pool = multiprocessing.get_context("spawn").Pool(1)
+
+    def __call__(self, entry: dict[str, Any], root: Path, timeout: float = 30.0
+                 ) -> tuple[str | None, float, str]:
+        job = self.pool.apply_async(_crosstl, (str(root / entry["path"]), entry["entry"],
+                                               [str(root / d) for d in entry["include_dirs"]],
+                                               entry["defines"]))
+        try:
+            return job.get(timeout)
+        except multiprocessing.TimeoutError:
+            self.pool.terminate()
+            self.pool = multiprocessing.get_context("spawn").Pool(1)
+            return None, timeout, "timed out"
+
+    def close(self) -> None:
+        self.pool.terminate()
+
+
+def _share(values: list[bool]) -> str:
+    return f"{sum(values)}/{len(values)}" if values else "-"
+
+
+def _median_ms(values: list[float]) -> float | None:
+    return statistics.median(values) * 1000 if values else None
+
+
+def run(args: argparse.Namespace) -> BenchResult:
+    manifest = json.loads(args.corpus.read_text(encoding="utf-8"))
+    root = args.corpus.parent / manifest["root"]
+    entries = [e for e in manifest["entries"] if e.get("glslang_accepts")
+               and e["stage"] in _STAGES]
+    random.Random(args.seed).shuffle(entries)
+    worker = _CrosstlWorker()
+    shaders: list[dict[str, Any]] = []
+    try:
+        for glslang_stage, stage in _STAGES.items():
+            chosen = [e for e in entries if e["stage"] == glslang_stage][:args.limit]
+            ran = 0
+            for entry in chosen:
+                ours = _ours(entry, root)
+                oracle = _oracle(entry, root)
+                text, seconds, error = worker(entry, root)
+                crosstl = {"ok": text is not None and _compiles(text, glslang_stage),
+                           "seconds": seconds, "lines": _lines(text or ""), "error": error}
+                row = {"stage": stage, "path": entry["path"], "entry": entry["entry"],
+                       "ours": ours, "oracle": oracle, "crosstl": crosstl}
+                if ours["ok"] and stage in _RUNNABLE and ran < args.runs:
+                    row["run"] = _run_equal(entry, root, args.tolerance)
+                    ran += 1
+                shaders.append(row)
+    finally:
+        worker.close()
+    rows = [_summary(stage, [s for s in shaders if s["stage"] == stage])
+            for stage in _STAGES.values() if any(s["stage"] == stage for s in shaders)]
+    rows.append(_summary("all", shaders))
+    notes = [f"corpus: {args.corpus} ({len(entries)} shaders glslang accepts)",
+             "compiles: glslang's GLSL front end accepts the output; runs equal: floats "
+             f"within {args.tolerance:g}, integers exactly, against glslang + SPIRV-Cross",
+             "ms: median per shader that compiled; oracle/ours: ratio of the medians, "
+             "measured in one run",
+             "crosstl's output is compiled, not run (see the module docstring)"]
+    device = {**host(), "crosstl": _crosstl_version()}
+    return BenchResult("translate", COLUMNS, rows, device, notes, {"shaders": shaders})
+
+
+def _summary(stage: str, shaders: list[dict[str, Any]]) -> dict[str, Any]:
+    ours = [s["ours"] for s in shaders]
+    oracle = [s["oracle"] for s in shaders]
+    crosstl = [s["crosstl"] for s in shaders]
+    runs = [s["run"] for s in shaders if "run" in s]
+    ours_ms = _median_ms([o["seconds"] for o in ours if o["ok"]])
+    oracle_ms = _median_ms([o["seconds"] for o in oracle if o["ok"]])
+    return {
+        "stage": stage, "shaders": len(shaders),
+        "ours compiles": _share([o["ok"] for o in ours]),
+        "crosstl compiles": _share([c["ok"] for c in crosstl]),
+        "oracle compiles": _share([o["ok"] for o in oracle]),
+        "ours runs equal": _share([bool(r.get("equal")) for r in runs]),
+        "ours ms": ours_ms, "oracle ms": oracle_ms,
+        "crosstl ms": _median_ms([c["seconds"] for c in crosstl if c["ok"]]),
+        "oracle/ours": oracle_ms / ours_ms if ours_ms and oracle_ms else None,
+        "ours lines": _median([o["lines"] for o in ours if o["ok"]]),
+        "oracle lines": _median([o["lines"] for o in oracle if o["ok"]]),
+        "crosstl lines": _median([c["lines"] for c in crosstl if c["ok"]]),
+        "max |diff|": max((r["max_diff"] for r in runs if r.get("ran")), default=None),
+    }
+
+
+def _median(values: list[int]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def _crosstl_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("crosstl")
+    except PackageNotFoundError:
+        return "not installed"
+
+
+def plot(result: BenchResult, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [r for r in result.rows if r["stage"] != "all"]
+    stages = [r["stage"] for r in rows]
+
+    def share(text: str) -> float:
+        done, total = text.split("/") if text != "-" else ("0", "1")
+        return int(done) / max(int(total), 1)
+
+    figure, axis = plt.subplots(figsize=(7, 3.5))
+    width = 0.27
+    for offset, column in enumerate(["ours compiles", "crosstl compiles", "ours runs equal"]):
+        axis.bar([i + (offset - 1) * width for i in range(len(stages))],
+                 [share(r[column]) for r in rows], width, label=column)
+    axis.set_xticks(range(len(stages)), stages)
+    axis.set_ylabel("share of shaders")
+    axis.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+BENCHMARK = Benchmark("translate", "plain HLSL → GLSL against glslang + SPIRV-Cross and crosstl",
+                      _arguments, run, plot)
