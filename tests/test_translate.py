@@ -294,3 +294,17 @@ def test_cbuffer_structs_and_arrays_of_structs(tmp_path):
         "        pad;\n}\n")
     rows, _ = crosscheck_compute(path, "main")
     _assert_equal(rows)
+
+
+@pytest.mark.parametrize("fixture, entry", [("sprites.gs.hlsl", "main"),
+                                            ("edges.gs.hlsl", "edges")])
+def test_geometry_shaders_emit_like_spirv_cross(fixture, entry):
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_geometry
+
+    rows, _ = crosscheck_geometry(FIXTURES / fixture, entry)
+    _assert_equal(rows)
+    assert [r.kind for r in rows].count("integer") == 1
+    text = translate(FIXTURES / fixture, "gs", entry).text
+    assert "EmitVertex();" in text and "EndPrimitive();" in text
+    assert "max_vertices = " in text

@@ -60,7 +60,7 @@ from shadergen.semantics.symbols import Symbol
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 TARGETS = ("glsl", "spirv", "hlsl")
-SUPPORTED_STAGES = ("vertex", "pixel", "compute")
+SUPPORTED_STAGES = ("vertex", "geometry", "pixel", "compute")
 
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
@@ -72,11 +72,23 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
               "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int")},
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
+    "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
+                 "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
 }
+# Per-vertex inputs of a geometry shader's input array: gl_in[i].<member>.
+_VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
     "vertex": {"SV_POSITION": ("gl_Position", "vec4")},
+    "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
+                 "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+                 "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
+                 "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
+_PRIMITIVES = {"point": "points", "line": "lines", "triangle": "triangles",
+               "lineadj": "lines_adjacency", "triangleadj": "triangles_adjacency"}
+_STREAMS = {"PointStream": "points", "LineStream": "line_strip",
+            "TriangleStream": "triangle_strip"}
 _IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 4): "rgba32f",
                   ("int", 1): "r32i", ("int", 2): "rg32i", ("int", 4): "rgba32i",
                   ("uint", 1): "r32ui", ("uint", 2): "rg32ui", ("uint", 4): "rgba32ui"}
@@ -185,11 +197,11 @@ class _Assembler:
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
                                    self.resources, {entry.name: glsl_entry})
+        interface = _Interface(self.program, printer, glsl_entry).build()
         types = ["\n".join(printer.decl(d, 0)) for d in self.printed
                  if isinstance(d, ast.StructDecl)]
         declarations = ["\n".join(printer.decl(d, 0)) for d in self.printed
                         if not isinstance(d, ast.StructDecl)]
-        interface = _Interface(self.program, printer, glsl_entry).build()
         for unit, pair in enumerate(sorted(self.pairs.values(), key=lambda p: p["name"])):
             pair["unit"] = unit
         row = self.program.stage
@@ -214,6 +226,10 @@ class _Assembler:
             "images": self.images, "storage_buffers": self.buffers,
             "inputs": interface["inputs"], "outputs": interface["outputs"],
             "numthreads": interface.get("numthreads"),
+            "input_primitive": interface.get("input_primitive"),
+            "output_primitive": interface.get("output_primitive"),
+            "maxvertexcount": interface.get("maxvertexcount"),
+            "instance": interface.get("instance"),
         }
         return text, bindings
 
@@ -324,16 +340,36 @@ class _Interface:
         self.outputs: list[dict[str, Any]] = []
         self.locals: list[dict[str, Any]] = []
         self.writes: list[dict[str, str]] = []
+        self.emits: list[dict[str, Any]] = []
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
         model = self.program.checked.model
         args = []
+        layout: dict[str, Any] = {}
         for param in entry.params:
             symbol = model.symbols.get(id(param))
             if not isinstance(symbol, Symbol):
                 raise GlslError(f"untyped parameter '{param.name}'", param)
             name = f"p_{param.name}"
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in _STREAMS:
+                self._stream(param, symbol.type, layout)
+                continue
+            primitive = [m for m in param.modifiers if m in _PRIMITIVES]
+            if self.stage == "geometry" and primitive:
+                if not isinstance(symbol.type, T.ArrayType) or not symbol.type.size:
+                    raise GlslError(f"the geometry input '{param.name}' is not a sized array",
+                                    param)
+                layout["input_primitive"] = _PRIMITIVES[primitive[0]]
+                element = symbol.type.element
+                reads = []
+                for index in range(symbol.type.size):
+                    reads += self._inputs(element, f"[{index}]", _semantic(param.qualifiers),
+                                          param.modifiers, param, index)
+                self.locals.append({"type": glsl_type(element), "name": name,
+                                    "dims": f"[{symbol.type.size}]", "reads": reads})
+                args.append(name)
+                continue
             is_out = "out" in param.modifiers or "inout" in param.modifiers
             if "inout" in param.modifiers:
                 raise GlslError(f"the inout entry parameter '{param.name}'", param)
@@ -350,9 +386,32 @@ class _Interface:
         if result_type is not None and not isinstance(result_type, T.VoidType):
             result = {"type": glsl_type(result_type), "name": "result"}
             self._outputs(result_type, "result", "", _semantic(entry.qualifiers), entry)
+        if self.stage == "geometry" and "input_primitive" not in layout:
+            raise GlslError("a geometry shader without a point/line/triangle input array",
+                            entry)
+        if self.stage == "geometry" and "output_primitive" not in layout:
+            raise GlslError("a geometry shader without an output stream", entry)
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
-                "writes": self.writes, **self._attributes()}
+                "writes": self.writes, "emits": self.emits, **layout, **self._attributes()}
+
+    def _stream(self, param: ast.Param, t: T.ResourceType, layout: dict[str, Any]) -> None:
+        """A geometry shader's output stream: its vertex's outputs, written by an emit
+        function the template declares, which `Append` calls."""
+        if self.stage != "geometry":
+            raise GlslError(f"a stream parameter in a {self.stage} shader", param)
+        if self.emits:
+            raise GlslError("a geometry shader with more than one stream", param)
+        if t.element is None:
+            raise GlslError("a stream without a vertex type", param)
+        layout["output_primitive"] = _STREAMS[t.kind]
+        function = f"shadergen_emit_{param.name}"
+        self.printer.streams[param.name] = function
+        writes, self.writes = self.writes, []
+        self._outputs(t.element, "vertex", "", None, param)
+        self.emits.append({"function": function, "type": glsl_type(t.element),
+                           "writes": self.writes})
+        self.writes = writes
 
     def _fields(self, t: T.StructType, node: ast.Node) -> list[tuple[str, T.Type, str | None,
                                                                      list[str], ast.Node]]:
@@ -368,20 +427,33 @@ class _Interface:
         return fields
 
     def _inputs(self, t: T.Type, path: str, semantic: str | None, modifiers: list[str],
-                node: ast.Node) -> list[dict[str, str]]:
+                node: ast.Node, vertex: int | None = None) -> list[dict[str, str]]:
+        """Reads filling the parameter (at `path`); `vertex`: element of a geometry
+        shader's input array, whose inputs are arrays."""
         if isinstance(t, T.StructType) and semantic is None:
             reads = []
             for name, field_type, field_semantic, field_modifiers, field_node in \
                     self._fields(t, node):
                 reads += self._inputs(field_type, f"{path}.{self.printer.name(name)}",
-                                      field_semantic, field_modifiers, field_node)
+                                      field_semantic, field_modifiers, field_node, vertex)
             return reads
         if semantic is None:
             raise GlslError("an entry input without a semantic", node)
         builtin = _INPUT_BUILTINS.get(self.stage, {}).get(semantic.upper())
+        if vertex is not None:
+            builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
+            if builtin is not None:
+                builtin = (f"gl_in[{vertex}].{builtin[0]}", builtin[1])
         target = glsl_type(t)
         if builtin is not None:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
+        if vertex is not None:
+            variable = f"in_{semantic}"
+            if vertex == 0:
+                self.inputs.append({"name": variable, "semantic": semantic, "type": target,
+                                    "hlsl_type": str(t), "location": len(self.inputs),
+                                    "interpolation": "", "array": "[]"})
+            return [{"path": path, "value": f"{variable}[{vertex}]"}]
         if semantic.upper().startswith("SV_") and self.stage != "vertex":
             # a vertex shader's inputs are all attributes, whatever their semantic
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader input",
@@ -422,7 +494,7 @@ class _Interface:
                                  "hlsl_type": str(t), "location": index, "interpolation": ""})
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") or self.stage != "vertex":
+        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
@@ -443,6 +515,14 @@ class _Interface:
                 found["numthreads"] = values
             elif attribute.name.lower() == "earlydepthstencil":
                 found["early_depth"] = True
+            elif attribute.name.lower() in ("maxvertexcount", "instance"):
+                values = [_constant(a, self.program.checked, attribute)
+                          for a in attribute.args or []]
+                if len(values) != 1:
+                    raise GlslError(f"[{attribute.name}] without one count", attribute)
+                found[attribute.name.lower()] = values[0]
+        if self.stage == "geometry" and "maxvertexcount" not in found:
+            raise GlslError("a geometry shader without [maxvertexcount]", entry)
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found

@@ -242,6 +242,28 @@ def crosscheck_vertex(path: str | Path, entry: str, include_dirs: Sequence[str |
     return compare_written(ours, theirs, floats), _renderer()
 
 
+def crosscheck_geometry(path: str | Path, entry: str,
+                        include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
+    """Run shadergen's and SPIRV-Cross's GLSL of one geometry entry point behind the same
+    translated HLSL vertex shader; every emitted vertex captured by transform feedback."""
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import driver_hlsl, run_geometry
+
+    translation, oracle = _translated(path, "gs", entry, include_dirs, defines)
+    bindings = translation.bindings
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
+        vertex = translate(driver, "vs", "main").text
+    resources = seeded_resources(bindings, seed, 16)
+    ours = run_geometry(translation.text, vertex, bindings, resources)
+    theirs = run_geometry(oracle, vertex, bindings, resources, oracle=True)
+    floats = {"SV_Position"} | {f"location{o['location']}" for o in bindings["outputs"]
+                                if not o["type"].startswith(("int", "uint", "ivec", "uvec"))}
+    return compare_written(ours, theirs, floats), _renderer()
+
+
 def crosscheck_plain(path: str | Path, stage: str, entry: str,
                      include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
     """The cross-check of one plain-HLSL entry point of a stage that can be run."""
@@ -249,7 +271,7 @@ def crosscheck_plain(path: str | Path, stage: str, entry: str,
 
     name = stage_row(stage).name
     runs = {"compute": crosscheck_compute, "pixel": crosscheck_pixel,
-            "vertex": crosscheck_vertex}
+            "vertex": crosscheck_vertex, "geometry": crosscheck_geometry}
     if name not in runs:
         raise ValueError(f"{name} shaders are not cross-checked yet")
     return runs[name](path, entry, include_dirs, defines, seed)

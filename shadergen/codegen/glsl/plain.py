@@ -18,6 +18,7 @@ Anything else is a `GlslError` naming the construct, located at its node.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -68,6 +69,7 @@ class PlainGlslPrinter(GlslPrinter):
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
+        self.streams: dict[str, str] = {}  # geometry stream parameter -> its emit function
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
@@ -80,6 +82,13 @@ class PlainGlslPrinter(GlslPrinter):
             pad = self.indent * depth
             lines = [pad + "shared " + line[len(pad):] for line in lines]
         return lines
+
+    def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
+        """A geometry entry's stream parameters are GLSL outputs, not parameters."""
+        if self.streams and any(p.name in self.streams for p in node.params):
+            node = dataclasses.replace(
+                node, params=[p for p in node.params if p.name not in self.streams])
+        return super().function(node, depth)
 
     # ------------------------------------------------------------ statements
 
@@ -231,6 +240,11 @@ class PlainGlslPrinter(GlslPrinter):
     # ------------------------------------------------------------ methods
 
     def _method(self, node: ast.MethodCall) -> str:
+        if isinstance(node.object, ast.Identifier) and node.object.name in self.streams:
+            if node.method == "Append":
+                return f"{self.streams[node.object.name]}({self.expr(node.args[0], ASSIGN)})"
+            if node.method == "RestartStrip":
+                return "EndPrimitive()"
         resource = self._resource(node.object)
         if resource is not None and resource.kind == "bytes":
             return self._bytes_method(node, resource)

@@ -130,6 +130,48 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
             thing.release()
 
 
+_PRIMITIVE_MODES = {"points": 0x0000, "lines": 0x0001, "triangles": 0x0004,
+                    "lines_adjacency": 0x000A, "triangles_adjacency": 0x000C}
+_PER_PRIMITIVE = {"points": 1, "lines": 2, "triangles": 3, "lines_adjacency": 4,
+                  "triangles_adjacency": 6}
+
+
+def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
+                 resources: ComputeResources, primitives: int = 4,
+                 oracle: bool = False) -> dict[str, np.ndarray]:
+    """Every vertex a geometry shader emits for `primitives` input primitives from the
+    driving vertex shader, captured by transform feedback (gl_Position and each
+    located output); the capture buffer starts zeroed, so fewer vertices compare too."""
+    ctx = gl_context()
+    outputs = located(gs_source, "out")
+    names = ["gl_Position"] + [outputs[loc][1] for loc in sorted(outputs)]
+    program = ctx.program(vertex_shader=vs_source, geometry_shader=gs_source, varyings=names)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, bindings, resources, oracle, keep)
+        sizes = [4] + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        primitive = bindings["input_primitive"]
+        capacity = primitives * bindings["maxvertexcount"] * max(1, bindings.get(
+            "instance") or 1)
+        out = ctx.buffer(reserve=capacity * 4 * sum(sizes))
+        keep.append(out)
+        vao = ctx.vertex_array(program, [])
+        keep.append(vao)
+        vao.transform(out, mode=_PRIMITIVE_MODES[primitive],
+                      vertices=primitives * _PER_PRIMITIVE[primitive])
+        raw = np.frombuffer(out.read(), np.uint32).reshape(capacity, sum(sizes))
+        result = {}
+        column = 0
+        for width, loc in zip(sizes, [None, *sorted(outputs)], strict=True):
+            key = "SV_Position" if loc is None else f"location{loc}"
+            result[key] = raw[:, column:column + width].copy()
+            column += width
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
 def seeded_attributes(bindings: Mapping[str, Any], count: int,
                       seed: int = 1) -> dict[int, np.ndarray]:
     """Per vertex input location, `count` seeded values of its type."""
