@@ -214,7 +214,7 @@ def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path):
     run = _cli("--stage", "cs", "--entry", "nothere", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 1 and "no function 'nothere'" in run.stderr
     run = _cli("--stage", "hs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
-    assert run.returncode == 1 and "hull shaders are not translated yet" in run.stderr
+    assert run.returncode == 1 and "a hull shader without [patchconstantfunc]" in run.stderr
     run = _cli("--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 2
 
@@ -308,3 +308,34 @@ def test_geometry_shaders_emit_like_spirv_cross(fixture, entry):
     text = translate(FIXTURES / fixture, "gs", entry).text
     assert "EmitVertex();" in text and "EndPrimitive();" in text
     assert "max_vertices = " in text
+
+
+@pytest.mark.parametrize("stage, entry", [("hs", "hull"), ("ds", "domain")])
+def test_hull_and_domain_shaders_tessellate_like_spirv_cross(stage, entry):
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_tessellation
+
+    rows, _ = crosscheck_tessellation(FIXTURES / "displace.tess.hlsl", stage, entry)
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"depth", "target0", "target1"}
+    text = translate(FIXTURES / "displace.tess.hlsl", stage, entry).text
+    expected = "layout(vertices = 3) out;" if stage == "hs" else \
+        "layout(triangles, equal_spacing, ccw) in;"
+    assert expected in text
+
+
+def test_tessellation_draws_something():
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import capture_ps_hlsl, driver_hlsl, run_tessellation
+    from shadergen.render.crosscheck import _translated
+
+    path = FIXTURES / "displace.tess.hlsl"
+    hs, _ = _translated(path, "hs", "hull", (), None)
+    ds, _ = _translated(path, "ds", "domain", (), None)
+    vs = translate(driver_hlsl(hs.bindings), "vs", "main")
+    ps = translate(capture_ps_hlsl(ds.bindings), "ps", "main")
+    images = run_tessellation(vs.text, hs.text, ds.text, ps.text, hs.bindings, ds.bindings,
+                              seeded_resources(hs.bindings), 3)
+    assert (images["depth"] < 1.0).mean() > 0.2
+    assert (images["target0"] != 0).any(axis=-1).mean() > 0.2

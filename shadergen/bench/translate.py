@@ -6,9 +6,10 @@ path, stage, entry, include_dirs, defines, glslang_accepts; default
 /work/corpus/manifest.json), only those glslang accepts, at most `--limit` per stage,
 in a seeded order.  Per shader and tool: whether it produced GLSL that glslang's GLSL
 front end compiles, the translation time, the GLSL's non-blank line count.  For the
-first `--runs` shadergen translations per runnable stage (vertex, geometry, pixel,
-compute), the cross-check runs both GLSL programs on the same inputs and reports the
-largest |difference| against SPIRV-Cross's (integers: the number of differing words).
+first `--runs` shadergen translations per stage (hull and domain shaders with their
+partner in the same file), the cross-check runs both GLSL programs on the same inputs
+and reports the largest |difference| against SPIRV-Cross's (integers: the number of
+differing words).
 
 Times: shadergen in-process (preprocess, parse, check, translate; validation not
 counted); glslang + SPIRV-Cross as the two processes a user runs; crosstl
@@ -36,7 +37,7 @@ from shadergen.bench.device import host
 
 DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
 _STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
-_RUNNABLE = ("vs", "gs", "ps", "cs")
+_RUNNABLE = ("vs", "hs", "ds", "gs", "ps", "cs")
 COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle compiles",
            "ours runs equal", "ours ms", "oracle ms", "crosstl ms", "oracle/ours",
            "ours lines", "oracle lines", "crosstl lines", "max |diff|"]

@@ -31,7 +31,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="largest allowed absolute difference (default 1e-5)")
     crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
     crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
-    crossing.add_argument("--stage", choices=("vs", "gs", "ps", "cs"),
+    crossing.add_argument("--stage", choices=("vs", "hs", "ds", "gs", "ps", "cs"),
                           help="plain HLSL: the stage of --entry (instead of surfaces)")
     crossing.add_argument("--entry", metavar="NAME", help="plain HLSL: the entry point")
     crossing.set_defaults(run=run)

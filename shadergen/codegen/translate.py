@@ -60,7 +60,7 @@ from shadergen.semantics.symbols import Symbol
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 TARGETS = ("glsl", "spirv", "hlsl")
-SUPPORTED_STAGES = ("vertex", "geometry", "pixel", "compute")
+SUPPORTED_STAGES = ("vertex", "hull", "domain", "geometry", "pixel", "compute")
 
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
@@ -74,12 +74,22 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
     "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
                  "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
+    "hull": {"SV_OUTPUTCONTROLPOINTID": ("gl_InvocationID", "int"),
+             "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
+    "domain": {"SV_DOMAINLOCATION": ("gl_TessCoord", "vec3"),
+               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
+_DOMAINS = {"tri": "triangles", "quad": "quads", "isoline": "isolines"}
+_SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
+            "fractional_even": "fractional_even_spacing",
+            "fractional_odd": "fractional_odd_spacing"}
+_WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "line": ""}
 # Per-vertex inputs of a geometry shader's input array: gl_in[i].<member>.
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
     "vertex": {"SV_POSITION": ("gl_Position", "vec4")},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4")},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
@@ -149,7 +159,19 @@ def find_program(checked: CheckedUnit, stage: str, entry: str) -> Program:
         raise CompileError(Diagnostic.error(
             f"cannot translate to GLSL: {row.name} shaders are not translated yet "
             f"(supported: {', '.join(SUPPORTED_STAGES)})", decl.span))
-    selection = select(index, [found[0]])
+    roots = [found[0]]
+    if row.name == "hull":
+        constant = _string_attribute(decl, "patchconstantfunc")
+        if constant is None:
+            raise CompileError(Diagnostic.error(
+                "cannot translate to GLSL: a hull shader without [patchconstantfunc]",
+                decl.span))
+        functions = [i for i in index.named(constant) if i.is_function]
+        if not functions:
+            raise CompileError(Diagnostic.error(
+                f"no patch-constant function '{constant}'", decl.span))
+        roots.append(functions[0])
+    selection = select(index, roots)
     return Program(checked, row, decl, index, selection.items, Lowering(index))
 
 
@@ -230,6 +252,8 @@ class _Assembler:
             "output_primitive": interface.get("output_primitive"),
             "maxvertexcount": interface.get("maxvertexcount"),
             "instance": interface.get("instance"),
+            "control_points": interface.get("control_points"),
+            "tessellation": interface.get("tessellation"),
         }
         return text, bindings
 
@@ -355,6 +379,11 @@ class _Interface:
             if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in _STREAMS:
                 self._stream(param, symbol.type, layout)
                 continue
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                self.locals.append(self._patch(param, symbol.type, name))
+                args.append(name)
+                continue
             primitive = [m for m in param.modifiers if m in _PRIMITIVES]
             if self.stage == "geometry" and primitive:
                 if not isinstance(symbol.type, T.ArrayType) or not symbol.type.size:
@@ -386,6 +415,9 @@ class _Interface:
         if result_type is not None and not isinstance(result_type, T.VoidType):
             result = {"type": glsl_type(result_type), "name": "result"}
             self._outputs(result_type, "result", "", _semantic(entry.qualifiers), entry)
+        if self.stage == "hull":
+            layout.update(self._patch_constants())
+        self._number_patch_inputs()
         if self.stage == "geometry" and "input_primitive" not in layout:
             raise GlslError("a geometry shader without a point/line/triangle input array",
                             entry)
@@ -394,6 +426,104 @@ class _Interface:
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
                 "writes": self.writes, "emits": self.emits, **layout, **self._attributes()}
+
+    def _patch(self, param: ast.Param, t: T.ResourceType, name: str) -> dict[str, Any]:
+        """An InputPatch / OutputPatch parameter: an array local filled per control point
+        (a hull shader's OutputPatch from its own outputs)."""
+        if t.element is None or not t.samples:
+            raise GlslError(f"the patch '{param.name}' without a type and size", param)
+        reads = []
+        for index in range(t.samples):
+            if self.stage == "hull" and t.kind == "OutputPatch":
+                reads += self._own_outputs(t.element, f"[{index}]", index, param)
+            else:
+                reads += self._inputs(t.element, f"[{index}]", None, [], param, index)
+        return {"type": glsl_type(t.element), "name": name, "dims": f"[{t.samples}]",
+                "reads": reads}
+
+    def _own_outputs(self, t: T.Type, path: str, index: int,
+                     node: ast.Node) -> list[dict[str, str]]:
+        if not isinstance(t, T.StructType):
+            raise GlslError("an OutputPatch of a type that is not a struct", node)
+        reads = []
+        for name, _, semantic, _, field_node in self._fields(t, node):
+            if semantic is None:
+                raise GlslError("an OutputPatch field without a semantic", field_node)
+            value = f"gl_out[{index}].gl_Position" if semantic.upper() == "SV_POSITION" \
+                else f"out_{semantic}[{index}]"
+            reads.append({"path": f"{path}.{self.printer.name(name)}", "value": value})
+        return reads
+
+    def _patch_constants(self) -> dict[str, Any]:
+        """The hull's patch-constant function: called by invocation 0 after a barrier, its
+        result written to the tessellation levels and `patch out` variables."""
+        entry = self.program.entry
+        function_name = _string_attribute(entry, "patchconstantfunc")
+        function = next(i.decl for i in self.program.index.named(function_name or "")
+                        if i.is_function)
+        model = self.program.checked.model
+        locals_, writes = self.locals, self.writes
+        self.locals, self.writes = [], []
+        args = []
+        for param in function.params:
+            symbol = model.symbols.get(id(param))
+            if not isinstance(symbol, Symbol):
+                raise GlslError(f"untyped parameter '{param.name}'", param)
+            name = f"pc_{param.name}"
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                self.locals.append(self._patch(param, symbol.type, name))
+            else:
+                self.locals.append({"type": glsl_type(symbol.type), "name": name,
+                                    "reads": self._inputs(symbol.type, "",
+                                                          _semantic(param.qualifiers),
+                                                          param.modifiers, param)})
+            args.append(name)
+        result_type = getattr(model.symbols.get(id(function)), "result", None)
+        if not isinstance(result_type, T.StructType):
+            raise GlslError("a patch-constant function that does not return a struct",
+                            function)
+        for name, field_type, semantic, _, field_node in self._fields(result_type, function):
+            self._patch_output(field_type, f"constants.{self.printer.name(name)}",
+                               semantic, field_node)
+        found = {"patch_locals": self.locals, "patch_writes": self.writes,
+                 "patch_call": {"function": self.printer.name(function.name), "args": args,
+                                "type": glsl_type(result_type)}}
+        self.locals, self.writes = locals_, writes
+        points = [a for a in entry.attributes if a.name.lower() == "outputcontrolpoints"]
+        if not points or not points[0].args:
+            raise GlslError("a hull shader without [outputcontrolpoints]", entry)
+        found["control_points"] = _constant(points[0].args[0], self.program.checked, points[0])
+        return found
+
+    def _patch_output(self, t: T.Type, value: str, semantic: str | None,
+                      node: ast.Node) -> None:
+        upper = (semantic or "").upper()
+        if upper in ("SV_TESSFACTOR", "SV_INSIDETESSFACTOR"):
+            levels = "gl_TessLevelOuter" if upper == "SV_TESSFACTOR" else "gl_TessLevelInner"
+            size = t.size if isinstance(t, T.ArrayType) else \
+                t.size if isinstance(t, T.VectorType) else 1
+            if size == 1 and not isinstance(t, T.ArrayType):
+                self.writes.append({"target": f"{levels}[0]", "value": value})
+            for index in range(size if size > 1 or isinstance(t, T.ArrayType) else 0):
+                self.writes.append({"target": f"{levels}[{index}]",
+                                    "value": f"{value}[{index}]"})
+            return
+        if semantic is None or upper.startswith("SV_"):
+            raise GlslError(f"the patch constant '{semantic}'", node)
+        variable = f"patch_{semantic}"
+        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                             "hlsl_type": str(t), "location": len(self.outputs),
+                             "interpolation": "patch"})
+        self.writes.append({"target": variable, "value": value})
+
+    def _number_patch_inputs(self) -> None:
+        """A domain shader's `patch in` variables follow its per-vertex inputs (glslang's
+        numbering, matched by the hull shader's outputs)."""
+        per_vertex = [v for v in self.inputs if v["interpolation"] != "patch"]
+        patch = [v for v in self.inputs if v["interpolation"] == "patch"]
+        for location, v in enumerate(per_vertex + patch):
+            v["location"] = location
 
     def _stream(self, param: ast.Param, t: T.ResourceType, layout: dict[str, Any]) -> None:
         """A geometry shader's output stream: its vertex's outputs, written by an emit
@@ -439,6 +569,10 @@ class _Interface:
             return reads
         if semantic is None:
             raise GlslError("an entry input without a semantic", node)
+        if self.stage == "domain" and vertex is None:
+            found = self._domain_input(t, semantic, node)
+            if found is not None:
+                return [{"path": path, "value": found}]
         builtin = _INPUT_BUILTINS.get(self.stage, {}).get(semantic.upper())
         if vertex is not None:
             builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
@@ -449,7 +583,7 @@ class _Interface:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
         if vertex is not None:
             variable = f"in_{semantic}"
-            if vertex == 0:
+            if all(v["name"] != variable for v in self.inputs):
                 self.inputs.append({"name": variable, "semantic": semantic, "type": target,
                                     "hlsl_type": str(t), "location": len(self.inputs),
                                     "interpolation": "", "array": "[]"})
@@ -467,6 +601,26 @@ class _Interface:
                             if self.stage == "pixel" else ""})
         return [{"path": path, "value": variable}]
 
+    def _domain_input(self, t: T.Type, semantic: str, node: ast.Node) -> str | None:
+        """A domain shader's patch constant: tessellation levels or a `patch in`."""
+        upper = semantic.upper()
+        if upper in ("SV_TESSFACTOR", "SV_INSIDETESSFACTOR"):
+            levels = "gl_TessLevelOuter" if upper == "SV_TESSFACTOR" else "gl_TessLevelInner"
+            if isinstance(t, T.ArrayType):
+                items = ", ".join(f"{levels}[{i}]" for i in range(t.size or 0))
+                return f"float[{t.size}]({items})"
+            if isinstance(t, T.VectorType):
+                items = ", ".join(f"{levels}[{i}]" for i in range(t.size))
+                return f"vec{t.size}({items})"
+            return f"{levels}[0]"
+        if upper.startswith("SV_"):
+            return None
+        variable = f"patch_{semantic}"
+        self.inputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                            "hlsl_type": str(t), "location": len(self.inputs),
+                            "interpolation": "patch"})
+        return variable
+
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,
                  node: ast.Node) -> None:
         if isinstance(t, T.StructType) and semantic is None:
@@ -483,6 +637,19 @@ class _Interface:
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
         source = value + path
+        if self.stage == "hull":
+            if upper == "SV_POSITION":
+                self.writes.append({"target": "gl_out[gl_InvocationID].gl_Position",
+                                    "value": source})
+                return
+            if upper.startswith("SV_"):
+                raise GlslError(f"the system value '{semantic}' as a hull shader output", node)
+            variable = f"out_{semantic}"
+            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                                 "hlsl_type": str(t), "location": len(self.outputs),
+                                 "interpolation": "", "array": "[]"})
+            self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
+            return
         if builtin is not None:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
@@ -494,7 +661,7 @@ class _Interface:
                                  "hlsl_type": str(t), "location": index, "interpolation": ""})
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry"):
+        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
@@ -502,6 +669,28 @@ class _Interface:
                              "hlsl_type": str(t), "location": len(self.outputs),
                              "interpolation": _interpolation(modifiers, t)})
         self.writes.append({"target": variable, "value": source})
+
+    def _domain_layout(self) -> dict[str, Any]:
+        """`layout(<domain>, <spacing>, <winding>) in;`: the domain from the entry, spacing and
+        winding from the file's hull shader (GLSL declares them in the evaluation stage)."""
+        entry = self.program.entry
+        domain = _string_attribute(entry, "domain")
+        if domain not in _DOMAINS:
+            raise GlslError(f"a domain shader with [domain(\"{domain}\")]", entry)
+        parts = [_DOMAINS[domain]]
+        hull = _hull_of(self.program)
+        if hull is not None:
+            partitioning = _string_attribute(hull, "partitioning")
+            topology = _string_attribute(hull, "outputtopology")
+            if partitioning is not None:
+                if partitioning not in _SPACING:
+                    raise GlslError(f"[partitioning(\"{partitioning}\")]", hull)
+                parts.append(_SPACING[partitioning])
+            if topology is not None:
+                if topology not in _WINDING:
+                    raise GlslError(f"[outputtopology(\"{topology}\")]", hull)
+                parts.append(_WINDING[topology])
+        return {"tessellation": ", ".join(p for p in parts if p)}
 
     def _attributes(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -521,11 +710,21 @@ class _Interface:
                 if len(values) != 1:
                     raise GlslError(f"[{attribute.name}] without one count", attribute)
                 found[attribute.name.lower()] = values[0]
+        if self.stage == "domain":
+            found.update(self._domain_layout())
         if self.stage == "geometry" and "maxvertexcount" not in found:
             raise GlslError("a geometry shader without [maxvertexcount]", entry)
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _hull_of(program: Program) -> ast.FunctionDecl | None:
+    """The file's hull shader (a function with [patchconstantfunc]), if it has one."""
+    for item in program.index.items:
+        if item.is_function and _string_attribute(item.decl, "patchconstantfunc"):
+            return item.decl
+    return None
 
 
 def _leaves(member: PackedMember) -> list[dict[str, Any]]:
@@ -546,6 +745,15 @@ def _leaves(member: PackedMember) -> list[dict[str, Any]]:
              "array_stride": member.array_stride}]
 
 
+def _string_attribute(decl: ast.FunctionDecl, name: str) -> str | None:
+    """The string argument of `[name("value")]` on `decl`, if it has one."""
+    for attribute in decl.attributes:
+        if attribute.name.lower() == name and attribute.args and \
+                isinstance(attribute.args[0], ast.Literal) and attribute.args[0].kind == "string":
+            return attribute.args[0].text.strip('"')
+    return None
+
+
 def _semantic(qualifiers: Sequence[ast.Node]) -> str | None:
     for qualifier in qualifiers:
         if isinstance(qualifier, ast.Semantic):
@@ -561,6 +769,7 @@ def _interpolation(modifiers: Sequence[str], t: T.Type) -> str:
 
 
 _GLSL_TYPES = {"uvec3": T.VectorType(T.UINT, 3), "uint": T.UINT, "int": T.INT,
+               "vec3": T.VectorType(T.FLOAT, 3),
                "vec4": T.VectorType(T.FLOAT, 4), "bool": T.BOOL, "float": T.FLOAT}
 
 

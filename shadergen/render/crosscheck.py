@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shadergen.frontend import ast
 from shadergen.tools.glslang import ToolError, find_tool
 
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
@@ -264,6 +265,69 @@ def crosscheck_geometry(path: str | Path, entry: str,
     return compare_written(ours, theirs, floats), _renderer()
 
 
+def _tessellation_pair(path: str | Path, stage: str, entry: str, include_dirs,
+                       defines) -> tuple[str, str]:
+    """(hull entry, domain entry) of the file: `entry` and its partner in the same file."""
+    from shadergen.semantics.check import check
+
+    unit = check(Path(path), include_dirs=include_dirs, defines=defines).unit
+    functions = [d for d in unit.decls if isinstance(d, ast.FunctionDecl) and d.body]
+
+    def has(decl: ast.FunctionDecl, name: str) -> bool:
+        return any(a.name.lower() == name for a in decl.attributes)
+
+    if stage == "hull":
+        partner = [d.name for d in functions if has(d, "domain") and
+                   not has(d, "patchconstantfunc")]
+        pair = (entry, partner[0] if partner else None)
+    else:
+        partner = [d.name for d in functions if has(d, "patchconstantfunc")]
+        pair = (partner[0] if partner else None, entry)
+    if pair[0] is None or pair[1] is None:
+        raise ValueError(f"{path}: a {stage} shader is cross-checked with the "
+                         f"{'domain' if stage == 'hull' else 'hull'} shader of the same file, "
+                         "and there is none")
+    return pair  # type: ignore[return-value]
+
+
+def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
+                            include_dirs: Sequence[str | Path] = (), defines=None,
+                            seed: int = 1):
+    """Draw shadergen's hull + domain GLSL and SPIRV-Cross's between the same translated
+    HLSL driver vertex shader and capture pixel shader; every output's image compared.  The
+    oracle's domain shader has GL's default spacing and winding (SPIR-V puts them on the
+    hull shader, and SPIRV-Cross's GLSL drops them there), so equality holds for
+    `integer` partitioning and `triangle_ccw`."""
+    from shadergen.build.translate import translate
+    from shadergen.codegen.stages import stage as stage_row
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import capture_ps_hlsl, driver_hlsl, run_tessellation
+
+    hull, domain = _tessellation_pair(path, stage_row(stage).name, entry, include_dirs,
+                                      defines)
+    hs, hs_oracle = _translated(path, "hs", hull, include_dirs, defines)
+    ds, ds_oracle = _translated(path, "ds", domain, include_dirs, defines)
+    if not (ds.bindings["tessellation"] or "").startswith(("triangles", "quads")):
+        raise ValueError(f"{path}: only triangle and quad domains are cross-checked")
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(hs.bindings), encoding="utf-8")
+        vertex = translate(driver, "vs", "main").text
+        capture = Path(folder) / "capture.ps.hlsl"
+        capture.write_text(capture_ps_hlsl(ds.bindings), encoding="utf-8")
+        pixel = translate(capture, "ps", "main").text
+    resources = seeded_resources(hs.bindings, seed, 16)
+    ds_resources = seeded_resources(ds.bindings, seed, 16)
+    resources.constants.update(ds_resources.constants)
+    resources.textures.update(ds_resources.textures)
+    points = hs.bindings["control_points"]
+    ours = run_tessellation(vertex, hs.text, ds.text, pixel, hs.bindings, ds.bindings,
+                            resources, points)
+    theirs = run_tessellation(vertex, hs_oracle, ds_oracle, pixel, hs.bindings,
+                              ds.bindings, resources, points, oracle=True)
+    return compare_written(ours, theirs, set(ours)), _renderer()
+
+
 def crosscheck_plain(path: str | Path, stage: str, entry: str,
                      include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
     """The cross-check of one plain-HLSL entry point of a stage that can be run."""
@@ -272,6 +336,8 @@ def crosscheck_plain(path: str | Path, stage: str, entry: str,
     name = stage_row(stage).name
     runs = {"compute": crosscheck_compute, "pixel": crosscheck_pixel,
             "vertex": crosscheck_vertex, "geometry": crosscheck_geometry}
+    if name in ("hull", "domain"):
+        return crosscheck_tessellation(path, name, entry, include_dirs, defines, seed)
     if name not in runs:
         raise ValueError(f"{name} shaders are not cross-checked yet")
     return runs[name](path, entry, include_dirs, defines, seed)

@@ -90,6 +90,29 @@ class PlainGlslPrinter(GlslPrinter):
                 node, params=[p for p in node.params if p.name not in self.streams])
         return super().function(node, depth)
 
+    def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        found = super()._texture_params(decl)
+        return {name: samplers for name, samplers in found.items()
+                if self._patch_param(decl, name) is None}
+
+    def _patch_param(self, decl: ast.FunctionDecl, name: str) -> T.ResourceType | None:
+        model = self.model_of(decl)
+        for param in decl.params:
+            symbol = model.symbols.get(id(param))
+            if param.name == name and isinstance(symbol, Symbol) and isinstance(
+                    symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                return symbol.type
+        return None
+
+    def param(self, node: ast.Param) -> str:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        t = symbol.type if isinstance(symbol, Symbol) else None
+        if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
+            assert t.element is not None
+            return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
+        return super().param(node)
+
     # ------------------------------------------------------------ statements
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:

@@ -51,6 +51,10 @@ _RESERVED = frozenset([
     "unsigned", "superp", "namespace", "using", "sizeof", "cast", "packed", "texture", "mix",
     "fract", "dFdx", "dFdy", "inversesqrt", "matrixCompMult", "lessThan", "greaterThan",
     "equal", "notEqual", "not", "mod", "atan",
+    # GLSL keywords that are plain names in HLSL
+    "patch", "invariant", "buffer", "coherent", "restrict", "readonly", "writeonly",
+    "subroutine", "smooth", "flat", "layout", "attribute", "varying", "lowp", "mediump",
+    "highp", "precision", "sampler", "image",
 ])
 
 _DOUBLES = frozenset({"double", "float64_t"})

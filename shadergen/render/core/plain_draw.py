@@ -40,6 +40,18 @@ def located(source: str, direction: str) -> dict[int, tuple[str, str]]:
             if way == direction}
 
 
+def capture_ps_hlsl(bindings: Mapping[str, Any]) -> str:
+    """A pixel shader writing a domain shader's outputs to render targets, for comparing."""
+    outputs = []
+    for v in sorted(bindings["outputs"], key=lambda v: v["location"]):
+        integer = v["type"].startswith(("int", "uint", "ivec", "uvec"))
+        padding = ", 0.0f" * (4 - _components(v["type"]))
+        outputs.append({**v, "modifier": "nointerpolation " if integer else "",
+                        "padding": padding})
+    return render_template("translate/driver.ps.hlsl.j2", {"outputs": outputs},
+                           "driver.ps.hlsl")
+
+
 def driver_hlsl(bindings: Mapping[str, Any]) -> str:
     """The driving vertex shader's HLSL for a pixel shader with these bindings."""
     inputs = []
@@ -53,7 +65,10 @@ def driver_hlsl(bindings: Mapping[str, Any]) -> str:
 def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
                resources: ComputeResources, size: int = 32,
                oracle: bool = False) -> dict[str, np.ndarray]:
-    """Each render target (by output name) after drawing the full-screen triangle."""
+    """Each render target (by output semantic) and the depth after drawing the full-screen
+    triangle with the depth test on (so SV_Depth counts)."""
+    import moderngl
+
     ctx = gl_context()
     if oracle:
         ps_source = frag_coord_upper_left(ps_source)
@@ -77,7 +92,11 @@ def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
         framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         vao = ctx.vertex_array(program, [])
         keep.append(vao)
-        vao.render(vertices=3)
+        ctx.enable(moderngl.DEPTH_TEST)
+        try:
+            vao.render(vertices=3)
+        finally:
+            ctx.disable(moderngl.DEPTH_TEST)
         result = {}
         for output in outputs:
             texture = targets[output["name"]]
@@ -166,6 +185,60 @@ def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
             key = "SV_Position" if loc is None else f"location{loc}"
             result[key] = raw[:, column:column + width].copy()
             column += width
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
+def merged_bindings(*stages: Mapping[str, Any]) -> dict[str, Any]:
+    """The resources of several stages of one program, each once (by name)."""
+    merged: dict[str, Any] = {}
+    for key in ("constant_buffers", "textures", "samplers", "combined_samplers", "images",
+                "storage_buffers"):
+        seen: dict[str, Any] = {}
+        for bindings in stages:
+            for entry in bindings[key]:
+                seen.setdefault(entry["name"], entry)
+        merged[key] = list(seen.values())
+    return merged
+
+
+def run_tessellation(vs_source: str, hs_source: str, ds_source: str, ps_source: str,
+                     hs_bindings: Mapping[str, Any], ds_bindings: Mapping[str, Any],
+                     resources: ComputeResources, patch_vertices: int, patches: int = 2,
+                     oracle: bool = False, size: int = 48) -> dict[str, np.ndarray]:
+    """The `patches` tessellated patches rasterized (moderngl's transform feedback takes no
+    patches), each domain shader output in its own float32 render target via
+    `ps_source`, and the depth."""
+    import moderngl
+
+    ctx = gl_context()
+    program = ctx.program(vertex_shader=vs_source, tess_control_shader=hs_source,
+                          tess_evaluation_shader=ds_source, fragment_shader=ps_source)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, merged_bindings(hs_bindings, ds_bindings), resources,
+                       oracle, keep)
+        count = max(1, len(located(ps_source, "out")))
+        targets = [ctx.texture((size, size), 4, dtype="f4") for _ in range(count)]
+        depth = ctx.depth_texture((size, size))
+        keep += [*targets, depth]
+        framebuffer = ctx.framebuffer(color_attachments=targets, depth_attachment=depth)
+        keep.append(framebuffer)
+        framebuffer.use()
+        framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        vao = ctx.vertex_array(program, [])
+        keep.append(vao)
+        ctx.patch_vertices = patch_vertices
+        ctx.enable(moderngl.DEPTH_TEST)
+        try:
+            vao.render(mode=moderngl.PATCHES, vertices=patches * patch_vertices)
+        finally:
+            ctx.disable(moderngl.DEPTH_TEST)
+        result = {f"target{i}": np.frombuffer(t.read(), "f4").reshape(size, size, 4).copy()
+                  for i, t in enumerate(targets)}
+        result["depth"] = np.frombuffer(depth.read(), "f4").reshape(size, size).copy()
         return result
     finally:
         for thing in reversed(keep):
