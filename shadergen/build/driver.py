@@ -140,7 +140,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.semantics.check import check
 
-    checked = check(Path(path), include_dirs=include_dirs, defines=defines)
+    checked = check(Path(path), include_dirs=include_dirs, defines=defines,
+                    template_dirs=template_dirs)
     diagnostics = list(checked.diagnostics)
     if checked.errors:
         return [], diagnostics, checked.files
@@ -183,20 +184,25 @@ def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Req
                     tuple(sorted(options.defines.items()))) for p in paths]
 
 
-def requests_for_scene(scene_path: Path, options: BuildOptions) -> list[Request]:
-    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws."""
+def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> list[Request]:
+    """One request per surface of the scene, with exactly the (pass, mesh) pairs it draws.
+
+    `renderers` (build/scene.py `Renderers`) picks the passes: the CLI passes
+    `shadergen.render.registry.RENDERERS`, which build/ may not import.
+    """
     from shadergen.build.scene import load_scene
     from shadergen.semantics.check import check
     from shadergen.semantics.material_params import render_state
 
-    scene = load_scene(scene_path, MESH_TYPE_NAMES)
+    scene = load_scene(scene_path, MESH_TYPE_NAMES, renderers)
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
     defines = tuple(sorted({**scene.defines, **options.defines}.items()))
     by_surface: dict[Path, list[tuple[str, str]]] = {}
     render_types: dict[Path, str] = {}
     for obj in scene.objects:
         if obj.surface not in render_types:
-            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines))
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines),
+                            template_dirs=options.template_dirs)
             render_types[obj.surface] = render_state(checked.unit)[0].type
         pairs = by_surface.setdefault(obj.surface, [])
         for pass_name in scene.passes_for(render_types[obj.surface], obj):
