@@ -9,8 +9,7 @@ integers exactly.  Constructs GLSL cannot express must be located errors.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
+from dataclasses import dataclass
 
 import pytest
 from conftest import ROOT
@@ -143,14 +142,33 @@ def test_integer_remainder_truncates_like_hlsl(tmp_path):
     np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256], expected)
 
 
-def _cli(*args: str):
-    return subprocess.run([sys.executable, "-m", "shadergen", "translate", *args],
-                          capture_output=True, text=True, check=False)
+@dataclass
+class _Run:
+    returncode: int
+    stdout: str
+    stderr: str
 
 
-def test_hlsl_target_is_pruned_and_self_contained(tmp_path):
+def _shadergen(capsys, *args: str) -> _Run:
+    """The command line in-process (a subprocess costs a second of imports each)."""
+    from shadergen.cli.main import main
+
+    capsys.readouterr()
+    try:
+        code = main(list(args))
+    except SystemExit as error:  # argparse's usage errors
+        code = int(error.code or 0)
+    captured = capsys.readouterr()
+    return _Run(code, captured.out, captured.err)
+
+
+def _cli(capsys, *args: str) -> _Run:
+    return _shadergen(capsys, "translate", *args)
+
+
+def test_hlsl_target_is_pruned_and_self_contained(tmp_path, capsys):
     out = tmp_path / "blur.hlsl"
-    run = _cli("--stage", "cs", "--entry", "main", "--target", "hlsl", "-o", str(out),
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "--target", "hlsl", "-o", str(out),
                str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     text = out.read_text()
@@ -158,18 +176,18 @@ def test_hlsl_target_is_pruned_and_self_contained(tmp_path):
     assert "packoffset(c0.z)" in text and "register(u1)" in text
 
 
-def test_spirv_target_writes_validated_spirv(tmp_path):
+def test_spirv_target_writes_validated_spirv(tmp_path, capsys):
     out = tmp_path / "blur.spv"
-    run = _cli("--stage", "cs", "--entry", "main", "--target", "spirv", "-o", str(out),
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "--target", "spirv", "-o", str(out),
                str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     assert out.read_bytes()[:4] == bytes.fromhex("03022307")
 
 
-def test_glsl_target_keeps_names_and_writes_bindings(tmp_path):
+def test_glsl_target_keeps_names_and_writes_bindings(tmp_path, capsys):
     out, bindings = tmp_path / "blur.comp", tmp_path / "blur.json"
-    run = _cli("--stage", "cs", "--entry", "main", "-o", str(out), "--bindings", str(bindings),
-               str(FIXTURES / "blur.cs.hlsl"))
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "-o", str(out), "--bindings",
+               str(bindings), str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     text = out.read_text()
     for name in ("vec4 fetch(ivec2 p)", "shared vec4 cache[64];", "void main_hlsl(",
@@ -199,23 +217,24 @@ REFUSALS = {
 
 
 @pytest.mark.parametrize("source", list(REFUSALS))
-def test_untranslatable_constructs_are_located_errors(source, tmp_path):
+def test_untranslatable_constructs_are_located_errors(source, tmp_path, capsys):
     line, message = REFUSALS[source]
     path = tmp_path / "bad.hlsl"
     path.write_text(source)
-    run = _cli("--stage", "cs", "--entry", "main", "-o", str(tmp_path / "out.comp"), str(path))
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "-o", str(tmp_path / "out.comp"),
+               str(path))
     assert run.returncode == 1, run.stderr
     assert f"bad.hlsl:{line}:" in run.stderr and message in run.stderr, run.stderr
     assert "^" in run.stderr and not (tmp_path / "out.comp").exists()
 
 
-def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path):
+def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path, capsys):
     path = FIXTURES / "blur.cs.hlsl"
-    run = _cli("--stage", "cs", "--entry", "nothere", "-o", str(tmp_path / "o"), str(path))
+    run = _cli(capsys, "--stage", "cs", "--entry", "nothere", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 1 and "no function 'nothere'" in run.stderr
-    run = _cli("--stage", "hs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
+    run = _cli(capsys, "--stage", "hs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 1 and "a hull shader without [patchconstantfunc]" in run.stderr
-    run = _cli("--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
+    run = _cli(capsys, "--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 2
 
 
@@ -235,15 +254,12 @@ def test_realistic_vertex_shader_runs_like_spirv_cross():
     assert [r.kind for r in rows].count("integer") == 1 and len(rows) == 5
 
 
-def test_crosscheck_cli_takes_plain_hlsl():
-    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
-                          "--entry", "histogram", str(FIXTURES / "histogram.cs.hlsl")],
-                         capture_output=True, text=True, check=False)
+def test_crosscheck_cli_takes_plain_hlsl(capsys):
+    run = _shadergen(capsys, "crosscheck", "--stage", "cs", "--entry", "histogram",
+                     str(FIXTURES / "histogram.cs.hlsl"))
     assert run.returncode == 0, run.stdout + run.stderr
     assert "Histogram" in run.stdout and "0 differ" in run.stdout
-    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
-                          str(FIXTURES / "histogram.cs.hlsl")],
-                         capture_output=True, text=True, check=False)
+    run = _shadergen(capsys, "crosscheck", "--stage", "cs", str(FIXTURES / "histogram.cs.hlsl"))
     assert run.returncode == 2
 
 
