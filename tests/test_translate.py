@@ -355,3 +355,19 @@ def test_tessellation_draws_something():
                               seeded_resources(hs.bindings), 3)
     assert (images["depth"] < 1.0).mean() > 0.2
     assert (images["target0"] != 0).any(axis=-1).mean() > 0.2
+
+
+def test_global_constants_are_the_globals_cbuffer(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text("float4 tint;\nfloat3x3 basis;\nint steps;\nstatic float half_ = 0.5f;\n"
+                    "StructuredBuffer<float4> In : register(t0);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n"
+                    "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+                    "    Out[id.x] = In[id.x] * tint * half_ + "
+                    "float4(mul(basis, In[id.x].xyz), steps);\n}\n")
+    from shadergen.build.translate import translate
+
+    translation = translate(path, "cs", "main")
+    assert translation.bindings["constant_buffers"][0]["name"] == "$Globals"
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)

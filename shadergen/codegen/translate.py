@@ -210,10 +210,12 @@ class _Assembler:
         self.buffers: list[dict[str, Any]] = []
         self.pairs: dict[str, dict[str, Any]] = {}
         self.printed: list[ast.Node] = []
+        self.globals: list[tuple[str, T.Type, bool]] = []
 
     def run(self) -> tuple[str, dict[str, Any]]:
         for item in self.program.items:
             self._collect(item)
+        self._globals_block()
         self._number_buffers()
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
@@ -289,7 +291,39 @@ class _Assembler:
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
         if isinstance(decl, ast.StructDecl) and not decl.fields:
             raise GlslError(f"the empty struct '{decl.name}' (GLSL has none)", decl)
+        if isinstance(decl, ast.VarDecl) and not {"static", "const", "groupshared"} & set(
+                decl.modifiers):
+            self._global_constants(item, decl)  # HLSL's $Globals cbuffer
+            return
         self.printed.append(decl)
+
+    def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
+        for declarator in decl.declarators:
+            symbol = item.model.symbols.get(id(declarator))
+            if not isinstance(symbol, Symbol):
+                raise GlslError(f"untyped global '{declarator.name}'", declarator)
+            self.globals.append((declarator.name, symbol.type, "row_major" in decl.modifiers))
+
+    def _globals_block(self) -> None:
+        """Globals that are neither static nor const are constants D3D puts in a `$Globals`
+        cbuffer (packed like one); here a register block at the first free b slot."""
+        if not self.globals:
+            return
+        try:
+            packed = pack_cbuffer(self.globals)
+        except ValueError as error:
+            raise GlslError(f"the global constants: {error}") from None
+        taken = {cb["slot"] for cb in self.cbuffers}
+        slot = next(i for i in range(len(taken) + 1) if i not in taken)
+        array = "cb_Globals"
+        for member in packed.members:
+            self.members[member.name] = CBufferMember(array, member)
+        self.blocks.append({"name": "Globals_block", "array": array, "binding": slot,
+                            "registers": packed.registers})
+        self.cbuffers.append({
+            "name": "$Globals", "register": f"b{slot}", "slot": slot, "binding": slot,
+            "size": packed.size, "registers": packed.registers,
+            "members": [leaf for m in packed.members for leaf in _leaves(m)]})
 
     def _resource(self, declarator: ast.Declarator, t: T.Type, register: str) -> None:
         name = declarator.name

@@ -20,6 +20,7 @@ import numpy as np
 
 from shadergen.frontend import ast
 from shadergen.tools.glslang import ToolError, find_tool
+from shadergen.util.diagnostics import CompileError
 
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
 
@@ -266,28 +267,36 @@ def crosscheck_geometry(path: str | Path, entry: str,
 
 
 def _tessellation_pair(path: str | Path, stage: str, entry: str, include_dirs,
-                       defines) -> tuple[str, str]:
-    """(hull entry, domain entry) of the file: `entry` and its partner in the same file."""
+                       defines) -> tuple[str, Path, str, Path]:
+    """(hull entry, its file, domain entry, its file): `entry` and its partner."""
     from shadergen.semantics.check import check
-
-    unit = check(Path(path), include_dirs=include_dirs, defines=defines).unit
-    functions = [d for d in unit.decls if isinstance(d, ast.FunctionDecl) and d.body]
 
     def has(decl: ast.FunctionDecl, name: str) -> bool:
         return any(a.name.lower() == name for a in decl.attributes)
 
-    if stage == "hull":
-        partner = [d.name for d in functions if has(d, "domain") and
-                   not has(d, "patchconstantfunc")]
-        pair = (entry, partner[0] if partner else None)
-    else:
-        partner = [d.name for d in functions if has(d, "patchconstantfunc")]
-        pair = (partner[0] if partner else None, entry)
-    if pair[0] is None or pair[1] is None:
-        raise ValueError(f"{path}: a {stage} shader is cross-checked with the "
-                         f"{'domain' if stage == 'hull' else 'hull'} shader of the same file, "
-                         "and there is none")
-    return pair  # type: ignore[return-value]
+    def partner_in(candidate: Path) -> str | None:
+        try:
+            unit = check(candidate, include_dirs=include_dirs, defines=defines).unit
+        except CompileError:
+            return None
+        for decl in unit.decls:
+            if isinstance(decl, ast.FunctionDecl) and decl.body is not None and (
+                    has(decl, "patchconstantfunc") if stage == "domain" else
+                    has(decl, "domain") and not has(decl, "patchconstantfunc")):
+                return decl.name
+        return None
+
+    path = Path(path)
+    # the same file, else a sibling with the same stem (scene.tesc beside scene.tese)
+    siblings = sorted(p for p in path.parent.glob(path.stem + ".*") if p != path)
+    for candidate in [path, *siblings]:
+        partner = partner_in(candidate)
+        if partner is not None:
+            return (entry, path, partner, candidate) if stage == "hull" else \
+                (partner, candidate, entry, path)
+    other = "domain" if stage == "hull" else "hull"
+    raise ValueError(f"{path}: a {stage} shader is cross-checked with a {other} shader of the "
+                     "same file or of a file with the same stem, and there is none")
 
 
 def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
@@ -303,10 +312,10 @@ def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
     from shadergen.render.core.compute import seeded_resources
     from shadergen.render.core.plain_draw import capture_ps_hlsl, driver_hlsl, run_tessellation
 
-    hull, domain = _tessellation_pair(path, stage_row(stage).name, entry, include_dirs,
-                                      defines)
-    hs, hs_oracle = _translated(path, "hs", hull, include_dirs, defines)
-    ds, ds_oracle = _translated(path, "ds", domain, include_dirs, defines)
+    hull, hull_path, domain, domain_path = _tessellation_pair(
+        path, stage_row(stage).name, entry, include_dirs, defines)
+    hs, hs_oracle = _translated(hull_path, "hs", hull, include_dirs, defines)
+    ds, ds_oracle = _translated(domain_path, "ds", domain, include_dirs, defines)
     if not (ds.bindings["tessellation"] or "").startswith(("triangles", "quads")):
         raise ValueError(f"{path}: only triangle and quad domains are cross-checked")
     with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:

@@ -74,6 +74,15 @@ class PlainGlslPrinter(GlslPrinter):
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
 
+    def _member(self, node: ast.Identifier) -> CBufferMember | None:
+        """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
+        `members` under a global's name)."""
+        found = super()._member(node)
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if found is None and isinstance(symbol, Symbol) and symbol.kind == "global":
+            return self.members.get(symbol.name)
+        return found
+
     # ------------------------------------------------------------ declarations
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:

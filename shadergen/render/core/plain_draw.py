@@ -116,7 +116,8 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
     """Every output of `count` vertices (by location, and gl_Position) via transform feedback."""
     ctx = gl_context()
     outputs = located(source, "out")
-    names = ["gl_Position"] + [outputs[loc][1] for loc in sorted(outputs)]
+    position = ["gl_Position"] if "gl_Position =" in source else []
+    names = position + [outputs[loc][1] for loc in sorted(outputs)]
     program = ctx.program(vertex_shader=source, varyings=names)
     keep: list[Any] = [program]
     try:
@@ -129,7 +130,7 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
             keep.append(buffer)
             letter = {"f4": "f", "i4": "i", "u4": "u"}[_kind(kind)]
             content.append((buffer, f"{_components(kind)}{letter}", name))
-        sizes = [4] + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        sizes = [4] * len(position) + [_components(outputs[loc][0]) for loc in sorted(outputs)]
         out = ctx.buffer(reserve=count * 4 * sum(sizes))
         keep.append(out)
         vao = ctx.vertex_array(program, content)
@@ -140,7 +141,7 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
         raw = np.frombuffer(out.read(), np.uint32).reshape(count, sum(sizes))
         result = {}
         column = 0
-        for width, loc in zip(sizes, [None, *sorted(outputs)], strict=True):
+        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
             key = "SV_Position" if loc is None else f"location{loc}"
             result[key] = raw[:, column:column + width].copy()
             column += width
@@ -164,12 +165,13 @@ def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
     located output); the capture buffer starts zeroed, so fewer vertices compare too."""
     ctx = gl_context()
     outputs = located(gs_source, "out")
-    names = ["gl_Position"] + [outputs[loc][1] for loc in sorted(outputs)]
+    position = ["gl_Position"] if "gl_Position =" in gs_source else []
+    names = position + [outputs[loc][1] for loc in sorted(outputs)]
     program = ctx.program(vertex_shader=vs_source, geometry_shader=gs_source, varyings=names)
     keep: list[Any] = [program]
     try:
         bind_resources(ctx, program, bindings, resources, oracle, keep)
-        sizes = [4] + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        sizes = [4] * len(position) + [_components(outputs[loc][0]) for loc in sorted(outputs)]
         primitive = bindings["input_primitive"]
         capacity = primitives * bindings["maxvertexcount"] * max(1, bindings.get(
             "instance") or 1)
@@ -182,7 +184,7 @@ def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
         raw = np.frombuffer(out.read(), np.uint32).reshape(capacity, sum(sizes))
         result = {}
         column = 0
-        for width, loc in zip(sizes, [None, *sorted(outputs)], strict=True):
+        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
             key = "SV_Position" if loc is None else f"location{loc}"
             result[key] = raw[:, column:column + width].copy()
             column += width
