@@ -62,6 +62,11 @@ from shadergen.util.diagnostics import CompileError, Diagnostic
 TARGETS = ("glsl", "spirv", "hlsl")
 SUPPORTED_STAGES = ("vertex", "hull", "domain", "geometry", "pixel", "compute")
 
+# A scalar SV_ClipDistance<i> / SV_CullDistance<i> is distance i (no index: 0).
+_CLIP = {f"SV_CLIPDISTANCE{i}": (f"gl_ClipDistance[{i or 0}]", "float")
+         for i in ["", *range(8)]}
+_CULL = {f"SV_CULLDISTANCE{i}": (f"gl_CullDistance[{i or 0}]", "float")
+         for i in ["", *range(8)]}
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "compute": {"SV_DISPATCHTHREADID": ("gl_GlobalInvocationID", "uvec3"),
@@ -70,7 +75,8 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
                 "SV_GROUPINDEX": ("gl_LocalInvocationIndex", "uint")},
     "pixel": {"SV_POSITION": ("gl_FragCoord", "vec4"), "SV_ISFRONTFACE": ("gl_FrontFacing", "bool"),
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
-              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int")},
+              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int"),
+              **_CLIP},
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
     "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
                  "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
@@ -88,8 +94,8 @@ _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4")},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4")},
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
@@ -825,8 +831,28 @@ def _converted(value: str, source_glsl: str | T.Type, target: T.Type) -> str:
     return value if same == target_text else f"{target_text}({value})"
 
 
+_FOLD = {"+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b,
+         "/": lambda a, b: int(a / b), "<<": lambda a, b: a << b, ">>": lambda a, b: a >> b,
+         "%": lambda a, b: a % b}
+
+
 def _constant(expr: ast.Expr, checked: CheckedUnit, node: ast.Node) -> int:
-    """An attribute argument's integer value (a literal, possibly negated)."""
+    """An attribute argument's integer value: a literal, a `static const` integer global,
+    or integer arithmetic of those."""
     if isinstance(expr, ast.Literal) and expr.kind == "int":
         return int(expr.text.rstrip("uUlL"), 0)
-    raise GlslError("an attribute argument that is not an integer literal", node)
+    if isinstance(expr, ast.Convert):
+        return _constant(expr.operand, checked, node)
+    if isinstance(expr, ast.Unary) and expr.op in "-+":
+        value = _constant(expr.operand, checked, node)
+        return -value if expr.op == "-" else value
+    if isinstance(expr, ast.Binary) and expr.op in _FOLD:
+        return _FOLD[expr.op](_constant(expr.left, checked, node),
+                              _constant(expr.right, checked, node))
+    if isinstance(expr, ast.Identifier):
+        for decl in checked.unit.decls:
+            if isinstance(decl, ast.VarDecl) and "const" in decl.modifiers:
+                for declarator in decl.declarators:
+                    if declarator.name == expr.name and isinstance(declarator.init, ast.Expr):
+                        return _constant(declarator.init, checked, node)
+    raise GlslError("an attribute argument that is not an integer constant", node)

@@ -78,7 +78,7 @@ _SAME = frozenset([
     "pow", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "min", "max",
     "clamp", "step", "smoothstep", "length", "distance", "dot", "cross", "normalize",
     "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "ldexp", "frexp",
-    "modf", "isnan", "isinf", "all", "any",
+    "modf", "isnan", "isinf", "all", "any", "radians", "degrees", "fwidth",
 ])
 _HELPERS = {
     "saturate": "shadergen_saturate", "clip": "shadergen_clip", "fmod": "shadergen_fmod",
