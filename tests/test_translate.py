@@ -371,3 +371,22 @@ def test_global_constants_are_the_globals_cbuffer(tmp_path):
     assert translation.bindings["constant_buffers"][0]["name"] == "$Globals"
     rows, _ = crosscheck_compute(path, "main")
     _assert_equal(rows)
+
+
+def test_clip_distances_and_constant_attribute_arguments(tmp_path):
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "clip.hlsl"
+    path.write_text(
+        "static const uint GROUP = 8;\n#define TILE (GROUP * 2)\nfloat4 clipPlane;\n"
+        "struct V { float4 pos : SV_Position; float clip : SV_ClipDistance0; };\n"
+        "V vs(float3 p : POSITION) { V o; o.pos = float4(p, 1); "
+        "o.clip = dot(o.pos, clipPlane); return o; }\n"
+        "RWStructuredBuffer<float> Out : register(u0);\n"
+        "[numthreads(TILE, GROUP / 2, 1)]\n"
+        "void cs(uint3 id : SV_DispatchThreadID) { Out[id.x] = degrees(1.0f); }\n")
+    assert "gl_ClipDistance[0] = result.clip;" in translate(path, "vs", "vs").text
+    compute = translate(path, "cs", "cs")
+    assert compute.bindings["numthreads"] == [16, 4, 1]
+    rows, _ = crosscheck_compute(path, "cs")
+    _assert_equal(rows)

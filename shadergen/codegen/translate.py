@@ -177,6 +177,10 @@ def find_program(checked: CheckedUnit, stage: str, entry: str) -> Program:
             raise CompileError(Diagnostic.error(
                 f"no patch-constant function '{constant}'", decl.span))
         roots.append(functions[0])
+    for attribute in decl.attributes:  # [numthreads(GROUP, ...)]: the constants it names
+        for node in ast.walk(attribute):
+            if isinstance(node, ast.Identifier):
+                roots += [i for i in index.named(node.name) if not i.is_function]
     selection = select(index, roots)
     return Program(checked, row, decl, index, selection.items, Lowering(index))
 
