@@ -390,3 +390,13 @@ def test_clip_distances_and_constant_attribute_arguments(tmp_path):
     assert compute.bindings["numthreads"] == [16, 4, 1]
     rows, _ = crosscheck_compute(path, "cs")
     _assert_equal(rows)
+
+
+def test_constructor_statements_stay_expressions_in_pruned_hlsl():
+    """glslang's HLSL parser reads `int(3);` as a declaration; `(int(3));` compiles."""
+    from shadergen.frontend.parse import parse
+    from shadergen.frontend.printer import print_hlsl
+
+    unit = parse("float4 main() : SV_Target { (int(3)); (int(3) + 1); return 1; }")
+    text = print_hlsl(unit)
+    assert "    (int(3));" in text and "    (int(3) + 1);" in text

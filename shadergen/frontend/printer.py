@@ -81,6 +81,13 @@ class HlslPrinter(CPrinter):
             text += " = " + self.init_value(node.default)
         return text
 
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        # `int(3);` would read as a declaration to glslang's HLSL parser: keep it an
+        # expression with the parentheses the source had.
+        if isinstance(node, ast.ExprStmt) and isinstance(_leftmost(node.expr), ast.Construct):
+            return [self.indent * depth + f"({self.expr(node.expr)});"]
+        return super().stmt(node, depth)
+
     def attribute(self, node: ast.Attribute) -> str:
         if node.args is None:
             return f"[{node.name}]"
@@ -88,6 +95,23 @@ class HlslPrinter(CPrinter):
 
     def attribute_lines(self, attributes: list[ast.Attribute], pad: str) -> list[str]:
         return [pad + self.attribute(a) for a in attributes]
+
+
+def _leftmost(expr: ast.Expr) -> ast.Expr:
+    """The expression a printed `expr` starts with."""
+    while True:
+        if isinstance(expr, ast.Binary | ast.Conditional):
+            expr = expr.left if isinstance(expr, ast.Binary) else expr.cond
+        elif isinstance(expr, ast.Assign):
+            expr = expr.target
+        elif isinstance(expr, ast.Comma):
+            expr = expr.exprs[0]
+        elif isinstance(expr, ast.Postfix | ast.Convert):
+            expr = expr.operand
+        elif isinstance(expr, ast.Member | ast.Index | ast.MethodCall):
+            expr = expr.object
+        else:
+            return expr
 
 
 def print_hlsl(node: ast.Node) -> str:
