@@ -400,3 +400,14 @@ def test_constructor_statements_stay_expressions_in_pruned_hlsl():
     unit = parse("float4 main() : SV_Target { (int(3)); (int(3) + 1); return 1; }")
     text = print_hlsl(unit)
     assert "    (int(3));" in text and "    (int(3) + 1);" in text
+
+
+def test_vulkan_locations_place_inputs(tmp_path):
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "swap.ps.hlsl"
+    path.write_text("struct In { [[vk::location(1)]] float2 a : TEXCOORD0;\n"
+                    "            [[vk::location(0)]] float3 b : TEXCOORD1; };\n"
+                    "float4 main(In i) : SV_Target { return float4(i.a * 2.0f, i.b.x, 1); }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    _assert_equal(rows)

@@ -12,7 +12,8 @@ import importlib
 from shadergen.bench.base import Benchmark
 
 # name -> module under shadergen.bench
-MODULES: dict[str, str] = {"translate": "translate"}
+MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
+                           "translate": "translate"}
 
 
 def benchmark(name: str) -> Benchmark:

@@ -409,6 +409,7 @@ class _Interface:
         self.locals: list[dict[str, Any]] = []
         self.writes: list[dict[str, str]] = []
         self.emits: list[dict[str, Any]] = []
+        self.vulkan_locations: dict[int, int] = {}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -419,6 +420,7 @@ class _Interface:
             symbol = model.symbols.get(id(param))
             if not isinstance(symbol, Symbol):
                 raise GlslError(f"untyped parameter '{param.name}'", param)
+            self._vulkan_location(param.attributes, param)
             name = f"p_{param.name}"
             if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in _STREAMS:
                 self._stream(param, symbol.type, layout)
@@ -557,13 +559,16 @@ class _Interface:
             raise GlslError(f"the patch constant '{semantic}'", node)
         variable = f"patch_{semantic}"
         self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": len(self.outputs),
+                             "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
                              "interpolation": "patch"})
         self.writes.append({"target": variable, "value": value})
 
     def _number_patch_inputs(self) -> None:
         """A domain shader's `patch in` variables follow its per-vertex inputs (glslang's
         numbering, matched by the hull shader's outputs)."""
+        if self.stage != "domain" or self.vulkan_locations:
+            return
         per_vertex = [v for v in self.inputs if v["interpolation"] != "patch"]
         patch = [v for v in self.inputs if v["interpolation"] == "patch"]
         for location, v in enumerate(per_vertex + patch):
@@ -598,7 +603,19 @@ class _Interface:
             for declarator in member.declarators:
                 fields.append((declarator.name, types[declarator.name],
                                _semantic(declarator.qualifiers), member.modifiers, declarator))
+                self._vulkan_location(member.attributes, declarator)
         return fields
+
+    def _vulkan_location(self, attributes: list[ast.Attribute], node: ast.Node) -> None:
+        """`[[vk::location(n)]]` on a field or parameter places its variable at n (as
+        glslang does); others are numbered in declaration order."""
+        for attribute in attributes:
+            if attribute.name == "vk::location" and attribute.args:
+                self.vulkan_locations[id(node)] = _constant(attribute.args[0],
+                                                            self.program.checked, attribute)
+
+    def _location(self, node: ast.Node, default: int) -> int:
+        return self.vulkan_locations.get(id(node), default)
 
     def _inputs(self, t: T.Type, path: str, semantic: str | None, modifiers: list[str],
                 node: ast.Node, vertex: int | None = None) -> list[dict[str, str]]:
@@ -629,7 +646,8 @@ class _Interface:
             variable = f"in_{semantic}"
             if all(v["name"] != variable for v in self.inputs):
                 self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                                    "hlsl_type": str(t), "location": len(self.inputs),
+                                    "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
                                     "interpolation": "", "array": "[]"})
             return [{"path": path, "value": f"{variable}[{vertex}]"}]
         if semantic.upper().startswith("SV_") and self.stage != "vertex":
@@ -640,7 +658,8 @@ class _Interface:
             raise GlslError(f"the compute shader input '{semantic}' (not a system value)", node)
         variable = f"in_{semantic}"
         self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                            "hlsl_type": str(t), "location": len(self.inputs),
+                            "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
                             "interpolation": _interpolation(modifiers, t)
                             if self.stage == "pixel" else ""})
         return [{"path": path, "value": variable}]
@@ -661,7 +680,8 @@ class _Interface:
             return None
         variable = f"patch_{semantic}"
         self.inputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                            "hlsl_type": str(t), "location": len(self.inputs),
+                            "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
                             "interpolation": "patch"})
         return variable
 
@@ -690,7 +710,8 @@ class _Interface:
                 raise GlslError(f"the system value '{semantic}' as a hull shader output", node)
             variable = f"out_{semantic}"
             self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                                 "hlsl_type": str(t), "location": len(self.outputs),
+                                 "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
                                  "interpolation": "", "array": "[]"})
             self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
             return
@@ -710,7 +731,8 @@ class _Interface:
                             node)
         variable = f"out_{semantic}"
         self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": len(self.outputs),
+                             "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
                              "interpolation": _interpolation(modifiers, t)})
         self.writes.append({"target": variable, "value": source})
 
