@@ -411,3 +411,16 @@ def test_vulkan_locations_place_inputs(tmp_path):
                     "float4 main(In i) : SV_Target { return float4(i.a * 2.0f, i.b.x, 1); }\n")
     rows, _ = crosscheck_pixel(path, "main")
     _assert_equal(rows)
+
+
+def test_nested_output_structs_and_legacy_color_targets(tmp_path):
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "nested.ps.hlsl"
+    path.write_text("struct Inner { float4 shade : COLOR1; };\n"
+                    "struct Out { float4 color : COLOR0; Inner inner; };\n"
+                    "Out main(float2 uv : TEXCOORD0) { Out o; o.color = uv.xyxy;\n"
+                    "    o.inner.shade = float4(uv * uv, 0, 1); return o; }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"COLOR0", "COLOR1", "depth"}

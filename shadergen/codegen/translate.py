@@ -26,6 +26,7 @@ renderer binds from).  A construct the translator cannot express raises
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -686,13 +687,14 @@ class _Interface:
         return variable
 
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,
-                 node: ast.Node) -> None:
-        if isinstance(t, T.StructType) and semantic is None:
-            for name, field_type, field_semantic, modifiers, field_node in self._fields(t, node):
-                self._output_field(field_type, value, f"{path}.{self.printer.name(name)}",
-                                   field_semantic, modifiers, field_node)
+                 node: ast.Node, modifiers: Sequence[str] = ()) -> None:
+        if isinstance(t, T.StructType) and semantic is None:  # nested structs too
+            for name, field_type, field_semantic, field_modifiers, field_node in \
+                    self._fields(t, node):
+                self._outputs(field_type, value, f"{path}.{self.printer.name(name)}",
+                              field_semantic, field_node, field_modifiers)
             return
-        self._output_field(t, value, path, semantic, [], node)
+        self._output_field(t, value, path, semantic, list(modifiers), node)
 
     def _output_field(self, t: T.Type, value: str, path: str, semantic: str | None,
                       modifiers: list[str], node: ast.Node) -> None:
@@ -719,8 +721,9 @@ class _Interface:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
             return
-        if self.stage == "pixel" and upper.startswith("SV_TARGET"):
-            index = int(upper[len("SV_TARGET"):] or 0)
+        legacy = re.fullmatch(r"COLOR(\d?)", upper)  # D3D9's pixel outputs, as fxc reads them
+        if self.stage == "pixel" and (upper.startswith("SV_TARGET") or legacy):
+            index = int(legacy.group(1) or 0) if legacy else int(upper[len("SV_TARGET"):] or 0)
             variable = f"out_Target{index}"
             self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
                                  "hlsl_type": str(t), "location": index, "interpolation": ""})
