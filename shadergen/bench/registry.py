@@ -13,7 +13,8 @@ from shadergen.bench.base import Benchmark
 
 # name -> module under shadergen.bench
 MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
-                           "translate": "translate"}
+                           "ssao": "ssao",
+                           "lightmap": "lightmap", "translate": "translate"}
 
 
 def benchmark(name: str) -> Benchmark:

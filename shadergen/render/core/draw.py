@@ -102,3 +102,37 @@ def render(sources: Sources, reflection: Reflection, inputs: Inputs,
     finally:
         for resource in reversed(keep):
             resource.release()
+
+
+def capture_positions(sources: Sources, reflection: Reflection, inputs: Inputs) -> Any:
+    """(instances, indices, 4) clip-space `gl_Position` of every index the variant draws.
+
+    Transform feedback of the vertex shader alone ("ubo" interface), drawing the
+    mesh's index buffer as points: each triangle's corners in draw order, exactly
+    as the rasteriser sees them (skinning, instancing and any displacement in
+    vtxFunc included).  For ground truths that trace what was drawn.
+    """
+    import moderngl
+    import numpy as np
+
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        try:
+            linked = ctx.program(vertex_shader=sources["vertex"], varyings=["gl_Position"])
+        except moderngl.Error as error:
+            raise HarnessError(f"the GL program does not build:\n{error}") from None
+        keep.append(linked)
+        vao = bind(ctx, linked, reflection, inputs, "ubo", keep)
+        instances = inputs.mesh.instance_count if inputs.mesh.instance else 1
+        count = len(inputs.mesh.indices)
+        output = ctx.buffer(reserve=instances * count * 16)
+        keep.append(output)
+        target = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1))])
+        keep += [*target.color_attachments, target]
+        target.use()  # surfaceless EGL has no default framebuffer; a draw needs one bound
+        vao.transform(output, mode=moderngl.POINTS, instances=instances)
+        return np.frombuffer(output.read(), np.float32).reshape(instances, count, 4).copy()
+    finally:
+        for resource in reversed(keep):
+            resource.release()

@@ -15,8 +15,9 @@ from shadergen.render.core.transforms import Camera
 
 
 def accumulate(scene: RenderScene, camera: Camera, gbuffer: np.ndarray, depth: np.ndarray,
-               shadow) -> np.ndarray:
-    """The light buffer, (h, w, 4) float32; `shadow` is (depth, light view-proj) or None."""
+               shadow, visibility: np.ndarray | None = None) -> np.ndarray:
+    """The light buffer, (h, w, 4) float32; `shadow` is (depth, light view-proj) or None;
+    `visibility` (h, w), ambient occlusion, multiplies the ambient term."""
     height, width = depth.shape
     covered = depth < 1.0
     normal = gbuffer[..., :3] * 2.0 - 1.0
@@ -27,6 +28,8 @@ def accumulate(scene: RenderScene, camera: Camera, gbuffer: np.ndarray, depth: n
     view /= np.maximum(np.linalg.norm(view, axis=-1, keepdims=True), 1e-8)
     light = np.zeros((height, width, 4))
     light[..., :3] = scene.ambient
+    if visibility is not None:
+        light[..., :3] *= visibility[..., None]
     for source in scene.lights:
         if source.kind == "directional":
             to_light = np.broadcast_to(-np.asarray(source.direction, float), world.shape)
