@@ -35,3 +35,13 @@ int shadergen_imod(int a, int b) { int r = int(uint(abs(a)) % uint(abs(b))); ret
 ivec2 shadergen_imod(ivec2 a, ivec2 b) { return ivec2(shadergen_imod(a.x, b.x), shadergen_imod(a.y, b.y)); }
 ivec3 shadergen_imod(ivec3 a, ivec3 b) { return ivec3(shadergen_imod(a.xy, b.xy), shadergen_imod(a.z, b.z)); }
 ivec4 shadergen_imod(ivec4 a, ivec4 b) { return ivec4(shadergen_imod(a.xy, b.xy), shadergen_imod(a.zw, b.zw)); }
+//@ f32tof16
+uint shadergen_f32tof16(float x) { return packHalf2x16(vec2(x, 0.0)) & 0xFFFFu; }
+uvec2 shadergen_f32tof16(vec2 x) { return uvec2(shadergen_f32tof16(x.x), shadergen_f32tof16(x.y)); }
+uvec3 shadergen_f32tof16(vec3 x) { return uvec3(shadergen_f32tof16(x.xy), shadergen_f32tof16(x.z)); }
+uvec4 shadergen_f32tof16(vec4 x) { return uvec4(shadergen_f32tof16(x.xy), shadergen_f32tof16(x.zw)); }
+//@ f16tof32
+float shadergen_f16tof32(uint x) { return unpackHalf2x16(x & 0xFFFFu).x; }
+vec2 shadergen_f16tof32(uvec2 x) { return vec2(shadergen_f16tof32(x.x), shadergen_f16tof32(x.y)); }
+vec3 shadergen_f16tof32(uvec3 x) { return vec3(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.z)); }
+vec4 shadergen_f16tof32(uvec4 x) { return vec4(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.zw)); }

@@ -200,9 +200,9 @@ def test_glsl_target_keeps_names_and_writes_bindings(tmp_path, capsys):
 
 
 REFUSALS = {
-    "RWTexture2D<float3> Bad : register(u0);\n[numthreads(1, 1, 1)]\n"
-    "void main(uint3 id : SV_DispatchThreadID) { Bad[id.xy] = 1.0f; }":
-        (1, "no GLSL image format holds 'float3'"),
+    "RWTexture2D<int3> Bad : register(u0);\n[numthreads(1, 1, 1)]\n"
+    "void main(uint3 id : SV_DispatchThreadID) { Bad[id.xy] = 1; }":
+        (1, "no GLSL image format holds 'int3'"),
     "StructuredBuffer<float3> Bad : register(t0);\nRWStructuredBuffer<float3> O : register(u0);"
     "\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { O[0] = Bad[id.x]; }":
         (1, "16-byte stride in std430 but 12 bytes in D3D"),
@@ -424,3 +424,20 @@ def test_nested_output_structs_and_legacy_color_targets(tmp_path):
     rows, _ = crosscheck_pixel(path, "main")
     _assert_equal(rows)
     assert {r.resource for r in rows} == {"COLOR0", "COLOR1", "depth"}
+
+
+def test_typedefs_half_packing_and_three_component_images(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text("typedef float3 color3;\ntypedef uint word;\n"
+                    "StructuredBuffer<float4> In : register(t0);\n"
+                    "RWStructuredBuffer<uint4> Packed : register(u0);\n"
+                    "RWTexture2D<float3> Bloom : register(u1);\n"
+                    "[numthreads(8, 8, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+                    "    color3 c = (color3)In[id.x + id.y * 8];\n"
+                    "    word w = f32tof16(c.x) | (f32tof16(c.y) << 16);\n"
+                    "    Packed[id.x + id.y * 8] = uint4(w, f32tof16(c.zz), "
+                    "(uint)(f16tof32(w) * 1000.0f));\n"
+                    "    Bloom[id.xy] = Bloom[id.xy] * 0.5f + c;\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"Packed", "Bloom"}

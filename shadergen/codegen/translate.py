@@ -106,7 +106,10 @@ _PRIMITIVES = {"point": "points", "line": "lines", "triangle": "triangles",
                "lineadj": "lines_adjacency", "triangleadj": "triangles_adjacency"}
 _STREAMS = {"PointStream": "points", "LineStream": "line_strip",
             "TriangleStream": "triangle_strip"}
-_IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 4): "rgba32f",
+# HLSL names an image's element type, D3D's view its format; GLSL needs the format in the
+# shader: 32-bit channels, and a 3-component element (R11G11B10 or RGB32 views) as rgba32f.
+_IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 3): "rgba32f",
+                  ("float", 4): "rgba32f",
                   ("int", 1): "r32i", ("int", 2): "rg32i", ("int", 4): "rgba32i",
                   ("uint", 1): "r32ui", ("uint", 2): "rg32ui", ("uint", 4): "rgba32ui"}
 _IMAGE_TYPES = {"RWTexture1D": "image1D", "RWTexture1DArray": "image1DArray",
@@ -222,6 +225,7 @@ class _Assembler:
         self.pairs: dict[str, dict[str, Any]] = {}
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
+        self.typedefs: dict[str, ast.TypeSpec] = {}
 
     def run(self) -> tuple[str, dict[str, Any]]:
         for item in self.program.items:
@@ -231,7 +235,7 @@ class _Assembler:
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
-                                   self.resources, {entry.name: glsl_entry})
+                                   self.resources, {entry.name: glsl_entry}, self.typedefs)
         interface = _Interface(self.program, printer, glsl_entry).build()
         types = ["\n".join(printer.decl(d, 0)) for d in self.printed
                  if isinstance(d, ast.StructDecl)]
@@ -297,7 +301,12 @@ class _Assembler:
                     self._resource(declarator, symbol.type, registers[declarator.name])
             return
         if isinstance(decl, ast.TypedefDecl):
-            raise GlslError("a typedef (GLSL has none)", decl)
+            # GLSL has no typedef: the printer spells the aliased type wherever it is used
+            if decl.modifiers or any(d.array_dims for d in decl.declarators):
+                raise GlslError("a typedef with modifiers or array dimensions", decl)
+            for declarator in decl.declarators:
+                self.typedefs[declarator.name] = decl.type
+            return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
         if isinstance(decl, ast.StructDecl) and not decl.fields:
@@ -354,7 +363,8 @@ class _Assembler:
             prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
             self.resources[name] = PlainResource(name, "image", t)
             self.images.append({"name": name, "type": prefix + _IMAGE_TYPES[t.kind],
-                                "hlsl_type": str(t), "format": fmt, "register": register,
+                                "hlsl_type": str(t), "format": fmt, "components": size,
+                                "register": register,
                                 "binding": int(register[1:]), "coherent": True})
             return
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:

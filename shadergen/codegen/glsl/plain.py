@@ -65,14 +65,23 @@ class PlainGlslPrinter(GlslPrinter):
                  cbuffer_members: Mapping[str, CBufferMember],
                  struct_fields: Mapping[str, list[T.Type]],
                  combined: Callable[..., str], resources: Mapping[str, PlainResource],
-                 renames: Mapping[str, str]) -> None:
+                 renames: Mapping[str, str],
+                 typedefs: Mapping[str, ast.TypeSpec] | None = None) -> None:
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
+        self.typedefs = dict(typedefs or {})
         self.streams: dict[str, str] = {}  # geometry stream parameter -> its emit function
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
+
+    def type_spec(self, node: ast.TypeSpec) -> str:
+        seen = set()
+        while not node.args and node.name in self.typedefs and node.name not in seen:
+            seen.add(node.name)
+            node = self.typedefs[node.name]
+        return super().type_spec(node)
 
     def _member(self, node: ast.Identifier) -> CBufferMember | None:
         """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in

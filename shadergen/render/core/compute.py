@@ -152,8 +152,11 @@ def read_written(bindings: Mapping[str, Any], images: Mapping[str, tuple[Any, np
                  buffers: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """Every bound image and writable buffer's contents."""
     written: dict[str, np.ndarray] = {}
+    components = {i["name"]: i.get("components", 4) for i in bindings["images"]}
     for name, (texture, data) in images.items():
-        written[name] = np.frombuffer(texture.read(), data.dtype).reshape(data.shape).copy()
+        values = np.frombuffer(texture.read(), data.dtype).reshape(data.shape)
+        # a float3 image's fourth channel is padding the shader never meant to write
+        written[name] = values[..., :components[name]].copy()
     for buffer in bindings["storage_buffers"]:
         if not buffer["readonly"] and buffer["name"] in buffers:
             written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
