@@ -9,8 +9,7 @@ integers exactly.  Constructs GLSL cannot express must be located errors.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
+from dataclasses import dataclass
 
 import pytest
 from conftest import ROOT
@@ -143,14 +142,33 @@ def test_integer_remainder_truncates_like_hlsl(tmp_path):
     np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256], expected)
 
 
-def _cli(*args: str):
-    return subprocess.run([sys.executable, "-m", "shadergen", "translate", *args],
-                          capture_output=True, text=True, check=False)
+@dataclass
+class _Run:
+    returncode: int
+    stdout: str
+    stderr: str
 
 
-def test_hlsl_target_is_pruned_and_self_contained(tmp_path):
+def _shadergen(capsys, *args: str) -> _Run:
+    """The command line in-process (a subprocess costs a second of imports each)."""
+    from shadergen.cli.main import main
+
+    capsys.readouterr()
+    try:
+        code = main(list(args))
+    except SystemExit as error:  # argparse's usage errors
+        code = int(error.code or 0)
+    captured = capsys.readouterr()
+    return _Run(code, captured.out, captured.err)
+
+
+def _cli(capsys, *args: str) -> _Run:
+    return _shadergen(capsys, "translate", *args)
+
+
+def test_hlsl_target_is_pruned_and_self_contained(tmp_path, capsys):
     out = tmp_path / "blur.hlsl"
-    run = _cli("--stage", "cs", "--entry", "main", "--target", "hlsl", "-o", str(out),
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "--target", "hlsl", "-o", str(out),
                str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     text = out.read_text()
@@ -158,18 +176,18 @@ def test_hlsl_target_is_pruned_and_self_contained(tmp_path):
     assert "packoffset(c0.z)" in text and "register(u1)" in text
 
 
-def test_spirv_target_writes_validated_spirv(tmp_path):
+def test_spirv_target_writes_validated_spirv(tmp_path, capsys):
     out = tmp_path / "blur.spv"
-    run = _cli("--stage", "cs", "--entry", "main", "--target", "spirv", "-o", str(out),
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "--target", "spirv", "-o", str(out),
                str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     assert out.read_bytes()[:4] == bytes.fromhex("03022307")
 
 
-def test_glsl_target_keeps_names_and_writes_bindings(tmp_path):
+def test_glsl_target_keeps_names_and_writes_bindings(tmp_path, capsys):
     out, bindings = tmp_path / "blur.comp", tmp_path / "blur.json"
-    run = _cli("--stage", "cs", "--entry", "main", "-o", str(out), "--bindings", str(bindings),
-               str(FIXTURES / "blur.cs.hlsl"))
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "-o", str(out), "--bindings",
+               str(bindings), str(FIXTURES / "blur.cs.hlsl"))
     assert run.returncode == 0, run.stderr
     text = out.read_text()
     for name in ("vec4 fetch(ivec2 p)", "shared vec4 cache[64];", "void main_hlsl(",
@@ -182,9 +200,9 @@ def test_glsl_target_keeps_names_and_writes_bindings(tmp_path):
 
 
 REFUSALS = {
-    "RWTexture2D<float3> Bad : register(u0);\n[numthreads(1, 1, 1)]\n"
-    "void main(uint3 id : SV_DispatchThreadID) { Bad[id.xy] = 1.0f; }":
-        (1, "no GLSL image format holds 'float3'"),
+    "RWTexture2D<int3> Bad : register(u0);\n[numthreads(1, 1, 1)]\n"
+    "void main(uint3 id : SV_DispatchThreadID) { Bad[id.xy] = 1; }":
+        (1, "no GLSL image format holds 'int3'"),
     "StructuredBuffer<float3> Bad : register(t0);\nRWStructuredBuffer<float3> O : register(u0);"
     "\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { O[0] = Bad[id.x]; }":
         (1, "16-byte stride in std430 but 12 bytes in D3D"),
@@ -199,23 +217,24 @@ REFUSALS = {
 
 
 @pytest.mark.parametrize("source", list(REFUSALS))
-def test_untranslatable_constructs_are_located_errors(source, tmp_path):
+def test_untranslatable_constructs_are_located_errors(source, tmp_path, capsys):
     line, message = REFUSALS[source]
     path = tmp_path / "bad.hlsl"
     path.write_text(source)
-    run = _cli("--stage", "cs", "--entry", "main", "-o", str(tmp_path / "out.comp"), str(path))
+    run = _cli(capsys, "--stage", "cs", "--entry", "main", "-o", str(tmp_path / "out.comp"),
+               str(path))
     assert run.returncode == 1, run.stderr
     assert f"bad.hlsl:{line}:" in run.stderr and message in run.stderr, run.stderr
     assert "^" in run.stderr and not (tmp_path / "out.comp").exists()
 
 
-def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path):
+def test_missing_entry_and_untranslated_stage_are_input_errors(tmp_path, capsys):
     path = FIXTURES / "blur.cs.hlsl"
-    run = _cli("--stage", "cs", "--entry", "nothere", "-o", str(tmp_path / "o"), str(path))
+    run = _cli(capsys, "--stage", "cs", "--entry", "nothere", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 1 and "no function 'nothere'" in run.stderr
-    run = _cli("--stage", "hs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
-    assert run.returncode == 1 and "hull shaders are not translated yet" in run.stderr
-    run = _cli("--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
+    run = _cli(capsys, "--stage", "hs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
+    assert run.returncode == 1 and "a hull shader without [patchconstantfunc]" in run.stderr
+    run = _cli(capsys, "--stage", "xs", "--entry", "main", "-o", str(tmp_path / "o"), str(path))
     assert run.returncode == 2
 
 
@@ -235,15 +254,12 @@ def test_realistic_vertex_shader_runs_like_spirv_cross():
     assert [r.kind for r in rows].count("integer") == 1 and len(rows) == 5
 
 
-def test_crosscheck_cli_takes_plain_hlsl():
-    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
-                          "--entry", "histogram", str(FIXTURES / "histogram.cs.hlsl")],
-                         capture_output=True, text=True, check=False)
+def test_crosscheck_cli_takes_plain_hlsl(capsys):
+    run = _shadergen(capsys, "crosscheck", "--stage", "cs", "--entry", "histogram",
+                     str(FIXTURES / "histogram.cs.hlsl"))
     assert run.returncode == 0, run.stdout + run.stderr
     assert "Histogram" in run.stdout and "0 differ" in run.stdout
-    run = subprocess.run([sys.executable, "-m", "shadergen", "crosscheck", "--stage", "cs",
-                          str(FIXTURES / "histogram.cs.hlsl")],
-                         capture_output=True, text=True, check=False)
+    run = _shadergen(capsys, "crosscheck", "--stage", "cs", str(FIXTURES / "histogram.cs.hlsl"))
     assert run.returncode == 2
 
 
@@ -275,3 +291,153 @@ def test_multi_element_matrix_swizzle_reads_hlsl_elements(tmp_path):
         np.array([m[0, 3], m[3, 0], m[1, 1], m[2, 2]])[::-1]
     got = written["Out"].view(np.float32).reshape(-1, 4)[:64]
     np.testing.assert_allclose(got, np.tile(expected, (64, 1)), rtol=1e-6)
+
+
+def test_cbuffer_structs_and_arrays_of_structs(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text(
+        "struct Light { float3 position; float range; float2 cone; float4 color[2]; };\n"
+        "struct Scene { float4x4 view; Light key; float exposure; };\n"
+        "cbuffer Lights : register(b0) { float pad; Light lights[3]; Scene scene; int count; };\n"
+        "StructuredBuffer<float4> In : register(t0);\n"
+        "RWStructuredBuffer<float4> Out : register(u0);\n"
+        "float4 shade(Light l, float4 p) { return l.color[1] * l.range + p * l.cone.y; }\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    float4 p = In[id.x];\n"
+        "    Light l = lights[id.x % 3];\n"
+        "    Out[id.x] = shade(l, p) + lights[1].color[id.x % 2] * scene.key.cone.x +\n"
+        "        mul(scene.view, p) * scene.exposure + float4(scene.key.position, count) +\n"
+        "        pad;\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+
+
+@pytest.mark.parametrize("fixture, entry", [("sprites.gs.hlsl", "main"),
+                                            ("edges.gs.hlsl", "edges")])
+def test_geometry_shaders_emit_like_spirv_cross(fixture, entry):
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_geometry
+
+    rows, _ = crosscheck_geometry(FIXTURES / fixture, entry)
+    _assert_equal(rows)
+    assert [r.kind for r in rows].count("integer") == 1
+    text = translate(FIXTURES / fixture, "gs", entry).text
+    assert "EmitVertex();" in text and "EndPrimitive();" in text
+    assert "max_vertices = " in text
+
+
+@pytest.mark.parametrize("stage, entry", [("hs", "hull"), ("ds", "domain")])
+def test_hull_and_domain_shaders_tessellate_like_spirv_cross(stage, entry):
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_tessellation
+
+    rows, _ = crosscheck_tessellation(FIXTURES / "displace.tess.hlsl", stage, entry)
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"depth", "target0", "target1"}
+    text = translate(FIXTURES / "displace.tess.hlsl", stage, entry).text
+    expected = "layout(vertices = 3) out;" if stage == "hs" else \
+        "layout(triangles, equal_spacing, ccw) in;"
+    assert expected in text
+
+
+def test_tessellation_draws_something():
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import capture_ps_hlsl, driver_hlsl, run_tessellation
+    from shadergen.render.crosscheck import _translated
+
+    path = FIXTURES / "displace.tess.hlsl"
+    hs, _ = _translated(path, "hs", "hull", (), None)
+    ds, _ = _translated(path, "ds", "domain", (), None)
+    vs = translate(driver_hlsl(hs.bindings), "vs", "main")
+    ps = translate(capture_ps_hlsl(ds.bindings), "ps", "main")
+    images = run_tessellation(vs.text, hs.text, ds.text, ps.text, hs.bindings, ds.bindings,
+                              seeded_resources(hs.bindings), 3)
+    assert (images["depth"] < 1.0).mean() > 0.2
+    assert (images["target0"] != 0).any(axis=-1).mean() > 0.2
+
+
+def test_global_constants_are_the_globals_cbuffer(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text("float4 tint;\nfloat3x3 basis;\nint steps;\nstatic float half_ = 0.5f;\n"
+                    "StructuredBuffer<float4> In : register(t0);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n"
+                    "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+                    "    Out[id.x] = In[id.x] * tint * half_ + "
+                    "float4(mul(basis, In[id.x].xyz), steps);\n}\n")
+    from shadergen.build.translate import translate
+
+    translation = translate(path, "cs", "main")
+    assert translation.bindings["constant_buffers"][0]["name"] == "$Globals"
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+
+
+def test_clip_distances_and_constant_attribute_arguments(tmp_path):
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "clip.hlsl"
+    path.write_text(
+        "static const uint GROUP = 8;\n#define TILE (GROUP * 2)\nfloat4 clipPlane;\n"
+        "struct V { float4 pos : SV_Position; float clip : SV_ClipDistance0; };\n"
+        "V vs(float3 p : POSITION) { V o; o.pos = float4(p, 1); "
+        "o.clip = dot(o.pos, clipPlane); return o; }\n"
+        "RWStructuredBuffer<float> Out : register(u0);\n"
+        "[numthreads(TILE, GROUP / 2, 1)]\n"
+        "void cs(uint3 id : SV_DispatchThreadID) { Out[id.x] = degrees(1.0f); }\n")
+    assert "gl_ClipDistance[0] = result.clip;" in translate(path, "vs", "vs").text
+    compute = translate(path, "cs", "cs")
+    assert compute.bindings["numthreads"] == [16, 4, 1]
+    rows, _ = crosscheck_compute(path, "cs")
+    _assert_equal(rows)
+
+
+def test_constructor_statements_stay_expressions_in_pruned_hlsl():
+    """glslang's HLSL parser reads `int(3);` as a declaration; `(int(3));` compiles."""
+    from shadergen.frontend.parse import parse
+    from shadergen.frontend.printer import print_hlsl
+
+    unit = parse("float4 main() : SV_Target { (int(3)); (int(3) + 1); return 1; }")
+    text = print_hlsl(unit)
+    assert "    (int(3));" in text and "    (int(3) + 1);" in text
+
+
+def test_vulkan_locations_place_inputs(tmp_path):
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "swap.ps.hlsl"
+    path.write_text("struct In { [[vk::location(1)]] float2 a : TEXCOORD0;\n"
+                    "            [[vk::location(0)]] float3 b : TEXCOORD1; };\n"
+                    "float4 main(In i) : SV_Target { return float4(i.a * 2.0f, i.b.x, 1); }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    _assert_equal(rows)
+
+
+def test_nested_output_structs_and_legacy_color_targets(tmp_path):
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "nested.ps.hlsl"
+    path.write_text("struct Inner { float4 shade : COLOR1; };\n"
+                    "struct Out { float4 color : COLOR0; Inner inner; };\n"
+                    "Out main(float2 uv : TEXCOORD0) { Out o; o.color = uv.xyxy;\n"
+                    "    o.inner.shade = float4(uv * uv, 0, 1); return o; }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"COLOR0", "COLOR1", "depth"}
+
+
+def test_typedefs_half_packing_and_three_component_images(tmp_path):
+    path = tmp_path / "rule.hlsl"
+    path.write_text("typedef float3 color3;\ntypedef uint word;\n"
+                    "StructuredBuffer<float4> In : register(t0);\n"
+                    "RWStructuredBuffer<uint4> Packed : register(u0);\n"
+                    "RWTexture2D<float3> Bloom : register(u1);\n"
+                    "[numthreads(8, 8, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+                    "    color3 c = (color3)In[id.x + id.y * 8];\n"
+                    "    word w = f32tof16(c.x) | (f32tof16(c.y) << 16);\n"
+                    "    Packed[id.x + id.y * 8] = uint4(w, f32tof16(c.zz), "
+                    "(uint)(f16tof32(w) * 1000.0f));\n"
+                    "    Bloom[id.xy] = Bloom[id.xy] * 0.5f + c;\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"Packed", "Bloom"}

@@ -152,8 +152,11 @@ def read_written(bindings: Mapping[str, Any], images: Mapping[str, tuple[Any, np
                  buffers: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """Every bound image and writable buffer's contents."""
     written: dict[str, np.ndarray] = {}
+    components = {i["name"]: i.get("components", 4) for i in bindings["images"]}
     for name, (texture, data) in images.items():
-        written[name] = np.frombuffer(texture.read(), data.dtype).reshape(data.shape).copy()
+        values = np.frombuffer(texture.read(), data.dtype).reshape(data.shape)
+        # a float3 image's fourth channel is padding the shader never meant to write
+        written[name] = values[..., :components[name]].copy()
     for buffer in bindings["storage_buffers"]:
         if not buffer["readonly"] and buffer["name"] in buffers:
             written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
@@ -195,7 +198,8 @@ def _constants(ctx: Any, members: Mapping[str, Any], bindings: Mapping[str, Any]
     for name, uniform in members.items():
         if "." not in name or not hasattr(uniform, "write"):
             continue
-        member = by_member.get(name.rsplit(".", 1)[-1].split("[")[0])
+        path = name.split(".", 1)[1]  # SPIRV-Cross's `<instance>.<member path>`
+        member = by_member.get(path) or by_member.get(re.sub(r"\[0\]$", "", path))
         if member is None:
             raise ComputeError(f"uniform '{name}' is no cbuffer member")
         value_type = parse_type(member["type"])

@@ -41,6 +41,18 @@ def located(source: str, direction: str) -> dict[int, tuple[str, str]]:
             if way == direction}
 
 
+def capture_ps_hlsl(bindings: Mapping[str, Any]) -> str:
+    """A pixel shader writing a domain shader's outputs to render targets, for comparing."""
+    outputs = []
+    for v in sorted(bindings["outputs"], key=lambda v: v["location"]):
+        integer = v["type"].startswith(("int", "uint", "ivec", "uvec"))
+        padding = ", 0.0f" * (4 - _components(v["type"]))
+        outputs.append({**v, "modifier": "nointerpolation " if integer else "",
+                        "padding": padding})
+    return render_template("translate/driver.ps.hlsl.j2", {"outputs": outputs},
+                           "driver.ps.hlsl")
+
+
 def driver_hlsl(bindings: Mapping[str, Any]) -> str:
     """The driving vertex shader's HLSL for a pixel shader with these bindings."""
     inputs = []
@@ -54,7 +66,10 @@ def driver_hlsl(bindings: Mapping[str, Any]) -> str:
 def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
                resources: ComputeResources, size: int = 32,
                oracle: bool = False) -> dict[str, np.ndarray]:
-    """Each render target (by output name) after drawing the full-screen triangle."""
+    """Each render target (by output semantic) and the depth after drawing the full-screen
+    triangle with the depth test on (so SV_Depth counts)."""
+    import moderngl
+
     ctx = gl_context()
     if oracle:
         ps_source = frag_coord_upper_left(ps_source)
@@ -78,7 +93,11 @@ def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
         framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         vao = ctx.vertex_array(program, [])
         keep.append(vao)
-        vao.render(vertices=3)
+        ctx.enable(moderngl.DEPTH_TEST)
+        try:
+            vao.render(vertices=3)
+        finally:
+            ctx.disable(moderngl.DEPTH_TEST)
         result = {}
         for output in outputs:
             texture = targets[output["name"]]
@@ -97,7 +116,8 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
     """Every output of `count` vertices (by location, and gl_Position) via transform feedback."""
     ctx = gl_context()
     outputs = located(source, "out")
-    names = ["gl_Position"] + [outputs[loc][1] for loc in sorted(outputs)]
+    position = ["gl_Position"] if "gl_Position =" in source else []
+    names = position + [outputs[loc][1] for loc in sorted(outputs)]
     program = ctx.program(vertex_shader=source, varyings=names)
     keep: list[Any] = [program]
     try:
@@ -110,7 +130,7 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
             keep.append(buffer)
             letter = {"f4": "f", "i4": "i", "u4": "u"}[_kind(kind)]
             content.append((buffer, f"{_components(kind)}{letter}", name))
-        sizes = [4] + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        sizes = [4] * len(position) + [_components(outputs[loc][0]) for loc in sorted(outputs)]
         out = ctx.buffer(reserve=count * 4 * sum(sizes))
         keep.append(out)
         vao = ctx.vertex_array(program, content)
@@ -121,10 +141,107 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
         raw = np.frombuffer(out.read(), np.uint32).reshape(count, sum(sizes))
         result = {}
         column = 0
-        for width, loc in zip(sizes, [None, *sorted(outputs)], strict=True):
+        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
             key = "SV_Position" if loc is None else f"location{loc}"
             result[key] = raw[:, column:column + width].copy()
             column += width
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
+_PRIMITIVE_MODES = {"points": 0x0000, "lines": 0x0001, "triangles": 0x0004,
+                    "lines_adjacency": 0x000A, "triangles_adjacency": 0x000C}
+_PER_PRIMITIVE = {"points": 1, "lines": 2, "triangles": 3, "lines_adjacency": 4,
+                  "triangles_adjacency": 6}
+
+
+def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
+                 resources: ComputeResources, primitives: int = 4,
+                 oracle: bool = False) -> dict[str, np.ndarray]:
+    """Every vertex a geometry shader emits for `primitives` input primitives from the
+    driving vertex shader, captured by transform feedback (gl_Position and each
+    located output); the capture buffer starts zeroed, so fewer vertices compare too."""
+    ctx = gl_context()
+    outputs = located(gs_source, "out")
+    position = ["gl_Position"] if "gl_Position =" in gs_source else []
+    names = position + [outputs[loc][1] for loc in sorted(outputs)]
+    program = ctx.program(vertex_shader=vs_source, geometry_shader=gs_source, varyings=names)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, bindings, resources, oracle, keep)
+        sizes = [4] * len(position) + [_components(outputs[loc][0]) for loc in sorted(outputs)]
+        primitive = bindings["input_primitive"]
+        capacity = primitives * bindings["maxvertexcount"] * max(1, bindings.get(
+            "instance") or 1)
+        out = ctx.buffer(reserve=capacity * 4 * sum(sizes))
+        keep.append(out)
+        vao = ctx.vertex_array(program, [])
+        keep.append(vao)
+        vao.transform(out, mode=_PRIMITIVE_MODES[primitive],
+                      vertices=primitives * _PER_PRIMITIVE[primitive])
+        raw = np.frombuffer(out.read(), np.uint32).reshape(capacity, sum(sizes))
+        result = {}
+        column = 0
+        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
+            key = "SV_Position" if loc is None else f"location{loc}"
+            result[key] = raw[:, column:column + width].copy()
+            column += width
+        return result
+    finally:
+        for thing in reversed(keep):
+            thing.release()
+
+
+def merged_bindings(*stages: Mapping[str, Any]) -> dict[str, Any]:
+    """The resources of several stages of one program, each once (by name)."""
+    merged: dict[str, Any] = {}
+    for key in ("constant_buffers", "textures", "samplers", "combined_samplers", "images",
+                "storage_buffers"):
+        seen: dict[str, Any] = {}
+        for bindings in stages:
+            for entry in bindings[key]:
+                seen.setdefault(entry["name"], entry)
+        merged[key] = list(seen.values())
+    return merged
+
+
+def run_tessellation(vs_source: str, hs_source: str, ds_source: str, ps_source: str,
+                     hs_bindings: Mapping[str, Any], ds_bindings: Mapping[str, Any],
+                     resources: ComputeResources, patch_vertices: int, patches: int = 2,
+                     oracle: bool = False, size: int = 48) -> dict[str, np.ndarray]:
+    """The `patches` tessellated patches rasterized (moderngl's transform feedback takes no
+    patches), each domain shader output in its own float32 render target via
+    `ps_source`, and the depth."""
+    import moderngl
+
+    ctx = gl_context()
+    program = ctx.program(vertex_shader=vs_source, tess_control_shader=hs_source,
+                          tess_evaluation_shader=ds_source, fragment_shader=ps_source)
+    keep: list[Any] = [program]
+    try:
+        bind_resources(ctx, program, merged_bindings(hs_bindings, ds_bindings), resources,
+                       oracle, keep)
+        count = max(1, len(located(ps_source, "out")))
+        targets = [ctx.texture((size, size), 4, dtype="f4") for _ in range(count)]
+        depth = ctx.depth_texture((size, size))
+        keep += [*targets, depth]
+        framebuffer = ctx.framebuffer(color_attachments=targets, depth_attachment=depth)
+        keep.append(framebuffer)
+        framebuffer.use()
+        framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        vao = ctx.vertex_array(program, [])
+        keep.append(vao)
+        ctx.patch_vertices = patch_vertices
+        ctx.enable(moderngl.DEPTH_TEST)
+        try:
+            vao.render(mode=moderngl.PATCHES, vertices=patches * patch_vertices)
+        finally:
+            ctx.disable(moderngl.DEPTH_TEST)
+        result = {f"target{i}": np.frombuffer(t.read(), "f4").reshape(size, size, 4).copy()
+                  for i, t in enumerate(targets)}
+        result["depth"] = np.frombuffer(depth.read(), "f4").reshape(size, size).copy()
         return result
     finally:
         for thing in reversed(keep):
