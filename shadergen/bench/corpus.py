@@ -114,28 +114,33 @@ def run_file(job: FileJob) -> FileOutcome:
         copy.write_text(printed, encoding="utf-8")
         for stage, entry in job.entries:
             try:
-                original = _strip(compile_hlsl(path, stage, entry, job.include_dirs,
-                                                    job.defines))
+                original = compile_hlsl(path, stage, entry, job.include_dirs, job.defines)
             except ToolError:  # the manifest was made with another glslang, or is stale
                 print_cause = "original rejected by this glslang (stale manifest?)"
                 break
             try:
-                again = _strip(compile_hlsl(copy, stage, entry))
+                again = compile_hlsl(copy, stage, entry)
             except ToolError as error:
                 print_cause = "printed text rejected: " + _cause(_glslang_error(error.output))
                 break
-            if again != original:
+            if not _same_program(original, again):
                 print_cause = "different SPIR-V"
                 break
     return FileOutcome(job.repo, job.path, check_cause, print_cause, False)
 
 
-def _strip(spirv: bytes) -> bytes:
-    """Debug info stripped, without validating: glslang emits invalid SPIR-V for some real
-    code (an atomic on a mismatched type), and the comparison is of glslang's output."""
-    from shadergen.tools.glslang import spirv_opt
+def _same_program(original: bytes, again: bytes) -> bool:
+    """Equal after stripping debug info, without validating: glslang emits invalid SPIR-V
+    for some real code (an atomic on a mismatched type).  Where spirv-opt cannot read
+    glslang's output at all (an id defined twice), the unstripped modules are compared:
+    the printer keeps every name, so they are equal when the programs are."""
+    from shadergen.tools.glslang import ToolError, spirv_opt
 
-    return spirv_opt(spirv, "--skip-validation", "--strip-debug")
+    try:
+        return (spirv_opt(original, "--skip-validation", "--strip-debug")
+                == spirv_opt(again, "--skip-validation", "--strip-debug"))
+    except ToolError:
+        return original == again
 
 
 def _glslang_error(output: str) -> str:
