@@ -84,6 +84,12 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
+        if children:  # the common case inline: a positioned node or token at both ends
+            first, last = children[0], children[-1]
+            first_span = getattr(first, "span", None)
+            last_span = getattr(last, "span", None)
+            if first_span is not None and last_span is not None:
+                return Span(AstBuilder.source_map, first_span.start, last_span.end)
         start = _edge_offset(children, last=False)
         if start is None:
             return None
