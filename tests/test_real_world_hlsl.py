@@ -9,6 +9,7 @@ import argparse
 import json
 import shutil
 
+import pytest
 from conftest import CORPUS
 
 from shadergen import parse
@@ -160,3 +161,16 @@ def test_wave_intrinsics_and_a_comment_inside_an_expression():
     keep = unit.decls[1].body.stmts[1].decl.declarators[0].init
     assert isinstance(keep, ast.Binary) and keep.op == "&&"
     assert _errors(source.replace("WaveActiveBallot(keep)", "WaveActiveBallot(keep, 1)")) != []
+
+
+def test_corpus_benchmark_bad_manifest_is_a_message_not_a_traceback(tmp_path, capsys):
+    from shadergen.cli.main import main
+
+    bad = tmp_path / "manifest.json"
+    for text in (None, "{not json", '{"entries": [{"path": "x"}]}'):
+        if text is not None:
+            bad.write_text(text)
+        with pytest.raises(SystemExit) as stop:
+            main(["bench", "corpus", "--manifest", str(bad)])
+        err = capsys.readouterr().err
+        assert stop.value.code == 1 and "corpus manifest" in err and "Traceback" not in err

@@ -21,6 +21,7 @@ import argparse
 import json
 import os
 import re
+import sys
 import tempfile
 import traceback
 from collections import Counter, defaultdict
@@ -57,11 +58,19 @@ class FileOutcome:
 
 
 def load_jobs(manifest: Path, repo_filter: str | None = None) -> list[FileJob]:
-    """The manifest's glslang-accepted entries, grouped by (file, include dirs, defines)."""
-    data = json.loads(manifest.read_text(encoding="utf-8"))
-    root = manifest.parent / data.get("root", ".")
+    """The manifest's glslang-accepted entries, grouped by (file, include dirs, defines);
+    a missing or malformed manifest is a message and exit code 1."""
+    try:
+        data = json.loads(manifest.read_text(encoding="utf-8"))
+        root = manifest.parent / data.get("root", ".")
+        entries = [e for e in data["entries"] if e["path"] and e["stage"] and e["entry"]]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+        detail = (error.strerror if isinstance(error, OSError)
+                  else f"{type(error).__name__}: {error}")
+        sys.stderr.write(f"shadergen: error: corpus manifest '{manifest}': {detail}\n")
+        raise SystemExit(1) from None
     jobs: dict[tuple, FileJob] = {}
-    for entry in data["entries"]:
+    for entry in entries:
         if not entry.get("glslang_accepts") or (repo_filter and repo_filter not in entry["repo"]):
             continue
         defines = dict(entry.get("defines") or {})
@@ -92,6 +101,8 @@ def run_file(job: FileJob) -> FileOutcome:
 
     path = Path(job.path)
     check_cause = print_cause = None
+    if not path.is_file():
+        return FileOutcome(job.repo, job.path, "missing file", "missing file", False)
     try:
         errors = check(path, job.include_dirs, job.defines).errors
         if errors:
