@@ -83,7 +83,7 @@ class TypeNames:
 
     def _typedef_names(self) -> set[int]:
         """Start offsets of the names `typedef` statements declare: the identifiers outside
-        braces and brackets followed by `;`, `,` or `[` (`typedef struct { float x; } A, B[2];`
+        brackets of any kind followed by `;`, `,` or `[` (`typedef struct { float x; } A, B[2];`
         declares A and B)."""
         text = self.text
         found: set[int] = set()
@@ -99,9 +99,9 @@ class TypeNames:
                 if previous is not None and depth == 0 and value in ";,[":
                     found.add(previous)
                 previous = token.start() if depth == 0 and value[0] in _IDENT_START else None
-                if value in "{[(":
+                if value in "{[(<":  # `<...>`: template arguments (`matrix<float, 4, 4>`)
                     depth += 1
-                elif value in "}])":
+                elif value in "}])>":
                     depth -= 1
                 elif value == ";" and depth <= 0:
                     break
@@ -152,7 +152,9 @@ def _parser() -> lark.Lark:
         _plugins=plugins,
     )
     parser.parser.lexer = parser.parser.lexer.lexer
-    _light_expansions(parser.parser.parser_conf.callbacks)
+    conf = getattr(parser.parser, "parser_conf", None)
+    if conf is not None:  # an optimisation of Lark's internals: skipped if they change
+        _light_expansions(conf.callbacks)
     return parser
 
 
