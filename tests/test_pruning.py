@@ -190,6 +190,56 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     assert "float3 rgb;" in forward
 
 
+def test_dead_in_parameters_are_dropped_with_their_arguments(tmp_path):
+    """An argument bound to a parameter the pruned body never reads is dead: the
+    parameter goes, so the interpolant or attribute it named is not kept either."""
+    text = """
+RenderType { opaque; };
+ShaderConstant { float glossiness : ui_slider_0_255_Glossiness; };
+TextureResource { Texture2D diffuseTex; };
+static float counter = 0;
+float3 pickFirst(float3 a, float3 unused) { return a; }
+float3 toWorld(float3 p, float3 n)
+{
+    float3 wn = mul(worldInv, float4(n, 0)).xyz;
+    return p;
+}
+float3 outer(float3 p, float3 n) { return toWorld(p, n); }
+float bump() { counter += 1; return counter; }
+float first(float a, float b) { return a; }
+VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
+{
+    VTX_FUNC_OUTPUT output;
+    output.position = mul(float4(outer(input.position, input.normal), 1), worldViewProj);
+    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
+    output.extra = input.normal * 2;
+    output.uv0 = input.uv0;
+    return output;
+}
+SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
+{
+    SUF_FUNC_OUTPUT output;
+    output.normal = pickFirst(input.normal, input.extra);
+    output.diffuse = diffuseTex.Sample(samplerLinear, input.uv0).rgb;
+    output.glossiness = first(glossiness, bump());
+    return output;
+}
+"""
+    gbuffer = _variant(tmp_path, text, "gbuffer")
+    ps, vs = _stage(gbuffer, "pixel"), _stage(gbuffer, "vertex")
+    assert "float3 pickFirst(float3 a)" in ps and "pickFirst(input.normal)" in ps
+    assert "extra" not in ps and "extra" not in vs
+    assert "float first(float a, float b)" in ps  # the argument has a side effect
+    assert "float3 toWorld(float3 p)" in vs and "float3 outer(float3 p)" in vs
+    _compiles(tmp_path, gbuffer)
+    depth = _variant(tmp_path, text, "depth", "skinned")
+    vs = _stage(depth, "vertex")
+    assert "NORMAL" not in vs and "normal" not in vs, vs  # toWorld's n was the only reader
+    _compiles(tmp_path, depth)
+    glsl = _variant(tmp_path, text, "gbuffer", targets=("hlsl", "glsl"))
+    assert any("pickFirst(input_.normal)" in s.text for s in glsl.stages)
+
+
 def test_loops_reach_a_fixpoint_and_drop_dead_work(tmp_path):
     text = HEAD + """
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)

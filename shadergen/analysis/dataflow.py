@@ -114,6 +114,7 @@ class Dataflow:
         self.live_declarators: set[int] = set()
         self.demanded_outs: dict[int, set[int]] = {}
         self.analyzed: dict[int, ast.FunctionDecl] = {}
+        self.entries: set[int] = set()  # ids of the entry functions (their callers are templates)
         self.reasons: dict[object, Reason] = {}
         self._summaries: dict[tuple[int, tuple], frozenset[Loc]] = {}  # live-in per demand
         self._effects: dict[int, bool] = {}
@@ -136,6 +137,7 @@ class Dataflow:
         `field_reasons` says, per returned field, who consumes it (for `explain`).
         """
         key = ("entry", id(decl))
+        self.entries.add(id(decl))
         self.reasons.setdefault(key, Reason(reason))
         for path, text in (field_reasons or {}).items():
             self.reasons.setdefault(("demand", id(decl), path), Reason(text, key))
@@ -188,6 +190,10 @@ class Dataflow:
 
     def is_live(self, node: ast.Node) -> bool:
         return id(node) in self.live_stmts
+
+    def expr_has_effects(self, expr: ast.Expr, model: SemanticModel) -> bool:
+        """Whether evaluating `expr` has a side effect (an argument that must stay)."""
+        return self._expr_effects(expr, model)
 
     # ------------------------------------------------------------ functions
 

@@ -29,34 +29,79 @@ class FunctionPruner:
         self.dropped_params: dict[int, set[int]] = {}
         self.kept_statements: set[int] = set()  # originals kept, possibly in a trimmed copy
         self._model_list: list[SemanticModel] | None = None
+        self._fixed: set[int] = set()
 
-    def prune(self, decls: Iterable[ast.FunctionDecl]) -> dict[int, ast.FunctionDecl]:
-        """Pruned copies of the analyzed functions, by id of the original."""
+    def prune(self, decls: Iterable[ast.FunctionDecl],
+              fixed: Iterable[int] = ()) -> dict[int, ast.FunctionDecl]:
+        """Pruned copies of the analyzed functions, by id of the original.
+
+        `fixed`: ids of functions whose signature must stay (called from templates).
+        Parameters are dropped until nothing more goes: dropping an argument can leave a
+        caller's own parameter unnamed.
+        """
         decls = list(decls)
-        first = {id(d): self._function(d) for d in decls}
-        self._named = {id(s) for copy in first.values() for s in self._symbols(copy)}
-        self._decide_params(decls, first)
-        self.kept_statements.clear()
-        return {id(d): self._function(d) for d in decls}
+        self._fixed = set(fixed) | self.flow.entries
+        copies = {id(d): self._function(d) for d in decls}
+        for _ in range(len(decls) + 2):
+            named = {id(s) for copy in copies.values() for s in self._symbols(copy)}
+            changed = self._decide_params(decls, copies)
+            if named == self._named and not changed:
+                break
+            self._named = named
+            self.kept_statements.clear()
+            copies = {id(d): self._function(d) for d in decls}
+        return copies
 
-    # ------------------------------------------------------------ out parameters
+    # ------------------------------------------------------------ parameters
 
     def _decide_params(self, decls: list[ast.FunctionDecl],
-                       copies: dict[int, ast.FunctionDecl]) -> None:
-        """`out` parameters no caller needs and the pruned body never names are dropped."""
+                       copies: dict[int, ast.FunctionDecl]) -> bool:
+        """Parameters the pruned body never names are dropped: `out` ones no caller
+        needs, and `in` ones (their arguments are dead) unless an argument has a side
+        effect, the function is overloaded (a shorter signature could clash) or fixed.
+        Returns whether anything new was dropped."""
+        names = [d.name for d in decls]
+        effectful = self._effectful_args(copies.values())
+        changed = False
         for decl in decls:
             model = self.flow.model_of(decl)
             demanded = self.flow.demanded_outs.get(id(decl), set())
             named = {id(s) for s in self._symbols(copies[id(decl)])}
-            drop = set()
+            in_droppable = id(decl) not in self._fixed and names.count(decl.name) == 1
+            drop = set(self.dropped_params.get(id(decl), set()))
             for index, param in enumerate(decl.params):
-                if "out" not in param.modifiers or "inout" in param.modifiers:
-                    continue
                 sym = model.symbols.get(id(param))
-                if index not in demanded and (sym is None or id(sym) not in named):
+                if sym is not None and id(sym) in named:
+                    continue
+                if "out" in param.modifiers and "inout" not in param.modifiers:
+                    if index not in demanded:
+                        drop.add(index)
+                elif not ({"out", "inout"} & set(param.modifiers)) and in_droppable and \
+                        sym is not None and (id(decl), index) not in effectful:
                     drop.add(index)
-            if drop:
+            if drop != self.dropped_params.get(id(decl), set()):
                 self.dropped_params[id(decl)] = drop
+                changed = True
+        return changed
+
+    def _effectful_args(self, trees: Iterable[ast.Node]) -> set[tuple[int, int]]:
+        """(callee id, parameter index) of arguments whose evaluation has a side effect."""
+        found: set[tuple[int, int]] = set()
+        models = self._models()
+        for tree in trees:
+            for node in ast.walk(tree):
+                if not isinstance(node, ast.Call | ast.MethodCall):
+                    continue
+                for model in models:
+                    symbol = model.symbols.get(id(node))
+                    if isinstance(symbol, FunctionSymbol):
+                        dropped = self.dropped_params.get(id(symbol.decl), set())
+                        indices = [i for i in range(len(symbol.decl.params)) if i not in dropped]
+                        for index, arg in zip(indices, node.args, strict=False):
+                            if self.flow.expr_has_effects(arg, model):
+                                found.add((id(symbol.decl), index))
+                        break
+        return found
 
     def _symbols(self, node: ast.Node) -> Iterable[Symbol]:
         models = self._models()
@@ -119,19 +164,28 @@ class FunctionPruner:
         if isinstance(stmt, ast.If):
             then = self._body(stmt.then, model)
             other = self._stmt(stmt.else_, model) if stmt.else_ is not None else None
-            return dataclasses.replace(stmt, then=then, else_=other)
+            return dataclasses.replace(stmt, cond=self._expr(stmt.cond, model), then=then,
+                                       else_=other)
         if isinstance(stmt, ast.For):
             init = stmt.init
             if isinstance(init, ast.VarDecl):
                 init = self._var_decl(init, model, keep_all=True)
-            return dataclasses.replace(stmt, init=init, body=self._body(stmt.body, model))
+            elif init is not None:
+                init = self._expr(init, model)
+            return dataclasses.replace(stmt, init=init, cond=self._opt_expr(stmt.cond, model),
+                                       step=self._opt_expr(stmt.step, model),
+                                       body=self._body(stmt.body, model))
         if isinstance(stmt, ast.While | ast.DoWhile):
-            return dataclasses.replace(stmt, body=self._body(stmt.body, model))
+            return dataclasses.replace(stmt, cond=self._expr(stmt.cond, model),
+                                       body=self._body(stmt.body, model))
         if isinstance(stmt, ast.Switch):
             cases = [dataclasses.replace(c, body=[k for s in c.body
                                                   if (k := self._stmt(s, model)) is not None])
                      for c in stmt.cases]
-            return dataclasses.replace(stmt, cases=cases)
+            return dataclasses.replace(stmt, expr=self._expr(stmt.expr, model), cases=cases)
+        if isinstance(stmt, ast.Return) and stmt.value is not None:
+            value = self._expr(stmt.value, model)
+            return stmt if value is stmt.value else dataclasses.replace(stmt, value=value)
         return stmt  # return, break, continue, discard
 
     def _decl_stmt(self, stmt: ast.DeclStmt, model: SemanticModel) -> ast.DeclStmt | None:
@@ -156,7 +210,7 @@ class FunctionPruner:
         return dataclasses.replace(decl, declarators=declarators)
 
     def _expr(self, expr, model: SemanticModel):
-        """`expr` with the arguments of dropped `out` parameters removed from calls.
+        """`expr` with the arguments of dropped parameters removed from calls.
 
         Only the nodes on the way to such a call are copied (the original tree is
         shared by every variant); each copy is registered in the model.
@@ -164,6 +218,9 @@ class FunctionPruner:
         if not self.dropped_params:
             return expr
         return self._rebuild(expr, model)
+
+    def _opt_expr(self, expr, model: SemanticModel):
+        return self._expr(expr, model) if expr is not None else None
 
     def _rebuild(self, node, model: SemanticModel):
         changes = {}
@@ -178,7 +235,8 @@ class FunctionPruner:
                             for v in value]
                 if any(a is not b for a, b in zip(new_list, value, strict=True)):
                     changes[name] = new_list
-        symbol = model.symbols.get(id(node)) if isinstance(node, ast.Call) else None
+        symbol = model.symbols.get(id(node)) if isinstance(node, ast.Call | ast.MethodCall) \
+            else None
         drop = (self.dropped_params.get(id(symbol.decl))
                 if isinstance(symbol, FunctionSymbol) else None)
         if drop:

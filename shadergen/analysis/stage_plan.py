@@ -162,7 +162,9 @@ _STAGE_LIVENESS: dict[str, Callable[[_Liveness, list[str]], tuple[StagePlan, lis
 
 def _stage(index: ProgramIndex, flow: Dataflow) -> StagePlan:
     pruner = FunctionPruner(flow)
-    pruned = pruner.prune(flow.analyzed.values())
+    engine = {key for key in flow.analyzed
+              if (owner := index.owner.get(key)) is None or owner.origin != "user"}
+    pruned = pruner.prune(flow.analyzed.values(), fixed=engine)
     plan = StagePlan(flow=flow, kept_statements=set(pruner.kept_statements))
     trees = []
     for decl_id, copy in pruned.items():

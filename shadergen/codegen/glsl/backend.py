@@ -58,6 +58,7 @@ class GlslBackend(Backend):
         blocks: dict[str, dict[str, Any]] = {}
         textures: dict[str, T.Type] = {}
         models: dict[int, Any] = {}
+        printed_as: dict[int, ast.FunctionDecl] = {}
         printed: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
         for item in request.selection.items:
             lowered = surface.lowering.lowered(item)
@@ -78,6 +79,8 @@ class GlslBackend(Backend):
                         textures[declarator.name] = symbol.type
                 continue
             models[id(decl)] = item.model
+            if isinstance(decl, ast.FunctionDecl):
+                printed_as[id(item.decl)] = printed_as[id(lowered.decl)] = decl
             printed[item.origin.split(":")[0]].append(decl)
         pairs: dict[str, dict[str, Any]] = {}
 
@@ -91,7 +94,7 @@ class GlslBackend(Backend):
 
         struct_fields = _struct_fields(printed, models, context["interface"])
         printer = GlslPrinter(lambda node: models.get(id(node), surface.checked.model), members,
-                              struct_fields, combined)
+                              struct_fields, combined, printed_as)
         texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
                  for origin, decls in printed.items()}
 

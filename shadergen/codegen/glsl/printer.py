@@ -123,9 +123,13 @@ class GlslPrinter(HlslPrinter):
     def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
                  cbuffer_members: Mapping[str, CBufferMember],
                  struct_fields: Mapping[str, list[T.Type]],
-                 combined: Callable[[str, str | None], str]) -> None:
+                 combined: Callable[[str, str | None], str],
+                 printed_as: Mapping[int, ast.FunctionDecl] | None = None) -> None:
         super().__init__()
         self.model_of = model_of
+        # a function's printed (pruned) copy by the id of its original: a call's arguments
+        # follow the copy's parameters, which may be fewer
+        self.printed_as = printed_as or {}
         self.members = cbuffer_members
         self.struct_fields = struct_fields
         self.combined = combined
@@ -429,7 +433,8 @@ class GlslPrinter(HlslPrinter):
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         args = node.args
         if isinstance(symbol, FunctionSymbol):
-            return f"{self.name(node.name)}({self._user_args(symbol.decl, args)})"
+            callee = self.printed_as.get(id(symbol.decl), symbol.decl)
+            return f"{self.name(node.name)}({self._user_args(callee, args)})"
         name = node.name
         if name == "mul":
             a, b = args

@@ -33,8 +33,7 @@ float heightBlendWeight(float mask, float height0, float height1, float sharpnes
 cbuffer Material : register(b2)
 {
     float glossiness : packoffset(c0);
-    float3 tint0 : packoffset(c0.y);
-    float3 tint1 : packoffset(c1);
+#line 17 "samples/two_layer_blend.surf.hlsl"
     float blendSharpness : packoffset(c1.w);
 #line 19 "samples/two_layer_blend.surf.hlsl"
     float topGlossScale : packoffset(c2.y);
@@ -56,7 +55,7 @@ struct LayerSample
     float height;
 };
 
-LayerSample sampleLayer(Texture2D tex, float2 uv, float3 tint)
+LayerSample sampleLayer(Texture2D tex, float2 uv)
 {
     LayerSample s;
     float4 t = tex.Sample(samplerLinear, uv);
@@ -75,8 +74,8 @@ float blendMask(float2 uv, float4 vertexColor)
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;
-    LayerSample base = sampleLayer(layer0Tex, input.uv0, tint0);
-    LayerSample top = sampleLayer(layer1Tex, input.uv1, tint1);
+    LayerSample base = sampleLayer(layer0Tex, input.uv0);
+    LayerSample top = sampleLayer(layer1Tex, input.uv1);
 #line 70 "samples/two_layer_blend.surf.hlsl"
     float mask = blendMask(input.uv0, input.color);
     float w = heightBlendWeight(mask, base.height, top.height, blendSharpness);
@@ -90,7 +89,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 #line 80 "samples/two_layer_blend.surf.hlsl"
     return output;
 }
-#line 94 "${file}"
+#line 93 "${file}"
 
 struct SHADERGEN_PS_OUTPUT
 {

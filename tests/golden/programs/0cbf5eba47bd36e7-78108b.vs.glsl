@@ -11,7 +11,6 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     vec4 position;
-    vec2 uv0;
 };
 
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input_)
@@ -35,7 +34,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 }
 
 layout(location = 0) in vec3 a_position;
-layout(location = 0) out vec2 v_uv0;
 
 void main()
 {
@@ -43,5 +41,4 @@ void main()
     attributes.position = a_position;
     VTX_FUNC_OUTPUT result = vtxFunc(shadergenLoadVertex(attributes));
     gl_Position = result.position;
-    v_uv0 = result.uv0;
 }

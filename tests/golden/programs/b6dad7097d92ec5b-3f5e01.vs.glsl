@@ -12,7 +12,6 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     vec4 position;
-    vec2 uv0;
 };
 
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input_)
@@ -44,7 +43,6 @@ VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in uvec4 a_boneIndices;
 layout(location = 2) in vec4 a_boneWeights;
-layout(location = 0) out vec2 v_uv0;
 
 void main()
 {
@@ -54,5 +52,4 @@ void main()
     attributes.boneWeights = a_boneWeights;
     VTX_FUNC_OUTPUT result = vtxFunc(shadergenLoadVertex(attributes));
     gl_Position = result.position;
-    v_uv0 = result.uv0;
 }

@@ -5,6 +5,11 @@ cbuffer PerObject : register(b1)
     float4x4 worldViewProj : packoffset(c8);
 };
 
+cbuffer Skinning : register(b3)
+{
+    float4x4 bonePalette[64] : packoffset(c0);
+};
+
 struct VTX_FUNC_INPUT
 {
     float3 position;
@@ -13,7 +18,6 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float2 uv0 : TEXCOORD0;
 };
 
 #line 50 "tests/surfaces/tricky_flow.surf.hlsl"
@@ -25,17 +29,23 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 #line 59 "tests/surfaces/tricky_flow.surf.hlsl"
     return output;
 }
-#line 29 "${file}"
+#line 33 "${file}"
 
 struct SHADERGEN_VS_INPUT
 {
     float3 position : POSITION;
+    uint4 boneIndices : BLENDINDICES;
+    float4 boneWeights : BLENDWEIGHT;
 };
 
 VTX_FUNC_INPUT shadergenLoadVertex(SHADERGEN_VS_INPUT attributes)
 {
+    float4x4 skin = bonePalette[attributes.boneIndices.x] * attributes.boneWeights.x
+                  + bonePalette[attributes.boneIndices.y] * attributes.boneWeights.y
+                  + bonePalette[attributes.boneIndices.z] * attributes.boneWeights.z
+                  + bonePalette[attributes.boneIndices.w] * attributes.boneWeights.w;
     VTX_FUNC_INPUT vertex;
-    vertex.position = attributes.position;
+    vertex.position = mul(float4(attributes.position, 1.0f), skin).xyz;
     return vertex;
 }
 

@@ -42,7 +42,7 @@ struct LayerSample
     float height;
 };
 
-LayerSample sampleLayer(sampler2D tex_samplerLinear, vec2 uv, vec3 tint)
+LayerSample sampleLayer(sampler2D tex_samplerLinear, vec2 uv)
 {
     LayerSample s;
     vec4 t = texture(tex_samplerLinear, uv);
@@ -58,8 +58,8 @@ float blendMask(vec2 uv, vec4 vertexColor)
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input_)
 {
     SUF_FUNC_OUTPUT output_;
-    LayerSample base = sampleLayer(layer0Tex_samplerLinear, input_.uv0, cb_Material[0].yzw);
-    LayerSample top = sampleLayer(layer1Tex_samplerLinear, input_.uv1, cb_Material[1].xyz);
+    LayerSample base = sampleLayer(layer0Tex_samplerLinear, input_.uv0);
+    LayerSample top = sampleLayer(layer1Tex_samplerLinear, input_.uv1);
     float mask = blendMask(input_.uv0, input_.color);
     float w = heightBlendWeight(mask, base.height, top.height, cb_Material[1].w);
     vec3 n = normalize(input_.normal);

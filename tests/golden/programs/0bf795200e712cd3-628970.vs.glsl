@@ -13,7 +13,6 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     vec4 position;
-    vec2 uv0;
 };
 
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input_)
@@ -49,7 +48,6 @@ layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec4 a_instanceWorld0;
 layout(location = 2) in vec4 a_instanceWorld1;
 layout(location = 3) in vec4 a_instanceWorld2;
-layout(location = 0) out vec2 v_uv0;
 
 void main()
 {
@@ -60,5 +58,4 @@ void main()
     attributes.instanceWorld2 = a_instanceWorld2;
     VTX_FUNC_OUTPUT result = vtxFunc(shadergenLoadVertex(attributes));
     gl_Position = result.position;
-    v_uv0 = result.uv0;
 }

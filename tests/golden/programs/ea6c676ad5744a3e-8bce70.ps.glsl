@@ -11,7 +11,6 @@ void shadergen_clip(vec4 x) { if (any(lessThan(x, vec4(0.0)))) discard; }
 struct SUF_FUNC_INPUT
 {
     vec4 position;
-    vec2 uv0;
 };
 
 struct SUF_FUNC_OUTPUT
@@ -28,7 +27,7 @@ struct Outer
     Inner a;
 };
 
-Inner shade(vec2 uv, float scale)
+Inner shade(float scale)
 {
     Inner result;
     result.weight = scale;
@@ -46,7 +45,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input_)
         float value;
     };
     Outer o;
-    o.a = shade(input_.uv0, 1.0f);
+    o.a = shade(1.0f);
     shadergen_clip(o.a.weight - cb_Material[0].y);
     int i = 0;
     do
@@ -67,13 +66,11 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input_)
     return output_;
 }
 
-layout(location = 0) in vec2 v_uv0;
 layout(origin_upper_left) in vec4 gl_FragCoord;
 
 void main()
 {
     SUF_FUNC_INPUT fragment;
     fragment.position = gl_FragCoord;
-    fragment.uv0 = v_uv0;
     sufFunc(fragment);
 }

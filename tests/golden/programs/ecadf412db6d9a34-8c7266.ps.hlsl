@@ -4,7 +4,6 @@
 struct SUF_FUNC_INPUT
 {
     float4 position : SV_Position;
-    float2 uv0 : TEXCOORD0;
 };
 
 struct SUF_FUNC_OUTPUT
@@ -35,7 +34,7 @@ struct Outer
 };
 
 #line 32 "tests/surfaces/tricky_flow.surf.hlsl"
-Inner shade(float2 uv, float scale)
+Inner shade(float scale)
 {
     Inner result;
 #line 36 "tests/surfaces/tricky_flow.surf.hlsl"
@@ -57,7 +56,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     };
 #line 69 "tests/surfaces/tricky_flow.surf.hlsl"
     Outer o;
-    o.a = shade(input.uv0, 1.0f);
+    o.a = shade(1.0f);
 #line 77 "tests/surfaces/tricky_flow.surf.hlsl"
     clip(o.a.weight - cutoff);
 #line 90 "tests/surfaces/tricky_flow.surf.hlsl"
@@ -84,7 +83,7 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 #line 117 "tests/surfaces/tricky_flow.surf.hlsl"
     return output;
 }
-#line 88 "${file}"
+#line 87 "${file}"
 
 void main(SUF_FUNC_INPUT fragment)
 {
