@@ -55,6 +55,27 @@ def test_json_and_every_item_has_a_reason(capsys, monkeypatch):
     assert ("vertex attribute", "boneIndices") in kept
 
 
+def test_each_kept_item_is_explained_by_the_field_it_feeds(capsys, monkeypatch):
+    """A helper returning a struct and taking several arguments: each kept constant and
+    attribute is justified by the returned field it really feeds, not by the statement's
+    first live field."""
+    code, out = _explain(capsys, monkeypatch, "tests/surfaces/unity_triplanar.surf.hlsl",
+                         "--pass", "material")
+    assert code == 0
+    lines = {ln.split(" \u2190 ")[0].strip(): ln for ln in out.splitlines() if "kept" in ln}
+    world_inv = lines["kept    constant worldInv"]
+    assert "wv.normal = normalize(mul(worldInv" in world_inv
+    assert world_inv.endswith("the pixel shader reads input.normal"), world_inv
+    assert "worldPos" not in world_inv and "wv.position" not in world_inv
+    world = lines["kept    constant world"]
+    assert world.endswith("the pixel shader reads input.worldPos") and "wv.normal" not in world
+    normal = lines["kept    vertex attribute normal"]  # through toWorld's parameter n
+    assert "float4(n, 0)" in normal and normal.endswith("reads input.normal"), normal
+    assert "worldPos" not in normal
+    function = lines["kept    function toWorld"]
+    assert "defines wv.normal, wv.position" in function
+
+
 def test_depth_pass_says_why_there_is_no_pixel_shader(capsys, monkeypatch):
     code, out = _explain(capsys, monkeypatch, SEED, "--pass", "depth")
     assert code == 0

@@ -103,6 +103,9 @@ class _Frame:
     breaks: list[frozenset[Loc]] = field(default_factory=list)
     continues: list[frozenset[Loc]] = field(default_factory=list)
     stmt: ast.Node | None = None       # the statement whose uses are being collected
+    # (call, symbol, path, live after) when the statement stores a call's result whole in
+    # a variable: the callee's returned fields then serve that variable's live fields
+    target: tuple[ast.Expr, int, Path, frozenset[Loc]] | None = None
 
 
 class Dataflow:
@@ -226,6 +229,9 @@ class Dataflow:
         self._summaries[key] = frozenset()  # provisional; HLSL has no recursion
         self.analyzed[id(decl)] = decl
         self.reasons.setdefault(("return", id(decl)), Reason("", why))
+        if id(decl) not in self.entries:
+            for path in returns:  # a returned field serves the call that asked for it
+                self.reasons.setdefault(("demand", id(decl), path), Reason("", why))
         self.demanded_outs.setdefault(id(decl), set()).update(outs)
         model = self.model_of(decl)
         params = [model.symbols.get(id(p)) for p in decl.params]
@@ -297,9 +303,10 @@ class Dataflow:
                 self._mark(node, why)
                 self.reasons.setdefault(("stmt", id(declarator)), why)
                 demand = demand_of(live, id(sym), ()) or WHOLE
-                live = kill(live, id(sym), ())
                 f.stmt = declarator
-                live = add(live, self.uses(f, init, demand))
+                f.target = (_stripped(init), id(sym), (), live)
+                live = add(kill(live, id(sym), ()), self.uses(f, init, demand))
+                f.target = None
             else:
                 if init is None and not isinstance(sym.type, T.ArrayType):
                     for loc in live:  # declared without a value, yet read later
@@ -309,10 +316,13 @@ class Dataflow:
         return live
 
     def _def_reason(self, live: frozenset[Loc], sym: int, path: Path, fallback: str) -> Reason:
-        for s, p in live:
-            if s == sym and _overlap(p, path):
-                return Reason(f"defines {self.describe(s, p)}", ("loc", s, p))
-        return Reason(fallback)
+        """The live locations a write of (sym, path) defines, named in order; the chain
+        goes on from the first."""
+        defined = sorted(p for s, p in live if s == sym and _overlap(p, path))
+        if not defined:
+            return Reason(fallback)
+        names = ", ".join(self.describe(sym, p) for p in defined)
+        return Reason(f"defines {names}", ("loc", sym, defined[0]))
 
     def _ExprStmt(self, f: _Frame, node: ast.ExprStmt, live: frozenset[Loc]) -> frozenset[Loc]:
         f.stmt = node
@@ -348,7 +358,9 @@ class Dataflow:
             demand = demand_of(live, sym, path) or WHOLE
             full = exact and expr.op == "="
             after = kill(self._split(live, sym, path), sym, path) if full else live
+            f.target = (_stripped(expr.value), sym, path, live) if full else None
             used = self.uses(f, expr.value, demand if expr.op == "=" else WHOLE) | extra
+            f.target = None
             if expr.op != "=":
                 used |= {(sym, path)}
             return add(after, used)
@@ -492,12 +504,12 @@ class Dataflow:
         result = f.exit
         if node.value is not None and f.returns:
             f.stmt = node
-            fields = self._field_reasons.get(id(f.decl), set())
-            for loc in self._uses(f, node.value, f.returns):
-                demanded = next((p for p in fields if loc[1][:len(p)] == p), None)
-                if demanded is not None and ("loc", *loc) not in self.reasons:
-                    self.reasons[("loc", *loc)] = Reason(
-                        "", ("demand", id(f.decl), demanded), node)
+            fields = self._field_reasons.get(id(f.decl), set()) \
+                if id(f.decl) in self.entries else f.returns
+            for demanded in sorted(fields):  # each read serves the returned field it feeds
+                for loc in self._uses(f, node.value, frozenset({demanded})):
+                    self.reasons.setdefault(("loc", *loc), Reason(
+                        "", ("demand", id(f.decl), demanded), node))
             result = add(result, self.uses(f, node.value, f.returns))
         return result
 
@@ -655,7 +667,18 @@ class Dataflow:
 
     def _user_call(self, f: _Frame, call: ast.Call | ast.MethodCall, callee: FunctionSymbol,
                    returns: frozenset[Path], outs: frozenset[int]) -> frozenset[Loc]:
-        """Uses at the call site: the callee's live parameters mapped onto the arguments."""
+        """Uses at the call site: the callee's live parameters mapped onto the arguments.
+
+        For `explain`, a returned field stored in a variable serves that variable's live
+        field, and an argument serves what the callee reads of its parameter.
+        """
+        if f.target is not None and f.target[0] is call:
+            _, sym, path, live = f.target
+            for returned in returns:
+                served = sorted(p for s, p in live if s == sym and _overlap(p, path + returned))
+                if served:
+                    self.reasons.setdefault(("demand", id(callee.decl), returned),
+                                            Reason("", ("loc", sym, served[0]), f.stmt))
         live_in = self.function(callee.decl, returns, outs, ("stmt", id(f.stmt)))
         model = self.model_of(callee.decl)
         found: set[Loc] = {loc for loc in live_in if loc[0] in self._globals}
@@ -668,6 +691,11 @@ class Dataflow:
             wanted = demand_of(live_in, id(sym), ()) if sym is not None else WHOLE
             if not wanted:
                 continue
+            if sym is not None:
+                for part in sorted(wanted):
+                    for loc in self._uses(f, arg, frozenset({part})):
+                        self.reasons.setdefault(("loc", *loc), Reason(
+                            "", ("loc", id(sym), part), f.stmt))
             found |= self._uses(f, arg, wanted)
         return frozenset(found)
 
@@ -744,6 +772,13 @@ class Dataflow:
 
 
 _RGBA = str.maketrans("rgba", "xyzw")
+
+
+def _stripped(expr):
+    """The expression under its implicit conversions."""
+    while isinstance(expr, ast.Convert):
+        expr = expr.operand
+    return expr
 
 
 def _type_at(t: T.Type | None, path: Path) -> T.Type | None:
