@@ -201,3 +201,42 @@ def test_output_is_deterministic(variants):
     again = _generate_all()
     for path, surface_variants in variants.items():
         assert [v.files for v in again[path]] == [v.files for v in surface_variants]
+
+
+def _names_in(text: str) -> set[str]:
+    return set(re.findall(r"[A-Za-z_]\w*", "\n".join(
+        ln for ln in text.splitlines() if not ln.startswith(("#line", "//")))))
+
+
+def test_material_parameters_agree_with_the_buffers_and_the_code(variants):
+    """Zero disagreement: a material parameter's `used` is its cbuffer member's `used` (or
+    its texture being bound), which is whether the generated code names it; its offset and
+    register are the same in every variant of the surface."""
+    disagreements = []
+    for surface_variants in variants.values():
+        places: dict[str, set] = {}
+        for variant in surface_variants:
+            reflection = variant.reflection
+            names = set().union(*(_names_in(s.text) for s in variant.stages))
+            members = {m["name"]: m for b in reflection["constant_buffers"]
+                       if b["name"] == "Material" for m in b["members"]}
+            textures = {t["name"]: t for t in reflection["textures"]}
+            for member in members.values():
+                if member["used"] != (member["name"] in names):
+                    disagreements.append((variant.stem, "member", member["name"]))
+            for param in reflection["material_parameters"]:
+                name = param["name"]
+                if param["register"] is not None:
+                    expected = name in textures
+                    if expected and textures[name]["register"] != param["register"]:
+                        disagreements.append((variant.stem, "register", name))
+                else:
+                    expected = name in members and members[name]["used"]
+                    if name in members and members[name]["offset"] != param["offset"]:
+                        disagreements.append((variant.stem, "offset", name))
+                if param["used"] != expected or param["used"] != (name in names):
+                    disagreements.append((variant.stem, "used", name))
+                places.setdefault(name, set()).add((param["offset"], param["register"]))
+        disagreements += [(surface_variants[0].surface, "moves", n) for n, p in places.items()
+                          if len(p) != 1 or p == {(None, None)}]
+    assert not disagreements

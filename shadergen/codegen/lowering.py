@@ -104,6 +104,17 @@ class Lowering:
             self._results[id(item)] = self._lower(item)
         return self._results[id(item)]
 
+    def surface_binding(self, name: str) -> Binding | None:
+        """The binding a surface resource has in every variant, bound there or not."""
+        return next((b for lowered in self._results.values() for b in lowered.bindings
+                     if b.name == name and b.kind != "cbuffer"), None)
+
+    def material_offset(self, name: str) -> int | None:
+        """A material constant's offset in `Material`, fixed per surface."""
+        return next((m.offset for lowered in self._results.values()
+                     if lowered.layout is not None and lowered.layout.name == MATERIAL_CBUFFER
+                     for m in lowered.layout.packed.members if m.name == name), None)
+
     def _explicit(self, item: Item) -> list[str]:
         decl = item.decl
         found = []

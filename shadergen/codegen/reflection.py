@@ -73,14 +73,14 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
                     "name": binding.name, "kind": binding.kind, "type": binding.type,
                     "register": binding.register, "slot": binding.slot, "stages": []})
                 entry["stages"].append(stage.stage)
-    offsets = {m["name"]: m["offset"] for m in cbuffers.get("Material", {}).get("members", [])}
-    registers = {r["name"]: r["register"] for r in resources.values()}
+    bound = {r["name"] for r in resources.values()}
     params = []
-    for param in program.params:
+    for param in program.params:  # where each lives is fixed per surface; used as bound here
         entry = param.to_json()
-        entry["offset"] = offsets.get(param.name)
-        entry["register"] = registers.get(param.name)
-        entry["used"] = param.name in offsets or param.name in registers
+        binding = program.lowering.surface_binding(param.name)
+        entry["offset"] = program.lowering.material_offset(param.name)
+        entry["register"] = binding.register if binding is not None else None
+        entry["used"] = param.name in bound if binding is not None else param.name in read
         params.append(entry)
 
     by_stage = {s.stage: s for s in stages}
