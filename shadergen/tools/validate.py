@@ -80,7 +80,7 @@ class _Message:
 def validate_hlsl(path: Path, stage: str, entry: str = "main") -> ValidationResult:
     """Compile `path` and check its SPIR-V; say whose fault each problem is.
 
-    stage is 'vert' or 'frag' (also accepts 'vs'/'ps').  Runs
+    stage is glslang's stage name or the file suffix (vert/vs, frag/ps, comp/cs, ...).  Runs
     `glslangValidator -D -V -S <stage> -e <entry> -o <tmp.spv> <path>`, then spirv-val
     (default target environment: Vulkan's block-layout rules reject HLSL cbuffer packing).
     Raises ToolError when either tool is missing.
