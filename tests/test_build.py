@@ -198,6 +198,25 @@ def test_pixel_only_operations_in_vtxFunc_are_an_error(work, capsys):
     assert "'ddx()' needs a pixel shader" in err
 
 
+def test_check_reports_pixel_only_operations_with_the_call_chain(work, capsys):
+    """`check` reports what `build` refuses before glslang: a Sample reached from vtxFunc
+    through helpers, at the Sample, with the chain and each call site."""
+    text = SEED.replace("VTX_FUNC_OUTPUT vtxFunc", "float bumpAt(float2 uv)\n{\n"
+                        "    return diffuseTex.Sample(samplerLinear, uv).r;\n}\n"
+                        "float3 lift(float3 p, float2 uv) { return p + bumpAt(uv); }\n"
+                        "VTX_FUNC_OUTPUT vtxFunc").replace(
+        "float4(input.position, 1)", "float4(lift(input.position, input.uv0), 1)")
+    path = _surface(work, "surf", text)
+    assert main(["check", str(path)]) == 1
+    err = capsys.readouterr().err
+    line = text.splitlines().index("    return diffuseTex.Sample(samplerLinear, uv).r;") + 1
+    assert f"surf.surf.hlsl:{line}:12: error: '.Sample()' needs a pixel shader" in err
+    assert "(through vtxFunc \u2192 lift \u2192 bumpAt)" in err
+    assert "note: 'lift' is called here" in err and "note: 'bumpAt' is called here" in err
+    assert _build(path, "-o", "out") == 1  # build refuses it the same way
+    assert "(through vtxFunc \u2192 lift \u2192 bumpAt)" in capsys.readouterr().err
+
+
 def test_interpolant_semantics_and_flat_integers(work):
     text = SEED.replace("    output.uv0 = input.uv0;\n",
                         "    output.uv0 = input.uv0;\n"

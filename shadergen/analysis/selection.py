@@ -16,16 +16,9 @@ from dataclasses import dataclass, field
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.stage_rules import pixel_only_in
 
 SIDE_EFFECT_CALLS = frozenset({"clip", "abort", "errorf", "printf"})
-# Operations that need pixel quads (derivatives) or a pixel to kill.
-PIXEL_ONLY_CALLS = frozenset({
-    "ddx", "ddy", "ddx_coarse", "ddy_coarse", "ddx_fine", "ddy_fine", "fwidth", "clip",
-    "EvaluateAttributeAtCentroid", "EvaluateAttributeAtSample", "EvaluateAttributeSnapped",
-    "GetRenderTargetSampleCount", "GetRenderTargetSamplePosition",
-})
-PIXEL_ONLY_METHODS = frozenset({"Sample", "SampleBias", "SampleCmp", "CalculateLevelOfDetail",
-                                "CalculateLevelOfDetailUnclamped"})
 _RW_METHODS = frozenset({"Append", "Store", "Store2", "Store3", "Store4"})
 
 
@@ -162,20 +155,8 @@ def side_effects(selection: Selection) -> list[ast.Node]:
 
 def pixel_only(selection: Selection) -> list[tuple[ast.Node, str]]:
     """Uses of pixel-shader-only operations, with their spelling, for a vertex stage."""
-    found: list[tuple[ast.Node, str]] = []
-    for item in selection.items:
-        if not item.is_function:
-            continue
-        for node in ast.walk(item.decl):
-            if isinstance(node, ast.Discard):
-                found.append((node, "discard"))
-            elif isinstance(node, ast.Call) and node.name in PIXEL_ONLY_CALLS and \
-                    item.model.symbols.get(id(node)) is None:
-                found.append((node, f"{node.name}()"))
-            elif isinstance(node, ast.MethodCall) and node.method in PIXEL_ONLY_METHODS and \
-                    isinstance(item.model.type_of(node.object), T.ResourceType):
-                found.append((node, f".{node.method}()"))
-    return found
+    return [found for item in selection.items if item.is_function
+            for found in pixel_only_in(item.decl, item.model)]
 
 
 def has_side_effect(node: ast.Node, model: SemanticModel) -> bool:

@@ -43,6 +43,7 @@ from shadergen.semantics.material_params import (
     material_params,
     render_state,
 )
+from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
     VERTEX_INPUTS,
     SurfaceStructs,
@@ -282,10 +283,8 @@ def _node_ids(selection: Selection) -> set[int]:
 
 
 def _check_vertex_stage(vs: Selection) -> None:
-    problems = [Diagnostic.error(
-        f"'{spelling}' needs a pixel shader (derivatives or a pixel to kill) but vtxFunc "
-        f"reaches it; in a vertex shader use SampleLevel or SampleGrad", node.span)
-        for node, spelling in pixel_only(vs)]
+    problems = [Diagnostic.error(pixel_only_message(spelling), node.span)
+                for node, spelling in pixel_only(vs)]
     if problems:
         raise CompileError(problems)
 

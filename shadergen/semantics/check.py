@@ -12,6 +12,7 @@ from shadergen.frontend.parser import parse_text
 from shadergen.frontend.preprocessor import preprocess
 from shadergen.semantics.checker import SemanticModel, analyze
 from shadergen.semantics.material_params import material_params, render_state
+from shadergen.semantics.stage_rules import check_vertex_stage
 from shadergen.semantics.surface import (
     SurfaceStructs,
     check_entry_points,
@@ -59,7 +60,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
         diagnostics += model.diagnostics
         diagnostics += check_pending_reads(structs)
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
-        diagnostics += check_registers(unit)
+        diagnostics += check_registers(unit) + check_vertex_stage(unit, model)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics, list(pre.files))
     model = analyze(unit)
