@@ -14,7 +14,7 @@ from shadergen.semantics.material_params import (
     material_params,
     render_state,
 )
-from shadergen.util.diagnostics import Diagnostic, Severity
+from shadergen.util.diagnostics import CompileError, Diagnostic, Severity
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
@@ -354,6 +354,8 @@ def test_no_render_type_block_is_opaque():
     ("transparent;", RenderState("transparent", (), "alpha", False, "back")),
     ("Transparent; additive; twosided;",
      RenderState("transparent", ("additive", "twosided"), "additive", False, "none")),
+    ("opaque", RenderState("opaque", (), "none", True, "back")),  # the last ';' is optional
+    ("alphatest; twosided", RenderState("alphatest", ("twosided",), "none", True, "none")),
 ])
 def test_render_state_derivation(items: str, expected: RenderState):
     assert _state(f"RenderType {{ {items} }};") == (expected, [])
@@ -374,6 +376,14 @@ def test_render_type_errors(items: str, fragment: str):
     assert fragment in diags[0].message
     assert diags[0].location.line == 2
     assert state.type in ("opaque", "transparent")
+
+
+def test_render_type_names_need_semicolons_between_them():
+    with pytest.raises(CompileError) as caught:
+        parse("RenderType { opaque, twosided };")
+    message = caught.value.diagnostics[0].message
+    assert message == ("expected ';' after a render type name (one name per entry: "
+                       "'RenderType { alphatest; twosided; };')")
 
 
 def test_second_render_type_block():

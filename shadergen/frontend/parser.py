@@ -225,6 +225,9 @@ def _syntax_diagnostic(error: UnexpectedInput, text: str,
     if "SEMICOLON" in expected and token.type != "SEMICOLON":
         previous = _previous_token_end(text, offset)
         message = f"expected ';' {_what_ends_here(error)}"
+        if _in_render_type(error):
+            message = ("expected ';' after a render type name (one name per entry: "
+                       "'RenderType { alphatest; twosided; };')")
         span = Span(source_map, previous, previous + 1)
         notes.append(Note(f"before {found}", Span(source_map, offset, offset + 1).begin))
         return Diagnostic.error(message, span, notes)
@@ -236,6 +239,12 @@ def _syntax_diagnostic(error: UnexpectedInput, text: str,
 
 _VALUE_TOKENS = frozenset({"IDENTIFIER", "INT", "FLOAT", "TRUE", "FALSE", "STRING", "RPAR", "RSQB",
                            "INCDEC"})
+
+
+def _in_render_type(error: UnexpectedToken) -> bool:
+    """Whether the parser is inside a `RenderType { ... }` block."""
+    stack = getattr(getattr(error, "state", None), "value_stack", None) or []
+    return any(getattr(t, "value", None) == "RenderType" for t in stack)
 
 
 def _what_ends_here(error: UnexpectedToken) -> str:
