@@ -72,3 +72,26 @@ def test_defines_and_include_dirs_reach_the_preprocessor(tmp_path):
     assert main(["print", "-I", str(tmp_path / "inc"), "-D", "WANT=2", str(main_file),
                  "-o", str(out)]) == 0
     assert out.read_text() == "float fromHeader;\n\nfloat wanted;\n"
+
+
+def test_a_command_without_its_extra_says_which_to_install(tmp_path):
+    """`render` without numpy (the 'render' extra): one line naming the extra, exit 3."""
+    code = ("import sys; sys.modules['numpy'] = None\n"
+            "from shadergen.cli.main import main\n"
+            "sys.exit(main(sys.argv[1:]))")
+    result = subprocess.run([sys.executable, "-c", code, "render", "lpp", "--scene",
+                             str(SAMPLES / "scenes" / "tiny.toml"), "-o",
+                             str(tmp_path / "x.png"), "-q"],
+                            capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 3, result.stderr
+    assert result.stderr == ("shadergen: error: 'render' needs numpy, which is not installed: "
+                             "pip install -e '.[render]' (or '.[all]' for every command)\n")
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_the_all_extra_holds_every_optional_package():
+    import tomllib
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    optional = {p for name in ("render", "bench") for p in extras[name]}
+    assert optional <= set(extras["all"])

@@ -68,6 +68,8 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
     return result[0]
 
 
+# optional packages, by the extra of pyproject.toml that installs them
+_EXTRAS = {"numpy": "render", "moderngl": "render", "PIL": "render", "matplotlib": "bench"}
 _RECURSION_LIMIT = 400_000
 _STACK_BYTES = 1024 * 1024 * 1024
 
@@ -84,7 +86,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"shadergen: error: {error.strerror or error}: "
                          f"'{error.filename or ''}'\n")
         return EXIT_INTERNAL
-    except Exception:  # a shadergen bug: say so, keep the details for the report
+    except Exception as error:  # a shadergen bug: say so, keep the details for the report
+        if isinstance(error, ModuleNotFoundError) and error.name in _EXTRAS:
+            sys.stderr.write(f"shadergen: error: '{args.command}' needs {error.name}, which is "
+                             f"not installed: pip install -e '.[{_EXTRAS[error.name]}]' (or "
+                             "'.[all]' for every command)\n")
+            return EXIT_INTERNAL
         sys.stderr.write("shadergen: internal error (a bug in shadergen; please report it)\n")
         if os.environ.get("SHADERGEN_DEBUG"):
             traceback.print_exc()
