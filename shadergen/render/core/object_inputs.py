@@ -13,7 +13,10 @@ import numpy as np
 
 from shadergen.render.core.scene_file import RenderScene, SceneObject
 from shadergen.render.core.scene_inputs import Inputs, Mesh, TextureData, parse_type
+from shadergen.render.core.scene_textures import fitted
 from shadergen.render.core.transforms import Camera, bone_palette, world_matrix
+from shadergen.util.diagnostics import CompileError, Diagnostic
+from shadergen.util.toml_file import TomlFile
 
 
 def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
@@ -54,11 +57,27 @@ def object_inputs(scene: RenderScene, obj: SceneObject, camera: Camera,
                   extra_textures: dict[str, TextureData] | None = None) -> Inputs:
     """Constants, textures (`extra_textures`: a renderer's own, e.g. the light buffer), mesh."""
     constants = object_constants(scene, obj, camera, reflection, size)
-    textures = {t["name"]: obj.textures.get(t["name"]) or _default_texture(t["name"], t["type"])
+    textures = {t["name"]: _object_texture(scene, obj, t["name"], t["type"])
                 for t in reflection["textures"]}
     textures.update(extra_textures or {})
     return Inputs(constants=constants, textures=textures, mesh=_mesh(obj, reflection),
                   size=size, seed=0, scene={})
+
+def _object_texture(scene: RenderScene, obj: SceneObject, name: str, kind: str) -> TextureData:
+    """The scene's texture as the shader declares it; the default where the scene gives none."""
+    given = obj.textures.get(name)
+    if given is None:
+        return _default_texture(name, kind)
+    texture = fitted(given, kind)
+    if texture is None:
+        form = {"Texture3D": "{ slices = [...] }", "Texture2DArray": "{ layers = [...] }"}.get(
+            kind, "an image")
+        raise CompileError(Diagnostic.error(
+            f"texture '{name}' of {obj.key} is a {kind} in '{obj.surface.name}', but the scene "
+            f"gives a {given.type}; give it as {form}", TomlFile(scene.path, "scene file").at(
+                "textures")))
+    return texture
+
 
 def _material_value(param: dict[str, Any], given) -> np.ndarray:
     if given is not None:

@@ -31,13 +31,15 @@ one is a diagnostic naming it and the file)::
     scale = 1.0                   # or [x, y, z]
     constants = { glossiness = 40, tint = [1, 0, 0] }
     textures = { diffuseTex = "checker" }   # checker | noise | white | flat-normal | a PNG
+    # or a table (scene_textures.py): { cube = [6 images] }, { equirect = IMAGE },
+    # { layers = [...] } (Texture2DArray), { slices = [...] } (Texture3D); a plain image
+    # bound to a TextureCube is read as an equirectangular panorama
     instances = [[0, 0, 0], [1, 0, 0]]      # instanced: one position each
     bend = 30                     # skinned: bone 1 bent by this many degrees
 """
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,13 +49,13 @@ import numpy as np
 from shadergen.build.scene import OBJECT_KEYS, SCENE_KEYS
 from shadergen.render.core.geometry import PRIMITIVES, load_obj
 from shadergen.render.core.scene_inputs import TextureData
+from shadergen.render.core.scene_textures import scene_texture
 from shadergen.render.core.transforms import world_matrix
 from shadergen.util.naming import MESH_TYPE_NAMES
 from shadergen.util.toml_file import TomlFile
 
 _CAMERA = {"position", "target", "fov", "near", "far"}
 _LIGHT = {"type", "direction", "color", "shadow", "position", "range"}
-PROCEDURAL_TEXTURES = ("checker", "noise", "white", "flat-normal")
 
 
 @dataclass
@@ -210,7 +212,8 @@ def _object(reader: _Reader, base: Path, table: dict, number: int) -> SceneObjec
         raise reader.fail("'constants' must be a table", "constants")
     textures = {}
     for name, value in (table.get("textures") or {}).items():
-        textures[name] = _texture(reader, base, name, value)
+        textures[name] = scene_texture(value, name, base,
+                                       lambda message: reader.fail(message, "textures"))
     instances = []
     if mesh == "instanced":
         for entry in table.get("instances", [[0.0, 0.0, 0.0]]):
@@ -228,37 +231,6 @@ def _object(reader: _Reader, base: Path, table: dict, number: int) -> SceneObjec
         textures=textures, instances=instances,
         bend=reader.number(table, "bend", 0.0, -180.0, 180.0),
         pivot_y=float((y.min() + y.max()) / 2))
-
-
-def _texture(reader: _Reader, base: Path, name: str, value) -> TextureData:
-    if not isinstance(value, str):
-        raise reader.fail(f"texture '{name}' must be a procedural name or a PNG path",
-                          "textures")
-    size = 64
-    if value == "checker":
-        u, v = np.meshgrid(np.arange(size), np.arange(size))
-        on = ((u // 8 + v // 8) % 2).astype(np.float32)
-        texels = np.stack([0.25 + 0.6 * on] * 3 + [np.ones_like(on)], axis=-1)
-    elif value == "noise":
-        rng = np.random.default_rng(zlib.crc32(name.encode()))  # not hash(): salted per run
-        grey = rng.uniform(0.4, 1.0, (size, size)).astype(np.float32)
-        texels = np.stack([grey] * 3 + [np.ones_like(grey)], axis=-1)
-    elif value == "white":
-        texels = np.ones((size, size, 4), np.float32)
-    elif value == "flat-normal":
-        texels = np.ones((size, size, 4), np.float32)
-        texels[..., :3] = (0.5, 0.5, 1.0)
-    else:
-        png = base / value
-        if not png.is_file():
-            raise reader.fail(f"texture '{name}': '{value}' is neither procedural "
-                              f"({', '.join(PROCEDURAL_TEXTURES)}) nor an existing file",
-                              "textures")
-        from PIL import Image
-
-        image = np.asarray(Image.open(png).convert("RGBA"), np.float32) / 255.0
-        texels = image
-    return TextureData("Texture2D", np.ascontiguousarray(texels, np.float32))
 
 
 def _world_points(obj: SceneObject) -> np.ndarray:
