@@ -116,16 +116,40 @@ def test_empty_label_parts_are_malformed(semantic: str, expected: str):
 def test_unknown_widget_lists_known_ones():
     diag = _only_error(_constants("float k : ui_knob_0_1_Knob;"))
     assert diag.message == ("unknown UI widget 'knob' in 'ui_knob_0_1_Knob'; known widgets: "
-                            + ", ".join(WIDGETS))
+                            + ", ".join(WIDGETS) + " (and Unity's toggle, intrange, powerslider)")
     assert diag.location.line == 2
+
+
+def test_unity_widget_names_are_aliases():
+    params, diags = _params(_constants(
+        "float useDetail : ui_toggle_Use_Detail;\n"
+        "    float steps : ui_intrange_1_8_Steps;\n"
+        "    float shininess : ui_powerslider_3_0p01_1_Shininess;\n"
+        "    float flag : ui_checkbox_Flag;\n"
+        "    float rim <string UIWidget = \"IntRange\"; float UIMin = 0; float UIMax = 4;>;\n"
+        "    float on <string UIWidget = \"Toggle\";>;"))
+    assert not diags
+    got = [(p.name, p.widget, p.minimum, p.maximum, p.step, p.extra) for p in params]
+    assert got == [("useDetail", "checkbox", None, None, None, {}),
+                   ("steps", "slider", 1.0, 8.0, 1.0, {}),
+                   ("shininess", "slider", 0.01, 1.0, None, {"power": 3.0}),
+                   ("flag", "checkbox", None, None, None, {}),  # a float toggle, as in Unity
+                   ("rim", "slider", 0.0, 4.0, 1.0, {}),
+                   ("on", "checkbox", None, None, None, {})]
+
+
+def test_unity_enum_is_suggested_what_to_write():
+    diag = _only_error(_constants("float cull : ui_enum_Off_Front_Back;"))
+    assert diag.message.startswith("unknown UI widget 'enum'")
+    assert "use ui_intrange_<min>_<max>_<Label>" in diag.notes[0].message
 
 
 @pytest.mark.parametrize("decl, fragment", [
     ("float tint : ui_color_Tint;", "UI widget 'color' needs a float3 or float4 parameter, "
                                     "but 'tint' is float"),
     ("int3 tint : ui_color_Tint;", "needs a float3 or float4 parameter, but 'tint' is int3"),
-    ("float on : ui_checkbox_On;", "UI widget 'checkbox' needs a bool or int parameter, "
-                                   "but 'on' is float"),
+    ("float3 on : ui_checkbox_On;", "UI widget 'checkbox' needs a scalar (bool, int or float) "
+                                    "parameter, but 'on' is float3"),
     ("bool s : ui_slider_0_1_S;", "UI widget 'slider' needs a numeric scalar or vector "
                                   "parameter, but 's' is bool"),
     ("float4x4 m : ui_drag_0_1_M;", "UI widget 'drag' needs a numeric scalar or vector"),

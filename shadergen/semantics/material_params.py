@@ -11,7 +11,8 @@ Widgets (`MaterialParam.widget`), the documented list:
   maximum, minimum < maximum; an optional positive step.
 - `drag`: an unbounded (or half-bounded) numeric control; numeric scalar or vector.
 - `color`: a colour picker; needs a float-like 3- or 4-vector (`float3`, `half4`, ...).
-- `checkbox`: needs a scalar `bool` or integer (`int`, `uint`, ...).
+- `checkbox`: needs a scalar `bool`, integer (`int`, `uint`, ...) or float (0 or 1, as
+  Unity's `[Toggle]` float properties).
 - `texture`: a texture slot; every `TextureResource` member, and only textures.
 - `none`: present in the reflection, shown without a control.
 
@@ -20,6 +21,12 @@ Semantic form (the seed's), on a `ShaderConstant` or `TextureResource` member::
     ui_slider_<min>_<max>_<Label>        ui_slider_<min>_<max>_<step>_<Label>
     ui_drag_<min>_<max>_<Label>          ui_drag_<min>_<max>_<step>_<Label>
     ui_color_<Label>    ui_checkbox_<Label>    ui_texture_<Label>    ui_none[_<Label>]
+
+Unity's property drawers as aliases: `ui_toggle_<Label>` is `checkbox`,
+`ui_intrange_<min>_<max>_<Label>` a `slider` with step 1, and
+`ui_powerslider_<power>_<min>_<max>_<Label>` a `slider` with `extra.power`; `UIWidget`
+takes `toggle`, `intrange` and `powerslider` too.  `enum` has no widget: the error says
+what to write instead.
 
 Identifiers cannot hold `-` or `.`, so numbers are spelled with `m` for a leading minus and
 `p` for the decimal point: `0`, `255`, `m1` (-1), `0p5` (0.5), `m0p25` (-0.25).  After the
@@ -62,7 +69,15 @@ WIDGETS: tuple[str, ...] = ("checkbox", "color", "drag", "none", "slider", "text
 RENDER_TYPES: tuple[str, ...] = ("opaque", "alphatest", "transparent")
 RENDER_OPTIONS: tuple[str, ...] = ("twosided", "additive")
 
-_WIDGET_ALIASES = {"spinner": "drag"}
+_WIDGET_ALIASES = {"spinner": "drag", "toggle": "checkbox", "intrange": "slider",
+                   "powerslider": "slider"}
+# Unity property drawers with no widget of their own: what to write instead
+_UNITY_SUGGESTIONS = {
+    "enum": "Unity's [Enum] has no widget here: use ui_intrange_<min>_<max>_<Label> (an int "
+            "slider) or ui_checkbox_<Label> for two states",
+    "keywordenum": "Unity's [KeywordEnum] has no widget here: use ui_intrange_<min>_<max>_<Label>",
+    "range": "Unity's Range(min, max) is ui_slider_<min>_<max>_<Label>",
+}
 _FLOAT_SCALARS = frozenset({
     "float", "half", "double", "min16float", "min10float",
     "float16_t", "float32_t", "float64_t",
@@ -278,6 +293,11 @@ class _Fields:
 
 
 def _semantic_usage(widget: str) -> str:
+    if widget == "powerslider":
+        return ("ui_powerslider_<power>_<min>_<max>_<Label> (numbers spelled 0, 255, m1 for -1, "
+                "0p5 for 0.5)")
+    if widget == "intrange":
+        return "ui_intrange_<min>_<max>_<Label>"
     if widget in ("slider", "drag"):
         return (f"ui_{widget}_<min>_<max>_<Label> or ui_{widget}_<min>_<max>_<step>_<Label>"
                 " (numbers spelled 0, 255, m1 for -1, 0p5 for 0.5)")
@@ -298,22 +318,31 @@ def _from_semantic(semantic: ast.Semantic, diags: list[Diagnostic]) -> _Fields |
     """Read `ui_<widget>_<args...>_<Label>`; None (with an error) when it is malformed."""
     text = semantic.name
     parts = text[3:].split("_")
-    widget = parts[0].lower()
+    spelled = parts[0].lower()
+    widget = _WIDGET_ALIASES.get(spelled, spelled)
     if widget not in WIDGETS:
+        hint = _UNITY_SUGGESTIONS.get(spelled)
         diags.append(Diagnostic.error(
-            f"unknown UI widget '{parts[0]}' in '{text}'; known widgets: {', '.join(WIDGETS)}",
-            semantic.span))
+            f"unknown UI widget '{parts[0]}' in '{text}'; known widgets: {', '.join(WIDGETS)} "
+            f"(and Unity's toggle, intrange, powerslider)", semantic.span,
+            [Note(hint)] if hint else []))
         return None
     rest = parts[1:]
     bad = Diagnostic.error(
-        f"malformed UI annotation '{text}': expected {_semantic_usage(widget)}", semantic.span)
+        f"malformed UI annotation '{text}': expected {_semantic_usage(spelled)}", semantic.span)
     fields = _Fields()
     fields.set("widget", widget, semantic)
     if widget in ("slider", "drag"):
+        wanted = {"intrange": 2, "powerslider": 3}.get(spelled, 3)
         numbers: list[float] = []
-        while rest and len(numbers) < 3 and (number := _parse_number(rest[0])) is not None:
+        while rest and len(numbers) < wanted and (number := _parse_number(rest[0])) is not None:
             numbers.append(number)
             rest = rest[1:]
+        if spelled == "powerslider":  # Unity's [PowerSlider(p)]: the power first
+            if len(numbers) < 3 or numbers[0] <= 0:
+                diags.append(bad)
+                return None
+            fields.set("power", numbers.pop(0), semantic)
         if len(numbers) < 2:
             diags.append(bad)
             return None
@@ -321,6 +350,8 @@ def _from_semantic(semantic: ast.Semantic, diags: list[Diagnostic]) -> _Fields |
         fields.set("maximum", numbers[1], semantic)
         if len(numbers) == 3:
             fields.set("step", numbers[2], semantic)
+        if spelled == "intrange":  # Unity's [IntRange]: whole steps
+            fields.set("step", 1.0, semantic)
     if widget == "none" and not rest:
         return fields
     if not rest or any(not part for part in rest):
@@ -404,11 +435,15 @@ def _from_annotations(decl_name: str, entries: list[ast.Annotation],
         elif known == "UIWidget":
             widget = _WIDGET_ALIASES.get(value.lower(), value.lower())
             if widget not in WIDGETS:
+                hint = _UNITY_SUGGESTIONS.get(value.lower())
                 diags.append(Diagnostic.error(
                     f"unknown UIWidget '{value}' on '{decl_name}'; known widgets: "
-                    f"{', '.join(WIDGETS)}", entry.value.span or entry.span))
+                    f"{', '.join(WIDGETS)} (and Unity's toggle, intrange, powerslider)",
+                    entry.value.span or entry.span, [Note(hint)] if hint else []))
                 continue
             fields.set("widget", widget, entry)
+            if value.lower() == "intrange" and "step" not in fields.values:
+                fields.set("step", 1.0, entry)
         else:
             number_or_text = value if known == "UIName" else float(value)
             fields.set(_FIELD_OF_ENTRY[known], number_or_text, entry)
@@ -441,9 +476,9 @@ def _check_widget(name: str, spec: ast.TypeSpec, values: dict[str, Any], at: ast
     elif widget == "color":
         if shape is None or shape[2] or shape[0] not in _FLOAT_SCALARS or shape[1] not in (3, 4):
             need = "a float3 or float4 parameter"
-    elif widget == "checkbox":
-        if shape is None or shape[1] != 1 or shape[0] not in _INT_SCALARS | {"bool"}:
-            need = "a bool or int parameter"
+    elif widget == "checkbox":  # a float toggle too, as Unity's [Toggle] float properties
+        if shape is None or shape[1] != 1 or shape[0] not in _SCALARS:
+            need = "a scalar (bool, int or float) parameter"
     elif widget == "texture" and not _is_texture(spec):
         need = "a texture resource"
     if need is not None:
@@ -509,7 +544,8 @@ def _param(decl: ast.VarDecl, declarator: ast.Declarator,
         name=name, type_name=_type_text(decl.type) + _dims_text(declarator),
         widget=values["widget"], label=values.get("label", name),
         minimum=values.get("minimum"), maximum=values.get("maximum"), step=values.get("step"),
-        default=_default(decl, declarator, diags), extra=extra)
+        default=_default(decl, declarator, diags),
+        extra={**({"power": values["power"]} if "power" in values else {}), **extra})
 
 
 def _dims_text(declarator: ast.Declarator) -> str:
