@@ -7,7 +7,7 @@
 //
 // Registers are fixed so that an engine binds the same slot in every variant:
 // b0 PerFrame, b1 PerObject, b2 the surface's ShaderConstant block, b3 Skinning;
-// s0 samplerLinear, s1 samplerPoint.  The surface's own textures start at t0.
+// s0-s4 the engine samplers below.  The surface's own textures start at t0.
 // Resources that only some passes offer (the light buffer, the forward pass's
 // lights, ...) are declared by each pass in its folder (`resources.hlsli` beside
 // `pass.toml`) in the registers reserved for passes: b4-b7, t64-t127, s12-s15, u4-u7.
@@ -36,8 +36,14 @@ cbuffer Skinning : register(b3)
     float4x4 bonePalette[64];
 };
 
-SamplerState samplerLinear : register(s0);
-SamplerState samplerPoint  : register(s1);
+// Engine samplers. HLSL source cannot state a sampler's state, so each one's filter,
+// address mode and comparison are listed in shadergen/codegen/sampler_states.py and in
+// every variant's reflection (`samplers[].state`); an engine creates them from there.
+SamplerState samplerLinear      : register(s0);  // linear, wrap
+SamplerState samplerPoint       : register(s1);  // point, wrap
+SamplerState samplerLinearClamp : register(s2);  // linear, clamp to edge
+SamplerState samplerPointClamp  : register(s3);  // point, clamp to edge
+SamplerComparisonState samplerShadow : register(s4);  // linear, clamp, compares <= (depth maps)
 
 // G-buffer encoding of the light pre-pass geometry pass: view-independent normal in
 // [0, 1]^3 and glossiness (the seed's 0..255 slider range) in [0, 1].

@@ -16,7 +16,8 @@ ENGINE = data_dir("templates") / "engine.hlsli"
 VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", "cameraPos",
               "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
               "normalToGBuffer",
-              "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor"}
+              "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
+              "samplerLinearClamp", "samplerPointClamp", "samplerShadow"}
 
 
 def _declared(unit: ast.TranslationUnit) -> set[str]:
@@ -74,3 +75,11 @@ def test_engine_include_compiles_when_every_name_is_used(tmp_path):
         "}\n")
     spirv = compile_hlsl(shader, "frag", include_dirs=[ENGINE.parent])
     assert spirv.startswith(b"\x03\x02\x23\x07")  # the SPIR-V magic number
+
+
+def test_every_engine_sampler_has_a_documented_state():
+    from shadergen.codegen.sampler_states import ENGINE_SAMPLER_STATES
+    unit = parse(ENGINE)
+    samplers = {d.name for decl in unit.decls if isinstance(decl, ast.VarDecl)
+                and decl.type.name.startswith("Sampler") for d in decl.declarators}
+    assert samplers == set(ENGINE_SAMPLER_STATES)

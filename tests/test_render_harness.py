@@ -375,3 +375,48 @@ def test_mismatched_program_is_reported():
         render({"vertex": stray_uniform}, reflection, inputs)
     with pytest.raises(HarnessError, match="not a reflected cbuffer member"):
         render({"vertex": stray_uniform}, reflection, inputs, interface="plain")
+
+
+# ------------------------------------------------------------------ sampler states
+
+def _sampler_entry(name: str, slot: int) -> dict:
+    from shadergen.codegen.sampler_states import sampler_state
+    return {"name": name, "kind": "sampler", "type": "SamplerState", "register": f"s{slot}",
+            "slot": slot, "stages": ["pixel"], "state": sampler_state(name)}
+
+
+STATE_PS = """#version 450 core
+uniform sampler2D tex_samplerPoint;
+uniform sampler2D tex_samplerPointClamp;
+uniform sampler2DShadow depth_samplerShadow;
+layout(location = 0) out vec4 first;
+layout(location = 1) out vec4 second;
+void main()
+{
+    first = vec4(texture(tex_samplerPoint, vec2(1.3, 0.5)).rg,
+                 texture(tex_samplerPointClamp, vec2(1.3, 0.5)).rg);
+    second = vec4(texture(depth_samplerShadow, vec3(0.5, 0.5, 0.4)),
+                  texture(depth_samplerShadow, vec3(0.5, 0.5, 0.6)), 0.0, 1.0);
+}
+"""
+
+
+def test_samplers_follow_the_reflected_state():
+    """Wrap against clamp on one texture, and a comparison sampler on a depth map."""
+    from shadergen.render.core.scene_inputs import TextureData
+    reflection = {**UBO_REFLECTION, "constant_buffers": UBO_REFLECTION["constant_buffers"][:1],
+                  "textures": [{"name": "tex", "type": "Texture2D"},
+                               {"name": "depth", "type": "Texture2D"}],
+                  "samplers": [_sampler_entry("samplerPoint", 1),
+                               _sampler_entry("samplerPointClamp", 3),
+                               _sampler_entry("samplerShadow", 4)]}
+    inputs = make_inputs(reflection, seed=1, size=(8, 8))
+    inputs.textures["tex"] = TextureData("Texture2D", np.array(
+        [[[1, 0, 0, 1], [0, 1, 0, 1]]], np.float32))       # red | green
+    inputs.textures["depth"] = TextureData("Texture2D", np.full((4, 4, 4), 0.5, np.float32))
+    result = render({"vertex": UBO_VS, "pixel": STATE_PS}, reflection, inputs)
+    covered = result.depth < 1.0
+    wrapped_and_clamped = result.targets["first"][covered]
+    assert np.allclose(wrapped_and_clamped, [1, 0, 0, 1])  # wrap: u 0.3 red; clamp: edge green
+    compared = result.targets["second"][covered]
+    assert np.allclose(compared[:, :2], [1, 0])            # 0.4 <= 0.5 passes, 0.6 does not

@@ -3,7 +3,7 @@
 `ShaderConstant` becomes `cbuffer Material : register(b2)`; `TextureResource`
 members become textures bound from `t0` on, in declaration order; user
 textures, samplers and cbuffers without a register get the next free one in the
-surface's range (`semantics/registers.py`: b8-b13, t0-t63, s2-s11, u0-u3).
+surface's range (`semantics/registers.py`: b8-b13, t0-t63, s5-s11, u0-u3).
 Registers are assigned once per surface, over everything it declares, so a
 resource binds to the same slot in every pass and mesh type however much of the
 program a stage keeps.  Every cbuffer member gets an explicit `packoffset` from

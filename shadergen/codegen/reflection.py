@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
+from shadergen.codegen.sampler_states import sampler_state
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
 from shadergen.semantics.registers import REGISTER_RANGES
 
@@ -102,7 +103,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
         "render_targets": [t.to_json() for t in spec.targets],
         "constant_buffers": by_slot(list(cbuffers.values())),
         "textures": by_slot([r for r in resources.values() if r["kind"] == "texture"]),
-        "samplers": by_slot([r for r in resources.values() if r["kind"] == "sampler"]),
+        "samplers": by_slot([{**r, "state": sampler_state(r["name"])}
+                             for r in resources.values() if r["kind"] == "sampler"]),
         "uavs": by_slot([r for r in resources.values() if r["kind"] == "uav"]),
         "material_parameters": params,
         "render_state": program.render_state.to_json(),

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 # owner -> register class -> inclusive (first, last)
 REGISTER_RANGES: dict[str, dict[str, tuple[int, int]]] = {
-    "engine": {"b": (0, 3), "s": (0, 1)},        # b2 is the surface's ShaderConstant block
-    "surface": {"b": (8, 13), "t": (0, 63), "s": (2, 11), "u": (0, 3)},
+    "engine": {"b": (0, 3), "s": (0, 4)},        # b2 is the surface's ShaderConstant block
+    "surface": {"b": (8, 13), "t": (0, 63), "s": (5, 11), "u": (0, 3)},
     "pass": {"b": (4, 7), "t": (64, 127), "s": (12, 15), "u": (4, 7)},
 }
 

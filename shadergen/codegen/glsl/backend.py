@@ -57,6 +57,7 @@ class GlslBackend(Backend):
         members: dict[str, CBufferMember] = {}
         blocks: dict[str, dict[str, Any]] = {}
         textures: dict[str, T.Type] = {}
+        comparison: set[str] = set()  # comparison samplers: their pairs are shadow samplers
         models: dict[int, Any] = {}
         printed_as: dict[int, ast.FunctionDecl] = {}
         printed: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
@@ -77,6 +78,9 @@ class GlslBackend(Backend):
                     symbol = item.model.symbols.get(id(declarator))
                     if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
                         textures[declarator.name] = symbol.type
+                    elif isinstance(symbol, Symbol) and isinstance(symbol.type, T.SamplerType) \
+                            and symbol.type.kind == "SamplerComparisonState":
+                        comparison.add(declarator.name)
                 continue
             models[id(decl)] = item.model
             if isinstance(decl, ast.FunctionDecl):
@@ -88,8 +92,9 @@ class GlslBackend(Backend):
             name = f"{texture}_{sampler or 'texel'}"
             if texture not in textures:
                 raise GlslError(f"'{texture}' is not a texture this stage binds")
+            shadow = "Shadow" if sampler in comparison else ""
             pairs.setdefault(name, {"name": name, "texture": texture, "sampler": sampler,
-                                    "type": sampler_type(textures[texture])})
+                                    "type": sampler_type(textures[texture]) + shadow})
             return name
 
         struct_fields = _struct_fields(printed, models, context["interface"])

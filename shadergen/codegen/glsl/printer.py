@@ -561,6 +561,18 @@ class GlslPrinter(CPrinter):
                 function = "textureOffset"
             narrow = "" if method == "Gather" else self._narrow(node.object)
             return f"{function}({combined}, {', '.join(rest)}){narrow}"
+        if method in ("SampleCmp", "SampleCmpLevelZero"):  # a shadow sampler: the
+            sampler = args[0]                             # reference is the last coordinate
+            if not isinstance(sampler, ast.Identifier):
+                raise GlslError("a sampler that is not a named global")
+            combined = self._combined(texture, sampler.name)
+            coords, reference = args[1], args[2]
+            t = self._type(coords)
+            size = t.size if isinstance(t, T.VectorType) else 1
+            point = f"vec{size + 1}({self.expr(coords, ASSIGN)}, {self.expr(reference, ASSIGN)})"
+            if method == "SampleCmpLevelZero" and size <= 2:
+                return f"textureLod({combined}, {point}, 0.0)"
+            return f"texture({combined}, {point})"
         if method == "Load":
             combined = self._combined(texture, None)
             location = self.expr(args[0], POSTFIX)

@@ -43,7 +43,8 @@ INTERFACES = ("ubo", "plain")
 # GL enums this module needs
 _GL_FLOAT, _GL_INT, _GL_UNSIGNED_INT = 0x1406, 0x1404, 0x1405
 _SAMPLER_TEXTURE_TYPES = {0x8B5E: "Texture2D", 0x8B5F: "Texture3D", 0x8B60: "TextureCube",
-                          0x8DC1: "Texture2DArray"}
+                          0x8DC1: "Texture2DArray", 0x8B62: "Texture2D"}
+_SHADOW_SAMPLER_TYPES = frozenset({0x8B62})  # sampler2DShadow: a depth texture, compared
 _ALL_SAMPLER_TYPES = frozenset({
     *range(0x8B5D, 0x8B65),     # sampler1D .. sampler2DRectShadow
     *range(0x8DC0, 0x8DC6),     # sampler1DArray .. samplerCubeShadow
@@ -52,7 +53,6 @@ _ALL_SAMPLER_TYPES = frozenset({
     *range(0x9108, 0x910E),     # sampler2DMS*
 })
 _SPIRV_CROSS_DUMMY = "SPIRV_Cross_DummySampler"
-_POINT_SAMPLERS = frozenset({"samplerPoint"})
 
 def _members(program: Any) -> dict[str, Any]:
     return {name: program[name] for name in program}
@@ -128,12 +128,31 @@ def _texture(ctx: Any, texture: TextureData) -> Any:
     raise HarnessError(f"texture type '{texture.type}' is not supported")
 
 
-def _bind_samplers(ctx: Any, sampler_uniforms: list[Any], reflection: Reflection,
-                   inputs: Inputs, interface: str, keep: list[Any]) -> None:
+def _depth_texture(ctx: Any, texture: TextureData) -> Any:
+    """A Texture2D's red channel as a depth texture (what a comparison sampler reads)."""
+    depth = np.ascontiguousarray(texture.data[..., 0], dtype=np.float32)
+    height, width = depth.shape
+    return ctx.depth_texture((width, height), depth.tobytes())
+
+
+def _sampler(ctx: Any, state: Mapping[str, Any] | None, texel_fetch: bool) -> Any:
+    """A GL sampler for the reflection's sampler state (linear wrap where it has none)."""
     import moderngl
 
+    state = state or {"filter": "linear", "address": "wrap", "comparison": None}
+    kind = moderngl.NEAREST if texel_fetch or state["filter"] == "point" else moderngl.LINEAR
+    wrap = state["address"] == "wrap"
+    sampler = ctx.sampler(repeat_x=wrap, repeat_y=wrap, repeat_z=wrap, filter=(kind, kind))
+    if state["comparison"] == "less_equal":
+        sampler.compare_func = "<="
+    return sampler
+
+
+def _bind_samplers(ctx: Any, sampler_uniforms: list[Any], reflection: Reflection,
+                   inputs: Inputs, interface: str, keep: list[Any]) -> None:
     names = _sampler_names(reflection, interface)
-    textures: dict[str, Any] = {}
+    states = {s["name"]: s.get("state") for s in reflection.get("samplers") or ()}
+    textures: dict[tuple[str, bool], Any] = {}
     for unit, uniform in enumerate(sorted(sampler_uniforms, key=lambda u: u.name)):
         if uniform.name not in names:
             raise HarnessError(f"sampler uniform '{uniform.name}' names no reflected texture "
@@ -146,14 +165,14 @@ def _bind_samplers(ctx: Any, sampler_uniforms: list[Any], reflection: Reflection
         if expected != data.type:
             raise HarnessError(f"sampler uniform '{uniform.name}' (GL type {uniform.gl_type:#x})"
                                f" does not sample a {data.type}")
-        if texture_name not in textures:
-            textures[texture_name] = _texture(ctx, data)
-            keep.append(textures[texture_name])
-        point = sampler_name is None or sampler_name in _POINT_SAMPLERS
-        kind = moderngl.NEAREST if point else moderngl.LINEAR
-        sampler = ctx.sampler(repeat_x=True, repeat_y=True, repeat_z=True, filter=(kind, kind))
+        shadow = uniform.gl_type in _SHADOW_SAMPLER_TYPES
+        key = (texture_name, shadow)
+        if key not in textures:
+            textures[key] = _depth_texture(ctx, data) if shadow else _texture(ctx, data)
+            keep.append(textures[key])
+        sampler = _sampler(ctx, states.get(sampler_name), sampler_name is None)
         keep.append(sampler)
-        textures[texture_name].use(location=unit)
+        textures[key].use(location=unit)
         sampler.use(location=unit)
         uniform.value = unit
 

@@ -3,14 +3,18 @@
 cbuffer PerFrame : register(b0)
 {
     float3 cameraPos : packoffset(c16);
-    float2 renderTargetSizeInv : packoffset(c17);
 };
 
 SamplerState samplerLinear : register(s0);
 
 SamplerState samplerPoint : register(s1);
 
-Texture2D lightBuffer : register(t64);
+cbuffer Lighting : register(b4)
+{
+    float3 lightDirection : packoffset(c0);
+    float3 lightColor : packoffset(c1);
+    float3 ambientColor : packoffset(c2);
+};
 
 struct SUF_FUNC_INPUT
 {
@@ -26,8 +30,8 @@ struct SUF_FUNC_INPUT
 
 struct SUF_FUNC_OUTPUT
 {
+    float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 specular;
     float3 emission;
     float alpha;
@@ -36,13 +40,12 @@ struct SUF_FUNC_OUTPUT
 
 struct LIGHT_FUNC_INPUT
 {
+    float3 normal;
     float3 diffuse;
-    float glossiness;
     float3 specular;
     float3 emission;
     float alpha;
     float occlusion;
-    float4 pxPos;
 };
 
 struct LIGHT_FUNC_OUTPUT
@@ -58,7 +61,6 @@ cbuffer Material : register(b2)
     float cutoff : packoffset(c4.w);
     float2 offsets[3] : packoffset(c5);
     row_major float3x3 colorMatrix : packoffset(c8);
-    float glossiness : packoffset(c10.w);
 };
 
 #line 20 "tests/surfaces/kitchen_sink.surf.hlsl"
@@ -77,7 +79,7 @@ Texture3D noiseTex : register(t3);
 Texture2D detailTex : register(t4);
 
 #line 33 "tests/surfaces/kitchen_sink.surf.hlsl"
-SamplerState detailSampler : register(s2);
+SamplerState detailSampler : register(s5);
 
 struct Layer
 {
@@ -121,9 +123,9 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     float3 base = lerp(albedo.rgb, l.color, l.weight) * tint + blurredDetail(input.uv0);
     float3 n = normalize(mul(float3(0, 0, 1), input.tbn) + input.normal);
     float3 v = normalize(cameraPos - input.worldPos);
-#line 93 "tests/surfaces/kitchen_sink.surf.hlsl"
+    output.normal = n;
     output.diffuse = mul(base, colorMatrix) * input.color.rgb;
-    output.glossiness = glossiness;
+#line 95 "tests/surfaces/kitchen_sink.surf.hlsl"
     output.specular = envTex.SampleLevel(samplerLinear, reflect(-v, n), 0).rgb;
     output.emission = noiseTex.Sample(samplerPoint, input.worldPos * 0.1f).rrr * 0.05f;
     output.alpha = albedo.a;
@@ -131,15 +133,16 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     return output;
 }
 
-LIGHT_FUNC_OUTPUT lightFuncLPP(LIGHT_FUNC_INPUT input)
+#line 111 "tests/surfaces/kitchen_sink.surf.hlsl"
+LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {
     LIGHT_FUNC_OUTPUT output;
-    float4 light = lightBuffer.Sample(samplerPoint, input.pxPos.xy * renderTargetSizeInv);
-    float3 c = input.diffuse * light.rgb + input.specular * light.a * input.glossiness / 255.0f;
+    float ndl = saturate(dot(normalize(input.normal), normalize(lightDirection)));
+    float3 c = input.diffuse * (ambientColor + lightColor * ndl) + input.specular;
     output.color = float4(c * input.occlusion + input.emission, input.alpha);
     return output;
 }
-#line 143 "${file}"
+#line 146 "${file}"
 
 struct SHADERGEN_PS_OUTPUT
 {
@@ -151,14 +154,13 @@ SHADERGEN_PS_OUTPUT main(SUF_FUNC_INPUT fragment)
     SUF_FUNC_OUTPUT surface = sufFunc(fragment);
     SHADERGEN_PS_OUTPUT result;
     LIGHT_FUNC_INPUT light;
+    light.normal = surface.normal;
     light.diffuse = surface.diffuse;
-    light.glossiness = surface.glossiness;
     light.specular = surface.specular;
     light.emission = surface.emission;
     light.alpha = surface.alpha;
     light.occlusion = surface.occlusion;
-    light.pxPos = fragment.position;
 
-    result.color = lightFuncLPP(light).color;
+    result.color = lightFuncForward(light).color;
     return result;
 }
