@@ -28,7 +28,7 @@ class HlslPrinter(CPrinter):
             names = ", ".join(self.declarator(d) for d in node.declarators)
             return [f"{pad}typedef {head} {names};"]
         if isinstance(node, ast.BufferDecl):
-            head = f"{node.kind} {node.name}"
+            head = self._attribute_prefix(node.attributes) + f"{node.kind} {node.name}"
             if node.register is not None:
                 head += " : " + self.qualifier(node.register)
             return self.braced(pad + head, node.members, depth) + [pad + "};"]
@@ -40,6 +40,12 @@ class HlslPrinter(CPrinter):
                        else "TextureResource")
             return self.braced(pad + keyword, node.members, depth) + [pad + "};"]
         return super().decl(node, depth)
+
+    def _attribute_prefix(self, attributes: list[ast.Attribute]) -> str:
+        return "".join(self.attribute(a) + " " for a in attributes)
+
+    def var_decl(self, node: ast.VarDecl) -> str:
+        return self._attribute_prefix(node.attributes) + super().var_decl(node)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
         if not node.args:
@@ -63,7 +69,12 @@ class HlslPrinter(CPrinter):
         return "".join(" : " + self.qualifier(q) for q in qualifiers)
 
     def declarator_suffix(self, node: ast.Declarator) -> str:
-        text = self.qualifiers(node.qualifiers)
+        text = ""
+        if node.sampler_state is not None:
+            entries = "".join(f" {e.name} = {self.init_value(e.value)};"
+                              for e in node.sampler_state)
+            text += f" {{{entries} }}"
+        text += self.qualifiers(node.qualifiers)
         if node.annotations is not None:
             entries = " ".join(
                 f"{self.type_spec(a.type)} {a.name} = {self.init_value(a.value)};"
@@ -75,16 +86,18 @@ class HlslPrinter(CPrinter):
         return self.qualifiers(node.qualifiers)
 
     def param(self, node: ast.Param) -> str:
-        text = " ".join([*node.modifiers, self.type_spec(node.type), node.name])
+        text = self._attribute_prefix(node.attributes) + " ".join(
+            [*node.modifiers, self.type_spec(node.type), node.name])
         text += self.dims(node.array_dims) + self.qualifiers(node.qualifiers)
         if node.default is not None:
             text += " = " + self.init_value(node.default)
         return text
 
     def attribute(self, node: ast.Attribute) -> str:
-        if node.args is None:
-            return f"[{node.name}]"
-        return f"[{node.name}({', '.join(self.expr(a, ASSIGN) for a in node.args)})]"
+        text = node.name
+        if node.args is not None:
+            text += f"({', '.join(self.expr(a, ASSIGN) for a in node.args)})"
+        return f"[[{text}]]" if "::" in node.name else f"[{text}]"
 
     def attribute_lines(self, attributes: list[ast.Attribute], pad: str) -> list[str]:
         return [pad + self.attribute(a) for a in attributes]
