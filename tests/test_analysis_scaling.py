@@ -94,10 +94,12 @@ def test_nesting_depth_costs_linearly(tmp_path, monkeypatch):
 
 
 def test_nested_loops_still_prune(tmp_path, monkeypatch):
-    """Deep nesting keeps the analysis exact: the dead accumulator goes, the rest stays."""
+    """Deep nesting keeps the analysis exact: the dead accumulators go, the rest stays.
+    `acc` feeds only the diffuse (which gbuffer does not consume) and `mk`'s `v`, which
+    the `.b` gbuffer reads never uses: the parameter goes, and `acc` with it."""
     _, pixel = _visits(tmp_path, monkeypatch, surface(depth=12, statements=10))
-    assert "dead" not in pixel
-    assert "acc" in pixel and "i11" in pixel
+    assert "dead" not in pixel and "acc" not in pixel
+    assert "Pair mk(float s)" in pixel and "w = w + mk(w).b;" in pixel and "i11" in pixel
 
 
 def test_statements_per_body_cost_linearly(tmp_path, monkeypatch):
