@@ -40,8 +40,11 @@ def _mutant(rng: random.Random, source: Path) -> str:
 
 def test_mutated_surfaces_compile_in_every_variant(tmp_path):
     rng = random.Random(20261212)
+    # the samples and the hand-written test surfaces (not the Unity ports, which have their
+    # own tests): the seeded population this test's counts were set for
     sources = sorted([*(ROOT / "samples").glob("*.surf.hlsl"),
-                      *(ROOT / "tests" / "surfaces").glob("*.surf.hlsl")])
+                      *(p for p in (ROOT / "tests" / "surfaces").glob("*.surf.hlsl")
+                        if not p.name.startswith("unity_"))])
     shutil.copytree(ROOT / "samples" / "include", tmp_path / "include")
     passes = list(discover_passes().values())
     shaders: list[tuple[Path, str]] = []
