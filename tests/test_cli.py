@@ -87,6 +87,9 @@ def test_a_command_without_its_extra_says_which_to_install(tmp_path):
     assert result.stderr == ("shadergen: error: 'render' needs numpy, which is not installed: "
                              "pip install -e '.[render]' (or '.[all]' for every command)\n")
     assert not (tmp_path / "x.png").exists()
+    checked = subprocess.run([sys.executable, "-c", code, "check", str(SAMPLES / "seed.surf.hlsl")],
+                             capture_output=True, text=True, cwd=ROOT)
+    assert checked.returncode == 0, checked.stderr  # check needs no extra
 
 
 def test_the_all_extra_holds_every_optional_package():

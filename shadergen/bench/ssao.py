@@ -17,8 +17,6 @@ import statistics
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from shadergen.bench.base import Benchmark, BenchResult
 
 COLUMNS = ["variant", "ms", "ms_min", "wall_ms", "rmse", "bias", "rmse_power_fit", "exponent",
@@ -71,6 +69,8 @@ def _scene(path: Path):
 
 def run(args: argparse.Namespace) -> BenchResult:
     from dataclasses import replace
+
+    import numpy as np  # here, not at the top: listing the benchmarks must not need numpy
 
     from shadergen.bench.device import gl, host
     from shadergen.render.ssao.chain import AoChain

@@ -79,7 +79,8 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
 
 
 # optional packages, by the extra of pyproject.toml that installs them
-_EXTRAS = {"numpy": "render", "moderngl": "render", "PIL": "render", "matplotlib": "bench"}
+_EXTRAS = {"numpy": "render", "moderngl": "render", "PIL": "render", "embreex": "render",
+           "scipy": "render", "matplotlib": "bench"}
 _RECURSION_LIMIT = 400_000
 _STACK_BYTES = 1024 * 1024 * 1024
 
