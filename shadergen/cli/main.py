@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 
 from shadergen.build.driver import CANCELLED
 from shadergen.cli import (
+    bake,
     bench,
     build,
     check,
@@ -28,7 +29,7 @@ from shadergen.cli import (
 from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
 from shadergen.util.version import __version__
 
-COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bench)
+COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bake, bench)
 
 
 def _build_parser() -> argparse.ArgumentParser:
