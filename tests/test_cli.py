@@ -96,5 +96,6 @@ def test_the_all_extra_holds_every_optional_package():
     import tomllib
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
         "optional-dependencies"]
-    optional = {p for name in ("render", "bench") for p in extras[name]}
+    optional = {p for name, packages in extras.items() if name not in ("test", "all")
+                for p in packages}
     assert optional <= set(extras["all"])

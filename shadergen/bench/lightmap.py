@@ -21,11 +21,13 @@ import argparse
 import os
 import time
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host
+
+if TYPE_CHECKING:  # imported where used: listing the benchmarks must not need numpy
+    import numpy as np
 
 COLUMNS = ["photons", "gather_rays", "sampling", "jobs", "normal", "reconstruction", "bake_s",
            "cpu_s", "rel_rmse", "l1_floor", "nonfinite"]
@@ -78,6 +80,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> BenchResult:
+    import numpy as np
+
     from shadergen.render.core.scene_file import load_render_scene
     from shadergen.render.lightmap import sh
     from shadergen.render.lightmap.bake import BakeSettings, bake, process_executor
@@ -170,6 +174,8 @@ def run(args: argparse.Namespace) -> BenchResult:
 
 def _tilted(normals: np.ndarray, faces: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """Normals turned by TILT_DEGREES towards random tangents, kept above the surface."""
+    import numpy as np
+
     from shadergen.render.lightmap.sampling import frames
 
     tangent, bitangent = frames(normals)
@@ -183,6 +189,8 @@ def _tilted(normals: np.ndarray, faces: np.ndarray, rng: np.random.Generator) ->
 
 
 def _rel_rmse(estimate: np.ndarray, truth: np.ndarray, mean: float) -> float:
+    import numpy as np
+
     return float(np.sqrt(np.mean((estimate - truth) ** 2)) / max(mean, 1e-30))
 
 

@@ -81,7 +81,7 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
 
 # optional packages, by the extra of pyproject.toml that installs them
 _EXTRAS = {"numpy": "render", "moderngl": "render", "PIL": "render", "embreex": "render",
-           "scipy": "render", "matplotlib": "bench"}
+           "scipy": "render", "xatlas": "bake", "matplotlib": "bench"}
 _RECURSION_LIMIT = 400_000
 _STACK_BYTES = 1024 * 1024 * 1024
 
