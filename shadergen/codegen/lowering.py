@@ -3,7 +3,7 @@
 `ShaderConstant` becomes `cbuffer Material : register(b2)`; `TextureResource`
 members become textures bound from `t0` on, in declaration order; user
 textures, samplers and cbuffers without a register get the next free one in the
-surface's range (`semantics/registers.py`: b8-b13, t0-t63, s2-s11, u0-u3).
+surface's range (`semantics/registers.py`: b8-b13, t0-t63, s5-s11, u0-u3).
 Registers are assigned once per surface, over everything it declares, so a
 resource binds to the same slot in every pass and mesh type however much of the
 program a stage keeps.  Every cbuffer member gets an explicit `packoffset` from
@@ -103,6 +103,17 @@ class Lowering:
         if id(item) not in self._results:
             self._results[id(item)] = self._lower(item)
         return self._results[id(item)]
+
+    def surface_binding(self, name: str) -> Binding | None:
+        """The binding a surface resource has in every variant, bound there or not."""
+        return next((b for lowered in self._results.values() for b in lowered.bindings
+                     if b.name == name and b.kind != "cbuffer"), None)
+
+    def material_offset(self, name: str) -> int | None:
+        """A material constant's offset in `Material`, fixed per surface."""
+        return next((m.offset for lowered in self._results.values()
+                     if lowered.layout is not None and lowered.layout.name == MATERIAL_CBUFFER
+                     for m in lowered.layout.packed.members if m.name == name), None)
 
     def _explicit(self, item: Item) -> list[str]:
         decl = item.decl

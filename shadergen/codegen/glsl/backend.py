@@ -57,7 +57,9 @@ class GlslBackend(Backend):
         members: dict[str, CBufferMember] = {}
         blocks: dict[str, dict[str, Any]] = {}
         textures: dict[str, T.Type] = {}
+        comparison: set[str] = set()  # comparison samplers: their pairs are shadow samplers
         models: dict[int, Any] = {}
+        printed_as: dict[int, ast.FunctionDecl] = {}
         printed: dict[str, list[ast.Node]] = {"engine": [], "user": [], "lighting": []}
         for item in request.selection.items:
             lowered = surface.lowering.lowered(item)
@@ -76,8 +78,13 @@ class GlslBackend(Backend):
                     symbol = item.model.symbols.get(id(declarator))
                     if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
                         textures[declarator.name] = symbol.type
+                    elif isinstance(symbol, Symbol) and isinstance(symbol.type, T.SamplerType) \
+                            and symbol.type.kind == "SamplerComparisonState":
+                        comparison.add(declarator.name)
                 continue
             models[id(decl)] = item.model
+            if isinstance(decl, ast.FunctionDecl):
+                printed_as[id(item.decl)] = printed_as[id(lowered.decl)] = decl
             printed[item.origin.split(":")[0]].append(decl)
         pairs: dict[str, dict[str, Any]] = {}
 
@@ -85,13 +92,14 @@ class GlslBackend(Backend):
             name = f"{texture}_{sampler or 'texel'}"
             if texture not in textures:
                 raise GlslError(f"'{texture}' is not a texture this stage binds")
+            shadow = "Shadow" if sampler in comparison else ""
             pairs.setdefault(name, {"name": name, "texture": texture, "sampler": sampler,
-                                    "type": sampler_type(textures[texture])})
+                                    "type": sampler_type(textures[texture]) + shadow})
             return name
 
         struct_fields = _struct_fields(printed, models, context["interface"])
         printer = GlslPrinter(lambda node: models.get(id(node), surface.checked.model), members,
-                              struct_fields, combined)
+                              struct_fields, combined, printed_as)
         texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
                  for origin, decls in printed.items()}
 

@@ -148,9 +148,13 @@ class GlslPrinter(CPrinter):
     def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
                  cbuffer_members: Mapping[str, CBufferMember],
                  struct_fields: Mapping[str, list[T.Type]],
-                 combined: Callable[[str, str | None], str]) -> None:
+                 combined: Callable[[str, str | None], str],
+                 printed_as: Mapping[int, ast.FunctionDecl] | None = None) -> None:
         super().__init__()
         self.model_of = model_of
+        # a function's printed (pruned) copy by the id of its original: a call's arguments
+        # follow the copy's parameters, which may be fewer
+        self.printed_as = printed_as or {}
         self.members = cbuffer_members
         self.struct_fields = struct_fields
         self.combined = combined
@@ -541,7 +545,8 @@ class GlslPrinter(CPrinter):
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         args = node.args
         if isinstance(symbol, FunctionSymbol):
-            return f"{self.name(node.name)}({self._user_args(symbol.decl, args)})"
+            callee = self.printed_as.get(id(symbol.decl), symbol.decl)
+            return f"{self.name(node.name)}({self._user_args(callee, args)})"
         name = node.name
         if name == "mul":
             a, b = args
@@ -636,6 +641,18 @@ class GlslPrinter(CPrinter):
                 function = "textureOffset"
             narrow = "" if method == "Gather" else self._narrow(node.object)
             return f"{function}({combined}, {', '.join(rest)}){narrow}"
+        if method in ("SampleCmp", "SampleCmpLevelZero"):  # a shadow sampler: the
+            sampler = args[0]                             # reference is the last coordinate
+            if not isinstance(sampler, ast.Identifier):
+                raise GlslError("a sampler that is not a named global")
+            combined = self._combined(texture, sampler.name)
+            coords, reference = args[1], args[2]
+            t = self._type(coords)
+            size = t.size if isinstance(t, T.VectorType) else 1
+            point = f"vec{size + 1}({self.expr(coords, ASSIGN)}, {self.expr(reference, ASSIGN)})"
+            if method == "SampleCmpLevelZero" and size <= 2:
+                return f"textureLod({combined}, {point}, 0.0)"
+            return f"texture({combined}, {point})"
         if method == "Load":
             combined = self._combined(texture, None)
             location = self.expr(args[0], POSTFIX)
