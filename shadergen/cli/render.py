@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -22,7 +21,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     rendering.add_argument("renderer", choices=("lpp", "forward"),
                            help="lpp: the light pre-pass; forward: the forward pass only")
     rendering.add_argument("--scene", required=True, metavar="FILE")
-    rendering.add_argument("-o", "--output", required=True, metavar="PNG")
+    rendering.add_argument("-o", "--output", required=True, metavar="FILE",
+                           help="out.png: tone-mapped 8-bit; out.exr or out.npy: the AOV's "
+                                "linear float32 data (see the README)")
     rendering.add_argument("--size", default="256x192", metavar="WxH")
     rendering.add_argument("--aov", default="color",
                            choices=("color", "normal", "depth", "light", "albedo"))
@@ -34,12 +35,22 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import re
 
+    from shadergen.render.core.image_io import exr_missing, image_format
     from shadergen.render.core.scene_file import load_render_scene
     from shadergen.render.lpp.renderer import Renderer
 
     size = re.fullmatch(r"(\d+)x(\d+)", args.size)
     if size is None or not (8 <= int(size[1]) <= 4096 and 8 <= int(size[2]) <= 4096):
         sys.stderr.write(f"shadergen: error: --size {args.size!r}: expected WxH, 8 to 4096\n")
+        return EXIT_USAGE
+    output = Path(args.output)
+    try:
+        suffix = image_format(output)
+    except ValueError as error:
+        sys.stderr.write(f"shadergen: error: -o {error}\n")
+        return EXIT_USAGE
+    if suffix == ".exr" and exr_missing():
+        sys.stderr.write(f"shadergen: error: {exr_missing()}\n")
         return EXIT_USAGE
     missing = missing_file(args.scene)
     if missing:
@@ -66,11 +77,17 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_INPUT
     if show:
         sys.stderr.write("\r\033[K")
-    from PIL import Image
-
-    path = Path(args.output)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.tmp.png")
-    Image.fromarray(frame.image(args.aov)).save(temporary)
-    os.replace(temporary, path)
+    _write(output, suffix, frame, args.aov, renderer.camera.proj, args.renderer)
     return EXIT_OK
+
+
+def _write(path: Path, suffix: str, frame, aov: str, proj, renderer: str) -> None:
+    """The AOV as a tone-mapped PNG, or its linear float data as EXR / NPY."""
+    from shadergen.render.core.aov_data import AOV_DATA, aov_data
+    from shadergen.render.core.image_io import write_float, write_png
+
+    if suffix == ".png":
+        write_png(path, frame.image(aov))
+        return
+    write_float(path, aov_data(frame, aov, proj), AOV_DATA[aov].channels,
+                {"shadergen:aov": aov, "shadergen:renderer": renderer})
