@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 from pathlib import Path
 
@@ -14,8 +15,11 @@ CORPUS = ROOT / "tests" / "hlsl" / "corpus"
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
-    parser.addoption("--update-golden", action="store_true",
-                     help="rewrite golden files from the current output (then review the diff)")
+    # shadergen's own pytest plugin (shadergen/testing) may have registered it first
+    with contextlib.suppress(ValueError):
+        parser.addoption("--update-golden", action="store_true",
+                         help="rewrite golden files from the current output "
+                              "(then review the diff)")
 
 
 class Golden:

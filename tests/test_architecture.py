@@ -22,7 +22,7 @@ FLOORS = [
     {"codegen"},
     {"build"},
     {"render", "report"},
-    {"bench"},
+    {"bench", "testing"},
     {"cli"},
     {"__init__", "__main__"},
 ]
