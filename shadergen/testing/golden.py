@@ -17,8 +17,6 @@ from pathlib import Path
 
 import pytest
 
-TARGETS = ("hlsl", "glsl")
-
 
 @dataclass(frozen=True)
 class Tolerance:
@@ -51,6 +49,7 @@ class ShaderGolden:
         """Generate every (pass, mesh) variant of `surface` and compare each file (shaders
         of `targets`, reflection JSON) with `golden/.../<name>/`; returns the files.
         Paths are relative to the test file's folder; `name` defaults to the surface's."""
+        from shadergen.codegen.targets import TARGETS
         from shadergen.util.naming import surface_name
 
         unknown = [t for t in targets if t not in TARGETS]
@@ -84,18 +83,18 @@ class ShaderGolden:
             variants, diagnostics = generate(
                 relative, specs, list(meshes or MESH_TYPES), [str(d) for d in include_dirs],
                 defines, [Path(d) for d in template_dirs], explicit_passes=bool(passes),
-                glsl="glsl" in targets)
+                targets=targets)
             errors = [d for d in diagnostics if d.severity.value == "error"]
             if errors:
                 pytest.fail(f"shader_golden.build: {relative} does not compile:\n"
                             f"{render_text(errors)}", pytrace=False)
         if not variants:
             pytest.fail(f"shader_golden.build: {relative}: no pass applies to it", pytrace=False)
-
-        def wanted(file: str) -> bool:
-            return not file.endswith((".hlsl", ".glsl")) or file.rsplit(".", 1)[1] in targets
-
-        return {file: text for v in variants for file, text in v.files.items() if wanted(file)}
+        files: dict[str, str] = {}
+        for variant in variants:  # the stages of the wanted languages, and the reflection
+            unwanted = {s.filename for s in variant.stages if s.language not in targets}
+            files.update((n, t) for n, t in variant.files.items() if n not in unwanted)
+        return files
 
     def _compare_folder(self, folder: Path, files: dict[str, str]) -> None:
         """Every file against its golden; missing, different and stale files all reported."""
