@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -27,6 +28,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     rendering.add_argument("--size", default="256x192", metavar="WxH")
     rendering.add_argument("--aov", default="color",
                            choices=("color", "normal", "depth", "light", "albedo"))
+    rendering.add_argument("--check-finite", action="store_true",
+                           help="scan every target of the frame for NaN and Inf: on any, "
+                                "name the target, its pass and the first pixel, write "
+                                "nothing and exit 1")
     rendering.add_argument("-q", "--quiet", action="store_true", help="no progress display")
     rendering.add_argument("--diagnostics-format", choices=("text", "json"), default="text")
     rendering.set_defaults(run=run)
@@ -34,6 +39,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import re
+
+    import numpy as np
 
     from shadergen.render.core.image_io import exr_missing, image_format
     from shadergen.render.core.scene_file import load_render_scene
@@ -69,7 +76,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         scene = load_render_scene(Path(args.scene))
         renderer = Renderer(scene, (int(size[1]), int(size[2])), progress)
-        frame = renderer.render() if args.renderer == "lpp" else renderer.render_forward()
+        # with --check-finite the scan below names what overflowed: no numpy warnings
+        with np.errstate(all="ignore") if args.check_finite else contextlib.nullcontext():
+            frame = renderer.render() if args.renderer == "lpp" else renderer.render_forward()
     except CompileError as error:
         if show:
             sys.stderr.write("\r\033[K")
@@ -77,6 +86,15 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_INPUT
     if show:
         sys.stderr.write("\r\033[K")
+    if args.check_finite:
+        from shadergen.render.core.finite import non_finite
+        from shadergen.util.diagnostics import Diagnostic
+
+        findings = non_finite(frame, args.renderer)
+        if findings:
+            report([Diagnostic.error(f"--check-finite: {f.message()}") for f in findings],
+                   args.diagnostics_format)
+            return EXIT_INPUT
     _write(output, suffix, frame, args.aov, renderer.camera.proj, args.renderer)
     return EXIT_OK
 
