@@ -163,6 +163,28 @@ def test_a_changed_image_fails_by_the_stated_metric(pytester):
     assert (folder / "ball.color.png").read_bytes() == before
 
 
+def test_hdr_goldens_compare_the_linear_data_by_relative_rmse(pytester):
+    folder = _project(pytester, """\
+def test_clay(shader_golden):
+    depth = shader_golden.render("../scenes/ball.toml", aov="depth", hdr=True)
+    assert depth.shape == (48, 64, 1) and depth.max() > 1
+    shader_golden.render("../scenes/ball.toml", aov="light", hdr=True)
+""")
+    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    assert sorted(p.name for p in folder.iterdir()) == ["ball.depth.exr", "ball.light.exr"]
+    pytester.runpytest().assert_outcomes(passed=1)
+    _edit(pytester.path / "scenes" / "ball.toml", "color = [1, 1, 1]", "color = [1, 1, 1.02]")
+    result = pytester.runpytest()
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines([
+        "render differs from golden/test_clay/test_clay/ball.light.exr (linear light): "
+        "relative RMSE * (allowed 0.001), largest absolute difference *",
+        "  this render: *ball.light.exr"])
+    _edit(pytester.path / "tests" / "test_clay.py", 'aov="light", hdr=True)',
+          'aov="light", hdr=True, tolerance=0.05)')
+    pytester.runpytest().assert_outcomes(passed=1)
+
+
 def test_targets_select_files_and_stale_goldens_fail_until_updated(pytester):
     folder = _project(pytester, """\
 def test_clay(shader_golden):

@@ -28,6 +28,15 @@ class Tolerance:
     mean_levels: float = 1.0
 
 
+@dataclass(frozen=True)
+class HdrTolerance:
+    """How far an AOV's linear float data (as `-o x.exr` writes it) may be from its
+    golden: the root-mean-square of the difference over that of the golden data, so one
+    number serves colour, normals and depth in scene units alike."""
+
+    relative_rmse: float = 1e-3
+
+
 class ShaderGolden:
     """What a test calls: `build` and `render`, each checked against its golden files."""
 
@@ -136,11 +145,12 @@ class ShaderGolden:
 
     def render(self, scene: str | os.PathLike, aov: str = "color",
                size: tuple[int, int] = (64, 48),
-               tolerance: Tolerance | tuple[int, float] | None = None,
-               renderer: str = "lpp", name: str | None = None):
+               tolerance: Tolerance | HdrTolerance | tuple[int, float] | float | None = None,
+               renderer: str = "lpp", name: str | None = None, hdr: bool = False):
         """Render `scene` (a scene file, relative to the test's folder) with `renderer`
-        (`lpp` or `forward`) and compare the AOV's tone-mapped 8-bit image with
-        `golden/.../<name>.<aov>.png` by `tolerance`; returns the image."""
+        (`lpp` or `forward`) and compare the AOV with `golden/.../<name>.<aov>.png` (its
+        tone-mapped 8-bit picture, by `Tolerance`) or, with `hdr`, `<name>.<aov>.exr`
+        (its linear float data, by `HdrTolerance`); returns what was compared."""
         from shadergen.render.core.scene_file import load_render_scene
         from shadergen.render.lpp.renderer import AOVS, Renderer
         from shadergen.util.diagnostics import CompileError, render_text
@@ -149,19 +159,56 @@ class ShaderGolden:
                 (renderer == "forward" and aov != "color"):
             pytest.fail(f"shader_golden.render: no AOV '{aov}' in renderer '{renderer}' "
                         f"(lpp: {', '.join(AOVS)}; forward: color)", pytrace=False)
-        if not isinstance(tolerance, Tolerance):
-            tolerance = Tolerance(*(tolerance or ()))
-        path = self.base / scene
         try:
-            drawing = Renderer(load_render_scene(path), tuple(size))
+            drawing = Renderer(load_render_scene(self.base / scene), tuple(size))
             frame = drawing.render() if renderer == "lpp" else drawing.render_forward()
         except CompileError as error:
             pytest.fail(f"shader_golden.render: {scene}:\n{render_text(error.diagnostics)}",
                         pytrace=False)
+        stem = name or Path(scene).stem
+        if hdr:
+            from shadergen.render.core.aov_data import aov_data
+
+            data = aov_data(frame, aov, drawing.camera.proj)
+            if not isinstance(tolerance, HdrTolerance):
+                tolerance = HdrTolerance(*(() if tolerance is None else (tolerance,)))
+            self._compare_hdr(self._claim(f"{stem}.{aov}.exr"), data, aov, tolerance)
+            return data
+        if not isinstance(tolerance, Tolerance):
+            tolerance = Tolerance(*(tolerance or ()))
         image = frame.image(aov)
-        golden = self._claim(f"{name or Path(scene).stem}.{aov}.png")
-        self._compare_image(golden, image, tolerance)
+        self._compare_image(self._claim(f"{stem}.{aov}.png"), image, tolerance)
         return image
+
+    def _compare_hdr(self, golden: Path, data, aov: str, tolerance: HdrTolerance) -> None:
+        import numpy as np
+
+        from shadergen.render.core.aov_data import AOV_DATA
+        from shadergen.render.core.image_io import read_float, write_float
+
+        channels = AOV_DATA[aov].channels
+        if self.update:
+            write_float(golden, data, channels, {"shadergen:aov": aov})
+            return
+        if not golden.exists():
+            pytest.fail(f"{self._shown(golden)} is missing: run pytest --update-golden and "
+                        "look at it", pytrace=False)
+        expected, _ = read_float(golden)
+        if expected.shape != data.shape:
+            pytest.fail(f"{self._shown(golden)} has shape {expected.shape}, the render "
+                        f"{data.shape}", pytrace=False)
+        difference = data.astype(np.float64) - expected
+        rms = float(np.sqrt(np.mean(expected.astype(np.float64) ** 2)))
+        relative = float(np.sqrt(np.mean(difference ** 2))) / max(rms, 1e-30)
+        if relative <= tolerance.relative_rmse:
+            return
+        new = self.scratch / golden.name
+        write_float(new, data, channels, {"shadergen:aov": aov})
+        pytest.fail(f"render differs from {self._shown(golden)} (linear {aov}): relative RMSE "
+                    f"{relative:.3g} (allowed {tolerance.relative_rmse:g}), largest absolute "
+                    f"difference {float(np.abs(difference).max()):.3g}\n  this render: {new}"
+                    "\n(if intended: pytest --update-golden, then look at the image)",
+                    pytrace=False)
 
     def _compare_image(self, golden: Path, image, tolerance: Tolerance) -> None:
         import numpy as np
