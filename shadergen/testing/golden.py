@@ -1,9 +1,10 @@
 """Generated shaders and rendered images compared with reviewed files beside the test.
 
 A test's golden folder is `<test dir>/golden/<module>/<test>/`: one sub-folder of
-generated files per `build` call (named after the surface), one PNG per `render`
-call.  Without `--update-golden` a difference fails the test with a unified diff (or
-the image metric); with it the files are written, and the reviewer reads the diff.
+generated files per `build` call (named after the surface), one PNG (or, for linear
+data, EXR) per `render` call.  Without `--update-golden` a difference fails the test
+with a unified diff (or the image metric); with it the files are written, and the
+reviewer reads the diff.
 """
 
 from __future__ import annotations
