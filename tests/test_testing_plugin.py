@@ -6,6 +6,7 @@ plugin comes from the installed package's `pytest11` entry point, not from here.
 
 from __future__ import annotations
 
+import os
 from importlib.metadata import entry_points
 
 # pytester's in-process runs forget the modules each run imported, but C extensions
@@ -95,6 +96,14 @@ def _project(pytester, test: str = README_TEST):
     return pytester.path / "tests" / "golden" / "test_clay" / "test_clay"
 
 
+def _run(pytester, *args: str):
+    """pytest in the project, with the plugin its entry point loads (named with -p only
+    where entry-point plugins are switched off)."""
+    load = ("-p", "shadergen.testing.plugin") if os.environ.get(
+        "PYTEST_DISABLE_PLUGIN_AUTOLOAD") else ()
+    return pytester.runpytest(*load, *args)
+
+
 def _edit(path, old: str, new: str) -> None:
     text = path.read_text()
     assert old in text
@@ -108,13 +117,13 @@ def test_the_plugin_is_installed_as_a_pytest11_entry_point():
 
 def test_goldens_are_written_by_update_then_checked(pytester):
     folder = _project(pytester)
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*33 golden files missing in golden/test_clay/test_clay/clay/*",
                                  "*pytest --update-golden*"])
     assert not folder.exists()  # a plain run writes nothing
 
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     names = sorted(p.name for p in (folder / "clay").iterdir())
     assert names == sorted(f"{p}.{m}.{kind}" for p in ("depth", "forward", "gbuffer", "material")
                            for m in ("static", "skinned", "instanced")
@@ -125,14 +134,14 @@ def test_goldens_are_written_by_update_then_checked(pytester):
     assert "../surfaces/clay.surf.hlsl" in generated  # named relative to the test's folder
     assert str(pytester.path) not in generated
     assert (folder / "ball.color.png").is_file()
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
 
 
 def test_a_changed_surface_fails_with_a_unified_diff(pytester):
     _project(pytester)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     _edit(pytester.path / "surfaces" / "clay.surf.hlsl", "0.8, 0.45", "0.7, 0.45")
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines([
         "*generated shaders do not match their golden files:*",
@@ -141,15 +150,15 @@ def test_a_changed_surface_fails_with_a_unified_diff(pytester):
     ])
     result.stdout.fnmatch_lines(["-    output.diffuse = float3(0.8, 0.45, 0.3);",
                                  "+    output.diffuse = float3(0.7, 0.45, 0.3);"])
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
 
 
 def test_a_changed_image_fails_by_the_stated_metric(pytester):
     folder = _project(pytester)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     _edit(pytester.path / "scenes" / "ball.toml", "color = [1, 1, 1]", "color = [0.6, 1, 1]")
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines([
         "image differs from golden/test_clay/test_clay/ball.color.png (8-bit sRGB levels): "
@@ -159,7 +168,7 @@ def test_a_changed_image_fails_by_the_stated_metric(pytester):
     _edit(pytester.path / "tests" / "test_clay.py", '"../scenes/ball.toml")',
           '"../scenes/ball.toml", tolerance=(255, 255))')
     before = (folder / "ball.color.png").read_bytes()
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
     assert (folder / "ball.color.png").read_bytes() == before
 
 
@@ -170,11 +179,11 @@ def test_clay(shader_golden):
     assert depth.shape == (48, 64, 1) and depth.max() > 1
     shader_golden.render("../scenes/ball.toml", aov="light", hdr=True)
 """)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     assert sorted(p.name for p in folder.iterdir()) == ["ball.depth.exr", "ball.light.exr"]
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
     _edit(pytester.path / "scenes" / "ball.toml", "color = [1, 1, 1]", "color = [1, 1, 1.02]")
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines([
         "render differs from golden/test_clay/test_clay/ball.light.exr (linear light): "
@@ -182,7 +191,7 @@ def test_clay(shader_golden):
         "  this render: *ball.light.exr"])
     _edit(pytester.path / "tests" / "test_clay.py", 'aov="light", hdr=True)',
           'aov="light", hdr=True, tolerance=0.05)')
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
 
 
 def test_targets_select_files_and_stale_goldens_fail_until_updated(pytester):
@@ -192,31 +201,31 @@ def test_clay(shader_golden):
                                 meshes=["static"], targets=("hlsl", "glsl"))
     assert "gbuffer.static.ps.glsl" in files
 """)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     assert sorted(p.name for p in (folder / "clay").iterdir()) == [
         "gbuffer.static.json", "gbuffer.static.ps.glsl", "gbuffer.static.ps.hlsl",
         "gbuffer.static.vs.glsl", "gbuffer.static.vs.hlsl"]
     test = pytester.path / "tests" / "test_clay.py"
     _edit(test, 'targets=("hlsl", "glsl")', 'targets=("hlsl",)')
     _edit(test, '    assert "gbuffer.static.ps.glsl" in files\n', "")
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*golden files no variant produces any more: "
                                  "gbuffer.static.ps.glsl, gbuffer.static.vs.glsl*"])
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     assert not (folder / "clay" / "gbuffer.static.ps.glsl").exists()
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
 
 
 def test_a_golden_no_call_compares_any_more_fails_at_teardown(pytester):
     folder = _project(pytester)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     _edit(pytester.path / "tests" / "test_clay.py", SCENE_CALL, "")
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(passed=1, errors=1)
     result.stdout.fnmatch_lines(["*golden entries no call of this test compares any more: "
                                  "ball.color.png*"])
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
     assert sorted(p.name for p in folder.iterdir()) == ["clay"]
 
 
@@ -232,7 +241,7 @@ def test_typo(shader_golden):
 """)
     (pytester.path / "surfaces" / "typo.surf.hlsl").write_text(
         CLAY.replace("output.normal = input.normal;", "output.normal = input.normall;"))
-    result = pytester.runpytest()
+    result = _run(pytester)
     result.assert_outcomes(failed=2)
     result.stdout.fnmatch_lines([
         "*shader_golden.build: unknown mesh type 'rigid'; known: static, skinned, instanced*"])
@@ -251,5 +260,5 @@ def pytest_addoption(parser):
     with contextlib.suppress(ValueError):
         parser.addoption("--update-golden", action="store_true")
 """)
-    pytester.runpytest("--update-golden").assert_outcomes(passed=1)
-    pytester.runpytest().assert_outcomes(passed=1)
+    _run(pytester, "--update-golden").assert_outcomes(passed=1)
+    _run(pytester).assert_outcomes(passed=1)
