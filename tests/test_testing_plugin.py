@@ -251,6 +251,20 @@ def test_typo(shader_golden):
     assert "Traceback" not in result.stdout.str()
 
 
+def test_compiler_warnings_show_in_the_warnings_summary(pytester):
+    _project(pytester, """\
+def test_clay(shader_golden):
+    shader_golden.build("../surfaces/glass.surf.hlsl", passes=["forward", "gbuffer"],
+                        meshes=["static"])
+""")
+    (pytester.path / "surfaces" / "glass.surf.hlsl").write_text(
+        CLAY.replace("opaque;", "transparent;"))
+    result = _run(pytester, "--update-golden")
+    result.assert_outcomes(passed=1, warnings=1)
+    result.stdout.fnmatch_lines(["*UserWarning: shader_golden.build: ../surfaces/glass.surf.hlsl:",
+                                 "*warning: pass 'gbuffer' does not apply to transparent*"])
+
+
 def test_a_project_conftest_with_its_own_update_golden_option_coexists(pytester):
     _project(pytester)
     pytester.makeconftest("""\

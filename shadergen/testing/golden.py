@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import difflib
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -98,6 +99,9 @@ class ShaderGolden:
             if errors:
                 pytest.fail(f"shader_golden.build: {relative} does not compile:\n"
                             f"{render_text(errors)}", pytrace=False)
+            if diagnostics:  # warnings: in pytest's warnings summary, not a failure
+                warnings.warn(f"shader_golden.build: {relative}:\n{render_text(diagnostics)}",
+                              UserWarning, stacklevel=3)
         if not variants:
             pytest.fail(f"shader_golden.build: {relative}: no pass applies to it", pytrace=False)
         files: dict[str, str] = {}
