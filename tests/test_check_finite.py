@@ -12,7 +12,7 @@ from conftest import ROOT
 from shadergen.cli.main import main
 from shadergen.render.core.finite import non_finite, targets_in_order
 from shadergen.render.core.scene_file import load_render_scene
-from shadergen.render.lpp.renderer import Renderer
+from shadergen.render.lpp.renderer import LightPrePass
 
 TINY = ROOT / "samples" / "scenes" / "tiny.toml"
 
@@ -31,7 +31,7 @@ def test_the_first_bad_pixel_of_each_target_in_pass_order():
     gbuffer[4, 0, 0] = np.inf   # later in row order: not the first
     color = np.zeros((6, 8, 4))
     color[0, 0, 3] = -np.inf
-    found = non_finite(_frame(gbuffer=gbuffer, color=color), "lpp")
+    found = non_finite(_frame(gbuffer=gbuffer, color=color), "light-pre-pass")
     assert [(f.target, f.pass_name) for f in found] == [
         ("gbuffer", "gbuffer"), ("color", "material + forward (transparent)")]
     first = found[0]
@@ -42,16 +42,19 @@ def test_the_first_bad_pixel_of_each_target_in_pass_order():
     assert found[1].value == -np.inf
 
 
-def test_depth_and_unlisted_targets_are_scanned_too():
+def test_shadow_map_depth_and_unlisted_targets_are_scanned_too():
     depth = np.ones((6, 8))
     depth[3, 7] = np.nan
-    frame = _frame(depth=depth, ao=np.full((6, 8), np.inf))
-    assert [t for t, _, _ in targets_in_order(frame, "lpp")] == [
-        "gbuffer", "depth", "light", "color", "albedo", "ao"]
-    found = non_finite(frame, "lpp")
+    shadow = np.ones((16, 16))
+    shadow[15, 2] = np.nan
+    frame = _frame(depth=depth, ao=np.full((6, 8), np.inf), shadow=shadow)
+    assert [t for t, _, _ in targets_in_order(frame, "light-pre-pass")] == [
+        "shadow", "gbuffer", "depth", "light", "color", "albedo", "ao"]
+    found = non_finite(frame, "light-pre-pass")
     assert [(f.target, f.pass_name, f.x, f.y, f.channel) for f in found] == [
-        ("depth", "gbuffer", 7, 3, None), ("ao", "unnamed", 0, 0, None)]
-    assert non_finite(_frame(), "lpp") == []
+        ("shadow", "depth (shadow map)", 2, 15, None), ("depth", "gbuffer", 7, 3, None),
+        ("ao", "unnamed", 0, 0, None)]
+    assert non_finite(_frame(), "light-pre-pass") == []
 
 
 @pytest.fixture(scope="module")
@@ -76,10 +79,11 @@ def test_an_overflowing_light_is_named_with_its_pass_and_nothing_is_written(hot_
     assert "target 'light' (pass: light accumulation)" in lines[0]  # the first pass that failed
     assert "target 'color'" in lines[1]
     assert "RuntimeWarning" not in err
+    assert "target 'shadow'" not in err  # the shadow map holds depth only: finite
     assert not out.exists() and list(tmp_path.iterdir()) == []
     # the pixel named is the light buffer's first non-finite one, rows top to bottom
     with np.errstate(all="ignore"):
-        light = Renderer(load_render_scene(hot_scene), (32, 24)).render().targets["light"]
+        light = LightPrePass(load_render_scene(hot_scene), (32, 24)).render().targets["light"]
     bad = ~np.isfinite(light).all(axis=-1)
     y, x = np.argwhere(bad)[0]
     assert f"at pixel x={x} y={y}" in lines[0]

@@ -7,15 +7,17 @@ the middle of the plane that an 8-bit PNG could not hold (light and colour 10.5)
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from conftest import ROOT
 
 from shadergen.cli.main import main
-from shadergen.render.core.aov_data import AOV_DATA, aov_data
+from shadergen.render.core.aov_data import AOV_DATA, aov_data, aov_layout
 from shadergen.render.core.image_io import read_float, read_png, write_float
 from shadergen.render.core.scene_file import load_render_scene
-from shadergen.render.lpp.renderer import AOVS, Renderer
+from shadergen.render.lpp.renderer import AOVS, LightPrePass
 from shadergen.util.atomic import replacing
 
 SIZE = (48, 36)
@@ -51,7 +53,7 @@ EXPECTED = {"color": [10.5] * 3, "normal": [0, 0, -1], "depth": [3.0],
 def plane(tmp_path_factory):
     path = tmp_path_factory.mktemp("hdr") / "plane.toml"
     path.write_text(SCENE, encoding="utf-8")
-    renderer = Renderer(load_render_scene(path), SIZE)
+    renderer = LightPrePass(load_render_scene(path), SIZE)
     return path, renderer.render(), renderer.camera.proj
 
 
@@ -131,3 +133,18 @@ def test_a_failed_write_leaves_no_file(tmp_path):
         temporary.write_bytes(b"half")
         raise RuntimeError("interrupted")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_renderers_own_aov_is_written_as_its_target_holds_it(plane):
+    _, frame, proj = plane
+    ao = np.linspace(0, 2, 36 * 48, dtype=np.float32).reshape(36, 48)  # not clipped to 1
+    own = SimpleNamespace(color=frame.color, targets={**frame.targets, "ao": ao},
+                          aovs={**frame.aovs, "ao": ("ao", "unit"),
+                                "shadow-depth": ("depth", "depth")})
+    assert aov_layout(own, "ao").channels == ("Y",)
+    np.testing.assert_array_equal(aov_data(own, "ao", proj)[..., 0], ao)
+    assert aov_layout(own, "shadow-depth").channels == ("Z",)
+    np.testing.assert_array_equal(aov_data(own, "shadow-depth", proj),
+                                  aov_data(frame, "depth", proj))
+    with pytest.raises(ValueError, match="unknown AOV 'nope'"):
+        aov_data(own, "nope", proj)

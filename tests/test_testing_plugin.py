@@ -19,6 +19,7 @@ from conftest import ROOT
 
 import shadergen.codegen.generator  # noqa: F401
 import shadergen.frontend.parser  # noqa: F401
+import shadergen.render.forward.renderer  # noqa: F401
 import shadergen.render.lpp.renderer  # noqa: F401
 import shadergen.semantics.check  # noqa: F401
 

@@ -152,21 +152,25 @@ class ShaderGolden:
                size: tuple[int, int] = (64, 48),
                tolerance: Tolerance | HdrTolerance | tuple[int, float] | float | None = None,
                renderer: str = "lpp", name: str | None = None, hdr: bool = False):
-        """Render `scene` (a scene file, relative to the test's folder) with `renderer`
-        (`lpp` or `forward`) and compare the AOV with `golden/.../<name>.<aov>.png` (its
-        tone-mapped 8-bit picture, by `Tolerance`) or, with `hdr`, `<name>.<aov>.exr`
-        (its linear float data, by `HdrTolerance`); returns what was compared."""
+        """Render `scene` (a scene file, relative to the test's folder) with `renderer` (a
+        name or alias of the renderer registry) and compare the AOV with
+        `golden/.../<name>.<aov>.png` (its tone-mapped 8-bit picture, by `Tolerance`) or,
+        with `hdr`, `<name>.<aov>.exr` (its linear float data, by `HdrTolerance`); returns
+        what was compared."""
         from shadergen.render.core.scene_file import load_render_scene
-        from shadergen.render.lpp.renderer import AOVS, Renderer
+        from shadergen.render.registry import RENDERERS
         from shadergen.util.diagnostics import CompileError, render_text
 
-        if aov not in AOVS or renderer not in ("lpp", "forward") or \
-                (renderer == "forward" and aov != "color"):
-            pytest.fail(f"shader_golden.render: no AOV '{aov}' in renderer '{renderer}' "
-                        f"(lpp: {', '.join(AOVS)}; forward: color)", pytrace=False)
+        info = RENDERERS.lookup(renderer)
+        if info is None:
+            pytest.fail(f"shader_golden.render: unknown renderer '{renderer}'; known: "
+                        f"{', '.join(RENDERERS.names())}", pytrace=False)
+        if aov not in info.aovs:
+            pytest.fail(f"shader_golden.render: renderer '{info.name}' has no AOV '{aov}'; "
+                        f"its AOVs: {', '.join(info.aovs)}", pytrace=False)
         try:
-            drawing = Renderer(load_render_scene(self.base / scene), tuple(size))
-            frame = drawing.render() if renderer == "lpp" else drawing.render_forward()
+            drawing = info.create(load_render_scene(self.base / scene), tuple(size))
+            frame = drawing.render()
         except CompileError as error:
             pytest.fail(f"shader_golden.render: {scene}:\n{render_text(error.diagnostics)}",
                         pytrace=False)
@@ -177,7 +181,7 @@ class ShaderGolden:
             data = aov_data(frame, aov, drawing.camera.proj)
             if not isinstance(tolerance, HdrTolerance):
                 tolerance = HdrTolerance(*(() if tolerance is None else (tolerance,)))
-            self._compare_hdr(self._claim(f"{stem}.{aov}.exr"), data, aov, tolerance)
+            self._compare_hdr(self._claim(f"{stem}.{aov}.exr"), frame, data, aov, tolerance)
             return data
         if not isinstance(tolerance, Tolerance):
             tolerance = Tolerance(*(tolerance or ()))
@@ -185,13 +189,14 @@ class ShaderGolden:
         self._compare_image(self._claim(f"{stem}.{aov}.png"), image, tolerance)
         return image
 
-    def _compare_hdr(self, golden: Path, data, aov: str, tolerance: HdrTolerance) -> None:
+    def _compare_hdr(self, golden: Path, frame, data, aov: str,
+                     tolerance: HdrTolerance) -> None:
         import numpy as np
 
-        from shadergen.render.core.aov_data import AOV_DATA
+        from shadergen.render.core.aov_data import aov_layout
         from shadergen.render.core.image_io import read_float, write_float
 
-        channels = AOV_DATA[aov].channels
+        channels = aov_layout(frame, aov).channels
         if self.update:
             write_float(golden, data, channels, {"shadergen:aov": aov})
             return

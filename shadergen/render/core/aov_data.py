@@ -37,26 +37,50 @@ AOV_DATA: dict[str, AovLayout] = {
 }
 
 
+def aov_layout(frame: Any, aov: str) -> AovLayout:
+    """The layout of `aov`: from AOV_DATA, else from how the frame displays it (a
+    renderer's own AOV: `hdr` and `unit` targets as stored, `depth` as view depth)."""
+    if aov in AOV_DATA:
+        return AOV_DATA[aov]
+    target, display = _shown(frame, aov)
+    if display == "depth":
+        return AovLayout(("Z",), "view-space depth; 0 where nothing is drawn")
+    data = frame.color if target == "color" else frame.targets[target]
+    count = 1 if data.ndim == 2 else min(data.shape[-1], 4)
+    return AovLayout(("Y",) if count == 1 else ("R", "G", "B", "A")[:count],
+                     f"the '{target}' target as stored")
+
+
 def aov_data(frame: Any, aov: str, proj: np.ndarray) -> np.ndarray:
     """The float32 (h, w, channels) data of `aov` from a frame (`color` and `targets`);
     `proj` is the camera's projection matrix (row vectors), which depth is undone with."""
-    if aov not in AOV_DATA:
-        raise ValueError(f"unknown AOV '{aov}'; known: {', '.join(AOV_DATA)}")
     if aov == "color":
         return np.ascontiguousarray(frame.color[..., :3], np.float32)
-    needed = "gbuffer" if aov == "normal" else aov
-    if needed not in frame.targets:
-        raise ValueError(f"this renderer's frame has no '{aov}' AOV")
-    covered = frame.targets["depth"] < 1.0
+    target, display = _shown(frame, aov)
+    data = frame.targets[target]
+    if display == "depth":
+        return np.where(data < 1.0, _view_depth(data, proj), 0.0)[..., None].astype(np.float32)
     if aov == "normal":
-        data = frame.targets["gbuffer"][..., :3].astype(np.float64) * 2.0 - 1.0
-        length = np.linalg.norm(data, axis=-1, keepdims=True)
-        data = np.where(length > 1e-8, data / np.maximum(length, 1e-8), 0.0)
-    elif aov == "depth":
-        data = _view_depth(frame.targets["depth"], proj)[..., None]
-    else:
-        data = frame.targets[aov][..., :len(AOV_DATA[aov].channels)]
-    return np.where(covered[..., None], data, 0.0).astype(np.float32)
+        data = _unit_normals(data[..., :3])
+    data = (data[..., None] if data.ndim == 2 else data)[..., :len(aov_layout(frame, aov).channels)]
+    if aov in AOV_DATA and "depth" in frame.targets:  # 0 where nothing is drawn
+        data = np.where((frame.targets["depth"] < 1.0)[..., None], data, 0.0)
+    return data.astype(np.float32)
+
+
+def _unit_normals(packed: np.ndarray) -> np.ndarray:
+    """G-buffer `n * 0.5 + 0.5` back to unit vectors (0 where the target holds none)."""
+    normal = packed.astype(np.float64) * 2.0 - 1.0
+    length = np.linalg.norm(normal, axis=-1, keepdims=True)
+    return np.where(length > 1e-8, normal / np.maximum(length, 1e-8), 0.0)
+
+
+def _shown(frame: Any, aov: str) -> tuple[str, str]:
+    """(target, display) of an AOV, from the frame's own table."""
+    aovs = getattr(frame, "aovs", None) or {}
+    if aov not in aovs:
+        raise ValueError(f"unknown AOV '{aov}'; this frame has: {', '.join(aovs) or 'none'}")
+    return aovs[aov]
 
 
 def _view_depth(depth: np.ndarray, proj: np.ndarray) -> np.ndarray:

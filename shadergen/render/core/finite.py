@@ -8,12 +8,15 @@ from typing import Any
 
 import numpy as np
 
-# (target, the pass that writes it) of each renderer, in the order they run.  A target
+# (target, the pass that writes it) of each renderer (by registry name), in the order
+# they run.  A target
 # a frame has that is not listed is scanned after these, its pass unnamed.
 TARGET_PASSES: dict[str, tuple[tuple[str, str], ...]] = {
-    "lpp": (("gbuffer", "gbuffer"), ("depth", "gbuffer"), ("light", "light accumulation"),
-            ("color", "material + forward (transparent)"),
-            ("albedo", "material under a white light buffer")),
+    "light-pre-pass": (("shadow", "depth (shadow map)"), ("gbuffer", "gbuffer"),
+                       ("depth", "gbuffer"),
+                       ("light", "light accumulation"),
+                       ("color", "material + forward (transparent)"),
+                       ("albedo", "material under a white light buffer")),
     "forward": (("color", "forward"),),
 }
 
