@@ -57,7 +57,7 @@ def aov_data(frame: Any, aov: str, proj: np.ndarray) -> np.ndarray:
     if aov == "color":
         return np.ascontiguousarray(frame.color[..., :3], np.float32)
     target, display = _shown(frame, aov)
-    data = frame.targets[target]
+    data = frame.color if target == "color" else frame.targets[target]
     if display == "depth":
         return np.where(data < 1.0, _view_depth(data, proj), 0.0)[..., None].astype(np.float32)
     if aov == "normal":
