@@ -98,14 +98,27 @@ class InitList(Node):
 
 
 @node
+class SamplerStateEntry(Node):
+    """One `Filter = MIN_MAG_MIP_LINEAR;` of an FX immediate sampler state block."""
+
+    name: str
+    value: Expr | InitList
+
+
+@node
 class Declarator(Node):
-    """One name in a declaration, with what follows it: `x[4] : TEXCOORD0 <...> = init`."""
+    """One name in a declaration, with what follows it: `x[4] : TEXCOORD0 <...> = init`.
+
+    `sampler_state` holds an FX `SamplerState s { ... }` block's entries; the values
+    are FX state names (`Wrap`), not expressions of the program, so nothing checks them.
+    """
 
     name: str
     array_dims: list[Expr | None] = field(default_factory=list)
     qualifiers: list[Semantic | Register | PackOffset] = field(default_factory=list)
     annotations: list[Annotation] | None = None
     init: Expr | InitList | None = None
+    sampler_state: list[SamplerStateEntry] | None = None
 
 
 # ---------------------------------------------------------------- top-level declarations
@@ -118,6 +131,7 @@ class VarDecl(Node):
     modifiers: list[str]
     type: TypeSpec
     declarators: list[Declarator]
+    attributes: list[Attribute] = field(default_factory=list)  # `[[vk::binding(0)]]`
 
 
 @node
@@ -144,11 +158,15 @@ class BufferDecl(Node):
     name: str
     register: Register | None
     members: list[VarDecl]
+    attributes: list[Attribute] = field(default_factory=list)
 
 
 @node
 class Attribute(Node):
-    """`[numthreads(8, 8, 1)]`, `[unroll]`: the name and its arguments."""
+    """`[numthreads(8, 8, 1)]`, `[unroll]`: the name and its arguments.
+
+    A Vulkan attribute `[[vk::location(0)]]` is named with its scope: `vk::location`.
+    """
 
     name: str
     args: list[Expr] | None = None
@@ -162,6 +180,7 @@ class Param(Node):
     array_dims: list[Expr | None] = field(default_factory=list)
     qualifiers: list[Semantic | Register | PackOffset] = field(default_factory=list)
     default: Expr | InitList | None = None
+    attributes: list[Attribute] = field(default_factory=list)
 
 
 @node
