@@ -47,13 +47,13 @@ def test_shadow_map_depth_and_unlisted_targets_are_scanned_too():
     depth[3, 7] = np.nan
     shadow = np.ones((16, 16))
     shadow[15, 2] = np.nan
-    frame = _frame(depth=depth, ao=np.full((6, 8), np.inf), shadow=shadow)
+    frame = _frame(depth=depth, bloom=np.full((6, 8), np.inf), shadow=shadow)
     assert [t for t, _, _ in targets_in_order(frame, "light-pre-pass")] == [
-        "shadow", "gbuffer", "depth", "light", "color", "albedo", "ao"]
+        "shadow", "gbuffer", "depth", "light", "color", "albedo", "bloom"]
     found = non_finite(frame, "light-pre-pass")
     assert [(f.target, f.pass_name, f.x, f.y, f.channel) for f in found] == [
         ("shadow", "depth (shadow map)", 2, 15, None), ("depth", "gbuffer", 7, 3, None),
-        ("ao", "unnamed", 0, 0, None)]
+        ("bloom", "unnamed", 0, 0, None)]
     assert non_finite(_frame(), "light-pre-pass") == []
 
 

@@ -46,7 +46,7 @@ textures = {{ diffuseTex = "white" }}
 # The plane's middle: away from its silhouette, where bilinear light-buffer reads mix in 0.
 MIDDLE = (slice(12, 24), slice(16, 32))
 EXPECTED = {"color": [10.5] * 3, "normal": [0, 0, -1], "depth": [3.0],
-            "light": [10.5] * 3, "albedo": [1.0] * 3}
+            "light": [10.5] * 3, "albedo": [1.0] * 3, "ao": [1.0]}  # no AO in the scene
 
 
 @pytest.fixture(scope="module")
@@ -148,3 +148,13 @@ def test_a_renderers_own_aov_is_written_as_its_target_holds_it(plane):
                                   aov_data(frame, "depth", proj))
     with pytest.raises(ValueError, match="unknown AOV 'nope'"):
         aov_data(own, "nope", proj)
+
+
+def test_the_ao_aov_is_the_ambient_visibility(tmp_path):
+    out = tmp_path / "ao.npy"
+    assert main(["render", "lpp", "--scene", str(ROOT / "samples" / "scenes" / "tiny.toml"),
+                 "--ao", "exact", "--aov", "ao", "-o", str(out), "--size", "48x36", "-q",
+                 "--check-finite"]) == 0
+    ao, _ = read_float(out)
+    assert ao.shape == (36, 48, 1)
+    assert 0 <= ao.min() < 0.95 and ao.max() == 1.0  # occluded corners; open floor and sky

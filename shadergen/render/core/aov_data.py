@@ -18,6 +18,7 @@ class AovLayout:
 
     channels: tuple[str, ...]
     meaning: str
+    masked: bool = True   # 0 where nothing is drawn (else the target's own value there)
 
 
 AOV_DATA: dict[str, AovLayout] = {
@@ -34,6 +35,9 @@ AOV_DATA: dict[str, AovLayout] = {
     "albedo": AovLayout(("R", "G", "B"), "the material pass under a white light buffer "
                         "(rgb 1, specular 0): the linear diffuse colour; 0 where nothing is "
                         "drawn"),
+    "ao": AovLayout(("Y",), "ambient visibility from the scene's AO method (render/ssao): "
+                    "1 unoccluded, 0 fully occluded; 1 where nothing is drawn and when the "
+                    "scene has no AO", masked=False),
 }
 
 
@@ -63,7 +67,7 @@ def aov_data(frame: Any, aov: str, proj: np.ndarray) -> np.ndarray:
     if aov == "normal":
         data = _unit_normals(data[..., :3])
     data = (data[..., None] if data.ndim == 2 else data)[..., :len(aov_layout(frame, aov).channels)]
-    if aov in AOV_DATA and "depth" in frame.targets:  # 0 where nothing is drawn
+    if aov in AOV_DATA and AOV_DATA[aov].masked and "depth" in frame.targets:
         data = np.where((frame.targets["depth"] < 1.0)[..., None], data, 0.0)
     return data.astype(np.float32)
 

@@ -13,7 +13,7 @@ import numpy as np
 # a frame has that is not listed is scanned after these, its pass unnamed.
 TARGET_PASSES: dict[str, tuple[tuple[str, str], ...]] = {
     "light-pre-pass": (("shadow", "depth (shadow map)"), ("gbuffer", "gbuffer"),
-                       ("depth", "gbuffer"),
+                       ("depth", "gbuffer"), ("ao", "ambient occlusion (render/ssao)"),
                        ("light", "light accumulation"),
                        ("color", "material + forward (transparent)"),
                        ("albedo", "material under a white light buffer")),
