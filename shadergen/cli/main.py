@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import threading
 import traceback
@@ -53,6 +54,11 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
     failure: list[BaseException] = []
 
     def target() -> None:
+        # Ctrl-C must reach the main thread, waiting in join(): blocked here, and so in
+        # every thread and process this one starts, the kernel cannot deliver it elsewhere
+        # (where it would wait unseen until the work is done).
+        if hasattr(signal, "pthread_sigmask"):
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         try:
             result.append(function())
         except BaseException as error:  # re-raised on the calling thread
@@ -79,6 +85,9 @@ def _with_deep_stack(function: Callable[[], int]) -> int:
     return result[0]
 
 
+# optional packages, by the extra of pyproject.toml that installs them
+_EXTRAS = {"numpy": "render", "moderngl": "render", "PIL": "render", "embreex": "render",
+           "scipy": "render", "xatlas": "bake", "matplotlib": "bench"}
 _RECURSION_LIMIT = 400_000
 _STACK_BYTES = 1024 * 1024 * 1024
 
@@ -95,7 +104,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"shadergen: error: {error.strerror or error}: "
                          f"'{error.filename or ''}'\n")
         return EXIT_INTERNAL
-    except Exception:  # a shadergen bug: say so, keep the details for the report
+    except Exception as error:  # a shadergen bug: say so, keep the details for the report
+        if isinstance(error, ModuleNotFoundError) and error.name in _EXTRAS:
+            sys.stderr.write(f"shadergen: error: '{args.command}' needs {error.name}, which is "
+                             f"not installed: pip install -e '.[{_EXTRAS[error.name]}]' (or "
+                             "'.[all]' for every command)\n")
+            return EXIT_INTERNAL
         sys.stderr.write("shadergen: internal error (a bug in shadergen; please report it)\n")
         if os.environ.get("SHADERGEN_DEBUG"):
             traceback.print_exc()

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
+from shadergen.codegen.sampler_states import sampler_state
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
 from shadergen.semantics.registers import REGISTER_RANGES
 
@@ -73,14 +74,14 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
                     "name": binding.name, "kind": binding.kind, "type": binding.type,
                     "register": binding.register, "slot": binding.slot, "stages": []})
                 entry["stages"].append(stage.stage)
-    offsets = {m["name"]: m["offset"] for m in cbuffers.get("Material", {}).get("members", [])}
-    registers = {r["name"]: r["register"] for r in resources.values()}
+    bound = {r["name"] for r in resources.values()}
     params = []
-    for param in program.params:
+    for param in program.params:  # where each lives is fixed per surface; used as bound here
         entry = param.to_json()
-        entry["offset"] = offsets.get(param.name)
-        entry["register"] = registers.get(param.name)
-        entry["used"] = param.name in offsets or param.name in registers
+        binding = program.lowering.surface_binding(param.name)
+        entry["offset"] = program.lowering.material_offset(param.name)
+        entry["register"] = binding.register if binding is not None else None
+        entry["used"] = param.name in bound if binding is not None else param.name in read
         params.append(entry)
 
     by_stage = {s.stage: s for s in stages}
@@ -102,7 +103,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
         "render_targets": [t.to_json() for t in spec.targets],
         "constant_buffers": by_slot(list(cbuffers.values())),
         "textures": by_slot([r for r in resources.values() if r["kind"] == "texture"]),
-        "samplers": by_slot([r for r in resources.values() if r["kind"] == "sampler"]),
+        "samplers": by_slot([{**r, "state": sampler_state(r["name"])}
+                             for r in resources.values() if r["kind"] == "sampler"]),
         "uavs": by_slot([r for r in resources.values() if r["kind"] == "uav"]),
         "material_parameters": params,
         "render_state": program.render_state.to_json(),

@@ -25,6 +25,8 @@ renderer binds from).  A construct the translator cannot express raises
 
 from __future__ import annotations
 
+import dataclasses
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,6 +49,7 @@ from shadergen.codegen.glsl.printer import (
     helper_source,
     sampler_type,
 )
+from shadergen.codegen.layout import PackedMember, pack_cbuffer
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.stages import Stage
 from shadergen.codegen.stages import stage as stage_row
@@ -58,8 +61,13 @@ from shadergen.semantics.symbols import Symbol
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 TARGETS = ("glsl", "spirv", "hlsl")
-SUPPORTED_STAGES = ("vertex", "pixel", "compute")
+SUPPORTED_STAGES = ("vertex", "hull", "domain", "geometry", "pixel", "compute")
 
+# A scalar SV_ClipDistance<i> / SV_CullDistance<i> is distance i (no index: 0).
+_CLIP = {f"SV_CLIPDISTANCE{i}": (f"gl_ClipDistance[{i or 0}]", "float")
+         for i in ["", *range(8)]}
+_CULL = {f"SV_CULLDISTANCE{i}": (f"gl_CullDistance[{i or 0}]", "float")
+         for i in ["", *range(8)]}
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "compute": {"SV_DISPATCHTHREADID": ("gl_GlobalInvocationID", "uvec3"),
@@ -68,14 +76,40 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
                 "SV_GROUPINDEX": ("gl_LocalInvocationIndex", "uint")},
     "pixel": {"SV_POSITION": ("gl_FragCoord", "vec4"), "SV_ISFRONTFACE": ("gl_FrontFacing", "bool"),
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
-              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int")},
+              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int"),
+              **_CLIP},
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
+    "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
+                 "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
+    "hull": {"SV_OUTPUTCONTROLPOINTID": ("gl_InvocationID", "int"),
+             "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
+    "domain": {"SV_DOMAINLOCATION": ("gl_TessCoord", "vec3"),
+               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
+_DOMAINS = {"tri": "triangles", "quad": "quads", "isoline": "isolines"}
+_SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
+            "fractional_even": "fractional_even_spacing",
+            "fractional_odd": "fractional_odd_spacing"}
+_WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "line": ""}
+# Per-vertex inputs of a geometry shader's input array: gl_in[i].<member>.
+_VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4")},
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
+    "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
+                 "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+                 "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
+                 "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
-_IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 4): "rgba32f",
+_PRIMITIVES = {"point": "points", "line": "lines", "triangle": "triangles",
+               "lineadj": "lines_adjacency", "triangleadj": "triangles_adjacency"}
+_STREAMS = {"PointStream": "points", "LineStream": "line_strip",
+            "TriangleStream": "triangle_strip"}
+# HLSL names an image's element type, D3D's view its format; GLSL needs the format in the
+# shader: 32-bit channels, and a 3-component element (R11G11B10 or RGB32 views) as rgba32f.
+_IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 3): "rgba32f",
+                  ("float", 4): "rgba32f",
                   ("int", 1): "r32i", ("int", 2): "rg32i", ("int", 4): "rgba32i",
                   ("uint", 1): "r32ui", ("uint", 2): "rg32ui", ("uint", 4): "rgba32ui"}
 _IMAGE_TYPES = {"RWTexture1D": "image1D", "RWTexture1DArray": "image1DArray",
@@ -135,7 +169,23 @@ def find_program(checked: CheckedUnit, stage: str, entry: str) -> Program:
         raise CompileError(Diagnostic.error(
             f"cannot translate to GLSL: {row.name} shaders are not translated yet "
             f"(supported: {', '.join(SUPPORTED_STAGES)})", decl.span))
-    selection = select(index, [found[0]])
+    roots = [found[0]]
+    if row.name == "hull":
+        constant = _string_attribute(decl, "patchconstantfunc")
+        if constant is None:
+            raise CompileError(Diagnostic.error(
+                "cannot translate to GLSL: a hull shader without [patchconstantfunc]",
+                decl.span))
+        functions = [i for i in index.named(constant) if i.is_function]
+        if not functions:
+            raise CompileError(Diagnostic.error(
+                f"no patch-constant function '{constant}'", decl.span))
+        roots.append(functions[0])
+    for attribute in decl.attributes:  # [numthreads(GROUP, ...)]: the constants it names
+        for node in ast.walk(attribute):
+            if isinstance(node, ast.Identifier):
+                roots += [i for i in index.named(node.name) if not i.is_function]
+    selection = select(index, roots)
     return Program(checked, row, decl, index, selection.items, Lowering(index))
 
 
@@ -174,20 +224,23 @@ class _Assembler:
         self.buffers: list[dict[str, Any]] = []
         self.pairs: dict[str, dict[str, Any]] = {}
         self.printed: list[ast.Node] = []
+        self.globals: list[tuple[str, T.Type, bool]] = []
+        self.typedefs: dict[str, ast.TypeSpec] = {}
 
     def run(self) -> tuple[str, dict[str, Any]]:
         for item in self.program.items:
             self._collect(item)
+        self._globals_block()
         self._number_buffers()
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
-                                   self.resources, {entry.name: glsl_entry})
+                                   self.resources, {entry.name: glsl_entry}, self.typedefs)
+        interface = _Interface(self.program, printer, glsl_entry).build()
         types = ["\n".join(printer.decl(d, 0)) for d in self.printed
                  if isinstance(d, ast.StructDecl)]
         declarations = ["\n".join(printer.decl(d, 0)) for d in self.printed
                         if not isinstance(d, ast.StructDecl)]
-        interface = _Interface(self.program, printer, glsl_entry).build()
         for unit, pair in enumerate(sorted(self.pairs.values(), key=lambda p: p["name"])):
             pair["unit"] = unit
         row = self.program.stage
@@ -212,6 +265,12 @@ class _Assembler:
             "images": self.images, "storage_buffers": self.buffers,
             "inputs": interface["inputs"], "outputs": interface["outputs"],
             "numthreads": interface.get("numthreads"),
+            "input_primitive": interface.get("input_primitive"),
+            "output_primitive": interface.get("output_primitive"),
+            "maxvertexcount": interface.get("maxvertexcount"),
+            "instance": interface.get("instance"),
+            "control_points": interface.get("control_points"),
+            "tessellation": interface.get("tessellation"),
         }
         return text, bindings
 
@@ -223,11 +282,6 @@ class _Assembler:
             layout = lowered.layout
             array = f"cb_{layout.name}"
             for member in layout.packed.members:
-                if isinstance(member.type, T.StructType) or isinstance(
-                        member.type, T.ArrayType) and isinstance(member.type.element,
-                                                                 T.StructType):
-                    raise GlslError(f"cbuffer member '{member.name}' of struct type",
-                                    item.decl)
                 self.members[member.name] = CBufferMember(array, member)
             slot = int(layout.register[1:])
             self.blocks.append({"name": f"{layout.name}_block", "array": array,
@@ -236,9 +290,7 @@ class _Assembler:
                 "name": layout.name, "register": layout.register, "slot": slot,
                 "binding": slot, "size": layout.packed.size,
                 "registers": layout.packed.registers,
-                "members": [{"name": m.name, "type": str(m.type), "offset": m.offset,
-                             "size": m.size, "row_major": m.row_major,
-                             "array_stride": m.array_stride} for m in layout.packed.members]})
+                "members": [leaf for m in layout.packed.members for leaf in _leaves(m)]})
             return
         decl = item.decl
         if isinstance(decl, ast.VarDecl) and lowered.bindings:
@@ -249,12 +301,49 @@ class _Assembler:
                     self._resource(declarator, symbol.type, registers[declarator.name])
             return
         if isinstance(decl, ast.TypedefDecl):
-            raise GlslError("a typedef (GLSL has none)", decl)
+            # GLSL has no typedef: the printer spells the aliased type wherever it is used
+            if decl.modifiers or any(d.array_dims for d in decl.declarators):
+                raise GlslError("a typedef with modifiers or array dimensions", decl)
+            for declarator in decl.declarators:
+                self.typedefs[declarator.name] = decl.type
+            return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
         if isinstance(decl, ast.StructDecl) and not decl.fields:
             raise GlslError(f"the empty struct '{decl.name}' (GLSL has none)", decl)
+        if isinstance(decl, ast.VarDecl) and not {"static", "const", "groupshared"} & set(
+                decl.modifiers):
+            self._global_constants(item, decl)  # HLSL's $Globals cbuffer
+            return
         self.printed.append(decl)
+
+    def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
+        for declarator in decl.declarators:
+            symbol = item.model.symbols.get(id(declarator))
+            if not isinstance(symbol, Symbol):
+                raise GlslError(f"untyped global '{declarator.name}'", declarator)
+            self.globals.append((declarator.name, symbol.type, "row_major" in decl.modifiers))
+
+    def _globals_block(self) -> None:
+        """Globals that are neither static nor const are constants D3D puts in a `$Globals`
+        cbuffer (packed like one); here a register block at the first free b slot."""
+        if not self.globals:
+            return
+        try:
+            packed = pack_cbuffer(self.globals)
+        except ValueError as error:
+            raise GlslError(f"the global constants: {error}") from None
+        taken = {cb["slot"] for cb in self.cbuffers}
+        slot = next(i for i in range(len(taken) + 1) if i not in taken)
+        array = "cb_Globals"
+        for member in packed.members:
+            self.members[member.name] = CBufferMember(array, member)
+        self.blocks.append({"name": "Globals_block", "array": array, "binding": slot,
+                            "registers": packed.registers})
+        self.cbuffers.append({
+            "name": "$Globals", "register": f"b{slot}", "slot": slot, "binding": slot,
+            "size": packed.size, "registers": packed.registers,
+            "members": [leaf for m in packed.members for leaf in _leaves(m)]})
 
     def _resource(self, declarator: ast.Declarator, t: T.Type, register: str) -> None:
         name = declarator.name
@@ -274,7 +363,8 @@ class _Assembler:
             prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
             self.resources[name] = PlainResource(name, "image", t)
             self.images.append({"name": name, "type": prefix + _IMAGE_TYPES[t.kind],
-                                "hlsl_type": str(t), "format": fmt, "register": register,
+                                "hlsl_type": str(t), "format": fmt, "components": size,
+                                "register": register,
                                 "binding": int(register[1:]), "coherent": True})
             return
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:
@@ -329,16 +419,43 @@ class _Interface:
         self.outputs: list[dict[str, Any]] = []
         self.locals: list[dict[str, Any]] = []
         self.writes: list[dict[str, str]] = []
+        self.emits: list[dict[str, Any]] = []
+        self.vulkan_locations: dict[int, int] = {}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
         model = self.program.checked.model
         args = []
+        layout: dict[str, Any] = {}
         for param in entry.params:
             symbol = model.symbols.get(id(param))
             if not isinstance(symbol, Symbol):
                 raise GlslError(f"untyped parameter '{param.name}'", param)
+            self._vulkan_location(param.attributes, param)
             name = f"p_{param.name}"
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in _STREAMS:
+                self._stream(param, symbol.type, layout)
+                continue
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                self.locals.append(self._patch(param, symbol.type, name))
+                args.append(name)
+                continue
+            primitive = [m for m in param.modifiers if m in _PRIMITIVES]
+            if self.stage == "geometry" and primitive:
+                if not isinstance(symbol.type, T.ArrayType) or not symbol.type.size:
+                    raise GlslError(f"the geometry input '{param.name}' is not a sized array",
+                                    param)
+                layout["input_primitive"] = _PRIMITIVES[primitive[0]]
+                element = symbol.type.element
+                reads = []
+                for index in range(symbol.type.size):
+                    reads += self._inputs(element, f"[{index}]", _semantic(param.qualifiers),
+                                          param.modifiers, param, index)
+                self.locals.append({"type": glsl_type(element), "name": name,
+                                    "dims": f"[{symbol.type.size}]", "reads": reads})
+                args.append(name)
+                continue
             is_out = "out" in param.modifiers or "inout" in param.modifiers
             if "inout" in param.modifiers:
                 raise GlslError(f"the inout entry parameter '{param.name}'", param)
@@ -355,9 +472,136 @@ class _Interface:
         if result_type is not None and not isinstance(result_type, T.VoidType):
             result = {"type": glsl_type(result_type), "name": "result"}
             self._outputs(result_type, "result", "", _semantic(entry.qualifiers), entry)
+        if self.stage == "hull":
+            layout.update(self._patch_constants())
+        self._number_patch_inputs()
+        if self.stage == "geometry" and "input_primitive" not in layout:
+            raise GlslError("a geometry shader without a point/line/triangle input array",
+                            entry)
+        if self.stage == "geometry" and "output_primitive" not in layout:
+            raise GlslError("a geometry shader without an output stream", entry)
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
-                "writes": self.writes, **self._attributes()}
+                "writes": self.writes, "emits": self.emits, **layout, **self._attributes()}
+
+    def _patch(self, param: ast.Param, t: T.ResourceType, name: str) -> dict[str, Any]:
+        """An InputPatch / OutputPatch parameter: an array local filled per control point
+        (a hull shader's OutputPatch from its own outputs)."""
+        if t.element is None or not t.samples:
+            raise GlslError(f"the patch '{param.name}' without a type and size", param)
+        reads = []
+        for index in range(t.samples):
+            if self.stage == "hull" and t.kind == "OutputPatch":
+                reads += self._own_outputs(t.element, f"[{index}]", index, param)
+            else:
+                reads += self._inputs(t.element, f"[{index}]", None, [], param, index)
+        return {"type": glsl_type(t.element), "name": name, "dims": f"[{t.samples}]",
+                "reads": reads}
+
+    def _own_outputs(self, t: T.Type, path: str, index: int,
+                     node: ast.Node) -> list[dict[str, str]]:
+        if not isinstance(t, T.StructType):
+            raise GlslError("an OutputPatch of a type that is not a struct", node)
+        reads = []
+        for name, _, semantic, _, field_node in self._fields(t, node):
+            if semantic is None:
+                raise GlslError("an OutputPatch field without a semantic", field_node)
+            value = f"gl_out[{index}].gl_Position" if semantic.upper() == "SV_POSITION" \
+                else f"out_{semantic}[{index}]"
+            reads.append({"path": f"{path}.{self.printer.name(name)}", "value": value})
+        return reads
+
+    def _patch_constants(self) -> dict[str, Any]:
+        """The hull's patch-constant function: called by invocation 0 after a barrier, its
+        result written to the tessellation levels and `patch out` variables."""
+        entry = self.program.entry
+        function_name = _string_attribute(entry, "patchconstantfunc")
+        function = next(i.decl for i in self.program.index.named(function_name or "")
+                        if i.is_function)
+        model = self.program.checked.model
+        locals_, writes = self.locals, self.writes
+        self.locals, self.writes = [], []
+        args = []
+        for param in function.params:
+            symbol = model.symbols.get(id(param))
+            if not isinstance(symbol, Symbol):
+                raise GlslError(f"untyped parameter '{param.name}'", param)
+            name = f"pc_{param.name}"
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                self.locals.append(self._patch(param, symbol.type, name))
+            else:
+                self.locals.append({"type": glsl_type(symbol.type), "name": name,
+                                    "reads": self._inputs(symbol.type, "",
+                                                          _semantic(param.qualifiers),
+                                                          param.modifiers, param)})
+            args.append(name)
+        result_type = getattr(model.symbols.get(id(function)), "result", None)
+        if not isinstance(result_type, T.StructType):
+            raise GlslError("a patch-constant function that does not return a struct",
+                            function)
+        for name, field_type, semantic, _, field_node in self._fields(result_type, function):
+            self._patch_output(field_type, f"constants.{self.printer.name(name)}",
+                               semantic, field_node)
+        found = {"patch_locals": self.locals, "patch_writes": self.writes,
+                 "patch_call": {"function": self.printer.name(function.name), "args": args,
+                                "type": glsl_type(result_type)}}
+        self.locals, self.writes = locals_, writes
+        points = [a for a in entry.attributes if a.name.lower() == "outputcontrolpoints"]
+        if not points or not points[0].args:
+            raise GlslError("a hull shader without [outputcontrolpoints]", entry)
+        found["control_points"] = _constant(points[0].args[0], self.program.checked, points[0])
+        return found
+
+    def _patch_output(self, t: T.Type, value: str, semantic: str | None,
+                      node: ast.Node) -> None:
+        upper = (semantic or "").upper()
+        if upper in ("SV_TESSFACTOR", "SV_INSIDETESSFACTOR"):
+            levels = "gl_TessLevelOuter" if upper == "SV_TESSFACTOR" else "gl_TessLevelInner"
+            size = t.size if isinstance(t, T.ArrayType) else \
+                t.size if isinstance(t, T.VectorType) else 1
+            if size == 1 and not isinstance(t, T.ArrayType):
+                self.writes.append({"target": f"{levels}[0]", "value": value})
+            for index in range(size if size > 1 or isinstance(t, T.ArrayType) else 0):
+                self.writes.append({"target": f"{levels}[{index}]",
+                                    "value": f"{value}[{index}]"})
+            return
+        if semantic is None or upper.startswith("SV_"):
+            raise GlslError(f"the patch constant '{semantic}'", node)
+        variable = f"patch_{semantic}"
+        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                             "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
+                             "interpolation": "patch"})
+        self.writes.append({"target": variable, "value": value})
+
+    def _number_patch_inputs(self) -> None:
+        """A domain shader's `patch in` variables follow its per-vertex inputs (glslang's
+        numbering, matched by the hull shader's outputs)."""
+        if self.stage != "domain" or self.vulkan_locations:
+            return
+        per_vertex = [v for v in self.inputs if v["interpolation"] != "patch"]
+        patch = [v for v in self.inputs if v["interpolation"] == "patch"]
+        for location, v in enumerate(per_vertex + patch):
+            v["location"] = location
+
+    def _stream(self, param: ast.Param, t: T.ResourceType, layout: dict[str, Any]) -> None:
+        """A geometry shader's output stream: its vertex's outputs, written by an emit
+        function the template declares, which `Append` calls."""
+        if self.stage != "geometry":
+            raise GlslError(f"a stream parameter in a {self.stage} shader", param)
+        if self.emits:
+            raise GlslError("a geometry shader with more than one stream", param)
+        if t.element is None:
+            raise GlslError("a stream without a vertex type", param)
+        layout["output_primitive"] = _STREAMS[t.kind]
+        function = f"shadergen_emit_{param.name}"
+        self.printer.streams[param.name] = function
+        writes, self.writes = self.writes, []
+        self._outputs(t.element, "vertex", "", None, param)
+        self.emits.append({"function": function, "type": glsl_type(t.element),
+                           "writes": self.writes})
+        self.writes = writes
 
     def _fields(self, t: T.StructType, node: ast.Node) -> list[tuple[str, T.Type, str | None,
                                                                      list[str], ast.Node]]:
@@ -370,23 +614,53 @@ class _Interface:
             for declarator in member.declarators:
                 fields.append((declarator.name, types[declarator.name],
                                _semantic(declarator.qualifiers), member.modifiers, declarator))
+                self._vulkan_location(member.attributes, declarator)
         return fields
 
+    def _vulkan_location(self, attributes: list[ast.Attribute], node: ast.Node) -> None:
+        """`[[vk::location(n)]]` on a field or parameter places its variable at n (as
+        glslang does); others are numbered in declaration order."""
+        for attribute in attributes:
+            if attribute.name == "vk::location" and attribute.args:
+                self.vulkan_locations[id(node)] = _constant(attribute.args[0],
+                                                            self.program.checked, attribute)
+
+    def _location(self, node: ast.Node, default: int) -> int:
+        return self.vulkan_locations.get(id(node), default)
+
     def _inputs(self, t: T.Type, path: str, semantic: str | None, modifiers: list[str],
-                node: ast.Node) -> list[dict[str, str]]:
+                node: ast.Node, vertex: int | None = None) -> list[dict[str, str]]:
+        """Reads filling the parameter (at `path`); `vertex`: element of a geometry
+        shader's input array, whose inputs are arrays."""
         if isinstance(t, T.StructType) and semantic is None:
             reads = []
             for name, field_type, field_semantic, field_modifiers, field_node in \
                     self._fields(t, node):
                 reads += self._inputs(field_type, f"{path}.{self.printer.name(name)}",
-                                      field_semantic, field_modifiers, field_node)
+                                      field_semantic, field_modifiers, field_node, vertex)
             return reads
         if semantic is None:
             raise GlslError("an entry input without a semantic", node)
+        if self.stage == "domain" and vertex is None:
+            found = self._domain_input(t, semantic, node)
+            if found is not None:
+                return [{"path": path, "value": found}]
         builtin = _INPUT_BUILTINS.get(self.stage, {}).get(semantic.upper())
+        if vertex is not None:
+            builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
+            if builtin is not None:
+                builtin = (f"gl_in[{vertex}].{builtin[0]}", builtin[1])
         target = glsl_type(t)
         if builtin is not None:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
+        if vertex is not None:
+            variable = f"in_{semantic}"
+            if all(v["name"] != variable for v in self.inputs):
+                self.inputs.append({"name": variable, "semantic": semantic, "type": target,
+                                    "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
+                                    "interpolation": "", "array": "[]"})
+            return [{"path": path, "value": f"{variable}[{vertex}]"}]
         if semantic.upper().startswith("SV_") and self.stage != "vertex":
             # a vertex shader's inputs are all attributes, whatever their semantic
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader input",
@@ -395,19 +669,42 @@ class _Interface:
             raise GlslError(f"the compute shader input '{semantic}' (not a system value)", node)
         variable = f"in_{semantic}"
         self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                            "hlsl_type": str(t), "location": len(self.inputs),
+                            "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
                             "interpolation": _interpolation(modifiers, t)
                             if self.stage == "pixel" else ""})
         return [{"path": path, "value": variable}]
 
+    def _domain_input(self, t: T.Type, semantic: str, node: ast.Node) -> str | None:
+        """A domain shader's patch constant: tessellation levels or a `patch in`."""
+        upper = semantic.upper()
+        if upper in ("SV_TESSFACTOR", "SV_INSIDETESSFACTOR"):
+            levels = "gl_TessLevelOuter" if upper == "SV_TESSFACTOR" else "gl_TessLevelInner"
+            if isinstance(t, T.ArrayType):
+                items = ", ".join(f"{levels}[{i}]" for i in range(t.size or 0))
+                return f"float[{t.size}]({items})"
+            if isinstance(t, T.VectorType):
+                items = ", ".join(f"{levels}[{i}]" for i in range(t.size))
+                return f"vec{t.size}({items})"
+            return f"{levels}[0]"
+        if upper.startswith("SV_"):
+            return None
+        variable = f"patch_{semantic}"
+        self.inputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                            "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.inputs)),
+                            "interpolation": "patch"})
+        return variable
+
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,
-                 node: ast.Node) -> None:
-        if isinstance(t, T.StructType) and semantic is None:
-            for name, field_type, field_semantic, modifiers, field_node in self._fields(t, node):
-                self._output_field(field_type, value, f"{path}.{self.printer.name(name)}",
-                                   field_semantic, modifiers, field_node)
+                 node: ast.Node, modifiers: Sequence[str] = ()) -> None:
+        if isinstance(t, T.StructType) and semantic is None:  # nested structs too
+            for name, field_type, field_semantic, field_modifiers, field_node in \
+                    self._fields(t, node):
+                self._outputs(field_type, value, f"{path}.{self.printer.name(name)}",
+                              field_semantic, field_node, field_modifiers)
             return
-        self._output_field(t, value, path, semantic, [], node)
+        self._output_field(t, value, path, semantic, list(modifiers), node)
 
     def _output_field(self, t: T.Type, value: str, path: str, semantic: str | None,
                       modifiers: list[str], node: ast.Node) -> None:
@@ -416,25 +713,63 @@ class _Interface:
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
         source = value + path
+        if self.stage == "hull":
+            if upper == "SV_POSITION":
+                self.writes.append({"target": "gl_out[gl_InvocationID].gl_Position",
+                                    "value": source})
+                return
+            if upper.startswith("SV_"):
+                raise GlslError(f"the system value '{semantic}' as a hull shader output", node)
+            variable = f"out_{semantic}"
+            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
+                                 "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
+                                 "interpolation": "", "array": "[]"})
+            self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
+            return
         if builtin is not None:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
             return
-        if self.stage == "pixel" and upper.startswith("SV_TARGET"):
-            index = int(upper[len("SV_TARGET"):] or 0)
+        legacy = re.fullmatch(r"COLOR(\d?)", upper)  # D3D9's pixel outputs, as fxc reads them
+        if self.stage == "pixel" and (upper.startswith("SV_TARGET") or legacy):
+            index = int(legacy.group(1) or 0) if legacy else int(upper[len("SV_TARGET"):] or 0)
             variable = f"out_Target{index}"
             self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
                                  "hlsl_type": str(t), "location": index, "interpolation": ""})
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") or self.stage != "vertex":
+        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
         self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": len(self.outputs),
+                             "hlsl_type": str(t), "location": self._location(node,
+                                                                         len(self.outputs)),
                              "interpolation": _interpolation(modifiers, t)})
         self.writes.append({"target": variable, "value": source})
+
+    def _domain_layout(self) -> dict[str, Any]:
+        """`layout(<domain>, <spacing>, <winding>) in;`: the domain from the entry, spacing and
+        winding from the file's hull shader (GLSL declares them in the evaluation stage)."""
+        entry = self.program.entry
+        domain = _string_attribute(entry, "domain")
+        if domain not in _DOMAINS:
+            raise GlslError(f"a domain shader with [domain(\"{domain}\")]", entry)
+        parts = [_DOMAINS[domain]]
+        hull = _hull_of(self.program)
+        if hull is not None:
+            partitioning = _string_attribute(hull, "partitioning")
+            topology = _string_attribute(hull, "outputtopology")
+            if partitioning is not None:
+                if partitioning not in _SPACING:
+                    raise GlslError(f"[partitioning(\"{partitioning}\")]", hull)
+                parts.append(_SPACING[partitioning])
+            if topology is not None:
+                if topology not in _WINDING:
+                    raise GlslError(f"[outputtopology(\"{topology}\")]", hull)
+                parts.append(_WINDING[topology])
+        return {"tessellation": ", ".join(p for p in parts if p)}
 
     def _attributes(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -448,9 +783,54 @@ class _Interface:
                 found["numthreads"] = values
             elif attribute.name.lower() == "earlydepthstencil":
                 found["early_depth"] = True
+            elif attribute.name.lower() in ("maxvertexcount", "instance"):
+                values = [_constant(a, self.program.checked, attribute)
+                          for a in attribute.args or []]
+                if len(values) != 1:
+                    raise GlslError(f"[{attribute.name}] without one count", attribute)
+                found[attribute.name.lower()] = values[0]
+        if self.stage == "domain":
+            found.update(self._domain_layout())
+        if self.stage == "geometry" and "maxvertexcount" not in found:
+            raise GlslError("a geometry shader without [maxvertexcount]", entry)
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _hull_of(program: Program) -> ast.FunctionDecl | None:
+    """The file's hull shader (a function with [patchconstantfunc]), if it has one."""
+    for item in program.index.items:
+        if item.is_function and _string_attribute(item.decl, "patchconstantfunc"):
+            return item.decl
+    return None
+
+
+def _leaves(member: PackedMember) -> list[dict[str, Any]]:
+    """A cbuffer member for the reflection; a struct (or array of structs) as its numeric
+    leaves, named by path (`light.color`, `lights[1].color`) at their own offsets."""
+    t = member.type
+    if isinstance(t, T.StructType):
+        inner = pack_cbuffer([(n, f, member.row_major) for n, f in t.fields]).members
+        return [leaf for field in inner for leaf in _leaves(dataclasses.replace(
+            field, name=f"{member.name}.{field.name}", offset=member.offset + field.offset))]
+    if isinstance(t, T.ArrayType) and isinstance(t.element, T.StructType):
+        stride = member.array_stride or 16
+        element = dataclasses.replace(member, type=t.element, array_stride=None)
+        return [leaf for i in range(t.size or 0) for leaf in _leaves(dataclasses.replace(
+            element, name=f"{member.name}[{i}]", offset=member.offset + i * stride))]
+    return [{"name": member.name, "type": str(t), "offset": member.offset,
+             "size": member.size, "row_major": member.row_major,
+             "array_stride": member.array_stride}]
+
+
+def _string_attribute(decl: ast.FunctionDecl, name: str) -> str | None:
+    """The string argument of `[name("value")]` on `decl`, if it has one."""
+    for attribute in decl.attributes:
+        if attribute.name.lower() == name and attribute.args and \
+                isinstance(attribute.args[0], ast.Literal) and attribute.args[0].kind == "string":
+            return attribute.args[0].text.strip('"')
+    return None
 
 
 def _semantic(qualifiers: Sequence[ast.Node]) -> str | None:
@@ -468,6 +848,7 @@ def _interpolation(modifiers: Sequence[str], t: T.Type) -> str:
 
 
 _GLSL_TYPES = {"uvec3": T.VectorType(T.UINT, 3), "uint": T.UINT, "int": T.INT,
+               "vec3": T.VectorType(T.FLOAT, 3),
                "vec4": T.VectorType(T.FLOAT, 4), "bool": T.BOOL, "float": T.FLOAT}
 
 
@@ -489,8 +870,28 @@ def _converted(value: str, source_glsl: str | T.Type, target: T.Type) -> str:
     return value if same == target_text else f"{target_text}({value})"
 
 
+_FOLD = {"+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b,
+         "/": lambda a, b: int(a / b), "<<": lambda a, b: a << b, ">>": lambda a, b: a >> b,
+         "%": lambda a, b: a % b}
+
+
 def _constant(expr: ast.Expr, checked: CheckedUnit, node: ast.Node) -> int:
-    """An attribute argument's integer value (a literal, possibly negated)."""
+    """An attribute argument's integer value: a literal, a `static const` integer global,
+    or integer arithmetic of those."""
     if isinstance(expr, ast.Literal) and expr.kind == "int":
         return int(expr.text.rstrip("uUlL"), 0)
-    raise GlslError("an attribute argument that is not an integer literal", node)
+    if isinstance(expr, ast.Convert):
+        return _constant(expr.operand, checked, node)
+    if isinstance(expr, ast.Unary) and expr.op in "-+":
+        value = _constant(expr.operand, checked, node)
+        return -value if expr.op == "-" else value
+    if isinstance(expr, ast.Binary) and expr.op in _FOLD:
+        return _FOLD[expr.op](_constant(expr.left, checked, node),
+                              _constant(expr.right, checked, node))
+    if isinstance(expr, ast.Identifier):
+        for decl in checked.unit.decls:
+            if isinstance(decl, ast.VarDecl) and "const" in decl.modifiers:
+                for declarator in decl.declarators:
+                    if declarator.name == expr.name and isinstance(declarator.init, ast.Expr):
+                        return _constant(declarator.init, checked, node)
+    raise GlslError("an attribute argument that is not an integer constant", node)

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from shadergen.frontend import ast
 from shadergen.tools.glslang import ToolError, find_tool
+from shadergen.util.diagnostics import CompileError
 
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
 
@@ -242,6 +244,99 @@ def crosscheck_vertex(path: str | Path, entry: str, include_dirs: Sequence[str |
     return compare_written(ours, theirs, floats), _renderer()
 
 
+def crosscheck_geometry(path: str | Path, entry: str,
+                        include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
+    """Run shadergen's and SPIRV-Cross's GLSL of one geometry entry point behind the same
+    translated HLSL vertex shader; every emitted vertex captured by transform feedback."""
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import driver_hlsl, run_geometry
+
+    translation, oracle = _translated(path, "gs", entry, include_dirs, defines)
+    bindings = translation.bindings
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
+        vertex = translate(driver, "vs", "main").text
+    resources = seeded_resources(bindings, seed, 16)
+    ours = run_geometry(translation.text, vertex, bindings, resources)
+    theirs = run_geometry(oracle, vertex, bindings, resources, oracle=True)
+    floats = {"SV_Position"} | {f"location{o['location']}" for o in bindings["outputs"]
+                                if not o["type"].startswith(("int", "uint", "ivec", "uvec"))}
+    return compare_written(ours, theirs, floats), _renderer()
+
+
+def _tessellation_pair(path: str | Path, stage: str, entry: str, include_dirs,
+                       defines) -> tuple[str, Path, str, Path]:
+    """(hull entry, its file, domain entry, its file): `entry` and its partner."""
+    from shadergen.semantics.check import check
+
+    def has(decl: ast.FunctionDecl, name: str) -> bool:
+        return any(a.name.lower() == name for a in decl.attributes)
+
+    def partner_in(candidate: Path) -> str | None:
+        try:
+            unit = check(candidate, include_dirs=include_dirs, defines=defines).unit
+        except CompileError:
+            return None
+        for decl in unit.decls:
+            if isinstance(decl, ast.FunctionDecl) and decl.body is not None and (
+                    has(decl, "patchconstantfunc") if stage == "domain" else
+                    has(decl, "domain") and not has(decl, "patchconstantfunc")):
+                return decl.name
+        return None
+
+    path = Path(path)
+    # the same file, else a sibling with the same stem (scene.tesc beside scene.tese)
+    siblings = sorted(p for p in path.parent.glob(path.stem + ".*") if p != path)
+    for candidate in [path, *siblings]:
+        partner = partner_in(candidate)
+        if partner is not None:
+            return (entry, path, partner, candidate) if stage == "hull" else \
+                (partner, candidate, entry, path)
+    other = "domain" if stage == "hull" else "hull"
+    raise ValueError(f"{path}: a {stage} shader is cross-checked with a {other} shader of the "
+                     "same file or of a file with the same stem, and there is none")
+
+
+def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
+                            include_dirs: Sequence[str | Path] = (), defines=None,
+                            seed: int = 1):
+    """Draw shadergen's hull + domain GLSL and SPIRV-Cross's between the same translated
+    HLSL driver vertex shader and capture pixel shader; every output's image compared.  The
+    oracle's domain shader has GL's default spacing and winding (SPIR-V puts them on the
+    hull shader, and SPIRV-Cross's GLSL drops them there), so equality holds for
+    `integer` partitioning and `triangle_ccw`."""
+    from shadergen.build.translate import translate
+    from shadergen.codegen.stages import stage as stage_row
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import capture_ps_hlsl, driver_hlsl, run_tessellation
+
+    hull, hull_path, domain, domain_path = _tessellation_pair(
+        path, stage_row(stage).name, entry, include_dirs, defines)
+    hs, hs_oracle = _translated(hull_path, "hs", hull, include_dirs, defines)
+    ds, ds_oracle = _translated(domain_path, "ds", domain, include_dirs, defines)
+    if not (ds.bindings["tessellation"] or "").startswith(("triangles", "quads")):
+        raise ValueError(f"{path}: only triangle and quad domains are cross-checked")
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(hs.bindings), encoding="utf-8")
+        vertex = translate(driver, "vs", "main").text
+        capture = Path(folder) / "capture.ps.hlsl"
+        capture.write_text(capture_ps_hlsl(ds.bindings), encoding="utf-8")
+        pixel = translate(capture, "ps", "main").text
+    resources = seeded_resources(hs.bindings, seed, 16)
+    ds_resources = seeded_resources(ds.bindings, seed, 16)
+    resources.constants.update(ds_resources.constants)
+    resources.textures.update(ds_resources.textures)
+    points = hs.bindings["control_points"]
+    ours = run_tessellation(vertex, hs.text, ds.text, pixel, hs.bindings, ds.bindings,
+                            resources, points)
+    theirs = run_tessellation(vertex, hs_oracle, ds_oracle, pixel, hs.bindings,
+                              ds.bindings, resources, points, oracle=True)
+    return compare_written(ours, theirs, set(ours)), _renderer()
+
+
 def crosscheck_plain(path: str | Path, stage: str, entry: str,
                      include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
     """The cross-check of one plain-HLSL entry point of a stage that can be run."""
@@ -249,7 +344,9 @@ def crosscheck_plain(path: str | Path, stage: str, entry: str,
 
     name = stage_row(stage).name
     runs = {"compute": crosscheck_compute, "pixel": crosscheck_pixel,
-            "vertex": crosscheck_vertex}
+            "vertex": crosscheck_vertex, "geometry": crosscheck_geometry}
+    if name in ("hull", "domain"):
+        return crosscheck_tessellation(path, name, entry, include_dirs, defines, seed)
     if name not in runs:
         raise ValueError(f"{name} shaders are not cross-checked yet")
     return runs[name](path, entry, include_dirs, defines, seed)

@@ -18,6 +18,7 @@ Anything else is a `GlslError` naming the construct, located at its node.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -64,13 +65,32 @@ class PlainGlslPrinter(GlslPrinter):
                  cbuffer_members: Mapping[str, CBufferMember],
                  struct_fields: Mapping[str, list[T.Type]],
                  combined: Callable[..., str], resources: Mapping[str, PlainResource],
-                 renames: Mapping[str, str]) -> None:
+                 renames: Mapping[str, str],
+                 typedefs: Mapping[str, ast.TypeSpec] | None = None) -> None:
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
+        self.typedefs = dict(typedefs or {})
+        self.streams: dict[str, str] = {}  # geometry stream parameter -> its emit function
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
+
+    def type_spec(self, node: ast.TypeSpec) -> str:
+        seen = set()
+        while not node.args and node.name in self.typedefs and node.name not in seen:
+            seen.add(node.name)
+            node = self.typedefs[node.name]
+        return super().type_spec(node)
+
+    def _member(self, node: ast.Identifier) -> CBufferMember | None:
+        """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
+        `members` under a global's name)."""
+        found = super()._member(node)
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if found is None and isinstance(symbol, Symbol) and symbol.kind == "global":
+            return self.members.get(symbol.name)
+        return found
 
     # ------------------------------------------------------------ declarations
 
@@ -80,6 +100,36 @@ class PlainGlslPrinter(GlslPrinter):
             pad = self.indent * depth
             lines = [pad + "shared " + line[len(pad):] for line in lines]
         return lines
+
+    def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
+        """A geometry entry's stream parameters are GLSL outputs, not parameters."""
+        if self.streams and any(p.name in self.streams for p in node.params):
+            node = dataclasses.replace(
+                node, params=[p for p in node.params if p.name not in self.streams])
+        return super().function(node, depth)
+
+    def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        found = super()._texture_params(decl)
+        return {name: samplers for name, samplers in found.items()
+                if self._patch_param(decl, name) is None}
+
+    def _patch_param(self, decl: ast.FunctionDecl, name: str) -> T.ResourceType | None:
+        model = self.model_of(decl)
+        for param in decl.params:
+            symbol = model.symbols.get(id(param))
+            if param.name == name and isinstance(symbol, Symbol) and isinstance(
+                    symbol.type, T.ResourceType) and symbol.type.kind in (
+                    "InputPatch", "OutputPatch"):
+                return symbol.type
+        return None
+
+    def param(self, node: ast.Param) -> str:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        t = symbol.type if isinstance(symbol, Symbol) else None
+        if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
+            assert t.element is not None
+            return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
+        return super().param(node)
 
     # ------------------------------------------------------------ statements
 
@@ -231,6 +281,11 @@ class PlainGlslPrinter(GlslPrinter):
     # ------------------------------------------------------------ methods
 
     def _method(self, node: ast.MethodCall) -> str:
+        if isinstance(node.object, ast.Identifier) and node.object.name in self.streams:
+            if node.method == "Append":
+                return f"{self.streams[node.object.name]}({self.expr(node.args[0], ASSIGN)})"
+            if node.method == "RestartStrip":
+                return "EndPrimitive()"
         resource = self._resource(node.object)
         if resource is not None and resource.kind == "bytes":
             return self._bytes_method(node, resource)
