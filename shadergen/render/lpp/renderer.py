@@ -46,6 +46,8 @@ class LightPrePass(SceneRenderer):
         try:
             self.progress("shadow map")
             shadow = self.shadow_map(opaque, self.options["shadow_size"])
+            if shadow is not None:  # for --check-finite: every target is in the frame
+                targets["shadow"] = shadow[0]
 
             self.progress("geometry pass 1 (gbuffer)")
             targets["gbuffer"], targets["depth"] = self.geometry_buffers(opaque)
