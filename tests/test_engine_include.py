@@ -83,3 +83,19 @@ def test_every_engine_sampler_has_a_documented_state():
     samplers = {d.name for decl in unit.decls if isinstance(decl, ast.VarDecl)
                 and decl.type.name.startswith("Sampler") for d in decl.declarators}
     assert samplers == set(ENGINE_SAMPLER_STATES)
+
+
+def test_a_surface_may_not_bind_a_register_of_the_engine_or_the_passes(tmp_path):
+    from shadergen.semantics.check import check
+
+    surface = tmp_path / "bad.surf.hlsl"
+    surface.write_text(
+        "Texture2D mine : register(t64);\n"
+        "cbuffer Mine : register(b1) { float4 k; };\n"
+        "VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)\n"
+        "{ VTX_FUNC_OUTPUT o; o.position = float4(input.position, 1) + k; return o; }\n"
+        "SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)\n"
+        "{ SUF_FUNC_OUTPUT o; o.diffuse = mine.Load(int3(0, 0, 0)).rgb; return o; }\n")
+    messages = [d.message for d in check(surface).errors]
+    assert any("'mine' is bound to t64, a register reserved for the pass" in m for m in messages)
+    assert any("'Mine' is bound to b1, a register reserved for the engine" in m for m in messages)

@@ -167,19 +167,24 @@ def _declared(decl: ast.Node) -> list[str]:
     return []
 
 
+def _bindings(decl: ast.Node) -> list[tuple[str, str | None, object]]:
+    """(name, register as written or None, span) of a cbuffer or each declarator."""
+    if isinstance(decl, ast.BufferDecl):
+        pairs = [(decl.name, decl.register, decl.span)]
+    elif isinstance(decl, ast.VarDecl):
+        pairs = [(d.name, next((q for q in d.qualifiers if isinstance(q, ast.Register)), None),
+                  d.span) for d in decl.declarators]
+    else:
+        return []
+    return [(name, register.parts[0] if register is not None and register.parts else None, span)
+            for name, register, span in pairs]
+
+
 def check_registers(unit: ast.TranslationUnit) -> list[Diagnostic]:
     """A surface's explicit registers stay out of the engine's and the passes' ranges."""
     problems = []
     for decl in unit.decls:
-        if isinstance(decl, ast.BufferDecl):
-            targets = [(decl.name, decl.register, decl.span)]
-        elif isinstance(decl, ast.VarDecl):
-            targets = [(d.name, next((q for q in d.qualifiers if isinstance(q, ast.Register)),
-                                     None), d.span) for d in decl.declarators]
-        else:
-            continue
-        for name, register, span in targets:
-            written = register.parts[0] if register is not None and register.parts else None
+        for name, written, span in _bindings(decl):
             owner = owner_of(written) if written else None
             if owner in ("engine", "pass"):
                 problems.append(Diagnostic.error(
@@ -192,15 +197,9 @@ def _check_pass_registers(unit: ast.TranslationUnit) -> list[Diagnostic]:
     """Every resource a pass declares has an explicit register in the pass range."""
     problems = []
     for decl in unit.decls:
-        if isinstance(decl, ast.BufferDecl):
-            targets = [(decl.name, decl.register, decl.span)]
-        elif isinstance(decl, ast.VarDecl) and "static" not in decl.modifiers:
-            targets = [(d.name, next((q for q in d.qualifiers if isinstance(q, ast.Register)),
-                                     None), d.span) for d in decl.declarators]
-        else:
+        if isinstance(decl, ast.VarDecl) and "static" in decl.modifiers:
             continue
-        for name, register, span in targets:
-            written = register.parts[0] if register is not None and register.parts else None
+        for name, written, span in _bindings(decl):
             if written is None or owner_of(written) != "pass":
                 problems.append(Diagnostic.error(
                     f"pass resource '{name}' needs an explicit register in the range reserved "
