@@ -12,9 +12,10 @@ oracle: a disagreement is a bug in one of the two translations.
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -204,25 +205,37 @@ def _renderer() -> str:
     return f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"
 
 
+def _driver_vertex(bindings: Mapping[str, Any]) -> str:
+    """shadergen's GLSL of the HLSL vertex shader that feeds a pixel or geometry entry."""
+    from shadergen.build.translate import translate
+    from shadergen.render.core.plain_draw import driver_hlsl
+
+    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
+        driver = Path(folder) / "driver.vs.hlsl"
+        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
+        return translate(driver, "vs", "main").text
+
+
+def _float_outputs(bindings: Mapping[str, Any]) -> list[Mapping[str, Any]]:
+    """The entry's outputs compared with the float tolerance (integers compare exactly)."""
+    return [o for o in bindings["outputs"]
+            if not o["type"].startswith(("int", "uint", "ivec", "uvec"))]
+
+
 def crosscheck_pixel(path: str | Path, entry: str, include_dirs: Sequence[str | Path] = (),
                      defines=None, seed: int = 1, size: int = 32):
     """Draw shadergen's and SPIRV-Cross's GLSL of one pixel entry point over a full-screen
     triangle (driven by a translated HLSL vertex shader) with the same resources."""
-    from shadergen.build.translate import translate
     from shadergen.render.core.compute import seeded_resources
-    from shadergen.render.core.plain_draw import draw_pixel, driver_hlsl
+    from shadergen.render.core.plain_draw import draw_pixel
 
     translation, oracle = _translated(path, "ps", entry, include_dirs, defines)
     bindings = translation.bindings
-    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
-        driver = Path(folder) / "driver.vs.hlsl"
-        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
-        vertex = translate(driver, "vs", "main").text
+    vertex = _driver_vertex(bindings)
     resources = seeded_resources(bindings, seed, 16)
     ours = draw_pixel(translation.text, vertex, bindings, resources, size)
     theirs = draw_pixel(oracle, vertex, bindings, resources, size, oracle=True)
-    floats = {o["semantic"] for o in bindings["outputs"] if not o["type"].startswith(
-        ("int", "uint", "ivec", "uvec"))} | {"depth"}
+    floats = {o["semantic"] for o in _float_outputs(bindings)} | {"depth"}
     return compare_written(ours, theirs, floats), _renderer()
 
 
@@ -239,8 +252,7 @@ def crosscheck_vertex(path: str | Path, entry: str, include_dirs: Sequence[str |
     attributes = seeded_attributes(bindings, count, seed)
     ours = run_vertex(translation.text, bindings, resources, attributes, count)
     theirs = run_vertex(oracle, bindings, resources, attributes, count, oracle=True)
-    floats = {"SV_Position"} | {f"location{o['location']}" for o in bindings["outputs"]
-                                if not o["type"].startswith(("int", "uint", "ivec", "uvec"))}
+    floats = {"SV_Position"} | {f"location{o['location']}" for o in _float_outputs(bindings)}
     return compare_written(ours, theirs, floats), _renderer()
 
 
@@ -248,21 +260,16 @@ def crosscheck_geometry(path: str | Path, entry: str,
                         include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1):
     """Run shadergen's and SPIRV-Cross's GLSL of one geometry entry point behind the same
     translated HLSL vertex shader; every emitted vertex captured by transform feedback."""
-    from shadergen.build.translate import translate
     from shadergen.render.core.compute import seeded_resources
-    from shadergen.render.core.plain_draw import driver_hlsl, run_geometry
+    from shadergen.render.core.plain_draw import run_geometry
 
     translation, oracle = _translated(path, "gs", entry, include_dirs, defines)
     bindings = translation.bindings
-    with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
-        driver = Path(folder) / "driver.vs.hlsl"
-        driver.write_text(driver_hlsl(bindings), encoding="utf-8")
-        vertex = translate(driver, "vs", "main").text
+    vertex = _driver_vertex(bindings)
     resources = seeded_resources(bindings, seed, 16)
     ours = run_geometry(translation.text, vertex, bindings, resources)
     theirs = run_geometry(oracle, vertex, bindings, resources, oracle=True)
-    floats = {"SV_Position"} | {f"location{o['location']}" for o in bindings["outputs"]
-                                if not o["type"].startswith(("int", "uint", "ivec", "uvec"))}
+    floats = {"SV_Position"} | {f"location{o['location']}" for o in _float_outputs(bindings)}
     return compare_written(ours, theirs, floats), _renderer()
 
 

@@ -138,17 +138,24 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
         import moderngl
 
         vao.transform(out, mode=moderngl.POINTS, vertices=count)
-        raw = np.frombuffer(out.read(), np.uint32).reshape(count, sum(sizes))
-        result = {}
-        column = 0
-        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
-            key = "SV_Position" if loc is None else f"location{loc}"
-            result[key] = raw[:, column:column + width].copy()
-            column += width
-        return result
+        return _split_capture(out.read(), count, sizes, len(position), outputs)
     finally:
         for thing in reversed(keep):
             thing.release()
+
+
+def _split_capture(data: bytes, vertices: int, sizes: list[int], positions: int,
+                   outputs: Mapping[int, tuple[str, str]]) -> dict[str, np.ndarray]:
+    """A transform-feedback buffer (gl_Position first, if captured, then each located output
+    in location order) as raw 32-bit words per output: `SV_Position`, `location<i>`."""
+    raw = np.frombuffer(data, np.uint32).reshape(vertices, sum(sizes))
+    keys = ["SV_Position"] * positions + [f"location{loc}" for loc in sorted(outputs)]
+    result = {}
+    column = 0
+    for width, key in zip(sizes, keys, strict=True):
+        result[key] = raw[:, column:column + width].copy()
+        column += width
+    return result
 
 
 _PRIMITIVE_MODES = {"points": 0x0000, "lines": 0x0001, "triangles": 0x0004,
@@ -181,14 +188,7 @@ def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
         keep.append(vao)
         vao.transform(out, mode=_PRIMITIVE_MODES[primitive],
                       vertices=primitives * _PER_PRIMITIVE[primitive])
-        raw = np.frombuffer(out.read(), np.uint32).reshape(capacity, sum(sizes))
-        result = {}
-        column = 0
-        for width, loc in zip(sizes, [None] * len(position) + sorted(outputs), strict=True):
-            key = "SV_Position" if loc is None else f"location{loc}"
-            result[key] = raw[:, column:column + width].copy()
-            column += width
-        return result
+        return _split_capture(out.read(), capacity, sizes, len(position), outputs)
     finally:
         for thing in reversed(keep):
             thing.release()
