@@ -45,9 +45,20 @@ SamplerState samplerLinearClamp : register(s2);  // linear, clamp to edge
 SamplerState samplerPointClamp  : register(s3);  // point, clamp to edge
 SamplerComparisonState samplerShadow : register(s4);  // linear, clamp, compares <= (depth maps)
 
+// normalize(v), but the zero vector where v has no direction: normalize(0) is 0 * inf =
+// NaN in HLSL and GLSL alike, and degenerate geometry (zero-area triangles, opposite
+// vertex normals, zero scales) hands the engine such normals.  Below a squared length
+// of 1e-30 (well above the denormals a GPU may flush to zero) v counts as zero.
+float3 normalizeOrZero(float3 v)
+{
+    float lengthSquared = dot(v, v);
+    return lengthSquared > 1e-30f ? v * rsqrt(lengthSquared) : float3(0.0f, 0.0f, 0.0f);
+}
+
 // G-buffer encoding of the light pre-pass geometry pass: view-independent normal in
-// [0, 1]^3 and glossiness (the seed's 0..255 slider range) in [0, 1].
+// [0, 1]^3 and glossiness (the seed's 0..255 slider range) in [0, 1].  A normal with no
+// direction is stored as 0.5 (decoded: zero), which the light buffer lights by ambient only.
 float4 normalToGBuffer(float3 normal, float glossiness)
 {
-    return float4(normalize(normal) * 0.5f + 0.5f, saturate(glossiness / 255.0f));
+    return float4(normalizeOrZero(normal) * 0.5f + 0.5f, saturate(glossiness / 255.0f));
 }

@@ -15,7 +15,7 @@ ENGINE = data_dir("templates") / "engine.hlsli"
 
 VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", "cameraPos",
               "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
-              "normalToGBuffer",
+              "normalToGBuffer", "normalizeOrZero",
               "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
               "samplerLinearClamp", "samplerPointClamp", "samplerShadow"}
 

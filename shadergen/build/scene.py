@@ -116,8 +116,9 @@ def load_scene(path: Path, mesh_types: tuple[str, ...], renderers: Renderers) ->
                   {k: str(v) for k, v in defines.items()},
                   tuple(_strings(data, "passes", fail)))
     objects = data.get("object", [])
-    if not isinstance(objects, list) or not objects:
-        raise fail("a scene needs at least one [[object]] with a surface and a mesh", "object")
+    if not isinstance(objects, list):  # an empty scene is legitimate: the background
+        raise fail("'object' must be [[object]] tables, each with a surface and a mesh",
+                   "object")
     for entry in objects:
         if not isinstance(entry, dict) or not {"surface", "mesh"} <= set(entry) or \
                 set(entry) - OBJECT_KEYS:

@@ -28,7 +28,7 @@ one is a diagnostic naming it and the file)::
     geometry = "box"              # plane | box | sphere | a path to an .obj file
     position = [0, 0, 0]
     rotation = [0, 0, 0]          # degrees about x, y, z
-    scale = 1.0                   # or [x, y, z]
+    scale = 1.0                   # or [x, y, z]; a zero component: the object draws nothing
     constants = { glossiness = 40, tint = [1, 0, 0] }
     textures = { diffuseTex = "checker" }   # checker | noise | white | flat-normal | a PNG
     # or a table (scene_textures.py): { cube = [6 images] }, { equirect = IMAGE },
@@ -120,6 +120,8 @@ class _Reader(TomlFile):
         if not isinstance(value, list) or len(value) != size or \
                 not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
             raise self.fail(f"'{key}' must be a list of {size} numbers", key)
+        if not np.all(np.isfinite(value)):
+            raise self.fail(f"'{key}' must be finite (TOML's inf and nan are not)", key)
         return np.asarray(value, float)
 
     def number(self, table: dict, key: str, default: float, low: float | None = None,
@@ -127,6 +129,8 @@ class _Reader(TomlFile):
         value = table.get(key, default)
         if not isinstance(value, int | float) or isinstance(value, bool):
             raise self.fail(f"'{key}' must be a number", key)
+        if not np.isfinite(value):
+            raise self.fail(f"'{key}' must be finite (TOML's inf and nan are not)", key)
         if (low is not None and value < low) or (high is not None and value > high):
             raise self.fail(f"'{key}' = {value} is out of range [{low}, {high}]", key)
         return float(value)
@@ -148,6 +152,9 @@ def load_render_scene(path: Path) -> RenderScene:
                     reader.number(camera_table, "far", 50.0, 1e-3, None))
     if camera.far <= camera.near:
         raise reader.fail("'far' must be greater than 'near'", "far")
+    if np.linalg.norm(camera.target - camera.position) < 1e-9:
+        raise reader.fail("'target' must differ from 'position': the camera looks from "
+                          "'position' towards 'target'", "target")
     lights = []
     for table in data.get("light", []):
         reader.check_keys(table, _LIGHT, "[[light]]")
@@ -170,17 +177,27 @@ def load_render_scene(path: Path) -> RenderScene:
     objects = []
     for number, table in enumerate(data.get("object", [])):
         reader.check_keys(table, OBJECT_KEYS, "[[object]]")
-        objects.append(_object(reader, base, table, number))
-    if not objects:
-        raise reader.fail("a scene needs at least one [[object]]", "object")
+        obj = _object(reader, base, table, number)
+        if not degenerate_scale(obj.scale):  # no volume, no inverse: it draws nothing
+            objects.append(obj)
     include_dirs = [base / d for d in data.get("include_dirs", [])]
-    points = np.concatenate([_world_points(o) for o in objects])
-    center = (points.min(axis=0) + points.max(axis=0)) / 2
-    radius = float(np.max(np.linalg.norm(points - center, axis=1))) + 1e-3
+    if objects:
+        points = np.concatenate([_world_points(o) for o in objects])
+        center = (points.min(axis=0) + points.max(axis=0)) / 2
+        radius = float(np.max(np.linalg.norm(points - center, axis=1))) + 1e-3
+    else:  # an empty scene: the background, and shadow cameras that see nothing
+        center, radius = camera.target.copy(), 1.0
     background = tuple(reader.vector(data, "background", 3, [0.0, 0.0, 0.0]))
     return RenderScene(path, camera, lights, objects, include_dirs,
                        reader.vector(data, "ambient", 3, [0.03, 0.03, 0.03]), background,
                        reader.number(data, "time", 0.0), center, radius)
+
+
+def degenerate_scale(scale: np.ndarray) -> bool:
+    """A scale with a zero component (below 1e-30): the object has no volume and its world
+    matrix no inverse (normals go through `worldInv`), so it draws nothing, as a GPU draws
+    nothing of zero-area triangles.  1e-30 keeps `worldInv` within float32."""
+    return bool(np.min(np.abs(scale)) < 1e-30)
 
 
 def _object(reader: _Reader, base: Path, table: dict, number: int) -> SceneObject:
