@@ -2,7 +2,7 @@
 
 Both programs of every stage (unpruned and pruned) are compiled by glslang and
 optimized with `spirv-opt -O`; the pruned one must have no more vertex inputs,
-stage outputs, bound resources or instructions (benchmarks/prune_vs_spirv_opt.py
+stage outputs, bound resources or instructions (`shadergen bench prune`
 prints the numbers).
 """
 

@@ -57,6 +57,9 @@ class Benchmark:
 
     `plot(result, path)` draws the result with matplotlib (imported there, so the
     table needs no plotting extra); None when the benchmark has nothing to plot.
+    `missing(options)` says why the benchmark cannot run with these options (an input
+    outside the repository, such as a corpus, is absent), or None: `shadergen bench`
+    with no argument skips it with that reason instead of failing.
     """
 
     name: str
@@ -64,6 +67,12 @@ class Benchmark:
     add_arguments: Callable[[argparse.ArgumentParser], None]
     run: Callable[[argparse.Namespace], BenchResult]
     plot: Callable[[BenchResult, Path], None] | None = None
+    missing: Callable[[argparse.Namespace], str | None] = lambda options: None
+
+
+def missing_file(path: Path, what: str) -> str | None:
+    """The reason `missing` gives when an input file is absent."""
+    return None if Path(path).is_file() else f"no {what} at {path}"
 
 
 def write_json(results: Sequence[BenchResult], path: Path) -> None:

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, missing_file
 from shadergen.bench.device import host
 
 COLUMNS = ["repository", "files", "check clean", "check %", "same SPIR-V", "SPIR-V %",
@@ -216,5 +216,32 @@ def run(args: argparse.Namespace) -> BenchResult:
                                      if o.check_cause or o.print_cause]})
 
 
+def plot(result: BenchResult, path: Path) -> None:
+    """Per repository: the share of files that check clean and that print to equal SPIR-V."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result.rows
+    names = [f"{r['repository']} ({r['files']})" for r in rows]
+    figure, axes = plt.subplots(figsize=(8, 0.35 * len(rows) + 1.2))
+    positions = range(len(rows))
+    axes.barh([p + 0.2 for p in positions], [r["check %"] or 0 for r in rows],
+              height=0.4, label="check clean")
+    axes.barh([p - 0.2 for p in positions], [r["SPIR-V %"] or 0 for r in rows], height=0.4,
+              label="print → same SPIR-V")
+    axes.set_yticks(list(positions), names, fontsize=7)
+    axes.invert_yaxis()
+    axes.set_xlim(0, 100)
+    axes.set_xlabel("% of the repository's files")
+    axes.legend(fontsize=8, loc="lower right")
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
 BENCHMARK = Benchmark("corpus", "check and print→SPIR-V over a real-code corpus, by repository",
-                      add_arguments, run)
+                      add_arguments, run, plot,
+                      lambda options: missing_file(options.manifest, "corpus manifest"))

@@ -29,3 +29,15 @@ def gl() -> dict[str, str]:
 
     info = gl_context().info
     return {"gl_renderer": info["GL_RENDERER"], "gl_version": info["GL_VERSION"]}
+
+
+def tool_version(name: str) -> str:
+    """The first line a tool (glslangValidator, spirv-opt, ...) prints for `--version`."""
+    import subprocess
+
+    from shadergen.tools.glslang import find_tool
+
+    tool = find_tool(name)
+    run = subprocess.run([tool.path, "--version"], capture_output=True, env=tool.env, text=True)
+    lines = [line.strip() for line in (run.stdout + run.stderr).splitlines() if line.strip()]
+    return lines[0].split(":", 1)[-1].strip() if lines else "unknown"

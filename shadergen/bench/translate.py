@@ -32,7 +32,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, missing_file
 from shadergen.bench.device import host
 
 DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
@@ -263,4 +263,5 @@ def plot(result: BenchResult, path: Path) -> None:
 
 
 BENCHMARK = Benchmark("translate", "plain HLSL → GLSL against glslang + SPIRV-Cross and crosstl",
-                      _arguments, run, plot)
+                      _arguments, run, plot,
+                      lambda options: missing_file(options.corpus, "corpus manifest"))

@@ -44,6 +44,10 @@ def run(args: argparse.Namespace) -> int:
             parser = argparse.ArgumentParser()
             one.add_arguments(parser)
             options = parser.parse_args([])
+            reason = one.missing(options)
+            if reason:
+                sys.stderr.write(f"shadergen bench: skipping {one.name}: {reason}\n")
+                continue
         else:
             options = args
         result = one.run(options)

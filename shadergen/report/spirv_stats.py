@@ -82,8 +82,8 @@ def optimize(spirv: bytes) -> bytes:
     return spirv_opt(spirv, "-O")
 
 
-def compiled_stats(text: str, stage: str, filename: str = "shader.hlsl") -> SpirvStats:
-    """Compile generated HLSL with glslang, optimize with `spirv-opt -O`, and count."""
+def compiled_spirv(text: str, stage: str, filename: str = "shader.hlsl") -> bytes:
+    """Generated HLSL compiled by glslang (and checked by spirv-val), not optimized."""
     from shadergen.tools.validate import validate_hlsl
 
     with tempfile.TemporaryDirectory(prefix="shadergen-") as folder:
@@ -94,4 +94,9 @@ def compiled_stats(text: str, stage: str, filename: str = "shader.hlsl") -> Spir
             raise ToolError(f"{filename} does not compile",
                             "\n".join(result.internal_errors +
                                       [d.message for d in result.user_errors]))
-        return stats(optimize(result.spirv))
+        return result.spirv
+
+
+def compiled_stats(text: str, stage: str, filename: str = "shader.hlsl") -> SpirvStats:
+    """Compile generated HLSL with glslang, optimize with `spirv-opt -O`, and count."""
+    return stats(optimize(compiled_spirv(text, stage, filename)))
