@@ -59,7 +59,8 @@ def test_bench_prune_counts_against_spirv_opt(tmp_path):
     for row in rows:
         assert row["opt pruned"] <= row["opt unpruned"] <= row["unpruned"]
         assert row["pruned"] <= row["unpruned"]
-        assert row["outputs opt pruned"] <= row["outputs opt unpruned"]
+        for count in ("outputs", "inputs", "resources"):
+            assert row[f"{count} opt pruned"] <= row[f"{count} opt unpruned"]
     assert total["opt pruned"] < total["opt unpruned"]   # the depth pass drops the normal
     assert total["opt unpruned"] == sum(r["opt unpruned"] for r in rows)
     assert picture.stat().st_size > 0

@@ -10,7 +10,8 @@ variant (its stages summed) the SPIR-V instructions inside functions of
   opt unpruned    spirv-opt -O of the unpruned one: what an optimizer alone reaches
   opt pruned      spirv-opt -O of the pruned one
 
-and, after spirv-opt, the stage outputs (interpolants, render targets) of both.
+and, after spirv-opt, the stage outputs (interpolants, render targets), stage inputs
+(vertex attributes, interpolants) and bound resources of both.
 spirv-opt sees one stage at a time, so it cannot drop a vertex output the pixel shader
 never reads, nor the attributes and work that fed it; shadergen can.  The pruned
 program is never larger on any count (tests/test_prune_vs_spirv_opt.py asserts it).
@@ -28,7 +29,8 @@ from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
 COLUMNS = ["variant", "unpruned", "pruned", "opt unpruned", "opt pruned", "outputs opt unpruned",
-           "outputs opt pruned", "inputs opt unpruned", "inputs opt pruned"]
+           "outputs opt pruned", "inputs opt unpruned", "inputs opt pruned",
+           "resources opt unpruned", "resources opt pruned"]
 _COUNTS = COLUMNS[1:]
 
 
@@ -66,7 +68,9 @@ def _measure(pair) -> tuple[str, dict[str, int]]:
                  "opt unpruned": opt_whole.instructions, "opt pruned": opt_pruned.instructions,
                  "outputs opt unpruned": opt_whole.outputs,
                  "outputs opt pruned": opt_pruned.outputs,
-                 "inputs opt unpruned": opt_whole.inputs, "inputs opt pruned": opt_pruned.inputs}
+                 "inputs opt unpruned": opt_whole.inputs, "inputs opt pruned": opt_pruned.inputs,
+                 "resources opt unpruned": opt_whole.resources,
+                 "resources opt pruned": opt_pruned.resources}
 
 
 def run(args: argparse.Namespace) -> BenchResult:
@@ -82,14 +86,16 @@ def run(args: argparse.Namespace) -> BenchResult:
     table = list(rows.values())
     total = {"variant": f"all {len(table)} variants ({len(measured)} stages)",
              **{c: sum(r[c] for r in table) for c in _COUNTS}}
-    larger = [r["variant"] for r in table if r["opt pruned"] > r["opt unpruned"] or
-              r["outputs opt pruned"] > r["outputs opt unpruned"]]
+    larger = [r["variant"] for r in table if any(
+        r[f"{count} pruned"] > r[f"{count} unpruned"]
+        for count in ("opt", "outputs opt", "inputs opt", "resources opt"))]
     same = sum(1 for r in table if r["opt pruned"] == r["opt unpruned"])
     version = tool_version("spirv-opt")
     notes = [f"instructions inside functions, stages summed; opt = spirv-opt -O ({version})",
              f"after spirv-opt: {_fewer(total, 'opt')} fewer instructions, "
              f"{_fewer(total, 'outputs opt')} fewer stage outputs, "
-             f"{_fewer(total, 'inputs opt')} fewer stage inputs",
+             f"{_fewer(total, 'inputs opt')} fewer stage inputs, "
+             f"{_fewer(total, 'resources opt')} fewer bound resources",
              f"before spirv-opt: {_fewer(total, '')} fewer instructions",
              f"variants where spirv-opt alone reaches the same instruction count: {same} of "
              f"{len(table)}",
