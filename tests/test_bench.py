@@ -64,3 +64,30 @@ def test_bench_prune_counts_against_spirv_opt(tmp_path):
     assert total["opt pruned"] < total["opt unpruned"]   # the depth pass drops the normal
     assert total["opt unpruned"] == sum(r["opt unpruned"] for r in rows)
     assert picture.stat().st_size > 0
+
+
+def test_every_figure_the_readme_names_is_made_by_the_figures_script():
+    """scripts/regenerate_figures.py: each row's options parse with its benchmark's own
+    parser, and every docs/figures file the README names is one the script writes."""
+    import importlib.util
+    import re
+
+    spec = importlib.util.spec_from_file_location("figures", ROOT / "scripts" /
+                                                  "regenerate_figures.py")
+    figures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figures)
+    from shadergen.bench.registry import benchmark
+
+    for name, argv in figures.FIGURES.items():
+        parser = argparse.ArgumentParser()
+        benchmark(argv[0]).add_arguments(parser)
+        parser.parse_args(argv[1:])   # exits (fails the test) on an unknown option
+        assert name.replace("_", "-").startswith(argv[0]) or argv[0] in name
+    for script, *_ in figures.SCRIPTS.values():
+        assert (ROOT / script).is_file()
+    named = set(re.findall(r"docs/figures/([\w*]+)\.(?:png|json|txt)",
+                           (ROOT / "README.md").read_text(encoding="utf-8")))
+    made = {*figures.FIGURES, *figures.SCRIPTS}
+    for name in named:
+        pattern = re.compile(name.replace("*", r"\w+") + "$")
+        assert any(pattern.match(m) for m in made), name
