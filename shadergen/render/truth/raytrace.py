@@ -90,6 +90,24 @@ class RayScene:
             out[part] = np.asarray(hit) >= 0
         return out
 
+    def nearest(self, origins: np.ndarray, directions: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """((N,) triangle index or -1, (N,) distance or inf) of the first hit."""
+        count = len(origins)
+        faces = np.full(count, -1, np.int64)
+        far = np.full(count, np.inf)
+        if not self.triangle_count:
+            return faces, far
+        for start in range(0, count, CHUNK):
+            part = slice(start, start + CHUNK)
+            found = self._scene.run(np.ascontiguousarray(origins[part], np.float32),
+                                    np.ascontiguousarray(directions[part], np.float32),
+                                    output=1)
+            prim = np.asarray(found["primID"], np.int64)
+            faces[part] = prim
+            far[part] = np.where(prim >= 0, np.asarray(found["tfar"], np.float64), np.inf)
+        return faces, far
+
     def distance(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """(N,) distance to the nearest hit along unit directions; inf on a miss."""
         count = len(origins)
