@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from shadergen.build.translate import translate
-from shadergen.tools.glslang import compile_hlsl
+from shadergen.tools.glslang import compile_hlsl, find_tool
 from shadergen.util.resources import data_dir
 
 N = 64
@@ -39,9 +39,9 @@ def _vectors() -> np.ndarray:
     rng = np.random.default_rng(3)
     directions = rng.normal(size=(N, 3))
     directions /= np.linalg.norm(directions, axis=1, keepdims=True)
-    lengths = np.array([0.0, 1e-39, 1e-20, 1e-16, 1e-14, 1e-3, 1.0, 7.0, 1e6, 1e18, 1e20] * 6
-                       )[:N]
-    lengths = np.concatenate([lengths, np.ones(N - len(lengths))])
+    # squared in float32: 0 or denormal (zero), 1e-32 (below 1e-30: zero), 1e-28 (kept),
+    # ..., 1e36 (kept), 1e40 (overflows to inf: zero)
+    lengths = np.resize([0.0, 1e-39, 1e-20, 1e-16, 1e-14, 1e-3, 1.0, 7.0, 1e6, 1e18, 1e20], N)
     out = np.zeros((N, 4), np.float32)
     out[:, :3] = directions * lengths[:, None]
     out[:, 3] = np.linspace(-10, 300, N)   # glossiness, past both ends of 0..255
@@ -79,8 +79,9 @@ def _both(tmp_path, prelude: str, call: str, include: str, inputs: np.ndarray,
     spirv = compile_hlsl(source, "comp", "main", [include], defines)
     spv = tmp_path / "guard.spv"
     spv.write_bytes(spirv)
-    oracle = subprocess.run(["spirv-cross", "--version", "450", "--no-es", str(spv)],
-                            check=True, capture_output=True, text=True).stdout
+    cross = find_tool("spirv-cross")
+    oracle = subprocess.run([cross.path, "--version", "450", "--no-es", str(spv)], check=True,
+                            capture_output=True, text=True, env=cross.env).stdout
     ours = translate(source, "cs", "main", include_dirs=[include], defines=defines or {},
                      target="glsl").text
     return _run(oracle, inputs), _run(ours, inputs)
