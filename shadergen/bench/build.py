@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 
 from shadergen.bench.base import Benchmark, BenchResult
-from shadergen.bench.device import host
+from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
 COLUMNS = ["surfaces", "variants", "cold_s", "cold_validate_s", "noop_s", "noop_ms_per_variant",
@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> BenchResult:
         rows.append(_measure(count, args))
         sys.stderr.write(f"shadergen bench build: {count} surfaces done\n")
     return BenchResult(
-        "build", COLUMNS, rows, host(),
+        "build", COLUMNS, rows, {**host(), "glslang": tool_version("glslangValidator")},
         [f"-j {args.jobs}; subprocesses, interpreter start included; no-op best of "
          f"{args.repeat}; cold_validate_s only up to {args.validate_up_to} surfaces",
          "peak_rss_mb: the build process itself (ru_maxrss), cold --no-validate",

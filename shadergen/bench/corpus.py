@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from shadergen.bench.base import Benchmark, BenchResult, missing_file
-from shadergen.bench.device import host
+from shadergen.bench.device import host, tool_version
 
 COLUMNS = ["repository", "files", "check clean", "check %", "same SPIR-V", "SPIR-V %",
            "internal errors"]
@@ -210,7 +210,9 @@ def run(args: argparse.Namespace) -> BenchResult:
     jobs = load_jobs(args.manifest, args.repo)
     outcomes = run_corpus(jobs, args.jobs)
     rows, notes = summarize(outcomes)
-    return BenchResult("corpus", COLUMNS, rows, host(), notes,
+    device = {**host(), "glslang": tool_version("glslangValidator"),
+              "spirv-opt": tool_version("spirv-opt")}
+    return BenchResult("corpus", COLUMNS, rows, device, notes,
                        {"manifest": str(args.manifest),
                         "failures": [vars(o) for o in outcomes
                                      if o.check_cause or o.print_cause]})

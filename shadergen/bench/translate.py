@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from shadergen.bench.base import Benchmark, BenchResult, missing_file
-from shadergen.bench.device import host
+from shadergen.bench.device import host, tool_version
 
 DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
 _STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
@@ -196,7 +196,9 @@ def run(args: argparse.Namespace) -> BenchResult:
              "ms: median per shader that compiled; oracle/ours: ratio of the medians, "
              "measured in one run",
              "crosstl's output is compiled, not run (see the module docstring)"]
-    device = {**host(), "crosstl": _crosstl_version()}
+    device = {**host(), "crosstl": _crosstl_version(),
+              "glslang": tool_version("glslangValidator"),
+              "spirv-cross": tool_version("spirv-cross")}
     return BenchResult("translate", COLUMNS, rows, device, notes, {"shaders": shaders})
 
 
