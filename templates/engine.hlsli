@@ -51,3 +51,39 @@ float4 normalToGBuffer(float3 normal, float glossiness)
 {
     return float4(normalize(normal) * 0.5f + 0.5f, saturate(glossiness / 255.0f));
 }
+
+// Derived inputs (README "Derived inputs"): the frames call these for the SUF_FUNC_INPUT
+// and LIGHT_FUNC_INPUT fields a surface reads but vtxFunc does not write.  `pxPos` is the
+// pixel position (SV_Position): the world position comes back from it and the depth
+// through viewProjInv, so it is the rasterized point whatever vtxFunc does.
+float3 shadergenWorldPosition(float4 pxPos)
+{
+    float2 ndc = pxPos.xy * renderTargetSizeInv * float2(2.0f, -2.0f) + float2(-1.0f, 1.0f);
+    float4 world = mul(float4(ndc, pxPos.z, 1.0f), viewProjInv);
+    return world.xyz / world.w;
+}
+
+// World space, normalized, from the surface towards the camera.
+float3 shadergenViewDirection(float4 pxPos)
+{
+    return normalize(cameraPos - shadergenWorldPosition(pxPos));
+}
+
+// An object-space normal to world space (the vertex frame's `worldNormal` interpolant).
+float3 shadergenWorldNormal(float3 normal)
+{
+    return normalize(mul(worldInv, float4(normal, 0.0f)).xyz);
+}
+
+// The view ray reflected about the interpolated world normal.
+float3 shadergenReflection(float4 pxPos, float3 worldNormal)
+{
+    return reflect(-shadergenViewDirection(pxPos), normalize(worldNormal));
+}
+
+// Unity's screenPos: xy / w is the pixel's place in the render target, (0, 0) at the
+// upper left and (1, 1) at the lower right; z is the depth.
+float4 shadergenScreenPosition(float4 pxPos)
+{
+    return float4(pxPos.xy * renderTargetSizeInv, pxPos.z, 1.0f);
+}

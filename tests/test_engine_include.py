@@ -17,7 +17,13 @@ VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", 
               "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
               "normalToGBuffer",
               "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
-              "samplerLinearClamp", "samplerPointClamp", "samplerShadow"}
+              "samplerLinearClamp", "samplerPointClamp", "samplerShadow",
+              # derived inputs (README "Derived inputs")
+              "shadergenWorldPosition", "shadergenViewDirection", "shadergenWorldNormal",
+              "shadergenReflection", "shadergenScreenPosition",
+              "lightVectors", "lightColors", "lightCount", "shadergenLightCount",
+              "shadergenLightDirection", "shadergenLightAttenuation", "shadergenLightColor",
+              "shadergenAmbient"}
 
 
 def _declared(unit: ast.TranslationUnit) -> set[str]:
@@ -33,7 +39,10 @@ def _declared(unit: ast.TranslationUnit) -> set[str]:
 
 
 PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor": "forward",
-             "ambientColor": "forward"}
+             "ambientColor": "forward", "lightVectors": "forward", "lightColors": "forward",
+             "lightCount": "forward", "shadergenLightCount": "forward",
+             "shadergenLightDirection": "forward", "shadergenLightAttenuation": "forward",
+             "shadergenLightColor": "forward", "shadergenAmbient": "forward"}
 
 
 def test_engine_include_declares_the_vocabulary():

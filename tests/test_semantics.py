@@ -247,7 +247,9 @@ def test_unknown_vertex_input_lists_the_available_fields():
 
 def test_surface_input_field_not_written_by_the_vertex_function():
     error = _only_error(SURFACE.replace("input.uv0).rgb", "input.uv1).rgb"))
-    assert error.message == "'SUF_FUNC_INPUT' has no field 'uv1'; vtxFunc writes: position, uv0"
+    assert error.message == (
+        "'SUF_FUNC_INPUT' has no field 'uv1'; vtxFunc writes: position, uv0; derived inputs: "
+        "worldPos, viewDir, worldNormal, worldRefl, screenPos, color, isFrontFace")
 
 
 def test_entry_point_signature():

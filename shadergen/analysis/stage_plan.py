@@ -20,7 +20,7 @@ from shadergen.analysis.selection import Item, ProgramIndex
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
-from shadergen.semantics.surface import LIGHT_INPUTS
+from shadergen.semantics.surface import LIGHT_INPUTS, LIGHT_LOOP_READS, PER_LIGHT_INPUTS
 from shadergen.util.diagnostics import Diagnostic
 
 
@@ -118,21 +118,24 @@ def _pixel_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, lis
         live = flow.entry(light.decl, frozenset({("color",)}),
                           f"pass '{pass_name}' writes {light.decl.name}(...).color")
         state.light_demand = _names(flow.param_demand(light.decl, live), LIGHT_INPUTS)
-    wanted = [f for f in [*state.surface_outputs,
+    consumed = list(state.surface_outputs)
+    if any(f in PER_LIGHT_INPUTS for f in state.light_demand):  # the light loop's own reads
+        consumed += [f for f in LIGHT_LOOP_READS if f not in consumed]
+    wanted = [f for f in [*consumed,
                           *(f for f in state.light_demand
-                            if f != "pxPos" and f not in state.surface_outputs)]
+                            if f in state.written and f not in consumed)]
               if f in state.written]
     state.surface_demand = wanted
     reason = (f"pass '{pass_name}' consumes {', '.join(wanted)}" if wanted else
               f"pass '{pass_name}' runs sufFunc for its side effects")
     light_name = light.decl.name if light is not None else ""
-    per_field = {(f,): (f"pass '{pass_name}' consumes {f}" if f in state.surface_outputs else
+    per_field = {(f,): (f"pass '{pass_name}' consumes {f}" if f in consumed else
                         f"{light_name} reads input.{f}") for f in wanted}
     surface = state.surface.decl
     live = flow.entry(surface, frozenset((f,) for f in wanted), reason, per_field)
     for f in wanted:  # a field's chain ends at its consumer: the pass, or the lighting
         flow.reasons[("demand", id(surface), (f,))].parent = (
-            ("entry", id(light.decl)) if light is not None and f not in state.surface_outputs
+            ("entry", id(light.decl)) if light is not None and f not in consumed
             else None)
     interpolants = [n for n in _names(flow.param_demand(surface, live), state.vertex_outputs)
                     if n != "position"]

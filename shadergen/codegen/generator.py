@@ -45,7 +45,13 @@ from shadergen.semantics.material_params import (
 )
 from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
+    DERIVED_FUNCTIONS,
+    DERIVED_INTERPOLANTS,
+    DERIVED_SURFACE_INPUTS,
+    LIGHT_LOOP_FUNCTIONS,
+    PER_LIGHT_INPUTS,
     VERTEX_INPUTS,
+    FieldUse,
     SurfaceStructs,
     engine_include,
     pass_resources,
@@ -189,20 +195,31 @@ class SurfaceProgram:
             return {u.name for u in uses if found is not None and u.struct == struct
                     and id(u.node) in found.kept}
 
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT")
+        derived = _derived(kept("pixel", "SUF_FUNC_INPUT"), kept("pixel", "LIGHT_FUNC_INPUT"),
+                           structs.vertex_outputs, "pixel" in stage_names)
+        self._check_per_light(spec, derived, uses)
+        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | {
+            DERIVED_INTERPOLANTS.get(n, "normal") for n in derived.interpolants}
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
-                        else set(mesh.provides))
+                        else set(mesh.provides)) | (
+            {"worldInv"} & mesh.provides if derived.vertex_functions else set())
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
         mesh_reads = mesh.uses_for(inputs, engine_reads)
-        roots["vertex"] = [vertex_root, *self._engine(mesh_reads)]
+        roots["vertex"] = [vertex_root, *self._engine(mesh_reads),
+                           *self._engine(derived.vertex_functions)]
+        if "pixel" in roots:
+            roots["pixel"] += self._engine(derived.pixel_functions)
         selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
                                 view=plan[n].view) for n in stage_names}
         carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
+        interpolants.update({n: DERIVED_SURFACE_INPUTS.get(n, T.VectorType(T.FLOAT, 3))
+                             for n in derived.interpolants})
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
-                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads)
+                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
+                                    derived.surface, derived.interpolants)
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -231,6 +248,18 @@ class SurfaceProgram:
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
                        plan, whole)
+
+    def _check_per_light(self, spec: PassSpec, derived: _Derived,
+                         uses: Sequence[FieldUse]) -> None:
+        """Per-light inputs only where the pass offers the light loop's functions."""
+        if not derived.per_light or LIGHT_LOOP_FUNCTIONS[0] in spec.offers:
+            return
+        use = next(u for u in uses if u.struct == "LIGHT_FUNC_INPUT"
+                   and u.name in PER_LIGHT_INPUTS)
+        raise CompileError(Diagnostic.error(
+            f"LIGHT_FUNC_INPUT.{use.name} is given per light, only in passes that light with "
+            f"every light of the scene (the forward pass); pass '{spec.name}' does not",
+            use.node.span))
 
     def _names_read(self, stage: StagePlan, names: frozenset[str]) -> set[str]:
         """Which of the engine `names` the stage's kept code reads."""
@@ -276,6 +305,37 @@ class SurfaceProgram:
                     if isinstance(symbol, Symbol) and symbol.kind == "uniform":
                         names.add(symbol.name)
         return names
+
+
+@dataclass(frozen=True)
+class _Derived:
+    """The derived inputs one variant computes (README "Derived inputs")."""
+
+    surface: tuple[str, ...]        # SUF_FUNC_INPUT fields the pixel frame computes
+    interpolants: tuple[str, ...]   # interpolants the vertex frame writes for them
+    per_light: bool                 # the lighting reads lightDir, lightColor or attenuation
+    vertex_functions: tuple[str, ...]
+    pixel_functions: tuple[str, ...]
+
+
+def _derived(surface_reads: set[str], light_reads: set[str], vertex_outputs: Mapping[str, T.Type],
+             has_pixel: bool) -> _Derived:
+    """Which derived fields the kept code reads, and what computing them takes."""
+    if not has_pixel:
+        return _Derived((), (), False, (), ())
+    fields = [n for n in DERIVED_SURFACE_INPUTS if n in surface_reads and n not in vertex_outputs]
+    carried = [n for n in DERIVED_INTERPOLANTS if n in fields]
+    if "worldRefl" in fields and "worldNormal" not in fields:
+        carried.append("shadergenWorldNormal")  # worldRefl's normal, not the user's field
+    computed = tuple(n for n in fields if n not in DERIVED_INTERPOLANTS)
+    light = [n for n in light_reads if n in DERIVED_FUNCTIONS]
+    per_light = any(n in PER_LIGHT_INPUTS for n in light_reads)
+    pixel = [f for n in [*computed, *light] for f in DERIVED_FUNCTIONS.get(n, ())]
+    pixel += LIGHT_LOOP_FUNCTIONS if per_light else ()
+    vertex = ("shadergenWorldNormal",) if {"worldNormal", "shadergenWorldNormal"} & set(
+        carried) else ()
+    return _Derived(computed, tuple(carried), per_light, vertex,
+                    tuple(dict.fromkeys(sorted(pixel))))
 
 
 def _node_ids(selection: Selection) -> set[int]:

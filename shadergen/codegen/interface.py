@@ -14,7 +14,13 @@ from dataclasses import dataclass
 
 from shadergen.codegen.mesh_types import VERTEX_SEMANTICS, MeshType
 from shadergen.semantics import types as T
-from shadergen.semantics.surface import LIGHT_INPUTS, LIGHT_OUTPUTS, SURFACE_OUTPUTS, VERTEX_INPUTS
+from shadergen.semantics.surface import (
+    DERIVED_SURFACE_INPUTS,
+    LIGHT_INPUTS,
+    LIGHT_OUTPUTS,
+    SURFACE_OUTPUTS,
+    VERTEX_INPUTS,
+)
 
 # DXGI formats for the attribute types a vertex stream can hold.
 _FORMATS = {
@@ -65,6 +71,12 @@ class Interface:
     surface_outputs: tuple[Field, ...]    # SUF_FUNC_OUTPUT
     light_inputs: tuple[Field, ...]       # LIGHT_FUNC_INPUT
     light_outputs: tuple[Field, ...]      # LIGHT_FUNC_OUTPUT
+    derived_inputs: tuple[Field, ...] = ()  # SUF_FUNC_INPUT fields the pixel frame computes
+    vertex_derived: tuple[str, ...] = ()    # interpolants the vertex frame writes itself
+
+    @property
+    def derived_names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.derived_inputs)
 
 
 def _ordered(table: dict[str, T.Type], used: set[str]) -> tuple[Field, ...]:
@@ -92,7 +104,8 @@ def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
 
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
                     surface_used: set[str], light_reads: set[str],
-                    engine_reads: set[str]) -> Interface:
+                    engine_reads: set[str], derived: tuple[str, ...] = (),
+                    vertex_derived: tuple[str, ...] = ()) -> Interface:
     vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
     input_names = [f.name for f in vertex_inputs]
     attributes: list[Field] = []
@@ -113,4 +126,6 @@ def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[s
         surface_outputs=_ordered(SURFACE_OUTPUTS, surface_used),
         light_inputs=_ordered(LIGHT_INPUTS, light_reads),
         light_outputs=_ordered(LIGHT_OUTPUTS, set(LIGHT_OUTPUTS)),
+        derived_inputs=_ordered(DERIVED_SURFACE_INPUTS, set(derived)),
+        vertex_derived=vertex_derived,
     )

@@ -18,6 +18,7 @@ from shadergen.semantics.surface import (
     check_entry_points,
     check_globals,
     check_pending_reads,
+    check_per_light_inputs,
     check_registers,
     check_vertex_outputs,
     engine_include,
@@ -58,7 +59,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
                         surface=structs)
         diagnostics += check_entry_points(unit, Location(file, 1, 1))
         diagnostics += model.diagnostics
-        diagnostics += check_pending_reads(structs)
+        diagnostics += check_pending_reads(structs) + check_per_light_inputs(unit, structs)
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += check_registers(unit) + check_vertex_stage(unit, model)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]

@@ -38,7 +38,31 @@ SURFACE_OUTPUTS: dict[str, T.Type] = {
     "normal": FLOAT3, "diffuse": FLOAT3, "glossiness": T.FLOAT, "specular": FLOAT3,
     "emission": FLOAT3, "alpha": T.FLOAT, "occlusion": T.FLOAT,
 }
-LIGHT_INPUTS: dict[str, T.Type] = {**SURFACE_OUTPUTS, "pxPos": FLOAT4}
+# Derived inputs (README "Derived inputs"): fields of SUF_FUNC_INPUT that vtxFunc does not
+# write, which the frames compute only when read; each names the engine functions
+# (templates/engine.hlsli, a pass's resources.hlsli) its template code calls.
+DERIVED_SURFACE_INPUTS: dict[str, T.Type] = {
+    "worldPos": FLOAT3, "viewDir": FLOAT3, "worldNormal": FLOAT3, "worldRefl": FLOAT3,
+    "screenPos": FLOAT4, "color": FLOAT4, "isFrontFace": T.BOOL,
+}
+# Interpolants the vertex frame writes for derived inputs, and the vertex input each reads.
+DERIVED_INTERPOLANTS: dict[str, str] = {"color": "color", "worldNormal": "normal"}
+PER_LIGHT_INPUTS = ("lightDir", "lightColor", "attenuation")  # the forward pass's light loop
+LIGHT_INPUTS: dict[str, T.Type] = {
+    **SURFACE_OUTPUTS, "pxPos": FLOAT4, "worldPos": FLOAT3, "viewDir": FLOAT3,
+    "lightDir": FLOAT3, "lightColor": FLOAT3, "attenuation": T.FLOAT,
+}
+DERIVED_FUNCTIONS: dict[str, tuple[str, ...]] = {
+    "worldPos": ("shadergenWorldPosition",), "viewDir": ("shadergenViewDirection",),
+    "worldRefl": ("shadergenReflection",),
+    "screenPos": ("shadergenScreenPosition",),
+    "lightDir": ("shadergenLightDirection", "shadergenWorldPosition"),
+    "lightColor": ("shadergenLightColor",),
+    "attenuation": ("shadergenLightAttenuation", "shadergenWorldPosition"),
+}
+LIGHT_LOOP_FUNCTIONS = ("shadergenLightCount", "shadergenAmbient")
+# What the forward frame's light loop reads of the surface itself (ambient, emission, alpha).
+LIGHT_LOOP_READS = ("diffuse", "occlusion", "emission", "alpha")
 LIGHT_OUTPUTS: dict[str, T.Type] = {"color": FLOAT4}
 
 ENTRY_POINTS: dict[str, tuple[str, str]] = {
@@ -75,8 +99,11 @@ class SurfaceStructs:
         return isinstance(t, T.StructType) and t.name in SURFACE_TYPE_NAMES
 
     def fields(self, struct: str) -> dict[str, T.Type]:
-        if struct in ("VTX_FUNC_OUTPUT", "SUF_FUNC_INPUT"):
+        if struct == "VTX_FUNC_OUTPUT":
             return self.vertex_outputs
+        if struct == "SUF_FUNC_INPUT":
+            return {**self.vertex_outputs, **{n: t for n, t in DERIVED_SURFACE_INPUTS.items()
+                                              if n not in self.vertex_outputs}}
         return _TABLES[struct]
 
     def write_new(self, struct: str, name: str, value: T.Type) -> None:
@@ -241,10 +268,12 @@ def check_pending_reads(structs: SurfaceStructs) -> list[Diagnostic]:
     """Reads of SUF_FUNC_INPUT fields that vtxFunc never writes."""
     diagnostics = []
     available = ", ".join(sorted(structs.vertex_outputs))
+    derived = ", ".join(n for n in DERIVED_SURFACE_INPUTS if n not in structs.vertex_outputs)
     for name, node in structs.pending:
         if name not in structs.vertex_outputs:
             diagnostics.append(Diagnostic.error(
-                f"'SUF_FUNC_INPUT' has no field '{name}'; vtxFunc writes: {available}", node.span))
+                f"'SUF_FUNC_INPUT' has no field '{name}'; vtxFunc writes: {available}; "
+                f"derived inputs: {derived}", node.span))
     return diagnostics
 
 
@@ -299,3 +328,19 @@ def check_globals(unit: ast.TranslationUnit) -> list[Diagnostic]:
                 f"global '{declarator.name}' is a uniform outside 'ShaderConstant': move it "
                 "into the ShaderConstant block, or make it 'static const'", declarator.span))
     return diagnostics
+
+
+def check_per_light_inputs(unit: ast.TranslationUnit, structs: SurfaceStructs) -> list[Diagnostic]:
+    """lightDir, lightColor and attenuation are per light: the forward pass's light loop
+    gives them; lightFuncLPP (the light buffer holds every light already) cannot read them."""
+    lpp = next((d for d in unit.decls if isinstance(d, ast.FunctionDecl)
+                and d.name == "lightFuncLPP" and d.body is not None), None)
+    if lpp is None:
+        return []
+    inside = {id(n) for n in ast.walk(lpp)}
+    return [Diagnostic.error(
+        f"LIGHT_FUNC_INPUT.{u.name} is given per light, in lightFuncForward only (the forward "
+        "pass calls it once per light); lightFuncLPP reads the light buffer, which sums every "
+        "light already", u.node.span)
+        for u in structs.uses if u.struct == "LIGHT_FUNC_INPUT" and u.name in PER_LIGHT_INPUTS
+        and id(u.node) in inside]

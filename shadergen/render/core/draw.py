@@ -3,7 +3,8 @@
 Renderers draw many objects into shared targets with `draw`; a single variant drawn
 once into fresh float32 targets (`render`, what the crosscheck and the tests use) is
 the same `draw` into targets made from its reflection.  Render state is pinned down:
-depth test `<`, culling off, alpha blending only when asked, so two translations of one
+depth test `<`, culling off, front faces clockwise as D3D has them (so gl_FrontFacing is
+SV_IsFrontFace), alpha blending only when asked, so two translations of one
 variant drawn with the same inputs must agree (~1e-5).  Triangles, or patches of
 `patch_vertices` control points when the program has tessellation stages.
 """
@@ -60,6 +61,7 @@ def draw(framebuffer: Any, sources: Sources, reflection: Reflection, inputs: Inp
         framebuffer.use()
         framebuffer.depth_mask = state.depth_write
         ctx.disable(moderngl.CULL_FACE)
+        ctx.front_face = "cw"  # D3D's default front; the readback flip keeps it as seen
         if state.blend:
             ctx.enable(moderngl.BLEND)
             ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

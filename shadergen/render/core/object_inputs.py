@@ -41,6 +41,7 @@ def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
     else:
         values["lightDirection"] = np.array([0.0, 1.0, 0.0])
         values["lightColor"] = np.zeros(3)
+    values.update(forward_lights(scene))
     for param in reflection["material_parameters"]:
         if param["widget"] == "texture":
             continue
@@ -50,6 +51,24 @@ def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
             if member["name"] not in values:
                 values[member["name"]] = np.zeros(parse_type(member["type"]).shape)
     return {k: np.asarray(v, np.float64) for k, v in values.items()}
+
+
+MAX_FORWARD_LIGHTS = 8  # the ForwardLights cbuffer's arrays (forward pass resources.hlsli)
+
+
+def forward_lights(scene: RenderScene) -> dict[str, np.ndarray]:
+    """The forward pass's ForwardLights cbuffer: every light of the scene (up to 8)."""
+    vectors = np.zeros((MAX_FORWARD_LIGHTS, 4))
+    colors = np.zeros((MAX_FORWARD_LIGHTS, 4))
+    lights = scene.lights[:MAX_FORWARD_LIGHTS]
+    for index, light in enumerate(lights):
+        if light.kind == "point":
+            vectors[index] = (*np.asarray(light.position, float), 1.0)
+        else:
+            direction = -np.asarray(light.direction, float)
+            vectors[index] = (*(direction / np.linalg.norm(direction)), 0.0)
+        colors[index] = (*np.asarray(light.color, float), light.range)
+    return {"lightVectors": vectors, "lightColors": colors, "lightCount": np.array(len(lights))}
 
 
 def object_inputs(scene: RenderScene, obj: SceneObject, camera: Camera,
