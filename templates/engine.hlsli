@@ -53,20 +53,20 @@ float4 normalToGBuffer(float3 normal, float glossiness)
 }
 
 // Derived inputs (README "Derived inputs"): the frames call these for the SUF_FUNC_INPUT
-// and LIGHT_FUNC_INPUT fields a surface reads but vtxFunc does not write.  `pxPos` is the
-// pixel position (SV_Position): the world position comes back from it and the depth
-// through viewProjInv, so it is the rasterized point whatever vtxFunc does.
-float3 shadergenWorldPosition(float4 pxPos)
+// and LIGHT_FUNC_INPUT fields a surface reads but vtxFunc does not write.  Positions
+// come from vtxFunc's own clip-space result, so they are the rasterized points whatever
+// vtxFunc does; world points are affine over a triangle, so interpolating them is exact.
+float3 shadergenClipToWorld(float4 clip)
 {
-    float2 ndc = pxPos.xy * renderTargetSizeInv * float2(2.0f, -2.0f) + float2(-1.0f, 1.0f);
-    float4 world = mul(float4(ndc, pxPos.z, 1.0f), viewProjInv);
+    float4 world = mul(clip, viewProjInv);
     return world.xyz / world.w;
 }
 
-// World space, normalized, from the surface towards the camera.
-float3 shadergenViewDirection(float4 pxPos)
+// Unity's screenPos: xy / w is the pixel's place in the render target, (0, 0) at the
+// upper left and (1, 1) at the lower right; z and w are the clip-space z and w.
+float4 shadergenScreenPosition(float4 clip)
 {
-    return normalize(cameraPos - shadergenWorldPosition(pxPos));
+    return float4((clip.x + clip.w) * 0.5f, (clip.w - clip.y) * 0.5f, clip.z, clip.w);
 }
 
 // An object-space normal to world space (the vertex frame's `worldNormal` interpolant).
@@ -75,15 +75,14 @@ float3 shadergenWorldNormal(float3 normal)
     return normalize(mul(worldInv, float4(normal, 0.0f)).xyz);
 }
 
-// The view ray reflected about the interpolated world normal.
-float3 shadergenReflection(float4 pxPos, float3 worldNormal)
+// World space, normalized, from the surface towards the camera.
+float3 shadergenViewDirection(float3 worldPos)
 {
-    return reflect(-shadergenViewDirection(pxPos), normalize(worldNormal));
+    return normalize(cameraPos - worldPos);
 }
 
-// Unity's screenPos: xy / w is the pixel's place in the render target, (0, 0) at the
-// upper left and (1, 1) at the lower right; z is the depth.
-float4 shadergenScreenPosition(float4 pxPos)
+// The view ray reflected about the interpolated world normal.
+float3 shadergenReflection(float3 worldPos, float3 worldNormal)
 {
-    return float4(pxPos.xy * renderTargetSizeInv, pxPos.z, 1.0f);
+    return reflect(-shadergenViewDirection(worldPos), normalize(worldNormal));
 }

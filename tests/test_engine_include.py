@@ -19,7 +19,7 @@ VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", 
               "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
               "samplerLinearClamp", "samplerPointClamp", "samplerShadow",
               # derived inputs (README "Derived inputs")
-              "shadergenWorldPosition", "shadergenViewDirection", "shadergenWorldNormal",
+              "shadergenClipToWorld", "shadergenViewDirection", "shadergenWorldNormal",
               "shadergenReflection", "shadergenScreenPosition",
               "lightVectors", "lightColors", "lightCount", "shadergenLightCount",
               "shadergenLightDirection", "shadergenLightAttenuation", "shadergenLightColor",

@@ -17,6 +17,7 @@ The path that finds everything in the cache imports nothing of the compiler.
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import json
 import multiprocessing
@@ -37,11 +38,14 @@ from shadergen.build.cache import Cache
 from shadergen.build.lock import exclusive
 from shadergen.build.state import BuildState
 from shadergen.codegen.targets import TARGETS
+from shadergen.semantics.keywords import KeywordError
+from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import combine, program_hash, text_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
 from shadergen.util.resources import data_dir
+from shadergen.util.toml_file import TomlFile
 from shadergen.util.version import __version__
 
 # Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
@@ -86,6 +90,12 @@ class Request:
     pairs: tuple[tuple[str, str], ...] = ()  # a scene: exactly these (pass, mesh)
     include_dirs: tuple[str, ...] = ()
     defines: tuple[tuple[str, str], ...] = ()
+    keywords: tuple[str, ...] | None = None  # the keyword combination (a Keywords block)
+
+    @property
+    def name(self) -> str:
+        """The surface's output folder: the file's name, `+KEYWORD` for each enabled one."""
+        return surface_name(self.path) + keyword_suffix(self.keywords or ())
 
 
 @dataclass
@@ -147,12 +157,13 @@ def generate(path: str | Path, passes, meshes: Sequence[str],
              include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
              template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
              prune: bool = True, stable_cbuffers: bool = False,
-             targets: Sequence[str] = ("hlsl",)):
+             targets: Sequence[str] = ("hlsl",), keywords: Sequence[str] | None = None):
     """Every applicable (pass, mesh) variant of one surface, in memory, not validated;
-    returns (variants, diagnostics).  `targets`: the languages (HLSL is always made)."""
+    returns (variants, diagnostics).  `targets`: the languages (HLSL is always made);
+    `keywords`: the keyword combination (None: the default one)."""
     variants, diagnostics, _ = generate_with_inputs(
         path, passes, meshes, include_dirs, defines, template_dirs, explicit_passes, prune,
-        stable_cbuffers, targets=targets)
+        stable_cbuffers, targets=targets, keywords=keywords)
     return variants, diagnostics
 
 
@@ -162,7 +173,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
                          template_dirs: Sequence[Path] = (), explicit_passes: bool = False,
                          prune: bool = True, stable_cbuffers: bool = False,
                          pairs: Sequence[tuple[str, str]] = (),
-                         targets: Sequence[str] = ("hlsl",)):
+                         targets: Sequence[str] = ("hlsl",),
+                         keywords: Sequence[str] | None = None):
     """`generate`, plus the files the surface read; with `pairs`, exactly those
     (pass, mesh) variants (skipping passes that do not apply to the surface)."""
     from shadergen.codegen.generator import SurfaceProgram
@@ -170,7 +182,8 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
     from shadergen.semantics.check import check
 
     checked = check(Path(path), include_dirs=include_dirs, defines=defines,
-                    template_dirs=template_dirs)
+                    template_dirs=template_dirs,
+                    keywords=tuple(keywords) if keywords is not None else None)
     diagnostics = list(checked.diagnostics)
     if checked.errors:
         return [], diagnostics, checked.files
@@ -208,9 +221,19 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
 
 
 def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Request]:
-    return [Request(Path(p), tuple(options.passes), tuple(options.meshes or MESH_TYPE_NAMES),
-                    bool(options.passes), (), tuple(str(d) for d in options.include_dirs),
-                    tuple(sorted(options.defines.items()))) for p in paths]
+    """One request per surface, or per keyword combination of a surface with Keywords."""
+    from shadergen.build.scene import surface_keywords
+
+    out = []
+    for p in paths:
+        request = Request(Path(p), tuple(options.passes),
+                          tuple(options.meshes or MESH_TYPE_NAMES), bool(options.passes), (),
+                          tuple(str(d) for d in options.include_dirs),
+                          tuple(sorted(options.defines.items())))
+        found = surface_keywords(Path(p), options.include_dirs, dict(options.defines))
+        out += ([dataclasses.replace(request, keywords=c) for c in found.combinations()]
+                if found.sets else [request])
+    return out
 
 
 def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> list[Request]:
@@ -226,19 +249,29 @@ def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> li
     scene = load_scene(scene_path, MESH_TYPE_NAMES, renderers)
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
     defines = tuple(sorted({**scene.defines, **options.defines}.items()))
-    by_surface: dict[Path, list[tuple[str, str]]] = {}
-    render_types: dict[Path, str] = {}
+    by_surface: dict[tuple[Path, tuple[str, ...] | None], list[tuple[str, str]]] = {}
+    checked_units = {}
     for obj in scene.objects:
-        if obj.surface not in render_types:
-            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines),
-                            template_dirs=options.template_dirs)
-            render_types[obj.surface] = render_state(checked.unit)[0].type
-        pairs = by_surface.setdefault(obj.surface, [])
-        for pass_name in scene.passes_for(render_types[obj.surface], obj):
+        if obj.surface not in checked_units:
+            checked_units[obj.surface] = check(
+                obj.surface, include_dirs=include_dirs, defines=dict(defines),
+                template_dirs=options.template_dirs, keywords=())
+        checked = checked_units[obj.surface]
+        render_type = render_state(checked.unit)[0].type
+        combination = None
+        if checked.keywords.sets or obj.keywords:  # only the combinations objects use
+            try:
+                combination = checked.keywords.resolve(obj.keywords)
+            except KeywordError as error:
+                raise CompileError(Diagnostic.error(
+                    str(error), TomlFile(scene_path, "scene file").at(
+                        "keywords", obj.keywords_at))) from None
+        pairs = by_surface.setdefault((obj.surface, combination), [])
+        for pass_name in scene.passes_for(render_type, obj):
             if (pass_name, obj.mesh) not in pairs:
                 pairs.append((pass_name, obj.mesh))
-    return [Request(surface, (), (), False, tuple(pairs), include_dirs, defines)
-            for surface, pairs in by_surface.items()]
+    return [Request(surface, (), (), False, tuple(pairs), include_dirs, defines, combination)
+            for (surface, combination), pairs in by_surface.items()]
 
 
 def build(paths: Sequence[str | Path], options: BuildOptions,
@@ -327,6 +360,7 @@ def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:
 def _request_key(request: Request, options: BuildOptions, templates: str) -> str:
     return combine(__version__, str(request.path), request.passes, request.meshes,
                    request.explicit, request.pairs, request.include_dirs, request.defines,
+                   *(() if request.keywords is None else (request.keywords,)),
                    [str(d) for d in options.template_dirs], options.prune,
                    options.stable_cbuffers, options.validate, options.targets, templates)
 
@@ -352,7 +386,7 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
     seen: dict[str, Path] = {}
     misses = []
     for request in requests:
-        name = surface_name(request.path)
+        name = request.name
         if name in seen:
             result.diagnostics.append(Diagnostic.error(
                 f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
@@ -560,7 +594,8 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
             request.path, [found[n] for n in names] if not request.pairs else
             list(found.values()), request.meshes, request.include_dirs,
             dict(request.defines), options.template_dirs, request.explicit, options.prune,
-            options.stable_cbuffers, request.pairs, targets=options.targets)
+            options.stable_cbuffers, request.pairs, targets=options.targets,
+            keywords=request.keywords)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
     except (TemplateError, GlslError) as error:

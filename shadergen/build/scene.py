@@ -20,6 +20,10 @@ scene file::
     [[object]]
     surface = "samples/seed.surf.hlsl"
     mesh = "static"                  # static | skinned | instanced
+    keywords = ["RIM_ON"]            # keywords of the surface's Keywords block it enables
+
+Each object's surface is built with exactly the keyword combination it enables (each
+set it does not name takes its first entry): only combinations the scene uses exist.
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ from shadergen.util.toml_file import TomlFile
 SCENE_KEYS = {"renderer", "shadows", "include_dirs", "defines", "passes", "object",
               "camera", "light", "ambient", "background", "time", "ao"}
 OBJECT_KEYS = {"surface", "mesh", "passes", "geometry", "position", "rotation", "scale",
-               "constants", "textures", "instances", "bend"}
+               "constants", "textures", "instances", "bend", "keywords"}
 
 
 class PassSelection(Protocol):
@@ -67,6 +71,8 @@ class SceneObject:
     surface: Path
     mesh: str
     passes: tuple[str, ...] = ()  # extra passes for this object
+    keywords: tuple[str, ...] = ()  # keywords it enables (the surface's Keywords block)
+    keywords_at: int = -1  # which `keywords = ...` line of the file is this object's
 
 
 @dataclass
@@ -118,6 +124,7 @@ def load_scene(path: Path, mesh_types: tuple[str, ...], renderers: Renderers) ->
     objects = data.get("object", [])
     if not isinstance(objects, list) or not objects:
         raise fail("a scene needs at least one [[object]] with a surface and a mesh", "object")
+    keyword_lines = 0
     for entry in objects:
         if not isinstance(entry, dict) or not {"surface", "mesh"} <= set(entry) or \
                 set(entry) - OBJECT_KEYS:
@@ -129,8 +136,11 @@ def load_scene(path: Path, mesh_types: tuple[str, ...], renderers: Renderers) ->
         surface = base / entry["surface"]
         if not surface.is_file():
             raise fail(f"no such surface file: '{entry['surface']}'", "surface")
+        keywords = tuple(_strings(entry, "keywords", fail))
+        keyword_lines += "keywords" in entry
         scene.objects.append(SceneObject(surface, entry["mesh"],
-                                         tuple(_strings(entry, "passes", fail))))
+                                         tuple(_strings(entry, "passes", fail)), keywords,
+                                         keyword_lines - 1 if "keywords" in entry else -1))
     return scene
 
 
@@ -139,3 +149,18 @@ def _strings(data: dict, key: str, fail) -> list[str]:
     if not isinstance(values, list) or not all(isinstance(v, str) for v in values):
         raise fail(f"'{key}' must be a list of strings", key)
     return values
+
+
+def surface_keywords(path: Path, include_dirs=(), defines=None):
+    """The surface file's keyword sets (semantics/keywords.py); none when it declares no
+    `Keywords` block or does not parse (the build reports that itself)."""
+    from shadergen.frontend.parse import parse
+    from shadergen.semantics.keywords import Keywords, keyword_sets
+    from shadergen.util.diagnostics import CompileError
+
+    try:
+        if "Keywords" not in path.read_text(encoding="utf-8", errors="replace"):
+            return Keywords()
+        return keyword_sets(parse(path, include_dirs, defines))[0]
+    except (OSError, CompileError):
+        return Keywords()

@@ -37,6 +37,7 @@ from shadergen.frontend.parse import parse
 from shadergen.semantics import types as T
 from shadergen.semantics.check import CheckedUnit
 from shadergen.semantics.checker import SemanticModel, analyze
+from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.semantics.material_params import (
     MaterialParam,
     RenderState,
@@ -87,7 +88,7 @@ class SurfaceProgram:
     template_dirs: Sequence[Path] = ()
 
     def __post_init__(self) -> None:
-        self.name = surface_name(self.path)
+        self.name = surface_name(self.path) + keyword_suffix(self.checked.combination)
         self.index = ProgramIndex()
         self.index.add_unit(engine_include(tuple(self.template_dirs)), "engine",
                             self.checked.model)
@@ -199,10 +200,10 @@ class SurfaceProgram:
                            structs.vertex_outputs, "pixel" in stage_names)
         self._check_per_light(spec, derived, uses)
         vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | {
-            DERIVED_INTERPOLANTS.get(n, "normal") for n in derived.interpolants}
+            field for field in derived.vertex_inputs}
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
                         else set(mesh.provides)) | (
-            {"worldInv"} & mesh.provides if derived.vertex_functions else set())
+            {"worldInv"} & mesh.provides if "worldNormal" in derived.kinds else set())
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
         mesh_reads = mesh.uses_for(inputs, engine_reads)
         roots["vertex"] = [vertex_root, *self._engine(mesh_reads),
@@ -214,8 +215,8 @@ class SurfaceProgram:
         carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
-        interpolants.update({n: DERIVED_SURFACE_INPUTS.get(n, T.VectorType(T.FLOAT, 3))
-                             for n in derived.interpolants})
+        interpolants.update({name: DERIVED_INTERPOLANTS[kind][0]
+                             for name, kind in derived.interpolants})
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
@@ -312,30 +313,49 @@ class _Derived:
     """The derived inputs one variant computes (README "Derived inputs")."""
 
     surface: tuple[str, ...]        # SUF_FUNC_INPUT fields the pixel frame computes
-    interpolants: tuple[str, ...]   # interpolants the vertex frame writes for them
+    interpolants: tuple[tuple[str, str], ...]  # (name, kind) the vertex frame writes
     per_light: bool                 # the lighting reads lightDir, lightColor or attenuation
     vertex_functions: tuple[str, ...]
     pixel_functions: tuple[str, ...]
 
+    @property
+    def kinds(self) -> set[str]:
+        return {kind for _, kind in self.interpolants}
+
+    @property
+    def vertex_inputs(self) -> set[str]:
+        return {DERIVED_INTERPOLANTS[kind][2] for kind in self.kinds} - {None}
+
+
+_NEEDS_POSITION = frozenset({"worldPos", "viewDir", "worldRefl", "lightDir", "attenuation"})
+
 
 def _derived(surface_reads: set[str], light_reads: set[str], vertex_outputs: Mapping[str, T.Type],
              has_pixel: bool) -> _Derived:
-    """Which derived fields the kept code reads, and what computing them takes."""
+    """Which derived fields the kept code reads, and what computing them takes: the
+    interpolants the vertex frame adds (named as the field, or `shadergen<Field>` where
+    vtxFunc writes an interpolant of that name) and the engine functions."""
     if not has_pixel:
         return _Derived((), (), False, (), ())
     fields = [n for n in DERIVED_SURFACE_INPUTS if n in surface_reads and n not in vertex_outputs]
-    carried = [n for n in DERIVED_INTERPOLANTS if n in fields]
-    if "worldRefl" in fields and "worldNormal" not in fields:
-        carried.append("shadergenWorldNormal")  # worldRefl's normal, not the user's field
+    light = [n for n in LIGHT_INPUTS_DERIVED if n in light_reads]
+    kinds = [k for k in DERIVED_INTERPOLANTS if k in fields]
+    if _NEEDS_POSITION & {*fields, *light} and "worldPos" not in kinds:
+        kinds.append("worldPos")
+    if "worldRefl" in fields and "worldNormal" not in kinds:
+        kinds.append("worldNormal")
+    kinds.sort(key=list(DERIVED_INTERPOLANTS).index)
+    carried = tuple((k if k not in vertex_outputs else f"shadergen{k[0].upper()}{k[1:]}", k)
+                    for k in kinds)
     computed = tuple(n for n in fields if n not in DERIVED_INTERPOLANTS)
-    light = [n for n in light_reads if n in DERIVED_FUNCTIONS]
-    per_light = any(n in PER_LIGHT_INPUTS for n in light_reads)
+    per_light = any(n in PER_LIGHT_INPUTS for n in light)
     pixel = [f for n in [*computed, *light] for f in DERIVED_FUNCTIONS.get(n, ())]
     pixel += LIGHT_LOOP_FUNCTIONS if per_light else ()
-    vertex = ("shadergenWorldNormal",) if {"worldNormal", "shadergenWorldNormal"} & set(
-        carried) else ()
-    return _Derived(computed, tuple(carried), per_light, vertex,
-                    tuple(dict.fromkeys(sorted(pixel))))
+    vertex = tuple(f for k in kinds if (f := DERIVED_INTERPOLANTS[k][1]) is not None)
+    return _Derived(computed, carried, per_light, vertex, tuple(dict.fromkeys(sorted(pixel))))
+
+
+LIGHT_INPUTS_DERIVED = ("worldPos", "viewDir", "lightDir", "lightColor", "attenuation")
 
 
 def _node_ids(selection: Selection) -> set[int]:

@@ -72,11 +72,16 @@ class Interface:
     light_inputs: tuple[Field, ...]       # LIGHT_FUNC_INPUT
     light_outputs: tuple[Field, ...]      # LIGHT_FUNC_OUTPUT
     derived_inputs: tuple[Field, ...] = ()  # SUF_FUNC_INPUT fields the pixel frame computes
-    vertex_derived: tuple[str, ...] = ()    # interpolants the vertex frame writes itself
+    # (interpolant, kind) the vertex frame writes itself: color, worldPos, worldNormal, screenPos
+    vertex_derived: tuple[tuple[str, str], ...] = ()
 
     @property
     def derived_names(self) -> tuple[str, ...]:
         return tuple(f.name for f in self.derived_inputs)
+
+    def derived_interpolant(self, kind: str) -> str | None:
+        """The interpolant that carries the derived `kind` (None when the variant has none)."""
+        return next((name for name, k in self.vertex_derived if k == kind), None)
 
 
 def _ordered(table: dict[str, T.Type], used: set[str]) -> tuple[Field, ...]:
@@ -105,7 +110,7 @@ def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
                     surface_used: set[str], light_reads: set[str],
                     engine_reads: set[str], derived: tuple[str, ...] = (),
-                    vertex_derived: tuple[str, ...] = ()) -> Interface:
+                    vertex_derived: tuple[tuple[str, str], ...] = ()) -> Interface:
     vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
     input_names = [f.name for f in vertex_inputs]
     attributes: list[Field] = []

@@ -95,6 +95,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
             "key": f"{program.name}/{spec.name}.{mesh.name}", "surface": program.name,
             "source": program.path, "pass": spec.name, "mesh": mesh.name,
             "defines": dict(sorted(program.defines.items())),
+            **({"keywords": list(program.checked.combination)}
+               if program.checked.keywords.sets else {}),
         },
         "stages": {name: _stage_entry(program.name, by_stage.get(name)) for name in spec.stages},
         "pixel_shader_omitted": omitted,

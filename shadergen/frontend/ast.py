@@ -207,6 +207,11 @@ class RenderTypeBlock(Node):
 
 
 @node
+class KeywordsBlock(Node):
+    sets: list[list[str]]  # each set's names in order; "_" stands for "none of them"
+
+
+@node
 class ShaderConstantBlock(Node):
     members: list[VarDecl]
 

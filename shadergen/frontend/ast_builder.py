@@ -112,6 +112,18 @@ class AstBuilder(Transformer):
     def render_type_block(self, children):
         return ast.RenderTypeBlock([str(t) for t in _strip(children)], span=self._span(children))
 
+    def keywords_block(self, children):
+        sets: list[list[str]] = [[]]
+        for token in children[2:]:
+            text = str(token)
+            if text == "}":
+                break
+            if text == ";":
+                sets.append([])
+            else:
+                sets[-1].append(text)
+        return ast.KeywordsBlock([s for s in sets if s], span=self._span(children))
+
     def shader_constant_block(self, children):
         return ast.ShaderConstantBlock(_strip(children), span=self._span(children))
 

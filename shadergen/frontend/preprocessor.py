@@ -37,6 +37,7 @@ class PreprocessedSource:
     source_map: SourceMap
     files: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    tested: list[tuple[str, Location]] = field(default_factory=list)  # #ifdef X, defined(X)
 
 
 _NO_DEFINES: Mapping[str, str] = MappingProxyType({})
@@ -48,7 +49,7 @@ def preprocess(file: SourceFile, include_dirs: Sequence[str | Path] = (),
     pp = _Preprocessor(file, include_dirs)
     pp.define_all(defines)
     pp.run()
-    return PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics)
+    return PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics, pp.tested)
 
 
 # --- lexical helpers -------------------------------------------------------------------------
@@ -86,6 +87,7 @@ _SCAN_RE = re.compile(r"""
   | (?P<str>"(?:[^"\\\n]|\\.)*"|'(?:[^'\\\n]|\\.)*')
   | (?P<cm>//[^\n]*|/\*.*?\*/)
   | (?P<ucm>/\*)
+  | (?P<brace>\})
 """, re.X | re.S | re.A)
 
 _COMMENT_RE = re.compile(r"""
@@ -802,6 +804,8 @@ class _Preprocessor:
         self.macros: dict[str, _Macro] = {
             name: _Macro(name, None, False, [], None, builtin=True) for name in _BUILTINS}
         self.diagnostics: list[Diagnostic] = []
+        self.tested: list[tuple[str, Location]] = []  # names conditionals test for definition
+        self.in_keywords = False  # inside a surface's Keywords block (README "Keywords")
         self.out: list[str] = []
         self.n = 0
         self.smap = SourceMap()
@@ -927,7 +931,8 @@ class _Preprocessor:
                     if "#" in line and line.lstrip(_WS)[:1] == "#":
                         break
                     if live:
-                        if "/*" in line or line[-1:] == "\\" or check(line):
+                        if "/*" in line or line[-1:] == "\\" or check(line) or \
+                                self.in_keywords or "Keywords" in line:
                             break
                         i += 1
                         add(Segment(pos, file, i, 1, True, None,
@@ -1051,7 +1056,9 @@ class _Preprocessor:
             if kind == "id":
                 name = m.group()
                 mac = macros.get(name)
-                if mac is None:
+                if mac is None or self.in_keywords:
+                    # a surface's `Keywords { ... }` names keywords: never expanded there
+                    self.in_keywords = self.in_keywords or name == "Keywords"
                     pos = m.end()
                     continue
                 at = m.start()
@@ -1076,6 +1083,9 @@ class _Preprocessor:
                 text = ln.text
                 pos = run = stream.pos
                 self.emit_expansion(st, row, col, mac.site, toks, text[pos:pos + 1])
+            elif kind == "brace":
+                self.in_keywords = False
+                pos = m.end()
             elif kind == "ucm":
                 st.in_comment = True
                 st.comment_loc = self.loc(st, ln, m.start())
@@ -1155,6 +1165,7 @@ class _Preprocessor:
             close = pending.pop() if pending else None
             if close is None or close.kind != "op" or close.text != ")":
                 self.fail("invalid #if expression", self.at(ctx, (close or operand).pos))
+        self.tested.append((operand.text, self.at(ctx, operand.pos)))
         value = "1" if operand.text in self.macros else "0"
         return _Tok("num", value, tok.space, _EMPTY, tok.pos)
 
@@ -1406,6 +1417,7 @@ class _Preprocessor:
                 self.fail(f"#{kind} expects a macro name", where)
             if len(toks) > 1:
                 self.warn(f"extra tokens at end of #{kind} directive", where)
+            self.tested.append((toks[0].text, where))
             return (toks[0].text in self.macros) == (kind == "ifdef")
         if not toks:
             self.fail("invalid #if expression", where)

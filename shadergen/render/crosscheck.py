@@ -96,8 +96,10 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
 def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Sequence[str],
                include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1,
                size: tuple[int, int] = (48, 48)):
-    """Every (pass, mesh) variant of every surface; returns (result, diagnostics)."""
+    """Every (pass, mesh) variant of every surface, in every keyword combination its
+    Keywords block makes; returns (result, diagnostics)."""
     from shadergen.build.driver import generate
+    from shadergen.build.scene import surface_keywords
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.codegen.passes import discover_passes
 
@@ -107,9 +109,14 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
     renderer = version = ""
     diagnostics = []
     for path in paths:
-        variants, found_diagnostics = generate(Path(path), specs, list(meshes or MESH_TYPES),
-                                               include_dirs, defines, targets=("hlsl", "glsl"))
-        diagnostics += found_diagnostics
+        combinations = surface_keywords(Path(path), include_dirs, defines).combinations()
+        variants = []
+        for combination in combinations or [None]:
+            found_variants, found_diagnostics = generate(
+                Path(path), specs, list(meshes or MESH_TYPES), include_dirs, defines,
+                targets=("hlsl", "glsl"), keywords=combination)
+            diagnostics += found_diagnostics
+            variants += found_variants
         for variant in variants:
             variant_rows, renderer, version = crosscheck_variant(variant, seed, size)
             rows += variant_rows

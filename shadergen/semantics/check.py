@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -11,6 +12,8 @@ from shadergen.frontend.parse import is_surface, load_source
 from shadergen.frontend.parser import parse_text
 from shadergen.frontend.preprocessor import preprocess
 from shadergen.semantics.checker import SemanticModel, analyze
+from shadergen.semantics.keywords import Keywords, check_tested_names, keyword_sets
+from shadergen.semantics.keywords import defines as keyword_defines
 from shadergen.semantics.material_params import material_params, render_state
 from shadergen.semantics.stage_rules import check_vertex_stage
 from shadergen.semantics.surface import (
@@ -36,6 +39,8 @@ class CheckedUnit:
     surface: SurfaceStructs | None
     diagnostics: list[Diagnostic]
     files: list[str] = field(default_factory=list)  # the file and every include it read
+    keywords: Keywords = field(default_factory=Keywords)  # the surface's keyword sets
+    combination: tuple[str, ...] = ()  # the keywords this check had enabled
 
     @property
     def errors(self) -> list[Diagnostic]:
@@ -44,25 +49,55 @@ class CheckedUnit:
 
 def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
           defines: Mapping[str, str] | None = None,
-          template_dirs: Sequence[Path] = ()) -> CheckedUnit:
+          template_dirs: Sequence[Path] = (),
+          keywords: Sequence[str] | None = None) -> CheckedUnit:
     """Parse and type-check; syntax errors raise CompileError, semantic ones are collected.
 
     A surface sees the engine include and every pass's resources (`template_dirs` adds
-    the user's passes); which pass may use which is the generator's check."""
+    the user's passes); which pass may use which is the generator's check.  `keywords`:
+    the keyword combination to check (its keywords defined); None checks every
+    combination the surface's `Keywords` block makes and returns the default one, with
+    what any combination found."""
+    if keywords is not None:
+        return _check_one(source_or_path, include_dirs, defines, template_dirs, keywords)
+    first = _check_one(source_or_path, include_dirs, defines, template_dirs, ())
+    if first.surface is None or not first.keywords.sets or first.errors:
+        return first
+    combinations = first.keywords.combinations()
+    results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c)
+               for c in combinations]
+    default = results[0]
+    seen = {(d.message, str(d.location)) for d in default.diagnostics}
+    for combination, result in zip(combinations[1:], results[1:], strict=True):
+        for d in result.diagnostics:
+            if (d.message, str(d.location)) not in seen:
+                seen.add((d.message, str(d.location)))
+                default.diagnostics.append(dataclasses.replace(
+                    d, message=f"{d.message} [keywords: {' '.join(combination) or '_'}]"))
+    return default
+
+
+def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
+               defines: Mapping[str, str] | None, template_dirs: Sequence[Path],
+               combination: Sequence[str]) -> CheckedUnit:
     file = load_source(source_or_path)
-    pre = preprocess(file, include_dirs, defines or {})
+    given = dict(defines or {})
+    pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
     unit = parse_text(pre.text, pre.source_map)
     diagnostics = list(pre.diagnostics)
     if is_surface(unit, file.path):
         structs = SurfaceStructs()
         model = analyze(unit, predeclared=[engine_include(tuple(template_dirs))],
                         surface=structs)
+        keywords, problems = keyword_sets(unit)
+        diagnostics += problems + check_tested_names(keywords, pre.tested, given)
         diagnostics += check_entry_points(unit, Location(file, 1, 1))
         diagnostics += model.diagnostics
         diagnostics += check_pending_reads(structs) + check_per_light_inputs(unit, structs)
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += check_registers(unit) + check_vertex_stage(unit, model)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
-        return CheckedUnit(unit, model, structs, diagnostics, list(pre.files))
+        return CheckedUnit(unit, model, structs, diagnostics, list(pre.files), keywords,
+                           tuple(combination))
     model = analyze(unit)
     return CheckedUnit(unit, model, None, diagnostics + model.diagnostics, list(pre.files))

@@ -39,26 +39,29 @@ SURFACE_OUTPUTS: dict[str, T.Type] = {
     "emission": FLOAT3, "alpha": T.FLOAT, "occlusion": T.FLOAT,
 }
 # Derived inputs (README "Derived inputs"): fields of SUF_FUNC_INPUT that vtxFunc does not
-# write, which the frames compute only when read; each names the engine functions
-# (templates/engine.hlsli, a pass's resources.hlsli) its template code calls.
+# write, which the frames compute only when read.
 DERIVED_SURFACE_INPUTS: dict[str, T.Type] = {
     "worldPos": FLOAT3, "viewDir": FLOAT3, "worldNormal": FLOAT3, "worldRefl": FLOAT3,
     "screenPos": FLOAT4, "color": FLOAT4, "isFrontFace": T.BOOL,
 }
-# Interpolants the vertex frame writes for derived inputs, and the vertex input each reads.
-DERIVED_INTERPOLANTS: dict[str, str] = {"color": "color", "worldNormal": "normal"}
+# Interpolants the vertex frame writes for them: kind -> type, and the engine function (in
+# templates/engine.hlsli) and the VTX_FUNC_INPUT field its template code reads.
+DERIVED_INTERPOLANTS: dict[str, tuple[T.Type, str | None, str | None]] = {
+    "color": (FLOAT4, None, "color"),
+    "worldPos": (FLOAT3, "shadergenClipToWorld", None),
+    "worldNormal": (FLOAT3, "shadergenWorldNormal", "normal"),
+    "screenPos": (FLOAT4, "shadergenScreenPosition", None),
+}
 PER_LIGHT_INPUTS = ("lightDir", "lightColor", "attenuation")  # the forward pass's light loop
 LIGHT_INPUTS: dict[str, T.Type] = {
     **SURFACE_OUTPUTS, "pxPos": FLOAT4, "worldPos": FLOAT3, "viewDir": FLOAT3,
     "lightDir": FLOAT3, "lightColor": FLOAT3, "attenuation": T.FLOAT,
 }
+# The pixel frame's engine functions for each derived field (beside the interpolants).
 DERIVED_FUNCTIONS: dict[str, tuple[str, ...]] = {
-    "worldPos": ("shadergenWorldPosition",), "viewDir": ("shadergenViewDirection",),
-    "worldRefl": ("shadergenReflection",),
-    "screenPos": ("shadergenScreenPosition",),
-    "lightDir": ("shadergenLightDirection", "shadergenWorldPosition"),
-    "lightColor": ("shadergenLightColor",),
-    "attenuation": ("shadergenLightAttenuation", "shadergenWorldPosition"),
+    "viewDir": ("shadergenViewDirection",), "worldRefl": ("shadergenReflection",),
+    "lightDir": ("shadergenLightDirection",), "lightColor": ("shadergenLightColor",),
+    "attenuation": ("shadergenLightAttenuation",),
 }
 LIGHT_LOOP_FUNCTIONS = ("shadergenLightCount", "shadergenAmbient")
 # What the forward frame's light loop reads of the surface itself (ambient, emission, alpha).

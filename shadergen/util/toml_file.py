@@ -35,12 +35,15 @@ class TomlFile:
             raise CompileError(Diagnostic.error(f"invalid {self.what}: {message}",
                                                 where)) from None
 
-    def at(self, key: str | None) -> Location:
+    def at(self, key: str | None, occurrence: int = 0) -> Location:
+        """The line of `key` (its `occurrence`-th, counting from 0, e.g. in the n-th table)."""
         if key is not None:
             pattern = re.compile(rf"^\s*(\[\[?)?\s*{re.escape(key)}\b")
             for number, line in enumerate(self.file.text.splitlines(), start=1):
                 if pattern.match(line):
-                    return Location(self.file, number, len(line) - len(line.lstrip()) + 1)
+                    if occurrence == 0:
+                        return Location(self.file, number, len(line) - len(line.lstrip()) + 1)
+                    occurrence -= 1
         return Location(self.file, 1, 1)
 
     def fail(self, message: str, key: str | None = None) -> CompileError:

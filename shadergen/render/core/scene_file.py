@@ -91,6 +91,8 @@ class SceneObject:
     instances: list[np.ndarray]
     bend: float
     pivot_y: float
+    keywords: tuple[str, ...] = ()  # the surface's keywords it enables
+    keywords_line: int = 0          # which `keywords` line of the file (diagnostics)
 
 
 @dataclass
@@ -168,9 +170,17 @@ def load_render_scene(path: Path) -> RenderScene:
             light.range = reader.number(table, "range", 10.0, 1e-3, None)
         lights.append(light)
     objects = []
+    keyword_lines = 0
     for number, table in enumerate(data.get("object", [])):
         reader.check_keys(table, OBJECT_KEYS, "[[object]]")
         objects.append(_object(reader, base, table, number))
+        if "keywords" in table:
+            keywords = table["keywords"]
+            if not isinstance(keywords, list) or not all(isinstance(k, str) for k in keywords):
+                raise reader.fail("'keywords' must be a list of strings", "keywords")
+            objects[-1].keywords = tuple(keywords)
+            objects[-1].keywords_line = keyword_lines
+            keyword_lines += 1
     if not objects:
         raise reader.fail("a scene needs at least one [[object]]", "object")
     include_dirs = [base / d for d in data.get("include_dirs", [])]

@@ -35,6 +35,21 @@ def scene_shadows(scene: RenderScene) -> bool:
     return any(light.shadow for light in scene.lights)
 
 
+def object_keywords(scene: RenderScene, obj: SceneObject) -> tuple[str, ...]:
+    """The keyword combination `obj` enables; an unknown keyword is a scene error."""
+    from shadergen.build.scene import surface_keywords
+    from shadergen.semantics.keywords import KeywordError
+    from shadergen.util.diagnostics import CompileError, Diagnostic
+    from shadergen.util.toml_file import TomlFile
+
+    try:
+        return surface_keywords(obj.surface, scene.include_dirs).resolve(obj.keywords)
+    except KeywordError as error:
+        raise CompileError(Diagnostic.error(
+            f"{obj.key}: {error}", TomlFile(scene.path, "scene file").at(
+                "keywords", obj.keywords_line))) from None
+
+
 def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
     """Generate (GLSL too) what `info`'s renderer draws of `scene`; errors raise CompileError."""
     from shadergen.build.driver import generate
@@ -45,12 +60,13 @@ def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
     shadows = scene_shadows(scene)
     specs = [found[p] for p in info.all_passes(shadows)]
     out = FrameVariants()
-    cache: dict[tuple[Path, str], list] = {}
+    cache: dict[tuple[Path, str, tuple[str, ...]], list] = {}
     for obj in scene.objects:
-        key = (obj.surface, obj.mesh)
+        combination = object_keywords(scene, obj)
+        key = (obj.surface, obj.mesh, combination)
         if key not in cache:
             variants, diagnostics = generate(obj.surface, specs, [obj.mesh], scene.include_dirs,
-                                             targets=("hlsl", "glsl"))
+                                             targets=("hlsl", "glsl"), keywords=combination)
             errors = [d for d in diagnostics if d.severity.value == "error"]
             if errors:
                 raise CompileError(errors)

@@ -2,8 +2,11 @@
 // lighting model, ported with derived inputs only: sufFunc reads viewDir, worldPos, the
 // vertex colour and the front-facing flag (two-sided: back faces flip their normal) without
 // vtxFunc passing them; lightFuncForward reads lightDir, lightColor and attenuation, so the
-// forward pass runs it once per light of the scene.
+// forward pass runs it once per light of the scene.  Two keyword sets (Unity's
+// `#pragma multi_compile _ RIM_ON` and `_ VERTEX_COLOR`) switch the rim and the vertex
+// colour: a variant without RIM_ON has no view direction at all.
 
+Keywords { _ RIM_ON; _ VERTEX_COLOR; };
 RenderType { opaque; twosided; };
 
 ShaderConstant
@@ -30,11 +33,17 @@ SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
     SUF_FUNC_OUTPUT output;
     float3 n = normalize(input.normal);
     n = input.isFrontFace ? n : -n;
-    float rim = 1.0f - saturate(dot(input.viewDir, n));
     float fade = saturate(input.worldPos.y / max(fadeHeight, 0.001f));
+    float3 albedo = mainTex.Sample(samplerLinear, input.uv0).rgb * fade;
+#ifdef VERTEX_COLOR
+    albedo *= input.color.rgb;
+#endif
     output.normal = n;
-    output.diffuse = mainTex.Sample(samplerLinear, input.uv0).rgb * input.color.rgb * fade;
+    output.diffuse = albedo;
+#if defined(RIM_ON)
+    float rim = 1.0f - saturate(dot(input.viewDir, n));
     output.emission = rimColor * pow(rim, rimPower);
+#endif
     output.glossiness = glossiness;
     return output;
 }
