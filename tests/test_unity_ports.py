@@ -3,8 +3,9 @@ each checks clean, and builds in every pass for HLSL and GLSL with glslang's app
 each example is about survives pruning where it should and only there.
 
 The three in tests/surfaces/ (triplanar, reflection, slices) also go through the golden,
-cross-check and render tests; these six are kept out of those (the suite's time budget)
-and tested here with one mesh type.
+cross-check and render tests; these seven are kept out of those (the suite's time budget)
+and tested here with one mesh type (rim_lambert, with derived inputs and keywords, is
+rendered and cross-checked in tests/test_derived_inputs.py and tests/test_keywords.py).
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def generated(tmp_path_factory):
 
 
 def test_every_port_checks_without_a_diagnostic():
-    assert len(PORTS) == 6
+    assert len(PORTS) == 7
     for path in PORTS:
         checked = check(path)
         assert not checked.diagnostics, (path.name, [d.message for d in checked.diagnostics])
@@ -123,3 +124,12 @@ def test_screen_space_detail_reads_the_pixel_position(generated):
     assert "input.position.xy * renderTargetSizeInv" in _code(material, "pixel")
     assert "gl_FragCoord" in _code(material, "pixel", "glsl")
 
+
+
+def test_rim_lambert_lights_once_per_light_with_derived_inputs_only(generated):
+    forward = generated["rim_lambert"]["forward"]
+    ps = _code(forward, "pixel")
+    assert "for (int index = 0; index < shadergenLightCount(); ++index)" in ps
+    assert "light.attenuation = shadergenLightAttenuation(index, fragment.worldPos);" in ps
+    assert "worldPos" in _interpolants(forward) and "color" not in _interpolants(forward)
+    assert {c["name"] for c in forward.reflection["constant_buffers"]} >= {"ForwardLights"}

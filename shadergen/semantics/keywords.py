@@ -125,7 +125,7 @@ def keyword_sets(unit: ast.TranslationUnit) -> tuple[Keywords, list[Diagnostic]]
 def check_tested_names(keywords: Keywords, tested: Sequence[tuple[str, Location]],
                        macros: Mapping[str, str]) -> list[Diagnostic]:
     """Conditionals that test a name close to a keyword but not one (a typo builds the same
-    code in every variant), and declared keywords that nothing tests."""
+    code in every variant), and keyword sets none of whose keywords is tested."""
     declared = set(keywords.declared)
     problems = []
     reported: set[str] = set()
@@ -139,9 +139,12 @@ def check_tested_names(keywords: Keywords, tested: Sequence[tuple[str, Location]
                 f"'{name}' is not a keyword of this surface (did you mean '{close[0]}'?); "
                 f"as written it is never defined, in any variant", where))
     names_tested = {name for name, _ in tested}
-    for name in keywords.declared:
-        if name not in names_tested:
+    for keyword_set in keywords.sets:
+        if not names_tested & set(keyword_set.keywords):
+            listed = ", ".join(f"'{k}'" for k in keyword_set.keywords)
             problems.append(Diagnostic.warning(
-                f"keyword '{name}' is declared but no #ifdef / #if defined() tests it: its "
-                "variants are all the same", keywords.sets[0].span))
+                f"keyword{'s' if len(keyword_set.keywords) > 1 else ''} {listed} "
+                f"{'are' if len(keyword_set.keywords) > 1 else 'is'} declared but no #ifdef / "
+                "#if defined() tests it: the set's variants are all the same",
+                keyword_set.span))
     return problems
