@@ -65,7 +65,9 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
             for name in VERTEX_INPUTS:
                 if name in kept_attributes:
                     entry("vertex attribute", name, True,
-                          _chain(flow, _param_key(flow, vertex_root.decl, name)))
+                          _chain(flow, _param_key(flow, vertex_root.decl, name)) or
+                          ["the vertex frame reads it for a derived input (README "
+                           "\"Derived inputs\")"])
                 elif name in read:
                     entry("vertex attribute", name, False,
                           f"vtxFunc reads input.{name} only for what the pass does not use")
@@ -85,6 +87,12 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
                 else:
                     entry("interpolant", name, False,
                           "no live pixel code reads it; vtxFunc stops writing it")
+            for name in [i["name"] for i in reflection["interpolants"]
+                         if i["name"] not in program.vertex_outputs()]:
+                entry("interpolant", name, True, [
+                    "derived input: the vertex frame writes it",
+                    *(_chain(flow, _param_key(flow, surface_root.decl, name)) or
+                      ["the pixel frame computes the derived inputs read from it"])])
             written = program.fields_read(whole, "SUF_FUNC_OUTPUT")
             for name in SURFACE_OUTPUTS:
                 if name in plan.surface_demand:
