@@ -44,6 +44,7 @@ from shadergen.semantics.material_params import (
     material_params,
     render_state,
 )
+from shadergen.semantics.sampler_blocks import surface_sampler_states
 from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
     DERIVED_FUNCTIONS,
@@ -96,6 +97,7 @@ class SurfaceProgram:
         self.lowering = Lowering(self.index)
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
         self.render_state: RenderState = render_state(self.checked.unit)[0]
+        self.sampler_states = surface_sampler_states(self.checked.unit)[0]
         self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
         self._plans: dict[tuple[str, str, bool], Plan] = {}
 

@@ -29,6 +29,7 @@ class SurfaceView(Protocol):
     lowering: Lowering
     params: list[MaterialParam]
     render_state: RenderState
+    sampler_states: dict[str, dict[str, Any]]  # a surface sampler's FX block, as reflected
 
     def globals_read(self, selection: Selection, plan: StagePlan) -> set[str]: ...
 

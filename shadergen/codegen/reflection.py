@@ -105,7 +105,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
         "render_targets": [t.to_json() for t in spec.targets],
         "constant_buffers": by_slot(list(cbuffers.values())),
         "textures": by_slot([r for r in resources.values() if r["kind"] == "texture"]),
-        "samplers": by_slot([{**r, "state": sampler_state(r["name"])}
+        "samplers": by_slot([{**r, "state": program.sampler_states.get(r["name"])
+                              or sampler_state(r["name"])}
                              for r in resources.values() if r["kind"] == "sampler"]),
         "uavs": by_slot([r for r in resources.values() if r["kind"] == "uav"]),
         "material_parameters": params,

@@ -15,6 +15,7 @@ from shadergen.semantics.checker import SemanticModel, analyze
 from shadergen.semantics.keywords import Keywords, check_tested_names, keyword_sets
 from shadergen.semantics.keywords import defines as keyword_defines
 from shadergen.semantics.material_params import material_params, render_state
+from shadergen.semantics.sampler_blocks import surface_sampler_states
 from shadergen.semantics.stage_rules import check_vertex_stage
 from shadergen.semantics.surface import (
     SurfaceStructs,
@@ -97,6 +98,7 @@ def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += check_registers(unit) + check_vertex_stage(unit, model)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
+        diagnostics += surface_sampler_states(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics, list(pre.files), keywords,
                            tuple(combination))
     model = analyze(unit)
