@@ -170,3 +170,11 @@ def test_an_unknown_keyword_in_a_scene_is_an_error_at_its_line(tmp_path, capsys)
         assert f"scene.toml:{line}:1: error:" in err and "unknown keyword 'RIM_OFF'" in err
         assert "did you mean 'RIM_ON'?" in err
     assert not (tmp_path / "x.png").exists()
+
+
+def test_only_real_combinations_are_checked(tmp_path):
+    """FOG_LINEAR FOG_EXP has no '_': a variant with neither does not exist."""
+    path = tmp_path / "k.surf.hlsl"
+    path.write_text(SURFACE.replace("RenderType", '#if !defined(FOG_LINEAR) && '
+                                    '!defined(FOG_EXP)\n#error "pick a fog"\n#endif\nRenderType'))
+    assert not check(path).errors

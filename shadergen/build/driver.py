@@ -242,7 +242,7 @@ def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> li
     `renderers` (build/scene.py `Renderers`) picks the passes: the CLI passes
     `shadergen.render.registry.RENDERERS`, which build/ may not import.
     """
-    from shadergen.build.scene import load_scene
+    from shadergen.build.scene import load_scene, surface_keywords
     from shadergen.semantics.check import check
     from shadergen.semantics.material_params import render_state
 
@@ -250,24 +250,24 @@ def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> li
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
     defines = tuple(sorted({**scene.defines, **options.defines}.items()))
     by_surface: dict[tuple[Path, tuple[str, ...] | None], list[tuple[str, str]]] = {}
-    checked_units = {}
+    render_types: dict[tuple[Path, tuple[str, ...] | None], str] = {}
     for obj in scene.objects:
-        if obj.surface not in checked_units:
-            checked_units[obj.surface] = check(
-                obj.surface, include_dirs=include_dirs, defines=dict(defines),
-                template_dirs=options.template_dirs, keywords=())
-        checked = checked_units[obj.surface]
-        render_type = render_state(checked.unit)[0].type
+        declared = surface_keywords(obj.surface)
         combination = None
-        if checked.keywords.sets or obj.keywords:  # only the combinations objects use
+        if declared.sets or obj.keywords:  # only the combinations objects use
             try:
-                combination = checked.keywords.resolve(obj.keywords)
+                combination = declared.resolve(obj.keywords)
             except KeywordError as error:
                 raise CompileError(Diagnostic.error(
                     str(error), TomlFile(scene_path, "scene file").at(
                         "keywords", obj.keywords_at))) from None
-        pairs = by_surface.setdefault((obj.surface, combination), [])
-        for pass_name in scene.passes_for(render_type, obj):
+        key = (obj.surface, combination)
+        if key not in render_types:
+            checked = check(obj.surface, include_dirs=include_dirs, defines=dict(defines),
+                            template_dirs=options.template_dirs, keywords=combination or ())
+            render_types[key] = render_state(checked.unit)[0].type
+        pairs = by_surface.setdefault(key, [])
+        for pass_name in scene.passes_for(render_types[key], obj):
             if (pass_name, obj.mesh) not in pairs:
                 pairs.append((pass_name, obj.mesh))
     return [Request(surface, (), (), False, tuple(pairs), include_dirs, defines, combination)

@@ -153,14 +153,10 @@ def _strings(data: dict, key: str, fail) -> list[str]:
 
 def surface_keywords(path: Path, include_dirs=(), defines=None):
     """The surface file's keyword sets (semantics/keywords.py); none when it declares no
-    `Keywords` block or does not parse (the build reports that itself)."""
-    from shadergen.frontend.parse import parse
-    from shadergen.semantics.keywords import Keywords, keyword_sets
-    from shadergen.util.diagnostics import CompileError
+    `Keywords` block (or a bad one, which the build reports itself)."""
+    from shadergen.semantics.keywords import Keywords, declared_keywords
 
     try:
-        if "Keywords" not in path.read_text(encoding="utf-8", errors="replace"):
-            return Keywords()
-        return keyword_sets(parse(path, include_dirs, defines))[0]
-    except (OSError, CompileError):
+        return declared_keywords(path.read_text(encoding="utf-8", errors="replace"))
+    except OSError:
         return Keywords()

@@ -12,7 +12,12 @@ from shadergen.frontend.parse import is_surface, load_source
 from shadergen.frontend.parser import parse_text
 from shadergen.frontend.preprocessor import preprocess
 from shadergen.semantics.checker import SemanticModel, analyze
-from shadergen.semantics.keywords import Keywords, check_tested_names, keyword_sets
+from shadergen.semantics.keywords import (
+    Keywords,
+    check_tested_names,
+    declared_keywords,
+    keyword_sets,
+)
 from shadergen.semantics.keywords import defines as keyword_defines
 from shadergen.semantics.material_params import material_params, render_state
 from shadergen.semantics.sampler_blocks import surface_sampler_states
@@ -61,10 +66,10 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     what any combination found."""
     if keywords is not None:
         return _check_one(source_or_path, include_dirs, defines, template_dirs, keywords)
-    first = _check_one(source_or_path, include_dirs, defines, template_dirs, ())
-    if first.surface is None or not first.keywords.sets or first.errors:
-        return first
-    combinations = first.keywords.combinations()
+    declared = declared_keywords(load_source(source_or_path).text)
+    if not declared.sets:  # no keywords, or a bad Keywords block: reported as it is
+        return _check_one(source_or_path, include_dirs, defines, template_dirs, ())
+    combinations = declared.combinations()
     results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c)
                for c in combinations]
     default = results[0]

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import difflib
 import itertools
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -69,6 +70,27 @@ class Keywords:
             chosen[index] = name
         return tuple(k for i, s in enumerate(self.sets)
                      if (k := chosen.get(i, s.default)) is not None)
+
+
+_COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+_BLOCK = re.compile(r"\bKeywords\s*\{[^}]*\}")
+
+
+def declared_keywords(text: str) -> Keywords:
+    """The keyword sets a surface's text declares, read without preprocessing it (which
+    needs a combination first): its one `Keywords` block, comments aside.  A block that
+    does not parse gives none here; checking the surface reports it."""
+    from shadergen.frontend.parse import parse
+    from shadergen.util.diagnostics import CompileError
+
+    found = _BLOCK.search(_COMMENTS.sub(" ", text))
+    if found is None:
+        return Keywords()
+    try:
+        keywords, problems = keyword_sets(parse(found.group(0)))
+    except CompileError:
+        return Keywords()
+    return Keywords() if problems else keywords
 
 
 def unknown_keyword(name: str, declared: Sequence[str]) -> str:
