@@ -49,6 +49,7 @@ from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
     DERIVED_FUNCTIONS,
     DERIVED_INTERPOLANTS,
+    DERIVED_LIGHT_INPUTS,
     DERIVED_SURFACE_INPUTS,
     LIGHT_LOOP_FUNCTIONS,
     PER_LIGHT_INPUTS,
@@ -201,8 +202,7 @@ class SurfaceProgram:
         derived = _derived(kept("pixel", "SUF_FUNC_INPUT"), kept("pixel", "LIGHT_FUNC_INPUT"),
                            structs.vertex_outputs, "pixel" in stage_names)
         self._check_per_light(spec, derived, uses)
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | {
-            field for field in derived.vertex_inputs}
+        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | derived.vertex_inputs
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
                         else set(mesh.provides)) | (
             {"worldInv"} & mesh.provides if "worldNormal" in derived.kinds else set())
@@ -340,7 +340,7 @@ def _derived(surface_reads: set[str], light_reads: set[str], vertex_outputs: Map
     if not has_pixel:
         return _Derived((), (), False, (), ())
     fields = [n for n in DERIVED_SURFACE_INPUTS if n in surface_reads and n not in vertex_outputs]
-    light = [n for n in LIGHT_INPUTS_DERIVED if n in light_reads]
+    light = [n for n in DERIVED_LIGHT_INPUTS if n in light_reads]
     kinds = [k for k in DERIVED_INTERPOLANTS if k in fields]
     if _NEEDS_POSITION & {*fields, *light} and "worldPos" not in kinds:
         kinds.append("worldPos")
@@ -355,9 +355,6 @@ def _derived(surface_reads: set[str], light_reads: set[str], vertex_outputs: Map
     pixel += LIGHT_LOOP_FUNCTIONS if per_light else ()
     vertex = tuple(f for k in kinds if (f := DERIVED_INTERPOLANTS[k][1]) is not None)
     return _Derived(computed, carried, per_light, vertex, tuple(dict.fromkeys(sorted(pixel))))
-
-
-LIGHT_INPUTS_DERIVED = ("worldPos", "viewDir", "lightDir", "lightColor", "attenuation")
 
 
 def _node_ids(selection: Selection) -> set[int]:

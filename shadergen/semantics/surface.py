@@ -53,6 +53,8 @@ DERIVED_INTERPOLANTS: dict[str, tuple[T.Type, str | None, str | None]] = {
     "screenPos": (FLOAT4, "shadergenScreenPosition", None),
 }
 PER_LIGHT_INPUTS = ("lightDir", "lightColor", "attenuation")  # the forward pass's light loop
+# LIGHT_FUNC_INPUT fields the frames derive (templates/frame/surface.hlsl.j2 lists them too)
+DERIVED_LIGHT_INPUTS = ("worldPos", "viewDir", *PER_LIGHT_INPUTS)
 LIGHT_INPUTS: dict[str, T.Type] = {
     **SURFACE_OUTPUTS, "pxPos": FLOAT4, "worldPos": FLOAT3, "viewDir": FLOAT3,
     "lightDir": FLOAT3, "lightColor": FLOAT3, "attenuation": T.FLOAT,
