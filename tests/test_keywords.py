@@ -178,3 +178,13 @@ def test_only_real_combinations_are_checked(tmp_path):
     path.write_text(SURFACE.replace("RenderType", '#if !defined(FOG_LINEAR) && '
                                     '!defined(FOG_EXP)\n#error "pick a fog"\n#endif\nRenderType'))
     assert not check(path).errors
+
+
+def test_dash_k_picks_one_combination_and_names_unknown_keywords(tmp_path, capsys):
+    assert main(["check", "-K", "RIM_OF", str(RIM)]) == 1
+    assert "unknown keyword 'RIM_OF' (did you mean 'RIM_ON'?)" in capsys.readouterr().err
+    out = tmp_path / "out"
+    assert main(["build", "-K", "VERTEX_COLOR", str(RIM), "--pass", "forward", "--mesh",
+                 "static", "--no-validate", "-o", str(out), "-q"]) == 0
+    assert [p.name for p in out.iterdir() if p.is_dir() and p.name[0] != "."] == [
+        "rim_lambert+VERTEX_COLOR"]

@@ -73,6 +73,7 @@ class BuildOptions:
     targets: tuple[str, ...] = ("hlsl",)  # codegen/targets.py names: which shader files to write
     manifest: Path | None = None      # default: OUT/shadergen-manifest.json
     wait: bool = True                 # another build holds OUT: wait (else fail at once)
+    keywords: tuple[str, ...] | None = None  # -K: one keyword combination of each surface
 
     @property
     def manifest_path(self) -> Path:
@@ -231,8 +232,11 @@ def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Req
                           tuple(str(d) for d in options.include_dirs),
                           tuple(sorted(options.defines.items())))
         found = surface_keywords(Path(p), options.include_dirs, dict(options.defines))
-        out += ([dataclasses.replace(request, keywords=c) for c in found.combinations()]
-                if found.sets else [request])
+        if options.keywords is not None:  # the CLI checked them (chosen_keywords)
+            out.append(dataclasses.replace(request, keywords=found.resolve(options.keywords)))
+        else:
+            out += ([dataclasses.replace(request, keywords=c) for c in found.combinations()]
+                    if found.sets else [request])
     return out
 
 

@@ -12,6 +12,8 @@ from shadergen.cli.common import (
     EXIT_OK,
     EXIT_USAGE,
     add_frontend_options,
+    add_keyword_option,
+    chosen_keywords,
     missing_file,
     pass_names,
     report,
@@ -25,6 +27,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     building = commands.add_parser(
         "build", help="generate, validate and write every (pass, mesh type) variant")
     add_frontend_options(building)
+    add_keyword_option(building)
     building.add_argument("paths", nargs="*", metavar="PATH")
     building.add_argument("--scene", metavar="FILE",
                           help="build only the variants a scene manifest draws (TOML)")
@@ -92,7 +95,14 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"shadergen: error: unknown mesh type '{bad_mesh[0]}'; known: "
                          f"{', '.join(MESH_TYPE_NAMES)}\n")
         return EXIT_USAGE
+    try:
+        for path in args.paths:
+            chosen_keywords(path, args.keywords)
+    except CompileError as error:
+        report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
     options = BuildOptions(out=Path(args.output), passes=args.passes, meshes=args.meshes,
+                           keywords=tuple(args.keywords) if args.keywords is not None else None,
                            include_dirs=args.include_dirs, defines=dict(args.defines),
                            template_dirs=args.template_dirs, validate=args.validate,
                            jobs=args.jobs, prune=args.prune,

@@ -10,6 +10,8 @@ from shadergen.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
     add_frontend_options,
+    add_keyword_option,
+    chosen_keywords,
     missing_file,
     parse_file,
     report,
@@ -21,6 +23,7 @@ from shadergen.util.diagnostics import CompileError, Diagnostic
 def add_check_parser(commands: argparse._SubParsersAction) -> None:
     checking = commands.add_parser("check", help="preprocess, parse and type-check files")
     add_frontend_options(checking)
+    add_keyword_option(checking)
     checking.add_argument("paths", nargs="+", metavar="PATH")
     checking.set_defaults(run=run_check)
 
@@ -36,7 +39,8 @@ def run_check(args: argparse.Namespace) -> int:
             continue
         try:
             diagnostics += check(Path(path), include_dirs=args.include_dirs,
-                                 defines=dict(args.defines)).diagnostics
+                                 defines=dict(args.defines),
+                                 keywords=chosen_keywords(path, args.keywords)).diagnostics
         except CompileError as error:
             diagnostics.extend(error.diagnostics)
     report(diagnostics, args.diagnostics_format)

@@ -36,6 +36,28 @@ def add_frontend_options(command: argparse.ArgumentParser) -> None:
                          help="how errors and warnings are written to stderr")
 
 
+def add_keyword_option(command: argparse.ArgumentParser) -> None:
+    command.add_argument("-K", dest="keywords", action="append", default=None,
+                         metavar="KEYWORD", help="enable KEYWORD of the surface's Keywords "
+                         "block (repeatable): only that combination, each set not named "
+                         "taking its first entry")
+
+
+def chosen_keywords(path: str | Path, keywords: Sequence[str] | None) -> tuple[str, ...] | None:
+    """The combination `-K` names for the surface at `path` (None without -K); an unknown
+    keyword, or two of one set, raises CompileError."""
+    if keywords is None:
+        return None
+    from shadergen.build.scene import surface_keywords
+    from shadergen.semantics.keywords import KeywordError
+    from shadergen.util.diagnostics import CompileError
+
+    try:
+        return surface_keywords(Path(path)).resolve(keywords)
+    except KeywordError as error:
+        raise CompileError(Diagnostic.error(f"{path}: {error} (-K)")) from None
+
+
 def report(diagnostics: list[Diagnostic], fmt: str) -> None:
     if diagnostics:
         sys.stderr.write(render_json(diagnostics) if fmt == "json" else render_text(diagnostics))

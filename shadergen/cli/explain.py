@@ -12,6 +12,8 @@ from shadergen.cli.common import (
     EXIT_OK,
     EXIT_USAGE,
     add_frontend_options,
+    add_keyword_option,
+    chosen_keywords,
     missing_file,
     report,
 )
@@ -23,6 +25,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     explaining = commands.add_parser(
         "explain", help="say what pruning removed from a variant and why the rest is kept")
     add_frontend_options(explaining)
+    add_keyword_option(explaining)
     explaining.add_argument("path", metavar="PATH")
     explaining.add_argument("--pass", dest="pass_name", required=True, metavar="P")
     explaining.add_argument("--mesh", default="static", choices=MESH_TYPE_NAMES)
@@ -52,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
         spec = known[args.pass_name]
         checked = check(Path(args.path), include_dirs=args.include_dirs,
                         template_dirs=args.template_dirs,
-                        defines=dict(args.defines))
+                        defines=dict(args.defines),
+                        keywords=chosen_keywords(args.path, args.keywords))
         report(checked.diagnostics, args.diagnostics_format)
         if checked.errors:
             return EXIT_INPUT
