@@ -188,3 +188,11 @@ def test_dash_k_picks_one_combination_and_names_unknown_keywords(tmp_path, capsy
                  "static", "--no-validate", "-o", str(out), "-q"]) == 0
     assert [p.name for p in out.iterdir() if p.is_dir() and p.name[0] != "."] == [
         "rim_lambert+VERTEX_COLOR"]
+
+
+def test_a_keyword_tested_only_inside_another_group_counts_as_tested(tmp_path):
+    path = tmp_path / "k.surf.hlsl"
+    path.write_text(SURFACE.replace("#endif\n#ifdef DETAIL", "#ifdef DETAIL").replace(
+        "output.diffuse *= 2;\n#endif", "output.diffuse *= 2;\n#endif\n#endif"))
+    assert "#if defined(FOG_EXP)\n    output.diffuse = 0.5;\n#ifdef DETAIL" in path.read_text()
+    assert not check(path).diagnostics

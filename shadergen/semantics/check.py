@@ -15,6 +15,7 @@ from shadergen.semantics.checker import SemanticModel, analyze
 from shadergen.semantics.keywords import (
     Keywords,
     check_tested_names,
+    check_untested_sets,
     declared_keywords,
     keyword_sets,
 )
@@ -47,6 +48,7 @@ class CheckedUnit:
     files: list[str] = field(default_factory=list)  # the file and every include it read
     keywords: Keywords = field(default_factory=Keywords)  # the surface's keyword sets
     combination: tuple[str, ...] = ()  # the keywords this check had enabled
+    tested: frozenset[str] = frozenset()  # names its conditionals tested for definition
 
     @property
     def errors(self) -> list[Diagnostic]:
@@ -73,6 +75,8 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c)
                for c in combinations]
     default = results[0]
+    default.diagnostics += check_untested_sets(
+        default.keywords, set().union(*(r.tested for r in results)))
     seen = {(d.message, str(d.location)) for d in default.diagnostics}
     for combination, result in zip(combinations[1:], results[1:], strict=True):
         for d in result.diagnostics:
@@ -105,6 +109,6 @@ def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
         diagnostics += surface_sampler_states(unit)[1]
         return CheckedUnit(unit, model, structs, diagnostics, list(pre.files), keywords,
-                           tuple(combination))
+                           tuple(combination), frozenset(name for name, _ in pre.tested))
     model = analyze(unit)
     return CheckedUnit(unit, model, None, diagnostics + model.diagnostics, list(pre.files))

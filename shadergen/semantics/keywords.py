@@ -146,8 +146,8 @@ def keyword_sets(unit: ast.TranslationUnit) -> tuple[Keywords, list[Diagnostic]]
 
 def check_tested_names(keywords: Keywords, tested: Sequence[tuple[str, Location]],
                        macros: Mapping[str, str]) -> list[Diagnostic]:
-    """Conditionals that test a name close to a keyword but not one (a typo builds the same
-    code in every variant), and keyword sets none of whose keywords is tested."""
+    """Conditionals that test a name close to a keyword but not one: a typo builds the same
+    code in every variant."""
     declared = set(keywords.declared)
     problems = []
     reported: set[str] = set()
@@ -160,13 +160,18 @@ def check_tested_names(keywords: Keywords, tested: Sequence[tuple[str, Location]
             problems.append(Diagnostic.warning(
                 f"'{name}' is not a keyword of this surface (did you mean '{close[0]}'?); "
                 f"as written it is never defined, in any variant", where))
-    names_tested = {name for name, _ in tested}
+    return problems
+
+
+def check_untested_sets(keywords: Keywords, tested: set[str]) -> list[Diagnostic]:
+    """Keyword sets none of whose keywords any conditional of any combination tests."""
+    problems = []
     for keyword_set in keywords.sets:
-        if not names_tested & set(keyword_set.keywords):
+        if not tested & set(keyword_set.keywords):
             listed = ", ".join(f"'{k}'" for k in keyword_set.keywords)
+            many = len(keyword_set.keywords) > 1
             problems.append(Diagnostic.warning(
-                f"keyword{'s' if len(keyword_set.keywords) > 1 else ''} {listed} "
-                f"{'are' if len(keyword_set.keywords) > 1 else 'is'} declared but no #ifdef / "
-                "#if defined() tests it: the set's variants are all the same",
+                f"keyword{'s' if many else ''} {listed} {'are' if many else 'is'} declared but "
+                "no #ifdef / #if defined() tests it: the set's variants are all the same",
                 keyword_set.span))
     return problems
