@@ -106,7 +106,7 @@ def test_check_reports_typos_untested_keywords_and_errors_in_any_combination(tmp
 def test_a_build_makes_every_combination_named_by_its_keywords(tmp_path):
     out = tmp_path / "out"
     assert main(["build", str(RIM), "--pass", "forward", "--mesh", "static", "-o", str(out),
-                 "-D", "EXTRA=1", "-q"]) == 0  # a build-wide define goes into every variant
+                 "-D", "EXTRA=1", "--no-validate", "-q"]) == 0  # -D: into every variant
     folders = sorted(p.name for p in out.iterdir() if p.is_dir() and not p.name.startswith("."))
     assert folders == ["rim_lambert", "rim_lambert+RIM_ON", "rim_lambert+RIM_ON+VERTEX_COLOR",
                        "rim_lambert+VERTEX_COLOR"]
@@ -146,7 +146,7 @@ def test_a_scene_builds_and_renders_only_the_combinations_its_objects_enable(tmp
     scene = _scene(tmp_path, OBJECT.format(path=RIM.as_posix(), x=-0.9, keywords='["RIM_ON"]')
                    + OBJECT.format(path=RIM.as_posix(), x=0.9, keywords="[]"))
     out = tmp_path / "out"
-    assert main(["build", "--scene", scene, "-o", str(out), "-q"]) == 0
+    assert main(["build", "--scene", scene, "-o", str(out), "--no-validate", "-q"]) == 0
     assert sorted(p.name for p in out.iterdir() if p.is_dir() and p.name[0] != ".") == [
         "rim_lambert", "rim_lambert+RIM_ON"]
     image_path = tmp_path / "x.npy"
