@@ -37,15 +37,24 @@ from shadergen.frontend.parse import parse
 from shadergen.semantics import types as T
 from shadergen.semantics.check import CheckedUnit
 from shadergen.semantics.checker import SemanticModel, analyze
+from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.semantics.material_params import (
     MaterialParam,
     RenderState,
     material_params,
     render_state,
 )
+from shadergen.semantics.sampler_blocks import surface_sampler_states
 from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
+    DERIVED_FUNCTIONS,
+    DERIVED_INTERPOLANTS,
+    DERIVED_LIGHT_INPUTS,
+    DERIVED_SURFACE_INPUTS,
+    LIGHT_LOOP_FUNCTIONS,
+    PER_LIGHT_INPUTS,
     VERTEX_INPUTS,
+    FieldUse,
     SurfaceStructs,
     engine_include,
     pass_resources,
@@ -81,7 +90,7 @@ class SurfaceProgram:
     template_dirs: Sequence[Path] = ()
 
     def __post_init__(self) -> None:
-        self.name = surface_name(self.path)
+        self.name = surface_name(self.path) + keyword_suffix(self.checked.combination)
         self.index = ProgramIndex()
         self.index.add_unit(engine_include(tuple(self.template_dirs)), "engine",
                             self.checked.model)
@@ -89,6 +98,7 @@ class SurfaceProgram:
         self.lowering = Lowering(self.index)
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
         self.render_state: RenderState = render_state(self.checked.unit)[0]
+        self.sampler_states = surface_sampler_states(self.checked.unit)[0]
         self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
         self._plans: dict[tuple[str, str, bool], Plan] = {}
 
@@ -189,20 +199,30 @@ class SurfaceProgram:
             return {u.name for u in uses if found is not None and u.struct == struct
                     and id(u.node) in found.kept}
 
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT")
+        derived = _derived(kept("pixel", "SUF_FUNC_INPUT"), kept("pixel", "LIGHT_FUNC_INPUT"),
+                           structs.vertex_outputs, "pixel" in stage_names)
+        self._check_per_light(spec, derived, uses)
+        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | derived.vertex_inputs
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
-                        else set(mesh.provides))
+                        else set(mesh.provides)) | (
+            {"worldInv"} & mesh.provides if "worldNormal" in derived.kinds else set())
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
         mesh_reads = mesh.uses_for(inputs, engine_reads)
-        roots["vertex"] = [vertex_root, *self._engine(mesh_reads)]
+        roots["vertex"] = [vertex_root, *self._engine(mesh_reads),
+                           *self._engine(derived.vertex_functions)]
+        if "pixel" in roots:
+            roots["pixel"] += self._engine(derived.pixel_functions)
         selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
                                 view=plan[n].view) for n in stage_names}
         carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
+        interpolants.update({name: DERIVED_INTERPOLANTS[kind][0]
+                             for name, kind in derived.interpolants})
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
-                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads)
+                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
+                                    derived.surface, derived.interpolants)
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -231,6 +251,18 @@ class SurfaceProgram:
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
                        plan, whole)
+
+    def _check_per_light(self, spec: PassSpec, derived: _Derived,
+                         uses: Sequence[FieldUse]) -> None:
+        """Per-light inputs only where the pass offers the light loop's functions."""
+        if not derived.per_light or LIGHT_LOOP_FUNCTIONS[0] in spec.offers:
+            return
+        use = next(u for u in uses if u.struct == "LIGHT_FUNC_INPUT"
+                   and u.name in PER_LIGHT_INPUTS)
+        raise CompileError(Diagnostic.error(
+            f"LIGHT_FUNC_INPUT.{use.name} is given per light, only in passes that light with "
+            f"every light of the scene (the forward pass); pass '{spec.name}' does not",
+            use.node.span))
 
     def _names_read(self, stage: StagePlan, names: frozenset[str]) -> set[str]:
         """Which of the engine `names` the stage's kept code reads."""
@@ -276,6 +308,53 @@ class SurfaceProgram:
                     if isinstance(symbol, Symbol) and symbol.kind == "uniform":
                         names.add(symbol.name)
         return names
+
+
+@dataclass(frozen=True)
+class _Derived:
+    """The derived inputs one variant computes (README "Derived inputs")."""
+
+    surface: tuple[str, ...]        # SUF_FUNC_INPUT fields the pixel frame computes
+    interpolants: tuple[tuple[str, str], ...]  # (name, kind) the vertex frame writes
+    per_light: bool                 # the lighting reads lightDir, lightColor or attenuation
+    vertex_functions: tuple[str, ...]
+    pixel_functions: tuple[str, ...]
+
+    @property
+    def kinds(self) -> set[str]:
+        return {kind for _, kind in self.interpolants}
+
+    @property
+    def vertex_inputs(self) -> set[str]:
+        return {DERIVED_INTERPOLANTS[kind][2] for kind in self.kinds} - {None}
+
+
+_NEEDS_POSITION = frozenset({"worldPos", "viewDir", "worldRefl", "lightDir", "attenuation"})
+
+
+def _derived(surface_reads: set[str], light_reads: set[str], vertex_outputs: Mapping[str, T.Type],
+             has_pixel: bool) -> _Derived:
+    """Which derived fields the kept code reads, and what computing them takes: the
+    interpolants the vertex frame adds (named as the field, or `shadergen<Field>` where
+    vtxFunc writes an interpolant of that name) and the engine functions."""
+    if not has_pixel:
+        return _Derived((), (), False, (), ())
+    fields = [n for n in DERIVED_SURFACE_INPUTS if n in surface_reads and n not in vertex_outputs]
+    light = [n for n in DERIVED_LIGHT_INPUTS if n in light_reads]
+    kinds = [k for k in DERIVED_INTERPOLANTS if k in fields]
+    if _NEEDS_POSITION & {*fields, *light} and "worldPos" not in kinds:
+        kinds.append("worldPos")
+    if "worldRefl" in fields and "worldNormal" not in kinds:
+        kinds.append("worldNormal")
+    kinds.sort(key=list(DERIVED_INTERPOLANTS).index)
+    carried = tuple((k if k not in vertex_outputs else f"shadergen{k[0].upper()}{k[1:]}", k)
+                    for k in kinds)
+    computed = tuple(n for n in fields if n not in DERIVED_INTERPOLANTS)
+    per_light = any(n in PER_LIGHT_INPUTS for n in light)
+    pixel = [f for n in [*computed, *light] for f in DERIVED_FUNCTIONS.get(n, ())]
+    pixel += LIGHT_LOOP_FUNCTIONS if per_light else ()
+    vertex = tuple(f for k in kinds if (f := DERIVED_INTERPOLANTS[k][1]) is not None)
+    return _Derived(computed, carried, per_light, vertex, tuple(dict.fromkeys(sorted(pixel))))
 
 
 def _node_ids(selection: Selection) -> set[int]:
