@@ -18,7 +18,7 @@ import pytest
 from conftest import ROOT, SAMPLES
 
 from shadergen.build import cache as cache_module
-from shadergen.build import driver
+from shadergen.build import place as place_module
 from shadergen.build.lock import lock_path
 from shadergen.cli.main import main
 from shadergen.util import hashing
@@ -89,8 +89,8 @@ def test_a_no_op_reads_no_file_and_encodes_nothing(work, monkeypatch):
     before = _mtimes(work / "out")
     reads = _Counter(monkeypatch, hashing, "file_hash")
     loads = _Counter(monkeypatch, cache_module.Cache, "load")
-    renders = _Counter(monkeypatch, driver, "_reflection")
-    writes = _Counter(monkeypatch, driver, "write_atomically")
+    renders = _Counter(monkeypatch, place_module, "_reflection")
+    writes = _Counter(monkeypatch, place_module, "write_atomically")
     assert _build(*SURFACES) == 0
     assert (reads.calls, loads.calls, renders.calls, writes.calls) == (0, 0, 0, 0)
     assert _mtimes(work / "out") == before
@@ -258,3 +258,65 @@ def test_merge_refuses_conflicting_or_foreign_parts(work, capsys):
     err = capsys.readouterr().err
     assert "not a shadergen-manifest/1 manifest" in err and "cannot read part manifest" in err
     assert "Traceback" not in err and not (work / "out" / "shadergen-manifest.json").exists()
+
+
+# ------------------------------------------------------------------------ per-surface state
+
+def _manifest(work: Path) -> str:
+    return (work / "out" / "shadergen-manifest.json").read_text()
+
+
+def test_one_touched_surface_is_the_only_one_encoded(work, monkeypatch):
+    """The manifest is patched: the untouched surface's entries are copied from the last
+    manifest, the touched one's encoded; the bytes are those of one json.dumps."""
+    from shadergen.build import manifest as manifest_module
+
+    shutil.copy(work / "seed.surf.hlsl", work / "third.surf.hlsl")
+    _age(work / "third.surf.hlsl")
+    surfaces = (*SURFACES, "third.surf.hlsl")
+    assert _build(*surfaces) == 0
+    encoded = _Counter(monkeypatch, manifest_module, "entry_block")
+    third = work / "third.surf.hlsl"
+    third.write_text(third.read_text() + "\n// touched\n")
+    assert _build(*surfaces) == 0
+    assert encoded.calls == 1
+    text = _manifest(work)
+    assert text == json.dumps(json.loads(text), indent=2) + "\n"
+    assert _outputs(work / "out") == _cold(work, *surfaces)
+
+
+def test_a_dropped_surface_goes_with_or_without_the_state(work):
+    """Outputs of a surface no longer built are removed, from its part of the state or,
+    with the state gone, from the last manifest."""
+    assert _build(*SURFACES) == 0
+    assert _build("seed.surf.hlsl") == 0
+    assert _outputs(work / "out") == _cold(work, "seed.surf.hlsl")
+    assert _build(*SURFACES) == 0
+    shutil.rmtree(work / "out" / ".shadergen-cache" / "state")
+    assert _build("bumpy.surf.hlsl") == 0
+    assert _outputs(work / "out") == _cold(work, "bumpy.surf.hlsl")
+
+
+def test_names_that_sort_before_a_slash_keep_the_file_list_sorted(work):
+    """`seed-b` sorts before `seed/`: surfaces are ordered as their folders are."""
+    shutil.copy(work / "bumpy.surf.hlsl", work / "seed-b.surf.hlsl")
+    assert _build("seed.surf.hlsl", "seed-b.surf.hlsl") == 0
+    manifest = json.loads(_manifest(work))
+    assert manifest["files"] == sorted(manifest["files"])
+    assert [v["surface"] for v in manifest["variants"]][0] == "seed-b"
+
+
+def test_a_build_with_no_variant_writes_an_empty_manifest(work):
+    """A transparent surface has no gbuffer variant: the manifest lists nothing (and is
+    still what json.dumps writes); building the opaque one afterwards fills it."""
+    shutil.copy(SAMPLES / "glass.surf.hlsl", work)
+    for surfaces in (["glass.surf.hlsl"], ["glass.surf.hlsl", "seed.surf.hlsl"]):
+        assert main(["build", *surfaces, "-o", "out", "-q", "--no-validate",
+                     "--pass", "gbuffer", "--mesh", "static"]) == 0
+        text = _manifest(work)
+        assert text == json.dumps(json.loads(text), indent=2) + "\n"
+    assert json.loads(text)["variants"] and _outputs(work / "out") == _cold(
+        work, "glass.surf.hlsl", "seed.surf.hlsl", "--pass", "gbuffer", "--mesh", "static")
+    assert main(["build", "glass.surf.hlsl", "-o", "out", "-q", "--no-validate",
+                 "--pass", "gbuffer", "--mesh", "static"]) == 0
+    assert json.loads(_manifest(work)) == {**json.loads(text), "variants": [], "files": []}

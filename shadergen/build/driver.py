@@ -9,8 +9,9 @@ earlier builds that no variant produces any more are removed, and
 `OUT/shadergen-manifest.json` is written last.  A build that fails or is
 interrupted never writes the manifest, so a build system reruns it; cache
 entries are complete or absent.  The whole build holds the manifest's lock
-(`lock.py`); the state of its last run (`state.py`: a stat index and each
-variant's placement) lets an unchanged variant cost a few `stat` calls.
+(`lock.py`); the state of its last run (`state.py`: per surface, a stat index and
+each variant's placement) lets an unchanged variant cost a few `stat` calls.
+Placing the outputs and the manifest is `place.py`'s job.
 
 The path that finds everything in the cache imports nothing of the compiler.
 """
@@ -18,7 +19,6 @@ The path that finds everything in the cache imports nothing of the compiler.
 from __future__ import annotations
 
 import gc
-import json
 import multiprocessing
 import os
 import shutil
@@ -35,11 +35,13 @@ from pathlib import Path
 
 from shadergen.build.cache import Cache
 from shadergen.build.lock import exclusive
-from shadergen.build.state import BuildState
-from shadergen.codegen.targets import TARGETS
+from shadergen.build.manifest import MANIFEST, MANIFEST_FORMAT  # noqa: F401 (the build's names)
+from shadergen.build.place import place
+from shadergen.build.state import BuildState, SurfaceState
+from shadergen.build.variant import BuiltVariant
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
-from shadergen.util.hashing import combine, program_hash, text_hash, tree_hash
+from shadergen.util.hashing import StatIndex, combine, program_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
 from shadergen.util.resources import data_dir
 from shadergen.util.version import __version__
@@ -47,8 +49,6 @@ from shadergen.util.version import __version__
 # Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
 # entry it has not finished, and raises KeyboardInterrupt.
 CANCELLED = threading.Event()
-MANIFEST = "shadergen-manifest.json"
-MANIFEST_FORMAT = "shadergen-manifest/1"
 
 
 @dataclass
@@ -89,43 +89,15 @@ class Request:
 
 
 @dataclass
-class BuiltVariant:
-    """A variant's identity and files; `files` is None while they rest in the cache
-    (`texts` loads them: an up-to-date variant whose placement is unchanged never does)."""
-
-    surface: str
-    pass_name: str
-    mesh: str
-    key: str
-    files: dict[str, str] | None
-    inputs: dict[str, str]
-    source: str
-    defines: dict[str, str]
-    loader: Callable[[], dict[str, str] | None] | None = None
-
-    def texts(self) -> dict[str, str]:
-        if self.files is None:
-            loaded = self.loader() if self.loader is not None else None
-            if loaded is None:
-                raise _Damaged(self)
-            self.files = loaded
-        return self.files
-
-
-class _Damaged(Exception):
-    """A variant's cache entry went bad after the build decided not to rebuild it."""
-
-
-@dataclass
 class BuildResult:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
-    written: list[Path] = field(default_factory=list)
+    written: int = 0                  # files written (the manifest included)
     variants: list[BuiltVariant] = field(default_factory=list)
     built: int = 0
     cached: int = 0
     failed: int = 0
-    programs: dict[str, list[str]] = field(default_factory=dict)  # hash -> shader files
+    programs: dict[str, list[str]] = field(default_factory=dict)  # shared: hash -> files
     inputs: set[str] = field(default_factory=set)
     seconds: float = 0.0
 
@@ -295,8 +267,12 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
+    by_surface: dict[str, list[BuiltVariant]] = {}
+    for variant in result.variants:
+        by_surface.setdefault(variant.surface, []).append(variant)
     with _without_gc():
-        _place(result, options, state, write_manifest=not failed)
+        place(list(by_surface.items()), options.out, options.manifest_path, state, result,
+              not failed, lambda: _stop_if_cancelled(None))
         if not failed:
             state.index.prune()
         state.save()
@@ -362,8 +338,8 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
             result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
             continue
         request_key = _request_key(request, options, templates)
-        cached = _from_cache(cache, request_key, state, options) if options.use_cache \
-            else None
+        cached = _from_cache(cache, request_key, state.part(name), options) \
+            if options.use_cache else None
         if cached is None:
             misses.append((request, name, request_key))
             continue
@@ -383,7 +359,8 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
     if outcome.variants is None:
         result.failed += 1
         return None
-    inputs = {f: state.index.file_hash(Path(f)) or "" for f in outcome.files_read}
+    hasher = StatIndex(memo=state.index.memo).file_hash  # what the cache lookup hashed, kept
+    inputs = {f: hasher(Path(f)) or "" for f in outcome.files_read}
     result.inputs |= set(inputs)
     inputs_hash = combine(sorted(inputs.items()))
     built = []
@@ -434,14 +411,14 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
     result.built += len(job.built)
 
 
-def _from_cache(cache: Cache, request_key: str, state: BuildState, options: BuildOptions
+def _from_cache(cache: Cache, request_key: str, part: SurfaceState, options: BuildOptions
                 ) -> list[BuiltVariant] | None:
     """The surface's variants when its inputs are unchanged and every entry is sound.
 
     A variant placed last time whose outputs are still intact is not even loaded
     (its entry only has to exist): placing it again would write nothing.
     """
-    found = cache.fingerprint(request_key, state.index.file_hash)
+    found = cache.fingerprint(request_key, part.index.file_hash)
     if found is None:
         return None
     inputs, produced = found
@@ -449,7 +426,7 @@ def _from_cache(cache: Cache, request_key: str, state: BuildState, options: Buil
     folder = os.path.abspath(options.out) + os.sep
     try:
         for surface, pass_name, mesh, key, source, defines in produced:
-            if not (_intact(state, key, folder) and cache.has(key)) and \
+            if not (_intact(part, key, folder) and cache.has(key)) and \
                     cache.load(key) is None:  # checked now, read again when placed
                 return None
             out.append(BuiltVariant(surface, pass_name, mesh, key, None, inputs,
@@ -466,14 +443,14 @@ def _loader(cache: Cache, key: str) -> Callable[[], dict[str, str] | None]:
     return load
 
 
-def _intact(state: BuildState, key: str, folder: str) -> bool:
+def _intact(part: SurfaceState, key: str, folder: str) -> bool:
     """Every file the variant's last placement wrote (under `folder`, absolute, ending in
     a separator) still holds what it wrote."""
-    placed = state.placed.get(key)
+    placed = part.placed.get(key)
     if placed is None:
         return False
     try:
-        return all(state.index.matches(folder + name, digest) for name, digest in placed["wrote"])
+        return all(part.index.matches(folder + name, digest) for name, digest in placed["wrote"])
     except (TypeError, ValueError, KeyError):
         return False
 
@@ -606,173 +583,7 @@ def _submit_validation(built: list[BuiltVariant], shaders: dict[str, tuple[str, 
     return checks
 
 
-# ---------------------------------------------------------------- writing the outputs
-
-
-def variant_order(surface: str, pass_name: str, mesh: str) -> tuple:
-    """The manifest's order; the static variant comes first and owns a program it shares."""
-    rank = MESH_TYPE_NAMES.index(mesh) if mesh in MESH_TYPE_NAMES else 99
-    return (surface, pass_name, rank, mesh)
-
-
-def _place(result: BuildResult, options: BuildOptions, state: BuildState,
-           write_manifest: bool) -> None:
-    """Share identical programs, write changed files, drop stale ones, then the manifest.
-
-    A variant placed before with the same owners for its programs keeps its
-    recorded reflection hash: nothing is decoded or encoded, and a file whose stat
-    data (or else content) shows that hash is not touched.
-    """
-    out = options.out
-    folder = os.path.abspath(out) + os.sep
-    owners: dict[str, str] = {}
-    outputs: set[str] = set()
-    placed: dict[str, dict] = {}
-    manifest_variants = []
-    for variant in sorted(result.variants,
-                          key=lambda v: variant_order(v.surface, v.pass_name, v.mesh)):
-        try:
-            record, files, stages = _placement(variant, owners, state.placed.get(variant.key),
-                                               result)
-            # a program's owner is final once met in this order: write as we go, then let
-            # the texts go (they are in the cache), so memory does not grow with the build
-            for relative, (digest, text_of) in files.items():
-                if not state.index.matches(folder + relative, digest):
-                    path = out / relative
-                    write_atomically(path, text_of())
-                    state.index.remember(path, digest)
-                    result.written.append(path)
-        except _Damaged:
-            result.diagnostics.append(Diagnostic.error(
-                f"the cache entry of {variant.surface} ({variant.pass_name}, {variant.mesh}) "
-                "was damaged during the build; it is discarded: run the build again"))
-            write_manifest = False
-            continue
-        if variant.loader is not None:
-            variant.files = None
-        placed[variant.key] = record
-        outputs.update(files)
-        manifest_variants.append({
-            "key": variant.key, "surface": variant.surface, "source": variant.source,
-            "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
-            "inputs": dict(sorted(variant.inputs.items())),
-            "reflection": f"{variant.surface}/{variant.pass_name}.{variant.mesh}.json",
-            **stages,
-        })
-    state.placed = placed
-    result.written.sort()
-    if not write_manifest:
-        return
-    _stop_if_cancelled(None)  # Ctrl-C while placing: no manifest
-    manifest = {"format": MANIFEST_FORMAT, "shadergen": __version__,
-                "variants": manifest_variants,
-                "files": sorted(outputs)}
-    fingerprint = text_hash("\n".join(
-        [MANIFEST_FORMAT, __version__, *(f"{v['key']} {' '.join(placed[v['key']]['owners'])}"
-                                         for v in manifest_variants)]))
-    _write_manifest(options.manifest_path, manifest, fingerprint, out, outputs, state, result)
-
-
-def _write_manifest(path: Path, manifest: dict, data: str, out: Path, outputs: set[str],
-                    state: BuildState, result: BuildResult) -> None:
-    """Drop outputs of earlier builds that nothing produces now, then write the manifest;
-    both only when its data changed.  `data` fingerprints the data without encoding it:
-    a variant's key fixes its entry but for the files owning its programs."""
-    if len(state.manifest) == 2 and state.manifest[0] == data and \
-            state.index.matches(path, state.manifest[1]):
-        return
-    for relative in sorted(previous_outputs(path) - outputs):
-        (out / relative).unlink(missing_ok=True)
-    text = json.dumps(manifest, indent=2) + "\n"
-    if not same_text(path, text):
-        write_atomically(path, text)
-        result.written.append(path)
-    digest = text_hash(text)
-    state.index.remember(path, digest)
-    state.manifest = [data, digest]
-
-
-def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | None,
-               result: BuildResult
-               ) -> tuple[dict, dict[str, tuple[str, Callable[[], str]]], dict[str, str | None]]:
-    """One variant's placement record, the files it owns (hash, text) and its stages."""
-    reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
-    programs = None
-    if isinstance(previous, dict) and isinstance(previous.get("programs"), list) and \
-            isinstance(previous.get("stages"), list):
-        programs = previous["programs"]
-        names = previous["stages"]
-    if programs is None or not all(isinstance(p, list) and len(p) == 5 for p in programs):
-        previous = None
-        reflection = json.loads(variant.texts()[reflection_name])
-        programs = _programs(reflection, variant.texts())
-        names = list(reflection["stages"])
-    stages: dict[str, str | None] = dict.fromkeys(names)
-    chosen = []
-    files: dict[str, tuple[str, Callable[[], str]]] = {}
-    for _, stage_name, own, key, digest in programs:
-        owner = owners.setdefault(key, own)
-        result.programs.setdefault(key, []).append(own)
-        chosen.append(owner)
-        if owner == own:
-            files[own] = (digest, lambda own=own: variant.texts()[own.split("/", 1)[1]])
-        stages[stage_name] = stages.get(stage_name) or owner  # the manifest names HLSL first
-    if previous is not None and previous.get("owners") == chosen and \
-            isinstance(previous.get("reflection"), str):
-        digest = previous["reflection"]
-        files[f"{variant.surface}/{reflection_name}"] = (
-            digest, lambda: _reflection(variant, reflection_name, programs, chosen))
-    else:
-        text = _reflection(variant, reflection_name, programs, chosen)
-        digest = text_hash(text)
-        files[f"{variant.surface}/{reflection_name}"] = (digest, lambda: text)
-    record = {"programs": [list(p) for p in programs] if previous is None else programs,
-              "stages": names, "owners": chosen,
-              "reflection": digest, "wrote": [[name, d] for name, (d, _) in files.items()]}
-    return record, files, stages
-
-
-def _stage_entries(reflection: dict) -> list[tuple[str, str, dict | None]]:
-    """(language, stage, the reflection's entry for that shader), in TARGETS order."""
-    return [(language, stage_name, entry) for language in TARGETS
-            for stage_name, entry in TARGETS[language].stage_files(reflection).items()]
-
-
-def _programs(reflection: dict, files: dict[str, str]) -> list[tuple[str, str, str, str, str]]:
-    """(language, stage, own file, program key, file hash) of each shader the variant has."""
-    programs = []
-    for language, stage_name, entry in _stage_entries(reflection):
-        text = files.get(entry["file"].split("/", 1)[1]) if entry else None
-        if text is None:  # no such stage, or its language was not asked for
-            continue
-        programs.append((language, stage_name, entry["file"], language + program_hash(text),
-                         text_hash(text)))
-    return programs
-
-
-def _reflection(variant: BuiltVariant, reflection_name: str,
-                programs: list[tuple[str, str, str, str, str]], chosen: list[str]) -> str:
-    """The reflection as written: each shader named by the file that owns its program."""
-    reflection = json.loads(variant.texts()[reflection_name])
-    entries = {(language, stage): entry for language, stage, entry in _stage_entries(reflection)}
-    for (language, stage_name, *_), owner in zip(programs, chosen, strict=True):
-        entries[(language, stage_name)]["file"] = owner
-    return json.dumps(reflection, indent=2) + "\n"
-
-
-def previous_outputs(path: Path) -> set[str]:
-    try:
-        data = json.loads(path.read_text())
-        return {f for f in data.get("files", []) if isinstance(f, str) and ".." not in f}
-    except (OSError, ValueError, AttributeError):
-        return set()
-
-
-def same_text(path: Path, text: str) -> bool:
-    try:
-        return path.read_bytes() == text.encode("utf-8")
-    except OSError:
-        return False
+# ---------------------------------------------------------------- build-system files
 
 
 def write_depfile(path: Path, target: Path, inputs: set[str]) -> None:

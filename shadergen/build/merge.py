@@ -17,7 +17,9 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
-from shadergen.build.driver import MANIFEST_FORMAT, previous_outputs, same_text, variant_order
+from shadergen.build.manifest import MANIFEST_FORMAT
+from shadergen.build.place import previous_outputs, same_text
+from shadergen.build.variant import variant_order
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import Diagnostic
 

@@ -69,11 +69,14 @@ class StatIndex:
     entry renewed), so the hash, not the timestamp, decides what changed.  Files
     modified within RACY_NS of the index's creation are hashed every time and not
     recorded, unless the build wrote them itself (`remember`).  Within one run a
-    file is looked at once.
+    file is looked at once, also by the other indexes sharing its `memo` (a build
+    has one per surface: a file several of them read is looked at once).
     """
 
-    def __init__(self, entries: dict[str, list] | None = None) -> None:
-        self.entries: dict[str, list] = dict(entries or {})
+    def __init__(self, entries: dict[str, list] | None = None,
+                 memo: dict[str, tuple] | None = None) -> None:
+        self.entries: dict[str, list] = entries if entries is not None else {}
+        self.memo = memo if memo is not None else {}  # this run: path -> (stat data, hash)
         self.changed = False
         self._racy_after = time.time_ns() - RACY_NS
         self._cwd = os.getcwd()
@@ -93,13 +96,21 @@ class StatIndex:
         return digest
 
     def _hash(self, key: str) -> str | None:
-        signature = _signature(key)
+        looked = self.memo.get(key)  # another index of this run looked at it already
+        signature = looked[0] if looked is not None else _signature(key)
         if signature is None:
+            self.memo[key] = (None, None)
             return None
         known = self.entries.get(key)
         if known is not None and known[:4] == signature:
-            return known[4]
-        digest = file_hash(Path(key))
+            digest = known[4]
+        elif looked is not None:
+            digest = looked[1]
+        else:
+            digest = file_hash(Path(key))
+        self.memo[key] = (signature, digest)
+        if known is not None and known[:4] == signature:
+            return digest
         if digest is not None and signature[1] < self._racy_after:
             self.entries[key] = [*signature, digest]
             self.changed = True
@@ -117,6 +128,8 @@ class StatIndex:
         key = self._key(path)
         signature = _signature(key)
         self._seen[key] = digest if signature is not None else None
+        if signature is not None:
+            self.memo[key] = (signature, digest)
         if signature is not None and self.entries.get(key) != [*signature, digest]:
             self.entries[key] = [*signature, digest]
             self.changed = True

@@ -1,0 +1,190 @@
+"""Writing `shadergen-manifest.json` surface by surface, patching the last one.
+
+The manifest is `json.dumps(..., indent=2)` of {format, shadergen, variants, files}
+(the bytes are the same as that call's), but it is never built as one object: each
+surface contributes a block of variant entries and a block of file names, in
+manifest order.  A surface whose placement is as last time (same fingerprint, in
+the same place of the sequence) contributes the bytes it had in the last manifest,
+copied from that file by their recorded offsets; only changed surfaces are
+encoded.  Nothing is written while every surface so far is as last time, so a
+no-op build reads and writes nothing here; memory holds one surface's block at a
+time, so it stays flat in the size of the project.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import IO
+
+MANIFEST = "shadergen-manifest.json"
+MANIFEST_FORMAT = "shadergen-manifest/1"
+
+_SEPARATOR = b",\n"
+
+
+def entry_block(entries: list[dict]) -> bytes:
+    """Variant entries as they sit in the manifest's `variants` list (no separators
+    around the block)."""
+    return _SEPARATOR.join(
+        "\n".join("    " + line for line in json.dumps(entry, indent=2).split("\n")).encode()
+        for entry in entries)
+
+
+def files_block(names: list[str]) -> bytes:
+    return _SEPARATOR.join(f"    {json.dumps(name)}".encode() for name in names)
+
+
+class ManifestWriter:
+    """Streams a manifest to a temporary file beside `path`, from the last manifest's
+    blocks where a surface is unchanged.
+
+    `previous`: the last build's per-surface records ([name, fingerprint, variants
+    start, end, files start, end]) when the manifest on disk is the one they describe,
+    else None (every block is then encoded).
+    """
+
+    def __init__(self, path: Path, version: str, previous: list[list] | None) -> None:
+        self.path = path
+        self.version = version
+        self.previous = previous or []
+        self._can_copy = previous is not None
+        self.records: list[list] = []
+        self._pending: list[int] = []        # unchanged so far: nothing written yet
+        self._diverged = previous is None
+        self._variants: IO[bytes] | None = None
+        self._files: IO[bytes] | None = None
+        self._temporary = ""
+        self._old: IO[bytes] | None = None
+
+    def surface(self, name: str, fingerprint: str, entries, files) -> None:
+        """One surface's turn, in manifest order.  `entries` and `files` are callables
+        giving its variant entries and sorted file names, called only when its bytes
+        cannot be copied."""
+        number = len(self.records)
+        self.records.append([name, fingerprint, 0, 0, 0, 0])
+        old = self.previous[number] if number < len(self.previous) else None
+        same = old is not None and old[0] == name and old[1] == fingerprint
+        if same and not self._diverged:
+            self._pending.append(number)
+            return
+        self._diverge()
+        if same and self._can_copy:
+            self._copy(number, old)
+        else:
+            self._put(number, entry_block(entries()), files_block(files()))
+
+    def unchanged(self) -> bool:
+        """Every surface as last time, in the same order, and no other."""
+        return not self._diverged and len(self.records) == len(self.previous)
+
+    def finish(self) -> str:
+        """Complete the temporary file; returns its SHA-256.  `commit` renames it over the
+        manifest, `discard` removes it."""
+        self._diverge()
+        assert self._variants is not None and self._files is not None
+        variants_end = self._variants.tell()
+        tail_start = variants_end + len(b"\n  ],\n  \"files\": [\n")
+        self._files.flush()
+        for record in self.records:
+            if record[4] != record[5]:
+                record[4] += tail_start
+                record[5] += tail_start
+        has_variants = any(r[2] != r[3] for r in self.records)
+        has_files = any(r[4] != r[5] for r in self.records)
+        if not has_variants:
+            self._variants.seek(0)
+            self._variants.truncate()
+            self._variants.write(self._head()[:-1] + b"],\n  \"files\": [")
+        else:
+            self._variants.write(b"\n  ],\n  \"files\": [")
+        if has_files:
+            if not has_variants:  # offsets follow the shorter head
+                shift = self._variants.tell() + 1 - tail_start
+                for record in self.records:
+                    if record[4] != record[5]:
+                        record[4] += shift
+                        record[5] += shift
+            self._variants.write(b"\n")
+            self._files.seek(0)
+            while chunk := self._files.read(1 << 20):
+                self._variants.write(chunk)
+            self._variants.write(b"\n  ]\n}\n")
+        else:
+            self._variants.write(b"]\n}\n")
+        self._variants.flush()
+        self._variants.seek(0)
+        digest = hashlib.sha256()
+        while chunk := self._variants.read(1 << 20):
+            digest.update(chunk)
+        return digest.hexdigest()
+
+    def commit(self) -> None:
+        assert self._variants is not None
+        self._close()
+        os.chmod(self._temporary, 0o666 & ~_umask())
+        os.replace(self._temporary, self.path)
+
+    def discard(self) -> None:
+        self._close()
+        if self._temporary:
+            Path(self._temporary).unlink(missing_ok=True)
+
+    # ------------------------------------------------------------------------------
+
+    def _head(self) -> bytes:
+        return (f'{{\n  "format": {json.dumps(MANIFEST_FORMAT)},\n  "shadergen": '
+                f'{json.dumps(self.version)},\n  "variants": [\n').encode()
+
+    def _diverge(self) -> None:
+        """Start writing: the surfaces passed so far come from the last manifest."""
+        if self._variants is not None:
+            return
+        self._diverged = True
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        handle, self._temporary = tempfile.mkstemp(dir=self.path.parent,
+                                                   prefix=f".{self.path.name}.", suffix=".tmp")
+        self._variants = os.fdopen(handle, "w+b")
+        self._variants.write(self._head())
+        self._files = tempfile.TemporaryFile()  # noqa: SIM115 (closed by _close)
+        for number in self._pending:
+            self._copy(number, self.previous[number])
+        self._pending = []
+
+    def _copy(self, number: int, old: list) -> None:
+        if self._old is None:
+            self._old = self.path.open("rb")
+        blocks = []
+        for start, end in ((old[2], old[3]), (old[4], old[5])):
+            self._old.seek(start)
+            blocks.append(self._old.read(end - start))
+        self._put(number, *blocks)
+
+    def _put(self, number: int, variants: bytes, files: bytes) -> None:
+        assert self._variants is not None and self._files is not None
+        record = self.records[number]
+        for stream, block, at in ((self._variants, variants, 2), (self._files, files, 4)):
+            if not block:
+                record[at] = record[at + 1] = 0
+                continue
+            written = stream.tell() > (len(self._head()) if stream is self._variants else 0)
+            if written:
+                stream.write(_SEPARATOR)
+            record[at] = stream.tell()
+            stream.write(block)
+            record[at + 1] = stream.tell()
+
+    def _close(self) -> None:
+        for stream in (self._variants, self._files, self._old):
+            if stream is not None:
+                stream.close()
+        self._variants = self._files = self._old = None
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -1,0 +1,47 @@
+"""A built variant as the build step carries it: its identity, and its files or where to
+load them from (the cache)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from shadergen.util.naming import MESH_TYPE_NAMES
+
+
+@dataclass(slots=True)
+class BuiltVariant:
+    """A variant's identity and files; `files` is None while they rest in the cache
+    (`texts` loads them: an up-to-date variant whose placement is unchanged never does)."""
+
+    surface: str
+    pass_name: str
+    mesh: str
+    key: str
+    files: dict[str, str] | None
+    inputs: dict[str, str]
+    source: str
+    defines: dict[str, str]
+    loader: Callable[[], dict[str, str] | None] | None = None
+
+    def texts(self) -> dict[str, str]:
+        if self.files is None:
+            loaded = self.loader() if self.loader is not None else None
+            if loaded is None:
+                raise Damaged(self)
+            self.files = loaded
+        return self.files
+
+
+class Damaged(Exception):
+    """A variant's cache entry went bad after the build decided not to rebuild it."""
+
+
+def variant_order(surface: str, pass_name: str, mesh: str) -> tuple:
+    """The manifest's order; the static variant comes first and owns a program it shares.
+
+    Surfaces sort as their folders (`name/`), so the manifest's sorted file list is
+    the surfaces' own lists one after the other.
+    """
+    rank = MESH_TYPE_NAMES.index(mesh) if mesh in MESH_TYPE_NAMES else 99
+    return (surface + "/", pass_name, rank, mesh)
