@@ -320,3 +320,18 @@ def test_a_build_with_no_variant_writes_an_empty_manifest(work):
     assert main(["build", "glass.surf.hlsl", "-o", "out", "-q", "--no-validate",
                  "--pass", "gbuffer", "--mesh", "static"]) == 0
     assert json.loads(_manifest(work)) == {**json.loads(text), "variants": [], "files": []}
+
+
+def test_merge_copies_entries_as_text_or_encodes_a_part_written_otherwise(work):
+    """Entries come over from the parts as text; a part re-encoded by hand (another
+    indent) is parsed and encoded instead: both merges give the same bytes."""
+    assert _part("seed.surf.hlsl") == 0 and _part("bumpy.surf.hlsl") == 0
+    parts = ["out/parts/seed.json", "out/parts/bumpy.json"]
+    assert main(["merge", *parts, "-o", "out/shadergen-manifest.json", "-q"]) == 0
+    merged = _manifest(work)
+    assert merged == json.dumps(json.loads(merged), indent=2) + "\n"
+    seed = work / "out" / "parts" / "seed.json"
+    seed.write_text(json.dumps(json.loads(seed.read_text()), indent=1))
+    (work / "out" / "shadergen-manifest.json").unlink()
+    assert main(["merge", *parts, "-o", "out/shadergen-manifest.json", "-q"]) == 0
+    assert _manifest(work) == merged

@@ -38,6 +38,38 @@ def files_block(names: list[str]) -> bytes:
     return _SEPARATOR.join(f"    {json.dumps(name)}".encode() for name in names)
 
 
+def compose(version: str, entries: list[str], files: list[str]) -> str:
+    """A whole manifest from variant entries already as text (`entry_texts`)."""
+    variants = "[\n" + ",\n".join(entries) + "\n  ]" if entries else "[]"
+    listed = "[\n" + files_block(files).decode() + "\n  ]" if files else "[]"
+    return (f'{{\n  "format": {json.dumps(MANIFEST_FORMAT)},\n  "shadergen": '
+            f'{json.dumps(version)},\n  "variants": {variants},\n  "files": {listed}\n}}\n')
+
+
+def entry_texts(text: str, entries: list) -> list[str] | None:
+    """Each variant entry of a manifest as it stands in the text, when the text is as
+    this module writes it and every piece parses to its entry (else None: encode them).
+
+    An entry is an object at four spaces' indent, and JSON strings hold no raw line
+    break, so entries end exactly where a line is four spaces and `},`.
+    """
+    head = '\n  "variants": [\n'
+    start = text.find(head)
+    end = text.find('\n  ],\n  "files": ', start)
+    if start < 0 or end < 0 or not entries:
+        return None
+    pieces = text[start + len(head):end].split("\n    },\n")
+    pieces = [p + "\n    }" for p in pieces[:-1]] + pieces[-1:]
+    if len(pieces) != len(entries):
+        return None
+    try:
+        if any(json.loads(p) != e for p, e in zip(pieces, entries, strict=True)):
+            return None
+    except ValueError:
+        return None
+    return pieces
+
+
 class ManifestWriter:
     """Streams a manifest to a temporary file beside `path`, from the last manifest's
     blocks where a surface is unchanged.

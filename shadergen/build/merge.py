@@ -6,8 +6,10 @@ own manifest, so parts build in parallel) and then this step.  The merged
 manifest lists every part's variants in the order one build would, and the union
 of their files; two parts claiming one variant or one file are an error.  Files
 the previous merged manifest listed that no part lists now (a surface dropped
-from the build) are removed.  The manifest is written only when it changes, so
-a build system with `restat` stops there.  Programs are shared within a part,
+from the build) are removed.  Entries are copied as text from the parts (each
+checked to parse to its entry), not re-encoded: the merge costs reading the parts.
+The manifest is written only when it changes, so a build system with `restat`
+stops there.  Programs are shared within a part,
 not across parts: that is the price of independent nodes.
 """
 
@@ -17,7 +19,7 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
-from shadergen.build.manifest import MANIFEST_FORMAT
+from shadergen.build.manifest import MANIFEST_FORMAT, compose, entry_block, entry_texts
 from shadergen.build.place import previous_outputs, same_text
 from shadergen.build.variant import variant_order
 from shadergen.util.atomic import write_atomically
@@ -28,20 +30,23 @@ def merge(parts: Sequence[Path], target: Path) -> tuple[list[Diagnostic], bool]:
     """Merge the parts into `target` (OUT is its folder); (errors, whether it was written)."""
     out = target.parent
     errors: list[Diagnostic] = []
-    variants: dict[tuple[str, str, str], tuple[dict, Path]] = {}
+    variants: dict[tuple[str, str, str], tuple[str, Path]] = {}
     files: dict[str, Path] = {}
     versions: set[str] = set()
     for part in parts:
-        data = _read(part, errors)
-        if data is None:
+        read = _read(part, errors)
+        if read is None:
             continue
+        data, text = read
         versions.add(str(data.get("shadergen")))
-        for variant in data["variants"]:
+        texts = entry_texts(text, data["variants"]) or [
+            entry_block([v]).decode() for v in data["variants"]]
+        for variant, entry in zip(data["variants"], texts, strict=True):
             which = (variant["surface"], variant["pass"], variant["mesh"])
             if which in variants:
                 errors.append(Diagnostic.error(
                     f"{part}: variant {'/'.join(which)} is also in {variants[which][1]}"))
-            variants[which] = (variant, part)
+            variants[which] = (entry, part)
         for name in data["files"]:
             if name in files and files[name] != part:
                 errors.append(Diagnostic.error(f"{part}: {name} is also in {files[name]}"))
@@ -56,9 +61,7 @@ def merge(parts: Sequence[Path], target: Path) -> tuple[list[Diagnostic], bool]:
     if errors:
         return errors, False
     ordered = [variants[k][0] for k in sorted(variants, key=lambda k: variant_order(*k))]
-    manifest = {"format": MANIFEST_FORMAT, "shadergen": versions.pop() if versions else "",
-                "variants": ordered, "files": sorted(files)}
-    text = json.dumps(manifest, indent=2) + "\n"
+    text = compose(versions.pop() if versions else "", ordered, sorted(files))
     if same_text(target, text):
         return [], False
     for name in sorted(previous_outputs(target) - set(files)):
@@ -67,9 +70,10 @@ def merge(parts: Sequence[Path], target: Path) -> tuple[list[Diagnostic], bool]:
     return [], True
 
 
-def _read(part: Path, errors: list[Diagnostic]) -> dict | None:
+def _read(part: Path, errors: list[Diagnostic]) -> tuple[dict, str] | None:
     try:
-        data = json.loads(part.read_text(encoding="utf-8"))
+        text = part.read_text(encoding="utf-8")
+        data = json.loads(text)
     except OSError as error:
         errors.append(Diagnostic.error(f"cannot read part manifest '{part}': {error.strerror}"))
         return None
@@ -83,4 +87,4 @@ def _read(part: Path, errors: list[Diagnostic]) -> dict | None:
                     for v in data["variants"]):
         errors.append(Diagnostic.error(f"{part}: not a {MANIFEST_FORMAT} manifest"))
         return None
-    return data
+    return data, text
