@@ -10,6 +10,9 @@ subprocess with interpreter start included:
   no-op           everything up to date (best of --repeat), also per variant
   one touched     one surface edited; next to it, that surface built alone into
                   an empty folder: the difference is what the other N-1 cost
+  merge           `shadergen merge` of N per-surface part manifests (the last step
+                  of a build with per-surface nodes, after the touched surface's own
+                  node); the parts are the build's manifest split by surface
 
 Goals (issue 21): no-op <= 0.2 ms per variant, one touched <= 0.2 s above the
 surface alone, peak memory flat in N.
@@ -18,6 +21,7 @@ surface alone, peak memory flat in N.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -32,7 +36,8 @@ from shadergen.bench.device import host
 from shadergen.util.resources import data_dir
 
 COLUMNS = ["surfaces", "variants", "cold_s", "cold_validate_s", "noop_s", "noop_ms_per_variant",
-           "touched_s", "alone_s", "touched_minus_alone_s", "peak_rss_mb"]
+           "touched_s", "alone_s", "touched_minus_alone_s", "merge_s", "peak_rss_mb",
+           "noop_rss_mb"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -89,9 +94,31 @@ def _build(work: Path, surfaces: list[Path], out: str, *options: str) -> tuple[f
 
 
 def _variants(manifest: Path) -> int:
-    import json
-
     return len(json.loads(manifest.read_text())["variants"])
+
+
+def _merge(work: Path, manifest: Path) -> float:
+    """Seconds of `shadergen merge` over the build's manifest split into one part per
+    surface (each part a manifest as `build --manifest PART` writes it)."""
+    from shadergen.build.manifest import compose, entry_texts
+
+    data = json.loads(manifest.read_text())
+    entries = entry_texts(manifest.read_text(), data["variants"]) or []
+    surfaces: dict[str, tuple[list[str], list[str]]] = {}
+    for variant, text in zip(data["variants"], entries, strict=True):
+        surfaces.setdefault(variant["surface"], ([], []))[0].append(text)
+    for name in data["files"]:
+        surfaces[name.split("/", 1)[0]][1].append(name)
+    parts = work / "parts"
+    parts.mkdir(exist_ok=True)
+    for surface, (texts, files) in surfaces.items():
+        (parts / f"{surface}.json").write_text(compose(data["shadergen"], texts, files))
+    names = sorted(str(p) for p in parts.glob("*.json"))
+    command = [sys.executable, "-m", "shadergen", "merge", *names, "-o",
+               str(work / "out" / "merged.json"), "-q"]
+    start = time.perf_counter()
+    subprocess.run(command, check=True, cwd=work)
+    return time.perf_counter() - start
 
 
 def _measure(count: int, args: argparse.Namespace) -> dict:
@@ -100,13 +127,15 @@ def _measure(count: int, args: argparse.Namespace) -> dict:
         work = Path(folder)
         surfaces = synthetic_surfaces(work, count)
         cold, rss = _build(work, surfaces, "out", "--no-validate", *jobs)
-        noop = min(_build(work, surfaces, "out", "--no-validate", *jobs)[0]
-                   for _ in range(args.repeat))
+        noops = [_build(work, surfaces, "out", "--no-validate", *jobs)
+                 for _ in range(args.repeat)]
+        noop, noop_rss = min(noops)
         touched_surface = surfaces[len(surfaces) // 2]
         touched_surface.write_text(touched_surface.read_text() + "\n// touched\n")
         touched = _build(work, surfaces, "out", "--no-validate", *jobs)[0]
         alone = _build(work, [touched_surface], "alone", "--no-validate", *jobs)[0]
         variants = _variants(work / "out" / "shadergen-manifest.json")
+        merged = _merge(work, work / "out" / "shadergen-manifest.json")
         validated = None
         if count <= args.validate_up_to:
             shutil.rmtree(work / "out")
@@ -114,7 +143,8 @@ def _measure(count: int, args: argparse.Namespace) -> dict:
     return {"surfaces": count, "variants": variants, "cold_s": cold,
             "cold_validate_s": validated, "noop_s": noop,
             "noop_ms_per_variant": noop * 1e3 / variants, "touched_s": touched,
-            "alone_s": alone, "touched_minus_alone_s": touched - alone, "peak_rss_mb": rss}
+            "alone_s": alone, "touched_minus_alone_s": touched - alone, "merge_s": merged,
+            "peak_rss_mb": rss, "noop_rss_mb": noop_rss}
 
 
 def run(args: argparse.Namespace) -> BenchResult:
@@ -126,7 +156,9 @@ def run(args: argparse.Namespace) -> BenchResult:
         "build", COLUMNS, rows, host(),
         [f"-j {args.jobs}; subprocesses, interpreter start included; no-op best of "
          f"{args.repeat}; cold_validate_s only up to {args.validate_up_to} surfaces",
-         "peak_rss_mb: the build process itself (ru_maxrss), cold --no-validate",
+         "peak_rss_mb: the build process and its workers (ru_maxrss), cold --no-validate; "
+         "noop_rss_mb: the same for the no-op",
+         "merge_s: shadergen merge of N per-surface parts (per-surface build nodes)",
          "goals: no-op <= 0.2 ms/variant; touched - alone <= 0.2 s; peak memory flat in N"])
 
 
@@ -141,7 +173,8 @@ def plot(result: BenchResult, path: Path) -> None:
     figure, (times, memory) = plt.subplots(1, 2, figsize=(11, 4))
     for column, label in (("cold_s", "cold (--no-validate)"),
                           ("cold_validate_s", "cold (validated)"), ("noop_s", "no-op"),
-                          ("touched_s", "one touched"), ("alone_s", "that surface alone")):
+                          ("touched_s", "one touched"), ("alone_s", "that surface alone"),
+                          ("merge_s", "merge of N parts")):
         points = [(x, r[column]) for x, r in zip(n, rows, strict=True) if r[column] is not None]
         if points:
             times.plot(*zip(*points, strict=True), marker="o", label=label)
@@ -151,10 +184,12 @@ def plot(result: BenchResult, path: Path) -> None:
     times.set_ylabel("seconds")
     times.legend()
     times.grid(True, which="both", alpha=0.3)
-    memory.plot(n, [r["peak_rss_mb"] for r in rows], marker="o")
+    memory.plot(n, [r["peak_rss_mb"] for r in rows], marker="o", label="cold")
+    memory.plot(n, [r["noop_rss_mb"] for r in rows], marker="o", label="no-op")
+    memory.legend()
     memory.set_xscale("log")
     memory.set_xlabel("surfaces")
-    memory.set_ylabel("peak RSS of the build process (MiB)")
+    memory.set_ylabel("peak RSS of the build (MiB)")
     memory.set_ylim(bottom=0)
     memory.grid(True, which="both", alpha=0.3)
     figure.suptitle("shadergen build: cost against project size")
