@@ -53,14 +53,18 @@ class Cache:
         return self.folder / "deps" / f"{surface_key}.json"
 
     def fingerprint(self, surface_key: str,
-                    hasher: Callable[[Path], str | None] = file_hash
+                    hasher: Callable[[Path], str | None] = file_hash,
+                    known: tuple[dict[str, str], object] | None = None
                     ) -> tuple[dict[str, str], object] | None:
         """The last build's record — files read (name -> hash) and what it produced — when
-        every one of those files still hashes the same (by `hasher`: a stat index's)."""
+        every one of those files still hashes the same (by `hasher`: a stat index's).
+        `known`: a copy of the record the caller kept (the build state's), not read again."""
         try:
-            record = json.loads(self._record_path(surface_key).read_text())
-            files: dict[str, str] = record["files"]
-            produced = record["produced"]
+            if known is None:
+                record = json.loads(self._record_path(surface_key).read_text())
+                known = record["files"], record["produced"]
+            files: dict[str, str] = known[0]
+            produced = known[1]
         except (OSError, ValueError, KeyError, TypeError):
             return None
         if not isinstance(files, dict):

@@ -368,7 +368,8 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
     for pass_name, mesh, files, programs in outcome.variants:
         key = combine(request_key, inputs_hash, pass_name, mesh)
         built.append(BuiltVariant(name, pass_name, mesh, key, files, inputs,
-                                  str(request.path), dict(request.defines)))
+                                  str(request.path), dict(request.defines),
+                                  request_key=request_key))
         shaders.update(programs)
     checks = (_submit_validation(built, shaders, folder / name, pool) if options.validate
               else [])
@@ -404,9 +405,7 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
         for variant in job.built:
             cache.store(variant.key, variant.texts())
             variant.files, variant.loader = None, _loader(cache, variant.key)  # reread later
-        cache.record(job.request_key, job.inputs,
-                     [[v.surface, v.pass_name, v.mesh, v.key, v.source, v.defines]
-                      for v in job.built])
+        cache.record(job.request_key, job.inputs, [v.produced() for v in job.built])
     result.variants += job.built
     result.built += len(job.built)
 
@@ -418,7 +417,7 @@ def _from_cache(cache: Cache, request_key: str, part: SurfaceState, options: Bui
     A variant placed last time whose outputs are still intact is not even loaded
     (its entry only has to exist): placing it again would write nothing.
     """
-    found = cache.fingerprint(request_key, part.index.file_hash)
+    found = cache.fingerprint(request_key, part.index.file_hash, part.known(request_key))
     if found is None:
         return None
     inputs, produced = found
@@ -430,7 +429,7 @@ def _from_cache(cache: Cache, request_key: str, part: SurfaceState, options: Bui
                     cache.load(key) is None:  # checked now, read again when placed
                 return None
             out.append(BuiltVariant(surface, pass_name, mesh, key, None, inputs,
-                                    source, defines, _loader(cache, key)))
+                                    source, defines, _loader(cache, key), request_key))
     except (TypeError, ValueError):
         return None
     return out

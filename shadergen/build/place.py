@@ -100,7 +100,7 @@ def _place_surface(name: str, variants: list[BuiltVariant], folder: str, out: Pa
         for path in variant.inputs:
             part.index.file_hash(path)
     records: dict[str, dict] = {}
-    entries: list[dict] = []
+    entries: list[tuple[BuiltVariant, dict[str, str | None]]] = []
     written: set[str] = set()
     for variant in sorted(variants, key=lambda v: variant_order(v.surface, v.pass_name, v.mesh)):
         try:
@@ -123,20 +123,27 @@ def _place_surface(name: str, variants: list[BuiltVariant], folder: str, out: Pa
             variant.files = None
         records[variant.key] = record
         written.update(files)
-        entries.append({
-            "key": variant.key, "surface": variant.surface, "source": variant.source,
-            "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
-            "inputs": dict(sorted(variant.inputs.items())),
-            "reflection": f"{variant.surface}/{variant.pass_name}.{variant.mesh}.json",
-            **stages,
-        })
+        entries.append((variant, stages))
     fingerprint = text_hash("\n".join(f"{key} {' '.join(record['owners'])}"
                                       for key, record in records.items()))
-    writer.surface(name, fingerprint, lambda: entries, lambda: sorted(written))
+    writer.surface(name, fingerprint, lambda: [_entry(*e) for e in entries],
+                   lambda: sorted(written))
     part.placed = records
+    if variants and variants[0].request_key:
+        part.record = [variants[0].request_key, variants[0].inputs,
+                       [v.produced() for v in variants]]
     part.index.prune()
     part.save()
     return part, written
+
+
+def _entry(variant: BuiltVariant, stages: dict[str, str | None]) -> dict:
+    """The variant's entry in the manifest."""
+    return {"key": variant.key, "surface": variant.surface, "source": variant.source,
+            "pass": variant.pass_name, "mesh": variant.mesh, "defines": variant.defines,
+            "inputs": dict(sorted(variant.inputs.items())),
+            "reflection": f"{variant.surface}/{variant.pass_name}.{variant.mesh}.json",
+            **stages}
 
 
 def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | None,

@@ -51,18 +51,30 @@ class SurfaceState:
     path: Path | None                      # None: not kept
     index: StatIndex
     placed: dict[str, dict[str, Any]] = field(default_factory=dict)
-    _loaded: dict[str, dict[str, Any]] = field(default_factory=dict)
+    # a copy of the surface's cache record: [its key, files read, what it produced]
+    record: list = field(default_factory=list)
+    _loaded: tuple = ()
+
+    def known(self, request_key: str) -> tuple[dict[str, str], object] | None:
+        """The cache record of `request_key` as kept here (one file fewer to read)."""
+        if len(self.record) == 3 and self.record[0] == request_key and \
+                isinstance(self.record[1], dict):
+            return self.record[1], self.record[2]
+        return None
 
     def wrote(self) -> set[str]:
         """Every output file (relative to OUT) the last placement of this surface wrote."""
-        return {name for record in self._loaded.values() for name, _ in record["wrote"]}
+        return {name for record in self._loaded[0].values() for name, _ in record["wrote"]} \
+            if self._loaded else set()
 
     def save(self) -> None:
         """Write the part when it changed."""
-        if self.path is None or (not self.index.changed and self._loaded == self.placed):
+        if self.path is None or (not self.index.changed and
+                                 self._loaded == (self.placed, self.record)):
             return
         write_atomically(self.path, marshal.dumps(
-            {"format": FORMAT, "files": self.index.entries, "placed": self.placed}))
+            {"format": FORMAT, "files": self.index.entries, "placed": self.placed,
+             "record": self.record}))
 
 
 @dataclass
@@ -101,8 +113,10 @@ class BuildState:
                 not isinstance(data.get("placed"), dict):
             return SurfaceState(path, StatIndex(memo=self.index.memo))
         placed = data["placed"]
+        record = data.get("record")
+        record = record if isinstance(record, list) else []
         return SurfaceState(path, StatIndex(data["files"], memo=self.index.memo),
-                            placed, dict(placed))
+                            placed, record, (dict(placed), list(record)))
 
     def forget(self, surfaces: set[str]) -> None:
         """Drop the parts of surfaces this build no longer places."""

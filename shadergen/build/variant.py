@@ -23,6 +23,11 @@ class BuiltVariant:
     source: str
     defines: dict[str, str]
     loader: Callable[[], dict[str, str] | None] | None = None
+    request_key: str = ""             # the surface's key in the cache (its record's name)
+
+    def produced(self) -> list:
+        """The variant as its surface's cache record lists it."""
+        return [self.surface, self.pass_name, self.mesh, self.key, self.source, self.defines]
 
     def texts(self) -> dict[str, str]:
         if self.files is None:
