@@ -74,6 +74,14 @@ class Cache:
                 return None
         return files, produced
 
+    def recorded(self, surface_key: str) -> tuple[dict[str, str], list] | None:
+        """The record as stored, unchecked (for a surface this build just recorded)."""
+        try:
+            record = json.loads(self._record_path(surface_key).read_text())
+            return record["files"], record["produced"]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
     def record(self, surface_key: str, files: Mapping[str, str], produced: object) -> None:
         """Store which files a surface read and what it produced (JSON data)."""
         _write_json(self._record_path(surface_key),

@@ -104,7 +104,7 @@ class BuildResult:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
     written: int = 0                  # files written (the manifest included)
-    variants: list[BuiltVariant] = field(default_factory=list)
+    variants: int = 0
     built: int = 0
     cached: int = 0
     failed: int = 0
@@ -121,7 +121,7 @@ class BuildResult:
         return sum(len(files) - 1 for files in self.programs.values())
 
     def summary(self) -> str:
-        return (f"shadergen: {len(self.variants)} variants: {self.built} built, "
+        return (f"shadergen: {self.variants} variants: {self.built} built, "
                 f"{self.cached} from cache, {self.shared} shaders shared, {self.failed} "
                 f"failed in {self.seconds:.2f} s")
 
@@ -274,7 +274,9 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
     result.inputs |= {str(p) for p in extra_inputs}
     workers = options.jobs or os.cpu_count() or 1
     with _without_gc():
-        misses = _from_cache_or_misses(requests, options, cache, templates, result, state)
+        to_place: dict[str, tuple[str, list[BuiltVariant] | bool]] = {}
+        misses = _from_cache_or_misses(requests, options, cache, templates, result, state,
+                                       to_place)
     _stop_if_cancelled(None)
     generated = _generate_all([request for request, _, _ in misses], options, workers)
     # glslang runs in a thread pool; results are collected in request order, so the
@@ -296,20 +298,18 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
             if job is not None:
                 pending.append(job)
             while pending and (len(pending) > window or pending[0].done()):
-                _finish(pending.popleft(), options, cache, result, reported)
+                _finish(pending.popleft(), options, cache, result, reported, to_place)
         while pending:
             _stop_if_cancelled(pool)
-            _finish(pending.popleft(), options, cache, result, reported)
+            _finish(pending.popleft(), options, cache, result, reported, to_place)
     if options.progress:
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
-    by_surface: dict[str, list[BuiltVariant]] = {}
-    for variant in result.variants:
-        by_surface.setdefault(variant.surface, []).append(variant)
     with _without_gc():
-        place(list(by_surface.items()), options.out, options.manifest_path, state, result,
-              not failed, lambda: _stop_if_cancelled(None))
+        place([(name, _variants_of(cache, *found)) for name, found in to_place.items()],
+              options.out, options.manifest_path, state, result, not failed,
+              lambda: _stop_if_cancelled(None))
         if not failed:
             state.index.prune()
         state.save()
@@ -349,6 +349,7 @@ def _request_key(request: Request, options: BuildOptions, templates: str) -> str
 class _Pending:
     """A surface generated but not yet validated: its variants and glslang's futures."""
 
+    name: str
     request_key: str
     built: list[BuiltVariant]
     inputs: dict[str, str]
@@ -360,9 +361,11 @@ class _Pending:
 
 
 def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
-                          templates: str, result: BuildResult, state: BuildState
+                          templates: str, result: BuildResult, state: BuildState,
+                          to_place: dict[str, tuple[str, list[BuiltVariant] | bool]]
                           ) -> list[tuple[Request, str, str]]:
-    """Take what the cache has; return (request, surface name, key) for what it has not."""
+    """Take what the cache has (into `to_place`: name -> its key, its variants read again
+    from its record when placed); return (request, surface name, key) for what it has not."""
     seen: dict[str, Path] = {}
     misses = []
     for request in requests:
@@ -381,10 +384,11 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
         if cached is None:
             misses.append((request, name, request_key))
             continue
-        result.variants += cached
+        to_place[name] = (request_key, False)  # held one at a time: read again to place
+        result.variants += len(cached)
         result.cached += len(cached)
-        for variant in cached:
-            result.inputs |= set(variant.inputs)
+        if cached:
+            result.inputs |= set(cached[0].inputs)
     return misses
 
 
@@ -411,11 +415,12 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
         shaders.update(programs)
     checks = (_submit_validation(built, shaders, folder / name, pool) if options.validate
               else [])
-    return _Pending(request_key, built, inputs, checks)
+    return _Pending(name, request_key, built, inputs, checks)
 
 
 def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult,
-            reported: set[int]) -> None:
+            reported: set[int], to_place: dict[str, tuple[str, list[BuiltVariant] | bool]]
+            ) -> None:
     """Collect glslang's verdicts; store the surface in the cache only when all passed.
 
     A shader shared by several variants was compiled once: its problems are reported once.
@@ -442,10 +447,29 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
     if options.use_cache:
         for variant in job.built:
             cache.store(variant.key, variant.texts())
-            variant.files, variant.loader = None, _loader(cache, variant.key)  # reread later
+            variant.files, variant.cache = None, cache  # reread later
         cache.record(job.request_key, job.inputs, [v.produced() for v in job.built])
-    result.variants += job.built
+    to_place[job.name] = (job.request_key, True if options.use_cache else job.built)
+    result.variants += len(job.built)
     result.built += len(job.built)
+
+
+def _variants_of(cache: Cache, request_key: str, held: list[BuiltVariant] | bool
+                 ) -> Callable[[SurfaceState], list[BuiltVariant] | None]:
+    """How `place` gets a surface's variants: those `held` (a build without a cache), or
+    from the surface's record — the cache's when `held` is True (just built: the part's
+    copy is the last build's), else the part's copy if it has one; None: it is gone."""
+    def variants(part: SurfaceState) -> list[BuiltVariant] | None:
+        if not isinstance(held, bool):
+            return held
+        found = (None if held else part.known(request_key)) or cache.recorded(request_key)
+        if found is None:
+            return None
+        inputs, produced = found
+        return [BuiltVariant(surface, pass_name, mesh, key, None, inputs, source, defines,
+                             cache, request_key)
+                for surface, pass_name, mesh, key, source, defines in produced]
+    return variants
 
 
 def _from_cache(cache: Cache, request_key: str, part: SurfaceState, options: BuildOptions
@@ -467,17 +491,10 @@ def _from_cache(cache: Cache, request_key: str, part: SurfaceState, options: Bui
                     cache.load(key) is None:  # checked now, read again when placed
                 return None
             out.append(BuiltVariant(surface, pass_name, mesh, key, None, inputs,
-                                    source, defines, _loader(cache, key), request_key))
+                                    source, defines, cache, request_key))
     except (TypeError, ValueError):
         return None
     return out
-
-
-def _loader(cache: Cache, key: str) -> Callable[[], dict[str, str] | None]:
-    def load() -> dict[str, str] | None:
-        entry = cache.load(key)
-        return entry.files if entry is not None else None
-    return load
 
 
 def _intact(part: SurfaceState, key: str, folder: str) -> bool:

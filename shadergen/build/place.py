@@ -38,11 +38,13 @@ class Outcome(Protocol):
     written: int
 
 
-def place(surfaces: Sequence[tuple[str, list[BuiltVariant]]], out: Path, manifest_path: Path,
+def place(surfaces: Sequence[tuple[str, Callable[[SurfaceState], list[BuiltVariant] | None]]],
+          out: Path, manifest_path: Path,
           state: BuildState, result: Outcome, write_manifest: bool,
           cancelled: Callable[[], None]) -> bool:
     """Place every surface's variants (in manifest order) and, when `write_manifest`,
-    the manifest; returns whether the manifest was written."""
+    the manifest; returns whether the manifest was written.  `surfaces`: each surface's
+    name and how to get its variants given its part (None: its cache record is gone)."""
     folder = os.path.abspath(out) + os.sep
     trusted = len(state.manifest) == 1 and state.index.matches(manifest_path, state.manifest[0])
     writer = ManifestWriter(manifest_path, __version__, state.surfaces if trusted else None)
@@ -90,12 +92,18 @@ def place(surfaces: Sequence[tuple[str, list[BuiltVariant]]], out: Path, manifes
     return True
 
 
-def _place_surface(name: str, variants: list[BuiltVariant], folder: str, out: Path,
+def _place_surface(name: str, variants_of: Callable[[SurfaceState], list[BuiltVariant] | None],
+                   folder: str, out: Path,
                    owners: dict[str, str], state: BuildState, result: Outcome,
                    writer: ManifestWriter) -> tuple[SurfaceState, set[str]] | None:
     """One surface: its files written where they changed, its part renewed, its manifest
     block handed to the writer; None when a cache entry went bad under the build."""
     part = state.part(name)
+    variants = variants_of(part)
+    if variants is None:
+        result.diagnostics.append(Diagnostic.error(
+            f"the cache record of {name} went away during the build: run the build again"))
+        return None
     for variant in variants:  # the part keeps its inputs' stat data fresh too
         for path in variant.inputs:
             part.index.file_hash(path)
@@ -119,7 +127,7 @@ def _place_surface(name: str, variants: list[BuiltVariant], folder: str, out: Pa
                 f"the cache entry of {variant.surface} ({variant.pass_name}, {variant.mesh}) "
                 "was damaged during the build; it is discarded: run the build again"))
             return None
-        if variant.loader is not None:
+        if variant.cache is not None:
             variant.files = None
         records[variant.key] = record
         written.update(files)

@@ -3,9 +3,9 @@ load them from (the cache)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
+from shadergen.build.cache import Cache
 from shadergen.util.naming import MESH_TYPE_NAMES
 
 
@@ -22,7 +22,7 @@ class BuiltVariant:
     inputs: dict[str, str]
     source: str
     defines: dict[str, str]
-    loader: Callable[[], dict[str, str] | None] | None = None
+    cache: Cache | None = None        # where `files` rest when they are None
     request_key: str = ""             # the surface's key in the cache (its record's name)
 
     def produced(self) -> list:
@@ -31,10 +31,10 @@ class BuiltVariant:
 
     def texts(self) -> dict[str, str]:
         if self.files is None:
-            loaded = self.loader() if self.loader is not None else None
-            if loaded is None:
+            entry = self.cache.load(self.key) if self.cache is not None else None
+            if entry is None:
                 raise Damaged(self)
-            self.files = loaded
+            self.files = entry.files
         return self.files
 
 

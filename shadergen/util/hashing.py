@@ -88,18 +88,21 @@ class StatIndex:
             return name  # absolute and normal already (the build's own output paths)
         return os.path.normpath(name if os.path.isabs(name) else os.path.join(self._cwd, name))
 
-    def file_hash(self, path: str | Path) -> str | None:
+    def file_hash(self, path: str | Path, share: bool = True) -> str | None:
+        """The file's hash; `share`: let the other indexes of this run reuse the lookup
+        (a file several of them read; outputs, looked at by one surface, are not)."""
         key = self._key(path)
         if key in self._seen:
             return self._seen[key]
-        digest = self._seen[key] = self._hash(key)
+        digest = self._seen[key] = self._hash(key, share)
         return digest
 
-    def _hash(self, key: str) -> str | None:
+    def _hash(self, key: str, share: bool = True) -> str | None:
         looked = self.memo.get(key)  # another index of this run looked at it already
         signature = looked[0] if looked is not None else _signature(key)
         if signature is None:
-            self.memo[key] = (None, None)
+            if share:
+                self.memo[key] = (None, None)
             return None
         known = self.entries.get(key)
         if known is not None and known[:4] == signature:
@@ -108,7 +111,8 @@ class StatIndex:
             digest = looked[1]
         else:
             digest = file_hash(Path(key))
-        self.memo[key] = (signature, digest)
+        if share:
+            self.memo[key] = (signature, digest)
         if known is not None and known[:4] == signature:
             return digest
         if digest is not None and signature[1] < self._racy_after:
@@ -120,16 +124,15 @@ class StatIndex:
         return digest
 
     def matches(self, path: str | Path, digest: str) -> bool:
-        """Whether the file holds content hashing to `digest` (stat data first)."""
-        return self.file_hash(path) == digest
+        """Whether the file holds content hashing to `digest` (stat data first); for
+        outputs: the lookup is not shared with the run's other indexes."""
+        return self.file_hash(path, share=False) == digest
 
     def remember(self, path: str | Path, digest: str) -> None:
         """A file this build just wrote (or read whole) with content hashing to `digest`."""
         key = self._key(path)
         signature = _signature(key)
         self._seen[key] = digest if signature is not None else None
-        if signature is not None:
-            self.memo[key] = (signature, digest)
         if signature is not None and self.entries.get(key) != [*signature, digest]:
             self.entries[key] = [*signature, digest]
             self.changed = True
