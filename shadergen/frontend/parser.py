@@ -21,6 +21,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from shadergen.frontend import ast
 from shadergen.frontend.ast import TranslationUnit
 from shadergen.frontend.ast_builder import AstBuilder
+from shadergen.frontend.lexer import FastLexer, LexFailure
 from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from shadergen.util import resources
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
@@ -158,6 +159,14 @@ def _parser() -> lark.Lark:
     return parser
 
 
+@functools.lru_cache(maxsize=1)
+def _fast_lexer() -> FastLexer:
+    parser = _parser()
+    plugins = _lark_plugins()
+    token = plugins["LexerThread"]._Token if plugins else lark.Token
+    return FastLexer(parser, token, cython=bool(plugins))
+
+
 class _Expansion:
     """What an anonymous `x*` / `(a b)*` rule builds: only its children, which the parent
     rule's child filter splices in.  Lark builds a full `Tree` here, through three calls."""
@@ -195,6 +204,11 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
     collecting = gc.isenabled()
     gc.disable()
     try:
+        try:
+            return _fast_lexer().parse(text, _TYPE_NAMES)
+        except (LexFailure, UnexpectedInput):
+            # Lark's own lexer reads the text again, for its exact diagnostic.
+            _TYPE_NAMES.reset(text)
         return parser.parse(text)
     except UnexpectedInput as error:
         raise CompileError(_syntax_diagnostic(error, text, source_map)) from None

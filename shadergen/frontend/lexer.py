@@ -1,0 +1,151 @@
+"""The hand-written lexer that feeds Lark's LALR parser: one master regex, no per-state scan.
+
+Lark's contextual lexer tries, for every token, an alternation of the terminals the
+parser's current state accepts (about 60 patterns, one `re.match` call each token, plus
+newline counting and a callback for every identifier).  This lexer walks the text once
+with a single compiled pattern whose named groups are the grammar's terminals in Lark's
+own priority order, with whitespace and comments skipped by the pattern's prefix, and
+feeds each token straight into the parser state (`feed_token`), so no Python generator
+or per-token lexer call sits between scanner and parser.
+
+It gives the same tokens as the contextual lexer: the first terminal that matches at a
+position is what the contextual lexer picks whenever the current state accepts it; when
+it does not (a keyword used as a name, `-` as a unary operator, the `>>` that closes
+`Texture2D<vector<float, 4>>`), the token is re-scanned with the terminals that state
+accepts, as Lark would.  The type-name lexer hack (`TypeNames`) runs inline.  Anything
+this lexer cannot read raises `LexFailure`; the caller then parses again with Lark's own
+lexer for the exact diagnostic.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+# Whitespace and comments before a token; possessive, so that a failed token match cannot
+# give back part of a comment and read its `/` as an operator.
+_SKIP = r"(?:[ \t\f\r\n]+|//[^\n]*|/\*[\s\S]*?\*/)*+"
+_ONLY_SKIP = re.compile(_SKIP + r"\Z")
+_IDENTIFIER = "IDENTIFIER"
+_TYPE_NAME = "TYPE_NAME"
+_DOT = "DOT"
+
+
+class LexFailure(Exception):
+    """Text this lexer cannot read; the caller falls back to Lark for the diagnostic."""
+
+
+def _lark_order(terminals: list) -> list:
+    """Terminals in the order Lark's scanner tries them (lark/lexer.py, BasicLexer)."""
+    return sorted(terminals, key=lambda t: (-t.priority, -t.pattern.max_width,
+                                            -len(t.pattern.value), t.name))
+
+
+class FastLexer:
+    """Scans preprocessed text and drives one LALR parse with the tokens.
+
+    Built once per process from a `lark.Lark` LALR parser (its terminals and parse
+    table); `parse` is then called once per file.
+    """
+
+    def __init__(self, parser: Any, token_class: Any, cython: bool) -> None:
+        conf = parser.lexer_conf
+        self._ignore = frozenset(conf.ignore)
+        identifier = conf.terminals_by_name[_IDENTIFIER]
+        identifier_re = re.compile(identifier.pattern.to_regexp())
+        ordered = _lark_order(list(conf.terminals))
+        # Keywords are string terminals the IDENTIFIER pattern also matches: Lark lexes them
+        # as IDENTIFIER and retypes them when the parser state accepts the keyword.
+        self._keywords = {t.pattern.value: t.name for t in ordered
+                          if t.pattern.type == "str" and t.priority == identifier.priority
+                          and identifier_re.fullmatch(t.pattern.value)}
+        keyword_names = set(self._keywords.values())
+        self._ordered = [t for t in ordered if t.name not in keyword_names]
+        scanned = [t for t in self._ordered if t.name not in self._ignore]
+        self._master = re.compile(_SKIP + "(?:" + "|".join(
+            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in scanned) + ")")
+        self._kinds: list[str | None] = [None] * (self._master.groups + 1)
+        for name, index in self._master.groupindex.items():
+            self._kinds[index] = name
+        self._lalr = parser.parser.parser
+        self._states = self._lalr._parse_table.states
+        self._state_scanners: dict[Any, re.Pattern] = {}
+        self._token = token_class
+        self._cython = cython
+
+    def _state_scanner(self, state: Any) -> re.Pattern:
+        """The alternation Lark's contextual lexer uses in `state` (keywords excepted)."""
+        scanner = self._state_scanners.get(state)
+        if scanner is None:
+            accepted = set(self._states[state]) | self._ignore | {_IDENTIFIER}
+            terminals = [t for t in self._ordered if t.name in accepted]
+            scanner = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})"
+                                          for t in terminals))
+            self._state_scanners[state] = scanner
+        return scanner
+
+    def parse(self, text: str, type_names: Any) -> Any:
+        """Parse `text`; `type_names` is the reset `TypeNames` (names known, names declared).
+
+        Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
+        """
+        interactive = self._lalr.parser.parse(None, "start", start_interactive=True)
+        parser_state = interactive.parser_state
+        feed = parser_state.feed_token
+        state_stack = parser_state.state_stack
+        states = self._states
+        keywords = self._keywords
+        kinds = self._kinds
+        names = type_names.names
+        declared = type_names._declared
+        make = self._token
+        cython = self._cython
+        previous = None
+        pos = 0
+        end = len(text)
+        scan = self._master.match
+        while True:
+            match = scan(text, pos)
+            if match is None:
+                if _ONLY_SKIP.match(text, pos) is not None:
+                    break
+                raise LexFailure(pos)
+            index = match.lastindex
+            kind = kinds[index]
+            start = match.start(index)
+            pos = match.end()
+            value = match.group(index)
+            if kind == _IDENTIFIER:
+                keyword = keywords.get(value)
+                if keyword is not None and keyword in states[state_stack[-1]]:
+                    kind = keyword
+                elif value in names:
+                    if previous != _DOT:
+                        kind = _TYPE_NAME
+                elif start in declared:
+                    names.add(value)
+            elif kind not in states[state_stack[-1]]:
+                kind, pos = self._rescan(text, start, state_stack[-1])
+                value = text[start:pos]
+            if cython:
+                token = make(kind, value, start)
+                token.end_pos = pos
+            else:
+                token = make(kind, value, start, None, None, None, None, pos)
+            feed(token)
+            previous = kind
+            if pos >= end:
+                break
+        if cython:
+            final = make("$END", "", pos)
+            final.end_pos = pos
+        else:
+            final = make("$END", "", pos, None, None, None, None, pos)
+        return feed(final, True)
+
+    def _rescan(self, text: str, start: int, state: Any) -> tuple[str, int]:
+        """The token the contextual lexer reads at `start` in `state`: (type, end)."""
+        match = self._state_scanner(state).match(text, start)
+        if match is None or match.lastgroup in self._ignore or match.lastgroup == _IDENTIFIER:
+            raise LexFailure(start)
+        return match.lastgroup, match.end()

@@ -1,0 +1,118 @@
+"""The hand-written lexer (frontend/lexer.py) must read exactly what Lark's contextual lexer reads.
+
+Each input is parsed twice, once through the fast lexer and once through Lark's own
+lexer, and the trees (structure and every node's span) must be equal; on invalid input
+both paths must give the same diagnostic, because the fast path hands errors to Lark.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from shadergen.frontend import ast
+from shadergen.frontend import parser as parser_module
+from shadergen.frontend.lexer import LexFailure
+from shadergen.frontend.parse import preprocess_source
+from shadergen.util.diagnostics import CompileError
+
+ROOT = Path(__file__).resolve().parents[1]
+INPUTS = sorted([*ROOT.glob("tests/grammar_cases/*.hlsl"), *ROOT.glob("tests/hlsl/**/*.hlsl"),
+                 *ROOT.glob("tests/surfaces/**/*.hlsl"), *ROOT.glob("samples/*.hlsl")])
+
+
+def _lark_parse(text: str) -> ast.TranslationUnit:
+    """Lark's own contextual lexer and parser, the reference the fast lexer must match."""
+    parser_module._TYPE_NAMES.reset(text)
+    try:
+        return parser_module._parser().parse(text)
+    finally:
+        parser_module._TYPE_NAMES.reset("")
+
+
+def _fast_parse(text: str) -> ast.TranslationUnit:
+    parser_module._parser()
+    parser_module._TYPE_NAMES.reset(text)
+    try:
+        return parser_module._fast_lexer().parse(text, parser_module._TYPE_NAMES)
+    finally:
+        parser_module._TYPE_NAMES.reset("")
+
+
+def _spans(unit: ast.Node) -> list[tuple[str, int, int]]:
+    found = []
+    stack = [unit]
+    while stack:
+        node = stack.pop()
+        if node.span is not None:
+            found.append((type(node).__name__, node.span.start, node.span.end))
+        stack.extend(node.children())
+    return found
+
+
+def _assert_same(text: str) -> None:
+    reference = _lark_parse(text)
+    fast = _fast_parse(text)
+    assert fast == reference
+    assert _spans(fast) == _spans(reference)
+
+
+@pytest.mark.parametrize("path", INPUTS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_files_read_the_same(path: Path) -> None:
+    try:
+        text = preprocess_source(path, [path.parent, path.parent / "include"]).text
+        _lark_parse(text)
+    except Exception:  # noqa: BLE001 - inputs meant to fail (or needing defines) are covered below
+        pytest.skip("not valid on its own")
+    _assert_same(text)
+
+
+@pytest.mark.parametrize("text", [
+    # `>>` closing two template argument lists is two `>` tokens.
+    "Texture2D<vector<float, 4>> t; Buffer<vector<uint,2>>b;",
+    # Soft keywords as names: modifiers and FX words outside the places they are keywords.
+    "float line = 1; float sample = 2; float point, triangle, linear, centroid;"
+    " float f() { return line + sample * point - triangle; }",
+    "float g(in float in_, out float register_) { register_ = in_; return 0; }",
+    # A struct's name after `.` is a member, elsewhere a type.
+    "struct Foo { float x; }; struct Bar { Foo f; }; float h(Bar b) { return b . Foo.x; }",
+    # Unary and binary `-`, `+`, `!`, `~`, comparison versus shift versus template brackets.
+    "int k(int a, int b) { return -a - -b + +a + !b - ~a >> 1 >= a << 2 <= b > a < b; }",
+    "void m() { int a = 1; a >>= 2; a <<= 1; a -= -1; a++; --a; a = a ? a : -a; }",
+    # Numbers: `3.xx` is 3 swizzled, `.5`, `1e3`, `2.f`, `0x1Fu`, `1.5h`.
+    "float4 n() { return float4(3.xx, .5, 1e3) + 2.f + 0x1Fu + 1.5h; }",
+    # Comments between any tokens, at the end, and inside expressions across lines.
+    "float /* a */ x // b\n = 1 /* c */ + // d\n 2; // end\n/* tail */\n",
+    "",
+    "  \n// only a comment\n",
+    "[[vk::binding(0, 1)]] Texture2D t : register(t0); [numthreads(8, 8, 1)] void cs() {}",
+    'float4 s() { printf_like("a" "b"); return 0; }',
+    "#pragma pack_matrix(row_major)\nrow_major float4x4 M; typedef float2 F2; F2 q;",
+    "typedef struct { float x; } Anon, Arr[2]; Anon a; Arr b;",
+])
+def test_tricky_tokens_read_the_same(text: str) -> None:
+    _assert_same(text)
+
+
+@pytest.mark.parametrize("text", [
+    "float x = 1 @ 2;",            # a character no token starts with
+    "float x = 1; /* unterminated",
+    'float x = "unterminated;',
+    "float x = ;",                 # a token the parser does not expect
+    "float x",                     # end of file
+    "Texture2D<float4>> t;",
+    "float f() { return a.; }",
+])
+def test_errors_are_lark_diagnostics(text: str) -> None:
+    with pytest.raises((LexFailure, Exception)):
+        _fast_parse(text)
+    with pytest.raises(CompileError) as error:
+        parser_module.parse_text(text, None)
+    expected = parser_module._syntax_diagnostic
+    try:
+        _lark_parse(text)
+    except Exception as lark_error:  # noqa: BLE001 - the UnexpectedInput Lark raises
+        assert error.value.diagnostics[0].message == expected(lark_error, text, None).message
+    else:
+        pytest.fail("Lark accepted the text")
