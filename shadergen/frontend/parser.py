@@ -217,6 +217,12 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
             "expression nested too deeply", Span(source_map, 0, 1))) from None
     finally:
         _TYPE_NAMES.reset("")
+        # The new tree sits in the youngest generation: the next few collections would
+        # walk all of it (measured: +60% on the printer's time after a large parse).
+        # Freezing and unfreezing moves every tracked object into the oldest generation
+        # without a walk; the tree is long-lived, and nothing becomes uncollectable.
+        gc.freeze()
+        gc.unfreeze()
         if collecting:
             gc.enable()
 
