@@ -18,7 +18,7 @@ from typing import Any
 import lark
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from shadergen.frontend import ast
+from shadergen.frontend import ast, reductions
 from shadergen.frontend.ast import TranslationUnit
 from shadergen.frontend.ast_builder import AstBuilder
 from shadergen.frontend.lexer import FastLexer, LexFailure
@@ -156,6 +156,7 @@ def _parser() -> lark.Lark:
     conf = getattr(parser.parser, "parser_conf", None)
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
         _light_expansions(conf.callbacks)
+        reductions.install(conf.callbacks, parser.parser.parser._parse_table)
     return parser
 
 

@@ -1,0 +1,101 @@
+"""One Python call per LALR reduction: Lark's callback wrappers flattened into generated functions.
+
+For every reduction Lark calls a chain of wrapper objects: a child filter (drops
+punctuation tokens, splices `_rule` children, inserts `[x]` placeholders), then
+`ExpandSingleChild` for `?rules`, then the tree builder's method; and it finds the chain
+in a dict keyed by `Rule` objects, whose `__hash__` and `__eq__` are Python methods.
+Here each chain becomes one generated function that does the same list work inline, and
+each reduce action in the parse table points at a light rule object hashed by identity.
+Both the fast lexer's parse and Lark's own (the diagnostic path) use the result.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from lark.parse_tree_builder import ChildFilterLALR, ExpandSingleChild
+from lark.parsers.lalr_analysis import Reduce
+
+_Callback = Callable[[list], Any]
+
+
+class _Origin:
+    """The rule's left-hand side, as the parser loops read it (`rule.origin.name`)."""
+
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+
+class LightRule:
+    """What the parser loops read of a `Rule` (its origin's name, its expansion's length),
+    hashed and compared by identity (a C-level dict lookup)."""
+
+    __slots__ = ("origin", "expansion", "alias", "options", "order", "rule")
+
+    def __init__(self, rule: Any) -> None:
+        self.origin = _Origin(rule.origin.name)
+        self.expansion = rule.expansion
+        self.alias = rule.alias
+        self.options = rule.options
+        self.order = rule.order
+        self.rule = rule
+
+    def __repr__(self) -> str:
+        return repr(self.rule)
+
+
+def _unwrap(callback: Any) -> tuple[Any, bool, Any]:
+    """(child filter or None, whether `?rule` single-child expansion applies, node builder)."""
+    child_filter = None
+    if isinstance(callback, ChildFilterLALR):
+        child_filter = callback
+        callback = callback.node_builder
+    expand_single = isinstance(callback, ExpandSingleChild)
+    if expand_single:
+        callback = callback.node_builder
+    return child_filter, expand_single, callback
+
+
+def flatten(callback: Any) -> _Callback:
+    """One function doing what Lark's wrapper chain around a node builder does; chains of
+    another shape (a Lark version with other wrappers) are returned unchanged."""
+    child_filter, expand_single, build = _unwrap(callback)
+    if isinstance(build, ChildFilterLALR | ExpandSingleChild) or (
+            child_filter is not None and type(child_filter) is not ChildFilterLALR):
+        return callback
+    lines = ["def reduce(c):"]
+    if child_filter is None:
+        lines.append("    f = c")
+    else:
+        parts: list[str] = []
+        for index, splice, nones in child_filter.to_include:
+            parts += ["None"] * nones
+            parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
+        parts += ["None"] * child_filter.append_none
+        lines.append(f"    f = [{', '.join(parts)}]")
+    if expand_single:
+        lines += ["    if len(f) == 1:", "        return f[0]"]
+    lines.append("    return build(f)")
+    namespace: dict[str, Any] = {"build": build}
+    exec("\n".join(lines), namespace)  # noqa: S102 - code built here from the grammar's shape
+    return namespace["reduce"]
+
+
+def install(callbacks: dict, parse_table: Any) -> None:
+    """Flatten every callback and point the table's reduce actions at light rules.
+
+    Idempotent: a table already pointing at light rules is left as it is.
+    """
+    light: dict[Any, LightRule] = {}
+    for state in parse_table.states.values():
+        for terminal, (action, argument) in state.items():
+            if action is not Reduce or isinstance(argument, LightRule):
+                continue
+            rule = light.get(argument)
+            if rule is None:
+                rule = light[argument] = LightRule(argument)
+                callbacks[rule] = flatten(callbacks[argument])
+            state[terminal] = (action, rule)
