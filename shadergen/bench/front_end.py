@@ -5,8 +5,14 @@ tests/hlsl/corpus), preprocessed and copied until it has `--lines` lines, each c
 top-level names suffixed so the copies do not collide: one file that glslang compiles
 whole (entry point `main_0`) and that shadergen preprocesses, parses and prints (what
 `shadergen print` does) and checks.  Times are CPU seconds (this process, or glslang's
-child process), best of `--repeat`: on a shared machine wall time mostly measures the
-neighbours.  Wall seconds are recorded beside them.
+child process), the median of `--repeat` runs: on a shared machine wall time mostly
+measures the neighbours.  Wall seconds are recorded beside them.
+
+The parse is also split into phases, each path run side by side on the same text:
+the lexer alone (tokens, no parser), lexer + LALR loop with no tree built, and the full
+parse + AST, for the hand-written lexer (the real path) and for Lark's contextual lexer
+(what the front end used before, still its path for syntax-error diagnostics); the AST
+build's share is the difference of the last two.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ import argparse
 import gc
 import re
 import resource
+import statistics
 import subprocess
 import tempfile
 import time
@@ -35,14 +42,60 @@ def _cpu() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def best_of(function: Callable[[], Any], repeat: int) -> tuple[float, float]:
-    """(CPU seconds, wall seconds) of the fastest of `repeat` runs."""
-    runs = []
+def median_of(function: Callable[[], Any], repeat: int) -> tuple[float, float]:
+    """(CPU seconds, wall seconds), each the median of `repeat` runs."""
+    cpus, walls = [], []
     for _ in range(repeat):
         cpu, wall = _cpu(), time.perf_counter()
         function()
-        runs.append((_cpu() - cpu, time.perf_counter() - wall))
-    return min(runs)
+        cpus.append(_cpu() - cpu)
+        walls.append(time.perf_counter() - wall)
+    return statistics.median(cpus), statistics.median(walls)
+
+
+def _discard(children: list) -> None:
+    return None
+
+
+def parse_phases(text: str) -> list[tuple[str, Callable[[], Any]]]:
+    """(name, function) for each parse phase of both lexers, on preprocessed `text`."""
+    from shadergen.frontend import parser as front
+
+    lark_parser = front._parser()
+    fast = front._fast_lexer()
+    lalr = fast.lalr
+    no_tree = type(lalr.parser)(lalr._parse_table, dict.fromkeys(
+        lark_parser.parser.parser_conf.callbacks, _discard))
+    thread_class = type(lark_parser.parser.lexer.make_lexer_thread(""))
+    names = front._TYPE_NAMES
+
+    def fast_parse(parser: Any = None) -> Any:
+        names.reset(text)
+        return fast.parse(text, names, parser)
+
+    def lark_no_tree() -> Any:
+        names.reset(text)
+        return no_tree.parse(thread_class.from_text(lark_parser.parser.lexer, text), "start")
+
+    def lark_parse() -> Any:
+        names.reset(text)
+        return lark_parser.parse(text)
+
+    def paused(function: Callable[[], Any]) -> Callable[[], Any]:
+        def run() -> None:  # as parse_text does: the cyclic collector paused
+            gc.disable()
+            try:
+                function()
+            finally:
+                names.reset("")
+                gc.enable()
+        return run
+
+    return [("lex (hand-written lexer: tokens only)", paused(lambda: fast.scan(text))),
+            ("lex + LALR, no tree (hand-written lexer)", paused(lambda: fast_parse(no_tree))),
+            ("lex + LALR, no tree (Lark's contextual lexer)", paused(lark_no_tree)),
+            ("parse + AST (Lark's contextual lexer)", paused(lark_parse)),
+            ("parse + AST (hand-written lexer) = parse_text", paused(fast_parse))]
 
 
 def top_level_names(unit: Any) -> set[str]:
@@ -154,11 +207,17 @@ def run(args: argparse.Namespace) -> BenchResult:
         parse_text("float warm_up;", None)
         stages = [("glslangValidator (full compile to SPIR-V)", glslang),
                   ("preprocess", lambda: preprocess(file)),
-                  ("parse + AST", lambda: parse_text(pre.text, pre.source_map)),
+                  *parse_phases(pre.text),
                   ("print (tree to text)", lambda: print_hlsl(unit)),
                   ("shadergen print (preprocess + parse + print)", print_path),
                   ("shadergen check (preprocess + parse + analysis)", check_path)]
-        timings = [(name, *best_of(function, args.repeat)) for name, function in stages]
+        timings = [(name, *median_of(function, args.repeat)) for name, function in stages]
+    by_name = {name: (cpu, wall) for name, cpu, wall in timings}
+    for lexer in ("hand-written lexer", "Lark's contextual lexer"):
+        whole = next(v for k, v in by_name.items() if k.startswith(f"parse + AST ({lexer})"))
+        no_tree = by_name[f"lex + LALR, no tree ({lexer})"]
+        timings.append((f"AST build (difference of the two, {lexer})",
+                        whole[0] - no_tree[0], whole[1] - no_tree[1]))
     glslang_cpu = timings[0][1]
     rows = [{"stage": name, "lines": lines, "cpu s": cpu, "wall s": wall,
              "lines/s": round(lines / cpu) if cpu else None,
@@ -168,7 +227,7 @@ def run(args: argparse.Namespace) -> BenchResult:
                              text=True).stdout.splitlines()[0]
     device = {**host(), "glslang": version.split(":", 1)[-1].strip()}
     return BenchResult("front-end", COLUMNS, rows, device,
-                       [f"one {lines:,}-line file; CPU seconds, best of {args.repeat}"])
+                       [f"one {lines:,}-line file; CPU seconds, median of {args.repeat}"])
 
 
 def plot(result: BenchResult, path: Path) -> None:

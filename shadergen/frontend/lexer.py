@@ -67,8 +67,8 @@ class FastLexer:
         self._kinds: list[str | None] = [None] * (self._master.groups + 1)
         for name, index in self._master.groupindex.items():
             self._kinds[index] = name
-        self._lalr = parser.parser.parser
-        self._states = self._lalr._parse_table.states
+        self.lalr = parser.parser.parser
+        self._states = self.lalr._parse_table.states
         self._state_scanners: dict[Any, re.Pattern] = {}
         self._token = token_class
         self._cython = cython
@@ -84,12 +84,38 @@ class FastLexer:
             self._state_scanners[state] = scanner
         return scanner
 
-    def parse(self, text: str, type_names: Any) -> Any:
-        """Parse `text`; `type_names` is the reset `TypeNames` (names known, names declared).
+    def scan(self, text: str) -> int:
+        """Only the scanning and token objects of `parse`, with no parser (so no keyword or
+        `>>` decisions); for the front-end benchmark's lexer row.  Returns the token count."""
+        make = self._token
+        kinds = self._kinds
+        scan = self._master.match
+        count = pos = 0
+        end = len(text)
+        while pos < end:
+            match = scan(text, pos)
+            if match is None:
+                break
+            index = match.lastindex
+            start = match.start(index)
+            pos = match.end()
+            if self._cython:
+                token = make(kinds[index], match.group(index), start)
+                token.end_pos = pos
+            else:
+                token = make(kinds[index], match.group(index), start, None, None, None, None, pos)
+            count += 1
+        return count
+
+    def parse(self, text: str, type_names: Any, parser: Any = None) -> Any:
+        """Parse `text`; `type_names` is the reset `TypeNames` (names known, names declared);
+        `parser` is another LALR `_Parser` over the same table (the benchmark's, building no
+        tree), else the grammar's.
 
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
-        interactive = self._lalr.parser.parse(None, "start", start_interactive=True)
+        parser = parser or self.lalr.parser
+        interactive = parser.parse(None, "start", start_interactive=True)
         parser_state = interactive.parser_state
         feed = parser_state.feed_token
         state_stack = parser_state.state_stack
