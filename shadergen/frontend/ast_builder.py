@@ -84,12 +84,19 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
-        if children:  # the common case inline: a positioned node or token at both ends
+        if children:  # the common cases inline: a token or a positioned node at each end
             first, last = children[0], children[-1]
-            first_span = getattr(first, "span", None)
-            last_span = getattr(last, "span", None)
-            if first_span is not None and last_span is not None:
-                return Span(AstBuilder.source_map, first_span.start, last_span.end)
+            start = end = None
+            if type(first) is _CythonToken or type(first) is _LarkToken:
+                start = first.start_pos
+            elif isinstance(first, ast.Node) and first.span is not None:
+                start = first.span.start
+            if type(last) is _CythonToken or type(last) is _LarkToken:
+                end = last.end_pos
+            elif isinstance(last, ast.Node) and last.span is not None:
+                end = last.span.end
+            if start is not None and end is not None:
+                return Span(AstBuilder.source_map, start, end)
         start = _edge_offset(children, last=False)
         if start is None:
             return None

@@ -14,7 +14,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from lark.parse_tree_builder import ChildFilterLALR, ExpandSingleChild
+from lark.parse_tree_builder import (
+    ChildFilterLALR,
+    ChildFilterLALR_NoPlaceholders,
+    ExpandSingleChild,
+)
 from lark.parsers.lalr_analysis import Reduce
 
 _Callback = Callable[[list], Any]
@@ -36,7 +40,9 @@ class LightRule:
     __slots__ = ("origin", "expansion", "alias", "options", "order", "rule")
 
     def __init__(self, rule: Any) -> None:
-        self.origin = _Origin(rule.origin.name)
+        # A plain str: Lark's name is a `Token`, whose Python `__eq__` every goto lookup
+        # of the parse table would call.
+        self.origin = _Origin(str(rule.origin.name))
         self.expansion = rule.expansion
         self.alias = rule.alias
         self.options = rule.options
@@ -47,34 +53,39 @@ class LightRule:
         return repr(self.rule)
 
 
-def _unwrap(callback: Any) -> tuple[Any, bool, Any]:
-    """(child filter or None, whether `?rule` single-child expansion applies, node builder)."""
-    child_filter = None
-    if isinstance(callback, ChildFilterLALR):
-        child_filter = callback
+def _unwrap(callback: Any) -> tuple[list | None, bool, Any]:
+    """(the child filter's (index, splice, Nones before) list or None, whether `?rule`
+    single-child expansion applies, node builder)."""
+    included = None
+    if type(callback) is ChildFilterLALR:
+        included = list(callback.to_include)
+        if callback.append_none:
+            included.append((None, False, callback.append_none))
+        callback = callback.node_builder
+    elif type(callback) is ChildFilterLALR_NoPlaceholders:
+        included = [(index, splice, 0) for index, splice in callback.to_include]
         callback = callback.node_builder
     expand_single = isinstance(callback, ExpandSingleChild)
     if expand_single:
         callback = callback.node_builder
-    return child_filter, expand_single, callback
+    return included, expand_single, callback
 
 
 def flatten(callback: Any) -> _Callback:
     """One function doing what Lark's wrapper chain around a node builder does; chains of
     another shape (a Lark version with other wrappers) are returned unchanged."""
-    child_filter, expand_single, build = _unwrap(callback)
-    if isinstance(build, ChildFilterLALR | ExpandSingleChild) or (
-            child_filter is not None and type(child_filter) is not ChildFilterLALR):
-        return callback
+    included, expand_single, build = _unwrap(callback)
+    if isinstance(build, ChildFilterLALR | ChildFilterLALR_NoPlaceholders | ExpandSingleChild):
+        return callback  # a chain of another shape: kept as Lark built it
     lines = ["def reduce(c):"]
-    if child_filter is None:
+    if included is None:
         lines.append("    f = c")
     else:
         parts: list[str] = []
-        for index, splice, nones in child_filter.to_include:
+        for index, splice, nones in included:
             parts += ["None"] * nones
-            parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
-        parts += ["None"] * child_filter.append_none
+            if index is not None:
+                parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
         lines.append(f"    f = [{', '.join(parts)}]")
     if expand_single:
         lines += ["    if len(f) == 1:", "        return f[0]"]
