@@ -29,7 +29,7 @@ import time
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -498,6 +498,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
     results waiting in memory do not grow with the number of surfaces.
     """
     if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
+        _warm_up(options)
         context = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=min(workers, len(requests)), mp_context=context,
                                  initializer=_exit_with, initargs=(os.getpid(),)) as pool:
@@ -522,6 +523,18 @@ def _generate_all(requests: list[Request], options: BuildOptions,
         return
     for request in requests:
         yield _generate(request, options)
+
+
+def _warm_up(options: BuildOptions) -> None:
+    """Before forking: load the parser's tables and parse the engine include (and the
+    passes' resources) here, once, so that every worker inherits them parsed instead of
+    parsing them again (each is per process: lru caches)."""
+    from shadergen.frontend.parser import parse_text
+    from shadergen.semantics.surface import engine_include
+
+    parse_text("float warm_up;", None)
+    with suppress(CompileError):  # a bad pass resource file: each worker reports it
+        engine_include(tuple(options.template_dirs))
 
 
 def _exit_with(parent: int) -> None:
