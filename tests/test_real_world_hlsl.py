@@ -174,3 +174,21 @@ def test_corpus_benchmark_bad_manifest_is_a_message_not_a_traceback(tmp_path, ca
             main(["bench", "corpus", "--manifest", str(bad)])
         err = capsys.readouterr().err
         assert stop.value.code == 1 and "corpus manifest" in err and "Traceback" not in err
+
+
+def test_binary_literals_are_held_as_hex():
+    unit = parse("static const uint a = 0b0101u; static const int b = 0B11;")
+    texts = [d.declarators[0].init.text for d in unit.decls]
+    assert texts == ["0x5u", "0x3"]
+    assert _errors("static const uint a = 0b0101u; uint f() { return a + 0b1; }") == []
+
+
+def test_anonymous_structs_are_named_after_their_first_variable():
+    unit = parse("struct { float4 t; } m, n[2]; struct { float unused; };\n"
+                 "float4 f() { struct { float x; } v; v.x = 1; return m.t + n[1].t + v.x; }")
+    struct, variables, function = unit.decls
+    assert struct.name == "__anonymous_m" and variables.type.name == "__anonymous_m"
+    assert [d.name for d in variables.declarators] == ["m", "n"]
+    local = function.body.stmts[0]
+    assert isinstance(local, ast.StructDecl) and local.name == "__anonymous_v"
+    assert _errors(print_hlsl(unit)) == []

@@ -133,10 +133,16 @@ class AstBuilder(Transformer):
         fields = [m for m in members if isinstance(m, ast.VarDecl)]
         methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
         span = self._span(children)
-        struct = ast.StructDecl(str(name), fields, methods, span=span)
+        if name is None:
+            if declarators is None:  # `struct { ... };` declares nothing (glslang agrees)
+                return None
+            struct_name, name_span = f"__anonymous_{declarators[0].name}", span
+        else:
+            struct_name, name_span = str(name), _token_span(name)
+        struct = ast.StructDecl(struct_name, fields, methods, span=span)
         if declarators is None:
             return struct
-        return [struct, ast.VarDecl([], ast.TypeSpec(str(name), span=_token_span(name)),
+        return [struct, ast.VarDecl([], ast.TypeSpec(struct_name, span=name_span),
                                     declarators, span=span)]
 
     def typedef_struct(self, children):
@@ -466,7 +472,14 @@ class AstBuilder(Transformer):
             return ast.Literal(kind, str(token), span=_token_span(token))
         return build
 
-    int_literal = _literal("int")
+    def int_literal(self, children):
+        token = children[0]
+        text = str(token)
+        if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
+            digits = text[2:].rstrip("uUlL")
+            text = hex(int(digits, 2)) + text[2 + len(digits):]
+        return ast.Literal("int", text, span=_token_span(token))
+
     float_literal = _literal("float")
     bool_literal = _literal("bool")
 
