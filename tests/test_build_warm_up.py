@@ -11,7 +11,7 @@ from shadergen.semantics.surface import engine_include
 
 def test_warm_up_leaves_the_engine_include_and_parser_loaded():
     driver._warm_up(SimpleNamespace(template_dirs=[]))
-    assert parser._fast_lexer.cache_info().currsize == 1
+    assert parser._fast_lexer_for.cache_info().currsize == 1
     before = engine_include.cache_info()
     engine_include(())  # what a worker's check asks for: found, not parsed again
     after = engine_include.cache_info()

@@ -160,9 +160,13 @@ def _parser() -> lark.Lark:
     return parser
 
 
-@functools.lru_cache(maxsize=1)
 def _fast_lexer() -> FastLexer:
-    parser = _parser()
+    """The hand-written lexer over the current parser (rebuilt when `_parser` is)."""
+    return _fast_lexer_for(_parser())
+
+
+@functools.lru_cache(maxsize=1)
+def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     plugins = _lark_plugins()
     token = plugins["LexerThread"]._Token if plugins else lark.Token
     return FastLexer(parser, token, cython=bool(plugins))
