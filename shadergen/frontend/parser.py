@@ -3,6 +3,9 @@
 The grammar itself lives in `grammars/hlsl.lark`; the tree builder in
 `ast_builder.py` is handed to Lark as its transformer, so the parser builds
 AST nodes directly at each reduction and no intermediate parse tree exists.
+Text is read by the hand-written lexer (`lexer.py`), which feeds Lark's parser state;
+on a syntax error it is read again with Lark's own contextual lexer, whose errors the
+diagnostics here are worded from.
 """
 
 from __future__ import annotations
@@ -41,8 +44,9 @@ class TypeNames:
     LALR(1) unless the lexer knows which names are types.  Built-in and
     surface type names are known up front; `struct` and `typedef` add names as
     the lexer passes their declarations (HLSL, like C, declares before use).
-    The check runs as Lark's lexer callback for IDENTIFIER, which sees the
-    token and, through `text`, what precedes it.
+    The check runs inline in the hand-written lexer (`lexer.py`), and as Lark's
+    lexer callback for IDENTIFIER on the diagnostic path, which sees the token and,
+    through `text`, what precedes it.
     """
 
     def __init__(self) -> None:
