@@ -309,8 +309,6 @@ class _Assembler:
             return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
-        if isinstance(decl, ast.StructDecl) and not decl.fields:
-            raise GlslError(f"the empty struct '{decl.name}' (GLSL has none)", decl)
         if isinstance(decl, ast.VarDecl) and not {"static", "const", "groupshared"} & set(
                 decl.modifiers):
             self._global_constants(item, decl)  # HLSL's $Globals cbuffer
@@ -459,7 +457,7 @@ class _Interface:
             is_out = "out" in param.modifiers or "inout" in param.modifiers
             if "inout" in param.modifiers:
                 raise GlslError(f"the inout entry parameter '{param.name}'", param)
-            local = {"type": glsl_type(symbol.type), "name": name, "reads": []}
+            local = {**_local_type(symbol.type), "name": name, "reads": []}
             self.locals.append(local)
             if is_out:
                 self._outputs(symbol.type, name, "", _semantic(param.qualifiers), param)
@@ -530,19 +528,24 @@ class _Interface:
             if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
                     "InputPatch", "OutputPatch"):
                 self.locals.append(self._patch(param, symbol.type, name))
+            elif "out" in param.modifiers:  # an output of the patch-constant phase
+                self.locals.append({**_local_type(symbol.type), "name": name, "reads": []})
+                self._patch_output(symbol.type, name, _semantic(param.qualifiers), param)
             else:
-                self.locals.append({"type": glsl_type(symbol.type), "name": name,
+                self.locals.append({**_local_type(symbol.type), "name": name,
                                     "reads": self._inputs(symbol.type, "",
                                                           _semantic(param.qualifiers),
                                                           param.modifiers, param)})
             args.append(name)
         result_type = getattr(model.symbols.get(id(function)), "result", None)
-        if not isinstance(result_type, T.StructType):
-            raise GlslError("a patch-constant function that does not return a struct",
-                            function)
-        for name, field_type, semantic, _, field_node in self._fields(result_type, function):
-            self._patch_output(field_type, f"constants.{self.printer.name(name)}",
-                               semantic, field_node)
+        if isinstance(result_type, T.StructType):
+            for name, field_type, semantic, _, field_node in self._fields(result_type,
+                                                                          function):
+                self._patch_output(field_type, f"constants.{self.printer.name(name)}",
+                                   semantic, field_node)
+        elif not isinstance(result_type, T.VoidType):
+            raise GlslError("a patch-constant function that returns neither a struct nor "
+                            "void", function)
         found = {"patch_locals": self.locals, "patch_writes": self.writes,
                  "patch_call": {"function": self.printer.name(function.name), "args": args,
                                 "type": glsl_type(result_type)}}
@@ -569,10 +572,7 @@ class _Interface:
         if semantic is None or upper.startswith("SV_"):
             raise GlslError(f"the patch constant '{semantic}'", node)
         variable = f"patch_{semantic}"
-        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                             "interpolation": "patch"})
+        variable = self._variable(self.outputs, variable, semantic, t, node, "patch")
         self.writes.append({"target": variable, "value": value})
 
     def _number_patch_inputs(self) -> None:
@@ -582,8 +582,10 @@ class _Interface:
             return
         per_vertex = [v for v in self.inputs if v["interpolation"] != "patch"]
         patch = [v for v in self.inputs if v["interpolation"] == "patch"]
-        for location, v in enumerate(per_vertex + patch):
+        location = 0
+        for v in per_vertex + patch:
             v["location"] = location
+            location += v["slots"]
 
     def _stream(self, param: ast.Param, t: T.ResourceType, layout: dict[str, Any]) -> None:
         """A geometry shader's output stream: its vertex's outputs, written by an emit
@@ -596,7 +598,7 @@ class _Interface:
             raise GlslError("a stream without a vertex type", param)
         layout["output_primitive"] = _STREAMS[t.kind]
         function = f"shadergen_emit_{param.name}"
-        self.printer.streams[param.name] = function
+        self.printer.stream = function
         writes, self.writes = self.writes, []
         self._outputs(t.element, "vertex", "", None, param)
         self.emits.append({"function": function, "type": glsl_type(t.element),
@@ -628,6 +630,28 @@ class _Interface:
     def _location(self, node: ast.Node, default: int) -> int:
         return self.vulkan_locations.get(id(node), default)
 
+    def _variable(self, into: list[dict[str, Any]], name: str, semantic: str, t: T.Type,
+                  node: ast.Node, interpolation: str, array: str = "",
+                  location: int | None = None) -> str:
+        """Declare an interface variable after those `into` holds and return its name
+        (`_2`, ... when a semantic repeats): an array-typed one is a GLSL array taking a
+        location per element, a matrix one per HLSL row (glslang's numbering)."""
+        taken = {v["name"] for v in into}
+        if name in taken:
+            name = next(f"{name}_{n}" for n in range(2, len(taken) + 3)
+                        if f"{name}_{n}" not in taken)
+        element, dims = t, ""
+        while isinstance(element, T.ArrayType):
+            dims += f"[{element.size}]"
+            element = element.element
+        following = max((v["location"] + v["slots"] for v in into), default=0)
+        into.append({"name": name, "semantic": semantic, "type": glsl_type(element),
+                     "hlsl_type": str(t), "interpolation": interpolation,
+                     "location": location if location is not None else
+                     self._location(node, following),
+                     "slots": _slots(t), "array": array + dims})
+        return name
+
     def _inputs(self, t: T.Type, path: str, semantic: str | None, modifiers: list[str],
                 node: ast.Node, vertex: int | None = None) -> list[dict[str, str]]:
         """Reads filling the parameter (at `path`); `vertex`: element of a geometry
@@ -650,16 +674,13 @@ class _Interface:
             builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
             if builtin is not None:
                 builtin = (f"gl_in[{vertex}].{builtin[0]}", builtin[1])
-        target = glsl_type(t)
         if builtin is not None:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
         if vertex is not None:
             variable = f"in_{semantic}"
             if all(v["name"] != variable for v in self.inputs):
-                self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                                    "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                                    "interpolation": "", "array": "[]"})
+                variable = self._variable(self.inputs, variable, semantic, t, node, "",
+                                          array="[]")
             return [{"path": path, "value": f"{variable}[{vertex}]"}]
         if semantic.upper().startswith("SV_") and self.stage != "vertex":
             # a vertex shader's inputs are all attributes, whatever their semantic
@@ -668,11 +689,8 @@ class _Interface:
         if self.stage == "compute":
             raise GlslError(f"the compute shader input '{semantic}' (not a system value)", node)
         variable = f"in_{semantic}"
-        self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                            "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                            "interpolation": _interpolation(modifiers, t)
-                            if self.stage == "pixel" else ""})
+        interpolation = _interpolation(modifiers, t) if self.stage == "pixel" else ""
+        variable = self._variable(self.inputs, variable, semantic, t, node, interpolation)
         return [{"path": path, "value": variable}]
 
     def _domain_input(self, t: T.Type, semantic: str, node: ast.Node) -> str | None:
@@ -690,10 +708,7 @@ class _Interface:
         if upper.startswith("SV_"):
             return None
         variable = f"patch_{semantic}"
-        self.inputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                            "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                            "interpolation": "patch"})
+        variable = self._variable(self.inputs, variable, semantic, t, node, "patch")
         return variable
 
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,
@@ -721,10 +736,8 @@ class _Interface:
             if upper.startswith("SV_"):
                 raise GlslError(f"the system value '{semantic}' as a hull shader output", node)
             variable = f"out_{semantic}"
-            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                                 "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                                 "interpolation": "", "array": "[]"})
+            variable = self._variable(self.outputs, variable, semantic, t, node, "",
+                                      array="[]")
             self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
             return
         if builtin is not None:
@@ -735,18 +748,15 @@ class _Interface:
         if self.stage == "pixel" and (upper.startswith("SV_TARGET") or legacy):
             index = int(legacy.group(1) or 0) if legacy else int(upper[len("SV_TARGET"):] or 0)
             variable = f"out_Target{index}"
-            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                                 "hlsl_type": str(t), "location": index, "interpolation": ""})
+            variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)
             self.writes.append({"target": variable, "value": source})
             return
         if upper.startswith("SV_") or self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
-        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                             "interpolation": _interpolation(modifiers, t)})
+        variable = self._variable(self.outputs, variable, semantic, t, node,
+                                  _interpolation(modifiers, t))
         self.writes.append({"target": variable, "value": source})
 
     def _domain_layout(self) -> dict[str, Any]:
@@ -796,6 +806,24 @@ class _Interface:
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _local_type(t: T.Type) -> dict[str, str]:
+    """A local of `main()` holding a parameter: its GLSL type and array dimensions."""
+    dims = ""
+    while isinstance(t, T.ArrayType):
+        dims += f"[{t.size}]"
+        t = t.element
+    return {"type": glsl_type(t), "dims": dims}
+
+
+def _slots(t: T.Type) -> int:
+    """How many locations an interface variable of type `t` takes."""
+    if isinstance(t, T.ArrayType):
+        return (t.size or 1) * _slots(t.element)
+    if isinstance(t, T.MatrixType):
+        return t.rows
+    return 1
 
 
 def _hull_of(program: Program) -> ast.FunctionDecl | None:

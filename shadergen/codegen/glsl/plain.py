@@ -34,6 +34,7 @@ IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
 BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer"})
 BYTE_KINDS = frozenset({"ByteAddressBuffer", "RWByteAddressBuffer"})
+STREAM_KINDS = frozenset({"PointStream", "LineStream", "TriangleStream"})
 _ATOMICS = {"Add": "Add", "And": "And", "Or": "Or", "Xor": "Xor", "Min": "Min", "Max": "Max",
             "Exchange": "Exchange"}
 _BARRIERS = {
@@ -71,7 +72,7 @@ class PlainGlslPrinter(GlslPrinter):
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
-        self.streams: dict[str, str] = {}  # geometry stream parameter -> its emit function
+        self.stream: str | None = None  # the geometry shader's emit function, if any
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
@@ -102,11 +103,29 @@ class PlainGlslPrinter(GlslPrinter):
         return lines
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
-        """A geometry entry's stream parameters are GLSL outputs, not parameters."""
-        if self.streams and any(p.name in self.streams for p in node.params):
-            node = dataclasses.replace(
-                node, params=[p for p in node.params if p.name not in self.streams])
-        return super().function(node, depth)
+        """Stream parameters (of the entry or of functions it passes its stream to) are the
+        GLSL stage's outputs, not parameters."""
+        kept = self._without_streams(node)
+        if len(kept.params) != len(node.params) and self.stream is None:
+            raise GlslError("a stream parameter outside a geometry shader", node)
+        return super().function(kept, depth)
+
+    def _is_stream(self, t: T.Type | None) -> bool:
+        return isinstance(t, T.ResourceType) and t.kind in STREAM_KINDS
+
+    def _without_streams(self, node: ast.FunctionDecl) -> ast.FunctionDecl:
+        model = self.model_of(node)
+        params = [p for p in node.params if not self._is_stream(
+            getattr(model.symbols.get(id(p)), "type", None))]
+        return node if len(params) == len(node.params) else dataclasses.replace(
+            node, params=params)
+
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
+        """A stream argument is left out, as its parameter is."""
+        kept = self._without_streams(callee)
+        if kept is not callee:
+            args = [a for a in args if not self._is_stream(self._type(a))]
+        return super()._user_args(kept, args)
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         found = super()._texture_params(decl)
@@ -281,9 +300,9 @@ class PlainGlslPrinter(GlslPrinter):
     # ------------------------------------------------------------ methods
 
     def _method(self, node: ast.MethodCall) -> str:
-        if isinstance(node.object, ast.Identifier) and node.object.name in self.streams:
+        if self.stream is not None and self._is_stream(self._type(node.object)):
             if node.method == "Append":
-                return f"{self.streams[node.object.name]}({self.expr(node.args[0], ASSIGN)})"
+                return f"{self.stream}({self.expr(node.args[0], ASSIGN)})"
             if node.method == "RestartStrip":
                 return "EndPrimitive()"
         resource = self._resource(node.object)

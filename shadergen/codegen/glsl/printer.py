@@ -55,6 +55,12 @@ _RESERVED = frozenset([
     "patch", "invariant", "buffer", "coherent", "restrict", "readonly", "writeonly",
     "subroutine", "smooth", "flat", "layout", "attribute", "varying", "lowp", "mediump",
     "highp", "precision", "sampler", "image",
+    # GLSL built-in functions the translation itself calls
+    "EmitVertex", "EndPrimitive", "barrier", "imageLoad", "imageStore", "texelFetch",
+    "textureSize",
+    # GLSL type names HLSL leaves free
+    *(f"{p}vec{n}" for p in ("", "i", "u", "b", "d") for n in (2, 3, 4)),
+    *(f"{p}mat{r}{c}" for p in ("", "d") for r in (2, 3, 4) for c in ("", "x2", "x3", "x4")),
 ])
 
 _DOUBLES = frozenset({"double", "float64_t"})
@@ -109,6 +115,20 @@ def glsl_type(t: T.Type) -> str:
     if isinstance(t, T.VoidType):
         return "void"
     raise GlslError(f"type '{t}' has no GLSL form here")
+
+
+def _is_bool(t: T.Type | None) -> bool:
+    scalar = T.scalar_of(t) if t is not None else None
+    return scalar is not None and scalar.kind == "bool" and not isinstance(t, T.MatrixType)
+
+
+def _pure_target(node: ast.Expr, what: str) -> None:
+    """Refuse an assignment target GLSL would evaluate twice if it has side effects."""
+    for inner in ast.walk(node):
+        if isinstance(inner, ast.Assign | ast.Postfix | ast.Call | ast.MethodCall) or \
+                isinstance(inner, ast.Unary) and inner.op in ("++", "--"):
+            raise GlslError(f"the target of {what} has side effects and would be evaluated "
+                            "twice", node)
 
 
 def sampler_type(t: T.Type) -> str:
@@ -195,6 +215,8 @@ class GlslPrinter(CPrinter):
             lines = [pad + f"struct {node.name}", pad + "{"]
             for member in node.fields:
                 lines += self._var_lines(member, depth + 1, top=False)
+            if not node.fields:  # GLSL has no empty struct: one member nothing reads
+                lines.append(pad + self.indent + "int shadergen_empty;")
             return lines + [pad + "};"]
         if isinstance(node, ast.Pragma):
             return []
@@ -326,6 +348,10 @@ class GlslPrinter(CPrinter):
             return f"{self.type_spec(node.type)}({self.args(node.args)})"
         if isinstance(node, ast.Binary):
             return self._binary(node)
+        if isinstance(node, ast.Assign) and node.op in ("*=", "&=", "|=", "^="):
+            special = self._compound(node)
+            if special is not None:
+                return special
         if isinstance(node, ast.Unary) and node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
         if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
@@ -489,6 +515,13 @@ class GlslPrinter(CPrinter):
                 isinstance(source, T.VectorType):
             value = f"{self.object(node.operand)}.x"
             return value if source.scalar == target else f"{glsl_type(target)}({value})"
+        if isinstance(target, T.MatrixType) and (isinstance(source, T.ScalarType) or isinstance(
+                source, T.VectorType) and source.size == 1):
+            # HLSL splats a scalar over every element; GLSL's mat(s) fills the diagonal only
+            zero = "0.0lf" if target.scalar.name in _DOUBLES else "0.0"
+            scalar = glsl_type(target.scalar)
+            value = inner if glsl_type(source) == scalar else f"{scalar}({inner})"
+            return f"({glsl_type(target)}({zero}) + {value})"
         return f"{glsl_type(target)}({inner})"
 
     def _cast(self, node: ast.Cast) -> str:
@@ -500,13 +533,18 @@ class GlslPrinter(CPrinter):
             raise GlslError(f"cast to struct '{target.name}' from a non-zero value")
         if target is None:
             raise GlslError("untyped cast")
+        source = self._type(node.operand)
+        if isinstance(target, T.MatrixType) and (isinstance(source, T.ScalarType) or
+                                                 isinstance(source, T.VectorType) and
+                                                 source.size == 1):
+            return self._convert(ast.Convert("splat", target, node.operand, span=node.span))
         return f"{glsl_type(target)}({self.expr(node.operand, ASSIGN)})"
 
     def _zero(self, t: T.Type) -> str:
         if isinstance(t, T.StructType):
             fields = self.struct_fields.get(t.name)
             if fields is None:
-                fields = [ft for _, ft in t.fields]
+                fields = [ft for _, ft in t.fields] or [T.INT]  # an empty struct's placeholder
             return f"{t.name}({', '.join(self._zero(f) for f in fields)})"
         if isinstance(t, T.ArrayType):
             items = ", ".join([self._zero(t.element)] * (t.size or 1))
@@ -526,6 +564,8 @@ class GlslPrinter(CPrinter):
             op = "&" if node.op == "&&" else "|"  # HLSL evaluates both sides of vectors
             return (f"bvec{size}(uvec{size}({self.expr(node.left, ASSIGN)}) {op} "
                     f"uvec{size}({self.expr(node.right, ASSIGN)}))")
+        if node.op in ("&", "|", "^") and _is_bool(left) and _is_bool(right):
+            return self._bool_bitwise(node, left, right)
         if node.op == "*" and isinstance(left, T.MatrixType) and isinstance(right, T.MatrixType):
             return f"matrixCompMult({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
@@ -540,6 +580,34 @@ class GlslPrinter(CPrinter):
             return f"shadergen_fmod({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
         return super()._expr(node)
+
+    def _compound(self, node: ast.Assign) -> str | None:
+        """`m *= x` of a matrix is component-wise in HLSL, a matrix product in GLSL; `b |= c`
+        of bools has no GLSL operator."""
+        target, value = self._type(node.target), self._type(node.value)
+        if node.op == "*=" and isinstance(target, T.MatrixType):
+            operand = node.value
+            if isinstance(operand, ast.Convert) and not isinstance(
+                    self._type(operand.operand), T.MatrixType | T.VectorType):
+                return f"{self.expr(node.target, UNARY)} *= {self.expr(operand.operand, ASSIGN)}"
+            if isinstance(value, T.MatrixType):
+                _pure_target(node.target, "a matrix '*='")
+                text = self.expr(node.target, UNARY)
+                return f"{text} = matrixCompMult({text}, {self.expr(node.value, ASSIGN)})"
+        if node.op != "*=" and _is_bool(target) and _is_bool(value):
+            _pure_target(node.target, f"a bool '{node.op}'")
+            text = self.expr(node.target, UNARY)
+            binary = ast.Binary(node.op[0], node.target, node.value, span=node.span)
+            return f"{text} = {self._bool_bitwise(binary, target, value)}"  # type: ignore
+        return None
+
+    def _bool_bitwise(self, node: ast.Binary, left: T.Type, right: T.Type) -> str:
+        """HLSL's `&`, `|`, `^` on bools (GLSL has them for integers only): both sides are
+        evaluated, so through uint (`&&`/`||` would skip the right side)."""
+        size = max(t.size if isinstance(t, T.VectorType) else 1 for t in (left, right))
+        unsigned, boolean = ("uint", "bool") if size == 1 else (f"uvec{size}", f"bvec{size}")
+        return (f"{boolean}({unsigned}({self.expr(node.left, ASSIGN)}) {node.op} "
+                f"{unsigned}({self.expr(node.right, ASSIGN)}))")
 
     def _call(self, node: ast.Call) -> str:
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
@@ -614,6 +682,18 @@ class GlslPrinter(CPrinter):
             return f"{texture}_{sampler or 'texel'}"
         return self.combined(texture, sampler)
 
+    def _constant_offset(self, offset: ast.Expr, method: str) -> None:
+        """GLSL's texel offsets are constant expressions; HLSL's loops over offsets are
+        unrolled by fxc, which GLSL does not do for us."""
+        for inner in ast.walk(offset):
+            if isinstance(inner, ast.Identifier):
+                symbol = self._model.symbols.get(id(inner)) if self._model else None
+                if not (isinstance(symbol, Symbol) and symbol.const):
+                    raise GlslError(f"a '{method}' offset that is not a constant expression "
+                                    f"(GLSL requires one; '{inner.name}' varies)", offset)
+            elif isinstance(inner, ast.Call | ast.MethodCall | ast.Assign | ast.Postfix):
+                raise GlslError(f"a '{method}' offset that is not a constant expression", offset)
+
     def _narrow(self, texture: ast.Expr) -> str:
         """The swizzle that narrows a GLSL texture read (always 4 wide) to the element."""
         t = self._type(texture)
@@ -633,12 +713,24 @@ class GlslPrinter(CPrinter):
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
             combined = self._combined(texture, sampler.name)
-            rest = [self.expr(a, ASSIGN) for a in args[1:]]
+            # arguments after the sampler without the offset, and the offset if given
+            plain = {"Sample": 1, "SampleLevel": 2, "SampleGrad": 3, "SampleBias": 2,
+                     "Gather": 1}[method]
+            if len(args) - 1 > plain + 1:
+                raise GlslError(f"'{method}' with a clamp or status argument", node)
+            rest = [self.expr(a, ASSIGN) for a in args[1:plain + 1]]
             function = {"Sample": "texture", "SampleLevel": "textureLod",
                         "SampleGrad": "textureGrad", "SampleBias": "texture",
                         "Gather": "textureGather"}[method]
-            if method == "Sample" and len(rest) == 2:
-                function = "textureOffset"
+            if len(args) - 1 > plain:
+                offset = args[plain + 1]
+                if method != "Gather":
+                    self._constant_offset(offset, method)
+                function += "Offset"
+                if method == "SampleBias":  # GLSL: (sampler, P, offset, bias)
+                    rest.insert(1, self.expr(offset, ASSIGN))
+                else:
+                    rest.append(self.expr(offset, ASSIGN))
             narrow = "" if method == "Gather" else self._narrow(node.object)
             return f"{function}({combined}, {', '.join(rest)}){narrow}"
         if method in ("SampleCmp", "SampleCmpLevelZero"):  # a shadow sampler: the
