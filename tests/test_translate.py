@@ -89,6 +89,11 @@ RULES = {
         "int4 v = ik;\n"
         "    switch (id.x % 3) { case 0: v += 1; break; case 1: v *= 2; break;"
         " default: v = -v; break; }\n    IOut[id.x] = v;",
+    "texture reads with texel offsets":
+        "float2 uv = (float2(id.x % 8, id.x / 8) + 0.5f) / 8.0f;\n"
+        "    Out[id.x] = Tex.SampleLevel(pointClamp, uv, 0, int2(1, -1)) +"
+        " Tex.SampleGrad(pointClamp, uv, float2(0.01f, 0), float2(0, 0.01f), int2(-1, 0)) +"
+        " Tex.Load(int3(id.x % 8, 3, 0), int2(2, 1));",
 }
 
 
@@ -120,6 +125,105 @@ def test_realistic_compute_shaders_run_like_spirv_cross(fixture, entry):
     rows, _ = crosscheck_compute(FIXTURES / fixture, entry)
     _assert_equal(rows)
     assert any(r.kind == "integer" for r in rows) and len(rows) >= 2
+
+
+def test_structured_buffers_std430_cannot_hold_are_repacked_as_words(tmp_path):
+    """D3D packs structured-buffer elements tightly (`float3` then `float2`: 20 bytes);
+    std430 cannot, so they are words read and written at D3D's offsets.  glslang lays
+    them out as std430 (so SPIRV-Cross's GLSL reads other bytes): the reference is numpy
+    on the D3D layout."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(
+        "struct P { float3 pos; float2 uv; };\nstruct Q { float3 v; uint n; int2 k; };\n"
+        "struct R { float3x3 m; row_major float2x3 n; };\n"
+        "StructuredBuffer<R> Frames : register(t1);\nRWStructuredBuffer<float2> Moved : register(u2);\n"
+        "StructuredBuffer<P> In : register(t0);\nRWStructuredBuffer<float3> Out : register(u0);\n"
+        "RWStructuredBuffer<Q> State : register(u1);\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    Out[id.x] = In[id.x].pos + In.Load(id.x).uv.xyx;\n"
+        "    Q q = State[id.x]; q.v *= 2.0f; q.n += 3u; q.k.y = -q.k.x;\n"
+        "    uint count, stride; State.GetDimensions(count, stride);\n"
+        "    q.k.x = count + stride; State[id.x] = q;\n"
+        "    R r = Frames[id.x]; Moved[id.x] = mul(r.n, mul(r.m, In[id.x].pos));\n}\n")
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    rng = np.random.default_rng(3)
+    p = rng.uniform(-1, 1, (1024, 5)).astype(np.float32)
+    resources.buffers["In"] = p.view(np.uint32).ravel()
+    q = np.zeros((1024, 6), np.uint32)
+    q[:, :3] = rng.uniform(-1, 1, (1024, 3)).astype(np.float32).view(np.uint32)
+    q[:, 3:] = rng.integers(0, 100, (1024, 3))
+    resources.buffers["State"] = q.ravel().copy()
+    frames = rng.uniform(-1, 1, (1024, 15)).astype(np.float32)
+    resources.buffers["Frames"] = frames.view(np.uint32).ravel()
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    out = written["Out"].view(np.float32).reshape(-1, 3)[:64]
+    np.testing.assert_array_equal(out, p[:64, :3] + p[:64, [3, 4, 3]])
+    state = written["State"].reshape(-1, 6)
+    np.testing.assert_array_equal(state[:64, :3].view(np.float32),
+                                  q[:64, :3].view(np.float32) * 2)
+    np.testing.assert_array_equal(state[:64, 3], q[:64, 3] + 3)
+    np.testing.assert_array_equal(state[:64, 4], len(q) + 24)
+    np.testing.assert_array_equal(state[:64, 5].view(np.int32), -q[:64, 4].view(np.int32))
+    np.testing.assert_array_equal(state[64:], q[64:])
+    m = frames[:64, :9].reshape(64, 3, 3).transpose(0, 2, 1)  # column_major: columns stored
+    n = frames[:64, 9:].reshape(64, 2, 3)  # row_major: rows stored
+    moved = np.einsum("kij,kj->ki", n, np.einsum("kij,kj->ki", m, p[:64, :3]))
+    np.testing.assert_allclose(written["Moved"].view(np.float32).reshape(-1, 2)[:64], moved,
+                               rtol=1e-5, atol=TOLERANCE)
+
+
+def test_bitwise_operators_on_bools_evaluate_both_sides(tmp_path):
+    """HLSL's `&`, `|`, `^` (and `&=`, `|=`) on bools; glslang 13.1 makes invalid SPIR-V of
+    them (OpBitwiseAnd on bool), so the reference is numpy."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program(
+        "bool a = In[id.x].x > 0.5f; bool b = In[id.x].y > 0.25f; bool2 c = In[id.x].zw > 0.5f;\n"
+        "    bool d = a | b; d &= a | !b; bool2 e = c & bool2(a, b); e |= c ^ bool2(b, d);\n"
+        "    IOut[id.x] = int4(d, a ^ b, e);"))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
+    a, b, c = values[:, 0] > 0.5, values[:, 1] > 0.25, values[:, 2:] > 0.5
+    d = (a | b) & (a | ~b)
+    e = (c & np.stack([a, b], 1)) | (c ^ np.stack([b, d], 1))
+    expected = np.column_stack([d, a ^ b, e]).astype(np.int32)
+    np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256].reshape(64, 4), expected)
+
+
+def test_scalar_to_matrix_splats_and_component_wise_matrix_products(tmp_path):
+    """HLSL splats a scalar over every matrix element (GLSL's mat4(s) is diagonal) and
+    `m *= n` is component-wise; glslang 13.1 multiplies the matrices and casts
+    `(float4x4)1` to infinities, so the reference is numpy."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program(
+        "float4x4 m = 0.5f; float4x4 n = (float4x4)In[id.x].x; m *= n; m *= 2.0f;\n"
+        "    m += (float4x4)1; m -= 0.25f; Out[id.x] = mul(m, In[id.x]) + m[1];"))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
+    element = 0.5 * values[:, 0] * 2.0 + 1.0 - 0.25  # every element of m, per thread
+    expected = np.repeat(element[:, None] * values.sum(1, keepdims=True) + element[:, None],
+                         4, axis=1)
+    np.testing.assert_allclose(written["Out"].view(np.float32)[:256].reshape(64, 4),
+                               expected, rtol=1e-6, atol=TOLERANCE)
 
 
 def test_integer_remainder_truncates_like_hlsl(tmp_path):
@@ -203,12 +307,17 @@ REFUSALS = {
     "RWTexture2D<int3> Bad : register(u0);\n[numthreads(1, 1, 1)]\n"
     "void main(uint3 id : SV_DispatchThreadID) { Bad[id.xy] = 1; }":
         (1, "no GLSL image format holds 'int3'"),
-    "StructuredBuffer<float3> Bad : register(t0);\nRWStructuredBuffer<float3> O : register(u0);"
+    "StructuredBuffer<double3> Bad : register(t0);\nRWStructuredBuffer<float3> O : register(u0);"
     "\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { O[0] = Bad[id.x]; }":
-        (1, "16-byte stride in std430 but 12 bytes in D3D"),
+        (1, "cannot be repacked as words: 'double3' (64-bit components)"),
     "struct S { float3 a; float2 b; };\nRWStructuredBuffer<S> Bad : register(u0);\n"
     "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { Bad[id.x].b = 0; }":
-        (2, "element.b ('float2') is at byte 16 in std430 but at byte 12 in D3D"),
+        (4, "a write to 'Bad' other than storing a whole element"),
+    "Texture2D T : register(t0);\nSamplerState S : register(s0);\n"
+    "RWStructuredBuffer<float4> O : register(u0);\n[numthreads(1, 1, 1)]\n"
+    "void main(uint3 id : SV_DispatchThreadID)\n"
+    "{ for (int x = 0; x < 2; ++x) O[x] = T.SampleLevel(S, 0.5f, 0, int2(x, 0)); }":
+        (6, "a 'SampleLevel' offset that is not a constant expression"),
     "RWTexture2D<float> I : register(u0);\nRWStructuredBuffer<float> O : register(u1);\n"
     "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) "
     "{ O[0] = (I[id.xy] = 1.0f); }":
@@ -441,3 +550,70 @@ def test_typedefs_half_packing_and_three_component_images(tmp_path):
     rows, _ = crosscheck_compute(path, "main")
     _assert_equal(rows)
     assert {r.resource for r in rows} == {"Packed", "Bloom"}
+
+
+def test_array_fields_repeated_semantics_and_array_parameters(tmp_path):
+    """An array-typed struct field is one variable per element (semantic index counting
+    on, as glslang splits it), an array parameter one GLSL array; a repeated semantic gets
+    its own variable; each takes the locations glslang gives it."""
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_pixel, crosscheck_vertex
+
+    pixel = tmp_path / "taps.ps.hlsl"
+    pixel.write_text(
+        "struct In { float4 pos : SV_Position; float2 taps[3] : TAPS; float4 tint : COLOR; };\n"
+        "float4 main(In i, float4 extra : COLOR, float2 pair[2] : PAIR) : SV_Target\n"
+        "{\n    float2 s = i.taps[0] + i.taps[1] * 0.5f + i.taps[2] * 0.25f + pair[1] - pair[0];\n"
+        "    return float4(s, i.tint.x + extra.y, i.tint.w * extra.z);\n}\n")
+    rows, _ = crosscheck_pixel(pixel, "main")
+    _assert_equal(rows)
+    text = translate(pixel, "ps", "main").text
+    assert "layout(location = 2) in vec2 in_TAPS2;" in text
+    assert "layout(location = 4) in vec4 in_COLOR_2;" in text
+    assert "layout(location = 5) in vec2 in_PAIR[2];" in text
+    vertex = tmp_path / "rows.vs.hlsl"
+    vertex.write_text(
+        "struct V { float4 m[2] : ROW1; float4 pos : SV_Position; float3 b : B; };\n"
+        "V main(float4 d : D, V v, float4 e : D)\n{\n    V o;\n"
+        "    o.m[0] = v.m[1] * d + e; o.m[1] = v.m[0] - v.b.xyzx;\n"
+        "    o.pos = v.pos * 0.5f + e; o.b = v.b * d.x;\n    return o;\n}\n")
+    rows, _ = crosscheck_vertex(vertex, "main")
+    _assert_equal(rows)
+    assert len(rows) == 4  # the position and three outputs (m as ROW1 and ROW2)
+
+
+def test_empty_structs_and_streams_passed_to_functions(tmp_path):
+    """GLSL has no empty struct (one placeholder member nothing reads); a stream passed on
+    to a helper function is the stage's output there too."""
+    from shadergen.render.crosscheck import crosscheck_geometry
+
+    path = tmp_path / "sprite.gs.hlsl"
+    path.write_text(
+        "struct Empty {};\nstruct V { float4 pos : SV_Position; float2 uv : TEXCOORD0; };\n"
+        "void corner(float2 at, inout TriangleStream<V> stream)\n"
+        "{\n    V v; v.pos = float4(at, 0.5f, 1.0f); v.uv = at * 0.5f + 0.5f;\n"
+        "    stream.Append(v);\n}\n"
+        "[maxvertexcount(4)]\n"
+        "void main(point Empty p[1], uint id : SV_PrimitiveID, inout TriangleStream<V> s)\n"
+        "{\n    float2 c = float2(id % 4, id / 4) * 0.25f - 0.5f;\n"
+        "    corner(c, s); corner(c + float2(0.1f, 0), s); corner(c + float2(0, 0.1f), s);\n"
+        "    corner(c + 0.1f, s); s.RestartStrip();\n}\n")
+    rows, _ = crosscheck_geometry(path, "main")
+    _assert_equal(rows)
+
+
+def test_patch_constant_out_parameters_are_patch_outputs(tmp_path):
+    """A patch-constant `out` parameter writes its tessellation level (glslang 13.1's
+    SPIR-V stores a float into gl_TessLevelInner here, which Mesa rejects: no oracle)."""
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "pcf.hs.hlsl"
+    path.write_text(
+        "struct P { float4 pos : SV_Position; };\nstruct E { float edges[3] : SV_TessFactor; };\n"
+        "E pcf(InputPatch<P, 3> ip, out float inside : SV_InsideTessFactor)\n"
+        "{ E e; e.edges[0] = e.edges[1] = e.edges[2] = 2; inside = 3; return e; }\n"
+        "[domain(\"tri\")] [partitioning(\"integer\")] [outputtopology(\"triangle_ccw\")]\n"
+        "[outputcontrolpoints(3)] [patchconstantfunc(\"pcf\")]\n"
+        "P main(InputPatch<P, 3> ip, uint i : SV_OutputControlPointID) { return ip[i]; }\n")
+    text = translate(path, "hs", "main").text
+    assert "gl_TessLevelInner[0] = pc_inside;" in text

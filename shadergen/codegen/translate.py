@@ -34,17 +34,25 @@ from typing import Any
 from shadergen.analysis.selection import Item, ProgramIndex, select
 from shadergen.codegen.emit import render
 from shadergen.codegen.glsl.backend import FILTERS
-from shadergen.codegen.glsl.buffer_layout import LayoutMismatch, check_element, structured_size
+from shadergen.codegen.glsl.buffer_layout import (
+    LayoutMismatch,
+    check_element,
+    packed_words,
+    structured_size,
+)
 from shadergen.codegen.glsl.plain import (
     BUFFER_KINDS,
     BYTE_KINDS,
     IMAGE_DIMENSIONS,
     PlainGlslPrinter,
     PlainResource,
+    packed_load,
+    packed_stores,
 )
 from shadergen.codegen.glsl.printer import (
     CBufferMember,
     GlslError,
+    GlslPrinter,
     glsl_type,
     helper_source,
     sampler_type,
@@ -368,22 +376,50 @@ class _Assembler:
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:
             element = t.element if t.kind not in BYTE_KINDS else T.UINT
             assert element is not None
+            kind = "bytes" if t.kind in BYTE_KINDS else "buffer"
             try:
                 check_element(element)
             except LayoutMismatch as error:
-                raise GlslError(f"'{t} {name}': {error}", declarator) from None
-            self.resources[name] = PlainResource(name, "bytes" if t.kind in BYTE_KINDS
-                                                 else "buffer", t)
-            self.buffers.append({"name": name, "block": f"{name}_buffer",
-                                 "element": glsl_type(element), "hlsl_type": str(t),
-                                 "stride": structured_size(element), "register": register,
-                                 "readonly": not t.kind.startswith("RW")})
+                try:  # std430 cannot hold D3D's layout: words at D3D's offsets
+                    packed_words(element)
+                except LayoutMismatch as reason:
+                    raise GlslError(f"'{t} {name}': {error}, and its elements cannot be "
+                                    f"repacked as words: {reason}", declarator) from None
+                kind = "packed"
+                if isinstance(element, T.MatrixType | T.StructType) and self._pack_pragma():
+                    raise GlslError(f"'{t} {name}': {error}, and '#pragma pack_matrix' "
+                                    "leaves the order of its matrices unknown here",
+                                    declarator) from None
+            self.resources[name] = PlainResource(name, kind, t)
+            buffer = {"name": name, "block": f"{name}_buffer", "element": glsl_type(element),
+                      "hlsl_type": str(t), "stride": structured_size(element),
+                      "register": register, "readonly": not t.kind.startswith("RW")}
+            if kind == "packed":
+                words = GlslPrinter.name(name)
+                buffer["packed"] = {
+                    "words": structured_size(element) // 4,
+                    "load": packed_load(element, words, 0, GlslPrinter.name, self._row_major),
+                    "stores": packed_stores(element, words, 0, "value", GlslPrinter.name,
+                                            self._row_major)}
+            self.buffers.append(buffer)
             return
         try:
             sampler_type(t)
         except GlslError:
             raise GlslError(f"'{t} {name}'", declarator) from None
         self.textures[name] = (t, register)
+
+    def _pack_pragma(self) -> bool:
+        return any(isinstance(d, ast.Pragma) and "pack_matrix" in d.text
+                   for d in self.program.checked.unit.decls)
+
+    def _row_major(self, struct: str, field_name: str) -> bool:
+        """Whether a struct's matrix field is declared row_major (HLSL's default: column)."""
+        item = self.program.index.types.get(struct)
+        if item is None or not isinstance(item.decl, ast.StructDecl):
+            return False
+        return any("row_major" in member.modifiers for member in item.decl.fields
+                   if any(d.name == field_name for d in member.declarators))
 
     def _number_buffers(self) -> None:
         self.buffers.sort(key=lambda b: (b["register"][0] != "t", int(b["register"][1:])))
@@ -419,6 +455,7 @@ class _Interface:
         self.writes: list[dict[str, str]] = []
         self.emits: list[dict[str, Any]] = []
         self.vulkan_locations: dict[int, int] = {}
+        self.split_offset = 0  # the element of a split array field being declared
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -628,7 +665,9 @@ class _Interface:
                                                             self.program.checked, attribute)
 
     def _location(self, node: ast.Node, default: int) -> int:
-        return self.vulkan_locations.get(id(node), default)
+        if id(node) in self.vulkan_locations:
+            return self.vulkan_locations[id(node)] + self.split_offset
+        return default
 
     def _variable(self, into: list[dict[str, Any]], name: str, semantic: str, t: T.Type,
                   node: ast.Node, interpolation: str, array: str = "",
@@ -665,6 +704,15 @@ class _Interface:
             return reads
         if semantic is None:
             raise GlslError("an entry input without a semantic", node)
+        split = _split_array(t, path, semantic)
+        if split and not (self.stage == "domain" and vertex is None):
+            reads = []
+            for index, (element, element_path, element_semantic) in enumerate(split):
+                self.split_offset = index * _slots(element)  # after a [[vk::location]]
+                reads += self._inputs(element, element_path, element_semantic, modifiers,
+                                      node, vertex)
+            self.split_offset = 0
+            return reads
         if self.stage == "domain" and vertex is None:
             found = self._domain_input(t, semantic, node)
             if found is not None:
@@ -725,6 +773,14 @@ class _Interface:
                       modifiers: list[str], node: ast.Node) -> None:
         if semantic is None:
             raise GlslError("an entry output without a semantic", node)
+        split = _split_array(t, path, semantic)
+        if split:
+            for index, (element, element_path, element_semantic) in enumerate(split):
+                self.split_offset = index * _slots(element)
+                self._output_field(element, value, element_path, element_semantic, modifiers,
+                                   node)
+            self.split_offset = 0
+            return
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
         source = value + path
@@ -806,6 +862,19 @@ class _Interface:
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _split_array(t: T.Type, path: str, semantic: str) -> list[tuple[T.Type, str, str]]:
+    """An array-typed struct field is one variable per element, as glslang splits it (so
+    that stages link with glslang's): (element type, its path, its semantic), the semantic
+    index counting on from the field's (D3D's `TEXCOORD1` array: TEXCOORD1, TEXCOORD2, ...).
+    Parameters keep their arrays (glslang does too)."""
+    if not isinstance(t, T.ArrayType) or "." not in path or semantic.upper().startswith("SV_"):
+        return []
+    match = re.fullmatch(r"(.*?)(\d*)", semantic)
+    assert match is not None
+    base, first = match.group(1), int(match.group(2) or 0)
+    return [(t.element, f"{path}[{i}]", f"{base}{first + i}") for i in range(t.size or 0)]
 
 
 def _local_type(t: T.Type) -> dict[str, str]:

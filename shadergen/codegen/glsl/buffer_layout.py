@@ -84,3 +84,20 @@ def check_element(t: T.Type, path: str = "element") -> None:
     if _stride(t) != structured_size(t):
         raise LayoutMismatch(f"{path} ('{t}') has a {_stride(t)}-byte stride in std430 but "
                              f"{structured_size(t)} bytes in D3D")
+
+
+def packed_words(t: T.Type) -> None:
+    """Raise LayoutMismatch unless `t` can be read from and written to 32-bit words at D3D's
+    offsets: scalars, vectors, matrices, arrays and structs of 32-bit components."""
+    if isinstance(t, T.ScalarType | T.VectorType):
+        if structured_size(T.scalar_of(t) or T.FLOAT) != 4:
+            raise LayoutMismatch(f"'{t}' (64-bit components)")
+    elif isinstance(t, T.MatrixType):
+        packed_words(t.scalar)
+    elif isinstance(t, T.ArrayType):
+        packed_words(t.element)
+    elif isinstance(t, T.StructType):
+        for _, field in t.fields:
+            packed_words(field)
+    else:
+        raise LayoutMismatch(f"'{t}' cannot be a buffer element")

@@ -55,8 +55,79 @@ class PlainResource:
     """A resource global the program uses: how it is declared in GLSL."""
 
     name: str
-    kind: str  # "image", "buffer", "bytes"
+    kind: str  # "image", "buffer", "bytes", "packed" (elements std430 cannot hold: words)
     type: T.ResourceType
+
+
+RowMajor = Callable[[str, str], bool]  # (struct, field) -> declared row_major
+
+
+def _matrix_word(t: T.MatrixType, row: int, column: int, row_major: bool) -> int:
+    """Where element (row, column) of an HLSL matrix lies, in words from its start:
+    column_major (HLSL's default) stores columns one after another."""
+    return row * t.cols + column if row_major else column * t.rows + row
+
+
+def packed_load(t: T.Type, words: str, offset: int, name: Callable[[str], str],
+                row_major: RowMajor, is_row_major: bool = False) -> str:
+    """A GLSL expression of type `t` read from the uint array `words` at word `w + offset`
+    (D3D's tight structured-buffer layout)."""
+    if isinstance(t, T.StructType):
+        parts, at = [], offset
+        for field_name, field in t.fields:
+            parts.append(packed_load(field, words, at, name, row_major,
+                                     row_major(t.name, field_name)))
+            at += structured_size(field) // 4
+        return f"{t.name}({', '.join(parts)})"
+    if isinstance(t, T.ArrayType):
+        step = structured_size(t.element) // 4
+        items = ", ".join(packed_load(t.element, words, offset + i * step, name, row_major,
+                                      is_row_major) for i in range(t.size or 0))
+        return f"{glsl_type(t.element)}[{t.size}]({items})"
+    if isinstance(t, T.MatrixType):  # GLSL column r holds HLSL row r
+        items = ", ".join(
+            packed_load(t.scalar, words, offset + _matrix_word(t, r, c, is_row_major), name,
+                        row_major) for r in range(t.rows) for c in range(t.cols))
+        return f"{glsl_type(t)}({items})"
+    if isinstance(t, T.VectorType) and t.size > 1:
+        items = ", ".join(packed_load(t.scalar, words, offset + i, name, row_major)
+                          for i in range(t.size))
+        return f"{glsl_type(t)}({items})"
+    word = f"{words}[w + {offset}u]" if offset else f"{words}[w]"
+    kind = (T.scalar_of(t) or T.FLOAT).kind
+    return {"float": f"uintBitsToFloat({word})", "int": f"int({word})",
+            "bool": f"({word} != 0u)"}.get(kind, word)
+
+
+def packed_stores(t: T.Type, words: str, offset: int, value: str,
+                  name: Callable[[str], str], row_major: RowMajor,
+                  is_row_major: bool = False) -> list[str]:
+    """Assignments writing `value` (of type `t`) to `words` at word `w + offset`."""
+    if isinstance(t, T.StructType):
+        stores, at = [], offset
+        for field_name, field in t.fields:
+            stores += packed_stores(field, words, at, f"{value}.{name(field_name)}", name,
+                                    row_major, row_major(t.name, field_name))
+            at += structured_size(field) // 4
+        return stores
+    if isinstance(t, T.ArrayType):
+        step = structured_size(t.element) // 4
+        return [store for i in range(t.size or 0) for store in packed_stores(
+            t.element, words, offset + i * step, f"{value}[{i}]", name, row_major,
+            is_row_major)]
+    if isinstance(t, T.MatrixType):
+        return [store for r in range(t.rows) for c in range(t.cols)
+                for store in packed_stores(
+                    t.scalar, words, offset + _matrix_word(t, r, c, is_row_major),
+                    f"{value}[{r}][{c}]", name, row_major)]
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return [store for i in range(t.size) for store in packed_stores(
+            t.scalar, words, offset + i, f"{value}.{'xyzw'[i]}", name, row_major)]
+    word = f"{words}[w + {offset}u]" if offset else f"{words}[w]"
+    kind = (T.scalar_of(t) or T.FLOAT).kind
+    converted = {"float": f"floatBitsToUint({value})", "int": f"uint({value})",
+                 "bool": f"uint({value})"}.get(kind, value)
+    return [f"{word} = {converted}"]
 
 
 class PlainGlslPrinter(GlslPrinter):
@@ -161,7 +232,33 @@ class PlainGlslPrinter(GlslPrinter):
                 return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
             if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
                 return [pad + self._image_store(expr) + ";"]
+            packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
+            if packed is not None and expr.op == "=":
+                assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
+                return [pad + f"{self.name(packed.name)}_store(uint("
+                        f"{self.expr(expr.target.index, ASSIGN)}), "
+                        f"{self.expr(expr.value, ASSIGN)});"]
         return super().stmt(node, depth)
+
+    def _packed_of(self, node: ast.Expr) -> PlainResource | None:
+        if isinstance(node, ast.Index):
+            found = self._resource(node.object)
+            if found is not None and found.kind == "packed":
+                return found
+        return None
+
+    def _packed_write(self, node: ast.Expr) -> None:
+        """Refuse writes into part of a repacked buffer's element (or compound ones):
+        only whole-element stores (statements) are translated."""
+        target = node.target if isinstance(node, ast.Assign) else \
+            node.operand if isinstance(node, ast.Postfix | ast.Unary) else None
+        while isinstance(target, ast.Member | ast.Index):
+            packed = self._packed_of(target)
+            if packed is not None:
+                raise GlslError(f"a write to '{packed.name}' other than storing a whole "
+                                "element (its elements are repacked as words: D3D's layout "
+                                "of them is not std430's)", node)
+            target = target.object
 
     # ------------------------------------------------------------ expressions
 
@@ -238,6 +335,13 @@ class PlainGlslPrinter(GlslPrinter):
         return f"texelFetch({combined}, {cast}({coord}), {third}){self._narrow(texture)}"
 
     def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Assign | ast.Postfix) or \
+                isinstance(node, ast.Unary) and node.op in ("++", "--"):
+            self._packed_write(node)
+        packed = self._packed_of(node)
+        if packed is not None:
+            assert isinstance(node, ast.Index)
+            return f"{self.name(packed.name)}_load(uint({self.expr(node.index, ASSIGN)}))"
         if isinstance(node, ast.Index):
             image = self._image_of(node)
             if image is not None:
@@ -308,7 +412,7 @@ class PlainGlslPrinter(GlslPrinter):
         resource = self._resource(node.object)
         if resource is not None and resource.kind == "bytes":
             return self._bytes_method(node, resource)
-        if resource is not None and resource.kind == "buffer":
+        if resource is not None and resource.kind in ("buffer", "packed"):
             return self._buffer_method(node, resource)
         if resource is not None and resource.kind == "image":
             return self._image_method(node, resource)
@@ -333,11 +437,16 @@ class PlainGlslPrinter(GlslPrinter):
 
     def _buffer_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
         name = self.name(buffer.name)
+        if node.method == "Load" and buffer.kind == "packed":
+            return f"{name}_load(uint({self.expr(node.args[0], ASSIGN)}))"
         if node.method == "Load":
             return f"{name}[{self.expr(node.args[0])}]"
         if node.method == "GetDimensions":
             outs = [self.expr(a, ASSIGN) for a in node.args]
-            parts = [f"{outs[0]} = uint({name}.length())"]
+            length = f"uint({name}.length())"
+            if buffer.kind == "packed":
+                length += f" / {_stride(buffer.type.element, node) // 4}u"
+            parts = [f"{outs[0]} = {length}"]
             if len(outs) > 1:
                 parts.append(f"{outs[1]} = {_stride(buffer.type.element, node)}u")
             return ", ".join(parts)

@@ -751,8 +751,14 @@ class GlslPrinter(CPrinter):
             t = self._type(args[0])
             size = t.size if isinstance(t, T.VectorType) else 1
             coords = "xyzw"[:size - 1]
-            return f"texelFetch({combined}, {location}.{coords}, " \
-                f"{location}.{'xyzw'[size - 1]}){self._narrow(node.object)}"
+            if len(args) > 2:
+                raise GlslError("'Load' with a status argument", node)
+            function, offset = "texelFetch", ""
+            if len(args) == 2:
+                self._constant_offset(args[1], method)
+                function, offset = "texelFetchOffset", f", {self.expr(args[1], ASSIGN)}"
+            return f"{function}({combined}, {location}.{coords}, " \
+                f"{location}.{'xyzw'[size - 1]}{offset}){self._narrow(node.object)}"
         if method == "GetDimensions":
             combined = self._combined(texture, None)
             outs = [self.expr(a, ASSIGN) for a in args]

@@ -56,10 +56,17 @@ def capture_ps_hlsl(bindings: Mapping[str, Any]) -> str:
 def driver_hlsl(bindings: Mapping[str, Any]) -> str:
     """The driving vertex shader's HLSL for a pixel shader with these bindings."""
     inputs = []
-    for v in sorted(bindings["inputs"], key=lambda v: v["location"]):
+    for index, v in enumerate(sorted(bindings["inputs"], key=lambda v: v["location"])):
         integer = v["type"].startswith(("int", "uint", "ivec", "uvec"))
         modifier = "nointerpolation " if integer or v["interpolation"] == "flat" else ""
-        inputs.append({**v, "integer": integer, "modifier": modifier})
+        base, _, dims = v["hlsl_type"].partition("[")  # an array: a value per element
+        sizes = [int(d) for d in re.findall(r"\d+", dims)]
+        elements = [""]
+        for size in sizes:
+            elements = [f"{e}[{i}]" for e in elements for i in range(size)]
+        inputs.append({**v, "index": index, "integer": integer, "modifier": modifier,
+                       "base": base,
+                       "dims": "".join(f"[{d}]" for d in sizes), "elements": elements})
     return render_template("translate/driver.vs.hlsl.j2", {"inputs": inputs}, "driver.vs.hlsl")
 
 
