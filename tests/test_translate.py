@@ -141,7 +141,8 @@ def test_structured_buffers_std430_cannot_hold_are_repacked_as_words(tmp_path):
     path.write_text(
         "struct P { float3 pos; float2 uv; };\nstruct Q { float3 v; uint n; int2 k; };\n"
         "struct R { float3x3 m; row_major float2x3 n; };\n"
-        "StructuredBuffer<R> Frames : register(t1);\nRWStructuredBuffer<float2> Moved : register(u2);\n"
+        "StructuredBuffer<R> Frames : register(t1);\n"
+        "RWStructuredBuffer<float2> Moved : register(u2);\n"
         "StructuredBuffer<P> In : register(t0);\nRWStructuredBuffer<float3> Out : register(u0);\n"
         "RWStructuredBuffer<Q> State : register(u1);\n"
         "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
