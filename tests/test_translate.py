@@ -89,6 +89,10 @@ RULES = {
         "int4 v = ik;\n"
         "    switch (id.x % 3) { case 0: v += 1; break; case 1: v *= 2; break;"
         " default: v = -v; break; }\n    IOut[id.x] = v;",
+    "matrix and vector<T, N> type names":
+        "matrix m = M; vector<float, 3> v = In[id.x].xyz; vector w = In[id.x + 1];\n"
+        "    matrix<float, 2, 4> n = { w, w.wzyx };\n"
+        "    Out[id.x] = mul(m, float4(v, 1)) + n[1] + mul(n, float4(1, 2, 3, 4)).xyxy;",
     "texture reads with texel offsets":
         "float2 uv = (float2(id.x % 8, id.x / 8) + 0.5f) / 8.0f;\n"
         "    Out[id.x] = Tex.SampleLevel(pointClamp, uv, 0, int2(1, -1)) +"
@@ -618,3 +622,36 @@ def test_patch_constant_out_parameters_are_patch_outputs(tmp_path):
         "P main(InputPatch<P, 3> ip, uint i : SV_OutputControlPointID) { return ip[i]; }\n")
     text = translate(path, "hs", "main").text
     assert "gl_TessLevelInner[0] = pc_inside;" in text
+
+
+def test_unnamed_entry_parameters_and_passed_on_system_values(tmp_path):
+    """Entry inputs without a semantic take the next location (as glslang gives them); a
+    vertex shader passes SV_InstanceID on as a flat output and writes its layer and
+    viewport through GL_ARB_shader_viewport_layer_array; a pixel shader reads them."""
+    from shadergen.build.translate import translate
+    from shadergen.render.crosscheck import crosscheck_pixel, crosscheck_vertex
+
+    pixel = tmp_path / "unnamed.ps.hlsl"
+    pixel.write_text("float4 main(int a, float4 col, uint vp : SV_ViewportArrayIndex,\n"
+                     "            uint layer : SV_RenderTargetArrayIndex) : SV_Target\n"
+                     "{ return col * a + vp + layer; }\n")
+    rows, _ = crosscheck_pixel(pixel, "main")
+    _assert_equal(rows)
+    text = translate(pixel, "ps", "main").text
+    assert "layout(location = 0) flat in int in_a;" in text and "gl_ViewportIndex" in text
+    vertex = tmp_path / "layered.vs.hlsl"
+    source = ("struct V { float4 pos : SV_Position; uint id : SV_InstanceID;\n"
+              "           float4 color : COLOR; LAYER };\n"
+              "V main(float3 p : POSITION, uint i : SV_InstanceID, float2 uv)\n"
+              "{ V o; o.pos = float4(p, 1); o.id = i + 2; SET_LAYER\n"
+              "  o.color = uv.xyxy; return o; }\n")
+    vertex.write_text(source.replace("LAYER", "").replace("SET_", ""))
+    rows, _ = crosscheck_vertex(vertex, "main")
+    _assert_equal(rows)
+    assert {r.kind for r in rows} == {"float", "integer"}
+    # (SPIRV-Cross's GLSL writes gl_Layer without the extension, which Mesa refuses)
+    vertex.write_text(source.replace("SET_LAYER", "o.layer = i % 2;")
+                      .replace("LAYER", "uint layer : SV_RenderTargetArrayIndex;"))
+    text = translate(vertex, "vs", "main").text  # validated by glslang
+    assert "#extension GL_ARB_shader_viewport_layer_array : require" in text
+    assert "gl_Layer = int(result.layer);" in text

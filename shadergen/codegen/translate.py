@@ -83,6 +83,8 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
                 "SV_GROUPTHREADID": ("gl_LocalInvocationID", "uvec3"),
                 "SV_GROUPINDEX": ("gl_LocalInvocationIndex", "uint")},
     "pixel": {"SV_POSITION": ("gl_FragCoord", "vec4"), "SV_ISFRONTFACE": ("gl_FrontFacing", "bool"),
+              "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+              "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
               "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int"),
               **_CLIP},
@@ -94,6 +96,12 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "domain": {"SV_DOMAINLOCATION": ("gl_TessCoord", "vec3"),
                "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
+# Layer and viewport from a vertex or domain shader: GL_ARB_shader_viewport_layer_array.
+_LAYER = {"SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+          "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int")}
+_LAYER_EXTENSION = "GL_ARB_shader_viewport_layer_array"
+# System values a vertex, geometry or domain shader may pass on as ordinary outputs.
+_PASSED_ON = frozenset({"SV_INSTANCEID", "SV_VERTEXID", "SV_PRIMITIVEID"})
 _DOMAINS = {"tri": "triangles", "quad": "quads", "isoline": "isolines"}
 _SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
             "fractional_even": "fractional_even_spacing",
@@ -103,8 +111,8 @@ _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL, **_LAYER},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL, **_LAYER},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
@@ -456,6 +464,7 @@ class _Interface:
         self.emits: list[dict[str, Any]] = []
         self.vulkan_locations: dict[int, int] = {}
         self.split_offset = 0  # the element of a split array field being declared
+        self.extensions: set[str] = set()
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -517,7 +526,8 @@ class _Interface:
             raise GlslError("a geometry shader without an output stream", entry)
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
-                "writes": self.writes, "emits": self.emits, **layout, **self._attributes()}
+                "writes": self.writes, "emits": self.emits,
+                "extensions": sorted(self.extensions), **layout, **self._attributes()}
 
     def _patch(self, param: ast.Param, t: T.ResourceType, name: str) -> dict[str, Any]:
         """An InputPatch / OutputPatch parameter: an array local filled per control point
@@ -703,7 +713,7 @@ class _Interface:
                                       field_semantic, field_modifiers, field_node, vertex)
             return reads
         if semantic is None:
-            raise GlslError("an entry input without a semantic", node)
+            semantic = self._unnamed(node, "input")
         split = _split_array(t, path, semantic)
         if split and not (self.stage == "domain" and vertex is None):
             reads = []
@@ -741,6 +751,16 @@ class _Interface:
         variable = self._variable(self.inputs, variable, semantic, t, node, interpolation)
         return [{"path": path, "value": variable}]
 
+    def _unnamed(self, node: ast.Node, direction: str) -> str:
+        """An entry input or output without a semantic: glslang gives it the next location
+        like any other, so here it is named after its parameter or field (the result:
+        glslang's `entryPointOutput`).  (D3D's compilers
+        refuse these; in a compute shader nothing could supply one.)"""
+        name = "entryPointOutput" if node is self.program.entry else getattr(node, "name", None)
+        if self.stage == "compute" or not isinstance(name, str):
+            raise GlslError(f"an entry {direction} without a semantic", node)
+        return name
+
     def _domain_input(self, t: T.Type, semantic: str, node: ast.Node) -> str | None:
         """A domain shader's patch constant: tessellation levels or a `patch in`."""
         upper = semantic.upper()
@@ -772,7 +792,7 @@ class _Interface:
     def _output_field(self, t: T.Type, value: str, path: str, semantic: str | None,
                       modifiers: list[str], node: ast.Node) -> None:
         if semantic is None:
-            raise GlslError("an entry output without a semantic", node)
+            semantic = self._unnamed(node, "output")
         split = _split_array(t, path, semantic)
         if split:
             for index, (element, element_path, element_semantic) in enumerate(split):
@@ -796,6 +816,8 @@ class _Interface:
                                       array="[]")
             self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
             return
+        if builtin is not None and upper in _LAYER and self.stage != "geometry":
+            self.extensions.add(_LAYER_EXTENSION)
         if builtin is not None:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
@@ -807,7 +829,8 @@ class _Interface:
             variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry", "domain"):
+        if upper.startswith("SV_") and upper not in _PASSED_ON or \
+                self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"

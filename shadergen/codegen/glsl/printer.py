@@ -197,6 +197,16 @@ class GlslPrinter(CPrinter):
             return glsl_type(numeric)
         if node.name == "void":
             return "void"
+        if node.name in ("vector", "matrix"):  # `matrix`, `vector<float, 3>`, ...
+            scalar = T.numeric_type_by_name(node.args[0].name) if node.args and isinstance(
+                node.args[0], ast.TypeSpec) else T.FLOAT
+            sizes = [a for a in node.args[1:] if isinstance(a, int)]
+            if not isinstance(scalar, T.ScalarType) or len(sizes) != len(node.args[1:]):
+                raise GlslError(f"the type '{node.name}<...>' with these arguments")
+            if node.name == "vector":
+                return glsl_type(T.VectorType(scalar, sizes[0] if sizes else 4))
+            rows, cols = sizes if len(sizes) == 2 else (4, 4)
+            return glsl_type(T.MatrixType(scalar, rows, cols))
         if node.args:
             raise GlslError(f"template type '{node.name}<...>' is not supported by GLSL")
         return node.name
