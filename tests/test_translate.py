@@ -655,3 +655,32 @@ def test_unnamed_entry_parameters_and_passed_on_system_values(tmp_path):
     text = translate(vertex, "vs", "main").text  # validated by glslang
     assert "#extension GL_ARB_shader_viewport_layer_array : require" in text
     assert "gl_Layer = int(result.layer);" in text
+
+
+def test_clip_distance_semantics_pack_into_one_array(tmp_path):
+    """SV_ClipDistance<i> of any size: semantic i starts after the sizes of the lower
+    indices (glslang's packing; SPIRV-Cross's GLSL of the same HLSL reads the same
+    elements).  Distances are not captured by transform feedback or render targets, so
+    this checks the text; glslang validates each translation."""
+    from shadergen.build.translate import translate
+
+    pixel = tmp_path / "clip.ps.hlsl"
+    pixel.write_text("float4 main(float4 p : SV_Position, float3 a : SV_ClipDistance0,\n"
+                     "            float b : SV_ClipDistance1) : SV_Target { return p + a.z + b; }\n")
+    text = translate(pixel, "ps", "main").text
+    assert "vec3(gl_ClipDistance[0], gl_ClipDistance[1], gl_ClipDistance[2])" in text
+    assert "= gl_ClipDistance[3];" in text
+    geometry = tmp_path / "clip.gs.hlsl"
+    geometry.write_text(
+        "struct S { float4 pos : SV_Position; float2 c0 : SV_ClipDistance0;\n"
+        "           float2 c1[2] : SV_CullDistance1; float2 c2 : SV_ClipDistance2; };\n"
+        "[maxvertexcount(3)]\n"
+        "void main(triangle float4 pos[3] : SV_Position, triangle float4 clip[3] :\n"
+        "          SV_ClipDistance, inout LineStream<S> stream)\n"
+        "{ S s; s.pos = pos[0]; s.c0 = clip[1].xy; s.c1[0] = s.c1[1] = clip[2].zw;\n"
+        "  s.c2 = clip[0].wx; stream.Append(s); }\n")
+    text = translate(geometry, "gs", "main").text
+    assert "vec4(gl_in[1].gl_ClipDistance[0], gl_in[1].gl_ClipDistance[1], " in text
+    for line in ("gl_ClipDistance[1] = vertex.c0.y;", "gl_ClipDistance[3] = vertex.c2.y;",
+                 "gl_CullDistance[3] = vertex.c1[1].y;"):
+        assert line in text, text

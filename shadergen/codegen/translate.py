@@ -71,11 +71,9 @@ from shadergen.util.diagnostics import CompileError, Diagnostic
 TARGETS = ("glsl", "spirv", "hlsl")
 SUPPORTED_STAGES = ("vertex", "hull", "domain", "geometry", "pixel", "compute")
 
-# A scalar SV_ClipDistance<i> / SV_CullDistance<i> is distance i (no index: 0).
-_CLIP = {f"SV_CLIPDISTANCE{i}": (f"gl_ClipDistance[{i or 0}]", "float")
-         for i in ["", *range(8)]}
-_CULL = {f"SV_CULLDISTANCE{i}": (f"gl_CullDistance[{i or 0}]", "float")
-         for i in ["", *range(8)]}
+# SV_ClipDistance<i> / SV_CullDistance<i>: one gl_ClipDistance / gl_CullDistance array per
+# direction, semantic index i at the sum of the sizes of the lower indices (glslang's order).
+_DISTANCE = re.compile(r"SV_(CLIP|CULL)DISTANCE(\d*)", re.IGNORECASE)
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "compute": {"SV_DISPATCHTHREADID": ("gl_GlobalInvocationID", "uvec3"),
@@ -86,8 +84,7 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
               "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
               "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
-              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int"),
-              **_CLIP},
+              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int")},
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
     "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
                  "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
@@ -111,8 +108,8 @@ _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL, **_LAYER},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL, **_LAYER},
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
@@ -465,12 +462,14 @@ class _Interface:
         self.vulkan_locations: dict[int, int] = {}
         self.split_offset = 0  # the element of a split array field being declared
         self.extensions: set[str] = set()
+        self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
         model = self.program.checked.model
         args = []
         layout: dict[str, Any] = {}
+        self._distance_layout()
         for param in entry.params:
             symbol = model.symbols.get(id(param))
             if not isinstance(symbol, Symbol):
@@ -496,8 +495,10 @@ class _Interface:
                 for index in range(symbol.type.size):
                     reads += self._inputs(element, f"[{index}]", _semantic(param.qualifiers),
                                           param.modifiers, param, index)
-                self.locals.append({"type": glsl_type(element), "name": name,
-                                    "dims": f"[{symbol.type.size}]", "reads": reads})
+                inner = _local_type(element)
+                self.locals.append({"type": inner["type"], "name": name,
+                                    "dims": f"[{symbol.type.size}]{inner['dims']}",
+                                    "reads": reads})
                 args.append(name)
                 continue
             is_out = "out" in param.modifiers or "inout" in param.modifiers
@@ -727,6 +728,9 @@ class _Interface:
             found = self._domain_input(t, semantic, node)
             if found is not None:
                 return [{"path": path, "value": found}]
+        distance = self._distance_read(t, semantic, vertex)
+        if distance is not None:
+            return [{"path": path, "value": distance}]
         builtin = _INPUT_BUILTINS.get(self.stage, {}).get(semantic.upper())
         if vertex is not None:
             builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
@@ -750,6 +754,76 @@ class _Interface:
         interpolation = _interpolation(modifiers, t) if self.stage == "pixel" else ""
         variable = self._variable(self.inputs, variable, semantic, t, node, interpolation)
         return [{"path": path, "value": variable}]
+
+    def _distance_layout(self) -> None:
+        """Where each clip and cull distance semantic starts in its GLSL array, per
+        direction: the sizes of the lower semantic indices summed (as glslang packs them)."""
+        entry = self.program.entry
+        model = self.program.checked.model
+        sizes: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
+
+        def walk(t: T.Type, semantic: str | None, node: ast.Node, way: str) -> None:
+            if isinstance(t, T.StructType) and semantic is None:
+                for _, field_type, field_semantic, _, field_node in self._fields(t, node):
+                    walk(field_type, field_semantic, field_node, way)
+                return
+            match = _DISTANCE.fullmatch(semantic or "")
+            if match is not None:
+                key = (match.group(1).upper(), int(match.group(2) or 0))
+                sizes[way][key] = max(sizes[way].get(key, 0), _distance_size(t))
+
+        for param in entry.params:
+            t = getattr(model.symbols.get(id(param)), "type", None)
+            if isinstance(t, T.ResourceType) and t.element is not None:
+                way = "out" if t.kind in _STREAMS or (
+                    self.stage == "hull" and t.kind == "OutputPatch") else "in"
+                walk(t.element, None, param, way)
+            elif isinstance(t, T.ArrayType) and self.stage == "geometry" and \
+                    any(m in _PRIMITIVES for m in param.modifiers):
+                walk(t.element, _semantic(param.qualifiers), param, "in")
+            elif t is not None:
+                way = "out" if "out" in param.modifiers or "inout" in param.modifiers else "in"
+                walk(t, _semantic(param.qualifiers), param, way)
+        result = getattr(model.symbols.get(id(entry)), "result", None)
+        if result is not None:
+            walk(result, _semantic(entry.qualifiers), entry, "out")
+        self.distances = {way: {key: sum(size for (kind, index), size in found.items()
+                                         if kind == key[0] and index < key[1])
+                                for key in found} for way, found in sizes.items()}
+
+    def _distance_read(self, t: T.Type, semantic: str, vertex: int | None) -> str | None:
+        """The value of a clip/cull distance input from its built-in array."""
+        match = _DISTANCE.fullmatch(semantic)
+        if match is None:
+            return None
+        key = (match.group(1).upper(), int(match.group(2) or 0))
+        if self.stage not in ("pixel", "geometry", "hull", "domain") or \
+                key not in self.distances["in"]:
+            raise GlslError(f"the system value '{semantic}' as a {self.stage} shader input")
+        base = f"gl_{match.group(1).capitalize()}Distance"
+        if vertex is not None:
+            base = f"gl_in[{vertex}].{base}"
+        offset = self.distances["in"][key]
+        items = [f"{base}[{offset + i}]" for i in range(_distance_size(t))]
+        return _distance_value(t, items)
+
+    def _distance_writes(self, t: T.Type, source: str, semantic: str) -> bool:
+        """Write a clip/cull distance output into its built-in array; False if it is none."""
+        match = _DISTANCE.fullmatch(semantic)
+        if match is None:
+            return False
+        key = (match.group(1).upper(), int(match.group(2) or 0))
+        if self.stage not in ("vertex", "geometry", "hull", "domain"):
+            raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output")
+        base = f"gl_{match.group(1).capitalize()}Distance"
+        if self.stage == "hull":
+            base = f"gl_out[gl_InvocationID].{base}"
+        offset = self.distances["out"][key]
+        for i, part in enumerate(_distance_parts(t, source)):
+            self.writes.append({"target": f"{base}[{offset + i}]",
+                                "value": _converted(part, T.scalar_of(t) or T.FLOAT,
+                                                    T.FLOAT)})
+        return True
 
     def _unnamed(self, node: ast.Node, direction: str) -> str:
         """An entry input or output without a semantic: glslang gives it the next location
@@ -804,6 +878,8 @@ class _Interface:
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
         source = value + path
+        if self._distance_writes(t, source, semantic):
+            return
         if self.stage == "hull":
             if upper == "SV_POSITION":
                 self.writes.append({"target": "gl_out[gl_InvocationID].gl_Position",
@@ -898,6 +974,35 @@ def _split_array(t: T.Type, path: str, semantic: str) -> list[tuple[T.Type, str,
     assert match is not None
     base, first = match.group(1), int(match.group(2) or 0)
     return [(t.element, f"{path}[{i}]", f"{base}{first + i}") for i in range(t.size or 0)]
+
+
+def _distance_size(t: T.Type) -> int:
+    """How many distances a clip/cull semantic's value holds."""
+    if isinstance(t, T.ArrayType):
+        return (t.size or 1) * _distance_size(t.element)
+    return t.size if isinstance(t, T.VectorType) else 1
+
+
+def _distance_value(t: T.Type, items: list[str]) -> str:
+    """A value of type `t` made of the float distances `items` (in order)."""
+    if isinstance(t, T.ArrayType):
+        step = _distance_size(t.element)
+        parts = [_distance_value(t.element, items[i * step:(i + 1) * step])
+                 for i in range(t.size or 0)]
+        return f"{_local_type(t)['type']}{_local_type(t)['dims']}({', '.join(parts)})"
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return _converted(f"vec{t.size}({', '.join(items)})", T.VectorType(T.FLOAT, t.size), t)
+    return _converted(items[0], T.FLOAT, t)
+
+
+def _distance_parts(t: T.Type, value: str) -> list[str]:
+    """The float components of a distance value, in order."""
+    if isinstance(t, T.ArrayType):
+        return [part for i in range(t.size or 0)
+                for part in _distance_parts(t.element, f"{value}[{i}]")]
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return [f"{value}.{'xyzw'[i]}" for i in range(t.size)]
+    return [value]
 
 
 def _local_type(t: T.Type) -> dict[str, str]:
