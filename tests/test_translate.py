@@ -666,7 +666,8 @@ def test_clip_distance_semantics_pack_into_one_array(tmp_path):
 
     pixel = tmp_path / "clip.ps.hlsl"
     pixel.write_text("float4 main(float4 p : SV_Position, float3 a : SV_ClipDistance0,\n"
-                     "            float b : SV_ClipDistance1) : SV_Target { return p + a.z + b; }\n")
+                     "            float b : SV_ClipDistance1) : SV_Target\n"
+                     "{ return p + a.z + b; }\n")
     text = translate(pixel, "ps", "main").text
     assert "vec3(gl_ClipDistance[0], gl_ClipDistance[1], gl_ClipDistance[2])" in text
     assert "= gl_ClipDistance[3];" in text
