@@ -685,3 +685,23 @@ def test_clip_distance_semantics_pack_into_one_array(tmp_path):
     for line in ("gl_ClipDistance[1] = vertex.c0.y;", "gl_ClipDistance[3] = vertex.c2.y;",
                  "gl_CullDistance[3] = vertex.c1[1].y;"):
         assert line in text, text
+
+
+def test_append_consume_buffers_and_counters(tmp_path):
+    """Append/Consume buffers and IncrementCounter/DecrementCounter: each counted buffer's
+    counter is a uint in a buffer of its own (named `<buffer>_count`, as glslang does);
+    only order-independent results are written, since threads race for slots."""
+    path = tmp_path / "queues.cs.hlsl"
+    path.write_text(
+        "RWStructuredBuffer<float4> Out : register(u0);\n"
+        "AppendStructuredBuffer<float4> Queue : register(u1);\n"
+        "ConsumeStructuredBuffer<uint> Work : register(u2);\n"
+        "RWStructuredBuffer<uint> Total : register(u3);\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    Out.IncrementCounter(); Out[id.x] = id.x;\n"
+        "    if (id.x % 3 == 0) Queue.Append(float4(1, 2, 3, 4));\n"
+        "    if (id.x == 5) InterlockedAdd(Total[0], Work.Consume());\n"
+        "    if (id.x % 2 == 0) Out.DecrementCounter();\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+    assert {"Out_count", "Queue_count", "Work_count"} <= {r.resource for r in rows}

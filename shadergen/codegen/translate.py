@@ -43,6 +43,7 @@ from shadergen.codegen.glsl.buffer_layout import (
 from shadergen.codegen.glsl.plain import (
     BUFFER_KINDS,
     BYTE_KINDS,
+    COUNTER_METHODS,
     IMAGE_DIMENSIONS,
     PlainGlslPrinter,
     PlainResource,
@@ -239,6 +240,7 @@ class _Assembler:
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: dict[str, ast.TypeSpec] = {}
+        self.counted: set[str] | None = None
 
     def run(self) -> tuple[str, dict[str, Any]]:
         for item in self.program.items:
@@ -398,7 +400,8 @@ class _Assembler:
             self.resources[name] = PlainResource(name, kind, t)
             buffer = {"name": name, "block": f"{name}_buffer", "element": glsl_type(element),
                       "hlsl_type": str(t), "stride": structured_size(element),
-                      "register": register, "readonly": not t.kind.startswith("RW")}
+                      "register": register,
+                      "readonly": not t.kind.startswith(("RW", "Append", "Consume"))}
             if kind == "packed":
                 words = GlslPrinter.name(name)
                 buffer["packed"] = {
@@ -407,12 +410,28 @@ class _Assembler:
                     "stores": packed_stores(element, words, 0, "value", GlslPrinter.name,
                                             self._row_major)}
             self.buffers.append(buffer)
+            if t.kind.startswith(("Append", "Consume")) or name in self._counted():
+                self.buffers.append({  # the hidden counter, named as glslang names it
+                    "name": f"{name}_count", "block": f"{name}_count_buffer",
+                    "element": "uint", "hlsl_type": "uint", "stride": 4,
+                    "register": register, "readonly": False, "counter_of": name,
+                    "counter": f"{GlslPrinter.name(name)}_counter"})
             return
         try:
             sampler_type(t)
         except GlslError:
             raise GlslError(f"'{t} {name}'", declarator) from None
         self.textures[name] = (t, register)
+
+    def _counted(self) -> set[str]:
+        """Buffers whose counter the program uses (IncrementCounter, DecrementCounter)."""
+        if self.counted is None:
+            self.counted = {node.object.name for item in self.program.items
+                            for node in ast.walk(item.decl)
+                            if isinstance(node, ast.MethodCall) and
+                            node.method in COUNTER_METHODS and
+                            isinstance(node.object, ast.Identifier)}
+        return self.counted
 
     def _pack_pragma(self) -> bool:
         return any(isinstance(d, ast.Pragma) and "pack_matrix" in d.text
@@ -427,7 +446,8 @@ class _Assembler:
                    if any(d.name == field_name for d in member.declarators))
 
     def _number_buffers(self) -> None:
-        self.buffers.sort(key=lambda b: (b["register"][0] != "t", int(b["register"][1:])))
+        self.buffers.sort(key=lambda b: (b["register"][0] != "t", int(b["register"][1:]),
+                                         "counter_of" in b))
         for binding, buffer in enumerate(self.buffers):
             buffer["binding"] = binding
 

@@ -32,7 +32,10 @@ from shadergen.semantics.symbols import FunctionSymbol, Symbol
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
-BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer"})
+BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer",
+                          "AppendStructuredBuffer", "ConsumeStructuredBuffer"})
+# Methods of a structured buffer that use its hidden counter (a uint in a buffer of its own).
+COUNTER_METHODS = frozenset({"IncrementCounter", "DecrementCounter", "Append", "Consume"})
 BYTE_KINDS = frozenset({"ByteAddressBuffer", "RWByteAddressBuffer"})
 STREAM_KINDS = frozenset({"PointStream", "LineStream", "TriangleStream"})
 _ATOMICS = {"Add": "Add", "And": "And", "Or": "Or", "Xor": "Xor", "Min": "Min", "Max": "Max",
@@ -437,6 +440,8 @@ class PlainGlslPrinter(GlslPrinter):
 
     def _buffer_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
         name = self.name(buffer.name)
+        if node.method in COUNTER_METHODS:
+            return self._counter_method(node, buffer, name)
         if node.method == "Load" and buffer.kind == "packed":
             return f"{name}_load(uint({self.expr(node.args[0], ASSIGN)}))"
         if node.method == "Load":
@@ -451,6 +456,24 @@ class PlainGlslPrinter(GlslPrinter):
                 parts.append(f"{outs[1]} = {_stride(buffer.type.element, node)}u")
             return ", ".join(parts)
         raise GlslError(f"'{buffer.type.kind}.{node.method}' has no GLSL form", node)
+
+    def _counter_method(self, node: ast.MethodCall, buffer: PlainResource, name: str) -> str:
+        """The counter is `<name>_counter`: IncrementCounter returns the value before,
+        DecrementCounter the value after; Append stores at the incremented slot, Consume
+        reads the decremented one."""
+        counter = f"{name}_counter"
+        if node.method in ("IncrementCounter", "Append"):
+            slot = f"atomicAdd({counter}, 1u)"
+        else:
+            slot = f"(atomicAdd({counter}, 0xffffffffu) - 1u)"
+        if node.method in ("IncrementCounter", "DecrementCounter"):
+            return slot
+        if node.method == "Consume":
+            return f"{name}_load({slot})" if buffer.kind == "packed" else f"{name}[{slot}]"
+        value = self.expr(node.args[0], ASSIGN)
+        if buffer.kind == "packed":
+            return f"{name}_store({slot}, {value})"
+        return f"{name}[{slot}] = {value}"
 
     def _word(self, name: str, address: ast.Expr, offset: int) -> str:
         base = f"{self.expr(address, ASSIGN)} >> 2"
