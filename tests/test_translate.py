@@ -93,6 +93,9 @@ RULES = {
         "matrix m = M; vector<float, 3> v = In[id.x].xyz; vector w = In[id.x + 1];\n"
         "    matrix<float, 2, 4> n = { w, w.wzyx };\n"
         "    Out[id.x] = mul(m, float4(v, 1)) + n[1] + mul(n, float4(1, 2, 3, 4)).xyxy;",
+    ".mips[level][coord]":
+        "Out[id.x] = Tex.mips[0][uint2(id.x % 16, id.x / 16)] +"
+        " Volume.mips[0][uint3(id.x % 16, 3, id.x % 4)];",
     "texture reads with texel offsets":
         "float2 uv = (float2(id.x % 8, id.x / 8) + 0.5f) / 8.0f;\n"
         "    Out[id.x] = Tex.SampleLevel(pointClamp, uv, 0, int2(1, -1)) +"
@@ -705,3 +708,18 @@ def test_append_consume_buffers_and_counters(tmp_path):
     rows, _ = crosscheck_compute(path, "main")
     _assert_equal(rows)
     assert {"Out_count", "Queue_count", "Work_count"} <= {r.resource for r in rows}
+
+
+def test_mips_and_sample_operators_fetch_texels(tmp_path):
+    """`t.mips[l][c]` is texelFetch of mip l, `ms.sample[s][c]` of sample s (the harness
+    seeds one mip and no multisampled textures, so mip 0 runs both ways above)."""
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "fetch.cs.hlsl"
+    path.write_text("Texture2D<float4> Tex : register(t0);\n"
+                    "Texture2DMS<float4> Ms : register(t1);\nRWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 8, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Tex.mips[2][id.xy / 4] + Ms.sample[3][id.xy]; }\n")
+    text = translate(path, "cs", "main").text  # validated by glslang
+    assert "texelFetch(Tex_texel, ivec2(id.xy / uvec2(4)), int(2))" in text
+    assert "texelFetch(Ms_texel, ivec2(id.xy), int(3))" in text

@@ -324,10 +324,10 @@ class PlainGlslPrinter(GlslPrinter):
         return None
 
     def _texel(self, texture: ast.Identifier, t: T.ResourceType, coord: str,
-               sample: str | None) -> str:
-        """`texelFetch` of mip 0 (or of sample `sample`), narrowed to the element type."""
+               sample: str | None, level: str = "0") -> str:
+        """`texelFetch` of mip `level` (or of sample `sample`), narrowed to the element."""
         combined = self._combined(texture.name, None)
-        third = sample if t.kind.startswith("Texture2DMS") else "0"
+        third = sample if t.kind.startswith("Texture2DMS") else level
         if third is None:
             raise GlslError(f"a '{t.kind}' read without a sample index", texture)
         size = {"Texture1D": 1, "Texture2D": 2, "Texture3D": 3, "Texture1DArray": 2,
@@ -337,7 +337,30 @@ class PlainGlslPrinter(GlslPrinter):
         cast = "int" if size == 1 else f"ivec{size}"
         return f"texelFetch({combined}, {cast}({coord}), {third}){self._narrow(texture)}"
 
+    def _mips_or_sample(self, node: ast.Index) -> str | None:
+        """`t.mips[level][coord]` and `ms.sample[index][coord]`: `texelFetch` of that mip
+        or sample."""
+        inner = node.object
+        if not (isinstance(inner, ast.Index) and isinstance(inner.object, ast.Member) and
+                inner.object.name in ("mips", "sample") and
+                isinstance(inner.object.object, ast.Identifier)):
+            return None
+        texture = self._texture_of(inner.object.object)
+        if texture is None:
+            return None
+        multisampled = texture.kind.startswith("Texture2DMS")
+        if multisampled != (inner.object.name == "sample"):
+            raise GlslError(f"'.{inner.object.name}' of '{texture.kind}'", node)
+        which = f"int({self.expr(inner.index, ASSIGN)})"
+        coord = self.expr(node.index, ASSIGN)
+        return self._texel(inner.object.object, texture, coord,
+                           which if multisampled else None, which)
+
     def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Index):
+            fetched = self._mips_or_sample(node)
+            if fetched is not None:
+                return fetched
         if isinstance(node, ast.Assign | ast.Postfix) or \
                 isinstance(node, ast.Unary) and node.op in ("++", "--"):
             self._packed_write(node)
