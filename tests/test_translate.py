@@ -717,7 +717,8 @@ def test_mips_and_sample_operators_fetch_texels(tmp_path):
 
     path = tmp_path / "fetch.cs.hlsl"
     path.write_text("Texture2D<float4> Tex : register(t0);\n"
-                    "Texture2DMS<float4> Ms : register(t1);\nRWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 8, 1)]\n"
+                    "Texture2DMS<float4> Ms : register(t1);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 8, 1)]\n"
                     "void main(uint3 id : SV_DispatchThreadID)\n"
                     "{ Out[id.x] = Tex.mips[2][id.xy / 4] + Ms.sample[3][id.xy]; }\n")
     text = translate(path, "cs", "main").text  # validated by glslang
