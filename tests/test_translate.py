@@ -614,6 +614,7 @@ def test_patch_constant_out_parameters_are_patch_outputs(tmp_path):
     """A patch-constant `out` parameter writes its tessellation level (glslang 13.1's
     SPIR-V stores a float into gl_TessLevelInner here, which Mesa rejects: no oracle)."""
     from shadergen.build.translate import translate
+    from shadergen.util.diagnostics import CompileError
 
     path = tmp_path / "pcf.hs.hlsl"
     path.write_text(
@@ -625,6 +626,15 @@ def test_patch_constant_out_parameters_are_patch_outputs(tmp_path):
         "P main(InputPatch<P, 3> ip, uint i : SV_OutputControlPointID) { return ip[i]; }\n")
     text = translate(path, "hs", "main").text
     assert "gl_TessLevelInner[0] = pc_inside;" in text
+    # a parameter GLSL has no input for is no error while nothing reads it
+    unread = tmp_path / "unread.hs.hlsl"
+    unread.write_text(path.read_text().replace(
+        "out float inside : SV_InsideTessFactor)", "out float inside : SV_InsideTessFactor,\n"
+        "         float4 pos : SV_Position)"))
+    assert "gl_TessLevelInner[0] = pc_inside;" in translate(unread, "hs", "main").text
+    unread.write_text(unread.read_text().replace("inside = 3;", "inside = pos.x;"))
+    with pytest.raises(CompileError, match="'SV_Position' as a hull shader input"):
+        translate(unread, "hs", "main")
 
 
 def test_unnamed_entry_parameters_and_passed_on_system_values(tmp_path):

@@ -529,8 +529,7 @@ class _Interface:
             if is_out:
                 self._outputs(symbol.type, name, "", _semantic(param.qualifiers), param)
             else:
-                local["reads"] = self._inputs(symbol.type, "", _semantic(param.qualifiers),
-                                              param.modifiers, param)
+                local["reads"] = self._unread_or_inputs(entry, param, symbol.type)
             args.append(name)
         result = None
         result_type = getattr(model.symbols.get(id(entry)), "result", None)
@@ -601,9 +600,8 @@ class _Interface:
                 self._patch_output(symbol.type, name, _semantic(param.qualifiers), param)
             else:
                 self.locals.append({**_local_type(symbol.type), "name": name,
-                                    "reads": self._inputs(symbol.type, "",
-                                                          _semantic(param.qualifiers),
-                                                          param.modifiers, param)})
+                                    "reads": self._unread_or_inputs(function, param,
+                                                                    symbol.type)})
             args.append(name)
         result_type = getattr(model.symbols.get(id(function)), "result", None)
         if isinstance(result_type, T.StructType):
@@ -844,6 +842,20 @@ class _Interface:
                                 "value": _converted(part, T.scalar_of(t) or T.FLOAT,
                                                     T.FLOAT)})
         return True
+
+    def _unread_or_inputs(self, function: ast.FunctionDecl, param: ast.Param,
+                          t: T.Type) -> list[dict[str, str]]:
+        """The reads filling an input parameter; a parameter the function never reads needs
+        none, so one GLSL has no input for (glslang's tests declare such) is no error."""
+        inputs, outputs, extensions = list(self.inputs), list(self.outputs), set(self.extensions)
+        try:
+            return self._inputs(t, "", _semantic(param.qualifiers), param.modifiers, param)
+        except GlslError:
+            if any(isinstance(node, ast.Identifier) and node.name == param.name
+                   for node in ast.walk(function.body)):
+                raise
+            self.inputs, self.outputs, self.extensions = inputs, outputs, extensions
+            return []
 
     def _unnamed(self, node: ast.Node, direction: str) -> str:
         """An entry input or output without a semantic: glslang gives it the next location
