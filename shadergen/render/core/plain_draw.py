@@ -132,6 +132,8 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
         inputs = located(source, "in")
         content = []
         for loc, (kind, name) in sorted(inputs.items()):
+            if program.get(name, None) is None:  # declared but unread: the linker dropped it
+                continue
             data = attributes[loc]
             buffer = ctx.buffer(np.ascontiguousarray(data).tobytes())
             keep.append(buffer)
