@@ -588,6 +588,15 @@ def test_array_fields_repeated_semantics_and_array_parameters(tmp_path):
     rows, _ = crosscheck_vertex(vertex, "main")
     _assert_equal(rows)
     assert len(rows) == 4  # the position and three outputs (m as ROW1 and ROW2)
+    # a matrix takes a location per HLSL row (SPIRV-Cross's GLSL of glslang's SPIR-V places
+    # these at 0, 4, 6 too; the harness feeds no matrix attributes, so this checks the text)
+    matrices = tmp_path / "matrices.vs.hlsl"
+    matrices.write_text("float4 main(float4x3 m : M, float2x4 n : N, float4 a : A) : SV_Position\n"
+                        "{ return float4(mul(a, m), 1) + mul(n, a).xyxy; }\n")
+    text = translate(matrices, "vs", "main").text
+    for line in ("layout(location = 0) in mat4x3 in_M;", "layout(location = 4) in mat2x4 in_N;",
+                 "layout(location = 6) in vec4 in_A;"):
+        assert line in text
 
 
 def test_empty_structs_and_streams_passed_to_functions(tmp_path):
