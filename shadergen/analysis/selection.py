@@ -48,6 +48,22 @@ def _declared_names(decl: ast.Node) -> tuple[str, ...]:
     return ()
 
 
+def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
+    """The nodes of a declaration another one can name: everything but function bodies
+    (a symbol resolved elsewhere points at a function, a declarator, a member or a
+    struct, never into a body; walking every body of a large include was most of the
+    index's time)."""
+    found: list[ast.Node] = []
+    stack = [decl]
+    while stack:
+        node = stack.pop()
+        found.append(node)
+        if isinstance(node, ast.FunctionDecl):
+            continue
+        stack.extend(node.children())
+    return found
+
+
 @dataclass
 class ProgramIndex:
     """Every item of the engine include, the surface and any default lighting, indexed."""
@@ -69,7 +85,7 @@ class ProgramIndex:
         item = Item(decl, origin, model, _declared_names(decl), len(self.items),
                     in_texture_block)
         self.items.append(item)
-        for node in ast.walk(decl):
+        for node in _declaring_nodes(decl):
             self.owner[id(node)] = item
         if isinstance(decl, ast.StructDecl):
             self.types[decl.name] = item
