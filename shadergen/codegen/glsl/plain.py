@@ -32,8 +32,12 @@ from shadergen.semantics.symbols import FunctionSymbol, Symbol
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
-BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer"})
+BUFFER_KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer",
+                          "AppendStructuredBuffer", "ConsumeStructuredBuffer"})
+# Methods of a structured buffer that use its hidden counter (a uint in a buffer of its own).
+COUNTER_METHODS = frozenset({"IncrementCounter", "DecrementCounter", "Append", "Consume"})
 BYTE_KINDS = frozenset({"ByteAddressBuffer", "RWByteAddressBuffer"})
+STREAM_KINDS = frozenset({"PointStream", "LineStream", "TriangleStream"})
 _ATOMICS = {"Add": "Add", "And": "And", "Or": "Or", "Xor": "Xor", "Min": "Min", "Max": "Max",
             "Exchange": "Exchange"}
 _BARRIERS = {
@@ -54,8 +58,79 @@ class PlainResource:
     """A resource global the program uses: how it is declared in GLSL."""
 
     name: str
-    kind: str  # "image", "buffer", "bytes"
+    kind: str  # "image", "buffer", "bytes", "packed" (elements std430 cannot hold: words)
     type: T.ResourceType
+
+
+RowMajor = Callable[[str, str], bool]  # (struct, field) -> declared row_major
+
+
+def _matrix_word(t: T.MatrixType, row: int, column: int, row_major: bool) -> int:
+    """Where element (row, column) of an HLSL matrix lies, in words from its start:
+    column_major (HLSL's default) stores columns one after another."""
+    return row * t.cols + column if row_major else column * t.rows + row
+
+
+def packed_load(t: T.Type, words: str, offset: int, name: Callable[[str], str],
+                row_major: RowMajor, is_row_major: bool = False) -> str:
+    """A GLSL expression of type `t` read from the uint array `words` at word `w + offset`
+    (D3D's tight structured-buffer layout)."""
+    if isinstance(t, T.StructType):
+        parts, at = [], offset
+        for field_name, field in t.fields:
+            parts.append(packed_load(field, words, at, name, row_major,
+                                     row_major(t.name, field_name)))
+            at += structured_size(field) // 4
+        return f"{t.name}({', '.join(parts)})"
+    if isinstance(t, T.ArrayType):
+        step = structured_size(t.element) // 4
+        items = ", ".join(packed_load(t.element, words, offset + i * step, name, row_major,
+                                      is_row_major) for i in range(t.size or 0))
+        return f"{glsl_type(t.element)}[{t.size}]({items})"
+    if isinstance(t, T.MatrixType):  # GLSL column r holds HLSL row r
+        items = ", ".join(
+            packed_load(t.scalar, words, offset + _matrix_word(t, r, c, is_row_major), name,
+                        row_major) for r in range(t.rows) for c in range(t.cols))
+        return f"{glsl_type(t)}({items})"
+    if isinstance(t, T.VectorType) and t.size > 1:
+        items = ", ".join(packed_load(t.scalar, words, offset + i, name, row_major)
+                          for i in range(t.size))
+        return f"{glsl_type(t)}({items})"
+    word = f"{words}[w + {offset}u]" if offset else f"{words}[w]"
+    kind = (T.scalar_of(t) or T.FLOAT).kind
+    return {"float": f"uintBitsToFloat({word})", "int": f"int({word})",
+            "bool": f"({word} != 0u)"}.get(kind, word)
+
+
+def packed_stores(t: T.Type, words: str, offset: int, value: str,
+                  name: Callable[[str], str], row_major: RowMajor,
+                  is_row_major: bool = False) -> list[str]:
+    """Assignments writing `value` (of type `t`) to `words` at word `w + offset`."""
+    if isinstance(t, T.StructType):
+        stores, at = [], offset
+        for field_name, field in t.fields:
+            stores += packed_stores(field, words, at, f"{value}.{name(field_name)}", name,
+                                    row_major, row_major(t.name, field_name))
+            at += structured_size(field) // 4
+        return stores
+    if isinstance(t, T.ArrayType):
+        step = structured_size(t.element) // 4
+        return [store for i in range(t.size or 0) for store in packed_stores(
+            t.element, words, offset + i * step, f"{value}[{i}]", name, row_major,
+            is_row_major)]
+    if isinstance(t, T.MatrixType):
+        return [store for r in range(t.rows) for c in range(t.cols)
+                for store in packed_stores(
+                    t.scalar, words, offset + _matrix_word(t, r, c, is_row_major),
+                    f"{value}[{r}][{c}]", name, row_major)]
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return [store for i in range(t.size) for store in packed_stores(
+            t.scalar, words, offset + i, f"{value}.{'xyzw'[i]}", name, row_major)]
+    word = f"{words}[w + {offset}u]" if offset else f"{words}[w]"
+    kind = (T.scalar_of(t) or T.FLOAT).kind
+    converted = {"float": f"floatBitsToUint({value})", "int": f"uint({value})",
+                 "bool": f"uint({value})"}.get(kind, value)
+    return [f"{word} = {converted}"]
 
 
 class PlainGlslPrinter(GlslPrinter):
@@ -71,7 +146,7 @@ class PlainGlslPrinter(GlslPrinter):
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
-        self.streams: dict[str, str] = {}  # geometry stream parameter -> its emit function
+        self.stream: str | None = None  # the geometry shader's emit function, if any
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
@@ -102,11 +177,29 @@ class PlainGlslPrinter(GlslPrinter):
         return lines
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
-        """A geometry entry's stream parameters are GLSL outputs, not parameters."""
-        if self.streams and any(p.name in self.streams for p in node.params):
-            node = dataclasses.replace(
-                node, params=[p for p in node.params if p.name not in self.streams])
-        return super().function(node, depth)
+        """Stream parameters (of the entry or of functions it passes its stream to) are the
+        GLSL stage's outputs, not parameters."""
+        kept = self._without_streams(node)
+        if len(kept.params) != len(node.params) and self.stream is None:
+            raise GlslError("a stream parameter outside a geometry shader", node)
+        return super().function(kept, depth)
+
+    def _is_stream(self, t: T.Type | None) -> bool:
+        return isinstance(t, T.ResourceType) and t.kind in STREAM_KINDS
+
+    def _without_streams(self, node: ast.FunctionDecl) -> ast.FunctionDecl:
+        model = self.model_of(node)
+        params = [p for p in node.params if not self._is_stream(
+            getattr(model.symbols.get(id(p)), "type", None))]
+        return node if len(params) == len(node.params) else dataclasses.replace(
+            node, params=params)
+
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
+        """A stream argument is left out, as its parameter is."""
+        kept = self._without_streams(callee)
+        if kept is not callee:
+            args = [a for a in args if not self._is_stream(self._type(a))]
+        return super()._user_args(kept, args)
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         found = super()._texture_params(decl)
@@ -142,7 +235,33 @@ class PlainGlslPrinter(GlslPrinter):
                 return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
             if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
                 return [pad + self._image_store(expr) + ";"]
+            packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
+            if packed is not None and expr.op == "=":
+                assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
+                return [pad + f"{self.name(packed.name)}_store(uint("
+                        f"{self.expr(expr.target.index, ASSIGN)}), "
+                        f"{self.expr(expr.value, ASSIGN)});"]
         return super().stmt(node, depth)
+
+    def _packed_of(self, node: ast.Expr) -> PlainResource | None:
+        if isinstance(node, ast.Index):
+            found = self._resource(node.object)
+            if found is not None and found.kind == "packed":
+                return found
+        return None
+
+    def _packed_write(self, node: ast.Expr) -> None:
+        """Refuse writes into part of a repacked buffer's element (or compound ones):
+        only whole-element stores (statements) are translated."""
+        target = node.target if isinstance(node, ast.Assign) else \
+            node.operand if isinstance(node, ast.Postfix | ast.Unary) else None
+        while isinstance(target, ast.Member | ast.Index):
+            packed = self._packed_of(target)
+            if packed is not None:
+                raise GlslError(f"a write to '{packed.name}' other than storing a whole "
+                                "element (its elements are repacked as words: D3D's layout "
+                                "of them is not std430's)", node)
+            target = target.object
 
     # ------------------------------------------------------------ expressions
 
@@ -205,10 +324,10 @@ class PlainGlslPrinter(GlslPrinter):
         return None
 
     def _texel(self, texture: ast.Identifier, t: T.ResourceType, coord: str,
-               sample: str | None) -> str:
-        """`texelFetch` of mip 0 (or of sample `sample`), narrowed to the element type."""
+               sample: str | None, level: str = "0") -> str:
+        """`texelFetch` of mip `level` (or of sample `sample`), narrowed to the element."""
         combined = self._combined(texture.name, None)
-        third = sample if t.kind.startswith("Texture2DMS") else "0"
+        third = sample if t.kind.startswith("Texture2DMS") else level
         if third is None:
             raise GlslError(f"a '{t.kind}' read without a sample index", texture)
         size = {"Texture1D": 1, "Texture2D": 2, "Texture3D": 3, "Texture1DArray": 2,
@@ -218,7 +337,37 @@ class PlainGlslPrinter(GlslPrinter):
         cast = "int" if size == 1 else f"ivec{size}"
         return f"texelFetch({combined}, {cast}({coord}), {third}){self._narrow(texture)}"
 
+    def _mips_or_sample(self, node: ast.Index) -> str | None:
+        """`t.mips[level][coord]` and `ms.sample[index][coord]`: `texelFetch` of that mip
+        or sample."""
+        inner = node.object
+        if not (isinstance(inner, ast.Index) and isinstance(inner.object, ast.Member) and
+                inner.object.name in ("mips", "sample") and
+                isinstance(inner.object.object, ast.Identifier)):
+            return None
+        texture = self._texture_of(inner.object.object)
+        if texture is None:
+            return None
+        multisampled = texture.kind.startswith("Texture2DMS")
+        if multisampled != (inner.object.name == "sample"):
+            raise GlslError(f"'.{inner.object.name}' of '{texture.kind}'", node)
+        which = f"int({self.expr(inner.index, ASSIGN)})"
+        coord = self.expr(node.index, ASSIGN)
+        return self._texel(inner.object.object, texture, coord,
+                           which if multisampled else None, which)
+
     def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Index):
+            fetched = self._mips_or_sample(node)
+            if fetched is not None:
+                return fetched
+        if isinstance(node, ast.Assign | ast.Postfix) or \
+                isinstance(node, ast.Unary) and node.op in ("++", "--"):
+            self._packed_write(node)
+        packed = self._packed_of(node)
+        if packed is not None:
+            assert isinstance(node, ast.Index)
+            return f"{self.name(packed.name)}_load(uint({self.expr(node.index, ASSIGN)}))"
         if isinstance(node, ast.Index):
             image = self._image_of(node)
             if image is not None:
@@ -281,15 +430,15 @@ class PlainGlslPrinter(GlslPrinter):
     # ------------------------------------------------------------ methods
 
     def _method(self, node: ast.MethodCall) -> str:
-        if isinstance(node.object, ast.Identifier) and node.object.name in self.streams:
+        if self.stream is not None and self._is_stream(self._type(node.object)):
             if node.method == "Append":
-                return f"{self.streams[node.object.name]}({self.expr(node.args[0], ASSIGN)})"
+                return f"{self.stream}({self.expr(node.args[0], ASSIGN)})"
             if node.method == "RestartStrip":
                 return "EndPrimitive()"
         resource = self._resource(node.object)
         if resource is not None and resource.kind == "bytes":
             return self._bytes_method(node, resource)
-        if resource is not None and resource.kind == "buffer":
+        if resource is not None and resource.kind in ("buffer", "packed"):
             return self._buffer_method(node, resource)
         if resource is not None and resource.kind == "image":
             return self._image_method(node, resource)
@@ -314,15 +463,40 @@ class PlainGlslPrinter(GlslPrinter):
 
     def _buffer_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
         name = self.name(buffer.name)
+        if node.method in COUNTER_METHODS:
+            return self._counter_method(node, buffer, name)
+        if node.method == "Load" and buffer.kind == "packed":
+            return f"{name}_load(uint({self.expr(node.args[0], ASSIGN)}))"
         if node.method == "Load":
             return f"{name}[{self.expr(node.args[0])}]"
         if node.method == "GetDimensions":
             outs = [self.expr(a, ASSIGN) for a in node.args]
-            parts = [f"{outs[0]} = uint({name}.length())"]
+            length = f"uint({name}.length())"
+            if buffer.kind == "packed":
+                length += f" / {_stride(buffer.type.element, node) // 4}u"
+            parts = [f"{outs[0]} = {length}"]
             if len(outs) > 1:
                 parts.append(f"{outs[1]} = {_stride(buffer.type.element, node)}u")
             return ", ".join(parts)
         raise GlslError(f"'{buffer.type.kind}.{node.method}' has no GLSL form", node)
+
+    def _counter_method(self, node: ast.MethodCall, buffer: PlainResource, name: str) -> str:
+        """The counter is `<name>_counter`: IncrementCounter returns the value before,
+        DecrementCounter the value after; Append stores at the incremented slot, Consume
+        reads the decremented one."""
+        counter = f"{name}_counter"
+        if node.method in ("IncrementCounter", "Append"):
+            slot = f"atomicAdd({counter}, 1u)"
+        else:
+            slot = f"(atomicAdd({counter}, 0xffffffffu) - 1u)"
+        if node.method in ("IncrementCounter", "DecrementCounter"):
+            return slot
+        if node.method == "Consume":
+            return f"{name}_load({slot})" if buffer.kind == "packed" else f"{name}[{slot}]"
+        value = self.expr(node.args[0], ASSIGN)
+        if buffer.kind == "packed":
+            return f"{name}_store({slot}, {value})"
+        return f"{name}[{slot}] = {value}"
 
     def _word(self, name: str, address: ast.Expr, offset: int) -> str:
         base = f"{self.expr(address, ASSIGN)} >> 2"
