@@ -34,14 +34,26 @@ def _declared(unit: ast.TranslationUnit) -> set[str]:
 
 PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor": "forward",
              "ambientColor": "forward"}
+# The lightmap passes' own (README, "Photon-mapped lightmaps"): the UV-space pass's geometry
+# arithmetic, and the lightmapped material/forward passes' SH textures and evaluation.
+LIGHTMAP_ONLY = {
+    **dict.fromkeys(["LIGHTMAP_SKIRT", "LIGHTMAP_NEAR", "LIGHTMAP_FAR", "lightmapTexelToClip",
+                     "lightmapTexel", "lightmapWinding", "lightmapOuterCorner",
+                     "lightmapWorldPosition"], "lightmap"),
+    **dict.fromkeys(["lightmapR", "lightmapG", "lightmapB", "lightmapReconstruction",
+                     "LIGHTMAP_PI", "LIGHTMAP_Y00", "LIGHTMAP_Y1", "lightmapLinear",
+                     "lightmapGeomerics", "lightmapZH3", "lightmapChannel",
+                     "lightmapIrradiance"], "material-lightmap"),
+}
 
 
 def test_engine_include_declares_the_vocabulary():
     """engine.hlsli has what every pass offers; the passes' resources.hlsli the rest."""
     assert _declared(parse(ENGINE)) == VOCABULARY - set(PASS_ONLY)
-    assert _declared(engine_include()) == VOCABULARY
+    assert _declared(engine_include()) == VOCABULARY | set(LIGHTMAP_ONLY)
     owners = pass_resources()
     assert {name: owners[name] for name in PASS_ONLY} == PASS_ONLY
+    assert {name: owners[name] for name in LIGHTMAP_ONLY} == LIGHTMAP_ONLY
 
 
 def test_pass_resources_sit_in_the_pass_register_range(tmp_path):

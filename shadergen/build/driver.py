@@ -542,10 +542,10 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
     from shadergen.codegen.passes import discover_passes
 
     try:
-        found = discover_passes(options.template_dirs)
+        found = discover_passes(options.template_dirs, optional=True)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
-    names = request.passes or tuple(found)
+    names = request.passes or tuple(n for n, spec in found.items() if not spec.optional)
     unknown = [p for p in names if p not in found] + [
         p for p, _ in request.pairs if p not in found]
     if unknown:

@@ -29,6 +29,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="photons per density estimate (default 64)")
     lightmap.add_argument("--sampling", choices=("uniform", "cosine"), default="uniform",
                           help="gather ray directions (default uniform: see README)")
+    lightmap.add_argument("--texels", choices=("gpu", "cpu"), default="gpu",
+                          help="who rasterizes the texels: gpu (default: the generated "
+                          "'lightmap' pass, the surfaces' own sufFunc) or cpu (raster.py)")
     lightmap.add_argument("--seed", type=int, default=1)
     lightmap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
                           help="worker processes (default: the CPUs)")
@@ -62,7 +65,13 @@ def run(args: argparse.Namespace) -> int:
     from shadergen.render.lightmap.scene import bake_scene
 
     try:
-        scene = bake_scene(load_render_scene(Path(args.scene)))
+        render_scene = load_render_scene(Path(args.scene))
+        scene = bake_scene(render_scene)
+        texels = None
+        if args.texels == "gpu":
+            from shadergen.render.lightmap.gpu import gpu_texels
+
+            texels = gpu_texels(render_scene, scene, args.resolution)
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT
@@ -70,10 +79,11 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"{args.scene}: error: {error}\n")
         return EXIT_INPUT
     settings = BakeSettings(resolution=args.resolution, photons=args.photons, gather=args.gather,
-                            nearest=args.nearest, sampling=args.sampling, seed=args.seed)
+                            nearest=args.nearest, sampling=args.sampling, seed=args.seed,
+                            texels=args.texels)
     bar = ProgressBar(enabled=not args.quiet and sys.stderr.isatty())
     with process_executor(args.jobs) as executor:
-        result = bake(scene, settings, executor, bar.update)
+        result = bake(scene, settings, executor, bar.update, texels=texels)
     bar.close()
     index = store.write(result, Path(args.output), Path(args.scene))
     stats = result.stats

@@ -189,7 +189,7 @@ class SurfaceProgram:
             return {u.name for u in uses if found is not None and u.struct == struct
                     and id(u.node) in found.kept}
 
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT")
+        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | set(spec.vertex_inputs)
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
                         else set(mesh.provides))
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
@@ -200,9 +200,11 @@ class SurfaceProgram:
         carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
+        interpolants |= {i.name: T.numeric_type_by_name(i.type) for i in spec.interpolants}
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads)
+        by_name = {f.name: f for f in interface.interpolants}
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -211,6 +213,7 @@ class SurfaceProgram:
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
+            "pass_interpolants": [(by_name[i.name], i.source) for i in spec.interpolants],
         }
         template_reads = {"vertex": frozenset(mesh_reads)}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",

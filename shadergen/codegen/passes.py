@@ -18,7 +18,12 @@ from typing import Any
 
 from shadergen.codegen.stages import BY_NAME, pipeline_order
 from shadergen.semantics.material_params import RENDER_TYPES
-from shadergen.semantics.surface import ENTRY_POINTS, SURFACE_OUTPUTS, pass_resources
+from shadergen.semantics.surface import (
+    ENTRY_POINTS,
+    SURFACE_OUTPUTS,
+    VERTEX_INPUTS,
+    pass_resources,
+)
 from shadergen.util.resources import data_dir
 from shadergen.util.toml_file import TomlFile
 
@@ -47,6 +52,17 @@ class RenderTarget:
 
 
 @dataclass(frozen=True)
+class PassInterpolant:
+    """An interpolant the pass's own stages carry besides the surface's: `source` names the
+    vertex input the vertex frame copies into it; without one a later stage of the pass
+    (its geometry template) writes it and the vertex frame zeroes it."""
+
+    name: str
+    type: str
+    source: str | None = None
+
+
+@dataclass(frozen=True)
 class PassSpec:
     """A pass manifest, checked, with the template names the generator renders."""
 
@@ -62,6 +78,9 @@ class PassSpec:
     targets: tuple[RenderTarget, ...]
     pixel_shader: str
     templates: dict[str, dict[str, str]]  # stage -> language -> template name
+    vertex_inputs: tuple[str, ...] = ()   # VTX_FUNC_INPUT fields the frames read
+    optional: bool = False                # built only where named (not "every pass found")
+    interpolants: tuple[PassInterpolant, ...] = ()
 
     def applies_to(self, render_type: str) -> bool:
         return render_type in self.render_types
@@ -79,9 +98,14 @@ class PassSpec:
 _KEYS = {
     "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
     "default_lighting": str, "offers": list, "uses": list, "targets": list,
-    "pixel_shader": str, "stages": list,
+    "pixel_shader": str, "stages": list, "vertex_inputs": list, "interpolants": list,
+    "optional": bool,
 }
 _TARGET_KEYS = {"name", "semantic", "type"}
+_INTERPOLANT_KEYS = {"name", "type", "from"}
+_INTERPOLANT_TYPES = ("float", "float2", "float3", "float4", "uint", "int")
+# Pass interpolants are named by the generator's reserved prefix, so no surface's collides.
+_INTERPOLANT_NAME = re.compile(r"^shadergen[A-Z][A-Za-z0-9]*$")
 
 
 class _Manifest(TomlFile):
@@ -158,16 +182,52 @@ def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
     if (folder / "vs.glsl.j2").is_file() and not (folder / "vs.hlsl.j2").is_file():
         raise manifest.fail(f"pass '{name}' has 'vs.glsl.j2' without 'vs.hlsl.j2' (HLSL is "
                             "always generated: the reflection describes its programs)")
+    vertex_inputs = manifest.names(data, "vertex_inputs", tuple(VERTEX_INPUTS))
+    interpolants = _interpolants(data, manifest, vertex_inputs)
     return PassSpec(
         name=name, folder=folder, description=data.get("description", ""),
         render_types=manifest.names(data, "render_types", RENDER_TYPES) or RENDER_TYPES,
         surface_outputs=manifest.names(data, "surface_outputs", tuple(SURFACE_OUTPUTS)),
         light_function=light, default_lighting=default_lighting,
-        offers=frozenset(manifest.names(data, "offers", sorted(resources)))
-        | {n for n, owner in resources.items() if owner == name},
+        offers=_offers(manifest.names(data, "offers", sorted({*resources, *resources.values()})),
+                       resources, name),
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
         templates=_stage_templates(folder, name, manifest.names(data, "stages", EXTRA_STAGES)
-                                   if "stages" in data else (), manifest))
+                                   if "stages" in data else (), manifest),
+        vertex_inputs=vertex_inputs, interpolants=interpolants,
+        optional=data.get("optional", False))
+
+
+def _offers(listed: tuple[str, ...], resources: dict[str, str], name: str) -> frozenset[str]:
+    """The resource names the pass offers: its own, those listed, and every resource of a
+    pass listed by name (`offers = ["material-lightmap"]`)."""
+    owners = {*listed, name}
+    return frozenset(listed) | {n for n, owner in resources.items() if owner in owners}
+
+
+def _interpolants(data: dict[str, Any], manifest: _Manifest,
+                  vertex_inputs: tuple[str, ...]) -> tuple[PassInterpolant, ...]:
+    """The `[[interpolants]]` entries: `name` (shadergenX), `type`, optional `from` (one of
+    the pass's `vertex_inputs`)."""
+    found = []
+    for entry in data.get("interpolants", []):
+        if not isinstance(entry, dict) or not {"name", "type"} <= set(entry) <= \
+                _INTERPOLANT_KEYS or not all(isinstance(v, str) for v in entry.values()):
+            raise manifest.fail("each [[interpolants]] entry needs 'name' and 'type' and may "
+                                "have 'from' (strings)", "interpolants")
+        if not _INTERPOLANT_NAME.match(entry["name"]):
+            raise manifest.fail(f"pass interpolant '{entry['name']}' must be named "
+                                "shadergen<Name> (the generator's reserved prefix)",
+                                "interpolants")
+        if entry["type"] not in _INTERPOLANT_TYPES:
+            raise manifest.fail(f"interpolant type '{entry['type']}' must be one of: "
+                                f"{', '.join(_INTERPOLANT_TYPES)}", "interpolants")
+        source = entry.get("from")
+        if source is not None and source not in vertex_inputs:
+            raise manifest.fail(f"interpolant '{entry['name']}' comes from '{source}', which "
+                                "is not one of the pass's 'vertex_inputs'", "interpolants")
+        found.append(PassInterpolant(entry["name"], entry["type"], source))
+    return tuple(found)
 
 
 def _stage_templates(folder: Path, name: str, extra: tuple[str, ...],
@@ -201,8 +261,11 @@ def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
     return [*template_dirs, data_dir("templates")]
 
 
-def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
-    """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one."""
+def discover_passes(template_dirs: Sequence[Path] = (),
+                    optional: bool = False) -> dict[str, PassSpec]:
+    """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one.
+    Passes whose manifest says `optional = true` (the lightmap passes, which a renderer
+    draws on request) only with `optional`: what a build of "every pass" leaves out."""
     found: dict[str, PassSpec] = {}
     for root in reversed(template_roots(template_dirs)):
         folder = root / "passes"
@@ -211,7 +274,7 @@ def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
         for child in sorted(folder.iterdir()):
             if (child / MANIFEST).is_file():
                 found[child.name] = load_pass(child, template_dirs)
-    return found
+    return found if optional else {n: p for n, p in found.items() if not p.optional}
 
 
 BUILTIN_PASSES = ("gbuffer", "material", "forward", "depth")

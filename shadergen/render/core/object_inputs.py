@@ -20,8 +20,10 @@ from shadergen.util.toml_file import TomlFile
 
 
 def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
-                     reflection: dict[str, Any], size: tuple[int, int]) -> dict[str, np.ndarray]:
-    """Every cbuffer member the variant reads: camera, object, lights, material."""
+                     reflection: dict[str, Any], size: tuple[int, int],
+                     extra: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+    """Every cbuffer member the variant reads: camera, object, lights, material, and a
+    renderer's own (`extra`, e.g. the lightmap reconstruction)."""
     world = world_matrix(obj.position, obj.rotation, obj.scale)
     values: dict[str, np.ndarray] = {
         "view": camera.view, "proj": camera.proj, "viewProj": camera.view_proj,
@@ -41,6 +43,7 @@ def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
     else:
         values["lightDirection"] = np.array([0.0, 1.0, 0.0])
         values["lightColor"] = np.zeros(3)
+    values.update(extra or {})
     for param in reflection["material_parameters"]:
         if param["widget"] == "texture":
             continue
@@ -54,9 +57,10 @@ def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
 
 def object_inputs(scene: RenderScene, obj: SceneObject, camera: Camera,
                   reflection: dict[str, Any], size: tuple[int, int],
-                  extra_textures: dict[str, TextureData] | None = None) -> Inputs:
+                  extra_textures: dict[str, TextureData] | None = None,
+                  extra_constants: dict[str, Any] | None = None) -> Inputs:
     """Constants, textures (`extra_textures`: a renderer's own, e.g. the light buffer), mesh."""
-    constants = object_constants(scene, obj, camera, reflection, size)
+    constants = object_constants(scene, obj, camera, reflection, size, extra_constants)
     textures = {t["name"]: _object_texture(scene, obj, t["name"], t["type"])
                 for t in reflection["textures"]}
     textures.update(extra_textures or {})

@@ -9,6 +9,7 @@ parts; the GPU work all goes through the core's one draw path (draw.py).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
+from dataclasses import replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -39,7 +40,13 @@ class SceneRenderer:
         self.size = size
         self.progress = progress or (lambda message: None)
         self.options = {o.key: o.default for o in self.info.options} | dict(options or {})
-        self.variants = frame_variants(scene, self.info)
+        from shadergen.render.gi import indirect_light
+
+        self.gi = indirect_light(scene, self.options)
+        if self.gi is not None:  # baked indirect light replaces the constant ambient term
+            self.scene = scene = replace(scene, ambient=np.zeros(3))
+        self.variants = frame_variants(scene, self.info,
+                                       self.gi.substitutes if self.gi is not None else None)
         camera = scene.camera
         self.camera = scene_camera(camera.position, camera.target, camera.fov,
                                    size[0] / size[1], camera.near, camera.far)
@@ -52,15 +59,24 @@ class SceneRenderer:
     def draw_pass(self, pass_name: str, camera: Camera, objects: Iterable[SceneObject],
                   framebuffer: Any, extra_textures: dict[str, TextureData] | None = None,
                   state: DrawState | None = None) -> None:
-        """Every object that has a `pass_name` variant, in scene order."""
+        """Every object that has a `pass_name` variant, in scene order; `extra_textures` win
+        over the GI method's own per-object textures (its `dark` ones turn it off)."""
         for obj in objects:
             variant = self.variants.get(obj, pass_name)
             if variant is None:
                 continue
-            inputs = object_inputs(self.scene, obj, camera, variant.reflection, self.size,
-                                   extra_textures)
-            draw(framebuffer, variant_sources(variant.files, variant.stem), variant.reflection,
-                 inputs, state)
+            for part, textures, constants in self.parts(obj, variant.pass_name):
+                inputs = object_inputs(self.scene, part, camera, variant.reflection, self.size,
+                                       {**textures, **(extra_textures or {})}, constants)
+                draw(framebuffer, variant_sources(variant.files, variant.stem),
+                     variant.reflection, inputs, state)
+
+    def parts(self, obj: SceneObject, pass_name: str) -> list[tuple[SceneObject, dict, dict]]:
+        """The draws of `obj` in a pass: itself, or what the GI method makes of it (one per
+        instance, with its own lightmap) in the passes the method substitutes."""
+        if self.gi is not None and pass_name in self.gi.substitutes.values():
+            return self.gi.parts(obj)
+        return [(obj, {}, {})]
 
     def split_transparent(self) -> tuple[list[SceneObject], list[SceneObject]]:
         """(opaque and alpha-tested, transparent) by each surface's RenderType."""

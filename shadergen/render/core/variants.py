@@ -35,15 +35,23 @@ def scene_shadows(scene: RenderScene) -> bool:
     return any(light.shadow for light in scene.lights)
 
 
-def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
-    """Generate (GLSL too) what `info`'s renderer draws of `scene`; errors raise CompileError."""
+def frame_variants(scene: RenderScene, info: RendererInfo,
+                   substitutes: dict[str, str] | None = None) -> FrameVariants:
+    """Generate (GLSL too) what `info`'s renderer draws of `scene`; errors raise CompileError.
+
+    `substitutes` maps a renderer pass to one that draws it instead (`material` ->
+    `material-lightmap` with baked GI) where that pass applies to the surface; the
+    variant is then found under the renderer's pass name."""
     from shadergen.build.driver import generate
     from shadergen.codegen.passes import discover_passes
     from shadergen.util.diagnostics import CompileError
 
-    found = discover_passes()
+    found = discover_passes(optional=True)
     shadows = scene_shadows(scene)
-    specs = [found[p] for p in info.all_passes(shadows)]
+    substitutes = substitutes or {}
+    names = info.all_passes(shadows)
+    specs = [found[p] for p in [*names, *(substitutes[n] for n in names if n in substitutes)]]
+    instead = {new: old for old, new in substitutes.items()}
     out = FrameVariants()
     cache: dict[tuple[Path, str], list] = {}
     for obj in scene.objects:
@@ -62,5 +70,7 @@ def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
         wanted = info.passes_for(render_type, shadows)
         for variant in cache[key]:
             if variant.pass_name in wanted:
-                out.variants[(obj.key, variant.pass_name)] = variant
+                out.variants.setdefault((obj.key, variant.pass_name), variant)
+            elif instead.get(variant.pass_name) in wanted:
+                out.variants[(obj.key, instead[variant.pass_name])] = variant
     return out

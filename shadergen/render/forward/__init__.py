@@ -1,5 +1,6 @@
 """The forward reference renderer: every surface with the `forward` pass (renderer.py)."""
 
+from shadergen.render.gi import GI_OPTIONS
 from shadergen.render.registry import RendererInfo
 from shadergen.render.ssao.methods import AO_OPTION
 
@@ -11,6 +12,6 @@ RENDERER = RendererInfo(
     # forward path does not draw shadows (yet), so a frame never draws it.
     shadow_pass="depth",
     aovs=("color", "ao"),
-    options=(AO_OPTION,),
+    options=(AO_OPTION, *GI_OPTIONS),
     factory="shadergen.render.forward.renderer:Forward",
 )

@@ -48,6 +48,7 @@ class BakeSettings:
     tile: int = 2048             # texels per task
     chunks: int = 8              # photon-tracing tasks
     dilation: int = 2            # texels grown around every chart
+    texels: str = "cpu"          # who rasterized the texels: cpu (raster.py) | gpu (gpu.py)
 
 
 @dataclass
@@ -81,13 +82,15 @@ def process_executor(jobs: int) -> Executor:
 
 
 def bake(scene: BakeScene, settings: BakeSettings, executor: Executor | None = None,
-         progress: Progress | None = None, work_dir: Path | None = None) -> BakeResult:
-    """Bake the scene's indirect light into L1 SH per texel through `executor`."""
+         progress: Progress | None = None, work_dir: Path | None = None,
+         texels: Texels | None = None) -> BakeResult:
+    """Bake the scene's indirect light into L1 SH per texel through `executor`; `texels`
+    rasterized beforehand (the GPU `lightmap` pass, gpu.py) or, without, by raster.py."""
     own_work = work_dir is None
     work = Path(tempfile.mkdtemp(prefix="shadergen-bake-")) if own_work else work_dir
     work.mkdir(parents=True, exist_ok=True)
     phases = _Phases(scene, settings, executor or InlineExecutor(),
-                     progress or (lambda phase, done, total: None), work)
+                     progress or (lambda phase, done, total: None), work, texels)
     try:
         result = phases.run()
     finally:
@@ -109,6 +112,7 @@ class _Phases:
     executor: Executor
     report: Progress
     work: Path
+    given: Texels | None = None
     timings: dict[str, float] = field(default_factory=dict)
     task_cpu: list[float] = field(default_factory=list)
 
@@ -144,8 +148,12 @@ class _Phases:
 
     def _texels(self) -> Texels:
         size = self.settings.resolution
-        coverages = self._tasks("raster", [(rasterize, uv, size) for uv in chart_uvs(self.scene)])
-        cover = place(self.scene, size, coverages)
+        if self.given is not None:
+            cover = self.given
+        else:
+            coverages = self._tasks("raster", [(rasterize, uv, size)
+                                               for uv in chart_uvs(self.scene)])
+            cover = place(self.scene, size, coverages)
         _save(self.work / "scene.pkl", (self.scene, cover))
         return cover
 

@@ -55,6 +55,9 @@ class BakeScene:
     lights: list[Light]
     center: np.ndarray = field(default_factory=lambda: np.zeros(3))
     radius: float = 1.0
+    # (T,) each triangle's number in its chart's mesh (the draw's SV_PrimitiveID); empty:
+    # the triangles are the meshes' own, none dropped
+    source: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
 
     @cached_property
     def face_normals(self) -> np.ndarray:
@@ -98,6 +101,7 @@ def bake_scene(scene: RenderScene) -> BakeScene:
             part["albedo"] = np.tile(material.albedo, (count, 1))
             part["emission"] = np.tile(material.emission, (count, 1))
             part["chart_of"] = np.full(count, len(charts))
+            part["source"] = np.arange(count)
             instance = number if obj.instances else None
             name = obj.key if instance is None else f"{obj.key}.i{number}"
             charts.append(Chart(name, obj.key, obj.surface.name, instance, first, count))
@@ -113,7 +117,7 @@ def bake_scene(scene: RenderScene) -> BakeScene:
     return BakeScene(joined["triangles"].astype(np.float32), joined["vertex_normals"],
                      joined["uv"], joined["albedo"], joined["emission"], joined["chart_of"],
                      charts, list(scene.lights), center,
-                     float(np.linalg.norm(high - low) / 2) + 1e-3)
+                     float(np.linalg.norm(high - low) / 2) + 1e-3, joined["source"])
 
 
 def _without_degenerate(joined: dict[str, np.ndarray],

@@ -1,5 +1,6 @@
 """The light pre-pass reference renderer (renderer.py; lighting.py is its light buffer)."""
 
+from shadergen.render.gi import GI_OPTIONS
 from shadergen.render.registry import RendererInfo, RendererOption, int_range
 from shadergen.render.ssao.methods import AO_OPTION
 
@@ -13,6 +14,6 @@ RENDERER = RendererInfo(
     shadow_pass="depth",
     aovs=("color", "normal", "depth", "light", "albedo", "ao"),
     options=(RendererOption("shadow-size", int_range(16, 8192), 256,
-                            "shadow map size in texels (default 256)"), AO_OPTION),
+                            "shadow map size in texels (default 256)"), AO_OPTION, *GI_OPTIONS),
     factory="shadergen.render.lpp.renderer:LightPrePass",
 )

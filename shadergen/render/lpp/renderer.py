@@ -12,7 +12,10 @@ A frame, as in the seed's renderer:
 5. transparent objects: the generated `forward` pass, alpha-blended on top;
 6. Reinhard tone mapping and sRGB -> an 8-bit image (core/frame.py).
 
-The albedo AOV is the material pass again with a white light buffer.
+The albedo AOV is the material pass again with a white light buffer (and, with
+`--gi lightmap`, dark lightmaps).  With `--gi lightmap` (render/gi.py) the material
+pass is `material-lightmap`, adding each object's baked indirect light, and the
+scene's ambient term is zero.
 """
 
 from __future__ import annotations
@@ -76,7 +79,8 @@ class LightPrePass(SceneRenderer):
             white[..., :3] = 1.0
             albedo = self.targets([4], keep)
             self.draw_pass("material", self.camera, opaque, albedo.framebuffer,
-                           {"lightBuffer": TextureData("Texture2D", white)})
+                           {"lightBuffer": TextureData("Texture2D", white),
+                            **(self.gi.dark if self.gi is not None else {})})
             targets["albedo"] = albedo.color(0)
         finally:
             release(keep)
