@@ -308,12 +308,14 @@ def test_bench_lightmap_reports_every_column(tmp_path):
     parser = argparse.ArgumentParser()
     BENCHMARK.add_arguments(parser)
     args = parser.parse_args(["--scene", str(TINY_SCENE), "--resolution", "8",
-                              "--photons", "3000,12000", "--gather", "8", "--jobs", "1",
-                              "--sampling", "uniform",
+                              "--photons", "3000,12000", "--gather", "8", "--jobs", "1", "2",
+                              "--sampling", "uniform", "--texels", "gpu",
                               "--paths", "64", "--reference-texels", "32",
                               "--reference-cache", str(tmp_path)])
     result = BENCHMARK.run(args)
-    assert len(result.rows) == 2 * 2 * len(sh.RECONSTRUCTIONS)  # photons x normals x methods
+    # photons at -j2, the largest again at -j1; x normals x methods
+    assert len(result.rows) == 3 * 2 * len(sh.RECONSTRUCTIONS)
+    assert any(n.startswith("speed-up -j2 vs -j1 at 12000 photons") for n in result.notes)
     for row in result.rows:
         assert set(row) >= {"photons", "gather_rays", "reconstruction", "bake_s", "rel_rmse",
                             "l1_floor", "nonfinite"}

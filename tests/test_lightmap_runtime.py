@@ -123,3 +123,20 @@ def test_render_reports_missing_or_foreign_lightmaps(tmp_path, white, capsys):
     err = capsys.readouterr().err
     assert "object9" in err and "Traceback" not in err
     assert not any((tmp_path / n).exists() for n in ("a.png", "b.png", "c.png"))
+
+
+def test_bench_lightmap_render_times_every_reconstruction_side_by_side(white):
+    import argparse
+
+    from shadergen.bench.lightmap_render import BENCHMARK, COLUMNS
+
+    path, maps = white
+    parser = argparse.ArgumentParser()
+    BENCHMARK.add_arguments(parser)
+    result = BENCHMARK.run(parser.parse_args(["--scene", str(path), "--bake", str(maps),
+                                              "--size", "32x24", "--rounds", "1"]))
+    assert [r["reconstruction"] for r in result.rows] == [None, *sh.RECONSTRUCTIONS]
+    for row in result.rows:
+        assert set(row) == set(COLUMNS) and row["material_ms"] > 0
+    assert result.rows[1]["rel_diff_vs_linear"] == 0.0
+    assert result.rows[3]["rel_diff_vs_linear"] > 0.0 and result.rows[3]["mean_indirect"] > 0

@@ -63,8 +63,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--photons", type=_numbers, default=[100_000, 300_000, 1_000_000],
                         metavar="N,N,...")
     parser.add_argument("--gather", type=_numbers, default=[16, 64, 256], metavar="M,M,...")
-    parser.add_argument("--jobs", type=_numbers, default=[1, 2], metavar="J,J,...",
-                        help="job counts for the speed-up of the largest configuration")
+    parser.add_argument("--jobs", type=_numbers, nargs="+", default=[[1, 2]],
+                        metavar="J", help="job counts for the speed-up of the largest "
+                        "configuration, side by side in one run: `--jobs 1 2` or `--jobs 1,2` "
+                        "(default)")
+    parser.add_argument("--texels", choices=("cpu", "gpu"), default="cpu",
+                        help="texels from the CPU rasterizer (default: the measurements "
+                             "below) or the GPU `lightmap` pass")
     parser.add_argument("--nearest", type=int, default=64, metavar="K")
     parser.add_argument("--sampling", type=_samplings, default=["uniform", "cosine"],
                         metavar="S,S", help="gather sampling(s): uniform, cosine")
@@ -89,8 +94,15 @@ def run(args: argparse.Namespace) -> BenchResult:
     from shadergen.render.lightmap.scene import bake_scene
     from shadergen.render.lightmap.texels import texels
 
-    scene = bake_scene(load_render_scene(args.scene))
-    cover = texels(scene, args.resolution)
+    args.jobs = sorted({j for group in args.jobs for j in group})
+    render_scene = load_render_scene(args.scene)
+    scene = bake_scene(render_scene)
+    if args.texels == "gpu":
+        from shadergen.render.lightmap.gpu import gpu_texels
+
+        cover = gpu_texels(render_scene, scene, args.resolution)
+    else:
+        cover = texels(scene, args.resolution)
     rng = np.random.default_rng(7)
     pick = np.sort(rng.choice(len(cover), size=min(args.reference_texels, len(cover)),
                               replace=False))
@@ -122,9 +134,9 @@ def run(args: argparse.Namespace) -> BenchResult:
     serials: dict[tuple, float] = {}
     for photons, rays, sampling, jobs in configs:
         settings = BakeSettings(resolution=args.resolution, photons=photons, gather=rays,
-                                nearest=args.nearest, sampling=sampling)
+                                nearest=args.nearest, sampling=sampling, texels=args.texels)
         with process_executor(jobs) as executor:
-            result = bake(scene, settings, executor)
+            result = bake(scene, settings, executor, texels=cover)
         stored = result.maps[probes.chart, probes.row, probes.col].astype(np.float64)
         nonfinite = (result.stats["nonfinite_samples"] + result.stats["nonfinite_texels"] +
                      int((~np.isfinite(result.maps.astype(np.float64))).sum()))
@@ -148,7 +160,7 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"({'cached' if cached else f'computed in {reference_s:.1f} s'}), "
              f"its own noise (RMS standard error / mean) {noise:.4f}",
              f"{args.nearest} photons per estimate; the other samplings at the largest "
-             f"configuration only"]
+             f"configuration only; texels from the {args.texels.upper()} rasterizer"]
     singles = {j: t for (p, g, s, j), t in times.items() if (p, g, s) == (*largest, first)}
     serial = serials.get((*largest, first, jobs_max))
     one = cpus.get((*largest, first, 1))

@@ -14,7 +14,8 @@ from shadergen.bench.base import Benchmark
 # name -> module under shadergen.bench
 MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
                            "ssao": "ssao",
-                           "lightmap": "lightmap", "translate": "translate"}
+                           "lightmap": "lightmap", "lightmap-render": "lightmap_render",
+                           "translate": "translate"}
 
 
 def benchmark(name: str) -> Benchmark:

@@ -41,18 +41,17 @@ def has_unique_uvs(mesh: dict[str, np.ndarray]) -> bool:
     return overlap_fraction(uv) < 1e-3
 
 
-_CACHE: dict[int, dict[str, np.ndarray]] = {}
+_CACHE: dict[int, dict[str, np.ndarray] | None] = {}  # None: the mesh's own uv1 will do
 
 
 def lightmap_mesh(mesh: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """`mesh` itself when its uv1 is a unique unwrap, else a copy unwrapped by xatlas (the
     same mesh always gets the same unwrap, so a renderer can rebuild it)."""
-    if has_unique_uvs(mesh):
-        return mesh
-    cache_key = hash((mesh["position"].tobytes(), mesh["indices"].tobytes()))
+    cache_key = hash((mesh["position"].tobytes(), mesh["indices"].tobytes(),
+                      mesh["uv1"].tobytes()))  # the verdict too: every lightmapped draw asks
     if cache_key not in _CACHE:
-        _CACHE[cache_key] = unwrap(mesh)
-    return _CACHE[cache_key]
+        _CACHE[cache_key] = None if has_unique_uvs(mesh) else unwrap(mesh)
+    return _CACHE[cache_key] or mesh
 
 
 def unwrap(mesh: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
