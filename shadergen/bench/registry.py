@@ -15,6 +15,7 @@ from shadergen.bench.base import Benchmark
 MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
                            "ssao": "ssao",
                            "lightmap": "lightmap", "lightmap-render": "lightmap_render",
+                           "lightmap-image": "lightmap_image",
                            "translate": "translate"}
 
 
