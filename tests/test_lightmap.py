@@ -24,8 +24,8 @@ from shadergen.render.lightmap.reference import reference, trace_paths
 from shadergen.render.lightmap.sampling import uniform_sphere
 from shadergen.render.lightmap.scene import bake_scene
 from shadergen.render.lightmap.texels import texels
-from shadergen.render.lightmap.tracer import Tracer
 from shadergen.render.lightmap.uvs import has_unique_uvs, lightmap_mesh, unwrap
+from shadergen.render.truth.raytrace import RayScene
 
 ROOM = ROOT / "samples" / "scenes" / "room.toml"
 TINY_SCENE = ROOT / "samples" / "scenes" / "tiny.toml"
@@ -139,7 +139,7 @@ def _lit_floor():
 
 def test_photons_carry_the_light_flux_and_estimate_its_irradiance():
     lit = _lit_floor()
-    tracer = Tracer(lit.triangles)
+    tracer = RayScene(lit.triangles)
     photons = trace(lit, tracer, plan(lit, 40_000), 0, 1, seed=1)
     # first hits carry E * area (the floor is hit once; reflections escape upward)
     assert photons.power[:, 0].sum() == pytest.approx((2 * HALF) ** 2, rel=0.03)
@@ -158,7 +158,7 @@ def test_russian_roulette_keeps_the_expected_power():
                    [Light("point", np.ones(3), position=np.zeros(3), range=1e6)])
     inside.vertex_normals[:] = -inside.vertex_normals  # lit from inside: the front faces in
     emitters = plan(inside, 20_000)
-    photons = trace(inside, Tracer(inside.triangles), emitters, 0, 1, seed=2)
+    photons = trace(inside, RayScene(inside.triangles), emitters, 0, 1, seed=2)
     first = photons.power[:emitters[0].photons, 0].sum()  # all photons hit: records begin
     assert len(photons.power) > 2 * emitters[0].photons    # with the first hits, in order
     assert photons.power[:, 0].sum() == pytest.approx(first / 0.4, rel=0.05)
@@ -168,7 +168,7 @@ def test_reference_matches_the_view_factor_of_a_lit_floor():
     lit = _lit_floor()
     probe = probes(np.array([[0.0, HEIGHT, 0.0], [0.7, HEIGHT, -0.4]]),
                    np.array([[0.0, -1.0, 0.0]] * 2))
-    truth = trace_paths(lit, Tracer(lit.triangles), probe.position, probe.normal,
+    truth = trace_paths(lit, RayScene(lit.triangles), probe.position, probe.normal,
                         probe.face_normal, 1024, 1)
     expected = RHO * square_view_factor(HALF, HEIGHT)
     assert truth.irradiance[0, 0] == pytest.approx(expected, rel=0.02)
@@ -193,14 +193,14 @@ def test_reference_sees_an_emitting_ceiling():
     ceiling, uv2 = quad(HALF, HEIGHT, False)
     emitting = scene([(floor, uv, (0, 0, 0), (0, 0, 0)), (ceiling, uv2, (0, 0, 0), (2, 2, 2))], [])
     probe = probes(np.array([[0.0, 0.0, 0.0]]), np.array([[0.0, 1.0, 0.0]]))
-    truth = trace_paths(emitting, Tracer(emitting.triangles), probe.position, probe.normal,
+    truth = trace_paths(emitting, RayScene(emitting.triangles), probe.position, probe.normal,
                         probe.face_normal, 1024, 2)
     assert truth.irradiance[0, 0] == pytest.approx(2 * square_view_factor(HALF, HEIGHT), rel=0.02)
 
 
 def test_final_gather_over_the_photon_map_matches_the_reference():
     lit = _lit_floor()
-    tracer = Tracer(lit.triangles)
+    tracer = RayScene(lit.triangles)
     cover = texels(lit, 16)
     photons = trace(lit, tracer, plan(lit, 60_000), 0, 1, seed=3)
     cache = IrradianceCache.build(cover, 1, *density(PhotonMap(photons, 64), cover))

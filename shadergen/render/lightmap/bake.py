@@ -32,7 +32,7 @@ from shadergen.render.lightmap.photons import Emitter, PhotonMap, Photons, plan,
 from shadergen.render.lightmap.raster import dilate, rasterize
 from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import Texels, chart_uvs, place
-from shadergen.render.lightmap.tracer import Tracer
+from shadergen.render.truth.raytrace import RayScene
 
 Progress = Callable[[str, int, int], None]
 
@@ -239,7 +239,7 @@ def _load(work: str, name: str) -> Any:
         if name == "scene.pkl":
             with open(path, "rb") as stream:
                 scene, cover = pickle.load(stream)
-            _STATE[key] = (scene, cover, Tracer(scene.triangles))
+            _STATE[key] = (scene, cover, RayScene(scene.triangles))
         elif name == "photons.npz":
             with np.load(path) as data:
                 _STATE[key] = Photons(data["position"], data["direction"], data["power"])

@@ -22,7 +22,7 @@ from shadergen.render.lightmap.raster import dilate
 from shadergen.render.lightmap.sampling import frames, stratified
 from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import Texels
-from shadergen.render.lightmap.tracer import Tracer
+from shadergen.render.truth.raytrace import RayScene
 
 SAMPLING = ("cosine", "uniform")
 
@@ -83,7 +83,7 @@ def density(photon_map: PhotonMap, texels: Texels) -> tuple[np.ndarray, np.ndarr
     return photon_map.irradiance(texels.position, texels.face_normal)
 
 
-def gather(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, texels: Texels, rays: int,
+def gather(scene: BakeScene, tracer: RayScene, cache: IrradianceCache, texels: Texels, rays: int,
            seed: int, sampling: str = "uniform") -> tuple[np.ndarray, int]:
     """L1 SH coefficients (X, 3, 4) of the indirect incoming radiance, and the count of
     rejected (non-finite) samples.  Sampling is cosine-weighted (pdf cos / pi) or uniform
@@ -115,7 +115,7 @@ def gather(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, texels: Tex
     return sh.project(direction, radiance, weight), int(bad.sum())
 
 
-def incoming(scene: BakeScene, tracer: Tracer, cache: IrradianceCache, origin: np.ndarray,
+def incoming(scene: BakeScene, tracer: RayScene, cache: IrradianceCache, origin: np.ndarray,
              direction: np.ndarray) -> np.ndarray:
     """Radiance arriving along each ray: emission + albedo / pi * cached irradiance at its hit."""
     hits = tracer.intersect(origin, direction)

@@ -21,7 +21,7 @@ import numpy as np
 
 from shadergen.render.lightmap.sampling import cosine, uniform_sphere
 from shadergen.render.lightmap.scene import BakeScene
-from shadergen.render.lightmap.tracer import EPSILON, Tracer
+from shadergen.render.truth.raytrace import EPSILON, RayScene
 
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 MAX_BOUNCES = 32
@@ -70,7 +70,7 @@ def plan(scene: BakeScene, photons: int) -> list[Emitter]:
             if f > 0.0]
 
 
-def trace(scene: BakeScene, tracer: Tracer, emitters: list[Emitter], chunk: int, chunks: int,
+def trace(scene: BakeScene, tracer: RayScene, emitters: list[Emitter], chunk: int, chunks: int,
           seed: int) -> Photons:
     """Chunk `chunk` of `chunks` of every emitter's photons, traced through all bounces."""
     rng = np.random.default_rng([seed, chunk])
@@ -120,7 +120,7 @@ def _emit(scene: BakeScene, emitter: Emitter, count: int, rng: np.random.Generat
         light.range
 
 
-def _bounce(scene: BakeScene, tracer: Tracer, origin, direction, power, falloff,
+def _bounce(scene: BakeScene, tracer: RayScene, origin, direction, power, falloff,
             rng: np.random.Generator) -> Photons:
     records = []
     normals = scene.face_normals

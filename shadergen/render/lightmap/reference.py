@@ -26,7 +26,7 @@ from shadergen.render.lightmap import sh
 from shadergen.render.lightmap.sampling import cosine, stratified
 from shadergen.render.lightmap.scene import BakeScene
 from shadergen.render.lightmap.texels import OFFSET, Texels
-from shadergen.render.lightmap.tracer import EPSILON, Tracer
+from shadergen.render.truth.raytrace import EPSILON, RayScene
 
 VERSION = 2
 MAX_DEPTH = 16
@@ -41,7 +41,7 @@ class Reference:
     coefficients: np.ndarray
 
 
-def direct(scene: BakeScene, tracer: Tracer, points: np.ndarray,
+def direct(scene: BakeScene, tracer: RayScene, points: np.ndarray,
            normals: np.ndarray) -> np.ndarray:
     """Irradiance from the scene's lights at points with unit normals, shadowed (engine model)."""
     total = np.zeros((len(points), 3))
@@ -70,7 +70,7 @@ def direct(scene: BakeScene, tracer: Tracer, points: np.ndarray,
     return total
 
 
-def trace_paths(scene: BakeScene, tracer: Tracer, positions: np.ndarray, normals: np.ndarray,
+def trace_paths(scene: BakeScene, tracer: RayScene, positions: np.ndarray, normals: np.ndarray,
                 face_normals: np.ndarray, paths: int, seed: int) -> Reference:
     """The reference at texels (position, normal, oriented face normal), `paths` each.
 
@@ -95,7 +95,7 @@ def trace_paths(scene: BakeScene, tracer: Tracer, positions: np.ndarray, normals
                      sh.project(first, radiance, weight))
 
 
-def path_radiance(scene: BakeScene, tracer: Tracer, origin: np.ndarray, direction: np.ndarray,
+def path_radiance(scene: BakeScene, tracer: RayScene, origin: np.ndarray, direction: np.ndarray,
                   rng: np.random.Generator) -> np.ndarray:
     """Radiance arriving at `origin` from `direction` (N rays), excluding the lights' own."""
     total = np.zeros((len(origin), 3))
@@ -195,5 +195,5 @@ def reference(scene: BakeScene, texels: Texels, paths: int, seed: int,
 
 def _task(scene: BakeScene, positions, normals, face_normals, paths: int,
           seed: int) -> Reference:
-    return trace_paths(scene, Tracer(scene.triangles), positions, normals, face_normals,
+    return trace_paths(scene, RayScene(scene.triangles), positions, normals, face_normals,
                        paths, seed)

@@ -11,8 +11,10 @@ can reuse it).  Three pieces, each usable alone:
   the displacement lives in shader code; a renderer that needs those traces the
   positions its vertex shaders emit instead (render/ssao/measure.py `drawn_triangles`,
   transform feedback), which tests/test_ssao.py checks against these.
-- `RayScene`: an embree scene over (T, 3, 3) triangles with occlusion and distance
-  queries over arrays of rays (float32, chunked so memory stays bounded).
+- `RayScene`: an embree scene over (T, 3, 3) triangles with occlusion, distance and
+  closest-hit queries (triangle, distance, barycentrics: `intersect`), segment and
+  escape visibility, over arrays of rays (float32, chunked so memory stays bounded).
+  The lightmap bake (photons, final gather, its reference) traces with it too.
 - `cosine_hemisphere`: stratified cosine-weighted directions about given normals.
 
 Ray origins should be offset off the surface by the caller (`offset_origins`):
@@ -22,6 +24,7 @@ embree's Python binding has no per-ray `tnear`.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -29,6 +32,21 @@ from shadergen.render.core.scene_file import RenderScene, SceneObject
 from shadergen.render.core.transforms import bone_palette, world_matrix
 
 CHUNK = 1 << 20  # rays per embree call
+EPSILON = 1e-4   # `visible` stops a segment this short of its target (scene units)
+
+
+@dataclass
+class Hits:
+    """Per ray: triangle (-1 for a miss), distance and embree's barycentrics u, v."""
+
+    triangle: np.ndarray
+    distance: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+
+    @property
+    def hit(self) -> np.ndarray:
+        return self.triangle >= 0
 
 
 def object_triangles(obj: SceneObject) -> np.ndarray:
@@ -61,7 +79,8 @@ def scene_triangles(scene: RenderScene, objects: Iterable[SceneObject] | None = 
 
 
 class RayScene:
-    """Embree over a triangle soup; queries take (N, 3) origins and directions."""
+    """Embree over a triangle soup; queries take (N, 3) origins and directions.  Not
+    picklable: each process (a bake's worker) builds its own."""
 
     def __init__(self, triangles: np.ndarray) -> None:
         from embreex import rtcore_scene
@@ -107,6 +126,39 @@ class RayScene:
             faces[part] = prim
             far[part] = np.where(prim >= 0, np.asarray(found["tfar"], np.float64), np.inf)
         return faces, far
+
+    def intersect(self, origins: np.ndarray, directions: np.ndarray,
+                  far: np.ndarray | None = None) -> Hits:
+        """Closest hits of rays (origins and unit directions (N, 3)), up to `far` if given."""
+        count = len(origins)
+        hits = Hits(np.full(count, -1, np.int64), np.full(count, np.inf), np.zeros(count),
+                    np.zeros(count))
+        if not self.triangle_count:
+            return hits
+        for start in range(0, count, CHUNK):
+            part = slice(start, start + CHUNK)
+            dists = None if far is None else np.ascontiguousarray(far[part], np.float32)
+            found = self._scene.run(np.ascontiguousarray(origins[part], np.float32),
+                                    np.ascontiguousarray(directions[part], np.float32),
+                                    dists=dists, output=1)
+            triangle = np.asarray(found["primID"], np.int64)
+            triangle[np.asarray(found["geomID"]) < 0] = -1
+            hits.triangle[part] = triangle
+            hits.distance[part] = np.asarray(found["tfar"], np.float64)
+            hits.u[part] = np.asarray(found["u"], np.float64)
+            hits.v[part] = np.asarray(found["v"], np.float64)
+        return hits
+
+    def visible(self, origins: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        """Whether each segment origin -> target is free of geometry (shadow rays)."""
+        offset = targets - origins
+        length = np.linalg.norm(offset, axis=1)
+        direction = offset / np.maximum(length, 1e-30)[:, None]
+        return ~self.intersect(origins, direction, np.maximum(length - EPSILON, 0.0)).hit
+
+    def unblocked(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+        """Whether rays escape the scene (directional light visibility)."""
+        return ~self.intersect(origins, directions).hit
 
     def distance(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """(N,) distance to the nearest hit along unit directions; inf on a miss."""
