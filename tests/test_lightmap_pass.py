@@ -125,3 +125,22 @@ def test_bad_pass_interpolants_are_input_errors_at_their_key(tmp_path, entry, me
         load_pass(folder)
     diagnostic = error.value.diagnostics[0]
     assert message in diagnostic.message and diagnostic.location.line == 4  # [[interpolants]]
+
+
+def test_gpu_albedo_is_what_sufFunc_writes_per_triangle(tiny):
+    """The floor's checker and the white box: sufFunc's albedo over each triangle's texels
+    is the texture's mean, the CPU's estimate.  The sphere's `baseColor` has no default, so
+    the renderer binds 0.8 (a colour parameter's fallback), which the CPU's guess misses:
+    the GPU albedo is what the frame draws."""
+    from shadergen.render.lightmap.gpu import draw_charts, triangle_albedo
+
+    render_scene, scene, _, _ = tiny
+    albedo = triangle_albedo(scene, draw_charts(render_scene, scene, R))
+    assert albedo.shape == scene.albedo.shape and np.all((albedo >= 0) & (albedo <= 1))
+    for chart, factor in zip(scene.charts, (1.0, 1.0, 0.8), strict=True):
+        mine = slice(chart.first, chart.first + chart.count)
+        weights = scene.areas[mine] / scene.areas[mine].sum()
+        assert weights @ albedo[mine] == pytest.approx(factor * scene.albedo[chart.first],
+                                                       rel=0.03), chart.surface
+    box = scene.charts[1]
+    assert np.allclose(albedo[box.first:box.first + box.count], 1.0, atol=1e-3)

@@ -98,9 +98,9 @@ def run(args: argparse.Namespace) -> BenchResult:
     render_scene = load_render_scene(args.scene)
     scene = bake_scene(render_scene)
     if args.texels == "gpu":
-        from shadergen.render.lightmap.gpu import gpu_texels
+        from shadergen.render.lightmap.gpu import gpu_inputs
 
-        cover = gpu_texels(render_scene, scene, args.resolution)
+        scene, cover = gpu_inputs(render_scene, scene, args.resolution)
     else:
         cover = texels(scene, args.resolution)
     rng = np.random.default_rng(7)

@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     from shadergen.render.core.scene_file import load_render_scene
     from shadergen.render.lightmap import store
     from shadergen.render.lightmap.bake import BakeSettings, bake
-    from shadergen.render.lightmap.gpu import gpu_texels
+    from shadergen.render.lightmap.gpu import gpu_inputs
     from shadergen.render.lightmap.image_check import image_error, mitsuba_image
     from shadergen.render.lightmap.scene import bake_scene
     from shadergen.render.lightmap.sh import RECONSTRUCTIONS
@@ -58,11 +58,10 @@ def run(args: argparse.Namespace) -> BenchResult:
     rows = []
     with tempfile.TemporaryDirectory(prefix="shadergen-bench-lightmap-image-") as work:
         started = time.perf_counter()
-        bake_input = bake_scene(scene)
+        bake_input, cover = gpu_inputs(scene, bake_scene(scene), args.resolution)
         settings = BakeSettings(resolution=args.resolution, photons=args.photons,
                                 gather=args.gather, texels="gpu")
-        result = bake(bake_input, settings,
-                      texels=gpu_texels(scene, bake_input, args.resolution))
+        result = bake(bake_input, settings, texels=cover)
         bake_s = time.perf_counter() - started
         store.write(result, Path(work), args.scene)
         lpp = RENDERERS.get("lpp")

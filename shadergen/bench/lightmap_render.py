@@ -114,14 +114,15 @@ def _bake(args: argparse.Namespace, folder: Path) -> Path:
     from shadergen.render.core.scene_file import load_render_scene
     from shadergen.render.lightmap import store
     from shadergen.render.lightmap.bake import BakeSettings, bake
-    from shadergen.render.lightmap.gpu import gpu_texels
+    from shadergen.render.lightmap.gpu import gpu_inputs
     from shadergen.render.lightmap.scene import bake_scene
 
     render_scene = load_render_scene(args.scene)
     scene = bake_scene(render_scene)
     settings = BakeSettings(resolution=args.resolution, photons=args.photons,
                             gather=args.gather, texels="gpu")
-    result = bake(scene, settings, texels=gpu_texels(render_scene, scene, args.resolution))
+    scene, texels = gpu_inputs(render_scene, scene, args.resolution)
+    result = bake(scene, settings, texels=texels)
     store.write(result, folder, args.scene)
     return folder
 

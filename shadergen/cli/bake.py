@@ -69,9 +69,9 @@ def run(args: argparse.Namespace) -> int:
         scene = bake_scene(render_scene)
         texels = None
         if args.texels == "gpu":
-            from shadergen.render.lightmap.gpu import gpu_texels
+            from shadergen.render.lightmap.gpu import gpu_inputs
 
-            texels = gpu_texels(render_scene, scene, args.resolution)
+            scene, texels = gpu_inputs(render_scene, scene, args.resolution)
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT

@@ -110,14 +110,39 @@ def draw_charts(scene: RenderScene, bake: BakeScene, resolution: int) -> TexelMa
 
 
 def gpu_texels(scene: RenderScene, bake: BakeScene, resolution: int) -> Texels:
-    """The bake's texels from the `lightmap` pass: position and normal as the GPU wrote them,
-    the face normal of the texel's triangle on the normal's side (a normal pointing into
-    the surface, or a surface that writes none, falls back to the face normal)."""
+    """The bake's texels from the `lightmap` pass (`gpu_inputs` without the albedo)."""
+    return _texels(bake, draw_charts(scene, bake, resolution))
+
+
+def gpu_inputs(scene: RenderScene, bake: BakeScene, resolution: int
+               ) -> tuple[BakeScene, Texels]:
+    """The bake scene with each triangle's albedo the mean of sufFunc's diffuse over its
+    texels (clamped to [0, 1]; a triangle without a texel keeps the scene's estimate), and
+    the texels the `lightmap` pass drew."""
     maps = draw_charts(scene, bake, resolution)
+    return replace(bake, albedo=triangle_albedo(bake, maps)), _texels(bake, maps)
+
+
+def triangle_albedo(bake: BakeScene, maps: TexelMaps) -> np.ndarray:
+    """(T, 3): the mean GPU albedo of each triangle's texels, else the scene's own."""
+    covered = maps.covered
+    triangle = maps.triangle[covered]
+    count = np.bincount(triangle, minlength=len(bake.triangles))
+    total = np.stack([np.bincount(triangle, maps.albedo[covered][:, c],
+                                  minlength=len(bake.triangles)) for c in range(3)], axis=1)
+    mean = np.clip(total / np.maximum(count, 1)[:, None], 0.0, 1.0)
+    return np.where((count > 0)[:, None], mean, bake.albedo)
+
+
+def _texels(bake: BakeScene, maps: TexelMaps) -> Texels:
+    """Position and normal as the GPU wrote them, the face normal of the texel's triangle on
+    the normal's side (a normal pointing into the surface, or a surface that writes none,
+    falls back to the face normal)."""
     chart, row, col = np.nonzero(maps.covered)
     tri = maps.triangle[chart, row, col]
     face = bake.face_normals[tri]
     normal = maps.normal[chart, row, col]
     facing = np.sum(face * normal, axis=1)
     normal = np.where((facing > 0.05)[:, None], normal, face)
-    return Texels(resolution, chart, row, col, tri, maps.position[chart, row, col], normal, face)
+    return Texels(maps.triangle.shape[1], chart, row, col, tri, maps.position[chart, row, col],
+                  normal, face)
