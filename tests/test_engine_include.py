@@ -38,7 +38,8 @@ PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor
 # arithmetic, and the lightmapped material/forward passes' SH textures and evaluation.
 LIGHTMAP_ONLY = {
     **dict.fromkeys(["LIGHTMAP_SKIRT", "LIGHTMAP_NEAR", "LIGHTMAP_FAR", "lightmapTexelToClip",
-                     "lightmapTexel", "lightmapWinding", "lightmapOuterCorner",
+                     "lightmapTexel", "lightmapWinding", "lightmapEdgeNormal", "lightmapOut",
+                     "lightmapWedgeScale",
                      "lightmapWorldPosition"], "lightmap"),
     **dict.fromkeys(["lightmapR", "lightmapG", "lightmapB", "lightmapReconstruction",
                      "LIGHTMAP_PI", "LIGHTMAP_Y00", "LIGHTMAP_Y1", "lightmapLinear",

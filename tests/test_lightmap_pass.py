@@ -62,8 +62,7 @@ def test_gpu_texels_inside_a_triangle_match_the_cpu_rasterizer(tiny):
 
 def test_gpu_skirt_texels_go_to_a_triangle_that_touches_them(tiny):
     """Conservative coverage: a texel outside every triangle takes one within half a texel
-    diagonal (a mitered skirt corner reaches at most 3 times as far), at a point of that
-    triangle within about a texel of its closest point."""
+    diagonal, at a point of that triangle within about a texel of its closest point."""
     _, scene, _, gpu = tiny
     gaps = []
     for j in range(len(gpu)):
@@ -79,8 +78,7 @@ def test_gpu_skirt_texels_go_to_a_triangle_that_touches_them(tiny):
             closest = weights[0] @ corners
             assert np.linalg.norm(gpu.position[j] - closest) < 1.5 * world_per_uv / R
     gaps = np.array(gaps)
-    assert gaps.max() <= 3 * REACH and np.sum(gaps > 0) > 50
-    assert np.mean(gaps[gaps > 0] <= REACH + 1e-3) > 0.97
+    assert gaps.max() <= REACH + 1e-3 and np.sum(gaps > 0) > 50
 
 
 def test_a_bake_from_gpu_texels_matches_the_cpu_texels_bake(tiny):

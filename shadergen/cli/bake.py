@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from pathlib import Path
 
 from shadergen.cli.common import EXIT_INPUT, EXIT_OK, EXIT_USAGE, missing_file, report
@@ -67,11 +68,13 @@ def run(args: argparse.Namespace) -> int:
     try:
         render_scene = load_render_scene(Path(args.scene))
         scene = bake_scene(render_scene)
-        texels = None
+        texels, texels_s = None, None
         if args.texels == "gpu":
             from shadergen.render.lightmap.gpu import gpu_inputs
 
+            started = time.perf_counter()
             scene, texels = gpu_inputs(render_scene, scene, args.resolution)
+            texels_s = time.perf_counter() - started
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT
@@ -85,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
     with process_executor(args.jobs) as executor:
         result = bake(scene, settings, executor, bar.update, texels=texels)
     bar.close()
+    if texels_s is not None:  # the `lightmap` pass's draws (GL), before the bake's phases
+        result.stats["gpu_texels_s"] = texels_s
     index = store.write(result, Path(args.output), Path(args.scene))
     stats = result.stats
     sys.stderr.write(

@@ -137,12 +137,17 @@ def triangle_albedo(bake: BakeScene, maps: TexelMaps) -> np.ndarray:
 def _texels(bake: BakeScene, maps: TexelMaps) -> Texels:
     """Position and normal as the GPU wrote them, the face normal of the texel's triangle on
     the normal's side (a normal pointing into the surface, or a surface that writes none,
-    falls back to the face normal)."""
+    falls back to the face normal).  The position is put back onto the plane of the bake
+    scene's triangle: the bake traces undisplaced geometry (scene.py), and a texel of a
+    surface whose vtxFunc displaces it (the curtains' wave) must start its rays on what
+    is traced; elsewhere this moves nothing (the pass's position lies on the triangle)."""
     chart, row, col = np.nonzero(maps.covered)
     tri = maps.triangle[chart, row, col]
     face = bake.face_normals[tri]
     normal = maps.normal[chart, row, col]
     facing = np.sum(face * normal, axis=1)
     normal = np.where((facing > 0.05)[:, None], normal, face)
-    return Texels(maps.triangle.shape[1], chart, row, col, tri, maps.position[chart, row, col],
-                  normal, face)
+    position = maps.position[chart, row, col]
+    off = np.sum((position - bake.triangles[tri, 0]) * face, axis=1)
+    position = position - off[:, None] * face
+    return Texels(maps.triangle.shape[1], chart, row, col, tri, position, normal, face)

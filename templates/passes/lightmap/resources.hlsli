@@ -25,16 +25,26 @@ float lightmapWinding(float2 a, float2 b, float2 c)
     return abs(area) < 1e-8f ? 0.0f : sign(area);
 }
 
-// The corner `at` moved outwards so that both its edges (from `before`, to `after`) move
-// LIGHTMAP_SKIRT texels out; the miter is at most three times that.
-float2 lightmapOuterCorner(float2 before, float2 at, float2 after, float winding)
+// The outward unit normal of the edge from `a` to `b` of a triangle of `winding`.
+float2 lightmapEdgeNormal(float2 a, float2 b, float winding)
 {
-    float2 e0 = at - before;
-    float2 e1 = after - at;
-    float2 n0 = normalize(float2(e0.y, -e0.x) * winding);
-    float2 n1 = normalize(float2(e1.y, -e1.x) * winding);
-    float2 offset = (n0 + n1) * (LIGHTMAP_SKIRT / max(1.0f + dot(n0, n1), 1e-3f));
-    return at + offset * min(1.0f, 3.0f * LIGHTMAP_SKIRT / max(length(offset), 1e-6f));
+    float2 edge = b - a;
+    return normalize(float2(edge.y, -edge.x) * winding);
+}
+
+// The point LIGHTMAP_SKIRT texels from `at` along the unit direction `direction`.
+float2 lightmapOut(float2 at, float2 direction)
+{
+    return at + direction * LIGHTMAP_SKIRT;
+}
+
+// How far out a corner wedge's rim points go (in LIGHTMAP_SKIRTs) for the wedge's two
+// chords to enclose the arc of radius LIGHTMAP_SKIRT between edge normals a and b:
+// 1 / cos(phi / 4), phi the angle between them.
+float lightmapWedgeScale(float2 a, float2 b)
+{
+    float halfCosine = sqrt(0.5f * (1.0f + dot(a, b)));
+    return 1.0f / sqrt(0.5f * (1.0f + halfCosine));
 }
 
 // World position of vtxFunc's clip position (xyz) and the triangle's number + 1 (w).
