@@ -68,6 +68,7 @@ def draw_charts(scene: RenderScene, bake: BakeScene, resolution: int) -> TexelMa
     from shadergen.render.core.object_inputs import object_inputs
     from shadergen.render.core.program import variant_sources
     from shadergen.render.core.targets import Targets
+    from shadergen.render.core.variants import object_keywords
     from shadergen.util.diagnostics import CompileError
 
     spec = discover_passes(optional=True)[PASS]
@@ -78,10 +79,11 @@ def draw_charts(scene: RenderScene, bake: BakeScene, resolution: int) -> TexelMa
     variants: dict[tuple[Any, str], Any] = {}
     for number, chart in enumerate(bake.charts):
         obj = chart_object(scene, bake, number)
-        key = (obj.surface, obj.mesh)
+        combination = object_keywords(scene, obj)
+        key = (obj.surface, obj.mesh, combination)
         if key not in variants:
             made, diagnostics = generate(obj.surface, [spec], [obj.mesh], scene.include_dirs,
-                                         targets=("hlsl", "glsl"))
+                                         targets=("hlsl", "glsl"), keywords=combination)
             errors = [d for d in diagnostics if d.severity.value == "error"]
             if errors:
                 raise CompileError(errors)
