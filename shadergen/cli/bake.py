@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from pathlib import Path
 
 from shadergen.cli.common import EXIT_INPUT, EXIT_OK, EXIT_USAGE, missing_file, report
@@ -29,6 +30,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                           help="photons per density estimate (default 64)")
     lightmap.add_argument("--sampling", choices=("uniform", "cosine"), default="uniform",
                           help="gather ray directions (default uniform: see README)")
+    lightmap.add_argument("--texels", choices=("gpu", "cpu"), default="gpu",
+                          help="who rasterizes the texels: gpu (default: the generated "
+                          "'lightmap' pass, the surfaces' own sufFunc) or cpu (raster.py)")
     lightmap.add_argument("--seed", type=int, default=1)
     lightmap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
                           help="worker processes (default: the CPUs)")
@@ -62,7 +66,15 @@ def run(args: argparse.Namespace) -> int:
     from shadergen.render.lightmap.scene import bake_scene
 
     try:
-        scene = bake_scene(load_render_scene(Path(args.scene)))
+        render_scene = load_render_scene(Path(args.scene))
+        scene = bake_scene(render_scene)
+        texels, texels_s = None, None
+        if args.texels == "gpu":
+            from shadergen.render.lightmap.gpu import gpu_inputs
+
+            started = time.perf_counter()
+            scene, texels = gpu_inputs(render_scene, scene, args.resolution)
+            texels_s = time.perf_counter() - started
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT
@@ -70,11 +82,14 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"{args.scene}: error: {error}\n")
         return EXIT_INPUT
     settings = BakeSettings(resolution=args.resolution, photons=args.photons, gather=args.gather,
-                            nearest=args.nearest, sampling=args.sampling, seed=args.seed)
+                            nearest=args.nearest, sampling=args.sampling, seed=args.seed,
+                            texels=args.texels)
     bar = ProgressBar(enabled=not args.quiet and sys.stderr.isatty())
     with process_executor(args.jobs) as executor:
-        result = bake(scene, settings, executor, bar.update)
+        result = bake(scene, settings, executor, bar.update, texels=texels)
     bar.close()
+    if texels_s is not None:  # the `lightmap` pass's draws (GL), before the bake's phases
+        result.stats["gpu_texels_s"] = texels_s
     index = store.write(result, Path(args.output), Path(args.scene))
     stats = result.stats
     sys.stderr.write(
