@@ -1,10 +1,20 @@
-"""The AO chain on the GPU: prepare -> AO kernel -> bilateral blur (x, y) -> upsample.
+"""The AO chain on the GPU: [prepare ->] AO kernel -> bilateral blur (x, y) -> upsample.
 
 Inputs are the light pre-pass's G-buffer as arrays (window depth and encoded world
 normals, row 0 at the top as the renderer reads them back); they are uploaded to
 textures once, then `run()` draws the passes and `timed()` measures them with GL
 timer queries (GPU time of the whole chain per frame).  Targets are float32; the
 chain's output is full-resolution visibility (1 = unoccluded).
+
+A method's layout knobs change what the chain costs, not what it computes (tested
+to the 16-bit rounding): `positions` "prepared" has a prepare pass write view
+positions and normals (RGBA32F each), "direct" has the kernels and the blur rebuild
+them from the full-resolution depth and G-buffer texels that pass would copy (no
+prepare pass), "view-z" has a prepare pass write view z alone (R32F, x and y
+rebuilt from the texel, normals from the G-buffer); `half_float` makes the AO
+targets RG16F and the output R16F (llvmpipe writes 32-bit float targets several
+times slower); `gather` has the bilateral upsampling read its four AO texels with
+two gathers.
 """
 
 from __future__ import annotations
@@ -34,10 +44,12 @@ class ChainInputs:
 
 def constants(size: tuple[int, int], ao_size: tuple[int, int], method: AoMethod,
               parameters: AoParameters, inputs: ChainInputs) -> bytes:
-    """The `SsaoConstants` cbuffer: nine float4s, in the order common.hlsli declares them."""
+    """The `SsaoConstants` cbuffer: eleven float4s, in the order common.hlsli declares them."""
     (width, height), (ao_width, ao_height) = size, ao_size
     far_start, far_end = parameters.far_range()
     view = inputs.camera.view
+    px, py = inputs.camera.proj[0, 0], inputs.camera.proj[1, 1]
+    q = inputs.far / (inputs.far - inputs.near)
     rows = [
         (width, height, 1 / width, 1 / height),
         (ao_width, ao_height, 1 / ao_width, 1 / ao_height),
@@ -47,6 +59,8 @@ def constants(size: tuple[int, int], ao_size: tuple[int, int], method: AoMethod,
         (far_start, far_end, 0, 0),
         (parameters.blur_tolerance, 2, 0, 0),
         (*view[:3, 0], 0), (*view[:3, 1], 0), (*view[:3, 2], 0),
+        (inputs.near * q / 2, (q + 1) / 2, 0, 0),
+        (2 / (width * px), 2 / (height * py), (1 / width - 1) / px, (1 / height - 1) / py),
     ]
     return np.asarray(rows, np.float32).tobytes()
 
@@ -65,9 +79,10 @@ class AoChain:
         self.ao_size = ao_size = (-(-width // scale), -(-height // scale))
         self._resources: list[Any] = []
 
-        def texture(size, components, data=None):
-            made = ctx.texture(size, components, data, dtype="f4")
+        def texture(size, components, data=None, dtype="f4"):
+            made = ctx.texture(size, components, data, dtype=dtype)
             made.filter = (ctx.NEAREST, ctx.NEAREST)
+            made.repeat_x = made.repeat_y = False   # gathers clamp at the edges
             self._resources.append(made)
             return made
 
@@ -84,10 +99,12 @@ class AoChain:
             "gbufferTexture": texture(self.size, 4, gl_gbuffer.tobytes()),
             "positionTexture": texture(ao_size, 4),
             "normalTexture": texture(ao_size, 4),
+            "viewDepthTexture": texture(ao_size, 1),
         }
-        self._ao = texture(ao_size, 2)         # (visibility, view depth)
-        self._ao_other = texture(ao_size, 2)
-        self._output = texture(self.size, 1)
+        self._dtype = "f2" if method.half_float else "f4"
+        self._ao = texture(ao_size, 2, dtype=self._dtype)   # (visibility, view depth)
+        self._ao_other = texture(ao_size, 2, dtype=self._dtype)
+        self._output = texture(self.size, 1, dtype=self._dtype)
         self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
         self._resources.append(self._constants)
         self._passes = self._build_passes(target)
@@ -96,22 +113,25 @@ class AoChain:
         """(program, framebuffer, textures, vertex array) in draw order."""
         m = self.method
         t = self.textures
-        geometry = {"positionTexture": t["positionTexture"], "normalTexture": t["normalTexture"]}
-        steps = [
-            ("prepare.ps.hlsl", {}, target(t["positionTexture"], t["normalTexture"]),
-             {"depthTexture": t["depthTexture"], "gbufferTexture": t["gbufferTexture"]}),
-            (KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry),
-        ]
-        normals = {"normalTexture": t["normalTexture"]}
+        source = {"depthTexture": t["depthTexture"], "gbufferTexture": t["gbufferTexture"]}
+        prepared = {"positionTexture": t["positionTexture"], "normalTexture": t["normalTexture"]}
+        view_z = {"viewDepthTexture": t["viewDepthTexture"], "gbufferTexture": t["gbufferTexture"]}
+        geometry = {"prepared": prepared, "direct": source, "view-z": view_z}[m.positions]
+        steps = {"prepared": [("prepare.ps.hlsl", m.pass_defines(),
+                               target(t["positionTexture"], t["normalTexture"]), source)],
+                 "direct": [],
+                 "view-z": [("prepare_depth.ps.hlsl", m.pass_defines(),
+                             target(t["viewDepthTexture"]), source)]}[m.positions]
+        steps.append((KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry))
         if m.blur:
             steps += [
-                ("blur.ps.hlsl", {"BLUR_AXIS": 0}, target(self._ao_other),
-                 {"aoTexture": self._ao, **normals}),
-                ("blur.ps.hlsl", {"BLUR_AXIS": 1}, target(self._ao),
-                 {"aoTexture": self._ao_other, **normals}),
-            ]
-        steps.append(("upsample.ps.hlsl", {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample)},
-                      target(self._output),
+                ("blur.ps.hlsl", {"BLUR_AXIS": axis, **m.pass_defines()}, target(written),
+                 {"aoTexture": read, **geometry})
+                for axis, read, written in ((0, self._ao, self._ao_other),
+                                            (1, self._ao_other, self._ao))]
+        upsample = {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample),
+                    "UPSAMPLE_GATHER": int(m.gather), **m.pass_defines()}
+        steps.append(("upsample.ps.hlsl", upsample, target(self._output),
                       {"aoTexture": self._ao, "depthTexture": t["depthTexture"]}))
         passes = []
         for pixel, defines, framebuffer, textures in steps:
@@ -167,14 +187,14 @@ class AoChain:
     def result(self) -> np.ndarray:
         """(H, W) visibility, row 0 at the top."""
         width, height = self.size
-        data = np.frombuffer(self._output.read(), np.float32).reshape(height, width)
-        return data[::-1].copy()
+        data = np.frombuffer(self._output.read(), self._dtype).reshape(height, width)
+        return data[::-1].astype(np.float32)
 
     def ao_target(self) -> np.ndarray:
         """(h, w) AO-resolution output of the last pass before upsampling, row 0 at the top."""
         width, height = self.ao_size
-        data = np.frombuffer(self._ao.read(), np.float32).reshape(height, width, 2)
-        return data[::-1, :, 0].copy()
+        data = np.frombuffer(self._ao.read(), self._dtype).reshape(height, width, 2)
+        return data[::-1, :, 0].astype(np.float32)
 
     def release(self) -> None:
         for resource in reversed(self._resources):

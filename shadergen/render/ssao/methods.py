@@ -15,6 +15,9 @@ from shadergen.render.registry import RendererOption
 
 ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
 KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
+# common.hlsli POSITION_SOURCE: prepared view positions and normals (RGBA32F each), the
+# full-resolution window depth and G-buffer read directly, or prepared view z (R32F)
+POSITIONS = {"prepared": 0, "direct": 1, "view-z": 2}
 
 
 @dataclass(frozen=True)
@@ -32,9 +35,18 @@ class AoMethod:
     scale: int = 2               # AO resolution = full / scale
     blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
+    # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
+    positions: str = "prepared"  # what the kernels read per sample (POSITIONS, chain.py)
+    half_float: bool = False     # AO targets and output 16-bit float (else 32-bit)
+    gather: bool = False         # bilateral upsampling reads its four texels by gathers
+
+    def pass_defines(self) -> dict[str, int]:
+        """The defines every AO-resolution pass shares."""
+        return {"POSITION_SOURCE": POSITIONS[self.positions], "AO_SCALE": self.scale}
 
     def kernel_defines(self) -> dict[str, int]:
-        defines = {"ACOS_MODE": ACOS_MODES[self.acos], "ROTATIONS": self.rotations}
+        defines = {"ACOS_MODE": ACOS_MODES[self.acos], "ROTATIONS": self.rotations,
+                   **self.pass_defines()}
         if self.kernel == "angle":
             defines |= {"PAIRS": self.pairs, "USE_NORMALS": int(self.normals)}
         else:

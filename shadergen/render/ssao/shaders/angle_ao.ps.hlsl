@@ -25,9 +25,6 @@
 #define USE_NORMALS 0
 #endif
 
-Texture2D<float4> positionTexture : register(t0);
-Texture2D<float4> normalTexture : register(t1);
-
 // The pink point for far sample `far`, given the valid sample `valid` of its pair.
 float3 planePoint(float3 p, float3 valid, float3 far)
 {
@@ -56,7 +53,7 @@ float cosineTo(float3 p, float3 s, float3 v)
 float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
-    float4 center = positionTexture.Load(int3(texel, 0));
+    float4 center = aoPosition(texel);
     if (center.w <= 0.0f)
         return float2(1.0f, 0.0f);
     float3 p = center.xyz;
@@ -65,7 +62,7 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
                                aoRadius.z, aoRadius.y);
     float rotation = fmod(rotationIndex(texel), float(ROTATIONS)) / float(ROTATIONS);
 #if USE_NORMALS
-    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+    float3 n = aoNormal(texel);
 #endif
     float total = 0.0f;
     float weights = 0.0f;
@@ -76,8 +73,8 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         float2 direction = float2(cos(angle), sin(angle));
         float distance = 0.15f + 0.85f * frac(0.5f + 0.618034f * float(k));
         int2 offset = int2(round(direction * max(distance * radiusPixels, 1.0f)));
-        float4 a = loadPosition(positionTexture, texel + offset);
-        float4 b = loadPosition(positionTexture, texel - offset);
+        float4 a = aoPosition(texel + offset);
+        float4 b = aoPosition(texel - offset);
         float farA = farness(a, p);
         float farB = farness(b, p);
         float weight = (farA >= 1.0f ? 0.0f : 0.5f) + (farB >= 1.0f ? 0.0f : 0.5f);

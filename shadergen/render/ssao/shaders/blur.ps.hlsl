@@ -12,8 +12,7 @@
 #define BLUR_AXIS 0
 #endif
 
-Texture2D<float2> aoTexture : register(t0);
-Texture2D<float4> normalTexture : register(t1);
+Texture2D<float2> aoTexture : register(t4);
 
 float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
@@ -22,7 +21,7 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     if (center.y <= 0.0f)
         return center;
     float3 p = aoViewPosition(texel, center.y);
-    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+    float3 n = aoNormal(texel);
     float tolerance = 1.0f / (blurParams.x * center.y);
     int2 step = BLUR_AXIS == 0 ? int2(1, 0) : int2(0, 1);
     float total = 0.0f;

@@ -22,6 +22,22 @@
 #define ACOS_MODE ACOS_EXACT
 #endif
 
+// Where the AO-resolution passes read positions and normals (POSITION_SOURCE):
+#define PREPARED_POSITIONS 0  // prepare.ps.hlsl's targets (positionTexture, normalTexture)
+#define WINDOW_DEPTH       1  // the full-resolution depth and G-buffer themselves (the texels
+                              // prepare.ps.hlsl would copy, rebuilt here): no prepare pass
+#define VIEW_DEPTH         2  // prepare_depth.ps.hlsl's view z (viewDepthTexture, one float
+                              // per texel), normals from the G-buffer
+#ifndef POSITION_SOURCE
+#define POSITION_SOURCE PREPARED_POSITIONS
+#endif
+
+// Full resolution / AO resolution (aoRadius.w too): a define, so dividing a texel by it
+// is a shift or a multiply, not a per-pixel integer division (slow on a CPU's vectors).
+#ifndef AO_SCALE
+#define AO_SCALE 2
+#endif
+
 cbuffer SsaoConstants : register(b0)
 {
     float4 sourceSize;   // xy: full-resolution size in pixels; zw: 1 / size
@@ -36,32 +52,74 @@ cbuffer SsaoConstants : register(b0)
     float4 viewX;        // xyz: column 0 of the world -> view matrix (for G-buffer normals)
     float4 viewY;        // xyz: column 1
     float4 viewZ;        // xyz: column 2
+    float4 depthToView;  // x: near q / 2, y: (q + 1) / 2 with q = far / (far - near):
+                         // view z = x / (y - window depth); zw: unused
+    float4 texelToView;  // xy: 2 / (size proj), zw: (1 / size - 1) / proj: a full-resolution
+                         // texel's view xy / z = texel * xy + zw
 };
 
-// A position target's texel: xyz the view-space position, w = 1 where geometry is.
-float4 loadPosition(Texture2D<float4> positions, int2 texel)
-{
-    if (any(texel < int2(0, 0)) || any(texel >= int2(aoSize.xy)))
-        return float4(0.0f, 0.0f, 0.0f, 0.0f);
-    return positions.Load(int3(texel, 0));
-}
 
-// View-space z of GL window depth `depth` (a D3D left-handed perspective).
+Texture2D<float4> positionTexture : register(t0);   // prepare: view position, w = covered
+Texture2D<float4> normalTexture : register(t1);     // prepare: view normal
+Texture2D<float> depthTexture : register(t2);       // full resolution: GL window depth
+Texture2D<float4> gbufferTexture : register(t3);    // full resolution: xyz encoded normal
+Texture2D<float> viewDepthTexture : register(t5);   // prepare_depth: view z, 0 off geometry
+
+// View-space z of GL window depth `depth` (a D3D left-handed perspective, z/w = 2 d - 1):
+// one division, the rest folded into constants (chain.py), as every sample rebuilds it.
 float viewDepth(float depth)
 {
-    float near = projection.z;
-    float far = projection.w;
-    float q = far / (far - near);
-    float ndcZ = 2.0f * depth - 1.0f;
-    return near * q / (q - ndcZ);
+    return depthToView.x / (depthToView.y - depth);
 }
 
 // View-space position of the full-resolution texel `texel` at window depth `depth`.
 float3 viewPosition(int2 texel, float depth)
 {
-    float2 ndc = (float2(texel) + 0.5f) * sourceSize.zw * 2.0f - 1.0f;
     float z = viewDepth(depth);
-    return float3(ndc.x * z / projection.x, ndc.y * z / projection.y, z);
+    return float3((float2(texel) * texelToView.xy + texelToView.zw) * z, z);
+}
+
+// The full-resolution texel AO texel `texel` stands for: its block's lower-left corner.
+int2 sourceTexel(int2 texel)
+{
+    return min(texel * AO_SCALE, int2(sourceSize.xy) - 1);
+}
+
+// View-space normal from the G-buffer's encoded world normal.
+float3 gbufferViewNormal(int2 source)
+{
+    float3 worldNormal = gbufferTexture.Load(int3(source, 0)).xyz * 2.0f - 1.0f;
+    float3 n = float3(dot(worldNormal, viewX.xyz), dot(worldNormal, viewY.xyz),
+                      dot(worldNormal, viewZ.xyz));
+    return normalize(n + float3(0.0f, 0.0f, -1e-6f));
+}
+
+// AO texel `texel`'s view-space position, w = 1 where geometry is (0 off-screen).
+float4 aoPosition(int2 texel)
+{
+    if (any(texel < int2(0, 0)) || any(texel >= int2(aoSize.xy)))
+        return float4(0.0f, 0.0f, 0.0f, 0.0f);
+#if POSITION_SOURCE == WINDOW_DEPTH
+    int2 source = sourceTexel(texel);
+    float depth = depthTexture.Load(int3(source, 0));
+    return float4(viewPosition(source, depth), depth < 1.0f ? 1.0f : 0.0f);
+#elif POSITION_SOURCE == VIEW_DEPTH
+    float z = viewDepthTexture.Load(int3(texel, 0));
+    float2 xy = float2(sourceTexel(texel)) * texelToView.xy + texelToView.zw;
+    return float4(xy * z, z, z > 0.0f ? 1.0f : 0.0f);
+#else
+    return positionTexture.Load(int3(texel, 0));
+#endif
+}
+
+// AO texel `texel`'s view-space normal (unit).
+float3 aoNormal(int2 texel)
+{
+#if POSITION_SOURCE != PREPARED_POSITIONS
+    return gbufferViewNormal(sourceTexel(texel));
+#else
+    return normalTexture.Load(int3(texel, 0)).xyz;
+#endif
 }
 
 // View-space position of AO texel `texel` at view depth `z`: the full-resolution texel
@@ -69,8 +127,7 @@ float3 viewPosition(int2 texel, float depth)
 // only the depth the AO kernels store beside the AO.
 float3 aoViewPosition(int2 texel, float z)
 {
-    float2 ndc = (float2(texel * int(aoRadius.w)) + 0.5f) * sourceSize.zw * 2.0f - 1.0f;
-    return float3(ndc.x * z / projection.x, ndc.y * z / projection.y, z);
+    return float3((float2(texel * AO_SCALE) * texelToView.xy + texelToView.zw) * z, z);
 }
 
 // The 4x4 block's rotation index, 0..15, in Bayer order (neighbours differ most).

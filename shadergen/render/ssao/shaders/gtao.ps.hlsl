@@ -23,9 +23,6 @@
 #define ROTATIONS 16
 #endif
 
-Texture2D<float4> positionTexture : register(t0);
-Texture2D<float4> normalTexture : register(t1);
-
 // The cosine of the highest horizon on one side, starting from the tangent limit.
 float horizonCosine(int2 texel, float2 direction, float radiusPixels, float jitter,
                     float3 p, float3 v, float limit)
@@ -36,7 +33,7 @@ float horizonCosine(int2 texel, float2 direction, float radiusPixels, float jitt
     {
         float t = (float(j) + jitter) / float(STEPS);
         float2 offset = direction * max(t * t * radiusPixels, float(j + 1));
-        float4 s = loadPosition(positionTexture, texel + int2(round(offset)));
+        float4 s = aoPosition(texel + int2(round(offset)));
         float3 d = s.xyz - p;
         float distance2 = dot(d, d);
         float c = dot(d, v) * rsqrt(max(distance2, 1e-12f));
@@ -49,12 +46,12 @@ float horizonCosine(int2 texel, float2 direction, float radiusPixels, float jitt
 float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
-    float4 center = positionTexture.Load(int3(texel, 0));
+    float4 center = aoPosition(texel);
     if (center.w <= 0.0f)
         return float2(1.0f, 0.0f);
     float3 p = center.xyz;
     float3 v = normalize(-p);
-    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+    float3 n = aoNormal(texel);
     float radiusPixels = clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / p.z,
                                aoRadius.z, aoRadius.y);
     float index = fmod(rotationIndex(texel), float(ROTATIONS));
