@@ -159,6 +159,34 @@ def test_shadergen_translation_computes_what_spirv_cross_does(contact, name):
     assert np.abs(ours - oracle).max() < 1e-4 and ours.min() < 0.8
 
 
+@pytest.mark.parametrize("layout", [{"positions": "view-z"}, {"positions": "direct"},
+                                    {"gather": True}])
+def test_layout_knobs_change_the_cost_not_the_ao(contact, layout):
+    """32-bit layouts read the same texels through other paths: the same AO to float rounding
+    (a chain with normals, the plane-weighted blur and bilateral upsampling uses them all)."""
+    from dataclasses import replace
+
+    from shadergen.render.ssao.chain import run_chain
+
+    method = METHODS["poly-normals-blur"]
+    laid_out = run_chain(replace(method, **layout), PARAMETERS, contact.chain)
+    reference = run_chain(method, PARAMETERS, contact.chain)
+    assert np.abs(laid_out - reference).max() < 1e-5 and reference.min() < 0.8
+
+
+@pytest.mark.parametrize("name", ["exact-lean", "gtao-lite-lean", "gtao-lean"])
+def test_lean_methods_compute_what_their_default_layout_does(contact, name):
+    """The fast layouts are not other methods: 16-bit targets and normals change the AO by
+    their rounding only (about 1e-3; the methods differ from each other by 1e-2 and more)."""
+    from shadergen.render.ssao.chain import run_chain
+
+    method = METHODS[name]
+    lean = run_chain(method, PARAMETERS, contact.chain)
+    reference = run_chain(method.default_layout(), PARAMETERS, contact.chain)
+    difference = np.abs(lean - reference)
+    assert difference.max() < 1e-2 and difference.mean() < 2e-3 and reference.min() < 0.8
+
+
 def test_every_method_is_finite_and_open_floor_is_unoccluded(contact):
     height, width = contact.covered.shape
     for name, method in METHODS.items():

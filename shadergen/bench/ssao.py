@@ -19,8 +19,9 @@ from pathlib import Path
 
 from shadergen.bench.base import Benchmark, BenchResult
 
-COLUMNS = ["variant", "ms", "ms_min", "wall_ms", "rmse", "bias", "rmse_power_fit", "exponent",
-           "nonfinite", "rmse_vs_exact", "samples", "resolution", "blur"]
+COLUMNS = ["variant", "ms", "ms_min", "wall_ms", "wall_min", "cpu_ms", "rmse", "bias",
+           "rmse_power_fit", "exponent", "nonfinite", "rmse_vs_exact", "samples", "resolution",
+           "blur"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -98,7 +99,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     chains = {n: AoChain(METHODS[n], parameters, buffers.chain, translator) for n in names}
     try:
         times: dict[str, list[float]] = {n: [] for n in names}
-        walls: dict[str, list[float]] = {n: [] for n in names}
+        walls: dict[str, list[tuple[float, float]]] = {n: [] for n in names}
         for chain in chains.values():
             chain.timed(frames=1, warmup=2)
         for _ in range(args.frames):
@@ -118,7 +119,10 @@ def run(args: argparse.Namespace) -> BenchResult:
         found = errors(outputs[name], reference, buffers.covered)
         versus = errors(outputs[name], outputs["exact"], buffers.covered)["rmse"]
         rows.append({"variant": name, "ms": statistics.median(times[name]),
-                     "ms_min": min(times[name]), "wall_ms": statistics.median(walls[name]),
+                     "ms_min": min(times[name]),
+                     "wall_ms": statistics.median(w for w, _ in walls[name]),
+                     "wall_min": min(w for w, _ in walls[name]),
+                     "cpu_ms": statistics.median(c for _, c in walls[name]),
                      **found,
                      "rmse_vs_exact": versus, "samples": method.samples(),
                      "resolution": f"1/{method.scale}" if method.scale > 1 else "full",
@@ -129,10 +133,14 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"({'traced now' if traced else 'cached'}: {cache_file})",
              f"HLSL -> GLSL: {translator}",
              f"ms: GPU time of the whole chain (GL timer queries), median of {args.frames} "
-             "(ms_min: the fastest, what contention least disturbs); wall_ms: median wall "
-             "time of the chain drawn and finished (llvmpipe stamps a timer query's end "
-             "before its last draws are shaded, so ms undercounts there); "
-             f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
+             "(ms_min: the fastest, what contention least disturbs); wall_ms / wall_min: "
+             "median / fastest wall time of the chain drawn and finished (llvmpipe stamps a "
+             "timer query's end before its last draws are shaded, so ms undercounts there); "
+             "cpu_ms: median CPU time of this process over the same frames (llvmpipe's "
+             "threads run in it: the chain's work, which a shared machine's other load does "
+             "not stretch; on free cores the wall time is about cpu_ms / threads); "
+             f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores, "
+             f"LP_NUM_THREADS {os.environ.get('LP_NUM_THREADS', 'unset (one per core)')}"]
     return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene),
                         "radius": parameters.radius, "rays": args.rays,
@@ -141,14 +149,20 @@ def run(args: argparse.Namespace) -> BenchResult:
 
 
 def plot(result: BenchResult, path: Path) -> None:
-    """Time against RMSE, one point per variant, the Pareto front drawn through."""
+    """Time against RMSE, one point per variant, the Pareto front drawn through.
+
+    Time is the chain's CPU time (`cpu_ms`, what the shared machine's load disturbs
+    least; the wall time on free cores is about it over the rasteriser's threads),
+    falling back to the timer-query `ms` for results written before it existed.
+    """
     import matplotlib
     import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = sorted(result.rows, key=lambda r: (r["ms"], r["rmse"]))
+    key = "cpu_ms" if all(r.get("cpu_ms") is not None for r in result.rows) else "ms"
+    rows = sorted(result.rows, key=lambda r: (r[key], r["rmse"]))
     front, best = [], float("inf")
     for row in rows:
         if row["rmse"] < best:
@@ -158,19 +172,17 @@ def plot(result: BenchResult, path: Path) -> None:
     for row in rows:
         article = row["variant"] in ("exact", "linear", "quadratic")
         color = "tab:red" if article else "tab:blue"
-        axes.scatter(row["ms"], row["rmse"], color=color, zorder=3)
-        if row.get("ms_min") is not None:  # fastest frame .. median
-            axes.plot([row["ms_min"], row["ms"]], [row["rmse"]] * 2, color=color, alpha=0.4,
-                      linewidth=1, zorder=2)
-        axes.annotate(row["variant"], (row["ms"], row["rmse"]), fontsize=7,
+        axes.scatter(row[key], row["rmse"], color=color, zorder=3)
+        axes.annotate(row["variant"], (row[key], row["rmse"]), fontsize=7,
                       xytext=(4, 3), textcoords="offset points")
-    axes.plot([r["ms"] for r in front], [r["rmse"] for r in front], "--", color="grey",
+    axes.plot([r[key] for r in front], [r["rmse"] for r in front], "--", color="grey",
               label="Pareto front", zorder=2)
     size = "x".join(str(v) for v in result.extra.get("size", []))
     axes.set_xscale("log")
     axes.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     axes.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    axes.set_xlabel(f"GPU ms at {size}: median, line from the fastest frame "
+    what = "CPU ms of the chain, median" if key == "cpu_ms" else "GPU ms, median"
+    axes.set_xlabel(f"{what} at {size} "
                     f"({result.device.get('gl_renderer', '').split(' (')[0]})")
     axes.set_ylabel("RMSE against ray-traced AO")
     axes.set_title("SSAO: time against error (red: the article's recipe)")

@@ -10,8 +10,8 @@ A method's layout knobs change what the chain costs, not what it computes (teste
 to the 16-bit rounding): `positions` "prepared" has a prepare pass write view
 positions and normals (RGBA32F each), "direct" has the kernels and the blur rebuild
 them from the full-resolution depth and G-buffer texels that pass would copy (no
-prepare pass), "view-z" has a prepare pass write view z alone (R32F, x and y
-rebuilt from the texel, normals from the G-buffer); `half_float` makes the AO
+prepare pass), "view-z" has a prepare pass write view z (R32F, x and y rebuilt
+from the texel) and the normals; `half_float` makes the AO
 targets RG16F and the output R16F (llvmpipe writes 32-bit float targets several
 times slower); `gather` has the bilateral upsampling read its four AO texels with
 two gathers.
@@ -98,7 +98,7 @@ class AoChain:
             "depthTexture": texture(self.size, 1, gl_depth.tobytes()),
             "gbufferTexture": texture(self.size, 4, gl_gbuffer.tobytes()),
             "positionTexture": texture(ao_size, 4),
-            "normalTexture": texture(ao_size, 4),
+            "normalTexture": texture(ao_size, 4, dtype="f2" if method.half_float else "f4"),
             "viewDepthTexture": texture(ao_size, 1),
         }
         self._dtype = "f2" if method.half_float else "f4"
@@ -115,17 +115,19 @@ class AoChain:
         t = self.textures
         source = {"depthTexture": t["depthTexture"], "gbufferTexture": t["gbufferTexture"]}
         prepared = {"positionTexture": t["positionTexture"], "normalTexture": t["normalTexture"]}
-        view_z = {"viewDepthTexture": t["viewDepthTexture"], "gbufferTexture": t["gbufferTexture"]}
+        view_z = {"viewDepthTexture": t["viewDepthTexture"], "normalTexture": t["normalTexture"]}
         geometry = {"prepared": prepared, "direct": source, "view-z": view_z}[m.positions]
         steps = {"prepared": [("prepare.ps.hlsl", m.pass_defines(),
                                target(t["positionTexture"], t["normalTexture"]), source)],
                  "direct": [],
                  "view-z": [("prepare_depth.ps.hlsl", m.pass_defines(),
-                             target(t["viewDepthTexture"]), source)]}[m.positions]
+                             target(t["viewDepthTexture"], t["normalTexture"]), source)],
+                 }[m.positions]
         steps.append((KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry))
         if m.blur:
             steps += [
-                ("blur.ps.hlsl", {"BLUR_AXIS": axis, **m.pass_defines()}, target(written),
+                ("blur.ps.hlsl", {"BLUR_AXIS": axis, "BLUR_PLANE": int(m.blur_plane),
+                                  **m.pass_defines()}, target(written),
                  {"aoTexture": read, **geometry})
                 for axis, read, written in ((0, self._ao, self._ao_other),
                                             (1, self._ao_other, self._ao))]
@@ -163,22 +165,24 @@ class AoChain:
             times.append(query.elapsed / 1e6)
         return times
 
-    def wall(self, frames: int = 7) -> list[float]:
-        """Wall-clock milliseconds of the chain drawn and finished (glFinish), one per frame.
+    def wall(self, frames: int = 7) -> list[tuple[float, float]]:
+        """(wall, CPU) milliseconds of the chain drawn and finished (glFinish), one per frame.
 
         On llvmpipe a timer query's end is stamped before the last draws are shaded,
         so the GPU time undercounts; the wall time includes them (and the CPU's draw
-        submission, which is small beside them here).
+        submission, which is small beside them here).  The CPU time is this process's
+        (llvmpipe's rasteriser threads run in it): the work itself, which other
+        processes on a shared machine do not stretch as they stretch the wall time.
         """
         import time
 
         self.ctx.finish()
         times = []
         for _ in range(frames):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             self.run()
             self.ctx.finish()
-            times.append((time.perf_counter() - start) * 1e3)
+            times.append(((time.perf_counter() - start) * 1e3, (time.process_time() - cpu) * 1e3))
         return times
 
     def median_ms(self, frames: int = 7) -> float:

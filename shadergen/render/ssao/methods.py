@@ -34,11 +34,17 @@ class AoMethod:
     rotations: int = 16          # pattern rotations over the 4x4 block (1, 2, 4, 8 or 16)
     scale: int = 2               # AO resolution = full / scale
     blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
+    blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
     # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
     positions: str = "prepared"  # what the kernels read per sample (POSITIONS, chain.py)
-    half_float: bool = False     # AO targets and output 16-bit float (else 32-bit)
+    half_float: bool = False     # AO targets, normals and output 16-bit float (else 32-bit)
     gather: bool = False         # bilateral upsampling reads its four texels by gathers
+
+    def default_layout(self) -> AoMethod:
+        """This chain with the layout knobs at their defaults: the reference it must match."""
+        return replace(self, name=f"{self.name} (default layout)", positions="prepared",
+                       half_float=False, gather=False)
 
     def pass_defines(self) -> dict[str, int]:
         """The defines every AO-resolution pass shares."""
@@ -77,6 +83,7 @@ class AoParameters:
 
 _ARTICLE = AoMethod("exact")
 _FILTERED = {"blur": True, "bilateral_upsample": True}
+_LEAN = {"positions": "view-z", "half_float": True}
 
 METHODS: dict[str, AoMethod] = {m.name: m for m in (
     _ARTICLE,
@@ -97,7 +104,16 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-2x4", kernel="gtao", acos="polynomial", steps=4, **_FILTERED),
     AoMethod("gtao-2x8", kernel="gtao", acos="polynomial", steps=8, **_FILTERED),
     AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
+    # the same AO (to the 16-bit rounding) laid out for a CPU rasteriser: one-float view z
+    # per sample, 16-bit targets; the gtao ones blur by depth and upsample nearest
+    replace(_ARTICLE, name="exact-lean", **_LEAN),
+    AoMethod("gtao-lite-lean", kernel="gtao", acos="polynomial", steps=2, **_LEAN),
+    AoMethod("gtao-lean", kernel="gtao", acos="polynomial", blur=True, blur_plane=False,
+             **_LEAN),
+    AoMethod("gtao-2x4-lean", kernel="gtao", acos="polynomial", steps=4, blur=True,
+             blur_plane=False, **_LEAN),
 )}
+
 
 
 def ao_choice(text: str) -> str:

@@ -38,10 +38,9 @@ float3 planePoint(float3 p, float3 valid, float3 far)
 // How far a sample is: 0 near, 1 fully replaced (also off-screen and background).
 float farness(float4 sample, float3 p)
 {
-    if (sample.w <= 0.0f)
-        return 1.0f;
     float difference = abs(sample.z - p.z);
-    return saturate((difference - farDepth.x) / max(farDepth.y - farDepth.x, 1e-6f));
+    float far = saturate((difference - farDepth.x) / max(farDepth.y - farDepth.x, 1e-6f));
+    return sample.w <= 0.0f ? 1.0f : far;
 }
 
 float cosineTo(float3 p, float3 s, float3 v)
@@ -77,15 +76,13 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         float4 b = aoPosition(texel - offset);
         float farA = farness(a, p);
         float farB = farness(b, p);
+        // a pair of two far samples weighs 0 (its AO, finite, adds nothing); selects, not
+        // branches, as a CPU's vectors run both sides of a branch anyway
         float weight = (farA >= 1.0f ? 0.0f : 0.5f) + (farB >= 1.0f ? 0.0f : 0.5f);
-        if (weight <= 0.0f)
-            continue;
-        float3 sa = a.xyz;
-        float3 sb = b.xyz;
-        if (farA >= farB)
-            sa = farA > 0.0f ? lerp(a.xyz, planePoint(p, b.xyz, a.xyz), farA) : a.xyz;
-        else
-            sb = lerp(b.xyz, planePoint(p, a.xyz, b.xyz), farB);
+        float3 pinkA = lerp(a.xyz, planePoint(p, b.xyz, a.xyz), farA);
+        float3 pinkB = lerp(b.xyz, planePoint(p, a.xyz, b.xyz), farB);
+        float3 sa = farA >= farB && farA > 0.0f ? pinkA : a.xyz;
+        float3 sb = farA >= farB ? b.xyz : pinkB;
         float cosA = cosineTo(p, sa, v);
         float cosB = cosineTo(p, sb, v);
 #if USE_NORMALS

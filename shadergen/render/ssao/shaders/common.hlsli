@@ -27,7 +27,7 @@
 #define WINDOW_DEPTH       1  // the full-resolution depth and G-buffer themselves (the texels
                               // prepare.ps.hlsl would copy, rebuilt here): no prepare pass
 #define VIEW_DEPTH         2  // prepare_depth.ps.hlsl's view z (viewDepthTexture, one float
-                              // per texel), normals from the G-buffer
+                              // per texel) and its normals (normalTexture)
 #ifndef POSITION_SOURCE
 #define POSITION_SOURCE PREPARED_POSITIONS
 #endif
@@ -94,28 +94,30 @@ float3 gbufferViewNormal(int2 source)
     return normalize(n + float3(0.0f, 0.0f, -1e-6f));
 }
 
-// AO texel `texel`'s view-space position, w = 1 where geometry is (0 off-screen).
+// AO texel `texel`'s view-space position, w = 1 where geometry is (0 off-screen).  Off-screen
+// texels read the clamped one and are then zeroed by a select, not a branch: on a CPU's
+// vectors a branch in every sample costs as much as the read.
 float4 aoPosition(int2 texel)
 {
-    if (any(texel < int2(0, 0)) || any(texel >= int2(aoSize.xy)))
-        return float4(0.0f, 0.0f, 0.0f, 0.0f);
+    int2 clamped = clamp(texel, int2(0, 0), int2(aoSize.xy) - 1);
 #if POSITION_SOURCE == WINDOW_DEPTH
-    int2 source = sourceTexel(texel);
+    int2 source = sourceTexel(clamped);
     float depth = depthTexture.Load(int3(source, 0));
-    return float4(viewPosition(source, depth), depth < 1.0f ? 1.0f : 0.0f);
+    float4 position = float4(viewPosition(source, depth), depth < 1.0f ? 1.0f : 0.0f);
 #elif POSITION_SOURCE == VIEW_DEPTH
-    float z = viewDepthTexture.Load(int3(texel, 0));
-    float2 xy = float2(sourceTexel(texel)) * texelToView.xy + texelToView.zw;
-    return float4(xy * z, z, z > 0.0f ? 1.0f : 0.0f);
+    float z = viewDepthTexture.Load(int3(clamped, 0));
+    float2 xy = float2(sourceTexel(clamped)) * texelToView.xy + texelToView.zw;
+    float4 position = float4(xy * z, z, z > 0.0f ? 1.0f : 0.0f);
 #else
-    return positionTexture.Load(int3(texel, 0));
+    float4 position = positionTexture.Load(int3(clamped, 0));
 #endif
+    return all(clamped == texel) ? position : float4(0.0f, 0.0f, 0.0f, 0.0f);
 }
 
 // AO texel `texel`'s view-space normal (unit).
 float3 aoNormal(int2 texel)
 {
-#if POSITION_SOURCE != PREPARED_POSITIONS
+#if POSITION_SOURCE == WINDOW_DEPTH
     return gbufferViewNormal(sourceTexel(texel));
 #else
     return normalTexture.Load(int3(texel, 0)).xyz;
