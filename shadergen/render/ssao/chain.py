@@ -120,8 +120,10 @@ class AoChain:
         steps = {"prepared": [("prepare.ps.hlsl", m.pass_defines(),
                                target(t["positionTexture"], t["normalTexture"]), source)],
                  "direct": [],
-                 "view-z": [("prepare_depth.ps.hlsl", m.pass_defines(),
-                             target(t["viewDepthTexture"], t["normalTexture"]), source)],
+                 "view-z": [("prepare_depth.ps.hlsl",
+                             {"PREPARE_NORMALS": int(m.needs_normals()), **m.pass_defines()},
+                             target(t["viewDepthTexture"],
+                                    *[t["normalTexture"]] * m.needs_normals()), source)],
                  }[m.positions]
         steps.append((KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry))
         if m.blur:

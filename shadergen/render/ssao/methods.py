@@ -46,6 +46,10 @@ class AoMethod:
         return replace(self, name=f"{self.name} (default layout)", positions="prepared",
                        half_float=False, gather=False)
 
+    def needs_normals(self) -> bool:
+        """Whether the kernel or the blur reads normals (else no pass need write them)."""
+        return self.kernel == "gtao" or self.normals or (self.blur and self.blur_plane)
+
     def pass_defines(self) -> dict[str, int]:
         """The defines every AO-resolution pass shares."""
         return {"POSITION_SOURCE": POSITIONS[self.positions], "AO_SCALE": self.scale}

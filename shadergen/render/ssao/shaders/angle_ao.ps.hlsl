@@ -65,24 +65,30 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 #endif
     float total = 0.0f;
     float weights = 0.0f;
+    // pair k at angle pi (k + rotation) / PAIRS: the first by one sine and cosine, the
+    // others turned from it (trigonometry is much of a CPU rasteriser's per-pixel cost)
+    float first = PI * rotation / float(PAIRS);
+    float2 direction = float2(cos(first), sin(first));
+    float2 turn = float2(cos(PI / float(PAIRS)), sin(PI / float(PAIRS)));
     [unroll]
     for (int k = 0; k < PAIRS; ++k)
     {
-        float angle = PI * (float(k) + rotation) / float(PAIRS);
-        float2 direction = float2(cos(angle), sin(angle));
         float distance = 0.15f + 0.85f * frac(0.5f + 0.618034f * float(k));
         int2 offset = int2(round(direction * max(distance * radiusPixels, 1.0f)));
         float4 a = aoPosition(texel + offset);
         float4 b = aoPosition(texel - offset);
         float farA = farness(a, p);
         float farB = farness(b, p);
-        // a pair of two far samples weighs 0 (its AO, finite, adds nothing); selects, not
-        // branches, as a CPU's vectors run both sides of a branch anyway
+        // a pair of two far samples weighs 0 (its AO, finite, adds nothing); the farther
+        // sample moves towards its pink point; selects, not branches, as a CPU's vectors
+        // run both sides of a branch anyway
         float weight = (farA >= 1.0f ? 0.0f : 0.5f) + (farB >= 1.0f ? 0.0f : 0.5f);
-        float3 pinkA = lerp(a.xyz, planePoint(p, b.xyz, a.xyz), farA);
-        float3 pinkB = lerp(b.xyz, planePoint(p, a.xyz, b.xyz), farB);
-        float3 sa = farA >= farB && farA > 0.0f ? pinkA : a.xyz;
-        float3 sb = farA >= farB ? b.xyz : pinkB;
+        bool aFarther = farA >= farB;
+        float3 farther = aFarther ? a.xyz : b.xyz;
+        float3 other = aFarther ? b.xyz : a.xyz;
+        float3 pink = lerp(farther, planePoint(p, other, farther), aFarther ? farA : farB);
+        float3 sa = aFarther && farA > 0.0f ? pink : a.xyz;
+        float3 sb = aFarther ? b.xyz : pink;
         float cosA = cosineTo(p, sa, v);
         float cosB = cosineTo(p, sb, v);
 #if USE_NORMALS
@@ -98,6 +104,8 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         float ao = min((acosApprox(cosA) + acosApprox(cosB)) / PI, 1.0f);
         total += weight * ao;
         weights += weight;
+        direction = float2(direction.x * turn.x - direction.y * turn.y,
+                           direction.x * turn.y + direction.y * turn.x);
     }
     return float2(weights > 0.0f ? total / weights : 1.0f, p.z);
 }

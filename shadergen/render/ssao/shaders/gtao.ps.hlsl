@@ -58,26 +58,39 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     float rotation = index / float(ROTATIONS);
     float jitter = frac(0.5f + 0.618034f * index);
     float visibility = 0.0f;
+    // slice s at angle pi (s + rotation) / SLICES: the first by one sine and cosine, the
+    // others turned from it (trigonometry is most of a CPU rasteriser's per-pixel cost)
+    float first = PI * rotation / float(SLICES);
+    float2 direction = float2(cos(first), sin(first));
+    float2 turn = float2(cos(PI / float(SLICES)), sin(PI / float(SLICES)));
     [unroll]
     for (int s = 0; s < SLICES; ++s)
     {
-        float angle = PI * (float(s) + rotation) / float(SLICES);
-        float2 direction = float2(cos(angle), sin(angle));
         float3 side = float3(direction, 0.0f) - v * dot(float3(direction, 0.0f), v);
         side = normalize(side);
         float3 axis = cross(v, side);
         float3 projected = n - axis * dot(n, axis);
         float length = sqrt(max(dot(projected, projected), 1e-12f));
         float cosN = saturate(dot(projected, v) / length);
-        float normalAngle = (dot(projected, side) >= 0.0f ? 1.0f : -1.0f) * acosApprox(cosN);
-        float sinN = sin(normalAngle);
-        float plus = horizonCosine(texel, direction, radiusPixels, jitter, p, v, -sinN);
-        float minus = horizonCosine(texel, -direction, radiusPixels, jitter, p, v, sinN);
+        // the normal's angle n from v on the slice (sign: towards `side`), by its sine
+        float sinN = (dot(projected, side) >= 0.0f ? 1.0f : -1.0f)
+                   * sqrt(saturate(1.0f - cosN * cosN));
+        float plus = clamp(horizonCosine(texel, direction, radiusPixels, jitter, p, v, -sinN),
+                           -1.0f, 1.0f);
+        float minus = clamp(horizonCosine(texel, -direction, radiusPixels, jitter, p, v, sinN),
+                            -1.0f, 1.0f);
         float h1 = acosApprox(plus);
         float h0 = -acosApprox(minus);
-        float arcs = (cosN + 2.0f * h0 * sinN - cos(2.0f * h0 - normalAngle))
-                   + (cosN + 2.0f * h1 * sinN - cos(2.0f * h1 - normalAngle));
+        // cos(2h - n) = cos 2h cos n + sin 2h sin n, from the horizons' cosines
+        float sin1 = sqrt(saturate(1.0f - plus * plus));
+        float sin0 = -sqrt(saturate(1.0f - minus * minus));
+        float arcs = (cosN + 2.0f * h0 * sinN
+                      - ((2.0f * minus * minus - 1.0f) * cosN + 2.0f * minus * sin0 * sinN))
+                   + (cosN + 2.0f * h1 * sinN
+                      - ((2.0f * plus * plus - 1.0f) * cosN + 2.0f * plus * sin1 * sinN));
         visibility += length * 0.25f * arcs;
+        direction = float2(direction.x * turn.x - direction.y * turn.y,
+                           direction.x * turn.y + direction.y * turn.x);
     }
     return float2(saturate(visibility / float(SLICES)), p.z);
 }
