@@ -304,13 +304,17 @@ def test_bench_ssao_bad_input_is_a_diagnostic_not_a_traceback(tmp_path, capsys):
 def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):
     out, plot = tmp_path / "ssao.json", tmp_path / "ssao.png"
     assert main(["bench", "ssao", "--scene", str(CONTACT), "--size", "64x36", "--rays", "16",
-                 "--frames", "5", "--methods", "exact,quadratic,gtao", "--cache-dir",
+                 "--frames", "5", "--methods", "exact,quadratic,gtao-lean", "--cache-dir",
                  str(tmp_path), "--json", str(out), "--plot", str(plot)]) == 0
     data = json.loads(out.read_text())
-    assert [r["variant"] for r in data["rows"]] == ["exact", "quadratic", "gtao"]
+    assert [r["variant"] for r in data["rows"]] == ["exact", "quadratic", "gtao-lean"]
     for row in data["rows"]:
         assert row["ms"] > 0 and 0 <= row["rmse"] < 1 and row["nonfinite"] == 0
-        assert {"bias", "rmse_power_fit"} <= set(row)
+        assert {"bias", "rmse_power_fit"} <= set(row) and row["cpu_ms"] > 0
+        assert row["wall_min"] <= row["wall_ms"]
+    assert [p["pass"] for p in data["rows"][2]["passes"]] == [
+        "prepare_depth", "gtao", "blur x", "blur y", "upsample"]
+    assert [p["pass"] for p in data["rows"][0]["passes"]] == ["prepare", "angle_ao", "upsample"]
     assert data["size"] == [64, 36] and "llvmpipe" in data["device"]["gl_renderer"].lower() \
         or data["device"]["gl_renderer"]
     assert plot.is_file() and "rmse" in capsys.readouterr().out

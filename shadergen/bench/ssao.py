@@ -106,8 +106,9 @@ def run(args: argparse.Namespace) -> BenchResult:
             for name, chain in chains.items():
                 times[name] += chain.timed(frames=1, warmup=0)
                 walls[name] += chain.wall(frames=1)
-        outputs = {}
+        outputs, passes = {}, {}
         for name, chain in chains.items():
+            passes[name] = chain.profile(frames=3)
             chain.run()
             outputs[name] = chain.result()
     finally:
@@ -126,7 +127,7 @@ def run(args: argparse.Namespace) -> BenchResult:
                      **found,
                      "rmse_vs_exact": versus, "samples": method.samples(),
                      "resolution": f"1/{method.scale}" if method.scale > 1 else "full",
-                     "blur": method.blur})
+                     "blur": method.blur, "passes": passes[name]})
     notes = [f"scene {args.scene} at {size[0]}x{size[1]}, AO radius {parameters.radius}; "
              f"{int(buffers.covered.sum())} covered pixels",
              f"truth: embree, {args.rays} cosine-weighted rays per pixel "
@@ -140,7 +141,11 @@ def run(args: argparse.Namespace) -> BenchResult:
              "threads run in it: the chain's work, which a shared machine's other load does "
              "not stretch; on free cores the wall time is about cpu_ms / threads); "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores, "
-             f"LP_NUM_THREADS {os.environ.get('LP_NUM_THREADS', 'unset (one per core)')}"]
+             f"LP_NUM_THREADS {os.environ.get('LP_NUM_THREADS', 'unset (one per core)')}",
+             "per pass, each drawn alone and finished (median of 3; JSON rows' `passes`), "
+             "CPU ms / wall ms:",
+             *(f"  {name}: " + ", ".join(f"{p['pass']} {p['cpu_ms']:.1f} / {p['wall_ms']:.1f}"
+                                         for p in passes[name]) for name in names)]
     return BenchResult("ssao", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene),
                         "radius": parameters.radius, "rays": args.rays,

@@ -138,21 +138,49 @@ class AoChain:
         steps.append(("upsample.ps.hlsl", upsample, target(self._output),
                       {"aoTexture": self._ao, "depthTexture": t["depthTexture"]}))
         passes = []
+        self.pass_names = []
         for pixel, defines, framebuffer, textures in steps:
             linked = program(self.ctx, pixel, defines, self.translator)
             vao = self.ctx.vertex_array(linked, [])
             self._resources.append(vao)
             passes.append((linked, framebuffer, textures, vao))
+            axis = {0: " x", 1: " y"}.get(defines.get("BLUR_AXIS"), "")
+            self.pass_names.append(pixel.removesuffix(".ps.hlsl") + axis)
         return passes
 
     def run(self) -> None:
         """Draw every pass once."""
+        for index in range(len(self._passes)):
+            self._draw(index)
+
+    def _draw(self, index: int) -> None:
         ctx = self.ctx
         ctx.disable(ctx.DEPTH_TEST | ctx.BLEND | ctx.CULL_FACE)
-        for linked, framebuffer, textures, vao in self._passes:
-            framebuffer.use()
-            bind(linked, self._constants, textures)
-            vao.render(ctx.TRIANGLES, vertices=3)
+        linked, framebuffer, textures, vao = self._passes[index]
+        framebuffer.use()
+        bind(linked, self._constants, textures)
+        vao.render(ctx.TRIANGLES, vertices=3)
+
+    def profile(self, frames: int = 5) -> list[dict[str, Any]]:
+        """Per pass, medians over `frames` of each drawn alone and finished: GPU (timer
+        query), wall and CPU milliseconds -- where the chain's time goes."""
+        import time
+
+        self.run()
+        self.ctx.finish()
+        query = self.ctx.query(time=True)
+        found: list[list[tuple[float, float, float]]] = [[] for _ in self._passes]
+        for _ in range(frames):
+            for index in range(len(self._passes)):
+                start, cpu = time.perf_counter(), time.process_time()
+                with query:
+                    self._draw(index)
+                self.ctx.finish()
+                found[index].append((query.elapsed / 1e6, (time.perf_counter() - start) * 1e3,
+                                     (time.process_time() - cpu) * 1e3))
+        return [{"pass": name, **{key: statistics.median(t[column] for t in times)
+                                  for column, key in enumerate(("ms", "wall_ms", "cpu_ms"))}}
+                for name, times in zip(self.pass_names, found, strict=True)]
 
     def timed(self, frames: int = 7, warmup: int = 2) -> list[float]:
         """GPU milliseconds of the whole chain, one per frame, after `warmup` frames."""
