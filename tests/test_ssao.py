@@ -313,7 +313,7 @@ def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):
         assert {"bias", "rmse_power_fit"} <= set(row) and row["cpu_ms"] > 0
         assert row["wall_min"] <= row["wall_ms"]
     assert [p["pass"] for p in data["rows"][2]["passes"]] == [
-        "prepare_depth", "gtao", "blur x", "blur y", "upsample"]
+        "gtao", "blur x", "blur y", "upsample"]
     assert [p["pass"] for p in data["rows"][0]["passes"]] == ["prepare", "angle_ao", "upsample"]
     assert data["size"] == [64, 36] and "llvmpipe" in data["device"]["gl_renderer"].lower() \
         or data["device"]["gl_renderer"]

@@ -87,7 +87,7 @@ class AoParameters:
 
 _ARTICLE = AoMethod("exact")
 _FILTERED = {"blur": True, "bilateral_upsample": True}
-_LEAN = {"positions": "view-z", "half_float": True}
+_LEAN = {"positions": "direct", "half_float": True}
 
 METHODS: dict[str, AoMethod] = {m.name: m for m in (
     _ARTICLE,
@@ -108,8 +108,9 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-2x4", kernel="gtao", acos="polynomial", steps=4, **_FILTERED),
     AoMethod("gtao-2x8", kernel="gtao", acos="polynomial", steps=8, **_FILTERED),
     AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
-    # the same AO (to the 16-bit rounding) laid out for a CPU rasteriser: one-float view z
-    # per sample, 16-bit targets; the gtao ones blur by depth and upsample nearest
+    # the same AO (to the 16-bit rounding) laid out for a CPU rasteriser: no prepare pass
+    # (samples read the depth itself), 16-bit targets; the gtao ones blur by depth and
+    # upsample nearest
     replace(_ARTICLE, name="exact-lean", **_LEAN),
     AoMethod("gtao-lite-lean", kernel="gtao", acos="polynomial", steps=2, **_LEAN),
     AoMethod("gtao-lean", kernel="gtao", acos="polynomial", blur=True, blur_plane=False,
