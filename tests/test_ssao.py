@@ -127,7 +127,7 @@ def _targets(chain: AoChain):
         return np.frombuffer(texture.read(), np.float32).reshape(height, width, components)
 
     return (read(chain.textures["positionTexture"], 4), read(chain.textures["normalTexture"], 4),
-            read(chain._ao, 2)[..., 0])
+            read(chain._ao, chain._ao.components)[..., 0])
 
 
 @pytest.mark.parametrize("name", ["exact", "linear", "quadratic", "exact-normals"])

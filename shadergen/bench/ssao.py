@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> BenchResult:
                 walls[name] += chain.wall(frames=1)
         outputs, passes = {}, {}
         for name, chain in chains.items():
-            passes[name] = chain.profile(frames=3)
+            passes[name] = chain.profile(frames=5)
             chain.run()
             outputs[name] = chain.result()
     finally:
@@ -142,7 +142,7 @@ def run(args: argparse.Namespace) -> BenchResult:
              "not stretch; on free cores the wall time is about cpu_ms / threads); "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores, "
              f"LP_NUM_THREADS {os.environ.get('LP_NUM_THREADS', 'unset (one per core)')}",
-             "per pass, each drawn alone and finished (median of 3; JSON rows' `passes`), "
+             "per pass, each drawn alone and finished (median of 5; JSON rows' `passes`), "
              "CPU ms / wall ms:",
              *(f"  {name}: " + ", ".join(f"{p['pass']} {p['cpu_ms']:.1f} / {p['wall_ms']:.1f}"
                                          for p in passes[name]) for name in names)]

@@ -102,8 +102,10 @@ class AoChain:
             "viewDepthTexture": texture(ao_size, 1),
         }
         self._dtype = "f2" if method.half_float else "f4"
-        self._ao = texture(ao_size, 2, dtype=self._dtype)   # (visibility, view depth)
-        self._ao_other = texture(ao_size, 2, dtype=self._dtype)
+        # (visibility, view depth); the depth only where a blur or bilateral upsampling reads it
+        channels = 2 if method.blur or method.bilateral_upsample else 1
+        self._ao = texture(ao_size, channels, dtype=self._dtype)
+        self._ao_other = texture(ao_size, channels, dtype=self._dtype)
         self._output = texture(self.size, 1, dtype=self._dtype)
         self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
         self._resources.append(self._constants)
@@ -227,7 +229,8 @@ class AoChain:
     def ao_target(self) -> np.ndarray:
         """(h, w) AO-resolution output of the last pass before upsampling, row 0 at the top."""
         width, height = self.ao_size
-        data = np.frombuffer(self._ao.read(), self._dtype).reshape(height, width, 2)
+        data = np.frombuffer(self._ao.read(), self._dtype).reshape(height, width,
+                                                                   self._ao.components)
         return data[::-1, :, 0].astype(np.float32)
 
     def release(self) -> None:
