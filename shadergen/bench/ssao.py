@@ -184,6 +184,7 @@ def plot(result: BenchResult, path: Path) -> None:
               label="Pareto front", zorder=2)
     size = "x".join(str(v) for v in result.extra.get("size", []))
     axes.set_xscale("log")
+    axes.xaxis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
     axes.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     axes.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     what = "CPU ms of the chain, median" if key == "cpu_ms" else "GPU ms, median"
