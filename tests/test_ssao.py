@@ -127,7 +127,7 @@ def _targets(chain: AoChain):
         return np.frombuffer(texture.read(), np.float32).reshape(height, width, components)
 
     return (read(chain.textures["positionTexture"], 4), read(chain.textures["normalTexture"], 4),
-            read(chain._ao, 2)[..., 0])
+            read(chain._ao, chain._ao.components)[..., 0])
 
 
 @pytest.mark.parametrize("name", ["exact", "linear", "quadratic", "exact-normals"])
@@ -157,6 +157,34 @@ def test_shadergen_translation_computes_what_spirv_cross_does(contact, name):
     ours = run_chain(METHODS[name], PARAMETERS, contact.chain, SHADERGEN)
     oracle = run_chain(METHODS[name], PARAMETERS, contact.chain, SPIRV_CROSS)
     assert np.abs(ours - oracle).max() < 1e-4 and ours.min() < 0.8
+
+
+@pytest.mark.parametrize("layout", [{"positions": "view-z"}, {"positions": "direct"},
+                                    {"gather": True}])
+def test_layout_knobs_change_the_cost_not_the_ao(contact, layout):
+    """32-bit layouts read the same texels through other paths: the same AO to float rounding
+    (a chain with normals, the plane-weighted blur and bilateral upsampling uses them all)."""
+    from dataclasses import replace
+
+    from shadergen.render.ssao.chain import run_chain
+
+    method = METHODS["poly-normals-blur"]
+    laid_out = run_chain(replace(method, **layout), PARAMETERS, contact.chain)
+    reference = run_chain(method, PARAMETERS, contact.chain)
+    assert np.abs(laid_out - reference).max() < 1e-5 and reference.min() < 0.8
+
+
+@pytest.mark.parametrize("name", ["exact-lean", "gtao-lite-lean", "gtao-lean"])
+def test_lean_methods_compute_what_their_default_layout_does(contact, name):
+    """The fast layouts are not other methods: 16-bit targets and normals change the AO by
+    their rounding only (about 1e-3; the methods differ from each other by 1e-2 and more)."""
+    from shadergen.render.ssao.chain import run_chain
+
+    method = METHODS[name]
+    lean = run_chain(method, PARAMETERS, contact.chain)
+    reference = run_chain(method.default_layout(), PARAMETERS, contact.chain)
+    difference = np.abs(lean - reference)
+    assert difference.max() < 1e-2 and difference.mean() < 2e-3 and reference.min() < 0.8
 
 
 def test_every_method_is_finite_and_open_floor_is_unoccluded(contact):
@@ -276,13 +304,17 @@ def test_bench_ssao_bad_input_is_a_diagnostic_not_a_traceback(tmp_path, capsys):
 def test_bench_ssao_writes_rows_json_and_plot(tmp_path, capsys):
     out, plot = tmp_path / "ssao.json", tmp_path / "ssao.png"
     assert main(["bench", "ssao", "--scene", str(CONTACT), "--size", "64x36", "--rays", "16",
-                 "--frames", "5", "--methods", "exact,quadratic,gtao", "--cache-dir",
+                 "--frames", "5", "--methods", "exact,quadratic,gtao-lean", "--cache-dir",
                  str(tmp_path), "--json", str(out), "--plot", str(plot)]) == 0
     data = json.loads(out.read_text())
-    assert [r["variant"] for r in data["rows"]] == ["exact", "quadratic", "gtao"]
+    assert [r["variant"] for r in data["rows"]] == ["exact", "quadratic", "gtao-lean"]
     for row in data["rows"]:
         assert row["ms"] > 0 and 0 <= row["rmse"] < 1 and row["nonfinite"] == 0
-        assert {"bias", "rmse_power_fit"} <= set(row)
+        assert {"bias", "rmse_power_fit"} <= set(row) and row["cpu_ms"] > 0
+        assert row["wall_min"] <= row["wall_ms"]
+    assert [p["pass"] for p in data["rows"][2]["passes"]] == [
+        "gtao", "blur x", "blur y", "upsample"]
+    assert [p["pass"] for p in data["rows"][0]["passes"]] == ["prepare", "angle_ao", "upsample"]
     assert data["size"] == [64, 36] and "llvmpipe" in data["device"]["gl_renderer"].lower() \
         or data["device"]["gl_renderer"]
     assert plot.is_file() and "rmse" in capsys.readouterr().out

@@ -54,7 +54,7 @@ _RESERVED = frozenset([
     # GLSL keywords that are plain names in HLSL
     "patch", "invariant", "buffer", "coherent", "restrict", "readonly", "writeonly",
     "subroutine", "smooth", "flat", "layout", "attribute", "varying", "lowp", "mediump",
-    "highp", "precision", "sampler", "image",
+    "highp", "precision", "sampler", "image", "shared", "atomic_uint",
     # GLSL built-in functions the translation itself calls
     "EmitVertex", "EndPrimitive", "barrier", "imageLoad", "imageStore", "texelFetch",
     "textureSize",
