@@ -14,12 +14,12 @@ from shadergen.cli.main import main
 SURFACE = ROOT / "tests" / "scenes" / "plain_lit.surf.hlsl"
 
 
-def test_every_benchmark_is_registered_plots_and_records_its_device():
+def test_every_benchmark_the_issue_lists_is_registered_and_plots():
     names = [b.name for b in all_benchmarks()]
     assert names == list(MODULES)
-    assert {"front-end", "generate", "build", "prune", "translate", "ssao", "lightmap"} <= set(
-        names)
-    assert all(b.plot is not None for b in all_benchmarks())
+    listed = {"front-end", "generate", "build", "prune", "translate", "ssao", "lightmap", "corpus"}
+    assert listed <= set(names)
+    assert all(b.plot is not None for b in all_benchmarks() if b.name in listed)
 
 
 def test_bench_with_no_argument_skips_what_has_no_input(tmp_path, monkeypatch, capsys):

@@ -20,12 +20,14 @@ depend on the machine's speed.
 from __future__ import annotations
 
 import argparse
+import resource
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host, tool_version
-from shadergen.bench.front_end import best_of
 from shadergen.util.resources import data_dir
 
 COLUMNS = ["surface", "variant", "shaders", "shadergen ms", "glslang ms", "spirv-val ms",
@@ -37,6 +39,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--surfaces", nargs="+", type=Path, metavar="FILE",
                         help="surfaces to measure (default: the samples and "
                              "tests/surfaces/*.surf.hlsl of the checkout)")
+
+
+def _cpu() -> float:
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def best_of(function: Callable[[], Any], repeat: int) -> tuple[float]:
+    """(CPU seconds,) of the fastest of `repeat` runs: this process's and its children's,
+    since on a shared machine wall time mostly measures the neighbours."""
+    runs = []
+    for _ in range(repeat):
+        start = _cpu()
+        function()
+        runs.append(_cpu() - start)
+    return (min(runs),)
 
 
 def default_surfaces() -> list[Path]:

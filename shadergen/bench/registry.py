@@ -15,7 +15,8 @@ from shadergen.bench.base import Benchmark
 # name -> module under shadergen.bench
 MODULES: dict[str, str] = {"front-end": "front_end", "generate": "generate", "build": "build",
                            "prune": "prune", "translate": "translate", "ssao": "ssao",
-                           "lightmap": "lightmap", "corpus": "corpus"}
+                           "lightmap": "lightmap", "lightmap-render": "lightmap_render",
+                           "lightmap-image": "lightmap_image", "corpus": "corpus"}
 
 
 def benchmark(name: str) -> Benchmark:

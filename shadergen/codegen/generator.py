@@ -202,7 +202,8 @@ class SurfaceProgram:
         derived = _derived(kept("pixel", "SUF_FUNC_INPUT"), kept("pixel", "LIGHT_FUNC_INPUT"),
                            structs.vertex_outputs, "pixel" in stage_names)
         self._check_per_light(spec, derived, uses)
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT") | derived.vertex_inputs
+        vertex_reads = (kept("vertex", "VTX_FUNC_INPUT") | derived.vertex_inputs
+                        | set(spec.vertex_inputs))
         engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
                         else set(mesh.provides)) | (
             {"worldInv"} & mesh.provides if "worldNormal" in derived.kinds else set())
@@ -219,10 +220,12 @@ class SurfaceProgram:
                         if n == "position" or n in carried}
         interpolants.update({name: DERIVED_INTERPOLANTS[kind][0]
                              for name, kind in derived.interpolants})
+        interpolants |= {i.name: T.numeric_type_by_name(i.type) for i in spec.interpolants}
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
                                     derived.surface, derived.interpolants)
+        by_name = {f.name: f for f in interface.interpolants}
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -231,6 +234,7 @@ class SurfaceProgram:
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
+            "pass_interpolants": [(by_name[i.name], i.source) for i in spec.interpolants],
         }
         template_reads = {"vertex": frozenset(mesh_reads)}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",

@@ -34,17 +34,26 @@ from typing import Any
 from shadergen.analysis.selection import Item, ProgramIndex, select
 from shadergen.codegen.emit import render
 from shadergen.codegen.glsl.backend import FILTERS
-from shadergen.codegen.glsl.buffer_layout import LayoutMismatch, check_element, structured_size
+from shadergen.codegen.glsl.buffer_layout import (
+    LayoutMismatch,
+    check_element,
+    packed_words,
+    structured_size,
+)
 from shadergen.codegen.glsl.plain import (
     BUFFER_KINDS,
     BYTE_KINDS,
+    COUNTER_METHODS,
     IMAGE_DIMENSIONS,
     PlainGlslPrinter,
     PlainResource,
+    packed_load,
+    packed_stores,
 )
 from shadergen.codegen.glsl.printer import (
     CBufferMember,
     GlslError,
+    GlslPrinter,
     glsl_type,
     helper_source,
     sampler_type,
@@ -63,11 +72,9 @@ from shadergen.util.diagnostics import CompileError, Diagnostic
 TARGETS = ("glsl", "spirv", "hlsl")
 SUPPORTED_STAGES = ("vertex", "hull", "domain", "geometry", "pixel", "compute")
 
-# A scalar SV_ClipDistance<i> / SV_CullDistance<i> is distance i (no index: 0).
-_CLIP = {f"SV_CLIPDISTANCE{i}": (f"gl_ClipDistance[{i or 0}]", "float")
-         for i in ["", *range(8)]}
-_CULL = {f"SV_CULLDISTANCE{i}": (f"gl_CullDistance[{i or 0}]", "float")
-         for i in ["", *range(8)]}
+# SV_ClipDistance<i> / SV_CullDistance<i>: one gl_ClipDistance / gl_CullDistance array per
+# direction, semantic index i at the sum of the sizes of the lower indices (glslang's order).
+_DISTANCE = re.compile(r"SV_(CLIP|CULL)DISTANCE(\d*)", re.IGNORECASE)
 # System values: semantic -> (GLSL built-in, its GLSL type), per stage and direction.
 _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "compute": {"SV_DISPATCHTHREADID": ("gl_GlobalInvocationID", "uvec3"),
@@ -75,9 +82,10 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
                 "SV_GROUPTHREADID": ("gl_LocalInvocationID", "uvec3"),
                 "SV_GROUPINDEX": ("gl_LocalInvocationIndex", "uint")},
     "pixel": {"SV_POSITION": ("gl_FragCoord", "vec4"), "SV_ISFRONTFACE": ("gl_FrontFacing", "bool"),
+              "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+              "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
               "SV_PRIMITIVEID": ("gl_PrimitiveID", "int"), "SV_SAMPLEINDEX": ("gl_SampleID", "int"),
-              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int"),
-              **_CLIP},
+              "SV_COVERAGE": ("gl_SampleMaskIn[0]", "int")},
     "vertex": {"SV_VERTEXID": ("gl_VertexID", "int"), "SV_INSTANCEID": ("gl_InstanceID", "int")},
     "geometry": {"SV_PRIMITIVEID": ("gl_PrimitiveIDIn", "int"),
                  "SV_GSINSTANCEID": ("gl_InvocationID", "int")},
@@ -86,6 +94,12 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "domain": {"SV_DOMAINLOCATION": ("gl_TessCoord", "vec3"),
                "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
 }
+# Layer and viewport from a vertex or domain shader: GL_ARB_shader_viewport_layer_array.
+_LAYER = {"SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
+          "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int")}
+_LAYER_EXTENSION = "GL_ARB_shader_viewport_layer_array"
+# System values a vertex, geometry or domain shader may pass on as ordinary outputs.
+_PASSED_ON = frozenset({"SV_INSTANCEID", "SV_VERTEXID", "SV_PRIMITIVEID"})
 _DOMAINS = {"tri": "triangles", "quad": "quads", "isoline": "isolines"}
 _SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
             "fractional_even": "fractional_even_spacing",
@@ -95,8 +109,8 @@ _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_CLIP, **_CULL},
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
@@ -226,6 +240,7 @@ class _Assembler:
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: dict[str, ast.TypeSpec] = {}
+        self.counted: set[str] | None = None
 
     def run(self) -> tuple[str, dict[str, Any]]:
         for item in self.program.items:
@@ -309,8 +324,6 @@ class _Assembler:
             return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
-        if isinstance(decl, ast.StructDecl) and not decl.fields:
-            raise GlslError(f"the empty struct '{decl.name}' (GLSL has none)", decl)
         if isinstance(decl, ast.VarDecl) and not {"static", "const", "groupshared"} & set(
                 decl.modifiers):
             self._global_constants(item, decl)  # HLSL's $Globals cbuffer
@@ -370,16 +383,39 @@ class _Assembler:
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:
             element = t.element if t.kind not in BYTE_KINDS else T.UINT
             assert element is not None
+            kind = "bytes" if t.kind in BYTE_KINDS else "buffer"
             try:
                 check_element(element)
             except LayoutMismatch as error:
-                raise GlslError(f"'{t} {name}': {error}", declarator) from None
-            self.resources[name] = PlainResource(name, "bytes" if t.kind in BYTE_KINDS
-                                                 else "buffer", t)
-            self.buffers.append({"name": name, "block": f"{name}_buffer",
-                                 "element": glsl_type(element), "hlsl_type": str(t),
-                                 "stride": structured_size(element), "register": register,
-                                 "readonly": not t.kind.startswith("RW")})
+                try:  # std430 cannot hold D3D's layout: words at D3D's offsets
+                    packed_words(element)
+                except LayoutMismatch as reason:
+                    raise GlslError(f"'{t} {name}': {error}, and its elements cannot be "
+                                    f"repacked as words: {reason}", declarator) from None
+                kind = "packed"
+                if isinstance(element, T.MatrixType | T.StructType) and self._pack_pragma():
+                    raise GlslError(f"'{t} {name}': {error}, and '#pragma pack_matrix' "
+                                    "leaves the order of its matrices unknown here",
+                                    declarator) from None
+            self.resources[name] = PlainResource(name, kind, t)
+            buffer = {"name": name, "block": f"{name}_buffer", "element": glsl_type(element),
+                      "hlsl_type": str(t), "stride": structured_size(element),
+                      "register": register,
+                      "readonly": not t.kind.startswith(("RW", "Append", "Consume"))}
+            if kind == "packed":
+                words = GlslPrinter.name(name)
+                buffer["packed"] = {
+                    "words": structured_size(element) // 4,
+                    "load": packed_load(element, words, 0, GlslPrinter.name, self._row_major),
+                    "stores": packed_stores(element, words, 0, "value", GlslPrinter.name,
+                                            self._row_major)}
+            self.buffers.append(buffer)
+            if t.kind.startswith(("Append", "Consume")) or name in self._counted():
+                self.buffers.append({  # the hidden counter, named as glslang names it
+                    "name": f"{name}_count", "block": f"{name}_count_buffer",
+                    "element": "uint", "hlsl_type": "uint", "stride": 4,
+                    "register": register, "readonly": False, "counter_of": name,
+                    "counter": f"{GlslPrinter.name(name)}_counter"})
             return
         try:
             sampler_type(t)
@@ -387,8 +423,31 @@ class _Assembler:
             raise GlslError(f"'{t} {name}'", declarator) from None
         self.textures[name] = (t, register)
 
+    def _counted(self) -> set[str]:
+        """Buffers whose counter the program uses (IncrementCounter, DecrementCounter)."""
+        if self.counted is None:
+            self.counted = {node.object.name for item in self.program.items
+                            for node in ast.walk(item.decl)
+                            if isinstance(node, ast.MethodCall) and
+                            node.method in COUNTER_METHODS and
+                            isinstance(node.object, ast.Identifier)}
+        return self.counted
+
+    def _pack_pragma(self) -> bool:
+        return any(isinstance(d, ast.Pragma) and "pack_matrix" in d.text
+                   for d in self.program.checked.unit.decls)
+
+    def _row_major(self, struct: str, field_name: str) -> bool:
+        """Whether a struct's matrix field is declared row_major (HLSL's default: column)."""
+        item = self.program.index.types.get(struct)
+        if item is None or not isinstance(item.decl, ast.StructDecl):
+            return False
+        return any("row_major" in member.modifiers for member in item.decl.fields
+                   if any(d.name == field_name for d in member.declarators))
+
     def _number_buffers(self) -> None:
-        self.buffers.sort(key=lambda b: (b["register"][0] != "t", int(b["register"][1:])))
+        self.buffers.sort(key=lambda b: (b["register"][0] != "t", int(b["register"][1:]),
+                                         "counter_of" in b))
         for binding, buffer in enumerate(self.buffers):
             buffer["binding"] = binding
 
@@ -421,12 +480,16 @@ class _Interface:
         self.writes: list[dict[str, str]] = []
         self.emits: list[dict[str, Any]] = []
         self.vulkan_locations: dict[int, int] = {}
+        self.split_offset = 0  # the element of a split array field being declared
+        self.extensions: set[str] = set()
+        self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
         model = self.program.checked.model
         args = []
         layout: dict[str, Any] = {}
+        self._distance_layout()
         for param in entry.params:
             symbol = model.symbols.get(id(param))
             if not isinstance(symbol, Symbol):
@@ -452,20 +515,21 @@ class _Interface:
                 for index in range(symbol.type.size):
                     reads += self._inputs(element, f"[{index}]", _semantic(param.qualifiers),
                                           param.modifiers, param, index)
-                self.locals.append({"type": glsl_type(element), "name": name,
-                                    "dims": f"[{symbol.type.size}]", "reads": reads})
+                inner = _local_type(element)
+                self.locals.append({"type": inner["type"], "name": name,
+                                    "dims": f"[{symbol.type.size}]{inner['dims']}",
+                                    "reads": reads})
                 args.append(name)
                 continue
             is_out = "out" in param.modifiers or "inout" in param.modifiers
             if "inout" in param.modifiers:
                 raise GlslError(f"the inout entry parameter '{param.name}'", param)
-            local = {"type": glsl_type(symbol.type), "name": name, "reads": []}
+            local = {**_local_type(symbol.type), "name": name, "reads": []}
             self.locals.append(local)
             if is_out:
                 self._outputs(symbol.type, name, "", _semantic(param.qualifiers), param)
             else:
-                local["reads"] = self._inputs(symbol.type, "", _semantic(param.qualifiers),
-                                              param.modifiers, param)
+                local["reads"] = self._unread_or_inputs(entry, param, symbol.type)
             args.append(name)
         result = None
         result_type = getattr(model.symbols.get(id(entry)), "result", None)
@@ -482,7 +546,8 @@ class _Interface:
             raise GlslError("a geometry shader without an output stream", entry)
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
-                "writes": self.writes, "emits": self.emits, **layout, **self._attributes()}
+                "writes": self.writes, "emits": self.emits,
+                "extensions": sorted(self.extensions), **layout, **self._attributes()}
 
     def _patch(self, param: ast.Param, t: T.ResourceType, name: str) -> dict[str, Any]:
         """An InputPatch / OutputPatch parameter: an array local filled per control point
@@ -530,19 +595,23 @@ class _Interface:
             if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
                     "InputPatch", "OutputPatch"):
                 self.locals.append(self._patch(param, symbol.type, name))
+            elif "out" in param.modifiers:  # an output of the patch-constant phase
+                self.locals.append({**_local_type(symbol.type), "name": name, "reads": []})
+                self._patch_output(symbol.type, name, _semantic(param.qualifiers), param)
             else:
-                self.locals.append({"type": glsl_type(symbol.type), "name": name,
-                                    "reads": self._inputs(symbol.type, "",
-                                                          _semantic(param.qualifiers),
-                                                          param.modifiers, param)})
+                self.locals.append({**_local_type(symbol.type), "name": name,
+                                    "reads": self._unread_or_inputs(function, param,
+                                                                    symbol.type)})
             args.append(name)
         result_type = getattr(model.symbols.get(id(function)), "result", None)
-        if not isinstance(result_type, T.StructType):
-            raise GlslError("a patch-constant function that does not return a struct",
-                            function)
-        for name, field_type, semantic, _, field_node in self._fields(result_type, function):
-            self._patch_output(field_type, f"constants.{self.printer.name(name)}",
-                               semantic, field_node)
+        if isinstance(result_type, T.StructType):
+            for name, field_type, semantic, _, field_node in self._fields(result_type,
+                                                                          function):
+                self._patch_output(field_type, f"constants.{self.printer.name(name)}",
+                                   semantic, field_node)
+        elif not isinstance(result_type, T.VoidType):
+            raise GlslError("a patch-constant function that returns neither a struct nor "
+                            "void", function)
         found = {"patch_locals": self.locals, "patch_writes": self.writes,
                  "patch_call": {"function": self.printer.name(function.name), "args": args,
                                 "type": glsl_type(result_type)}}
@@ -569,10 +638,7 @@ class _Interface:
         if semantic is None or upper.startswith("SV_"):
             raise GlslError(f"the patch constant '{semantic}'", node)
         variable = f"patch_{semantic}"
-        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                             "interpolation": "patch"})
+        variable = self._variable(self.outputs, variable, semantic, t, node, "patch")
         self.writes.append({"target": variable, "value": value})
 
     def _number_patch_inputs(self) -> None:
@@ -582,8 +648,10 @@ class _Interface:
             return
         per_vertex = [v for v in self.inputs if v["interpolation"] != "patch"]
         patch = [v for v in self.inputs if v["interpolation"] == "patch"]
-        for location, v in enumerate(per_vertex + patch):
+        location = 0
+        for v in per_vertex + patch:
             v["location"] = location
+            location += v["slots"]
 
     def _stream(self, param: ast.Param, t: T.ResourceType, layout: dict[str, Any]) -> None:
         """A geometry shader's output stream: its vertex's outputs, written by an emit
@@ -596,7 +664,7 @@ class _Interface:
             raise GlslError("a stream without a vertex type", param)
         layout["output_primitive"] = _STREAMS[t.kind]
         function = f"shadergen_emit_{param.name}"
-        self.printer.streams[param.name] = function
+        self.printer.stream = function
         writes, self.writes = self.writes, []
         self._outputs(t.element, "vertex", "", None, param)
         self.emits.append({"function": function, "type": glsl_type(t.element),
@@ -626,7 +694,31 @@ class _Interface:
                                                             self.program.checked, attribute)
 
     def _location(self, node: ast.Node, default: int) -> int:
-        return self.vulkan_locations.get(id(node), default)
+        if id(node) in self.vulkan_locations:
+            return self.vulkan_locations[id(node)] + self.split_offset
+        return default
+
+    def _variable(self, into: list[dict[str, Any]], name: str, semantic: str, t: T.Type,
+                  node: ast.Node, interpolation: str, array: str = "",
+                  location: int | None = None) -> str:
+        """Declare an interface variable after those `into` holds and return its name
+        (`_2`, ... when a semantic repeats): an array-typed one is a GLSL array taking a
+        location per element, a matrix one per HLSL row (glslang's numbering)."""
+        taken = {v["name"] for v in into}
+        if name in taken:
+            name = next(f"{name}_{n}" for n in range(2, len(taken) + 3)
+                        if f"{name}_{n}" not in taken)
+        element, dims = t, ""
+        while isinstance(element, T.ArrayType):
+            dims += f"[{element.size}]"
+            element = element.element
+        following = max((v["location"] + v["slots"] for v in into), default=0)
+        into.append({"name": name, "semantic": semantic, "type": glsl_type(element),
+                     "hlsl_type": str(t), "interpolation": interpolation,
+                     "location": location if location is not None else
+                     self._location(node, following),
+                     "slots": _slots(t), "array": array + dims})
+        return name
 
     def _inputs(self, t: T.Type, path: str, semantic: str | None, modifiers: list[str],
                 node: ast.Node, vertex: int | None = None) -> list[dict[str, str]]:
@@ -640,26 +732,35 @@ class _Interface:
                                       field_semantic, field_modifiers, field_node, vertex)
             return reads
         if semantic is None:
-            raise GlslError("an entry input without a semantic", node)
+            semantic = self._unnamed(node, "input")
+        split = _split_array(t, path, semantic)
+        if split and not (self.stage == "domain" and vertex is None):
+            reads = []
+            for index, (element, element_path, element_semantic) in enumerate(split):
+                self.split_offset = index * _slots(element)  # after a [[vk::location]]
+                reads += self._inputs(element, element_path, element_semantic, modifiers,
+                                      node, vertex)
+            self.split_offset = 0
+            return reads
         if self.stage == "domain" and vertex is None:
             found = self._domain_input(t, semantic, node)
             if found is not None:
                 return [{"path": path, "value": found}]
+        distance = self._distance_read(t, semantic, vertex)
+        if distance is not None:
+            return [{"path": path, "value": distance}]
         builtin = _INPUT_BUILTINS.get(self.stage, {}).get(semantic.upper())
         if vertex is not None:
             builtin = _VERTEX_ARRAY_BUILTINS.get(semantic.upper())
             if builtin is not None:
                 builtin = (f"gl_in[{vertex}].{builtin[0]}", builtin[1])
-        target = glsl_type(t)
         if builtin is not None:
             return [{"path": path, "value": _converted(builtin[0], builtin[1], t)}]
         if vertex is not None:
             variable = f"in_{semantic}"
             if all(v["name"] != variable for v in self.inputs):
-                self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                                    "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                                    "interpolation": "", "array": "[]"})
+                variable = self._variable(self.inputs, variable, semantic, t, node, "",
+                                          array="[]")
             return [{"path": path, "value": f"{variable}[{vertex}]"}]
         if semantic.upper().startswith("SV_") and self.stage != "vertex":
             # a vertex shader's inputs are all attributes, whatever their semantic
@@ -668,12 +769,103 @@ class _Interface:
         if self.stage == "compute":
             raise GlslError(f"the compute shader input '{semantic}' (not a system value)", node)
         variable = f"in_{semantic}"
-        self.inputs.append({"name": variable, "semantic": semantic, "type": target,
-                            "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                            "interpolation": _interpolation(modifiers, t)
-                            if self.stage == "pixel" else ""})
+        interpolation = _interpolation(modifiers, t) if self.stage == "pixel" else ""
+        variable = self._variable(self.inputs, variable, semantic, t, node, interpolation)
         return [{"path": path, "value": variable}]
+
+    def _distance_layout(self) -> None:
+        """Where each clip and cull distance semantic starts in its GLSL array, per
+        direction: the sizes of the lower semantic indices summed (as glslang packs them)."""
+        entry = self.program.entry
+        model = self.program.checked.model
+        sizes: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
+
+        def walk(t: T.Type, semantic: str | None, node: ast.Node, way: str) -> None:
+            if isinstance(t, T.StructType) and semantic is None:
+                for _, field_type, field_semantic, _, field_node in self._fields(t, node):
+                    walk(field_type, field_semantic, field_node, way)
+                return
+            match = _DISTANCE.fullmatch(semantic or "")
+            if match is not None:
+                key = (match.group(1).upper(), int(match.group(2) or 0))
+                sizes[way][key] = max(sizes[way].get(key, 0), _distance_size(t))
+
+        for param in entry.params:
+            t = getattr(model.symbols.get(id(param)), "type", None)
+            if isinstance(t, T.ResourceType) and t.element is not None:
+                way = "out" if t.kind in _STREAMS or (
+                    self.stage == "hull" and t.kind == "OutputPatch") else "in"
+                walk(t.element, None, param, way)
+            elif isinstance(t, T.ArrayType) and self.stage == "geometry" and \
+                    any(m in _PRIMITIVES for m in param.modifiers):
+                walk(t.element, _semantic(param.qualifiers), param, "in")
+            elif t is not None:
+                way = "out" if "out" in param.modifiers or "inout" in param.modifiers else "in"
+                walk(t, _semantic(param.qualifiers), param, way)
+        result = getattr(model.symbols.get(id(entry)), "result", None)
+        if result is not None:
+            walk(result, _semantic(entry.qualifiers), entry, "out")
+        self.distances = {way: {key: sum(size for (kind, index), size in found.items()
+                                         if kind == key[0] and index < key[1])
+                                for key in found} for way, found in sizes.items()}
+
+    def _distance_read(self, t: T.Type, semantic: str, vertex: int | None) -> str | None:
+        """The value of a clip/cull distance input from its built-in array."""
+        match = _DISTANCE.fullmatch(semantic)
+        if match is None:
+            return None
+        key = (match.group(1).upper(), int(match.group(2) or 0))
+        if self.stage not in ("pixel", "geometry", "hull", "domain") or \
+                key not in self.distances["in"]:
+            raise GlslError(f"the system value '{semantic}' as a {self.stage} shader input")
+        base = f"gl_{match.group(1).capitalize()}Distance"
+        if vertex is not None:
+            base = f"gl_in[{vertex}].{base}"
+        offset = self.distances["in"][key]
+        items = [f"{base}[{offset + i}]" for i in range(_distance_size(t))]
+        return _distance_value(t, items)
+
+    def _distance_writes(self, t: T.Type, source: str, semantic: str) -> bool:
+        """Write a clip/cull distance output into its built-in array; False if it is none."""
+        match = _DISTANCE.fullmatch(semantic)
+        if match is None:
+            return False
+        key = (match.group(1).upper(), int(match.group(2) or 0))
+        if self.stage not in ("vertex", "geometry", "hull", "domain"):
+            raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output")
+        base = f"gl_{match.group(1).capitalize()}Distance"
+        if self.stage == "hull":
+            base = f"gl_out[gl_InvocationID].{base}"
+        offset = self.distances["out"][key]
+        for i, part in enumerate(_distance_parts(t, source)):
+            self.writes.append({"target": f"{base}[{offset + i}]",
+                                "value": _converted(part, T.scalar_of(t) or T.FLOAT,
+                                                    T.FLOAT)})
+        return True
+
+    def _unread_or_inputs(self, function: ast.FunctionDecl, param: ast.Param,
+                          t: T.Type) -> list[dict[str, str]]:
+        """The reads filling an input parameter; a parameter the function never reads needs
+        none, so one GLSL has no input for (glslang's tests declare such) is no error."""
+        inputs, outputs, extensions = list(self.inputs), list(self.outputs), set(self.extensions)
+        try:
+            return self._inputs(t, "", _semantic(param.qualifiers), param.modifiers, param)
+        except GlslError:
+            if any(isinstance(node, ast.Identifier) and node.name == param.name
+                   for node in ast.walk(function.body)):
+                raise
+            self.inputs, self.outputs, self.extensions = inputs, outputs, extensions
+            return []
+
+    def _unnamed(self, node: ast.Node, direction: str) -> str:
+        """An entry input or output without a semantic: glslang gives it the next location
+        like any other, so here it is named after its parameter or field (the result:
+        glslang's `entryPointOutput`).  (D3D's compilers
+        refuse these; in a compute shader nothing could supply one.)"""
+        name = "entryPointOutput" if node is self.program.entry else getattr(node, "name", None)
+        if self.stage == "compute" or not isinstance(name, str):
+            raise GlslError(f"an entry {direction} without a semantic", node)
+        return name
 
     def _domain_input(self, t: T.Type, semantic: str, node: ast.Node) -> str | None:
         """A domain shader's patch constant: tessellation levels or a `patch in`."""
@@ -690,10 +882,7 @@ class _Interface:
         if upper.startswith("SV_"):
             return None
         variable = f"patch_{semantic}"
-        self.inputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                            "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.inputs)),
-                            "interpolation": "patch"})
+        variable = self._variable(self.inputs, variable, semantic, t, node, "patch")
         return variable
 
     def _outputs(self, t: T.Type, value: str, path: str, semantic: str | None,
@@ -709,10 +898,20 @@ class _Interface:
     def _output_field(self, t: T.Type, value: str, path: str, semantic: str | None,
                       modifiers: list[str], node: ast.Node) -> None:
         if semantic is None:
-            raise GlslError("an entry output without a semantic", node)
+            semantic = self._unnamed(node, "output")
+        split = _split_array(t, path, semantic)
+        if split:
+            for index, (element, element_path, element_semantic) in enumerate(split):
+                self.split_offset = index * _slots(element)
+                self._output_field(element, value, element_path, element_semantic, modifiers,
+                                   node)
+            self.split_offset = 0
+            return
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
         source = value + path
+        if self._distance_writes(t, source, semantic):
+            return
         if self.stage == "hull":
             if upper == "SV_POSITION":
                 self.writes.append({"target": "gl_out[gl_InvocationID].gl_Position",
@@ -721,12 +920,12 @@ class _Interface:
             if upper.startswith("SV_"):
                 raise GlslError(f"the system value '{semantic}' as a hull shader output", node)
             variable = f"out_{semantic}"
-            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                                 "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                                 "interpolation": "", "array": "[]"})
+            variable = self._variable(self.outputs, variable, semantic, t, node, "",
+                                      array="[]")
             self.writes.append({"target": f"{variable}[gl_InvocationID]", "value": source})
             return
+        if builtin is not None and upper in _LAYER and self.stage != "geometry":
+            self.extensions.add(_LAYER_EXTENSION)
         if builtin is not None:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
@@ -735,18 +934,16 @@ class _Interface:
         if self.stage == "pixel" and (upper.startswith("SV_TARGET") or legacy):
             index = int(legacy.group(1) or 0) if legacy else int(upper[len("SV_TARGET"):] or 0)
             variable = f"out_Target{index}"
-            self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                                 "hlsl_type": str(t), "location": index, "interpolation": ""})
+            variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") or self.stage not in ("vertex", "geometry", "domain"):
+        if upper.startswith("SV_") and upper not in _PASSED_ON or \
+                self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
-        self.outputs.append({"name": variable, "semantic": semantic, "type": glsl_type(t),
-                             "hlsl_type": str(t), "location": self._location(node,
-                                                                         len(self.outputs)),
-                             "interpolation": _interpolation(modifiers, t)})
+        variable = self._variable(self.outputs, variable, semantic, t, node,
+                                  _interpolation(modifiers, t))
         self.writes.append({"target": variable, "value": source})
 
     def _domain_layout(self) -> dict[str, Any]:
@@ -796,6 +993,66 @@ class _Interface:
         if self.stage == "compute" and "numthreads" not in found:
             raise GlslError("a compute shader without [numthreads]", entry)
         return found
+
+
+def _split_array(t: T.Type, path: str, semantic: str) -> list[tuple[T.Type, str, str]]:
+    """An array-typed struct field is one variable per element, as glslang splits it (so
+    that stages link with glslang's): (element type, its path, its semantic), the semantic
+    index counting on from the field's (D3D's `TEXCOORD1` array: TEXCOORD1, TEXCOORD2, ...).
+    Parameters keep their arrays (glslang does too)."""
+    if not isinstance(t, T.ArrayType) or "." not in path or semantic.upper().startswith("SV_"):
+        return []
+    match = re.fullmatch(r"(.*?)(\d*)", semantic)
+    assert match is not None
+    base, first = match.group(1), int(match.group(2) or 0)
+    return [(t.element, f"{path}[{i}]", f"{base}{first + i}") for i in range(t.size or 0)]
+
+
+def _distance_size(t: T.Type) -> int:
+    """How many distances a clip/cull semantic's value holds."""
+    if isinstance(t, T.ArrayType):
+        return (t.size or 1) * _distance_size(t.element)
+    return t.size if isinstance(t, T.VectorType) else 1
+
+
+def _distance_value(t: T.Type, items: list[str]) -> str:
+    """A value of type `t` made of the float distances `items` (in order)."""
+    if isinstance(t, T.ArrayType):
+        step = _distance_size(t.element)
+        parts = [_distance_value(t.element, items[i * step:(i + 1) * step])
+                 for i in range(t.size or 0)]
+        return f"{_local_type(t)['type']}{_local_type(t)['dims']}({', '.join(parts)})"
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return _converted(f"vec{t.size}({', '.join(items)})", T.VectorType(T.FLOAT, t.size), t)
+    return _converted(items[0], T.FLOAT, t)
+
+
+def _distance_parts(t: T.Type, value: str) -> list[str]:
+    """The float components of a distance value, in order."""
+    if isinstance(t, T.ArrayType):
+        return [part for i in range(t.size or 0)
+                for part in _distance_parts(t.element, f"{value}[{i}]")]
+    if isinstance(t, T.VectorType) and t.size > 1:
+        return [f"{value}.{'xyzw'[i]}" for i in range(t.size)]
+    return [value]
+
+
+def _local_type(t: T.Type) -> dict[str, str]:
+    """A local of `main()` holding a parameter: its GLSL type and array dimensions."""
+    dims = ""
+    while isinstance(t, T.ArrayType):
+        dims += f"[{t.size}]"
+        t = t.element
+    return {"type": glsl_type(t), "dims": dims}
+
+
+def _slots(t: T.Type) -> int:
+    """How many locations an interface variable of type `t` takes."""
+    if isinstance(t, T.ArrayType):
+        return (t.size or 1) * _slots(t.element)
+    if isinstance(t, T.MatrixType):
+        return t.rows
+    return 1
 
 
 def _hull_of(program: Program) -> ast.FunctionDecl | None:

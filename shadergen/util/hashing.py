@@ -69,11 +69,14 @@ class StatIndex:
     entry renewed), so the hash, not the timestamp, decides what changed.  Files
     modified within RACY_NS of the index's creation are hashed every time and not
     recorded, unless the build wrote them itself (`remember`).  Within one run a
-    file is looked at once.
+    file is looked at once, also by the other indexes sharing its `memo` (a build
+    has one per surface: a file several of them read is looked at once).
     """
 
-    def __init__(self, entries: dict[str, list] | None = None) -> None:
-        self.entries: dict[str, list] = dict(entries or {})
+    def __init__(self, entries: dict[str, list] | None = None,
+                 memo: dict[str, tuple] | None = None) -> None:
+        self.entries: dict[str, list] = entries if entries is not None else {}
+        self.memo = memo if memo is not None else {}  # this run: path -> (stat data, hash)
         self.changed = False
         self._racy_after = time.time_ns() - RACY_NS
         self._cwd = os.getcwd()
@@ -85,21 +88,33 @@ class StatIndex:
             return name  # absolute and normal already (the build's own output paths)
         return os.path.normpath(name if os.path.isabs(name) else os.path.join(self._cwd, name))
 
-    def file_hash(self, path: str | Path) -> str | None:
+    def file_hash(self, path: str | Path, share: bool = True) -> str | None:
+        """The file's hash; `share`: let the other indexes of this run reuse the lookup
+        (a file several of them read; outputs, looked at by one surface, are not)."""
         key = self._key(path)
         if key in self._seen:
             return self._seen[key]
-        digest = self._seen[key] = self._hash(key)
+        digest = self._seen[key] = self._hash(key, share)
         return digest
 
-    def _hash(self, key: str) -> str | None:
-        signature = _signature(key)
+    def _hash(self, key: str, share: bool = True) -> str | None:
+        looked = self.memo.get(key)  # another index of this run looked at it already
+        signature = looked[0] if looked is not None else _signature(key)
         if signature is None:
+            if share:
+                self.memo[key] = (None, None)
             return None
         known = self.entries.get(key)
         if known is not None and known[:4] == signature:
-            return known[4]
-        digest = file_hash(Path(key))
+            digest = known[4]
+        elif looked is not None:
+            digest = looked[1]
+        else:
+            digest = file_hash(Path(key))
+        if share:
+            self.memo[key] = (signature, digest)
+        if known is not None and known[:4] == signature:
+            return digest
         if digest is not None and signature[1] < self._racy_after:
             self.entries[key] = [*signature, digest]
             self.changed = True
@@ -109,8 +124,9 @@ class StatIndex:
         return digest
 
     def matches(self, path: str | Path, digest: str) -> bool:
-        """Whether the file holds content hashing to `digest` (stat data first)."""
-        return self.file_hash(path) == digest
+        """Whether the file holds content hashing to `digest` (stat data first); for
+        outputs: the lookup is not shared with the run's other indexes."""
+        return self.file_hash(path, share=False) == digest
 
     def remember(self, path: str | Path, digest: str) -> None:
         """A file this build just wrote (or read whole) with content hashing to `digest`."""

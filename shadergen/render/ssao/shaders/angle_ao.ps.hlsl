@@ -25,9 +25,6 @@
 #define USE_NORMALS 0
 #endif
 
-Texture2D<float4> positionTexture : register(t0);
-Texture2D<float4> normalTexture : register(t1);
-
 // The pink point for far sample `far`, given the valid sample `valid` of its pair.
 float3 planePoint(float3 p, float3 valid, float3 far)
 {
@@ -41,10 +38,9 @@ float3 planePoint(float3 p, float3 valid, float3 far)
 // How far a sample is: 0 near, 1 fully replaced (also off-screen and background).
 float farness(float4 sample, float3 p)
 {
-    if (sample.w <= 0.0f)
-        return 1.0f;
     float difference = abs(sample.z - p.z);
-    return saturate((difference - farDepth.x) / max(farDepth.y - farDepth.x, 1e-6f));
+    float far = saturate((difference - farDepth.x) / max(farDepth.y - farDepth.x, 1e-6f));
+    return sample.w <= 0.0f ? 1.0f : far;
 }
 
 float cosineTo(float3 p, float3 s, float3 v)
@@ -56,7 +52,7 @@ float cosineTo(float3 p, float3 s, float3 v)
 float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     int2 texel = int2(uv * aoSize.xy);
-    float4 center = positionTexture.Load(int3(texel, 0));
+    float4 center = aoPosition(texel);
     if (center.w <= 0.0f)
         return float2(1.0f, 0.0f);
     float3 p = center.xyz;
@@ -65,30 +61,34 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
                                aoRadius.z, aoRadius.y);
     float rotation = fmod(rotationIndex(texel), float(ROTATIONS)) / float(ROTATIONS);
 #if USE_NORMALS
-    float3 n = normalTexture.Load(int3(texel, 0)).xyz;
+    float3 n = aoNormal(texel);
 #endif
     float total = 0.0f;
     float weights = 0.0f;
+    // pair k at angle pi (k + rotation) / PAIRS: the first by one sine and cosine, the
+    // others turned from it (trigonometry is much of a CPU rasteriser's per-pixel cost)
+    float first = PI * rotation / float(PAIRS);
+    float2 direction = float2(cos(first), sin(first));
+    float2 turn = float2(cos(PI / float(PAIRS)), sin(PI / float(PAIRS)));
     [unroll]
     for (int k = 0; k < PAIRS; ++k)
     {
-        float angle = PI * (float(k) + rotation) / float(PAIRS);
-        float2 direction = float2(cos(angle), sin(angle));
         float distance = 0.15f + 0.85f * frac(0.5f + 0.618034f * float(k));
         int2 offset = int2(round(direction * max(distance * radiusPixels, 1.0f)));
-        float4 a = loadPosition(positionTexture, texel + offset);
-        float4 b = loadPosition(positionTexture, texel - offset);
+        float4 a = aoPosition(texel + offset);
+        float4 b = aoPosition(texel - offset);
         float farA = farness(a, p);
         float farB = farness(b, p);
+        // a pair of two far samples weighs 0 (its AO, finite, adds nothing); the farther
+        // sample moves towards its pink point; selects, not branches, as a CPU's vectors
+        // run both sides of a branch anyway
         float weight = (farA >= 1.0f ? 0.0f : 0.5f) + (farB >= 1.0f ? 0.0f : 0.5f);
-        if (weight <= 0.0f)
-            continue;
-        float3 sa = a.xyz;
-        float3 sb = b.xyz;
-        if (farA >= farB)
-            sa = farA > 0.0f ? lerp(a.xyz, planePoint(p, b.xyz, a.xyz), farA) : a.xyz;
-        else
-            sb = lerp(b.xyz, planePoint(p, a.xyz, b.xyz), farB);
+        bool aFarther = farA >= farB;
+        float3 farther = aFarther ? a.xyz : b.xyz;
+        float3 other = aFarther ? b.xyz : a.xyz;
+        float3 pink = lerp(farther, planePoint(p, other, farther), aFarther ? farA : farB);
+        float3 sa = aFarther && farA > 0.0f ? pink : a.xyz;
+        float3 sb = aFarther ? b.xyz : pink;
         float cosA = cosineTo(p, sa, v);
         float cosB = cosineTo(p, sb, v);
 #if USE_NORMALS
@@ -104,6 +104,8 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         float ao = min((acosApprox(cosA) + acosApprox(cosB)) / PI, 1.0f);
         total += weight * ao;
         weights += weight;
+        direction = float2(direction.x * turn.x - direction.y * turn.y,
+                           direction.x * turn.y + direction.y * turn.x);
     }
     return float2(weights > 0.0f ? total / weights : 1.0f, p.z);
 }
