@@ -26,6 +26,7 @@ from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import BUILTIN_PASSES, discover_passes
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import schema
+from shadergen.codegen.stages import stage_of_file
 from shadergen.tools.glslang import find_tool
 from shadergen.tools.validate import validate_hlsl
 
@@ -80,7 +81,10 @@ def _glsl_shaders(written):
 
 
 def _stage(path: Path) -> str:
-    return "vert" if path.name.endswith(".vs.hlsl") else "frag"
+    """glslang's -S name of a generated file (vs, hs, ds, gs, ps)."""
+    found = stage_of_file(path.name)
+    assert found is not None, path.name
+    return found.glslang
 
 
 def test_every_sample_gets_every_applicable_variant(variants):
@@ -121,8 +125,7 @@ def test_every_generated_glsl_shader_compiles_with_glslang(written):
 
     shaders = _glsl_shaders(written)
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
-        results = list(pool.map(lambda s: (s[0], validate_glsl(
-            s[0], "vert" if s[0].name.endswith(".vs.glsl") else "frag")), shaders))
+        results = list(pool.map(lambda s: (s[0], validate_glsl(s[0], _stage(s[0]))), shaders))
     assert not [(p.name, r.internal_errors) for p, r in results if not r.ok]
     assert len(results) > 150
 
@@ -160,7 +163,8 @@ def test_reflection_agrees_with_glslangs_reflection(written):
     checked_members = checked_locations = 0
     for (path, variant), (uniforms, locations) in compiled:
         reflection = variant.reflection
-        stage = "vertex" if path.name.endswith(".vs.hlsl") else "pixel"
+        stage = stage_of_file(path.name).name
+        tessellated = reflection["stages"].get("domain") is not None
         for cbuffer in reflection["constant_buffers"]:
             if stage not in cbuffer["stages"]:
                 continue
@@ -179,7 +183,9 @@ def test_reflection_agrees_with_glslangs_reflection(written):
         for texture in reflection["textures"] + reflection["samplers"]:
             if stage in texture["stages"] and texture["name"] in uniforms:
                 assert uniforms[texture["name"]]["binding"] == texture["slot"], texture["name"]
-        if stage == "vertex":
+        if stage == "hull" or (stage == "vertex" and tessellated):  # control points
+            locations = {k: v for k, v in locations.items() if k[0] == "attributes"}
+        if stage in ("vertex", "domain"):
             wanted = {("attributes", a["name"]): a["location"]
                       for a in reflection["vertex_attributes"]}
             wanted |= {("@entryPointOutput", i["name"]): i["location"]

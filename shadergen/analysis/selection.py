@@ -61,7 +61,7 @@ class ProgramIndex:
             if isinstance(decl, ast.TextureResourceBlock):
                 for member in decl.members:  # each texture binds on its own
                     self._add(member, origin, model, in_texture_block=True)
-            elif not isinstance(decl, ast.RenderTypeBlock | ast.Pragma):
+            elif not isinstance(decl, ast.RenderTypeBlock | ast.TessellationBlock | ast.Pragma):
                 self._add(decl, origin, model)
 
     def _add(self, decl: ast.Node, origin: str, model: SemanticModel,

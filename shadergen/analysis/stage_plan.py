@@ -7,6 +7,11 @@ demand on `vtxFunc`'s result, whose live inputs are the vertex attributes.  The
 plan holds, per stage, pruned copies of the functions and structs (a *view*
 for `selection.select`) and the ids of every node the kept code contains, from
 which struct synthesis reads the surface fields still in use.
+
+A tessellated surface (one with `tessFunc`) chains PS → DS → HS → VS: the domain
+stage runs `vtxFunc` (its live inputs are what the hull stage must pass on), the
+hull stage runs `tessFunc` for the factors, and the vertex stage has no user code
+(the mesh template only): it feeds both what they read.
 """
 
 from __future__ import annotations
@@ -71,6 +76,7 @@ class _Liveness:
     vertex: Item
     vertex_outputs: dict[str, T.Type]
     written: set[str]
+    tess: Item | None = None  # tessFunc: the surface tessellates
     flows: list[Dataflow] = field(default_factory=list)
     surface_demand: list[str] = field(default_factory=list)
     light_demand: list[str] = field(default_factory=list)
@@ -79,16 +85,17 @@ class _Liveness:
 def plan_pruned(index: ProgramIndex, model_of: Callable[[ast.FunctionDecl], SemanticModel],
                 pass_name: str, surface_outputs: tuple[str, ...], light: Item | None,
                 surface: Item, vertex: Item, vertex_outputs: dict[str, T.Type],
-                stages: Sequence[str], written: set[str]) -> Plan:
+                stages: Sequence[str], written: set[str], tess: Item | None = None) -> Plan:
     """Liveness over the variant's `stages` (in pipeline order), last stage first: each
     stage's analysis turns the demand on its outputs into the demand on the stage before.
 
     `written`: the SUF_FUNC_OUTPUT fields the surface writes anywhere; the frame takes
     the documented default for the others, so sufFunc is not asked for them.  A stage
     with no user code of its own (a pass's geometry stage) passes the demand through.
+    `tess`: tessFunc, which runs in the hull stage (vtxFunc then runs in the domain stage).
     """
     state = _Liveness(index, model_of, pass_name, surface_outputs, light, surface, vertex,
-                      vertex_outputs, written)
+                      vertex_outputs, written, tess)
     plans: dict[str, StagePlan] = {}
     demand: list[str] = []  # interpolants the stage after this one reads
     interpolants: list[str] = []
@@ -140,7 +147,33 @@ def _pixel_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, lis
 
 
 def _vertex_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
-    """From position and the interpolants the next stage reads to the vertex attributes."""
+    """From position and the interpolants the next stage reads to the vertex attributes
+    (to nothing when the surface tessellates: vtxFunc runs in the domain stage)."""
+    if state.tess is not None:
+        return StagePlan(), []
+    return _vtx_func_liveness(state, demand)
+
+
+def _domain_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
+    """vtxFunc on each tessellated vertex: its live inputs are what the hull stage passes on."""
+    return _vtx_func_liveness(state, demand)
+
+
+def _hull_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
+    """tessFunc in the patch-constant function, from the two factors to its corners' fields."""
+    assert state.tess is not None
+    flow = Dataflow(state.model_of)
+    state.flows.append(flow)
+    tess = state.tess.decl
+    per_field = {(f,): f"the tessellator needs {tess.name}(...).{f}" for f in ("edge", "inside")}
+    flow.entry(tess, frozenset(per_field), "the tessellator needs the patch's factors",
+               per_field)
+    for path in per_field:
+        flow.reasons[("demand", id(tess), path)].parent = None
+    return _stage(state.index, flow), demand
+
+
+def _vtx_func_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, list[str]]:
     flow = Dataflow(state.model_of)
     state.flows.append(flow)
     reason = "the rasterizer needs position" + (
@@ -156,6 +189,8 @@ def _vertex_liveness(state: _Liveness, demand: list[str]) -> tuple[StagePlan, li
 
 _STAGE_LIVENESS: dict[str, Callable[[_Liveness, list[str]], tuple[StagePlan, list[str]]]] = {
     "pixel": _pixel_liveness,
+    "domain": _domain_liveness,
+    "hull": _hull_liveness,
     "vertex": _vertex_liveness,
 }
 

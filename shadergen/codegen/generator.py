@@ -5,6 +5,12 @@ surface structs (`interface`), print the selected declarations lowered to plain
 HLSL (`lowering`, `line_printer`) and render them into the pass and mesh
 templates (`emit`).  Registers and cbuffer layouts are fixed per surface, so every
 variant of a surface binds its resources in the same slots.
+
+A surface with `tessFunc` gets hull and domain stages in every pass: the vertex
+stage only runs the mesh template (skinning, the instance's columns) and writes
+control points, the hull stage runs `tessFunc` in its patch-constant function, the
+domain stage interpolates the corners and runs `vtxFunc` (frames `frame/tess_vs`,
+`frame/hs`, `frame/ds`).
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ from shadergen.codegen.passes import PassSpec
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import build_reflection
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.codegen.stages import pipeline_order
 from shadergen.codegen.targets import TARGETS
 from shadergen.frontend import ast
 from shadergen.frontend.parse import parse
@@ -45,18 +52,23 @@ from shadergen.semantics.material_params import (
 )
 from shadergen.semantics.stage_rules import pixel_only_message
 from shadergen.semantics.surface import (
+    TESS_ENTRY,
     VERTEX_INPUTS,
     SurfaceStructs,
     engine_include,
     pass_resources,
 )
 from shadergen.semantics.symbols import Symbol
+from shadergen.semantics.tessellation import TessSettings, tess_settings
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.naming import surface_name
 from shadergen.util.source import Location, Span
 
 VERTEX_ENTRY = "vtxFunc"
 SURFACE_ENTRY = "sufFunc"
+TESS_STAGES = ("hull", "domain")
+# the vertex frame of a tessellated variant: the mesh template, then control points out
+TESS_VERTEX_FRAMES = {"hlsl": "frame/tess_vs.hlsl.j2", "glsl": "frame/tess_vs.glsl.j2"}
 
 
 @functools.lru_cache(maxsize=16)
@@ -89,6 +101,7 @@ class SurfaceProgram:
         self.lowering = Lowering(self.index)
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
         self.render_state: RenderState = render_state(self.checked.unit)[0]
+        self.tessellation: TessSettings | None = tess_settings(self.checked.unit)[0]
         self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
         self._plans: dict[tuple[str, str, bool], Plan] = {}
 
@@ -154,21 +167,30 @@ class SurfaceProgram:
         provided = [i for i in self.index.items
                     if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
         light_item, light_structs = self._light_function(spec)
+        tess_root = self.function_item(TESS_ENTRY) if self.tessellation is not None else None
         roots = {"vertex": [vertex_root], "pixel": [surface_root, *self._engine(spec.uses)]}
         if light_item is not None:
             roots["pixel"].append(light_item)
         for extra in spec.stages:  # a stage of the pass's own: its template and `uses`
             roots.setdefault(extra, self._engine(spec.uses))
         excluded = {"vertex": provided}
+        all_stages = list(spec.stages)
+        if tess_root is not None:  # vtxFunc moves to the domain stage, tessFunc to the hull
+            roots.update(vertex=[], hull=[tess_root], domain=[vertex_root])
+            excluded.update(hull=provided, domain=provided)
+            all_stages = [s.name for s in pipeline_order([*spec.stages, *TESS_STAGES])]
         # The whole program decides the checks and whether a pixel shader runs at all.
         whole = {name: select(self.index, roots[name], excluded=excluded.get(name, ()))
-                 for name in spec.stages}
-        _check_vertex_stage(whole["vertex"])
+                 for name in all_stages}
+        for name in ("vertex", *TESS_STAGES):
+            if name in whole:
+                _check_vertex_stage(whole[name])
         omitted = None
         if spec.pixel_shader == "side-effects" and not side_effects(whole["pixel"]):
             omitted = "the pass writes no render target and the pixel code has no side effects"
-        stage_names = [n for n in spec.stages if not (n == "pixel" and omitted is not None)]
-        self._check_resources(spec, mesh, {n: whole[n] for n in stage_names})
+        stage_names = [n for n in all_stages if not (n == "pixel" and omitted is not None)]
+        self._check_resources(spec, mesh, {n: whole[n] for n in stage_names},
+                              set(excluded))
 
         if prune:  # the analysis does not depend on the mesh type: once per pass
             key = (spec.name, str(spec.folder), omitted is None)
@@ -178,7 +200,7 @@ class SurfaceProgram:
                 self._plans[key] = plan_pruned(
                     self.index, self._model_of, spec.name, spec.surface_outputs, light_item,
                     surface_root, vertex_root, structs.vertex_outputs, stage_names,
-                    written=written)
+                    written=written, tess=tess_root)
             plan = self._plans[key]
         else:
             plan = Plan({n: StagePlan(kept=_node_ids(whole[n])) for n in stage_names})
@@ -189,20 +211,37 @@ class SurfaceProgram:
             return {u.name for u in uses if found is not None and u.struct == struct
                     and id(u.node) in found.kept}
 
-        vertex_reads = kept("vertex", "VTX_FUNC_INPUT")
-        engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
-                        else set(mesh.provides))
+        tessellated = tess_root is not None
+        vtx_stage = "domain" if tessellated else "vertex"  # where vtxFunc runs
+        # engine names the mesh template provides, per stage that reads them
+        stage_reads = {n: (self._names_read(plan[n], mesh.provides) if prune
+                           else set(mesh.provides))
+                       for n in (vtx_stage, "hull") if n in plan.stages}
+        engine_reads = set().union(*stage_reads.values())
+        domain_reads = kept(vtx_stage, "VTX_FUNC_INPUT")
+        hull_reads = kept("hull", "TESS_FUNC_INPUT") if tessellated else set()
+        if tessellated and self.tessellation.phong > 0 and "position" in domain_reads:
+            domain_reads |= {"normal"}  # Phong smoothing projects onto the corners' planes
+        vertex_reads = domain_reads | hull_reads
         inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
-        mesh_reads = mesh.uses_for(inputs, engine_reads)
-        roots["vertex"] = [vertex_root, *self._engine(mesh_reads)]
+        mesh_reads = mesh.uses_for(inputs, set() if tessellated else engine_reads)
+        roots["vertex"] = [*roots["vertex"], *self._engine(mesh_reads)]
+        stage_mesh_reads = {"vertex": mesh_reads}
+        if tessellated:
+            for name in TESS_STAGES:
+                reads = mesh.uses_for([], stage_reads[name])
+                stage_mesh_reads[name] = reads
+                roots[name] = [*roots[name], *self._engine(reads)]
         selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
                                 view=plan[n].view) for n in stage_names}
-        carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
+        carried = kept(vtx_stage, "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
         interface = build_interface(mesh, vertex_reads, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
-                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads)
+                                    kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
+                                    _tess_points(domain_reads, hull_reads, stage_reads, mesh)
+                                    if tessellated else None, hull_reads)
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -212,25 +251,43 @@ class SurfaceProgram:
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
         }
-        template_reads = {"vertex": frozenset(mesh_reads)}
+        contexts = {n: context for n in stage_names}
+        if tessellated:  # each stage derives only the per-instance matrices it reads
+            for name in ("vertex", *TESS_STAGES):
+                contexts[name] = {**context, "tessellation": self.tessellation,
+                                  "engine_reads": sorted(stage_reads.get(name, ()))}
+        template_reads = {n: frozenset(r) for n, r in stage_mesh_reads.items()}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",
-                                 spec.stage_templates(n), selections[n], plan[n],
-                                 template_reads.get(n, frozenset(spec.uses)),
+                                 self._stage_templates(spec, n, tessellated), selections[n],
+                                 plan[n], template_reads.get(n, frozenset(spec.uses)),
                                  prune and not stable_cbuffers) for n in stage_names]
         hlsl = TARGETS["hlsl"].backend()
-        programs = [hlsl.stage(self, request, context) for request in requests]
-        reflection = build_reflection(self, spec, mesh, interface, programs, omitted)
+        programs = [hlsl.stage(self, request, contexts[request.stage.name])
+                    for request in requests]
+        reflection = build_reflection(self, spec, mesh, interface, programs, omitted,
+                                      all_stages, self.tessellation if tessellated else None)
         for name in targets:
             if name == hlsl.name:
                 continue
             backend = TARGETS[name].backend()
-            own = [backend.stage(self, request, context) for request in requests]
-            section = backend.reflection_section(self, own, spec.stages)
+            own = [backend.stage(self, request, contexts[request.stage.name])
+                   for request in requests]
+            section = backend.reflection_section(self, own, all_stages)
             if section is not None:
                 reflection[backend.target.reflection_key] = section
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
                        plan, whole)
+
+    @staticmethod
+    def _stage_templates(spec: PassSpec, stage: str, tessellated: bool) -> dict[str, str]:
+        """The pass's templates, or a tessellated variant's frames for its first three
+        stages (the vertex stage writes control points)."""
+        if tessellated and stage in TESS_STAGES:
+            return dict(STAGE_TABLE[stage].frames)
+        if tessellated and stage == "vertex":
+            return dict(TESS_VERTEX_FRAMES)
+        return spec.stage_templates(stage)
 
     def _names_read(self, stage: StagePlan, names: frozenset[str]) -> set[str]:
         """Which of the engine `names` the stage's kept code reads."""
@@ -242,16 +299,17 @@ class SurfaceProgram:
         return found
 
     def _check_resources(self, spec: PassSpec, mesh: MeshType,
-                         stages: Mapping[str, Selection]) -> None:
+                         stages: Mapping[str, Selection],
+                         instance_stages: set[str] = frozenset({"vertex"})) -> None:
         """Pass-specific engine names only where the pass offers them; per-instance
-        matrices only in the vertex stage."""
+        matrices only where vtxFunc or tessFunc runs (`instance_stages`)."""
         problems = []
         dirs = tuple(self.template_dirs)
         for stage, selection in stages.items():
             for item in selection.by_origin("engine"):
                 names = set(item.names)
                 missing = sorted((names & set(pass_resources(dirs))) - spec.offers)
-                if stage != "vertex" and names & mesh.provides:
+                if stage not in instance_stages and names & mesh.provides:
                     problems.append(Diagnostic.error(
                         f"'{sorted(names & mesh.provides)[0]}' is per instance in the "
                         f"'{mesh.name}' mesh type and exists only in the vertex stage; pass it "
@@ -276,6 +334,18 @@ class SurfaceProgram:
                     if isinstance(symbol, Symbol) and symbol.kind == "uniform":
                         names.add(symbol.name)
         return names
+
+
+def _tess_points(domain_reads: set[str], hull_reads: set[str],
+                 stage_reads: Mapping[str, set[str]], mesh: MeshType) -> dict[str, list[str]]:
+    """The fields of the two control points: vertex → hull carries what either tessellation
+    stage reads, hull → domain only what the domain stage reads; each with the instance's
+    columns when that stage derives a per-instance matrix."""
+    columns = [a.name for a in mesh.attributes if a.per_instance]
+    hull = [n for n in VERTEX_INPUTS if n in domain_reads | hull_reads]
+    domain = [n for n in VERTEX_INPUTS if n in domain_reads]
+    return {"vertex": hull + (columns if stage_reads["hull"] | stage_reads["domain"] else []),
+            "hull": domain + (columns if stage_reads["domain"] else [])}
 
 
 def _node_ids(selection: Selection) -> set[int]:

@@ -6,6 +6,11 @@ reads or writes, in the fixed order of DESIGN §1's tables (vertex inputs,
 surface outputs, light inputs) or, for interpolants, in the order `vtxFunc`
 first writes them.  Semantics and locations follow from that order alone, so
 the same surface always yields the same interface.
+
+A tessellated variant adds `TESS_FUNC_INPUT/OUTPUT` and two control points: the vertex
+stage's output (what the hull or the domain stage reads, with the instance's columns
+when a later stage derives a per-instance matrix) and the hull stage's (what the domain
+stage reads), each with `TEXCOORDn` semantics and locations from 0.
 """
 
 from __future__ import annotations
@@ -14,7 +19,15 @@ from dataclasses import dataclass
 
 from shadergen.codegen.mesh_types import VERTEX_SEMANTICS, MeshType
 from shadergen.semantics import types as T
-from shadergen.semantics.surface import LIGHT_INPUTS, LIGHT_OUTPUTS, SURFACE_OUTPUTS, VERTEX_INPUTS
+from shadergen.semantics.surface import (
+    FLOAT4,
+    LIGHT_INPUTS,
+    LIGHT_OUTPUTS,
+    SURFACE_OUTPUTS,
+    TESS_INPUTS,
+    TESS_OUTPUTS,
+    VERTEX_INPUTS,
+)
 
 # DXGI formats for the attribute types a vertex stream can hold.
 _FORMATS = {
@@ -65,6 +78,24 @@ class Interface:
     surface_outputs: tuple[Field, ...]    # SUF_FUNC_OUTPUT
     light_inputs: tuple[Field, ...]       # LIGHT_FUNC_INPUT
     light_outputs: tuple[Field, ...]      # LIGHT_FUNC_OUTPUT
+    tess_inputs: tuple[Field, ...] = ()   # TESS_FUNC_INPUT (a tessellated variant's)
+    tess_outputs: tuple[Field, ...] = ()  # TESS_FUNC_OUTPUT
+    control_points: tuple[Field, ...] = ()  # vertex stage → hull stage
+    domain_points: tuple[Field, ...] = ()   # hull stage → domain stage
+
+    @property
+    def tessellated(self) -> bool:
+        return bool(self.tess_outputs)
+
+    @property
+    def domain_inputs(self) -> tuple[Field, ...]:
+        """VTX_FUNC_INPUT in the domain stage: the fields the hull stage passes on."""
+        carried = {f.name for f in self.domain_points}
+        return tuple(f for f in self.vertex_inputs if f.name in carried)
+
+    def vertex_input_fields(self, stage: str) -> tuple[Field, ...]:
+        """VTX_FUNC_INPUT as declared in `stage`."""
+        return self.domain_inputs if stage == "domain" else self.vertex_inputs
 
 
 def _ordered(table: dict[str, T.Type], used: set[str]) -> tuple[Field, ...]:
@@ -90,9 +121,17 @@ def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
     return tuple(out)
 
 
+def _point(names: list[str]) -> tuple[Field, ...]:
+    return _semantics([(n, VERTEX_INPUTS.get(n, FLOAT4)) for n in names], None, "TEXCOORD")
+
+
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
                     surface_used: set[str], light_reads: set[str],
-                    engine_reads: set[str]) -> Interface:
+                    engine_reads: set[str],
+                    points: dict[str, list[str]] | None = None,
+                    tess_reads: set[str] = frozenset()) -> Interface:
+    """`points`: a tessellated variant's control-point fields (stage → names, the vertex
+    inputs and the instance's columns); `tess_reads` the TESS_FUNC_INPUT fields used."""
     vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
     input_names = [f.name for f in vertex_inputs]
     attributes: list[Field] = []
@@ -113,4 +152,8 @@ def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[s
         surface_outputs=_ordered(SURFACE_OUTPUTS, surface_used),
         light_inputs=_ordered(LIGHT_INPUTS, light_reads),
         light_outputs=_ordered(LIGHT_OUTPUTS, set(LIGHT_OUTPUTS)),
+        tess_inputs=_ordered(TESS_INPUTS, tess_reads) if points is not None else (),
+        tess_outputs=_ordered(TESS_OUTPUTS, set(TESS_OUTPUTS)) if points is not None else (),
+        control_points=_point(points["vertex"]) if points is not None else (),
+        domain_points=_point(points["hull"]) if points is not None else (),
     )

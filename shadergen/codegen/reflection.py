@@ -17,9 +17,12 @@ from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
 from shadergen.semantics.registers import REGISTER_RANGES
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from shadergen.codegen.mesh_types import MeshType
     from shadergen.codegen.passes import PassSpec
     from shadergen.codegen.program import StageProgram, SurfaceView
+    from shadergen.semantics.tessellation import TessSettings
 
 SCHEMA_ID = "shadergen-reflection/1"
 SCHEMA_PATH = Path(__file__).parent / "schemas" / "reflection.schema.json"
@@ -39,16 +42,28 @@ def _interpolant(f: Field) -> dict[str, Any]:
             "location": f.location, "interpolation": f.interpolation or "linear"}
 
 
-def _stage_entry(surface: str, stage: StageProgram | None) -> dict[str, Any] | None:
+def _stage_entry(surface: str, stage: StageProgram | None,
+                 tess: TessSettings | None = None) -> dict[str, Any] | None:
     if stage is None:
         return None
-    return {"file": f"{surface}/{stage.filename}", "entry": "main",
-            "profile": STAGE_TABLE[stage.stage].profile, "program": stage.program_hash}
+    entry = {"file": f"{surface}/{stage.filename}", "entry": "main",
+             "profile": STAGE_TABLE[stage.stage].profile, "program": stage.program_hash}
+    if stage.stage == "hull" and tess is not None:
+        settings = tess.to_json()
+        entry |= {k: settings[k] for k in ("domain", "partitioning", "output_topology",
+                                           "control_points", "max_factor")}
+    elif stage.stage == "domain" and tess is not None:
+        entry |= {"domain": "tri", "control_points": tess.to_json()["control_points"],
+                  "phong": tess.phong}
+    return entry
 
 
 def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
                      interface: Interface, stages: list[StageProgram],
-                     omitted: str | None) -> dict[str, Any]:
+                     omitted: str | None, stage_names: Sequence[str] | None = None,
+                     tess: TessSettings | None = None) -> dict[str, Any]:
+    """`stage_names`: the variant's stages (the pass's, plus hull and domain when the
+    surface tessellates); `tess` its tessellation settings."""
     cbuffers: dict[str, dict[str, Any]] = {}
     resources: dict[str, dict[str, Any]] = {}
     read = set().union(*(s.globals_read for s in stages))
@@ -96,7 +111,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
             "source": program.path, "pass": spec.name, "mesh": mesh.name,
             "defines": dict(sorted(program.defines.items())),
         },
-        "stages": {name: _stage_entry(program.name, by_stage.get(name)) for name in spec.stages},
+        "stages": {name: _stage_entry(program.name, by_stage.get(name), tess)
+                   for name in (stage_names or spec.stages)},
         "pixel_shader_omitted": omitted,
         "vertex_attributes": [_attribute(f) for f in interface.attributes],
         "interpolants": [_interpolant(f) for f in interface.interpolants[1:]],

@@ -207,6 +207,19 @@ class RenderTypeBlock(Node):
 
 
 @node
+class TessSetting(Node):
+    key: str
+    value: str
+
+
+@node
+class TessellationBlock(Node):
+    """`Tessellation { key = value; ... }`: the tessellator's settings of a surface."""
+
+    settings: list[TessSetting]
+
+
+@node
 class ShaderConstantBlock(Node):
     members: list[VarDecl]
 

@@ -112,6 +112,15 @@ class AstBuilder(Transformer):
     def render_type_block(self, children):
         return ast.RenderTypeBlock([str(t) for t in _strip(children)], span=self._span(children))
 
+    def tessellation_block(self, children):
+        settings = [c for c in children if isinstance(c, ast.TessSetting)]
+        return ast.TessellationBlock(settings, span=self._span(children))
+
+    def tess_setting(self, children):
+        key, value = (str(t) for t in children
+                      if isinstance(t, Token) and t.type in ("IDENTIFIER", "FLOAT", "INT"))
+        return ast.TessSetting(key, value, span=self._span(children))
+
     def shader_constant_block(self, children):
         return ast.ShaderConstantBlock(_strip(children), span=self._span(children))
 

@@ -39,6 +39,6 @@ def is_surface(unit: ast.TranslationUnit, path: str | None) -> bool:
     if path is not None and path != "<input>":
         return path.endswith(".surf.hlsl")
     return any(isinstance(d, ast.RenderTypeBlock | ast.ShaderConstantBlock |
-                          ast.TextureResourceBlock) or
+                          ast.TextureResourceBlock | ast.TessellationBlock) or
                (isinstance(d, ast.FunctionDecl) and d.name in ("vtxFunc", "sufFunc"))
                for d in unit.decls)

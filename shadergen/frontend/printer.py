@@ -35,6 +35,9 @@ class HlslPrinter(CPrinter):
         if isinstance(node, ast.RenderTypeBlock):
             body = [f"{pad}{self.indent}{item};" for item in node.items]
             return [pad + "RenderType", pad + "{", *body, pad + "};"]
+        if isinstance(node, ast.TessellationBlock):
+            body = [f"{pad}{self.indent}{s.key} = {s.value};" for s in node.settings]
+            return [pad + "Tessellation", pad + "{", *body, pad + "};"]
         if isinstance(node, ast.ShaderConstantBlock | ast.TextureResourceBlock):
             keyword = ("ShaderConstant" if isinstance(node, ast.ShaderConstantBlock)
                        else "TextureResource")

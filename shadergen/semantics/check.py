@@ -22,6 +22,7 @@ from shadergen.semantics.surface import (
     check_vertex_outputs,
     engine_include,
 )
+from shadergen.semantics.tessellation import check_tess_function, tess_settings
 from shadergen.util.diagnostics import Diagnostic
 from shadergen.util.source import Location
 
@@ -62,6 +63,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
         diagnostics += check_vertex_outputs(structs) + check_globals(unit)
         diagnostics += check_registers(unit) + check_vertex_stage(unit, model)
         diagnostics += material_params(unit)[1] + render_state(unit)[1]
+        diagnostics += tess_settings(unit)[1] + check_tess_function(unit, model, structs)
         return CheckedUnit(unit, model, structs, diagnostics, list(pre.files))
     model = analyze(unit)
     return CheckedUnit(unit, model, None, diagnostics + model.diagnostics, list(pre.files))

@@ -1,8 +1,9 @@
 """What a stage may not do, decided from the call graph alone (no pass, no glslang).
 
-The vertex stage runs `vtxFunc` and everything it calls; operations that need pixel
-quads (derivatives, implicit-LOD sampling) or a pixel to kill (`discard`, `clip`) are
-errors there, at the operation, with the chain of calls from `vtxFunc` that reaches it.
+The vertex stage runs `vtxFunc` and everything it calls (the domain stage, when the
+surface tessellates), the hull stage `tessFunc`; operations that need pixel quads
+(derivatives, implicit-LOD sampling) or a pixel to kill (`discard`, `clip`) are errors
+there, at the operation, with the chain of calls from the entry that reaches it.
 `check` and `build` report the same diagnostic.
 """
 
@@ -39,11 +40,16 @@ def pixel_only_in(decl: ast.FunctionDecl, model: SemanticModel) -> list[tuple[as
     return found
 
 
-def pixel_only_message(spelling: str, chain: str = "") -> str:
-    """`chain`: the functions from vtxFunc to the one holding the operation."""
+# the entry functions that run outside the pixel stage, and the shader each runs in
+NON_PIXEL_ENTRIES = {"vtxFunc": "vertex", "tessFunc": "hull"}
+
+
+def pixel_only_message(spelling: str, chain: str = "", root: str = "vtxFunc") -> str:
+    """`chain`: the functions from the entry `root` to the one holding the operation."""
     through = f" (through {chain})" if chain else ""
-    return (f"'{spelling}' needs a pixel shader (derivatives or a pixel to kill) but vtxFunc "
-            f"reaches it{through}; in a vertex shader use SampleLevel or SampleGrad")
+    return (f"'{spelling}' needs a pixel shader (derivatives or a pixel to kill) but {root} "
+            f"reaches it{through}; in a {NON_PIXEL_ENTRIES[root]} shader use SampleLevel or "
+            "SampleGrad")
 
 
 def _calls(decl: ast.FunctionDecl, model: SemanticModel) -> list[tuple[ast.Node, ast.FunctionDecl]]:
@@ -57,9 +63,14 @@ def _calls(decl: ast.FunctionDecl, model: SemanticModel) -> list[tuple[ast.Node,
 
 
 def check_vertex_stage(unit: ast.TranslationUnit, model: SemanticModel) -> list[Diagnostic]:
-    """Pixel-only operations `vtxFunc` reaches, each with the calls that reach it."""
+    """Pixel-only operations `vtxFunc` or `tessFunc` reaches, with the calls reaching them."""
+    return [d for name in NON_PIXEL_ENTRIES for d in _check_entry(unit, model, name)]
+
+
+def _check_entry(unit: ast.TranslationUnit, model: SemanticModel,
+                 name: str) -> list[Diagnostic]:
     root = next((d for d in unit.decls if isinstance(d, ast.FunctionDecl) and
-                 d.name == "vtxFunc" and d.body is not None), None)
+                 d.name == name and d.body is not None), None)
     if root is None:
         return []
     # breadth first: each function with the shortest chain of call sites reaching it
@@ -73,10 +84,10 @@ def check_vertex_stage(unit: ast.TranslationUnit, model: SemanticModel) -> list[
     problems = []
     for decl in order:
         chain = chains[id(decl)]
-        names = " \u2192 ".join(["vtxFunc", *(callee.name for _, callee in chain)])
+        names = " \u2192 ".join([name, *(callee.name for _, callee in chain)])
         for node, spelling in pixel_only_in(decl, model):
             notes = [Note(f"'{callee.name}' is called here", call.span.begin
                           if call.span is not None else None) for call, callee in chain]
             problems.append(Diagnostic.error(
-                pixel_only_message(spelling, names if chain else ""), node.span, notes))
+                pixel_only_message(spelling, names if chain else "", name), node.span, notes))
     return problems

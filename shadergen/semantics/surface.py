@@ -40,18 +40,26 @@ SURFACE_OUTPUTS: dict[str, T.Type] = {
 }
 LIGHT_INPUTS: dict[str, T.Type] = {**SURFACE_OUTPUTS, "pxPos": FLOAT4}
 LIGHT_OUTPUTS: dict[str, T.Type] = {"color": FLOAT4}
+# tessFunc's three corners are vertex inputs after the mesh transform; its result the factors
+TESS_INPUTS: dict[str, T.Type] = dict(VERTEX_INPUTS)
+TESS_OUTPUTS: dict[str, T.Type] = {"edge": FLOAT3, "inside": T.FLOAT}
+TESS_ENTRY = "tessFunc"
 
 ENTRY_POINTS: dict[str, tuple[str, str]] = {
     "vtxFunc": ("VTX_FUNC_OUTPUT", "VTX_FUNC_INPUT"),
     "sufFunc": ("SUF_FUNC_OUTPUT", "SUF_FUNC_INPUT"),
     "lightFuncLPP": ("LIGHT_FUNC_OUTPUT", "LIGHT_FUNC_INPUT"),
     "lightFuncForward": ("LIGHT_FUNC_OUTPUT", "LIGHT_FUNC_INPUT"),
+    TESS_ENTRY: ("TESS_FUNC_OUTPUT", "TESS_FUNC_INPUT"),
 }
+# parameter names of an entry point (one `input`, except the patch's three corners)
+ENTRY_PARAMETERS: dict[str, tuple[str, ...]] = {TESS_ENTRY: ("v0", "v1", "v2")}
 REQUIRED_ENTRY_POINTS = ("vtxFunc", "sufFunc")
 
 _RESOURCE_TYPE_NAMES = frozenset(TEXTURE_KINDS) | frozenset(BUFFER_KINDS) | frozenset(SAMPLER_KINDS)
 
-INPUT_STRUCTS = frozenset({"VTX_FUNC_INPUT", "SUF_FUNC_INPUT", "LIGHT_FUNC_INPUT"})
+INPUT_STRUCTS = frozenset({"VTX_FUNC_INPUT", "SUF_FUNC_INPUT", "LIGHT_FUNC_INPUT",
+                           "TESS_FUNC_INPUT"})
 
 
 @dataclass
@@ -99,6 +107,7 @@ class SurfaceStructs:
 _TABLES: dict[str, dict[str, T.Type]] = {
     "VTX_FUNC_INPUT": VERTEX_INPUTS, "SUF_FUNC_OUTPUT": SURFACE_OUTPUTS,
     "LIGHT_FUNC_INPUT": LIGHT_INPUTS, "LIGHT_FUNC_OUTPUT": LIGHT_OUTPUTS,
+    "TESS_FUNC_INPUT": TESS_INPUTS, "TESS_FUNC_OUTPUT": TESS_OUTPUTS,
 }
 
 
@@ -222,9 +231,11 @@ def check_entry_points(unit: ast.TranslationUnit, file_start: Location) -> list[
             continue
         found[decl.name] = decl
         result, argument = ENTRY_POINTS[decl.name]
-        wanted = f"{result} {decl.name}({argument} input)"
-        params_ok = len(decl.params) == 1 and decl.params[0].type.name == argument and \
-            not ({"out", "inout"} & set(decl.params[0].modifiers))
+        names = ENTRY_PARAMETERS.get(decl.name, ("input",))
+        wanted = f"{result} {decl.name}({', '.join(f'{argument} {n}' for n in names)})"
+        params_ok = len(decl.params) == len(names) and all(
+            p.type.name == argument and not ({"out", "inout"} & set(p.modifiers))
+            for p in decl.params)
         if decl.return_type.name != result or not params_ok:
             diagnostics.append(Diagnostic.error(
                 f"surface entry '{decl.name}' must be declared as '{wanted}'", decl.span))

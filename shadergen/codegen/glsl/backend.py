@@ -97,7 +97,8 @@ class GlslBackend(Backend):
                                     "type": sampler_type(textures[texture]) + shadow})
             return name
 
-        struct_fields = _struct_fields(printed, models, context["interface"])
+        struct_fields = _struct_fields(printed, models, context["interface"],
+                                       request.stage.name)
         printer = GlslPrinter(lambda node: models.get(id(node), surface.checked.model), members,
                               struct_fields, combined, printed_as)
         texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
@@ -149,9 +150,11 @@ class GlslBackend(Backend):
 
 
 def _struct_fields(printed: dict[str, list[ast.Node]], models: dict[int, Any],
-                   interface: Interface) -> dict[str, list[T.Type]]:
+                   interface: Interface, stage: str) -> dict[str, list[T.Type]]:
     fields: dict[str, list[T.Type]] = {
-        "VTX_FUNC_INPUT": [f.type for f in interface.vertex_inputs],
+        "VTX_FUNC_INPUT": [f.type for f in interface.vertex_input_fields(stage)],
+        "TESS_FUNC_INPUT": [f.type for f in interface.tess_inputs],
+        "TESS_FUNC_OUTPUT": [f.type for f in interface.tess_outputs],
         "VTX_FUNC_OUTPUT": [f.type for f in interface.interpolants],
         "SUF_FUNC_INPUT": [f.type for f in interface.interpolants],
         "SUF_FUNC_OUTPUT": [f.type for f in interface.surface_outputs],
