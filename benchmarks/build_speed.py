@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 from shadergen.build.driver import generate  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.codegen.stages import stage_of_file  # noqa: E402
 from shadergen.tools.glslang import find_tool  # noqa: E402
 
 
@@ -69,7 +70,7 @@ def _own_vs_glslang(repeat: int) -> tuple[float, float, int]:
                         continue
                     path = Path(folder) / name
                     path.write_text(text)
-                    stage = "vert" if name.endswith(".vs.hlsl") else "frag"
+                    stage = stage_of_file(name).glslang
                     start = time.perf_counter()
                     glslang.run(["-D", "-V", "-S", stage, "-e", "main", "-o", os.devnull,
                                  str(path)])

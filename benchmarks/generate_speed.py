@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 from shadergen.build.driver import generate  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.codegen.stages import stage_of_file  # noqa: E402
 from shadergen.semantics.check import check  # noqa: E402
 from shadergen.tools.glslang import find_tool  # noqa: E402
 
@@ -51,7 +52,7 @@ def _best(function, repeat: int) -> float:
 def _compile_all(files: list[Path]) -> None:
     glslang = find_tool("glslangValidator")
     for path in files:
-        stage = "vert" if path.name.endswith(".vs.hlsl") else "frag"
+        stage = stage_of_file(path.name).glslang
         run = glslang.run(["-D", "-V", "-S", stage, "-e", "main", "-o", f"{path}.spv",
                            str(path)])
         if run.returncode != 0:

@@ -23,6 +23,7 @@ sys.path.insert(0, str(ROOT))
 from shadergen.build.driver import generate  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.codegen.stages import BY_NAME  # noqa: E402
 from shadergen.render.crosscheck import crosscheck_variant, spirv_cross_glsl  # noqa: E402
 
 
@@ -59,8 +60,8 @@ def main() -> None:
             for variant in variants:
                 for stage in variant.stages:
                     if stage.filename.endswith(".hlsl"):
-                        spirv_cross_glsl(stage.text, "vert" if stage.stage == "vertex"
-                                         else "frag", stage.filename)
+                        spirv_cross_glsl(stage.text, BY_NAME[stage.stage].glslang,
+                                         stage.filename)
 
         theirs = _best(oracle, args.repeat)
         worst = 0.0

@@ -28,6 +28,7 @@ sys.path.insert(0, str(ROOT))
 from shadergen.build.driver import generate  # noqa: E402
 from shadergen.codegen.mesh_types import MESH_TYPES  # noqa: E402
 from shadergen.codegen.passes import discover_passes  # noqa: E402
+from shadergen.codegen.stages import BY_NAME  # noqa: E402
 from shadergen.report.spirv_stats import compiled_stats  # noqa: E402
 
 COUNTS = ("inputs", "outputs", "resources", "instructions")
@@ -42,8 +43,7 @@ def pairs():
         whole, _ = generate(relative, passes, list(MESH_TYPES), ["samples"], prune=False)
         for small, big in zip(pruned, whole, strict=True):
             for a, b in zip(small.stages, big.stages, strict=True):
-                yield (f"{small.surface}/{a.filename}", "vert" if a.stage == "vertex" else
-                       "frag", a.text, b.text)
+                yield (f"{small.surface}/{a.filename}", BY_NAME[a.stage].glslang, a.text, b.text)
 
 
 def measure(pair):

@@ -1,11 +1,12 @@
 // tessellated.surf.hlsl — hull and domain stages from a surface: tessFunc picks the
 // factors, vtxFunc displaces every tessellated vertex along its normal.
-// Shows: tessFunc with distance-adaptive edge factors (each edge's factor from its
-// midpoint's distance to the camera, in world space, so both triangles sharing an edge
-// agree and the mesh stays crack-free), the Tessellation block (fractional_odd
-// partitioning, a little Phong smoothing), and a vtxFunc that reads a height texture
-// with SampleLevel -- the same vtxFunc displaces in every pass, the depth (shadow) pass
-// included.
+// Shows: tessFunc with edge factors from each edge's world-space length (so both
+// triangles sharing an edge agree and the mesh stays crack-free, and every pass --
+// the camera's and the shadow map's -- tessellates alike: a factor from the distance
+// to `cameraPos` would give the shadow map, drawn from the light, other triangles than
+// the view), the Tessellation block (fractional_odd partitioning, a little Phong
+// smoothing), and a vtxFunc that reads a height texture with SampleLevel -- the same
+// vtxFunc displaces in every pass, the depth (shadow) pass included.
 
 RenderType { opaque; }
 
@@ -20,7 +21,7 @@ ShaderConstant
     float  glossiness   : ui_slider_0_255_Glossiness;
     float3 tint         : ui_color_Tint;
     float  displacement <string UIName = "Displacement"; float UIMin = 0.0; float UIMax = 0.5;> = 0.1;
-    float  detail       <string UIName = "Tessellation Detail"; float UIMin = 1.0; float UIMax = 64.0;> = 16.0;
+    float  detail       <string UIName = "Segments per Unit"; float UIMin = 0.0; float UIMax = 64.0;> = 16.0;
 };
 
 TextureResource
@@ -31,8 +32,8 @@ TextureResource
 
 float edgeFactor(float3 a, float3 b)
 {
-    float3 middle = mul(float4(0.5f * (a + b), 1.0f), world).xyz;
-    return detail / max(distance(middle, cameraPos), 1.0f);
+    float3 edge = mul(float4(b - a, 0.0f), world).xyz;
+    return length(edge) * detail;
 }
 
 TESS_FUNC_OUTPUT tessFunc(TESS_FUNC_INPUT v0, TESS_FUNC_INPUT v1, TESS_FUNC_INPUT v2)

@@ -16,6 +16,7 @@ from conftest import ROOT
 from shadergen.build.driver import generate
 from shadergen.codegen.mesh_types import MESH_TYPES
 from shadergen.codegen.passes import discover_passes
+from shadergen.codegen.stages import BY_NAME
 from shadergen.report.spirv_stats import compiled_stats
 
 
@@ -37,7 +38,7 @@ def test_pruned_never_larger_than_spirv_opt_alone(monkeypatch):
 
     def measure(pair):
         key, pruned, whole = pair
-        stage = "vert" if pruned.stage == "vertex" else "frag"
+        stage = BY_NAME[pruned.stage].glslang
         return key, compiled_stats(whole.text, stage, pruned.filename), \
             compiled_stats(pruned.text, stage, pruned.filename)
 

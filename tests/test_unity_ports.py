@@ -17,6 +17,7 @@ from conftest import ROOT
 
 from shadergen.build.driver import generate
 from shadergen.codegen.passes import discover_passes
+from shadergen.codegen.stages import BY_NAME
 from shadergen.semantics.check import check
 from shadergen.tools.validate import validate_glsl, validate_hlsl
 
@@ -45,7 +46,7 @@ def generated(tmp_path_factory):
 
     def run(entry):
         file, stage, language = entry
-        kind = "vert" if stage == "vertex" else "frag"
+        kind = BY_NAME[stage].glslang
         return file, (validate_hlsl if language == "hlsl" else validate_glsl)(file, kind)
 
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:

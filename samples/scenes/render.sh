@@ -13,3 +13,4 @@ $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/cont
 $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_exact.png --size 256x144 --aov ao --ao exact -q
 $shadergen truth ao --scene samples/scenes/contact.toml --size 256x144 -o samples/scenes/contact_truth.png
 $shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_ao.png --size 256x192 --aov ao --ao gtao -q
+$shadergen render lpp --scene samples/scenes/displaced.toml -o samples/scenes/displaced.png --size 256x192 -q

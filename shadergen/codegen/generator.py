@@ -277,7 +277,7 @@ class SurfaceProgram:
                 reflection[backend.target.reflection_key] = section
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
-                       plan, whole)
+                       plan, whole, interface)
 
     @staticmethod
     def _stage_templates(spec: PassSpec, stage: str, tessellated: bool) -> dict[str, str]:

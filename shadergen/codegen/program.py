@@ -63,6 +63,7 @@ class Variant:
     omitted_pixel_reason: str | None = None
     plan: Plan | None = None
     unpruned: dict[str, Selection] | None = None  # stage -> the whole (unpruned) selection
+    interface: Any = None  # the synthesized structs (codegen.interface.Interface)
 
     @property
     def warnings(self) -> list[Diagnostic]:

@@ -51,11 +51,36 @@ def _stage_entry(surface: str, stage: StageProgram | None,
     if stage.stage == "hull" and tess is not None:
         settings = tess.to_json()
         entry |= {k: settings[k] for k in ("domain", "partitioning", "output_topology",
-                                           "control_points", "max_factor")}
+                                           "control_points", "max_factor", "factor_steps")}
     elif stage.stage == "domain" and tess is not None:
         entry |= {"domain": "tri", "control_points": tess.to_json()["control_points"],
                   "phong": tess.phong}
+    elif stage.stage == "geometry":
+        entry |= _geometry_settings(stage.text)
     return entry
+
+
+_PRIMITIVES = ("point", "line", "triangle", "lineadj", "triangleadj")
+_STREAMS = {"PointStream": "point_list", "LineStream": "line_strip",
+            "TriangleStream": "triangle_strip"}
+
+
+def _geometry_settings(text: str) -> dict[str, Any]:
+    """A geometry shader's topology as its `main` declares it (the pass's template wrote
+    it): `[maxvertexcount(n)]`, the input primitive, the output stream's strip type."""
+    from shadergen.frontend import ast
+    from shadergen.frontend.parse import parse
+
+    main = next(d for d in parse(text).decls
+                if isinstance(d, ast.FunctionDecl) and d.name == "main" and d.body is not None)
+    count = next((a.args[0] for a in main.attributes
+                  if a.name.lower() == "maxvertexcount" and a.args), None)
+    inputs = [m for p in main.params for m in p.modifiers if m in _PRIMITIVES]
+    streams = [_STREAMS[p.type.name] for p in main.params if p.type.name in _STREAMS]
+    return {"input_topology": inputs[0] if inputs else None,
+            "output_topology": streams[0] if streams else None,
+            "max_vertices": int(count.text.rstrip("uUlL"), 0)
+            if isinstance(count, ast.Literal) and count.kind == "int" else None}
 
 
 def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,

@@ -69,6 +69,8 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
     from shadergen.render.core.draw import render
     from shadergen.render.core.program import variant_sources
     from shadergen.render.core.scene_inputs import make_inputs
+    from shadergen.render.core.spirv_cross import tessellation_spacing
+    from shadergen.semantics.tessellation import TessSettings
 
     reflection = variant.reflection
     inputs = make_inputs(reflection, seed, size)
@@ -77,6 +79,10 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
     oracle = {name: spirv_cross_glsl(hlsl, stage(name).glslang,
                                      f"{variant.stem}.{stage(name).suffix}.hlsl")
               for name, hlsl in variant_sources(variant.files, variant.stem, "hlsl").items()}
+    hull = reflection["stages"].get("hull")
+    if hull is not None and "domain" in oracle:  # a tessellated surface's variant
+        spacing = TessSettings(partitioning=hull["partitioning"]).glsl_spacing
+        oracle["domain"] = tessellation_spacing(oracle["domain"], spacing)
     theirs = render(oracle, reflection, inputs, interface="plain")
     rows = []
     key = reflection["variant"]["key"]

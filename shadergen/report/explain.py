@@ -4,7 +4,10 @@ For each stage: the vertex attributes, interpolants, surface outputs, cbuffer
 members, textures, samplers, static globals, structs and functions of the
 unpruned program, each kept (with the dependency chain from the liveness
 analysis, ending at what the pass consumes) or removed; then every removed
-statement with its source line.
+statement with its source line.  A tessellated variant's vertex stage explains each
+attribute by the hull or domain stage that reads it, its hull stage the control
+point's fields (what tessFunc reads, what is passed on to the domain stage) and its
+domain stage the inputs vtxFunc reads.
 """
 
 from __future__ import annotations
@@ -27,11 +30,21 @@ def _chain(flow: Dataflow | None, key: object) -> list[str]:
     return flow.chain(key) if flow is not None else []
 
 
-def _param_key(flow: Dataflow | None, decl: ast.FunctionDecl, field: str) -> object:
+def _param_key(flow: Dataflow | None, decl: ast.FunctionDecl, field: str,
+               index: int = 0) -> object:
     if flow is None:
         return None
-    sym = flow.model_of(decl).symbols.get(id(decl.params[0]))
+    sym = flow.model_of(decl).symbols.get(id(decl.params[index]))
     return ("loc", id(sym), (field,)) if sym is not None else None
+
+
+def _corner_chain(flow: Dataflow | None, tess: ast.FunctionDecl, field: str) -> list[str]:
+    """Why tessFunc needs a corner's field: the first of v0, v1, v2 whose chain is known."""
+    for index in range(len(tess.params)):
+        chain = _chain(flow, _param_key(flow, tess, field, index))
+        if chain:
+            return chain
+    return ["tessFunc reads it"]
 
 
 def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]:
@@ -41,6 +54,8 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
     reflection = variant.reflection
     vertex_root = program.function_item("vtxFunc")
     surface_root = program.function_item("sufFunc")
+    tess_root = program.function_item("tessFunc") if "hull" in plan.stages else None
+    interface = variant.interface
     stages = []
     programs = variant.programs("hlsl")
     for stage_name, whole in variant.unpruned.items():
@@ -59,17 +74,23 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
                            "omitted": variant.omitted_pixel_reason, "items": [],
                            "removed_statements": []})
             continue
-        if stage_name == "vertex":
-            kept_attributes = {a["name"] for a in reflection["vertex_attributes"]}
+        if tess_root is not None and stage_name in ("vertex", "hull"):
+            _explain_control_points(stage_name, variant, plan, tess_root.decl, vertex_root.decl,
+                                    entry)
+        elif stage_name in ("vertex", "domain"):
+            kept_attributes = ({f.name for f in interface.domain_inputs}
+                               if stage_name == "domain" else
+                               {a["name"] for a in reflection["vertex_attributes"]})
             read = program.fields_read(whole, "VTX_FUNC_INPUT")
+            kind = "domain input" if stage_name == "domain" else "vertex attribute"
             for name in VERTEX_INPUTS:
                 if name in kept_attributes:
-                    entry("vertex attribute", name, True,
+                    entry(kind, name, True,
                           _chain(flow, _param_key(flow, vertex_root.decl, name)))
                 elif name in read:
-                    entry("vertex attribute", name, False,
+                    entry(kind, name, False,
                           f"vtxFunc reads input.{name} only for what the pass does not use")
-            for attribute in reflection["vertex_attributes"]:
+            for attribute in reflection["vertex_attributes"] if stage_name == "vertex" else []:
                 if attribute["name"] not in VERTEX_INPUTS:
                     entry("vertex attribute", attribute["name"], True,
                           f"read by the '{variant.mesh}' mesh template")
@@ -101,6 +122,42 @@ def explain_variant(program: SurfaceProgram, variant: Variant) -> dict[str, Any]
                        "removed_statements": _removed_statements(program, whole, stage_plan)})
     return {"variant": reflection["variant"]["key"], "source": program.path,
             "pass": variant.pass_name, "mesh": variant.mesh, "stages": stages}
+
+
+def _explain_control_points(stage_name: str, variant: Variant, plan, tess: ast.FunctionDecl,
+                            vertex: ast.FunctionDecl, entry) -> None:
+    """The fields a tessellated variant's vertex stage writes and its hull stage passes on."""
+    interface = variant.interface
+    hull_flow = plan.stages["hull"].flow
+    domain_flow = plan.stages["domain"].flow
+    read_by_hull = {f.name for f in interface.tess_inputs}
+    read_by_domain = {f.name for f in interface.domain_points}
+
+    def why(name: str) -> list[str]:
+        if name.startswith("instanceWorld"):
+            return [f"the '{variant.mesh}' mesh type's per-instance matrices, derived in the "
+                    "stage that reads them"]
+        if name in read_by_domain:
+            return _chain(domain_flow, _param_key(domain_flow, vertex, name)) or \
+                [f"the domain stage reads input.{name} (Phong smoothing)"]
+        return _corner_chain(hull_flow, tess, name)
+
+    if stage_name == "vertex":
+        for attribute in variant.reflection["vertex_attributes"]:
+            name = attribute["name"]
+            entry("vertex attribute", name, True,
+                  why(name) if name in VERTEX_INPUTS or name.startswith("instanceWorld")
+                  else f"read by the '{variant.mesh}' mesh template")
+        return
+    for field in interface.control_points:
+        if field.name in read_by_hull:
+            entry("corner field", field.name, True, _corner_chain(hull_flow, tess, field.name))
+        if field.name in read_by_domain:
+            entry("control point", field.name, True, ["passed on to the domain stage", *why(
+                field.name)])
+        else:
+            entry("control point", field.name, False,
+                  "the domain stage does not read it; the hull stage does not pass it on")
 
 
 def _declarations(program: SurfaceProgram, whole, stage: StageProgram,

@@ -9,7 +9,10 @@ attributes and the domain stage's Phong smoothing take:
 
 `partitioning` is one of `integer`, `fractional_odd` (the default), `fractional_even`,
 `pow2`; `phong` the Phong-tessellation strength in [0, 1] (0, the default: flat).
-Factors are clamped to [1, MAX_FACTOR] by the generated hull shader.
+Factors are clamped to [1, MAX_FACTOR] by the generated hull shader and rounded to
+steps of 1/FACTOR_STEPS: with fractional partitioning the tessellated vertices move
+with a factor's last bits, which the two patches sharing an edge (or two compilers of
+one tessFunc) may round apart -- a crack, or two renderings that disagree.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from shadergen.util.diagnostics import Diagnostic, Note
 PARTITIONINGS: tuple[str, ...] = ("integer", "fractional_odd", "fractional_even", "pow2")
 SETTINGS: tuple[str, ...] = ("partitioning", "phong")
 MAX_FACTOR = 64.0
+FACTOR_STEPS = 256  # factors are rounded to 1/FACTOR_STEPS (see frame/hs.hlsl.j2)
 CONTROL_POINTS = 3
 
 
@@ -45,7 +49,7 @@ class TessSettings:
     def to_json(self) -> dict[str, object]:
         return {"domain": "tri", "partitioning": self.partitioning,
                 "control_points": CONTROL_POINTS, "output_topology": "triangle_cw",
-                "max_factor": MAX_FACTOR, "phong": self.phong}
+                "max_factor": MAX_FACTOR, "factor_steps": FACTOR_STEPS, "phong": self.phong}
 
 
 def tess_settings(unit: ast.TranslationUnit) -> tuple[TessSettings | None, list[Diagnostic]]:
@@ -106,10 +110,8 @@ def check_tess_function(unit: ast.TranslationUnit, model: SemanticModel,
                  d.name == TESS_ENTRY and d.body is not None), None)
     if decl is None:
         return []
-    inside = {id(n) for n in ast.walk(decl)}
-    written = {u.name for u in structs.uses if u.struct == "TESS_FUNC_OUTPUT" and u.write
-               and id(u.node) in inside}
-    problems = [Diagnostic.error(
+    written, whole = _factor_writes(decl, model)
+    problems = [] if whole else [Diagnostic.error(
         f"{TESS_ENTRY} never writes the tessellation factor '{name}' of its TESS_FUNC_OUTPUT",
         decl.span) for name in ("edge", "inside") if name not in written]
     for node in ast.walk(decl):
@@ -123,9 +125,30 @@ def check_tess_function(unit: ast.TranslationUnit, model: SemanticModel,
         if scalar is not None and scalar.kind != "float":
             problems.append(Diagnostic.error(
                 f"tessellation factor '{node.target.name}' gets a '{value}' value; factors are "
-                f"float (write e.g. '(float){node.target.name}' or a float literal)",
+                "float (convert it with (float) or write a float literal)",
                 node.value.span))
     return problems
+
+
+def _is_factors(t: T.Type | None) -> bool:
+    return isinstance(t, T.StructType) and t.name == "TESS_FUNC_OUTPUT"
+
+
+def _factor_writes(decl: ast.FunctionDecl, model: SemanticModel) -> tuple[set[str], bool]:
+    """(factor fields assigned to, in whole or in part; whether a whole TESS_FUNC_OUTPUT
+    value is assigned or initialised -- a helper's result -- so every field may be set)."""
+    written: set[str] = set()
+    whole = False
+    for node in ast.walk(decl):
+        if isinstance(node, ast.Assign):
+            whole |= _is_factors(model.type_of(node.target))
+            for part in ast.walk(node.target):
+                if isinstance(part, ast.Member) and _is_factors(model.type_of(part.object)):
+                    written.add(part.name)
+        elif isinstance(node, ast.Declarator) and node.init is not None:
+            symbol = model.symbols.get(id(node))
+            whole |= symbol is not None and _is_factors(symbol.type)
+    return written, whole
 
 
 def _unconverted(expr: ast.Expr) -> ast.Expr:

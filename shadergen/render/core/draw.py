@@ -5,13 +5,14 @@ once into fresh float32 targets (`render`, what the crosscheck and the tests use
 the same `draw` into targets made from its reflection.  Render state is pinned down:
 depth test `<`, culling off, alpha blending only when asked, so two translations of one
 variant drawn with the same inputs must agree (~1e-5).  Triangles, or patches of
-`patch_vertices` control points when the program has tessellation stages.
+`patch_vertices` control points when the program has tessellation stages (for a
+generated variant, its reflection's `stages.hull.control_points`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from shadergen.render.core.bindings import INTERFACES, bind
@@ -50,6 +51,10 @@ def draw(framebuffer: Any, sources: Sources, reflection: Reflection, inputs: Inp
     if interface == "plain":
         sources = spirv_cross_fixups(sources)
     patches = tessellated(sources)
+    if patches and not state.patch_vertices:  # a generated variant's reflection says it
+        hull = (reflection.get("stages") or {}).get("hull") or {}
+        if hull.get("control_points"):
+            state = replace(state, patch_vertices=hull["control_points"])
     if patches and not state.patch_vertices:
         raise HarnessError("a program with tessellation stages draws patches: "
                            "give DrawState(patch_vertices=N)")

@@ -3,7 +3,9 @@
 Two fix-ups, applied per stage before the program is built: each stage's plain
 uniform struct instances get the stage's suffix (`stage_unique_uniforms`), and a
 pixel shader gets `layout(origin_upper_left) in vec4 gl_FragCoord;`
-(`frag_coord_upper_left`), which SPIRV-Cross leaves out for GL.
+(`frag_coord_upper_left`), which SPIRV-Cross leaves out for GL.  A third, for
+domain shaders whose spacing the caller knows (`tessellation_spacing`), restores
+what SPIRV-Cross drops from the hull shader.
 """
 
 from __future__ import annotations
@@ -51,6 +53,21 @@ def frag_coord_upper_left(source: str) -> str:
     lines.insert(at, "layout(origin_upper_left) in vec4 gl_FragCoord;\n")
     return "\n".join(lines)
 
+
+
+_DOMAIN_LAYOUT = re.compile(r"^layout\((triangles|quads|isolines)\) in;", re.MULTILINE)
+
+
+def tessellation_spacing(source: str, spacing: str, winding: str = "ccw") -> str:
+    """Give a domain shader's input layout the hull stage's spacing and winding.
+
+    glslang puts HLSL's [partitioning] and [outputtopology] on the hull shader's SPIR-V
+    (where Vulkan allows them), and SPIRV-Cross's GLSL drops them there, leaving GL's
+    default equal spacing on the domain shader: a fractional_odd hull would tessellate
+    differently.  `spacing` is GLSL's (`fractional_odd_spacing`, ...).
+    """
+    return _DOMAIN_LAYOUT.sub(lambda m: f"layout({m[1]}, {spacing}, {winding}) in;", source,
+                              count=1)
 
 
 def spirv_cross_fixups(sources: Mapping[str, str | None]) -> dict[str, str | None]:

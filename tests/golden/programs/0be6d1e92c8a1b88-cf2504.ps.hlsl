@@ -47,17 +47,17 @@ struct LIGHT_FUNC_OUTPUT
     float4 color;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float glossiness : packoffset(c0);
     float3 tint : packoffset(c0.y);
 };
 
-#line 29 "samples/tessellated.surf.hlsl"
+#line 30 "samples/tessellated.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
-#line 59 "samples/tessellated.surf.hlsl"
+#line 60 "samples/tessellated.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;

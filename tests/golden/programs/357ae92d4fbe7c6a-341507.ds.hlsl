@@ -19,24 +19,24 @@ struct VTX_FUNC_OUTPUT
     float4 position : SV_Position;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
-#line 22 "samples/tessellated.surf.hlsl"
+#line 23 "samples/tessellated.surf.hlsl"
     float displacement : packoffset(c1);
 };
 
-#line 28 "samples/tessellated.surf.hlsl"
+#line 29 "samples/tessellated.surf.hlsl"
 Texture2D heightTex : register(t0);
 
-#line 48 "samples/tessellated.surf.hlsl"
+#line 49 "samples/tessellated.surf.hlsl"
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     float h = heightTex.SampleLevel(samplerLinear, input.uv0, 0).r * displacement;
     float3 p = input.position + normalize(input.normal) * h;
     output.position = mul(float4(p, 1), worldViewProj);
-#line 56 "samples/tessellated.surf.hlsl"
+#line 57 "samples/tessellated.surf.hlsl"
     return output;
 }
 #line 43 "${file}"

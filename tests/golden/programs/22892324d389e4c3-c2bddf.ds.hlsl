@@ -7,7 +7,6 @@ cbuffer PerFrame : register(b0)
 
 SamplerState samplerLinear : register(s0);
 
-static float4x4 worldInv;
 static float4x4 worldViewProj;
 
 struct VTX_FUNC_INPUT
@@ -20,31 +19,31 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
+    float2 uv0 : TEXCOORD0;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
-#line 22 "samples/tessellated.surf.hlsl"
+#line 23 "samples/tessellated.surf.hlsl"
     float displacement : packoffset(c1);
 };
 
-#line 28 "samples/tessellated.surf.hlsl"
+#line 29 "samples/tessellated.surf.hlsl"
 Texture2D heightTex : register(t0);
 
-#line 48 "samples/tessellated.surf.hlsl"
+#line 49 "samples/tessellated.surf.hlsl"
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     float h = heightTex.SampleLevel(samplerLinear, input.uv0, 0).r * displacement;
     float3 p = input.position + normalize(input.normal) * h;
     output.position = mul(float4(p, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
 #line 56 "samples/tessellated.surf.hlsl"
+    output.uv0 = input.uv0;
     return output;
 }
-#line 48 "${file}"
+#line 47 "${file}"
 
 struct SHADERGEN_DOMAIN_POINT
 {
@@ -62,16 +61,6 @@ struct SHADERGEN_PATCH_CONSTANTS
     float inside : SV_InsideTessFactor;
 };
 
-float4x4 shadergenAffineInverse(float4x4 m)
-{
-    float3 r0 = m[0].xyz;
-    float3 r1 = m[1].xyz;
-    float3 r2 = m[2].xyz;
-    float3x3 inverse3 = transpose(float3x3(cross(r1, r2), cross(r2, r0), cross(r0, r1))) * (1.0f / dot(r0, cross(r1, r2)));
-    return float4x4(float4(inverse3[0], 0.0f), float4(inverse3[1], 0.0f), float4(inverse3[2], 0.0f),
-                    float4(-mul(m[3].xyz, inverse3), 1.0f));
-}
-
 void shadergenLoadInstance(float4 column0, float4 column1, float4 column2)
 {
     float4 c0 = column0;
@@ -79,7 +68,6 @@ void shadergenLoadInstance(float4 column0, float4 column1, float4 column2)
     float4 c2 = column2;
     float4x4 instanceWorld = float4x4(float4(c0.x, c1.x, c2.x, 0.0f), float4(c0.y, c1.y, c2.y, 0.0f),
                                       float4(c0.z, c1.z, c2.z, 0.0f), float4(c0.w, c1.w, c2.w, 1.0f));
-    worldInv = shadergenAffineInverse(instanceWorld);
     worldViewProj = mul(instanceWorld, viewProj);
 }
 

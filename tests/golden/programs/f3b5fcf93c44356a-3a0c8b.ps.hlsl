@@ -37,23 +37,23 @@ struct LIGHT_FUNC_OUTPUT
     float4 color;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
-#line 21 "samples/tessellated.surf.hlsl"
+#line 22 "samples/tessellated.surf.hlsl"
     float3 tint : packoffset(c0.y);
 };
 
-#line 29 "samples/tessellated.surf.hlsl"
+#line 30 "samples/tessellated.surf.hlsl"
 Texture2D diffuseTex : register(t1);
 
-#line 59 "samples/tessellated.surf.hlsl"
+#line 60 "samples/tessellated.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;
-#line 63 "samples/tessellated.surf.hlsl"
+#line 64 "samples/tessellated.surf.hlsl"
     output.diffuse = diffuseTex.Sample(samplerLinear, input.uv0).rgb * tint;
-#line 65 "samples/tessellated.surf.hlsl"
+#line 66 "samples/tessellated.surf.hlsl"
     return output;
 }
 #line 60 "${file}"

@@ -17,18 +17,18 @@ struct SUF_FUNC_OUTPUT
     float glossiness;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
     float glossiness : packoffset(c0);
 };
 
-#line 59 "samples/tessellated.surf.hlsl"
+#line 60 "samples/tessellated.surf.hlsl"
 SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
 {
     SUF_FUNC_OUTPUT output;
     output.normal = normalize(input.normal);
-#line 64 "samples/tessellated.surf.hlsl"
+#line 65 "samples/tessellated.surf.hlsl"
     output.glossiness = glossiness;
     return output;
 }

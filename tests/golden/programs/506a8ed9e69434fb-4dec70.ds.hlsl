@@ -2,7 +2,6 @@
 // Do not edit: regenerate with `shadergen build`.
 cbuffer PerObject : register(b1)
 {
-    float4x4 worldInv : packoffset(c4);
     float4x4 worldViewProj : packoffset(c8);
 };
 
@@ -18,31 +17,31 @@ struct VTX_FUNC_INPUT
 struct VTX_FUNC_OUTPUT
 {
     float4 position : SV_Position;
-    float3 normal : TEXCOORD0;
+    float2 uv0 : TEXCOORD0;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
-#line 22 "samples/tessellated.surf.hlsl"
+#line 23 "samples/tessellated.surf.hlsl"
     float displacement : packoffset(c1);
 };
 
-#line 28 "samples/tessellated.surf.hlsl"
+#line 29 "samples/tessellated.surf.hlsl"
 Texture2D heightTex : register(t0);
 
-#line 48 "samples/tessellated.surf.hlsl"
+#line 49 "samples/tessellated.surf.hlsl"
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
     float h = heightTex.SampleLevel(samplerLinear, input.uv0, 0).r * displacement;
     float3 p = input.position + normalize(input.normal) * h;
     output.position = mul(float4(p, 1), worldViewProj);
-    output.normal = mul(worldInv, float4(input.normal, 0)).xyz;
 #line 56 "samples/tessellated.surf.hlsl"
+    output.uv0 = input.uv0;
     return output;
 }
-#line 46 "${file}"
+#line 45 "${file}"
 
 struct SHADERGEN_DOMAIN_POINT
 {

@@ -24,17 +24,17 @@ struct VTX_FUNC_OUTPUT
     float2 uv0 : TEXCOORD1;
 };
 
-#line 18 "samples/tessellated.surf.hlsl"
+#line 19 "samples/tessellated.surf.hlsl"
 cbuffer Material : register(b2)
 {
-#line 22 "samples/tessellated.surf.hlsl"
+#line 23 "samples/tessellated.surf.hlsl"
     float displacement : packoffset(c1);
 };
 
-#line 28 "samples/tessellated.surf.hlsl"
+#line 29 "samples/tessellated.surf.hlsl"
 Texture2D heightTex : register(t0);
 
-#line 48 "samples/tessellated.surf.hlsl"
+#line 49 "samples/tessellated.surf.hlsl"
 VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
 {
     VTX_FUNC_OUTPUT output;
