@@ -317,3 +317,21 @@ def test_geometry_stage_variants_render_and_match_spirv_cross(surface):
                                            inputs).targets["color"][..., 3]))
                for v in (shrunk, whole)]
     assert 0.2 * covered[1] < covered[0] < 0.8 * covered[1], covered  # ~0.75² of the area
+
+
+def test_ground_truths_see_the_tessellated_triangles():
+    """What the SSAO truth traces (render/ssao/measure.py `drawn_triangles`) is captured
+    after the domain stage: the displaced, tessellated floor, not its 128 flat triangles."""
+    from shadergen.render.core.scene_file import load_render_scene
+    from shadergen.render.lpp.renderer import LightPrePass
+    from shadergen.render.ssao.measure import drawn_triangles
+
+    scene = load_render_scene(ROOT / "samples" / "scenes" / "displaced.toml")
+    floor = scene.objects[0]
+    floor.constants.update(detail=8.0)
+    renderer = LightPrePass(scene, (32, 24))
+    triangles = drawn_triangles(renderer, [floor])
+    assert len(triangles) > 20 * 128
+    heights = triangles[..., 1].ravel()
+    plateaus = np.min([np.abs(heights - h) for h in (0.25, 0.85)], axis=0) < 1e-3
+    assert plateaus.mean() > 0.5 and heights.min() > 0.2 and heights.max() < 0.9

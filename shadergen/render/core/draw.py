@@ -115,11 +115,15 @@ def capture_positions(sources: Sources, reflection: Reflection, inputs: Inputs) 
     Transform feedback of the vertex shader alone ("ubo" interface), drawing the
     mesh's index buffer as points: each triangle's corners in draw order, exactly
     as the rasteriser sees them (skinning, instancing and any displacement in
-    vtxFunc included).  For ground truths that trace what was drawn.
+    vtxFunc included).  For ground truths that trace what was drawn.  A tessellated
+    variant is captured after its domain stage instead: (1, 3 x triangles, 4), every
+    tessellated triangle's corners (`capture_tessellated`).
     """
     import moderngl
     import numpy as np
 
+    if tessellated(sources):
+        return capture_tessellated(sources, reflection, inputs)
     ctx = gl_context()
     keep: list[Any] = []
     try:
@@ -138,6 +142,52 @@ def capture_positions(sources: Sources, reflection: Reflection, inputs: Inputs) 
         target.use()  # surfaceless EGL has no default framebuffer; a draw needs one bound
         vao.transform(output, mode=moderngl.POINTS, instances=instances)
         return np.frombuffer(output.read(), np.float32).reshape(instances, count, 4).copy()
+    finally:
+        for resource in reversed(keep):
+            resource.release()
+
+
+def capture_tessellated(sources: Sources, reflection: Reflection, inputs: Inputs) -> Any:
+    """(1, 3 x triangles, 4) clip-space corners of the triangles a tessellated variant's
+    domain stage emits, by transform feedback of its vertex, hull and domain stages.
+
+    The count is not known before the hull stage has run: a first draw counts the
+    primitives generated (a GL query counts them whether or not they fit the buffer),
+    the second captures them."""
+    import moderngl
+    import numpy as np
+
+    from shadergen.render.core.patch_feedback import capture_patches
+
+    ctx = gl_context()
+    keep: list[Any] = []
+    try:
+        try:
+            linked = ctx.program(vertex_shader=sources["vertex"],
+                                 tess_control_shader=sources["hull"],
+                                 tess_evaluation_shader=sources["domain"],
+                                 varyings=["gl_Position"])
+        except moderngl.Error as error:
+            raise HarnessError(f"the GL program does not build:\n{error}") from None
+        keep.append(linked)
+        vao = bind(ctx, linked, reflection, inputs, "ubo", keep)
+        instances = inputs.mesh.instance_count if inputs.mesh.instance else 1
+        target = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1))])
+        keep += [*target.color_attachments, target]
+        target.use()
+        ctx.patch_vertices = reflection["stages"]["hull"]["control_points"]
+        count = len(inputs.mesh.indices)
+        probe = ctx.buffer(reserve=16 * 3)
+        keep.append(probe)
+        query = ctx.query(primitives=True)
+        with query:
+            capture_patches(linked, vao, probe, count, instances)
+        triangles = query.primitives
+        output = ctx.buffer(reserve=max(triangles, 1) * 3 * 16)
+        keep.append(output)
+        capture_patches(linked, vao, output, count, instances)
+        data = np.frombuffer(output.read(), np.float32)[:triangles * 12]
+        return data.reshape(1, triangles * 3, 4).copy()
     finally:
         for resource in reversed(keep):
             resource.release()
