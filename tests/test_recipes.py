@@ -35,7 +35,8 @@ def test_a_pass_with_its_own_geometry_stage(tmp_path):
     result = build([SEED], options)  # validates every stage with glslang, GLSL too
     assert not result.has_errors and not result.internal_errors, result.diagnostics
     reflection = json.loads((tmp_path / "out" / "seed" / "shrink.static.json").read_text())
-    assert list(reflection["stages"]) == ["vertex", "geometry", "pixel"]
+    assert list(reflection["stages"]) == ["vertex", "hull", "domain", "geometry", "pixel"]
+    assert reflection["stages"]["hull"] is None and reflection["glsl"]["domain"] is None
     assert reflection["stages"]["geometry"]["profile"] == "gs_5_0"
     assert reflection["glsl"]["geometry"]["file"] == "seed/shrink.static.gs.glsl"
     gs = (tmp_path / "out" / "seed" / "shrink.static.gs.hlsl").read_text()

@@ -78,7 +78,8 @@ def test_passes_get_hull_and_domain_files(tmp_path):
         for mesh in ("static", "instanced"):
             reflection = json.loads((folder / f"{pass_name}.{mesh}.json").read_text())
             stages = reflection["stages"]
-            assert list(stages) == ["vertex", "hull", "domain", "pixel"]
+            assert list(stages) == ["vertex", "hull", "domain", "geometry", "pixel"]
+            assert stages["geometry"] is None
             assert (stages["pixel"] is None) == (pass_name == "depth")
             hull, domain = stages["hull"], stages["domain"]
             assert hull["profile"] == "hs_5_0" and domain["profile"] == "ds_5_0"
@@ -101,7 +102,9 @@ def test_passes_get_hull_and_domain_files(tmp_path):
 
 def test_a_surface_without_tessfunc_has_no_tessellation_stages():
     variant = _variant(ROOT / "samples" / "vertex_displaced.surf.hlsl", "gbuffer")
-    assert list(variant.reflection["stages"]) == ["vertex", "pixel"]
+    stages = variant.reflection["stages"]
+    assert list(stages) == ["vertex", "hull", "domain", "geometry", "pixel"]
+    assert stages["hull"] is stages["domain"] is stages["geometry"] is None
     assert {s.stage for s in variant.stages} == {"vertex", "pixel"}
 
 

@@ -8,17 +8,17 @@ order, then register), every key is always present, so files diff cleanly.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
 from shadergen.codegen.sampler_states import sampler_state
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.codegen.stages import DRAW_STAGES, pipeline_order
 from shadergen.semantics.registers import REGISTER_RANGES
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
-
     from shadergen.codegen.mesh_types import MeshType
     from shadergen.codegen.passes import PassSpec
     from shadergen.codegen.program import StageProgram, SurfaceView
@@ -40,6 +40,12 @@ def _attribute(f: Field) -> dict[str, Any]:
 def _interpolant(f: Field) -> dict[str, Any]:
     return {"name": f.name, "semantic": f.semantic, "type": f.type_name,
             "location": f.location, "interpolation": f.interpolation or "linear"}
+
+
+def reflected_stages(stage_names: Sequence[str]) -> list[str]:
+    """The keys of `stages`: every draw stage of the table (null where the variant has
+    none) and any other stage the variant has, in pipeline order."""
+    return [s.name for s in pipeline_order([*(s.name for s in DRAW_STAGES), *stage_names])]
 
 
 def _stage_entry(surface: str, stage: StageProgram | None,
@@ -137,7 +143,7 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
             "defines": dict(sorted(program.defines.items())),
         },
         "stages": {name: _stage_entry(program.name, by_stage.get(name), tess)
-                   for name in (stage_names or spec.stages)},
+                   for name in reflected_stages(stage_names or spec.stages)},
         "pixel_shader_omitted": omitted,
         "vertex_attributes": [_attribute(f) for f in interface.attributes],
         "interpolants": [_interpolant(f) for f in interface.interpolants[1:]],

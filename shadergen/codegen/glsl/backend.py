@@ -26,6 +26,7 @@ from shadergen.codegen.glsl.printer import (
     sampler_type,
 )
 from shadergen.codegen.program import StageProgram, SurfaceView
+from shadergen.codegen.reflection import reflected_stages
 from shadergen.codegen.stages import Stage
 from shadergen.codegen.targets import TARGETS
 from shadergen.frontend import ast
@@ -140,7 +141,7 @@ class GlslBackend(Backend):
         files = {p.stage: p.filename for p in programs}
         return {
             **{name: ({"file": f"{surface.name}/{files[name]}"} if name in files else None)
-               for name in stage_names},
+               for name in reflected_stages(stage_names)},
             "uniform_blocks": [blocks[k] for k in sorted(blocks)],
             "combined_samplers": [samplers[k] for k in sorted(samplers)],
         }
