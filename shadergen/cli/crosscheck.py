@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from shadergen.cli.common import (
     EXIT_INPUT,
@@ -34,6 +35,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     crossing.add_argument("--stage", choices=("vs", "hs", "ds", "gs", "ps", "cs"),
                           help="plain HLSL: the stage of --entry (instead of surfaces)")
     crossing.add_argument("--entry", metavar="NAME", help="plain HLSL: the entry point")
+    crossing.add_argument("--template-dir", dest="template_dirs", action="append", default=[],
+                          type=Path, metavar="DIR",
+                          help="user passes (DIR/passes/<name>/), as for build")
     crossing.set_defaults(run=run)
 
 
@@ -82,14 +86,14 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     if args.stage is not None:
         return run_plain(args)
-    unknown = [p for p in args.passes if p not in pass_names(())]
+    unknown = [p for p in args.passes if p not in pass_names(args.template_dirs)]
     if unknown:
         sys.stderr.write(f"shadergen: error: unknown pass '{unknown[0]}'\n")
         return EXIT_USAGE
     try:
         result, diagnostics = crosscheck(args.paths, args.passes, args.meshes,
                                          args.include_dirs, dict(args.defines), args.seed,
-                                         (args.size, args.size))
+                                         (args.size, args.size), args.template_dirs)
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
         return EXIT_INPUT

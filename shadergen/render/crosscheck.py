@@ -101,20 +101,22 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
 
 def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Sequence[str],
                include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1,
-               size: tuple[int, int] = (48, 48)):
-    """Every (pass, mesh) variant of every surface; returns (result, diagnostics)."""
+               size: tuple[int, int] = (48, 48), template_dirs: Sequence[Path] = ()):
+    """Every (pass, mesh) variant of every surface; returns (result, diagnostics).
+    `template_dirs`: user passes, as for build."""
     from shadergen.build.driver import generate
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.codegen.passes import discover_passes
 
-    found = discover_passes()
+    found = discover_passes(template_dirs)
     specs = [found[p] for p in passes] if passes else list(found.values())
     rows: list[TargetDifference] = []
     renderer = version = ""
     diagnostics = []
     for path in paths:
         variants, found_diagnostics = generate(Path(path), specs, list(meshes or MESH_TYPES),
-                                               include_dirs, defines, targets=("hlsl", "glsl"))
+                                               include_dirs, defines, targets=("hlsl", "glsl"),
+                                               template_dirs=template_dirs)
         diagnostics += found_diagnostics
         for variant in variants:
             variant_rows, renderer, version = crosscheck_variant(variant, seed, size)
