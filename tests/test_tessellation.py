@@ -338,3 +338,12 @@ def test_ground_truths_see_the_tessellated_triangles():
     heights = triangles[..., 1].ravel()
     plateaus = np.min([np.abs(heights - h) for h in (0.25, 0.85)], axis=0) < 1e-3
     assert plateaus.mean() > 0.5 and heights.min() > 0.2 and heights.max() < 0.9
+
+
+def test_crosscheck_takes_user_passes(capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert main(["crosscheck", "--template-dir", str(EXAMPLES), "--pass", "shrink", "--mesh",
+                 "static", "--size", "24", "samples/tessellated.surf.hlsl", "-I",
+                 "samples"]) == 0
+    out = capsys.readouterr().out
+    assert "tessellated/shrink.static" in out and "1 render targets, 0 over tolerance" in out
