@@ -67,11 +67,12 @@ def _variant(path, pass_name: str, mesh: str = "static"):
 
 
 def test_passes_get_hull_and_domain_files(tmp_path):
-    """(test_generator.py builds and validates every pass x mesh type of the sample.)"""
+    """What `build` writes and the reflection says; glslang's verdict on every stage of
+    every pass x mesh type of the sample, HLSL and GLSL, is test_generator.py's."""
     options = BuildOptions(out=tmp_path / "out", include_dirs=[ROOT / "samples"],
                            passes=["gbuffer", "depth"], meshes=["static", "instanced"],
-                           targets=("hlsl", "glsl"), jobs=1, use_cache=False)
-    result = build([SAMPLE], options)  # every stage validated by glslang, GLSL too
+                           targets=("hlsl", "glsl"), jobs=1, use_cache=False, validate=False)
+    result = build([SAMPLE], options)
     assert not result.has_errors and not result.internal_errors, result.diagnostics
     folder = tmp_path / "out" / "tessellated"
     for pass_name in ("gbuffer", "depth"):
