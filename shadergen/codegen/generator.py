@@ -16,7 +16,7 @@ domain stage interpolates the corners and runs `vtxFunc` (frames `frame/tess_vs`
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -213,35 +213,20 @@ class SurfaceProgram:
 
         tessellated = tess_root is not None
         vtx_stage = "domain" if tessellated else "vertex"  # where vtxFunc runs
-        # engine names the mesh template provides, per stage that reads them
-        stage_reads = {n: (self._names_read(plan[n], mesh.provides) if prune
-                           else set(mesh.provides))
-                       for n in (vtx_stage, "hull") if n in plan.stages}
-        engine_reads = set().union(*stage_reads.values())
-        domain_reads = kept(vtx_stage, "VTX_FUNC_INPUT")
-        hull_reads = kept("hull", "TESS_FUNC_INPUT") if tessellated else set()
-        if tessellated and self.tessellation.phong > 0 and "position" in domain_reads:
-            domain_reads |= {"normal"}  # Phong smoothing projects onto the corners' planes
-        vertex_reads = domain_reads | hull_reads
-        inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
-        mesh_reads = mesh.uses_for(inputs, set() if tessellated else engine_reads)
-        roots["vertex"] = [*roots["vertex"], *self._engine(mesh_reads)]
-        stage_mesh_reads = {"vertex": mesh_reads}
-        if tessellated:
-            for name in TESS_STAGES:
-                reads = mesh.uses_for([], stage_reads[name])
-                stage_mesh_reads[name] = reads
-                roots[name] = [*roots[name], *self._engine(reads)]
+        reads = self._stage_reads(plan, kept, mesh, prune, tessellated)
+        engine_reads = set().union(*reads.provided.values())
+        for name, names in reads.template.items():  # engine names the mesh template reads
+            roots[name] = [*roots[name], *self._engine(names)]
         selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
                                 view=plan[n].view) for n in stage_names}
         carried = kept(vtx_stage, "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
-        interface = build_interface(mesh, vertex_reads, interpolants,
+        interface = build_interface(mesh, reads.vertex, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
-                                    _tess_points(domain_reads, hull_reads, stage_reads, mesh)
-                                    if tessellated else None, hull_reads)
+                                    _tess_points(reads, mesh) if tessellated else None,
+                                    reads.hull)
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -255,8 +240,8 @@ class SurfaceProgram:
         if tessellated:  # each stage derives only the per-instance matrices it reads
             for name in ("vertex", *TESS_STAGES):
                 contexts[name] = {**context, "tessellation": self.tessellation,
-                                  "engine_reads": sorted(stage_reads.get(name, ()))}
-        template_reads = {n: frozenset(r) for n, r in stage_mesh_reads.items()}
+                                  "engine_reads": sorted(reads.provided.get(name, ()))}
+        template_reads = {n: frozenset(r) for n, r in reads.template.items()}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",
                                  self._stage_templates(spec, n, tessellated), selections[n],
                                  plan[n], template_reads.get(n, frozenset(spec.uses)),
@@ -278,6 +263,25 @@ class SurfaceProgram:
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
                        plan, whole, interface)
+
+    def _stage_reads(self, plan: Plan, kept: Callable[[str, str], set[str]], mesh: MeshType,
+                     prune: bool, tessellated: bool) -> _StageReads:
+        """What the stages read of the vertex inputs and of the mesh template's names."""
+        vtx_stage = "domain" if tessellated else "vertex"
+        provided = {n: (self._names_read(plan[n], mesh.provides) if prune
+                        else set(mesh.provides))
+                    for n in (vtx_stage, "hull") if n in plan.stages}
+        domain = kept(vtx_stage, "VTX_FUNC_INPUT")
+        hull = kept("hull", "TESS_FUNC_INPUT") if tessellated else set()
+        if tessellated and self.tessellation.phong > 0 and "position" in domain:
+            domain |= {"normal"}  # Phong smoothing projects onto the corners' planes
+        inputs = [n for n in VERTEX_INPUTS if n in domain | hull]
+        # a tessellated variant's vertex stage skins but derives no per-instance matrix
+        template = {"vertex": mesh.uses_for(
+            inputs, set() if tessellated else set().union(*provided.values()))}
+        if tessellated:
+            template |= {n: mesh.uses_for([], provided[n]) for n in TESS_STAGES}
+        return _StageReads(domain | hull, domain, hull, provided, template)
 
     @staticmethod
     def _stage_templates(spec: PassSpec, stage: str, tessellated: bool) -> dict[str, str]:
@@ -336,16 +340,27 @@ class SurfaceProgram:
         return names
 
 
-def _tess_points(domain_reads: set[str], hull_reads: set[str],
-                 stage_reads: Mapping[str, set[str]], mesh: MeshType) -> dict[str, list[str]]:
+@dataclass(frozen=True)
+class _StageReads:
+    """What a variant's stages read of the vertex inputs and of the mesh template."""
+
+    vertex: set[str]  # VTX_FUNC_INPUT fields loaded from the vertex stream
+    domain: set[str]  # of those, what vtxFunc reads (the domain stage's, when tessellated)
+    hull: set[str]    # TESS_FUNC_INPUT fields tessFunc reads
+    provided: dict[str, set[str]]  # stage -> the mesh template's names (world, ...) it reads
+    template: dict[str, list[str]]  # stage -> engine names the mesh template's code reads
+
+
+def _tess_points(reads: _StageReads, mesh: MeshType) -> dict[str, list[str]]:
     """The fields of the two control points: vertex → hull carries what either tessellation
     stage reads, hull → domain only what the domain stage reads; each with the instance's
     columns when that stage derives a per-instance matrix."""
     columns = [a.name for a in mesh.attributes if a.per_instance]
-    hull = [n for n in VERTEX_INPUTS if n in domain_reads | hull_reads]
-    domain = [n for n in VERTEX_INPUTS if n in domain_reads]
-    return {"vertex": hull + (columns if stage_reads["hull"] | stage_reads["domain"] else []),
-            "hull": domain + (columns if stage_reads["domain"] else [])}
+    hull = [n for n in VERTEX_INPUTS if n in reads.vertex]
+    domain = [n for n in VERTEX_INPUTS if n in reads.domain]
+    later = reads.provided["hull"] | reads.provided["domain"]
+    return {"vertex": hull + (columns if later else []),
+            "hull": domain + (columns if reads.provided["domain"] else [])}
 
 
 def _node_ids(selection: Selection) -> set[int]:
