@@ -51,3 +51,38 @@ float4 normalToGBuffer(float3 normal, float glossiness)
 {
     return float4(normalize(normal) * 0.5f + 0.5f, saturate(glossiness / 255.0f));
 }
+
+// Derived inputs (README "Derived inputs"): the frames call these for the SUF_FUNC_INPUT
+// and LIGHT_FUNC_INPUT fields a surface reads but vtxFunc does not write.  Positions
+// come from vtxFunc's own clip-space result, so they are the rasterized points whatever
+// vtxFunc does; world points are affine over a triangle, so interpolating them is exact.
+float3 shadergenClipToWorld(float4 clip)
+{
+    float4 world = mul(clip, viewProjInv);
+    return world.xyz / world.w;
+}
+
+// Unity's screenPos: xy / w is the pixel's place in the render target, (0, 0) at the
+// upper left and (1, 1) at the lower right; z and w are the clip-space z and w.
+float4 shadergenScreenPosition(float4 clip)
+{
+    return float4((clip.x + clip.w) * 0.5f, (clip.w - clip.y) * 0.5f, clip.z, clip.w);
+}
+
+// An object-space normal to world space (the vertex frame's `worldNormal` interpolant).
+float3 shadergenWorldNormal(float3 normal)
+{
+    return normalize(mul(worldInv, float4(normal, 0.0f)).xyz);
+}
+
+// World space, normalized, from the surface towards the camera.
+float3 shadergenViewDirection(float3 worldPos)
+{
+    return normalize(cameraPos - worldPos);
+}
+
+// The view ray reflected about the interpolated world normal.
+float3 shadergenReflection(float3 worldPos, float3 worldNormal)
+{
+    return reflect(-shadergenViewDirection(worldPos), normalize(worldNormal));
+}

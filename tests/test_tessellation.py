@@ -348,3 +348,24 @@ def test_crosscheck_takes_user_passes(capsys, monkeypatch):
                  "samples"]) == 0
     out = capsys.readouterr().out
     assert "tessellated/shrink.static" in out and "1 render targets, 0 over tolerance" in out
+
+
+def test_derived_inputs_are_written_by_the_domain_stage(tmp_path):
+    """A tessellated surface reading derived inputs (README "Derived inputs"): the domain
+    stage, which runs vtxFunc, writes their interpolants; the world normal's source, the
+    normal, is carried to it; the variant renders as glslang + SPIRV-Cross's does."""
+    from shadergen.render.crosscheck import crosscheck_variant
+
+    path = tmp_path / "derived.surf.hlsl"
+    path.write_text(SPLIT.replace("output.diffuse = float3(input.uv0, 1);",
+                                  "output.diffuse = input.worldNormal * 0.5f + input.color.rgb"
+                                  " + frac(input.worldPos);"))
+    variant = _variant(path, "material")  # static: an instanced worldNormal fails in GLSL
+    text = {s.stage: s.text for s in variant.programs("hlsl").values()}
+    assert "shadergenWorldNormal(vertex.normal)" in text["domain"]
+    assert "shadergenClipToWorld(result.position)" in text["domain"]
+    assert "vertex.color" in text["domain"] and "worldInv" in text["domain"]
+    assert "vtxFunc" not in text["vertex"] and "shadergenWorldNormal" not in text["vertex"]
+    assert "color" in _struct(text["hull"], "SHADERGEN_DOMAIN_POINT")
+    rows, _, _ = crosscheck_variant(variant, size=(32, 32))
+    assert rows and all(r.max_difference <= 1e-5 and r.covered > 50 for r in rows), rows

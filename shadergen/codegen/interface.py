@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from shadergen.codegen.mesh_types import VERTEX_SEMANTICS, MeshType
 from shadergen.semantics import types as T
 from shadergen.semantics.surface import (
+    DERIVED_SURFACE_INPUTS,
     FLOAT4,
     LIGHT_INPUTS,
     LIGHT_OUTPUTS,
@@ -78,6 +79,17 @@ class Interface:
     surface_outputs: tuple[Field, ...]    # SUF_FUNC_OUTPUT
     light_inputs: tuple[Field, ...]       # LIGHT_FUNC_INPUT
     light_outputs: tuple[Field, ...]      # LIGHT_FUNC_OUTPUT
+    derived_inputs: tuple[Field, ...] = ()  # SUF_FUNC_INPUT fields the pixel frame computes
+    # (interpolant, kind) the vertex frame writes itself: color, worldPos, worldNormal, screenPos
+    vertex_derived: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def derived_names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.derived_inputs)
+
+    def derived_interpolant(self, kind: str) -> str | None:
+        """The interpolant that carries the derived `kind` (None when the variant has none)."""
+        return next((name for name, k in self.vertex_derived if k == kind), None)
     tess_inputs: tuple[Field, ...] = ()   # TESS_FUNC_INPUT (a tessellated variant's)
     tess_outputs: tuple[Field, ...] = ()  # TESS_FUNC_OUTPUT
     control_points: tuple[Field, ...] = ()  # vertex stage → hull stage
@@ -127,7 +139,8 @@ def _point(names: list[str]) -> tuple[Field, ...]:
 
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
                     surface_used: set[str], light_reads: set[str],
-                    engine_reads: set[str],
+                    engine_reads: set[str], derived: tuple[str, ...] = (),
+                    vertex_derived: tuple[tuple[str, str], ...] = (),
                     points: dict[str, list[str]] | None = None,
                     tess_reads: set[str] = frozenset()) -> Interface:
     """`points`: a tessellated variant's control-point fields (stage → names, the vertex
@@ -152,6 +165,8 @@ def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[s
         surface_outputs=_ordered(SURFACE_OUTPUTS, surface_used),
         light_inputs=_ordered(LIGHT_INPUTS, light_reads),
         light_outputs=_ordered(LIGHT_OUTPUTS, set(LIGHT_OUTPUTS)),
+        derived_inputs=_ordered(DERIVED_SURFACE_INPUTS, set(derived)),
+        vertex_derived=vertex_derived,
         tess_inputs=_ordered(TESS_INPUTS, tess_reads) if points is not None else (),
         tess_outputs=_ordered(TESS_OUTPUTS, set(TESS_OUTPUTS)) if points is not None else (),
         control_points=_point(points["vertex"]) if points is not None else (),

@@ -220,6 +220,11 @@ class TessellationBlock(Node):
 
 
 @node
+class KeywordsBlock(Node):
+    sets: list[list[str]]  # each set's names in order; "_" stands for "none of them"
+
+
+@node
 class ShaderConstantBlock(Node):
     members: list[VarDecl]
 

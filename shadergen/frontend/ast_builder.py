@@ -121,6 +121,18 @@ class AstBuilder(Transformer):
                       if isinstance(t, Token) and t.type in ("IDENTIFIER", "FLOAT", "INT"))
         return ast.TessSetting(key, value, span=self._span(children))
 
+    def keywords_block(self, children):
+        sets: list[list[str]] = [[]]
+        for token in children[2:]:
+            text = str(token)
+            if text == "}":
+                break
+            if text == ";":
+                sets.append([])
+            else:
+                sets[-1].append(text)
+        return ast.KeywordsBlock([s for s in sets if s], span=self._span(children))
+
     def shader_constant_block(self, children):
         return ast.ShaderConstantBlock(_strip(children), span=self._span(children))
 
