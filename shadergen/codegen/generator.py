@@ -226,7 +226,8 @@ class SurfaceProgram:
         self._check_per_light(spec, derived, uses)
         tessellated = tess_root is not None
         vtx_stage = "domain" if tessellated else "vertex"  # where vtxFunc runs
-        reads = self._stage_reads(plan, kept, mesh, prune, tessellated, derived)
+        reads = self._stage_reads(plan, kept, mesh, prune, tessellated, derived,
+                                  set(spec.vertex_inputs))
         engine_reads = set().union(*reads.provided.values())
         for name, names in reads.template.items():  # engine names the mesh template reads
             roots[name] = [*roots[name], *self._engine(names)]
@@ -240,12 +241,14 @@ class SurfaceProgram:
                         if n == "position" or n in carried}
         interpolants.update({name: DERIVED_INTERPOLANTS[kind][0]
                              for name, kind in derived.interpolants})
+        interpolants |= {i.name: T.numeric_type_by_name(i.type) for i in spec.interpolants}
         interface = build_interface(mesh, reads.vertex, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
                                     derived.surface, derived.interpolants,
                                     _tess_points(reads, mesh) if tessellated else None,
                                     reads.hull)
+        by_name = {f.name: f for f in interface.interpolants}
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
         context = {
@@ -254,6 +257,7 @@ class SurfaceProgram:
             "surface_fields": [f.name for f in interface.surface_outputs],
             "light_function": spec.light_function if light_item is not None else None,
             "engine_reads": sorted(engine_reads),
+            "pass_interpolants": [(by_name[i.name], i.source) for i in spec.interpolants],
         }
         contexts = {n: context for n in stage_names}
         if tessellated:  # each stage derives only the per-instance matrices it reads
@@ -284,9 +288,11 @@ class SurfaceProgram:
                        plan, whole, interface)
 
     def _stage_reads(self, plan: Plan, kept: Callable[[str, str], set[str]], mesh: MeshType,
-                     prune: bool, tessellated: bool, derived: _Derived) -> _StageReads:
+                     prune: bool, tessellated: bool, derived: _Derived,
+                     pass_inputs: set[str]) -> _StageReads:
         """What the stages read of the vertex inputs and of the mesh template's names
-        (the derived interpolants' included: the stage that runs vtxFunc writes them)."""
+        (the derived interpolants' included: the stage that runs vtxFunc writes them;
+        `pass_inputs`: the vertex inputs the pass's own vertex code reads)."""
         vtx_stage = "domain" if tessellated else "vertex"
         provided = {n: (self._names_read(plan[n], mesh.provides) if prune
                         else set(mesh.provides))
@@ -297,13 +303,13 @@ class SurfaceProgram:
         hull = kept("hull", "TESS_FUNC_INPUT") if tessellated else set()
         if tessellated and self.tessellation.phong > 0 and "position" in domain:
             domain |= {"normal"}  # Phong smoothing projects onto the corners' planes
-        inputs = [n for n in VERTEX_INPUTS if n in domain | hull]
+        inputs = [n for n in VERTEX_INPUTS if n in domain | hull | pass_inputs]
         # a tessellated variant's vertex stage skins but derives no per-instance matrix
         template = {"vertex": mesh.uses_for(
             inputs, set() if tessellated else set().union(*provided.values()))}
         if tessellated:
             template |= {n: mesh.uses_for([], provided[n]) for n in TESS_STAGES}
-        return _StageReads(domain | hull, domain, hull, provided, template)
+        return _StageReads(domain | hull | pass_inputs, domain, hull, provided, template)
 
     @staticmethod
     def _stage_templates(spec: PassSpec, stage: str, tessellated: bool) -> dict[str, str]:

@@ -84,12 +84,19 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
-        if children:  # the common case inline: a positioned node or token at both ends
+        if children:  # the common cases inline: a token or a positioned node at each end
             first, last = children[0], children[-1]
-            first_span = getattr(first, "span", None)
-            last_span = getattr(last, "span", None)
-            if first_span is not None and last_span is not None:
-                return Span(AstBuilder.source_map, first_span.start, last_span.end)
+            start = end = None
+            if type(first) is _CythonToken or type(first) is _LarkToken:
+                start = first.start_pos
+            elif isinstance(first, ast.Node) and first.span is not None:
+                start = first.span.start
+            if type(last) is _CythonToken or type(last) is _LarkToken:
+                end = last.end_pos
+            elif isinstance(last, ast.Node) and last.span is not None:
+                end = last.span.end
+            if start is not None and end is not None:
+                return Span(AstBuilder.source_map, start, end)
         start = _edge_offset(children, last=False)
         if start is None:
             return None
@@ -147,10 +154,16 @@ class AstBuilder(Transformer):
         fields = [m for m in members if isinstance(m, ast.VarDecl)]
         methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
         span = self._span(children)
-        struct = ast.StructDecl(str(name), fields, methods, span=span)
+        if name is None:
+            if declarators is None:  # `struct { ... };` declares nothing (glslang agrees)
+                return None
+            struct_name, name_span = f"__anonymous_{declarators[0].name}", span
+        else:
+            struct_name, name_span = str(name), _token_span(name)
+        struct = ast.StructDecl(struct_name, fields, methods, span=span)
         if declarators is None:
             return struct
-        return [struct, ast.VarDecl([], ast.TypeSpec(str(name), span=_token_span(name)),
+        return [struct, ast.VarDecl([], ast.TypeSpec(struct_name, span=name_span),
                                     declarators, span=span)]
 
     def typedef_struct(self, children):
@@ -480,7 +493,14 @@ class AstBuilder(Transformer):
             return ast.Literal(kind, str(token), span=_token_span(token))
         return build
 
-    int_literal = _literal("int")
+    def int_literal(self, children):
+        token = children[0]
+        text = str(token)
+        if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
+            digits = text[2:].rstrip("uUlL")
+            text = hex(int(digits, 2)) + text[2 + len(digits):]
+        return ast.Literal("int", text, span=_token_span(token))
+
     float_literal = _literal("float")
     bool_literal = _literal("bool")
 

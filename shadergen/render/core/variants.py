@@ -50,15 +50,23 @@ def object_keywords(scene: RenderScene, obj: SceneObject) -> tuple[str, ...]:
                 "keywords", obj.keywords_line))) from None
 
 
-def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
-    """Generate (GLSL too) what `info`'s renderer draws of `scene`; errors raise CompileError."""
+def frame_variants(scene: RenderScene, info: RendererInfo,
+                   substitutes: dict[str, str] | None = None) -> FrameVariants:
+    """Generate (GLSL too) what `info`'s renderer draws of `scene`; errors raise CompileError.
+
+    `substitutes` maps a renderer pass to one that draws it instead (`material` ->
+    `material-lightmap` with baked GI) where that pass applies to the surface; the
+    variant is then found under the renderer's pass name."""
     from shadergen.build.driver import generate
     from shadergen.codegen.passes import discover_passes
     from shadergen.util.diagnostics import CompileError
 
-    found = discover_passes()
+    found = discover_passes(optional=True)
     shadows = scene_shadows(scene)
-    specs = [found[p] for p in info.all_passes(shadows)]
+    substitutes = substitutes or {}
+    names = info.all_passes(shadows)
+    specs = [found[p] for p in [*names, *(substitutes[n] for n in names if n in substitutes)]]
+    instead = {new: old for old, new in substitutes.items()}
     out = FrameVariants()
     cache: dict[tuple[Path, str, tuple[str, ...]], list] = {}
     for obj in scene.objects:
@@ -78,5 +86,7 @@ def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
         wanted = info.passes_for(render_type, shadows)
         for variant in cache[key]:
             if variant.pass_name in wanted:
-                out.variants[(obj.key, variant.pass_name)] = variant
+                out.variants.setdefault((obj.key, variant.pass_name), variant)
+            elif instead.get(variant.pass_name) in wanted:
+                out.variants[(obj.key, instead[variant.pass_name])] = variant
     return out
