@@ -536,7 +536,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
             queued: deque[Future] = deque()
             upcoming = iter(requests)
             for request in upcoming:
-                queued.append(pool.submit(_generate, request, options))
+                queued.append(pool.submit(_generate_in_worker, request, options))
                 if len(queued) >= 2 * workers:
                     break
             try:
@@ -546,7 +546,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
                     outcome = queued.popleft().result()
                     following = next(upcoming, None)
                     if following is not None:
-                        queued.append(pool.submit(_generate, following, options))
+                        queued.append(pool.submit(_generate_in_worker, following, options))
                     yield outcome
             except (KeyboardInterrupt, GeneratorExit):  # stopped early: do not wait
                 pool.shutdown(wait=False, cancel_futures=True)
@@ -577,6 +577,23 @@ def _exit_with(parent: int) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="shadergen-parent-watch", daemon=True).start()
+
+
+_GENERATED_IN_WORKER = [0]
+COLLECT_EVERY = 8  # surfaces a worker generates between full collections
+
+
+def _generate_in_worker(request: Request, options: BuildOptions) -> _Generated:
+    """`_generate` in a worker process, with a full cycle collection every few surfaces:
+    the parser moves every object into the oldest generation (frontend/parser.py), where
+    an analysis's garbage cycles wait for full collections that the collector's own
+    heuristics then rarely start — a worker's memory grew with every surface (95 MiB
+    after 100 surfaces) without this; one collection costs ~15-20 ms."""
+    outcome = _generate(request, options)
+    _GENERATED_IN_WORKER[0] += 1
+    if _GENERATED_IN_WORKER[0] % COLLECT_EVERY == 0:
+        gc.collect()
+    return outcome
 
 
 def _generate(request: Request, options: BuildOptions) -> _Generated:
