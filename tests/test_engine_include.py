@@ -18,6 +18,10 @@ VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", 
               "normalToGBuffer",
               "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
               "samplerLinearClamp", "samplerPointClamp", "samplerShadow"}
+# the voxelize pass's image, constants and helpers (templates/passes/voxelize/resources.hlsli)
+VOXELIZE = {"voxelData", "voxelResolution", "voxelSlot", "voxelEmissionScale", "voxelPad",
+            "voxelPack", "voxelUnpack", "voxelAverage", "voxelStore"}
+VOCABULARY |= VOXELIZE
 
 
 def _declared(unit: ast.TranslationUnit) -> set[str]:
@@ -33,7 +37,7 @@ def _declared(unit: ast.TranslationUnit) -> set[str]:
 
 
 PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor": "forward",
-             "ambientColor": "forward"}
+             "ambientColor": "forward", **{name: "voxelize" for name in VOXELIZE}}
 
 
 def test_engine_include_declares_the_vocabulary():

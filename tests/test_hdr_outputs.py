@@ -46,7 +46,8 @@ textures = {{ diffuseTex = "white" }}
 # The plane's middle: away from its silhouette, where bilinear light-buffer reads mix in 0.
 MIDDLE = (slice(12, 24), slice(16, 32))
 EXPECTED = {"color": [10.5] * 3, "normal": [0, 0, -1], "depth": [3.0],
-            "light": [10.5] * 3, "albedo": [1.0] * 3, "ao": [1.0]}  # no AO in the scene
+            "light": [10.5] * 3, "albedo": [1.0] * 3, "ao": [1.0],  # no AO in the scene
+            "indirect": [0.0] * 3, "voxels": [0.0] * 3}  # nor GI (render/vct)
 
 
 @pytest.fixture(scope="module")

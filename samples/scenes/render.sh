@@ -13,3 +13,9 @@ $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/cont
 $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_exact.png --size 256x144 --aov ao --ao exact -q
 $shadergen truth ao --scene samples/scenes/contact.toml --size 256x144 -o samples/scenes/contact_truth.png
 $shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_ao.png --size 256x192 --aov ao --ao gtao -q
+$shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_gi.png --size 512x384 --gi vct --voxels 64 -q
+$shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_indirect.png --size 256x192 --gi vct --voxels 64 --aov indirect -q
+$shadergen render lpp --scene samples/scenes/bleed.toml -o samples/scenes/bleed.png --size 256x192 -q
+$shadergen render lpp --scene samples/scenes/bleed.toml -o samples/scenes/bleed_gi.png --size 256x192 --gi vct --voxels 64 -q
+$shadergen render lpp --scene samples/scenes/bleed.toml -o samples/scenes/bleed_indirect.png --size 256x192 --gi vct --voxels 64 --aov indirect -q
+$shadergen render lpp --scene samples/scenes/bleed.toml -o samples/scenes/bleed_voxels.png --size 512x96 --gi vct --voxels 64 --aov voxels -q

@@ -14,7 +14,7 @@ from shadergen.bench.base import Benchmark
 # name -> module under shadergen.bench
 MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus": "corpus",
                            "ssao": "ssao",
-                           "lightmap": "lightmap", "translate": "translate"}
+                           "lightmap": "lightmap", "translate": "translate", "vct": "vct"}
 
 
 def benchmark(name: str) -> Benchmark:

@@ -539,13 +539,13 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
     from shadergen.codegen.emit import TemplateError
     from shadergen.codegen.glsl.printer import GlslError
     from shadergen.codegen.mesh_types import MESH_TYPES
-    from shadergen.codegen.passes import discover_passes
+    from shadergen.codegen.passes import default_passes, discover_passes
 
     try:
-        found = discover_passes(options.template_dirs)
+        found = discover_passes(options.template_dirs, on_request=True)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
-    names = request.passes or tuple(found)
+    names = request.passes or tuple(default_passes(found))
     unknown = [p for p in names if p not in found] + [
         p for p, _ in request.pairs if p not in found]
     if unknown:

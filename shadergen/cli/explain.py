@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         report([missing], args.diagnostics_format)
         return EXIT_INPUT
     try:
-        known = discover_passes(args.template_dirs)
+        known = discover_passes(args.template_dirs, on_request=True)
         if args.pass_name not in known:
             sys.stderr.write(f"shadergen: error: unknown pass '{args.pass_name}'; known "
                              f"passes: {', '.join(known)}\n")

@@ -62,6 +62,7 @@ class PassSpec:
     targets: tuple[RenderTarget, ...]
     pixel_shader: str
     templates: dict[str, dict[str, str]]  # stage -> language -> template name
+    by_default: bool = True  # built when no pass is named (`default = false`: on request)
 
     def applies_to(self, render_type: str) -> bool:
         return render_type in self.render_types
@@ -79,7 +80,7 @@ class PassSpec:
 _KEYS = {
     "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
     "default_lighting": str, "offers": list, "uses": list, "targets": list,
-    "pixel_shader": str, "stages": list,
+    "pixel_shader": str, "stages": list, "default": bool,
 }
 _TARGET_KEYS = {"name", "semantic", "type"}
 
@@ -167,7 +168,8 @@ def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
         | {n for n, owner in resources.items() if owner == name},
         uses=manifest.names(data, "uses", None), targets=tuple(targets), pixel_shader=mode,
         templates=_stage_templates(folder, name, manifest.names(data, "stages", EXTRA_STAGES)
-                                   if "stages" in data else (), manifest))
+                                   if "stages" in data else (), manifest),
+        by_default=data.get("default", True))
 
 
 def _stage_templates(folder: Path, name: str, extra: tuple[str, ...],
@@ -201,8 +203,12 @@ def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
     return [*template_dirs, data_dir("templates")]
 
 
-def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
-    """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one."""
+def discover_passes(template_dirs: Sequence[Path] = (), on_request: bool = False
+                    ) -> dict[str, PassSpec]:
+    """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one.
+
+    Passes whose manifest says `default = false` (voxelize) are left out unless
+    `on_request`: they are built only when named (`--pass`, a renderer's pass list)."""
     found: dict[str, PassSpec] = {}
     for root in reversed(template_roots(template_dirs)):
         folder = root / "passes"
@@ -211,7 +217,15 @@ def discover_passes(template_dirs: Sequence[Path] = ()) -> dict[str, PassSpec]:
         for child in sorted(folder.iterdir()):
             if (child / MANIFEST).is_file():
                 found[child.name] = load_pass(child, template_dirs)
+    if not on_request:
+        found = default_passes(found)
     return found
+
+
+def default_passes(found: dict[str, PassSpec]) -> dict[str, PassSpec]:
+    """The passes built when none is named: all but those whose manifest says
+    `default = false` (voxelize: only a GI renderer or `--pass voxelize` asks for it)."""
+    return {name: spec for name, spec in found.items() if spec.by_default}
 
 
 BUILTIN_PASSES = ("gbuffer", "material", "forward", "depth")

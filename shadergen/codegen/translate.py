@@ -41,6 +41,7 @@ from shadergen.codegen.glsl.plain import (
     IMAGE_DIMENSIONS,
     PlainGlslPrinter,
     PlainResource,
+    image_declaration,
 )
 from shadergen.codegen.glsl.printer import (
     CBufferMember,
@@ -106,15 +107,6 @@ _PRIMITIVES = {"point": "points", "line": "lines", "triangle": "triangles",
                "lineadj": "lines_adjacency", "triangleadj": "triangles_adjacency"}
 _STREAMS = {"PointStream": "points", "LineStream": "line_strip",
             "TriangleStream": "triangle_strip"}
-# HLSL names an image's element type, D3D's view its format; GLSL needs the format in the
-# shader: 32-bit channels, and a 3-component element (R11G11B10 or RGB32 views) as rgba32f.
-_IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 3): "rgba32f",
-                  ("float", 4): "rgba32f",
-                  ("int", 1): "r32i", ("int", 2): "rg32i", ("int", 4): "rgba32i",
-                  ("uint", 1): "r32ui", ("uint", 2): "rg32ui", ("uint", 4): "rgba32ui"}
-_IMAGE_TYPES = {"RWTexture1D": "image1D", "RWTexture1DArray": "image1DArray",
-                "RWTexture2D": "image2D", "RWTexture2DArray": "image2DArray",
-                "RWTexture3D": "image3D"}
 _INTERPOLATION = {"nointerpolation": "flat", "noperspective": "noperspective",
                   "centroid": "centroid", "sample": "sample"}
 
@@ -354,18 +346,8 @@ class _Assembler:
             return
         assert isinstance(t, T.ResourceType)
         if t.kind in IMAGE_DIMENSIONS:
-            element = t.element or T.VectorType(T.FLOAT, 4)
-            scalar = T.scalar_of(element)
-            size = element.size if isinstance(element, T.VectorType) else 1
-            fmt = _IMAGE_FORMATS.get((scalar.kind if scalar else "", size))
-            if fmt is None:
-                raise GlslError(f"'{t}' (no GLSL image format holds '{element}')", declarator)
-            prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
+            self.images.append(image_declaration(name, t, register, declarator))
             self.resources[name] = PlainResource(name, "image", t)
-            self.images.append({"name": name, "type": prefix + _IMAGE_TYPES[t.kind],
-                                "hlsl_type": str(t), "format": fmt, "components": size,
-                                "register": register,
-                                "binding": int(register[1:]), "coherent": True})
             return
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:
             element = t.element if t.kind not in BYTE_KINDS else T.UINT

@@ -99,10 +99,10 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
     """Every (pass, mesh) variant of every surface; returns (result, diagnostics)."""
     from shadergen.build.driver import generate
     from shadergen.codegen.mesh_types import MESH_TYPES
-    from shadergen.codegen.passes import discover_passes
+    from shadergen.codegen.passes import default_passes, discover_passes
 
-    found = discover_passes()
-    specs = [found[p] for p in passes] if passes else list(found.values())
+    found = discover_passes(on_request=True)
+    specs = [found[p] for p in passes] if passes else list(default_passes(found).values())
     rows: list[TargetDifference] = []
     renderer = version = ""
     diagnostics = []

@@ -76,21 +76,21 @@ class ShaderGolden:
                   defines: dict[str, str], template_dirs) -> dict[str, str]:
         from shadergen.build.driver import generate
         from shadergen.codegen.mesh_types import MESH_TYPES
-        from shadergen.codegen.passes import discover_passes
+        from shadergen.codegen.passes import default_passes, discover_passes
         from shadergen.util.diagnostics import render_text
 
         # generated code names the surface by the path it was given: relative to the
         # test's folder, the goldens are the same on every machine
         relative = Path(os.path.relpath(self.base / surface, self.base)).as_posix()
         with contextlib.chdir(self.base):
-            found = discover_passes([Path(d) for d in template_dirs])
+            found = discover_passes([Path(d) for d in template_dirs], on_request=True)
             for kind, wanted, known in (("pass", passes, found), ("mesh type", meshes,
                                                                    MESH_TYPES)):
                 missing = [w for w in wanted or () if w not in known]
                 if missing:
                     pytest.fail(f"shader_golden.build: unknown {kind} '{missing[0]}'; known: "
                                 f"{', '.join(known)}", pytrace=False)
-            specs = [found[p] for p in passes] if passes else list(found.values())
+            specs = [found[p] for p in passes] if passes else list(default_passes(found).values())
             variants, diagnostics = generate(
                 relative, specs, list(meshes or MESH_TYPES), [str(d) for d in include_dirs],
                 defines, [Path(d) for d in template_dirs], explicit_passes=bool(passes),

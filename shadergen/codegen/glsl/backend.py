@@ -17,6 +17,12 @@ from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.backend import Backend, StageRequest
 from shadergen.codegen.emit import render
+from shadergen.codegen.glsl.plain import (
+    IMAGE_DIMENSIONS,
+    PlainGlslPrinter,
+    PlainResource,
+    image_declaration,
+)
 from shadergen.codegen.glsl.printer import (
     CBufferMember,
     GlslError,
@@ -57,6 +63,8 @@ class GlslBackend(Backend):
         members: dict[str, CBufferMember] = {}
         blocks: dict[str, dict[str, Any]] = {}
         textures: dict[str, T.Type] = {}
+        images: dict[str, dict[str, Any]] = {}  # RW textures a pass offers (voxelize)
+        image_types: dict[str, T.ResourceType] = {}
         comparison: set[str] = set()  # comparison samplers: their pairs are shadow samplers
         models: dict[int, Any] = {}
         printed_as: dict[int, ast.FunctionDecl] = {}
@@ -76,7 +84,13 @@ class GlslBackend(Backend):
             if isinstance(item.decl, ast.VarDecl) and lowered.bindings:
                 for declarator in item.decl.declarators:
                     symbol = item.model.symbols.get(id(declarator))
-                    if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
+                    if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType) \
+                            and symbol.type.kind in IMAGE_DIMENSIONS:
+                        images[declarator.name] = image_declaration(
+                            declarator.name, symbol.type, _register(lowered, declarator.name),
+                            declarator)
+                        image_types[declarator.name] = symbol.type
+                    elif isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
                         textures[declarator.name] = symbol.type
                     elif isinstance(symbol, Symbol) and isinstance(symbol.type, T.SamplerType) \
                             and symbol.type.kind == "SamplerComparisonState":
@@ -88,18 +102,24 @@ class GlslBackend(Backend):
             printed[item.origin.split(":")[0]].append(decl)
         pairs: dict[str, dict[str, Any]] = {}
 
-        def combined(texture: str, sampler: str | None) -> str:
+        def combined(texture: str, sampler: str | None, shadow: bool = False) -> str:
             name = f"{texture}_{sampler or 'texel'}"
             if texture not in textures:
                 raise GlslError(f"'{texture}' is not a texture this stage binds")
-            shadow = "Shadow" if sampler in comparison else ""
+            shadow = "Shadow" if sampler in comparison or shadow else ""
             pairs.setdefault(name, {"name": name, "texture": texture, "sampler": sampler,
                                     "type": sampler_type(textures[texture]) + shadow})
             return name
 
         struct_fields = _struct_fields(printed, models, context["interface"])
-        printer = GlslPrinter(lambda node: models.get(id(node), surface.checked.model), members,
-                              struct_fields, combined, printed_as)
+        model_of = lambda node: models.get(id(node), surface.checked.model)  # noqa: E731
+        if images:  # image loads, stores and atomics: the plain-HLSL printer's rules
+            printer: GlslPrinter = PlainGlslPrinter(
+                model_of, members, struct_fields, combined,
+                {n: PlainResource(n, "image", t) for n, t in image_types.items()}, {})
+            printer.printed_as = printed_as
+        else:
+            printer = GlslPrinter(model_of, members, struct_fields, combined, printed_as)
         texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
                  for origin, decls in printed.items()}
 
@@ -121,17 +141,22 @@ class GlslBackend(Backend):
             **context, "helpers": helper_source(printer.helpers),
             "uniform_blocks": sorted(blocks.values(), key=lambda b: b["binding"]),
             "combined_samplers": [pairs[name] for name in sorted(pairs)],
+            "images": [images[name] for name in sorted(images)],
         }, filename, surface.template_dirs, FILTERS)
         return StageProgram(filename, request.stage.name, text, request.selection, used,
-                            language="glsl", bindings={"samplers": pairs, "blocks": blocks})
+                            language="glsl", bindings={"samplers": pairs, "blocks": blocks,
+                                                       "images": images})
 
     def reflection_section(self, surface: SurfaceView, programs: list[StageProgram],
                            stage_names: Sequence[str]) -> dict[str, Any]:
         """`glsl`: each stage's file, and the uniform blocks and combined samplers to bind."""
         samplers: dict[str, dict[str, Any]] = {}
         blocks: dict[str, dict[str, Any]] = {}
+        images: dict[str, dict[str, Any]] = {}
         for program in programs:
             assert program.bindings is not None
+            for name, entry in program.bindings.get("images", {}).items():
+                images.setdefault(name, {**entry, "stages": []})["stages"].append(program.stage)
             for name, entry in program.bindings["samplers"].items():
                 samplers.setdefault(name, {**entry, "stages": []})["stages"].append(program.stage)
             for name, entry in program.bindings["blocks"].items():
@@ -142,10 +167,16 @@ class GlslBackend(Backend):
                for name in stage_names},
             "uniform_blocks": [blocks[k] for k in sorted(blocks)],
             "combined_samplers": [samplers[k] for k in sorted(samplers)],
+            **({"images": [images[k] for k in sorted(images)]} if images else {}),
         }
 
     def validate(self, path: Path, stage: Stage) -> ValidationResult:
         return validate_glsl(path, stage.glslang)
+
+
+def _register(lowered: Any, name: str) -> str:
+    """The `u` register lowering gave the RW texture `name`."""
+    return next(b.register for b in lowered.bindings if b.name == name)
 
 
 def _struct_fields(printed: dict[str, list[ast.Node]], models: dict[int, Any],

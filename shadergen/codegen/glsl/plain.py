@@ -49,6 +49,32 @@ _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
 
 
+# HLSL names an image's element type, D3D's view its format; GLSL needs the format in the
+# shader: 32-bit channels, and a 3-component element (R11G11B10 or RGB32 views) as rgba32f.
+IMAGE_FORMATS = {("float", 1): "r32f", ("float", 2): "rg32f", ("float", 3): "rgba32f",
+                 ("float", 4): "rgba32f",
+                 ("int", 1): "r32i", ("int", 2): "rg32i", ("int", 4): "rgba32i",
+                 ("uint", 1): "r32ui", ("uint", 2): "rg32ui", ("uint", 4): "rgba32ui"}
+IMAGE_TYPES = {"RWTexture1D": "image1D", "RWTexture1DArray": "image1DArray",
+               "RWTexture2D": "image2D", "RWTexture2DArray": "image2DArray",
+               "RWTexture3D": "image3D"}
+
+
+def image_declaration(name: str, t: T.ResourceType, register: str,
+                      where: ast.Node | None = None) -> dict:
+    """How the RW texture `name` at `register` (`u<n>`) is declared and bound in GLSL."""
+    element = t.element or T.VectorType(T.FLOAT, 4)
+    scalar = T.scalar_of(element)
+    size = element.size if isinstance(element, T.VectorType) else 1
+    fmt = IMAGE_FORMATS.get((scalar.kind if scalar else "", size))
+    if fmt is None:
+        raise GlslError(f"'{t}' (no GLSL image format holds '{element}')", where)
+    prefix = {"int": "i", "uint": "u"}.get(scalar.kind if scalar else "", "")
+    return {"name": name, "type": prefix + IMAGE_TYPES[t.kind], "hlsl_type": str(t),
+            "format": fmt, "components": size, "register": register,
+            "binding": int(register[1:]), "coherent": True}
+
+
 @dataclass(frozen=True)
 class PlainResource:
     """A resource global the program uses: how it is declared in GLSL."""

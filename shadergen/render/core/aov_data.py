@@ -38,6 +38,13 @@ AOV_DATA: dict[str, AovLayout] = {
     "ao": AovLayout(("Y",), "ambient visibility from the scene's AO method (render/ssao): "
                     "1 unoccluded, 0 fully occluded; 1 where nothing is drawn and when the "
                     "scene has no AO", masked=False),
+    "indirect": AovLayout(("R", "G", "B"), "voxel cone traced indirect light (`--gi vct`, "
+                          "render/vct) as the light buffer holds it: what a white surface "
+                          "shows; 0 where nothing is drawn and without GI"),
+    "voxels": AovLayout(("R", "G", "B", "A"), "inspection of the VCT volume: one horizontal "
+                        "slice (at the camera target's height) of every mip level side by "
+                        "side, rgb premultiplied radiance, a opacity; 0 without GI",
+                        masked=False),
 }
 
 

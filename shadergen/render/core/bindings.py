@@ -227,7 +227,9 @@ def bind(ctx: Any, program: Any, reflection: Reflection, inputs: Inputs, interfa
     uniforms = [m for m in members.values() if isinstance(m, moderngl.Uniform)]
     blocks = [m for m in members.values() if isinstance(m, moderngl.UniformBlock)]
     sampler_uniforms = [u for u in uniforms if u.gl_type in _ALL_SAMPLER_TYPES]
-    loose = [u for u in uniforms if u.gl_type not in _ALL_SAMPLER_TYPES]
+    # images a pass offers (voxelize) keep their layout binding; the renderer binds the unit
+    images = {i["name"] for i in (reflection.get("glsl") or {}).get("images", ())}
+    loose = [u for u in uniforms if u.gl_type not in _ALL_SAMPLER_TYPES and u.name not in images]
     if interface == "ubo" and loose:
         raise HarnessError("interface 'ubo' expects cbuffers as uniform blocks, but the "
                            f"program has plain uniforms: {sorted(u.name for u in loose)}")

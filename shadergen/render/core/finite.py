@@ -14,6 +14,8 @@ import numpy as np
 TARGET_PASSES: dict[str, tuple[tuple[str, str], ...]] = {
     "light-pre-pass": (("shadow", "depth (shadow map)"), ("gbuffer", "gbuffer"),
                        ("depth", "gbuffer"), ("ao", "ambient occlusion (render/ssao)"),
+                       ("voxels", "voxel cone tracing (render/vct)"),
+                       ("indirect", "voxel cone tracing (render/vct)"),
                        ("light", "light accumulation"),
                        ("color", "material + forward (transparent)"),
                        ("albedo", "material under a white light buffer")),

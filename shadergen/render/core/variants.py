@@ -41,7 +41,7 @@ def frame_variants(scene: RenderScene, info: RendererInfo) -> FrameVariants:
     from shadergen.codegen.passes import discover_passes
     from shadergen.util.diagnostics import CompileError
 
-    found = discover_passes()
+    found = discover_passes(on_request=True)
     shadows = scene_shadows(scene)
     specs = [found[p] for p in info.all_passes(shadows)]
     out = FrameVariants()

@@ -2,6 +2,7 @@
 
 from shadergen.render.registry import RendererInfo, RendererOption, int_range
 from shadergen.render.ssao.methods import AO_OPTION
+from shadergen.render.vct.settings import GI_OPTION, VOXELS_OPTION
 
 RENDERER = RendererInfo(
     name="light-pre-pass",
@@ -11,8 +12,9 @@ RENDERER = RendererInfo(
     passes={"opaque": ("gbuffer", "material"), "alphatest": ("gbuffer", "material"),
             "transparent": ("forward",)},
     shadow_pass="depth",
-    aovs=("color", "normal", "depth", "light", "albedo", "ao"),
+    aovs=("color", "normal", "depth", "light", "albedo", "ao", "indirect", "voxels"),
     options=(RendererOption("shadow-size", int_range(16, 8192), 256,
-                            "shadow map size in texels (default 256)"), AO_OPTION),
+                            "shadow map size in texels (default 256)"), AO_OPTION,
+             GI_OPTION, VOXELS_OPTION),
     factory="shadergen.render.lpp.renderer:LightPrePass",
 )

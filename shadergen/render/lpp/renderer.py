@@ -12,6 +12,10 @@ A frame, as in the seed's renderer:
 5. transparent objects: the generated `forward` pass, alpha-blended on top;
 6. Reinhard tone mapping and sRGB -> an 8-bit image (core/frame.py).
 
+With `--gi vct` (render/vct) the voxel cone traced indirect light is added to the light
+buffer's rgb after step 2, and its occupancy AO takes the ambient term's visibility
+when no SSAO method runs (AOVs `indirect`, `ao`, `voxels`).
+
 The albedo AOV is the material pass again with a white light buffer.
 """
 
@@ -36,7 +40,8 @@ class LightPrePass(SceneRenderer):
     info = RENDERER
     aovs = {"color": ("color", "hdr"), "normal": ("gbuffer", "unit"),
             "depth": ("depth", "depth"), "light": ("light", "hdr"),
-            "albedo": ("albedo", "unit"), "ao": ("ao", "unit")}
+            "albedo": ("albedo", "unit"), "ao": ("ao", "unit"),
+            "indirect": ("indirect", "hdr"), "voxels": ("voxels", "hdr")}
 
     def render(self) -> Frame:
         width, height = self.size
@@ -57,9 +62,24 @@ class LightPrePass(SceneRenderer):
                                   self.options["ao"])
             targets["ao"] = ao_target(visibility, targets["depth"].shape)
 
+            indirect = None
+            if self.options["gi"] == "vct":
+                self.progress("global illumination (voxel cone tracing)")
+                gi, targets["voxels"] = self.voxel_cone_tracing(targets, shadow)
+                indirect = gi.indirect
+                if visibility is None:
+                    visibility = np.where(targets["depth"] < 1.0, gi.ao, 1.0)
+                    targets["ao"] = ao_target(visibility, targets["depth"].shape)
+            else:
+                targets["voxels"] = np.zeros((height, width, 4), np.float32)
+            covered = (targets["depth"] < 1.0)[..., None]
+            targets["indirect"] = np.where(covered, indirect, 0.0).astype(np.float32) \
+                if indirect is not None else np.zeros((height, width, 3), np.float32)
+
             self.progress("light accumulation")
             targets["light"] = accumulate(self.scene, self.camera, targets["gbuffer"],
                                           targets["depth"], shadow, visibility)
+            targets["light"][..., :3] += targets["indirect"]
             light_texture = {"lightBuffer": TextureData("Texture2D", targets["light"])}
 
             self.progress("geometry pass 2 (material)")
@@ -81,6 +101,21 @@ class LightPrePass(SceneRenderer):
         finally:
             release(keep)
         return self.frame(frame_color, targets)
+
+    def voxel_cone_tracing(self, targets: dict[str, np.ndarray], shadow):
+        """The GI of this frame (render/vct) and the `voxels` inspection AOV."""
+        from shadergen.render.vct.inspect import slices_mosaic
+        from shadergen.render.vct.pipeline import FrameBuffers, VctPipeline
+        from shadergen.render.vct.settings import VctSettings
+
+        pipeline = VctPipeline(self.scene, VctSettings(voxels=self.options["voxels"]))
+        try:
+            camera = self.scene.camera
+            gi = pipeline.run(FrameBuffers(targets["depth"], targets["gbuffer"], self.camera,
+                                           camera.near, camera.far, shadow))
+            return gi, slices_mosaic(pipeline, self.size, float(camera.target[1]))
+        finally:
+            pipeline.release()
 
     def geometry_buffers(self, objects=None) -> tuple[np.ndarray, np.ndarray]:
         """The `gbuffer` pass: (encoded normal + glossiness (H, W, 4), window depth (H, W))."""
