@@ -17,7 +17,13 @@ VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", 
               "time", "samplerLinear", "samplerPoint", "lightBuffer", "renderTargetSizeInv",
               "normalToGBuffer",
               "viewProjInv", "bonePalette", "lightDirection", "lightColor", "ambientColor",
-              "samplerLinearClamp", "samplerPointClamp", "samplerShadow"}
+              "samplerLinearClamp", "samplerPointClamp", "samplerShadow",
+              # derived inputs (README "Derived inputs")
+              "shadergenClipToWorld", "shadergenViewDirection", "shadergenWorldNormal",
+              "shadergenReflection", "shadergenScreenPosition",
+              "lightVectors", "lightColors", "lightCount", "shadergenLightCount",
+              "shadergenLightDirection", "shadergenLightAttenuation", "shadergenLightColor",
+              "shadergenAmbient"}
 # the voxelize pass's image, constants and helpers (templates/passes/voxelize/resources.hlsli)
 VOXELIZE = {"voxelData", "voxelResolution", "voxelSlot", "voxelEmissionScale", "voxelPad",
             "voxelPack", "voxelUnpack", "voxelAverage", "voxelStore"}
@@ -37,7 +43,11 @@ def _declared(unit: ast.TranslationUnit) -> set[str]:
 
 
 PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor": "forward",
-             "ambientColor": "forward", **{name: "voxelize" for name in VOXELIZE}}
+             "ambientColor": "forward", "lightVectors": "forward", "lightColors": "forward",
+             "lightCount": "forward", "shadergenLightCount": "forward",
+             "shadergenLightDirection": "forward", "shadergenLightAttenuation": "forward",
+             "shadergenLightColor": "forward", "shadergenAmbient": "forward",
+             **{name: "voxelize" for name in VOXELIZE}}
 
 
 def test_engine_include_declares_the_vocabulary():
