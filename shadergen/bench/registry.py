@@ -16,7 +16,7 @@ MODULES: dict[str, str] = {"front-end": "front_end", "build": "build", "corpus":
                            "ssao": "ssao",
                            "lightmap": "lightmap", "lightmap-render": "lightmap_render",
                            "lightmap-image": "lightmap_image",
-                           "translate": "translate"}
+                           "translate": "translate", "vct": "vct"}
 
 
 def benchmark(name: str) -> Benchmark:

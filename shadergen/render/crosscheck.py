@@ -108,10 +108,10 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
     from shadergen.build.driver import generate
     from shadergen.build.scene import surface_keywords
     from shadergen.codegen.mesh_types import MESH_TYPES
-    from shadergen.codegen.passes import discover_passes
+    from shadergen.codegen.passes import default_passes, discover_passes
 
-    found = discover_passes(template_dirs)
-    specs = [found[p] for p in passes] if passes else list(found.values())
+    found = discover_passes(template_dirs, on_request=True)
+    specs = [found[p] for p in passes] if passes else list(default_passes(found).values())
     rows: list[TargetDifference] = []
     renderer = version = ""
     diagnostics = []
