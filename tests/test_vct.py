@@ -337,6 +337,17 @@ def test_render_lpp_with_vct_through_the_cli(tmp_path):
     assert usage.value.code == 2
 
 
+def test_forward_refuses_vct_which_needs_the_light_buffer(tmp_path, capsys):
+    """One `--gi` option serves both renderers; cone tracing feeds the light pre-pass's
+    light buffer, so the forward renderer says so instead of ignoring it."""
+    from shadergen.cli.main import main
+
+    assert main(["render", "forward", "--scene", str(BLEED), "--gi", "vct", "--size", "16x12",
+                 "-o", str(tmp_path / "x.png")]) == 1
+    assert "--gi vct needs the light pre-pass renderer" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
+
+
 def test_voxelize_is_built_on_request_and_validates(tmp_path, monkeypatch):
     """`--pass voxelize` builds (HLSL and GLSL, validated by glslang) for samples with
     an alpha test, emission and vertex displacement, and skips the transparent one; a
