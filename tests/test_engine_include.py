@@ -24,6 +24,10 @@ VOCABULARY = {"world", "worldInv", "view", "proj", "viewProj", "worldViewProj", 
               "lightVectors", "lightColors", "lightCount", "shadergenLightCount",
               "shadergenLightDirection", "shadergenLightAttenuation", "shadergenLightColor",
               "shadergenAmbient"}
+# the voxelize pass's image, constants and helpers (templates/passes/voxelize/resources.hlsli)
+VOXELIZE = {"voxelData", "voxelResolution", "voxelSlot", "voxelEmissionScale", "voxelPad",
+            "voxelPack", "voxelUnpack", "voxelAverage", "voxelStore"}
+VOCABULARY |= VOXELIZE
 
 
 def _declared(unit: ast.TranslationUnit) -> set[str]:
@@ -42,7 +46,8 @@ PASS_ONLY = {"lightBuffer": "material", "lightDirection": "forward", "lightColor
              "ambientColor": "forward", "lightVectors": "forward", "lightColors": "forward",
              "lightCount": "forward", "shadergenLightCount": "forward",
              "shadergenLightDirection": "forward", "shadergenLightAttenuation": "forward",
-             "shadergenLightColor": "forward", "shadergenAmbient": "forward"}
+             "shadergenLightColor": "forward", "shadergenAmbient": "forward",
+             **{name: "voxelize" for name in VOXELIZE}}
 # The lightmap passes' own (README, "Photon-mapped lightmaps"): the UV-space pass's geometry
 # arithmetic, and the lightmapped material/forward passes' SH textures and evaluation.
 LIGHTMAP_ONLY = {

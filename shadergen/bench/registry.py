@@ -1,9 +1,9 @@
 """Every benchmark, in the order `shadergen bench` with no argument runs them.
 
 A benchmark module defines `BENCHMARK = Benchmark(...)`; adding one is adding its
-module name here (issue 16's voxel cone tracing joins as `"vct": "vct"` after `ssao`,
-the order issue 18 lists them in).  Modules are imported only when listed or run, so `--help` stays
-fast and a renderer's benchmark loads GL only when it runs.
+module name here, in the order issue 18 lists them.  Modules are imported only when
+listed or run, so `--help` stays fast and a renderer's benchmark loads GL only when it
+runs.
 """
 
 from __future__ import annotations
@@ -16,7 +16,8 @@ from shadergen.bench.base import Benchmark
 MODULES: dict[str, str] = {"front-end": "front_end", "generate": "generate", "build": "build",
                            "prune": "prune", "translate": "translate", "ssao": "ssao",
                            "lightmap": "lightmap", "lightmap-render": "lightmap_render",
-                           "lightmap-image": "lightmap_image", "corpus": "corpus"}
+                           "lightmap-image": "lightmap_image", "vct": "vct",
+                           "corpus": "corpus"}
 
 
 def benchmark(name: str) -> Benchmark:

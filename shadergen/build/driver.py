@@ -536,7 +536,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
             queued: deque[Future] = deque()
             upcoming = iter(requests)
             for request in upcoming:
-                queued.append(pool.submit(_generate, request, options))
+                queued.append(pool.submit(_generate_in_worker, request, options))
                 if len(queued) >= 2 * workers:
                     break
             try:
@@ -546,7 +546,7 @@ def _generate_all(requests: list[Request], options: BuildOptions,
                     outcome = queued.popleft().result()
                     following = next(upcoming, None)
                     if following is not None:
-                        queued.append(pool.submit(_generate, following, options))
+                        queued.append(pool.submit(_generate_in_worker, following, options))
                     yield outcome
             except (KeyboardInterrupt, GeneratorExit):  # stopped early: do not wait
                 pool.shutdown(wait=False, cancel_futures=True)
@@ -579,17 +579,34 @@ def _exit_with(parent: int) -> None:
     threading.Thread(target=watch, name="shadergen-parent-watch", daemon=True).start()
 
 
+_GENERATED_IN_WORKER = [0]
+COLLECT_EVERY = 8  # surfaces a worker generates between full collections
+
+
+def _generate_in_worker(request: Request, options: BuildOptions) -> _Generated:
+    """`_generate` in a worker process, with a full cycle collection every few surfaces:
+    the parser moves every object into the oldest generation (frontend/parser.py), where
+    an analysis's garbage cycles wait for full collections that the collector's own
+    heuristics then rarely start — a worker's memory grew with every surface (95 MiB
+    after 100 surfaces) without this; one collection costs ~15-20 ms."""
+    outcome = _generate(request, options)
+    _GENERATED_IN_WORKER[0] += 1
+    if _GENERATED_IN_WORKER[0] % COLLECT_EVERY == 0:
+        gc.collect()
+    return outcome
+
+
 def _generate(request: Request, options: BuildOptions) -> _Generated:
     from shadergen.codegen.emit import TemplateError
     from shadergen.codegen.glsl.printer import GlslError
     from shadergen.codegen.mesh_types import MESH_TYPES
-    from shadergen.codegen.passes import discover_passes
+    from shadergen.codegen.passes import default_passes, discover_passes
 
     try:
-        found = discover_passes(options.template_dirs, optional=True)
+        found = discover_passes(options.template_dirs, on_request=True)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
-    names = request.passes or tuple(n for n, spec in found.items() if not spec.optional)
+    names = request.passes or tuple(default_passes(found))
     unknown = [p for p in names if p not in found] + [
         p for p, _ in request.pairs if p not in found]
     if unknown:

@@ -5,12 +5,18 @@ surface structs (`interface`), print the selected declarations lowered to plain
 HLSL (`lowering`, `line_printer`) and render them into the pass and mesh
 templates (`emit`).  Registers and cbuffer layouts are fixed per surface, so every
 variant of a surface binds its resources in the same slots.
+
+A surface with `tessFunc` gets hull and domain stages in every pass: the vertex
+stage only runs the mesh template (skinning, the instance's columns) and writes
+control points, the hull stage runs `tessFunc` in its patch-constant function, the
+domain stage interpolates the corners and runs `vtxFunc` (frames `frame/tess_vs`,
+`frame/hs`, `frame/ds`).
 """
 
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -31,6 +37,7 @@ from shadergen.codegen.passes import PassSpec
 from shadergen.codegen.program import Variant
 from shadergen.codegen.reflection import build_reflection
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.codegen.stages import pipeline_order
 from shadergen.codegen.targets import TARGETS
 from shadergen.frontend import ast
 from shadergen.frontend.parse import parse
@@ -53,6 +60,7 @@ from shadergen.semantics.surface import (
     DERIVED_SURFACE_INPUTS,
     LIGHT_LOOP_FUNCTIONS,
     PER_LIGHT_INPUTS,
+    TESS_ENTRY,
     VERTEX_INPUTS,
     FieldUse,
     SurfaceStructs,
@@ -60,12 +68,16 @@ from shadergen.semantics.surface import (
     pass_resources,
 )
 from shadergen.semantics.symbols import Symbol
+from shadergen.semantics.tessellation import TessSettings, tess_settings
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.naming import surface_name
 from shadergen.util.source import Location, Span
 
 VERTEX_ENTRY = "vtxFunc"
 SURFACE_ENTRY = "sufFunc"
+TESS_STAGES = ("hull", "domain")
+# the vertex frame of a tessellated variant: the mesh template, then control points out
+TESS_VERTEX_FRAMES = {"hlsl": "frame/tess_vs.hlsl.j2", "glsl": "frame/tess_vs.glsl.j2"}
 
 
 @functools.lru_cache(maxsize=16)
@@ -98,6 +110,7 @@ class SurfaceProgram:
         self.lowering = Lowering(self.index)
         self.params: list[MaterialParam] = material_params(self.checked.unit)[0]
         self.render_state: RenderState = render_state(self.checked.unit)[0]
+        self.tessellation: TessSettings | None = tess_settings(self.checked.unit)[0]
         self.sampler_states = surface_sampler_states(self.checked.unit)[0]
         self._lighting: dict[str, tuple[list[Item], SurfaceStructs]] = {}
         self._plans: dict[tuple[str, str, bool], Plan] = {}
@@ -164,21 +177,30 @@ class SurfaceProgram:
         provided = [i for i in self.index.items
                     if i.origin == "engine" and i.names and set(i.names) <= mesh.provides]
         light_item, light_structs = self._light_function(spec)
+        tess_root = self.function_item(TESS_ENTRY) if self.tessellation is not None else None
         roots = {"vertex": [vertex_root], "pixel": [surface_root, *self._engine(spec.uses)]}
         if light_item is not None:
             roots["pixel"].append(light_item)
         for extra in spec.stages:  # a stage of the pass's own: its template and `uses`
             roots.setdefault(extra, self._engine(spec.uses))
         excluded = {"vertex": provided}
+        all_stages = list(spec.stages)
+        if tess_root is not None:  # vtxFunc moves to the domain stage, tessFunc to the hull
+            roots.update(vertex=[], hull=[tess_root], domain=[vertex_root])
+            excluded.update(hull=provided, domain=provided)
+            all_stages = [s.name for s in pipeline_order([*spec.stages, *TESS_STAGES])]
         # The whole program decides the checks and whether a pixel shader runs at all.
         whole = {name: select(self.index, roots[name], excluded=excluded.get(name, ()))
-                 for name in spec.stages}
-        _check_vertex_stage(whole["vertex"])
+                 for name in all_stages}
+        for name in ("vertex", *TESS_STAGES):
+            if name in whole:
+                _check_vertex_stage(whole[name])
         omitted = None
         if spec.pixel_shader == "side-effects" and not side_effects(whole["pixel"]):
             omitted = "the pass writes no render target and the pixel code has no side effects"
-        stage_names = [n for n in spec.stages if not (n == "pixel" and omitted is not None)]
-        self._check_resources(spec, mesh, {n: whole[n] for n in stage_names})
+        stage_names = [n for n in all_stages if not (n == "pixel" and omitted is not None)]
+        self._check_resources(spec, mesh, {n: whole[n] for n in stage_names},
+                              set(excluded))
 
         if prune:  # the analysis does not depend on the mesh type: once per pass
             key = (spec.name, str(spec.folder), omitted is None)
@@ -188,7 +210,7 @@ class SurfaceProgram:
                 self._plans[key] = plan_pruned(
                     self.index, self._model_of, spec.name, spec.surface_outputs, light_item,
                     surface_root, vertex_root, structs.vertex_outputs, stage_names,
-                    written=written)
+                    written=written, tess=tess_root)
             plan = self._plans[key]
         else:
             plan = Plan({n: StagePlan(kept=_node_ids(whole[n])) for n in stage_names})
@@ -202,29 +224,30 @@ class SurfaceProgram:
         derived = _derived(kept("pixel", "SUF_FUNC_INPUT"), kept("pixel", "LIGHT_FUNC_INPUT"),
                            structs.vertex_outputs, "pixel" in stage_names)
         self._check_per_light(spec, derived, uses)
-        vertex_reads = (kept("vertex", "VTX_FUNC_INPUT") | derived.vertex_inputs
-                        | set(spec.vertex_inputs))
-        engine_reads = (self._names_read(plan["vertex"], mesh.provides) if prune
-                        else set(mesh.provides)) | (
-            {"worldInv"} & mesh.provides if "worldNormal" in derived.kinds else set())
-        inputs = [n for n in VERTEX_INPUTS if n in vertex_reads]
-        mesh_reads = mesh.uses_for(inputs, engine_reads)
-        roots["vertex"] = [vertex_root, *self._engine(mesh_reads),
-                           *self._engine(derived.vertex_functions)]
+        tessellated = tess_root is not None
+        vtx_stage = "domain" if tessellated else "vertex"  # where vtxFunc runs
+        reads = self._stage_reads(plan, kept, mesh, prune, tessellated, derived,
+                                  set(spec.vertex_inputs))
+        engine_reads = set().union(*reads.provided.values())
+        for name, names in reads.template.items():  # engine names the mesh template reads
+            roots[name] = [*roots[name], *self._engine(names)]
+        roots[vtx_stage] = [*roots[vtx_stage], *self._engine(derived.vertex_functions)]
         if "pixel" in roots:
             roots["pixel"] += self._engine(derived.pixel_functions)
         selections = {n: select(self.index, roots[n], excluded=excluded.get(n, ()),
                                 view=plan[n].view) for n in stage_names}
-        carried = kept("vertex", "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
+        carried = kept(vtx_stage, "VTX_FUNC_OUTPUT") | kept("pixel", "SUF_FUNC_INPUT")
         interpolants = {n: t for n, t in structs.vertex_outputs.items()
                         if n == "position" or n in carried}
         interpolants.update({name: DERIVED_INTERPOLANTS[kind][0]
                              for name, kind in derived.interpolants})
         interpolants |= {i.name: T.numeric_type_by_name(i.type) for i in spec.interpolants}
-        interface = build_interface(mesh, vertex_reads, interpolants,
+        interface = build_interface(mesh, reads.vertex, interpolants,
                                     kept("pixel", "SUF_FUNC_OUTPUT"),
                                     kept("pixel", "LIGHT_FUNC_INPUT"), engine_reads,
-                                    derived.surface, derived.interpolants)
+                                    derived.surface, derived.interpolants,
+                                    _tess_points(reads, mesh) if tessellated else None,
+                                    reads.hull)
         by_name = {f.name: f for f in interface.interpolants}
         targets_ = tuple(Field(t.name, T.numeric_type_by_name(t.type), t.semantic)
                          for t in spec.targets)
@@ -236,25 +259,67 @@ class SurfaceProgram:
             "engine_reads": sorted(engine_reads),
             "pass_interpolants": [(by_name[i.name], i.source) for i in spec.interpolants],
         }
-        template_reads = {"vertex": frozenset(mesh_reads)}
+        contexts = {n: context for n in stage_names}
+        if tessellated:  # each stage derives only the per-instance matrices it reads
+            for name in ("vertex", *TESS_STAGES):
+                contexts[name] = {**context, "tessellation": self.tessellation,
+                                  "engine_reads": sorted(reads.provided.get(name, ()))}
+        template_reads = {n: frozenset(r) for n, r in reads.template.items()}
         requests = [StageRequest(STAGE_TABLE[n], f"{spec.name}.{mesh.name}",
-                                 spec.stage_templates(n), selections[n], plan[n],
-                                 template_reads.get(n, frozenset(spec.uses)),
+                                 self._stage_templates(spec, n, tessellated), selections[n],
+                                 plan[n], template_reads.get(n, frozenset(spec.uses)),
                                  prune and not stable_cbuffers) for n in stage_names]
         hlsl = TARGETS["hlsl"].backend()
-        programs = [hlsl.stage(self, request, context) for request in requests]
-        reflection = build_reflection(self, spec, mesh, interface, programs, omitted)
+        programs = [hlsl.stage(self, request, contexts[request.stage.name])
+                    for request in requests]
+        reflection = build_reflection(self, spec, mesh, interface, programs, omitted,
+                                      all_stages, self.tessellation if tessellated else None)
         for name in targets:
             if name == hlsl.name:
                 continue
             backend = TARGETS[name].backend()
-            own = [backend.stage(self, request, context) for request in requests]
-            section = backend.reflection_section(self, own, spec.stages)
+            own = [backend.stage(self, request, contexts[request.stage.name])
+                   for request in requests]
+            section = backend.reflection_section(self, own, all_stages)
             if section is not None:
                 reflection[backend.target.reflection_key] = section
             programs += own
         return Variant(self.name, spec.name, mesh.name, programs, reflection, omitted,
-                       plan, whole)
+                       plan, whole, interface)
+
+    def _stage_reads(self, plan: Plan, kept: Callable[[str, str], set[str]], mesh: MeshType,
+                     prune: bool, tessellated: bool, derived: _Derived,
+                     pass_inputs: set[str]) -> _StageReads:
+        """What the stages read of the vertex inputs and of the mesh template's names
+        (the derived interpolants' included: the stage that runs vtxFunc writes them;
+        `pass_inputs`: the vertex inputs the pass's own vertex code reads)."""
+        vtx_stage = "domain" if tessellated else "vertex"
+        provided = {n: (self._names_read(plan[n], mesh.provides) if prune
+                        else set(mesh.provides))
+                    for n in (vtx_stage, "hull") if n in plan.stages}
+        if "worldNormal" in derived.kinds:
+            provided[vtx_stage] |= {"worldInv"} & mesh.provides
+        domain = kept(vtx_stage, "VTX_FUNC_INPUT") | derived.vertex_inputs
+        hull = kept("hull", "TESS_FUNC_INPUT") if tessellated else set()
+        if tessellated and self.tessellation.phong > 0 and "position" in domain:
+            domain |= {"normal"}  # Phong smoothing projects onto the corners' planes
+        inputs = [n for n in VERTEX_INPUTS if n in domain | hull | pass_inputs]
+        # a tessellated variant's vertex stage skins but derives no per-instance matrix
+        template = {"vertex": mesh.uses_for(
+            inputs, set() if tessellated else set().union(*provided.values()))}
+        if tessellated:
+            template |= {n: mesh.uses_for([], provided[n]) for n in TESS_STAGES}
+        return _StageReads(domain | hull | pass_inputs, domain, hull, provided, template)
+
+    @staticmethod
+    def _stage_templates(spec: PassSpec, stage: str, tessellated: bool) -> dict[str, str]:
+        """The pass's templates, or a tessellated variant's frames for its first three
+        stages (the vertex stage writes control points)."""
+        if tessellated and stage in TESS_STAGES:
+            return dict(STAGE_TABLE[stage].frames)
+        if tessellated and stage == "vertex":
+            return dict(TESS_VERTEX_FRAMES)
+        return spec.stage_templates(stage)
 
     def _check_per_light(self, spec: PassSpec, derived: _Derived,
                          uses: Sequence[FieldUse]) -> None:
@@ -278,16 +343,17 @@ class SurfaceProgram:
         return found
 
     def _check_resources(self, spec: PassSpec, mesh: MeshType,
-                         stages: Mapping[str, Selection]) -> None:
+                         stages: Mapping[str, Selection],
+                         instance_stages: set[str] = frozenset({"vertex"})) -> None:
         """Pass-specific engine names only where the pass offers them; per-instance
-        matrices only in the vertex stage."""
+        matrices only where vtxFunc or tessFunc runs (`instance_stages`)."""
         problems = []
         dirs = tuple(self.template_dirs)
         for stage, selection in stages.items():
             for item in selection.by_origin("engine"):
                 names = set(item.names)
                 missing = sorted((names & set(pass_resources(dirs))) - spec.offers)
-                if stage != "vertex" and names & mesh.provides:
+                if stage not in instance_stages and names & mesh.provides:
                     problems.append(Diagnostic.error(
                         f"'{sorted(names & mesh.provides)[0]}' is per instance in the "
                         f"'{mesh.name}' mesh type and exists only in the vertex stage; pass it "
@@ -312,6 +378,29 @@ class SurfaceProgram:
                     if isinstance(symbol, Symbol) and symbol.kind == "uniform":
                         names.add(symbol.name)
         return names
+
+
+@dataclass(frozen=True)
+class _StageReads:
+    """What a variant's stages read of the vertex inputs and of the mesh template."""
+
+    vertex: set[str]  # VTX_FUNC_INPUT fields loaded from the vertex stream
+    domain: set[str]  # of those, what vtxFunc reads (the domain stage's, when tessellated)
+    hull: set[str]    # TESS_FUNC_INPUT fields tessFunc reads
+    provided: dict[str, set[str]]  # stage -> the mesh template's names (world, ...) it reads
+    template: dict[str, list[str]]  # stage -> engine names the mesh template's code reads
+
+
+def _tess_points(reads: _StageReads, mesh: MeshType) -> dict[str, list[str]]:
+    """The fields of the two control points: vertex → hull carries what either tessellation
+    stage reads, hull → domain only what the domain stage reads; each with the instance's
+    columns when that stage derives a per-instance matrix."""
+    columns = [a.name for a in mesh.attributes if a.per_instance]
+    hull = [n for n in VERTEX_INPUTS if n in reads.vertex]
+    domain = [n for n in VERTEX_INPUTS if n in reads.domain]
+    later = reads.provided["hull"] | reads.provided["domain"]
+    return {"vertex": hull + (columns if later else []),
+            "hull": domain + (columns if reads.provided["domain"] else [])}
 
 
 @dataclass(frozen=True)

@@ -79,7 +79,7 @@ class PassSpec:
     pixel_shader: str
     templates: dict[str, dict[str, str]]  # stage -> language -> template name
     vertex_inputs: tuple[str, ...] = ()   # VTX_FUNC_INPUT fields the frames read
-    optional: bool = False                # built only where named (not "every pass found")
+    by_default: bool = True  # built when no pass is named (`default = false`: on request)
     interpolants: tuple[PassInterpolant, ...] = ()
 
     def applies_to(self, render_type: str) -> bool:
@@ -99,7 +99,7 @@ _KEYS = {
     "description": str, "render_types": list, "surface_outputs": list, "light_function": str,
     "default_lighting": str, "offers": list, "uses": list, "targets": list,
     "pixel_shader": str, "stages": list, "vertex_inputs": list, "interpolants": list,
-    "optional": bool,
+    "default": bool,
 }
 _TARGET_KEYS = {"name", "semantic", "type"}
 _INTERPOLANT_KEYS = {"name", "type", "from"}
@@ -195,7 +195,7 @@ def load_pass(folder: Path, template_dirs: Sequence[Path] = ()) -> PassSpec:
         templates=_stage_templates(folder, name, manifest.names(data, "stages", EXTRA_STAGES)
                                    if "stages" in data else (), manifest),
         vertex_inputs=vertex_inputs, interpolants=interpolants,
-        optional=data.get("optional", False))
+        by_default=data.get("default", True))
 
 
 def _offers(listed: tuple[str, ...], resources: dict[str, str], name: str) -> frozenset[str]:
@@ -261,11 +261,12 @@ def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
     return [*template_dirs, data_dir("templates")]
 
 
-def discover_passes(template_dirs: Sequence[Path] = (),
-                    optional: bool = False) -> dict[str, PassSpec]:
+def discover_passes(template_dirs: Sequence[Path] = (), on_request: bool = False
+                    ) -> dict[str, PassSpec]:
     """Every pass under `<root>/passes/`, built-in ones first; a user pass may replace one.
-    Passes whose manifest says `optional = true` (the lightmap passes, which a renderer
-    draws on request) only with `optional`: what a build of "every pass" leaves out."""
+
+    Passes whose manifest says `default = false` (voxelize, the lightmap passes) are left out unless
+    `on_request`: they are built only when named (`--pass`, a renderer's pass list)."""
     found: dict[str, PassSpec] = {}
     for root in reversed(template_roots(template_dirs)):
         folder = root / "passes"
@@ -274,7 +275,15 @@ def discover_passes(template_dirs: Sequence[Path] = (),
         for child in sorted(folder.iterdir()):
             if (child / MANIFEST).is_file():
                 found[child.name] = load_pass(child, template_dirs)
-    return found if optional else {n: p for n, p in found.items() if not p.optional}
+    if not on_request:
+        found = default_passes(found)
+    return found
+
+
+def default_passes(found: dict[str, PassSpec]) -> dict[str, PassSpec]:
+    """The passes built when none is named: all but those whose manifest says
+    `default = false` (voxelize: only a GI renderer or `--pass voxelize` asks for it)."""
+    return {name: spec for name, spec in found.items() if spec.by_default}
 
 
 BUILTIN_PASSES = ("gbuffer", "material", "forward", "depth")

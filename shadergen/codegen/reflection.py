@@ -8,18 +8,21 @@ order, then register), every key is always present, so files diff cleanly.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from shadergen.codegen.interface import Field, Interface
 from shadergen.codegen.sampler_states import sampler_state
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
+from shadergen.codegen.stages import DRAW_STAGES, pipeline_order
 from shadergen.semantics.registers import REGISTER_RANGES
 
 if TYPE_CHECKING:
     from shadergen.codegen.mesh_types import MeshType
     from shadergen.codegen.passes import PassSpec
     from shadergen.codegen.program import StageProgram, SurfaceView
+    from shadergen.semantics.tessellation import TessSettings
 
 SCHEMA_ID = "shadergen-reflection/1"
 SCHEMA_PATH = Path(__file__).parent / "schemas" / "reflection.schema.json"
@@ -39,16 +42,59 @@ def _interpolant(f: Field) -> dict[str, Any]:
             "location": f.location, "interpolation": f.interpolation or "linear"}
 
 
-def _stage_entry(surface: str, stage: StageProgram | None) -> dict[str, Any] | None:
+def reflected_stages(stage_names: Sequence[str]) -> list[str]:
+    """The keys of `stages`: every draw stage of the table (null where the variant has
+    none) and any other stage the variant has, in pipeline order."""
+    return [s.name for s in pipeline_order([*(s.name for s in DRAW_STAGES), *stage_names])]
+
+
+def _stage_entry(surface: str, stage: StageProgram | None,
+                 tess: TessSettings | None = None) -> dict[str, Any] | None:
     if stage is None:
         return None
-    return {"file": f"{surface}/{stage.filename}", "entry": "main",
-            "profile": STAGE_TABLE[stage.stage].profile, "program": stage.program_hash}
+    entry = {"file": f"{surface}/{stage.filename}", "entry": "main",
+             "profile": STAGE_TABLE[stage.stage].profile, "program": stage.program_hash}
+    if stage.stage == "hull" and tess is not None:
+        settings = tess.to_json()
+        entry |= {k: settings[k] for k in ("domain", "partitioning", "output_topology",
+                                           "control_points", "max_factor", "factor_steps")}
+    elif stage.stage == "domain" and tess is not None:
+        entry |= {"domain": "tri", "control_points": tess.to_json()["control_points"],
+                  "phong": tess.phong}
+    elif stage.stage == "geometry":
+        entry |= _geometry_settings(stage.text)
+    return entry
+
+
+_PRIMITIVES = ("point", "line", "triangle", "lineadj", "triangleadj")
+_STREAMS = {"PointStream": "point_list", "LineStream": "line_strip",
+            "TriangleStream": "triangle_strip"}
+
+
+def _geometry_settings(text: str) -> dict[str, Any]:
+    """A geometry shader's topology as its `main` declares it (the pass's template wrote
+    it): `[maxvertexcount(n)]`, the input primitive, the output stream's strip type."""
+    from shadergen.frontend import ast
+    from shadergen.frontend.parse import parse
+
+    main = next(d for d in parse(text).decls
+                if isinstance(d, ast.FunctionDecl) and d.name == "main" and d.body is not None)
+    count = next((a.args[0] for a in main.attributes
+                  if a.name.lower() == "maxvertexcount" and a.args), None)
+    inputs = [m for p in main.params for m in p.modifiers if m in _PRIMITIVES]
+    streams = [_STREAMS[p.type.name] for p in main.params if p.type.name in _STREAMS]
+    return {"input_topology": inputs[0] if inputs else None,
+            "output_topology": streams[0] if streams else None,
+            "max_vertices": int(count.text.rstrip("uUlL"), 0)
+            if isinstance(count, ast.Literal) and count.kind == "int" else None}
 
 
 def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
                      interface: Interface, stages: list[StageProgram],
-                     omitted: str | None) -> dict[str, Any]:
+                     omitted: str | None, stage_names: Sequence[str] | None = None,
+                     tess: TessSettings | None = None) -> dict[str, Any]:
+    """`stage_names`: the variant's stages (the pass's, plus hull and domain when the
+    surface tessellates); `tess` its tessellation settings."""
     cbuffers: dict[str, dict[str, Any]] = {}
     resources: dict[str, dict[str, Any]] = {}
     read = set().union(*(s.globals_read for s in stages))
@@ -98,7 +144,8 @@ def build_reflection(program: SurfaceView, spec: PassSpec, mesh: MeshType,
             **({"keywords": list(program.checked.combination)}
                if program.checked.keywords.sets else {}),
         },
-        "stages": {name: _stage_entry(program.name, by_stage.get(name)) for name in spec.stages},
+        "stages": {name: _stage_entry(program.name, by_stage.get(name), tess)
+                   for name in reflected_stages(stage_names or spec.stages)},
         "pixel_shader_omitted": omitted,
         "vertex_attributes": [_attribute(f) for f in interface.attributes],
         "interpolants": [_interpolant(f) for f in interface.interpolants[1:]],

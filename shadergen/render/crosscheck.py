@@ -69,6 +69,8 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
     from shadergen.render.core.draw import render
     from shadergen.render.core.program import variant_sources
     from shadergen.render.core.scene_inputs import make_inputs
+    from shadergen.render.core.spirv_cross import tessellation_spacing
+    from shadergen.semantics.tessellation import TessSettings
 
     reflection = variant.reflection
     inputs = make_inputs(reflection, seed, size)
@@ -77,6 +79,10 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
     oracle = {name: spirv_cross_glsl(hlsl, stage(name).glslang,
                                      f"{variant.stem}.{stage(name).suffix}.hlsl")
               for name, hlsl in variant_sources(variant.files, variant.stem, "hlsl").items()}
+    hull = reflection["stages"].get("hull")
+    if hull is not None and "domain" in oracle:  # a tessellated surface's variant
+        spacing = TessSettings(partitioning=hull["partitioning"]).glsl_spacing
+        oracle["domain"] = tessellation_spacing(oracle["domain"], spacing)
     theirs = render(oracle, reflection, inputs, interface="plain")
     rows = []
     key = reflection["variant"]["key"]
@@ -95,16 +101,17 @@ def crosscheck_variant(variant, seed: int = 1, size: tuple[int, int] = (48, 48))
 
 def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Sequence[str],
                include_dirs: Sequence[str | Path] = (), defines=None, seed: int = 1,
-               size: tuple[int, int] = (48, 48)):
+               size: tuple[int, int] = (48, 48), template_dirs: Sequence[Path] = ()):
     """Every (pass, mesh) variant of every surface, in every keyword combination its
-    Keywords block makes; returns (result, diagnostics)."""
+    Keywords block makes; returns (result, diagnostics).  `template_dirs`: user passes,
+    as for build."""
     from shadergen.build.driver import generate
     from shadergen.build.scene import surface_keywords
     from shadergen.codegen.mesh_types import MESH_TYPES
-    from shadergen.codegen.passes import discover_passes
+    from shadergen.codegen.passes import default_passes, discover_passes
 
-    found = discover_passes()
-    specs = [found[p] for p in passes] if passes else list(found.values())
+    found = discover_passes(template_dirs, on_request=True)
+    specs = [found[p] for p in passes] if passes else list(default_passes(found).values())
     rows: list[TargetDifference] = []
     renderer = version = ""
     diagnostics = []
@@ -114,7 +121,7 @@ def crosscheck(paths: Sequence[str | Path], passes: Sequence[str], meshes: Seque
         for combination in combinations or [None]:
             found_variants, found_diagnostics = generate(
                 Path(path), specs, list(meshes or MESH_TYPES), include_dirs, defines,
-                targets=("hlsl", "glsl"), keywords=combination)
+                targets=("hlsl", "glsl"), keywords=combination, template_dirs=template_dirs)
             diagnostics += found_diagnostics
             variants += found_variants
         for variant in variants:

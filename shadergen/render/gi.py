@@ -5,7 +5,9 @@ method is an object the renderer asks, per drawn object, how to draw it (`parts`
 which passes replace the renderer's own (`substitutes`); it replaces the scene's
 constant ambient term.  `lightmap` (render/lightmap/runtime.py): the L1 SH lightmaps
 of `shadergen bake lightmap`, from `--lightmaps DIR`, reconstructed per pixel with
-`--sh-reconstruction`.
+`--sh-reconstruction`.  `vct` (render/vct): voxel cone tracing, which the light
+pre-pass renderer runs itself between its passes (with `--voxels N`), so it asks
+nothing of the draws here.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from typing import Any, Protocol
 
 from shadergen.render.registry import RendererOption
 
-METHODS = ("none", "lightmap")
+METHODS = ("none", "lightmap", "vct")
 RECONSTRUCTIONS = ("linear", "geomerics", "zh3")  # render/lightmap/sh.py's, by name
 
 
@@ -30,8 +32,9 @@ def _choice(choices: tuple[str, ...]):
 
 GI_OPTIONS = (
     RendererOption("gi", _choice(METHODS), "none",
-                   "indirect light: none (the scene's ambient term) or lightmap (baked L1 SH "
-                   "lightmaps from --lightmaps DIR, replacing the ambient term)"),
+                   "indirect light: none (the scene's ambient term), lightmap (baked L1 SH "
+                   "lightmaps from --lightmaps DIR, replacing the ambient term) or vct (voxel "
+                   "cone tracing into the light buffer; lpp only)"),
     RendererOption("lightmaps", str, None,
                    "the folder `shadergen bake lightmap -o DIR` wrote (with --gi lightmap)"),
     RendererOption("sh-reconstruction", _choice(RECONSTRUCTIONS), "geomerics",
@@ -51,8 +54,13 @@ def indirect_light(scene: Any, options: dict[str, Any]) -> IndirectLight | None:
     """The method the options ask for (None: the scene's ambient term); input errors raise
     CompileError."""
     method = options.get("gi") or "none"
-    if method == "none":
-        return None
+    if method == "none" or (method == "vct" and "voxels" in options):
+        return None  # vct: the light pre-pass renderer (the one with --voxels) runs it
+    if method == "vct":
+        from shadergen.util.diagnostics import CompileError, Diagnostic
+
+        raise CompileError(Diagnostic.error(
+            "--gi vct needs the light pre-pass renderer: `shadergen render lpp`"))
     from shadergen.render.lightmap.runtime import Lightmaps
     from shadergen.util.diagnostics import CompileError, Diagnostic
 

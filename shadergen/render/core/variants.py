@@ -61,7 +61,7 @@ def frame_variants(scene: RenderScene, info: RendererInfo,
     from shadergen.codegen.passes import discover_passes
     from shadergen.util.diagnostics import CompileError
 
-    found = discover_passes(optional=True)
+    found = discover_passes(on_request=True)
     shadows = scene_shadows(scene)
     substitutes = substitutes or {}
     names = info.all_passes(shadows)

@@ -71,7 +71,7 @@ def draw_charts(scene: RenderScene, bake: BakeScene, resolution: int) -> TexelMa
     from shadergen.render.core.variants import object_keywords
     from shadergen.util.diagnostics import CompileError
 
-    spec = discover_passes(optional=True)[PASS]
+    spec = discover_passes(on_request=True)[PASS]
     size = (resolution, resolution)
     charts = len(bake.charts)
     out = TexelMaps(np.full((charts, *size), -1, np.int64), np.zeros((charts, *size, 3)),
