@@ -31,6 +31,7 @@ RENDERS: list[tuple[str, dict]] = [
     ("light-pre-pass", {"ao": "exact"}),
     ("light-pre-pass", {"ao": "poly-normals-blur"}),
     ("light-pre-pass", {"ao": "gtao-raw"}),
+    ("light-pre-pass", {"ao": "none", "gi": "vct", "voxels": 16}),
     ("forward", {"ao": "none"}),
     ("forward", {"ao": "gtao"}),
 ]

@@ -44,8 +44,11 @@ class VoxelGrid:
 
 
 def grid_for(triangles: np.ndarray, resolution: int) -> VoxelGrid:
-    """The cube around `triangles` (T, 3, 3) at `resolution` voxels a side."""
+    """The cube around `triangles` (T, 3, 3) at `resolution` voxels a side (a unit cube at
+    the origin for a scene without triangles: an empty volume, no indirect light)."""
     points = triangles.reshape(-1, 3)
+    if not len(points):
+        points = np.array([[-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]])
     low, high = points.min(axis=0), points.max(axis=0)
     side = float(np.max(high - low)) * 1.01 + 1e-6
     voxel = side / (resolution - 2)

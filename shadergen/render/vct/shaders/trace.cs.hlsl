@@ -112,7 +112,8 @@ void main(uint3 id : SV_DispatchThreadID)
                            inverseRow0, inverseRow1, inverseRow2, inverseRow3);
     float3 position = world.xyz / world.w;
     float3 normal = gbufferTex.Load(int3(pixel, 0)).xyz * 2.0f - 1.0f;
-    normal = normal / max(length(normal), 1e-6f);
+    float normalLength = length(normal);  // 0 where the surface had no normal (G-buffer guard)
+    normal = normalLength > 1e-6f ? normal / normalLength : float3(0.0f, 1.0f, 0.0f);
     float3 helper = abs(normal.y) < 0.99f ? float3(0.0f, 1.0f, 0.0f) : float3(1.0f, 0.0f, 0.0f);
     float3 tangent = normalize(cross(helper, normal));
     float3 bitangent = cross(normal, tangent);
