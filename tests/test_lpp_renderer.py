@@ -10,7 +10,7 @@ from conftest import ROOT
 from PIL import Image
 
 from shadergen.cli.main import main
-from shadergen.render.core.scene_file import load_render_scene
+from shadergen.render.core.scene_file import Light, load_render_scene
 from shadergen.render.forward.renderer import Forward
 from shadergen.render.lpp.renderer import AOVS, LightPrePass
 
@@ -87,10 +87,24 @@ instances = [[-0.5, 0.3, 0], [0.5, 0.3, 0]]
 
 
 def test_light_pre_pass_and_forward_agree():
-    """Default lighting: stated tolerance 1e-4 in linear HDR (measured: 4e-6)."""
+    """Default lighting: stated tolerance 1e-4 in linear HDR (measured: 3e-6)."""
     scene = load_render_scene(ROOT / "tests" / "scenes" / "compare.toml")
     lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
     assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
+
+
+def test_light_pre_pass_and_forward_agree_with_a_point_light_too():
+    """The built-in forward lighting lights with every light: the compare scene's sun plus a
+    grey point light agree within 1e-4 in linear HDR (measured: 3e-6).  Grey lights, as the
+    light pre-pass keeps one specular intensity (the colour's luminance) where forward
+    tints the highlight with the light's colour: coloured lights differ in highlights only."""
+    scene = load_render_scene(ROOT / "tests" / "scenes" / "compare.toml")
+    sun_only = Forward(scene, (96, 72)).render().color[..., :3]
+    scene.lights.append(Light("point", np.array([0.8, 0.8, 0.8]),
+                              position=np.array([0.2, 1.0, -0.6]), range=3.0))
+    lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
+    assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
+    assert (forward.color[..., 0] - sun_only[..., 0] > 0.1).mean() > 0.05  # the point light
 
 
 def test_shadows_darken_what_they_cover():

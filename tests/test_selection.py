@@ -61,7 +61,7 @@ def test_each_stage_reaches_only_its_own_declarations(tmp_path):
     assert {"vtxFunc", "wave", "Wave", "kScale", "bend", "worldViewProj"} <= _names(vs)
     assert not {"sufFunc", "albedoTex", "shade", "never", "kUnused", "samplerLinear"} & _names(vs)
     assert {"sufFunc", "albedoTex", "shade", "samplerLinear", "lightFuncForward",
-            "lightDirection"} <= _names(ps)
+            "lightVectors"} <= _names(ps)
     assert not {"vtxFunc", "wave", "Wave", "kScale", "never", "kUnused", "unusedTex"} & _names(ps)
     # overloads of a called function come along: which one is picked is the compiler's business
     assert sum(1 for i in ps.items if i.names == ("shade",)) == 2

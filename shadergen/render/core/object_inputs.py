@@ -33,7 +33,8 @@ def object_constants(scene: RenderScene, obj: SceneObject, camera: Camera,
         "bonePalette": bone_palette(obj.bend, obj.pivot_y),
         "ambientColor": np.asarray(scene.ambient, float),
     }
-    # the forward pass's Lighting cbuffer: the first directional light
+    # the forward pass's Lighting cbuffer: the first directional light, for lighting
+    # functions that light with one light (ForwardLights below has every light)
     sun = next((li for li in scene.lights if li.kind == "directional"), None)
     if sun is not None:
         values["lightDirection"] = -np.asarray(sun.direction, float)

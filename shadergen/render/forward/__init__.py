@@ -5,7 +5,7 @@ from shadergen.render.ssao.methods import AO_OPTION
 
 RENDERER = RendererInfo(
     name="forward",
-    summary="the forward pass only (its built-in lighting: the first directional light)",
+    summary="the forward pass only (its built-in lighting: every light of the scene)",
     passes={"opaque": ("forward",), "alphatest": ("forward",), "transparent": ("forward",)},
     # The build has always added `depth` for shadow casters in a shadowed scene; the
     # forward path does not draw shadows (yet), so a frame never draws it.

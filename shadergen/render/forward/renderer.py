@@ -1,8 +1,9 @@
 """The forward reference renderer: every object with the generated `forward` pass.
 
 Opaque and alpha-tested objects first, then transparent ones alpha-blended on top
-without depth writes; the pass's built-in lighting takes the first directional light
-(no shadows).  A test compares it with the light pre-pass under default lighting.
+without depth writes; the pass's built-in lighting takes every light of the scene
+(ForwardLights, no shadows).  Tests compare it with the light pre-pass under default
+lighting, with a sun and with a sun and a point light.
 
 Ambient occlusion (`--ao METHOD` or the scene's `[ao]`, render/ssao): the pass adds
 `ambientColor * albedo`, so by linearity the frame is drawn with and without the

@@ -1,19 +1,17 @@
 // Built-in forward lighting for surfaces without their own lightFuncForward: Blinn-Phong
-// with one directional light and a constant ambient term.  The world-space position comes
-// from the pixel position and depth through viewProjInv, so it works for any vtxFunc.
-// Glossiness is the seed's 0..255 range, used as the specular exponent (at least 1).
+// of one light.  It reads the per-light inputs, so the forward frame runs it once per light
+// of the scene (ForwardLights) and adds the ambient term and the emission once
+// (shadergenAmbient).  Occlusion darkens the ambient and the direct light, as in the light
+// pre-pass.  Glossiness is the seed's 0..255 range, used as the specular exponent (at
+// least 1).
 LIGHT_FUNC_OUTPUT lightFuncForward(LIGHT_FUNC_INPUT input)
 {
     LIGHT_FUNC_OUTPUT output;
-    float2 ndc = input.pxPos.xy * renderTargetSizeInv * float2(2.0f, -2.0f) + float2(-1.0f, 1.0f);
-    float4 world = mul(float4(ndc, input.pxPos.z, 1.0f), viewProjInv);
-    float3 v = normalize(cameraPos - world.xyz / world.w);
     float3 n = normalize(input.normal);
-    float3 l = normalize(lightDirection);
-    float3 h = normalize(l + v);
-    float ndl = saturate(dot(n, l));
+    float3 h = normalize(input.lightDir + input.viewDir);
+    float ndl = saturate(dot(n, input.lightDir));
     float spec = pow(saturate(dot(n, h)), max(input.glossiness, 1.0f)) * ndl;
-    float3 lit = input.diffuse * (ambientColor + lightColor * ndl) + input.specular * lightColor * spec;
-    output.color = float4(lit * input.occlusion + input.emission, input.alpha);
+    float3 lit = (input.diffuse * ndl + input.specular * spec) * input.lightColor;
+    output.color = float4(lit * (input.attenuation * input.occlusion), input.alpha);
     return output;
 }

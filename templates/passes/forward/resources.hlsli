@@ -1,5 +1,6 @@
 // Resources the forward pass offers (registers reserved for passes: b4-b7, t64-t127,
-// s12-s15, u4-u7).  One directional light plus a constant ambient term.
+// s12-s15, u4-u7).  The constant ambient term, and the scene's first directional light for
+// lighting functions that light with one light only.
 cbuffer Lighting : register(b4)
 {
     float3 lightDirection;  // world space, pointing towards the light
@@ -8,8 +9,8 @@ cbuffer Lighting : register(b4)
 };
 
 // Every light of the scene, for lighting functions that read LIGHT_FUNC_INPUT's lightDir,
-// lightColor or attenuation: the frame calls those once per light and sums the colours
-// (README "Derived inputs").
+// lightColor or attenuation (the built-in lighting.hlsl does): the frame calls those once
+// per light and sums the colours (README "Derived inputs").
 cbuffer ForwardLights : register(b5)
 {
     float4 lightVectors[8];  // xyz: direction towards a directional light, or a point light's
