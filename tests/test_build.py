@@ -228,7 +228,8 @@ def test_interpolant_semantics_and_flat_integers(work):
     assert [(i["name"], i["semantic"], i["location"], i["interpolation"])
             for i in reflection["interpolants"]] == [
         ("normal", "TEXCOORD0", 0, "linear"), ("uv0", "TEXCOORD1", 1, "linear"),
-        ("frame", "TEXCOORD2", 2, "linear"), ("id", "TEXCOORD5", 5, "nointerpolation")]
+        ("frame", "TEXCOORD2", 2, "linear"), ("id", "TEXCOORD5", 5, "nointerpolation"),
+        ("worldPos", "TEXCOORD6", 6, "linear")]  # the built-in forward lighting's derived input
 
 
 def test_two_surfaces_with_one_name_are_refused(work, capsys):

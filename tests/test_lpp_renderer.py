@@ -10,7 +10,7 @@ from conftest import ROOT
 from PIL import Image
 
 from shadergen.cli.main import main
-from shadergen.render.core.scene_file import Light, load_render_scene
+from shadergen.render.core.scene_file import load_render_scene
 from shadergen.render.forward.renderer import Forward
 from shadergen.render.lpp.renderer import AOVS, LightPrePass
 
@@ -94,16 +94,16 @@ def test_light_pre_pass_and_forward_agree():
 
 
 def test_light_pre_pass_and_forward_agree_with_a_point_light_too():
-    """The built-in forward lighting lights with every light: the compare scene's sun plus a
-    grey point light agree within 1e-4 in linear HDR (measured: 3e-6).  Grey lights, as the
-    light pre-pass keeps one specular intensity (the colour's luminance) where forward
-    tints the highlight with the light's colour: coloured lights differ in highlights only."""
-    scene = load_render_scene(ROOT / "tests" / "scenes" / "compare.toml")
-    sun_only = Forward(scene, (96, 72)).render().color[..., :3]
-    scene.lights.append(Light("point", np.array([0.8, 0.8, 0.8]),
-                              position=np.array([0.2, 1.0, -0.6]), range=3.0))
+    """The built-in forward lighting lights with every light: a white sun and a grey point
+    light agree within 1e-4 in linear HDR (measured: 3e-6), occlusion included.  Grey
+    lights, as the light pre-pass keeps one specular intensity (the colour's luminance)
+    where forward tints the highlight with the light's colour: coloured lights differ in
+    highlights only."""
+    scene = load_render_scene(ROOT / "tests" / "scenes" / "compare_lights.toml")
     lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
     assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
+    scene.lights = [light for light in scene.lights if light.kind == "directional"]
+    sun_only = Forward(scene, (96, 72)).render().color[..., :3]
     assert (forward.color[..., 0] - sun_only[..., 0] > 0.1).mean() > 0.05  # the point light
 
 
