@@ -6,6 +6,11 @@ reads or writes, in the fixed order of DESIGN §1's tables (vertex inputs,
 surface outputs, light inputs) or, for interpolants, in the order `vtxFunc`
 first writes them.  Semantics and locations follow from that order alone, so
 the same surface always yields the same interface.
+
+A tessellated variant adds `TESS_FUNC_INPUT/OUTPUT` and two control points: the vertex
+stage's output (what the hull or the domain stage reads, with the instance's columns
+when a later stage derives a per-instance matrix) and the hull stage's (what the domain
+stage reads), each with `TEXCOORDn` semantics and locations from 0.
 """
 
 from __future__ import annotations
@@ -16,9 +21,12 @@ from shadergen.codegen.mesh_types import VERTEX_SEMANTICS, MeshType
 from shadergen.semantics import types as T
 from shadergen.semantics.surface import (
     DERIVED_SURFACE_INPUTS,
+    FLOAT4,
     LIGHT_INPUTS,
     LIGHT_OUTPUTS,
     SURFACE_OUTPUTS,
+    TESS_INPUTS,
+    TESS_OUTPUTS,
     VERTEX_INPUTS,
 )
 
@@ -82,6 +90,24 @@ class Interface:
     def derived_interpolant(self, kind: str) -> str | None:
         """The interpolant that carries the derived `kind` (None when the variant has none)."""
         return next((name for name, k in self.vertex_derived if k == kind), None)
+    tess_inputs: tuple[Field, ...] = ()   # TESS_FUNC_INPUT (a tessellated variant's)
+    tess_outputs: tuple[Field, ...] = ()  # TESS_FUNC_OUTPUT
+    control_points: tuple[Field, ...] = ()  # vertex stage → hull stage
+    domain_points: tuple[Field, ...] = ()   # hull stage → domain stage
+
+    @property
+    def tessellated(self) -> bool:
+        return bool(self.tess_outputs)
+
+    @property
+    def domain_inputs(self) -> tuple[Field, ...]:
+        """VTX_FUNC_INPUT in the domain stage: the fields the hull stage passes on."""
+        carried = {f.name for f in self.domain_points}
+        return tuple(f for f in self.vertex_inputs if f.name in carried)
+
+    def vertex_input_fields(self, stage: str) -> tuple[Field, ...]:
+        """VTX_FUNC_INPUT as declared in `stage`."""
+        return self.domain_inputs if stage == "domain" else self.vertex_inputs
 
 
 def _ordered(table: dict[str, T.Type], used: set[str]) -> tuple[Field, ...]:
@@ -107,10 +133,18 @@ def _semantics(fields: list[tuple[str, T.Type]], first_semantic: str | None,
     return tuple(out)
 
 
+def _point(names: list[str]) -> tuple[Field, ...]:
+    return _semantics([(n, VERTEX_INPUTS.get(n, FLOAT4)) for n in names], None, "TEXCOORD")
+
+
 def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[str, T.Type],
                     surface_used: set[str], light_reads: set[str],
                     engine_reads: set[str], derived: tuple[str, ...] = (),
-                    vertex_derived: tuple[tuple[str, str], ...] = ()) -> Interface:
+                    vertex_derived: tuple[tuple[str, str], ...] = (),
+                    points: dict[str, list[str]] | None = None,
+                    tess_reads: set[str] = frozenset()) -> Interface:
+    """`points`: a tessellated variant's control-point fields (stage → names, the vertex
+    inputs and the instance's columns); `tess_reads` the TESS_FUNC_INPUT fields used."""
     vertex_inputs = _ordered(VERTEX_INPUTS, vertex_reads)
     input_names = [f.name for f in vertex_inputs]
     attributes: list[Field] = []
@@ -133,4 +167,8 @@ def build_interface(mesh: MeshType, vertex_reads: set[str], interpolants: dict[s
         light_outputs=_ordered(LIGHT_OUTPUTS, set(LIGHT_OUTPUTS)),
         derived_inputs=_ordered(DERIVED_SURFACE_INPUTS, set(derived)),
         vertex_derived=vertex_derived,
+        tess_inputs=_ordered(TESS_INPUTS, tess_reads) if points is not None else (),
+        tess_outputs=_ordered(TESS_OUTPUTS, set(TESS_OUTPUTS)) if points is not None else (),
+        control_points=_point(points["vertex"]) if points is not None else (),
+        domain_points=_point(points["hull"]) if points is not None else (),
     )

@@ -3,6 +3,9 @@
 The grammar itself lives in `grammars/hlsl.lark`; the tree builder in
 `ast_builder.py` is handed to Lark as its transformer, so the parser builds
 AST nodes directly at each reduction and no intermediate parse tree exists.
+Text is read by the hand-written lexer (`lexer.py`), which feeds Lark's parser state;
+on a syntax error it is read again with Lark's own contextual lexer, whose errors the
+diagnostics here are worded from.
 """
 
 from __future__ import annotations
@@ -18,9 +21,10 @@ from typing import Any
 import lark
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from shadergen.frontend import ast
+from shadergen.frontend import ast, reductions
 from shadergen.frontend.ast import TranslationUnit
 from shadergen.frontend.ast_builder import AstBuilder
+from shadergen.frontend.lexer import FastLexer, LexFailure
 from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from shadergen.util import resources
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
@@ -40,8 +44,9 @@ class TypeNames:
     LALR(1) unless the lexer knows which names are types.  Built-in and
     surface type names are known up front; `struct` and `typedef` add names as
     the lexer passes their declarations (HLSL, like C, declares before use).
-    The check runs as Lark's lexer callback for IDENTIFIER, which sees the
-    token and, through `text`, what precedes it.
+    The check runs inline in the hand-written lexer (`lexer.py`), and as Lark's
+    lexer callback for IDENTIFIER on the diagnostic path, which sees the token and,
+    through `text`, what precedes it.
     """
 
     def __init__(self) -> None:
@@ -155,7 +160,20 @@ def _parser() -> lark.Lark:
     conf = getattr(parser.parser, "parser_conf", None)
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
         _light_expansions(conf.callbacks)
+        reductions.install(conf.callbacks, parser.parser.parser._parse_table)
     return parser
+
+
+def _fast_lexer() -> FastLexer:
+    """The hand-written lexer over the current parser (rebuilt when `_parser` is)."""
+    return _fast_lexer_for(_parser())
+
+
+@functools.lru_cache(maxsize=1)
+def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
+    plugins = _lark_plugins()
+    token = plugins["LexerThread"]._Token if plugins else lark.Token
+    return FastLexer(parser, token, cython=bool(plugins))
 
 
 class _Expansion:
@@ -195,6 +213,11 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
     collecting = gc.isenabled()
     gc.disable()
     try:
+        try:
+            return _fast_lexer().parse(text, _TYPE_NAMES)
+        except (LexFailure, UnexpectedInput):
+            # Lark's own lexer reads the text again, for its exact diagnostic.
+            _TYPE_NAMES.reset(text)
         return parser.parse(text)
     except UnexpectedInput as error:
         raise CompileError(_syntax_diagnostic(error, text, source_map)) from None
@@ -203,6 +226,12 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
             "expression nested too deeply", Span(source_map, 0, 1))) from None
     finally:
         _TYPE_NAMES.reset("")
+        # The new tree sits in the youngest generation: the next few collections would
+        # walk all of it (measured: +60% on the printer's time after a large parse).
+        # Freezing and unfreezing moves every tracked object into the oldest generation
+        # without a walk; the tree is long-lived, and nothing becomes uncollectable.
+        gc.freeze()
+        gc.unfreeze()
         if collecting:
             gc.enable()
 

@@ -15,6 +15,9 @@ from shadergen.render.registry import RendererOption
 
 ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
 KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
+# common.hlsli POSITION_SOURCE: prepared view positions and normals (RGBA32F each), the
+# full-resolution window depth and G-buffer read directly, or prepared view z (R32F)
+POSITIONS = {"prepared": 0, "direct": 1, "view-z": 2}
 
 
 @dataclass(frozen=True)
@@ -31,10 +34,29 @@ class AoMethod:
     rotations: int = 16          # pattern rotations over the 4x4 block (1, 2, 4, 8 or 16)
     scale: int = 2               # AO resolution = full / scale
     blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
+    blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
+    # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
+    positions: str = "prepared"  # what the kernels read per sample (POSITIONS, chain.py)
+    half_float: bool = False     # AO targets, normals and output 16-bit float (else 32-bit)
+    gather: bool = False         # bilateral upsampling reads its four texels by gathers
+
+    def default_layout(self) -> AoMethod:
+        """This chain with the layout knobs at their defaults: the reference it must match."""
+        return replace(self, name=f"{self.name} (default layout)", positions="prepared",
+                       half_float=False, gather=False)
+
+    def needs_normals(self) -> bool:
+        """Whether the kernel or the blur reads normals (else no pass need write them)."""
+        return self.kernel == "gtao" or self.normals or (self.blur and self.blur_plane)
+
+    def pass_defines(self) -> dict[str, int]:
+        """The defines every AO-resolution pass shares."""
+        return {"POSITION_SOURCE": POSITIONS[self.positions], "AO_SCALE": self.scale}
 
     def kernel_defines(self) -> dict[str, int]:
-        defines = {"ACOS_MODE": ACOS_MODES[self.acos], "ROTATIONS": self.rotations}
+        defines = {"ACOS_MODE": ACOS_MODES[self.acos], "ROTATIONS": self.rotations,
+                   **self.pass_defines()}
         if self.kernel == "angle":
             defines |= {"PAIRS": self.pairs, "USE_NORMALS": int(self.normals)}
         else:
@@ -65,6 +87,7 @@ class AoParameters:
 
 _ARTICLE = AoMethod("exact")
 _FILTERED = {"blur": True, "bilateral_upsample": True}
+_LEAN = {"positions": "direct", "half_float": True}
 
 METHODS: dict[str, AoMethod] = {m.name: m for m in (
     _ARTICLE,
@@ -85,7 +108,17 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-2x4", kernel="gtao", acos="polynomial", steps=4, **_FILTERED),
     AoMethod("gtao-2x8", kernel="gtao", acos="polynomial", steps=8, **_FILTERED),
     AoMethod("gtao-full", kernel="gtao", acos="polynomial", scale=1, **_FILTERED),
+    # the same AO (to the 16-bit rounding) laid out for a CPU rasteriser: no prepare pass
+    # (samples read the depth itself), 16-bit targets; the gtao ones blur by depth and
+    # upsample nearest
+    replace(_ARTICLE, name="exact-lean", **_LEAN),
+    AoMethod("gtao-lite-lean", kernel="gtao", acos="polynomial", steps=2, **_LEAN),
+    AoMethod("gtao-lean", kernel="gtao", acos="polynomial", blur=True, blur_plane=False,
+             **_LEAN),
+    AoMethod("gtao-2x4-lean", kernel="gtao", acos="polynomial", steps=4, blur=True,
+             blur_plane=False, **_LEAN),
 )}
+
 
 
 def ao_choice(text: str) -> str:
