@@ -3,9 +3,16 @@
 cbuffer PerFrame : register(b0)
 {
     float4x4 viewProj : packoffset(c8);
+    float4x4 viewProjInv : packoffset(c12);
 };
 
 SamplerState samplerLinear : register(s0);
+
+float3 shadergenClipToWorld(float4 clip)
+{
+    float4 world = mul(clip, viewProjInv);
+    return world.xyz / world.w;
+}
 
 static float4x4 worldInv;
 static float4x4 worldViewProj;
@@ -22,6 +29,7 @@ struct VTX_FUNC_OUTPUT
     float4 position : SV_Position;
     float3 normal : TEXCOORD0;
     float2 uv0 : TEXCOORD1;
+    float3 worldPos : TEXCOORD2;
 };
 
 #line 19 "samples/tessellated.surf.hlsl"
@@ -45,7 +53,7 @@ VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
     output.uv0 = input.uv0;
     return output;
 }
-#line 49 "${file}"
+#line 57 "${file}"
 
 struct SHADERGEN_DOMAIN_POINT
 {
@@ -103,5 +111,7 @@ VTX_FUNC_OUTPUT main(SHADERGEN_PATCH_CONSTANTS constants, float3 weights : SV_Do
                     + shadergenOntoPlane(vertex.position, patch[1].position, patch[1].normal) * weights.y
                     + shadergenOntoPlane(vertex.position, patch[2].position, patch[2].normal) * weights.z;
     vertex.position = lerp(vertex.position, smoothed, 0.25f);
-    return vtxFunc(vertex);
+    VTX_FUNC_OUTPUT result = vtxFunc(vertex);
+    result.worldPos = shadergenClipToWorld(result.position);
+    return result;
 }
