@@ -87,10 +87,24 @@ instances = [[-0.5, 0.3, 0], [0.5, 0.3, 0]]
 
 
 def test_light_pre_pass_and_forward_agree():
-    """Default lighting: stated tolerance 1e-4 in linear HDR (measured: 4e-6)."""
+    """Default lighting: stated tolerance 1e-4 in linear HDR (measured: 3e-6)."""
     scene = load_render_scene(ROOT / "tests" / "scenes" / "compare.toml")
     lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
     assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
+
+
+def test_light_pre_pass_and_forward_agree_with_a_point_light_too():
+    """The built-in forward lighting lights with every light: a white sun and a grey point
+    light agree within 1e-4 in linear HDR (measured: 3e-6), occlusion included.  Grey
+    lights, as the light pre-pass keeps one specular intensity (the colour's luminance)
+    where forward tints the highlight with the light's colour: coloured lights differ in
+    highlights only."""
+    scene = load_render_scene(ROOT / "tests" / "scenes" / "compare_lights.toml")
+    lpp, forward = LightPrePass(scene, (96, 72)).render(), Forward(scene, (96, 72)).render()
+    assert np.abs(lpp.color[..., :3] - forward.color[..., :3]).max() <= 1e-4
+    scene.lights = [light for light in scene.lights if light.kind == "directional"]
+    sun_only = Forward(scene, (96, 72)).render().color[..., :3]
+    assert (forward.color[..., 0] - sun_only[..., 0] > 0.1).mean() > 0.05  # the point light
 
 
 def test_shadows_darken_what_they_cover():
