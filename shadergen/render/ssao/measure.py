@@ -45,30 +45,12 @@ def world_positions(depth: np.ndarray, view_proj_inv: np.ndarray) -> np.ndarray:
 
 
 def drawn_triangles(renderer, objects=None) -> np.ndarray:
-    """(T, 3, 3) world-space triangles as a renderer's `gbuffer` pass draws them.
+    """(T, 3, 3) world-space triangles as a renderer's `gbuffer` pass draws them
+    (core/drawn.py), all objects together."""
+    from shadergen.render.core.drawn import drawn_triangles_by_object
 
-    Captured from each variant's vertex shader by transform feedback (core/draw.py
-    `capture_positions`), so skinning, instancing and vertex displacement are
-    exactly what was rasterised; clip space back to world through the camera.
-    """
-    from shadergen.render.core.draw import capture_positions
-    from shadergen.render.core.object_inputs import object_inputs
-    from shadergen.render.core.program import variant_sources
-
-    if objects is None:
-        objects = renderer.split_transparent()[0]
-    clip_to_world = np.linalg.inv(renderer.camera.view_proj)
     found = [np.zeros((0, 3, 3))]
-    for obj in objects:
-        variant = renderer.variants.get(obj, "gbuffer")
-        if variant is None:
-            continue
-        inputs = object_inputs(renderer.scene, obj, renderer.camera, variant.reflection,
-                               renderer.size)
-        clip = capture_positions(variant_sources(variant.files, variant.stem),
-                                 variant.reflection, inputs).reshape(-1, 4)
-        world = clip.astype(np.float64) @ clip_to_world
-        found.append((world[:, :3] / world[:, 3:4]).reshape(-1, 3, 3))
+    found += [triangles for _, triangles in drawn_triangles_by_object(renderer, objects)]
     return np.concatenate(found)
 
 

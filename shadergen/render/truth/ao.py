@@ -20,13 +20,12 @@ truth ao --scene S` (cli/truth.py) regenerates one.
 from __future__ import annotations
 
 import hashlib
-import io
-import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from shadergen.render.truth.cache import cached_array, truth_cache_dir
 from shadergen.render.truth.raytrace import RayScene, cosine_hemisphere, offset_origins
 
 VERSION = 1  # bump when the estimator changes: old cache entries stop matching
@@ -83,8 +82,7 @@ def cache_key(triangles: np.ndarray, positions: np.ndarray, normals: np.ndarray,
 
 
 def default_cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "shadergen" / "truth" / "ao"
+    return truth_cache_dir("ao")
 
 
 def cached_ao_image(triangles: np.ndarray, positions: np.ndarray, normals: np.ndarray,
@@ -94,21 +92,5 @@ def cached_ao_image(triangles: np.ndarray, positions: np.ndarray, normals: np.nd
     """(image, cache file, whether it was traced now): read from the cache or trace and store."""
     folder = cache_dir or default_cache_dir()
     path = folder / f"{cache_key(triangles, positions, normals, covered, settings)}.npy"
-    if path.is_file() and not force:
-        try:
-            return np.load(path), path, False
-        except (OSError, ValueError):
-            pass  # a damaged entry: trace again and replace it
-    image = ao_image(RayScene(triangles), positions, normals, covered, settings)
-    _save(path, image)
-    return image, path, True
-
-
-def _save(path: Path, image: np.ndarray) -> None:
-    """Write the .npy via a temporary file and a rename: never a half-written entry."""
-    buffer = io.BytesIO()
-    np.save(buffer, image)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    temporary.write_bytes(buffer.getvalue())
-    os.replace(temporary, path)
+    return cached_array(path, lambda: ao_image(RayScene(triangles), positions, normals,
+                                               covered, settings), force)

@@ -21,7 +21,6 @@ input.
 from __future__ import annotations
 
 import hashlib
-import os
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -29,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from shadergen.render.core.scene_file import Light
-from shadergen.render.truth.ao import _save
+from shadergen.render.truth.cache import cached_array, truth_cache_dir
 from shadergen.render.truth.raytrace import RayScene, cosine_hemisphere, offset_origins
 
 VERSION = 1
@@ -129,8 +128,7 @@ def cache_key(lit: LitTriangles, lights: Sequence[Light], positions: np.ndarray,
 
 
 def default_cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "shadergen" / "truth" / "indirect"
+    return truth_cache_dir("indirect")
 
 
 def cached_indirect(lit: LitTriangles, lights: Sequence[Light], positions: np.ndarray,
@@ -140,11 +138,5 @@ def cached_indirect(lit: LitTriangles, lights: Sequence[Light], positions: np.nd
     """(values (N, 3), cache file, traced now?)."""
     folder = cache_dir or default_cache_dir()
     path = folder / f"{cache_key(lit, lights, positions, normals, settings)}.npy"
-    if path.is_file() and not force:
-        try:
-            return np.load(path), path, False
-        except (OSError, ValueError):
-            pass
-    values = trace_indirect(lit, lights, positions, normals, settings)
-    _save(path, values)
-    return values, path, True
+    return cached_array(path, lambda: trace_indirect(lit, lights, positions, normals, settings),
+                        force)

@@ -37,27 +37,13 @@ def lit_triangles(renderer, objects=None) -> LitTriangles:
 
     Front: the face normal turned to agree with the mesh's own vertex normals (the
     side the G-buffer normal, and so the engine's lighting, is on)."""
-    from shadergen.render.core.draw import capture_positions
-    from shadergen.render.core.object_inputs import object_inputs
-    from shadergen.render.core.program import variant_sources
+    from shadergen.render.core.drawn import drawn_triangles_by_object
     from shadergen.render.core.transforms import world_matrix
     from shadergen.render.lightmap.scene import material_of
     from shadergen.render.truth.indirect import face_normals
 
-    if objects is None:
-        objects = renderer.split_transparent()[0]
-    clip_to_world = np.linalg.inv(renderer.camera.view_proj)
     parts = []
-    for obj in objects:
-        variant = renderer.variants.get(obj, "gbuffer")
-        if variant is None:
-            continue
-        inputs = object_inputs(renderer.scene, obj, renderer.camera, variant.reflection,
-                               renderer.size)
-        clip = capture_positions(variant_sources(variant.files, variant.stem),
-                                 variant.reflection, inputs).reshape(-1, 4)
-        world = clip.astype(np.float64) @ clip_to_world
-        triangles = (world[:, :3] / world[:, 3:4]).reshape(-1, 3, 3)
+    for obj, triangles in drawn_triangles_by_object(renderer, objects):
         normals = face_normals(triangles)
         mesh_normals = obj.geometry["normal"].astype(np.float64)[
             obj.geometry["indices"].reshape(-1, 3)].sum(axis=1)
