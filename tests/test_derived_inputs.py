@@ -201,3 +201,29 @@ def test_every_keyword_combination_of_the_port_matches_spirv_cross():
                                                       "+RIM_ON+VERTEX_COLOR"))
     for row in result.rows:
         assert row.max_difference <= 1e-5 and row.covered > 100, row
+
+
+def test_world_normal_compiles_for_every_mesh_type(tmp_path):
+    """`shadergenWorldNormal` reads `worldInv`, which an instanced mesh derives into a
+    static: the mesh's globals come before the engine's declarations, so every mesh type's
+    variants pass glslang in both languages."""
+    surface = tmp_path / "normal.surf.hlsl"
+    surface.write_text("""RenderType { opaque; };
+VTX_FUNC_OUTPUT vtxFunc(VTX_FUNC_INPUT input)
+{
+    VTX_FUNC_OUTPUT output;
+    output.position = mul(float4(input.position, 1), worldViewProj);
+    output.normal = input.normal;
+    return output;
+}
+SUF_FUNC_OUTPUT sufFunc(SUF_FUNC_INPUT input)
+{
+    SUF_FUNC_OUTPUT output;
+    output.normal = normalize(input.worldNormal);
+    output.diffuse = float3(1, 1, 1);
+    return output;
+}
+""")
+    assert main(["build", str(surface), "-o", str(tmp_path / "out"), "-q", "--no-cache",
+                 "--target", "all", "--pass", "gbuffer"]) == 0
+    assert (tmp_path / "out" / "normal" / "gbuffer.instanced.vs.glsl").is_file()
