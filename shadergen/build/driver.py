@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import gc
+import itertools
 import multiprocessing
 import os
 import shutil
@@ -579,7 +580,7 @@ def _exit_with(parent: int) -> None:
     threading.Thread(target=watch, name="shadergen-parent-watch", daemon=True).start()
 
 
-_GENERATED_IN_WORKER = [0]
+_GENERATED_IN_WORKER = itertools.count(1)  # this worker process's surfaces
 COLLECT_EVERY = 8  # surfaces a worker generates between full collections
 
 
@@ -590,8 +591,7 @@ def _generate_in_worker(request: Request, options: BuildOptions) -> _Generated:
     heuristics then rarely start — a worker's memory grew with every surface (95 MiB
     after 100 surfaces) without this; one collection costs ~15-20 ms."""
     outcome = _generate(request, options)
-    _GENERATED_IN_WORKER[0] += 1
-    if _GENERATED_IN_WORKER[0] % COLLECT_EVERY == 0:
+    if next(_GENERATED_IN_WORKER) % COLLECT_EVERY == 0:
         gc.collect()
     return outcome
 

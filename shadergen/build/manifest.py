@@ -118,35 +118,26 @@ class ManifestWriter:
         manifest, `discard` removes it."""
         self._diverge()
         assert self._variants is not None and self._files is not None
-        variants_end = self._variants.tell()
-        tail_start = variants_end + len(b"\n  ],\n  \"files\": [\n")
-        self._files.flush()
-        for record in self.records:
-            if record[4] != record[5]:
-                record[4] += tail_start
-                record[5] += tail_start
-        has_variants = any(r[2] != r[3] for r in self.records)
-        has_files = any(r[4] != r[5] for r in self.records)
-        if not has_variants:
-            self._variants.seek(0)
-            self._variants.truncate()
-            self._variants.write(self._head()[:-1] + b"],\n  \"files\": [")
-        else:
-            self._variants.write(b"\n  ],\n  \"files\": [")
-        if has_files:
-            if not has_variants:  # offsets follow the shorter head
-                shift = self._variants.tell() + 1 - tail_start
-                for record in self.records:
-                    if record[4] != record[5]:
-                        record[4] += shift
-                        record[5] += shift
-            self._variants.write(b"\n")
+        out = self._variants
+        if any(r[2] != r[3] for r in self.records):
+            out.write(b"\n  ],\n  \"files\": [")
+        else:  # no entry: the head's list is empty
+            out.seek(0)
+            out.truncate()
+            out.write(self._head()[:-1] + b"],\n  \"files\": [")
+        if any(r[4] != r[5] for r in self.records):
+            out.write(b"\n")
+            files_start = out.tell()  # the file blocks' offsets were within their own stream
+            for record in self.records:
+                if record[4] != record[5]:
+                    record[4] += files_start
+                    record[5] += files_start
             self._files.seek(0)
             while chunk := self._files.read(1 << 20):
-                self._variants.write(chunk)
-            self._variants.write(b"\n  ]\n}\n")
+                out.write(chunk)
+            out.write(b"\n  ]\n}\n")
         else:
-            self._variants.write(b"]\n}\n")
+            out.write(b"]\n}\n")
         self._variants.flush()
         self._variants.seek(0)
         digest = hashlib.sha256()

@@ -57,8 +57,7 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         return float2(1.0f, 0.0f);
     float3 p = center.xyz;
     float3 v = normalize(-p);
-    float radiusPixels = clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / p.z,
-                               aoRadius.z, aoRadius.y);
+    float radiusPixels = radiusInPixels(p.z);
     float rotation = fmod(rotationIndex(texel), float(ROTATIONS)) / float(ROTATIONS);
 #if USE_NORMALS
     float3 n = aoNormal(texel);

@@ -132,6 +132,13 @@ float3 aoViewPosition(int2 texel, float z)
     return float3((float2(texel * AO_SCALE) * texelToView.xy + texelToView.zw) * z, z);
 }
 
+// The sampling radius in AO pixels of a point at view depth `z`: the view-space radius
+// projected, clamped to [smallest, largest] AO pixels.
+float radiusInPixels(float z)
+{
+    return clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / z, aoRadius.z, aoRadius.y);
+}
+
 // The 4x4 block's rotation index, 0..15, in Bayer order (neighbours differ most).
 float rotationIndex(int2 texel)
 {

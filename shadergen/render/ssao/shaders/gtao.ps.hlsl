@@ -52,8 +52,7 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     float3 p = center.xyz;
     float3 v = normalize(-p);
     float3 n = aoNormal(texel);
-    float radiusPixels = clamp(aoRadius.x * projection.y * 0.5f * aoSize.y / p.z,
-                               aoRadius.z, aoRadius.y);
+    float radiusPixels = radiusInPixels(p.z);
     float index = fmod(rotationIndex(texel), float(ROTATIONS));
     float rotation = index / float(ROTATIONS);
     float jitter = frac(0.5f + 0.618034f * index);
