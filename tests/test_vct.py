@@ -243,6 +243,38 @@ def test_mip_maps_follow_the_rules_and_both_anisotropic_kernels_agree():
             each.release()
 
 
+def test_optimised_mips_follow_a_changing_scene():
+    """The optimised kernel works on lists of non-empty blocks and zeroes the blocks that
+    emptied since the previous frame: frame after frame, with objects removed and back and
+    the two kernels interleaved, its volumes equal the straightforward kernel's."""
+    from dataclasses import replace
+
+    from shadergen.render.vct.voxelize import voxelize
+
+    scene, optimised = pipeline_for(BLEED, voxels=16, mips="aniso")
+    reference = pipeline_for(BLEED, optimised.variants, voxels=16, mips="aniso",
+                             aniso_kernel="simple")[1]
+    fewer = replace(scene, objects=scene.objects[: len(scene.objects) // 2])
+    try:
+        # (scene, kernel): the stale list path, a simple frame, a whole clear, no change
+        for frame, kernel in ((scene, "optimized"), (fewer, "optimized"), (scene, "simple"),
+                              (fewer, "optimized"), (fewer, "optimized"), (scene, "optimized")):
+            optimised.settings = replace(optimised.settings, aniso_kernel=kernel)
+            for each in (optimised, reference):
+                keep: list = []
+                voxelize(frame, each.variants, each.grid, 4.0, each.voxels)
+                each.inject(None, keep)
+                each.mips(keep)
+            for level in range(4):
+                for direction in range(6):
+                    assert np.array_equal(optimised.level_array(level, direction),
+                                          reference.level_array(level, direction))
+        assert optimised.level_array(0, 2)[..., 3].sum() > 10
+    finally:
+        optimised.release()
+        reference.release()
+
+
 @pytest.fixture(scope="module")
 def bleed_frame():
     """The open box's light pre-pass buffers at 64x48 and its one-bounce truth."""

@@ -9,7 +9,10 @@ queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a op
 
 - base: N^3 with its isotropic mip chain (the `iso` mode's only volume);
 - aniso (mode `aniso`): six (N/2)^3 volumes with mips, one per direction +x, -x, +y,
-  -y, +z, -z: the first level made from the base, the others from their own direction.
+  -y, +z, -z: the first level made from the base, the others from their own direction;
+- blocks (render/vct/blocks.py): per anisotropic level the list of its non-empty 2x2x2
+  blocks, made by injection (the first level) and the optimised mip kernel (the others),
+  the only ones that kernel works on.
 """
 
 from __future__ import annotations
@@ -23,6 +26,8 @@ import numpy as np
 from shadergen.render.core.context import gl_context
 from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.core.transforms import Camera
+from shadergen.render.vct.blocks import UNKNOWN, BlockLists
+from shadergen.render.vct.clear import clear_level
 from shadergen.render.vct.programs import SHADERGEN, run
 from shadergen.render.vct.settings import VctSettings, cone_axes
 from shadergen.render.vct.voxelize import VoxelGrid, grid_for, voxelize, voxelize_variants
@@ -75,6 +80,13 @@ class VctPipeline:
         self.base = self._volume(n)
         self.aniso = ([self._volume(n // 2) for _ in DIRECTIONS]
                       if settings.mips == "aniso" else [])
+        self._clear_aniso()  # the optimised kernel writes only the non-empty blocks
+        self.blocks = BlockLists(ctx, n, settings.levels if self.aniso else 1, self._keep)
+
+    def _clear_aniso(self) -> None:
+        for volume in self.aniso:
+            for level in range(self.settings.levels):
+                clear_level(volume, level)
 
     def _keep_made(self, made: Any) -> Any:
         self._keep.append(made)
@@ -137,12 +149,16 @@ class VctPipeline:
             # depth per world unit along the light: the shadow camera's z range
             scale = np.linalg.norm(view_proj[:3, 2]) * 0.5
             bias = float(1.0 * grid.voxel * scale)
+        blocks = self.blocks
+        generation = blocks.begin()
         rows = [(*grid.origin, grid.voxel), (n, self.settings.emission_scale, len(lights), size),
-                (bias, 1.0, 0.0, 0.0), *_rows(view_proj), *vectors, *colors]
+                (bias, 1.0, generation, 0.0), *_rows(view_proj), *vectors, *colors]
         run(self.ctx, "inject.cs.hlsl", (n, n, n), self._buffer(rows, keep),
             {"shadowMap": self._texture2d(shadow_map, keep)},
-            {"voxelData": (self.voxels, 0, "r32ui"), "radiance": (self.base, 0, "rgba32f")},
-            translator=self.translator)
+            {"voxelData": (self.voxels, 0, "r32ui"), "radiance": (self.base, 0, "rgba32f"),
+             "stamp": (blocks.stamps[0], 0, "r32ui")}, translator=self.translator,
+            buffers={"blockList": blocks.list(0, generation),
+                     "counts": blocks.counts_of(generation)})
 
     def mips(self, keep: list[Any]) -> None:
         n = self.settings.voxels
@@ -159,8 +175,10 @@ class VctPipeline:
     def aniso_mips(self, keep: list[Any]) -> None:
         """The six directional chains, by the optimised or the straightforward kernel."""
         n = self.settings.voxels
+        blocks = self.blocks
         if self.settings.aniso_kernel == "optimized":
             self._aniso_optimized(keep)
+            blocks.covered = blocks.complete = blocks.generation
             return
         size, level = n // 2, 0
         while size >= 1:
@@ -170,21 +188,43 @@ class VctPipeline:
                     {"source": self.base if level == 0 else volume},
                     {"target": (volume, level, "rgba32f")}, {"DIRECTION": k}, self.translator)
             size, level = size // 2, level + 1
+        # every voxel now holds this generation's value: its lists cover them if made
+        blocks.covered = blocks.generation if blocks.complete == blocks.generation else UNKNOWN
 
     def _aniso_optimized(self, keep: list[Any]) -> None:
-        """One dispatch per level for all six directions; the first level loads the base's
-        eight children once for all six."""
-        size, level = self.settings.voxels // 2, 0
-        while size >= 1:
+        """One dispatch per level for all six directions, a thread per listed non-empty
+        block; the first level loads the base's eight children once for all six.  The
+        voxels of the previous generation's blocks that are empty now are zeroed first."""
+        blocks = self.blocks
+        generation = blocks.generation
+        stale = blocks.stale()
+        if stale == UNKNOWN:
+            self._clear_aniso()
+            stale = None
+        levels = len(blocks.sizes)
+        for level in range(levels):
+            more = level + 1 < levels
+            images = {f"target{d}": (v, level, "rgba32f")
+                      for d, v in zip(DIRECTIONS, self.aniso, strict=True)}
+            images["stamp"] = (blocks.stamps[level], 0, "r32ui")
+            images["stampNext"] = (blocks.stamps[level + 1 if more else level], 0, "r32ui")
+            if stale is not None and (count := blocks.count(level, stale)):
+                run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
+                    self._buffer([(count, 0, 0.0, generation), (level,)], keep), {}, images,
+                    {"FROM_BASE": 1, "STALE": 1}, self.translator,
+                    {"blockList": blocks.list(level, stale)})
+            count = blocks.count(level, generation)
+            if not count:
+                continue
             first = level == 0
             sources = ({"sourcePX": self.base} if first else
                        {f"source{d}": v for d, v in zip(DIRECTIONS, self.aniso, strict=True)})
-            targets = {f"target{d}": (v, level, "rgba32f")
-                       for d, v in zip(DIRECTIONS, self.aniso, strict=True)}
-            run(self.ctx, "mip_aniso.cs.hlsl", (size, size, size),
-                self._buffer([(size, max(level - 1, 0))], keep), sources, targets,
-                {"FROM_BASE": int(first)}, self.translator)
-            size, level = size // 2, level + 1
+            run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
+                self._buffer([(count, max(level - 1, 0), float(more), generation), (level,)],
+                             keep), sources, images, {"FROM_BASE": int(first)}, self.translator,
+                {"blockList": blocks.list(level, generation),
+                 "nextList": blocks.list(level + 1, generation),
+                 "counts": blocks.counts_of(generation)})
 
     def trace(self, frame: FrameBuffers, keep: list[Any]) -> tuple[np.ndarray, np.ndarray]:
         s, grid = self.settings, self.grid

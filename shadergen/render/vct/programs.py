@@ -6,7 +6,8 @@ tests/test_vct.py -- with glslang -> SPIR-V -> SPIRV-Cross.  `run()` binds by na
 either translation binds the same way: the one cbuffer's block to binding 0, each
 sampled texture to the sampler uniform containing its name (shadergen spells it
 `<texture>_<sampler>`, SPIRV-Cross `SPIRV_Cross_Combined<texture><sampler>`), each image
-to the image uniform of its name.
+to the image uniform of its name, each storage buffer to the block of its name
+(shadergen's `<name>_buffer`, glslang's and so SPIRV-Cross's `<name>`).
 """
 
 from __future__ import annotations
@@ -74,6 +75,17 @@ def compute(ctx: Any, name: str, defines: Mapping[str, Any] | None = None,
 
 
 @functools.cache
+def _image_units(source: str) -> dict[str, int]:
+    """image name -> its `layout(binding = N)` (moderngl cannot set an image uniform's unit,
+    so each image is bound to the unit its declaration names)."""
+    import re
+
+    found = re.findall(r"layout\(binding\s*=\s*(\d+),\s*\w+\)\s*uniform\s+(?:\w+\s+)*?"
+                       r"[iu]?image\w+\s+(\w+)\s*;", source)
+    return {name: int(unit) for unit, name in found}
+
+
+@functools.cache
 def _local_size(source: str) -> tuple[int, int, int]:
     import re
 
@@ -86,30 +98,39 @@ def _local_size(source: str) -> tuple[int, int, int]:
 
 def run(ctx: Any, name: str, threads: tuple[int, int, int], constants: Any,
         textures: Mapping[str, Any], images: Mapping[str, tuple[Any, int, str]],
-        defines: Mapping[str, Any] | None = None, translator: str = SHADERGEN) -> None:
+        defines: Mapping[str, Any] | None = None, translator: str = SHADERGEN,
+        buffers: Mapping[str, Any] | None = None) -> None:
     """Dispatch shaders/`name` over `threads` (x, y, z) with its resources bound.
 
     `images`: name -> (texture, mip level, GL format name); every image is bound
-    read-write.  A memory barrier follows, so the next pass sees what this one wrote.
+    read-write; `buffers`: name -> storage buffer.  A memory barrier follows, so the
+    next pass sees what this one wrote.
     """
     import moderngl
 
     key = tuple(sorted((k, str(v)) for k, v in (defines or {}).items()))
     program = _linked(ctx, name, key, translator)
-    texture_unit = image_unit = 0
+    texture_unit = buffer_unit = 0
+    image_units = _image_units(glsl(name, key, translator))
+    storage = {spelling: buffer for hlsl, buffer in (buffers or {}).items()
+               for spelling in (hlsl, f"{hlsl}_buffer")}
     for uniform in program:
         member = program[uniform]
         if isinstance(member, moderngl.UniformBlock):
             member.binding = 0
             continue
+        if isinstance(member, moderngl.StorageBlock):
+            if uniform in storage:
+                member.binding = buffer_unit
+                storage[uniform].bind_to_storage_buffer(buffer_unit)
+                buffer_unit += 1
+            continue
         if not isinstance(member, moderngl.Uniform):
             continue
         if uniform in images:
             texture, level, fmt = images[uniform]
-            texture.bind_to_image(image_unit, read=True, write=True, level=level,
+            texture.bind_to_image(image_units[uniform], read=True, write=True, level=level,
                                   format=GL_FORMATS[fmt])
-            member.value = image_unit
-            image_unit += 1
             continue
         owners = [t for t in textures if t in uniform]
         if owners:

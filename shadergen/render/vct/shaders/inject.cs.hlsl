@@ -2,7 +2,10 @@
 // (directional lights with the shadow map of the generated depth pass, 3x3 PCF; point
 // lights with (1 - d / range)^2, unshadowed), times its albedo, plus its emission ->
 // the radiance volume (rgb radiance, a = 1 where the voxelize pass wrote a fragment).
+// Each occupied voxel also stamps its 2x2x2 block with this injection's generation and
+// lists the block once (blocks.hlsli): the optimised anisotropic mips work on that list.
 #include "common.hlsli"
+#include "blocks.hlsli"
 
 #define MAX_LIGHTS 8
 
@@ -10,7 +13,7 @@ cbuffer InjectConstants : register(b0)
 {
     float4 volumeMin;    // xyz the volume's lowest corner (world), w the voxel size
     float4 volumeInfo;   // x N, y emission scale, z light count, w shadow map size (0: none)
-    float4 shadowInfo;   // x depth bias per voxel, y normal offset in voxels
+    float4 shadowInfo;   // x depth bias per voxel, y normal offset in voxels, z generation
     float4 shadowRow0;   // the shadow light's view-projection, rows
     float4 shadowRow1;
     float4 shadowRow2;
@@ -21,6 +24,9 @@ cbuffer InjectConstants : register(b0)
 
 RWTexture3D<uint> voxelData : register(u0);
 RWTexture3D<float4> radiance : register(u1);
+RWTexture3D<uint> stamp : register(u2);      // (N/2)^3 blocks
+RWStructuredBuffer<uint> blockList : register(u3);
+RWStructuredBuffer<uint> counts : register(u4); // [0]: the first level's list length
 Texture2D<float> shadowMap : register(t0);
 
 float lit(float3 world, float3 normal)
@@ -57,6 +63,15 @@ void main(uint3 id : SV_DispatchThreadID)
     {
         radiance[id] = float4(0.0f, 0.0f, 0.0f, 0.0f);
         return;
+    }
+    uint generation = (uint)shadowInfo.z;
+    uint before;
+    InterlockedMax(stamp[id / 2u], generation, before);
+    if (before != generation)
+    {
+        uint index;
+        InterlockedAdd(counts[0], 1u, index);
+        blockList[index] = packBlock(id / 2u);
     }
     float3 normal = unpackVoxel(voxelData[id + uint3(0u, 0u, n)]).xyz * 2.0f - 1.0f;
     normal = normal / max(length(normal), 1e-6f);

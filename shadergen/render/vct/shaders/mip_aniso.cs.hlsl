@@ -1,18 +1,30 @@
-// The optimised anisotropic mip-map: one dispatch per level writes all six directions.
+// The optimised anisotropic mip-map: one dispatch per level writes all six directions,
+// and only for the blocks that hold something -- a thread per entry of the level's
+// list of non-empty 2x2x2 blocks (blocks.hlsli; injection lists the first level's, each
+// level the next one's), so llvmpipe's lanes work on occupied voxels only; an empty
+// block's six values are zero, and stay zero from before.
 // FROM_BASE (the first level): the eight children are loaded once from the isotropic
 // base and shared by the six directions (8 loads per voxel instead of 48); above it
 // each direction reads its own previous level (sourcePX..sourceNZ), still in one
 // dispatch instead of six.  (Making the next levels from group-shared memory in the
 // same dispatch was tried and is 2-8x slower on llvmpipe: its barriers are costly.)
+// STALE: instead, zero the voxels of the previous generation's list that are empty now
+// (a scene that changed), so that what the lists skip reads as zero.
 #include "aniso.hlsli"
+#include "blocks.hlsli"
 
 #ifndef FROM_BASE
 #define FROM_BASE 1
 #endif
+#ifndef STALE
+#define STALE 0
+#endif
 
 cbuffer MipConstants : register(b0)
 {
-    float4 mipInfo;  // x the target level's size, y the source level
+    float4 mipInfo;  // x the list's length, y the source level, z 1 if a level follows
+                     // (the next list is written), w the generation
+    float4 mipLevel; // x this level's index in `counts`
 };
 
 Texture3D<float4> sourcePX : register(t0);
@@ -29,6 +41,11 @@ RWTexture3D<float4> targetPY : register(u2);
 RWTexture3D<float4> targetNY : register(u3);
 RWTexture3D<float4> targetPZ : register(u4);
 RWTexture3D<float4> targetNZ : register(u5);
+RWTexture3D<uint> stamp : register(u6);       // this level's blocks
+RWTexture3D<uint> stampNext : register(u7);   // the next level's
+RWStructuredBuffer<uint> blockList : register(u8);
+RWStructuredBuffer<uint> nextList : register(u9);
+RWStructuredBuffer<uint> counts : register(u10);
 
 #if !FROM_BASE
 float4 fetch(int direction, int4 at)
@@ -50,12 +67,25 @@ float4 level(int3 base, int from, int direction)
 }
 #endif
 
-[numthreads(4, 4, 4)]
-void main(uint3 id : SV_DispatchThreadID)
+[numthreads(64, 1, 1)]
+void main(uint3 thread : SV_DispatchThreadID)
 {
-    uint n = (uint)mipInfo.x;
-    if (id.x >= n || id.y >= n || id.z >= n)
+    if (thread.x >= (uint)mipInfo.x)
         return;
+    uint3 id = unpackBlock(blockList[thread.x]);
+    uint generation = (uint)mipInfo.w;
+#if STALE
+    if (stamp[id] != generation)
+    {
+        float4 zero = float4(0.0f, 0.0f, 0.0f, 0.0f);
+        targetPX[id] = zero;
+        targetNX[id] = zero;
+        targetPY[id] = zero;
+        targetNY[id] = zero;
+        targetPZ[id] = zero;
+        targetNZ[id] = zero;
+    }
+#else
     int from = int(mipInfo.y);
     int3 base = int3(id) * 2;
 #if FROM_BASE
@@ -75,5 +105,18 @@ void main(uint3 id : SV_DispatchThreadID)
     targetNY[id] = level(base, from, 3);
     targetPZ[id] = level(base, from, 4);
     targetNZ[id] = level(base, from, 5);
+#endif
+    if (mipInfo.z > 0.5f)
+    {
+        uint3 parent = id / 2u;
+        uint before;
+        InterlockedMax(stampNext[parent], generation, before);
+        if (before != generation)
+        {
+            uint index;
+            InterlockedAdd(counts[(uint)mipLevel.x + 1u], 1u, index);
+            nextList[index] = packBlock(parent);
+        }
+    }
 #endif
 }

@@ -1,0 +1,14 @@
+// Lists of the non-empty 2x2x2 blocks of a level (the sparse work of injection and the
+// optimised anisotropic mips): `stamp` holds, per block, the generation (one per
+// injection) that last found it non-empty; the first thread to stamp a block in this
+// generation appends its coordinates to the level's list, counts[level] entries long.
+
+uint packBlock(uint3 at)
+{
+    return at.x | (at.y << 10) | (at.z << 20);
+}
+
+uint3 unpackBlock(uint packed)
+{
+    return uint3(packed & 1023u, (packed >> 10) & 1023u, packed >> 20);
+}
