@@ -244,12 +244,13 @@ def test_mip_maps_follow_the_rules_and_both_anisotropic_kernels_agree():
 
 
 def test_optimised_mips_follow_a_changing_scene():
-    """The optimised kernel works on lists of non-empty blocks and zeroes the blocks that
-    emptied since the previous frame: frame after frame, with objects removed and back and
-    the two kernels interleaved, its volumes equal the straightforward kernel's."""
+    """Injection and the optimised kernel work on lists of non-empty blocks and zero the
+    blocks that emptied since the previous frame: frame after frame, with objects removed
+    and back and the two kernels interleaved, the radiance is zero exactly where no voxel
+    is occupied and the optimised volumes equal the straightforward kernel's."""
     from dataclasses import replace
 
-    from shadergen.render.vct.voxelize import voxelize
+    from shadergen.render.vct.voxelize import read_voxels, voxelize
 
     scene, optimised = pipeline_for(BLEED, voxels=16, mips="aniso")
     reference = pipeline_for(BLEED, optimised.variants, voxels=16, mips="aniso",
@@ -265,6 +266,9 @@ def test_optimised_mips_follow_a_changing_scene():
                 voxelize(frame, each.variants, each.grid, 4.0, each.voxels)
                 each.inject(None, keep)
                 each.mips(keep)
+            occupied = read_voxels(optimised.voxels, 16)["count"] > 0
+            radiance = optimised.level_array(0)
+            assert np.all(radiance[~occupied] == 0) and np.all(radiance[occupied][:, 3] == 1)
             for level in range(4):
                 for direction in range(6):
                     assert np.array_equal(optimised.level_array(level, direction),

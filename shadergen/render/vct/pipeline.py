@@ -78,6 +78,7 @@ class VctPipeline:
         self._keep: list[Any] = []
         self.voxels = self._keep_made(ctx.texture3d((n, n, 3 * n), 1, dtype="u4"))
         self.base = self._volume(n)
+        clear_level(self.base)  # injection writes only the listed blocks' voxels
         self.aniso = ([self._volume(n // 2) for _ in DIRECTIONS]
                       if settings.mips == "aniso" else [])
         self._clear_aniso()  # the optimised kernel writes only the non-empty blocks
@@ -151,14 +152,25 @@ class VctPipeline:
             bias = float(1.0 * grid.voxel * scale)
         blocks = self.blocks
         generation = blocks.begin()
-        rows = [(*grid.origin, grid.voxel), (n, self.settings.emission_scale, len(lights), size),
-                (bias, 1.0, generation, 0.0), *_rows(view_proj), *vectors, *colors]
-        run(self.ctx, "inject.cs.hlsl", (n, n, n), self._buffer(rows, keep),
-            {"shadowMap": self._texture2d(shadow_map, keep)},
-            {"voxelData": (self.voxels, 0, "r32ui"), "radiance": (self.base, 0, "rgba32f"),
-             "stamp": (blocks.stamps[0], 0, "r32ui")}, translator=self.translator,
+        run(self.ctx, "list_blocks.cs.hlsl", (n, n, n),
+            self._buffer([(n, generation)], keep), {},
+            {"voxelData": (self.voxels, 0, "r32ui"), "stamp": (blocks.stamps[0], 0, "r32ui")},
+            translator=self.translator,
             buffers={"blockList": blocks.list(0, generation),
                      "counts": blocks.counts_of(generation)})
+        images = {"voxelData": (self.voxels, 0, "r32ui"), "radiance": (self.base, 0, "rgba32f"),
+                  "stamp": (blocks.stamps[0], 0, "r32ui")}
+        textures = {"shadowMap": self._texture2d(shadow_map, keep)}
+        head = [(*grid.origin, grid.voxel), (n, self.settings.emission_scale, len(lights), size)]
+        tail = [*_rows(view_proj), *vectors, *colors]
+        # the previous generation's blocks hold the only non-zero radiance there is
+        for listed, stale in ((generation - 1, 1), (generation, 0)):
+            count = blocks.count(0, listed) if listed > 0 else 0
+            if count:
+                rows = [*head, (bias, 1.0, generation, count), *tail]
+                run(self.ctx, "inject.cs.hlsl", (8 * count, 1, 1), self._buffer(rows, keep),
+                    textures, images, {"STALE": stale}, self.translator,
+                    {"blockList": blocks.list(0, listed)})
 
     def mips(self, keep: list[Any]) -> None:
         n = self.settings.voxels

@@ -2,18 +2,24 @@
 // (directional lights with the shadow map of the generated depth pass, 3x3 PCF; point
 // lights with (1 - d / range)^2, unshadowed), times its albedo, plus its emission ->
 // the radiance volume (rgb radiance, a = 1 where the voxelize pass wrote a fragment).
-// Each occupied voxel also stamps its 2x2x2 block with this injection's generation and
-// lists the block once (blocks.hlsli): the optimised anisotropic mips work on that list.
+// A thread per voxel of the listed non-empty 2x2x2 blocks (list_blocks.cs.hlsl), eight
+// to a block, so llvmpipe's lanes work beside occupied voxels only; every other voxel
+// is zero from before.  STALE: instead, zero the voxels of the previous generation's
+// blocks that are empty now (a scene that changed).
 #include "common.hlsli"
 #include "blocks.hlsli"
 
 #define MAX_LIGHTS 8
+#ifndef STALE
+#define STALE 0
+#endif
 
 cbuffer InjectConstants : register(b0)
 {
     float4 volumeMin;    // xyz the volume's lowest corner (world), w the voxel size
     float4 volumeInfo;   // x N, y emission scale, z light count, w shadow map size (0: none)
-    float4 shadowInfo;   // x depth bias per voxel, y normal offset in voxels, z generation
+    float4 shadowInfo;   // x depth bias per voxel, y normal offset in voxels, z generation,
+                         // w the blocks listed
     float4 shadowRow0;   // the shadow light's view-projection, rows
     float4 shadowRow1;
     float4 shadowRow2;
@@ -26,7 +32,6 @@ RWTexture3D<uint> voxelData : register(u0);
 RWTexture3D<float4> radiance : register(u1);
 RWTexture3D<uint> stamp : register(u2);      // (N/2)^3 blocks
 RWStructuredBuffer<uint> blockList : register(u3);
-RWStructuredBuffer<uint> counts : register(u4); // [0]: the first level's list length
 Texture2D<float> shadowMap : register(t0);
 
 float lit(float3 world, float3 normal)
@@ -52,26 +57,24 @@ float lit(float3 world, float3 normal)
     return sum / 9.0f;
 }
 
-[numthreads(4, 4, 4)]
-void main(uint3 id : SV_DispatchThreadID)
+[numthreads(64, 1, 1)]
+void main(uint3 thread : SV_DispatchThreadID)
 {
-    uint n = (uint)volumeInfo.x;
-    if (id.x >= n || id.y >= n || id.z >= n)
+    if (thread.x >= 8u * (uint)shadowInfo.w)
         return;
+    uint3 block = unpackBlock(blockList[thread.x / 8u]);
+    uint child = thread.x % 8u;
+    uint3 id = block * 2u + uint3(child & 1u, (child >> 1) & 1u, child >> 2);
+#if STALE
+    if (stamp[block] != (uint)shadowInfo.z)
+        radiance[id] = float4(0.0f, 0.0f, 0.0f, 0.0f);
+#else
+    uint n = (uint)volumeInfo.x;
     float4 albedo = unpackVoxel(voxelData[id]);
     if (albedo.w == 0.0f)
     {
         radiance[id] = float4(0.0f, 0.0f, 0.0f, 0.0f);
         return;
-    }
-    uint generation = (uint)shadowInfo.z;
-    uint before;
-    InterlockedMax(stamp[id / 2u], generation, before);
-    if (before != generation)
-    {
-        uint index;
-        InterlockedAdd(counts[0], 1u, index);
-        blockList[index] = packBlock(id / 2u);
     }
     float3 normal = unpackVoxel(voxelData[id + uint3(0u, 0u, n)]).xyz * 2.0f - 1.0f;
     normal = normal / max(length(normal), 1e-6f);
@@ -99,4 +102,5 @@ void main(uint3 id : SV_DispatchThreadID)
         direct += lightColor[i].rgb * (saturate(dot(normal, toLight)) * weight);
     }
     radiance[id] = float4(albedo.rgb * direct + emission, 1.0f);
+#endif
 }
