@@ -18,6 +18,7 @@ import numpy as np
 from shadergen.render.core.context import gl_context
 from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.core.transforms import Camera
+from shadergen.render.vct.clear import clear_level
 
 SLOT_GAP = 8  # pixels between the three projections: the expansion moves at most 3
 
@@ -91,7 +92,7 @@ def voxelize(scene: RenderScene, variants: dict[str, Any], grid: VoxelGrid,
     n = grid.resolution
     slot = n + SLOT_GAP
     size = (3 * slot, n)
-    volume.write(bytes(4 * n * n * 3 * n))
+    clear_level(volume)  # a fill of its memory: cheaper than uploading zeros
     color = ctx.renderbuffer(size, 4, dtype="f1")
     framebuffer = ctx.framebuffer(color_attachments=[color])
     try:
@@ -108,8 +109,9 @@ def voxelize(scene: RenderScene, variants: dict[str, Any], grid: VoxelGrid,
                 "voxelResolution": np.array(float(n)), "voxelSlot": np.array(float(slot)),
                 "voxelEmissionScale": np.array(float(emission_scale)),
                 "voxelPad": np.array(0.0)})
-            draw(framebuffer, variant_sources(variant.files, variant.stem), variant.reflection,
-                 inputs)
+            # the stage texts alone: `variant.files` would also print the reflection's JSON
+            stages = {stage.filename: stage.text for stage in variant.stages}
+            draw(framebuffer, variant_sources(stages, variant.stem), variant.reflection, inputs)
         ctx.memory_barrier()
     finally:
         framebuffer.release()
