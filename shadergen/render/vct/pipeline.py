@@ -82,7 +82,7 @@ class VctPipeline:
         self.aniso = ([self._volume(n // 2) for _ in DIRECTIONS]
                       if settings.mips == "aniso" else [])
         self._clear_aniso()  # the optimised kernel writes only the non-empty blocks
-        self.blocks = BlockLists(ctx, n, settings.levels if self.aniso else 1, self._keep)
+        self.blocks = BlockLists(ctx, n, settings.levels if self.aniso else 2, self._keep)
 
     def _clear_aniso(self) -> None:
         for volume in self.aniso:
@@ -154,9 +154,10 @@ class VctPipeline:
         generation = blocks.begin()
         run(self.ctx, "list_blocks.cs.hlsl", (n, n, n),
             self._buffer([(n, generation)], keep), {},
-            {"voxelData": (self.voxels, 0, "r32ui"), "stamp": (blocks.stamps[0], 0, "r32ui")},
-            translator=self.translator,
+            {"voxelData": (self.voxels, 0, "r32ui"), "stamp": (blocks.stamps[0], 0, "r32ui"),
+             "brickStamp": (blocks.stamps[1], 0, "r32ui")}, translator=self.translator,
             buffers={"blockList": blocks.list(0, generation),
+                     "brickList": blocks.list(1, generation),
                      "counts": blocks.counts_of(generation)})
         images = {"voxelData": (self.voxels, 0, "r32ui"), "radiance": (self.base, 0, "rgba32f"),
                   "stamp": (blocks.stamps[0], 0, "r32ui")}
@@ -204,9 +205,10 @@ class VctPipeline:
         blocks.covered = blocks.generation if blocks.complete == blocks.generation else UNKNOWN
 
     def _aniso_optimized(self, keep: list[Any]) -> None:
-        """One dispatch per level for all six directions, a thread per listed non-empty
-        block; the first level loads the base's eight children once for all six.  The
-        voxels of the previous generation's blocks that are empty now are zeroed first."""
+        """All six directions in one dispatch per level, a thread per listed non-empty
+        block; the first two levels together from the base, a thread per listed 4x4x4
+        brick.  What the previous generation's lists name and this one's stamps do not
+        (blocks a changed scene emptied) is zeroed first."""
         blocks = self.blocks
         generation = blocks.generation
         stale = blocks.stale()
@@ -214,26 +216,29 @@ class VctPipeline:
             self._clear_aniso()
             stale = None
         levels = len(blocks.sizes)
-        for level in range(levels):
+        for level in range(1, levels):  # the listed blocks' level; the first makes two
             more = level + 1 < levels
+            first = level == 1
             images = {f"target{d}": (v, level, "rgba32f")
                       for d, v in zip(DIRECTIONS, self.aniso, strict=True)}
+            if first:
+                images.update({f"first{d}": (v, 0, "rgba32f")
+                               for d, v in zip(DIRECTIONS, self.aniso, strict=True)})
             images["stamp"] = (blocks.stamps[level], 0, "r32ui")
             images["stampNext"] = (blocks.stamps[level + 1 if more else level], 0, "r32ui")
             if stale is not None and (count := blocks.count(level, stale)):
                 run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
-                    self._buffer([(count, 0, 0.0, generation), (level,)], keep), {}, images,
-                    {"FROM_BASE": 1, "STALE": 1}, self.translator,
+                    self._buffer([(count, 0, 0.0, generation), (level, 0.0)], keep), {}, images,
+                    {"FIRST": int(first), "STALE": 1}, self.translator,
                     {"blockList": blocks.list(level, stale)})
             count = blocks.count(level, generation)
             if not count:
                 continue
-            first = level == 0
             sources = ({"sourcePX": self.base} if first else
                        {f"source{d}": v for d, v in zip(DIRECTIONS, self.aniso, strict=True)})
             run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
-                self._buffer([(count, max(level - 1, 0), float(more), generation), (level,)],
-                             keep), sources, images, {"FROM_BASE": int(first)}, self.translator,
+                self._buffer([(count, level - 1, float(more), generation), (level, 0.0)], keep),
+                sources, images, {"FIRST": int(first)}, self.translator,
                 {"blockList": blocks.list(level, generation),
                  "nextList": blocks.list(level + 1, generation),
                  "counts": blocks.counts_of(generation)})

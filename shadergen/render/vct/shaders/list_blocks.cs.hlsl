@@ -1,7 +1,8 @@
-// The first level's list of non-empty 2x2x2 blocks (blocks.hlsli): a thread per voxel of
-// the voxelize pass's output; each occupied one stamps its block with this generation,
-// and the first to do so appends the block.  Injection and the optimised anisotropic
-// mips then work on that list instead of the whole volume.
+// The lists of the non-empty 2x2x2 blocks and 4x4x4 bricks of the voxelize pass's
+// output (blocks.hlsli: the first two levels'): a thread per voxel; each occupied one
+// stamps its block and its brick with this generation, and the first to stamp one
+// appends it.  Injection (blocks) and the optimised anisotropic mips (bricks) then work
+// on those lists instead of the whole volume.
 #include "blocks.hlsli"
 
 cbuffer ListConstants : register(b0)
@@ -11,8 +12,10 @@ cbuffer ListConstants : register(b0)
 
 RWTexture3D<uint> voxelData : register(u0);  // N x N x 3N: albedo (a counts fragments) first
 RWTexture3D<uint> stamp : register(u1);      // (N/2)^3 blocks
-RWStructuredBuffer<uint> blockList : register(u2);
-RWStructuredBuffer<uint> counts : register(u3);  // [0]: this list's length
+RWTexture3D<uint> brickStamp : register(u2); // (N/4)^3 bricks
+RWStructuredBuffer<uint> blockList : register(u3);
+RWStructuredBuffer<uint> brickList : register(u4);
+RWStructuredBuffer<uint> counts : register(u5);  // [0], [1]: the lists' lengths
 
 [numthreads(4, 4, 4)]
 void main(uint3 id : SV_DispatchThreadID)
@@ -30,5 +33,11 @@ void main(uint3 id : SV_DispatchThreadID)
         uint index;
         InterlockedAdd(counts[0], 1u, index);
         blockList[index] = packBlock(id / 2u);
+        InterlockedMax(brickStamp[id / 4u], generation, before);
+        if (before != generation)
+        {
+            InterlockedAdd(counts[1], 1u, index);
+            brickList[index] = packBlock(id / 4u);
+        }
     }
 }
