@@ -3,9 +3,10 @@
 occupied voxels only (llvmpipe runs a vector of lanes whenever one of them is busy: a
 sweep over the whole volume pays for the empty lanes beside each wall).
 
-Each injection begins a generation: it stamps the first level's blocks that hold a voxel
-(`stamps`, r32ui, the generation that last found each block non-empty) and lists each
-once; the optimised mip kernel at each level lists the next level's.  The lists are kept
+Each injection begins a generation: shaders/list_blocks.cs.hlsl stamps the blocks that
+hold a voxel and the 4x4x4 bricks that hold a block (`stamps` 0 and 1, r32ui, the
+generation that last found each non-empty) and lists each once; the optimised mip
+kernel lists each level's from the one below (from the bricks up).  The lists are kept
 for two generations (by parity), so that a changed scene's blocks that emptied -- in the
 previous generation's lists but not stamped now -- are zeroed; what no list names is
 zero already.  `covered` says which lists cover every non-zero voxel of the anisotropic

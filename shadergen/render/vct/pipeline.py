@@ -152,7 +152,7 @@ class VctPipeline:
             bias = float(1.0 * grid.voxel * scale)
         blocks = self.blocks
         generation = blocks.begin()
-        run(self.ctx, "list_blocks.cs.hlsl", (n, n, n),
+        run(self.ctx, "list_blocks.cs.hlsl", (n // 4, n // 4, n // 4),
             self._buffer([(n, generation)], keep), {},
             {"voxelData": (self.voxels, 0, "r32ui"), "stamp": (blocks.stamps[0], 0, "r32ui"),
              "brickStamp": (blocks.stamps[1], 0, "r32ui")}, translator=self.translator,

@@ -1,7 +1,7 @@
 // Lists of the non-empty 2x2x2 blocks of a level (the sparse work of injection and the
-// optimised anisotropic mips): `stamp` holds, per block, the generation (one per
-// injection) that last found it non-empty; the first thread to stamp a block in this
-// generation appends its coordinates to the level's list, counts[level] entries long.
+// optimised anisotropic mips; render/vct/blocks.py): `stamp` holds, per block, the
+// generation (one per injection) that last found it non-empty, and each block stamped
+// in this generation is appended once to the level's list, counts[level] entries long.
 
 uint packBlock(uint3 at)
 {
