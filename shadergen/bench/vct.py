@@ -6,7 +6,10 @@ inject -> mips -> trace + upsample) `--frames` times after a warm-up, the settin
 interleaved frame by frame so drift on a shared machine hits all alike; each stage is
 timed by wall clock with glFinish after it (llvmpipe's timer queries undercount).  Each
 anisotropic row also times the straightforward anisotropic kernel's mips side by side
-(`mip_simple_ms`, `aniso_speedup`).  Errors against the ray-traced one-bounce truth
+after each frame (`mip_simple_ms`, against the frame's own `mip_ms`: `aniso_speedup`),
+by wall clock and by the process's CPU time (`mip_cpu_ms`, `mip_simple_cpu_ms`,
+`aniso_speedup_cpu`: llvmpipe's threads are the process's, and CPU time suffers less
+from a shared machine's other load).  Errors against the ray-traced one-bounce truth
 (render/truth/indirect.py, cached) over covered pixels: `rel_rmse` = RMSE / mean of the
 indirect light; `ao_rmse` against ray-traced AO within the VCT AO distance; `bleed`:
 (red / blue) of the floor's indirect light beside the left wall over the same beside the
@@ -26,9 +29,10 @@ from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.ssao import _size, _usage
 
 COLUMNS = ["voxels", "cones", "mips", "resolution", "ms", "voxelize_ms", "inject_ms", "mip_ms",
-           "trace_ms", "mip_simple_ms", "aniso_speedup", "rel_rmse", "bias", "ao_rmse", "bleed",
+           "trace_ms", "mip_simple_ms", "aniso_speedup", "mip_cpu_ms", "mip_simple_cpu_ms",
+           "aniso_speedup_cpu", "rel_rmse", "bias", "ao_rmse", "bleed",
            "nonfinite"]
-STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms")
+STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms", "mip_cpu_ms")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -107,8 +111,9 @@ def bleed_ratio(image, frame) -> float | None:
     return ratio(left) / max(ratio(right), 1e-9)
 
 
-def _mip_time(pipeline, kernel: str) -> float:
-    """Wall ms of the anisotropic mips alone with `kernel` (the base volume as injected)."""
+def _mip_time(pipeline, kernel: str) -> tuple[float, float]:
+    """(wall ms, process CPU ms) of the anisotropic mips alone with `kernel` (the base
+    volume as injected)."""
     from dataclasses import replace
 
     saved = pipeline.settings
@@ -116,10 +121,10 @@ def _mip_time(pipeline, kernel: str) -> float:
     keep: list = []
     try:
         pipeline.ctx.finish()
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         pipeline.aniso_mips(keep)
         pipeline.ctx.finish()
-        return (time.perf_counter() - start) * 1e3
+        return (time.perf_counter() - start) * 1e3, (time.process_time() - cpu) * 1e3
     finally:
         pipeline.settings = saved
         for made in reversed(keep):
@@ -148,7 +153,6 @@ def run(args: argparse.Namespace) -> BenchResult:
     try:
         times = {id(p): {k: [] for k in STAGE_KEYS} for p in pipelines}
         simple = {id(p): [] for p in pipelines}
-        optimized = {id(p): [] for p in pipelines}
         results = {}
         for pipeline in pipelines:  # warm-up: translation, compilation, first upload
             pipeline.run(frame.buffers)
@@ -162,7 +166,6 @@ def run(args: argparse.Namespace) -> BenchResult:
                     times[id(pipeline)][key].append(result.times[key])
                 if pipeline.settings.mips == "aniso":
                     simple[id(pipeline)].append(_mip_time(pipeline, "simple"))
-                    optimized[id(pipeline)].append(_mip_time(pipeline, "optimized"))
         rows = []
         for pipeline in pipelines:
             s = pipeline.settings
@@ -176,9 +179,11 @@ def run(args: argparse.Namespace) -> BenchResult:
                    "ao_rmse": found["ao_rmse"], "nonfinite": found["nonfinite"],
                    "bleed": bleed_ratio(result.indirect, frame)}
             if simple[id(pipeline)]:
-                row["mip_simple_ms"] = statistics.median(simple[id(pipeline)])
-                row["aniso_speedup"] = row["mip_simple_ms"] / statistics.median(
-                    optimized[id(pipeline)])
+                walls, cpus = zip(*simple[id(pipeline)], strict=True)
+                row["mip_simple_ms"] = statistics.median(walls)
+                row["aniso_speedup"] = row["mip_simple_ms"] / row["mip_ms"]
+                row["mip_simple_cpu_ms"] = statistics.median(cpus)
+                row["aniso_speedup_cpu"] = row["mip_simple_cpu_ms"] / row["mip_cpu_ms"]
             rows.append(row)
     finally:
         for pipeline in pipelines:
@@ -194,7 +199,8 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"ms: the whole GI frame = voxelize + inject + mip + trace (trace includes the "
              f"upsampling and read-back), wall clock with glFinish after each stage, median "
              f"of {args.frames}; mip_simple_ms: the straightforward anisotropic kernel's mips "
-             "timed beside the optimised one's, aniso_speedup the ratio; "
+             "timed after each frame, aniso_speedup its ratio to the frame's mip_ms (_cpu: by "
+             "process CPU time); "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
     return BenchResult("vct", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene), "rays": args.rays,

@@ -5,7 +5,8 @@ the volumes; `run(buffers)` draws a frame's GI from the light pre-pass's G-buffe
 depth and its shadow map, and returns the full-resolution indirect light (the light
 buffer's units: what a white surface shows) and ambient visibility, with the wall time
 of each stage (glFinish after each, so the breakdown is real on llvmpipe, where timer
-queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a opacity):
+queries undercount) and its process CPU time (`<stage>_cpu_ms`: llvmpipe's threads are
+the process's).  Volumes (every mip level, rgb premultiplied radiance, a opacity):
 
 - base: N^3 with its isotropic mip chain (the `iso` mode's only volume);
 - aniso (mode `aniso`): six (N/2)^3 volumes with mips, one per direction +x, -x, +y,
@@ -284,10 +285,15 @@ class VctPipeline:
         keep: list[Any] = []
         times: dict[str, float] = {}
 
+        cpu = [time.process_time()]
+
         def timed(name: str, start: float) -> float:
+            """Wall ms of the stage as `name`, and its process CPU ms as `name`_cpu."""
             self.ctx.finish()
-            now = time.perf_counter()
+            now, cpu_now = time.perf_counter(), time.process_time()
             times[name] = (now - start) * 1e3
+            times[name.replace("_ms", "_cpu_ms")] = (cpu_now - cpu[0]) * 1e3
+            cpu[0] = cpu_now
             return now
 
         try:
