@@ -347,6 +347,23 @@ def test_colour_bleeds_onto_the_floor_and_the_error_falls_with_resolution(bleed_
     assert found[32]["rel_rmse"] < 0.5
 
 
+def test_bench_vct_mips_measures_both_kernels_on_the_scene_and_a_full_volume(tmp_path):
+    """`shadergen bench vct-mips`: a row per resolution and volume, the full volume with
+    every voxel occupied and every block listed, the scene's a few per cent."""
+    import json
+
+    from shadergen.cli.main import main
+
+    out, picture = tmp_path / "mips.json", tmp_path / "mips.png"
+    assert main(["bench", "vct-mips", "--scene", str(BLEED), "--voxels", "16", "--frames", "1",
+                 "--json", str(out), "--plot", str(picture)]) == 0
+    rows = {row["volume"]: row for row in json.loads(out.read_text())["rows"]}
+    assert rows["full"]["occupied"] == 1 and rows["full"]["blocks"] == 1
+    assert 0 < rows["scene"]["occupied"] < rows["scene"]["blocks"] < 0.5
+    assert all(row["mip_cpu_ms"] > 0 and row["speedup"] > 0 for row in rows.values())
+    assert picture.stat().st_size > 0
+
+
 def test_render_lpp_with_vct_through_the_cli(tmp_path):
     """`--gi vct --voxels N` adds the indirect light to the light buffer (AOV `indirect`)."""
     from shadergen.cli.main import main

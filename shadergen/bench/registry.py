@@ -17,7 +17,7 @@ MODULES: dict[str, str] = {"front-end": "front_end", "generate": "generate", "bu
                            "prune": "prune", "translate": "translate", "ssao": "ssao",
                            "lightmap": "lightmap", "lightmap-render": "lightmap_render",
                            "lightmap-image": "lightmap_image", "vct": "vct",
-                           "corpus": "corpus"}
+                           "vct-mips": "vct_mips", "corpus": "corpus"}
 
 
 def benchmark(name: str) -> Benchmark:

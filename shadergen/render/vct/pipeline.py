@@ -29,7 +29,7 @@ from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.core.transforms import Camera
 from shadergen.render.vct.blocks import UNKNOWN, BlockLists
 from shadergen.render.vct.clear import clear_level
-from shadergen.render.vct.programs import SHADERGEN, run
+from shadergen.render.vct.programs import SHADERGEN, compute, run
 from shadergen.render.vct.settings import VctSettings, cone_axes
 from shadergen.render.vct.voxelize import VoxelGrid, grid_for, voxelize, voxelize_variants
 
@@ -84,6 +84,16 @@ class VctPipeline:
                       if settings.mips == "aniso" else [])
         self._clear_aniso()  # the optimised kernel writes only the non-empty blocks
         self.blocks = BlockLists(ctx, n, settings.levels if self.aniso else 2, self._keep)
+        self._link()
+
+    def _link(self) -> None:
+        """Link the passes that first run in a later frame (those zeroing what a changed
+        scene emptied), so that no frame's time is a compilation's."""
+        later = [("inject.cs.hlsl", {"STALE": 1})]
+        if self.aniso:
+            later += [("mip_aniso.cs.hlsl", {"FIRST": first, "STALE": 1}) for first in (0, 1)]
+        for name, defines in later:
+            compute(self.ctx, name, defines, self.translator)
 
     def _clear_aniso(self) -> None:
         for volume in self.aniso:
