@@ -8,13 +8,13 @@ timed by wall clock with glFinish after it (llvmpipe's timer queries undercount)
 anisotropic row also times the straightforward anisotropic kernel's mips side by side
 after each frame (`mip_simple_ms`, against the frame's own `mip_ms`: `aniso_speedup`),
 by wall clock and by the process's CPU time (`mip_cpu_ms`, `mip_simple_cpu_ms`,
-`aniso_speedup_cpu`: llvmpipe's threads are the process's, and CPU time suffers less
-from a shared machine's other load).  Errors against the ray-traced one-bounce truth
-(render/truth/indirect.py, cached) over covered pixels: `rel_rmse` = RMSE / mean of the
-indirect light; `ao_rmse` against ray-traced AO within the VCT AO distance; `bleed`:
-(red / blue) of the floor's indirect light beside the left wall over the same beside the
-right wall (the colour bleeding of samples/scenes/bleed.toml; 1 = none), the truth's in
-the notes.
+`aniso_speedup_cpu`, and `inject_cpu_ms`: llvmpipe's threads are the process's, and CPU
+time suffers less from a shared machine's other load).  Errors against the ray-traced
+one-bounce truth (render/truth/indirect.py, cached) over covered pixels: `rel_rmse` =
+RMSE / mean of the indirect light; `ao_rmse` against ray-traced AO within the VCT AO
+distance; `bleed`: (red / blue) of the floor's indirect light beside the left wall over
+the same beside the right wall (the colour bleeding of samples/scenes/bleed.toml; 1 =
+none), the truth's in the notes.
 """
 
 from __future__ import annotations
@@ -29,10 +29,12 @@ from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.ssao import _size, _usage
 
 COLUMNS = ["voxels", "cones", "mips", "resolution", "ms", "voxelize_ms", "inject_ms", "mip_ms",
-           "trace_ms", "mip_simple_ms", "aniso_speedup", "mip_cpu_ms", "mip_simple_cpu_ms",
+           "trace_ms", "mip_simple_ms", "aniso_speedup", "inject_cpu_ms", "mip_cpu_ms",
+           "mip_simple_cpu_ms",
            "aniso_speedup_cpu", "rel_rmse", "bias", "ao_rmse", "bleed",
            "nonfinite"]
-STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms", "mip_cpu_ms")
+STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms", "inject_cpu_ms",
+              "mip_cpu_ms")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
