@@ -279,6 +279,16 @@ def test_optimised_mips_follow_a_changing_scene():
         reference.release()
 
 
+def test_a_long_list_is_dispatched_in_rows_within_the_work_group_limit():
+    """GL allows 65535 work groups along an axis; a full 256^3 volume's injection runs a
+    thread per voxel of 2M listed blocks, in rows of 65536 threads (listEntry)."""
+    from shadergen.render.vct.blocks import list_threads
+
+    x, y, z = list_threads(8 * 128 ** 3)
+    assert (x, y, z) == (65536, 256, 1) and -(-x // 64) <= 65535
+    assert list_threads(100) == (100, 1, 1) and list_threads(65537) == (65536, 2, 1)
+
+
 @pytest.fixture(scope="module")
 def bleed_frame():
     """The open box's light pre-pass buffers at 64x48 and its one-bounce truth."""

@@ -23,6 +23,13 @@ from shadergen.render.vct.clear import clear_level
 
 EMPTY = 0
 UNKNOWN = -1
+ROW = 65536  # threads in one row of a list's dispatch (shaders/blocks.hlsli `listEntry`)
+
+
+def list_threads(count: int) -> tuple[int, int, int]:
+    """The dispatch of `count` threads over a list: rows of ROW (GL allows 65535 work
+    groups along an axis; a 256^3 volume's injection runs 16M threads)."""
+    return (min(count, ROW), -(-count // ROW), 1)
 
 
 class BlockLists:

@@ -27,7 +27,7 @@ import numpy as np
 from shadergen.render.core.context import gl_context
 from shadergen.render.core.scene_file import RenderScene
 from shadergen.render.core.transforms import Camera
-from shadergen.render.vct.blocks import UNKNOWN, BlockLists
+from shadergen.render.vct.blocks import UNKNOWN, BlockLists, list_threads
 from shadergen.render.vct.clear import clear_level
 from shadergen.render.vct.programs import SHADERGEN, compute, run
 from shadergen.render.vct.settings import VctSettings, cone_axes
@@ -180,7 +180,7 @@ class VctPipeline:
             count = blocks.count(0, listed) if listed > 0 else 0
             if count:
                 rows = [*head, (bias, 1.0, generation, count), *tail]
-                run(self.ctx, "inject.cs.hlsl", (8 * count, 1, 1), self._buffer(rows, keep),
+                run(self.ctx, "inject.cs.hlsl", list_threads(8 * count), self._buffer(rows, keep),
                     textures, images, {"STALE": stale}, self.translator,
                     {"blockList": blocks.list(0, listed)})
 
@@ -238,7 +238,7 @@ class VctPipeline:
             images["stamp"] = (blocks.stamps[level], 0, "r32ui")
             images["stampNext"] = (blocks.stamps[level + 1 if more else level], 0, "r32ui")
             if stale is not None and (count := blocks.count(level, stale)):
-                run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
+                run(self.ctx, "mip_aniso.cs.hlsl", list_threads(count),
                     self._buffer([(count, 0, 0.0, generation), (level, 0.0)], keep), {}, images,
                     {"FIRST": int(first), "STALE": 1}, self.translator,
                     {"blockList": blocks.list(level, stale)})
@@ -247,7 +247,7 @@ class VctPipeline:
                 continue
             sources = ({"sourcePX": self.base} if first else
                        {f"source{d}": v for d, v in zip(DIRECTIONS, self.aniso, strict=True)})
-            run(self.ctx, "mip_aniso.cs.hlsl", (count, 1, 1),
+            run(self.ctx, "mip_aniso.cs.hlsl", list_threads(count),
                 self._buffer([(count, level - 1, float(more), generation), (level, 0.0)], keep),
                 sources, images, {"FIRST": int(first)}, self.translator,
                 {"blockList": blocks.list(level, generation),

@@ -12,3 +12,11 @@ uint3 unpackBlock(uint packed)
 {
     return uint3(packed & 1023u, (packed >> 10) & 1023u, packed >> 20);
 }
+
+// A list's entry for this thread: lists are dispatched as rows of 65536 threads (GL
+// allows 65535 work groups along an axis, and a 256^3 volume lists 2M blocks, 16M
+// injection threads), blocks.py `list_threads`.
+uint listEntry(uint3 thread)
+{
+    return thread.x + (thread.y << 16);
+}

@@ -60,10 +60,11 @@ float lit(float3 world, float3 normal)
 [numthreads(64, 1, 1)]
 void main(uint3 thread : SV_DispatchThreadID)
 {
-    if (thread.x >= 8u * (uint)shadowInfo.w)
+    uint entry = listEntry(thread);
+    if (entry >= 8u * (uint)shadowInfo.w)
         return;
-    uint3 block = unpackBlock(blockList[thread.x / 8u]);
-    uint child = thread.x % 8u;
+    uint3 block = unpackBlock(blockList[entry / 8u]);
+    uint child = entry % 8u;
     uint3 id = block * 2u + uint3(child & 1u, (child >> 1) & 1u, child >> 2);
 #if STALE
     if (stamp[block] != (uint)shadowInfo.z)

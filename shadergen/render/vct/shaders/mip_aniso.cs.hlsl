@@ -111,9 +111,10 @@ void storeFirst(uint3 id, float4 px, float4 nx, float4 py, float4 ny, float4 pz,
 [numthreads(64, 1, 1)]
 void main(uint3 thread : SV_DispatchThreadID)
 {
-    if (thread.x >= (uint)mipInfo.x)
+    uint entry = listEntry(thread);
+    if (entry >= (uint)mipInfo.x)
         return;
-    uint3 id = unpackBlock(blockList[thread.x]);
+    uint3 id = unpackBlock(blockList[entry]);
     uint generation = (uint)mipInfo.w;
 #if STALE
     if (stamp[id] != generation)
