@@ -12,8 +12,9 @@ the process's).  Volumes (every mip level, rgb premultiplied radiance, a opacity
 - aniso (mode `aniso`): six (N/2)^3 volumes with mips, one per direction +x, -x, +y,
   -y, +z, -z: the first level made from the base, the others from their own direction;
 - blocks (render/vct/blocks.py): per anisotropic level the list of its non-empty 2x2x2
-  blocks, made by injection (the first level) and the optimised mip kernel (the others),
-  the only ones that kernel works on.
+  blocks, made by injection's sweep (the first two levels: blocks and 4x4x4 bricks) and
+  the optimised mip kernel (the others): the only voxels injection and that kernel
+  work on.
 """
 
 from __future__ import annotations
