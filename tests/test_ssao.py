@@ -187,6 +187,79 @@ def test_lean_methods_compute_what_their_default_layout_does(contact, name):
     assert difference.max() < 1e-2 and difference.mean() < 2e-3 and reference.min() < 0.8
 
 
+def _kernel_and_blurred(method, inputs):
+    """The AO-resolution targets of one frame: the kernel's and the blur's (vis, depth)."""
+    chain = AoChain(method, PARAMETERS, inputs)
+    try:
+        chain.run()
+        width, height = chain.ao_size
+
+        def read(texture):
+            data = np.frombuffer(texture.read(), np.float32)
+            return data.reshape(height, width, texture.components).copy()
+
+        return read(chain._ao), read(chain._blurred)
+    finally:
+        chain.release()
+
+
+def test_fast_gtao_kernel_computes_what_gtao_does(contact):
+    """gtao_fast.ps.hlsl is gtao.ps.hlsl's integral with cheaper sample arithmetic (point
+    samples at uvs, positions never divided out, table-free rotations): with G-buffer
+    normals and two slices it gives the gtao kernel's AO to float rounding."""
+    from dataclasses import replace
+
+    fast = replace(METHODS["gtao-fast"], depth_normals=False, blur=False, blur_box=False,
+                   slices=2, steps=3, half_float=False)
+    reference = replace(METHODS["gtao-lean"], blur=False, half_float=False)
+    found, _ = _kernel_and_blurred(fast, contact.chain)
+    expected, _ = _kernel_and_blurred(reference, contact.chain)
+    assert np.abs(found[..., 0] - expected[..., 0]).max() < 1e-4
+    assert expected[..., 0].min() < 0.7
+
+
+def test_box_blur_matches_the_numpy_box(contact):
+    """blur_box.ps.hlsl: texels x-1..x+2, y-1..y+2 (edges clamped), each weighted by
+    saturate(1 - |z - z0| / (tolerance z0)), 0 off geometry, the mean clamped to [0, 1];
+    the unblurred one-slice estimates do exceed 1 (the kernel leaves them unclamped)."""
+    from dataclasses import replace
+
+    raw, blurred = _kernel_and_blurred(replace(METHODS["gtao-fast"], half_float=False),
+                                       contact.chain)
+    visibility, z = raw[..., 0], raw[..., 1]
+    height, width = z.shape
+    padded_v, padded_z = np.pad(visibility, 2, mode="edge"), np.pad(z, 2, mode="edge")
+    total, weights = np.zeros_like(z), np.zeros_like(z)
+    scale = PARAMETERS.blur_tolerance * np.where(z > 0, z, 1.0)
+    for dy in range(-1, 3):
+        for dx in range(-1, 3):
+            tap_z = padded_z[2 + dy:2 + dy + height, 2 + dx:2 + dx + width]
+            tap_v = padded_v[2 + dy:2 + dy + height, 2 + dx:2 + dx + width]
+            weight = np.clip(1 - np.abs(tap_z - z) / scale, 0, 1) * (tap_z > 0)
+            total += weight * tap_v
+            weights += weight
+    mean = np.clip(total / np.maximum(weights, 1e-30), 0, 1)
+    expected = np.where(z > 0, mean, visibility)
+    assert np.abs(blurred[..., 0] - expected).max() < 1e-5
+    assert (visibility > 1).any() and blurred[..., 0].max() <= 1.0
+
+
+def test_depth_normals_stand_in_for_the_gbuffer_normals(contact):
+    """gtao-fast's normals from the depth's screen derivatives: the chain's AO stays near
+    the one with G-buffer normals (they differ at depth edges, where the blur is cut)."""
+    from dataclasses import replace
+
+    from shadergen.render.ssao.chain import run_chain
+
+    method = METHODS["gtao-fast"]
+    derived = run_chain(method, PARAMETERS, contact.chain)
+    read = run_chain(replace(method, depth_normals=False), PARAMETERS, contact.chain)
+    covered = contact.covered
+    difference = np.abs(derived - read)[covered]
+    assert np.median(difference) < 0.01 and difference.mean() < 0.035, difference.mean()
+    assert derived[covered].min() < 0.7
+
+
 def test_every_method_is_finite_and_open_floor_is_unoccluded(contact):
     height, width = contact.covered.shape
     for name, method in METHODS.items():

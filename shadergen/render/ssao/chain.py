@@ -128,7 +128,12 @@ class AoChain:
                                     *[t["normalTexture"]] * m.needs_normals()), source)],
                  }[m.positions]
         steps.append((KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry))
-        if m.blur:
+        blurred = self._ao
+        if m.blur and m.blur_box:
+            blurred = self._ao_other
+            steps.append(("blur_box.ps.hlsl", m.pass_defines(), target(blurred),
+                          {"aoTexture": self._ao}))
+        elif m.blur:
             steps += [
                 ("blur.ps.hlsl", {"BLUR_AXIS": axis, "BLUR_PLANE": int(m.blur_plane),
                                   **m.pass_defines()}, target(written),
@@ -137,8 +142,9 @@ class AoChain:
                                             (1, self._ao_other, self._ao))]
         upsample = {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample),
                     "UPSAMPLE_GATHER": int(m.gather), **m.pass_defines()}
+        self._blurred = blurred
         steps.append(("upsample.ps.hlsl", upsample, target(self._output),
-                      {"aoTexture": self._ao, "depthTexture": t["depthTexture"]}))
+                      {"aoTexture": blurred, "depthTexture": t["depthTexture"]}))
         passes = []
         self.pass_names = []
         for pixel, defines, framebuffer, textures in steps:

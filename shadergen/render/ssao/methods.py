@@ -14,7 +14,8 @@ from dataclasses import dataclass, replace
 from shadergen.render.registry import RendererOption
 
 ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
-KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
+KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl",
+           "gtao-fast": "gtao_fast.ps.hlsl"}
 # common.hlsli POSITION_SOURCE: prepared view positions and normals (RGBA32F each), the
 # full-resolution window depth and G-buffer read directly, or prepared view z (R32F)
 POSITIONS = {"prepared": 0, "direct": 1, "view-z": 2}
@@ -35,6 +36,8 @@ class AoMethod:
     scale: int = 2               # AO resolution = full / scale
     blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
     blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
+    blur_box: bool = False       # the blur as one 4x4 box pass by gathers (depth weights)
+    depth_normals: bool = False  # gtao-fast: normals from the depth's derivatives (else G-buffer)
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
     # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
     positions: str = "prepared"  # what the kernels read per sample (POSITIONS, chain.py)
@@ -48,7 +51,9 @@ class AoMethod:
 
     def needs_normals(self) -> bool:
         """Whether the kernel or the blur reads normals (else no pass need write them)."""
-        return self.kernel == "gtao" or self.normals or (self.blur and self.blur_plane)
+        if self.blur and self.blur_plane and not self.blur_box:
+            return True
+        return self.normals or (self.kernel != "angle" and not self.depth_normals)
 
     def pass_defines(self) -> dict[str, int]:
         """The defines every AO-resolution pass shares."""
@@ -61,6 +66,11 @@ class AoMethod:
             defines |= {"PAIRS": self.pairs, "USE_NORMALS": int(self.normals)}
         else:
             defines |= {"SLICES": self.slices, "STEPS": self.steps}
+            if self.kernel == "gtao-fast":
+                # one slice's estimate can exceed 1 (its mean over slices cannot): a blur
+                # that averages first clamps after
+                defines |= {"DEPTH_NORMALS": int(self.depth_normals),
+                            "CLAMP_VISIBILITY": int(not (self.blur and self.blur_box))}
         return defines
 
     def samples(self) -> int:
@@ -117,6 +127,15 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
              **_LEAN),
     AoMethod("gtao-2x4-lean", kernel="gtao", acos="polynomial", steps=4, blur=True,
              blur_plane=False, **_LEAN),
+    # gtao_fast.ps.hlsl: the GTAO integral with lean per-sample arithmetic, one slice per
+    # pixel (the 4x4 rotations are the slices), normals from the depth's derivatives and
+    # the 4x4 box blur in one pass: the half-resolution chain of three passes
+    AoMethod("gtao-fast", kernel="gtao-fast", acos="polynomial", slices=1, steps=3,
+             depth_normals=True, blur=True, blur_box=True, **_LEAN),
+    AoMethod("gtao-fast-1x4", kernel="gtao-fast", acos="polynomial", slices=1, steps=4,
+             depth_normals=True, blur=True, blur_box=True, **_LEAN),
+    AoMethod("gtao-fast-1x6", kernel="gtao-fast", acos="polynomial", slices=1, steps=6,
+             depth_normals=True, blur=True, blur_box=True, **_LEAN),
 )}
 
 
