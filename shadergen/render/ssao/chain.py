@@ -105,7 +105,9 @@ class AoChain:
         # (visibility, view depth); the depth only where a blur or bilateral upsampling reads it
         channels = 2 if method.blur or method.bilateral_upsample else 1
         self._ao = texture(ao_size, channels, dtype=self._dtype)
-        self._ao_other = texture(ao_size, channels, dtype=self._dtype)
+        # the box blur's output: its depth only where the bilateral upsampling reads it
+        box_only = method.blur and method.blur_box and not method.bilateral_upsample
+        self._ao_other = texture(ao_size, 1 if box_only else channels, dtype=self._dtype)
         self._output = texture(self.size, 1, dtype=self._dtype)
         self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
         self._resources.append(self._constants)
@@ -131,7 +133,9 @@ class AoChain:
         blurred = self._ao
         if m.blur and m.blur_box:
             blurred = self._ao_other
-            steps.append(("blur_box.ps.hlsl", m.pass_defines(), target(blurred),
+            steps.append(("blur_box.ps.hlsl",
+                          {"KEEP_DEPTH": int(m.bilateral_upsample), **m.pass_defines()},
+                          target(blurred),
                           {"aoTexture": self._ao}))
         elif m.blur:
             steps += [

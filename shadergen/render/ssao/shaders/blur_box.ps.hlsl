@@ -10,15 +10,26 @@
 
 #include "common.hlsli"
 
+#ifndef KEEP_DEPTH
+#define KEEP_DEPTH 1   // 0: write visibility alone (nothing after reads the depth)
+#endif
+#if KEEP_DEPTH
+#define BLUR_OUTPUT float2
+#define BLUR_RESULT(visibility, depth) float2(visibility, depth)
+#else
+#define BLUR_OUTPUT float
+#define BLUR_RESULT(visibility, depth) (visibility)
+#endif
+
 Texture2D<float2> aoTexture : register(t4);
 SamplerState aoSampler : register(s0);   // clamped at the edges
 
-float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
+BLUR_OUTPUT main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
 {
     float2 texel = floor(uv * aoSize.xy);
     float2 center = aoTexture.SampleLevel(aoSampler, uv, 0.0f);
     if (center.y <= 0.0f)
-        return center;
+        return BLUR_RESULT(center.x, center.y);
     float tolerance = 1.0f / (blurParams.x * center.y);
     float total = 0.0f;
     float weights = 0.0f;
@@ -34,5 +45,5 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         total += dot(weight, visibility);
         weights += dot(weight, float4(1.0f, 1.0f, 1.0f, 1.0f));
     }
-    return float2(saturate(weights > 0.0f ? total / weights : center.x), center.y);
+    return BLUR_RESULT(saturate(weights > 0.0f ? total / weights : center.x), center.y);
 }
