@@ -8,7 +8,14 @@
 //  - a sample's view position is never divided out: with w = depthToView.y - depth its
 //    view position is depthToView.x ray / w, so w (s - p) = depthToView.x ray - w p and
 //    the horizon cosine dot(s - p, v) / |s - p| and the radius test |s - p| < radius
-//    hold for w (s - p) alike (w > 0): one multiply-add per component, no division.
+//    hold for w (s - p) alike (w > 0): one multiply-add per component, no division;
+//  - the slice's projected normal by two dot products, the rotation index by bit
+//    arithmetic, the first direction by a polynomial (no table, no library cos / sin).
+// With the G-buffer's normals and CLAMP_VISIBILITY it is the gtao kernel to float
+// rounding (tested).  DEPTH_NORMALS takes the normal from the depth instead (no G-buffer
+// read).  CLAMP_VISIBILITY 0 leaves the estimate unclamped above 1: with one slice per
+// pixel a slice's estimate may exceed 1 where the mean over slices cannot, so clamping
+// before the blur averages the slices would darken (blur_box.ps.hlsl clamps after).
 // Output: (visibility, view depth; 0 where no geometry), as gtao.ps.hlsl's.
 
 #include "common.hlsli"
@@ -60,7 +67,7 @@ float horizonCosine(float2 uv, float2 ray, float2 uvStep, float2 rayStep, float2
     [unroll]
     for (int j = 0; j < STEPS; ++j)
     {
-        float t = (float(j) + jitter) / float(STEPS);
+        float t = (float(j) + jitter) * (1.0f / float(STEPS));   // no per-pixel division
         float2 offset = round(direction * max(t * t * radiusPixels, float(j + 1)));
         float2 at = uv + offset * uvStep;
         float depth = depthTexture.SampleLevel(pointSampler, at, 0.0f);
@@ -81,15 +88,19 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     float2 source = float2(sourceTexel(texel));
     float2 sourceUv = (source + 0.5f) * sourceSize.zw;
     float depth = depthTexture.SampleLevel(pointSampler, sourceUv, 0.0f);
+    float2 ray = source * texelToView.xy + texelToView.zw;
+    float3 p = float3(ray, 1.0f) * viewDepth(depth);   // finite off geometry too (depth 1)
+#if DEPTH_NORMALS
+    // the tangent plane from the position's screen derivatives (the 2x2 quad's
+    // neighbours), taken before any branch, where derivatives are defined
+    float3 n = normalize(cross(ddy(p), ddx(p)));
+#endif
     if (depth >= 1.0f)
         return float2(1.0f, 0.0f);
-    float2 ray = source * texelToView.xy + texelToView.zw;
-    float3 p = float3(ray, 1.0f) * viewDepth(depth);
     float2 uvStep = float(AO_SCALE) * sourceSize.zw;
     float2 rayStep = float(AO_SCALE) * texelToView.xy;
     float3 v = normalize(-p);
 #if DEPTH_NORMALS
-    float3 n = normalize(cross(ddy(p), ddx(p)));
     n = dot(n, v) < 0.0f ? -n : n;
 #else
     float3 n = aoNormal(texel);
