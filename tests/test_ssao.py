@@ -224,7 +224,7 @@ def test_box_blur_matches_the_numpy_box(contact):
     the unblurred one-slice estimates do exceed 1 (the kernel leaves them unclamped)."""
     from dataclasses import replace
 
-    raw, blurred = _kernel_and_blurred(replace(METHODS["gtao-fast"], half_float=False),
+    raw, blurred = _kernel_and_blurred(replace(METHODS["gtao-fast-box"], half_float=False),
                                        contact.chain)
     visibility, z = raw[..., 0], raw[..., 1]
     height, width = z.shape
@@ -242,6 +242,53 @@ def test_box_blur_matches_the_numpy_box(contact):
     expected = np.where(z > 0, mean, visibility)
     assert np.abs(blurred[..., 0] - expected).max() < 1e-5
     assert (visibility > 1).any() and blurred[..., 0].max() <= 1.0
+
+
+def _similar(z, center):
+    """blur_box / blur_quads' weight of depth `z` beside the centre's: 0 off geometry."""
+    scale = PARAMETERS.blur_tolerance * np.where(center > 0, center, 1.0)
+    return np.clip(1 - np.abs(z - center) / scale, 0, 1) * (z > 0)
+
+
+def test_quad_mean_and_four_reads_match_the_numpy_box(contact):
+    """gtao-fast's blur: the kernel's depth-weighted mean over its own 2x2 quad (rebuilt
+    from fine derivatives, no read), then the texel and the same place in the three
+    quads it leans towards (-2 texels when even, +2 when odd); checked against numpy on
+    the unblurred kernel's output, wherever every quad read lies inside the image."""
+    from dataclasses import replace
+
+    method = replace(METHODS["gtao-fast"], half_float=False)
+    _, blurred = _kernel_and_blurred(method, contact.chain)
+    raw, _ = _kernel_and_blurred(replace(method, blur_quads=False), contact.chain)
+    visibility, z = raw[..., 0], raw[..., 1]
+    height, width = z.shape
+    ys, xs = np.mgrid[0:height, 0:width]
+    quad_mean = np.ones_like(z)
+    for qy in range(0, height - 1, 2):
+        for qx in range(0, width - 1, 2):
+            zq = z[qy:qy + 2, qx:qx + 2]
+            vq = visibility[qy:qy + 2, qx:qx + 2]
+            for cy in range(2):
+                for cx in range(2):
+                    if zq[cy, cx] <= 0:
+                        continue
+                    weight = _similar(zq, zq[cy, cx])
+                    quad_mean[qy + cy, qx + cx] = (weight * vq).sum() / weight.sum()
+    step_x, step_y = 4 * (xs & 1) - 2, 4 * (ys & 1) - 2
+    total, weights = quad_mean.copy(), np.ones_like(z)
+    inside = np.ones(z.shape, bool)
+    for dx, dy in ((step_x, 0), (0, step_y), (step_x, step_y)):
+        tx, ty = xs + dx, ys + dy
+        inside &= (tx >= 0) & (ty >= 0) & ((tx | 1) < width) & ((ty | 1) < height)
+        tx, ty = np.clip(tx, 0, width - 1), np.clip(ty, 0, height - 1)
+        weight = _similar(z[ty, tx], z)
+        total += weight * quad_mean[ty, tx]
+        weights += weight
+    inside &= ((xs | 1) < width) & ((ys | 1) < height)
+    expected = np.where(z > 0, np.clip(total / weights, 0, 1), 1.0)
+    assert inside.mean() > 0.8
+    assert np.abs(blurred[..., 0] - expected)[inside].max() < 1e-4
+    assert blurred[..., 0].min() < 0.7 and np.isfinite(blurred).all()
 
 
 def test_depth_normals_stand_in_for_the_gbuffer_normals(contact):

@@ -133,7 +133,7 @@ class AoChain:
         blurred = self._ao
         if m.blur and m.blur_box:
             blurred = self._ao_other
-            steps.append(("blur_box.ps.hlsl",
+            steps.append(("blur_quads.ps.hlsl" if m.quad_average() else "blur_box.ps.hlsl",
                           {"KEEP_DEPTH": int(m.bilateral_upsample), **m.pass_defines()},
                           target(blurred),
                           {"aoTexture": self._ao}))

@@ -37,6 +37,7 @@ class AoMethod:
     blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
     blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
     blur_box: bool = False       # the blur as one 4x4 box pass by gathers (depth weights)
+    blur_quads: bool = False     # gtao-fast box: the kernel's 2x2 quad mean, then 4 reads
     depth_normals: bool = False  # gtao-fast: normals from the depth's derivatives (else G-buffer)
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
     # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
@@ -55,6 +56,10 @@ class AoMethod:
             return True
         return self.normals or (self.kernel != "angle" and not self.depth_normals)
 
+    def quad_average(self) -> bool:
+        """Whether the kernel averages its 2x2 quads for the four-read box (blur_quads)."""
+        return self.kernel == "gtao-fast" and self.blur and self.blur_box and self.blur_quads
+
     def pass_defines(self) -> dict[str, int]:
         """The defines every AO-resolution pass shares."""
         return {"POSITION_SOURCE": POSITIONS[self.positions], "AO_SCALE": self.scale}
@@ -70,7 +75,8 @@ class AoMethod:
                 # one slice's estimate can exceed 1 (its mean over slices cannot): a blur
                 # that averages first clamps after
                 defines |= {"DEPTH_NORMALS": int(self.depth_normals),
-                            "CLAMP_VISIBILITY": int(not (self.blur and self.blur_box))}
+                            "CLAMP_VISIBILITY": int(not (self.blur and self.blur_box)),
+                            "QUAD_AVERAGE": int(self.quad_average())}
         return defines
 
     def samples(self) -> int:
@@ -128,14 +134,17 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
     AoMethod("gtao-2x4-lean", kernel="gtao", acos="polynomial", steps=4, blur=True,
              blur_plane=False, **_LEAN),
     # gtao_fast.ps.hlsl: the GTAO integral with lean per-sample arithmetic, one slice per
-    # pixel (the 4x4 rotations are the slices), normals from the depth's derivatives and
-    # the 4x4 box blur in one pass: the half-resolution chain of three passes
+    # pixel (the 4x4 rotations are the slices), normals from the depth's derivatives; the
+    # 4x4 depth-aware box as the kernel's 2x2 quad mean and a four-read pass (or, -box,
+    # one pass of gathers): the half-resolution chain of three passes
     AoMethod("gtao-fast", kernel="gtao-fast", acos="polynomial", slices=1, steps=3,
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
+    AoMethod("gtao-fast-box", kernel="gtao-fast", acos="polynomial", slices=1, steps=3,
              depth_normals=True, blur=True, blur_box=True, **_LEAN),
     AoMethod("gtao-fast-1x4", kernel="gtao-fast", acos="polynomial", slices=1, steps=4,
-             depth_normals=True, blur=True, blur_box=True, **_LEAN),
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
     AoMethod("gtao-fast-1x6", kernel="gtao-fast", acos="polynomial", slices=1, steps=6,
-             depth_normals=True, blur=True, blur_box=True, **_LEAN),
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
 )}
 
 

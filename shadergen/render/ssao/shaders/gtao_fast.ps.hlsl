@@ -32,6 +32,9 @@
 #ifndef CLAMP_VISIBILITY
 #define CLAMP_VISIBILITY 1
 #endif
+#ifndef QUAD_AVERAGE
+#define QUAD_AVERAGE 0
+#endif
 
 // The 4x4 block's rotation index in Bayer order, common.hlsli rotationIndex's, by bit
 // arithmetic (a CPU rasteriser reads a table per lane, as it reads a texture)
@@ -52,6 +55,18 @@ float2 halfTurn(float r)
     float c = 1.0f + u2 * (-0.5f + u2 * (1.0f / 24.0f + u2 * (-1.0f / 720.0f
                                                                + u2 / 40320.0f)));
     return float2(-s, c);
+}
+
+// The values of `a` over this pixel's 2x2 quad: (its own, its x neighbour's, its y
+// neighbour's, the diagonal one's), rebuilt from fine derivatives; `sigma` turns each
+// derivative from the quad's first pixel's direction to this pixel's.
+float4 quadValues(float a, float2 sigma)
+{
+    float dx = ddx_fine(a);
+    float dy = ddy_fine(a);
+    float dxy = ddx_fine(dy);
+    return float4(a, a + sigma.x * dx, a + sigma.y * dy,
+                  a + sigma.x * dx + sigma.y * dy + sigma.x * sigma.y * dxy);
 }
 
 SamplerState pointSampler : register(s0);   // nearest, clamped (off-screen is tested)
@@ -95,8 +110,10 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
     // neighbours), taken before any branch, where derivatives are defined
     float3 n = normalize(cross(ddy(p), ddx(p)));
 #endif
+#if !QUAD_AVERAGE
     if (depth >= 1.0f)
         return float2(1.0f, 0.0f);
+#endif
     float2 uvStep = float(AO_SCALE) * sourceSize.zw;
     float2 rayStep = float(AO_SCALE) * texelToView.xy;
     float3 v = normalize(-p);
@@ -144,7 +161,22 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
         direction = float2(direction.x * turn.x - direction.y * turn.y,
                            direction.x * turn.y + direction.y * turn.x);
     }
-#if CLAMP_VISIBILITY
+#if QUAD_AVERAGE
+    // the depth-weighted mean over the 2x2 quad, out of the quad's own lanes (no texel
+    // read; blur_quads.ps.hlsl does the rest of the 4x4 box); off geometry z is 0
+    bool covered = depth < 1.0f;
+    float z = covered ? p.z : 0.0f;
+    float own = covered ? max(visibility / float(SLICES), 0.0f) : 1.0f;
+    float2 parity = float2(texel & 1);
+    float2 sigma = float2(ddx_fine(uv.x) > 0.0f ? 1.0f : -1.0f,
+                          ddy_fine(uv.y) > 0.0f ? 1.0f : -1.0f) * (1.0f - 2.0f * parity);
+    float4 zs = quadValues(z, sigma);
+    float4 values = quadValues(own, sigma);
+    float4 weight = saturate(1.0f - abs(zs - z) / (blurParams.x * max(z, 1e-30f)))
+                  * step(1e-30f, zs);
+    float weights = dot(weight, float4(1.0f, 1.0f, 1.0f, 1.0f));
+    return float2(covered && weights > 0.0f ? dot(weight, values) / weights : 1.0f, z);
+#elif CLAMP_VISIBILITY
     return float2(saturate(visibility / float(SLICES)), p.z);
 #else
     return float2(max(visibility / float(SLICES), 0.0f), p.z);
