@@ -24,6 +24,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "docs" / "figures"
 
+# the SSAO section's three-pass chains beside the cheapest earlier ones (issue 15)
+_SSAO_FAST = ("exact,exact-lean,gtao-lite-lean,gtao-lean,gtao-2x4-lean,gtao-fast,gtao-fast-box,"
+              "gtao-fast-1x4,gtao-fast-1x6")
 # name -> the `shadergen bench` arguments the README quotes (README section in the comment)
 FIGURES: dict[str, list[str]] = {
     "front_end": ["front-end"],                                   # Front-end notes
@@ -41,6 +44,10 @@ FIGURES: dict[str, list[str]] = {
                                "--size", "320x180", "--frames", "41"],
     "ssao_dominance_1280x720": ["ssao", "--methods", "exact,normals-4pairs,gtao-lite",
                                 "--size", "1280x720", "--frames", "41"],
+    "ssao_fast_1280x720": ["ssao", "--methods", _SSAO_FAST, "--size", "1280x720",
+                           "--frames", "15"],
+    "ssao_fast_320x180": ["ssao", "--methods", _SSAO_FAST, "--size", "320x180",
+                          "--frames", "15"],
     "lightmap": ["lightmap"],                                     # Photon-mapped lightmaps
     "corpus": ["corpus", "-j", "2"],                              # Real-world HLSL
 }

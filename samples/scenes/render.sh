@@ -11,6 +11,7 @@ $shadergen render lpp --scene samples/scenes/tiny.toml -o samples/scenes/tiny.pn
 $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact.png --size 512x288 -q
 $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_ao.png --size 256x144 --aov ao -q
 $shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_exact.png --size 256x144 --aov ao --ao exact -q
+$shadergen render lpp --scene samples/scenes/contact.toml -o samples/scenes/contact_fast.png --size 256x144 --aov ao --ao gtao-fast -q
 $shadergen truth ao --scene samples/scenes/contact.toml --size 256x144 -o samples/scenes/contact_truth.png
 $shadergen render lpp --scene samples/scenes/room.toml -o samples/scenes/room_ao.png --size 256x192 --aov ao --ao gtao -q
 $shadergen render lpp --scene samples/scenes/displaced.toml -o samples/scenes/displaced.png --size 256x192 -q
