@@ -1,4 +1,7 @@
-"""The AO chain on the GPU: [prepare ->] AO kernel -> bilateral blur (x, y) -> upsample.
+"""The AO chain on the GPU: [prepare ->] AO kernel -> [blur] -> upsample.
+
+The blur is the separable bilateral one (x, y passes) or, with `blur_box`, a 4x4 box in
+one pass (the gtao-fast kernel's own 2x2 quad means plus four reads with `blur_quads`).
 
 Inputs are the light pre-pass's G-buffer as arrays (window depth and encoded world
 normals, row 0 at the top as the renderer reads them back); they are uploaded to

@@ -4,7 +4,8 @@ A method is a kernel (the article's paired-angle AO or the GTAO-style horizon
 integral) with its defines and the chain around it (AO resolution, blur,
 upsampling).  `exact`, `linear` and `quadratic` are the article's depth-only
 recipe with its three arc-cosines: 6 pairs, 16 rotations over a 4x4 block, half
-resolution, no blur (nearest upsampling).  The others are measured beside them.
+resolution, no blur (nearest upsampling).  The others are measured beside them;
+`gtao-fast*` are the three-pass chains laid out for a CPU rasteriser (README).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ class AoMethod:
     steps: int = 3               # gtao: samples per side of a slice
     rotations: int = 16          # pattern rotations over the 4x4 block (1, 2, 4, 8 or 16)
     scale: int = 2               # AO resolution = full / scale
-    blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
+    blur: bool = False           # depth-aware blur at AO resolution (5x5 separable, or box)
     blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
     blur_box: bool = False       # the blur as one 4x4 box pass by gathers (depth weights)
     blur_quads: bool = False     # gtao-fast box: the kernel's 2x2 quad mean, then 4 reads
