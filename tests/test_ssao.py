@@ -287,7 +287,7 @@ def test_quad_mean_and_four_reads_match_the_numpy_box(contact):
     inside &= ((xs | 1) < width) & ((ys | 1) < height)
     expected = np.where(z > 0, np.clip(total / weights, 0, 1), 1.0)
     assert inside.mean() > 0.8
-    assert np.abs(blurred[..., 0] - expected)[inside].max() < 1e-4
+    assert np.abs(blurred[..., 0] - expected)[inside].max() < 1e-5
     assert blurred[..., 0].min() < 0.7 and np.isfinite(blurred).all()
 
 
