@@ -87,6 +87,9 @@ CASES = {
                                lambda a, b, c: np.concatenate(
                                    [a[:, :2] * c[:, :2], b[:, :2] * a[:, 2:]], axis=1)),
     "vector ?:": ("return a < b ? a : b;", lambda a, b, c: np.where(a < b, a, b)),
+    "vector ?: with scalar arms": ("return (a < b ? 1.0f : 0.0f) + (a > c ? a : 0.25f);",
+                                   lambda a, b, c: (a < b).astype(np.float32)
+                                   + np.where(a > c, a, np.float32(0.25))),
     "vector compare to bool": ("bool4 m = a > c; return (float4)m;",
                                lambda a, b, c: (a > c).astype(np.float32)),
     "any/all": ("return float4(any(a > 1.5f) ? 1 : 0, all(a > -1.9f) ? 1 : 0, "

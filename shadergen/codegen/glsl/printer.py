@@ -365,8 +365,7 @@ class GlslPrinter(CPrinter):
         if isinstance(node, ast.Unary) and node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
         if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
-            return (f"mix({self.expr(node.else_, ASSIGN)}, {self.expr(node.then, ASSIGN)}, "
-                    f"{self.expr(node.cond, ASSIGN)})")
+            return self._select(node)
         if isinstance(node, ast.Member) and isinstance(self._type(node.object), T.MatrixType):
             return self._matrix_swizzle(node)
         if isinstance(node, ast.Member):
@@ -402,6 +401,20 @@ class GlslPrinter(CPrinter):
     def _field(self, node: ast.Member) -> str:
         owner = self._type(node.object)
         return self.name(node.name) if isinstance(owner, T.StructType) else node.name
+
+    def _select(self, node: ast.Conditional) -> str:
+        """A vector condition selects per component: `mix(else, then, cond)`, a scalar arm
+        splatted to the condition's size (HLSL broadcasts it; GLSL's mix does not)."""
+        size = self._type(node.cond).size
+
+        def arm(expr: ast.Expr) -> str:
+            text = self.expr(expr, ASSIGN)
+            t = self._type(expr)
+            if isinstance(t, T.ScalarType):
+                return f"{glsl_type(T.VectorType(t, size))}({text})"
+            return text
+
+        return f"mix({arm(node.else_)}, {arm(node.then)}, {self.expr(node.cond, ASSIGN)})"
 
     def _is_vector(self, node: ast.Expr) -> bool:
         t = self._type(node)
