@@ -4,7 +4,8 @@ A method is a kernel (the article's paired-angle AO or the GTAO-style horizon
 integral) with its defines and the chain around it (AO resolution, blur,
 upsampling).  `exact`, `linear` and `quadratic` are the article's depth-only
 recipe with its three arc-cosines: 6 pairs, 16 rotations over a 4x4 block, half
-resolution, no blur (nearest upsampling).  The others are measured beside them.
+resolution, no blur (nearest upsampling).  The others are measured beside them;
+`gtao-fast*` are the three-pass chains laid out for a CPU rasteriser (README).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from dataclasses import dataclass, replace
 from shadergen.render.registry import RendererOption
 
 ACOS_MODES = {"exact": 0, "linear": 1, "quadratic": 2, "polynomial": 3}
-KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl"}
+KERNELS = {"angle": "angle_ao.ps.hlsl", "gtao": "gtao.ps.hlsl",
+           "gtao-fast": "gtao_fast.ps.hlsl"}
 # common.hlsli POSITION_SOURCE: prepared view positions and normals (RGBA32F each), the
 # full-resolution window depth and G-buffer read directly, or prepared view z (R32F)
 POSITIONS = {"prepared": 0, "direct": 1, "view-z": 2}
@@ -33,8 +35,11 @@ class AoMethod:
     steps: int = 3               # gtao: samples per side of a slice
     rotations: int = 16          # pattern rotations over the 4x4 block (1, 2, 4, 8 or 16)
     scale: int = 2               # AO resolution = full / scale
-    blur: bool = False           # bilateral 5x5 (separable) blur at AO resolution
+    blur: bool = False           # depth-aware blur at AO resolution (5x5 separable, or box)
     blur_plane: bool = True      # blur weights: distance to the tangent plane (else depth)
+    blur_box: bool = False       # the blur as one 4x4 box pass by gathers (depth weights)
+    blur_quads: bool = False     # gtao-fast box: the kernel's 2x2 quad mean, then 4 reads
+    depth_normals: bool = False  # gtao-fast: normals from the depth's derivatives (else G-buffer)
     bilateral_upsample: bool = False  # depth-aware upsampling (else nearest)
     # how the chain is laid out (the same AO, cheaper on llvmpipe; see chain.py):
     positions: str = "prepared"  # what the kernels read per sample (POSITIONS, chain.py)
@@ -48,7 +53,13 @@ class AoMethod:
 
     def needs_normals(self) -> bool:
         """Whether the kernel or the blur reads normals (else no pass need write them)."""
-        return self.kernel == "gtao" or self.normals or (self.blur and self.blur_plane)
+        if self.blur and self.blur_plane and not self.blur_box:
+            return True
+        return self.normals or (self.kernel != "angle" and not self.depth_normals)
+
+    def quad_average(self) -> bool:
+        """Whether the kernel averages its 2x2 quads for the four-read box (blur_quads)."""
+        return self.kernel == "gtao-fast" and self.blur and self.blur_box and self.blur_quads
 
     def pass_defines(self) -> dict[str, int]:
         """The defines every AO-resolution pass shares."""
@@ -61,6 +72,12 @@ class AoMethod:
             defines |= {"PAIRS": self.pairs, "USE_NORMALS": int(self.normals)}
         else:
             defines |= {"SLICES": self.slices, "STEPS": self.steps}
+            if self.kernel == "gtao-fast":
+                # one slice's estimate can exceed 1 (its mean over slices cannot): a blur
+                # that averages first clamps after
+                defines |= {"DEPTH_NORMALS": int(self.depth_normals),
+                            "CLAMP_VISIBILITY": int(not (self.blur and self.blur_box)),
+                            "QUAD_AVERAGE": int(self.quad_average())}
         return defines
 
     def samples(self) -> int:
@@ -117,6 +134,18 @@ METHODS: dict[str, AoMethod] = {m.name: m for m in (
              **_LEAN),
     AoMethod("gtao-2x4-lean", kernel="gtao", acos="polynomial", steps=4, blur=True,
              blur_plane=False, **_LEAN),
+    # gtao_fast.ps.hlsl: the GTAO integral with lean per-sample arithmetic, one slice per
+    # pixel (the 4x4 rotations are the slices), normals from the depth's derivatives; the
+    # 4x4 depth-aware box as the kernel's 2x2 quad mean and a four-read pass (or, -box,
+    # one pass of gathers): the half-resolution chain of three passes
+    AoMethod("gtao-fast", kernel="gtao-fast", acos="polynomial", slices=1, steps=3,
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
+    AoMethod("gtao-fast-box", kernel="gtao-fast", acos="polynomial", slices=1, steps=3,
+             depth_normals=True, blur=True, blur_box=True, **_LEAN),
+    AoMethod("gtao-fast-1x4", kernel="gtao-fast", acos="polynomial", slices=1, steps=4,
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
+    AoMethod("gtao-fast-1x6", kernel="gtao-fast", acos="polynomial", slices=1, steps=6,
+             depth_normals=True, blur=True, blur_box=True, blur_quads=True, **_LEAN),
 )}
 
 
