@@ -151,6 +151,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     variants = None
     for each in settings:
         pipelines.append(VctPipeline(scene, each, translator, variants))
+        pipelines[-1].link_later_passes()
         variants = pipelines[-1].variants
     try:
         times = {id(p): {k: [] for k in STAGE_KEYS} for p in pipelines}

@@ -130,6 +130,7 @@ def run(args: argparse.Namespace) -> BenchResult:
         except ValueError as error:
             raise _usage(str(error)) from None
         pipeline = VctPipeline(scene, settings, variants=variants)
+        pipeline.link_later_passes()
         variants = pipeline.variants
         try:
             for volume in volumes:

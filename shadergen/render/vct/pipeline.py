@@ -85,11 +85,11 @@ class VctPipeline:
                       if settings.mips == "aniso" else [])
         self._clear_aniso()  # the optimised kernel writes only the non-empty blocks
         self.blocks = BlockLists(ctx, n, settings.levels if self.aniso else 2, self._keep)
-        self._link()
 
-    def _link(self) -> None:
+    def link_later_passes(self) -> None:
         """Link the passes that first run in a later frame (those zeroing what a changed
-        scene emptied), so that no frame's time is a compilation's."""
+        scene emptied): a benchmark calls this, so that no timed frame is a compilation's
+        (a single frame never needs them)."""
         later = [("inject.cs.hlsl", {"STALE": 1})]
         if self.aniso:
             later += [("mip_aniso.cs.hlsl", {"FIRST": first, "STALE": 1}) for first in (0, 1)]
