@@ -30,6 +30,13 @@ class BenchResult:
         return {"benchmark": self.benchmark, "columns": self.columns, "rows": self.rows,
                 "device": self.device, "notes": self.notes, **self.extra}
 
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> BenchResult:
+        """The result `to_json` wrote, so a plot or a table can be redrawn without a rerun."""
+        known = ("benchmark", "columns", "rows", "device", "notes")
+        return cls(data["benchmark"], data["columns"], data["rows"], data.get("device", {}),
+                   data.get("notes", []), {k: v for k, v in data.items() if k not in known})
+
     def table(self) -> str:
         """A fixed-width text table, numbers right-aligned, 4 significant digits."""
         cells = [[_cell(row.get(c)) for c in self.columns] for row in self.rows]

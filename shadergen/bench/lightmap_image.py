@@ -89,5 +89,38 @@ def run(args: argparse.Namespace) -> BenchResult:
                        {"size": [width, height], "reference_noise": noise})
 
 
+def plot(result: BenchResult, path: Path) -> None:
+    """Each frame's relative RMSE and bias against Mitsuba, the reference's own noise as a
+    line: how much of the missing light each reconstruction brings back."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result.rows
+    names = ["direct light only" if r["gi"] == "none" else f"lightmap, {r['reconstruction']}"
+             for r in rows]
+    figure, (error, bias) = plt.subplots(1, 2, figsize=(10, 0.45 * len(rows) + 1.8),
+                                         sharey=True)
+    bars = error.barh(names, [r["rel_rmse"] for r in rows], color="C0")
+    error.bar_label(bars, [f"{r['rel_rmse']:.3f}" for r in rows], fontsize=8, padding=3)
+    noise = result.extra.get("reference_noise")
+    if noise is not None:
+        error.axvline(noise, color="grey", linestyle="--", linewidth=0.8,
+                      label=f"Mitsuba's own noise {noise:.4f}")
+        error.legend(fontsize=7, loc="lower right")
+    error.invert_yaxis()
+    error.set_xlabel("relative RMSE against Mitsuba 3 (covered pixels)")
+    bias.barh(names, [r["rel_bias"] for r in rows], color="C1")
+    bias.axvline(0.0, color="k", linewidth=0.8)
+    bias.set_xlabel("relative bias (mean error / mean)")
+    width, height = result.extra.get("size", ("?", "?"))
+    figure.suptitle(f"Lightmapped frame against path tracing ({width}x{height})")
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
 BENCHMARK = Benchmark("lightmap-image", "a lightmapped light pre-pass frame against Mitsuba 3 "
-                      "path tracing (image space)", add_arguments, run)
+                      "path tracing (image space)", add_arguments, run, plot)

@@ -127,5 +127,34 @@ def _bake(args: argparse.Namespace, folder: Path) -> Path:
     return folder
 
 
+def plot(result: BenchResult, path: Path) -> None:
+    """Each variant's material-pass time beside how far its frame is from the linear one's:
+    the cost of a reconstruction against what it changes in the picture."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result.rows
+    names = [r["reconstruction"] or "no lightmap" for r in rows]
+    figure, (times, apart) = plt.subplots(1, 2, figsize=(10, 0.45 * len(rows) + 1.8))
+    bars = times.barh(names, [r["material_ms"] for r in rows], color="C0")
+    times.bar_label(bars, [f"{r['ratio_vs_material']:.2f}x" for r in rows], fontsize=8,
+                    padding=3)
+    times.invert_yaxis()
+    times.set_xlabel("material pass, median wall ms (label: x the pass without lightmaps)")
+    lit = [r for r in rows if r["rel_diff_vs_linear"] is not None]
+    apart.barh([r["reconstruction"] for r in lit], [r["rel_diff_vs_linear"] for r in lit],
+               color="C1")
+    apart.invert_yaxis()
+    apart.set_xlabel("relative RMS difference of the frame from linear's")
+    width, height = result.extra.get("size", ("?", "?"))
+    figure.suptitle(f"Lightmaps at run time: cost of each SH reconstruction ({width}x{height})")
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
 BENCHMARK = Benchmark("lightmap-render", "baked L1 SH lightmaps at run time: the cost of each "
-                      "reconstruction in the material pass", add_arguments, run)
+                      "reconstruction in the material pass", add_arguments, run, plot)

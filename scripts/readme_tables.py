@@ -1,0 +1,280 @@
+"""The README's measured tables, written from the JSON the benchmarks left in docs/figures.
+
+A generated block in README.md is
+
+    <!-- figure:NAME -->
+    ...  (replaced on every run: do not edit by hand)
+    <!-- /figure:NAME -->
+
+where NAME is a key of TABLES: the figures (docs/figures/<figure>.json) the table reads
+and the function that lays them out.  Under each table a line names its sources: the
+command, the date, the load average before and after the run, the device and driver.
+`rewrite(readme, folder)` replaces every block whose JSON is there and returns the
+names of those it could not (their JSON is missing), leaving them as they were.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+Json = dict[str, Any]
+BLOCK = re.compile(r"(<!-- figure:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /figure:(?P=name) -->)",
+                   re.DOTALL)
+NONE = "–"
+GLSLANG_TESTS = "KhronosGroup/glslang"  # the corpus's one test suite (glslang's own edge cases)
+
+
+def sig(value: float | None, digits: int = 3) -> str:
+    """`digits` significant digits, whole numbers with thousands separators, − for minus."""
+    if value is None:
+        return NONE
+    if isinstance(value, int) and not isinstance(value, bool):
+        text = f"{value:,}"
+    elif abs(value) >= 10 ** digits:
+        text = f"{value:,.0f}"
+    else:
+        text = f"{value:#.{digits}g}".rstrip(".")
+    return text.replace("-", "−")
+
+
+def fixed(value: float | None, places: int = 2, sign: bool = False) -> str:
+    if value is None:
+        return NONE
+    return f"{value:{'+' if sign else ''}.{places}f}".replace("-", "−")
+
+
+def unit(value: float | None, suffix: str, digits: int = 3) -> str:
+    return NONE if value is None else f"{sig(value, digits)} {suffix}"
+
+
+def count(n: int) -> str:
+    """1000000 -> 1M, 300000 -> 300k: photon and ray counts as the prose writes them."""
+    if n and n % 1_000_000 == 0:
+        return f"{n // 1_000_000}M"
+    if n and n % 1000 == 0:
+        return f"{n // 1000}k"
+    return f"{n:,}"
+
+
+def markdown(header: Sequence[str], rows: Sequence[Sequence[str]],
+             numeric: Sequence[bool] | None = None) -> str:
+    """A GitHub table; `numeric` columns are right-aligned."""
+    numeric = numeric or [False] * len(header)
+    rule = ["---:" if n else "---" for n in numeric]
+    lines = [header, rule, *rows]
+    return "\n".join("| " + " | ".join(cells) + " |" for cells in lines) + "\n"
+
+
+def front_end(data: Json) -> str:
+    rows = [[r["stage"], sig(r["cpu s"]), fixed(r["x glslang"])] for r in data["rows"]]
+    return markdown(["stage", "CPU s", "× glslang"], rows, [False, True, True])
+
+
+def build(data: Json) -> str:
+    header = ["surfaces", "variants", "cold `--no-validate`", "cold validated", "no-op",
+              "no-op per variant", "one touched", "that surface alone", "touched − alone",
+              "merge of N parts", "peak RSS cold", "peak RSS no-op"]
+    rows = [[sig(r["surfaces"]), sig(r["variants"]), unit(r["cold_s"], "s"),
+             unit(r["cold_validate_s"], "s"), unit(r["noop_s"], "s"),
+             unit(r["noop_ms_per_variant"], "ms"), unit(r["touched_s"], "s"),
+             unit(r["alone_s"], "s"), f"{fixed(r['touched_minus_alone_s'])} s",
+             unit(r["merge_s"], "s"), f"{r['peak_rss_mb']:.0f} MiB",
+             f"{r['noop_rss_mb']:.0f} MiB"] for r in data["rows"]]
+    return markdown(header, rows, [True] * len(header))
+
+
+def lightmap(data: Json) -> str:
+    """Error per reconstruction and normal (columns) for each bake (rows), the L1 floors
+    last; then the largest bake at each worker count, side by side."""
+    rows = data["rows"]
+    jobs = max(r["jobs"] for r in rows)
+    first = rows[0]["sampling"]
+    kinds = list(dict.fromkeys((r["normal"], r["reconstruction"]) for r in rows))
+    bakes: dict[tuple, dict[tuple, Json]] = {}
+    for r in rows:
+        if r["jobs"] == jobs:
+            bakes.setdefault((r["photons"], r["gather_rays"], r["sampling"]), {})[
+                (r["normal"], r["reconstruction"])] = r
+    header = ["photons", "rays", "cpu_s", *(f"{m}, {n} n" for n, m in kinds)]
+    table = []
+    for (photons, rays, sampling), cells in bakes.items():
+        label = count(photons) + ("" if sampling == first else f", {sampling} gather")
+        any_row = next(iter(cells.values()))
+        table.append([label, str(rays), fixed(any_row["cpu_s"], 1),
+                      *(fixed(cells[k]["rel_rmse"], 3) if k in cells else NONE for k in kinds)])
+    floor = {(r["normal"], r["reconstruction"]): r["l1_floor"] for r in rows}
+    table.append(["L1 floor", "", "", *(fixed(floor[k], 3) for k in kinds)])
+    text = markdown(header, table, [True, True, True, *[True] * len(kinds)])
+    largest = max(bakes, key=lambda key: (key[0], key[1]))
+    side = {r["jobs"]: r for r in rows
+            if (r["photons"], r["gather_rays"], r["sampling"]) == (*largest[:2], first)}
+    if len(side) > 1:
+        one = side.get(1)
+        speed = [[f"-j{j}", fixed(r["bake_s"], 1), fixed(r["cpu_s"], 1),
+                  fixed(one["bake_s"] / r["bake_s"]) + "×" if one else NONE]
+                 for j, r in sorted(side.items())]
+        text += "\n" + markdown([f"{count(largest[0])} photons, {largest[1]} rays", "wall s",
+                                 "CPU s", "speed-up vs -j1"], speed, [False, True, True, True])
+    return text
+
+
+def lightmap_render(data: Json) -> str:
+    rows = [[f"`{r['pass']}`", r["reconstruction"] or NONE, sig(r["material_ms"], 3),
+             fixed(r["ratio_vs_material"]), fixed(r["ratio_vs_linear"]),
+             fixed(r["mean_indirect"], 4), fixed(r["rel_diff_vs_linear"], 3)]
+            for r in data["rows"]]
+    return markdown(["pass", "reconstruction", "ms", "vs `material`", "vs linear",
+                     "mean indirect", "RMS diff vs linear"], rows,
+                    [False, False, True, True, True, True, True])
+
+
+def lightmap_image(data: Json) -> str:
+    rows = [["direct light only (`--gi none`, no ambient)" if r["gi"] == "none"
+             else f"`--gi {r['gi']}`, {r['reconstruction']}", fixed(r["rel_rmse"], 3),
+             fixed(r["rel_bias"], 3, sign=True)] for r in data["rows"]]
+    return markdown(["frame", "rel RMSE vs Mitsuba", "rel bias"], rows, [False, True, True])
+
+
+def ssao(small: Json, large: Json) -> str:
+    """Both sizes side by side, joined on the variant (1280×720's order)."""
+    w1, h1 = small["size"]
+    w2, h2 = large["size"]
+    by = {r["variant"]: r for r in small["rows"]}
+    header = ["variant", f"{w1}×{h1} cpu / wall min", f"{w2}×{h2} cpu",
+              f"{w2}×{h2} ms / min / wall / wall min", f"rmse {w1}×{h1}", f"rmse {w2}×{h2}",
+              "bias", "fit", "vs exact"]
+    rows = []
+    for r in large["rows"]:
+        s = by.get(r["variant"])
+        rows.append([f"`{r['variant']}`",
+                     f"{sig(s['cpu_ms'])} / {sig(s['wall_min'])}" if s else NONE,
+                     sig(r["cpu_ms"]),
+                     " / ".join(sig(r[k]) for k in ("ms", "ms_min", "wall_ms", "wall_min")),
+                     fixed(s["rmse"], 4) if s else NONE, fixed(r["rmse"], 4),
+                     fixed(r["bias"], 3, sign=True), fixed(r["rmse_power_fit"], 3),
+                     fixed(r["rmse_vs_exact"], 3)])
+    return markdown(header, rows, [False, *[True] * (len(header) - 1)])
+
+
+def vct(data: Json) -> str:
+    header = ["voxels", "mips", "trace at", "GI frame ms", "voxelize", "inject", "mip",
+              "trace + upsample", "aniso mips: straightforward ms (speed-up)", "rel RMSE",
+              "bias", "AO RMSE", "bleed"]
+    rows = []
+    for r in data["rows"]:
+        simple = (f"{fixed(r['mip_simple_ms'], 1)} ({fixed(r['aniso_speedup'], 1)}×)"
+                  if r.get("mip_simple_ms") is not None else NONE)
+        rows.append([f"{r['voxels']}³", r["mips"], r["resolution"], sig(r["ms"]),
+                     sig(r["voxelize_ms"], 2), sig(r["inject_ms"], 2), sig(r["mip_ms"]),
+                     sig(r["trace_ms"]), simple, fixed(r["rel_rmse"], 3),
+                     fixed(r["bias"], 2, sign=True), fixed(r["ao_rmse"], 3),
+                     fixed(r["bleed"], 1)])
+    return markdown(header, rows, [True, False, False, *[True] * (len(header) - 3)])
+
+
+def translate(data: Json) -> str:
+    header = ["stage", "shadergen compiles", "crosstl compiles", "runs equal to the oracle",
+              "shadergen ms", "oracle ms", "oracle / shadergen",
+              "GLSL lines (ours / oracle / crosstl)"]
+
+    def lines(value: float | None) -> str:
+        return NONE if value is None else f"{value:g}"
+
+    rows = [[r["stage"], r["ours compiles"], r["crosstl compiles"], r["ours runs equal"],
+             fixed(r["ours ms"], 1), fixed(r["oracle ms"], 1),
+             NONE if r["oracle/ours"] is None else f"{sig(r['oracle/ours'], 2)}×",
+             " / ".join(lines(r[f"{k} lines"]) for k in ("ours", "oracle", "crosstl"))]
+            for r in data["rows"]]
+    return markdown(header, rows, [False, *[True] * (len(header) - 1)])
+
+
+def corpus(data: Json) -> str:
+    def share(n: int, pct: float | None) -> str:
+        return f"{n:,}" + ("" if pct is None else f" ({pct:.1f} %)")
+
+    def row(name: str, r: Json) -> list[str]:
+        return [name, f"{r['files']:,}", share(r["check clean"], r["check %"]),
+                share(r["same SPIR-V"], r["SPIR-V %"]), str(r["internal errors"])]
+
+    repos = [r for r in data["rows"] if r["repository"] != "all"]
+    rows = [row(r["repository"], r) for r in repos]
+    engine = [r for r in repos if r["repository"] != GLSLANG_TESTS]
+    if len(engine) < len(repos) and len(engine) > 1:  # the engine/sample code apart
+        total = {k: sum(r[k] for r in engine)
+                 for k in ("files", "check clean", "same SPIR-V", "internal errors")}
+        total["check %"] = 100.0 * total["check clean"] / total["files"]
+        total["SPIR-V %"] = 100.0 * total["same SPIR-V"] / total["files"]
+        rows.append(row(f"all but {GLSLANG_TESTS} (engine and sample code)", total))
+    rows += [row(r["repository"], r) for r in data["rows"] if r["repository"] == "all"]
+    return markdown(["repository", "files", "check clean", "print → same SPIR-V",
+                     "internal errors"], rows, [False, True, True, True, True])
+
+
+# block name -> (the figures it reads, in the function's argument order; the function)
+TABLES: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
+    "front_end": (("front_end",), front_end),
+    "build": (("build",), build),
+    "lightmap": (("lightmap",), lightmap),
+    "lightmap_render": (("lightmap_render",), lightmap_render),
+    "lightmap_image": (("lightmap_image",), lightmap_image),
+    "ssao": (("ssao_320x180", "ssao_1280x720"), ssao),
+    "vct_320x180": (("vct_320x180",), vct),
+    "translate": (("translate",), translate),
+    "corpus": (("corpus",), corpus),
+}
+
+
+def source_line(name: str, data: Json, folder: str) -> str:
+    """Where a table's numbers come from: file, command, date, load, device and driver."""
+    run = data.get("run", {})
+    parts = [f"`{folder}/{name}.json`"]
+    if run.get("command"):
+        parts.append(f"`{run['command']}`")
+    if run.get("date"):
+        parts.append(run["date"])
+    if run.get("load_average"):
+        before, after = run["load_average"]
+        parts.append(f"load average {before:.1f} → {after:.1f}")
+    parts += [f"{key} {value}" for key, value in data.get("device", {}).items()]
+    return " · ".join(parts)
+
+
+def block(name: str, folder: Path, shown: str = "docs/figures") -> str | None:
+    """The generated text of block `name`, or None when one of its JSON files is absent."""
+    figures, function = TABLES[name]
+    paths = [folder / f"{figure}.json" for figure in figures]
+    if not all(p.is_file() for p in paths):
+        return None
+    data = [json.loads(p.read_text(encoding="utf-8")) for p in paths]
+    sources = "<br>".join(source_line(f, d, shown) for f, d in zip(figures, data, strict=True))
+    return (function(*data) + f"\n<sub>Generated by `python scripts/regenerate_figures.py` "
+            f"from {sources}</sub>\n")
+
+
+def rewrite(readme: Path, folder: Path, shown: str = "docs/figures") -> list[str]:
+    """Replace every generated block of `readme` from `folder`; the names left as they were
+    (their JSON is missing).  An unknown block name is an error: a typo must not pass."""
+    from shadergen.util.atomic import write_atomically
+
+    text = readme.read_text(encoding="utf-8")
+    unknown = sorted({m["name"] for m in BLOCK.finditer(text)} - set(TABLES))
+    if unknown:
+        raise SystemExit(f"{readme}: unknown figure block(s): {', '.join(unknown)}; "
+                         f"known: {', '.join(TABLES)}")
+    left: list[str] = []
+
+    def replace(match: re.Match[str]) -> str:
+        made = block(match["name"], folder, shown)
+        if made is None:
+            left.append(match["name"])
+            return match[0]
+        return match[1] + made + match[4]
+
+    new = BLOCK.sub(replace, text)
+    if new != text:
+        write_atomically(readme, new)
+    return left
