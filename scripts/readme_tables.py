@@ -74,6 +74,42 @@ def front_end(data: Json) -> str:
     return markdown(["stage", "CPU s", "× glslang"], rows, [False, True, True])
 
 
+def generate(data: Json) -> str:
+    """Each surface with all its variants made together (as a build does), then the total;
+    the bench's notes (the spread of variants made alone) under it."""
+    rows = [r for r in data["rows"] if r["variant"].startswith("all ")] + data["rows"][-1:]
+    table = [[r["surface"], re.search(r"\d+", r["variant"])[0], str(r["shaders"]),
+              sig(r["shadergen ms"]), sig(r["glslang ms"]), sig(r["spirv-val ms"]),
+              fixed(r["x glslang"], 3)] for r in rows]
+    return markdown(["surface", "variants", "shaders", "shadergen CPU ms", "glslang CPU ms",
+                     "spirv-val CPU ms", "× glslang"], table,
+                    [False, True, True, True, True, True, True]) + _notes(data)
+
+
+def prune(data: Json) -> str:
+    """The totals over every variant, unpruned against pruned, before and after spirv-opt."""
+    total = data["rows"][-1]
+
+    def row(what: str, before: str, after: str) -> list[str]:
+        a, b = total[before], total[after]
+        return [what, f"{a:,}", f"{b:,}", f"{100.0 * (a - b) / a:.1f} %" if a else NONE]
+
+    table = [row("SPIR-V instructions in functions, before spirv-opt", "unpruned", "pruned"),
+             row("SPIR-V instructions in functions, after `spirv-opt -O`", "opt unpruned",
+                 "opt pruned")]
+    table += [row(f"{what}, after `spirv-opt -O`", f"{key} opt unpruned", f"{key} opt pruned")
+              for what, key in (("stage outputs", "outputs"), ("stage inputs", "inputs"),
+                                ("bound resources", "resources"))]
+    return markdown([total["variant"], "unpruned", "pruned", "fewer"], table,
+                    [False, True, True, True]) + _notes(data, skip=3)  # 1-2: the table
+
+
+def _notes(data: Json, skip: int = 0) -> str:
+    """The benchmark's own notes (after the first `skip`), one line each."""
+    lines = [f"{note.replace('->', '→')}" for note in data.get("notes", [])[skip:]]
+    return "\n" + "<br>\n".join(lines) + "\n" if lines else ""
+
+
 def build(data: Json) -> str:
     header = ["surfaces", "variants", "cold `--no-validate`", "cold validated", "no-op",
               "no-op per variant", "one touched", "that surface alone", "touched − alone",
@@ -217,6 +253,8 @@ def corpus(data: Json) -> str:
 # block name -> (the figures it reads, in the function's argument order; the function)
 TABLES: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
     "front_end": (("front_end",), front_end),
+    "generate": (("generate",), generate),
+    "prune": (("prune",), prune),
     "build": (("build",), build),
     "lightmap": (("lightmap",), lightmap),
     "lightmap_render": (("lightmap_render",), lightmap_render),
