@@ -25,6 +25,7 @@ Json = dict[str, Any]
 BLOCK = re.compile(r"(<!-- figure:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /figure:(?P=name) -->)",
                    re.DOTALL)
 NONE = "–"
+RECONSTRUCTION = {"linear": "linear", "geomerics": "Geomerics", "zh3": "ZH3"}  # as written
 GLSLANG_TESTS = "KhronosGroup/glslang"  # the corpus's one test suite (glslang's own edge cases)
 
 
@@ -135,7 +136,7 @@ def lightmap(data: Json) -> str:
         if r["jobs"] == jobs:
             bakes.setdefault((r["photons"], r["gather_rays"], r["sampling"]), {})[
                 (r["normal"], r["reconstruction"])] = r
-    header = ["photons", "rays", "cpu_s", *(f"{m}, {n} n" for n, m in kinds)]
+    header = ["photons", "rays", "cpu_s", *(f"{_named(m)}, {n} n" for n, m in kinds)]
     table = []
     for (photons, rays, sampling), cells in bakes.items():
         label = count(photons) + ("" if sampling == first else f", {sampling} gather")
@@ -155,11 +156,15 @@ def lightmap(data: Json) -> str:
                  for j, r in sorted(side.items())]
         text += "\n" + markdown([f"{count(largest[0])} photons, {largest[1]} rays", "wall s",
                                  "CPU s", "speed-up vs -j1"], speed, [False, True, True, True])
-    return text
+    return text + _notes(data)
+
+
+def _named(method: str | None) -> str:
+    return NONE if method is None else RECONSTRUCTION.get(method, method)
 
 
 def lightmap_render(data: Json) -> str:
-    rows = [[f"`{r['pass']}`", r["reconstruction"] or NONE, sig(r["material_ms"], 3),
+    rows = [[f"`{r['pass']}`", _named(r["reconstruction"]), sig(r["material_ms"], 3),
              fixed(r["ratio_vs_material"]), fixed(r["ratio_vs_linear"]),
              fixed(r["mean_indirect"], 4), fixed(r["rel_diff_vs_linear"], 3)]
             for r in data["rows"]]
@@ -170,7 +175,7 @@ def lightmap_render(data: Json) -> str:
 
 def lightmap_image(data: Json) -> str:
     rows = [["direct light only (`--gi none`, no ambient)" if r["gi"] == "none"
-             else f"`--gi {r['gi']}`, {r['reconstruction']}", fixed(r["rel_rmse"], 3),
+             else f"`--gi {r['gi']}`, {_named(r['reconstruction'])}", fixed(r["rel_rmse"], 3),
              fixed(r["rel_bias"], 3, sign=True)] for r in data["rows"]]
     return markdown(["frame", "rel RMSE vs Mitsuba", "rel bias"], rows, [False, True, True])
 
