@@ -170,14 +170,15 @@ def lightmap_render(data: Json) -> str:
             for r in data["rows"]]
     return markdown(["pass", "reconstruction", "ms", "vs `material`", "vs linear",
                      "mean indirect", "RMS diff vs linear"], rows,
-                    [False, False, True, True, True, True, True])
+                    [False, False, True, True, True, True, True]) + _notes(data)
 
 
 def lightmap_image(data: Json) -> str:
     rows = [["direct light only (`--gi none`, no ambient)" if r["gi"] == "none"
              else f"`--gi {r['gi']}`, {_named(r['reconstruction'])}", fixed(r["rel_rmse"], 3),
              fixed(r["rel_bias"], 3, sign=True)] for r in data["rows"]]
-    return markdown(["frame", "rel RMSE vs Mitsuba", "rel bias"], rows, [False, True, True])
+    return markdown(["frame", "rel RMSE vs Mitsuba", "rel bias"], rows,
+                    [False, True, True]) + _notes(data)
 
 
 def ssao(small: Json, large: Json) -> str:
