@@ -26,6 +26,7 @@ BLOCK = re.compile(r"(<!-- figure:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /fig
                    re.DOTALL)
 NONE = "–"
 RECONSTRUCTION = {"linear": "linear", "geomerics": "Geomerics", "zh3": "ZH3"}  # as written
+SSAO_ARTICLE = ("exact", "linear", "quadratic")  # the source article's own three recipes
 GLSLANG_TESTS = "KhronosGroup/glslang"  # the corpus's one test suite (glslang's own edge cases)
 
 
@@ -192,7 +193,8 @@ def ssao(small: Json, large: Json) -> str:
     rows = []
     for r in large["rows"]:
         s = by.get(r["variant"])
-        rows.append([f"`{r['variant']}`",
+        article = " (article)" if r["variant"] in SSAO_ARTICLE else ""
+        rows.append([f"`{r['variant']}`{article}",
                      f"{sig(s['cpu_ms'])} / {sig(s['wall_min'])}" if s else NONE,
                      sig(r["cpu_ms"]),
                      " / ".join(sig(r[k]) for k in ("ms", "ms_min", "wall_ms", "wall_min")),
