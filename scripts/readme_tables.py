@@ -27,6 +27,8 @@ BLOCK = re.compile(r"(<!-- figure:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /fig
 NONE = "–"
 RECONSTRUCTION = {"linear": "linear", "geomerics": "Geomerics", "zh3": "ZH3"}  # as written
 SSAO_ARTICLE = ("exact", "linear", "quadratic")  # the source article's own three recipes
+STAGES = {"vs": "vertex", "ps": "pixel", "cs": "compute", "gs": "geometry", "hs": "hull",
+          "ds": "domain"}
 GLSLANG_TESTS = "KhronosGroup/glslang"  # the corpus's one test suite (glslang's own edge cases)
 
 
@@ -228,7 +230,13 @@ def translate(data: Json) -> str:
     def lines(value: float | None) -> str:
         return NONE if value is None else f"{value:g}"
 
-    rows = [[r["stage"], r["ours compiles"], r["crosstl compiles"], r["ours runs equal"],
+    def share(text: str) -> str:  # "173/195" -> "173/195 (89 %)"
+        done, _, of = text.partition("/")
+        return f"{text} ({100 * int(done) / int(of):.0f} %)" if of and int(of) else text
+
+    rows = [[STAGES.get(r["stage"], r["stage"]),
+             share(r["ours compiles"]) if r["stage"] == "all" else r["ours compiles"],
+             r["crosstl compiles"], r["ours runs equal"],
              fixed(r["ours ms"], 1), fixed(r["oracle ms"], 1),
              NONE if r["oracle/ours"] is None else f"{sig(r['oracle/ours'], 2)}×",
              " / ".join(lines(r[f"{k} lines"]) for k in ("ours", "oracle", "crosstl"))]
