@@ -186,3 +186,13 @@ def test_quick_figure_end_to_end_rewrites_its_readme_block(tmp_path):
     readme.write_text("<!-- figure:nonesuch -->\n<!-- /figure:nonesuch -->\n")
     with pytest.raises(SystemExit, match=r"unknown figure block\(s\): nonesuch"):
         _script("readme_tables").rewrite(readme, out)
+
+
+def test_readme_table_numbers_read_as_the_prose_writes_them():
+    tables = _script("readme_tables")
+    assert [tables.sig(v) for v in (0.1095, 1379.2, 52.5, 7, None)] == [
+        "0.110", "1,379", "52.5", "7", "–"]
+    assert tables.fixed(-0.244, 3, sign=True) == "−0.244"
+    assert [tables.count(n) for n in (1_000_000, 300_000, 1234)] == ["1M", "300k", "1,234"]
+    assert tables.markdown(["a", "n"], [["x", "1"]], [False, True]) == (
+        "| a | n |\n| --- | ---: |\n| x | 1 |\n")
