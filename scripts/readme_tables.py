@@ -206,6 +206,25 @@ def ssao(small: Json, large: Json) -> str:
     return markdown(header, rows, [False, *[True] * (len(header) - 1)])
 
 
+def ssao_fast(large: Json, small: Json) -> str:
+    """The three-pass chains beside the cheapest earlier ones: the large size first."""
+    w1, h1 = large["size"]
+    w2, h2 = small["size"]
+    by = {r["variant"]: r for r in small["rows"]}
+    header = ["variant", f"{w1}×{h1} cpu", "ms / min", "wall min", "rmse", "bias", "fit",
+              f"{w2}×{h2} cpu", f"rmse {w2}×{h2}"]
+    rows = []
+    for r in large["rows"]:
+        s = by.get(r["variant"])
+        article = " (article)" if r["variant"] in SSAO_ARTICLE else ""
+        rows.append([f"`{r['variant']}`{article}", sig(r["cpu_ms"]),
+                     f"{sig(r['ms'])} / {sig(r['ms_min'])}", sig(r["wall_min"]),
+                     fixed(r["rmse"], 4), fixed(r["bias"], 3, sign=True),
+                     fixed(r["rmse_power_fit"], 3), sig(s["cpu_ms"]) if s else NONE,
+                     fixed(s["rmse"], 4) if s else NONE])
+    return markdown(header, rows, [False, *[True] * (len(header) - 1)])
+
+
 def vct(data: Json) -> str:
     header = ["voxels", "mips", "trace at", "GI frame ms", "voxelize", "inject", "mip",
               "trace + upsample", "aniso mips: straightforward ms (speed-up)", "rel RMSE",
@@ -276,6 +295,7 @@ TABLES: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
     "lightmap_render": (("lightmap_render",), lightmap_render),
     "lightmap_image": (("lightmap_image",), lightmap_image),
     "ssao": (("ssao_320x180", "ssao_1280x720"), ssao),
+    "ssao_fast": (("ssao_fast_1280x720", "ssao_fast_320x180"), ssao_fast),
     "vct_320x180": (("vct_320x180",), vct),
     "translate": (("translate",), translate),
     "corpus": (("corpus",), corpus),

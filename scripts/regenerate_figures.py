@@ -48,6 +48,9 @@ class Figure:
 
 
 _SSAO_QUICK = ["--size", "64x36", "--frames", "1", "--rays", "8"]
+# the SSAO section's three-pass chains beside the cheapest earlier ones (issue 15)
+_SSAO_FAST = ("exact,exact-lean,gtao-lite-lean,gtao-lean,gtao-2x4-lean,gtao-fast,gtao-fast-box,"
+              "gtao-fast-1x4,gtao-fast-1x6")
 _LIGHTMAP_QUICK = ["--resolution", "16", "--photons", "5000", "--gather", "4"]
 # name -> its run (the README section that quotes it in the comment)
 FIGURES: dict[str, Figure] = {
@@ -78,6 +81,12 @@ FIGURES: dict[str, Figure] = {
     "ssao_dominance_1280x720": Figure(["ssao", "--methods", "exact,normals-4pairs,gtao-lite",
                                        "--size", "1280x720", "--frames", "41"],
                                       ["ssao", "--methods", "exact,gtao-lite", *_SSAO_QUICK]),
+    "ssao_fast_1280x720": Figure(["ssao", "--methods", _SSAO_FAST, "--size", "1280x720",
+                                  "--frames", "15"],
+                                 ["ssao", "--methods", "exact,gtao-fast", *_SSAO_QUICK]),
+    "ssao_fast_320x180": Figure(["ssao", "--methods", _SSAO_FAST, "--size", "320x180",
+                                 "--frames", "15"],
+                                ["ssao", "--methods", "exact,gtao-fast", *_SSAO_QUICK]),
     "vct_320x180": Figure(["vct", "--size", "320x180", "--voxels", "32,64,128",   # Voxel cone
                            "--mips", "aniso,iso", "--frames", "3", "--resolution", "2,4"],
                           ["vct", "--size", "64x36", "--voxels", "16", "--mips", "aniso",

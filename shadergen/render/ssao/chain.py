@@ -1,4 +1,7 @@
-"""The AO chain on the GPU: [prepare ->] AO kernel -> bilateral blur (x, y) -> upsample.
+"""The AO chain on the GPU: [prepare ->] AO kernel -> [blur] -> upsample.
+
+The blur is the separable bilateral one (x, y passes) or, with `blur_box`, a 4x4 box in
+one pass (the gtao-fast kernel's own 2x2 quad means plus four reads with `blur_quads`).
 
 Inputs are the light pre-pass's G-buffer as arrays (window depth and encoded world
 normals, row 0 at the top as the renderer reads them back); they are uploaded to
@@ -105,7 +108,9 @@ class AoChain:
         # (visibility, view depth); the depth only where a blur or bilateral upsampling reads it
         channels = 2 if method.blur or method.bilateral_upsample else 1
         self._ao = texture(ao_size, channels, dtype=self._dtype)
-        self._ao_other = texture(ao_size, channels, dtype=self._dtype)
+        # the box blur's output: its depth only where the bilateral upsampling reads it
+        box_only = method.blur and method.blur_box and not method.bilateral_upsample
+        self._ao_other = texture(ao_size, 1 if box_only else channels, dtype=self._dtype)
         self._output = texture(self.size, 1, dtype=self._dtype)
         self._constants = ctx.buffer(constants(self.size, ao_size, method, parameters, inputs))
         self._resources.append(self._constants)
@@ -128,7 +133,14 @@ class AoChain:
                                     *[t["normalTexture"]] * m.needs_normals()), source)],
                  }[m.positions]
         steps.append((KERNELS[m.kernel], m.kernel_defines(), target(self._ao), geometry))
-        if m.blur:
+        blurred = self._ao
+        if m.blur and m.blur_box:
+            blurred = self._ao_other
+            steps.append(("blur_quads.ps.hlsl" if m.quad_average() else "blur_box.ps.hlsl",
+                          {"KEEP_DEPTH": int(m.bilateral_upsample), **m.pass_defines()},
+                          target(blurred),
+                          {"aoTexture": self._ao}))
+        elif m.blur:
             steps += [
                 ("blur.ps.hlsl", {"BLUR_AXIS": axis, "BLUR_PLANE": int(m.blur_plane),
                                   **m.pass_defines()}, target(written),
@@ -137,8 +149,9 @@ class AoChain:
                                             (1, self._ao_other, self._ao))]
         upsample = {"UPSAMPLE_NEAREST": int(not m.bilateral_upsample),
                     "UPSAMPLE_GATHER": int(m.gather), **m.pass_defines()}
+        self._blurred = blurred
         steps.append(("upsample.ps.hlsl", upsample, target(self._output),
-                      {"aoTexture": self._ao, "depthTexture": t["depthTexture"]}))
+                      {"aoTexture": blurred, "depthTexture": t["depthTexture"]}))
         passes = []
         self.pass_names = []
         for pixel, defines, framebuffer, textures in steps:
