@@ -188,10 +188,15 @@ def regenerate(name: str, out: Path, quick: bool = False) -> bool:
         return False
     from shadergen.util.atomic import write_atomically
 
-    write_atomically(out / f"{name}.txt", run.stdout)
+    loads = (before, os.getloadavg()[0])
     if name in FIGURES:
+        write_atomically(out / f"{name}.txt", run.stdout)
         _record(out / f"{name}.json", shlex.join(["shadergen", "bench", *bench_args(name, quick)]),
-                (before, os.getloadavg()[0]), wall)
+                loads, wall)
+    else:  # an older script writes no JSON: its table says when and under what load
+        write_atomically(out / f"{name}.txt", run.stdout + f"# {_printable(name, line)}; "
+                         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
+                         f"{loads[0]:.1f} -> {loads[1]:.1f}, {wall:.0f} s wall\n")
     print(run.stdout)
     return True
 
