@@ -335,3 +335,117 @@ def test_merge_copies_entries_as_text_or_encodes_a_part_written_otherwise(work):
     (work / "out" / "shadergen-manifest.json").unlink()
     assert main(["merge", *parts, "-o", "out/shadergen-manifest.json", "-q"]) == 0
     assert _manifest(work) == merged
+
+
+# ------------------------------------------------------------------------ stamps
+
+def _state(work: Path):
+    from shadergen.build.state import BuildState
+
+    return BuildState.load(work / "out" / ".shadergen-cache",
+                           work / "out" / "shadergen-manifest.json")
+
+
+def test_an_unchanged_surface_is_decided_by_its_stamp(work, monkeypatch):
+    """Every surface has a stamp after a build from aged inputs; the next build loads no
+    part, hashes nothing and lists no cache entry."""
+    from shadergen.build.state import BuildState
+
+    assert _build(*SURFACES) == 0
+    assert sorted(_state(work).stamps) == ["bumpy", "seed"]
+    parts = _Counter(monkeypatch, BuildState, "part")
+    hashed = _Counter(monkeypatch, hashing, "file_hash")
+    listed = _Counter(monkeypatch, cache_module.Cache, "has")
+    before = _mtimes(work / "out")
+    assert _build(*SURFACES) == 0
+    assert (parts.calls, hashed.calls, listed.calls) == (0, 0, 0)
+    assert _mtimes(work / "out") == before
+
+
+def test_a_surface_whose_stat_data_differs_loads_its_part_once(work, monkeypatch, capsys):
+    """A rewrite with the same bytes and the same mtime still changes the ctime: the
+    surface goes through its part (once: the lookup's part is the one placed), its content
+    hash says nothing changed, and the build after it is decided by the new stamp."""
+    from shadergen.build.state import BuildState
+
+    assert _build(*SURFACES) == 0
+    seed = work / "seed.surf.hlsl"
+    stat = seed.stat()
+    seed.write_bytes(seed.read_bytes())
+    os.utime(seed, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert seed.stat().st_mtime_ns == stat.st_mtime_ns
+    parts = _Counter(monkeypatch, BuildState, "part")
+    assert main(["build", *SURFACES, "-o", "out", "--no-validate"]) == 0
+    assert " 0 built," in capsys.readouterr().err
+    assert parts.calls == 1
+    assert _build(*SURFACES) == 0
+    assert parts.calls == 1
+
+
+def test_a_racy_input_is_hashed_by_every_build_and_never_stamped(work, monkeypatch):
+    """An input modified within RACY_NS of a build could change again without its stat
+    data changing: its surface gets no stamp and each build hashes the file."""
+    assert hashing.RACY_NS >= 1_000_000_000
+    seed = work / "seed.surf.hlsl"
+    seed.write_text(seed.read_text() + "\n// just now\n")
+    assert _build(*SURFACES) == 0
+    assert sorted(_state(work).stamps) == ["bumpy"]
+    hashed: list[str] = []
+    original = hashing.file_hash
+    monkeypatch.setattr(hashing, "file_hash", lambda p: hashed.append(str(p)) or original(p))
+    assert _build(*SURFACES) == 0
+    assert str(seed) in hashed
+    assert sorted(_state(work).stamps) == ["bumpy"]
+
+
+def test_outputs_damaged_under_a_stamp_come_back(work):
+    """A deleted output, and one overwritten with as many bytes and its old mtime, differ
+    from the stamp (existence, ctime and inode): both are rewritten."""
+    assert _build(*SURFACES) == 0
+    (work / "out" / "seed" / "gbuffer.static.json").unlink()
+    damaged = work / "out" / "bumpy" / "depth.static.vs.hlsl"
+    stat = damaged.stat()
+    damaged.write_bytes(b"x" * stat.st_size)
+    os.utime(damaged, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert _build(*SURFACES) == 0
+    assert _outputs(work / "out") == _cold(work, *SURFACES)
+
+
+def test_sharing_that_moves_onto_or_off_a_stamped_surface(work):
+    """`alpha` sorts before `seed`.  When alpha becomes a copy of seed it owns the shared
+    programs, so the stamped seed is placed again (its reflection names alpha's files,
+    its own shaders go); when alpha changes back, seed owns them again."""
+    alpha = work / "alpha.surf.hlsl"
+    shutil.copy(work / "bumpy.surf.hlsl", alpha)
+    _age(alpha)
+    surfaces = ("alpha.surf.hlsl", "seed.surf.hlsl")
+    assert _build(*surfaces) == 0
+    for source in ("seed.surf.hlsl", "bumpy.surf.hlsl"):
+        shutil.copy(work / source, alpha)
+        _age(alpha, 30)
+        assert _build(*surfaces) == 0
+        assert _outputs(work / "out") == _cold(work, *surfaces)
+    assert _build(*surfaces) == 0
+    assert _outputs(work / "out") == _cold(work, *surfaces)
+
+
+def test_a_surface_added_before_the_others_leaves_their_blocks_copied(work, monkeypatch):
+    """Adding a surface that sorts first moves every other surface's manifest blocks:
+    they are copied from the last manifest wherever they were, only the new one is
+    encoded, and the others are not placed again."""
+    from shadergen.build import manifest as manifest_module
+
+    assert _build(*SURFACES) == 0
+    distinct = (work / "seed.surf.hlsl").read_text().replace(  # shares no program with seed
+        "output.position = mul(", "output.position = 2 * mul(").replace(
+        "output.glossiness = glossiness;", "output.glossiness = 2 * glossiness;").replace(
+        "output.diffuse = ", "output.diffuse = 2 * ")
+    (work / "aaa.surf.hlsl").write_text(distinct)
+    _age(work / "aaa.surf.hlsl")
+    encoded = _Counter(monkeypatch, manifest_module, "entry_block")
+    placed = _Counter(monkeypatch, place_module, "_placement")
+    assert _build("aaa.surf.hlsl", *SURFACES) == 0
+    assert encoded.calls == 1
+    variants = [v["surface"] for v in json.loads(_manifest(work))["variants"]]
+    assert placed.calls == variants.count("aaa") > 0
+    assert _outputs(work / "out") == _cold(work, "aaa.surf.hlsl", *SURFACES)

@@ -5,17 +5,21 @@ For each N in `--surfaces`, N distinct surfaces are generated from the samples
 program) and `shadergen build` runs on them as a build system would run it, a
 subprocess with interpreter start included:
 
+  start           the interpreter alone (`python -c pass`), best of --repeat
   cold            empty output folder and cache, `--no-validate`; its peak memory
   cold+validate   the same with glslang (only for N <= --validate-up-to: slow)
   no-op           everything up to date (best of --repeat), also per variant
   one touched     one surface edited; next to it, that surface built alone into
                   an empty folder: the difference is what the other N-1 cost
+                  (each best of --repeat: the surface is edited again each time)
   merge           `shadergen merge` of N per-surface part manifests (the last step
                   of a build with per-surface nodes, after the touched surface's own
                   node); the parts are the build's manifest split by surface
 
 Goals (issue 21): no-op <= 0.2 ms per variant, one touched <= 0.2 s above the
-surface alone, peak memory flat in N.
+surface alone, peak memory flat in N.  Times are wall clock; the `_cpu_s` columns are
+the CPU time of the same processes (user + system, workers included), which a busy
+machine inflates less.
 """
 
 from __future__ import annotations
@@ -35,8 +39,9 @@ from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
-COLUMNS = ["surfaces", "variants", "cold_s", "cold_validate_s", "noop_s", "noop_ms_per_variant",
-           "touched_s", "alone_s", "touched_minus_alone_s", "merge_s", "peak_rss_mb",
+COLUMNS = ["surfaces", "variants", "start_s", "cold_s", "cold_validate_s", "noop_s",
+           "noop_ms_per_variant", "touched_s", "alone_s", "touched_minus_alone_s", "merge_s",
+           "start_cpu_s", "noop_cpu_s", "touched_minus_alone_cpu_s", "peak_rss_mb",
            "noop_rss_mb"]
 
 
@@ -77,10 +82,14 @@ def _perturbed(text: str, factor: str) -> str:
     return text
 
 
-def _build(work: Path, surfaces: list[Path], out: str, *options: str) -> tuple[float, float]:
-    """Seconds and peak resident MiB of one `shadergen build` process."""
-    command = [sys.executable, "-m", "shadergen", "build", *[p.name for p in surfaces],
-               "-I", ".", "-o", out, "-q", *options]
+def _build(work: Path, surfaces: list[Path], out: str, *options: str
+           ) -> tuple[float, float, float]:
+    """Seconds, peak resident MiB and CPU seconds of one `shadergen build` process."""
+    return _run([sys.executable, "-m", "shadergen", "build", *[p.name for p in surfaces],
+                 "-I", ".", "-o", out, "-q", *options], work)
+
+
+def _run(command: list[str], work: Path) -> tuple[float, float, float]:
     start = time.perf_counter()
     process = subprocess.Popen(command, cwd=work, stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE)
@@ -90,7 +99,7 @@ def _build(work: Path, surfaces: list[Path], out: str, *options: str) -> tuple[f
     error = process.stderr.read().decode() if process.stderr else ""
     if process.returncode != 0:
         raise RuntimeError(f"{' '.join(command[:6])} ... exited {process.returncode}:\n{error}")
-    return seconds, usage.ru_maxrss / 1024
+    return seconds, usage.ru_maxrss / 1024, usage.ru_utime + usage.ru_stime
 
 
 def _variants(manifest: Path) -> int:
@@ -126,24 +135,33 @@ def _measure(count: int, args: argparse.Namespace) -> dict:
     with tempfile.TemporaryDirectory(prefix="shadergen-bench-build-") as folder:
         work = Path(folder)
         surfaces = synthetic_surfaces(work, count)
-        cold, rss = _build(work, surfaces, "out", "--no-validate", *jobs)
+        cold, rss, _ = _build(work, surfaces, "out", "--no-validate", *jobs)
         noops = [_build(work, surfaces, "out", "--no-validate", *jobs)
                  for _ in range(args.repeat)]
-        noop, noop_rss = min(noops)
+        noop, noop_rss, noop_cpu = min(noops)
+        starts = [_run([sys.executable, "-c", "pass"], work) for _ in range(args.repeat)]
         touched_surface = surfaces[len(surfaces) // 2]
-        touched_surface.write_text(touched_surface.read_text() + "\n// touched\n")
-        touched = _build(work, surfaces, "out", "--no-validate", *jobs)[0]
-        alone = _build(work, [touched_surface], "alone", "--no-validate", *jobs)[0]
+        text = touched_surface.read_text()
+        touched, alone = [], []
+        for number in range(args.repeat):
+            touched_surface.write_text(f"{text}\n// touched {number}\n")
+            touched.append(_build(work, surfaces, "out", "--no-validate", *jobs))
+            shutil.rmtree(work / "alone", ignore_errors=True)
+            alone.append(_build(work, [touched_surface], "alone", "--no-validate", *jobs))
         variants = _variants(work / "out" / "shadergen-manifest.json")
         merged = _merge(work, work / "out" / "shadergen-manifest.json")
         validated = None
         if count <= args.validate_up_to:
             shutil.rmtree(work / "out")
             validated = _build(work, surfaces, "out", *jobs)[0]
-    return {"surfaces": count, "variants": variants, "cold_s": cold,
+    best = {name: min(runs) for name, runs in (("touched", touched), ("alone", alone))}
+    return {"surfaces": count, "variants": variants, "start_s": min(starts)[0], "cold_s": cold,
             "cold_validate_s": validated, "noop_s": noop,
-            "noop_ms_per_variant": noop * 1e3 / variants, "touched_s": touched,
-            "alone_s": alone, "touched_minus_alone_s": touched - alone, "merge_s": merged,
+            "noop_ms_per_variant": noop * 1e3 / variants, "touched_s": best["touched"][0],
+            "alone_s": best["alone"][0],
+            "touched_minus_alone_s": best["touched"][0] - best["alone"][0], "merge_s": merged,
+            "start_cpu_s": min(s[2] for s in starts), "noop_cpu_s": noop_cpu,
+            "touched_minus_alone_cpu_s": min(t[2] for t in touched) - min(a[2] for a in alone),
             "peak_rss_mb": rss, "noop_rss_mb": noop_rss}
 
 
@@ -154,8 +172,9 @@ def run(args: argparse.Namespace) -> BenchResult:
         sys.stderr.write(f"shadergen bench build: {count} surfaces done\n")
     return BenchResult(
         "build", COLUMNS, rows, {**host(), "glslang": tool_version("glslangValidator")},
-        [f"-j {args.jobs}; subprocesses, interpreter start included; no-op best of "
-         f"{args.repeat}; cold_validate_s only up to {args.validate_up_to} surfaces",
+        [f"-j {args.jobs}; subprocesses, interpreter start included (start_s: `python -c "
+         f"pass`); no-op, touched and alone best of {args.repeat}; cold_validate_s only up "
+         f"to {args.validate_up_to} surfaces; _cpu_s: user + system CPU of the processes",
          "peak_rss_mb: the build process and its workers (ru_maxrss), cold --no-validate; "
          "noop_rss_mb: the same for the no-op",
          "merge_s: shadergen merge of N per-surface parts (per-surface build nodes)",

@@ -21,7 +21,6 @@ from __future__ import annotations
 import dataclasses
 import gc
 import itertools
-import multiprocessing
 import os
 import shutil
 import sys
@@ -30,26 +29,27 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from shadergen.build.cache import Cache
 from shadergen.build.lock import exclusive
 from shadergen.build.manifest import MANIFEST, MANIFEST_FORMAT  # noqa: F401 (the build's names)
-from shadergen.build.place import place
+from shadergen.build.place import Placing, place
 from shadergen.build.state import BuildState, SurfaceState
 from shadergen.build.variant import BuiltVariant
-from shadergen.semantics.keywords import KeywordError
 from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.util.atomic import write_atomically
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import StatIndex, combine, program_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
 from shadergen.util.resources import data_dir
-from shadergen.util.toml_file import TomlFile
 from shadergen.util.version import __version__
+
+if TYPE_CHECKING:  # loaded where surfaces are generated: a no-op build starts no pool
+    from concurrent.futures import Future, ThreadPoolExecutor
 
 # Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
 # entry it has not finished, and raises KeyboardInterrupt.
@@ -221,7 +221,9 @@ def requests_for_scene(scene_path: Path, options: BuildOptions, renderers) -> li
     """
     from shadergen.build.scene import load_scene, surface_keywords
     from shadergen.semantics.check import check
+    from shadergen.semantics.keywords import KeywordError
     from shadergen.semantics.material_params import render_state
+    from shadergen.util.toml_file import TomlFile
 
     scene = load_scene(scene_path, MESH_TYPE_NAMES, renderers)
     include_dirs = tuple(str(d) for d in [*scene.include_dirs, *options.include_dirs])
@@ -275,10 +277,32 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
     result.inputs |= {str(p) for p in extra_inputs}
     workers = options.jobs or os.cpu_count() or 1
     with _without_gc():
-        to_place: dict[str, tuple[str, list[BuiltVariant] | bool]] = {}
+        to_place: dict[str, Placing] = {}
         misses = _from_cache_or_misses(requests, options, cache, templates, result, state,
                                        to_place)
     _stop_if_cancelled(None)
+    if misses:
+        _build_misses(misses, options, cache, result, state, to_place, workers)
+    if options.progress:
+        sys.stderr.write("\r\033[K")
+    _stop_if_cancelled(None)
+    failed = result.has_errors or bool(result.internal_errors)
+    with _without_gc():
+        place(list(to_place.values()), options.out, options.manifest_path, state, result,
+              not failed, lambda: _stop_if_cancelled(None))
+        if not failed:
+            state.index.prune()
+        state.save()
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def _build_misses(misses: list[tuple[Request, str, str]], options: BuildOptions, cache: Cache,
+                  result: BuildResult, state: BuildState, to_place: dict[str, Placing],
+                  workers: int) -> None:
+    """Generate and validate the surfaces the cache lacks, into `to_place`."""
+    from concurrent.futures import ThreadPoolExecutor
+
     generated = _generate_all([request for request, _, _ in misses], options, workers)
     # glslang runs in a thread pool; results are collected in request order, so the
     # output is the same for any -j.  At most `window` surfaces wait for glslang, so a
@@ -303,19 +327,6 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
         while pending:
             _stop_if_cancelled(pool)
             _finish(pending.popleft(), options, cache, result, reported, to_place)
-    if options.progress:
-        sys.stderr.write("\r\033[K")
-    _stop_if_cancelled(None)
-    failed = result.has_errors or bool(result.internal_errors)
-    with _without_gc():
-        place([(name, _variants_of(cache, *found)) for name, found in to_place.items()],
-              options.out, options.manifest_path, state, result, not failed,
-              lambda: _stop_if_cancelled(None))
-        if not failed:
-            state.index.prune()
-        state.save()
-    result.seconds = time.perf_counter() - start
-    return result
 
 
 @contextmanager
@@ -361,14 +372,24 @@ class _Pending:
         return all(future.done() for _, _, future in self.checks)
 
 
+# Parts the lookup loaded that wait for their placement, at most (a build that finds
+# many surfaces touched but unchanged loads the others again, so memory stays flat)
+HELD_PARTS = 64
+
+
 def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, cache: Cache,
                           templates: str, result: BuildResult, state: BuildState,
-                          to_place: dict[str, tuple[str, list[BuiltVariant] | bool]]
-                          ) -> list[tuple[Request, str, str]]:
-    """Take what the cache has (into `to_place`: name -> its key, its variants read again
-    from its record when placed); return (request, surface name, key) for what it has not."""
+                          to_place: dict[str, Placing]) -> list[tuple[Request, str, str]]:
+    """Take what the cache has (into `to_place`: its variants read again from its record
+    when placed); return (request, surface name, key) for what it has not.
+
+    A surface whose stamp still holds (state.py) is decided by one stat loop; the
+    others are looked up through their part, which is then kept for placing them.
+    """
     seen: dict[str, Path] = {}
     misses = []
+    folder = os.path.abspath(options.out) + os.sep
+    held = 0
     for request in requests:
         name = request.name
         if name in seen:
@@ -376,16 +397,25 @@ def _from_cache_or_misses(requests: Sequence[Request], options: BuildOptions, ca
                 f"'{request.path}' and '{seen[name]}' would both write {options.out / name}/"))
             continue
         seen[name] = request.path
+        request_key = _request_key(request, options, templates)
+        stamp = state.unchanged(name, request_key, folder) if options.use_cache else None
+        if stamp is not None:
+            to_place[name] = Placing(name, _variants_of(cache, request_key, False), stamp=stamp)
+            result.variants += stamp.variants
+            result.cached += stamp.variants
+            result.inputs.update(stamp.inputs)
+            continue
         if not request.path.is_file():
             result.diagnostics.append(Diagnostic.error(f"no such file: '{request.path}'"))
             continue
-        request_key = _request_key(request, options, templates)
-        cached = _from_cache(cache, request_key, state.part(name), options) \
-            if options.use_cache else None
+        part = state.part(name) if options.use_cache else None
+        cached = _from_cache(cache, request_key, part, options) if part is not None else None
         if cached is None:
             misses.append((request, name, request_key))
             continue
-        to_place[name] = (request_key, False)  # held one at a time: read again to place
+        held += 1
+        to_place[name] = Placing(name, _variants_of(cache, request_key, False),
+                                 part if held <= HELD_PARTS else None)
         result.variants += len(cached)
         result.cached += len(cached)
         if cached:
@@ -420,8 +450,7 @@ def _assemble(request: Request, name: str, request_key: str, outcome: _Generated
 
 
 def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildResult,
-            reported: set[int], to_place: dict[str, tuple[str, list[BuiltVariant] | bool]]
-            ) -> None:
+            reported: set[int], to_place: dict[str, Placing]) -> None:
     """Collect glslang's verdicts; store the surface in the cache only when all passed.
 
     A shader shared by several variants was compiled once: its problems are reported once.
@@ -450,7 +479,8 @@ def _finish(job: _Pending, options: BuildOptions, cache: Cache, result: BuildRes
             cache.store(variant.key, variant.texts())
             variant.files, variant.cache = None, cache  # reread later
         cache.record(job.request_key, job.inputs, [v.produced() for v in job.built])
-    to_place[job.name] = (job.request_key, True if options.use_cache else job.built)
+    to_place[job.name] = Placing(job.name, _variants_of(
+        cache, job.request_key, True if options.use_cache else job.built))
     result.variants += len(job.built)
     result.built += len(job.built)
 
@@ -529,6 +559,9 @@ def _generate_all(requests: list[Request], options: BuildOptions,
     At most a few surfaces per worker are queued ahead of the consumer, so the
     results waiting in memory do not grow with the number of surfaces.
     """
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
     if workers > 1 and len(requests) > 1 and "fork" in multiprocessing.get_all_start_methods():
         _warm_up(options)
         context = multiprocessing.get_context("fork")

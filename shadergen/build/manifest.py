@@ -3,12 +3,13 @@
 The manifest is `json.dumps(..., indent=2)` of {format, shadergen, variants, files}
 (the bytes are the same as that call's), but it is never built as one object: each
 surface contributes a block of variant entries and a block of file names, in
-manifest order.  A surface whose placement is as last time (same fingerprint, in
-the same place of the sequence) contributes the bytes it had in the last manifest,
-copied from that file by their recorded offsets; only changed surfaces are
-encoded.  Nothing is written while every surface so far is as last time, so a
-no-op build reads and writes nothing here; memory holds one surface's block at a
-time, so it stays flat in the size of the project.
+manifest order.  A surface whose placement is as last time (same fingerprint,
+wherever it was in the sequence: surfaces may come and go before it) contributes the
+bytes it had in the last manifest, copied from that file by their recorded offsets;
+only changed surfaces are encoded.  Nothing is written while every surface so far is
+as last time and in its place, so a no-op build reads and writes nothing here;
+memory holds one surface's block at a time, so it stays flat in the size of the
+project.
 """
 
 from __future__ import annotations
@@ -83,6 +84,7 @@ class ManifestWriter:
         self.path = path
         self.version = version
         self.previous = previous or []
+        self._by_name = {record[0]: record for record in self.previous}
         self._can_copy = previous is not None
         self.records: list[list] = []
         self._pending: list[int] = []        # unchanged so far: nothing written yet
@@ -98,16 +100,32 @@ class ManifestWriter:
         cannot be copied."""
         number = len(self.records)
         self.records.append([name, fingerprint, 0, 0, 0, 0])
-        old = self.previous[number] if number < len(self.previous) else None
-        same = old is not None and old[0] == name and old[1] == fingerprint
-        if same and not self._diverged:
+        if self._in_place(number, name, fingerprint) and not self._diverged:
             self._pending.append(number)
             return
         self._diverge()
-        if same and self._can_copy:
-            self._copy(number, old)
+        old = self._by_name.get(name)
+        if old is not None and old[1] == fingerprint and self._can_copy:
+            self._copy(number, old)  # also when surfaces before it came or went
         else:
             self._put(number, entry_block(entries()), files_block(files()))
+
+    def reusable(self, name: str, fingerprint: str) -> bool:
+        """Whether the surface that comes next, with this fingerprint, would have the
+        last manifest's blocks (`again` then adds it without its entries)."""
+        if self._in_place(len(self.records), name, fingerprint) and not self._diverged:
+            return True
+        old = self._by_name.get(name)
+        return old is not None and old[1] == fingerprint and self._can_copy
+
+    def _in_place(self, number: int, name: str, fingerprint: str) -> bool:
+        """The surface is where it was in the last manifest, with the same fingerprint."""
+        old = self.previous[number] if number < len(self.previous) else None
+        return old is not None and old[0] == name and old[1] == fingerprint
+
+    def again(self, name: str, fingerprint: str) -> None:
+        """The next surface, `reusable`: its blocks as in the last manifest."""
+        self.surface(name, fingerprint, _unavailable, _unavailable)
 
     def unchanged(self) -> bool:
         """Every surface as last time, in the same order, and no other."""
@@ -205,6 +223,10 @@ class ManifestWriter:
             if stream is not None:
                 stream.close()
         self._variants = self._files = self._old = None
+
+
+def _unavailable() -> list:
+    raise AssertionError("a reusable surface's blocks are copied, never encoded")
 
 
 def _umask() -> int:

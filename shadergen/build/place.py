@@ -5,10 +5,13 @@ a program owns its file, and the reflection of every other names that file.  A
 file is written only when its content changes (stat data first).  A variant
 placed before with the same owners for its programs keeps its recorded
 reflection hash: nothing is decoded or encoded.  Each surface's records live in
-its part of the build state (`state.py`), loaded when its turn comes and saved
-when it changed; the manifest is streamed by `manifest.py`.  Outputs of the last
-build that nothing produces now are removed just before the manifest is renamed
-into place, and only then.
+its part of the build state (`state.py`), loaded when its turn comes (unless the
+lookup loaded it already) and saved when it changed; the manifest is streamed by
+`manifest.py`.  A surface whose files all stat as its stamp says (`state.py`) is not
+placed at all: its programs' owners are registered again from the stamp, and its
+manifest blocks are the last manifest's, unless sharing moved or its blocks moved.
+Outputs of the last build that nothing produces now are removed just before the
+manifest is renamed into place, and only then.
 """
 
 from __future__ import annotations
@@ -17,11 +20,12 @@ import gc
 import json
 import os
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
 from shadergen.build.manifest import ManifestWriter
-from shadergen.build.state import BuildState, SurfaceState
+from shadergen.build.state import BuildState, Stamp, SurfaceState
 from shadergen.build.variant import BuiltVariant, Damaged, variant_order
 from shadergen.codegen.targets import TARGETS
 from shadergen.util.atomic import write_atomically
@@ -38,13 +42,23 @@ class Outcome(Protocol):
     written: int
 
 
-def place(surfaces: Sequence[tuple[str, Callable[[SurfaceState], list[BuiltVariant] | None]]],
-          out: Path, manifest_path: Path,
+@dataclass(slots=True)
+class Placing:
+    """One surface to place: how to get its variants given its part (None: its cache
+    record is gone), its part when the lookup loaded it, its stamp when nothing of it
+    changed."""
+
+    name: str
+    variants: Callable[[SurfaceState], list[BuiltVariant] | None]
+    part: SurfaceState | None = None
+    stamp: Stamp | None = None
+
+
+def place(surfaces: Sequence[Placing], out: Path, manifest_path: Path,
           state: BuildState, result: Outcome, write_manifest: bool,
           cancelled: Callable[[], None]) -> bool:
     """Place every surface's variants (in manifest order) and, when `write_manifest`,
-    the manifest; returns whether the manifest was written.  `surfaces`: each surface's
-    name and how to get its variants given its part (None: its cache record is gone)."""
+    the manifest; returns whether the manifest was written."""
     folder = os.path.abspath(out) + os.sep
     trusted = len(state.manifest) == 1 and state.index.matches(manifest_path, state.manifest[0])
     writer = ManifestWriter(manifest_path, __version__, state.surfaces if trusted else None)
@@ -52,8 +66,13 @@ def place(surfaces: Sequence[tuple[str, Callable[[SurfaceState], list[BuiltVaria
     stale: list[str] = []
     outputs: set[str] | None = None if trusted else set()  # to diff with an unknown manifest
     try:
-        for name, variants in sorted(surfaces, key=lambda s: s[0] + "/"):
-            placed = _place_surface(name, variants, folder, out, owners, state, result, writer)
+        for surface in sorted(surfaces, key=lambda s: s.name + "/"):
+            stamp = surface.stamp
+            if stamp is not None and writer.reusable(surface.name, stamp.fingerprint) and \
+                    _replay(stamp, owners, result):
+                writer.again(surface.name, stamp.fingerprint)
+                continue
+            placed = _place_surface(surface, folder, out, owners, state, result, writer)
             if placed is None:
                 write_manifest = False
                 continue
@@ -92,15 +111,40 @@ def place(surfaces: Sequence[tuple[str, Callable[[SurfaceState], list[BuiltVaria
     return True
 
 
-def _place_surface(name: str, variants_of: Callable[[SurfaceState], list[BuiltVariant] | None],
-                   folder: str, out: Path,
+def _replay(stamp: Stamp, owners: dict[str, str], result: Outcome) -> bool:
+    """Register the owners of an unchanged surface's programs as placing it would; False
+    (and nothing registered) when one of them is now owned by another file: sharing
+    moved, the surface is placed."""
+    added = []
+    shared = []
+    programs = iter(stamp.programs)
+    for key, own, chosen in zip(programs, programs, programs, strict=True):
+        owner = owners.get(key)
+        if owner is None:
+            owner = owners[key] = own
+            added.append(key)
+        if owner != chosen:
+            for key in added:
+                del owners[key]
+            return False
+        if owner != own:
+            shared.append((key, owner, own))
+    for key, owner, own in shared:
+        result.programs.setdefault(key, [owner]).append(own)
+    return True
+
+
+def _place_surface(surface: Placing, folder: str, out: Path,
                    owners: dict[str, str], state: BuildState, result: Outcome,
                    writer: ManifestWriter) -> tuple[SurfaceState, set[str]] | None:
     """One surface: its files written where they changed, its part renewed, its manifest
     block handed to the writer; None when a cache entry went bad under the build."""
-    part = state.part(name)
-    variants = variants_of(part)
+    name = surface.name
+    part = surface.part or state.part(name)
+    surface.part = None
+    variants = surface.variants(part)
     if variants is None:
+        state.restamp(name, None)
         result.diagnostics.append(Diagnostic.error(
             f"the cache record of {name} went away during the build: run the build again"))
         return None
@@ -123,6 +167,7 @@ def _place_surface(name: str, variants_of: Callable[[SurfaceState], list[BuiltVa
                     part.index.remember(path, digest)
                     result.written += 1
         except Damaged:
+            state.restamp(name, None)  # the next build looks it up through its part
             result.diagnostics.append(Diagnostic.error(
                 f"the cache entry of {variant.surface} ({variant.pass_name}, {variant.mesh}) "
                 "was damaged during the build; it is discarded: run the build again"))
@@ -142,7 +187,19 @@ def _place_surface(name: str, variants_of: Callable[[SurfaceState], list[BuiltVa
                        [v.produced() for v in variants]]
     part.index.prune()
     part.save()
+    request_key = variants[0].request_key if variants else ""
+    state.restamp(name, part.stamp(
+        request_key, fingerprint, sorted({f for v in variants for f in v.inputs}),
+        sorted(written), folder, _programs_placed(records), len(variants))
+        if request_key else None)
     return part, written
+
+
+def _programs_placed(records: dict[str, dict]) -> tuple[str, ...]:
+    """The stamp's programs: key, own file and owner of each, in placement order."""
+    return tuple(item for record in records.values()
+                 for program, owner in zip(record["programs"], record["owners"], strict=True)
+                 for item in (program[3], program[2], owner))
 
 
 def _entry(variant: BuiltVariant, stages: dict[str, str | None]) -> dict:

@@ -17,21 +17,35 @@ format Python reads; it is tied to the interpreter's version, which the file nam
 carries, so another Python just starts afresh).  One state folder per manifest
 path, so builds into different folders (or parts of one folder) sharing a cache
 keep apart.
+
+Why stamps: parts are too slow for the common case, a surface nothing touched (two
+part reads and ~30 stat calls through the index, ~0.8 ms).  The build-wide record
+also keeps, per surface, a *stamp*: its request key, the stat data of every file it
+read and wrote, folded into one digest, and what placing it registers (its programs'
+owners, its manifest fingerprint).  A surface whose files all stat as stamped is
+decided by one stat loop: its part is not loaded and it is not placed again.  Any
+difference (a touch, an edit, a deleted output) sends the surface down the part path,
+where content hashes decide.  A stamp is made only from the part's index entries, so
+it never trusts a file the index would hash: nothing modified within RACY_NS of the
+build's start ("racy git"), except the build's own writes.
 """
 
 from __future__ import annotations
 
+import hashlib
 import marshal
 import os
+import struct
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from shadergen.util.atomic import write_atomically
 from shadergen.util.hashing import StatIndex, combine
 
-FORMAT = "shadergen-state/2"
+FORMAT = "shadergen-state/3"
 _PYTHON = f"py{sys.version_info[0]}{sys.version_info[1]}"
 
 
@@ -41,6 +55,37 @@ def _read(path: Path) -> dict | None:
     except (OSError, ValueError, EOFError, TypeError):
         return None
     return data if isinstance(data, dict) and data.get("format") == FORMAT else None
+
+
+_SIGNATURE = struct.Struct("<QqqQ")  # size, mtime_ns, ctime_ns, inode: StatIndex's order
+
+
+class Stamp(NamedTuple):
+    """What decides that a surface is as the last build left it, and what placing it
+    again would register (`place.py` replays it)."""
+
+    request_key: str
+    fingerprint: str        # its manifest fingerprint (manifest.py)
+    digest: bytes           # of the stat data of `inputs` and of `outputs` under OUT
+    inputs: tuple[str, ...]   # files its variants read, as they name them
+    outputs: tuple[str, ...]  # files its placement wrote, relative to OUT
+    programs: tuple[str, ...]  # per program in placement order: key, own file, owner
+    variants: int
+
+
+def stat_digest(inputs: Iterable[bytes], outputs: Iterable[bytes]) -> bytes:
+    """One digest of packed stat data (`signature`), inputs first."""
+    return hashlib.blake2b(b"".join(inputs) + b"/" + b"".join(outputs),
+                           digest_size=16).digest()
+
+
+def signature(path: str) -> bytes:
+    """The file's stat data, packed (empty when it is missing)."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return b""
+    return _SIGNATURE.pack(st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino)
 
 
 @dataclass
@@ -67,6 +112,25 @@ class SurfaceState:
         return {name for record in self._loaded[0].values() for name, _ in record["wrote"]} \
             if self._loaded else set()
 
+    def stamp(self, request_key: str, fingerprint: str, inputs: Iterable[str],
+              outputs: Iterable[str], folder: str, programs: tuple[str, ...],
+              variants: int) -> Stamp | None:
+        """The surface's stamp from its index entries (`folder`: OUT, absolute, ending in a
+        separator); None when a file has none (racy, or missing): it is hashed next time."""
+        entries = self.index.entries
+        packed: list[list[bytes]] = [[], []]
+        inputs, outputs = tuple(inputs), tuple(outputs)
+        for names, prefix, out in ((inputs, "", packed[0]), (outputs, folder, packed[1])):
+            for name in names:
+                entry = entries.get(self.index.key(prefix + name))
+                if entry is None:
+                    return None
+                out.append(_SIGNATURE.pack(*entry[:4]))
+        # interned: marshal then writes each name once and loads it as one object
+        return Stamp(request_key, fingerprint, stat_digest(*packed), inputs,
+                     tuple(sys.intern(name) for name in outputs),
+                     tuple(sys.intern(item) for item in programs), variants)
+
     def save(self) -> None:
         """Write the part when it changed."""
         if self.path is None or (not self.index.changed and
@@ -88,7 +152,10 @@ class BuildState:
     # per surface placed last time, in manifest order: [name, fingerprint, where its
     # variants and files are in the manifest (byte offsets: start, end, start, end)]
     surfaces: list[list] = field(default_factory=list)
+    stamps: dict[str, Stamp] = field(default_factory=dict)  # surface name -> its stamp
     _loaded: tuple = ()
+    _stamped: bool = False  # a stamp was set or dropped
+    _seen: dict[str, bytes] = field(default_factory=dict)  # this run: input -> signature
 
     @classmethod
     def load(cls, cache_folder: Path | None, manifest: Path) -> BuildState:
@@ -98,10 +165,43 @@ class BuildState:
         data = _read(path / "build")
         if data is None or not isinstance(data.get("files"), dict):
             return cls(path)
+        try:
+            stamps = {name: Stamp(*stamp) for name, stamp in data["stamps"].items()}
+        except (TypeError, AttributeError, KeyError):
+            stamps = {}
         state = cls(path, StatIndex(data["files"]), list(data["manifest"]),
-                    list(data["surfaces"]))
+                    list(data["surfaces"]), stamps)
         state._loaded = (list(state.manifest), list(state.surfaces))
         return state
+
+    def unchanged(self, surface: str, request_key: str, folder: str) -> Stamp | None:
+        """The surface's stamp when its key is `request_key` and every file it read and
+        wrote stats as stamped (`folder`: OUT, absolute, ending in a separator)."""
+        stamp = self.stamps.get(surface)
+        if stamp is None or stamp.request_key != request_key:
+            return None
+        seen = self._seen
+        inputs = []
+        for name in stamp.inputs:  # an include many surfaces read is looked at once
+            found = seen.get(name)
+            if found is None:
+                found = seen[name] = signature(name)
+            inputs.append(found)
+        if stat_digest(inputs, [signature(folder + name) for name in stamp.outputs]) \
+                != stamp.digest:
+            return None
+        return stamp
+
+    def restamp(self, surface: str, stamp: Stamp | None) -> None:
+        """Keep the surface's new stamp (None: it has none)."""
+        if self.path is None:
+            return
+        if stamp is None:
+            if self.stamps.pop(surface, None) is not None:
+                self._stamped = True
+        elif self.stamps.get(surface) != stamp:
+            self.stamps[surface] = stamp
+            self._stamped = True
 
     def part(self, surface: str) -> SurfaceState:
         """The surface's part as the last build left it (empty when there is none)."""
@@ -124,13 +224,16 @@ class BuildState:
             return
         for surface in surfaces:
             (self.path / f"{surface}.part").unlink(missing_ok=True)
+            self.restamp(surface, None)
 
     def save(self) -> None:
         """Write the build-wide record when it changed (a no-op build writes nothing)."""
         if self.path is None:
             return
-        if not self.index.changed and self._loaded == (self.manifest, self.surfaces):
+        if not self.index.changed and not self._stamped and \
+                self._loaded == (self.manifest, self.surfaces):
             return
         write_atomically(self.path / "build", marshal.dumps(
             {"format": FORMAT, "files": self.index.entries, "manifest": self.manifest,
-             "surfaces": self.surfaces}))
+             "surfaces": self.surfaces,
+             "stamps": {name: tuple(stamp) for name, stamp in self.stamps.items()}}))

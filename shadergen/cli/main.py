@@ -31,17 +31,29 @@ from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
 from shadergen.util.version import __version__
 
 COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bake, bench)
+_ALSO = {"print": check}  # commands a module adds beside the one it is named after
 
 
-def _build_parser() -> argparse.ArgumentParser:
+def _build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; when `argv` names a command, with that command's subparser only:
+    adding them all imports every benchmark, which took longer than a no-op build."""
     parser = ArgumentParser(prog="shadergen", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"shadergen {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND",
                                      parser_class=ArgumentParser)
     commands.required = True
+    named = _named(sys.argv[1:] if argv is None else argv)
     for command in COMMANDS:
-        command.add_parser(commands)
+        if named is None or command is named:
+            command.add_parser(commands)
     return parser
+
+
+def _named(argv: Sequence[str]):
+    """The module of the command `argv` starts with (None: no command, or an unknown one)."""
+    first = next((word for word in argv if not word.startswith("-")), None)
+    by_name = {module.__name__.rsplit(".", 1)[1]: module for module in COMMANDS}
+    return by_name.get(first) or _ALSO.get(first) if first is not None else None
 
 
 def _with_deep_stack(function: Callable[[], int]) -> int:
@@ -93,7 +105,7 @@ _STACK_BYTES = 1024 * 1024 * 1024
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = _build_parser().parse_args(argv)
+    args = _build_parser(argv).parse_args(argv)
     run: Callable[[argparse.Namespace], int] = args.run
     try:
         return _with_deep_stack(lambda: run(args))

@@ -15,10 +15,13 @@ import itertools
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from shadergen.frontend import ast
 from shadergen.util.diagnostics import Diagnostic, Note
 from shadergen.util.source import Location, Span
+
+if TYPE_CHECKING:  # the AST is loaded only when a Keywords block is read: a build that finds
+    from shadergen.frontend import ast  # everything in its cache loads no compiler module
 
 NONE = "_"
 MAX_COMBINATIONS = 256  # more is a diagnostic: a build of every combination would explode
@@ -80,12 +83,14 @@ def declared_keywords(text: str) -> Keywords:
     """The keyword sets a surface's text declares, read without preprocessing it (which
     needs a combination first): its one `Keywords` block, comments aside.  A block that
     does not parse gives none here; checking the surface reports it."""
-    from shadergen.frontend.parse import parse
-    from shadergen.util.diagnostics import CompileError
-
+    if "Keywords" not in text:
+        return Keywords()
     found = _BLOCK.search(_COMMENTS.sub(" ", text))
     if found is None:
         return Keywords()
+    from shadergen.frontend.parse import parse
+    from shadergen.util.diagnostics import CompileError
+
     try:
         keywords, problems = keyword_sets(parse(found.group(0)))
     except CompileError:
@@ -111,6 +116,8 @@ def defines(combination: Sequence[str]) -> dict[str, str]:
 
 def keyword_sets(unit: ast.TranslationUnit) -> tuple[Keywords, list[Diagnostic]]:
     """The surface's keyword sets and what is wrong with its `Keywords` block."""
+    from shadergen.frontend import ast
+
     blocks = [d for d in unit.decls if isinstance(d, ast.KeywordsBlock)]
     problems: list[Diagnostic] = []
     if not blocks:

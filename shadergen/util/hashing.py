@@ -82,7 +82,8 @@ class StatIndex:
         self._cwd = os.getcwd()
         self._seen: dict[str, str | None] = {}  # this run: absolute path -> hash
 
-    def _key(self, path: str | Path) -> str:
+    def key(self, path: str | Path) -> str:
+        """The file's entry name: its absolute, normal path."""
         name = os.fspath(path)
         if name.startswith("/") and "/." not in name and "//" not in name:
             return name  # absolute and normal already (the build's own output paths)
@@ -91,7 +92,7 @@ class StatIndex:
     def file_hash(self, path: str | Path, share: bool = True) -> str | None:
         """The file's hash; `share`: let the other indexes of this run reuse the lookup
         (a file several of them read; outputs, looked at by one surface, are not)."""
-        key = self._key(path)
+        key = self.key(path)
         if key in self._seen:
             return self._seen[key]
         digest = self._seen[key] = self._hash(key, share)
@@ -130,7 +131,7 @@ class StatIndex:
 
     def remember(self, path: str | Path, digest: str) -> None:
         """A file this build just wrote (or read whole) with content hashing to `digest`."""
-        key = self._key(path)
+        key = self.key(path)
         signature = _signature(key)
         self._seen[key] = digest if signature is not None else None
         if signature is not None and self.entries.get(key) != [*signature, digest]:
