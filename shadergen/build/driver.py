@@ -194,8 +194,10 @@ def generate_with_inputs(path: str | Path, passes, meshes: Sequence[str],
     return variants, diagnostics, checked.files
 
 
-def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Request]:
-    """One request per surface, or per keyword combination of a surface with Keywords."""
+def requests_for(paths: Sequence[str | Path], options: BuildOptions,
+                 state: BuildState | None = None) -> list[Request]:
+    """One request per surface, or per keyword combination of a surface with Keywords
+    (`state`: the build's, which recalls the Keywords blocks of files unchanged)."""
     from shadergen.build.scene import surface_keywords
 
     out = []
@@ -204,7 +206,8 @@ def requests_for(paths: Sequence[str | Path], options: BuildOptions) -> list[Req
                           tuple(options.meshes or MESH_TYPE_NAMES), bool(options.passes), (),
                           tuple(str(d) for d in options.include_dirs),
                           tuple(sorted(options.defines.items())))
-        found = surface_keywords(Path(p), options.include_dirs, dict(options.defines))
+        found = surface_keywords(Path(p)) if state is None else \
+            state.declared_keywords(Path(p), surface_keywords)
         if options.keywords is not None:  # the CLI checked them (chosen_keywords)
             out.append(dataclasses.replace(request, keywords=found.resolve(options.keywords)))
         else:
@@ -265,11 +268,11 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
            requests: Sequence[Request] | None, extra_inputs: Sequence[Path]) -> BuildResult:
     start = time.perf_counter()
     result = BuildResult()
-    requests = list(requests) if requests is not None else requests_for(paths, options)
     cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
     with _without_gc():
         state = BuildState.load(cache.folder if options.use_cache else None,
                                 options.manifest_path)
+    requests = list(requests) if requests is not None else requests_for(paths, options, state)
     roots = [*options.template_dirs, data_dir("templates")]
     templates = tree_hash(roots, state.index.file_hash)
     result.inputs |= {str(p) for root in roots if root.is_dir()

@@ -27,7 +27,9 @@ decided by one stat loop: its part is not loaded and it is not placed again.  An
 difference (a touch, an edit, a deleted output) sends the surface down the part path,
 where content hashes decide.  A stamp is made only from the part's index entries, so
 it never trusts a file the index would hash: nothing modified within RACY_NS of the
-build's start ("racy git"), except the build's own writes.
+build's start ("racy git"), except the build's own writes.  The record also keeps
+the keyword sets each surface file declared (its Keywords block), under the file's
+stat data, so that listing a project's requests reads no surface file either.
 """
 
 from __future__ import annotations
@@ -37,11 +39,12 @@ import marshal
 import os
 import struct
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from shadergen.semantics.keywords import Keywords, KeywordSet
 from shadergen.util.atomic import write_atomically
 from shadergen.util.hashing import StatIndex, combine
 
@@ -153,9 +156,12 @@ class BuildState:
     # variants and files are in the manifest (byte offsets: start, end, start, end)]
     surfaces: list[list] = field(default_factory=list)
     stamps: dict[str, Stamp] = field(default_factory=dict)  # surface name -> its stamp
+    # surface file -> [its signature, the names of each keyword set it declares]
+    keywords: dict[str, list] = field(default_factory=dict)
     _loaded: tuple = ()
     _stamped: bool = False  # a stamp was set or dropped
     _seen: dict[str, bytes] = field(default_factory=dict)  # this run: input -> signature
+    _declared: dict[str, list] = field(default_factory=dict)  # this run's `keywords`
 
     @classmethod
     def load(cls, cache_folder: Path | None, manifest: Path) -> BuildState:
@@ -167,11 +173,12 @@ class BuildState:
             return cls(path)
         try:
             stamps = {name: Stamp(*stamp) for name, stamp in data["stamps"].items()}
-        except (TypeError, AttributeError, KeyError):
-            stamps = {}
+            keywords = dict(data["keywords"])
+        except (TypeError, AttributeError, KeyError, ValueError):
+            stamps, keywords = {}, {}
         state = cls(path, StatIndex(data["files"]), list(data["manifest"]),
-                    list(data["surfaces"]), stamps)
-        state._loaded = (list(state.manifest), list(state.surfaces))
+                    list(data["surfaces"]), stamps, keywords)
+        state._loaded = (list(state.manifest), list(state.surfaces), keywords)
         return state
 
     def unchanged(self, surface: str, request_key: str, folder: str) -> Stamp | None:
@@ -180,17 +187,32 @@ class BuildState:
         stamp = self.stamps.get(surface)
         if stamp is None or stamp.request_key != request_key:
             return None
-        seen = self._seen
-        inputs = []
-        for name in stamp.inputs:  # an include many surfaces read is looked at once
-            found = seen.get(name)
-            if found is None:
-                found = seen[name] = signature(name)
-            inputs.append(found)
+        inputs = [self._signature(name) for name in stamp.inputs]
         if stat_digest(inputs, [signature(folder + name) for name in stamp.outputs]) \
                 != stamp.digest:
             return None
         return stamp
+
+    def _signature(self, name: str) -> bytes:
+        """An input's signature, looked at once per run (an include many surfaces read)."""
+        found = self._seen.get(name)
+        if found is None:
+            found = self._seen[name] = signature(name)
+        return found
+
+    def declared_keywords(self, path: Path, read: Callable[[Path], Keywords]) -> Keywords:
+        """The keyword sets the surface file declares: as recorded while it stats the same,
+        else `read` from it (and recorded unless it was modified within RACY_NS)."""
+        name = str(path)
+        found = self._signature(name)
+        known = self.keywords.get(name)
+        if known is not None and known[0] == found and found:
+            self._declared[name] = known
+            return Keywords(tuple(KeywordSet(tuple(names)) for names in known[1]))
+        keywords = read(path)
+        if found and _SIGNATURE.unpack(found)[1] < self.index.racy_after:
+            self._declared[name] = [found, [list(s.names) for s in keywords.sets]]
+        return keywords
 
     def restamp(self, surface: str, stamp: Stamp | None) -> None:
         """Keep the surface's new stamp (None: it has none)."""
@@ -230,10 +252,13 @@ class BuildState:
         """Write the build-wide record when it changed (a no-op build writes nothing)."""
         if self.path is None:
             return
+        if self._declared:  # requests were listed here: keep the files this run listed
+            self.keywords = self._declared
         if not self.index.changed and not self._stamped and \
-                self._loaded == (self.manifest, self.surfaces):
+                self._loaded == (self.manifest, self.surfaces, self.keywords):
             return
         write_atomically(self.path / "build", marshal.dumps(
             {"format": FORMAT, "files": self.index.entries, "manifest": self.manifest,
              "surfaces": self.surfaces,
-             "stamps": {name: tuple(stamp) for name, stamp in self.stamps.items()}}))
+             "stamps": {name: tuple(stamp) for name, stamp in self.stamps.items()},
+             "keywords": self.keywords}))

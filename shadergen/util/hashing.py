@@ -82,6 +82,11 @@ class StatIndex:
         self._cwd = os.getcwd()
         self._seen: dict[str, str | None] = {}  # this run: absolute path -> hash
 
+    @property
+    def racy_after(self) -> int:
+        """Files modified at or after this time (ns) are not recorded: they are racy."""
+        return self._racy_after
+
     def key(self, path: str | Path) -> str:
         """The file's entry name: its absolute, normal path."""
         name = os.fspath(path)
