@@ -118,6 +118,11 @@ class ManifestWriter:
         old = self._by_name.get(name)
         return old is not None and old[1] == fingerprint and self._can_copy
 
+    def in_order(self, name: str, fingerprint: str) -> bool:
+        """Every surface so far, and this next one, as in the last manifest and in its
+        place (nothing is written yet)."""
+        return not self._diverged and self._in_place(len(self.records), name, fingerprint)
+
     def _in_place(self, number: int, name: str, fingerprint: str) -> bool:
         """The surface is where it was in the last manifest, with the same fingerprint."""
         old = self.previous[number] if number < len(self.previous) else None

@@ -19,7 +19,7 @@ from __future__ import annotations
 import gc
 import json
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -65,11 +65,23 @@ def place(surfaces: Sequence[Placing], out: Path, manifest_path: Path,
     owners: dict[str, str] = {}
     stale: list[str] = []
     outputs: set[str] | None = None if trusted else set()  # to diff with an unknown manifest
+    # unchanged surfaces in their places, all before them too: the owners of their programs
+    # are as last time, registered only once a surface that is not comes (a no-op never)
+    deferred: list[tuple[str, Stamp]] = []
     try:
         for surface in sorted(surfaces, key=lambda s: s.name + "/"):
             stamp = surface.stamp
+            if stamp is not None and writer.in_order(surface.name, stamp.fingerprint):
+                writer.again(surface.name, stamp.fingerprint)
+                _count_shared(surface.name, stamp, result)
+                deferred.append((surface.name, stamp))
+                continue
+            for name, earlier in deferred:
+                for key, _, owner in earlier.programs(name):
+                    owners.setdefault(key, owner)
+            deferred = []
             if stamp is not None and writer.reusable(surface.name, stamp.fingerprint) and \
-                    _replay(stamp, owners, result):
+                    _replay(surface.name, stamp, owners, result):
                 writer.again(surface.name, stamp.fingerprint)
                 continue
             placed = _place_surface(surface, folder, out, owners, state, result, writer)
@@ -111,14 +123,22 @@ def place(surfaces: Sequence[Placing], out: Path, manifest_path: Path,
     return True
 
 
-def _replay(stamp: Stamp, owners: dict[str, str], result: Outcome) -> bool:
+def _count_shared(name: str, stamp: Stamp, result: Outcome) -> None:
+    """The programs of an unchanged surface that another file owns, as placing it would
+    count them (owners as last time)."""
+    if any(stamp.owners):
+        for key, own, owner in stamp.programs(name):
+            if owner != own:
+                result.programs.setdefault(key, [owner]).append(own)
+
+
+def _replay(name: str, stamp: Stamp, owners: dict[str, str], result: Outcome) -> bool:
     """Register the owners of an unchanged surface's programs as placing it would; False
     (and nothing registered) when one of them is now owned by another file: sharing
     moved, the surface is placed."""
     added = []
     shared = []
-    programs = iter(stamp.programs)
-    for key, own, chosen in zip(programs, programs, programs, strict=True):
+    for key, own, chosen in stamp.programs(name):
         owner = owners.get(key)
         if owner is None:
             owner = owners[key] = own
@@ -189,17 +209,17 @@ def _place_surface(surface: Placing, folder: str, out: Path,
     part.save()
     request_key = variants[0].request_key if variants else ""
     state.restamp(name, part.stamp(
-        request_key, fingerprint, sorted({f for v in variants for f in v.inputs}),
+        name, request_key, fingerprint, sorted({f for v in variants for f in v.inputs}),
         sorted(written), folder, _programs_placed(records), len(variants))
         if request_key else None)
     return part, written
 
 
-def _programs_placed(records: dict[str, dict]) -> tuple[str, ...]:
+def _programs_placed(records: dict[str, dict]) -> Iterator[tuple[str, str, str]]:
     """The stamp's programs: key, own file and owner of each, in placement order."""
-    return tuple(item for record in records.values()
-                 for program, owner in zip(record["programs"], record["owners"], strict=True)
-                 for item in (program[3], program[2], owner))
+    for record in records.values():
+        for program, owner in zip(record["programs"], record["owners"], strict=True):
+            yield program[3], program[2], owner
 
 
 def _entry(variant: BuiltVariant, stages: dict[str, str | None]) -> dict:

@@ -39,7 +39,7 @@ import marshal
 import os
 import struct
 import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -65,15 +65,29 @@ _SIGNATURE = struct.Struct("<QqqQ")  # size, mtime_ns, ctime_ns, inode: StatInde
 
 class Stamp(NamedTuple):
     """What decides that a surface is as the last build left it, and what placing it
-    again would register (`place.py` replays it)."""
+    again would register (`place.py` replays it).  Kept for every surface in memory,
+    so names are relative to the surface's folder and interned: the same few names
+    recur in every surface (`gbuffer.static.json`), held once."""
 
     request_key: str
     fingerprint: str        # its manifest fingerprint (manifest.py)
-    digest: bytes           # of the stat data of `inputs` and of `outputs` under OUT
+    digest: bytes           # of the stat data of `inputs` and of `outputs`
     inputs: tuple[str, ...]   # files its variants read, as they name them
-    outputs: tuple[str, ...]  # files its placement wrote, relative to OUT
-    programs: tuple[str, ...]  # per program in placement order: key, own file, owner
+    outputs: tuple[str, ...]  # files its placement wrote, in OUT/<surface>/
+    # per program, in placement order: its key (all in one string, space-separated),
+    # its own file (in OUT/<surface>/) and the file that owns it ("": its own)
+    keys: str
+    owns: tuple[str, ...]
+    owners: tuple[str, ...]
     variants: int
+
+    def programs(self, surface: str) -> Iterator[tuple[str, str, str]]:
+        """(key, own file, owner) of each program, in placement order, relative to OUT."""
+        prefix = surface + "/"
+        keys = self.keys.split(" ") if self.keys else []
+        for key, own, owner in zip(keys, self.owns, self.owners, strict=True):
+            own = prefix + own
+            yield key, own, owner or own
 
 
 def stat_digest(inputs: Iterable[bytes], outputs: Iterable[bytes]) -> bytes:
@@ -115,24 +129,36 @@ class SurfaceState:
         return {name for record in self._loaded[0].values() for name, _ in record["wrote"]} \
             if self._loaded else set()
 
-    def stamp(self, request_key: str, fingerprint: str, inputs: Iterable[str],
-              outputs: Iterable[str], folder: str, programs: tuple[str, ...],
-              variants: int) -> Stamp | None:
-        """The surface's stamp from its index entries (`folder`: OUT, absolute, ending in a
-        separator); None when a file has none (racy, or missing): it is hashed next time."""
+    def stamp(self, surface: str, request_key: str, fingerprint: str, inputs: Iterable[str],
+              outputs: Iterable[str], folder: str,
+              programs: Iterable[tuple[str, str, str]], variants: int) -> Stamp | None:
+        """The surface's stamp from its index entries (`outputs` and `programs`' files:
+        relative to `folder`, OUT, absolute, ending in a separator); None when a file has
+        no entry (racy, or missing): it is hashed next time."""
         entries = self.index.entries
+        prefix = surface + "/"
+        inputs = tuple(inputs)
+        outputs = tuple(outputs)
+        if not all(name.startswith(prefix) for name in outputs):
+            return None
         packed: list[list[bytes]] = [[], []]
-        inputs, outputs = tuple(inputs), tuple(outputs)
-        for names, prefix, out in ((inputs, "", packed[0]), (outputs, folder, packed[1])):
+        for names, under, out in ((inputs, "", packed[0]), (outputs, folder, packed[1])):
             for name in names:
-                entry = entries.get(self.index.key(prefix + name))
+                entry = entries.get(self.index.key(under + name))
                 if entry is None:
                     return None
                 out.append(_SIGNATURE.pack(*entry[:4]))
+        keys, owns, owners = [], [], []
+        for key, own, owner in programs:
+            if not own.startswith(prefix) or " " in key:
+                return None
+            keys.append(key)
+            owns.append(sys.intern(own[len(prefix):]))
+            owners.append("" if owner == own else owner)
         # interned: marshal then writes each name once and loads it as one object
         return Stamp(request_key, fingerprint, stat_digest(*packed), inputs,
-                     tuple(sys.intern(name) for name in outputs),
-                     tuple(sys.intern(item) for item in programs), variants)
+                     tuple(sys.intern(name[len(prefix):]) for name in outputs),
+                     " ".join(keys), tuple(owns), tuple(owners), variants)
 
     def save(self) -> None:
         """Write the part when it changed."""
@@ -188,7 +214,8 @@ class BuildState:
         if stamp is None or stamp.request_key != request_key:
             return None
         inputs = [self._signature(name) for name in stamp.inputs]
-        if stat_digest(inputs, [signature(folder + name) for name in stamp.outputs]) \
+        under = folder + surface + "/"
+        if stat_digest(inputs, [signature(under + name) for name in stamp.outputs]) \
                 != stamp.digest:
             return None
         return stamp
