@@ -449,3 +449,20 @@ def test_a_surface_added_before_the_others_leaves_their_blocks_copied(work, monk
     variants = [v["surface"] for v in json.loads(_manifest(work))["variants"]]
     assert placed.calls == variants.count("aaa") > 0
     assert _outputs(work / "out") == _cold(work, "aaa.surf.hlsl", *SURFACES)
+
+
+def test_a_cache_entry_gone_under_a_stamp_is_rebuilt_by_the_next_build(work, capsys):
+    """Deleting the cache entries of a stamped surface goes unseen while its outputs are
+    intact; when sharing then moves onto it (its twin is dropped) the build says so, and
+    the next one, without its stamp, rebuilds it."""
+    shutil.copy(work / "seed.surf.hlsl", work / "twin.surf.hlsl")
+    _age(work / "twin.surf.hlsl")
+    assert _build("seed.surf.hlsl", "twin.surf.hlsl") == 0
+    for variant in json.loads(_manifest(work))["variants"]:
+        if variant["surface"] == "twin":
+            shutil.rmtree(work / "out" / ".shadergen-cache" / "entries" / variant["key"])
+    assert _build("seed.surf.hlsl", "twin.surf.hlsl") == 0
+    assert _build("twin.surf.hlsl") == 1
+    assert "run the build again" in capsys.readouterr().err
+    assert _build("twin.surf.hlsl") == 0
+    assert _outputs(work / "out") == _cold(work, "twin.surf.hlsl")
