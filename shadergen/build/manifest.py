@@ -93,6 +93,7 @@ class ManifestWriter:
         self._files: IO[bytes] | None = None
         self._temporary = ""
         self._old: IO[bytes] | None = None
+        self._run: list | None = None  # blocks to copy: [start, end, start, end, surfaces]
 
     def surface(self, name: str, fingerprint: str, entries, files) -> None:
         """One surface's turn, in manifest order.  `entries` and `files` are callables
@@ -140,6 +141,7 @@ class ManifestWriter:
         """Complete the temporary file; returns its SHA-256.  `commit` renames it over the
         manifest, `discard` removes it."""
         self._diverge()
+        self._flush()
         assert self._variants is not None and self._files is not None
         out = self._variants
         if any(r[2] != r[3] for r in self.records):
@@ -201,15 +203,46 @@ class ManifestWriter:
         self._pending = []
 
     def _copy(self, number: int, old: list) -> None:
+        """The surface's blocks from the last manifest.  Surfaces whose blocks follow one
+        another there, as they do here, are copied as one run (one read and write per
+        stream instead of one per surface)."""
+        run = self._run
+        if old[2] == old[3] or old[4] == old[5]:  # an empty block: no run across it
+            self._flush()
+            self._put(number, *(self._read(start, end) for start, end in (old[2:4], old[4:6])))
+            return
+        if run is not None and old[2] == run[1] + len(_SEPARATOR) and \
+                old[4] == run[3] + len(_SEPARATOR):
+            run[1], run[3] = old[3], old[5]
+            run[4].append((number, old))
+            return
+        self._flush()
+        self._run = [old[2], old[3], old[4], old[5], [(number, old)]]
+
+    def _flush(self) -> None:
+        """Copy the pending run of blocks, placing each surface's within it."""
+        run, self._run = self._run, None
+        if run is None:
+            return
+        assert self._variants is not None and self._files is not None
+        for stream, start, end, at in ((self._variants, run[0], run[1], 2),
+                                       (self._files, run[2], run[3], 4)):
+            if stream.tell() > (len(self._head()) if stream is self._variants else 0):
+                stream.write(_SEPARATOR)
+            base = stream.tell() - start
+            stream.write(self._read(start, end))
+            for number, old in run[4]:
+                self.records[number][at] = base + old[at]
+                self.records[number][at + 1] = base + old[at + 1]
+
+    def _read(self, start: int, end: int) -> bytes:
         if self._old is None:
             self._old = self.path.open("rb")
-        blocks = []
-        for start, end in ((old[2], old[3]), (old[4], old[5])):
-            self._old.seek(start)
-            blocks.append(self._old.read(end - start))
-        self._put(number, *blocks)
+        self._old.seek(start)
+        return self._old.read(end - start)
 
     def _put(self, number: int, variants: bytes, files: bytes) -> None:
+        self._flush()
         assert self._variants is not None and self._files is not None
         record = self.records[number]
         for stream, block, at in ((self._variants, variants, 2), (self._files, files, 4)):
