@@ -28,6 +28,7 @@ from shadergen.render.vct.settings import VctSettings, cone_axes
 from shadergen.render.vct.voxelize import VoxelGrid, grid_for, voxelize, voxelize_variants
 
 DIRECTIONS = ("PX", "NX", "PY", "NY", "PZ", "NZ")
+PACKED = ("X", "Y", "Z")
 MAX_LIGHTS = 8
 STAGES = ("voxelize_ms", "inject_ms", "mip_ms", "trace_ms")
 
@@ -75,14 +76,18 @@ class VctPipeline:
         self.base = self._volume(n)
         self.aniso = ([self._volume(n // 2) for _ in DIRECTIONS]
                       if settings.mips == "aniso" else [])
+        # the pairs +x/-x, +y/-y, +z/-z side by side along x, for the cone tracer
+        self.packed = ([self._volume(n // 2, 2) for _ in PACKED]
+                       if settings.mips == "aniso" else [])
 
     def _keep_made(self, made: Any) -> Any:
         self._keep.append(made)
         return made
 
-    def _volume(self, size: int) -> Any:
+    def _volume(self, size: int, across: int = 1) -> Any:
+        """size^3 (times `across` along x) rgba32f with mips, trilinear, clamped to edge."""
         ctx = self.ctx
-        volume = self._keep_made(ctx.texture3d((size, size, size), 4, dtype="f4"))
+        volume = self._keep_made(ctx.texture3d((size * across, size, size), 4, dtype="f4"))
         volume.build_mipmaps()  # allocates every level; the compute passes fill them
         volume.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
         volume.repeat_x = volume.repeat_y = volume.repeat_z = False
@@ -186,6 +191,20 @@ class VctPipeline:
                 {"FROM_BASE": int(first)}, self.translator)
             size, level = size // 2, level + 1
 
+    def pack(self, keep: list[Any]) -> None:
+        """Every level of the six directional volumes into the three packed ones."""
+        if not self.packed:
+            return
+        size, level = self.settings.voxels // 2, 0
+        sources = {f"volume{d}": v for d, v in zip(DIRECTIONS, self.aniso, strict=True)}
+        while size >= 1:
+            targets = {f"packed{a}": (v, level, "rgba32f")
+                       for a, v in zip(PACKED, self.packed, strict=True)}
+            run(self.ctx, "pack.cs.hlsl", (size, size, size),
+                self._buffer([(size, level)], keep), sources, targets,
+                translator=self.translator)
+            size, level = size // 2, level + 1
+
     def trace(self, frame: FrameBuffers, keep: list[Any]) -> tuple[np.ndarray, np.ndarray]:
         s, grid = self.settings, self.grid
         height, width = frame.depth.shape
@@ -207,10 +226,12 @@ class VctPipeline:
                 *_rows(np.linalg.inv(frame.camera.view_proj)), *axes]
         textures: dict[str, Any] = {"depthTex": depth, "gbufferTex": gbuffer,
                                     "baseVolume": self.base}
-        volumes = self.aniso or [self.base] * len(DIRECTIONS)
-        textures.update({f"volume{d}": v for d, v in zip(DIRECTIONS, volumes, strict=True)})
+        if self.packed:
+            self.pack(keep)
+            textures.update({f"packed{a}": v for a, v in zip(PACKED, self.packed, strict=True)})
         run(self.ctx, "trace.cs.hlsl", (*trace_size, 1), self._buffer(rows, keep), textures,
-            {"traced": (traced, 0, "rgba32f")}, translator=self.translator)
+            {"traced": (traced, 0, "rgba32f")}, {"ANISO": int(bool(self.packed))},
+            self.translator)
         full = self.ctx.texture((width, height), 4, dtype="f4")
         keep.append(full)
         rows = [(width, height, *trace_size), (frame.near, frame.far, scale,

@@ -11,10 +11,14 @@
 
 #define MAX_CONES 32
 
+#ifndef ANISO
+#define ANISO 1
+#endif
+
 cbuffer TraceConstants : register(b0)
 {
     float4 volumeMin;    // xyz the volume's lowest corner, w voxel size
-    float4 volumeInfo;   // x N, y aniso levels above the base (0: isotropic chain), z levels, w anisotropic (1) or not
+    float4 volumeInfo;   // x N, y aniso levels above the base (0: isotropic chain), z levels, w unused
     float4 traceInfo;    // x trace width, y trace height, z full width, w full height
     float4 coneInfo;     // x cones, y tan(half aperture), z largest distance, w AO distance
     float4 marchInfo;    // x step (of the diameter), y start offset (voxels), z resolution divisor, w footprint limit
@@ -28,67 +32,111 @@ cbuffer TraceConstants : register(b0)
 Texture2D<float> depthTex : register(t0);
 Texture2D<float4> gbufferTex : register(t1);
 Texture3D<float4> baseVolume : register(t2);
-Texture3D<float4> volumePX : register(t3);
-Texture3D<float4> volumeNX : register(t4);
-Texture3D<float4> volumePY : register(t5);
-Texture3D<float4> volumeNY : register(t6);
-Texture3D<float4> volumePZ : register(t7);
-Texture3D<float4> volumeNZ : register(t8);
+#if ANISO
+Texture3D<float4> packedX : register(t3);  // +x beside -x along x (pack.cs.hlsl)
+Texture3D<float4> packedY : register(t4);
+Texture3D<float4> packedZ : register(t5);
+#endif
 SamplerState samplerVolume : register(s0);
 RWTexture2D<float4> traced : register(u0);
 
-float4 anisotropic(float3 uvw, float3 direction, float lod)
+#if ANISO
+// The three directional volumes facing a cone, weighted by its direction's squared
+// components; `side` is 0 (+) or 0.5 (-) per axis: the half of each packed texture.  x is
+// clamped to the half's outer texel centres at the coarser of the two levels blended, so
+// filtering never reaches into the other half (the clamp to edge of separate volumes).
+float4 anisotropic(float3 uvw, float3 weight, float3 side, float lod)
 {
-    float3 weight = direction * direction;
-    float4 x = direction.x > 0.0f ? volumePX.SampleLevel(samplerVolume, uvw, lod)
-                                  : volumeNX.SampleLevel(samplerVolume, uvw, lod);
-    float4 y = direction.y > 0.0f ? volumePY.SampleLevel(samplerVolume, uvw, lod)
-                                  : volumeNY.SampleLevel(samplerVolume, uvw, lod);
-    float4 z = direction.z > 0.0f ? volumePZ.SampleLevel(samplerVolume, uvw, lod)
-                                  : volumeNZ.SampleLevel(samplerVolume, uvw, lod);
+    float size = max(volumeInfo.x * 0.5f * exp2(-ceil(lod)), 1.0f);
+    float edge = 0.5f / size;
+    float u = clamp(uvw.x, edge, 1.0f - edge) * 0.5f;
+    float4 x = packedX.SampleLevel(samplerVolume, float3(u + side.x, uvw.yz), lod);
+    float4 y = packedY.SampleLevel(samplerVolume, float3(u + side.y, uvw.yz), lod);
+    float4 z = packedZ.SampleLevel(samplerVolume, float3(u + side.z, uvw.yz), lod);
     return weight.x * x + weight.y * y + weight.z * z;
 }
+#endif
 
-float4 sampleVolume(float3 uvw, float3 direction, float lod)
+// The mip level of the sample at distance `t` and the cone's diameter there (the step
+// follows the diameter).  The footprint is kept below `footprint` times the sample's
+// height over the surface: a coarser one would filter in the surface's own voxels
+// (self-illumination, the classic VCT artefact on the floor under a cone).
+float levelAt(float t, float rise, out float diameter)
 {
-    if (volumeInfo.w < 0.5f || lod <= 0.0f)
-        return baseVolume.SampleLevel(samplerVolume, uvw, lod);
-    if (lod < 1.0f)
-        return lerp(baseVolume.SampleLevel(samplerVolume, uvw, 0.0f),
-                    anisotropic(uvw, direction, 0.0f), lod);
-    return anisotropic(uvw, direction, lod - 1.0f);
+    float voxel = volumeMin.w;
+    diameter = max(voxel, 2.0f * t * coneInfo.y);
+    float height = voxel * marchInfo.y + t * rise;
+    return log2(max(voxel, min(diameter, height * marchInfo.w)) / voxel);
+}
+
+float3 volumeCoordinate(float3 origin, float3 direction, float t)
+{
+    return (origin + direction * t - volumeMin.xyz) / (volumeInfo.x * volumeMin.w);
+}
+
+bool outside(float3 uvw)
+{
+    return any(uvw < 0.0f) || any(uvw > 1.0f);
+}
+
+// Front-to-back compositing of one premultiplied sample at distance t.
+void composite(float4 s, float t, inout float3 light, inout float alpha, inout float occlusion)
+{
+    light += (1.0f - alpha) * s.rgb;
+    if (t < coneInfo.w)
+        occlusion += (1.0f - alpha) * s.a;
+    alpha += (1.0f - alpha) * s.a;
 }
 
 // (rgb light, a occlusion) of one cone from `origin` along unit `direction`, `rise` its
-// cosine to the normal.  The footprint (mip level) is also kept below `footprint` times
-// the sample's height over the surface: a coarser one would filter in the surface's own
-// voxels (self-illumination, the classic VCT artefact on the floor under a cone).
+// cosine to the normal.  Marching is branch-free per step: llvmpipe runs both sides of
+// every branch, so the steps below level 1 (the base volume blended into the directional
+// ones) have a loop of their own and the rest sample only the directional volumes.
 float4 cone(float3 origin, float3 direction, float rise)
 {
-    float voxel = volumeMin.w;
-    float extent = volumeInfo.x * voxel;
     float maxLod = volumeInfo.z - 1.0f;
     float3 light = float3(0.0f, 0.0f, 0.0f);
     float alpha = 0.0f;
     float occlusion = 0.0f;
-    float t = voxel;
-    for (int step = 0; step < 256; ++step)
+    float t = volumeMin.w;
+    float diameter = 0.0f;
+    bool inside = true;
+    int step = 0;
+#if ANISO
+    float3 weight = direction * direction;
+    float3 side = float3(direction.x < 0.0f ? 0.5f : 0.0f, direction.y < 0.0f ? 0.5f : 0.0f,
+                         direction.z < 0.0f ? 0.5f : 0.0f);
+    for (; step < 256; ++step)
     {
-        if (alpha >= 0.98f || t > coneInfo.z)
+        float lod = levelAt(t, rise, diameter);
+        if (lod >= 1.0f || alpha >= 0.98f || t > coneInfo.z)
             break;
-        float diameter = max(voxel, 2.0f * t * coneInfo.y);
-        float height = voxel * marchInfo.y + t * rise;
-        float lod = log2(max(voxel, min(diameter, height * marchInfo.w)) / voxel);
-        if (lod > maxLod)
+        float3 uvw = volumeCoordinate(origin, direction, t);
+        if (outside(uvw))
+        {
+            inside = false;
             break;
-        float3 uvw = (origin + direction * t - volumeMin.xyz) / extent;
-        if (any(uvw < 0.0f) || any(uvw > 1.0f))
+        }
+        float4 s = lerp(baseVolume.SampleLevel(samplerVolume, uvw, 0.0f),
+                        anisotropic(uvw, weight, side, 0.0f), lod);
+        composite(s, t, light, alpha, occlusion);
+        t += diameter * marchInfo.x;
+    }
+#endif
+    for (; step < 256 && inside; ++step)
+    {
+        float lod = levelAt(t, rise, diameter);
+        if (alpha >= 0.98f || t > coneInfo.z || lod > maxLod)
             break;
-        float4 s = sampleVolume(uvw, direction, lod);
-        light += (1.0f - alpha) * s.rgb;
-        if (t < coneInfo.w)
-            occlusion += (1.0f - alpha) * s.a;
-        alpha += (1.0f - alpha) * s.a;
+        float3 uvw = volumeCoordinate(origin, direction, t);
+        if (outside(uvw))
+            break;
+#if ANISO
+        float4 s = anisotropic(uvw, weight, side, lod - 1.0f);
+#else
+        float4 s = baseVolume.SampleLevel(samplerVolume, uvw, lod);
+#endif
+        composite(s, t, light, alpha, occlusion);
         t += diameter * marchInfo.x;
     }
     return float4(light, occlusion);
