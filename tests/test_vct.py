@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -111,6 +112,7 @@ def test_indirect_truth_agrees_with_mitsuba_path_tracing(tmp_path):
 ROOT = Path(__file__).resolve().parent.parent
 BLEED = ROOT / "samples" / "scenes" / "bleed.toml"
 MESH_TYPES = ROOT / "tests" / "scenes" / "vct_mesh_types.toml"
+FLOOR = ROOT / "tests" / "scenes" / "vct_floor.toml"
 
 
 def pipeline_for(path: Path, variants=None, translator=None, **settings):
@@ -309,6 +311,26 @@ def test_colour_bleeds_onto_the_floor_and_the_error_falls_with_resolution(bleed_
         assert red_left > 1.5 * red_right
     assert found[32]["rel_rmse"] < found[16]["rel_rmse"]
     assert found[32]["rel_rmse"] < 0.5
+
+
+def test_a_lone_floor_does_not_light_itself():
+    """A plane sees nothing of itself: the cones' footprint limit keeps trilinear filtering
+    off the floor's own voxels (with a limit of 1/2 of the height instead of 1/3 the floor
+    lit itself by ~0.13 at 64^3)."""
+    from shadergen.render.vct.measure import measured_frame
+
+    scene, pipeline = pipeline_for(FLOOR, voxels=64)
+    frame = measured_frame(scene, (64, 48))
+    found = {}
+    try:
+        for footprint in (0.33, 0.5):
+            pipeline.settings = replace(pipeline.settings, footprint=footprint)
+            found[footprint] = pipeline.run(frame.buffers).indirect[frame.covered]
+    finally:
+        pipeline.release()
+    assert frame.covered.sum() > 500
+    assert np.abs(found[0.33]).max() < 1e-4
+    assert found[0.5].mean() > 0.05
 
 
 def test_render_lpp_with_vct_through_the_cli(tmp_path):

@@ -21,9 +21,9 @@ class VctSettings:
     mips: str = "aniso"         # "aniso" (6 directions) or "iso"
     aniso_kernel: str = "optimized"  # or "simple" (the straightforward one, for comparison)
     resolution: int = 2         # trace at 1/resolution of the frame, depth-aware upsampling
-    step: float = 0.5           # march step as a fraction of the cone's diameter
+    step: float = 0.75          # march step as a fraction of the sample's footprint
     start: float = 1.5          # cone origins this many voxels off the surface
-    footprint: float = 0.5      # the mip footprint stays below this times the height
+    footprint: float = 0.33     # the mip footprint stays below this times the height
     ao_distance: float = 0.5    # occlusion counted within this distance (scene units)
     emission_scale: float = 4.0  # the voxelize pass stores emission / this in 8 bits
     upsample_tolerance: float = 0.1  # relative view-depth difference of the upsampling

@@ -21,7 +21,7 @@ cbuffer TraceConstants : register(b0)
     float4 volumeInfo;   // x N, y aniso levels above the base (0: isotropic chain), z levels, w unused
     float4 traceInfo;    // x trace width, y trace height, z full width, w full height
     float4 coneInfo;     // x cones, y tan(half aperture), z largest distance, w AO distance
-    float4 marchInfo;    // x step (of the diameter), y start offset (voxels), z resolution divisor, w footprint limit
+    float4 marchInfo;    // x step (of the footprint), y start offset (voxels), z resolution divisor, w footprint limit
     float4 inverseRow0;  // viewProjInv, rows
     float4 inverseRow1;
     float4 inverseRow2;
@@ -41,10 +41,15 @@ SamplerState samplerVolume : register(s0);
 RWTexture2D<float4> traced : register(u0);
 
 #if ANISO
-// The three directional volumes facing a cone, weighted by its direction's squared
-// components; `side` is 0 (+) or 0.5 (-) per axis: the half of each packed texture.  x is
-// clamped to the half's outer texel centres at the coarser of the two levels blended, so
-// filtering never reaches into the other half (the clamp to edge of separate volumes).
+// The three directional volumes facing a cone; `side` is 0 (+) or 0.5 (-) per axis: the
+// half of each packed texture.  x is clamped to the half's outer texel centres at the
+// coarser of the two levels blended, so filtering never reaches into the other half (the
+// clamp to edge of separate volumes).  The three are combined as a union of occluders
+// (1 - prod(1 - w a)), `weight` the direction's squared components over the largest: a
+// plain weighted sum (weights summing to 1) sees a one-voxel wall crossed at 45 degrees as
+// half transparent, more so the finer the voxels, and the light behind it is lost (the
+// error grew with resolution: bias -15 % at 128^3).  Colour: the weighted mean of the
+// three, premultiplied by the union's opacity.
 float4 anisotropic(float3 uvw, float3 weight, float3 side, float lod)
 {
     float size = max(volumeInfo.x * 0.5f * exp2(-ceil(lod)), 1.0f);
@@ -53,20 +58,25 @@ float4 anisotropic(float3 uvw, float3 weight, float3 side, float lod)
     float4 x = packedX.SampleLevel(samplerVolume, float3(u + side.x, uvw.yz), lod);
     float4 y = packedY.SampleLevel(samplerVolume, float3(u + side.y, uvw.yz), lod);
     float4 z = packedZ.SampleLevel(samplerVolume, float3(u + side.z, uvw.yz), lod);
-    return weight.x * x + weight.y * y + weight.z * z;
+    x *= weight.x;
+    y *= weight.y;
+    z *= weight.z;
+    float alpha = 1.0f - (1.0f - x.a) * (1.0f - y.a) * (1.0f - z.a);
+    return float4((x.rgb + y.rgb + z.rgb) * (alpha / max(x.a + y.a + z.a, 1e-6f)), alpha);
 }
 #endif
 
-// The mip level of the sample at distance `t` and the cone's diameter there (the step
-// follows the diameter).  The footprint is kept below `footprint` times the sample's
-// height over the surface: a coarser one would filter in the surface's own voxels
-// (self-illumination, the classic VCT artefact on the floor under a cone).
-float levelAt(float t, float rise, out float diameter)
+// The mip level of the sample at distance `t` and its footprint (the step follows it):
+// the cone's diameter, kept below `footprint` times the sample's height over the surface.
+// A coarser one filters in the surface's own voxels (self-illumination, the classic VCT
+// artefact): trilinear filtering reaches 1.5 cells of the coarser level blended, up to
+// twice the footprint, so 1/3 keeps a lone floor dark (tested) where 1/2 lit it by 0.13.
+float levelAt(float t, float rise, out float footprint)
 {
     float voxel = volumeMin.w;
-    diameter = max(voxel, 2.0f * t * coneInfo.y);
     float height = voxel * marchInfo.y + t * rise;
-    return log2(max(voxel, min(diameter, height * marchInfo.w)) / voxel);
+    footprint = max(voxel, min(2.0f * t * coneInfo.y, height * marchInfo.w));
+    return log2(footprint / voxel);
 }
 
 float3 volumeCoordinate(float3 origin, float3 direction, float t)
@@ -79,9 +89,14 @@ bool outside(float3 uvw)
     return any(uvw < 0.0f) || any(uvw > 1.0f);
 }
 
-// Front-to-back compositing of one premultiplied sample at distance t.
+// Front-to-back compositing of one premultiplied sample at distance t.  A sample stands
+// for a footprint's length of the cone and the step is `step` footprints: its opacity is
+// corrected to the step's length (1 - (1 - a)^step), so the result does not depend on the
+// step (without it, half-footprint steps counted each surface twice: bias +12 %).
 void composite(float4 s, float t, inout float3 light, inout float alpha, inout float occlusion)
 {
+    float a = 1.0f - pow(max(1.0f - s.a, 0.0f), marchInfo.x);
+    s *= a / max(s.a, 1e-6f);
     light += (1.0f - alpha) * s.rgb;
     if (t < coneInfo.w)
         occlusion += (1.0f - alpha) * s.a;
@@ -99,16 +114,17 @@ float4 cone(float3 origin, float3 direction, float rise)
     float alpha = 0.0f;
     float occlusion = 0.0f;
     float t = volumeMin.w;
-    float diameter = 0.0f;
+    float footprint = 0.0f;
     bool inside = true;
     int step = 0;
 #if ANISO
     float3 weight = direction * direction;
+    weight /= max(max(weight.x, weight.y), weight.z);
     float3 side = float3(direction.x < 0.0f ? 0.5f : 0.0f, direction.y < 0.0f ? 0.5f : 0.0f,
                          direction.z < 0.0f ? 0.5f : 0.0f);
     for (; step < 256; ++step)
     {
-        float lod = levelAt(t, rise, diameter);
+        float lod = levelAt(t, rise, footprint);
         if (lod >= 1.0f || alpha >= 0.98f || t > coneInfo.z)
             break;
         float3 uvw = volumeCoordinate(origin, direction, t);
@@ -120,12 +136,12 @@ float4 cone(float3 origin, float3 direction, float rise)
         float4 s = lerp(baseVolume.SampleLevel(samplerVolume, uvw, 0.0f),
                         anisotropic(uvw, weight, side, 0.0f), lod);
         composite(s, t, light, alpha, occlusion);
-        t += diameter * marchInfo.x;
+        t += footprint * marchInfo.x;
     }
 #endif
     for (; step < 256 && inside; ++step)
     {
-        float lod = levelAt(t, rise, diameter);
+        float lod = levelAt(t, rise, footprint);
         if (alpha >= 0.98f || t > coneInfo.z || lod > maxLod)
             break;
         float3 uvw = volumeCoordinate(origin, direction, t);
@@ -137,7 +153,7 @@ float4 cone(float3 origin, float3 direction, float rise)
         float4 s = baseVolume.SampleLevel(samplerVolume, uvw, lod);
 #endif
         composite(s, t, light, alpha, occlusion);
-        t += diameter * marchInfo.x;
+        t += footprint * marchInfo.x;
     }
     return float4(light, occlusion);
 }
