@@ -234,10 +234,11 @@ class VctPipeline:
             self.translator)
         full = self.ctx.texture((width, height), 4, dtype="f4")
         keep.append(full)
-        rows = [(width, height, *trace_size), (frame.near, frame.far, scale,
-                                               s.upsample_tolerance)]
+        rows = [(width, height, *trace_size),
+                (frame.near, frame.far, scale, s.upsample_tolerance), (s.upsample_crease,)]
         run(self.ctx, "upsample.cs.hlsl", (width, height, 1), self._buffer(rows, keep),
-            {"depthTex": depth, "traced": traced}, {"upsampled": (full, 0, "rgba32f")},
+            {"depthTex": depth, "gbufferTex": gbuffer, "traced": traced},
+            {"upsampled": (full, 0, "rgba32f")},
             translator=self.translator)
         out = np.frombuffer(full.read(), np.float32).reshape(height, width, 4)
         return out[..., :3].copy(), out[..., 3].copy()

@@ -27,6 +27,7 @@ class VctSettings:
     ao_distance: float = 0.5    # occlusion counted within this distance (scene units)
     emission_scale: float = 4.0  # the voxelize pass stores emission / this in 8 bits
     upsample_tolerance: float = 0.1  # relative view-depth difference of the upsampling
+    upsample_crease: float = 0.8     # the upsampling ignores texels whose normal is further off
 
     def __post_init__(self) -> None:
         if self.voxels not in VOXEL_CHOICES:
