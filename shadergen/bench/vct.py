@@ -32,14 +32,18 @@ STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from shadergen.render.vct.settings import VctSettings
+
+    defaults = VctSettings()
     parser.add_argument("--scene", type=Path, default=Path("samples/scenes/bleed.toml"))
     parser.add_argument("--size", default="320x180", metavar="WxH")
     parser.add_argument("--voxels", default="32,64,128", metavar="N,N",
                         help="voxel resolutions (of 16, 32, 64, 128, 256)")
-    parser.add_argument("--cones", default="16", metavar="N,N", help="cone counts (1..32)")
+    parser.add_argument("--cones", default=str(defaults.cones), metavar="N,N",
+                        help=f"cone counts (1..32; default {defaults.cones})")
     parser.add_argument("--mips", default="aniso,iso", metavar="M,M", help="aniso and/or iso")
-    parser.add_argument("--resolution", default="2", metavar="R,R",
-                        help="trace at 1/R of the frame (of 1..4)")
+    parser.add_argument("--resolution", default=str(defaults.resolution), metavar="R,R",
+                        help=f"trace at 1/R of the frame (of 1..4; default {defaults.resolution})")
     parser.add_argument("--frames", type=int, default=3, help="timed frames per setting")
     parser.add_argument("--rays", type=int, default=256, help="truth rays per pixel")
     parser.add_argument("--cache-dir", type=Path, default=None,

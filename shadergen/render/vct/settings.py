@@ -17,10 +17,10 @@ class VctSettings:
     """Grid, cones and marching of one VCT frame."""
 
     voxels: int = 64            # N: the volume is N^3 voxels over the scene's bounding cube
-    cones: int = 16             # diffuse cones, spread cosine-weighted over the hemisphere
+    cones: int = 24             # diffuse cones, spread cosine-weighted over the hemisphere
     mips: str = "aniso"         # "aniso" (6 directions) or "iso"
     aniso_kernel: str = "optimized"  # or "simple" (the straightforward one, for comparison)
-    resolution: int = 2         # trace at 1/resolution of the frame, depth-aware upsampling
+    resolution: int = 4         # trace at 1/resolution of the frame, then upsampled
     step: float = 0.75          # march step as a fraction of the sample's footprint
     start: float = 1.5          # cone origins this many voxels off the surface
     footprint: float = 0.33     # the mip footprint stays below this times the height
