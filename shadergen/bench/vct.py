@@ -4,7 +4,8 @@ One scene drawn once by the light pre-pass (G-buffer, depth, shadow map); for ea
 resolution, cone count and mip mode a `VctPipeline` runs the whole GI frame (voxelize ->
 inject -> mips -> trace + upsample) `--frames` times after a warm-up, the settings
 interleaved frame by frame so drift on a shared machine hits all alike; each stage is
-timed by wall clock with glFinish after it (llvmpipe's timer queries undercount).  Each
+timed by wall clock with glFinish after it (llvmpipe's timer queries undercount), and by
+the process's CPU time (`cpu_ms`, `trace_cpu_ms`: llvmpipe's threads run in it).  Each
 anisotropic row also times the straightforward anisotropic kernel's mips side by side
 (`mip_simple_ms`, `aniso_speedup`).  Errors against the ray-traced one-bounce truth
 (render/truth/indirect.py, cached) over covered pixels: `rel_rmse` = RMSE / mean of the
@@ -26,9 +27,9 @@ from shadergen.bench.base import Benchmark, BenchResult
 from shadergen.bench.ssao import _size, _usage
 
 COLUMNS = ["voxels", "cones", "mips", "resolution", "ms", "voxelize_ms", "inject_ms", "mip_ms",
-           "trace_ms", "mip_simple_ms", "aniso_speedup", "rel_rmse", "bias", "ao_rmse", "bleed",
-           "nonfinite"]
-STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms")
+           "trace_ms", "cpu_ms", "trace_cpu_ms", "mip_simple_ms", "aniso_speedup", "rel_rmse",
+           "bias", "ao_rmse", "bleed", "nonfinite"]
+STAGE_KEYS = ("ms", "voxelize_ms", "inject_ms", "mip_ms", "trace_ms", "cpu_ms", "trace_cpu_ms")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -197,8 +198,10 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"HLSL -> GLSL: {translator}",
              f"ms: the whole GI frame = voxelize + inject + mip + trace (trace includes the "
              f"upsampling and read-back), wall clock with glFinish after each stage, median "
-             f"of {args.frames}; mip_simple_ms: the straightforward anisotropic kernel's mips "
-             "timed beside the optimised one's, aniso_speedup the ratio; "
+             f"of {args.frames}; cpu_ms, trace_cpu_ms: the process's CPU time (llvmpipe's "
+             f"threads included) of the frame and of the trace; mip_simple_ms: the "
+             "straightforward anisotropic kernel's mips timed beside the optimised one's, "
+             "aniso_speedup the ratio; "
              f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"]
     return BenchResult("vct", COLUMNS, rows, {**host(), **gl()}, notes,
                        {"size": list(size), "scene": str(args.scene), "rays": args.rays,

@@ -249,10 +249,16 @@ class VctPipeline:
         keep: list[Any] = []
         times: dict[str, float] = {}
 
+        cpu = [time.process_time()]
+
         def timed(name: str, start: float) -> float:
             self.ctx.finish()
             now = time.perf_counter()
             times[name] = (now - start) * 1e3
+            # the process's CPU time too: llvmpipe's threads run in it, and on a shared
+            # machine it varies less than the wall clock
+            cpu.append(time.process_time())
+            times[name.replace("_ms", "_cpu_ms")] = (cpu[-1] - cpu[-2]) * 1e3
             return now
 
         try:
@@ -270,6 +276,7 @@ class VctPipeline:
             for made in reversed(keep):
                 made.release()
         times["ms"] = sum(times[k] for k in STAGES)
+        times["cpu_ms"] = sum(times[k.replace("_ms", "_cpu_ms")] for k in STAGES)
         return GiResult(indirect, ao, times)
 
     def level_array(self, level: int, direction: int | None = None) -> np.ndarray:
