@@ -3,13 +3,17 @@
 `VctPipeline(scene, settings)` generates the scene's `voxelize` variants once and makes
 the volumes; `run(buffers)` draws a frame's GI from the light pre-pass's G-buffer and
 depth and its shadow map, and returns the full-resolution indirect light (the light
-buffer's units: what a white surface shows) and ambient visibility, with the wall time
-of each stage (glFinish after each, so the breakdown is real on llvmpipe, where timer
-queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a opacity):
+buffer's units: what a white surface shows) and ambient visibility, with the wall and
+CPU time of each stage (glFinish after each, so the breakdown is real on llvmpipe, where
+timer queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a
+opacity):
 
 - base: N^3 with its isotropic mip chain (the `iso` mode's only volume);
 - aniso (mode `aniso`): six (N/2)^3 volumes with mips, one per direction +x, -x, +y,
-  -y, +z, -z: the first level made from the base, the others from their own direction.
+  -y, +z, -z: the first level made from the base, the others from their own direction;
+- packed (mode `aniso`): the six copied in pairs into three (N, N/2, N/2) volumes, +x
+  beside -x along x (likewise y, z), so the tracer picks a direction's volume by a
+  coordinate offset instead of a branch.
 """
 
 from __future__ import annotations
