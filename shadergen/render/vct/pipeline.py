@@ -3,13 +3,17 @@
 `VctPipeline(scene, settings)` generates the scene's `voxelize` variants once and makes
 the volumes; `run(buffers)` draws a frame's GI from the light pre-pass's G-buffer and
 depth and its shadow map, and returns the full-resolution indirect light (the light
-buffer's units: what a white surface shows) and ambient visibility, with the wall time
-of each stage (glFinish after each, so the breakdown is real on llvmpipe, where timer
-queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a opacity):
+buffer's units: what a white surface shows) and ambient visibility, with the wall and
+CPU time of each stage (glFinish after each, so the breakdown is real on llvmpipe, where
+timer queries undercount).  Volumes (every mip level, rgb premultiplied radiance, a
+opacity):
 
 - base: N^3 with its isotropic mip chain (the `iso` mode's only volume);
 - aniso (mode `aniso`): six (N/2)^3 volumes with mips, one per direction +x, -x, +y,
-  -y, +z, -z: the first level made from the base, the others from their own direction.
+  -y, +z, -z: the first level made from the base, the others from their own direction;
+- packed (mode `aniso`): the six copied in pairs into three (N, N/2, N/2) volumes, +x
+  beside -x along x (likewise y, z), so the tracer picks a direction's volume by a
+  coordinate offset instead of a branch.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from shadergen.render.vct.settings import VctSettings, cone_axes
 from shadergen.render.vct.voxelize import VoxelGrid, grid_for, voxelize, voxelize_variants
 
 DIRECTIONS = ("PX", "NX", "PY", "NY", "PZ", "NZ")
+PACKED = ("X", "Y", "Z")
 MAX_LIGHTS = 8
 STAGES = ("voxelize_ms", "inject_ms", "mip_ms", "trace_ms")
 
@@ -75,14 +80,18 @@ class VctPipeline:
         self.base = self._volume(n)
         self.aniso = ([self._volume(n // 2) for _ in DIRECTIONS]
                       if settings.mips == "aniso" else [])
+        # the pairs +x/-x, +y/-y, +z/-z side by side along x, for the cone tracer
+        self.packed = ([self._volume(n // 2, 2) for _ in PACKED]
+                       if settings.mips == "aniso" else [])
 
     def _keep_made(self, made: Any) -> Any:
         self._keep.append(made)
         return made
 
-    def _volume(self, size: int) -> Any:
+    def _volume(self, size: int, across: int = 1) -> Any:
+        """size^3 (times `across` along x) rgba32f with mips, trilinear, clamped to edge."""
         ctx = self.ctx
-        volume = self._keep_made(ctx.texture3d((size, size, size), 4, dtype="f4"))
+        volume = self._keep_made(ctx.texture3d((size * across, size, size), 4, dtype="f4"))
         volume.build_mipmaps()  # allocates every level; the compute passes fill them
         volume.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
         volume.repeat_x = volume.repeat_y = volume.repeat_z = False
@@ -186,6 +195,20 @@ class VctPipeline:
                 {"FROM_BASE": int(first)}, self.translator)
             size, level = size // 2, level + 1
 
+    def pack(self, keep: list[Any]) -> None:
+        """Every level of the six directional volumes into the three packed ones."""
+        if not self.packed:
+            return
+        size, level = self.settings.voxels // 2, 0
+        sources = {f"volume{d}": v for d, v in zip(DIRECTIONS, self.aniso, strict=True)}
+        while size >= 1:
+            targets = {f"packed{a}": (v, level, "rgba32f")
+                       for a, v in zip(PACKED, self.packed, strict=True)}
+            run(self.ctx, "pack.cs.hlsl", (size, size, size),
+                self._buffer([(size, level)], keep), sources, targets,
+                translator=self.translator)
+            size, level = size // 2, level + 1
+
     def trace(self, frame: FrameBuffers, keep: list[Any]) -> tuple[np.ndarray, np.ndarray]:
         s, grid = self.settings, self.grid
         height, width = frame.depth.shape
@@ -207,16 +230,19 @@ class VctPipeline:
                 *_rows(np.linalg.inv(frame.camera.view_proj)), *axes]
         textures: dict[str, Any] = {"depthTex": depth, "gbufferTex": gbuffer,
                                     "baseVolume": self.base}
-        volumes = self.aniso or [self.base] * len(DIRECTIONS)
-        textures.update({f"volume{d}": v for d, v in zip(DIRECTIONS, volumes, strict=True)})
+        if self.packed:
+            self.pack(keep)
+            textures.update({f"packed{a}": v for a, v in zip(PACKED, self.packed, strict=True)})
         run(self.ctx, "trace.cs.hlsl", (*trace_size, 1), self._buffer(rows, keep), textures,
-            {"traced": (traced, 0, "rgba32f")}, translator=self.translator)
+            {"traced": (traced, 0, "rgba32f")}, {"ANISO": int(bool(self.packed))},
+            self.translator)
         full = self.ctx.texture((width, height), 4, dtype="f4")
         keep.append(full)
-        rows = [(width, height, *trace_size), (frame.near, frame.far, scale,
-                                               s.upsample_tolerance)]
+        rows = [(width, height, *trace_size),
+                (frame.near, frame.far, scale, s.upsample_tolerance), (s.upsample_crease,)]
         run(self.ctx, "upsample.cs.hlsl", (width, height, 1), self._buffer(rows, keep),
-            {"depthTex": depth, "traced": traced}, {"upsampled": (full, 0, "rgba32f")},
+            {"depthTex": depth, "gbufferTex": gbuffer, "traced": traced},
+            {"upsampled": (full, 0, "rgba32f")},
             translator=self.translator)
         out = np.frombuffer(full.read(), np.float32).reshape(height, width, 4)
         return out[..., :3].copy(), out[..., 3].copy()
@@ -227,10 +253,16 @@ class VctPipeline:
         keep: list[Any] = []
         times: dict[str, float] = {}
 
+        cpu = [time.process_time()]
+
         def timed(name: str, start: float) -> float:
             self.ctx.finish()
             now = time.perf_counter()
             times[name] = (now - start) * 1e3
+            # the process's CPU time too: llvmpipe's threads run in it, and on a shared
+            # machine it varies less than the wall clock
+            cpu.append(time.process_time())
+            times[name.replace("_ms", "_cpu_ms")] = (cpu[-1] - cpu[-2]) * 1e3
             return now
 
         try:
@@ -248,6 +280,7 @@ class VctPipeline:
             for made in reversed(keep):
                 made.release()
         times["ms"] = sum(times[k] for k in STAGES)
+        times["cpu_ms"] = sum(times[k.replace("_ms", "_cpu_ms")] for k in STAGES)
         return GiResult(indirect, ao, times)
 
     def level_array(self, level: int, direction: int | None = None) -> np.ndarray:
