@@ -232,6 +232,7 @@ class _Assembler:
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: dict[str, ast.TypeSpec] = {}
+        self.typedef_dims: dict[str, list[ast.Expr | None]] = {}
         self.counted: set[str] | None = None
 
     def run(self) -> tuple[str, dict[str, Any]]:
@@ -242,7 +243,8 @@ class _Assembler:
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
-                                   self.resources, {entry.name: glsl_entry}, self.typedefs)
+                                   self.resources, {entry.name: glsl_entry}, self.typedefs,
+                                   self.typedef_dims)
         interface = _Interface(self.program, printer, glsl_entry).build()
         types = ["\n".join(printer.decl(d, 0)) for d in self.printed
                  if isinstance(d, ast.StructDecl)]
@@ -308,11 +310,14 @@ class _Assembler:
                     self._resource(declarator, symbol.type, registers[declarator.name])
             return
         if isinstance(decl, ast.TypedefDecl):
-            # GLSL has no typedef: the printer spells the aliased type wherever it is used
-            if decl.modifiers or any(d.array_dims for d in decl.declarators):
-                raise GlslError("a typedef with modifiers or array dimensions", decl)
+            # GLSL has no typedef: the printer spells the aliased type (and an array
+            # typedef's dimensions, after the declarator's own) wherever it is used
+            if decl.modifiers:
+                raise GlslError("a typedef with modifiers", decl)
             for declarator in decl.declarators:
                 self.typedefs[declarator.name] = decl.type
+                if declarator.array_dims:
+                    self.typedef_dims[declarator.name] = declarator.array_dims
             return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)

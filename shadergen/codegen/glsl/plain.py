@@ -167,22 +167,39 @@ class PlainGlslPrinter(GlslPrinter):
                  struct_fields: Mapping[str, list[T.Type]],
                  combined: Callable[..., str], resources: Mapping[str, PlainResource],
                  renames: Mapping[str, str],
-                 typedefs: Mapping[str, ast.TypeSpec] | None = None) -> None:
+                 typedefs: Mapping[str, ast.TypeSpec] | None = None,
+                 typedef_dims: Mapping[str, list[ast.Expr | None]] | None = None) -> None:
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
+        self.typedef_dims = dict(typedef_dims or {})
+        # declarators respelled with an array typedef's dimensions -> (respelled, original)
+        self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
-        seen = set()
+        aliased, dims = self._aliased(node)
+        if dims:  # GLSL spells array dimensions after the name, not in the type
+            raise GlslError(f"the array typedef '{node.name}' outside a declaration", node)
+        return super().type_spec(aliased)
+
+    def _aliased(self, node: ast.TypeSpec) -> tuple[ast.TypeSpec, list[ast.Expr | None]]:
+        """The type a typedef name stands for, and the array dimensions its typedefs add
+        (`typedef float3 row[4]; typedef row grid[2];`: grid is float3 [2][4])."""
+        seen, dims = set(), []
         while not node.args and node.name in self.typedefs and node.name not in seen:
             seen.add(node.name)
+            dims += self.typedef_dims.get(node.name, [])
             node = self.typedefs[node.name]
-        return super().type_spec(node)
+        return node, dims
+
+    def _symbol_of(self, node: ast.Node) -> Symbol | None:
+        found = self._spelled.get(id(node))
+        return super()._symbol_of(found[1] if found and found[0] is node else node)
 
     def _member(self, node: ast.Identifier) -> CBufferMember | None:
         """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
@@ -196,6 +213,15 @@ class PlainGlslPrinter(GlslPrinter):
     # ------------------------------------------------------------ declarations
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        aliased, dims = self._aliased(node.type)
+        if dims:  # `foo_t v[4];` with `typedef S foo_t[2]`: `S v[4][2];`
+            declarators = []
+            for declarator in node.declarators:
+                spelled = dataclasses.replace(declarator,
+                                              array_dims=[*declarator.array_dims, *dims])
+                self._spelled[id(spelled)] = (spelled, declarator)
+                declarators.append(spelled)
+            node = dataclasses.replace(node, type=aliased, declarators=declarators)
         lines = super()._var_lines(node, depth, top)
         if "groupshared" in node.modifiers:
             pad = self.indent * depth
@@ -248,6 +274,9 @@ class PlainGlslPrinter(GlslPrinter):
         if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
             assert t.element is not None
             return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
+        aliased, dims = self._aliased(node.type)
+        if dims:
+            node = dataclasses.replace(node, type=aliased, array_dims=[*node.array_dims, *dims])
         return super().param(node)
 
     # ------------------------------------------------------------ statements

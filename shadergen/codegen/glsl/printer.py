@@ -265,8 +265,16 @@ class GlslPrinter(CPrinter):
         if not isinstance(init, ast.InitList):
             return self.expr(init, ASSIGN)
         if isinstance(t, T.ArrayType):
+            if isinstance(t.element, T.ArrayType) and not all(
+                    isinstance(i, ast.InitList) for i in init.items):
+                raise GlslError("a nested array's initializer list without inner braces",
+                                init)
             items = ", ".join(self._init_list(t.element, i) for i in init.items)
-            return f"{glsl_type(t.element)}[{len(init.items)}]({items})"
+            inner, dims = t.element, ""  # GLSL's `float[2][4](float[4](...), ...)`
+            while isinstance(inner, T.ArrayType):
+                dims += f"[{inner.size}]"
+                inner = inner.element
+            return f"{glsl_type(inner)}[{len(init.items)}]{dims}({items})"
         if isinstance(t, T.StructType):
             fields = [ft for _, ft in t.fields]
             items = ", ".join(self._init_list(ft, i) for ft, i in zip(fields, init.items,
