@@ -76,3 +76,29 @@ def test_array_typedef_outside_a_declaration_is_a_located_error(tmp_path):
         "row_t make() { row_t r = { 1, 2 }; return r; }\n"
         "[numthreads(1, 1, 1)]\nvoid main() { O[0] = make()[1]; }\n")
     assert line == 3 and "the array typedef 'row_t' outside a declaration" in message
+
+
+DEFAULTS = """
+StructuredBuffer<int4> In : register(t0);
+RWStructuredBuffer<int4> Out : register(u0);
+static const int bias = -4;
+int4 pick(int4 p0, int4 p1 = int4(-1, -2, -3, bias), int p2[2] = { 1, 2 }, int p3 = abs(bias))
+{
+    return p0 + p1 * p2[1] + p2[0] + p3;
+}
+int4 pick(int4 p0, bool flip, bool twice = false) { return flip ? -p0 : (twice ? 2 * p0 : p0); }
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    int both[2] = { 3, (int)id.x };
+    Out[id.x] = pick(In[id.x]) + pick(In[id.x], In[id.x + 8]) + pick(In[id.x], 1, both)
+              + pick(In[id.x], true) + pick(In[id.x], false, true);
+}
+"""
+
+
+def test_default_arguments_are_checked_where_declared_and_spelled_out(tmp_path):
+    """A default may be an initializer list and name globals the body does not use."""
+    text = _run(tmp_path, DEFAULTS)
+    assert "const int bias = -4;" in text
+    assert "pick(In[id.x], ivec4(-1, -2, -3, bias), int[2](1, 2), abs(bias))" in text

@@ -325,7 +325,18 @@ class _Assembler:
                 decl.modifiers):
             self._global_constants(item, decl)  # HLSL's $Globals cbuffer
             return
+        if isinstance(decl, ast.StructDecl):
+            self._struct_fields(decl)
         self.printed.append(decl)
+
+    def _struct_fields(self, decl: ast.StructDecl) -> None:
+        """GLSL structs hold no opaque types (glslang flattens HLSL's resource members
+        into separate variables, each resolved where it is assigned)."""
+        struct = self.model.structs.get(decl.name)
+        for name, t in struct.fields if struct is not None else ():
+            element = t.element if isinstance(t, T.ArrayType) else t
+            if isinstance(element, T.ResourceType | T.SamplerType):
+                raise GlslError(f"the resource member '{name}' of struct '{decl.name}'", decl)
 
     def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
         for declarator in decl.declarators:

@@ -276,6 +276,9 @@ class _Checker:
         overloads[:] = [f for f in overloads if f.params != params or f.decl.body is not None]
         overloads.append(function)
         self.model.symbols[id(decl)] = function
+        for param, param_type in zip(decl.params, params, strict=True):
+            if param.default is not None:  # in the scope the function is declared in
+                param.default = self.initializer(param.default, param_type)
         key = (owner.name if owner is not None else "", decl.name, tuple(map(str, params)))
         self.call_keys[id(function)] = key
         if decl.body is None:

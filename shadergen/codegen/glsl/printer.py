@@ -676,12 +676,17 @@ class GlslPrinter(CPrinter):
         textures = self._texture_params(callee)
         parts = []
         missing = callee.params[len(args):]  # GLSL has no default arguments: spell them out
-        defaults = [p.default for p in missing]
-        if any(d is None or isinstance(d, ast.InitList) for d in defaults):
+        if any(p.default is None for p in missing):
             raise GlslError(f"a call of '{callee.name}' that leaves out a parameter without "
                             "a default")
-        args = [*args, *defaults]
+        args = [*args, *(p.default for p in missing)]
         for param, arg in zip(callee.params, args, strict=False):
+            if isinstance(arg, ast.InitList):  # a default `{ 1, 2 }`: its type's constructor
+                symbol = self.model_of(callee).symbols.get(id(param))
+                if not isinstance(symbol, Symbol):
+                    raise GlslError(f"cannot type the default of '{param.name}'", param)
+                parts.append(self._init_list(symbol.type, arg))
+                continue
             if param.name not in textures:
                 parts.append(self.expr(arg, ASSIGN))
                 continue
