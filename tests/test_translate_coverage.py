@@ -102,3 +102,90 @@ def test_default_arguments_are_checked_where_declared_and_spelled_out(tmp_path):
     text = _run(tmp_path, DEFAULTS)
     assert "const int bias = -4;" in text
     assert "pick(In[id.x], ivec4(-1, -2, -3, bias), int[2](1, 2), abs(bias))" in text
+
+
+DEGENERATE = """
+cbuffer Transforms : register(b0)
+{
+    float2x1 toX;
+    float2x1 toY;
+    float1x3 row;
+    row_major float3x1 column;
+    float4 k;
+};
+StructuredBuffer<float4> In : register(t0);
+RWStructuredBuffer<float4> Out : register(u0);
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    float4 v = In[id.x];
+    float1x3 r = row * v.x + 1;
+    float3x1 c = column - (float3x1)2;
+    float2x1 m = { v.y, v.z };
+    half1x1 one = (half1x1)v.w;
+    bool2x1 big = m > toX;
+    float x = v.x * toX[0] + toX[1] + r._m02 + r._13 + c._21 + c[2] + toY._m10 + one._11;
+    float3 whole = r[0] + c._m00_m10_m20;
+    Out[id.x] = float4(x, big[1] ? m._21 : -1, c._m00, one) + whole.xyzx + k;
+}
+"""
+
+
+def test_one_row_and_one_column_matrices_are_vectors(tmp_path):
+    """`float2x1`, `float1x3`, `half1x1` are the vector (or scalar) of their elements:
+    `m[r]` of a one-column matrix is component r, `m[0]` of a one-row matrix the whole
+    vector, `_mRC` component r + c; cbuffer members are read from fxc's registers.
+    glslang 13.1 makes invalid SPIR-V of these (`OpTypeMatrix %v3float 1`) and cannot
+    construct or cast to them, so the reference is numpy."""
+    import numpy as np
+
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(DEGENERATE)
+    translation = translate(path, "cs", "main")
+    assert "vec3 r = " in translation.text and "float one = " in translation.text
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    got = written["Out"].view(np.float32)[:32].reshape(8, 4)
+    v = resources.buffers["In"].view(np.float32)[:32].reshape(8, 4)
+    constants = resources.constants
+    to_x, to_y = constants["toX"].ravel(), constants["toY"].ravel()
+    r = constants["row"].reshape(1, 3) * v[:, :1] + 1
+    c = constants["column"].ravel() - 2
+    m = v[:, 1:3]
+    x = v[:, 0] * to_x[0] + to_x[1] + 2 * r[:, 2] + c[1] + c[2] + to_y[1] + v[:, 3]
+    expected = np.column_stack([x, np.where(m[:, 1] > to_x[1], m[:, 1], -1),
+                                np.full(8, c[0]), v[:, 3]]) + (r + c)[:, [0, 1, 2, 0]] \
+        + constants["k"]
+    np.testing.assert_allclose(got, expected, rtol=1e-6, atol=TOLERANCE)
+
+
+@pytest.mark.parametrize("body, message", [
+    ("float2x1 m = In[0].xy; float1 d = mul(In[0].xy, m); Out[0] = d;",
+     "'mul' of a one-row or one-column matrix"),
+    ("float1x3 r = In[0].xyz; Out[0] = r[id.x].xxxx;",
+     "an index other than a literal 0 into a 'float1x3'"),
+])
+def test_what_one_row_matrices_cannot_do_is_a_located_error(tmp_path, body, message):
+    line, text = _refusal(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+                          "RWStructuredBuffer<float4> Out : register(u0);\n"
+                          "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                          "{\n    " + body + "\n}\n")
+    assert line == 6 and message in text
+
+
+@pytest.mark.parametrize("source, stage, line, message", [
+    ("struct T { float f : F; float4 n : N; };\nT main(T t : myInput) : SV_Target0\n"
+     "{ return t; }\n", "ps", 2, "the semantic 'myInput' on a whole struct ('T')"),
+    ("struct Pair { float y; Texture2D tex; };\nTexture2D someTex;\n"
+     "float4 main(float4 p : SV_Position) : SV_Target0\n"
+     "{ Pair q; q.tex = someTex; q.y = 1; return q.y; }\n", "ps", 1,
+     "the resource member 'tex' of struct 'Pair'"),
+])
+def test_struct_semantics_and_resource_members_are_located_errors(tmp_path, source, stage, line,
+                                                                   message):
+    """glslang places a struct with a semantic at one location (its fields' semantics
+    ignored) and flattens resource members into variables of their own; GLSL has neither."""
+    found, text = _refusal(tmp_path, source, stage)
+    assert found == line and message in text

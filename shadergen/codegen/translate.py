@@ -55,6 +55,7 @@ from shadergen.codegen.glsl.printer import (
     CBufferMember,
     GlslError,
     GlslPrinter,
+    degenerate,
     glsl_type,
     helper_source,
     sampler_type,
@@ -382,6 +383,9 @@ class _Assembler:
             element = t.element if t.kind not in BYTE_KINDS else T.UINT
             assert element is not None
             kind = "bytes" if t.kind in BYTE_KINDS else "buffer"
+            if any(degenerate(part) for part in _parts(element)):
+                raise GlslError(f"'{t} {name}': a one-row or one-column matrix in a buffer "
+                                "element", declarator)
             try:
                 check_element(element)
             except LayoutMismatch as error:
@@ -731,6 +735,7 @@ class _Interface:
             return reads
         if semantic is None:
             semantic = self._unnamed(node, "input")
+        _whole_struct(t, semantic, node)
         split = _split_array(t, path, semantic)
         if split and not (self.stage == "domain" and vertex is None):
             reads = []
@@ -897,6 +902,7 @@ class _Interface:
                       modifiers: list[str], node: ast.Node) -> None:
         if semantic is None:
             semantic = self._unnamed(node, "output")
+        _whole_struct(t, semantic, node)
         split = _split_array(t, path, semantic)
         if split:
             for index, (element, element_path, element_semantic) in enumerate(split):
@@ -993,6 +999,25 @@ class _Interface:
         return found
 
 
+def _parts(t: T.Type) -> list[T.Type]:
+    """`t` and every type inside it (array elements, struct fields)."""
+    if isinstance(t, T.ArrayType):
+        return [t, *_parts(t.element)]
+    if isinstance(t, T.StructType):
+        return [t, *(p for _, f in t.fields for p in _parts(f))]
+    return [t]
+
+
+def _whole_struct(t: T.Type, semantic: str, node: ast.Node) -> None:
+    """A semantic on a struct-typed input or output (glslang places the struct at one
+    location and its fields after it, ignoring their own semantics; GLSL has no struct
+    inputs of a vertex shader nor outputs of a pixel shader): refused by name."""
+    while isinstance(t, T.ArrayType):
+        t = t.element
+    if isinstance(t, T.StructType):
+        raise GlslError(f"the semantic '{semantic}' on a whole struct ('{t.name}')", node)
+
+
 def _split_array(t: T.Type, path: str, semantic: str) -> list[tuple[T.Type, str, str]]:
     """An array-typed struct field is one variable per element, as glslang splits it (so
     that stages link with glslang's): (element type, its path, its semantic), the semantic
@@ -1048,6 +1073,8 @@ def _slots(t: T.Type) -> int:
     """How many locations an interface variable of type `t` takes."""
     if isinstance(t, T.ArrayType):
         return (t.size or 1) * _slots(t.element)
+    if degenerate(t):
+        raise GlslError(f"a stage input or output of type '{t}'")
     if isinstance(t, T.MatrixType):
         return t.rows
     return 1

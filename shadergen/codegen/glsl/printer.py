@@ -99,6 +99,20 @@ _COMPARE = {"<": "lessThan", "<=": "lessThanEqual", ">": "greaterThan",
             ">=": "greaterThanEqual", "==": "equal", "!=": "notEqual"}
 
 
+def degenerate(t: T.Type | None) -> bool:
+    """A one-row or one-column matrix (`float1x3`, `float2x1`, `half1x1`)."""
+    return isinstance(t, T.MatrixType) and (t.rows == 1 or t.cols == 1)
+
+
+def as_vector(t: T.Type) -> T.Type:
+    """A one-row or one-column matrix as the vector of its elements (in HLSL's order:
+    element (r, c) is component r + c); other types as they are.  Component-wise
+    arithmetic, comparisons and intrinsics then read as a vector's do."""
+    if isinstance(t, T.MatrixType) and degenerate(t):
+        return T.VectorType(t.scalar, max(t.rows, t.cols))
+    return t
+
+
 def glsl_type(t: T.Type) -> str:
     if isinstance(t, T.ScalarType):
         return _scalar(t.name)
@@ -107,8 +121,8 @@ def glsl_type(t: T.Type) -> str:
         return f"{_VECTOR_PREFIX[base]}vec{t.size}" if t.size > 1 else base
     if isinstance(t, T.MatrixType):
         prefix = "d" if t.scalar.name in _DOUBLES else ""
-        if t.rows == 1 or t.cols == 1:
-            raise GlslError(f"'{t}' (a one-row or one-column matrix) has no GLSL type")
+        if t.rows == 1 or t.cols == 1:  # GLSL has no such matrices: the vector of its elements
+            return glsl_type(as_vector(t))
         return f"{prefix}mat{t.rows}" if t.rows == t.cols else f"{prefix}mat{t.rows}x{t.cols}"
     if isinstance(t, T.StructType):
         return t.name
@@ -189,6 +203,12 @@ class GlslPrinter(CPrinter):
         return name + "_" if name in _RESERVED or name.startswith("gl_") else name
 
     def _type(self, node: ast.Expr) -> T.Type | None:
+        """The expression's type as GLSL holds it (a one-row or one-column matrix is a
+        vector); `_hlsl_type` is the checker's."""
+        t = self._hlsl_type(node)
+        return as_vector(t) if t is not None else None
+
+    def _hlsl_type(self, node: ast.Expr) -> T.Type | None:
         return self._model.type_of(node) if self._model is not None else None
 
     def type_spec(self, node: ast.TypeSpec) -> str:
@@ -352,6 +372,8 @@ class GlslPrinter(CPrinter):
             if member is not None:
                 return self.read_text(member, None)
             return self.name(node.name)
+        if isinstance(node, ast.Index) and self._whole_row(node):
+            return self.expr(node.object)
         if isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier):
             member = self._member(node.object)
             if member is not None:
@@ -375,7 +397,8 @@ class GlslPrinter(CPrinter):
         if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
             return (f"mix({self.expr(node.else_, ASSIGN)}, {self.expr(node.then, ASSIGN)}, "
                     f"{self.expr(node.cond, ASSIGN)})")
-        if isinstance(node, ast.Member) and isinstance(self._type(node.object), T.MatrixType):
+        if isinstance(node, ast.Member) and isinstance(self._hlsl_type(node.object),
+                                                       T.MatrixType):
             return self._matrix_swizzle(node)
         if isinstance(node, ast.Member):
             return f"{self.object(node.object)}.{self._field(node)}"
@@ -396,16 +419,33 @@ class GlslPrinter(CPrinter):
         if match is None:
             raise GlslError(f"the matrix member '.{node.name}'", node)
         zero_based = node.name.startswith("_m")
-        digits = re.findall(r"_m?([0-9])([0-9])", node.name)
+        digits = [(int(r) - (not zero_based), int(c) - (not zero_based))
+                  for r, c in re.findall(r"_m?([0-9])([0-9])", node.name)]
         base = self.object(node.object)
-        elements = [f"{base}[{int(r) - (not zero_based)}][{int(c) - (not zero_based)}]"
-                    for r, c in digits]
+        matrix = self._hlsl_type(node.object)
+        if degenerate(matrix):  # a vector in GLSL: element (r, c) is component r + c
+            elements = [base if matrix.rows == matrix.cols else f"{base}[{r + c}]"
+                        for r, c in digits]
+        else:
+            elements = [f"{base}[{r}][{c}]" for r, c in digits]
         if len(elements) == 1:
             return elements[0]
         t = self._type(node)
         if t is None:
             raise GlslError(f"the matrix swizzle '.{node.name}'", node)
         return f"{glsl_type(t)}({', '.join(elements)})"
+
+    def _whole_row(self, node: ast.Index) -> bool:
+        """`m[0]` of a one-row matrix is the whole GLSL vector; `v[0]` of a one-component
+        vector (a GLSL scalar) is the scalar.  Another index is out of range in HLSL."""
+        t = self._hlsl_type(node.object)
+        one_row = isinstance(t, T.MatrixType) and t.rows == 1
+        one = isinstance(t, T.ScalarType) or isinstance(t, T.VectorType) and t.size == 1
+        if not (one_row or one):
+            return False
+        if not (isinstance(node.index, ast.Literal) and node.index.text.rstrip("uUlL") == "0"):
+            raise GlslError(f"an index other than a literal 0 into a '{t}'", node)
+        return True
 
     def _field(self, node: ast.Member) -> str:
         owner = self._type(node.object)
@@ -492,6 +532,8 @@ class GlslPrinter(CPrinter):
             base = f"{register} + {stride} * int({index})" if stride != 1 else \
                 f"{register} + int({index})"
             return self._read(member.array, base, component, element, packed.row_major)
+        if index is not None and isinstance(t, T.MatrixType) and t.rows == 1:
+            raise GlslError(f"an index into the one-row matrix '{packed.name}'")
         if index is not None:
             return f"{self._read(member.array, str(register), component, t, packed.row_major)}" \
                 f"[{index}]"
@@ -505,8 +547,10 @@ class GlslPrinter(CPrinter):
             swizzle = "xyzw"[:size]
             parts = ", ".join(f"{array}[{register} + {i}].{swizzle}" if i else
                               f"{array}[{register}].{swizzle}" for i in range(vectors))
-            if row_major:  # registers are HLSL rows: GLSL columns directly
-                return f"{glsl_type(t)}({parts})"
+            if degenerate(t) and t.scalar.kind != "float":
+                raise GlslError(f"the cbuffer member of type '{t}'")
+            if row_major or degenerate(t):  # registers are HLSL rows: GLSL columns directly;
+                return f"{glsl_type(t)}({parts})"  # or a vector's elements in HLSL's order
             flipped = T.MatrixType(t.scalar, t.cols, t.rows)
             return f"transpose({glsl_type(flipped)}({parts}))"
         size = t.size if isinstance(t, T.VectorType) else 1
@@ -536,6 +580,8 @@ class GlslPrinter(CPrinter):
         if isinstance(target, T.MatrixType) and (isinstance(source, T.ScalarType) or isinstance(
                 source, T.VectorType) and source.size == 1):
             # HLSL splats a scalar over every element; GLSL's mat(s) fills the diagonal only
+            if degenerate(target):
+                return f"{glsl_type(target)}({inner})"
             zero = "0.0lf" if target.scalar.name in _DOUBLES else "0.0"
             scalar = glsl_type(target.scalar)
             value = inner if glsl_type(source) == scalar else f"{scalar}({inner})"
@@ -634,6 +680,9 @@ class GlslPrinter(CPrinter):
             callee = self.printed_as.get(id(symbol.decl), symbol.decl)
             return f"{self.name(node.name)}({self._user_args(callee, args)})"
         name = node.name
+        if name in ("mul", "transpose", "determinant") and any(
+                degenerate(self._hlsl_type(a)) for a in args):
+            raise GlslError(f"'{name}' of a one-row or one-column matrix", node)
         if name == "mul":
             a, b = args
             ta, tb = self._type(a), self._type(b)
