@@ -189,3 +189,55 @@ def test_struct_semantics_and_resource_members_are_located_errors(tmp_path, sour
     ignored) and flattens resource members into variables of their own; GLSL has neither."""
     found, text = _refusal(tmp_path, source, stage)
     assert found == line and message in text
+
+
+MEMBER_FUNCTIONS = """
+StructuredBuffer<float4> In : register(t0);
+RWStructuredBuffer<float4> Out : register(u0);
+float twice(float a) { return 2 * a; }
+struct Accumulator
+{
+    float4 sum;
+    float weight;
+    void add(float4 v, float w) { sum += v * w; this.weight += w; }
+    float4 mean() { return weight > 0 ? sum / weight : later(); }
+    float4 later() { return (float4)twice(weight) - 1; }
+    static float scale(float x) { return 3 * x; }
+};
+Accumulator make(float w) { Accumulator a; a.sum = 0; a.weight = w; return a; }
+struct Pair { Accumulator a[2]; };
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    Accumulator acc = make(0);
+    Pair p;
+    p.a[1] = make(0.5f);
+    for (uint i = 0; i < 4; ++i)
+    {
+        acc.add(In[id.x * 4 + i], Accumulator::scale(i));
+        p.a[1].add(In[id.x + i], 1);
+    }
+    Accumulator none = make(0);
+    Out[id.x] = acc.mean() + p.a[1].mean() + none.mean();
+}
+"""
+
+
+def test_member_functions_are_functions_of_the_object(tmp_path):
+    """Fields and `this` inside a member function, sibling calls (declared after the
+    caller), static member functions (`S::f`), calls on array elements.  (glslang 13.1
+    cannot link a member function calling an overload of itself, nor a static one
+    returning its own struct.)"""
+    text = _run(tmp_path, MEMBER_FUNCTIONS)
+    assert "void Accumulator_add(inout Accumulator this_, vec4 v, float w)" in text
+    assert "this_.sum += v * vec4(w);" in text or "this_.sum +=" in text
+    assert "Accumulator_add(p.a[1], In[id.x + i], " in text
+    assert "Accumulator_add(acc, In[id.x * uint(4) + i], Accumulator_scale(float(i)))" in text
+
+
+def test_member_function_of_a_value_is_a_located_error(tmp_path):
+    source = MEMBER_FUNCTIONS.replace("none.mean()", "make(0).mean()")
+    line, message = _refusal(tmp_path, source)
+    assert line == source.splitlines().index(
+        "    Out[id.x] = acc.mean() + p.a[1].mean() + make(0).mean();") + 1
+    assert "a member function called on something that is not a variable" in message

@@ -246,11 +246,14 @@ class _Assembler:
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
                                    self.resources, {entry.name: glsl_entry}, self.typedefs,
                                    self.typedef_dims)
+        structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
+        printer.register_structs(structs)
         interface = _Interface(self.program, printer, glsl_entry).build()
-        types = ["\n".join(printer.decl(d, 0)) for d in self.printed
-                 if isinstance(d, ast.StructDecl)]
-        declarations = ["\n".join(printer.decl(d, 0)) for d in self.printed
-                        if not isinstance(d, ast.StructDecl)]
+        types = ["\n".join(printer.decl(d, 0)) for d in structs]
+        # member functions where their struct is declared, among the functions and globals
+        declarations = ["\n".join(printer.member_functions(d, 0) if isinstance(
+            d, ast.StructDecl) else printer.decl(d, 0)) for d in self.printed
+            if not isinstance(d, ast.StructDecl) or d.methods]
         for unit, pair in enumerate(sorted(self.pairs.values(), key=lambda p: p["name"])):
             pair["unit"] = unit
         row = self.program.stage

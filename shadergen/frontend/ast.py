@@ -387,7 +387,8 @@ class Comma(Expr):
 
 @node
 class Call(Expr):
-    """A call of a function or intrinsic by name: `dot(a, b)`."""
+    """A call of a function or intrinsic by name: `dot(a, b)`; a static member function
+    is named with its struct: `Test::scale(a)` has the name `Test::scale`."""
 
     name: str
     args: list[Expr]

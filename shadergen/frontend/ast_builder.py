@@ -476,6 +476,11 @@ class AstBuilder(Transformer):
         name, args = children
         return ast.Call(str(name), args, span=self._span(children))
 
+    def scoped_call(self, children):
+        """`Struct::method(args)`: a static member function, named with its struct."""
+        owner, name, args = children
+        return ast.Call(f"{owner}::{name}", args, span=self._span(children))
+
     def construct(self, children):
         type_spec, args = children
         return ast.Construct(type_spec, args, span=self._span(children))

@@ -228,8 +228,12 @@ class _Checker:
                                                                    declarator.array_dims)))
         struct_type = T.StructType(decl.name, tuple(fields))
         self.model.structs[decl.name] = struct_type
+        # every member function is in scope in every other's body (as in C++), so all are
+        # declared before any body is checked
         for method in decl.methods:
-            self.function_decl(method, owner=struct_type)
+            self.function_decl(method, owner=struct_type, check_body=False)
+        for method in decl.methods:
+            self.function_decl(method, owner=struct_type, declare=False)
 
     def global_var(self, decl: ast.VarDecl, kind: str) -> None:
         static = "static" in decl.modifiers or "groupshared" in decl.modifiers
@@ -257,8 +261,15 @@ class _Checker:
         self.scope.names[symbol.name] = symbol
         self.model.symbols[id(node)] = symbol
 
-    def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None) -> None:
-        """A function, or with `owner` a member function (the fields are in scope)."""
+    def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None,
+                      declare: bool = True, check_body: bool = True) -> None:
+        """A function, or with `owner` a member function (the fields and `this` are in
+        scope unless it is static); `declare` adds its symbol, `check_body` checks its body."""
+        if not declare:
+            function = self.model.symbols[id(decl)]
+            assert isinstance(function, FunctionSymbol)
+            self._function_body(decl, function, owner)
+            return
         params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
         outs = frozenset(i for i, p in enumerate(decl.params)
                          if "out" in p.modifiers or "inout" in p.modifiers)
@@ -281,15 +292,23 @@ class _Checker:
                 param.default = self.initializer(param.default, param_type)
         key = (owner.name if owner is not None else "", decl.name, tuple(map(str, params)))
         self.call_keys[id(function)] = key
+        if check_body:
+            self._function_body(decl, function, owner)
+
+    def _function_body(self, decl: ast.FunctionDecl, function: FunctionSymbol,
+                       owner: T.StructType | None) -> None:
         if decl.body is None:
             return
+        params = function.params
+        key = self.call_keys[id(function)]
         outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
         self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
         self.calls.setdefault(key, [])
         self.scope = Scope(self.globals)
-        if owner is not None:
+        if owner is not None and "static" not in decl.modifiers:
             for field_name, field_type in owner.fields:
                 self.scope.names[field_name] = Symbol(field_name, "field", field_type)
+            self.scope.names["this"] = Symbol("this", "this", owner)
             self.scope = Scope(self.scope)
         for param, param_type in zip(decl.params, params, strict=True):
             entry_input = self.surface is not None and owner is None and \
@@ -643,6 +662,12 @@ class _Checker:
         args = [self.expr(a) for a in e.args]
         if any(a is BAD for a in args):
             return BAD
+        if "::" in e.name:  # `Struct::method(...)`: a static member function
+            owner, _, method = e.name.partition("::")
+            statics = [m for m in self.methods.get(owner, [])
+                       if m.name == method and "static" in m.decl.modifiers]
+            if statics:
+                return self.user_call(e, f"{owner}.{method}", statics, e.args, args)
         overloads = self.model.functions.get(e.name)
         if self.owner is not None:
             siblings = [m for m in self.methods.get(self.owner.name, []) if m.name == e.name]

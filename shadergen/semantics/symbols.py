@@ -13,7 +13,7 @@ class Symbol:
     """A declared name: what it is, its type, and whether it may be written."""
 
     name: str
-    kind: str  # global, uniform, param, local, function, field
+    kind: str  # global, uniform, param, local, function, field, this
     type: Type
     node: ast.Node | None = None
     const: bool = False

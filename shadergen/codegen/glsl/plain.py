@@ -23,6 +23,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from shadergen.codegen.glsl.buffer_layout import structured_size
+from shadergen.codegen.glsl.member_functions import MemberFunctions
 from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
@@ -159,7 +160,7 @@ def packed_stores(t: T.Type, words: str, offset: int, value: str,
     return [f"{word} = {converted}"]
 
 
-class PlainGlslPrinter(GlslPrinter):
+class PlainGlslPrinter(MemberFunctions):
     """Prints a plain HLSL program's declarations, with images, buffers and atomics."""
 
     def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
@@ -174,6 +175,7 @@ class PlainGlslPrinter(GlslPrinter):
         self.renames = renames
         self.typedefs = dict(typedefs or {})
         self.typedef_dims = dict(typedef_dims or {})
+        self.owners = {}
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
@@ -211,6 +213,11 @@ class PlainGlslPrinter(GlslPrinter):
         return found
 
     # ------------------------------------------------------------ declarations
+
+    def decl(self, node: ast.Node, depth: int) -> list[str]:
+        if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
+            return super().decl(dataclasses.replace(node, methods=[]), depth)
+        return super().decl(node, depth)
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         aliased, dims = self._aliased(node.type)
@@ -412,6 +419,9 @@ class PlainGlslPrinter(GlslPrinter):
                            which if multisampled else None, which)
 
     def _expr(self, node: ast.Expr) -> str:
+        member = self.member_expr(node)
+        if member is not None:
+            return member
         if isinstance(node, ast.Index):
             fetched = self._mips_or_sample(node)
             if fetched is not None:
