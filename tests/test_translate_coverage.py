@@ -241,3 +241,73 @@ def test_member_function_of_a_value_is_a_located_error(tmp_path):
     assert line == source.splitlines().index(
         "    Out[id.x] = acc.mean() + p.a[1].mean() + make(0).mean();") + 1
     assert "a member function called on something that is not a variable" in message
+
+
+BUFFER_PARAMETERS = """
+ByteAddressBuffer Positions : register(t0);
+StructuredBuffer<float4> Weights : register(t1);
+StructuredBuffer<float4> Biases : register(t2);
+RWByteAddressBuffer Bytes : register(u0);
+RWStructuredBuffer<float4> Out : register(u2);
+float3 position(ByteAddressBuffer b, uint i) { return asfloat(b.Load3(i * 12)); }
+float4 weigh(StructuredBuffer<float4> w, ByteAddressBuffer b, uint i)
+{
+    return w[i] * position(b, i).xyzx;
+}
+[numthreads(1, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    for (uint i = 0; i < 16; ++i)
+    {
+        float4 v = weigh(Weights, Positions, i) + weigh(Biases, Positions, i + 1);
+        float3 p = position(Positions, i) * 2;
+        Bytes.Store3(i * 12, asuint(p));
+        Out[i] = v;
+    }
+}
+"""
+
+
+def test_buffers_passed_to_functions_are_copies_per_buffer(tmp_path):
+    """GLSL passes no buffers: a function with buffer parameters is printed once per set
+    of buffers its calls pass (through callers), its body naming them."""
+    text = _run(tmp_path, BUFFER_PARAMETERS)
+    assert "vec3 position(uint i)" in text
+    assert "vec4 weigh_Weights_Positions(uint i)" in text
+    assert "vec4 weigh_Biases_Positions(uint i)" in text
+
+
+def test_append_buffer_parameters_keep_their_counter(tmp_path):
+    """An Append buffer passed to a function appends through the global's counter.
+    (glslang 13.1 makes SPIR-V spirv-val rejects of this, so it is checked by running
+    against numpy: one thread appends the positive values in order.)"""
+    import numpy as np
+
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "append.hlsl"
+    path.write_text("StructuredBuffer<float4> In : register(t0);\n"
+                    "AppendStructuredBuffer<float4> Found : register(u0);\n"
+                    "void keep(AppendStructuredBuffer<float4> list, float4 v)\n"
+                    "{ if (v.x > 0) list.Append(v); }\n[numthreads(1, 1, 1)]\n"
+                    "void main() { for (uint i = 0; i < 32; ++i) keep(Found, In[i]); }\n")
+    translation = translate(path, "cs", "main")
+    assert "void keep(vec4 v)" in translation.text
+    resources = seeded_resources(translation.bindings)
+    resources.buffers["Found_count"][:] = 0
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:128].reshape(32, 4)
+    kept = values[values[:, 0] > 0]
+    assert written["Found_count"][0] == len(kept)
+    np.testing.assert_array_equal(written["Found"].view(np.float32)[:4 * len(kept)],
+                                  kept.ravel())
+
+
+def test_a_buffer_argument_that_is_not_a_named_buffer_is_a_located_error(tmp_path):
+    source = BUFFER_PARAMETERS.replace("weigh(Biases, Positions, i + 1)",
+                                       "weigh(i > 2 ? Biases : Weights, Positions, i + 1)")
+    line, message = _refusal(tmp_path, source)
+    assert "a buffer argument that is not a named buffer" in message
+    assert line == source.splitlines().index(
+        "        float4 v = weigh(Weights, Positions, i) + weigh(i > 2 ? Biases : Weights, "
+        "Positions, i + 1);") + 1

@@ -60,6 +60,7 @@ from shadergen.codegen.glsl.printer import (
     helper_source,
     sampler_type,
 )
+from shadergen.codegen.glsl.specialize import Specializations
 from shadergen.codegen.layout import PackedMember, pack_cbuffer
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.stages import Stage
@@ -235,8 +236,11 @@ class _Assembler:
         self.typedefs: dict[str, ast.TypeSpec] = {}
         self.typedef_dims: dict[str, list[ast.Expr | None]] = {}
         self.counted: set[str] | None = None
+        self.specializations = Specializations(lambda node: self.model)
 
     def run(self) -> tuple[str, dict[str, Any]]:
+        self.specializations.scan(i.decl for i in self.program.items
+                                  if isinstance(i.decl, ast.FunctionDecl))
         for item in self.program.items:
             self._collect(item)
         self._globals_block()
@@ -246,6 +250,7 @@ class _Assembler:
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
                                    self.resources, {entry.name: glsl_entry}, self.typedefs,
                                    self.typedef_dims)
+        printer.specializations = self.specializations
         structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
         printer.register_structs(structs)
         interface = _Interface(self.program, printer, glsl_entry).build()
@@ -431,11 +436,15 @@ class _Assembler:
     def _counted(self) -> set[str]:
         """Buffers whose counter the program uses (IncrementCounter, DecrementCounter)."""
         if self.counted is None:
-            self.counted = {node.object.name for item in self.program.items
-                            for node in ast.walk(item.decl)
-                            if isinstance(node, ast.MethodCall) and
-                            node.method in COUNTER_METHODS and
-                            isinstance(node.object, ast.Identifier)}
+            self.counted = set()
+            for item in self.program.items:
+                for node in ast.walk(item.decl):
+                    if isinstance(node, ast.MethodCall) and node.method in COUNTER_METHODS \
+                            and isinstance(node.object, ast.Identifier):
+                        name = node.object.name  # a buffer parameter: the globals passed
+                        passed = self.specializations.globals_for(item.decl, name) if \
+                            isinstance(item.decl, ast.FunctionDecl) else set()
+                        self.counted |= passed or {name}
         return self.counted
 
     def _pack_pragma(self) -> bool:

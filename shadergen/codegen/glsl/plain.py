@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from shadergen.codegen.glsl.buffer_layout import structured_size
 from shadergen.codegen.glsl.member_functions import MemberFunctions
 from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
+from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
 from shadergen.semantics import types as T
@@ -176,6 +177,8 @@ class PlainGlslPrinter(MemberFunctions):
         self.typedefs = dict(typedefs or {})
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
+        self.specializations = Specializations(model_of)
+        self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
@@ -237,11 +240,23 @@ class PlainGlslPrinter(MemberFunctions):
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
         """Stream parameters (of the entry or of functions it passes its stream to) are the
-        GLSL stage's outputs, not parameters."""
+        GLSL stage's outputs, not parameters; a function with buffer parameters is one
+        copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
-        return super().function(kept, depth)
+        buffers = self.specializations.buffer_params(kept)
+        if not buffers:
+            return super().function(kept, depth)
+        lines: list[str] = []
+        params = [p for p in kept.params if p.name not in buffers]
+        for key in self.specializations.bindings.get(id(node), []):
+            self._binding = dict(key)
+            name = self.specializations.name(node, key, self.name(node.name))
+            lines += ([""] if lines else []) + super().function(
+                dataclasses.replace(kept, name=name, params=params), depth)
+        self._binding = {}
+        return lines
 
     def _is_stream(self, t: T.Type | None) -> bool:
         return isinstance(t, T.ResourceType) and t.kind in STREAM_KINDS
@@ -254,11 +269,28 @@ class PlainGlslPrinter(MemberFunctions):
             node, params=params)
 
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
-        """A stream argument is left out, as its parameter is."""
+        """A stream or buffer argument is left out, as its parameter is."""
         kept = self._without_streams(callee)
         if kept is not callee:
             args = [a for a in args if not self._is_stream(self._type(a))]
+        buffers = self.specializations.buffer_params(kept)
+        if buffers:
+            pairs = [(p, a) for p, a in zip(kept.params, args, strict=False)
+                     if p.name not in buffers]
+            kept = dataclasses.replace(kept, params=[p for p in kept.params
+                                                     if p.name not in buffers])
+            args = [a for _, a in pairs]
         return super()._user_args(kept, args)
+
+    def _specialized_call(self, node: ast.Expr) -> str | None:
+        """A call of a function with buffer parameters: the copy for its buffers."""
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if not isinstance(node, ast.Call) or not isinstance(symbol, FunctionSymbol) or \
+                not self.specializations.buffer_params(symbol.decl):
+            return None
+        key = self.specializations.key(symbol.decl, node.args, self._binding, self._model)
+        name = self.specializations.name(symbol.decl, key, self.name(symbol.decl.name))
+        return f"{name}({self._user_args(symbol.decl, node.args)})"
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         found = super()._texture_params(decl)
@@ -333,10 +365,16 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _resource(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Identifier):
+            if node.name in self._binding and self._param(node):
+                return self.resources.get(self._binding[node.name])
             symbol = self._model.symbols.get(id(node)) if self._model is not None else None
             if isinstance(symbol, Symbol) and symbol.kind not in ("local", "param"):
                 return self.resources.get(node.name)
         return None
+
+    def _param(self, node: ast.Identifier) -> bool:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        return isinstance(symbol, Symbol) and symbol.kind == "param" and is_buffer(symbol.type)
 
     def _image_of(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Index):
@@ -372,7 +410,8 @@ class PlainGlslPrinter(MemberFunctions):
         assert image is not None
         value = self.expr(node.value, ASSIGN)
         if node.op != "=":
-            _pure(target.index, "the coordinate of a compound assignment to an image")
+            _pure(target.index, "the coordinate of a compound assignment to an image",
+                  self._model)
             value = f"{self._image_load(target, image)} {node.op[:-1]} ({value})"
         coord = self._coord(image, target.index)
         return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
@@ -419,7 +458,10 @@ class PlainGlslPrinter(MemberFunctions):
                            which if multisampled else None, which)
 
     def _expr(self, node: ast.Expr) -> str:
-        member = self.member_expr(node)
+        if isinstance(node, ast.Identifier) and node.name in self._binding and \
+                self._param(node):
+            return self.name(self._binding[node.name])
+        member = self.member_expr(node) or self._specialized_call(node)
         if member is not None:
             return member
         if isinstance(node, ast.Index):
@@ -573,15 +615,15 @@ class PlainGlslPrinter(MemberFunctions):
         count = int(method[-1]) if method[-1] in "234" else 1
         if method.startswith("Load") and method.rstrip("234") == "Load":
             if count > 1:
-                _pure(node.args[0], f"the address of '{method}'")
+                _pure(node.args[0], f"the address of '{method}'", self._model)
             words = ", ".join(self._word(name, node.args[0], i) for i in range(count))
             return words if count == 1 else f"uvec{count}({words})"
         if method.startswith("Store") and method.rstrip("234") == "Store":
             value = self.expr(node.args[1], POSTFIX)
             if count == 1:
                 return f"{self._word(name, node.args[0], 0)} = {value}"
-            _pure(node.args[0], f"the address of '{method}'")
-            _pure(node.args[1], f"the value of '{method}'")
+            _pure(node.args[0], f"the address of '{method}'", self._model)
+            _pure(node.args[1], f"the value of '{method}'", self._model)
             return ", ".join(f"{self._word(name, node.args[0], i)} = {value}.{'xyzw'[i]}"
                              for i in range(count))
         if method == "GetDimensions":
@@ -700,9 +742,19 @@ def _stride(element: T.Type | None, node: ast.Node) -> int:
     return structured_size(element)
 
 
-def _pure(node: ast.Expr, what: str) -> None:
-    """Refuse an expression GLSL would evaluate twice if it has side effects."""
+# Intrinsics that write (out arguments, memory, the pixel's fate): not evaluated twice.
+_EFFECTS = ("Interlocked", "sincos", "modf", "frexp", "clip", "abort", "printf", "errorf")
+
+
+def _pure(node: ast.Expr, what: str, model: SemanticModel | None) -> None:
+    """Refuse an expression GLSL would evaluate twice if it has side effects: an
+    assignment, a user function or method, an intrinsic that writes."""
     for inner in ast.walk(node):
-        if isinstance(inner, ast.Assign | ast.Postfix | ast.Call | ast.MethodCall) or \
-                isinstance(inner, ast.Unary) and inner.op in ("++", "--"):
+        symbol = model.symbols.get(id(inner)) if model is not None else None
+        effect = isinstance(inner, ast.Assign | ast.Postfix | ast.MethodCall) or \
+            isinstance(inner, ast.Unary) and inner.op in ("++", "--") or \
+            isinstance(inner, ast.Call) and (isinstance(symbol, FunctionSymbol) or
+                                             inner.name.startswith(_EFFECTS) or
+                                             "Barrier" in inner.name)
+        if effect:
             raise GlslError(f"{what} has side effects and would be evaluated twice", node)

@@ -1,0 +1,97 @@
+"""Functions with buffer parameters, one GLSL copy per set of buffers they are called with.
+
+GLSL cannot pass a storage block to a function; HLSL passes (RW)StructuredBuffer,
+(RW)Buffer, (RW)ByteAddressBuffer and Append/Consume buffers as ordinary parameters,
+and every one is a global in the end.  So a function with such parameters is printed
+once per tuple of globals its calls pass (followed through callers that pass their own
+buffer parameters on), without those parameters, its body naming the globals: the one
+copy keeps the function's name, several are named after their buffers
+(`pull_position_positions`).  An argument that is not a named buffer is refused.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from shadergen.codegen.glsl.printer import GlslError
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
+
+KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer",
+                   "AppendStructuredBuffer", "ConsumeStructuredBuffer", "ByteAddressBuffer",
+                   "RWByteAddressBuffer"})
+
+
+def is_buffer(t: T.Type | None) -> bool:
+    return isinstance(t, T.ResourceType) and t.kind in KINDS
+
+
+@dataclass
+class Specializations:
+    """Per function with buffer parameters: the bindings (parameter -> global) it is
+    called with, in the order first met."""
+
+    model_of: Callable[[ast.Node], SemanticModel]
+    bindings: dict[int, list[tuple[tuple[str, str], ...]]] = field(default_factory=dict)
+
+    def buffer_params(self, decl: ast.FunctionDecl) -> list[str]:
+        model = self.model_of(decl)
+        return [p.name for p in decl.params
+                if is_buffer(getattr(model.symbols.get(id(p)), "type", None))]
+
+    def scan(self, roots: Iterable[ast.FunctionDecl]) -> None:
+        """Follow every call from the functions without buffer parameters."""
+        for decl in roots:
+            if not self.buffer_params(decl):
+                self._scan(decl, {})
+
+    def _scan(self, decl: ast.FunctionDecl, binding: dict[str, str]) -> None:
+        if decl.body is None:
+            return
+        model = self.model_of(decl)
+        for node in ast.walk(decl.body):
+            symbol = model.symbols.get(id(node))
+            if not isinstance(node, ast.Call | ast.MethodCall) or not isinstance(
+                    symbol, FunctionSymbol):
+                continue
+            callee = symbol.decl
+            names = self.buffer_params(callee)
+            if not names:
+                continue
+            key = self.key(callee, node.args, binding, model)
+            known = self.bindings.setdefault(id(callee), [])
+            if key not in known:
+                known.append(key)
+                self._scan(callee, dict(key))
+
+    def key(self, callee: ast.FunctionDecl, args: list[ast.Expr], binding: dict[str, str],
+            model: SemanticModel) -> tuple[tuple[str, str], ...]:
+        """The globals a call passes for the callee's buffer parameters."""
+        pairs = []
+        for param, arg in zip(callee.params, args, strict=False):
+            if not is_buffer(getattr(self.model_of(callee).symbols.get(id(param)), "type",
+                                     None)):
+                continue
+            symbol = model.symbols.get(id(arg)) if isinstance(arg, ast.Identifier) else None
+            if not isinstance(symbol, Symbol):
+                raise GlslError("a buffer argument that is not a named buffer", arg)
+            name = binding.get(arg.name, arg.name) if symbol.kind == "param" else arg.name
+            if symbol.kind == "param" and arg.name not in binding:
+                raise GlslError(f"the buffer parameter '{arg.name}' passed on", arg)
+            pairs.append((param.name, name))
+        return tuple(pairs)
+
+    def name(self, callee: ast.FunctionDecl, key: tuple[tuple[str, str], ...],
+             spelled: str) -> str:
+        """The copy's GLSL name: the function's own when it has one copy."""
+        if len(self.bindings.get(id(callee), [])) <= 1:
+            return spelled
+        return "_".join([spelled, *(name for _, name in key)])
+
+    def globals_for(self, decl: ast.FunctionDecl, param: str) -> set[str]:
+        """The globals `decl`'s buffer parameter `param` stands for in its copies."""
+        return {name for key in self.bindings.get(id(decl), []) for p, name in key
+                if p == param}
