@@ -311,3 +311,60 @@ def test_a_buffer_argument_that_is_not_a_named_buffer_is_a_located_error(tmp_pat
     assert line == source.splitlines().index(
         "        float4 v = weigh(Weights, Positions, i) + weigh(i > 2 ? Biases : Weights, "
         "Positions, i + 1);") + 1
+
+
+COMMENTED = """// A blur: the weights and the image.
+StructuredBuffer<float4> In : register(t0);
+RWStructuredBuffer<float4> Out : register(u0);
+
+/* How much each neighbour counts,
+   nearest first. */
+static const float weights[3] = { 0.5f, 0.3f, 0.2f };
+
+struct Tap
+{
+    float w;     // weight
+    int offset;  // in elements
+    // one tap's share
+    float4 total() { return w * In[offset]; }
+};
+
+// Runs once per element (caf\u00e9).
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    // accumulate the taps
+    float4 sum = 0;
+    for (int i = 0; i < 3; ++i)  // three taps
+    {
+        Tap t; t.w = weights[i]; t.offset = id.x + i;
+        sum += t.total(); /* one tap */
+    }
+    for (int j = 0; j < 2; ++j) sum *= 0.5f;  // halved twice
+    Out[id.x] = sum;
+}
+"""
+
+
+def test_comments_before_and_after_declarations_and_statements_are_kept(tmp_path):
+    """Comments on lines of their own directly above a declaration, field or statement
+    print above it; one after the code of a one-line node prints after it (of a longer
+    node, above it); non-ASCII becomes `?`."""
+    path = tmp_path / "commented.hlsl"
+    path.write_text(COMMENTED)
+    text = translate(path, "cs", "main").text  # compiled by glslang before it returns
+    lines = [line.strip() for line in text.splitlines()]
+    expect = [
+        ("/* How much each neighbour counts,", "nearest first. */",
+         "const float weights[3] = float[3](0.5f, 0.3f, 0.2f);"),
+        ("float w;  // weight",), ("int offset;  // in elements",),
+        ("// one tap's share", "vec4 Tap_total(inout Tap this_)"),
+        ("// Runs once per element (caf?).", "void main_hlsl(uvec3 id)"),
+        ("// accumulate the taps", "vec4 sum = vec4(0);"),
+        ("// three taps", "for (int i = 0; i < 3; ++i)"),
+        ("sum += Tap_total(t);  /* one tap */",),
+    ]
+    for run in expect:
+        start = lines.index(run[0])
+        assert tuple(lines[start:start + len(run)]) == run, (run, lines[start:start + 4])
+    assert "halved twice" in text and text.count("halved twice") == 1

@@ -11,6 +11,7 @@ member function (`Test::f(a)`) takes no object.  `PlainGlslPrinter` derives from
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 from shadergen.codegen.glsl.printer import GlslError, GlslPrinter
 from shadergen.frontend import ast
@@ -39,11 +40,16 @@ class MemberFunctions(GlslPrinter):
         if len(functions) > 1:
             for function in functions:
                 lines += self.function(dataclasses.replace(function, body=None), depth)
-        for function in functions:
+        for method, function in zip(struct.methods, functions, strict=True):
             if lines:
                 lines.append("")
-            lines += self.function(function, depth)
+            lines += self.commented(method, depth,
+                                    lambda function=function: self.function(function, depth))
         return lines
+
+    def commented(self, node: ast.Node, depth: int,
+                  produce: Callable[[], list[str]]) -> list[str]:
+        return produce()  # the source's comments: PlainGlslPrinter keeps them
 
     def _as_function(self, struct: ast.StructDecl, method: ast.FunctionDecl
                      ) -> ast.FunctionDecl:

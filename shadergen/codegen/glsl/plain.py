@@ -28,9 +28,11 @@ from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
+from shadergen.frontend.comments import Comment, leading, trailing
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
+from shadergen.util.source import Location
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
@@ -177,6 +179,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.typedefs = dict(typedefs or {})
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
+        self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -219,10 +222,46 @@ class PlainGlslPrinter(MemberFunctions):
 
     def decl(self, node: ast.Node, depth: int) -> list[str]:
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
-            return super().decl(dataclasses.replace(node, methods=[]), depth)
-        return super().decl(node, depth)
+            return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).decl(
+                dataclasses.replace(node, methods=[]), depth))
+        return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).decl(
+            node, depth))
+
+    def commented(self, node: ast.Node, depth: int,
+                  produce: Callable[[], list[str]]) -> list[str]:
+        """The lines `produce` prints for `node`, with the source's comments: those on
+        lines of their own directly above it, and the one after the code of its first
+        line (after the printed line for a one-line node, above it otherwise).  Each
+        comment is printed once, by the outermost node that has it."""
+        span = node.span
+        begin = span.begin if span is not None else None
+        if begin is None:
+            return produce()
+        pad = self.indent * depth
+        head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
+                for text in comment.lines]
+        after = trailing(begin)
+        one_line = after is not None and span.end_line == begin.line
+        if after is not None and not one_line and self._claim(begin, after):
+            head.append(pad + after.lines[0])
+        lines = produce()
+        if after is not None and one_line and lines and self._claim(begin, after):
+            lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
+        return head + lines
+
+    def _claim(self, where: Location, comment: Comment) -> bool:
+        key = (where.file.path, comment.first)
+        if key in self._commented:
+            return False
+        self._commented.add(key)
+        return True
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        if depth == 0 and not top:  # a for loop's initializer: inside its parentheses
+            return self._declared_lines(node, depth, top)
+        return self.commented(node, depth, lambda: self._declared_lines(node, depth, top))
+
+    def _declared_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         aliased, dims = self._aliased(node.type)
         if dims:  # `foo_t v[4];` with `typedef S foo_t[2]`: `S v[4][2];`
             declarators = []
@@ -321,6 +360,9 @@ class PlainGlslPrinter(MemberFunctions):
     # ------------------------------------------------------------ statements
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        return self.commented(node, depth, lambda: self._statement(node, depth))
+
+    def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
         pad = self.indent * depth
         if isinstance(node, ast.ExprStmt):
             expr = node.expr

@@ -1,0 +1,100 @@
+"""The comments of a source file, by line, so printers can keep them (the preprocessor
+drops them before parsing).
+
+`comments_of(file)` scans the file's text once (strings, `//` and `/* */` comments;
+preprocessor lines are code) and keeps each comment with its first and last line and
+whether code shares those lines.  `leading(location)` is the run of comments on lines of
+their own directly above a node (up to a blank or code line); `trailing(location)` the
+comment after the code at the end of a node's line.  Text is made safe to print
+anywhere: non-ASCII characters become `?` and a trailing backslash (a line
+continuation) is dropped; a block comment keeps its lines.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from shadergen.util.source import Location, SourceFile
+
+_SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
+_UNSAFE = re.compile(r"[^\t -~]")
+
+
+@dataclass(frozen=True)
+class Comment:
+    first: int  # 1-based lines
+    last: int
+    lines: tuple[str, ...]  # the comment's text, line by line, stripped
+
+
+@dataclass
+class FileComments:
+    """A file's comments: `own` by their last line (nothing else on their lines),
+    `trailing` by their line (after code)."""
+
+    own: dict[int, Comment] = field(default_factory=dict)
+    trailing: dict[int, Comment] = field(default_factory=dict)
+
+
+_CACHE: dict[tuple[str, int], FileComments] = {}
+
+
+def comments_of(file: SourceFile) -> FileComments:
+    """The file's comments (scanned once per text: the same include in many translations
+    is one scan)."""
+    key = (file.path, hash(file.text))
+    found = _CACHE.get(key)
+    if found is None:
+        found = _CACHE[key] = _scan(file.text)
+    return found
+
+
+def _scan(text: str) -> FileComments:
+    result = FileComments()
+    line, counted = 1, 0
+    for match in _SCAN.finditer(text):
+        token = match.group()
+        if token.startswith('"'):
+            continue
+        start, end = match.span()
+        line += text.count("\n", counted, start)
+        counted = start
+        line_start = text.rfind("\n", 0, start) + 1
+        line_end = text.find("\n", end)
+        alone_before = not text[line_start:start].strip()
+        alone_after = not text[end:line_end if line_end >= 0 else len(text)].strip()
+        pieces = token.split("\n")
+        comment = Comment(line, line + len(pieces) - 1, tuple(_safe(p.strip()) for p in pieces))
+        if alone_before and alone_after:
+            result.own[comment.last] = comment
+        elif not alone_before and comment.first == comment.last:
+            result.trailing[comment.first] = comment
+    return result
+
+
+def _safe(text: str) -> str:
+    if not text.isascii() or "\r" in text:
+        text = _UNSAFE.sub("?", text)
+    return text.rstrip().rstrip("\\").rstrip()
+
+
+def leading(location: Location | None) -> list[Comment]:
+    """The comments on lines of their own directly above `location`'s line."""
+    if location is None or location.macro is not None:
+        return []
+    found = comments_of(location.file)
+    above = []
+    number = location.line - 1
+    while number in found.own:
+        comment = found.own[number]
+        above.append(comment)
+        number = comment.first - 1
+    return above[::-1]
+
+
+def trailing(location: Location | None) -> Comment | None:
+    """The comment after the code on `location`'s line, if any."""
+    if location is None or location.macro is not None:
+        return None
+    return comments_of(location.file).trailing.get(location.line)
