@@ -324,7 +324,7 @@ REFUSALS = {
     "Texture2D T : register(t0);\nSamplerState S : register(s0);\n"
     "RWStructuredBuffer<float4> O : register(u0);\n[numthreads(1, 1, 1)]\n"
     "void main(uint3 id : SV_DispatchThreadID)\n"
-    "{ for (int x = 0; x < 2; ++x) O[x] = T.SampleLevel(S, 0.5f, 0, int2(x, 0)); }":
+    "{ for (int x = 0; x < 2; ++x) { O[x] = T.SampleLevel(S, 0.5f, 0, int2(x, 0)); break; } }":
         (6, "a 'SampleLevel' offset that is not a constant expression"),
     "RWTexture2D<float> I : register(u0);\nRWStructuredBuffer<float> O : register(u1);\n"
     "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) "

@@ -368,3 +368,60 @@ def test_comments_before_and_after_declarations_and_statements_are_kept(tmp_path
         start = lines.index(run[0])
         assert tuple(lines[start:start + len(run)]) == run, (run, lines[start:start + 4])
     assert "halved twice" in text and text.count("halved twice") == 1
+
+
+UNROLLED = """
+Texture2D<float4> Tex : register(t0);
+SamplerState pointClamp : register(s0);
+RWStructuredBuffer<float4> Out : register(u0);
+[numthreads(8, 8, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    float2 uv = (id.xy + 0.5f) / 8.0f;
+    float4 sum = 0;
+LOOPS
+    Out[id.x + id.y * 16] = sum;
+}
+"""
+LOOPS = """    for (int y = -1; y <= 1; y++)
+        for (int x = -1; x <= 1; x++)
+            sum += Tex.SampleLevel(pointClamp, uv, 0, int2(x, y)) * (x + 2);
+    for (uint i = 0; i < 4; i += 2)
+    {
+        float4 t = Tex.Load(int3(id.xy, 0), int2(i, 1));
+        sum += t;
+    }"""
+BY_HAND = "\n".join(
+    [f"    sum += Tex.SampleLevel(pointClamp, uv, 0, int2({x}, {y})) * ({x} + 2);"
+     for y in (-1, 0, 1) for x in (-1, 0, 1)] +
+    [f"    sum += Tex.Load(int3(id.xy, 0), int2({i}, 1));" for i in (0, 2)])
+
+
+def test_loops_over_texel_offsets_are_unrolled(tmp_path):
+    """fxc unrolls a counted loop whose texel offsets follow the counter; GLSL needs the
+    offset constant, so each copy of the body has the counter as a `const`.  SPIRV-Cross
+    keeps glslang's variable offset (Mesa refuses it), so the reference is SPIRV-Cross's
+    GLSL of the same loops unrolled by hand."""
+    from shadergen.build.translate import compile_pruned
+    from shadergen.render.core.compute import dispatch, seeded_resources
+    from shadergen.render.crosscheck import compare_written, oracle_glsl_from_spirv
+
+    looped, by_hand = tmp_path / "looped.hlsl", tmp_path / "by_hand.hlsl"
+    looped.write_text(UNROLLED.replace("LOOPS", LOOPS))
+    by_hand.write_text(UNROLLED.replace("LOOPS", BY_HAND))
+    ours = translate(looped, "cs", "main")
+    assert ours.text.count("const int x = ") == 9 and "const uint i = 2u;" in ours.text
+    reference = translate(by_hand, "cs", "main")
+    oracle = oracle_glsl_from_spirv(compile_pruned(reference.hlsl, "comp", "main"))
+    resources = seeded_resources(ours.bindings)
+    rows = compare_written(dispatch(ours.text, ours.bindings, resources, (2, 2, 1)),
+                           dispatch(oracle, reference.bindings, resources, (2, 2, 1),
+                                    oracle=True), {"Out"})
+    _assert_equal(rows)
+
+
+def test_a_loop_over_offsets_that_cannot_be_unrolled_is_a_located_error(tmp_path):
+    source = UNROLLED.replace("LOOPS", "    for (int x = 0; x < (int)id.x; x++)\n"
+                              "        sum += Tex.SampleLevel(pointClamp, uv, 0, int2(x, 0));")
+    line, message = _refusal(tmp_path, source)
+    assert line == 11 and "a 'SampleLevel' offset that is not a constant expression" in message

@@ -26,6 +26,7 @@ from shadergen.codegen.glsl.buffer_layout import structured_size
 from shadergen.codegen.glsl.member_functions import MemberFunctions
 from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
+from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
 from shadergen.frontend.comments import Comment, leading, trailing
@@ -363,6 +364,38 @@ class PlainGlslPrinter(MemberFunctions):
         return self.commented(node, depth, lambda: self._statement(node, depth))
 
     def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
+        if isinstance(node, ast.For):
+            return self._loop(node, depth)
+        return self._plain_statement(node, depth)
+
+    def _loop(self, node: ast.For, depth: int) -> list[str]:
+        """A for loop; one whose texel offsets follow its counter is unrolled (`unroll.py`):
+        each copy of the body in a block of its own, the counter a `const` there."""
+        claimed, helpers = set(self._commented), set(self.helpers)
+        try:
+            return self._plain_statement(node, depth)
+        except GlslError as error:
+            loop = counted(node)
+            if loop is None or f"'{loop.name}' varies" not in str(error):
+                raise
+        self._commented, self.helpers = claimed, helpers  # printed again below
+        pad, inner = self.indent * depth, self.indent * (depth + 1)
+        suffix = "u" if loop.type == "uint" else ""
+        lines = [pad + "{"]
+        self.constants.add(loop.name)
+        try:
+            for value in loop.values:
+                lines += [inner + "{", f"{inner}{self.indent}const {loop.type} "
+                          f"{self.name(loop.name)} = {value}{suffix};"]
+                if isinstance(node.body, ast.Block):  # its statements, in the copy's block
+                    lines += self.block(node.body, depth + 1)[1:]
+                else:
+                    lines += [*self.stmt(node.body, depth + 2), inner + "}"]
+        finally:
+            self.constants.discard(loop.name)
+        return lines + [pad + "}"]
+
+    def _plain_statement(self, node: ast.Stmt, depth: int) -> list[str]:
         pad = self.indent * depth
         if isinstance(node, ast.ExprStmt):
             expr = node.expr

@@ -195,6 +195,7 @@ class GlslPrinter(CPrinter):
         self.helpers: set[str] = set()
         self._model: SemanticModel | None = None
         self._textures: dict[str, list[str]] = {}  # texture parameters of this function
+        self.constants: set[str] = set()  # locals that are constants here (unrolled counters)
 
     # ------------------------------------------------------------ names and types
 
@@ -760,7 +761,8 @@ class GlslPrinter(CPrinter):
         for inner in ast.walk(offset):
             if isinstance(inner, ast.Identifier):
                 symbol = self._model.symbols.get(id(inner)) if self._model else None
-                if not (isinstance(symbol, Symbol) and symbol.const):
+                if not (isinstance(symbol, Symbol) and symbol.const) and \
+                        inner.name not in self.constants:
                     raise GlslError(f"a '{method}' offset that is not a constant expression "
                                     f"(GLSL requires one; '{inner.name}' varies)", offset)
             elif isinstance(inner, ast.Call | ast.MethodCall | ast.Assign | ast.Postfix):
