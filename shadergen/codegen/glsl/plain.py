@@ -222,11 +222,11 @@ class PlainGlslPrinter(MemberFunctions):
     # ------------------------------------------------------------ declarations
 
     def decl(self, node: ast.Node, depth: int) -> list[str]:
+        printed = node
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
-            return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).decl(
-                dataclasses.replace(node, methods=[]), depth))
-        return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).decl(
-            node, depth))
+            printed = dataclasses.replace(node, methods=[])
+        base = super().decl
+        return self.commented(node, depth, lambda: base(printed, depth))
 
     def commented(self, node: ast.Node, depth: int,
                   produce: Callable[[], list[str]]) -> list[str]:
