@@ -45,3 +45,21 @@ float shadergen_f16tof32(uint x) { return unpackHalf2x16(x & 0xFFFFu).x; }
 vec2 shadergen_f16tof32(uvec2 x) { return vec2(shadergen_f16tof32(x.x), shadergen_f16tof32(x.y)); }
 vec3 shadergen_f16tof32(uvec3 x) { return vec3(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.z)); }
 vec4 shadergen_f16tof32(uvec4 x) { return vec4(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.zw)); }
+//@ sample_position
+// Texture2DMS.GetSamplePosition: D3D's standard sample patterns (in 1/16 pixel, from the
+// pixel's centre) for 2, 4, 8 and 16 samples; (0, 0) for other counts and out of range.
+vec2 shadergen_sample_position(int count, int index)
+{
+    const ivec2 pattern[30] = ivec2[30](
+        ivec2(4, 4), ivec2(-4, -4),
+        ivec2(-2, -6), ivec2(6, -2), ivec2(-6, 2), ivec2(2, 6),
+        ivec2(1, -3), ivec2(-1, 3), ivec2(5, 1), ivec2(-3, -5), ivec2(-5, 5), ivec2(-7, -1),
+        ivec2(3, 7), ivec2(7, -7),
+        ivec2(1, 1), ivec2(-1, -3), ivec2(-3, 2), ivec2(4, -1), ivec2(-5, -2), ivec2(2, 5),
+        ivec2(5, 3), ivec2(3, -5), ivec2(-2, 6), ivec2(0, -7), ivec2(-4, -6), ivec2(-6, 4),
+        ivec2(-8, 0), ivec2(7, -4), ivec2(6, 7), ivec2(-7, -8));
+    int first = count == 2 ? 0 : count == 4 ? 2 : count == 8 ? 6 : count == 16 ? 14 : -1;
+    if (first < 0 || index < 0 || index >= count)
+        return vec2(0.0);
+    return vec2(pattern[first + index]) / 16.0;
+}

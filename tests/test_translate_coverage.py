@@ -425,3 +425,19 @@ def test_a_loop_over_offsets_that_cannot_be_unrolled_is_a_located_error(tmp_path
                               "        sum += Tex.SampleLevel(pointClamp, uv, 0, int2(x, 0));")
     line, message = _refusal(tmp_path, source)
     assert line == 11 and "a 'SampleLevel' offset that is not a constant expression" in message
+
+
+def test_get_sample_position_reads_the_standard_patterns(tmp_path):
+    """`Texture2DMS.GetSamplePosition(i)` is D3D's standard pattern for the texture's
+    sample count (glslang's table).  The compute harness binds no multisample textures, so
+    this checks the translation compiles and calls the pattern with the count and index."""
+    path = tmp_path / "positions.hlsl"
+    path.write_text("Texture2DMS<float4> Ms : register(t0);\n"
+                    "Texture2DMSArray<float4> Layers : register(t1);\n"
+                    "RWStructuredBuffer<float2> Out : register(u0);\n"
+                    "[numthreads(16, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Ms.GetSamplePosition(id.x) + Layers.GetSamplePosition(1); }\n")
+    text = translate(path, "cs", "main").text
+    assert "shadergen_sample_position(textureSamples(Ms_texel), int(id.x))" in text
+    assert "shadergen_sample_position(textureSamples(Layers_texel), 1)" in text
+    assert "ivec2(4, 4), ivec2(-4, -4)," in text  # the 2-sample pattern starts the table

@@ -631,6 +631,15 @@ class PlainGlslPrinter(MemberFunctions):
         if node.method == "GetDimensions" and isinstance(node.object, ast.Identifier):
             return self._texture_dimensions(node)
         texture = self._texture_of(node.object)
+        if node.method == "GetSamplePosition" and texture is not None and \
+                texture.kind.startswith("Texture2DMS"):  # D3D's standard sample patterns
+            assert isinstance(node.object, ast.Identifier)
+            self.helpers.add("sample_position")
+            combined = self._combined(node.object.name, None)
+            index = self.expr(node.args[0], ASSIGN)
+            if self._type(node.args[0]) != T.INT:
+                index = f"int({index})"
+            return f"shadergen_sample_position(textureSamples({combined}), {index})"
         if node.method == "Load" and texture is not None and \
                 texture.kind.startswith("Texture2DMS"):
             assert isinstance(node.object, ast.Identifier)
