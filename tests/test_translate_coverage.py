@@ -441,3 +441,12 @@ def test_get_sample_position_reads_the_standard_patterns(tmp_path):
     assert "shadergen_sample_position(textureSamples(Ms_texel), int(id.x))" in text
     assert "shadergen_sample_position(textureSamples(Layers_texel), 1)" in text
     assert "ivec2(4, 4), ivec2(-4, -4)," in text  # the 2-sample pattern starts the table
+
+
+def test_vector_condition_with_scalar_branches_selects_per_component(tmp_path):
+    """`bool4 ? float : float` is a float4 (each branch splatted, one pick per component)."""
+    text = _run(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+                "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 1, 1)]\n"
+                "void main(uint3 id : SV_DispatchThreadID)\n{\n    float4 v = In[id.x];\n"
+                "    Out[id.x] = (v > 0.25f ? v.y : v.x) + (v < 0 ? 1 : -2);\n}\n")
+    assert "mix(vec4(v.x), vec4(v.y), greaterThan(v, vec4(0.25f)))" in text

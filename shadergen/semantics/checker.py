@@ -523,6 +523,16 @@ class _Checker:
         then, else_ = self.expr(e.then), self.expr(e.else_)
         if then is BAD or else_ is BAD:
             return BAD
+        selector = self.model.type_of(e.cond)
+        if isinstance(selector, T.VectorType) and selector.size > 1 and all(
+                isinstance(b, T.ScalarType) or isinstance(b, T.VectorType) and b.size == 1
+                for b in (then, else_)):
+            # a vector condition selects per component: scalar branches are splatted to it
+            result = T.VectorType(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
+                                  selector.size)
+            e.then = self.coerce(e.then, then, result, e.then)
+            e.else_ = self.coerce(e.else_, else_, result, e.else_)
+            return result
         if then == else_:
             return then
         if T.is_numeric(then) and T.is_numeric(else_):
