@@ -48,7 +48,9 @@ RULES = {
     "vector && and ||":
         "bool4 p = In[id.x] > 0; bool4 q = In[id.x + 64] < 0.5f;\n"
         "    Out[id.x] = (float4)(p && q) + 2.0f * (float4)(p || q);",
-    "image load and store": "Image[id.xy] = Image[id.yx] * 2.0f + float2(1, -1);",
+    # each thread reads and writes its own texel (a transposed read raced other groups'
+    # writes); the id.x term still tells a swapped coordinate
+    "image load and store": "Image[id.xy] = Image[id.xy].yx * 2.0f + float2(id.x, -1);",
     "compound image store": "Image[id.xy] += float2(id.x, 3.0f);",
     "byte-address Load4 and Store2":
         "uint4 v = Bytes.Load4(id.x * 16); Bytes.Store2(2048 + id.x * 8, v.yx + 1u);"
