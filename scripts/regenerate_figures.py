@@ -88,7 +88,8 @@ FIGURES: dict[str, Figure] = {
                                  "--frames", "15"],
                                 ["ssao", "--methods", "exact,gtao-fast", *_SSAO_QUICK]),
     "vct_320x180": Figure(["vct", "--size", "320x180", "--voxels", "32,64,128",   # Voxel cone
-                           "--mips", "aniso,iso", "--frames", "3", "--resolution", "2,4"],
+                           "--mips", "aniso,iso", "--cones", "16,24", "--resolution", "2,4",
+                           "--frames", "3"],
                           ["vct", "--size", "64x36", "--voxels", "16", "--mips", "aniso",
                            "--frames", "1", "--rays", "8", "--cones", "4"]),
     "lightmap": Figure(["lightmap"],                                # Photon-mapped lightmaps

@@ -55,10 +55,12 @@ from shadergen.codegen.glsl.printer import (
     CBufferMember,
     GlslError,
     GlslPrinter,
+    degenerate,
     glsl_type,
     helper_source,
     sampler_type,
 )
+from shadergen.codegen.glsl.specialize import Specializations
 from shadergen.codegen.layout import PackedMember, pack_cbuffer
 from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.stages import Stage
@@ -232,9 +234,13 @@ class _Assembler:
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: dict[str, ast.TypeSpec] = {}
+        self.typedef_dims: dict[str, list[ast.Expr | None]] = {}
         self.counted: set[str] | None = None
+        self.specializations = Specializations(lambda node: self.model)
 
     def run(self) -> tuple[str, dict[str, Any]]:
+        self.specializations.scan(i.decl for i in self.program.items
+                                  if isinstance(i.decl, ast.FunctionDecl))
         for item in self.program.items:
             self._collect(item)
         self._globals_block()
@@ -242,12 +248,17 @@ class _Assembler:
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
-                                   self.resources, {entry.name: glsl_entry}, self.typedefs)
+                                   self.resources, {entry.name: glsl_entry}, self.typedefs,
+                                   self.typedef_dims)
+        printer.specializations = self.specializations
+        structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
+        printer.register_structs(structs)
         interface = _Interface(self.program, printer, glsl_entry).build()
-        types = ["\n".join(printer.decl(d, 0)) for d in self.printed
-                 if isinstance(d, ast.StructDecl)]
-        declarations = ["\n".join(printer.decl(d, 0)) for d in self.printed
-                        if not isinstance(d, ast.StructDecl)]
+        types = ["\n".join(printer.decl(d, 0)) for d in structs]
+        # member functions where their struct is declared, among the functions and globals
+        declarations = ["\n".join(printer.member_functions(d, 0) if isinstance(
+            d, ast.StructDecl) else printer.decl(d, 0)) for d in self.printed
+            if not isinstance(d, ast.StructDecl) or d.methods]
         for unit, pair in enumerate(sorted(self.pairs.values(), key=lambda p: p["name"])):
             pair["unit"] = unit
         row = self.program.stage
@@ -308,11 +319,14 @@ class _Assembler:
                     self._resource(declarator, symbol.type, registers[declarator.name])
             return
         if isinstance(decl, ast.TypedefDecl):
-            # GLSL has no typedef: the printer spells the aliased type wherever it is used
-            if decl.modifiers or any(d.array_dims for d in decl.declarators):
-                raise GlslError("a typedef with modifiers or array dimensions", decl)
+            # GLSL has no typedef: the printer spells the aliased type (and an array
+            # typedef's dimensions, after the declarator's own) wherever it is used
+            if decl.modifiers:
+                raise GlslError("a typedef with modifiers", decl)
             for declarator in decl.declarators:
                 self.typedefs[declarator.name] = decl.type
+                if declarator.array_dims:
+                    self.typedef_dims[declarator.name] = declarator.array_dims
             return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)
@@ -320,7 +334,18 @@ class _Assembler:
                 decl.modifiers):
             self._global_constants(item, decl)  # HLSL's $Globals cbuffer
             return
+        if isinstance(decl, ast.StructDecl):
+            self._struct_fields(decl)
         self.printed.append(decl)
+
+    def _struct_fields(self, decl: ast.StructDecl) -> None:
+        """GLSL structs hold no opaque types (glslang flattens HLSL's resource members
+        into separate variables, each resolved where it is assigned)."""
+        struct = self.model.structs.get(decl.name)
+        for name, t in struct.fields if struct is not None else ():
+            element = t.element if isinstance(t, T.ArrayType) else t
+            if isinstance(element, T.ResourceType | T.SamplerType):
+                raise GlslError(f"the resource member '{name}' of struct '{decl.name}'", decl)
 
     def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
         for declarator in decl.declarators:
@@ -366,6 +391,9 @@ class _Assembler:
             element = t.element if t.kind not in BYTE_KINDS else T.UINT
             assert element is not None
             kind = "bytes" if t.kind in BYTE_KINDS else "buffer"
+            if any(degenerate(part) for part in _parts(element)):
+                raise GlslError(f"'{t} {name}': a one-row or one-column matrix in a buffer "
+                                "element", declarator)
             try:
                 check_element(element)
             except LayoutMismatch as error:
@@ -408,11 +436,15 @@ class _Assembler:
     def _counted(self) -> set[str]:
         """Buffers whose counter the program uses (IncrementCounter, DecrementCounter)."""
         if self.counted is None:
-            self.counted = {node.object.name for item in self.program.items
-                            for node in ast.walk(item.decl)
-                            if isinstance(node, ast.MethodCall) and
-                            node.method in COUNTER_METHODS and
-                            isinstance(node.object, ast.Identifier)}
+            self.counted = set()
+            for item in self.program.items:
+                for node in ast.walk(item.decl):
+                    if isinstance(node, ast.MethodCall) and node.method in COUNTER_METHODS \
+                            and isinstance(node.object, ast.Identifier):
+                        name = node.object.name  # a buffer parameter: the globals passed
+                        passed = self.specializations.globals_for(item.decl, name) if \
+                            isinstance(item.decl, ast.FunctionDecl) else set()
+                        self.counted |= passed or {name}
         return self.counted
 
     def _pack_pragma(self) -> bool:
@@ -715,6 +747,7 @@ class _Interface:
             return reads
         if semantic is None:
             semantic = self._unnamed(node, "input")
+        _whole_struct(t, semantic, node)
         split = _split_array(t, path, semantic)
         if split and not (self.stage == "domain" and vertex is None):
             reads = []
@@ -881,6 +914,7 @@ class _Interface:
                       modifiers: list[str], node: ast.Node) -> None:
         if semantic is None:
             semantic = self._unnamed(node, "output")
+        _whole_struct(t, semantic, node)
         split = _split_array(t, path, semantic)
         if split:
             for index, (element, element_path, element_semantic) in enumerate(split):
@@ -977,6 +1011,25 @@ class _Interface:
         return found
 
 
+def _parts(t: T.Type) -> list[T.Type]:
+    """`t` and every type inside it (array elements, struct fields)."""
+    if isinstance(t, T.ArrayType):
+        return [t, *_parts(t.element)]
+    if isinstance(t, T.StructType):
+        return [t, *(p for _, f in t.fields for p in _parts(f))]
+    return [t]
+
+
+def _whole_struct(t: T.Type, semantic: str, node: ast.Node) -> None:
+    """A semantic on a struct-typed input or output (glslang places the struct at one
+    location and its fields after it, ignoring their own semantics; GLSL has no struct
+    inputs of a vertex shader nor outputs of a pixel shader): refused by name."""
+    while isinstance(t, T.ArrayType):
+        t = t.element
+    if isinstance(t, T.StructType):
+        raise GlslError(f"the semantic '{semantic}' on a whole struct ('{t.name}')", node)
+
+
 def _split_array(t: T.Type, path: str, semantic: str) -> list[tuple[T.Type, str, str]]:
     """An array-typed struct field is one variable per element, as glslang splits it (so
     that stages link with glslang's): (element type, its path, its semantic), the semantic
@@ -1032,6 +1085,8 @@ def _slots(t: T.Type) -> int:
     """How many locations an interface variable of type `t` takes."""
     if isinstance(t, T.ArrayType):
         return (t.size or 1) * _slots(t.element)
+    if degenerate(t):
+        raise GlslError(f"a stage input or output of type '{t}'")
     if isinstance(t, T.MatrixType):
         return t.rows
     return 1

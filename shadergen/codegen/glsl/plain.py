@@ -23,12 +23,17 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from shadergen.codegen.glsl.buffer_layout import structured_size
+from shadergen.codegen.glsl.member_functions import MemberFunctions
 from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
+from shadergen.codegen.glsl.specialize import Specializations, is_buffer
+from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
+from shadergen.frontend.comments import Comment, leading, trailing
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
+from shadergen.util.source import Location
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
@@ -159,7 +164,7 @@ def packed_stores(t: T.Type, words: str, offset: int, value: str,
     return [f"{word} = {converted}"]
 
 
-class PlainGlslPrinter(GlslPrinter):
+class PlainGlslPrinter(MemberFunctions):
     """Prints a plain HLSL program's declarations, with images, buffers and atomics."""
 
     def __init__(self, model_of: Callable[[ast.Node], SemanticModel],
@@ -167,22 +172,43 @@ class PlainGlslPrinter(GlslPrinter):
                  struct_fields: Mapping[str, list[T.Type]],
                  combined: Callable[..., str], resources: Mapping[str, PlainResource],
                  renames: Mapping[str, str],
-                 typedefs: Mapping[str, ast.TypeSpec] | None = None) -> None:
+                 typedefs: Mapping[str, ast.TypeSpec] | None = None,
+                 typedef_dims: Mapping[str, list[ast.Expr | None]] | None = None) -> None:
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
+        self.typedef_dims = dict(typedef_dims or {})
+        self.owners = {}
+        self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
+        self.specializations = Specializations(model_of)
+        self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
+        # declarators respelled with an array typedef's dimensions -> (respelled, original)
+        self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
-        seen = set()
+        aliased, dims = self._aliased(node)
+        if dims:  # GLSL spells array dimensions after the name, not in the type
+            raise GlslError(f"the array typedef '{node.name}' outside a declaration", node)
+        return super().type_spec(aliased)
+
+    def _aliased(self, node: ast.TypeSpec) -> tuple[ast.TypeSpec, list[ast.Expr | None]]:
+        """The type a typedef name stands for, and the array dimensions its typedefs add
+        (`typedef float3 row[4]; typedef row grid[2];`: grid is float3 [2][4])."""
+        seen, dims = set(), []
         while not node.args and node.name in self.typedefs and node.name not in seen:
             seen.add(node.name)
+            dims += self.typedef_dims.get(node.name, [])
             node = self.typedefs[node.name]
-        return super().type_spec(node)
+        return node, dims
+
+    def _symbol_of(self, node: ast.Node) -> Symbol | None:
+        found = self._spelled.get(id(node))
+        return super()._symbol_of(found[1] if found and found[0] is node else node)
 
     def _member(self, node: ast.Identifier) -> CBufferMember | None:
         """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
@@ -195,7 +221,57 @@ class PlainGlslPrinter(GlslPrinter):
 
     # ------------------------------------------------------------ declarations
 
+    def decl(self, node: ast.Node, depth: int) -> list[str]:
+        printed = node
+        if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
+            printed = dataclasses.replace(node, methods=[])
+        base = super().decl
+        return self.commented(node, depth, lambda: base(printed, depth))
+
+    def commented(self, node: ast.Node, depth: int,
+                  produce: Callable[[], list[str]]) -> list[str]:
+        """The lines `produce` prints for `node`, with the source's comments: those on
+        lines of their own directly above it, and the one after the code of its first
+        line (after the printed line for a one-line node, above it otherwise).  Each
+        comment is printed once, by the outermost node that has it."""
+        span = node.span
+        begin = span.begin if span is not None else None
+        if begin is None:
+            return produce()
+        pad = self.indent * depth
+        head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
+                for text in comment.lines]
+        after = trailing(begin)
+        one_line = after is not None and span.end_line == begin.line
+        if after is not None and not one_line and self._claim(begin, after):
+            head.append(pad + after.lines[0])
+        lines = produce()
+        if after is not None and one_line and lines and self._claim(begin, after):
+            lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
+        return head + lines
+
+    def _claim(self, where: Location, comment: Comment) -> bool:
+        key = (where.file.path, comment.first)
+        if key in self._commented:
+            return False
+        self._commented.add(key)
+        return True
+
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        if depth == 0 and not top:  # a for loop's initializer: inside its parentheses
+            return self._declared_lines(node, depth, top)
+        return self.commented(node, depth, lambda: self._declared_lines(node, depth, top))
+
+    def _declared_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        aliased, dims = self._aliased(node.type)
+        if dims:  # `foo_t v[4];` with `typedef S foo_t[2]`: `S v[4][2];`
+            declarators = []
+            for declarator in node.declarators:
+                spelled = dataclasses.replace(declarator,
+                                              array_dims=[*declarator.array_dims, *dims])
+                self._spelled[id(spelled)] = (spelled, declarator)
+                declarators.append(spelled)
+            node = dataclasses.replace(node, type=aliased, declarators=declarators)
         lines = super()._var_lines(node, depth, top)
         if "groupshared" in node.modifiers:
             pad = self.indent * depth
@@ -204,11 +280,23 @@ class PlainGlslPrinter(GlslPrinter):
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
         """Stream parameters (of the entry or of functions it passes its stream to) are the
-        GLSL stage's outputs, not parameters."""
+        GLSL stage's outputs, not parameters; a function with buffer parameters is one
+        copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
-        return super().function(kept, depth)
+        buffers = self.specializations.buffer_params(kept)
+        if not buffers:
+            return super().function(kept, depth)
+        lines: list[str] = []
+        params = [p for p in kept.params if p.name not in buffers]
+        for key in self.specializations.bindings.get(id(node), []):
+            self._binding = dict(key)
+            name = self.specializations.name(node, key, self.name(node.name))
+            lines += ([""] if lines else []) + super().function(
+                dataclasses.replace(kept, name=name, params=params), depth)
+        self._binding = {}
+        return lines
 
     def _is_stream(self, t: T.Type | None) -> bool:
         return isinstance(t, T.ResourceType) and t.kind in STREAM_KINDS
@@ -221,11 +309,28 @@ class PlainGlslPrinter(GlslPrinter):
             node, params=params)
 
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
-        """A stream argument is left out, as its parameter is."""
+        """A stream or buffer argument is left out, as its parameter is."""
         kept = self._without_streams(callee)
         if kept is not callee:
             args = [a for a in args if not self._is_stream(self._type(a))]
+        buffers = self.specializations.buffer_params(kept)
+        if buffers:
+            pairs = [(p, a) for p, a in zip(kept.params, args, strict=False)
+                     if p.name not in buffers]
+            kept = dataclasses.replace(kept, params=[p for p in kept.params
+                                                     if p.name not in buffers])
+            args = [a for _, a in pairs]
         return super()._user_args(kept, args)
+
+    def _specialized_call(self, node: ast.Expr) -> str | None:
+        """A call of a function with buffer parameters: the copy for its buffers."""
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if not isinstance(node, ast.Call) or not isinstance(symbol, FunctionSymbol) or \
+                not self.specializations.buffer_params(symbol.decl):
+            return None
+        key = self.specializations.key(symbol.decl, node.args, self._binding, self._model)
+        name = self.specializations.name(symbol.decl, key, self.name(symbol.decl.name))
+        return f"{name}({self._user_args(symbol.decl, node.args)})"
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         found = super()._texture_params(decl)
@@ -248,11 +353,49 @@ class PlainGlslPrinter(GlslPrinter):
         if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
             assert t.element is not None
             return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
+        aliased, dims = self._aliased(node.type)
+        if dims:
+            node = dataclasses.replace(node, type=aliased, array_dims=[*node.array_dims, *dims])
         return super().param(node)
 
     # ------------------------------------------------------------ statements
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        return self.commented(node, depth, lambda: self._statement(node, depth))
+
+    def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
+        if isinstance(node, ast.For):
+            return self._loop(node, depth)
+        return self._plain_statement(node, depth)
+
+    def _loop(self, node: ast.For, depth: int) -> list[str]:
+        """A for loop; one whose texel offsets follow its counter is unrolled (`unroll.py`):
+        each copy of the body in a block of its own, the counter a `const` there."""
+        claimed, helpers = set(self._commented), set(self.helpers)
+        try:
+            return self._plain_statement(node, depth)
+        except GlslError as error:
+            loop = counted(node)
+            if loop is None or f"'{loop.name}' varies" not in str(error):
+                raise
+        self._commented, self.helpers = claimed, helpers  # printed again below
+        pad, inner = self.indent * depth, self.indent * (depth + 1)
+        suffix = "u" if loop.type == "uint" else ""
+        lines = [pad + "{"]
+        self.constants.add(loop.name)
+        try:
+            for value in loop.values:
+                lines += [inner + "{", f"{inner}{self.indent}const {loop.type} "
+                          f"{self.name(loop.name)} = {value}{suffix};"]
+                if isinstance(node.body, ast.Block):  # its statements, in the copy's block
+                    lines += self.block(node.body, depth + 1)[1:]
+                else:
+                    lines += [*self.stmt(node.body, depth + 2), inner + "}"]
+        finally:
+            self.constants.discard(loop.name)
+        return lines + [pad + "}"]
+
+    def _plain_statement(self, node: ast.Stmt, depth: int) -> list[str]:
         pad = self.indent * depth
         if isinstance(node, ast.ExprStmt):
             expr = node.expr
@@ -297,10 +440,16 @@ class PlainGlslPrinter(GlslPrinter):
 
     def _resource(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Identifier):
+            if node.name in self._binding and self._param(node):
+                return self.resources.get(self._binding[node.name])
             symbol = self._model.symbols.get(id(node)) if self._model is not None else None
             if isinstance(symbol, Symbol) and symbol.kind not in ("local", "param"):
                 return self.resources.get(node.name)
         return None
+
+    def _param(self, node: ast.Identifier) -> bool:
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        return isinstance(symbol, Symbol) and symbol.kind == "param" and is_buffer(symbol.type)
 
     def _image_of(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Index):
@@ -336,7 +485,8 @@ class PlainGlslPrinter(GlslPrinter):
         assert image is not None
         value = self.expr(node.value, ASSIGN)
         if node.op != "=":
-            _pure(target.index, "the coordinate of a compound assignment to an image")
+            _pure(target.index, "the coordinate of a compound assignment to an image",
+                  self._model)
             value = f"{self._image_load(target, image)} {node.op[:-1]} ({value})"
         coord = self._coord(image, target.index)
         return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
@@ -383,6 +533,12 @@ class PlainGlslPrinter(GlslPrinter):
                            which if multisampled else None, which)
 
     def _expr(self, node: ast.Expr) -> str:
+        if isinstance(node, ast.Identifier) and node.name in self._binding and \
+                self._param(node):
+            return self.name(self._binding[node.name])
+        member = self.member_expr(node) or self._specialized_call(node)
+        if member is not None:
+            return member
         if isinstance(node, ast.Index):
             fetched = self._mips_or_sample(node)
             if fetched is not None:
@@ -475,6 +631,15 @@ class PlainGlslPrinter(GlslPrinter):
         if node.method == "GetDimensions" and isinstance(node.object, ast.Identifier):
             return self._texture_dimensions(node)
         texture = self._texture_of(node.object)
+        if node.method == "GetSamplePosition" and texture is not None and \
+                texture.kind.startswith("Texture2DMS"):  # D3D's standard sample patterns
+            assert isinstance(node.object, ast.Identifier)
+            self.helpers.add("sample_position")
+            combined = self._combined(node.object.name, None)
+            index = self.expr(node.args[0], ASSIGN)
+            if self._type(node.args[0]) != T.INT:
+                index = f"int({index})"
+            return f"shadergen_sample_position(textureSamples({combined}), {index})"
         if node.method == "Load" and texture is not None and \
                 texture.kind.startswith("Texture2DMS"):
             assert isinstance(node.object, ast.Identifier)
@@ -534,15 +699,15 @@ class PlainGlslPrinter(GlslPrinter):
         count = int(method[-1]) if method[-1] in "234" else 1
         if method.startswith("Load") and method.rstrip("234") == "Load":
             if count > 1:
-                _pure(node.args[0], f"the address of '{method}'")
+                _pure(node.args[0], f"the address of '{method}'", self._model)
             words = ", ".join(self._word(name, node.args[0], i) for i in range(count))
             return words if count == 1 else f"uvec{count}({words})"
         if method.startswith("Store") and method.rstrip("234") == "Store":
             value = self.expr(node.args[1], POSTFIX)
             if count == 1:
                 return f"{self._word(name, node.args[0], 0)} = {value}"
-            _pure(node.args[0], f"the address of '{method}'")
-            _pure(node.args[1], f"the value of '{method}'")
+            _pure(node.args[0], f"the address of '{method}'", self._model)
+            _pure(node.args[1], f"the value of '{method}'", self._model)
             return ", ".join(f"{self._word(name, node.args[0], i)} = {value}.{'xyzw'[i]}"
                              for i in range(count))
         if method == "GetDimensions":
@@ -661,9 +826,19 @@ def _stride(element: T.Type | None, node: ast.Node) -> int:
     return structured_size(element)
 
 
-def _pure(node: ast.Expr, what: str) -> None:
-    """Refuse an expression GLSL would evaluate twice if it has side effects."""
+# Intrinsics that write (out arguments, memory, the pixel's fate): not evaluated twice.
+_EFFECTS = ("Interlocked", "sincos", "modf", "frexp", "clip", "abort", "printf", "errorf")
+
+
+def _pure(node: ast.Expr, what: str, model: SemanticModel | None) -> None:
+    """Refuse an expression GLSL would evaluate twice if it has side effects: an
+    assignment, a user function or method, an intrinsic that writes."""
     for inner in ast.walk(node):
-        if isinstance(inner, ast.Assign | ast.Postfix | ast.Call | ast.MethodCall) or \
-                isinstance(inner, ast.Unary) and inner.op in ("++", "--"):
+        symbol = model.symbols.get(id(inner)) if model is not None else None
+        effect = isinstance(inner, ast.Assign | ast.Postfix | ast.MethodCall) or \
+            isinstance(inner, ast.Unary) and inner.op in ("++", "--") or \
+            isinstance(inner, ast.Call) and (isinstance(symbol, FunctionSymbol) or
+                                             inner.name.startswith(_EFFECTS) or
+                                             "Barrier" in inner.name)
+        if effect:
             raise GlslError(f"{what} has side effects and would be evaluated twice", node)
