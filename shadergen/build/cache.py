@@ -10,11 +10,11 @@ same, the key follows without parsing anything; with the build's stat index
 no-op path reads no source file at all.
 
 Entries are folders `entries/<key>/` holding the variant's files and an
-`entry.json` with each file's SHA-256, written to a temporary folder and renamed
-into place, so an interrupted build leaves either a complete entry or none.  An
-entry is trusted only when it parses, names its own key and every file hashes
-as recorded; anything else is deleted and rebuilt.  This module imports nothing
-of the compiler, to keep that path fast.
+`entry.json` with each file's SHA-256 (and which are binary: SPIR-V), written to a
+temporary folder and renamed into place, so an interrupted build leaves either a
+complete entry or none.  An entry is trusted only when it parses, names its own key
+and every file hashes as recorded; anything else is deleted and rebuilt.  This module
+imports nothing of the compiler, to keep that path fast.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ FORMAT = "shadergen-cache/1"
 @dataclass
 class Entry:
     key: str
-    files: dict[str, str]  # name -> text
+    files: dict[str, str | bytes]  # name -> text, or bytes for a binary file (SPIR-V)
 
 
 class Cache:
@@ -106,26 +106,31 @@ class Cache:
             meta = json.loads((folder / "entry.json").read_text())
             if meta.get("format") != FORMAT or meta.get("key") != key:
                 raise ValueError("foreign entry")
-            files = {}
+            binary = set(meta.get("binary", ()))
+            files: dict[str, str | bytes] = {}
             for name, digest in meta["files"].items():
                 data = (folder / name).read_bytes()
                 if hashlib.sha256(data).hexdigest() != digest:
                     raise ValueError(f"{name} does not match its hash")
-                files[name] = data.decode("utf-8")
+                files[name] = data if name in binary else data.decode("utf-8")
             return Entry(key, files)
         except (OSError, ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError):
             shutil.rmtree(folder, ignore_errors=True)  # never trusted: rebuilt
             return None
 
-    def store(self, key: str, files: Mapping[str, str]) -> None:
+    def store(self, key: str, files: Mapping[str, str | bytes]) -> None:
         entries = self.folder / "entries"
         entries.mkdir(parents=True, exist_ok=True)
         temporary = Path(tempfile.mkdtemp(prefix=f".{key[:12]}.", dir=entries))
         try:
             for name, text in files.items():
-                (temporary / name).write_text(text, encoding="utf-8", newline="\n")
+                if isinstance(text, bytes):
+                    (temporary / name).write_bytes(text)
+                else:
+                    (temporary / name).write_text(text, encoding="utf-8", newline="\n")
             meta = {"format": FORMAT, "key": key,
-                    "files": {name: text_hash(text) for name, text in files.items()}}
+                    "files": {name: text_hash(text) for name, text in files.items()},
+                    "binary": sorted(n for n, t in files.items() if isinstance(t, bytes))}
             (temporary / "entry.json").write_text(json.dumps(meta, indent=1))
             final = entries / key
             if final.exists():

@@ -514,8 +514,8 @@ def _intact(part: SurfaceState, key: str, folder: str) -> bool:
 class _Generated:
     """One surface's generation, in plain data (it may come back from a worker process)."""
 
-    # (pass, mesh, files, shader file -> (language, stage)); None: failed
-    variants: list[tuple[str, str, dict[str, str], dict[str, tuple[str, str]]]] | None
+    # (pass, mesh, files (SPIR-V ones as bytes), shader file -> (language, stage)); None: failed
+    variants: list[tuple[str, str, dict[str, str | bytes], dict[str, tuple[str, str]]]] | None
     files_read: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     internal_errors: list[str] = field(default_factory=list)
@@ -601,6 +601,7 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
     from shadergen.codegen.glsl.printer import GlslError
     from shadergen.codegen.mesh_types import MESH_TYPES
     from shadergen.codegen.passes import default_passes, discover_passes
+    from shadergen.codegen.spirv.backend import SpirvError
 
     try:
         found = discover_passes(options.template_dirs, on_request=True)
@@ -625,7 +626,7 @@ def _generate(request: Request, options: BuildOptions) -> _Generated:
             keywords=request.keywords)
     except CompileError as error:
         return _Generated(None, diagnostics=error.diagnostics)
-    except (TemplateError, GlslError) as error:
+    except (TemplateError, GlslError, SpirvError) as error:
         return _Generated(None, internal_errors=[f"{request.path}: {error}"])
     if any(d.severity.value == "error" for d in diagnostics):
         return _Generated(None, list(files_read), diagnostics)
@@ -661,7 +662,10 @@ def _submit_validation(built: list[BuiltVariant], shaders: dict[str, tuple[str, 
             program = language + program_hash(text)
             if program not in compiled:
                 path = folder / filename
-                path.write_text(text, encoding="utf-8", newline="\n")
+                if isinstance(text, bytes):  # a binary target's module (SPIR-V)
+                    path.write_bytes(text)
+                else:
+                    path.write_text(text, encoding="utf-8", newline="\n")
                 backend = TARGETS[language].backend()
                 compiled[program] = (path, pool.submit(backend.validate, path, BY_NAME[stage]))
             checks.append((variant.surface, *compiled[program]))

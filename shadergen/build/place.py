@@ -156,7 +156,8 @@ def _entry(variant: BuiltVariant, stages: dict[str, str | None]) -> dict:
 
 def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | None,
                result: Outcome
-               ) -> tuple[dict, dict[str, tuple[str, Callable[[], str]]], dict[str, str | None]]:
+               ) -> tuple[dict, dict[str, tuple[str, Callable[[], str | bytes]]],
+                          dict[str, str | None]]:
     """One variant's placement record, the files it owns (hash, text) and its stages."""
     reflection_name = f"{variant.pass_name}.{variant.mesh}.json"
     programs = None
@@ -171,7 +172,7 @@ def _placement(variant: BuiltVariant, owners: dict[str, str], previous: dict | N
         names = list(reflection["stages"])
     stages: dict[str, str | None] = dict.fromkeys(names)
     chosen = []
-    files: dict[str, tuple[str, Callable[[], str]]] = {}
+    files: dict[str, tuple[str, Callable[[], str | bytes]]] = {}
     for _, stage_name, own, key, digest in programs:
         owner = owners.setdefault(key, own)
         if owner != own:
@@ -200,7 +201,8 @@ def _stage_entries(reflection: dict) -> list[tuple[str, str, dict | None]]:
             for stage_name, entry in TARGETS[language].stage_files(reflection).items()]
 
 
-def _programs(reflection: dict, files: dict[str, str]) -> list[tuple[str, str, str, str, str]]:
+def _programs(reflection: dict, files: dict[str, str | bytes]
+              ) -> list[tuple[str, str, str, str, str]]:
     """(language, stage, own file, program key, file hash) of each shader the variant has."""
     programs = []
     for language, stage_name, entry in _stage_entries(reflection):

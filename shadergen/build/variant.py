@@ -18,7 +18,7 @@ class BuiltVariant:
     pass_name: str
     mesh: str
     key: str
-    files: dict[str, str] | None
+    files: dict[str, str | bytes] | None  # bytes: a binary target's files (SPIR-V)
     inputs: dict[str, str]
     source: str
     defines: dict[str, str]
@@ -29,7 +29,7 @@ class BuiltVariant:
         """The variant as its surface's cache record lists it."""
         return [self.surface, self.pass_name, self.mesh, self.key, self.source, self.defines]
 
-    def texts(self) -> dict[str, str]:
+    def texts(self) -> dict[str, str | bytes]:
         if self.files is None:
             entry = self.cache.load(self.key) if self.cache is not None else None
             if entry is None:

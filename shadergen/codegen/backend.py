@@ -1,4 +1,4 @@
-"""The one interface every output language implements (HLSL and GLSL now, SPIR-V next).
+"""The one interface every output language implements (HLSL, GLSL and SPIR-V).
 
 The generator decides *what* each stage contains (selection, liveness plan,
 interface); a backend decides how that is written: it prints the selected
@@ -54,6 +54,12 @@ class Backend(ABC):
     def stage(self, surface: SurfaceView, request: StageRequest,
               context: Mapping[str, Any]) -> StageProgram:
         """The stage's file: the selected declarations printed into its template."""
+
+    def stage_after(self, surface: SurfaceView, request: StageRequest,
+                    context: Mapping[str, Any], hlsl: StageProgram) -> StageProgram:
+        """The stage's file once the HLSL backend has written the same stage (it always
+        runs first): a backend compiling that HLSL (SPIR-V) takes it from here."""
+        return self.stage(surface, request, context)
 
     def reflection_section(self, surface: SurfaceView, programs: list[StageProgram],
                            stage_names: Sequence[str]) -> dict[str, Any] | None:

@@ -274,12 +274,13 @@ class SurfaceProgram:
                     for request in requests]
         reflection = build_reflection(self, spec, mesh, interface, programs, omitted,
                                       all_stages, self.tessellation if tessellated else None)
+        hlsl_programs = list(programs)
         for name in targets:
             if name == hlsl.name:
                 continue
             backend = TARGETS[name].backend()
-            own = [backend.stage(self, request, contexts[request.stage.name])
-                   for request in requests]
+            own = [backend.stage_after(self, request, contexts[request.stage.name], source)
+                   for request, source in zip(requests, hlsl_programs, strict=True)]
             section = backend.reflection_section(self, own, all_stages)
             if section is not None:
                 reflection[backend.target.reflection_key] = section

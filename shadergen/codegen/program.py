@@ -40,7 +40,7 @@ class StageProgram:
 
     filename: str
     stage: str  # a stage-table name: "vertex", "pixel", ...
-    text: str
+    text: str | bytes  # bytes: a binary target's (SPIR-V)
     selection: Selection
     globals_read: set[str] = field(default_factory=set)
     language: str = "hlsl"  # the backend that wrote it
@@ -79,7 +79,7 @@ class Variant:
         return {s.stage: s for s in self.stages if s.language == language}
 
     @property
-    def files(self) -> dict[str, str]:
+    def files(self) -> dict[str, str | bytes]:
         out = {s.filename: s.text for s in self.stages}
         out[f"{self.stem}.json"] = json.dumps(self.reflection, indent=2) + "\n"
         return out

@@ -2,8 +2,9 @@
 any backend, and the backend implementing each, imported on first use.
 
 HLSL is always generated: its programs are what the reflection's `stages` describe
-(profiles, program hashes).  Adding a language: a row here and a `Backend` subclass
-(codegen/backend.py) in the module it names.
+(profiles, program hashes); SPIR-V is glslang's compile of that HLSL, a binary file.
+Adding a language: a row here and a `Backend` subclass (codegen/backend.py) in the
+module it names.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ class Target:
     extension: str        # file extension of its stage files
     reflection_key: str   # where a variant's reflection names its stage files
     implementation: str   # "module:Class" of its Backend
+    binary: bool = False  # its files are bytes (SPIR-V), not text
 
     def backend(self) -> Any:
         """The `codegen.backend.Backend` writing this language (imported on first use)."""
@@ -36,6 +38,8 @@ class Target:
 TARGETS: dict[str, Target] = {t.name: t for t in (
     Target("hlsl", "hlsl", "stages", "shadergen.codegen.hlsl.backend:HlslBackend"),
     Target("glsl", "glsl", "glsl", "shadergen.codegen.glsl.backend:GlslBackend"),
+    Target("spirv", "spv", "spirv", "shadergen.codegen.spirv.backend:SpirvBackend",
+           binary=True),
 )}
 
 

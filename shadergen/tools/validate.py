@@ -124,6 +124,18 @@ def validate_hlsl(path: Path, stage: str, entry: str = "main") -> ValidationResu
     return result
 
 
+def validate_spirv(path: Path) -> ValidationResult:
+    """spirv-val on a SPIR-V module shadergen wrote (a failure is shadergen's: the user's
+    errors were found when glslang compiled it).  Raises ToolError when it is missing."""
+    path = Path(path)
+    check = find_tool("spirv-val").run([str(path)])
+    if check.returncode != 0:
+        report = (check.stdout + check.stderr).decode(errors="replace")
+        return ValidationResult(False, internal_errors=[
+            f"{path}: spirv-val rejected the SPIR-V" + _quote_output(report)])
+    return ValidationResult(True, spirv=path.read_bytes())
+
+
 def _signal_name(run: subprocess.CompletedProcess) -> str:
     number = -run.returncode
     try:

@@ -23,12 +23,16 @@ def file_hash(path: Path) -> str | None:
         return None
 
 
-def text_hash(text: str) -> str:
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+def text_hash(text: str | bytes) -> str:
+    """SHA-256 of a file's content as written (text as UTF-8), as `file_hash` reads it."""
+    return hashlib.sha256(text.encode("utf-8") if isinstance(text, str) else text).hexdigest()
 
 
-def program_hash(text: str) -> str:
-    """A shader without comments and `#line`: equal hashes, interchangeable programs."""
+def program_hash(text: str | bytes) -> str:
+    """A shader without comments and `#line`: equal hashes, interchangeable programs
+    (a binary module: its bytes)."""
+    if isinstance(text, bytes):
+        return hashlib.sha256(text).hexdigest()[:16]
     lines = [ln for ln in text.splitlines()
              if not ln.startswith(("#line ", "//")) and ln.strip()]
     return hashlib.sha256("\n".join(lines).encode()).hexdigest()[:16]
