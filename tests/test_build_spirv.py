@@ -6,11 +6,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import jsonschema
 import pytest
 from conftest import SAMPLES
 
 from shadergen.build.cache import Cache
 from shadergen.cli.main import main
+from shadergen.codegen.reflection import schema
 from shadergen.tools.glslang import compile_hlsl
 from shadergen.tools.validate import validate_spirv
 
@@ -50,6 +52,7 @@ def test_spirv_is_glslangs_compile_of_the_generated_hlsl(work):
                                              "entry": "main"}
     assert reflection["spirv"]["pixel"]["file"] == "seed/material.static.ps.spv"
     assert reflection["spirv"]["geometry"] is None
+    jsonschema.Draft202012Validator(schema()).validate(reflection)
     manifest = json.loads((work / "spv" / "shadergen-manifest.json").read_text())
     assert "seed/material.skinned.vs.spv" in manifest["files"]
     skinned = next(v for v in manifest["variants"] if v["mesh"] == "skinned")

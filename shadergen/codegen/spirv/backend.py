@@ -59,8 +59,8 @@ class SpirvBackend(Backend):
 
     def reflection_section(self, surface: SurfaceView, programs: list[StageProgram],
                            stage_names: Sequence[str]) -> dict[str, Any]:
-        """`spirv`: each stage's module and its entry point (bindings as the HLSL's
-        registers: glslang maps `register(bN)` to binding N in set 0)."""
+        """`spirv`: each stage's module and its entry point (resources bind as the HLSL's
+        registers: glslang gives `register(t3, space2)` binding 3 in descriptor set 2)."""
         files = {p.stage: p.filename for p in programs}
         return {name: ({"file": f"{surface.name}/{files[name]}", "entry": ENTRY}
                        if name in files else None)
