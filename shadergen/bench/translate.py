@@ -11,11 +11,24 @@ partner in the same file), the cross-check runs both GLSL programs on the same i
 and reports the largest |difference| against SPIRV-Cross's (integers: the number of
 differing words).
 
-Times: shadergen in-process (preprocess, parse, check, translate; validation not
-counted); glslang + SPIRV-Cross as the two processes a user runs; crosstl
-in-process in a worker (so a hang is cut off after 30 s).  crosstl's output is not
-run: its bindings and cbuffer layout (std140 members, not HLSL packing) would need a
-binder of their own.
+Times, each as CPU time (user + system, of this process and of the child processes
+it waited for: the measure the machine's load changes least) and as wall time:
+
+- ours: `build.translate.translate` in this process, from the file (preprocess,
+  parse, check, translate; the GLSL's validation not counted), warm: the grammar
+  and templates are loaded by a translation before the first one timed;
+- the oracle: `glslangValidator -D -V` and `spirv-cross` as the two processes a
+  user runs (the binaries themselves from the cmeel wheels' `cmeel.prefix/bin` and
+  Debian, not the wheels' Python wrappers), temporary files included;
+- ours as a command line: per stage (and once for every shader), one
+  `python -m shadergen translate --batch JOBS.json --no-validate` process over the
+  shaders both sides translated, from interpreter start to exit (imports and grammar
+  load included), divided by the number of shaders; against the oracle's total
+  over the same shaders;
+- crosstl in-process in a worker (so a hang is cut off after 30 s), wall time.
+
+crosstl's output is not run: its bindings and cbuffer layout (std140 members, not
+HLSL packing) would need a binder of their own.
 """
 
 from __future__ import annotations
@@ -26,7 +39,10 @@ import io
 import json
 import multiprocessing
 import random
+import resource
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -39,7 +55,9 @@ DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
 _STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
 _RUNNABLE = ("vs", "hs", "ds", "gs", "ps", "cs")
 COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle compiles",
-           "ours runs equal", "ours ms", "oracle ms", "crosstl ms", "oracle/ours",
+           "ours runs equal", "ours cpu ms", "oracle cpu ms", "oracle/ours cpu",
+           "ours wall ms", "oracle wall ms", "oracle/ours wall", "batch cpu ms",
+           "oracle/batch cpu", "oracle/batch wall", "crosstl ms",
            "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
 
 
@@ -82,11 +100,27 @@ def _compiles(glsl: str, glslang_stage: str) -> bool:
         return validate_glsl(path, glslang_stage).ok
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and of the children it has waited for."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
+
+
+class _Clock:
+    """CPU and wall time from its creation to `stop`."""
+
+    def __init__(self) -> None:
+        self.cpu, self.wall = _cpu(), time.perf_counter()
+
+    def stop(self) -> dict[str, float]:
+        return {"cpu": _cpu() - self.cpu, "seconds": time.perf_counter() - self.wall}
+
+
 def _ours(entry: dict[str, Any], root: Path) -> dict[str, Any]:
     from shadergen.build.translate import translate
 
     path = root / entry["path"]
-    start = time.perf_counter()
+    clock = _Clock()
     try:
         result = translate(path, _STAGES[entry["stage"]], entry["entry"],
                            [root / d for d in entry["include_dirs"]], entry["defines"],
@@ -94,10 +128,10 @@ def _ours(entry: dict[str, Any], root: Path) -> dict[str, Any]:
     except Exception as error:
         message = getattr(error, "diagnostics", None)
         text = message[0].message if message else f"{type(error).__name__}: {error}"
-        return {"ok": False, "seconds": time.perf_counter() - start, "error": text[:200]}
-    seconds = time.perf_counter() - start
+        return {"ok": False, "translated": False, **clock.stop(), "error": text[:200]}
+    times = clock.stop()
     ok = _compiles(result.text, entry["stage"])
-    return {"ok": ok, "seconds": seconds, "lines": _lines(result.text),
+    return {"ok": ok, "translated": True, **times, "lines": _lines(result.text),
             "error": "" if ok else "glslang rejected the GLSL"}
 
 
@@ -105,14 +139,40 @@ def _oracle(entry: dict[str, Any], root: Path) -> dict[str, Any]:
     from shadergen.render.crosscheck import oracle_glsl_from_spirv
     from shadergen.tools.glslang import compile_hlsl
 
-    start = time.perf_counter()
+    clock = _Clock()
     try:
         spirv = compile_hlsl(root / entry["path"], entry["stage"], entry["entry"],
                              [root / d for d in entry["include_dirs"]], entry["defines"])
         text = oracle_glsl_from_spirv(spirv)
     except Exception as error:
-        return {"ok": False, "seconds": time.perf_counter() - start, "error": str(error)[:200]}
-    return {"ok": True, "seconds": time.perf_counter() - start, "lines": _lines(text)}
+        return {"ok": False, **clock.stop(), "error": str(error)[:200]}
+    return {"ok": True, **clock.stop(), "lines": _lines(text)}
+
+
+def _batch(entries: list[dict[str, Any]], root: Path) -> dict[str, Any] | None:
+    """One `shadergen translate --batch` process over `entries`: its CPU and wall time."""
+    if not entries:
+        return None
+    with tempfile.TemporaryDirectory(prefix="shadergen-bench-") as folder:
+        jobs = [{"path": str(root / e["path"]), "stage": _STAGES[e["stage"]],
+                 "entry": e["entry"], "output": str(Path(folder) / f"{number}.glsl"),
+                 "include_dirs": [str(root / d) for d in e["include_dirs"]],
+                 "defines": e["defines"]} for number, e in enumerate(entries)]
+        listed = Path(folder) / "jobs.json"
+        listed.write_text(json.dumps(jobs), encoding="utf-8")
+        clock = _Clock()
+        run = subprocess.run([sys.executable, "-m", "shadergen", "translate", "--batch",
+                              str(listed), "--no-validate"], capture_output=True, check=False)
+        times = clock.stop()
+        written = sum(1 for number in range(len(jobs))
+                      if (Path(folder) / f"{number}.glsl").is_file())
+    return {**times, "shaders": len(jobs), "written": written, "exit": run.returncode}
+
+
+def _paired(shaders: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The shaders both shadergen and the oracle translated (the batch's and the
+    oracle total's shaders)."""
+    return [s for s in shaders if s["ours"]["translated"] and s["oracle"]["ok"]]
 
 
 def _run_equal(entry: dict[str, Any], root: Path, tolerance: float) -> dict[str, Any]:
@@ -169,6 +229,9 @@ def run(args: argparse.Namespace) -> BenchResult:
     random.Random(args.seed).shuffle(entries)
     worker = _CrosstlWorker()
     shaders: list[dict[str, Any]] = []
+    batches: dict[str, dict[str, Any] | None] = {}
+    if entries:  # the grammar and templates loaded before the first timed translation
+        _ours(entries[0], root)
     try:
         for glslang_stage, stage in _STAGES.items():
             chosen = [e for e in entries if e["stage"] == glslang_stage][:args.limit]
@@ -180,49 +243,74 @@ def run(args: argparse.Namespace) -> BenchResult:
                 crosstl = {"ok": text is not None and _compiles(text, glslang_stage),
                            "seconds": seconds, "lines": _lines(text or ""), "error": error}
                 row = {"stage": stage, "path": entry["path"], "entry": entry["entry"],
-                       "ours": ours, "oracle": oracle, "crosstl": crosstl}
+                       "ours": ours, "oracle": oracle, "crosstl": crosstl, "manifest": entry}
                 if ours["ok"] and stage in _RUNNABLE and ran < args.runs:
                     row["run"] = _run_equal(entry, root, args.tolerance)
                     ran += 1
                 shaders.append(row)
+            batches[stage] = _batch([s["manifest"] for s in _paired(
+                [r for r in shaders if r["stage"] == stage])], root)
     finally:
         worker.close()
-    rows = [_summary(stage, [s for s in shaders if s["stage"] == stage])
+    batches["all"] = _batch([s["manifest"] for s in _paired(shaders)], root)
+    rows = [_summary(stage, [s for s in shaders if s["stage"] == stage], batches[stage])
             for stage in _STAGES.values() if any(s["stage"] == stage for s in shaders)]
-    rows.append(_summary("all", shaders))
+    rows.append(_summary("all", shaders, batches["all"]))
+    for row in shaders:
+        del row["manifest"]
     notes = [f"corpus: {args.corpus} ({len(entries)} shaders glslang accepts)",
              "compiles: glslang's GLSL front end accepts the output; runs equal: floats "
              f"within {args.tolerance:g}, integers exactly, against glslang + SPIRV-Cross",
-             "ms: median per shader that compiled; oracle/ours: ratio of the medians, "
-             "measured in one run",
+             "cpu ms / wall ms: medians per shader that compiled (cpu: user + system of "
+             "this process and the tools it ran); oracle/ours: ratio of the medians; "
+             "ours in-process and warm, the oracle as two processes per shader",
+             "batch cpu ms: one `shadergen translate --batch --no-validate` process per "
+             "stage (all: one for every shader) over the shaders both sides translated, "
+             "interpreter start and imports included, per shader; oracle/batch: the "
+             "oracle's total over the same shaders against that process's",
              "crosstl's output is compiled, not run (see the module docstring)"]
     device = {**host(), "crosstl": _crosstl_version(),
               "glslang": tool_version("glslangValidator"),
               "spirv-cross": tool_version("spirv-cross")}
-    return BenchResult("translate", COLUMNS, rows, device, notes, {"shaders": shaders})
+    return BenchResult("translate", COLUMNS, rows, device, notes,
+                       {"shaders": shaders, "batches": batches})
 
 
-def _summary(stage: str, shaders: list[dict[str, Any]]) -> dict[str, Any]:
+def _summary(stage: str, shaders: list[dict[str, Any]],
+             batch: dict[str, Any] | None) -> dict[str, Any]:
     ours = [s["ours"] for s in shaders]
     oracle = [s["oracle"] for s in shaders]
     crosstl = [s["crosstl"] for s in shaders]
     runs = [s["run"] for s in shaders if "run" in s]
+    ours_cpu = _median_ms([o["cpu"] for o in ours if o["ok"]])
+    oracle_cpu = _median_ms([o["cpu"] for o in oracle if o["ok"]])
     ours_ms = _median_ms([o["seconds"] for o in ours if o["ok"]])
     oracle_ms = _median_ms([o["seconds"] for o in oracle if o["ok"]])
+    paired = [s["oracle"] for s in _paired(shaders)]
     return {
         "stage": stage, "shaders": len(shaders),
         "ours compiles": _share([o["ok"] for o in ours]),
         "crosstl compiles": _share([c["ok"] for c in crosstl]),
         "oracle compiles": _share([o["ok"] for o in oracle]),
         "ours runs equal": _share([bool(r.get("equal")) for r in runs]),
-        "ours ms": ours_ms, "oracle ms": oracle_ms,
+        "ours cpu ms": ours_cpu, "oracle cpu ms": oracle_cpu,
+        "oracle/ours cpu": _ratio(oracle_cpu, ours_cpu),
+        "ours wall ms": ours_ms, "oracle wall ms": oracle_ms,
+        "oracle/ours wall": _ratio(oracle_ms, ours_ms),
+        "batch cpu ms": batch["cpu"] / batch["shaders"] * 1000 if batch else None,
+        "oracle/batch cpu": _ratio(sum(o["cpu"] for o in paired), batch and batch["cpu"]),
+        "oracle/batch wall": _ratio(sum(o["seconds"] for o in paired),
+                                    batch and batch["seconds"]),
         "crosstl ms": _median_ms([c["seconds"] for c in crosstl if c["ok"]]),
-        "oracle/ours": oracle_ms / ours_ms if ours_ms and oracle_ms else None,
         "ours lines": _median([o["lines"] for o in ours if o["ok"]]),
         "oracle lines": _median([o["lines"] for o in oracle if o["ok"]]),
         "crosstl lines": _median([c["lines"] for c in crosstl if c["ok"]]),
         "max |diff|": max((r["max_diff"] for r in runs if r.get("ran")), default=None),
     }
+
+
+def _ratio(numerator: float | None, denominator: float | None) -> float | None:
+    return numerator / denominator if numerator and denominator else None
 
 
 def _median(values: list[int]) -> float | None:

@@ -17,7 +17,12 @@ from typing import Any
 import jinja2
 
 from shadergen.codegen.hlsl.line_printer import resolve_generated
-from shadergen.codegen.passes import template_roots
+from shadergen.util.resources import data_dir
+
+
+def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
+    """Where templates are looked up: the user's folders first, then the built-in ones."""
+    return [*template_dirs, data_dir("templates")]
 
 
 class TemplateError(Exception):

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from shadergen.codegen.emit import template_roots
 from shadergen.codegen.stages import BY_NAME, pipeline_order
 from shadergen.semantics.material_params import RENDER_TYPES
 from shadergen.semantics.surface import (
@@ -24,7 +25,6 @@ from shadergen.semantics.surface import (
     VERTEX_INPUTS,
     pass_resources,
 )
-from shadergen.util.resources import data_dir
 from shadergen.util.toml_file import TomlFile
 
 MANIFEST = "pass.toml"
@@ -254,11 +254,6 @@ def _stage_templates(folder: Path, name: str, extra: tuple[str, ...],
             own.setdefault("glsl", own["hlsl"])
         templates[row.name] = own or dict(row.frames)
     return templates
-
-
-def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
-    """Where templates are looked up: the user's folders first, then the built-in ones."""
-    return [*template_dirs, data_dir("templates")]
 
 
 def discover_passes(template_dirs: Sequence[Path] = (), on_request: bool = False

@@ -33,7 +33,6 @@ from typing import Any
 
 from shadergen.analysis.selection import Item, ProgramIndex, select
 from shadergen.codegen.emit import render
-from shadergen.codegen.glsl.backend import FILTERS
 from shadergen.codegen.glsl.buffer_layout import (
     LayoutMismatch,
     check_element,
@@ -52,6 +51,7 @@ from shadergen.codegen.glsl.plain import (
     packed_stores,
 )
 from shadergen.codegen.glsl.printer import (
+    FILTERS,
     CBufferMember,
     GlslError,
     GlslPrinter,

@@ -24,10 +24,10 @@ from shadergen.codegen.glsl.plain import (
     image_declaration,
 )
 from shadergen.codegen.glsl.printer import (
+    FILTERS,
     CBufferMember,
     GlslError,
     GlslPrinter,
-    glsl_type,
     helper_source,
     sampler_type,
 )
@@ -43,8 +43,6 @@ from shadergen.tools.validate import ValidationResult, validate_glsl
 if TYPE_CHECKING:
     from shadergen.codegen.interface import Interface
 
-# Jinja filters the GLSL frames use
-FILTERS = (("glsl_type", glsl_type), ("glsl_name", GlslPrinter.name))
 
 
 def block_array(cbuffer: str) -> str:

@@ -801,3 +801,7 @@ def helper_source(names: set[str]) -> str:
         if name.strip() in names:
             out.append(body.strip())
     return "\n\n".join(out)
+
+
+# Jinja filters the GLSL templates use (the surface frames and plain translation's)
+FILTERS = (("glsl_type", glsl_type), ("glsl_name", GlslPrinter.name))
