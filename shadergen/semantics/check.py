@@ -11,6 +11,7 @@ from shadergen.frontend import ast
 from shadergen.frontend.parse import is_surface, load_source
 from shadergen.frontend.parser import parse_text
 from shadergen.frontend.preprocessor import preprocess
+from shadergen.frontend.reach import blank_unreached
 from shadergen.semantics.checker import SemanticModel, analyze
 from shadergen.semantics.keywords import (
     Keywords,
@@ -59,16 +60,19 @@ class CheckedUnit:
 def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
           defines: Mapping[str, str] | None = None,
           template_dirs: Sequence[Path] = (),
-          keywords: Sequence[str] | None = None) -> CheckedUnit:
+          keywords: Sequence[str] | None = None,
+          reach: Sequence[str] | None = None) -> CheckedUnit:
     """Parse and type-check; syntax errors raise CompileError, semantic ones are collected.
 
     A surface sees the engine include and every pass's resources (`template_dirs` adds
     the user's passes); which pass may use which is the generator's check.  `keywords`:
     the keyword combination to check (its keywords defined); None checks every
     combination the surface's `Keywords` block makes and returns the default one, with
-    what any combination found."""
-    if keywords is not None:
-        return _check_one(source_or_path, include_dirs, defines, template_dirs, keywords)
+    what any combination found.  `reach` (plain HLSL, not surfaces): only the functions
+    these entry points can reach are parsed and checked (`frontend/reach.py`)."""
+    if keywords is not None or reach is not None:
+        return _check_one(source_or_path, include_dirs, defines, template_dirs,
+                          keywords or (), reach)
     declared = declared_keywords(load_source(source_or_path).text)
     if not declared.sets:  # no keywords, or a bad Keywords block: reported as it is
         return _check_one(source_or_path, include_dirs, defines, template_dirs, ())
@@ -90,11 +94,14 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
 
 def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
                defines: Mapping[str, str] | None, template_dirs: Sequence[Path],
-               combination: Sequence[str]) -> CheckedUnit:
+               combination: Sequence[str], reach: Sequence[str] | None = None) -> CheckedUnit:
     file = load_source(source_or_path)
     given = dict(defines or {})
     pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
-    unit = parse_text(pre.text, pre.source_map)
+    text = pre.text
+    if reach is not None and not file.path.endswith(".surf.hlsl"):
+        text = blank_unreached(text, reach)
+    unit = parse_text(text, pre.source_map)
     diagnostics = list(pre.diagnostics)
     if is_surface(unit, file.path):
         structs = SurfaceStructs()

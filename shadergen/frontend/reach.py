@@ -1,0 +1,164 @@
+"""Blanking the functions an entry point cannot reach, before parsing (for `translate`).
+
+A plain HLSL file often holds many entry points and the helpers of all of them (an
+effect file, a shared include): translating one entry parses and checks every
+function, most of which the translation then prunes.  This pass reads the
+preprocessed text once with a small scanner, finds the top-level function
+definitions (a `{` after a parameter list, with no `=` and no `struct`/`cbuffer`-like
+word before it), and keeps those whose name is reachable from the
+roots by the identifiers each kept function, and everything outside functions,
+mentions (strings included: `[patchconstantfunc("HSConst")]`).  Every other
+function definition is overwritten by spaces, newlines kept, so every offset and
+line of the text (and its source map) stays where it was.  The file's hull shaders
+(a `[patchconstantfunc]` attribute) are always kept: a domain shader's GLSL takes its
+spacing and winding from them.  Preprocessor lines left in the text (`#pragma`) are
+skipped.
+
+Over-approximation is safe (a kept function is parsed and pruned as before); the
+scanner gives up (returns the text unchanged) when braces or parentheses do not
+balance.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+_TOKEN = re.compile(r'//[^\n]*|/\*[\s\S]*?\*/|^[ \t]*#[^\n]*|"(?:[^"\\\n]|\\.)*"'
+                    r"|[A-Za-z_]\w*|\d[\w.]*|[{}()\[\];=]", re.MULTILINE)
+_IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
+# Blocks at file scope that are not function bodies (their contents count as file scope).
+_BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
+                          "typedef", "technique", "technique10", "technique11", "pass"})
+_BLANK = re.compile(r"[^\n]")
+_HULL = "patchconstantfunc"
+
+
+@dataclass
+class _Function:
+    name: str
+    start: int
+    end: int
+    names: set[str] = field(default_factory=set)
+    hull: bool = False  # a hull shader: `[patchconstantfunc]` in its header
+
+
+class _Unbalanced(Exception):
+    """Brackets that do not pair: the text is left as it is (the parser reports it)."""
+
+
+def blank_unreached(text: str, roots: Iterable[str]) -> str:
+    """`text` with every function definition the `roots` cannot reach blanked out."""
+    try:
+        functions, file_scope = _scan(text)
+    except _Unbalanced:
+        return text
+    by_name: dict[str, list[_Function]] = {}
+    for function in functions:
+        by_name.setdefault(function.name, []).append(function)
+    reached: set[str] = set()
+    pending = [*roots, *file_scope, *(f.name for f in functions if f.hull)]
+    while pending:
+        name = pending.pop()
+        if name in reached:
+            continue
+        reached.add(name)
+        for function in by_name.get(name, ()):
+            pending.extend(function.names - reached)
+    dropped = [f for f in functions if f.name not in reached]
+    if not dropped:
+        return text
+    pieces, position = [], 0
+    for function in dropped:
+        pieces += [text[position:function.start],
+                   _BLANK.sub(" ", text[function.start:function.end])]
+        position = function.end
+    pieces.append(text[position:])
+    return "".join(pieces)
+
+
+def _names(token: str) -> list[str]:
+    if token[0] == '"':
+        return _IDENTIFIER.findall(token)
+    return [token] if token[0].isalpha() or token[0] == "_" else []
+
+
+def _scan(text: str) -> tuple[list[_Function], set[str]]:
+    """The file's top-level function definitions and the names used outside them."""
+    functions: list[_Function] = []
+    file_scope: set[str] = set()
+    tokens = _TOKEN.finditer(text)
+    start = 0          # where the current top-level declaration began
+    names: list[str] = []
+    blocky = False     # a struct/cbuffer-like word at depth 0: not a function
+    called: str | None = None  # the name before the declaration's first `(` at depth 0
+    previous: str | None = None
+    depth = 0          # () and [] nesting in the declaration
+    assigned = False
+    for match in tokens:
+        token = match.group()
+        head = token[0]
+        if head in "/#" or (head in " \t" and token.lstrip()[:1] == "#"):
+            continue
+        if head in "([":
+            if head == "(" and depth == 0 and called is None and previous is not None:
+                called = previous
+            depth += 1
+        elif head in ")]":
+            depth -= 1
+            if depth < 0:
+                raise _Unbalanced
+        elif head == "=" and depth == 0:
+            assigned = True
+        elif head == ";" and depth == 0:
+            file_scope.update(names)
+            start, names, blocky, called, assigned = match.end(), [], False, None, False
+        elif head == "{" and depth == 0:
+            body = _block(tokens)
+            if called is not None and not assigned and not blocky:
+                functions.append(_Function(called, start, body.end, {*names, *body.names},
+                                           _HULL in names))
+                start, names, blocky, called, assigned = body.end, [], False, None, False
+            else:
+                names += body.names
+            previous = None
+            continue
+        elif head == "}":
+            raise _Unbalanced
+        found = _names(token)
+        if found:
+            if depth == 0 and found[0] in _BLOCK_WORDS:
+                blocky = True
+            names += found
+            previous = found[-1] if head != '"' else None
+        else:
+            previous = None
+    if depth != 0:
+        raise _Unbalanced
+    file_scope.update(names)
+    return functions, file_scope
+
+
+@dataclass
+class _Body:
+    end: int
+    names: list[str]
+
+
+def _block(tokens: Iterable[re.Match]) -> _Body:
+    """Read to the `}` that closes a block opened just before: its end and names."""
+    depth = 1
+    names: list[str] = []
+    for match in tokens:
+        token = match.group()
+        head = token[0]
+        if head == "{":
+            depth += 1
+        elif head == "}":
+            depth -= 1
+            if depth == 0:
+                return _Body(match.end(), names)
+        elif head not in "/# \t":
+            names += _names(token)
+    raise _Unbalanced

@@ -1,0 +1,77 @@
+"""`frontend/reach.py`: what `translate` parses of a file is what the entry can reach."""
+
+from __future__ import annotations
+
+import re
+
+from shadergen.build.translate import translate
+from shadergen.frontend.reach import blank_unreached
+from shadergen.semantics.check import check
+
+SOURCE = """\
+#pragma warning(disable: 3078)
+cbuffer Params : register(b0) { float4 tint; };
+layout(push_constant) cbuffer Pushed { float4 pushed; };
+static const float weights[3] = { 1.0f, 2.0f, 3.0f };
+static float scale = helperForAGlobal(2.0f);
+struct S { float4 v; };
+
+float helperForAGlobal(float x) { return x; }
+float shared(float x) { return x * 2.0f; }
+float shared(float2 x) { return x.x; }   // an overload: kept with its name
+float onlyA(float x) { return shared(x); }
+float4 unused(float4 v) { return v * weights[0]; }
+/* a comment { with a brace */
+[numthreads(8, 1, 1)]
+void entryA(uint3 id : SV_DispatchThreadID) { float y = onlyA(id.x) * scale; }
+float4 entryB() : SV_Target { return unused(tint); }
+technique11 T { pass P { SetPixelShader(CompileShader(ps_5_0, fromTechnique())); } }
+float4 fromTechnique() : SV_Target { return 1; }
+"""
+
+
+def _kept(text: str) -> set[str]:
+    """The functions whose definitions are still there (`<type> <name>(` opening a line)."""
+    return set(re.findall(r"^(?:float4?|void|P|C) (\w+)\(", text, re.MULTILINE))
+
+
+def test_only_what_the_entry_reaches_is_kept_and_every_offset_stays():
+    text = blank_unreached(SOURCE, ["entryA"])
+    assert len(text) == len(SOURCE)
+    assert [m.start() for m in re.finditer("\n", text)] == \
+        [m.start() for m in re.finditer("\n", SOURCE)]
+    assert _kept(text) == {"helperForAGlobal", "shared", "onlyA", "entryA", "fromTechnique"}
+    for kept in ("cbuffer Params", "cbuffer Pushed", "weights[3] = {", "struct S",
+                 "#pragma warning", "technique11 T", "[numthreads(8, 1, 1)]"):
+        assert kept in text
+    assert "unused" not in text and "entryB" not in text
+    assert _kept(blank_unreached(SOURCE, ["entryB"])) == {
+        "helperForAGlobal", "unused", "entryB", "fromTechnique"}
+
+
+def test_hull_shaders_stay_and_attribute_strings_are_names():
+    source = """\
+struct P { float4 p : POS; };
+struct C { float e[3] : SV_TessFactor; float i : SV_InsideTessFactor; };
+C constants(InputPatch<P, 3> patch) { C c = (C)0; return c; }
+[domain("tri")] [partitioning("integer")] [outputtopology("triangle_cw")]
+[outputcontrolpoints(3)] [patchconstantfunc("constants")]
+P hull(InputPatch<P, 3> patch, uint i : SV_OutputControlPointID) { return patch[i]; }
+[domain("tri")]
+float4 domain(C c, float3 uvw : SV_DomainLocation) : SV_Position { return uvw.xyzz; }
+float4 other() : SV_Target { return 0; }
+"""
+    assert _kept(blank_unreached(source, ["domain"])) == {"constants", "hull", "domain"}
+
+
+def test_unbalanced_text_is_left_for_the_parser():
+    for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
+        assert blank_unreached(source, ["g"]) == source
+
+
+def test_an_error_in_a_function_the_entry_cannot_reach_does_not_stop_translate(tmp_path):
+    path = tmp_path / "two.hlsl"
+    path.write_text("float4 broken() : SV_Target { return undeclaredThing; }\n"
+                    "float4 fine() : SV_Target { return 1; }\n")
+    assert "fine" in translate(path, "ps", "fine").text
+    assert any("undeclaredThing" in d.message for d in check(path).errors)  # check sees all
