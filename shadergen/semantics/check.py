@@ -68,16 +68,17 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     the user's passes); which pass may use which is the generator's check.  `keywords`:
     the keyword combination to check (its keywords defined); None checks every
     combination the surface's `Keywords` block makes and returns the default one, with
-    what any combination found.  `reach` (plain HLSL, not surfaces): only the functions
-    these entry points can reach are parsed and checked (`frontend/reach.py`)."""
-    if keywords is not None or reach is not None:
-        return _check_one(source_or_path, include_dirs, defines, template_dirs,
-                          keywords or (), reach)
+    what any combination found.  `reach` (a plain HLSL file, not a surface, not source
+    text): only the functions these entry points can reach are parsed and checked
+    (`frontend/reach.py`)."""
+    if keywords is not None:
+        return _check_one(source_or_path, include_dirs, defines, template_dirs, keywords,
+                          reach)
     declared = declared_keywords(load_source(source_or_path).text)
     if not declared.sets:  # no keywords, or a bad Keywords block: reported as it is
-        return _check_one(source_or_path, include_dirs, defines, template_dirs, ())
+        return _check_one(source_or_path, include_dirs, defines, template_dirs, (), reach)
     combinations = declared.combinations()
-    results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c)
+    results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c, reach)
                for c in combinations]
     default = results[0]
     default.diagnostics += check_untested_sets(
@@ -99,8 +100,8 @@ def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
     given = dict(defines or {})
     pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
     text = pre.text
-    if reach is not None and not file.path.endswith(".surf.hlsl"):
-        text = blank_unreached(text, reach)
+    if reach is not None and file.path != "<input>" and not file.path.endswith(".surf.hlsl"):
+        text = blank_unreached(text, reach)  # a plain HLSL file (surfaces are never cut)
     unit = parse_text(text, pre.source_map)
     diagnostics = list(pre.diagnostics)
     if is_surface(unit, file.path):
