@@ -31,7 +31,7 @@ FIGURES: dict[str, list[str]] = {
     "prune": ["prune"],                                           # Pruning: against spirv-opt
     "build": ["build", "--surfaces", "8", "64", "200", "1000",
               "--validate-up-to", "64"],                          # Build-system step
-    "translate": ["translate"],                                   # Translating plain HLSL
+    "translate": ["translate", "--limit", "40", "--runs", "15"],  # Translating plain HLSL
     "ssao_320x180": ["ssao", "--size", "320x180", "--frames", "15"],     # SSAO renderer
     "ssao_640x360": ["ssao", "--size", "640x360", "--frames", "15"],
     "ssao_1280x720": ["ssao", "--size", "1280x720", "--frames", "15"],
