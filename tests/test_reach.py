@@ -15,15 +15,19 @@ layout(push_constant) cbuffer Pushed { float4 pushed; };
 static const float weights[3] = { 1.0f, 2.0f, 3.0f };
 static float scale = helperForAGlobal(2.0f);
 struct S { float4 v; };
+struct Inner { float w; };
+struct Outer { Inner inner; };        // kept through onlyA's parameter, Inner through it
+struct Unused { float u; };
+struct WithVariable { float a; } variable;   // declares a variable: file scope, kept
 
 float helperForAGlobal(float x) { return x; }
 float shared(float x) { return x * 2.0f; }
 float shared(float2 x) { return x.x; }   // an overload: kept with its name
-float onlyA(float x) { return shared(x); }
+float onlyA(Outer o) { return shared(o.inner.w); }
 float4 unused(float4 v) { return v * weights[0]; }
 /* a comment { with a brace */
 [numthreads(8, 1, 1)]
-void entryA(uint3 id : SV_DispatchThreadID) { float y = onlyA(id.x) * scale; }
+void entryA(uint3 id : SV_DispatchThreadID) { Outer o = (Outer)0; float y = onlyA(o); }
 float4 entryB() : SV_Target { return unused(tint); }
 technique11 T { pass P { SetPixelShader(CompileShader(ps_5_0, fromTechnique())); } }
 float4 fromTechnique() : SV_Target { return 1; }
@@ -41,10 +45,12 @@ def test_only_what_the_entry_reaches_is_kept_and_every_offset_stays():
     assert [m.start() for m in re.finditer("\n", text)] == \
         [m.start() for m in re.finditer("\n", SOURCE)]
     assert _kept(text) == {"helperForAGlobal", "shared", "onlyA", "entryA", "fromTechnique"}
-    for kept in ("cbuffer Params", "cbuffer Pushed", "weights[3] = {", "struct S",
-                 "#pragma warning", "technique11 T", "[numthreads(8, 1, 1)]"):
+    for kept in ("cbuffer Params", "cbuffer Pushed", "weights[3] = {", "struct Inner",
+                 "struct Outer", "struct WithVariable", "#pragma warning", "technique11 T",
+                 "[numthreads(8, 1, 1)]"):
         assert kept in text
-    assert "unused" not in text and "entryB" not in text
+    for gone in ("unused", "entryB", "struct S", "struct Unused"):
+        assert gone not in text
     assert _kept(blank_unreached(SOURCE, ["entryB"])) == {
         "helperForAGlobal", "unused", "entryB", "fromTechnique"}
 

@@ -1,18 +1,18 @@
-"""Blanking the functions an entry point cannot reach, before parsing (for `translate`).
+"""Blanking what an entry point cannot reach, before parsing (for `translate`).
 
-A plain HLSL file often holds many entry points and the helpers of all of them (an
-effect file, a shared include): translating one entry parses and checks every
-function, most of which the translation then prunes.  This pass reads the
-preprocessed text once with a small scanner, finds the top-level function
+A plain HLSL file often holds many entry points and the helpers and structs of all of
+them (an effect file, a shared include): translating one entry parses and checks
+everything, most of which the translation then prunes.  This pass reads the
+preprocessed text once with a small scanner and finds the top-level function
 definitions (a `{` after a parameter list, with no `=` and no `struct`/`cbuffer`-like
-word before it), and keeps those whose name is reachable from the
-roots by the identifiers each kept function, and everything outside functions,
-mentions (strings included: `[patchconstantfunc("HSConst")]`).  Every other
-function definition is overwritten by spaces, newlines kept, so every offset and
-line of the text (and its source map) stays where it was.  The file's hull shaders
-(a `[patchconstantfunc]` attribute) are always kept: a domain shader's GLSL takes its
-spacing and winding from them.  Preprocessor lines left in the text (`#pragma`) are
-skipped.
+word before it) and struct declarations (`struct NAME { ... };`, declaring no
+variable).  It keeps those whose name is reachable from the roots through the
+identifiers that kept ones, and everything else at file scope, mention (strings
+included: `[patchconstantfunc("HSConst")]`), and overwrites the others by spaces,
+newlines kept, so every offset and line of the text (and its source map) stays where
+it was.  The file's hull shaders (a `[patchconstantfunc]` attribute) are always kept: a
+domain shader's GLSL takes its spacing and winding from them.  Preprocessor lines left
+in the text (`#pragma`) are skipped.
 
 Over-approximation is safe (a kept function is parsed and pruned as before); the
 scanner gives up (returns the text unchanged) when braces or parentheses do not
@@ -49,7 +49,8 @@ class _Unbalanced(Exception):
 
 
 def blank_unreached(text: str, roots: Iterable[str]) -> str:
-    """`text` with every function definition the `roots` cannot reach blanked out."""
+    """`text` with every function definition and struct the `roots` cannot reach blanked
+    out."""
     try:
         functions, file_scope = _scan(text)
     except _Unbalanced:
@@ -96,6 +97,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     previous: str | None = None
     depth = 0          # () and [] nesting in the declaration
     assigned = False
+    struct: tuple[_Function, int] | None = None  # `struct NAME {...}` and its names' count
     for match in tokens:
         token = match.group()
         head = token[0]
@@ -112,8 +114,13 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "=" and depth == 0:
             assigned = True
         elif head == ";" and depth == 0:
-            file_scope.update(names)
+            if struct is not None and len(names) == struct[1]:  # `struct NAME {...};` alone
+                struct[0].end = match.end()
+                functions.append(struct[0])
+            else:
+                file_scope.update(names)
             start, names, blocky, called, assigned = match.end(), [], False, None, False
+            struct = None
         elif head == "{" and depth == 0:
             body = _block(tokens)
             if called is not None and not assigned and not blocky:
@@ -121,6 +128,9 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
                                            _HULL in names))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
             else:
+                if len(names) == 2 and names[0] == "struct":
+                    struct = (_Function(names[1], start, body.end, set(body.names)),
+                              2 + len(body.names))
                 names += body.names
             previous = None
             continue
