@@ -17,16 +17,17 @@ class VctSettings:
     """Grid, cones and marching of one VCT frame."""
 
     voxels: int = 64            # N: the volume is N^3 voxels over the scene's bounding cube
-    cones: int = 16             # diffuse cones, spread cosine-weighted over the hemisphere
+    cones: int = 24             # diffuse cones, spread cosine-weighted over the hemisphere
     mips: str = "aniso"         # "aniso" (6 directions) or "iso"
     aniso_kernel: str = "optimized"  # or "simple" (the straightforward one, for comparison)
-    resolution: int = 2         # trace at 1/resolution of the frame, depth-aware upsampling
-    step: float = 0.5           # march step as a fraction of the cone's diameter
+    resolution: int = 4         # trace at 1/resolution of the frame, then upsampled
+    step: float = 0.75          # march step as a fraction of the sample's footprint
     start: float = 1.5          # cone origins this many voxels off the surface
-    footprint: float = 0.5      # the mip footprint stays below this times the height
+    footprint: float = 0.33     # the mip footprint stays below this times the height
     ao_distance: float = 0.5    # occlusion counted within this distance (scene units)
     emission_scale: float = 4.0  # the voxelize pass stores emission / this in 8 bits
     upsample_tolerance: float = 0.1  # relative view-depth difference of the upsampling
+    upsample_crease: float = 0.8     # the upsampling ignores texels whose normal is further off
 
     def __post_init__(self) -> None:
         if self.voxels not in VOXEL_CHOICES:
