@@ -22,7 +22,6 @@ class Target:
     extension: str        # file extension of its stage files
     reflection_key: str   # where a variant's reflection names its stage files
     implementation: str   # "module:Class" of its Backend
-    binary: bool = False  # its files are bytes (SPIR-V), not text
 
     def backend(self) -> Any:
         """The `codegen.backend.Backend` writing this language (imported on first use)."""
@@ -38,8 +37,7 @@ class Target:
 TARGETS: dict[str, Target] = {t.name: t for t in (
     Target("hlsl", "hlsl", "stages", "shadergen.codegen.hlsl.backend:HlslBackend"),
     Target("glsl", "glsl", "glsl", "shadergen.codegen.glsl.backend:GlslBackend"),
-    Target("spirv", "spv", "spirv", "shadergen.codegen.spirv.backend:SpirvBackend",
-           binary=True),
+    Target("spirv", "spv", "spirv", "shadergen.codegen.spirv.backend:SpirvBackend"),
 )}
 
 
