@@ -3,12 +3,13 @@
 The manifest is `json.dumps(..., indent=2)` of {format, shadergen, variants, files}
 (the bytes are the same as that call's), but it is never built as one object: each
 surface contributes a block of variant entries and a block of file names, in
-manifest order.  A surface whose placement is as last time (same fingerprint, in
-the same place of the sequence) contributes the bytes it had in the last manifest,
-copied from that file by their recorded offsets; only changed surfaces are
-encoded.  Nothing is written while every surface so far is as last time, so a
-no-op build reads and writes nothing here; memory holds one surface's block at a
-time, so it stays flat in the size of the project.
+manifest order.  A surface whose placement is as last time (same fingerprint,
+wherever it was in the sequence: surfaces may come and go before it) contributes the
+bytes it had in the last manifest, copied from that file by their recorded offsets;
+only changed surfaces are encoded.  Nothing is written while every surface so far is
+as last time and in its place, so a no-op build reads and writes nothing here;
+memory holds one surface's block at a time, so it stays flat in the size of the
+project.
 """
 
 from __future__ import annotations
@@ -83,6 +84,7 @@ class ManifestWriter:
         self.path = path
         self.version = version
         self.previous = previous or []
+        self._by_name = {record[0]: record for record in self.previous}
         self._can_copy = previous is not None
         self.records: list[list] = []
         self._pending: list[int] = []        # unchanged so far: nothing written yet
@@ -91,6 +93,7 @@ class ManifestWriter:
         self._files: IO[bytes] | None = None
         self._temporary = ""
         self._old: IO[bytes] | None = None
+        self._run: list | None = None  # blocks to copy: [start, end, start, end, surfaces]
 
     def surface(self, name: str, fingerprint: str, entries, files) -> None:
         """One surface's turn, in manifest order.  `entries` and `files` are callables
@@ -98,16 +101,37 @@ class ManifestWriter:
         cannot be copied."""
         number = len(self.records)
         self.records.append([name, fingerprint, 0, 0, 0, 0])
-        old = self.previous[number] if number < len(self.previous) else None
-        same = old is not None and old[0] == name and old[1] == fingerprint
-        if same and not self._diverged:
+        if self._in_place(number, name, fingerprint) and not self._diverged:
             self._pending.append(number)
             return
         self._diverge()
-        if same and self._can_copy:
-            self._copy(number, old)
+        old = self._by_name.get(name)
+        if old is not None and old[1] == fingerprint and self._can_copy:
+            self._copy(number, old)  # also when surfaces before it came or went
         else:
             self._put(number, entry_block(entries()), files_block(files()))
+
+    def reusable(self, name: str, fingerprint: str) -> bool:
+        """Whether the surface that comes next, with this fingerprint, would have the
+        last manifest's blocks (`again` then adds it without its entries)."""
+        if self._in_place(len(self.records), name, fingerprint) and not self._diverged:
+            return True
+        old = self._by_name.get(name)
+        return old is not None and old[1] == fingerprint and self._can_copy
+
+    def in_order(self, name: str, fingerprint: str) -> bool:
+        """Every surface so far, and this next one, as in the last manifest and in its
+        place (nothing is written yet)."""
+        return not self._diverged and self._in_place(len(self.records), name, fingerprint)
+
+    def _in_place(self, number: int, name: str, fingerprint: str) -> bool:
+        """The surface is where it was in the last manifest, with the same fingerprint."""
+        old = self.previous[number] if number < len(self.previous) else None
+        return old is not None and old[0] == name and old[1] == fingerprint
+
+    def again(self, name: str, fingerprint: str) -> None:
+        """The next surface, `reusable`: its blocks as in the last manifest."""
+        self.surface(name, fingerprint, _unavailable, _unavailable)
 
     def unchanged(self) -> bool:
         """Every surface as last time, in the same order, and no other."""
@@ -117,6 +141,7 @@ class ManifestWriter:
         """Complete the temporary file; returns its SHA-256.  `commit` renames it over the
         manifest, `discard` removes it."""
         self._diverge()
+        self._flush()
         assert self._variants is not None and self._files is not None
         out = self._variants
         if any(r[2] != r[3] for r in self.records):
@@ -178,15 +203,46 @@ class ManifestWriter:
         self._pending = []
 
     def _copy(self, number: int, old: list) -> None:
+        """The surface's blocks from the last manifest.  Surfaces whose blocks follow one
+        another there, as they do here, are copied as one run (one read and write per
+        stream instead of one per surface)."""
+        run = self._run
+        if old[2] == old[3] or old[4] == old[5]:  # an empty block: no run across it
+            self._flush()
+            self._put(number, *(self._read(start, end) for start, end in (old[2:4], old[4:6])))
+            return
+        if run is not None and old[2] == run[1] + len(_SEPARATOR) and \
+                old[4] == run[3] + len(_SEPARATOR):
+            run[1], run[3] = old[3], old[5]
+            run[4].append((number, old))
+            return
+        self._flush()
+        self._run = [old[2], old[3], old[4], old[5], [(number, old)]]
+
+    def _flush(self) -> None:
+        """Copy the pending run of blocks, placing each surface's within it."""
+        run, self._run = self._run, None
+        if run is None:
+            return
+        assert self._variants is not None and self._files is not None
+        for stream, start, end, at in ((self._variants, run[0], run[1], 2),
+                                       (self._files, run[2], run[3], 4)):
+            if stream.tell() > (len(self._head()) if stream is self._variants else 0):
+                stream.write(_SEPARATOR)
+            base = stream.tell() - start
+            stream.write(self._read(start, end))
+            for number, old in run[4]:
+                self.records[number][at] = base + old[at]
+                self.records[number][at + 1] = base + old[at + 1]
+
+    def _read(self, start: int, end: int) -> bytes:
         if self._old is None:
             self._old = self.path.open("rb")
-        blocks = []
-        for start, end in ((old[2], old[3]), (old[4], old[5])):
-            self._old.seek(start)
-            blocks.append(self._old.read(end - start))
-        self._put(number, *blocks)
+        self._old.seek(start)
+        return self._old.read(end - start)
 
     def _put(self, number: int, variants: bytes, files: bytes) -> None:
+        self._flush()
         assert self._variants is not None and self._files is not None
         record = self.records[number]
         for stream, block, at in ((self._variants, variants, 2), (self._files, files, 4)):
@@ -205,6 +261,10 @@ class ManifestWriter:
             if stream is not None:
                 stream.close()
         self._variants = self._files = self._old = None
+
+
+def _unavailable() -> list:
+    raise AssertionError("a reusable surface's blocks are copied, never encoded")
 
 
 def _umask() -> int:
