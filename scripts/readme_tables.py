@@ -226,19 +226,25 @@ def ssao_fast(large: Json, small: Json) -> str:
 
 
 def vct(data: Json) -> str:
-    header = ["voxels", "mips", "trace at", "GI frame ms", "voxelize", "inject", "mip",
-              "trace + upsample", "aniso mips: straightforward ms (speed-up)", "rel RMSE",
-              "bias", "AO RMSE", "bleed"]
+    """One row per setting: the frame and its stages (wall; CPU beside the frame and the
+    trace), the straightforward anisotropic mips timed beside the frame's own, the error."""
+    header = ["voxels", "mips", "cones", "trace at", "GI frame ms", "CPU ms", "voxelize",
+              "inject", "mip", "trace + upsample", "its CPU ms",
+              "aniso mips: straightforward ms (speed-up)", "rel RMSE", "bias", "AO RMSE",
+              "bleed"]
+    fractions = {"1/1": "1", "1/2": "½", "1/3": "⅓", "1/4": "¼"}
     rows = []
     for r in data["rows"]:
         simple = (f"{fixed(r['mip_simple_ms'], 1)} ({fixed(r['aniso_speedup'], 1)}×)"
                   if r.get("mip_simple_ms") is not None else NONE)
-        rows.append([f"{r['voxels']}³", r["mips"], r["resolution"], sig(r["ms"]),
-                     sig(r["voxelize_ms"], 2), sig(r["inject_ms"], 2), sig(r["mip_ms"]),
-                     sig(r["trace_ms"]), simple, fixed(r["rel_rmse"], 3),
-                     fixed(r["bias"], 2, sign=True), fixed(r["ao_rmse"], 3),
-                     fixed(r["bleed"], 1)])
-    return markdown(header, rows, [True, False, False, *[True] * (len(header) - 3)])
+        rows.append([f"{r['voxels']}³", r["mips"], str(r["cones"]),
+                     fractions.get(r["resolution"], r["resolution"]), sig(r["ms"]),
+                     sig(r.get("cpu_ms")), sig(r["voxelize_ms"], 2), sig(r["inject_ms"], 2),
+                     sig(r["mip_ms"]), sig(r["trace_ms"]), sig(r.get("trace_cpu_ms")), simple,
+                     fixed(r["rel_rmse"], 3), fixed(r["bias"], 2, sign=True),
+                     fixed(r["ao_rmse"], 3), fixed(r["bleed"], 1)])
+    numeric = [True, False, True, False, *[True] * (len(header) - 4)]
+    return markdown(header, rows, numeric)
 
 
 def translate(data: Json) -> str:
