@@ -450,3 +450,31 @@ def test_vector_condition_with_scalar_branches_selects_per_component(tmp_path):
                 "void main(uint3 id : SV_DispatchThreadID)\n{\n    float4 v = In[id.x];\n"
                 "    Out[id.x] = (v > 0.25f ? v.y : v.x) + (v < 0 ? 1 : -2);\n}\n")
     assert "mix(vec4(v.x), vec4(v.y), greaterThan(v, vec4(0.25f)))" in text
+
+
+CBUFFER_ELEMENTS = """
+cbuffer Constants : register(b0)
+{
+    int4 rect;
+    int2 offset;
+    float2 scaleX;
+    float2 scaleY;
+    uint3 counts;
+};
+RWStructuredBuffer<float4> Out : register(u0);
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    uint i = id.x % 2;
+    float x = scaleX[0] * id.x + scaleX[1];
+    float y = scaleY[1] - scaleY[i] + rect[2] - rect[i];
+    Out[id.x] = float4(x, y, scaleX[i] + offset[1 - i], counts[2] + counts[i]);
+}
+"""
+
+
+def test_elements_of_vector_cbuffer_members_read_their_own_components(tmp_path):
+    """`scaleX[0]` of a float2 at .zw: printed as `.zw[0]`, Mesa read the register's `.x`
+    (a miscompile found by a public DFT shader), so an element reads its component."""
+    text = _run(tmp_path, CBUFFER_ELEMENTS)
+    assert "cb_Constants[1].z * " in text and ".zw[" not in text

@@ -548,10 +548,25 @@ class GlslPrinter(CPrinter):
             return self._read(member.array, base, component, element, packed.row_major)
         if index is not None and isinstance(t, T.MatrixType) and t.rows == 1:
             raise GlslError(f"an index into the one-row matrix '{packed.name}'")
+        if index is not None and isinstance(t, T.VectorType):
+            return self._read_element(member.array, register, component, t, index)
         if index is not None:
             return f"{self._read(member.array, str(register), component, t, packed.row_major)}" \
                 f"[{index}]"
         return self._read(member.array, str(register), component, t, packed.row_major)
+
+    def _read_element(self, array: str, register: int, component: int, t: T.VectorType,
+                      index: str) -> str:
+        """Element `index` of a vector member: a constant index reads its one component; a
+        variable one indexes the register from `.x` — Mesa reads `v.zw[0]` as `v.x`."""
+        constant = re.fullmatch(r"(\d+)[uU]?", index)
+        if constant is not None:
+            return self._read(array, str(register), component + int(constant.group(1)),
+                              t.scalar, False)
+        if component == 0:
+            return f"{self._read(array, str(register), 0, t, False)}[{index}]"
+        whole = T.VectorType(t.scalar, component + t.size)
+        return f"{self._read(array, str(register), 0, whole, False)}[{component} + int({index})]"
 
     def _read(self, array: str, register: str, component: int, t: T.Type,
               row_major: bool) -> str:
