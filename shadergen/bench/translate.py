@@ -352,6 +352,14 @@ def plot(result: BenchResult, path: Path) -> None:
     plt.close(figure)
 
 
+def _missing(options: argparse.Namespace) -> str | None:
+    """The corpus, or crosstl (the 'bench' extra), absent."""
+    import importlib.util
+
+    if importlib.util.find_spec("crosstl") is None:
+        return "crosstl is not installed (pip install 'shadergen[bench]')"
+    return missing_file(options.corpus, "corpus manifest")
+
+
 BENCHMARK = Benchmark("translate", "plain HLSL → GLSL against glslang + SPIRV-Cross and crosstl",
-                      _arguments, run, plot,
-                      lambda options: missing_file(options.corpus, "corpus manifest"))
+                      _arguments, run, plot, _missing)

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from shadergen.cli.common import EXIT_OK, EXIT_USAGE
+from shadergen.cli.common import EXIT_INPUT, EXIT_OK, EXIT_USAGE
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -50,6 +50,10 @@ def run(args: argparse.Namespace) -> int:
                 continue
         else:
             options = args
+            reason = one.missing(options)
+            if reason:
+                sys.stderr.write(f"shadergen bench {one.name}: error: {reason}\n")
+                return EXIT_INPUT
         result = one.run(options)
         sys.stdout.write(result.table() + "\n")
         sys.stdout.flush()
