@@ -88,3 +88,16 @@ def write_json(results: Sequence[BenchResult], path: Path) -> None:
     data = results[0].to_json() if len(results) == 1 else {
         "benchmarks": [r.to_json() for r in results]}
     write_atomically(path, json.dumps(data, indent=2) + "\n")
+
+
+def save_plot(figure: Any, path: Path, dpi: int = 110) -> None:
+    """Lay out `figure`, write it to `path` whole (a temporary file renamed, so a killed
+    run leaves no half-written PNG) and close it."""
+    import matplotlib.pyplot as plt
+
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    figure.savefig(temporary, dpi=dpi)
+    plt.close(figure)
+    temporary.replace(path)

@@ -35,7 +35,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
@@ -212,9 +212,7 @@ def plot(result: BenchResult, path: Path) -> None:
     memory.set_ylim(bottom=0)
     memory.grid(True, which="both", alpha=0.3)
     figure.suptitle("shadergen build: cost against project size")
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
+    save_plot(figure, path, dpi=120)
 
 
 BENCHMARK = Benchmark("build", "build-step cost against the number of surfaces (issue 21)",

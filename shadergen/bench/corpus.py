@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult, missing_file
+from shadergen.bench.base import Benchmark, BenchResult, missing_file, save_plot
 from shadergen.bench.device import host, tool_version
 
 COLUMNS = ["repository", "files", "check clean", "check %", "same SPIR-V", "SPIR-V %",
@@ -238,10 +238,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axes.set_xlim(0, 100)
     axes.set_xlabel("% of the repository's files")
     axes.legend(fontsize=8, loc="lower right")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=100)
-    plt.close(figure)
+    save_plot(figure, path, dpi=100)
 
 
 BENCHMARK = Benchmark("corpus", "check and print→SPIR-V over a real-code corpus, by repository",

@@ -29,7 +29,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import host
 
 COLUMNS = ["stage", "lines", "cpu s", "wall s", "lines/s", "x glslang"]
@@ -243,9 +243,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axes.axvline(3.0, color="red", linestyle="--", label="goal: print ≤ 3× glslang")
     axes.set_xlabel("CPU time relative to glslang's full compile")
     axes.legend(loc="lower right")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=100)
+    save_plot(figure, path, dpi=100)
 
 
 BENCHMARK = Benchmark("front-end", "preprocess/parse/print/check time beside glslang's compile",

@@ -26,7 +26,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
@@ -178,10 +178,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axes.set_title("shadergen generation against glslang, per variant")
     axes.legend(fontsize=8)
     axes.grid(True, which="both", alpha=0.3)
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_plot(figure, path, dpi=110)
 
 
 BENCHMARK = Benchmark("generate", "generation time against glslang's compile, per variant",

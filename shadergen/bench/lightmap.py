@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import host
 
 if TYPE_CHECKING:  # imported where used: listing the benchmarks must not need numpy
@@ -243,10 +243,7 @@ def plot(result: BenchResult, path: Path) -> None:
     panels[0].set_ylabel("relative RMSE of indirect irradiance")
     panels[1].legend(fontsize=6, ncol=2)
     figure.suptitle("Photon-mapped L1 SH lightmaps: error against bake cost")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_plot(figure, path, dpi=110)
 
 
 BENCHMARK = Benchmark("lightmap", "photon-mapped L1 SH lightmaps: error vs bake time",

@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import gl, host
 
 COLUMNS = ["gi", "reconstruction", "rel_rmse", "rel_bias", "pixels", "bake_s"]
@@ -116,10 +116,7 @@ def plot(result: BenchResult, path: Path) -> None:
     bias.set_xlabel("relative bias (mean error / mean)")
     width, height = result.extra.get("size", ("?", "?"))
     figure.suptitle(f"Lightmapped frame against path tracing ({width}x{height})")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_plot(figure, path, dpi=110)
 
 
 BENCHMARK = Benchmark("lightmap-image", "a lightmapped light pre-pass frame against Mitsuba 3 "

@@ -19,7 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import gl, host
 
 COLUMNS = ["pass", "reconstruction", "material_ms", "ratio_vs_material", "ratio_vs_linear",
@@ -150,10 +150,7 @@ def plot(result: BenchResult, path: Path) -> None:
     apart.set_xlabel("relative RMS difference of the frame from linear's")
     width, height = result.extra.get("size", ("?", "?"))
     figure.suptitle(f"Lightmaps at run time: cost of each SH reconstruction ({width}x{height})")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_plot(figure, path, dpi=110)
 
 
 BENCHMARK = Benchmark("lightmap-render", "baked L1 SH lightmaps at run time: the cost of each "

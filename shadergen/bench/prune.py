@@ -24,7 +24,7 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.device import host, tool_version
 from shadergen.util.resources import data_dir
 
@@ -136,10 +136,7 @@ def plot(result: BenchResult, path: Path) -> None:
     scatter.set_ylabel("spirv-opt -O of shadergen's pruned variant")
     scatter.set_title("per variant: below the line, pruning beat spirv-opt")
     scatter.legend(fontsize=8)
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_plot(figure, path, dpi=110)
 
 
 BENCHMARK = Benchmark("prune", "pruned SPIR-V against spirv-opt -O of the unpruned, per variant",

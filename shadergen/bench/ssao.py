@@ -17,7 +17,7 @@ import statistics
 import sys
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 
 COLUMNS = ["variant", "ms", "ms_min", "wall_ms", "wall_min", "cpu_ms", "rmse", "bias",
            "rmse_power_fit", "exponent", "nonfinite", "rmse_vs_exact", "samples", "resolution",
@@ -194,12 +194,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axes.set_title("SSAO: time against error (red: the article's recipe)")
     axes.grid(alpha=0.3)
     axes.legend()
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    figure.savefig(temporary, dpi=120)
-    plt.close(figure)
-    temporary.replace(path)
+    save_plot(figure, path, dpi=120)
 
 
 BENCHMARK = Benchmark("ssao", "SSAO methods: GPU time against error to ray-traced AO",

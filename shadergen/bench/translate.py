@@ -48,7 +48,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from shadergen.bench.base import Benchmark, BenchResult, missing_file
+from shadergen.bench.base import Benchmark, BenchResult, missing_file, save_plot
 from shadergen.bench.device import host, tool_version
 
 DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
@@ -347,9 +347,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axis.set_xticks(range(len(stages)), stages)
     axis.set_ylabel("share of shaders")
     axis.legend()
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
+    save_plot(figure, path, dpi=120)
 
 
 def _missing(options: argparse.Namespace) -> str | None:

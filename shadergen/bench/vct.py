@@ -26,7 +26,7 @@ import statistics
 import time
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.ssao import _size, _usage
 
 COLUMNS = ["voxels", "cones", "mips", "resolution", "ms", "voxelize_ms", "inject_ms", "mip_ms",
@@ -245,12 +245,7 @@ def plot(result: BenchResult, path: Path) -> None:
     scatter.set_ylabel("relative RMSE of indirect light against the one-bounce truth")
     scatter.set_title("time against error (purple: anisotropic mips)")
     scatter.grid(alpha=0.3)
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    figure.savefig(temporary, dpi=120)
-    plt.close(figure)
-    temporary.replace(path)
+    save_plot(figure, path, dpi=120)
 
 
 BENCHMARK = Benchmark("vct", "voxel cone tracing: GI frame time by stage against error to "

@@ -21,7 +21,7 @@ import statistics
 import time
 from pathlib import Path
 
-from shadergen.bench.base import Benchmark, BenchResult
+from shadergen.bench.base import Benchmark, BenchResult, save_plot
 from shadergen.bench.vct import _list, _scene
 
 COLUMNS = ["voxels", "volume", "occupied", "blocks", "inject_ms", "inject_cpu_ms", "mip_ms",
@@ -171,12 +171,7 @@ def plot(result: BenchResult, path: Path) -> None:
     axes.set_ylabel("anisotropic mips, process CPU ms")
     axes.set_title("anisotropic mip-maps: optimised against straightforward")
     axes.legend()
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    figure.savefig(temporary, dpi=120)
-    plt.close(figure)
-    temporary.replace(path)
+    save_plot(figure, path, dpi=120)
 
 
 BENCHMARK = Benchmark("vct-mips", "VCT injection and anisotropic mips: the sparse kernels "

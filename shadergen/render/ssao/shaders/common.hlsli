@@ -164,4 +164,19 @@ float acosApprox(float x)
 #endif
 }
 
+// GTAO's inner integral over one slice (both arcs), cosine-weighted about the projected
+// normal (angle n: cosN, sinN), from the horizons' cosines `plus` and `minus`:
+// cos(2h - n) = cos 2h cos n + sin 2h sin n needs no trigonometry of h.
+float sliceArcs(float plus, float minus, float cosN, float sinN)
+{
+    float h1 = acosApprox(plus);
+    float h0 = -acosApprox(minus);
+    float sin1 = sqrt(saturate(1.0f - plus * plus));
+    float sin0 = -sqrt(saturate(1.0f - minus * minus));
+    return (cosN + 2.0f * h0 * sinN
+            - ((2.0f * minus * minus - 1.0f) * cosN + 2.0f * minus * sin0 * sinN))
+         + (cosN + 2.0f * h1 * sinN
+            - ((2.0f * plus * plus - 1.0f) * cosN + 2.0f * plus * sin1 * sinN));
+}
+
 #endif

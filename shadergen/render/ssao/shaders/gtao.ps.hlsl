@@ -78,16 +78,7 @@ float2 main(float4 screen : SV_Position, float2 uv : TEXCOORD0) : SV_Target0
                            -1.0f, 1.0f);
         float minus = clamp(horizonCosine(texel, -direction, radiusPixels, jitter, p, v, sinN),
                             -1.0f, 1.0f);
-        float h1 = acosApprox(plus);
-        float h0 = -acosApprox(minus);
-        // cos(2h - n) = cos 2h cos n + sin 2h sin n, from the horizons' cosines
-        float sin1 = sqrt(saturate(1.0f - plus * plus));
-        float sin0 = -sqrt(saturate(1.0f - minus * minus));
-        float arcs = (cosN + 2.0f * h0 * sinN
-                      - ((2.0f * minus * minus - 1.0f) * cosN + 2.0f * minus * sin0 * sinN))
-                   + (cosN + 2.0f * h1 * sinN
-                      - ((2.0f * plus * plus - 1.0f) * cosN + 2.0f * plus * sin1 * sinN));
-        visibility += length * 0.25f * arcs;
+        visibility += length * 0.25f * sliceArcs(plus, minus, cosN, sinN);
         direction = float2(direction.x * turn.x - direction.y * turn.y,
                            direction.x * turn.y + direction.y * turn.x);
     }
