@@ -115,15 +115,20 @@ def _notes(data: Json, skip: int = 0) -> str:
 
 
 def build(data: Json) -> str:
-    header = ["surfaces", "variants", "cold `--no-validate`", "cold validated", "no-op",
-              "no-op per variant", "one touched", "that surface alone", "touched − alone",
-              "merge of N parts", "peak RSS cold", "peak RSS no-op"]
-    rows = [[sig(r["surfaces"]), sig(r["variants"]), unit(r["cold_s"], "s"),
-             unit(r["cold_validate_s"], "s"), unit(r["noop_s"], "s"),
+    """Wall times with the interpreter's own start beside them, then the CPU columns."""
+    header = ["surfaces", "variants", "interpreter start", "cold `--no-validate`",
+              "cold validated", "no-op", "no-op per variant", "one touched",
+              "that surface alone", "touched − alone", "merge of N parts", "start CPU",
+              "no-op CPU", "touched − alone CPU", "peak RSS cold", "peak RSS no-op"]
+    rows = [[sig(r["surfaces"]), sig(r["variants"]), unit(r.get("start_s"), "s"),
+             unit(r["cold_s"], "s"), unit(r["cold_validate_s"], "s"), unit(r["noop_s"], "s"),
              unit(r["noop_ms_per_variant"], "ms"), unit(r["touched_s"], "s"),
-             unit(r["alone_s"], "s"), f"{fixed(r['touched_minus_alone_s'])} s",
-             unit(r["merge_s"], "s"), f"{r['peak_rss_mb']:.0f} MiB",
-             f"{r['noop_rss_mb']:.0f} MiB"] for r in data["rows"]]
+             unit(r["alone_s"], "s"), f"{sig(r['touched_minus_alone_s'])} s",
+             unit(r["merge_s"], "s"), unit(r.get("start_cpu_s"), "s"),
+             unit(r.get("noop_cpu_s"), "s"),
+             unit(r.get("touched_minus_alone_cpu_s"), "s"),
+             f"{r['peak_rss_mb']:.0f} MiB", f"{r['noop_rss_mb']:.0f} MiB"]
+            for r in data["rows"]]
     return markdown(header, rows, [True] * len(header))
 
 
@@ -247,24 +252,42 @@ def vct(data: Json) -> str:
     return markdown(header, rows, numeric)
 
 
+def _share(text: str) -> str:
+    """"186/194" -> "186/194 (95.9 %)"."""
+    done, _, of = text.partition("/")
+    return f"{text} ({100 * int(done) / int(of):.1f} %)" if of and int(of) else text
+
+
 def translate(data: Json) -> str:
+    """What compiles and what runs equal, per stage."""
     header = ["stage", "shadergen compiles", "crosstl compiles", "runs equal to the oracle",
-              "shadergen ms", "oracle ms", "oracle / shadergen",
               "GLSL lines (ours / oracle / crosstl)"]
 
     def lines(value: float | None) -> str:
         return NONE if value is None else f"{value:g}"
 
-    def share(text: str) -> str:  # "173/195" -> "173/195 (89 %)"
-        done, _, of = text.partition("/")
-        return f"{text} ({100 * int(done) / int(of):.0f} %)" if of and int(of) else text
-
     rows = [[STAGES.get(r["stage"], r["stage"]),
-             share(r["ours compiles"]) if r["stage"] == "all" else r["ours compiles"],
+             _share(r["ours compiles"]) if r["stage"] == "all" else r["ours compiles"],
              r["crosstl compiles"], r["ours runs equal"],
-             fixed(r["ours ms"], 1), fixed(r["oracle ms"], 1),
-             NONE if r["oracle/ours"] is None else f"{sig(r['oracle/ours'], 2)}×",
              " / ".join(lines(r[f"{k} lines"]) for k in ("ours", "oracle", "crosstl"))]
+            for r in data["rows"]]
+    return markdown(header, rows, [False, *[True] * (len(header) - 1)])
+
+
+def translate_speed(data: Json) -> str:
+    """Time per shader, in-process (CPU and wall) and as one batched process."""
+    header = ["stage", "ours CPU ms", "oracle CPU ms", "oracle / ours, CPU", "ours wall ms",
+              "oracle wall ms", "oracle / ours, wall", "batch CPU ms per shader",
+              "oracle / batch, CPU", "oracle / batch, wall"]
+
+    def ratio(value: float | None) -> str:
+        return NONE if value is None else f"{fixed(value, 1)}×"
+
+    rows = [[STAGES.get(r["stage"], r["stage"]), fixed(r["ours cpu ms"], 1),
+             fixed(r["oracle cpu ms"], 1), ratio(r["oracle/ours cpu"]),
+             fixed(r["ours wall ms"], 1), fixed(r["oracle wall ms"], 1),
+             ratio(r["oracle/ours wall"]), fixed(r["batch cpu ms"], 1),
+             ratio(r["oracle/batch cpu"]), ratio(r["oracle/batch wall"])]
             for r in data["rows"]]
     return markdown(header, rows, [False, *[True] * (len(header) - 1)])
 
@@ -304,6 +327,7 @@ TABLES: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
     "ssao_fast": (("ssao_fast_1280x720", "ssao_fast_320x180"), ssao_fast),
     "vct_320x180": (("vct_320x180",), vct),
     "translate": (("translate",), translate),
+    "translate_speed": (("translate",), translate_speed),
     "corpus": (("corpus",), corpus),
 }
 
