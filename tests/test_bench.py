@@ -33,10 +33,15 @@ def test_bench_with_no_argument_skips_what_has_no_input(tmp_path, monkeypatch, c
     assert corpus.BENCHMARK.missing(options) == f"no corpus manifest at {tmp_path / 'none.json'}"
 
 
-def test_a_named_benchmark_without_its_input_is_an_error_not_a_traceback(tmp_path, capsys):
-    missing = tmp_path / "none.json"
-    assert main(["bench", "translate", "--corpus", str(missing)]) == 1
-    assert "error: no corpus manifest at" in capsys.readouterr().err
+def test_a_named_benchmark_without_its_input_is_an_error_not_a_traceback(
+        tmp_path, monkeypatch, capsys):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "crosstl" else real(name, *a))
+    assert main(["bench", "translate", "--corpus", str(tmp_path / "none.json")]) == 1
+    assert "error: crosstl is not installed" in capsys.readouterr().err
 
 
 def test_bench_generate_times_each_variant_beside_glslang(tmp_path, capsys):

@@ -9,7 +9,6 @@ import argparse
 import json
 import shutil
 
-import pytest
 from conftest import CORPUS
 
 from shadergen import parse
@@ -170,10 +169,12 @@ def test_corpus_benchmark_bad_manifest_is_a_message_not_a_traceback(tmp_path, ca
     for text in (None, "{not json", '{"entries": [{"path": "x"}]}'):
         if text is not None:
             bad.write_text(text)
-        with pytest.raises(SystemExit) as stop:
-            main(["bench", "corpus", "--manifest", str(bad)])
+        try:
+            code = main(["bench", "corpus", "--manifest", str(bad)])
+        except SystemExit as stop:
+            code = stop.code
         err = capsys.readouterr().err
-        assert stop.value.code == 1 and "corpus manifest" in err and "Traceback" not in err
+        assert code == 1 and "corpus manifest" in err and "Traceback" not in err
 
 
 def test_binary_literals_are_held_as_hex():
