@@ -252,6 +252,17 @@ def vct(data: Json) -> str:
     return markdown(header, rows, numeric)
 
 
+def vct_mips(data: Json) -> str:
+    """Injection and mips per volume: the sparse kernels against the straightforward one."""
+    header = ["voxels", "volume", "occupied voxels", "listed 2³ blocks", "inject CPU ms",
+              "aniso mips CPU ms", "straightforward CPU ms", "speed-up (CPU)", "(wall)"]
+    rows = [[f"{r['voxels']}³", r["volume"], f"{100 * r['occupied']:.1f} %",
+             f"{100 * r['blocks']:.1f} %", sig(r["inject_cpu_ms"]), sig(r["mip_cpu_ms"]),
+             sig(r["mip_simple_cpu_ms"]), f"{fixed(r['speedup_cpu'], 1)}×",
+             f"{fixed(r['speedup'], 1)}×"] for r in data["rows"]]
+    return markdown(header, rows, [True, False, *[True] * (len(header) - 2)])
+
+
 def _share(text: str) -> str:
     """"186/194" -> "186/194 (95.9 %)"."""
     done, _, of = text.partition("/")
@@ -326,6 +337,7 @@ TABLES: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
     "ssao": (("ssao_320x180", "ssao_1280x720"), ssao),
     "ssao_fast": (("ssao_fast_1280x720", "ssao_fast_320x180"), ssao_fast),
     "vct_320x180": (("vct_320x180",), vct),
+    "vct_mips": (("vct_mips",), vct_mips),
     "translate": (("translate",), translate),
     "translate_speed": (("translate",), translate_speed),
     "corpus": (("corpus",), corpus),

@@ -92,6 +92,8 @@ FIGURES: dict[str, Figure] = {
                            "--frames", "3"],
                           ["vct", "--size", "64x36", "--voxels", "16", "--mips", "aniso",
                            "--frames", "1", "--rays", "8", "--cones", "4"]),
+    "vct_mips": Figure(["vct-mips", "--voxels", "64,128,256", "--frames", "3"],
+                       ["vct-mips", "--voxels", "16", "--frames", "1"]),
     "lightmap": Figure(["lightmap"],                                # Photon-mapped lightmaps
                        ["lightmap", *_LIGHTMAP_QUICK, "--paths", "16", "--reference-texels",
                         "32", "--sampling", "uniform", "--jobs", "1"]),
