@@ -144,7 +144,9 @@ def test_front_end_benchmark_compares_with_glslang_on_one_file():
     stages = [row["stage"] for row in result.rows]
     assert stages[0].startswith("glslangValidator") and result.rows[0]["x glslang"] == 1
     assert any(s.startswith("shadergen print") for s in stages)
-    assert all(row["lines"] >= 300 and row["cpu s"] >= 0 for row in result.rows)
+    assert all(row["lines"] >= 300 for row in result.rows)
+    # a difference of two timings may dip below zero by noise in one short repeat
+    assert all(row["cpu s"] >= 0 for row in result.rows if "difference" not in row["stage"])
 
 
 def test_wave_intrinsics_and_a_comment_inside_an_expression():
