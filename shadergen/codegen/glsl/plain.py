@@ -24,7 +24,13 @@ from dataclasses import dataclass
 
 from shadergen.codegen.glsl.buffer_layout import structured_size
 from shadergen.codegen.glsl.member_functions import MemberFunctions
-from shadergen.codegen.glsl.printer import CBufferMember, GlslError, GlslPrinter, glsl_type
+from shadergen.codegen.glsl.printer import (
+    CBufferMember,
+    GlslError,
+    GlslPrinter,
+    VaryingOffset,
+    glsl_type,
+)
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
@@ -374,9 +380,9 @@ class PlainGlslPrinter(MemberFunctions):
         claimed, helpers = set(self._commented), set(self.helpers)
         try:
             return self._plain_statement(node, depth)
-        except GlslError as error:
+        except VaryingOffset as error:
             loop = counted(node)
-            if loop is None or f"'{loop.name}' varies" not in str(error):
+            if loop is None or error.name != loop.name:
                 raise
         self._commented, self.helpers = claimed, helpers  # printed again below
         pad, inner = self.indent * depth, self.indent * (depth + 1)
@@ -649,8 +655,9 @@ class PlainGlslPrinter(MemberFunctions):
                                self.expr(node.args[1], ASSIGN))
         try:
             return super()._method(node)
-        except GlslError as error:
-            raise GlslError(str(error), error.node or node) from None
+        except GlslError as error:  # located at the call when the printer could not
+            error.node = error.node or node
+            raise
 
     def _buffer_method(self, node: ast.MethodCall, buffer: PlainResource) -> str:
         name = self.name(buffer.name)

@@ -44,6 +44,15 @@ class GlslError(Exception):
         self.node = node
 
 
+class VaryingOffset(GlslError):
+    """A texel offset that reads the variable `name`: an unrolled loop over `name` may
+    make it constant."""
+
+    def __init__(self, message: str, node: ast.Node, name: str) -> None:
+        super().__init__(message, node)
+        self.name = name
+
+
 _RESERVED = frozenset([
     "input", "output", "sample", "filter", "common", "partition", "active", "asm", "class",
     "union", "enum", "typedef", "template", "this", "resource", "goto", "inline", "noinline",
@@ -791,8 +800,9 @@ class GlslPrinter(CPrinter):
                 symbol = self._model.symbols.get(id(inner)) if self._model else None
                 if not (isinstance(symbol, Symbol) and symbol.const) and \
                         inner.name not in self.constants:
-                    raise GlslError(f"a '{method}' offset that is not a constant expression "
-                                    f"(GLSL requires one; '{inner.name}' varies)", offset)
+                    raise VaryingOffset(f"a '{method}' offset that is not a constant "
+                                        f"expression (GLSL requires one; '{inner.name}' "
+                                        "varies)", offset, inner.name)
             elif isinstance(inner, ast.Call | ast.MethodCall | ast.Assign | ast.Postfix):
                 raise GlslError(f"a '{method}' offset that is not a constant expression", offset)
 
