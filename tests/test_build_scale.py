@@ -218,6 +218,19 @@ def test_a_killed_build_does_not_block_the_next(work):
     assert _outputs(work / "out") == _cold(work, *surfaces)
 
 
+
+def test_a_manifest_half_written_by_a_killed_build_is_removed_by_the_next(work):
+    """SIGKILL while the manifest is written leaves `util/atomic`'s temporary file; the
+    next build, holding the lock, removes it (found by the kill test above)."""
+    surfaces = sorted(p.name for p in work.glob("*.surf.hlsl"))
+    assert main(["build", *surfaces, "-o", "out", "-q", "--no-validate"]) == 0
+    stale = work / "out" / ".shadergen-manifest.json.k1lled00.tmp"
+    stale.write_text('{\n  "format": "shadergen-manif')
+    assert main(["build", *surfaces, "-o", "out", "-q", "--no-validate"]) == 0
+    assert not stale.exists()
+    assert _outputs(work / "out") == _cold(work, *surfaces)
+
+
 # ------------------------------------------------------------------------ parts and merge
 
 def _part(surface: str, *args: str) -> int:

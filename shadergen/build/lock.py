@@ -52,9 +52,17 @@ def exclusive(manifest: Path, wait: bool, say: Callable[[str], None],
                 if cancelled():
                     raise KeyboardInterrupt
                 time.sleep(0.05)
+        _remove_stale_temporaries(manifest)
         yield
     finally:
         os.close(handle)  # closing the last descriptor releases the lock
+
+
+def _remove_stale_temporaries(manifest: Path) -> None:
+    """A build killed while writing the manifest leaves its temporary file
+    (`util/atomic.py`'s `.NAME.XXXX.tmp`); with the lock held no other build writes one."""
+    for stale in manifest.parent.glob(f".{manifest.name}.*.tmp"):
+        stale.unlink(missing_ok=True)
 
 
 def _try(handle: int) -> bool:
