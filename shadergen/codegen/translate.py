@@ -226,6 +226,7 @@ class _Assembler:
         self.blocks: list[dict[str, Any]] = []
         self.cbuffers: list[dict[str, Any]] = []
         self.textures: dict[str, tuple[T.ResourceType, str]] = {}  # name -> (type, register)
+        self.texture_arrays: dict[str, int] = {}  # a texture array's name -> its size
         self.samplers: dict[str, str] = {}
         self.resources: dict[str, PlainResource] = {}
         self.images: list[dict[str, Any]] = []
@@ -259,8 +260,10 @@ class _Assembler:
         declarations = ["\n".join(printer.member_functions(d, 0) if isinstance(
             d, ast.StructDecl) else printer.decl(d, 0)) for d in self.printed
             if not isinstance(d, ast.StructDecl) or d.methods]
-        for unit, pair in enumerate(sorted(self.pairs.values(), key=lambda p: p["name"])):
-            pair["unit"] = unit
+        unit = 0
+        for pair in sorted(self.pairs.values(), key=lambda p: p["name"]):
+            pair["unit"] = unit  # an array's elements at the units after it
+            unit += pair.get("count", 1)
         row = self.program.stage
         context = {
             "stage": row.name, "helpers": helper_source(printer.helpers),
@@ -275,8 +278,8 @@ class _Assembler:
         bindings = {
             "stage": row.name, "entry": entry.name, "glsl_entry": glsl_entry,
             "constant_buffers": self.cbuffers,
-            "textures": [{"name": n, "type": str(t), "register": r, "slot": int(r[1:])}
-                         for n, (t, r) in self.textures.items()],
+            "textures": [entry for n, (t, r) in self.textures.items()
+                         for entry in self._texture_bindings(n, t, r)],
             "samplers": [{"name": n, "register": r, "slot": int(r[1:])}
                          for n, r in self.samplers.items()],
             "combined_samplers": context["combined_samplers"],
@@ -377,8 +380,8 @@ class _Assembler:
 
     def _resource(self, declarator: ast.Declarator, t: T.Type, register: str) -> None:
         name = declarator.name
-        if declarator.array_dims or isinstance(t, T.ArrayType):
-            raise GlslError(f"the resource array '{name}'", declarator)
+        if isinstance(t, T.ArrayType):
+            t = self._texture_array(declarator, t)
         if isinstance(t, T.SamplerType):
             self.samplers[name] = register
             return
@@ -388,8 +391,7 @@ class _Assembler:
             self.resources[name] = PlainResource(name, "image", t)
             return
         if t.kind in BUFFER_KINDS or t.kind in BYTE_KINDS:
-            element = t.element if t.kind not in BYTE_KINDS else T.UINT
-            assert element is not None
+            element = T.UINT if t.kind in BYTE_KINDS else _buffer_element(t, declarator)
             kind = "bytes" if t.kind in BYTE_KINDS else "buffer"
             if any(degenerate(part) for part in _parts(element)):
                 raise GlslError(f"'{t} {name}': a one-row or one-column matrix in a buffer "
@@ -433,6 +435,32 @@ class _Assembler:
             raise GlslError(f"'{t} {name}'", declarator) from None
         self.textures[name] = (t, register)
 
+    def _texture_array(self, declarator: ast.Declarator, t: T.ArrayType) -> T.ResourceType:
+        """A sized one-dimensional array of sampled textures: its element type (each pair
+        with a sampler is a GLSL array of combined samplers, which GLSL 4.50 indexes with
+        dynamically uniform expressions, as D3D does without NonUniformResourceIndex)."""
+        name = declarator.name
+        element = t.element
+        if t.size is None:
+            raise GlslError(f"the unbounded resource array '{name}' (GLSL's arrays of "
+                            "samplers, images and buffers have a size)", declarator)
+        if not (isinstance(element, T.ResourceType) and element.kind.startswith("Texture")):
+            raise GlslError(f"the resource array '{name}' (only arrays of sampled "
+                            "textures are translated)", declarator)
+        self.texture_arrays[name] = t.size
+        return element
+
+    def _texture_bindings(self, name: str, t: T.ResourceType, register: str
+                          ) -> list[dict[str, Any]]:
+        """A texture's bindings entry; an array's one per element (`t[1]`), at consecutive
+        slots, as D3D binds them."""
+        slot = int(register[1:])
+        if name not in self.texture_arrays:
+            return [{"name": name, "type": str(t), "register": register, "slot": slot}]
+        return [{"name": f"{name}[{i}]", "array": name, "index": i, "type": str(t),
+                 "register": f"{register[0]}{slot + i}", "slot": slot + i}
+                for i in range(self.texture_arrays[name])]
+
     def _counted(self) -> set[str]:
         """Buffers whose counter the program uses (IncrementCounter, DecrementCounter)."""
         if self.counted is None:
@@ -475,8 +503,11 @@ class _Assembler:
         if existing is not None and existing["type"] != kind:
             raise GlslError(f"'{texture}' sampled with '{sampler}' both as a shadow and a "
                             "plain texture")
-        self.pairs.setdefault(name, {"name": name, "texture": texture, "sampler": sampler,
-                                     "type": kind, "shadow": shadow})
+        pair = self.pairs.setdefault(name, {"name": name, "texture": texture,
+                                            "sampler": sampler, "type": kind,
+                                            "shadow": shadow})
+        if texture in self.texture_arrays:
+            pair["count"] = self.texture_arrays[texture]
         return name
 
 
@@ -1189,3 +1220,13 @@ def _constant(expr: ast.Expr, checked: CheckedUnit, node: ast.Node) -> int:
                     if declarator.name == expr.name and isinstance(declarator.init, ast.Expr):
                         return _constant(declarator.init, checked, node)
     raise GlslError("an attribute argument that is not an integer constant", node)
+
+
+def _buffer_element(t: T.ResourceType, declarator: ast.Declarator) -> T.Type:
+    """A buffer's element type: a typed `Buffer` or `RWBuffer` written without one holds
+    `float4`, as in D3D; a structured buffer always names its element."""
+    if t.element is not None:
+        return t.element
+    if t.kind in ("Buffer", "RWBuffer"):
+        return T.VectorType(T.FLOAT, 4)
+    raise GlslError(f"the buffer '{declarator.name}' without an element type", declarator)

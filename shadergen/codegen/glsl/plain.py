@@ -32,6 +32,7 @@ from shadergen.codegen.glsl.printer import (
     glsl_type,
 )
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
+from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_aliases
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
@@ -192,6 +193,9 @@ class PlainGlslPrinter(MemberFunctions):
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
+        self._body: ast.Block | None = None  # the body of the function being printed
+        # local textures: id(declarator) -> the global texture expression it stands for
+        self._aliases: dict[int, ast.Expr] = {}
 
     def name(self, name: str) -> str:  # type: ignore[override]
         return self.renames.get(name) or GlslPrinter.name(name)
@@ -269,6 +273,9 @@ class PlainGlslPrinter(MemberFunctions):
         return self.commented(node, depth, lambda: self._declared_lines(node, depth, top))
 
     def _declared_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
+        if not top and self._model is not None and is_local_texture(node, self._model):
+            self._aliases.update(texture_aliases(node, self._body, self._model))
+            return []  # no GLSL declaration: its uses read the texture it stands for
         aliased, dims = self._aliased(node.type)
         if dims:  # `foo_t v[4];` with `typedef S foo_t[2]`: `S v[4][2];`
             declarators = []
@@ -289,6 +296,7 @@ class PlainGlslPrinter(MemberFunctions):
         GLSL stage's outputs, not parameters; a function with buffer parameters is one
         copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
+        self._body = node.body
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
         buffers = self.specializations.buffer_params(kept)
@@ -498,17 +506,20 @@ class PlainGlslPrinter(MemberFunctions):
         return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
 
     def _texture_of(self, node: ast.Expr) -> T.ResourceType | None:
-        """The type of a named sampled texture (not an image or buffer), if `node` is one."""
-        if isinstance(node, ast.Identifier) and self._resource(node) is None:
+        """The type of a named sampled texture (not an image or buffer) or of an element of
+        a texture array, if `node` is one."""
+        if isinstance(node, ast.Identifier) and self._resource(node) is None or \
+                self._texture_element(node):
             t = self._type(node)
             if isinstance(t, T.ResourceType) and t.kind.startswith("Texture"):
                 return t
         return None
 
-    def _texel(self, texture: ast.Identifier, t: T.ResourceType, coord: str,
+    def _texel(self, texture: ast.Expr, t: T.ResourceType, coord: str,
                sample: str | None, level: str = "0") -> str:
         """`texelFetch` of mip `level` (or of sample `sample`), narrowed to the element."""
-        combined = self._combined(texture.name, None)
+        name, element = self.texture_ref(texture)
+        combined = self._combined(name, None) + element
         third = sample if t.kind.startswith("Texture2DMS") else level
         if third is None:
             raise GlslError(f"a '{t.kind}' read without a sample index", texture)
@@ -562,7 +573,6 @@ class PlainGlslPrinter(MemberFunctions):
                 return self._image_load(node, image)
             texture = self._texture_of(node.object)
             if texture is not None and not texture.kind.startswith("Texture2DMS"):
-                assert isinstance(node.object, ast.Identifier)
                 return self._texel(node.object, texture, self.expr(node.index, ASSIGN), None)
         if isinstance(node, ast.Assign) and self._image_of(node.target) is not None:
             raise GlslError("an image store used as a value (GLSL's imageStore is a "
@@ -632,23 +642,22 @@ class PlainGlslPrinter(MemberFunctions):
             return self._image_method(node, resource)
         if node.method in ("SampleCmp", "SampleCmpLevelZero", "GatherCmp"):
             return self._compare(node)
-        if node.method in _GATHER and isinstance(node.object, ast.Identifier):
+        if node.method in _GATHER and self._texture_like(node.object):
             return self._gather(node)
-        if node.method == "GetDimensions" and isinstance(node.object, ast.Identifier):
+        if node.method == "GetDimensions" and self._texture_like(node.object):
             return self._texture_dimensions(node)
         texture = self._texture_of(node.object)
         if node.method == "GetSamplePosition" and texture is not None and \
                 texture.kind.startswith("Texture2DMS"):  # D3D's standard sample patterns
-            assert isinstance(node.object, ast.Identifier)
             self.helpers.add("sample_position")
-            combined = self._combined(node.object.name, None)
+            name, element = self.texture_ref(node.object)
+            combined = self._combined(name, None) + element
             index = self.expr(node.args[0], ASSIGN)
             if self._type(node.args[0]) != T.INT:
                 index = f"int({index})"
             return f"shadergen_sample_position(textureSamples({combined}), {index})"
         if node.method == "Load" and texture is not None and \
                 texture.kind.startswith("Texture2DMS"):
-            assert isinstance(node.object, ast.Identifier)
             if len(node.args) != 2:
                 raise GlslError(f"'{texture.kind}.Load' with an offset", node)
             return self._texel(node.object, texture, self.expr(node.args[0], ASSIGN),
@@ -737,6 +746,19 @@ class PlainGlslPrinter(MemberFunctions):
                              for i, out in enumerate(outs))
         raise GlslError(f"'{image.type.kind}.{node.method}' has no GLSL form", node)
 
+    def texture_ref(self, node: ast.Expr) -> tuple[str, str]:
+        """A local texture reads the global texture it stands for (`texture_alias.py`)."""
+        symbol = self._model.symbols.get(id(node)) if isinstance(
+            node, ast.Identifier) and self._model is not None else None
+        if isinstance(symbol, Symbol) and symbol.kind == "local" and \
+                id(symbol.node) in self._aliases:
+            return super().texture_ref(self._aliases[id(symbol.node)])
+        return super().texture_ref(node)
+
+    def _texture_like(self, node: ast.Expr) -> bool:
+        """A named texture or an element of a texture array: what texture methods read."""
+        return isinstance(node, ast.Identifier) or self._texture_element(node)
+
     def _sampler_arg(self, node: ast.MethodCall) -> str:
         sampler = node.args[0]
         if not isinstance(sampler, ast.Identifier):
@@ -744,13 +766,12 @@ class PlainGlslPrinter(MemberFunctions):
         return sampler.name
 
     def _compare(self, node: ast.MethodCall) -> str:
-        assert isinstance(node.object, ast.Identifier)
-        texture = node.object.name
+        texture, element = self.texture_ref(node.object)
         t = self._type(node.object)
         if not isinstance(t, T.ResourceType) or t.kind not in ("Texture2D", "Texture2DArray",
                                                                "TextureCube"):
             raise GlslError(f"'{node.method}' on '{t}'", node)
-        combined = self.combined(texture, self._sampler_arg(node), shadow=True)
+        combined = self.combined(texture, self._sampler_arg(node), shadow=True) + element
         location = self.expr(node.args[1], ASSIGN)
         reference = self.expr(node.args[2], ASSIGN)
         size = {"Texture2D": 2, "Texture2DArray": 3, "TextureCube": 3}[t.kind]
@@ -774,8 +795,8 @@ class PlainGlslPrinter(MemberFunctions):
         return f"texture({combined}, {point})"
 
     def _gather(self, node: ast.MethodCall) -> str:
-        assert isinstance(node.object, ast.Identifier)
-        combined = self._combined(node.object.name, self._sampler_arg(node))
+        name, element = self.texture_ref(node.object)
+        combined = self._combined(name, self._sampler_arg(node)) + element
         rest = [self.expr(a, ASSIGN) for a in node.args[1:]]
         if len(rest) > 2:
             raise GlslError(f"'{node.method}' with four offsets", node)
@@ -786,7 +807,6 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _texture_dimensions(self, node: ast.MethodCall) -> str:
         """`GetDimensions([mip,] w[, h[, d|elements]][, levels])` of a sampled texture."""
-        assert isinstance(node.object, ast.Identifier)
         t = self._type(node.object)
         if not isinstance(t, T.ResourceType):
             raise GlslError("'GetDimensions' on something that is not a texture", node)
@@ -796,7 +816,8 @@ class PlainGlslPrinter(MemberFunctions):
         if t.kind not in sizes:
             raise GlslError(f"'GetDimensions' on '{t.kind}'", node)
         size = sizes[t.kind]
-        combined = self._combined(node.object.name, None)
+        name, element = self.texture_ref(node.object)
+        combined = self._combined(name, None) + element
         args = list(node.args)
         multisampled = t.kind.startswith("Texture2DMS")
         mip = "0"

@@ -310,7 +310,7 @@ class GlslPrinter(CPrinter):
             items = ", ".join(self._init_list(ft, i) for ft, i in zip(fields, init.items,
                                                                        strict=False))
             return f"{t.name}({items})"
-        items = ", ".join(self.expr(i, ASSIGN) for i in init.items)  # a vector or matrix
+        items = ", ".join(self.expr(i, ASSIGN) for i in _flat_items(init))  # vector or matrix
         return f"{glsl_type(t)}({items})"
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
@@ -814,17 +814,32 @@ class GlslPrinter(CPrinter):
             1 if isinstance(element, T.ScalarType) else 4
         return "" if size == 4 else "." + "xyzw"[:size]
 
+    def _texture_element(self, node: ast.Expr) -> bool:
+        """Whether `node` is an element of a global texture array (`ts[i]`)."""
+        return isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier) and \
+            isinstance(self._hlsl_type(node.object), T.ArrayType) and \
+            isinstance(self._hlsl_type(node), T.ResourceType)
+
+    def texture_ref(self, node: ast.Expr) -> tuple[str, str]:
+        """(name, GLSL index) of the texture a method reads: a named texture (no index),
+        or an element of a texture array, which is that element of each of its combined
+        sampler arrays (`ts[i].Sample(s, uv)` -> `texture(ts_s[i], uv)`)."""
+        if isinstance(node, ast.Identifier):
+            return node.name, ""
+        if self._texture_element(node):
+            assert isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier)
+            return node.object.name, f"[{self.expr(node.index)}]"
+        raise GlslError("a method call on something other than a named texture")
+
     def _method(self, node: ast.MethodCall) -> str:
-        if not isinstance(node.object, ast.Identifier):
-            raise GlslError("a method call on something other than a named texture")
-        texture = node.object.name
+        name, element = self.texture_ref(node.object)
         args = node.args
         method = node.method
         if method in ("Sample", "SampleLevel", "SampleGrad", "SampleBias", "Gather"):
             sampler = args[0]
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
-            combined = self._combined(texture, sampler.name)
+            combined = self._combined(name, sampler.name) + element
             # arguments after the sampler without the offset, and the offset if given
             plain = {"Sample": 1, "SampleLevel": 2, "SampleGrad": 3, "SampleBias": 2,
                      "Gather": 1}[method]
@@ -849,7 +864,7 @@ class GlslPrinter(CPrinter):
             sampler = args[0]                             # reference is the last coordinate
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
-            combined = self._combined(texture, sampler.name)
+            combined = self._combined(name, sampler.name) + element
             coords, reference = args[1], args[2]
             t = self._type(coords)
             size = t.size if isinstance(t, T.VectorType) else 1
@@ -858,7 +873,7 @@ class GlslPrinter(CPrinter):
                 return f"textureLod({combined}, {point}, 0.0)"
             return f"texture({combined}, {point})"
         if method == "Load":
-            combined = self._combined(texture, None)
+            combined = self._combined(name, None) + element
             location = self.expr(args[0], POSTFIX)
             t = self._type(args[0])
             size = t.size if isinstance(t, T.VectorType) else 1
@@ -872,7 +887,7 @@ class GlslPrinter(CPrinter):
             return f"{function}({combined}, {location}.{coords}, " \
                 f"{location}.{'xyzw'[size - 1]}{offset}){self._narrow(node.object)}"
         if method == "GetDimensions":
-            combined = self._combined(texture, None)
+            combined = self._combined(name, None) + element
             outs = [self.expr(a, ASSIGN) for a in args]
             parts = []
             for index, target in enumerate(outs):
@@ -907,3 +922,13 @@ def helper_source(names: set[str]) -> str:
 
 # Jinja filters the GLSL templates use (the surface frames and plain translation's)
 FILTERS = (("glsl_type", glsl_type), ("glsl_name", GlslPrinter.name))
+
+
+def _flat_items(init: ast.InitList) -> list[ast.Expr]:
+    """A vector's or matrix's initializer items with inner braces removed: HLSL reads
+    `{ { 1, 2 }, { 3, 4 } }` as the flat list of components, GLSL's constructor takes them
+    (or vectors) in one argument list."""
+    items: list[ast.Expr] = []
+    for item in init.items:
+        items += _flat_items(item) if isinstance(item, ast.InitList) else [item]
+    return items

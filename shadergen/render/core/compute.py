@@ -102,23 +102,30 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
 
     members = {name: program[name] for name in program}
     _constants(ctx, members, bindings, resources, oracle, keep)
-    for unit, pair in enumerate(bindings["combined_samplers"]):
+    unit = 0
+    for pair in bindings["combined_samplers"]:
         name = (f"SPIRV_Cross_Combined{pair['texture']}{pair['sampler'] or _SPIRV_CROSS_DUMMY}"
                 if oracle else pair["name"])
         if name not in members:
             continue
-        data = resources.textures[pair["texture"]]
-        texture = (ctx.texture3d(data.shape[2::-1], 4, data.tobytes(), dtype="f4")
-                   if data.ndim == 4 else
-                   ctx.texture(data.shape[1::-1], 4, data.tobytes(), dtype="f4"))
+        count = pair.get("count")  # an array: element i's data is texture `name[i]`
+        sources = [f"{pair['texture']}[{i}]" for i in range(count)] if count else \
+            [pair["texture"]]
         kind = moderngl.NEAREST if pair["sampler"] is None or "point" in (
             pair["sampler"] or "").lower() else moderngl.LINEAR
-        sampler = ctx.sampler(filter=(kind, kind), repeat_x=False, repeat_y=False,
-                              repeat_z=False)
-        texture.use(unit)
-        sampler.use(unit)
-        members[name].value = unit
-        keep += [texture, sampler]
+        units = list(range(unit, unit + len(sources)))
+        for source, element_unit in zip(sources, units, strict=True):
+            data = resources.textures[source]
+            texture = (ctx.texture3d(data.shape[2::-1], 4, data.tobytes(), dtype="f4")
+                       if data.ndim == 4 else
+                       ctx.texture(data.shape[1::-1], 4, data.tobytes(), dtype="f4"))
+            sampler = ctx.sampler(filter=(kind, kind), repeat_x=False, repeat_y=False,
+                                  repeat_z=False)
+            texture.use(element_unit)
+            sampler.use(element_unit)
+            keep += [texture, sampler]
+        members[name].value = units if len(units) > 1 else unit  # moderngl: [1] is a scalar
+        unit += len(sources)
     images = {}
     for unit, image in enumerate(bindings["images"]):
         if image["name"] not in members:

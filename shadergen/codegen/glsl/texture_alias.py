@@ -1,0 +1,103 @@
+"""Local texture variables (`Texture2D t = g_shadowMaps[i];`) as other names of a global.
+
+GLSL has no sampler locals (a combined sampler is a uniform), and fxc only compiles a
+local texture it can resolve statically to one of the program's textures.  So a local
+texture is no GLSL declaration: each use reads the global texture (or texture array
+element) it was initialised with, the index expression printed where it is used.  That
+is the same texture only while nothing writes the local or a variable of the index
+after the declaration, which is checked over the whole function (conservatively: any
+write anywhere in it refuses the alias).
+"""
+
+from __future__ import annotations
+
+from shadergen.codegen.glsl.printer import GlslError
+from shadergen.frontend import ast
+from shadergen.semantics import types as T
+from shadergen.semantics.checker import SemanticModel
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
+
+
+def is_local_texture(decl: ast.VarDecl, model: SemanticModel) -> bool:
+    """Whether `decl` declares sampled textures (a statement's declaration is a local)."""
+    symbols = [model.symbols.get(id(d)) for d in decl.declarators]
+    return bool(symbols) and all(
+        isinstance(s, Symbol) and isinstance(s.type, T.ResourceType) and
+        s.type.kind.startswith("Texture") for s in symbols)
+
+
+def texture_aliases(decl: ast.VarDecl, body: ast.Block | None,
+                    model: SemanticModel) -> dict[int, ast.Expr]:
+    """id(declarator) -> the global texture expression each local of `decl` stands for;
+    a GlslError names a local that cannot be one."""
+    aliases: dict[int, ast.Expr] = {}
+    for declarator in decl.declarators:
+        init = declarator.init
+        name = declarator.name
+        if not isinstance(init, ast.Expr) or not _global_texture(init, model):
+            raise GlslError(f"the local texture '{name}' not initialised with a global "
+                            "texture or an element of a global texture array (GLSL has no "
+                            "texture variables)", declarator)
+        watched = {id(model.symbols[id(declarator)])}
+        if isinstance(init, ast.Index):
+            for inner in ast.walk(init.index):
+                if isinstance(inner, ast.Call | ast.MethodCall | ast.Assign | ast.Postfix) \
+                        or isinstance(inner, ast.Unary) and inner.op in ("++", "--"):
+                    raise GlslError(f"the local texture '{name}' indexed with side effects",
+                                    declarator)
+                symbol = model.symbols.get(id(inner)) if isinstance(
+                    inner, ast.Identifier) else None
+                if isinstance(symbol, Symbol) and symbol.kind == "global" and \
+                        not symbol.const:  # another function may write it meanwhile
+                    raise GlslError(f"the local texture '{name}' indexed with the static "
+                                    f"variable '{symbol.name}'", declarator)
+                if symbol is not None:
+                    watched.add(id(symbol))
+        written = _written_in(body, watched, model) if body is not None else None
+        if written is not None:
+            raise GlslError(f"the local texture '{name}': '{written}' is written in its "
+                            "function, so the texture it stands for may change", declarator)
+        aliases[id(declarator)] = init
+    return aliases
+
+
+def _global_texture(node: ast.Expr, model: SemanticModel) -> bool:
+    """A global texture by name, or an element of a global texture array."""
+    root = node.object if isinstance(node, ast.Index) else node
+    if not isinstance(root, ast.Identifier):
+        return False
+    symbol = model.symbols.get(id(root))
+    if not isinstance(symbol, Symbol) or symbol.kind in ("local", "param"):
+        return False
+    t = symbol.type
+    if isinstance(node, ast.Index):
+        if not isinstance(t, T.ArrayType):
+            return False
+        t = t.element
+    return isinstance(t, T.ResourceType) and t.kind.startswith("Texture")
+
+
+def _written_in(body: ast.Block, watched: set[int], model: SemanticModel) -> str | None:
+    """The name of a watched variable `body` assigns, increments or passes to an `out`
+    or `inout` parameter, if any."""
+    for node in ast.walk(body):
+        targets: list[ast.Expr] = []
+        if isinstance(node, ast.Assign):
+            targets.append(node.target)
+        elif isinstance(node, ast.Postfix) or isinstance(node, ast.Unary) and \
+                node.op in ("++", "--"):
+            targets.append(node.operand)
+        elif isinstance(node, ast.Call):
+            callee = model.symbols.get(id(node))
+            if isinstance(callee, FunctionSymbol):
+                targets += [arg for param, arg in zip(callee.decl.params, node.args,
+                                                      strict=False)
+                            if "out" in param.modifiers or "inout" in param.modifiers]
+        for target in targets:
+            while isinstance(target, ast.Index | ast.Member):
+                target = target.object
+            symbol = model.symbols.get(id(target)) if isinstance(
+                target, ast.Identifier) else None
+            if symbol is not None and id(symbol) in watched:
+                return target.name
+    return None

@@ -1,0 +1,123 @@
+"""`shadergen translate` of constructs found in the public corpus's failures: each a small
+program of our own run both ways (shadergen's GLSL and glslang → SPIRV-Cross's GLSL of the
+same HLSL, floats within 1e-5, integers exactly), and the refusals that stay."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from shadergen.build.translate import translate
+from shadergen.render.crosscheck import crosscheck_compute
+from shadergen.util.diagnostics import CompileError
+
+TOLERANCE = 1e-5
+
+
+def _run(tmp_path, source: str, entry: str = "main"):
+    """Cross-check `source`'s compute entry; its translation."""
+    path = tmp_path / "rule.hlsl"
+    path.write_text(source)
+    rows, _ = crosscheck_compute(path, entry)
+    assert rows, "the program wrote nothing"
+    for row in rows:
+        assert row.kind in ("float", "integer"), row
+        assert row.max_difference <= (TOLERANCE if row.kind == "float" else 0), row
+    return translate(path, "cs", entry, [], {})
+
+
+def _refusal(tmp_path, source: str, stage: str = "cs", entry: str = "main") -> tuple[int, str]:
+    """The line and message of the error translating `source` gives."""
+    path = tmp_path / "bad.hlsl"
+    path.write_text(source)
+    with pytest.raises(CompileError) as caught:
+        translate(path, stage, entry, [], {})
+    diagnostic = caught.value.diagnostics[0]
+    assert diagnostic.location is not None
+    return diagnostic.location.line, diagnostic.message
+
+
+TEXTURE_ARRAYS = """
+cbuffer C : register(b0) { uint which; uint count; };
+static const int SHADOWS = 2;
+Texture2D<float4> Layers[3] : register(t1);
+Texture2D<float> Shadows[SHADOWS] : register(t4);
+SamplerState pointClamp : register(s0);
+RWStructuredBuffer<float4> Out : register(u0);
+float shadow(int i, float2 uv)
+{
+    Texture2D<float> map = Shadows[i];
+    return map.SampleLevel(pointClamp, uv, 0) + map.Load(int3(3, 4, 0));
+}
+[numthreads(64, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    float2 uv = (float2(id.x % 8, id.x / 8) + 0.5f) / 8.0f;
+    float4 r = Layers[which % 3].SampleLevel(pointClamp, uv, 0)
+        + Layers[2].Load(int3(id.x % 16, 1, 0)) - Layers[0][uint2(id.x % 16, 5)];
+    uint w, h;
+    Layers[1].GetDimensions(w, h);
+    r.x += w + shadow(1, uv) + Layers[count % 2].GatherRed(pointClamp, uv).y;
+    Out[id.x] = r;
+}
+"""
+
+
+def test_texture_arrays_are_arrays_of_combined_samplers(tmp_path):
+    """`Texture2D t[3]` with constant and uniform indices, a local texture standing for an
+    element; every element bound to its own data, at consecutive slots."""
+    translation = _run(tmp_path, TEXTURE_ARRAYS)
+    text = translation.text
+    assert "uniform sampler2D Layers_pointClamp[3];" in text
+    assert "textureLod(Layers_pointClamp[floatBitsToUint(cb_C[0].x) % uint(3)]" in text
+    assert "texelFetch(Layers_texel[2]" in text and "texelFetch(Layers_texel[0]" in text
+    assert "Shadows_pointClamp[i]" in text and " map" not in text
+    textures = translation.bindings["textures"]
+    assert [(t["name"], t["register"]) for t in textures] == [
+        ("Layers[0]", "t1"), ("Layers[1]", "t2"), ("Layers[2]", "t3"),
+        ("Shadows[0]", "t4"), ("Shadows[1]", "t5")]
+    units = {p["name"]: (p["unit"], p["count"])
+             for p in translation.bindings["combined_samplers"]}
+    assert units == {"Layers_pointClamp": (0, 3), "Layers_texel": (3, 3),
+                     "Shadows_pointClamp": (6, 2), "Shadows_texel": (8, 2)}
+    json.dumps(translation.bindings)
+
+
+def test_texture_array_elements_read_their_own_textures(tmp_path):
+    """The cross-check binds each element to its own seeded data: the difference of two
+    elements' texels is that of their data (not zero, as one unit for all would give)."""
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text("Texture2D<float4> Layers[3] : register(t0);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n"
+                    "[numthreads(16, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Layers[2].Load(int3(id.x, 1, 0))"
+                    " - Layers[0][uint2(id.x, 1)]; }\n")
+    translation = translate(path, "cs", "main", [], {})
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    expected = resources.textures["Layers[2]"][1] - resources.textures["Layers[0]"][1]
+    got = written["Out"].view(np.float32).reshape(-1, 4)[:16]
+    np.testing.assert_allclose(got, expected, rtol=1e-6)
+    assert np.abs(expected).max() > 0.1
+
+
+@pytest.mark.parametrize("source, line, message", [
+    ("Texture2D Ts[] : register(t0);\nSamplerState S;\nRWStructuredBuffer<float4> O;\n"
+     "[numthreads(1, 1, 1)]\nvoid main() { O[0] = Ts[0].SampleLevel(S, 0.5f, 0); }\n",
+     1, "the unbounded resource array 'Ts'"),
+    ("Texture2D T;\nSamplerState Ss[2];\nRWStructuredBuffer<float4> O;\n"
+     "[numthreads(1, 1, 1)]\nvoid main() { O[0] = T.SampleLevel(Ss[1], 0.5f, 0); }\n",
+     2, "the resource array 'Ss' (only arrays of sampled textures are translated)"),
+    ("Texture2D Ts[2];\nSamplerState S;\nRWStructuredBuffer<float4> O;\n"
+     "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+     "{ uint i = id.x; Texture2D t = Ts[i]; i++; O[0] = t.SampleLevel(S, 0.5f, 0); }\n",
+     6, "the local texture 't': 'i' is written in its function"),
+])
+def test_resource_arrays_and_local_textures_glsl_cannot_hold_are_located_errors(
+        tmp_path, source, line, message):
+    found, text = _refusal(tmp_path, source)
+    assert found == line and message in text
