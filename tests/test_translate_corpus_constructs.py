@@ -121,3 +121,92 @@ def test_resource_arrays_and_local_textures_glsl_cannot_hold_are_located_errors(
         tmp_path, source, line, message):
     found, text = _refusal(tmp_path, source)
     assert found == line and message in text
+
+
+def test_nested_matrix_initializers_are_flat_lists(tmp_path):
+    """A matrix initializer with inner braces (rows) is its flat list of components."""
+    text = _run(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
+                "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+                "    const float3x2 m = { { 1, 2 }, { 3, 4 }, { 5, 6 } };\n"
+                "    Out[id.x] = m[id.x % 3].xyxy + m[2][id.x % 2];\n}\n").text
+    assert "mat3x2(1, 2, 3, 4, 5, 6)" in text
+
+
+def test_a_buffer_without_an_element_holds_float4(tmp_path):
+    """`Buffer b;` is `Buffer<float4>`; glslang makes a texel buffer of it, which the
+    cross-check does not bind, so the reference is numpy."""
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text("Buffer Values : register(t0);\nRWStructuredBuffer<float4> Out : register(u0);"
+                    "\n[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Values.Load(id.x) * 2 + Values[id.x + 1]; }\n")
+    translation = translate(path, "cs", "main", [], {})
+    assert "vec4 Values[]" in translation.text
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["Values"].view(np.float32).reshape(-1, 4)
+    np.testing.assert_allclose(written["Out"].view(np.float32).reshape(-1, 4)[:64],
+                               values[:64] * 2 + values[1:65], rtol=1e-6)
+
+
+GATHER_COMPARE = """
+Texture2D<float> Depth : register(t0);
+SamplerComparisonState shadowCmp : register(s0);
+float4 main(float4 position : SV_Position) : SV_Target0
+{
+    float2 uv = position.xy / 32.0f;
+    return Depth.GatherCmpRed(shadowCmp, uv, 0.25f, int2(1, -1))
+        + Depth.GatherCmp(shadowCmp, uv, 0.75f, int2(0, 1)) * 4;
+}
+"""
+
+
+def test_gather_compare_red_is_the_shadow_gather(tmp_path):
+    """GatherCmpRed is GLSL's shadow gather (with an offset: textureGatherOffset), drawn
+    both ways (only with offsets: without one glslang 13.1 makes invalid SPIR-V of either,
+    a Bias operand on OpImageDrefGather)."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "gather.hlsl"
+    path.write_text(GATHER_COMPARE)
+    rows, _ = crosscheck_pixel(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+    text = translate(path, "ps", "main", [], {}).text
+    assert "textureGatherOffset(Depth_shadowCmp, uv, 0.25f, ivec2(1, -1))" in text
+    path.write_text(GATHER_COMPARE.replace(", int2(1, -1))", ")"))  # GatherCmp's GLSL
+    assert "textureGather(Depth_shadowCmp, uv, 0.25f)" in translate(path, "ps", "main").text
+
+
+def test_gather_compare_of_other_components_is_a_located_error(tmp_path):
+    line, message = _refusal(tmp_path, GATHER_COMPARE.replace(
+        "GatherCmp(shadowCmp", "GatherCmpGreen(shadowCmp"), "ps")
+    assert line == 8 and "'GatherCmpGreen' (GLSL's shadow gathers compare" in message
+
+
+LEVEL_OF_DETAIL = """
+Texture2D Tex : register(t0);
+SamplerState linearWrap : register(s0);
+float4 main(float4 position : SV_Position) : SV_Target0
+{
+    float2 uv = position.xy * float2(0.37f, 0.11f);
+    return float4(Tex.CalculateLevelOfDetail(linearWrap, uv),
+                  Tex.CalculateLevelOfDetailUnclamped(linearWrap, uv * 4), uv);
+}
+"""
+
+
+def test_level_of_detail_queries_in_a_pixel_shader(tmp_path):
+    """CalculateLevelOfDetail[Unclamped] -> textureQueryLod's .x / .y, drawn both ways."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "lod.hlsl"
+    path.write_text(LEVEL_OF_DETAIL)
+    rows, _ = crosscheck_pixel(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+    text = translate(path, "ps", "main", [], {}).text
+    assert "textureQueryLod(Tex_linearWrap, uv).x" in text and ").y, uv)" in text
+    line, message = _refusal(tmp_path, "Texture2D T;\nSamplerState S;\n"
+                             "RWStructuredBuffer<float> O;\n[numthreads(1, 1, 1)]\n"
+                             "void main() { O[0] = T.CalculateLevelOfDetail(S, 0.5f); }\n")
+    assert line == 5 and "'CalculateLevelOfDetail' outside a pixel shader" in message

@@ -252,6 +252,7 @@ class _Assembler:
                                    self.resources, {entry.name: glsl_entry}, self.typedefs,
                                    self.typedef_dims)
         printer.specializations = self.specializations
+        printer.stage_name = self.program.stage.name
         structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
         printer.register_structs(structs)
         interface = _Interface(self.program, printer, glsl_entry).build()

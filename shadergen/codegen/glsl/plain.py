@@ -63,6 +63,8 @@ _BARRIERS = {
 }
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
+# CalculateLevelOfDetail[Unclamped] -> the component of GLSL's textureQueryLod
+_LOD = {"CalculateLevelOfDetail": "x", "CalculateLevelOfDetailUnclamped": "y"}
 
 
 # HLSL names an image's element type, D3D's view its format; GLSL needs the format in the
@@ -194,6 +196,7 @@ class PlainGlslPrinter(MemberFunctions):
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
         self._body: ast.Block | None = None  # the body of the function being printed
+        self.stage_name: str | None = None  # the stage (`stages.py` names): what it may call
         # local textures: id(declarator) -> the global texture expression it stands for
         self._aliases: dict[int, ast.Expr] = {}
 
@@ -640,8 +643,13 @@ class PlainGlslPrinter(MemberFunctions):
             return self._buffer_method(node, resource)
         if resource is not None and resource.kind == "image":
             return self._image_method(node, resource)
-        if node.method in ("SampleCmp", "SampleCmpLevelZero", "GatherCmp"):
+        if node.method in ("SampleCmp", "SampleCmpLevelZero", "GatherCmp", "GatherCmpRed"):
             return self._compare(node)
+        if node.method in ("GatherCmpGreen", "GatherCmpBlue", "GatherCmpAlpha"):
+            raise GlslError(f"'{node.method}' (GLSL's shadow gathers compare the first "
+                            "component only)", node)
+        if node.method in _LOD and self._texture_like(node.object):
+            return self._level_of_detail(node)
         if node.method in _GATHER and self._texture_like(node.object):
             return self._gather(node)
         if node.method == "GetDimensions" and self._texture_like(node.object):
@@ -776,11 +784,14 @@ class PlainGlslPrinter(MemberFunctions):
         reference = self.expr(node.args[2], ASSIGN)
         size = {"Texture2D": 2, "Texture2DArray": 3, "TextureCube": 3}[t.kind]
         point = f"vec{size + 1}({location}, {reference})"
-        if node.method == "GatherCmp":
-            if len(node.args) > 3:
-                raise GlslError("'GatherCmp' with an offset", node)
-            return f"textureGather({combined}, {location}, {reference})"
         offset = node.args[3] if len(node.args) > 3 else None
+        if node.method.startswith("GatherCmp"):  # Red is the first component, as GatherCmp
+            if len(node.args) > 4:
+                raise GlslError(f"'{node.method}' with four offsets", node)
+            if offset is None:
+                return f"textureGather({combined}, {location}, {reference})"
+            return f"textureGatherOffset({combined}, {location}, {reference}, " \
+                f"{self.expr(offset, ASSIGN)})"
         if node.method == "SampleCmpLevelZero":
             if t.kind == "Texture2D":
                 function = "textureLodOffset" if offset is not None else "textureLod"
@@ -804,6 +815,17 @@ class PlainGlslPrinter(MemberFunctions):
         function = "textureGatherOffset" if len(rest) == 2 else "textureGather"
         tail = f", {component}" if component is not None else ""
         return f"{function}({combined}, {', '.join(rest)}{tail})"
+
+    def _level_of_detail(self, node: ast.MethodCall) -> str:
+        """`CalculateLevelOfDetail[Unclamped](s, uv)`: `textureQueryLod`'s level accessed
+        (clamped to the texture's levels) or its computed level (unclamped); GLSL has
+        derivatives, so the query, only in pixel shaders."""
+        if self.stage_name != "pixel":
+            raise GlslError(f"'{node.method}' outside a pixel shader", node)
+        name, element = self.texture_ref(node.object)
+        combined = self._combined(name, self._sampler_arg(node)) + element
+        return f"textureQueryLod({combined}, {self.expr(node.args[1], ASSIGN)})." \
+            f"{_LOD[node.method]}"
 
     def _texture_dimensions(self, node: ast.MethodCall) -> str:
         """`GetDimensions([mip,] w[, h[, d|elements]][, levels])` of a sampled texture."""
