@@ -210,3 +210,51 @@ def test_level_of_detail_queries_in_a_pixel_shader(tmp_path):
                              "RWStructuredBuffer<float> O;\n[numthreads(1, 1, 1)]\n"
                              "void main() { O[0] = T.CalculateLevelOfDetail(S, 0.5f); }\n")
     assert line == 5 and "'CalculateLevelOfDetail' outside a pixel shader" in message
+
+
+CONSTANT_BOUNDS = """
+static const int SIZE = 5;
+static const int BEGIN = SIZE / -2;
+static const int END = SIZE / 2 + 1;
+static const float WEIGHT = 1.0f / (float)SIZE;
+Texture2D Tex : register(t0);
+SamplerState pointClamp : register(s0);
+RWStructuredBuffer<float4> Out : register(u0);
+[numthreads(8, 8, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    float2 uv = (float2(id.xy) + 0.5f) / 16.0f;
+    float4 sum = 0;
+LOOP
+    Out[id.y * 16 + id.x] = sum * WEIGHT;
+}
+"""
+
+
+def test_loops_bounded_by_static_constants_are_unrolled(tmp_path):
+    """VarianceShadows11's blur: the counter runs between `static const` integers (their
+    arithmetic truncating as HLSL's), and a global constant's initializer casts; the
+    reference is SPIRV-Cross's GLSL of the loop unrolled by hand (it keeps glslang's
+    variable offsets, which Mesa refuses)."""
+    from shadergen.build.translate import compile_pruned
+    from shadergen.render.core.compute import dispatch, seeded_resources
+    from shadergen.render.crosscheck import compare_written, oracle_glsl_from_spirv
+
+    looped, by_hand = tmp_path / "looped.hlsl", tmp_path / "by_hand.hlsl"
+    looped.write_text(CONSTANT_BOUNDS.replace("LOOP", "    [unroll] for (int x = BEGIN; x < END;"
+                                              " ++x)\n        sum += Tex.SampleLevel("
+                                              "pointClamp, uv, 0, int2(x, 0)) * (x + 3);"))
+    by_hand.write_text(CONSTANT_BOUNDS.replace("LOOP", "\n".join(
+        f"    sum += Tex.SampleLevel(pointClamp, uv, 0, int2({x}, 0)) * ({x} + 3);"
+        for x in (-2, -1, 0, 1, 2))))
+    ours = translate(looped, "cs", "main")
+    assert [f"const int x = {x};" in ours.text for x in (-3, -2, 2, 3)] == [
+        False, True, True, False]
+    assert "const float WEIGHT = 1.0f / float(SIZE);" in ours.text
+    reference = translate(by_hand, "cs", "main")
+    oracle = oracle_glsl_from_spirv(compile_pruned(reference.hlsl, "comp", "main"))
+    resources = seeded_resources(ours.bindings)
+    rows = compare_written(dispatch(ours.text, ours.bindings, resources, (2, 2, 1)),
+                           dispatch(oracle, reference.bindings, resources, (2, 2, 1),
+                                    oracle=True), {"Out"})
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows

@@ -235,6 +235,7 @@ class PlainGlslPrinter(MemberFunctions):
     # ------------------------------------------------------------ declarations
 
     def decl(self, node: ast.Node, depth: int) -> list[str]:
+        self._model = self.model_of(node)  # a global's initializer is typed too
         printed = node
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
             printed = dataclasses.replace(node, methods=[])
@@ -392,7 +393,7 @@ class PlainGlslPrinter(MemberFunctions):
         try:
             return self._plain_statement(node, depth)
         except VaryingOffset as error:
-            loop = counted(node)
+            loop = counted(node, self._model)
             if loop is None or error.name != loop.name:
                 raise
         self._commented, self.helpers = claimed, helpers  # printed again below
