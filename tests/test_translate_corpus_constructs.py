@@ -258,3 +258,29 @@ def test_loops_bounded_by_static_constants_are_unrolled(tmp_path):
                            dispatch(oracle, reference.bindings, resources, (2, 2, 1),
                                     oracle=True), {"Out"})
     assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+
+
+def test_cbuffer_arrays_used_whole_are_built_from_their_registers(tmp_path):
+    """Xbox-ATG's PBREffect passes `float3 PBR_LightColor[3]` (a cbuffer array) to a
+    function: the GLSL array is built element by element from the packed registers."""
+    text = _run(tmp_path, """
+struct Light { float3 direction; float range; float2 cone; };
+cbuffer Lights : register(b0)
+{
+    float pad;
+    float3 colors[3];
+    Light lights[2];
+    float2 weights[2];
+};
+RWStructuredBuffer<float4> Out : register(u0);
+float3 sum(float3 c[3], float2 w[2]) { return c[0] * w[0].x + c[1] * w[1].y + c[2]; }
+[numthreads(8, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    Light copy[2] = lights;
+    Out[id.x] = float4(sum(colors, weights) + copy[id.x % 2].direction, copy[1].cone.y);
+}
+""").text
+    assert "sum(vec3[3](cb_Lights[1].xyz, cb_Lights[1 + 1].xyz, cb_Lights[1 + 2].xyz), " \
+        "vec2[2](cb_Lights[8].xy, cb_Lights[8 + 1].xy))" in text
+    assert "Light[2](Light(cb_Lights[4].xyz, cb_Lights[4].w, cb_Lights[4 + 1].xy), " in text

@@ -517,7 +517,7 @@ class GlslPrinter(CPrinter):
             return _Located(inner.array, register, offset % 16 // 4, field.type, inner.row_major)
         return None
 
-    def _read_located(self, located: _Located, node: ast.Node) -> str:
+    def _read_located(self, located: _Located, node: ast.Node | None) -> str:
         t = located.type
         if isinstance(t, T.ArrayType):  # whole: every element, each from its registers
             stride = -(-type_size(t.element, located.row_major) // 16)
@@ -548,8 +548,9 @@ class GlslPrinter(CPrinter):
         register = packed.offset // 16
         component = packed.offset % 16 // 4
         if isinstance(t, T.ArrayType):
-            if index is None:
-                raise GlslError(f"cbuffer array '{packed.name}' used whole")
+            if index is None:  # used whole (passed on, copied): every element's registers
+                return self._read_located(_Located(member.array, str(register), component, t,
+                                                   packed.row_major), None)
             element = t.element
             stride = (packed.array_stride or 16) // 16
             base = f"{register} + {stride} * int({index})" if stride != 1 else \
