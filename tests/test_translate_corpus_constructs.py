@@ -284,3 +284,17 @@ void main(uint3 id : SV_DispatchThreadID)
     assert "sum(vec3[3](cb_Lights[1].xyz, cb_Lights[1 + 1].xyz, cb_Lights[1 + 2].xyz), " \
         "vec2[2](cb_Lights[8].xy, cb_Lights[8 + 1].xy))" in text
     assert "Light[2](Light(cb_Lights[4].xyz, cb_Lights[4].w, cb_Lights[4 + 1].xy), " in text
+
+
+def test_a_render_target_output_of_a_vertex_shader_is_an_ordinary_output(tmp_path):
+    """TheRealMJP's VSMConvert.hlsl compiles its pixel shaders as vertex shaders: glslang
+    places `SV_Target0` there like any output, and so does the translation."""
+    from shadergen.render.crosscheck import crosscheck_vertex
+
+    path = tmp_path / "vs.hlsl"
+    path.write_text("struct VSOut { float4 pos : SV_Position; float2 uv : TEXCOORD0; };\n"
+                    "float4 main(in VSOut input) : SV_Target0\n"
+                    "{ return input.pos * input.uv.x + input.uv.y; }\n")
+    rows, _ = crosscheck_vertex(path, "main")
+    assert [r.resource for r in rows] == ["location0"] and rows[0].max_difference <= TOLERANCE
+    assert "layout(location = 0) out vec4 out_SV_Target0;" in translate(path, "vs", "main").text

@@ -101,7 +101,8 @@ _INPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
 _LAYER = {"SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
           "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int")}
 _LAYER_EXTENSION = "GL_ARB_shader_viewport_layer_array"
-# System values a vertex, geometry or domain shader may pass on as ordinary outputs.
+# System values a vertex, geometry or domain shader may pass on as ordinary outputs (and
+# SV_Target<n>, which means nothing before the pixel stage: glslang places it like the others).
 _PASSED_ON = frozenset({"SV_INSTANCEID", "SV_VERTEXID", "SV_PRIMITIVEID"})
 _DOMAINS = {"tri": "triangles", "quad": "quads", "isoline": "isolines"}
 _SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
@@ -985,7 +986,8 @@ class _Interface:
             variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") and upper not in _PASSED_ON or \
+        if upper.startswith("SV_") and upper not in _PASSED_ON and \
+                not upper.startswith("SV_TARGET") or \
                 self.stage not in ("vertex", "geometry", "domain"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
