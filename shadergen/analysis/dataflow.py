@@ -299,7 +299,8 @@ class Dataflow:
             self._sym_names[id(sym)] = declarator.name
             init = declarator.init
             needed = overlaps(live, id(sym), ())
-            effects = init is not None and self._expr_effects(init, f.model)
+            effects = init is not None and (self._expr_effects(init, f.model) or
+                                            self._object_writes(f, init, live))
             if init is not None and (needed or effects):
                 why = self._def_reason(live, id(sym), (), "side effect")
                 self.live_declarators.add(id(declarator))
@@ -344,6 +345,7 @@ class Dataflow:
                 self._mark(node, Reason("writes a resource or a static global"))
                 return add(live, self.uses(f, expr.value) | self.uses(f, expr.target))
             sym, path, exact, extra = target
+            effects = effects or self._object_writes(f, expr.value, live)
             swizzle = self._swizzle(f, expr.target) if expr.op == "=" else None
             if swizzle is not None:  # `v.xy = ...`: the other components stay live
                 sym, path, components = swizzle
@@ -380,7 +382,8 @@ class Dataflow:
         if isinstance(expr, ast.Call | ast.MethodCall):
             return self._call_stmt(f, node, expr, live)
         uses = self.uses(f, expr)
-        if self._expr_effects(expr, model) or _has_assignment(expr):
+        if self._expr_effects(expr, model) or _has_assignment(expr) or \
+                self._object_writes(f, expr, live):
             self._mark(node, Reason("side effect"))
             return add(live, uses)
         return live
@@ -398,10 +401,15 @@ class Dataflow:
         demanded = {i for i, (s, p, _, _) in out_targets.items() if overlaps(live, s, p)}
         callee = self._callee(call, f.model)
         effects = self._expr_effects(call, f.model)
-        if not demanded and not effects:
+        mutated = self._object_writes(f, call, live)
+        if not demanded and not effects and not mutated:
             return live
-        reason = Reason("side effect") if effects else self._def_reason(
-            live, out_targets[min(demanded)][0], out_targets[min(demanded)][1], "")
+        if effects or (mutated and not demanded):
+            reason = Reason("side effect") if effects else Reason(
+                "a member function call on an object read later")
+        else:
+            reason = self._def_reason(live, out_targets[min(demanded)][0],
+                                      out_targets[min(demanded)][1], "")
         self._mark(node, reason)
         after = live
         for index in demanded:
@@ -751,6 +759,20 @@ class Dataflow:
             callee = self._callee(node, model)
             if callee is not None and callee.decl.body is not None and \
                     self.has_effects(callee.decl):
+                return True
+        return False
+
+    def _object_writes(self, f: _Frame, expr: ast.Node, live: frozenset[Loc]) -> bool:
+        """Whether `expr` calls a member function on an object that is read later, or on
+        a global one: a member function may change its object (GLSL passes it inout)."""
+        for node in ast.walk(expr):
+            if not isinstance(node, ast.MethodCall):
+                continue
+            callee = self._callee(node, f.model)
+            if callee is None or callee.decl.body is None or "static" in callee.decl.modifiers:
+                continue
+            target = self.lvalue(f, node.object)
+            if target is None or overlaps(live, target[0], target[1]):
                 return True
         return False
 

@@ -22,6 +22,7 @@ from shadergen.codegen.glsl.plain import (
     PlainGlslPrinter,
     PlainResource,
     image_declaration,
+    typedef_aliases,
 )
 from shadergen.codegen.glsl.printer import (
     FILTERS,
@@ -39,6 +40,7 @@ from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.symbols import Symbol
 from shadergen.tools.validate import ValidationResult, validate_glsl
+from shadergen.util.diagnostics import CompileError, Diagnostic
 
 if TYPE_CHECKING:
     from shadergen.codegen.interface import Interface
@@ -113,14 +115,30 @@ class GlslBackend(Backend):
         struct_fields = _struct_fields(printed, models, context["interface"],
                                        request.stage.name)
         model_of = lambda node: models.get(id(node), surface.checked.model)  # noqa: E731
-        if images:  # image loads, stores and atomics: the plain-HLSL printer's rules
+        structs = [d for decls in printed.values() for d in decls
+                   if isinstance(d, ast.StructDecl)]
+        typedefs = [d for decls in printed.values() for d in decls
+                    if isinstance(d, ast.TypedefDecl)]
+        if images or typedefs or any(s.methods for s in structs):
+            # image loads, stores and atomics, typedefs spelled out where used, member
+            # functions: the plain-HLSL printer's rules (without the source's comments,
+            # which the HLSL of a surface does not keep either)
+            try:
+                aliases = typedef_aliases(typedefs)
+            except GlslError as error:
+                raise _located(error, typedefs[0]) from None
             printer: GlslPrinter = PlainGlslPrinter(
                 model_of, members, struct_fields, combined,
-                {n: PlainResource(n, "image", t) for n, t in image_types.items()}, {})
+                {n: PlainResource(n, "image", t) for n, t in image_types.items()}, {},
+                *aliases)
             printer.printed_as = printed_as
+            printer.keep_comments = False
+            printer.register_structs(structs)
         else:
             printer = GlslPrinter(model_of, members, struct_fields, combined, printed_as)
-        texts = {origin: "\n\n".join("\n".join(printer.decl(d, 0)) for d in decls)
+        printed = {origin: [d for d in decls if not isinstance(d, ast.TypedefDecl)]
+                   for origin, decls in printed.items()}
+        texts = {origin: "\n\n".join("\n".join(_declaration(printer, d)) for d in decls)
                  for origin, decls in printed.items()}
 
         def cbuffer_read(name: str, index: str | None = None) -> str:
@@ -172,6 +190,25 @@ class GlslBackend(Backend):
 
     def validate(self, path: Path, stage: Stage) -> ValidationResult:
         return validate_glsl(path, stage.glslang)
+
+
+def _declaration(printer: GlslPrinter, decl: ast.Node) -> list[str]:
+    """One user or engine declaration as GLSL (a struct's member functions after it); a
+    construct GLSL cannot express is the user's error, located at it."""
+    try:
+        lines = printer.decl(decl, 0)
+        if isinstance(decl, ast.StructDecl) and decl.methods:
+            assert isinstance(printer, PlainGlslPrinter)
+            lines += ["", *printer.member_functions(decl, 0)]
+        return lines
+    except GlslError as error:
+        raise _located(error, decl) from None
+
+
+def _located(error: GlslError, fallback: ast.Node) -> CompileError:
+    """A construct of the user's code GLSL cannot express: an input error at its node."""
+    node = error.node if error.node is not None and error.node.span is not None else fallback
+    return CompileError(Diagnostic.error(f"cannot translate to GLSL: {error}", node.span))
 
 
 def _register(lowered: Any, name: str) -> str:

@@ -170,6 +170,22 @@ def packed_stores(t: T.Type, words: str, offset: int, value: str,
     return [f"{word} = {converted}"]
 
 
+def typedef_aliases(decls: list[ast.TypedefDecl]) -> tuple[dict[str, ast.TypeSpec],
+                                                           dict[str, list[ast.Expr | None]]]:
+    """What each typedef name stands for, and an array typedef's dimensions: GLSL has no
+    typedef, so the printer spells them out where the names are used."""
+    types: dict[str, ast.TypeSpec] = {}
+    dims: dict[str, list[ast.Expr | None]] = {}
+    for decl in decls:
+        if decl.modifiers:
+            raise GlslError("a typedef with modifiers", decl)
+        for declarator in decl.declarators:
+            types[declarator.name] = decl.type
+            if declarator.array_dims:
+                dims[declarator.name] = declarator.array_dims
+    return types, dims
+
+
 class PlainGlslPrinter(MemberFunctions):
     """Prints a plain HLSL program's declarations, with images, buffers and atomics."""
 
@@ -186,6 +202,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.typedefs = dict(typedefs or {})
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
+        self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
@@ -241,7 +258,7 @@ class PlainGlslPrinter(MemberFunctions):
         line (after the printed line for a one-line node, above it otherwise).  Each
         comment is printed once, by the outermost node that has it."""
         span = node.span
-        begin = span.begin if span is not None else None
+        begin = span.begin if span is not None and self.keep_comments else None
         if begin is None:
             return produce()
         pad = self.indent * depth
