@@ -16,7 +16,10 @@ it waited for: the measure the machine's load changes least) and as wall time:
 
 - ours: `build.translate.translate` in this process, from the file (preprocess,
   parse, check, translate; the GLSL's validation not counted), warm: the grammar
-  and templates are loaded by a translation before the first one timed;
+  and templates are loaded by a translation before the first one timed; each shader
+  translated once (its first translation), all of them in one pass before the
+  oracle's pass, as a batch or resident translator runs them (timed between child
+  processes, a translation would pay for the CPU caches they evicted);
 - the oracle: `glslangValidator -D -V` and `spirv-cross` as the two processes a
   user runs (the binaries themselves from the cmeel wheels' `cmeel.prefix/bin` and
   Debian, not the wheels' Python wrappers), temporary files included;
@@ -116,7 +119,8 @@ class _Clock:
         return {"cpu": _cpu() - self.cpu, "seconds": time.perf_counter() - self.wall}
 
 
-def _ours(entry: dict[str, Any], root: Path) -> dict[str, Any]:
+def _ours(entry: dict[str, Any], root: Path) -> tuple[dict[str, Any], str | None]:
+    """shadergen's translation of `entry`, timed: (the row, the GLSL or None)."""
     from shadergen.build.translate import translate
 
     path = root / entry["path"]
@@ -128,11 +132,17 @@ def _ours(entry: dict[str, Any], root: Path) -> dict[str, Any]:
     except Exception as error:
         message = getattr(error, "diagnostics", None)
         text = message[0].message if message else f"{type(error).__name__}: {error}"
-        return {"ok": False, "translated": False, **clock.stop(), "error": text[:200]}
-    times = clock.stop()
-    ok = _compiles(result.text, entry["stage"])
-    return {"ok": ok, "translated": True, **times, "lines": _lines(result.text),
-            "error": "" if ok else "glslang rejected the GLSL"}
+        return {"ok": False, "translated": False, **clock.stop(), "error": text[:200]}, None
+    return {"ok": False, "translated": True, **clock.stop(), "lines": _lines(result.text),
+            "error": ""}, result.text
+
+
+def _compiled(row: dict[str, Any], glsl: str | None, stage: str) -> dict[str, Any]:
+    """`row` with whether glslang's GLSL front end compiles the translation (not timed)."""
+    if glsl is None:
+        return row
+    ok = _compiles(glsl, stage)
+    return {**row, "ok": ok, "error": "" if ok else "glslang rejected the GLSL"}
 
 
 def _oracle(entry: dict[str, Any], root: Path) -> dict[str, Any]:
@@ -232,26 +242,32 @@ def run(args: argparse.Namespace) -> BenchResult:
     batches: dict[str, dict[str, Any] | None] = {}
     if entries:  # the grammar and templates loaded before the first timed translation
         _ours(entries[0], root)
+    chosen = [e for glslang_stage in _STAGES
+              for e in [e for e in entries if e["stage"] == glslang_stage][:args.limit]]
+    # each tool timed in a pass of its own over the shaders: a translation timed right
+    # after a child process ran would pay for the caches that process evicted
+    translated = [_ours(entry, root) for entry in chosen]
+    oracles = [_oracle(entry, root) for entry in chosen]
     try:
-        for glslang_stage, stage in _STAGES.items():
-            chosen = [e for e in entries if e["stage"] == glslang_stage][:args.limit]
-            ran = 0
-            for entry in chosen:
-                ours = _ours(entry, root)
-                oracle = _oracle(entry, root)
-                text, seconds, error = worker(entry, root)
-                crosstl = {"ok": text is not None and _compiles(text, glslang_stage),
-                           "seconds": seconds, "lines": _lines(text or ""), "error": error}
-                row = {"stage": stage, "path": entry["path"], "entry": entry["entry"],
-                       "ours": ours, "oracle": oracle, "crosstl": crosstl, "manifest": entry}
-                if ours["ok"] and stage in _RUNNABLE and ran < args.runs:
-                    row["run"] = _run_equal(entry, root, args.tolerance)
-                    ran += 1
-                shaders.append(row)
-            batches[stage] = _batch([s["manifest"] for s in _paired(
-                [r for r in shaders if r["stage"] == stage])], root)
+        crosstls = [worker(entry, root) for entry in chosen]
     finally:
         worker.close()
+    ran: dict[str, int] = {}
+    for entry, (ours, glsl), oracle, (text, seconds, error) in zip(
+            chosen, translated, oracles, crosstls, strict=True):
+        stage = _STAGES[entry["stage"]]
+        ours = _compiled(ours, glsl, entry["stage"])
+        crosstl = {"ok": text is not None and _compiles(text, entry["stage"]),
+                   "seconds": seconds, "lines": _lines(text or ""), "error": error}
+        row = {"stage": stage, "path": entry["path"], "entry": entry["entry"],
+               "ours": ours, "oracle": oracle, "crosstl": crosstl, "manifest": entry}
+        if ours["ok"] and stage in _RUNNABLE and ran.get(stage, 0) < args.runs:
+            row["run"] = _run_equal(entry, root, args.tolerance)
+            ran[stage] = ran.get(stage, 0) + 1
+        shaders.append(row)
+    for stage in _STAGES.values():
+        batches[stage] = _batch([s["manifest"] for s in _paired(
+            [r for r in shaders if r["stage"] == stage])], root)
     batches["all"] = _batch([s["manifest"] for s in _paired(shaders)], root)
     rows = [_summary(stage, [s for s in shaders if s["stage"] == stage], batches[stage])
             for stage in _STAGES.values() if any(s["stage"] == stage for s in shaders)]
@@ -263,7 +279,9 @@ def run(args: argparse.Namespace) -> BenchResult:
              f"within {args.tolerance:g}, integers exactly, against glslang + SPIRV-Cross",
              "cpu ms / wall ms: medians per shader that compiled (cpu: user + system of "
              "this process and the tools it ran); oracle/ours: ratio of the medians; "
-             "ours in-process and warm, the oracle as two processes per shader",
+             "ours in-process and warm, each shader translated once, in a pass over "
+             "the shaders of its own; the oracle as two processes per shader, in its own "
+             "pass",
              "batch cpu ms: one `shadergen translate --batch --no-validate` process per "
              "stage (all: one for every shader) over the shaders both sides translated, "
              "interpreter start and imports included, per shader; oracle/batch: the "
