@@ -26,8 +26,9 @@ it waited for: the measure the machine's load changes least) and as wall time:
 - ours as a command line: per stage (and once for every shader), one
   `python -m shadergen translate --batch JOBS.json --no-validate` process over the
   shaders both sides translated, from interpreter start to exit (imports and grammar
-  load included), divided by the number of shaders; against the oracle's total
-  over the same shaders;
+  load included; shadergen's modules compiled to bytecode first, as `pip install`
+  leaves them), divided by the number of shaders; against the oracle's total over
+  the same shaders;
 - crosstl in-process in a worker (so a hang is cut off after 30 s), wall time.
 
 crosstl's output is not run: its bindings and cbuffer layout (std140 members, not
@@ -163,6 +164,7 @@ def _batch(entries: list[dict[str, Any]], root: Path) -> dict[str, Any] | None:
     """One `shadergen translate --batch` process over `entries`: its CPU and wall time."""
     if not entries:
         return None
+    _compile_bytecode()
     with tempfile.TemporaryDirectory(prefix="shadergen-bench-") as folder:
         jobs = [{"path": str(root / e["path"]), "stage": _STAGES[e["stage"]],
                  "entry": e["entry"], "output": str(Path(folder) / f"{number}.glsl"),
@@ -177,6 +179,17 @@ def _batch(entries: list[dict[str, Any]], root: Path) -> dict[str, Any] | None:
         written = sum(1 for number in range(len(jobs))
                       if (Path(folder) / f"{number}.glsl").is_file())
     return {**times, "shaders": len(jobs), "written": written, "exit": run.returncode}
+
+
+def _compile_bytecode() -> None:
+    """shadergen's modules compiled to bytecode, as `pip install` leaves them: where the
+    environment sets PYTHONDONTWRITEBYTECODE (this machine's does), every process would
+    compile them again (~0.13 s CPU of a process's start)."""
+    import compileall
+
+    import shadergen
+
+    compileall.compile_dir(Path(shadergen.__file__).parent, quiet=1)
 
 
 def _paired(shaders: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -284,7 +297,8 @@ def run(args: argparse.Namespace) -> BenchResult:
              "pass",
              "batch cpu ms: one `shadergen translate --batch --no-validate` process per "
              "stage (all: one for every shader) over the shaders both sides translated, "
-             "interpreter start and imports included, per shader; oracle/batch: the "
+             "interpreter start and imports included (shadergen's bytecode compiled "
+             "first, as pip install leaves it), per shader; oracle/batch: the "
              "oracle's total over the same shaders against that process's",
              "crosstl's output is compiled, not run (see the module docstring)"]
     device = {**host(), "crosstl": _crosstl_version(),
