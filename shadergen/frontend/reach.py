@@ -25,13 +25,18 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+# The scanner steps through brackets, `;`, `=`, comments, preprocessor lines and strings
+# one by one; the names of the code between them are found by one regex call per stretch
+# (a number's letters are no name).  In a block only braces count.
 _TOKEN = re.compile(r'//[^\n]*|/\*[\s\S]*?\*/|^[ \t]*#[^\n]*|"(?:[^"\\\n]|\\.)*"'
-                    r"|[A-Za-z_]\w*|\d[\w.]*|[{}()\[\];=]", re.MULTILINE)
+                    r"|[{}()\[\];=]", re.MULTILINE)
+_BLOCK_TOKEN = re.compile(r'//[^\n]*|/\*[\s\S]*?\*/|^[ \t]*#[^\n]*|"(?:[^"\\\n]|\\.)*"|[{}]',
+                          re.MULTILINE)
+_CODE_NAMES = re.compile(r"\d[\w.]*|([A-Za-z_]\w*)")
 _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 # Blocks at file scope that are not function bodies (their contents count as file scope).
 _BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
                           "typedef", "technique", "technique10", "technique11", "pass"})
-_BLANK = re.compile(r"[^\n]")
 _HULL = "patchconstantfunc"
 
 
@@ -73,35 +78,39 @@ def blank_unreached(text: str, roots: Iterable[str]) -> str:
     pieces, position = [], 0
     for function in dropped:
         pieces += [text[position:function.start],
-                   _BLANK.sub(" ", text[function.start:function.end])]
+                   _blank(text[function.start:function.end])]
         position = function.end
     pieces.append(text[position:])
     return "".join(pieces)
-
-
-def _names(token: str) -> list[str]:
-    if token[0] == '"':
-        return _IDENTIFIER.findall(token)
-    return [token] if token[0].isalpha() or token[0] == "_" else []
 
 
 def _scan(text: str) -> tuple[list[_Function], set[str]]:
     """The file's top-level function definitions and the names used outside them."""
     functions: list[_Function] = []
     file_scope: set[str] = set()
-    tokens = _TOKEN.finditer(text)
+    search = _TOKEN.search
+    code_names = _CODE_NAMES.findall
+    position = 0
     start = 0          # where the current top-level declaration began
     names: list[str] = []
     blocky = False     # a struct/cbuffer-like word at depth 0: not a function
     called: str | None = None  # the name before the declaration's first `(` at depth 0
-    previous: str | None = None
+    previous: str | None = None  # the last token, if it was a name
     depth = 0          # () and [] nesting in the declaration
     assigned = False
     struct: tuple[_Function, int] | None = None  # `struct NAME {...}` and its names' count
-    for match in tokens:
-        token = match.group()
-        head = token[0]
-        if head in "/#" or (head in " \t" and token.lstrip()[:1] == "#"):
+    while (match := search(text, position)) is not None:
+        found = code_names(text, position, match.start())
+        if found:
+            previous = found[-1] or None  # "" is a number
+            if "" in found:
+                found = [name for name in found if name]
+            if depth == 0 and not _BLOCK_WORDS.isdisjoint(found):
+                blocky = True
+            names += found
+        position = match.end()
+        head = text[match.start()]
+        if head in "/# \t":
             continue
         if head in "([":
             if head == "(" and depth == 0 and called is None and previous is not None:
@@ -115,35 +124,33 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             assigned = True
         elif head == ";" and depth == 0:
             if struct is not None and len(names) == struct[1]:  # `struct NAME {...};` alone
-                struct[0].end = match.end()
+                struct[0].end = position
                 functions.append(struct[0])
             else:
                 file_scope.update(names)
-            start, names, blocky, called, assigned = match.end(), [], False, None, False
+            start, names, blocky, called, assigned = position, [], False, None, False
             struct = None
         elif head == "{" and depth == 0:
-            body = _block(tokens)
+            body = _block(text, position)
+            position = body.end
             if called is not None and not assigned and not blocky:
                 functions.append(_Function(called, start, body.end, {*names, *body.names},
                                            _HULL in names))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
             else:
                 if len(names) == 2 and names[0] == "struct":
-                    struct = (_Function(names[1], start, body.end, set(body.names)),
+                    struct = (_Function(names[1], start, body.end, body.names),
                               2 + len(body.names))
                 names += body.names
-            previous = None
-            continue
         elif head == "}":
             raise _Unbalanced
-        found = _names(token)
-        if found:
-            if depth == 0 and found[0] in _BLOCK_WORDS:
-                blocky = True
-            names += found
-            previous = found[-1] if head != '"' else None
-        else:
-            previous = None
+        elif head == '"':
+            in_string = _IDENTIFIER.findall(match.group())
+            if in_string:
+                if depth == 0 and in_string[0] in _BLOCK_WORDS:
+                    blocky = True
+                names += in_string
+        previous = None
     if depth != 0:
         raise _Unbalanced
     file_scope.update(names)
@@ -153,22 +160,35 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
 @dataclass
 class _Body:
     end: int
-    names: list[str]
+    names: set[str]
 
 
-def _block(tokens: Iterable[re.Match]) -> _Body:
-    """Read to the `}` that closes a block opened just before: its end and names."""
+def _block(text: str, position: int) -> _Body:
+    """Read to the `}` that closes a block opened just before `position`: its end and names.
+
+    Only braces, comments, strings and preprocessor lines are stepped through one by
+    one; the names of the code between them are found by one regex call per stretch
+    (a body is most of a file's text and most of its tokens)."""
     depth = 1
-    names: list[str] = []
-    for match in tokens:
-        token = match.group()
-        head = token[0]
+    names: set[str] = set()
+    code_names = _CODE_NAMES.findall
+    for match in _BLOCK_TOKEN.finditer(text, position):
+        names.update(code_names(text, position, match.start()))
+        position = match.end()
+        head = text[match.start()]
         if head == "{":
             depth += 1
         elif head == "}":
             depth -= 1
             if depth == 0:
-                return _Body(match.end(), names)
-        elif head not in "/# \t":
-            names += _names(token)
+                names.discard("")  # what a number gives
+                return _Body(position, names)
+        elif head == '"':
+            names.update(_IDENTIFIER.findall(match.group()))
     raise _Unbalanced
+
+
+def _blank(text: str) -> str:
+    """`text` as spaces, its newlines kept (a regex replacing character by character is
+    several times slower)."""
+    return "\n".join(" " * len(line) for line in text.split("\n"))
