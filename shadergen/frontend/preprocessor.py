@@ -4,10 +4,13 @@ Hand-written because every diagnostic the later stages raise must point at the
 original file, line and column of its token, through includes, continuations
 and macro expansions; pcpp loses columns and files, and is slow.
 
-Files are processed line by line.  A line that cannot need work (no directive,
-no comment opener, no continuation, no identifier naming a macro) is copied as
-is with one verbatim segment: that fast path keeps macro-free code cheap.  Any
-other line goes through a scanner that copies verbatim runs and replaces each
+Files are processed line by line.  Lines that cannot need work (no directive,
+no comment opener, no continuation, no identifier naming a macro) are copied as
+is, a whole run of them at once with one segment of the source map: that fast
+path keeps macro-free code cheap.  What it needs of a file (its lines, where the
+lines that are never plain are, the identifiers of each stretch between them) is
+a function of the text alone, worked out once per process and text (`_Lines`).
+Any other line goes through a scanner that copies verbatim runs and replaces each
 outermost macro invocation by its expansion (Prosser's hide-set algorithm),
 mapped to the invocation.
 """
@@ -16,15 +19,16 @@ from __future__ import annotations
 
 import os
 import re
-from bisect import bisect_right
-from collections.abc import Callable, Iterable, KeysView, Mapping, Sequence
+from bisect import bisect_left, bisect_right
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from itertools import accumulate
 from pathlib import Path
 from types import MappingProxyType
 from typing import NoReturn
 
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
-from shadergen.util.source import Location, MacroSite, Segment, SourceFile, SourceMap
+from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
 
 __all__ = ["PreprocessedSource", "preprocess"]
 
@@ -400,53 +404,88 @@ def _header_name(spec: str) -> tuple[str, bool, str] | None:
     return None
 
 
-def _trie_pattern(words: Iterable[str]) -> str:
-    """A regex alternation factored by common prefixes: far faster than a flat one."""
-    trie: dict[str, dict] = {}
-    for word in words:
-        node = trie
-        for ch in word:
-            node = node.setdefault(ch, {})
-        node[""] = {}
-
-    def build(node: dict[str, dict]) -> str:
-        alts = [re.escape(ch) + build(node[ch]) for ch in sorted(node) if ch]
-        if not alts:
-            return ""
-        ends = "" in node
-        if len(alts) == 1 and not ends:
-            return alts[0]
-        body = "(?:" + "|".join(alts) + ")"
-        return body + "?" if ends else body
-
-    return build(trie)
+_UNKNOWN = object()
+_CACHED_TEXTS = 512  # texts whose `_Lines` are kept (a few MB at most)
 
 
-def _regex_check(names: Iterable[str]) -> Callable[[str], bool]:
-    """Does a line name a macro?  One regex of all names: fastest per line, costly to build."""
-    search = re.compile(_trie_pattern(names) + r"\b", re.A).search
+class _Lines:
+    """A text's physical lines, for the fast path that copies runs of them whole.
 
-    def check(line: str) -> bool:
-        m = search(line)
-        while m is not None:
-            # A hit inside a longer word (`xFOO`, `1FOO`) does not count.
-            start = m.start()
-            if start == 0 or line[start - 1] not in _IDCHARS:
-                return True
-            m = search(line, m.end())
-        return False
+    `joined` is the lines, each ended by one newline (what the fast path copies,
+    sliced by `starts`, which has one entry more than there are lines); `special`
+    the sorted indices of the lines that are never plain (a directive, a `/*` or a
+    trailing backslash).  A *stretch* is the run of lines between two special
+    ones; `names(k)` the identifiers of stretch k, so one set test tells whether a
+    stretch may name a macro.  Everything here depends on the text alone.
+    """
 
-    return check
+    __slots__ = ("lines", "joined", "starts", "special", "_names", "_guard")
+
+    def __init__(self, text: str) -> None:
+        lines = _split_lines(text)
+        self.lines = lines
+        self.joined = joined = "\n".join(lines) + "\n" if lines else ""
+        self.starts = starts = [0, *accumulate(len(line) + 1 for line in lines)]
+        special: set[int] = set()
+        for needle in ("#", "/*", "\\\n"):
+            pos = joined.find(needle)
+            while pos >= 0:
+                index = bisect_right(starts, pos) - 1
+                if needle != "#" or lines[index].lstrip(_WS)[:1] == "#":
+                    special.add(index)
+                pos = joined.find(needle, pos + 1)
+        self.special = sorted(special)
+        self._names: dict[int, frozenset[str]] = {}
+        self._guard: object = _UNKNOWN
+
+    def stretch(self, i: int) -> tuple[int, int]:
+        """(k, end): the stretch line `i` is in and the index of the special line that
+        ends it (or the line count); `end == i` if line `i` is special."""
+        k = bisect_left(self.special, i)
+        return k, self.special[k] if k < len(self.special) else len(self.lines)
+
+    def names(self, k: int) -> frozenset[str]:
+        found = self._names.get(k)
+        if found is None:
+            first = self.special[k - 1] + 1 if k else 0
+            last = self.special[k] if k < len(self.special) else len(self.lines)
+            found = frozenset(_IDENT_RE.findall(self.joined, self.starts[first],
+                                                self.starts[last]))
+            self._names[k] = found
+        return found
+
+    def guard(self) -> str | None:
+        if self._guard is _UNKNOWN:
+            self._guard = _include_guard(self.lines)
+        return self._guard  # type: ignore[return-value]
 
 
-def _set_check(names: KeysView[str]) -> Callable[[str], bool]:
-    """Does a line name a macro?  Slower per line than the regex, but free to set up."""
-    findall = _IDENT_RE.findall
+_LINES: dict[str, _Lines] = {}
 
-    def check(line: str) -> bool:
-        return not names.isdisjoint(findall(line))
 
-    return check
+def _lines_of(text: str) -> _Lines:
+    """The text's `_Lines`, from a per-process cache keyed by the text itself."""
+    found = _LINES.get(text)
+    if found is None:
+        if len(_LINES) >= _CACHED_TEXTS:
+            del _LINES[next(iter(_LINES))]
+        found = _LINES[text] = _Lines(text)
+    return found
+
+
+_HIT_PATTERNS: dict[frozenset[str], Callable[..., re.Match[str] | None]] = {}
+
+
+def _hit_search(names: frozenset[str]) -> Callable[..., re.Match[str] | None]:
+    """A search for any of `names` as a whole identifier (cached: few sets recur)."""
+    search = _HIT_PATTERNS.get(names)
+    if search is None:
+        if len(_HIT_PATTERNS) >= _CACHED_TEXTS:
+            _HIT_PATTERNS.clear()
+        alternatives = "|".join(re.escape(name) for name in sorted(names))
+        search = _HIT_PATTERNS[names] = re.compile(
+            rf"(?<![A-Za-z0-9_])(?:{alternatives})(?![A-Za-z0-9_])").search
+    return search
 
 
 # --- #if expressions -------------------------------------------------------------------------
@@ -693,14 +732,15 @@ class _Cond:
 class _FileState:
     """A file on the include stack; `delta`/`pname` hold what `#line` asked to report."""
 
-    __slots__ = ("file", "path", "real", "lines", "index", "conds", "in_comment",
+    __slots__ = ("file", "path", "real", "text", "lines", "index", "conds", "in_comment",
                  "comment_loc", "delta", "pname")
 
-    def __init__(self, file: SourceFile, path: str, real: str, lines: list[str]) -> None:
+    def __init__(self, file: SourceFile, path: str, real: str, text: _Lines) -> None:
         self.file = file
         self.path = path
         self.real = real
-        self.lines = lines
+        self.text = text
+        self.lines = text.lines
         self.index = 0
         self.conds: list[_Cond] = []
         self.in_comment = False
@@ -812,10 +852,7 @@ class _Preprocessor:
         self.files: list[str] = []
         self.stack: list[_FileState] = []
         self.once: set[str] = set()
-        self.cache: dict[str, tuple[SourceFile, list[str]]] = {}
-        self.guards: dict[str, str | None] = {}
-        self._check: Callable[[str], bool] | None = None
-        self._unchanged = 0  # lines checked since the macro names last changed
+        self.cache: dict[str, tuple[SourceFile, _Lines]] = {}
         self.steps = 0
         self.pushed = False
 
@@ -867,11 +904,11 @@ class _Preprocessor:
         file = self.main
         path = file.path
         real = os.path.realpath(path) if os.path.exists(path) else path
-        lines = _split_lines(file.text)
-        self.cache[real] = (file, lines)
+        text = _lines_of(file.text)
+        self.cache[real] = (file, text)
         self.files.append(real)
         self.smap.add_file(file)
-        self.stack.append(_FileState(file, path, real, lines))
+        self.stack.append(_FileState(file, path, real, text))
         while self.stack:
             st = self.stack[-1]
             if st.index < len(st.lines):
@@ -889,69 +926,30 @@ class _Preprocessor:
             self.fail(f"unterminated #{cond.kind}", cond.loc)
         self.stack.pop()
 
-    def macro_check(self) -> tuple[Callable[[str], bool], int]:
-        """The fast path's test for macro names, and for how many lines it may be used.
-
-        The regex is only worth compiling once the name set has stayed the same
-        for a while (a file of 20,000 `#define`s would otherwise rebuild it each
-        time); until then a word-set test serves, for a bounded number of lines.
-        """
-        if self._check is not None:
-            return self._check, 1 << 62
-        needed = 16 * len(self.macros) + 256
-        if self._unchanged >= needed:
-            self._check = _regex_check(self.macros)
-            return self._check, 1 << 62
-        return _set_check(self.macros.keys()), needed - self._unchanged
-
-    def names_changed(self) -> None:
-        self._check = None
-        self._unchanged = 0
-
     def process(self, st: _FileState) -> None:
         """Run through `st` until its end or until an `#include` pushes another file."""
         lines = st.lines
+        text = st.text
         n = len(lines)
         i = st.index
-        out = self.out
-        add = self.smap.add
-        file = st.file
         while i < n:
-            if not st.in_comment:
-                live = st.live
-                check, budget = self.macro_check()
-                limit = min(n, i + budget)
-                begin = i
-                delta = st.delta
-                pname = st.pname
-                pos = self.n
-                # The fast path: whole lines copied with one segment each.
-                while i < limit:
-                    line = lines[i]
-                    if "#" in line and line.lstrip(_WS)[:1] == "#":
-                        break
-                    if live:
-                        if "/*" in line or line[-1:] == "\\" or check(line) or \
-                                self.in_keywords or "Keywords" in line:
-                            break
-                        i += 1
-                        add(Segment(pos, file, i, 1, True, None,
-                                    None if delta is None else (pname, i + delta)))
-                        out.append(line)
-                        out.append("\n")
-                        pos += len(line) + 1
-                        continue
-                    if "/*" in line or line[-1:] == "\\":
-                        break
-                    i += 1
-                self.n = pos
-                self._unchanged += i - begin
-                if i >= limit:
-                    continue
-            line = lines[i]
             if st.in_comment:
                 i = self.comment_lines(st, i)
-            elif self.is_directive(line):
+                continue
+            k, end = text.stretch(i)
+            if i < end:
+                if not st.live:
+                    i = end
+                    continue
+                if not self.in_keywords:
+                    hit = self.first_named(text, k, i, end)
+                    if hit > i:
+                        self.copy_lines(st, i, hit)
+                        i = hit
+                    if i == end:
+                        continue
+                i = self.text_line(st, i, 0)
+            elif self.is_directive(lines[i]):
                 i = self.directive(st, i)
                 if self.pushed:
                     break
@@ -960,6 +958,29 @@ class _Preprocessor:
             else:
                 i = self.skip_line(st, i, 0)
         st.index = i
+
+    def first_named(self, text: _Lines, k: int, i: int, end: int) -> int:
+        """The first of lines `i..end-1` (in stretch `k`) that may name a macro or open a
+        surface's `Keywords` block, or `end`: the lines before it need no work."""
+        names = text.names(k)
+        macros = self.macros.keys()
+        keywords = "Keywords" in names
+        if not keywords and macros.isdisjoint(names):
+            return end
+        hits = names.intersection(macros)
+        if keywords:
+            hits |= {"Keywords"}
+        found = _hit_search(hits)(text.joined, text.starts[i], text.starts[end])
+        return end if found is None else bisect_right(text.starts, found.start()) - 1
+
+    def copy_lines(self, st: _FileState, i: int, end: int) -> None:
+        """Copy lines `i..end-1` as they are, with one segment for all of them."""
+        text = st.text
+        starts = text.starts
+        presumed = None if st.delta is None else (st.pname, st.delta)
+        self.smap.add(LineRun(self.n, st.file, starts, i, end - 1, presumed))
+        self.out.append(text.joined[starts[i]:starts[end]])
+        self.n += starts[end] - starts[i]
 
     @staticmethod
     def is_directive(line: str) -> bool:
@@ -1468,11 +1489,9 @@ class _Preprocessor:
                     self.fail("'#' is not followed by a macro parameter", at(t.pos))
         mac = _Macro(name, params, variadic, body, at(m.start()))
         old = self.macros.get(name)
-        if old is None:
-            self.names_changed()
-        elif old.same_as(mac):
-            return
-        else:
+        if old is not None:
+            if old.same_as(mac):
+                return
             self.diagnostics.append(Diagnostic.warning(
                 f"'{name}' macro redefined", mac.definition,
                 [Note("previous definition is here", old.definition)]))
@@ -1526,8 +1545,7 @@ class _Preprocessor:
             self.fail(f"'{name}' cannot be used as a macro name", self.loc(st, raw, toks[0].pos))
         if len(toks) > 1:
             self.warn("extra tokens at end of #undef directive", where)
-        if self.macros.pop(name, None) is not None:
-            self.names_changed()
+        self.macros.pop(name, None)
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:
@@ -1605,7 +1623,7 @@ class _Preprocessor:
                 source = SourceFile.read(found)
             except OSError as exc:
                 self.fail(f"cannot read include file '{name}': {exc.strerror or exc}", where)
-            cached = self.cache[real] = (source, _split_lines(source.text))
+            cached = self.cache[real] = (source, _lines_of(source.text))
             self.files.append(real)
             self.smap.add_file(source)
         self.stack.append(_FileState(cached[0], found, real, cached[1]))
@@ -1619,9 +1637,7 @@ class _Preprocessor:
         return real
 
     def guard_of(self, real: str) -> str | None:
-        if real not in self.guards:
-            self.guards[real] = _include_guard(self.cache[real][1])
-        return self.guards[real]
+        return self.cache[real][1].guard()
 
 
 def _within(path: str, root: str) -> bool:

@@ -3,8 +3,10 @@
 The preprocessor writes one flat text for the parser and, beside it, a
 `SourceMap`: a sorted list of segments, each saying "output characters from
 here on come from file F, line L, column C" (a verbatim run, where the column
-advances with the offset) or "...are the expansion of the macro invoked at
-F:L:C" (where every character maps to the invocation).  Spans hold plain
+advances with the offset), "...are the expansion of the macro invoked at
+F:L:C" (where every character maps to the invocation) or "...are lines L1..L2
+of F, copied whole" (a `LineRun`: the preprocessor's fast path copies runs of
+plain lines at once, and one entry stands for all of them).  Spans hold plain
 output offsets and resolve lazily, so building the AST costs no lookups.
 """
 
@@ -115,13 +117,38 @@ class Segment:
     presumed: tuple[str, int] | None = None
 
 
+@dataclass(frozen=True, slots=True)
+class LineRun:
+    """Output from `start` on is lines `first`..`last` (0-based) of `file`, each ended by
+    one newline; `line_starts[k]` is where line k begins in such a copy of the whole file
+    (shared by every run of that text).  `presumed` is the (path, line delta) a `#line`
+    directive asked for.  Resolves exactly as one verbatim segment per line would.
+    """
+
+    start: int
+    file: SourceFile
+    line_starts: list[int]
+    first: int
+    last: int
+    presumed: tuple[str, int] | None = None
+
+    def resolve(self, offset: int) -> Location:
+        starts = self.line_starts
+        at = offset - self.start + starts[self.first]
+        index = bisect.bisect_right(starts, at, self.first + 1, self.last + 1) - 1
+        presumed = self.presumed
+        if presumed is not None:
+            presumed = (presumed[0], index + 1 + presumed[1])
+        return Location(self.file, index + 1, at - starts[index] + 1, None, presumed)
+
+
 class SourceMap:
     """Maps offsets of the preprocessed text back to original files."""
 
     __slots__ = ("segments", "_starts", "files")
 
     def __init__(self) -> None:
-        self.segments: list[Segment] = []
+        self.segments: list[Segment | LineRun] = []
         self._starts: list[int] = []
         self.files: list[SourceFile] = []
 
@@ -138,7 +165,7 @@ class SourceMap:
         if file not in self.files:
             self.files.append(file)
 
-    def add(self, segment: Segment) -> None:
+    def add(self, segment: Segment | LineRun) -> None:
         """Append a segment; segments must arrive in output order."""
         if self._starts and segment.start == self._starts[-1]:
             self.segments[-1] = segment
@@ -152,6 +179,8 @@ class SourceMap:
         if index < 0:
             index = 0
         seg = self.segments[index]
+        if seg.__class__ is LineRun:
+            return seg.resolve(offset)  # type: ignore[union-attr]
         column = seg.column + (offset - seg.start) if seg.verbatim else seg.column
         return Location(seg.file, seg.line, column, seg.macro, seg.presumed)
 
