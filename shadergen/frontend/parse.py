@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -17,7 +18,7 @@ def load_source(source_or_path: str | Path) -> SourceFile:
     if isinstance(source_or_path, Path):
         return SourceFile.read(source_or_path)
     text = source_or_path
-    if "\n" not in text and len(text) < 4096 and Path(text).is_file():
+    if "\n" not in text and len(text) < 4096 and os.path.isfile(text):
         return SourceFile.read(text)
     return SourceFile("<input>", text.removeprefix("\ufeff"))
 

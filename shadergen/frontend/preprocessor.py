@@ -839,8 +839,8 @@ class _Preprocessor:
         self.main = file
         self.include_dirs = [str(d) for d in include_dirs]
         self.main_dir = os.path.dirname(file.path)
-        self.roots = [os.path.realpath(self.main_dir or ".")]
-        self.roots += [os.path.realpath(d) for d in self.include_dirs]
+        self._roots: list[str] | None = None
+        self._real_folders: dict[str, str] = {}
         self.macros: dict[str, _Macro] = {
             name: _Macro(name, None, False, [], None, builtin=True) for name in _BUILTINS}
         self.diagnostics: list[Diagnostic] = []
@@ -855,6 +855,32 @@ class _Preprocessor:
         self.cache: dict[str, tuple[SourceFile, _Lines]] = {}
         self.steps = 0
         self.pushed = False
+
+    # -- real paths (`#pragma once`, include cycles, the include-directory check)
+
+    @property
+    def roots(self) -> list[str]:
+        """The real main folder and include folders (worked out at the first include)."""
+        if self._roots is None:
+            self._roots = [self.real_folder(self.main_dir or "."),
+                           *(self.real_folder(d) for d in self.include_dirs)]
+        return self._roots
+
+    def real_folder(self, folder: str) -> str:
+        """`os.path.realpath(folder)`, once per folder and run (it costs a system call per
+        path component)."""
+        found = self._real_folders.get(folder)
+        if found is None:
+            found = self._real_folders[folder] = os.path.realpath(folder)
+        return found
+
+    def real_path(self, path: str) -> str:
+        """`os.path.realpath` of an existing file: a file that is no symbolic link is an
+        entry of its folder's real path."""
+        folder, name = os.path.split(path)
+        if name not in ("", ".", "..") and not os.path.islink(path):
+            return os.path.join(self.real_folder(folder or "."), name)
+        return os.path.realpath(path)
 
     # -- errors and locations
 
@@ -903,7 +929,7 @@ class _Preprocessor:
     def run(self) -> None:
         file = self.main
         path = file.path
-        real = os.path.realpath(path) if os.path.exists(path) else path
+        real = self.real_path(path) if os.path.exists(path) else path
         text = _lines_of(file.text)
         self.cache[real] = (file, text)
         self.files.append(real)
@@ -1601,7 +1627,7 @@ class _Preprocessor:
             searched = ", ".join(d or "." for d in dirs)
             self.fail(f"cannot find include file '{name}'", where,
                       [Note(f"searched: {searched}")])
-        real = os.path.realpath(found)
+        real = self.real_path(found)
         if not any(_within(real, root) for root in self.roots):
             self.fail(f"include '{name}' resolves outside the include directories", where,
                       [Note("include directories: " + ", ".join(self.roots))])

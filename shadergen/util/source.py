@@ -32,11 +32,21 @@ class SourceFile:
 
     @classmethod
     def read(cls, path: str | Path) -> SourceFile:
-        """Read bytes and decode leniently: a stray byte is reported by the lexer, not here."""
-        data = Path(path).read_bytes()
-        if data.startswith(b"\xef\xbb\xbf"):
-            data = data[3:]
-        return cls(str(path), data.decode("utf-8", errors="replace"))
+        """Read bytes and decode leniently: a stray byte is reported by the lexer, not here.
+
+        The same path with the same bytes gives the same object (a per-process cache
+        keyed by the content): the text, its line starts and what later stages cache
+        by the text are shared by every translation that reads the file."""
+        with open(path, "rb") as stream:
+            data = stream.read()
+        key = (str(path), data)
+        found = _READ.get(key)
+        if found is None:
+            if len(_READ) >= _READ_LIMIT:
+                del _READ[next(iter(_READ))]
+            text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
+            found = _READ[key] = cls(str(path), text.decode("utf-8", errors="replace"))
+        return found
 
     def line_text(self, line: int) -> str:
         """The text of a 1-based physical line, without its line ending."""
@@ -66,6 +76,10 @@ class SourceFile:
                     pos = text.find("\n", pos + 1)
                 self._line_starts = starts
         return self._line_starts
+
+
+_READ: dict[tuple[str, bytes], SourceFile] = {}
+_READ_LIMIT = 512  # files kept (a few MB at most)
 
 
 @dataclass(frozen=True, slots=True)
