@@ -8,6 +8,7 @@ tables keyed by node identity rather than by adding fields here.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
@@ -19,23 +20,42 @@ from shadergen.util.source import Span
 class Node:
     span: Span | None = field(default=None, compare=False, repr=False, kw_only=True)
 
-    _child_fields: ClassVar[tuple[str, ...]] = ()
+    _child_fields: ClassVar[tuple[str, ...]] = ()  # every field but the span
+    _node_fields: ClassVar[tuple[str, ...]] = ()  # those whose type admits a node
 
     def children(self) -> Iterator[Node]:
         """Child nodes in source order (lists flattened, None skipped)."""
-        for name in self._child_fields:
+        return iter(self.child_list())
+
+    def child_list(self) -> list[Node]:
+        """`children()` as a new list: the tree walks' inner loop, so it reads only the
+        fields that can hold a node (never a name or an operator string)."""
+        found: list[Node] = []
+        for name in self._node_fields:
             value = getattr(self, name)
             if isinstance(value, Node):
-                yield value
-            elif isinstance(value, list):
+                found.append(value)
+            elif value.__class__ is list:
                 for item in value:
                     if isinstance(item, Node):
-                        yield item
+                        found.append(item)
+        return found
+
+
+# the words of a field's annotation that never name a node class
+_SCALAR_WORDS = frozenset({"str", "int", "bool", "float", "None", "list"})
+
+
+def _may_hold_node(annotation: str) -> bool:
+    """Whether a field annotated so can hold a node (`Any` can: it is not known not to)."""
+    return not set(re.findall(r"\w+", annotation)) <= _SCALAR_WORDS
 
 
 def _register_children(cls: type[Node]) -> type[Node]:
     """Record which fields may hold nodes, so traversal needs no isinstance probing of strings."""
     cls._child_fields = tuple(f.name for f in fields(cls) if f.name != "span")
+    cls._node_fields = tuple(f.name for f in fields(cls)
+                             if f.name != "span" and _may_hold_node(str(f.type)))
     return cls
 
 
@@ -469,7 +489,7 @@ class NodeTransformer(NodeVisitor):
     """A visitor whose `visit_*` methods return a replacement (None deletes it from a list)."""
 
     def generic_visit(self, node: Node) -> Node:
-        for name in node._child_fields:
+        for name in node._node_fields:
             value = getattr(node, name)
             if isinstance(value, Node):
                 setattr(node, name, self.visit(value))
@@ -488,10 +508,14 @@ class NodeTransformer(NodeVisitor):
 def walk(root: Node) -> Iterator[Node]:
     """Every node under `root`, parents before children, in source order."""
     stack = [root]
+    pop = stack.pop
     while stack:
-        current = stack.pop()
+        current = pop()
         yield current
-        stack.extend(reversed(list(current.children())))
+        found = current.child_list()
+        if found:
+            found.reverse()
+            stack += found
 
 
 def dump(root: Node) -> str:
