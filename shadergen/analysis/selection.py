@@ -58,9 +58,8 @@ def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
     while stack:
         node = stack.pop()
         found.append(node)
-        if isinstance(node, ast.FunctionDecl):
-            continue
-        stack.extend(node.children())
+        if not isinstance(node, ast.FunctionDecl):
+            stack += node.child_list()
     return found
 
 
@@ -71,6 +70,7 @@ class ProgramIndex:
     items: list[Item] = field(default_factory=list)
     owner: dict[int, Item] = field(default_factory=dict)
     types: dict[str, Item] = field(default_factory=dict)
+    by_name: dict[str, list[Item]] = field(default_factory=dict)  # in `items` order
 
     def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
         for decl in unit.decls:
@@ -86,6 +86,10 @@ class ProgramIndex:
         item = Item(decl, origin, model, _declared_names(decl), len(self.items),
                     in_texture_block)
         self.items.append(item)
+        for name in item.names:
+            found = self.by_name.setdefault(name, [])
+            if not found or found[-1] is not item:  # `float a, a;` names it once
+                found.append(item)
         for node in _declaring_nodes(decl):
             self.owner[id(node)] = item
         if isinstance(decl, ast.StructDecl):
@@ -95,23 +99,29 @@ class ProgramIndex:
                 self.types[declarator.name] = item
 
     def named(self, name: str, origins: Iterable[str] | None = None) -> list[Item]:
-        wanted = set(origins) if origins is not None else None
-        return [i for i in self.items
-                if name in i.names and (wanted is None or i.origin in wanted)]
+        found = self.by_name.get(name, [])
+        if origins is None:
+            return list(found)
+        wanted = set(origins)
+        return [i for i in found if i.origin in wanted]
 
     def references(self, item: Item, decl: ast.Node | None = None) -> list[tuple[Item, ast.Node]]:
         """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use."""
         found: dict[int, tuple[Item, ast.Node]] = {}
+        symbols, owner, types = item.model.symbols, self.owner, self.types
         for node in ast.walk(decl if decl is not None else item.decl):
+            kind = node.__class__
             target: Item | None = None
-            if isinstance(node, ast.TypeSpec):
-                target = self.types.get(node.name)
-            elif isinstance(node, ast.Identifier | ast.Call):
-                symbol = item.model.symbols.get(id(node))
+            if kind is ast.TypeSpec:
+                target = types.get(node.name)
+            elif kind is ast.Identifier or kind is ast.Call:
+                symbol = symbols.get(id(node))
+                if symbol is None:
+                    continue
                 declared = getattr(symbol, "decl", None) or getattr(symbol, "node", None)
                 if declared is not None:
-                    target = self.owner.get(id(declared))
-                if isinstance(node, ast.Call) and target is not None and target.is_function:
+                    target = owner.get(id(declared))
+                if kind is ast.Call and target is not None and target.is_function:
                     for overload in self.named(node.name, [target.origin]):
                         if overload is not target and overload.is_function:
                             found.setdefault(id(overload), (overload, node))
