@@ -12,7 +12,7 @@ is ambiguous.  Resource methods are concrete overload sets per resource kind.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 from shadergen.semantics.types import (
@@ -70,12 +70,14 @@ class Overload:
         return f"out {param}" if index in self.out_params else str(param)
 
 
-@dataclass
+@dataclass(frozen=True)
 class Resolution:
-    """The outcome of resolving one call; `candidates` feeds the diagnostic notes."""
+    """The outcome of resolving one call; `candidates` feeds the diagnostic notes.
+
+    Frozen: one resolution is shared by every call with the same argument types."""
 
     overload: Overload | None
-    candidates: list[Overload] = field(default_factory=list)
+    candidates: tuple[Overload, ...] = ()
     error: str | None = None
 
 
@@ -458,12 +460,12 @@ def _rank(costs: list[int | None]) -> tuple[int, int] | None:
 
 def _choose(ranked: dict[Overload, tuple[int, int]], tried: list[Overload]) -> Resolution:
     if not ranked:
-        return Resolution(None, tried, "no-match")
+        return Resolution(None, tuple(tried), "no-match")
     order = sorted(ranked, key=lambda o: ranked[o])
-    best = [o for o in order if ranked[o] == ranked[order[0]]]
+    best = tuple(o for o in order if ranked[o] == ranked[order[0]])
     if len(best) > 1:
         return Resolution(None, best, "ambiguous")
-    return Resolution(best[0], order, None)
+    return Resolution(best[0], tuple(order), None)
 
 
 def _dedupe(overloads: list[Overload]) -> list[Overload]:
@@ -472,13 +474,20 @@ def _dedupe(overloads: list[Overload]) -> list[Overload]:
 
 def resolve_intrinsic(name: str, args: Sequence[Type]) -> Resolution | None:
     """Pick the overload of intrinsic `name` for `args`; None when `name` is no intrinsic."""
+    return _resolve_intrinsic(name, tuple(args))
+
+
+@lru_cache(maxsize=4096)
+def _resolve_intrinsic(name: str, args: tuple[Type, ...]) -> Resolution | None:
+    """`resolve_intrinsic`, once per name and argument types in a process: a pure function
+    of immutable types, and instantiating every template was a fifth of type checking."""
     templates = _INTRINSICS.get(name)
     if templates is None:
         return None
     matching = [t for t in templates if t.arity == len(args)]
     if not matching:
         hints = [o for t in templates for o in t.hint(name, args)]
-        return Resolution(None, _dedupe(hints), "arity")
+        return Resolution(None, tuple(_dedupe(hints)), "arity")
     ranked: dict[Overload, tuple[int, int]] = {}
     tried: list[Overload] = []
     for template in matching:
@@ -494,6 +503,12 @@ def resolve_intrinsic(name: str, args: Sequence[Type]) -> Resolution | None:
 
 def resolve_method(obj: Type, method: str, args: Sequence[Type]) -> Resolution | None:
     """Pick the overload of `obj.method(args)`; None when the type has no such method."""
+    return _resolve_method(obj, method, tuple(args))
+
+
+@lru_cache(maxsize=4096)
+def _resolve_method(obj: Type, method: str, args: tuple[Type, ...]) -> Resolution | None:
+    """`resolve_method` once per type, method and argument types (as `_resolve_intrinsic`)."""
     if not isinstance(obj, ResourceType):
         return None
     overloads = _methods(obj).get(method)
@@ -501,7 +516,7 @@ def resolve_method(obj: Type, method: str, args: Sequence[Type]) -> Resolution |
         return None
     matching = [o for o in overloads if len(o.params) == len(args)]
     if not matching:
-        return Resolution(None, list(overloads), "arity")
+        return Resolution(None, tuple(overloads), "arity")
     ranked: dict[Overload, tuple[int, int]] = {}
     for overload in matching:
         costs = [_arg_cost(a, p, i in overload.out_params, False)

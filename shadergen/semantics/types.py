@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 from shadergen.frontend.type_names import (  # noqa: F401 - re-exported: the kinds belong with the types
     BUFFER_KINDS,
@@ -190,8 +191,11 @@ def vector(scalar: ScalarType, size: int) -> Type:
     return scalar if size == 1 else VectorType(scalar, size)
 
 
+@lru_cache(maxsize=1024)
 def numeric_type_by_name(name: str) -> Type | None:
-    """`float`, `float3`, `half4x4`, `dword2`, ... → the type; None if not a numeric name."""
+    """`float`, `float3`, `half4x4`, `dword2`, ... → the type; None if not a numeric name.
+
+    Cached: every type name of a program is looked up here first (a regex per lookup)."""
     if name in SCALAR_KINDS:
         return ScalarType("uint" if name == "dword" else name)
     match = _NUMERIC_SHAPE.search(name)
