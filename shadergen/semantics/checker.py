@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import difflib
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import Any
 
 from shadergen.frontend import ast
 from shadergen.frontend.type_names import SURFACE_TYPE_NAMES
@@ -460,7 +461,7 @@ class _Checker:
         return self.coerce(expr, source, target, where)
 
     def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
-        if source is BAD or target is BAD or source == target:
+        if source is target or source is BAD or target is BAD or source == target:
             return expr
         if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
                 source.name == target.name:
@@ -484,15 +485,12 @@ class _Checker:
     # ------------------------------------------------------------ expressions
 
     def expr(self, expr: ast.Expr) -> T.Type:
-        result = self._expr(expr)
+        check = _EXPRESSION_CHECKS.get(expr.__class__)
+        if check is None:
+            raise TypeError(f"unexpected expression {type(expr).__name__}")
+        result = check(self, expr)
         self.model.types[id(expr)] = result
         return result
-
-    def _expr(self, e: ast.Expr) -> T.Type:
-        method = _EXPRESSION_CHECKS.get(type(e))
-        if method is None:
-            raise TypeError(f"unexpected expression {type(e).__name__}")
-        return getattr(self, method)(e)
 
     def literal(self, e: ast.Literal) -> T.Type:
         return _literal_type(e)
@@ -949,12 +947,15 @@ def _call_name(key: _CallKey) -> str:
     return f"{owner}.{name}" if owner else name
 
 
-_EXPRESSION_CHECKS: dict[type, str] = {
-    ast.Literal: "literal", ast.Identifier: "identifier", ast.Binary: "binary",
-    ast.Unary: "unary", ast.Postfix: "postfix", ast.Assign: "assignment",
-    ast.Conditional: "conditional", ast.Comma: "comma", ast.Call: "call",
-    ast.Construct: "construct", ast.Cast: "cast", ast.Member: "member", ast.Index: "index",
-    ast.MethodCall: "method_call", ast.Convert: "converted",
+# the check of each expression class, as a function of (checker, expression): one dict
+# lookup per expression, the checker's innermost dispatch
+_EXPRESSION_CHECKS: dict[type, Callable[[_Checker, Any], T.Type]] = {
+    ast.Literal: _Checker.literal, ast.Identifier: _Checker.identifier,
+    ast.Binary: _Checker.binary, ast.Unary: _Checker.unary, ast.Postfix: _Checker.postfix,
+    ast.Assign: _Checker.assignment, ast.Conditional: _Checker.conditional,
+    ast.Comma: _Checker.comma, ast.Call: _Checker.call, ast.Construct: _Checker.construct,
+    ast.Cast: _Checker.cast, ast.Member: _Checker.member, ast.Index: _Checker.index,
+    ast.MethodCall: _Checker.method_call, ast.Convert: _Checker.converted,
 }
 
 def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
