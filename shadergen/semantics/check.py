@@ -36,7 +36,7 @@ from shadergen.semantics.surface import (
 )
 from shadergen.semantics.tessellation import check_tess_function, tess_settings
 from shadergen.util.diagnostics import Diagnostic
-from shadergen.util.source import Location
+from shadergen.util.source import Location, SourceFile
 
 
 @dataclass
@@ -71,14 +71,14 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     what any combination found.  `reach` (a plain HLSL file, not a surface, not source
     text): only the functions these entry points can reach are parsed and checked
     (`frontend/reach.py`)."""
+    file = load_source(source_or_path)  # read once, for the keyword scan and every check
     if keywords is not None:
-        return _check_one(source_or_path, include_dirs, defines, template_dirs, keywords,
-                          reach)
-    declared = declared_keywords(load_source(source_or_path).text)
+        return _check_one(file, include_dirs, defines, template_dirs, keywords, reach)
+    declared = declared_keywords(file.text)
     if not declared.sets:  # no keywords, or a bad Keywords block: reported as it is
-        return _check_one(source_or_path, include_dirs, defines, template_dirs, (), reach)
+        return _check_one(file, include_dirs, defines, template_dirs, (), reach)
     combinations = declared.combinations()
-    results = [_check_one(source_or_path, include_dirs, defines, template_dirs, c, reach)
+    results = [_check_one(file, include_dirs, defines, template_dirs, c, reach)
                for c in combinations]
     default = results[0]
     default.diagnostics += check_untested_sets(
@@ -93,10 +93,9 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     return default
 
 
-def _check_one(source_or_path: str | Path, include_dirs: Sequence[str | Path],
+def _check_one(file: SourceFile, include_dirs: Sequence[str | Path],
                defines: Mapping[str, str] | None, template_dirs: Sequence[Path],
                combination: Sequence[str], reach: Sequence[str] | None = None) -> CheckedUnit:
-    file = load_source(source_or_path)
     given = dict(defines or {})
     pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
     text = pre.text
