@@ -50,17 +50,21 @@ def _declared_names(decl: ast.Node) -> tuple[str, ...]:
 
 def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
     """The nodes of a declaration another one can name: everything but function bodies
-    (a symbol resolved elsewhere points at a function, a declarator, a member or a
-    struct, never into a body; walking every body of a large include was most of the
-    index's time)."""
+    and expressions (a symbol resolved elsewhere points at a function, a declarator, a
+    member or a struct, never into a body or an initializer; walking every body of a
+    large include was most of the index's time, then big constant tables)."""
     found: list[ast.Node] = []
     stack = [decl]
     while stack:
         node = stack.pop()
         found.append(node)
-        if not isinstance(node, ast.FunctionDecl):
+        if not isinstance(node, _NOT_DECLARING):
             stack += node.child_list()
     return found
+
+
+# nodes nothing under which declares a name another declaration can use
+_NOT_DECLARING = (ast.FunctionDecl, ast.Expr, ast.InitList, ast.TypeSpec)
 
 
 @dataclass
