@@ -15,6 +15,7 @@ reflection.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from shadergen.analysis.selection import Item, ProgramIndex
@@ -86,34 +87,64 @@ def _plain(declarator: ast.Declarator, *qualifiers: ast.Node) -> ast.Declarator:
 
 
 class Lowering:
-    """Lowers every item of a program index; ask it per item with `lowered(item)`."""
+    """Lowers every item of a program index; ask it per item with `lowered(item)`.
+
+    Registers are assigned to every item up front, in index order (so a slot never
+    depends on what a stage reaches); the lowered declaration and cbuffer layout of an
+    item are built when first asked for, so a translation builds only those it prints."""
 
     def __init__(self, index: ProgramIndex) -> None:
         self.diagnostics: list[Diagnostic] = []
         self._used: dict[str, set[int]] = {c: set() for c in "btsu"}
         self._results: dict[int, Lowered] = {}
+        self._items: dict[int, Item] = {}  # every item with its registers, in assigned order
+        self._registers: dict[int, list[str]] = {}
         for item in index.items:  # explicit registers first, so assigned ones avoid them
             for register in self._explicit(item):
                 self._used[register[0]].add(int(register[1:]))
         for item in index.items:
-            self._results[id(item)] = self._lower(item)
+            self._assign(item)
 
     def lowered(self, item: Item) -> Lowered:
-        """Items added to the index later (a pass's default lighting) are lowered on demand."""
-        if id(item) not in self._results:
-            self._results[id(item)] = self._lower(item)
-        return self._results[id(item)]
+        """Items added to the index later (a pass's default lighting) get registers on demand."""
+        key = id(item)
+        if key not in self._registers:
+            self._assign(item)
+        found = self._results.get(key)
+        if found is None:
+            found = self._results[key] = self._lower(item, iter(self._registers[key]))
+        return found
 
     def surface_binding(self, name: str) -> Binding | None:
         """The binding a surface resource has in every variant, bound there or not."""
-        return next((b for lowered in self._results.values() for b in lowered.bindings
+        return next((b for lowered in self._every() for b in lowered.bindings
                      if b.name == name and b.kind != "cbuffer"), None)
 
     def material_offset(self, name: str) -> int | None:
         """A material constant's offset in `Material`, fixed per surface."""
-        return next((m.offset for lowered in self._results.values()
+        return next((m.offset for lowered in self._every()
                      if lowered.layout is not None and lowered.layout.name == MATERIAL_CBUFFER
                      for m in lowered.layout.packed.members if m.name == name), None)
+
+    def _every(self) -> Iterator[Lowered]:
+        return (self.lowered(item) for item in list(self._items.values()))
+
+    def _assign(self, item: Item) -> None:
+        """The registers of the item's resources, in declaration order (`_lower` takes them)."""
+        decl = item.decl
+        registers: list[str] = []
+        if isinstance(decl, ast.BufferDecl):
+            registers.append(_explicit_register(decl) or
+                             self._take(_REGISTER_CLASS[decl.kind]))
+        elif _binds_resources(decl):
+            for declarator in decl.declarators:
+                kind = _declarator_kind(item, declarator)
+                if kind is not None:
+                    registers.append(_explicit_register(declarator) or self._take(
+                        _REGISTER_CLASS[kind],
+                        FIRST_MATERIAL_TEXTURE if item.in_texture_block else None))
+        self._items[id(item)] = item
+        self._registers[id(item)] = registers
 
     def _explicit(self, item: Item) -> list[str]:
         decl = item.decl
@@ -134,32 +165,29 @@ class Lowering:
         self._used[register_class].add(slot)
         return f"{register_class}{slot}"
 
-    def _lower(self, item: Item) -> Lowered:
+    def _lower(self, item: Item, registers: Iterator[str]) -> Lowered:
         decl = item.decl
         if isinstance(decl, ast.ShaderConstantBlock):
             return self._cbuffer(item, "cbuffer", MATERIAL_CBUFFER, MATERIAL_REGISTER,
                                  decl.members, decl.span)
         if isinstance(decl, ast.BufferDecl):
-            register = _explicit_register(decl) or self._take(_REGISTER_CLASS[decl.kind])
-            return self._cbuffer(item, decl.kind, decl.name, register, decl.members, decl.span)
-        if isinstance(decl, ast.VarDecl) and "static" not in decl.modifiers and \
-                "groupshared" not in decl.modifiers:
-            return self._resources(item, decl)
+            return self._cbuffer(item, decl.kind, decl.name, next(registers), decl.members,
+                                 decl.span)
+        if _binds_resources(decl):
+            return self._resources(item, decl, registers)
         return Lowered(decl, [])
 
-    def _resources(self, item: Item, decl: ast.VarDecl) -> Lowered:
+    def _resources(self, item: Item, decl: ast.VarDecl, registers: Iterator[str]) -> Lowered:
         declarators, bindings = [], []
-        material = item.in_texture_block
         for declarator in decl.declarators:
-            symbol = item.model.symbols.get(id(declarator))
-            kind = _resource_kind(symbol.type) if symbol is not None else None
+            kind = _declarator_kind(item, declarator)
             if kind is None:
                 declarators.append(declarator)
                 continue
-            register = _explicit_register(declarator) or self._take(
-                _REGISTER_CLASS[kind], FIRST_MATERIAL_TEXTURE if material else None)
+            register = next(registers)
             declarators.append(_plain(declarator, ast.Register([register])))
-            bindings.append(Binding(declarator.name, kind, register, str(symbol.type)))
+            symbol_type = item.model.symbols[id(declarator)].type
+            bindings.append(Binding(declarator.name, kind, register, str(symbol_type)))
         return Lowered(dataclasses.replace(decl, declarators=declarators), bindings)
 
     def _cbuffer(self, item: Item, kind: str, name: str, register: str,
@@ -184,6 +212,18 @@ class Lowering:
         decl = ast.BufferDecl(kind, name, ast.Register([register]), lowered_members, span=span)
         binding = Binding(name, kind, register, kind)
         return Lowered(decl, [binding], CBufferLayout(name, register, packed))
+
+
+def _binds_resources(decl: ast.Node) -> bool:
+    """A global that is no static or groupshared variable: its resources take registers."""
+    return isinstance(decl, ast.VarDecl) and "static" not in decl.modifiers and \
+        "groupshared" not in decl.modifiers
+
+
+def _declarator_kind(item: Item, declarator: ast.Declarator) -> str | None:
+    """The register kind of the resource one declarator declares; None for a value."""
+    symbol = item.model.symbols.get(id(declarator))
+    return _resource_kind(symbol.type) if symbol is not None else None
 
 
 def _split(offset: str) -> tuple[str, str | None]:
