@@ -225,13 +225,15 @@ def scalar_conversion_cost(source: ScalarType, target: ScalarType) -> int:
     return CONVERT
 
 
+@lru_cache(maxsize=4096)
 def conversion_cost(source: Type, target: Type) -> int | None:
     """How an implicit conversion from `source` to `target` ranks, or None if HLSL has none.
 
     Shape rules (as fxc): scalar → any numeric (splat); vector → shorter vector
     or scalar (truncation, a warning); matrix → smaller matrix (truncation);
     a vector and a matrix of the same component count convert; identical
-    structs, resources and samplers only to themselves.
+    structs, resources and samplers only to themselves.  Cached: a pure function of
+    two frozen types, asked for every implicit conversion and overload candidate.
     """
     if source == target:
         return EXACT
