@@ -113,7 +113,13 @@ class ProgramIndex:
         """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use."""
         found: dict[int, tuple[Item, ast.Node]] = {}
         symbols, owner, types = item.model.symbols, self.owner, self.types
-        for node in ast.walk(decl if decl is not None else item.decl):
+        stack = [decl if decl is not None else item.decl]
+        while stack:  # `ast.walk` inlined: parents first, in source order
+            node = stack.pop()
+            below = node.child_list()
+            if below:
+                below.reverse()
+                stack += below
             kind = node.__class__
             target: Item | None = None
             if kind is ast.TypeSpec:
