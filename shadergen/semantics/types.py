@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 from shadergen.frontend.type_names import (  # noqa: F401 - re-exported: the kinds belong with the types
     BUFFER_KINDS,
@@ -190,8 +191,11 @@ def vector(scalar: ScalarType, size: int) -> Type:
     return scalar if size == 1 else VectorType(scalar, size)
 
 
+@lru_cache(maxsize=1024)
 def numeric_type_by_name(name: str) -> Type | None:
-    """`float`, `float3`, `half4x4`, `dword2`, ... → the type; None if not a numeric name."""
+    """`float`, `float3`, `half4x4`, `dword2`, ... → the type; None if not a numeric name.
+
+    Cached: every type name of a program is looked up here first (a regex per lookup)."""
     if name in SCALAR_KINDS:
         return ScalarType("uint" if name == "dword" else name)
     match = _NUMERIC_SHAPE.search(name)
@@ -221,13 +225,15 @@ def scalar_conversion_cost(source: ScalarType, target: ScalarType) -> int:
     return CONVERT
 
 
+@lru_cache(maxsize=4096)
 def conversion_cost(source: Type, target: Type) -> int | None:
     """How an implicit conversion from `source` to `target` ranks, or None if HLSL has none.
 
     Shape rules (as fxc): scalar → any numeric (splat); vector → shorter vector
     or scalar (truncation, a warning); matrix → smaller matrix (truncation);
     a vector and a matrix of the same component count convert; identical
-    structs, resources and samplers only to themselves.
+    structs, resources and samplers only to themselves.  Cached: a pure function of
+    two frozen types, asked for every implicit conversion and overload candidate.
     """
     if source == target:
         return EXACT
