@@ -43,13 +43,13 @@ def translate(path: str | Path, stage: str, entry: str,
     checked = check(path, include_dirs=include_dirs, defines=defines, reach=(entry,))
     if checked.errors:
         raise CompileError(checked.diagnostics)
-    hlsl, glsl, bindings = translate_program(checked, row.name, entry)
-    result = Translation(target, row.name, entry, glsl, hlsl, glsl, bindings,
+    pruned, glsl, bindings = translate_program(checked, row.name, entry)
+    result = Translation(target, row.name, entry, glsl, pruned, glsl, bindings,
                          files=list(checked.files), diagnostics=list(checked.diagnostics))
     if target == "hlsl":
-        result.text = hlsl
+        result.text = result.hlsl
     if target == "spirv":
-        result.spirv = compile_pruned(hlsl, row.glslang, entry)
+        result.spirv = compile_pruned(result.hlsl, row.glslang, entry)
         result.text = ""
     if target == "glsl" and validate:
         check_glsl(glsl, row.glslang)

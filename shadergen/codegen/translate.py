@@ -26,8 +26,9 @@ renderer binds from).  A construct the translator cannot express raises
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -136,12 +137,18 @@ class Translation:
     stage: str
     entry: str
     text: str
-    hlsl: str
-    glsl: str | None
-    bindings: dict[str, Any]
+    pruned: Callable[[], str] = field(repr=False)  # the pruned HLSL, printed when asked
+    glsl: str | None = None
+    bindings: dict[str, Any] = field(default_factory=dict)
     spirv: bytes | None = None
     files: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    @property
+    def hlsl(self) -> str:
+        """The pruned, self-contained HLSL (printed on first use: the GLSL target has no
+        need of it)."""
+        return self.pruned()
 
 
 @dataclass
@@ -205,15 +212,17 @@ def pruned_hlsl(program: Program) -> str:
     return "\n\n".join(chunks) + "\n"
 
 
-def translate_program(checked: CheckedUnit, stage: str, entry: str) -> tuple[str, str, dict]:
-    """(pruned HLSL, GLSL, bindings) of one entry point of a checked HLSL file."""
+def translate_program(checked: CheckedUnit, stage: str, entry: str
+                      ) -> tuple[Callable[[], str], str, dict]:
+    """(pruned HLSL, GLSL, bindings) of one entry point of a checked HLSL file; the pruned
+    HLSL is a function that prints it on its first call (only the hlsl and spirv targets
+    read it)."""
     program = find_program(checked, stage, entry)
-    hlsl = pruned_hlsl(program)
     try:
         glsl, bindings = _Assembler(program).run()
     except GlslError as error:
         raise locate(error, program.entry) from None
-    return hlsl, glsl, bindings
+    return functools.cache(lambda: pruned_hlsl(program)), glsl, bindings
 
 
 class _Assembler:
