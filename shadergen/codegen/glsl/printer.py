@@ -22,6 +22,7 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -895,14 +896,19 @@ def _literal(node: ast.Literal) -> str:
 
 def helper_source(names: set[str]) -> str:
     """The sections of templates/glsl_helpers.glsl that `names` need, in file order."""
+    return "\n\n".join(body for name, body in _helper_sections() if name in names)
+
+
+@functools.cache
+def _helper_sections() -> tuple[tuple[str, str], ...]:
+    """(name, body) of each `//@ name` section of templates/glsl_helpers.glsl: read once
+    per process (the file is shadergen's own, not the user's)."""
     text = (data_dir("templates") / "glsl_helpers.glsl").read_text(encoding="utf-8")
-    sections = text.split("//@ ")[1:]
-    out = []
-    for section in sections:
+    sections = []
+    for section in text.split("//@ ")[1:]:
         name, _, body = section.partition("\n")
-        if name.strip() in names:
-            out.append(body.strip())
-    return "\n\n".join(out)
+        sections.append((name.strip(), body.strip()))
+    return tuple(sections)
 
 
 # Jinja filters the GLSL templates use (the surface frames and plain translation's)
