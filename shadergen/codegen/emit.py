@@ -32,14 +32,31 @@ class TemplateError(Exception):
 Filters = tuple[tuple[str, Callable[..., Any]], ...]
 
 
+_DICT_ATTRIBUTES = frozenset(dir(dict))
+
+
+class _Environment(jinja2.Environment):
+    """Jinja's environment, reading `d.key` of a plain dict as the item directly: Jinja
+    tries the attribute first, and the exception every key raises was a third of a
+    translation's render.  A dict's own attributes (`d.items`) still come first."""
+
+    def getattr(self, obj: Any, attribute: str) -> Any:
+        if type(obj) is dict and attribute not in _DICT_ATTRIBUTES:
+            try:
+                return obj[attribute]
+            except KeyError:
+                pass
+        return super().getattr(obj, attribute)
+
+
 @functools.lru_cache(maxsize=8)
 def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
                 ) -> jinja2.Environment:
     """One Jinja environment per template search path and backend (its `filters`)."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
-    env = jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined,
-                             trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                             autoescape=False)
+    env = _Environment(loader=loader, undefined=jinja2.StrictUndefined,
+                       trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                       autoescape=False)
     env.filters.update(dict(filters))
     return env
 
@@ -55,6 +72,18 @@ def render(template: str, context: dict[str, Any], generated_name: str,
                             f"syntax error: {error.message}") from None
     except jinja2.TemplateError as error:
         raise TemplateError(f"template '{template}' failed: {error}") from None
-    text = re.sub(r"[ \t]+\n", "\n", text)
-    text = re.sub(r"\n{3,}", "\n\n", text).strip("\n") + "\n"
-    return resolve_generated(text, generated_name)
+    return resolve_generated(_folded(text), generated_name)
+
+
+_TRAILING_BLANKS = re.compile(r"[ \t]+\n")
+
+
+def _folded(text: str) -> str:
+    """`text` without trailing blanks, each run of blank lines folded to one, one final
+    newline.  Substring searches first: a regular expression scanning every character
+    of the program was a third of a small program's render."""
+    if " \n" in text or "\t\n" in text:
+        text = _TRAILING_BLANKS.sub("\n", text)
+    while "\n\n\n" in text:  # a run of n >= 3 newlines shrinks to 2 (never below)
+        text = text.replace("\n\n\n", "\n\n")
+    return text.strip("\n") + "\n"
