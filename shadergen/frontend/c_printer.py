@@ -22,23 +22,22 @@ POSTFIX = 21
 PRIMARY = 22
 
 
+# The level of each expression node type with a fixed one (Binary's depends on its
+# operator, Convert's on its operand; the rest are postfix expressions).
+_LEVELS: dict[type, int] = {ast.Comma: COMMA, ast.Assign: ASSIGN, ast.Conditional: CONDITIONAL,
+                            ast.Unary: UNARY, ast.Cast: UNARY,
+                            ast.Literal: PRIMARY, ast.Identifier: PRIMARY}
+
+
 def level(expr: ast.Expr) -> int:
-    """How tightly `expr` binds, on the scale above."""
-    if isinstance(expr, ast.Comma):
-        return COMMA
-    if isinstance(expr, ast.Assign):
-        return ASSIGN
-    if isinstance(expr, ast.Conditional):
-        return CONDITIONAL
-    if isinstance(expr, ast.Binary):
+    """How tightly `expr` binds, on the scale above (looked up by node type: this runs
+    for every printed subexpression)."""
+    kind = type(expr)
+    if kind is ast.Binary:
         return BINARY_BASE + BINARY_PRECEDENCE[expr.op]
-    if isinstance(expr, ast.Unary | ast.Cast):
-        return UNARY
-    if isinstance(expr, ast.Literal | ast.Identifier):
-        return PRIMARY
-    if isinstance(expr, ast.Convert):
+    if kind is ast.Convert:
         return level(expr.operand)
-    return POSTFIX
+    return _LEVELS.get(kind, POSTFIX)
 
 
 class CPrinter:
@@ -232,7 +231,7 @@ class CPrinter:
     def expr(self, node: ast.Expr, minimum: int = COMMA) -> str:
         """Print `node`, parenthesised if its level binds looser than `minimum`."""
         text = self._expr(node)
-        return f"({text})" if level(node) < minimum else text
+        return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
         if isinstance(node, ast.Identifier):

@@ -60,6 +60,11 @@ _BARRIERS = {
     "AllMemoryBarrier": ["memoryBarrier"],
     "AllMemoryBarrierWithGroupSync": ["memoryBarrier", "barrier"],
 }
+# Expressions none of PlainGlslPrinter._expr's tests is about (resources, member functions,
+# buffer-parameter copies, writes): printed by GlslPrinter directly, since the tests run for
+# every subexpression.  A test added there for one of these types takes it out of this set.
+_NO_RESOURCES = frozenset({ast.Literal, ast.Binary, ast.Convert, ast.Cast, ast.Construct,
+                           ast.Conditional, ast.Comma, ast.Member})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
 
@@ -330,8 +335,10 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _specialized_call(self, node: ast.Expr) -> str | None:
         """A call of a function with buffer parameters: the copy for its buffers."""
+        if not isinstance(node, ast.Call):
+            return None
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
-        if not isinstance(node, ast.Call) or not isinstance(symbol, FunctionSymbol) or \
+        if not isinstance(symbol, FunctionSymbol) or \
                 not self.specializations.buffer_params(symbol.decl):
             return None
         key = self.specializations.key(symbol.decl, node.args, self._binding, self._model)
@@ -539,12 +546,16 @@ class PlainGlslPrinter(MemberFunctions):
                            which if multisampled else None, which)
 
     def _expr(self, node: ast.Expr) -> str:
-        if isinstance(node, ast.Identifier) and node.name in self._binding and \
-                self._param(node):
+        kind = type(node)
+        if kind in _NO_RESOURCES:
+            return super()._expr(node)
+        if kind is ast.Identifier and node.name in self._binding and self._param(node):
             return self.name(self._binding[node.name])
         member = self.member_expr(node) or self._specialized_call(node)
         if member is not None:
             return member
+        if kind is ast.Identifier:  # nothing below reads a name
+            return super()._expr(node)
         if isinstance(node, ast.Index):
             fetched = self._mips_or_sample(node)
             if fetched is not None:

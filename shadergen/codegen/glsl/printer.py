@@ -375,6 +375,12 @@ class GlslPrinter(CPrinter):
     # ------------------------------------------------------------ expressions
 
     def _expr(self, node: ast.Expr) -> str:
+        kind = type(node)
+        if kind is ast.Literal:
+            return _literal(node)
+        rule = _ONE_RULE.get(kind)
+        if rule is not None:  # the rule below for its type, without testing the others
+            return getattr(self, rule)(node)
         located = self._structured_read(node)
         if located is not None:
             return self._read_located(located, node)
@@ -883,6 +889,11 @@ class GlslPrinter(CPrinter):
                              f"{'xyzw'[index]})")
             return ", ".join(parts)
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
+
+
+# Expression types GlslPrinter._expr has exactly one rule for (no cbuffer reads): the method.
+_ONE_RULE = {ast.Convert: "_convert", ast.Cast: "_cast", ast.Binary: "_binary",
+             ast.Call: "_call", ast.MethodCall: "_method"}
 
 
 def _literal(node: ast.Literal) -> str:

@@ -53,9 +53,10 @@ class Specializations:
             return
         model = self.model_of(decl)
         for node in ast.walk(decl.body):
+            if type(node) is not ast.Call and type(node) is not ast.MethodCall:
+                continue
             symbol = model.symbols.get(id(node))
-            if not isinstance(node, ast.Call | ast.MethodCall) or not isinstance(
-                    symbol, FunctionSymbol):
+            if not isinstance(symbol, FunctionSymbol):
                 continue
             callee = symbol.decl
             names = self.buffer_params(callee)
