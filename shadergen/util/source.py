@@ -3,8 +3,10 @@
 The preprocessor writes one flat text for the parser and, beside it, a
 `SourceMap`: a sorted list of segments, each saying "output characters from
 here on come from file F, line L, column C" (a verbatim run, where the column
-advances with the offset) or "...are the expansion of the macro invoked at
-F:L:C" (where every character maps to the invocation).  Spans hold plain
+advances with the offset), "...are the expansion of the macro invoked at
+F:L:C" (where every character maps to the invocation) or "...are lines L1..L2
+of F, copied whole" (a `LineRun`: the preprocessor's fast path copies runs of
+plain lines at once, and one entry stands for all of them).  Spans hold plain
 output offsets and resolve lazily, so building the AST costs no lookups.
 """
 
@@ -30,11 +32,21 @@ class SourceFile:
 
     @classmethod
     def read(cls, path: str | Path) -> SourceFile:
-        """Read bytes and decode leniently: a stray byte is reported by the lexer, not here."""
-        data = Path(path).read_bytes()
-        if data.startswith(b"\xef\xbb\xbf"):
-            data = data[3:]
-        return cls(str(path), data.decode("utf-8", errors="replace"))
+        """Read bytes and decode leniently: a stray byte is reported by the lexer, not here.
+
+        The same path with the same bytes gives the same object (a per-process cache
+        keyed by the content): the text, its line starts and what later stages cache
+        by the text are shared by every translation that reads the file."""
+        with open(path, "rb") as stream:
+            data = stream.read()
+        key = (str(path), data)
+        found = _READ.get(key)
+        if found is None:
+            if len(_READ) >= _READ_LIMIT:
+                del _READ[next(iter(_READ))]
+            text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
+            found = _READ[key] = cls(str(path), text.decode("utf-8", errors="replace"))
+        return found
 
     def line_text(self, line: int) -> str:
         """The text of a 1-based physical line, without its line ending."""
@@ -64,6 +76,10 @@ class SourceFile:
                     pos = text.find("\n", pos + 1)
                 self._line_starts = starts
         return self._line_starts
+
+
+_READ: dict[tuple[str, bytes], SourceFile] = {}
+_READ_LIMIT = 512  # files kept (a few MB at most)
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,13 +131,38 @@ class Segment:
     presumed: tuple[str, int] | None = None
 
 
+@dataclass(frozen=True, slots=True)
+class LineRun:
+    """Output from `start` on is lines `first`..`last` (0-based) of `file`, each ended by
+    one newline; `line_starts[k]` is where line k begins in such a copy of the whole file
+    (shared by every run of that text).  `presumed` is the (path, line delta) a `#line`
+    directive asked for.  Resolves exactly as one verbatim segment per line would.
+    """
+
+    start: int
+    file: SourceFile
+    line_starts: list[int]
+    first: int
+    last: int
+    presumed: tuple[str, int] | None = None
+
+    def resolve(self, offset: int) -> Location:
+        starts = self.line_starts
+        at = offset - self.start + starts[self.first]
+        index = bisect.bisect_right(starts, at, self.first + 1, self.last + 1) - 1
+        presumed = self.presumed
+        if presumed is not None:
+            presumed = (presumed[0], index + 1 + presumed[1])
+        return Location(self.file, index + 1, at - starts[index] + 1, None, presumed)
+
+
 class SourceMap:
     """Maps offsets of the preprocessed text back to original files."""
 
     __slots__ = ("segments", "_starts", "files")
 
     def __init__(self) -> None:
-        self.segments: list[Segment] = []
+        self.segments: list[Segment | LineRun] = []
         self._starts: list[int] = []
         self.files: list[SourceFile] = []
 
@@ -138,7 +179,7 @@ class SourceMap:
         if file not in self.files:
             self.files.append(file)
 
-    def add(self, segment: Segment) -> None:
+    def add(self, segment: Segment | LineRun) -> None:
         """Append a segment; segments must arrive in output order."""
         if self._starts and segment.start == self._starts[-1]:
             self.segments[-1] = segment
@@ -152,6 +193,8 @@ class SourceMap:
         if index < 0:
             index = 0
         seg = self.segments[index]
+        if seg.__class__ is LineRun:
+            return seg.resolve(offset)  # type: ignore[union-attr]
         column = seg.column + (offset - seg.start) if seg.verbatim else seg.column
         return Location(seg.file, seg.line, column, seg.macro, seg.presumed)
 

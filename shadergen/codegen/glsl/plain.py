@@ -61,6 +61,11 @@ _BARRIERS = {
     "AllMemoryBarrier": ["memoryBarrier"],
     "AllMemoryBarrierWithGroupSync": ["memoryBarrier", "barrier"],
 }
+# Expressions none of PlainGlslPrinter._expr's tests is about (resources, member functions,
+# buffer-parameter copies, writes): printed by GlslPrinter directly, since the tests run for
+# every subexpression.  A test added there for one of these types takes it out of this set.
+_NO_RESOURCES = frozenset({ast.Literal, ast.Binary, ast.Convert, ast.Cast, ast.Construct,
+                           ast.Conditional, ast.Comma, ast.Member})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
 # CalculateLevelOfDetail[Unclamped] -> the component of GLSL's textureQueryLod
@@ -173,6 +178,22 @@ def packed_stores(t: T.Type, words: str, offset: int, value: str,
     return [f"{word} = {converted}"]
 
 
+def typedef_aliases(decls: list[ast.TypedefDecl]) -> tuple[dict[str, ast.TypeSpec],
+                                                           dict[str, list[ast.Expr | None]]]:
+    """What each typedef name stands for, and an array typedef's dimensions: GLSL has no
+    typedef, so the printer spells them out where the names are used."""
+    types: dict[str, ast.TypeSpec] = {}
+    dims: dict[str, list[ast.Expr | None]] = {}
+    for decl in decls:
+        if decl.modifiers:
+            raise GlslError("a typedef with modifiers", decl)
+        for declarator in decl.declarators:
+            types[declarator.name] = decl.type
+            if declarator.array_dims:
+                dims[declarator.name] = declarator.array_dims
+    return types, dims
+
+
 class PlainGlslPrinter(MemberFunctions):
     """Prints a plain HLSL program's declarations, with images, buffers and atomics."""
 
@@ -189,6 +210,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.typedefs = dict(typedefs or {})
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
+        self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
@@ -249,7 +271,7 @@ class PlainGlslPrinter(MemberFunctions):
         line (after the printed line for a one-line node, above it otherwise).  Each
         comment is printed once, by the outermost node that has it."""
         span = node.span
-        begin = span.begin if span is not None else None
+        begin = span.begin if span is not None and self.keep_comments else None
         if begin is None:
             return produce()
         pad = self.indent * depth
@@ -342,8 +364,10 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _specialized_call(self, node: ast.Expr) -> str | None:
         """A call of a function with buffer parameters: the copy for its buffers."""
+        if not isinstance(node, ast.Call):
+            return None
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
-        if not isinstance(node, ast.Call) or not isinstance(symbol, FunctionSymbol) or \
+        if not isinstance(symbol, FunctionSymbol) or \
                 not self.specializations.buffer_params(symbol.decl):
             return None
         key = self.specializations.key(symbol.decl, node.args, self._binding, self._model)
@@ -554,12 +578,16 @@ class PlainGlslPrinter(MemberFunctions):
                            which if multisampled else None, which)
 
     def _expr(self, node: ast.Expr) -> str:
-        if isinstance(node, ast.Identifier) and node.name in self._binding and \
-                self._param(node):
+        kind = type(node)
+        if kind in _NO_RESOURCES:
+            return super()._expr(node)
+        if kind is ast.Identifier and node.name in self._binding and self._param(node):
             return self.name(self._binding[node.name])
         member = self.member_expr(node) or self._specialized_call(node)
         if member is not None:
             return member
+        if kind is ast.Identifier:  # nothing below reads a name
+            return super()._expr(node)
         if isinstance(node, ast.Index):
             fetched = self._mips_or_sample(node)
             if fetched is not None:
