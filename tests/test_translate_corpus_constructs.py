@@ -298,3 +298,27 @@ def test_a_render_target_output_of_a_vertex_shader_is_an_ordinary_output(tmp_pat
     rows, _ = crosscheck_vertex(path, "main")
     assert [r.resource for r in rows] == ["location0"] and rows[0].max_difference <= TOLERANCE
     assert "layout(location = 0) out vec4 out_SV_Target0;" in translate(path, "vs", "main").text
+
+
+def test_initializer_lists_without_inner_braces_fill_components_in_order(tmp_path):
+    """fxc fills `float2 v[2] = { 1, 2, 3, 4 }` and a struct's fields from one flat list;
+    GLSL needs each element's constructor (glslang refuses such HLSL: no oracle, the
+    reference is the values themselves)."""
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text("struct S { float2 a; float b; int c; };\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(4, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n{\n"
+                    "    S s = { 1.5f, 2.0f, 3.0f, 4 };\n    float2 v[2] = { 1, 2, 3, 4 };\n"
+                    "    Out[id.x] = float4(s.a, s.b + s.c, v[id.x % 2].y);\n}\n")
+    translation = translate(path, "cs", "main")
+    assert "S s = S(vec2(1.5f, 2.0f), 3.0f, 4);" in translation.text
+    written = dispatch(translation.text, translation.bindings,
+                       seeded_resources(translation.bindings), (1, 1, 1))
+    got = written["Out"].view(np.float32).reshape(-1, 4)[:4]
+    np.testing.assert_array_equal(got, [[1.5, 2, 7, 2], [1.5, 2, 7, 4]] * 2)
+    line, message = _refusal(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
+                             "[numthreads(1, 1, 1)]\nvoid main()\n"
+                             "{ float2 v[2] = { 1, 2, 3 }; Out[0] = v[0].xyxy; }\n")
+    assert line == 4 and "an initializer list of 3 values for 'float2[2]'" in message

@@ -295,6 +295,8 @@ class GlslPrinter(CPrinter):
     def _init_list(self, t: T.Type, init) -> str:
         if not isinstance(init, ast.InitList):
             return self.expr(init, ASSIGN)
+        if self._elided(t, init):
+            return self._from_scalars(t, init)
         if isinstance(t, T.ArrayType):
             if isinstance(t.element, T.ArrayType) and not all(
                     isinstance(i, ast.InitList) for i in init.items):
@@ -313,6 +315,51 @@ class GlslPrinter(CPrinter):
             return f"{t.name}({items})"
         items = ", ".join(self.expr(i, ASSIGN) for i in _flat_items(init))  # vector or matrix
         return f"{glsl_type(t)}({items})"
+
+    def _elided(self, t: T.Type, init: ast.InitList) -> bool:
+        """Whether an array's or struct's initializer leaves out inner braces
+        (`float4 m[2] = { 1, 2, 3, 4, 5, 6, 7, 8 }`): HLSL fills the components in order."""
+        if isinstance(t, T.ArrayType):
+            targets = [t.element] * len(init.items)
+            if t.size is not None and len(init.items) != t.size:
+                return True
+        elif isinstance(t, T.StructType):
+            targets = [ft for _, ft in t.fields]
+            if len(init.items) != len(targets):
+                return True
+        else:
+            return False
+        return any(not isinstance(item, ast.InitList) and not isinstance(target, T.ScalarType)
+                   and isinstance(self._type(item), T.ScalarType)
+                   for item, target in zip(init.items, targets, strict=False))
+
+    def _from_scalars(self, t: T.Type, init: ast.InitList) -> str:
+        """An initializer without inner braces: its scalars, in order, fill `t`'s components
+        (elements, fields, rows), each part built with its GLSL constructor."""
+        leaves = _flat_items(init)
+        if not all(isinstance(self._type(leaf), T.ScalarType) for leaf in leaves):
+            raise GlslError("an initializer list without inner braces that spreads vectors "
+                            "over elements", init)
+        if len(leaves) != _components(t):
+            raise GlslError(f"an initializer list of {len(leaves)} values for '{t}' "
+                            f"({_components(t)} components)", init)
+        values = iter([self.expr(leaf, ASSIGN) for leaf in leaves])
+
+        def build(part: T.Type) -> str:
+            if isinstance(part, T.ArrayType):
+                items = ", ".join(build(part.element) for _ in range(part.size or 0))
+                inner, dims = part.element, ""
+                while isinstance(inner, T.ArrayType):
+                    dims += f"[{inner.size}]"
+                    inner = inner.element
+                return f"{glsl_type(inner)}[{part.size}]{dims}({items})"
+            if isinstance(part, T.StructType):
+                return f"{part.name}({', '.join(build(ft) for _, ft in part.fields)})"
+            if isinstance(part, T.ScalarType):
+                return next(values)
+            return f"{glsl_type(part)}({', '.join(next(values) for _ in range(_components(part)))})"
+
+        return build(t)
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         """Texture parameters and the samplers the body uses each with (GLSL passes one
@@ -950,3 +997,16 @@ def _flat_items(init: ast.InitList) -> list[ast.Expr]:
     for item in init.items:
         items += _flat_items(item) if isinstance(item, ast.InitList) else [item]
     return items
+
+
+def _components(t: T.Type) -> int:
+    """How many scalars a value of `t` holds (an initializer list's count)."""
+    if isinstance(t, T.ArrayType):
+        return (t.size or 0) * _components(t.element)
+    if isinstance(t, T.StructType):
+        return sum(_components(ft) for _, ft in t.fields)
+    if isinstance(t, T.VectorType):
+        return t.size
+    if isinstance(t, T.MatrixType):
+        return t.rows * t.cols
+    return 1
