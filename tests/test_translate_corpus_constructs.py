@@ -322,3 +322,29 @@ def test_initializer_lists_without_inner_braces_fill_components_in_order(tmp_pat
                              "[numthreads(1, 1, 1)]\nvoid main()\n"
                              "{ float2 v[2] = { 1, 2, 3 }; Out[0] = v[0].xyxy; }\n")
     assert line == 4 and "an initializer list of 3 values for 'float2[2]'" in message
+
+
+def test_a_texture_passed_on_to_a_function_that_compares_is_a_shadow_sampler(tmp_path):
+    """MiniEngine's ModelViewerPS passes a texture through one function to another that
+    samples it with a comparison sampler: each parameter is the shadow pair (its GLSL was
+    a plain `sampler2D`, which glslang refused)."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "shadow.hlsl"
+    path.write_text(
+        "Texture2D<float> texShadow : register(t0);\nTexture2D<float4> albedo : register(t1);\n"
+        "SamplerComparisonState shadowSampler : register(s0);\n"
+        "SamplerState linearClamp : register(s1);\n"
+        "float Shadow(float3 c, Texture2D<float> texShadow)\n"
+        "{ return texShadow.SampleCmpLevelZero(shadowSampler, c.xy, c.z); }\n"
+        "float4 Apply(float3 c, Texture2D<float> map, Texture2D<float4> tint)\n"
+        "{ return Shadow(c, map) * tint.SampleLevel(linearClamp, c.xy, 0); }\n"
+        "float4 main(float4 p : SV_Position) : SV_Target0\n{\n"
+        "    float3 c = float3(p.xy / 32.0f, 0.5f);\n"
+        "    return Apply(c, texShadow, albedo) + Shadow(c.yxz, texShadow);\n}\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+    text = translate(path, "ps", "main").text
+    assert "vec4 Apply(vec3 c, sampler2DShadow map_shadowSampler, " \
+        "sampler2D tint_linearClamp)" in text
+    assert "float Shadow(vec3 c, sampler2DShadow texShadow_shadowSampler)" in text

@@ -30,6 +30,7 @@ from shadergen.codegen.glsl.printer import (
     GlslPrinter,
     VaryingOffset,
     glsl_type,
+    sampler_type,
 )
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_aliases
@@ -68,6 +69,7 @@ _NO_RESOURCES = frozenset({ast.Literal, ast.Binary, ast.Convert, ast.Cast, ast.C
                            ast.Conditional, ast.Comma, ast.Member})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
+_COMPARE_METHODS = ("SampleCmp", "SampleCmpLevelZero", "GatherCmp", "GatherCmpRed")
 # CalculateLevelOfDetail[Unclamped] -> the component of GLSL's textureQueryLod
 _LOD = {"CalculateLevelOfDetail": "x", "CalculateLevelOfDetailUnclamped": "y"}
 
@@ -218,6 +220,8 @@ class PlainGlslPrinter(MemberFunctions):
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
         self._body: ast.Block | None = None  # the body of the function being printed
+        # (id(function body), texture parameter, sampler) pairs the function compares with
+        self._shadows: set[tuple[int, str, str]] = set()
         self.stage_name: str | None = None  # the stage (`stages.py` names): what it may call
         # local textures: id(declarator) -> the global texture expression it stands for
         self._aliases: dict[int, ast.Expr] = {}
@@ -375,9 +379,39 @@ class PlainGlslPrinter(MemberFunctions):
         return f"{name}({self._user_args(symbol.decl, node.args)})"
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        """Also the samplers of the functions a texture parameter is passed on to, and
+        which pairs compare (`_shadows`, a shadow sampler parameter)."""
         found = super()._texture_params(decl)
-        return {name: samplers for name, samplers in found.items()
-                if self._patch_param(decl, name) is None}
+        found = {name: samplers for name, samplers in found.items()
+                 if self._patch_param(decl, name) is None}
+        if found and decl.body is not None:
+            self._passed_on(decl, decl.body, found)
+        return found
+
+    def _passed_on(self, decl: ast.FunctionDecl, body: ast.Block,
+                   found: dict[str, list[str]]) -> None:
+        model = self.model_of(decl)
+        for node in ast.walk(body):
+            if isinstance(node, ast.MethodCall) and node.method in _COMPARE_METHODS and \
+                    isinstance(node.object, ast.Identifier) and node.object.name in found \
+                    and node.args and isinstance(node.args[0], ast.Identifier):
+                self._shadows.add((id(body), node.object.name, node.args[0].name))
+            callee = model.symbols.get(id(node)) if isinstance(node, ast.Call) else None
+            if not isinstance(callee, FunctionSymbol) or callee.decl.body is None:
+                continue
+            inner = self._texture_params(callee.decl)
+            for param, arg in zip(callee.decl.params, node.args, strict=False):
+                if not (isinstance(arg, ast.Identifier) and arg.name in found and
+                        param.name in inner):
+                    continue
+                for sampler in inner[param.name] or ["texel"]:
+                    if sampler not in found[arg.name]:
+                        found[arg.name].append(sampler)
+                    if (id(callee.decl.body), param.name, sampler) in self._shadows:
+                        self._shadows.add((id(body), arg.name, sampler))
+
+    def _shadow_param(self, decl: ast.FunctionDecl, param: str, sampler: str) -> bool:
+        return decl.body is not None and (id(decl.body), param, sampler) in self._shadows
 
     def _patch_param(self, decl: ast.FunctionDecl, name: str) -> T.ResourceType | None:
         model = self.model_of(decl)
@@ -392,6 +426,11 @@ class PlainGlslPrinter(MemberFunctions):
     def param(self, node: ast.Param) -> str:
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         t = symbol.type if isinstance(symbol, Symbol) else None
+        shadows = {s for s in self._textures.get(node.name, [])
+                   if (id(self._body), node.name, s) in self._shadows}
+        if shadows and isinstance(t, T.ResourceType):  # compared with: shadow samplers
+            return ", ".join(f"{sampler_type(t)}{'Shadow' if s in shadows else ''} "
+                             f"{node.name}_{s}" for s in self._textures[node.name])
         if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
             assert t.element is not None
             return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
@@ -672,7 +711,7 @@ class PlainGlslPrinter(MemberFunctions):
             return self._buffer_method(node, resource)
         if resource is not None and resource.kind == "image":
             return self._image_method(node, resource)
-        if node.method in ("SampleCmp", "SampleCmpLevelZero", "GatherCmp", "GatherCmpRed"):
+        if node.method in _COMPARE_METHODS:
             return self._compare(node)
         if node.method in ("GatherCmpGreen", "GatherCmpBlue", "GatherCmpAlpha"):
             raise GlslError(f"'{node.method}' (GLSL's shadow gathers compare the first "
@@ -808,7 +847,10 @@ class PlainGlslPrinter(MemberFunctions):
         if not isinstance(t, T.ResourceType) or t.kind not in ("Texture2D", "Texture2DArray",
                                                                "TextureCube"):
             raise GlslError(f"'{node.method}' on '{t}'", node)
-        combined = self.combined(texture, self._sampler_arg(node), shadow=True) + element
+        sampler = self._sampler_arg(node)
+        combined = f"{texture}_{sampler}" if texture in self._textures else \
+            self.combined(texture, sampler, shadow=True)
+        combined += element
         location = self.expr(node.args[1], ASSIGN)
         reference = self.expr(node.args[2], ASSIGN)
         size = {"Texture2D": 2, "Texture2DArray": 3, "TextureCube": 3}[t.kind]

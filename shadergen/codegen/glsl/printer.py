@@ -837,10 +837,17 @@ class GlslPrinter(CPrinter):
             for sampler in textures[param.name] or ["texel"]:
                 if arg.name in self._textures:
                     parts.append(f"{arg.name}_{sampler}")
+                elif self._shadow_param(callee, param.name, sampler):
+                    parts.append(self.combined(arg.name, sampler, shadow=True))
                 else:
                     parts.append(self.combined(arg.name, None if sampler == "texel"
                                                else sampler))
         return ", ".join(parts)
+
+    def _shadow_param(self, decl: ast.FunctionDecl, param: str, sampler: str) -> bool:
+        """Whether `decl` compares with its texture parameter and `sampler` (surfaces never
+        do; the plain printer says)."""
+        return False
 
     def _combined(self, texture: str, sampler: str | None) -> str:
         if texture in self._textures:  # a texture parameter: its combined parameter
