@@ -348,3 +348,32 @@ def test_a_texture_passed_on_to_a_function_that_compares_is_a_shadow_sampler(tmp
     assert "vec4 Apply(vec3 c, sampler2DShadow map_shadowSampler, " \
         "sampler2D tint_linearClamp)" in text
     assert "float Shadow(vec3 c, sampler2DShadow texShadow_shadowSampler)" in text
+
+
+def test_a_point_size_output_is_gl_point_size(tmp_path):
+    """D3D9's PSIZE (SaschaWillems' particle vertex shaders, with `vk::builtin("PointSize")`)
+    is glslang's PointSize built-in: `gl_PointSize`, not a location of its own (which
+    overlapped the next output's)."""
+    from shadergen.render.crosscheck import crosscheck_vertex
+
+    path = tmp_path / "vs.hlsl"
+    path.write_text("struct VSOut { float4 pos : SV_Position;\n"
+                    "    [[vk::builtin(\"PointSize\")]] float size : PSIZE;\n"
+                    "    [[vk::location(0)]] float4 color : COLOR0; };\n"
+                    "VSOut main(float4 p : POSITION0)\n"
+                    "{ VSOut o; o.pos = p; o.size = 4.0f + p.x; o.color = p.yxwz; return o; }\n")
+    rows, _ = crosscheck_vertex(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+    text = translate(path, "vs", "main").text
+    assert "gl_PointSize = " in text and "out_PSIZE" not in text
+
+
+def test_image_dimensions_into_int_components(tmp_path):
+    """SaschaWillems' computeraytracing reads an image's size into an `int2` (fxc converts):
+    each out argument is written as its own type."""
+    text = _run(tmp_path, "RWTexture2D<float4> Img : register(u1);\n"
+                "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 1, 1)]\n"
+                "void main(uint3 id : SV_DispatchThreadID)\n"
+                "{ int2 dim; float w, h; Img.GetDimensions(dim.x, dim.y);\n"
+                "  Img.GetDimensions(w, h); Out[id.x] = float4(dim - (int)id.x, w, h); }\n").text
+    assert "dim.x = int(imageSize(Img).x)" in text and "w = float(imageSize(Img).x)" in text

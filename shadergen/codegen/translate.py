@@ -112,11 +112,13 @@ _SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
 _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "line": ""}
 # Per-vertex inputs of a geometry shader's input array: gl_in[i].<member>.
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
+# D3D9's point size (glslang's PointSize built-in, as `[[vk::builtin("PointSize")]]` says)
+_POINT_SIZE = {"PSIZE": ("gl_PointSize", "float")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
-    "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
+    "geometry": {"SV_POSITION": ("gl_Position", "vec4"), **_POINT_SIZE,
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
                  "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},

@@ -818,8 +818,9 @@ class PlainGlslPrinter(MemberFunctions):
             outs = [self.expr(a, ASSIGN) for a in node.args]
             size = IMAGE_DIMENSIONS[image.type.kind]
             value = f"imageSize({name})"
-            return ", ".join(f"{out} = uint({value}{'.' + 'xyz'[i] if size > 1 else ''})"
-                             for i, out in enumerate(outs))
+            return ", ".join(f"{out} = {self._dimension_cast(arg)}({value}"
+                             f"{'.' + 'xyz'[i] if size > 1 else ''})"
+                             for i, (arg, out) in enumerate(zip(node.args, outs, strict=True)))
         raise GlslError(f"'{image.type.kind}.{node.method}' has no GLSL form", node)
 
     def texture_ref(self, node: ast.Expr) -> tuple[str, str]:
@@ -830,6 +831,12 @@ class PlainGlslPrinter(MemberFunctions):
                 id(symbol.node) in self._aliases:
             return super().texture_ref(self._aliases[id(symbol.node)])
         return super().texture_ref(node)
+
+    def _dimension_cast(self, arg: ast.Expr) -> str:
+        """GetDimensions writes its out arguments as their own types (`uint` or `float`, or
+        an `int` component, which fxc converts to)."""
+        t = self._type(arg)
+        return glsl_type(t) if isinstance(t, T.ScalarType) else "uint"
 
     def _texture_like(self, node: ast.Expr) -> bool:
         """A named texture or an element of a texture array: what texture methods read."""
