@@ -377,3 +377,26 @@ def test_image_dimensions_into_int_components(tmp_path):
                 "{ int2 dim; float w, h; Img.GetDimensions(dim.x, dim.y);\n"
                 "  Img.GetDimensions(w, h); Out[id.x] = float4(dim - (int)id.x, w, h); }\n").text
     assert "dim.x = int(imageSize(Img).x)" in text and "w = float(imageSize(Img).x)" in text
+
+
+def test_comparisons_on_one_dimensional_textures(tmp_path):
+    """SampleCmp and SampleCmpLevelZero on Texture1D (a vec3 coordinate, y unused) and
+    Texture1DArray; glslang compiles the GLSL (the harness binds 2D textures only, so
+    this is checked by text); an integer texture has no GLSL shadow sampler."""
+    path = tmp_path / "cmp.hlsl"
+    path.write_text(
+        "Texture1D<float> Line : register(t0);\nTexture1DArray<float> Lines : register(t1);\n"
+        "SamplerComparisonState cmp : register(s0);\n"
+        "float4 main(float4 p : SV_Position) : SV_Target0\n{\n"
+        "    float u = p.x / 32.0f;\n"
+        "    return float4(Line.SampleCmp(cmp, u, 0.5f), Line.SampleCmpLevelZero(cmp, u, 0.25f),\n"
+        "                  Lines.SampleCmp(cmp, float2(u, 1), 0.5f, 2),\n"
+        "                  Lines.SampleCmpLevelZero(cmp, float2(u, 0), 0.75f));\n}\n")
+    text = translate(path, "ps", "main").text
+    assert "uniform sampler1DShadow Line_cmp;" in text
+    assert "texture(Line_cmp, vec3(u, 0.0, 0.5f))" in text
+    assert "textureLod(Line_cmp, vec3(u, 0.0, 0.25f), 0.0)" in text
+    assert "textureOffset(Lines_cmp, vec3(vec2(u, float(1)), 0.5f), 2)" in text
+    line, message = _refusal(tmp_path, path.read_text().replace(
+        "Texture1D<float> Line", "Texture1D<int> Line"), "ps")
+    assert line == 7 and "a comparison with the integer texture 'Line'" in message

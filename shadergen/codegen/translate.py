@@ -512,6 +512,9 @@ class _Assembler:
         t = self.textures[texture][0]
         name = f"{texture}_{sampler or 'texel'}"
         kind = sampler_type(t) + ("Shadow" if shadow else "")
+        if shadow and kind.startswith(("isampler", "usampler")):
+            raise GlslError(f"a comparison with the integer texture '{texture}' (GLSL's "
+                            "shadow samplers are float)")
         existing = self.pairs.get(name)
         if existing is not None and existing["type"] != kind:
             raise GlslError(f"'{texture}' sampled with '{sampler}' both as a shadow and a "

@@ -69,6 +69,10 @@ _NO_RESOURCES = frozenset({ast.Literal, ast.Binary, ast.Convert, ast.Cast, ast.C
                            ast.Conditional, ast.Comma, ast.Member})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
+# A shadow lookup's coordinate with the reference: sampler1DShadow's is a vec3 (y unused)
+_SHADOW_POINTS = {"Texture1D": "vec3({0}, 0.0, {1})", "Texture1DArray": "vec3({0}, {1})",
+                  "Texture2D": "vec3({0}, {1})", "Texture2DArray": "vec4({0}, {1})",
+                  "TextureCube": "vec4({0}, {1})"}
 _COMPARE_METHODS = ("SampleCmp", "SampleCmpLevelZero", "GatherCmp", "GatherCmpRed")
 # CalculateLevelOfDetail[Unclamped] -> the component of GLSL's textureQueryLod
 _LOD = {"CalculateLevelOfDetail": "x", "CalculateLevelOfDetailUnclamped": "y"}
@@ -851,17 +855,19 @@ class PlainGlslPrinter(MemberFunctions):
     def _compare(self, node: ast.MethodCall) -> str:
         texture, element = self.texture_ref(node.object)
         t = self._type(node.object)
-        if not isinstance(t, T.ResourceType) or t.kind not in ("Texture2D", "Texture2DArray",
-                                                               "TextureCube"):
+        if not isinstance(t, T.ResourceType) or t.kind not in _SHADOW_POINTS:
             raise GlslError(f"'{node.method}' on '{t}'", node)
         sampler = self._sampler_arg(node)
-        combined = f"{texture}_{sampler}" if texture in self._textures else \
-            self.combined(texture, sampler, shadow=True)
+        try:
+            combined = f"{texture}_{sampler}" if texture in self._textures else \
+                self.combined(texture, sampler, shadow=True)
+        except GlslError as error:  # located at the call
+            error.node = error.node or node
+            raise
         combined += element
         location = self.expr(node.args[1], ASSIGN)
         reference = self.expr(node.args[2], ASSIGN)
-        size = {"Texture2D": 2, "Texture2DArray": 3, "TextureCube": 3}[t.kind]
-        point = f"vec{size + 1}({location}, {reference})"
+        point = _SHADOW_POINTS[t.kind].format(location, reference)
         offset = node.args[3] if len(node.args) > 3 else None
         if node.method.startswith("GatherCmp"):  # Red is the first component, as GatherCmp
             if len(node.args) > 4:
@@ -871,7 +877,7 @@ class PlainGlslPrinter(MemberFunctions):
             return f"textureGatherOffset({combined}, {location}, {reference}, " \
                 f"{self.expr(offset, ASSIGN)})"
         if node.method == "SampleCmpLevelZero":
-            if t.kind == "Texture2D":
+            if t.kind in ("Texture1D", "Texture1DArray", "Texture2D"):  # textureLod takes them
                 function = "textureLodOffset" if offset is not None else "textureLod"
                 tail = ", 0.0" + (f", {self.expr(offset, ASSIGN)}" if offset else "")
                 return f"{function}({combined}, {point}{tail})"
