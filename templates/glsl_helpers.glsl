@@ -63,3 +63,12 @@ vec2 shadergen_sample_position(int count, int index)
         return vec2(0.0);
     return vec2(pattern[first + index]) / 16.0;
 }
+//@ isfinite
+bool shadergen_isfinite(float x) { return !(isinf(x) || isnan(x)); }
+bvec2 shadergen_isfinite(vec2 x) { return not(bvec2(uvec2(isinf(x)) | uvec2(isnan(x)))); }
+bvec3 shadergen_isfinite(vec3 x) { return not(bvec3(uvec3(isinf(x)) | uvec3(isnan(x)))); }
+bvec4 shadergen_isfinite(vec4 x) { return not(bvec4(uvec4(isinf(x)) | uvec4(isnan(x)))); }
+//@ lit
+vec4 shadergen_lit(float n_dot_l, float n_dot_h, float m) { return vec4(1.0, max(n_dot_l, 0.0), (n_dot_l < 0.0 || n_dot_h < 0.0) ? 0.0 : pow(n_dot_h, m), 1.0); }
+//@ D3DCOLORtoUBYTE4
+ivec4 shadergen_D3DCOLORtoUBYTE4(vec4 x) { return ivec4(x.zyxw * 255.001953); }

@@ -400,3 +400,37 @@ def test_comparisons_on_one_dimensional_textures(tmp_path):
     line, message = _refusal(tmp_path, path.read_text().replace(
         "Texture1D<float> Line", "Texture1D<int> Line"), "ps")
     assert line == 7 and "a comparison with the integer texture 'Line'" in message
+
+
+def test_isfinite_and_d3dcolor_to_ubyte4(tmp_path):
+    """Intrinsics GLSL has no single call for: helpers (each argument evaluated once)."""
+    text = _run(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+                "RWStructuredBuffer<float4> Out : register(u0);\n"
+                "RWStructuredBuffer<int4> IOut : register(u1);\n[numthreads(64, 1, 1)]\n"
+                "void main(uint3 id : SV_DispatchThreadID)\n{\n"
+                "    float4 v = In[id.x]; float zero = v.x - v.x;\n"
+                "    float4 odd = float4(v.x, 1.0f / zero, zero / zero, -1.0f / zero);\n"
+                "    Out[id.x] = (float4)isfinite(odd) + isfinite(v.w * 2.0f);\n"
+                "    IOut[id.x] = D3DCOLORtoUBYTE4(abs(v));\n}\n").text
+    assert "shadergen_isfinite(odd)" in text and "shadergen_D3DCOLORtoUBYTE4(abs(v))" in text
+
+
+def test_lit_raises_the_specular_term_to_the_power(tmp_path):
+    """lit(n.l, n.h, m) = (1, max(n.l, 0), n.l < 0 || n.h < 0 ? 0 : pow(n.h, m), 1), as
+    D3D documents it; glslang 13.1 makes the specular `n.h * m`, so the reference is numpy."""
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text("StructuredBuffer<float4> In : register(t0);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ float4 v = In[id.x]; Out[id.x] = lit(v.x, v.y, 4.0f); }\n")
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    v = resources.buffers["In"].view(np.float32).reshape(-1, 4)[:64].astype(np.float64)
+    lit, n_dot_h = v[:, 0], v[:, 1]
+    specular = np.where((lit < 0) | (n_dot_h < 0), 0, np.abs(n_dot_h) ** 4)
+    expected = np.stack([np.ones(64), np.maximum(lit, 0), specular, np.ones(64)], 1)
+    np.testing.assert_allclose(written["Out"].view(np.float32).reshape(-1, 4)[:64], expected,
+                               rtol=1e-5, atol=TOLERANCE)

@@ -100,6 +100,8 @@ _HELPERS = {
     "saturate": "shadergen_saturate", "clip": "shadergen_clip", "fmod": "shadergen_fmod",
     "sincos": "shadergen_sincos", "rcp": "shadergen_rcp", "log10": "shadergen_log10",
     "f32tof16": "shadergen_f32tof16", "f16tof32": "shadergen_f16tof32",
+    "isfinite": "shadergen_isfinite", "lit": "shadergen_lit",
+    "D3DCOLORtoUBYTE4": "shadergen_D3DCOLORtoUBYTE4",
 }
 _SAMPLERS = {"Texture1D": "sampler1D", "Texture2D": "sampler2D", "Texture3D": "sampler3D",
              "TextureCube": "samplerCube", "Texture1DArray": "sampler1DArray",
