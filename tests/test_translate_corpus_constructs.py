@@ -434,3 +434,19 @@ def test_lit_raises_the_specular_term_to_the_power(tmp_path):
     expected = np.stack([np.ones(64), np.maximum(lit, 0), specular, np.ones(64)], 1)
     np.testing.assert_allclose(written["Out"].view(np.float32).reshape(-1, 4)[:64], expected,
                                rtol=1e-5, atol=TOLERANCE)
+
+
+def test_conservative_depth_outputs(tmp_path):
+    """SV_DepthGreaterEqual / SV_DepthLessEqual write gl_FragDepth redeclared with
+    depth_greater / depth_less (GLSL 4.20's conservative depth), drawn both ways."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "depth.hlsl"
+    path.write_text("float4 main(float4 p : SV_Position, out float d : SV_DepthGreaterEqual)"
+                    " : SV_Target0\n{ d = p.z * 0.5f + 0.25f; return p.xyxy / 32.0f; }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert "depth" in {r.resource for r in rows}, rows
+    assert all(r.max_difference <= TOLERANCE for r in rows), rows
+    assert "layout(depth_greater) out float gl_FragDepth;" in translate(path, "ps", "main").text
+    path.write_text(path.read_text().replace("GreaterEqual", "LessEqual"))
+    assert "layout(depth_less) out float gl_FragDepth;" in translate(path, "ps", "main").text

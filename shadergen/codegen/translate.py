@@ -112,10 +112,14 @@ _SPACING = {"integer": "equal_spacing", "pow2": "equal_spacing",
 _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "line": ""}
 # Per-vertex inputs of a geometry shader's input array: gl_in[i].<member>.
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
+# Conservative depth outputs: gl_FragDepth redeclared with the promise D3D's semantic makes
+_DEPTH_LAYOUTS = {"SV_DEPTHGREATEREQUAL": "depth_greater", "SV_DEPTHLESSEQUAL": "depth_less"}
 # D3D9's point size (glslang's PointSize built-in, as `[[vk::builtin("PointSize")]]` says)
 _POINT_SIZE = {"PSIZE": ("gl_PointSize", "float")}
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
-    "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int")},
+    "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int"),
+              "SV_DEPTHGREATEREQUAL": ("gl_FragDepth", "float"),
+              "SV_DEPTHLESSEQUAL": ("gl_FragDepth", "float")},
     "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
     "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
     "geometry": {"SV_POSITION": ("gl_Position", "vec4"), **_POINT_SIZE,
@@ -544,6 +548,7 @@ class _Interface:
         self.split_offset = 0  # the element of a split array field being declared
         self.extensions: set[str] = set()
         self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
+        self.depth_layout: dict[str, str] = {}  # the conservative depth layout, if any
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -608,7 +613,8 @@ class _Interface:
         return {"inputs": self.inputs, "outputs": self.outputs, "locals": self.locals,
                 "call": {"function": self.glsl_entry, "args": args, "result": result},
                 "writes": self.writes, "emits": self.emits,
-                "extensions": sorted(self.extensions), **layout, **self._attributes()}
+                "extensions": sorted(self.extensions), **layout, **self._attributes(),
+                **self.depth_layout}
 
     def _patch(self, param: ast.Param, t: T.ResourceType, name: str) -> dict[str, Any]:
         """An InputPatch / OutputPatch parameter: an array local filled per control point
@@ -989,6 +995,8 @@ class _Interface:
             return
         if builtin is not None and upper in _LAYER and self.stage != "geometry":
             self.extensions.add(_LAYER_EXTENSION)
+        if builtin is not None and upper in _DEPTH_LAYOUTS and self.stage == "pixel":
+            self.depth_layout["depth_layout"] = _DEPTH_LAYOUTS[upper]
         if builtin is not None:
             self.writes.append({"target": builtin[0],
                                 "value": _converted(source, glsl_type(t), _parse(builtin[1]))})
