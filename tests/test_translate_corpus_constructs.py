@@ -450,3 +450,16 @@ def test_conservative_depth_outputs(tmp_path):
     assert "layout(depth_greater) out float gl_FragDepth;" in translate(path, "ps", "main").text
     path.write_text(path.read_text().replace("GreaterEqual", "LessEqual"))
     assert "layout(depth_less) out float gl_FragDepth;" in translate(path, "ps", "main").text
+
+
+def test_pixel_outputs_without_semantics_take_the_next_location(tmp_path):
+    """glslang places a pixel shader's output without a semantic (D3D's compilers refuse
+    it) after the locations taken so far, like any stage's; drawn both ways."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "ps.hlsl"
+    path.write_text("struct O { float4 a : SV_Target1; float4 b; };\n"
+                    "O main(float4 p : SV_Position) { O o; o.a = p; o.b = p * 2; return o; }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert len(rows) == 3 and all(r.max_difference <= TOLERANCE for r in rows), rows
+    assert "layout(location = 2) out vec4 out_b;" in translate(path, "ps", "main").text

@@ -360,12 +360,15 @@ class _Assembler:
 
     def _struct_fields(self, decl: ast.StructDecl) -> None:
         """GLSL structs hold no opaque types (glslang flattens HLSL's resource members
-        into separate variables, each resolved where it is assigned)."""
+        into separate variables, each resolved where it is assigned) nor unsized arrays."""
         struct = self.model.structs.get(decl.name)
         for name, t in struct.fields if struct is not None else ():
             element = t.element if isinstance(t, T.ArrayType) else t
             if isinstance(element, T.ResourceType | T.SamplerType):
                 raise GlslError(f"the resource member '{name}' of struct '{decl.name}'", decl)
+            if isinstance(t, T.ArrayType) and t.size is None:
+                raise GlslError(f"the unsized array member '{name}' of struct '{decl.name}'",
+                                decl)
 
     def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
         for declarator in decl.declarators:
@@ -965,6 +968,7 @@ class _Interface:
 
     def _output_field(self, t: T.Type, value: str, path: str, semantic: str | None,
                       modifiers: list[str], node: ast.Node) -> None:
+        unnamed = semantic is None  # a pixel shader's too: glslang's next location
         if semantic is None:
             semantic = self._unnamed(node, "output")
         _whole_struct(t, semantic, node)
@@ -1010,7 +1014,8 @@ class _Interface:
             return
         if upper.startswith("SV_") and upper not in _PASSED_ON and \
                 not upper.startswith("SV_TARGET") or \
-                self.stage not in ("vertex", "geometry", "domain"):
+                self.stage not in ("vertex", "geometry", "domain") and not (
+                    unnamed and self.stage == "pixel"):
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"
