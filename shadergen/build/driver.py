@@ -42,6 +42,7 @@ from shadergen.build.state import BuildState, SurfaceState
 from shadergen.build.variant import BuiltVariant
 from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.util.atomic import write_atomically
+from shadergen.util.cancel import CANCELLED
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import StatIndex, combine, program_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
@@ -51,9 +52,6 @@ from shadergen.util.version import __version__
 if TYPE_CHECKING:  # loaded where surfaces are generated: a no-op build starts no pool
     from concurrent.futures import Future, ThreadPoolExecutor
 
-# Set on Ctrl-C: the build stops at the next surface, writes no manifest and no cache
-# entry it has not finished, and raises KeyboardInterrupt.
-CANCELLED = threading.Event()
 
 
 @dataclass

@@ -14,7 +14,6 @@ import threading
 import traceback
 from collections.abc import Callable, Sequence
 
-from shadergen.build.driver import CANCELLED
 from shadergen.cli import (
     bake,
     bench,
@@ -28,6 +27,7 @@ from shadergen.cli import (
     truth,
 )
 from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
+from shadergen.util.cancel import CANCELLED
 from shadergen.util.version import __version__
 
 COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bake, bench)

@@ -25,9 +25,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shadergen.build.driver import CANCELLED
     from shadergen.build.lock import Busy, exclusive
     from shadergen.build.merge import merge
+    from shadergen.util.cancel import CANCELLED
 
     try:
         with exclusive(args.output, args.wait, sys.stderr.write, CANCELLED.is_set):
