@@ -31,8 +31,11 @@ from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import SourceMap, Span
 
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
-_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_][A-Za-z0-9_]*)")
-_TYPEDEF = re.compile(r"\btypedef\b")
+# Searched without a leading `\b`, which would stop the regex engine from scanning ahead for
+# the literal (measured: 20x slower); `_starts_word` checks the boundary instead.
+_STRUCT_NAME = re.compile(r"struct\s+([A-Za-z_][A-Za-z0-9_]*)")
+_TYPEDEF = re.compile(r"typedef\b")
+_WORD_CHAR = re.compile(r"\w")
 _TYPEDEF_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z0-9_]")
 _IDENT_START = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_")
 
@@ -50,11 +53,20 @@ class TypeNames:
     """
 
     def __init__(self) -> None:
-        self.reset("")
+        self.release()
+
+    def release(self) -> None:
+        """Drop the last parse's text and names (cheaper than `reset("")`: no copy of the
+        built-in names, which the next `reset` makes anyway)."""
+        self.text = ""
+        self.names: set[str] = set()
+        self._comment_starts: list[int] = []
+        self._comment_ends: list[int] = []
+        self._declared: set[int] = set()
 
     def reset(self, text: str) -> None:
         self.text = text
-        self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
+        self.names = set(_KNOWN_TYPE_NAMES)
         self._comment_starts: list[int] = []
         self._comment_ends: list[int] = []
         if "/" in text:
@@ -64,7 +76,8 @@ class TypeNames:
         # Where `struct` and `typedef` declare names: found once here, so the callback for
         # the (far more common) other identifiers is one set lookup.
         self._declared = {m.start(1) for m in _STRUCT_NAME.finditer(text)
-                          if not self._in_comment(m.start())} if "struct" in text else set()
+                          if _starts_word(text, m.start()) and not self._in_comment(m.start())
+                          } if "struct" in text else set()
         if "typedef" in text:
             self._declared |= self._typedef_names()
 
@@ -93,7 +106,7 @@ class TypeNames:
         text = self.text
         found: set[int] = set()
         for typedef in _TYPEDEF.finditer(text):
-            if self._in_comment(typedef.start()):
+            if not _starts_word(text, typedef.start()) or self._in_comment(typedef.start()):
                 continue
             depth = 0
             previous = None
@@ -111,6 +124,14 @@ class TypeNames:
                 elif value == ";" and depth <= 0:
                     break
         return found
+
+
+_KNOWN_TYPE_NAMES = BUILTIN_TYPE_NAMES | SURFACE_TYPE_NAMES
+
+
+def _starts_word(text: str, offset: int) -> bool:
+    """Whether a word starts at `offset` (what a leading `\\b` would check there)."""
+    return offset == 0 or _WORD_CHAR.match(text, offset - 1) is None
 
 
 class _AlwaysAcceptIdentifiers:
@@ -225,7 +246,7 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
         raise CompileError(Diagnostic.error(
             "expression nested too deeply", Span(source_map, 0, 1))) from None
     finally:
-        _TYPE_NAMES.reset("")
+        _TYPE_NAMES.release()
         # The new tree sits in the youngest generation: the next few collections would
         # walk all of it (measured: +60% on the printer's time after a large parse).
         # Freezing and unfreezing moves every tracked object into the oldest generation
