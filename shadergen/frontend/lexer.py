@@ -48,7 +48,9 @@ class FastLexer:
     table); `parse` is then called once per file.
     """
 
-    def __init__(self, parser: Any, token_class: Any, cython: bool) -> None:
+    def __init__(self, parser: Any, token_class: Any, cython: bool,
+                 known_types: frozenset[str] = frozenset()) -> None:
+        """`known_types`: the names that are types before any declaration (built-ins)."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -69,6 +71,10 @@ class FastLexer:
             self._kinds[index] = name
         self.lalr = parser.parser.parser
         self._states = self.lalr._parse_table.states
+        # Each state's actions by state number (a list index is cheaper than a dict lookup).
+        self._rows = [self._states[state] for state in range(len(self._states))]
+        self._specials = dict.fromkeys(known_types, _TYPE_NAME)
+        self._specials.update(self._keywords)
         self._state_scanners: dict[Any, re.Pattern] = {}
         self._token = token_class
         self._cython = cython
@@ -108,9 +114,10 @@ class FastLexer:
         return count
 
     def parse(self, text: str, type_names: Any, parser: Any = None) -> Any:
-        """Parse `text`; `type_names` is the reset `TypeNames` (names known, names declared);
-        `parser` is another LALR `_Parser` over the same table (the benchmark's, building no
-        tree), else the grammar's.
+        """Parse `text`; `type_names` is the reset `TypeNames` (the names the text declares as
+        types so far, and where `struct` and `typedef` declare them); `parser` is another
+        LALR `_Parser` over the same table (the benchmark's, building no tree), else the
+        grammar's.
 
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
@@ -119,8 +126,8 @@ class FastLexer:
         parser_state = interactive.parser_state
         feed = parser_state.feed_token
         state_stack = parser_state.state_stack
-        states = self._states
-        keywords = self._keywords
+        rows = self._rows
+        specials = self._specials
         kinds = self._kinds
         names = type_names.names
         declared = type_names._declared
@@ -138,19 +145,28 @@ class FastLexer:
                 raise LexFailure(pos)
             index = match.lastindex
             kind = kinds[index]
-            start = match.start(index)
-            pos = match.end()
-            value = match.group(index)
+            start, pos = match.span(index)
+            value = match[index]
             if kind == _IDENTIFIER:
-                keyword = keywords.get(value)
-                if keyword is not None and keyword in states[state_stack[-1]]:
-                    kind = keyword
-                elif value in names:
+                # One lookup tells keywords and built-in type names from other identifiers.
+                special = specials.get(value)
+                if special is None:
+                    if value in names:
+                        if previous != _DOT:
+                            kind = _TYPE_NAME
+                    elif start in declared:
+                        names.add(value)
+                elif special == _TYPE_NAME:
+                    if previous != _DOT:
+                        kind = _TYPE_NAME
+                elif special in rows[state_stack[-1]]:
+                    kind = special
+                elif value in names:  # a keyword not allowed here, declared as a type name
                     if previous != _DOT:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-            elif kind not in states[state_stack[-1]]:
+            elif kind not in rows[state_stack[-1]]:
                 kind, pos = self._rescan(text, start, state_stack[-1])
                 value = text[start:pos]
             if cython:

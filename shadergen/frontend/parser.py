@@ -45,8 +45,9 @@ class TypeNames:
 
     A grammar where `(Foo)x` is a cast and `Foo x;` a declaration cannot be
     LALR(1) unless the lexer knows which names are types.  Built-in and
-    surface type names are known up front; `struct` and `typedef` add names as
-    the lexer passes their declarations (HLSL, like C, declares before use).
+    surface type names are known up front (`_KNOWN_TYPE_NAMES`, never copied); `struct` and
+    `typedef` add names to `names` as the lexer passes their declarations (HLSL, like C,
+    declares before use).
     The check runs inline in the hand-written lexer (`lexer.py`), and as Lark's
     lexer callback for IDENTIFIER on the diagnostic path, which sees the token and,
     through `text`, what precedes it.
@@ -56,8 +57,7 @@ class TypeNames:
         self.release()
 
     def release(self) -> None:
-        """Drop the last parse's text and names (cheaper than `reset("")`: no copy of the
-        built-in names, which the next `reset` makes anyway)."""
+        """Drop the last parse's text and names."""
         self.text = ""
         self.names: set[str] = set()
         self._comment_starts: list[int] = []
@@ -66,7 +66,7 @@ class TypeNames:
 
     def reset(self, text: str) -> None:
         self.text = text
-        self.names = set(_KNOWN_TYPE_NAMES)
+        self.names = set()
         self._comment_starts: list[int] = []
         self._comment_ends: list[int] = []
         if "/" in text:
@@ -83,7 +83,7 @@ class TypeNames:
 
     def __call__(self, token: Any) -> Any:
         value = token.value
-        if value in self.names:
+        if value in _KNOWN_TYPE_NAMES or value in self.names:
             text = self.text
             before = token.start_pos - 1
             while before >= 0 and text[before] in " \t\r\n":
@@ -194,7 +194,7 @@ def _fast_lexer() -> FastLexer:
 def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     plugins = _lark_plugins()
     token = plugins["LexerThread"]._Token if plugins else lark.Token
-    return FastLexer(parser, token, cython=bool(plugins))
+    return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES)
 
 
 class _Expansion:
