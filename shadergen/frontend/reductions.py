@@ -1,17 +1,19 @@
-"""One Python call per LALR reduction: Lark's callback wrappers flattened into generated functions.
+"""At most one Python call per LALR reduction: Lark's callback wrappers flattened.
 
 For every reduction Lark calls a chain of wrapper objects: a child filter (drops
 punctuation tokens, splices `_rule` children, inserts `[x]` placeholders), then
 `ExpandSingleChild` for `?rules`, then the tree builder's method; and it finds the chain
 in a dict keyed by `Rule` objects, whose `__hash__` and `__eq__` are Python methods.
-Here each chain becomes one generated function that does the same list work inline, and
-each reduce action in the parse table points at a light rule object hashed by identity.
+Here each chain becomes one generated function that does the same list work inline (or,
+where that work is nothing or picking one child, the builder itself or an `itemgetter`),
+and each reduce action in the parse table points at a light rule object hashed by identity.
 Both the fast lexer's parse and Lark's own (the diagnostic path) use the result.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from operator import itemgetter
 from typing import Any
 
 from lark.parse_tree_builder import (
@@ -71,28 +73,75 @@ def _unwrap(callback: Any) -> tuple[list | None, bool, Any]:
     return included, expand_single, callback
 
 
-def flatten(callback: Any) -> _Callback:
-    """One function doing what Lark's wrapper chain around a node builder does; chains of
-    another shape (a Lark version with other wrappers) are returned unchanged."""
+def flatten(callback: Any, size: int | None = None, name: str = "reduce") -> _Callback:
+    """One callable doing what Lark's wrapper chain around a node builder does, for a rule
+    of `size` symbols (None: unknown); chains of another shape (a Lark version with other
+    wrappers) are returned unchanged.
+
+    Where the chain's work is trivial no Python function is made at all: a `?rule` that
+    passes one child through is a C-level `itemgetter` (about a third of all reductions are
+    such unit steps, `unary -> assign -> expr`), and a builder that gets every child as
+    it is is called directly.
+    """
     included, expand_single, build = _unwrap(callback)
     if isinstance(build, ChildFilterLALR | ChildFilterLALR_NoPlaceholders | ExpandSingleChild):
         return callback  # a chain of another shape: kept as Lark built it
+    if included is None and size is not None:
+        included = [(index, False, 0) for index in range(size)]
+    if included is not None and expand_single and len(included) == 1:
+        index, splice, nones = included[0]
+        if index is not None and not splice and not nones:
+            return itemgetter(index)
+    if (not expand_single and included is not None and size is not None
+            and included == [(index, False, 0) for index in range(size)]):
+        return build
+    return _generated(included, expand_single, build, name)
+
+
+def _generated(included: list | None, expand_single: bool, build: Any, name: str) -> _Callback:
+    """The generated function for a chain that filters, splices or pads children."""
     lines = ["def reduce(c):"]
     if included is None:
         lines.append("    f = c")
     else:
-        parts: list[str] = []
-        for index, splice, nones in included:
-            parts += ["None"] * nones
-            if index is not None:
-                parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
-        lines.append(f"    f = [{', '.join(parts)}]")
+        lines += _filter_lines(included)
     if expand_single:
         lines += ["    if len(f) == 1:", "        return f[0]"]
     lines.append("    return build(f)")
     namespace: dict[str, Any] = {"build": build}
-    exec("\n".join(lines), namespace)  # noqa: S102 - code built here from the grammar's shape
+    # Named after the rule, so that profiles and tracebacks tell the reductions apart.
+    code = compile("\n".join(lines), f"<reduce {name}>", "exec")
+    exec(code, namespace)  # noqa: S102 - code built here from the grammar's shape
     return namespace["reduce"]
+
+
+def _filter_lines(included: list) -> list[str]:
+    """Lines building the filtered child list `f` from the rule's children `c`.
+
+    A leading splice reuses the spliced expansion's own list, as Lark's filter does: the
+    expansion (`x*` built left-recursively) is thrown away after, and appending to it
+    keeps a long repetition linear instead of copying it at every item.
+    """
+    parts: list[str] = []
+    lines: list[str] = []
+    if included and included[0][0] is not None and included[0][1] and not included[0][2]:
+        first_index = included[0][0]
+        lines.append(f"    f = c[{first_index}].children")
+        included = included[1:]
+        for index, splice, nones in included:
+            parts += ["None"] * nones
+            if index is not None:
+                parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
+        if len(parts) == 1 and not parts[0].startswith("*"):
+            lines.append(f"    f.append({parts[0]})")
+        elif parts:
+            lines.append(f"    f += [{', '.join(parts)}]")
+        return lines
+    for index, splice, nones in included:
+        parts += ["None"] * nones
+        if index is not None:
+            parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
+    return [f"    f = [{', '.join(parts)}]"]
 
 
 def install(callbacks: dict, parse_table: Any) -> None:
@@ -108,5 +157,6 @@ def install(callbacks: dict, parse_table: Any) -> None:
             rule = light.get(argument)
             if rule is None:
                 rule = light[argument] = LightRule(argument)
-                callbacks[rule] = flatten(callbacks[argument])
+                name = argument.alias or argument.origin.name
+                callbacks[rule] = flatten(callbacks[argument], len(argument.expansion), name)
             state[terminal] = (action, rule)
