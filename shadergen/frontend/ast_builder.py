@@ -40,22 +40,45 @@ _KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
 
 def _edge_offset(items: Any, last: bool) -> int | None:
     """Start of the first (or end of the last) positioned item, looking into nested lists."""
-    ordered = reversed(items) if last else items
-    for item in ordered:
-        if isinstance(item, ast.Node):  # the common case first
-            span = item.span
-            if span is not None:
-                return span.end if last else span.start
+    return _first_start(items) if not last else _last_end(items)
+
+
+def _first_start(items: Any) -> int | None:
+    """Start of the first positioned item: a token, a node with a span, or a part on its
+    way into a node; None, names and modifiers (plain strings) are skipped."""
+    for item in items:
+        kind = type(item)
+        if kind is _CythonToken or kind is _LarkToken:
+            return item.start_pos
+        if item is None or kind is str:
             continue
-        if isinstance(item, Token):
-            return item.end_pos if last else item.start_pos
-        span = getattr(item, "span", None)
-        if span is not None:
-            return span.end if last else span.start
-        if isinstance(item, list | tuple):
-            found = _edge_offset(item, last)
+        if kind is list or kind is tuple:
+            found = _first_start(item)
             if found is not None:
                 return found
+            continue
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.start
+    return None
+
+
+def _last_end(items: Any) -> int | None:
+    """End of the last positioned item (see `_first_start`)."""
+    for item in reversed(items):
+        kind = type(item)
+        if kind is _CythonToken or kind is _LarkToken:
+            return item.end_pos
+        if item is None or kind is str:
+            continue
+        if kind is list or kind is tuple:
+            found = _last_end(item)
+            if found is not None:
+                return found
+            continue
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.end
     return None
 
 
@@ -84,23 +107,10 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
-        if children:  # the common cases inline: a token or a positioned node at each end
-            first, last = children[0], children[-1]
-            start = end = None
-            if type(first) is _CythonToken or type(first) is _LarkToken:
-                start = first.start_pos
-            elif isinstance(first, ast.Node) and first.span is not None:
-                start = first.span.start
-            if type(last) is _CythonToken or type(last) is _LarkToken:
-                end = last.end_pos
-            elif isinstance(last, ast.Node) and last.span is not None:
-                end = last.span.end
-            if start is not None and end is not None:
-                return Span(AstBuilder.source_map, start, end)
-        start = _edge_offset(children, last=False)
+        start = _first_start(children)
         if start is None:
             return None
-        end = _edge_offset(children, last=True)
+        end = _last_end(children)
         return Span(AstBuilder.source_map, start, end if end is not None else start)
 
     # ------------------------------------------------------------ translation unit
