@@ -7,13 +7,14 @@ both paths must give the same diagnostic, because the fast path hands errors to 
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
 
 from shadergen.frontend import ast
 from shadergen.frontend import parser as parser_module
-from shadergen.frontend.lexer import LexFailure
+from shadergen.frontend.lexer import LexFailure, _lark_order
 from shadergen.frontend.parse import preprocess_source
 from shadergen.util.diagnostics import CompileError
 
@@ -116,3 +117,27 @@ def test_errors_are_lark_diagnostics(text: str) -> None:
         assert error.value.diagnostics[0].message == expected(lark_error, text, None).message
     else:
         pytest.fail("Lark accepted the text")
+
+
+def test_frequent_tokens_go_first_only_where_no_other_terminal_could_match() -> None:
+    """The master pattern tries identifiers and brackets first, but not `.`, which also
+    starts a number (`.5`), nor `=`, which also starts `==`."""
+    pattern = parser_module._fast_lexer()._master.pattern
+    groups = [part.split(">")[0] for part in pattern.split("(?P<")[1:]]
+    assert groups[:2] == ["IDENTIFIER", "LPAR"]
+    assert groups.index("FLOAT") < groups.index("DOT")
+    assert groups.index("BINOP2") < groups.index("EQUAL")
+    for text in (".5", "==", "a", "(", "<<=", "::"):
+        assert parser_module._fast_lexer()._master.match(text).lastgroup == _lark_first(text)
+
+
+def _lark_first(text: str) -> str:
+    """The terminal Lark's own order matches first at the start of `text` (keywords, which
+    the master pattern reads as identifiers, left out)."""
+    conf = parser_module._parser().lexer_conf
+    for terminal in _lark_order(list(conf.terminals)):
+        keyword = terminal.pattern.type == "str" and terminal.pattern.value.isalpha()
+        if (terminal.name not in conf.ignore and not keyword
+                and re.match(terminal.pattern.to_regexp(), text)):
+            return terminal.name
+    raise AssertionError(text)

@@ -20,11 +20,14 @@ lexer for the exact diagnostic.
 from __future__ import annotations
 
 import re
+import re._constants as sre
+import re._parser
 from typing import Any
 
 # Whitespace and comments before a token; possessive, so that a failed token match cannot
-# give back part of a comment and read its `/` as an operator.
-_SKIP = r"(?:[ \t\f\r\n]+|//[^\n]*|/\*[\s\S]*?\*/)*+"
+# give back part of a comment and read its `/` as an operator.  Blanks first: most gaps
+# between tokens are blanks only.
+_SKIP = r"[ \t\f\r\n]*+(?:(?://[^\n]*|/\*[\s\S]*?\*/)[ \t\f\r\n]*+)*+"
 _ONLY_SKIP = re.compile(_SKIP + r"\Z")
 _IDENTIFIER = "IDENTIFIER"
 _TYPE_NAME = "TYPE_NAME"
@@ -39,6 +42,94 @@ def _lark_order(terminals: list) -> list:
     """Terminals in the order Lark's scanner tries them (lark/lexer.py, BasicLexer)."""
     return sorted(terminals, key=lambda t: (-t.priority, -t.pattern.max_width,
                                             -len(t.pattern.value), t.name))
+
+
+# The most common tokens, which the master pattern tries first where that cannot change
+# which terminal matches (`_frequent_first`): the regex engine tries the alternatives of
+# the pattern one by one, and Lark's order puts the operators and numbers first.
+_FREQUENT = ("IDENTIFIER", "LPAR", "RPAR", "COMMA", "SEMICOLON", "DOT", "LSQB", "RSQB",
+             "LBRACE", "RBRACE")
+_CATEGORIES = {sre.CATEGORY_DIGIT: r"\d", sre.CATEGORY_NOT_DIGIT: r"\D",
+               sre.CATEGORY_SPACE: r"\s", sre.CATEGORY_NOT_SPACE: r"\S",
+               sre.CATEGORY_WORD: r"\w", sre.CATEGORY_NOT_WORD: r"\W"}
+_REPEATS = (sre.MAX_REPEAT, sre.MIN_REPEAT, sre.POSSESSIVE_REPEAT)
+
+
+def _first_items(items: list) -> list | None:
+    """The character-set items (as the regex parser writes them) that the first character
+    of a match of the parsed pattern `items` comes from; None where that is not worked out
+    here (a pattern that can match the empty string, a negated set, flags, lookarounds)."""
+    if not items:
+        return None
+    op, arg = items[0]
+    if op is sre.LITERAL:
+        return [(sre.LITERAL, arg)]
+    if op is sre.IN:
+        return None if arg[0][0] is sre.NEGATE else list(arg)
+    if op is sre.SUBPATTERN:
+        _group, add_flags, del_flags, pattern = arg
+        return None if add_flags or del_flags else _first_items(list(pattern))
+    if op is sre.BRANCH:
+        found: list = []
+        for branch in arg[1]:
+            first = _first_items(list(branch))
+            if first is None:
+                return None
+            found += first
+        return found
+    if op in _REPEATS and arg[0] >= 1:
+        return _first_items(list(arg[2]))
+    return None
+
+
+def _first_class(regexp: str) -> re.Pattern | None:
+    """A one-character pattern for the characters a match of `regexp` can start with."""
+    items = _first_items(list(re._parser.parse(regexp)))
+    parts: list[str] = []
+    for op, arg in items or ():
+        if op is sre.LITERAL:
+            parts.append(re.escape(chr(arg)))
+        elif op is sre.RANGE:
+            parts.append(f"{re.escape(chr(arg[0]))}-{re.escape(chr(arg[1]))}")
+        elif op is sre.CATEGORY and arg in _CATEGORIES:
+            parts.append(_CATEGORIES[arg])
+        else:
+            return None
+    return re.compile(f"[{''.join(parts)}]") if parts else None
+
+
+def _first_chars(regexp: str) -> set[str] | None:
+    """The characters a match of `regexp` can start with, where they are a short list."""
+    items = _first_items(list(re._parser.parse(regexp)))
+    chars: set[str] = set()
+    for op, arg in items or ():
+        if op is sre.LITERAL:
+            chars.add(chr(arg))
+        elif op is sre.RANGE and arg[1] - arg[0] < 256:
+            chars.update(chr(code) for code in range(arg[0], arg[1] + 1))
+        else:
+            return None
+    return chars or None
+
+
+def _frequent_first(ordered: list) -> list:
+    """`ordered` (Lark's order) with the `_FREQUENT` terminals moved to the front, each only
+    if no terminal before it in Lark's order can match a text starting with a character it
+    can start with: then no text matches both, and the first match is the same terminal."""
+    position = {t.name: index for index, t in enumerate(ordered)}
+    moved = []
+    for name in _FREQUENT:
+        if name not in position:
+            continue
+        terminal = ordered[position[name]]
+        chars = _first_chars(terminal.pattern.to_regexp())
+        if chars is None:
+            continue
+        before = [_first_class(t.pattern.to_regexp()) for t in ordered[:position[name]]]
+        if all(other is not None and not any(other.match(c) for c in chars)
+               for other in before):
+            moved.append(terminal)
+    return moved + [t for t in ordered if t not in moved]
 
 
 class FastLexer:
@@ -65,7 +156,7 @@ class FastLexer:
         self._ordered = [t for t in ordered if t.name not in keyword_names]
         scanned = [t for t in self._ordered if t.name not in self._ignore]
         self._master = re.compile(_SKIP + "(?:" + "|".join(
-            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in scanned) + ")")
+            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in _frequent_first(scanned)) + ")")
         self._kinds: list[str | None] = [None] * (self._master.groups + 1)
         for name, index in self._master.groupindex.items():
             self._kinds[index] = name
