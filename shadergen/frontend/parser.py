@@ -180,7 +180,7 @@ def _parser() -> lark.Lark:
     parser.parser.lexer = parser.parser.lexer.lexer
     conf = getattr(parser.parser, "parser_conf", None)
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
-        _light_expansions(conf.callbacks)
+        reductions.light_expansions(conf.callbacks)
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
     return parser
 
@@ -195,28 +195,6 @@ def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     plugins = _lark_plugins()
     token = plugins["LexerThread"]._Token if plugins else lark.Token
     return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES)
-
-
-class _Expansion:
-    """What an anonymous `x*` / `(a b)*` rule builds: only its children, which the parent
-    rule's child filter splices in.  Lark builds a full `Tree` here, through three calls."""
-
-    __slots__ = ("children",)
-
-    def __init__(self, children: list) -> None:
-        self.children = children
-
-
-def _light_expansions(callbacks: dict) -> None:
-    """Point the callbacks of Lark's generated `__...` rules at `_Expansion` (about 10%
-    of all reductions; the parents always splice these in, never keep them)."""
-    for rule, callback in callbacks.items():
-        if not rule.origin.name.startswith("__"):
-            continue
-        if isinstance(callback, functools.partial):
-            callbacks[rule] = _Expansion
-        elif isinstance(getattr(callback, "node_builder", None), functools.partial):
-            callback.node_builder = _Expansion
 
 
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:

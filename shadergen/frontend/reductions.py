@@ -12,6 +12,7 @@ Both the fast lexer's parse and Lark's own (the diagnostic path) use the result.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from operator import itemgetter
 from typing import Any
@@ -24,6 +25,28 @@ from lark.parse_tree_builder import (
 from lark.parsers.lalr_analysis import Reduce
 
 _Callback = Callable[[list], Any]
+
+
+class Expansion:
+    """What an anonymous `x*` / `(a b)*` rule builds: only its children, which the parent
+    rule's child filter splices in.  Lark builds a full `Tree` here, through three calls."""
+
+    __slots__ = ("children",)
+
+    def __init__(self, children: list) -> None:
+        self.children = children
+
+
+def light_expansions(callbacks: dict) -> None:
+    """Point the callbacks of Lark's generated `__...` rules at `Expansion` (about 10%
+    of all reductions; the parents always splice these in, never keep them)."""
+    for rule, callback in callbacks.items():
+        if not rule.origin.name.startswith("__"):
+            continue
+        if isinstance(callback, functools.partial):
+            callbacks[rule] = Expansion
+        elif isinstance(getattr(callback, "node_builder", None), functools.partial):
+            callback.node_builder = Expansion
 
 
 class _Origin:
@@ -99,49 +122,65 @@ def flatten(callback: Any, size: int | None = None, name: str = "reduce") -> _Ca
 
 
 def _generated(included: list | None, expand_single: bool, build: Any, name: str) -> _Callback:
-    """The generated function for a chain that filters, splices or pads children."""
+    """The generated function for a chain that filters, splices or pads children.
+
+    A leading splice reuses the spliced expansion's own list, as Lark's filter does: the
+    expansion (`x*` built left-recursively) is thrown away after, and appending to it
+    keeps a long repetition linear instead of copying it at every item.  Where the rule is
+    itself such an expansion (`__x: __x item`), the expansion object is kept as well.
+    """
     lines = ["def reduce(c):"]
+    spliced = _leading_splice(included)
     if included is None:
         lines.append("    f = c")
+    elif spliced is None:
+        lines.append(f"    f = [{', '.join(_parts(included))}]")
+    elif build is Expansion and not expand_single:
+        lines += [f"    e = c[{spliced}]", *_grow("e.children", included[1:]), "    return e"]
+        return _compiled(lines, build, name)
     else:
-        lines += _filter_lines(included)
+        lines += [f"    f = c[{spliced}].children", *_grow("f", included[1:])]
     if expand_single:
         lines += ["    if len(f) == 1:", "        return f[0]"]
     lines.append("    return build(f)")
+    return _compiled(lines, build, name)
+
+
+def _leading_splice(included: list | None) -> int | None:
+    """The index of the child spliced first, when nothing comes before it."""
+    if not included:
+        return None
+    index, splice, nones = included[0]
+    return index if index is not None and splice and not nones else None
+
+
+def _grow(target: str, included: list) -> list[str]:
+    """Lines appending the filtered children to the list `target`."""
+    parts = _parts(included)
+    if not parts:
+        return []
+    if len(parts) == 1 and not parts[0].startswith("*"):
+        return [f"    {target}.append({parts[0]})"]
+    return [f"    {target} += [{', '.join(parts)}]"]
+
+
+def _parts(included: list) -> list[str]:
+    """Python expressions for the filtered children, in order (`*` for a splice)."""
+    parts: list[str] = []
+    for index, splice, nones in included:
+        parts += ["None"] * nones
+        if index is not None:
+            parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
+    return parts
+
+
+def _compiled(lines: list[str], build: Any, name: str) -> _Callback:
+    """The function `lines` define, with `build` in its namespace."""
     namespace: dict[str, Any] = {"build": build}
     # Named after the rule, so that profiles and tracebacks tell the reductions apart.
     code = compile("\n".join(lines), f"<reduce {name}>", "exec")
     exec(code, namespace)  # noqa: S102 - code built here from the grammar's shape
     return namespace["reduce"]
-
-
-def _filter_lines(included: list) -> list[str]:
-    """Lines building the filtered child list `f` from the rule's children `c`.
-
-    A leading splice reuses the spliced expansion's own list, as Lark's filter does: the
-    expansion (`x*` built left-recursively) is thrown away after, and appending to it
-    keeps a long repetition linear instead of copying it at every item.
-    """
-    parts: list[str] = []
-    lines: list[str] = []
-    if included and included[0][0] is not None and included[0][1] and not included[0][2]:
-        first_index = included[0][0]
-        lines.append(f"    f = c[{first_index}].children")
-        included = included[1:]
-        for index, splice, nones in included:
-            parts += ["None"] * nones
-            if index is not None:
-                parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
-        if len(parts) == 1 and not parts[0].startswith("*"):
-            lines.append(f"    f.append({parts[0]})")
-        elif parts:
-            lines.append(f"    f += [{', '.join(parts)}]")
-        return lines
-    for index, splice, nones in included:
-        parts += ["None"] * nones
-        if index is not None:
-            parts.append(f"*c[{index}].children" if splice else f"c[{index}]")
-    return [f"    f = [{', '.join(parts)}]"]
 
 
 def install(callbacks: dict, parse_table: Any) -> None:
