@@ -236,12 +236,19 @@ class AstBuilder(Transformer):
         return _Method(children)
 
     def local_decl(self, children):
-        return ast.DeclStmt(self._var_decl(children), span=self._span(children))
+        decl = self._var_decl(children)
+        return ast.DeclStmt(decl, span=decl.span)
 
     def declarator_list(self, children):
         return children
 
     def declarator(self, children):
+        name = children[0]
+        span = Span(AstBuilder.source_map, name.start_pos, _last_end(children))
+        if len(children) == 4:  # `x`, `x = 1`, `x < ... >`: no sizes, no `: ...`
+            state = children[1]
+            return ast.Declarator(name.value, [], [], children[2], children[3],
+                                  state.entries if state is not None else None, span=span)
         middle = children[1:-2]
         state = None
         for index, item in enumerate(middle):
@@ -250,8 +257,8 @@ class AstBuilder(Transformer):
                 middle = middle[:index] + middle[index + 1:]
                 break
         dims, qualifiers = _dims_and_qualifiers(middle)
-        return ast.Declarator(str(children[0]), dims, qualifiers, children[-2], children[-1],
-                              state, span=self._span(children))
+        return ast.Declarator(name.value, dims, qualifiers, children[-2], children[-1],
+                              state, span=span)
 
     def sampler_state(self, children):
         return _SamplerState([c for c in children if isinstance(c, ast.SamplerStateEntry)])
@@ -296,7 +303,8 @@ class AstBuilder(Transformer):
     def type_spec(self, children):
         if len(children) == 1:
             token = children[0]
-            return ast.TypeSpec(str(token), span=_token_span(token))
+            return ast.TypeSpec(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+                                                       token.end_pos))
         name, *args = children
         modifiers = [a[0] for a in args]
         return ast.TypeSpec(str(name), [a[1] for a in args], modifiers if any(modifiers) else [],
@@ -366,7 +374,8 @@ class AstBuilder(Transformer):
         return ast.Block(stmts, span=self._span(children))
 
     def expr_stmt(self, children):
-        return ast.ExprStmt(children[0], span=self._span(children))
+        expr = children[0]
+        return ast.ExprStmt(expr, span=expr.span)
 
     def empty_stmt(self, children):
         return ast.EmptyStmt(span=self._span(children))
@@ -443,6 +452,8 @@ class AstBuilder(Transformer):
         Binary operators are left-associative; `?:` and assignments are
         right-associative and bind loosest, as in C.
         """
+        if len(children) == 3:  # one operator (most chains: `x = y`, `a * b`)
+            return _combine(children[1], children[0], children[2])
         operands = [children[0]]
         pending: list[tuple[int, Any]] = []
         for index in range(1, len(children), 2):
@@ -468,7 +479,7 @@ class AstBuilder(Transformer):
     def member(self, children):
         obj, name = children
         span = Span(AstBuilder.source_map, obj.span.start, name.end_pos) if obj.span else None
-        return ast.Member(obj, str(name), span=span)
+        return ast.Member(obj, name.value, span=span)
 
     def method_call(self, children):
         obj, name, args = children
@@ -500,21 +511,24 @@ class AstBuilder(Transformer):
 
     def name(self, children):
         token = children[0]
-        return ast.Identifier(str(token), span=_token_span(token))
+        return ast.Identifier(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+                                                     token.end_pos))
 
     def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
         def build(self, children):
             token = children[0]
-            return ast.Literal(kind, str(token), span=_token_span(token))
+            return ast.Literal(kind, token.value, span=Span(AstBuilder.source_map,
+                                                            token.start_pos, token.end_pos))
         return build
 
     def int_literal(self, children):
         token = children[0]
-        text = str(token)
+        text = token.value
         if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
             digits = text[2:].rstrip("uUlL")
             text = hex(int(digits, 2)) + text[2 + len(digits):]
-        return ast.Literal("int", text, span=_token_span(token))
+        return ast.Literal("int", text, span=Span(AstBuilder.source_map, token.start_pos,
+                                                  token.end_pos))
 
     float_literal = _literal("float")
     bool_literal = _literal("bool")
@@ -556,7 +570,13 @@ def _reduce(operands: list[ast.Expr], op: Any) -> None:
 
 
 def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
-    span = left.span.join(right.span) if left.span else right.span
+    span = left.span
+    if span is None:
+        span = right.span
+    elif right.span is not None:
+        other = right.span
+        span = Span(span.source_map or other.source_map, min(span.start, other.start),
+                    max(span.end, other.end))
     if isinstance(op, _Ternary):
         return ast.Conditional(left, op.then, right, span=span)
     if op.type in ("ASSIGN_OP", "EQUAL"):
@@ -611,6 +631,8 @@ class _SamplerState:
 
 def _leading_attributes(children: list) -> tuple[list[ast.Attribute], list]:
     """Split a declaration's leading attributes from the rest of its children."""
+    if not children or not isinstance(children[0], ast.Attribute):
+        return [], children
     index = 0
     while index < len(children) and isinstance(children[index], ast.Attribute):
         index += 1
