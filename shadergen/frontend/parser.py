@@ -31,8 +31,11 @@ from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import SourceMap, Span
 
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
-_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_][A-Za-z0-9_]*)")
-_TYPEDEF = re.compile(r"\btypedef\b")
+# Searched without a leading `\b`, which would stop the regex engine from scanning ahead for
+# the literal (measured: 20x slower); `_starts_word` checks the boundary instead.
+_STRUCT_NAME = re.compile(r"struct\s+([A-Za-z_][A-Za-z0-9_]*)")
+_TYPEDEF = re.compile(r"typedef\b")
+_WORD_CHAR = re.compile(r"\w")
 _TYPEDEF_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z0-9_]")
 _IDENT_START = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_")
 
@@ -42,19 +45,28 @@ class TypeNames:
 
     A grammar where `(Foo)x` is a cast and `Foo x;` a declaration cannot be
     LALR(1) unless the lexer knows which names are types.  Built-in and
-    surface type names are known up front; `struct` and `typedef` add names as
-    the lexer passes their declarations (HLSL, like C, declares before use).
+    surface type names are known up front (`_KNOWN_TYPE_NAMES`, never copied); `struct` and
+    `typedef` add names to `names` as the lexer passes their declarations (HLSL, like C,
+    declares before use).
     The check runs inline in the hand-written lexer (`lexer.py`), and as Lark's
     lexer callback for IDENTIFIER on the diagnostic path, which sees the token and,
     through `text`, what precedes it.
     """
 
     def __init__(self) -> None:
-        self.reset("")
+        self.release()
+
+    def release(self) -> None:
+        """Drop the last parse's text and names."""
+        self.text = ""
+        self.names: set[str] = set()
+        self._comment_starts: list[int] = []
+        self._comment_ends: list[int] = []
+        self._declared: set[int] = set()
 
     def reset(self, text: str) -> None:
         self.text = text
-        self.names = set(BUILTIN_TYPE_NAMES) | SURFACE_TYPE_NAMES
+        self.names = set()
         self._comment_starts: list[int] = []
         self._comment_ends: list[int] = []
         if "/" in text:
@@ -64,13 +76,14 @@ class TypeNames:
         # Where `struct` and `typedef` declare names: found once here, so the callback for
         # the (far more common) other identifiers is one set lookup.
         self._declared = {m.start(1) for m in _STRUCT_NAME.finditer(text)
-                          if not self._in_comment(m.start())} if "struct" in text else set()
+                          if _starts_word(text, m.start()) and not self._in_comment(m.start())
+                          } if "struct" in text else set()
         if "typedef" in text:
             self._declared |= self._typedef_names()
 
     def __call__(self, token: Any) -> Any:
         value = token.value
-        if value in self.names:
+        if value in _KNOWN_TYPE_NAMES or value in self.names:
             text = self.text
             before = token.start_pos - 1
             while before >= 0 and text[before] in " \t\r\n":
@@ -93,7 +106,7 @@ class TypeNames:
         text = self.text
         found: set[int] = set()
         for typedef in _TYPEDEF.finditer(text):
-            if self._in_comment(typedef.start()):
+            if not _starts_word(text, typedef.start()) or self._in_comment(typedef.start()):
                 continue
             depth = 0
             previous = None
@@ -111,6 +124,14 @@ class TypeNames:
                 elif value == ";" and depth <= 0:
                     break
         return found
+
+
+_KNOWN_TYPE_NAMES = BUILTIN_TYPE_NAMES | SURFACE_TYPE_NAMES
+
+
+def _starts_word(text: str, offset: int) -> bool:
+    """Whether a word starts at `offset` (what a leading `\\b` would check there)."""
+    return offset == 0 or _WORD_CHAR.match(text, offset - 1) is None
 
 
 class _AlwaysAcceptIdentifiers:
@@ -159,7 +180,7 @@ def _parser() -> lark.Lark:
     parser.parser.lexer = parser.parser.lexer.lexer
     conf = getattr(parser.parser, "parser_conf", None)
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
-        _light_expansions(conf.callbacks)
+        reductions.light_expansions(conf.callbacks)
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
     return parser
 
@@ -173,29 +194,7 @@ def _fast_lexer() -> FastLexer:
 def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     plugins = _lark_plugins()
     token = plugins["LexerThread"]._Token if plugins else lark.Token
-    return FastLexer(parser, token, cython=bool(plugins))
-
-
-class _Expansion:
-    """What an anonymous `x*` / `(a b)*` rule builds: only its children, which the parent
-    rule's child filter splices in.  Lark builds a full `Tree` here, through three calls."""
-
-    __slots__ = ("children",)
-
-    def __init__(self, children: list) -> None:
-        self.children = children
-
-
-def _light_expansions(callbacks: dict) -> None:
-    """Point the callbacks of Lark's generated `__...` rules at `_Expansion` (about 10%
-    of all reductions; the parents always splice these in, never keep them)."""
-    for rule, callback in callbacks.items():
-        if not rule.origin.name.startswith("__"):
-            continue
-        if isinstance(callback, functools.partial):
-            callbacks[rule] = _Expansion
-        elif isinstance(getattr(callback, "node_builder", None), functools.partial):
-            callback.node_builder = _Expansion
+    return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES)
 
 
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
@@ -225,7 +224,7 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
         raise CompileError(Diagnostic.error(
             "expression nested too deeply", Span(source_map, 0, 1))) from None
     finally:
-        _TYPE_NAMES.reset("")
+        _TYPE_NAMES.release()
         # The new tree sits in the youngest generation: the next few collections would
         # walk all of it (measured: +60% on the printer's time after a large parse).
         # Freezing and unfreezing moves every tracked object into the oldest generation
