@@ -25,14 +25,16 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-# The scanner steps through brackets, `;`, `=`, comments, preprocessor lines and strings
-# one by one; the names of the code between them are found by one regex call per stretch
-# (a number's letters are no name).  In a block only braces count.
-_TOKEN = re.compile(r'//[^\n]*|/\*[\s\S]*?\*/|^[ \t]*#[^\n]*|"(?:[^"\\\n]|\\.)*"'
-                    r"|[{}()\[\];=]", re.MULTILINE)
-_BLOCK_TOKEN = re.compile(r'//[^\n]*|/\*[\s\S]*?\*/|^[ \t]*#[^\n]*|"(?:[^"\\\n]|\\.)*"|[{}]',
-                          re.MULTILINE)
-_CODE_NAMES = re.compile(r"\d[\w.]*|([A-Za-z_]\w*)")
+# The scanner searches for the characters that can start a token it steps through
+# (brackets, `;`, `=`, comments, preprocessor lines, strings; in a block only braces and
+# what hides them): a one-class search is several times faster than one for the tokens.
+# The names of the code between two tokens are found by one regex call (a number's
+# letters are no name).
+_MARK = re.compile(r'[{}()\[\];="/#]')
+_BLOCK_MARK = re.compile(r'[{}"/#]')
+_COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
+_STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
+_CODE_NAMES = re.compile(r"(?=\w)(?:\d[\w.]*|([A-Za-z_]\w*))")
 _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 # Blocks at file scope that are not function bodies (their contents count as file scope).
 _BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
@@ -88,9 +90,9 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     """The file's top-level function definitions and the names used outside them."""
     functions: list[_Function] = []
     file_scope: set[str] = set()
-    search = _TOKEN.search
+    search = _MARK.search
     code_names = _CODE_NAMES.findall
-    position = 0
+    position = gap = 0  # where to search on; where the code not yet read for names begins
     start = 0          # where the current top-level declaration began
     names: list[str] = []
     blocky = False     # a struct/cbuffer-like word at depth 0: not a function
@@ -100,7 +102,16 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     assigned = False
     struct: tuple[_Function, int] | None = None  # `struct NAME {...}` and its names' count
     while (match := search(text, position)) is not None:
-        found = code_names(text, position, match.start())
+        at = match.start()
+        head = text[at]
+        position = at + 1
+        if head in '/"#':
+            end = _skipped(text, at)
+            if end < 0:
+                continue  # a `/` that divides, a stray quote or `#`: code
+            position = end
+        found = code_names(text, gap, at) if at > gap else None
+        gap = position
         if found:
             previous = found[-1] or None  # "" is a number
             if "" in found:
@@ -108,9 +119,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             if depth == 0 and not _BLOCK_WORDS.isdisjoint(found):
                 blocky = True
             names += found
-        position = match.end()
-        head = text[match.start()]
-        if head in "/# \t":
+        if head in "/#":
             continue
         if head in "([":
             if head == "(" and depth == 0 and called is None and previous is not None:
@@ -132,7 +141,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             struct = None
         elif head == "{" and depth == 0:
             body = _block(text, position)
-            position = body.end
+            position = gap = body.end
             if called is not None and not assigned and not blocky:
                 functions.append(_Function(called, start, body.end, {*names, *body.names},
                                            _HULL in names))
@@ -145,7 +154,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
-            in_string = _IDENTIFIER.findall(match.group())
+            in_string = _IDENTIFIER.findall(text, at, position)
             if in_string:
                 if depth == 0 and in_string[0] in _BLOCK_WORDS:
                     blocky = True
@@ -154,7 +163,21 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     if depth != 0:
         raise _Unbalanced
     file_scope.update(names)
+    file_scope.update(name for name in code_names(text, gap) if name)
     return functions, file_scope
+
+
+def _skipped(text: str, at: int) -> int:
+    """The end of the comment, string or preprocessor line that starts at `at` (a `/`, `"`
+    or `#`), or -1 if none does."""
+    if text[at] == "#":
+        line = text.rfind("\n", 0, at) + 1
+        if text[line:at].strip(" \t"):
+            return -1
+        end = text.find("\n", at)
+        return len(text) if end < 0 else end
+    found = (_COMMENT if text[at] == "/" else _STRING).match(text, at)
+    return -1 if found is None else found.end()
 
 
 @dataclass
@@ -164,31 +187,37 @@ class _Body:
 
 
 def _block(text: str, position: int) -> _Body:
-    """Read to the `}` that closes a block opened just before `position`: its end and names.
-
-    Only braces, comments, strings and preprocessor lines are stepped through one by
-    one; the names of the code between them are found by one regex call per stretch
-    (a body is most of a file's text and most of its tokens)."""
+    """Read to the `}` that closes a block opened just before `position`: its end and names
+    (a body is most of a file's text and of its tokens: only braces and what hides them
+    are stepped through)."""
     depth = 1
     names: set[str] = set()
     code_names = _CODE_NAMES.findall
-    for match in _BLOCK_TOKEN.finditer(text, position):
-        names.update(code_names(text, position, match.start()))
-        position = match.end()
-        head = text[match.start()]
+    search = _BLOCK_MARK.search
+    gap = position
+    while (match := search(text, position)) is not None:
+        at = match.start()
+        head = text[at]
+        position = at + 1
         if head == "{":
             depth += 1
         elif head == "}":
             depth -= 1
             if depth == 0:
+                names.update(code_names(text, gap, at))
                 names.discard("")  # what a number gives
                 return _Body(position, names)
-        elif head == '"':
-            names.update(_IDENTIFIER.findall(match.group()))
+        else:
+            end = _skipped(text, at)
+            if end >= 0:
+                names.update(code_names(text, gap, at))
+                if head == '"':
+                    names.update(_IDENTIFIER.findall(text, at, end))
+                position = gap = end
     raise _Unbalanced
 
 
 def _blank(text: str) -> str:
     """`text` as spaces, its newlines kept (a regex replacing character by character is
-    several times slower)."""
-    return "\n".join(" " * len(line) for line in text.split("\n"))
+    several times slower, a loop over the lines in Python twice as slow)."""
+    return "\n".join(map(" ".__mul__, map(len, text.split("\n"))))
