@@ -69,6 +69,19 @@ def test_plain_text_is_copied_and_every_character_maps_back() -> None:
     assert pp.diagnostics == []
 
 
+def test_runs_of_plain_lines_map_line_by_line_around_a_macro_and_a_line_directive() -> None:
+    body = "".join(f"int a{k} = {k};\n" for k in range(6))
+    pp = run(f"#define N 9\n{body}int n = N;\n{body}#line 50 \"x.h\"\n{body}")
+    assert pp.text == body + "int n = 9;\n" + body * 2
+    assert where(pp, "a0") == ("main.hlsl", 2, 5)
+    assert where(pp, "a5 = 5;") == ("main.hlsl", 7, 5)
+    assert where(pp, "9;") == ("main.hlsl", 8, 9)
+    assert where(pp, "a2", 1) == ("main.hlsl", 11, 5)
+    assert where(pp, "a3", 2) == ("x.h", 53, 5)
+    loc = pp.source_map.resolve(len(pp.text) + 3)  # past the end: the last line goes on
+    assert (loc.line, loc.column) == (21, len("int a5 = 5;") + 5)
+
+
 def test_crlf_lone_cr_and_tabs() -> None:
     pp = run("int a;\r\n\tint b;\rint\tc;\r\n")
     assert pp.text == "int a;\n\tint b;\nint\tc;\n"
@@ -275,6 +288,15 @@ def test_define_errors() -> None:
     assert "parameter" in error("#define F(x, x) x\n").message
     assert error("#define F(x y) x\n").message == "invalid macro parameter list"
     assert error("#define defined 1\n").message == "'defined' cannot be used as a macro name"
+
+
+def test_an_object_macro_used_again_is_spelled_as_its_definitions_are_now() -> None:
+    # Expansions are reused while the definitions stay the same; each of these must not be.
+    pp = run("#define B C\n#define C 1\nB B\n#undef C\n#define C 2\nB\n"
+             "#define L __LINE__\nL\nL\n"
+             "#define F(x) x+1\n#define G F\nG(2) G\nG(3)\n")
+    assert pp.text == "1 1\n2\n8\n9\n2+1 F\n3+1\n"
+    assert where(pp, "1", 1) == ("main.hlsl", 3, 3)
 
 
 # --- conditionals ----------------------------------------------------------------------------

@@ -784,16 +784,18 @@ class _Ctx:
 class _Stream:
     """Source tokens after a macro name in text, pulled only when an invocation needs them."""
 
-    __slots__ = ("pp", "st", "ln", "pos")
+    __slots__ = ("pp", "st", "ln", "pos", "read")
 
     def __init__(self, pp: _Preprocessor, st: _FileState, ln: _Line, pos: int) -> None:
         self.pp = pp
         self.st = st
         self.ln = ln
         self.pos = pos
+        self.read = False  # did the expansion look at what follows the invocation?
 
     def next(self) -> _Tok | None:
         """The next token, reading on to following lines; None at end of file."""
+        self.read = True
         ln = self.ln
         lines = self.st.lines
         space = False
@@ -821,6 +823,7 @@ class _Stream:
 
     def peek_paren(self) -> bool:
         """Is `(` the next token?  If it is on a later line, move there (nothing between)."""
+        self.read = True
         ln = self.ln
         text = ln.text
         p = _SKIP_RE.match(text, self.pos).end()
@@ -855,6 +858,12 @@ class _Preprocessor:
         self.cache: dict[str, tuple[SourceFile, _Lines]] = {}
         self.steps = 0
         self.pushed = False
+        # The spelling of object-like macros expanded in text, while the definitions stay
+        # the same: a macro used on many lines (a root signature, a constant) is expanded
+        # once.  Only kept when the expansion read nothing after the name and used no
+        # `__LINE__`/`__FILE__` (`in_place`).
+        self.spelled: dict[str, str] = {}
+        self.in_place = False
 
     # -- real paths (`#pragma once`, include cycles, the include-directory check)
 
@@ -1070,8 +1079,8 @@ class _Preprocessor:
             a = end
 
     def emit_expansion(self, st: _FileState, row: int, col: int, site: MacroSite,
-                       toks: list[_Tok], after: str) -> None:
-        text = _spell(toks)
+                       text: str, after: str) -> None:
+        """Copy an expansion's spelling, spaced so it cannot merge with its neighbours."""
         before = self.out[-1][-1:] if self.out else ""
         if not text:
             # `-EMPTY-` must not become `--`.
@@ -1125,11 +1134,16 @@ class _Preprocessor:
                             pos = m.end()
                             continue
                 self.emit_run(st, ln, run, at)
-                ctx = _Ctx(st, ln, (row, col), self.reported_line(st, row), False)
-                toks = self.expand([first], stream, ctx)
-                text = ln.text
+                spelled = self.spelled.get(name)
+                if spelled is None:
+                    ctx = _Ctx(st, ln, (row, col), self.reported_line(st, row), False)
+                    self.in_place = False
+                    spelled = _spell(self.expand([first], stream, ctx))
+                    if mac.params is None and not stream.read and not self.in_place:
+                        self.spelled[name] = spelled
+                    text = ln.text
                 pos = run = stream.pos
-                self.emit_expansion(st, row, col, mac.site, toks, text[pos:pos + 1])
+                self.emit_expansion(st, row, col, mac.site, spelled, text[pos:pos + 1])
             elif kind == "brace":
                 self.in_keywords = False
                 pos = m.end()
@@ -1217,6 +1231,7 @@ class _Preprocessor:
         return _Tok("num", value, tok.space, _EMPTY, tok.pos)
 
     def builtin(self, tok: _Tok, ctx: _Ctx) -> _Tok:
+        self.in_place = True
         if tok.text == "__LINE__":
             return _Tok("num", str(ctx.line), tok.space, _EMPTY, tok.pos)
         st = ctx.st
@@ -1522,6 +1537,7 @@ class _Preprocessor:
                 f"'{name}' macro redefined", mac.definition,
                 [Note("previous definition is here", old.definition)]))
         self.macros[name] = mac
+        self.spelled.clear()
 
     def parameters(self, text: str, p: int, at: Callable[[int], Location | None]
                    ) -> tuple[tuple[str, ...], bool, int]:
@@ -1571,7 +1587,8 @@ class _Preprocessor:
             self.fail(f"'{name}' cannot be used as a macro name", self.loc(st, raw, toks[0].pos))
         if len(toks) > 1:
             self.warn("extra tokens at end of #undef directive", where)
-        self.macros.pop(name, None)
+        if self.macros.pop(name, None) is not None:
+            self.spelled.clear()
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:
