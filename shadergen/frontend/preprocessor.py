@@ -425,7 +425,7 @@ class _Lines:
         lines = _split_lines(text)
         self.lines = lines
         self.joined = joined = "\n".join(lines) + "\n" if lines else ""
-        self.starts = starts = [0, *accumulate(len(line) + 1 for line in lines)]
+        self.starts = starts = [0, *accumulate(map((1).__add__, map(len, lines)))]
         special: set[int] = set()
         for needle in ("#", "/*", "\\\n"):
             pos = joined.find(needle)
@@ -476,16 +476,25 @@ def _lines_of(text: str) -> _Lines:
 _HIT_PATTERNS: dict[frozenset[str], Callable[..., re.Match[str] | None]] = {}
 
 
-def _hit_search(names: frozenset[str]) -> Callable[..., re.Match[str] | None]:
-    """A search for any of `names` as a whole identifier (cached: few sets recur)."""
+def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
+    """Where the first of `names` stands as a whole identifier in `text[pos:end]`, or -1.
+
+    The regex (cached: few sets recur) ends with the look-ahead only: one that began
+    with a look-behind could not skip ahead to the names' first letters, and is five
+    times slower; the character before is tested here."""
     search = _HIT_PATTERNS.get(names)
     if search is None:
         if len(_HIT_PATTERNS) >= _CACHED_TEXTS:
             _HIT_PATTERNS.clear()
         alternatives = "|".join(re.escape(name) for name in sorted(names))
         search = _HIT_PATTERNS[names] = re.compile(
-            rf"(?<![A-Za-z0-9_])(?:{alternatives})(?![A-Za-z0-9_])").search
-    return search
+            rf"(?:{alternatives})(?![A-Za-z0-9_])").search
+    while (found := search(text, pos, end)) is not None:
+        at = found.start()
+        if at == 0 or text[at - 1] not in _IDCHARS:
+            return at
+        pos = at + 1
+    return -1
 
 
 # --- #if expressions -------------------------------------------------------------------------
@@ -1005,8 +1014,8 @@ class _Preprocessor:
         hits = names.intersection(macros)
         if keywords:
             hits |= {"Keywords"}
-        found = _hit_search(hits)(text.joined, text.starts[i], text.starts[end])
-        return end if found is None else bisect_right(text.starts, found.start()) - 1
+        found = _first_name(hits, text.joined, text.starts[i], text.starts[end])
+        return end if found < 0 else bisect_right(text.starts, found) - 1
 
     def copy_lines(self, st: _FileState, i: int, end: int) -> None:
         """Copy lines `i..end-1` as they are, with one segment for all of them."""
