@@ -22,7 +22,7 @@ balance.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 # The scanner searches for the characters that can start a token it steps through
@@ -35,6 +35,8 @@ _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
 _STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
 _CODE_NAMES = re.compile(r"(?=\w)(?:\d[\w.]*|([A-Za-z_]\w*))")
+# The same for ASCII text (where it means the same), a quarter faster.
+_ASCII_CODE_NAMES = re.compile(_CODE_NAMES.pattern, re.ASCII)
 _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 # Blocks at file scope that are not function bodies (their contents count as file scope).
 _BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
@@ -91,7 +93,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     functions: list[_Function] = []
     file_scope: set[str] = set()
     search = _MARK.search
-    code_names = _CODE_NAMES.findall
+    code_names = (_ASCII_CODE_NAMES if text.isascii() else _CODE_NAMES).findall
     position = gap = 0  # where to search on; where the code not yet read for names begins
     start = 0          # where the current top-level declaration began
     names: list[str] = []
@@ -140,7 +142,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             start, names, blocky, called, assigned = position, [], False, None, False
             struct = None
         elif head == "{" and depth == 0:
-            body = _block(text, position)
+            body = _block(text, position, code_names)
             position = gap = body.end
             if called is not None and not assigned and not blocky:
                 functions.append(_Function(called, start, body.end, {*names, *body.names},
@@ -186,13 +188,13 @@ class _Body:
     names: set[str]
 
 
-def _block(text: str, position: int) -> _Body:
+def _block(text: str, position: int,
+           code_names: Callable[[str, int, int], list[str]]) -> _Body:
     """Read to the `}` that closes a block opened just before `position`: its end and names
     (a body is most of a file's text and of its tokens: only braces and what hides them
     are stepped through)."""
     depth = 1
     names: set[str] = set()
-    code_names = _CODE_NAMES.findall
     search = _BLOCK_MARK.search
     gap = position
     while (match := search(text, position)) is not None:
