@@ -16,7 +16,8 @@ in the text (`#pragma`) are skipped.
 
 Over-approximation is safe (a kept function is parsed and pruned as before); the
 scanner gives up (returns the text unchanged) when braces or parentheses do not
-balance.
+balance.  What the scan finds depends on the text alone and is kept per process, keyed
+by the text: the entry points of one file (with the same defines) share one scan.
 """
 
 from __future__ import annotations
@@ -57,18 +58,49 @@ class _Unbalanced(Exception):
     """Brackets that do not pair: the text is left as it is (the parser reports it)."""
 
 
-def blank_unreached(text: str, roots: Iterable[str]) -> str:
-    """`text` with every function definition and struct the `roots` cannot reach blanked
-    out."""
+@dataclass
+class _Scanned:
+    """What the scan found: the definitions, by name, and the names always reached."""
+
+    functions: list[_Function]
+    by_name: dict[str, list[_Function]]
+    always: list[str]  # the names used at file scope and the hull shaders
+
+
+_SCANNED: dict[str, _Scanned | None] = {}
+_CACHED_TEXTS = 64
+
+
+def _scanned(text: str) -> _Scanned | None:
+    """The scan of `text` (None if its brackets do not balance), from a per-process cache
+    keyed by the text: translating several entry points of one file scans it once."""
+    if text in _SCANNED:
+        return _SCANNED[text]
     try:
         functions, file_scope = _scan(text)
     except _Unbalanced:
+        found = None
+    else:
+        by_name: dict[str, list[_Function]] = {}
+        for function in functions:
+            by_name.setdefault(function.name, []).append(function)
+        found = _Scanned(functions, by_name,
+                         [*file_scope, *(f.name for f in functions if f.hull)])
+    if len(_SCANNED) >= _CACHED_TEXTS:
+        del _SCANNED[next(iter(_SCANNED))]
+    _SCANNED[text] = found
+    return found
+
+
+def blank_unreached(text: str, roots: Iterable[str]) -> str:
+    """`text` with every function definition and struct the `roots` cannot reach blanked
+    out."""
+    scanned = _scanned(text)
+    if scanned is None:
         return text
-    by_name: dict[str, list[_Function]] = {}
-    for function in functions:
-        by_name.setdefault(function.name, []).append(function)
+    functions, by_name = scanned.functions, scanned.by_name
     reached: set[str] = set()
-    pending = [*roots, *file_scope, *(f.name for f in functions if f.hull)]
+    pending = [*roots, *scanned.always]
     while pending:
         name = pending.pop()
         if name in reached:
