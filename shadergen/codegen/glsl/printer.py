@@ -22,6 +22,7 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -374,6 +375,12 @@ class GlslPrinter(CPrinter):
     # ------------------------------------------------------------ expressions
 
     def _expr(self, node: ast.Expr) -> str:
+        kind = type(node)
+        if kind is ast.Literal:
+            return _literal(node)
+        rule = _ONE_RULE.get(kind)
+        if rule is not None:  # the rule below for its type, without testing the others
+            return getattr(self, rule)(node)
         located = self._structured_read(node)
         if located is not None:
             return self._read_located(located, node)
@@ -884,6 +891,11 @@ class GlslPrinter(CPrinter):
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
 
 
+# Expression types GlslPrinter._expr has exactly one rule for (no cbuffer reads): the method.
+_ONE_RULE = {ast.Convert: "_convert", ast.Cast: "_cast", ast.Binary: "_binary",
+             ast.Call: "_call", ast.MethodCall: "_method"}
+
+
 def _literal(node: ast.Literal) -> str:
     text = node.text
     if node.kind == "float":
@@ -895,14 +907,19 @@ def _literal(node: ast.Literal) -> str:
 
 def helper_source(names: set[str]) -> str:
     """The sections of templates/glsl_helpers.glsl that `names` need, in file order."""
+    return "\n\n".join(body for name, body in _helper_sections() if name in names)
+
+
+@functools.cache
+def _helper_sections() -> tuple[tuple[str, str], ...]:
+    """(name, body) of each `//@ name` section of templates/glsl_helpers.glsl: read once
+    per process (the file is shadergen's own, not the user's)."""
     text = (data_dir("templates") / "glsl_helpers.glsl").read_text(encoding="utf-8")
-    sections = text.split("//@ ")[1:]
-    out = []
-    for section in sections:
+    sections = []
+    for section in text.split("//@ ")[1:]:
         name, _, body = section.partition("\n")
-        if name.strip() in names:
-            out.append(body.strip())
-    return "\n\n".join(out)
+        sections.append((name.strip(), body.strip()))
+    return tuple(sections)
 
 
 # Jinja filters the GLSL templates use (the surface frames and plain translation's)
