@@ -176,7 +176,7 @@ def select(index: ProgramIndex, roots: Sequence[Item], excluded: Iterable[Item] 
             if id(target) not in reason and id(target) not in skip:
                 reason[id(target)] = node
                 work.append(target)
-    items = sorted((i for i in index.items if id(i) in reason), key=lambda i: i.order)
+    items = [i for i in index.items if id(i) in reason]  # the index is in declaration order
     return Selection(items, reason)
 
 
