@@ -49,22 +49,33 @@ def _declared_names(decl: ast.Node) -> tuple[str, ...]:
 
 
 def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
-    """The nodes of a declaration another one can name: everything but function bodies
-    and expressions (a symbol resolved elsewhere points at a function, a declarator, a
-    member or a struct, never into a body or an initializer; walking every body of a
-    large include was most of the index's time, then big constant tables)."""
-    found: list[ast.Node] = []
+    """The nodes of a declaration a symbol resolved elsewhere can point at: the
+    declaration, its declarators and member functions, and the declarations holding
+    them (a cbuffer's members, a struct's fields).  Never what is inside a function, an
+    initializer or a type (walking every body of a large include was most of the index's
+    time, then big constant tables)."""
+    found: list[ast.Node] = [decl]
     stack = [decl]
     while stack:
         node = stack.pop()
-        found.append(node)
-        if not isinstance(node, _NOT_DECLARING):
-            stack += node.child_list()
+        if node.__class__ in _HOLDS_DECLARATIONS:
+            for child in node.child_list():
+                if child.__class__ in _DECLARING:
+                    found.append(child)
+                    stack.append(child)
     return found
 
 
-# nodes nothing under which declares a name another declaration can use
-_NOT_DECLARING = (ast.FunctionDecl, ast.Expr, ast.InitList, ast.TypeSpec)
+# declarations whose children may declare names (`float a, b;`, a cbuffer's members, ...)
+# (node classes compared exactly, one set lookup per node: none of them has subclasses)
+_HOLDS_DECLARATIONS = frozenset({ast.VarDecl, ast.TypedefDecl, ast.BufferDecl, ast.StructDecl,
+                                 ast.ShaderConstantBlock, ast.TextureResourceBlock})
+# what a symbol can point at, and what holds those
+_DECLARING = _HOLDS_DECLARATIONS | {ast.Declarator, ast.FunctionDecl}
+
+
+# top-level blocks that declare nothing a program selects
+_NOT_ITEMS = (ast.RenderTypeBlock, ast.TessellationBlock, ast.KeywordsBlock, ast.Pragma)
 
 
 @dataclass
@@ -81,8 +92,7 @@ class ProgramIndex:
             if isinstance(decl, ast.TextureResourceBlock):
                 for member in decl.members:  # each texture binds on its own
                     self._add(member, origin, model, in_texture_block=True)
-            elif not isinstance(decl, ast.RenderTypeBlock | ast.TessellationBlock |
-                                ast.KeywordsBlock | ast.Pragma):
+            elif not isinstance(decl, _NOT_ITEMS):
                 self._add(decl, origin, model)
 
     def _add(self, decl: ast.Node, origin: str, model: SemanticModel,
