@@ -35,7 +35,7 @@ from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
-from shadergen.frontend.comments import Comment, leading, trailing
+from shadergen.frontend.comments import Comment, comments_of, leading, trailing
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
@@ -241,11 +241,10 @@ class PlainGlslPrinter(MemberFunctions):
     def _member(self, node: ast.Identifier) -> CBufferMember | None:
         """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
         `members` under a global's name)."""
-        found = super()._member(node)
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
-        if found is None and isinstance(symbol, Symbol) and symbol.kind == "global":
+        if isinstance(symbol, Symbol) and symbol.kind in ("uniform", "global"):
             return self.members.get(symbol.name)
-        return found
+        return None
 
     # ------------------------------------------------------------ declarations
 
@@ -264,8 +263,11 @@ class PlainGlslPrinter(MemberFunctions):
         comment is printed once, by the outermost node that has it."""
         span = node.span
         begin = span.begin if span is not None and self.keep_comments else None
-        if begin is None:
+        if begin is None or begin.macro is not None:
             return produce()
+        found = comments_of(begin.file)
+        if begin.line - 1 not in found.own and begin.line not in found.trailing:
+            return produce()  # no comment directly above it, none after its first line
         pad = self.indent * depth
         head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
                 for text in comment.lines]

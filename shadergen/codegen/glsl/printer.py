@@ -186,6 +186,13 @@ class CBufferMember:
     packed: PackedMember
 
 
+def _located(member: CBufferMember) -> _Located:
+    """Where a whole cbuffer member starts."""
+    packed = member.packed
+    return _Located(member.array, str(packed.offset // 16), packed.offset % 16 // 4,
+                    packed.type, packed.row_major)
+
+
 class GlslPrinter(CPrinter):
     """Prints declarations, statements and expressions of a typed tree as GLSL."""
 
@@ -375,57 +382,66 @@ class GlslPrinter(CPrinter):
     # ------------------------------------------------------------ expressions
 
     def _expr(self, node: ast.Expr) -> str:
+        """Each node type's GLSL rules are a method of their own (`_RULES`): this runs for
+        every subexpression, so it looks the type up instead of testing each in turn."""
         kind = type(node)
         if kind is ast.Literal:
             return _literal(node)
-        rule = _ONE_RULE.get(kind)
-        if rule is not None:  # the rule below for its type, without testing the others
-            return getattr(self, rule)(node)
+        rule = _RULES.get(kind)
+        return getattr(self, rule)(node) if rule is not None else super()._expr(node)
+
+    def _identifier(self, node: ast.Identifier) -> str:
+        """A name; a cbuffer member is read from its registers (a struct one field by
+        field)."""
+        member = self._member(node)
+        if member is None:
+            return self.name(node.name)
+        if _holds_struct(member.packed.type):
+            return self._read_located(_located(member), node)
+        return self.read_text(member, None)
+
+    def _index(self, node: ast.Index) -> str:
         located = self._structured_read(node)
         if located is not None:
             return self._read_located(located, node)
-        if isinstance(node, ast.Identifier):
-            member = self._member(node)
-            if member is not None:
-                return self.read_text(member, None)
-            return self.name(node.name)
-        if isinstance(node, ast.Index) and self._whole_row(node):
+        if self._whole_row(node):
             return self.expr(node.object)
-        if isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier):
+        if isinstance(node.object, ast.Identifier):
             member = self._member(node.object)
             if member is not None:
                 return self.read_text(member, self.expr(node.index))
-        if isinstance(node, ast.Literal):
-            return _literal(node)
-        if isinstance(node, ast.Convert):
-            return self._convert(node)
-        if isinstance(node, ast.Cast):
-            return self._cast(node)
-        if isinstance(node, ast.Construct):
-            return f"{self.type_spec(node.type)}({self.args(node.args)})"
-        if isinstance(node, ast.Binary):
-            return self._binary(node)
-        if isinstance(node, ast.Assign) and node.op in ("*=", "&=", "|=", "^="):
+        index = self._type(node.index)
+        scalar = T.scalar_of(index) if index is not None else None
+        if scalar is not None and scalar.kind in ("float", "bool"):
+            return f"{self.object(node.object)}[int({self.expr(node.index)})]"
+        return super()._expr(node)
+
+    def _member_access(self, node: ast.Member) -> str:
+        located = self._structured_read(node)
+        if located is not None:
+            return self._read_located(located, node)
+        if isinstance(self._hlsl_type(node.object), T.MatrixType):
+            return self._matrix_swizzle(node)
+        return f"{self.object(node.object)}.{self._field(node)}"
+
+    def _construct(self, node: ast.Construct) -> str:
+        return f"{self.type_spec(node.type)}({self.args(node.args)})"
+
+    def _assign(self, node: ast.Assign) -> str:
+        if node.op in ("*=", "&=", "|=", "^="):
             special = self._compound(node)
             if special is not None:
                 return special
-        if isinstance(node, ast.Unary) and node.op == "!" and self._is_vector(node.operand):
+        return super()._expr(node)
+
+    def _unary(self, node: ast.Unary) -> str:
+        if node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
-        if isinstance(node, ast.Conditional) and self._is_vector(node.cond):
+        return super()._expr(node)
+
+    def _conditional(self, node: ast.Conditional) -> str:
+        if self._is_vector(node.cond):
             return self._select(node)
-        if isinstance(node, ast.Member) and isinstance(self._hlsl_type(node.object),
-                                                       T.MatrixType):
-            return self._matrix_swizzle(node)
-        if isinstance(node, ast.Member):
-            return f"{self.object(node.object)}.{self._field(node)}"
-        if isinstance(node, ast.Index) and self._type(node.index) is not None and \
-                T.scalar_of(self._type(node.index)) is not None and \
-                T.scalar_of(self._type(node.index)).kind in ("float", "bool"):
-            return f"{self.object(node.object)}[int({self.expr(node.index)})]"
-        if isinstance(node, ast.Call):
-            return self._call(node)
-        if isinstance(node, ast.MethodCall):
-            return self._method(node)
         return super()._expr(node)
 
     def _matrix_swizzle(self, node: ast.Member) -> str:
@@ -498,9 +514,7 @@ class GlslPrinter(CPrinter):
             member = self._member(node)
             if member is None or not _holds_struct(member.packed.type):
                 return None
-            packed = member.packed
-            return _Located(member.array, str(packed.offset // 16), packed.offset % 16 // 4,
-                            packed.type, packed.row_major)
+            return _located(member)
         if isinstance(node, ast.Index):
             inner = self._structured_read(node.object)
             if inner is None or not isinstance(inner.type, T.ArrayType):
@@ -891,9 +905,11 @@ class GlslPrinter(CPrinter):
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
 
 
-# Expression types GlslPrinter._expr has exactly one rule for (no cbuffer reads): the method.
-_ONE_RULE = {ast.Convert: "_convert", ast.Cast: "_cast", ast.Binary: "_binary",
-             ast.Call: "_call", ast.MethodCall: "_method"}
+# The method holding GlslPrinter's rules for each expression type (other types print as C).
+_RULES = {ast.Identifier: "_identifier", ast.Index: "_index", ast.Member: "_member_access",
+          ast.Convert: "_convert", ast.Cast: "_cast", ast.Construct: "_construct",
+          ast.Binary: "_binary", ast.Assign: "_assign", ast.Unary: "_unary",
+          ast.Conditional: "_conditional", ast.Call: "_call", ast.MethodCall: "_method"}
 
 
 def _literal(node: ast.Literal) -> str:
