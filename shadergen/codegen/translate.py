@@ -506,6 +506,8 @@ class _Interface:
         self.split_offset = 0  # the element of a split array field being declared
         self.extensions: set[str] = set()
         self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
+        self.fields: dict[T.StructType, list[tuple[str, T.Type, str | None, list[str],
+                                                   ast.Node]]] = {}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -696,6 +698,15 @@ class _Interface:
 
     def _fields(self, t: T.StructType, node: ast.Node) -> list[tuple[str, T.Type, str | None,
                                                                      list[str], ast.Node]]:
+        """(name, type, semantic, modifiers, declarator) of each field of `t`, worked out
+        once per struct (the distance layout, inputs and outputs each ask)."""
+        found = self.fields.get(t)
+        if found is None:
+            found = self.fields[t] = self._declared_fields(t, node)
+        return found
+
+    def _declared_fields(self, t: T.StructType, node: ast.Node
+                         ) -> list[tuple[str, T.Type, str | None, list[str], ast.Node]]:
         item = self.program.index.types.get(t.name)
         if item is None or not isinstance(item.decl, ast.StructDecl):
             raise GlslError(f"struct '{t.name}' is not declared here", node)

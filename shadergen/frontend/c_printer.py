@@ -234,45 +234,64 @@ class CPrinter:
         return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
-        if isinstance(node, ast.Identifier):
-            return self.name(node.name)
-        if isinstance(node, ast.Convert):
-            return self._expr(node.operand)
-        if isinstance(node, ast.Literal):
-            return node.text
-        if isinstance(node, ast.Binary):
-            op_level = BINARY_BASE + BINARY_PRECEDENCE[node.op]
-            return (f"{self.expr(node.left, op_level)} {node.op} "
-                    f"{self.expr(node.right, op_level + 1)}")
-        if isinstance(node, ast.Assign):
-            return f"{self.expr(node.target, UNARY)} {node.op} {self.expr(node.value, ASSIGN)}"
-        if isinstance(node, ast.Conditional):
-            return (f"{self.expr(node.cond, CONDITIONAL + 1)} ? {self.expr(node.then, ASSIGN)}"
-                    f" : {self.expr(node.else_, CONDITIONAL)}")
-        if isinstance(node, ast.Comma):
-            return ", ".join(self.expr(e, ASSIGN) for e in node.exprs)
-        if isinstance(node, ast.Unary):
-            operand = self.expr(node.operand, UNARY)
-            # Keep `- -x` and `+ ++x` from fusing into `--x` / `+++x`.
-            if operand[:1] in "+-" and node.op[-1] in "+-":
-                return f"{node.op} {operand}"
-            return node.op + operand
-        if isinstance(node, ast.Cast):
-            return f"({self.type_spec(node.type)}{self.dims(node.array_dims)})" + \
-                self.expr(node.operand, UNARY)
-        if isinstance(node, ast.Postfix):
-            return self.object(node.operand) + node.op
-        if isinstance(node, ast.Member):
-            return f"{self.object(node.object)}.{node.name}"
-        if isinstance(node, ast.Index):
-            return f"{self.object(node.object)}[{self.expr(node.index)}]"
-        if isinstance(node, ast.MethodCall):
-            return f"{self.object(node.object)}.{node.method}({self.args(node.args)})"
-        if isinstance(node, ast.Call):
-            return f"{self.name(node.name)}({self.args(node.args)})"
-        if isinstance(node, ast.Construct):
-            return f"{self.type_spec(node.type)}({self.args(node.args)})"
-        raise TypeError(f"cannot print {type(node).__name__} as an expression")
+        """C's form of `node`, by its type (`_C_FORMS`; a subclass's rules come first)."""
+        form = _C_FORMS.get(type(node))
+        if form is None:
+            raise TypeError(f"cannot print {type(node).__name__} as an expression")
+        return form(self, node)
+
+    def _c_identifier(self, node: ast.Identifier) -> str:
+        return self.name(node.name)
+
+    def _c_convert(self, node: ast.Convert) -> str:
+        return self._expr(node.operand)
+
+    def _c_literal(self, node: ast.Literal) -> str:
+        return node.text
+
+    def _c_binary(self, node: ast.Binary) -> str:
+        op_level = BINARY_BASE + BINARY_PRECEDENCE[node.op]
+        return (f"{self.expr(node.left, op_level)} {node.op} "
+                f"{self.expr(node.right, op_level + 1)}")
+
+    def _c_assign(self, node: ast.Assign) -> str:
+        return f"{self.expr(node.target, UNARY)} {node.op} {self.expr(node.value, ASSIGN)}"
+
+    def _c_conditional(self, node: ast.Conditional) -> str:
+        return (f"{self.expr(node.cond, CONDITIONAL + 1)} ? {self.expr(node.then, ASSIGN)}"
+                f" : {self.expr(node.else_, CONDITIONAL)}")
+
+    def _c_comma(self, node: ast.Comma) -> str:
+        return ", ".join(self.expr(e, ASSIGN) for e in node.exprs)
+
+    def _c_unary(self, node: ast.Unary) -> str:
+        operand = self.expr(node.operand, UNARY)
+        # Keep `- -x` and `+ ++x` from fusing into `--x` / `+++x`.
+        if operand[:1] in "+-" and node.op[-1] in "+-":
+            return f"{node.op} {operand}"
+        return node.op + operand
+
+    def _c_cast(self, node: ast.Cast) -> str:
+        return f"({self.type_spec(node.type)}{self.dims(node.array_dims)})" + \
+            self.expr(node.operand, UNARY)
+
+    def _c_postfix(self, node: ast.Postfix) -> str:
+        return self.object(node.operand) + node.op
+
+    def _c_member(self, node: ast.Member) -> str:
+        return f"{self.object(node.object)}.{node.name}"
+
+    def _c_index(self, node: ast.Index) -> str:
+        return f"{self.object(node.object)}[{self.expr(node.index)}]"
+
+    def _c_method_call(self, node: ast.MethodCall) -> str:
+        return f"{self.object(node.object)}.{node.method}({self.args(node.args)})"
+
+    def _c_call(self, node: ast.Call) -> str:
+        return f"{self.name(node.name)}({self.args(node.args)})"
+
+    def _c_construct(self, node: ast.Construct) -> str:
+        return f"{self.type_spec(node.type)}({self.args(node.args)})"
 
     def object(self, node: ast.Expr) -> str:
         """The left of `.`, `[]`, `++`: a literal needs parentheses (`(1.0).xxx`)."""
@@ -282,3 +301,15 @@ class CPrinter:
 
     def args(self, args: list[ast.Expr]) -> str:
         return ", ".join(self.expr(a, ASSIGN) for a in args)
+
+
+# C's form of each expression type: CPrinter's own functions (a subclass overrides `_expr`
+# for its language's rules and falls back to these).
+_C_FORMS = {ast.Identifier: CPrinter._c_identifier, ast.Convert: CPrinter._c_convert,
+            ast.Literal: CPrinter._c_literal, ast.Binary: CPrinter._c_binary,
+            ast.Assign: CPrinter._c_assign, ast.Conditional: CPrinter._c_conditional,
+            ast.Comma: CPrinter._c_comma, ast.Unary: CPrinter._c_unary,
+            ast.Cast: CPrinter._c_cast, ast.Postfix: CPrinter._c_postfix,
+            ast.Member: CPrinter._c_member, ast.Index: CPrinter._c_index,
+            ast.MethodCall: CPrinter._c_method_call, ast.Call: CPrinter._c_call,
+            ast.Construct: CPrinter._c_construct}

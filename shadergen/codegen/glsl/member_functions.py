@@ -65,6 +65,9 @@ class MemberFunctions(GlslPrinter):
     def member_expr(self, node: ast.Expr) -> str | None:
         """A field or `this` read inside a member function, or a member function call;
         None for anything else."""
+        kind = type(node)
+        if kind is not ast.Identifier and kind is not ast.Call and kind is not ast.MethodCall:
+            return None
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         if isinstance(node, ast.Identifier) and isinstance(symbol, Symbol):
             if symbol.kind == "field":
