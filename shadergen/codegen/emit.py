@@ -16,7 +16,7 @@ from typing import Any
 
 import jinja2
 
-from shadergen.codegen.hlsl.line_printer import resolve_generated
+from shadergen.codegen.hlsl.line_printer import GENERATED_MARKER, resolve_generated
 from shadergen.util.resources import data_dir
 
 
@@ -72,7 +72,10 @@ def render(template: str, context: dict[str, Any], generated_name: str,
                             f"syntax error: {error.message}") from None
     except jinja2.TemplateError as error:
         raise TemplateError(f"template '{template}' failed: {error}") from None
-    return resolve_generated(_folded(text), generated_name)
+    text = _folded(text)
+    if GENERATED_MARKER not in text:  # only the surface printer's chunks have markers
+        return text
+    return resolve_generated(text, generated_name)
 
 
 _TRAILING_BLANKS = re.compile(r"[ \t]+\n")

@@ -205,6 +205,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
+        self._type_names: dict[str, str] = {}  # a TypeSpec without arguments -> its GLSL
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
@@ -219,10 +220,17 @@ class PlainGlslPrinter(MemberFunctions):
         return self.renames.get(name) or GlslPrinter.name(name)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
+        """The GLSL type; one without template arguments is spelled once per name (its
+        spelling depends on the name and the program's typedefs only)."""
+        if not node.args and node.name in self._type_names:
+            return self._type_names[node.name]
         aliased, dims = self._aliased(node)
         if dims:  # GLSL spells array dimensions after the name, not in the type
             raise GlslError(f"the array typedef '{node.name}' outside a declaration", node)
-        return super().type_spec(aliased)
+        text = super().type_spec(aliased)
+        if not node.args:
+            self._type_names[node.name] = text
+        return text
 
     def _aliased(self, node: ast.TypeSpec) -> tuple[ast.TypeSpec, list[ast.Expr | None]]:
         """The type a typedef name stands for, and the array dimensions its typedefs add
