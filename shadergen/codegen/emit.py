@@ -52,11 +52,14 @@ class _Environment(jinja2.Environment):
 @functools.lru_cache(maxsize=8)
 def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
                 ) -> jinja2.Environment:
-    """One Jinja environment per template search path and backend (its `filters`)."""
+    """One Jinja environment per template search path and backend (its `filters`).
+    shadergen's own templates are compiled once per process, unchecked after (they are
+    part of the installed program); with a user's folders every use checks whether a
+    template changed on disk, as Jinja does by default."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
     env = _Environment(loader=loader, undefined=jinja2.StrictUndefined,
                        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                       autoescape=False)
+                       autoescape=False, auto_reload=bool(template_dirs))
     env.filters.update(dict(filters))
     return env
 
@@ -79,6 +82,7 @@ def render(template: str, context: dict[str, Any], generated_name: str,
 
 
 _TRAILING_BLANKS = re.compile(r"[ \t]+\n")
+_BLANK_RUN = re.compile(r"\n\n\n+")  # a literal prefix: the engine searches for it quickly
 
 
 def _folded(text: str) -> str:
@@ -87,6 +91,6 @@ def _folded(text: str) -> str:
     of the program was a third of a small program's render."""
     if " \n" in text or "\t\n" in text:
         text = _TRAILING_BLANKS.sub("\n", text)
-    while "\n\n\n" in text:  # a run of n >= 3 newlines shrinks to 2 (never below)
-        text = text.replace("\n\n\n", "\n\n")
+    if "\n\n\n" in text:
+        text = _BLANK_RUN.sub("\n\n", text)
     return text.strip("\n") + "\n"
