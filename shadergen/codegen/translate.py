@@ -506,8 +506,9 @@ class _Interface:
         self.split_offset = 0  # the element of a split array field being declared
         self.extensions: set[str] = set()
         self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
-        self.fields: dict[T.StructType, list[tuple[str, T.Type, str | None, list[str],
-                                                   ast.Node]]] = {}
+        # id(struct type) -> (the type, its fields as `_fields` gives them)
+        self.fields: dict[int, tuple[T.StructType, list[tuple[str, T.Type, str | None,
+                                                             list[str], ast.Node]]]] = {}
 
     def build(self) -> dict[str, Any]:
         entry = self.program.entry
@@ -700,10 +701,10 @@ class _Interface:
                                                                      list[str], ast.Node]]:
         """(name, type, semantic, modifiers, declarator) of each field of `t`, worked out
         once per struct (the distance layout, inputs and outputs each ask)."""
-        found = self.fields.get(t)
-        if found is None:
-            found = self.fields[t] = self._declared_fields(t, node)
-        return found
+        found = self.fields.get(id(t))  # by identity: hashing a struct type hashes its fields
+        if found is None or found[0] is not t:
+            found = self.fields[id(t)] = (t, self._declared_fields(t, node))
+        return found[1]
 
     def _declared_fields(self, t: T.StructType, node: ast.Node
                          ) -> list[tuple[str, T.Type, str | None, list[str], ast.Node]]:
