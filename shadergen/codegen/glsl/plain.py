@@ -35,7 +35,7 @@ from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
-from shadergen.frontend.comments import Comment, leading, trailing
+from shadergen.frontend.comments import Comment, comments_of, leading, trailing
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
@@ -205,6 +205,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.resources = resources
         self.renames = renames
         self.typedefs = dict(typedefs or {})
+        self._type_names: dict[str, str] = {}  # a TypeSpec without arguments -> its GLSL
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
@@ -219,10 +220,17 @@ class PlainGlslPrinter(MemberFunctions):
         return self.renames.get(name) or GlslPrinter.name(name)
 
     def type_spec(self, node: ast.TypeSpec) -> str:
+        """The GLSL type; one without template arguments is spelled once per name (its
+        spelling depends on the name and the program's typedefs only)."""
+        if not node.args and node.name in self._type_names:
+            return self._type_names[node.name]
         aliased, dims = self._aliased(node)
         if dims:  # GLSL spells array dimensions after the name, not in the type
             raise GlslError(f"the array typedef '{node.name}' outside a declaration", node)
-        return super().type_spec(aliased)
+        text = super().type_spec(aliased)
+        if not node.args:
+            self._type_names[node.name] = text
+        return text
 
     def _aliased(self, node: ast.TypeSpec) -> tuple[ast.TypeSpec, list[ast.Expr | None]]:
         """The type a typedef name stands for, and the array dimensions its typedefs add
@@ -241,11 +249,10 @@ class PlainGlslPrinter(MemberFunctions):
     def _member(self, node: ast.Identifier) -> CBufferMember | None:
         """cbuffer members, and the globals D3D keeps in `$Globals` (only those are in
         `members` under a global's name)."""
-        found = super()._member(node)
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
-        if found is None and isinstance(symbol, Symbol) and symbol.kind == "global":
+        if isinstance(symbol, Symbol) and symbol.kind in ("uniform", "global"):
             return self.members.get(symbol.name)
-        return found
+        return None
 
     # ------------------------------------------------------------ declarations
 
@@ -264,8 +271,11 @@ class PlainGlslPrinter(MemberFunctions):
         comment is printed once, by the outermost node that has it."""
         span = node.span
         begin = span.begin if span is not None and self.keep_comments else None
-        if begin is None:
+        if begin is None or begin.macro is not None:
             return produce()
+        found = comments_of(begin.file)
+        if begin.line - 1 not in found.own and begin.line not in found.trailing:
+            return produce()  # no comment directly above it, none after its first line
         pad = self.indent * depth
         head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
                 for text in comment.lines]
