@@ -16,7 +16,7 @@ from typing import Any
 
 import jinja2
 
-from shadergen.codegen.hlsl.line_printer import resolve_generated
+from shadergen.codegen.hlsl.line_printer import GENERATED_MARKER, resolve_generated
 from shadergen.util.resources import data_dir
 
 
@@ -52,11 +52,14 @@ class _Environment(jinja2.Environment):
 @functools.lru_cache(maxsize=8)
 def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
                 ) -> jinja2.Environment:
-    """One Jinja environment per template search path and backend (its `filters`)."""
+    """One Jinja environment per template search path and backend (its `filters`).
+    shadergen's own templates are compiled once per process, unchecked after (they are
+    part of the installed program); with a user's folders every use checks whether a
+    template changed on disk, as Jinja does by default."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
     env = _Environment(loader=loader, undefined=jinja2.StrictUndefined,
                        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                       autoescape=False)
+                       autoescape=False, auto_reload=bool(template_dirs))
     env.filters.update(dict(filters))
     return env
 
@@ -72,10 +75,14 @@ def render(template: str, context: dict[str, Any], generated_name: str,
                             f"syntax error: {error.message}") from None
     except jinja2.TemplateError as error:
         raise TemplateError(f"template '{template}' failed: {error}") from None
-    return resolve_generated(_folded(text), generated_name)
+    text = _folded(text)
+    if GENERATED_MARKER not in text:  # only the surface printer's chunks have markers
+        return text
+    return resolve_generated(text, generated_name)
 
 
 _TRAILING_BLANKS = re.compile(r"[ \t]+\n")
+_BLANK_RUN = re.compile(r"\n\n\n+")  # a literal prefix: the engine searches for it quickly
 
 
 def _folded(text: str) -> str:
@@ -84,6 +91,6 @@ def _folded(text: str) -> str:
     of the program was a third of a small program's render."""
     if " \n" in text or "\t\n" in text:
         text = _TRAILING_BLANKS.sub("\n", text)
-    while "\n\n\n" in text:  # a run of n >= 3 newlines shrinks to 2 (never below)
-        text = text.replace("\n\n\n", "\n\n")
+    if "\n\n\n" in text:
+        text = _BLANK_RUN.sub("\n\n", text)
     return text.strip("\n") + "\n"
