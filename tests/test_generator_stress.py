@@ -49,7 +49,7 @@ def test_mutated_surfaces_compile_in_every_variant(tmp_path):
     passes = list(discover_passes().values())
     shaders: list[tuple[Path, str]] = []
     accepted = 0
-    for number in range(24):
+    for number in range(32):  # 24 accepted only 9 once struct_methods joined the sources
         path = tmp_path / f"mutant{number}.surf.hlsl"
         path.write_text(_mutant(rng, rng.choice(sources)))
         try:
