@@ -22,6 +22,7 @@ from __future__ import annotations
 import re
 import re._constants as sre
 import re._parser
+import sys
 from typing import Any
 
 # Whitespace and comments before a token; possessive, so that a failed token match cannot
@@ -32,6 +33,7 @@ _ONLY_SKIP = re.compile(_SKIP + r"\Z")
 _IDENTIFIER = "IDENTIFIER"
 _TYPE_NAME = "TYPE_NAME"
 _DOT = "DOT"
+_END = sys.intern("$END")
 
 
 class LexFailure(Exception):
@@ -149,7 +151,7 @@ class FastLexer:
         ordered = _lark_order(list(conf.terminals))
         # Keywords are string terminals the IDENTIFIER pattern also matches: Lark lexes them
         # as IDENTIFIER and retypes them when the parser state accepts the keyword.
-        self._keywords = {t.pattern.value: t.name for t in ordered
+        self._keywords = {t.pattern.value: sys.intern(t.name) for t in ordered
                           if t.pattern.type == "str" and t.priority == identifier.priority
                           and identifier_re.fullmatch(t.pattern.value)}
         keyword_names = set(self._keywords.values())
@@ -159,7 +161,7 @@ class FastLexer:
             f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in _frequent_first(scanned)) + ")")
         self._kinds: list[str | None] = [None] * (self._master.groups + 1)
         for name, index in self._master.groupindex.items():
-            self._kinds[index] = name
+            self._kinds[index] = sys.intern(name)  # as the parse table's keys are
         self.lalr = parser.parser.parser
         self._states = self.lalr._parse_table.states
         # Each state's actions by state number (a list index is cheaper than a dict lookup).
@@ -270,10 +272,10 @@ class FastLexer:
             if pos >= end:
                 break
         if cython:
-            final = make("$END", "", pos)
+            final = make(_END, "", pos)
             final.end_pos = pos
         else:
-            final = make("$END", "", pos, None, None, None, None, pos)
+            final = make(_END, "", pos, None, None, None, None, pos)
         return feed(final, True)
 
     def _rescan(self, text: str, start: int, state: Any) -> tuple[str, int]:
@@ -281,4 +283,4 @@ class FastLexer:
         match = self._state_scanner(state).match(text, start)
         if match is None or match.lastgroup in self._ignore or match.lastgroup == _IDENTIFIER:
             raise LexFailure(start)
-        return match.lastgroup, match.end()
+        return sys.intern(match.lastgroup), match.end()

@@ -13,6 +13,7 @@ Both the fast lexer's parse and Lark's own (the diagnostic path) use the result.
 from __future__ import annotations
 
 import functools
+import sys
 from collections.abc import Callable
 from operator import itemgetter
 from typing import Any
@@ -67,7 +68,7 @@ class LightRule:
     def __init__(self, rule: Any) -> None:
         # A plain str: Lark's name is a `Token`, whose Python `__eq__` every goto lookup
         # of the parse table would call.
-        self.origin = _Origin(str(rule.origin.name))
+        self.origin = _Origin(sys.intern(str(rule.origin.name)))
         self.expansion = rule.expansion
         self.alias = rule.alias
         self.options = rule.options
@@ -186,10 +187,15 @@ def _compiled(lines: list[str], build: Any, name: str) -> _Callback:
 def install(callbacks: dict, parse_table: Any) -> None:
     """Flatten every callback and point the table's reduce actions at light rules.
 
-    Idempotent: a table already pointing at light rules is left as it is.
+    The table's symbol names are interned, as the lexer's token types and the light rules'
+    names are: every action and goto lookup then finds its key by identity, with no string
+    comparison.  Idempotent: a table already pointing at light rules is left as it is.
     """
     light: dict[Any, LightRule] = {}
     for state in parse_table.states.values():
+        actions = list(state.items())
+        state.clear()
+        state.update((sys.intern(str(symbol)), action) for symbol, action in actions)
         for terminal, (action, argument) in state.items():
             if action is not Reduce or isinstance(argument, LightRule):
                 continue
