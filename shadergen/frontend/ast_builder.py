@@ -7,6 +7,7 @@ keeps.  Binary operator chains arrive flat and are grouped here by C precedence.
 
 from __future__ import annotations
 
+from operator import itemgetter
 from typing import Any, ClassVar
 
 from lark import Token as _LarkToken
@@ -84,6 +85,11 @@ def _last_end(items: Any) -> int | None:
 
 def _token_span(token: Any) -> Span:
     return Span(AstBuilder.source_map, token.start_pos, token.end_pos)
+
+
+def _token_bounds(children: list) -> Span:
+    """The span of a rule that starts and ends with a token (a `!rule` in brackets)."""
+    return Span(AstBuilder.source_map, children[0].start_pos, children[-1].end_pos)
 
 
 def _is_empty(children: list) -> bool:
@@ -216,8 +222,12 @@ class AstBuilder(Transformer):
 
     def _var_decl(self, children):
         attributes, (*modifiers, type_spec, declarators) = _leading_attributes(children)
+        # From the first attribute or the type (modifiers carry no position) to the last
+        # declarator, as `_span` finds them.
+        first = attributes[0] if attributes else type_spec
         return ast.VarDecl(modifiers, type_spec, declarators, attributes,
-                           span=self._span(children))
+                           span=Span(AstBuilder.source_map, first.span.start,
+                                     declarators[-1].span.end))
 
     global_decl = member_decl = _var_decl
 
@@ -229,8 +239,9 @@ class AstBuilder(Transformer):
                                     qualifiers, block, span=self._span(children))
         return ast.VarDecl(modifiers, type_spec, body, attributes, span=self._span(children))
 
-    def member_body(self, children):
-        return children[0]
+    # Rules that pass their children on as they are, or one of them: C callables, so the
+    # parser makes no Python call for them.
+    member_body = staticmethod(itemgetter(0))
 
     def method_body(self, children):
         return _Method(children)
@@ -239,8 +250,7 @@ class AstBuilder(Transformer):
         decl = self._var_decl(children)
         return ast.DeclStmt(decl, span=decl.span)
 
-    def declarator_list(self, children):
-        return children
+    declarator_list = staticmethod(list)
 
     def declarator(self, children):
         name = children[0]
@@ -271,25 +281,25 @@ class AstBuilder(Transformer):
         return _Dim(children[0], children[0] and children[0].span)
 
     def semantic(self, children):
-        return ast.Semantic(str(children[0]), span=self._span(children))
+        token = children[0]
+        return ast.Semantic(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+                                                   token.end_pos))
 
     def register(self, children):
-        return ast.Register([str(t) for t in children], span=self._span(children))
+        return ast.Register([t.value for t in children], span=_token_bounds(children))
 
     def packoffset(self, children):
         register, component = children
         return ast.PackOffset(str(register), str(component) if component else None,
                               span=self._span(children))
 
-    def annotations(self, children):
-        return children
+    annotations = staticmethod(list)
 
     def annotation(self, children):
         type_spec, name, _, value = children
         return ast.Annotation(type_spec, str(name), value, span=self._span(children))
 
-    def initializer(self, children):
-        return children[-1]
+    initializer = staticmethod(itemgetter(-1))
 
     def init_list(self, children):
         items = [] if _is_empty(children) else children
@@ -371,7 +381,7 @@ class AstBuilder(Transformer):
     def block(self, children):
         stmts = [ast.DeclStmt(s, span=s.span) if isinstance(s, ast.VarDecl) else s
                  for s in _flatten(_strip(children))]
-        return ast.Block(stmts, span=self._span(children))
+        return ast.Block(stmts, span=_token_bounds(children))
 
     def expr_stmt(self, children):
         expr = children[0]
@@ -433,7 +443,7 @@ class AstBuilder(Transformer):
         return ast.Continue(span=self._span(children))
 
     def return_stmt(self, children):
-        return ast.Return(_strip(children)[0], span=self._span(children))
+        return ast.Return(children[1], span=_token_bounds(children))
 
     def discard_stmt(self, children):
         return ast.Discard(span=self._span(children))
@@ -487,7 +497,10 @@ class AstBuilder(Transformer):
 
     def index(self, children):
         obj, index = children
-        return ast.Index(obj, index, span=self._span(children))
+        if obj.span is None or index.span is None:
+            return ast.Index(obj, index, span=self._span(children))
+        return ast.Index(obj, index, span=Span(AstBuilder.source_map, obj.span.start,
+                                               index.span.end))
 
     def postfix_op(self, children):
         operand, op = children
@@ -495,7 +508,8 @@ class AstBuilder(Transformer):
 
     def call(self, children):
         name, args = children
-        return ast.Call(str(name), args, span=self._span(children))
+        return ast.Call(name.value, args, span=Span(AstBuilder.source_map, name.start_pos,
+                                                    _last_end(children)))
 
     def scoped_call(self, children):
         """`Struct::method(args)`: a static member function, named with its struct."""
@@ -587,9 +601,12 @@ def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
     return ast.Binary(op.value, left, right, span=span)
 
 
+_NOT_UNARY = (ast.Binary, ast.Conditional, ast.Assign, ast.Comma)
+
+
 def _is_unary_level(expr: ast.Expr) -> bool:
     """C's grammar only puts a unary expression left of `=`; `a + b = c` is a syntax error."""
-    return not isinstance(expr, ast.Binary | ast.Conditional | ast.Assign | ast.Comma)
+    return not isinstance(expr, _NOT_UNARY)
 
 
 class _Method:
