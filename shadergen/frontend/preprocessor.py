@@ -405,7 +405,8 @@ def _header_name(spec: str) -> tuple[str, bool, str] | None:
 
 
 _UNKNOWN = object()
-_CACHED_TEXTS = 512  # texts whose `_Lines` are kept (a few MB at most)
+_CACHED_TEXTS = 512  # texts whose `_Lines` are kept, each of at most _CACHED_SIZE characters
+_CACHED_SIZE = 1 << 20
 
 
 class _Lines:
@@ -467,9 +468,11 @@ def _lines_of(text: str) -> _Lines:
     """The text's `_Lines`, from a per-process cache keyed by the text itself."""
     found = _LINES.get(text)
     if found is None:
-        if len(_LINES) >= _CACHED_TEXTS:
-            del _LINES[next(iter(_LINES))]
-        found = _LINES[text] = _Lines(text)
+        found = _Lines(text)
+        if len(text) <= _CACHED_SIZE:
+            if len(_LINES) >= _CACHED_TEXTS:
+                del _LINES[next(iter(_LINES))]
+            _LINES[text] = found
     return found
 
 

@@ -68,7 +68,8 @@ class _Scanned:
 
 
 _SCANNED: dict[str, _Scanned | None] = {}
-_CACHED_TEXTS = 64
+_CACHED_TEXTS = 64  # each of at most _CACHED_SIZE characters
+_CACHED_SIZE = 1 << 20
 
 
 def _scanned(text: str) -> _Scanned | None:
@@ -86,9 +87,10 @@ def _scanned(text: str) -> _Scanned | None:
             by_name.setdefault(function.name, []).append(function)
         found = _Scanned(functions, by_name,
                          [*file_scope, *(f.name for f in functions if f.hull)])
-    if len(_SCANNED) >= _CACHED_TEXTS:
-        del _SCANNED[next(iter(_SCANNED))]
-    _SCANNED[text] = found
+    if len(text) <= _CACHED_SIZE:
+        if len(_SCANNED) >= _CACHED_TEXTS:
+            del _SCANNED[next(iter(_SCANNED))]
+        _SCANNED[text] = found
     return found
 
 

@@ -42,10 +42,12 @@ class SourceFile:
         key = (str(path), data)
         found = _READ.get(key)
         if found is None:
-            if len(_READ) >= _READ_LIMIT:
-                del _READ[next(iter(_READ))]
             text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
-            found = _READ[key] = cls(str(path), text.decode("utf-8", errors="replace"))
+            found = cls(str(path), text.decode("utf-8", errors="replace"))
+            if len(data) <= _READ_SIZE:
+                if len(_READ) >= _READ_LIMIT:
+                    del _READ[next(iter(_READ))]
+                _READ[key] = found
         return found
 
     def line_text(self, line: int) -> str:
@@ -79,7 +81,8 @@ class SourceFile:
 
 
 _READ: dict[tuple[str, bytes], SourceFile] = {}
-_READ_LIMIT = 512  # files kept (a few MB at most)
+_READ_LIMIT = 512  # files kept, each of at most _READ_SIZE bytes
+_READ_SIZE = 1 << 20
 
 
 @dataclass(frozen=True, slots=True)
