@@ -40,22 +40,45 @@ _KEPT_TOKEN_TYPES = frozenset({"IDENTIFIER", "TYPE_NAME"})
 
 def _edge_offset(items: Any, last: bool) -> int | None:
     """Start of the first (or end of the last) positioned item, looking into nested lists."""
-    ordered = reversed(items) if last else items
-    for item in ordered:
-        if isinstance(item, ast.Node):  # the common case first
-            span = item.span
-            if span is not None:
-                return span.end if last else span.start
+    return _first_start(items) if not last else _last_end(items)
+
+
+def _first_start(items: Any) -> int | None:
+    """Start of the first positioned item: a token, a node with a span, or a part on its
+    way into a node; None, names and modifiers (plain strings) are skipped."""
+    for item in items:
+        kind = type(item)
+        if kind is _CythonToken or kind is _LarkToken:
+            return item.start_pos
+        if item is None or kind is str:
             continue
-        if isinstance(item, Token):
-            return item.end_pos if last else item.start_pos
-        span = getattr(item, "span", None)
-        if span is not None:
-            return span.end if last else span.start
-        if isinstance(item, list | tuple):
-            found = _edge_offset(item, last)
+        if kind is list or kind is tuple:
+            found = _first_start(item)
             if found is not None:
                 return found
+            continue
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.start
+    return None
+
+
+def _last_end(items: Any) -> int | None:
+    """End of the last positioned item (see `_first_start`)."""
+    for item in reversed(items):
+        kind = type(item)
+        if kind is _CythonToken or kind is _LarkToken:
+            return item.end_pos
+        if item is None or kind is str:
+            continue
+        if kind is list or kind is tuple:
+            found = _last_end(item)
+            if found is not None:
+                return found
+            continue
+        span = getattr(item, "span", None)
+        if span is not None:
+            return span.end
     return None
 
 
@@ -84,23 +107,10 @@ class AstBuilder(Transformer):
     source_map: ClassVar[SourceMap | None] = None
 
     def _span(self, children: list) -> Span | None:
-        if children:  # the common cases inline: a token or a positioned node at each end
-            first, last = children[0], children[-1]
-            start = end = None
-            if type(first) is _CythonToken or type(first) is _LarkToken:
-                start = first.start_pos
-            elif isinstance(first, ast.Node) and first.span is not None:
-                start = first.span.start
-            if type(last) is _CythonToken or type(last) is _LarkToken:
-                end = last.end_pos
-            elif isinstance(last, ast.Node) and last.span is not None:
-                end = last.span.end
-            if start is not None and end is not None:
-                return Span(AstBuilder.source_map, start, end)
-        start = _edge_offset(children, last=False)
+        start = _first_start(children)
         if start is None:
             return None
-        end = _edge_offset(children, last=True)
+        end = _last_end(children)
         return Span(AstBuilder.source_map, start, end if end is not None else start)
 
     # ------------------------------------------------------------ translation unit
@@ -226,12 +236,19 @@ class AstBuilder(Transformer):
         return _Method(children)
 
     def local_decl(self, children):
-        return ast.DeclStmt(self._var_decl(children), span=self._span(children))
+        decl = self._var_decl(children)
+        return ast.DeclStmt(decl, span=decl.span)
 
     def declarator_list(self, children):
         return children
 
     def declarator(self, children):
+        name = children[0]
+        span = Span(AstBuilder.source_map, name.start_pos, _last_end(children))
+        if len(children) == 4:  # `x`, `x = 1`, `x < ... >`: no sizes, no `: ...`
+            state = children[1]
+            return ast.Declarator(name.value, [], [], children[2], children[3],
+                                  state.entries if state is not None else None, span=span)
         middle = children[1:-2]
         state = None
         for index, item in enumerate(middle):
@@ -240,8 +257,8 @@ class AstBuilder(Transformer):
                 middle = middle[:index] + middle[index + 1:]
                 break
         dims, qualifiers = _dims_and_qualifiers(middle)
-        return ast.Declarator(str(children[0]), dims, qualifiers, children[-2], children[-1],
-                              state, span=self._span(children))
+        return ast.Declarator(name.value, dims, qualifiers, children[-2], children[-1],
+                              state, span=span)
 
     def sampler_state(self, children):
         return _SamplerState([c for c in children if isinstance(c, ast.SamplerStateEntry)])
@@ -286,7 +303,8 @@ class AstBuilder(Transformer):
     def type_spec(self, children):
         if len(children) == 1:
             token = children[0]
-            return ast.TypeSpec(str(token), span=_token_span(token))
+            return ast.TypeSpec(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+                                                       token.end_pos))
         name, *args = children
         modifiers = [a[0] for a in args]
         return ast.TypeSpec(str(name), [a[1] for a in args], modifiers if any(modifiers) else [],
@@ -356,7 +374,8 @@ class AstBuilder(Transformer):
         return ast.Block(stmts, span=self._span(children))
 
     def expr_stmt(self, children):
-        return ast.ExprStmt(children[0], span=self._span(children))
+        expr = children[0]
+        return ast.ExprStmt(expr, span=expr.span)
 
     def empty_stmt(self, children):
         return ast.EmptyStmt(span=self._span(children))
@@ -433,6 +452,8 @@ class AstBuilder(Transformer):
         Binary operators are left-associative; `?:` and assignments are
         right-associative and bind loosest, as in C.
         """
+        if len(children) == 3:  # one operator (most chains: `x = y`, `a * b`)
+            return _combine(children[1], children[0], children[2])
         operands = [children[0]]
         pending: list[tuple[int, Any]] = []
         for index in range(1, len(children), 2):
@@ -458,7 +479,7 @@ class AstBuilder(Transformer):
     def member(self, children):
         obj, name = children
         span = Span(AstBuilder.source_map, obj.span.start, name.end_pos) if obj.span else None
-        return ast.Member(obj, str(name), span=span)
+        return ast.Member(obj, name.value, span=span)
 
     def method_call(self, children):
         obj, name, args = children
@@ -490,21 +511,24 @@ class AstBuilder(Transformer):
 
     def name(self, children):
         token = children[0]
-        return ast.Identifier(str(token), span=_token_span(token))
+        return ast.Identifier(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+                                                     token.end_pos))
 
     def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
         def build(self, children):
             token = children[0]
-            return ast.Literal(kind, str(token), span=_token_span(token))
+            return ast.Literal(kind, token.value, span=Span(AstBuilder.source_map,
+                                                            token.start_pos, token.end_pos))
         return build
 
     def int_literal(self, children):
         token = children[0]
-        text = str(token)
+        text = token.value
         if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
             digits = text[2:].rstrip("uUlL")
             text = hex(int(digits, 2)) + text[2 + len(digits):]
-        return ast.Literal("int", text, span=_token_span(token))
+        return ast.Literal("int", text, span=Span(AstBuilder.source_map, token.start_pos,
+                                                  token.end_pos))
 
     float_literal = _literal("float")
     bool_literal = _literal("bool")
@@ -546,7 +570,13 @@ def _reduce(operands: list[ast.Expr], op: Any) -> None:
 
 
 def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
-    span = left.span.join(right.span) if left.span else right.span
+    span = left.span
+    if span is None:
+        span = right.span
+    elif right.span is not None:
+        other = right.span
+        span = Span(span.source_map or other.source_map, min(span.start, other.start),
+                    max(span.end, other.end))
     if isinstance(op, _Ternary):
         return ast.Conditional(left, op.then, right, span=span)
     if op.type in ("ASSIGN_OP", "EQUAL"):
@@ -601,6 +631,8 @@ class _SamplerState:
 
 def _leading_attributes(children: list) -> tuple[list[ast.Attribute], list]:
     """Split a declaration's leading attributes from the rest of its children."""
+    if not children or not isinstance(children[0], ast.Attribute):
+        return [], children
     index = 0
     while index < len(children) and isinstance(children[index], ast.Attribute):
         index += 1

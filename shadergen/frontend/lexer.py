@@ -20,11 +20,14 @@ lexer for the exact diagnostic.
 from __future__ import annotations
 
 import re
+import re._constants as sre
+import re._parser
 from typing import Any
 
 # Whitespace and comments before a token; possessive, so that a failed token match cannot
-# give back part of a comment and read its `/` as an operator.
-_SKIP = r"(?:[ \t\f\r\n]+|//[^\n]*|/\*[\s\S]*?\*/)*+"
+# give back part of a comment and read its `/` as an operator.  Blanks first: most gaps
+# between tokens are blanks only.
+_SKIP = r"[ \t\f\r\n]*+(?:(?://[^\n]*|/\*[\s\S]*?\*/)[ \t\f\r\n]*+)*+"
 _ONLY_SKIP = re.compile(_SKIP + r"\Z")
 _IDENTIFIER = "IDENTIFIER"
 _TYPE_NAME = "TYPE_NAME"
@@ -41,6 +44,94 @@ def _lark_order(terminals: list) -> list:
                                             -len(t.pattern.value), t.name))
 
 
+# The most common tokens, which the master pattern tries first where that cannot change
+# which terminal matches (`_frequent_first`): the regex engine tries the alternatives of
+# the pattern one by one, and Lark's order puts the operators and numbers first.
+_FREQUENT = ("IDENTIFIER", "LPAR", "RPAR", "COMMA", "SEMICOLON", "DOT", "LSQB", "RSQB",
+             "LBRACE", "RBRACE")
+_CATEGORIES = {sre.CATEGORY_DIGIT: r"\d", sre.CATEGORY_NOT_DIGIT: r"\D",
+               sre.CATEGORY_SPACE: r"\s", sre.CATEGORY_NOT_SPACE: r"\S",
+               sre.CATEGORY_WORD: r"\w", sre.CATEGORY_NOT_WORD: r"\W"}
+_REPEATS = (sre.MAX_REPEAT, sre.MIN_REPEAT, sre.POSSESSIVE_REPEAT)
+
+
+def _first_items(items: list) -> list | None:
+    """The character-set items (as the regex parser writes them) that the first character
+    of a match of the parsed pattern `items` comes from; None where that is not worked out
+    here (a pattern that can match the empty string, a negated set, flags, lookarounds)."""
+    if not items:
+        return None
+    op, arg = items[0]
+    if op is sre.LITERAL:
+        return [(sre.LITERAL, arg)]
+    if op is sre.IN:
+        return None if arg[0][0] is sre.NEGATE else list(arg)
+    if op is sre.SUBPATTERN:
+        _group, add_flags, del_flags, pattern = arg
+        return None if add_flags or del_flags else _first_items(list(pattern))
+    if op is sre.BRANCH:
+        found: list = []
+        for branch in arg[1]:
+            first = _first_items(list(branch))
+            if first is None:
+                return None
+            found += first
+        return found
+    if op in _REPEATS and arg[0] >= 1:
+        return _first_items(list(arg[2]))
+    return None
+
+
+def _first_class(regexp: str) -> re.Pattern | None:
+    """A one-character pattern for the characters a match of `regexp` can start with."""
+    items = _first_items(list(re._parser.parse(regexp)))
+    parts: list[str] = []
+    for op, arg in items or ():
+        if op is sre.LITERAL:
+            parts.append(re.escape(chr(arg)))
+        elif op is sre.RANGE:
+            parts.append(f"{re.escape(chr(arg[0]))}-{re.escape(chr(arg[1]))}")
+        elif op is sre.CATEGORY and arg in _CATEGORIES:
+            parts.append(_CATEGORIES[arg])
+        else:
+            return None
+    return re.compile(f"[{''.join(parts)}]") if parts else None
+
+
+def _first_chars(regexp: str) -> set[str] | None:
+    """The characters a match of `regexp` can start with, where they are a short list."""
+    items = _first_items(list(re._parser.parse(regexp)))
+    chars: set[str] = set()
+    for op, arg in items or ():
+        if op is sre.LITERAL:
+            chars.add(chr(arg))
+        elif op is sre.RANGE and arg[1] - arg[0] < 256:
+            chars.update(chr(code) for code in range(arg[0], arg[1] + 1))
+        else:
+            return None
+    return chars or None
+
+
+def _frequent_first(ordered: list) -> list:
+    """`ordered` (Lark's order) with the `_FREQUENT` terminals moved to the front, each only
+    if no terminal before it in Lark's order can match a text starting with a character it
+    can start with: then no text matches both, and the first match is the same terminal."""
+    position = {t.name: index for index, t in enumerate(ordered)}
+    moved = []
+    for name in _FREQUENT:
+        if name not in position:
+            continue
+        terminal = ordered[position[name]]
+        chars = _first_chars(terminal.pattern.to_regexp())
+        if chars is None:
+            continue
+        before = [_first_class(t.pattern.to_regexp()) for t in ordered[:position[name]]]
+        if all(other is not None and not any(other.match(c) for c in chars)
+               for other in before):
+            moved.append(terminal)
+    return moved + [t for t in ordered if t not in moved]
+
+
 class FastLexer:
     """Scans preprocessed text and drives one LALR parse with the tokens.
 
@@ -48,7 +139,9 @@ class FastLexer:
     table); `parse` is then called once per file.
     """
 
-    def __init__(self, parser: Any, token_class: Any, cython: bool) -> None:
+    def __init__(self, parser: Any, token_class: Any, cython: bool,
+                 known_types: frozenset[str] = frozenset()) -> None:
+        """`known_types`: the names that are types before any declaration (built-ins)."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -63,12 +156,16 @@ class FastLexer:
         self._ordered = [t for t in ordered if t.name not in keyword_names]
         scanned = [t for t in self._ordered if t.name not in self._ignore]
         self._master = re.compile(_SKIP + "(?:" + "|".join(
-            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in scanned) + ")")
+            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in _frequent_first(scanned)) + ")")
         self._kinds: list[str | None] = [None] * (self._master.groups + 1)
         for name, index in self._master.groupindex.items():
             self._kinds[index] = name
         self.lalr = parser.parser.parser
         self._states = self.lalr._parse_table.states
+        # Each state's actions by state number (a list index is cheaper than a dict lookup).
+        self._rows = [self._states[state] for state in range(len(self._states))]
+        self._specials = dict.fromkeys(known_types, _TYPE_NAME)
+        self._specials.update(self._keywords)
         self._state_scanners: dict[Any, re.Pattern] = {}
         self._token = token_class
         self._cython = cython
@@ -108,9 +205,10 @@ class FastLexer:
         return count
 
     def parse(self, text: str, type_names: Any, parser: Any = None) -> Any:
-        """Parse `text`; `type_names` is the reset `TypeNames` (names known, names declared);
-        `parser` is another LALR `_Parser` over the same table (the benchmark's, building no
-        tree), else the grammar's.
+        """Parse `text`; `type_names` is the reset `TypeNames` (the names the text declares as
+        types so far, and where `struct` and `typedef` declare them); `parser` is another
+        LALR `_Parser` over the same table (the benchmark's, building no tree), else the
+        grammar's.
 
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
@@ -119,8 +217,8 @@ class FastLexer:
         parser_state = interactive.parser_state
         feed = parser_state.feed_token
         state_stack = parser_state.state_stack
-        states = self._states
-        keywords = self._keywords
+        rows = self._rows
+        specials = self._specials
         kinds = self._kinds
         names = type_names.names
         declared = type_names._declared
@@ -138,19 +236,28 @@ class FastLexer:
                 raise LexFailure(pos)
             index = match.lastindex
             kind = kinds[index]
-            start = match.start(index)
-            pos = match.end()
-            value = match.group(index)
+            start, pos = match.span(index)
+            value = match[index]
             if kind == _IDENTIFIER:
-                keyword = keywords.get(value)
-                if keyword is not None and keyword in states[state_stack[-1]]:
-                    kind = keyword
-                elif value in names:
+                # One lookup tells keywords and built-in type names from other identifiers.
+                special = specials.get(value)
+                if special is None:
+                    if value in names:
+                        if previous != _DOT:
+                            kind = _TYPE_NAME
+                    elif start in declared:
+                        names.add(value)
+                elif special == _TYPE_NAME:
+                    if previous != _DOT:
+                        kind = _TYPE_NAME
+                elif special in rows[state_stack[-1]]:
+                    kind = special
+                elif value in names:  # a keyword not allowed here, declared as a type name
                     if previous != _DOT:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-            elif kind not in states[state_stack[-1]]:
+            elif kind not in rows[state_stack[-1]]:
                 kind, pos = self._rescan(text, start, state_stack[-1])
                 value = text[start:pos]
             if cython:
