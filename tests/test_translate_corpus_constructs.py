@@ -463,3 +463,25 @@ def test_pixel_outputs_without_semantics_take_the_next_location(tmp_path):
     rows, _ = crosscheck_pixel(path, "main")
     assert len(rows) == 3 and all(r.max_difference <= TOLERANCE for r in rows), rows
     assert "layout(location = 2) out vec4 out_b;" in translate(path, "ps", "main").text
+
+
+def test_a_render_target_past_location_zero_is_read_from_its_draw_buffer(tmp_path):
+    """The pixel harness attaches location i's texture as draw buffer i: a shader writing
+    only SV_Target1 draws the image the same shader draws to SV_Target0 (attachment 0 is
+    then a filler, which GL leaves undefined: read as the target, it made the cross-check
+    above fail after other draws)."""
+    from shadergen.render.core.compute import seeded_resources
+    from shadergen.render.core.plain_draw import draw_pixel
+    from shadergen.render.crosscheck import _driver_vertex
+
+    images = []
+    for target in ("SV_Target0", "SV_Target1"):
+        path = tmp_path / f"{target}.hlsl"
+        path.write_text(f"float4 main(float4 p : SV_Position) : {target} "
+                        "{ return p.xyxy / 8; }\n")
+        translation = translate(path, "ps", "main")
+        images.append(draw_pixel(translation.text, _driver_vertex(translation.bindings),
+                                 translation.bindings,
+                                 seeded_resources(translation.bindings, 1, 16), 8)[target])
+    assert len(np.unique(images[0])) >= 8  # the pixel centres, not a cleared target
+    np.testing.assert_array_equal(images[1], images[0])

@@ -85,13 +85,19 @@ def draw_pixel(ps_source: str, vs_source: str, bindings: Mapping[str, Any],
     try:
         bind_resources(ctx, program, bindings, resources, oracle, keep)
         targets = {}
-        attachments = []
         outputs = sorted(bindings["outputs"], key=lambda o: o["location"])
-        for output in outputs:
-            texture = ctx.texture((size, size), 4, dtype=_kind(output["type"]))
+        by_location = {o["location"]: o for o in outputs}
+        # attachment i is draw buffer i, which location i writes: a location no output
+        # takes gets a texture of its own, unread (GL leaves what lands there undefined)
+        attachments = []
+        for location in range(max(by_location, default=-1) + 1):
+            output = by_location.get(location)
+            texture = ctx.texture((size, size), 4,
+                                  dtype=_kind(output["type"]) if output else "f4")
             keep.append(texture)
-            targets[output["name"]] = texture
             attachments.append(texture)
+            if output is not None:
+                targets[output["name"]] = texture
         depth = ctx.depth_texture((size, size))
         keep.append(depth)
         framebuffer = ctx.framebuffer(color_attachments=attachments, depth_attachment=depth)
