@@ -56,7 +56,7 @@ from shadergen.bench.base import Benchmark, BenchResult, missing_file, save_plot
 from shadergen.bench.device import host, tool_version
 
 DEFAULT_CORPUS = Path("/work/corpus/manifest.json")
-_STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
+STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", "tese": "ds"}
 _RUNNABLE = ("vs", "hs", "ds", "gs", "ps", "cs")
 COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle compiles",
            "ours runs equal", "ours cpu ms", "oracle cpu ms", "oracle/ours cpu",
@@ -127,7 +127,7 @@ def _ours(entry: dict[str, Any], root: Path) -> tuple[dict[str, Any], str | None
     path = root / entry["path"]
     clock = _Clock()
     try:
-        result = translate(path, _STAGES[entry["stage"]], entry["entry"],
+        result = translate(path, STAGES[entry["stage"]], entry["entry"],
                            [root / d for d in entry["include_dirs"]], entry["defines"],
                            validate=False)
     except Exception as error:
@@ -166,7 +166,7 @@ def _batch(entries: list[dict[str, Any]], root: Path) -> dict[str, Any] | None:
         return None
     _compile_bytecode()
     with tempfile.TemporaryDirectory(prefix="shadergen-bench-") as folder:
-        jobs = [{"path": str(root / e["path"]), "stage": _STAGES[e["stage"]],
+        jobs = [{"path": str(root / e["path"]), "stage": STAGES[e["stage"]],
                  "entry": e["entry"], "output": str(Path(folder) / f"{number}.glsl"),
                  "include_dirs": [str(root / d) for d in e["include_dirs"]],
                  "defines": e["defines"]} for number, e in enumerate(entries)]
@@ -202,7 +202,7 @@ def _run_equal(entry: dict[str, Any], root: Path, tolerance: float) -> dict[str,
     from shadergen.render.crosscheck import crosscheck_plain
 
     try:
-        rows, _ = crosscheck_plain(root / entry["path"], _STAGES[entry["stage"]],
+        rows, _ = crosscheck_plain(root / entry["path"], STAGES[entry["stage"]],
                                    entry["entry"], [root / d for d in entry["include_dirs"]],
                                    entry["defines"])
     except Exception as error:
@@ -244,19 +244,25 @@ def _median_ms(values: list[float]) -> float | None:
     return statistics.median(values) * 1000 if values else None
 
 
-def run(args: argparse.Namespace) -> BenchResult:
-    manifest = json.loads(args.corpus.read_text(encoding="utf-8"))
-    root = args.corpus.parent / manifest["root"]
+def sample(corpus: Path, limit: int, seed: int) -> tuple[Path, list[dict[str, Any]], int]:
+    """(the corpus's root, the benchmark's shaders, how many glslang accepts): the first
+    `limit` of each stage in a seeded order, stage by stage."""
+    manifest = json.loads(corpus.read_text(encoding="utf-8"))
     entries = [e for e in manifest["entries"] if e.get("glslang_accepts")
-               and e["stage"] in _STAGES]
-    random.Random(args.seed).shuffle(entries)
+               and e["stage"] in STAGES]
+    random.Random(seed).shuffle(entries)
+    chosen = [e for glslang_stage in STAGES
+              for e in [e for e in entries if e["stage"] == glslang_stage][:limit]]
+    return corpus.parent / manifest["root"], chosen, len(entries)
+
+
+def run(args: argparse.Namespace) -> BenchResult:
+    root, chosen, accepted = sample(args.corpus, args.limit, args.seed)
     worker = _CrosstlWorker()
     shaders: list[dict[str, Any]] = []
     batches: dict[str, dict[str, Any] | None] = {}
-    if entries:  # the grammar and templates loaded before the first timed translation
-        _ours(entries[0], root)
-    chosen = [e for glslang_stage in _STAGES
-              for e in [e for e in entries if e["stage"] == glslang_stage][:args.limit]]
+    if chosen:  # the grammar and templates loaded before the first timed translation
+        _ours(chosen[0], root)
     # each tool timed in a pass of its own over the shaders: a translation timed right
     # after a child process ran would pay for the caches that process evicted
     translated = [_ours(entry, root) for entry in chosen]
@@ -268,7 +274,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     ran: dict[str, int] = {}
     for entry, (ours, glsl), oracle, (text, seconds, error) in zip(
             chosen, translated, oracles, crosstls, strict=True):
-        stage = _STAGES[entry["stage"]]
+        stage = STAGES[entry["stage"]]
         ours = _compiled(ours, glsl, entry["stage"])
         crosstl = {"ok": text is not None and _compiles(text, entry["stage"]),
                    "seconds": seconds, "lines": _lines(text or ""), "error": error}
@@ -278,16 +284,16 @@ def run(args: argparse.Namespace) -> BenchResult:
             row["run"] = _run_equal(entry, root, args.tolerance)
             ran[stage] = ran.get(stage, 0) + 1
         shaders.append(row)
-    for stage in _STAGES.values():
+    for stage in STAGES.values():
         batches[stage] = _batch([s["manifest"] for s in _paired(
             [r for r in shaders if r["stage"] == stage])], root)
     batches["all"] = _batch([s["manifest"] for s in _paired(shaders)], root)
     rows = [_summary(stage, [s for s in shaders if s["stage"] == stage], batches[stage])
-            for stage in _STAGES.values() if any(s["stage"] == stage for s in shaders)]
+            for stage in STAGES.values() if any(s["stage"] == stage for s in shaders)]
     rows.append(_summary("all", shaders, batches["all"]))
     for row in shaders:
         del row["manifest"]
-    notes = [f"corpus: {args.corpus} ({len(entries)} shaders glslang accepts)",
+    notes = [f"corpus: {args.corpus} ({accepted} shaders glslang accepts)",
              "compiles: glslang's GLSL front end accepts the output; runs equal: floats "
              f"within {args.tolerance:g}, integers exactly, against glslang + SPIRV-Cross",
              "cpu ms / wall ms: medians per shader that compiled (cpu: user + system of "
