@@ -256,6 +256,28 @@ def test_integer_remainder_truncates_like_hlsl(tmp_path):
     np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256], expected)
 
 
+def test_arithmetic_on_bools_computes_in_int(tmp_path):
+    """HLSL's usual conversions make `true + true` 2 and `true << true` 2 (GLSL has no
+    arithmetic on bool: it did not compile); numpy is the reference."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program(
+        "bool4 p = In[id.x] > 0.0f; bool q = In[id.x].x > 0.5f;\n"
+        "    IOut[id.x] = (p + p) * 3 - q + (q << (int4)p) + (bool4)(p * q);"))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
+    p = (values > 0).astype(np.int64)
+    q = (values[:, :1] > 0.5).astype(np.int64)
+    expected = (p + p) * 3 - q + (q << p) + ((p * q) != 0)
+    np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256].reshape(64, 4), expected)
+
+
 @dataclass
 class _Run:
     returncode: int

@@ -596,6 +596,8 @@ class _Checker:
         scalar = T.common_scalar(T.scalar_of(left), T.scalar_of(right))
         if e.op in ("&&", "||"):
             scalar = T.BOOL
+        elif scalar == T.BOOL and e.op in _PROMOTING:  # true + true is 2: bools count as ints
+            scalar = T.INT
         elif e.op in ("&", "|", "^", "<<", ">>") and not (
                 _is_integer(left) and _is_integer(right)):
             self.error(f"operator '{e.op}' needs integer operands, not '{left}' and "
@@ -990,6 +992,10 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
     if op in ("<<", ">>") and 0 <= b < 64:
         return a << b if op == "<<" else a >> b
     return None
+
+
+# arithmetic and shifts on bools compute in int, as HLSL's usual conversions say
+_PROMOTING = frozenset({"+", "-", "*", "/", "%", "<<", ">>"})
 
 
 def _is_integer(t: T.Type) -> bool:
