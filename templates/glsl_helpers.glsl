@@ -30,6 +30,15 @@ float shadergen_log10(float x) { return log2(x) * 0.30102999566398120; }
 vec2 shadergen_log10(vec2 x) { return log2(x) * 0.30102999566398120; }
 vec3 shadergen_log10(vec3 x) { return log2(x) * 0.30102999566398120; }
 vec4 shadergen_log10(vec4 x) { return log2(x) * 0.30102999566398120; }
+//@ idot
+int shadergen_idot(int a, int b) { return a * b; }
+int shadergen_idot(ivec2 a, ivec2 b) { return a.x * b.x + a.y * b.y; }
+int shadergen_idot(ivec3 a, ivec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+int shadergen_idot(ivec4 a, ivec4 b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
+uint shadergen_idot(uint a, uint b) { return a * b; }
+uint shadergen_idot(uvec2 a, uvec2 b) { return a.x * b.x + a.y * b.y; }
+uint shadergen_idot(uvec3 a, uvec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+uint shadergen_idot(uvec4 a, uvec4 b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
 //@ imod
 int shadergen_imod(int a, int b) { int r = int(uint(abs(a)) % uint(abs(b))); return a < 0 ? -r : r; }
 ivec2 shadergen_imod(ivec2 a, ivec2 b) { return ivec2(shadergen_imod(a.x, b.x), shadergen_imod(a.y, b.y)); }

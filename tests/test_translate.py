@@ -278,6 +278,32 @@ def test_arithmetic_on_bools_computes_in_int(tmp_path):
     np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256].reshape(64, 4), expected)
 
 
+def test_integer_dot_products_stay_integer(tmp_path):
+    """`dot` (and `mul` of two vectors) of ints is an int in HLSL; GLSL's dot takes floats
+    only (it did not compile: glslang's hlsl.int.dot.frag). Products past 2^24 tell an
+    integer sum from a float one; numpy is the reference."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program(
+        "int4 a = (int4)(In[id.x] * 5000.0f) + 4097; uint2 u = (uint2)abs(a.xy);\n"
+        "    IOut[id.x] = int4(dot(a, a.wzyx), mul(a.xyz, a.yzx), dot(u, u), dot(a.x, a.y));"))
+    translation = translate(path, "cs", "main")
+    assert "shadergen_idot(" in translation.text
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
+    a = np.trunc(values * 5000).astype(np.int64) + 4097
+    u = np.abs(a[:, :2])
+    expected = np.stack([(a * a[:, ::-1]).sum(1), (a[:, :3] * a[:, [1, 2, 0]]).sum(1),
+                         (u * u).sum(1), a[:, 0] * a[:, 1]], 1)
+    wrapped = ((expected + 2**31) % 2**32 - 2**31).astype(np.int32)  # 32-bit arithmetic
+    np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256].reshape(64, 4), wrapped)
+
+
 @dataclass
 class _Run:
     returncode: int

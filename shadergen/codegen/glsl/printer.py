@@ -792,6 +792,12 @@ class GlslPrinter(CPrinter):
         if name in ("mul", "transpose", "determinant") and any(
                 degenerate(self._hlsl_type(a)) for a in args):
             raise GlslError(f"'{name}' of a one-row or one-column matrix", node)
+        if name == "dot" or (name == "mul" and all(
+                isinstance(self._type(a), T.VectorType) for a in args)):
+            scalar = T.scalar_of(self._type(args[0]) or T.FLOAT)
+            if scalar is not None and scalar.kind in ("int", "uint"):  # GLSL's dot: floats
+                self.helpers.add("idot")
+                return f"shadergen_idot({self.args(args)})"
         if name == "mul":
             a, b = args
             ta, tb = self._type(a), self._type(b)
