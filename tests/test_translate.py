@@ -304,6 +304,25 @@ def test_integer_dot_products_stay_integer(tmp_path):
     np.testing.assert_array_equal(written["IOut"].view(np.int32)[:256].reshape(64, 4), wrapped)
 
 
+def test_a_static_const_global_set_from_a_cbuffer_is_a_plain_global(tmp_path):
+    """GLSL's global consts need constant expressions (glslang refused
+    hlsl.global-const-init.frag's `static const float4 bar = foo;`); a global that reads a
+    cbuffer, or such a global, is printed without const, and runs as SPIRV-Cross's does."""
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(PREAMBLE + "static const float4 scaled = k * 2.0f + offset.xyzx;\n"
+                    "static const float4 twice = scaled * 2.0f;\n"
+                    "static const float4 halves = float4(1, 2, 3, 4) * 0.5f;\n"
+                    "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = scaled + twice + halves * In[id.x]; }\n")
+    text = translate(path, "cs", "main").text
+    assert "\nvec4 scaled = " in text and "\nvec4 twice = " in text
+    assert "const vec4 halves = " in text
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+
+
 @dataclass
 class _Run:
     returncode: int

@@ -205,6 +205,7 @@ class GlslPrinter(CPrinter):
                  printed_as: Mapping[int, ast.FunctionDecl] | None = None) -> None:
         super().__init__()
         self.model_of = model_of
+        self._runtime_globals: set[str] = set()  # `static const` globals printed without const
         # a function's printed (pruned) copy by the id of its original: a call's arguments
         # follow the copy's parameters, which may be fewer
         self.printed_as = printed_as or {}
@@ -277,6 +278,11 @@ class GlslPrinter(CPrinter):
         modifiers = [m for m in node.modifiers if m in ("const",)]
         if top and "static" in node.modifiers and "const" not in node.modifiers:
             modifiers = []
+        if top and modifiers and not all(self._constant(d.init) for d in node.declarators):
+            # `static const float4 bar = cbValue;`: a GLSL global const needs a constant
+            # expression, and a plain global may have any initializer
+            modifiers = []
+            self._runtime_globals.update(d.name for d in node.declarators)
         head = " ".join([*modifiers, self.type_spec(node.type)])
         parts = []
         for declarator in node.declarators:
@@ -285,6 +291,22 @@ class GlslPrinter(CPrinter):
                 text += " = " + self._initializer(declarator, declarator.init)
             parts.append(text)
         return [f"{pad}{head} {', '.join(parts)};"]
+
+    def _constant(self, init: ast.Expr | ast.InitList | None) -> bool:
+        """Whether a global's initializer is a GLSL constant expression: it reads no
+        cbuffer member, no other global but a constant one, and calls no user function."""
+        if init is None:
+            return True
+        model = self._model
+        for node in ast.walk(init):
+            symbol = model.symbols.get(id(node)) if model is not None else None
+            if isinstance(symbol, FunctionSymbol):
+                return False
+            if isinstance(node, ast.Identifier) and isinstance(symbol, Symbol) and (
+                    symbol.kind == "uniform" or node.name in self._runtime_globals or
+                    symbol.kind == "global" and symbol.readonly_reason != "const"):
+                return False
+        return True
 
     def _initializer(self, declarator: ast.Declarator, init) -> str:
         if isinstance(init, ast.InitList):
