@@ -104,6 +104,15 @@ def test_struct_name_makes_a_cast_and_a_variable_makes_a_subtraction():
     assert isinstance(sub, ast.Binary) and sub.op == "-"
 
 
+def test_a_struct_right_after_a_word_ending_in_struct_declares_its_type():
+    """`construct`/`destruct` end in "struct": their match must not swallow the keyword
+    after them (the struct's name then never became a type: a syntax error)."""
+    for word in ("construct", "destruct", "obstruct(1)"):
+        cast = _init(f"// {word}\nstruct Foo {{ float a; }}; void f() {{ float x; "
+                     "Foo y = (Foo)-x; }")
+        assert isinstance(cast, ast.Cast) and cast.type.name == "Foo"
+
+
 def test_typedef_names_become_types_after_their_declaration():
     unit = parse("typedef float4 Color, Tint[2]; Color c; Tint t;"
                  " float4 g(Color x) { return (Color)x; }")

@@ -32,8 +32,10 @@ from shadergen.util.source import SourceMap, Span
 
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 # Searched without a leading `\b`, which would stop the regex engine from scanning ahead for
-# the literal (measured: 20x slower); `_starts_word` checks the boundary instead.
-_STRUCT_NAME = re.compile(r"struct\s+([A-Za-z_][A-Za-z0-9_]*)")
+# the literal (measured: 20x slower); `_starts_word` checks the boundary instead.  The name is
+# a look-ahead, so a match inside a word (`construct Foo`) consumes only `struct` and the
+# search goes on to a `struct` keyword right after it.
+_STRUCT_NAME = re.compile(r"struct(?=\s+([A-Za-z_][A-Za-z0-9_]*))")
 _TYPEDEF = re.compile(r"typedef\b")
 _WORD_CHAR = re.compile(r"\w")
 _TYPEDEF_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z0-9_]")
