@@ -351,9 +351,10 @@ def test_a_texture_passed_on_to_a_function_that_compares_is_a_shadow_sampler(tmp
 
 
 def test_a_point_size_output_is_gl_point_size(tmp_path):
-    """D3D9's PSIZE (SaschaWillems' particle vertex shaders, with `vk::builtin("PointSize")`)
-    is glslang's PointSize built-in: `gl_PointSize`, not a location of its own (which
-    overlapped the next output's)."""
+    """An output marked `vk::builtin("PointSize")` (SaschaWillems' particle vertex shaders'
+    PSIZE) is glslang's PointSize built-in: `gl_PointSize`, not a location of its own
+    (which overlapped the next output's); a bare PSIZE is an ordinary output, as glslang
+    makes it (the next stage reads it), both run as SPIRV-Cross's do."""
     from shadergen.render.crosscheck import crosscheck_vertex
 
     path = tmp_path / "vs.hlsl"
@@ -366,6 +367,11 @@ def test_a_point_size_output_is_gl_point_size(tmp_path):
     assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
     text = translate(path, "vs", "main").text
     assert "gl_PointSize = " in text and "out_PSIZE" not in text
+    path.write_text(path.read_text().replace('[[vk::builtin(\"PointSize\")]] ', "")
+                    .replace("[[vk::location(0)]] ", ""))
+    rows, _ = crosscheck_vertex(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+    assert "gl_PointSize" not in translate(path, "vs", "main").text
 
 
 def test_image_dimensions_into_int_components(tmp_path):

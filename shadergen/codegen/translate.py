@@ -114,15 +114,16 @@ _WINDING = {"triangle_cw": "cw", "triangle_ccw": "ccw", "point": "point_mode", "
 _VERTEX_ARRAY_BUILTINS = {"SV_POSITION": ("gl_Position", "vec4")}
 # Conservative depth outputs: gl_FragDepth redeclared with the promise D3D's semantic makes
 _DEPTH_LAYOUTS = {"SV_DEPTHGREATEREQUAL": "depth_greater", "SV_DEPTHLESSEQUAL": "depth_less"}
-# D3D9's point size (glslang's PointSize built-in, as `[[vk::builtin("PointSize")]]` says)
-_POINT_SIZE = {"PSIZE": ("gl_PointSize", "float")}
+# `[[vk::builtin("PointSize")]]` on an output (glslang's PointSize built-in): gl_PointSize,
+# whatever its semantic (a bare PSIZE is an ordinary output, as glslang makes it)
+_POINT_SIZE = ("gl_PointSize", "float")
 _OUTPUT_BUILTINS: dict[str, dict[str, tuple[str, str]]] = {
     "pixel": {"SV_DEPTH": ("gl_FragDepth", "float"), "SV_COVERAGE": ("gl_SampleMask[0]", "int"),
               "SV_DEPTHGREATEREQUAL": ("gl_FragDepth", "float"),
               "SV_DEPTHLESSEQUAL": ("gl_FragDepth", "float")},
-    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
-    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER, **_POINT_SIZE},
-    "geometry": {"SV_POSITION": ("gl_Position", "vec4"), **_POINT_SIZE,
+    "vertex": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
+    "domain": {"SV_POSITION": ("gl_Position", "vec4"), **_LAYER},
+    "geometry": {"SV_POSITION": ("gl_Position", "vec4"),
                  "SV_RENDERTARGETARRAYINDEX": ("gl_Layer", "int"),
                  "SV_VIEWPORTARRAYINDEX": ("gl_ViewportIndex", "int"),
                  "SV_PRIMITIVEID": ("gl_PrimitiveID", "int")},
@@ -548,6 +549,7 @@ class _Interface:
         self.writes: list[dict[str, str]] = []
         self.emits: list[dict[str, Any]] = []
         self.vulkan_locations: dict[int, int] = {}
+        self.point_sizes: set[int] = set()  # outputs marked [[vk::builtin("PointSize")]]
         self.split_offset = 0  # the element of a split array field being declared
         self.extensions: set[str] = set()
         self.distances: dict[str, dict[tuple[str, int], int]] = {"in": {}, "out": {}}
@@ -769,11 +771,15 @@ class _Interface:
 
     def _vulkan_location(self, attributes: list[ast.Attribute], node: ast.Node) -> None:
         """`[[vk::location(n)]]` on a field or parameter places its variable at n (as
-        glslang does); others are numbered in declaration order."""
+        glslang does); others are numbered in declaration order.  `[[vk::builtin(
+        "PointSize")]]` makes it gl_PointSize."""
         for attribute in attributes:
             if attribute.name == "vk::location" and attribute.args:
                 self.vulkan_locations[id(node)] = _constant(attribute.args[0],
                                                             self.program.checked, attribute)
+            if attribute.name == "vk::builtin" and attribute.args and isinstance(
+                    attribute.args[0], ast.Literal) and attribute.args[0].text == '"PointSize"':
+                self.point_sizes.add(id(node))
 
     def _location(self, node: ast.Node, default: int) -> int:
         if id(node) in self.vulkan_locations:
@@ -994,6 +1000,8 @@ class _Interface:
             return
         upper = semantic.upper()
         builtin = _OUTPUT_BUILTINS.get(self.stage, {}).get(upper)
+        if id(node) in self.point_sizes and self.stage in ("vertex", "domain", "geometry"):
+            builtin = _POINT_SIZE
         source = value + path
         if self._distance_writes(t, source, semantic):
             return
