@@ -491,3 +491,21 @@ def test_a_render_target_past_location_zero_is_read_from_its_draw_buffer(tmp_pat
                                  seeded_resources(translation.bindings, 1, 16), 8)[target])
     assert len(np.unique(images[0])) >= 8  # the pixel centres, not a cleared target
     np.testing.assert_array_equal(images[1], images[0])
+
+
+def test_a_texture_array_takes_a_register_per_element(tmp_path):
+    """`Texture2D ts[4];` without a register takes t0..t3, so the next texture is t4, as
+    D3D assigns them (it took one slot: `other` shared t1 with `ts[1]`); an explicit
+    `register(t0)` array keeps t0..t3 from the textures assigned after it."""
+    def registers(arrays: str) -> dict[str, str]:
+        path = tmp_path / "ps.hlsl"
+        path.write_text(arrays + "Texture2D other;\nTexture2D more;\nSamplerState s;\n"
+                        "float4 main(float2 uv : TEXCOORD0) : SV_Target\n{ return "
+                        "ts[1].Sample(s, uv) + other.Sample(s, uv) + more.Sample(s, uv); }\n")
+        return {t["name"]: t["register"]
+                for t in translate(path, "ps", "main").bindings["textures"]}
+
+    assert registers("Texture2D ts[4];\n") == {
+        "ts[0]": "t0", "ts[1]": "t1", "ts[2]": "t2", "ts[3]": "t3", "other": "t4", "more": "t5"}
+    placed = registers("Texture2D ts[4] : register(t0);\n")
+    assert (placed["ts[3]"], placed["other"], placed["more"]) == ("t3", "t4", "t5")

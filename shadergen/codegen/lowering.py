@@ -100,8 +100,9 @@ class Lowering:
         self._items: dict[int, Item] = {}  # every item with its registers, in assigned order
         self._registers: dict[int, list[str]] = {}
         for item in index.items:  # explicit registers first, so assigned ones avoid them
-            for register in self._explicit(item):
-                self._used[register[0]].add(int(register[1:]))
+            for register, count in self._explicit(item):
+                first = int(register[1:])
+                self._used[register[0]].update(range(first, first + count))
         for item in index.items:
             self._assign(item)
 
@@ -142,27 +143,32 @@ class Lowering:
                 if kind is not None:
                     registers.append(_explicit_register(declarator) or self._take(
                         _REGISTER_CLASS[kind],
-                        FIRST_MATERIAL_TEXTURE if item.in_texture_block else None))
+                        FIRST_MATERIAL_TEXTURE if item.in_texture_block else None,
+                        _slots(item, declarator)))
         self._items[id(item)] = item
         self._registers[id(item)] = registers
 
-    def _explicit(self, item: Item) -> list[str]:
+    def _explicit(self, item: Item) -> list[tuple[str, int]]:
+        """The registers the item's declarations name, each with how many slots it takes."""
         decl = item.decl
-        found = []
+        found: list[tuple[str | None, int]] = []
         if isinstance(decl, ast.BufferDecl) and _explicit_register(decl):
-            found.append(_explicit_register(decl))
+            found.append((_explicit_register(decl), 1))
         elif isinstance(decl, ast.VarDecl):
-            found += [r for d in decl.declarators if (r := _explicit_register(d))]
+            found += [(r, _slots(item, d)) for d in decl.declarators
+                      if (r := _explicit_register(d))]
         elif isinstance(decl, ast.ShaderConstantBlock):
-            found.append(MATERIAL_REGISTER)
-        return [r for r in found if r and r[0] in self._used and r[1:].isdigit()]
+            found.append((MATERIAL_REGISTER, 1))
+        return [(r, n) for r, n in found if r and r[0] in self._used and r[1:].isdigit()]
 
-    def _take(self, register_class: str, start: int | None = None) -> str:
-        """The next free register of the class, from the surface range's first."""
+    def _take(self, register_class: str, start: int | None = None, count: int = 1) -> str:
+        """The first of `count` consecutive free registers of the class, from the surface
+        range's first."""
         slot = REGISTER_RANGES["surface"][register_class][0] if start is None else start
-        while slot in self._used[register_class]:
+        used = self._used[register_class]
+        while any(s in used for s in range(slot, slot + count)):
             slot += 1
-        self._used[register_class].add(slot)
+        used.update(range(slot, slot + count))
         return f"{register_class}{slot}"
 
     def _lower(self, item: Item, registers: Iterator[str]) -> Lowered:
@@ -224,6 +230,17 @@ def _declarator_kind(item: Item, declarator: ast.Declarator) -> str | None:
     """The register kind of the resource one declarator declares; None for a value."""
     symbol = item.model.symbols.get(id(declarator))
     return _resource_kind(symbol.type) if symbol is not None else None
+
+
+def _slots(item: Item, declarator: ast.Declarator) -> int:
+    """How many consecutive registers the declarator's resource takes: one per element of
+    a sized array (`Texture2D t[4]` at t2 is t2..t5), else one."""
+    symbol = item.model.symbols.get(id(declarator))
+    t, count = symbol.type if symbol is not None else None, 1
+    while isinstance(t, T.ArrayType):
+        count *= t.size or 1
+        t = t.element
+    return count
 
 
 def _split(offset: str) -> tuple[str, str | None]:
