@@ -16,6 +16,7 @@ import re
 from dataclasses import dataclass, field
 
 from shadergen.util.source import Location, SourceFile
+from shadergen.util.text_cache import MISSING, TextCache
 
 _SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
 _UNSAFE = re.compile(r"[^\t -~]")
@@ -37,17 +38,17 @@ class FileComments:
     trailing: dict[int, Comment] = field(default_factory=dict)
 
 
-_CACHE: dict[tuple[str, int], FileComments] = {}
+_CACHE: TextCache[FileComments] = TextCache(1 << 21)  # characters of the texts scanned
 
 
 def comments_of(file: SourceFile) -> FileComments:
     """The file's comments (scanned once per text: the same include in many translations
     is one scan)."""
-    key = (file.path, hash(file.text))
-    found = _CACHE.get(key)
-    if found is None:
-        found = _CACHE[key] = _scan(file.text)
-    return found
+    found = _CACHE.get(file.text)
+    if found is MISSING:
+        found = _scan(file.text)
+        _CACHE.put(file.text, found, len(file.text))
+    return found  # type: ignore[return-value]
 
 
 def _scan(text: str) -> FileComments:

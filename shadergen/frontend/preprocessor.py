@@ -29,6 +29,7 @@ from typing import NoReturn
 
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
+from shadergen.util.text_cache import MISSING, TextCache
 
 __all__ = ["PreprocessedSource", "preprocess"]
 
@@ -405,8 +406,8 @@ def _header_name(spec: str) -> tuple[str, bool, str] | None:
 
 
 _UNKNOWN = object()
-_CACHED_TEXTS = 512  # texts whose `_Lines` are kept, each of at most _CACHED_SIZE characters
-_CACHED_SIZE = 1 << 20
+_LINES_BUDGET = 1 << 21  # characters of texts whose `_Lines` are kept (they weigh ~12x)
+_PATTERNS_KEPT = 512  # name sets whose search patterns are kept
 
 
 class _Lines:
@@ -461,19 +462,16 @@ class _Lines:
         return self._guard  # type: ignore[return-value]
 
 
-_LINES: dict[str, _Lines] = {}
+_LINES: TextCache[_Lines] = TextCache(_LINES_BUDGET)
 
 
 def _lines_of(text: str) -> _Lines:
     """The text's `_Lines`, from a per-process cache keyed by the text itself."""
     found = _LINES.get(text)
-    if found is None:
+    if found is MISSING:
         found = _Lines(text)
-        if len(text) <= _CACHED_SIZE:
-            if len(_LINES) >= _CACHED_TEXTS:
-                del _LINES[next(iter(_LINES))]
-            _LINES[text] = found
-    return found
+        _LINES.put(text, found, len(text))
+    return found  # type: ignore[return-value]
 
 
 _HIT_PATTERNS: dict[frozenset[str], Callable[..., re.Match[str] | None]] = {}
@@ -487,7 +485,7 @@ def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
     times slower; the character before is tested here."""
     search = _HIT_PATTERNS.get(names)
     if search is None:
-        if len(_HIT_PATTERNS) >= _CACHED_TEXTS:
+        if len(_HIT_PATTERNS) >= _PATTERNS_KEPT:
             _HIT_PATTERNS.clear()
         alternatives = "|".join(re.escape(name) for name in sorted(names))
         search = _HIT_PATTERNS[names] = re.compile(

@@ -26,6 +26,8 @@ import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+from shadergen.util.text_cache import MISSING, TextCache
+
 # The scanner searches for the characters that can start a token it steps through
 # (brackets, `;`, `=`, comments, preprocessor lines, strings; in a block only braces and
 # what hides them): a one-class search is several times faster than one for the tokens.
@@ -67,16 +69,15 @@ class _Scanned:
     always: list[str]  # the names used at file scope and the hull shaders
 
 
-_SCANNED: dict[str, _Scanned | None] = {}
-_CACHED_TEXTS = 64  # each of at most _CACHED_SIZE characters
-_CACHED_SIZE = 1 << 20
+_SCANNED: TextCache[_Scanned | None] = TextCache(1 << 21)  # characters of texts scanned
 
 
 def _scanned(text: str) -> _Scanned | None:
     """The scan of `text` (None if its brackets do not balance), from a per-process cache
     keyed by the text: translating several entry points of one file scans it once."""
-    if text in _SCANNED:
-        return _SCANNED[text]
+    kept = _SCANNED.get(text)
+    if kept is not MISSING:
+        return kept  # type: ignore[return-value]
     try:
         functions, file_scope = _scan(text)
     except _Unbalanced:
@@ -87,10 +88,7 @@ def _scanned(text: str) -> _Scanned | None:
             by_name.setdefault(function.name, []).append(function)
         found = _Scanned(functions, by_name,
                          [*file_scope, *(f.name for f in functions if f.hull)])
-    if len(text) <= _CACHED_SIZE:
-        if len(_SCANNED) >= _CACHED_TEXTS:
-            del _SCANNED[next(iter(_SCANNED))]
-        _SCANNED[text] = found
+    _SCANNED.put(text, found, len(text))
     return found
 
 

@@ -17,6 +17,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from shadergen.util.text_cache import MISSING, TextCache
+
 _LINE_END = re.compile(r"\r\n|\r|\n")
 
 
@@ -41,14 +43,11 @@ class SourceFile:
             data = stream.read()
         key = (str(path), data)
         found = _READ.get(key)
-        if found is None:
+        if found is MISSING:
             text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
             found = cls(str(path), text.decode("utf-8", errors="replace"))
-            if len(data) <= _READ_SIZE:
-                if len(_READ) >= _READ_LIMIT:
-                    del _READ[next(iter(_READ))]
-                _READ[key] = found
-        return found
+            _READ.put(key, found, len(data))
+        return found  # type: ignore[return-value]
 
     def line_text(self, line: int) -> str:
         """The text of a 1-based physical line, without its line ending."""
@@ -80,9 +79,7 @@ class SourceFile:
         return self._line_starts
 
 
-_READ: dict[tuple[str, bytes], SourceFile] = {}
-_READ_LIMIT = 512  # files kept, each of at most _READ_SIZE bytes
-_READ_SIZE = 1 << 20
+_READ: TextCache[SourceFile] = TextCache(1 << 21)  # bytes of the files kept
 
 
 @dataclass(frozen=True, slots=True)
