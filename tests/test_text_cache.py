@@ -28,7 +28,7 @@ def test_least_recently_used_texts_go_first_and_the_budget_holds():
 def test_preprocessing_many_distinct_files_keeps_the_cache_within_its_budget():
     cache = preprocessor._LINES
     for number in range(300):
-        text = f"// file {number}\n" + "float v{0} = 1.0;\n".format(number) * 2000
+        text = f"// file {number}\n" + f"float v{number} = 1.0;\n" * 2000
         preprocessor.preprocess(load_source(text), [], {})
     assert cache._size <= cache.budget and len(cache) < 300
     assert cache.get(text) is not MISSING  # the last one is kept
