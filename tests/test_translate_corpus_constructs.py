@@ -509,3 +509,12 @@ def test_a_texture_array_takes_a_register_per_element(tmp_path):
         "ts[0]": "t0", "ts[1]": "t1", "ts[2]": "t2", "ts[3]": "t3", "other": "t4", "more": "t5"}
     placed = registers("Texture2D ts[4] : register(t0);\n")
     assert (placed["ts[3]"], placed["other"], placed["more"]) == ("t3", "t4", "t5")
+
+
+def test_a_float_index_into_a_texture_array_is_truncated(tmp_path):
+    """HLSL truncates a float index; GLSL wants an integer (glslang refused the GLSL)."""
+    path = tmp_path / "ps.hlsl"
+    path.write_text("cbuffer C { float f; };\nTexture2D ts[4] : register(t0);\n"
+                    "SamplerState s;\nfloat4 main(float2 uv : TEXCOORD0) : SV_Target\n"
+                    "{ return ts[f].Sample(s, uv); }\n")
+    assert "texture(ts_s[int(cb_C[0].x)], uv)" in translate(path, "ps", "main").text

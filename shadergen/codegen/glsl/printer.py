@@ -481,11 +481,19 @@ class GlslPrinter(CPrinter):
             member = self._member(node.object)
             if member is not None:
                 return self.read_text(member, self.expr(node.index))
-        index = self._type(node.index)
-        scalar = T.scalar_of(index) if index is not None else None
-        if scalar is not None and scalar.kind in ("float", "bool"):
-            return f"{self.object(node.object)}[int({self.expr(node.index)})]"
+        integral = self._integral_index(node.index)
+        if integral is not None:
+            return f"{self.object(node.object)}[{integral}]"
         return super()._expr(node)
+
+    def _integral_index(self, index: ast.Expr) -> str | None:
+        """`int(i)` for a float or bool index (HLSL truncates it; GLSL wants an integer),
+        None for an integer one."""
+        t = self._type(index)
+        scalar = T.scalar_of(t) if t is not None else None
+        if scalar is not None and scalar.kind in ("float", "bool"):
+            return f"int({self.expr(index)})"
+        return None
 
     def _member_access(self, node: ast.Member) -> str:
         located = self._structured_read(node)
@@ -934,7 +942,8 @@ class GlslPrinter(CPrinter):
             return node.name, ""
         if self._texture_element(node):
             assert isinstance(node, ast.Index) and isinstance(node.object, ast.Identifier)
-            return node.object.name, f"[{self.expr(node.index)}]"
+            index = self._integral_index(node.index) or self.expr(node.index)
+            return node.object.name, f"[{index}]"
         raise GlslError("a method call on something other than a named texture")
 
     def _method(self, node: ast.MethodCall) -> str:
