@@ -518,3 +518,12 @@ def test_a_float_index_into_a_texture_array_is_truncated(tmp_path):
                     "SamplerState s;\nfloat4 main(float2 uv : TEXCOORD0) : SV_Target\n"
                     "{ return ts[f].Sample(s, uv); }\n")
     assert "texture(ts_s[int(cb_C[0].x)], uv)" in translate(path, "ps", "main").text
+
+
+def test_two_outputs_at_one_location_are_a_located_error(tmp_path):
+    """An output without a semantic takes the next location, which an `SV_Target0` after
+    it names too: GLSL refuses the pair (glslang rejected shadergen's GLSL, exit 3)."""
+    line, message = _refusal(tmp_path, "struct O { float4 d;\n  float4 c : SV_Target0; };\n"
+                             "O main(float4 p : SV_Position) { O o; o.d = p; o.c = p * 2; "
+                             "return o; }\n", "ps")
+    assert line == 2 and "'SV_Target0' at location 0, which 'd' takes too" in message

@@ -801,10 +801,10 @@ class _Interface:
             dims += f"[{element.size}]"
             element = element.element
         following = max((v["location"] + v["slots"] for v in into), default=0)
+        at = location if location is not None else self._location(node, following)
+        _no_overlap(into, semantic, at, _slots(t), node)
         into.append({"name": name, "semantic": semantic, "type": glsl_type(element),
-                     "hlsl_type": str(t), "interpolation": interpolation,
-                     "location": location if location is not None else
-                     self._location(node, following),
+                     "hlsl_type": str(t), "interpolation": interpolation, "location": at,
                      "slots": _slots(t), "array": array + dims})
         return name
 
@@ -1197,6 +1197,16 @@ def _leaves(member: PackedMember) -> list[dict[str, Any]]:
     return [{"name": member.name, "type": str(t), "offset": member.offset,
              "size": member.size, "row_major": member.row_major,
              "array_stride": member.array_stride}]
+
+
+def _no_overlap(into: list[dict[str, Any]], semantic: str, at: int, slots: int,
+                node: ast.Node) -> None:
+    """GLSL refuses two variables at one location (an output without a semantic placed
+    before an `SV_Target0`, a `vk::location` an earlier variable took): a located error."""
+    for other in into:
+        if at < other["location"] + other["slots"] and other["location"] < at + slots:
+            raise GlslError(f"'{semantic}' at location {at}, which '{other['semantic']}' "
+                            "takes too", node)
 
 
 def _string_attribute(decl: ast.FunctionDecl, name: str) -> str | None:
