@@ -527,3 +527,19 @@ def test_two_outputs_at_one_location_are_a_located_error(tmp_path):
                              "O main(float4 p : SV_Position) { O o; o.d = p; o.c = p * 2; "
                              "return o; }\n", "ps")
     assert line == 2 and "'SV_Target0' at location 0, which 'd' takes too" in message
+
+
+@pytest.mark.parametrize(("body", "message"), [
+    ("uint n = 0, h;\n    Texture2D t = ts[n];\n    float4 a = t.Sample(s, uv);\n"
+     "    ts[1].GetDimensions(n, h);\n", "'n' is written in its function"),
+    ("int i = 0;\n    Texture2D t = ts[i];\n    float4 a = 0;\n"
+     "    { int i = 1; a += t.Sample(s, uv) * i; }\n", "another 'i' is declared"),
+])
+def test_a_local_texture_whose_index_may_change_is_refused(tmp_path, body, message):
+    """The index is printed where the local texture is used: written through a method's
+    out argument, or shadowed by an inner declaration, it would read another texture
+    (both printed wrong GLSL; review)."""
+    line, text = _refusal(tmp_path, "Texture2D ts[2];\nSamplerState s;\n"
+                          "float4 main(float2 uv : TEXCOORD0) : SV_Target\n{\n    " + body +
+                          "    return a + t.Sample(s, uv);\n}\n", "ps")
+    assert line == 6 and message in text

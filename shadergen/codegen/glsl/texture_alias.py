@@ -57,6 +57,11 @@ def texture_aliases(decl: ast.VarDecl, body: ast.Block | None,
         if written is not None:
             raise GlslError(f"the local texture '{name}': '{written}' is written in its "
                             "function, so the texture it stands for may change", declarator)
+        shadowed = _shadowed_in(body, init, watched, model) if body is not None else None
+        if shadowed is not None:
+            raise GlslError(f"the local texture '{name}': another '{shadowed}' is declared "
+                            "in its function, which its index would read where it is "
+                            "used", declarator)
         aliases[id(declarator)] = init
     return aliases
 
@@ -87,12 +92,8 @@ def _written_in(body: ast.Block, watched: set[int], model: SemanticModel) -> str
         elif isinstance(node, ast.Postfix) or isinstance(node, ast.Unary) and \
                 node.op in ("++", "--"):
             targets.append(node.operand)
-        elif isinstance(node, ast.Call):
-            callee = model.symbols.get(id(node))
-            if isinstance(callee, FunctionSymbol):
-                targets += [arg for param, arg in zip(callee.decl.params, node.args,
-                                                      strict=False)
-                            if "out" in param.modifiers or "inout" in param.modifiers]
+        elif isinstance(node, ast.Call | ast.MethodCall):
+            targets += _written_arguments(node, model)
         for target in targets:
             while isinstance(target, ast.Index | ast.Member):
                 target = target.object
@@ -100,4 +101,33 @@ def _written_in(body: ast.Block, watched: set[int], model: SemanticModel) -> str
                 target, ast.Identifier) else None
             if symbol is not None and id(symbol) in watched:
                 return target.name
+    return None
+
+
+def _written_arguments(call: ast.Call | ast.MethodCall, model: SemanticModel) -> list[ast.Expr]:
+    """What a call may write: the arguments of its `out` and `inout` parameters (a user
+    function's, or an intrinsic's or method's: `GetDimensions(w, h)`, `InterlockedAdd(x, 1,
+    old)`), and the object of a member function."""
+    callee = model.symbols.get(id(call))
+    if isinstance(callee, FunctionSymbol):
+        written = [arg for param, arg in zip(callee.decl.params, call.args, strict=False)
+                   if "out" in param.modifiers or "inout" in param.modifiers]
+        return written + ([call.object] if isinstance(call, ast.MethodCall) else [])
+    overload = model.overloads.get(id(call))
+    if overload is None:
+        return []
+    return [call.args[i] for i in (*overload.out_params, *overload.inout_params)
+            if i < len(call.args)]
+
+
+def _shadowed_in(body: ast.Block, init: ast.Expr, watched: set[int],
+                 model: SemanticModel) -> str | None:
+    """A name the index reads that the function declares again (in an inner block): printed
+    where the local texture is used, the index would read that other variable."""
+    names = {n.name for n in ast.walk(init) if isinstance(n, ast.Identifier)}
+    for node in ast.walk(body):
+        if isinstance(node, ast.Declarator) and node.name in names:
+            symbol = model.symbols.get(id(node))
+            if symbol is not None and id(symbol) not in watched:
+                return node.name
     return None
