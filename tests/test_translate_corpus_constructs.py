@@ -543,3 +543,16 @@ def test_a_local_texture_whose_index_may_change_is_refused(tmp_path, body, messa
                           "float4 main(float2 uv : TEXCOORD0) : SV_Target\n{\n    " + body +
                           "    return a + t.Sample(s, uv);\n}\n", "ps")
     assert line == 6 and message in text
+
+
+def test_a_flat_initializer_converts_each_scalar_to_its_field(tmp_path):
+    """Without inner braces, scalars fill a struct's fields in order, each converted to
+    the field's type as HLSL converts it (`int` from 1.5, `bool` from 1; glslang refused
+    `S(1.5, vec2(2, 3), 1)`; review)."""
+    path = tmp_path / "ps.hlsl"
+    path.write_text("struct S { int a; float2 b; bool c; };\n"
+                    "static const S SS[2] = { 1.5, 2, 3, 1, 4.7, 5, 6, 0 };\n"
+                    "float4 main(float4 p : COLOR0) : SV_Target\n"
+                    "{ return float4(SS[1].b, SS[1].a, SS[0].c ? 1 : 0) + p; }\n")
+    text = translate(path, "ps", "main").text
+    assert "S(int(1.5), vec2(2, 3), bool(1)), S(int(4.7), vec2(5, 6), bool(0))" in text

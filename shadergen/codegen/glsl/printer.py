@@ -374,7 +374,7 @@ class GlslPrinter(CPrinter):
         if len(leaves) != _components(t):
             raise GlslError(f"an initializer list of {len(leaves)} values for '{t}' "
                             f"({_components(t)} components)", init)
-        values = iter([self.expr(leaf, ASSIGN) for leaf in leaves])
+        values = iter([(self.expr(leaf, ASSIGN), self._type(leaf)) for leaf in leaves])
 
         def build(part: T.Type) -> str:
             if isinstance(part, T.ArrayType):
@@ -386,9 +386,11 @@ class GlslPrinter(CPrinter):
                 return f"{glsl_type(inner)}[{part.size}]{dims}({items})"
             if isinstance(part, T.StructType):
                 return f"{part.name}({', '.join(build(ft) for _, ft in part.fields)})"
-            if isinstance(part, T.ScalarType):
-                return next(values)
-            return f"{glsl_type(part)}({', '.join(next(values) for _ in range(_components(part)))})"
+            if isinstance(part, T.ScalarType):  # a struct's int field from 1.5: converted
+                text, source = next(values)
+                return text if source == part else f"{glsl_type(part)}({text})"
+            items = ", ".join(next(values)[0] for _ in range(_components(part)))
+            return f"{glsl_type(part)}({items})"
 
         return build(t)
 

@@ -5,8 +5,10 @@ local texture it can resolve statically to one of the program's textures.  So a 
 texture is no GLSL declaration: each use reads the global texture (or texture array
 element) it was initialised with, the index expression printed where it is used.  That
 is the same texture only while nothing writes the local or a variable of the index
-after the declaration, which is checked over the whole function (conservatively: any
-write anywhere in it refuses the alias).
+after the declaration (an assignment, `++`, an `out` argument of a function, intrinsic or
+method) and no inner block declares another variable of an index's name, which is checked
+over the whole function (conservatively: any such write or declaration anywhere in it
+refuses the alias).
 """
 
 from __future__ import annotations
