@@ -556,3 +556,16 @@ def test_a_flat_initializer_converts_each_scalar_to_its_field(tmp_path):
                     "{ return float4(SS[1].b, SS[1].a, SS[0].c ? 1 : 0) + p; }\n")
     text = translate(path, "ps", "main").text
     assert "S(int(1.5), vec2(2, 3), bool(1)), S(int(4.7), vec2(5, 6), bool(0))" in text
+
+
+def test_a_texture_array_used_in_part_is_bound_and_drawn(tmp_path):
+    """Only `ts[1]` read: the driver keeps two of `ts_s`'s four elements, and the harness
+    binds what it keeps (it raised "invalid uniform size"; review)."""
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "ps.hlsl"
+    path.write_text("Texture2D ts[4];\nTexture2D other;\nSamplerState s;\n"
+                    "float4 main(float2 uv : TEXCOORD0) : SV_Target\n"
+                    "{ return ts[1].Sample(s, uv) - other.Sample(s, uv); }\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows

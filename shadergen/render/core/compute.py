@@ -124,7 +124,10 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
             texture.use(element_unit)
             sampler.use(element_unit)
             keep += [texture, sampler]
-        members[name].value = units if len(units) > 1 else unit  # moderngl: [1] is a scalar
+        # moderngl: [1] is a scalar; the driver may keep only the elements up to the last
+        # the program uses (`ts[1]` alone: two)
+        active = units[:members[name].array_length]
+        members[name].value = active if len(active) > 1 else unit
         unit += len(sources)
     images = {}
     for unit, image in enumerate(bindings["images"]):
