@@ -234,11 +234,11 @@ class CPrinter:
         return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
-        """C's form of `node`, by its type (`_C_FORMS`; a subclass's rules come first)."""
+        """C's form of `node`, by its type (`_C_FORMS`; a subclass's `_expr` comes first)."""
         form = _C_FORMS.get(type(node))
         if form is None:
             raise TypeError(f"cannot print {type(node).__name__} as an expression")
-        return form(self, node)
+        return getattr(self, form)(node)
 
     def _c_identifier(self, node: ast.Identifier) -> str:
         return self.name(node.name)
@@ -303,13 +303,13 @@ class CPrinter:
         return ", ".join(self.expr(a, ASSIGN) for a in args)
 
 
-# C's form of each expression type: CPrinter's own functions (a subclass overrides `_expr`
-# for its language's rules and falls back to these).
-_C_FORMS = {ast.Identifier: CPrinter._c_identifier, ast.Convert: CPrinter._c_convert,
-            ast.Literal: CPrinter._c_literal, ast.Binary: CPrinter._c_binary,
-            ast.Assign: CPrinter._c_assign, ast.Conditional: CPrinter._c_conditional,
-            ast.Comma: CPrinter._c_comma, ast.Unary: CPrinter._c_unary,
-            ast.Cast: CPrinter._c_cast, ast.Postfix: CPrinter._c_postfix,
-            ast.Member: CPrinter._c_member, ast.Index: CPrinter._c_index,
-            ast.MethodCall: CPrinter._c_method_call, ast.Call: CPrinter._c_call,
-            ast.Construct: CPrinter._c_construct}
+# The method that prints C's form of each expression type, by name: a subclass overrides
+# `_expr` for its language's rules and falls back to these, or overrides one of them.
+_C_FORMS = {ast.Identifier: "_c_identifier", ast.Convert: "_c_convert",
+            ast.Literal: "_c_literal", ast.Binary: "_c_binary",
+            ast.Assign: "_c_assign", ast.Conditional: "_c_conditional",
+            ast.Comma: "_c_comma", ast.Unary: "_c_unary",
+            ast.Cast: "_c_cast", ast.Postfix: "_c_postfix",
+            ast.Member: "_c_member", ast.Index: "_c_index",
+            ast.MethodCall: "_c_method_call", ast.Call: "_c_call",
+            ast.Construct: "_c_construct"}
