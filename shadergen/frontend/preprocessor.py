@@ -408,6 +408,7 @@ def _header_name(spec: str) -> tuple[str, bool, str] | None:
 _UNKNOWN = object()
 _LINES_BUDGET = 1 << 21  # characters of texts whose `_Lines` are kept (they weigh ~12x)
 _PATTERNS_KEPT = 512  # name sets whose search patterns are kept
+_SEARCHED_NAMES = 32  # more macro names in a stretch: its lines are tested one by one
 
 
 class _Lines:
@@ -874,6 +875,10 @@ class _Preprocessor:
         # `__LINE__`/`__FILE__` (`in_place`).
         self.spelled: dict[str, str] = {}
         self.in_place = False
+        # The macro names (and `Keywords`) each stretch of a text names, while the
+        # definitions stay the same: a stretch is searched again after each line that
+        # names one, and intersecting it with the macro table each time grew with both.
+        self.stretch_hits: dict[tuple[_Lines, int], frozenset[str]] = {}
 
     # -- real paths (`#pragma once`, include cycles, the include-directory check)
 
@@ -1007,14 +1012,17 @@ class _Preprocessor:
     def first_named(self, text: _Lines, k: int, i: int, end: int) -> int:
         """The first of lines `i..end-1` (in stretch `k`) that may name a macro or open a
         surface's `Keywords` block, or `end`: the lines before it need no work."""
-        names = text.names(k)
-        macros = self.macros.keys()
-        keywords = "Keywords" in names
-        if not keywords and macros.isdisjoint(names):
+        hits = self.stretch_hits.get((text, k))
+        if hits is None:  # once per stretch while the macros stay the same
+            names, macros = text.names(k), self.macros
+            hits = frozenset(n for n in names if n in macros or n == "Keywords")
+            self.stretch_hits[(text, k)] = hits
+        if not hits:
             return end
-        hits = names.intersection(macros)
-        if keywords:
-            hits |= {"Keywords"}
+        if len(hits) > _SEARCHED_NAMES:  # an alternation of many names is slow to search
+            starts, joined = text.starts, text.joined
+            return next((j for j in range(i, end) if not hits.isdisjoint(
+                _IDENT_RE.findall(joined, starts[j], starts[j + 1]))), end)
         found = _first_name(hits, text.joined, text.starts[i], text.starts[end])
         return end if found < 0 else bisect_right(text.starts, found) - 1
 
@@ -1548,6 +1556,7 @@ class _Preprocessor:
                 [Note("previous definition is here", old.definition)]))
         self.macros[name] = mac
         self.spelled.clear()
+        self.stretch_hits.clear()
 
     def parameters(self, text: str, p: int, at: Callable[[int], Location | None]
                    ) -> tuple[tuple[str, ...], bool, int]:
@@ -1599,6 +1608,7 @@ class _Preprocessor:
             self.warn("extra tokens at end of #undef directive", where)
         if self.macros.pop(name, None) is not None:
             self.spelled.clear()
+            self.stretch_hits.clear()
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:
