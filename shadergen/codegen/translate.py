@@ -1032,10 +1032,11 @@ class _Interface:
             variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)
             self.writes.append({"target": variable, "value": source})
             return
-        if upper.startswith("SV_") and upper not in _PASSED_ON and \
-                not upper.startswith("SV_TARGET") or \
-                self.stage not in ("vertex", "geometry", "domain") and not (
-                    unnamed and self.stage == "pixel"):
+        system_value = upper.startswith("SV_") and upper not in _PASSED_ON and \
+            not upper.startswith("SV_TARGET")  # SV_Target<n>: an ordinary output here
+        ordinary = self.stage in ("vertex", "geometry", "domain") or (
+            unnamed and self.stage == "pixel")  # a pixel output without a semantic
+        if system_value or not ordinary:
             raise GlslError(f"the system value '{semantic}' as a {self.stage} shader output",
                             node)
         variable = f"out_{semantic}"

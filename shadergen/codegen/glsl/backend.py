@@ -132,6 +132,7 @@ class GlslBackend(Backend):
                 {n: PlainResource(n, "image", t) for n, t in image_types.items()}, {},
                 *aliases)
             printer.printed_as = printed_as
+            printer.stage_name = request.stage.name  # what the stage may call (a LOD query)
             printer.keep_comments = False
             printer.register_structs(structs)
         else:
