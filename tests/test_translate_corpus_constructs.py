@@ -569,3 +569,14 @@ def test_a_texture_array_used_in_part_is_bound_and_drawn(tmp_path):
                     "{ return ts[1].Sample(s, uv) - other.Sample(s, uv); }\n")
     rows, _ = crosscheck_pixel(path, "main")
     assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
+
+
+def test_a_statement_that_only_names_a_resource_is_dropped(tmp_path):
+    """`t1;` or `buf[0];` does nothing, and a texture used by no sampling call has no GLSL
+    variable to name (glslang's register tests: GLSL that did not compile)."""
+    path = tmp_path / "ps.hlsl"
+    path.write_text("Texture2D t1 : register(t1);\nSamplerState s;\nBuffer<float4> b;\n"
+                    "RWStructuredBuffer<uint4> u;\nfloat4 main() : SV_Target0\n"
+                    "{ t1; s; b; u[7]; return 1; }\n")
+    text = translate(path, "ps", "main").text
+    assert "t1;" not in text and "u[7];" not in text

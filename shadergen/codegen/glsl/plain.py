@@ -494,6 +494,8 @@ class PlainGlslPrinter(MemberFunctions):
         pad = self.indent * depth
         if isinstance(node, ast.ExprStmt):
             expr = node.expr
+            if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
+                return []
             if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
                     self._resolved_intrinsic(expr):
                 return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
@@ -506,6 +508,19 @@ class PlainGlslPrinter(MemberFunctions):
                         f"{self.expr(expr.target.index, ASSIGN)}), "
                         f"{self.expr(expr.value, ASSIGN)});"]
         return super().stmt(node, depth)
+
+    def _names_a_resource(self, expr: ast.Expr) -> bool:
+        """A statement that only names a texture, sampler or buffer (or an element of
+        one at a constant index: glslang's register tests write `t4[0];`): it has no
+        effect, and the resource may have no GLSL variable of its own (a texture is its
+        combined samplers)."""
+        while isinstance(expr, ast.Index) and isinstance(expr.index, ast.Literal):
+            expr = expr.object
+        if not isinstance(expr, ast.Identifier):
+            return False
+        symbol = self._model.symbols.get(id(expr)) if self._model is not None else None
+        return isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType |
+                                                         T.SamplerType)
 
     def _packed_of(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Index):
