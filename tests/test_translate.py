@@ -323,6 +323,24 @@ def test_a_static_const_global_set_from_a_cbuffer_is_a_plain_global(tmp_path):
     _assert_equal(rows)
 
 
+def test_ldexp_takes_a_float_exponent(tmp_path):
+    """HLSL's ldexp(x, e) is x * 2^e with a float e (GLSL's ldexp takes an int: glslang
+    refused the call in hlsl.intrinsics.vert); numpy is the reference."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program("Out[id.x] = ldexp(In[id.x], float4(1, -2, 3, 0.5f));"))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
+    np.testing.assert_allclose(written["Out"].view(np.float32)[:256].reshape(64, 4),
+                               values * 2.0 ** np.array([1, -2, 3, 0.5]), rtol=1e-6)
+
+
 @dataclass
 class _Run:
     returncode: int

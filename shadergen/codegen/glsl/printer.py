@@ -93,7 +93,7 @@ _SAME = frozenset([
     "abs", "sign", "floor", "ceil", "round", "trunc", "sqrt", "exp", "exp2", "log", "log2",
     "pow", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "min", "max",
     "clamp", "step", "smoothstep", "length", "distance", "dot", "cross", "normalize",
-    "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "ldexp", "frexp",
+    "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "frexp",
     "modf", "isnan", "isinf", "all", "any", "radians", "degrees", "fwidth",
 ])
 _HELPERS = {
@@ -857,6 +857,8 @@ class GlslPrinter(CPrinter):
             if scalar is not None and scalar.kind != "float":
                 return f"({self.expr(args[0], UNARY)} * {self.expr(args[1], UNARY)} + " \
                     f"{self.expr(args[2], UNARY)})"
+        if name == "ldexp":  # HLSL's exponent is a float (GLSL's an int): x * 2^e
+            return f"({self.expr(args[0], UNARY)} * exp2({self.expr(args[1], ASSIGN)}))"
         if name in _HELPERS:
             self.helpers.add(name)
             return f"{_HELPERS[name]}({self.args(args)})"
