@@ -50,6 +50,7 @@ from shadergen.codegen.glsl.plain import (
     image_declaration,
     packed_load,
     packed_stores,
+    typedef_aliases,
 )
 from shadergen.codegen.glsl.printer import (
     FILTERS,
@@ -171,11 +172,6 @@ class Program:
     lowering: Lowering
 
 
-def locate(error: GlslError, fallback: ast.Node) -> CompileError:
-    node = error.node if error.node is not None and error.node.span is not None else fallback
-    return CompileError(Diagnostic.error(f"cannot translate to GLSL: {error}", node.span))
-
-
 def find_program(checked: CheckedUnit, stage: str, entry: str) -> Program:
     """The entry function and everything it reaches; CompileError when there is none."""
     row = stage_row(stage)
@@ -229,7 +225,7 @@ def translate_program(checked: CheckedUnit, stage: str, entry: str
     try:
         glsl, bindings = _Assembler(program).run()
     except GlslError as error:
-        raise locate(error, program.entry) from None
+        raise error.located(program.entry) from None
     return functools.cache(lambda: pruned_hlsl(program)), glsl, bindings
 
 
@@ -251,8 +247,7 @@ class _Assembler:
         self.pairs: dict[str, dict[str, Any]] = {}
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
-        self.typedefs: dict[str, ast.TypeSpec] = {}
-        self.typedef_dims: dict[str, list[ast.Expr | None]] = {}
+        self.typedefs: list[ast.TypedefDecl] = []  # spelled out where used (GLSL has none)
         self.counted: set[str] | None = None
         self.specializations = Specializations(lambda node: self.model)
 
@@ -266,8 +261,8 @@ class _Assembler:
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
         printer = PlainGlslPrinter(lambda node: self.model, self.members, {}, self._combined,
-                                   self.resources, {entry.name: glsl_entry}, self.typedefs,
-                                   self.typedef_dims)
+                                   self.resources, {entry.name: glsl_entry},
+                                   *typedef_aliases(self.typedefs))
         printer.specializations = self.specializations
         printer.stage_name = self.program.stage.name
         structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
@@ -340,14 +335,7 @@ class _Assembler:
                     self._resource(declarator, symbol.type, registers[declarator.name])
             return
         if isinstance(decl, ast.TypedefDecl):
-            # GLSL has no typedef: the printer spells the aliased type (and an array
-            # typedef's dimensions, after the declarator's own) wherever it is used
-            if decl.modifiers:
-                raise GlslError("a typedef with modifiers", decl)
-            for declarator in decl.declarators:
-                self.typedefs[declarator.name] = decl.type
-                if declarator.array_dims:
-                    self.typedef_dims[declarator.name] = declarator.array_dims
+            self.typedefs.append(decl)
             return
         if isinstance(decl, ast.BufferDecl):
             raise GlslError(f"'{decl.kind} {decl.name}'", decl)

@@ -40,7 +40,6 @@ from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.symbols import Symbol
 from shadergen.tools.validate import ValidationResult, validate_glsl
-from shadergen.util.diagnostics import CompileError, Diagnostic
 
 if TYPE_CHECKING:
     from shadergen.codegen.interface import Interface
@@ -126,7 +125,7 @@ class GlslBackend(Backend):
             try:
                 aliases = typedef_aliases(typedefs)
             except GlslError as error:
-                raise _located(error, typedefs[0]) from None
+                raise error.located(typedefs[0]) from None
             printer: GlslPrinter = PlainGlslPrinter(
                 model_of, members, struct_fields, combined,
                 {n: PlainResource(n, "image", t) for n, t in image_types.items()}, {},
@@ -203,13 +202,7 @@ def _declaration(printer: GlslPrinter, decl: ast.Node) -> list[str]:
             lines += ["", *printer.member_functions(decl, 0)]
         return lines
     except GlslError as error:
-        raise _located(error, decl) from None
-
-
-def _located(error: GlslError, fallback: ast.Node) -> CompileError:
-    """A construct of the user's code GLSL cannot express: an input error at its node."""
-    node = error.node if error.node is not None and error.node.span is not None else fallback
-    return CompileError(Diagnostic.error(f"cannot translate to GLSL: {error}", node.span))
+        raise error.located(decl) from None
 
 
 def _register(lowered: Any, name: str) -> str:

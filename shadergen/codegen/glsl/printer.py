@@ -34,6 +34,7 @@ from shadergen.frontend.type_names import SCALAR_KINDS
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
+from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.resources import data_dir
 
 
@@ -43,6 +44,11 @@ class GlslError(Exception):
     def __init__(self, message: str, node: ast.Node | None = None) -> None:
         super().__init__(message)
         self.node = node
+
+    def located(self, fallback: ast.Node) -> CompileError:
+        """The user's error this is, at its node (or at `fallback`, when it has none)."""
+        node = self.node if self.node is not None and self.node.span is not None else fallback
+        return CompileError(Diagnostic.error(f"cannot translate to GLSL: {self}", node.span))
 
 
 class VaryingOffset(GlslError):
