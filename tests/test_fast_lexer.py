@@ -91,6 +91,13 @@ def test_files_read_the_same(path: Path) -> None:
     'float4 s() { printf_like("a" "b"); return 0; }',
     "#pragma pack_matrix(row_major)\nrow_major float4x4 M; typedef float2 F2; F2 q;",
     "typedef struct { float x; } Anon, Arr[2]; Anon a; Arr b;",
+    # Member chains the lexer builds itself, up to a method call, with comments and blanks
+    # between, keywords as members, indexing and `++` after them.
+    "struct S { float4 v; float sample; float line; }; struct T { S s[2]; S u; };"
+    " Texture2D t; SamplerState ss;"
+    " float4 p(T a, S b) { b.v.x++; b.sample = b.line; a.s[0].v.xy = a.u.v.zw;"
+    " return b.v.xyzw + b . /* c */ v.x + b.// d\n v.y + t.Sample(ss, b.v.xy) + b.v.xxxx"
+    " .Length() + (b).v + 3.xx.x; }",
 ])
 def test_tricky_tokens_read_the_same(text: str) -> None:
     _assert_same(text)

@@ -556,6 +556,17 @@ class AstBuilder(Transformer):
         return ast.Literal("string", text, span=self._span(children))
 
 
+# The nodes of the member chains `a.b.c` the hand-written lexer builds itself (`lexer.py`),
+# as the reductions of `name` and `member` would build them.
+
+def name_node(name: str, start: int, end: int) -> ast.Identifier:
+    return ast.Identifier(name, span=Span(AstBuilder.source_map, start, end))
+
+
+def member_node(obj: ast.Expr, name: str, end: int) -> ast.Member:
+    return ast.Member(obj, name, span=Span(AstBuilder.source_map, obj.span.start, end))
+
+
 _ASSIGN_PRECEDENCE = -1
 _TERNARY_PRECEDENCE = 0
 

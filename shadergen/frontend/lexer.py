@@ -34,10 +34,24 @@ _IDENTIFIER = "IDENTIFIER"
 _TYPE_NAME = "TYPE_NAME"
 _DOT = "DOT"
 _END = sys.intern("$END")
+_PRIMARY = sys.intern("PRIMARY")
+# One more `.member` after a name or member, not a method call (the parser reads those);
+# blanks and comments between are skipped as the master pattern skips them.
+_AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + r"([A-Za-z_][A-Za-z0-9_]*+)(?!"
+                         + _SKIP + r"\())?")
 
 
 class LexFailure(Exception):
     """Text this lexer cannot read; the caller falls back to Lark for the diagnostic."""
+
+
+def _node_token_class(token_class: Any) -> Any:
+    """`token_class` with a `node`: the token of an operand the lexer built (`PRIMARY`)."""
+
+    class NodeToken(token_class):
+        __slots__ = ("node",)
+
+    return NodeToken
 
 
 def _lark_order(terminals: list) -> list:
@@ -142,8 +156,10 @@ class FastLexer:
     """
 
     def __init__(self, parser: Any, token_class: Any, cython: bool,
-                 known_types: frozenset[str] = frozenset()) -> None:
-        """`known_types`: the names that are types before any declaration (built-ins)."""
+                 known_types: frozenset[str] = frozenset(), operands: Any = None) -> None:
+        """`known_types`: the names that are types before any declaration (built-ins);
+        `operands`: the builders of the nodes this lexer makes itself (`name_node` and
+        `member_node`: the `ast_builder` module), None for none."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -171,6 +187,8 @@ class FastLexer:
         self._state_scanners: dict[Any, re.Pattern] = {}
         self._token = token_class
         self._cython = cython
+        self._operands = operands
+        self._node_token = _node_token_class(token_class)
 
     def _state_scanner(self, state: Any) -> re.Pattern:
         """The alternation Lark's contextual lexer uses in `state` (keywords excepted)."""
@@ -212,6 +230,9 @@ class FastLexer:
         LALR `_Parser` over the same table (the benchmark's, building no tree), else the
         grammar's.
 
+        Where the parser's state takes an operand, a name with the `.member`s after it is
+        built into its node here and fed as one `PRIMARY` token (no tokens, reductions and
+        builder calls per member).
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
         parser = parser or self.lalr.parser
@@ -226,6 +247,7 @@ class FastLexer:
         declared = type_names._declared
         make = self._token
         cython = self._cython
+        operand = self._operand if self._operands is not None else None
         previous = None
         pos = 0
         end = len(text)
@@ -240,6 +262,7 @@ class FastLexer:
             kind = kinds[index]
             start, pos = match.span(index)
             value = match[index]
+            row = rows[state_stack[-1]]
             if kind == _IDENTIFIER:
                 # One lookup tells keywords and built-in type names from other identifiers.
                 special = specials.get(value)
@@ -249,17 +272,27 @@ class FastLexer:
                             kind = _TYPE_NAME
                     elif start in declared:
                         names.add(value)
+                    elif (operand is not None and text.startswith(".", pos)
+                          and _PRIMARY in row):
+                        token = operand(text, value, start, pos)
+                        if token is not None:
+                            feed(token)
+                            previous = _PRIMARY
+                            pos = token.end_pos
+                            if pos >= end:
+                                break
+                            continue
                 elif special == _TYPE_NAME:
                     if previous != _DOT:
                         kind = _TYPE_NAME
-                elif special in rows[state_stack[-1]]:
+                elif special in row:
                     kind = special
                 elif value in names:  # a keyword not allowed here, declared as a type name
                     if previous != _DOT:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-            elif kind not in rows[state_stack[-1]]:
+            elif kind not in row:
                 kind, pos = self._rescan(text, start, state_stack[-1])
                 value = text[start:pos]
             if cython:
@@ -277,6 +310,33 @@ class FastLexer:
         else:
             final = make(_END, "", pos, None, None, None, None, pos)
         return feed(final, True)
+
+    def _operand(self, text: str, name: str, start: int, end: int) -> Any:
+        """The `PRIMARY` token of the name `name` at `start` (ending at `end`) with the
+        `.member`s after it; None where the first member is a method call (the parser reads
+        it)."""
+        follow = _AFTER_NAME.match(text, end)
+        member = follow[1]
+        if member is None:
+            return None
+        node = self._operands.name_node(name, start, end)
+        member_node = self._operands.member_node
+        while member is not None:
+            end = follow.end()
+            node = member_node(node, member, end)
+            follow = _AFTER_NAME.match(text, end)
+            member = follow[1]
+        return self._node_token_for(_PRIMARY, name, start, end, node)
+
+    def _node_token_for(self, kind: str, value: str, start: int, end: int, node: Any) -> Any:
+        """A token of `kind` standing for `node`, which the parser shifts in its place."""
+        if self._cython:
+            token = self._node_token(kind, value, start)
+            token.end_pos = end
+        else:
+            token = self._node_token(kind, value, start, None, None, None, None, end)
+        token.node = node
+        return token
 
     def _rescan(self, text: str, start: int, state: Any) -> tuple[str, int]:
         """The token the contextual lexer reads at `start` in `state`: (type, end)."""

@@ -16,12 +16,13 @@ import gc
 import os
 import re
 from collections.abc import Iterator
+from operator import attrgetter
 from typing import Any
 
 import lark
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from shadergen.frontend import ast, reductions
+from shadergen.frontend import ast, ast_builder, reductions
 from shadergen.frontend.ast import TranslationUnit
 from shadergen.frontend.ast_builder import AstBuilder
 from shadergen.frontend.lexer import FastLexer, LexFailure
@@ -184,6 +185,8 @@ def _parser() -> lark.Lark:
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
         reductions.light_expansions(conf.callbacks)
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
+        # The parser shifts a PRIMARY token's node (the lexer built it), not the token.
+        conf.callbacks["PRIMARY"] = attrgetter("node")
     return parser
 
 
@@ -196,7 +199,11 @@ def _fast_lexer() -> FastLexer:
 def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     plugins = _lark_plugins()
     token = plugins["LexerThread"]._Token if plugins else lark.Token
-    return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES)
+    conf = getattr(parser.parser, "parser_conf", None)
+    # Operands built by the lexer only where the parser shifts their nodes (see `_parser`).
+    builds_operands = conf is not None and "PRIMARY" in conf.callbacks
+    return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES,
+                     operands=ast_builder if builds_operands else None)
 
 
 def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
