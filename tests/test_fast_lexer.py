@@ -98,6 +98,13 @@ def test_files_read_the_same(path: Path) -> None:
     " float4 p(T a, S b) { b.v.x++; b.sample = b.line; a.s[0].v.xy = a.u.v.zw;"
     " return b.v.xyzw + b . /* c */ v.x + b.// d\n v.y + t.Sample(ss, b.v.xy) + b.v.xxxx"
     " .Length() + (b).v + 3.xx.x; }",
+    # Declarations the lexer builds itself (`T name;`, `T name : SEMANTIC;`) in structs,
+    # cbuffers, globals and blocks, and the ones it leaves to the parser.
+    "struct V2 { float x; }; struct V { float4 pos : SV_Position; float2 uv /* c */ : TEXCOORD0;"
+    " float line; V2 w; };"
+    " cbuffer C : register(b0) { float4x4 M; float4 tint : packoffset(c4); float a, b; };"
+    " Texture2D tex : register(t0); float4 g; float4 h : SEMANTIC; static float s;"
+    " float4 f(V v) : SV_Target { float4 a; float b : X; float4 c = a; V d; return a + c; }",
 ])
 def test_tricky_tokens_read_the_same(text: str) -> None:
     _assert_same(text)

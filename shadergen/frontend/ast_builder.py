@@ -243,6 +243,13 @@ class AstBuilder(Transformer):
     # parser makes no Python call for them.
     member_body = staticmethod(itemgetter(0))
 
+    # A declaration the hand-written lexer built already (`declaration_node`).
+    built_declaration = staticmethod(itemgetter(0))
+
+    def built_local_declaration(self, children):
+        decl = children[0]
+        return ast.DeclStmt(decl, span=decl.span)
+
     def method_body(self, children):
         return _Method(children)
 
@@ -565,6 +572,24 @@ def name_node(name: str, start: int, end: int) -> ast.Identifier:
 
 def member_node(obj: ast.Expr, name: str, end: int) -> ast.Member:
     return ast.Member(obj, name, span=Span(AstBuilder.source_map, obj.span.start, end))
+
+
+def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
+                     name_start: int, name_end: int, semantic: str | None,
+                     semantic_start: int, semantic_end: int) -> ast.VarDecl:
+    """`type_name name;` or `type_name name : semantic;` as the reductions of `type_spec`,
+    `declarator`, `semantic` and a declaration rule would build it (the lexer builds it)."""
+    source_map = AstBuilder.source_map
+    qualifiers: list = []
+    end = name_end
+    if semantic is not None:
+        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
+                                                           semantic_end)))
+        end = semantic_end
+    declarator = ast.Declarator(name, [], qualifiers, None, None, None,
+                                span=Span(source_map, name_start, end))
+    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
 
 
 _ASSIGN_PRECEDENCE = -1

@@ -35,6 +35,11 @@ _TYPE_NAME = "TYPE_NAME"
 _DOT = "DOT"
 _END = sys.intern("$END")
 _PRIMARY = sys.intern("PRIMARY")
+_DECLARATION = sys.intern("DECLARATION")
+_WORD = r"([A-Za-z_][A-Za-z0-9_]*+)"
+# After a type name: ` name;` or ` name : SEMANTIC;` (a `DECLARATION`).
+_SIMPLE_DECLARATION = re.compile(_SKIP + _WORD + _SKIP + r"(?::" + _SKIP + _WORD + _SKIP
+                                 + r")?;")
 # One more `.member` after a name or member, not a method call (the parser reads those);
 # blanks and comments between are skipped as the master pattern skips them.
 _AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + r"([A-Za-z_][A-Za-z0-9_]*+)(?!"
@@ -158,8 +163,8 @@ class FastLexer:
     def __init__(self, parser: Any, token_class: Any, cython: bool,
                  known_types: frozenset[str] = frozenset(), operands: Any = None) -> None:
         """`known_types`: the names that are types before any declaration (built-ins);
-        `operands`: the builders of the nodes this lexer makes itself (`name_node` and
-        `member_node`: the `ast_builder` module), None for none."""
+        `operands`: the builders of the nodes this lexer makes itself (`name_node`,
+        `member_node`, `declaration_node`: the `ast_builder` module), None for none."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -232,7 +237,8 @@ class FastLexer:
 
         Where the parser's state takes an operand, a name with the `.member`s after it is
         built into its node here and fed as one `PRIMARY` token (no tokens, reductions and
-        builder calls per member).
+        builder calls per member); where it takes a declaration, `T name;` and
+        `T name : SEMANTIC;` are one `DECLARATION` token.
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
         parser = parser or self.lalr.parser
@@ -247,7 +253,8 @@ class FastLexer:
         declared = type_names._declared
         make = self._token
         cython = self._cython
-        operand = self._operand if self._operands is not None else None
+        operands = self._operands
+        operand = self._operand if operands is not None else None
         previous = None
         pos = 0
         end = len(text)
@@ -292,6 +299,15 @@ class FastLexer:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
+                if (kind == _TYPE_NAME and operands is not None and _DECLARATION in row):
+                    token = self._declaration(text, value, start, pos, names, declared)
+                    if token is not None:
+                        feed(token)
+                        previous = _DECLARATION
+                        pos = token.end_pos
+                        if pos >= end:
+                            break
+                        continue
             elif kind not in row:
                 kind, pos = self._rescan(text, start, state_stack[-1])
                 value = text[start:pos]
@@ -327,6 +343,30 @@ class FastLexer:
             follow = _AFTER_NAME.match(text, end)
             member = follow[1]
         return self._node_token_for(_PRIMARY, name, start, end, node)
+
+    def _declaration(self, text: str, type_name: str, start: int, end: int, names: set,
+                     declared: set) -> Any:
+        """The `DECLARATION` token of `type_name name;` or `type_name name : SEMANTIC;`
+        after the type name `type_name` at `start` (ending at `end`); None for any other
+        declaration, or where a word is a keyword or a type (the parser reads those)."""
+        match = _SIMPLE_DECLARATION.match(text, end)
+        if match is None:
+            return None
+        specials = self._specials
+        name, semantic = match[1], match[2]
+        name_start, name_end = match.span(1)
+        if name in specials or name in names or name_start in declared:
+            return None
+        if semantic is None:
+            semantic_start = semantic_end = -1
+        else:
+            semantic_start, semantic_end = match.span(2)
+            if semantic in specials or semantic in names or semantic_start in declared:
+                return None
+        node = self._operands.declaration_node(type_name, start, end, name, name_start,
+                                               name_end, semantic, semantic_start,
+                                               semantic_end)
+        return self._node_token_for(_DECLARATION, type_name, start, match.end(), node)
 
     def _node_token_for(self, kind: str, value: str, start: int, end: int, node: Any) -> Any:
         """A token of `kind` standing for `node`, which the parser shifts in its place."""

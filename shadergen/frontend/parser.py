@@ -185,8 +185,9 @@ def _parser() -> lark.Lark:
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
         reductions.light_expansions(conf.callbacks)
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
-        # The parser shifts a PRIMARY token's node (the lexer built it), not the token.
-        conf.callbacks["PRIMARY"] = attrgetter("node")
+        # The parser shifts the node of a PRIMARY or DECLARATION token (the lexer built it),
+        # not the token.
+        conf.callbacks["PRIMARY"] = conf.callbacks["DECLARATION"] = attrgetter("node")
     return parser
 
 
