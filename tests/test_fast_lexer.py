@@ -105,6 +105,9 @@ def test_files_read_the_same(path: Path) -> None:
     " cbuffer C : register(b0) { float4x4 M; float4 tint : packoffset(c4); float a, b; };"
     " Texture2D tex : register(t0); float4 g; float4 h : SEMANTIC; static float s;"
     " float4 f(V v) : SV_Target { float4 a; float b : X; float4 c = a; V d; return a + c; }",
+    # Local declarations whose `T name =` the lexer builds, with more declarators after.
+    "float g() { float x = 1, y, z[2] = { 1, 2 }; float2 w = { x, y }; bool e = x == y;"
+    " const float k = 2; float4 q /* c */ = float4(x, y, k, e); return q.x + w.y; }",
 ])
 def test_tricky_tokens_read_the_same(text: str) -> None:
     _assert_same(text)

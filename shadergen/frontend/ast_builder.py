@@ -250,6 +250,18 @@ class AstBuilder(Transformer):
         decl = children[0]
         return ast.DeclStmt(decl, span=decl.span)
 
+    def built_initialized_local(self, children):
+        """`T name = value, more...;` after the lexer's `T name =` (`declaration_head`)."""
+        (type_spec, name, start, end), init, *more = children
+        if init.span is not None:
+            end = init.span.end
+        declarators = [ast.Declarator(name, [], [], None, init, None,
+                                      span=Span(AstBuilder.source_map, start, end)), *more]
+        decl = ast.VarDecl([], type_spec, declarators, [],
+                           span=Span(AstBuilder.source_map, type_spec.span.start,
+                                     declarators[-1].span.end))
+        return ast.DeclStmt(decl, span=decl.span)
+
     def method_body(self, children):
         return _Method(children)
 
@@ -590,6 +602,14 @@ def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
                                 span=Span(source_map, name_start, end))
     type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
     return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
+
+
+def declaration_head(type_name: str, type_start: int, type_end: int, name: str,
+                     name_start: int, name_end: int) -> tuple:
+    """`type_name name =`: the type's node, the name and where it is, on their way into
+    `built_initialized_local` (the lexer builds it)."""
+    return (ast.TypeSpec(type_name, span=Span(AstBuilder.source_map, type_start, type_end)),
+            name, name_start, name_end)
 
 
 _ASSIGN_PRECEDENCE = -1

@@ -37,9 +37,11 @@ _END = sys.intern("$END")
 _PRIMARY = sys.intern("PRIMARY")
 _DECLARATION = sys.intern("DECLARATION")
 _WORD = r"([A-Za-z_][A-Za-z0-9_]*+)"
-# After a type name: ` name;` or ` name : SEMANTIC;` (a `DECLARATION`).
+_DECLARATION_HEAD = sys.intern("DECLARATION_HEAD")
+# After a type name: ` name;` or ` name : SEMANTIC;` (a `DECLARATION`), or ` name =` (a
+# `DECLARATION_HEAD`: `==` is an operator, not `=`).
 _SIMPLE_DECLARATION = re.compile(_SKIP + _WORD + _SKIP + r"(?::" + _SKIP + _WORD + _SKIP
-                                 + r")?;")
+                                 + r")?;|" + _SKIP + _WORD + _SKIP + r"=(?!=)")
 # One more `.member` after a name or member, not a method call (the parser reads those);
 # blanks and comments between are skipped as the master pattern skips them.
 _AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + r"([A-Za-z_][A-Za-z0-9_]*+)(?!"
@@ -164,7 +166,8 @@ class FastLexer:
                  known_types: frozenset[str] = frozenset(), operands: Any = None) -> None:
         """`known_types`: the names that are types before any declaration (built-ins);
         `operands`: the builders of the nodes this lexer makes itself (`name_node`,
-        `member_node`, `declaration_node`: the `ast_builder` module), None for none."""
+        `member_node`, `declaration_node`, `declaration_head`: the `ast_builder` module),
+        None for none."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -238,7 +241,8 @@ class FastLexer:
         Where the parser's state takes an operand, a name with the `.member`s after it is
         built into its node here and fed as one `PRIMARY` token (no tokens, reductions and
         builder calls per member); where it takes a declaration, `T name;` and
-        `T name : SEMANTIC;` are one `DECLARATION` token.
+        `T name : SEMANTIC;` are one `DECLARATION` token, and a local declaration's
+        `T name =` one `DECLARATION_HEAD` token.
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
         parser = parser or self.lalr.parser
@@ -299,8 +303,9 @@ class FastLexer:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-                if (kind == _TYPE_NAME and operands is not None and _DECLARATION in row):
-                    token = self._declaration(text, value, start, pos, names, declared)
+                if kind == _TYPE_NAME and operands is not None and (
+                        _DECLARATION in row or _DECLARATION_HEAD in row):
+                    token = self._declaration(text, value, start, pos, names, declared, row)
                     if token is not None:
                         feed(token)
                         previous = _DECLARATION
@@ -345,18 +350,31 @@ class FastLexer:
         return self._node_token_for(_PRIMARY, name, start, end, node)
 
     def _declaration(self, text: str, type_name: str, start: int, end: int, names: set,
-                     declared: set) -> Any:
-        """The `DECLARATION` token of `type_name name;` or `type_name name : SEMANTIC;`
-        after the type name `type_name` at `start` (ending at `end`); None for any other
-        declaration, or where a word is a keyword or a type (the parser reads those)."""
+                     declared: set, row: dict) -> Any:
+        """The `DECLARATION` token of `type_name name;` or `type_name name : SEMANTIC;`,
+        or the `DECLARATION_HEAD` token of `type_name name =`, after the type name
+        `type_name` at `start` (ending at `end`), where the parser's actions `row` take it;
+        None for any other declaration, or where a word is a keyword or a type (the parser
+        reads those)."""
         match = _SIMPLE_DECLARATION.match(text, end)
         if match is None:
             return None
         specials = self._specials
-        name, semantic = match[1], match[2]
-        name_start, name_end = match.span(1)
+        head = match[3] is not None
+        group = 3 if head else 1
+        name = match[group]
+        name_start, name_end = match.span(group)
         if name in specials or name in names or name_start in declared:
             return None
+        if head:
+            if _DECLARATION_HEAD not in row:
+                return None
+            node = self._operands.declaration_head(type_name, start, end, name, name_start,
+                                                   name_end)
+            return self._node_token_for(_DECLARATION_HEAD, type_name, start, match.end(), node)
+        if _DECLARATION not in row:
+            return None
+        semantic = match[2]
         if semantic is None:
             semantic_start = semantic_end = -1
         else:
