@@ -108,6 +108,10 @@ def test_files_read_the_same(path: Path) -> None:
     # Local declarations whose `T name =` the lexer builds, with more declarators after.
     "float g() { float x = 1, y, z[2] = { 1, 2 }; float2 w = { x, y }; bool e = x == y;"
     " const float k = 2; float4 q /* c */ = float4(x, y, k, e); return q.x + w.y; }",
+    # Parameters the lexer builds (`T name`, `T name : SEMANTIC`) and the ones it leaves.
+    "struct P { float x; }; float4 h(float4 p : SV_Position, float2 uv, P v, in float3 n :"
+    " NORMAL, float line, float a = 1, float b[2], float c : C /* c */ ) : SV_Target"
+    " { return p; } void k(void) {} float m(P q) { return q.x; }",
 ])
 def test_tricky_tokens_read_the_same(text: str) -> None:
     _assert_same(text)

@@ -243,8 +243,9 @@ class AstBuilder(Transformer):
     # parser makes no Python call for them.
     member_body = staticmethod(itemgetter(0))
 
-    # A declaration the hand-written lexer built already (`declaration_node`).
-    built_declaration = staticmethod(itemgetter(0))
+    # A declaration or parameter the hand-written lexer built already (`declaration_node`,
+    # `parameter_node`).
+    built_declaration = built_parameter = staticmethod(itemgetter(0))
 
     def built_local_declaration(self, children):
         decl = children[0]
@@ -602,6 +603,23 @@ def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
                                 span=Span(source_map, name_start, end))
     type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
     return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
+
+
+def parameter_node(type_name: str, type_start: int, type_end: int, name: str,
+                   name_start: int, name_end: int, semantic: str | None, semantic_start: int,
+                   semantic_end: int) -> ast.Param:
+    """The parameter `type_name name` or `type_name name : semantic` as the reductions of
+    `type_spec`, `semantic` and `param` would build it (the lexer builds it)."""
+    source_map = AstBuilder.source_map
+    qualifiers: list = []
+    end = name_end
+    if semantic is not None:
+        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
+                                                           semantic_end)))
+        end = semantic_end
+    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    return ast.Param([], type_spec, name, [], qualifiers, None, [],
+                     span=Span(source_map, type_start, end))
 
 
 def declaration_head(type_name: str, type_start: int, type_end: int, name: str,

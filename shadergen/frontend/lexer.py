@@ -38,10 +38,12 @@ _PRIMARY = sys.intern("PRIMARY")
 _DECLARATION = sys.intern("DECLARATION")
 _WORD = r"([A-Za-z_][A-Za-z0-9_]*+)"
 _DECLARATION_HEAD = sys.intern("DECLARATION_HEAD")
-# After a type name: ` name;` or ` name : SEMANTIC;` (a `DECLARATION`), or ` name =` (a
-# `DECLARATION_HEAD`: `==` is an operator, not `=`).
-_SIMPLE_DECLARATION = re.compile(_SKIP + _WORD + _SKIP + r"(?::" + _SKIP + _WORD + _SKIP
-                                 + r")?;|" + _SKIP + _WORD + _SKIP + r"=(?!=)")
+_PARAMETER = sys.intern("PARAMETER")
+_BUILT_DECLARATIONS = (_DECLARATION, _DECLARATION_HEAD, _PARAMETER)
+# After a type name, a name and then `=` (a `DECLARATION_HEAD`; `==` is an operator), or an
+# optional `: SEMANTIC` and `;` (a `DECLARATION`) or, left unread, `,` or `)` (a `PARAMETER`).
+_AFTER_TYPE_NAME = re.compile(_SKIP + _WORD + _SKIP + r"(?:(=)(?!=)|(?::" + _SKIP + _WORD
+                              + _SKIP + r")?(;|(?=[,)])))")
 # One more `.member` after a name or member, not a method call (the parser reads those);
 # blanks and comments between are skipped as the master pattern skips them.
 _AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + r"([A-Za-z_][A-Za-z0-9_]*+)(?!"
@@ -166,8 +168,8 @@ class FastLexer:
                  known_types: frozenset[str] = frozenset(), operands: Any = None) -> None:
         """`known_types`: the names that are types before any declaration (built-ins);
         `operands`: the builders of the nodes this lexer makes itself (`name_node`,
-        `member_node`, `declaration_node`, `declaration_head`: the `ast_builder` module),
-        None for none."""
+        `member_node`, `declaration_node`, `declaration_head`, `parameter_node`: the
+        `ast_builder` module), None for none."""
         conf = parser.lexer_conf
         self._ignore = frozenset(conf.ignore)
         identifier = conf.terminals_by_name[_IDENTIFIER]
@@ -196,6 +198,10 @@ class FastLexer:
         self._token = token_class
         self._cython = cython
         self._operands = operands
+        # The states where a declaration or parameter the lexer builds may come next.
+        self._declaring = [operands is not None and any(kind in row for kind in
+                                                        _BUILT_DECLARATIONS)
+                           for row in self._rows]
         self._node_token = _node_token_class(token_class)
 
     def _state_scanner(self, state: Any) -> re.Pattern:
@@ -241,8 +247,9 @@ class FastLexer:
         Where the parser's state takes an operand, a name with the `.member`s after it is
         built into its node here and fed as one `PRIMARY` token (no tokens, reductions and
         builder calls per member); where it takes a declaration, `T name;` and
-        `T name : SEMANTIC;` are one `DECLARATION` token, and a local declaration's
-        `T name =` one `DECLARATION_HEAD` token.
+        `T name : SEMANTIC;` are one `DECLARATION` token, a local declaration's `T name =`
+        one `DECLARATION_HEAD` token, and a parameter `T name : SEMANTIC` one `PARAMETER`
+        token.
         Syntax errors surface as Lark's `UnexpectedInput` (from the parser) or `LexFailure`.
         """
         parser = parser or self.lalr.parser
@@ -257,8 +264,8 @@ class FastLexer:
         declared = type_names._declared
         make = self._token
         cython = self._cython
-        operands = self._operands
-        operand = self._operand if operands is not None else None
+        operand = self._operand if self._operands is not None else None
+        declaring = self._declaring
         previous = None
         pos = 0
         end = len(text)
@@ -303,8 +310,7 @@ class FastLexer:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-                if kind == _TYPE_NAME and operands is not None and (
-                        _DECLARATION in row or _DECLARATION_HEAD in row):
+                if kind == _TYPE_NAME and declaring[state_stack[-1]]:
                     token = self._declaration(text, value, start, pos, names, declared, row)
                     if token is not None:
                         feed(token)
@@ -351,40 +357,40 @@ class FastLexer:
 
     def _declaration(self, text: str, type_name: str, start: int, end: int, names: set,
                      declared: set, row: dict) -> Any:
-        """The `DECLARATION` token of `type_name name;` or `type_name name : SEMANTIC;`,
-        or the `DECLARATION_HEAD` token of `type_name name =`, after the type name
-        `type_name` at `start` (ending at `end`), where the parser's actions `row` take it;
-        None for any other declaration, or where a word is a keyword or a type (the parser
+        """After the type name `type_name` at `start` (ending at `end`), where the parser's
+        actions `row` take it: the `DECLARATION` token of `type_name name;` or `type_name
+        name : SEMANTIC;`, the `DECLARATION_HEAD` token of `type_name name =`, or the
+        `PARAMETER` token of `type_name name` or `type_name name : SEMANTIC` before `,` or
+        `)`.  None for anything else, or where a word is a keyword or a type (the parser
         reads those)."""
-        match = _SIMPLE_DECLARATION.match(text, end)
+        match = _AFTER_TYPE_NAME.match(text, end)
         if match is None:
             return None
         specials = self._specials
-        head = match[3] is not None
-        group = 3 if head else 1
-        name = match[group]
-        name_start, name_end = match.span(group)
+        name = match[1]
+        name_start, name_end = match.span(1)
         if name in specials or name in names or name_start in declared:
             return None
-        if head:
+        operands = self._operands
+        if match[2] is not None:
             if _DECLARATION_HEAD not in row:
                 return None
-            node = self._operands.declaration_head(type_name, start, end, name, name_start,
-                                                   name_end)
+            node = operands.declaration_head(type_name, start, end, name, name_start, name_end)
             return self._node_token_for(_DECLARATION_HEAD, type_name, start, match.end(), node)
-        if _DECLARATION not in row:
+        kind = _DECLARATION if match[4] else _PARAMETER
+        if kind not in row:
             return None
-        semantic = match[2]
+        semantic = match[3]
         if semantic is None:
             semantic_start = semantic_end = -1
         else:
-            semantic_start, semantic_end = match.span(2)
+            semantic_start, semantic_end = match.span(3)
             if semantic in specials or semantic in names or semantic_start in declared:
                 return None
-        node = self._operands.declaration_node(type_name, start, end, name, name_start,
-                                               name_end, semantic, semantic_start,
-                                               semantic_end)
-        return self._node_token_for(_DECLARATION, type_name, start, match.end(), node)
+        build = operands.declaration_node if kind is _DECLARATION else operands.parameter_node
+        node = build(type_name, start, end, name, name_start, name_end, semantic,
+                     semantic_start, semantic_end)
+        return self._node_token_for(kind, type_name, start, match.end(), node)
 
     def _node_token_for(self, kind: str, value: str, start: int, end: int, node: Any) -> Any:
         """A token of `kind` standing for `node`, which the parser shifts in its place."""

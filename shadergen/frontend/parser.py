@@ -185,9 +185,9 @@ def _parser() -> lark.Lark:
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
         reductions.light_expansions(conf.callbacks)
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
-        # The parser shifts the node of a PRIMARY, DECLARATION or DECLARATION_HEAD token (the
-        # lexer built it), not the token.
-        for kind in ("PRIMARY", "DECLARATION", "DECLARATION_HEAD"):
+        # The parser shifts the node of a token the lexer built it for (lexer.py), not the
+        # token.
+        for kind in ("PRIMARY", "DECLARATION", "DECLARATION_HEAD", "PARAMETER"):
             conf.callbacks[kind] = attrgetter("node")
     return parser
 
