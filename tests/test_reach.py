@@ -90,3 +90,22 @@ def test_names_with_letters_beyond_ascii_and_numbers_with_letters() -> None:
             "float4 main() : SV_Target { return gé(1.f) + 0x1e5; }\n")
     assert _kept(blank_unreached(text, ["main"])) == {"gé", "main"}
     assert _kept(blank_unreached(text.replace("é", "e"), ["main"])) == {"ge", "main"}
+
+
+def test_a_cbuffer_without_a_semicolon_ends_its_declaration() -> None:
+    # `cbuffer B { ... }` needs no `;`: the functions after it are definitions of their own
+    # (they were read as part of the cbuffer's declaration, and all kept); a struct's block
+    # goes on to its variables, a technique's names are reached.
+    text = ("cbuffer B : register(b0) { float4 tint; }\n"
+            "float unused(float x) { return x; }\n"
+            "float used(float x) { return x * tint.x; }\n"
+            "tbuffer T { float4 other; }\n"
+            "float alsoUnused() { return other.x; }\n"
+            "technique11 Tech { pass P { SetPixelShader(CompileShader(ps_5_0, named())); } }\n"
+            "float4 named() : SV_Target { return 0; }\n"
+            "struct S { float v; } s;\n"
+            "float throughS() { return s.v; }\n"
+            "float4 main() : SV_Target { return used(1); }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert _kept(blanked) == {"used", "named", "main"}
+    assert "cbuffer B" in blanked and "tbuffer T" in blanked and "struct S" in blanked

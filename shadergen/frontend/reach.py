@@ -44,6 +44,11 @@ _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 # Blocks at file scope that are not function bodies (their contents count as file scope).
 _BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
                           "typedef", "technique", "technique10", "technique11", "pass"})
+# Blocks at file scope that end their declaration at their `}` (a `;` after one is an empty
+# declaration): the code after `cbuffer CB { ... }` starts a declaration of its own.
+_CLOSED_BY_BRACE = frozenset({"cbuffer", "tbuffer", "namespace", "technique", "technique10",
+                              "technique11"})
+_TYPE_WORDS = frozenset({"struct", "class", "interface", "typedef"})
 _HULL = "patchconstantfunc"
 
 
@@ -180,6 +185,10 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
                 functions.append(_Function(called, start, body.end, {*names, *body.names},
                                            _HULL in names))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
+            elif _closed_by_brace(names):
+                file_scope.update(names, body.names)
+                start, names, blocky, called, assigned = body.end, [], False, None, False
+                struct = None
             else:
                 if len(names) == 2 and names[0] == "struct":
                     struct = (_Function(names[1], start, body.end, body.names),
@@ -199,6 +208,12 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     file_scope.update(names)
     file_scope.update(name for name in code_names(text, gap) if name)
     return functions, file_scope
+
+
+def _closed_by_brace(names: list[str]) -> bool:
+    """Whether a declaration whose block just closed ends there: a cbuffer, namespace or
+    technique, not a struct (`struct S { ... } s;` goes on to its variables)."""
+    return not _CLOSED_BY_BRACE.isdisjoint(names) and _TYPE_WORDS.isdisjoint(names)
 
 
 def _skipped(text: str, at: int) -> int:
