@@ -44,14 +44,18 @@ def test_only_what_the_entry_reaches_is_kept_and_every_offset_stays():
     assert len(text) == len(SOURCE)
     assert [m.start() for m in re.finditer("\n", text)] == \
         [m.start() for m in re.finditer("\n", SOURCE)]
-    assert _kept(text) == {"helperForAGlobal", "shared", "onlyA", "entryA", "fromTechnique"}
-    for kept in ("cbuffer Params", "cbuffer Pushed", "weights[3] = {", "struct Inner",
-                 "struct Outer", "struct WithVariable", "#pragma warning", "technique11 T",
+    assert _kept(text) == {"shared", "onlyA", "entryA", "fromTechnique"}
+    for kept in ("cbuffer Params", "cbuffer Pushed", "struct Inner", "struct Outer",
+                 "struct WithVariable", "#pragma warning", "technique11 T",
                  "[numthreads(8, 1, 1)]"):
         assert kept in text
-    for gone in ("unused", "entryB", "struct S", "struct Unused"):
+    for gone in ("unused", "entryB", "struct S", "struct Unused", "weights", "scale",
+                 "helperForAGlobal"):  # static globals only unreached code names
         assert gone not in text
-    assert _kept(blank_unreached(SOURCE, ["entryB"])) == {
+    text = blank_unreached(SOURCE, ["entryB"])
+    assert _kept(text) == {"unused", "entryB", "fromTechnique"}
+    assert "weights[3] = {" in text and "scale" not in text
+    assert _kept(blank_unreached(SOURCE, ["entryB", "scale"])) == {
         "helperForAGlobal", "unused", "entryB", "fromTechnique"}
 
 
@@ -109,3 +113,42 @@ def test_a_cbuffer_without_a_semicolon_ends_its_declaration() -> None:
     blanked = blank_unreached(text, ["main"])
     assert _kept(blanked) == {"used", "named", "main"}
     assert "cbuffer B" in blanked and "tbuffer T" in blanked and "struct S" in blanked
+
+
+def test_globals_that_take_no_register_go_with_what_reaches_them() -> None:
+    # Static, groupshared and numeric globals are kept only when reached; resources (their
+    # registers are assigned in declaration order), several declarators, templates and
+    # anything unsure stay.
+    text = ("static const float2 ring[2] = { { 1, 0 }, { -1, 0 } };\n"
+            "static const int unusedCount = 3;\n"
+            "groupshared float cache[64];\n"
+            "groupshared uint unusedShared[64];\n"
+            "float4 unusedUniform : register(c2);\n"
+            "row_major float4x4 unusedMatrix;\n"
+            "Texture2D unusedTexture;\n"
+            "SamplerState unusedSampler : register(s3);\n"
+            "float keptA = 1, keptB = f(2, 3);\n"
+            "vector<float, 4> keptVector;\n"
+            "static const float /* a comment */ unusedCommented = 1;\n"
+            "static const float3 axis = float3(ring[0], unusedCount2);\n"
+            "float4 main() : SV_Target { cache[0] = 1; return ring[1].xyxy + axis.x; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert len(blanked) == len(text)
+    for kept in ("ring[2]", "cache[64]", "Texture2D unusedTexture",
+                 "SamplerState unusedSampler", "keptA = 1, keptB", "keptVector",
+                 "axis"):
+        assert kept in blanked
+    for gone in ("unusedCount ", "unusedShared", "unusedUniform", "unusedMatrix",
+                 "unusedCommented"):
+        assert gone not in blanked
+
+
+def test_no_global_is_dropped_after_an_annotation() -> None:
+    # An annotation's `;` ends no declaration: `float test[2] = ...;` in it is no global.
+    text = ("static const uint unusedFirst = 1;\n"
+            "string s < string b = \"x\"; float test[2] = { 1, 2 }; > ;\n"
+            "static const uint unusedAfter = 1;\n"
+            "float main(float f) : SV_Target { return f; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert "unusedFirst" not in blanked
+    assert "float test[2] = { 1, 2 };" in blanked and "unusedAfter" in blanked

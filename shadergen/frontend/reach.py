@@ -50,6 +50,20 @@ _CLOSED_BY_BRACE = frozenset({"cbuffer", "tbuffer", "namespace", "technique", "t
                               "technique11"})
 _TYPE_WORDS = frozenset({"struct", "class", "interface", "typedef"})
 _HULL = "patchconstantfunc"
+# A global that takes no register, so dropping it moves no other global's binding: a
+# static or groupshared variable (of any type), or one of a numeric type (it goes to
+# $Globals, which holds only the reached ones).  One declarator, no template type.
+_NO_REGISTER = frozenset({"static", "groupshared"})
+_MODIFIERS = frozenset({"static", "const", "groupshared", "uniform", "extern", "volatile",
+                        "precise", "row_major", "column_major", "snorm", "unorm"})
+_NUMERIC = re.compile(r"(?:bool|u?int|dword|half|float|double|min16float|min10float|min16u?int"
+                      r"|min12int)(?:[1-4](?:x[1-4])?)?|(?:u?int|float)(?:16|32|64)_t"
+                      r"|matrix|vector")
+_GLOBAL = re.compile(r"""\s*(?P<modifiers>(?:[A-Za-z_]\w*\s+)*?)(?P<type>[A-Za-z_]\w*)\s+
+    (?P<name>[A-Za-z_]\w*)\s*(?:\[[^\[\]]*\]\s*)*       # name[N][M]
+    (?::\s*[A-Za-z_]\w*\s*(?:\([^()]*\)\s*)?)?           # : SEMANTIC, : register(c0)
+    (?P<init>=[\s\S]*)?;""", re.X)
+_NESTING = re.compile(r"[()\[\]{},]")
 
 
 @dataclass
@@ -140,6 +154,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     depth = 0          # () and [] nesting in the declaration
     assigned = False
     struct: tuple[_Function, int] | None = None  # `struct NAME {...}` and its names' count
+    globals_ = True    # unreached globals may be dropped (no annotation seen)
     while (match := search(text, position)) is not None:
         at = match.start()
         head = text[at]
@@ -174,8 +189,14 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             if struct is not None and len(names) == struct[1]:  # `struct NAME {...};` alone
                 struct[0].end = position
                 functions.append(struct[0])
+            elif globals_ and (declared := _global(text, start, position, names)) is not None:
+                functions.append(_Function(declared, start, position, set(names)))
             else:
                 file_scope.update(names)
+            # A `<` left open is an annotation (`float x < string s = "a"; > ;`: its `;` end
+            # no declaration) or unsure (`1 << 4`): no global after it is dropped.
+            globals_ = globals_ and text.count("<", start, position) <= text.count(
+                ">", start, position)
             start, names, blocky, called, assigned = position, [], False, None, False
             struct = None
         elif head == "{" and depth == 0:
@@ -208,6 +229,38 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     file_scope.update(names)
     file_scope.update(name for name in code_names(text, gap) if name)
     return functions, file_scope
+
+
+def _global(text: str, start: int, end: int, names: list[str]) -> str | None:
+    """The name a file-scope declaration `text[start:end]` (to its `;`) declares, if it is
+    one global that takes no register (`_NO_REGISTER`, `_NUMERIC`); None for anything else
+    (kept as file scope, as when unsure: a string or preprocessor line in it, several
+    declarators)."""
+    if not names or not (names[0] in _MODIFIERS or _NUMERIC.fullmatch(names[0])):
+        return None
+    code = _COMMENT.sub(" ", text[start:end]) if "/" in text[start:end] else text[start:end]
+    if '"' in code or "#" in code or (found := _GLOBAL.fullmatch(code)) is None:
+        return None
+    modifiers = found["modifiers"].split()
+    if not _MODIFIERS.issuperset(modifiers) or not (
+            _NO_REGISTER.intersection(modifiers) or _NUMERIC.fullmatch(found["type"])):
+        return None
+    init = found["init"]
+    return None if init is not None and _several(init) else found["name"]
+
+
+def _several(initializer: str) -> bool:
+    """Whether an initializer (from its `=` to the `;`) has a `,` outside brackets: the
+    declaration goes on to another declarator."""
+    depth = 0
+    for bracket in _NESTING.findall(initializer):
+        if bracket in "([{":
+            depth += 1
+        elif bracket != ",":
+            depth -= 1
+        elif depth == 0:
+            return True
+    return False
 
 
 def _closed_by_brace(names: list[str]) -> bool:
