@@ -59,7 +59,7 @@ def test_only_what_the_entry_reaches_is_kept_and_every_offset_stays():
         "helperForAGlobal", "unused", "entryB", "fromTechnique"}
 
 
-def test_hull_shaders_stay_and_attribute_strings_are_names():
+def test_hull_shaders_stay_for_a_domain_shader_and_attribute_strings_are_names():
     source = """\
 struct P { float4 p : POS; };
 struct C { float e[3] : SV_TessFactor; float i : SV_InsideTessFactor; };
@@ -72,6 +72,7 @@ float4 domain(C c, float3 uvw : SV_DomainLocation) : SV_Position { return uvw.xy
 float4 other() : SV_Target { return 0; }
 """
     assert _kept(blank_unreached(source, ["domain"])) == {"constants", "hull", "domain"}
+    assert _kept(blank_unreached(source, ["other"], hulls=False)) == {"other"}
 
 
 def test_unbalanced_text_is_left_for_the_parser():

@@ -40,7 +40,8 @@ def translate(path: str | Path, stage: str, entry: str,
     if target not in TARGETS:
         raise ValueError(f"unknown target '{target}': expected one of {', '.join(TARGETS)}")
     row = stage_row(stage)
-    checked = check(path, include_dirs=include_dirs, defines=defines, reach=(entry,))
+    checked = check(path, include_dirs=include_dirs, defines=defines, reach=(entry,),
+                    reach_hulls=row.name == "domain")
     if checked.errors:
         raise CompileError(checked.diagnostics)
     pruned, glsl, bindings = translate_program(checked, row.name, entry)

@@ -6,13 +6,13 @@ everything, most of which the translation then prunes.  This pass reads the
 preprocessed text once with a small scanner and finds the top-level function
 definitions (a `{` after a parameter list, with no `=` and no `struct`/`cbuffer`-like
 word before it) and struct declarations (`struct NAME { ... };`, declaring no
-variable).  It keeps those whose name is reachable from the roots through the
-identifiers that kept ones, and everything else at file scope, mention (strings
-included: `[patchconstantfunc("HSConst")]`), and overwrites the others by spaces,
-newlines kept, so every offset and line of the text (and its source map) stays where
-it was.  The file's hull shaders (a `[patchconstantfunc]` attribute) are always kept: a
-domain shader's GLSL takes its spacing and winding from them.  Preprocessor lines left
-in the text (`#pragma`) are skipped.
+variable) and globals that take no register (`_global`).  It keeps those whose name is
+reachable from the roots through the identifiers that kept ones, and everything else at
+file scope, mention (strings included: `[patchconstantfunc("HSConst")]`), and overwrites
+the others by spaces, newlines kept, so every offset and line of the text (and its
+source map) stays where it was.  The file's hull shaders (a `[patchconstantfunc]`
+attribute) are kept for a domain shader (`hulls`): its GLSL takes its spacing and
+winding from them.  Preprocessor lines left in the text (`#pragma`) are skipped.
 
 Over-approximation is safe (a kept function is parsed and pruned as before); the
 scanner gives up (returns the text unchanged) when braces or parentheses do not
@@ -85,7 +85,8 @@ class _Scanned:
 
     functions: list[_Function]
     by_name: dict[str, list[_Function]]
-    always: list[str]  # the names used at file scope and the hull shaders
+    always: set[str]  # the names used at file scope
+    hulls: list[str]  # the hull shaders' names
 
 
 _SCANNED: TextCache[_Scanned | None] = TextCache(1 << 21)  # characters of texts scanned
@@ -105,21 +106,21 @@ def _scanned(text: str) -> _Scanned | None:
         by_name: dict[str, list[_Function]] = {}
         for function in functions:
             by_name.setdefault(function.name, []).append(function)
-        found = _Scanned(functions, by_name,
-                         [*file_scope, *(f.name for f in functions if f.hull)])
+        found = _Scanned(functions, by_name, file_scope,
+                         [f.name for f in functions if f.hull])
     _SCANNED.put(text, found, len(text))
     return found
 
 
-def blank_unreached(text: str, roots: Iterable[str]) -> str:
-    """`text` with every function definition and struct the `roots` cannot reach blanked
-    out."""
+def blank_unreached(text: str, roots: Iterable[str], hulls: bool = True) -> str:
+    """`text` with every definition the `roots` cannot reach blanked out; `hulls`: the
+    hull shaders are roots too (a domain shader reads them)."""
     scanned = _scanned(text)
     if scanned is None:
         return text
     functions, by_name = scanned.functions, scanned.by_name
     reached: set[str] = set()
-    pending = [*roots, *scanned.always]
+    pending = [*roots, *scanned.always, *(scanned.hulls if hulls else ())]
     while pending:
         name = pending.pop()
         if name in reached:

@@ -61,7 +61,7 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
           defines: Mapping[str, str] | None = None,
           template_dirs: Sequence[Path] = (),
           keywords: Sequence[str] | None = None,
-          reach: Sequence[str] | None = None) -> CheckedUnit:
+          reach: Sequence[str] | None = None, reach_hulls: bool = True) -> CheckedUnit:
     """Parse and type-check; syntax errors raise CompileError, semantic ones are collected.
 
     A surface sees the engine include and every pass's resources (`template_dirs` adds
@@ -70,15 +70,18 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
     combination the surface's `Keywords` block makes and returns the default one, with
     what any combination found.  `reach` (a plain HLSL file, not a surface, not source
     text): only the functions these entry points can reach are parsed and checked
-    (`frontend/reach.py`)."""
+    (`frontend/reach.py`), and the file's hull shaders if `reach_hulls` (a domain shader
+    reads them)."""
     file = load_source(source_or_path)  # read once, for the keyword scan and every check
     if keywords is not None:
-        return _check_one(file, include_dirs, defines, template_dirs, keywords, reach)
+        return _check_one(file, include_dirs, defines, template_dirs, keywords, reach,
+                          reach_hulls)
     declared = declared_keywords(file.text)
     if not declared.sets:  # no keywords, or a bad Keywords block: reported as it is
-        return _check_one(file, include_dirs, defines, template_dirs, (), reach)
+        return _check_one(file, include_dirs, defines, template_dirs, (), reach,
+                          reach_hulls)
     combinations = declared.combinations()
-    results = [_check_one(file, include_dirs, defines, template_dirs, c, reach)
+    results = [_check_one(file, include_dirs, defines, template_dirs, c, reach, reach_hulls)
                for c in combinations]
     default = results[0]
     default.diagnostics += check_untested_sets(
@@ -95,12 +98,13 @@ def check(source_or_path: str | Path, include_dirs: Sequence[str | Path] = (),
 
 def _check_one(file: SourceFile, include_dirs: Sequence[str | Path],
                defines: Mapping[str, str] | None, template_dirs: Sequence[Path],
-               combination: Sequence[str], reach: Sequence[str] | None = None) -> CheckedUnit:
+               combination: Sequence[str], reach: Sequence[str] | None = None,
+               reach_hulls: bool = True) -> CheckedUnit:
     given = dict(defines or {})
     pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
     text = pre.text
     if reach is not None and file.path != "<input>" and not file.path.endswith(".surf.hlsl"):
-        text = blank_unreached(text, reach)  # a plain HLSL file (surfaces are never cut)
+        text = blank_unreached(text, reach, reach_hulls)  # plain HLSL (surfaces are never cut)
     unit = parse_text(text, pre.source_map)
     diagnostics = list(pre.diagnostics)
     if is_surface(unit, file.path):
