@@ -2,14 +2,21 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 import random
+import re
 import time
 from pathlib import Path
 
 import pytest
 
-from shadergen.frontend.preprocessor import PreprocessedSource, preprocess
+from shadergen.frontend.preprocessor import (
+    _FOUND_ONE_BY_ONE,
+    PreprocessedSource,
+    _first_name,
+    preprocess,
+)
 from shadergen.util.diagnostics import CompileError, Diagnostic, Severity
 from shadergen.util.source import Location, SourceFile
 
@@ -589,3 +596,49 @@ def test_pragma_after_line_directive_maps_with_presumed_location() -> None:
     pp = run('#line 9 "p.hlsl"\n#pragma warning(disable: 1)\n')
     assert pp.text == "#pragma warning(disable: 1)\n"
     assert where(pp, "warning") == ("p.hlsl", 9, 9)
+
+
+def test_the_first_macro_name_of_a_stretch_is_found_whole_by_either_search() -> None:
+    # A few names are found by str.find each, more by one regex: both give the first place
+    # where one stands as a whole identifier (not inside a longer one), within the bounds.
+    rng = random.Random(3)
+    pool = ["A", "AB", "B_1", "xA", "A2", "LONG_NAME", "N", "é"]
+    for size in (1, 2, _FOUND_ONE_BY_ONE, _FOUND_ONE_BY_ONE + 1, len(pool)):
+        for names in itertools.islice(itertools.combinations(pool, size), 12):
+            alternatives = "|".join(map(re.escape, sorted(names, key=len)[::-1]))
+            wanted = re.compile(rf"(?<![A-Za-z0-9_])(?:{alternatives})(?![A-Za-z0-9_])")
+            for _ in range(40):
+                text = "".join(rng.choice(pool + [" ", "+", "(", "1", "_", "\n"])
+                               for _ in range(rng.randint(0, 30)))
+                pos, end = sorted(rng.randint(0, len(text)) for _ in range(2))
+                found = wanted.search(text, pos, end)
+                assert _first_name(frozenset(names), text, pos, end) == (
+                    found.start() if found else -1), (names, text, pos, end)
+
+
+def test_a_reused_result_is_the_same_while_the_file_system_answers_the_same(tmp_path) -> None:
+    # `reuse`: the same file, folders and defines give the earlier result again, unless a
+    # file it read changed, a file it looked for appeared, or the defines differ.
+    first, second = tmp_path / "first", tmp_path / "second"
+    first.mkdir()
+    second.mkdir()
+    (second / "common.h").write_text("#define VALUE 2\n")
+    main = SourceFile(str(tmp_path / "main.hlsl"),
+                      '#include "common.h"\nfloat f() { return VALUE + EXTRA; }\n')
+
+    def text(**defines: str) -> str:
+        done = preprocess(main, [first, second], defines, reuse=True)
+        assert done.text == preprocess(main, [first, second], defines).text  # as a fresh run
+        return done.text.splitlines()[-1]
+
+    assert text() == "float f() { return 2 + EXTRA; }"
+    reused = preprocess(main, [first, second], reuse=True)
+    assert reused.text is preprocess(main, [first, second], reuse=True).text
+    reused.files.append("changed")  # a caller's lists are its own
+    assert "changed" not in preprocess(main, [first, second], reuse=True).files
+    assert text(EXTRA="7") == "float f() { return 2 + 7; }"
+    (second / "common.h").write_text("#define VALUE 3\n")
+    assert text() == "float f() { return 3 + EXTRA; }"
+    (first / "common.h").write_text("#define VALUE 4\n")  # now found first
+    assert text() == "float f() { return 4 + EXTRA; }"
+    assert text(EXTRA="7") == "float f() { return 4 + 7; }"

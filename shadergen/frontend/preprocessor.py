@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from itertools import accumulate
 from pathlib import Path
 from types import MappingProxyType
-from typing import NoReturn
+from typing import NoReturn, TypeVar
 
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
@@ -44,17 +44,86 @@ class PreprocessedSource:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     tested: list[tuple[str, Location]] = field(default_factory=list)  # #ifdef X, defined(X)
 
+    def copy(self) -> PreprocessedSource:
+        """The same result with lists of its own (the text and map are never changed)."""
+        return PreprocessedSource(self.text, self.source_map, list(self.files),
+                                  list(self.diagnostics), list(self.tested))
+
 
 _NO_DEFINES: Mapping[str, str] = MappingProxyType({})
 
 
 def preprocess(file: SourceFile, include_dirs: Sequence[str | Path] = (),
-               defines: Mapping[str, str] = _NO_DEFINES) -> PreprocessedSource:
-    """Preprocess `file`; fatal problems raise `CompileError` at their original location."""
+               defines: Mapping[str, str] = _NO_DEFINES,
+               reuse: bool = False) -> PreprocessedSource:
+    """Preprocess `file`; fatal problems raise `CompileError` at their original location.
+
+    `reuse`: the result of an earlier call with the same file text, include folders and
+    defines is given again when everything it asked the file system (which files exist,
+    real paths, every include's text: `_Facts`) still has the same answer — translating
+    several entry points of one file preprocesses it once."""
+    key = _run_key(file, include_dirs, defines) if reuse else None
+    if key is not None:
+        kept = _RUNS.get(key)
+        if kept is not MISSING and kept[1].still_hold():  # type: ignore[index]
+            return kept[0].copy()  # type: ignore[index]
     pp = _Preprocessor(file, include_dirs)
     pp.define_all(defines)
     pp.run()
-    return PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics, pp.tested)
+    result = PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics, pp.tested)
+    if key is not None:
+        _RUNS.put(key, (result.copy(), pp.facts), len(file.text) + len(result.text))
+    return result
+
+
+def _run_key(file: SourceFile, include_dirs: Sequence[str | Path],
+             defines: Mapping[str, str]) -> tuple | None:
+    """What a run depends on besides the file system; None if a define is unhashable."""
+    key = (file.path, file.text, tuple(map(str, include_dirs)), tuple(defines.items()))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+_Answer = TypeVar("_Answer")
+
+
+class _Facts:
+    """What a run asked the file system, with the answers: the run is a function of its
+    inputs and of these, so while every answer stays the same its result does."""
+
+    __slots__ = ("asked",)
+
+    def __init__(self) -> None:
+        self.asked: list[tuple[Callable[[str], object], str, object]] = []
+
+    def ask(self, query: Callable[[str], _Answer], path: str) -> _Answer:
+        answer = query(path)
+        self.asked.append((query, path, answer))
+        return answer
+
+    def still_hold(self) -> bool:
+        try:
+            return all(query(path) == answer for query, path, answer in self.asked)
+        except OSError:
+            return False
+
+
+def _is_file(path: str) -> bool | None:
+    """`os.path.isfile`, None for a path the system refuses (the search goes on)."""
+    try:
+        return os.path.isfile(path)
+    except (OSError, ValueError):
+        return None
+
+
+def _read_text(path: str) -> str:
+    return SourceFile.read(path).text
+
+
+_RUNS: TextCache[tuple[PreprocessedSource, _Facts]] = TextCache(1 << 21)  # texts' characters
 
 
 # --- lexical helpers -------------------------------------------------------------------------
@@ -409,6 +478,7 @@ _UNKNOWN = object()
 _LINES_BUDGET = 1 << 21  # characters of texts whose `_Lines` are kept (they weigh ~12x)
 _PATTERNS_KEPT = 512  # name sets whose search patterns are kept
 _SEARCHED_NAMES = 32  # more macro names in a stretch: its lines are tested one by one
+_FOUND_ONE_BY_ONE = 4  # so few macro names in a stretch: each is found by `str.find`
 
 
 class _Lines:
@@ -481,9 +551,19 @@ _HIT_PATTERNS: dict[frozenset[str], Callable[..., re.Match[str] | None]] = {}
 def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
     """Where the first of `names` stands as a whole identifier in `text[pos:end]`, or -1.
 
-    The regex (cached: few sets recur) ends with the look-ahead only: one that began
-    with a look-behind could not skip ahead to the names' first letters, and is five
-    times slower; the character before is tested here."""
+    A few names are found by `str.find` each (compiling a regex for a set costs ~80 us,
+    more than a translation's whole search: most sets are seen once).  The regex (cached:
+    few sets recur) ends with the look-ahead only: one that began with a look-behind
+    could not skip ahead to the names' first letters, and is five times slower; the
+    character before is tested here."""
+    if len(names) <= _FOUND_ONE_BY_ONE:
+        first = -1
+        for name in names:
+            at = _whole_name(name, text, pos,
+                             end if first < 0 else min(end, first + len(name) - 1))
+            if at >= 0:
+                first = at
+        return first
     search = _HIT_PATTERNS.get(names)
     if search is None:
         if len(_HIT_PATTERNS) >= _PATTERNS_KEPT:
@@ -494,6 +574,18 @@ def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
     while (found := search(text, pos, end)) is not None:
         at = found.start()
         if at == 0 or text[at - 1] not in _IDCHARS:
+            return at
+        pos = at + 1
+    return -1
+
+
+def _whole_name(name: str, text: str, pos: int, end: int) -> int:
+    """Where `name` first stands as a whole identifier in `text[pos:end]`, or -1."""
+    size = len(name)
+    while (at := text.find(name, pos, end)) >= 0:
+        after = at + size
+        if (at == 0 or text[at - 1] not in _IDCHARS) and (
+                after >= end or text[after] not in _IDCHARS):
             return at
         pos = at + 1
     return -1
@@ -869,6 +961,7 @@ class _Preprocessor:
         self.cache: dict[str, tuple[SourceFile, _Lines]] = {}
         self.steps = 0
         self.pushed = False
+        self.facts = _Facts()  # what the run asked the file system (`preprocess`'s reuse)
         # The spelling of object-like macros expanded in text, while the definitions stay
         # the same: a macro used on many lines (a root signature, a constant) is expanded
         # once.  Only kept when the expansion read nothing after the name and used no
@@ -895,16 +988,16 @@ class _Preprocessor:
         path component)."""
         found = self._real_folders.get(folder)
         if found is None:
-            found = self._real_folders[folder] = os.path.realpath(folder)
+            found = self._real_folders[folder] = self.facts.ask(os.path.realpath, folder)
         return found
 
     def real_path(self, path: str) -> str:
         """`os.path.realpath` of an existing file: a file that is no symbolic link is an
         entry of its folder's real path."""
         folder, name = os.path.split(path)
-        if name not in ("", ".", "..") and not os.path.islink(path):
+        if name not in ("", ".", "..") and not self.facts.ask(os.path.islink, path):
             return os.path.join(self.real_folder(folder or "."), name)
-        return os.path.realpath(path)
+        return self.facts.ask(os.path.realpath, path)
 
     # -- errors and locations
 
@@ -953,7 +1046,7 @@ class _Preprocessor:
     def run(self) -> None:
         file = self.main
         path = file.path
-        real = self.real_path(path) if os.path.exists(path) else path
+        real = self.real_path(path) if self.facts.ask(os.path.exists, path) else path
         text = _lines_of(file.text)
         self.cache[real] = (file, text)
         self.files.append(real)
@@ -1654,12 +1747,9 @@ class _Preprocessor:
         path = name.replace("\\", "/")
         for folder in dirs:
             candidate = os.path.join(folder, path)
-            try:
-                if name and os.path.isfile(candidate):
-                    found = candidate
-                    break
-            except (OSError, ValueError):
-                continue
+            if name and self.facts.ask(_is_file, candidate):
+                found = candidate
+                break
         if found is None:
             searched = ", ".join(d or "." for d in dirs)
             self.fail(f"cannot find include file '{name}'", where,
@@ -1686,6 +1776,7 @@ class _Preprocessor:
                 source = SourceFile.read(found)
             except OSError as exc:
                 self.fail(f"cannot read include file '{name}': {exc.strerror or exc}", where)
+            self.facts.asked.append((_read_text, found, source.text))
             cached = self.cache[real] = (source, _lines_of(source.text))
             self.files.append(real)
             self.smap.add_file(source)

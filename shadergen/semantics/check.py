@@ -101,7 +101,7 @@ def _check_one(file: SourceFile, include_dirs: Sequence[str | Path],
                combination: Sequence[str], reach: Sequence[str] | None = None,
                reach_hulls: bool = True) -> CheckedUnit:
     given = dict(defines or {})
-    pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)})
+    pre = preprocess(file, include_dirs, {**given, **keyword_defines(combination)}, reuse=True)
     text = pre.text
     if reach is not None and file.path != "<input>" and not file.path.endswith(".surf.hlsl"):
         text = blank_unreached(text, reach, reach_hulls)  # plain HLSL (surfaces are never cut)
