@@ -37,6 +37,10 @@ _MARK = re.compile(r'[{}()\[\];="/#]')
 _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
 _STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
+# At file scope a run of comments (a licence header) or of strings (a root signature's
+# pieces) is one step: only blanks lie between them.
+_COMMENT_RUN = re.compile(rf"(?:{_COMMENT.pattern})(?:\s*(?:{_COMMENT.pattern}))*")
+_STRING_RUN = re.compile(rf"{_STRING.pattern}(?:\s*{_STRING.pattern})*")
 _CODE_NAMES = re.compile(r"(?=\w)(?:\d[\w.]*|([A-Za-z_]\w*))")
 # The same for ASCII text (where it means the same), a quarter faster.
 _ASCII_CODE_NAMES = re.compile(_CODE_NAMES.pattern, re.ASCII)
@@ -59,11 +63,12 @@ _MODIFIERS = frozenset({"static", "const", "groupshared", "uniform", "extern", "
 _NUMERIC = re.compile(r"(?:bool|u?int|dword|half|float|double|min16float|min10float|min16u?int"
                       r"|min12int)(?:[1-4](?:x[1-4])?)?|(?:u?int|float)(?:16|32|64)_t"
                       r"|matrix|vector")
-_GLOBAL = re.compile(r"""\s*(?P<modifiers>(?:[A-Za-z_]\w*\s+)*?)(?P<type>[A-Za-z_]\w*)\s+
+_GLOBAL = re.compile(rf"""\s*(?P<modifiers>(?:(?:{"|".join(sorted(_MODIFIERS))})\s+)*)
+    (?P<type>[A-Za-z_]\w*)\s+
     (?P<name>[A-Za-z_]\w*)\s*(?:\[[^\[\]]*\]\s*)*       # name[N][M]
     (?::\s*[A-Za-z_]\w*\s*(?:\([^()]*\)\s*)?)?           # : SEMANTIC, : register(c0)
     (?P<init>=[\s\S]*)?;""", re.X)
-_NESTING = re.compile(r"[()\[\]{},]")
+_INNERMOST = re.compile(r"\([^()\[\]{}]*\)|\[[^()\[\]{}]*\]|\{[^()\[\]{}]*\}")
 
 
 @dataclass
@@ -161,7 +166,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         head = text[at]
         position = at + 1
         if head in '/"#':
-            end = _skipped(text, at)
+            end = _skipped(text, at, _COMMENT_RUN, _STRING_RUN)
             if end < 0:
                 continue  # a `/` that divides, a stray quote or `#`: code
             position = end
@@ -219,11 +224,12 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
-            in_string = _IDENTIFIER.findall(text, at, position)
-            if in_string:
-                if depth == 0 and in_string[0] in _BLOCK_WORDS:
-                    blocky = True
-                names += in_string
+            for string in _STRING.finditer(text, at, position):
+                in_string = _IDENTIFIER.findall(string.group())
+                if in_string:
+                    if depth == 0 and in_string[0] in _BLOCK_WORDS:
+                        blocky = True
+                    names += in_string
         previous = None
     if depth != 0:
         raise _Unbalanced
@@ -239,12 +245,13 @@ def _global(text: str, start: int, end: int, names: list[str]) -> str | None:
     declarators)."""
     if not names or not (names[0] in _MODIFIERS or _NUMERIC.fullmatch(names[0])):
         return None
-    code = _COMMENT.sub(" ", text[start:end]) if "/" in text[start:end] else text[start:end]
+    code = text[start:end]
+    if "/" in code:
+        code = _COMMENT.sub(" ", code)
     if '"' in code or "#" in code or (found := _GLOBAL.fullmatch(code)) is None:
         return None
-    modifiers = found["modifiers"].split()
-    if not _MODIFIERS.issuperset(modifiers) or not (
-            _NO_REGISTER.intersection(modifiers) or _NUMERIC.fullmatch(found["type"])):
+    if not (_NO_REGISTER.intersection(found["modifiers"].split())
+            or _NUMERIC.fullmatch(found["type"])):
         return None
     init = found["init"]
     return None if init is not None and _several(init) else found["name"]
@@ -253,15 +260,10 @@ def _global(text: str, start: int, end: int, names: list[str]) -> str | None:
 def _several(initializer: str) -> bool:
     """Whether an initializer (from its `=` to the `;`) has a `,` outside brackets: the
     declaration goes on to another declarator."""
-    depth = 0
-    for bracket in _NESTING.findall(initializer):
-        if bracket in "([{":
-            depth += 1
-        elif bracket != ",":
-            depth -= 1
-        elif depth == 0:
-            return True
-    return False
+    while True:  # innermost brackets out, one level a pass (of C), till none is left
+        initializer, count = _INNERMOST.subn("", initializer)
+        if not count:
+            return "," in initializer
 
 
 def _closed_by_brace(names: list[str]) -> bool:
@@ -270,7 +272,8 @@ def _closed_by_brace(names: list[str]) -> bool:
     return not _CLOSED_BY_BRACE.isdisjoint(names) and _TYPE_WORDS.isdisjoint(names)
 
 
-def _skipped(text: str, at: int) -> int:
+def _skipped(text: str, at: int, comment: re.Pattern[str] = _COMMENT,
+             string: re.Pattern[str] = _STRING) -> int:
     """The end of the comment, string or preprocessor line that starts at `at` (a `/`, `"`
     or `#`), or -1 if none does."""
     if text[at] == "#":
@@ -279,7 +282,7 @@ def _skipped(text: str, at: int) -> int:
             return -1
         end = text.find("\n", at)
         return len(text) if end < 0 else end
-    found = (_COMMENT if text[at] == "/" else _STRING).match(text, at)
+    found = (comment if text[at] == "/" else string).match(text, at)
     return -1 if found is None else found.end()
 
 
