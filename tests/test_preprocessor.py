@@ -15,6 +15,7 @@ from shadergen.frontend.preprocessor import (
     _FOUND_ONE_BY_ONE,
     PreprocessedSource,
     _first_name,
+    _NextNames,
     preprocess,
 )
 from shadergen.util.diagnostics import CompileError, Diagnostic, Severity
@@ -599,21 +600,25 @@ def test_pragma_after_line_directive_maps_with_presumed_location() -> None:
 
 
 def test_the_first_macro_name_of_a_stretch_is_found_whole_by_either_search() -> None:
-    # A few names are found by str.find each, more by one regex: both give the first place
-    # where one stands as a whole identifier (not inside a longer one), within the bounds.
+    # A few names are found by str.find each, their next places kept as the search moves
+    # on; more by one regex: both give the first place where one stands as a whole
+    # identifier (not inside a longer one), within the bounds.
     rng = random.Random(3)
     pool = ["A", "AB", "B_1", "xA", "A2", "LONG_NAME", "N", "é"]
     for size in (1, 2, _FOUND_ONE_BY_ONE, _FOUND_ONE_BY_ONE + 1, len(pool)):
         for names in itertools.islice(itertools.combinations(pool, size), 12):
             alternatives = "|".join(map(re.escape, sorted(names, key=len)[::-1]))
             wanted = re.compile(rf"(?<![A-Za-z0-9_])(?:{alternatives})(?![A-Za-z0-9_])")
-            for _ in range(40):
+            for _ in range(20):
                 text = "".join(rng.choice(pool + [" ", "+", "(", "1", "_", "\n"])
-                               for _ in range(rng.randint(0, 30)))
-                pos, end = sorted(rng.randint(0, len(text)) for _ in range(2))
-                found = wanted.search(text, pos, end)
-                assert _first_name(frozenset(names), text, pos, end) == (
-                    found.start() if found else -1), (names, text, pos, end)
+                               for _ in range(rng.randint(0, 60)))
+                end = rng.randint(0, len(text))
+                following = _NextNames()
+                for pos in sorted(rng.randint(0, end) for _ in range(6)):  # moving on
+                    found = wanted.search(text, pos, end)
+                    expected = found.start() if found else -1
+                    assert _first_name(frozenset(names), text, pos, end) == expected
+                    assert following.first(names, names, text, pos, end) == expected
 
 
 def test_a_reused_result_is_the_same_while_the_file_system_answers_the_same(tmp_path) -> None:

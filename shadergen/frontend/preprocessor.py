@@ -479,6 +479,7 @@ _LINES_BUDGET = 1 << 21  # characters of texts whose `_Lines` are kept (they wei
 _PATTERNS_KEPT = 512  # name sets whose search patterns are kept
 _SEARCHED_NAMES = 32  # more macro names in a stretch: its lines are tested one by one
 _FOUND_ONE_BY_ONE = 4  # so few macro names in a stretch: each is found by `str.find`
+_FEW_MACROS = 12  # so few defined: each is looked for, the stretch's names are not read
 
 
 class _Lines:
@@ -551,19 +552,9 @@ _HIT_PATTERNS: dict[frozenset[str], Callable[..., re.Match[str] | None]] = {}
 def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
     """Where the first of `names` stands as a whole identifier in `text[pos:end]`, or -1.
 
-    A few names are found by `str.find` each (compiling a regex for a set costs ~80 us,
-    more than a translation's whole search: most sets are seen once).  The regex (cached:
-    few sets recur) ends with the look-ahead only: one that began with a look-behind
-    could not skip ahead to the names' first letters, and is five times slower; the
-    character before is tested here."""
-    if len(names) <= _FOUND_ONE_BY_ONE:
-        first = -1
-        for name in names:
-            at = _whole_name(name, text, pos,
-                             end if first < 0 else min(end, first + len(name) - 1))
-            if at >= 0:
-                first = at
-        return first
+    The regex (cached: few sets recur) ends with the look-ahead only: one that began
+    with a look-behind could not skip ahead to the names' first letters, and is five
+    times slower; the character before is tested here."""
     search = _HIT_PATTERNS.get(names)
     if search is None:
         if len(_HIT_PATTERNS) >= _PATTERNS_KEPT:
@@ -577,6 +568,34 @@ def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
             return at
         pos = at + 1
     return -1
+
+
+class _NextNames:
+    """Where each of a few names next stands whole in one stretch, found by `str.find`
+    and kept as the search moves on (within a stretch it only moves forward): compiling a
+    regex for a set of names costs ~80 us, and reading all of a stretch's names more than
+    looking for a few."""
+
+    __slots__ = ("key", "next")
+
+    def __init__(self) -> None:
+        self.key: object = None
+        self.next: dict[str, int] = {}  # -1: not in the rest of the stretch
+
+    def first(self, key: object, names: Iterable[str], text: str, pos: int, end: int) -> int:
+        """The first place in `text[pos:end]` where one of `names` stands whole, or -1;
+        `key` names the stretch and the names (`end` is the stretch's)."""
+        if key != self.key:
+            self.key, self.next = key, {}
+        kept = self.next
+        first = -1
+        for name in names:
+            at = kept.get(name, -2)
+            if at == -2 or 0 <= at < pos:
+                at = kept[name] = _whole_name(name, text, pos, end)
+            if at >= 0 and (first < 0 or at < first):
+                first = at
+        return first
 
 
 def _whole_name(name: str, text: str, pos: int, end: int) -> int:
@@ -972,6 +991,8 @@ class _Preprocessor:
         # definitions stay the same: a stretch is searched again after each line that
         # names one, and intersecting it with the macro table each time grew with both.
         self.stretch_hits: dict[tuple[_Lines, int], frozenset[str]] = {}
+        self.next_names = _NextNames()  # where a few names are next found in one stretch
+        self.table_version = 0  # bumped at each change of the macro table
 
     # -- real paths (`#pragma once`, include cycles, the include-directory check)
 
@@ -1104,20 +1125,29 @@ class _Preprocessor:
 
     def first_named(self, text: _Lines, k: int, i: int, end: int) -> int:
         """The first of lines `i..end-1` (in stretch `k`) that may name a macro or open a
-        surface's `Keywords` block, or `end`: the lines before it need no work."""
-        hits = self.stretch_hits.get((text, k))
-        if hits is None:  # once per stretch while the macros stay the same
-            names, macros = text.names(k), self.macros
-            hits = frozenset(n for n in names if n in macros or n == "Keywords")
-            self.stretch_hits[(text, k)] = hits
-        if not hits:
-            return end
-        if len(hits) > _SEARCHED_NAMES:  # an alternation of many names is slow to search
-            starts, joined = text.starts, text.joined
-            return next((j for j in range(i, end) if not hits.isdisjoint(
-                _IDENT_RE.findall(joined, starts[j], starts[j + 1]))), end)
-        found = _first_name(hits, text.joined, text.starts[i], text.starts[end])
-        return end if found < 0 else bisect_right(text.starts, found) - 1
+        surface's `Keywords` block, or `end`: the lines before it need no work.  With few
+        macros defined each is looked for; else the stretch's names tell which it names."""
+        macros = self.macros
+        starts, joined = text.starts, text.joined
+        if len(macros) < _FEW_MACROS:
+            names: Iterable[str] = (*macros, "Keywords")
+            key: object = (text, k, self.table_version)
+        else:
+            hits = self.stretch_hits.get((text, k))
+            if hits is None:  # once per stretch while the macros stay the same
+                hits = frozenset(n for n in text.names(k) if n in macros or n == "Keywords")
+                self.stretch_hits[(text, k)] = hits
+            if not hits:
+                return end
+            if len(hits) > _SEARCHED_NAMES:  # an alternation of many names is slow to search
+                return next((j for j in range(i, end) if not hits.isdisjoint(
+                    _IDENT_RE.findall(joined, starts[j], starts[j + 1]))), end)
+            if len(hits) > _FOUND_ONE_BY_ONE:
+                found = _first_name(hits, joined, starts[i], starts[end])
+                return end if found < 0 else bisect_right(starts, found) - 1
+            names, key = hits, (text, k, self.table_version)
+        found = self.next_names.first(key, names, joined, starts[i], starts[end])
+        return end if found < 0 else bisect_right(starts, found) - 1
 
     def copy_lines(self, st: _FileState, i: int, end: int) -> None:
         """Copy lines `i..end-1` as they are, with one segment for all of them."""
@@ -1650,6 +1680,7 @@ class _Preprocessor:
         self.macros[name] = mac
         self.spelled.clear()
         self.stretch_hits.clear()
+        self.table_version += 1
 
     def parameters(self, text: str, p: int, at: Callable[[int], Location | None]
                    ) -> tuple[tuple[str, ...], bool, int]:
@@ -1702,6 +1733,7 @@ class _Preprocessor:
         if self.macros.pop(name, None) is not None:
             self.spelled.clear()
             self.stretch_hits.clear()
+            self.table_version += 1
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:
