@@ -153,3 +153,14 @@ def test_no_global_is_dropped_after_an_annotation() -> None:
     blanked = blank_unreached(text, ["main"])
     assert "unusedFirst" not in blanked
     assert "float test[2] = { 1, 2 };" in blanked and "unusedAfter" in blanked
+
+
+def test_blanking_keeps_every_offset_in_ascii_and_beyond() -> None:
+    text = ("float gé(float x)\n{\n\treturn x; // é\n}\nfloat g(float x)\n{\r\n\treturn x;\n}\n"
+            "float4 main() : SV_Target { return 0; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert len(blanked) == len(text)
+    assert [i for i, c in enumerate(blanked) if c == "\n"] == \
+        [i for i, c in enumerate(text) if c == "\n"]
+    assert blanked.split("\n")[-2] == "float4 main() : SV_Target { return 0; }"
+    assert set(blanked[:blanked.index("float4 main")]) == {" ", "\n"}

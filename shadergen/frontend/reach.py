@@ -323,7 +323,15 @@ def _block(text: str, position: int,
     raise _Unbalanced
 
 
+# Every ASCII character but the newline, to a space.
+_SPACES = {code: ord(" ") for code in range(128) if code != ord("\n")}
+
+
 def _blank(text: str) -> str:
-    """`text` as spaces, its newlines kept (a regex replacing character by character is
-    several times slower, a loop over the lines in Python twice as slow)."""
+    """`text` as spaces, its newlines kept: ASCII text by one `str.translate` (a quarter
+    of the time of joining a line of spaces per line); other text line by line (a regex
+    replacing character by character is several times slower, a loop over the lines in
+    Python twice as slow)."""
+    if text.isascii():
+        return text.translate(_SPACES)
     return "\n".join(map(" ".__mul__, map(len, text.split("\n"))))
