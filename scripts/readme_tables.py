@@ -286,8 +286,10 @@ def translate(data: Json) -> str:
 
 
 def translate_speed(data: Json) -> str:
-    """Time per shader, in-process (CPU and wall) and as one batched process."""
-    header = ["stage", "ours CPU ms", "oracle CPU ms", "oracle / ours, CPU", "ours wall ms",
+    """Time per shader, in-process (CPU and wall; warm and cold caches) and as one batched
+    process."""
+    header = ["stage", "ours CPU ms", "oracle CPU ms", "oracle / ours, CPU",
+              "ours cold CPU ms", "oracle / cold, CPU", "ours wall ms",
               "oracle wall ms", "oracle / ours, wall", "batch CPU ms per shader",
               "oracle / batch, CPU", "oracle / batch, wall"]
 
@@ -296,6 +298,7 @@ def translate_speed(data: Json) -> str:
 
     rows = [[STAGES.get(r["stage"], r["stage"]), fixed(r["ours cpu ms"], 1),
              fixed(r["oracle cpu ms"], 1), ratio(r["oracle/ours cpu"]),
+             fixed(r.get("ours cold cpu ms"), 1), ratio(r.get("oracle/cold cpu")),
              fixed(r["ours wall ms"], 1), fixed(r["oracle wall ms"], 1),
              ratio(r["oracle/ours wall"]), fixed(r["batch cpu ms"], 1),
              ratio(r["oracle/batch cpu"]), ratio(r["oracle/batch wall"])]

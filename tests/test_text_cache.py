@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from shadergen.frontend import preprocessor
 from shadergen.frontend.parse import load_source
-from shadergen.util.text_cache import MISSING, TextCache
+from shadergen.util.text_cache import MISSING, TextCache, clear_all
 
 
 def test_least_recently_used_texts_go_first_and_the_budget_holds():
@@ -32,3 +32,14 @@ def test_preprocessing_many_distinct_files_keeps_the_cache_within_its_budget():
         preprocessor.preprocess(load_source(text), [], {})
     assert cache._size <= cache.budget and len(cache) < 300
     assert cache.get(text) is not MISSING  # the last one is kept
+
+
+def test_clear_all_empties_every_cache_the_front_end_keeps():
+    text = "float v = 1.0;\n" * 10
+    preprocessor.preprocess(load_source(text), [], {})
+    mine: TextCache[int] = TextCache(100)
+    mine.put("key", 1, 3)
+    assert preprocessor._LINES.get(text) is not MISSING
+    clear_all()
+    assert preprocessor._LINES.get(text) is MISSING and mine.get("key") is MISSING
+    assert len(mine) == 0 and mine._size == 0

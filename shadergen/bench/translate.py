@@ -20,6 +20,9 @@ it waited for: the measure the machine's load changes least) and as wall time:
   translated once (its first translation), all of them in one pass before the
   oracle's pass, as a batch or resident translator runs them (timed between child
   processes, a translation would pay for the CPU caches they evicted);
+- ours cold: the same, in a second pass with every per-text cache emptied before each
+  shader (`util.text_cache.clear_all`): what a translation costs that shares nothing
+  with an earlier one (another entry point of its file, an include read before);
 - the oracle: `glslangValidator -D -V` and `spirv-cross` as the two processes a
   user runs (the binaries themselves from the cmeel wheels' `cmeel.prefix/bin` and
   Debian, not the wheels' Python wrappers), temporary files included;
@@ -60,8 +63,9 @@ STAGES = {"vert": "vs", "frag": "ps", "comp": "cs", "geom": "gs", "tesc": "hs", 
 _RUNNABLE = ("vs", "hs", "ds", "gs", "ps", "cs")
 COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle compiles",
            "ours runs equal", "ours cpu ms", "oracle cpu ms", "oracle/ours cpu",
-           "ours wall ms", "oracle wall ms", "oracle/ours wall", "batch cpu ms",
-           "oracle/batch cpu", "oracle/batch wall", "crosstl ms",
+           "ours cold cpu ms", "oracle/cold cpu", "ours wall ms", "oracle wall ms",
+           "oracle/ours wall", "batch cpu ms", "oracle/batch cpu", "oracle/batch wall",
+           "crosstl ms",
            "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
 
 
@@ -120,11 +124,16 @@ class _Clock:
         return {"cpu": _cpu() - self.cpu, "seconds": time.perf_counter() - self.wall}
 
 
-def _ours(entry: dict[str, Any], root: Path) -> tuple[dict[str, Any], str | None]:
-    """shadergen's translation of `entry`, timed: (the row, the GLSL or None)."""
+def _ours(entry: dict[str, Any], root: Path, cold: bool = False
+          ) -> tuple[dict[str, Any], str | None]:
+    """shadergen's translation of `entry`, timed: (the row, the GLSL or None); `cold`
+    empties the per-text caches first (not timed)."""
     from shadergen.build.translate import translate
+    from shadergen.util.text_cache import clear_all
 
     path = root / entry["path"]
+    if cold:
+        clear_all()
     clock = _Clock()
     try:
         result = translate(path, STAGES[entry["stage"]], entry["entry"],
@@ -266,16 +275,17 @@ def run(args: argparse.Namespace) -> BenchResult:
     # each tool timed in a pass of its own over the shaders: a translation timed right
     # after a child process ran would pay for the caches that process evicted
     translated = [_ours(entry, root) for entry in chosen]
+    colds = [_ours(entry, root, cold=True)[0] for entry in chosen]
     oracles = [_oracle(entry, root) for entry in chosen]
     try:
         crosstls = [worker(entry, root) for entry in chosen]
     finally:
         worker.close()
     ran: dict[str, int] = {}
-    for entry, (ours, glsl), oracle, (text, seconds, error) in zip(
-            chosen, translated, oracles, crosstls, strict=True):
+    for entry, (ours, glsl), cold, oracle, (text, seconds, error) in zip(
+            chosen, translated, colds, oracles, crosstls, strict=True):
         stage = STAGES[entry["stage"]]
-        ours = _compiled(ours, glsl, entry["stage"])
+        ours = {**_compiled(ours, glsl, entry["stage"]), "cold cpu": cold["cpu"]}
         crosstl = {"ok": text is not None and _compiles(text, entry["stage"]),
                    "seconds": seconds, "lines": _lines(text or ""), "error": error}
         row = {"stage": stage, "path": entry["path"], "entry": entry["entry"],
@@ -301,6 +311,9 @@ def run(args: argparse.Namespace) -> BenchResult:
              "ours in-process and warm, each shader translated once, in a pass over "
              "the shaders of its own; the oracle as two processes per shader, in its own "
              "pass",
+             "ours cold cpu ms: the same translations in a second pass, every per-text cache "
+             "emptied before each (nothing reused from another entry point of the same file "
+             "or a shared include)",
              "batch cpu ms: one `shadergen translate --batch --no-validate` process per "
              "stage (all: one for every shader) over the shaders both sides translated, "
              "interpreter start and imports included (shadergen's bytecode compiled "
@@ -322,6 +335,7 @@ def _summary(stage: str, shaders: list[dict[str, Any]],
     runs = [s["run"] for s in shaders if "run" in s]
     ours_cpu = _median_ms([o["cpu"] for o in ours if o["ok"]])
     oracle_cpu = _median_ms([o["cpu"] for o in oracle if o["ok"]])
+    cold_cpu = _median_ms([o["cold cpu"] for o in ours if o["ok"]])
     ours_ms = _median_ms([o["seconds"] for o in ours if o["ok"]])
     oracle_ms = _median_ms([o["seconds"] for o in oracle if o["ok"]])
     paired = [s["oracle"] for s in _paired(shaders)]
@@ -333,6 +347,7 @@ def _summary(stage: str, shaders: list[dict[str, Any]],
         "ours runs equal": _share([bool(r.get("equal")) for r in runs]),
         "ours cpu ms": ours_cpu, "oracle cpu ms": oracle_cpu,
         "oracle/ours cpu": _ratio(oracle_cpu, ours_cpu),
+        "ours cold cpu ms": cold_cpu, "oracle/cold cpu": _ratio(oracle_cpu, cold_cpu),
         "ours wall ms": ours_ms, "oracle wall ms": oracle_ms,
         "oracle/ours wall": _ratio(oracle_ms, ours_ms),
         "batch cpu ms": batch["cpu"] / batch["shaders"] * 1000 if batch else None,

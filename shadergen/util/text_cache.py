@@ -11,12 +11,14 @@ from holding every file it ever read: the values weigh a few times their text, s
 
 from __future__ import annotations
 
+import weakref
 from collections import OrderedDict
 from collections.abc import Hashable
 from typing import Generic, TypeVar
 
 V = TypeVar("V")
 MISSING = object()  # what `get` gives for a key it does not hold (a value may be None)
+_ALL: weakref.WeakSet[TextCache] = weakref.WeakSet()  # every cache made, for `clear_all`
 
 
 class TextCache(Generic[V]):
@@ -28,6 +30,7 @@ class TextCache(Generic[V]):
         self.budget = budget
         self._entries: OrderedDict[Hashable, tuple[V, int]] = OrderedDict()
         self._size = 0
+        _ALL.add(self)
 
     def get(self, key: Hashable) -> V | object:
         """The value kept for `key`, or MISSING."""
@@ -56,3 +59,11 @@ class TextCache(Generic[V]):
 
     def __len__(self) -> int:
         return len(self._entries)
+
+
+def clear_all() -> None:
+    """Empty every text cache of the process: what the translate benchmark's cold pass
+    does before each shader, so that nothing worked out for another entry point of the
+    same file or for a shared include is reused."""
+    for cache in list(_ALL):
+        cache.clear()
