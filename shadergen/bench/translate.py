@@ -65,8 +65,7 @@ COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle comp
            "ours runs equal", "ours cpu ms", "oracle cpu ms", "oracle/ours cpu",
            "ours cold cpu ms", "oracle/cold cpu", "ours wall ms", "oracle wall ms",
            "oracle/ours wall", "batch cpu ms", "oracle/batch cpu", "oracle/batch wall",
-           "crosstl ms",
-           "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
+           "crosstl ms", "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
