@@ -44,18 +44,22 @@ def test_only_what_the_entry_reaches_is_kept_and_every_offset_stays():
     assert len(text) == len(SOURCE)
     assert [m.start() for m in re.finditer("\n", text)] == \
         [m.start() for m in re.finditer("\n", SOURCE)]
-    assert _kept(text) == {"helperForAGlobal", "shared", "onlyA", "entryA", "fromTechnique"}
-    for kept in ("cbuffer Params", "cbuffer Pushed", "weights[3] = {", "struct Inner",
-                 "struct Outer", "struct WithVariable", "#pragma warning", "technique11 T",
+    assert _kept(text) == {"shared", "onlyA", "entryA", "fromTechnique"}
+    for kept in ("cbuffer Params", "cbuffer Pushed", "struct Inner", "struct Outer",
+                 "struct WithVariable", "#pragma warning", "technique11 T",
                  "[numthreads(8, 1, 1)]"):
         assert kept in text
-    for gone in ("unused", "entryB", "struct S", "struct Unused"):
+    for gone in ("unused", "entryB", "struct S", "struct Unused", "weights", "scale",
+                 "helperForAGlobal"):  # static globals only unreached code names
         assert gone not in text
-    assert _kept(blank_unreached(SOURCE, ["entryB"])) == {
+    text = blank_unreached(SOURCE, ["entryB"])
+    assert _kept(text) == {"unused", "entryB", "fromTechnique"}
+    assert "weights[3] = {" in text and "scale" not in text
+    assert _kept(blank_unreached(SOURCE, ["entryB", "scale"])) == {
         "helperForAGlobal", "unused", "entryB", "fromTechnique"}
 
 
-def test_hull_shaders_stay_and_attribute_strings_are_names():
+def test_hull_shaders_stay_for_a_domain_shader_and_attribute_strings_are_names():
     source = """\
 struct P { float4 p : POS; };
 struct C { float e[3] : SV_TessFactor; float i : SV_InsideTessFactor; };
@@ -68,6 +72,7 @@ float4 domain(C c, float3 uvw : SV_DomainLocation) : SV_Position { return uvw.xy
 float4 other() : SV_Target { return 0; }
 """
     assert _kept(blank_unreached(source, ["domain"])) == {"constants", "hull", "domain"}
+    assert _kept(blank_unreached(source, ["other"], hulls=False)) == {"other"}
 
 
 def test_unbalanced_text_is_left_for_the_parser():
@@ -90,3 +95,72 @@ def test_names_with_letters_beyond_ascii_and_numbers_with_letters() -> None:
             "float4 main() : SV_Target { return gé(1.f) + 0x1e5; }\n")
     assert _kept(blank_unreached(text, ["main"])) == {"gé", "main"}
     assert _kept(blank_unreached(text.replace("é", "e"), ["main"])) == {"ge", "main"}
+
+
+def test_a_cbuffer_without_a_semicolon_ends_its_declaration() -> None:
+    # `cbuffer B { ... }` needs no `;`: the functions after it are definitions of their own
+    # (they were read as part of the cbuffer's declaration, and all kept); a struct's block
+    # goes on to its variables, a technique's names are reached.
+    text = ("cbuffer B : register(b0) { float4 tint; }\n"
+            "float unused(float x) { return x; }\n"
+            "float used(float x) { return x * tint.x; }\n"
+            "tbuffer T { float4 other; }\n"
+            "float alsoUnused() { return other.x; }\n"
+            "technique11 Tech { pass P { SetPixelShader(CompileShader(ps_5_0, named())); } }\n"
+            "float4 named() : SV_Target { return 0; }\n"
+            "struct S { float v; } s;\n"
+            "float throughS() { return s.v; }\n"
+            "float4 main() : SV_Target { return used(1); }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert _kept(blanked) == {"used", "named", "main"}
+    assert "cbuffer B" in blanked and "tbuffer T" in blanked and "struct S" in blanked
+
+
+def test_globals_that_take_no_register_go_with_what_reaches_them() -> None:
+    # Static, groupshared and numeric globals are kept only when reached; resources (their
+    # registers are assigned in declaration order), several declarators, templates and
+    # anything unsure stay.
+    text = ("static const float2 ring[2] = { { 1, 0 }, { -1, 0 } };\n"
+            "static const int unusedCount = 3;\n"
+            "groupshared float cache[64];\n"
+            "groupshared uint unusedShared[64];\n"
+            "float4 unusedUniform : register(c2);\n"
+            "row_major float4x4 unusedMatrix;\n"
+            "Texture2D unusedTexture;\n"
+            "SamplerState unusedSampler : register(s3);\n"
+            "float keptA = 1, keptB = f(2, 3);\n"
+            "vector<float, 4> keptVector;\n"
+            "static const float /* a comment */ unusedCommented = 1;\n"
+            "static const float3 axis = float3(ring[0], unusedCount2);\n"
+            "float4 main() : SV_Target { cache[0] = 1; return ring[1].xyxy + axis.x; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert len(blanked) == len(text)
+    for kept in ("ring[2]", "cache[64]", "Texture2D unusedTexture",
+                 "SamplerState unusedSampler", "keptA = 1, keptB", "keptVector",
+                 "axis"):
+        assert kept in blanked
+    for gone in ("unusedCount ", "unusedShared", "unusedUniform", "unusedMatrix",
+                 "unusedCommented"):
+        assert gone not in blanked
+
+
+def test_no_global_is_dropped_after_an_annotation() -> None:
+    # An annotation's `;` ends no declaration: `float test[2] = ...;` in it is no global.
+    text = ("static const uint unusedFirst = 1;\n"
+            "string s < string b = \"x\"; float test[2] = { 1, 2 }; > ;\n"
+            "static const uint unusedAfter = 1;\n"
+            "float main(float f) : SV_Target { return f; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert "unusedFirst" not in blanked
+    assert "float test[2] = { 1, 2 };" in blanked and "unusedAfter" in blanked
+
+
+def test_blanking_keeps_every_offset_in_ascii_and_beyond() -> None:
+    text = ("float gé(float x)\n{\n\treturn x; // é\n}\nfloat g(float x)\n{\r\n\treturn x;\n}\n"
+            "float4 main() : SV_Target { return 0; }\n")
+    blanked = blank_unreached(text, ["main"])
+    assert len(blanked) == len(text)
+    assert [i for i, c in enumerate(blanked) if c == "\n"] == \
+        [i for i, c in enumerate(text) if c == "\n"]
+    assert blanked.split("\n")[-2] == "float4 main() : SV_Target { return 0; }"
+    assert set(blanked[:blanked.index("float4 main")]) == {" ", "\n"}

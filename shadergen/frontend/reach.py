@@ -6,13 +6,13 @@ everything, most of which the translation then prunes.  This pass reads the
 preprocessed text once with a small scanner and finds the top-level function
 definitions (a `{` after a parameter list, with no `=` and no `struct`/`cbuffer`-like
 word before it) and struct declarations (`struct NAME { ... };`, declaring no
-variable).  It keeps those whose name is reachable from the roots through the
-identifiers that kept ones, and everything else at file scope, mention (strings
-included: `[patchconstantfunc("HSConst")]`), and overwrites the others by spaces,
-newlines kept, so every offset and line of the text (and its source map) stays where
-it was.  The file's hull shaders (a `[patchconstantfunc]` attribute) are always kept: a
-domain shader's GLSL takes its spacing and winding from them.  Preprocessor lines left
-in the text (`#pragma`) are skipped.
+variable) and globals that take no register (`_global`).  It keeps those whose name is
+reachable from the roots through the identifiers that kept ones, and everything else at
+file scope, mention (strings included: `[patchconstantfunc("HSConst")]`), and overwrites
+the others by spaces, newlines kept, so every offset and line of the text (and its
+source map) stays where it was.  The file's hull shaders (a `[patchconstantfunc]`
+attribute) are kept for a domain shader (`hulls`): its GLSL takes its spacing and
+winding from them.  Preprocessor lines left in the text (`#pragma`) are skipped.
 
 Over-approximation is safe (a kept function is parsed and pruned as before); the
 scanner gives up (returns the text unchanged) when braces or parentheses do not
@@ -37,6 +37,10 @@ _MARK = re.compile(r'[{}()\[\];="/#]')
 _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
 _STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
+# At file scope a run of comments (a licence header) or of strings (a root signature's
+# pieces) is one step: only blanks lie between them.
+_COMMENT_RUN = re.compile(rf"(?:{_COMMENT.pattern})(?:\s*(?:{_COMMENT.pattern}))*")
+_STRING_RUN = re.compile(rf"{_STRING.pattern}(?:\s*{_STRING.pattern})*")
 _CODE_NAMES = re.compile(r"(?=\w)(?:\d[\w.]*|([A-Za-z_]\w*))")
 # The same for ASCII text (where it means the same), a quarter faster.
 _ASCII_CODE_NAMES = re.compile(_CODE_NAMES.pattern, re.ASCII)
@@ -44,7 +48,27 @@ _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 # Blocks at file scope that are not function bodies (their contents count as file scope).
 _BLOCK_WORDS = frozenset({"struct", "class", "interface", "cbuffer", "tbuffer", "namespace",
                           "typedef", "technique", "technique10", "technique11", "pass"})
+# Blocks at file scope that end their declaration at their `}` (a `;` after one is an empty
+# declaration): the code after `cbuffer CB { ... }` starts a declaration of its own.
+_CLOSED_BY_BRACE = frozenset({"cbuffer", "tbuffer", "namespace", "technique", "technique10",
+                              "technique11"})
+_TYPE_WORDS = frozenset({"struct", "class", "interface", "typedef"})
 _HULL = "patchconstantfunc"
+# A global that takes no register, so dropping it moves no other global's binding: a
+# static or groupshared variable (of any type), or one of a numeric type (it goes to
+# $Globals, which holds only the reached ones).  One declarator, no template type.
+_NO_REGISTER = frozenset({"static", "groupshared"})
+_MODIFIERS = frozenset({"static", "const", "groupshared", "uniform", "extern", "volatile",
+                        "precise", "row_major", "column_major", "snorm", "unorm"})
+_NUMERIC = re.compile(r"(?:bool|u?int|dword|half|float|double|min16float|min10float|min16u?int"
+                      r"|min12int)(?:[1-4](?:x[1-4])?)?|(?:u?int|float)(?:16|32|64)_t"
+                      r"|matrix|vector")
+_GLOBAL = re.compile(rf"""\s*(?P<modifiers>(?:(?:{"|".join(sorted(_MODIFIERS))})\s+)*)
+    (?P<type>[A-Za-z_]\w*)\s+
+    (?P<name>[A-Za-z_]\w*)\s*(?:\[[^\[\]]*\]\s*)*       # name[N][M]
+    (?::\s*[A-Za-z_]\w*\s*(?:\([^()]*\)\s*)?)?           # : SEMANTIC, : register(c0)
+    (?P<init>=[\s\S]*)?;""", re.X)
+_INNERMOST = re.compile(r"\([^()\[\]{}]*\)|\[[^()\[\]{}]*\]|\{[^()\[\]{}]*\}")
 
 
 @dataclass
@@ -66,7 +90,8 @@ class _Scanned:
 
     functions: list[_Function]
     by_name: dict[str, list[_Function]]
-    always: list[str]  # the names used at file scope and the hull shaders
+    always: set[str]  # the names used at file scope
+    hulls: list[str]  # the hull shaders' names
 
 
 _SCANNED: TextCache[_Scanned | None] = TextCache(1 << 21)  # characters of texts scanned
@@ -86,21 +111,21 @@ def _scanned(text: str) -> _Scanned | None:
         by_name: dict[str, list[_Function]] = {}
         for function in functions:
             by_name.setdefault(function.name, []).append(function)
-        found = _Scanned(functions, by_name,
-                         [*file_scope, *(f.name for f in functions if f.hull)])
+        found = _Scanned(functions, by_name, file_scope,
+                         [f.name for f in functions if f.hull])
     _SCANNED.put(text, found, len(text))
     return found
 
 
-def blank_unreached(text: str, roots: Iterable[str]) -> str:
-    """`text` with every function definition and struct the `roots` cannot reach blanked
-    out."""
+def blank_unreached(text: str, roots: Iterable[str], hulls: bool = True) -> str:
+    """`text` with every definition the `roots` cannot reach blanked out; `hulls`: the
+    hull shaders are roots too (a domain shader reads them)."""
     scanned = _scanned(text)
     if scanned is None:
         return text
     functions, by_name = scanned.functions, scanned.by_name
     reached: set[str] = set()
-    pending = [*roots, *scanned.always]
+    pending = [*roots, *scanned.always, *(scanned.hulls if hulls else ())]
     while pending:
         name = pending.pop()
         if name in reached:
@@ -135,12 +160,13 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     depth = 0          # () and [] nesting in the declaration
     assigned = False
     struct: tuple[_Function, int] | None = None  # `struct NAME {...}` and its names' count
+    globals_ = True    # unreached globals may be dropped (no annotation seen)
     while (match := search(text, position)) is not None:
         at = match.start()
         head = text[at]
         position = at + 1
         if head in '/"#':
-            end = _skipped(text, at)
+            end = _skipped(text, at, _COMMENT_RUN, _STRING_RUN)
             if end < 0:
                 continue  # a `/` that divides, a stray quote or `#`: code
             position = end
@@ -169,8 +195,14 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             if struct is not None and len(names) == struct[1]:  # `struct NAME {...};` alone
                 struct[0].end = position
                 functions.append(struct[0])
+            elif globals_ and (declared := _global(text, start, position, names)) is not None:
+                functions.append(_Function(declared, start, position, set(names)))
             else:
                 file_scope.update(names)
+            # A `<` left open is an annotation (`float x < string s = "a"; > ;`: its `;` end
+            # no declaration) or unsure (`1 << 4`): no global after it is dropped.
+            globals_ = globals_ and text.count("<", start, position) <= text.count(
+                ">", start, position)
             start, names, blocky, called, assigned = position, [], False, None, False
             struct = None
         elif head == "{" and depth == 0:
@@ -180,6 +212,10 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
                 functions.append(_Function(called, start, body.end, {*names, *body.names},
                                            _HULL in names))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
+            elif _closed_by_brace(names):
+                file_scope.update(names, body.names)
+                start, names, blocky, called, assigned = body.end, [], False, None, False
+                struct = None
             else:
                 if len(names) == 2 and names[0] == "struct":
                     struct = (_Function(names[1], start, body.end, body.names),
@@ -188,11 +224,12 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
-            in_string = _IDENTIFIER.findall(text, at, position)
-            if in_string:
-                if depth == 0 and in_string[0] in _BLOCK_WORDS:
-                    blocky = True
-                names += in_string
+            for string in _STRING.finditer(text, at, position):
+                in_string = _IDENTIFIER.findall(string.group())
+                if in_string:
+                    if depth == 0 and in_string[0] in _BLOCK_WORDS:
+                        blocky = True
+                    names += in_string
         previous = None
     if depth != 0:
         raise _Unbalanced
@@ -201,7 +238,42 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
     return functions, file_scope
 
 
-def _skipped(text: str, at: int) -> int:
+def _global(text: str, start: int, end: int, names: list[str]) -> str | None:
+    """The name a file-scope declaration `text[start:end]` (to its `;`) declares, if it is
+    one global that takes no register (`_NO_REGISTER`, `_NUMERIC`); None for anything else
+    (kept as file scope, as when unsure: a string or preprocessor line in it, several
+    declarators)."""
+    if not names or not (names[0] in _MODIFIERS or _NUMERIC.fullmatch(names[0])):
+        return None
+    code = text[start:end]
+    if "/" in code:
+        code = _COMMENT.sub(" ", code)
+    if '"' in code or "#" in code or (found := _GLOBAL.fullmatch(code)) is None:
+        return None
+    if not (_NO_REGISTER.intersection(found["modifiers"].split())
+            or _NUMERIC.fullmatch(found["type"])):
+        return None
+    init = found["init"]
+    return None if init is not None and _several(init) else found["name"]
+
+
+def _several(initializer: str) -> bool:
+    """Whether an initializer (from its `=` to the `;`) has a `,` outside brackets: the
+    declaration goes on to another declarator."""
+    while True:  # innermost brackets out, one level a pass (of C), till none is left
+        initializer, count = _INNERMOST.subn("", initializer)
+        if not count:
+            return "," in initializer
+
+
+def _closed_by_brace(names: list[str]) -> bool:
+    """Whether a declaration whose block just closed ends there: a cbuffer, namespace or
+    technique, not a struct (`struct S { ... } s;` goes on to its variables)."""
+    return not _CLOSED_BY_BRACE.isdisjoint(names) and _TYPE_WORDS.isdisjoint(names)
+
+
+def _skipped(text: str, at: int, comment: re.Pattern[str] = _COMMENT,
+             string: re.Pattern[str] = _STRING) -> int:
     """The end of the comment, string or preprocessor line that starts at `at` (a `/`, `"`
     or `#`), or -1 if none does."""
     if text[at] == "#":
@@ -210,7 +282,7 @@ def _skipped(text: str, at: int) -> int:
             return -1
         end = text.find("\n", at)
         return len(text) if end < 0 else end
-    found = (_COMMENT if text[at] == "/" else _STRING).match(text, at)
+    found = (comment if text[at] == "/" else string).match(text, at)
     return -1 if found is None else found.end()
 
 
@@ -251,7 +323,15 @@ def _block(text: str, position: int,
     raise _Unbalanced
 
 
+# Every ASCII character but the newline, to a space.
+_SPACES = {code: ord(" ") for code in range(128) if code != ord("\n")}
+
+
 def _blank(text: str) -> str:
-    """`text` as spaces, its newlines kept (a regex replacing character by character is
-    several times slower, a loop over the lines in Python twice as slow)."""
+    """`text` as spaces, its newlines kept: ASCII text by one `str.translate` (a quarter
+    of the time of joining a line of spaces per line); other text line by line (a regex
+    replacing character by character is several times slower, a loop over the lines in
+    Python twice as slow)."""
+    if text.isascii():
+        return text.translate(_SPACES)
     return "\n".join(map(" ".__mul__, map(len, text.split("\n"))))
