@@ -647,3 +647,21 @@ def test_a_reused_result_is_the_same_while_the_file_system_answers_the_same(tmp_
     (first / "common.h").write_text("#define VALUE 4\n")  # now found first
     assert text() == "float f() { return 4 + EXTRA; }"
     assert text(EXTRA="7") == "float f() { return 4 + 7; }"
+
+
+def test_a_text_included_twice_expands_its_macros_both_times(tmp_path: Path) -> None:
+    # the few-macros search keeps where each name comes next in a stretch; the second
+    # visit of the same text (or another file with the same text) starts before that
+    write(tmp_path, "tap.h", "acc += W;\nacc *= 2.0;\n")
+    write(tmp_path, "twin.h", "acc += W;\nacc *= 2.0;\n")
+    main = write(tmp_path, "main.hlsl", "#define W W_HI\nfloat acc = 0;\n#include \"tap.h\"\n"
+                 "#include \"tap.h\"\n#if 0\n#endif\n#include \"twin.h\"\n")
+    text = preprocess(SourceFile.read(main), [tmp_path]).text
+    assert text.count("acc += W_HI;") == 3 and "acc += W;" not in text
+
+
+def test_a_one_letter_macro_inside_many_longer_names_is_found_whole() -> None:
+    line = "float4 cN = ShadowMap.SampleCmpLevelZero(ShadowSampler, uv, SceneDepth) * Sx;\n"
+    text = "#define S 0.5\n" + line * 50 + "float y = S;\n" + line
+    out = run(text).text
+    assert out.count("float y = 0.5;") == 1 and out.count("ShadowSampler") == 51

@@ -88,6 +88,14 @@ def test_an_error_in_a_function_the_entry_cannot_reach_does_not_stop_translate(t
     assert any("undeclaredThing" in d.message for d in check(path).errors)  # check sees all
 
 
+def test_an_error_in_a_global_the_entry_cannot_reach_does_not_stop_translate(tmp_path):
+    path = tmp_path / "global.hlsl"
+    path.write_text("static const float bad = undeclaredThing;\n"
+                    "float4 fine() : SV_Target { return 1; }\n")
+    assert "fine" in translate(path, "ps", "fine").text
+    assert any("undeclaredThing" in d.message for d in check(path).errors)
+
+
 def test_names_with_letters_beyond_ascii_and_numbers_with_letters() -> None:
     # `gé` is one name (not `g`); `1.f` and `0x1e5` are numbers, whose letters name nothing.
     text = ("float g(float x) { return x; }\nfloat gé(float x) { return x; }\n"

@@ -572,21 +572,25 @@ def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
 
 class _NextNames:
     """Where each of a few names next stands whole in one stretch, found by `str.find`
-    and kept as the search moves on (within a stretch it only moves forward): compiling a
-    regex for a set of names costs ~80 us, and reading all of a stretch's names more than
-    looking for a few."""
+    and kept while the search moves forward through the stretch: compiling a regex for a
+    set of names costs ~80 us, and reading all of a stretch's names more than looking for
+    a few.  A search that starts before the last one (the same text included again, or
+    another file of the same text) starts afresh: what was kept says nothing about the
+    part before."""
 
-    __slots__ = ("key", "next")
+    __slots__ = ("key", "next", "pos", "end")
 
     def __init__(self) -> None:
         self.key: object = None
         self.next: dict[str, int] = {}  # -1: not in the rest of the stretch
+        self.pos = self.end = -1
 
     def first(self, key: object, names: Iterable[str], text: str, pos: int, end: int) -> int:
         """The first place in `text[pos:end]` where one of `names` stands whole, or -1;
         `key` names the stretch and the names (`end` is the stretch's)."""
-        if key != self.key:
-            self.key, self.next = key, {}
+        if key != self.key or pos < self.pos or end != self.end:
+            self.key, self.next, self.end = key, {}, end
+        self.pos = pos
         kept = self.next
         first = -1
         for name in names:
@@ -599,15 +603,26 @@ class _NextNames:
 
 
 def _whole_name(name: str, text: str, pos: int, end: int) -> int:
-    """Where `name` first stands as a whole identifier in `text[pos:end]`, or -1."""
+    """Where `name` first stands as a whole identifier in `text[pos:end]`, or -1.
+
+    After a few places where it is only part of a longer identifier (a one-letter macro
+    such as `S` is in most of them), `_first_name`'s regex steps over the rest: `str.find`
+    would stop at each in Python."""
     size = len(name)
+    misses = 0
     while (at := text.find(name, pos, end)) >= 0:
         after = at + size
         if (at == 0 or text[at - 1] not in _IDCHARS) and (
                 after >= end or text[after] not in _IDCHARS):
             return at
+        misses += 1
+        if misses > _FIND_MISSES:
+            return _first_name(frozenset((name,)), text, at + 1, end)
         pos = at + 1
     return -1
+
+
+_FIND_MISSES = 8  # places inside longer identifiers `_whole_name` steps over by `str.find`
 
 
 # --- #if expressions -------------------------------------------------------------------------
