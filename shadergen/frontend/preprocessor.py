@@ -120,6 +120,8 @@ def _is_file(path: str) -> bool | None:
 
 
 def _read_text(path: str) -> str:
+    """An include's text, as a module-level function: `_Facts` records it as a question
+    (its answer then) and asks it again to tell whether a kept run still holds."""
     return SourceFile.read(path).text
 
 

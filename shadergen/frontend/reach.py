@@ -73,6 +73,10 @@ _INNERMOST = re.compile(r"\([^()\[\]{}]*\)|\[[^()\[\]{}]*\]|\{[^()\[\]{}]*\}")
 
 @dataclass
 class _Function:
+    """A top-level definition the pass may blank: a function, a struct or a register-less
+    global (the name kept from when only functions were), its span and the names it
+    mentions."""
+
     name: str
     start: int
     end: int
@@ -199,7 +203,7 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
                 functions.append(_Function(declared, start, position, set(names)))
             else:
                 file_scope.update(names)
-            # A `<` left open is an annotation (`float x < string s = "a"; > ;`: its `;` end
+            # A `<` left open is an annotation (`float x < string s = "a"; > ;`: its `;` ends
             # no declaration) or unsure (`1 << 4`): no global after it is dropped.
             globals_ = globals_ and text.count("<", start, position) <= text.count(
                 ">", start, position)
@@ -260,7 +264,7 @@ def _global(text: str, start: int, end: int, names: list[str]) -> str | None:
 def _several(initializer: str) -> bool:
     """Whether an initializer (from its `=` to the `;`) has a `,` outside brackets: the
     declaration goes on to another declarator."""
-    while True:  # innermost brackets out, one level a pass (of C), till none is left
+    while True:  # innermost brackets out, one level a pass, till none is left
         initializer, count = _INNERMOST.subn("", initializer)
         if not count:
             return "," in initializer
