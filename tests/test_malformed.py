@@ -48,6 +48,8 @@ def _write(tmp_path, name, data: bytes | str):
     ("\tfloat\ta\t=\t;\n", 1, 12, "expected an expression"),
     ("#frobnicate\nfloat a;\n", 1, 1, "unknown preprocessor directive '#frobnicate'"),
     ("float4 main() : SV_Target\n{\n    return 1\n}\n", 3, 13, "expected ';' after expression"),
+    ("float4 main() : SV_Target\n{\n    return 1 + 2\n}\n", 3, 17,
+     "expected ';' after expression"),  # an operator chain the parser had not reduced yet
     ("void f()\n{\n    if (x) {\n", 3, 13, "unexpected end of file"),
     ("struct S { float a; }\nfloat b;\n", 1, 22, "expected ';'"),
     ('float s = "open;\n', 1, 11, "unexpected"),

@@ -328,6 +328,8 @@ def _what_ends_here(error: UnexpectedToken) -> str:
     if not stack:
         return "here"
     top = stack[-1]
+    if isinstance(top, reductions.Expansion) and top.children:
+        top = top.children[-1]  # an operator chain not reduced yet: `a + b` before a `}`
     if isinstance(top, ast.Expr) or getattr(top, "type", None) in _VALUE_TOKENS:
         return "after expression"
     closes_declaration = getattr(top, "type", "") == "RBRACE"
