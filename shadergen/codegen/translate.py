@@ -252,8 +252,10 @@ class _Assembler:
         self.specializations = Specializations(lambda node: self.model)
 
     def run(self) -> tuple[str, dict[str, Any]]:
-        self.specializations.scan(i.decl for i in self.program.items
-                                  if isinstance(i.decl, ast.FunctionDecl))
+        items = self.program.items
+        self.specializations.scan([i.decl for i in items if isinstance(i.decl, ast.FunctionDecl)],
+                                  [m for i in items if isinstance(i.decl, ast.StructDecl)
+                                   for m in i.decl.methods])
         for item in self.program.items:
             self._collect(item)
         self._globals_block()

@@ -413,7 +413,7 @@ class PlainGlslPrinter(MemberFunctions):
             callee = model.symbols.get(id(node)) if isinstance(node, ast.Call) else None
             if not isinstance(callee, FunctionSymbol) or callee.decl.body is None:
                 continue
-            inner = self._texture_params(callee.decl)
+            inner = self.texture_params(callee.decl)
             for param, arg in zip(callee.decl.params, node.args, strict=False):
                 if not (isinstance(arg, ast.Identifier) and arg.name in found and
                         param.name in inner):

@@ -222,6 +222,8 @@ class GlslPrinter(CPrinter):
         self._model: SemanticModel | None = None
         self._textures: dict[str, list[str]] = {}  # texture parameters of this function
         self.constants: set[str] = set()  # locals that are constants here (unrolled counters)
+        # id(function) -> (the function, its `texture_params`)
+        self._texture_memo: dict[int, tuple[ast.FunctionDecl, dict[str, list[str]]]] = {}
 
     # ------------------------------------------------------------ names and types
 
@@ -400,6 +402,15 @@ class GlslPrinter(CPrinter):
 
         return build(t)
 
+    def texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        """`_texture_params` of `decl`, worked out once per printer: it walks the body, and
+        every call of the function asks again to print its arguments."""
+        known = self._texture_memo.get(id(decl))
+        if known is None or known[0] is not decl:
+            known = (decl, self._texture_params(decl))
+            self._texture_memo[id(decl)] = known
+        return known[1]
+
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         """Texture parameters and the samplers the body uses each with (GLSL passes one
         combined sampler per pair)."""
@@ -423,7 +434,7 @@ class GlslPrinter(CPrinter):
         return found
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
-        self._textures = self._texture_params(node)
+        self._textures = self.texture_params(node)
         self._model = self.model_of(node)
         pad = self.indent * depth
         params = ", ".join(self.param(p) for p in node.params)
@@ -877,7 +888,7 @@ class GlslPrinter(CPrinter):
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
         """Arguments of a user call; a texture argument becomes the combined samplers the
         callee's parameter stands for."""
-        textures = self._texture_params(callee)
+        textures = self.texture_params(callee)
         parts = []
         missing = callee.params[len(args):]  # GLSL has no default arguments: spell them out
         if any(p.default is None for p in missing):

@@ -36,14 +36,28 @@ class Specializations:
 
     model_of: Callable[[ast.Node], SemanticModel]
     bindings: dict[int, list[tuple[tuple[str, str], ...]]] = field(default_factory=dict)
+    # id(decl) -> (decl, its buffer parameters): asked at every call the printer prints
+    _params: dict[int, tuple[ast.FunctionDecl, list[str]]] = field(default_factory=dict)
 
     def buffer_params(self, decl: ast.FunctionDecl) -> list[str]:
+        known = self._params.get(id(decl))
+        if known is not None and known[0] is decl:
+            return known[1]
         model = self.model_of(decl)
-        return [p.name for p in decl.params
-                if is_buffer(getattr(model.symbols.get(id(p)), "type", None))]
+        names = [p.name for p in decl.params
+                 if is_buffer(getattr(model.symbols.get(id(p)), "type", None))]
+        self._params[id(decl)] = (decl, names)
+        return names
 
-    def scan(self, roots: Iterable[ast.FunctionDecl]) -> None:
-        """Follow every call from the functions without buffer parameters."""
+    def scan(self, roots: Iterable[ast.FunctionDecl],
+             members: Iterable[ast.FunctionDecl] = ()) -> None:
+        """Follow every call from the functions without buffer parameters.  A call can only
+        bind buffers of a function the program holds (`roots`, or a member function of one
+        of its structs, `members`): when none has buffer parameters there is nothing to
+        follow, and the bodies are not walked (most programs)."""
+        roots = list(roots)
+        if not any(self.buffer_params(decl) for decl in (*roots, *members)):
+            return
         for decl in roots:
             if not self.buffer_params(decl):
                 self._scan(decl, {})
