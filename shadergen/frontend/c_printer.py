@@ -9,6 +9,9 @@ are public so that a subclass printing its own forms parenthesises the same way.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, ClassVar
+
 from shadergen.frontend import ast
 from shadergen.frontend.ast_builder import BINARY_PRECEDENCE
 
@@ -41,7 +44,25 @@ def level(expr: ast.Expr) -> int:
 
 
 class CPrinter:
-    """Prints declarations, statements and expressions in C's shape; hooks for each language."""
+    """Prints declarations, statements and expressions in C's shape; hooks for each language.
+
+    Each expression node type is printed by one method, named in `EXPR_RULES`: a
+    subclass's table adds to and replaces its bases' (`__init_subclass__` merges them), and
+    a rule falls back to the one it refines by calling it by name.  Every subexpression is
+    then one table lookup away from its rule, however many layers the printer has."""
+
+    EXPR_RULES: ClassVar[dict[type, str]] = {
+        ast.Identifier: "_c_identifier", ast.Convert: "_c_convert", ast.Literal: "_c_literal",
+        ast.Binary: "_c_binary", ast.Assign: "_c_assign", ast.Conditional: "_c_conditional",
+        ast.Comma: "_c_comma", ast.Unary: "_c_unary", ast.Cast: "_c_cast",
+        ast.Postfix: "_c_postfix", ast.Member: "_c_member", ast.Index: "_c_index",
+        ast.MethodCall: "_c_method_call", ast.Call: "_c_call", ast.Construct: "_c_construct"}
+    # node type -> the function of the most specific rule (built per class)
+    _rules: ClassVar[dict[type, Callable[[Any, Any], str]]]
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls._rules = _rules_of(cls)
 
     def __init__(self, indent: str = INDENT) -> None:
         self.indent = indent
@@ -230,15 +251,18 @@ class CPrinter:
 
     def expr(self, node: ast.Expr, minimum: int = COMMA) -> str:
         """Print `node`, parenthesised if its level binds looser than `minimum`."""
-        text = self._expr(node)
+        rule = self._rules.get(node.__class__)
+        if rule is None:
+            raise TypeError(f"cannot print {type(node).__name__} as an expression")
+        text = rule(self, node)
         return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
-        """C's form of `node`, by its type (`_C_FORMS`; a subclass's `_expr` comes first)."""
-        form = _C_FORMS.get(type(node))
-        if form is None:
+        """`node` printed by its rule, without parentheses."""
+        rule = self._rules.get(node.__class__)
+        if rule is None:
             raise TypeError(f"cannot print {type(node).__name__} as an expression")
-        return getattr(self, form)(node)
+        return rule(self, node)
 
     def _c_identifier(self, node: ast.Identifier) -> str:
         return self.name(node.name)
@@ -303,13 +327,13 @@ class CPrinter:
         return ", ".join(self.expr(a, ASSIGN) for a in args)
 
 
-# The method that prints C's form of each expression type, by name: a subclass overrides
-# `_expr` for its language's rules and falls back to these, or overrides one of them.
-_C_FORMS = {ast.Identifier: "_c_identifier", ast.Convert: "_c_convert",
-            ast.Literal: "_c_literal", ast.Binary: "_c_binary",
-            ast.Assign: "_c_assign", ast.Conditional: "_c_conditional",
-            ast.Comma: "_c_comma", ast.Unary: "_c_unary",
-            ast.Cast: "_c_cast", ast.Postfix: "_c_postfix",
-            ast.Member: "_c_member", ast.Index: "_c_index",
-            ast.MethodCall: "_c_method_call", ast.Call: "_c_call",
-            ast.Construct: "_c_construct"}
+def _rules_of(cls: type) -> dict[type, Callable[[Any, Any], str]]:
+    """`EXPR_RULES` of `cls` and its bases merged (a subclass's entry replaces its base's),
+    each name resolved on `cls`: a subclass overriding a rule's method is not bypassed."""
+    names: dict[type, str] = {}
+    for klass in reversed(cls.__mro__):
+        names.update(klass.__dict__.get("EXPR_RULES", {}))
+    return {kind: getattr(cls, name) for kind, name in names.items()}
+
+
+CPrinter._rules = _rules_of(CPrinter)

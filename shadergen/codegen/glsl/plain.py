@@ -62,11 +62,6 @@ _BARRIERS = {
     "AllMemoryBarrier": ["memoryBarrier"],
     "AllMemoryBarrierWithGroupSync": ["memoryBarrier", "barrier"],
 }
-# Expressions none of PlainGlslPrinter._expr's tests is about (resources, member functions,
-# buffer-parameter copies, writes): printed by GlslPrinter directly, since the tests run for
-# every subexpression.  A test added there for one of these types takes it out of this set.
-_NO_RESOURCES = frozenset({ast.Literal, ast.Binary, ast.Convert, ast.Cast, ast.Construct,
-                           ast.Conditional, ast.Comma, ast.Member})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
 # A shadow lookup's coordinate with the reference: sampler1DShadow's is a vec3 (y unused)
@@ -645,44 +640,67 @@ class PlainGlslPrinter(MemberFunctions):
         return self._texel(inner.object.object, texture, coord,
                            which if multisampled else None, which)
 
-    def _expr(self, node: ast.Expr) -> str:
-        kind = type(node)
-        if kind in _NO_RESOURCES:
-            return super()._expr(node)
-        if kind is ast.Identifier and node.name in self._binding and self._param(node):
+    # Resources, member functions, buffer-parameter copies and writes: the node types those
+    # concern have a rule here, in front of GlslPrinter's (the others print as it does).
+    EXPR_RULES = {ast.Identifier: "_plain_identifier", ast.Index: "_plain_index",
+                  ast.Call: "_plain_call", ast.MethodCall: "_plain_method_call",
+                  ast.Assign: "_plain_assign", ast.Postfix: "_plain_postfix",
+                  ast.Unary: "_plain_unary"}
+
+    def _plain_identifier(self, node: ast.Identifier) -> str:
+        """A buffer parameter names the global of this copy; a field or `this` inside a
+        member function reads the object."""
+        if node.name in self._binding and self._param(node):
             return self.name(self._binding[node.name])
+        return self.member_expr(node) or self._identifier(node)
+
+    def _plain_call(self, node: ast.Call) -> str:
+        """Member function calls, calls of the copies for buffer arguments, atomics."""
         member = self.member_expr(node) or self._specialized_call(node)
         if member is not None:
             return member
-        if kind is ast.Identifier:  # nothing below reads a name
-            return super()._expr(node)
-        if isinstance(node, ast.Index):
-            fetched = self._mips_or_sample(node)
-            if fetched is not None:
-                return fetched
-        if isinstance(node, ast.Assign | ast.Postfix) or \
-                isinstance(node, ast.Unary) and node.op in ("++", "--"):
-            self._packed_write(node)
-        packed = self._packed_of(node)
-        if packed is not None:
-            assert isinstance(node, ast.Index)
-            return f"{self.name(packed.name)}_load(uint({self.expr(node.index, ASSIGN)}))"
-        if isinstance(node, ast.Index):
-            image = self._image_of(node)
-            if image is not None:
-                return self._image_load(node, image)
-            texture = self._texture_of(node.object)
-            if texture is not None and not texture.kind.startswith("Texture2DMS"):
-                return self._texel(node.object, texture, self.expr(node.index, ASSIGN), None)
-        if isinstance(node, ast.Assign) and self._image_of(node.target) is not None:
-            raise GlslError("an image store used as a value (GLSL's imageStore is a "
-                            "statement)", node)
-        if isinstance(node, ast.Call) and self._resolved_intrinsic(node):
+        if self._resolved_intrinsic(node):
             if node.name.startswith("Interlocked"):
                 return self._interlocked(node, node.name[len("Interlocked"):], node.args)
             if node.name in _BARRIERS:
                 raise GlslError(f"'{node.name}' inside an expression", node)
-        return super()._expr(node)
+        return self._call(node)
+
+    def _plain_method_call(self, node: ast.MethodCall) -> str:
+        return self.member_expr(node) or self._method(node)
+
+    def _plain_index(self, node: ast.Index) -> str:
+        """Texel fetches (`.mips`, `.sample`, `t[c]`), image loads, repacked buffer
+        elements."""
+        fetched = self._mips_or_sample(node)
+        if fetched is not None:
+            return fetched
+        packed = self._packed_of(node)
+        if packed is not None:
+            return f"{self.name(packed.name)}_load(uint({self.expr(node.index, ASSIGN)}))"
+        image = self._image_of(node)
+        if image is not None:
+            return self._image_load(node, image)
+        texture = self._texture_of(node.object)
+        if texture is not None and not texture.kind.startswith("Texture2DMS"):
+            return self._texel(node.object, texture, self.expr(node.index, ASSIGN), None)
+        return self._index(node)
+
+    def _plain_assign(self, node: ast.Assign) -> str:
+        self._packed_write(node)
+        if self._image_of(node.target) is not None:
+            raise GlslError("an image store used as a value (GLSL's imageStore is a "
+                            "statement)", node)
+        return self._assign(node)
+
+    def _plain_postfix(self, node: ast.Postfix) -> str:
+        self._packed_write(node)
+        return self._c_postfix(node)
+
+    def _plain_unary(self, node: ast.Unary) -> str:
+        if node.op in ("++", "--"):
+            self._packed_write(node)
+        return self._unary(node)
 
     # ------------------------------------------------------------ atomics
 

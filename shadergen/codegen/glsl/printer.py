@@ -471,14 +471,20 @@ class GlslPrinter(CPrinter):
 
     # ------------------------------------------------------------ expressions
 
-    def _expr(self, node: ast.Expr) -> str:
-        """Each node type's GLSL rules are a method of their own (`_RULES`): this runs for
-        every subexpression, so it looks the type up instead of testing each in turn."""
-        kind = type(node)
-        if kind is ast.Literal:
-            return _literal(node)
-        rule = _RULES.get(kind)
-        return getattr(self, rule)(node) if rule is not None else super()._expr(node)
+    # Each node type's GLSL rules are a method of their own (Comma and Postfix print as C).
+    EXPR_RULES = {ast.Literal: "_literal", ast.Identifier: "_identifier", ast.Index: "_index",
+                  ast.Member: "_member_access", ast.Convert: "_convert", ast.Cast: "_cast",
+                  ast.Construct: "_construct", ast.Binary: "_binary", ast.Assign: "_assign",
+                  ast.Unary: "_unary", ast.Conditional: "_conditional", ast.Call: "_call",
+                  ast.MethodCall: "_method"}
+
+    def _literal(self, node: ast.Literal) -> str:
+        text = node.text
+        if node.kind == "float":
+            text = text.rstrip("hH")
+            if text.lower().endswith("l") and not text.lower().endswith("lf"):
+                text = text[:-1] + "lf"
+        return text
 
     def _identifier(self, node: ast.Identifier) -> str:
         """A name; a cbuffer member is read from its registers (a struct one field by
@@ -503,7 +509,7 @@ class GlslPrinter(CPrinter):
         integral = self._integral_index(node.index)
         if integral is not None:
             return f"{self.object(node.object)}[{integral}]"
-        return super()._expr(node)
+        return self._c_index(node)
 
     def _integral_index(self, index: ast.Expr) -> str | None:
         """`int(i)` for a float or bool index (HLSL truncates it; GLSL wants an integer),
@@ -530,17 +536,17 @@ class GlslPrinter(CPrinter):
             special = self._compound(node)
             if special is not None:
                 return special
-        return super()._expr(node)
+        return self._c_assign(node)
 
     def _unary(self, node: ast.Unary) -> str:
         if node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
-        return super()._expr(node)
+        return self._c_unary(node)
 
     def _conditional(self, node: ast.Conditional) -> str:
         if self._is_vector(node.cond):
             return self._select(node)
-        return super()._expr(node)
+        return self._c_conditional(node)
 
     def _matrix_swizzle(self, node: ast.Member) -> str:
         """`m._m01_m10` (zero-based) or `m._12_21` (one-based): HLSL element (r, c) is
@@ -801,7 +807,7 @@ class GlslPrinter(CPrinter):
             self.helpers.add("fmod")
             return f"shadergen_fmod({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
-        return super()._expr(node)
+        return self._c_binary(node)
 
     def _compound(self, node: ast.Assign) -> str | None:
         """`m *= x` of a matrix is component-wise in HLSL, a matrix product in GLSL; `b |= c`
@@ -1034,21 +1040,6 @@ class GlslPrinter(CPrinter):
             return ", ".join(parts)
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
 
-
-# The method holding GlslPrinter's rules for each expression type (other types print as C).
-_RULES = {ast.Identifier: "_identifier", ast.Index: "_index", ast.Member: "_member_access",
-          ast.Convert: "_convert", ast.Cast: "_cast", ast.Construct: "_construct",
-          ast.Binary: "_binary", ast.Assign: "_assign", ast.Unary: "_unary",
-          ast.Conditional: "_conditional", ast.Call: "_call", ast.MethodCall: "_method"}
-
-
-def _literal(node: ast.Literal) -> str:
-    text = node.text
-    if node.kind == "float":
-        text = text.rstrip("hH")
-        if text.lower().endswith("l") and not text.lower().endswith("lf"):
-            text = text[:-1] + "lf"
-    return text
 
 
 def helper_source(names: set[str]) -> str:
