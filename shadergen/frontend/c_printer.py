@@ -144,6 +144,8 @@ class CPrinter:
         return head + " " + ", ".join(self.declarator(d) for d in node.declarators)
 
     def dims(self, dims: list[ast.Expr | None]) -> str:
+        if not dims:  # most declarators and parameters
+            return ""
         return "".join(f"[{self.expr(d) if d is not None else ''}]" for d in dims)
 
     def declarator(self, node: ast.Declarator) -> str:
@@ -255,6 +257,8 @@ class CPrinter:
         if rule is None:
             raise TypeError(f"cannot print {type(node).__name__} as an expression")
         text = rule(self, node)
+        if minimum == ASSIGN:  # an argument or initializer: only a comma binds looser
+            return f"({text})" if node.__class__ is ast.Comma else text
         return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:

@@ -37,11 +37,11 @@ from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_alias
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
-from shadergen.frontend.comments import Comment, comments_of, leading, trailing
+from shadergen.frontend.comments import Comment, FileComments, comments_of, leading, trailing
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
-from shadergen.util.source import Location
+from shadergen.util.source import Location, SourceFile
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
@@ -62,6 +62,8 @@ _BARRIERS = {
     "AllMemoryBarrier": ["memoryBarrier"],
     "AllMemoryBarrierWithGroupSync": ["memoryBarrier", "barrier"],
 }
+# Symbol kinds whose identifiers print as their names (no cbuffer, field or buffer rule)
+_PLAIN_NAMES = frozenset({"local", "param"})
 _GATHER = {"Gather": None, "GatherRed": 0, "GatherGreen": 1, "GatherBlue": 2,
            "GatherAlpha": 3}
 # A shadow lookup's coordinate with the reference: sampler1DShadow's is a vec3 (y unused)
@@ -208,12 +210,14 @@ class PlainGlslPrinter(MemberFunctions):
         super().__init__(model_of, cbuffer_members, struct_fields, combined)
         self.resources = resources
         self.renames = renames
+        self._names: dict[str, str] = {}  # a name -> its GLSL spelling
         self.typedefs = dict(typedefs or {})
         self._type_names: dict[str, str] = {}  # a TypeSpec without arguments -> its GLSL
         self.typedef_dims = dict(typedef_dims or {})
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
+        self._file_comments: dict[int, tuple[SourceFile, FileComments]] = {}  # by id(file)
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -227,7 +231,11 @@ class PlainGlslPrinter(MemberFunctions):
         self._aliases: dict[int, ast.Expr] = {}
 
     def name(self, name: str) -> str:  # type: ignore[override]
-        return self.renames.get(name) or GlslPrinter.name(name)
+        """The GLSL spelling of a name (kept per printer: names repeat)."""
+        spelled = self._names.get(name)
+        if spelled is None:
+            spelled = self._names[name] = self.renames.get(name) or GlslPrinter.name(name)
+        return spelled
 
     def type_spec(self, node: ast.TypeSpec) -> str:
         """The GLSL type; one without template arguments is spelled once per name (its
@@ -284,7 +292,7 @@ class PlainGlslPrinter(MemberFunctions):
         begin = span.begin if span is not None and self.keep_comments else None
         if begin is None or begin.macro is not None:
             return produce()
-        found = comments_of(begin.file)
+        found = self._comments_of(begin.file)
         if begin.line - 1 not in found.own and begin.line not in found.trailing:
             return produce()  # no comment directly above it, none after its first line
         pad = self.indent * depth
@@ -298,6 +306,14 @@ class PlainGlslPrinter(MemberFunctions):
         if after is not None and one_line and lines and self._claim(begin, after):
             lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
         return head + lines
+
+    def _comments_of(self, file: SourceFile) -> FileComments:
+        """`comments_of(file)`, kept per printer by the file's identity (every statement
+        asks; the shared cache's lookup also reorders it)."""
+        known = self._file_comments.get(id(file))
+        if known is None or known[0] is not file:
+            known = self._file_comments[id(file)] = (file, comments_of(file))
+        return known[1]
 
     def _claim(self, where: Location, comment: Comment) -> bool:
         key = (where.file.path, comment.first)
@@ -456,6 +472,9 @@ class PlainGlslPrinter(MemberFunctions):
     def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
         if isinstance(node, ast.For):
             return self._loop(node, depth)
+        if isinstance(node, ast.DeclStmt) and _same_start(node, node.decl):
+            # the comments around its declaration are the statement's: `stmt` prints them
+            return self._declared_lines(node.decl, depth, top=False)
         return self._plain_statement(node, depth)
 
     def _loop(self, node: ast.For, depth: int) -> list[str]:
@@ -544,7 +563,9 @@ class PlainGlslPrinter(MemberFunctions):
         return not isinstance(symbol, FunctionSymbol)
 
     def _resource(self, node: ast.Expr) -> PlainResource | None:
-        if isinstance(node, ast.Identifier):
+        """The image or buffer `node` names (none in most programs: asked for every
+        index, assignment and statement)."""
+        if self.resources and isinstance(node, ast.Identifier):
             if node.name in self._binding and self._param(node):
                 return self.resources.get(self._binding[node.name])
             symbol = self._model.symbols.get(id(node)) if self._model is not None else None
@@ -649,7 +670,12 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _plain_identifier(self, node: ast.Identifier) -> str:
         """A buffer parameter names the global of this copy; a field or `this` inside a
-        member function reads the object."""
+        member function reads the object; a local or another parameter is its name (the
+        commonest case, tested first: no other rule concerns it)."""
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if symbol.__class__ is Symbol and symbol.kind in _PLAIN_NAMES and \
+                node.name not in self._binding:
+            return self.name(node.name)
         if node.name in self._binding and self._param(node):
             return self.name(self._binding[node.name])
         return self.member_expr(node) or self._identifier(node)
@@ -995,6 +1021,13 @@ class PlainGlslPrinter(MemberFunctions):
                 f"textureQueryLevels({combined})"
             parts.append(f"{self.expr(levels, ASSIGN)} = {cast}({count})")
         return ", ".join(parts)
+
+
+def _same_start(outer: ast.Node, inner: ast.Node) -> bool:
+    """Whether two nodes begin at one place of one source (so have the same comments)."""
+    a, b = outer.span, inner.span
+    return a is not None and b is not None and a.start == b.start and \
+        a.source_map is b.source_map
 
 
 def _stride(element: T.Type | None, node: ast.Node) -> int:

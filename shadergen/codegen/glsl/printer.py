@@ -234,11 +234,15 @@ class GlslPrinter(CPrinter):
     def _type(self, node: ast.Expr) -> T.Type | None:
         """The expression's type as GLSL holds it (a one-row or one-column matrix is a
         vector); `_hlsl_type` is the checker's."""
-        t = self._hlsl_type(node)
-        return as_vector(t) if t is not None else None
+        model = self._model  # (`_hlsl_type` inline: this runs for most subexpressions)
+        t = model.types.get(id(node)) if model is not None else None
+        if t.__class__ is T.MatrixType:
+            return as_vector(t)
+        return t
 
     def _hlsl_type(self, node: ast.Expr) -> T.Type | None:
-        return self._model.type_of(node) if self._model is not None else None
+        model = self._model
+        return model.types.get(id(node)) if model is not None else None
 
     def type_spec(self, node: ast.TypeSpec) -> str:
         numeric = T.numeric_type_by_name(node.name) if not node.args else None

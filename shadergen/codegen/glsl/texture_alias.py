@@ -22,10 +22,13 @@ from shadergen.semantics.symbols import FunctionSymbol, Symbol
 
 def is_local_texture(decl: ast.VarDecl, model: SemanticModel) -> bool:
     """Whether `decl` declares sampled textures (a statement's declaration is a local)."""
-    symbols = [model.symbols.get(id(d)) for d in decl.declarators]
-    return bool(symbols) and all(
-        isinstance(s, Symbol) and isinstance(s.type, T.ResourceType) and
-        s.type.kind.startswith("Texture") for s in symbols)
+    symbols = model.symbols
+    for declarator in decl.declarators:  # (a loop: asked for every local declaration)
+        symbol = symbols.get(id(declarator))
+        if not (isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType) and
+                symbol.type.kind.startswith("Texture")):
+            return False
+    return bool(decl.declarators)
 
 
 def texture_aliases(decl: ast.VarDecl, body: ast.Block | None,
