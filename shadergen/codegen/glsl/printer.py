@@ -113,6 +113,9 @@ _SAMPLERS = {"Texture1D": "sampler1D", "Texture2D": "sampler2D", "Texture3D": "s
              "TextureCube": "samplerCube", "Texture1DArray": "sampler1DArray",
              "Texture2DArray": "sampler2DArray", "TextureCubeArray": "samplerCubeArray",
              "Texture2DMS": "sampler2DMS", "Texture2DMSArray": "sampler2DMSArray"}
+# Binary operators none of GlslPrinter's rules concerns: printed as C without typing the
+# operands (the commonest arithmetic)
+_AS_C = frozenset({"+", "-", "/", "<<", ">>"})
 _COMPARE = {"<": "lessThan", "<=": "lessThanEqual", ">": "greaterThan",
             ">=": "greaterThanEqual", "==": "equal", "!=": "notEqual"}
 
@@ -737,7 +740,6 @@ class GlslPrinter(CPrinter):
 
     def _convert(self, node: ast.Convert) -> str:
         source, target = self._type(node.operand), node.type
-        inner = self.expr(node.operand, ASSIGN)
         if node.kind == "truncate" and isinstance(source, T.VectorType) and \
                 isinstance(target, T.VectorType) and source.scalar == target.scalar:
             return f"{self.object(node.operand)}.{'xyzw'[:target.size]}"
@@ -745,6 +747,8 @@ class GlslPrinter(CPrinter):
                 isinstance(source, T.VectorType):
             value = f"{self.object(node.operand)}.x"
             return value if source.scalar == target else f"{glsl_type(target)}({value})"
+        inner = self.expr(node.operand, ASSIGN)  # (after the swizzles, which print it as
+        # an object: printed before them, a chain of truncations printed each operand twice)
         if isinstance(target, T.MatrixType) and (isinstance(source, T.ScalarType) or isinstance(
                 source, T.VectorType) and source.size == 1):
             # HLSL splats a scalar over every element; GLSL's mat(s) fills the diagonal only
@@ -786,12 +790,15 @@ class GlslPrinter(CPrinter):
         return f"{glsl_type(t)}({zero})" if not isinstance(t, T.ScalarType) else zero
 
     def _binary(self, node: ast.Binary) -> str:
+        if node.op in _AS_C:
+            return self._c_binary(node)
         left, right = self._type(node.left), self._type(node.right)
-        if node.op in _COMPARE and (self._is_vector(node.left) or self._is_vector(node.right)):
+        vector = isinstance(left, T.VectorType) and left.size > 1 or \
+            isinstance(right, T.VectorType) and right.size > 1
+        if node.op in _COMPARE and vector:
             return f"{_COMPARE[node.op]}({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
-        if node.op in ("&&", "||") and (self._is_vector(node.left) or
-                                        self._is_vector(node.right)):
+        if node.op in ("&&", "||") and vector:
             size = max(t.size if isinstance(t, T.VectorType) else 1 for t in (left, right))
             op = "&" if node.op == "&&" else "|"  # HLSL evaluates both sides of vectors
             return (f"bvec{size}(uvec{size}({self.expr(node.left, ASSIGN)}) {op} "
