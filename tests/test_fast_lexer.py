@@ -91,6 +91,27 @@ def test_files_read_the_same(path: Path) -> None:
     'float4 s() { printf_like("a" "b"); return 0; }',
     "#pragma pack_matrix(row_major)\nrow_major float4x4 M; typedef float2 F2; F2 q;",
     "typedef struct { float x; } Anon, Arr[2]; Anon a; Arr b;",
+    # Member chains the lexer builds itself, up to a method call, with comments and blanks
+    # between, keywords as members, indexing and `++` after them.
+    "struct S { float4 v; float sample; float line; }; struct T { S s[2]; S u; };"
+    " Texture2D t; SamplerState ss;"
+    " float4 p(T a, S b) { b.v.x++; b.sample = b.line; a.s[0].v.xy = a.u.v.zw;"
+    " return b.v.xyzw + b . /* c */ v.x + b.// d\n v.y + t.Sample(ss, b.v.xy) + b.v.xxxx"
+    " .Length() + (b).v + 3.xx.x; }",
+    # Declarations the lexer builds itself (`T name;`, `T name : SEMANTIC;`) in structs,
+    # cbuffers, globals and blocks, and the ones it leaves to the parser.
+    "struct V2 { float x; }; struct V { float4 pos : SV_Position; float2 uv /* c */ : TEXCOORD0;"
+    " float line; V2 w; };"
+    " cbuffer C : register(b0) { float4x4 M; float4 tint : packoffset(c4); float a, b; };"
+    " Texture2D tex : register(t0); float4 g; float4 h : SEMANTIC; static float s;"
+    " float4 f(V v) : SV_Target { float4 a; float b : X; float4 c = a; V d; return a + c; }",
+    # Local declarations whose `T name =` the lexer builds, with more declarators after.
+    "float g() { float x = 1, y, z[2] = { 1, 2 }; float2 w = { x, y }; bool e = x == y;"
+    " const float k = 2; float4 q /* c */ = float4(x, y, k, e); return q.x + w.y; }",
+    # Parameters the lexer builds (`T name`, `T name : SEMANTIC`) and the ones it leaves.
+    "struct P { float x; }; float4 h(float4 p : SV_Position, float2 uv, P v, in float3 n :"
+    " NORMAL, float line, float a = 1, float b[2], float c : C /* c */ ) : SV_Target"
+    " { return p; } void k(void) {} float m(P q) { return q.x; }",
 ])
 def test_tricky_tokens_read_the_same(text: str) -> None:
     _assert_same(text)
