@@ -36,18 +36,19 @@ _DOT = "DOT"
 _END = sys.intern("$END")
 _PRIMARY = sys.intern("PRIMARY")
 _DECLARATION = sys.intern("DECLARATION")
-_WORD = r"([A-Za-z_][A-Za-z0-9_]*+)"
 _DECLARATION_HEAD = sys.intern("DECLARATION_HEAD")
 _PARAMETER = sys.intern("PARAMETER")
 _BUILT_DECLARATIONS = (_DECLARATION, _DECLARATION_HEAD, _PARAMETER)
+# The grammar's terminals for what the lexer built into a node itself (the parser shifts it).
+BUILT_TOKENS = (_PRIMARY, *_BUILT_DECLARATIONS)
+_WORD = r"([A-Za-z_][A-Za-z0-9_]*+)"
 # After a type name, a name and then `=` (a `DECLARATION_HEAD`; `==` is an operator), or an
 # optional `: SEMANTIC` and `;` (a `DECLARATION`) or, left unread, `,` or `)` (a `PARAMETER`).
 _AFTER_TYPE_NAME = re.compile(_SKIP + _WORD + _SKIP + r"(?:(=)(?!=)|(?::" + _SKIP + _WORD
                               + _SKIP + r")?(;|(?=[,)])))")
 # One more `.member` after a name or member, not a method call (the parser reads those);
 # blanks and comments between are skipped as the master pattern skips them.
-_AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + r"([A-Za-z_][A-Za-z0-9_]*+)(?!"
-                         + _SKIP + r"\())?")
+_AFTER_NAME = re.compile(_SKIP + r"(?:\." + _SKIP + _WORD + r"(?!" + _SKIP + r"\())?")
 
 
 class LexFailure(Exception):
@@ -55,7 +56,8 @@ class LexFailure(Exception):
 
 
 def _node_token_class(token_class: Any) -> Any:
-    """`token_class` with a `node`: the token of an operand the lexer built (`PRIMARY`)."""
+    """`token_class` with a `node`: the token of what the lexer built itself (an operand,
+    `PRIMARY`; a declaration, its head or a parameter: `_BUILT_DECLARATIONS`)."""
 
     class NodeToken(token_class):
         __slots__ = ("node",)

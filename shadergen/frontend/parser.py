@@ -25,7 +25,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from shadergen.frontend import ast, ast_builder, reductions
 from shadergen.frontend.ast import TranslationUnit
 from shadergen.frontend.ast_builder import AstBuilder
-from shadergen.frontend.lexer import FastLexer, LexFailure
+from shadergen.frontend.lexer import BUILT_TOKENS, FastLexer, LexFailure
 from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from shadergen.util import resources
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
@@ -187,7 +187,7 @@ def _parser() -> lark.Lark:
         reductions.install(conf.callbacks, parser.parser.parser._parse_table)
         # The parser shifts the node of a token the lexer built it for (lexer.py), not the
         # token.
-        for kind in ("PRIMARY", "DECLARATION", "DECLARATION_HEAD", "PARAMETER"):
+        for kind in BUILT_TOKENS:
             conf.callbacks[kind] = attrgetter("node")
     return parser
 
@@ -203,7 +203,7 @@ def _fast_lexer_for(parser: lark.Lark) -> FastLexer:
     token = plugins["LexerThread"]._Token if plugins else lark.Token
     conf = getattr(parser.parser, "parser_conf", None)
     # Operands built by the lexer only where the parser shifts their nodes (see `_parser`).
-    builds_operands = conf is not None and "PRIMARY" in conf.callbacks
+    builds_operands = conf is not None and BUILT_TOKENS[0] in conf.callbacks
     return FastLexer(parser, token, cython=bool(plugins), known_types=_KNOWN_TYPE_NAMES,
                      operands=ast_builder if builds_operands else None)
 
