@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from shadergen.analysis.selection import side_effects
+from shadergen.analysis.selection import ProgramIndex, side_effects
 from shadergen.codegen.generator import SurfaceProgram
 from shadergen.codegen.hlsl.line_printer import (
     GENERATED_MARKER,
@@ -128,3 +128,45 @@ def test_line_directives_attribute_every_statement_to_its_source_line(tmp_path):
     assert directives == 1  # only after the call that spans two source lines
     resolved = resolve_generated("a\n" + text + "\nb", "gen.hlsl").split("\n")
     assert resolved[-2] == f'#line {len(resolved)} "gen.hlsl"' and resolved[-1] == "b"
+
+
+USES = """
+typedef uint Count;
+typedef float Weight;
+typedef float Default;
+typedef float Spelled;
+cbuffer Params { float a; float b <Weight w = 1;>; };
+struct Item { float x = (Default)1; float y; };
+StructuredBuffer<Item> items;
+RWStructuredBuffer<float> results;
+float twice(float v) { return v * 2; }
+float twice(float2 v) { return v.x * 2; }
+[numthreads((Count)4, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    [unroll] for (int i = 0; i < 2; i++) { results[id.x] += twice(items[i].x) * a; }
+    Spelled s = 1;
+    results[id.x] += s;
+}
+"""
+
+
+def test_recorded_uses_are_what_a_walk_of_the_tree_finds(tmp_path):
+    """The checker's record of each declaration's uses (no walk) gives the items the walk
+    in source order does, including type names in attributes, annotations and a field's
+    default, which nothing checks."""
+    path = tmp_path / "uses.hlsl"
+    path.write_text(USES)
+    checked = check(path)
+    assert not checked.errors, [d.message for d in checked.errors]
+    index = ProgramIndex()
+    index.add_unit(checked.unit, "user", checked.model)
+    for item in index.items:
+        walked = sorted(target.names for target, _ in index.references(item))
+        assert sorted(target.names for target in index.uses_of(item)) == walked, item.names
+    main = index.named("main")[0]
+    assert {n for target in index.uses_of(main) for n in target.names} == {
+        "Count", "Spelled", "items", "results", "twice", "a", "b"}
+    assert {n for target in index.uses_of(index.named("a")[0]) for n in target.names} == {
+        "Weight"}
+    assert [t.names for t in index.uses_of(index.named("Item")[0])] == [("Default",)]

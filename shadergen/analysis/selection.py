@@ -10,6 +10,7 @@ field-level pruning is a later, finer stage; this one only assembles programs.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -86,6 +87,8 @@ class ProgramIndex:
     owner: dict[int, Item] = field(default_factory=dict)
     types: dict[str, Item] = field(default_factory=dict)
     by_name: dict[str, list[Item]] = field(default_factory=dict)  # in `items` order
+    # id(item) -> the items it uses, worked out once however many stages select it
+    used: dict[int, list[Item]] = field(default_factory=dict, repr=False)
 
     def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
         for decl in unit.decls:
@@ -120,9 +123,9 @@ class ProgramIndex:
         return [i for i in found if i.origin in wanted]
 
     def references(self, item: Item, decl: ast.Node | None = None) -> list[tuple[Item, ast.Node]]:
-        """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use."""
+        """The items `item` (or `decl`, a pruned copy of it) uses, each with its first use
+        in source order (a walk of the tree: `uses_of` is the quick way to the items)."""
         found: dict[int, tuple[Item, ast.Node]] = {}
-        symbols, owner, types = item.model.symbols, self.owner, self.types
         stack = [decl if decl is not None else item.decl]
         while stack:  # `ast.walk` inlined: parents first, in source order
             node = stack.pop()
@@ -131,34 +134,102 @@ class ProgramIndex:
                 below.reverse()
                 stack += below
             kind = node.__class__
-            target: Item | None = None
-            if kind is ast.TypeSpec:
-                target = types.get(node.name)
-            elif kind is ast.Identifier or kind is ast.Call:
-                symbol = symbols.get(id(node))
-                if symbol is None:
-                    continue
-                declared = getattr(symbol, "decl", None) or getattr(symbol, "node", None)
-                if declared is not None:
-                    target = owner.get(id(declared))
-                if kind is ast.Call and target is not None and target.is_function:
-                    for overload in self.named(node.name, [target.origin]):
-                        if overload is not target and overload.is_function:
-                            found.setdefault(id(overload), (overload, node))
-            if target is not None and target is not item:
-                found.setdefault(id(target), (target, node))
+            if kind is ast.TypeSpec or kind is ast.Identifier or kind is ast.Call:
+                self._note_use(item, node, found)
         return list(found.values())
 
+    def uses_of(self, item: Item) -> list[Item]:
+        """The items `item` uses (those of `references`, in no particular order), from the
+        uses the checker recorded in its declaration: no walk of its tree."""
+        used = self.used.get(id(item))
+        if used is None:
+            recorded = _recorded_uses(item)
+            if recorded is None:  # a declaration its model did not check
+                used = [target for target, _ in self.references(item)]
+            else:
+                found: dict[int, tuple[Item, ast.Node]] = {}
+                for node in recorded:
+                    self._note_use(item, node, found)
+                used = [target for target, _ in found.values()]
+            self.used[id(item)] = used
+        return used
 
-@dataclass
+    def _note_use(self, item: Item, node: ast.Node,
+                  found: dict[int, tuple[Item, ast.Node]]) -> None:
+        """Adds the item a type name, name or call names (a call: every overload of it)."""
+        target: Item | None = None
+        if node.__class__ is ast.TypeSpec:
+            target = self.types.get(node.name)
+        else:
+            symbol = item.model.symbols.get(id(node))
+            if symbol is None:
+                return
+            declared = getattr(symbol, "decl", None) or getattr(symbol, "node", None)
+            if declared is not None:
+                target = self.owner.get(id(declared))
+            if node.__class__ is ast.Call and target is not None and target.is_function:
+                for overload in self.named(node.name, [target.origin]):
+                    if overload is not target and overload.is_function:
+                        found.setdefault(id(overload), (overload, node))
+        if target is not None and target is not item:
+            found.setdefault(id(target), (target, node))
+
+
+def _recorded_uses(item: Item) -> list[ast.Node] | None:
+    """What the checker recorded as used in an item's declaration (a cbuffer: and in each
+    of its members), or None where it has no record of it."""
+    uses, decl = item.model.uses, item.decl
+    recorded = uses.get(id(decl))
+    if recorded is None or decl.__class__ not in _BLOCKS:
+        return recorded
+    parts = [recorded] + [uses.get(id(member)) for member in decl.members]
+    if any(part is None for part in parts):
+        return None
+    return [node for part in parts for node in part]
+
+
+# an item declaring a block of members, whose uses the checker records member by member
+_BLOCKS = frozenset({ast.BufferDecl, ast.ShaderConstantBlock})
+
+
+@dataclass(eq=False)
 class Selection:
     """The items one stage contains, in declaration order, and why each was taken."""
 
     items: list[Item]
-    reason: dict[int, ast.Node | None]
+    index: ProgramIndex
+    roots: Sequence[Item]
+    skip: set[int]  # the ids of the excluded items
+    view: Mapping[int, ast.Node]
+
+    @functools.cached_property
+    def chosen(self) -> set[int]:
+        return {id(i) for i in self.items}
+
+    @functools.cached_property
+    def reason(self) -> dict[int, ast.Node | None]:
+        """id(item) -> the use that brought it in (None for a root): only diagnostics ask,
+        so it is found then, by the walk in source order that decides which use is first."""
+        reason: dict[int, ast.Node | None] = {}
+        work = self._roots(reason)
+        while work:
+            item = work.pop()
+            for target, node in self.index.references(item, self.view.get(id(item))):
+                if id(target) not in reason and id(target) not in self.skip:
+                    reason[id(target)] = node
+                    work.append(target)
+        return reason
+
+    def _roots(self, reached: dict[int, ast.Node | None]) -> list[Item]:
+        work: list[Item] = []
+        for root in self.roots:
+            if id(root) not in reached and id(root) not in self.skip:
+                reached[id(root)] = None
+                work.append(root)
+        return work
 
     def contains(self, item: Item) -> bool:
-        return id(item) in self.reason
+        return id(item) in self.chosen
 
     def by_origin(self, origin: str) -> list[Item]:
         return [i for i in self.items if i.origin == origin]
@@ -171,23 +242,30 @@ def select(index: ProgramIndex, roots: Sequence[Item], excluded: Iterable[Item] 
            view: Mapping[int, ast.Node] | None = None) -> Selection:
     """The closure of `roots` under references, leaving out `excluded` (what a template defines).
 
-    `view` maps an item to its pruned copy: references are then those the copy keeps.
+    `view` maps an item to its pruned copy: references are then those the copy keeps.  The
+    closure does not depend on the order uses are found in, so it takes each item's uses
+    from the checker's record (`ProgramIndex.uses_of`); which use brought an item in is
+    worked out only when asked (`Selection.reason`).
     """
-    skip = {id(i) for i in excluded}
-    reason: dict[int, ast.Node | None] = {}
-    work: list[Item] = []
-    for root in roots:
-        if id(root) not in reason and id(root) not in skip:
-            reason[id(root)] = None
-            work.append(root)
+    view = view or {}
+    selection = Selection([], index, roots, {id(i) for i in excluded}, view)
+    reached: dict[int, ast.Node | None] = {}
+    work = selection._roots(reached)
+    skip = selection.skip
     while work:
         item = work.pop()
-        for target, node in index.references(item, (view or {}).get(id(item))):
-            if id(target) not in reason and id(target) not in skip:
-                reason[id(target)] = node
+        copy = view.get(id(item))
+        if copy is None:
+            used = index.uses_of(item)
+        else:
+            used = [target for target, _ in index.references(item, copy)]
+        for target in used:
+            if id(target) not in reached and id(target) not in skip:
+                reached[id(target)] = None
                 work.append(target)
-    items = [i for i in index.items if id(i) in reason]  # the index is in declaration order
-    return Selection(items, reason)
+    # the index is in declaration order
+    selection.items = [i for i in index.items if id(i) in reached]
+    return selection
 
 
 def side_effects(selection: Selection) -> list[ast.Node]:

@@ -41,6 +41,11 @@ class SemanticModel:
     functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
     overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    # per declaration (a top-level one, or a member of a block), by identity: the names
+    # resolved in it and the type names it spells (Identifier, Call and TypeSpec nodes,
+    # duplicates and all, in no useful order), so that selection finds what a declaration
+    # uses without walking its tree again
+    uses: dict[int, list[ast.Node]] = field(default_factory=dict)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
         return self.types.get(id(expr))
@@ -101,6 +106,7 @@ class _Checker:
         self.expired: dict[str, Symbol] = {}
         self.loops = 0  # loops around the statement being checked
         self.breakable: list[str] = []  # enclosing loops and switches, innermost last
+        self.uses: list[ast.Node] = []  # the declaration being checked's `model.uses`
 
     # ------------------------------------------------------------ reporting
 
@@ -113,6 +119,9 @@ class _Checker:
     # ------------------------------------------------------------ types
 
     def resolve_type(self, spec: ast.TypeSpec) -> T.Type:
+        self.uses.append(spec)
+        if spec.args:  # a template argument is a use even where it is not resolved
+            self.note_unchecked(spec.args)
         name = spec.name
         numeric = T.numeric_type_by_name(name)
         if numeric is not None:
@@ -159,6 +168,20 @@ class _Checker:
                 return inner
         return default
 
+    def declarator_type(self, spec: ast.TypeSpec, declarator: ast.Declarator) -> T.Type:
+        """`declared_type` of a declarator, whose annotations and FX sampler state are uses."""
+        if declarator.annotations or declarator.sampler_state:
+            self.note_unchecked(declarator.annotations)
+            self.note_unchecked(declarator.sampler_state)
+        return self.declared_type(spec, declarator.array_dims)
+
+    def note_unchecked(self, nodes: Iterable[Any] | None) -> None:
+        """The type names under what is not checked (attributes, annotations, FX sampler
+        states, unresolved template arguments) are uses all the same (`model.uses`)."""
+        for node in nodes or ():
+            if isinstance(node, ast.Node):
+                self.uses += [n for n in ast.walk(node) if n.__class__ is ast.TypeSpec]
+
     def declared_type(self, spec: ast.TypeSpec, dims: list[ast.Expr | None]) -> T.Type:
         result = self.resolve_type(spec)
         for dim in reversed(dims):
@@ -202,18 +225,22 @@ class _Checker:
     # ------------------------------------------------------------ declarations
 
     def declarations(self, unit: ast.TranslationUnit) -> None:
+        uses = self.model.uses
         for decl in unit.decls:
+            self.uses = uses[id(decl)] = []
             if isinstance(decl, ast.StructDecl):
                 self.struct(decl)
             elif isinstance(decl, ast.TypedefDecl):
                 for declarator in decl.declarators:
-                    self.typedefs[declarator.name] = self.declared_type(decl.type,
-                                                                       declarator.array_dims)
+                    self.typedefs[declarator.name] = self.declarator_type(decl.type, declarator)
+                    self.note_unchecked([declarator.init])
             elif isinstance(decl, ast.VarDecl):
                 self.global_var(decl, "global")
             elif isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock |
                             ast.TextureResourceBlock):
+                self.note_unchecked(getattr(decl, "attributes", None))
                 for member in decl.members:
+                    self.uses = uses[id(member)] = []
                     self.global_var(member, "uniform")
             elif isinstance(decl, ast.FunctionDecl):
                 self.function_decl(decl)
@@ -221,12 +248,14 @@ class _Checker:
     def struct(self, decl: ast.StructDecl) -> None:
         fields: list[tuple[str, T.Type]] = []
         for member in decl.fields:
+            if member.attributes:
+                self.note_unchecked(member.attributes)
             for declarator in member.declarators:
                 if any(name == declarator.name for name, _ in fields):
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
-                fields.append((declarator.name, self.declared_type(member.type,
-                                                                   declarator.array_dims)))
+                fields.append((declarator.name, self.declarator_type(member.type, declarator)))
+                self.note_unchecked([declarator.init])  # a field's default is not checked
         struct_type = T.StructType(decl.name, tuple(fields))
         self.model.structs[decl.name] = struct_type
         # every member function is in scope in every other's body (as in C++), so all are
@@ -238,8 +267,10 @@ class _Checker:
 
     def global_var(self, decl: ast.VarDecl, kind: str) -> None:
         static = "static" in decl.modifiers or "groupshared" in decl.modifiers
+        if decl.attributes:
+            self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
-            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+            var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers
             reason = None
@@ -271,6 +302,11 @@ class _Checker:
             assert isinstance(function, FunctionSymbol)
             self._function_body(decl, function, owner)
             return
+        if decl.attributes:
+            self.note_unchecked(decl.attributes)
+        for param in decl.params:
+            if param.attributes:
+                self.note_unchecked(param.attributes)
         params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
         outs = frozenset(i for i, p in enumerate(decl.params)
                          if "out" in p.modifiers or "inout" in p.modifiers)
@@ -356,6 +392,8 @@ class _Checker:
         elif isinstance(stmt, ast.Return):
             self.return_stmt(stmt)
         elif isinstance(stmt, ast.If):
+            if stmt.attributes:
+                self.note_unchecked(stmt.attributes)
             stmt.cond = self.condition(stmt.cond)
             self.scoped(stmt.then)
             if stmt.else_ is not None:
@@ -363,12 +401,18 @@ class _Checker:
         elif isinstance(stmt, ast.For):
             self.for_stmt(stmt)
         elif isinstance(stmt, ast.While):
+            if stmt.attributes:
+                self.note_unchecked(stmt.attributes)
             stmt.cond = self.condition(stmt.cond)
             self.loop_body(stmt.body)
         elif isinstance(stmt, ast.DoWhile):
+            if stmt.attributes:
+                self.note_unchecked(stmt.attributes)
             self.loop_body(stmt.body)
             stmt.cond = self.condition(stmt.cond)
         elif isinstance(stmt, ast.Switch):
+            if stmt.attributes:
+                self.note_unchecked(stmt.attributes)
             selector = self.expr(stmt.expr)
             if selector is not BAD and not _is_integer(selector):
                 self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
@@ -396,6 +440,8 @@ class _Checker:
         self.loops -= 1
 
     def for_stmt(self, stmt: ast.For) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
         self.scope = Scope(self.scope)
         if isinstance(stmt.init, ast.VarDecl):
             self.local_decl(stmt.init)
@@ -411,8 +457,10 @@ class _Checker:
         self.expired.update(loop_scope.names)
 
     def local_decl(self, decl: ast.VarDecl) -> None:
+        if decl.attributes:
+            self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
-            var_type = _sized_by_init(self.declared_type(decl.type, declarator.array_dims),
+            var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers
             if declarator.init is not None:
@@ -571,6 +619,7 @@ class _Checker:
             self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
             return BAD
         self.model.symbols[id(e)] = symbol
+        self.uses.append(e)
         return symbol.type
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
@@ -767,6 +816,7 @@ class _Checker:
             self.calls.setdefault(self.call_keys[id(self.function)], []).append(
                 (self.call_keys[id(function)], e))
         self.model.symbols[id(e)] = function
+        self.uses.append(e)
         for index, param in enumerate(function.params[:len(args)]):
             if index in function.out_params:
                 self.check_assignable(arg_nodes[index])
