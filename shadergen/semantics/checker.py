@@ -41,10 +41,10 @@ class SemanticModel:
     functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
     overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
     diagnostics: list[Diagnostic] = field(default_factory=list)
-    # per declaration (a top-level one, or a member of a block), by identity: the names
-    # resolved in it and the type names it spells (Identifier, Call and TypeSpec nodes,
-    # duplicates and all, in no useful order), so that selection finds what a declaration
-    # uses without walking its tree again
+    # per declaration (a top-level one, or a member of a block), by identity: the names of
+    # global variables and functions resolved in it and the type names it spells
+    # (Identifier, Call and TypeSpec nodes, duplicates and all, in no useful order), so that
+    # selection finds what a declaration uses without walking its tree again
     uses: dict[int, list[ast.Node]] = field(default_factory=dict)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
@@ -619,7 +619,8 @@ class _Checker:
             self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
             return BAD
         self.model.symbols[id(e)] = symbol
-        self.uses.append(e)
+        if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
+            self.uses.append(e)
         return symbol.type
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
@@ -1043,6 +1044,10 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
         return a << b if op == "<<" else a >> b
     return None
 
+
+# the kinds of variable symbol declared outside any function (locals and parameters are
+# never another declaration's: `model.uses` leaves them out)
+_DECLARED_OUTSIDE_FUNCTIONS = frozenset({"global", "uniform"})
 
 # arithmetic and shifts on bools compute in int, as HLSL's usual conversions say
 _PROMOTING = frozenset({"+", "-", "*", "/", "%", "<<", ">>"})
