@@ -40,12 +40,13 @@ class Item:
 
 
 def _declared_names(decl: ast.Node) -> tuple[str, ...]:
-    if isinstance(decl, ast.FunctionDecl | ast.StructDecl):
+    kind = decl.__class__  # compared exactly: no declaration class has subclasses
+    if kind is ast.FunctionDecl or kind is ast.StructDecl:
         return (decl.name,)
-    if isinstance(decl, ast.VarDecl | ast.TypedefDecl):
-        return tuple(d.name for d in decl.declarators)
-    if isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock):
-        return tuple(d.name for m in decl.members for d in m.declarators)
+    if kind is ast.VarDecl or kind is ast.TypedefDecl:
+        return tuple([d.name for d in decl.declarators])
+    if kind is ast.BufferDecl or kind is ast.ShaderConstantBlock:
+        return tuple([d.name for m in decl.members for d in m.declarators])
     return ()
 
 
@@ -55,6 +56,11 @@ def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
     them (a cbuffer's members, a struct's fields).  Never what is inside a function, an
     initializer or a type (walking every body of a large include was most of the index's
     time, then big constant tables)."""
+    kind = decl.__class__
+    if kind is ast.VarDecl or kind is ast.TypedefDecl:  # the commonest: no search
+        return [decl, *decl.declarators]
+    if kind not in _HOLDS_DECLARATIONS:
+        return [decl]
     found: list[ast.Node] = [decl]
     stack = [decl]
     while stack:
@@ -148,8 +154,14 @@ class ProgramIndex:
                 used = [target for target, _ in self.references(item)]
             else:
                 found: dict[int, tuple[Item, ast.Node]] = {}
+                types = self.types
                 for node in recorded:
-                    self._note_use(item, node, found)
+                    if node.__class__ is ast.TypeSpec:  # most are `float4`: no item
+                        target = types.get(node.name)
+                        if target is not None and target is not item:
+                            found.setdefault(id(target), (target, node))
+                    else:
+                        self._note_use(item, node, found)
                 used = [target for target, _ in found.values()]
             self.used[id(item)] = used
         return used
