@@ -62,14 +62,9 @@ def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
     if kind not in _HOLDS_DECLARATIONS:
         return [decl]
     found: list[ast.Node] = [decl]
-    stack = [decl]
-    while stack:
-        node = stack.pop()
-        if node.__class__ in _HOLDS_DECLARATIONS:
-            for child in node.child_list():
-                if child.__class__ in _DECLARING:
-                    found.append(child)
-                    stack.append(child)
+    for child in decl.child_list():  # a struct's fields and methods, a block's members
+        if child.__class__ in _DECLARING:
+            found += _declaring_nodes(child)
     return found
 
 
