@@ -170,3 +170,20 @@ def test_recorded_uses_are_what_a_walk_of_the_tree_finds(tmp_path):
     assert {n for target in index.uses_of(index.named("a")[0]) for n in target.names} == {
         "Weight"}
     assert [t.names for t in index.uses_of(index.named("Item")[0])] == [("Default",)]
+
+
+def test_recorded_uses_follow_a_unit_added_later(tmp_path):
+    """A unit added after an item's uses were worked out can declare a type it names (a
+    pass's default lighting is added on demand): the uses are then worked out again."""
+    checked = []
+    for name, text in (("a.hlsl", "struct S { float x; };\nfloat f(S s) { return s.x; }\n"),
+                       ("b.hlsl", "struct S { float y; };\n")):
+        (tmp_path / name).write_text(text)
+        checked.append(check(tmp_path / name))
+    index = ProgramIndex()
+    index.add_unit(checked[0].unit, "user", checked[0].model)
+    function = index.named("f")[0]
+    assert [t.origin for t in index.uses_of(function)] == ["user"]
+    index.add_unit(checked[1].unit, "lighting", checked[1].model)
+    walked = [target for target, _ in index.references(function)]
+    assert index.uses_of(function) == walked and walked[0].origin == "lighting"

@@ -88,10 +88,12 @@ class ProgramIndex:
     owner: dict[int, Item] = field(default_factory=dict)
     types: dict[str, Item] = field(default_factory=dict)
     by_name: dict[str, list[Item]] = field(default_factory=dict)  # in `items` order
-    # id(item) -> the items it uses, worked out once however many stages select it
+    # id(item) -> the items it uses, worked out once however many stages select it (until
+    # a unit is added)
     used: dict[int, list[Item]] = field(default_factory=dict, repr=False)
 
     def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
+        self.used.clear()  # a type name may now name one of the new unit's items
         for decl in unit.decls:
             if isinstance(decl, ast.TextureResourceBlock):
                 for member in decl.members:  # each texture binds on its own
