@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 import random
+import re
 import time
 from pathlib import Path
 
 import pytest
 
-from shadergen.frontend.preprocessor import PreprocessedSource, preprocess
+from shadergen.frontend.preprocessor import (
+    _FOUND_ONE_BY_ONE,
+    PreprocessedSource,
+    _first_name,
+    _NextNames,
+    preprocess,
+)
 from shadergen.util.diagnostics import CompileError, Diagnostic, Severity
 from shadergen.util.source import Location, SourceFile
 
@@ -589,3 +597,71 @@ def test_pragma_after_line_directive_maps_with_presumed_location() -> None:
     pp = run('#line 9 "p.hlsl"\n#pragma warning(disable: 1)\n')
     assert pp.text == "#pragma warning(disable: 1)\n"
     assert where(pp, "warning") == ("p.hlsl", 9, 9)
+
+
+def test_the_first_macro_name_of_a_stretch_is_found_whole_by_either_search() -> None:
+    # A few names are found by str.find each, their next places kept as the search moves
+    # on; more by one regex: both give the first place where one stands as a whole
+    # identifier (not inside a longer one), within the bounds.
+    rng = random.Random(3)
+    pool = ["A", "AB", "B_1", "xA", "A2", "LONG_NAME", "N", "é"]
+    for size in (1, 2, _FOUND_ONE_BY_ONE, _FOUND_ONE_BY_ONE + 1, len(pool)):
+        for names in itertools.islice(itertools.combinations(pool, size), 12):
+            alternatives = "|".join(map(re.escape, sorted(names, key=len)[::-1]))
+            wanted = re.compile(rf"(?<![A-Za-z0-9_])(?:{alternatives})(?![A-Za-z0-9_])")
+            for _ in range(20):
+                text = "".join(rng.choice(pool + [" ", "+", "(", "1", "_", "\n"])
+                               for _ in range(rng.randint(0, 60)))
+                end = rng.randint(0, len(text))
+                following = _NextNames()
+                for pos in sorted(rng.randint(0, end) for _ in range(6)):  # moving on
+                    found = wanted.search(text, pos, end)
+                    expected = found.start() if found else -1
+                    assert _first_name(frozenset(names), text, pos, end) == expected
+                    assert following.first(names, names, text, pos, end) == expected
+
+
+def test_a_reused_result_is_the_same_while_the_file_system_answers_the_same(tmp_path) -> None:
+    # `reuse`: the same file, folders and defines give the earlier result again, unless a
+    # file it read changed, a file it looked for appeared, or the defines differ.
+    first, second = tmp_path / "first", tmp_path / "second"
+    first.mkdir()
+    second.mkdir()
+    (second / "common.h").write_text("#define VALUE 2\n")
+    main = SourceFile(str(tmp_path / "main.hlsl"),
+                      '#include "common.h"\nfloat f() { return VALUE + EXTRA; }\n')
+
+    def text(**defines: str) -> str:
+        done = preprocess(main, [first, second], defines, reuse=True)
+        assert done.text == preprocess(main, [first, second], defines).text  # as a fresh run
+        return done.text.splitlines()[-1]
+
+    assert text() == "float f() { return 2 + EXTRA; }"
+    reused = preprocess(main, [first, second], reuse=True)
+    assert reused.text is preprocess(main, [first, second], reuse=True).text
+    reused.files.append("changed")  # a caller's lists are its own
+    assert "changed" not in preprocess(main, [first, second], reuse=True).files
+    assert text(EXTRA="7") == "float f() { return 2 + 7; }"
+    (second / "common.h").write_text("#define VALUE 3\n")
+    assert text() == "float f() { return 3 + EXTRA; }"
+    (first / "common.h").write_text("#define VALUE 4\n")  # now found first
+    assert text() == "float f() { return 4 + EXTRA; }"
+    assert text(EXTRA="7") == "float f() { return 4 + 7; }"
+
+
+def test_a_text_included_twice_expands_its_macros_both_times(tmp_path: Path) -> None:
+    # the few-macros search keeps where each name comes next in a stretch; the second
+    # visit of the same text (or another file with the same text) starts before that
+    write(tmp_path, "tap.h", "acc += W;\nacc *= 2.0;\n")
+    write(tmp_path, "twin.h", "acc += W;\nacc *= 2.0;\n")
+    main = write(tmp_path, "main.hlsl", "#define W W_HI\nfloat acc = 0;\n#include \"tap.h\"\n"
+                 "#include \"tap.h\"\n#if 0\n#endif\n#include \"twin.h\"\n")
+    text = preprocess(SourceFile.read(main), [tmp_path]).text
+    assert text.count("acc += W_HI;") == 3 and "acc += W;" not in text
+
+
+def test_a_one_letter_macro_inside_many_longer_names_is_found_whole() -> None:
+    line = "float4 cN = ShadowMap.SampleCmpLevelZero(ShadowSampler, uv, SceneDepth) * Sx;\n"
+    text = "#define S 0.5\n" + line * 50 + "float y = S;\n" + line
+    out = run(text).text
+    assert out.count("float y = 0.5;") == 1 and out.count("ShadowSampler") == 51

@@ -243,6 +243,26 @@ class AstBuilder(Transformer):
     # parser makes no Python call for them.
     member_body = staticmethod(itemgetter(0))
 
+    # A declaration or parameter the hand-written lexer built already (`declaration_node`,
+    # `parameter_node`).
+    built_declaration = built_parameter = staticmethod(itemgetter(0))
+
+    def built_local_declaration(self, children):
+        decl = children[0]
+        return ast.DeclStmt(decl, span=decl.span)
+
+    def built_initialized_local(self, children):
+        """`T name = value, more...;` after the lexer's `T name =` (`declaration_head`)."""
+        (type_spec, name, start, end), init, *more = children
+        if init.span is not None:
+            end = init.span.end
+        declarators = [ast.Declarator(name, [], [], None, init, None,
+                                      span=Span(AstBuilder.source_map, start, end)), *more]
+        decl = ast.VarDecl([], type_spec, declarators, [],
+                           span=Span(AstBuilder.source_map, type_spec.span.start,
+                                     declarators[-1].span.end))
+        return ast.DeclStmt(decl, span=decl.span)
+
     def method_body(self, children):
         return _Method(children)
 
@@ -554,6 +574,60 @@ class AstBuilder(Transformer):
             return ast.Literal("string", str(token), span=_token_span(token))
         text = '"' + "".join(str(token)[1:-1] for token in children) + '"'
         return ast.Literal("string", text, span=self._span(children))
+
+
+# The nodes of the member chains `a.b.c` the hand-written lexer builds itself (`lexer.py`),
+# as the reductions of `name` and `member` would build them.
+
+def name_node(name: str, start: int, end: int) -> ast.Identifier:
+    return ast.Identifier(name, span=Span(AstBuilder.source_map, start, end))
+
+
+def member_node(obj: ast.Expr, name: str, end: int) -> ast.Member:
+    return ast.Member(obj, name, span=Span(AstBuilder.source_map, obj.span.start, end))
+
+
+def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
+                     name_start: int, name_end: int, semantic: str | None,
+                     semantic_start: int, semantic_end: int) -> ast.VarDecl:
+    """`type_name name;` or `type_name name : semantic;` as the reductions of `type_spec`,
+    `declarator`, `semantic` and a declaration rule would build it (the lexer builds it)."""
+    source_map = AstBuilder.source_map
+    qualifiers: list = []
+    end = name_end
+    if semantic is not None:
+        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
+                                                           semantic_end)))
+        end = semantic_end
+    declarator = ast.Declarator(name, [], qualifiers, None, None, None,
+                                span=Span(source_map, name_start, end))
+    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
+
+
+def parameter_node(type_name: str, type_start: int, type_end: int, name: str,
+                   name_start: int, name_end: int, semantic: str | None, semantic_start: int,
+                   semantic_end: int) -> ast.Param:
+    """The parameter `type_name name` or `type_name name : semantic` as the reductions of
+    `type_spec`, `semantic` and `param` would build it (the lexer builds it)."""
+    source_map = AstBuilder.source_map
+    qualifiers: list = []
+    end = name_end
+    if semantic is not None:
+        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
+                                                           semantic_end)))
+        end = semantic_end
+    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    return ast.Param([], type_spec, name, [], qualifiers, None, [],
+                     span=Span(source_map, type_start, end))
+
+
+def declaration_head(type_name: str, type_start: int, type_end: int, name: str,
+                     name_start: int, name_end: int) -> tuple:
+    """`type_name name =`: the type's node, the name and where it is, on their way into
+    `built_initialized_local` (the lexer builds it)."""
+    return (ast.TypeSpec(type_name, span=Span(AstBuilder.source_map, type_start, type_end)),
+            name, name_start, name_end)
 
 
 _ASSIGN_PRECEDENCE = -1

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from itertools import accumulate
 from pathlib import Path
 from types import MappingProxyType
-from typing import NoReturn
+from typing import NoReturn, TypeVar
 
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
@@ -44,17 +44,88 @@ class PreprocessedSource:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     tested: list[tuple[str, Location]] = field(default_factory=list)  # #ifdef X, defined(X)
 
+    def copy(self) -> PreprocessedSource:
+        """The same result with lists of its own (the text and map are never changed)."""
+        return PreprocessedSource(self.text, self.source_map, list(self.files),
+                                  list(self.diagnostics), list(self.tested))
+
 
 _NO_DEFINES: Mapping[str, str] = MappingProxyType({})
 
 
 def preprocess(file: SourceFile, include_dirs: Sequence[str | Path] = (),
-               defines: Mapping[str, str] = _NO_DEFINES) -> PreprocessedSource:
-    """Preprocess `file`; fatal problems raise `CompileError` at their original location."""
+               defines: Mapping[str, str] = _NO_DEFINES,
+               reuse: bool = False) -> PreprocessedSource:
+    """Preprocess `file`; fatal problems raise `CompileError` at their original location.
+
+    `reuse`: the result of an earlier call with the same file text, include folders and
+    defines is given again when everything it asked the file system (which files exist,
+    real paths, every include's text: `_Facts`) still has the same answer — translating
+    several entry points of one file preprocesses it once."""
+    key = _run_key(file, include_dirs, defines) if reuse else None
+    if key is not None:
+        kept = _RUNS.get(key)
+        if kept is not MISSING and kept[1].still_hold():  # type: ignore[index]
+            return kept[0].copy()  # type: ignore[index]
     pp = _Preprocessor(file, include_dirs)
     pp.define_all(defines)
     pp.run()
-    return PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics, pp.tested)
+    result = PreprocessedSource("".join(pp.out), pp.smap, pp.files, pp.diagnostics, pp.tested)
+    if key is not None:
+        _RUNS.put(key, (result.copy(), pp.facts), len(file.text) + len(result.text))
+    return result
+
+
+def _run_key(file: SourceFile, include_dirs: Sequence[str | Path],
+             defines: Mapping[str, str]) -> tuple | None:
+    """What a run depends on besides the file system; None if a define is unhashable."""
+    key = (file.path, file.text, tuple(map(str, include_dirs)), tuple(defines.items()))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+_Answer = TypeVar("_Answer")
+
+
+class _Facts:
+    """What a run asked the file system, with the answers: the run is a function of its
+    inputs and of these, so while every answer stays the same its result does."""
+
+    __slots__ = ("asked",)
+
+    def __init__(self) -> None:
+        self.asked: list[tuple[Callable[[str], object], str, object]] = []
+
+    def ask(self, query: Callable[[str], _Answer], path: str) -> _Answer:
+        answer = query(path)
+        self.asked.append((query, path, answer))
+        return answer
+
+    def still_hold(self) -> bool:
+        try:
+            return all(query(path) == answer for query, path, answer in self.asked)
+        except OSError:
+            return False
+
+
+def _is_file(path: str) -> bool | None:
+    """`os.path.isfile`, None for a path the system refuses (the search goes on)."""
+    try:
+        return os.path.isfile(path)
+    except (OSError, ValueError):
+        return None
+
+
+def _read_text(path: str) -> str:
+    """An include's text, as a module-level function: `_Facts` records it as a question
+    (its answer then) and asks it again to tell whether a kept run still holds."""
+    return SourceFile.read(path).text
+
+
+_RUNS: TextCache[tuple[PreprocessedSource, _Facts]] = TextCache(1 << 21)  # texts' characters
 
 
 # --- lexical helpers -------------------------------------------------------------------------
@@ -409,6 +480,8 @@ _UNKNOWN = object()
 _LINES_BUDGET = 1 << 21  # characters of texts whose `_Lines` are kept (they weigh ~12x)
 _PATTERNS_KEPT = 512  # name sets whose search patterns are kept
 _SEARCHED_NAMES = 32  # more macro names in a stretch: its lines are tested one by one
+_FOUND_ONE_BY_ONE = 4  # so few macro names in a stretch: each is found by `str.find`
+_FEW_MACROS = 12  # so few defined: each is looked for, the stretch's names are not read
 
 
 class _Lines:
@@ -497,6 +570,61 @@ def _first_name(names: frozenset[str], text: str, pos: int, end: int) -> int:
             return at
         pos = at + 1
     return -1
+
+
+class _NextNames:
+    """Where each of a few names next stands whole in one stretch, found by `str.find`
+    and kept while the search moves forward through the stretch: compiling a regex for a
+    set of names costs ~80 us, and reading all of a stretch's names more than looking for
+    a few.  A search that starts before the last one (the same text included again, or
+    another file of the same text) starts afresh: what was kept says nothing about the
+    part before."""
+
+    __slots__ = ("key", "next", "pos", "end")
+
+    def __init__(self) -> None:
+        self.key: object = None
+        self.next: dict[str, int] = {}  # -1: not in the rest of the stretch
+        self.pos = self.end = -1
+
+    def first(self, key: object, names: Iterable[str], text: str, pos: int, end: int) -> int:
+        """The first place in `text[pos:end]` where one of `names` stands whole, or -1;
+        `key` names the stretch and the names (`end` is the stretch's)."""
+        if key != self.key or pos < self.pos or end != self.end:
+            self.key, self.next, self.end = key, {}, end
+        self.pos = pos
+        kept = self.next
+        first = -1
+        for name in names:
+            at = kept.get(name, -2)
+            if at == -2 or 0 <= at < pos:
+                at = kept[name] = _whole_name(name, text, pos, end)
+            if at >= 0 and (first < 0 or at < first):
+                first = at
+        return first
+
+
+def _whole_name(name: str, text: str, pos: int, end: int) -> int:
+    """Where `name` first stands as a whole identifier in `text[pos:end]`, or -1.
+
+    After a few places where it is only part of a longer identifier (a one-letter macro
+    such as `S` is in most of them), `_first_name`'s regex steps over the rest: `str.find`
+    would stop at each in Python."""
+    size = len(name)
+    misses = 0
+    while (at := text.find(name, pos, end)) >= 0:
+        after = at + size
+        if (at == 0 or text[at - 1] not in _IDCHARS) and (
+                after >= end or text[after] not in _IDCHARS):
+            return at
+        misses += 1
+        if misses > _FIND_MISSES:
+            return _first_name(frozenset((name,)), text, at + 1, end)
+        pos = at + 1
+    return -1
+
+
+_FIND_MISSES = 8  # places inside longer identifiers `_whole_name` steps over by `str.find`
 
 
 # --- #if expressions -------------------------------------------------------------------------
@@ -869,6 +997,7 @@ class _Preprocessor:
         self.cache: dict[str, tuple[SourceFile, _Lines]] = {}
         self.steps = 0
         self.pushed = False
+        self.facts = _Facts()  # what the run asked the file system (`preprocess`'s reuse)
         # The spelling of object-like macros expanded in text, while the definitions stay
         # the same: a macro used on many lines (a root signature, a constant) is expanded
         # once.  Only kept when the expansion read nothing after the name and used no
@@ -879,6 +1008,8 @@ class _Preprocessor:
         # definitions stay the same: a stretch is searched again after each line that
         # names one, and intersecting it with the macro table each time grew with both.
         self.stretch_hits: dict[tuple[_Lines, int], frozenset[str]] = {}
+        self.next_names = _NextNames()  # where a few names are next found in one stretch
+        self.table_version = 0  # bumped at each change of the macro table
 
     # -- real paths (`#pragma once`, include cycles, the include-directory check)
 
@@ -895,16 +1026,16 @@ class _Preprocessor:
         path component)."""
         found = self._real_folders.get(folder)
         if found is None:
-            found = self._real_folders[folder] = os.path.realpath(folder)
+            found = self._real_folders[folder] = self.facts.ask(os.path.realpath, folder)
         return found
 
     def real_path(self, path: str) -> str:
         """`os.path.realpath` of an existing file: a file that is no symbolic link is an
         entry of its folder's real path."""
         folder, name = os.path.split(path)
-        if name not in ("", ".", "..") and not os.path.islink(path):
+        if name not in ("", ".", "..") and not self.facts.ask(os.path.islink, path):
             return os.path.join(self.real_folder(folder or "."), name)
-        return os.path.realpath(path)
+        return self.facts.ask(os.path.realpath, path)
 
     # -- errors and locations
 
@@ -953,7 +1084,7 @@ class _Preprocessor:
     def run(self) -> None:
         file = self.main
         path = file.path
-        real = self.real_path(path) if os.path.exists(path) else path
+        real = self.real_path(path) if self.facts.ask(os.path.exists, path) else path
         text = _lines_of(file.text)
         self.cache[real] = (file, text)
         self.files.append(real)
@@ -1011,20 +1142,29 @@ class _Preprocessor:
 
     def first_named(self, text: _Lines, k: int, i: int, end: int) -> int:
         """The first of lines `i..end-1` (in stretch `k`) that may name a macro or open a
-        surface's `Keywords` block, or `end`: the lines before it need no work."""
-        hits = self.stretch_hits.get((text, k))
-        if hits is None:  # once per stretch while the macros stay the same
-            names, macros = text.names(k), self.macros
-            hits = frozenset(n for n in names if n in macros or n == "Keywords")
-            self.stretch_hits[(text, k)] = hits
-        if not hits:
-            return end
-        if len(hits) > _SEARCHED_NAMES:  # an alternation of many names is slow to search
-            starts, joined = text.starts, text.joined
-            return next((j for j in range(i, end) if not hits.isdisjoint(
-                _IDENT_RE.findall(joined, starts[j], starts[j + 1]))), end)
-        found = _first_name(hits, text.joined, text.starts[i], text.starts[end])
-        return end if found < 0 else bisect_right(text.starts, found) - 1
+        surface's `Keywords` block, or `end`: the lines before it need no work.  With few
+        macros defined each is looked for; else the stretch's names tell which it names."""
+        macros = self.macros
+        starts, joined = text.starts, text.joined
+        if len(macros) < _FEW_MACROS:
+            names: Iterable[str] = (*macros, "Keywords")
+            key: object = (text, k, self.table_version)
+        else:
+            hits = self.stretch_hits.get((text, k))
+            if hits is None:  # once per stretch while the macros stay the same
+                hits = frozenset(n for n in text.names(k) if n in macros or n == "Keywords")
+                self.stretch_hits[(text, k)] = hits
+            if not hits:
+                return end
+            if len(hits) > _SEARCHED_NAMES:  # an alternation of many names is slow to search
+                return next((j for j in range(i, end) if not hits.isdisjoint(
+                    _IDENT_RE.findall(joined, starts[j], starts[j + 1]))), end)
+            if len(hits) > _FOUND_ONE_BY_ONE:
+                found = _first_name(hits, joined, starts[i], starts[end])
+                return end if found < 0 else bisect_right(starts, found) - 1
+            names, key = hits, (text, k, self.table_version)
+        found = self.next_names.first(key, names, joined, starts[i], starts[end])
+        return end if found < 0 else bisect_right(starts, found) - 1
 
     def copy_lines(self, st: _FileState, i: int, end: int) -> None:
         """Copy lines `i..end-1` as they are, with one segment for all of them."""
@@ -1557,6 +1697,7 @@ class _Preprocessor:
         self.macros[name] = mac
         self.spelled.clear()
         self.stretch_hits.clear()
+        self.table_version += 1
 
     def parameters(self, text: str, p: int, at: Callable[[int], Location | None]
                    ) -> tuple[tuple[str, ...], bool, int]:
@@ -1609,6 +1750,7 @@ class _Preprocessor:
         if self.macros.pop(name, None) is not None:
             self.spelled.clear()
             self.stretch_hits.clear()
+            self.table_version += 1
 
     def line_directive(self, st: _FileState, raw: _Line, clean: str, after: int,
                        where: Location, nxt: int, linemarker: bool) -> None:
@@ -1654,12 +1796,9 @@ class _Preprocessor:
         path = name.replace("\\", "/")
         for folder in dirs:
             candidate = os.path.join(folder, path)
-            try:
-                if name and os.path.isfile(candidate):
-                    found = candidate
-                    break
-            except (OSError, ValueError):
-                continue
+            if name and self.facts.ask(_is_file, candidate):
+                found = candidate
+                break
         if found is None:
             searched = ", ".join(d or "." for d in dirs)
             self.fail(f"cannot find include file '{name}'", where,
@@ -1686,6 +1825,7 @@ class _Preprocessor:
                 source = SourceFile.read(found)
             except OSError as exc:
                 self.fail(f"cannot read include file '{name}': {exc.strerror or exc}", where)
+            self.facts.asked.append((_read_text, found, source.text))
             cached = self.cache[real] = (source, _lines_of(source.text))
             self.files.append(real)
             self.smap.add_file(source)
