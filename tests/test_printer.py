@@ -80,3 +80,18 @@ def test_declarators_keep_dims_semantics_registers_and_annotations():
     assert "row_major float4x4 m : packoffset(c0);" in printed
     assert "Texture2D<float4> t : register(t3);" in printed
     assert 'float g <string UIName = "Gloss"; float UIMin = 0;> = 0.5;' in printed
+
+
+def test_a_converted_comma_keeps_its_parentheses(tmp_path):
+    # the checker wraps an implicitly converted `(a, b)` in a Convert, printed bare in
+    # HLSL: unparenthesised, `t = a, b;` assigns a (and `f(a, b)` calls another overload)
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "comma.hlsl"
+    path.write_text("float f(float x) { return x; }\n"
+                    "float4 main() : SV_Target {\n"
+                    "    int a = 1, b = 2; float t; t = (a, b); float u = (a, b);\n"
+                    "    return f((a, b)) + t + (t > 0 ? (a, b) : t) + u; }\n")
+    hlsl = translate(path, "ps", "main", validate=False, target="hlsl").hlsl
+    assert "t = (a, b);" in hlsl and "float u = (a, b);" in hlsl
+    assert "f((a, b))" in hlsl and "? (a, b) :" in hlsl

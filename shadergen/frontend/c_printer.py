@@ -257,8 +257,11 @@ class CPrinter:
         if rule is None:
             raise TypeError(f"cannot print {type(node).__name__} as an expression")
         text = rule(self, node)
-        if minimum == ASSIGN:  # an argument or initializer: only a comma binds looser
-            return f"({text})" if node.__class__ is ast.Comma else text
+        if minimum == ASSIGN:  # an argument or initializer: only a comma binds looser,
+            kind = node.__class__  # also one under an implicit conversion (printed bare)
+            if kind is ast.Comma or (kind is ast.Convert and level(node) < ASSIGN):
+                return f"({text})"
+            return text
         return f"({text})" if minimum > COMMA and level(node) < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
