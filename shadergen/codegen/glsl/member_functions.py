@@ -67,8 +67,8 @@ class MemberFunctions(GlslPrinter):
         None for anything else.  Without member functions (`owners`, registered before
         printing) there are none of these: fields and `this` are only names in their bodies."""
         kind = type(node)
-        if not self.owners or \
-                kind is not ast.Identifier and kind is not ast.Call and kind is not ast.MethodCall:
+        if not self.owners or (kind is not ast.Identifier and kind is not ast.Call
+                               and kind is not ast.MethodCall):
             return None
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         if isinstance(node, ast.Identifier) and isinstance(symbol, Symbol):

@@ -747,8 +747,9 @@ class GlslPrinter(CPrinter):
                 isinstance(source, T.VectorType):
             value = f"{self.object(node.operand)}.x"
             return value if source.scalar == target else f"{glsl_type(target)}({value})"
-        inner = self.expr(node.operand, ASSIGN)  # (after the swizzles, which print it as
-        # an object: printed before them, a chain of truncations printed each operand twice)
+        # after the swizzles, which print the operand as an object: printed before them, a
+        # chain of truncations printed each operand twice
+        inner = self.expr(node.operand, ASSIGN)
         if isinstance(target, T.MatrixType) and (isinstance(source, T.ScalarType) or isinstance(
                 source, T.VectorType) and source.size == 1):
             # HLSL splats a scalar over every element; GLSL's mat(s) fills the diagonal only
@@ -1050,7 +1051,6 @@ class GlslPrinter(CPrinter):
                              f"{'xyzw'[index]})")
             return ", ".join(parts)
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
-
 
 
 def helper_source(names: set[str]) -> str:
