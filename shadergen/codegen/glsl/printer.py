@@ -222,6 +222,8 @@ class GlslPrinter(CPrinter):
         self._model: SemanticModel | None = None
         self._textures: dict[str, list[str]] = {}  # texture parameters of this function
         self.constants: set[str] = set()  # locals that are constants here (unrolled counters)
+        # id(function) -> (the function, its `texture_params`)
+        self._texture_memo: dict[int, tuple[ast.FunctionDecl, dict[str, list[str]]]] = {}
 
     # ------------------------------------------------------------ names and types
 
@@ -232,11 +234,15 @@ class GlslPrinter(CPrinter):
     def _type(self, node: ast.Expr) -> T.Type | None:
         """The expression's type as GLSL holds it (a one-row or one-column matrix is a
         vector); `_hlsl_type` is the checker's."""
-        t = self._hlsl_type(node)
-        return as_vector(t) if t is not None else None
+        model = self._model  # (`_hlsl_type` inline: this runs for most subexpressions)
+        t = model.types.get(id(node)) if model is not None else None
+        if t.__class__ is T.MatrixType:
+            return as_vector(t)
+        return t
 
     def _hlsl_type(self, node: ast.Expr) -> T.Type | None:
-        return self._model.type_of(node) if self._model is not None else None
+        model = self._model
+        return model.types.get(id(node)) if model is not None else None
 
     def type_spec(self, node: ast.TypeSpec) -> str:
         numeric = T.numeric_type_by_name(node.name) if not node.args else None
@@ -400,6 +406,15 @@ class GlslPrinter(CPrinter):
 
         return build(t)
 
+    def texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
+        """`_texture_params` of `decl`, worked out once per printer: it walks the body, and
+        every call of the function asks again to print its arguments."""
+        known = self._texture_memo.get(id(decl))
+        if known is None or known[0] is not decl:
+            known = (decl, self._texture_params(decl))
+            self._texture_memo[id(decl)] = known
+        return known[1]
+
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         """Texture parameters and the samplers the body uses each with (GLSL passes one
         combined sampler per pair)."""
@@ -423,7 +438,7 @@ class GlslPrinter(CPrinter):
         return found
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
-        self._textures = self._texture_params(node)
+        self._textures = self.texture_params(node)
         self._model = self.model_of(node)
         pad = self.indent * depth
         params = ", ".join(self.param(p) for p in node.params)
@@ -460,14 +475,20 @@ class GlslPrinter(CPrinter):
 
     # ------------------------------------------------------------ expressions
 
-    def _expr(self, node: ast.Expr) -> str:
-        """Each node type's GLSL rules are a method of their own (`_RULES`): this runs for
-        every subexpression, so it looks the type up instead of testing each in turn."""
-        kind = type(node)
-        if kind is ast.Literal:
-            return _literal(node)
-        rule = _RULES.get(kind)
-        return getattr(self, rule)(node) if rule is not None else super()._expr(node)
+    # Each node type's GLSL rules are a method of their own (Comma and Postfix print as C).
+    EXPR_RULES = {ast.Literal: "_literal", ast.Identifier: "_identifier", ast.Index: "_index",
+                  ast.Member: "_member_access", ast.Convert: "_convert", ast.Cast: "_cast",
+                  ast.Construct: "_construct", ast.Binary: "_binary", ast.Assign: "_assign",
+                  ast.Unary: "_unary", ast.Conditional: "_conditional", ast.Call: "_call",
+                  ast.MethodCall: "_method"}
+
+    def _literal(self, node: ast.Literal) -> str:
+        text = node.text
+        if node.kind == "float":
+            text = text.rstrip("hH")
+            if text.lower().endswith("l") and not text.lower().endswith("lf"):
+                text = text[:-1] + "lf"
+        return text
 
     def _identifier(self, node: ast.Identifier) -> str:
         """A name; a cbuffer member is read from its registers (a struct one field by
@@ -492,7 +513,7 @@ class GlslPrinter(CPrinter):
         integral = self._integral_index(node.index)
         if integral is not None:
             return f"{self.object(node.object)}[{integral}]"
-        return super()._expr(node)
+        return self._c_index(node)
 
     def _integral_index(self, index: ast.Expr) -> str | None:
         """`int(i)` for a float or bool index (HLSL truncates it; GLSL wants an integer),
@@ -519,17 +540,17 @@ class GlslPrinter(CPrinter):
             special = self._compound(node)
             if special is not None:
                 return special
-        return super()._expr(node)
+        return self._c_assign(node)
 
     def _unary(self, node: ast.Unary) -> str:
         if node.op == "!" and self._is_vector(node.operand):
             return f"not({self.expr(node.operand)})"
-        return super()._expr(node)
+        return self._c_unary(node)
 
     def _conditional(self, node: ast.Conditional) -> str:
         if self._is_vector(node.cond):
             return self._select(node)
-        return super()._expr(node)
+        return self._c_conditional(node)
 
     def _matrix_swizzle(self, node: ast.Member) -> str:
         """`m._m01_m10` (zero-based) or `m._12_21` (one-based): HLSL element (r, c) is
@@ -790,7 +811,7 @@ class GlslPrinter(CPrinter):
             self.helpers.add("fmod")
             return f"shadergen_fmod({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
-        return super()._expr(node)
+        return self._c_binary(node)
 
     def _compound(self, node: ast.Assign) -> str | None:
         """`m *= x` of a matrix is component-wise in HLSL, a matrix product in GLSL; `b |= c`
@@ -877,7 +898,7 @@ class GlslPrinter(CPrinter):
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
         """Arguments of a user call; a texture argument becomes the combined samplers the
         callee's parameter stands for."""
-        textures = self._texture_params(callee)
+        textures = self.texture_params(callee)
         parts = []
         missing = callee.params[len(args):]  # GLSL has no default arguments: spell them out
         if any(p.default is None for p in missing):
@@ -1023,21 +1044,6 @@ class GlslPrinter(CPrinter):
             return ", ".join(parts)
         raise GlslError(f"texture method '{method}' is not translated to GLSL")
 
-
-# The method holding GlslPrinter's rules for each expression type (other types print as C).
-_RULES = {ast.Identifier: "_identifier", ast.Index: "_index", ast.Member: "_member_access",
-          ast.Convert: "_convert", ast.Cast: "_cast", ast.Construct: "_construct",
-          ast.Binary: "_binary", ast.Assign: "_assign", ast.Unary: "_unary",
-          ast.Conditional: "_conditional", ast.Call: "_call", ast.MethodCall: "_method"}
-
-
-def _literal(node: ast.Literal) -> str:
-    text = node.text
-    if node.kind == "float":
-        text = text.rstrip("hH")
-        if text.lower().endswith("l") and not text.lower().endswith("lf"):
-            text = text[:-1] + "lf"
-    return text
 
 
 def helper_source(names: set[str]) -> str:
