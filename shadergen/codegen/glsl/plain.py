@@ -29,6 +29,7 @@ from shadergen.codegen.glsl.printer import (
     GlslError,
     GlslPrinter,
     VaryingOffset,
+    fresh_name,
     glsl_type,
     sampler_type,
 )
@@ -515,6 +516,8 @@ class PlainGlslPrinter(MemberFunctions):
                 return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
             if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
                 return [pad + self._image_store(expr) + ";"]
+            if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
+                return self._image_swizzle_store(expr, depth)
             packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
             if packed is not None and expr.op == "=":
                 assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
@@ -617,6 +620,35 @@ class PlainGlslPrinter(MemberFunctions):
         coord = self._coord(image, target.index)
         return f"imageStore({self.name(image.name)}, {coord}, {self._widened(image, value)})"
 
+    def _image_swizzle(self, node: ast.Expr) -> PlainResource | None:
+        """The image of `t[c].zy`, a swizzle of an image element."""
+        if isinstance(node, ast.Member):
+            return self._image_of(node.object)
+        return None
+
+    def _image_swizzle_store(self, node: ast.Assign, depth: int) -> list[str]:
+        """`t[c].zy = v` (or `op=`): the texel loaded into a block's temporary, its
+        components written, the texel stored back; `c` and `v` evaluated once."""
+        target = node.target
+        assert isinstance(target, ast.Member) and isinstance(target.object, ast.Index)
+        image = self._image_of(target.object)
+        assert image is not None
+        size = IMAGE_DIMENSIONS[image.type.kind]
+        coord_type = "int" if size == 1 else f"ivec{size}"
+        element = image.type.element or T.VectorType(T.FLOAT, 4)
+        width = element.size if isinstance(element, T.VectorType) else 1
+        name, index = self.name(image.name), self.expr(target.object.index, ASSIGN)
+        value = self.expr(node.value, ASSIGN)
+        coord = fresh_name("coord", [name, index, value])
+        texel = fresh_name("texel", [name, index, value, coord])
+        pad, inner = self.indent * depth, self.indent * (depth + 1)
+        return [pad + "{", f"{inner}{coord_type} {coord} = {coord_type}({index});",
+                f"{inner}{glsl_type(element)} {texel} = imageLoad({name}, {coord})."
+                f"{'xyzw'[:width]};",
+                f"{inner}{texel}.{target.name} {node.op} {value};",
+                f"{inner}imageStore({name}, {coord}, {self._widened(image, texel)});",
+                pad + "}"]
+
     def _texture_of(self, node: ast.Expr) -> T.ResourceType | None:
         """The type of a named sampled texture (not an image or buffer) or of an element of
         a texture array, if `node` is one."""
@@ -714,7 +746,8 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _plain_assign(self, node: ast.Assign) -> str:
         self._packed_write(node)
-        if self._image_of(node.target) is not None:
+        if self._image_of(node.target) is not None or \
+                self._image_swizzle(node.target) is not None:
             raise GlslError("an image store used as a value (GLSL's imageStore is a "
                             "statement)", node)
         return self._assign(node)

@@ -194,6 +194,39 @@ class CBufferMember:
     packed: PackedMember
 
 
+def _whole_row(elements: list[str], matrix: T.Type | None) -> str | None:
+    """`m[r]` when `elements` are row r's, in order (GLSL's column r)."""
+    if not isinstance(matrix, T.MatrixType) or degenerate(matrix) or \
+            len(elements) != matrix.cols:
+        return None
+    row = elements[0].rsplit("[", 1)[0]
+    if elements != [f"{row}[{c}]" for c in range(matrix.cols)]:
+        return None
+    return row
+
+
+def fresh_name(stem: str, texts: list[str]) -> str:
+    """`stem`, or `stem_N`, whichever is the first no word of `texts` spells: the name of a
+    temporary that shadows nothing the statement it stands in reads."""
+    words = set(re.findall(r"\w+", " ".join(texts)))
+    name, n = stem, 0
+    while name in words:
+        n += 1
+        name = f"{stem}_{n}"
+    return name
+
+
+def _int_literal(node: ast.Literal) -> str:
+    """An integer literal without its `l`/`L` suffix: HLSL's (FXC's, glslang's) `5l` is a
+    32-bit int and `5ul` a uint, where GLSL reads `l` as 64-bit; `ll` is DXC's 64-bit
+    integer, which GLSL 450 core cannot hold."""
+    text = node.text
+    digits = text.rstrip("uUlL")
+    if "ll" in text[len(digits):].lower():
+        raise GlslError(f"the 64-bit integer literal '{text}'", node)
+    return digits + text[len(digits):].replace("l", "").replace("L", "")
+
+
 def _located(member: CBufferMember) -> _Located:
     """Where a whole cbuffer member starts."""
     packed = member.packed
@@ -471,7 +504,37 @@ class GlslPrinter(CPrinter):
             cond = self.expr(node.cond) if node.cond is not None else ""
             step = self.expr(node.step) if node.step is not None else ""
             return [f"{pad}for ({init}; {cond}; {step})"] + self.body(node.body, depth)
+        if isinstance(node, ast.ExprStmt) and isinstance(node.expr, ast.Assign) and \
+                self._is_matrix_swizzle_write(node.expr):
+            return self._matrix_swizzle_write(node.expr, depth)
         return super().stmt(node, depth)
+
+    def _is_matrix_swizzle_write(self, node: ast.Assign) -> bool:
+        target = node.target
+        return isinstance(target, ast.Member) and isinstance(
+            self._hlsl_type(target.object), T.MatrixType) and len(self._matrix_elements(target)) > 1
+
+    def _matrix_swizzle_write(self, node: ast.Assign, depth: int) -> list[str]:
+        """`m._11_22 = v` (or `op=`), which GLSL cannot write at once: `v` evaluated once
+        into a block's temporary, then one write per element."""
+        target = node.target
+        assert isinstance(target, ast.Member)
+        _pure_target(target.object, f"a write to the matrix swizzle '.{target.name}'")
+        t = self._type(node.value)
+        if t is None:
+            raise GlslError(f"the value written to the matrix swizzle '.{target.name}'", node)
+        elements = self._matrix_elements(target)
+        row = _whole_row(elements, self._hlsl_type(target.object))
+        if row is not None:  # `m._21_22_23` of a float2x3 is GLSL's column `m[1]`
+            return [f"{self.indent * depth}{row} {node.op} {self.expr(node.value, ASSIGN)};"]
+        value = self.expr(node.value, ASSIGN)
+        temp = fresh_name("swizzled", [value, *elements])
+        parts = [f"{temp}.{'xyzw'[i]}" if isinstance(t, T.VectorType) and t.size > 1 else temp
+                 for i in range(len(elements))]
+        pad, inner = self.indent * depth, self.indent * (depth + 1)
+        return [pad + "{", f"{inner}{glsl_type(t)} {temp} = {value};",
+                *(f"{inner}{element} {node.op} {part};" for element, part in zip(
+                    elements, parts, strict=True)), pad + "}"]
 
     # ------------------------------------------------------------ expressions
 
@@ -484,6 +547,8 @@ class GlslPrinter(CPrinter):
 
     def _literal(self, node: ast.Literal) -> str:
         text = node.text
+        if node.kind == "int":
+            return _int_literal(node)
         if node.kind == "float":
             text = text.rstrip("hH")
             if text.lower().endswith("l") and not text.lower().endswith("lf"):
@@ -506,6 +571,10 @@ class GlslPrinter(CPrinter):
             return self._read_located(located, node)
         if self._whole_row(node):
             return self.expr(node.object)
+        if isinstance(node.object, ast.Index):
+            nested = self._nested_cbuffer_element(node)
+            if nested is not None:
+                return nested
         if isinstance(node.object, ast.Identifier):
             member = self._member(node.object)
             if member is not None:
@@ -514,6 +583,29 @@ class GlslPrinter(CPrinter):
         if integral is not None:
             return f"{self.object(node.object)}[{integral}]"
         return self._c_index(node)
+
+    def _nested_cbuffer_element(self, node: ast.Index) -> str | None:
+        """`a[i][j]` of a cbuffer array of arrays: read from the register each index times
+        its sub-array's stride in registers adds up to (every element starts a register)."""
+        indexes = []
+        inner: ast.Expr = node
+        while isinstance(inner, ast.Index):
+            indexes.append(inner.index)
+            inner = inner.object
+        member = self._member(inner) if isinstance(inner, ast.Identifier) else None
+        if member is None:
+            return None
+        packed = member.packed
+        t, terms = packed.type, [str(packed.offset // 16)]
+        for index in reversed(indexes):
+            if not isinstance(t, T.ArrayType):
+                return None  # an element of a vector or matrix: its object is an element here
+            stride = -(-type_size(t.element, packed.row_major) // 16)
+            text = f"int({self.expr(index, ASSIGN)})"
+            terms.append(f"{stride} * {text}" if stride != 1 else text)
+            t = t.element
+        return self._read_located(_Located(member.array, " + ".join(terms),
+                                           packed.offset % 16 // 4, t, packed.row_major), node)
 
     def _integral_index(self, index: ast.Expr) -> str | None:
         """`int(i)` for a float or bool index (HLSL truncates it; GLSL wants an integer),
@@ -536,6 +628,9 @@ class GlslPrinter(CPrinter):
         return f"{self.type_spec(node.type)}({self.args(node.args)})"
 
     def _assign(self, node: ast.Assign) -> str:
+        if self._is_matrix_swizzle_write(node):
+            raise GlslError("a write to a matrix swizzle used as a value (GLSL writes its "
+                            "elements one statement each)", node)
         if node.op in ("*=", "&=", "|=", "^="):
             special = self._compound(node)
             if special is not None:
@@ -553,6 +648,15 @@ class GlslPrinter(CPrinter):
         return self._c_conditional(node)
 
     def _matrix_swizzle(self, node: ast.Member) -> str:
+        elements = self._matrix_elements(node)
+        if len(elements) == 1:
+            return elements[0]
+        t = self._type(node)
+        if t is None:
+            raise GlslError(f"the matrix swizzle '.{node.name}'", node)
+        return f"{glsl_type(t)}({', '.join(elements)})"
+
+    def _matrix_elements(self, node: ast.Member) -> list[str]:
         """`m._m01_m10` (zero-based) or `m._12_21` (one-based): HLSL element (r, c) is
         `m[r][c]` in GLSL too, since GLSL column r holds HLSL row r."""
         match = re.fullmatch(r"(?:_m[0-3][0-3])+|(?:_[1-4][1-4])+", node.name)
@@ -568,12 +672,7 @@ class GlslPrinter(CPrinter):
                         for r, c in digits]
         else:
             elements = [f"{base}[{r}][{c}]" for r, c in digits]
-        if len(elements) == 1:
-            return elements[0]
-        t = self._type(node)
-        if t is None:
-            raise GlslError(f"the matrix swizzle '.{node.name}'", node)
-        return f"{glsl_type(t)}({', '.join(elements)})"
+        return elements
 
     def _whole_row(self, node: ast.Index) -> bool:
         """`m[0]` of a one-row matrix is the whole GLSL vector; `v[0]` of a one-component
@@ -684,6 +783,9 @@ class GlslPrinter(CPrinter):
             stride = (packed.array_stride or 16) // 16
             base = f"{register} + {stride} * int({index})" if stride != 1 else \
                 f"{register} + int({index})"
+            if isinstance(element, T.ArrayType):  # a sub-array: its elements, one by one
+                return self._read_located(_Located(member.array, base, component, element,
+                                                   packed.row_major), None)
             return self._read(member.array, base, component, element, packed.row_major)
         if index is not None and isinstance(t, T.MatrixType) and t.rows == 1:
             raise GlslError(f"an index into the one-row matrix '{packed.name}'")

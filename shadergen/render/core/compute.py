@@ -12,6 +12,7 @@ reads back every image and writable buffer.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -210,8 +211,28 @@ def _constants(ctx: Any, members: Mapping[str, Any], bindings: Mapping[str, Any]
             continue
         path = name.split(".", 1)[1]  # SPIRV-Cross's `<instance>.<member path>`
         member = by_member.get(path) or by_member.get(re.sub(r"\[0\]$", "", path))
+        first = 0
+        if member is None:
+            member, first = _inner_array(by_member, path)
         if member is None:
             raise ComputeError(f"uniform '{name}' is no cbuffer member")
         value_type = parse_type(member["type"])
         data = plain_uniform_bytes(resources.constants[member["name"]], value_type)
-        uniform.write(data[:uniform.array_length * 4 * value_type.components])
+        size = 4 * value_type.components
+        uniform.write(data[first * size:(first + uniform.array_length) * size])
+
+
+def _inner_array(by_member: Mapping[str, Any], path: str) -> tuple[Any, int]:
+    """GL names each innermost array of an array of arrays `a[i][j]` (or `a[i][j][0]`):
+    the member and the flat index of that array's first element (None if none)."""
+    match = re.fullmatch(r"(\w+)((?:\[\d+\])+)", path)
+    member = by_member.get(match.group(1)) if match else None
+    if member is None:
+        return None, 0
+    # the reflected type spells the innermost dimension first
+    dims = [int(n) for n in re.findall(r"\[(\d+)\]", member["type"])][::-1]
+    indices = [int(n) for n in re.findall(r"\d+", match.group(2))][:len(dims) - 1]
+    first = 0
+    for k, index in enumerate(indices):
+        first += index * math.prod(dims[k + 1:])
+    return member, first

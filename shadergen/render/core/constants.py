@@ -58,7 +58,9 @@ def cbuffer_bytes(cbuffer: Mapping[str, Any], constants: Mapping[str, np.ndarray
             element_bytes = (vectors - 1) * 16 + 4 * length
         else:
             element_bytes = 4 * value_type.components
-        stride = member.get("array_stride") or _round_up(element_bytes, 16)
+        # an array of arrays is flat (parse_type): its reflected stride is the outer one's
+        nested = member["type"].count("[") > 1
+        stride = (not nested and member.get("array_stride")) or _round_up(element_bytes, 16)
         for index, element in enumerate(elements):
             base = member["offset"] + index * stride
             if value_type.matrix:

@@ -16,6 +16,7 @@ how they reach a GL program is bindings.py's business.
 
 from __future__ import annotations
 
+import math
 import re
 import zlib
 from collections.abc import Mapping
@@ -78,15 +79,18 @@ class ValueType:
         return self.rows * self.cols
 
 
-_ARRAY = re.compile(r"^(\w+)\[(\d+)\]$")
+_ARRAY = re.compile(r"^(\w+)((?:\[\d+\])+)$")
 
 
 def parse_type(spelling: str) -> ValueType:
-    """'float2[3]' -> ValueType; ValueError for structs, 64-bit and non-numeric types."""
+    """'float2[3]' -> ValueType; ValueError for structs, 64-bit and non-numeric types.  An
+    array of arrays ('float[3][2]') is its flat array: in a cbuffer every element starts a
+    register either way, so both lay out alike."""
     array = None
     match = _ARRAY.match(spelling)
     if match:
-        spelling, array = match.group(1), int(match.group(2))
+        spelling, array = match.group(1), math.prod(int(n) for n in re.findall(
+            r"\d+", match.group(2)))
     found = numeric_type_by_name(spelling)
     if found is None:
         raise ValueError(f"unsupported type '{spelling}' (only numeric scalars, vectors, "
