@@ -513,9 +513,10 @@ class GlslPrinter(CPrinter):
         return super().stmt(node, depth)
 
     def _is_matrix_swizzle_write(self, node: ast.Assign) -> bool:
+        """`m._11_22 = v`: a write to more than one element of a matrix."""
         target = node.target
         return isinstance(target, ast.Member) and isinstance(
-            self._hlsl_type(target.object), T.MatrixType) and len(self._matrix_elements(target)) > 1
+            self._hlsl_type(target.object), T.MatrixType) and target.name.count("_") > 1
 
     def _matrix_swizzle_write(self, node: ast.Assign, depth: int) -> list[str]:
         """`m._11_22 = v` (or `op=`), which GLSL cannot write at once: `v` evaluated once
