@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from shadergen.analysis.selection import side_effects
+from shadergen.analysis.selection import ProgramIndex, side_effects
 from shadergen.codegen.generator import SurfaceProgram
 from shadergen.codegen.hlsl.line_printer import (
     GENERATED_MARKER,
@@ -128,3 +128,62 @@ def test_line_directives_attribute_every_statement_to_its_source_line(tmp_path):
     assert directives == 1  # only after the call that spans two source lines
     resolved = resolve_generated("a\n" + text + "\nb", "gen.hlsl").split("\n")
     assert resolved[-2] == f'#line {len(resolved)} "gen.hlsl"' and resolved[-1] == "b"
+
+
+USES = """
+typedef uint Count;
+typedef float Weight;
+typedef float Default;
+typedef float Spelled;
+cbuffer Params { float a; float b <Weight w = 1;>; };
+struct Item { float x = (Default)1; float y; };
+StructuredBuffer<Item> items;
+RWStructuredBuffer<float> results;
+float twice(float v) { return v * 2; }
+float twice(float2 v) { return v.x * 2; }
+[numthreads((Count)4, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    [unroll] for (int i = 0; i < 2; i++) { results[id.x] += twice(items[i].x) * a; }
+    Spelled s = 1;
+    results[id.x] += s;
+}
+"""
+
+
+def test_recorded_uses_are_what_a_walk_of_the_tree_finds(tmp_path):
+    """The checker's record of each declaration's uses (no walk) gives the items the walk
+    in source order does, including type names in attributes, annotations and a field's
+    default, which nothing checks."""
+    path = tmp_path / "uses.hlsl"
+    path.write_text(USES)
+    checked = check(path)
+    assert not checked.errors, [d.message for d in checked.errors]
+    index = ProgramIndex()
+    index.add_unit(checked.unit, "user", checked.model)
+    for item in index.items:
+        walked = sorted(target.names for target, _ in index.references(item))
+        assert sorted(target.names for target in index.uses_of(item)) == walked, item.names
+    main = index.named("main")[0]
+    assert {n for target in index.uses_of(main) for n in target.names} == {
+        "Count", "Spelled", "items", "results", "twice", "a", "b"}
+    assert {n for target in index.uses_of(index.named("a")[0]) for n in target.names} == {
+        "Weight"}
+    assert [t.names for t in index.uses_of(index.named("Item")[0])] == [("Default",)]
+
+
+def test_recorded_uses_follow_a_unit_added_later(tmp_path):
+    """A unit added after an item's uses were worked out can declare a type it names (a
+    pass's default lighting is added on demand): the uses are then worked out again."""
+    checked = []
+    for name, text in (("a.hlsl", "struct S { float x; };\nfloat f(S s) { return s.x; }\n"),
+                       ("b.hlsl", "struct S { float y; };\n")):
+        (tmp_path / name).write_text(text)
+        checked.append(check(tmp_path / name))
+    index = ProgramIndex()
+    index.add_unit(checked[0].unit, "user", checked[0].model)
+    function = index.named("f")[0]
+    assert [t.origin for t in index.uses_of(function)] == ["user"]
+    index.add_unit(checked[1].unit, "lighting", checked[1].model)
+    walked = [target for target, _ in index.references(function)]
+    assert index.uses_of(function) == walked and walked[0].origin == "lighting"
