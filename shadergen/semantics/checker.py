@@ -257,6 +257,8 @@ class _Checker:
                 fields.append((declarator.name, self.declarator_type(member.type, declarator)))
                 self.note_unchecked([declarator.init])  # a field's default is not checked
         struct_type = T.StructType(decl.name, tuple(fields))
+        if decl.name in self.model.structs:  # (a method call would bind to the first one)
+            self.error(f"redefinition of struct '{decl.name}'", decl)
         self.model.structs[decl.name] = struct_type
         # every member function is in scope in every other's body (as in C++), so all are
         # declared before any body is checked
@@ -817,7 +819,8 @@ class _Checker:
             self.calls.setdefault(self.call_keys[id(self.function)], []).append(
                 (self.call_keys[id(function)], e))
         self.model.symbols[id(e)] = function
-        self.uses.append(e)
+        if e.__class__ is not ast.MethodCall:  # a method comes with its object's type,
+            self.uses.append(e)                # as the walk selection mirrors counts it
         for index, param in enumerate(function.params[:len(args)]):
             if index in function.out_params:
                 self.check_assignable(arg_nodes[index])
