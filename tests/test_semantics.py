@@ -280,7 +280,7 @@ def test_redefinition_in_one_scope_is_an_error_but_shadowing_is_not():
 def test_a_struct_defined_twice_is_an_error():
     error = _only_error("struct X { float a; float m() { return a; } };\n"
                         "struct X { float b; };\n")
-    assert error.message == "redefinition of struct 'X'" and error.span.begin.line == 2
+    assert error.message == "redefinition of struct 'X'" and error.location.line == 2
 
 
 def test_prototype_default_arguments_apply_to_the_definition():
