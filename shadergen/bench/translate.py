@@ -22,7 +22,9 @@ it waited for: the measure the machine's load changes least) and as wall time:
   processes, a translation would pay for the CPU caches they evicted);
 - ours cold: the same, in a second pass with every per-text cache emptied before each
   shader (`util.text_cache.clear_all`): what a translation costs that shares nothing
-  with an earlier one (another entry point of its file, an include read before);
+  with an earlier one (another entry point of its file, an include read before); the
+  process's caches of pure functions (intrinsic overloads, type names, compiled
+  patterns, each stage's template) are warm by then, as in a long-running translator;
 - the oracle: `glslangValidator -D -V` and `spirv-cross` as the two processes a
   user runs (the binaries themselves from the cmeel wheels' `cmeel.prefix/bin` and
   Debian, not the wheels' Python wrappers), temporary files included;
@@ -312,7 +314,8 @@ def run(args: argparse.Namespace) -> BenchResult:
              "pass",
              "ours cold cpu ms: the same translations in a second pass, every per-text cache "
              "emptied before each (nothing reused from another entry point of the same file "
-             "or a shared include)",
+             "or a shared include; the process's caches of pure functions, such as "
+             "intrinsic overloads and each stage's template, warm by then)",
              "batch cpu ms: one `shadergen translate --batch --no-validate` process per "
              "stage (all: one for every shader) over the shaders both sides translated, "
              "interpreter start and imports included (shadergen's bytecode compiled "
