@@ -5,37 +5,9 @@ of the same HLSL (floats within 1e-5, integers exactly), or a located error."""
 
 from __future__ import annotations
 
-import pytest
+from translate_checks import refusal, run_compute
 
 from shadergen.build.translate import translate
-from shadergen.render.crosscheck import crosscheck_compute
-from shadergen.util.diagnostics import CompileError
-
-TOLERANCE = 1e-5
-
-
-def _run(tmp_path, source: str, entry: str = "main") -> str:
-    """Cross-check `source`'s compute entry; its translation."""
-    path = tmp_path / "rule.hlsl"
-    path.write_text(source)
-    rows, _ = crosscheck_compute(path, entry)
-    assert rows, "the program wrote nothing"
-    for row in rows:
-        assert row.kind in ("float", "integer"), row
-        assert row.max_difference <= (TOLERANCE if row.kind == "float" else 0), row
-    return translate(path, "cs", entry, [], {}).text
-
-
-def _refusal(tmp_path, source: str) -> tuple[int, str]:
-    """The line and message of the error translating `source` gives."""
-    path = tmp_path / "bad.hlsl"
-    path.write_text(source)
-    with pytest.raises(CompileError) as caught:
-        translate(path, "cs", "main", [], {})
-    diagnostic = caught.value.diagnostics[0]
-    assert diagnostic.location is not None
-    return diagnostic.location.line, diagnostic.message
-
 
 LITERALS = """
 RWStructuredBuffer<uint4> Out : register(u0);
@@ -53,13 +25,13 @@ void main(uint3 id : SV_DispatchThreadID)
 def test_long_suffixes_are_32_bit_literals(tmp_path):
     """HLSL's `l` (FXC's and glslang's `long` is 32 bits): `5l` an int, `7ul` a uint;
     GLSL would read `5l` as a 64-bit literal."""
-    text = _run(tmp_path, LITERALS)
+    text = run_compute(tmp_path, LITERALS).text
     assert "int a = 5 - 7 * " in text and "uint b = 7u + 0x10U * " in text
     assert "0xffffffff;" in text and "3000000000u)" in text
 
 
 def test_a_64_bit_literal_is_a_located_error(tmp_path):
-    line, message = _refusal(tmp_path, "RWStructuredBuffer<int> O : register(u0);\n"
+    line, message = refusal(tmp_path, "RWStructuredBuffer<int> O : register(u0);\n"
                              "[numthreads(1, 1, 1)]\nvoid main()\n{\n    O[0] = 5ll;\n}\n")
     assert line == 5 and "64-bit integer literal '5ll'" in message
 
@@ -96,7 +68,7 @@ def test_matrix_swizzle_writes_are_element_writes(tmp_path):
     a block's temporary, one write per element; a whole row in order is GLSL's column.
     (glslang's HLSL front end reads multi-element matrix swizzles wrongly or crashes, so
     the program reads elements one by one.)"""
-    text = _run(tmp_path, MATRIX_WRITES)
+    text = run_compute(tmp_path, MATRIX_WRITES).text
     assert "vec3 swizzled = bump(k);" in text and "m[1][1] = swizzled.y;" in text
     assert "m[1][0] = swizzled.y;" in text and "m[2] = In[id.x].wzyx;" in text
     assert "ms[id.x % uint(2)][1][0] = swizzled.y;" in text
@@ -115,7 +87,7 @@ def test_compound_matrix_swizzle_writes_are_compound_element_writes(tmp_path):
 
 
 def test_a_matrix_swizzle_write_used_as_a_value_is_a_located_error(tmp_path):
-    line, message = _refusal(tmp_path, "RWStructuredBuffer<float2> O : register(u0);\n"
+    line, message = refusal(tmp_path, "RWStructuredBuffer<float2> O : register(u0);\n"
                              "[numthreads(1, 1, 1)]\nvoid main()\n{\n    float2x2 m = 0;\n"
                              "    O[0] = (m._11_22 = float2(1, 2));\n}\n")
     assert line == 6 and "a write to a matrix swizzle used as a value" in message
@@ -146,7 +118,7 @@ def test_swizzled_image_writes_load_write_and_store_the_texel(tmp_path):
     """`t[c].wzyx = v`: the texel loaded, its components written, stored back — the
     coordinate (`i++`) and the value (`once()`) each evaluated once.  (glslang's HLSL
     front end writes only swizzles of every component.)"""
-    text = _run(tmp_path, IMAGE_WRITES)
+    text = run_compute(tmp_path, IMAGE_WRITES).text
     assert "texel.wzyx = once();" in text and "ivec2 coord = ivec2(uvec2(uint(0), i++));" in text
     assert "imageStore(Image, coord, vec4(texel));" in text
 
@@ -164,7 +136,7 @@ def test_partial_image_writes_keep_the_other_components(tmp_path):
 
 
 def test_a_swizzled_image_write_used_as_a_value_is_a_located_error(tmp_path):
-    line, message = _refusal(tmp_path, "RWTexture2D<float4> I : register(u0);\n"
+    line, message = refusal(tmp_path, "RWTexture2D<float4> I : register(u0);\n"
                              "RWStructuredBuffer<float> O : register(u1);\n"
                              "[numthreads(1, 1, 1)]\nvoid main()\n{\n"
                              "    O[0] = (I[uint2(0, 0)].x = 1);\n}\n")
@@ -198,5 +170,5 @@ def test_cbuffer_arrays_of_arrays_read_their_elements_registers(tmp_path):
     """`grid[i][j][k]` of a cbuffer `float grid[3][2][2]` reads register
     1 + 4i + 2j + k (every element starts a register); a partly indexed one is its
     sub-array, element by element."""
-    text = _run(tmp_path, NESTED_CBUFFER_ARRAYS)
+    text = run_compute(tmp_path, NESTED_CBUFFER_ARRAYS).text
     assert "cb_Constants[1 + 4 * int(i) + 2 * int(j) + int(uint(1) - j)].x" in text

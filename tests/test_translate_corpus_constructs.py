@@ -8,36 +8,9 @@ import json
 
 import numpy as np
 import pytest
+from translate_checks import TOLERANCE, refusal, run_compute
 
 from shadergen.build.translate import translate
-from shadergen.render.crosscheck import crosscheck_compute
-from shadergen.util.diagnostics import CompileError
-
-TOLERANCE = 1e-5
-
-
-def _run(tmp_path, source: str, entry: str = "main"):
-    """Cross-check `source`'s compute entry; its translation."""
-    path = tmp_path / "rule.hlsl"
-    path.write_text(source)
-    rows, _ = crosscheck_compute(path, entry)
-    assert rows, "the program wrote nothing"
-    for row in rows:
-        assert row.kind in ("float", "integer"), row
-        assert row.max_difference <= (TOLERANCE if row.kind == "float" else 0), row
-    return translate(path, "cs", entry, [], {})
-
-
-def _refusal(tmp_path, source: str, stage: str = "cs", entry: str = "main") -> tuple[int, str]:
-    """The line and message of the error translating `source` gives."""
-    path = tmp_path / "bad.hlsl"
-    path.write_text(source)
-    with pytest.raises(CompileError) as caught:
-        translate(path, stage, entry, [], {})
-    diagnostic = caught.value.diagnostics[0]
-    assert diagnostic.location is not None
-    return diagnostic.location.line, diagnostic.message
-
 
 TEXTURE_ARRAYS = """
 cbuffer C : register(b0) { uint which; uint count; };
@@ -68,7 +41,7 @@ void main(uint3 id : SV_DispatchThreadID)
 def test_texture_arrays_are_arrays_of_combined_samplers(tmp_path):
     """`Texture2D t[3]` with constant and uniform indices, a local texture standing for an
     element; every element bound to its own data, at consecutive slots."""
-    translation = _run(tmp_path, TEXTURE_ARRAYS)
+    translation = run_compute(tmp_path, TEXTURE_ARRAYS)
     text = translation.text
     assert "uniform sampler2D Layers_pointClamp[3];" in text
     assert "textureLod(Layers_pointClamp[floatBitsToUint(cb_C[0].x) % uint(3)]" in text
@@ -119,13 +92,13 @@ def test_texture_array_elements_read_their_own_textures(tmp_path):
 ])
 def test_resource_arrays_and_local_textures_glsl_cannot_hold_are_located_errors(
         tmp_path, source, line, message):
-    found, text = _refusal(tmp_path, source)
+    found, text = refusal(tmp_path, source)
     assert found == line and message in text
 
 
 def test_nested_matrix_initializers_are_flat_lists(tmp_path):
     """A matrix initializer with inner braces (rows) is its flat list of components."""
-    text = _run(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
+    text = run_compute(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
                 "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
                 "    const float3x2 m = { { 1, 2 }, { 3, 4 }, { 5, 6 } };\n"
                 "    Out[id.x] = m[id.x % 3].xyxy + m[2][id.x % 2];\n}\n").text
@@ -179,7 +152,7 @@ def test_gather_compare_red_is_the_shadow_gather(tmp_path):
 
 
 def test_gather_compare_of_other_components_is_a_located_error(tmp_path):
-    line, message = _refusal(tmp_path, GATHER_COMPARE.replace(
+    line, message = refusal(tmp_path, GATHER_COMPARE.replace(
         "GatherCmp(shadowCmp", "GatherCmpGreen(shadowCmp"), "ps")
     assert line == 8 and "'GatherCmpGreen' (GLSL's shadow gathers compare" in message
 
@@ -206,7 +179,7 @@ def test_level_of_detail_queries_in_a_pixel_shader(tmp_path):
     assert rows and all(r.max_difference <= TOLERANCE for r in rows), rows
     text = translate(path, "ps", "main", [], {}).text
     assert "textureQueryLod(Tex_linearWrap, uv).x" in text and ").y, uv)" in text
-    line, message = _refusal(tmp_path, "Texture2D T;\nSamplerState S;\n"
+    line, message = refusal(tmp_path, "Texture2D T;\nSamplerState S;\n"
                              "RWStructuredBuffer<float> O;\n[numthreads(1, 1, 1)]\n"
                              "void main() { O[0] = T.CalculateLevelOfDetail(S, 0.5f); }\n")
     assert line == 5 and "'CalculateLevelOfDetail' outside a pixel shader" in message
@@ -263,7 +236,7 @@ def test_loops_bounded_by_static_constants_are_unrolled(tmp_path):
 def test_cbuffer_arrays_used_whole_are_built_from_their_registers(tmp_path):
     """Xbox-ATG's PBREffect passes `float3 PBR_LightColor[3]` (a cbuffer array) to a
     function: the GLSL array is built element by element from the packed registers."""
-    text = _run(tmp_path, """
+    text = run_compute(tmp_path, """
 struct Light { float3 direction; float range; float2 cone; };
 cbuffer Lights : register(b0)
 {
@@ -318,7 +291,7 @@ def test_initializer_lists_without_inner_braces_fill_components_in_order(tmp_pat
                        seeded_resources(translation.bindings), (1, 1, 1))
     got = written["Out"].view(np.float32).reshape(-1, 4)[:4]
     np.testing.assert_array_equal(got, [[1.5, 2, 7, 2], [1.5, 2, 7, 4]] * 2)
-    line, message = _refusal(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
+    line, message = refusal(tmp_path, "RWStructuredBuffer<float4> Out : register(u0);\n"
                              "[numthreads(1, 1, 1)]\nvoid main()\n"
                              "{ float2 v[2] = { 1, 2, 3 }; Out[0] = v[0].xyxy; }\n")
     assert line == 4 and "an initializer list of 3 values for 'float2[2]'" in message
@@ -377,7 +350,7 @@ def test_a_point_size_output_is_gl_point_size(tmp_path):
 def test_image_dimensions_into_int_components(tmp_path):
     """SaschaWillems' computeraytracing reads an image's size into an `int2` (fxc converts):
     each out argument is written as its own type."""
-    text = _run(tmp_path, "RWTexture2D<float4> Img : register(u1);\n"
+    text = run_compute(tmp_path, "RWTexture2D<float4> Img : register(u1);\n"
                 "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 1, 1)]\n"
                 "void main(uint3 id : SV_DispatchThreadID)\n"
                 "{ int2 dim; float w, h; Img.GetDimensions(dim.x, dim.y);\n"
@@ -403,14 +376,14 @@ def test_comparisons_on_one_dimensional_textures(tmp_path):
     assert "texture(Line_cmp, vec3(u, 0.0, 0.5f))" in text
     assert "textureLod(Line_cmp, vec3(u, 0.0, 0.25f), 0.0)" in text
     assert "textureOffset(Lines_cmp, vec3(vec2(u, float(1)), 0.5f), 2)" in text
-    line, message = _refusal(tmp_path, path.read_text().replace(
+    line, message = refusal(tmp_path, path.read_text().replace(
         "Texture1D<float> Line", "Texture1D<int> Line"), "ps")
     assert line == 7 and "a comparison with the integer texture 'Line'" in message
 
 
 def test_isfinite_and_d3dcolor_to_ubyte4(tmp_path):
     """Intrinsics GLSL has no single call for: helpers (each argument evaluated once)."""
-    text = _run(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+    text = run_compute(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
                 "RWStructuredBuffer<float4> Out : register(u0);\n"
                 "RWStructuredBuffer<int4> IOut : register(u1);\n[numthreads(64, 1, 1)]\n"
                 "void main(uint3 id : SV_DispatchThreadID)\n{\n"
@@ -523,7 +496,7 @@ def test_a_float_index_into_a_texture_array_is_truncated(tmp_path):
 def test_two_outputs_at_one_location_are_a_located_error(tmp_path):
     """An output without a semantic takes the next location, which an `SV_Target0` after
     it names too: GLSL refuses the pair (glslang rejected shadergen's GLSL, exit 3)."""
-    line, message = _refusal(tmp_path, "struct O { float4 d;\n  float4 c : SV_Target0; };\n"
+    line, message = refusal(tmp_path, "struct O { float4 d;\n  float4 c : SV_Target0; };\n"
                              "O main(float4 p : SV_Position) { O o; o.d = p; o.c = p * 2; "
                              "return o; }\n", "ps")
     assert line == 2 and "'SV_Target0' at location 0, which 'd' takes too" in message
@@ -539,7 +512,7 @@ def test_a_local_texture_whose_index_may_change_is_refused(tmp_path, body, messa
     """The index is printed where the local texture is used: written through a method's
     out argument, or shadowed by an inner declaration, it would read another texture
     (both printed wrong GLSL; review)."""
-    line, text = _refusal(tmp_path, "Texture2D ts[2];\nSamplerState s;\n"
+    line, text = refusal(tmp_path, "Texture2D ts[2];\nSamplerState s;\n"
                           "float4 main(float2 uv : TEXCOORD0) : SV_Target\n{\n    " + body +
                           "    return a + t.Sample(s, uv);\n}\n", "ps")
     assert line == 6 and message in text

@@ -5,28 +5,9 @@ SPIRV-Cross's translation of the same HLSL (floats within 1e-5, integers exactly
 from __future__ import annotations
 
 import pytest
+from translate_checks import TOLERANCE, assert_equal, refusal, run_compute
 
 from shadergen.build.translate import translate
-from shadergen.render.crosscheck import crosscheck_compute
-from shadergen.util.diagnostics import CompileError
-
-TOLERANCE = 1e-5
-
-
-def _assert_equal(rows) -> None:
-    assert rows, "the program wrote nothing"
-    for row in rows:
-        assert row.kind in ("float", "integer"), row
-        assert row.max_difference <= (TOLERANCE if row.kind == "float" else 0), row
-
-
-def _run(tmp_path, source: str, entry: str = "main"):
-    path = tmp_path / "rule.hlsl"
-    path.write_text(source)
-    rows, _ = crosscheck_compute(path, entry)
-    _assert_equal(rows)
-    return translate(path, "cs", entry, [], {}).text
-
 
 ARRAY_TYPEDEFS = """
 struct P { float4 pos : SV_Position; float2 uv : TEXCOORD0; };
@@ -54,24 +35,15 @@ void main(uint3 id : SV_DispatchThreadID)
 
 
 def test_array_typedefs_spell_their_dimensions_after_the_name(tmp_path):
-    text = _run(tmp_path, ARRAY_TYPEDEFS)
+    text = run_compute(tmp_path, ARRAY_TYPEDEFS).text
     assert "P g[2][3];" in text and "float sum(float r[4])" in text
     assert "float rs[2][4] = float[2][4](float[4](1, 2, 3, 4)" in text
 
 
-def _refusal(tmp_path, source: str, stage: str = "cs", entry: str = "main") -> tuple[int, str]:
-    """The line and message of the error translating `source` gives."""
-    path = tmp_path / "bad.hlsl"
-    path.write_text(source)
-    with pytest.raises(CompileError) as caught:
-        translate(path, stage, entry, [], {})
-    diagnostic = caught.value.diagnostics[0]
-    assert diagnostic.location is not None
-    return diagnostic.location.line, diagnostic.message
 
 
 def test_array_typedef_outside_a_declaration_is_a_located_error(tmp_path):
-    line, message = _refusal(
+    line, message = refusal(
         tmp_path, "typedef float row_t[2];\nRWStructuredBuffer<float> O : register(u0);\n"
         "row_t make() { row_t r = { 1, 2 }; return r; }\n"
         "[numthreads(1, 1, 1)]\nvoid main() { O[0] = make()[1]; }\n")
@@ -99,7 +71,7 @@ void main(uint3 id : SV_DispatchThreadID)
 
 def test_default_arguments_are_checked_where_declared_and_spelled_out(tmp_path):
     """A default may be an initializer list and name globals the body does not use."""
-    text = _run(tmp_path, DEFAULTS)
+    text = run_compute(tmp_path, DEFAULTS).text
     assert "const int bias = -4;" in text
     assert "pick(In[id.x], ivec4(-1, -2, -3, bias), int[2](1, 2), abs(bias))" in text
 
@@ -168,7 +140,7 @@ def test_one_row_and_one_column_matrices_are_vectors(tmp_path):
      "an index other than a literal 0 into a 'float1x3'"),
 ])
 def test_what_one_row_matrices_cannot_do_is_a_located_error(tmp_path, body, message):
-    line, text = _refusal(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+    line, text = refusal(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
                           "RWStructuredBuffer<float4> Out : register(u0);\n"
                           "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
                           "{\n    " + body + "\n}\n")
@@ -187,7 +159,7 @@ def test_struct_semantics_and_resource_members_are_located_errors(tmp_path, sour
                                                                    message):
     """glslang places a struct with a semantic at one location (its fields' semantics
     ignored) and flattens resource members into variables of their own; GLSL has neither."""
-    found, text = _refusal(tmp_path, source, stage)
+    found, text = refusal(tmp_path, source, stage)
     assert found == line and message in text
 
 
@@ -228,7 +200,7 @@ def test_member_functions_are_functions_of_the_object(tmp_path):
     caller), static member functions (`S::f`), calls on array elements.  (glslang 13.1
     cannot link a member function calling an overload of itself, nor a static one
     returning its own struct.)"""
-    text = _run(tmp_path, MEMBER_FUNCTIONS)
+    text = run_compute(tmp_path, MEMBER_FUNCTIONS).text
     assert "void Accumulator_add(inout Accumulator this_, vec4 v, float w)" in text
     assert "this_.sum += v * vec4(w);" in text or "this_.sum +=" in text
     assert "Accumulator_add(p.a[1], In[id.x + i], " in text
@@ -237,7 +209,7 @@ def test_member_functions_are_functions_of_the_object(tmp_path):
 
 def test_member_function_of_a_value_is_a_located_error(tmp_path):
     source = MEMBER_FUNCTIONS.replace("none.mean()", "make(0).mean()")
-    line, message = _refusal(tmp_path, source)
+    line, message = refusal(tmp_path, source)
     assert line == source.splitlines().index(
         "    Out[id.x] = acc.mean() + p.a[1].mean() + make(0).mean();") + 1
     assert "a member function called on something that is not a variable" in message
@@ -271,7 +243,7 @@ void main(uint3 id : SV_DispatchThreadID)
 def test_buffers_passed_to_functions_are_copies_per_buffer(tmp_path):
     """GLSL passes no buffers: a function with buffer parameters is printed once per set
     of buffers its calls pass (through callers), its body naming them."""
-    text = _run(tmp_path, BUFFER_PARAMETERS)
+    text = run_compute(tmp_path, BUFFER_PARAMETERS).text
     assert "vec3 position(uint i)" in text
     assert "vec4 weigh_Weights_Positions(uint i)" in text
     assert "vec4 weigh_Biases_Positions(uint i)" in text
@@ -306,7 +278,7 @@ def test_append_buffer_parameters_keep_their_counter(tmp_path):
 def test_a_buffer_argument_that_is_not_a_named_buffer_is_a_located_error(tmp_path):
     source = BUFFER_PARAMETERS.replace("weigh(Biases, Positions, i + 1)",
                                        "weigh(i > 2 ? Biases : Weights, Positions, i + 1)")
-    line, message = _refusal(tmp_path, source)
+    line, message = refusal(tmp_path, source)
     assert "a buffer argument that is not a named buffer" in message
     assert line == source.splitlines().index(
         "        float4 v = weigh(Weights, Positions, i) + weigh(i > 2 ? Biases : Weights, "
@@ -417,13 +389,13 @@ def test_loops_over_texel_offsets_are_unrolled(tmp_path):
     rows = compare_written(dispatch(ours.text, ours.bindings, resources, (2, 2, 1)),
                            dispatch(oracle, reference.bindings, resources, (2, 2, 1),
                                     oracle=True), {"Out"})
-    _assert_equal(rows)
+    assert_equal(rows)
 
 
 def test_a_loop_over_offsets_that_cannot_be_unrolled_is_a_located_error(tmp_path):
     source = UNROLLED.replace("LOOPS", "    for (int x = 0; x < (int)id.x; x++)\n"
                               "        sum += Tex.SampleLevel(pointClamp, uv, 0, int2(x, 0));")
-    line, message = _refusal(tmp_path, source)
+    line, message = refusal(tmp_path, source)
     assert line == 11 and "a 'SampleLevel' offset that is not a constant expression" in message
 
 
@@ -445,10 +417,10 @@ def test_get_sample_position_reads_the_standard_patterns(tmp_path):
 
 def test_vector_condition_with_scalar_branches_selects_per_component(tmp_path):
     """`bool4 ? float : float` is a float4 (each branch splatted, one pick per component)."""
-    text = _run(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+    text = run_compute(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
                 "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 1, 1)]\n"
                 "void main(uint3 id : SV_DispatchThreadID)\n{\n    float4 v = In[id.x];\n"
-                "    Out[id.x] = (v > 0.25f ? v.y : v.x) + (v < 0 ? 1 : -2);\n}\n")
+                "    Out[id.x] = (v > 0.25f ? v.y : v.x) + (v < 0 ? 1 : -2);\n}\n").text
     assert "mix(vec4(v.x), vec4(v.y), greaterThan(v, vec4(0.25f)))" in text
 
 
@@ -476,5 +448,5 @@ void main(uint3 id : SV_DispatchThreadID)
 def test_elements_of_vector_cbuffer_members_read_their_own_components(tmp_path):
     """`scaleX[0]` of a float2 at .zw: printed as `.zw[0]`, Mesa read the register's `.x`
     (a miscompile found by a public DFT shader), so an element reads its component."""
-    text = _run(tmp_path, CBUFFER_ELEMENTS)
+    text = run_compute(tmp_path, CBUFFER_ELEMENTS).text
     assert "cb_Constants[1].z * " in text and ".zw[" not in text
