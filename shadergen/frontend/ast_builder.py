@@ -593,15 +593,10 @@ def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
     """`type_name name;` or `type_name name : semantic;` as the reductions of `type_spec`,
     `declarator`, `semantic` and a declaration rule would build it (the lexer builds it)."""
     source_map = AstBuilder.source_map
-    qualifiers: list = []
-    end = name_end
-    if semantic is not None:
-        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
-                                                           semantic_end)))
-        end = semantic_end
+    type_spec, qualifiers, end = _typed_name(type_name, type_start, type_end, name_end,
+                                             semantic, semantic_start, semantic_end)
     declarator = ast.Declarator(name, [], qualifiers, None, None, None,
                                 span=Span(source_map, name_start, end))
-    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
     return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
 
 
@@ -610,16 +605,23 @@ def parameter_node(type_name: str, type_start: int, type_end: int, name: str,
                    semantic_end: int) -> ast.Param:
     """The parameter `type_name name` or `type_name name : semantic` as the reductions of
     `type_spec`, `semantic` and `param` would build it (the lexer builds it)."""
-    source_map = AstBuilder.source_map
-    qualifiers: list = []
-    end = name_end
-    if semantic is not None:
-        qualifiers.append(ast.Semantic(semantic, span=Span(source_map, semantic_start,
-                                                           semantic_end)))
-        end = semantic_end
-    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    type_spec, qualifiers, end = _typed_name(type_name, type_start, type_end, name_end,
+                                             semantic, semantic_start, semantic_end)
     return ast.Param([], type_spec, name, [], qualifiers, None, [],
-                     span=Span(source_map, type_start, end))
+                     span=Span(AstBuilder.source_map, type_start, end))
+
+
+def _typed_name(type_name: str, type_start: int, type_end: int, name_end: int,
+                semantic: str | None, semantic_start: int, semantic_end: int
+                ) -> tuple[ast.TypeSpec, list, int]:
+    """A lexer-built declaration's or parameter's type node, its qualifiers (the semantic,
+    if any) and where it ends."""
+    source_map = AstBuilder.source_map
+    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    if semantic is None:
+        return type_spec, [], name_end
+    return type_spec, [ast.Semantic(semantic, span=Span(source_map, semantic_start,
+                                                         semantic_end))], semantic_end
 
 
 def declaration_head(type_name: str, type_start: int, type_end: int, name: str,
