@@ -284,6 +284,7 @@ class FastLexer:
             value = match[index]
             row = rows[state_stack[-1]]
             if kind == _IDENTIFIER:
+                built = None  # a token of what the lexer builds itself, from here
                 # One lookup tells keywords and built-in type names from other identifiers.
                 special = specials.get(value)
                 if special is None:
@@ -294,14 +295,7 @@ class FastLexer:
                         names.add(value)
                     elif (operand is not None and text.startswith(".", pos)
                           and _PRIMARY in row):
-                        token = operand(text, value, start, pos)
-                        if token is not None:
-                            feed(token)
-                            previous = _PRIMARY
-                            pos = token.end_pos
-                            if pos >= end:
-                                break
-                            continue
+                        built = operand(text, value, start, pos)
                 elif special == _TYPE_NAME:
                     if previous != _DOT:
                         kind = _TYPE_NAME
@@ -312,15 +306,15 @@ class FastLexer:
                         kind = _TYPE_NAME
                 elif start in declared:
                     names.add(value)
-                if kind == _TYPE_NAME and declaring[state_stack[-1]]:
-                    token = self._declaration(text, value, start, pos, names, declared, row)
-                    if token is not None:
-                        feed(token)
-                        previous = _DECLARATION
-                        pos = token.end_pos
-                        if pos >= end:
-                            break
-                        continue
+                if built is None and kind == _TYPE_NAME and declaring[state_stack[-1]]:
+                    built = self._declaration(text, value, start, pos, names, declared, row)
+                if built is not None:
+                    feed(built)
+                    previous = built.type
+                    pos = built.end_pos
+                    if pos >= end:
+                        break
+                    continue
             elif kind not in row:
                 kind, pos = self._rescan(text, start, state_stack[-1])
                 value = text[start:pos]
