@@ -16,7 +16,8 @@ it waited for: the measure the machine's load changes least) and as wall time:
 
 - ours: `build.translate.translate` in this process, from the file (preprocess,
   parse, check, translate; the GLSL's validation not counted), warm: the grammar
-  and templates are loaded by a translation before the first one timed; each shader
+  and templates are loaded by a translation of each stage's first shader before the
+  first one timed; each shader
   translated once (its first translation), all of them in one pass before the
   oracle's pass, as a batch or resident translator runs them (timed between child
   processes, a translation would pay for the CPU caches they evicted);
@@ -148,6 +149,17 @@ def _ours(entry: dict[str, Any], root: Path, cold: bool = False
             "error": ""}, result.text
 
 
+def _warm_up(chosen: list[dict[str, Any]], root: Path) -> None:
+    """The grammar and every stage's template loaded, as in a warm translator, by
+    translating each stage's first shader; nothing they read is kept for the timed
+    translations."""
+    from shadergen.util.text_cache import clear_all
+
+    for first in {entry["stage"]: entry for entry in reversed(chosen)}.values():
+        _ours(first, root)
+    clear_all()
+
+
 def _compiled(row: dict[str, Any], glsl: str | None, stage: str) -> dict[str, Any]:
     """`row` with whether glslang's GLSL front end compiles the translation (not timed)."""
     if glsl is None:
@@ -271,8 +283,7 @@ def run(args: argparse.Namespace) -> BenchResult:
     worker = _CrosstlWorker()
     shaders: list[dict[str, Any]] = []
     batches: dict[str, dict[str, Any] | None] = {}
-    if chosen:  # the grammar and templates loaded before the first timed translation
-        _ours(chosen[0], root)
+    _warm_up(chosen, root)
     # each tool timed in a pass of its own over the shaders: a translation timed right
     # after a child process ran would pay for the caches that process evicted
     translated = [_ours(entry, root) for entry in chosen]
