@@ -68,8 +68,8 @@ def _declaring_nodes(decl: ast.Node) -> list[ast.Node]:
     return found
 
 
-# declarations whose children may declare names (`float a, b;`, a cbuffer's members, ...)
-# (node classes compared exactly, one set lookup per node: none of them has subclasses)
+# declarations whose children may declare names (a cbuffer's members, a struct's fields
+# and methods, ...; node classes compared exactly: none of them has subclasses)
 _HOLDS_DECLARATIONS = frozenset({ast.VarDecl, ast.TypedefDecl, ast.BufferDecl, ast.StructDecl,
                                  ast.ShaderConstantBlock, ast.TextureResourceBlock})
 # what a symbol can point at, and what holds those
@@ -153,7 +153,9 @@ class ProgramIndex:
                 found: dict[int, tuple[Item, ast.Node]] = {}
                 types = self.types
                 for node in recorded:
-                    if node.__class__ is ast.TypeSpec:  # most are `float4`: no item
+                    # `_note_use`'s type-name case inline: most uses are type names,
+                    # most of them built-in (`float4`: no item)
+                    if node.__class__ is ast.TypeSpec:
                         target = types.get(node.name)
                         if target is not None and target is not item:
                             found.setdefault(id(target), (target, node))
