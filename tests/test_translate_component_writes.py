@@ -172,3 +172,15 @@ def test_cbuffer_arrays_of_arrays_read_their_elements_registers(tmp_path):
     sub-array, element by element."""
     text = run_compute(tmp_path, NESTED_CBUFFER_ARRAYS).text
     assert "cb_Constants[1 + 4 * int(i) + 2 * int(j) + int(uint(1) - j)].x" in text
+
+
+def test_a_swizzle_write_as_an_unbraced_body_is_a_block_at_its_depth(tmp_path):
+    path = tmp_path / "body.hlsl"
+    path.write_text("RWStructuredBuffer<float4> O : register(u0);\n[numthreads(1, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n{\n    float2x2 m = 0;\n"
+                    "    if (id.x > 2)\n        m._11_22 = float2(1, 2);\n"
+                    "    O[0] = float4(m[0], m[1]);\n}\n")
+    lines = translate(path, "cs", "main", [], {}).text.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.strip().startswith("if ("))
+    pad = lines[at][:len(lines[at]) - len(lines[at].lstrip())]
+    assert lines[at + 1] == pad + "{" and lines[at + 2].startswith(pad + "    vec2 ")

@@ -180,10 +180,17 @@ class CPrinter:
         return lines
 
     def body(self, body: ast.Stmt, depth: int) -> list[str]:
-        """A controlled statement: a block at the same depth, anything else indented."""
+        """A controlled statement: a block at the same depth, anything else indented (a
+        statement a backend prints as a block of its own, such as a GLSL write through a
+        matrix swizzle, too: at the same depth)."""
         if isinstance(body, ast.Block):
             return self.block(body, depth)
-        return self.stmt(body, depth + 1)
+        lines = self.stmt(body, depth + 1)
+        inner = self.indent * (depth + 1)
+        if len(lines) > 1 and lines[0] == inner + "{" and lines[-1] == inner + "}":
+            size = len(self.indent)
+            return [line[size:] if line.startswith(self.indent) else line for line in lines]
+        return lines
 
     def for_init(self, init: ast.VarDecl | ast.Expr | None) -> str:
         if isinstance(init, ast.VarDecl):
