@@ -120,6 +120,20 @@ def _assert_equal(rows) -> None:
         assert row.max_difference <= limit, row
 
 
+def _dispatched(tmp_path, body: str):
+    """`body` as `_program`'s compute shader, translated and dispatched once on seeded
+    resources, for rules whose reference is numpy: (translation, resources, written)."""
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(_program(body))
+    translation = translate(path, "cs", "main")
+    resources = seeded_resources(translation.bindings)
+    return translation, resources, dispatch(translation.text, translation.bindings,
+                                            resources, (1, 1, 1))
+
+
 @pytest.mark.parametrize("name", list(RULES))
 def test_rule_runs_like_spirv_cross(name, tmp_path):
     path = tmp_path / "rule.hlsl"
@@ -193,17 +207,11 @@ def test_bitwise_operators_on_bools_evaluate_both_sides(tmp_path):
     them (OpBitwiseAnd on bool), so the reference is numpy."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program(
+    translation, resources, written = _dispatched(
+        tmp_path,
         "bool a = In[id.x].x > 0.5f; bool b = In[id.x].y > 0.25f; bool2 c = In[id.x].zw > 0.5f;\n"
         "    bool d = a | b; d &= a | !b; bool2 e = c & bool2(a, b); e |= c ^ bool2(b, d);\n"
-        "    IOut[id.x] = int4(d, a ^ b, e);"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+        "    IOut[id.x] = int4(d, a ^ b, e);")
     values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
     a, b, c = values[:, 0] > 0.5, values[:, 1] > 0.25, values[:, 2:] > 0.5
     d = (a | b) & (a | ~b)
@@ -218,16 +226,9 @@ def test_scalar_to_matrix_splats_and_component_wise_matrix_products(tmp_path):
     `(float4x4)1` to infinities, so the reference is numpy."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program(
-        "float4x4 m = 0.5f; float4x4 n = (float4x4)In[id.x].x; m *= n; m *= 2.0f;\n"
-        "    m += (float4x4)1; m -= 0.25f; Out[id.x] = mul(m, In[id.x]) + m[1];"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    translation, resources, written = _dispatched(
+        tmp_path, "float4x4 m = 0.5f; float4x4 n = (float4x4)In[id.x].x; m *= n; m *= 2.0f;\n"
+        "    m += (float4x4)1; m -= 0.25f; Out[id.x] = mul(m, In[id.x]) + m[1];")
     values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
     element = 0.5 * values[:, 0] * 2.0 + 1.0 - 0.25  # every element of m, per thread
     expected = np.repeat(element[:, None] * values.sum(1, keepdims=True) + element[:, None],
@@ -241,15 +242,9 @@ def test_integer_remainder_truncates_like_hlsl(tmp_path):
     plain `%` gives other values on llvmpipe, so the reference here is numpy's fmod."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program("int4 a = (int4)(In[id.x] * 8.0f);\n"
-                             "    IOut[id.x] = a % 3 + (-a) % int4(5, -5, 7, -7);"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    translation, resources, written = _dispatched(
+        tmp_path, "int4 a = (int4)(In[id.x] * 8.0f);\n"
+        "    IOut[id.x] = a % 3 + (-a) % int4(5, -5, 7, -7);")
     a = np.trunc(resources.buffers["In"].view(np.float32)[:256] * 8).astype(np.int64)
     divisors = np.tile([5, -5, 7, -7], 64)
     expected = np.fmod(a, 3) + np.fmod(-a, divisors)
@@ -261,16 +256,9 @@ def test_arithmetic_on_bools_computes_in_int(tmp_path):
     arithmetic on bool: it did not compile); numpy is the reference."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program(
-        "bool4 p = In[id.x] > 0.0f; bool q = In[id.x].x > 0.5f;\n"
-        "    IOut[id.x] = (p + p) * 3 - q + (q << (int4)p) + (bool4)(p * q);"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    translation, resources, written = _dispatched(
+        tmp_path, "bool4 p = In[id.x] > 0.0f; bool q = In[id.x].x > 0.5f;\n"
+        "    IOut[id.x] = (p + p) * 3 - q + (q << (int4)p) + (bool4)(p * q);")
     values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
     p = (values > 0).astype(np.int64)
     q = (values[:, :1] > 0.5).astype(np.int64)
@@ -284,17 +272,10 @@ def test_integer_dot_products_stay_integer(tmp_path):
     integer sum from a float one; numpy is the reference."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program(
-        "int4 a = (int4)(In[id.x] * 5000.0f) + 4097; uint2 u = (uint2)abs(a.xy);\n"
-        "    IOut[id.x] = int4(dot(a, a.wzyx), mul(a.xyz, a.yzx), dot(u, u), dot(a.x, a.y));"))
-    translation = translate(path, "cs", "main")
+    translation, resources, written = _dispatched(
+        tmp_path, "int4 a = (int4)(In[id.x] * 5000.0f) + 4097; uint2 u = (uint2)abs(a.xy);\n"
+        "    IOut[id.x] = int4(dot(a, a.wzyx), mul(a.xyz, a.yzx), dot(u, u), dot(a.x, a.y));")
     assert "shadergen_idot(" in translation.text
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
     values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
     a = np.trunc(values * 5000).astype(np.int64) + 4097
     u = np.abs(a[:, :2])
@@ -328,14 +309,8 @@ def test_ldexp_takes_a_float_exponent(tmp_path):
     refused the call in hlsl.intrinsics.vert); numpy is the reference."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program("Out[id.x] = ldexp(In[id.x], float4(1, -2, 3, 0.5f));"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    translation, resources, written = _dispatched(
+        tmp_path, "Out[id.x] = ldexp(In[id.x], float4(1, -2, 3, 0.5f));")
     values = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)
     np.testing.assert_allclose(written["Out"].view(np.float32)[:256].reshape(64, 4),
                                values * 2.0 ** np.array([1, -2, 3, 0.5]), rtol=1e-6)
@@ -482,14 +457,8 @@ def test_multi_element_matrix_swizzle_reads_hlsl_elements(tmp_path):
     """glslang crashes on these (so no oracle): the reference is the cbuffer's values."""
     import numpy as np
 
-    from shadergen.build.translate import translate
-    from shadergen.render.core.compute import dispatch, seeded_resources
-
-    path = tmp_path / "rule.hlsl"
-    path.write_text(_program("Out[id.x] = M._m01_m10_m32_m23 + M._14_41_22_33.wzyx;"))
-    translation = translate(path, "cs", "main")
-    resources = seeded_resources(translation.bindings)
-    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    translation, resources, written = _dispatched(
+        tmp_path, "Out[id.x] = M._m01_m10_m32_m23 + M._14_41_22_33.wzyx;")
     m = resources.constants["M"]
     expected = np.array([m[0, 1], m[1, 0], m[3, 2], m[2, 3]]) + \
         np.array([m[0, 3], m[3, 0], m[1, 1], m[2, 2]])[::-1]
