@@ -119,6 +119,30 @@ def _is_file(path: str) -> bool | None:
         return None
 
 
+def _realpath(path: str) -> str:
+    """`os.path.realpath`: on Linux the kernel's name of the opened path (musl's realpath
+    does the same), checked to name the same file; a Python walk with a system call
+    per path component otherwise, four times slower."""
+    if _O_PATH is None:  # not Linux
+        return os.path.realpath(path)
+    try:
+        fd = os.open(path, _O_PATH)
+    except (OSError, ValueError):  # a path that does not exist (realpath still answers)
+        return os.path.realpath(path)
+    try:
+        real = os.readlink(f"/proc/self/fd/{fd}")
+        if os.path.samestat(os.stat(real), os.fstat(fd)):
+            return real
+    except OSError:  # no /proc, or the file went away (" (deleted)")
+        pass
+    finally:
+        os.close(fd)
+    return os.path.realpath(path)
+
+
+_O_PATH: int | None = getattr(os, "O_PATH", None)
+
+
 def _read_text(path: str) -> str:
     """An include's text, as a module-level function: `_Facts` records it as a question
     (its answer then) and asks it again to tell whether a kept run still holds."""
@@ -1026,7 +1050,7 @@ class _Preprocessor:
         path component)."""
         found = self._real_folders.get(folder)
         if found is None:
-            found = self._real_folders[folder] = self.facts.ask(os.path.realpath, folder)
+            found = self._real_folders[folder] = self.facts.ask(_realpath, folder)
         return found
 
     def real_path(self, path: str) -> str:
@@ -1035,7 +1059,7 @@ class _Preprocessor:
         folder, name = os.path.split(path)
         if name not in ("", ".", "..") and not self.facts.ask(os.path.islink, path):
             return os.path.join(self.real_folder(folder or "."), name)
-        return self.facts.ask(os.path.realpath, path)
+        return self.facts.ask(_realpath, path)
 
     # -- errors and locations
 

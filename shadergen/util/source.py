@@ -13,11 +13,16 @@ output offsets and resolve lazily, so building the AST costs no lookups.
 from __future__ import annotations
 
 import bisect
+import os
 import re
+import stat
+import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
-from shadergen.util.text_cache import MISSING, TextCache
+from shadergen.util.hashing import RACY_NS
+from shadergen.util.text_cache import TextCache
 
 _LINE_END = re.compile(r"\r\n|\r|\n")
 
@@ -36,18 +41,30 @@ class SourceFile:
     def read(cls, path: str | Path) -> SourceFile:
         """Read bytes and decode leniently: a stray byte is reported by the lexer, not here.
 
-        The same path with the same bytes gives the same object (a per-process cache
-        keyed by the content): the text, its line starts and what later stages cache
-        by the text are shared by every translation that reads the file."""
-        with open(path, "rb") as stream:
-            data = stream.read()
-        key = (str(path), data)
-        found = _READ.get(key)
-        if found is MISSING:
+        The same path with the same bytes gives the same object (a per-process cache by
+        path): the text, its line starts and what later stages cache by the text are
+        shared by every translation that reads the file.  A kept file whose stat data
+        (`_stamp`) is unchanged is not read again, unless it was modified within RACY_NS
+        of when it was read (it could have changed since without its stat data changing,
+        as git's index says): such a file is read each time and its bytes compared."""
+        name = str(path)
+        kept = _READ.get(name)
+        if isinstance(kept, _Read) and kept.stamp is not None:
+            try:
+                if _stamp(os.stat(name)) == kept.stamp:
+                    return kept.file
+            except OSError:
+                pass  # gone or unreadable: the read below says why
+        read_at = _now_ns()
+        data, st = _read_bytes(name)
+        if isinstance(kept, _Read) and kept.data == data:
+            found = kept.file
+        else:
             text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
-            found = cls(str(path), text.decode("utf-8", errors="replace"))
-            _READ.put(key, found, len(data))
-        return found  # type: ignore[return-value]
+            found = cls(name, text.decode("utf-8", errors="replace"))
+        settled = max(st.st_mtime_ns, st.st_ctime_ns) < read_at - RACY_NS
+        _READ.put(name, _Read(_stamp(st) if settled else None, data, found), len(data))
+        return found
 
     def line_text(self, line: int) -> str:
         """The text of a 1-based physical line, without its line ending."""
@@ -79,7 +96,37 @@ class SourceFile:
         return self._line_starts
 
 
-_READ: TextCache[SourceFile] = TextCache(1 << 21)  # bytes of the files kept
+class _Read(NamedTuple):
+    """A file read: its stat data then (None while it cannot be trusted), bytes, text."""
+
+    stamp: tuple[int, ...] | None
+    data: bytes
+    file: SourceFile
+
+
+_READ: TextCache[_Read] = TextCache(1 << 21)  # files read, by path; bytes kept
+_now_ns = time.time_ns  # the clock a read's stat data is judged by (tests move it)
+
+
+def _stamp(st: os.stat_result) -> tuple[int, ...]:
+    """What any write, rename over or `utime` of a file changes: its stat data."""
+    return (st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino, st.st_dev)
+
+
+def _read_bytes(path: str) -> tuple[bytes, os.stat_result]:
+    """A file's bytes and its stat data as it was opened: four system calls, where
+    `open(path, "rb").read()` makes nine (a terminal test, seeks, a second stat)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_BINARY", 0))
+    try:
+        st = os.fstat(fd)
+        data = os.read(fd, st.st_size + 1)  # a regular file's short read is its end
+        if len(data) > st.st_size or not stat.S_ISREG(st.st_mode):  # grown, or a pipe
+            data += b"".join(iter(lambda: os.read(fd, 1 << 16), b""))
+    except OSError as error:  # named as `open` names it (a folder fails at the read)
+        raise OSError(error.errno, error.strerror, path) from None
+    finally:
+        os.close(fd)
+    return data, st
 
 
 @dataclass(frozen=True, slots=True)
