@@ -75,6 +75,31 @@ float4 other() : SV_Target { return 0; }
     assert _kept(blank_unreached(source, ["other"], hulls=False)) == {"other"}
 
 
+def test_the_walk_follows_definitions_only_through_cycles_chains_and_file_scope():
+    # the walk steps from definition to definition (the edges kept per text): a chain and
+    # a cycle are followed to the end, a root or name defined nowhere leads nowhere, a
+    # local or member named like a function keeps it (names are not scoped), and each
+    # root set gets its own walk over the same kept scan
+    source = """\
+float viaFileScope(float x) { return x; }
+technique11 T { pass P { SetPixelShader(CompileShader(ps_5_0, viaFileScope(0))); } }
+float c(float x) { return a(x); }
+float b(float x) { return c(x) + missing(x); }
+float a(float x) { return x > 0 ? b(x - 1) : x; }
+float lone(float x) { float a = x; return a; }
+float shadow(float x) { float lone = x; return lone; }
+float tail(float x) { return x; }
+float head(float x) { return tail(x); }
+"""
+    assert _kept(blank_unreached(source, ["a"])) == {"viaFileScope", "a", "b", "c"}
+    assert _kept(blank_unreached(source, ["nowhere"])) == {"viaFileScope"}
+    assert _kept(blank_unreached(source, ["shadow"])) == {"viaFileScope", "shadow", "lone",
+                                                         "a", "b", "c"}
+    assert _kept(blank_unreached(source, ["head", "nowhere"])) == {"viaFileScope", "head",
+                                                                  "tail"}
+    assert _kept(blank_unreached(source, ["tail"])) == {"viaFileScope", "tail"}
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source
