@@ -27,7 +27,6 @@ from shadergen.codegen.stages import stage as stage_row
 from shadergen.codegen.translate import TARGETS, Translation, translate_program
 from shadergen.semantics.check import check
 from shadergen.tools.glslang import ToolError
-from shadergen.tools.validate import validate_glsl, validate_hlsl
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 __all__ = ["TARGETS", "Translation", "compile_pruned", "translate"]
@@ -59,6 +58,8 @@ def translate(path: str | Path, stage: str, entry: str,
 
 def compile_pruned(hlsl: str, glslang_stage: str, entry: str) -> bytes:
     """glslang's SPIR-V of pruned HLSL, validated by spirv-val."""
+    from shadergen.tools.validate import validate_hlsl  # imported by what runs the tools
+
     with tempfile.TemporaryDirectory(prefix="shadergen-translate-") as folder:
         path = Path(folder) / f"{entry}.{glslang_stage}.hlsl"
         path.write_text(hlsl, encoding="utf-8")
@@ -74,6 +75,8 @@ def compile_pruned(hlsl: str, glslang_stage: str, entry: str) -> bytes:
 
 def check_glsl(glsl: str, glslang_stage: str) -> None:
     """glslang's GLSL front end accepts the translation, or ToolError (shadergen's bug)."""
+    from shadergen.tools.validate import validate_glsl
+
     with tempfile.TemporaryDirectory(prefix="shadergen-translate-") as folder:
         path = Path(folder) / f"translated.{glslang_stage}"
         path.write_text(glsl, encoding="utf-8")
