@@ -100,6 +100,31 @@ float head(float x) { return tail(x); }
     assert _kept(blank_unreached(source, ["tail"])) == {"viaFileScope", "tail"}
 
 
+def test_a_body_read_late_gives_the_names_it_would_have_given_at_once():
+    # a function body's names are read when a walk first reaches it, from the kept scan:
+    # code between comments and strings, a string's words, after a `#pragma` line; the
+    # same names whichever entry reaches the body first
+    source = """\
+float viaString() { return 1; }
+float viaCode() { return 2; }
+float afterPragma() { return 3; }
+struct Holder { float h; };
+float outer() {
+    /* viaNothing { */ float a = viaCode(); // viaNothing()
+    string s = "viaString";
+#pragma once
+    Holder held = (Holder)0; return afterPragma() + a + 1.5e3f;
+}
+float viaNothing() { return 4; }
+float other() { return outer(); }
+"""
+    both = {"viaString", "viaCode", "afterPragma", "outer"}
+    for roots in (["outer"], ["other"], ["outer"]):  # the scan kept between calls
+        text = blank_unreached(source, roots)
+        assert _kept(text) == both | set(roots)
+        assert "struct Holder" in text and "viaNothing() {" not in text
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source

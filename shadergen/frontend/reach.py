@@ -17,14 +17,17 @@ winding from them.  Preprocessor lines left in the text (`#pragma`) are skipped.
 Over-approximation is safe (a kept function is parsed and pruned as before); the
 scanner gives up (returns the text unchanged) when braces or parentheses do not
 balance.  What the scan finds depends on the text alone and is kept per process, keyed
-by the text: the entry points of one file (with the same defines) share one scan.
+by the text: the entry points of one file (with the same defines) share one scan.  A
+function body's names are read only when a walk reaches the function (the scan notes
+where they are): most of an effect file's text is in bodies its entry never reaches.
 """
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from shadergen.util.text_cache import MISSING, TextCache
 
@@ -71,17 +74,29 @@ _GLOBAL = re.compile(rf"""\s*(?P<modifiers>(?:(?:{"|".join(sorted(_MODIFIERS))})
 _INNERMOST = re.compile(r"\([^()\[\]{}]*\)|\[[^()\[\]{}]*\]|\{[^()\[\]{}]*\}")
 
 
-@dataclass
 class _Function:
     """A top-level definition the pass may blank: a function, a struct or a register-less
     global (the name kept from when only functions were), its span and the names it
-    mentions."""
+    mentions.  A function's body's names are read when a walk first reaches it (`later`):
+    most of an effect file's text is in bodies no entry point reaches."""
 
-    name: str
-    start: int
-    end: int
-    names: set[str] = field(default_factory=set)
-    hull: bool = False  # a hull shader: `[patchconstantfunc]` in its header
+    __slots__ = ("name", "start", "end", "hull", "_names", "_later")
+
+    def __init__(self, name: str, start: int, end: int, names: set[str],
+                 hull: bool = False, later: Callable[[], set[str]] | None = None) -> None:
+        self.name = name
+        self.start = start
+        self.end = end
+        self.hull = hull  # a hull shader: `[patchconstantfunc]` in its header
+        self._names = names
+        self._later = later
+
+    @property
+    def names(self) -> set[str]:
+        if self._later is not None:
+            self._names = self._names.union(self._later())
+            self._later = None
+        return self._names
 
 
 class _Unbalanced(Exception):
@@ -210,21 +225,21 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
             start, names, blocky, called, assigned = position, [], False, None, False
             struct = None
         elif head == "{" and depth == 0:
-            body = _block(text, position, code_names)
+            body = _block(text, position)
             position = gap = body.end
             if called is not None and not assigned and not blocky:
-                functions.append(_Function(called, start, body.end, {*names, *body.names},
-                                           _HULL in names))
+                functions.append(_Function(called, start, body.end, set(names), _HULL in names,
+                                           functools.partial(body.names, text, code_names)))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
             elif _closed_by_brace(names):
-                file_scope.update(names, body.names)
+                file_scope.update(names, body.names(text, code_names))
                 start, names, blocky, called, assigned = body.end, [], False, None, False
                 struct = None
             else:
+                inside = body.names(text, code_names)
                 if len(names) == 2 and names[0] == "struct":
-                    struct = (_Function(names[1], start, body.end, body.names),
-                              2 + len(body.names))
-                names += body.names
+                    struct = (_Function(names[1], start, body.end, inside), 2 + len(inside))
+                names += inside
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
@@ -292,17 +307,30 @@ def _skipped(text: str, at: int, comment: re.Pattern[str] = _COMMENT,
 
 @dataclass
 class _Body:
+    """A block read to its `}`: its end, and where its names are (the code between what
+    hides names, the strings), read by `names` when they are needed."""
+
     end: int
-    names: set[str]
+    code: list[tuple[int, int]]
+    strings: list[tuple[int, int]]
+
+    def names(self, text: str, code_names: Callable[[str, int, int], list[str]]) -> set[str]:
+        names: set[str] = set()
+        for start, end in self.code:
+            names.update(code_names(text, start, end))
+        names.discard("")  # what a number gives
+        for start, end in self.strings:
+            names.update(_IDENTIFIER.findall(text, start, end))
+        return names
 
 
-def _block(text: str, position: int,
-           code_names: Callable[[str, int, int], list[str]]) -> _Body:
-    """Read to the `}` that closes a block opened just before `position`: its end and names
-    (a body is most of a file's text and of its tokens: only braces and what hides them
-    are stepped through)."""
+def _block(text: str, position: int) -> _Body:
+    """Read to the `}` that closes a block opened just before `position` (a body is most of
+    a file's text and of its tokens: only braces and what hides them are stepped
+    through)."""
     depth = 1
-    names: set[str] = set()
+    code: list[tuple[int, int]] = []
+    strings: list[tuple[int, int]] = []
     search = _BLOCK_MARK.search
     gap = position
     while (match := search(text, position)) is not None:
@@ -314,15 +342,14 @@ def _block(text: str, position: int,
         elif head == "}":
             depth -= 1
             if depth == 0:
-                names.update(code_names(text, gap, at))
-                names.discard("")  # what a number gives
-                return _Body(position, names)
+                code.append((gap, at))
+                return _Body(position, code, strings)
         else:
             end = _skipped(text, at)
             if end >= 0:
-                names.update(code_names(text, gap, at))
+                code.append((gap, at))
                 if head == '"':
-                    names.update(_IDENTIFIER.findall(text, at, end))
+                    strings.append((at, end))
                 position = gap = end
     raise _Unbalanced
 
