@@ -209,8 +209,17 @@ def _slow_build(work: Path, jobs: str) -> tuple[subprocess.Popen, list[str]]:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     process = subprocess.Popen([sys.executable, "-m", "shadergen", "build", *surfaces, "-o",
                                 "out", "-q", "-j", jobs], cwd=work, env=env,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               preexec_fn=_ctrl_c_by_default)
     return process, surfaces
+
+
+def _ctrl_c_by_default() -> None:
+    """The build as started from a terminal: a test run started in the background (a
+    non-interactive shell's `&`, nohup) ignores SIGINT, its children inherit that, and
+    Python then leaves SIGINT ignored, as a background job should; the build would not
+    stop, and finish with exit 0."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @pytest.mark.parametrize(("sig", "jobs"), [(signal.SIGINT, "1"), (signal.SIGKILL, "1"),
