@@ -104,3 +104,13 @@ def test_real_paths_are_those_os_path_realpath_gives(tmp_path, monkeypatch) -> N
     for path in [str(folder), str(tmp_path / "link" / "inc"), "link/inc/../inc", "link",
                  str(tmp_path / "a_link.h"), "a_link.h", ".", "missing/x", str(tmp_path)]:
         assert preprocessor._realpath(path) == os.path.realpath(path), path
+
+
+def test_a_read_cut_short_reads_on_to_the_end(tmp_path, monkeypatch) -> None:
+    # a read returns at most about 2 GB on Linux (and less from some file systems): a
+    # short first read is not taken for the end of a file
+    real = os.read
+    monkeypatch.setattr(source.os, "read", lambda fd, size: real(fd, min(size, 7)))
+    path = tmp_path / "long.hlsl"
+    path.write_text("float a;\n" * 20)
+    assert SourceFile.read(path).text == "float a;\n" * 20

@@ -119,8 +119,8 @@ def _read_bytes(path: str) -> tuple[bytes, os.stat_result]:
     fd = os.open(path, os.O_RDONLY | getattr(os, "O_BINARY", 0))
     try:
         st = os.fstat(fd)
-        data = os.read(fd, st.st_size + 1)  # a regular file's short read is its end
-        if len(data) > st.st_size or not stat.S_ISREG(st.st_mode):  # grown, or a pipe
+        data = os.read(fd, st.st_size + 1)
+        if len(data) != st.st_size or not stat.S_ISREG(st.st_mode):  # changed, a pipe, >2 GB
             data += b"".join(iter(lambda: os.read(fd, 1 << 16), b""))
     except OSError as error:  # named as `open` names it (a folder fails at the read)
         raise OSError(error.errno, error.strerror, path) from None
