@@ -5,6 +5,7 @@ data); every edit is seen, also one in the same second that keeps the size and m
 from __future__ import annotations
 
 import os
+import threading
 import time
 from pathlib import Path
 
@@ -114,3 +115,26 @@ def test_a_read_cut_short_reads_on_to_the_end(tmp_path, monkeypatch) -> None:
     path = tmp_path / "long.hlsl"
     path.write_text("float a;\n" * 20)
     assert SourceFile.read(path).text == "float a;\n" * 20
+
+
+def test_a_pipe_or_pseudo_file_is_read_again_each_time(tmp_path, monkeypatch) -> None:
+    """Their stat data says nothing of their bytes (a FIFO; procfs's size 0)."""
+    _settled(monkeypatch)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    texts = []
+    for text in ("float a;\n", "float b;\n"):
+        writer = threading.Thread(target=fifo.write_text, args=(text,))  # waits for a reader
+        writer.start()
+        texts.append(SourceFile.read(fifo).text)
+        writer.join()
+    assert texts == ["float a;\n", "float b;\n"]
+    proc = Path("/proc/self/status")  # stat data that never changes, and st_size 0
+    if proc.exists():
+        opened = []
+        read_bytes = source._read_bytes
+        monkeypatch.setattr(source, "_read_bytes", lambda path: opened.append(path) or
+                            read_bytes(path))
+        SourceFile.read(proc)
+        SourceFile.read(proc)
+        assert len(opened) == 2

@@ -119,6 +119,9 @@ def _is_file(path: str) -> bool | None:
         return None
 
 
+_O_PATH: int | None = getattr(os, "O_PATH", None)
+
+
 def _realpath(path: str) -> str:
     """`os.path.realpath`: on Linux the kernel's name of the opened path (musl's realpath
     does the same), checked to name the same file; a Python walk with a system call
@@ -139,8 +142,6 @@ def _realpath(path: str) -> str:
         os.close(fd)
     return os.path.realpath(path)
 
-
-_O_PATH: int | None = getattr(os, "O_PATH", None)
 
 
 def _read_text(path: str) -> str:

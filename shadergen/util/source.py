@@ -62,7 +62,7 @@ class SourceFile:
         else:
             text = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
             found = cls(name, text.decode("utf-8", errors="replace"))
-        settled = max(st.st_mtime_ns, st.st_ctime_ns) < read_at - RACY_NS
+        settled = _settled(st, len(data), read_at)
         _READ.put(name, _Read(_stamp(st) if settled else None, data, found), len(data))
         return found
 
@@ -111,6 +111,14 @@ _now_ns = time.time_ns  # the clock a read's stat data is judged by (tests move 
 def _stamp(st: os.stat_result) -> tuple[int, ...]:
     """What any write, rename over or `utime` of a file changes: its stat data."""
     return (st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino, st.st_dev)
+
+
+def _settled(st: os.stat_result, size: int, read_at: int) -> bool:
+    """Whether the stat data taken when a file was read may stand for its bytes later: a
+    regular file of exactly the size read (a pipe, or a pseudo-file such as procfs's size
+    0 and sysfs's 4096, never is) not modified within RACY_NS of the read."""
+    return (stat.S_ISREG(st.st_mode) and st.st_size == size
+            and max(st.st_mtime_ns, st.st_ctime_ns) < read_at - RACY_NS)
 
 
 def _read_bytes(path: str) -> tuple[bytes, os.stat_result]:
