@@ -366,3 +366,28 @@ def test_copies_of_surface_inputs_may_be_written():
     source = SURFACE.replace("output.uv0 = input.uv0;",
                              "VTX_FUNC_INPUT copy = input; copy.uv0 *= 2; output.uv0 = copy.uv0;")
     assert _errors(source) == []
+
+
+def test_a_binary_typed_from_the_cache_converts_and_reports_as_the_first():
+    # the second `v * i` (and the second translation) takes its types from the checker's
+    # per-process table: the operand is still converted, the bad operands still reported
+    for _ in range(2):
+        checked, f = _function("float3 g(float3 v, int i) { float3 a = v * i; return v * i; }")
+        for product in (f.body.stmts[0].decl.declarators[0].init, f.body.stmts[1].value):
+            assert isinstance(product.right, ast.Convert) and product.right.kind == "splat"
+            assert str(checked.model.type_of(product)) == "float3"
+        source = "int g(float a, float b) { return (a & b) + (a & b); }"
+        assert _errors(source) == ["operator '&' needs integer operands, not 'float' and "
+                                   "'float'"] * 2
+        truncating = check("float2 g(float3 v, float2 w) { return (v + w) + (v + w); }")
+        assert [d.message for d in truncating.diagnostics] == [
+            "implicit truncation of vector type from 'float3' to 'float2'"] * 2
+
+
+def test_numeric_types_are_one_instance_per_shape_and_still_compare_by_value():
+    assert T.numeric_type_by_name("float3") is T.vector_type(T.FLOAT, 3) is \
+        T.with_scalar(T.vector_type(T.INT, 3), T.FLOAT)
+    assert T.make_shape(T.HALF, (2, 2)) is T.numeric_type_by_name("half2x2")
+    assert T.scalar_type("dword") is not T.UINT  # a name, not a spelling, is the key
+    assert T.vector_type(T.FLOAT, 9) == T.VectorType(T.FLOAT, 9)  # not kept, equal all the same
+    assert T.VectorType(T.FLOAT, 3) == T.vector_type(T.FLOAT, 3)

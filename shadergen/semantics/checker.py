@@ -633,6 +633,26 @@ class _Checker:
 
     def binary(self, e: ast.Binary) -> T.Type:
         left, right = self.expr(e.left), self.expr(e.right)
+        key = (e.op, left, right)
+        typed = _BINARY_TYPES.get(key)
+        if typed is None:
+            typed = self.binary_types(e, left, right)
+            if typed is None:
+                return BAD
+            if len(_BINARY_TYPES) < _BINARY_TYPES_KEPT:
+                _BINARY_TYPES[key] = typed
+        operand_type, result = typed
+        if left is not operand_type:
+            e.left = self.coerce(e.left, left, operand_type, e.left)
+        if right is not operand_type:
+            e.right = self.coerce(e.right, right, operand_type, e.right)
+        return result
+
+    def binary_types(self, e: ast.Binary, left: T.Type, right: T.Type
+                     ) -> tuple[T.Type, T.Type] | None:
+        """(the type both operands convert to, the result's type) of `left op right`, or
+        None after reporting why there is none: a function of the three alone (`e` only
+        locates the errors), which `binary` keeps for the next time they meet."""
         self.value_check(left, e.left)
         self.value_check(right, e.right)
         if left is BAD or right is BAD or not T.is_numeric(left) or not T.is_numeric(right):
@@ -640,11 +660,11 @@ class _Checker:
                     left, T.ResourceType | T.SamplerType) and not isinstance(
                     right, T.ResourceType | T.SamplerType):
                 self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
-            return BAD
+            return None
         shape = T.binary_result_shape(left, right)
         if shape is None:
             self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
-            return BAD
+            return None
         scalar = T.common_scalar(T.scalar_of(left), T.scalar_of(right))
         if e.op in ("&&", "||"):
             scalar = T.BOOL
@@ -654,15 +674,11 @@ class _Checker:
                 _is_integer(left) and _is_integer(right)):
             self.error(f"operator '{e.op}' needs integer operands, not '{left}' and "
                        f"'{right}'", e)
-            return BAD
+            return None
         operand_type = T.make_shape(scalar, shape)
-        if e.op in ("&&", "||"):
-            operand_type = T.make_shape(T.BOOL, shape)
-        e.left = self.coerce(e.left, left, operand_type, e.left)
-        e.right = self.coerce(e.right, right, operand_type, e.right)
         if e.op in ("<", ">", "<=", ">=", "==", "!="):
-            return T.make_shape(T.BOOL, shape)
-        return operand_type
+            return operand_type, T.make_shape(T.BOOL, shape)
+        return operand_type, operand_type
 
     def assignment(self, e: ast.Assign) -> T.Type:
         value: T.Type | None = None
@@ -1051,6 +1067,12 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
 # the kinds of variable symbol declared outside any function (locals and parameters are
 # never another declaration's: `model.uses` leaves them out)
 _DECLARED_OUTSIDE_FUNCTIONS = frozenset({"global", "uniform"})
+
+# (operator, left type, right type) -> `_Checker.binary_types` of them, for the operand
+# types met without an error; types are frozen values, so the entry holds for every
+# expression and translation (bounded: the types of a program are few, its operators 19)
+_BINARY_TYPES: dict[tuple[str, T.Type, T.Type], tuple[T.Type, T.Type]] = {}
+_BINARY_TYPES_KEPT = 4096
 
 # arithmetic and shifts on bools compute in int, as HLSL's usual conversions say
 _PROMOTING = frozenset({"+", "-", "*", "/", "%", "<<", ">>"})

@@ -137,7 +137,46 @@ class ErrorType(Type):
         return "<error>"
 
 
-BOOL, INT, UINT, HALF, FLOAT, DOUBLE = (ScalarType(n) for n in
+# One instance per numeric type the helpers below build (types still compare by value):
+# the checker asks `source is target` before comparing, and most types it meets come
+# from here, so an implicit conversion that changes nothing costs no comparison.
+_SCALARS: dict[str, ScalarType] = {}
+_VECTORS: dict[tuple[str, int], VectorType] = {}
+_MATRICES: dict[tuple[str, int, int], MatrixType] = {}
+
+
+def scalar_type(name: str) -> ScalarType:
+    """The scalar type spelled `name` (one instance per HLSL scalar name)."""
+    found = _SCALARS.get(name)
+    if found is None:
+        found = ScalarType(name)
+        if name in SCALAR_KINDS:
+            _SCALARS[name] = found
+    return found
+
+
+def vector_type(scalar: ScalarType, size: int) -> VectorType:
+    """`scalar` x `size` as a vector, even of size 1 (one instance per HLSL shape: a
+    template's `vector<float, 9>` is built anew each time, so the table stays small)."""
+    found = _VECTORS.get((scalar.name, size))
+    if found is None:
+        found = VectorType(scalar_type(scalar.name), size)
+        if 1 <= size <= 4:
+            _VECTORS[scalar.name, size] = found
+    return found
+
+
+def matrix_type(scalar: ScalarType, rows: int, cols: int) -> MatrixType:
+    """A `rows` x `cols` matrix of `scalar` (one instance per HLSL shape, as vectors)."""
+    found = _MATRICES.get((scalar.name, rows, cols))
+    if found is None:
+        found = MatrixType(scalar_type(scalar.name), rows, cols)
+        if 1 <= rows <= 4 and 1 <= cols <= 4:
+            _MATRICES[scalar.name, rows, cols] = found
+    return found
+
+
+BOOL, INT, UINT, HALF, FLOAT, DOUBLE = (scalar_type(n) for n in
                                         ("bool", "int", "uint", "half", "float", "double"))
 VOID = VoidType()
 STRING = StringType()
@@ -180,15 +219,15 @@ def is_numeric(t: Type) -> bool:
 def with_scalar(t: Type, scalar: ScalarType) -> Type:
     """The same shape with another component type: `with_scalar(float3, int)` is `int3`."""
     if isinstance(t, VectorType):
-        return VectorType(scalar, t.size)
+        return vector_type(scalar, t.size)
     if isinstance(t, MatrixType):
-        return MatrixType(scalar, t.rows, t.cols)
+        return matrix_type(scalar, t.rows, t.cols)
     return scalar
 
 
 def vector(scalar: ScalarType, size: int) -> Type:
     """`scalar` for size 1 (HLSL treats `float1` and `float` alike), else a vector."""
-    return scalar if size == 1 else VectorType(scalar, size)
+    return scalar if size == 1 else vector_type(scalar, size)
 
 
 @lru_cache(maxsize=1024)
@@ -197,15 +236,15 @@ def numeric_type_by_name(name: str) -> Type | None:
 
     Cached: every type name of a program is looked up here first (a regex per lookup)."""
     if name in SCALAR_KINDS:
-        return ScalarType("uint" if name == "dword" else name)
+        return scalar_type("uint" if name == "dword" else name)
     match = _NUMERIC_SHAPE.search(name)
     if not match or name[:match.start()] not in SCALAR_KINDS:
         return None
     base = name[:match.start()]
-    scalar = ScalarType("uint" if base == "dword" else base)
+    scalar = scalar_type("uint" if base == "dword" else base)
     if match.group(2) is None:
-        return VectorType(scalar, int(match.group(1)))
-    return MatrixType(scalar, int(match.group(1)), int(match.group(2)))
+        return vector_type(scalar, int(match.group(1)))
+    return matrix_type(scalar, int(match.group(1)), int(match.group(2)))
 
 
 # ---------------------------------------------------------------- conversions
@@ -319,6 +358,6 @@ def _shape(t: Type) -> tuple[int, int | None]:
 def make_shape(scalar: ScalarType, shape: tuple[int, int | None]) -> Type:
     size, cols = shape
     if cols is not None:
-        return MatrixType(scalar, size, cols)
+        return matrix_type(scalar, size, cols)
     return vector(scalar, size)
 
