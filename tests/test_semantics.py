@@ -391,3 +391,23 @@ def test_numeric_types_are_one_instance_per_shape_and_still_compare_by_value():
     assert T.scalar_type("dword") is not T.UINT  # a name, not a spelling, is the key
     assert T.vector_type(T.FLOAT, 9) == T.VectorType(T.FLOAT, 9)  # not kept, equal all the same
     assert T.VectorType(T.FLOAT, 3) == T.vector_type(T.FLOAT, 3)
+
+
+def test_scopes_put_back_what_an_inner_declaration_hid():
+    checked, f = _function("float a; int g() { int a = 1; { float a = 2; { bool a = true; } }"
+                           " a = 3; return a; }")
+    target = f.body.stmts[2].expr.target
+    assert str(checked.model.type_of(target)) == "int"
+    assert checked.model.symbols[id(target)].kind == "local"
+    assert _errors("void g(float x) { float x = 1; }") == ["redefinition of 'x'"]
+    assert _errors("void g() { float t = 1; } static float u = t;") == [
+        "use of undeclared identifier 't'"]
+    assert _errors("float g() { for (int i = 0; i < 2; i++) { float k = i; } return k; }") == [
+        "use of undeclared identifier 'k'"]
+
+
+def test_a_member_function_sees_fields_and_globals_but_no_enclosing_function_locals():
+    assert _errors("static float k = 2; struct S { float r; float m(float r) { return r * k; } };"
+                   " float g() { S s; s.r = 1; return s.m(3); }") == []
+    assert _errors("float g() { float hidden = 1; struct L { float m() { return hidden; } };"
+                   " L l; return l.m(); }") == ["use of undeclared identifier 'hidden'"]

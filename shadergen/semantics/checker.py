@@ -25,7 +25,7 @@ from shadergen.semantics.surface import (
     SurfaceStructs,
     unknown_field_message,
 )
-from shadergen.semantics.symbols import FunctionSymbol, Scope, Symbol
+from shadergen.semantics.symbols import FunctionSymbol, Scopes, Symbol
 from shadergen.util.diagnostics import Diagnostic, Note
 
 _SWIZZLE_SETS = ("xyzw", "rgba")
@@ -92,8 +92,8 @@ class _Checker:
         self.model = SemanticModel()
         self.surface = surface
         self.writing: int | None = None
-        self.globals = Scope()
-        self.scope = self.globals
+        self.globals: dict[str, Symbol] = {}  # the names declared outside any function
+        self.scopes = Scopes(self.globals)
         self.typedefs: dict[str, T.Type] = {}
         self.function: FunctionSymbol | None = None
         # The call graph, between overloads (not names): `f(float4)` calling `f(float, float)`
@@ -287,12 +287,11 @@ class _Checker:
             self.declare(symbol, declarator)
 
     def declare(self, symbol: Symbol, node: ast.Node) -> None:
-        previous = self.scope.names.get(symbol.name)
+        previous = self.scopes.declare(symbol)
         if previous is not None:
             self.error(f"redefinition of '{symbol.name}'", node,
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
-        self.scope.names[symbol.name] = symbol
         self.model.symbols[id(node)] = symbol
 
     def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None,
@@ -340,15 +339,17 @@ class _Checker:
             return
         params = function.params
         key = self.call_keys[id(function)]
-        outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
+        outer = (self.function, self.scopes, self.owner, self.loops, self.breakable)
         self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
         self.calls.setdefault(key, [])
-        self.scope = Scope(self.globals)
+        # the globals declared so far, and no local of a function this one is declared in
+        self.scopes = Scopes(dict(self.globals))
         if owner is not None and "static" not in decl.modifiers:
+            self.scopes.enter()
             for field_name, field_type in owner.fields:
-                self.scope.names[field_name] = Symbol(field_name, "field", field_type)
-            self.scope.names["this"] = Symbol("this", "this", owner)
-            self.scope = Scope(self.scope)
+                self.scopes.declare(Symbol(field_name, "field", field_type))
+            self.scopes.declare(Symbol("this", "this", owner))
+        self.scopes.enter()
         for param, param_type in zip(decl.params, params, strict=True):
             entry_input = self.surface is not None and owner is None and \
                 decl.name in ENTRY_POINTS and isinstance(param_type, T.StructType) and \
@@ -364,75 +365,78 @@ class _Checker:
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
                        [Note("the body ends here", decl.body.span.finish if decl.body.span
                              else None)])
-        self.function, self.scope, self.owner, self.loops, self.breakable = outer
+        self.function, self.scopes, self.owner, self.loops, self.breakable = outer
 
     # ------------------------------------------------------------ statements
 
     def block(self, block: ast.Block, new_scope: bool = True) -> None:
         if new_scope:
-            self.scope = Scope(self.scope)
+            self.scopes.enter()
         for stmt in block.stmts:
             self.stmt(stmt)
         if new_scope:
-            self.scope = self.scope.parent or self.globals
+            self.scopes.leave()
 
     def stmt(self, stmt: ast.Stmt) -> None:
-        if isinstance(stmt, ast.Block):
-            self.block(stmt)
-        elif isinstance(stmt, ast.StructDecl):
-            self.struct(stmt)
-        elif isinstance(stmt, ast.DeclStmt):
-            self.local_decl(stmt.decl)
-        elif isinstance(stmt, ast.ExprStmt):
-            self.expr(stmt.expr)
-        elif isinstance(stmt, ast.Break):
-            if not self.breakable:
-                self.error("'break' outside a loop or switch", stmt)
-        elif isinstance(stmt, ast.Continue):
-            if self.loops == 0:
-                self.error("'continue' outside a loop", stmt)
-        elif isinstance(stmt, ast.Return):
-            self.return_stmt(stmt)
-        elif isinstance(stmt, ast.If):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            stmt.cond = self.condition(stmt.cond)
-            self.scoped(stmt.then)
-            if stmt.else_ is not None:
-                self.scoped(stmt.else_)
-        elif isinstance(stmt, ast.For):
-            self.for_stmt(stmt)
-        elif isinstance(stmt, ast.While):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            stmt.cond = self.condition(stmt.cond)
-            self.loop_body(stmt.body)
-        elif isinstance(stmt, ast.DoWhile):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            self.loop_body(stmt.body)
-            stmt.cond = self.condition(stmt.cond)
-        elif isinstance(stmt, ast.Switch):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            selector = self.expr(stmt.expr)
-            if selector is not BAD and not _is_integer(selector):
-                self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
-            self.breakable.append("switch")
-            for case in stmt.cases:
-                for label in case.labels:
-                    if label is not None:
-                        self.expr(label)
-                self.scope = Scope(self.scope)
-                for inner in case.body:
-                    self.stmt(inner)
-                self.scope = self.scope.parent or self.globals
-            self.breakable.pop()
+        check = _STATEMENT_CHECKS.get(stmt.__class__)
+        if check is not None:  # an empty statement, a discard or a pragma checks nothing
+            check(self, stmt)
+
+    def decl_stmt(self, stmt: ast.DeclStmt) -> None:
+        self.local_decl(stmt.decl)
+
+    def expr_stmt(self, stmt: ast.ExprStmt) -> None:
+        self.expr(stmt.expr)
+
+    def break_stmt(self, stmt: ast.Break) -> None:
+        if not self.breakable:
+            self.error("'break' outside a loop or switch", stmt)
+
+    def continue_stmt(self, stmt: ast.Continue) -> None:
+        if self.loops == 0:
+            self.error("'continue' outside a loop", stmt)
+
+    def if_stmt(self, stmt: ast.If) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        stmt.cond = self.condition(stmt.cond)
+        self.scoped(stmt.then)
+        if stmt.else_ is not None:
+            self.scoped(stmt.else_)
+
+    def while_stmt(self, stmt: ast.While) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        stmt.cond = self.condition(stmt.cond)
+        self.loop_body(stmt.body)
+
+    def do_while(self, stmt: ast.DoWhile) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        self.loop_body(stmt.body)
+        stmt.cond = self.condition(stmt.cond)
+
+    def switch(self, stmt: ast.Switch) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        selector = self.expr(stmt.expr)
+        if selector is not BAD and not _is_integer(selector):
+            self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
+        self.breakable.append("switch")
+        for case in stmt.cases:
+            for label in case.labels:
+                if label is not None:
+                    self.expr(label)
+            self.scopes.enter()
+            for inner in case.body:
+                self.stmt(inner)
+            self.scopes.leave()
+        self.breakable.pop()
 
     def scoped(self, stmt: ast.Stmt) -> None:
-        self.scope = Scope(self.scope)
+        self.scopes.enter()
         self.stmt(stmt)
-        self.scope = self.scope.parent or self.globals
+        self.scopes.leave()
 
     def loop_body(self, stmt: ast.Stmt) -> None:
         self.loops += 1
@@ -444,7 +448,7 @@ class _Checker:
     def for_stmt(self, stmt: ast.For) -> None:
         if stmt.attributes:
             self.note_unchecked(stmt.attributes)
-        self.scope = Scope(self.scope)
+        self.scopes.enter()
         if isinstance(stmt.init, ast.VarDecl):
             self.local_decl(stmt.init)
         elif stmt.init is not None:
@@ -454,9 +458,7 @@ class _Checker:
         if stmt.step is not None:
             self.expr(stmt.step)
         self.loop_body(stmt.body)
-        loop_scope = self.scope
-        self.scope = self.scope.parent or self.globals
-        self.expired.update(loop_scope.names)
+        self.expired.update(self.scopes.leave())
 
     def local_decl(self, decl: ast.VarDecl) -> None:
         if decl.attributes:
@@ -535,15 +537,25 @@ class _Checker:
     # ------------------------------------------------------------ expressions
 
     def expr(self, expr: ast.Expr) -> T.Type:
-        check = _EXPRESSION_CHECKS.get(expr.__class__)
-        if check is None:
-            raise TypeError(f"unexpected expression {type(expr).__name__}")
-        result = check(self, expr)
+        kind = expr.__class__
+        if kind is ast.Identifier:  # half of all expressions: checked here, without a call
+            symbol = self.scopes.visible.get(expr.name) or self.unresolved(expr)
+            if symbol is None:
+                result = BAD
+            else:
+                self.model.symbols[id(expr)] = symbol
+                if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
+                    self.uses.append(expr)
+                result = symbol.type
+        elif kind is ast.Literal:
+            result = _literal_type(expr)
+        else:
+            check = _EXPRESSION_CHECKS.get(kind)
+            if check is None:
+                raise TypeError(f"unexpected expression {kind.__name__}")
+            result = check(self, expr)
         self.model.types[id(expr)] = result
         return result
-
-    def literal(self, e: ast.Literal) -> T.Type:
-        return _literal_type(e)
 
     def unary(self, e: ast.Unary) -> T.Type:
         operand = self.expr(e.operand)
@@ -605,25 +617,21 @@ class _Checker:
         self.expr(e.operand)
         return e.type
 
-    def identifier(self, e: ast.Identifier) -> T.Type:
-        symbol = self.scope.lookup(e.name)
-        if symbol is None and e.name in self.expired:
-            symbol = self.expired[e.name]
+    def unresolved(self, e: ast.Identifier) -> Symbol | None:
+        """The symbol of a name not in scope: a variable of a for loop that ended (with a
+        warning), else None after reporting it (`expr` checks the names in scope)."""
+        if e.name in self.expired:
             self.warning(f"'{e.name}' is used outside the for loop that declares it "
                          "(legacy HLSL scope)", e)
-        if symbol is None:
-            if e.name in self.model.functions or is_intrinsic(e.name):
-                self.error(f"function '{e.name}' used as a value", e)
-                return BAD
-            candidates = self.scope.visible_names() | set(self.model.functions)
-            close = difflib.get_close_matches(e.name, sorted(candidates), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
-            self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
-            return BAD
-        self.model.symbols[id(e)] = symbol
-        if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
-            self.uses.append(e)
-        return symbol.type
+            return self.expired[e.name]
+        if e.name in self.model.functions or is_intrinsic(e.name):
+            self.error(f"function '{e.name}' used as a value", e)
+            return None
+        candidates = set(self.scopes.visible) | set(self.model.functions)
+        close = difflib.get_close_matches(e.name, sorted(candidates), n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
+        return None
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
         """Textures and samplers are handles, not values: no arithmetic on them."""
@@ -759,7 +767,7 @@ class _Checker:
                 return self.apply_resolution(e, e.name, resolution, e.args, args)
             return self.user_call(e, e.name, overloads, e.args, args)
         if resolution is None:
-            candidates = sorted(set(self.model.functions) | self.scope.visible_names())
+            candidates = sorted(set(self.model.functions) | set(self.scopes.visible))
             close = difflib.get_close_matches(e.name, candidates, n=1)
             hint = f"; did you mean '{close[0]}'?" if close else ""
             self.error(f"call to undeclared function '{e.name}'{hint}", e)
@@ -1021,13 +1029,22 @@ def _call_name(key: _CallKey) -> str:
 
 # the check of each expression class, as a function of (checker, expression): one dict
 # lookup per expression, the checker's innermost dispatch
+# (identifiers and literals, the commonest, are checked in `_Checker.expr` itself)
 _EXPRESSION_CHECKS: dict[type, Callable[[_Checker, Any], T.Type]] = {
-    ast.Literal: _Checker.literal, ast.Identifier: _Checker.identifier,
     ast.Binary: _Checker.binary, ast.Unary: _Checker.unary, ast.Postfix: _Checker.postfix,
     ast.Assign: _Checker.assignment, ast.Conditional: _Checker.conditional,
     ast.Comma: _Checker.comma, ast.Call: _Checker.call, ast.Construct: _Checker.construct,
     ast.Cast: _Checker.cast, ast.Member: _Checker.member, ast.Index: _Checker.index,
     ast.MethodCall: _Checker.method_call, ast.Convert: _Checker.converted,
+}
+
+# the check of each statement class, as for expressions (none has subclasses)
+_STATEMENT_CHECKS: dict[type, Callable[[_Checker, Any], None]] = {
+    ast.Block: _Checker.block, ast.StructDecl: _Checker.struct, ast.DeclStmt: _Checker.decl_stmt,
+    ast.ExprStmt: _Checker.expr_stmt, ast.Break: _Checker.break_stmt,
+    ast.Continue: _Checker.continue_stmt, ast.Return: _Checker.return_stmt,
+    ast.If: _Checker.if_stmt, ast.For: _Checker.for_stmt, ast.While: _Checker.while_stmt,
+    ast.DoWhile: _Checker.do_while, ast.Switch: _Checker.switch,
 }
 
 def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from shadergen.frontend import ast
 from shadergen.semantics.types import Type
@@ -33,24 +33,41 @@ class FunctionSymbol:
         return f"{self.result} {self.name}({', '.join(str(p) for p in self.params)})"
 
 
-@dataclass(eq=False)
-class Scope:
-    parent: Scope | None = None
-    names: dict[str, Symbol] = field(default_factory=dict)
+class Scopes:
+    """The names visible where the checker is, as one dict holding each name's innermost
+    declaration: an identifier is one lookup, not a walk up a chain of scopes.  Entering
+    a scope starts an empty record of what it declares; leaving it puts back what those
+    declarations hid.  The outermost scope's declarations are `visible` itself."""
 
-    def lookup(self, name: str) -> Symbol | None:
-        scope: Scope | None = self
-        while scope is not None:
-            found = scope.names.get(name)
-            if found is not None:
-                return found
-            scope = scope.parent
-        return None
+    def __init__(self, visible: dict[str, Symbol] | None = None) -> None:
+        self.visible: dict[str, Symbol] = {} if visible is None else visible
+        self.innermost: dict[str, Symbol] = self.visible  # declared in the innermost scope
+        self._hidden: dict[str, Symbol | None] = {}  # what those hide (None: nothing)
+        self._outer: list[tuple[dict[str, Symbol], dict[str, Symbol | None]]] = []
 
-    def visible_names(self) -> set[str]:
-        names: set[str] = set()
-        scope: Scope | None = self
-        while scope is not None:
-            names |= scope.names.keys()
-            scope = scope.parent
-        return names
+    def enter(self) -> None:
+        self._outer.append((self.innermost, self._hidden))
+        self.innermost, self._hidden = {}, {}
+
+    def leave(self) -> dict[str, Symbol]:
+        """Back to the enclosing scope; returns what the one left declared."""
+        visible = self.visible
+        for name, hidden in self._hidden.items():
+            if hidden is None:
+                del visible[name]
+            else:
+                visible[name] = hidden
+        left = self.innermost
+        self.innermost, self._hidden = self._outer.pop()
+        return left
+
+    def declare(self, symbol: Symbol) -> Symbol | None:
+        """Adds `symbol` to the innermost scope; returns what that scope already declared
+        under its name (a redefinition), or None."""
+        name = symbol.name
+        previous = self.innermost.get(name)
+        if previous is None and self.innermost is not self.visible:
+            self._hidden[name] = self.visible.get(name)
+        self.innermost[name] = symbol
+        self.visible[name] = symbol
+        return previous
