@@ -411,3 +411,15 @@ def test_a_member_function_sees_fields_and_globals_but_no_enclosing_function_loc
                    " float g() { S s; s.r = 1; return s.m(3); }") == []
     assert _errors("float g() { float hidden = 1; struct L { float m() { return hidden; } };"
                    " L l; return l.m(); }") == ["use of undeclared identifier 'hidden'"]
+
+
+def test_arguments_are_converted_only_where_their_type_differs():
+    checked, f = _function("float h(float3 a, float b, out float c) { c = b; return a.x; }"
+                           " float g(float3 v, int i, float x) { float o;"
+                           " return h(v, i, o) + h(v, x, o) + lerp(v, v, i).x + pow(x, v.x); }")
+    calls = [n for n in ast.walk(f.body) if isinstance(n, ast.Call)]
+    kinds = [[a.kind if isinstance(a, ast.Convert) else None for a in c.args] for c in calls]
+    assert kinds == [[None, "convert", None], [None, None, None], [None, None, "splat"],
+                     [None, None]]
+    assert _errors("void h(out float c) { c = 1; } void g() { h(2); }") == [
+        "cannot assign to a literal"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import difflib
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,7 +28,7 @@ from shadergen.semantics.surface import (
 from shadergen.semantics.symbols import FunctionSymbol, Scopes, Symbol
 from shadergen.util.diagnostics import Diagnostic, Note
 
-_SWIZZLE_SETS = ("xyzw", "rgba")
+_XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle's letters come from one
 _MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
 _MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
 
@@ -247,13 +247,15 @@ class _Checker:
 
     def struct(self, decl: ast.StructDecl) -> None:
         fields: list[tuple[str, T.Type]] = []
+        names: set[str] = set()
         for member in decl.fields:
             if member.attributes:
                 self.note_unchecked(member.attributes)
             for declarator in member.declarators:
-                if any(name == declarator.name for name, _ in fields):
+                if declarator.name in names:
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
+                names.add(declarator.name)
                 fields.append((declarator.name, self.declarator_type(member.type, declarator)))
                 self.note_unchecked([declarator.init])  # a field's default is not checked
         struct_type = T.StructType(decl.name, tuple(fields))
@@ -510,6 +512,8 @@ class _Checker:
     def convert(self, expr: ast.Expr, target: T.Type, where: ast.Node) -> ast.Expr:
         """Type `expr`, check it converts to `target`, and wrap it in a Convert if it changes."""
         source = self.expr(expr)
+        if source is target:  # most of the time (the types helpers keep one of each)
+            return expr
         return self.coerce(expr, source, target, where)
 
     def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
@@ -788,15 +792,19 @@ class _Checker:
             return BAD
         overload = resolution.overload
         self.model.overloads[id(e)] = overload
-        for index, param in enumerate(overload.params):
-            if index >= len(arg_nodes):
-                break
-            if index in overload.out_params:
+        self.pass_arguments(arg_nodes, args, overload.params, overload.out_params)
+        return overload.result
+
+    def pass_arguments(self, arg_nodes: list[ast.Expr], args: list[T.Type],
+                       params: Sequence[T.Type], outs: frozenset[int]) -> None:
+        """Each argument converted to its parameter's type (a Convert where it changes);
+        an `out` argument must be something that can be written."""
+        for index, param in enumerate(params[:len(args)]):
+            if index in outs:
                 self.check_assignable(arg_nodes[index])
-            else:
+            elif args[index] is not param:
                 arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
                                                arg_nodes[index])
-        return overload.result
 
     @staticmethod
     def viable_overloads(overloads: list[FunctionSymbol],
@@ -845,12 +853,7 @@ class _Checker:
         self.model.symbols[id(e)] = function
         if e.__class__ is not ast.MethodCall:  # a method comes with its object's type,
             self.uses.append(e)                # as the walk selection mirrors counts it
-        for index, param in enumerate(function.params[:len(args)]):
-            if index in function.out_params:
-                self.check_assignable(arg_nodes[index])
-            else:
-                arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
-                                               arg_nodes[index])
+        self.pass_arguments(arg_nodes, args, function.params, function.out_params)
         return function.result
 
     def construct(self, e: ast.Construct) -> T.Type:
@@ -930,11 +933,13 @@ class _Checker:
         size = base.size if isinstance(base, T.VectorType) else 1
         scalar = T.scalar_of(base)
         name = e.name
-        for letters in _SWIZZLE_SETS:
-            if all(c in letters for c in name):
-                break
+        used = set(name)
+        if used <= _XYZW:
+            letters = "xyzw"
+        elif used <= _RGBA:
+            letters = "rgba"
         else:
-            if all(c in "xyzwrgba" for c in name):
+            if used <= _XYZW | _RGBA:
                 self.error(f"invalid swizzle '.{name}': 'xyzw' and 'rgba' cannot be mixed", e)
             else:
                 self.error(f"invalid swizzle '.{name}' on '{base}'", e)
@@ -942,7 +947,7 @@ class _Checker:
         if len(name) > 4:
             self.error(f"invalid swizzle '.{name}': at most 4 components", e)
             return BAD
-        if any(letters.index(c) >= size for c in name):
+        if max(map(letters.index, name)) >= size:
             self.error(f"invalid swizzle '.{name}': '{base}' has {size} component"
                        f"{'s' if size > 1 else ''}", e)
             return BAD
@@ -1153,7 +1158,7 @@ def _always_returns(stmt: ast.Stmt | None) -> bool:
     if isinstance(stmt, ast.Return | ast.Discard):
         return True
     if isinstance(stmt, ast.Block):
-        return any(_always_returns(s) for s in stmt.stmts)
+        return any(_always_returns(s) for s in reversed(stmt.stmts))  # most end in one
     if isinstance(stmt, ast.If):
         return _always_returns(stmt.then) and _always_returns(stmt.else_)
     if isinstance(stmt, ast.Switch):
