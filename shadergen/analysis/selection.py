@@ -23,7 +23,7 @@ SIDE_EFFECT_CALLS = frozenset({"clip", "abort", "errorf", "printf"})
 _RW_METHODS = frozenset({"Append", "Store", "Store2", "Store3", "Store4"})
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Item:
     """One selectable declaration: where it came from and what it declares."""
 
@@ -151,12 +151,14 @@ class ProgramIndex:
                 used = [target for target, _ in self.references(item)]
             else:
                 found: dict[int, tuple[Item, ast.Node]] = {}
-                types = self.types
+                types, owner = self.types, self.owner
                 for node in recorded:
-                    # `_note_use`'s type-name case inline: most uses are type names,
-                    # most of them built-in (`float4`: no item)
-                    if node.__class__ is ast.TypeSpec:
-                        target = types.get(node.name)
+                    # `_note_use`'s type-name and variable cases inline: most uses are type
+                    # names, most of them built-in (`float4`: no item), then variables
+                    kind = node.__class__
+                    if kind is ast.TypeSpec or kind is ast.Declarator:
+                        target = types.get(node.name) if kind is ast.TypeSpec else \
+                            owner.get(id(node))
                         if target is not None and target is not item:
                             found.setdefault(id(target), (target, node))
                     else:

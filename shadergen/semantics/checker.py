@@ -41,10 +41,10 @@ class SemanticModel:
     functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
     overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
     diagnostics: list[Diagnostic] = field(default_factory=list)
-    # per declaration (a top-level one, or a member of a block), by identity: the names of
-    # global variables and functions resolved in it and the type names it spells
-    # (Identifier, Call and TypeSpec nodes, duplicates and all, in no useful order), so that
-    # selection finds what a declaration uses without walking its tree again
+    # per declaration (a top-level one, or a member of a block), by identity: the global
+    # variables it reads (their Declarator nodes), the functions it calls (Call nodes) and
+    # the type names it spells (TypeSpec nodes), duplicates and all, in no useful order, so
+    # that selection finds what a declaration uses without walking its tree again
     uses: dict[int, list[ast.Node]] = field(default_factory=dict)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
@@ -549,7 +549,7 @@ class _Checker:
             else:
                 self.model.symbols[id(expr)] = symbol
                 if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
-                    self.uses.append(expr)
+                    self.uses.append(symbol.node)
                 result = symbol.type
         elif kind is ast.Literal:
             result = _literal_type(expr)
