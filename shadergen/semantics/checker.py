@@ -173,7 +173,9 @@ class _Checker:
         if declarator.annotations or declarator.sampler_state:
             self.note_unchecked(declarator.annotations)
             self.note_unchecked(declarator.sampler_state)
-        return self.declared_type(spec, declarator.array_dims)
+        if declarator.array_dims:
+            return self.declared_type(spec, declarator.array_dims)
+        return self.resolve_type(spec)
 
     def note_unchecked(self, nodes: Iterable[Any] | None) -> None:
         """The type names under what is not checked (attributes, annotations, FX sampler
@@ -307,24 +309,30 @@ class _Checker:
             return
         if decl.attributes:
             self.note_unchecked(decl.attributes)
-        for param in decl.params:
+        params: list[T.Type] = []
+        outs: list[int] = []
+        defaults = 0
+        for index, param in enumerate(decl.params):  # one pass over the parameters
             if param.attributes:
                 self.note_unchecked(param.attributes)
-        params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
-        outs = frozenset(i for i, p in enumerate(decl.params)
-                         if "out" in p.modifiers or "inout" in p.modifiers)
-        defaults = sum(1 for p in decl.params if p.default is not None)
+            params.append(self.declared_type(param.type, param.array_dims))
+            if "out" in param.modifiers or "inout" in param.modifiers:
+                outs.append(index)
+            if param.default is not None:
+                defaults += 1
         function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
-                                  outs, defaults)
+                                  frozenset(outs), defaults)
         if owner is None:
             overloads = self.model.functions.setdefault(decl.name, [])
         else:
             overloads = self.methods.setdefault(owner.name, [])
-        for earlier in overloads:
-            if earlier.params == params and earlier.decl.body is None:
-                # a definition after its prototype keeps the prototype's default arguments
-                function.defaults = max(function.defaults, earlier.defaults)
-        overloads[:] = [f for f in overloads if f.params != params or f.decl.body is not None]
+        if overloads:
+            for earlier in overloads:
+                if earlier.params == params and earlier.decl.body is None:
+                    # a definition after its prototype keeps the prototype's default arguments
+                    function.defaults = max(function.defaults, earlier.defaults)
+            overloads[:] = [f for f in overloads
+                            if f.params != params or f.decl.body is not None]
         overloads.append(function)
         self.model.symbols[id(decl)] = function
         for param, param_type in zip(decl.params, params, strict=True):
