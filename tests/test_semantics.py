@@ -423,3 +423,15 @@ def test_arguments_are_converted_only_where_their_type_differs():
                      [None, None]]
     assert _errors("void h(out float c) { c = 1; } void g() { h(2); }") == [
         "cannot assign to a literal"]
+
+
+def test_equal_types_hash_alike_and_key_the_same_cache_entries():
+    pairs = [(T.VectorType(T.ScalarType("float"), 3), T.vector_type(T.FLOAT, 3)),
+             (T.MatrixType(T.ScalarType("half"), 2, 4), T.matrix_type(T.HALF, 2, 4)),
+             (T.ScalarType("uint"), T.UINT)]
+    for built, kept in pairs:
+        assert built == kept and built is not kept and hash(built) == hash(kept)
+        assert {kept: 1}[built] == 1
+    assert T.vector_type(T.FLOAT, 3) != T.vector_type(T.INT, 3)
+    assert T.ArrayType(pairs[0][0], 2) == T.ArrayType(pairs[0][1], 2)
+    assert hash(T.ArrayType(pairs[0][0], 2)) == hash(T.ArrayType(pairs[0][1], 2))

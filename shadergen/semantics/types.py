@@ -39,6 +39,9 @@ class ScalarType(Type):
 
     name: str
 
+    def __hash__(self) -> int:  # (hashes are taken for every cached conversion, overload
+        return hash(self.name)  # and operator lookup: one call, not a tuple and a call)
+
     @property
     def kind(self) -> str:
         """'bool', 'int', 'uint' or 'float': what conversions and intrinsics care about."""
@@ -53,6 +56,9 @@ class VectorType(Type):
     scalar: ScalarType
     size: int
 
+    def __hash__(self) -> int:  # equal vectors have equal scalar names (as ScalarType's)
+        return hash((self.scalar.name, self.size))
+
     def spelling(self) -> str:
         return f"{self.scalar.name}{self.size}"
 
@@ -62,6 +68,9 @@ class MatrixType(Type):
     scalar: ScalarType
     rows: int
     cols: int
+
+    def __hash__(self) -> int:
+        return hash((self.scalar.name, self.rows, self.cols))
 
     def spelling(self) -> str:
         return f"{self.scalar.name}{self.rows}x{self.cols}"
