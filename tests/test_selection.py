@@ -187,3 +187,22 @@ def test_recorded_uses_follow_a_unit_added_later(tmp_path):
     index.add_unit(checked[1].unit, "lighting", checked[1].model)
     walked = [target for target, _ in index.references(function)]
     assert index.uses_of(function) == walked and walked[0].origin == "lighting"
+
+
+def test_a_type_named_like_a_numeric_one_is_found_by_the_walk():
+    """The checker records no use of a numeric type name (`float4` names no declaration),
+    but a struct or typedef may take one (the checker still reads the name as the numeric
+    type): selection then finds uses by the walk, which counts the name as the item's."""
+    plain = check("struct S { float a; }; float4 g(float2 p : P) : SV_Target"
+                  " { S s; s.a = p.x; return s.a; }")
+    named = check("struct half2 { float a; }; typedef float3 int4; float4 g(float2 p : P)"
+                  " : SV_Target { half2 h = p; int4 k = 1; return float4(h, k.xy); }")
+    for checked, expected, numeric_named in ((plain, {"S"}, False),
+                                             (named, {"half2", "int4"}, True)):
+        assert not checked.errors, [d.message for d in checked.errors]
+        index = ProgramIndex()
+        index.add_unit(checked.unit, "user", checked.model)
+        assert index.numeric_named is numeric_named
+        function = index.named("g")[0]
+        assert {n for target in index.uses_of(function) for n in target.names} == expected
+        assert index.uses_of(function) == [target for target, _ in index.references(function)]

@@ -91,6 +91,9 @@ class ProgramIndex:
     # id(item) -> the items it uses, worked out once however many stages select it (until
     # a unit is added)
     used: dict[int, list[Item]] = field(default_factory=dict, repr=False)
+    # whether a struct or typedef is named like a numeric type (`struct float4`): the
+    # checker records no use of a numeric type name, so then only the walk finds its uses
+    numeric_named: bool = False
 
     def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
         self.used.clear()  # a type name may now name one of the new unit's items
@@ -113,10 +116,15 @@ class ProgramIndex:
         for node in _declaring_nodes(decl):
             self.owner[id(node)] = item
         if isinstance(decl, ast.StructDecl):
-            self.types[decl.name] = item
+            self._add_type(decl.name, item)
         elif isinstance(decl, ast.TypedefDecl):
             for declarator in decl.declarators:
-                self.types[declarator.name] = item
+                self._add_type(declarator.name, item)
+
+    def _add_type(self, name: str, item: Item) -> None:
+        self.types[name] = item
+        if T.numeric_type_by_name(name) is not None:
+            self.numeric_named = True
 
     def named(self, name: str, origins: Iterable[str] | None = None) -> list[Item]:
         found = self.by_name.get(name, [])
@@ -146,7 +154,7 @@ class ProgramIndex:
         uses the checker recorded in its declaration: no walk of its tree."""
         used = self.used.get(id(item))
         if used is None:
-            recorded = _recorded_uses(item)
+            recorded = None if self.numeric_named else _recorded_uses(item)
             if recorded is None:  # a declaration its model did not check
                 used = [target for target, _ in self.references(item)]
             else:

@@ -43,8 +43,9 @@ class SemanticModel:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     # per declaration (a top-level one, or a member of a block), by identity: the global
     # variables it reads (their Declarator nodes), the functions it calls (Call nodes) and
-    # the type names it spells (TypeSpec nodes), duplicates and all, in no useful order, so
-    # that selection finds what a declaration uses without walking its tree again
+    # the type names it spells (TypeSpec nodes; the numeric ones only where nothing checks
+    # them), duplicates and all, in no useful order, so that selection finds what a
+    # declaration uses without walking its tree again
     uses: dict[int, list[ast.Node]] = field(default_factory=dict)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
@@ -119,11 +120,13 @@ class _Checker:
     # ------------------------------------------------------------ types
 
     def resolve_type(self, spec: ast.TypeSpec) -> T.Type:
+        name = spec.name
+        numeric = T.numeric_type_by_name(name)
+        if numeric is not None and not spec.args:
+            return numeric  # names no declaration: no use (`model.uses`)
         self.uses.append(spec)
         if spec.args:  # a template argument is a use even where it is not resolved
             self.note_unchecked(spec.args)
-        name = spec.name
-        numeric = T.numeric_type_by_name(name)
         if numeric is not None:
             return numeric
         if name in self.typedefs:
