@@ -732,7 +732,7 @@ class _Checker:
         if isinstance(target, ast.Member) and _repeats_component(target, self.model):
             self.error(f"write mask '.{target.name}' names a component twice", target)
         root = target
-        while isinstance(root, ast.Member | ast.Index):
+        while root.__class__ is ast.Member or root.__class__ is ast.Index:  # no subclasses
             root = root.object
         if isinstance(root, ast.Literal):
             self.error("cannot assign to a literal", target)
@@ -742,8 +742,8 @@ class _Checker:
                 self.error("cannot assign to the result of an expression", target)
             return
         symbol = self.model.symbols.get(id(root))
-        if not isinstance(symbol, Symbol):
-            return
+        if symbol.__class__ is not Symbol or symbol.readonly_reason is None:
+            return  # a function, or a variable that may be written (most targets)
         if isinstance(symbol.type, T.ResourceType) and symbol.type.kind.startswith("RW") \
                 and isinstance(target, ast.Index):
             return
