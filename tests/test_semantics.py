@@ -366,3 +366,72 @@ def test_copies_of_surface_inputs_may_be_written():
     source = SURFACE.replace("output.uv0 = input.uv0;",
                              "VTX_FUNC_INPUT copy = input; copy.uv0 *= 2; output.uv0 = copy.uv0;")
     assert _errors(source) == []
+
+
+def test_a_binary_typed_from_the_cache_converts_and_reports_as_the_first():
+    # the second `v * i` (and the second translation) takes its types from the checker's
+    # per-process table: the operand is still converted, the bad operands still reported
+    for _ in range(2):
+        checked, f = _function("float3 g(float3 v, int i) { float3 a = v * i; return v * i; }")
+        for product in (f.body.stmts[0].decl.declarators[0].init, f.body.stmts[1].value):
+            assert isinstance(product.right, ast.Convert) and product.right.kind == "splat"
+            assert str(checked.model.type_of(product)) == "float3"
+        source = "int g(float a, float b) { return (a & b) + (a & b); }"
+        assert _errors(source) == ["operator '&' needs integer operands, not 'float' and "
+                                   "'float'"] * 2
+        truncating = check("float2 g(float3 v, float2 w) { return (v + w) + (v + w); }")
+        assert [d.message for d in truncating.diagnostics] == [
+            "implicit truncation of vector type from 'float3' to 'float2'"] * 2
+
+
+def test_numeric_types_are_one_instance_per_shape_and_still_compare_by_value():
+    assert T.numeric_type_by_name("float3") is T.vector_type(T.FLOAT, 3) is \
+        T.with_scalar(T.vector_type(T.INT, 3), T.FLOAT)
+    assert T.make_shape(T.HALF, (2, 2)) is T.numeric_type_by_name("half2x2")
+    assert T.scalar_type("dword") is not T.UINT  # a name, not a spelling, is the key
+    assert T.vector_type(T.FLOAT, 9) == T.VectorType(T.FLOAT, 9)  # not kept, equal all the same
+    assert T.VectorType(T.FLOAT, 3) == T.vector_type(T.FLOAT, 3)
+
+
+def test_scopes_put_back_what_an_inner_declaration_hid():
+    checked, f = _function("float a; int g() { int a = 1; { float a = 2; { bool a = true; } }"
+                           " a = 3; return a; }")
+    target = f.body.stmts[2].expr.target
+    assert str(checked.model.type_of(target)) == "int"
+    assert checked.model.symbols[id(target)].kind == "local"
+    assert _errors("void g(float x) { float x = 1; }") == ["redefinition of 'x'"]
+    assert _errors("void g() { float t = 1; } static float u = t;") == [
+        "use of undeclared identifier 't'"]
+    assert _errors("float g() { for (int i = 0; i < 2; i++) { float k = i; } return k; }") == [
+        "use of undeclared identifier 'k'"]
+
+
+def test_a_member_function_sees_fields_and_globals_but_no_enclosing_function_locals():
+    assert _errors("static float k = 2; struct S { float r; float m(float r) { return r * k; } };"
+                   " float g() { S s; s.r = 1; return s.m(3); }") == []
+    assert _errors("float g() { float hidden = 1; struct L { float m() { return hidden; } };"
+                   " L l; return l.m(); }") == ["use of undeclared identifier 'hidden'"]
+
+
+def test_arguments_are_converted_only_where_their_type_differs():
+    checked, f = _function("float h(float3 a, float b, out float c) { c = b; return a.x; }"
+                           " float g(float3 v, int i, float x) { float o;"
+                           " return h(v, i, o) + h(v, x, o) + lerp(v, v, i).x + pow(x, v.x); }")
+    calls = [n for n in ast.walk(f.body) if isinstance(n, ast.Call)]
+    kinds = [[a.kind if isinstance(a, ast.Convert) else None for a in c.args] for c in calls]
+    assert kinds == [[None, "convert", None], [None, None, None], [None, None, "splat"],
+                     [None, None]]
+    assert _errors("void h(out float c) { c = 1; } void g() { h(2); }") == [
+        "cannot assign to a literal"]
+
+
+def test_equal_types_hash_alike_and_key_the_same_cache_entries():
+    pairs = [(T.VectorType(T.ScalarType("float"), 3), T.vector_type(T.FLOAT, 3)),
+             (T.MatrixType(T.ScalarType("half"), 2, 4), T.matrix_type(T.HALF, 2, 4)),
+             (T.ScalarType("uint"), T.UINT)]
+    for built, kept in pairs:
+        assert built == kept and built is not kept and hash(built) == hash(kept)
+        assert {kept: 1}[built] == 1
+    assert T.vector_type(T.FLOAT, 3) != T.vector_type(T.INT, 3)
+    assert T.ArrayType(pairs[0][0], 2) == T.ArrayType(pairs[0][1], 2)
+    assert hash(T.ArrayType(pairs[0][0], 2)) == hash(T.ArrayType(pairs[0][1], 2))

@@ -23,7 +23,7 @@ SIDE_EFFECT_CALLS = frozenset({"clip", "abort", "errorf", "printf"})
 _RW_METHODS = frozenset({"Append", "Store", "Store2", "Store3", "Store4"})
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Item:
     """One selectable declaration: where it came from and what it declares."""
 
@@ -91,6 +91,9 @@ class ProgramIndex:
     # id(item) -> the items it uses, worked out once however many stages select it (until
     # a unit is added)
     used: dict[int, list[Item]] = field(default_factory=dict, repr=False)
+    # whether a struct or typedef is named like a numeric type (`struct float4`): the
+    # checker records no use of a numeric type name, so then only the walk finds its uses
+    numeric_named: bool = False
 
     def add_unit(self, unit: ast.TranslationUnit, origin: str, model: SemanticModel) -> None:
         self.used.clear()  # a type name may now name one of the new unit's items
@@ -113,10 +116,15 @@ class ProgramIndex:
         for node in _declaring_nodes(decl):
             self.owner[id(node)] = item
         if isinstance(decl, ast.StructDecl):
-            self.types[decl.name] = item
+            self._add_type(decl.name, item)
         elif isinstance(decl, ast.TypedefDecl):
             for declarator in decl.declarators:
-                self.types[declarator.name] = item
+                self._add_type(declarator.name, item)
+
+    def _add_type(self, name: str, item: Item) -> None:
+        self.types[name] = item
+        if T.numeric_type_by_name(name) is not None:
+            self.numeric_named = True
 
     def named(self, name: str, origins: Iterable[str] | None = None) -> list[Item]:
         found = self.by_name.get(name, [])
@@ -146,17 +154,19 @@ class ProgramIndex:
         uses the checker recorded in its declaration: no walk of its tree."""
         used = self.used.get(id(item))
         if used is None:
-            recorded = _recorded_uses(item)
+            recorded = None if self.numeric_named else _recorded_uses(item)
             if recorded is None:  # a declaration its model did not check
                 used = [target for target, _ in self.references(item)]
             else:
                 found: dict[int, tuple[Item, ast.Node]] = {}
-                types = self.types
+                types, owner = self.types, self.owner
                 for node in recorded:
-                    # `_note_use`'s type-name case inline: most uses are type names,
-                    # most of them built-in (`float4`: no item)
-                    if node.__class__ is ast.TypeSpec:
-                        target = types.get(node.name)
+                    # `_note_use`'s type-name and variable cases inline: most uses are type
+                    # names, most of them built-in (`float4`: no item), then variables
+                    kind = node.__class__
+                    if kind is ast.TypeSpec or kind is ast.Declarator:
+                        target = types.get(node.name) if kind is ast.TypeSpec else \
+                            owner.get(id(node))
                         if target is not None and target is not item:
                             found.setdefault(id(target), (target, node))
                     else:

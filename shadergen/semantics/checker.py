@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import difflib
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,10 +25,10 @@ from shadergen.semantics.surface import (
     SurfaceStructs,
     unknown_field_message,
 )
-from shadergen.semantics.symbols import FunctionSymbol, Scope, Symbol
+from shadergen.semantics.symbols import FunctionSymbol, Scopes, Symbol
 from shadergen.util.diagnostics import Diagnostic, Note
 
-_SWIZZLE_SETS = ("xyzw", "rgba")
+_XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle's letters come from one
 _MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
 _MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
 
@@ -41,10 +41,11 @@ class SemanticModel:
     functions: dict[str, list[FunctionSymbol]] = field(default_factory=dict)
     overloads: dict[int, Overload] = field(default_factory=dict)  # intrinsic/method calls
     diagnostics: list[Diagnostic] = field(default_factory=list)
-    # per declaration (a top-level one, or a member of a block), by identity: the names of
-    # global variables and functions resolved in it and the type names it spells
-    # (Identifier, Call and TypeSpec nodes, duplicates and all, in no useful order), so that
-    # selection finds what a declaration uses without walking its tree again
+    # per declaration (a top-level one, or a member of a block), by identity: the global
+    # variables it reads (their Declarator nodes), the functions it calls (Call nodes) and
+    # the type names it spells (TypeSpec nodes; the numeric ones only where nothing checks
+    # them), duplicates and all, in no useful order, so that selection finds what a
+    # declaration uses without walking its tree again
     uses: dict[int, list[ast.Node]] = field(default_factory=dict)
 
     def type_of(self, expr: ast.Expr) -> T.Type | None:
@@ -92,8 +93,8 @@ class _Checker:
         self.model = SemanticModel()
         self.surface = surface
         self.writing: int | None = None
-        self.globals = Scope()
-        self.scope = self.globals
+        self.globals: dict[str, Symbol] = {}  # the names declared outside any function
+        self.scopes = Scopes(self.globals)
         self.typedefs: dict[str, T.Type] = {}
         self.function: FunctionSymbol | None = None
         # The call graph, between overloads (not names): `f(float4)` calling `f(float, float)`
@@ -119,11 +120,13 @@ class _Checker:
     # ------------------------------------------------------------ types
 
     def resolve_type(self, spec: ast.TypeSpec) -> T.Type:
+        name = spec.name
+        numeric = T.numeric_type_by_name(name)
+        if numeric is not None and not spec.args:
+            return numeric  # names no declaration: no use (`model.uses`)
         self.uses.append(spec)
         if spec.args:  # a template argument is a use even where it is not resolved
             self.note_unchecked(spec.args)
-        name = spec.name
-        numeric = T.numeric_type_by_name(name)
         if numeric is not None:
             return numeric
         if name in self.typedefs:
@@ -173,7 +176,9 @@ class _Checker:
         if declarator.annotations or declarator.sampler_state:
             self.note_unchecked(declarator.annotations)
             self.note_unchecked(declarator.sampler_state)
-        return self.declared_type(spec, declarator.array_dims)
+        if declarator.array_dims:
+            return self.declared_type(spec, declarator.array_dims)
+        return self.resolve_type(spec)
 
     def note_unchecked(self, nodes: Iterable[Any] | None) -> None:
         """The type names under what is not checked (attributes, annotations, FX sampler
@@ -247,13 +252,15 @@ class _Checker:
 
     def struct(self, decl: ast.StructDecl) -> None:
         fields: list[tuple[str, T.Type]] = []
+        names: set[str] = set()
         for member in decl.fields:
             if member.attributes:
                 self.note_unchecked(member.attributes)
             for declarator in member.declarators:
-                if any(name == declarator.name for name, _ in fields):
+                if declarator.name in names:
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
+                names.add(declarator.name)
                 fields.append((declarator.name, self.declarator_type(member.type, declarator)))
                 self.note_unchecked([declarator.init])  # a field's default is not checked
         struct_type = T.StructType(decl.name, tuple(fields))
@@ -287,12 +294,11 @@ class _Checker:
             self.declare(symbol, declarator)
 
     def declare(self, symbol: Symbol, node: ast.Node) -> None:
-        previous = self.scope.names.get(symbol.name)
+        previous = self.scopes.declare(symbol)
         if previous is not None:
             self.error(f"redefinition of '{symbol.name}'", node,
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
-        self.scope.names[symbol.name] = symbol
         self.model.symbols[id(node)] = symbol
 
     def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None,
@@ -306,24 +312,30 @@ class _Checker:
             return
         if decl.attributes:
             self.note_unchecked(decl.attributes)
-        for param in decl.params:
+        params: list[T.Type] = []
+        outs: list[int] = []
+        defaults = 0
+        for index, param in enumerate(decl.params):  # one pass over the parameters
             if param.attributes:
                 self.note_unchecked(param.attributes)
-        params = [self.declared_type(p.type, p.array_dims) for p in decl.params]
-        outs = frozenset(i for i, p in enumerate(decl.params)
-                         if "out" in p.modifiers or "inout" in p.modifiers)
-        defaults = sum(1 for p in decl.params if p.default is not None)
+            params.append(self.declared_type(param.type, param.array_dims))
+            if "out" in param.modifiers or "inout" in param.modifiers:
+                outs.append(index)
+            if param.default is not None:
+                defaults += 1
         function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
-                                  outs, defaults)
+                                  frozenset(outs), defaults)
         if owner is None:
             overloads = self.model.functions.setdefault(decl.name, [])
         else:
             overloads = self.methods.setdefault(owner.name, [])
-        for earlier in overloads:
-            if earlier.params == params and earlier.decl.body is None:
-                # a definition after its prototype keeps the prototype's default arguments
-                function.defaults = max(function.defaults, earlier.defaults)
-        overloads[:] = [f for f in overloads if f.params != params or f.decl.body is not None]
+        if overloads:
+            for earlier in overloads:
+                if earlier.params == params and earlier.decl.body is None:
+                    # a definition after its prototype keeps the prototype's default arguments
+                    function.defaults = max(function.defaults, earlier.defaults)
+            overloads[:] = [f for f in overloads
+                            if f.params != params or f.decl.body is not None]
         overloads.append(function)
         self.model.symbols[id(decl)] = function
         for param, param_type in zip(decl.params, params, strict=True):
@@ -340,15 +352,17 @@ class _Checker:
             return
         params = function.params
         key = self.call_keys[id(function)]
-        outer = (self.function, self.scope, self.owner, self.loops, self.breakable)
+        outer = (self.function, self.scopes, self.owner, self.loops, self.breakable)
         self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
         self.calls.setdefault(key, [])
-        self.scope = Scope(self.globals)
+        # the globals declared so far, and no local of a function this one is declared in
+        self.scopes = Scopes(dict(self.globals))
         if owner is not None and "static" not in decl.modifiers:
+            self.scopes.enter()
             for field_name, field_type in owner.fields:
-                self.scope.names[field_name] = Symbol(field_name, "field", field_type)
-            self.scope.names["this"] = Symbol("this", "this", owner)
-            self.scope = Scope(self.scope)
+                self.scopes.declare(Symbol(field_name, "field", field_type))
+            self.scopes.declare(Symbol("this", "this", owner))
+        self.scopes.enter()
         for param, param_type in zip(decl.params, params, strict=True):
             entry_input = self.surface is not None and owner is None and \
                 decl.name in ENTRY_POINTS and isinstance(param_type, T.StructType) and \
@@ -364,75 +378,78 @@ class _Checker:
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
                        [Note("the body ends here", decl.body.span.finish if decl.body.span
                              else None)])
-        self.function, self.scope, self.owner, self.loops, self.breakable = outer
+        self.function, self.scopes, self.owner, self.loops, self.breakable = outer
 
     # ------------------------------------------------------------ statements
 
     def block(self, block: ast.Block, new_scope: bool = True) -> None:
         if new_scope:
-            self.scope = Scope(self.scope)
+            self.scopes.enter()
         for stmt in block.stmts:
             self.stmt(stmt)
         if new_scope:
-            self.scope = self.scope.parent or self.globals
+            self.scopes.leave()
 
     def stmt(self, stmt: ast.Stmt) -> None:
-        if isinstance(stmt, ast.Block):
-            self.block(stmt)
-        elif isinstance(stmt, ast.StructDecl):
-            self.struct(stmt)
-        elif isinstance(stmt, ast.DeclStmt):
-            self.local_decl(stmt.decl)
-        elif isinstance(stmt, ast.ExprStmt):
-            self.expr(stmt.expr)
-        elif isinstance(stmt, ast.Break):
-            if not self.breakable:
-                self.error("'break' outside a loop or switch", stmt)
-        elif isinstance(stmt, ast.Continue):
-            if self.loops == 0:
-                self.error("'continue' outside a loop", stmt)
-        elif isinstance(stmt, ast.Return):
-            self.return_stmt(stmt)
-        elif isinstance(stmt, ast.If):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            stmt.cond = self.condition(stmt.cond)
-            self.scoped(stmt.then)
-            if stmt.else_ is not None:
-                self.scoped(stmt.else_)
-        elif isinstance(stmt, ast.For):
-            self.for_stmt(stmt)
-        elif isinstance(stmt, ast.While):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            stmt.cond = self.condition(stmt.cond)
-            self.loop_body(stmt.body)
-        elif isinstance(stmt, ast.DoWhile):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            self.loop_body(stmt.body)
-            stmt.cond = self.condition(stmt.cond)
-        elif isinstance(stmt, ast.Switch):
-            if stmt.attributes:
-                self.note_unchecked(stmt.attributes)
-            selector = self.expr(stmt.expr)
-            if selector is not BAD and not _is_integer(selector):
-                self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
-            self.breakable.append("switch")
-            for case in stmt.cases:
-                for label in case.labels:
-                    if label is not None:
-                        self.expr(label)
-                self.scope = Scope(self.scope)
-                for inner in case.body:
-                    self.stmt(inner)
-                self.scope = self.scope.parent or self.globals
-            self.breakable.pop()
+        check = _STATEMENT_CHECKS.get(stmt.__class__)
+        if check is not None:  # an empty statement, a discard or a pragma checks nothing
+            check(self, stmt)
+
+    def decl_stmt(self, stmt: ast.DeclStmt) -> None:
+        self.local_decl(stmt.decl)
+
+    def expr_stmt(self, stmt: ast.ExprStmt) -> None:
+        self.expr(stmt.expr)
+
+    def break_stmt(self, stmt: ast.Break) -> None:
+        if not self.breakable:
+            self.error("'break' outside a loop or switch", stmt)
+
+    def continue_stmt(self, stmt: ast.Continue) -> None:
+        if self.loops == 0:
+            self.error("'continue' outside a loop", stmt)
+
+    def if_stmt(self, stmt: ast.If) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        stmt.cond = self.condition(stmt.cond)
+        self.scoped(stmt.then)
+        if stmt.else_ is not None:
+            self.scoped(stmt.else_)
+
+    def while_stmt(self, stmt: ast.While) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        stmt.cond = self.condition(stmt.cond)
+        self.loop_body(stmt.body)
+
+    def do_while(self, stmt: ast.DoWhile) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        self.loop_body(stmt.body)
+        stmt.cond = self.condition(stmt.cond)
+
+    def switch(self, stmt: ast.Switch) -> None:
+        if stmt.attributes:
+            self.note_unchecked(stmt.attributes)
+        selector = self.expr(stmt.expr)
+        if selector is not BAD and not _is_integer(selector):
+            self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
+        self.breakable.append("switch")
+        for case in stmt.cases:
+            for label in case.labels:
+                if label is not None:
+                    self.expr(label)
+            self.scopes.enter()
+            for inner in case.body:
+                self.stmt(inner)
+            self.scopes.leave()
+        self.breakable.pop()
 
     def scoped(self, stmt: ast.Stmt) -> None:
-        self.scope = Scope(self.scope)
+        self.scopes.enter()
         self.stmt(stmt)
-        self.scope = self.scope.parent or self.globals
+        self.scopes.leave()
 
     def loop_body(self, stmt: ast.Stmt) -> None:
         self.loops += 1
@@ -444,7 +461,7 @@ class _Checker:
     def for_stmt(self, stmt: ast.For) -> None:
         if stmt.attributes:
             self.note_unchecked(stmt.attributes)
-        self.scope = Scope(self.scope)
+        self.scopes.enter()
         if isinstance(stmt.init, ast.VarDecl):
             self.local_decl(stmt.init)
         elif stmt.init is not None:
@@ -454,9 +471,7 @@ class _Checker:
         if stmt.step is not None:
             self.expr(stmt.step)
         self.loop_body(stmt.body)
-        loop_scope = self.scope
-        self.scope = self.scope.parent or self.globals
-        self.expired.update(loop_scope.names)
+        self.expired.update(self.scopes.leave())
 
     def local_decl(self, decl: ast.VarDecl) -> None:
         if decl.attributes:
@@ -508,6 +523,8 @@ class _Checker:
     def convert(self, expr: ast.Expr, target: T.Type, where: ast.Node) -> ast.Expr:
         """Type `expr`, check it converts to `target`, and wrap it in a Convert if it changes."""
         source = self.expr(expr)
+        if source is target:  # most of the time (the types helpers keep one of each)
+            return expr
         return self.coerce(expr, source, target, where)
 
     def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
@@ -535,15 +552,25 @@ class _Checker:
     # ------------------------------------------------------------ expressions
 
     def expr(self, expr: ast.Expr) -> T.Type:
-        check = _EXPRESSION_CHECKS.get(expr.__class__)
-        if check is None:
-            raise TypeError(f"unexpected expression {type(expr).__name__}")
-        result = check(self, expr)
+        kind = expr.__class__
+        if kind is ast.Identifier:  # half of all expressions: checked here, without a call
+            symbol = self.scopes.visible.get(expr.name) or self.unresolved(expr)
+            if symbol is None:
+                result = BAD
+            else:
+                self.model.symbols[id(expr)] = symbol
+                if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
+                    self.uses.append(symbol.node)
+                result = symbol.type
+        elif kind is ast.Literal:
+            result = _literal_type(expr)
+        else:
+            check = _EXPRESSION_CHECKS.get(kind)
+            if check is None:
+                raise TypeError(f"unexpected expression {kind.__name__}")
+            result = check(self, expr)
         self.model.types[id(expr)] = result
         return result
-
-    def literal(self, e: ast.Literal) -> T.Type:
-        return _literal_type(e)
 
     def unary(self, e: ast.Unary) -> T.Type:
         operand = self.expr(e.operand)
@@ -605,25 +632,21 @@ class _Checker:
         self.expr(e.operand)
         return e.type
 
-    def identifier(self, e: ast.Identifier) -> T.Type:
-        symbol = self.scope.lookup(e.name)
-        if symbol is None and e.name in self.expired:
-            symbol = self.expired[e.name]
+    def unresolved(self, e: ast.Identifier) -> Symbol | None:
+        """The symbol of a name not in scope: a variable of a for loop that ended (with a
+        warning), else None after reporting it (`expr` checks the names in scope)."""
+        if e.name in self.expired:
             self.warning(f"'{e.name}' is used outside the for loop that declares it "
                          "(legacy HLSL scope)", e)
-        if symbol is None:
-            if e.name in self.model.functions or is_intrinsic(e.name):
-                self.error(f"function '{e.name}' used as a value", e)
-                return BAD
-            candidates = self.scope.visible_names() | set(self.model.functions)
-            close = difflib.get_close_matches(e.name, sorted(candidates), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
-            self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
-            return BAD
-        self.model.symbols[id(e)] = symbol
-        if symbol.kind in _DECLARED_OUTSIDE_FUNCTIONS:
-            self.uses.append(e)
-        return symbol.type
+            return self.expired[e.name]
+        if e.name in self.model.functions or is_intrinsic(e.name):
+            self.error(f"function '{e.name}' used as a value", e)
+            return None
+        candidates = set(self.scopes.visible) | set(self.model.functions)
+        close = difflib.get_close_matches(e.name, sorted(candidates), n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
+        return None
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
         """Textures and samplers are handles, not values: no arithmetic on them."""
@@ -633,6 +656,26 @@ class _Checker:
 
     def binary(self, e: ast.Binary) -> T.Type:
         left, right = self.expr(e.left), self.expr(e.right)
+        key = (e.op, left, right)
+        typed = _BINARY_TYPES.get(key)
+        if typed is None:
+            typed = self.binary_types(e, left, right)
+            if typed is None:
+                return BAD
+            if len(_BINARY_TYPES) < _BINARY_TYPES_KEPT:
+                _BINARY_TYPES[key] = typed
+        operand_type, result = typed
+        if left is not operand_type:
+            e.left = self.coerce(e.left, left, operand_type, e.left)
+        if right is not operand_type:
+            e.right = self.coerce(e.right, right, operand_type, e.right)
+        return result
+
+    def binary_types(self, e: ast.Binary, left: T.Type, right: T.Type
+                     ) -> tuple[T.Type, T.Type] | None:
+        """(the type both operands convert to, the result's type) of `left op right`, or
+        None after reporting why there is none: a function of the three alone (`e` only
+        locates the errors), which `binary` keeps for the next time they meet."""
         self.value_check(left, e.left)
         self.value_check(right, e.right)
         if left is BAD or right is BAD or not T.is_numeric(left) or not T.is_numeric(right):
@@ -640,11 +683,11 @@ class _Checker:
                     left, T.ResourceType | T.SamplerType) and not isinstance(
                     right, T.ResourceType | T.SamplerType):
                 self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
-            return BAD
+            return None
         shape = T.binary_result_shape(left, right)
         if shape is None:
             self.error(f"invalid operands to '{e.op}': '{left}' and '{right}'", e)
-            return BAD
+            return None
         scalar = T.common_scalar(T.scalar_of(left), T.scalar_of(right))
         if e.op in ("&&", "||"):
             scalar = T.BOOL
@@ -654,15 +697,11 @@ class _Checker:
                 _is_integer(left) and _is_integer(right)):
             self.error(f"operator '{e.op}' needs integer operands, not '{left}' and "
                        f"'{right}'", e)
-            return BAD
+            return None
         operand_type = T.make_shape(scalar, shape)
-        if e.op in ("&&", "||"):
-            operand_type = T.make_shape(T.BOOL, shape)
-        e.left = self.coerce(e.left, left, operand_type, e.left)
-        e.right = self.coerce(e.right, right, operand_type, e.right)
         if e.op in ("<", ">", "<=", ">=", "==", "!="):
-            return T.make_shape(T.BOOL, shape)
-        return operand_type
+            return operand_type, T.make_shape(T.BOOL, shape)
+        return operand_type, operand_type
 
     def assignment(self, e: ast.Assign) -> T.Type:
         value: T.Type | None = None
@@ -693,7 +732,7 @@ class _Checker:
         if isinstance(target, ast.Member) and _repeats_component(target, self.model):
             self.error(f"write mask '.{target.name}' names a component twice", target)
         root = target
-        while isinstance(root, ast.Member | ast.Index):
+        while root.__class__ is ast.Member or root.__class__ is ast.Index:  # no subclasses
             root = root.object
         if isinstance(root, ast.Literal):
             self.error("cannot assign to a literal", target)
@@ -703,8 +742,8 @@ class _Checker:
                 self.error("cannot assign to the result of an expression", target)
             return
         symbol = self.model.symbols.get(id(root))
-        if not isinstance(symbol, Symbol):
-            return
+        if symbol.__class__ is not Symbol or symbol.readonly_reason is None:
+            return  # a function, or a variable that may be written (most targets)
         if isinstance(symbol.type, T.ResourceType) and symbol.type.kind.startswith("RW") \
                 and isinstance(target, ast.Index):
             return
@@ -743,7 +782,7 @@ class _Checker:
                 return self.apply_resolution(e, e.name, resolution, e.args, args)
             return self.user_call(e, e.name, overloads, e.args, args)
         if resolution is None:
-            candidates = sorted(set(self.model.functions) | self.scope.visible_names())
+            candidates = sorted(set(self.model.functions) | set(self.scopes.visible))
             close = difflib.get_close_matches(e.name, candidates, n=1)
             hint = f"; did you mean '{close[0]}'?" if close else ""
             self.error(f"call to undeclared function '{e.name}'{hint}", e)
@@ -764,15 +803,19 @@ class _Checker:
             return BAD
         overload = resolution.overload
         self.model.overloads[id(e)] = overload
-        for index, param in enumerate(overload.params):
-            if index >= len(arg_nodes):
-                break
-            if index in overload.out_params:
+        self.pass_arguments(arg_nodes, args, overload.params, overload.out_params)
+        return overload.result
+
+    def pass_arguments(self, arg_nodes: list[ast.Expr], args: list[T.Type],
+                       params: Sequence[T.Type], outs: frozenset[int]) -> None:
+        """Each argument converted to its parameter's type (a Convert where it changes);
+        an `out` argument must be something that can be written."""
+        for index, param in enumerate(params[:len(args)]):
+            if index in outs:
                 self.check_assignable(arg_nodes[index])
-            else:
+            elif args[index] is not param:
                 arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
                                                arg_nodes[index])
-        return overload.result
 
     @staticmethod
     def viable_overloads(overloads: list[FunctionSymbol],
@@ -821,12 +864,7 @@ class _Checker:
         self.model.symbols[id(e)] = function
         if e.__class__ is not ast.MethodCall:  # a method comes with its object's type,
             self.uses.append(e)                # as the walk selection mirrors counts it
-        for index, param in enumerate(function.params[:len(args)]):
-            if index in function.out_params:
-                self.check_assignable(arg_nodes[index])
-            else:
-                arg_nodes[index] = self.coerce(arg_nodes[index], args[index], param,
-                                               arg_nodes[index])
+        self.pass_arguments(arg_nodes, args, function.params, function.out_params)
         return function.result
 
     def construct(self, e: ast.Construct) -> T.Type:
@@ -906,11 +944,13 @@ class _Checker:
         size = base.size if isinstance(base, T.VectorType) else 1
         scalar = T.scalar_of(base)
         name = e.name
-        for letters in _SWIZZLE_SETS:
-            if all(c in letters for c in name):
-                break
+        used = set(name)
+        if used <= _XYZW:
+            letters = "xyzw"
+        elif used <= _RGBA:
+            letters = "rgba"
         else:
-            if all(c in "xyzwrgba" for c in name):
+            if used <= _XYZW | _RGBA:
                 self.error(f"invalid swizzle '.{name}': 'xyzw' and 'rgba' cannot be mixed", e)
             else:
                 self.error(f"invalid swizzle '.{name}' on '{base}'", e)
@@ -918,7 +958,7 @@ class _Checker:
         if len(name) > 4:
             self.error(f"invalid swizzle '.{name}': at most 4 components", e)
             return BAD
-        if any(letters.index(c) >= size for c in name):
+        if max(map(letters.index, name)) >= size:
             self.error(f"invalid swizzle '.{name}': '{base}' has {size} component"
                        f"{'s' if size > 1 else ''}", e)
             return BAD
@@ -1005,13 +1045,22 @@ def _call_name(key: _CallKey) -> str:
 
 # the check of each expression class, as a function of (checker, expression): one dict
 # lookup per expression, the checker's innermost dispatch
+# (identifiers and literals, the commonest, are checked in `_Checker.expr` itself)
 _EXPRESSION_CHECKS: dict[type, Callable[[_Checker, Any], T.Type]] = {
-    ast.Literal: _Checker.literal, ast.Identifier: _Checker.identifier,
     ast.Binary: _Checker.binary, ast.Unary: _Checker.unary, ast.Postfix: _Checker.postfix,
     ast.Assign: _Checker.assignment, ast.Conditional: _Checker.conditional,
     ast.Comma: _Checker.comma, ast.Call: _Checker.call, ast.Construct: _Checker.construct,
     ast.Cast: _Checker.cast, ast.Member: _Checker.member, ast.Index: _Checker.index,
     ast.MethodCall: _Checker.method_call, ast.Convert: _Checker.converted,
+}
+
+# the check of each statement class, as for expressions (none has subclasses)
+_STATEMENT_CHECKS: dict[type, Callable[[_Checker, Any], None]] = {
+    ast.Block: _Checker.block, ast.StructDecl: _Checker.struct, ast.DeclStmt: _Checker.decl_stmt,
+    ast.ExprStmt: _Checker.expr_stmt, ast.Break: _Checker.break_stmt,
+    ast.Continue: _Checker.continue_stmt, ast.Return: _Checker.return_stmt,
+    ast.If: _Checker.if_stmt, ast.For: _Checker.for_stmt, ast.While: _Checker.while_stmt,
+    ast.DoWhile: _Checker.do_while, ast.Switch: _Checker.switch,
 }
 
 def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
@@ -1051,6 +1100,12 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
 # the kinds of variable symbol declared outside any function (locals and parameters are
 # never another declaration's: `model.uses` leaves them out)
 _DECLARED_OUTSIDE_FUNCTIONS = frozenset({"global", "uniform"})
+
+# (operator, left type, right type) -> `_Checker.binary_types` of them, for the operand
+# types met without an error; types are frozen values, so the entry holds for every
+# expression and translation (bounded: the types of a program are few, its operators 19)
+_BINARY_TYPES: dict[tuple[str, T.Type, T.Type], tuple[T.Type, T.Type]] = {}
+_BINARY_TYPES_KEPT = 4096
 
 # arithmetic and shifts on bools compute in int, as HLSL's usual conversions say
 _PROMOTING = frozenset({"+", "-", "*", "/", "%", "<<", ">>"})
@@ -1114,7 +1169,7 @@ def _always_returns(stmt: ast.Stmt | None) -> bool:
     if isinstance(stmt, ast.Return | ast.Discard):
         return True
     if isinstance(stmt, ast.Block):
-        return any(_always_returns(s) for s in stmt.stmts)
+        return any(_always_returns(s) for s in reversed(stmt.stmts))  # most end in one
     if isinstance(stmt, ast.If):
         return _always_returns(stmt.then) and _always_returns(stmt.else_)
     if isinstance(stmt, ast.Switch):
