@@ -12,6 +12,7 @@ from conftest import GRAMMAR_CASES
 from shadergen import parse
 from shadergen.frontend import ast
 from shadergen.util.diagnostics import CompileError
+from shadergen.util.source import Span
 
 _OPERATORS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "<<": operator.lshift,
               ">>": operator.rshift, "&": operator.and_, "|": operator.or_, "^": operator.xor,
@@ -169,3 +170,19 @@ def test_invalid_forms_are_diagnosed(source, message):
     with pytest.raises(CompileError) as error:
         parse(source)
     assert message in error.value.diagnostics[0].message
+
+
+def test_a_span_given_by_position_is_the_span_and_never_a_field():
+    """The span is each node class's last parameter, which the builder passes by position:
+    a span in a field's place (a node built with a field left out) would show here."""
+    assert ast.Identifier("x").span is None
+    span = Span(None, 0, 1)
+    node = ast.Declarator("x", [], [], None, None, None, span)
+    assert node.span is span and node.sampler_state is None
+    for path in sorted(GRAMMAR_CASES.glob("*.hlsl")):
+        for node in ast.walk(parse(path)):
+            assert isinstance(node.span, Span), (path.name, node)
+            for name in node._child_fields:
+                value = getattr(node, name)
+                items = value if isinstance(value, list) else [value]
+                assert not any(isinstance(item, Span) for item in items), (path.name, node, name)

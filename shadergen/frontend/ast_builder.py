@@ -122,13 +122,13 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ translation unit
 
     def start(self, children):
-        return ast.TranslationUnit(_flatten(children), span=self._span(children))
+        return ast.TranslationUnit(_flatten(children), self._span(children))
 
     def empty_decl(self, children):
         return None
 
     def pragma(self, children):
-        return ast.Pragma(str(children[0]), span=self._span(children))
+        return ast.Pragma(str(children[0]), self._span(children))
 
     # ------------------------------------------------------------ surface blocks
 
@@ -176,7 +176,7 @@ class AstBuilder(Transformer):
             struct_name, name_span = f"__anonymous_{declarators[0].name}", span
         else:
             struct_name, name_span = str(name), _token_span(name)
-        struct = ast.StructDecl(struct_name, fields, methods, span=span)
+        struct = ast.StructDecl(struct_name, fields, methods, span)
         if declarators is None:
             return struct
         return [struct, ast.VarDecl([], ast.TypeSpec(struct_name, span=name_span),
@@ -193,7 +193,7 @@ class AstBuilder(Transformer):
             struct_name, names = names[0].name, names[1:]
         else:
             struct_name = str(name) if name is not None else f"__anonymous_{names[0].name}"
-        decls: list[ast.Node] = [ast.StructDecl(struct_name, fields, methods, span=span)]
+        decls: list[ast.Node] = [ast.StructDecl(struct_name, fields, methods, span)]
         if names:
             decls.append(ast.TypedefDecl([], ast.TypeSpec(struct_name, span=span), names,
                                          span=span))
@@ -226,7 +226,7 @@ class AstBuilder(Transformer):
         # declarator, as `_span` finds them.
         first = attributes[0] if attributes else type_spec
         return ast.VarDecl(modifiers, type_spec, declarators, attributes,
-                           span=Span(AstBuilder.source_map, first.span.start,
+                           Span(AstBuilder.source_map, first.span.start,
                                      declarators[-1].span.end))
 
     global_decl = member_decl = _var_decl
@@ -236,8 +236,8 @@ class AstBuilder(Transformer):
         if isinstance(body, _Method):
             name, params, qualifiers, block = body.parts
             return ast.FunctionDecl(attributes, modifiers, type_spec, str(name), params,
-                                    qualifiers, block, span=self._span(children))
-        return ast.VarDecl(modifiers, type_spec, body, attributes, span=self._span(children))
+                                    qualifiers, block, self._span(children))
+        return ast.VarDecl(modifiers, type_spec, body, attributes, self._span(children))
 
     # Rules that pass their children on as they are, or one of them: C callables, so the
     # parser makes no Python call for them.
@@ -249,7 +249,7 @@ class AstBuilder(Transformer):
 
     def built_local_declaration(self, children):
         decl = children[0]
-        return ast.DeclStmt(decl, span=decl.span)
+        return ast.DeclStmt(decl, decl.span)
 
     def built_initialized_local(self, children):
         """`T name = value, more...;` after the lexer's `T name =` (`declaration_head`)."""
@@ -257,18 +257,18 @@ class AstBuilder(Transformer):
         if init.span is not None:
             end = init.span.end
         declarators = [ast.Declarator(name, [], [], None, init, None,
-                                      span=Span(AstBuilder.source_map, start, end)), *more]
+                                      Span(AstBuilder.source_map, start, end)), *more]
         decl = ast.VarDecl([], type_spec, declarators, [],
-                           span=Span(AstBuilder.source_map, type_spec.span.start,
+                           Span(AstBuilder.source_map, type_spec.span.start,
                                      declarators[-1].span.end))
-        return ast.DeclStmt(decl, span=decl.span)
+        return ast.DeclStmt(decl, decl.span)
 
     def method_body(self, children):
         return _Method(children)
 
     def local_decl(self, children):
         decl = self._var_decl(children)
-        return ast.DeclStmt(decl, span=decl.span)
+        return ast.DeclStmt(decl, decl.span)
 
     declarator_list = staticmethod(list)
 
@@ -278,7 +278,7 @@ class AstBuilder(Transformer):
         if len(children) == 4:  # `x`, `x = 1`, `x < ... >`: no sizes, no `: ...`
             state = children[1]
             return ast.Declarator(name.value, [], [], children[2], children[3],
-                                  state.entries if state is not None else None, span=span)
+                                  state.entries if state is not None else None, span)
         middle = children[1:-2]
         state = None
         for index, item in enumerate(middle):
@@ -288,7 +288,7 @@ class AstBuilder(Transformer):
                 break
         dims, qualifiers = _dims_and_qualifiers(middle)
         return ast.Declarator(name.value, dims, qualifiers, children[-2], children[-1],
-                              state, span=span)
+                              state, span)
 
     def sampler_state(self, children):
         return _SamplerState([c for c in children if isinstance(c, ast.SamplerStateEntry)])
@@ -302,16 +302,16 @@ class AstBuilder(Transformer):
 
     def semantic(self, children):
         token = children[0]
-        return ast.Semantic(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+        return ast.Semantic(token.value, Span(AstBuilder.source_map, token.start_pos,
                                                    token.end_pos))
 
     def register(self, children):
-        return ast.Register([t.value for t in children], span=_token_bounds(children))
+        return ast.Register([t.value for t in children], _token_bounds(children))
 
     def packoffset(self, children):
         register, component = children
         return ast.PackOffset(str(register), str(component) if component else None,
-                              span=self._span(children))
+                              self._span(children))
 
     annotations = staticmethod(list)
 
@@ -323,7 +323,7 @@ class AstBuilder(Transformer):
 
     def init_list(self, children):
         items = [] if _is_empty(children) else children
-        return ast.InitList(items, span=self._span(children))
+        return ast.InitList(items, self._span(children))
 
     def modifier(self, children):
         return str(children[0])
@@ -333,7 +333,7 @@ class AstBuilder(Transformer):
     def type_spec(self, children):
         if len(children) == 1:
             token = children[0]
-            return ast.TypeSpec(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+            return ast.TypeSpec(token.value, [], [], Span(AstBuilder.source_map, token.start_pos,
                                                        token.end_pos))
         name, *args = children
         modifiers = [a[0] for a in args]
@@ -361,7 +361,7 @@ class AstBuilder(Transformer):
             index += 1
         return_type, name, params, *qualifiers, body = children[index:]
         return ast.FunctionDecl(attributes, modifiers, return_type, str(name), params,
-                                qualifiers, body, span=self._span(children))
+                                qualifiers, body, self._span(children))
 
     def param_list(self, children):
         return [] if _is_empty(children) else children
@@ -380,15 +380,15 @@ class AstBuilder(Transformer):
             index += 1
         dims, qualifiers = _dims_and_qualifiers(rest[index + 2:-1])
         return ast.Param(rest[:index], rest[index], str(rest[index + 1]), dims,
-                         qualifiers, rest[-1], attributes, span=self._span(children))
+                         qualifiers, rest[-1], attributes, self._span(children))
 
     def attribute(self, children):
         name, args = _strip(children)
-        return ast.Attribute(str(name), args, span=self._span(children))
+        return ast.Attribute(str(name), args, self._span(children))
 
     def scoped_attribute(self, children):
         scope, name, args = _strip(children)
-        return ast.Attribute(f"{scope}::{name}", args, span=self._span(children))
+        return ast.Attribute(f"{scope}::{name}", args, self._span(children))
 
     def attribute_args(self, children):
         return [] if _is_empty(children) else children
@@ -399,13 +399,13 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ statements
 
     def block(self, children):
-        stmts = [ast.DeclStmt(s, span=s.span) if isinstance(s, ast.VarDecl) else s
+        stmts = [ast.DeclStmt(s, s.span) if isinstance(s, ast.VarDecl) else s
                  for s in _flatten(_strip(children))]
-        return ast.Block(stmts, span=_token_bounds(children))
+        return ast.Block(stmts, _token_bounds(children))
 
     def expr_stmt(self, children):
         expr = children[0]
-        return ast.ExprStmt(expr, span=expr.span)
+        return ast.ExprStmt(expr, expr.span)
 
     def empty_stmt(self, children):
         return ast.EmptyStmt(span=self._span(children))
@@ -418,11 +418,11 @@ class AstBuilder(Transformer):
 
     def if_stmt(self, children):
         attributes, (cond, then, *rest) = self._split_attributes(_strip(children))
-        return ast.If(attributes, cond, then, rest[0] if rest else None, span=self._span(children))
+        return ast.If(attributes, cond, then, rest[0] if rest else None, self._span(children))
 
     def for_stmt(self, children):
         attributes, (init, cond, step, body) = self._split_attributes(_strip(children))
-        return ast.For(attributes, init, cond, step, body, span=self._span(children))
+        return ast.For(attributes, init, cond, step, body, self._span(children))
 
     def for_init(self, children):
         if all(c is None for c in children):
@@ -433,21 +433,21 @@ class AstBuilder(Transformer):
 
     def while_stmt(self, children):
         attributes, (cond, body) = self._split_attributes(_strip(children))
-        return ast.While(attributes, cond, body, span=self._span(children))
+        return ast.While(attributes, cond, body, self._span(children))
 
     def do_stmt(self, children):
         attributes, (body, cond) = self._split_attributes(_strip(children))
-        return ast.DoWhile(attributes, body, cond, span=self._span(children))
+        return ast.DoWhile(attributes, body, cond, self._span(children))
 
     def switch_stmt(self, children):
         attributes, (expr, *cases) = self._split_attributes(_strip(children))
-        return ast.Switch(attributes, expr, cases, span=self._span(children))
+        return ast.Switch(attributes, expr, cases, self._span(children))
 
     def switch_case(self, children):
         labels = [c.label for c in children if isinstance(c, _Label)]
         body = [c for c in children if not isinstance(c, _Label)]
         start = children[0].start
-        return ast.Case(labels, body, span=Span(AstBuilder.source_map, start,
+        return ast.Case(labels, body, Span(AstBuilder.source_map, start,
                                                 _edge_offset(body, last=True) or children[0].end))
 
     def case_label(self, children):
@@ -463,7 +463,7 @@ class AstBuilder(Transformer):
         return ast.Continue(span=self._span(children))
 
     def return_stmt(self, children):
-        return ast.Return(children[1], span=_token_bounds(children))
+        return ast.Return(children[1], _token_bounds(children))
 
     def discard_stmt(self, children):
         return ast.Discard(span=self._span(children))
@@ -471,7 +471,7 @@ class AstBuilder(Transformer):
     # ------------------------------------------------------------ expressions
 
     def comma(self, children):
-        return ast.Comma(children, span=self._span(children))
+        return ast.Comma(children, self._span(children))
 
     def ternary_op(self, children):
         return _Ternary(children[0])
@@ -500,58 +500,58 @@ class AstBuilder(Transformer):
 
     def prefix(self, children):
         op, operand = children
-        return ast.Unary(str(op), operand, span=self._span(children))
+        return ast.Unary(str(op), operand, self._span(children))
 
     def cast(self, children):
         dims, _ = _dims_and_qualifiers(children[1:-1])
-        return ast.Cast(children[0], dims, children[-1], span=self._span(children))
+        return ast.Cast(children[0], dims, children[-1], self._span(children))
 
     def member(self, children):
         obj, name = children
         span = Span(AstBuilder.source_map, obj.span.start, name.end_pos) if obj.span else None
-        return ast.Member(obj, name.value, span=span)
+        return ast.Member(obj, name.value, span)
 
     def method_call(self, children):
         obj, name, args = children
-        return ast.MethodCall(obj, str(name), args, span=self._span(children))
+        return ast.MethodCall(obj, str(name), args, self._span(children))
 
     def index(self, children):
         obj, index = children
         if obj.span is None or index.span is None:
             return ast.Index(obj, index, span=self._span(children))
-        return ast.Index(obj, index, span=Span(AstBuilder.source_map, obj.span.start,
+        return ast.Index(obj, index, Span(AstBuilder.source_map, obj.span.start,
                                                index.span.end))
 
     def postfix_op(self, children):
         operand, op = children
-        return ast.Postfix(str(op), operand, span=self._span(children))
+        return ast.Postfix(str(op), operand, self._span(children))
 
     def call(self, children):
         name, args = children
-        return ast.Call(name.value, args, span=Span(AstBuilder.source_map, name.start_pos,
+        return ast.Call(name.value, args, Span(AstBuilder.source_map, name.start_pos,
                                                     _last_end(children)))
 
     def scoped_call(self, children):
         """`Struct::method(args)`: a static member function, named with its struct."""
         owner, name, args = children
-        return ast.Call(f"{owner}::{name}", args, span=self._span(children))
+        return ast.Call(f"{owner}::{name}", args, self._span(children))
 
     def construct(self, children):
         type_spec, args = children
-        return ast.Construct(type_spec, args, span=self._span(children))
+        return ast.Construct(type_spec, args, self._span(children))
 
     def args(self, children):
         return [] if _is_empty(children) else children
 
     def name(self, children):
         token = children[0]
-        return ast.Identifier(token.value, span=Span(AstBuilder.source_map, token.start_pos,
+        return ast.Identifier(token.value, Span(AstBuilder.source_map, token.start_pos,
                                                      token.end_pos))
 
     def _literal(kind: str):  # noqa: N805 - a factory used at class-creation time
         def build(self, children):
             token = children[0]
-            return ast.Literal(kind, token.value, span=Span(AstBuilder.source_map,
+            return ast.Literal(kind, token.value, Span(AstBuilder.source_map,
                                                             token.start_pos, token.end_pos))
         return build
 
@@ -561,7 +561,7 @@ class AstBuilder(Transformer):
         if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
             digits = text[2:].rstrip("uUlL")
             text = hex(int(digits, 2)) + text[2 + len(digits):]
-        return ast.Literal("int", text, span=Span(AstBuilder.source_map, token.start_pos,
+        return ast.Literal("int", text, Span(AstBuilder.source_map, token.start_pos,
                                                   token.end_pos))
 
     float_literal = _literal("float")
@@ -571,20 +571,20 @@ class AstBuilder(Transformer):
         """Adjacent string literals are one string, as in C: `"a" "b"` is `"ab"`."""
         if len(children) == 1:
             token = children[0]
-            return ast.Literal("string", str(token), span=_token_span(token))
+            return ast.Literal("string", str(token), _token_span(token))
         text = '"' + "".join(str(token)[1:-1] for token in children) + '"'
-        return ast.Literal("string", text, span=self._span(children))
+        return ast.Literal("string", text, self._span(children))
 
 
 # The nodes of the member chains `a.b.c` the hand-written lexer builds itself (`lexer.py`),
 # as the reductions of `name` and `member` would build them.
 
 def name_node(name: str, start: int, end: int) -> ast.Identifier:
-    return ast.Identifier(name, span=Span(AstBuilder.source_map, start, end))
+    return ast.Identifier(name, Span(AstBuilder.source_map, start, end))
 
 
 def member_node(obj: ast.Expr, name: str, end: int) -> ast.Member:
-    return ast.Member(obj, name, span=Span(AstBuilder.source_map, obj.span.start, end))
+    return ast.Member(obj, name, Span(AstBuilder.source_map, obj.span.start, end))
 
 
 def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
@@ -596,8 +596,8 @@ def declaration_node(type_name: str, type_start: int, type_end: int, name: str,
     type_spec, qualifiers, end = _typed_name(type_name, type_start, type_end, name_end,
                                              semantic, semantic_start, semantic_end)
     declarator = ast.Declarator(name, [], qualifiers, None, None, None,
-                                span=Span(source_map, name_start, end))
-    return ast.VarDecl([], type_spec, [declarator], [], span=Span(source_map, type_start, end))
+                                Span(source_map, name_start, end))
+    return ast.VarDecl([], type_spec, [declarator], [], Span(source_map, type_start, end))
 
 
 def parameter_node(type_name: str, type_start: int, type_end: int, name: str,
@@ -608,7 +608,7 @@ def parameter_node(type_name: str, type_start: int, type_end: int, name: str,
     type_spec, qualifiers, end = _typed_name(type_name, type_start, type_end, name_end,
                                              semantic, semantic_start, semantic_end)
     return ast.Param([], type_spec, name, [], qualifiers, None, [],
-                     span=Span(AstBuilder.source_map, type_start, end))
+                     Span(AstBuilder.source_map, type_start, end))
 
 
 def _typed_name(type_name: str, type_start: int, type_end: int, name_end: int,
@@ -617,10 +617,10 @@ def _typed_name(type_name: str, type_start: int, type_end: int, name_end: int,
     """A lexer-built declaration's or parameter's type node, its qualifiers (the semantic,
     if any) and where it ends."""
     source_map = AstBuilder.source_map
-    type_spec = ast.TypeSpec(type_name, span=Span(source_map, type_start, type_end))
+    type_spec = ast.TypeSpec(type_name, [], [], Span(source_map, type_start, type_end))
     if semantic is None:
         return type_spec, [], name_end
-    return type_spec, [ast.Semantic(semantic, span=Span(source_map, semantic_start,
+    return type_spec, [ast.Semantic(semantic, Span(source_map, semantic_start,
                                                          semantic_end))], semantic_end
 
 
@@ -628,7 +628,7 @@ def declaration_head(type_name: str, type_start: int, type_end: int, name: str,
                      name_start: int, name_end: int) -> tuple:
     """`type_name name =`: the type's node, the name and where it is, on their way into
     `built_initialized_local` (the lexer builds it)."""
-    return (ast.TypeSpec(type_name, span=Span(AstBuilder.source_map, type_start, type_end)),
+    return (ast.TypeSpec(type_name, [], [], Span(AstBuilder.source_map, type_start, type_end)),
             name, name_start, name_end)
 
 
@@ -668,13 +668,13 @@ def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
         span = Span(span.source_map or other.source_map, min(span.start, other.start),
                     max(span.end, other.end))
     if isinstance(op, _Ternary):
-        return ast.Conditional(left, op.then, right, span=span)
+        return ast.Conditional(left, op.then, right, span)
     if op.type in ("ASSIGN_OP", "EQUAL"):
         if not _is_unary_level(left):
             raise CompileError(Diagnostic.error(
                 f"expression is not assignable (use parentheses?) before '{op.value}'", left.span))
-        return ast.Assign(op.value, left, right, span=span)
-    return ast.Binary(op.value, left, right, span=span)
+        return ast.Assign(op.value, left, right, span)
+    return ast.Binary(op.value, left, right, span)
 
 
 _NOT_UNARY = (ast.Binary, ast.Conditional, ast.Assign, ast.Comma)
