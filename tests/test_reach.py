@@ -75,6 +75,56 @@ float4 other() : SV_Target { return 0; }
     assert _kept(blank_unreached(source, ["other"], hulls=False)) == {"other"}
 
 
+def test_the_walk_follows_definitions_only_through_cycles_chains_and_file_scope():
+    # the walk steps from definition to definition (the edges kept per text): a chain and
+    # a cycle are followed to the end, a root or name defined nowhere leads nowhere, a
+    # local or member named like a function keeps it (names are not scoped), and each
+    # root set gets its own walk over the same kept scan
+    source = """\
+float viaFileScope(float x) { return x; }
+technique11 T { pass P { SetPixelShader(CompileShader(ps_5_0, viaFileScope(0))); } }
+float c(float x) { return a(x); }
+float b(float x) { return c(x) + missing(x); }
+float a(float x) { return x > 0 ? b(x - 1) : x; }
+float lone(float x) { float a = x; return a; }
+float shadow(float x) { float lone = x; return lone; }
+float tail(float x) { return x; }
+float head(float x) { return tail(x); }
+"""
+    assert _kept(blank_unreached(source, ["a"])) == {"viaFileScope", "a", "b", "c"}
+    assert _kept(blank_unreached(source, ["nowhere"])) == {"viaFileScope"}
+    assert _kept(blank_unreached(source, ["shadow"])) == {"viaFileScope", "shadow", "lone",
+                                                         "a", "b", "c"}
+    assert _kept(blank_unreached(source, ["head", "nowhere"])) == {"viaFileScope", "head",
+                                                                  "tail"}
+    assert _kept(blank_unreached(source, ["tail"])) == {"viaFileScope", "tail"}
+
+
+def test_a_body_read_late_gives_the_names_it_would_have_given_at_once():
+    # a function body's names are read when a walk first reaches it, from the kept scan:
+    # code between comments and strings, a string's words, after a `#pragma` line; the
+    # same names whichever entry reaches the body first
+    source = """\
+float viaString() { return 1; }
+float viaCode() { return 2; }
+float afterPragma() { return 3; }
+struct Holder { float h; };
+float outer() {
+    /* viaNothing { */ float a = viaCode(); // viaNothing()
+    string s = "viaString";
+#pragma once
+    Holder held = (Holder)0; return afterPragma() + a + 1.5e3f;
+}
+float viaNothing() { return 4; }
+float other() { return outer(); }
+"""
+    both = {"viaString", "viaCode", "afterPragma", "outer"}
+    for roots in (["outer"], ["other"], ["outer"]):  # the scan kept between calls
+        text = blank_unreached(source, roots)
+        assert _kept(text) == both | set(roots)
+        assert "struct Holder" in text and "viaNothing() {" not in text
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source
