@@ -5,17 +5,21 @@ drops them before parsing).
 preprocessor lines are code) and keeps each comment with its first and last line and
 whether code shares those lines.  `leading(location)` is the run of comments on lines of
 their own directly above a node (up to a blank or code line); `trailing(location)` the
-comment after the code at the end of a node's line.  Text is made safe to print
+comment after the code at the end of a node's line.  `anchored_ranges(source_map)` is
+where in a preprocessed text a node may start that has either (a printer tests a node's
+offset there instead of resolving its location).  Text is made safe to print
 anywhere: non-ASCII characters become `?` and a trailing backslash (a line
 continuation) is dropped; a block comment keeps its lines.
 """
 
 from __future__ import annotations
 
+import bisect
 import re
+import sys
 from dataclasses import dataclass, field
 
-from shadergen.util.source import Location, SourceFile
+from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
 _SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
@@ -36,6 +40,8 @@ class FileComments:
 
     own: dict[int, Comment] = field(default_factory=dict)
     trailing: dict[int, Comment] = field(default_factory=dict)
+    # the lines a node starting on has a comment (one above it, or after its code): sorted
+    anchors: list[int] = field(default_factory=list)
 
 
 _CACHE: TextCache[FileComments] = TextCache(1 << 21)  # characters of the texts scanned
@@ -71,6 +77,7 @@ def _scan(text: str) -> FileComments:
             result.own[comment.last] = comment
         elif not alone_before and comment.first == comment.last:
             result.trailing[comment.first] = comment
+    result.anchors = sorted({last + 1 for last in result.own} | result.trailing.keys())
     return result
 
 
@@ -99,3 +106,40 @@ def trailing(location: Location | None) -> Comment | None:
     if location is None or location.macro is not None:
         return None
     return comments_of(location.file).trailing.get(location.line)
+
+
+def anchored_ranges(source_map: SourceMap) -> tuple[list[int], list[int]]:
+    """(starts, ends): the sorted, disjoint ranges [start, end) of preprocessed-text
+    offsets that resolve to a line of `anchors` outside a macro's expansion.  A node that
+    starts anywhere else has no comment to print; the map has a few segments (whole runs
+    of lines), so this is cheaper than resolving the location of every node printed."""
+    starts: list[int] = []
+    ends: list[int] = []
+    segments = source_map.segments
+    bounds = [segment.start for segment in segments[1:]] + [sys.maxsize]
+    for index, (segment, bound) in enumerate(zip(segments, bounds, strict=True)):
+        low = segment.start if index else 0  # an offset before the first segment: in it
+        anchors = comments_of(segment.file).anchors
+        if segment.__class__ is not LineRun:
+            if segment.macro is None and _holds(anchors, segment.line):
+                starts.append(low)
+                ends.append(bound)
+            continue
+        lines = segment.line_starts  # type: ignore[union-attr]
+        first, last = segment.first, segment.last  # type: ignore[union-attr]
+        base = segment.start - lines[first]
+        for at in range(bisect.bisect_left(anchors, first + 1), len(anchors)):
+            line = anchors[at] - 1  # 0-based, as the run counts
+            if line > last:
+                break
+            begin = low if line == first else base + lines[line]
+            end = bound if line == last else min(base + lines[line + 1], bound)
+            if begin < end:
+                starts.append(begin)
+                ends.append(end)
+    return starts, ends
+
+
+def _holds(anchors: list[int], line: int) -> bool:
+    at = bisect.bisect_left(anchors, line)
+    return at < len(anchors) and anchors[at] == line

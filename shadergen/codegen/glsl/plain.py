@@ -18,6 +18,7 @@ Anything else is a `GlslError` naming the construct, located at its node.
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -38,11 +39,16 @@ from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_alias
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
-from shadergen.frontend.comments import Comment, FileComments, comments_of, leading, trailing
+from shadergen.frontend.comments import (
+    Comment,
+    anchored_ranges,
+    leading,
+    trailing,
+)
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
-from shadergen.util.source import Location, SourceFile
+from shadergen.util.source import Location, SourceMap, Span
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
@@ -218,7 +224,8 @@ class PlainGlslPrinter(MemberFunctions):
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
-        self._file_comments: dict[int, tuple[SourceFile, FileComments]] = {}  # by id(file)
+        # id(source map) -> (the map, its `anchored_ranges`)
+        self._anchors: dict[int, tuple[SourceMap, tuple[list[int], list[int]]]] = {}
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -290,12 +297,10 @@ class PlainGlslPrinter(MemberFunctions):
         line (after the printed line for a one-line node, above it otherwise).  Each
         comment is printed once, by the outermost node that has it."""
         span = node.span
-        begin = span.begin if span is not None and self.keep_comments else None
-        if begin is None or begin.macro is not None:
-            return produce()
-        found = self._comments_of(begin.file)
-        if begin.line - 1 not in found.own and begin.line not in found.trailing:
+        if span is None or not self.keep_comments or not self._anchored(span):
             return produce()  # no comment directly above it, none after its first line
+        begin = span.begin
+        assert begin is not None  # an anchored span has a map
         pad = self.indent * depth
         head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
                 for text in comment.lines]
@@ -308,13 +313,19 @@ class PlainGlslPrinter(MemberFunctions):
             lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
         return head + lines
 
-    def _comments_of(self, file: SourceFile) -> FileComments:
-        """`comments_of(file)`, kept per printer by the file's identity (every statement
-        asks; the shared cache's lookup also reorders it)."""
-        known = self._file_comments.get(id(file))
-        if known is None or known[0] is not file:
-            known = self._file_comments[id(file)] = (file, comments_of(file))
-        return known[1]
+    def _anchored(self, span: Span) -> bool:
+        """Whether `span` starts where a comment may belong to it (`anchored_ranges`, kept
+        per printer by the map's identity): most nodes have none, and this spares them
+        resolving their location."""
+        source_map = span.source_map
+        if source_map is None:
+            return False
+        known = self._anchors.get(id(source_map))
+        if known is None or known[0] is not source_map:
+            known = self._anchors[id(source_map)] = (source_map, anchored_ranges(source_map))
+        starts, ends = known[1]
+        at = bisect.bisect_right(starts, span.start) - 1
+        return at >= 0 and span.start < ends[at]
 
     def _claim(self, where: Location, comment: Comment) -> bool:
         key = (where.file.path, comment.first)
