@@ -1,12 +1,10 @@
-"""`anchored_ranges`: the offsets of a preprocessed text whose line has a comment above it
+"""`Anchors`: the offsets of a preprocessed text whose line has a comment above it
 or after its code are exactly those the printer's fast test finds (checked offset by offset
 against resolving each location, across includes, macro expansions and `#line`)."""
 
 from __future__ import annotations
 
-import bisect
-
-from shadergen.frontend.comments import anchored_ranges, comments_of
+from shadergen.frontend.comments import Anchors, comments_of
 from shadergen.frontend.preprocessor import preprocess
 from shadergen.util.source import SourceFile
 
@@ -44,24 +42,22 @@ def _expected(location) -> bool:
     return location.line - 1 in found.own or location.line in found.trailing
 
 
-def test_anchored_ranges_match_resolved_locations(tmp_path):
+def test_anchors_match_resolved_locations(tmp_path):
     (tmp_path / "inc.hlsl").write_text(INCLUDED)
     main = tmp_path / "main.hlsl"
     main.write_text(MAIN)
     pp = preprocess(SourceFile(str(main), MAIN), [tmp_path])
-    starts, ends = anchored_ranges(pp.source_map)
-    assert starts == sorted(starts) and all(s < e for s, e in zip(starts, ends, strict=True))
-    assert all(e <= s for e, s in zip(ends, starts[1:], strict=False))  # disjoint
+    anchors = Anchors(pp.source_map)
     hits = 0
     for offset in range(len(pp.text) + 2):  # past the end: the last segment still resolves
-        at = bisect.bisect_right(starts, offset) - 1
-        anchored = at >= 0 and offset < ends[at]
+        anchored = offset in anchors
         assert anchored == _expected(pp.source_map.resolve(offset)), (offset, pp.text[offset:])
         hits += anchored
     assert hits > 0  # the sample has anchored lines in both files
 
 
-def test_no_comments_no_ranges():
+def test_no_comments_no_anchors():
     text = "float4 main() : SV_Target { return 1.0; }\n"
     pp = preprocess(SourceFile("plain.hlsl", text))
-    assert anchored_ranges(pp.source_map) == ([], [])
+    anchors = Anchors(pp.source_map)
+    assert not any(offset in anchors for offset in range(len(text) + 1))

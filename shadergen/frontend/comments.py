@@ -5,7 +5,7 @@ drops them before parsing).
 preprocessor lines are code) and keeps each comment with its first and last line and
 whether code shares those lines.  `leading(location)` is the run of comments on lines of
 their own directly above a node (up to a blank or code line); `trailing(location)` the
-comment after the code at the end of a node's line.  `anchored_ranges(source_map)` is
+comment after the code at the end of a node's line.  `Anchors(source_map)` holds
 where in a preprocessed text a node may start that has either (a printer tests a node's
 offset there instead of resolving its location).  Text is made safe to print
 anywhere: non-ASCII characters become `?` and a trailing backslash (a line
@@ -108,23 +108,51 @@ def trailing(location: Location | None) -> Comment | None:
     return comments_of(location.file).trailing.get(location.line)
 
 
-def anchored_ranges(source_map: SourceMap) -> tuple[list[int], list[int]]:
-    """(starts, ends): the sorted, disjoint ranges [start, end) of preprocessed-text
-    offsets that resolve to a line of `anchors` outside a macro's expansion.  A node that
-    starts anywhere else has no comment to print; the map has a few segments (whole runs
-    of lines), so this is cheaper than resolving the location of every node printed."""
-    starts: list[int] = []
-    ends: list[int] = []
-    segments = source_map.segments
-    bounds = [segment.start for segment in segments[1:]] + [sys.maxsize]
-    for index, (segment, bound) in enumerate(zip(segments, bounds, strict=True)):
-        low = segment.start if index else 0  # an offset before the first segment: in it
-        anchors = comments_of(segment.file).anchors
-        if segment.__class__ is not LineRun:
+class Anchors:
+    """The offsets of a preprocessed text that resolve to a line of `anchors` (a comment
+    above it or after its code) outside a macro's expansion: a node that starts anywhere
+    else has no comment to print.  `offset in anchors` finds the offset's segment of the
+    map and tests the ranges of its anchored lines, worked out the first time a node
+    starts in that segment: cheaper than resolving the location of every node printed,
+    and nothing is worked out for the segments (a big include's) no printed node is in."""
+
+    def __init__(self, source_map: SourceMap) -> None:
+        self._segments = source_map.segments
+        self._starts = [segment.start for segment in self._segments]
+        self._ranges: dict[int, tuple[list[int], list[int]]] = {}  # by segment index
+        self._files: dict[int, list[int]] = {}  # id(file) -> its anchors
+
+    def __contains__(self, offset: int) -> bool:
+        index = bisect.bisect_right(self._starts, offset) - 1
+        if index < 0:
+            index = 0  # an offset before the first segment resolves in it
+        ranges = self._ranges.get(index)
+        if ranges is None:
+            ranges = self._ranges[index] = self._segment_ranges(index)
+        starts, ends = ranges
+        at = bisect.bisect_right(starts, offset) - 1
+        return at >= 0 and offset < ends[at]
+
+    def _anchors(self, file: SourceFile) -> list[int]:
+        found = self._files.get(id(file))
+        if found is None:
+            found = self._files[id(file)] = comments_of(file).anchors
+        return found
+
+    def _segment_ranges(self, index: int) -> tuple[list[int], list[int]]:
+        """(starts, ends): the sorted ranges [start, end) of segment `index`'s offsets
+        that resolve to an anchored line."""
+        segments = self._segments
+        segment = segments[index]
+        low = segment.start if index else 0
+        bound = segments[index + 1].start if index + 1 < len(segments) else sys.maxsize
+        anchors = self._anchors(segment.file)
+        if segment.__class__ is not LineRun:  # one line, or one macro's expansion
             if segment.macro is None and _holds(anchors, segment.line):
-                starts.append(low)
-                ends.append(bound)
-            continue
+                return [low], [bound]
+            return [], []
+        starts: list[int] = []
+        ends: list[int] = []
         lines = segment.line_starts  # type: ignore[union-attr]
         first, last = segment.first, segment.last  # type: ignore[union-attr]
         base = segment.start - lines[first]
@@ -137,7 +165,7 @@ def anchored_ranges(source_map: SourceMap) -> tuple[list[int], list[int]]:
             if begin < end:
                 starts.append(begin)
                 ends.append(end)
-    return starts, ends
+        return starts, ends
 
 
 def _holds(anchors: list[int], line: int) -> bool:

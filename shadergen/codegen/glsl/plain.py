@@ -18,7 +18,6 @@ Anything else is a `GlslError` naming the construct, located at its node.
 
 from __future__ import annotations
 
-import bisect
 import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -40,8 +39,8 @@ from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
 from shadergen.frontend.comments import (
+    Anchors,
     Comment,
-    anchored_ranges,
     leading,
     trailing,
 )
@@ -224,8 +223,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
-        # id(source map) -> (the map, its `anchored_ranges`)
-        self._anchors: dict[int, tuple[SourceMap, tuple[list[int], list[int]]]] = {}
+        self._anchors: dict[int, tuple[SourceMap, Anchors]] = {}  # by id(source map)
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -314,18 +312,16 @@ class PlainGlslPrinter(MemberFunctions):
         return head + lines
 
     def _anchored(self, span: Span) -> bool:
-        """Whether `span` starts where a comment may belong to it (`anchored_ranges`, kept
-        per printer by the map's identity): most nodes have none, and this spares them
+        """Whether `span` starts where a comment may belong to it (`Anchors`, kept per
+        printer by the map's identity): most nodes have none, and this spares them
         resolving their location."""
         source_map = span.source_map
         if source_map is None:
             return False
         known = self._anchors.get(id(source_map))
         if known is None or known[0] is not source_map:
-            known = self._anchors[id(source_map)] = (source_map, anchored_ranges(source_map))
-        starts, ends = known[1]
-        at = bisect.bisect_right(starts, span.start) - 1
-        return at >= 0 and span.start < ends[at]
+            known = self._anchors[id(source_map)] = (source_map, Anchors(source_map))
+        return span.start in known[1]
 
     def _claim(self, where: Location, comment: Comment) -> bool:
         key = (where.file.path, comment.first)
