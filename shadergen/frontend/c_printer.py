@@ -46,11 +46,18 @@ def level(expr: ast.Expr) -> int:
 class CPrinter:
     """Prints declarations, statements and expressions in C's shape; hooks for each language.
 
-    Each expression node type is printed by one method, named in `EXPR_RULES`: a
-    subclass's table adds to and replaces its bases' (`__init_subclass__` merges them), and
-    a rule falls back to the one it refines by calling it by name.  Every subexpression is
-    then one table lookup away from its rule, however many layers the printer has."""
+    Each expression node type is printed by one method, named in `EXPR_RULES`, and each
+    statement type by one named in `STMT_RULES`: a subclass's table adds to and replaces
+    its bases' (`__init_subclass__` merges them), and a rule falls back to the one it
+    refines by calling it by name.  Every subexpression and statement is then one table
+    lookup away from its rule, however many layers the printer has."""
 
+    STMT_RULES: ClassVar[dict[type, str]] = {
+        ast.Block: "block", ast.DeclStmt: "_c_decl_stmt", ast.ExprStmt: "_c_expr_stmt",
+        ast.EmptyStmt: "_c_keyword", ast.Break: "_c_keyword", ast.Continue: "_c_keyword",
+        ast.Discard: "_c_keyword", ast.Pragma: "_c_pragma", ast.StructDecl: "decl",
+        ast.Return: "_c_return", ast.If: "if_stmt", ast.For: "_c_for", ast.While: "_c_while",
+        ast.DoWhile: "_c_do_while", ast.Switch: "_c_switch"}
     EXPR_RULES: ClassVar[dict[type, str]] = {
         ast.Identifier: "_c_identifier", ast.Convert: "_c_convert", ast.Literal: "_c_literal",
         ast.Binary: "_c_binary", ast.Assign: "_c_assign", ast.Conditional: "_c_conditional",
@@ -59,10 +66,12 @@ class CPrinter:
         ast.MethodCall: "_c_method_call", ast.Call: "_c_call", ast.Construct: "_c_construct"}
     # node type -> the function of the most specific rule (built per class)
     _rules: ClassVar[dict[type, Callable[[Any, Any], str]]]
+    _stmt_rules: ClassVar[dict[type, Callable[[Any, Any, int], list[str]]]]
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
-        cls._rules = _rules_of(cls)
+        cls._rules = _rules_of(cls, "EXPR_RULES")
+        cls._stmt_rules = _rules_of(cls, "STMT_RULES")
 
     def __init__(self, indent: str = INDENT) -> None:
         self.indent = indent
@@ -198,51 +207,59 @@ class CPrinter:
         return self.expr(init) if init is not None else ""
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        """`node`'s lines, printed by its statement type's rule (`STMT_RULES`)."""
+        rule = self._stmt_rules.get(node.__class__)
+        if rule is None:
+            raise TypeError(f"cannot print {type(node).__name__} as a statement")
+        return rule(self, node, depth)
+
+    def _c_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
+        return [self.indent * depth + self.var_decl(node.decl) + ";"]
+
+    def _c_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
+        return [self.indent * depth + self.expr(node.expr) + ";"]
+
+    def _c_keyword(self, node: ast.Stmt, depth: int) -> list[str]:
+        """`;`, `break;`, `continue;`, `discard;`."""
+        return [self.indent * depth + _KEYWORDS[node.__class__]]
+
+    def _c_pragma(self, node: ast.Pragma, depth: int) -> list[str]:
+        return [node.text]
+
+    def _c_return(self, node: ast.Return, depth: int) -> list[str]:
         pad = self.indent * depth
-        if isinstance(node, ast.Block):
-            return self.block(node, depth)
-        if isinstance(node, ast.DeclStmt):
-            return [pad + self.var_decl(node.decl) + ";"]
-        if isinstance(node, ast.ExprStmt):
-            return [pad + self.expr(node.expr) + ";"]
-        if isinstance(node, ast.EmptyStmt):
-            return [pad + ";"]
-        if isinstance(node, ast.Pragma):
-            return [node.text]
-        if isinstance(node, ast.StructDecl):
-            return self.decl(node, depth)
-        if isinstance(node, ast.Return):
-            return [pad + ("return;" if node.value is None else f"return {self.expr(node.value)};")]
-        if isinstance(node, ast.Break):
-            return [pad + "break;"]
-        if isinstance(node, ast.Continue):
-            return [pad + "continue;"]
-        if isinstance(node, ast.Discard):
-            return [pad + "discard;"]
-        if isinstance(node, ast.If):
-            return self.if_stmt(node, depth)
-        attributes = self.attribute_lines(getattr(node, "attributes", []), pad)
-        if isinstance(node, ast.For):
-            cond = self.expr(node.cond) if node.cond is not None else ""
-            step = self.expr(node.step) if node.step is not None else ""
-            head = f"{pad}for ({self.for_init(node.init)}; {cond}; {step})".replace("; )", ";)")
-            return attributes + [head] + self.body(node.body, depth)
-        if isinstance(node, ast.While):
-            head = f"{pad}while ({self.expr(node.cond)})"
-            return attributes + [head] + self.body(node.body, depth)
-        if isinstance(node, ast.DoWhile):
-            lines = attributes + [pad + "do"] + self.body(node.body, depth)
-            return lines + [f"{pad}while ({self.expr(node.cond)});"]
-        if isinstance(node, ast.Switch):
-            lines = attributes + [f"{pad}switch ({self.expr(node.expr)})", pad + "{"]
-            for case in node.cases:
-                for label in case.labels:
-                    text = "default:" if label is None else f"case {self.expr(label)}:"
-                    lines.append(pad + self.indent + text)
-                for stmt in case.body:
-                    lines += self.stmt(stmt, depth + 2)
-            return lines + [pad + "}"]
-        raise TypeError(f"cannot print {type(node).__name__} as a statement")
+        return [pad + ("return;" if node.value is None else f"return {self.expr(node.value)};")]
+
+    def _c_for(self, node: ast.For, depth: int) -> list[str]:
+        pad = self.indent * depth
+        attributes = self.attribute_lines(node.attributes, pad)
+        cond = self.expr(node.cond) if node.cond is not None else ""
+        step = self.expr(node.step) if node.step is not None else ""
+        head = f"{pad}for ({self.for_init(node.init)}; {cond}; {step})".replace("; )", ";)")
+        return attributes + [head] + self.body(node.body, depth)
+
+    def _c_while(self, node: ast.While, depth: int) -> list[str]:
+        pad = self.indent * depth
+        attributes = self.attribute_lines(node.attributes, pad)
+        return attributes + [f"{pad}while ({self.expr(node.cond)})"] + self.body(node.body, depth)
+
+    def _c_do_while(self, node: ast.DoWhile, depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = self.attribute_lines(node.attributes, pad) + [pad + "do"] + \
+            self.body(node.body, depth)
+        return lines + [f"{pad}while ({self.expr(node.cond)});"]
+
+    def _c_switch(self, node: ast.Switch, depth: int) -> list[str]:
+        pad = self.indent * depth
+        lines = self.attribute_lines(node.attributes, pad) + \
+            [f"{pad}switch ({self.expr(node.expr)})", pad + "{"]
+        for case in node.cases:
+            for label in case.labels:
+                text = "default:" if label is None else f"case {self.expr(label)}:"
+                lines.append(pad + self.indent + text)
+            for stmt in case.body:
+                lines += self.stmt(stmt, depth + 2)
+        return lines + [pad + "}"]
 
     def if_stmt(self, node: ast.If, depth: int) -> list[str]:
         pad = self.indent * depth
@@ -341,13 +358,18 @@ class CPrinter:
         return ", ".join(self.expr(a, ASSIGN) for a in args)
 
 
-def _rules_of(cls: type) -> dict[type, Callable[[Any, Any], str]]:
-    """`EXPR_RULES` of `cls` and its bases merged (a subclass's entry replaces its base's),
-    each name resolved on `cls`: a subclass overriding a rule's method is not bypassed."""
+def _rules_of(cls: type, table: str) -> dict[type, Callable[..., Any]]:
+    """The rule table `table` of `cls` and its bases merged (a subclass's entry replaces its
+    base's), each name resolved on `cls`: a subclass overriding a rule's method is not
+    bypassed."""
     names: dict[type, str] = {}
     for klass in reversed(cls.__mro__):
-        names.update(klass.__dict__.get("EXPR_RULES", {}))
+        names.update(klass.__dict__.get(table, {}))
     return {kind: getattr(cls, name) for kind, name in names.items()}
 
 
-CPrinter._rules = _rules_of(CPrinter)
+_KEYWORDS = {ast.EmptyStmt: ";", ast.Break: "break;", ast.Continue: "continue;",
+             ast.Discard: "discard;"}
+
+CPrinter._rules = _rules_of(CPrinter, "EXPR_RULES")
+CPrinter._stmt_rules = _rules_of(CPrinter, "STMT_RULES")

@@ -99,12 +99,14 @@ class HlslPrinter(CPrinter):
             text += " = " + self.init_value(node.default)
         return text
 
-    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+    STMT_RULES = {ast.ExprStmt: "_hlsl_expr_stmt"}
+
+    def _hlsl_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
         # `int(3);` would read as a declaration to glslang's HLSL parser: keep it an
         # expression with the parentheses the source had.
-        if isinstance(node, ast.ExprStmt) and isinstance(_leftmost(node.expr), ast.Construct):
+        if isinstance(_leftmost(node.expr), ast.Construct):
             return [self.indent * depth + f"({self.expr(node.expr)});"]
-        return super().stmt(node, depth)
+        return self._c_expr_stmt(node, depth)
 
     def attribute(self, node: ast.Attribute) -> str:
         text = node.name

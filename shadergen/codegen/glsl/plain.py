@@ -474,23 +474,29 @@ class PlainGlslPrinter(MemberFunctions):
 
     # ------------------------------------------------------------ statements
 
-    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        return self.commented(node, depth, lambda: self._statement(node, depth))
+    # Loops that may unroll, declarations whose comments are the statement's, and the
+    # statements resources, barriers and repacked buffers need (`commented` around each).
+    STMT_RULES = {ast.For: "_loop", ast.DeclStmt: "_plain_decl_stmt",
+                  ast.ExprStmt: "_plain_expr_stmt"}
 
-    def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
-        if isinstance(node, ast.For):
-            return self._loop(node, depth)
-        if isinstance(node, ast.DeclStmt) and _same_start(node, node.decl):
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        rule = self._stmt_rules.get(node.__class__)
+        if rule is None:
+            raise TypeError(f"cannot print {type(node).__name__} as a statement")
+        return self.commented(node, depth, lambda: rule(self, node, depth))
+
+    def _plain_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
+        if _same_start(node, node.decl):
             # the comments around its declaration are the statement's: `stmt` prints them
             return self._declared_lines(node.decl, depth, top=False)
-        return self._plain_statement(node, depth)
+        return self._glsl_decl_stmt(node, depth)
 
     def _loop(self, node: ast.For, depth: int) -> list[str]:
         """A for loop; one whose texel offsets follow its counter is unrolled (`unroll.py`):
         each copy of the body in a block of its own, the counter a `const` there."""
         claimed, helpers = set(self._commented), set(self.helpers)
         try:
-            return self._plain_statement(node, depth)
+            return self._glsl_for(node, depth)
         except VaryingOffset as error:
             loop = counted(node, self._model)
             if loop is None or error.name != loop.name:
@@ -512,26 +518,25 @@ class PlainGlslPrinter(MemberFunctions):
             self.constants.discard(loop.name)
         return lines + [pad + "}"]
 
-    def _plain_statement(self, node: ast.Stmt, depth: int) -> list[str]:
+    def _plain_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
         pad = self.indent * depth
-        if isinstance(node, ast.ExprStmt):
-            expr = node.expr
-            if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
-                return []
-            if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
-                    self._resolved_intrinsic(expr):
-                return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
-            if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
-                return [pad + self._image_store(expr) + ";"]
-            if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
-                return self._image_swizzle_store(expr, depth)
-            packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
-            if packed is not None and expr.op == "=":
-                assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
-                return [pad + f"{self.name(packed.name)}_store(uint("
-                        f"{self.expr(expr.target.index, ASSIGN)}), "
-                        f"{self.expr(expr.value, ASSIGN)});"]
-        return super().stmt(node, depth)
+        expr = node.expr
+        if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
+            return []
+        if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
+                self._resolved_intrinsic(expr):
+            return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
+        if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
+            return [pad + self._image_store(expr) + ";"]
+        if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
+            return self._image_swizzle_store(expr, depth)
+        packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
+        if packed is not None and expr.op == "=":
+            assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
+            return [pad + f"{self.name(packed.name)}_store(uint("
+                    f"{self.expr(expr.target.index, ASSIGN)}), "
+                    f"{self.expr(expr.value, ASSIGN)});"]
+        return self._glsl_expr_stmt(node, depth)
 
     def _names_a_resource(self, expr: ast.Expr) -> bool:
         """A statement that only names a texture, sampler or buffer (or an element of

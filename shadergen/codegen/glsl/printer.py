@@ -496,21 +496,30 @@ class GlslPrinter(CPrinter):
 
     # ------------------------------------------------------------ statements
 
-    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        if isinstance(node, ast.DeclStmt):
-            return self._var_lines(node.decl, depth, top=False)
-        if isinstance(node, ast.Pragma):
-            return []
-        if isinstance(node, ast.For) and isinstance(node.init, ast.VarDecl):
-            init = self._var_lines(node.init, 0, top=False)[0].rstrip(";")
-            pad = self.indent * depth
-            cond = self.expr(node.cond) if node.cond is not None else ""
-            step = self.expr(node.step) if node.step is not None else ""
-            return [f"{pad}for ({init}; {cond}; {step})"] + self.body(node.body, depth)
-        if isinstance(node, ast.ExprStmt) and isinstance(node.expr, ast.Assign) and \
-                self._is_matrix_swizzle_write(node.expr):
+    # Declarations, pragmas (none in GLSL), loops declaring their counter and writes to
+    # several matrix elements have GLSL rules; the other statements print as C.
+    STMT_RULES = {ast.DeclStmt: "_glsl_decl_stmt", ast.Pragma: "_no_lines",
+                  ast.For: "_glsl_for", ast.ExprStmt: "_glsl_expr_stmt"}
+
+    def _glsl_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
+        return self._var_lines(node.decl, depth, top=False)
+
+    def _no_lines(self, node: ast.Stmt, depth: int) -> list[str]:
+        return []
+
+    def _glsl_for(self, node: ast.For, depth: int) -> list[str]:
+        if not isinstance(node.init, ast.VarDecl):
+            return self._c_for(node, depth)
+        init = self._var_lines(node.init, 0, top=False)[0].rstrip(";")
+        pad = self.indent * depth
+        cond = self.expr(node.cond) if node.cond is not None else ""
+        step = self.expr(node.step) if node.step is not None else ""
+        return [f"{pad}for ({init}; {cond}; {step})"] + self.body(node.body, depth)
+
+    def _glsl_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
+        if isinstance(node.expr, ast.Assign) and self._is_matrix_swizzle_write(node.expr):
             return self._matrix_swizzle_write(node.expr, depth)
-        return super().stmt(node, depth)
+        return self._c_expr_stmt(node, depth)
 
     def _is_matrix_swizzle_write(self, node: ast.Assign) -> bool:
         """`m._11_22 = v`: a write to more than one element of a matrix."""
