@@ -630,10 +630,15 @@ class GlslPrinter(CPrinter):
         return None
 
     def _member_access(self, node: ast.Member) -> str:
+        owner = self._hlsl_type(node.object)
+        if owner.__class__ is T.VectorType or owner.__class__ is T.ScalarType:
+            # a swizzle (the commonest member): a vector is no struct to read field by field
+            # from a cbuffer's registers, no matrix, and its components keep their names
+            return f"{self.object(node.object)}.{node.name}"
         located = self._structured_read(node)
         if located is not None:
             return self._read_located(located, node)
-        if isinstance(self._hlsl_type(node.object), T.MatrixType):
+        if isinstance(owner, T.MatrixType):
             return self._matrix_swizzle(node)
         return f"{self.object(node.object)}.{self._field(node)}"
 
