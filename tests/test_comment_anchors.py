@@ -61,3 +61,21 @@ def test_no_comments_no_anchors():
     pp = preprocess(SourceFile("plain.hlsl", text))
     anchors = Anchors(pp.source_map)
     assert not any(offset in anchors for offset in range(len(text) + 1))
+
+
+def test_scanned_comments_keep_their_lines_and_print_safely():
+    text = ('float a;  // caf\u00e9 \\\n'
+            '/* block\n'
+            '   two */\n'
+            'float b; /* inline block */ float c;\n'
+            'float d; /* spans\n'
+            'lines */\n'
+            'string s = "// not a comment";\n')
+    found = comments_of(SourceFile("scan.hlsl", text))
+    assert sorted(found.trailing) == [1, 4]  # after code on its line (one line only)
+    assert found.trailing[1].lines == ("// caf?",)  # ASCII only, no line continuation
+    assert found.trailing[4].lines == ("/* inline block */",)
+    block = found.own[3]
+    assert (block.first, block.last, block.lines) == (2, 3, ("/* block", "two */"))
+    assert sorted(found.own) == [3]  # the two-line comment after code is neither
+    assert found.anchors == [1, 4]

@@ -26,11 +26,21 @@ _SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
 _UNSAFE = re.compile(r"[^\t -~]")
 
 
-@dataclass(frozen=True)
 class Comment:
-    first: int  # 1-based lines
-    last: int
-    lines: tuple[str, ...]  # the comment's text, line by line, stripped
+    """A comment's first and last line (1-based) and its text as written; `lines` (the
+    text line by line, stripped and safe to print) is worked out when it is printed: a
+    file's scan keeps every comment, and most (an include's, unreached code's) never are."""
+
+    __slots__ = ("first", "last", "text")
+
+    def __init__(self, first: int, last: int, text: str) -> None:
+        self.first = first
+        self.last = last
+        self.text = text
+
+    @property
+    def lines(self) -> tuple[str, ...]:
+        return tuple(_safe(piece.strip()) for piece in self.text.split("\n"))
 
 
 @dataclass
@@ -70,13 +80,11 @@ def _scan(text: str) -> FileComments:
         line_start = text.rfind("\n", 0, start) + 1
         line_end = text.find("\n", end)
         alone_before = not text[line_start:start].strip()
-        alone_after = not text[end:line_end if line_end >= 0 else len(text)].strip()
-        pieces = token.split("\n")
-        comment = Comment(line, line + len(pieces) - 1, tuple(_safe(p.strip()) for p in pieces))
-        if alone_before and alone_after:
-            result.own[comment.last] = comment
-        elif not alone_before and comment.first == comment.last:
-            result.trailing[comment.first] = comment
+        last = line + token.count("\n")
+        if alone_before and not text[end:line_end if line_end >= 0 else len(text)].strip():
+            result.own[last] = Comment(line, last, token)
+        elif not alone_before and last == line:
+            result.trailing[line] = Comment(line, line, token)
     result.anchors = sorted({last + 1 for last in result.own} | result.trailing.keys())
     return result
 
