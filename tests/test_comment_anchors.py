@@ -4,6 +4,7 @@ against resolving each location, across includes, macro expansions and `#line`).
 
 from __future__ import annotations
 
+from shadergen.build.translate import translate
 from shadergen.frontend.comments import Anchors, comments_of
 from shadergen.frontend.preprocessor import preprocess
 from shadergen.util.source import SourceFile
@@ -56,6 +57,7 @@ def test_anchors_match_resolved_locations(tmp_path):
     assert hits > 0  # the sample has anchored lines in both files
 
 
+
 def test_no_comments_no_anchors():
     text = "float4 main() : SV_Target { return 1.0; }\n"
     pp = preprocess(SourceFile("plain.hlsl", text))
@@ -79,3 +81,32 @@ def test_scanned_comments_keep_their_lines_and_print_safely():
     assert (block.first, block.last, block.lines) == (2, 3, ("/* block", "two */"))
     assert sorted(found.own) == [3]  # the two-line comment after code is neither
     assert found.anchors == [1, 4]
+
+
+def test_translated_comments_inside_and_above_functions(tmp_path):
+    """The comment above a function is its declaration's; the comments of its statements
+    are theirs (each found by its offset's anchored range)."""
+    source = tmp_path / "commented.hlsl"
+    source.write_text("""\
+// above plain
+float plain(float x)
+{
+    float y = x * 2.0;
+    return y;
+}
+
+float commented(float x)
+{
+    // above the declaration
+    float y = x + 1.0;  // after it
+    return plain(y);
+}
+
+float4 main(float4 p : SV_Position) : SV_Target
+{
+    return float4(commented(p.x), 0.0, 0.0, 1.0);
+}
+""")
+    glsl = translate(source, "ps", "main", [], {}).glsl
+    assert "// above plain\nfloat plain(float x)" in glsl
+    assert "    // above the declaration\n    float y = x + 1.0;  // after it\n" in glsl

@@ -51,6 +51,10 @@ def _expr(text: str) -> str:
     ("f((a, b))", "f((a, b))"),
     ("(1.0f).xxx", "(1.0f).xxx"),
     ("y += (z = 1)", "y += z = 1"),
+    # postfix forms bind tighter than any operator; an operator's operand of them is bare
+    ("-(a.x)", "-a.x"), ("-(a[1])", "-a[1]"), ("-(f(a))", "-f(a)"), ("(a++) * b", "a++ * b"),
+    ("(float3)(t.Sample(s, uv))", "(float3)t.Sample(s, uv)"), ("!(float2(a, b))", "!float2(a, b)"),
+    ("(a + b).x", "(a + b).x"), ("(-a)[0]", "(-a)[0]"), ("(a ? b : c).x", "(a ? b : c).x"),
 ])
 def test_parentheses_where_precedence_needs_them(source, expected):
     assert _expr(source) == expected

@@ -32,6 +32,11 @@ _LEVELS: dict[type, int] = {ast.Comma: COMMA, ast.Assign: ASSIGN, ast.Conditiona
                             ast.Literal: PRIMARY, ast.Identifier: PRIMARY}
 
 
+# `_LEVELS` and the postfix expressions: every node type whose level its type fixes
+_FIXED_LEVELS: dict[type, int] = {**_LEVELS, **dict.fromkeys(
+    (ast.Postfix, ast.Member, ast.Index, ast.MethodCall, ast.Call, ast.Construct), POSTFIX)}
+
+
 def level(expr: ast.Expr) -> int:
     """How tightly `expr` binds, on the scale above (looked up by node type: this runs
     for every printed subexpression)."""
@@ -277,16 +282,22 @@ class CPrinter:
 
     def expr(self, node: ast.Expr, minimum: int = COMMA) -> str:
         """Print `node`, parenthesised if its level binds looser than `minimum`."""
-        rule = self._rules.get(node.__class__)
+        kind = node.__class__
+        rule = self._rules.get(kind)
         if rule is None:
             raise TypeError(f"cannot print {type(node).__name__} as an expression")
         text = rule(self, node)
+        if minimum == COMMA:  # a statement's expression, an index, a condition
+            return text
         if minimum == ASSIGN:  # an argument or initializer: only a comma binds looser,
-            kind = node.__class__  # also one under an implicit conversion (printed bare)
+            # also one under an implicit conversion (printed bare)
             if kind is ast.Comma or (kind is ast.Convert and level(node) < ASSIGN):
                 return f"({text})"
             return text
-        return f"({text})" if minimum > COMMA and level(node) < minimum else text
+        bound = _FIXED_LEVELS.get(kind)  # `level` inline for the node types with one level
+        if bound is None:
+            bound = level(node)
+        return f"({text})" if bound < minimum else text
 
     def _expr(self, node: ast.Expr) -> str:
         """`node` printed by its rule, without parentheses."""
