@@ -8,15 +8,9 @@ from __future__ import annotations
 from translate_checks import run_compute
 
 SWIZZLES = """
-struct Light { float4 color; float3 dir; float power; };
-cbuffer Lights : register(b0)
-{
-    Light lights[2];
-    Light sun;
-    float4 tint;
-    float k1;
-};
 RWStructuredBuffer<float4> Out : register(u0);
+struct Light { float4 color; float3 dir; float power; };
+cbuffer Lights : register(b0) { Light lights[2]; Light sun; float4 tint; float k1; };
 
 [numthreads(1, 1, 1)]
 void main(uint3 id : SV_DispatchThreadID)
