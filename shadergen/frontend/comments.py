@@ -5,28 +5,42 @@ drops them before parsing).
 preprocessor lines are code) and keeps each comment with its first and last line and
 whether code shares those lines.  `leading(location)` is the run of comments on lines of
 their own directly above a node (up to a blank or code line); `trailing(location)` the
-comment after the code at the end of a node's line.  Text is made safe to print
+comment after the code at the end of a node's line.  `Anchors(source_map)` holds
+where in a preprocessed text a node may start that has either (a printer tests a node's
+offset there instead of resolving its location).  Text is made safe to print
 anywhere: non-ASCII characters become `?` and a trailing backslash (a line
 continuation) is dropped; a block comment keeps its lines.
 """
 
 from __future__ import annotations
 
+import bisect
 import re
+import sys
 from dataclasses import dataclass, field
 
-from shadergen.util.source import Location, SourceFile
+from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
 _SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
 _UNSAFE = re.compile(r"[^\t -~]")
 
 
-@dataclass(frozen=True)
 class Comment:
-    first: int  # 1-based lines
-    last: int
-    lines: tuple[str, ...]  # the comment's text, line by line, stripped
+    """A comment's first and last line (1-based) and its text as written; `lines` (the
+    text line by line, stripped and safe to print) is worked out when it is printed: a
+    file's scan keeps every comment, and most (an include's, unreached code's) never are."""
+
+    __slots__ = ("first", "last", "text")
+
+    def __init__(self, first: int, last: int, text: str) -> None:
+        self.first = first
+        self.last = last
+        self.text = text
+
+    @property
+    def lines(self) -> tuple[str, ...]:
+        return tuple(_safe(piece.strip()) for piece in self.text.split("\n"))
 
 
 @dataclass
@@ -36,6 +50,8 @@ class FileComments:
 
     own: dict[int, Comment] = field(default_factory=dict)
     trailing: dict[int, Comment] = field(default_factory=dict)
+    # the lines a node starting on has a comment (one above it, or after its code): sorted
+    anchors: list[int] = field(default_factory=list)
 
 
 _CACHE: TextCache[FileComments] = TextCache(1 << 21)  # characters of the texts scanned
@@ -64,13 +80,12 @@ def _scan(text: str) -> FileComments:
         line_start = text.rfind("\n", 0, start) + 1
         line_end = text.find("\n", end)
         alone_before = not text[line_start:start].strip()
-        alone_after = not text[end:line_end if line_end >= 0 else len(text)].strip()
-        pieces = token.split("\n")
-        comment = Comment(line, line + len(pieces) - 1, tuple(_safe(p.strip()) for p in pieces))
-        if alone_before and alone_after:
-            result.own[comment.last] = comment
-        elif not alone_before and comment.first == comment.last:
-            result.trailing[comment.first] = comment
+        last = line + token.count("\n")
+        if alone_before and not text[end:line_end if line_end >= 0 else len(text)].strip():
+            result.own[last] = Comment(line, last, token)
+        elif not alone_before and last == line:
+            result.trailing[line] = Comment(line, line, token)
+    result.anchors = sorted({last + 1 for last in result.own} | result.trailing.keys())
     return result
 
 
@@ -99,3 +114,68 @@ def trailing(location: Location | None) -> Comment | None:
     if location is None or location.macro is not None:
         return None
     return comments_of(location.file).trailing.get(location.line)
+
+
+class Anchors:
+    """The offsets of a preprocessed text that resolve to a line of `anchors` (a comment
+    above it or after its code) outside a macro's expansion: a node that starts anywhere
+    else has no comment to print.  `offset in anchors` finds the offset's segment of the
+    map and tests the ranges of its anchored lines, worked out the first time a node
+    starts in that segment: cheaper than resolving the location of every node printed,
+    and nothing is worked out for the segments (a big include's) no printed node is in."""
+
+    def __init__(self, source_map: SourceMap) -> None:
+        self._segments = source_map.segments
+        self._starts = [segment.start for segment in self._segments]
+        self._ranges: dict[int, tuple[list[int], list[int]]] = {}  # by segment index
+        self._files: dict[int, list[int]] = {}  # id(file) -> its anchors
+
+    def __contains__(self, offset: int) -> bool:
+        index = bisect.bisect_right(self._starts, offset) - 1
+        if index < 0:
+            index = 0  # an offset before the first segment resolves in it
+        ranges = self._ranges.get(index)
+        if ranges is None:
+            ranges = self._ranges[index] = self._segment_ranges(index)
+        starts, ends = ranges
+        at = bisect.bisect_right(starts, offset) - 1
+        return at >= 0 and offset < ends[at]
+
+    def _anchors(self, file: SourceFile) -> list[int]:
+        found = self._files.get(id(file))
+        if found is None:
+            found = self._files[id(file)] = comments_of(file).anchors
+        return found
+
+    def _segment_ranges(self, index: int) -> tuple[list[int], list[int]]:
+        """(starts, ends): the sorted ranges [start, end) of segment `index`'s offsets
+        that resolve to an anchored line."""
+        segments = self._segments
+        segment = segments[index]
+        low = segment.start if index else 0
+        bound = segments[index + 1].start if index + 1 < len(segments) else sys.maxsize
+        anchors = self._anchors(segment.file)
+        if segment.__class__ is not LineRun:  # one line, or one macro's expansion
+            if segment.macro is None and _holds(anchors, segment.line):
+                return [low], [bound]
+            return [], []
+        starts: list[int] = []
+        ends: list[int] = []
+        lines = segment.line_starts  # type: ignore[union-attr]
+        first, last = segment.first, segment.last  # type: ignore[union-attr]
+        base = segment.start - lines[first]
+        for at in range(bisect.bisect_left(anchors, first + 1), len(anchors)):
+            line = anchors[at] - 1  # 0-based, as the run counts
+            if line > last:
+                break
+            begin = low if line == first else base + lines[line]
+            end = bound if line == last else min(base + lines[line + 1], bound)
+            if begin < end:
+                starts.append(begin)
+                ends.append(end)
+        return starts, ends
+
+
+def _holds(anchors: list[int], line: int) -> bool:
+    at = bisect.bisect_left(anchors, line)
+    return at < len(anchors) and anchors[at] == line

@@ -38,11 +38,16 @@ from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_alias
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX
-from shadergen.frontend.comments import Comment, FileComments, comments_of, leading, trailing
+from shadergen.frontend.comments import (
+    Anchors,
+    Comment,
+    leading,
+    trailing,
+)
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import FunctionSymbol, Symbol
-from shadergen.util.source import Location, SourceFile
+from shadergen.util.source import Location, SourceMap, Span
 
 IMAGE_DIMENSIONS = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2,
                     "RWTexture2DArray": 3, "RWTexture3D": 3}
@@ -218,7 +223,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.owners = {}
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
-        self._file_comments: dict[int, tuple[SourceFile, FileComments]] = {}  # by id(file)
+        self._anchors: dict[int, tuple[SourceMap, Anchors]] = {}  # by id(source map)
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -290,12 +295,10 @@ class PlainGlslPrinter(MemberFunctions):
         line (after the printed line for a one-line node, above it otherwise).  Each
         comment is printed once, by the outermost node that has it."""
         span = node.span
-        begin = span.begin if span is not None and self.keep_comments else None
-        if begin is None or begin.macro is not None:
-            return produce()
-        found = self._comments_of(begin.file)
-        if begin.line - 1 not in found.own and begin.line not in found.trailing:
+        if span is None or not self.keep_comments or not self._anchored(span):
             return produce()  # no comment directly above it, none after its first line
+        begin = span.begin
+        assert begin is not None  # an anchored span has a map
         pad = self.indent * depth
         head = [pad + text for comment in leading(begin) if self._claim(begin, comment)
                 for text in comment.lines]
@@ -308,13 +311,17 @@ class PlainGlslPrinter(MemberFunctions):
             lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
         return head + lines
 
-    def _comments_of(self, file: SourceFile) -> FileComments:
-        """`comments_of(file)`, kept per printer by the file's identity (every statement
-        asks; the shared cache's lookup also reorders it)."""
-        known = self._file_comments.get(id(file))
-        if known is None or known[0] is not file:
-            known = self._file_comments[id(file)] = (file, comments_of(file))
-        return known[1]
+    def _anchored(self, span: Span) -> bool:
+        """Whether `span` starts where a comment may belong to it (`Anchors`, kept per
+        printer by the map's identity): most nodes have none, and this spares them
+        resolving their location."""
+        source_map = span.source_map
+        if source_map is None:
+            return False
+        known = self._anchors.get(id(source_map))
+        if known is None or known[0] is not source_map:
+            known = self._anchors[id(source_map)] = (source_map, Anchors(source_map))
+        return span.start in known[1]
 
     def _claim(self, where: Location, comment: Comment) -> bool:
         key = (where.file.path, comment.first)
@@ -467,23 +474,29 @@ class PlainGlslPrinter(MemberFunctions):
 
     # ------------------------------------------------------------ statements
 
-    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        return self.commented(node, depth, lambda: self._statement(node, depth))
+    # Loops that may unroll, declarations whose comments are the statement's, and the
+    # statements resources, barriers and repacked buffers need (`commented` around each).
+    STMT_RULES = {ast.For: "_loop", ast.DeclStmt: "_plain_decl_stmt",
+                  ast.ExprStmt: "_plain_expr_stmt"}
 
-    def _statement(self, node: ast.Stmt, depth: int) -> list[str]:
-        if isinstance(node, ast.For):
-            return self._loop(node, depth)
-        if isinstance(node, ast.DeclStmt) and _same_start(node, node.decl):
+    def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
+        rule = self._stmt_rules.get(node.__class__)
+        if rule is None:
+            raise TypeError(f"cannot print {type(node).__name__} as a statement")
+        return self.commented(node, depth, lambda: rule(self, node, depth))
+
+    def _plain_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
+        if _same_start(node, node.decl):
             # the comments around its declaration are the statement's: `stmt` prints them
             return self._declared_lines(node.decl, depth, top=False)
-        return self._plain_statement(node, depth)
+        return self._glsl_decl_stmt(node, depth)
 
     def _loop(self, node: ast.For, depth: int) -> list[str]:
         """A for loop; one whose texel offsets follow its counter is unrolled (`unroll.py`):
         each copy of the body in a block of its own, the counter a `const` there."""
         claimed, helpers = set(self._commented), set(self.helpers)
         try:
-            return self._plain_statement(node, depth)
+            return self._glsl_for(node, depth)
         except VaryingOffset as error:
             loop = counted(node, self._model)
             if loop is None or error.name != loop.name:
@@ -505,26 +518,25 @@ class PlainGlslPrinter(MemberFunctions):
             self.constants.discard(loop.name)
         return lines + [pad + "}"]
 
-    def _plain_statement(self, node: ast.Stmt, depth: int) -> list[str]:
+    def _plain_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
         pad = self.indent * depth
-        if isinstance(node, ast.ExprStmt):
-            expr = node.expr
-            if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
-                return []
-            if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
-                    self._resolved_intrinsic(expr):
-                return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
-            if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
-                return [pad + self._image_store(expr) + ";"]
-            if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
-                return self._image_swizzle_store(expr, depth)
-            packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
-            if packed is not None and expr.op == "=":
-                assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
-                return [pad + f"{self.name(packed.name)}_store(uint("
-                        f"{self.expr(expr.target.index, ASSIGN)}), "
-                        f"{self.expr(expr.value, ASSIGN)});"]
-        return super().stmt(node, depth)
+        expr = node.expr
+        if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
+            return []
+        if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
+                self._resolved_intrinsic(expr):
+            return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
+        if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
+            return [pad + self._image_store(expr) + ";"]
+        if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
+            return self._image_swizzle_store(expr, depth)
+        packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
+        if packed is not None and expr.op == "=":
+            assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
+            return [pad + f"{self.name(packed.name)}_store(uint("
+                    f"{self.expr(expr.target.index, ASSIGN)}), "
+                    f"{self.expr(expr.value, ASSIGN)});"]
+        return self._glsl_expr_stmt(node, depth)
 
     def _names_a_resource(self, expr: ast.Expr) -> bool:
         """A statement that only names a texture, sampler or buffer (or an element of
