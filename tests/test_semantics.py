@@ -411,6 +411,13 @@ def test_a_member_function_sees_fields_and_globals_but_no_enclosing_function_loc
                    " float g() { S s; s.r = 1; return s.m(3); }") == []
     assert _errors("float g() { float hidden = 1; struct L { float m() { return hidden; } };"
                    " L l; return l.m(); }") == ["use of undeclared identifier 'hidden'"]
+    # an enclosing local named like a global: the method sees the global (an int: `k % 2`
+    # would be an error on the float local), and the function's locals are gone after it
+    assert _errors("static int k = 3; float g() { float k = 1; { struct L { int m() {"
+                   " return k % 2; } }; L l; k = l.m(); } return k; }"
+                   " int h() { return k % 2; }") == []
+    assert _errors("float g() { float local = 1; return local; } float h() { return local; }"
+                   ) == ["use of undeclared identifier 'local'"]
 
 
 def test_arguments_are_converted_only_where_their_type_differs():

@@ -355,9 +355,14 @@ class _Checker:
         outer = (self.function, self.scopes, self.owner, self.loops, self.breakable)
         self.function, self.owner, self.loops, self.breakable = function, owner, 0, []
         self.calls.setdefault(key, [])
-        # the globals declared so far, and no local of a function this one is declared in
-        self.scopes = Scopes(dict(self.globals))
+        # the globals declared so far, and no local of a function this one is declared in:
+        # at file scope the globals' own scopes, entered and left again (a copy of the
+        # globals per function made a file of many globals and functions quadratic)
+        if outer[0] is not None:
+            self.scopes = Scopes(self.scopes.outermost())
+        entered = 1
         if owner is not None and "static" not in decl.modifiers:
+            entered += 1
             self.scopes.enter()
             for field_name, field_type in owner.fields:
                 self.scopes.declare(Symbol(field_name, "field", field_type))
@@ -378,6 +383,8 @@ class _Checker:
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
                        [Note("the body ends here", decl.body.span.finish if decl.body.span
                              else None)])
+        for _ in range(entered):
+            self.scopes.leave()
         self.function, self.scopes, self.owner, self.loops, self.breakable = outer
 
     # ------------------------------------------------------------ statements
@@ -1103,7 +1110,8 @@ _DECLARED_OUTSIDE_FUNCTIONS = frozenset({"global", "uniform"})
 
 # (operator, left type, right type) -> `_Checker.binary_types` of them, for the operand
 # types met without an error; types are frozen values, so the entry holds for every
-# expression and translation (bounded: the types of a program are few, its operators 19)
+# expression and translation (bounded: the types of a program are few, its operators 19;
+# past the bound new pairs are typed each time, as before there was a cache)
 _BINARY_TYPES: dict[tuple[str, T.Type, T.Type], tuple[T.Type, T.Type]] = {}
 _BINARY_TYPES_KEPT = 4096
 

@@ -61,6 +61,18 @@ class Scopes:
         self.innermost, self._hidden = self._outer.pop()
         return left
 
+    def outermost(self) -> dict[str, Symbol]:
+        """A copy of what the outermost scope declares (every inner scope's declarations
+        undone, innermost first): what a function declared inside a function sees."""
+        found = dict(self.visible)
+        for hidden in [self._hidden, *(hidden for _, hidden in reversed(self._outer))]:
+            for name, was in hidden.items():
+                if was is None:
+                    del found[name]
+                else:
+                    found[name] = was
+        return found
+
     def declare(self, symbol: Symbol) -> Symbol | None:
         """Adds `symbol` to the innermost scope; returns what that scope already declared
         under its name (a redefinition), or None."""
