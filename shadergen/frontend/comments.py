@@ -50,7 +50,7 @@ class FileComments:
 
     own: dict[int, Comment] = field(default_factory=dict)
     trailing: dict[int, Comment] = field(default_factory=dict)
-    # the lines a node starting on has a comment (one above it, or after its code): sorted
+    # sorted: the lines where a node that starts there has a comment (above, or after code)
     anchors: list[int] = field(default_factory=list)
 
 

@@ -480,10 +480,8 @@ class PlainGlslPrinter(MemberFunctions):
                   ast.ExprStmt: "_plain_expr_stmt"}
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        rule = self._stmt_rules.get(node.__class__)
-        if rule is None:
-            raise TypeError(f"cannot print {type(node).__name__} as a statement")
-        return self.commented(node, depth, lambda: rule(self, node, depth))
+        return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).stmt(
+            node, depth))
 
     def _plain_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
         if _same_start(node, node.decl):
