@@ -8,6 +8,7 @@ tables keyed by node identity rather than by adding fields here.
 
 from __future__ import annotations
 
+import inspect
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field, fields
@@ -64,10 +65,10 @@ def _register_children(cls: type[Node]) -> type[Node]:
 def node(cls: type) -> type:
     """The node class `cls` as a dataclass whose last field is the span: a parameter after
     the others that may also be given by position (`Identifier(name, span)`), as the
-    parser does; a keyword argument makes a node's construction about 40% slower."""
-    annotations = cls.__dict__.get("__annotations__", {})
-    annotations["span"] = "Span | None"
-    cls.__annotations__ = annotations
+    parser does; a keyword argument makes a node's construction about 40% slower.  (A
+    call with one positional argument too many gives that one as the span: construct
+    nodes with every field or by keyword.)"""
+    cls.__annotations__ = {**inspect.get_annotations(cls), "span": "Span | None"}
     cls.span = field(default=None, compare=False, repr=False)
     return _register_children(dataclass(eq=True, slots=True)(cls))
 

@@ -3,8 +3,10 @@
 Lark's contextual lexer tries, for every token, an alternation of the terminals the
 parser's current state accepts (about 60 patterns, one `re.match` call each token, plus
 newline counting and a callback for every identifier).  This lexer walks the text once
-with a single compiled pattern whose named groups are the grammar's terminals in Lark's
-own priority order, with whitespace and comments skipped by the pattern's prefix, and
+with a single compiled pattern of the grammar's terminals in Lark's own priority order,
+each followed by an empty group named after it (`lastgroup` names the token; the regex
+engine rejects an alternative on its first character without entering a group), with
+whitespace and comments skipped by the pattern's prefix (group 1), and
 feeds each token straight into the parser state (`feed_token`), so no Python generator
 or per-token lexer call sits between scanner and parser.
 
