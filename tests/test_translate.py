@@ -84,8 +84,9 @@ RULES = {
         "    IOut[id.x] = int4(w + levels, h, iw * ih, n + stride);",
     "system values of a compute shader": "IOut[id.x] = int4(gid.x, gtid.x, gi, id.x);",
     "structured buffer of structs":
-        "Particle p = Particles[id.x]; p.position += p.mass * offset;\n"
-        "    Particles[id.x] = p; Particles[id.x].mass *= scale;",  # one thread each
+        "if (id.y != 0) return;  // the harness dispatches rows too: one writer each\n"
+        "    Particle p = Particles[id.x]; p.position += p.mass * offset;\n"
+        "    Particles[id.x] = p; Particles[id.x].mass *= scale;",
     "matrices from a cbuffer": "Out[id.x] = mul(M, In[id.x]) + mul(In[id.x], M).wzyx;",
     "integer cbuffer members and switch":
         "int4 v = ik;\n"

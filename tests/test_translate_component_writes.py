@@ -103,6 +103,8 @@ float4 once() { calls += 1; return float4(1, 2, 3, 4) * calls; }
 [numthreads(4, 1, 1)]
 void main(uint3 id : SV_DispatchThreadID)
 {
+    if (id.y != 0)
+        return;  // the harness dispatches rows too: one writer per texel, no race
     calls = 0;
     Image[uint2(id.x, 0)].wzyx = once();
     Image[uint2(id.x, 1)].yxwz += In[id.x];
