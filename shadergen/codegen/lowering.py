@@ -15,7 +15,7 @@ reflection.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from shadergen.analysis.selection import Item, ProgramIndex
@@ -52,13 +52,27 @@ class CBufferLayout:
     packed: PackedBuffer
 
 
-@dataclass
 class Lowered:
-    """What one item prints as, the bindings it declares and the cbuffer layout, if any."""
+    """What one item prints as, the bindings it declares and the cbuffer layout, if any.
 
-    decl: ast.Node
-    bindings: list[Binding]
-    layout: CBufferLayout | None = None
+    The declaration is built when first read (`build`, once): the GLSL translator reads
+    only the bindings and the layout, and building a declaration copies its nodes."""
+
+    __slots__ = ("bindings", "layout", "_build", "_decl")
+
+    def __init__(self, build: Callable[[], ast.Node], bindings: list[Binding],
+                 layout: CBufferLayout | None = None) -> None:
+        self.bindings = bindings
+        self.layout = layout
+        self._build: Callable[[], ast.Node] | None = build
+        self._decl: ast.Node | None = None
+
+    @property
+    def decl(self) -> ast.Node:
+        if self._build is not None:
+            self._decl, self._build = self._build(), None
+        assert self._decl is not None
+        return self._decl
 
 
 def _resource_kind(t: T.Type) -> str | None:
@@ -181,20 +195,26 @@ class Lowering:
                                  decl.span)
         if _binds_resources(decl):
             return self._resources(item, decl, registers)
-        return Lowered(decl, [])
+        return Lowered(lambda: decl, [])
 
     def _resources(self, item: Item, decl: ast.VarDecl, registers: Iterator[str]) -> Lowered:
-        declarators, bindings = [], []
+        registered: list[tuple[ast.Declarator, str | None]] = []
+        bindings = []
         for declarator in decl.declarators:
             kind = _declarator_kind(item, declarator)
             if kind is None:
-                declarators.append(declarator)
+                registered.append((declarator, None))
                 continue
             register = next(registers)
-            declarators.append(_plain(declarator, ast.Register([register])))
+            registered.append((declarator, register))
             symbol_type = item.model.symbols[id(declarator)].type
             bindings.append(Binding(declarator.name, kind, register, str(symbol_type)))
-        return Lowered(dataclasses.replace(decl, declarators=declarators), bindings)
+
+        def build() -> ast.Node:
+            return dataclasses.replace(decl, declarators=[
+                d if register is None else _plain(d, ast.Register([register]))
+                for d, register in registered])
+        return Lowered(build, bindings)
 
     def _cbuffer(self, item: Item, kind: str, name: str, register: str,
                  members: list[ast.VarDecl], span) -> Lowered:
@@ -205,19 +225,22 @@ class Lowering:
                 member_type = symbol.type if symbol is not None else T.FLOAT
                 entries.append((declarator.name, member_type, "row_major" in member.modifiers))
         packed = pack_cbuffer(entries)
-        by_name: dict[str, PackedMember] = {m.name: m for m in packed.members}
-        lowered_members = []
-        for member in members:
-            declarators = [
-                _plain(d, ast.PackOffset(*_split(by_name[d.name].packoffset())))
-                for d in member.declarators
-            ]
-            modifiers = [m for m in member.modifiers if m in ("row_major", "column_major")]
-            lowered_members.append(dataclasses.replace(member, modifiers=modifiers,
-                                                       declarators=declarators))
-        decl = ast.BufferDecl(kind, name, ast.Register([register]), lowered_members, span=span)
+
+        def build() -> ast.Node:
+            by_name: dict[str, PackedMember] = {m.name: m for m in packed.members}
+            lowered_members = []
+            for member in members:
+                declarators = [
+                    _plain(d, ast.PackOffset(*_split(by_name[d.name].packoffset())))
+                    for d in member.declarators
+                ]
+                modifiers = [m for m in member.modifiers if m in ("row_major", "column_major")]
+                lowered_members.append(dataclasses.replace(member, modifiers=modifiers,
+                                                           declarators=declarators))
+            return ast.BufferDecl(kind, name, ast.Register([register]), lowered_members,
+                                  span=span)
         binding = Binding(name, kind, register, kind)
-        return Lowered(decl, [binding], CBufferLayout(name, register, packed))
+        return Lowered(build, [binding], CBufferLayout(name, register, packed))
 
 
 def _binds_resources(decl: ast.Node) -> bool:
