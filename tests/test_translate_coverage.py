@@ -40,8 +40,6 @@ def test_array_typedefs_spell_their_dimensions_after_the_name(tmp_path):
     assert "float rs[2][4] = float[2][4](float[4](1, 2, 3, 4)" in text
 
 
-
-
 def test_array_typedef_outside_a_declaration_is_a_located_error(tmp_path):
     line, message = refusal(
         tmp_path, "typedef float row_t[2];\nRWStructuredBuffer<float> O : register(u0);\n"

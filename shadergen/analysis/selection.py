@@ -164,13 +164,15 @@ class ProgramIndex:
                     # `_note_use`'s type-name and variable cases inline: most uses are type
                     # names, most of them built-in (`float4`: no item), then variables
                     kind = node.__class__
-                    if kind is ast.TypeSpec or kind is ast.Declarator:
-                        target = types.get(node.name) if kind is ast.TypeSpec else \
-                            owner.get(id(node))
-                        if target is not None and target is not item:
-                            found.setdefault(id(target), (target, node))
+                    if kind is ast.TypeSpec:
+                        target = types.get(node.name)
+                    elif kind is ast.Declarator:
+                        target = owner.get(id(node))
                     else:
                         self._note_use(item, node, found)
+                        continue
+                    if target is not None and target is not item:
+                        found.setdefault(id(target), (target, node))
                 used = [target for target, _ in found.values()]
             self.used[id(item)] = used
         return used

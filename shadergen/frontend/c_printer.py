@@ -26,15 +26,12 @@ PRIMARY = 22
 
 
 # The level of each expression node type with a fixed one (Binary's depends on its
-# operator, Convert's on its operand; the rest are postfix expressions).
-_LEVELS: dict[type, int] = {ast.Comma: COMMA, ast.Assign: ASSIGN, ast.Conditional: CONDITIONAL,
-                            ast.Unary: UNARY, ast.Cast: UNARY,
-                            ast.Literal: PRIMARY, ast.Identifier: PRIMARY}
-
-
-# `_LEVELS` and the postfix expressions: every node type whose level its type fixes
-_FIXED_LEVELS: dict[type, int] = {**_LEVELS, **dict.fromkeys(
-    (ast.Postfix, ast.Member, ast.Index, ast.MethodCall, ast.Call, ast.Construct), POSTFIX)}
+# operator, Convert's on its operand).
+_LEVELS: dict[type, int] = {
+    ast.Comma: COMMA, ast.Assign: ASSIGN, ast.Conditional: CONDITIONAL, ast.Unary: UNARY,
+    ast.Cast: UNARY, ast.Literal: PRIMARY, ast.Identifier: PRIMARY,
+    **dict.fromkeys((ast.Postfix, ast.Member, ast.Index, ast.MethodCall, ast.Call,
+                     ast.Construct), POSTFIX)}
 
 
 def level(expr: ast.Expr) -> int:
@@ -294,7 +291,7 @@ class CPrinter:
             if kind is ast.Comma or (kind is ast.Convert and level(node) < ASSIGN):
                 return f"({text})"
             return text
-        bound = _FIXED_LEVELS.get(kind)  # `level` inline for the node types with one level
+        bound = _LEVELS.get(kind)  # `level` inline for the node types with one level
         if bound is None:
             bound = level(node)
         return f"({text})" if bound < minimum else text

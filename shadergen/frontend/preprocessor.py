@@ -143,7 +143,6 @@ def _realpath(path: str) -> str:
     return os.path.realpath(path)
 
 
-
 def _read_text(path: str) -> str:
     """An include's text, as a module-level function: `_Facts` records it as a question
     (its answer then) and asks it again to tell whether a kept run still holds."""

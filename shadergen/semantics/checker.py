@@ -28,7 +28,7 @@ from shadergen.semantics.surface import (
 from shadergen.semantics.symbols import FunctionSymbol, Scopes, Symbol
 from shadergen.util.diagnostics import Diagnostic, Note
 
-_XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle's letters come from one
+_XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle uses one of the two
 _MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
 _MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
 
@@ -142,12 +142,12 @@ class _Checker:
         if name == "vector":
             scalar = self._template_scalar(spec, T.FLOAT)
             size = spec.args[1] if len(spec.args) > 1 and isinstance(spec.args[1], int) else 4
-            return T.VectorType(scalar, size)
+            return T.vector_type(scalar, size)
         if name == "matrix":
             scalar = self._template_scalar(spec, T.FLOAT)
             rows = spec.args[1] if len(spec.args) > 2 else 4
             cols = spec.args[2] if len(spec.args) > 2 else 4
-            return T.MatrixType(scalar, int(rows), int(cols))
+            return T.matrix_type(scalar, int(rows), int(cols))
         if name in T.SAMPLER_KINDS:
             return T.SamplerType(T.SAMPLER_KINDS[name])
         if name == "ConstantBuffer" and spec.args and isinstance(spec.args[0], ast.TypeSpec):
@@ -610,7 +610,7 @@ class _Checker:
                 isinstance(b, T.ScalarType) or isinstance(b, T.VectorType) and b.size == 1
                 for b in (then, else_)):
             # a vector condition selects per component: scalar branches are splatted to it
-            result = T.VectorType(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
+            result = T.vector_type(T.common_scalar(T.scalar_of(then), T.scalar_of(else_)),
                                   selector.size)
             e.then = self.coerce(e.then, then, result, e.then)
             e.else_ = self.coerce(e.else_, else_, result, e.else_)
@@ -997,9 +997,9 @@ class _Checker:
         if isinstance(base, T.VectorType):
             return base.scalar
         if isinstance(base, T.MatrixType):
-            return T.VectorType(base.scalar, base.cols)
+            return T.vector_type(base.scalar, base.cols)
         if isinstance(base, T.ResourceType):
-            return base.element or T.VectorType(T.FLOAT, 4)
+            return base.element or T.vector_type(T.FLOAT, 4)
         self.error(f"'{base}' cannot be indexed", e)
         return BAD
 
@@ -1069,6 +1069,7 @@ _STATEMENT_CHECKS: dict[type, Callable[[_Checker, Any], None]] = {
     ast.If: _Checker.if_stmt, ast.For: _Checker.for_stmt, ast.While: _Checker.while_stmt,
     ast.DoWhile: _Checker.do_while, ast.Switch: _Checker.switch,
 }
+
 
 def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
     """A swizzle used as a write mask may not repeat a component (`v.xx = ...`)."""

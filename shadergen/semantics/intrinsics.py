@@ -33,9 +33,11 @@ from shadergen.semantics.types import (
     common_scalar,
     conversion_cost,
     make_shape,
+    matrix_type,
     one_component_as_scalar,
     scalar_of,
     vector,
+    vector_type,
     with_scalar,
 )
 
@@ -85,7 +87,7 @@ class Resolution:
 
 SAMPLER = SamplerType("SamplerState")
 COMPARISON_SAMPLER = SamplerType("SamplerComparisonState")
-FLOAT2, FLOAT4 = VectorType(FLOAT, 2), VectorType(FLOAT, 4)
+FLOAT2, FLOAT4 = vector_type(FLOAT, 2), vector_type(FLOAT, 4)
 
 Shape = tuple[int, "int | None"]
 
@@ -268,7 +270,7 @@ class _Template:
             assert scalar is not None
             return scalar
         if code == "Tt":
-            return MatrixType(t.scalar, t.cols, t.rows) if isinstance(t, MatrixType) else t
+            return matrix_type(t.scalar, t.cols, t.rows) if isinstance(t, MatrixType) else t
         return with_scalar(t, _DERIVED[code])
 
 
@@ -303,25 +305,25 @@ class _Mul:
             return [(shaped, s, shaped)]
         if isinstance(a, VectorType) and isinstance(b, VectorType):
             sizes = sorted({a.size, b.size})
-            return [(VectorType(s, n), VectorType(s, n), s) for n in sizes]
+            return [(vector_type(s, n), vector_type(s, n), s) for n in sizes]
         if isinstance(a, VectorType) and isinstance(b, MatrixType):
             forms = [(vector(s, b.rows), with_scalar(b, s), vector(s, b.cols))]
             if a.size < b.rows:  # the matrix's extra rows are truncated (a warning in fxc)
                 forms.append((a if a.scalar == s else with_scalar(a, s),
-                              MatrixType(s, a.size, b.cols), vector(s, b.cols)))
+                              matrix_type(s, a.size, b.cols), vector(s, b.cols)))
             return forms
         if isinstance(a, MatrixType) and isinstance(b, VectorType):
             forms = [(with_scalar(a, s), vector(s, a.cols), vector(s, a.rows))]
             if b.size < a.cols:  # the matrix's extra columns are truncated
-                forms.append((MatrixType(s, a.rows, b.size),
+                forms.append((matrix_type(s, a.rows, b.size),
                               b if b.scalar == s else with_scalar(b, s), vector(s, a.rows)))
             return forms
         if isinstance(a, MatrixType) and isinstance(b, MatrixType) and a.cols == b.rows:
-            return [(with_scalar(a, s), with_scalar(b, s), MatrixType(s, a.rows, b.cols))]
+            return [(with_scalar(a, s), with_scalar(b, s), matrix_type(s, a.rows, b.cols))]
         return []
 
     def hint(self, name: str, args: Sequence[Type]) -> list[Overload]:
-        f4, m4 = FLOAT4, MatrixType(FLOAT, 4, 4)
+        f4, m4 = FLOAT4, matrix_type(FLOAT, 4, 4)
         shapes = [(FLOAT, FLOAT, FLOAT), (f4, m4, f4), (m4, f4, f4), (m4, m4, m4), (f4, f4, FLOAT),
                   (FLOAT, f4, f4), (f4, FLOAT, f4), (FLOAT, m4, m4), (m4, FLOAT, m4)]
         return [Overload(name, (pa, pb), r) for pa, pb, r in shapes]
@@ -386,18 +388,18 @@ def _intrinsic_table() -> dict[str, list[_Template | _Mul]]:
     table["reflect"] = [_t("T T", "T", shapes="sv")]
     table["refract"] = [_t("T T S", "T", shapes="sv")]
     table["faceforward"] = [_t("T T T", "T", shapes="sv")]
-    float3 = VectorType(FLOAT, 3)
+    float3 = vector_type(FLOAT, 3)
     table["cross"] = [_t((float3, float3), float3)]
     table["lit"] = [_t((FLOAT, FLOAT, FLOAT), FLOAT4)]
     table["dst"] = [_t((FLOAT4, FLOAT4), FLOAT4)]
-    table["D3DCOLORtoUBYTE4"] = [_t((FLOAT4,), VectorType(INT, 4))]
-    table["msad4"] = [_t((UINT, VectorType(UINT, 2), VectorType(UINT, 4)), VectorType(UINT, 4))]
+    table["D3DCOLORtoUBYTE4"] = [_t((FLOAT4,), vector_type(INT, 4))]
+    table["msad4"] = [_t((UINT, vector_type(UINT, 2), vector_type(UINT, 4)), vector_type(UINT, 4))]
     table["determinant"] = [_t("T", "S", shapes="m", square=True)]
     table["transpose"] = [_t("T", "Tt", comps=_ANY, shapes="m")]
     table["mul"] = [_Mul()]
     table["EvaluateAttributeAtCentroid"] = [_t("T", "T", comps=_NUM)]
     table["EvaluateAttributeAtSample"] = [_t(("T", UINT), "T", comps=_NUM)]
-    table["EvaluateAttributeSnapped"] = [_t(("T", VectorType(INT, 2)), "T", comps=_NUM)]
+    table["EvaluateAttributeSnapped"] = [_t(("T", vector_type(INT, 2)), "T", comps=_NUM)]
     table["GetRenderTargetSampleCount"] = [_t((), UINT)]
     table["GetRenderTargetSamplePosition"] = [_t((INT,), FLOAT2)]
     for name in ("GroupMemoryBarrier", "GroupMemoryBarrierWithGroupSync", "DeviceMemoryBarrier",
@@ -423,7 +425,7 @@ def _wave_intrinsics(table: dict[str, list[_Template | _Mul]]) -> None:
     table["WaveIsFirstLane"] = [_t((), BOOL)]
     for name in ("WaveActiveAnyTrue", "WaveActiveAllTrue"):
         table[name] = [_t((BOOL,), BOOL)]
-    table["WaveActiveBallot"] = [_t((BOOL,), VectorType(UINT, 4))]
+    table["WaveActiveBallot"] = [_t((BOOL,), vector_type(UINT, 4))]
     for name in ("WaveActiveCountBits", "WavePrefixCountBits"):
         table[name] = [_t((BOOL,), UINT)]
     table["WaveActiveAllEqual"] = [_t("T", "B", comps=_ANY)]
@@ -637,7 +639,7 @@ def _sampled_texture(table: _MethodTable, kind: str, element: Type) -> None:
         table.with_offset("SampleCmp", [COMPARISON_SAMPLER, uv, FLOAT], FLOAT, offset)
         table.with_offset("SampleCmpLevelZero", [COMPARISON_SAMPLER, uv, FLOAT], FLOAT, offset)
     if kind in _GATHER_KINDS:
-        texel = VectorType(scalar_of(element) or FLOAT, 4)
+        texel = vector_type(scalar_of(element) or FLOAT, 4)
         for channel in _CHANNELS:
             table.with_offset(f"Gather{channel}", [SAMPLER, uv], texel, offset)
             table.with_offset(f"GatherCmp{channel}", [COMPARISON_SAMPLER, uv, FLOAT], FLOAT4,

@@ -28,7 +28,7 @@ from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.resources import data_dir
 from shadergen.util.source import Location
 
-FLOAT2, FLOAT3, FLOAT4 = (T.VectorType(T.FLOAT, n) for n in (2, 3, 4))
+FLOAT2, FLOAT3, FLOAT4 = (T.vector_type(T.FLOAT, n) for n in (2, 3, 4))
 
 VERTEX_INPUTS: dict[str, T.Type] = {
     "position": FLOAT3, "normal": FLOAT3, "tangent": FLOAT4, "uv0": FLOAT2, "uv1": FLOAT2,
