@@ -18,6 +18,8 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from shadergen.util.atomic import remove_stale_temporaries
+
 try:
     import fcntl
 except ImportError:  # pragma: no cover - not on POSIX
@@ -52,17 +54,12 @@ def exclusive(manifest: Path, wait: bool, say: Callable[[str], None],
                 if cancelled():
                     raise KeyboardInterrupt
                 time.sleep(0.05)
-        _remove_stale_temporaries(manifest)
+        # a build killed while writing the manifest left its temporary file; with
+        # the lock held no other build writes one
+        remove_stale_temporaries(manifest)
         yield
     finally:
         os.close(handle)  # closing the last descriptor releases the lock
-
-
-def _remove_stale_temporaries(manifest: Path) -> None:
-    """A build killed while writing the manifest leaves its temporary file
-    (`util/atomic.py`'s `.NAME.XXXX.tmp`); with the lock held no other build writes one."""
-    for stale in manifest.parent.glob(f".{manifest.name}.*.tmp"):
-        stale.unlink(missing_ok=True)
 
 
 def _try(handle: int) -> bool:

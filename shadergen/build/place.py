@@ -28,7 +28,7 @@ from shadergen.build.manifest import ManifestWriter
 from shadergen.build.state import BuildState, Stamp, SurfaceState
 from shadergen.build.variant import BuiltVariant, Damaged, variant_order
 from shadergen.codegen.targets import TARGETS
-from shadergen.util.atomic import write_atomically
+from shadergen.util.atomic import remove_stale_temporaries, write_atomically
 from shadergen.util.diagnostics import Diagnostic
 from shadergen.util.hashing import program_hash, text_hash
 from shadergen.util.version import __version__
@@ -183,6 +183,7 @@ def _place_surface(surface: Placing, folder: str, out: Path,
             for relative, (digest, text_of) in files.items():
                 if not part.index.matches(folder + relative, digest):
                     path = out / relative
+                    remove_stale_temporaries(path)  # a killed build's, writing this file
                     write_atomically(path, text_of())
                     part.index.remember(path, digest)
                     result.written += 1
