@@ -7,6 +7,7 @@ Exit codes (DESIGN §5): 0 ok, 1 errors in the user's input, 2 bad usage,
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import signal
 import sys
@@ -14,24 +15,16 @@ import threading
 import traceback
 from collections.abc import Callable, Sequence
 
-from shadergen.cli import (
-    bake,
-    bench,
-    build,
-    check,
-    crosscheck,
-    explain,
-    merge,
-    render,
-    translate,
-    truth,
-)
 from shadergen.cli.common import EXIT_INTERNAL, ArgumentParser
 from shadergen.util.cancel import CANCELLED
 from shadergen.util.version import __version__
 
-COMMANDS = (check, build, merge, explain, crosscheck, render, translate, truth, bake, bench)
-_ALSO = {"print": check}  # commands a module adds beside the one it is named after
+# The modules of shadergen.cli that add the commands, in --help's order: each is imported
+# only when its command runs (or --help lists them all), since importing every one cost
+# more than a single translation.
+COMMANDS = ("check", "build", "merge", "explain", "crosscheck", "render", "translate", "truth",
+            "bake", "bench")
+_ALSO = {"print": "check"}  # commands a module adds beside the one it is named after
 
 
 def _build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
@@ -44,16 +37,17 @@ def _build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     commands.required = True
     named = _named(sys.argv[1:] if argv is None else argv)
     for command in COMMANDS:
-        if named is None or command is named:
-            command.add_parser(commands)
+        if named is None or command == named:
+            importlib.import_module(f"shadergen.cli.{command}").add_parser(commands)
     return parser
 
 
-def _named(argv: Sequence[str]):
+def _named(argv: Sequence[str]) -> str | None:
     """The module of the command `argv` starts with (None: no command, or an unknown one)."""
     first = next((word for word in argv if not word.startswith("-")), None)
-    by_name = {module.__name__.rsplit(".", 1)[1]: module for module in COMMANDS}
-    return by_name.get(first) or _ALSO.get(first) if first is not None else None
+    if first in COMMANDS:
+        return first
+    return _ALSO.get(first) if first is not None else None
 
 
 def _with_deep_stack(function: Callable[[], int]) -> int:
