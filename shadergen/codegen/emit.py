@@ -8,7 +8,9 @@ itself is checked by the validator, not here.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import hashlib
 import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -17,7 +19,8 @@ from typing import Any
 import jinja2
 
 from shadergen.codegen.hlsl.line_printer import GENERATED_MARKER, resolve_generated
-from shadergen.util.resources import data_dir
+from shadergen.util.atomic import write_atomically
+from shadergen.util.resources import cache_folder, data_dir
 
 
 def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
@@ -49,17 +52,59 @@ class _Environment(jinja2.Environment):
         return super().getattr(obj, attribute)
 
 
+class _BytecodeCache(jinja2.BytecodeCache):
+    """Compiled templates kept between processes in one folder: compiling a stage's
+    template cost more than translating a small shader.
+
+    Jinja checks an entry against its own bytecode format and the template's source (a
+    checksum) and compiles again on a mismatch; the folder's name adds what else the code
+    depends on (`_bytecode_folder`).  A file that cannot be read, decoded or written is
+    passed over: the cache never fails a render.
+    """
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+
+    def load_bytecode(self, bucket: jinja2.bccache.Bucket) -> None:
+        try:
+            data = (self.folder / f"{bucket.key}.jinja").read_bytes()
+        except OSError:
+            return
+        try:
+            bucket.bytecode_from_string(data)
+        except Exception:  # a damaged entry (Jinja decodes its checksum unguarded)
+            bucket.reset()
+
+    def dump_bytecode(self, bucket: jinja2.bccache.Bucket) -> None:
+        with contextlib.suppress(OSError):  # a read-only or full disk: compiled next time
+            write_atomically(self.folder / f"{bucket.key}.jinja", bucket.bytecode_to_string())
+
+
+# How every environment reads templates; the compiled code depends on these options.
+_OPTIONS: dict[str, Any] = {"undefined": jinja2.StrictUndefined, "trim_blocks": True,
+                            "lstrip_blocks": True, "keep_trailing_newline": True,
+                            "autoescape": False}
+
+
+def _bytecode_folder() -> Path | None:
+    """The user's cache folder for compiled templates, named by Jinja's version and the
+    environment's options (Jinja's own check covers neither)."""
+    key = hashlib.sha256(repr((jinja2.__version__, sorted(_OPTIONS.items()))).encode())
+    return cache_folder(f"templates-{key.hexdigest()[:16]}")
+
+
 @functools.lru_cache(maxsize=8)
 def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
                 ) -> jinja2.Environment:
     """One Jinja environment per template search path and backend (its `filters`).
     shadergen's own templates are compiled once per process, unchecked after (they are
-    part of the installed program); with a user's folders every use checks whether a
-    template changed on disk, as Jinja does by default."""
+    part of the installed program), and their compiled code is kept in the user's cache
+    folder; with a user's folders every use checks whether a template changed on disk, as
+    Jinja does by default, and nothing is cached."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
-    env = _Environment(loader=loader, undefined=jinja2.StrictUndefined,
-                       trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                       autoescape=False, auto_reload=bool(template_dirs))
+    folder = None if template_dirs else _bytecode_folder()
+    env = _Environment(loader=loader, auto_reload=bool(template_dirs),
+                       bytecode_cache=_BytecodeCache(folder) if folder else None, **_OPTIONS)
     env.filters.update(dict(filters))
     return env
 
