@@ -47,3 +47,18 @@ def test_help_still_lists_every_command():
 def test_a_command_added_beside_another_parses_alone():
     args = _build_parser(["print", "x.hlsl"]).parse_args(["print", "x.hlsl"])
     assert args.command == "print"
+
+
+def test_the_grammar_load_leaves_the_collector_as_it_found_it():
+    import gc
+
+    from shadergen.frontend import parser
+
+    try:
+        for enabled in (True, False):
+            (gc.enable if enabled else gc.disable)()
+            loaded = parser._parser.__wrapped__()  # a load of its own, not the process's
+            assert gc.isenabled() is enabled
+            assert loaded is not parser._parser()
+    finally:
+        gc.enable()

@@ -168,6 +168,22 @@ def _lark_plugins() -> dict:
 
 @functools.lru_cache(maxsize=1)
 def _parser() -> lark.Lark:
+    """The grammar's LALR parser, its table read from the user's cache when there.
+
+    The load builds tens of thousands of small objects and frees almost none: the cyclic
+    collector is paused meanwhile (as during a parse), which was a tenth of the load."""
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _loaded_parser()
+    finally:
+        gc.freeze()  # long-lived: moved to the oldest generation without a walk
+        gc.unfreeze()
+        if collecting:
+            gc.enable()
+
+
+def _loaded_parser() -> lark.Lark:
     plugins = _lark_plugins()
     parser = lark.Lark(
         resources.grammar_text("hlsl.lark"),
