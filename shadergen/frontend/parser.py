@@ -11,12 +11,16 @@ diagnostics here are worded from.
 from __future__ import annotations
 
 import bisect
+import contextlib
 import functools
 import gc
+import hashlib
 import os
 import re
+import sys
 from collections.abc import Iterator
 from operator import attrgetter
+from pathlib import Path
 from typing import Any
 
 import lark
@@ -168,7 +172,8 @@ def _lark_plugins() -> dict:
 
 @functools.lru_cache(maxsize=1)
 def _parser() -> lark.Lark:
-    """The grammar's LALR parser, its table read from the user's cache when there.
+    """The grammar's LALR parser, its table read from the user's cache folder when there
+    (`resources.cache_folder`).
 
     The load builds tens of thousands of small objects and frees almost none: the cyclic
     collector is paused meanwhile (as during a parse), which was a tenth of the load."""
@@ -185,17 +190,15 @@ def _parser() -> lark.Lark:
 
 def _loaded_parser() -> lark.Lark:
     plugins = _lark_plugins()
-    parser = lark.Lark(
-        resources.grammar_text("hlsl.lark"),
-        parser="lalr",
-        lexer="contextual",
-        postlex=_AlwaysAcceptIdentifiers(),
-        lexer_callbacks={"IDENTIFIER": _TYPE_NAMES},
-        transformer=AstBuilder(),
-        maybe_placeholders=True,
-        cache=resources.cache_path("hlsl-grammar-cython" if plugins else "hlsl-grammar"),
-        _plugins=plugins,
-    )
+    grammar = resources.grammar_text("hlsl.lark")
+    options = {"parser": "lalr", "lexer": "contextual", "postlex": _AlwaysAcceptIdentifiers(),
+               "lexer_callbacks": {"IDENTIFIER": _TYPE_NAMES}, "transformer": AstBuilder(),
+               "maybe_placeholders": True, "_plugins": plugins}
+    folder = resources.cache_folder("grammar")
+    if folder is None:
+        parser = lark.Lark(grammar, **options)
+    else:
+        parser = _cached_lark(grammar, folder, "cython" if plugins else "lark", options)
     parser.parser.lexer = parser.parser.lexer.lexer
     conf = getattr(parser.parser, "parser_conf", None)
     if conf is not None:  # an optimisation of Lark's internals: skipped if they change
@@ -206,6 +209,25 @@ def _loaded_parser() -> lark.Lark:
         for kind in BUILT_TOKENS:
             conf.callbacks[kind] = attrgetter("node")
     return parser
+
+
+def _cached_lark(grammar: str, folder: Path, flavour: str, options: dict[str, Any]
+                ) -> lark.Lark:
+    """Lark with its table cache in `folder` (Lark's `cache=`), one file per grammar text,
+    Lark version, Python version and `flavour` (which parser loop loads it).
+
+    Lark checks the file's own key (grammar, options, versions) on reading and builds the
+    table again when the file is stale or damaged (a half-written one, which a process
+    starting beside the one writing it may read, fails the same way); where it cannot
+    write, it goes on without.  A changed grammar's table goes to a new file, not over one
+    another process reads; the flavour's tables of earlier grammars are removed then."""
+    key = hashlib.sha256(f"{grammar}|{lark.__version__}|{sys.version_info[:2]}".encode())
+    path = folder / f"hlsl-{flavour}-{key.hexdigest()[:16]}.lark-cache"
+    if not path.exists():
+        with contextlib.suppress(OSError):
+            for old in folder.glob(f"hlsl-{flavour}-*.lark-cache"):
+                old.unlink()
+    return lark.Lark(grammar, cache=str(path), **options)
 
 
 def _fast_lexer() -> FastLexer:

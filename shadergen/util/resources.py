@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent.parent
@@ -41,14 +40,3 @@ def cache_folder(name: str) -> Path | None:
     except OSError:
         return None
     return folder
-
-
-def cache_path(stem: str) -> str:
-    """A per-user file for Lark's LALR-table cache (it is keyed by the grammar's hash)."""
-    root = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(root) / "shadergen"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        folder = Path(tempfile.gettempdir())
-    return str(folder / f"{stem}.lark-cache")
