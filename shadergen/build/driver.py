@@ -29,7 +29,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from contextlib import contextmanager, suppress
+from contextlib import suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -43,6 +43,7 @@ from shadergen.build.variant import BuiltVariant
 from shadergen.semantics.keywords import suffix as keyword_suffix
 from shadergen.util.atomic import write_atomically
 from shadergen.util.cancel import CANCELLED
+from shadergen.util.collector import collector_paused
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.hashing import StatIndex, combine, program_hash, tree_hash
 from shadergen.util.naming import MESH_TYPE_NAMES, surface_name
@@ -267,7 +268,7 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
     start = time.perf_counter()
     result = BuildResult()
     cache = Cache(options.cache_dir or options.out / ".shadergen-cache")
-    with _without_gc():
+    with collector_paused():
         state = BuildState.load(cache.folder if options.use_cache else None,
                                 options.manifest_path)
     requests = list(requests) if requests is not None else requests_for(paths, options, state)
@@ -277,7 +278,7 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
                       for p in sorted(root.rglob("*")) if p.is_file()}
     result.inputs |= {str(p) for p in extra_inputs}
     workers = options.jobs or os.cpu_count() or 1
-    with _without_gc():
+    with collector_paused():
         to_place: dict[str, Placing] = {}
         misses = _from_cache_or_misses(requests, options, cache, templates, result, state,
                                        to_place)
@@ -288,7 +289,7 @@ def _build(paths: Sequence[str | Path], options: BuildOptions,
         sys.stderr.write("\r\033[K")
     _stop_if_cancelled(None)
     failed = result.has_errors or bool(result.internal_errors)
-    with _without_gc():
+    with collector_paused():
         place(list(to_place.values()), options.out, options.manifest_path, state, result,
               not failed, lambda: _stop_if_cancelled(None))
         if not failed:
@@ -328,19 +329,6 @@ def _build_misses(misses: list[tuple[Request, str, str]], options: BuildOptions,
         while pending:
             _stop_if_cancelled(pool)
             _finish(pending.popleft(), options, cache, result, reported, to_place)
-
-
-@contextmanager
-def _without_gc() -> Iterator[None]:
-    """No cycle collection while bookkeeping builds many small, acyclic containers (a
-    large project's records): the collector would rescan them all, again and again."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
 
 
 def _stop_if_cancelled(pool: ThreadPoolExecutor | None) -> None:

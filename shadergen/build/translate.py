@@ -27,6 +27,7 @@ from shadergen.codegen.stages import stage as stage_row
 from shadergen.codegen.translate import TARGETS, Translation, translate_program
 from shadergen.semantics.check import check
 from shadergen.tools.glslang import ToolError
+from shadergen.util.collector import collector_paused
 from shadergen.util.diagnostics import CompileError, Diagnostic
 
 __all__ = ["TARGETS", "Translation", "compile_pruned", "translate"]
@@ -36,6 +37,12 @@ def translate(path: str | Path, stage: str, entry: str,
               include_dirs: Sequence[str | Path] = (), defines: Mapping[str, str] | None = None,
               target: str = "glsl", validate: bool = True) -> Translation:
     """Translate `entry` of the HLSL file `path` as a `stage` shader to `target`."""
+    with collector_paused():  # its tree, types and printer's pieces die by refcount on return
+        return _translated(path, stage, entry, include_dirs, defines, target, validate)
+
+
+def _translated(path: str | Path, stage: str, entry: str, include_dirs: Sequence[str | Path],
+                defines: Mapping[str, str] | None, target: str, validate: bool) -> Translation:
     if target not in TARGETS:
         raise ValueError(f"unknown target '{target}': expected one of {', '.join(TARGETS)}")
     row = stage_row(stage)
