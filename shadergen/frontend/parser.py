@@ -32,6 +32,7 @@ from shadergen.frontend.ast_builder import AstBuilder
 from shadergen.frontend.lexer import BUILT_TOKENS, FastLexer, LexFailure
 from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from shadergen.util import resources
+from shadergen.util.collector import collector_paused
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import SourceMap, Span
 
@@ -176,16 +177,13 @@ def _parser() -> lark.Lark:
     (`resources.cache_folder`).
 
     The load builds tens of thousands of small objects and frees almost none: the cyclic
-    collector is paused meanwhile (as during a parse), which was a tenth of the load."""
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
-        return _loaded_parser()
-    finally:
-        gc.freeze()  # long-lived: moved to the oldest generation without a walk
+    collector is paused meanwhile (as during a parse), which was a tenth of the load, and
+    the long-lived result moved to the oldest generation without a walk."""
+    with collector_paused():
+        parser = _loaded_parser()
+        gc.freeze()
         gc.unfreeze()
-        if collecting:
-            gc.enable()
+    return parser
 
 
 def _loaded_parser() -> lark.Lark:
