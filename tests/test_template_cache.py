@@ -125,11 +125,24 @@ def test_a_users_template_folder_is_not_cached(cache_home, tmp_path):
     assert emit.environment((tmp_path,)).bytecode_cache is None
 
 
-def test_the_folder_is_named_by_jinjas_version_and_the_options(monkeypatch):
-    name = emit._bytecode_folder
-    before = str(name())
+def test_the_folder_is_named_by_jinjas_version_the_options_and_the_filters(monkeypatch):
+    def name(filters=()):
+        return str(emit._bytecode_folder(filters))
+
+    def plain(value):
+        return value
+
+    def other(value):
+        return value
+
+    before = name()
     monkeypatch.setattr(jinja2, "__version__", "0.0-other")
-    assert str(name()) != before
+    assert name() != before
     monkeypatch.undo()
     monkeypatch.setitem(emit._OPTIONS, "trim_blocks", False)
-    assert str(name()) != before
+    assert name() != before
+    monkeypatch.undo()
+    assert name((("f", plain),)) != before  # compiled with the filter known, not looked up
+    assert name((("f", jinja2.pass_context(lambda context, value: value)),)) != \
+        name((("f", plain),))  # called with the context
+    assert name((("f", other),)) == name((("f", plain),))  # the same code calls either

@@ -86,10 +86,14 @@ _OPTIONS: dict[str, Any] = {"undefined": jinja2.StrictUndefined, "trim_blocks": 
                             "autoescape": False}
 
 
-def _bytecode_folder() -> Path | None:
-    """The user's cache folder for compiled templates, named by Jinja's version and the
-    environment's options (Jinja's own check covers neither)."""
-    key = hashlib.sha256(repr((jinja2.__version__, sorted(_OPTIONS.items()))).encode())
+def _bytecode_folder(filters: Filters) -> Path | None:
+    """The user's cache folder for compiled templates, named by what the compiled code
+    depends on beside the source, which Jinja's own check does not cover: Jinja's version,
+    the environment's options and the backend's `filters` (which exist, and what each is
+    passed: a `pass_context` filter is called with the context)."""
+    passed = sorted((name, str(getattr(function, "jinja_pass_arg", None)))
+                    for name, function in filters)
+    key = hashlib.sha256(repr((jinja2.__version__, sorted(_OPTIONS.items()), passed)).encode())
     return cache_folder(f"templates-{key.hexdigest()[:16]}")
 
 
@@ -102,7 +106,7 @@ def environment(template_dirs: tuple[Path, ...] = (), filters: Filters = ()
     folder; with a user's folders every use checks whether a template changed on disk, as
     Jinja does by default, and nothing is cached."""
     loader = jinja2.FileSystemLoader([str(p) for p in template_roots(template_dirs)])
-    folder = None if template_dirs else _bytecode_folder()
+    folder = None if template_dirs else _bytecode_folder(filters)
     env = _Environment(loader=loader, auto_reload=bool(template_dirs),
                        bytecode_cache=_BytecodeCache(folder) if folder else None, **_OPTIONS)
     env.filters.update(dict(filters))
