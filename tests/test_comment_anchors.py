@@ -110,3 +110,27 @@ float4 main(float4 p : SV_Position) : SV_Target
     glsl = translate(source, "ps", "main", [], {}).glsl
     assert "// above plain\nfloat plain(float x)" in glsl
     assert "    // above the declaration\n    float y = x + 1.0;  // after it\n" in glsl
+
+
+def _kinds(text: str) -> tuple[dict[int, tuple[int, str]], dict[int, str]]:
+    found = comments_of(SourceFile("edges.hlsl", text))
+    return ({last: (c.first, c.text) for last, c in found.own.items()},
+            {line: c.text for line, c in found.trailing.items()})
+
+
+def test_scan_classifies_comments_by_the_code_beside_them():
+    # at the file's start and end (no final newline), each on a line of its own
+    assert _kinds("// first\nint a;\n  /* last */") == (
+        {1: (1, "// first"), 3: (3, "/* last */")}, {})
+    # after a string on its line: trailing; a `//` inside a string is no comment
+    assert _kinds('#include "a//b.h" // why\n') == ({}, {1: "// why"})
+    # a string continued over a line still counts its lines for what follows
+    assert _kinds('x = "a\\\nb";\n// below\n') == ({3: (3, "// below")}, {})
+    # two comments on one line: the first has code (a comment) after it, the second
+    # code before it
+    assert _kinds("/* a */ // b\n") == ({}, {1: "// b"})
+    # a block comment over lines, alone: kept by its last line; `/*/` does not close one
+    assert _kinds("/* one\n   two */\nint a;\n/*/ still */ int b;\n") == (
+        {2: (1, "/* one\n   two */")}, {})
+    # code after a comment on its line: neither kind; a multi-line one after code: neither
+    assert _kinds("/* c */ int a;\nint b; /* x\n y */\n") == ({}, {})

@@ -22,7 +22,10 @@ from dataclasses import dataclass, field
 from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
-_SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"|//[^\n]*|/\*.*?\*/', re.S)
+# strings (skipped: `"//"` is no comment), line comments and block comments (the first `*/`
+# closes one; unrolled, the engine need not test for the end at every character), as one
+# group: `split` returns the code between them with them
+_SPLIT = re.compile(r'("(?:\\.|[^"\\\n])*"|//[^\n]*|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)', re.S)
 _UNSAFE = re.compile(r"[^\t -~]")
 
 
@@ -68,24 +71,38 @@ def comments_of(file: SourceFile) -> FileComments:
 
 
 def _scan(text: str) -> FileComments:
+    """The file's comments, from the pieces `split` cuts it into (code, token, code, ...,
+    code): whether a comment has its line to itself reads the code on each side of it (a
+    token, never blank, beside it on the same line means not), so no match object is built
+    and no search runs back to the start of its line."""
     result = FileComments()
-    line, counted = 1, 0
-    for match in _SCAN.finditer(text):
-        token = match.group()
-        if token.startswith('"'):
-            continue
-        start, end = match.span()
-        line += text.count("\n", counted, start)
-        counted = start
-        line_start = text.rfind("\n", 0, start) + 1
-        line_end = text.find("\n", end)
-        alone_before = not text[line_start:start].strip()
+    own, trailing = result.own, result.trailing
+    parts = _SPLIT.split(text)
+    end = len(parts) - 1  # the code after the last token
+    line = 1
+    for at in range(1, end, 2):
+        token, before = parts[at], parts[at - 1]
+        newline = before.rfind("\n")
+        if newline >= 0:
+            line += before.count("\n")
+            alone_before = not before[newline + 1:].strip()
+        else:  # only the file's start or the previous token before it on its line
+            alone_before = at == 1 and not before.strip()
         last = line + token.count("\n")
-        if alone_before and not text[end:line_end if line_end >= 0 else len(text)].strip():
-            result.own[last] = Comment(line, last, token)
-        elif not alone_before and last == line:
-            result.trailing[line] = Comment(line, line, token)
-    result.anchors = sorted({last + 1 for last in result.own} | result.trailing.keys())
+        if token[0] == '"':  # a string: only its lines (a continued one has several) count
+            line = last
+            continue
+        if alone_before:
+            after = parts[at + 1]
+            newline = after.find("\n")
+            rest = after[:newline] if newline >= 0 else after
+            # the same line holds code after it unless it ends there or with the file
+            if (newline >= 0 or at + 1 == end) and not rest.strip():
+                own[last] = Comment(line, last, token)
+        elif last == line:
+            trailing[line] = Comment(line, line, token)
+        line = last
+    result.anchors = sorted({last + 1 for last in own} | trailing.keys())
     return result
 
 
