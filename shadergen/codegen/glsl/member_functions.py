@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from typing import Any
 
 from shadergen.codegen.glsl.printer import GlslError, GlslPrinter
 from shadergen.frontend import ast
@@ -43,13 +44,12 @@ class MemberFunctions(GlslPrinter):
         for method, function in zip(struct.methods, functions, strict=True):
             if lines:
                 lines.append("")
-            lines += self.commented(method, depth,
-                                    lambda function=function: self.function(function, depth))
+            lines += self.commented(method, depth, self.function, function, depth)
         return lines
 
-    def commented(self, node: ast.Node, depth: int,
-                  produce: Callable[[], list[str]]) -> list[str]:
-        return produce()  # the source's comments: PlainGlslPrinter keeps them
+    def commented(self, node: ast.Node, depth: int, produce: Callable[..., list[str]],
+                  *args: Any) -> list[str]:
+        return produce(*args)  # the source's comments: PlainGlslPrinter keeps them
 
     def _as_function(self, struct: ast.StructDecl, method: ast.FunctionDecl
                      ) -> ast.FunctionDecl:

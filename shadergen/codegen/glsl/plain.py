@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from shadergen.codegen.glsl.buffer_layout import structured_size
 from shadergen.codegen.glsl.member_functions import MemberFunctions
@@ -285,18 +286,18 @@ class PlainGlslPrinter(MemberFunctions):
         printed = node
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
             printed = dataclasses.replace(node, methods=[])
-        base = super().decl
-        return self.commented(node, depth, lambda: base(printed, depth))
+        return self.commented(node, depth, super().decl, printed, depth)
 
-    def commented(self, node: ast.Node, depth: int,
-                  produce: Callable[[], list[str]]) -> list[str]:
-        """The lines `produce` prints for `node`, with the source's comments: those on
-        lines of their own directly above it, and the one after the code of its first
+    def commented(self, node: ast.Node, depth: int, produce: Callable[..., list[str]],
+                  *args: Any) -> list[str]:
+        """The lines `produce(*args)` prints for `node`, with the source's comments: those
+        on lines of their own directly above it, and the one after the code of its first
         line (after the printed line for a one-line node, above it otherwise).  Each
-        comment is printed once, by the outermost node that has it."""
+        comment is printed once, by the outermost node that has it.  (The arguments, not a
+        closure: this wraps every statement and declaration.)"""
         span = node.span
         if span is None or not self.keep_comments or not self._anchored(span):
-            return produce()  # no comment directly above it, none after its first line
+            return produce(*args)  # no comment directly above it, none after its first line
         begin = span.begin
         assert begin is not None  # an anchored span has a map
         pad = self.indent * depth
@@ -306,7 +307,7 @@ class PlainGlslPrinter(MemberFunctions):
         one_line = after is not None and span.end_line == begin.line
         if after is not None and not one_line and self._claim(begin, after):
             head.append(pad + after.lines[0])
-        lines = produce()
+        lines = produce(*args)
         if after is not None and one_line and lines and self._claim(begin, after):
             lines = [*lines[:-1], f"{lines[-1]}  {after.lines[0]}"]
         return head + lines
@@ -333,7 +334,7 @@ class PlainGlslPrinter(MemberFunctions):
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         if depth == 0 and not top:  # a for loop's initializer: inside its parentheses
             return self._declared_lines(node, depth, top)
-        return self.commented(node, depth, lambda: self._declared_lines(node, depth, top))
+        return self.commented(node, depth, self._declared_lines, node, depth, top)
 
     def _declared_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         if not top and self._model is not None and is_local_texture(node, self._model):
@@ -480,8 +481,7 @@ class PlainGlslPrinter(MemberFunctions):
                   ast.ExprStmt: "_plain_expr_stmt"}
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        return self.commented(node, depth, lambda: super(PlainGlslPrinter, self).stmt(
-            node, depth))
+        return self.commented(node, depth, super().stmt, node, depth)
 
     def _plain_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
         if _same_start(node, node.decl):
