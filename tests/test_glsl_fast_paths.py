@@ -30,3 +30,30 @@ void main(uint3 id : SV_DispatchThreadID)
 def test_swizzles_of_cbuffer_members_fields_and_scalars(tmp_path):
     glsl = run_compute(tmp_path, SWIZZLES).glsl
     assert ".xxxx" in glsl and ".wzyx" in glsl  # printed as swizzles, not rebuilt
+
+
+STRUCT_ORDERS = """
+RWStructuredBuffer<float4> Out : register(u0);
+struct Frame { float2x3 m; float k; float2 uv; };
+cbuffer Frames : register(b0) { row_major Frame rows; Frame cols; Frame both[2]; float4 tail; };
+
+[numthreads(1, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    Out[0] = float4(rows.m[1], rows.k);
+    Out[1] = float4(cols.m[1], cols.k);
+    Frame a = rows;
+    Frame b = cols;
+    Out[2] = float4(a.m[0] + b.m[0], a.uv.x + b.uv.y);
+    Out[3] = float4(both[id.x + 1].m[0], both[1].k) + tail;
+    Out[4] = float4(rows.uv, cols.uv);
+}
+"""
+
+
+def test_cbuffer_struct_fields_packed_per_matrix_order(tmp_path):
+    """One struct type in a cbuffer both row_major and column_major: each read of a field
+    (or of the whole struct) takes the offsets of its own order (the printer packs each
+    struct once per order)."""
+    glsl = run_compute(tmp_path, STRUCT_ORDERS).glsl
+    assert "transpose(" in glsl  # the column_major copy's matrix, read from its columns

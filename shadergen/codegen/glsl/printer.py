@@ -260,6 +260,9 @@ class GlslPrinter(CPrinter):
         self.constants: set[str] = set()  # locals that are constants here (unrolled counters)
         # id(function) -> (the function, its `texture_params`)
         self._texture_memo: dict[int, tuple[ast.FunctionDecl, dict[str, list[str]]]] = {}
+        # (id(struct type), row_major) -> (the type, its fields packed, those by name)
+        self._packed_structs: dict[tuple[int, bool], tuple[
+            T.StructType, tuple[PackedMember, ...], dict[str, PackedMember]]] = {}
 
     # ------------------------------------------------------------ names and types
 
@@ -753,15 +756,25 @@ class GlslPrinter(CPrinter):
             inner = self._structured_read(node.object)
             if inner is None or not isinstance(inner.type, T.StructType):
                 return None
-            packed = {m.name: m for m in pack_cbuffer(
-                [(n, f, inner.row_major) for n, f in inner.type.fields]).members}
-            field = packed.get(node.name)
+            field = self._packed_struct(inner.type, inner.row_major)[1].get(node.name)
             if field is None:
                 return None
             offset = inner.component * 4 + field.offset
             register = f"{inner.register} + {offset // 16}" if offset // 16 else inner.register
             return _Located(inner.array, register, offset % 16 // 4, field.type, inner.row_major)
         return None
+
+    def _packed_struct(self, t: T.StructType, row_major: bool
+                       ) -> tuple[tuple[PackedMember, ...], dict[str, PackedMember]]:
+        """A cbuffer struct's fields where fxc packs them (in order, and by name), worked
+        out once per printer and matrix order: every read of a field, or of the whole
+        struct, asks (by the type's identity: hashing a struct type hashes its fields)."""
+        key = (id(t), row_major)
+        known = self._packed_structs.get(key)
+        if known is None or known[0] is not t:
+            members = pack_cbuffer([(n, f, row_major) for n, f in t.fields]).members
+            known = self._packed_structs[key] = (t, members, {m.name: m for m in members})
+        return known[1], known[2]
 
     def _read_located(self, located: _Located, node: ast.Node | None) -> str:
         t = located.type
@@ -774,9 +787,8 @@ class GlslPrinter(CPrinter):
                 glsl_type(t.element)
             return f"{element}[{t.size}]({items})"
         if isinstance(t, T.StructType):
-            packed = pack_cbuffer([(n, f, located.row_major) for n, f in t.fields]).members
             parts = []
-            for field in packed:
+            for field in self._packed_struct(t, located.row_major)[0]:
                 offset = located.component * 4 + field.offset
                 register = f"{located.register} + {offset // 16}" if offset // 16 else \
                     located.register
