@@ -124,6 +124,7 @@ def test_scan_classifies_comments_by_the_code_beside_them():
         {1: (1, "// first"), 3: (3, "/* last */")}, {})
     # after a string on its line: trailing; a `//` inside a string is no comment
     assert _kinds('#include "a//b.h" // why\n') == ({}, {1: "// why"})
+    assert _kinds('"/" "//"\n// own\n') == ({2: (2, "// own")}, {})
     # a string continued over a line still counts its lines for what follows
     assert _kinds('x = "a\\\nb";\n// below\n') == ({3: (3, "// below")}, {})
     # two comments on one line: the first has code (a comment) after it, the second

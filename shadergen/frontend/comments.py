@@ -84,10 +84,17 @@ def _scan(text: str) -> FileComments:
         token, before = parts[at], parts[at - 1]
         newline = before.rfind("\n")
         if newline >= 0:
-            line += before.count("\n")
-            alone_before = not before[newline + 1:].strip()
+            line += before.count("\n", 0, newline)
+            line += 1
+            alone_before = newline + 1 == len(before) or before[newline + 1:].isspace()
         else:  # only the file's start or the previous token before it on its line
-            alone_before = at == 1 and not before.strip()
+            alone_before = at == 1 and (not before or before.isspace())
+        if token.startswith("//"):  # a line comment: it runs to its line's end
+            if alone_before:
+                own[line] = Comment(line, line, token)
+            else:
+                trailing[line] = Comment(line, line, token)
+            continue
         last = line + token.count("\n")
         if token[0] == '"':  # a string: only its lines (a continued one has several) count
             line = last
@@ -97,7 +104,7 @@ def _scan(text: str) -> FileComments:
             newline = after.find("\n")
             rest = after[:newline] if newline >= 0 else after
             # the same line holds code after it unless it ends there or with the file
-            if (newline >= 0 or at + 1 == end) and not rest.strip():
+            if (newline >= 0 or at + 1 == end) and (not rest or rest.isspace()):
                 own[last] = Comment(line, last, token)
         elif last == line:
             trailing[line] = Comment(line, line, token)
