@@ -57,3 +57,32 @@ def test_cbuffer_struct_fields_packed_per_matrix_order(tmp_path):
     struct once per order)."""
     glsl = run_compute(tmp_path, STRUCT_ORDERS).glsl
     assert "transpose(" in glsl  # the column_major copy's matrix, read from its columns
+
+
+RESOURCE_STORES = """
+RWTexture2D<float4> Img : register(u0);
+RWStructuredBuffer<float4> Out : register(u1);
+
+void put(RWStructuredBuffer<float4> o, uint i, float4 v) { o[i] = v; }
+
+[numthreads(1, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    float4 t = float4(1, 2, 3, 4);
+    float4 u = t;
+    u.yx = t.zw;
+    Img[int2(0, 0)] = u;
+    Img[int2(1, 0)] += t;
+    put(Out, 0, t * 2);
+    Out[1] = Img[int2(1, 0)];
+}
+"""
+
+
+def test_image_and_buffer_stores_beside_plain_assignments(tmp_path):
+    """Assignments skip the image and buffer store tests only in programs without images
+    or buffers: here stores to image elements (one compound) and through a buffer
+    parameter sit beside plain assignments (a swizzle of an image element, which
+    glslang does not compile, in test_translate_component_writes)."""
+    glsl = run_compute(tmp_path, RESOURCE_STORES).glsl
+    assert glsl.count("imageStore(") == 2 and "u.yx = t.zw;" in glsl

@@ -517,24 +517,33 @@ class PlainGlslPrinter(MemberFunctions):
         return lines + [pad + "}"]
 
     def _plain_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
-        pad = self.indent * depth
         expr = node.expr
         if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
             return []
         if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
                 self._resolved_intrinsic(expr):
-            return [pad + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
-        if isinstance(expr, ast.Assign) and self._image_of(expr.target) is not None:
+            return [self.indent * depth + " ".join(f"{f}();" for f in _BARRIERS[expr.name])]
+        if self.resources and isinstance(expr, ast.Assign):  # (most programs have none)
+            store = self._resource_store(expr, depth)
+            if store is not None:
+                return store
+        return self._glsl_expr_stmt(node, depth)
+
+    def _resource_store(self, expr: ast.Assign, depth: int) -> list[str] | None:
+        """A write to an image element (or a swizzle of one) or a whole element of a
+        repacked buffer, which are statements of their own in GLSL; None for another."""
+        pad = self.indent * depth
+        if self._image_of(expr.target) is not None:
             return [pad + self._image_store(expr) + ";"]
-        if isinstance(expr, ast.Assign) and self._image_swizzle(expr.target) is not None:
+        if self._image_swizzle(expr.target) is not None:
             return self._image_swizzle_store(expr, depth)
-        packed = self._packed_of(expr.target) if isinstance(expr, ast.Assign) else None
+        packed = self._packed_of(expr.target)
         if packed is not None and expr.op == "=":
-            assert isinstance(expr, ast.Assign) and isinstance(expr.target, ast.Index)
+            assert isinstance(expr.target, ast.Index)
             return [pad + f"{self.name(packed.name)}_store(uint("
                     f"{self.expr(expr.target.index, ASSIGN)}), "
                     f"{self.expr(expr.value, ASSIGN)});"]
-        return self._glsl_expr_stmt(node, depth)
+        return None
 
     def _names_a_resource(self, expr: ast.Expr) -> bool:
         """A statement that only names a texture, sampler or buffer (or an element of
@@ -559,6 +568,8 @@ class PlainGlslPrinter(MemberFunctions):
     def _packed_write(self, node: ast.Expr) -> None:
         """Refuse writes into part of a repacked buffer's element (or compound ones):
         only whole-element stores (statements) are translated."""
+        if not self.resources:  # no buffer, so none repacked (most programs)
+            return
         target = node.target if isinstance(node, ast.Assign) else \
             node.operand if isinstance(node, ast.Postfix | ast.Unary) else None
         while isinstance(target, ast.Member | ast.Index):
@@ -756,8 +767,8 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _plain_assign(self, node: ast.Assign) -> str:
         self._packed_write(node)
-        if self._image_of(node.target) is not None or \
-                self._image_swizzle(node.target) is not None:
+        if self.resources and (self._image_of(node.target) is not None or
+                               self._image_swizzle(node.target) is not None):
             raise GlslError("an image store used as a value (GLSL's imageStore is a "
                             "statement)", node)
         return self._assign(node)
