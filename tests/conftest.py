@@ -2,11 +2,20 @@
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import difflib
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
+
+# The suite's caches (the grammar table, compiled templates) live in a folder of its own,
+# never the user's: every process the tests start inherits it.
+os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="shadergen-test-cache-")
+atexit.register(shutil.rmtree, os.environ["XDG_CACHE_HOME"], True)
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "samples"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import jinja2
 import pytest
 
@@ -146,3 +148,28 @@ def test_the_folder_is_named_by_jinjas_version_the_options_and_the_filters(monke
     assert name((("f", jinja2.pass_context(lambda context, value: value)),)) != \
         name((("f", plain),))  # called with the context
     assert name((("f", other),)) == name((("f", plain),))  # the same code calls either
+
+
+def test_the_folder_changes_with_the_filters_file(tmp_path, monkeypatch) -> None:
+    """Jinja keeps what a filter returned on constant arguments in the compiled code: the
+    folder is named by the file the filter is written in too, so an edited filter never
+    meets code compiled with the old one."""
+    module = tmp_path / "filters_module.py"
+    module.write_text("def shout(text):\n    return text.upper()\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import filters_module
+
+    before = emit._bytecode_folder((("shout", filters_module.shout),))
+    module.write_text("def shout(text):\n    return text.upper() + '!'\n")
+    os.utime(module, ns=(1, 1))
+    assert emit._bytecode_folder((("shout", filters_module.shout),)) != before
+
+
+def test_a_relative_cache_home_is_not_used(monkeypatch, tmp_path) -> None:
+    from shadergen.util.resources import cache_folder
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("XDG_CACHE_HOME", "relative")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert cache_folder("x") == tmp_path / "home" / ".cache" / "shadergen" / "x"
+    assert not (tmp_path / "relative").exists()

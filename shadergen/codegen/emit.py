@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import hashlib
+import os
 import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -21,6 +22,7 @@ import jinja2
 from shadergen.codegen.hlsl.line_printer import GENERATED_MARKER, resolve_generated
 from shadergen.util.atomic import write_atomically
 from shadergen.util.resources import cache_folder, data_dir
+from shadergen.util.version import __version__
 
 
 def template_roots(template_dirs: Sequence[Path] = ()) -> list[Path]:
@@ -90,11 +92,25 @@ def _bytecode_folder(filters: Filters) -> Path | None:
     """The user's cache folder for compiled templates, named by what the compiled code
     depends on beside the source, which Jinja's own check does not cover: Jinja's version,
     the environment's options and the backend's `filters` (which exist, and what each is
-    passed: a `pass_context` filter is called with the context)."""
-    passed = sorted((name, str(getattr(function, "jinja_pass_arg", None)))
+    passed: a `pass_context` filter is called with the context).  Jinja calls a filter on
+    constant arguments while compiling and keeps the result in the code, so the name also
+    covers shadergen's version and the files the filters are written in (size and time):
+    an upgraded or edited filter never meets code compiled with the old one."""
+    passed = sorted((name, str(getattr(function, "jinja_pass_arg", None)), _written(function))
                     for name, function in filters)
-    key = hashlib.sha256(repr((jinja2.__version__, sorted(_OPTIONS.items()), passed)).encode())
+    key = hashlib.sha256(repr((jinja2.__version__, __version__, sorted(_OPTIONS.items()),
+                               passed)).encode())
     return cache_folder(f"templates-{key.hexdigest()[:16]}")
+
+
+def _written(function: Callable[..., Any]) -> tuple[str, int, int] | None:
+    """The file `function` is written in, its size and modification time."""
+    path = getattr(getattr(function, "__code__", None), "co_filename", None)
+    try:
+        found = os.stat(path) if path else None
+    except OSError:
+        found = None
+    return (path, found.st_size, found.st_mtime_ns) if found else None
 
 
 @functools.lru_cache(maxsize=8)

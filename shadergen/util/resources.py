@@ -33,7 +33,9 @@ def cache_folder(name: str) -> Path | None:
     no shared fallback such as /tmp: what another user left there would be loaded as code."""
     if os.environ.get(NO_CACHE_VARIABLE):
         return None
-    root = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    root = os.environ.get("XDG_CACHE_HOME", "")
+    if not os.path.isabs(root):  # unset, empty or relative: the XDG specification's default
+        root = os.path.join(os.path.expanduser("~"), ".cache")
     folder = Path(root) / "shadergen" / name
     try:
         folder.mkdir(parents=True, exist_ok=True)
