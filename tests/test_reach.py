@@ -125,6 +125,25 @@ float other() { return outer(); }
         assert "struct Holder" in text and "viaNothing() {" not in text
 
 
+def test_every_string_of_a_run_in_brackets_names_what_it_says() -> None:
+    # a run of strings inside brackets (a root signature's pieces, an attribute's words) is
+    # read for names at once: each string's words, the last string's included, count (at
+    # file scope, each string is read on its own)
+    source = """\
+float first() { return 1; }
+float second() { return 2; }
+float third() { return 3; }
+float unnamed() { return 4; }
+[attribute("first" "x\\"second"
+           "third")]
+float4 entry() : SV_Target { return 0; }
+string s = "struct" "unnamed" ;
+float4 other() : SV_Target { return 0; }
+"""
+    assert _kept(blank_unreached(source, ["entry"])) == {"first", "second", "third",
+                                                        "unnamed", "entry"}
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source

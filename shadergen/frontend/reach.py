@@ -243,12 +243,15 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
-            for string in _STRING.finditer(text, at, position):
-                in_string = _IDENTIFIER.findall(string.group())
-                if in_string:
-                    if depth == 0 and in_string[0] in _BLOCK_WORDS:
-                        blocky = True
-                    names += in_string
+            if depth:  # a run's strings hold its names (only blanks lie between them)
+                names += _IDENTIFIER.findall(text, at, position)
+            else:  # at depth 0 a string opening with a block word makes the declaration blocky
+                for string in _STRING.finditer(text, at, position):
+                    in_string = _IDENTIFIER.findall(string.group())
+                    if in_string:
+                        if in_string[0] in _BLOCK_WORDS:
+                            blocky = True
+                        names += in_string
         previous = None
     if depth != 0:
         raise _Unbalanced
