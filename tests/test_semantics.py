@@ -8,6 +8,7 @@ from conftest import CORPUS, ROOT, SAMPLES
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.check import check
+from shadergen.semantics.checker import _Checker
 from shadergen.util.test_support import corpus_header
 
 
@@ -382,6 +383,27 @@ def test_a_binary_typed_from_the_cache_converts_and_reports_as_the_first():
         truncating = check("float2 g(float3 v, float2 w) { return (v + w) + (v + w); }")
         assert [d.message for d in truncating.diagnostics] == [
             "implicit truncation of vector type from 'float3' to 'float2'"] * 2
+
+
+def test_a_conversion_found_in_the_cache_converts_and_reports_as_the_first():
+    # the conversion of a pair of numeric types is kept per process: every later use (a
+    # second site, a second check) still gets its Convert node, its warning or its error;
+    # an equal type built apart (not the shared instance) converts to nothing, as before
+    for _ in range(2):
+        checked, f = _function("void g(float4 v, float3x3 m) { float3 a = v; float3 b = v;"
+                               " float c = (float1)v.x; float4 d = 2; }")
+        inits = [s.decl.declarators[0].init for s in f.body.stmts]
+        assert [c.kind if isinstance(c, ast.Convert) else None for c in inits] == [
+            "truncate", "truncate", "convert", "splat"]
+        assert [d.message for d in checked.diagnostics] == [
+            "implicit truncation of vector type from 'float4' to 'float3'"] * 2
+        assert _errors("float4 g(float3x3 m) { float4 a = m; return m; }") == [
+            "cannot convert from 'float3x3' to 'float4'"] * 2
+    assert T.VectorType(T.FLOAT, 3) is not T.vector_type(T.FLOAT, 3)
+    value = ast.Identifier("v")
+    converted = _Checker(None).coerce(value, T.VectorType(T.FLOAT, 3), T.vector_type(T.FLOAT, 3),
+                                      value)
+    assert converted is value
 
 
 def test_numeric_types_are_one_instance_per_shape_and_still_compare_by_value():

@@ -10,6 +10,7 @@ explicit as `ast.Convert` nodes so that later stages never guess.
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -392,8 +393,11 @@ class _Checker:
     def block(self, block: ast.Block, new_scope: bool = True) -> None:
         if new_scope:
             self.scopes.enter()
-        for stmt in block.stmts:
-            self.stmt(stmt)
+        checks = _STATEMENT_CHECKS
+        for stmt in block.stmts:  # `stmt` inline: one call per statement, not two
+            check = checks.get(stmt.__class__)
+            if check is not None:
+                check(self, stmt)
         if new_scope:
             self.scopes.leave()
 
@@ -535,20 +539,17 @@ class _Checker:
         return self.coerce(expr, source, target, where)
 
     def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
-        if source is target or source is BAD or target is BAD or source == target:
+        if source is target or source is BAD or target is BAD:
             return expr
-        if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
-                source.name == target.name:
+        if source.__class__ in _NUMERIC_CLASSES and target.__class__ in _NUMERIC_CLASSES:
+            kind = _numeric_conversion(source, target)  # most conversions: one cached call
+        else:
+            kind = _conversion(source, target)
+        if kind is None:
             return expr
-        if isinstance(target, T.ResourceType | T.SamplerType) and \
-                isinstance(source, T.ResourceType | T.SamplerType) and \
-                type(source) is type(target) and source.kind == target.kind:
-            return expr
-        cost = T.conversion_cost(source, target)
-        if cost is None:
+        if not kind:
             self.error(f"cannot convert from '{source}' to '{target}'", where)
             return expr
-        kind = _conversion_kind(source, target)
         if kind == "truncate":
             self.warning(f"implicit truncation of vector type from '{source}' to '{target}'",
                          where)
@@ -1137,6 +1138,29 @@ def _param_cost(arg: T.Type, param: T.Type) -> int | None:
     if isinstance(param, T.ResourceType | T.SamplerType):
         return 0 if type(arg) is type(param) and arg.kind == param.kind else None
     return T.conversion_cost(arg, param)
+
+
+def _conversion(source: T.Type, target: T.Type) -> str | None:
+    """The conversion `coerce` makes from `source` to `target`: None where it changes
+    nothing, "" where HLSL has none (an error), else its kind (`_conversion_kind`)."""
+    if source == target:
+        return None
+    if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
+            source.name == target.name:
+        return None
+    if isinstance(target, T.ResourceType | T.SamplerType) and \
+            isinstance(source, T.ResourceType | T.SamplerType) and \
+            type(source) is type(target) and source.kind == target.kind:
+        return None
+    if T.conversion_cost(source, target) is None:
+        return ""
+    return _conversion_kind(source, target)
+
+
+# `_conversion` of two numeric types, once per pair in a process: a pure function of two
+# frozen types whose hashes are cheap (a struct's hashes its fields: those are not cached)
+_numeric_conversion = functools.lru_cache(maxsize=4096)(_conversion)
+_NUMERIC_CLASSES = frozenset({T.ScalarType, T.VectorType, T.MatrixType})
 
 
 def _conversion_kind(source: T.Type, target: T.Type) -> str:
