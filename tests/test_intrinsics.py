@@ -517,3 +517,15 @@ def test_method_failures(obj: Type, name: str, args: str, error: str) -> None:
 ])
 def test_no_such_method(obj: Type, name: str) -> None:
     assert resolve_method(obj, name, []) is None
+
+
+def test_candidates_come_in_rank_order_and_equal_ranks_in_the_order_tried() -> None:
+    # (the best first: a splat beats a truncation; a tie lists both, first shape first)
+    resolution = resolve_intrinsic("lerp", [ty("float3"), ty("float3"), FLOAT])
+    assert resolution is not None and resolution.error is None
+    assert [c.signature() for c in resolution.candidates] == [
+        "float3 lerp(float3, float3, float3)", "float lerp(float, float, float)"]
+    resolution = resolve_intrinsic("max", [ty("float2x2"), ty("float4")])
+    assert resolution is not None and resolution.error == "ambiguous"
+    assert [c.signature() for c in resolution.candidates] == [
+        "float2x2 max(float2x2, float2x2)", "float4 max(float4, float4)"]

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from operator import itemgetter
 
 from shadergen.semantics.types import (
     BOOL,
@@ -460,14 +461,18 @@ def _rank(costs: list[int | None]) -> tuple[int, int] | None:
     return (max(known, default=EXACT), sum(known))
 
 
-def _choose(ranked: dict[Overload, tuple[int, int]], tried: list[Overload]) -> Resolution:
+def _choose(ranked: dict[Overload, tuple[int, int]], tried: Sequence[Overload]) -> Resolution:
+    """The best of the ranked overloads, in rank order (equal ranks in the order tried), or
+    no match listing `tried`.  Sorted with their ranks: hashing an overload hashes each of
+    its types, and a cold resolution was mostly that."""
     if not ranked:
         return Resolution(None, tuple(tried), "no-match")
-    order = sorted(ranked, key=lambda o: ranked[o])
-    best = tuple(o for o in order if ranked[o] == ranked[order[0]])
+    order = sorted(ranked.items(), key=itemgetter(1))
+    first = order[0][1]
+    best = tuple(o for o, rank in order if rank == first)
     if len(best) > 1:
         return Resolution(None, best, "ambiguous")
-    return Resolution(best[0], tuple(order), None)
+    return Resolution(best[0], tuple(o for o, _ in order), None)
 
 
 def _dedupe(overloads: list[Overload]) -> list[Overload]:
@@ -496,11 +501,15 @@ def _resolve_intrinsic(name: str, args: tuple[Type, ...]) -> Resolution | None:
         for overload in template.instantiate(name, args):
             tried.append(overload)
             rank = _rank(template.cost(overload, args))
-            if rank is not None and (overload not in ranked or rank < ranked[overload]):
-                ranked[overload] = rank
+            if rank is not None:
+                known = ranked.get(overload)
+                if known is None or rank < known:
+                    ranked[overload] = rank
+    if ranked:
+        return _choose(ranked, ())
     if not tried:
         tried = [o for t in matching for o in t.hint(name, args)]
-    return _choose(ranked, _dedupe(tried))
+    return _choose(ranked, _dedupe(tried))  # the candidates a diagnostic lists, once each
 
 
 def resolve_method(obj: Type, method: str, args: Sequence[Type]) -> Resolution | None:
