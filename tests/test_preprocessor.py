@@ -281,6 +281,19 @@ def test_macros_are_not_expanded_in_strings() -> None:
     assert pp.text == 'char* s = "A \\" A"; 1\n'
 
 
+def test_strings_and_characters_end_at_their_first_unescaped_quote() -> None:
+    # (the literal patterns are unrolled: runs of plain characters, then escapes) a long
+    # string with escapes, a backslash before the closing quote, a character literal with
+    # an escaped quote, strings side by side, in text and in a macro's body, and a quote in
+    # a directive's comment: the macro is expanded outside them only
+    long = "A " * 300
+    source = (f'#define A 1\n#define S "{long}\\\\" A "x\\"A"\n'
+              f's = "{long}\\"A\\\\"; A; c = \'\\\'\'; A; t = "A"A"A"; /* A */ S\n'
+              '#if 0 // "\n#endif\nA\n')
+    assert run(source).text == (f's = "{long}\\"A\\\\"; 1; c = \'\\\'\'; 1; t = "A"1"A"; '
+                                f'/* A */ "{long}\\\\" 1 "x\\"A"\n1\n')
+
+
 def test_expansion_does_not_glue_tokens_together() -> None:
     pp = run("#define NEG -1\n#define E\nint x = -NEG; int E y; z = -E-1;\n")
     assert pp.text == "int x = - -1; int  y; z = - -1;\n"

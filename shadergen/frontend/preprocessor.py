@@ -168,30 +168,36 @@ _MAX_INCLUDE_DEPTH = 200
 _MASK = (1 << 64) - 1
 _SIGN = 1 << 63
 
+# A string or character literal, escapes included, unrolled (a run of plain characters,
+# then each escape and the run after it): an alternation of one character or an escape,
+# repeated, grows the regex engine's backtracking stack by one entry per character (by
+# reallocation and copying), and a long string (a root signature's) cost ~20x as much.
+_QUOTED = r""""[^"\\\n]*(?:\\.[^"\\\n]*)*"|'[^'\\\n]*(?:\\.[^'\\\n]*)*'"""
+
 # One preprocessing token (or the whitespace/comment before one).  `op` ends in `.`, so
 # every character lexes: a stray quote, a NUL or a non-ASCII letter is a one-char token.
-_TOKEN_RE = re.compile(r"""
+_TOKEN_RE = re.compile(rf"""
     (?P<ws>[ \t\f\v\r\n]+)
   | (?P<cm>//[^\n]*|/\*.*?\*/)
   | (?P<ucm>/\*)
   | (?P<id>[A-Za-z_]\w*)
   | (?P<num>\.?\d(?:[eEpP][+-]|[\w.])*)
-  | (?P<str>"(?:[^"\\\n]|\\.)*"|'(?:[^'\\\n]|\\.)*')
+  | (?P<str>{_QUOTED})
   | (?P<op>\.\.\.|<<=|>>=|->|\+\+|--|<<|>>|<=|>=|==|!=|&&|\|\||[-+*/%&|^=!]=|\#\#|::|.)
 """, re.X | re.S | re.A)
 
 # What the text scanner must look at; everything between matches is copied verbatim.
-_SCAN_RE = re.compile(r"""
+_SCAN_RE = re.compile(rf"""
     (?P<id>[A-Za-z_]\w*)
   | (?P<num>\.?\d(?:[eEpP][+-]|[\w.])*)
-  | (?P<str>"(?:[^"\\\n]|\\.)*"|'(?:[^'\\\n]|\\.)*')
+  | (?P<str>{_QUOTED})
   | (?P<cm>//[^\n]*|/\*.*?\*/)
   | (?P<ucm>/\*)
-  | (?P<brace>\})
+  | (?P<brace>\}})
 """, re.X | re.S | re.A)
 
-_COMMENT_RE = re.compile(r"""
-    "(?:[^"\\\n]|\\.)*" | '(?:[^'\\\n]|\\.)*' | // | /\*
+_COMMENT_RE = re.compile(rf"""
+    {_QUOTED} | // | /\*
 """, re.X | re.S)
 _SKIP_RE = re.compile(r"(?:[ \t\f\v\n]+|//[^\n]*|/\*.*?\*/)*", re.S)
 _WS_RE = re.compile(r"[ \t\f\v\n]*")

@@ -39,7 +39,9 @@ from shadergen.util.text_cache import MISSING, TextCache
 _MARK = re.compile(r'[{}()\[\];="/#]')
 _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
-_STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
+# A string unrolled (runs of plain characters, each escape and the run after it): one
+# character or an escape, repeated, grows the regex engine's stack by one entry a character.
+_STRING = re.compile(r'"[^"\\\n]*(?:\\.[^"\\\n]*)*"')
 # At file scope a run of comments (a licence header) or of strings (a root signature's
 # pieces) is one step: only blanks lie between them.
 _COMMENT_RUN = re.compile(rf"(?:{_COMMENT.pattern})(?:\s*(?:{_COMMENT.pattern}))*")
