@@ -294,6 +294,12 @@ def test_strings_and_characters_end_at_their_first_unescaped_quote() -> None:
                                 f'/* A */ "{long}\\\\" 1 "x\\"A"\n1\n')
 
 
+def test_a_block_comment_in_a_line_ends_at_its_first_star_slash() -> None:
+    # stars inside, `/*/`, and a comment between a function-like macro's name and its `(`
+    pp = run("#define A 1\n#define F(x) x\nA /*/ A ** A */ A /***/ F /* ** */ (A) /**/A\n")
+    assert pp.text == "1 /*/ A ** A */ 1 /***/ 1 /**/1\n"
+
+
 def test_expansion_does_not_glue_tokens_together() -> None:
     pp = run("#define NEG -1\n#define E\nint x = -NEG; int E y; z = -E-1;\n")
     assert pp.text == "int x = - -1; int  y; z = - -1;\n"

@@ -144,6 +144,21 @@ float4 other() : SV_Target { return 0; }
                                                         "unnamed", "entry"}
 
 
+def test_a_block_comment_ends_at_its_first_star_slash() -> None:
+    # (the comment pattern is unrolled) stars inside, a `*/` right after the opener's star,
+    # braces and names inside: none of them counts, and what follows the end is code again
+    source = """\
+float hidden() { return 1; }
+float shown() { return 2; }
+/*/ { hidden() ** / * } */ /**/ /***/
+float4 entry() : SV_Target { /* } hidden() **/ return shown(); /* { */ }
+"""
+    assert _kept(blank_unreached(source, ["entry"])) == {"shown", "entry"}
+    unreached = "float f() { /* } */ return 1; }"
+    text = blank_unreached(unreached + " /* open", ["g"])
+    assert text == " " * len(unreached) + " /* open"  # never closed: code, left as it is
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source
