@@ -658,7 +658,7 @@ class _Checker:
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
         """Textures and samplers are handles, not values: no arithmetic on them."""
-        if isinstance(t, T.ResourceType | T.SamplerType):
+        if isinstance(t, _HANDLES):
             what = "sampler" if isinstance(t, T.SamplerType) else "texture or buffer"
             self.error(f"{what} '{_describe(node)}' cannot be used as a value", node)
 
@@ -937,7 +937,7 @@ class _Checker:
             available = ", ".join(name for name, _ in base.fields) or "none"
             self.error(f"'{base.name}' has no field '{e.name}' (fields: {available})", e)
             return BAD
-        if isinstance(base, T.ScalarType | T.VectorType):
+        if isinstance(base, _SWIZZLED):
             return self.swizzle(e, base)
         if isinstance(base, T.MatrixType):
             return self.matrix_swizzle(e, base)
@@ -1078,7 +1078,7 @@ def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
     if isinstance(base, T.MatrixType):
         cells = _MATRIX_ZERO.findall(member.name) or _MATRIX_ONE.findall(member.name)
         return len(set(cells)) != len(cells)
-    if isinstance(base, T.ScalarType | T.VectorType):
+    if isinstance(base, _SWIZZLED):
         return len(set(member.name)) != len(member.name)
     return False
 
@@ -1105,6 +1105,11 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
         return a << b if op == "<<" else a >> b
     return None
 
+
+# isinstance tests of the hot paths by tuple (a `A | B` union is built at every test, and
+# tested more slowly): textures, buffers and samplers; what a swizzle applies to
+_HANDLES = (T.ResourceType, T.SamplerType)
+_SWIZZLED = (T.ScalarType, T.VectorType)
 
 # the kinds of variable symbol declared outside any function (locals and parameters are
 # never another declaration's: `model.uses` leaves them out)
@@ -1135,7 +1140,7 @@ def _param_cost(arg: T.Type, param: T.Type) -> int | None:
         return _param_cost(arg.element, param.element)
     if isinstance(arg, T.StructType) and isinstance(param, T.StructType):
         return 0 if arg.name == param.name else None
-    if isinstance(param, T.ResourceType | T.SamplerType):
+    if isinstance(param, _HANDLES):
         return 0 if type(arg) is type(param) and arg.kind == param.kind else None
     return T.conversion_cost(arg, param)
 
@@ -1148,8 +1153,7 @@ def _conversion(source: T.Type, target: T.Type) -> str | None:
     if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
             source.name == target.name:
         return None
-    if isinstance(target, T.ResourceType | T.SamplerType) and \
-            isinstance(source, T.ResourceType | T.SamplerType) and \
+    if isinstance(target, _HANDLES) and isinstance(source, _HANDLES) and \
             type(source) is type(target) and source.kind == target.kind:
         return None
     if T.conversion_cost(source, target) is None:

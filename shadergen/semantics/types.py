@@ -198,9 +198,12 @@ def scalar_of(t: Type) -> ScalarType | None:
     """The component type of a scalar, vector or matrix; None for anything else."""
     if isinstance(t, ScalarType):
         return t
-    if isinstance(t, VectorType | MatrixType):
+    if isinstance(t, _SHAPED):  # (a tuple: a `|` union is built at every call)
         return t.scalar
     return None
+
+
+_SHAPED = (VectorType, MatrixType)
 
 
 def component_count(t: Type) -> int | None:
