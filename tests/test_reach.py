@@ -125,6 +125,40 @@ float other() { return outer(); }
         assert "struct Holder" in text and "viaNothing() {" not in text
 
 
+def test_every_string_of_a_run_in_brackets_names_what_it_says() -> None:
+    # a run of strings inside brackets (a root signature's pieces, an attribute's words) is
+    # read for names at once: each string's words, the last string's included, count (at
+    # file scope, each string is read on its own)
+    source = """\
+float first() { return 1; }
+float second() { return 2; }
+float third() { return 3; }
+float unnamed() { return 4; }
+[attribute("first" "x\\"second"
+           "third")]
+float4 entry() : SV_Target { return 0; }
+string s = "struct" "unnamed" ;
+float4 other() : SV_Target { return 0; }
+"""
+    assert _kept(blank_unreached(source, ["entry"])) == {"first", "second", "third",
+                                                        "unnamed", "entry"}
+
+
+def test_a_block_comment_ends_at_its_first_star_slash() -> None:
+    # (the comment pattern is unrolled) stars inside, a `*/` right after the opener's star,
+    # braces and names inside: none of them counts, and what follows the end is code again
+    source = """\
+float hidden() { return 1; }
+float shown() { return 2; }
+/*/ { hidden() ** / * } */ /**/ /***/
+float4 entry() : SV_Target { /* } hidden() **/ return shown(); /* { */ }
+"""
+    assert _kept(blank_unreached(source, ["entry"])) == {"shown", "entry"}
+    unreached = "float f() { /* } */ return 1; }"
+    text = blank_unreached(unreached + " /* open", ["g"])
+    assert text == " " * len(unreached) + " /* open"  # never closed: code, left as it is
+
+
 def test_unbalanced_text_is_left_for_the_parser():
     for source in ("float f() { return 1; \nfloat g() { }", "float f() { } }", "float f(( {}"):
         assert blank_unreached(source, ["g"]) == source

@@ -39,7 +39,9 @@ from shadergen.util.text_cache import MISSING, TextCache
 _MARK = re.compile(r'[{}()\[\];="/#]')
 _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
-_STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
+# A string unrolled (runs of plain characters, each escape and the run after it): one
+# character or an escape, repeated, grows the regex engine's stack by one entry a character.
+_STRING = re.compile(r'"[^"\\\n]*(?:\\.[^"\\\n]*)*"')
 # At file scope a run of comments (a licence header) or of strings (a root signature's
 # pieces) is one step: only blanks lie between them.
 _COMMENT_RUN = re.compile(rf"(?:{_COMMENT.pattern})(?:\s*(?:{_COMMENT.pattern}))*")
@@ -243,12 +245,15 @@ def _scan(text: str) -> tuple[list[_Function], set[str]]:
         elif head == "}":
             raise _Unbalanced
         elif head == '"':
-            for string in _STRING.finditer(text, at, position):
-                in_string = _IDENTIFIER.findall(string.group())
-                if in_string:
-                    if depth == 0 and in_string[0] in _BLOCK_WORDS:
-                        blocky = True
-                    names += in_string
+            if depth:  # a run's strings hold its names (only blanks lie between them)
+                names += _IDENTIFIER.findall(text, at, position)
+            else:  # at depth 0 a string opening with a block word makes the declaration blocky
+                for string in _STRING.finditer(text, at, position):
+                    in_string = _IDENTIFIER.findall(string.group())
+                    if in_string:
+                        if in_string[0] in _BLOCK_WORDS:
+                            blocky = True
+                        names += in_string
         previous = None
     if depth != 0:
         raise _Unbalanced

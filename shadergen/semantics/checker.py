@@ -10,6 +10,7 @@ explicit as `ast.Convert` nodes so that later stages never guess.
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -392,8 +393,11 @@ class _Checker:
     def block(self, block: ast.Block, new_scope: bool = True) -> None:
         if new_scope:
             self.scopes.enter()
-        for stmt in block.stmts:
-            self.stmt(stmt)
+        checks = _STATEMENT_CHECKS
+        for stmt in block.stmts:  # `stmt` inline: one call per statement, not two
+            check = checks.get(stmt.__class__)
+            if check is not None:
+                check(self, stmt)
         if new_scope:
             self.scopes.leave()
 
@@ -535,20 +539,17 @@ class _Checker:
         return self.coerce(expr, source, target, where)
 
     def coerce(self, expr: ast.Expr, source: T.Type, target: T.Type, where: ast.Node) -> ast.Expr:
-        if source is target or source is BAD or target is BAD or source == target:
+        if source is target or source is BAD or target is BAD:
             return expr
-        if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
-                source.name == target.name:
+        if source.__class__ in _NUMERIC_CLASSES and target.__class__ in _NUMERIC_CLASSES:
+            kind = _numeric_conversion(source, target)  # most conversions: one cached call
+        else:
+            kind = _conversion(source, target)
+        if kind is None:
             return expr
-        if isinstance(target, T.ResourceType | T.SamplerType) and \
-                isinstance(source, T.ResourceType | T.SamplerType) and \
-                type(source) is type(target) and source.kind == target.kind:
-            return expr
-        cost = T.conversion_cost(source, target)
-        if cost is None:
+        if not kind:
             self.error(f"cannot convert from '{source}' to '{target}'", where)
             return expr
-        kind = _conversion_kind(source, target)
         if kind == "truncate":
             self.warning(f"implicit truncation of vector type from '{source}' to '{target}'",
                          where)
@@ -657,7 +658,7 @@ class _Checker:
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
         """Textures and samplers are handles, not values: no arithmetic on them."""
-        if isinstance(t, T.ResourceType | T.SamplerType):
+        if isinstance(t, _HANDLES):
             what = "sampler" if isinstance(t, T.SamplerType) else "texture or buffer"
             self.error(f"{what} '{_describe(node)}' cannot be used as a value", node)
 
@@ -936,7 +937,7 @@ class _Checker:
             available = ", ".join(name for name, _ in base.fields) or "none"
             self.error(f"'{base.name}' has no field '{e.name}' (fields: {available})", e)
             return BAD
-        if isinstance(base, T.ScalarType | T.VectorType):
+        if isinstance(base, _SWIZZLED):
             return self.swizzle(e, base)
         if isinstance(base, T.MatrixType):
             return self.matrix_swizzle(e, base)
@@ -1077,7 +1078,7 @@ def _repeats_component(member: ast.Member, model: SemanticModel) -> bool:
     if isinstance(base, T.MatrixType):
         cells = _MATRIX_ZERO.findall(member.name) or _MATRIX_ONE.findall(member.name)
         return len(set(cells)) != len(cells)
-    if isinstance(base, T.ScalarType | T.VectorType):
+    if isinstance(base, _SWIZZLED):
         return len(set(member.name)) != len(member.name)
     return False
 
@@ -1104,6 +1105,11 @@ def _fold_binary(op: str, a: int, b: int) -> int | None:
         return a << b if op == "<<" else a >> b
     return None
 
+
+# isinstance tests of the hot paths by tuple (a `A | B` union is built at every test, and
+# tested more slowly): textures, buffers and samplers; what a swizzle applies to
+_HANDLES = (T.ResourceType, T.SamplerType)
+_SWIZZLED = (T.ScalarType, T.VectorType)
 
 # the kinds of variable symbol declared outside any function (locals and parameters are
 # never another declaration's: `model.uses` leaves them out)
@@ -1134,9 +1140,31 @@ def _param_cost(arg: T.Type, param: T.Type) -> int | None:
         return _param_cost(arg.element, param.element)
     if isinstance(arg, T.StructType) and isinstance(param, T.StructType):
         return 0 if arg.name == param.name else None
-    if isinstance(param, T.ResourceType | T.SamplerType):
+    if isinstance(param, _HANDLES):
         return 0 if type(arg) is type(param) and arg.kind == param.kind else None
     return T.conversion_cost(arg, param)
+
+
+def _conversion(source: T.Type, target: T.Type) -> str | None:
+    """The conversion `coerce` makes from `source` to `target`: None where it changes
+    nothing, "" where HLSL has none (an error), else its kind (`_conversion_kind`)."""
+    if source == target:
+        return None
+    if isinstance(source, T.StructType) and isinstance(target, T.StructType) and \
+            source.name == target.name:
+        return None
+    if isinstance(target, _HANDLES) and isinstance(source, _HANDLES) and \
+            type(source) is type(target) and source.kind == target.kind:
+        return None
+    if T.conversion_cost(source, target) is None:
+        return ""
+    return _conversion_kind(source, target)
+
+
+# `_conversion` of two numeric types, once per pair in a process: a pure function of two
+# frozen types whose hashes are cheap (a struct's hashes its fields: those are not cached)
+_numeric_conversion = functools.lru_cache(maxsize=4096)(_conversion)
+_NUMERIC_CLASSES = frozenset({T.ScalarType, T.VectorType, T.MatrixType})
 
 
 def _conversion_kind(source: T.Type, target: T.Type) -> str:
