@@ -16,6 +16,7 @@ from shadergen.codegen.interface import Field, Interface
 from shadergen.codegen.sampler_states import sampler_state
 from shadergen.codegen.stages import BY_NAME as STAGE_TABLE
 from shadergen.codegen.stages import DRAW_STAGES, pipeline_order
+from shadergen.frontend.literals import int_value
 from shadergen.semantics.registers import REGISTER_RANGES
 
 if TYPE_CHECKING:
@@ -85,7 +86,7 @@ def _geometry_settings(text: str) -> dict[str, Any]:
     streams = [_STREAMS[p.type.name] for p in main.params if p.type.name in _STREAMS]
     return {"input_topology": inputs[0] if inputs else None,
             "output_topology": streams[0] if streams else None,
-            "max_vertices": int(count.text.rstrip("uUlL"), 0)
+            "max_vertices": int_value(count.text)
             if isinstance(count, ast.Literal) and count.kind == "int" else None}
 
 

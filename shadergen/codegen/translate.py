@@ -68,6 +68,7 @@ from shadergen.codegen.lowering import Lowering
 from shadergen.codegen.stages import Stage
 from shadergen.codegen.stages import stage as stage_row
 from shadergen.frontend import ast
+from shadergen.frontend.literals import int_value
 from shadergen.frontend.printer import HlslPrinter
 from shadergen.semantics import types as T
 from shadergen.semantics.check import CheckedUnit
@@ -1255,7 +1256,7 @@ def _constant(expr: ast.Expr, checked: CheckedUnit, node: ast.Node) -> int:
     """An attribute argument's integer value: a literal, a `static const` integer global,
     or integer arithmetic of those."""
     if isinstance(expr, ast.Literal) and expr.kind == "int":
-        return int(expr.text.rstrip("uUlL"), 0)
+        return int_value(expr.text)
     if isinstance(expr, ast.Convert):
         return _constant(expr.operand, checked, node)
     if isinstance(expr, ast.Unary) and expr.op in "-+":

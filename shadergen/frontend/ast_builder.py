@@ -14,6 +14,7 @@ from lark import Token as _LarkToken
 from lark import Transformer
 
 from shadergen.frontend import ast
+from shadergen.frontend.literals import bad_octal_digit, int_value
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.source import SourceMap, Span
 
@@ -345,7 +346,7 @@ class AstBuilder(Transformer):
         return (modifiers, type_spec)
 
     def template_int(self, children):
-        return ([], int(str(children[0]).rstrip("uUlL"), 0))
+        return ([], int_value(str(children[0])))
 
     # ------------------------------------------------------------ functions
 
@@ -558,13 +559,27 @@ class AstBuilder(Transformer):
     def int_literal(self, children):
         token = children[0]
         text = token.value
+        span = Span(AstBuilder.source_map, token.start_pos, token.end_pos)
         if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
             digits = text[2:].rstrip("uUlL")
             text = hex(int(digits, 2)) + text[2 + len(digits):]
-        return ast.Literal("int", text, Span(AstBuilder.source_map, token.start_pos,
-                                                  token.end_pos))
+        elif (bad := bad_octal_digit(text)) is not None:
+            raise CompileError(Diagnostic.error(
+                f"invalid digit '{bad}' in the octal literal '{text}' (a leading 0 makes "
+                "an integer octal)", span))
+        return ast.Literal("int", text, span)
 
-    float_literal = _literal("float")
+    def float_literal(self, children):
+        """`10f` or `2h` (digits and a float suffix, which the grammar takes as a float)
+        spelled `10.0f`, `2.0h`: glslang (HLSL and GLSL) and DXC read a float literal only
+        with a point or an exponent, so the pruned HLSL and the GLSL say it so."""
+        token = children[0]
+        text = token.value
+        if text[-1] in "fFhH" and text[:-1].isdigit():
+            text = f"{text[:-1]}.0{text[-1]}"
+        return ast.Literal("float", text, Span(AstBuilder.source_map, token.start_pos,
+                                                    token.end_pos))
+
     bool_literal = _literal("bool")
 
     def string_literal(self, children):

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from shadergen.frontend import ast
+from shadergen.frontend.literals import int_value
 from shadergen.frontend.type_names import SURFACE_TYPE_NAMES
 from shadergen.semantics import types as T
 from shadergen.semantics.intrinsics import Overload, is_intrinsic, resolve_intrinsic, resolve_method
@@ -31,6 +32,15 @@ from shadergen.util.diagnostics import Diagnostic, Note
 _XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle uses one of the two
 _MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
 _MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
+
+
+# Words no HLSL compiler takes as a name (statements, storage classes, literals).  HLSL's
+# contextual words (`point`, `line`, `sample`, `linear`, `precise`, ...) may be names.
+_KEYWORDS = frozenset({
+    "break", "case", "cbuffer", "const", "continue", "default", "discard", "do", "else",
+    "extern", "false", "for", "groupshared", "if", "in", "inout", "out", "return", "static",
+    "struct", "switch", "tbuffer", "true", "typedef", "uniform", "void", "volatile", "while",
+})
 
 
 @dataclass
@@ -206,7 +216,7 @@ class _Checker:
         if isinstance(expr, ast.Literal) and expr.kind in ("int", "float"):
             try:
                 return int(float(expr.text.rstrip("fFhHlLuU"))) if expr.kind == "float" \
-                    else int(expr.text.rstrip("uUlL"), 0)
+                    else int_value(expr.text)
             except ValueError:
                 return None
         if isinstance(expr, ast.Identifier):
@@ -237,6 +247,7 @@ class _Checker:
                 self.struct(decl)
             elif isinstance(decl, ast.TypedefDecl):
                 for declarator in decl.declarators:
+                    self.check_name(declarator.name, declarator)
                     self.typedefs[declarator.name] = self.declarator_type(decl.type, declarator)
                     self.note_unchecked([declarator.init])
             elif isinstance(decl, ast.VarDecl):
@@ -257,12 +268,14 @@ class _Checker:
             if member.attributes:
                 self.note_unchecked(member.attributes)
             for declarator in member.declarators:
+                self.check_name(declarator.name, declarator)
                 if declarator.name in names:
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
                 names.add(declarator.name)
                 fields.append((declarator.name, self.declarator_type(member.type, declarator)))
                 self.note_unchecked([declarator.init])  # a field's default is not checked
+        self.check_name(decl.name, decl)
         struct_type = T.StructType(decl.name, tuple(fields))
         if decl.name in self.model.structs:  # (a method call would bind to the first one)
             self.error(f"redefinition of struct '{decl.name}'", decl)
@@ -294,12 +307,19 @@ class _Checker:
             self.declare(symbol, declarator)
 
     def declare(self, symbol: Symbol, node: ast.Node) -> None:
+        self.check_name(symbol.name, node)
         previous = self.scopes.declare(symbol)
         if previous is not None:
             self.error(f"redefinition of '{symbol.name}'", node,
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
         self.model.symbols[id(node)] = symbol
+
+    def check_name(self, name: str, node: ast.Node) -> None:
+        """A declared name that is one of HLSL's reserved words is an error: the parser
+        takes a keyword it cannot place as a name (for HLSL's contextual words)."""
+        if name in _KEYWORDS:
+            self.error(f"'{name}' is a keyword and cannot be used as a name", node)
 
     def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None,
                       declare: bool = True, check_body: bool = True) -> None:
@@ -323,6 +343,7 @@ class _Checker:
                 outs.append(index)
             if param.default is not None:
                 defaults += 1
+        self.check_name(decl.name, decl)
         function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
                                   frozenset(outs), defaults)
         if owner is None:
@@ -1204,7 +1225,7 @@ def _always_true(cond: ast.Expr | None) -> bool:
         return cond.text == "true"
     try:
         return float(cond.text.rstrip("fFhHlLuU")) != 0 if cond.kind == "float" else \
-            int(cond.text.rstrip("uUlL"), 0) != 0
+            int_value(cond.text) != 0
     except ValueError:
         return False
 

@@ -62,6 +62,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from shadergen.frontend import ast
+from shadergen.frontend.literals import int_value
 from shadergen.util.diagnostics import Diagnostic, Note
 from shadergen.util.source import Location, Span
 
@@ -188,19 +189,10 @@ def _is_texture(spec: ast.TypeSpec) -> bool:
     return spec.name.startswith(("Texture", "RWTexture")) or spec.name.lower() == "texture"
 
 
-def _int_literal(text: str) -> int:
-    body = text.rstrip("uUlL")
-    if body.lower().startswith("0x"):
-        return int(body, 16)
-    if len(body) > 1 and body.startswith("0"):
-        return int(body, 8)
-    return int(body)
-
-
 def _literal(node: ast.Literal) -> Any:
     try:
         if node.kind == "int":
-            return _int_literal(node.text)
+            return int_value(node.text)
         if node.kind == "float":
             return float(node.text.rstrip("fFhHlL"))
     except ValueError:

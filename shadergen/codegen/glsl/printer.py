@@ -60,24 +60,54 @@ class VaryingOffset(GlslError):
         self.name = name
 
 
-_RESERVED = frozenset([
+# GLSL 4.50's keywords and reserved words (its section 3.6, and Vulkan GLSL's types) that
+# are plain names in HLSL.
+_GLSL_KEYWORDS = frozenset([
     "input", "output", "sample", "filter", "common", "partition", "active", "asm", "class",
     "union", "enum", "typedef", "template", "this", "resource", "goto", "inline", "noinline",
     "public", "static", "extern", "external", "interface", "long", "short", "half", "fixed",
-    "unsigned", "superp", "namespace", "using", "sizeof", "cast", "packed", "texture", "mix",
-    "fract", "dFdx", "dFdy", "inversesqrt", "matrixCompMult", "lessThan", "greaterThan",
-    "equal", "notEqual", "not", "mod", "atan",
-    # GLSL keywords that are plain names in HLSL
+    "unsigned", "superp", "namespace", "using", "sizeof", "cast", "packed",
     "patch", "invariant", "buffer", "coherent", "restrict", "readonly", "writeonly",
-    "subroutine", "smooth", "flat", "layout", "attribute", "varying", "lowp", "mediump",
-    "highp", "precision", "sampler", "image", "shared", "atomic_uint",
-    # GLSL built-in functions the translation itself calls
-    "EmitVertex", "EndPrimitive", "barrier", "imageLoad", "imageStore", "texelFetch",
-    "textureSize",
-    # GLSL type names HLSL leaves free
-    *(f"{p}vec{n}" for p in ("", "i", "u", "b", "d") for n in (2, 3, 4)),
+    "subroutine", "smooth", "flat", "noperspective", "centroid", "layout", "attribute",
+    "varying", "lowp", "mediump", "highp", "precision", "sampler", "samplerShadow", "image",
+    "shared", "atomic_uint", "sampler3DRect", "precise",
+    *(f"{p}vec{n}" for p in ("", "i", "u", "b", "d", "h", "f") for n in (2, 3, 4)),
     *(f"{p}mat{r}{c}" for p in ("", "d") for r in (2, 3, 4) for c in ("", "x2", "x3", "x4")),
+    *(f"{p}{kind}{shape}" for p in ("", "i", "u") for kind in ("sampler", "image", "texture")
+      for shape in ("1D", "1DArray", "2D", "2DArray", "2DRect", "2DMS", "2DMSArray", "3D",
+                    "Cube", "CubeArray", "Buffer")),
+    *(f"sampler{shape}Shadow" for shape in ("1D", "1DArray", "2D", "2DArray", "2DRect", "Cube",
+                                            "CubeArray")),
+    *(f"{p}subpassInput{ms}" for p in ("", "i", "u") for ms in ("", "MS")),
 ])
+# GLSL 4.50's built-in functions (its chapter 8) that HLSL has not under the same name: a
+# user's name that is one would hide or overload the function the translation calls.
+_GLSL_FUNCTIONS = frozenset([
+    "asinh", "acosh", "atanh", "inversesqrt", "roundEven", "fract", "mod", "mix", "atan",
+    "floatBitsToInt", "floatBitsToUint", "intBitsToFloat", "uintBitsToFloat",
+    *(f"{way}{kind}" for way in ("pack", "unpack")
+      for kind in ("Unorm2x16", "Snorm2x16", "Unorm4x8", "Snorm4x8", "Half2x16", "Double2x32")),
+    "ftransform", "matrixCompMult", "outerProduct", "inverse",
+    "lessThan", "lessThanEqual", "greaterThan", "greaterThanEqual", "equal", "notEqual", "not",
+    "uaddCarry", "usubBorrow", "umulExtended", "imulExtended", "bitfieldExtract",
+    "bitfieldInsert", "bitfieldReverse", "bitCount", "findLSB", "findMSB",
+    "texture", "textureSize", "textureQueryLod", "textureQueryLevels", "textureSamples",
+    *(f"texture{kind}{offset}" for kind in ("", "Proj", "Lod", "ProjLod", "Grad", "ProjGrad")
+      for offset in ("", "Offset")),
+    "texelFetch", "texelFetchOffset", "textureGather", "textureGatherOffset",
+    "textureGatherOffsets", "atomicCounter", "atomicCounterIncrement",
+    "atomicCounterDecrement",
+    *(f"{prefix}{op}" for prefix in ("atomic", "imageAtomic")
+      for op in ("Add", "Min", "Max", "And", "Or", "Xor", "Exchange", "CompSwap")),
+    "imageSize", "imageSamples", "imageLoad", "imageStore",
+    "EmitStreamVertex", "EndStreamPrimitive", "EmitVertex", "EndPrimitive",
+    "dFdx", "dFdy", "dFdxFine", "dFdyFine", "dFdxCoarse", "dFdyCoarse", "fwidthFine",
+    "fwidthCoarse", "interpolateAtCentroid", "interpolateAtSample", "interpolateAtOffset",
+    "noise1", "noise2", "noise3", "noise4", "barrier", "memoryBarrier",
+    "memoryBarrierAtomicCounter", "memoryBarrierBuffer", "memoryBarrierShared",
+    "memoryBarrierImage", "groupMemoryBarrier", "subpassLoad",
+])
+_RESERVED = _GLSL_KEYWORDS | _GLSL_FUNCTIONS
 
 _DOUBLES = frozenset({"double", "float64_t"})
 

@@ -15,6 +15,7 @@ import operator
 from dataclasses import dataclass
 
 from shadergen.frontend import ast
+from shadergen.frontend.literals import int_value
 from shadergen.semantics.checker import SemanticModel
 from shadergen.semantics.symbols import Symbol
 
@@ -88,7 +89,7 @@ def _integer(node: ast.Node | None, model: SemanticModel | None = None) -> int |
         return None
     if isinstance(node, ast.Literal) and node.kind == "int":
         try:
-            return int(node.text.rstrip("uUlL"), 0)
+            return int_value(node.text)
         except ValueError:
             return None
     return None

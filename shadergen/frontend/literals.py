@@ -1,0 +1,32 @@
+"""The values of HLSL's integer literal spellings, by C's rules (as FXC, DXC and glslang
+read them): `0x` hexadecimal, `0b` binary, a leading `0` octal, otherwise decimal; the
+`u`/`l` suffixes name the type, not the value.  Python's `int(text, 0)` differs: it
+rejects `010`, where C reads 8."""
+
+from __future__ import annotations
+
+import re
+
+_OCTAL = re.compile(r"0[0-9]+")
+_SUFFIX = "uUlL"
+
+
+def digits(text: str) -> str:
+    """The literal without its suffix."""
+    return text.rstrip(_SUFFIX)
+
+
+def bad_octal_digit(text: str) -> str | None:
+    """The first digit an octal spelling (`0` then digits) cannot hold, or None."""
+    body = digits(text)
+    if _OCTAL.fullmatch(body) is None:
+        return None
+    return next((d for d in body if d in "89"), None)
+
+
+def int_value(text: str) -> int:
+    """The value of an integer literal's text; ValueError if it is not one."""
+    body = digits(text)
+    if _OCTAL.fullmatch(body) is not None:
+        return int(body, 8)
+    return int(body, 0)

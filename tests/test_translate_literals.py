@@ -1,0 +1,63 @@
+"""Integer and float literal spellings C's rules read differently from Python's: octal
+(`010` is 8), a float suffix on bare digits (`10f`), and an octal digit out of range."""
+
+from __future__ import annotations
+
+import pytest
+from translate_checks import refusal, run_compute
+
+from shadergen.build.translate import translate
+from shadergen.frontend.literals import bad_octal_digit, int_value
+
+OCTALS = """
+RWStructuredBuffer<int> result : register(u0);
+static const int table[010] = { 1, 2, 3, 4, 5, 6, 7, 010 };
+
+[numthreads(01, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{
+    int sum = 0;
+    [unroll] for (int i = 0; i < 010; i++)
+        sum += table[i];
+    vector<int, 02> pair = int2(017, 0x1f);
+    result[id.y * 16 + id.x] = sum * 0100 + pair.x + pair.y + 00 + 0 + 017u + 0b101;
+}
+"""
+
+
+def test_octal_literals_run_equal(tmp_path) -> None:
+    glsl = run_compute(tmp_path, OCTALS).text
+    assert "[010]" in glsl or "[8]" in glsl
+
+
+@pytest.mark.parametrize(("text", "value"), [("010", 8), ("0", 0), ("00", 0), ("017u", 15),
+                                             ("0x1F", 31), ("10", 10), ("0755L", 493),
+                                             ("7ul", 7)])
+def test_int_values(text, value) -> None:
+    assert int_value(text) == value
+
+
+def test_bad_octal_digits() -> None:
+    assert bad_octal_digit("0189") == "8"
+    assert bad_octal_digit("09u") == "9"
+    assert bad_octal_digit("0777") is None
+    assert bad_octal_digit("989") is None  # decimal
+
+
+def test_an_octal_literal_with_a_digit_it_cannot_hold(tmp_path) -> None:
+    line, message = refusal(tmp_path, "RWStructuredBuffer<int> r : register(u0);\n"
+                                      "[numthreads(1, 1, 1)]\nvoid main()\n"
+                                      "{\n    r[0] = 0109;\n}\n")
+    assert line == 5
+    assert message.startswith("invalid digit '9' in the octal literal '0109'")
+
+
+def test_a_float_suffix_on_bare_digits(tmp_path) -> None:
+    path = tmp_path / "ps.hlsl"
+    path.write_text("float4 main(float4 c : COLOR0) : SV_Target\n"
+                    "{ return c * 10f + 2h + 1.5f + 3e1f; }\n")
+    glsl = translate(path, "ps", "main")  # glslang compiles the GLSL
+    assert "10.0f" in glsl.text and "2.0" in glsl.text and "2h" not in glsl.text
+    assert "c * 10.0f + 2.0h + 1.5f + 3e1f" in glsl.hlsl
+    spirv = translate(path, "ps", "main", target="spirv")  # glslang compiles the pruned HLSL
+    assert spirv.spirv[:4] == b"\x03\x02\x23\x07"
