@@ -1,5 +1,6 @@
-"""Integer and float literal spellings C's rules read differently from Python's: octal
-(`010` is 8), a float suffix on bare digits (`10f`), and an octal digit out of range."""
+"""Spellings read by rules of their own: integer and float literals (octal `010` is 8, a
+float suffix on bare digits `10f`, an octal digit out of range) and `register(...)`'s
+words."""
 
 from __future__ import annotations
 
@@ -61,3 +62,37 @@ def test_a_float_suffix_on_bare_digits(tmp_path) -> None:
     assert "c * 10.0f + 2.0h + 1.5f + 3e1f" in glsl.hlsl
     spirv = translate(path, "ps", "main", target="spirv")  # glslang compiles the pruned HLSL
     assert spirv.spirv[:4] == b"\x03\x02\x23\x07"
+
+
+@pytest.mark.parametrize(("register", "message"), [
+    ("this", "invalid register 'this': expected a register class (b, c, s, t or u) and a "
+             "number, as in register(t0)"),
+    ("t", "invalid register 't': expected a register class"),
+    ("space1", "invalid register 'space1': expected a register class"),
+    ("t0, this", "invalid register 't0, this': expected register(t0) or register(t0, space1)"),
+    ("ps_5_0, t0, x", "invalid register 'ps_5_0, t0, x': expected register(t0)")])
+def test_a_register_that_is_not_one(tmp_path, register, message) -> None:
+    source = (f"Texture2D tex : register({register});\nSamplerState smp : register(s0);\n"
+              "float4 main(float4 c : COLOR0) : SV_Target { return tex.Sample(smp, c.xy); }\n")
+    line, said = refusal(tmp_path, source, "ps")
+    assert line == 1 and said.startswith(message)
+
+
+def test_registers_in_either_case_and_spaces(tmp_path) -> None:
+    path = tmp_path / "ps.hlsl"
+    path.write_text("Texture2D tex : register(T3);\nSamplerState smp : register(s1, space0);\n"
+                    "cbuffer K : register(B2) { float4 k; };\n"
+                    "float4 main(float4 c : COLOR0) : SV_Target "
+                    "{ return tex.Sample(smp, c.xy) * k; }\n")
+    bindings = translate(path, "ps", "main").bindings
+    assert [b["slot"] for b in bindings["constant_buffers"]] == [2]
+
+
+def test_a_register_for_a_shader_profile_binds_as_its_register(tmp_path) -> None:
+    path = tmp_path / "ps.hlsl"
+    path.write_text("Texture2D tex : register(ps_5_0, t3);\n"
+                    "SamplerState smp : register(ps, s2);\n"
+                    "float4 main(float4 c : COLOR0) : SV_Target "
+                    "{ return tex.Sample(smp, c.xy); }\n")
+    (sampler,) = translate(path, "ps", "main").bindings["combined_samplers"]
+    assert (sampler["texture"], sampler["sampler"]) == ("tex", "smp")

@@ -22,7 +22,7 @@ from shadergen.analysis.selection import Item, ProgramIndex
 from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
-from shadergen.semantics.registers import REGISTER_RANGES
+from shadergen.semantics.registers import REGISTER_RANGES, register_word
 from shadergen.util.diagnostics import Diagnostic
 
 MATERIAL_CBUFFER = "Material"
@@ -90,7 +90,7 @@ def _explicit_register(declarator: ast.Declarator | ast.BufferDecl) -> str | Non
                   else declarator.qualifiers)
     for qualifier in qualifiers:
         if isinstance(qualifier, ast.Register) and qualifier.parts:
-            return qualifier.parts[0]
+            return register_word(qualifier.parts)
     return None
 
 

@@ -20,6 +20,7 @@ from shadergen.frontend.literals import int_value
 from shadergen.frontend.type_names import SURFACE_TYPE_NAMES
 from shadergen.semantics import types as T
 from shadergen.semantics.intrinsics import Overload, is_intrinsic, resolve_intrinsic, resolve_method
+from shadergen.semantics.registers import register_problem
 from shadergen.semantics.surface import (
     ENTRY_POINTS,
     INPUT_STRUCTS,
@@ -255,6 +256,8 @@ class _Checker:
             elif isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock |
                             ast.TextureResourceBlock):
                 self.note_unchecked(getattr(decl, "attributes", None))
+                if isinstance(decl, ast.BufferDecl) and decl.register is not None:
+                    self.check_register(decl.register)
                 for member in decl.members:
                     self.uses = uses[id(member)] = []
                     self.global_var(member, "uniform")
@@ -292,6 +295,9 @@ class _Checker:
         if decl.attributes:
             self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
+            for qualifier in declarator.qualifiers:
+                if isinstance(qualifier, ast.Register):
+                    self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers
@@ -314,6 +320,11 @@ class _Checker:
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
         self.model.symbols[id(node)] = symbol
+
+    def check_register(self, register: ast.Register) -> None:
+        problem = register_problem(register.parts)
+        if problem is not None:
+            self.error(problem, register)
 
     def check_name(self, name: str, node: ast.Node) -> None:
         """A declared name that is one of HLSL's reserved words is an error: the parser
@@ -505,6 +516,9 @@ class _Checker:
         if decl.attributes:
             self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
+            for qualifier in declarator.qualifiers:
+                if isinstance(qualifier, ast.Register):
+                    self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers

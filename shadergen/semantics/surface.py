@@ -23,7 +23,7 @@ from shadergen.frontend.type_names import (
     TEXTURE_KINDS,
 )
 from shadergen.semantics import types as T
-from shadergen.semantics.registers import describe, owner_of
+from shadergen.semantics.registers import describe, owner_of, register_word
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.resources import data_dir
 from shadergen.util.source import Location
@@ -217,7 +217,8 @@ def _bindings(decl: ast.Node) -> list[tuple[str, str | None, object]]:
                   d.span) for d in decl.declarators]
     else:
         return []
-    return [(name, register.parts[0] if register is not None and register.parts else None, span)
+    return [(name, register_word(register.parts) if register is not None and register.parts
+             else None, span)
             for name, register, span in pairs]
 
 
