@@ -276,8 +276,12 @@ class _Checker:
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
                 names.add(declarator.name)
-                fields.append((declarator.name, self.declarator_type(member.type, declarator)))
-                self.note_unchecked([declarator.init])  # a field's default is not checked
+                field_type = self.declarator_type(member.type, declarator)
+                fields.append((declarator.name, field_type))
+                if declarator.init is not None:
+                    declarator.init = self.initializer(declarator.init, field_type)
+                    self.warning(f"the default value of struct member '{declarator.name}' is "
+                                 "ignored (as glslang ignores it)", declarator)
         self.check_name(decl.name, decl)
         struct_type = T.StructType(decl.name, tuple(fields))
         if decl.name in self.model.structs:  # (a method call would bind to the first one)

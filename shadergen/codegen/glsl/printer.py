@@ -22,6 +22,7 @@ Conventions (the README states them for users):
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import re
 from collections.abc import Callable, Mapping
@@ -260,6 +261,15 @@ def _int_literal(node: ast.Literal) -> str:
     return digits + text[len(digits):].replace("l", "").replace("L", "")
 
 
+def _without_defaults(member: ast.VarDecl) -> ast.VarDecl:
+    """A struct member without its default value: GLSL has none, and glslang ignores
+    HLSL's (the checker warns)."""
+    if all(d.init is None for d in member.declarators):
+        return member
+    return dataclasses.replace(member, declarators=[
+        dataclasses.replace(d, init=None) for d in member.declarators])
+
+
 def _located(member: CBufferMember) -> _Located:
     """Where a whole cbuffer member starts."""
     packed = member.packed
@@ -343,7 +353,7 @@ class GlslPrinter(CPrinter):
             pad = self.indent * depth
             lines = [pad + f"struct {node.name}", pad + "{"]
             for member in node.fields:
-                lines += self._var_lines(member, depth + 1, top=False)
+                lines += self._var_lines(_without_defaults(member), depth + 1, top=False)
             if not node.fields:  # GLSL has no empty struct: one member nothing reads
                 lines.append(pad + self.indent + "int shadergen_empty;")
             return lines + [pad + "};"]
