@@ -631,12 +631,18 @@ class _Checker:
             return result
         if e.op == "~" and not _is_integer(operand):
             self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
+        elif not T.is_numeric(operand):
+            self.error(f"invalid operand to '{e.op}': '{operand}'", e)
+            return BAD
         return operand
 
     def postfix(self, e: ast.Postfix) -> T.Type:
         operand = self.expr(e.operand)
         self.check_assignable(e.operand)
         self.value_check(operand, e.operand)
+        if operand is not BAD and not T.is_numeric(operand):
+            self.error(f"invalid operand to '{e.op}': '{operand}'", e)
+            return BAD
         return operand
 
     def conditional(self, e: ast.Conditional) -> T.Type:
@@ -770,8 +776,10 @@ class _Checker:
             value = self.expr(e.value)
             self.value_check(value, e.value)
             if target is not BAD and value is not BAD:
-                e.value = self.coerce(e.value, value, target if T.is_numeric(target) else value,
-                                      e.value)
+                if not T.is_numeric(target):
+                    self.error(f"invalid operands to '{e.op}': '{target}' and '{value}'", e)
+                    return BAD
+                e.value = self.coerce(e.value, value, target, e.value)
         return target
 
     def check_assignable(self, target: ast.Expr) -> None:
