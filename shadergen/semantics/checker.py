@@ -791,9 +791,8 @@ class _Checker:
         if isinstance(root, ast.Literal):
             self.error("cannot assign to a literal", target)
             return
-        if not isinstance(root, ast.Identifier):
-            if isinstance(root, ast.Call | ast.MethodCall | ast.Construct | ast.Binary):
-                self.error("cannot assign to the result of an expression", target)
+        if not isinstance(root, ast.Identifier):  # `f(x) = 1`, `++!x`, `(c ? a : b) = 1`
+            self.error("cannot assign to the result of an expression", target)
             return
         symbol = self.model.symbols.get(id(root))
         if symbol.__class__ is not Symbol or symbol.readonly_reason is None:
