@@ -40,10 +40,3 @@ def test_arithmetic_on_a_struct_is_an_error(tmp_path) -> None:
                                        "    return p * s.a;\n}\n", "vs")
         assert (line, said) == (5, message)
 
-
-def test_writing_the_result_of_an_expression_is_an_error(tmp_path) -> None:
-    for expression in ("++!x", "--(x + y)", "(x ? y : z)++", "++(float)x"):
-        line, said = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
-                                       "{\n    float x = p.x, y = p.y, z = p.z;\n"
-                                       f"    {expression};\n    return p * x;\n}}\n", "vs")
-        assert (line, said) == (4, "cannot assign to the result of an expression"), expression

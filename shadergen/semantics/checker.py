@@ -205,10 +205,15 @@ class _Checker:
         return result
 
     def _constant_int(self, expr: ast.Expr | None) -> int | None:
+        """An array size: None for `[]`; one that is not a constant is an error."""
         if expr is None:
             return None
-        self.expr(expr)
-        return self.fold(expr)
+        if self.expr(expr) is BAD:
+            return None
+        value = self.fold(expr)
+        if value is None:
+            self.error("array size must be a constant integer expression", expr)
+        return value
 
     def fold(self, expr: ast.Expr | ast.InitList | None) -> int | None:
         """The value of an integer constant expression (literals, const names, operators)."""
@@ -811,6 +816,10 @@ class _Checker:
                 symbol.type, T.ResourceType):
             self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is a uniform "
                        "(shader constant)", target)
+        elif symbol.readonly_reason == "uniform" and not symbol.type.kind.startswith(
+                ("RW", "Append", "Consume")):
+            self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is a "
+                       f"read-only {symbol.type.kind}", target)
 
     def call(self, e: ast.Call) -> T.Type:
         args = [self.expr(a) for a in e.args]

@@ -261,6 +261,18 @@ def _int_literal(node: ast.Literal) -> str:
     return digits + text[len(digits):].replace("l", "").replace("L", "")
 
 
+def _param_qualifiers(modifiers: list[str]) -> list[str]:
+    """A parameter's GLSL qualifiers: each once (HLSL takes `const const`), and `in out`
+    (either order) as `inout`."""
+    direction = {"in", "out", "inout"}.intersection(modifiers)
+    spelled = ["const"] if "const" in modifiers else []
+    if direction == {"in"}:
+        return [*spelled, "in"]
+    if direction == {"out"}:
+        return [*spelled, "out"]
+    return [*spelled, "inout"] if direction else spelled
+
+
 def _without_defaults(member: ast.VarDecl) -> ast.VarDecl:
     """A struct member without its default value: GLSL has none, and glslang ignores
     HLSL's (the checker warns)."""
@@ -363,7 +375,7 @@ class GlslPrinter(CPrinter):
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         pad = self.indent * depth
-        modifiers = [m for m in node.modifiers if m in ("const",)]
+        modifiers = ["const"] if "const" in node.modifiers else []  # once: HLSL may repeat it
         if top and "static" in node.modifiers and "const" not in node.modifiers:
             modifiers = []
         if top and modifiers and not all(self._constant(d.init) for d in node.declarators):
@@ -530,8 +542,7 @@ class GlslPrinter(CPrinter):
             kind = sampler_type(symbol.type) if isinstance(symbol, Symbol) else "sampler2D"
             return ", ".join(f"{kind} {node.name}_{s}" for s in self._textures[node.name]) \
                 or f"{kind} {node.name}_texel"
-        modifiers = [m for m in node.modifiers if m in ("in", "out", "inout", "const")]
-        return " ".join([*modifiers, self.type_spec(node.type),
+        return " ".join([*_param_qualifiers(node.modifiers), self.type_spec(node.type),
                          self.name(node.name)]) + self.dims(node.array_dims)
 
     # ------------------------------------------------------------ statements

@@ -1,0 +1,61 @@
+"""Inputs mutation fuzzing of corpus shaders found translated to GLSL that glslang
+rejects (an internal error): writes to what cannot be written, repeated qualifiers,
+array sizes that are not constants."""
+
+from __future__ import annotations
+
+from translate_checks import refusal
+
+from shadergen.build.translate import translate
+
+
+def test_writing_the_result_of_an_expression_is_an_error(tmp_path) -> None:
+    for expression in ("++!x", "--(x + y)", "(x ? y : z)++", "++(float)x"):
+        line, said = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
+                                       "{\n    float x = p.x, y = p.y, z = p.z;\n"
+                                       f"    {expression};\n    return p * x;\n}}\n", "vs")
+        assert (line, said) == (4, "cannot assign to the result of an expression"), expression
+
+
+def test_writing_a_read_only_resource_is_an_error(tmp_path) -> None:
+    for declaration, write, kind in [
+            ("Texture2D<float4> t : register(t0);", "t[id.xy] = 1;", "Texture2D"),
+            ("StructuredBuffer<uint> t : register(t0);", "InterlockedAdd(t[0], 1);",
+             "StructuredBuffer"),
+            ("Buffer<float> t : register(t0);", "t[id.x] += 2;", "Buffer")]:
+        line, said = refusal(tmp_path, f"{declaration}\n[numthreads(1, 1, 1)]\n"
+                                       "void main(uint3 id : SV_DispatchThreadID)\n"
+                                       f"{{\n    {write}\n}}\n")
+        assert line == 5
+        assert said.endswith(f"'t' is a read-only {kind}"), said
+
+
+def test_writes_to_rw_resources_stay_allowed(tmp_path) -> None:
+    path = tmp_path / "cs.hlsl"
+    path.write_text("struct S { uint a; float b; };\nRWStructuredBuffer<S> s : register(u0);\n"
+                    "RWTexture2D<float4> t : register(u1);\nRWBuffer<uint> b : register(u2);\n"
+                    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+                    "{\n    s[id.x].b = 1; InterlockedAdd(s[0].a, 1u); t[id.xy].x = 2;"
+                    " b[id.x] += 3;\n}\n")
+    assert translate(path, "cs", "main").text
+
+
+def test_repeated_and_split_qualifiers(tmp_path) -> None:
+    path = tmp_path / "vs.hlsl"
+    path.write_text("static const const float k = 2;\n"
+                    "void f(in out float x, const const float y, out in float z)"
+                    " { x += y; z = 1; }\n"
+                    "float4 main(float4 p : POSITION) : SV_Position\n"
+                    "{ const const float a = p.x; float b = a, c; f(b, p.y, c);"
+                    " return p * b * c * k; }\n")
+    glsl = translate(path, "vs", "main").text  # glslang compiles it
+    assert "void f(inout float x, const float y, inout float z)" in glsl
+    assert "const const" not in glsl
+
+
+def test_an_array_size_that_is_not_a_constant(tmp_path) -> None:
+    line, said = refusal(tmp_path, "cbuffer C : register(b0) { int count; };\n"
+                                   "float4 main(float4 p : COLOR0) : SV_Target\n"
+                                   "{\n    float w[count];\n    w[0] = p.x;\n"
+                                   "    return p * w[0];\n}\n", "ps")
+    assert (line, said) == (4, "array size must be a constant integer expression")
