@@ -17,9 +17,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from shadergen.frontend import ast
+from shadergen.frontend.literals import int_value
 from shadergen.frontend.type_names import SURFACE_TYPE_NAMES
 from shadergen.semantics import types as T
 from shadergen.semantics.intrinsics import Overload, is_intrinsic, resolve_intrinsic, resolve_method
+from shadergen.semantics.registers import register_problem
 from shadergen.semantics.surface import (
     ENTRY_POINTS,
     INPUT_STRUCTS,
@@ -32,6 +34,15 @@ from shadergen.util.diagnostics import Diagnostic, Note
 _XYZW, _RGBA = frozenset("xyzw"), frozenset("rgba")  # a swizzle uses one of the two
 _MATRIX_ZERO = re.compile(r"_m([0-3])([0-3])")
 _MATRIX_ONE = re.compile(r"_([1-4])([1-4])")
+
+
+# Words no HLSL compiler takes as a name (statements, storage classes, literals).  HLSL's
+# contextual words (`point`, `line`, `sample`, `linear`, `precise`, ...) may be names.
+_KEYWORDS = frozenset({
+    "break", "case", "cbuffer", "const", "continue", "default", "discard", "do", "else",
+    "extern", "false", "for", "groupshared", "if", "in", "inout", "out", "return", "static",
+    "struct", "switch", "tbuffer", "true", "typedef", "uniform", "void", "volatile", "while",
+})
 
 
 @dataclass
@@ -195,10 +206,15 @@ class _Checker:
         return result
 
     def _constant_int(self, expr: ast.Expr | None) -> int | None:
+        """An array size: None for `[]`; one that is not a constant is an error."""
         if expr is None:
             return None
-        self.expr(expr)
-        return self.fold(expr)
+        if self.expr(expr) is BAD:
+            return None
+        value = self.fold(expr)
+        if value is None:
+            self.error("array size must be a constant integer expression", expr)
+        return value
 
     def fold(self, expr: ast.Expr | ast.InitList | None) -> int | None:
         """The value of an integer constant expression (literals, const names, operators)."""
@@ -207,7 +223,7 @@ class _Checker:
         if isinstance(expr, ast.Literal) and expr.kind in ("int", "float"):
             try:
                 return int(float(expr.text.rstrip("fFhHlLuU"))) if expr.kind == "float" \
-                    else int(expr.text.rstrip("uUlL"), 0)
+                    else int_value(expr.text)
             except ValueError:
                 return None
         if isinstance(expr, ast.Identifier):
@@ -238,6 +254,7 @@ class _Checker:
                 self.struct(decl)
             elif isinstance(decl, ast.TypedefDecl):
                 for declarator in decl.declarators:
+                    self.check_name(declarator.name, declarator)
                     self.typedefs[declarator.name] = self.declarator_type(decl.type, declarator)
                     self.note_unchecked([declarator.init])
             elif isinstance(decl, ast.VarDecl):
@@ -245,6 +262,8 @@ class _Checker:
             elif isinstance(decl, ast.BufferDecl | ast.ShaderConstantBlock |
                             ast.TextureResourceBlock):
                 self.note_unchecked(getattr(decl, "attributes", None))
+                if isinstance(decl, ast.BufferDecl) and decl.register is not None:
+                    self.check_register(decl.register)
                 for member in decl.members:
                     self.uses = uses[id(member)] = []
                     self.global_var(member, "uniform")
@@ -258,12 +277,18 @@ class _Checker:
             if member.attributes:
                 self.note_unchecked(member.attributes)
             for declarator in member.declarators:
+                self.check_name(declarator.name, declarator)
                 if declarator.name in names:
                     self.error(f"duplicate field '{declarator.name}' in struct '{decl.name}'",
                                declarator)
                 names.add(declarator.name)
-                fields.append((declarator.name, self.declarator_type(member.type, declarator)))
-                self.note_unchecked([declarator.init])  # a field's default is not checked
+                field_type = self.declarator_type(member.type, declarator)
+                fields.append((declarator.name, field_type))
+                if declarator.init is not None:
+                    declarator.init = self.initializer(declarator.init, field_type)
+                    self.warning(f"the default value of struct member '{declarator.name}' is "
+                                 "ignored (as glslang ignores it)", declarator)
+        self.check_name(decl.name, decl)
         struct_type = T.StructType(decl.name, tuple(fields))
         if decl.name in self.model.structs:  # (a method call would bind to the first one)
             self.error(f"redefinition of struct '{decl.name}'", decl)
@@ -280,6 +305,9 @@ class _Checker:
         if decl.attributes:
             self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
+            for qualifier in declarator.qualifiers:
+                if isinstance(qualifier, ast.Register):
+                    self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers
@@ -295,12 +323,24 @@ class _Checker:
             self.declare(symbol, declarator)
 
     def declare(self, symbol: Symbol, node: ast.Node) -> None:
+        self.check_name(symbol.name, node)
         previous = self.scopes.declare(symbol)
         if previous is not None:
             self.error(f"redefinition of '{symbol.name}'", node,
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
         self.model.symbols[id(node)] = symbol
+
+    def check_register(self, register: ast.Register) -> None:
+        problem = register_problem(register.parts)
+        if problem is not None:
+            self.error(problem, register)
+
+    def check_name(self, name: str, node: ast.Node) -> None:
+        """A declared name that is one of HLSL's reserved words is an error: the parser
+        takes a keyword it cannot place as a name (for HLSL's contextual words)."""
+        if name in _KEYWORDS:
+            self.error(f"'{name}' is a keyword and cannot be used as a name", node)
 
     def function_decl(self, decl: ast.FunctionDecl, owner: T.StructType | None = None,
                       declare: bool = True, check_body: bool = True) -> None:
@@ -324,6 +364,7 @@ class _Checker:
                 outs.append(index)
             if param.default is not None:
                 defaults += 1
+        self.check_name(decl.name, decl)
         function = FunctionSymbol(decl.name, decl, params, self.resolve_type(decl.return_type),
                                   frozenset(outs), defaults)
         if owner is None:
@@ -488,6 +529,9 @@ class _Checker:
         if decl.attributes:
             self.note_unchecked(decl.attributes)
         for declarator in decl.declarators:
+            for qualifier in declarator.qualifiers:
+                if isinstance(qualifier, ast.Register):
+                    self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
             const = "const" in decl.modifiers
@@ -593,12 +637,18 @@ class _Checker:
             return result
         if e.op == "~" and not _is_integer(operand):
             self.error(f"operator '~' needs an integer operand, not '{operand}'", e)
+        elif not T.is_numeric(operand):
+            self.error(f"invalid operand to '{e.op}': '{operand}'", e)
+            return BAD
         return operand
 
     def postfix(self, e: ast.Postfix) -> T.Type:
         operand = self.expr(e.operand)
         self.check_assignable(e.operand)
         self.value_check(operand, e.operand)
+        if operand is not BAD and not T.is_numeric(operand):
+            self.error(f"invalid operand to '{e.op}': '{operand}'", e)
+            return BAD
         return operand
 
     def conditional(self, e: ast.Conditional) -> T.Type:
@@ -732,8 +782,10 @@ class _Checker:
             value = self.expr(e.value)
             self.value_check(value, e.value)
             if target is not BAD and value is not BAD:
-                e.value = self.coerce(e.value, value, target if T.is_numeric(target) else value,
-                                      e.value)
+                if not T.is_numeric(target):
+                    self.error(f"invalid operands to '{e.op}': '{target}' and '{value}'", e)
+                    return BAD
+                e.value = self.coerce(e.value, value, target, e.value)
         return target
 
     def check_assignable(self, target: ast.Expr) -> None:
@@ -745,9 +797,8 @@ class _Checker:
         if isinstance(root, ast.Literal):
             self.error("cannot assign to a literal", target)
             return
-        if not isinstance(root, ast.Identifier):
-            if isinstance(root, ast.Call | ast.MethodCall | ast.Construct | ast.Binary):
-                self.error("cannot assign to the result of an expression", target)
+        if not isinstance(root, ast.Identifier):  # `f(x) = 1`, `++!x`, `(c ? a : b) = 1`
+            self.error("cannot assign to the result of an expression", target)
             return
         symbol = self.model.symbols.get(id(root))
         if symbol.__class__ is not Symbol or symbol.readonly_reason is None:
@@ -766,6 +817,10 @@ class _Checker:
                 symbol.type, T.ResourceType):
             self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is a uniform "
                        "(shader constant)", target)
+        elif symbol.readonly_reason == "uniform" and not symbol.type.kind.startswith(
+                ("RW", "Append", "Consume")):
+            self.error(f"cannot assign to '{_describe(target)}': '{root.name}' is a "
+                       f"read-only {symbol.type.kind}", target)
 
     def call(self, e: ast.Call) -> T.Type:
         args = [self.expr(a) for a in e.args]
@@ -1232,7 +1287,7 @@ def _always_true(cond: ast.Expr | None) -> bool:
         return cond.text == "true"
     try:
         return float(cond.text.rstrip("fFhHlLuU")) != 0 if cond.kind == "float" else \
-            int(cond.text.rstrip("uUlL"), 0) != 0
+            int_value(cond.text) != 0
     except ValueError:
         return False
 
