@@ -59,3 +59,10 @@ def test_an_array_size_that_is_not_a_constant(tmp_path) -> None:
                                    "{\n    float w[count];\n    w[0] = p.x;\n"
                                    "    return p * w[0];\n}\n", "ps")
     assert (line, said) == (4, "array size must be a constant integer expression")
+
+
+def test_an_array_without_a_size(tmp_path) -> None:
+    source = ("RWStructuredBuffer<float> o : register(u0);\ngroupshared float2 d[];\n"
+              "static const float k[] = { 1, 2 };\n[numthreads(4, 1, 1)]\n"
+              "void main(uint i : SV_GroupIndex)\n{\n    d[i] = k[i % 2];\n    o[i] = d[i].x;\n}\n")
+    assert refusal(tmp_path, source) == (2, "the array 'd' has no size")

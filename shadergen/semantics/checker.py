@@ -310,6 +310,7 @@ class _Checker:
                     self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
+            self.check_sized(var_type, declarator)
             const = "const" in decl.modifiers
             reason = None
             if const:
@@ -330,6 +331,17 @@ class _Checker:
                        [Note("previous definition is here", previous.node.span.begin
                              if previous.node is not None and previous.node.span else None)])
         self.model.symbols[id(node)] = symbol
+
+    def check_sized(self, var_type: T.Type, declarator: ast.Declarator) -> None:
+        """A variable's array needs a size, written or taken from its initializer (an
+        unbounded array of resources is the translator's to refuse or bind)."""
+        element = var_type
+        while isinstance(element, T.ArrayType):
+            if element.size is None and not isinstance(_innermost(element), T.ResourceType |
+                                                       T.SamplerType):
+                self.error(f"the array '{declarator.name}' has no size", declarator)
+                return
+            element = element.element
 
     def check_register(self, register: ast.Register) -> None:
         problem = register_problem(register.parts)
@@ -534,6 +546,7 @@ class _Checker:
                     self.check_register(qualifier)
             var_type = _sized_by_init(self.declarator_type(decl.type, declarator),
                                       declarator.init)
+            self.check_sized(var_type, declarator)
             const = "const" in decl.modifiers
             if declarator.init is not None:
                 declarator.init = self.initializer(declarator.init, var_type)
@@ -1299,3 +1312,10 @@ def _breaks(stmt: ast.Stmt) -> bool:
     if isinstance(stmt, ast.For | ast.While | ast.DoWhile | ast.Switch):
         return False
     return any(_breaks(child) for child in stmt.children() if isinstance(child, ast.Stmt))
+
+
+def _innermost(t: T.Type) -> T.Type:
+    """The element type under every array level."""
+    while isinstance(t, T.ArrayType):
+        t = t.element
+    return t
