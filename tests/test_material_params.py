@@ -319,10 +319,18 @@ def test_non_constant_default_is_a_warning():
 
 
 def test_odd_defaults_do_not_crash():
-    params, diags = _params(_constants('float s = "text";', "int o = 09;"))
+    params, diags = _params(_constants('float s = "text";', "int o = 1 / 0;"))
     assert params[0].default == "text"
     assert params[1].default is None
     assert [d.location.line for d in diags] == [3]
+
+
+def test_a_bad_octal_default_is_a_located_error():
+    with pytest.raises(CompileError) as caught:
+        _params(_constants('float s = "text";', "int o = 09;"))
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.location.line == 3
+    assert diagnostic.message.startswith("invalid digit '9' in the octal literal '09'")
 
 
 def test_texture_resources_and_type_text():
