@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -51,28 +52,41 @@ def _tables(home: Path) -> list[Path]:
     return sorted((home / "shadergen" / "grammar").glob("*.lark-cache"))
 
 
+PYTHON = "py{}{}".format(*sys.version_info[:2])
+OLD, RECENT = "0000000000000000", "1111111111111111"  # keys of other grammars' tables
+
+
 @pytest.fixture(scope="module")
 def warm(shaders, tmp_path_factory):
-    """A cache folder after a first run, which found two tables of an earlier grammar
-    (one of this flavour, one of the other), and that run's output."""
+    """A cache folder after a first run, which found tables of other grammars: of each
+    flavour one not written for two days, and of one flavour one written just now (another
+    checkout's) and one for another Python; and that run's output."""
     home = tmp_path_factory.mktemp("warm")
     grammar = home / "shadergen" / "grammar"
     grammar.mkdir(parents=True)
-    for name in ("hlsl-cython-0000000000000000", "hlsl-lark-0000000000000000"):
-        (grammar / f"{name}.lark-cache").write_bytes(b"an earlier grammar's table")
+    for name in (f"hlsl-cython-{PYTHON}-{OLD}", f"hlsl-lark-{PYTHON}-{OLD}",
+                 f"hlsl-cython-{PYTHON}-{RECENT}", f"hlsl-lark-{PYTHON}-{RECENT}",
+                 f"hlsl-cython-py20-{OLD}", f"hlsl-lark-py20-{OLD}"):
+        table = grammar / f"{name}.lark-cache"
+        table.write_bytes(b"another grammar's table")
+        if RECENT not in name:
+            os.utime(table, (time.time() - 2 * 86400,) * 2)
     output = _run(shaders, home)
     return home, output
 
 
-def test_a_first_run_writes_the_table_and_removes_its_flavours_earlier_one(warm):
+def test_a_first_run_writes_the_table_and_removes_its_flavours_stale_ones(warm):
     home, output = warm
     assert "#version 450" in output and "unexpected character '@'" in output
     names = [table.name for table in _tables(home)]
-    assert len(names) == 2
-    flavour = [n for n in names if "0000000000000000" not in n][0].split("-")[1]
+    (new,) = [n for n in names if OLD not in n and RECENT not in n]
+    flavour = new.split("-")[1]
     other = "lark" if flavour == "cython" else "cython"
-    assert f"hlsl-{other}-0000000000000000.lark-cache" in names  # not this flavour's
-    assert f"hlsl-{flavour}-0000000000000000.lark-cache" not in names
+    assert f"hlsl-{flavour}-{PYTHON}-{OLD}.lark-cache" not in names  # stale: removed
+    assert f"hlsl-{flavour}-{PYTHON}-{RECENT}.lark-cache" in names  # another checkout's
+    assert f"hlsl-{other}-{PYTHON}-{OLD}.lark-cache" in names  # not this flavour's
+    assert f"hlsl-{flavour}-py20-{OLD}.lark-cache" in names  # another Python's
+    assert len(names) == 6
 
 
 @pytest.fixture
@@ -80,7 +94,7 @@ def table(warm):
     """The warm folder's table (Lark's key names its path: it is not moved), put back as it
     was after the test."""
     home, _ = warm
-    (path,) = [t for t in _tables(home) if "0000000000000000" not in t.name]
+    (path,) = [t for t in _tables(home) if OLD not in t.name and RECENT not in t.name]
     good = path.read_bytes()
     yield home, path, good
     path.write_bytes(good)

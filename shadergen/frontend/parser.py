@@ -18,6 +18,7 @@ import hashlib
 import os
 import re
 import sys
+import time
 from collections.abc import Iterator
 from operator import attrgetter
 from pathlib import Path
@@ -209,6 +210,9 @@ def _loaded_parser() -> lark.Lark:
     return parser
 
 
+_TABLE_KEPT_S = 24 * 3600  # a table not written for this long is another grammar's, gone
+
+
 def _cached_lark(grammar: str, folder: Path, flavour: str, options: dict[str, Any]
                 ) -> lark.Lark:
     """Lark with its table cache in `folder` (Lark's `cache=`), one file per grammar text,
@@ -218,13 +222,18 @@ def _cached_lark(grammar: str, folder: Path, flavour: str, options: dict[str, An
     table again when the file is stale or damaged (a half-written one, which a process
     starting beside the one writing it may read, fails the same way); where it cannot
     write, it goes on without.  A changed grammar's table goes to a new file, not over one
-    another process reads; the flavour's tables of earlier grammars are removed then."""
-    key = hashlib.sha256(f"{grammar}|{lark.__version__}|{sys.version_info[:2]}".encode())
-    path = folder / f"hlsl-{flavour}-{key.hexdigest()[:16]}.lark-cache"
+    another process reads; then the tables of this flavour and Python that no process has
+    written for a day are removed (two checkouts or interpreters sharing the folder keep
+    theirs)."""
+    python = "py{}{}".format(*sys.version_info[:2])
+    key = hashlib.sha256(f"{grammar}|{lark.__version__}".encode())
+    path = folder / f"hlsl-{flavour}-{python}-{key.hexdigest()[:16]}.lark-cache"
     if not path.exists():
         with contextlib.suppress(OSError):
-            for old in folder.glob(f"hlsl-{flavour}-*.lark-cache"):
-                old.unlink()
+            stale = time.time() - _TABLE_KEPT_S
+            for old in folder.glob(f"hlsl-{flavour}-{python}-*.lark-cache"):
+                if old.stat().st_mtime < stale:
+                    old.unlink()
     return lark.Lark(grammar, cache=str(path), **options)
 
 
