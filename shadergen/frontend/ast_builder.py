@@ -569,17 +569,7 @@ class AstBuilder(Transformer):
                 "an integer octal)", span))
         return ast.Literal("int", text, span)
 
-    def float_literal(self, children):
-        """`10f` or `2h` (digits and a float suffix, which the grammar takes as a float)
-        spelled `10.0f`, `2.0h`: glslang (HLSL and GLSL) and DXC read a float literal only
-        with a point or an exponent, so the pruned HLSL and the GLSL say it so."""
-        token = children[0]
-        text = token.value
-        if text[-1] in "fFhH" and text[:-1].isdigit():
-            text = f"{text[:-1]}.0{text[-1]}"
-        return ast.Literal("float", text, Span(AstBuilder.source_map, token.start_pos,
-                                                    token.end_pos))
-
+    float_literal = _literal("float")
     bool_literal = _literal("bool")
 
     def string_literal(self, children):

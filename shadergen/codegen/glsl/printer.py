@@ -618,6 +618,10 @@ class GlslPrinter(CPrinter):
             return _int_literal(node)
         if node.kind == "float":
             text = text.rstrip("hH")
+            if text.isdigit():  # `2h`: GLSL reads a float only with a point or an exponent
+                text += ".0"
+            elif text[-1] in "fF" and text[:-1].isdigit():  # `10f`
+                text = f"{text[:-1]}.0{text[-1]}"
             if text.lower().endswith("l") and not text.lower().endswith("lf"):
                 text = text[:-1] + "lf"
         return text
