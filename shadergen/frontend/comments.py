@@ -19,13 +19,14 @@ import re
 import sys
 from dataclasses import dataclass, field
 
+from shadergen.frontend.lexemes import STRING
 from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
 # strings (skipped: `"//"` is no comment), line comments and block comments (the first `*/`
 # closes one; unrolled, the engine need not test for the end at every character), as one
 # group: `split` returns the code between them with them
-_SPLIT = re.compile(r'("(?:\\.|[^"\\\n])*"|//[^\n]*|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)', re.S)
+_SPLIT = re.compile(rf"({STRING}|//[^\n]*|/\*[^*]*\*+(?:[^/*][^*]*\*+)*/)", re.S)
 _UNSAFE = re.compile(r"[^\t -~]")
 
 

@@ -27,6 +27,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import NoReturn, TypeVar
 
+from shadergen.frontend.lexemes import CHARACTER, STRING
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
@@ -168,11 +169,8 @@ _MAX_INCLUDE_DEPTH = 200
 _MASK = (1 << 64) - 1
 _SIGN = 1 << 63
 
-# A string or character literal, escapes included, unrolled (a run of plain characters,
-# then each escape and the run after it): an alternation of one character or an escape,
-# repeated, grows the regex engine's backtracking stack by one entry per character (by
-# reallocation and copying), and a long string (a root signature's) cost ~20x as much.
-_QUOTED = r""""[^"\\\n]*(?:\\.[^"\\\n]*)*"|'[^'\\\n]*(?:\\.[^'\\\n]*)*'"""
+# A string or character literal, escapes included (`lexemes.py`)
+_QUOTED = f"{STRING}|{CHARACTER}"
 
 # One preprocessing token (or the whitespace/comment before one).  `op` ends in `.`, so
 # every character lexes: a stray quote, a NUL or a non-ASCII letter is a one-char token.

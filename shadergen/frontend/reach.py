@@ -29,6 +29,7 @@ import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
+from shadergen.frontend.lexemes import STRING
 from shadergen.util.text_cache import MISSING, TextCache
 
 # The scanner searches for the characters that can start a token it steps through
@@ -39,9 +40,7 @@ from shadergen.util.text_cache import MISSING, TextCache
 _MARK = re.compile(r'[{}()\[\];="/#]')
 _BLOCK_MARK = re.compile(r'[{}"/#]')
 _COMMENT = re.compile(r"//[^\n]*|/\*[\s\S]*?\*/")
-# A string unrolled (runs of plain characters, each escape and the run after it): one
-# character or an escape, repeated, grows the regex engine's stack by one entry a character.
-_STRING = re.compile(r'"[^"\\\n]*(?:\\.[^"\\\n]*)*"')
+_STRING = re.compile(STRING)
 # At file scope a run of comments (a licence header) or of strings (a root signature's
 # pieces) is one step: only blanks lie between them.
 _COMMENT_RUN = re.compile(rf"(?:{_COMMENT.pattern})(?:\s*(?:{_COMMENT.pattern}))*")

@@ -337,8 +337,7 @@ class _Checker:
         unbounded array of resources is the translator's to refuse or bind)."""
         element = var_type
         while isinstance(element, T.ArrayType):
-            if element.size is None and not isinstance(_innermost(element), T.ResourceType |
-                                                       T.SamplerType):
+            if element.size is None and not isinstance(_innermost(element), _HANDLES):
                 self.error(f"the array '{declarator.name}' has no size", declarator)
                 return
             element = element.element
