@@ -66,3 +66,10 @@ def test_an_array_without_a_size(tmp_path) -> None:
               "static const float k[] = { 1, 2 };\n[numthreads(4, 1, 1)]\n"
               "void main(uint i : SV_GroupIndex)\n{\n    d[i] = k[i % 2];\n    o[i] = d[i].x;\n}\n")
     assert refusal(tmp_path, source) == (2, "the array 'd' has no size")
+
+
+def test_an_array_size_that_is_not_positive(tmp_path) -> None:
+    for size in ("0", "-2", "1 - 1"):
+        line, said = refusal(tmp_path, "float4 main(float4 p : COLOR0) : SV_Target\n"
+                                       f"{{\n    float w[{size}];\n    return p;\n}}\n", "ps")
+        assert line == 3 and said.startswith("array size must be a positive integer"), said

@@ -206,7 +206,7 @@ class _Checker:
         return result
 
     def _constant_int(self, expr: ast.Expr | None) -> int | None:
-        """An array size: None for `[]`; one that is not a constant is an error."""
+        """An array size: None for `[]`; one that is not a positive constant is an error."""
         if expr is None:
             return None
         if self.expr(expr) is BAD:
@@ -214,6 +214,9 @@ class _Checker:
         value = self.fold(expr)
         if value is None:
             self.error("array size must be a constant integer expression", expr)
+        elif value <= 0:
+            self.error(f"array size must be a positive integer, not {value}", expr)
+            return None
         return value
 
     def fold(self, expr: ast.Expr | ast.InitList | None) -> int | None:
