@@ -8,7 +8,7 @@ import gc
 import pytest
 
 import shadergen.build.translate as build_translate
-from shadergen.util.collector import collector_paused
+from shadergen.util.collector import collector_paused, promote_survivors
 
 
 def test_the_collector_is_off_inside_and_back_after() -> None:
@@ -51,3 +51,12 @@ def test_a_translation_runs_with_it_paused(tmp_path, monkeypatch) -> None:
     assert build_translate.translate(source, "vs", "main", validate=False).text
     assert states == [False]
     assert gc.isenabled()
+
+
+def test_survivors_are_promoted_to_the_oldest_generation() -> None:
+    with collector_paused():  # no collection moves it meanwhile
+        built = [[n] for n in range(10)]  # tracked containers, young
+        assert any(item is built for item in gc.get_objects(generation=0))
+        promote_survivors()
+        assert not any(item is built for item in gc.get_objects(generation=0))
+        assert any(item is built for item in gc.get_objects(generation=2))

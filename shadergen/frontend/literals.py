@@ -11,14 +11,14 @@ _OCTAL = re.compile(r"0[0-9]+")
 _SUFFIX = "uUlL"
 
 
-def digits(text: str) -> str:
+def _digits(text: str) -> str:
     """The literal without its suffix."""
     return text.rstrip(_SUFFIX)
 
 
 def bad_octal_digit(text: str) -> str | None:
     """The first digit an octal spelling (`0` then digits) cannot hold, or None."""
-    body = digits(text)
+    body = _digits(text)
     if _OCTAL.fullmatch(body) is None:
         return None
     return next((d for d in body if d in "89"), None)
@@ -26,7 +26,7 @@ def bad_octal_digit(text: str) -> str | None:
 
 def int_value(text: str) -> int:
     """The value of an integer literal's text; ValueError if it is not one."""
-    body = digits(text)
+    body = _digits(text)
     if _OCTAL.fullmatch(body) is not None:
         return int(body, 8)
     return int(body, 0)

@@ -13,7 +13,6 @@ from __future__ import annotations
 import bisect
 import contextlib
 import functools
-import gc
 import hashlib
 import os
 import re
@@ -33,7 +32,7 @@ from shadergen.frontend.ast_builder import AstBuilder
 from shadergen.frontend.lexer import BUILT_TOKENS, FastLexer, LexFailure
 from shadergen.frontend.type_names import BUILTIN_TYPE_NAMES, SURFACE_TYPE_NAMES
 from shadergen.util import resources
-from shadergen.util.collector import collector_paused
+from shadergen.util.collector import collector_paused, promote_survivors
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import SourceMap, Span
 
@@ -182,8 +181,7 @@ def _parser() -> lark.Lark:
     the long-lived result moved to the oldest generation without a walk."""
     with collector_paused():
         parser = _loaded_parser()
-        gc.freeze()
-        gc.unfreeze()
+        promote_survivors()
     return parser
 
 
@@ -265,31 +263,22 @@ def parse_text(text: str, source_map: SourceMap | None) -> TranslationUnit:
     # The parse allocates hundreds of thousands of small objects and frees almost
     # none: the cyclic collector would rescan the growing tree again and again
     # (measured: ~40% of the parse).  The tree holds no cycles, so it is paused.
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    with collector_paused():
         try:
-            return _fast_lexer().parse(text, _TYPE_NAMES)
-        except (LexFailure, UnexpectedInput):
-            # Lark's own lexer reads the text again, for its exact diagnostic.
-            _TYPE_NAMES.reset(text)
-        return parser.parse(text)
-    except UnexpectedInput as error:
-        raise CompileError(_syntax_diagnostic(error, text, source_map)) from None
-    except RecursionError:
-        raise CompileError(Diagnostic.error(
-            "expression nested too deeply", Span(source_map, 0, 1))) from None
-    finally:
-        _TYPE_NAMES.release()
-        # The new tree sits in the youngest generation: the next few collections would
-        # walk all of it (measured: +60% on the printer's time after a large parse).
-        # Freezing and unfreezing moves every tracked object into the oldest generation
-        # without a walk; the tree is long-lived, and nothing becomes uncollectable.
-        gc.freeze()
-        gc.unfreeze()
-        if collecting:
-            gc.enable()
-
+            try:
+                return _fast_lexer().parse(text, _TYPE_NAMES)
+            except (LexFailure, UnexpectedInput):
+                # Lark's own lexer reads the text again, for its exact diagnostic.
+                _TYPE_NAMES.reset(text)
+            return parser.parse(text)
+        except UnexpectedInput as error:
+            raise CompileError(_syntax_diagnostic(error, text, source_map)) from None
+        except RecursionError:
+            raise CompileError(Diagnostic.error(
+                "expression nested too deeply", Span(source_map, 0, 1))) from None
+        finally:
+            _TYPE_NAMES.release()
+            promote_survivors()  # the new tree is long-lived
 
 _EXPECTED_WORDS = {
     "SEMICOLON": "';'", "RPAR": "')'", "LPAR": "'('", "RBRACE": "'}'", "LBRACE": "'{'",
