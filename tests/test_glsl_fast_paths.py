@@ -61,20 +61,24 @@ def test_cbuffer_struct_fields_packed_per_matrix_order(tmp_path):
 
 RESOURCE_STORES = """
 RWTexture2D<float4> Img : register(u0);
-RWStructuredBuffer<float4> Out : register(u1);
+RWTexture2D<float4> Acc : register(u1);
+RWStructuredBuffer<float4> Out : register(u2);
 
 void put(RWStructuredBuffer<float4> o, uint i, float4 v) { o[i] = v; }
 
+// The harness dispatches a 16x16 grid: each invocation writes elements of its own only
+// (a read-modify-write of one texel from every invocation would race).
 [numthreads(1, 1, 1)]
 void main(uint3 id : SV_DispatchThreadID)
 {
+    uint at = (id.y * 16 + id.x) * 2;
     float4 t = float4(1, 2, 3, 4);
     float4 u = t;
     u.yx = t.zw;
-    Img[int2(0, 0)] = u;
-    Img[int2(1, 0)] += t;
-    put(Out, 0, t * 2);
-    Out[1] = Img[int2(1, 0)];
+    Img[id.xy] = u;
+    Acc[id.xy] += t;
+    put(Out, at, t * 2);
+    Out[at + 1] = Acc[id.xy];
 }
 """
 
