@@ -10,7 +10,7 @@ import pytest
 
 from shadergen.build.translate import Translation, translate
 from shadergen.render.crosscheck import crosscheck_compute
-from shadergen.util.diagnostics import CompileError
+from shadergen.util.diagnostics import CompileError, Severity
 
 TOLERANCE = 1e-5  # floats; integers must be equal
 
@@ -34,11 +34,11 @@ def run_compute(tmp_path: Path, source: str, entry: str = "main") -> Translation
 
 def refusal(tmp_path: Path, source: str, stage: str = "cs",
             entry: str = "main") -> tuple[int, str]:
-    """The line and message of the error translating `source` gives."""
+    """The line and message of the (first) error translating `source` gives."""
     path = tmp_path / "bad.hlsl"
     path.write_text(source)
     with pytest.raises(CompileError) as caught:
         translate(path, stage, entry, [], {})
-    diagnostic = caught.value.diagnostics[0]
+    diagnostic = next(d for d in caught.value.diagnostics if d.severity is Severity.ERROR)
     assert diagnostic.location is not None
     return diagnostic.location.line, diagnostic.message

@@ -1219,7 +1219,8 @@ def _semantic(qualifiers: Sequence[ast.Node]) -> str | None:
 
 def _interpolation(modifiers: Sequence[str], t: T.Type) -> str:
     scalar = T.scalar_of(t)
-    if scalar is not None and scalar.kind in ("int", "uint", "bool"):
+    if scalar is not None and (scalar.kind in ("int", "uint", "bool")
+                               or scalar.name == "double"):  # GLSL interpolates neither
         return "flat"
     return " ".join(_INTERPOLATION[m] for m in modifiers if m in _INTERPOLATION)
 

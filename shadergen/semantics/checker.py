@@ -117,6 +117,13 @@ class _Checker:
         self.methods: dict[str, list[FunctionSymbol]] = {}
         self.owner: T.StructType | None = None  # the struct whose member function is checked
         self.expired: dict[str, Symbol] = {}
+        # A for loop's variables used after it (legacy HLSL scope) are declared before the
+        # loop instead, in the block that holds it: each expired variable's loop and that
+        # block (None when the loop is not a statement of a block), the blocks being checked,
+        # and the loops whose declaration moves out (by identity).
+        self.loop_of: dict[int, tuple[ast.For, ast.Block | None]] = {}
+        self.blocks: list[ast.Block] = []
+        self.hoisted: dict[int, ast.For] = {}
         self.loops = 0  # loops around the statement being checked
         self.breakable: list[str] = []  # enclosing loops and switches, innermost last
         self.uses: list[ast.Node] = []  # the declaration being checked's `model.uses`
@@ -433,7 +440,7 @@ class _Checker:
                 reason = "const"
             self.declare(Symbol(param.name, "param", param_type, param,
                                 "const" in param.modifiers, reason), param)
-        self.expired = {}
+        self.expired, self.loop_of = {}, {}
         self.block(decl.body, new_scope=False)
         if function.result != T.VOID and not _always_returns(decl.body):
             self.error(f"function '{decl.name}' does not return a value on every path", decl,
@@ -448,11 +455,15 @@ class _Checker:
     def block(self, block: ast.Block, new_scope: bool = True) -> None:
         if new_scope:
             self.scopes.enter()
+        self.blocks.append(block)
         checks = _STATEMENT_CHECKS
         for stmt in block.stmts:  # `stmt` inline: one call per statement, not two
             check = checks.get(stmt.__class__)
             if check is not None:
                 check(self, stmt)
+        self.blocks.pop()
+        if self.hoisted:
+            self.hoist_loop_declarations(block)
         if new_scope:
             self.scopes.leave()
 
@@ -537,7 +548,14 @@ class _Checker:
         if stmt.step is not None:
             self.expr(stmt.step)
         self.loop_body(stmt.body)
-        self.expired.update(self.scopes.leave())
+        left = self.scopes.leave()
+        if left:
+            parent = self.blocks[-1] if self.blocks else None
+            if parent is not None and not any(s is stmt for s in parent.stmts):
+                parent = None
+            for symbol in left.values():
+                self.loop_of[id(symbol)] = (stmt, parent)
+            self.expired.update(left)
 
     def local_decl(self, decl: ast.VarDecl) -> None:
         if decl.attributes:
@@ -709,9 +727,7 @@ class _Checker:
         """The symbol of a name not in scope: a variable of a for loop that ended (with a
         warning), else None after reporting it (`expr` checks the names in scope)."""
         if e.name in self.expired:
-            self.warning(f"'{e.name}' is used outside the for loop that declares it "
-                         "(legacy HLSL scope)", e)
-            return self.expired[e.name]
+            return self.expired_use(e)
         if e.name in self.model.functions or is_intrinsic(e.name):
             self.error(f"function '{e.name}' used as a value", e)
             return None
@@ -720,6 +736,47 @@ class _Checker:
         hint = f"; did you mean '{close[0]}'?" if close else ""
         self.error(f"use of undeclared identifier '{e.name}'{hint}", e)
         return None
+
+    def expired_use(self, e: ast.Identifier) -> Symbol | None:
+        """A use of a for loop's variable after the loop: legacy HLSL scope, which neither
+        GLSL nor glslang's or DXC's HLSL have, kept (with a warning) by declaring the variable
+        before the loop, where the block holding the loop is still open around the use."""
+        symbol = self.expired[e.name]
+        loop, parent = self.loop_of[id(symbol)]
+        if parent is None:
+            self.error(f"'{e.name}' is used after the for loop that declares it, which is not "
+                       "a statement of a block (legacy HLSL scope is kept only within the "
+                       "block holding the loop)", e)
+            return None
+        if not any(b is parent for b in self.blocks):
+            self.error(f"'{e.name}' is used outside the block of the for loop that declares "
+                       "it (legacy HLSL scope is kept only within that block)", e)
+            return None
+        self.warning(f"'{e.name}' is used outside the for loop that declares it "
+                     "(legacy HLSL scope)", e)
+        self.hoisted[id(loop)] = loop
+        return symbol
+
+    def hoist_loop_declarations(self, block: ast.Block) -> None:
+        """Each loop of `hoisted` among `block`'s statements as its declaration, then the
+        loop with no initializer: `int i = 0; for (; ...)` runs as `for (int i = 0; ...)`
+        does.  A later declaration of the same name in `block` would now clash with it."""
+        stmts: list[ast.Stmt] = []
+        moved: set[str] = set()
+        for stmt in block.stmts:
+            loop = self.hoisted.pop(id(stmt), None)
+            if loop is not None:
+                stmts.append(ast.DeclStmt(loop.init, loop.init.span))
+                moved.update(d.name for d in loop.init.declarators)
+                loop.init = None
+            elif moved and isinstance(stmt, ast.DeclStmt):
+                for declarator in stmt.decl.declarators:
+                    if declarator.name in moved:
+                        self.error(f"redefinition of '{declarator.name}', a for loop's "
+                                   "variable that is used after the loop (legacy HLSL "
+                                   "scope)", declarator)
+            stmts.append(stmt)
+        block.stmts[:] = stmts
 
     def value_check(self, t: T.Type, node: ast.Expr) -> None:
         """Textures and samplers are handles, not values: no arithmetic on them."""
