@@ -53,7 +53,7 @@ def test_expression_types():
     checked, f = _function(
         "float4x4 m; float4 g(float3 p, int i, Texture2D<float> t, SamplerState s) {"
         " float4 a = mul(float4(p, 1), m); float b = dot(p, p); int3 c = int3(i, i, i) << 1;"
-        " float d = t.Sample(s, p.xy); return a + b + (float4)c + d; }")
+        " float d = t.Sample(s, p.xy); return a + b + (float4)c.xyzx + d; }")
     types = {d.declarators[0].name: checked.model.type_of(_unwrap(d.declarators[0].init))
              for d in (s.decl for s in f.body.stmts if isinstance(s, ast.DeclStmt))}
     assert {k: str(v) for k, v in types.items()} == {

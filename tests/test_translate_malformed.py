@@ -73,3 +73,22 @@ def test_an_array_size_that_is_not_positive(tmp_path) -> None:
         line, said = refusal(tmp_path, "float4 main(float4 p : COLOR0) : SV_Target\n"
                                        f"{{\n    float w[{size}];\n    return p;\n}}\n", "ps")
         assert line == 3 and said.startswith("array size must be a positive integer"), said
+
+
+def test_a_cast_that_adds_components_is_an_error(tmp_path) -> None:
+    for cast, source in [("(float4)q", "float3"), ("(min16float4)q", "float3"),
+                         ("(float3x3)m", "float2x2"), ("(float2x2)q", "float3")]:
+        line, said = refusal(tmp_path, "float4 main(float3 p : POSITION) : SV_Position\n"
+                                       "{\n    float3 q = p; float2x2 m = p.x;\n"
+                                       f"    return length(({cast})[0]).xxxx;\n}}\n", "vs")
+        assert line == 4, cast
+        assert said.startswith(f"cannot cast from '{source}' to "), said
+
+
+def test_casts_that_splat_truncate_or_reshape_stay_allowed(tmp_path) -> None:
+    path = tmp_path / "vs.hlsl"
+    path.write_text("float4 main(float3 p : POSITION) : SV_Position\n{\n"
+                    "    float1 one = p.x; float2x2 m = (float2x2)p.xyzz;\n"
+                    "    return (float4)one + (float4)m + (float4)p.x + float4((float2)p, 0, 1)"
+                    " + ((float1x4)p.xyzx)._m00_m01_m02_m03;\n}\n")
+    assert translate(path, "vs", "main").text

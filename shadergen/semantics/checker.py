@@ -1039,6 +1039,10 @@ class _Checker:
             self.error(f"cannot cast '{source}' to struct '{target}'", e)
             return target
         if T.is_numeric(target) and T.is_numeric(source):
+            count = T.component_count(source)
+            if count > 1 and T.component_count(target) > count:  # only a scalar widens
+                self.error(f"cannot cast from '{source}' to '{target}': a cast takes "
+                           "components away, it never adds them", e)
             return target
         if isinstance(target, T.ArrayType) and T.component_count(source) == 1:
             return target
