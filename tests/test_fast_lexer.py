@@ -143,13 +143,37 @@ def test_errors_are_lark_diagnostics(text: str) -> None:
 def test_frequent_tokens_go_first_only_where_no_other_terminal_could_match() -> None:
     """The master pattern tries identifiers and brackets first, but not `.`, which also
     starts a number (`.5`), nor `=`, which also starts `==`."""
-    pattern = parser_module._fast_lexer()._master.pattern
-    groups = [part.split(">")[0] for part in pattern.split("(?P<")[1:]]
-    assert groups[:2] == ["IDENTIFIER", "LPAR"]
-    assert groups.index("FLOAT") < groups.index("DOT")
-    assert groups.index("BINOP2") < groups.index("EQUAL")
+    order = parser_module._fast_lexer().order
+    assert order[:2] == ["IDENTIFIER", "LPAR"]
+    assert order.index("FLOAT") < order.index("DOT")
+    assert order.index("BINOP2") < order.index("EQUAL")
     for text in (".5", "==", "a", "(", "<<=", "::"):
-        assert parser_module._fast_lexer()._master.match(text).lastgroup == _lark_first(text)
+        assert _first_token(text)[0] == _lark_first(text)
+
+
+def test_fixed_tokens_take_the_kind_of_the_first_terminal_with_their_text() -> None:
+    """Brackets and operators close no group of the master pattern: their kind is looked up
+    by their text.  Each string of each such terminal, alone and before what could extend
+    it, reads as the terminal Lark's order matches first, with the same text (`<` is
+    BINOP1, not LESSTHAN; `<<=` one ASSIGN_OP; `.` a DOT but `.5` a FLOAT)."""
+    fixed = parser_module._fast_lexer()._fixed
+    assert {"(", "<", "<<=", "::", "."} <= fixed.keys() and "0" not in fixed
+    for string in fixed:
+        for text in (string, string + "=", string + string, string + "5", string + "x"):
+            if text.startswith(("//", "/*")):
+                continue  # a comment
+            kind, value = _first_token(text)
+            expected = _lark_first(text)
+            pattern = parser_module._parser().lexer_conf.terminals_by_name[expected].pattern
+            assert (kind, value) == (expected, re.match(pattern.to_regexp(), text).group())
+
+
+def _first_token(text: str) -> tuple[str, str]:
+    """The kind and text of the first token the master pattern reads in `text`."""
+    lexer = parser_module._fast_lexer()
+    match = lexer._master.match(text)
+    value = text[match.end(1):match.end()]
+    return lexer._kinds[match.lastindex] or lexer._fixed[value], value
 
 
 def _lark_first(text: str) -> str:

@@ -4,9 +4,11 @@ Lark's contextual lexer tries, for every token, an alternation of the terminals 
 parser's current state accepts (about 60 patterns, one `re.match` call each token, plus
 newline counting and a callback for every identifier).  This lexer walks the text once
 with a single compiled pattern of the grammar's terminals in Lark's own priority order,
-each followed by an empty group named after it (`lastgroup` names the token; the regex
-engine rejects an alternative on its first character without entering a group), with
-whitespace and comments skipped by the pattern's prefix (group 1), and
+each open-ended one (names, numbers, strings) followed by an empty group named after it
+(the regex engine rejects an alternative on its first character without entering a
+group), the fixed ones (brackets, operators: a short list of strings each) with none, so
+that their kind comes from a dict by the token's text, with whitespace and comments
+skipped by the pattern's prefix (group 1), and
 feeds each token straight into the parser state (`feed_token`), so no Python generator
 or per-token lexer call sits between scanner and parser.
 
@@ -141,6 +143,51 @@ def _first_chars(regexp: str) -> set[str] | None:
     return chars or None
 
 
+_MOST_STRINGS = 256  # a terminal matching more strings than this is read by its group
+
+
+def _strings(items: list) -> set[str] | None:
+    """Every string a match of the parsed pattern `items` can be, where that is a short list
+    made of literals, sets of them, alternations and non-capturing groups; None for anything
+    else (repeats, classes, negated sets, lookarounds, flags, capturing groups): a pattern
+    whose match at a position depends only on whether the text there starts with one of
+    its strings."""
+    found = {""}
+    for op, arg in items:
+        if op is sre.LITERAL:
+            choices: set[str] | None = {chr(arg)}
+        elif op is sre.IN:
+            choices = _chars_of_set(arg)
+        elif op is sre.BRANCH:
+            choices = set()
+            for branch in arg[1]:
+                more = _strings(list(branch))
+                if more is None:
+                    return None
+                choices |= more
+        elif op is sre.SUBPATTERN and arg[0] is None and not arg[1] and not arg[2]:
+            choices = _strings(list(arg[3]))
+        else:
+            return None
+        if choices is None or len(found) * len(choices) > _MOST_STRINGS:
+            return None
+        found = {start + choice for start in found for choice in choices}
+    return found
+
+
+def _chars_of_set(items: list) -> set[str] | None:
+    """The characters of a character set's parsed items: literals and short ranges only."""
+    chars: set[str] = set()
+    for op, arg in items:
+        if op is sre.LITERAL:
+            chars.add(chr(arg))
+        elif op is sre.RANGE and arg[1] - arg[0] < _MOST_STRINGS:
+            chars.update(chr(code) for code in range(arg[0], arg[1] + 1))
+        else:
+            return None
+    return chars
+
+
 def _frequent_first(ordered: list) -> list:
     """`ordered` (Lark's order) with the `_FREQUENT` terminals moved to the front, each only
     if no terminal before it in Lark's order can match a text starting with a character it
@@ -186,14 +233,29 @@ class FastLexer:
                           and identifier_re.fullmatch(t.pattern.value)}
         keyword_names = set(self._keywords.values())
         self._ordered = [t for t in ordered if t.name not in keyword_names]
-        scanned = [t for t in self._ordered if t.name not in self._ignore]
-        # Group 1 is the skipped text, so a token starts where it ends; each terminal's group is
-        # an empty one after its pattern, so that the alternative starts with the pattern's
-        # first character or class: the regex engine then passes over an alternative that
-        # cannot match with one test, without entering a group (~8% of the scanning).
-        self._master = re.compile(f"({_SKIP})(?:" + "|".join(
-            f"(?:{t.pattern.to_regexp()})(?P<{t.name}>)" for t in _frequent_first(scanned))
-            + ")")
+        scanned = _frequent_first([t for t in self._ordered if t.name not in self._ignore])
+        self.order = [t.name for t in scanned]  # the master pattern's terminals, in its order
+        # Group 1 is the skipped text, so a token starts where it ends.  A fixed terminal's
+        # kind is the first in the pattern's order that has the token's text among its
+        # strings (`_fixed`): an earlier one with that string would have matched there
+        # instead.  Such a token closes no group after group 1, so its `lastindex` is 1, and
+        # a match object costs the regex engine a step per group of the pattern.  Each other
+        # terminal's group is an empty one after its pattern, so that the alternative starts
+        # with the pattern's first character or class: the regex engine then passes over an
+        # alternative that cannot match with one test, without entering a group.
+        self._fixed: dict[str, str] = {}
+        alternatives = []
+        for terminal in scanned:
+            regexp = terminal.pattern.to_regexp()
+            strings = _strings(list(re._parser.parse(regexp)))
+            if strings is None:
+                alternatives.append(f"(?:{regexp})(?P<{terminal.name}>)")
+                continue
+            alternatives.append(f"(?:{regexp})")
+            for string in strings:
+                self._fixed.setdefault(string, sys.intern(terminal.name))
+        self._master = re.compile(f"({_SKIP})(?:" + "|".join(alternatives) + ")")
+        # A token's kind by its match's `lastindex`: None (group 1) for a fixed terminal's.
         self._kinds: list[str | None] = [None] * (self._master.groups + 1)
         for name, index in self._master.groupindex.items():
             self._kinds[index] = sys.intern(name)  # as the parse table's keys are
@@ -229,6 +291,7 @@ class FastLexer:
         `>>` decisions); for the front-end benchmark's lexer row.  Returns the token count."""
         make = self._token
         kinds = self._kinds
+        fixed = self._fixed
         scan = self._master.match
         count = pos = 0
         end = len(text)
@@ -236,14 +299,17 @@ class FastLexer:
             match = scan(text, pos)
             if match is None:
                 break
-            index = match.lastindex
+            kind = kinds[match.lastindex]
             start = match.end(1)
             pos = match.end()
+            value = text[start:pos]
+            if kind is None:
+                kind = fixed[value]
             if self._cython:
-                token = make(kinds[index], text[start:pos], start)
+                token = make(kind, value, start)
                 token.end_pos = pos
             else:
-                token = make(kinds[index], text[start:pos], start, None, None, None, None, pos)
+                token = make(kind, value, start, None, None, None, None, pos)
             count += 1
         return count
 
@@ -269,6 +335,7 @@ class FastLexer:
         rows = self._rows
         specials = self._specials
         kinds = self._kinds
+        fixed = self._fixed
         names = type_names.names
         declared = type_names._declared
         make = self._token
@@ -285,11 +352,12 @@ class FastLexer:
                 if _ONLY_SKIP.match(text, pos) is not None:
                     break
                 raise LexFailure(pos)
-            index = match.lastindex
-            kind = kinds[index]
+            kind = kinds[match.lastindex]
             start = match.end(1)
             pos = match.end()
             value = text[start:pos]
+            if kind is None:
+                kind = fixed[value]
             row = rows[state_stack[-1]]
             if kind == _IDENTIFIER:
                 built = None  # a token of what the lexer builds itself, from here
