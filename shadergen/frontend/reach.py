@@ -358,15 +358,16 @@ def _block(text: str, position: int) -> _Body:
     raise _Unbalanced
 
 
-# Every ASCII character but the newline, to a space.
-_SPACES = {code: ord(" ") for code in range(128) if code != ord("\n")}
+# Every byte but the newline, to a space (only ASCII text is translated by it).
+_SPACES = bytes(code if code == ord("\n") else ord(" ") for code in range(256))
 
 
 def _blank(text: str) -> str:
-    """`text` as spaces, its newlines kept: ASCII text by one `str.translate` (a quarter
-    of the time of joining a line of spaces per line); other text line by line (a regex
-    replacing character by character is several times slower, a loop over the lines in
-    Python twice as slow)."""
+    """`text` as spaces, its newlines kept: ASCII text by one `bytes.translate` of its
+    bytes (half the time of `str.translate`, which looks each character up in a mapping,
+    and a quarter of that of joining a line of spaces per line); other text line by line (a
+    regex replacing character by character is several times slower, a loop over the lines
+    in Python twice as slow)."""
     if text.isascii():
-        return text.translate(_SPACES)
+        return text.encode("ascii").translate(_SPACES).decode("ascii")
     return "\n".join(map(" ".__mul__, map(len, text.split("\n"))))
