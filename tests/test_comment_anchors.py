@@ -135,3 +135,55 @@ def test_scan_classifies_comments_by_the_code_beside_them():
         {2: (1, "/* one\n   two */")}, {})
     # code after a comment on its line: neither kind; a multi-line one after code: neither
     assert _kinds("/* c */ int a;\nint b; /* x\n y */\n") == ({}, {})
+
+
+def test_meets_is_any_anchored_offset_in_the_range(tmp_path):
+    """`meets(start, end)`, the one test per function or struct that lets the printer skip
+    its statements' lookups, is exactly "some offset in [start, end) is anchored"."""
+    (tmp_path / "inc.hlsl").write_text(INCLUDED)
+    main = tmp_path / "main.hlsl"
+    main.write_text(MAIN)
+    pp = preprocess(SourceFile(str(main), MAIN), [tmp_path])
+    size = len(pp.text) + 2
+    reference = Anchors(pp.source_map)
+    before = [0]  # anchored offsets before each offset
+    for offset in range(size):
+        before.append(before[-1] + (offset in reference))
+    for start in range(0, size, 3):
+        anchors = Anchors(pp.source_map)  # fresh: no segment's ranges worked out yet
+        for end in range(start, size + 1):
+            assert anchors.meets(start, end) == (before[end] > before[start]), (start, end)
+
+
+def test_comments_beside_functions_and_structs_without_any(tmp_path):
+    """A function or struct without comments prints as before beside ones with them, in
+    any order."""
+    source = tmp_path / "mixed.hlsl"
+    source.write_text("""\
+struct Quiet { float a; float b; };
+struct Loud
+{
+    float a;  // after a field
+    // above b
+    float b;
+};
+float quiet(float x) { float y = x; return y; }
+float loud(float x)
+{
+    float y = x;  // after y
+    return y;
+}  // after loud
+float quiet2(Quiet q, Loud l) { return q.a + l.b; }
+float4 main(float4 p : SV_Position) : SV_Target
+{
+    Quiet q = { p.x, p.y };
+    Loud l = { p.z, p.w };
+    // above the return
+    return float4(quiet(p.x), loud(p.y), quiet2(q, l), 1.0);
+}
+""")
+    glsl = translate(source, "ps", "main", [], {}).glsl
+    assert "    float a;  // after a field\n    // above b\n    float b;\n" in glsl
+    assert "    float y = x;  // after y\n" in glsl
+    assert "    // above the return\n    return " in glsl
+    assert glsl.count("//") == 4  # those four only
