@@ -703,6 +703,35 @@ def test_patch_constant_out_parameters_are_patch_outputs(tmp_path):
         translate(unread, "hs", "main")
 
 
+def test_patch_parameters_are_arrays_beside_texture_parameters(tmp_path):
+    """A function's InputPatch is an array of control points, never a texture parameter
+    (the printer does not look for samplers of one), while a texture parameter beside it
+    still takes its combined sampler, in the function and at its call."""
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "patches.hs.hlsl"
+    path.write_text(
+        'struct P { float4 pos : SV_Position; };\n'
+        'struct E { float edges[3] : SV_TessFactor; float inside : SV_InsideTessFactor; };\n'
+        'Texture2D tex : register(t0);\n'
+        'SamplerState smp : register(s0);\n'
+        'float4 shade(InputPatch<P, 3> ip, Texture2D t, uint i)\n'
+        '{\n'
+        '    return ip[i].pos * t.SampleLevel(smp, float2(0.5, 0.5), 0);\n'
+        '}\n'
+        'float first(InputPatch<P, 3> ip) { return ip[0].pos.x; }\n'
+        'E pcf(InputPatch<P, 3> ip)\n'
+        '{ E e; e.edges[0] = e.edges[1] = e.edges[2] = first(ip); e.inside = 3; return e; }\n'
+        '[domain("tri")] [partitioning("integer")] [outputtopology("triangle_ccw")]\n'
+        '[outputcontrolpoints(3)] [patchconstantfunc("pcf")]\n'
+        'P main(InputPatch<P, 3> ip, uint i : SV_OutputControlPointID)\n'
+        '{ P p; p.pos = shade(ip, tex, i); return p; }\n')
+    glsl = translate(path, "hs", "main").glsl
+    assert "vec4 shade(P ip[3], sampler2D t_smp, uint i)" in glsl
+    assert "float first(P ip[3])" in glsl and "E pcf(P ip[3])" in glsl
+    assert "p.pos = shade(ip, tex_smp, i);" in glsl
+
+
 def test_unnamed_entry_parameters_and_passed_on_system_values(tmp_path):
     """Entry inputs without a semantic take the next location (as glslang gives them); a
     vertex shader passes SV_InstanceID on as a flat output and writes its layer and

@@ -26,6 +26,7 @@ from typing import Any
 from shadergen.codegen.glsl.buffer_layout import structured_size
 from shadergen.codegen.glsl.member_functions import MemberFunctions
 from shadergen.codegen.glsl.printer import (
+    PATCH_KINDS,
     CBufferMember,
     GlslError,
     GlslPrinter,
@@ -434,8 +435,6 @@ class PlainGlslPrinter(MemberFunctions):
         """Also the samplers of the functions a texture parameter is passed on to, and
         which pairs compare (`_shadows`, a shadow sampler parameter)."""
         found = super()._texture_params(decl)
-        found = {name: samplers for name, samplers in found.items()
-                 if self._patch_param(decl, name) is None}
         if found and decl.body is not None:
             self._passed_on(decl, decl.body, found)
         return found
@@ -465,16 +464,6 @@ class PlainGlslPrinter(MemberFunctions):
     def _shadow_param(self, decl: ast.FunctionDecl, param: str, sampler: str) -> bool:
         return decl.body is not None and (id(decl.body), param, sampler) in self._shadows
 
-    def _patch_param(self, decl: ast.FunctionDecl, name: str) -> T.ResourceType | None:
-        model = self.model_of(decl)
-        for param in decl.params:
-            symbol = model.symbols.get(id(param))
-            if param.name == name and isinstance(symbol, Symbol) and isinstance(
-                    symbol.type, T.ResourceType) and symbol.type.kind in (
-                    "InputPatch", "OutputPatch"):
-                return symbol.type
-        return None
-
     def param(self, node: ast.Param) -> str:
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         t = symbol.type if isinstance(symbol, Symbol) else None
@@ -483,7 +472,7 @@ class PlainGlslPrinter(MemberFunctions):
         if shadows and isinstance(t, T.ResourceType):  # compared with: shadow samplers
             return ", ".join(f"{sampler_type(t)}{'Shadow' if s in shadows else ''} "
                              f"{node.name}_{s}" for s in self._textures[node.name])
-        if isinstance(t, T.ResourceType) and t.kind in ("InputPatch", "OutputPatch"):
+        if isinstance(t, T.ResourceType) and t.kind in PATCH_KINDS:
             assert t.element is not None
             return f"{glsl_type(t.element)} {self.name(node.name)}[{t.samples}]"
         aliased, dims = self._aliased(node.type)

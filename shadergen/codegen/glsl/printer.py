@@ -113,6 +113,10 @@ _RESERVED = _GLSL_KEYWORDS | _GLSL_FUNCTIONS
 _DOUBLES = frozenset({"double", "float64_t"})
 
 
+# tessellation's arrays of control points (resource types, but no textures)
+PATCH_KINDS = ("InputPatch", "OutputPatch")
+
+
 def _scalar(name: str) -> str:
     """GLSL's scalar for an HLSL one: half and the min-precision types are float."""
     return "double" if name in _DOUBLES else SCALAR_KINDS[name]
@@ -508,12 +512,14 @@ class GlslPrinter(CPrinter):
 
     def _texture_params(self, decl: ast.FunctionDecl) -> dict[str, list[str]]:
         """Texture parameters and the samplers the body uses each with (GLSL passes one
-        combined sampler per pair)."""
+        combined sampler per pair).  A patch (`InputPatch`, `OutputPatch`) is an array of
+        control points, no texture: a hull shader's body is not walked for its patches."""
         model = self.model_of(decl)
         found: dict[str, list[str]] = {}
         for param in decl.params:
             symbol = model.symbols.get(id(param))
-            if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType):
+            if isinstance(symbol, Symbol) and isinstance(symbol.type, T.ResourceType) and \
+                    symbol.type.kind not in PATCH_KINDS:
                 found[param.name] = []
         if not found or decl.body is None:
             return found
