@@ -448,3 +448,18 @@ def test_elements_of_vector_cbuffer_members_read_their_own_components(tmp_path):
     (a miscompile found by a public DFT shader), so an element reads its component."""
     text = run_compute(tmp_path, CBUFFER_ELEMENTS).text
     assert "cb_Constants[1].z * " in text and ".zw[" not in text
+
+
+@pytest.mark.parametrize("body, line, message", [
+    ("int2x2 m = int2x2(1, 3, 5, 7);\n    Out[0] = m[0].x;", 6, "the matrix type 'int2x2'"),
+    ("float2x2 k = In[0].xyzw;\n    bool2x2 b = k > 0;\n    Out[0] = b[0].x;", 7,
+     "the matrix type 'bool2x2'"),
+    ("float2x2 k = In[0].xyzw;\n    if (k < 2.0) Out[0] = 1;", 7, "comparing matrices with '<'"),
+])
+def test_integer_and_bool_matrices_are_located_errors(tmp_path, body, line, message):
+    found, text = refusal(tmp_path, "StructuredBuffer<float4> In : register(t0);\n"
+                                    "RWStructuredBuffer<int> Out : register(u0);\n"
+                                    "[numthreads(1, 1, 1)]\nvoid main()\n{\n"
+                                    f"    {body}\n}}\n")
+    assert message in text
+    assert found == line

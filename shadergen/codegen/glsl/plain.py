@@ -488,7 +488,12 @@ class PlainGlslPrinter(MemberFunctions):
                   ast.ExprStmt: "_plain_expr_stmt"}
 
     def stmt(self, node: ast.Stmt, depth: int) -> list[str]:
-        return self.commented(node, depth, super().stmt, node, depth)
+        try:
+            return self.commented(node, depth, super().stmt, node, depth)
+        except GlslError as error:
+            if error.node is None:  # (a type with no GLSL form): at the innermost statement
+                error.node = node
+            raise
 
     def _plain_decl_stmt(self, node: ast.DeclStmt, depth: int) -> list[str]:
         if _same_start(node, node.decl):

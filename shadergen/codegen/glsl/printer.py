@@ -179,12 +179,20 @@ def glsl_type(t: T.Type) -> str:
         prefix = "d" if t.scalar.name in _DOUBLES else ""
         if t.rows == 1 or t.cols == 1:  # GLSL has no such matrices: the vector of its elements
             return glsl_type(as_vector(t))
+        if t.scalar.kind != "float":
+            raise GlslError(f"the matrix type '{t}' (GLSL's matrices hold only float or double; "
+                            "comparing matrices gives a bool matrix)")
         return f"{prefix}mat{t.rows}" if t.rows == t.cols else f"{prefix}mat{t.rows}x{t.cols}"
     if isinstance(t, T.StructType):
         return t.name
     if isinstance(t, T.VoidType):
         return "void"
     raise GlslError(f"type '{t}' has no GLSL form here")
+
+
+def _any_matrix(*types: T.Type | None) -> bool:
+    """Whether one of `types` is a matrix GLSL has as a matrix (not a row or a column)."""
+    return any(isinstance(t, T.MatrixType) and not degenerate(t) for t in types)
 
 
 def _is_bool(t: T.Type | None) -> bool:
@@ -986,6 +994,9 @@ class GlslPrinter(CPrinter):
         left, right = self._type(node.left), self._type(node.right)
         vector = isinstance(left, T.VectorType) and left.size > 1 or \
             isinstance(right, T.VectorType) and right.size > 1
+        if node.op in _COMPARE and _any_matrix(left, right):
+            raise GlslError(f"comparing matrices with '{node.op}' (it gives a bool matrix, "
+                            "which GLSL does not have)", node)
         if node.op in _COMPARE and vector:
             return f"{_COMPARE[node.op]}({self.expr(node.left, ASSIGN)}, " \
                 f"{self.expr(node.right, ASSIGN)})"
