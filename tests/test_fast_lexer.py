@@ -169,11 +169,10 @@ def test_fixed_tokens_take_the_kind_of_the_first_terminal_with_their_text() -> N
 
 
 def _first_token(text: str) -> tuple[str, str]:
-    """The kind and text of the first token the master pattern reads in `text`."""
-    lexer = parser_module._fast_lexer()
-    match = lexer._master.match(text)
-    value = text[match.end(1):match.end()]
-    return lexer._kinds[match.lastindex] or lexer._fixed[value], value
+    """The kind and text of the first token the lexer reads in `text`."""
+    tokens: list = []
+    parser_module._fast_lexer().scan(text, tokens)
+    return tokens[0].type, tokens[0].value
 
 
 def _lark_first(text: str) -> str:

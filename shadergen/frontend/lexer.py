@@ -131,16 +131,7 @@ def _first_class(regexp: str) -> re.Pattern | None:
 
 def _first_chars(regexp: str) -> set[str] | None:
     """The characters a match of `regexp` can start with, where they are a short list."""
-    items = _first_items(list(re._parser.parse(regexp)))
-    chars: set[str] = set()
-    for op, arg in items or ():
-        if op is sre.LITERAL:
-            chars.add(chr(arg))
-        elif op is sre.RANGE and arg[1] - arg[0] < 256:
-            chars.update(chr(code) for code in range(arg[0], arg[1] + 1))
-        else:
-            return None
-    return chars or None
+    return _chars_of_set(_first_items(list(re._parser.parse(regexp))) or []) or None
 
 
 _MOST_STRINGS = 256  # a terminal matching more strings than this is read by its group
@@ -234,7 +225,7 @@ class FastLexer:
         keyword_names = set(self._keywords.values())
         self._ordered = [t for t in ordered if t.name not in keyword_names]
         scanned = _frequent_first([t for t in self._ordered if t.name not in self._ignore])
-        self.order = [t.name for t in scanned]  # the master pattern's terminals, in its order
+        self.order = [t.name for t in scanned]  # the master pattern's terminals (tests)
         # Group 1 is the skipped text, so a token starts where it ends.  A fixed terminal's
         # kind is the first in the pattern's order that has the token's text among its
         # strings (`_fixed`): an earlier one with that string would have matched there
@@ -286,9 +277,10 @@ class FastLexer:
             self._state_scanners[state] = scanner
         return scanner
 
-    def scan(self, text: str) -> int:
+    def scan(self, text: str, kept: list | None = None) -> int:
         """Only the scanning and token objects of `parse`, with no parser (so no keyword or
-        `>>` decisions); for the front-end benchmark's lexer row.  Returns the token count."""
+        `>>` decisions); for the front-end benchmark's lexer row and the tests, which pass
+        `kept` for the tokens.  Returns the token count."""
         make = self._token
         kinds = self._kinds
         fixed = self._fixed
@@ -310,6 +302,8 @@ class FastLexer:
                 token.end_pos = pos
             else:
                 token = make(kind, value, start, None, None, None, None, pos)
+            if kept is not None:
+                kept.append(token)
             count += 1
         return count
 

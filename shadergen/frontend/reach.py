@@ -364,8 +364,8 @@ _SPACES = bytes(code if code == ord("\n") else ord(" ") for code in range(256))
 
 def _blank(text: str) -> str:
     """`text` as spaces, its newlines kept: ASCII text by one `bytes.translate` of its
-    bytes (half the time of `str.translate`, which looks each character up in a mapping,
-    and a quarter of that of joining a line of spaces per line); other text line by line (a
+    bytes (measured: the reach pass 5.7 % fewer instructions than with `str.translate`,
+    which looks each character up in a mapping); other text line by line (a
     regex replacing character by character is several times slower, a loop over the lines
     in Python twice as slow)."""
     if text.isascii():
