@@ -166,24 +166,6 @@ class Anchors:
         at = bisect.bisect_right(starts, offset) - 1
         return at >= 0 and offset < ends[at]
 
-    def meets(self, start: int, end: int) -> bool:
-        """Whether an offset in [start, end) is in the anchors: a node whose source range
-        meets none (most functions) holds no node with a comment, whatever starts in it."""
-        if end <= start:
-            return False
-        starts = self._starts
-        first = max(bisect.bisect_right(starts, start) - 1, 0)
-        last = max(bisect.bisect_right(starts, end - 1) - 1, 0)
-        for index in range(first, last + 1):
-            ranges = self._ranges.get(index)
-            if ranges is None:
-                ranges = self._ranges[index] = self._segment_ranges(index)
-            begins, ends = ranges
-            at = bisect.bisect_right(ends, start)  # the first range ending after `start`
-            if at < len(begins) and begins[at] < end:
-                return True
-        return False
-
     def _anchors(self, file: SourceFile) -> list[int]:
         found = self._files.get(id(file))
         if found is None:

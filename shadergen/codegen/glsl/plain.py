@@ -226,8 +226,6 @@ class PlainGlslPrinter(MemberFunctions):
         self.keep_comments = True  # the surface backend's output, like its HLSL, has none
         self._commented: set[tuple[str, int]] = set()  # (file, line) of comments printed
         self._anchors: dict[int, tuple[SourceMap, Anchors]] = {}  # by id(source map)
-        # (map, start, end): a function's or struct's source range that meets no anchor
-        self._quiet: tuple[SourceMap | None, int, int] = (None, 0, 0)
         self.specializations = Specializations(model_of)
         self._binding: dict[str, str] = {}  # buffer parameter -> the global of this copy
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
@@ -287,10 +285,8 @@ class PlainGlslPrinter(MemberFunctions):
     def decl(self, node: ast.Node, depth: int) -> list[str]:
         self._model = self.model_of(node)  # a global's initializer is typed too
         printed = node
-        if isinstance(node, ast.StructDecl):
-            self._mark_quiet(node)
-            if node.methods:  # printed after it, as functions
-                printed = dataclasses.replace(node, methods=[])
+        if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
+            printed = dataclasses.replace(node, methods=[])
         return self.commented(node, depth, super().decl, printed, depth)
 
     def commented(self, node: ast.Node, depth: int, produce: Callable[..., list[str]],
@@ -301,11 +297,7 @@ class PlainGlslPrinter(MemberFunctions):
         comment is printed once, by the outermost node that has it.  (The arguments, not a
         closure: this wraps every statement and declaration.)"""
         span = node.span
-        if span is None or not self.keep_comments:
-            return produce(*args)
-        quiet_map, low, high = self._quiet
-        if span.source_map is quiet_map and low <= span.start < high or \
-                not self._anchored(span):
+        if span is None or not self.keep_comments or not self._anchored(span):
             return produce(*args)  # no comment directly above it, none after its first line
         begin = span.begin
         assert begin is not None  # an anchored span has a map
@@ -326,21 +318,12 @@ class PlainGlslPrinter(MemberFunctions):
         printer by the map's identity): most nodes have none, and this spares them
         resolving their location."""
         source_map = span.source_map
-        return source_map is not None and span.start in self._anchors_of(source_map)
-
-    def _anchors_of(self, source_map: SourceMap) -> Anchors:
+        if source_map is None:
+            return False
         known = self._anchors.get(id(source_map))
         if known is None or known[0] is not source_map:
             known = self._anchors[id(source_map)] = (source_map, Anchors(source_map))
-        return known[1]
-
-    def _mark_quiet(self, node: ast.Node) -> None:
-        """Keep `node`'s source range if it meets no anchor (`Anchors.meets`, one test):
-        every statement and declaration printed inside it then skips the comment lookup."""
-        span = node.span
-        if span is not None and span.source_map is not None and self.keep_comments and \
-                not self._anchors_of(span.source_map).meets(span.start, span.end):
-            self._quiet = (span.source_map, span.start, span.end)
+        return span.start in known[1]
 
     def _claim(self, where: Location, comment: Comment) -> bool:
         key = (where.file.path, comment.first)
@@ -379,7 +362,6 @@ class PlainGlslPrinter(MemberFunctions):
         copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
         self._body = node.body
-        self._mark_quiet(node)
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
         buffers = self.specializations.buffer_params(kept)
