@@ -463,3 +463,16 @@ def test_integer_and_bool_matrices_are_located_errors(tmp_path, body, line, mess
                                     f"    {body}\n}}\n")
     assert message in text
     assert found == line
+
+
+@pytest.mark.parametrize("newline", ["\r", "\r\n", "\n"])
+def test_comments_of_cr_and_crlf_files_end_at_their_line(tmp_path, newline):
+    path = tmp_path / "lines.hlsl"
+    path.write_bytes(newline.join([
+        "float f(float x) { return x; } // after f", "// before g", "float g(float x)",
+        "{", "    return f(x) * 2; /* in g */", "}",
+        "float4 main(float4 p : POSITION) : SV_Position { return p * g(p.x); }", ""]).encode())
+    text = translate(path, "vs", "main").text
+    assert "return x;  // after f\n}\n\n// before g\nfloat g(float x)" in text
+    assert "return f(x) * float(2);  /* in g */\n}" in text
+    assert "\r" not in text

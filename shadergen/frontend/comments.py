@@ -19,7 +19,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 
-from shadergen.frontend.lexemes import STRING
+from shadergen.frontend.lexemes import STRING, lf_lines
 from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
@@ -66,7 +66,7 @@ def comments_of(file: SourceFile) -> FileComments:
     is one scan)."""
     found = _CACHE.get(file.text)
     if found is MISSING:
-        found = _scan(file.text)
+        found = _scan(lf_lines(file.text))  # numbered as the preprocessor numbers lines
         _CACHE.put(file.text, found, len(file.text))
     return found  # type: ignore[return-value]
 

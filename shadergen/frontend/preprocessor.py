@@ -27,7 +27,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import NoReturn, TypeVar
 
-from shadergen.frontend.lexemes import CHARACTER, STRING
+from shadergen.frontend.lexemes import CHARACTER, STRING, lf_lines
 from shadergen.util.diagnostics import CompileError, Diagnostic, Note
 from shadergen.util.source import LineRun, Location, MacroSite, Segment, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
@@ -330,9 +330,7 @@ def _logical(lines: list[str], i: int) -> _Line:
 
 def _split_lines(text: str) -> list[str]:
     """Physical lines without endings; CRLF, CR and LF all end a line."""
-    if "\r" in text:
-        text = text.replace("\r\n", "\n").replace("\r", "\n")
-    lines = text.split("\n")
+    lines = lf_lines(text).split("\n")
     if lines[-1] == "":
         lines.pop()
     if lines and lines[0][:1] == "\ufeff":
