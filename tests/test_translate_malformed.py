@@ -92,3 +92,23 @@ def test_casts_that_splat_truncate_or_reshape_stay_allowed(tmp_path) -> None:
                     "    return (float4)one + (float4)m + (float4)p.x + float4((float2)p, 0, 1)"
                     " + ((float1x4)p.xyzx)._m00_m01_m02_m03;\n}\n")
     assert translate(path, "vs", "main").text
+
+
+def test_a_constant_index_out_of_bounds_is_an_error(tmp_path) -> None:
+    for index, what in [("a[~0]", "index -1 is out of bounds for 'float[3]'"),
+                        ("a[N]", "index 3 is out of bounds for 'float[3]'"),
+                        ("p[4]", "index 4 is out of bounds for 'float4'"),
+                        ("m[1 + 1].x", "index 2 is out of bounds for 'float2x2'")]:
+        line, said = refusal(tmp_path, "static const int N = 3;\n"
+                                       "float4 main(float4 p : POSITION) : SV_Position\n"
+                                       "{\n    float a[3] = { 1, 2, 3 }; float2x2 m = p.x;\n"
+                                       f"    return p * {index};\n}}\n", "vs")
+        assert (line, said) == (5, what), index
+
+
+def test_indices_in_bounds_or_not_constant_stay_allowed(tmp_path) -> None:
+    path = tmp_path / "vs.hlsl"
+    path.write_text("static const int N = 2;\nfloat4 main(float4 p : POSITION, uint i : INDEX)"
+                    " : SV_Position\n{\n    float a[3] = { 1, 2, 3 }; float2x2 m = p.x;\n"
+                    "    return p * a[N] * a[i] * p[3] * m[1].y * m[i % 2].x;\n}\n")
+    assert translate(path, "vs", "main").text

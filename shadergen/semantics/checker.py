@@ -1125,15 +1125,26 @@ class _Checker:
         if base is BAD or index is BAD:
             return BAD
         if isinstance(base, T.ArrayType):
+            self.check_bounds(e, base.size, base)
             return base.element
         if isinstance(base, T.VectorType):
+            self.check_bounds(e, base.size, base)
             return base.scalar
         if isinstance(base, T.MatrixType):
+            self.check_bounds(e, base.rows, base)
             return T.vector_type(base.scalar, base.cols)
         if isinstance(base, T.ResourceType):
             return base.element or T.vector_type(T.FLOAT, 4)
         self.error(f"'{base}' cannot be indexed", e)
         return BAD
+
+    def check_bounds(self, e: ast.Index, size: int | None, base: T.Type) -> None:
+        """A constant index outside `[0, size)` is an error, as in fxc and DXC."""
+        if size is None:
+            return
+        value = self.fold(e.index)
+        if value is not None and not 0 <= value < size:
+            self.error(f"index {value} is out of bounds for '{base}'", e.index)
 
     def method_call(self, e: ast.MethodCall) -> T.Type:
         base = self.expr(e.object)
