@@ -112,3 +112,28 @@ def test_indices_in_bounds_or_not_constant_stay_allowed(tmp_path) -> None:
                     " : SV_Position\n{\n    float a[3] = { 1, 2, 3 }; float2x2 m = p.x;\n"
                     "    return p * a[N] * a[i] * p[3] * m[1].y * m[i % 2].x;\n}\n")
     assert translate(path, "vs", "main").text
+
+
+def test_an_integer_literal_beyond_32_bits_is_an_error(tmp_path) -> None:
+    for literal in ("99999999999", "4294967296", "0x100000000"):
+        line, said = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
+                                       f"{{\n    uint k = {literal};\n    return p * k;\n}}\n",
+                             "vs")
+        assert (line, said) == (3, f"the integer literal '{literal}' does not fit in 32 bits")
+    path = tmp_path / "vs.hlsl"
+    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n"
+                    "{\n    uint k = 4294967295u ^ 0xFFFFFFFF ^ 037777777777;\n"
+                    "    return p * k;\n}\n")
+    assert translate(path, "vs", "main").text
+
+
+def test_a_repeated_case_value_or_default_is_an_error(tmp_path) -> None:
+    body = ("float4 main(float4 p : POSITION, int i : INDEX) : SV_Position\n{\n    float g = 1;\n"
+            "    switch (i)\n    {\n    case 1: g = 2; break;\n    LABELS g = 3; break;\n"
+            "    default: g = 4; break;\n    }\n    return p * g;\n}\n")
+    for labels, said in [("case 2: case 0x1:", "duplicate case value 1"),
+                         ("case N + 1:", "duplicate case value 1"),
+                         ("default:", "'default' is already a label of this switch")]:
+        source = "static const int N = 0;\n" + body.replace("LABELS", labels)
+        line, message = refusal(tmp_path, source, "vs")
+        assert (line, message) == (8 if labels != "default:" else 9, said), labels

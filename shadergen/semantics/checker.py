@@ -9,6 +9,7 @@ explicit as `ast.Convert` nodes so that later stages never guess.
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import functools
 import re
@@ -513,10 +514,19 @@ class _Checker:
         if selector is not BAD and not _is_integer(selector):
             self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
         self.breakable.append("switch")
+        seen: set[int | None] = set()  # the case values so far; None for `default`
         for case in stmt.cases:
             for label in case.labels:
+                value = None
                 if label is not None:
                     self.expr(label)
+                    value = self.fold(label)
+                    if value is None:
+                        continue
+                if value in seen:
+                    self.error("'default' is already a label of this switch" if label is None
+                               else f"duplicate case value {value}", label or case)
+                seen.add(value)
             self.scopes.enter()
             for inner in case.body:
                 self.stmt(inner)
@@ -649,6 +659,8 @@ class _Checker:
                 result = symbol.type
         elif kind is ast.Literal:
             result = _literal_type(expr)
+            if len(expr.text) >= 10 and expr.kind == "int":  # (a shorter one fits)
+                self.check_int_literal(expr)
         else:
             check = _EXPRESSION_CHECKS.get(kind)
             if check is None:
@@ -656,6 +668,13 @@ class _Checker:
             result = check(self, expr)
         self.model.types[id(expr)] = result
         return result
+
+    def check_int_literal(self, e: ast.Literal) -> None:
+        """An integer literal must fit in 32 bits (HLSL's int and uint; glslang and fxc
+        refuse a longer one)."""
+        with contextlib.suppress(ValueError):  # (a bad digit is reported where it is read)
+            if int_value(e.text) > 0xFFFF_FFFF:
+                self.error(f"the integer literal '{e.text}' does not fit in 32 bits", e)
 
     def unary(self, e: ast.Unary) -> T.Type:
         operand = self.expr(e.operand)
