@@ -137,3 +137,15 @@ def test_a_repeated_case_value_or_default_is_an_error(tmp_path) -> None:
         source = "static const int N = 0;\n" + body.replace("LABELS", labels)
         line, message = refusal(tmp_path, source, "vs")
         assert (line, message) == (8 if labels != "default:" else 9, said), labels
+
+
+def test_a_variable_or_member_of_type_void_is_an_error(tmp_path) -> None:
+    for declaration, use, name in [("cbuffer C : register(b0) { void v; float4 a; };", "a",
+                                    "v"),
+                                   ("struct S { float b; void q[2]; };", "(S)0", "q"),
+                                   ("static void w;", "w", "w")]:
+        line, said = refusal(tmp_path, f"{declaration}\n"
+                                       "float4 main(float4 p : POSITION) : SV_Position\n"
+                                       f"{{\n    {use};\n    return p;\n}}\n", "vs")
+        assert (line, said) == (1, f"'{name}' cannot be of type 'void' (only a function "
+                                   "returns void)"), declaration

@@ -197,8 +197,15 @@ class _Checker:
             self.note_unchecked(declarator.annotations)
             self.note_unchecked(declarator.sampler_state)
         if declarator.array_dims:
-            return self.declared_type(spec, declarator.array_dims)
-        return self.resolve_type(spec)
+            found = self.declared_type(spec, declarator.array_dims)
+        else:
+            found = self.resolve_type(spec)
+        if isinstance(found, T.VoidType) or isinstance(found, T.ArrayType) and \
+                isinstance(found.element, T.VoidType):
+            self.error(f"'{declarator.name}' cannot be of type 'void' (only a function "
+                       "returns void)", declarator)
+            return BAD
+        return found
 
     def note_unchecked(self, nodes: Iterable[Any] | None) -> None:
         """The type names under what is not checked (attributes, annotations, FX sampler
