@@ -13,7 +13,7 @@ import functools
 import hashlib
 import os
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, MutableMapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -52,6 +52,14 @@ class _Environment(jinja2.Environment):
             except KeyError:
                 pass
         return super().getattr(obj, attribute)
+
+    def make_globals(self, d: MutableMapping[str, Any] | None) -> MutableMapping[str, Any]:
+        """A template's globals as one plain dict of its own (the environment's, then its
+        own over them).  Jinja's ChainMap follows later changes to the environment's
+        globals, which shadergen never makes, but every render read it key by key (a
+        KeyError from its first layer per global), twice: a sixth of a translation's
+        render."""
+        return {**self.globals, **(d or {})}
 
 
 class _BytecodeCache(jinja2.BytecodeCache):
