@@ -45,6 +45,23 @@ class _Environment(jinja2.Environment):
     tries the attribute first, and the exception every key raises was a third of a
     translation's render.  A dict's own attributes (`d.items`) still come first."""
 
+    def __init__(self, **options: Any) -> None:
+        super().__init__(**options)
+        self._loaded: dict[tuple[str, str | None], jinja2.Template] = {}
+
+    def get_template(self, name: str | jinja2.Template, parent: str | None = None,
+                     globals: MutableMapping[str, Any] | None = None) -> jinja2.Template:
+        """A template never reloaded (shadergen's own) from a plain dict of those loaded:
+        Jinja's cache takes a lock and moves the entry in its queue at every lookup, two
+        per stage render (the stage's template, then the base it extends).  One entry per
+        template file at most."""
+        if self.auto_reload or globals or not isinstance(name, str):
+            return super().get_template(name, parent, globals)
+        found = self._loaded.get((name, parent))
+        if found is None:
+            found = self._loaded[name, parent] = super().get_template(name, parent)
+        return found
+
     def getattr(self, obj: Any, attribute: str) -> Any:
         if type(obj) is dict and attribute not in _DICT_ATTRIBUTES:
             try:
