@@ -8,7 +8,7 @@ import pytest
 from translate_checks import refusal, run_compute
 
 from shadergen.build.translate import translate
-from shadergen.frontend.literals import bad_octal_digit, int_value
+from shadergen.frontend.literals import bad_octal_digit, int_value, kept_as_written
 
 OCTALS = """
 RWStructuredBuffer<int> result : register(u0);
@@ -94,3 +94,10 @@ def test_a_register_for_a_shader_profile_binds_as_its_register(tmp_path) -> None
                     "{ return tex.Sample(smp, c.xy); }\n")
     (sampler,) = translate(path, "ps", "main").bindings["combined_samplers"]
     assert (sampler["texture"], sampler["sampler"]) == ("tex", "smp")
+
+
+def test_spellings_kept_as_written() -> None:
+    """The lexer builds these literals' nodes itself; binary and octal ones it leaves to the
+    reduction that rewrites or checks them."""
+    assert all(kept_as_written(text) for text in ("0", "0u", "0x1F", "0XffL", "12", "7L"))
+    assert not any(kept_as_written(text) for text in ("00", "010", "09u", "0b1", "0B1u"))

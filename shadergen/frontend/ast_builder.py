@@ -14,7 +14,7 @@ from lark import Token as _LarkToken
 from lark import Transformer
 
 from shadergen.frontend import ast
-from shadergen.frontend.literals import bad_octal_digit, int_value
+from shadergen.frontend.literals import bad_octal_digit, int_value, kept_as_written
 from shadergen.util.diagnostics import CompileError, Diagnostic
 from shadergen.util.source import SourceMap, Span
 
@@ -560,6 +560,8 @@ class AstBuilder(Transformer):
         token = children[0]
         text = token.value
         span = Span(AstBuilder.source_map, token.start_pos, token.end_pos)
+        if kept_as_written(text):
+            return ast.Literal("int", text, span)
         if text[:2] in ("0b", "0B"):  # binary, which HLSL printers and GLSL lack: as hex
             digits = text[2:].rstrip("uUlL")
             text = hex(int(digits, 2)) + text[2 + len(digits):]

@@ -9,11 +9,19 @@ import re
 
 _OCTAL = re.compile(r"0[0-9]+")
 _SUFFIX = "uUlL"
+# The characters after a leading `0` of a spelling that is binary or octal.
+_BINARY_OR_OCTAL = frozenset("bB0123456789")
 
 
 def _digits(text: str) -> str:
     """The literal without its suffix."""
     return text.rstrip(_SUFFIX)
+
+
+def kept_as_written(text: str) -> bool:
+    """Whether an integer literal's spelling is neither binary (which the tree holds as hex)
+    nor octal (whose digits 8 and 9 are an error): its node then holds the text as it is."""
+    return text[0] != "0" or text[1:2] not in _BINARY_OR_OCTAL
 
 
 def bad_octal_digit(text: str) -> str | None:
