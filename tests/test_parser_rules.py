@@ -186,3 +186,29 @@ def test_a_span_given_by_position_is_the_span_and_never_a_field():
                 value = getattr(node, name)
                 items = value if isinstance(value, list) else [value]
                 assert not any(isinstance(item, Span) for item in items), (path.name, node, name)
+
+
+_SPANNED = ("struct S { float4 v; float4 get() { return v; } };\n"
+            "[numthreads(8, 1, 1)] [[vk::binding(0, 1)]] float g(float a, float b) {\n"
+            "  S s; float x = 1, y, z <float k = 1;>, w = f(a, b) * 2;\n"
+            "  return f() + f(a, b) + float2(a, b).x + float2().x + s.get().x + s.v.get2(a)\n"
+            "    + (a < b ? a : b);\n"
+            "}\n")
+
+
+@pytest.mark.parametrize(("kind", "texts"), [
+    (ast.Call, ["f(a, b", "f", "f(a, b"]),  # to the last argument, or the name
+    (ast.Construct, ["float2(a, b", "float2"]),
+    (ast.MethodCall, ["s.get", "s.v.get2(a"]),
+    (ast.Attribute, ["[numthreads(8, 1, 1)]", "[[vk::binding(0, 1)]]"]),
+    # to the value, else back to the annotations (to the last one's value) or the name
+    (ast.Declarator, ["v", "s", "x = 1", "y", "z <float k = 1", "w = f(a, b) * 2"]),
+    (ast.Conditional, ["a < b ? a : b"]),
+])
+def test_spans_of_calls_declarators_and_operators(kind, texts) -> None:
+    """The spans the builder takes from a node's bounding children without a search: each
+    covers the text the generic search (first positioned child to last) gives."""
+    tree = parse(_SPANNED)
+    found = [_SPANNED[node.span.start:node.span.end] for node in ast.walk(tree)
+             if type(node) is kind]
+    assert found == texts

@@ -84,6 +84,17 @@ def _last_end(items: Any) -> int | None:
     return None
 
 
+def _through_args(start: int | None, children: list) -> Span | None:
+    """The span of a call or constructor whose last child is its argument list, from
+    `start` (its first child's, None where that has no position) to its last argument's
+    end; where either is unknown, the search `AstBuilder._span` makes."""
+    args = children[-1]
+    last = args[-1].span if args else None
+    if start is None or last is None:
+        return AstBuilder._span(children)
+    return Span(AstBuilder.source_map, start, last.end)
+
+
 def _token_span(token: Any) -> Span:
     return Span(AstBuilder.source_map, token.start_pos, token.end_pos)
 
@@ -113,7 +124,9 @@ class AstBuilder(Transformer):
 
     source_map: ClassVar[SourceMap | None] = None
 
-    def _span(self, children: list) -> Span | None:
+    @staticmethod
+    def _span(children: list) -> Span | None:
+        """From the first positioned child's start to the last one's end (see `_first_start`)."""
         start = _first_start(children)
         if start is None:
             return None
@@ -275,7 +288,11 @@ class AstBuilder(Transformer):
 
     def declarator(self, children):
         name = children[0]
-        span = Span(AstBuilder.source_map, name.start_pos, _last_end(children))
+        # The last child is the initial value, else the end is further back (`_last_end`).
+        value = children[-1]
+        end = value.span.end if value is not None and value.span is not None else None
+        span = Span(AstBuilder.source_map, name.start_pos,
+                    end if end is not None else _last_end(children))
         if len(children) == 4:  # `x`, `x = 1`, `x < ... >`: no sizes, no `: ...`
             state = children[1]
             return ast.Declarator(name.value, [], [], children[2], children[3],
@@ -385,11 +402,11 @@ class AstBuilder(Transformer):
 
     def attribute(self, children):
         name, args = _strip(children)
-        return ast.Attribute(str(name), args, self._span(children))
+        return ast.Attribute(str(name), args, _token_bounds(children))
 
     def scoped_attribute(self, children):
         scope, name, args = _strip(children)
-        return ast.Attribute(f"{scope}::{name}", args, self._span(children))
+        return ast.Attribute(f"{scope}::{name}", args, _token_bounds(children))
 
     def attribute_args(self, children):
         return [] if _is_empty(children) else children
@@ -514,7 +531,8 @@ class AstBuilder(Transformer):
 
     def method_call(self, children):
         obj, name, args = children
-        return ast.MethodCall(obj, str(name), args, self._span(children))
+        start = obj.span.start if obj.span is not None else None
+        return ast.MethodCall(obj, str(name), args, _through_args(start, children))
 
     def index(self, children):
         obj, index = children
@@ -529,8 +547,7 @@ class AstBuilder(Transformer):
 
     def call(self, children):
         name, args = children
-        return ast.Call(name.value, args, Span(AstBuilder.source_map, name.start_pos,
-                                                    _last_end(children)))
+        return ast.Call(name.value, args, _through_args(name.start_pos, children))
 
     def scoped_call(self, children):
         """`Struct::method(args)`: a static member function, named with its struct."""
@@ -539,7 +556,8 @@ class AstBuilder(Transformer):
 
     def construct(self, children):
         type_spec, args = children
-        return ast.Construct(type_spec, args, self._span(children))
+        start = type_spec.span.start if type_spec.span is not None else None
+        return ast.Construct(type_spec, args, _through_args(start, children))
 
     def args(self, children):
         return [] if _is_empty(children) else children
@@ -668,12 +686,14 @@ def _reduce(operands: list[ast.Expr], op: Any) -> None:
 
 def _combine(op: Any, left: ast.Expr, right: ast.Expr) -> ast.Expr:
     span = left.span
+    other = right.span
     if span is None:
-        span = right.span
-    elif right.span is not None:
-        other = right.span
-        span = Span(span.source_map or other.source_map, min(span.start, other.start),
-                    max(span.end, other.end))
+        span = other
+    elif other is not None:
+        # The two spans' union; comparisons cost less than calls of min and max.
+        start = span.start if span.start <= other.start else other.start
+        end = span.end if span.end >= other.end else other.end
+        span = Span(span.source_map or other.source_map, start, end)
     if isinstance(op, _Ternary):
         return ast.Conditional(left, op.then, right, span)
     if op.type in ("ASSIGN_OP", "EQUAL"):
