@@ -193,7 +193,9 @@ _SPANNED = ("struct S { float4 v; float4 get() { return v; } };\n"
             "  S s; float x = 1, y, z <float k = 1;>, w = f(a, b) * 2;\n"
             "  return f() + f(a, b) + float2(a, b).x + float2().x + s.get().x + s.v.get2(a)\n"
             "    + (a < b ? a : b);\n"
-            "}\n")
+            "}\n"
+            "struct { float q; } t; typedef struct { int n; } N; static float h(float c);"
+            " float m(float c);\n")
 
 
 @pytest.mark.parametrize(("kind", "texts"), [
@@ -202,8 +204,15 @@ _SPANNED = ("struct S { float4 v; float4 get() { return v; } };\n"
     (ast.MethodCall, ["s.get", "s.v.get2(a"]),
     (ast.Attribute, ["[numthreads(8, 1, 1)]", "[[vk::binding(0, 1)]]"]),
     # to the value, else back to the annotations (to the last one's value) or the name
-    (ast.Declarator, ["v", "s", "x = 1", "y", "z <float k = 1", "w = f(a, b) * 2"]),
+    (ast.Declarator, ["v", "s", "x = 1", "y", "z <float k = 1", "w = f(a, b) * 2", "q", "t",
+                      "n"]),
     (ast.Conditional, ["a < b ? a : b"]),
+    (ast.StructDecl, [_SPANNED[:_SPANNED.index(";\n") + 1], "struct { float q; } t;",
+                      "typedef struct { int n; } N;"]),
+    # from the attributes or the return type to the body, else (a prototype) to the last
+    # parameter; a member function's span is its return type (its `_Method` has none)
+    (ast.FunctionDecl, ["float4", _SPANNED[_SPANNED.index("[num"):_SPANNED.index("}\nstruct") + 1],
+                        "float h(float c", "float m(float c"]),
 ])
 def test_spans_of_calls_declarators_and_operators(kind, texts) -> None:
     """The spans the builder takes from a node's bounding children without a search: each

@@ -183,7 +183,7 @@ class AstBuilder(Transformer):
         name, *members, declarators = _strip(children)
         fields = [m for m in members if isinstance(m, ast.VarDecl)]
         methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
-        span = self._span(children)
+        span = _token_bounds(children)
         if name is None:
             if declarators is None:  # `struct { ... };` declares nothing (glslang agrees)
                 return None
@@ -202,7 +202,7 @@ class AstBuilder(Transformer):
         names = [m for m in members if isinstance(m, ast.Declarator)]
         fields = [m for m in members if isinstance(m, ast.VarDecl)]
         methods = [m for m in members if isinstance(m, ast.FunctionDecl)]
-        span = self._span(children)
+        span = _token_bounds(children)
         if name is None and not names[0].array_dims:
             struct_name, names = names[0].name, names[1:]
         else:
@@ -378,8 +378,14 @@ class AstBuilder(Transformer):
             modifiers.append(children[index])
             index += 1
         return_type, name, params, *qualifiers, body = children[index:]
+        # From the first attribute or the return type to the body (`_span` where none).
+        first = (attributes[0] if attributes else return_type).span
+        if body is None or first is None:
+            span = self._span(children)
+        else:
+            span = Span(AstBuilder.source_map, first.start, body.span.end)
         return ast.FunctionDecl(attributes, modifiers, return_type, str(name), params,
-                                qualifiers, body, self._span(children))
+                                qualifiers, body, span)
 
     def param_list(self, children):
         return [] if _is_empty(children) else children
