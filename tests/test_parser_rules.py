@@ -11,6 +11,7 @@ from conftest import GRAMMAR_CASES
 
 from shadergen import parse
 from shadergen.frontend import ast
+from shadergen.frontend.ast_builder import _flatten
 from shadergen.util.diagnostics import CompileError
 from shadergen.util.source import Span
 
@@ -221,3 +222,16 @@ def test_spans_of_calls_declarators_and_operators(kind, texts) -> None:
     found = [_SPANNED[node.span.start:node.span.end] for node in ast.walk(tree)
              if type(node) is kind]
     assert found == texts
+
+
+def test_declarations_spread_and_empty_ones_dropped() -> None:
+    """A struct with a variable (two declarations from one rule) is spread into its block
+    and the translation unit; a stray `;` declares nothing; a list with neither is kept."""
+    tree = parse("struct A { float x; } a;; float f() { struct B { float y; } b; return b.y; }")
+    assert [type(decl) for decl in tree.decls] == [ast.StructDecl, ast.VarDecl,
+                                                   ast.FunctionDecl]
+    assert [type(stmt) for stmt in tree.decls[2].body.stmts] == [ast.StructDecl, ast.DeclStmt,
+                                                                  ast.Return]
+    items = [ast.EmptyStmt()]
+    assert _flatten(items) is items
+    assert _flatten([None, [*items, items[0]], None]) == [items[0], items[0]]

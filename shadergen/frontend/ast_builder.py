@@ -768,7 +768,10 @@ def _leading_attributes(children: list) -> tuple[list[ast.Attribute], list]:
 def _flatten(items: list) -> list:
     """Declarations, with the lists some rules return (a struct and its variable) spread
     out and the empty declarations (`;` at top level, None) dropped."""
-    if not any(item is None or isinstance(item, list) for item in items):
+    for item in items:  # a loop, not any() over a generator: one resumption per item
+        if item is None or isinstance(item, list):
+            break
+    else:
         return items
     flat: list = []
     for item in items:
