@@ -19,7 +19,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 
-from shadergen.frontend.lexemes import STRING
+from shadergen.frontend.lexemes import STRING, lf_lines
 from shadergen.util.source import LineRun, Location, SourceFile, SourceMap
 from shadergen.util.text_cache import MISSING, TextCache
 
@@ -66,7 +66,7 @@ def comments_of(file: SourceFile) -> FileComments:
     is one scan)."""
     found = _CACHE.get(file.text)
     if found is MISSING:
-        found = _scan(file.text)
+        found = _scan(lf_lines(file.text))  # numbered as the preprocessor numbers lines
         _CACHE.put(file.text, found, len(file.text))
     return found  # type: ignore[return-value]
 
@@ -165,24 +165,6 @@ class Anchors:
         starts, ends = ranges
         at = bisect.bisect_right(starts, offset) - 1
         return at >= 0 and offset < ends[at]
-
-    def meets(self, start: int, end: int) -> bool:
-        """Whether an offset in [start, end) is in the anchors: a node whose source range
-        meets none (most functions) holds no node with a comment, whatever starts in it."""
-        if end <= start:
-            return False
-        starts = self._starts
-        first = max(bisect.bisect_right(starts, start) - 1, 0)
-        last = max(bisect.bisect_right(starts, end - 1) - 1, 0)
-        for index in range(first, last + 1):
-            ranges = self._ranges.get(index)
-            if ranges is None:
-                ranges = self._ranges[index] = self._segment_ranges(index)
-            begins, ends = ranges
-            at = bisect.bisect_right(ends, start)  # the first range ending after `start`
-            if at < len(begins) and begins[at] < end:
-                return True
-        return False
 
     def _anchors(self, file: SourceFile) -> list[int]:
         found = self._files.get(id(file))
