@@ -380,7 +380,7 @@ class AstBuilder(Transformer):
         return_type, name, params, *qualifiers, body = children[index:]
         # From the first attribute or the return type to the body (`_span` where none).
         first = (attributes[0] if attributes else return_type).span
-        if body is None or first is None:
+        if body is None or first is None or body.span is None:
             span = self._span(children)
         else:
             span = Span(AstBuilder.source_map, first.start, body.span.end)
