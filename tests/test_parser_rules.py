@@ -11,6 +11,7 @@ from conftest import GRAMMAR_CASES
 
 from shadergen import parse
 from shadergen.frontend import ast
+from shadergen.frontend.ast_builder import _flatten
 from shadergen.util.diagnostics import CompileError
 from shadergen.util.source import Span
 
@@ -186,3 +187,51 @@ def test_a_span_given_by_position_is_the_span_and_never_a_field():
                 value = getattr(node, name)
                 items = value if isinstance(value, list) else [value]
                 assert not any(isinstance(item, Span) for item in items), (path.name, node, name)
+
+
+_SPANNED = ("struct S { float4 v; float4 get() { return v; } };\n"
+            "[numthreads(8, 1, 1)] [[vk::binding(0, 1)]] float g(float a, float b) {\n"
+            "  S s; float x = 1, y, z <float k = 1;>, w = f(a, b) * 2;\n"
+            "  return f() + f(a, b) + float2(a, b).x + float2().x + s.get().x + s.v.get2(a)\n"
+            "    + (a < b ? a : b);\n"
+            "}\n"
+            "struct { float q; } t; typedef struct { int n; } N; static float h(float c);"
+            " float m(float c);\n")
+
+
+@pytest.mark.parametrize(("kind", "texts"), [
+    (ast.Call, ["f(a, b", "f", "f(a, b"]),  # to the last argument, or the name
+    (ast.Construct, ["float2(a, b", "float2"]),
+    (ast.MethodCall, ["s.get", "s.v.get2(a"]),
+    (ast.Attribute, ["[numthreads(8, 1, 1)]", "[[vk::binding(0, 1)]]"]),
+    # to the value, else back to the annotations (to the last one's value) or the name
+    (ast.Declarator, ["v", "s", "x = 1", "y", "z <float k = 1", "w = f(a, b) * 2", "q", "t",
+                      "n"]),
+    (ast.Conditional, ["a < b ? a : b"]),
+    (ast.StructDecl, [_SPANNED[:_SPANNED.index(";\n") + 1], "struct { float q; } t;",
+                      "typedef struct { int n; } N;"]),
+    # from the attributes or the return type to the body, else (a prototype) to the last
+    # parameter; a member function's span is its return type (its `_Method` has none)
+    (ast.FunctionDecl, ["float4", _SPANNED[_SPANNED.index("[num"):_SPANNED.index("}\nstruct") + 1],
+                        "float h(float c", "float m(float c"]),
+])
+def test_spans_of_calls_declarators_and_operators(kind, texts) -> None:
+    """The spans the builder takes from a node's bounding children without a search: each
+    covers the text the generic search (first positioned child to last) gives."""
+    tree = parse(_SPANNED)
+    found = [_SPANNED[node.span.start:node.span.end] for node in ast.walk(tree)
+             if type(node) is kind]
+    assert found == texts
+
+
+def test_declarations_spread_and_empty_ones_dropped() -> None:
+    """A struct with a variable (two declarations from one rule) is spread into its block
+    and the translation unit; a stray `;` declares nothing; a list with neither is kept."""
+    tree = parse("struct A { float x; } a;; float f() { struct B { float y; } b; return b.y; }")
+    assert [type(decl) for decl in tree.decls] == [ast.StructDecl, ast.VarDecl,
+                                                   ast.FunctionDecl]
+    assert [type(stmt) for stmt in tree.decls[2].body.stmts] == [ast.StructDecl, ast.DeclStmt,
+                                                                  ast.Return]
+    items = [ast.EmptyStmt()]
+    assert _flatten(items) is items
+    assert _flatten([None, [*items, items[0]], None]) == [items[0], items[0]]
