@@ -54,6 +54,7 @@ from shadergen.codegen.glsl.plain import (
 )
 from shadergen.codegen.glsl.printer import (
     FILTERS,
+    PATCH_KINDS,
     CBufferMember,
     GlslError,
     GlslPrinter,
@@ -564,8 +565,7 @@ class _Interface:
             if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in _STREAMS:
                 self._stream(param, symbol.type, layout)
                 continue
-            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
-                    "InputPatch", "OutputPatch"):
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in PATCH_KINDS:
                 self.locals.append(self._patch(param, symbol.type, name))
                 args.append(name)
                 continue
@@ -658,8 +658,7 @@ class _Interface:
             if not isinstance(symbol, Symbol):
                 raise GlslError(f"untyped parameter '{param.name}'", param)
             name = f"pc_{param.name}"
-            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in (
-                    "InputPatch", "OutputPatch"):
+            if isinstance(symbol.type, T.ResourceType) and symbol.type.kind in PATCH_KINDS:
                 self.locals.append(self._patch(param, symbol.type, name))
             elif "out" in param.modifiers:  # an output of the patch-constant phase
                 self.locals.append({**_local_type(symbol.type), "name": name, "reads": []})
