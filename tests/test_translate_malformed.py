@@ -149,3 +149,19 @@ def test_a_variable_or_member_of_type_void_is_an_error(tmp_path) -> None:
                                        f"{{\n    {use};\n    return p;\n}}\n", "vs")
         assert (line, said) == (1, f"'{name}' cannot be of type 'void' (only a function "
                                    "returns void)"), declaration
+
+
+def test_a_constant_texel_offset_outside_the_immediate_range_is_an_error(tmp_path) -> None:
+    head = ("Texture2D<float4> t : register(t0);\nTexture2DMS<float4> m : register(t1);\n"
+            "SamplerState s : register(s0);\n"
+            "float4 main(float4 p : TEXCOORD0) : SV_Target\n{\n")
+    for call, said in [("t.Sample(s, p.xy, int2(100, 0))", "100 of 'Sample'"),
+                       ("t.SampleLevel(s, p.xy, 0, int2(-9, 7))", "-9 of 'SampleLevel'"),
+                       ("t.Load(int3(0, 0, 0), int2(8, 1))", "8 of 'Load'"),
+                       ("m.Load(int2(0, 0), 3, int2(1, -12))", "-12 of 'Load'")]:
+        line, message = refusal(tmp_path, f"{head}    return {call};\n}}\n", "ps")
+        assert (line, message) == (6, f"the texel offset {said} is outside [-8, 7]"), call
+    path = tmp_path / "ps.hlsl"  # the edges, a gather's wider range, a sample index
+    path.write_text(f"{head}    return t.Sample(s, p.xy, int2(-8, 7)) + m.Load(int2(0, 0), 3)"
+                    " + t.Gather(s, p.xy, int2(20, -32));\n}\n")
+    assert translate(path, "ps", "main").text

@@ -1185,7 +1185,23 @@ class _Checker:
         if resolution is None:
             self.error(f"'{base}' has no method '{e.method}'", e)
             return BAD
+        offset = _OFFSET_ARGUMENT.get(e.method)
+        if offset is not None and isinstance(base, T.ResourceType):
+            self.check_texel_offset(e, offset + ("MS" in base.kind))
         return self.apply_resolution(e, f"{base}.{e.method}", resolution, e.args, args)
+
+    def check_texel_offset(self, e: ast.MethodCall, at: int) -> None:
+        """A constant texel offset of a sample or load lies in [-8, 7], as D3D's immediate
+        offsets do (fxc refuses others; GLSL's textureOffset range is the same)."""
+        if len(e.args) <= at:
+            return
+        offset = e.args[at]
+        parts = offset.args if isinstance(offset, ast.Construct) else [offset]
+        for part in parts:
+            value = self.fold(part)
+            if value is not None and not -8 <= value <= 7:
+                self.error(f"the texel offset {value} of '{e.method}' is outside [-8, 7]",
+                           part)
 
     # ------------------------------------------------------------ whole-program checks
 
@@ -1212,6 +1228,11 @@ class _Checker:
 
 
 _CallKey = tuple[str, str, tuple[str, ...]]
+# The texture methods whose argument at this index is an immediate texel offset (one more
+# for a multisampled texture's Load, after the sample index); a gather's offsets have
+# the wider programmable range.
+_OFFSET_ARGUMENT = {"Sample": 2, "SampleLevel": 3, "SampleBias": 3, "SampleGrad": 4,
+                    "SampleCmp": 3, "SampleCmpLevelZero": 3, "Load": 1}
 
 
 def _call_name(key: _CallKey) -> str:
