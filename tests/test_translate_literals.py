@@ -97,7 +97,7 @@ def test_a_register_for_a_shader_profile_binds_as_its_register(tmp_path) -> None
 
 
 def test_spellings_kept_as_written() -> None:
-    """The lexer builds these literals' nodes itself; binary and octal ones it leaves to the
-    reduction that rewrites or checks them."""
+    """The builder's `int_literal` makes these literals' nodes as written; binary and octal
+    ones go through the rewriting and the octal-digit check."""
     assert all(kept_as_written(text) for text in ("0", "0u", "0x1F", "0XffL", "12", "7L"))
     assert not any(kept_as_written(text) for text in ("00", "010", "09u", "0b1", "0B1u"))

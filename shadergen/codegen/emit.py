@@ -53,8 +53,9 @@ class _Environment(jinja2.Environment):
                      globals: MutableMapping[str, Any] | None = None) -> jinja2.Template:
         """A template never reloaded (shadergen's own) from a plain dict of those loaded:
         Jinja's cache takes a lock and moves the entry in its queue at every lookup, two
-        per stage render (the stage's template, then the base it extends).  One entry per
-        template file at most."""
+        per stage render (the stage's template, then the base it extends).  Keyed as
+        Jinja's cache is, by name and the template naming it (one entry per template and
+        each template extending or including it, all the same Template object)."""
         if self.auto_reload or globals or not isinstance(name, str):
             return super().get_template(name, parent, globals)
         found = self._loaded.get((name, parent))

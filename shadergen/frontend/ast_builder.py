@@ -95,6 +95,11 @@ def _through_args(start: int | None, children: list) -> Span | None:
     return Span(AstBuilder.source_map, start, last.end)
 
 
+def _start(node: ast.Node) -> int | None:
+    """Where `node` starts; None where it has no position."""
+    return node.span.start if node.span is not None else None
+
+
 def _token_span(token: Any) -> Span:
     return Span(AstBuilder.source_map, token.start_pos, token.end_pos)
 
@@ -537,8 +542,7 @@ class AstBuilder(Transformer):
 
     def method_call(self, children):
         obj, name, args = children
-        start = obj.span.start if obj.span is not None else None
-        return ast.MethodCall(obj, str(name), args, _through_args(start, children))
+        return ast.MethodCall(obj, str(name), args, _through_args(_start(obj), children))
 
     def index(self, children):
         obj, index = children
@@ -562,8 +566,7 @@ class AstBuilder(Transformer):
 
     def construct(self, children):
         type_spec, args = children
-        start = type_spec.span.start if type_spec.span is not None else None
-        return ast.Construct(type_spec, args, _through_args(start, children))
+        return ast.Construct(type_spec, args, _through_args(_start(type_spec), children))
 
     def args(self, children):
         return [] if _is_empty(children) else children
@@ -768,10 +771,7 @@ def _leading_attributes(children: list) -> tuple[list[ast.Attribute], list]:
 def _flatten(items: list) -> list:
     """Declarations, with the lists some rules return (a struct and its variable) spread
     out and the empty declarations (`;` at top level, None) dropped."""
-    for item in items:  # a loop, not any() over a generator: one resumption per item
-        if item is None or isinstance(item, list):
-            break
-    else:
+    if not any(item is None or isinstance(item, list) for item in items):
         return items
     flat: list = []
     for item in items:
