@@ -96,24 +96,24 @@ def test_unknown_pass_is_bad_usage(work, capsys):
 
 
 def test_glslang_error_in_sufFunc_is_reported_at_the_surface_line(work, capsys):
-    """An error only glslang finds points into the surface: a vector too long for an array
-    element in an initializer list (which shadergen's checker does not check yet)."""
+    """An error only glslang finds points into the surface: an unknown name in an
+    attribute's argument (shadergen's checker leaves attribute arguments unchecked)."""
     good = _surface(work, "seed", SEED)
     assert _build(good, "-o", "out") == 0
     before = {p.name: p.read_bytes() for p in (work / "out" / "seed").iterdir()}
     text = SEED.replace("    output.glossiness = glossiness;\n",
-                        "    float2 w[1] = { float4(1.0f, 2.0f, 3.0f, 4.0f) };\n"
-                        "    output.glossiness = glossiness * w[0].x;\n")
-    line = text.splitlines().index("    float2 w[1] = { float4(1.0f, 2.0f, 3.0f, 4.0f) };") + 1
+                        "    float g = glossiness;\n"
+                        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
+                        "    output.glossiness = g;\n")
+    line = text.splitlines().index(
+        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;") + 1
     _surface(work, "seed", text)
     capsys.readouterr()
     assert _build(good, "-o", "out", "--pass", "gbuffer", "--mesh", "static") == 1
     err = capsys.readouterr().err
-    assert err.startswith(f"seed.surf.hlsl:{line}:53: error: 'constructor': cannot convert "
-                          "parameter 1 from '4-component vector of float' to '2-component "
-                          "vector of float'\n"
-                          "    float2 w[1] = { float4(1.0f, 2.0f, 3.0f, 4.0f) };\n"
-                          f"{' ' * 52}^\n"), err
+    assert err.startswith(f"seed.surf.hlsl:{line}:13: error: 'steps': unknown variable\n"
+                          "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
+                          f"{' ' * 12}^\n"), err
     assert "Traceback" not in err
     after = {p.name: p.read_bytes() for p in (work / "out" / "seed").iterdir()}
     assert after == before  # the failed build left the previous outputs alone

@@ -88,15 +88,15 @@ def test_cache_entries_keep_binary_files_and_reject_damaged_ones(tmp_path):
 
 def test_an_error_only_glslang_finds_is_at_the_surface_line(work, capsys):
     text = SEED.replace("    output.glossiness = glossiness;\n",  # (see test_build.py)
-                        "    float2 w[1] = { float4(1.0f, 2.0f, 3.0f, 4.0f) };\n"
-                        "    output.glossiness = glossiness * w[0].x;\n")
-    line = text.splitlines().index("    float2 w[1] = { float4(1.0f, 2.0f, 3.0f, 4.0f) };") + 1
+                        "    float g = glossiness;\n"
+                        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
+                        "    output.glossiness = g;\n")
+    line = text.splitlines().index(
+        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;") + 1
     (work / "seed.surf.hlsl").write_text(text)
     assert main(["build", "seed.surf.hlsl", "--pass", "gbuffer", "--mesh", "static", "-o", "out",
                  "--target", "spirv"]) == 1
     err = capsys.readouterr().err
-    assert err.startswith(f"seed.surf.hlsl:{line}:53: error: 'constructor': cannot convert "
-                          "parameter 1 from '4-component vector of float' to '2-component "
-                          "vector of float'\n"), err
+    assert err.startswith(f"seed.surf.hlsl:{line}:13: error: 'steps': unknown variable\n"), err
     assert "Traceback" not in err
     assert not (work / "out" / "shadergen-manifest.json").exists()

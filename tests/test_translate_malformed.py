@@ -165,3 +165,19 @@ def test_a_constant_texel_offset_outside_the_immediate_range_is_an_error(tmp_pat
     path.write_text(f"{head}    return t.Sample(s, p.xy, int2(-8, 7)) + m.Load(int2(0, 0), 3)"
                     " + t.Gather(s, p.xy, int2(20, -32));\n}\n")
     assert translate(path, "ps", "main").text
+
+
+def test_an_initializer_list_with_too_many_components_is_an_error(tmp_path) -> None:
+    for init, said in [("float2 v[2] = { p, p };", "8 components for a 'float2[2]' of 4"),
+                       ("float2 v[2] = { p.xy, p.zw, p.x };",
+                        "5 components for a 'float2[2]' of 4"),
+                       ("float2x2 v[1] = { p, 1 };", "5 components for a 'float2x2[1]' of 4")]:
+        line, message = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
+                                          f"{{\n    {init}\n    return p;\n}}\n", "vs")
+        assert (line, message) == (3, f"too many values in the initializer list: {said}"), init
+    path = tmp_path / "vs.hlsl"  # as many as the target holds, with or without inner braces
+    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n{\n"
+                    "    float2 v[2] = { p.xy, p.zw }; float4 q = { p.x, p.yz, 1 };\n"
+                    "    float2 w[2] = { { 1, 2 }, { p.x, 3 } };\n"
+                    "    return q + float4(v[1], w[1]);\n}\n")
+    assert translate(path, "vs", "main").text

@@ -592,12 +592,21 @@ class _Checker:
 
     def initializer(self, init: ast.Expr | ast.InitList, target: T.Type) -> ast.Expr | ast.InitList:
         if isinstance(init, ast.InitList):
+            given: int | None = 0  # the list's components (fxc fills them in order)
             for index, item in enumerate(init.items):
                 if isinstance(item, ast.InitList):
                     element = target.element if isinstance(target, T.ArrayType) else target
                     init.items[index] = self.initializer(item, element)
+                    given = None
+                elif given is not None:
+                    count = T.component_count(self.expr(item))
+                    given = None if count is None else given + count
                 else:
                     self.expr(item)
+            wanted = _numeric_components(target)
+            if given is not None and wanted is not None and given > wanted:
+                self.error(f"too many values in the initializer list: {given} components "
+                           f"for a '{target}' of {wanted}", init)
             return init
         return self.convert(init, target, init)
 
@@ -1380,6 +1389,15 @@ def _literal_type(e: ast.Literal) -> T.Type:
     if text.endswith("l"):
         return T.DOUBLE
     return T.FLOAT
+
+
+def _numeric_components(t: T.Type) -> int | None:
+    """How many components a numeric value, or a sized array of them, holds; None for
+    anything else (structs, unsized arrays)."""
+    if isinstance(t, T.ArrayType):
+        inner = _numeric_components(t.element)
+        return None if inner is None or t.size is None else inner * t.size
+    return T.component_count(t)
 
 
 def _describe(node: ast.Expr) -> str:
