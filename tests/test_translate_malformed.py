@@ -181,3 +181,27 @@ def test_an_initializer_list_with_too_many_components_is_an_error(tmp_path) -> N
                     "    float2 w[2] = { { 1, 2 }, { p.x, 3 } };\n"
                     "    return q + float4(v[1], w[1]);\n}\n")
     assert translate(path, "vs", "main").text
+
+
+def test_a_compound_bitwise_or_shift_of_a_float_is_an_error(tmp_path) -> None:
+    for write, said in [("n >>= p.xyz;", "'>>=' needs integer operands, not 'float3' and "
+                                          "'float3'"),
+                        ("k &= 3.5;", "'&=' needs integer operands, not 'int' and 'float'")]:
+        line, message = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
+                                          "{\n    float3 n = p.xyz; int k = 1;\n"
+                                          f"    {write}\n    return p * n.x * k;\n}}\n", "vs")
+        assert (line, message) == (4, f"operator {said}"), write
+    path = tmp_path / "vs.hlsl"
+    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n{\n    uint u = 3; u <<= 2;"
+                    " bool b = true; b |= p.x > 0; int k = 6; k ^= 3;\n"
+                    "    return p * u * b * k;\n}\n")
+    assert translate(path, "vs", "main").text
+
+
+def test_a_double_pixel_shader_output_is_refused_by_name(tmp_path) -> None:
+    line, message = refusal(tmp_path, "struct O { float4 a : SV_Target0; double2 c : SV_Target1; };"
+                                      "\nO main(float4 p : TEXCOORD0)\n"
+                                      "{\n    O o; o.a = p; o.c = p.xy;\n    return o;\n}\n", "ps")
+    assert (line, message) == (1, "cannot translate to GLSL: the double output 'SV_Target1' of "
+                                  "a pixel shader (a render target holds float, int or uint "
+                                  "values)")

@@ -1017,6 +1017,9 @@ class _Interface:
             return
         legacy = re.fullmatch(r"COLOR(\d?)", upper)  # D3D9's pixel outputs, as fxc reads them
         if self.stage == "pixel" and (upper.startswith("SV_TARGET") or legacy):
+            if T.scalar_of(t) is not None and T.scalar_of(t).name == "double":
+                raise GlslError(f"the double output '{semantic}' of a pixel shader (a render "
+                                "target holds float, int or uint values)", node)
             index = int(legacy.group(1) or 0) if legacy else int(upper[len("SV_TARGET"):] or 0)
             variable = f"out_Target{index}"
             variable = self._variable(self.outputs, variable, semantic, t, node, "", location=index)

@@ -892,6 +892,11 @@ class _Checker:
                 if not T.is_numeric(target):
                     self.error(f"invalid operands to '{e.op}': '{target}' and '{value}'", e)
                     return BAD
+                if e.op in ("&=", "|=", "^=", "<<=", ">>=") and not (
+                        _is_integer(target) and _is_integer(value)):
+                    self.error(f"operator '{e.op}' needs integer operands, not '{target}' "
+                               f"and '{value}'", e)
+                    return BAD
                 e.value = self.coerce(e.value, value, target, e.value)
         return target
 
