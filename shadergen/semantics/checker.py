@@ -603,7 +603,7 @@ class _Checker:
                     given = None if count is None else given + count
                 else:
                     self.expr(item)
-            wanted = _numeric_components(target)
+            wanted = T.value_components(target)
             if given is not None and wanted is not None and given > wanted:
                 self.error(f"too many values in the initializer list: {given} components "
                            f"for a '{target}' of {wanted}", init)
@@ -1394,15 +1394,6 @@ def _literal_type(e: ast.Literal) -> T.Type:
     if text.endswith("l"):
         return T.DOUBLE
     return T.FLOAT
-
-
-def _numeric_components(t: T.Type) -> int | None:
-    """How many components a numeric value, or a sized array of them, holds; None for
-    anything else (structs, unsized arrays)."""
-    if isinstance(t, T.ArrayType):
-        inner = _numeric_components(t.element)
-        return None if inner is None or t.size is None else inner * t.size
-    return T.component_count(t)
 
 
 def _describe(node: ast.Expr) -> str:

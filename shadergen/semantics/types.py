@@ -216,6 +216,19 @@ def component_count(t: Type) -> int | None:
     return None
 
 
+def value_components(t: Type) -> int | None:
+    """How many scalars a value of `t` holds, arrays and structs included (what an
+    initializer list fills in order); None where that is not known (an unsized array, a
+    handle)."""
+    if isinstance(t, ArrayType):
+        inner = value_components(t.element)
+        return None if inner is None or t.size is None else inner * t.size
+    if isinstance(t, StructType):
+        counts = [value_components(field_type) for _, field_type in t.fields]
+        return None if None in counts else sum(counts)  # type: ignore[arg-type]
+    return component_count(t)
+
+
 def one_component_as_scalar(t: Type) -> Type:
     """`float1` and `float1x1` convert like `float` (HLSL treats them alike)."""
     if isinstance(t, VectorType) and t.size == 1 or isinstance(t, MatrixType) and \

@@ -486,9 +486,10 @@ class GlslPrinter(CPrinter):
         if not all(isinstance(self._type(leaf), T.ScalarType) for leaf in leaves):
             raise GlslError("an initializer list without inner braces that spreads vectors "
                             "over elements", init)
-        if len(leaves) != _components(t):
+        wanted = T.value_components(t) or 0
+        if len(leaves) != wanted:
             raise GlslError(f"an initializer list of {len(leaves)} values for '{t}' "
-                            f"({_components(t)} components)", init)
+                            f"({wanted} components)", init)
         values = iter([(self.expr(leaf, ASSIGN), self._type(leaf)) for leaf in leaves])
 
         def build(part: T.Type) -> str:
@@ -504,7 +505,7 @@ class GlslPrinter(CPrinter):
             if isinstance(part, T.ScalarType):  # a struct's int field from 1.5: converted
                 text, source = next(values)
                 return text if source == part else f"{glsl_type(part)}({text})"
-            items = ", ".join(next(values)[0] for _ in range(_components(part)))
+            items = ", ".join(next(values)[0] for _ in range(T.value_components(part) or 0))
             return f"{glsl_type(part)}({items})"
 
         return build(t)
@@ -1283,16 +1284,3 @@ def _flat_items(init: ast.InitList) -> list[ast.Expr]:
     for item in init.items:
         items += _flat_items(item) if isinstance(item, ast.InitList) else [item]
     return items
-
-
-def _components(t: T.Type) -> int:
-    """How many scalars a value of `t` holds (an initializer list's count)."""
-    if isinstance(t, T.ArrayType):
-        return (t.size or 0) * _components(t.element)
-    if isinstance(t, T.StructType):
-        return sum(_components(ft) for _, ft in t.fields)
-    if isinstance(t, T.VectorType):
-        return t.size
-    if isinstance(t, T.MatrixType):
-        return t.rows * t.cols
-    return 1
