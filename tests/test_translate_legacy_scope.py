@@ -5,7 +5,7 @@ block has ended, or the loop is not one of a block's statements, it is a located
 
 from __future__ import annotations
 
-from translate_checks import refusal, run_compute
+from translate_checks import refusal, run_compute, translated
 
 from shadergen.build.translate import translate
 
@@ -28,13 +28,6 @@ def _loop(body: str, source: str = LOOP) -> str:
     return source.replace("BODY", body)
 
 
-def _translated(tmp_path, source: str) -> str:
-    """The GLSL of the compute `source` (validated by glslang)."""
-    path = tmp_path / "rule.hlsl"
-    path.write_text(source)
-    return translate(path, "cs", "main", [], {}).text
-
-
 def test_a_loop_variable_used_after_its_loop_is_declared_before_it(tmp_path):
     (tmp_path / "legacy").mkdir()
     path = tmp_path / "legacy" / "rule.hlsl"
@@ -51,7 +44,7 @@ def test_a_loop_variable_used_after_its_loop_is_declared_before_it(tmp_path):
 def test_the_latest_loop_of_a_name_is_the_one_whose_variable_is_used(tmp_path):
     first = "for (int i = 0; i < 3; i++) { total += 1; }\n    "
     source = _loop(first + LEGACY.replace(", j = 7", ""), LOOP.replace("i * 10 + j", "i * 10"))
-    text = _translated(tmp_path, source)
+    text = translated(tmp_path, source).text
     assert text.count("for (int i = 0; i < 3; i++)") == 1
     assert "int i = 0;\n    for (; i < limit; i++)" in text
 

@@ -4,7 +4,7 @@ array sizes that are not constants."""
 
 from __future__ import annotations
 
-from translate_checks import refusal
+from translate_checks import refusal, translated
 
 from shadergen.build.translate import translate
 
@@ -31,13 +31,12 @@ def test_writing_a_read_only_resource_is_an_error(tmp_path) -> None:
 
 
 def test_writes_to_rw_resources_stay_allowed(tmp_path) -> None:
-    path = tmp_path / "cs.hlsl"
-    path.write_text("struct S { uint a; float b; };\nRWStructuredBuffer<S> s : register(u0);\n"
-                    "RWTexture2D<float4> t : register(u1);\nRWBuffer<uint> b : register(u2);\n"
-                    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
-                    "{\n    s[id.x].b = 1; InterlockedAdd(s[0].a, 1u); t[id.xy].x = 2;"
-                    " b[id.x] += 3;\n}\n")
-    assert translate(path, "cs", "main").text
+    source = ("struct S { uint a; float b; };\nRWStructuredBuffer<S> s : register(u0);\n"
+              "RWTexture2D<float4> t : register(u1);\nRWBuffer<uint> b : register(u2);\n"
+              "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n"
+              "{\n    s[id.x].b = 1; InterlockedAdd(s[0].a, 1u); t[id.xy].x = 2;"
+              " b[id.x] += 3;\n}\n")
+    assert translated(tmp_path, source, "cs").text
 
 
 def test_repeated_and_split_qualifiers(tmp_path) -> None:
@@ -86,12 +85,11 @@ def test_a_cast_that_adds_components_is_an_error(tmp_path) -> None:
 
 
 def test_casts_that_splat_truncate_or_reshape_stay_allowed(tmp_path) -> None:
-    path = tmp_path / "vs.hlsl"
-    path.write_text("float4 main(float3 p : POSITION) : SV_Position\n{\n"
-                    "    float1 one = p.x; float2x2 m = (float2x2)p.xyzz;\n"
-                    "    return (float4)one + (float4)m + (float4)p.x + float4((float2)p, 0, 1)"
-                    " + ((float1x4)p.xyzx)._m00_m01_m02_m03;\n}\n")
-    assert translate(path, "vs", "main").text
+    source = ("float4 main(float3 p : POSITION) : SV_Position\n{\n"
+              "    float1 one = p.x; float2x2 m = (float2x2)p.xyzz;\n"
+              "    return (float4)one + (float4)m + (float4)p.x + float4((float2)p, 0, 1)"
+              " + ((float1x4)p.xyzx)._m00_m01_m02_m03;\n}\n")
+    assert translated(tmp_path, source, "vs").text
 
 
 def test_a_constant_index_out_of_bounds_is_an_error(tmp_path) -> None:
@@ -107,11 +105,10 @@ def test_a_constant_index_out_of_bounds_is_an_error(tmp_path) -> None:
 
 
 def test_indices_in_bounds_or_not_constant_stay_allowed(tmp_path) -> None:
-    path = tmp_path / "vs.hlsl"
-    path.write_text("static const int N = 2;\nfloat4 main(float4 p : POSITION, uint i : INDEX)"
-                    " : SV_Position\n{\n    float a[3] = { 1, 2, 3 }; float2x2 m = p.x;\n"
-                    "    return p * a[N] * a[i] * p[3] * m[1].y * m[i % 2].x;\n}\n")
-    assert translate(path, "vs", "main").text
+    source = ("static const int N = 2;\nfloat4 main(float4 p : POSITION, uint i : INDEX)"
+              " : SV_Position\n{\n    float a[3] = { 1, 2, 3 }; float2x2 m = p.x;\n"
+              "    return p * a[N] * a[i] * p[3] * m[1].y * m[i % 2].x;\n}\n")
+    assert translated(tmp_path, source, "vs").text
 
 
 def test_an_integer_literal_beyond_32_bits_is_an_error(tmp_path) -> None:
@@ -120,11 +117,10 @@ def test_an_integer_literal_beyond_32_bits_is_an_error(tmp_path) -> None:
                                        f"{{\n    uint k = {literal};\n    return p * k;\n}}\n",
                              "vs")
         assert (line, said) == (3, f"the integer literal '{literal}' does not fit in 32 bits")
-    path = tmp_path / "vs.hlsl"
-    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n"
-                    "{\n    uint k = 4294967295u ^ 0xFFFFFFFF ^ 037777777777;\n"
-                    "    return p * k;\n}\n")
-    assert translate(path, "vs", "main").text
+    source = ("float4 main(float4 p : POSITION) : SV_Position\n"
+              "{\n    uint k = 4294967295u ^ 0xFFFFFFFF ^ 037777777777;\n"
+              "    return p * k;\n}\n")
+    assert translated(tmp_path, source, "vs").text
 
 
 def test_a_repeated_case_value_or_default_is_an_error(tmp_path) -> None:
@@ -161,10 +157,10 @@ def test_a_constant_texel_offset_outside_the_immediate_range_is_an_error(tmp_pat
                        ("m.Load(int2(0, 0), 3, int2(1, -12))", "-12 of 'Load'")]:
         line, message = refusal(tmp_path, f"{head}    return {call};\n}}\n", "ps")
         assert (line, message) == (6, f"the texel offset {said} is outside [-8, 7]"), call
-    path = tmp_path / "ps.hlsl"  # the edges, a gather's wider range, a sample index
-    path.write_text(f"{head}    return t.Sample(s, p.xy, int2(-8, 7)) + m.Load(int2(0, 0), 3)"
-                    " + t.Gather(s, p.xy, int2(20, -32));\n}\n")
-    assert translate(path, "ps", "main").text
+    # the edges, a gather's wider range, a sample index
+    source = (f"{head}    return t.Sample(s, p.xy, int2(-8, 7)) + m.Load(int2(0, 0), 3)"
+              " + t.Gather(s, p.xy, int2(20, -32));\n}\n")
+    assert translated(tmp_path, source, "ps").text
 
 
 def test_an_initializer_list_with_too_many_components_is_an_error(tmp_path) -> None:
@@ -175,12 +171,12 @@ def test_an_initializer_list_with_too_many_components_is_an_error(tmp_path) -> N
         line, message = refusal(tmp_path, "float4 main(float4 p : POSITION) : SV_Position\n"
                                           f"{{\n    {init}\n    return p;\n}}\n", "vs")
         assert (line, message) == (3, f"too many values in the initializer list: {said}"), init
-    path = tmp_path / "vs.hlsl"  # as many as the target holds, with or without inner braces
-    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n{\n"
-                    "    float2 v[2] = { p.xy, p.zw }; float4 q = { p.x, p.yz, 1 };\n"
-                    "    float2 w[2] = { { 1, 2 }, { p.x, 3 } };\n"
-                    "    return q + float4(v[1], w[1]);\n}\n")
-    assert translate(path, "vs", "main").text
+    # as many as the target holds, with or without inner braces
+    source = ("float4 main(float4 p : POSITION) : SV_Position\n{\n"
+              "    float2 v[2] = { p.xy, p.zw }; float4 q = { p.x, p.yz, 1 };\n"
+              "    float2 w[2] = { { 1, 2 }, { p.x, 3 } };\n"
+              "    return q + float4(v[1], w[1]);\n}\n")
+    assert translated(tmp_path, source, "vs").text
 
 
 def test_a_compound_bitwise_or_shift_of_a_float_is_an_error(tmp_path) -> None:
@@ -191,11 +187,10 @@ def test_a_compound_bitwise_or_shift_of_a_float_is_an_error(tmp_path) -> None:
                                           "{\n    float3 n = p.xyz; int k = 1;\n"
                                           f"    {write}\n    return p * n.x * k;\n}}\n", "vs")
         assert (line, message) == (4, f"operator {said}"), write
-    path = tmp_path / "vs.hlsl"
-    path.write_text("float4 main(float4 p : POSITION) : SV_Position\n{\n    uint u = 3; u <<= 2;"
-                    " bool b = true; b |= p.x > 0; int k = 6; k ^= 3;\n"
-                    "    return p * u * b * k;\n}\n")
-    assert translate(path, "vs", "main").text
+    source = ("float4 main(float4 p : POSITION) : SV_Position\n{\n    uint u = 3; u <<= 2;"
+              " bool b = true; b |= p.x > 0; int k = 6; k ^= 3;\n"
+              "    return p * u * b * k;\n}\n")
+    assert translated(tmp_path, source, "vs").text
 
 
 def test_a_double_pixel_shader_output_is_refused_by_name(tmp_path) -> None:

@@ -32,6 +32,14 @@ def run_compute(tmp_path: Path, source: str, entry: str = "main") -> Translation
     return translate(path, "cs", entry, [], {})
 
 
+def translated(tmp_path: Path, source: str, stage: str = "cs",
+               entry: str = "main") -> Translation:
+    """`source`'s translation (glslang has compiled its GLSL): what a refusal must not hit."""
+    path = tmp_path / "good.hlsl"
+    path.write_text(source)
+    return translate(path, stage, entry, [], {})
+
+
 def refusal(tmp_path: Path, source: str, stage: str = "cs",
             entry: str = "main") -> tuple[int, str]:
     """The line and message of the (first) error translating `source` gives."""
