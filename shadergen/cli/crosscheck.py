@@ -43,7 +43,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run_plain(args: argparse.Namespace) -> int:
     """Plain HLSL entry points: every written resource or target, ours against the oracle."""
-    from shadergen.render.crosscheck import crosscheck_plain
+    from shadergen.render.crosscheck import NotCrossCheckable, crosscheck_plain
     from shadergen.tools.glslang import ToolError
 
     rows = []
@@ -55,6 +55,9 @@ def run_plain(args: argparse.Namespace) -> int:
             rows += [(path, row) for row in found]
     except CompileError as error:
         report(error.diagnostics, args.diagnostics_format)
+        return EXIT_INPUT
+    except NotCrossCheckable as error:
+        sys.stderr.write(f"shadergen: error: cannot cross-check {error}\n")
         return EXIT_INPUT
     except ToolError as error:
         sys.stderr.write(f"shadergen: error: {error}\n")

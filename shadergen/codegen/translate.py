@@ -288,7 +288,7 @@ class _Assembler:
             "combined_samplers": sorted(self.pairs.values(), key=lambda p: p["name"]),
             "images": self.images, "buffers": self.buffers,
             "types": "\n\n".join(types), "declarations": "\n\n".join(declarations),
-            **interface,
+            **interface, "extensions": sorted({*interface["extensions"], *printer.extensions}),
         }
         text = render(f"translate/{row.suffix}.glsl.j2", context, f"{entry.name}.glsl",
                       filters=FILTERS)
@@ -309,6 +309,7 @@ class _Assembler:
             "instance": interface.get("instance"),
             "control_points": interface.get("control_points"),
             "tessellation": interface.get("tessellation"),
+            "extensions": context["extensions"],
         }
         return text, bindings
 

@@ -26,6 +26,11 @@ from shadergen.util.diagnostics import CompileError
 SPIRV_CROSS_ARGS = ("--version", "450", "--no-es", "--glsl-emit-ubo-as-plain-uniforms")
 
 
+class NotCrossCheckable(Exception):
+    """An entry point this cross-check cannot run, with the reason: a stage or domain it
+    does not draw, a missing partner shader, an extension the GL context lacks."""
+
+
 @dataclass
 class TargetDifference:
     variant: str
@@ -185,9 +190,9 @@ def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str 
     same seeded resources; (rows, renderer string)."""
     from shadergen.build.translate import compile_pruned, translate
     from shadergen.render.core.compute import dispatch, image_kind, seeded_resources
-    from shadergen.render.core.context import gl_context
 
     translation = translate(path, "cs", entry, include_dirs, defines)
+    _runnable(path, translation.bindings)
     oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "comp", entry))
     bindings = translation.bindings
     threads = bindings["numthreads"]
@@ -198,9 +203,7 @@ def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str 
     theirs = dispatch(oracle, bindings, resources, groups, oracle=True)
     floats = {i["name"] for i in bindings["images"] if i["format"].endswith("f")}
     floats |= {b["name"] for b in bindings["storage_buffers"] if _is_float(b["element"])}
-    ctx = gl_context()
-    renderer = f"{ctx.info['GL_RENDERER']} · {ctx.info['GL_VERSION']}"
-    return compare_written(ours, theirs, floats), renderer
+    return compare_written(ours, theirs, floats), _renderer()
 
 
 def _translated(path, stage: str, entry: str, include_dirs, defines):
@@ -208,8 +211,21 @@ def _translated(path, stage: str, entry: str, include_dirs, defines):
     from shadergen.codegen.stages import stage as stage_row
 
     translation = translate(path, stage, entry, include_dirs, defines)
+    _runnable(path, translation.bindings)
     glslang = stage_row(stage).glslang
     return translation, oracle_glsl_from_spirv(compile_pruned(translation.hlsl, glslang, entry))
+
+
+def _runnable(path: str | Path, bindings: Mapping[str, Any]) -> None:
+    """Refuse a translation whose GLSL needs an extension the GL context lacks (the debug
+    printf's: SPIRV-Cross writes it for Vulkan GLSL only, and no OpenGL driver has it)."""
+    from shadergen.render.core.context import gl_context
+
+    available = gl_context().extensions
+    missing = [e for e in bindings.get("extensions", ()) if e not in available]
+    if missing:
+        raise NotCrossCheckable(f"{path}: its GLSL needs {', '.join(missing)}, which this "
+                                f"OpenGL context ({_renderer()}) does not have")
 
 
 def _renderer() -> str:
@@ -316,8 +332,8 @@ def _tessellation_pair(path: str | Path, stage: str, entry: str, include_dirs,
             return (entry, path, partner, candidate) if stage == "hull" else \
                 (partner, candidate, entry, path)
     other = "domain" if stage == "hull" else "hull"
-    raise ValueError(f"{path}: a {stage} shader is cross-checked with a {other} shader of the "
-                     "same file or of a file with the same stem, and there is none")
+    raise NotCrossCheckable(f"{path}: a {stage} shader is cross-checked with a {other} shader "
+                            "of the same file or of a file with the same stem, and there is none")
 
 
 def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
@@ -338,7 +354,7 @@ def crosscheck_tessellation(path: str | Path, stage: str, entry: str,
     hs, hs_oracle = _translated(hull_path, "hs", hull, include_dirs, defines)
     ds, ds_oracle = _translated(domain_path, "ds", domain, include_dirs, defines)
     if not (ds.bindings["tessellation"] or "").startswith(("triangles", "quads")):
-        raise ValueError(f"{path}: only triangle and quad domains are cross-checked")
+        raise NotCrossCheckable(f"{path}: only triangle and quad domains are cross-checked")
     with tempfile.TemporaryDirectory(prefix="shadergen-crosscheck-") as folder:
         driver = Path(folder) / "driver.vs.hlsl"
         driver.write_text(driver_hlsl(hs.bindings), encoding="utf-8")
@@ -369,5 +385,5 @@ def crosscheck_plain(path: str | Path, stage: str, entry: str,
     if name in ("hull", "domain"):
         return crosscheck_tessellation(path, name, entry, include_dirs, defines, seed)
     if name not in runs:
-        raise ValueError(f"{name} shaders are not cross-checked yet")
+        raise NotCrossCheckable(f"{name} shaders are not cross-checked yet")
     return runs[name](path, entry, include_dirs, defines, seed)

@@ -949,6 +949,8 @@ class _Checker:
             siblings = [m for m in self.methods.get(self.owner.name, []) if m.name == e.name]
             if siblings:
                 return self.user_call(e, f"{self.owner.name}.{e.name}", siblings, e.args, args)
+        if e.name == "printf" and not overloads:
+            return self.printf(e, args)
         resolution = resolve_intrinsic(e.name, args)
         if overloads:
             # User functions add overloads beside an intrinsic of the same name.
@@ -963,6 +965,24 @@ class _Checker:
             self.error(f"call to undeclared function '{e.name}'{hint}", e)
             return BAD
         return self.apply_resolution(e, e.name, resolution, e.args, args)
+
+    def printf(self, e: ast.Call, args: list[T.Type]) -> T.Type:
+        """HLSL's debug print, `printf(format, values...)` (DXC and glslang take it for
+        SPIR-V's debug printf): any number of values, so no intrinsic overload; the format a
+        string literal, as the debug printf instruction needs, each value a numeric scalar
+        or vector."""
+        if not e.args or not (isinstance(e.args[0], ast.Literal) and e.args[0].kind == "string"):
+            self.error("printf's first argument must be a string literal (the format)",
+                       e.args[0] if e.args else e)
+            return BAD
+        for node, t in zip(e.args[1:], args[1:], strict=True):
+            scalar = T.scalar_of(t)
+            if not isinstance(t, (T.ScalarType, T.VectorType)) or scalar is None or \
+                    scalar.kind == "bool":
+                self.error(f"printf cannot print a value of type '{t}' (only numeric scalars "
+                           "and vectors)", node)
+                return BAD
+        return T.VOID
 
     def apply_resolution(self, e: ast.Expr, name: str, resolution, arg_nodes: list[ast.Expr],
                          args: list[T.Type]) -> T.Type:

@@ -237,6 +237,7 @@ class PlainGlslPrinter(MemberFunctions):
         self.stage_name: str | None = None  # the stage (`stages.py` names): what it may call
         # local textures: id(declarator) -> the global texture expression it stands for
         self._aliases: dict[int, ast.Expr] = {}
+        self.extensions: set[str] = set()  # the GLSL extensions the printed code needs
 
     def name(self, name: str) -> str:  # type: ignore[override]
         """The GLSL spelling of a name (kept per printer: names repeat)."""
@@ -732,6 +733,10 @@ class PlainGlslPrinter(MemberFunctions):
         member = self.member_expr(node) or self._specialized_call(node)
         if member is not None:
             return member
+        if node.name == "printf" and node.args and self._model is not None and \
+                id(node) not in self._model.symbols:  # the debug print, not a user function
+            self.extensions.add(_PRINTF_EXTENSION)
+            return f"debugPrintfEXT({self.args(node.args)})"
         if self._resolved_intrinsic(node):
             if node.name.startswith("Interlocked"):
                 return self._interlocked(node, node.name[len("Interlocked"):], node.args)
@@ -1083,6 +1088,8 @@ def _stride(element: T.Type | None, node: ast.Node) -> int:
         raise GlslError("a buffer without an element type", node)
     return structured_size(element)
 
+
+_PRINTF_EXTENSION = "GL_EXT_debug_printf"  # debugPrintfEXT, SPIR-V's debug printf in GLSL
 
 # Intrinsics that write (out arguments, memory, the pixel's fate): not evaluated twice.
 _EFFECTS = ("Interlocked", "sincos", "modf", "frexp", "clip", "abort", "printf", "errorf")

@@ -1103,7 +1103,7 @@ class GlslPrinter(CPrinter):
             return f"{_RENAMED[name]}({self.args(args)})"
         if name in _SAME:
             return f"{name}({self.args(args)})"
-        raise GlslError(f"intrinsic '{name}' is not translated to GLSL")
+        raise GlslError(f"intrinsic '{name}' is not translated to GLSL", node)
 
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
         """Arguments of a user call; a texture argument becomes the combined samplers the
