@@ -67,3 +67,24 @@ def golden_programs(request: pytest.FixtureRequest):
     store = ProgramStore(ROOT / "tests" / "golden", request.config.getoption("--update-golden"))
     yield store
     store.write()
+
+
+@pytest.fixture
+def checker_gap(monkeypatch: pytest.MonkeyPatch):
+    """Make glslang read `bad` wherever the generated HLSL has `good`: an error the checker
+    did not see, as where it has a gap, for the tests of where glslang's messages land (the
+    checker reports every error found so far itself)."""
+    from shadergen.codegen.hlsl import backend as hlsl_backend
+    from shadergen.codegen.spirv import backend as spirv_backend
+    from shadergen.tools.validate import validate_hlsl
+
+    def install(good: str, bad: str) -> None:
+        def validate(path: Path, stage: str, entry: str = "main"):
+            text = path.read_text(encoding="utf-8")
+            path.write_text(text.replace(good, bad), encoding="utf-8")
+            return validate_hlsl(path, stage, entry)
+
+        for backend in (hlsl_backend, spirv_backend):
+            monkeypatch.setattr(backend, "validate_hlsl", validate)
+
+    return install

@@ -95,25 +95,25 @@ def test_unknown_pass_is_bad_usage(work, capsys):
     assert "unknown pass 'shadow'; known passes:" in capsys.readouterr().err
 
 
-def test_glslang_error_in_sufFunc_is_reported_at_the_surface_line(work, capsys):
-    """An error only glslang finds points into the surface: an unknown name in an
-    attribute's argument (shadergen's checker leaves attribute arguments unchecked)."""
+def test_glslang_error_in_sufFunc_is_reported_at_the_surface_line(work, capsys, checker_gap):
+    """An error only glslang finds points into the surface: glslang reads the declaration
+    of `g` renamed (`checker_gap`), so the line after it names an unknown variable."""
     good = _surface(work, "seed", SEED)
     assert _build(good, "-o", "out") == 0
     before = {p.name: p.read_bytes() for p in (work / "out" / "seed").iterdir()}
     text = SEED.replace("    output.glossiness = glossiness;\n",
                         "    float g = glossiness;\n"
-                        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
+                        "    g *= 0.5f;\n"
                         "    output.glossiness = g;\n")
-    line = text.splitlines().index(
-        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;") + 1
+    line = text.splitlines().index("    g *= 0.5f;") + 1
     _surface(work, "seed", text)
+    checker_gap("float g = glossiness;", "float h = glossiness;")
     capsys.readouterr()
     assert _build(good, "-o", "out", "--pass", "gbuffer", "--mesh", "static") == 1
     err = capsys.readouterr().err
-    assert err.startswith(f"seed.surf.hlsl:{line}:13: error: 'steps': unknown variable\n"
-                          "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
-                          f"{' ' * 12}^\n"), err
+    assert err.startswith(f"seed.surf.hlsl:{line}:5: error: 'g': unknown variable\n"
+                          "    g *= 0.5f;\n"
+                          f"{' ' * 4}^\n"), err
     assert "Traceback" not in err
     after = {p.name: p.read_bytes() for p in (work / "out" / "seed").iterdir()}
     assert after == before  # the failed build left the previous outputs alone

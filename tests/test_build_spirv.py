@@ -86,17 +86,17 @@ def test_cache_entries_keep_binary_files_and_reject_damaged_ones(tmp_path):
     assert cache.load("k") is None  # does not match its hash: never trusted
 
 
-def test_an_error_only_glslang_finds_is_at_the_surface_line(work, capsys):
+def test_an_error_only_glslang_finds_is_at_the_surface_line(work, capsys, checker_gap):
     text = SEED.replace("    output.glossiness = glossiness;\n",  # (see test_build.py)
                         "    float g = glossiness;\n"
-                        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;\n"
+                        "    g *= 0.5f;\n"
                         "    output.glossiness = g;\n")
-    line = text.splitlines().index(
-        "    [unroll(steps)] for (int i = 0; i < 2; i++) g *= 0.5f;") + 1
+    line = text.splitlines().index("    g *= 0.5f;") + 1
     (work / "seed.surf.hlsl").write_text(text)
+    checker_gap("float g = glossiness;", "float h = glossiness;")
     assert main(["build", "seed.surf.hlsl", "--pass", "gbuffer", "--mesh", "static", "-o", "out",
                  "--target", "spirv"]) == 1
     err = capsys.readouterr().err
-    assert err.startswith(f"seed.surf.hlsl:{line}:13: error: 'steps': unknown variable\n"), err
+    assert err.startswith(f"seed.surf.hlsl:{line}:5: error: 'g': unknown variable\n"), err
     assert "Traceback" not in err
     assert not (work / "out" / "shadergen-manifest.json").exists()

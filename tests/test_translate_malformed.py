@@ -200,3 +200,19 @@ def test_a_double_pixel_shader_output_is_refused_by_name(tmp_path) -> None:
     assert (line, message) == (1, "cannot translate to GLSL: the double output 'SV_Target1' of "
                                   "a pixel shader (a render target holds float, int or uint "
                                   "values)")
+
+
+def test_a_statement_attributes_argument_is_checked_in_its_scope(tmp_path) -> None:
+    """glslang reads `[unroll(steps)]` as an expression: with no `steps` the pruned HLSL
+    failed in glslang (exit 3), though the GLSL, which drops the attribute, compiled."""
+    body = ("RWStructuredBuffer<float> B : register(u0);\nstatic const int N = 2;\n"
+            "[numthreads(8, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+            "    float s = 0;\n    ATTRIBUTE for (int i = 0; i < 4; ++i) s += i;\n"
+            "    B[id.x] = s;\n}\n")
+    for attribute in ("[unroll(steps)]", "[loop] [unroll(N + steps)]"):
+        line, message = refusal(tmp_path, body.replace("ATTRIBUTE", attribute))
+        assert (line, message) == (7, "use of undeclared identifier 'steps'"), attribute
+    for attribute in ("[unroll(N * 2)]", "[unroll]", "[fastopt] [loop]"):
+        path = tmp_path / "attribute.hlsl"
+        path.write_text(body.replace("ATTRIBUTE", attribute))
+        assert translate(path, "cs", "main", target="spirv").spirv, attribute

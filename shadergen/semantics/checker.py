@@ -214,6 +214,14 @@ class _Checker:
             if isinstance(node, ast.Node):
                 self.uses += [n for n in ast.walk(node) if n.__class__ is ast.TypeSpec]
 
+    def statement_attributes(self, attributes: list[ast.Attribute]) -> None:
+        """A statement's attributes (`[unroll(4)]`, `[branch]`): each argument an expression
+        of the enclosing scope, as glslang reads them (`[unroll(steps)]` with no `steps` is
+        an error there; the GLSL translation drops the attribute, the HLSL keeps it)."""
+        for attribute in attributes:
+            for arg in attribute.args or ():
+                self.expr(arg)
+
     def declared_type(self, spec: ast.TypeSpec, dims: list[ast.Expr | None]) -> T.Type:
         result = self.resolve_type(spec)
         for dim in reversed(dims):
@@ -496,7 +504,7 @@ class _Checker:
 
     def if_stmt(self, stmt: ast.If) -> None:
         if stmt.attributes:
-            self.note_unchecked(stmt.attributes)
+            self.statement_attributes(stmt.attributes)
         stmt.cond = self.condition(stmt.cond)
         self.scoped(stmt.then)
         if stmt.else_ is not None:
@@ -504,19 +512,19 @@ class _Checker:
 
     def while_stmt(self, stmt: ast.While) -> None:
         if stmt.attributes:
-            self.note_unchecked(stmt.attributes)
+            self.statement_attributes(stmt.attributes)
         stmt.cond = self.condition(stmt.cond)
         self.loop_body(stmt.body)
 
     def do_while(self, stmt: ast.DoWhile) -> None:
         if stmt.attributes:
-            self.note_unchecked(stmt.attributes)
+            self.statement_attributes(stmt.attributes)
         self.loop_body(stmt.body)
         stmt.cond = self.condition(stmt.cond)
 
     def switch(self, stmt: ast.Switch) -> None:
         if stmt.attributes:
-            self.note_unchecked(stmt.attributes)
+            self.statement_attributes(stmt.attributes)
         selector = self.expr(stmt.expr)
         if selector is not BAD and not _is_integer(selector):
             self.error(f"switch selector must be an integer, not '{selector}'", stmt.expr)
@@ -554,7 +562,7 @@ class _Checker:
 
     def for_stmt(self, stmt: ast.For) -> None:
         if stmt.attributes:
-            self.note_unchecked(stmt.attributes)
+            self.statement_attributes(stmt.attributes)
         self.scopes.enter()
         if isinstance(stmt.init, ast.VarDecl):
             self.local_decl(stmt.init)
