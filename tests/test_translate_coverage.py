@@ -148,15 +148,11 @@ def test_what_one_row_matrices_cannot_do_is_a_located_error(tmp_path, body, mess
 @pytest.mark.parametrize("source, stage, line, message", [
     ("struct T { float f : F; float4 n : N; };\nT main(T t : myInput) : SV_Target0\n"
      "{ return t; }\n", "ps", 2, "the semantic 'myInput' on a whole struct ('T')"),
-    ("struct Pair { float y; Texture2D tex; };\nTexture2D someTex;\n"
-     "float4 main(float4 p : SV_Position) : SV_Target0\n"
-     "{ Pair q; q.tex = someTex; q.y = 1; return q.y; }\n", "ps", 1,
-     "the resource member 'tex' of struct 'Pair'"),
 ])
-def test_struct_semantics_and_resource_members_are_located_errors(tmp_path, source, stage, line,
-                                                                   message):
+def test_struct_semantics_are_located_errors(tmp_path, source, stage, line, message):
     """glslang places a struct with a semantic at one location (its fields' semantics
-    ignored) and flattens resource members into variables of their own; GLSL has neither."""
+    ignored); GLSL has no struct inputs of a vertex shader nor outputs of a pixel shader.
+    (Structs with resource members: test_translate_resource_members.py.)"""
     found, text = refusal(tmp_path, source, stage)
     assert found == line and message in text
 

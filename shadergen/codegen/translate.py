@@ -63,6 +63,7 @@ from shadergen.codegen.glsl.printer import (
     helper_source,
     sampler_type,
 )
+from shadergen.codegen.glsl.resource_members import holds_resources, is_resource
 from shadergen.codegen.glsl.specialize import Specializations
 from shadergen.codegen.layout import PackedMember, pack_cbuffer
 from shadergen.codegen.lowering import Lowering
@@ -251,6 +252,7 @@ class _Assembler:
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: list[ast.TypedefDecl] = []  # spelled out where used (GLSL has none)
         self.counted: set[str] | None = None
+        self.resource_structs = False  # a struct with resource members is printed
         self.specializations = Specializations(lambda node: self.model)
 
     def run(self) -> tuple[str, dict[str, Any]]:
@@ -268,6 +270,7 @@ class _Assembler:
                                    self.resources, {entry.name: glsl_entry},
                                    *typedef_aliases(self.typedefs))
         printer.specializations = self.specializations
+        printer.resource_structs = self.resource_structs
         printer.stage_name = self.program.stage.name
         structs = [d for d in self.printed if isinstance(d, ast.StructDecl)]
         printer.register_structs(structs)
@@ -332,6 +335,8 @@ class _Assembler:
                 "members": [leaf for m in layout.packed.members for leaf in _leaves(m)]})
             return
         decl = item.decl
+        if isinstance(decl, ast.VarDecl):
+            self._no_resource_structs(item, decl)
         if isinstance(decl, ast.VarDecl) and lowered.bindings:
             registers = {b.name: b.register for b in lowered.bindings}
             for declarator in decl.declarators:
@@ -353,16 +358,42 @@ class _Assembler:
         self.printed.append(decl)
 
     def _struct_fields(self, decl: ast.StructDecl) -> None:
-        """GLSL structs hold no opaque types (glslang flattens HLSL's resource members
-        into separate variables, each resolved where it is assigned) nor unsized arrays."""
+        """GLSL structs hold no opaque types: a resource member is the global it is bound
+        to (`codegen/glsl/resource_members.py`), an array of them or of such structs is
+        refused; nor do they hold unsized arrays."""
         struct = self.model.structs.get(decl.name)
         for name, t in struct.fields if struct is not None else ():
             element = t.element if isinstance(t, T.ArrayType) else t
-            if isinstance(element, T.ResourceType | T.SamplerType):
-                raise GlslError(f"the resource member '{name}' of struct '{decl.name}'", decl)
+            if isinstance(t, T.ArrayType) and (is_resource(element) or
+                                               holds_resources(element)):
+                raise GlslError(f"the array member '{name}' of struct '{decl.name}' holding "
+                                "resources", decl)
+            if isinstance(element, T.ResourceType) and \
+                    not element.kind.startswith("Texture"):
+                raise GlslError(f"the member '{name}' of struct '{decl.name}' of type "
+                                f"'{element}' (only textures and samplers are translated as "
+                                "struct members; glslang cannot assign the others)", decl)
+            if is_resource(t) or holds_resources(t):
+                self.resource_structs = True
+            if decl.methods and (is_resource(t) or holds_resources(t)):
+                raise GlslError(f"the member functions of struct '{decl.name}', which has "
+                                "resource members", decl)
             if isinstance(t, T.ArrayType) and t.size is None:
                 raise GlslError(f"the unsized array member '{name}' of struct '{decl.name}'",
                                 decl)
+
+    def _no_resource_structs(self, item: Item, decl: ast.VarDecl) -> None:
+        """A global of a struct with resource members has no global to bind them to
+        (glslang makes a variable of each; the members of a local or parameter are bound
+        by its assignments and calls): refused by name."""
+        for declarator in decl.declarators:
+            symbol = item.model.symbols.get(id(declarator))
+            if isinstance(symbol, Symbol) and holds_resources(symbol.type):
+                element = symbol.type
+                while isinstance(element, T.ArrayType):
+                    element = element.element
+                raise GlslError(f"the global '{declarator.name}' of struct '{element}' with "
+                                "resource members", declarator)
 
     def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
         for declarator in decl.declarators:

@@ -35,6 +35,7 @@ from shadergen.codegen.glsl.printer import (
     glsl_type,
     sampler_type,
 )
+from shadergen.codegen.glsl.resource_members import is_resource
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_aliases
 from shadergen.codegen.glsl.unroll import counted
@@ -238,6 +239,8 @@ class PlainGlslPrinter(MemberFunctions):
         # local textures: id(declarator) -> the global texture expression it stands for
         self._aliases: dict[int, ast.Expr] = {}
         self.extensions: set[str] = set()  # the GLSL extensions the printed code needs
+        self._function: ast.FunctionDecl | None = None  # the function being printed
+        self.resource_structs = False  # whether the program has structs with resource members
 
     def name(self, name: str) -> str:  # type: ignore[override]
         """The GLSL spelling of a name (kept per printer: names repeat)."""
@@ -288,7 +291,23 @@ class PlainGlslPrinter(MemberFunctions):
         printed = node
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
             printed = dataclasses.replace(node, methods=[])
+        if isinstance(node, ast.StructDecl):  # resource members are no GLSL fields
+            printed = self._data_members(printed)
         return self.commented(node, depth, super().decl, printed, depth)
+
+    def _data_members(self, node: ast.StructDecl) -> ast.StructDecl:
+        """The struct without its resource members (`resource_members.py`: each use reads
+        the global it is bound to)."""
+        struct = self._model.structs.get(node.name) if self._model is not None else None
+        if struct is None or not any(is_resource(t) for _, t in struct.fields):
+            return node
+        fields = []
+        for member in node.fields:
+            kept = [d for d in member.declarators if not is_resource(struct.field(d.name))]
+            if kept:
+                fields.append(dataclasses.replace(member, declarators=kept)
+                              if len(kept) != len(member.declarators) else member)
+        return dataclasses.replace(node, fields=fields)
 
     def commented(self, node: ast.Node, depth: int, produce: Callable[..., list[str]],
                   *args: Any) -> list[str]:
@@ -363,11 +382,14 @@ class PlainGlslPrinter(MemberFunctions):
         copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
         self._body = node.body
+        self._function = node
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
-        buffers = self.specializations.buffer_params(kept)
-        if not buffers:
+        if self.resource_structs:  # every local of such a struct bound, or refused
+            self.specializations.members.of(node.body, node)
+        if not self.specializations.specialized(kept):
             return super().function(kept, depth)
+        buffers = self.specializations.buffer_params(kept)
         lines: list[str] = []
         params = [p for p in kept.params if p.name not in buffers]
         for key in self.specializations.bindings.get(id(node), []):
@@ -408,9 +430,10 @@ class PlainGlslPrinter(MemberFunctions):
             return None
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         if not isinstance(symbol, FunctionSymbol) or \
-                not self.specializations.buffer_params(symbol.decl):
+                not self.specializations.specialized(symbol.decl):
             return None
-        key = self.specializations.key(symbol.decl, node.args, self._binding, self._model)
+        key = self.specializations.key(symbol.decl, node.args, self._binding, self._model,
+                                       self._caller())
         name = self.specializations.name(symbol.decl, key, self.name(symbol.decl.name))
         return f"{name}({self._user_args(symbol.decl, node.args)})"
 
@@ -428,8 +451,9 @@ class PlainGlslPrinter(MemberFunctions):
         for node in ast.walk(body):
             if isinstance(node, ast.MethodCall) and node.method in _COMPARE_METHODS and \
                     isinstance(node.object, ast.Identifier) and node.object.name in found \
-                    and node.args and isinstance(node.args[0], ast.Identifier):
-                self._shadows.add((id(body), node.object.name, node.args[0].name))
+                    and node.args and self._sampler_name(node.args[0], decl) is not None:
+                self._shadows.add((id(body), node.object.name,
+                                   self._sampler_name(node.args[0], decl)))
             callee = model.symbols.get(id(node)) if isinstance(node, ast.Call) else None
             if not isinstance(callee, FunctionSymbol) or callee.decl.body is None:
                 continue
@@ -446,6 +470,42 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _shadow_param(self, decl: ast.FunctionDecl, param: str, sampler: str) -> bool:
         return decl.body is not None and (id(decl.body), param, sampler) in self._shadows
+
+    def _sampler_name(self, sampler: ast.Expr, decl: ast.FunctionDecl) -> str | None:
+        """A sampler member of a local struct is the global bound to it; one of a
+        parameter's struct varies with the function's copies, which a texture parameter's
+        combined samplers cannot."""
+        if sampler.__class__ is not ast.Member:
+            return super()._sampler_name(sampler, decl)
+        members = self.specializations.members
+        try:
+            found = members.resolve(sampler, decl.body, decl, {})
+        except GlslError:
+            raise GlslError("a texture parameter sampled with a sampler member of a "
+                            "parameter's struct", sampler) from None
+        return found.name if found is not None else None
+
+    def _caller(self) -> ast.FunctionDecl:
+        """The function being printed (whose locals a call's struct arguments are)."""
+        if self._function is None or self._function.body is not self._body:
+            raise GlslError("a call binding resource members outside a function")
+        return self._function
+
+    def _resolved(self, node: ast.Expr) -> ast.Expr:
+        """A resource member (`m.tex`) as the global it stands for (`resource_members.py`);
+        anything else as it is."""
+        if node.__class__ is not ast.Member or self._function is None:
+            return node
+        found = self.specializations.members.resolve(node, self._body, self._function,
+                                                     self._binding)
+        return found if found is not None else node
+
+    def _binding_only(self, node: ast.Assign) -> bool:
+        """`local.tex = g;`: binds the member, and prints nothing."""
+        if not is_resource(self._type(node.target)) or self._function is None:
+            return False
+        bindings = self.specializations.members.of(self._body, self._function)
+        return id(node) in bindings.binding_only
 
     def param(self, node: ast.Param) -> str:
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
@@ -514,6 +574,8 @@ class PlainGlslPrinter(MemberFunctions):
     def _plain_expr_stmt(self, node: ast.ExprStmt, depth: int) -> list[str]:
         expr = node.expr
         if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
+            return []
+        if expr.__class__ is ast.Assign and self._binding_only(expr):
             return []
         if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
                 self._resolved_intrinsic(expr):
@@ -668,6 +730,7 @@ class PlainGlslPrinter(MemberFunctions):
     def _texture_of(self, node: ast.Expr) -> T.ResourceType | None:
         """The type of a named sampled texture (not an image or buffer) or of an element of
         a texture array, if `node` is one."""
+        node = self._resolved(node)
         if isinstance(node, ast.Identifier) and self._resource(node) is None or \
                 self._texture_element(node):
             t = self._type(node)
@@ -696,7 +759,7 @@ class PlainGlslPrinter(MemberFunctions):
         inner = node.object
         if not (isinstance(inner, ast.Index) and isinstance(inner.object, ast.Member) and
                 inner.object.name in ("mips", "sample") and
-                isinstance(inner.object.object, ast.Identifier)):
+                isinstance(self._resolved(inner.object.object), ast.Identifier)):
             return None
         texture = self._texture_of(inner.object.object)
         if texture is None:
@@ -714,7 +777,17 @@ class PlainGlslPrinter(MemberFunctions):
     EXPR_RULES = {ast.Identifier: "_plain_identifier", ast.Index: "_plain_index",
                   ast.Call: "_plain_call", ast.MethodCall: "_plain_method_call",
                   ast.Assign: "_plain_assign", ast.Postfix: "_plain_postfix",
-                  ast.Unary: "_plain_unary"}
+                  ast.Unary: "_plain_unary", ast.Member: "_plain_member"}
+
+    def _plain_member(self, node: ast.Member) -> str:
+        """A texture or sampler member is only read by the methods and calls that take it
+        (as the global it is bound to): anywhere else it has no GLSL value."""
+        t = self._hlsl_type(node)
+        if (t.__class__ is T.ResourceType or t.__class__ is T.SamplerType) and \
+                self._resolved(node) is not node:
+            raise GlslError(f"the resource member '{node.name}' used as a value (GLSL has no "
+                            "texture or sampler variables)", node)
+        return self._member_access(node)
 
     def _plain_identifier(self, node: ast.Identifier) -> str:
         """A buffer parameter names the global of this copy; a field or `this` inside a
@@ -950,7 +1023,9 @@ class PlainGlslPrinter(MemberFunctions):
         raise GlslError(f"'{image.type.kind}.{node.method}' has no GLSL form", node)
 
     def texture_ref(self, node: ast.Expr) -> tuple[str, str]:
-        """A local texture reads the global texture it stands for (`texture_alias.py`)."""
+        """A local texture reads the global texture it stands for (`texture_alias.py`), a
+        resource member the global it is bound to (`resource_members.py`)."""
+        node = self._resolved(node)
         symbol = self._model.symbols.get(id(node)) if isinstance(
             node, ast.Identifier) and self._model is not None else None
         if isinstance(symbol, Symbol) and symbol.kind == "local" and \
@@ -966,10 +1041,11 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _texture_like(self, node: ast.Expr) -> bool:
         """A named texture or an element of a texture array: what texture methods read."""
+        node = self._resolved(node)
         return isinstance(node, ast.Identifier) or self._texture_element(node)
 
     def _sampler_arg(self, node: ast.MethodCall) -> str:
-        sampler = node.args[0]
+        sampler = self._resolved(node.args[0])
         if not isinstance(sampler, ast.Identifier):
             raise GlslError("a sampler that is not a named global", node)
         return sampler.name

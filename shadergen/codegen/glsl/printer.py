@@ -535,13 +535,20 @@ class GlslPrinter(CPrinter):
         for node in ast.walk(decl.body):
             if isinstance(node, ast.MethodCall) and isinstance(node.object, ast.Identifier) \
                     and node.object.name in found:
-                sampler = node.args[0].name if node.args and isinstance(
-                    node.args[0], ast.Identifier) and node.method.startswith(
-                    ("Sample", "Gather")) else None
+                sampler = self._sampler_name(node.args[0], decl) if node.args and \
+                    node.method.startswith(("Sample", "Gather")) else None
                 name = sampler or "texel"
                 if name not in found[node.object.name]:
                     found[node.object.name].append(name)
         return found
+
+    def _sampler_name(self, sampler: ast.Expr, decl: ast.FunctionDecl) -> str | None:
+        """The global a texture parameter of `decl` is sampled with, by name."""
+        return sampler.name if isinstance(sampler, ast.Identifier) else None
+
+    def _resolved(self, node: ast.Expr) -> ast.Expr:
+        """The resource `node` names (surfaces have no resource members: itself)."""
+        return node
 
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
         self._textures = self.texture_params(node)
@@ -1125,6 +1132,7 @@ class GlslPrinter(CPrinter):
             if param.name not in textures:
                 parts.append(self.expr(arg, ASSIGN))
                 continue
+            arg = self._resolved(arg)
             if not isinstance(arg, ast.Identifier):
                 raise GlslError("a texture argument that is not a named texture")
             for sampler in textures[param.name] or ["texel"]:
@@ -1192,7 +1200,7 @@ class GlslPrinter(CPrinter):
         args = node.args
         method = node.method
         if method in ("Sample", "SampleLevel", "SampleGrad", "SampleBias", "Gather"):
-            sampler = args[0]
+            sampler = self._resolved(args[0])
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
             combined = self._combined(name, sampler.name) + element
@@ -1217,7 +1225,7 @@ class GlslPrinter(CPrinter):
             narrow = "" if method == "Gather" else self._narrow(node.object)
             return f"{function}({combined}, {', '.join(rest)}){narrow}"
         if method in ("SampleCmp", "SampleCmpLevelZero"):  # a shadow sampler: the
-            sampler = args[0]                             # reference is the last coordinate
+            sampler = self._resolved(args[0])  # reference is the last coordinate
             if not isinstance(sampler, ast.Identifier):
                 raise GlslError("a sampler that is not a named global")
             combined = self._combined(name, sampler.name) + element

@@ -1,4 +1,5 @@
-"""Functions with buffer parameters, one GLSL copy per set of buffers they are called with.
+"""Functions with buffer parameters, or parameters of structs with resource members, one
+GLSL copy per set of globals they are called with.
 
 GLSL cannot pass a storage block to a function; HLSL passes (RW)StructuredBuffer,
 (RW)Buffer, (RW)ByteAddressBuffer and Append/Consume buffers as ordinary parameters,
@@ -7,6 +8,9 @@ once per tuple of globals its calls pass (followed through callers that pass the
 buffer parameters on), without those parameters, its body naming the globals: the one
 copy keeps the function's name, several are named after their buffers
 (`pull_position_positions`).  An argument that is not a named buffer is refused.
+A parameter of a struct with resource members (`resource_members.py`) is kept (its GLSL
+struct holds the data members) and binds one global per resource member, keyed
+`param.member`, in the same tuple.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 from shadergen.codegen.glsl.printer import GlslError
+from shadergen.codegen.glsl.resource_members import ResourceMembers
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
@@ -38,6 +43,14 @@ class Specializations:
     bindings: dict[int, list[tuple[tuple[str, str], ...]]] = field(default_factory=dict)
     # id(decl) -> (decl, its buffer parameters): asked at every call the printer prints
     _params: dict[int, tuple[ast.FunctionDecl, list[str]]] = field(default_factory=dict)
+    members: ResourceMembers = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.members = ResourceMembers(self.model_of)
+
+    def specialized(self, decl: ast.FunctionDecl) -> bool:
+        """Whether `decl` is printed once per set of globals its calls bind."""
+        return bool(self.buffer_params(decl) or self.members.struct_params(decl))
 
     def buffer_params(self, decl: ast.FunctionDecl) -> list[str]:
         known = self._params.get(id(decl))
@@ -56,10 +69,10 @@ class Specializations:
         of its structs, `members`): when none has buffer parameters there is nothing to
         follow, and the bodies are not walked (most programs)."""
         roots = list(roots)
-        if not any(self.buffer_params(decl) for decl in (*roots, *members)):
+        if not any([self.specialized(decl) for decl in (*roots, *members)]):
             return
         for decl in roots:
-            if not self.buffer_params(decl):
+            if not self.specialized(decl):
                 self._scan(decl, {})
 
     def _scan(self, decl: ast.FunctionDecl, binding: dict[str, str]) -> None:
@@ -73,22 +86,27 @@ class Specializations:
             if not isinstance(symbol, FunctionSymbol):
                 continue
             callee = symbol.decl
-            names = self.buffer_params(callee)
-            if not names:
+            if not self.specialized(callee):
                 continue
-            key = self.key(callee, node.args, binding, model)
+            key = self.key(callee, node.args, binding, model, decl)
             known = self.bindings.setdefault(id(callee), [])
             if key not in known:
                 known.append(key)
                 self._scan(callee, dict(key))
 
     def key(self, callee: ast.FunctionDecl, args: list[ast.Expr], binding: dict[str, str],
-            model: SemanticModel) -> tuple[tuple[str, str], ...]:
-        """The globals a call passes for the callee's buffer parameters."""
-        pairs = []
+            model: SemanticModel, caller: ast.FunctionDecl) -> tuple[tuple[str, str], ...]:
+        """The globals a call (in `caller`) passes for the callee's buffer parameters and
+        binds for its struct parameters' resource members."""
+        pairs: list[tuple[str, str]] = []
+        structs = self.members.struct_params(callee)
         for param, arg in zip(callee.params, args, strict=False):
-            if not is_buffer(getattr(self.model_of(callee).symbols.get(id(param)), "type",
-                                     None)):
+            t = getattr(self.model_of(callee).symbols.get(id(param)), "type", None)
+            if param.name in structs:
+                pairs += self.members.argument(param.name, t, arg, caller.body, caller,
+                                               binding)
+                continue
+            if not is_buffer(t):
                 continue
             symbol = model.symbols.get(id(arg)) if isinstance(arg, ast.Identifier) else None
             if not isinstance(symbol, Symbol):
