@@ -203,6 +203,52 @@ def test_structured_buffers_std430_cannot_hold_are_repacked_as_words(tmp_path):
                                rtol=1e-5, atol=TOLERANCE)
 
 
+def test_fields_of_repacked_elements_are_stored_on_their_own(tmp_path):
+    """`B[i].f = v` of a repacked buffer writes only the field's words (the other fields
+    may be another thread's to write: SaschaWillems' order-independent transparency
+    shader writes a node's fields one by one); numpy on the D3D layout is the reference,
+    as above; a swizzle of a vector field writes its components.  Words: c 0-2, d 3,
+    e.a 4-5, e.b 6, m 7-10 (row_major), n 11."""
+    import numpy as np
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import dispatch, seeded_resources
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text(
+        "struct Inner { float2 a; float b; };\n"
+        "struct P { float3 c; float d; Inner e; row_major float2x2 m; uint n; };\n"
+        "RWStructuredBuffer<P> State : register(u0);\nStructuredBuffer<float4> In : register(t0);\n"
+        "RWStructuredBuffer<float3> Out : register(u1);\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    float4 v = In[id.x];\n    State[id.x].d = v.x;\n    State[id.x].e.b = v.y;\n"
+        "    Inner inner = { v.zw, v.x * 2 };\n    State[id.x + 64].e = inner;\n"
+        "    State[id.x].m = float2x2(v);\n    State[id.x].n = id.x * 3;\n"
+        "    State[id.x].c.zx = v.yw;\n    State[id.x].e.a.g = v.z;\n    Out[id.x].zx = v.xy;\n}\n")
+    translation = translate(path, "cs", "main")
+    assert "State_store_e_b(uint(id.x), v.y);" in translation.text
+    assert "State_store_c_zx(uint(id.x), v.yw);" in translation.text
+    resources = seeded_resources(translation.bindings)
+    rng = np.random.default_rng(5)
+    v = rng.uniform(-1, 1, (1024, 4)).astype(np.float32)
+    resources.buffers["In"] = v.view(np.uint32).ravel()
+    state = rng.integers(0, 2**32, (1024, 12), dtype=np.uint32)
+    resources.buffers["State"] = state.ravel().copy()
+    out = rng.uniform(-1, 1, (1024, 3)).astype(np.float32)
+    resources.buffers["Out"] = out.view(np.uint32).ravel().copy()
+    written = dispatch(translation.text, translation.bindings, resources, (1, 1, 1))
+    out[:64, 2], out[:64, 0] = v[:64, 0], v[:64, 1]  # float3 elements: 12 bytes, repacked
+    np.testing.assert_array_equal(written["Out"].view(np.float32).reshape(-1, 3), out)
+    expected = state.copy()
+    floats = expected.view(np.float32)
+    floats[:64, 3], floats[:64, 6] = v[:64, 0], v[:64, 1]
+    floats[64:128, 4:6], floats[64:128, 6] = v[:64, 2:], v[:64, 0] * 2
+    floats[:64, 7:11] = v[:64]  # rows (x, y), (z, w), stored row by row
+    expected[:64, 11] = np.arange(64) * 3
+    floats[:64, 2], floats[:64, 0], floats[:64, 5] = v[:64, 1], v[:64, 3], v[:64, 2]
+    np.testing.assert_array_equal(written["State"].reshape(-1, 12), expected)
+
+
 def test_bitwise_operators_on_bools_evaluate_both_sides(tmp_path):
     """HLSL's `&`, `|`, `^` (and `&=`, `|=`) on bools; glslang 13.1 makes invalid SPIR-V of
     them (OpBitwiseAnd on bool), so the reference is numpy."""
@@ -382,8 +428,14 @@ REFUSALS = {
     "\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { O[0] = Bad[id.x]; }":
         (1, "cannot be repacked as words: 'double3' (64-bit components)"),
     "struct S { float3 a; float2 b; };\nRWStructuredBuffer<S> Bad : register(u0);\n"
-    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { Bad[id.x].b = 0; }":
-        (4, "a write to 'Bad' other than storing a whole element"),
+    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { Bad[id.x].b.x++; }":
+        (4, "a write to 'Bad' other than storing a whole element or a field of one"),
+    "struct S { float3 a; float2 b[2]; };\nRWStructuredBuffer<S> Bad : register(u0);\n"
+    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { Bad[id.x].b[1] = 0; }":
+        (4, "a write to 'Bad' other than storing a whole element or a field of one"),
+    "struct S { float3 a; float2 b; };\nRWStructuredBuffer<S> Bad : register(u0);\n"
+    "[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID) { Bad[id.x].b += 1; }":
+        (4, "a write to 'Bad' other than storing a whole element or a field of one"),
     "Texture2D T : register(t0);\nSamplerState S : register(s0);\n"
     "RWStructuredBuffer<float4> O : register(u0);\n[numthreads(1, 1, 1)]\n"
     "void main(uint3 id : SV_DispatchThreadID)\n"

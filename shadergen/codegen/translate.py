@@ -49,6 +49,7 @@ from shadergen.codegen.glsl.plain import (
     PlainResource,
     image_declaration,
     packed_load,
+    packed_member_stores,
     packed_stores,
     typedef_aliases,
 )
@@ -246,6 +247,7 @@ class _Assembler:
         self.resources: dict[str, PlainResource] = {}
         self.images: list[dict[str, Any]] = []
         self.buffers: list[dict[str, Any]] = []
+        self._packed_elements: dict[str, T.Type] = {}  # a repacked buffer -> its element type
         self.pairs: dict[str, dict[str, Any]] = {}
         self.printed: list[ast.Node] = []
         self.globals: list[tuple[str, T.Type, bool]] = []
@@ -287,6 +289,7 @@ class _Assembler:
             "uniform_blocks": self.blocks,
             "combined_samplers": sorted(self.pairs.values(), key=lambda p: p["name"]),
             "images": self.images, "buffers": self.buffers,
+            "member_stores": self._member_stores(printer.packed_members),
             "types": "\n\n".join(types), "declarations": "\n\n".join(declarations),
             **interface, "extensions": sorted({*interface["extensions"], *printer.extensions}),
         }
@@ -312,6 +315,16 @@ class _Assembler:
             "extensions": context["extensions"],
         }
         return text, bindings
+
+    def _member_stores(self, written: dict[str, dict[tuple[tuple[str, ...], str | None], str]]
+                       ) -> dict[str, list[dict[str, Any]]]:
+        """Per repacked buffer, the store helper of each field (or components of one) the
+        printed code writes on its own (`nodes[i].depth = z`, `p[i].pos.xy = v`), printed
+        beside the buffer's whole-element ones."""
+        return {buffer: [{"name": helper, **packed_member_stores(
+            self._packed_elements[buffer], path, swizzle, GlslPrinter.name(buffer),
+            GlslPrinter.name, self._row_major)} for (path, swizzle), helper in paths.items()]
+            for buffer, paths in written.items()}
 
     # ------------------------------------------------------------ resources
 
@@ -435,6 +448,7 @@ class _Assembler:
                     "load": packed_load(element, words, 0, GlslPrinter.name, self._row_major),
                     "stores": packed_stores(element, words, 0, "value", GlslPrinter.name,
                                             self._row_major)}
+                self._packed_elements[name] = element
             self.buffers.append(buffer)
             if t.kind.startswith(("Append", "Consume")) or name in self._counted():
                 self.buffers.append({  # the hidden counter, named as glslang names it

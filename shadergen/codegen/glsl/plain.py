@@ -189,6 +189,38 @@ def packed_stores(t: T.Type, words: str, offset: int, value: str,
     return [f"{word} = {converted}"]
 
 
+def packed_member_stores(t: T.Type, path: tuple[str, ...], swizzle: str | None, words: str,
+                         name: Callable[[str], str], row_major: RowMajor) -> dict[str, Any]:
+    """The store helper of the field `path` (`("light", "range")`) of a repacked element of
+    type `t`, or of the components `swizzle` (`"xz"`) of that vector field: the type of
+    what it stores and its `packed_stores` at the field's word offset."""
+    offset, is_row_major = 0, False
+    for field_name in path:
+        assert isinstance(t, T.StructType)
+        for candidate, field in t.fields:
+            if candidate == field_name:
+                break
+            offset += structured_size(field) // 4
+        is_row_major = row_major(t.name, field_name)
+        t = field
+    if swizzle is None:
+        return {"type": glsl_type(t),
+                "stores": packed_stores(t, words, offset, "value", name, row_major,
+                                        is_row_major)}
+    scalar = T.scalar_of(t)
+    assert scalar is not None
+    stores = []
+    for index, component in enumerate(swizzle):
+        value = f"value.{'xyzw'[index]}" if len(swizzle) > 1 else "value"
+        stores += packed_stores(scalar, words, offset + _COMPONENTS[component], value, name,
+                                row_major)
+    stored = T.vector_type(scalar, len(swizzle)) if len(swizzle) > 1 else scalar
+    return {"type": glsl_type(stored), "stores": stores}
+
+
+_COMPONENTS = {c: i for names in ("xyzw", "rgba") for i, c in enumerate(names)}
+
+
 def typedef_aliases(decls: list[ast.TypedefDecl]) -> tuple[dict[str, ast.TypeSpec],
                                                            dict[str, list[ast.Expr | None]]]:
     """What each typedef name stands for, and an array typedef's dimensions: GLSL has no
@@ -238,6 +270,9 @@ class PlainGlslPrinter(MemberFunctions):
         # local textures: id(declarator) -> the global texture expression it stands for
         self._aliases: dict[int, ast.Expr] = {}
         self.extensions: set[str] = set()  # the GLSL extensions the printed code needs
+        # the fields written one by one in each repacked buffer's elements: buffer -> the
+        # GLSL name of the store helper of each (field path, swizzle) (`packed_member_stores`)
+        self.packed_members: dict[str, dict[tuple[tuple[str, ...], str | None], str]] = {}
 
     def name(self, name: str) -> str:  # type: ignore[override]
         """The GLSL spelling of a name (kept per printer: names repeat)."""
@@ -532,13 +567,47 @@ class PlainGlslPrinter(MemberFunctions):
             return [pad + self._image_store(expr) + ";"]
         if self._image_swizzle(expr.target) is not None:
             return self._image_swizzle_store(expr, depth)
+        if expr.op != "=":
+            return None
         packed = self._packed_of(expr.target)
-        if packed is not None and expr.op == "=":
+        if packed is not None:
             assert isinstance(expr.target, ast.Index)
             return [pad + f"{self.name(packed.name)}_store(uint("
                     f"{self.expr(expr.target.index, ASSIGN)}), "
                     f"{self.expr(expr.value, ASSIGN)});"]
+        member = self._packed_member(expr.target)
+        if member is not None:
+            store, element = member
+            return [pad + f"{store}(uint({self.expr(element.index, ASSIGN)}), "
+                    f"{self.expr(expr.value, ASSIGN)});"]
         return None
+
+    def _packed_member(self, target: ast.Expr) -> tuple[str, ast.Index] | None:
+        """`b[i].f.g` of a repacked buffer `b`, each step a struct's field (no index), or
+        `b[i].f.xz` of a vector field (`b[i].xz` of a vector element): the name of its store
+        helper (recorded in `packed_members`), and `b[i]`."""
+        swizzle = None
+        if isinstance(target, ast.Member) and isinstance(self._hlsl_type(target.object),
+                                                         T.VectorType):
+            swizzle, target = target.name, target.object
+        path: list[str] = []
+        while isinstance(target, ast.Member) and isinstance(self._hlsl_type(target.object),
+                                                            T.StructType):
+            path.append(target.name)
+            target = target.object
+        packed = self._packed_of(target) if path or swizzle else None
+        if packed is None:
+            return None
+        assert isinstance(target, ast.Index)
+        key = (tuple(reversed(path)), swizzle)
+        stores = self.packed_members.setdefault(packed.name, {})
+        if key not in stores:
+            spelled = self.name("_".join([f"{packed.name}_store", *key[0],
+                                          *([swizzle] if swizzle else [])]))
+            taken = set(stores.values())
+            stores[key] = next(f"{spelled}{n or ''}" for n in range(len(taken) + 1)
+                               if f"{spelled}{n or ''}" not in taken)
+        return stores[key], target
 
     def _names_a_resource(self, expr: ast.Expr) -> bool:
         """A statement that only names a texture, sampler or buffer (or an element of
@@ -561,8 +630,8 @@ class PlainGlslPrinter(MemberFunctions):
         return None
 
     def _packed_write(self, node: ast.Expr) -> None:
-        """Refuse writes into part of a repacked buffer's element (or compound ones):
-        only whole-element stores (statements) are translated."""
+        """Refuse writes into part of a repacked buffer's element (or compound ones): only
+        stores (statements) of a whole element or a field of one are translated."""
         if not self.resources:  # no buffer, so none repacked (most programs)
             return
         target = node.target if isinstance(node, ast.Assign) else \
@@ -571,8 +640,8 @@ class PlainGlslPrinter(MemberFunctions):
             packed = self._packed_of(target)
             if packed is not None:
                 raise GlslError(f"a write to '{packed.name}' other than storing a whole "
-                                "element (its elements are repacked as words: D3D's layout "
-                                "of them is not std430's)", node)
+                                "element or a field of one (its elements are repacked as "
+                                "words: D3D's layout of them is not std430's)", node)
             target = target.object
 
     # ------------------------------------------------------------ expressions
