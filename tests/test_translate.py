@@ -881,3 +881,21 @@ def test_mips_and_sample_operators_fetch_texels(tmp_path):
     text = translate(path, "cs", "main").text  # validated by glslang
     assert "texelFetch(Tex_texel, ivec2(id.xy / uvec2(4)), int(2))" in text
     assert "texelFetch(Ms_texel, ivec2(id.xy), int(3))" in text
+
+
+def test_a_multisampled_load_with_an_offset_fetches_the_moved_texel(tmp_path):
+    """GLSL has no texelFetchOffset of a multisampled sampler: the offset is added to the
+    coordinate (to x and y of an array's)."""
+    from shadergen.build.translate import translate
+
+    path = tmp_path / "ms.cs.hlsl"
+    path.write_text("Texture2DMS<float4> Ms : register(t0);\n"
+                    "Texture2DMSArray<float4> Layers : register(t1);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 8, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Ms.Load(id.xy, 2, int2(1, -2))"
+                    " + Layers.Load(int3(id.xy, 1), 0, int2(-1, 3)); }\n")
+    text = translate(path, "cs", "main").text  # validated by glslang
+    assert "texelFetch(Ms_texel, ivec2(ivec2(id.xy) + ivec2(1, -2)), 2)" in text
+    assert "texelFetch(Layers_texel, ivec3(ivec3(ivec2(id.xy), 1) + ivec3(ivec2(-1, 3), 0)), 0)" \
+        in text

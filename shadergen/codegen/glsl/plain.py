@@ -929,10 +929,14 @@ class PlainGlslPrinter(MemberFunctions):
             return f"shadergen_sample_position(textureSamples({combined}), {index})"
         if node.method == "Load" and texture is not None and \
                 texture.kind.startswith("Texture2DMS"):
-            if len(node.args) != 2:
-                raise GlslError(f"'{texture.kind}.Load' with an offset", node)
-            return self._texel(node.object, texture, self.expr(node.args[0], ASSIGN),
-                               self.expr(node.args[1], ASSIGN))
+            if len(node.args) > 3:
+                raise GlslError(f"'{texture.kind}.Load' with a status", node)
+            coord = self.expr(node.args[0], ASSIGN)
+            if len(node.args) == 3:  # GLSL has no texelFetchOffset of a multisampled sampler
+                offset = self.expr(node.args[2], ASSIGN)  # (an int2, as the coordinate is int)
+                coord = f"{coord} + {offset}" if texture.kind == "Texture2DMS" else \
+                    f"{coord} + ivec3({offset}, 0)"
+            return self._texel(node.object, texture, coord, self.expr(node.args[1], ASSIGN))
         try:
             return super()._method(node)
         except GlslError as error:  # located at the call when the printer could not
