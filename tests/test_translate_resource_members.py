@@ -198,6 +198,19 @@ float4 blend(Maps m, float2 uv)
     assert "struct Maps\n{\n    int shadergen_empty;\n};" in glsl
 
 
+def test_a_member_texture_passed_to_a_texture_parameter_is_its_globals_pair(tmp_path):
+    source = _program("""\
+float4 fetch(Texture2D<float4> t, float2 uv) { return t.SampleLevel(linearSampler, uv, 0); }
+""", """\
+    Pair q;
+    q.tex = normals;
+    q.smp = linearSampler;
+    Out[id.y * 16 + id.x] = fetch(q.tex, id.xy / 16.0);
+""")
+    glsl = run_compute(tmp_path, source).text
+    assert "fetch(normals_linearSampler, vec2(id.xy) / vec2(16.0))" in glsl
+
+
 MAPPER_VS = """\
 struct Intrinsics { uint width; uint height; };
 struct DepthInfo { float unitsToMeters; float minimum; float maximum; };
@@ -316,6 +329,8 @@ REFUSED = [
      "the array 'qs' of struct 'Pair' with resource members"),
     ("    Pair q = { 1, colors, pointSampler };\n    Out[id.x] = q.k;\n", 12,
      "an initializer list of struct 'Pair' with resource members"),
+    ("    Pair q;\n    q.tex = colors;\n    q.tex;\n    Out[id.x] = q.k;\n", 14,
+     "the resource member 'tex' used as a value"),
 ]
 
 
@@ -347,6 +362,13 @@ REFUSED_DECLARATIONS = [
      "    Out[id.x] = f(colors);\n", 9,
      "a resource member assigned something other than a global resource or another struct's "
      "resource member"),
+    ("cbuffer Constants : register(b0) { Pair constant_pair; };\n",
+     "    Out[id.x] = constant_pair.k;\n", 9,
+     "the cbuffer 'Constants' member 'constant_pair' of struct 'Pair' with resource members"),
+    ("float f(Pair p) { return p.k; }\n",
+     "    Pair a;\n    a.tex = colors;\n    Pair b;\n    b.tex = normals;\n"
+     "    Out[id.x] = f(id.x > 2 ? a : b);\n", 17,
+     "a 'Pair' argument that is not a local variable or parameter"),
     ("struct Many { Texture2D<float4> maps[2]; };\n", "    Many m;\n    Out[id.x] = 0;\n", 9,
      "the array member 'maps' of struct 'Many' holding resources"),
     ("struct Bufs { RWStructuredBuffer<float4> b; };\n", "    Bufs m;\n    m.b = Out;\n", 9,

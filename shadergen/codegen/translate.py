@@ -332,6 +332,9 @@ class _Assembler:
     # ------------------------------------------------------------ resources
 
     def _collect(self, item: Item) -> None:
+        if isinstance(item.decl, ast.BufferDecl):
+            for member in item.decl.members:
+                self._no_resource_structs(item, member, f"cbuffer '{item.decl.name}' member")
         lowered = self.program.lowering.lowered(item)
         if lowered.layout is not None:
             layout = lowered.layout
@@ -395,17 +398,17 @@ class _Assembler:
                 raise GlslError(f"the unsized array member '{name}' of struct '{decl.name}'",
                                 decl)
 
-    def _no_resource_structs(self, item: Item, decl: ast.VarDecl) -> None:
-        """A global of a struct with resource members has no global to bind them to
-        (glslang makes a variable of each; the members of a local or parameter are bound
-        by its assignments and calls): refused by name."""
+    def _no_resource_structs(self, item: Item, decl: ast.VarDecl, what: str = "global") -> None:
+        """A global (or cbuffer member) of a struct with resource members has no global to
+        bind them to (glslang makes a variable of each; the members of a local or parameter
+        are bound by its assignments and calls): refused by name."""
         for declarator in decl.declarators:
             symbol = item.model.symbols.get(id(declarator))
             if isinstance(symbol, Symbol) and holds_resources(symbol.type):
                 element = symbol.type
                 while isinstance(element, T.ArrayType):
                     element = element.element
-                raise GlslError(f"the global '{declarator.name}' of struct '{element}' with "
+                raise GlslError(f"the {what} '{declarator.name}' of struct '{element}' with "
                                 "resource members", declarator)
 
     def _global_constants(self, item: Item, decl: ast.VarDecl) -> None:
