@@ -143,6 +143,39 @@ def test_whole_struct_copies_copy_the_bindings(tmp_path):
     assert "Pair b = a;" in glsl and "c = b;" in glsl  # the data part copied
 
 
+def test_an_initializer_list_binds_the_resources_and_builds_the_data_part(tmp_path):
+    source = _program("""\
+struct Maps { Texture2D<float4> albedo; Texture2D<float4> normal; };
+struct Lit { Pair pair; float weight; };
+float4 look(Pair p, float2 uv) { return p.k * p.tex.SampleLevel(p.smp, uv, 0); }
+""", """\
+    float2 uv = id.xy / 16.0;
+    Pair a = { 0.5, colors, linearSampler };
+    Maps m = { normals, colors };
+    Out[id.y * 16 + id.x] = look(a, uv) + m.albedo.SampleLevel(pointSampler, uv, 0)
+        - m.normal.Load(int3(id.yx, 0));
+""")
+    glsl = run_compute(tmp_path, source).text
+    assert "Pair a = Pair(0.5);" in glsl and "Maps m = Maps(0);" in glsl
+
+
+def test_copies_binding_the_same_names_to_other_parameters_are_numbered(tmp_path):
+    """`f(a, b)` with only a's texture bound, and with only b's: both copies would be
+    `f_colors`."""
+    source = _program("""\
+float4 f(Pair a, Pair b) { return a.k * b.k; }
+float4 g(Pair a, Pair b, float2 uv) { return f(a, b) + a.tex.SampleLevel(pointSampler, uv, 0); }
+float4 h(Pair a, Pair b, float2 uv) { return f(a, b) + b.tex.SampleLevel(pointSampler, uv, 0); }
+""", """\
+    Pair p = { 2, colors, pointSampler };
+    Pair q;
+    q.k = 3;
+    Out[id.y * 16 + id.x] = g(p, q, id.xy / 16.0) + h(q, p, id.xy / 16.0);
+""")
+    glsl = run_compute(tmp_path, source).text
+    assert "vec4 f_0(Pair a, Pair b)" in glsl and "vec4 f_1(Pair a, Pair b)" in glsl
+
+
 def test_nested_struct_members_read_what_the_flat_program_reads(tmp_path):
     """glslang cannot sample a texture member of a nested struct ('unable to find texture
     symbol'), so the nested program is run against the same program written flat, which
@@ -327,8 +360,9 @@ REFUSED = [
      14, "the resource member 'q.tex', used but never assigned a global resource"),
     ("    Pair qs[2];\n    qs[0].k = 1;\n    Out[id.x] = qs[0].k;\n", 12,
      "the array 'qs' of struct 'Pair' with resource members"),
-    ("    Pair q = { 1, colors, pointSampler };\n    Out[id.x] = q.k;\n", 12,
-     "an initializer list of struct 'Pair' with resource members"),
+    ("    Pair q = { 1, colors };\n    Out[id.x] = q.k;\n", 12,
+     "an initializer list of struct 'Pair' with resource members that does not give each "
+     "of its 3 members one item"),
     ("    Pair q;\n    q.tex = colors;\n    q.tex;\n    Out[id.x] = q.k;\n", 14,
      "the resource member 'tex' used as a value"),
 ]

@@ -35,7 +35,7 @@ from shadergen.codegen.glsl.printer import (
     glsl_type,
     sampler_type,
 )
-from shadergen.codegen.glsl.resource_members import is_resource
+from shadergen.codegen.glsl.resource_members import data_part, holds_resources, is_resource
 from shadergen.codegen.glsl.specialize import Specializations, is_buffer
 from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_aliases
 from shadergen.codegen.glsl.unroll import counted
@@ -329,6 +329,20 @@ class PlainGlslPrinter(MemberFunctions):
         if isinstance(node, ast.StructDecl):  # resource members are no GLSL fields
             printed = self._data_members(printed)
         return self.commented(node, depth, super().decl, printed, depth)
+
+    def _initializer(self, declarator: ast.Declarator, init) -> str:
+        """An initializer list of a struct with resource members: its data members' items
+        (the others bind, `resource_members.py`); `S(0)` for its placeholder member when it
+        holds resources only."""
+        if isinstance(init, ast.InitList):
+            symbol = self._symbol_of(declarator)
+            if symbol is not None and holds_resources(symbol.type) and \
+                    isinstance(symbol.type, T.StructType):
+                data = data_part(symbol.type, init)
+                if not data.type.fields:
+                    return f"{self.name(data.type.name)}(0)"
+                return self._init_list(data.type, data.init)
+        return super()._initializer(declarator, init)
 
     def _data_members(self, node: ast.StructDecl) -> ast.StructDecl:
         """The struct without its resource members (`resource_members.py`: each use reads

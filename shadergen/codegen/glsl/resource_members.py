@@ -57,6 +57,59 @@ def holds_resources(t: T.Type | None) -> bool:
     return bool(resource_leaves(t))
 
 
+def data_type(t: T.Type) -> T.Type:
+    """A struct type as GLSL holds it: without its resource members, nested ones too."""
+    if not holds_resources(t) or not isinstance(t, T.StructType):
+        return t
+    return T.StructType(t.name, tuple((name, data_type(field)) for name, field in t.fields
+                                      if not is_resource(field)))
+
+
+@dataclass
+class DataPart:
+    """An initializer list of a struct with resource members split in two: the GLSL struct
+    (data members only) and its list, and the items that bind resource members (a
+    resource, or a whole struct copied) by member path."""
+
+    type: T.StructType
+    init: ast.InitList
+    resources: list[tuple[Path, ast.Expr, T.Type]]
+
+
+def data_part(t: T.StructType, init: ast.InitList) -> DataPart:
+    """`{ 0.5, colors, linearSampler }` of `Pair`: `Pair(0.5)` and (tex, colors), (smp,
+    linearSampler).  The items must match the fields one to one (inner braces for
+    structs with resource members inside), since a resource fills no components."""
+    if len(init.items) != len(t.fields):
+        raise GlslError(f"an initializer list of struct '{t.name}' with resource members "
+                        f"that does not give each of its {len(t.fields)} members one item",
+                        init)
+    fields: list[tuple[str, T.Type]] = []
+    items: list[ast.Expr | ast.InitList] = []
+    resources: list[tuple[Path, ast.Expr, T.Type]] = []
+    for (name, field_type), item in zip(t.fields, init.items, strict=True):
+        if is_resource(field_type) or holds_resources(field_type) and \
+                not isinstance(item, ast.InitList):
+            if isinstance(item, ast.InitList):
+                raise GlslError(f"an initializer list for the resource member '{name}'", item)
+            resources.append(((name,), item, field_type))
+            if is_resource(field_type):
+                continue
+            field_type = data_type(field_type)
+        elif holds_resources(field_type):
+            assert isinstance(field_type, T.StructType) and isinstance(item, ast.InitList)
+            inner = data_part(field_type, item)
+            if not inner.type.fields:
+                raise GlslError(f"an initializer list of the member '{name}' of struct "
+                                f"'{field_type.name}', which holds resources only", item)
+            resources += [((name, *path), value, vt) for path, value, vt in inner.resources]
+            field_type, item = inner.type, inner.init
+        fields.append((name, field_type))
+        items.append(item)
+    return DataPart(T.StructType(t.name, tuple(fields)),
+                    ast.InitList(items, span=init.span), resources)
+
+
 def _path(node: ast.Expr) -> tuple[ast.Identifier, Path] | None:
     """`a.b.c` as (a, ("b", "c")); None for anything that is not a chain of fields."""
     names: list[str] = []
@@ -222,9 +275,15 @@ class ResourceMembers:
             homes[id(symbol)] = id(block)
             init = declarator.init
             if isinstance(init, ast.InitList):
-                raise GlslError(f"an initializer list of struct '{struct}' with resource "
-                                "members", declarator)
-            if init is not None:
+                assert isinstance(symbol.type, T.StructType)
+                for path, item, t in data_part(symbol.type, init).resources:
+                    if is_resource(t):
+                        self._bind(found, symbol, path, self._value(item, found, model, item),
+                                   item)
+                    else:
+                        self._copy(symbol, path, item, t, found, model,
+                                   _spelled_symbol(symbol, path))
+            elif init is not None:
                 self._copy(symbol, (), init, symbol.type, found, model, declarator.name)
 
     def _assign(self, node: ast.Assign, block: ast.Block, homes: dict[int, int],

@@ -119,10 +119,18 @@ class Specializations:
 
     def name(self, callee: ast.FunctionDecl, key: tuple[tuple[str, str], ...],
              spelled: str) -> str:
-        """The copy's GLSL name: the function's own when it has one copy."""
-        if len(self.bindings.get(id(callee), [])) <= 1:
+        """The copy's GLSL name: the function's own when it has one copy, else named after
+        its globals, or numbered where two copies' globals are the same names (a struct
+        parameter binds only the members its argument has bound)."""
+        keys = self.bindings.get(id(callee), [])
+        if len(keys) <= 1:
             return spelled
-        return "_".join([spelled, *(name for _, name in key)])
+        if key not in keys:  # (every call's key is found by `scan`)
+            raise GlslError(f"a call of '{callee.name}' with globals no copy of it takes")
+        names = ["_".join([spelled, *(name for _, name in k)]) for k in keys]
+        if len(set(names)) < len(names):
+            return f"{spelled}_{keys.index(key)}"
+        return names[keys.index(key)]
 
     def globals_for(self, decl: ast.FunctionDecl, param: str) -> set[str]:
         """The globals `decl`'s buffer parameter `param` stands for in its copies."""
