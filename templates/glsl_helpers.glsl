@@ -54,6 +54,12 @@ float shadergen_f16tof32(uint x) { return unpackHalf2x16(x & 0xFFFFu).x; }
 vec2 shadergen_f16tof32(uvec2 x) { return vec2(shadergen_f16tof32(x.x), shadergen_f16tof32(x.y)); }
 vec3 shadergen_f16tof32(uvec3 x) { return vec3(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.z)); }
 vec4 shadergen_f16tof32(uvec4 x) { return vec4(shadergen_f16tof32(x.xy), shadergen_f16tof32(x.zw)); }
+//@ asdouble
+double shadergen_asdouble(uint lo, uint hi) { return packDouble2x32(uvec2(lo, hi)); }
+dvec2 shadergen_asdouble(uvec2 lo, uvec2 hi) { return dvec2(packDouble2x32(uvec2(lo.x, hi.x)), packDouble2x32(uvec2(lo.y, hi.y))); }
+//@ asuint
+void shadergen_asuint(double d, out uint lo, out uint hi) { uvec2 w = unpackDouble2x32(d); lo = w.x; hi = w.y; }
+void shadergen_asuint(dvec2 d, out uvec2 lo, out uvec2 hi) { shadergen_asuint(d.x, lo.x, hi.x); shadergen_asuint(d.y, lo.y, hi.y); }
 //@ sample_position
 // Texture2DMS.GetSamplePosition: D3D's standard sample patterns (in 1/16 pixel, from the
 // pixel's centre) for 2, 4, 8 and 16 samples; (0, 0) for other counts and out of range.

@@ -99,6 +99,10 @@ RULES = {
     ".mips[level][coord]":
         "Out[id.x] = Tex.mips[0][uint2(id.x % 16, id.x / 16)] +"
         " Volume.mips[0][uint3(id.x % 16, 3, id.x % 4)];",
+    "bit casts between float, int and uint (asint of a uint, asuint of an int: the same bits)":
+        "int i = asint(In[id.x].x); uint u = asuint(i); int3 k = asint(uint3(id.x, u, 7u));\n"
+        "    IOut[id.x] = int4(k.xy, asint(asuint(-i)), asint(asint(5)));\n"
+        "    Out[id.x] = float4(asfloat(u), asfloat(asuint(In[id.x].y)), asfloat(In[id.x].z), 1);",
     "texture reads with texel offsets":
         "float2 uv = (float2(id.x % 8, id.x / 8) + 0.5f) / 8.0f;\n"
         "    Out[id.x] = Tex.SampleLevel(pointClamp, uv, 0, int2(1, -1)) +"
@@ -247,6 +251,32 @@ def test_fields_of_repacked_elements_are_stored_on_their_own(tmp_path):
     expected[:64, 11] = np.arange(64) * 3
     floats[:64, 2], floats[:64, 0], floats[:64, 5] = v[:64, 1], v[:64, 3], v[:64, 2]
     np.testing.assert_array_equal(written["State"].reshape(-1, 12), expected)
+
+
+def test_doubles_split_into_and_joined_from_words(tmp_path):
+    """`asuint(d, lo, hi)` and `asdouble(lo, hi)` (scalar and vector): GLSL's
+    unpackDouble2x32 / packDouble2x32.  glslang 13.1's HLSL front end has no
+    `asuint(double, out uint, out uint)`, so the reference is numpy."""
+    import numpy as np
+
+    translation, resources, written = _dispatched(
+        tmp_path,
+        "double d = In[id.x].x * 3.0; uint lo, hi; asuint(d, lo, hi);\n"
+        "    uint2 l2 = uint2(lo, hi ^ 0x80000000u), h2 = uint2(hi, hi);\n"
+        "    IOut[id.x] = int4(lo, hi, asdouble(lo, hi) == d ? 1 : 0, 0);\n"
+        "    Out[id.x] = float4(asdouble(l2, h2), asdouble(lo, hi ^ 0x80000000u), 0);")
+    assert "shadergen_asuint(d, lo, hi);" in translation.text
+    x = resources.buffers["In"].view(np.float32)[:256].reshape(64, 4)[:, 0]
+    d = (x * np.float32(3)).astype(np.float64)  # a float product, then widened
+    words = d.view(np.uint32).reshape(64, 2)  # little-endian: the low word first
+    ints = written["IOut"].view(np.uint32)[:256].reshape(64, 4)
+    np.testing.assert_array_equal(ints[:, :2], words)
+    np.testing.assert_array_equal(ints[:, 2], 1)
+    floats = written["Out"].view(np.float32)[:256].reshape(64, 4)
+    second = np.column_stack([words[:, 1] ^ 0x80000000, words[:, 1]]).copy().view(np.float64)
+    np.testing.assert_array_equal(floats[:, 0], d.astype(np.float32))
+    np.testing.assert_array_equal(floats[:, 1], second[:, 0].astype(np.float32))
+    np.testing.assert_array_equal(floats[:, 2], (-d).astype(np.float32))  # the sign bit
 
 
 def test_bitwise_operators_on_bools_evaluate_both_sides(tmp_path):

@@ -476,3 +476,25 @@ def test_comments_of_cr_and_crlf_files_end_at_their_line(tmp_path, newline):
     assert "return x;  // after f\n}\n\n// before g\nfloat g(float x)" in text
     assert "return f(x) * float(2);  /* in g */\n}" in text
     assert "\r" not in text
+
+
+def test_wide_double_inputs_take_two_locations_as_in_glslang(tmp_path):
+    """A `double3`/`double4` (and each row of a double matrix with three or four columns)
+    takes two locations: numbered as one, the next input overlapped it (glslang rejected
+    the GLSL). The locations are glslang's own (its SPIR-V through SPIRV-Cross)."""
+    import re
+
+    from shadergen.build.translate import compile_pruned
+    from shadergen.render.crosscheck import oracle_glsl_from_spirv
+
+    path = tmp_path / "doubles.ps.hlsl"
+    path.write_text("float4 main(double3 a : TEXCOORD0, double4 b : TEXCOORD1, float c : "
+                    "TEXCOORD2, double2x3 m : TEXCOORD3, float e : TEXCOORD5) : SV_Target\n"
+                    "{\n    return float4((float3)a + (float3)b.xyz + (float3)m[1], c + e);\n}\n")
+    translation = translate(path, "ps", "main")
+
+    def inputs(text: str) -> list[int]:
+        return [int(n) for n in re.findall(r"layout\(location = (\d+)\) (?:flat )?in ", text)]
+
+    oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "frag", "main"))
+    assert inputs(translation.text) == inputs(oracle) == [0, 2, 4, 5, 9]

@@ -1172,14 +1172,17 @@ def _local_type(t: T.Type) -> dict[str, str]:
 
 
 def _slots(t: T.Type) -> int:
-    """How many locations an interface variable of type `t` takes."""
+    """How many locations an interface variable of type `t` takes: a vector of three or
+    four doubles takes two (GLSL's rule, and glslang's numbering of HLSL's)."""
     if isinstance(t, T.ArrayType):
         return (t.size or 1) * _slots(t.element)
     if degenerate(t):
         raise GlslError(f"a stage input or output of type '{t}'")
-    if isinstance(t, T.MatrixType):
-        return t.rows
-    return 1
+    scalar = T.scalar_of(t)
+    wide = scalar is not None and scalar.name == "double"
+    if isinstance(t, T.MatrixType):  # a GLSL column per HLSL row
+        return t.rows * (2 if wide and t.cols > 2 else 1)
+    return 2 if wide and isinstance(t, T.VectorType) and t.size > 2 else 1
 
 
 def _hull_of(program: Program) -> ast.FunctionDecl | None:

@@ -128,8 +128,7 @@ _RENAMED = {"lerp": "mix", "frac": "fract", "ddx": "dFdx", "ddy": "dFdy",
             "ddx_fine": "dFdxFine", "ddy_fine": "dFdyFine", "ddx_coarse": "dFdxCoarse",
             "ddy_coarse": "dFdyCoarse", "rsqrt": "inversesqrt", "atan2": "atan",
             "firstbithigh": "findMSB", "firstbitlow": "findLSB", "countbits": "bitCount",
-            "reversebits": "bitfieldReverse", "mad": "fma", "asuint": "floatBitsToUint",
-            "asint": "floatBitsToInt"}
+            "reversebits": "bitfieldReverse", "mad": "fma"}
 _SAME = frozenset([
     "abs", "sign", "floor", "ceil", "round", "trunc", "sqrt", "exp", "exp2", "log", "log2",
     "pow", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "min", "max",
@@ -137,8 +136,12 @@ _SAME = frozenset([
     "reflect", "refract", "faceforward", "determinant", "transpose", "fma", "frexp",
     "modf", "isnan", "isinf", "all", "any", "radians", "degrees", "fwidth",
 ])
+# (from, to) -> GLSL's reinterpretation of the bits (asfloat, asint, asuint)
+_BIT_CASTS = {("int", "float"): "intBitsToFloat", ("uint", "float"): "uintBitsToFloat",
+              ("float", "int"): "floatBitsToInt", ("float", "uint"): "floatBitsToUint"}
 _HELPERS = {
     "saturate": "shadergen_saturate", "clip": "shadergen_clip", "fmod": "shadergen_fmod",
+    "asdouble": "shadergen_asdouble", "asuint": "shadergen_asuint",  # (of a double)
     "sincos": "shadergen_sincos", "rcp": "shadergen_rcp", "log10": "shadergen_log10",
     "f32tof16": "shadergen_f32tof16", "f16tof32": "shadergen_f16tof32",
     "isfinite": "shadergen_isfinite", "lit": "shadergen_lit",
@@ -1083,11 +1086,8 @@ class GlslPrinter(CPrinter):
                     else self.expr(args[0])
             if scalar is not None and scalar.kind != "bool":
                 return f"{name}(notEqual({self.expr(args[0], ASSIGN)}, {self._zero(t)}))"
-        if name in ("asfloat",):
-            t = self._type(args[0])
-            kind = T.scalar_of(t).kind if t is not None and T.scalar_of(t) else "float"
-            function = {"int": "intBitsToFloat", "uint": "uintBitsToFloat"}.get(kind)
-            return f"{function}({self.args(args)})" if function else self.expr(args[0])
+        if name in ("asfloat", "asint", "asuint") and len(args) == 1:
+            return self._reinterpret(node, args[0])
         if name == "mad":
             t = self._type(node)
             scalar = T.scalar_of(t) if t is not None else None
@@ -1104,6 +1104,20 @@ class GlslPrinter(CPrinter):
         if name in _SAME:
             return f"{name}({self.args(args)})"
         raise GlslError(f"intrinsic '{name}' is not translated to GLSL", node)
+
+    def _reinterpret(self, node: ast.Call, arg: ast.Expr) -> str:
+        """`asfloat`, `asint`, `asuint` of one value: GLSL's bit casts between float and the
+        integers, a conversion between int and uint (the same bits), nothing to the same
+        type."""
+        source = glsl_type(T.scalar_of(self._type(arg) or T.FLOAT) or T.FLOAT)
+        result_type = self._type(node)
+        target = glsl_type(T.scalar_of(result_type or T.FLOAT) or T.FLOAT)
+        if source == target:
+            return self.expr(arg)
+        function = _BIT_CASTS.get((source, target))
+        if function is None:  # int <-> uint
+            return f"{glsl_type(result_type)}({self.expr(arg, ASSIGN)})"
+        return f"{function}({self.expr(arg, ASSIGN)})"
 
     def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
         """Arguments of a user call; a texture argument becomes the combined samplers the
