@@ -214,6 +214,35 @@ float4 look(Outer o, float2 uv)
     run_compute(tmp_path, flat)
 
 
+def test_a_call_result_is_bound_as_the_copy_it_calls_returns(tmp_path):
+    source = _program("""\
+Pair make(float k)
+{
+    Pair p;
+    p.k = k;
+    p.tex = normals;
+    p.smp = linearSampler;
+    return p;
+}
+Pair pass(Pair p) { p.k *= 2; return p; }
+""", """\
+    Pair a = make(0.25);
+    Pair b;
+    b.tex = colors;
+    b.smp = pointSampler;
+    b.k = 1;
+    Pair c;
+    c = pass(b);
+    float2 uv = id.xy / 16.0;
+    Out[id.y * 16 + id.x] = a.k * a.tex.SampleLevel(a.smp, uv, 0)
+        + c.k * c.tex.SampleLevel(c.smp, uv.yx, 0) + pass(a).k;
+""")
+    glsl = run_compute(tmp_path, source).text
+    assert "Pair make(float k)" in glsl and "c = pass_colors_pointSampler(b);" in glsl
+    assert "textureLod(normals_linearSampler, uv, float(0))" in glsl
+    assert "textureLod(colors_pointSampler, uv.yx, float(0))" in glsl
+
+
 def test_a_struct_of_resources_only_keeps_a_placeholder(tmp_path):
     source = _program("""\
 struct Maps { Texture2D<float4> albedo; Texture2D<float4> normal; };
@@ -382,9 +411,15 @@ REFUSED_DECLARATIONS = [
      9, "the out parameter 'p' of struct 'Pair' with resource members"),
     ("void fill(inout Pair p) { p.k = 1; }\n", "    Pair q;\n    fill(q);\n    Out[id.x] = q.k;\n",
      9, "the inout parameter 'p' of struct 'Pair' with resource members"),
-    ("Pair make() { Pair p; p.tex = colors; return p; }\n",
-     "    Pair q = make();\n    Out[id.x] = q.k;\n", 9,
-     "the function 'make' returning struct 'Pair' with resource members"),
+    ("Pair make(bool c)\n{\n    Pair a;\n    a.tex = colors;\n    Pair b;\n"
+     "    b.tex = normals;\n    if (c)\n        return a;\n    return b;\n}\n",
+     "    Pair q = make(id.x > 2);\n    Out[id.x] = q.tex.Load(int3(0, 0, 0));\n", 17,
+     "the function 'make' returning 'Pair's whose resource members stand for other globals "
+     "at its returns"),
+    ("static uint id_x;\nPair pick(Pair a, Pair b) { return id_x > 2 ? a : b; }\n",
+     "    Pair a;\n    a.tex = colors;\n    Pair q = pick(a, a);\n"
+     "    Out[id.x] = q.tex.Load(int3(0, 0, 0));\n", 10,
+     "the function 'pick' returning a 'Pair' that is not a local variable or parameter"),
     ("float4 f(Pair p) { p.tex = colors; return p.tex.Load(int3(0, 0, 0)); }\n",
      "    Pair q;\n    Out[id.x] = f(q);\n", 9,
      "'p.tex' assigned in the function: the resource members of the parameter 'p' are bound "

@@ -8,15 +8,16 @@ it is bound to:
 
 - a local's members are bound by plain assignments `local.member = GLOBAL;` (a global
   resource, or a member of another bound struct) and whole-struct copies (`S b = a;`,
-  `b = a;`, `b.inner = a;`), each a statement of the block that declares the local, so
-  that it runs whenever the local exists;
+  `b = a;`, `b.inner = a;`), initializer lists and results of calls (`S b = make();`,
+  bound as the returned local is in the copy of the function the call calls), each a
+  statement of the block that declares the local, so that it runs whenever it exists;
 - a parameter's members are bound by the calls: `specialize.py` prints the function once
   per set of globals its calls bind, keyed `param.member` (nested: `param.inner.member`).
 
 A member bound to two different globals, assigned under control flow or inside an
 expression, or used without being assigned, and such structs as globals, arrays,
-`out`/`inout` parameters, results or initializer lists are `GlslError`s naming them:
-a guess could read the wrong texture.
+`out`/`inout` parameters, or results that are not a variable (or differ between
+`return`s) are `GlslError`s naming them: a guess could read the wrong texture.
 """
 
 from __future__ import annotations
@@ -28,9 +29,13 @@ from shadergen.codegen.glsl.printer import GlslError
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
-from shadergen.semantics.symbols import Symbol
+from shadergen.semantics.symbols import FunctionSymbol, Symbol
 
 Path = tuple[str, ...]
+# (call, the function called, the function calling, its copy's binding) -> the key of the
+# copy of the function called that the call calls (`specialize.py`)
+CallKey = Callable[[ast.Call, ast.FunctionDecl, ast.Node, dict[str, str]],
+                   tuple[tuple[str, str], ...]]
 
 
 def is_resource(t: T.Type | None) -> bool:
@@ -139,11 +144,15 @@ class Bindings:
 class ResourceMembers:
     """The members' bindings of every function body, worked out once per body."""
 
-    def __init__(self, model_of: Callable[[ast.Node], SemanticModel]) -> None:
+    def __init__(self, model_of: Callable[[ast.Node], SemanticModel], call_key: CallKey) -> None:
         self.model_of = model_of
+        self.call_key = call_key
         self.nodes: dict[str, ast.Identifier] = {}  # a bound global -> a node naming it
         self._bodies: dict[int, tuple[ast.Block, Bindings]] = {}
         self._params: dict[int, tuple[ast.FunctionDecl, list[str]]] = {}
+        self._calls: dict[int, tuple[ast.Call, ast.Node]] = {}  # id -> (call, its caller)
+        self._results: dict[tuple[int, tuple[tuple[str, str], ...]], dict[Path, str]] = {}
+        self._scanning: ast.Node | None = None  # the function whose body `_scan` reads
 
     def struct_params(self, decl: ast.FunctionDecl) -> list[str]:
         """The parameters of struct types with resource members (each call binds them)."""
@@ -165,10 +174,6 @@ class ResourceMembers:
                                 f"parameter '{param.name}' of struct '{struct}' with resource "
                                 "members (its resources cannot be passed back)", param)
             names.append(param.name)
-        result = model.structs.get(decl.return_type.name)
-        if holds_resources(result):
-            raise GlslError(f"the function '{decl.name}' returning struct "
-                            f"'{_struct_name(result)}' with resource members", decl)
         self._params[id(decl)] = (decl, names)
         return names
 
@@ -178,6 +183,7 @@ class ResourceMembers:
             return Bindings()
         known = self._bodies.get(id(body))
         if known is None or known[0] is not body:
+            self._scanning = decl  # (a scan reads no other body: calls settle lazily)
             known = (body, self._scan(body, self.model_of(decl)))
             self._bodies[id(body)] = known
         return known[1]
@@ -199,12 +205,11 @@ class ResourceMembers:
         if symbol.kind == "param":
             value = binding.get(_spelled(root, path))
         elif symbol.kind == "local":
-            value = self.of(body, decl).leaves.get((id(symbol), path))
-            value = binding.get(value, value) if value is not None and "." in value else value
+            value = self._settle(self.of(body, decl).leaves.get((id(symbol), path)), binding)
         else:
             raise GlslError(f"the global '{root.name}' of struct '{_struct_name(symbol.type)}' "
                             "with resource members", node)
-        if value is None or "." in value:
+        if value is None:
             raise GlslError(f"the resource member '{_spelled(root, path)}', used but never "
                             "assigned a global resource", node)
         return self.nodes[value]
@@ -225,14 +230,67 @@ class ResourceMembers:
         root, prefix = found
         pairs = []
         for leaf in resource_leaves(t):
-            if symbol.kind == "param":
-                value = binding.get(_spelled(root, prefix + leaf))
-            else:
-                value = self.of(body, decl).leaves.get((id(symbol), prefix + leaf))
-                value = binding.get(value) if value is not None and "." in value else value
+            value = self._settled(symbol, root, prefix + leaf, body, decl, binding)
             if value is not None:  # unbound: an error where the callee uses it
                 pairs.append((".".join([param, *leaf]), value))
         return pairs
+
+    def _settled(self, symbol: Symbol, root: ast.Identifier, path: Path, body: ast.Block | None,
+                 decl: ast.Node, binding: dict[str, str]) -> str | None:
+        """The global the member `path` of a local or parameter stands for, if bound."""
+        if symbol.kind == "param":
+            return binding.get(_spelled(root, path))
+        return self._settle(self.of(body, decl).leaves.get((id(symbol), path)), binding)
+
+    def _settle(self, value: str | None, binding: dict[str, str]) -> str | None:
+        """A local's member binding as a global's name: `p.tex` through the parameters'
+        `binding`, `@<call>/tex` through what the call's copy of its function returns."""
+        if value is None or not value.startswith("@") and "." not in value:
+            return value
+        if not value.startswith("@"):
+            return binding.get(value)
+        call_id, _, leaf = value[1:].partition("/")
+        call, caller = self._calls[int(call_id)]
+        model = self.model_of(caller)
+        callee = model.symbols[id(call)]
+        assert isinstance(callee, FunctionSymbol)
+        key = self.call_key(call, callee.decl, caller, binding)
+        return self.result(callee.decl, key).get(tuple(leaf.split(".")))
+
+    def result(self, decl: ast.FunctionDecl, key: tuple[tuple[str, str], ...]
+               ) -> dict[Path, str]:
+        """What a function returning a struct with resource members binds them to, in its
+        copy for `key`: the same at every `return`, each returning a local or parameter."""
+        known = self._results.get((id(decl), key))
+        if known is not None:
+            return known
+        model = self.model_of(decl)
+        binding = dict(key)
+        found: dict[Path, str] | None = None
+        for node in ast.walk(decl.body) if decl.body is not None else ():
+            if not isinstance(node, ast.Return) or node.value is None:
+                continue
+            origin = _path(node.value)
+            symbol = model.symbols.get(id(origin[0])) if origin is not None else None
+            t = model.types.get(id(node.value))
+            if origin is None or not isinstance(symbol, Symbol) or \
+                    symbol.kind not in ("local", "param"):
+                raise GlslError(f"the function '{decl.name}' returning a '{_struct_name(t)}' "
+                                "that is not a local variable or parameter (its resource "
+                                "members must be bound statically)", node)
+            returned = {}
+            for leaf in resource_leaves(t):
+                value = self._settled(symbol, origin[0], origin[1] + leaf, decl.body, decl,
+                                      binding)
+                if value is not None:
+                    returned[leaf] = value
+            if found is not None and found != returned:
+                raise GlslError(f"the function '{decl.name}' returning '{_struct_name(t)}'s "
+                                "whose resource members stand for other globals at its "
+                                "returns", node)
+            found = returned
+        self._results[(id(decl), key)] = found or {}
+        return found or {}
 
     # ------------------------------------------------------------ one body
 
@@ -309,6 +367,13 @@ class ResourceMembers:
     def _copy(self, symbol: Symbol, prefix: Path, source: ast.Expr, t: T.Type,
               found: Bindings, model: SemanticModel, what: str) -> None:
         """`what = source` of a struct with resource members: its members' bindings."""
+        callee = model.symbols.get(id(source)) if isinstance(source, ast.Call) else None
+        if isinstance(callee, FunctionSymbol):  # bound to what its copy for this call returns
+            self._calls[id(source)] = (source, self._scanning)
+            for leaf in resource_leaves(t):
+                self._bind(found, symbol, prefix + leaf, f"@{id(source)}/{'.'.join(leaf)}",
+                           source)
+            return
         origin = _path(source)
         other = model.symbols.get(id(origin[0])) if origin is not None else None
         if origin is None or not isinstance(other, Symbol) or \

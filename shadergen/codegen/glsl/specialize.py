@@ -46,7 +46,16 @@ class Specializations:
     members: ResourceMembers = field(init=False)
 
     def __post_init__(self) -> None:
-        self.members = ResourceMembers(self.model_of)
+        self.members = ResourceMembers(self.model_of, self._call_key)
+
+    def _call_key(self, call: ast.Call, callee: ast.FunctionDecl, caller: ast.Node,
+                  binding: dict[str, str]) -> tuple[tuple[str, str], ...]:
+        """The key of the copy of `callee` that `call` (in `caller`'s copy for `binding`)
+        calls; () for a function printed once."""
+        if not self.specialized(callee):
+            return ()
+        assert isinstance(caller, ast.FunctionDecl)
+        return self.key(callee, call.args, binding, self.model_of(caller), caller)
 
     def specialized(self, decl: ast.FunctionDecl) -> bool:
         """Whether `decl` is printed once per set of globals its calls bind."""
