@@ -77,3 +77,22 @@ def test_crosscheck_command(capsys, monkeypatch):
     out = capsys.readouterr().out
     assert out.startswith(f"# {gl_context().info['GL_RENDERER']} · ")
     assert "seed/gbuffer.skinned" in out and "1 render targets, 0 over tolerance" in out
+
+
+def test_float_outputs_compare_relative_above_one_and_absolute_below():
+    """The issue's 1e-5 relative: two units in the last place of 135.76 (3e-5 absolute)
+    agree, 2e-5 at 0.5 does not, and a finite value against an infinite one never does."""
+    import numpy as np
+
+    from shadergen.render.crosscheck import compare_written
+
+    ours = {"big": np.array([135.76323, -2.0], np.float32),
+            "small": np.array([0.5, 0.0], np.float32),
+            "finite": np.array([1.0], np.float32), "count": np.array([3, 4], np.uint32)}
+    theirs = {"big": np.array([135.76326, -2.00001], np.float32),
+              "small": np.array([0.50002, 0.0], np.float32),
+              "finite": np.array([np.inf], np.float32), "count": np.array([3, 5], np.uint32)}
+    rows = {r.resource: r for r in compare_written(ours, theirs, {"big", "small", "finite"})}
+    assert rows["big"].max_difference < 1e-5 < rows["small"].max_difference < 3e-5
+    assert rows["finite"].max_difference == np.inf
+    assert (rows["count"].kind, rows["count"].max_difference) == ("integer", 1.0)

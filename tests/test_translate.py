@@ -207,6 +207,36 @@ def test_structured_buffers_std430_cannot_hold_are_repacked_as_words(tmp_path):
                                rtol=1e-5, atol=TOLERANCE)
 
 
+def test_repacked_buffers_run_both_ways_in_each_layout(tmp_path):
+    """The oracle reads glslang's std430 layout of a repacked element: the harness gives it
+    the same elements in that layout (`bindings`' `std430` word map) and reads them back
+    into D3D's, so reads, whole-element stores and field stores are cross-checked."""
+    path = tmp_path / "rule.hlsl"
+    path.write_text(
+        "struct P { float3 pos; float2 uv; };\nstruct Q { float3 v; uint n; int2 k[2]; };\n"
+        "StructuredBuffer<P> In : register(t0);\nRWStructuredBuffer<Q> State : register(u1);\n"
+        "RWStructuredBuffer<float3> Out : register(u0);\n"
+        "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    if (id.y != 0) return;  // one writer per element\n"
+        "    P p = In[id.x];\n    Out[id.x] = p.pos + In.Load(id.x + 1).uv.xyx;\n"
+        "    Q q = State[id.x]; q.v *= 2.0f; q.k[1].y = -q.k[0].x; State[id.x] = q;\n"
+        "    State[id.x + 64].n = id.x * 3; State[id.x + 64].v.zx = p.uv;\n}\n")
+    rows, _ = crosscheck_compute(path, "main")
+    _assert_equal(rows)
+    assert {r.resource for r in rows} == {"Out", "State"}
+
+
+def test_a_repacked_matrix_is_not_cross_checked(tmp_path, capsys):
+    from shadergen.cli.main import main
+
+    path = tmp_path / "rule.hlsl"
+    path.write_text("struct R { float3x3 m; float w; };\nRWStructuredBuffer<R> Frames : "
+                    "register(u0);\n[numthreads(8, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID) { Frames[id.x].w = 2; }\n")
+    assert main(["crosscheck", "--stage", "cs", "--entry", "main", str(path)]) == 1
+    assert "the harness does not work out for matrices" in capsys.readouterr().err
+
+
 def test_fields_of_repacked_elements_are_stored_on_their_own(tmp_path):
     """`B[i].f = v` of a repacked buffer writes only the field's words (the other fields
     may be another thread's to write: SaschaWillems' order-independent transparency

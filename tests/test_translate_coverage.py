@@ -498,3 +498,25 @@ def test_wide_double_inputs_take_two_locations_as_in_glslang(tmp_path):
 
     oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "frag", "main"))
     assert inputs(translation.text) == inputs(oracle) == [0, 2, 4, 5, 9]
+
+
+def test_typed_buffers_run_both_ways_through_buffer_textures(tmp_path):
+    """SPIRV-Cross writes typed buffers as samplerBuffer / imageBuffer (ours are storage
+    blocks): the harness binds them as buffer textures over the same GL buffers, so the
+    two programs are compared (unbound, the oracle wrote nothing and every program with a
+    typed buffer differed). A resource named by a GLSL keyword (`buffer`) is SPIRV-Cross's
+    `_buffer`."""
+    from translate_checks import translated
+
+    source = ("Buffer<float4> Positions : register(t0);\nBuffer<uint> Ids : register(t1);\n"
+              "Buffer<float3> Colors : register(t2);\n"
+              "RWBuffer<uint2> Pairs : register(u0);\nRWBuffer<float> Weights : register(u1);\n"
+              "RWByteAddressBuffer buffer : register(u2);\n"
+              "[numthreads(64, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+              "    if (id.y != 0) return;  // one writer per element\n"
+              "    Pairs[id.x] = uint2(Ids[id.x], Ids[id.x + 1] * 2);\n"
+              "    Weights[id.x] = dot(Positions[id.x], 1) + Colors[id.x].y;\n"
+              "    buffer.Store(id.x * 4, Ids[id.x] + 3);\n}\n")
+    run_compute(tmp_path, source)
+    text = translated(tmp_path, source).text
+    assert "buffer Pairs_buffer { uvec2 Pairs[]; }" in text

@@ -68,7 +68,7 @@ COLUMNS = ["stage", "shaders", "ours compiles", "crosstl compiles", "oracle comp
            "ours runs equal", "ours cpu ms", "oracle cpu ms", "oracle/ours cpu",
            "ours cold cpu ms", "oracle/cold cpu", "ours wall ms", "oracle wall ms",
            "oracle/ours wall", "batch cpu ms", "oracle/batch cpu", "oracle/batch wall",
-           "crosstl ms", "ours lines", "oracle lines", "crosstl lines", "max |diff|"]
+           "crosstl ms", "ours lines", "oracle lines", "crosstl lines", "max diff"]
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
@@ -317,7 +317,8 @@ def run(args: argparse.Namespace) -> BenchResult:
         del row["manifest"]
     notes = [f"corpus: {args.corpus} ({accepted} shaders glslang accepts)",
              "compiles: glslang's GLSL front end accepts the output; runs equal: floats "
-             f"within {args.tolerance:g}, integers exactly, against glslang + SPIRV-Cross",
+             f"within {args.tolerance:g} (relative to the oracle's value above 1; max diff "
+             "likewise), integers exactly, against glslang + SPIRV-Cross",
              "cpu ms / wall ms: medians per shader that compiled (cpu: user + system of "
              "this process and the tools it ran); oracle/ours: ratio of the medians; "
              "ours in-process and warm, each shader translated once, in a pass over "
@@ -371,7 +372,7 @@ def _summary(stage: str, shaders: list[dict[str, Any]],
         "ours lines": _median([o["lines"] for o in ours if o["ok"]]),
         "oracle lines": _median([o["lines"] for o in oracle if o["ok"]]),
         "crosstl lines": _median([c["lines"] for c in crosstl if c["ok"]]),
-        "max |diff|": max((r["max_diff"] for r in runs if r.get("ran")), default=None),
+        "max diff": max((r["max_diff"] for r in runs if r.get("ran")), default=None),
     }
 
 

@@ -29,7 +29,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     crossing.add_argument("--mesh", dest="meshes", action="append", default=[], metavar="M",
                           choices=MESH_TYPE_NAMES)
     crossing.add_argument("--tolerance", type=float, default=1e-5,
-                          help="largest allowed absolute difference (default 1e-5)")
+                          help="largest allowed difference of floats (default 1e-5): "
+                               "absolute for a surface's pixels; for plain HLSL relative to "
+                               "the oracle's value where its magnitude is above 1")
     crossing.add_argument("--seed", type=int, default=1, help="inputs' random seed")
     crossing.add_argument("--size", type=int, default=48, help="render target size (pixels)")
     crossing.add_argument("--stage", choices=("vs", "hs", "ds", "gs", "ps", "cs"),
@@ -62,8 +64,9 @@ def run_plain(args: argparse.Namespace) -> int:
     except ToolError as error:
         sys.stderr.write(f"shadergen: error: {error}\n")
         return EXIT_INTERNAL
-    sys.stdout.write(f"# {renderer} · floats within {args.tolerance:g}, integers exactly\n")
-    sys.stdout.write(f"{'file':<40} {'resource':<14} {'kind':<8} {'max |diff|':>12} "
+    sys.stdout.write(f"# {renderer} · floats within {args.tolerance:g} (relative above 1), "
+                     "integers exactly\n")
+    sys.stdout.write(f"{'file':<40} {'resource':<14} {'kind':<8} {'max diff':>12} "
                      f"{'values':>7}\n")
     failures = 0
     for path, row in rows:

@@ -25,6 +25,7 @@ renderer binds from).  A construct the translator cannot express raises
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import re
@@ -38,6 +39,7 @@ from shadergen.codegen.glsl.buffer_layout import (
     LayoutMismatch,
     check_element,
     packed_words,
+    std430_words,
     structured_size,
 )
 from shadergen.codegen.glsl.plain import (
@@ -449,6 +451,9 @@ class _Assembler:
                     "stores": packed_stores(element, words, 0, "value", GlslPrinter.name,
                                             self._row_major)}
                 self._packed_elements[name] = element
+                with contextlib.suppress(LayoutMismatch):  # (then the oracle cannot read it)
+                    stride, words = std430_words(element)
+                    buffer["std430"] = {"stride": stride, "words": words}
             self.buffers.append(buffer)
             if t.kind.startswith(("Append", "Consume")) or name in self._counted():
                 self.buffers.append({  # the hidden counter, named as glslang names it

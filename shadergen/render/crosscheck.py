@@ -162,8 +162,9 @@ def _is_float(element: str) -> bool:
 
 def compare_written(ours: dict[str, np.ndarray], theirs: dict[str, np.ndarray],
                     float_resources: set[str]) -> list[ResourceDifference]:
-    """Per resource: largest |difference| of floats (inf where finiteness differs), or the
-    number of differing integer words."""
+    """Per resource: the largest difference of floats, relative to the oracle's value
+    where its magnitude is above 1 (`|a - b| / max(1, |b|)`; inf where finiteness differs),
+    or the number of differing integer words."""
     rows = []
     for name in sorted(ours):
         a, b = ours[name], theirs.get(name)
@@ -174,7 +175,9 @@ def compare_written(ours: dict[str, np.ndarray], theirs: dict[str, np.ndarray],
             a32, b32 = a.view(np.float32) if a.dtype == np.uint32 else a, \
                 b.view(np.float32) if b.dtype == np.uint32 else b
             both = np.isfinite(a32) & np.isfinite(b32)
-            difference = float(np.max(np.abs(a32[both] - b32[both]))) if both.any() else 0.0
+            scale = np.maximum(1.0, np.abs(b32[both]))
+            difference = float(np.max(np.abs(a32[both] - b32[both]) / scale)) if both.any() \
+                else 0.0
             if np.any(np.isfinite(a32) != np.isfinite(b32)):
                 difference = float("inf")
             rows.append(ResourceDifference(name, "float", difference, a.size))
@@ -218,7 +221,8 @@ def _translated(path, stage: str, entry: str, include_dirs, defines):
 
 def _runnable(path: str | Path, bindings: Mapping[str, Any]) -> None:
     """Refuse a translation whose GLSL needs an extension the GL context lacks (the debug
-    printf's: SPIRV-Cross writes it for Vulkan GLSL only, and no OpenGL driver has it)."""
+    printf's: SPIRV-Cross writes it for Vulkan GLSL only, and no OpenGL driver has it), or
+    whose repacked buffer the oracle's side cannot be given in glslang's layout."""
     from shadergen.render.core.context import gl_context
 
     available = gl_context().extensions
@@ -226,6 +230,12 @@ def _runnable(path: str | Path, bindings: Mapping[str, Any]) -> None:
     if missing:
         raise NotCrossCheckable(f"{path}: its GLSL needs {', '.join(missing)}, which this "
                                 f"OpenGL context ({_renderer()}) does not have")
+    for buffer in bindings.get("storage_buffers", ()):
+        if "packed" in buffer and "std430" not in buffer:
+            raise NotCrossCheckable(
+                f"{path}: the elements of '{buffer['name']}' ({buffer['hlsl_type']}) are "
+                "repacked as words in D3D's layout, and the oracle reads glslang's std430 "
+                "layout of them, which the harness does not work out for matrices")
 
 
 def _renderer() -> str:

@@ -101,3 +101,38 @@ def packed_words(t: T.Type) -> None:
             packed_words(field)
     else:
         raise LayoutMismatch(f"'{t}' cannot be a buffer element")
+
+
+def std430_words(t: T.Type) -> tuple[int, list[tuple[int, int]]]:
+    """Where std430 (glslang's layout of a structured buffer, which SPIRV-Cross's GLSL
+    keeps) places each 32-bit word of a repacked element: (its stride in words, [(D3D
+    word, std430 word)] in D3D order).  Raise LayoutMismatch for a matrix (glslang's order
+    of its components is not worked out here) or a 64-bit component."""
+    words: list[tuple[int, int]] = []
+
+    def place(part: T.Type, tight: int, offset: int) -> None:
+        if isinstance(part, T.ScalarType):
+            if structured_size(part) != 4:
+                raise LayoutMismatch(f"'{part}' (64-bit components)")
+            words.append((tight // 4, offset // 4))
+        elif isinstance(part, T.VectorType):
+            for index in range(part.size):
+                place(part.scalar, tight + 4 * index, offset + 4 * index)
+        elif isinstance(part, T.ArrayType):
+            stride = _stride(part.element)
+            for index in range(part.size or 0):
+                place(part.element, tight + index * structured_size(part.element),
+                      offset + index * stride)
+        elif isinstance(part, T.StructType):
+            at = 0
+            for _, field in part.fields:
+                align, size = _std430(field)
+                at = -(-at // align) * align
+                place(field, tight, offset + at)
+                at += size
+                tight += structured_size(field)
+        else:
+            raise LayoutMismatch(f"'{part}' (a matrix)")
+
+    place(t, 0, 0)
+    return _stride(t) // 4, words

@@ -15,11 +15,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from shadergen.render.core.buffer_textures import BufferTexture, point_at, texel_format
 from shadergen.render.core.constants import cbuffer_bytes, plain_uniform_bytes
 from shadergen.render.core.context import gl_context
 from shadergen.render.core.scene_inputs import parse_type
@@ -93,8 +95,9 @@ def seeded_resources(bindings: Mapping[str, Any], seed: int = 1, size: int = 16,
 
 def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
                    resources: ComputeResources, oracle: bool, keep: list[Any]
-                   ) -> tuple[dict[str, tuple[Any, np.ndarray]], dict[str, Any]]:
-    """Bind every resource `bindings` lists to `program` by name; (images, buffers) bound.
+                   ) -> tuple[dict[str, tuple[Any, np.ndarray]], dict[str, Any], set[str]]:
+    """Bind every resource `bindings` lists to `program` by name; (images, buffers) bound,
+    and the buffers given in std430 rather than D3D's layout (`to_std430`).
 
     `oracle`: the program is SPIRV-Cross's (cbuffer members are plain uniforms, names
     as SPIRV-Cross spells them); otherwise it is shadergen's translation.
@@ -146,22 +149,74 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
         images[image["name"]] = (texture, data)
         keep.append(texture)
     buffers = {}
+    relaid: set[str] = set()  # the buffers the oracle reads in std430, not D3D's layout
+    texture_unit, image_unit = unit, len(bindings["images"])  # the units after the others'
     for binding, buffer in enumerate(bindings["storage_buffers"]):
         # glslang names a buffer's block after the HLSL variable; SPIRV-Cross keeps it
-        block = buffer["name"] if oracle else buffer["block"]
+        block = _oracle_name(buffer["name"], members) if oracle else buffer["block"]
         if block not in members:
             continue
-        gl_buffer = ctx.buffer(resources.buffers[buffer["name"]].tobytes())
-        members[block].binding = binding
-        gl_buffer.bind_to_storage_buffer(binding)
+        data = resources.buffers[buffer["name"]]
+        block_member = isinstance(members[block], moderngl.StorageBlock)
+        if oracle and block_member and "std430" in buffer:  # repacked: glslang's std430
+            data = to_std430(data, buffer)
+            relaid.add(buffer["name"])
+        gl_buffer = ctx.buffer(data.tobytes())
         buffers[buffer["name"]] = gl_buffer
         keep.append(gl_buffer)
-    return images, buffers
+        if not block_member:  # the oracle's typed buffer
+            texel = texel_format(buffer["element"])
+            if texel is None:
+                raise ComputeError(f"'{buffer['name']}' is a buffer texture of "
+                                   f"'{buffer['element']}', which the harness cannot bind")
+            texture = BufferTexture(gl_buffer, texel)
+            keep.append(texture)
+            if buffer["readonly"]:  # a samplerBuffer
+                texture.use(texture_unit)
+                point_at(program, members[block], texture_unit)
+                texture_unit += 1
+            else:  # an imageBuffer
+                texture.bind_to_image(image_unit)
+                point_at(program, members[block], image_unit)
+                image_unit += 1
+            continue
+        members[block].binding = binding
+        gl_buffer.bind_to_storage_buffer(binding)
+    return images, buffers, relaid
+
+
+def to_std430(words: np.ndarray, buffer: Mapping[str, Any]) -> np.ndarray:
+    """A repacked buffer's D3D-layout words as std430 places them (`bindings`' `std430`:
+    glslang's layout, which the oracle's GLSL reads); padding words are zero."""
+    layout, stride = buffer["std430"], buffer["stride"] // 4
+    elements = len(words) // stride
+    out = np.zeros(elements * layout["stride"], np.uint32)
+    for tight, offset in layout["words"]:
+        out[offset::layout["stride"]] = words[tight::stride][:elements]
+    return out
+
+
+def from_std430(words: np.ndarray, buffer: Mapping[str, Any]) -> np.ndarray:
+    """`to_std430` undone: the D3D-layout words of a buffer read back in std430."""
+    layout, stride = buffer["std430"], buffer["stride"] // 4
+    elements = len(words) // layout["stride"]
+    out = np.zeros(elements * stride, np.uint32)
+    for tight, offset in layout["words"]:
+        out[tight::stride] = words[offset::layout["stride"]][:elements]
+    return out
+
+
+def _oracle_name(name: str, members: Mapping[str, Any]) -> str:
+    """`name` as SPIRV-Cross's GLSL spells it: a GLSL keyword (`buffer`) gets a leading
+    underscore."""
+    return name if name in members or f"_{name}" not in members else f"_{name}"
 
 
 def read_written(bindings: Mapping[str, Any], images: Mapping[str, tuple[Any, np.ndarray]],
-                 buffers: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Every bound image and writable buffer's contents."""
+                 buffers: Mapping[str, Any], relaid: AbstractSet[str] = frozenset()
+                 ) -> dict[str, np.ndarray]:
+    """Every bound image and writable buffer's contents, in D3D's layout (those `relaid`
+    in std430 are read back from it)."""
     written: dict[str, np.ndarray] = {}
     components = {i["name"]: i.get("components", 4) for i in bindings["images"]}
     for name, (texture, data) in images.items():
@@ -170,8 +225,9 @@ def read_written(bindings: Mapping[str, Any], images: Mapping[str, tuple[Any, np
         written[name] = values[..., :components[name]].copy()
     for buffer in bindings["storage_buffers"]:
         if not buffer["readonly"] and buffer["name"] in buffers:
-            written[buffer["name"]] = np.frombuffer(buffers[buffer["name"]].read(),
-                                                    np.uint32).copy()
+            words = np.frombuffer(buffers[buffer["name"]].read(), np.uint32).copy()
+            written[buffer["name"]] = from_std430(words, buffer) \
+                if buffer["name"] in relaid else words
     return written
 
 
@@ -182,10 +238,11 @@ def dispatch(source: str, bindings: Mapping[str, Any], resources: ComputeResourc
     program = ctx.compute_shader(source)
     keep: list[Any] = [program]
     try:
-        images, buffers = bind_resources(ctx, program, bindings, resources, oracle, keep)
+        images, buffers, relaid = bind_resources(ctx, program, bindings, resources, oracle,
+                                                 keep)
         program.run(*groups)
         ctx.memory_barrier()
-        return read_written(bindings, images, buffers)
+        return read_written(bindings, images, buffers, relaid)
     finally:
         for thing in keep:
             thing.release()
