@@ -85,3 +85,12 @@ def test_crosscheck_of_a_hull_shader_without_a_domain_shader_is_refused(tmp_path
     error = capsys.readouterr().err
     assert "cannot cross-check" in error and "there is none" in error
     assert "internal error" not in error
+
+
+def test_crosscheck_of_an_empty_vertex_shader_is_refused(tmp_path, capsys):
+    """Xbox ATG's Bokeh sample has one (`void main() {}`, for point sprites)."""
+    path = tmp_path / "empty.vs.hlsl"
+    path.write_text("void main()\n{\n}\n")
+    assert main(["crosscheck", "--stage", "vs", "--entry", "main", str(path)]) == 1
+    error = capsys.readouterr().err
+    assert "writes no output to compare" in error and "internal error" not in error

@@ -291,6 +291,8 @@ def crosscheck_vertex(path: str | Path, entry: str, include_dirs: Sequence[str |
     resources = seeded_resources(bindings, seed, 16)
     attributes = seeded_attributes(bindings, count, seed)
     ours = run_vertex(translation.text, bindings, resources, attributes, count)
+    if not ours:
+        raise NotCrossCheckable(f"{path}: the vertex shader writes no output to compare")
     theirs = run_vertex(oracle, bindings, resources, attributes, count, oracle=True)
     floats = {"SV_Position"} | {f"location{o['location']}" for o in _float_outputs(bindings)}
     return compare_written(ours, theirs, floats), _renderer()
@@ -308,6 +310,9 @@ def crosscheck_geometry(path: str | Path, entry: str,
     vertex = _driver_vertex(bindings)
     resources = seeded_resources(bindings, seed, 16)
     ours = run_geometry(translation.text, vertex, bindings, resources)
+    if not ours:
+        raise NotCrossCheckable(f"{path}: the geometry shader emits nothing transform "
+                                "feedback captures")
     theirs = run_geometry(oracle, vertex, bindings, resources, oracle=True)
     floats = {"SV_Position"} | {f"location{o['location']}" for o in _float_outputs(bindings)}
     return compare_written(ours, theirs, floats), _renderer()

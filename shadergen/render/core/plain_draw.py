@@ -131,6 +131,8 @@ def run_vertex(source: str, bindings: Mapping[str, Any], resources: ComputeResou
     outputs = located(source, "out")
     position = ["gl_Position"] if "gl_Position =" in source else []
     names = position + [outputs[loc][1] for loc in sorted(outputs)]
+    if not names:  # (an empty vertex shader: there is nothing to capture)
+        return {}
     program = ctx.program(vertex_shader=source, varyings=names)
     keep: list[Any] = [program]
     try:
@@ -189,6 +191,8 @@ def run_geometry(gs_source: str, vs_source: str, bindings: Mapping[str, Any],
     outputs = located(gs_source, "out")
     position = ["gl_Position"] if "gl_Position =" in gs_source else []
     names = position + [outputs[loc][1] for loc in sorted(outputs)]
+    if not names:  # (only built-ins transform feedback does not capture, or none)
+        return {}
     program = ctx.program(vertex_shader=vs_source, geometry_shader=gs_source, varyings=names)
     keep: list[Any] = [program]
     try:
