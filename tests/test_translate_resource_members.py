@@ -416,6 +416,9 @@ REFUSED_DECLARATIONS = [
      "    Pair q = make(id.x > 2);\n    Out[id.x] = q.tex.Load(int3(0, 0, 0));\n", 17,
      "the function 'make' returning 'Pair's whose resource members stand for other globals "
      "at its returns"),
+    ("Pair make() { Pair p; p.tex = normals; return p; }\n",
+     "    Pair q = make();\n    q.tex = colors;\n    Out[id.x] = q.tex.Load(int3(0, 0, 0));\n",
+     14, "the resource member 'q.tex' assigned both what 'make' returns and 'colors'"),
     ("static uint id_x;\nPair pick(Pair a, Pair b) { return id_x > 2 ? a : b; }\n",
      "    Pair a;\n    a.tex = colors;\n    Pair q = pick(a, a);\n"
      "    Out[id.x] = q.tex.Load(int3(0, 0, 0));\n", 10,

@@ -420,9 +420,17 @@ class ResourceMembers:
         before = found.leaves.get(key)
         if before is not None and before != value:
             raise GlslError(f"the resource member '{_spelled_symbol(symbol, path)}' assigned "
-                            f"both '{before}' and '{value}' (it must stand for one global "
-                            "resource)", node)
+                            f"both {self._readable(before)} and {self._readable(value)} (it "
+                            "must stand for one global resource)", node)
         found.leaves[key] = value
+
+    def _readable(self, value: str) -> str:
+        """A binding as a diagnostic names it: `'colors'`, `'p.tex'`, or what a call of
+        `make` returns."""
+        if value.startswith("@"):
+            call = self._calls[int(value[1:].partition("/")[0])][0]
+            return f"what '{call.name}' returns"
+        return f"'{value}'"
 
     def _unhandled(self, node: ast.Assign, homes: dict[int, int],
                    model: SemanticModel) -> None:
