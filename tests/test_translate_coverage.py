@@ -520,3 +520,19 @@ def test_typed_buffers_run_both_ways_through_buffer_textures(tmp_path):
     run_compute(tmp_path, source)
     text = translated(tmp_path, source).text
     assert "buffer Pairs_buffer { uvec2 Pairs[]; }" in text
+
+
+def test_a_static_local_its_function_writes_is_refused(tmp_path):
+    """HLSL's static local keeps its value between calls; printed as a plain GLSL local it
+    started again at each call (glslang's staticFuncInit test gave 45 for 60). One the
+    function only reads is the same as a plain local."""
+    body = ("float count()\n{\n    static float n = 2.0;\n    WRITE\n    return n;\n}\n"
+            "RWStructuredBuffer<float> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+            "void main(uint3 id : SV_DispatchThreadID)\n{\n"
+            "    if (id.y == 0) Out[id.x] = count() + count() * id.x;\n}\n")
+    for write in ("n += 10.0;", "n++;", "sincos(n, n, n);"):
+        line, message = refusal(tmp_path, body.replace("WRITE", write))
+        assert (line, message) == (3, "cannot translate to GLSL: the static local 'n', which its "
+                                      "function writes (GLSL has no static locals: its value "
+                                      "would not last from one call to the next)"), write
+    run_compute(tmp_path, body.replace("WRITE", "float m = n * 2;"))

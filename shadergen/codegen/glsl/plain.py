@@ -263,7 +263,6 @@ class PlainGlslPrinter(MemberFunctions):
         # declarators respelled with an array typedef's dimensions -> (respelled, original)
         self._spelled: dict[int, tuple[ast.Declarator, ast.Declarator]] = {}
         self.stream: str | None = None  # the geometry shader's emit function, if any
-        self._body: ast.Block | None = None  # the body of the function being printed
         # (id(function body), texture parameter, sampler) pairs the function compares with
         self._shadows: set[tuple[int, str, str]] = set()
         self.stage_name: str | None = None  # the stage (`stages.py` names): what it may call
@@ -397,7 +396,6 @@ class PlainGlslPrinter(MemberFunctions):
         GLSL stage's outputs, not parameters; a function with buffer parameters is one
         copy per set of buffers it is called with (`specialize.py`)."""
         kept = self._without_streams(node)
-        self._body = node.body
         if len(kept.params) != len(node.params) and self.stream is None:
             raise GlslError("a stream parameter outside a geometry shader", node)
         buffers = self.specializations.buffer_params(kept)

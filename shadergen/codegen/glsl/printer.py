@@ -28,6 +28,7 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+from shadergen.codegen.glsl.writes import written_in
 from shadergen.codegen.layout import PackedMember, pack_cbuffer, type_size
 from shadergen.frontend import ast
 from shadergen.frontend.c_printer import ASSIGN, POSTFIX, UNARY, CPrinter
@@ -323,6 +324,7 @@ class GlslPrinter(CPrinter):
         self.combined = combined
         self.helpers: set[str] = set()
         self._model: SemanticModel | None = None
+        self._body: ast.Block | None = None  # the body of the function being printed
         self._textures: dict[str, list[str]] = {}  # texture parameters of this function
         self.constants: set[str] = set()  # locals that are constants here (unrolled counters)
         # id(function) -> (the function, its `texture_params`)
@@ -393,6 +395,8 @@ class GlslPrinter(CPrinter):
 
     def _var_lines(self, node: ast.VarDecl, depth: int, top: bool) -> list[str]:
         pad = self.indent * depth
+        if not top and "static" in node.modifiers and "const" not in node.modifiers:
+            self._unwritten_static(node)
         modifiers = ["const"] if "const" in node.modifiers else []  # once: HLSL may repeat it
         if top and "static" in node.modifiers and "const" not in node.modifiers:
             modifiers = []
@@ -409,6 +413,20 @@ class GlslPrinter(CPrinter):
                 text += " = " + self._initializer(declarator, declarator.init)
             parts.append(text)
         return [f"{pad}{head} {', '.join(parts)};"]
+
+    def _unwritten_static(self, node: ast.VarDecl) -> None:
+        """A `static` local keeps its value from one call of its function to the next; GLSL
+        has no such locals, so one is printed as a plain local only where its function never
+        writes it (then the two are the same), and refused by name otherwise."""
+        model = self._model
+        symbols = [model.symbols.get(id(d)) for d in node.declarators] if model else []
+        watched = {id(symbol) for symbol in symbols if symbol is not None}
+        written = written_in(self._body, watched, model) if self._body is not None and \
+            model is not None else node.declarators[0].name
+        if written is not None:
+            raise GlslError(f"the static local '{written}', which its function writes (GLSL "
+                            "has no static locals: its value would not last from one call "
+                            "to the next)", node)
 
     def _constant(self, init: ast.Expr | ast.InitList | None) -> bool:
         """Whether a global's initializer is a GLSL constant expression: it reads no
@@ -549,6 +567,7 @@ class GlslPrinter(CPrinter):
     def function(self, node: ast.FunctionDecl, depth: int) -> list[str]:
         self._textures = self.texture_params(node)
         self._model = self.model_of(node)
+        self._body = node.body
         pad = self.indent * depth
         params = ", ".join(self.param(p) for p in node.params)
         head = self.type_spec(node.return_type)

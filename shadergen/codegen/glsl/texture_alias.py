@@ -14,10 +14,11 @@ refuses the alias).
 from __future__ import annotations
 
 from shadergen.codegen.glsl.printer import GlslError
+from shadergen.codegen.glsl.writes import written_in
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.checker import SemanticModel
-from shadergen.semantics.symbols import FunctionSymbol, Symbol
+from shadergen.semantics.symbols import Symbol
 
 
 def is_local_texture(decl: ast.VarDecl, model: SemanticModel) -> bool:
@@ -58,7 +59,7 @@ def texture_aliases(decl: ast.VarDecl, body: ast.Block | None,
                                     f"variable '{symbol.name}'", declarator)
                 if symbol is not None:
                     watched.add(id(symbol))
-        written = _written_in(body, watched, model) if body is not None else None
+        written = written_in(body, watched, model) if body is not None else None
         if written is not None:
             raise GlslError(f"the local texture '{name}': '{written}' is written in its "
                             "function, so the texture it stands for may change", declarator)
@@ -85,44 +86,6 @@ def _global_texture(node: ast.Expr, model: SemanticModel) -> bool:
             return False
         t = t.element
     return isinstance(t, T.ResourceType) and t.kind.startswith("Texture")
-
-
-def _written_in(body: ast.Block, watched: set[int], model: SemanticModel) -> str | None:
-    """The name of a watched variable `body` assigns, increments or passes to an `out`
-    or `inout` parameter, if any."""
-    for node in ast.walk(body):
-        targets: list[ast.Expr] = []
-        if isinstance(node, ast.Assign):
-            targets.append(node.target)
-        elif isinstance(node, ast.Postfix) or isinstance(node, ast.Unary) and \
-                node.op in ("++", "--"):
-            targets.append(node.operand)
-        elif isinstance(node, ast.Call | ast.MethodCall):
-            targets += _written_arguments(node, model)
-        for target in targets:
-            while isinstance(target, ast.Index | ast.Member):
-                target = target.object
-            symbol = model.symbols.get(id(target)) if isinstance(
-                target, ast.Identifier) else None
-            if symbol is not None and id(symbol) in watched:
-                return target.name
-    return None
-
-
-def _written_arguments(call: ast.Call | ast.MethodCall, model: SemanticModel) -> list[ast.Expr]:
-    """What a call may write: the arguments of its `out` and `inout` parameters (a user
-    function's, or an intrinsic's or method's: `GetDimensions(w, h)`, `InterlockedAdd(x, 1,
-    old)`), and the object of a member function."""
-    callee = model.symbols.get(id(call))
-    if isinstance(callee, FunctionSymbol):
-        written = [arg for param, arg in zip(callee.decl.params, call.args, strict=False)
-                   if "out" in param.modifiers or "inout" in param.modifiers]
-        return written + ([call.object] if isinstance(call, ast.MethodCall) else [])
-    overload = model.overloads.get(id(call))
-    if overload is None:
-        return []
-    return [call.args[i] for i in (*overload.out_params, *overload.inout_params)
-            if i < len(call.args)]
 
 
 def _shadowed_in(body: ast.Block, init: ast.Expr, watched: set[int],
