@@ -309,6 +309,31 @@ def test_doubles_split_into_and_joined_from_words(tmp_path):
     np.testing.assert_array_equal(floats[:, 2], (-d).astype(np.float32))  # the sign bit
 
 
+def test_a_loop_index_updated_after_its_use_is_read_before_the_update(tmp_path):
+    """`sum += w[n] * In[index].x; index = ...` in a loop (D3D12LinkedGpus' PostPS.hlsl):
+    Debian's SPIRV-Cross prints the loop's phi update of `index` before the read (glslang's
+    SPIR-V reads the old value), so the oracle is wrong here and numpy is the reference."""
+    import numpy as np
+
+    translation, resources, written = _dispatched(
+        tmp_path,
+        "float weights[4] = { 0.8f, 0.25f, 0.15f, 0.075f }; float sum = 0;\n"
+        "    uint index = id.x + 1;\n"
+        "    for (uint n = 0; n < 4; n++)\n    {\n"
+        "        sum += weights[n] * In[index].x;\n"
+        "        index = (index == 0) ? 63 : index - 1;\n    }\n"
+        "    Out[id.x] = sum;")
+    x = resources.buffers["In"].view(np.float32).reshape(-1, 4)[:, 0]
+    expected = np.zeros(64, np.float32)
+    for i in range(64):
+        index = i + 1
+        for weight in (0.8, 0.25, 0.15, 0.075):
+            expected[i] += np.float32(weight) * x[index]
+            index = 63 if index == 0 else index - 1
+    got = written["Out"].view(np.float32)[:256].reshape(64, 4)[:, 0]
+    np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-6)
+
+
 def test_bitwise_operators_on_bools_evaluate_both_sides(tmp_path):
     """HLSL's `&`, `|`, `^` (and `&=`, `|=`) on bools; glslang 13.1 makes invalid SPIR-V of
     them (OpBitwiseAnd on bool), so the reference is numpy."""
