@@ -536,3 +536,16 @@ def test_a_static_local_its_function_writes_is_refused(tmp_path):
                                       "function writes (GLSL has no static locals: its value "
                                       "would not last from one call to the next)"), write
     run_compute(tmp_path, body.replace("WRITE", "float m = n * 2;"))
+
+
+def test_cbuffers_at_one_register_of_different_spaces_get_bindings_of_their_own(tmp_path):
+    """`register(b0)` and `register(b0, space1)` (SaschaWillems' inline uniform blocks): one
+    GL binding point held both, so one cbuffer was read for the other."""
+    source = ("cbuffer A : register(b0) { float4 a; };\n"
+              "cbuffer B : register(b0, space1) { float4 b; };\n"
+              "cbuffer C : register(b1) { float4 c; };\n"
+              "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+              "void main(uint3 id : SV_DispatchThreadID) { Out[id.x] = a + 2 * b + 3 * c; }\n")
+    translation = run_compute(tmp_path, source)
+    assert [(cb["name"], cb["binding"]) for cb in translation.bindings["constant_buffers"]] \
+        == [("A", 0), ("B", 2), ("C", 1)]

@@ -265,6 +265,7 @@ class _Assembler:
         for item in self.program.items:
             self._collect(item)
         self._globals_block()
+        self._separate_block_bindings()
         self._number_buffers()
         entry = self.program.entry
         glsl_entry = f"{entry.name}_hlsl" if entry.name == "main" else entry.name
@@ -406,6 +407,19 @@ class _Assembler:
             "name": "$Globals", "register": f"b{slot}", "slot": slot, "binding": slot,
             "size": packed.size, "registers": packed.registers,
             "members": [leaf for m in packed.members for leaf in _leaves(m)]})
+
+    def _separate_block_bindings(self) -> None:
+        """A binding of its own for each cbuffer: two at one register of different spaces
+        (`register(b0, space1)`) would share a GL binding point, since OpenGL has no
+        descriptor sets. Each later one moves to the first binding no cbuffer has."""
+        slots = {cbuffer["slot"] for cbuffer in self.cbuffers}
+        taken: set[int] = set()
+        for block, cbuffer in zip(self.blocks, self.cbuffers, strict=True):
+            if cbuffer["binding"] in taken:
+                free = next(b for b in range(len(slots) + len(taken) + 1)
+                            if b not in taken and b not in slots)
+                block["binding"] = cbuffer["binding"] = free
+            taken.add(cbuffer["binding"])
 
     def _resource(self, declarator: ast.Declarator, t: T.Type, register: str) -> None:
         name = declarator.name
