@@ -549,3 +549,22 @@ def test_cbuffers_at_one_register_of_different_spaces_get_bindings_of_their_own(
     translation = run_compute(tmp_path, source)
     assert [(cb["name"], cb["binding"]) for cb in translation.bindings["constant_buffers"]] \
         == [("A", 0), ("B", 2), ("C", 1)]
+
+
+def test_a_constant_buffer_template_is_a_cbuffer_at_its_register(tmp_path):
+    """`ConstantBuffer<T> CB : register(b1)` (SM 5.1, D3D12 samples) is `cbuffer CB :
+    register(b1) { T CB; }`: it was a struct global in `$Globals`, at another register
+    and under another name (and the oracle's uniforms were not found)."""
+    source = ("struct Params { float2 invLow; float stepSize; float4 tint; };\n"
+              "ConstantBuffer<Params> CB : register(b1);\n"
+              "cbuffer Other : register(b0) { float4 k; };\n"
+              "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+              "void main(uint3 id : SV_DispatchThreadID)\n"
+              "{ Out[id.x] = CB.tint * CB.stepSize + CB.invLow.xyxy + k; }\n")
+    translation = run_compute(tmp_path, source)
+    cbuffers = {cb["name"]: cb for cb in translation.bindings["constant_buffers"]}
+    assert set(cbuffers) == {"CB", "Other"} and cbuffers["CB"]["register"] == "b1"
+    assert [m["name"] for m in cbuffers["CB"]["members"]] == ["CB.invLow", "CB.stepSize",
+                                                              "CB.tint"]
+    assert "cbuffer CB : register(b1)" in translate(tmp_path / "rule.hlsl", "cs", "main",
+                                                    target="hlsl").text

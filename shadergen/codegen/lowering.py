@@ -151,6 +151,8 @@ class Lowering:
         if isinstance(decl, ast.BufferDecl):
             registers.append(_explicit_register(decl) or
                              self._take(_REGISTER_CLASS[decl.kind]))
+        elif _constant_buffer(decl):
+            registers.append(_explicit_register(decl.declarators[0]) or self._take("b"))
         elif _binds_resources(decl):
             for declarator in decl.declarators:
                 kind = _declarator_kind(item, declarator)
@@ -192,6 +194,12 @@ class Lowering:
                                  decl.members, decl.span)
         if isinstance(decl, ast.BufferDecl):
             return self._cbuffer(item, decl.kind, decl.name, next(registers), decl.members,
+                                 decl.span)
+        if _constant_buffer(decl):  # `ConstantBuffer<T> cb`: `cbuffer cb { T cb; }`
+            assert isinstance(decl, ast.VarDecl) and decl.type.args
+            declarator = decl.declarators[0]
+            member = ast.VarDecl([], decl.type.args[0], [declarator], span=decl.span)
+            return self._cbuffer(item, "cbuffer", declarator.name, next(registers), [member],
                                  decl.span)
         if _binds_resources(decl):
             return self._resources(item, decl, registers)
@@ -241,6 +249,15 @@ class Lowering:
                                   span=span)
         binding = Binding(name, kind, register, kind)
         return Lowered(build, [binding], CBufferLayout(name, register, packed))
+
+
+def _constant_buffer(decl: ast.Node) -> bool:
+    """`ConstantBuffer<T> cb : register(b1);` (SM 5.1): a cbuffer at that register holding
+    one T named `cb`, read as `cb.field` (the checker types `cb` as T). An array of them
+    (a D3D12 descriptor range) is not one."""
+    return _binds_resources(decl) and decl.type.name == "ConstantBuffer" and \
+        bool(decl.type.args) and isinstance(decl.type.args[0], ast.TypeSpec) and \
+        len(decl.declarators) == 1 and not decl.declarators[0].array_dims
 
 
 def _binds_resources(decl: ast.Node) -> bool:
