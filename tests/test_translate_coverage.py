@@ -568,3 +568,19 @@ def test_a_constant_buffer_template_is_a_cbuffer_at_its_register(tmp_path):
                                                               "CB.tint"]
     assert "cbuffer CB : register(b1)" in translate(tmp_path / "rule.hlsl", "cs", "main",
                                                     target="hlsl").text
+
+
+def test_sample_and_centroid_inputs_are_driven_with_their_qualifiers(tmp_path):
+    """The cross-check's driving vertex shader writes each input with the pixel shader's
+    own qualifiers: Mesa does not link a plain output to a `sample` input (TheRealMJP's
+    BakingLab failed so)."""
+    from translate_checks import assert_equal
+
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "qualified.ps.hlsl"
+    path.write_text("float4 main(sample float2 uv : TEXCOORD0, centroid float3 n : NORMAL,\n"
+                    "            noperspective float w : TEXCOORD1) : SV_Target\n"
+                    "{\n    return float4(uv * w, n.x + n.y, 1);\n}\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert_equal(rows)

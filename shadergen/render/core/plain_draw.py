@@ -53,12 +53,20 @@ def capture_ps_hlsl(bindings: Mapping[str, Any]) -> str:
                            "driver.ps.hlsl")
 
 
+# GLSL's interpolation qualifiers (the bindings') as HLSL's modifiers
+_HLSL_INTERPOLATION = {"flat": "nointerpolation", "noperspective": "noperspective",
+                       "centroid": "centroid", "sample": "sample"}
+
+
 def driver_hlsl(bindings: Mapping[str, Any]) -> str:
     """The driving vertex shader's HLSL for a pixel shader with these bindings."""
     inputs = []
     for index, v in enumerate(sorted(bindings["inputs"], key=lambda v: v["location"])):
         integer = v["type"].startswith(("int", "uint", "ivec", "uvec"))
-        modifier = "nointerpolation " if integer or v["interpolation"] == "flat" else ""
+        qualifiers = ["flat"] if integer else v["interpolation"].split()
+        # as the pixel shader reads them: Mesa refuses to link `sample` to a plain output
+        modifier = "".join(f"{_HLSL_INTERPOLATION[q]} " for q in qualifiers
+                           if q in _HLSL_INTERPOLATION)
         base, _, dims = v["hlsl_type"].partition("[")  # an array: a value per element
         sizes = [int(d) for d in re.findall(r"\d+", dims)]
         elements = [""]
