@@ -94,3 +94,11 @@ def test_crosscheck_of_an_empty_vertex_shader_is_refused(tmp_path, capsys):
     assert main(["crosscheck", "--stage", "vs", "--entry", "main", str(path)]) == 1
     error = capsys.readouterr().err
     assert "writes no output to compare" in error and "internal error" not in error
+
+
+def test_crosscheck_of_a_compute_shader_that_writes_nothing_is_refused(tmp_path, capsys):
+    path = tmp_path / "idle.cs.hlsl"
+    path.write_text("StructuredBuffer<float> In : register(t0);\n[numthreads(8, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID) { float x = In[id.x]; }\n")
+    assert main(["crosscheck", "--stage", "cs", "--entry", "main", str(path)]) == 1
+    assert "writes no image or buffer" in capsys.readouterr().err

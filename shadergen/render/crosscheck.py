@@ -196,8 +196,10 @@ def crosscheck_compute(path: str | Path, entry: str, include_dirs: Sequence[str 
 
     translation = translate(path, "cs", entry, include_dirs, defines)
     _runnable(path, translation.bindings)
-    oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "comp", entry))
     bindings = translation.bindings
+    if not bindings["images"] and all(b["readonly"] for b in bindings["storage_buffers"]):
+        raise NotCrossCheckable(f"{path}: the compute shader writes no image or buffer")
+    oracle = oracle_glsl_from_spirv(compile_pruned(translation.hlsl, "comp", entry))
     threads = bindings["numthreads"]
     depth = 4 if any(image_kind(i["type"]) == "image3D" for i in bindings["images"]) else 1
     groups = (-(-size // threads[0]), -(-size // threads[1]), -(-depth // threads[2]))
