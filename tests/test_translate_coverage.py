@@ -516,3 +516,67 @@ def test_typed_buffers_run_both_ways_through_buffer_textures(tmp_path):
     run_compute(tmp_path, source)
     text = translated(tmp_path, source).text
     assert "buffer Pairs_buffer { uvec2 Pairs[]; }" in text
+
+
+def test_a_static_local_its_function_writes_is_refused(tmp_path):
+    """HLSL's static local keeps its value between calls; printed as a plain GLSL local it
+    started again at each call (glslang's staticFuncInit test gave 45 for 60). One the
+    function only reads is the same as a plain local."""
+    body = ("float count()\n{\n    static float n = 2.0;\n    WRITE\n    return n;\n}\n"
+            "RWStructuredBuffer<float> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+            "void main(uint3 id : SV_DispatchThreadID)\n{\n"
+            "    if (id.y == 0) Out[id.x] = count() + count() * id.x;\n}\n")
+    for write in ("n += 10.0;", "n++;", "sincos(n, n, n);"):
+        line, message = refusal(tmp_path, body.replace("WRITE", write))
+        assert (line, message) == (3, "cannot translate to GLSL: the static local 'n', which its "
+                                      "function writes (GLSL has no static locals: its value "
+                                      "would not last from one call to the next)"), write
+    run_compute(tmp_path, body.replace("WRITE", "float m = n * 2;"))
+
+
+def test_cbuffers_at_one_register_of_different_spaces_get_bindings_of_their_own(tmp_path):
+    """`register(b0)` and `register(b0, space1)` (SaschaWillems' inline uniform blocks): one
+    GL binding point held both, so one cbuffer was read for the other."""
+    source = ("cbuffer A : register(b0) { float4 a; };\n"
+              "cbuffer B : register(b0, space1) { float4 b; };\n"
+              "cbuffer C : register(b1) { float4 c; };\n"
+              "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+              "void main(uint3 id : SV_DispatchThreadID) { Out[id.x] = a + 2 * b + 3 * c; }\n")
+    translation = run_compute(tmp_path, source)
+    assert [(cb["name"], cb["binding"]) for cb in translation.bindings["constant_buffers"]] \
+        == [("A", 0), ("B", 2), ("C", 1)]
+
+
+def test_a_constant_buffer_template_is_a_cbuffer_at_its_register(tmp_path):
+    """`ConstantBuffer<T> CB : register(b1)` (SM 5.1, D3D12 samples) is `cbuffer CB :
+    register(b1) { T CB; }`: it was a struct global in `$Globals`, at another register
+    and under another name (and the oracle's uniforms were not found)."""
+    source = ("struct Params { float2 invLow; float stepSize; float4 tint; };\n"
+              "ConstantBuffer<Params> CB : register(b1);\n"
+              "cbuffer Other : register(b0) { float4 k; };\n"
+              "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(64, 1, 1)]\n"
+              "void main(uint3 id : SV_DispatchThreadID)\n"
+              "{ Out[id.x] = CB.tint * CB.stepSize + CB.invLow.xyxy + k; }\n")
+    translation = run_compute(tmp_path, source)
+    cbuffers = {cb["name"]: cb for cb in translation.bindings["constant_buffers"]}
+    assert set(cbuffers) == {"CB", "Other"} and cbuffers["CB"]["register"] == "b1"
+    assert [m["name"] for m in cbuffers["CB"]["members"]] == ["CB.invLow", "CB.stepSize",
+                                                              "CB.tint"]
+    assert "cbuffer CB : register(b1)" in translate(tmp_path / "rule.hlsl", "cs", "main",
+                                                    target="hlsl").text
+
+
+def test_sample_and_centroid_inputs_are_driven_with_their_qualifiers(tmp_path):
+    """The cross-check's driving vertex shader writes each input with the pixel shader's
+    own qualifiers: Mesa does not link a plain output to a `sample` input (TheRealMJP's
+    BakingLab failed so)."""
+    from translate_checks import assert_equal
+
+    from shadergen.render.crosscheck import crosscheck_pixel
+
+    path = tmp_path / "qualified.ps.hlsl"
+    path.write_text("float4 main(sample float2 uv : TEXCOORD0, centroid float3 n : NORMAL,\n"
+                    "            noperspective float w : TEXCOORD1) : SV_Target\n"
+                    "{\n    return float4(uv * w, n.x + n.y, 1);\n}\n")
+    rows, _ = crosscheck_pixel(path, "main")
+    assert_equal(rows)
