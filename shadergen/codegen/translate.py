@@ -256,8 +256,9 @@ class _Assembler:
         self.globals: list[tuple[str, T.Type, bool]] = []
         self.typedefs: list[ast.TypedefDecl] = []  # spelled out where used (GLSL has none)
         self.counted: set[str] | None = None
-        self.resource_structs = False  # a struct with resource members is printed
         self.specializations = Specializations(lambda node: self.model)
+        # whether the program has structs with resource members (most have none)
+        self.resource_structs = self.specializations.members.holders(self.model)
 
     def run(self) -> tuple[str, dict[str, Any]]:
         items = self.program.items
@@ -335,7 +336,7 @@ class _Assembler:
     # ------------------------------------------------------------ resources
 
     def _collect(self, item: Item) -> None:
-        if isinstance(item.decl, ast.BufferDecl):
+        if isinstance(item.decl, ast.BufferDecl) and self.resource_structs:
             for member in item.decl.members:
                 self._no_resource_structs(item, member, f"cbuffer '{item.decl.name}' member")
         lowered = self.program.lowering.lowered(item)
@@ -354,7 +355,7 @@ class _Assembler:
                 "members": [leaf for m in layout.packed.members for leaf in _leaves(m)]})
             return
         decl = item.decl
-        if isinstance(decl, ast.VarDecl):
+        if isinstance(decl, ast.VarDecl) and self.resource_structs:
             self._no_resource_structs(item, decl)
         if isinstance(decl, ast.VarDecl) and lowered.bindings:
             registers = {b.name: b.register for b in lowered.bindings}
@@ -383,23 +384,26 @@ class _Assembler:
         struct = self.model.structs.get(decl.name)
         for name, t in struct.fields if struct is not None else ():
             element = t.element if isinstance(t, T.ArrayType) else t
-            if isinstance(t, T.ArrayType) and (is_resource(element) or
-                                               holds_resources(element)):
-                raise GlslError(f"the array member '{name}' of struct '{decl.name}' holding "
-                                "resources", decl)
-            if isinstance(element, T.ResourceType) and \
-                    not element.kind.startswith("Texture"):
-                raise GlslError(f"the member '{name}' of struct '{decl.name}' of type "
-                                f"'{element}' (only textures and samplers are translated as "
-                                "struct members; glslang cannot assign the others)", decl)
-            if is_resource(t) or holds_resources(t):
-                self.resource_structs = True
-            if decl.methods and (is_resource(t) or holds_resources(t)):
-                raise GlslError(f"the member functions of struct '{decl.name}', which has "
-                                "resource members", decl)
+            if self.resource_structs:
+                self._resource_member(decl, name, t, element)
             if isinstance(t, T.ArrayType) and t.size is None:
                 raise GlslError(f"the unsized array member '{name}' of struct '{decl.name}'",
                                 decl)
+
+    def _resource_member(self, decl: ast.StructDecl, name: str, t: T.Type,
+                         element: T.Type) -> None:
+        """Textures and samplers are members (the globals they are bound to); arrays of
+        them, other resources and member functions of such structs are refused by name."""
+        if isinstance(t, T.ArrayType) and (is_resource(element) or holds_resources(element)):
+            raise GlslError(f"the array member '{name}' of struct '{decl.name}' holding "
+                            "resources", decl)
+        if isinstance(element, T.ResourceType) and not element.kind.startswith("Texture"):
+            raise GlslError(f"the member '{name}' of struct '{decl.name}' of type "
+                            f"'{element}' (only textures and samplers are translated as "
+                            "struct members; glslang cannot assign the others)", decl)
+        if decl.methods and (is_resource(t) or holds_resources(t)):
+            raise GlslError(f"the member functions of struct '{decl.name}', which has "
+                            "resource members", decl)
 
     def _no_resource_structs(self, item: Item, decl: ast.VarDecl, what: str = "global") -> None:
         """A global (or cbuffer member) of a struct with resource members has no global to

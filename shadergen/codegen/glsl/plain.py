@@ -325,15 +325,15 @@ class PlainGlslPrinter(MemberFunctions):
         printed = node
         if isinstance(node, ast.StructDecl) and node.methods:  # printed after it, as functions
             printed = dataclasses.replace(node, methods=[])
-        if isinstance(node, ast.StructDecl):  # resource members are no GLSL fields
-            printed = self._data_members(printed)
+        if self.resource_structs and isinstance(node, ast.StructDecl):
+            printed = self._data_members(printed)  # resource members are no GLSL fields
         return self.commented(node, depth, super().decl, printed, depth)
 
     def _initializer(self, declarator: ast.Declarator, init) -> str:
         """An initializer list of a struct with resource members: its data members' items
         (the others bind, `resource_members.py`); `S(0)` for its placeholder member when it
         holds resources only."""
-        if isinstance(init, ast.InitList):
+        if self.resource_structs and isinstance(init, ast.InitList):
             symbol = self._symbol_of(declarator)
             if symbol is not None and holds_resources(symbol.type) and \
                     isinstance(symbol.type, T.StructType):
@@ -541,7 +541,8 @@ class PlainGlslPrinter(MemberFunctions):
     def _resolved(self, node: ast.Expr) -> ast.Expr:
         """A resource member (`m.tex`) as the global it stands for (`resource_members.py`);
         anything else as it is."""
-        if node.__class__ is not ast.Member or self._function is None:
+        if not self.resource_structs or node.__class__ is not ast.Member or \
+                self._function is None:
             return node
         found = self.specializations.members.resolve(node, self._body, self._function,
                                                      self._binding)
@@ -622,7 +623,7 @@ class PlainGlslPrinter(MemberFunctions):
         expr = node.expr
         if self._names_a_resource(expr):  # `t1;`: nothing to do, and no GLSL name
             return []
-        if expr.__class__ is ast.Assign and self._binding_only(expr):
+        if self.resource_structs and expr.__class__ is ast.Assign and self._binding_only(expr):
             return []
         if isinstance(expr, ast.Call) and expr.name in _BARRIERS and \
                 self._resolved_intrinsic(expr):
@@ -858,17 +859,16 @@ class PlainGlslPrinter(MemberFunctions):
     EXPR_RULES = {ast.Identifier: "_plain_identifier", ast.Index: "_plain_index",
                   ast.Call: "_plain_call", ast.MethodCall: "_plain_method_call",
                   ast.Assign: "_plain_assign", ast.Postfix: "_plain_postfix",
-                  ast.Unary: "_plain_unary", ast.Member: "_plain_member"}
+                  ast.Unary: "_plain_unary"}
 
-    def _plain_member(self, node: ast.Member) -> str:
+    def _field_access(self, node: ast.Member) -> str:
         """A texture or sampler member is only read by the methods and calls that take it
         (as the global it is bound to): anywhere else it has no GLSL value."""
-        t = self._hlsl_type(node)
-        if (t.__class__ is T.ResourceType or t.__class__ is T.SamplerType) and \
+        if self.resource_structs and is_resource(self._hlsl_type(node)) and \
                 self._resolved(node) is not node:
             raise GlslError(f"the resource member '{node.name}' used as a value (GLSL has no "
                             "texture or sampler variables)", node)
-        return self._member_access(node)
+        return super()._field_access(node)
 
     def _plain_identifier(self, node: ast.Identifier) -> str:
         """A buffer parameter names the global of this copy; a field or `this` inside a

@@ -742,6 +742,10 @@ class GlslPrinter(CPrinter):
             return self._read_located(located, node)
         if isinstance(owner, T.MatrixType):
             return self._matrix_swizzle(node)
+        return self._field_access(node)
+
+    def _field_access(self, node: ast.Member) -> str:
+        """`s.f` of a struct (the plain printer refuses a resource member here)."""
         return f"{self.object(node.object)}.{self._field(node)}"
 
     def _construct(self, node: ast.Construct) -> str:

@@ -153,6 +153,7 @@ class ResourceMembers:
         self._calls: dict[int, tuple[ast.Call, ast.Node]] = {}  # id -> (call, its caller)
         self._results: dict[tuple[int, tuple[tuple[str, str], ...]], dict[Path, str]] = {}
         self._scanning: ast.Node | None = None  # the function whose body `_scan` reads
+        self._any: dict[int, tuple[SemanticModel, bool]] = {}  # id(model) -> `holders`
 
     def struct_params(self, decl: ast.FunctionDecl) -> list[str]:
         """The parameters of struct types with resource members (each call binds them)."""
@@ -160,6 +161,8 @@ class ResourceMembers:
         if known is not None and known[0] is decl:
             return known[1]
         model = self.model_of(decl)
+        if not self.holders(model):  # (most programs: asked for every function)
+            return []
         names = []
         for param in decl.params:
             t = getattr(model.symbols.get(id(param)), "type", None)
@@ -176,6 +179,14 @@ class ResourceMembers:
             names.append(param.name)
         self._params[id(decl)] = (decl, names)
         return names
+
+    def holders(self, model: SemanticModel) -> bool:
+        """Whether any struct of the program has a resource member (or an array of them)."""
+        known = self._any.get(id(model))
+        if known is None or known[0] is not model:
+            known = self._any[id(model)] = (model, any(
+                _opaque(t) for t in model.structs.values()))
+        return known[1]
 
     def of(self, body: ast.Block | None, decl: ast.Node) -> Bindings:
         """The bindings of the locals of `body` (the body of `decl`)."""
@@ -453,6 +464,15 @@ class ResourceMembers:
                             "that declares its struct)", node)
         raise GlslError(f"'{what}': a resource member of something other than a local "
                         "variable", node)
+
+
+def _opaque(t: T.Type) -> bool:
+    """Whether `t` holds a resource anywhere (fields, nested structs, arrays)."""
+    while isinstance(t, T.ArrayType):
+        t = t.element
+    if isinstance(t, T.StructType):
+        return any(_opaque(field) for _, field in t.fields)
+    return is_resource(t)
 
 
 def _struct_name(t: T.Type | None) -> str:
