@@ -23,7 +23,7 @@ from shadergen.codegen.layout import PackedBuffer, PackedMember, pack_cbuffer
 from shadergen.frontend import ast
 from shadergen.semantics import types as T
 from shadergen.semantics.registers import REGISTER_RANGES, register_word
-from shadergen.util.diagnostics import Diagnostic
+from shadergen.util.diagnostics import CompileError, Diagnostic
 
 MATERIAL_CBUFFER = "Material"
 MATERIAL_REGISTER = "b2"
@@ -231,6 +231,11 @@ class Lowering:
             for declarator in member.declarators:
                 symbol = item.model.symbols.get(id(declarator))
                 member_type = symbol.type if symbol is not None else T.FLOAT
+                if _resource_kind(member_type) is not None:
+                    raise CompileError(Diagnostic.error(
+                        f"the {member_type} '{declarator.name}' declared inside {kind} "
+                        f"'{name}' is not supported (fxc and glslang take it as a global "
+                        "of its own: declare it outside the block)", declarator.span))
                 entries.append((declarator.name, member_type, "row_major" in member.modifiers))
         packed = pack_cbuffer(entries)
 

@@ -589,6 +589,12 @@ class GlslPrinter(CPrinter):
             kind = sampler_type(symbol.type) if isinstance(symbol, Symbol) else "sampler2D"
             return ", ".join(f"{kind} {node.name}_{s}" for s in self._textures[node.name]) \
                 or f"{kind} {node.name}_texel"
+        symbol = self._model.symbols.get(id(node)) if self._model is not None else None
+        if isinstance(symbol, Symbol) and isinstance(symbol.type, T.SamplerType):
+            raise GlslError(f"the sampler parameter '{node.name}' (GLSL samples a texture "
+                            "through a combined sampler; a function given a sampler would "
+                            "need a copy per sampler it is called with, which is not "
+                            "translated yet)", node)
         return " ".join([*_param_qualifiers(node.modifiers), self.type_spec(node.type),
                          self.name(node.name)]) + self.dims(node.array_dims)
 
