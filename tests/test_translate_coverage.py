@@ -582,19 +582,9 @@ def test_sample_and_centroid_inputs_are_driven_with_their_qualifiers(tmp_path):
     assert_equal(rows)
 
 
-def test_a_sampler_parameter_and_a_texture_in_a_cbuffer_are_refused_by_name(tmp_path):
-    """Both gave GLSL glslang rejects, or an internal error, where they should be located
-    errors: a function given a `SamplerState` (GLSL has no separate samplers) and a texture
-    declared inside a cbuffer."""
-    line, message = refusal(tmp_path, "Texture2D Tex : register(t0);\n"
-                            "SamplerState Lin : register(s0);\n"
-                            "RWStructuredBuffer<float4> Out : register(u0);\n"
-                            "float4 fetch(SamplerState s, float2 uv) "
-                            "{ return Tex.SampleLevel(s, uv, 0); }\n"
-                            "[numthreads(8, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)"
-                            " { Out[id.x] = fetch(Lin, id.xy / 8.0); }\n")
-    assert line == 4 and message.startswith("cannot translate to GLSL: the sampler parameter "
-                                            "'s' (GLSL samples a texture through a combined")
+def test_a_texture_in_a_cbuffer_is_refused_by_name(tmp_path):
+    """A texture declared inside a cbuffer (fxc and glslang hoist it) was an internal error
+    in the cbuffer layout."""
     line, message = refusal(tmp_path, "cbuffer C : register(b0) { float4 k; Texture2D t; };\n"
                             "SamplerState S : register(s0);\n"
                             "float4 main(float2 uv : TEXCOORD0) : SV_Target"

@@ -36,7 +36,7 @@ from shadergen.codegen.glsl.printer import (
     sampler_type,
 )
 from shadergen.codegen.glsl.resource_members import data_part, holds_resources, is_resource
-from shadergen.codegen.glsl.specialize import Specializations, is_buffer
+from shadergen.codegen.glsl.specialize import Specializations, is_global_only
 from shadergen.codegen.glsl.texture_alias import is_local_texture, texture_aliases
 from shadergen.codegen.glsl.unroll import counted
 from shadergen.frontend import ast
@@ -457,19 +457,47 @@ class PlainGlslPrinter(MemberFunctions):
         return node if len(params) == len(node.params) else dataclasses.replace(
             node, params=params)
 
-    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
-        """A stream or buffer argument is left out, as its parameter is."""
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr],
+                   samplers: Mapping[str, str] | None = None) -> str:
+        """A stream, buffer or sampler argument is left out, as its parameter is; a texture
+        argument is combined with the global each sampler parameter is given."""
         kept = self._without_streams(callee)
         if kept is not callee:
             args = [a for a in args if not self._is_stream(self._type(a))]
         buffers = self.specializations.buffer_params(kept)
         if buffers:
+            samplers = self._sampler_arguments(kept, args)
             pairs = [(p, a) for p, a in zip(kept.params, args, strict=False)
                      if p.name not in buffers]
             kept = dataclasses.replace(kept, params=[p for p in kept.params
                                                      if p.name not in buffers])
             args = [a for _, a in pairs]
-        return super()._user_args(kept, args)
+        return super()._user_args(kept, args, samplers)
+
+    def _sampler_arguments(self, callee: ast.FunctionDecl, args: list[ast.Expr]
+                           ) -> dict[str, str]:
+        """The global each sampler parameter of `callee` is given by this call (a sampler
+        parameter of this copy passed on: the global it stands for).  A texture parameter
+        of this function passed on beside one is refused: its combined samplers are named
+        after the callee's parameter, which its own callers do not know."""
+        model = self.model_of(callee)
+        samplers = {}
+        for param, arg in zip(callee.params, args, strict=False):
+            t = getattr(model.symbols.get(id(param)), "type", None)
+            if isinstance(t, T.SamplerType) and isinstance(arg, ast.Identifier):
+                samplers[param.name] = self._binding.get(arg.name, arg.name)
+        if samplers and any(isinstance(a, ast.Identifier) and a.name in self._textures
+                            for a in args):
+            raise GlslError(f"a texture parameter passed on to '{callee.name}', which takes "
+                            "a sampler parameter")
+        return samplers
+
+    def _combined(self, texture: str, sampler: str | None) -> str:
+        """A global texture sampled with a sampler parameter: with the global this copy of
+        the function is given for it."""
+        if sampler is not None and texture not in self._textures and sampler in self._binding:
+            sampler = self._binding[sampler]
+        return super()._combined(texture, sampler)
 
     def _specialized_call(self, node: ast.Expr) -> str | None:
         """A call of a function with buffer parameters: the copy for its buffers."""
@@ -738,7 +766,8 @@ class PlainGlslPrinter(MemberFunctions):
 
     def _param(self, node: ast.Identifier) -> bool:
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
-        return isinstance(symbol, Symbol) and symbol.kind == "param" and is_buffer(symbol.type)
+        return isinstance(symbol, Symbol) and symbol.kind == "param" and \
+            is_global_only(symbol.type)
 
     def _image_of(self, node: ast.Expr) -> PlainResource | None:
         if isinstance(node, ast.Index):
@@ -1143,7 +1172,7 @@ class PlainGlslPrinter(MemberFunctions):
         sampler = self._sampler_arg(node)
         try:
             combined = f"{texture}_{sampler}" if texture in self._textures else \
-                self.combined(texture, sampler, shadow=True)
+                self.combined(texture, self._binding.get(sampler, sampler), shadow=True)
         except GlslError as error:  # located at the call
             error.node = error.node or node
             raise

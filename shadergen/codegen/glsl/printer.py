@@ -592,9 +592,8 @@ class GlslPrinter(CPrinter):
         symbol = self._model.symbols.get(id(node)) if self._model is not None else None
         if isinstance(symbol, Symbol) and isinstance(symbol.type, T.SamplerType):
             raise GlslError(f"the sampler parameter '{node.name}' (GLSL samples a texture "
-                            "through a combined sampler; a function given a sampler would "
-                            "need a copy per sampler it is called with, which is not "
-                            "translated yet)", node)
+                            "through a combined sampler; the surface backend prints no "
+                            "copies per sampler)", node)
         return " ".join([*_param_qualifiers(node.modifiers), self.type_spec(node.type),
                          self.name(node.name)]) + self.dims(node.array_dims)
 
@@ -1155,10 +1154,13 @@ class GlslPrinter(CPrinter):
             return f"{glsl_type(result_type)}({self.expr(arg, ASSIGN)})"
         return f"{function}({self.expr(arg, ASSIGN)})"
 
-    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr]) -> str:
+    def _user_args(self, callee: ast.FunctionDecl, args: list[ast.Expr],
+                   samplers: Mapping[str, str] | None = None) -> str:
         """Arguments of a user call; a texture argument becomes the combined samplers the
-        callee's parameter stands for."""
+        callee's parameter stands for (`samplers`: the globals the callee's copy takes for
+        its sampler parameters, by parameter)."""
         textures = self.texture_params(callee)
+        samplers = samplers or {}
         parts = []
         missing = callee.params[len(args):]  # GLSL has no default arguments: spell them out
         if any(p.default is None for p in missing):
@@ -1182,10 +1184,11 @@ class GlslPrinter(CPrinter):
                 if arg.name in self._textures:
                     parts.append(f"{arg.name}_{sampler}")
                 elif self._shadow_param(callee, param.name, sampler):
-                    parts.append(self.combined(arg.name, sampler, shadow=True))
+                    parts.append(self.combined(arg.name, samplers.get(sampler, sampler),
+                                               shadow=True))
                 else:
                     parts.append(self.combined(arg.name, None if sampler == "texel"
-                                               else sampler))
+                                               else samplers.get(sampler, sampler)))
         return ", ".join(parts)
 
     def _shadow_param(self, decl: ast.FunctionDecl, param: str, sampler: str) -> bool:

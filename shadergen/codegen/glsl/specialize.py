@@ -1,5 +1,5 @@
-"""Functions with buffer parameters, or parameters of structs with resource members, one
-GLSL copy per set of globals they are called with.
+"""Functions with buffer or sampler parameters, or parameters of structs with resource
+members, one GLSL copy per set of globals they are called with.
 
 GLSL cannot pass a storage block to a function; HLSL passes (RW)StructuredBuffer,
 (RW)Buffer, (RW)ByteAddressBuffer and Append/Consume buffers as ordinary parameters,
@@ -8,6 +8,8 @@ once per tuple of globals its calls pass (followed through callers that pass the
 buffer parameters on), without those parameters, its body naming the globals: the one
 copy keeps the function's name, several are named after their buffers
 (`pull_position_positions`).  An argument that is not a named buffer is refused.
+A sampler parameter is bound so too: GLSL samples through combined samplers (a texture
+and a sampler, both globals), so the copy's body samples with the global it is given.
 A parameter of a struct with resource members (`resource_members.py`) is kept (its GLSL
 struct holds the data members) and binds one global per resource member, keyed
 `param.member`, in the same tuple.
@@ -32,6 +34,13 @@ KINDS = frozenset({"StructuredBuffer", "RWStructuredBuffer", "Buffer", "RWBuffer
 
 def is_buffer(t: T.Type | None) -> bool:
     return isinstance(t, T.ResourceType) and t.kind in KINDS
+
+
+def is_global_only(t: T.Type | None) -> bool:
+    """A buffer or a sampler: what GLSL cannot pass, so a function taking one is printed
+    once per global its calls pass (a sampler, because a texture is sampled through the
+    combined sampler of a texture and a sampler, both globals)."""
+    return is_buffer(t) or isinstance(t, T.SamplerType)
 
 
 @dataclass
@@ -67,7 +76,7 @@ class Specializations:
             return known[1]
         model = self.model_of(decl)
         names = [p.name for p in decl.params
-                 if is_buffer(getattr(model.symbols.get(id(p)), "type", None))]
+                 if is_global_only(getattr(model.symbols.get(id(p)), "type", None))]
         self._params[id(decl)] = (decl, names)
         return names
 
@@ -115,14 +124,15 @@ class Specializations:
                 pairs += self.members.argument(param.name, t, arg, caller.body, caller,
                                                binding)
                 continue
-            if not is_buffer(t):
+            if not is_global_only(t):
                 continue
+            what = "buffer" if is_buffer(t) else "sampler"
             symbol = model.symbols.get(id(arg)) if isinstance(arg, ast.Identifier) else None
             if not isinstance(symbol, Symbol):
-                raise GlslError("a buffer argument that is not a named buffer", arg)
+                raise GlslError(f"a {what} argument that is not a named {what}", arg)
             name = binding.get(arg.name, arg.name) if symbol.kind == "param" else arg.name
             if symbol.kind == "param" and arg.name not in binding:
-                raise GlslError(f"the buffer parameter '{arg.name}' passed on", arg)
+                raise GlslError(f"the {what} parameter '{arg.name}' passed on", arg)
             pairs.append((param.name, name))
         return tuple(pairs)
 
