@@ -96,3 +96,29 @@ def test_float_outputs_compare_relative_above_one_and_absolute_below():
     assert rows["big"].max_difference < 1e-5 < rows["small"].max_difference < 3e-5
     assert rows["finite"].max_difference == np.inf
     assert (rows["count"].kind, rows["count"].max_difference) == ("integer", 1.0)
+
+
+def test_an_oracle_pair_the_translation_does_not_use_is_an_error(tmp_path):
+    """Left unbound, the oracle's combined sampler read whatever texture unit 0 held, which
+    may be the very texture ours read: a translation that sampled the wrong texture passed."""
+    import pytest
+
+    from shadergen.build.translate import translate
+    from shadergen.render.core.compute import ComputeError, dispatch, seeded_resources
+
+    path = tmp_path / "sample.cs.hlsl"
+    path.write_text("Texture2D Tex : register(t0);\nSamplerState Lin : register(s0);\n"
+                    "RWStructuredBuffer<float4> Out : register(u0);\n[numthreads(8, 1, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n"
+                    "{ Out[id.x] = Tex.SampleLevel(Lin, float2(0.5, 0.5), 0); }\n")
+    translation = translate(path, "cs", "main")
+    oracle = ("#version 450\nlayout(local_size_x = 8) in;\n"
+              "layout(binding = 0, std430) buffer Out { vec4 _data[]; } Out_1;\n"
+              "uniform sampler2D SPIRV_Cross_CombinedTexLin;\n"
+              "uniform sampler2D SPIRV_Cross_CombinedOtherLin;\n"
+              "void main() { Out_1._data[gl_GlobalInvocationID.x] = "
+              "textureLod(SPIRV_Cross_CombinedTexLin, vec2(0.5), 0.0) + "
+              "textureLod(SPIRV_Cross_CombinedOtherLin, vec2(0.5), 0.0); }\n")
+    resources = seeded_resources(translation.bindings)
+    with pytest.raises(ComputeError, match="SPIRV_Cross_CombinedOtherLin"):
+        dispatch(oracle, translation.bindings, resources, (1, 1, 1), oracle=True)

@@ -456,3 +456,50 @@ def test_such_structs_where_nothing_binds_them_are_refused_by_name(tmp_path, fun
                                                                    line, message):
     found, text = refusal(tmp_path, _program(functions, body))
     assert (found, message in text) == (line, True), text
+
+
+REVIEWED_HEADER = ("struct Pair { float k; Texture2D<float4> tex; SamplerState smp; };\n"
+                   "Texture2D<float4> colors : register(t0);\n"
+                   "Texture2D<float4> normals : register(t1);\n"
+                   "SamplerState pointSampler : register(s0);\n"
+                   "RWStructuredBuffer<float4> Out : register(u0);\n"
+                   "RWStructuredBuffer<float4> Out2 : register(u1);\n")
+
+
+def test_a_member_function_calls_its_own_copy(tmp_path):
+    """A call inside a member function binds a copy of its own (the calls of member
+    functions were not followed: `look` had one copy, the caller's, reading `colors` for a
+    struct bound to `normals`; the same for a buffer argument)."""
+    text = run_compute(tmp_path, REVIEWED_HEADER + (
+        "float4 look(Pair p, float2 uv) { return p.tex.SampleLevel(p.smp, uv, 0); }\n"
+        "void w(RWStructuredBuffer<float4> b, uint o, float4 v) { b[o] = v; }\n"
+        "struct H { float k;\n"
+        "    float4 go(float2 uv) { Pair l; l.tex = normals; l.smp = pointSampler;"
+        " return k * look(l, uv); }\n"
+        "    void put(uint o) { w(Out2, o, float4(k, 1, 2, 3)); } };\n"
+        "[numthreads(4, 4, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)\n{\n"
+        "    float2 uv = id.xy / 16.0; uint o = id.y * 16 + id.x;\n"
+        "    Pair a; a.tex = colors; a.smp = pointSampler; H h; h.k = 3;\n"
+        "    Out[o] = look(a, uv) + h.go(uv.yx); h.put(o);\n}\n")).text
+    assert "look_normals_pointSampler(l, uv)" in text and "Out2[o] = v;" in text
+
+
+@pytest.mark.parametrize(("functions", "call", "line", "message"), [
+    ("float4 f(Pair p, Texture2D normals, float2 uv) { return p.tex.SampleLevel("
+     "pointSampler, uv, 0) + normals.SampleLevel(pointSampler, uv, 0); }\n",
+     "Pair a; a.tex = normals; Out[id.x] = f(a, colors, id.xy / 16.0);", 7,
+     "a resource member bound to the global 'normals', which a parameter of this function "
+     "is named like"),
+    ("struct H { float k; float4 go(Pair p, float2 uv) { return k * p.tex.SampleLevel("
+     "p.smp, uv, 0); } };\n",
+     "Pair a; a.tex = colors; a.smp = pointSampler; H h; h.k = 1;"
+     " Out[id.x] = h.go(a, id.xy / 16.0);", 7,
+     "the member function 'H::go' with a buffer, sampler or resource-struct parameter"),
+])
+def test_what_the_review_found_is_refused_by_name(tmp_path, functions, call, line, message):
+    """A member resolved to a global named like a parameter of the function read the
+    parameter (the combined samplers go by name); a member function with such parameters was
+    never printed."""
+    found = refusal(tmp_path, REVIEWED_HEADER + functions + "[numthreads(4, 4, 1)]\n"
+                    "void main(uint3 id : SV_DispatchThreadID)\n{\n    " + call + "\n}\n")
+    assert found == (line, f"cannot translate to GLSL: {message}")

@@ -447,6 +447,16 @@ class PlainGlslPrinter(MemberFunctions):
         self._binding = {}
         return lines
 
+    def member_functions(self, struct: ast.StructDecl, depth: int) -> list[str]:
+        """A member function with buffer, sampler or resource-struct parameters is refused:
+        its copies per global (`specialize.py`) are keyed by the method, not by the
+        function it is printed as."""
+        for method in struct.methods:
+            if self.specializations.specialized(method):
+                raise GlslError(f"the member function '{struct.name}::{method.name}' with a "
+                                "buffer, sampler or resource-struct parameter", method)
+        return super().member_functions(struct, depth)
+
     def _is_stream(self, t: T.Type | None) -> bool:
         return isinstance(t, T.ResourceType) and t.kind in STREAM_KINDS
 
@@ -553,11 +563,14 @@ class PlainGlslPrinter(MemberFunctions):
         if sampler.__class__ is not ast.Member:
             return super()._sampler_name(sampler, decl)
         members = self.specializations.members
-        try:
-            found = members.resolve(sampler, decl.body, decl, {})
-        except GlslError:
+        root = sampler
+        while isinstance(root, ast.Member):
+            root = root.object
+        symbol = self.model_of(decl).symbols.get(id(root))
+        if isinstance(symbol, Symbol) and symbol.kind == "param":
             raise GlslError("a texture parameter sampled with a sampler member of a "
-                            "parameter's struct", sampler) from None
+                            "parameter's struct", sampler)
+        found = members.resolve(sampler, decl.body, decl, {})
         return found.name if found is not None else None
 
     def _caller(self) -> ast.FunctionDecl:
@@ -574,6 +587,11 @@ class PlainGlslPrinter(MemberFunctions):
             return node
         found = self.specializations.members.resolve(node, self._body, self._function,
                                                      self._binding)
+        if isinstance(found, ast.Identifier) and (found.name in self._textures or
+                                                  found.name in self._binding):
+            # the combined samplers go by name: the parameter's would be read for the global
+            raise GlslError(f"a resource member bound to the global '{found.name}', which a "
+                            "parameter of this function is named like", node)
         return found if found is not None else node
 
     def _binding_only(self, node: ast.Assign) -> bool:

@@ -82,14 +82,16 @@ class Specializations:
 
     def scan(self, roots: Iterable[ast.FunctionDecl],
              members: Iterable[ast.FunctionDecl] = ()) -> None:
-        """Follow every call from the functions without buffer parameters.  A call can only
-        bind buffers of a function the program holds (`roots`, or a member function of one
-        of its structs, `members`): when none has buffer parameters there is nothing to
-        follow, and the bodies are not walked (most programs)."""
-        roots = list(roots)
+        """Follow every call from the functions and member functions without buffer,
+        sampler or resource-struct parameters.  A call can only bind globals of a function
+        the program holds (`roots`, or a member function of one of its structs, `members`):
+        when none has such parameters there is nothing to follow, and the bodies are not
+        walked (most programs)."""
+        roots, members = list(roots), list(members)
+        # (a list, not a generator: each asks the model once, which `specialized` memoizes)
         if not any([self.specialized(decl) for decl in (*roots, *members)]):
             return
-        for decl in roots:
+        for decl in (*roots, *members):  # a member function's calls bind copies too
             if not self.specialized(decl):
                 self._scan(decl, {})
 
@@ -142,10 +144,10 @@ class Specializations:
         its globals, or numbered where two copies' globals are the same names (a struct
         parameter binds only the members its argument has bound)."""
         keys = self.bindings.get(id(callee), [])
+        if keys and key not in keys:  # (every call's key is found by `scan`)
+            raise GlslError(f"a call of '{callee.name}' with globals no copy of it takes")
         if len(keys) <= 1:
             return spelled
-        if key not in keys:  # (every call's key is found by `scan`)
-            raise GlslError(f"a call of '{callee.name}' with globals no copy of it takes")
         names = ["_".join([spelled, *(name for _, name in k)]) for k in keys]
         if len(set(names)) < len(names):
             return f"{spelled}_{keys.index(key)}"

@@ -107,6 +107,7 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
     members = {name: program[name] for name in program}
     _constants(ctx, members, bindings, resources, oracle, keep)
     unit = 0
+    bound: set[str] = set()
     for pair in bindings["combined_samplers"]:
         name = (f"SPIRV_Cross_Combined{pair['texture']}{pair['sampler'] or _SPIRV_CROSS_DUMMY}"
                 if oracle else pair["name"])
@@ -133,6 +134,12 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
         active = units[:members[name].array_length]
         members[name].value = active if len(active) > 1 else unit
         unit += len(sources)
+        bound.add(name)
+    unbound = sorted(n for n in members if n.startswith("SPIRV_Cross_Combined") and
+                     n not in bound) if oracle else []
+    if unbound:  # left unbound, it would read whatever unit 0 holds, perhaps the same data
+        raise ComputeError(f"the oracle samples {', '.join(unbound)}, a texture and sampler "
+                           "pair shadergen's translation does not use")
     images = {}
     for unit, image in enumerate(bindings["images"]):
         if image["name"] not in members:
