@@ -56,10 +56,16 @@ def resource_leaves(t: T.Type | None) -> list[Path]:
 
 
 def holds_resources(t: T.Type | None) -> bool:
-    """A struct with a resource member somewhere inside it (arrays looked through)."""
+    """A struct with a resource member somewhere inside it (arrays of it looked through;
+    an array member is not a resource member: `_opaque` counts those too)."""
+    return bool(resource_leaves(_element(t)))
+
+
+def _element(t: T.Type | None) -> T.Type | None:
+    """The element of an array (of arrays), else `t` itself."""
     while isinstance(t, T.ArrayType):
         t = t.element
-    return bool(resource_leaves(t))
+    return t
 
 
 def data_type(t: T.Type) -> T.Type:
@@ -126,8 +132,9 @@ def _path(node: ast.Expr) -> tuple[ast.Identifier, Path] | None:
     return node, tuple(reversed(names))
 
 
-def _spelled(root: ast.Identifier, path: Path) -> str:
-    return ".".join([root.name, *path])
+def _spelled(named: ast.Identifier | Symbol, path: Path) -> str:
+    """`a.b.c`: a local's or parameter's member path as the source spells it."""
+    return ".".join([named.name, *path])
 
 
 @dataclass
@@ -213,13 +220,10 @@ class ResourceMembers:
         symbol = model.symbols.get(id(root))
         if not isinstance(symbol, Symbol) or not holds_resources(symbol.type):
             return None
-        if symbol.kind == "param":
-            value = binding.get(_spelled(root, path))
-        elif symbol.kind == "local":
-            value = self._settle(self.of(body, decl).leaves.get((id(symbol), path)), binding)
-        else:
+        if symbol.kind not in ("local", "param"):
             raise GlslError(f"the global '{root.name}' of struct '{_struct_name(symbol.type)}' "
                             "with resource members", node)
+        value = self._settled(symbol, root, path, body, decl, binding)
         if value is None:
             raise GlslError(f"the resource member '{_spelled(root, path)}', used but never "
                             "assigned a global resource", node)
@@ -351,7 +355,7 @@ class ResourceMembers:
                                    item)
                     else:
                         self._copy(symbol, path, item, t, found, model,
-                                   _spelled_symbol(symbol, path))
+                                   _spelled(symbol, path))
             elif init is not None:
                 self._copy(symbol, (), init, symbol.type, found, model, declarator.name)
 
@@ -430,7 +434,7 @@ class ResourceMembers:
         key = (id(symbol), path)
         before = found.leaves.get(key)
         if before is not None and before != value:
-            raise GlslError(f"the resource member '{_spelled_symbol(symbol, path)}' assigned "
+            raise GlslError(f"the resource member '{_spelled(symbol, path)}' assigned "
                             f"both {self._readable(before)} and {self._readable(value)} (it "
                             "must stand for one global resource)", node)
         found.leaves[key] = value
@@ -466,21 +470,18 @@ class ResourceMembers:
                         "variable", node)
 
 
-def _opaque(t: T.Type) -> bool:
-    """Whether `t` holds a resource anywhere (fields, nested structs, arrays)."""
-    while isinstance(t, T.ArrayType):
-        t = t.element
+def _opaque(t: T.Type | None) -> bool:
+    """Whether `t` holds a resource anywhere (fields, nested structs, arrays, arrays of
+    resources as members, which `holds_resources` does not count): whether the analysis
+    runs at all (`ResourceMembers.holders`), so that such members are refused by name."""
+    t = _element(t)
     if isinstance(t, T.StructType):
         return any(_opaque(field) for _, field in t.fields)
     return is_resource(t)
 
 
 def _struct_name(t: T.Type | None) -> str:
-    while isinstance(t, T.ArrayType):
-        t = t.element
+    t = _element(t)
     return t.name if isinstance(t, T.StructType) else str(t)
 
-
-def _spelled_symbol(symbol: Symbol, path: Path) -> str:
-    return ".".join([symbol.name, *path])
 

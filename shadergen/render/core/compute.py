@@ -195,21 +195,25 @@ def bind_resources(ctx: Any, program: Any, bindings: Mapping[str, Any],
 def to_std430(words: np.ndarray, buffer: Mapping[str, Any]) -> np.ndarray:
     """A repacked buffer's D3D-layout words as std430 places them (`bindings`' `std430`:
     glslang's layout, which the oracle's GLSL reads); padding words are zero."""
-    layout, stride = buffer["std430"], buffer["stride"] // 4
-    elements = len(words) // stride
-    out = np.zeros(elements * layout["stride"], np.uint32)
-    for tight, offset in layout["words"]:
-        out[offset::layout["stride"]] = words[tight::stride][:elements]
-    return out
+    layout = buffer["std430"]
+    return _relaid(words, buffer["stride"] // 4, layout["stride"], layout["words"])
 
 
 def from_std430(words: np.ndarray, buffer: Mapping[str, Any]) -> np.ndarray:
     """`to_std430` undone: the D3D-layout words of a buffer read back in std430."""
-    layout, stride = buffer["std430"], buffer["stride"] // 4
-    elements = len(words) // layout["stride"]
-    out = np.zeros(elements * stride, np.uint32)
-    for tight, offset in layout["words"]:
-        out[tight::stride] = words[offset::layout["stride"]][:elements]
+    layout = buffer["std430"]
+    return _relaid(words, layout["stride"], buffer["stride"] // 4,
+                   [(offset, tight) for tight, offset in layout["words"]])
+
+
+def _relaid(words: np.ndarray, stride: int, new_stride: int,
+            moves: list[tuple[int, int]]) -> np.ndarray:
+    """Elements of `stride` words as elements of `new_stride`, each (word, new word) of
+    `moves` copied; the other new words zero."""
+    elements = len(words) // stride
+    out = np.zeros(elements * new_stride, np.uint32)
+    for word, new_word in moves:
+        out[new_word::new_stride] = words[word::stride][:elements]
     return out
 
 
